@@ -1,0 +1,45 @@
+# Host build of the whole project. The AVR firmware image has its own cross build
+# (firmware/, `make firmware`); this tree builds the host side and the host build of the firmware.
+cmake_minimum_required(VERSION 3.20)
+project(drl_robots C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(DRL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DRL_NATIVE "Tune the hot loops for this machine's CPU (-march=native)" ON)
+
+add_compile_options(-Wall -Wextra -Werror -Wshadow -Wno-unused-parameter)
+add_compile_options($<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+if(DRL_NATIVE AND NOT DRL_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+if(DRL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+enable_testing()
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_library(LCM_LIB lcm REQUIRED)
+find_path(LCM_INCLUDE lcm/lcm.h REQUIRED)
+find_program(LCM_GEN lcm-gen REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+# Each part owns its CMakeLists.txt; parts that are not there yet are skipped.
+foreach(part lcmtypes host/rl sim/mcar3d sim/ballpush sim/camera host/train host/export
+             host/link host/track firmware tests)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,86 @@
+# Thin front door: every real build rule lives in CMake (CMakeLists.txt); this file only
+# installs dependencies and delegates. Programs land in build/bin/.
+#
+#   make deps      install Debian and Python packages (idempotent; apt-get only when missing)
+#   make           build everything (Release) into build/
+#   make test      deps + build + every C test (also under ASan/UBSan) + Python tests
+#   make train     deps + build + the paper's experiments into results/
+#   make bench     speed figures (steps/s per scheme, wall time of the mcar3d experiment)
+#   make clean     remove build trees (results/ stays)
+
+SHELL     := /bin/bash
+BUILD     ?= build
+ASAN      ?= build-asan
+JOBS      ?= $(shell nproc)
+PYTHON    ?= python3
+RESULTS   ?= results
+
+# Debian packages, and why each is here (README.md says the same in prose).
+APT_PKGS := cmake ninja-build gcc g++ pkg-config \
+            liblcm-dev liblcm-bin libglib2.0-dev \
+            libbox2d-dev libcmocka-dev \
+            gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude \
+            libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux
+
+.PHONY: all deps deps-apt deps-py build build-asan test test-c test-py train bench \
+        reproduce-mcar3d firmware fuzz clean help
+
+all: build
+
+help:
+	@sed -n '1,12p' Makefile
+
+deps: deps-apt deps-py
+
+deps-apt:
+	@missing=$$(for p in $(APT_PKGS); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	    echo "deps: installing Debian packages:" $$missing; \
+	    export DEBIAN_FRONTEND=noninteractive; \
+	    apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "deps: Debian packages present"; fi
+
+deps-py:
+	@$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements.txt \
+	    && echo "deps: Python packages present (requirements.txt)"
+
+$(BUILD)/build.ninja:
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+
+build: $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS)
+
+$(ASAN)/build.ninja:
+	cmake -S . -B $(ASAN) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDRL_SANITIZE=ON
+
+build-asan: $(ASAN)/build.ninja
+	cmake --build $(ASAN) -j $(JOBS)
+
+test: deps
+	$(MAKE) --no-print-directory test-c test-py
+
+test-c: build build-asan
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	    ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS) -L unit
+
+test-py: build
+	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py
+
+train: deps
+	$(MAKE) --no-print-directory build
+	$(MAKE) --no-print-directory reproduce-mcar3d
+
+reproduce-mcar3d: build
+	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
+
+bench: deps
+	$(MAKE) --no-print-directory build
+	DRL_BUILD=$(abspath $(BUILD)) tools/bench.sh
+
+clean:
+	rm -rf $(BUILD) $(ASAN)
+
+# Parts add their own targets and Debian packages in mk/*.mk (firmware, fuzz, hil, ...).
+-include mk/*.mk

@@ -1,0 +1,8 @@
+# host/rl: features, learners, action selection, schemes, policy files, experiment runner.
+# No LCM, no simulator: everything problem-specific comes in through env_t.
+find_library(Z_LIB z REQUIRED)
+add_library(drl_rl STATIC
+  src/status.c src/rng.c src/rbf.c src/sarsa.c src/select.c src/scheme.c src/qtab.c
+  src/experiment.c)
+target_include_directories(drl_rl PUBLIC include)
+target_link_libraries(drl_rl PUBLIC m ${Z_LIB})

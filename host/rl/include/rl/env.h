@@ -1,0 +1,37 @@
+/* The interface every simulator offers to the learners: reset with a generator, step with a
+ * command vector, a global reward plus one reward per decentralised agent, and a terminal flag.
+ * host/rl knows only this interface, never a particular problem. */
+#ifndef RL_ENV_H
+#define RL_ENV_H
+
+#include "rl/rng.h"
+
+#define ENV_MAX_STATE 8
+#define ENV_MAX_CMD 4
+#define ENV_MAX_REWARDS 4
+
+typedef struct {
+    double reward;                   /* the global (joint) reward */
+    double agent_reward[ENV_MAX_REWARDS]; /* the reward of each DRL agent's sub-task */
+    int terminal;                    /* 1: the episode ends after this step */
+    int goal;                        /* 1: it ended in the goal (success) */
+} env_step_t;
+
+typedef struct env_ops {
+    /* Starts an episode; may draw from rng (start noise). */
+    void (*reset)(void *env, rl_rng_t *rng);
+    /* Observation in state units (the learners' RBF input), ENV_MAX_STATE values at most. */
+    void (*observe)(const void *env, double *x);
+    /* Applies command cmd (ncmd values) for one control step. */
+    void (*step)(void *env, const double *cmd, rl_rng_t *rng, env_step_t *out);
+} env_ops_t;
+
+typedef struct {
+    const env_ops_t *ops;
+    void *self;
+    int nstate;   /* observation length */
+    int ncmd;     /* command vector length */
+    int nrewards; /* agent rewards provided per step */
+} env_t;
+
+#endif

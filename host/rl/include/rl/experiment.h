@@ -1,0 +1,43 @@
+/* One training run: episodes of a scheme against an environment, with per-episode records.
+ * Knows nothing of a particular problem or of LCM; drl-train wires both in. */
+#ifndef RL_EXPERIMENT_H
+#define RL_EXPERIMENT_H
+
+#include "rl/env.h"
+#include "rl/rbf.h"
+#include "rl/scheme.h"
+
+typedef enum { EXPLORE_EGREEDY = 0, EXPLORE_SOFTMAX = 1 } explore_kind_t;
+
+typedef struct {
+    int episodes;              /* episodes per run */
+    int max_steps;             /* step cap per episode */
+    long giveup_total_steps;   /* 0: off. Once a run's total steps exceed this, later episodes
+                                  stop after one step and count as max_steps steps of reward -1
+                                  (the authors' guard for runs that do not converge) */
+    explore_kind_t explore;
+    double epsilon0, epsilon_decay; /* epsilon-greedy: epsilon0 * decay^episode */
+    double tau0, tau_dec;           /* softmax: tau0 * exp(-dec * episode / episodes) */
+    int terminal_bootstrap;    /* 1 (authors): delta at the goal still adds gamma Q(s',a');
+                                  0 (textbook): delta = r - Q(s,a) at a terminal step */
+} exp_config_t;
+
+typedef struct {
+    int steps;
+    double global_return;
+    double agent_return[RL_MAX_AGENTS];
+    int goal;
+    int gave_up;
+    double explore;            /* epsilon or tau in force */
+} exp_episode_t;
+
+/* Runs cfg->episodes episodes, learning as it goes; records[e] receives episode e.
+ * scratch holds 2 * rbf_padded(grid) floats, 64-byte aligned. Returns total env steps. */
+long exp_run(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
+             rl_rng_t *rng, float *scratch, exp_episode_t *records);
+
+/* Runs one greedy (no learning, no exploration) episode; returns its record. */
+exp_episode_t exp_greedy_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid,
+                                 const scheme_t *s, rl_rng_t *rng, float *scratch);
+
+#endif
