@@ -32,12 +32,16 @@ typedef struct {
 } exp_episode_t;
 
 /* Runs cfg->episodes episodes, learning as it goes; records[e] receives episode e.
- * scratch holds 2 * rbf_padded(grid) floats, 64-byte aligned. Returns total env steps. */
+ * scratch holds 3 * rbf_padded(grid) floats, 64-byte aligned. Returns total env steps. */
 long exp_run(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
              rl_rng_t *rng, float *scratch, exp_episode_t *records);
 
-/* Runs one greedy (no learning, no exploration) episode; returns its record. */
+/* Called after every step of a greedy episode (for logging trajectories); may be NULL. */
+typedef void (*exp_step_cb_t)(void *ctx, int step, const double *cmd, const env_step_t *out);
+
+/* Runs one greedy episode (no learning, no exploration; ties at random); returns its record. */
 exp_episode_t exp_greedy_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid,
-                                 const scheme_t *s, rl_rng_t *rng, float *scratch);
+                                 const scheme_t *s, rl_rng_t *rng, float *scratch,
+                                 exp_step_cb_t cb, void *ctx);
 
 #endif

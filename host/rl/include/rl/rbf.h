@@ -16,7 +16,7 @@
 #include <stddef.h>
 
 #define RBF_MAX_DIMS 6
-#define RBF_MAX_CORES 32
+#define RBF_MAX_CORES 16
 #define RBF_BLOCK 16 /* feature vectors are padded to a multiple of this many floats */
 
 typedef struct {

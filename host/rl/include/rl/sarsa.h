@@ -34,9 +34,20 @@ typedef struct {
     int nactions;
     size_t stride;     /* floats per action (padded feature count) */
     float *w;          /* nactions * stride weights */
-    float *e;          /* nactions * stride traces */
+    float *e;          /* nactions * stride scaled traces: the trace is trace_scale * e */
+    double trace_scale;
     sarsa_params_t p;
 } sarsa_t;
+
+/* How many feature vectors sarsa_update can return updated values for in its one pass. */
+#define SARSA_MAX_LOOKAHEAD 2
+#define SARSA_MAX_ACTIONS 32
+
+/* Makes the calling thread flush subnormal floats to zero (x86 FTZ and DAZ). Traces decay
+ * geometrically and far-away Gaussian features are tiny, so without this the hot loops run into
+ * subnormal operands, which cost x86 cores about a hundred cycles each (measured: 17x slower
+ * training). Call it once per learning thread; it changes results only below 1.2e-38. */
+void sarsa_fast_float_mode(void);
 
 /* Allocates weights (zero) and traces (zero). Returns RL_OK or RL_ERR_NOMEM / RL_ERR_ARG. */
 int sarsa_init(sarsa_t *s, int nactions, size_t stride, const sarsa_params_t *p);
@@ -45,6 +56,9 @@ void sarsa_free(sarsa_t *s);
 /* Zeroes the traces (start of an episode). */
 void sarsa_reset_traces(sarsa_t *s);
 
+/* The eligibility trace of weight i of action a. */
+double sarsa_trace(const sarsa_t *s, int a, size_t i);
+
 /* q[a] = q_scale * (w_a . phi) for every action. */
 void sarsa_values(const sarsa_t *s, const float *phi, double q_scale, double *q);
 
@@ -52,10 +66,14 @@ void sarsa_values(const sarsa_t *s, const float *phi, double q_scale, double *q)
 double sarsa_value(const sarsa_t *s, const float *phi, double q_scale, int a);
 
 /* One SARSA(lambda) update for the transition (s, a) with TD error delta, as described above.
- * phi/q_scale are the features of s. If phi_next is not NULL the values of the next state
- * under the updated weights are returned in q_next (all actions), computed in the same pass
- * over the weights. */
-void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double delta,
-                  const float *phi_next, double q_scale_next, double *q_next);
+ * phi/q_scale are the features of s. For each of the nlook (0..SARSA_MAX_LOOKAHEAD) feature
+ * vectors look[k] the values of all actions under the updated weights go to
+ * q_look[k][0..nactions-1], computed in the same pass over the weights.
+ *
+ * Cost: one pass that reads every weight and trace and writes every weight; only the taken
+ * action's traces are written, because the common decay gamma*lambda is kept in trace_scale
+ * (renormalised into the traces before it underflows). */
+void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double delta, int nlook,
+                  const float *const *look, const double *look_scale, double (*q_look)[SARSA_MAX_ACTIONS]);
 
 #endif

@@ -12,7 +12,7 @@
 #include "rl/sarsa.h"
 
 #define RL_MAX_AGENTS 4
-#define RL_MAX_ACTIONS 32
+#define RL_MAX_ACTIONS SARSA_MAX_ACTIONS
 
 /* What an agent controls; shared by schemes and policy files. */
 typedef struct {

@@ -1,0 +1,174 @@
+#include "rl/experiment.h"
+
+#include <string.h>
+
+#include "rl/select.h"
+
+static int choose(const exp_config_t *cfg, const double *q, int n, double explore,
+                  rl_rng_t *rng)
+{
+    if (cfg->explore == EXPLORE_SOFTMAX)
+        return select_softmax(q, n, explore, rng);
+    return select_egreedy(q, n, explore, rng);
+}
+
+static double agent_reward(const scheme_agent_t *ag, const env_step_t *out)
+{
+    return ag->spec.reward_index < 0 ? out->reward : out->agent_reward[ag->spec.reward_index];
+}
+
+static double explore_in_force(const exp_config_t *cfg, int episode)
+{
+    if (cfg->explore == EXPLORE_SOFTMAX)
+        return select_tau_schedule(cfg->tau0, cfg->tau_dec, episode, cfg->episodes);
+    return select_epsilon_schedule(cfg->epsilon0, cfg->epsilon_decay, episode);
+}
+
+/* One learning episode, software-pipelined: the environment step for the next action is taken
+ * before the weight update of the current transition (the step does not depend on the
+ * weights), so the update's single pass over the weights also yields the values the next
+ * step needs: Q(s', .) for the next TD error and Q(s'', .) for the next action choice.
+ * Per step and agent that is one pass over the weights instead of two.
+ *
+ * phi[0..2] are three feature buffers, rotated: s_t, s_{t+1}, s_{t+2}. Returns env steps. */
+static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid,
+                         scheme_t *s, rl_rng_t *rng, float *buf[3], int step_limit,
+                         double explore, exp_episode_t *rec)
+{
+    double x[ENV_MAX_STATE], cmd[ENV_MAX_CMD];
+    double q_next[RL_MAX_AGENTS][SARSA_MAX_ACTIONS]; /* Q(s_{t+1}, .), old weights */
+    double q_sa[RL_MAX_AGENTS];                      /* Q(s_t, a_t), current weights */
+    int a[RL_MAX_AGENTS], a_next[RL_MAX_AGENTS];
+    float *phi0 = buf[0], *phi1 = buf[1], *phi2 = buf[2];
+    double qs0, qs1, qs2 = 1.0;
+    env_step_t out, out_next;
+
+    memset(rec, 0, sizeof *rec);
+    rec->explore = explore;
+    for (int i = 0; i < s->nagents; i++)
+        sarsa_reset_traces(&s->agent[i].learner);
+    env->ops->reset(env->self, rng);
+    env->ops->observe(env->self, x);
+    qs0 = rbf_features(grid, x, phi0);
+    for (int i = 0; i < s->nagents; i++) {
+        sarsa_t *l = &s->agent[i].learner;
+        double q[SARSA_MAX_ACTIONS];
+        sarsa_values(l, phi0, qs0, q);
+        a[i] = choose(cfg, q, l->nactions, explore, rng);
+        q_sa[i] = q[a[i]];
+    }
+    /* The first transition, and the values of its successor under the initial weights. */
+    memset(&out, 0, sizeof out);
+    scheme_command(s, a, cmd);
+    env->ops->step(env->self, cmd, rng, &out);
+    int steps = 1;
+    env->ops->observe(env->self, x);
+    qs1 = rbf_features(grid, x, phi1);
+    for (int i = 0; i < s->nagents; i++)
+        sarsa_values(&s->agent[i].learner, phi1, qs1, q_next[i]);
+
+    for (;;) {
+        /* Transition t: (s_t, a_t) -> r_t, s_{t+1}; choose a_{t+1} from the old weights. */
+        rec->global_return += out.reward;
+        for (int i = 0; i < s->nagents; i++)
+            a_next[i] = choose(cfg, q_next[i], s->agent[i].learner.nactions, explore, rng);
+        int more = !out.terminal && steps < step_limit;
+        if (more) {
+            memset(&out_next, 0, sizeof out_next);
+            scheme_command(s, a_next, cmd);
+            env->ops->step(env->self, cmd, rng, &out_next);
+            steps++;
+            env->ops->observe(env->self, x);
+            qs2 = rbf_features(grid, x, phi2);
+        }
+        const float *look[2] = {phi1, phi2};
+        double look_scale[2] = {qs1, qs2};
+        for (int i = 0; i < s->nagents; i++) {
+            scheme_agent_t *ag = &s->agent[i];
+            sarsa_t *l = &ag->learner;
+            double r = agent_reward(ag, &out);
+            rec->agent_return[i] += r;
+            double boot = (out.terminal && !cfg->terminal_bootstrap) ? 0.0 : l->p.gamma;
+            double delta = r + boot * q_next[i][a_next[i]] - q_sa[i];
+            double q_look[2][SARSA_MAX_ACTIONS];
+            sarsa_update(l, phi0, qs0, a[i], delta, more ? 2 : 1, look, look_scale, q_look);
+            q_sa[i] = q_look[0][a_next[i]];
+            if (more)
+                memcpy(q_next[i], q_look[1], sizeof q_look[1]);
+            a[i] = a_next[i];
+        }
+        if (!more) {
+            rec->goal = out.terminal && out.goal;
+            break;
+        }
+        float *t = phi0;
+        phi0 = phi1;
+        phi1 = phi2;
+        phi2 = t;
+        qs0 = qs1;
+        qs1 = qs2;
+        out = out_next;
+    }
+    rec->steps = steps;
+    return steps;
+}
+
+long exp_run(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
+             rl_rng_t *rng, float *scratch, exp_episode_t *records)
+{
+    size_t stride = rbf_padded(grid);
+    float *buf[3] = {scratch, scratch + stride, scratch + 2 * stride};
+    long total = 0;
+    for (int e = 0; e < cfg->episodes; e++) {
+        double explore = explore_in_force(cfg, e);
+        int gave_up = cfg->giveup_total_steps > 0 && total > cfg->giveup_total_steps;
+        total += learn_episode(cfg, env, grid, s, rng, buf, gave_up ? 1 : cfg->max_steps,
+                               explore, &records[e]);
+        if (gave_up) {
+            /* The authors' guard: a run that has not converged is scored as the worst case. */
+            exp_episode_t *r = &records[e];
+            r->gave_up = 1;
+            r->goal = 0;
+            r->steps = cfg->max_steps;
+            r->global_return = -(double)cfg->max_steps;
+            for (int i = 0; i < s->nagents; i++)
+                r->agent_return[i] = -(double)cfg->max_steps;
+        }
+    }
+    return total;
+}
+
+exp_episode_t exp_greedy_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid,
+                                 const scheme_t *s, rl_rng_t *rng, float *scratch,
+                                 exp_step_cb_t cb, void *ctx)
+{
+    exp_episode_t rec;
+    memset(&rec, 0, sizeof rec);
+    double x[ENV_MAX_STATE], cmd[ENV_MAX_CMD], q[RL_MAX_ACTIONS];
+    int a[RL_MAX_AGENTS];
+    env->ops->reset(env->self, rng);
+    for (int steps = 1; steps <= cfg->max_steps; steps++) {
+        env->ops->observe(env->self, x);
+        double qs = rbf_features(grid, x, scratch);
+        for (int i = 0; i < s->nagents; i++) {
+            const sarsa_t *l = &s->agent[i].learner;
+            sarsa_values(l, scratch, qs, q);
+            a[i] = select_greedy(q, l->nactions, rng);
+        }
+        scheme_command(s, a, cmd);
+        env_step_t out;
+        memset(&out, 0, sizeof out);
+        env->ops->step(env->self, cmd, rng, &out);
+        rec.steps = steps;
+        rec.global_return += out.reward;
+        for (int i = 0; i < s->nagents; i++)
+            rec.agent_return[i] += agent_reward(&s->agent[i], &out);
+        if (cb)
+            cb(ctx, steps - 1, cmd, &out);
+        if (out.terminal) {
+            rec.goal = out.goal;
+            break;
+        }
+    }
+    return rec;
+}

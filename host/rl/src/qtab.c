@@ -1,0 +1,348 @@
+#include "rl/qtab.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "rl/status.h"
+
+#define QTAB_MAX_BYTES (256u << 20)
+
+/* ---- a growable little-endian byte buffer for writing ---- */
+typedef struct {
+    uint8_t *p;
+    size_t n, cap;
+    int failed;
+} wbuf_t;
+
+static void put(wbuf_t *b, const void *src, size_t n)
+{
+    if (b->failed)
+        return;
+    if (b->n + n > b->cap) {
+        size_t cap = b->cap ? b->cap * 2 : 4096;
+        while (cap < b->n + n)
+            cap *= 2;
+        uint8_t *p = realloc(b->p, cap);
+        if (!p) {
+            b->failed = 1;
+            return;
+        }
+        b->p = p;
+        b->cap = cap;
+    }
+    memcpy(b->p + b->n, src, n);
+    b->n += n;
+}
+
+/* The format is little-endian; these hosts (x86-64, and the AVR) are too, which the static
+ * assertion below keeps honest for the float encodings. */
+_Static_assert(sizeof(double) == 8 && sizeof(float) == 4, "IEEE 754 binary32/binary64 expected");
+
+static void put_u32(wbuf_t *b, uint32_t v)
+{
+    uint8_t le[4] = {(uint8_t)v, (uint8_t)(v >> 8), (uint8_t)(v >> 16), (uint8_t)(v >> 24)};
+    put(b, le, 4);
+}
+static void put_f64(wbuf_t *b, double v) { put(b, &v, 8); }
+static void put_name(wbuf_t *b, const char *s)
+{
+    char field[16] = {0};
+    size_t n = strnlen(s, sizeof field - 1);
+    memcpy(field, s, n);
+    put(b, field, sizeof field);
+}
+
+/* ---- a bounds-checked reader ---- */
+typedef struct {
+    const uint8_t *p;
+    size_t n, off;
+    int short_read;
+} rbuf_t;
+
+static int get(rbuf_t *b, void *dst, size_t n)
+{
+    if (b->n - b->off < n) {
+        b->short_read = 1;
+        memset(dst, 0, n);
+        return 0;
+    }
+    memcpy(dst, b->p + b->off, n);
+    b->off += n;
+    return 1;
+}
+static uint32_t get_u32(rbuf_t *b)
+{
+    uint8_t le[4];
+    get(b, le, 4);
+    return (uint32_t)le[0] | (uint32_t)le[1] << 8 | (uint32_t)le[2] << 16 | (uint32_t)le[3] << 24;
+}
+static double get_f64(rbuf_t *b)
+{
+    double v;
+    get(b, &v, 8);
+    return v;
+}
+static void get_name(rbuf_t *b, char *dst)
+{
+    get(b, dst, 16);
+    dst[15] = '\0';
+}
+
+int qtab_from_scheme(qtab_t *q, const char *problem, const char *scheme_name,
+                     const rbf_grid_t *grid, const scheme_t *s)
+{
+    memset(q, 0, sizeof *q);
+    snprintf(q->problem, sizeof q->problem, "%s", problem);
+    snprintf(q->scheme, sizeof q->scheme, "%s", scheme_name);
+    q->grid = *grid;
+    q->ncmd = s->ncmd;
+    q->nagents = s->nagents;
+    for (int i = 0; i < s->nagents; i++) {
+        const sarsa_t *l = &s->agent[i].learner;
+        q->agent[i] = s->agent[i].spec;
+        size_t nf = (size_t)grid->nfeatures;
+        q->w[i] = malloc((size_t)l->nactions * nf * sizeof(float));
+        if (!q->w[i]) {
+            qtab_free(q);
+            return RL_ERR_NOMEM;
+        }
+        for (int a = 0; a < l->nactions; a++)
+            memcpy(q->w[i] + (size_t)a * nf, l->w + (size_t)a * l->stride, nf * sizeof(float));
+    }
+    return RL_OK;
+}
+
+void qtab_free(qtab_t *q)
+{
+    for (int i = 0; i < RL_MAX_AGENTS; i++) {
+        free(q->w[i]);
+        q->w[i] = NULL;
+    }
+}
+
+int qtab_save(const char *path, const qtab_t *q)
+{
+    wbuf_t b = {0};
+    char magic[8] = QTAB_MAGIC;
+    put(&b, magic, 8);
+    put_u32(&b, QTAB_VERSION);
+    put_name(&b, q->problem);
+    put_name(&b, q->scheme);
+    put_u32(&b, (uint32_t)q->grid.ndims);
+    put_u32(&b, (uint32_t)q->grid.normalised);
+    put_u32(&b, (uint32_t)q->ncmd);
+    put_u32(&b, (uint32_t)q->nagents);
+    for (int d = 0; d < q->grid.ndims; d++) {
+        put_u32(&b, (uint32_t)q->grid.ncores[d]);
+        for (int k = 0; k < q->grid.ncores[d]; k++)
+            put_f64(&b, q->grid.centre[d][k]);
+        for (int k = 0; k < q->grid.ncores[d]; k++)
+            put_f64(&b, q->grid.sigma[d][k]);
+    }
+    for (int i = 0; i < q->nagents; i++) {
+        const rl_agent_spec_t *sp = &q->agent[i];
+        put_name(&b, sp->name);
+        put_u32(&b, (uint32_t)sp->nactions);
+        put_u32(&b, (uint32_t)sp->ncomp);
+        for (int j = 0; j < sp->ncomp; j++)
+            put_u32(&b, (uint32_t)sp->comp[j]);
+        put_u32(&b, (uint32_t)(int32_t)sp->reward_index);
+        for (int a = 0; a < sp->nactions; a++)
+            for (int j = 0; j < sp->ncomp; j++)
+                put_f64(&b, sp->value[a][j]);
+    }
+    for (int i = 0; i < q->nagents; i++)
+        put(&b, q->w[i], (size_t)q->agent[i].nactions * q->grid.nfeatures * sizeof(float));
+    uint32_t crc = (uint32_t)crc32(0L, b.p, (uInt)b.n);
+    put_u32(&b, crc);
+    if (b.failed) {
+        free(b.p);
+        return RL_ERR_NOMEM;
+    }
+
+    /* Write beside the target and rename over it: a reader never sees half a file, and a
+     * crash mid-write leaves the previous policy in place. */
+    size_t plen = strlen(path);
+    char *tmp = malloc(plen + 16);
+    if (!tmp) {
+        free(b.p);
+        return RL_ERR_NOMEM;
+    }
+    snprintf(tmp, plen + 16, "%s.tmp%ld", path, (long)getpid());
+    FILE *f = fopen(tmp, "wb");
+    int st = RL_OK;
+    if (!f || fwrite(b.p, 1, b.n, f) != b.n || fflush(f) != 0 || fsync(fileno(f)) != 0)
+        st = RL_ERR_IO;
+    if (f && fclose(f) != 0)
+        st = RL_ERR_IO;
+    if (st == RL_OK && rename(tmp, path) != 0)
+        st = RL_ERR_IO;
+    if (st != RL_OK) {
+        int saved = errno;
+        unlink(tmp);
+        errno = saved;
+    }
+    free(tmp);
+    free(b.p);
+    return st;
+}
+
+static int parse(rbuf_t *b, qtab_t *q)
+{
+    char magic[8];
+    get(b, magic, 8);
+    if (memcmp(magic, QTAB_MAGIC, 8) != 0)
+        return RL_ERR_FORMAT;
+    if (get_u32(b) != QTAB_VERSION)
+        return RL_ERR_FORMAT;
+    get_name(b, q->problem);
+    get_name(b, q->scheme);
+    uint32_t ndims = get_u32(b), normalised = get_u32(b), ncmd = get_u32(b),
+             nagents = get_u32(b);
+    if (b->short_read)
+        return RL_ERR_TRUNCATED;
+    if (ndims < 1 || ndims > RBF_MAX_DIMS || normalised > 1 || ncmd < 1 ||
+        ncmd > ENV_MAX_CMD || nagents < 1 || nagents > RL_MAX_AGENTS)
+        return RL_ERR_FORMAT;
+    rbf_grid_init(&q->grid);
+    q->grid.normalised = (int)normalised;
+    for (uint32_t d = 0; d < ndims; d++) {
+        uint32_t n = get_u32(b);
+        if (b->short_read)
+            return RL_ERR_TRUNCATED;
+        if (n < 1 || n > RBF_MAX_CORES)
+            return RL_ERR_FORMAT;
+        double c[RBF_MAX_CORES], sg[RBF_MAX_CORES];
+        for (uint32_t k = 0; k < n; k++)
+            c[k] = get_f64(b);
+        for (uint32_t k = 0; k < n; k++)
+            sg[k] = get_f64(b);
+        if (b->short_read)
+            return RL_ERR_TRUNCATED;
+        if (rbf_grid_add_explicit(&q->grid, (int)n, c, sg) != RL_OK)
+            return RL_ERR_FORMAT;
+    }
+    q->ncmd = (int)ncmd;
+    q->nagents = (int)nagents;
+    for (uint32_t i = 0; i < nagents; i++) {
+        rl_agent_spec_t *sp = &q->agent[i];
+        get_name(b, sp->name);
+        uint32_t na = get_u32(b), nc = get_u32(b);
+        if (b->short_read)
+            return RL_ERR_TRUNCATED;
+        if (na < 1 || na > RL_MAX_ACTIONS || nc < 1 || nc > ncmd)
+            return RL_ERR_FORMAT;
+        sp->nactions = (int)na;
+        sp->ncomp = (int)nc;
+        for (uint32_t j = 0; j < nc; j++) {
+            uint32_t c = get_u32(b);
+            if (c >= ncmd)
+                return b->short_read ? RL_ERR_TRUNCATED : RL_ERR_FORMAT;
+            sp->comp[j] = (int)c;
+        }
+        sp->reward_index = (int32_t)get_u32(b);
+        for (uint32_t a = 0; a < na; a++)
+            for (uint32_t j = 0; j < nc; j++)
+                sp->value[a][j] = get_f64(b);
+        if (b->short_read)
+            return RL_ERR_TRUNCATED;
+    }
+    for (uint32_t i = 0; i < nagents; i++) {
+        size_t n = (size_t)q->agent[i].nactions * (size_t)q->grid.nfeatures;
+        if (b->n - b->off < n * sizeof(float))
+            return RL_ERR_TRUNCATED;
+        q->w[i] = malloc(n * sizeof(float));
+        if (!q->w[i])
+            return RL_ERR_NOMEM;
+        get(b, q->w[i], n * sizeof(float));
+    }
+    if (b->n - b->off != 4)
+        return b->n - b->off < 4 ? RL_ERR_TRUNCATED : RL_ERR_FORMAT;
+    return RL_OK;
+}
+
+int qtab_load(const char *path, qtab_t *q)
+{
+    memset(q, 0, sizeof *q);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return RL_ERR_IO;
+    uint8_t *buf = NULL;
+    size_t n = 0, cap = 0;
+    int st = RL_OK;
+    for (;;) {
+        if (n == cap) {
+            cap = cap ? cap * 2 : 65536;
+            if (cap > QTAB_MAX_BYTES) {
+                st = RL_ERR_LIMIT;
+                break;
+            }
+            uint8_t *p = realloc(buf, cap);
+            if (!p) {
+                st = RL_ERR_NOMEM;
+                break;
+            }
+            buf = p;
+        }
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0) {
+            if (ferror(f))
+                st = RL_ERR_IO;
+            break;
+        }
+    }
+    fclose(f);
+    if (st == RL_OK) {
+        rbuf_t b = {buf, n, 0, 0};
+        st = parse(&b, q);
+        /* A structurally complete file is then held to its checksum; a truncated or
+         * malformed one is reported as such (more useful than "checksum mismatch"). */
+        if (st == RL_OK) {
+            uint32_t stored = (uint32_t)buf[n - 4] | (uint32_t)buf[n - 3] << 8 |
+                              (uint32_t)buf[n - 2] << 16 | (uint32_t)buf[n - 1] << 24;
+            if ((uint32_t)crc32(0L, buf, (uInt)(n - 4)) != stored)
+                st = RL_ERR_CHECKSUM;
+        }
+    }
+    free(buf);
+    if (st != RL_OK) {
+        qtab_free(q);
+        memset(q, 0, sizeof *q);
+    }
+    return st;
+}
+
+void qtab_values(const qtab_t *q, int agent, const double *x, double *values)
+{
+    /* Straightforward double-precision evaluation, the reference the fixed-point evaluator
+     * is held to: no padding, no vector tricks. */
+    const rbf_grid_t *g = &q->grid;
+    int nf = g->nfeatures;
+    int na = q->agent[agent].nactions;
+    for (int a = 0; a < na; a++)
+        values[a] = 0.0;
+    double total = 0.0;
+    for (int idx = 0; idx < nf; idx++) {
+        int rem = idx;
+        double phi = 1.0;
+        for (int d = g->ndims - 1; d >= 0; d--) {
+            int k = rem % g->ncores[d];
+            rem /= g->ncores[d];
+            double z = (x[d] - g->centre[d][k]) / g->sigma[d][k];
+            phi *= exp(-0.5 * z * z);
+        }
+        total += phi;
+        for (int a = 0; a < na; a++)
+            values[a] += (double)q->w[agent][(size_t)a * nf + idx] * phi;
+    }
+    if (g->normalised)
+        for (int a = 0; a < na; a++)
+            values[a] /= total;
+}

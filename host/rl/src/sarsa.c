@@ -1,0 +1,205 @@
+#include "rl/sarsa.h"
+
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "rl/rbf.h"
+#include "rl/status.h"
+
+/* The hot loops run over 8-float vectors (GCC/Clang vector extensions): each lane sums its own
+ * partial products, and the lanes are added in a fixed order at the end, so the result does not
+ * depend on the instruction set the compiler picks (SSE splits each vector in two, AVX2 uses one
+ * register, both give the same bits). Feature vectors are padded to RBF_BLOCK = 16 floats and
+ * aligned to 64 bytes, so every loop is whole vectors with no remainder. */
+typedef float v8f __attribute__((vector_size(32), aligned(32)));
+
+static inline double hsum(v8f a, v8f b)
+{
+    v8f s = a + b;
+    double t = 0.0;
+    for (int i = 0; i < 8; i++)
+        t += (double)s[i];
+    return t;
+}
+
+void sarsa_fast_float_mode(void)
+{
+#if defined(__SSE__)
+    _mm_setcsr(_mm_getcsr() | 0x8040u); /* FTZ (bit 15) and DAZ (bit 6) */
+#endif
+}
+
+int sarsa_init(sarsa_t *s, int nactions, size_t stride, const sarsa_params_t *p)
+{
+    memset(s, 0, sizeof *s);
+    if (nactions < 1 || stride == 0 || stride % RBF_BLOCK != 0)
+        return RL_ERR_ARG;
+    size_t bytes = (size_t)nactions * stride * sizeof(float);
+    s->w = aligned_alloc(64, bytes);
+    s->e = aligned_alloc(64, bytes);
+    if (!s->w || !s->e) {
+        sarsa_free(s);
+        return RL_ERR_NOMEM;
+    }
+    memset(s->w, 0, bytes);
+    memset(s->e, 0, bytes);
+    s->nactions = nactions;
+    s->stride = stride;
+    s->p = *p;
+    s->trace_scale = 1.0;
+    return RL_OK;
+}
+
+void sarsa_free(sarsa_t *s)
+{
+    free(s->w);
+    free(s->e);
+    s->w = s->e = NULL;
+}
+
+void sarsa_reset_traces(sarsa_t *s)
+{
+    s->trace_scale = 1.0;
+    memset(s->e, 0, (size_t)s->nactions * s->stride * sizeof(float));
+}
+
+static double dot(const float *w, const float *phi, size_t n)
+{
+    const v8f *wv = (const v8f *)w, *pv = (const v8f *)phi;
+    v8f a0 = {0}, a1 = {0};
+    for (size_t i = 0; i < n / 8; i += 2) {
+        a0 += wv[i] * pv[i];
+        a1 += wv[i + 1] * pv[i + 1];
+    }
+    return hsum(a0, a1);
+}
+
+double sarsa_value(const sarsa_t *s, const float *phi, double q_scale, int a)
+{
+    return q_scale * dot(s->w + (size_t)a * s->stride, phi, s->stride);
+}
+
+void sarsa_values(const sarsa_t *s, const float *phi, double q_scale, double *q)
+{
+    for (int a = 0; a < s->nactions; a++)
+        q[a] = sarsa_value(s, phi, q_scale, a);
+}
+
+typedef int v8i __attribute__((vector_size(32), aligned(32)));
+
+/* Lane-wise maximum through a compare mask (C has no vector ?:). */
+static inline v8f vmax(v8f a, v8f b)
+{
+    v8i m = a > b;
+    return (v8f)(((v8i)a & m) | ((v8i)b & ~m));
+}
+
+/* Below this the trace scale is folded back into the traces, long before float underflow of
+ * scale * trace (traces stay below about 1/TRACE_RESCALE_AT times the features). */
+#define TRACE_RESCALE_AT 1e-24
+
+double sarsa_trace(const sarsa_t *s, int a, size_t i)
+{
+    return s->trace_scale * (double)s->e[(size_t)a * s->stride + i];
+}
+
+static void fold_trace_scale(sarsa_t *s)
+{
+    v8f *ev = (v8f *)s->e;
+    float k = (float)s->trace_scale;
+    size_t n = (size_t)s->nactions * s->stride / 8;
+    for (size_t i = 0; i < n; i++)
+        ev[i] *= k;
+    s->trace_scale = 1.0;
+}
+
+/* The taken action's row: add (or replace with) g / scale1 before the weight step, and
+ * g / scale2 after it when the authors' double trace step is on (scale2 = 0: off). */
+static void update_taken_row(float *restrict w, float *restrict e, const float *restrict phi,
+                             float g1, float g2, sarsa_trace_t kind, float c, int nlook,
+                             const float *const *look, double *dots, size_t n)
+{
+    v8f *wv = (v8f *)w, *ev = (v8f *)e;
+    const v8f *pv = (const v8f *)phi;
+    const v8f *l0 = nlook > 0 ? (const v8f *)look[0] : NULL;
+    const v8f *l1 = nlook > 1 ? (const v8f *)look[1] : NULL;
+    v8f a0 = {0}, a1 = {0};
+    for (size_t i = 0; i < n / 8; i++) {
+        v8f ei = ev[i];
+        ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g1 : vmax(ei, pv[i] * g1);
+        v8f wi = wv[i] + ei * c;
+        wv[i] = wi;
+        if (g2 != 0.0f)
+            ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g2 : vmax(ei, pv[i] * g2);
+        ev[i] = ei;
+        if (l0)
+            a0 += wi * l0[i];
+        if (l1)
+            a1 += wi * l1[i];
+    }
+    v8f z = {0};
+    dots[0] = hsum(a0, z);
+    dots[1] = hsum(a1, z);
+}
+
+/* Any other action's row: traces only decay (which trace_scale does for free), so this reads
+ * the traces and moves the weights. */
+static void update_other_row(float *restrict w, const float *restrict e, float c, int nlook,
+                             const float *const *look, double *dots, size_t n)
+{
+    v8f *wv = (v8f *)w;
+    const v8f *ev = (const v8f *)e;
+    const v8f *l0 = nlook > 0 ? (const v8f *)look[0] : NULL;
+    const v8f *l1 = nlook > 1 ? (const v8f *)look[1] : NULL;
+    v8f a0 = {0}, a1 = {0};
+    for (size_t i = 0; i < n / 8; i++) {
+        v8f wi = wv[i] + ev[i] * c;
+        wv[i] = wi;
+        if (l0)
+            a0 += wi * l0[i];
+        if (l1)
+            a1 += wi * l1[i];
+    }
+    v8f z = {0};
+    dots[0] = hsum(a0, z);
+    dots[1] = hsum(a1, z);
+}
+
+void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double delta, int nlook,
+                  const float *const *look, const double *look_scale,
+                  double (*q_look)[SARSA_MAX_ACTIONS])
+{
+    const sarsa_params_t *p = &s->p;
+    double gl = p->gamma * p->lambda;
+    int memoryless = gl == 0.0; /* lambda or gamma 0: the trace is only this step's g */
+    if (memoryless) {
+        memset(s->e, 0, (size_t)s->nactions * s->stride * sizeof(float));
+        s->trace_scale = 1.0;
+    } else if (s->trace_scale * (p->double_trace ? gl * gl : gl) < TRACE_RESCALE_AT) {
+        fold_trace_scale(s);
+    }
+    double g = p->trace_normalised ? q_scale : 1.0;
+    /* The trace decays, then gets g; the authors' second step decays and adds g again (with
+     * no memory the second step changes nothing). */
+    double scale1 = memoryless ? 1.0 : s->trace_scale * gl;
+    double scale2 = p->double_trace && !memoryless ? scale1 * gl : 0.0;
+    float c = (float)(p->alpha * delta * scale1);
+    float g1 = (float)(g / scale1);
+    float g2 = scale2 > 0.0 ? (float)(g / scale2) : 0.0f;
+    for (int b = 0; b < s->nactions; b++) {
+        size_t off = (size_t)b * s->stride;
+        double dots[2];
+        if (b == a)
+            update_taken_row(s->w + off, s->e + off, phi, g1, g2, p->trace, c, nlook, look,
+                             dots, s->stride);
+        else
+            update_other_row(s->w + off, s->e + off, c, nlook, look, dots, s->stride);
+        for (int k = 0; k < nlook; k++)
+            q_look[k][b] = look_scale[k] * dots[k];
+    }
+    s->trace_scale = scale2 > 0.0 ? scale2 : scale1;
+}

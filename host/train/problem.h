@@ -1,0 +1,56 @@
+/* What drl-train needs from a problem: its schemes with the preset's defaults, options of its
+ * own, an environment per worker thread, and the paper's performance index. One file per
+ * problem (problem_mcar3d.c, problem_ballpush.c) implements this; drl-train knows no other. */
+#ifndef TRAIN_PROBLEM_H
+#define TRAIN_PROBLEM_H
+
+#include <stdint.h>
+
+#include "rl/env.h"
+#include "rl/experiment.h"
+#include "rl/rbf.h"
+#include "rl/scheme.h"
+
+#define TRAIN_MAX_PARAMS 32
+
+typedef struct {
+    char problem[16];
+    char scheme[16];
+    char preset[16];
+    int runs;
+    int jobs;
+    uint64_t seed;
+    rbf_grid_t grid;
+    const char *dim_names[RBF_MAX_DIMS];
+    int nagents;
+    int ncmd;
+    rl_agent_spec_t agents[RL_MAX_AGENTS];
+    sarsa_params_t sarsa;
+    exp_config_t exp;
+    double threshold;     /* time-to-threshold level of the paper index */
+    int final_window;     /* final performance: mean over the last final_window episodes */
+    const char *index_name; /* what the paper index is, for reports */
+    void *problem_params; /* the problem's own settings (owned by the problem) */
+} train_config_t;
+
+typedef struct problem {
+    const char *name;
+    const char *schemes;  /* "drl|crl5|crl9", for --help */
+    const char *presets;  /* "paper|textbook" */
+    /* Fills cfg with the preset's defaults for a scheme. Returns 0 or a message. */
+    const char *(*configure)(train_config_t *cfg, const char *scheme, const char *preset);
+    /* Applies a problem-specific option --name value. Returns 0 if applied, a message if the
+     * value is bad, or the string "unknown" if the problem has no such option. */
+    const char *(*set_option)(train_config_t *cfg, const char *name, const char *value);
+    const char *options_help; /* lines for --help */
+    /* Makes an environment for one worker; returns an opaque handle for env_destroy. */
+    void *(*env_create)(const train_config_t *cfg, env_t *env);
+    void (*env_destroy)(void *handle);
+    /* The paper's performance index of each episode of one run. */
+    void (*paper_index)(const train_config_t *cfg, const exp_episode_t *rec, int n,
+                        double *index);
+} problem_t;
+
+extern const problem_t problem_mcar3d;
+
+#endif

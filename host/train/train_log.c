@@ -1,0 +1,161 @@
+#include "train_log.h"
+
+#include <errno.h>
+#include <lcm/eventlog.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drl_episode_t.h"
+#include "drl_run_t.h"
+
+struct train_log {
+    lcm_eventlog_t *ev;
+    uint8_t *buf;
+    int cap;
+};
+
+train_log_t *train_log_open(const char *path)
+{
+    train_log_t *log = calloc(1, sizeof *log);
+    if (!log)
+        return NULL;
+    log->ev = lcm_eventlog_create(path, "w");
+    if (!log->ev) {
+        int saved = errno;
+        free(log);
+        errno = saved ? saved : EIO;
+        return NULL;
+    }
+    return log;
+}
+
+static int write_event(train_log_t *log, const char *channel, int64_t utime, int size,
+                       int (*encode)(void *, int, int, const void *), const void *msg)
+{
+    if (size > log->cap) {
+        uint8_t *p = realloc(log->buf, (size_t)size);
+        if (!p)
+            return -1;
+        log->buf = p;
+        log->cap = size;
+    }
+    if (encode(log->buf, 0, size, msg) != size) {
+        errno = EINVAL;
+        return -1;
+    }
+    lcm_eventlog_event_t e;
+    memset(&e, 0, sizeof e);
+    e.timestamp = utime;
+    e.channellen = (int32_t)strlen(channel);
+    e.channel = (char *)channel;
+    e.datalen = size;
+    e.data = log->buf;
+    return lcm_eventlog_write_event(log->ev, &e) == 0 ? 0 : -1;
+}
+
+static int enc_episode(void *b, int off, int max, const void *m)
+{
+    return drl_episode_t_encode(b, off, max, m);
+}
+static int enc_run(void *b, int off, int max, const void *m)
+{
+    return drl_run_t_encode(b, off, max, m);
+}
+
+int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, uint64_t seed,
+                        const exp_episode_t *rec, const double *index, long env_steps,
+                        double wall_s, double final_performance)
+{
+    int64_t base = (int64_t)run * 1000000000LL;
+    for (int e = 0; e < cfg->exp.episodes; e++) {
+        drl_episode_t m;
+        memset(&m, 0, sizeof m);
+        m.utime = base + (int64_t)e * 1000;
+        m.problem = (char *)cfg->problem;
+        m.scheme = (char *)cfg->scheme;
+        m.run = run;
+        m.episode = e;
+        m.steps = rec[e].steps;
+        m.global_return = rec[e].global_return;
+        m.nagents = (int8_t)cfg->nagents;
+        double ar[RL_MAX_AGENTS];
+        for (int i = 0; i < cfg->nagents; i++)
+            ar[i] = rec[e].agent_return[i];
+        m.agent_return = ar;
+        m.paper_index = index[e];
+        m.goal = (int8_t)rec[e].goal;
+        m.explore = rec[e].explore;
+        m.gave_up = (int8_t)rec[e].gave_up;
+        if (write_event(log, "DRL_EPISODE", m.utime, drl_episode_t_encoded_size(&m), enc_episode,
+                        &m))
+            return -1;
+    }
+
+    drl_run_t r;
+    memset(&r, 0, sizeof r);
+    const char *names[] = {"alpha", "lambda", "gamma", "epsilon0", "epsilon_decay", "tau0",
+                           "tau_dec", "max_steps", "giveup_total_steps", "double_trace",
+                           "trace_normalised", "replacing_trace", "terminal_bootstrap",
+                           "rbf_normalised", "threshold", "final_window"};
+    double values[] = {cfg->sarsa.alpha,
+                       cfg->sarsa.lambda,
+                       cfg->sarsa.gamma,
+                       cfg->exp.epsilon0,
+                       cfg->exp.epsilon_decay,
+                       cfg->exp.tau0,
+                       cfg->exp.tau_dec,
+                       cfg->exp.max_steps,
+                       (double)cfg->exp.giveup_total_steps,
+                       cfg->sarsa.double_trace,
+                       cfg->sarsa.trace_normalised,
+                       cfg->sarsa.trace == SARSA_TRACE_REPLACE,
+                       cfg->exp.terminal_bootstrap,
+                       cfg->grid.normalised,
+                       cfg->threshold,
+                       cfg->final_window};
+    r.utime = base + (int64_t)cfg->exp.episodes * 1000;
+    r.problem = (char *)cfg->problem;
+    r.scheme = (char *)cfg->scheme;
+    r.preset = (char *)cfg->preset;
+    r.run = run;
+    r.runs = cfg->runs;
+    r.episodes = cfg->exp.episodes;
+    r.seed = (int64_t)seed;
+    r.nparams = (int16_t)(sizeof values / sizeof values[0]);
+    r.param_names = (char **)names;
+    r.param_values = values;
+    r.ndims = (int8_t)cfg->grid.ndims;
+    char *dims[RBF_MAX_DIMS];
+    int16_t cores[RBF_MAX_DIMS];
+    for (int d = 0; d < cfg->grid.ndims; d++) {
+        dims[d] = (char *)cfg->dim_names[d];
+        cores[d] = (int16_t)cfg->grid.ncores[d];
+    }
+    r.dim_names = dims;
+    r.cores = cores;
+    r.nagents = (int8_t)cfg->nagents;
+    int16_t nact[RL_MAX_AGENTS];
+    long cells = 0;
+    for (int i = 0; i < cfg->nagents; i++) {
+        nact[i] = (int16_t)cfg->agents[i].nactions;
+        cells += (long)cfg->agents[i].nactions * cfg->grid.nfeatures;
+    }
+    r.nactions = nact;
+    r.q_cells = (int32_t)cells;
+    r.env_steps = env_steps;
+    r.wall_s = wall_s;
+    r.final_performance = final_performance;
+    if (write_event(log, "DRL_RUN", r.utime, drl_run_t_encoded_size(&r), enc_run, &r))
+        return -1;
+    return fflush(log->ev->f) == 0 ? 0 : -1;
+}
+
+void train_log_close(train_log_t *log)
+{
+    if (!log)
+        return;
+    lcm_eventlog_destroy(log->ev);
+    free(log->buf);
+    free(log);
+}

@@ -1,0 +1,21 @@
+/* LCM log output of drl-train: drl_episode_t on DRL_EPISODE and drl_run_t on DRL_RUN, written
+ * with the eventlog API and experiment-time stamps so the same run gives the same bytes. */
+#ifndef TRAIN_LOG_H
+#define TRAIN_LOG_H
+
+#include "problem.h"
+
+typedef struct train_log train_log_t;
+
+/* Opens path for writing (replacing it). Returns NULL and sets errno on failure. */
+train_log_t *train_log_open(const char *path);
+
+/* Writes one finished run: its episodes (with the paper index) and its run record, then
+ * flushes, so a killed training keeps every run written before. Returns 0 or -1 (errno). */
+int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, uint64_t seed,
+                        const exp_episode_t *rec, const double *index, long env_steps,
+                        double wall_s, double final_performance);
+
+void train_log_close(train_log_t *log);
+
+#endif
