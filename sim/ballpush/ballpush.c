@@ -212,10 +212,15 @@ void ballpush_step_wheels(ballpush_t *bp, double v_left, double v_right, rl_rng_
     double dv = p->wheel_accel_max * dt;
     int ended = 0;
     for (int i = 0; i < p->substeps && !ended; i++) {
+        /* The body moves at the sub-step's mean wheel speeds (the ramp is linear inside it), so
+         * a run from rest covers v t - v^2 / (2 a) for any sub-step length, to within
+         * a dt^2 / 8 when the ramp ends inside a sub-step. */
+        double wl0 = bp->wl, wr0 = bp->wr;
         bp->wl += clip(v_left - bp->wl, -dv, dv);
         bp->wr += clip(v_right - bp->wr, -dv, dv);
-        double v = 0.5 * (bp->wl + bp->wr);
-        double omega = (bp->wr - bp->wl) / p->wheelbase;
+        double ml = 0.5 * (wl0 + bp->wl), mr = 0.5 * (wr0 + bp->wr);
+        double v = 0.5 * (ml + mr);
+        double omega = (mr - ml) / p->wheelbase;
         field_point_t prev = bp->ball;
         bp_world_step(bp->world, v, omega, dt);
         bp_world_get(bp->world, &bp->robot, &bp->ball);

@@ -9,12 +9,14 @@
 // - Top-down, no gravity. The ball gets its ground contact from a b2FrictionJoint to a static
 //   ground body: rolling resistance mu*m*g against translation, a small torque against spin.
 //   Its Box2D mass is ball_inertia_factor * m, the translational inertia of a rolling sphere.
-// - The robot is a dynamic box WITHOUT a friction joint, driven by setting its velocity to the
-//   wheel kinematics (v along its heading, omega) before every physics step: the wheels grip,
-//   so the motor controllers hold the wheel speeds, and the body cannot slide sideways. Within
-//   the step the contact solver still exchanges momentum with the ball (the robot's 0.55 kg
-//   against the ball's), which is how the robot pushes it. Velocity setting instead of forces
-//   keeps the wheel model (speed and acceleration limits) exact and outside Box2D.
+// - The robot is a KINEMATIC box driven by setting its velocity to the wheel kinematics (v along
+//   its heading, omega) before every physics step: its wheels grip and its speed-controlled,
+//   8:1 geared motors hold the wheel speeds against a 46 g ball, so the ball cannot slow or
+//   turn it, and it cannot slide sideways. Box2D then solves the contact with the ball as against
+//   an infinite mass (the 0.55 kg robot is 12 times the ball's rolling mass). A dynamic body
+//   with its velocity set each step was tried first: the contact solver's position correction
+//   turned it by ~0.1 mrad per sub-step while pushing off-centre (1.7 deg in 2 s), an artefact;
+//   the wheel model (speed and acceleration limits) stays exact and outside Box2D either way.
 // - The world is rebuilt at every episode start so no contact cache or proxy numbering carries
 //   over: an episode is a function of its start and its random stream only.
 #include "ballpush_world.h"
@@ -55,7 +57,7 @@ static b2World *build(const ballpush_preset_t &p, const field_pose_t &rp, const 
         b2Body *ground = world->CreateBody(&gd);
 
         b2BodyDef rd;
-        rd.type = b2_dynamicBody;
+        rd.type = b2_kinematicBody;
         rd.position.Set(to_units(rp.x), to_units(rp.y));
         rd.angle = static_cast<float>(rp.theta);
         rd.allowSleep = false;
@@ -65,7 +67,6 @@ static b2World *build(const ballpush_preset_t &p, const field_pose_t &rp, const 
         box.SetAsBox(half, half);
         b2FixtureDef rf;
         rf.shape = &box;
-        rf.density = static_cast<float>(p.robot_mass / (4.0 * half * half));
         rf.friction = static_cast<float>(p.robot_friction);
         rf.restitution = static_cast<float>(p.robot_restitution);
         rf.restitutionThreshold = to_units(p.restitution_threshold);

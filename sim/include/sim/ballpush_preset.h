@@ -42,7 +42,8 @@ typedef struct {
 
     /* --- Robot: MiaBot Pro --- */
     double robot_size;       /* m, side of the square body; 0.075 */
-    double robot_mass;       /* kg; 0.55 */
+    double robot_mass;       /* kg; 0.55. For reference: the simulated robot is kinematic (its
+                                motors hold the wheel speeds against the ball), see ballpush.h */
     double wheel_diameter;   /* m; 0.052 (for converting to wheel rad/s or encoder units) */
     double wheelbase;        /* m, wheel to wheel; 0.070 */
     double wheel_speed_max;  /* m/s, each wheel's ground speed is clipped to +-this; 1.0 */
