@@ -1,0 +1,156 @@
+/* drl-track's algorithm: finds the robot (two colour patches on its top) and the ball in an
+ * overhead BGR frame and gives their positions in the field frame of sim/field.h.
+ *
+ * Pipeline per frame (track_tracker_t::process):
+ *   1. a colour table (64^3 BGR cells -> class bits, built once from the HSV ranges) labels every
+ *      coarse_step-th pixel: a cheap, coarse mask per class;
+ *   2. contours of the coarse masks give candidate blobs; the ball is the largest orange one,
+ *      the robot the front/back pair whose distance on the field is closest to the patch distance;
+ *   3. each chosen blob is re-segmented at full resolution in a small window, opened
+ *      (morphology), and its largest connected component's moments give the centroid;
+ *   4. centroids go through the carpet homography (field corners in pixels) and are corrected
+ *      for the object's height (parallax, from the camera centre), so the robot's top patches
+ *      (75 mm up) and the ball's centre (21 mm up) land where they are on the carpet.
+ * The tracker allocates its tables at construction; OpenCV may allocate small buffers per frame.
+ *
+ * C++ (OpenCV); error convention as elsewhere: 0 ok, negative track_status_t. */
+#ifndef TRACK_TRACK_H
+#define TRACK_TRACK_H
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "sim/field.h"
+
+typedef enum {
+    TRACK_OK = 0,
+    TRACK_ERR_ARG = -1,       /* an argument is out of range */
+    TRACK_ERR_IO = -3,        /* a file could not be opened, read or written */
+    TRACK_ERR_FORMAT = -4,    /* a config file is not valid (missing or bad keys) */
+    TRACK_ERR_MALFORMED = -5, /* an image is malformed (size, type, format, undecodable) */
+    TRACK_ERR_NOTFOUND = -6   /* calibration could not find the field in the frame */
+} track_status_t;
+
+/* A short English name of a status. Never NULL. */
+const char *track_status_str(int status);
+
+/* An HSV box in OpenCV's 8-bit HSV: H 0..179 (degrees / 2), S and V 0..255, bounds inclusive.
+ * h_lo > h_hi means the hue range wraps through red (e.g. 170..10). */
+typedef struct {
+    int h_lo, h_hi, s_lo, s_hi, v_lo, v_hi;
+} track_hsv_t;
+
+/* Corner order of track_config_t.corners_px: counter-clockwise seen from above, starting at the
+ * corner on the right of the own goal line (x, y) = (-L/2, -W/2), then (+L/2, -W/2),
+ * (+L/2, +W/2), (-L/2, +W/2), with L = FIELD_LENGTH, W = FIELD_WIDTH. A field corner is the
+ * centre of the border line there (lines are centred on the field edges). */
+extern const double TRACK_CORNERS_M[4][2];
+
+typedef struct {
+    int width, height;            /* expected image size, px; other sizes are malformed */
+    double corners_px[4][2];      /* the four field corners in the image, TRACK_CORNERS_M order */
+    double camera_xyz[3];         /* camera centre in the field frame, m (for parallax) */
+    double robot_top_height_m;    /* height of the patches above the carpet. 0.075 */
+    double ball_height_m;         /* height of the ball's centre (its radius). 0.02135 */
+    double patch_distance_m;      /* distance between the patch centres. 0.038 */
+    double patch_distance_tol;    /* accepted relative deviation of that distance. 0.4 */
+    double robot_centre_offset_m; /* robot centre = patch midpoint + this along the heading. 0 */
+    track_hsv_t ball, front, back;
+    int min_patch_area_px;        /* smallest accepted patch, full-resolution pixels. 25 */
+    int min_ball_area_px;         /* smallest accepted ball. 25 */
+    int max_blob_area_px;         /* largest accepted blob of any class. 4000 */
+    int morph_px;                 /* opening kernel side, px (0 or 1: no opening). 3 */
+    int coarse_step;              /* stride of the coarse pass, 1..4. 2 */
+} track_config_t;
+
+/* Defaults matching the synthetic camera's colours (sim/camera.h), with the corners and camera
+ * centre of camera_default_config() rounded: good enough to start, calibrate for accuracy. */
+track_config_t track_default_config();
+
+/* Checks ranges (sizes, heights, HSV bounds, a convex corner quadrilateral). Returns TRACK_OK or
+ * TRACK_ERR_FORMAT with a reason in *why (if why is not NULL). */
+int track_config_check(const track_config_t *cfg, std::string *why);
+
+/* Reads / writes a config as OpenCV FileStorage YAML (format in config/README.md). Missing keys
+ * keep the values already in *cfg, except the calibration (image size, corners, camera), which
+ * is required. Load returns TRACK_OK, TRACK_ERR_IO or TRACK_ERR_FORMAT (reason in *why). */
+int track_config_load(const char *path, track_config_t *cfg, std::string *why);
+int track_config_save(const char *path, const track_config_t *cfg, std::string *why);
+
+/* Field geometry of a config: the homography of the carpet plane and the parallax correction. */
+class track_geometry_t {
+public:
+    explicit track_geometry_t(const track_config_t &cfg);
+    /* The carpet point under the image point (u, v) of an object at height z (m). */
+    field_point_t to_field(double u, double v, double z) const;
+    /* The image point of the field point (x, y) at height z; false if behind the camera. */
+    bool to_pixel(double x, double y, double z, double *u, double *v) const;
+
+private:
+    cv::Matx33d H_;    /* carpet (x, y, 1) -> pixel */
+    cv::Matx33d Hinv_; /* pixel -> carpet */
+    cv::Vec3d C_;
+};
+
+/* What one frame showed. Positions in the field frame (m, rad); pixel values full resolution. */
+typedef struct {
+    int robot_seen, ball_seen;
+    field_pose_t robot;
+    field_point_t ball;
+    double front_px[2], back_px[2], ball_px[2]; /* blob centroids (u, v) */
+    double front_area_px, back_area_px, ball_area_px;
+    double patch_distance_m;                    /* measured, 0 when no pair was found */
+} track_result_t;
+
+class track_tracker_t {
+public:
+    /* cfg must pass track_config_check (asserted). */
+    explicit track_tracker_t(const track_config_t &cfg);
+    /* Finds robot and ball in a CV_8UC3 BGR frame of the configured size. Returns TRACK_OK
+     * (also when nothing is seen: see the flags) or TRACK_ERR_MALFORMED (type or size wrong;
+     * *out then says nothing seen). */
+    int process(const cv::Mat &bgr, track_result_t *out);
+    const track_config_t &config() const { return cfg_; }
+    const track_geometry_t &geometry() const { return geo_; }
+
+private:
+    struct blob_t {
+        double u, v, area; /* coarse centroid, area (full-resolution pixels) */
+        cv::Rect box;      /* full-resolution bounding box */
+    };
+    void coarse(const cv::Mat &bgr);
+    void candidates(int cls, std::vector<blob_t> *out, int min_area);
+    bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area);
+
+    track_config_t cfg_;
+    track_geometry_t geo_;
+    std::vector<uint8_t> lut_; /* (b>>2)<<12 | (g>>2)<<6 | (r>>2) -> class bits */
+    cv::Mat coarse_[3];        /* coarse masks: ball, front, back */
+    cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_;
+    std::vector<std::vector<cv::Point>> contours_;
+    std::vector<blob_t> cand_[3];
+};
+
+/* Class bits of the colour table. */
+enum { TRACK_CLASS_BALL = 0, TRACK_CLASS_FRONT = 1, TRACK_CLASS_BACK = 2 };
+
+/* Calibration from one frame of the empty (or nearly empty) field: finds the white border
+ * lines (whiteness = min(B, G, R), line centres fitted per side, corners where sides meet), tells
+ * the goal end from the goal box's white lines, and estimates the camera centre from the
+ * homography given the camera's height above the carpet (assumes square pixels and the
+ * principal point at the image centre). Fills cfg's size, corners and camera_xyz; the rest of
+ * *cfg is kept. The field must fill a good part of the image with its sides roughly along the
+ * image axes (any of the four 90-degree turns). Returns TRACK_OK, TRACK_ERR_MALFORMED or
+ * TRACK_ERR_NOTFOUND (reason in *why). */
+int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *cfg,
+                    std::string *why);
+
+/* Camera centre from a carpet homography (field -> pixel) and the camera height: see above.
+ * *focal_px gets the focal length that goes with it. Returns TRACK_OK or TRACK_ERR_NOTFOUND. */
+int track_camera_from_homography(const cv::Matx33d &H, int width, int height,
+                                 double camera_height_m, double xyz[3], double *focal_px);
+
+#endif

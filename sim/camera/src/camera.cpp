@@ -1,0 +1,400 @@
+/* Synthetic overhead camera: see sim/camera.h. C API, OpenCV drawing inside. */
+#include "sim/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <new>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace {
+
+constexpr int SHIFT = 4;               /* sub-pixel bits for OpenCV's polygon drawing */
+constexpr double ONE = 1 << SHIFT;
+constexpr int BALL_LIMB_POINTS = 48;
+
+inline double deg2rad(double d) { return d * M_PI / 180.0; }
+
+}  // namespace
+
+struct camera {
+    camera_config_t cfg;
+    cv::Matx33d R;   /* world (field) -> camera rotation */
+    cv::Vec3d C;     /* camera centre, field frame */
+    double cx, cy;
+    cv::Mat background;  /* CV_8UC3: floor, carpet, lines, goal */
+    cv::Mat work;        /* CV_8UC3: background + objects, then blurred */
+    cv::Mat gain;        /* CV_16U: illumination gain per pixel, 8.8 fixed point */
+    cv::Mat noise;       /* CV_16SC3: this frame's noise */
+};
+
+namespace {
+
+bool project(const camera *cam, const cv::Vec3d &p, cv::Point2d *px)
+{
+    cv::Vec3d q = cam->R * (p - cam->C);
+    if (q[2] <= 1e-6)
+        return false;
+    px->x = cam->cfg.focal_px * q[0] / q[2] + cam->cx;
+    px->y = cam->cfg.focal_px * q[1] / q[2] + cam->cy;
+    return true;
+}
+
+/* Fixed-point vertex for the drawing functions; false if behind the camera. */
+bool vertex(const camera *cam, double x, double y, double z, cv::Point *out)
+{
+    cv::Point2d p;
+    if (!project(cam, cv::Vec3d(x, y, z), &p))
+        return false;
+    /* Far-off points would overflow the fixed-point coordinates; clamp well outside the image. */
+    const double lim = 1e5;
+    out->x = (int)std::lround(std::clamp(p.x, -lim, lim) * ONE);
+    out->y = (int)std::lround(std::clamp(p.y, -lim, lim) * ONE);
+    return true;
+}
+
+cv::Scalar bgr(const uint8_t c[3]) { return cv::Scalar(c[0], c[1], c[2]); }
+
+/* A convex quadrilateral on the plane z given by its four field corners, filled anti-aliased. */
+void fill_quad(camera *cam, cv::Mat &img, const double xy[4][2], double z, const uint8_t col[3])
+{
+    cv::Point pts[4];
+    for (int i = 0; i < 4; i++)
+        if (!vertex(cam, xy[i][0], xy[i][1], z, &pts[i]))
+            return;
+    cv::fillConvexPoly(img, pts, 4, bgr(col), cv::LINE_AA, SHIFT);
+}
+
+/* Axis-aligned rectangle on the carpet, x0 < x1, y0 < y1. */
+void fill_rect(camera *cam, cv::Mat &img, double x0, double y0, double x1, double y1,
+               const uint8_t col[3])
+{
+    const double q[4][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    fill_quad(cam, img, q, 0.0, col);
+}
+
+/* A disc on the carpet as a polygon (the projection of a circle is an ellipse, convex). */
+void fill_disc(camera *cam, cv::Mat &img, double x, double y, double r, const uint8_t col[3])
+{
+    enum { N = 96 };
+    cv::Point pts[N];
+    for (int i = 0; i < N; i++) {
+        double a = 2 * M_PI * i / N;
+        if (!vertex(cam, x + r * std::cos(a), y + r * std::sin(a), 0.0, &pts[i]))
+            return;
+    }
+    cv::fillConvexPoly(img, pts, N, bgr(col), cv::LINE_AA, SHIFT);
+}
+
+void draw_background(camera *cam)
+{
+    const camera_config_t &c = cam->cfg;
+    cv::Mat &img = cam->background;
+    img.setTo(bgr(c.floor_bgr));
+    const double L = FIELD_LENGTH / 2, W = FIELD_WIDTH / 2, m = c.carpet_margin_m;
+    const double lw = c.line_width_m / 2, gw = FIELD_GOAL_HALF_WIDTH, gd = c.goal_depth_m;
+    fill_rect(cam, img, -L - m, -W - m, L + std::max(m, gd + 2 * lw), W + m, c.carpet_bgr);
+    /* Goal box behind the goal line, then its white side and back lines. */
+    fill_rect(cam, img, L, -gw, L + gd, gw, c.goal_bgr);
+    fill_rect(cam, img, L, -gw - lw, L + gd + lw, -gw + lw, c.line_bgr);
+    fill_rect(cam, img, L, gw - lw, L + gd + lw, gw + lw, c.line_bgr);
+    fill_rect(cam, img, L + gd - lw, -gw - lw, L + gd + lw, gw + lw, c.line_bgr);
+    /* Border lines are centred on the field edges (the tracker's calibration relies on it). */
+    fill_rect(cam, img, -L - lw, -W - lw, L + lw, -W + lw, c.line_bgr);
+    fill_rect(cam, img, -L - lw, W - lw, L + lw, W + lw, c.line_bgr);
+    fill_rect(cam, img, -L - lw, -W - lw, -L + lw, W + lw, c.line_bgr);
+    fill_rect(cam, img, L - lw, -W - lw, L + lw, W + lw, c.line_bgr);
+    /* Centre line and circle. */
+    fill_rect(cam, img, -lw, -W, lw, W, c.line_bgr);
+    fill_disc(cam, img, 0, 0, 0.15 + lw, c.line_bgr);
+    fill_disc(cam, img, 0, 0, 0.15 - lw, c.carpet_bgr);
+    fill_rect(cam, img, -lw, -0.15, lw, 0.15, c.line_bgr);
+}
+
+/* Gain = linear gradient along light_dir times a quadratic vignette, 8.8 fixed point. */
+void make_gain(camera *cam)
+{
+    const camera_config_t &c = cam->cfg;
+    const double dx = std::cos(deg2rad(c.light_dir_deg)), dy = -std::sin(deg2rad(c.light_dir_deg));
+    const double half_diag = 0.5 * std::hypot((double)c.width, (double)c.height);
+    for (int v = 0; v < c.height; v++) {
+        uint16_t *row = cam->gain.ptr<uint16_t>(v);
+        for (int u = 0; u < c.width; u++) {
+            double x = u - (c.width - 1) / 2.0, y = v - (c.height - 1) / 2.0;
+            double lin = 1.0 + c.light_gradient * (x * dx + y * dy) / (2 * half_diag);
+            double r2 = (x * x + y * y) / (half_diag * half_diag);
+            double g = lin * (1.0 - c.vignette * r2);
+            row[u] = (uint16_t)std::lround(std::clamp(g, 0.0, 255.0) * 256.0);
+        }
+    }
+}
+
+/* Convex hull of n <= 8 points (monotone chain), into hull; returns its size. */
+int hull8(cv::Point *p, int n, cv::Point *hull)
+{
+    std::sort(p, p + n, [](const cv::Point &a, const cv::Point &b) {
+        return a.x < b.x || (a.x == b.x && a.y < b.y);
+    });
+    auto cross = [](const cv::Point &o, const cv::Point &a, const cv::Point &b) {
+        return (double)(a.x - o.x) * (b.y - o.y) - (double)(a.y - o.y) * (b.x - o.x);
+    };
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0)
+            k--;
+        hull[k++] = p[i];
+    }
+    for (int i = n - 2, t = k + 1; i >= 0; i--) {
+        while (k >= t && cross(hull[k - 2], hull[k - 1], p[i]) <= 0)
+            k--;
+        hull[k++] = p[i];
+    }
+    return k - 1;
+}
+
+void draw_ball(camera *cam, cv::Mat &img, const field_point_t &b)
+{
+    /* The silhouette of a sphere is its limb circle, the points whose tangent passes through the
+     * camera centre: centre S + v r^2/d^2, radius r sqrt(1 - r^2/d^2), in the plane normal to v. */
+    const double r = cam->cfg.ball_radius_m;
+    const cv::Vec3d S(b.x, b.y, r);
+    const cv::Vec3d v = cam->C - S;
+    const double d2 = v.dot(v);
+    const cv::Vec3d Lc = S + v * (r * r / d2);
+    const double rho = r * std::sqrt(1.0 - r * r / d2);
+    cv::Vec3d n = v * (1.0 / std::sqrt(d2));
+    cv::Vec3d e1 = std::fabs(n[0]) < 0.9 ? n.cross(cv::Vec3d(1, 0, 0)) : n.cross(cv::Vec3d(0, 1, 0));
+    e1 *= 1.0 / cv::norm(e1);
+    cv::Vec3d e2 = n.cross(e1);
+    cv::Point pts[BALL_LIMB_POINTS];
+    for (int i = 0; i < BALL_LIMB_POINTS; i++) {
+        double a = 2 * M_PI * i / BALL_LIMB_POINTS;
+        cv::Vec3d p = Lc + rho * (std::cos(a) * e1 + std::sin(a) * e2);
+        if (!vertex(cam, p[0], p[1], p[2], &pts[i]))
+            return;
+    }
+    cv::fillConvexPoly(img, pts, BALL_LIMB_POINTS, bgr(cam->cfg.ball_bgr), cv::LINE_AA, SHIFT);
+}
+
+void draw_robot(camera *cam, cv::Mat &img, const field_pose_t &p)
+{
+    const camera_config_t &c = cam->cfg;
+    const double ct = std::cos(p.theta), st = std::sin(p.theta);
+    auto to_field = [&](double fx, double fy, double out[2]) {
+        out[0] = p.x + ct * fx - st * fy;
+        out[1] = p.y + st * fx + ct * fy;
+    };
+    const double h = c.robot_size_m / 2, top = c.robot_height_m;
+    const double local[4][2] = {{h, h}, {-h, h}, {-h, -h}, {h, -h}};
+    double sq[4][2];
+    for (int i = 0; i < 4; i++)
+        to_field(local[i][0], local[i][1], sq[i]);
+    /* The box's sides: the hull of its eight corners, painted first; the top goes over it. */
+    cv::Point corners[8], hull[9];
+    for (int i = 0; i < 4; i++)
+        if (!vertex(cam, sq[i][0], sq[i][1], 0.0, &corners[i]) ||
+            !vertex(cam, sq[i][0], sq[i][1], top, &corners[4 + i]))
+            return;
+    int nh = hull8(corners, 8, hull);
+    cv::fillConvexPoly(img, hull, nh, bgr(c.robot_side_bgr), cv::LINE_AA, SHIFT);
+    fill_quad(cam, img, sq, top, c.robot_top_bgr);
+    for (int side = 0; side < 2; side++) {
+        const double off = side == 0 ? c.patch_offset_m : -c.patch_offset_m;
+        const double hl = c.patch_length_m / 2, hw = c.patch_width_m / 2;
+        const double pl[4][2] = {{off + hl, hw}, {off - hl, hw}, {off - hl, -hw}, {off + hl, -hw}};
+        double q[4][2];
+        for (int i = 0; i < 4; i++)
+            to_field(pl[i][0], pl[i][1], q[i]);
+        fill_quad(cam, img, q, top, side == 0 ? c.front_bgr : c.back_bgr);
+    }
+}
+
+/* Rotation by angle a about the unit axis k (Rodrigues' formula). */
+cv::Matx33d axis_angle(const cv::Vec3d &k, double a)
+{
+    const cv::Matx33d K(0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0);
+    return cv::Matx33d::eye() + std::sin(a) * K + (1 - std::cos(a)) * (K * K);
+}
+
+uint64_t splitmix64(uint64_t x)
+{
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+
+void set3(uint8_t d[3], uint8_t b, uint8_t g, uint8_t r)
+{
+    d[0] = b;
+    d[1] = g;
+    d[2] = r;
+}
+
+}  // namespace
+
+extern "C" {
+
+camera_config_t camera_default_config(void)
+{
+    camera_config_t c;
+    std::memset(&c, 0, sizeof c);
+    c.width = 640;
+    c.height = 480;
+    c.focal_px = 700.0;
+    c.cx_px = -1;
+    c.cy_px = -1;
+    c.pos_x = 0.02;
+    c.pos_y = -0.015;
+    c.pos_z = 2.0;
+    c.tilt_deg = 2.0;
+    c.tilt_dir_deg = 30.0;
+    c.yaw_deg = 1.0;
+    c.noise_sigma = 3.0;
+    c.blur_sigma_px = 0.7;
+    c.light_gradient = 0.3;
+    c.light_dir_deg = 20.0;
+    c.vignette = 0.1;
+    c.seed = 1;
+    c.line_width_m = 0.02;
+    c.carpet_margin_m = 0.1;
+    c.goal_depth_m = 0.06;
+    c.ball_radius_m = 0.02135;
+    c.robot_size_m = 0.075;
+    c.robot_height_m = 0.075;
+    c.patch_length_m = 0.028;
+    c.patch_width_m = 0.06;
+    c.patch_offset_m = 0.019;
+    set3(c.floor_bgr, 70, 72, 78);
+    set3(c.carpet_bgr, 40, 130, 30);
+    set3(c.line_bgr, 235, 235, 235);
+    set3(c.goal_bgr, 95, 95, 95);
+    set3(c.ball_bgr, 20, 110, 250);
+    set3(c.robot_side_bgr, 40, 40, 40);
+    set3(c.robot_top_bgr, 25, 25, 25);
+    set3(c.front_bgr, 200, 40, 230);
+    set3(c.back_bgr, 220, 90, 20);
+    return c;
+}
+
+int camera_config_check(const camera_config_t *c)
+{
+    if (!c)
+        return CAMERA_ERR_ARG;
+    if (c->width < 16 || c->width > 8192 || c->height < 16 || c->height > 8192)
+        return CAMERA_ERR_ARG;
+    if (!(c->focal_px > 0) || !(c->pos_z > c->robot_height_m + 0.05) || !(std::fabs(c->tilt_deg) < 60))
+        return CAMERA_ERR_ARG;
+    if (!(c->noise_sigma >= 0) || !(c->blur_sigma_px >= 0) || !(c->light_gradient >= 0) ||
+        !(c->vignette >= 0 && c->vignette < 1))
+        return CAMERA_ERR_ARG;
+    if (!(c->ball_radius_m > 0) || !(c->robot_size_m > 0) || !(c->robot_height_m >= 0) ||
+        !(c->line_width_m > 0) || !(c->patch_length_m > 0) || !(c->patch_width_m > 0))
+        return CAMERA_ERR_ARG;
+    return CAMERA_OK;
+}
+
+int camera_create(const camera_config_t *cfg, camera_t **out)
+{
+    if (!out)
+        return CAMERA_ERR_ARG;
+    *out = nullptr;
+    int st = camera_config_check(cfg);
+    if (st != CAMERA_OK)
+        return st;
+    camera *cam = new (std::nothrow) camera;
+    if (!cam)
+        return CAMERA_ERR_NOMEM;
+    try {
+        cam->cfg = *cfg;
+        cam->cx = cfg->cx_px < 0 ? (cfg->width - 1) / 2.0 : cfg->cx_px;
+        cam->cy = cfg->cy_px < 0 ? (cfg->height - 1) / 2.0 : cfg->cy_px;
+        cam->C = cv::Vec3d(cfg->pos_x, cfg->pos_y, cfg->pos_z);
+        /* Straight down with yaw 0: image right = field +x, image down = field -y, axis = -z.
+         * Yaw turns the image about the axis; the tilt then turns the whole camera about a
+         * horizontal axis so the optical axis leans towards tilt_dir on the field. */
+        const double yw = deg2rad(cfg->yaw_deg);
+        const cv::Vec3d x0(std::cos(yw), std::sin(yw), 0), y0(std::sin(yw), -std::cos(yw), 0),
+            z0(0, 0, -1);
+        const double td = deg2rad(cfg->tilt_dir_deg), t = deg2rad(cfg->tilt_deg);
+        const cv::Matx33d Q = axis_angle(cv::Vec3d(std::sin(td), -std::cos(td), 0), t);
+        const cv::Vec3d xc = Q * x0, yc = Q * y0, zc = Q * z0;
+        cam->R = cv::Matx33d(xc[0], xc[1], xc[2], yc[0], yc[1], yc[2], zc[0], zc[1], zc[2]);
+        cam->background.create(cfg->height, cfg->width, CV_8UC3);
+        cam->work.create(cfg->height, cfg->width, CV_8UC3);
+        cam->gain.create(cfg->height, cfg->width, CV_16U);
+        cam->noise.create(cfg->height, cfg->width, CV_16SC3);
+        draw_background(cam);
+        make_gain(cam);
+    } catch (const std::bad_alloc &) {
+        delete cam;
+        return CAMERA_ERR_NOMEM;
+    } catch (const cv::Exception &) {
+        delete cam;
+        return CAMERA_ERR_NOMEM;
+    }
+    *out = cam;
+    return CAMERA_OK;
+}
+
+void camera_destroy(camera_t *cam) { delete cam; }
+
+const camera_config_t *camera_config(const camera_t *cam) { return &cam->cfg; }
+
+int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, uint8_t *out,
+                  size_t stride)
+{
+    if (!cam || !scene || !out)
+        return CAMERA_ERR_ARG;
+    const camera_config_t &c = cam->cfg;
+    if (stride < (size_t)c.width * 3)
+        return CAMERA_ERR_ARG;
+    cam->background.copyTo(cam->work);
+    /* The robot's top is higher than any part of the ball, so it is painted last. */
+    if (scene->ball_present)
+        draw_ball(cam, cam->work, scene->ball);
+    if (scene->robot_present)
+        draw_robot(cam, cam->work, scene->robot);
+    if (c.blur_sigma_px > 0)
+        cv::GaussianBlur(cam->work, cam->work, cv::Size(0, 0), c.blur_sigma_px, c.blur_sigma_px,
+                         cv::BORDER_REPLICATE);
+    const bool noisy = c.noise_sigma > 0;
+    if (noisy) {
+        cv::RNG rng(splitmix64(c.seed ^ splitmix64(frame)));
+        rng.fill(cam->noise, cv::RNG::NORMAL, 0.0, c.noise_sigma);
+    }
+    for (int v = 0; v < c.height; v++) {
+        const uint8_t *src = cam->work.ptr<uint8_t>(v);
+        const uint16_t *g = cam->gain.ptr<uint16_t>(v);
+        const int16_t *n = cam->noise.ptr<int16_t>(v);
+        uint8_t *dst = out + (size_t)v * stride;
+        for (int i = 0; i < c.width * 3; i++) {
+            int val = (src[i] * g[i / 3] + 128) >> 8;
+            if (noisy)
+                val += n[i];
+            dst[i] = (uint8_t)(val < 0 ? 0 : val > 255 ? 255 : val);
+        }
+    }
+    return CAMERA_OK;
+}
+
+int camera_project(const camera_t *cam, double x, double y, double z, double *u, double *v)
+{
+    cv::Point2d p;
+    if (!project(cam, cv::Vec3d(x, y, z), &p))
+        return CAMERA_ERR_BEHIND;
+    *u = p.x;
+    *v = p.y;
+    return CAMERA_OK;
+}
+
+void camera_position(const camera_t *cam, double xyz[3])
+{
+    xyz[0] = cam->C[0];
+    xyz[1] = cam->C[1];
+    xyz[2] = cam->C[2];
+}
+
+}  // extern "C"
