@@ -1,6 +1,8 @@
 /* ballpush_bench [steps] [seed]: simulated control steps per second on one core, with random
  * actions from the DRL action sets (7 v_l levels x 3 a_w levels), noise on, episodes reset as
- * they end, as a training run uses the simulator. Prints one line of figures. */
+ * they end, as a training run uses the simulator. Prints one line of figures, with a hash of the
+ * observations at episode ends so that builds can be compared for bit-identical runs. */
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -34,6 +36,7 @@ int main(int argc, char **argv)
     rl_rng_seed(&rng, seed);
 
     long episodes = 0, goals = 0;
+    uint64_t hash = 14695981039346656037ull; /* FNV-1a */
     double t0 = now();
     env.ops->reset(env.self, &rng);
     for (long k = 0; k < steps; k++) {
@@ -50,13 +53,16 @@ int main(int argc, char **argv)
         if (st.terminal) {
             episodes++;
             goals += st.goal;
+            const unsigned char *b = (const unsigned char *)x;
+            for (size_t i = 0; i < sizeof x; i++)
+                hash = (hash ^ b[i]) * 1099511628211ull;
             env.ops->reset(env.self, &rng);
         }
     }
     double secs = now() - t0;
     printf("ballpush-sim: %.0f control steps/s per core (%ld steps, %d physics sub-steps each, "
-           "%.3f s; %ld episodes ended, %ld random-action goals)\n",
-           steps / secs, steps, p->substeps, secs, episodes, goals);
+           "%.3f s; %ld episodes ended, %ld random-action goals, hash %016llx)\n",
+           steps / secs, steps, p->substeps, secs, episodes, goals, (unsigned long long)hash);
     ballpush_destroy(bp);
     return 0;
 }

@@ -69,8 +69,8 @@ ballpush_preset_t ballpush_default_preset(void)
     p.noise = 1;
     p.obs_pos_sigma = 0.003;
     p.obs_theta_sigma = 1.5 * DEG;
-    p.act_wheel_sigma = 0.002;
-    p.act_wheel_rel_sigma = 0.05;
+    p.act_wheel_sigma = 0.001;
+    p.act_wheel_rel_sigma = 0.02;
 
     p.vl_min = 0.0;
     p.vl_max = 0.1;

@@ -17,11 +17,21 @@
  *     it is out; when the ball centre or the robot centre leaves the field; or after max_steps
  *     control steps. Events are checked after every physics sub-step.
  *
+ * Physics (ballpush_world.cpp): top-down, no gravity, control_period / substeps = 10 ms physics
+ * steps. The robot is a kinematic 75 mm square whose velocity is set before every physics step
+ * from its two wheel speeds (v = (v_r + v_l) / 2 along the heading, omega = (v_r - v_l) /
+ * wheelbase): wheels that grip and speed-controlled motors, so the ball neither slows nor turns
+ * it and it never slides sideways. Each wheel's speed moves towards its target by at most
+ * wheel_accel_max * dt per physics step and the body moves at the step's mean wheel speeds. The
+ * ball is a dynamic disc (rolling mass ball_inertia_factor * m) with ground friction from a
+ * b2FrictionJoint (rolling resistance) and Coulomb friction and restitution against the robot's
+ * flat faces. There are no walls or goal posts: leaving the field ends the episode.
+ *
  * Start of an episode (env reset): ball at rest at (ball_start_x, ball_start_y), robot at rest
  * behind it at a uniform random distance, bearing and heading offset (preset start_*), v_w = 0.
  * The Box2D world is rebuilt from scratch at every reset and set_poses, so an episode depends only
  * on its start and on the rng stream, not on earlier episodes: the same seed gives the same
- * episode bit for bit. Memory is allocated by ballpush_create and at episode starts (the Box2D
+ * episode bit for bit (with the same build and libraries). Memory is allocated by ballpush_create and at episode starts (the Box2D
  * world), never by a step. An instance is not thread-safe; use one per thread. */
 #ifndef SIM_BALLPUSH_H
 #define SIM_BALLPUSH_H

@@ -84,8 +84,10 @@ typedef struct {
     double obs_pos_sigma;    /* m, on each tracked x, y of robot and ball (camera); 0.003 */
     double obs_theta_sigma;  /* rad, on the tracked robot heading; 1.5 deg */
     double act_wheel_sigma;  /* m/s, absolute, on each wheel's commanded speed, drawn once per
-                                control step; 0.002 */
-    double act_wheel_rel_sigma; /* relative part: sigma = abs + rel * |commanded speed|; 0.05 */
+                                control step, independently per wheel; 0.001 */
+    double act_wheel_rel_sigma; /* relative part: sigma = abs + rel * |commanded speed|; 0.02.
+                                At 0.1 m/s that is 3 mm/s per wheel, i.e. a turn-rate error of
+                                about 3.5 deg/s (the whole v_w range is +-10 deg/s) */
 
     /* --- Commands (Table 1) --- */
     double vl_min, vl_max;   /* m/s, linear speed, clipped; 0, 0.1 (0..100 mm/s) */
