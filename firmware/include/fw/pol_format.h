@@ -1,0 +1,99 @@
+/* Fixed-point policy files (.pol): what drl-export writes, what the firmware stores in a flash
+ * slot and evaluates in place, and what drl-flash uploads. One format for host and robot.
+ *
+ * All multi-byte fields little-endian; every field is naturally aligned (int32 at multiples of 4,
+ * int16 at multiples of 2) so the robot can read the file where it lies in flash.
+ *
+ *   off size  field
+ *   --- ----  -----------------------------------------------------------------------------
+ *     0   4   magic        POL_MAGIC ("DPOL")
+ *     4   2   version      POL_VERSION
+ *     6   2   header_bytes POL_HEADER_BYTES (64)
+ *     8   4   total_bytes  size of the whole file, CRC included (multiple of 4)
+ *    12  16   problem      zero-padded ASCII, e.g. "ballpush", "mcar3d"
+ *    28  16   scheme       zero-padded ASCII, e.g. "drl", "crl15"
+ *    44   1   ndims        1..POL_MAX_DIMS
+ *    45   1   nagents      1..POL_MAX_AGENTS
+ *    46   1   ncmd         command vector length, 1..POL_MAX_CMD
+ *    47   1   flags        bit 0 POL_FLAG_NORMALISED: Q = w.phi / sum(phi), else Q = w.phi
+ *    48   2   nfeatures    product of the ncores (<= POL_MAX_FEATURES)
+ *    50   2   gmin         UQ0.16 core activation threshold: a core whose activation is below it
+ *                          is skipped (0: skip only cores whose activation rounds to 0)
+ *    52   1   drive        POL_DRIVE_*: how the command becomes wheel speeds in greedy mode
+ *    53   1   drive_v      command component holding the linear speed (m/s)
+ *    54   1   drive_w      command component holding the angular speed (rad/s) or, for
+ *                          POL_DRIVE_VA, the angular acceleration per decision (rad/s per step)
+ *    55   1   reserved     0
+ *    56   4   drive_w_max  Q16.16 rad/s: |w| limit of the integrated angular speed (POL_DRIVE_VA)
+ *    60   4   reserved     0
+ *    64       dimensions, ndims times:
+ *               u8 ncores (1..POL_MAX_CORES), i8 xshift, u16 reserved (0),
+ *               i32 centre[ncores]  centre in state units times 2^xshift
+ *               i32 isig[ncores]    round(2^28 / (sigma * 2^xshift))
+ *               i32 dlim[ncores]    floor(QEVAL_ZMAX * sigma * 2^xshift): |x - c| above it gives 0
+ *             A state value x (SI) enters as x_fix = round(x * 2^xshift), saturated to
+ *             +-POL_X_LIMIT; the exporter picks xshift so that sigma_min * 2^xshift lies in
+ *             (2^13, 2^14] and checks that every |centre| + dlim stays below POL_X_LIMIT.
+ *             agents, nagents times:
+ *               char name[8]; u8 nactions (1..POL_MAX_ACTIONS); u8 ncomp (1..ncmd);
+ *               u8 comp[4] (command components set, unused 0xFF); i8 wfrac; u8 reserved;
+ *               i32 value[nactions][ncomp]  Q16.16 physical command values (SI units)
+ *               u32 w_offset    byte offset of this agent's weights from the file start (4-aligned)
+ *             weights, per agent at w_offset:
+ *               i16 w[nfeatures][nactions]  feature-major (all actions of one feature together,
+ *                                           the order the evaluator reads them); the weight is
+ *                                           w * 2^-wfrac in the Q function's units; the feature
+ *                                           index is the rbf.h one (first dimension most
+ *                                           significant). Padded with zero bytes to 4.
+ *   total-4   4   crc32        CRC-32 (IEEE 802.3, zlib's crc32) of bytes [0, total_bytes - 4)
+ *
+ * Sizes: header 64 + dims sum(4 + 12 n_d) + agents sum(20 + 4 nactions ncomp) + weights
+ * 2 nfeatures sum(nactions) + 4. Ball pushing DRL (625 features, 7 + 3 actions): 12 952 bytes;
+ * CRL (625 x 15): 19 148 bytes. A 3-D mountain car policy (2916 features) needs 29 KB (CRL-5a),
+ * 35 KB (DRL, 2 x 3 actions) or 52 KB (CRL-9a): none fits a robot slot (POL_SLOT_BYTES in store.h). */
+#ifndef FW_POL_FORMAT_H
+#define FW_POL_FORMAT_H
+
+#include <stdint.h>
+
+#define POL_MAGIC 0x4C4F5044ul /* "DPOL" read as a little-endian uint32 */
+#define POL_VERSION 1u
+#define POL_HEADER_BYTES 64u
+
+#define POL_MAX_DIMS 4
+#define POL_MAX_CORES 16
+#define POL_MAX_AGENTS 4
+#define POL_MAX_ACTIONS 16
+#define POL_MAX_CMD 4
+#define POL_MAX_FEATURES 65535ul
+#define POL_X_LIMIT 0x40000000l /* 2^30: state and centres saturate here so x - c fits int32 */
+
+#define POL_FLAG_NORMALISED 0x01u
+
+#define POL_DRIVE_NONE 0u /* greedy mode answers with the action but leaves the wheels alone */
+#define POL_DRIVE_VW 1u   /* cmd[drive_v] m/s and cmd[drive_w] rad/s */
+#define POL_DRIVE_VA 2u   /* cmd[drive_w] is added to an integrated w each decision (ball pushing) */
+
+/* Byte offsets inside the header. */
+#define POL_OFF_MAGIC 0u
+#define POL_OFF_VERSION 4u
+#define POL_OFF_HEADER_BYTES 6u
+#define POL_OFF_TOTAL 8u
+#define POL_OFF_PROBLEM 12u
+#define POL_OFF_SCHEME 28u
+#define POL_OFF_NDIMS 44u
+#define POL_OFF_NAGENTS 45u
+#define POL_OFF_NCMD 46u
+#define POL_OFF_FLAGS 47u
+#define POL_OFF_NFEATURES 48u
+#define POL_OFF_GMIN 50u
+#define POL_OFF_DRIVE 52u
+#define POL_OFF_DRIVE_V 53u
+#define POL_OFF_DRIVE_W 54u
+#define POL_OFF_DRIVE_W_MAX 56u
+
+#define POL_DIM_HEAD_BYTES 4u    /* ncores, xshift, reserved */
+#define POL_AGENT_HEAD_BYTES 16u /* name .. reserved */
+#define POL_NAME_BYTES 8u
+
+#endif

@@ -1,0 +1,142 @@
+/* Fixed-point evaluation of an RBF Q-function policy (.pol, fw/pol_format.h) and greedy action
+ * selection, with no floating point and no libm: it runs unchanged on the ATmega64 and the host.
+ *
+ * Number formats (CMSIS-DSP naming: the type says the format):
+ *   state       x_fix   int32, state units * 2^xshift(d), saturated to +-POL_X_LIMIT (2^30)
+ *   distance    z       uq4.12 (|x - c| / sigma, 12 fraction bits), 0 <= z < QEVAL_ZMAX
+ *   activation  g, phi  uq0.16 (uint16_t; 1.0 is represented by 65535, i.e. saturated)
+ *   weight      w       int16 with wfrac fraction bits per agent (value w * 2^-wfrac)
+ *   sums        num     int32, weight LSB * 2^8 (sum of (phi * w) >> 8)
+ *               den     uint32, sum of phi (uq8.16 in effect)
+ *   command     cmd     q16.16 (int32) SI units
+ *
+ * Error bound (tested in tests/firmware/test_qeval.c against qtab_values in double precision):
+ * for a normalised grid and a state given as float32, with gmin = 0,
+ *     |Q_fix - Q_ref * 2^wfrac| <= QEVAL_BOUND_ABS_LSB + QEVAL_BOUND_REL * max|w| (in LSB)
+ * where Q_fix = num * 2^8 / den is in weight LSB and max|w| is the largest weight of the agent in
+ * LSB (<= 32767). The absolute part covers weight rounding (0.5 LSB) and the sum truncation;
+ * the relative part covers the activation error (z rounded to 2^-12, table step 1/64 with
+ * linear interpolation: about 1e-4 per factor, plus product rounding) and skipped cores.
+ * With gmin > 0 the skipped mass adds up to (about) 2 * gmin / 65536 * ndims relative to max|w|;
+ * drl-export reports the measured error and greedy agreement for the gmin it used. */
+#ifndef FW_QEVAL_H
+#define FW_QEVAL_H
+
+#include <stdint.h>
+
+#include "fw/fwmem.h"
+#include "fw/pol_format.h"
+
+#define QEVAL_ZMAX 5 /* activations with z >= 5 (exp(-12.5) < 2^-16) are 0 */
+#define QEVAL_TABLE_STEP_LOG2 6 /* table step 1/64 in z */
+#define QEVAL_TABLE_LEN (QEVAL_ZMAX * 64 + 1)
+#define QEVAL_MAX_SUM_PHI 127 /* bound on sum(phi) that keeps num inside int32 (exporter checks) */
+#define QEVAL_MAX_ACT_TOTAL (POL_MAX_AGENTS * POL_MAX_ACTIONS)
+
+#define QEVAL_BOUND_ABS_LSB 1.0
+#define QEVAL_BOUND_REL 1.0e-3
+
+typedef enum {
+    QEVAL_OK = 0,
+    QEVAL_ERR_FORMAT = -1,    /* bad magic, version, sizes or offsets */
+    QEVAL_ERR_CRC = -2,       /* the CRC-32 does not match */
+    QEVAL_ERR_LIMIT = -3,     /* a count over a POL_MAX_* limit */
+    QEVAL_ERR_ARG = -4,       /* wrong number of state values, NaN or infinite state */
+    QEVAL_ERR_NOFEATURE = -5  /* every feature is 0 at this state (far outside the grid) */
+} qeval_status_t;
+
+typedef uint16_t uq0_16_t;
+typedef int32_t q16_16_t;
+
+typedef struct {
+    uint8_t ncores;
+    int8_t xshift;
+    uint16_t stride;  /* feature index step of one core of this dimension */
+    fw_addr_t centre; /* i32[ncores]; isig follows at +4 ncores, dlim at +8 ncores */
+} qeval_dim_t;
+
+typedef struct {
+    uint8_t nactions;
+    uint8_t ncomp;
+    uint8_t comp[4];
+    int8_t wfrac;
+    uint8_t first;   /* index of this agent's first accumulator in qeval_work_t.num */
+    fw_addr_t value; /* q16.16 [nactions][ncomp] */
+    fw_addr_t w;     /* int16 [nfeatures][nactions] */
+} qeval_agent_t;
+
+/* A policy opened in place (the bytes stay where they are: flash on the robot). */
+typedef struct {
+    fw_addr_t base;
+    uint32_t total;
+    uint32_t crc;
+    uint8_t ndims, nagents, ncmd, flags;
+    uint16_t nfeatures;
+    uint16_t gmin;
+    uint8_t drive, drive_v, drive_w;
+    int32_t drive_w_max;
+    uint8_t nact_total;
+    qeval_dim_t dim[POL_MAX_DIMS];
+    qeval_agent_t agent[POL_MAX_AGENTS];
+} qeval_policy_t;
+
+/* Scratch of one evaluation (caller-owned; about 450 bytes). */
+typedef struct {
+    uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
+    uint8_t idx[POL_MAX_DIMS][POL_MAX_CORES];  /* their indices */
+    uq0_16_t g[POL_MAX_DIMS][POL_MAX_CORES];   /* their activations */
+    int32_t num[QEVAL_MAX_ACT_TOTAL];          /* per agent and action, weight LSB * 2^8 */
+    uint32_t den;                              /* sum of phi, uq16 */
+    uint16_t nfeat_used;                       /* features that entered the sums */
+} qeval_work_t;
+
+typedef struct {
+    uint8_t action[POL_MAX_AGENTS];
+    q16_16_t cmd[POL_MAX_CMD]; /* components no agent sets are 0 */
+} qeval_result_t;
+
+/* The Gaussian table: exp(-z^2/2) for z = i/64, i = 0..QEVAL_TABLE_LEN-1, uq0.16 saturated. */
+uq0_16_t qeval_table_entry(uint16_t i);
+
+/* Activation exp(-z^2/2) of a distance z in uq4.12 by linear interpolation in the table.
+ * Scaling and overflow: input any uint32 (>= ZMAX in uq4.12 gives 0); output uq0.16 <= 65535;
+ * error <= 2 LSB against round(65536 exp(-z^2/2)) (interpolation h^2/8 * max|g''| = 2^-15). */
+uq0_16_t qeval_gauss_uq16(uint32_t z_uq12);
+
+/* Checks a policy of len bytes at base (format, limits, offsets, CRC-32) and fills p.
+ * Returns QEVAL_OK or a negative status; p is zeroed on failure. Reads every byte once (the
+ * CRC): about 0.1 s for 20 KB on the robot, so it runs at boot and on commit, not per step. */
+qeval_status_t qeval_open(qeval_policy_t *p, fw_addr_t base, uint32_t len);
+
+/* Converts an IEEE-754 binary32 (given as its bit pattern) to x * 2^xshift, rounded to
+ * nearest, saturated to +-POL_X_LIMIT. Integer operations only.
+ * Returns QEVAL_ERR_ARG (and 0) for NaN or infinity. */
+qeval_status_t qeval_fix_from_f32(uint32_t bits, int8_t xshift, int32_t *out);
+
+/* Converts n = p->ndims float32 bit patterns into x_fix (ndims int32). */
+qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bits, uint8_t n,
+                                    int32_t *x_fix);
+
+/* Active cores and the sums num (all agents) and den at state x_fix.
+ * Scaling and overflow: z = (|x - c| * isig) >> 16 with |x - c| <= dlim, so the uint32 product
+ * is < 5 * 2^28 + 2^16; phi = product of activations with uq0.16 rounding per factor (32-bit
+ * intermediate, never above 2^32); num += (phi * w) >> 8 with int32 product (|.| < 2^31) and
+ * int32 sum, safe while sum(phi) <= QEVAL_MAX_SUM_PHI (the exporter checks the grid's bound);
+ * den <= 2^23. Cores below p->gmin are skipped. Returns QEVAL_ERR_NOFEATURE if den is 0. */
+qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
+
+/* Greedy action of every agent from the sums of qeval_eval (argmax of num, which orders the
+ * actions as Q does because den > 0; ties go to the lowest index), and the command they make:
+ * cmd[comp[j]] = value[action][j]. */
+void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r);
+
+/* Convenience: float32 state -> qeval_eval -> qeval_greedy. */
+qeval_status_t qeval_decide(const qeval_policy_t *p, const uint32_t *state_bits, uint8_t n,
+                            qeval_work_t *w, qeval_result_t *r);
+
+/* Q values of one agent in weight LSB with 8 fraction bits (Q * 2^wfrac * 2^8), for reports
+ * and tests. Normalised: num * 2^16 / den in 64-bit (rounded toward zero); else num.
+ * Host-side use; it links 64-bit division on the AVR. */
+void qeval_values_q8(const qeval_policy_t *p, const qeval_work_t *w, uint8_t agent, int32_t *q8);
+
+#endif

@@ -1,0 +1,307 @@
+#include "fw/qeval.h"
+
+#include <string.h>
+
+#include "fw/crc.h"
+
+/* CRC-32 of bytes in policy memory, in small blocks (on the AVR they come out of flash). */
+static uint32_t crc_mem(fw_addr_t a, uint32_t n)
+{
+    uint32_t crc = CRC32_INIT;
+    uint8_t buf[32];
+    while (n) {
+        uint8_t k = n > sizeof buf ? (uint8_t)sizeof buf : (uint8_t)n;
+        for (uint8_t i = 0; i < k; i++)
+            buf[i] = FW_RD8(a + i);
+        crc = crc32_update(crc, buf, k);
+        a += k;
+        n -= k;
+    }
+    return crc;
+}
+
+qeval_status_t qeval_open(qeval_policy_t *p, fw_addr_t base, uint32_t len)
+{
+    memset(p, 0, sizeof *p);
+    qeval_policy_t q;
+    memset(&q, 0, sizeof q);
+    if (len < POL_HEADER_BYTES + 4u)
+        return QEVAL_ERR_FORMAT;
+    if (FW_RD32(base + POL_OFF_MAGIC) != POL_MAGIC || FW_RD16(base + POL_OFF_VERSION) != POL_VERSION ||
+        FW_RD16(base + POL_OFF_HEADER_BYTES) != POL_HEADER_BYTES)
+        return QEVAL_ERR_FORMAT;
+    uint32_t total = FW_RD32(base + POL_OFF_TOTAL);
+    if (total > len || total < POL_HEADER_BYTES + 4u || (total & 3u))
+        return QEVAL_ERR_FORMAT;
+    uint32_t crc = FW_RD32(base + total - 4u);
+    if (crc_mem(base, total - 4u) != crc)
+        return QEVAL_ERR_CRC;
+    q.base = base;
+    q.total = total;
+    q.crc = crc;
+    q.ndims = FW_RD8(base + POL_OFF_NDIMS);
+    q.nagents = FW_RD8(base + POL_OFF_NAGENTS);
+    q.ncmd = FW_RD8(base + POL_OFF_NCMD);
+    q.flags = FW_RD8(base + POL_OFF_FLAGS);
+    q.nfeatures = FW_RD16(base + POL_OFF_NFEATURES);
+    q.gmin = FW_RD16(base + POL_OFF_GMIN);
+    q.drive = FW_RD8(base + POL_OFF_DRIVE);
+    q.drive_v = FW_RD8(base + POL_OFF_DRIVE_V);
+    q.drive_w = FW_RD8(base + POL_OFF_DRIVE_W);
+    q.drive_w_max = (int32_t)FW_RD32(base + POL_OFF_DRIVE_W_MAX);
+    if (q.ndims < 1 || q.ndims > POL_MAX_DIMS || q.nagents < 1 || q.nagents > POL_MAX_AGENTS ||
+        q.ncmd < 1 || q.ncmd > POL_MAX_CMD)
+        return QEVAL_ERR_LIMIT;
+    if (q.drive > POL_DRIVE_VA ||
+        (q.drive != POL_DRIVE_NONE && (q.drive_v >= q.ncmd || q.drive_w >= q.ncmd)))
+        return QEVAL_ERR_FORMAT;
+
+    /* Offsets grow only by bounded steps, so a uint32 cursor cannot wrap before the checks. */
+    uint32_t off = POL_HEADER_BYTES;
+    uint32_t nf = 1;
+    for (uint8_t d = 0; d < q.ndims; d++) {
+        if (off + POL_DIM_HEAD_BYTES > total - 4u)
+            return QEVAL_ERR_FORMAT;
+        uint8_t n = FW_RD8(base + off);
+        if (n < 1 || n > POL_MAX_CORES)
+            return QEVAL_ERR_LIMIT;
+        q.dim[d].ncores = n;
+        q.dim[d].xshift = (int8_t)FW_RD8(base + off + 1u);
+        q.dim[d].centre = base + off + POL_DIM_HEAD_BYTES;
+        off += POL_DIM_HEAD_BYTES + 12u * n;
+        nf *= n;
+    }
+    if (nf != q.nfeatures || nf > POL_MAX_FEATURES)
+        return QEVAL_ERR_FORMAT;
+    uint16_t stride = 1;
+    for (int8_t d = (int8_t)(q.ndims - 1); d >= 0; d--) {
+        q.dim[d].stride = stride;
+        stride = (uint16_t)(stride * q.dim[d].ncores);
+    }
+    uint8_t first = 0;
+    for (uint8_t i = 0; i < q.nagents; i++) {
+        qeval_agent_t *ag = &q.agent[i];
+        if (off + POL_AGENT_HEAD_BYTES + 4u > total - 4u)
+            return QEVAL_ERR_FORMAT;
+        ag->nactions = FW_RD8(base + off + POL_NAME_BYTES);
+        ag->ncomp = FW_RD8(base + off + POL_NAME_BYTES + 1u);
+        for (uint8_t j = 0; j < 4; j++)
+            ag->comp[j] = FW_RD8(base + off + POL_NAME_BYTES + 2u + j);
+        ag->wfrac = (int8_t)FW_RD8(base + off + POL_NAME_BYTES + 6u);
+        if (ag->nactions < 1 || ag->nactions > POL_MAX_ACTIONS || ag->ncomp < 1 ||
+            ag->ncomp > 4 || ag->ncomp > q.ncmd)
+            return QEVAL_ERR_LIMIT;
+        for (uint8_t j = 0; j < ag->ncomp; j++)
+            if (ag->comp[j] >= q.ncmd)
+                return QEVAL_ERR_FORMAT;
+        ag->value = base + off + POL_AGENT_HEAD_BYTES;
+        off += POL_AGENT_HEAD_BYTES + 4u * ag->nactions * ag->ncomp;
+        if (off + 4u > total - 4u)
+            return QEVAL_ERR_FORMAT;
+        uint32_t woff = FW_RD32(base + off);
+        off += 4u;
+        uint32_t wbytes = 2ul * nf * ag->nactions;
+        if ((woff & 3u) || woff < off || woff > total - 4u || wbytes > total - 4u - woff)
+            return QEVAL_ERR_FORMAT;
+        ag->w = base + woff;
+        ag->first = first;
+        first = (uint8_t)(first + ag->nactions);
+    }
+    q.nact_total = first;
+    *p = q;
+    return QEVAL_OK;
+}
+
+qeval_status_t qeval_fix_from_f32(uint32_t bits, int8_t xshift, int32_t *out)
+{
+    uint8_t e = (uint8_t)(bits >> 23);
+    uint32_t m = bits & 0x7FFFFFul;
+    int neg = (bits >> 31) != 0;
+    *out = 0;
+    if (e == 0xFF)
+        return QEVAL_ERR_ARG;
+    if (e == 0) /* zero or subnormal: far below any state resolution */
+        return QEVAL_OK;
+    m |= 0x800000ul;
+    /* value * 2^xshift = m * 2^s */
+    int16_t s = (int16_t)((int16_t)e - 150 + xshift);
+    uint32_t mag;
+    if (s >= 0) {
+        if (s >= 7 || (m << s) >= (uint32_t)POL_X_LIMIT) /* m < 2^24, so s < 7 cannot wrap */
+            mag = (uint32_t)POL_X_LIMIT;
+        else
+            mag = m << s;
+    } else if (s < -25) {
+        mag = 0;
+    } else {
+        uint8_t r = (uint8_t)(-s);
+        mag = (m + (1ul << (r - 1u))) >> r;
+    }
+    *out = neg ? -(int32_t)mag : (int32_t)mag;
+    return QEVAL_OK;
+}
+
+qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bits, uint8_t n,
+                                    int32_t *x_fix)
+{
+    if (n != p->ndims)
+        return QEVAL_ERR_ARG;
+    for (uint8_t d = 0; d < n; d++) {
+        qeval_status_t st = qeval_fix_from_f32(bits[d], p->dim[d].xshift, &x_fix[d]);
+        if (st)
+            return st;
+    }
+    return QEVAL_OK;
+}
+
+/* uq0.16 (or 65536 for "one") times uq0.16 with rounding; a <= 65536 keeps a * b + 2^15 < 2^32. */
+static inline uint32_t mul_uq16(uint32_t a, uint16_t b)
+{
+    return (a * b + 32768ul) >> 16;
+}
+
+/* Adds phi * w >> 8 for every action of every agent at feature f. The weights of one feature
+ * are contiguous (feature-major), so they stream out of flash in order. */
+static inline void accumulate(const qeval_policy_t *p, qeval_work_t *w, uint16_t f, uint16_t phi)
+{
+    for (uint8_t i = 0; i < p->nagents; i++) {
+        const qeval_agent_t *ag = &p->agent[i];
+        uint8_t na = ag->nactions;
+        fw_addr_t wp = ag->w + (fw_addr_t)(2ul * f * na);
+        int32_t *num = &w->num[ag->first];
+        for (uint8_t a = 0; a < na; a++) {
+            int16_t wt = (int16_t)FW_RD16(wp);
+            wp += 2;
+            /* |phi * wt| <= 65535 * 32768 < 2^31; >> of a negative value is arithmetic in gcc */
+            num[a] += ((int32_t)phi * wt) >> 8;
+        }
+    }
+}
+
+qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
+{
+    /* Per-dimension active cores first (sum of ncores Gaussians, not their product). */
+    for (uint8_t d = 0; d < p->ndims; d++) {
+        const qeval_dim_t *dm = &p->dim[d];
+        uint8_t n = 0;
+        int32_t x = x_fix[d];
+        for (uint8_t k = 0; k < dm->ncores; k++) {
+            int32_t c = (int32_t)FW_RD32(dm->centre + 4u * k);
+            uint32_t dlim = FW_RD32(dm->centre + 4u * dm->ncores * 2u + 4u * k);
+            /* |x|, |c| <= 2^30, so x - c fits int32 */
+            uint32_t ad = x >= c ? (uint32_t)(x - c) : (uint32_t)(c - x);
+            if (ad > dlim)
+                continue;
+            uint32_t isig = FW_RD32(dm->centre + 4u * dm->ncores + 4u * k);
+            uq0_16_t g = qeval_gauss_uq16((ad * isig) >> 16);
+            if (g == 0 || g < p->gmin)
+                continue;
+            w->idx[d][n] = k;
+            w->g[d][n] = g;
+            n++;
+        }
+        w->n[d] = n;
+        if (n == 0) {
+            w->den = 0;
+            return QEVAL_ERR_NOFEATURE;
+        }
+    }
+    for (uint8_t i = 0; i < p->nact_total; i++)
+        w->num[i] = 0;
+    uint32_t den = 0;
+    uint16_t used = 0;
+
+    /* Odometer over the active cores; the grid is padded in front with one-core dimensions of
+     * activation exactly 1 (65536) so that four nested loops serve 1..4 dimensions. */
+    uint8_t pad = (uint8_t)(POL_MAX_DIMS - p->ndims);
+    uint8_t n[POL_MAX_DIMS];
+    const uint8_t *idx[POL_MAX_DIMS];
+    const uq0_16_t *gl[POL_MAX_DIMS];
+    uint16_t stride[POL_MAX_DIMS];
+    static const uint8_t zero_idx[1] = {0};
+    for (uint8_t l = 0; l < POL_MAX_DIMS; l++) {
+        if (l < pad) {
+            n[l] = 1;
+            idx[l] = zero_idx;
+            gl[l] = 0;
+            stride[l] = 0;
+        } else {
+            uint8_t d = (uint8_t)(l - pad);
+            n[l] = w->n[d];
+            idx[l] = w->idx[d];
+            gl[l] = w->g[d];
+            stride[l] = p->dim[d].stride;
+        }
+    }
+    for (uint8_t i0 = 0; i0 < n[0]; i0++) {
+        uint32_t p0 = gl[0] ? gl[0][i0] : 65536ul;
+        uint16_t f0 = (uint16_t)(idx[0][i0] * stride[0]);
+        for (uint8_t i1 = 0; i1 < n[1]; i1++) {
+            uint32_t p1 = gl[1] ? mul_uq16(p0, gl[1][i1]) : p0;
+            uint16_t f1 = (uint16_t)(f0 + idx[1][i1] * stride[1]);
+            for (uint8_t i2 = 0; i2 < n[2]; i2++) {
+                uint32_t p2 = gl[2] ? mul_uq16(p1, gl[2][i2]) : p1;
+                uint16_t f2 = (uint16_t)(f1 + idx[2][i2] * stride[2]);
+                if (p2 == 0)
+                    continue;
+                for (uint8_t i3 = 0; i3 < n[3]; i3++) {
+                    uint16_t phi = (uint16_t)mul_uq16(p2, gl[3][i3]);
+                    if (phi == 0)
+                        continue;
+                    den += phi;
+                    used++;
+                    accumulate(p, w, (uint16_t)(f2 + idx[3][i3]), phi);
+                }
+            }
+        }
+    }
+    w->den = den;
+    w->nfeat_used = used;
+    return den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
+}
+
+void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)
+{
+    for (uint8_t j = 0; j < POL_MAX_CMD; j++)
+        r->cmd[j] = 0;
+    for (uint8_t i = 0; i < p->nagents; i++) {
+        const qeval_agent_t *ag = &p->agent[i];
+        const int32_t *num = &w->num[ag->first];
+        uint8_t best = 0;
+        for (uint8_t a = 1; a < ag->nactions; a++)
+            if (num[a] > num[best])
+                best = a;
+        r->action[i] = best;
+        fw_addr_t v = ag->value + 4u * (fw_addr_t)best * ag->ncomp;
+        for (uint8_t j = 0; j < ag->ncomp; j++)
+            r->cmd[ag->comp[j]] = (int32_t)FW_RD32(v + 4u * j);
+    }
+    for (uint8_t i = p->nagents; i < POL_MAX_AGENTS; i++)
+        r->action[i] = 0;
+}
+
+qeval_status_t qeval_decide(const qeval_policy_t *p, const uint32_t *state_bits, uint8_t n,
+                            qeval_work_t *w, qeval_result_t *r)
+{
+    int32_t x[POL_MAX_DIMS];
+    qeval_status_t st = qeval_state_from_f32(p, state_bits, n, x);
+    if (st)
+        return st;
+    st = qeval_eval(p, x, w);
+    if (st)
+        return st;
+    qeval_greedy(p, w, r);
+    return QEVAL_OK;
+}
+
+void qeval_values_q8(const qeval_policy_t *p, const qeval_work_t *w, uint8_t agent, int32_t *q8)
+{
+    const qeval_agent_t *ag = &p->agent[agent];
+    for (uint8_t a = 0; a < ag->nactions; a++) {
+        int32_t num = w->num[ag->first + a];
+        if ((p->flags & POL_FLAG_NORMALISED) && w->den)
+            q8[a] = (int32_t)(((int64_t)num * 65536) / (int64_t)w->den);
+        else
+            q8[a] = num;
+    }
+}

@@ -1,0 +1,17 @@
+/* Synthetic float policies with the shapes of the paper's problems and seeded random weights
+ * (uniform in [-10, 0), like returns of a -1-per-step task), for tests and benchmarks. */
+#ifndef EXPORT_POLGEN_H
+#define EXPORT_POLGEN_H
+
+#include <stdint.h>
+
+#include "rl/qtab.h"
+
+/* shape: "drl-ballpush" (rho 0..1 m, gamma and phi +-45 deg, v_w +-10 deg/s, 5 cores each,
+ * width 0.5; agents v_l: 7 speeds 0..0.1 m/s and a_w: -2, 0, +2 deg/s^2), "crl-ballpush" (same
+ * grid, one agent of 5 x 3 joint actions), "mcar-drl" (9 x 6 x 9 x 6 cores, two agents of 3),
+ * "tiny" (2 dims of 4 and 3 cores, one agent of 4 actions, unnormalised).
+ * Returns RL_OK, RL_ERR_ARG (unknown shape) or RL_ERR_NOMEM; free with qtab_free. */
+int polgen_make(qtab_t *q, const char *shape, uint64_t seed);
+
+#endif

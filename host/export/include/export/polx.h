@@ -1,0 +1,57 @@
+/* Quantising float policies (.qtab, rl/qtab.h) into fixed-point policies (.pol,
+ * fw/pol_format.h) and measuring what the quantisation changed. Host-side only. */
+#ifndef EXPORT_POLX_H
+#define EXPORT_POLX_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rl/qtab.h"
+
+typedef struct {
+    uint16_t gmin;       /* uq0.16 core activation threshold written to the policy (0: exact) */
+    int drive;           /* POL_DRIVE_*; polx_default_opts picks VA for "ballpush", else NONE */
+    int drive_v, drive_w;
+    double drive_w_max;  /* rad/s, for POL_DRIVE_VA */
+} polx_opts_t;
+
+typedef struct {
+    long states;                  /* states compared */
+    long agree[4];                /* states where agent i's greedy action matches the float one */
+    long agree_all;               /* states where every agent matches */
+    long nofeature;               /* states the fixed-point evaluator could not evaluate */
+    double max_err_lsb;           /* largest |Q_fix - Q_ref| over states, agents, actions (LSB) */
+    double mean_err_lsb;          /* mean of the same */
+    double max_err_rel;           /* largest |Q_fix - Q_ref| / max|w| (both LSB) */
+} polx_report_t;
+
+void polx_default_opts(polx_opts_t *o, const qtab_t *q);
+
+/* Builds the .pol bytes of q into a new buffer (*out, *len; free() it). Returns RL_OK,
+ * RL_ERR_LIMIT (over a POL_MAX_* limit, or a grid whose sum of features can exceed
+ * QEVAL_MAX_SUM_PHI, or a value outside q16.16), RL_ERR_ARG, or RL_ERR_NOMEM. */
+int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len);
+
+/* Greedy agreement and Q error of the fixed-point policy pol against qtab_values on n states
+ * (row-major, q->grid.ndims floats each; the reference sees the same float values).
+ * Ties in the float policy go to the lowest index, as in the firmware. RL_OK or RL_ERR_FORMAT. */
+int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *states, long n,
+                 polx_report_t *r);
+
+/* States on a dense grid: per dimension `per_dim` points evenly from the first centre minus
+ * one sigma to the last centre plus one sigma. Returns the count (per_dim^ndims); *out is
+ * malloc'ed. */
+long polx_grid_states(const qtab_t *q, int per_dim, float **out);
+
+/* Random states, uniform over the same box, from a seeded generator (seed). */
+long polx_random_states(const qtab_t *q, long n, uint64_t seed, float **out);
+
+/* Writes a C file that bakes pol into the firmware image as slot 0 (section .polslot0), with a
+ * valid slot header of sequence number 1. RL_OK or RL_ERR_IO. */
+int polx_write_c(const char *path, const uint8_t *pol, size_t len);
+
+/* Writes / reads a whole file. */
+int polx_write_file(const char *path, const uint8_t *buf, size_t len);
+int polx_read_file(const char *path, uint8_t **buf, size_t *len);
+
+#endif

@@ -1,0 +1,406 @@
+#include "export/polx.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fw/crc.h"
+#include "fw/pol_format.h"
+#include "fw/qeval.h"
+#include "fw/store.h"
+#include "rl/status.h"
+
+void polx_default_opts(polx_opts_t *o, const qtab_t *q)
+{
+    memset(o, 0, sizeof *o);
+    o->drive = POL_DRIVE_NONE;
+    if (!strcmp(q->problem, "ballpush") && q->ncmd >= 2) {
+        /* the ball-pushing command is [v_l, a_w]; v_w = v_w + a_w within +-10 deg/s */
+        o->drive = POL_DRIVE_VA;
+        o->drive_v = 0;
+        o->drive_w = 1;
+        o->drive_w_max = 10.0 * 3.14159265358979323846 / 180.0;
+    }
+}
+
+static void put16(uint8_t *b, size_t off, uint16_t v)
+{
+    b[off] = (uint8_t)v;
+    b[off + 1] = (uint8_t)(v >> 8);
+}
+
+static void put32(uint8_t *b, size_t off, uint32_t v)
+{
+    for (int i = 0; i < 4; i++)
+        b[off + (size_t)i] = (uint8_t)(v >> (8 * i));
+}
+
+/* The largest sum over cores of one dimension's activations, sampled finely over its range. */
+static double max_dim_sum(const rbf_grid_t *g, int d)
+{
+    int n = g->ncores[d];
+    double lo = g->centre[d][0], hi = g->centre[d][n - 1], best = 0;
+    for (int i = 0; i <= 4000; i++) {
+        double x = lo + (hi - lo) * i / 4000.0, s = 0;
+        for (int k = 0; k < n; k++) {
+            double z = (x - g->centre[d][k]) / g->sigma[d][k];
+            s += exp(-0.5 * z * z);
+        }
+        if (s > best)
+            best = s;
+    }
+    return best;
+}
+
+static int q16(double v, int32_t *out)
+{
+    double s = nearbyint(v * 65536.0);
+    if (!(fabs(s) < 2147483647.0))
+        return RL_ERR_LIMIT;
+    *out = (int32_t)s;
+    return RL_OK;
+}
+
+int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len)
+{
+    *out = NULL;
+    *len = 0;
+    const rbf_grid_t *g = &q->grid;
+    if (g->ndims < 1 || g->ndims > POL_MAX_DIMS || q->nagents < 1 || q->nagents > POL_MAX_AGENTS ||
+        q->ncmd < 1 || q->ncmd > POL_MAX_CMD || g->nfeatures > (int)POL_MAX_FEATURES)
+        return RL_ERR_LIMIT;
+    double sum_bound = 1;
+    size_t size = POL_HEADER_BYTES;
+    for (int d = 0; d < g->ndims; d++) {
+        if (g->ncores[d] < 1 || g->ncores[d] > POL_MAX_CORES)
+            return RL_ERR_LIMIT;
+        size += POL_DIM_HEAD_BYTES + 12u * (size_t)g->ncores[d];
+        sum_bound *= max_dim_sum(g, d);
+    }
+    if (sum_bound > QEVAL_MAX_SUM_PHI)
+        return RL_ERR_LIMIT;
+    size_t agent_off[POL_MAX_AGENTS];
+    for (int i = 0; i < q->nagents; i++) {
+        const rl_agent_spec_t *a = &q->agent[i];
+        if (a->nactions < 1 || a->nactions > POL_MAX_ACTIONS || a->ncomp < 1 || a->ncomp > 4)
+            return RL_ERR_LIMIT;
+        agent_off[i] = size;
+        size += POL_AGENT_HEAD_BYTES + 4u * (size_t)a->nactions * (size_t)a->ncomp + 4u;
+    }
+    size_t w_off[POL_MAX_AGENTS];
+    for (int i = 0; i < q->nagents; i++) {
+        size = (size + 3u) & ~(size_t)3u;
+        w_off[i] = size;
+        size += 2u * (size_t)g->nfeatures * (size_t)q->agent[i].nactions;
+    }
+    size = (size + 3u) & ~(size_t)3u;
+    size += 4u;
+    uint8_t *b = calloc(1, size);
+    if (!b)
+        return RL_ERR_NOMEM;
+    int st = RL_ERR_LIMIT;
+
+    put32(b, POL_OFF_MAGIC, POL_MAGIC);
+    put16(b, POL_OFF_VERSION, POL_VERSION);
+    put16(b, POL_OFF_HEADER_BYTES, POL_HEADER_BYTES);
+    put32(b, POL_OFF_TOTAL, (uint32_t)size);
+    memcpy(b + POL_OFF_PROBLEM, q->problem, strnlen(q->problem, 15));
+    memcpy(b + POL_OFF_SCHEME, q->scheme, strnlen(q->scheme, 15));
+    b[POL_OFF_NDIMS] = (uint8_t)g->ndims;
+    b[POL_OFF_NAGENTS] = (uint8_t)q->nagents;
+    b[POL_OFF_NCMD] = (uint8_t)q->ncmd;
+    b[POL_OFF_FLAGS] = g->normalised ? POL_FLAG_NORMALISED : 0;
+    put16(b, POL_OFF_NFEATURES, (uint16_t)g->nfeatures);
+    put16(b, POL_OFF_GMIN, o->gmin);
+    b[POL_OFF_DRIVE] = (uint8_t)o->drive;
+    b[POL_OFF_DRIVE_V] = (uint8_t)o->drive_v;
+    b[POL_OFF_DRIVE_W] = (uint8_t)o->drive_w;
+    int32_t wmax;
+    if (q16(o->drive_w_max, &wmax))
+        goto fail;
+    put32(b, POL_OFF_DRIVE_W_MAX, (uint32_t)wmax);
+
+    size_t off = POL_HEADER_BYTES;
+    for (int d = 0; d < g->ndims; d++) {
+        int n = g->ncores[d];
+        double smin = INFINITY;
+        for (int k = 0; k < n; k++)
+            smin = fmin(smin, g->sigma[d][k]);
+        if (!(smin > 0))
+            goto fail;
+        /* sigma_min * 2^xshift in (2^13, 2^14]: z resolves 2^-13 sigma or better */
+        int xshift = (int)floor(log2(16384.0 / smin));
+        if (xshift < -128 || xshift > 127)
+            goto fail;
+        double X = ldexp(1.0, xshift);
+        b[off] = (uint8_t)n;
+        b[off + 1] = (uint8_t)(int8_t)xshift;
+        for (int k = 0; k < n; k++) {
+            double c = nearbyint(g->centre[d][k] * X);
+            double sx = g->sigma[d][k] * X;
+            double isig = nearbyint(268435456.0 / sx);
+            double dlim = floor(QEVAL_ZMAX * sx);
+            if (fabs(c) + dlim >= (double)POL_X_LIMIT || isig < 1 ||
+                dlim * isig >= 4294967296.0 - 65536.0)
+                goto fail;
+            put32(b, off + 4 + 4u * (size_t)k, (uint32_t)(int32_t)c);
+            put32(b, off + 4 + 4u * (size_t)(n + k), (uint32_t)isig);
+            put32(b, off + 4 + 4u * (size_t)(2 * n + k), (uint32_t)dlim);
+        }
+        off += POL_DIM_HEAD_BYTES + 12u * (size_t)n;
+    }
+    for (int i = 0; i < q->nagents; i++) {
+        const rl_agent_spec_t *a = &q->agent[i];
+        size_t ao = agent_off[i];
+        memcpy(b + ao, a->name, strnlen(a->name, POL_NAME_BYTES));
+        b[ao + POL_NAME_BYTES] = (uint8_t)a->nactions;
+        b[ao + POL_NAME_BYTES + 1] = (uint8_t)a->ncomp;
+        for (int j = 0; j < 4; j++)
+            b[ao + POL_NAME_BYTES + 2 + (size_t)j] = j < a->ncomp ? (uint8_t)a->comp[j] : 0xFF;
+        double maxw = 0;
+        size_t nf = (size_t)g->nfeatures;
+        for (size_t k = 0; k < nf * (size_t)a->nactions; k++)
+            maxw = fmax(maxw, fabs((double)q->w[i][k]));
+        int wfrac = maxw > 0 ? (int)floor(log2(32767.0 / maxw)) : 0;
+        if (wfrac > 127)
+            wfrac = 127;
+        if (wfrac < -128)
+            goto fail;
+        b[ao + POL_NAME_BYTES + 6] = (uint8_t)(int8_t)wfrac;
+        for (int act = 0; act < a->nactions; act++)
+            for (int j = 0; j < a->ncomp; j++) {
+                int32_t v;
+                if (q16(a->value[act][j], &v))
+                    goto fail;
+                put32(b, ao + POL_AGENT_HEAD_BYTES + 4u * (size_t)(act * a->ncomp + j), (uint32_t)v);
+            }
+        put32(b, ao + POL_AGENT_HEAD_BYTES + 4u * (size_t)a->nactions * (size_t)a->ncomp,
+              (uint32_t)w_off[i]);
+        double scale = ldexp(1.0, wfrac);
+        for (size_t f = 0; f < nf; f++)
+            for (int act = 0; act < a->nactions; act++) {
+                double v = nearbyint((double)q->w[i][(size_t)act * nf + f] * scale);
+                if (v > 32767)
+                    v = 32767;
+                if (v < -32768)
+                    v = -32768;
+                put16(b, w_off[i] + 2u * (f * (size_t)a->nactions + (size_t)act),
+                      (uint16_t)(int16_t)v);
+            }
+    }
+    put32(b, size - 4, crc32_update(CRC32_INIT, b, size - 4));
+    qeval_policy_t check;
+    if (qeval_open(&check, FW_ADDR_OF(b), (uint32_t)size) != QEVAL_OK) {
+        st = RL_ERR_FORMAT;
+        goto fail;
+    }
+    *out = b;
+    *len = size;
+    return RL_OK;
+fail:
+    free(b);
+    return st;
+}
+
+static void ref_greedy(const double *v, int n, int *best)
+{
+    *best = 0;
+    for (int a = 1; a < n; a++)
+        if (v[a] > v[*best])
+            *best = a;
+}
+
+int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *states, long n,
+                 polx_report_t *r)
+{
+    memset(r, 0, sizeof *r);
+    qeval_policy_t p;
+    if (qeval_open(&p, FW_ADDR_OF(pol), (uint32_t)len) != QEVAL_OK)
+        return RL_ERR_FORMAT;
+    int nd = q->grid.ndims;
+    double sum_err = 0;
+    long nerr = 0;
+    double maxw[POL_MAX_AGENTS];
+    for (int i = 0; i < q->nagents; i++) {
+        size_t nw = (size_t)q->grid.nfeatures * (size_t)p.agent[i].nactions;
+        maxw[i] = 1;
+        for (size_t k = 0; k < nw; k++)
+            maxw[i] = fmax(maxw[i], fabs((double)(int16_t)FW_RD16(p.agent[i].w + 2 * k)));
+    }
+    static qeval_work_t w;
+    for (long s = 0; s < n; s++) {
+        const float *xs = states + s * nd;
+        uint32_t bits[POL_MAX_DIMS];
+        double x[POL_MAX_DIMS];
+        for (int d = 0; d < nd; d++) {
+            memcpy(&bits[d], &xs[d], 4);
+            x[d] = xs[d];
+        }
+        r->states++;
+        int32_t xf[POL_MAX_DIMS];
+        if (qeval_state_from_f32(&p, bits, (uint8_t)nd, xf) != QEVAL_OK ||
+            qeval_eval(&p, xf, &w) != QEVAL_OK) {
+            r->nofeature++;
+            continue;
+        }
+        qeval_result_t res;
+        qeval_greedy(&p, &w, &res);
+        int all = 1;
+        for (int i = 0; i < q->nagents; i++) {
+            double ref[RL_MAX_ACTIONS];
+            int32_t q8[POL_MAX_ACTIONS];
+            qtab_values(q, i, x, ref);
+            qeval_values_q8(&p, &w, (uint8_t)i, q8);
+            int best;
+            ref_greedy(ref, q->agent[i].nactions, &best);
+            if (best == res.action[i])
+                r->agree[i]++;
+            else
+                all = 0;
+            double scale = ldexp(1.0, p.agent[i].wfrac);
+            for (int a = 0; a < q->agent[i].nactions; a++) {
+                double e = fabs(q8[a] / 256.0 - ref[a] * scale);
+                if (!isfinite(e))
+                    continue;
+                r->max_err_lsb = fmax(r->max_err_lsb, e);
+                r->max_err_rel = fmax(r->max_err_rel, e / maxw[i]);
+                sum_err += e;
+                nerr++;
+            }
+        }
+        r->agree_all += all;
+    }
+    r->mean_err_lsb = nerr ? sum_err / (double)nerr : 0;
+    return RL_OK;
+}
+
+static void box(const qtab_t *q, int d, double *lo, double *hi)
+{
+    int n = q->grid.ncores[d];
+    *lo = q->grid.centre[d][0] - q->grid.sigma[d][0];
+    *hi = q->grid.centre[d][n - 1] + q->grid.sigma[d][n - 1];
+}
+
+long polx_grid_states(const qtab_t *q, int per_dim, float **out)
+{
+    int nd = q->grid.ndims;
+    long total = 1;
+    for (int d = 0; d < nd; d++)
+        total *= per_dim;
+    float *s = malloc((size_t)total * (size_t)nd * sizeof(float));
+    *out = s;
+    if (!s)
+        return 0;
+    for (long i = 0; i < total; i++) {
+        long rem = i;
+        for (int d = nd - 1; d >= 0; d--) {
+            double lo, hi;
+            box(q, d, &lo, &hi);
+            long k = rem % per_dim;
+            rem /= per_dim;
+            s[i * nd + d] = (float)(per_dim > 1 ? lo + (hi - lo) * (double)k / (per_dim - 1) : lo);
+        }
+    }
+    return total;
+}
+
+static uint64_t splitmix(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+long polx_random_states(const qtab_t *q, long n, uint64_t seed, float **out)
+{
+    int nd = q->grid.ndims;
+    float *s = malloc((size_t)n * (size_t)nd * sizeof(float));
+    *out = s;
+    if (!s)
+        return 0;
+    for (long i = 0; i < n; i++)
+        for (int d = 0; d < nd; d++) {
+            double lo, hi;
+            box(q, d, &lo, &hi);
+            double u = (double)(splitmix(&seed) >> 11) * 0x1.0p-53;
+            s[i * nd + d] = (float)(lo + (hi - lo) * u);
+        }
+    return n;
+}
+
+int polx_write_file(const char *path, const uint8_t *buf, size_t len)
+{
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "wb");
+    if (!f)
+        return RL_ERR_IO;
+    size_t n = fwrite(buf, 1, len, f);
+    if (fclose(f) != 0 || n != len || rename(tmp, path) != 0) {
+        remove(tmp);
+        return RL_ERR_IO;
+    }
+    return RL_OK;
+}
+
+int polx_read_file(const char *path, uint8_t **buf, size_t *len)
+{
+    *buf = NULL;
+    *len = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return RL_ERR_IO;
+    size_t cap = 1 << 16, n = 0;
+    uint8_t *b = malloc(cap);
+    while (b) {
+        size_t k = fread(b + n, 1, cap - n, f);
+        n += k;
+        if (n < cap)
+            break;
+        uint8_t *nb = realloc(b, cap * 2);
+        if (!nb) {
+            free(b);
+            b = NULL;
+            break;
+        }
+        b = nb;
+        cap *= 2;
+    }
+    int err = ferror(f);
+    fclose(f);
+    if (!b || err) {
+        free(b);
+        return b ? RL_ERR_IO : RL_ERR_NOMEM;
+    }
+    *buf = b;
+    *len = n;
+    return RL_OK;
+}
+
+int polx_write_c(const char *path, const uint8_t *pol, size_t len)
+{
+    uint8_t hdr[STORE_HEADER_BYTES];
+    uint32_t crc = crc32_update(CRC32_INIT, pol, len);
+    put32(hdr, 0, STORE_SLOT_MAGIC);
+    put32(hdr, 4, 1);
+    put32(hdr, 8, (uint32_t)len);
+    put32(hdr, 12, crc);
+    put32(hdr, 16, crc32_update(CRC32_INIT, hdr, 16));
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return RL_ERR_IO;
+    fprintf(f, "/* Generated by drl-export --c-source: a policy baked into slot 0. */\n"
+               "#include <stdint.h>\n\n"
+               "const uint8_t fw_baked_slot0[] __attribute__((section(\".polslot0\"), used, "
+               "aligned(4))) = {\n");
+    size_t total = HAL_FLASH_PAGE_BYTES + len;
+    for (size_t i = 0; i < total; i++) {
+        unsigned v = i < STORE_HEADER_BYTES ? hdr[i] : i < HAL_FLASH_PAGE_BYTES ? 0xFFu
+                                                                                : pol[i - HAL_FLASH_PAGE_BYTES];
+        fprintf(f, "%s0x%02x,%s", i % 16 ? " " : "    ", v, i % 16 == 15 ? "\n" : "");
+    }
+    fprintf(f, "\n};\n");
+    return fclose(f) == 0 ? RL_OK : RL_ERR_IO;
+}
