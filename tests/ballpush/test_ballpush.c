@@ -492,6 +492,45 @@ static void test_noise_switch(void **unused)
     ballpush_destroy(clean);
 }
 
+/* The task is feasible within the command limits: a scripted controller on the true poses (drive
+ * to a point 8 cm behind the ball on the ball-goal line, turning on the spot when the heading
+ * error is over 0.3 rad, then push) scores from nearly every random start, noise on. */
+static void test_scripted_controller_scores(void **unused)
+{
+    ballpush_t *bp = make(1, 0);
+    const ballpush_preset_t *p = ballpush_preset(bp);
+    rl_rng_t rng;
+    rl_rng_seed(&rng, 3);
+    int goals = 0;
+    const int n = 100;
+    for (int e = 0; e < n; e++) {
+        ballpush_reset(bp, &rng);
+        int pushing = 0;
+        for (;;) {
+            field_pose_t r;
+            field_point_t b;
+            ballpush_get_poses(bp, &r, &b);
+            double gx = p->target_x - b.x, gy = p->target_y - b.y, gn = hypot(gx, gy);
+            double ax = b.x - 0.08 * gx / gn, ay = b.y - 0.08 * gy / gn;
+            if (!pushing && hypot(ax - r.x, ay - r.y) < 0.03)
+                pushing = 1;
+            double tx = pushing ? b.x : ax, ty = pushing ? b.y : ay;
+            double err = ballpush_wrap_angle(atan2(ty - r.y, tx - r.x) - r.theta);
+            double want = 2.5 * err, vw = ballpush_vw(bp);
+            double aw = want > vw ? p->aw_step : (want < vw ? -p->aw_step : 0.0);
+            double cmd[BALLPUSH_NCMD] = {fabs(err) > 0.3 ? 0.0 : 0.1 * cos(err), aw};
+            env_step_t st;
+            ballpush_step(bp, cmd, &rng, &st);
+            if (st.terminal) {
+                goals += st.goal;
+                break;
+            }
+        }
+    }
+    assert_true(goals >= 95);
+    ballpush_destroy(bp);
+}
+
 static void test_create_and_set_poses_reject(void **unused)
 {
     ballpush_t *bp = NULL;
@@ -516,8 +555,11 @@ static void test_create_and_set_poses_reject(void **unused)
     ballpush_destroy(NULL);
 }
 
-int main(void)
+/* Optional argument: a test name pattern (CMocka's filter, '*' and '?' wildcards). */
+int main(int argc, char **argv)
 {
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_drive_straight),
         cmocka_unit_test(test_turn_on_the_spot),
@@ -535,6 +577,7 @@ int main(void)
         cmocka_unit_test(test_reset_start_region),
         cmocka_unit_test(test_same_seed_same_episodes),
         cmocka_unit_test(test_noise_switch),
+        cmocka_unit_test(test_scripted_controller_scores),
         cmocka_unit_test(test_create_and_set_poses_reject),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -205,8 +205,11 @@ static void test_preset_check_rejects(void **unused)
     assert_int_equal(ballpush_preset_check(&p), RL_ERR_ARG);
 }
 
-int main(void)
+/* Optional argument: a test name pattern (CMocka's filter, '*' and '?' wildcards). */
+int main(int argc, char **argv)
 {
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_state_straight_ahead_aligned),
         cmocka_unit_test(test_state_ball_left),
