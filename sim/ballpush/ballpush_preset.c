@@ -153,7 +153,7 @@ int ballpush_preset_check(const ballpush_preset_t *p)
     /* Whole start region inside the field and clear of the ball. */
     if (p->ball_start_x - p->start_dist_max - robot_r <= -half_l ||
         fabs(p->ball_start_y) + p->start_dist_max * sin(p->start_bearing_max) + robot_r >= half_w ||
-        p->start_dist_min * cos(p->start_bearing_max) <= robot_r + ball_r)
+        p->start_dist_min <= robot_r + ball_r)
         return RL_ERR_ARG;
     if (!(p->vl_max >= p->vl_min) || p->aw_levels < 1)
         return RL_ERR_ARG;

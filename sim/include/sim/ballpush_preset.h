@@ -125,9 +125,9 @@ typedef struct {
 ballpush_preset_t ballpush_default_preset(void);
 
 /* Checks a preset: positive sizes and masses, substeps >= 1 with the wheel speed limit moving
- * at most 1 cm per physics step (Box2D's translation limit, see ballpush.c), a start region that
- * keeps the robot inside the field, ranges lo < hi, 2..BALLPUSH_RBF_MAX_CORES increasing cores.
- * Returns RL_OK (0) or RL_ERR_ARG. */
+ * at most 1 cm per physics step (half of Box2D's translation limit, see ballpush_world.cpp), a
+ * start region inside the field and clear of the ball, ranges lo < hi, and
+ * 2..BALLPUSH_RBF_MAX_CORES increasing cores per dimension. Returns RL_OK (0) or RL_ERR_ARG. */
 int ballpush_preset_check(const ballpush_preset_t *p);
 
 /* Value of v_l action level i of n (evenly spaced over [vl_min, vl_max], both ends; n >= 2). */
