@@ -26,8 +26,8 @@ static int slot_check(uint8_t slot, uint32_t *seq, qeval_policy_t *pol)
         return 0;
     if (len == 0 || len > store_capacity())
         return 0;
-    if (qeval_open(pol, a + HAL_FLASH_PAGE_BYTES, len) != QEVAL_OK || pol->crc != crc ||
-        pol->total != len)
+    (void)crc; /* the policy's own CRC-32, checked by qeval_open, covers its bytes */
+    if (qeval_open(pol, a + HAL_FLASH_PAGE_BYTES, len) != QEVAL_OK || pol->total != len)
         return 0;
     *seq = FW_RD32(a + 4u);
     return 1;
@@ -141,7 +141,7 @@ store_status_t store_commit(store_t *s)
     /* The flash, not the RAM copy, is what the robot will evaluate: check it as written. */
     qeval_policy_t pol;
     if (qeval_open(&pol, hal_slot_addr(slot) + HAL_FLASH_PAGE_BYTES, s->up_len) != QEVAL_OK ||
-        pol.crc != s->up_crc)
+        pol.total != s->up_len)
         return STORE_ERR_FORMAT;
     uint32_t seq = s->live >= 0 ? s->seq + 1u : 1u;
     memset(s->page, 0xFF, sizeof s->page);

@@ -1,0 +1,265 @@
+/* proto: CRCs, frame round trips, and a parser that survives garbage, truncation, bad CRC,
+ * oversize frames and long bracket commands, counting each. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "fw/crc.h"
+#include "fw/proto.h"
+#include "fw/proto_msg.h"
+
+static void test_crc_check_values(void **state)
+{
+    (void)state;
+    assert_int_equal(crc32_update(CRC32_INIT, "123456789", 9), 0xCBF43926u);
+    assert_int_equal(crc16_update(CRC16_INIT, "123456789", 9), 0x29B1u);
+    /* incremental equals one-shot */
+    uint32_t c = crc32_update(CRC32_INIT, "1234", 4);
+    assert_int_equal(crc32_update(c, "56789", 5), 0xCBF43926u);
+}
+
+/* Feeds bytes at 1 ms each; returns how many events of each kind came out. */
+typedef struct {
+    int frames, ascii;
+    uint8_t last_type, last_seq, last_len;
+    uint8_t last_payload[PROTO_MAX_PAYLOAD];
+    char last_ascii[PROTO_MAX_ASCII + 1];
+} seen_t;
+
+static uint32_t now;
+
+static void feed(proto_parser_t *p, const uint8_t *b, size_t n, seen_t *s)
+{
+    for (size_t i = 0; i < n; i++) {
+        proto_event_t ev = proto_parser_feed(p, b[i], now++);
+        if (ev == PROTO_EV_FRAME) {
+            s->frames++;
+            s->last_type = p->type;
+            s->last_seq = p->seq;
+            s->last_len = p->len;
+            memcpy(s->last_payload, p->payload, p->len);
+        } else if (ev == PROTO_EV_ASCII) {
+            s->ascii++;
+            strcpy(s->last_ascii, p->ascii);
+        }
+    }
+}
+
+static int frame(uint8_t *out, uint8_t type, uint8_t seq, uint8_t len)
+{
+    uint8_t pl[PROTO_MAX_PAYLOAD];
+    for (int i = 0; i < len; i++)
+        pl[i] = (uint8_t)(i * 7 + seq);
+    return proto_frame_encode(out, PROTO_MAX_FRAME, type, seq, pl, len);
+}
+
+static void test_round_trip_all_lengths(void **state)
+{
+    (void)state;
+    proto_parser_t p;
+    proto_parser_init(&p);
+    seen_t s = {0};
+    uint8_t f[PROTO_MAX_FRAME];
+    for (int len = 0; len <= (int)PROTO_MAX_PAYLOAD; len++) {
+        int n = frame(f, 0x03, (uint8_t)len, (uint8_t)len);
+        assert_int_equal(n, len + (int)PROTO_OVERHEAD);
+        feed(&p, f, (size_t)n, &s);
+        assert_int_equal(s.frames, len + 1);
+        assert_int_equal(s.last_len, len);
+        assert_int_equal(s.last_seq, len);
+        for (int i = 0; i < len; i++)
+            assert_int_equal(s.last_payload[i], (uint8_t)(i * 7 + len));
+    }
+    assert_int_equal(p.cnt.frames, PROTO_MAX_PAYLOAD + 1);
+    assert_int_equal(p.cnt.garbage + p.cnt.crc + p.cnt.oversize + p.cnt.truncated, 0);
+    assert_int_equal(proto_frame_encode(f, sizeof f, 1, 1, f, PROTO_MAX_PAYLOAD + 1), PROTO_ERR_ARG);
+    assert_int_equal(proto_frame_encode(f, 10, 1, 1, f, 4), PROTO_ERR_SPACE);
+}
+
+static void test_garbage_between_frames(void **state)
+{
+    (void)state;
+    proto_parser_t p;
+    proto_parser_init(&p);
+    seen_t s = {0};
+    uint8_t f[PROTO_MAX_FRAME];
+    const uint8_t junk[] = {0x00, 0x13, 0xA5, 0x00, 0xFF, 0x5A, 0x42, 'x', 0xA5, 0xA5};
+    feed(&p, junk, sizeof junk, &s);
+    int n = frame(f, 0x01, 9, 5);
+    feed(&p, f, (size_t)n, &s);
+    assert_int_equal(s.frames, 1);
+    assert_int_equal(s.last_seq, 9);
+    assert_true(p.cnt.garbage >= 6);
+}
+
+static void test_bad_crc_dropped_and_counted(void **state)
+{
+    (void)state;
+    proto_parser_t p;
+    proto_parser_init(&p);
+    seen_t s = {0};
+    uint8_t f[PROTO_MAX_FRAME];
+    int n = frame(f, 0x03, 1, 20);
+    for (int m = 0; m < 2; m++)
+        for (int i = 2; i < n; i++) { /* flip one bit anywhere after the sync bytes */
+            uint8_t mask = m ? 0x20 : 0x04;
+            f[i] ^= mask;
+            feed(&p, f, (size_t)n, &s);
+            f[i] ^= mask;
+            now += 100; /* a frame whose length byte grew waits for bytes: let it time out */
+            proto_parser_tick(&p, now);
+        }
+    assert_int_equal(s.frames, 0);
+    assert_true(p.cnt.crc + p.cnt.truncated + p.cnt.oversize >= 2 * (n - 2));
+    assert_true(p.cnt.crc >= 1 && p.cnt.truncated >= 1);
+    feed(&p, f, (size_t)n, &s);
+    assert_int_equal(s.frames, 1);
+}
+
+static void test_oversize_dropped(void **state)
+{
+    (void)state;
+    proto_parser_t p;
+    proto_parser_init(&p);
+    seen_t s = {0};
+    uint8_t big[] = {PROTO_SOF1, PROTO_SOF2, PROTO_MAX_PAYLOAD + 1, 3, 4, 5, 6, 7};
+    feed(&p, big, sizeof big, &s);
+    assert_int_equal(p.cnt.oversize, 1);
+    assert_false(proto_parser_busy(&p));
+    uint8_t f[PROTO_MAX_FRAME];
+    int n = frame(f, 0x02, 3, 1);
+    feed(&p, f, (size_t)n, &s);
+    assert_int_equal(s.frames, 1);
+}
+
+static void test_truncated_frame_times_out(void **state)
+{
+    (void)state;
+    proto_parser_t p;
+    proto_parser_init(&p);
+    seen_t s = {0};
+    uint8_t f[PROTO_MAX_FRAME];
+    int n = frame(f, 0x03, 1, 40);
+    feed(&p, f, (size_t)n / 2, &s);
+    assert_true(proto_parser_busy(&p));
+    now += PROTO_TIMEOUT_MS + 1;
+    proto_parser_tick(&p, now);
+    assert_false(proto_parser_busy(&p));
+    assert_int_equal(p.cnt.truncated, 1);
+    feed(&p, f, (size_t)n, &s);
+    assert_int_equal(s.frames, 1);
+    /* the same without tick: the next byte after the gap does the check */
+    feed(&p, f, (size_t)n / 2, &s);
+    now += PROTO_TIMEOUT_MS + 1;
+    feed(&p, f, (size_t)n, &s);
+    assert_int_equal(s.frames, 2);
+    assert_int_equal(p.cnt.truncated, 2);
+}
+
+static void test_bracket_commands(void **state)
+{
+    (void)state;
+    proto_parser_t p;
+    proto_parser_init(&p);
+    seen_t s = {0};
+    const char *cmds = "[=100,-200]\r\n[s][?] [t]";
+    feed(&p, (const uint8_t *)cmds, strlen(cmds), &s);
+    assert_int_equal(s.ascii, 4);
+    assert_string_equal(s.last_ascii, "t");
+    const char *lng = "[=1111111111111111111111111111111,2][s]";
+    feed(&p, (const uint8_t *)lng, strlen(lng), &s);
+    assert_int_equal(p.cnt.ascii_overflow, 1);
+    assert_int_equal(s.ascii, 5);
+    assert_string_equal(s.last_ascii, "s");
+    /* a frame right after a cut command is still found */
+    const char *cut = "[=10,";
+    feed(&p, (const uint8_t *)cut, strlen(cut), &s);
+    uint8_t f[PROTO_MAX_FRAME];
+    int n = frame(f, 0x05, 8, 0);
+    feed(&p, f, (size_t)n, &s);
+    assert_int_equal(s.frames, 1);
+    assert_int_equal(p.cnt.ascii_overflow, 2);
+}
+
+/* Random bytes, then a good frame: never stuck, and the counters stay consistent. */
+static void test_random_noise(void **state)
+{
+    (void)state;
+    proto_parser_t p;
+    proto_parser_init(&p);
+    seen_t s = {0};
+    uint32_t r = 12345;
+    uint8_t f[PROTO_MAX_FRAME];
+    int good = 0;
+    for (int round = 0; round < 2000; round++) {
+        uint8_t junk[64];
+        for (size_t i = 0; i < sizeof junk; i++) {
+            r = r * 1103515245u + 12345u;
+            junk[i] = (uint8_t)(r >> 16);
+        }
+        feed(&p, junk, sizeof junk, &s);
+        now += PROTO_TIMEOUT_MS + 1;
+        int before = s.frames;
+        int n = frame(f, 0x03, (uint8_t)round, (uint8_t)(round % 50));
+        feed(&p, f, (size_t)n, &s);
+        good += s.frames > before;
+    }
+    assert_int_equal(good, 2000);
+}
+
+static void test_messages_round_trip(void **state)
+{
+    (void)state;
+    uint8_t b[PROTO_MAX_PAYLOAD];
+    proto_action_t a = {.status = -5, .nagents = 2, .action = {6, 2}, .ncmd = 2,
+                        .cmd = {-65536, 123456}, .wheel = {-100, 250}, .cycles = 9999,
+                        .nfeat_used = 81};
+    proto_action_t a2;
+    assert_int_equal(proto_action_pack(b, &a), PROTO_ACTION_BYTES);
+    assert_int_equal(proto_action_unpack(b, PROTO_ACTION_BYTES, &a2), PROTO_OK);
+    assert_memory_equal(&a, &a2, sizeof a);
+    assert_int_equal(proto_action_unpack(b, 10, &a2), PROTO_OK); /* error reply: status only */
+    proto_info_t i = {.status = 0, .fw_major = 1, .board = 3, .live_slot = 1, .seq = 7,
+                      .pol_bytes = 12904, .pol_crc = 0xDEADBEEF, .problem = "ballpush",
+                      .scheme = "drl", .ndims = 4, .nagents = 2, .nfeatures = 625,
+                      .nactions = {7, 3}};
+    proto_info_t i2;
+    assert_int_equal(proto_info_pack(b, &i), PROTO_INFO_BYTES);
+    assert_int_equal(proto_info_unpack(b, PROTO_INFO_BYTES, &i2), PROTO_OK);
+    assert_memory_equal(&i, &i2, sizeof i);
+    proto_telemetry_t t = {.mode = 1, .uptime_ms = 5, .decisions = 3, .rx = {.crc = 4}};
+    proto_telemetry_t t2;
+    assert_int_equal(proto_telemetry_pack(b, &t), PROTO_TELEMETRY_BYTES);
+    assert_int_equal(proto_telemetry_unpack(b, PROTO_TELEMETRY_BYTES, &t2), PROTO_OK);
+    assert_memory_equal(&t, &t2, sizeof t);
+    uint32_t bits[4] = {1, 2, 3, 0x3F800000u}, bits2[4];
+    uint8_t n;
+    uint8_t len = proto_state_pack(b, bits, 4);
+    assert_int_equal(len, 17);
+    assert_int_equal(proto_state_unpack(b, len, bits2, &n), PROTO_OK);
+    assert_int_equal(n, 4);
+    assert_memory_equal(bits, bits2, sizeof bits);
+    assert_int_equal(proto_state_unpack(b, 9, bits2, &n), PROTO_ERR_SHORT);
+    b[0] = 9;
+    assert_int_equal(proto_state_unpack(b, len, bits2, &n), PROTO_ERR_ARG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_crc_check_values),
+        cmocka_unit_test(test_round_trip_all_lengths),
+        cmocka_unit_test(test_garbage_between_frames),
+        cmocka_unit_test(test_bad_crc_dropped_and_counted),
+        cmocka_unit_test(test_oversize_dropped),
+        cmocka_unit_test(test_truncated_frame_times_out),
+        cmocka_unit_test(test_bracket_commands),
+        cmocka_unit_test(test_random_noise),
+        cmocka_unit_test(test_messages_round_trip),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,266 @@
+/* qeval: the Gaussian table, float32 conversion, and the fixed-point Q values and greedy
+ * actions against the double-precision reference qtab_values, on synthetic policies. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "export/polgen.h"
+#include "export/polx.h"
+#include "fw/crc.h"
+#include "fw/qeval.h"
+#include "rl/status.h"
+
+static void test_table_matches_libm(void **state)
+{
+    (void)state;
+    for (uint16_t i = 0; i < QEVAL_TABLE_LEN; i++) {
+        double z = i / 64.0;
+        double v = fmin(65535.0, nearbyint(65536.0 * exp(-0.5 * z * z)));
+        assert_int_equal(qeval_table_entry(i), (uint16_t)v);
+    }
+}
+
+static void test_gauss_error(void **state)
+{
+    (void)state;
+    double worst = 0;
+    for (uint32_t z = 0; z < (QEVAL_ZMAX << 12) + 100; z++) {
+        double zz = z / 4096.0;
+        double ref = 65536.0 * exp(-0.5 * zz * zz);
+        double e = fabs(qeval_gauss_uq16(z) - fmin(ref, 65535.0));
+        worst = fmax(worst, e);
+    }
+    printf("gauss: worst error %.2f LSB of uq0.16\n", worst);
+    assert_true(worst <= 3.0);
+}
+
+static uint32_t bits_of(float f)
+{
+    uint32_t b;
+    memcpy(&b, &f, 4);
+    return b;
+}
+
+static void test_fix_from_f32(void **state)
+{
+    (void)state;
+    int32_t x;
+    const float vals[] = {0.0f, 1.0f, -1.0f, 0.3f, -0.7853982f, 1e-30f, 123.456f, -5e-4f, 1e9f};
+    const int8_t shifts[] = {0, 14, 20, -3, 5};
+    for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++)
+        for (size_t k = 0; k < sizeof shifts; k++) {
+            assert_int_equal(qeval_fix_from_f32(bits_of(vals[i]), shifts[k], &x), QEVAL_OK);
+            double ref = nearbyint(ldexp((double)vals[i], shifts[k]));
+            if (ref > POL_X_LIMIT)
+                ref = POL_X_LIMIT;
+            if (ref < -POL_X_LIMIT)
+                ref = -POL_X_LIMIT;
+            assert_true(fabs(x - ref) <= 1.0); /* half-way cases may round either way */
+        }
+    assert_int_equal(qeval_fix_from_f32(bits_of(NAN), 3, &x), QEVAL_ERR_ARG);
+    assert_int_equal(qeval_fix_from_f32(bits_of(INFINITY), 3, &x), QEVAL_ERR_ARG);
+}
+
+typedef struct {
+    qtab_t q;
+    uint8_t *pol;
+    size_t len;
+} fixture_t;
+
+static void make(fixture_t *f, const char *shape, uint16_t gmin)
+{
+    assert_int_equal(polgen_make(&f->q, shape, 42), RL_OK);
+    polx_opts_t o;
+    polx_default_opts(&o, &f->q);
+    o.gmin = gmin;
+    assert_int_equal(polx_build(&f->q, &o, &f->pol, &f->len), RL_OK);
+}
+
+static void unmake(fixture_t *f)
+{
+    free(f->pol);
+    qtab_free(&f->q);
+}
+
+/* The documented bound: |Q_fix - Q_ref| <= ABS + REL * max|w| (LSB). */
+static void check_bound(const char *shape, long nstates)
+{
+    fixture_t f;
+    make(&f, shape, 0);
+    float *s;
+    long n = polx_random_states(&f.q, nstates, 7, &s);
+    polx_report_t r;
+    assert_int_equal(polx_compare(&f.q, f.pol, f.len, s, n, &r), RL_OK);
+    free(s);
+    long ok = r.states - r.nofeature;
+    printf("%s: %ld states, max err %.3f LSB (%.2e of max|w|), mean %.3f LSB, agreement %.3f %%\n",
+           shape, r.states, r.max_err_lsb, r.max_err_rel, r.mean_err_lsb,
+           100.0 * r.agree_all / (double)ok);
+    assert_int_equal(r.nofeature, 0);
+    assert_true(r.max_err_lsb <= QEVAL_BOUND_ABS_LSB + QEVAL_BOUND_REL * 32767.0);
+    assert_true(r.max_err_rel <= QEVAL_BOUND_REL + QEVAL_BOUND_ABS_LSB / 16384.0);
+    unmake(&f);
+}
+
+static void test_bound_drl_ballpush(void **state) { (void)state; check_bound("drl-ballpush", 20000); }
+static void test_bound_crl_ballpush(void **state) { (void)state; check_bound("crl-ballpush", 20000); }
+static void test_bound_tiny(void **state) { (void)state; check_bound("tiny", 20000); }
+static void test_bound_mcar(void **state) { (void)state; check_bound("mcar-drl", 2000); }
+
+static void agreement(const char *shape, uint16_t gmin, double min_pct)
+{
+    fixture_t f;
+    make(&f, shape, gmin);
+    float *s;
+    long n = polx_random_states(&f.q, 50000, 11, &s);
+    polx_report_t r;
+    assert_int_equal(polx_compare(&f.q, f.pol, f.len, s, n, &r), RL_OK);
+    free(s);
+    double pct = 100.0 * r.agree_all / (double)(r.states - r.nofeature);
+    printf("%s gmin %u: greedy agreement %.3f %% on %ld random states\n", shape, gmin, pct,
+           r.states);
+    assert_true(pct >= min_pct);
+    unmake(&f);
+}
+
+static void test_agreement_drl(void **state) { (void)state; agreement("drl-ballpush", 0, 99.9); }
+static void test_agreement_crl(void **state) { (void)state; agreement("crl-ballpush", 0, 99.9); }
+
+/* Equal weights everywhere: every action ties, the lowest index wins. */
+static void test_ties_lowest_index(void **state)
+{
+    (void)state;
+    fixture_t f;
+    assert_int_equal(polgen_make(&f.q, "drl-ballpush", 1), RL_OK);
+    for (int i = 0; i < f.q.nagents; i++)
+        for (int k = 0; k < f.q.grid.nfeatures * f.q.agent[i].nactions; k++)
+            f.q.w[i][k] = -3.0f;
+    polx_opts_t o;
+    polx_default_opts(&o, &f.q);
+    assert_int_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    qeval_work_t w;
+    qeval_result_t r;
+    uint32_t x[4] = {bits_of(0.4f), bits_of(0.1f), bits_of(-0.2f), bits_of(0.0f)};
+    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_OK);
+    assert_int_equal(r.action[0], 0);
+    assert_int_equal(r.action[1], 0);
+    /* the command: v_l of action 0 (0 m/s), a_w of action 0 (-2 deg/s^2 in q16.16) */
+    assert_int_equal(r.cmd[0], 0);
+    assert_int_equal(r.cmd[1], (int32_t)nearbyint(-2 * 3.14159265358979 / 180 * 65536));
+    unmake(&f);
+}
+
+static void test_command_combination(void **state)
+{
+    (void)state;
+    fixture_t f;
+    make(&f, "drl-ballpush", 0);
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    qeval_work_t w;
+    qeval_result_t r;
+    uint32_t x[4] = {bits_of(0.5f), bits_of(0.2f), bits_of(0.3f), bits_of(0.05f)};
+    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_OK);
+    assert_int_equal(r.cmd[0], (int32_t)nearbyint(f.q.agent[0].value[r.action[0]][0] * 65536));
+    assert_int_equal(r.cmd[1], (int32_t)nearbyint(f.q.agent[1].value[r.action[1]][0] * 65536));
+    assert_int_equal(qeval_decide(&p, x, 3, &w, &r), QEVAL_ERR_ARG);
+    unmake(&f);
+}
+
+/* A state far outside every core has no features: a named error, not a division by zero. */
+static void test_far_state(void **state)
+{
+    (void)state;
+    fixture_t f;
+    make(&f, "drl-ballpush", 0);
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    qeval_work_t w;
+    qeval_result_t r;
+    uint32_t x[4] = {bits_of(50.0f), bits_of(0.0f), bits_of(0.0f), bits_of(0.0f)};
+    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_ERR_NOFEATURE);
+    x[0] = bits_of(-1e30f);
+    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_ERR_NOFEATURE);
+    unmake(&f);
+}
+
+static void test_open_rejects_corruption(void **state)
+{
+    (void)state;
+    fixture_t f;
+    make(&f, "tiny", 0);
+    qeval_policy_t p;
+    for (size_t i = 0; i < f.len; i += 7) {
+        f.pol[i] ^= 0x10;
+        assert_int_not_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+        f.pol[i] ^= 0x10;
+    }
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len - 1), QEVAL_ERR_FORMAT);
+    /* a header that claims more dimensions than allowed, with a CRC that matches */
+    f.pol[POL_OFF_NDIMS] = 5;
+    uint32_t crc = crc32_update(CRC32_INIT, f.pol, f.len - 4);
+    memcpy(f.pol + f.len - 4, &crc, 4);
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_ERR_LIMIT);
+    unmake(&f);
+}
+
+/* gmin trades accuracy for speed: report features used and agreement for a few thresholds. */
+static void test_gmin_tradeoff(void **state)
+{
+    (void)state;
+    const uint16_t gmins[] = {0, 64, 256, 1024};
+    for (size_t k = 0; k < 4; k++) {
+        fixture_t f;
+        make(&f, "drl-ballpush", gmins[k]);
+        qeval_policy_t p;
+        assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+        float *s;
+        long n = polx_random_states(&f.q, 20000, 3, &s);
+        qeval_work_t w;
+        double used = 0;
+        for (long i = 0; i < n; i++) {
+            uint32_t b[4];
+            memcpy(b, s + 4 * i, 16);
+            int32_t xf[4];
+            qeval_state_from_f32(&p, b, 4, xf);
+            if (qeval_eval(&p, xf, &w) == QEVAL_OK)
+                used += w.nfeat_used;
+        }
+        polx_report_t r;
+        polx_compare(&f.q, f.pol, f.len, s, n, &r);
+        printf("gmin %4u: %.1f features per state, agreement %.3f %%, max err %.1f LSB\n", gmins[k],
+               used / n, 100.0 * r.agree_all / (double)(r.states - r.nofeature), r.max_err_lsb);
+        free(s);
+        unmake(&f);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_table_matches_libm),
+        cmocka_unit_test(test_gauss_error),
+        cmocka_unit_test(test_fix_from_f32),
+        cmocka_unit_test(test_bound_drl_ballpush),
+        cmocka_unit_test(test_bound_crl_ballpush),
+        cmocka_unit_test(test_bound_tiny),
+        cmocka_unit_test(test_bound_mcar),
+        cmocka_unit_test(test_agreement_drl),
+        cmocka_unit_test(test_agreement_crl),
+        cmocka_unit_test(test_ties_lowest_index),
+        cmocka_unit_test(test_command_combination),
+        cmocka_unit_test(test_far_state),
+        cmocka_unit_test(test_open_rejects_corruption),
+        cmocka_unit_test(test_gmin_tradeoff),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
