@@ -48,6 +48,7 @@ track_config_t track_default_config()
     c.patch_distance_m = 0.038;
     c.patch_distance_tol = 0.4;
     c.robot_centre_offset_m = 0.0;
+    c.robot_size_m = 0.075;
     c.ball = track_hsv_t{0, 22, 120, 255, 80, 255};
     c.front = track_hsv_t{138, 172, 100, 255, 80, 255};
     c.back = track_hsv_t{98, 124, 120, 255, 70, 255};
@@ -107,6 +108,8 @@ bool check(const track_config_t &c, std::string *why)
         return fail(why, "patch_distance_m > 0 and 0 < patch_distance_tol < 1");
     if (!std::isfinite(c.robot_centre_offset_m))
         return fail(why, "robot_centre_offset_m must be finite");
+    if (!(c.robot_size_m >= 0 && c.robot_size_m < 1))
+        return fail(why, "robot_size_m must be 0..1");
     if (!hsv_ok(c.ball) || !hsv_ok(c.front) || !hsv_ok(c.back))
         return fail(why, "HSV ranges: H 0..179, S and V 0..255, lo <= hi for S and V");
     if (c.min_patch_area_px < 1 || c.min_ball_area_px < 1 ||
@@ -211,6 +214,7 @@ int track_config_load(const char *path, track_config_t *cfg, std::string *why)
                       read_num(fs, "patch_distance_m", &c.patch_distance_m, &err) &&
                       read_num(fs, "patch_distance_tol", &c.patch_distance_tol, &err) &&
                       read_num(fs, "robot_centre_offset_m", &c.robot_centre_offset_m, &err) &&
+                      read_num(fs, "robot_size_m", &c.robot_size_m, &err) &&
                       read_hsv(fs, "hsv_ball", &c.ball, &err) &&
                       read_hsv(fs, "hsv_front", &c.front, &err) &&
                       read_hsv(fs, "hsv_back", &c.back, &err) &&
@@ -270,6 +274,7 @@ int track_config_save(const char *path, const track_config_t *cfg, std::string *
         fs << "patch_distance_m" << cfg->patch_distance_m;
         fs << "patch_distance_tol" << cfg->patch_distance_tol;
         fs << "robot_centre_offset_m" << cfg->robot_centre_offset_m;
+        fs << "robot_size_m" << cfg->robot_size_m;
         fs.writeComment("OpenCV HSV: H 0..179, S, V 0..255; [h_lo, h_hi, s_lo, s_hi, v_lo, v_hi]");
         hsv("hsv_ball", cfg->ball);
         hsv("hsv_front", cfg->front);
@@ -456,6 +461,8 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
     }
     if (best < 0)
         return false;
+    last_box_ = b.box;
+    last_label_ = best;
     c[0] = b.box.x + cc_centroids_.at<double>(best, 0);
     c[1] = b.box.y + cc_centroids_.at<double>(best, 1);
     *area = best_area;
@@ -471,19 +478,6 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
     candidates(TRACK_CLASS_BALL, &cand_[0], cfg_.min_ball_area_px);
     candidates(TRACK_CLASS_FRONT, &cand_[1], cfg_.min_patch_area_px);
     candidates(TRACK_CLASS_BACK, &cand_[2], cfg_.min_patch_area_px);
-
-    for (const blob_t &b : cand_[0]) {
-        double c[2], a;
-        if (refine(bgr, TRACK_CLASS_BALL, b, c, &a) && a >= cfg_.min_ball_area_px &&
-            a <= cfg_.max_blob_area_px) {
-            out->ball_seen = 1;
-            out->ball_px[0] = c[0];
-            out->ball_px[1] = c[1];
-            out->ball_area_px = a;
-            out->ball = geo_.to_field(c[0], c[1], cfg_.ball_height_m);
-            break;
-        }
-    }
 
     /* The robot: the front/back pair whose distance on the field fits the patch distance best,
      * larger pairs first among those that fit. */
@@ -527,5 +521,97 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
             }
         }
     }
+    for (const blob_t &b : cand_[0]) {
+        double c[2], a;
+        if (refine(bgr, TRACK_CLASS_BALL, b, c, &a) && a >= cfg_.min_ball_area_px &&
+            a <= cfg_.max_blob_area_px) {
+            out->ball_seen = 1;
+            if (out->robot_seen)
+                ball_fit_unhidden(*out, c);
+            out->ball_px[0] = c[0];
+            out->ball_px[1] = c[1];
+            out->ball_area_px = a;
+            out->ball = geo_.to_field(c[0], c[1], cfg_.ball_height_m);
+            break;
+        }
+    }
+
     return TRACK_OK;
+}
+
+bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2])
+{
+    /* Only a ball within reach of the robot's top in the image can be hidden by it. */
+    const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
+    const double half = cfg_.robot_size_m / 2, ct = std::cos(r.robot.theta),
+                 st = std::sin(r.robot.theta);
+    std::vector<cv::Point2f> &poly = top_poly_;
+    poly.resize(4);
+    const double local[4][2] = {{half, half}, {-half, half}, {-half, -half}, {half, -half}};
+    for (int i = 0; i < 4; i++) {
+        double x = r.robot.x + ct * local[i][0] - st * local[i][1];
+        double y = r.robot.y + st * local[i][0] + ct * local[i][1], u, v;
+        if (!geo_.to_pixel(x, y, z, &u, &v))
+            return false;
+        poly[(size_t)i] = cv::Point2f((float)u, (float)v);
+    }
+    /* Expected ball radius in pixels, from the geometry at the ball's place. */
+    field_point_t b = geo_.to_field(c[0], c[1], zb);
+    double u0, v0, u1, v1;
+    if (!geo_.to_pixel(b.x, b.y, zb, &u0, &v0) ||
+        !geo_.to_pixel(b.x + cfg_.ball_height_m, b.y, zb, &u1, &v1))
+        return false;
+    const double r_px = std::hypot(u1 - u0, v1 - v0);
+    if (cv::pointPolygonTest(poly, cv::Point2f((float)c[0], (float)c[1]), true) < -(r_px + 4))
+        return false;
+    comp_ = (cc_labels_ == last_label_);
+    cv::findContours(comp_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    if (contours_.empty())
+        return false;
+    size_t best = 0;
+    for (size_t i = 1; i < contours_.size(); i++)
+        if (contours_[i].size() > contours_[best].size())
+            best = i;
+    /* Outline points more than 2.5 px outside the top's outline are the ball's own edge. */
+    outline_.clear();
+    size_t hidden = 0;
+    for (const cv::Point &p : contours_[best]) {
+        cv::Point q = p + last_box_.tl();
+        if (cv::pointPolygonTest(poly, cv::Point2f((float)q.x, (float)q.y), true) < -2.5)
+            outline_.push_back(q);
+        else
+            hidden++;
+    }
+    if (hidden == 0 || outline_.size() < 10)
+        return false;
+    /* Algebraic circle fit (Kasa): x^2 + y^2 + D x + E y + F = 0 in least squares, about the
+     * points' mean for conditioning. */
+    double mx = 0, my = 0;
+    for (const cv::Point &p : outline_) {
+        mx += p.x;
+        my += p.y;
+    }
+    mx /= (double)outline_.size();
+    my /= (double)outline_.size();
+    cv::Matx33d A = cv::Matx33d::zeros();
+    cv::Vec3d rhs(0, 0, 0);
+    for (const cv::Point &p : outline_) {
+        double x = p.x - mx, y = p.y - my, w = -(x * x + y * y);
+        cv::Vec3d row(x, y, 1);
+        A += row * row.t();
+        rhs += w * row;
+    }
+    cv::Vec3d sol;
+    if (!cv::solve(A, rhs, sol, cv::DECOMP_CHOLESKY))
+        return false;
+    double cx = -sol[0] / 2, cy = -sol[1] / 2, rr = cx * cx + cy * cy - sol[2];
+    if (!(rr > 0))
+        return false;
+    /* Outline points are boundary pixel centres, about half a pixel inside the edge. */
+    double R = std::sqrt(rr) + 0.5;
+    if (std::fabs(R - r_px) > 0.35 * r_px)
+        return false;
+    c[0] = cx + mx;
+    c[1] = cy + my;
+    return true;
 }

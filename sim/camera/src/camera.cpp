@@ -178,35 +178,48 @@ void draw_ball(camera *cam, cv::Mat &img, const field_point_t &b)
     cv::fillConvexPoly(img, pts, BALL_LIMB_POINTS, bgr(cam->cfg.ball_bgr), cv::LINE_AA, SHIFT);
 }
 
-void draw_robot(camera *cam, cv::Mat &img, const field_pose_t &p)
+/* The robot's footprint corners on the field. */
+void robot_square(const camera_config_t &c, const field_pose_t &p, double sq[4][2])
+{
+    const double ct = std::cos(p.theta), st = std::sin(p.theta), h = c.robot_size_m / 2;
+    const double local[4][2] = {{h, h}, {-h, h}, {-h, -h}, {h, -h}};
+    for (int i = 0; i < 4; i++) {
+        sq[i][0] = p.x + ct * local[i][0] - st * local[i][1];
+        sq[i][1] = p.y + st * local[i][0] + ct * local[i][1];
+    }
+}
+
+/* The box's visible sides: the hull of its eight corners (the top is painted over it later). */
+void draw_robot_sides(camera *cam, cv::Mat &img, const field_pose_t &p)
 {
     const camera_config_t &c = cam->cfg;
-    const double ct = std::cos(p.theta), st = std::sin(p.theta);
-    auto to_field = [&](double fx, double fy, double out[2]) {
-        out[0] = p.x + ct * fx - st * fy;
-        out[1] = p.y + st * fx + ct * fy;
-    };
-    const double h = c.robot_size_m / 2, top = c.robot_height_m;
-    const double local[4][2] = {{h, h}, {-h, h}, {-h, -h}, {h, -h}};
     double sq[4][2];
-    for (int i = 0; i < 4; i++)
-        to_field(local[i][0], local[i][1], sq[i]);
-    /* The box's sides: the hull of its eight corners, painted first; the top goes over it. */
+    robot_square(c, p, sq);
     cv::Point corners[8], hull[9];
     for (int i = 0; i < 4; i++)
         if (!vertex(cam, sq[i][0], sq[i][1], 0.0, &corners[i]) ||
-            !vertex(cam, sq[i][0], sq[i][1], top, &corners[4 + i]))
+            !vertex(cam, sq[i][0], sq[i][1], c.robot_height_m, &corners[4 + i]))
             return;
     int nh = hull8(corners, 8, hull);
     cv::fillConvexPoly(img, hull, nh, bgr(c.robot_side_bgr), cv::LINE_AA, SHIFT);
+}
+
+void draw_robot_top(camera *cam, cv::Mat &img, const field_pose_t &p)
+{
+    const camera_config_t &c = cam->cfg;
+    const double ct = std::cos(p.theta), st = std::sin(p.theta), top = c.robot_height_m;
+    double sq[4][2];
+    robot_square(c, p, sq);
     fill_quad(cam, img, sq, top, c.robot_top_bgr);
     for (int side = 0; side < 2; side++) {
         const double off = side == 0 ? c.patch_offset_m : -c.patch_offset_m;
         const double hl = c.patch_length_m / 2, hw = c.patch_width_m / 2;
         const double pl[4][2] = {{off + hl, hw}, {off - hl, hw}, {off - hl, -hw}, {off + hl, -hw}};
         double q[4][2];
-        for (int i = 0; i < 4; i++)
-            to_field(pl[i][0], pl[i][1], q[i]);
+        for (int i = 0; i < 4; i++) {
+            q[i][0] = p.x + ct * pl[i][0] - st * pl[i][1];
+            q[i][1] = p.y + st * pl[i][0] + ct * pl[i][1];
+        }
         fill_quad(cam, img, q, top, side == 0 ? c.front_bgr : c.back_bgr);
     }
 }
@@ -352,11 +365,15 @@ int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, ui
     if (stride < (size_t)c.width * 3)
         return CAMERA_ERR_ARG;
     cam->background.copyTo(cam->work);
-    /* The robot's top is higher than any part of the ball, so it is painted last. */
+    /* Painter's order: along any ray the higher surface is nearer the camera. The robot's top
+     * (75 mm) is above all of the ball (42.7 mm), so it goes last; the ball goes over the
+     * robot's visible sides, which face the camera, so a ball there is in front of them. */
+    if (scene->robot_present)
+        draw_robot_sides(cam, cam->work, scene->robot);
     if (scene->ball_present)
         draw_ball(cam, cam->work, scene->ball);
     if (scene->robot_present)
-        draw_robot(cam, cam->work, scene->robot);
+        draw_robot_top(cam, cam->work, scene->robot);
     if (c.blur_sigma_px > 0)
         cv::GaussianBlur(cam->work, cam->work, cv::Size(0, 0), c.blur_sigma_px, c.blur_sigma_px,
                          cv::BORDER_REPLICATE);

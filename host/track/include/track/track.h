@@ -10,7 +10,10 @@
  *      (morphology), and its largest connected component's moments give the centroid;
  *   4. centroids go through the carpet homography (field corners in pixels) and are corrected
  *      for the object's height (parallax, from the camera centre), so the robot's top patches
- *      (75 mm up) and the ball's centre (21 mm up) land where they are on the carpet.
+ *      (75 mm up) and the ball's centre (21 mm up) land where they are on the carpet;
+ *   5. a ball next to the robot can be partly hidden by the robot's top (it is higher, and
+ *      off-centre the camera sees past its edge): then the ball's centre comes from a circle
+ *      fitted to the part of its outline that does not touch the robot's top in the image.
  * The tracker allocates its tables at construction; OpenCV may allocate small buffers per frame.
  *
  * C++ (OpenCV); error convention as elsewhere: 0 ok, negative track_status_t. */
@@ -58,6 +61,8 @@ typedef struct {
     double patch_distance_m;      /* distance between the patch centres. 0.038 */
     double patch_distance_tol;    /* accepted relative deviation of that distance. 0.4 */
     double robot_centre_offset_m; /* robot centre = patch midpoint + this along the heading. 0 */
+    double robot_size_m;          /* side of the robot's square top, m: where it may hide the
+                                     ball (see process). 0.075 */
     track_hsv_t ball, front, back;
     int min_patch_area_px;        /* smallest accepted patch, full-resolution pixels. 25 */
     int min_ball_area_px;         /* smallest accepted ball. 25 */
@@ -124,12 +129,17 @@ private:
     void coarse(const cv::Mat &bgr);
     void candidates(int cls, std::vector<blob_t> *out, int min_area);
     bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area);
+    bool ball_fit_unhidden(const track_result_t &r, double c[2]);
 
     track_config_t cfg_;
     track_geometry_t geo_;
     std::vector<uint8_t> lut_; /* (b>>2)<<12 | (g>>2)<<6 | (r>>2) -> class bits */
     cv::Mat coarse_[3];        /* coarse masks: ball, front, back */
-    cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_;
+    cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_, comp_;
+    cv::Rect last_box_; /* refine's window and chosen component, for ball_fit_unhidden */
+    int last_label_ = 0;
+    std::vector<cv::Point> outline_;
+    std::vector<cv::Point2f> top_poly_;
     std::vector<std::vector<cv::Point>> contours_;
     std::vector<blob_t> cand_[3];
 };

@@ -1,0 +1,200 @@
+/* Synthetic camera (sim/camera.h): config checks, determinism, projection, what gets drawn. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sim/camera.h"
+
+enum { W = 640, H = 480 };
+
+static camera_t *make(const camera_config_t *cfg)
+{
+    camera_t *cam = NULL;
+    assert_int_equal(camera_create(cfg, &cam), CAMERA_OK);
+    assert_non_null(cam);
+    return cam;
+}
+
+static camera_scene_t scene(double rx, double ry, double rth, double bx, double by)
+{
+    camera_scene_t s;
+    memset(&s, 0, sizeof s);
+    s.robot_present = 1;
+    s.ball_present = 1;
+    s.robot.x = rx;
+    s.robot.y = ry;
+    s.robot.theta = rth;
+    s.ball.x = bx;
+    s.ball.y = by;
+    return s;
+}
+
+static void test_camera_default_config_is_valid(void **state)
+{
+    (void)state;
+    camera_config_t c = camera_default_config();
+    assert_int_equal(c.width, W);
+    assert_int_equal(c.height, H);
+    assert_int_equal(camera_config_check(&c), CAMERA_OK);
+    assert_true(fabs(c.ball_radius_m - 0.02135) < 1e-9);
+    assert_true(fabs(c.robot_size_m - 0.075) < 1e-9);
+}
+
+static void test_camera_bad_config_is_rejected(void **state)
+{
+    (void)state;
+    camera_t *cam = (camera_t *)0x1;
+    camera_config_t c = camera_default_config();
+    c.width = 0;
+    assert_int_equal(camera_create(&c, &cam), CAMERA_ERR_ARG);
+    assert_null(cam);
+    c = camera_default_config();
+    c.pos_z = 0.05; /* below the robot's top */
+    assert_int_equal(camera_config_check(&c), CAMERA_ERR_ARG);
+    c = camera_default_config();
+    c.noise_sigma = -1;
+    assert_int_equal(camera_config_check(&c), CAMERA_ERR_ARG);
+    c = camera_default_config();
+    c.focal_px = NAN;
+    assert_int_equal(camera_config_check(&c), CAMERA_ERR_ARG);
+    assert_int_equal(camera_config_check(NULL), CAMERA_ERR_ARG);
+    assert_int_equal(camera_create(&c, NULL), CAMERA_ERR_ARG);
+}
+
+static void test_camera_render_is_deterministic(void **state)
+{
+    (void)state;
+    camera_config_t c = camera_default_config();
+    camera_t *a = make(&c), *b = make(&c);
+    uint8_t *fa = malloc(W * H * 3), *fb = malloc(W * H * 3);
+    camera_scene_t s = scene(0.1, -0.2, 0.7, 0.4, 0.1);
+    assert_int_equal(camera_render(a, &s, 5, fa, W * 3), CAMERA_OK);
+    assert_int_equal(camera_render(b, &s, 5, fb, W * 3), CAMERA_OK);
+    assert_memory_equal(fa, fb, W * H * 3);
+    /* Another frame number gives other noise, same scene. */
+    assert_int_equal(camera_render(b, &s, 6, fb, W * 3), CAMERA_OK);
+    assert_memory_not_equal(fa, fb, W * H * 3);
+    /* Without noise the frame number does not matter. */
+    c.noise_sigma = 0;
+    camera_t *q = make(&c);
+    camera_render(q, &s, 5, fa, W * 3);
+    camera_render(q, &s, 6, fb, W * 3);
+    assert_memory_equal(fa, fb, W * H * 3);
+    camera_destroy(a);
+    camera_destroy(b);
+    camera_destroy(q);
+    free(fa);
+    free(fb);
+}
+
+static void test_camera_render_honours_stride(void **state)
+{
+    (void)state;
+    camera_config_t c = camera_default_config();
+    camera_t *cam = make(&c);
+    const size_t stride = W * 3 + 64;
+    uint8_t *wide = malloc(stride * H), *tight = malloc(W * H * 3);
+    memset(wide, 0xAB, stride * H);
+    camera_scene_t s = scene(-0.3, 0.2, -2.0, 0.5, -0.3);
+    assert_int_equal(camera_render(cam, &s, 1, wide, stride), CAMERA_OK);
+    assert_int_equal(camera_render(cam, &s, 1, tight, W * 3), CAMERA_OK);
+    for (int v = 0; v < H; v++) {
+        assert_memory_equal(wide + v * stride, tight + v * W * 3, W * 3);
+        assert_int_equal(wide[v * stride + W * 3], 0xAB); /* padding untouched */
+    }
+    assert_int_equal(camera_render(cam, &s, 1, tight, W * 3 - 1), CAMERA_ERR_ARG);
+    assert_int_equal(camera_render(cam, &s, 1, NULL, W * 3), CAMERA_ERR_ARG);
+    camera_destroy(cam);
+    free(wide);
+    free(tight);
+}
+
+static void test_camera_project_straight_down(void **state)
+{
+    (void)state;
+    camera_config_t c = camera_default_config();
+    c.tilt_deg = 0;
+    c.yaw_deg = 0;
+    c.pos_x = c.pos_y = 0;
+    camera_t *cam = make(&c);
+    double u, v;
+    /* The point under the camera is at the principal point, at any height. */
+    assert_int_equal(camera_project(cam, 0, 0, 0, &u, &v), CAMERA_OK);
+    assert_true(fabs(u - (W - 1) / 2.0) < 1e-9 && fabs(v - (H - 1) / 2.0) < 1e-9);
+    /* +x is image right, +y image up, scale f / distance. */
+    assert_int_equal(camera_project(cam, 0.5, 0.25, 0, &u, &v), CAMERA_OK);
+    assert_true(fabs(u - ((W - 1) / 2.0 + 700 * 0.5 / 2.0)) < 1e-9);
+    assert_true(fabs(v - ((H - 1) / 2.0 - 700 * 0.25 / 2.0)) < 1e-9);
+    /* Higher points are further out (parallax). */
+    double uh, vh;
+    camera_project(cam, 0.5, 0.25, 0.075, &uh, &vh);
+    assert_true(fabs(uh - ((W - 1) / 2.0 + 700 * 0.5 / (2.0 - 0.075))) < 1e-9);
+    assert_int_equal(camera_project(cam, 0, 0, 3.0, &u, &v), CAMERA_ERR_BEHIND);
+    double xyz[3];
+    camera_position(cam, xyz);
+    assert_true(xyz[0] == 0 && xyz[1] == 0 && xyz[2] == 2.0);
+    camera_destroy(cam);
+}
+
+/* Pixel of a rendered frame at the projection of a field point. */
+static const uint8_t *at(const uint8_t *f, const camera_t *cam, double x, double y, double z)
+{
+    double u, v;
+    assert_int_equal(camera_project(cam, x, y, z, &u, &v), CAMERA_OK);
+    int iu = (int)lround(u), iv = (int)lround(v);
+    assert_true(iu >= 0 && iu < W && iv >= 0 && iv < H);
+    return f + (size_t)iv * W * 3 + (size_t)iu * 3;
+}
+
+static void test_camera_draws_the_scene(void **state)
+{
+    (void)state;
+    camera_config_t c = camera_default_config();
+    c.noise_sigma = 0;
+    c.light_gradient = 0;
+    c.vignette = 0;
+    camera_t *cam = make(&c);
+    uint8_t *f = malloc(W * H * 3);
+    camera_scene_t s = scene(-0.3, 0.1, 1.5707963267948966 /* pi/2 */, 0.4, -0.2);
+    camera_render(cam, &s, 0, f, W * 3);
+    /* Ball centre is orange; the robot's front patch (heading +y) is magenta, back blue. */
+    const uint8_t *p = at(f, cam, 0.4, -0.2, c.ball_radius_m);
+    assert_true(p[2] > 200 && p[1] > 80 && p[1] < 140 && p[0] < 60);
+    p = at(f, cam, -0.3, 0.1 + c.patch_offset_m, c.robot_height_m);
+    assert_true(p[2] > 180 && p[0] > 150 && p[1] < 80);
+    p = at(f, cam, -0.3, 0.1 - c.patch_offset_m, c.robot_height_m);
+    assert_true(p[0] > 180 && p[2] < 60);
+    /* Carpet is green, a border line white, the goal box grey. */
+    p = at(f, cam, 0.2, 0.3, 0);
+    assert_true(p[1] > 100 && p[0] < 60 && p[2] < 60);
+    p = at(f, cam, 0.0, -FIELD_WIDTH / 2, 0);
+    assert_true(p[0] > 200 && p[1] > 200 && p[2] > 200);
+    p = at(f, cam, FIELD_LENGTH / 2 + 0.03, 0, 0);
+    assert_true(abs(p[0] - 95) < 10 && abs(p[1] - 95) < 10);
+    /* Leaving both out gives the plain carpet there. */
+    s.robot_present = s.ball_present = 0;
+    camera_render(cam, &s, 0, f, W * 3);
+    p = at(f, cam, 0.4, -0.2, 0);
+    assert_true(p[1] > 100 && p[2] < 60);
+    camera_destroy(cam);
+    free(f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_camera_default_config_is_valid),
+        cmocka_unit_test(test_camera_bad_config_is_rejected),
+        cmocka_unit_test(test_camera_render_is_deterministic),
+        cmocka_unit_test(test_camera_render_honours_stride),
+        cmocka_unit_test(test_camera_project_straight_down),
+        cmocka_unit_test(test_camera_draws_the_scene),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

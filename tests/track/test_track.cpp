@@ -1,0 +1,423 @@
+/* drl-track's algorithm on synthetic frames: accuracy over random poses with noise, absent
+ * objects, malformed frames, config files and the calibration round trip. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "track/track.h"
+#include "track/track_sim.h"
+
+/* Last: cmocka.h defines a fail() macro that breaks the C++ standard headers; and it has no
+ * extern "C" of its own. */
+extern "C" {
+#include <cmocka.h>
+}
+
+namespace {
+
+camera_t *make_camera(const camera_config_t &cc)
+{
+    camera_t *cam = nullptr;
+    assert_int_equal(camera_create(&cc, &cam), CAMERA_OK);
+    return cam;
+}
+
+cv::Mat render(camera_t *cam, const camera_scene_t &s, uint64_t frame)
+{
+    const camera_config_t *cc = camera_config(cam);
+    cv::Mat img(cc->height, cc->width, CV_8UC3);
+    assert_int_equal(camera_render(cam, &s, frame, img.data, img.step), CAMERA_OK);
+    return img;
+}
+
+camera_scene_t random_scene(cv::RNG &rng)
+{
+    camera_scene_t s;
+    std::memset(&s, 0, sizeof s);
+    s.robot_present = s.ball_present = 1;
+    s.robot.x = rng.uniform(-0.68, 0.68);
+    s.robot.y = rng.uniform(-0.43, 0.43);
+    s.robot.theta = rng.uniform(-M_PI, M_PI);
+    do {
+        s.ball.x = rng.uniform(-0.72, 0.72);
+        s.ball.y = rng.uniform(-0.47, 0.47);
+    } while (std::hypot(s.ball.x - s.robot.x, s.ball.y - s.robot.y) < 0.1);
+    return s;
+}
+
+double pct95(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return v[(size_t)std::ceil(0.95 * (double)v.size()) - 1];
+}
+
+std::string tmp_path(const char *name)
+{
+    const char *d = std::getenv("TMPDIR");
+    return std::string(d ? d : "/tmp") + "/drl_test_track_" + std::to_string(::getpid()) + "_" + name;
+}
+
+struct errors_t {
+    std::vector<double> pos_mm, head_deg, ball_mm;
+    int robot_missed = 0, ball_missed = 0;
+};
+
+errors_t run_accuracy(const camera_config_t &cc, const track_config_t *tc_in, int n, uint64_t seed)
+{
+    camera_t *cam = make_camera(cc);
+    track_config_t tc = tc_in ? *tc_in : track_config_from_camera(cam);
+    track_tracker_t tracker(tc);
+    cv::RNG rng(seed);
+    errors_t e;
+    for (int i = 0; i < n; i++) {
+        camera_scene_t s = random_scene(rng);
+        cv::Mat img = render(cam, s, (uint64_t)i);
+        track_result_t r;
+        assert_int_equal(tracker.process(img, &r), TRACK_OK);
+        if (r.robot_seen) {
+            e.pos_mm.push_back(1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
+            e.head_deg.push_back(180 / M_PI *
+                                 std::fabs(std::remainder(r.robot.theta - s.robot.theta, 2 * M_PI)));
+        } else {
+            e.robot_missed++;
+        }
+        if (r.ball_seen)
+            e.ball_mm.push_back(1000 * std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y));
+        else
+            e.ball_missed++;
+    }
+    camera_destroy(cam);
+    return e;
+}
+
+void check_accuracy(const errors_t &e, const char *what)
+{
+    assert_int_equal(e.robot_missed, 0);
+    assert_int_equal(e.ball_missed, 0);
+    double p = pct95(e.pos_mm), h = pct95(e.head_deg), b = pct95(e.ball_mm);
+    std::printf("# %s: p95 robot %.2f mm, heading %.2f deg, ball %.2f mm\n", what, p, h, b);
+    assert_true(p < 5.0);
+    assert_true(h < 3.0);
+    assert_true(b < 5.0);
+}
+
+/* ---- accuracy ---- */
+
+void test_track_accuracy_default_camera(void **)
+{
+    camera_config_t cc = camera_default_config();
+    check_accuracy(run_accuracy(cc, nullptr, 300, 11), "default camera, exact calibration");
+}
+
+void test_track_accuracy_harsh_camera(void **)
+{
+    /* More noise, blur, light gradient and tilt than the defaults. */
+    camera_config_t cc = camera_default_config();
+    cc.noise_sigma = 6;
+    cc.blur_sigma_px = 1.2;
+    cc.light_gradient = 0.5;
+    cc.vignette = 0.2;
+    cc.tilt_deg = 4;
+    cc.seed = 3;
+    check_accuracy(run_accuracy(cc, nullptr, 200, 12), "harsh camera, exact calibration");
+}
+
+void test_track_parallax_correction_matters(void **)
+{
+    /* Without the height correction the robot would be off by up to ~3 cm at the field's edge:
+     * the test's 5 mm bound is only met because of it. */
+    camera_config_t cc = camera_default_config();
+    camera_t *cam = make_camera(cc);
+    track_config_t tc = track_config_from_camera(cam);
+    camera_destroy(cam);
+    tc.robot_top_height_m = 0;
+    tc.ball_height_m = 0;
+    errors_t e = run_accuracy(cc, &tc, 100, 13);
+    assert_true(pct95(e.pos_mm) > 10.0);
+    assert_true(pct95(e.ball_mm) > 5.0);
+}
+
+/* ---- presence ---- */
+
+void test_track_robot_absent(void **)
+{
+    camera_config_t cc = camera_default_config();
+    camera_t *cam = make_camera(cc);
+    track_tracker_t tracker(track_config_from_camera(cam));
+    cv::RNG rng(5);
+    for (int i = 0; i < 20; i++) {
+        camera_scene_t s = random_scene(rng);
+        s.robot_present = 0;
+        track_result_t r;
+        assert_int_equal(tracker.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
+        assert_false(r.robot_seen);
+        assert_true(r.ball_seen);
+        s.robot_present = 1;
+        s.ball_present = 0;
+        assert_int_equal(tracker.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
+        assert_true(r.robot_seen);
+        assert_false(r.ball_seen);
+    }
+    camera_scene_t none;
+    std::memset(&none, 0, sizeof none);
+    track_result_t r;
+    assert_int_equal(tracker.process(render(cam, none, 0), &r), TRACK_OK);
+    assert_false(r.robot_seen);
+    assert_false(r.ball_seen);
+    camera_destroy(cam);
+}
+
+void test_track_ball_touching_robot(void **)
+{
+    /* Pushing: the ball right in front of the robot, both still found. */
+    camera_config_t cc = camera_default_config();
+    camera_t *cam = make_camera(cc);
+    track_tracker_t tracker(track_config_from_camera(cam));
+    double worst = 0;
+    for (int i = 0; i < 12; i++) {
+        double th = -M_PI + i * M_PI / 6;
+        camera_scene_t s;
+        std::memset(&s, 0, sizeof s);
+        s.robot_present = s.ball_present = 1;
+        /* Far out, where the camera looks past the robot's top edge onto the ball. */
+        s.robot = field_pose_t{0.55 * std::cos(th), 0.38 * std::sin(th), th};
+        s.ball.x = s.robot.x + (cc.robot_size_m / 2 + cc.ball_radius_m + 0.002) * std::cos(th);
+        s.ball.y = s.robot.y + (cc.robot_size_m / 2 + cc.ball_radius_m + 0.002) * std::sin(th);
+        track_result_t r;
+        assert_int_equal(tracker.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
+        assert_true(r.robot_seen && r.ball_seen);
+        assert_true(std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y) < 0.005);
+        assert_true(std::fabs(std::remainder(r.robot.theta - th, 2 * M_PI)) < 3 * M_PI / 180);
+        /* The robot's top hides part of the ball (up to a third of it): still within 5 mm. */
+        double eb = std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y);
+        worst = std::max(worst, eb);
+        assert_true(eb < 0.005);
+    }
+    std::printf("# ball touching the robot: worst ball error %.2f mm\n", 1000 * worst);
+    camera_destroy(cam);
+}
+
+/* ---- malformed frames ---- */
+
+void test_track_malformed_frame_is_rejected(void **)
+{
+    track_tracker_t tracker(track_default_config());
+    track_result_t r;
+    r.robot_seen = 1;
+    assert_int_equal(tracker.process(cv::Mat(240, 320, CV_8UC3, cv::Scalar(0, 128, 0)), &r),
+                     TRACK_ERR_MALFORMED);
+    assert_false(r.robot_seen);
+    assert_int_equal(tracker.process(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)), &r),
+                     TRACK_ERR_MALFORMED);
+    assert_int_equal(tracker.process(cv::Mat(), &r), TRACK_ERR_MALFORMED);
+    assert_int_equal(tracker.process(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 128, 0)), &r),
+                     TRACK_OK);
+    assert_false(r.robot_seen || r.ball_seen);
+}
+
+/* ---- config files ---- */
+
+void test_track_config_save_load_round_trip(void **)
+{
+    track_config_t c = track_default_config();
+    c.corners_px[2][0] += 0.123456789;
+    c.camera_xyz[1] = -0.0271828;
+    c.ball = track_hsv_t{170, 15, 100, 250, 60, 255};
+    c.morph_px = 5;
+    const std::string p = tmp_path("rt.yml");
+    std::string why;
+    assert_int_equal(track_config_save(p.c_str(), &c, &why), TRACK_OK);
+    track_config_t d = track_default_config();
+    assert_int_equal(track_config_load(p.c_str(), &d, &why), TRACK_OK);
+    assert_true(std::memcmp(&c.corners_px, &d.corners_px, sizeof c.corners_px) == 0);
+    assert_true(std::memcmp(&c.camera_xyz, &d.camera_xyz, sizeof c.camera_xyz) == 0);
+    assert_int_equal(d.ball.h_lo, 170);
+    assert_int_equal(d.ball.h_hi, 15);
+    assert_int_equal(d.morph_px, 5);
+    assert_true(d.patch_distance_m == c.patch_distance_m);
+    std::remove(p.c_str());
+}
+
+int load_text(const char *text, std::string *why)
+{
+    const std::string p = tmp_path("bad.yml");
+    {
+        std::ofstream f(p);
+        f << text;
+    }
+    track_config_t c = track_default_config();
+    int st = track_config_load(p.c_str(), &c, why);
+    std::remove(p.c_str());
+    return st;
+}
+
+void test_track_config_bad_files(void **)
+{
+    std::string why;
+    track_config_t c = track_default_config();
+    assert_int_equal(track_config_load("/nonexistent/dir/x.yml", &c, &why), TRACK_ERR_IO);
+    assert_true(why.find("No such file") != std::string::npos);
+    const char *head = "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n";
+    const std::string ok = std::string(head) +
+                           "field_corners_px: [20, 420, 550, 424, 553, 78, 30, 65]\n"
+                           "camera_position_m: [0, 0, 2]\n";
+    assert_int_equal(load_text(ok.c_str(), &why), TRACK_OK);
+    /* Missing calibration. */
+    assert_int_equal(load_text(head, &why), TRACK_ERR_FORMAT);
+    assert_true(why.find("field_corners_px") != std::string::npos);
+    /* Wrong count, wrong type, out-of-range values, crossed corners, not YAML at all. */
+    assert_int_equal(load_text((std::string(head) + "field_corners_px: [1, 2, 3]\n"
+                                                    "camera_position_m: [0, 0, 2]\n").c_str(), &why),
+                     TRACK_ERR_FORMAT);
+    assert_int_equal(load_text((ok + "hsv_ball: [0, 20, 100]\n").c_str(), &why), TRACK_ERR_FORMAT);
+    assert_int_equal(load_text((ok + "hsv_ball: [0, 200, 100, 255, 0, 255]\n").c_str(), &why),
+                     TRACK_ERR_FORMAT);
+    assert_int_equal(load_text((ok + "morph_px: abc\n").c_str(), &why), TRACK_ERR_FORMAT);
+    assert_int_equal(load_text((std::string(head) +
+                                "field_corners_px: [20, 420, 553, 78, 550, 424, 30, 65]\n"
+                                "camera_position_m: [0, 0, 2]\n").c_str(), &why),
+                     TRACK_ERR_FORMAT);
+    assert_true(why.find("convex") != std::string::npos);
+    assert_int_equal(load_text((std::string(head) +
+                                "field_corners_px: [20, 420, 550, 424, 553, 78, 30, 65]\n"
+                                "camera_position_m: [0, 0, 0.01]\n").c_str(), &why),
+                     TRACK_ERR_FORMAT);
+    assert_int_equal(load_text("%YAML:1.0\n---\n[ this: is: not\n", &why), TRACK_ERR_FORMAT);
+}
+
+void test_track_config_sim_file_fits_camera(void **)
+{
+    /* config/track-sim.yml is for camera_default_config(): corners within 0.3 px of the true
+     * projection, camera within 1 cm. */
+    track_config_t c = track_default_config();
+    std::string why;
+    int st = track_config_load(DRL_SOURCE_DIR "/config/track-sim.yml", &c, &why);
+    if (st != TRACK_OK)
+        std::printf("# %s\n", why.c_str());
+    assert_int_equal(st, TRACK_OK);
+    camera_config_t cc = camera_default_config();
+    camera_t *cam = make_camera(cc);
+    track_config_t t = track_config_from_camera(cam);
+    for (int i = 0; i < 4; i++)
+        assert_true(std::hypot(c.corners_px[i][0] - t.corners_px[i][0],
+                               c.corners_px[i][1] - t.corners_px[i][1]) < 0.3);
+    for (int k = 0; k < 3; k++)
+        assert_true(std::fabs(c.camera_xyz[k] - t.camera_xyz[k]) < 0.01);
+    camera_destroy(cam);
+}
+
+/* ---- calibration ---- */
+
+void calibrate_and_compare(const camera_config_t &cc, double corner_tol_px, double cam_tol_m)
+{
+    camera_t *cam = make_camera(cc);
+    camera_scene_t none;
+    std::memset(&none, 0, sizeof none);
+    cv::Mat img = render(cam, none, 77);
+    track_config_t got = track_default_config();
+    std::string why;
+    int st = track_calibrate(img, cc.pos_z, &got, &why);
+    if (st != TRACK_OK)
+        std::printf("# calibrate: %s\n", why.c_str());
+    assert_int_equal(st, TRACK_OK);
+    /* Through the file and back. */
+    const std::string p = tmp_path("cal.yml");
+    assert_int_equal(track_config_save(p.c_str(), &got, &why), TRACK_OK);
+    track_config_t loaded = track_default_config();
+    assert_int_equal(track_config_load(p.c_str(), &loaded, &why), TRACK_OK);
+    std::remove(p.c_str());
+    track_config_t t = track_config_from_camera(cam);
+    double worst = 0;
+    for (int i = 0; i < 4; i++)
+        worst = std::max(worst, std::hypot(loaded.corners_px[i][0] - t.corners_px[i][0],
+                                           loaded.corners_px[i][1] - t.corners_px[i][1]));
+    double cam_err = std::hypot(loaded.camera_xyz[0] - t.camera_xyz[0],
+                                loaded.camera_xyz[1] - t.camera_xyz[1]);
+    std::printf("# calibration: worst corner %.3f px, camera %.4f m off\n", worst, cam_err);
+    assert_true(worst < corner_tol_px);
+    assert_true(cam_err < cam_tol_m);
+    camera_destroy(cam);
+    /* Tracking with the calibrated config still meets the accuracy bounds. */
+    check_accuracy(run_accuracy(cc, &loaded, 100, 21), "calibrated from a frame");
+}
+
+void test_track_calibration_round_trip(void **)
+{
+    calibrate_and_compare(camera_default_config(), 0.3, 0.02);
+}
+
+void test_track_calibration_camera_turned(void **)
+{
+    /* Goal on the image's left (camera turned half round) and more tilt: corner order must
+     * still follow the field, found from the goal box. */
+    camera_config_t cc = camera_default_config();
+    cc.yaw_deg = 178;
+    cc.tilt_deg = 4;
+    cc.tilt_dir_deg = 150;
+    cc.pos_z = 2.1;
+    calibrate_and_compare(cc, 0.3, 0.03);
+}
+
+void test_track_calibration_fails_cleanly(void **)
+{
+    std::string why;
+    track_config_t c = track_default_config();
+    cv::Mat green(480, 640, CV_8UC3, cv::Scalar(40, 130, 30));
+    assert_int_equal(track_calibrate(green, 2.0, &c, &why), TRACK_ERR_NOTFOUND);
+    assert_false(why.empty());
+    cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(0));
+    assert_int_equal(track_calibrate(grey, 2.0, &c, &why), TRACK_ERR_MALFORMED);
+}
+
+void test_track_geometry_inverts(void **)
+{
+    camera_config_t cc = camera_default_config();
+    camera_t *cam = make_camera(cc);
+    track_geometry_t g(track_config_from_camera(cam));
+    cv::RNG rng(1);
+    for (int i = 0; i < 100; i++) {
+        double x = rng.uniform(-0.8, 0.8), y = rng.uniform(-0.55, 0.55), z = rng.uniform(0.0, 0.1);
+        double u, v, tu, tv;
+        assert_true(g.to_pixel(x, y, z, &u, &v));
+        camera_project(cam, x, y, z, &tu, &tv);
+        assert_true(std::hypot(u - tu, v - tv) < 1e-3);  /* the plane model is exact */
+        field_point_t p = g.to_field(u, v, z);
+        assert_true(std::hypot(p.x - x, p.y - y) < 1e-9);
+    }
+    camera_destroy(cam);
+}
+
+}  // namespace
+
+int main(void)
+{
+    cv::setNumThreads(1);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_track_accuracy_default_camera),
+        cmocka_unit_test(test_track_accuracy_harsh_camera),
+        cmocka_unit_test(test_track_parallax_correction_matters),
+        cmocka_unit_test(test_track_robot_absent),
+        cmocka_unit_test(test_track_ball_touching_robot),
+        cmocka_unit_test(test_track_malformed_frame_is_rejected),
+        cmocka_unit_test(test_track_config_save_load_round_trip),
+        cmocka_unit_test(test_track_config_bad_files),
+        cmocka_unit_test(test_track_config_sim_file_fits_camera),
+        cmocka_unit_test(test_track_calibration_round_trip),
+        cmocka_unit_test(test_track_calibration_camera_turned),
+        cmocka_unit_test(test_track_calibration_fails_cleanly),
+        cmocka_unit_test(test_track_geometry_inverts),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,236 @@
+/* drl-track's message side over memq:// LCM: good frames give drl.track_t, malformed image
+ * messages are dropped and counted (never a crash), sequence gaps count as dropped. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <lcm/lcm.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "track/track_lcm.h"
+#include "track/track_sim.h"
+
+/* Last: cmocka.h defines a fail() macro that breaks the C++ standard headers; and it has no
+ * extern "C" of its own. */
+extern "C" {
+#include <cmocka.h>
+}
+
+namespace {
+
+struct fixture_t {
+    lcm_t *lcm;
+    camera_t *cam;
+    track_tracker_t *tracker;
+    track_runner_t *runner;
+    std::vector<drl_track_t> got;
+    drl_track_t_subscription_t *sub;
+    cv::Mat frame;
+    camera_scene_t scene;
+};
+
+void on_track(const lcm_recv_buf_t *, const char *, const drl_track_t *msg, void *user)
+{
+    static_cast<fixture_t *>(user)->got.push_back(*msg);
+}
+
+int setup(void **state)
+{
+    fixture_t *f = new fixture_t;
+    f->lcm = lcm_create("memq://");
+    assert_non_null(f->lcm);
+    camera_config_t cc = camera_default_config();
+    assert_int_equal(camera_create(&cc, &f->cam), CAMERA_OK);
+    f->tracker = new track_tracker_t(track_config_from_camera(f->cam));
+    f->runner = new track_runner_t(f->tracker, f->lcm, "DRL_TRACK");
+    assert_int_equal(f->runner->subscribe(f->lcm, "DRL_IMAGE"), TRACK_OK);
+    f->sub = drl_track_t_subscribe(f->lcm, "DRL_TRACK", on_track, f);
+    std::memset(&f->scene, 0, sizeof f->scene);
+    f->scene.robot_present = f->scene.ball_present = 1;
+    f->scene.robot = field_pose_t{-0.2, 0.15, 2.0};
+    f->scene.ball = field_point_t{0.35, -0.1};
+    f->frame.create(cc.height, cc.width, CV_8UC3);
+    camera_render(f->cam, &f->scene, 0, f->frame.data, f->frame.step);
+    *state = f;
+    return 0;
+}
+
+int teardown(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    drl_track_t_unsubscribe(f->lcm, f->sub);
+    delete f->runner;
+    delete f->tracker;
+    camera_destroy(f->cam);
+    lcm_destroy(f->lcm);
+    delete f;
+    return 0;
+}
+
+drl_image_t image_msg(const cv::Mat &img, int32_t seq)
+{
+    drl_image_t m;
+    std::memset(&m, 0, sizeof m);
+    m.utime = 1000 + seq;
+    m.seq = seq;
+    m.width = (int16_t)img.cols;
+    m.height = (int16_t)img.rows;
+    m.row_stride = (int32_t)img.step;
+    m.pixelformat = DRL_IMAGE_T_FORMAT_BGR8;
+    m.size = (int32_t)(img.step * img.rows);
+    m.data = img.data;
+    return m;
+}
+
+/* Delivers everything queued in memq. */
+void pump(lcm_t *lcm)
+{
+    while (lcm_handle_timeout(lcm, 0) > 0) {
+    }
+}
+
+void test_track_lcm_good_frame_is_tracked(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    drl_image_t m = image_msg(f->frame, 0);
+    assert_int_equal(drl_image_t_publish(f->lcm, "DRL_IMAGE", &m), 0);
+    pump(f->lcm);
+    assert_int_equal(f->runner->counts().processed, 1);
+    assert_int_equal(f->runner->counts().malformed, 0);
+    assert_int_equal((int)f->got.size(), 1);
+    const drl_track_t &t = f->got[0];
+    assert_int_equal(t.frame_seq, 0);
+    assert_int_equal(t.frame_utime, 1000);
+    assert_true(t.robot_seen && t.ball_seen);
+    assert_true(std::hypot(t.robot_x - -0.2, t.robot_y - 0.15) < 0.005);
+    assert_true(std::fabs(std::remainder(t.robot_theta - 2.0, 2 * M_PI)) < 0.05);
+    assert_true(std::hypot(t.ball_x - 0.35, t.ball_y - -0.1) < 0.005);
+    assert_true(t.front_area_px > 50 && t.back_area_px > 50 && t.ball_area_px > 50);
+    assert_true(std::fabs(t.patch_distance_m - 0.038) < 0.005);
+    assert_int_equal(t.frames_processed, 1);
+}
+
+void test_track_lcm_malformed_images_are_counted(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    int expected = 0;
+    /* Claims 640 x 480 but carries half the bytes. */
+    cv::Mat half = f->frame.rowRange(0, 240).clone();
+    drl_image_t m = image_msg(half, 1);
+    m.height = 480;
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    expected++;
+    /* A well-formed message of the wrong size for the config. */
+    cv::Mat small(240, 320, CV_8UC3, cv::Scalar(40, 130, 30));
+    m = image_msg(small, 2);
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    expected++;
+    /* Short row stride, greyscale, unknown format, JPEG that is not one. */
+    m = image_msg(f->frame, 3);
+    m.row_stride = 100;
+    m.size = 100 * 480;
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    expected++;
+    cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(0));
+    m = image_msg(grey, 4);
+    m.pixelformat = DRL_IMAGE_T_FORMAT_GRAY8;
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    expected++;
+    m = image_msg(f->frame, 5);
+    m.pixelformat = 42;
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    expected++;
+    uint8_t junk[64];
+    std::memset(junk, 0x5A, sizeof junk);
+    m = image_msg(f->frame, 6);
+    m.pixelformat = DRL_IMAGE_T_FORMAT_JPEG;
+    m.row_stride = 0;
+    m.size = (int32_t)sizeof junk;
+    m.data = junk;
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    expected++;
+    /* Raw bytes: garbage, truncated message, a size field that is negative. */
+    lcm_publish(f->lcm, "DRL_IMAGE", junk, sizeof junk);
+    expected++;
+    m = image_msg(f->frame, 7);
+    std::vector<uint8_t> enc((size_t)drl_image_t_encoded_size(&m));
+    assert_true(drl_image_t_encode(enc.data(), 0, (int)enc.size(), &m) > 0);
+    lcm_publish(f->lcm, "DRL_IMAGE", enc.data(), 1000);
+    expected++;
+    std::vector<uint8_t> neg(enc.begin(), enc.begin() + 40);
+    neg[29] = 0xFF;  /* size field: big-endian at offset 29 */
+    neg[30] = 0xFF;
+    neg[31] = 0xFF;
+    neg[32] = 0xF0;
+    lcm_publish(f->lcm, "DRL_IMAGE", neg.data(), neg.size());
+    expected++;
+    lcm_publish(f->lcm, "DRL_IMAGE", junk, 0);
+    expected++;
+    pump(f->lcm);
+    assert_int_equal(f->runner->counts().malformed, expected);
+    assert_int_equal(f->runner->counts().processed, 0);
+    assert_true(f->got.empty());
+    assert_false(f->runner->last_error().empty());
+    /* And a good one afterwards still works; its count says what came before. */
+    m = image_msg(f->frame, 8);
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    pump(f->lcm);
+    assert_int_equal(f->runner->counts().processed, 1);
+    assert_int_equal((int)f->got.size(), 1);
+    assert_int_equal(f->got[0].frames_malformed, expected);
+    assert_true(f->got[0].robot_seen);
+}
+
+void test_track_lcm_jpeg_frame(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    std::vector<uint8_t> jpg;
+    cv::imencode(".jpg", f->frame, jpg, {cv::IMWRITE_JPEG_QUALITY, 95});
+    drl_image_t m = image_msg(f->frame, 0);
+    m.pixelformat = DRL_IMAGE_T_FORMAT_JPEG;
+    m.row_stride = 0;
+    m.size = (int32_t)jpg.size();
+    m.data = jpg.data();
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    pump(f->lcm);
+    assert_int_equal(f->runner->counts().processed, 1);
+    assert_int_equal((int)f->got.size(), 1);
+    assert_true(f->got[0].robot_seen && f->got[0].ball_seen);
+    assert_true(std::hypot(f->got[0].robot_x - -0.2, f->got[0].robot_y - 0.15) < 0.005);
+}
+
+void test_track_lcm_sequence_gaps_count_as_dropped(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    const int32_t seqs[] = {0, 1, 2, 5, 6, 10};
+    for (int32_t s : seqs) {
+        drl_image_t m = image_msg(f->frame, s);
+        drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    }
+    pump(f->lcm);
+    assert_int_equal(f->runner->counts().processed, 6);
+    assert_int_equal(f->runner->counts().dropped, 2 + 3);
+    assert_int_equal(f->got.back().frames_dropped, 5);
+}
+
+}  // namespace
+
+int main(void)
+{
+    cv::setNumThreads(1);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_track_lcm_good_frame_is_tracked, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_track_lcm_malformed_images_are_counted, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_track_lcm_jpeg_frame, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_track_lcm_sequence_gaps_count_as_dropped, setup,
+                                        teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Tracker speed (frames per second on one core, 640 x 480) and synthetic-camera rendering speed,
+# plus the tracker's accuracy on the same rendered frames; then drl-track end to end on a video.
+set -euo pipefail
+: "${DRL_BUILD:=$PWD/build}"
+BIN="$DRL_BUILD/bin"
+for p in drl-track-bench drl-camera drl-track; do
+  [ -x "$BIN/$p" ] || { echo "30-tracker: $BIN/$p not built" >&2; exit 1; }
+done
+echo "-- tracker on rendered frames (config from the camera's exact projection)"
+"$BIN/drl-track-bench" --frames 300 --passes 10
+echo "-- tracker with a config from --calibrate on an empty frame"
+"$BIN/drl-track-bench" --frames 300 --passes 3 --calibrated | grep -v '^render_fps'
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+"$BIN/drl-camera" --script drive --frames 300 --codec ffv1 --out "$T/drive.mkv"
+echo "-- drl-track end to end on a 300-frame FFV1 video (includes decoding)"
+"$BIN/drl-track" --config "$(cd "$(dirname "$0")/../.." && pwd)/config/track-sim.yml" --video "$T/drive.mkv" \
+  --no-publish 2>&1 | sed 's/^drl-track: /drl-track --video: /'
+target=300
+fps=$("$BIN/drl-track-bench" --frames 100 --passes 5 | awk '/^tracker_fps_per_core/ {print int($2)}')
+if [ "$fps" -ge "$target" ]; then
+  echo "tracker_fps_per_core $fps >= target $target: ok"
+else
+  echo "tracker_fps_per_core $fps < target $target" >&2
+  exit 1
+fi
