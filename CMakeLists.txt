@@ -24,7 +24,7 @@ if(DRL_NATIVE AND NOT DRL_SANITIZE)
   add_compile_options(-march=native)
 endif()
 if(DRL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -6,3 +6,8 @@ add_library(drl_rl STATIC
   src/experiment.c)
 target_include_directories(drl_rl PUBLIC include)
 target_link_libraries(drl_rl PUBLIC m ${Z_LIB})
+# 8-float vectors passed between inline helpers: GCC warns about the AVX calling convention
+# when AVX is off (sanitizer build); nothing crosses a library boundary this way.
+target_compile_options(drl_rl PRIVATE -Wno-psabi)
+add_executable(bench-sarsa bench/bench_sarsa.c)
+target_link_libraries(bench-sarsa PRIVATE drl_rl)

@@ -472,7 +472,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-train: %s %s (preset %s): %d runs x %d episodes on %d threads\n",
                 cfg.problem, cfg.scheme, cfg.preset, cfg.runs, E, jobs);
 
-    /* Write runs in run order as they finish, so the log is the same for any --jobs. */
+    /* Write runs in run order as they finish, so the log holds the same events in the same
+     * order for any --jobs (only the measured wall times differ). */
     int written = 0, failed = 0, last_print = -1;
     pthread_mutex_lock(&sh.mu);
     while (written < cfg.runs) {

@@ -2,4 +2,4 @@
 add_library(drl_mcar3d STATIC mcar3d.c)
 target_include_directories(drl_mcar3d PUBLIC ${PROJECT_SOURCE_DIR}/sim/include)
 target_link_libraries(drl_mcar3d PUBLIC drl_rl m)
-target_compile_definitions(drl_mcar3d PRIVATE _DEFAULT_SOURCE)
+target_compile_definitions(drl_mcar3d PRIVATE _DEFAULT_SOURCE) # M_PI

@@ -1,0 +1,108 @@
+"""drl-train as a user runs it: arguments, outputs, determinism over --jobs."""
+import pytest
+
+from conftest import run
+import drl_logs
+
+
+def records(path):
+    """Every event of a log except the run records' wall time, which is a measurement."""
+    drl = drl_logs.import_types()
+    out = []
+    for ch, utime, data in drl_logs.events(str(path)):
+        if ch == "DRL_RUN":
+            m = drl.run_t.decode(data)
+            m.wall_s = 0.0
+            data = m.encode()
+        out.append((ch, utime, data))
+    return out
+
+
+@pytest.mark.parametrize("args, message", [
+    ([], "--problem and --scheme are required"),
+    (["--problem", "mcar3d"], "--problem and --scheme are required"),
+    (["--problem", "cartpole", "--scheme", "drl", "--log", "x"], "unknown problem 'cartpole'"),
+    (["--problem", "mcar3d", "--scheme", "crl7", "--log", "x"], "unknown scheme"),
+    (["--problem", "mcar3d", "--scheme", "drl"], "--log FILE.lcmlog is required"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--runs", "0"], "--runs 0"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--alpha", "fast"], "--alpha fast"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--lambda", "1.5"], "trace decay"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--trace", "dutch"],
+     "accumulate or replace"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--frobnicate", "1"],
+     "unknown option --frobnicate"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--friction", "2"], "--friction"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--seed"], "needs a value"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--preset", "fancy", "--log", "x"],
+     "unknown preset"),
+])
+def test_bad_arguments_fail_clearly(drl_train, tmp_path, args, message):
+    r = run([drl_train, *args], cwd=tmp_path)
+    assert r.returncode == 2
+    assert message in r.stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_unwritable_log_is_an_error(drl_train, tmp_path):
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", "1", "--episodes",
+             "1", "--log", tmp_path / "no" / "such" / "dir" / "x.lcmlog",
+             "--policy-dir", tmp_path / "p"])
+    assert r.returncode == 1
+    assert "cannot open log" in r.stderr
+
+
+def test_help_lists_options(drl_train):
+    r = run([drl_train, "--help"])
+    assert r.returncode == 0
+    for opt in ("--problem", "--scheme", "--runs", "--jobs", "--alpha", "--trace",
+                "--double-trace", "--friction"):
+        assert opt in r.stdout
+
+
+def test_same_seed_same_log_for_any_jobs(drl_train, tmp_path):
+    logs = []
+    for jobs in (1, 2, 3):
+        log = tmp_path / f"j{jobs}.lcmlog"
+        r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 4,
+                 "--episodes", 6, "--jobs", jobs, "--quiet", "--log", log,
+                 "--policy-dir", tmp_path / f"p{jobs}"])
+        assert r.returncode == 0, r.stderr
+        logs.append(log)
+    assert len(records(logs[0])) == 4 * 6 + 4
+    assert records(logs[0]) == records(logs[1]) == records(logs[2])
+    for run_index in range(4):
+        a = (tmp_path / "p1" / f"drl-run{run_index:02d}.qtab").read_bytes()
+        assert a == (tmp_path / "p2" / f"drl-run{run_index:02d}.qtab").read_bytes()
+    other = tmp_path / "seed2.lcmlog"
+    run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 4, "--episodes", 6,
+         "--seed", 2, "--quiet", "--log", other, "--policy-dir", tmp_path / "p4"])
+    assert records(other) != records(logs[0])
+
+
+def test_log_contents_and_summary(drl_train, tmp_path):
+    log = tmp_path / "crl9.lcmlog"
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "crl9", "--runs", 2, "--episodes",
+             5, "--quiet", "--log", log])
+    assert r.returncode == 0, r.stderr
+    assert "Q memory cells: 26244" in r.stdout
+    assert "time to threshold -240.91" in r.stdout
+    data = drl_logs.load([log])
+    s = data[("mcar3d", "crl9")]
+    assert s.paper_index.shape == (2, 5)
+    # CRL's paper index is its episode return; -(steps - 1) at the goal, -steps at the cap.
+    assert (s.paper_index == s.global_return).all()
+    reached = s.goal
+    assert ((s.global_return == -(s.steps - 1)) | ~reached).all()
+    assert ((s.global_return == -s.steps) | reached).all()
+    info = s.runs_info[0]
+    assert info.q_cells == 26244 and list(info.cores) == [9, 6, 9, 6]
+    assert s.params()["alpha"] == pytest.approx(0.2)
+    assert (tmp_path / "policies" / "crl9-run01.qtab").exists()
+
+
+def test_drl_index_is_mean_of_agent_returns(small_logs):
+    data = drl_logs.load(small_logs)
+    s = data[("mcar3d", "drl")]
+    assert (s.paper_index >= s.global_return).all()
+    assert s.runs_info[0].q_cells == 17496
+    assert data[("mcar3d", "crl5")].runs_info[0].q_cells == 14580

@@ -1,0 +1,134 @@
+/* The experiment runner on the 3-D mountain car: same seed, same episodes; learning happens;
+ * the authors' give-up guard scores what it cuts as the worst case. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../near.h"
+#include "rl/experiment.h"
+#include "rl/status.h"
+#include "sim/mcar3d.h"
+
+typedef struct {
+    rbf_grid_t grid;
+    scheme_t s;
+    mcar3d_t car;
+    env_t env;
+    float *scratch;
+    exp_config_t cfg;
+} fixture_t;
+
+static void fixture(fixture_t *f)
+{
+    memset(f, 0, sizeof *f);
+    sarsa_fast_float_mode(); /* as drl-train's workers: subnormals would make this 17x slower */
+    mcar3d_params_t p = mcar3d_params_paper();
+    mcar3d_init(&f->car, &p);
+    f->env = mcar3d_env(&f->car);
+    rbf_grid_init(&f->grid);
+    rbf_grid_add_uniform(&f->grid, 9, -1.2, 0.6, 0.5);
+    rbf_grid_add_uniform(&f->grid, 6, -0.07, 0.07, 0.5);
+    rbf_grid_add_uniform(&f->grid, 9, -1.2, 0.6, 0.5);
+    rbf_grid_add_uniform(&f->grid, 6, -0.07, 0.07, 0.5);
+    rl_agent_spec_t sp[2];
+    memset(sp, 0, sizeof sp);
+    for (int i = 0; i < 2; i++) {
+        sp[i].nactions = 3;
+        sp[i].ncomp = 1;
+        sp[i].comp[0] = i;
+        sp[i].reward_index = i;
+        sp[i].value[1][0] = -1;
+        sp[i].value[2][0] = 1;
+    }
+    sarsa_params_t sa = {.alpha = 0.2, .gamma = 0.99, .lambda = 0.95, .double_trace = 1};
+    assert_int_equal(scheme_init(&f->s, 2, sp, 2, rbf_padded(&f->grid), &sa), RL_OK);
+    f->scratch = aligned_alloc(64, 3 * rbf_padded(&f->grid) * sizeof(float));
+    f->cfg = (exp_config_t){.episodes = 20, .max_steps = 5000, .explore = EXPLORE_EGREEDY,
+                            .epsilon0 = 0.06, .epsilon_decay = 0.99, .terminal_bootstrap = 1};
+}
+
+static void release(fixture_t *f)
+{
+    scheme_free(&f->s);
+    free(f->scratch);
+}
+
+static long run(uint64_t seed, exp_episode_t *rec, int episodes, long giveup)
+{
+    fixture_t f;
+    fixture(&f);
+    f.cfg.episodes = episodes;
+    f.cfg.giveup_total_steps = giveup;
+    rl_rng_t rng;
+    rl_rng_seed(&rng, seed);
+    long steps = exp_run(&f.cfg, &f.env, &f.grid, &f.s, &rng, f.scratch, rec);
+    release(&f);
+    return steps;
+}
+
+static void test_same_seed_same_episodes(void **state)
+{
+    (void)state;
+    exp_episode_t a[20], b[20], c[20];
+    memset(a, 0, sizeof a);
+    memset(b, 0, sizeof b);
+    memset(c, 0, sizeof c);
+    long sa = run(5, a, 20, 0), sb = run(5, b, 20, 0), sc = run(6, c, 20, 0);
+    assert_true(sa == sb);
+    assert_memory_equal(a, b, sizeof a);
+    assert_true(sa != sc || memcmp(a, c, sizeof a) != 0);
+}
+
+static void test_learning_shortens_episodes(void **state)
+{
+    (void)state;
+    exp_episode_t r[20];
+    run(1, r, 20, 0);
+    double late = 0;
+    for (int e = 15; e < 20; e++)
+        late += r[e].steps / 5.0;
+    /* The first episode is a random walk of thousands of steps; after 15 episodes the car
+     * reaches the goal in well under half of that. */
+    assert_true(r[0].steps > 1000);
+    assert_true(late < 0.5 * r[0].steps);
+    /* Returns as the rewards define them: global -(steps - 1) at the goal, each agent's
+     * return is no lower than the global one. */
+    for (int e = 0; e < 20; e++) {
+        if (r[e].goal)
+            assert_near(r[e].global_return, -(r[e].steps - 1), 0.0);
+        assert_true(r[e].agent_return[0] >= r[e].global_return);
+        assert_true(r[e].agent_return[1] >= r[e].global_return);
+        assert_near(r[e].explore, 0.06 * pow(0.99, e), 1e-12);
+    }
+}
+
+static void test_giveup_guard(void **state)
+{
+    (void)state;
+    exp_episode_t r[6];
+    long steps = run(1, r, 6, 100);
+    /* Episode 0 runs to its end (guard checked before each episode); every later one is cut
+     * after one step and scored -max_steps. */
+    assert_false(r[0].gave_up);
+    for (int e = 1; e < 6; e++) {
+        assert_true(r[e].gave_up);
+        assert_int_equal(r[e].steps, 5000);
+        assert_near(r[e].global_return, -5000.0, 0.0);
+        assert_near(r[e].agent_return[1], -5000.0, 0.0);
+    }
+    assert_true(steps == r[0].steps + 5);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_same_seed_same_episodes),
+        cmocka_unit_test(test_learning_shortens_episodes),
+        cmocka_unit_test(test_giveup_guard),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,167 @@
+/* Float policy files: round trip, the reference evaluator, and every way a file can be bad
+ * (refused with the right status, nothing half-loaded, an old file never clobbered). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "../near.h"
+#include "rl/qtab.h"
+#include "rl/rng.h"
+#include "rl/status.h"
+
+static char dir[64];
+static char path[128];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(dir, sizeof dir, "/tmp/test_qtab.XXXXXX");
+    if (!mkdtemp(dir))
+        return -1;
+    snprintf(path, sizeof path, "%s/p.qtab", dir);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[160];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* A DRL-shaped scheme over a 3 x 2 grid with random weights. */
+static void make_scheme(scheme_t *s, rbf_grid_t *g)
+{
+    rbf_grid_init(g);
+    rbf_grid_add_uniform(g, 3, -1.0, 1.0, 0.5);
+    rbf_grid_add_uniform(g, 2, 0.0, 2.0, 0.7);
+    rl_agent_spec_t sp[2];
+    memset(sp, 0, sizeof sp);
+    snprintf(sp[0].name, sizeof sp[0].name, "x");
+    sp[0].nactions = 3;
+    sp[0].ncomp = 1;
+    sp[0].comp[0] = 0;
+    sp[0].reward_index = 0;
+    for (int a = 0; a < 3; a++)
+        sp[0].value[a][0] = a - 1.0;
+    snprintf(sp[1].name, sizeof sp[1].name, "y");
+    sp[1].nactions = 2;
+    sp[1].ncomp = 1;
+    sp[1].comp[0] = 1;
+    sp[1].reward_index = -1;
+    sp[1].value[1][0] = 0.25;
+    sarsa_params_t p = {.alpha = 0.1, .gamma = 1, .lambda = 0};
+    assert_int_equal(scheme_init(s, 2, sp, 2, rbf_padded(g), &p), RL_OK);
+    rl_rng_t r;
+    rl_rng_seed(&r, 1);
+    for (int i = 0; i < 2; i++) {
+        sarsa_t *l = &s->agent[i].learner;
+        for (size_t k = 0; k < (size_t)l->nactions * l->stride; k++)
+            l->w[k] = (k % l->stride) < (size_t)g->nfeatures ? (float)rl_rng_normal(&r) : 0.0f;
+    }
+}
+
+static long file_size(const char *p)
+{
+    FILE *f = fopen(p, "rb");
+    if (!f)
+        return -1;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fclose(f);
+    return n;
+}
+
+static void test_round_trip_and_reference_values(void **state)
+{
+    (void)state;
+    scheme_t s;
+    rbf_grid_t g;
+    make_scheme(&s, &g);
+    qtab_t q, back;
+    assert_int_equal(qtab_from_scheme(&q, "mcar3d", "drl", &g, &s), RL_OK);
+    assert_int_equal(qtab_save(path, &q), RL_OK);
+    /* Header 8+4+16+16+16, dims (4+3*16) + (4+2*16), agents (16+4+4+4+4+3*8) + (16+4+4+4+4+
+     * 2*8), weights 4*(3*6 + 2*6), crc 4. */
+    assert_int_equal(file_size(path), 60 + 52 + 36 + 56 + 48 + 120 + 4);
+    assert_int_equal(qtab_load(path, &back), RL_OK);
+    assert_string_equal(back.problem, "mcar3d");
+    assert_string_equal(back.scheme, "drl");
+    assert_int_equal(back.nagents, 2);
+    assert_int_equal(back.grid.nfeatures, 6);
+    assert_int_equal(back.agent[1].reward_index, -1);
+    assert_near(back.agent[1].value[1][0], 0.25, 0.0);
+    assert_memory_equal(back.w[0], q.w[0], 3 * 6 * sizeof(float));
+    /* The double reference against the learner's own float evaluation. */
+    float phi[RBF_BLOCK] __attribute__((aligned(64)));
+    double x[2] = {0.3, 1.7}, ref[3], fl[3];
+    double sc = rbf_features(&g, x, phi);
+    qtab_values(&back, 0, x, ref);
+    sarsa_values(&s.agent[0].learner, phi, sc, fl);
+    for (int a = 0; a < 3; a++)
+        assert_near(ref[a], fl[a], 1e-5);
+    qtab_free(&q);
+    qtab_free(&back);
+    scheme_free(&s);
+}
+
+static void corrupt_byte(long off)
+{
+    FILE *f = fopen(path, "r+b");
+    fseek(f, off, SEEK_SET);
+    int c = fgetc(f);
+    fseek(f, off, SEEK_SET);
+    fputc(c ^ 0x10, f);
+    fclose(f);
+}
+
+static void test_bad_files_are_refused(void **state)
+{
+    (void)state;
+    scheme_t s;
+    rbf_grid_t g;
+    make_scheme(&s, &g);
+    qtab_t q, back;
+    qtab_from_scheme(&q, "mcar3d", "drl", &g, &s);
+    assert_int_equal(qtab_save(path, &q), RL_OK);
+    long n = file_size(path);
+
+    corrupt_byte(n - 20); /* a weight */
+    assert_int_equal(qtab_load(path, &back), RL_ERR_CHECKSUM);
+    assert_null(back.w[0]);
+    qtab_save(path, &q);
+    corrupt_byte(0); /* the magic */
+    assert_int_equal(qtab_load(path, &back), RL_ERR_FORMAT);
+    qtab_save(path, &q);
+    assert_int_equal(truncate(path, n - 30), 0);
+    assert_int_equal(qtab_load(path, &back), RL_ERR_TRUNCATED);
+    assert_int_equal(truncate(path, 20), 0);
+    assert_int_equal(qtab_load(path, &back), RL_ERR_TRUNCATED);
+    assert_int_equal(qtab_load("/nonexistent/p.qtab", &back), RL_ERR_IO);
+
+    /* A save that cannot complete leaves the previous file as it was. */
+    qtab_save(path, &q);
+    char bad[160];
+    snprintf(bad, sizeof bad, "%s/missing-dir/p.qtab", dir);
+    assert_int_equal(qtab_save(bad, &q), RL_ERR_IO);
+    assert_int_equal(qtab_load(path, &back), RL_OK);
+    qtab_free(&back);
+    qtab_free(&q);
+    scheme_free(&s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_round_trip_and_reference_values),
+        cmocka_unit_test(test_bad_files_are_refused),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

@@ -1,0 +1,199 @@
+/* SARSA(lambda): a two-step example worked by hand for both trace kinds, the authors' double
+ * trace step, normalised trace features, and a long run against a plain double-precision
+ * reference (which exercises the folding of the trace scale). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../near.h"
+#include "rl/rbf.h"
+#include "rl/rng.h"
+#include "rl/sarsa.h"
+#include "rl/status.h"
+
+#define N RBF_BLOCK
+
+/* Two states with two features each (the rest of the block is zero):
+ * phi(s) = [1, 0.5], phi(s') = [0.25, 1]. alpha 0.5, gamma 0.9, lambda 0.8. */
+static float PHI_S[N] __attribute__((aligned(64))) = {1.0f, 0.5f};
+static float PHI_T[N] __attribute__((aligned(64))) = {0.25f, 1.0f};
+
+static sarsa_t make(sarsa_trace_t kind, int twice)
+{
+    sarsa_params_t p = {.alpha = 0.5, .gamma = 0.9, .lambda = 0.8, .trace = kind,
+                        .double_trace = twice, .trace_normalised = 0};
+    sarsa_t s;
+    assert_int_equal(sarsa_init(&s, 2, N, &p), RL_OK);
+    return s;
+}
+
+/* Step 1: in s take a = 0, r = -1, next s' with a' = 0; all values 0, so delta = -1.
+ * Step 2: in s' take a = 0, r = -1, next s with a'' = 0:
+ *   Q(s', 0) = -0.5*0.25 - 0.25*1 = -0.375, Q(s, 0) = -0.625,
+ *   delta = -1 + 0.9*(-0.625) + 0.375 = -1.1875. */
+static void two_steps(sarsa_t *s, double *delta2)
+{
+    const float *look[1] = {PHI_T};
+    double scale[1] = {1.0}, q[1][SARSA_MAX_ACTIONS];
+    sarsa_update(s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
+    /* After step 1: w_0 = 0.5 * -1 * [1, 0.5] = [-0.5, -0.25]. */
+    assert_near(s->w[0], -0.5, 1e-7);
+    assert_near(s->w[1], -0.25, 1e-7);
+    assert_near(q[0][0], -0.375, 1e-7); /* w_0 . phi(s') under the new weights */
+    assert_near(q[0][1], 0.0, 0.0);
+    double d = -1.0 + 0.9 * sarsa_value(s, PHI_S, 1.0, 0) - q[0][0];
+    assert_near(d, -1.1875, 1e-7);
+    const float *look2[1] = {PHI_S};
+    sarsa_update(s, PHI_T, 1.0, 0, d, 1, look2, scale, q);
+    *delta2 = d;
+}
+
+static void test_accumulating_by_hand(void **state)
+{
+    (void)state;
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 0);
+    double d;
+    two_steps(&s, &d);
+    /* e_0 = 0.72*[1, 0.5] + [0.25, 1] = [0.97, 1.36];
+     * w_0 = [-0.5, -0.25] + 0.5*(-1.1875)*[0.97, 1.36] = [-1.0759375, -1.0575]. */
+    assert_near(sarsa_trace(&s, 0, 0), 0.97, 1e-6);
+    assert_near(sarsa_trace(&s, 0, 1), 1.36, 1e-6);
+    assert_near(s.w[0], -1.0759375, 1e-6);
+    assert_near(s.w[1], -1.0575, 1e-6);
+    assert_near(s.w[N + 0], 0.0, 0.0); /* action 1 was never taken */
+    sarsa_free(&s);
+}
+
+static void test_replacing_by_hand(void **state)
+{
+    (void)state;
+    sarsa_t s = make(SARSA_TRACE_REPLACE, 0);
+    double d;
+    two_steps(&s, &d);
+    /* e_0 = max(0.72*[1, 0.5], [0.25, 1]) = [0.72, 1];
+     * w_0 = [-0.5, -0.25] - 0.59375*[0.72, 1] = [-0.9275, -0.84375]. */
+    assert_near(sarsa_trace(&s, 0, 0), 0.72, 1e-6);
+    assert_near(sarsa_trace(&s, 0, 1), 1.0, 1e-6);
+    assert_near(s.w[0], -0.9275, 1e-6);
+    assert_near(s.w[1], -0.84375, 1e-6);
+    sarsa_free(&s);
+}
+
+static void test_double_trace_step(void **state)
+{
+    (void)state;
+    /* The authors' quirk: after the weight step the trace step runs again, so after one
+     * update e_0 = 0.72*[1, 0.5] + [1, 0.5] = [1.72, 0.86], the weights as with one step. */
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 1);
+    const float *look[1] = {PHI_T};
+    double scale[1] = {1.0}, q[1][SARSA_MAX_ACTIONS];
+    sarsa_update(&s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
+    assert_near(s.w[0], -0.5, 1e-7);
+    assert_near(sarsa_trace(&s, 0, 0), 1.72, 1e-6);
+    assert_near(sarsa_trace(&s, 0, 1), 0.86, 1e-6);
+    assert_near(sarsa_trace(&s, 1, 0), 0.0, 0.0);
+    sarsa_free(&s);
+}
+
+static void test_normalised_trace_features(void **state)
+{
+    (void)state;
+    /* With q_scale 0.5 (sum of features 2) the normalised trace gets 0.5*phi. */
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 0);
+    s.p.trace_normalised = 1;
+    sarsa_update(&s, PHI_S, 0.5, 1, 2.0, 0, NULL, NULL, NULL);
+    assert_near(sarsa_trace(&s, 1, 0), 0.5, 1e-7);
+    assert_near(s.w[N + 1], 0.5 * 2.0 * 0.25, 1e-7);
+    assert_near(sarsa_value(&s, PHI_S, 0.5, 1), 0.5 * (0.5 + 0.125), 1e-7);
+    sarsa_free(&s);
+}
+
+/* A plain reference: dense double loops, no trace scale, no vectors. */
+typedef struct {
+    double w[3][64], e[3][64];
+} ref_t;
+
+static void ref_update(ref_t *r, const float *phi, int a, double delta, double alpha,
+                       double gl, int nf)
+{
+    for (int b = 0; b < 3; b++)
+        for (int i = 0; i < nf; i++) {
+            r->e[b][i] = gl * r->e[b][i] + (b == a ? phi[i] : 0.0);
+            r->w[b][i] += alpha * delta * r->e[b][i];
+        }
+}
+
+static void test_long_run_matches_reference(void **state)
+{
+    (void)state;
+    /* 3000 random updates with gamma*lambda = 0.5: the trace scale falls below its fold
+     * threshold every ~80 steps, so folding is exercised many times. */
+    enum { NF = 48 };
+    sarsa_params_t p = {.alpha = 0.1, .gamma = 1.0, .lambda = 0.5};
+    sarsa_t s;
+    assert_int_equal(sarsa_init(&s, 3, NF, &p), RL_OK);
+    ref_t *r = calloc(1, sizeof *r);
+    float *phi = aligned_alloc(64, NF * sizeof(float));
+    rl_rng_t rng;
+    rl_rng_seed(&rng, 7);
+    double qlook[1][SARSA_MAX_ACTIONS];
+    for (int t = 0; t < 3000; t++) {
+        for (int i = 0; i < NF; i++)
+            phi[i] = (float)rl_rng_uniform(&rng);
+        int a = (int)rl_rng_below(&rng, 3);
+        double q = 0.0;
+        for (int i = 0; i < NF; i++)
+            q += r->w[a][i] * phi[i];
+        double delta = (rl_rng_uniform(&rng) - 0.5) - 0.01 * q; /* keeps w bounded */
+        const float *look[1] = {phi};
+        double one = 1.0;
+        sarsa_update(&s, phi, 1.0, a, delta, 1, look, &one, qlook);
+        ref_update(r, phi, a, delta, 0.1, 0.5, NF);
+        if (t % 500 == 499) {
+            for (int b = 0; b < 3; b++) {
+                double qr = 0.0;
+                for (int i = 0; i < NF; i++)
+                    qr += r->w[b][i] * phi[i];
+                assert_near(qlook[0][b], qr, 1e-3 * (1.0 + fabs(qr)));
+            }
+        }
+    }
+    for (int b = 0; b < 3; b++)
+        for (int i = 0; i < NF; i++) {
+            assert_near(s.w[(size_t)b * NF + i], r->w[b][i], 1e-3 * (1.0 + fabs(r->w[b][i])));
+            assert_near(sarsa_trace(&s, b, i), r->e[b][i], 1e-4 * (1.0 + fabs(r->e[b][i])));
+        }
+    free(phi);
+    free(r);
+    sarsa_free(&s);
+}
+
+static void test_reset_and_bad_init(void **state)
+{
+    (void)state;
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 0);
+    sarsa_update(&s, PHI_S, 1.0, 0, 1.0, 0, NULL, NULL, NULL);
+    sarsa_reset_traces(&s);
+    assert_near(sarsa_trace(&s, 0, 0), 0.0, 0.0);
+    sarsa_free(&s);
+    sarsa_params_t p = {.alpha = 0.1};
+    assert_int_equal(sarsa_init(&s, 2, 10, &p), RL_ERR_ARG); /* stride not a block multiple */
+    assert_int_equal(sarsa_init(&s, 0, 16, &p), RL_ERR_ARG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_accumulating_by_hand),
+        cmocka_unit_test(test_replacing_by_hand),
+        cmocka_unit_test(test_double_trace_step),
+        cmocka_unit_test(test_normalised_trace_features),
+        cmocka_unit_test(test_long_run_matches_reference),
+        cmocka_unit_test(test_reset_and_bad_init),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,240 @@
+#!/usr/bin/env python3
+"""drl_plot: learning curves and result tables from drl-train's LCM logs.
+
+    drl_plot.py LOG.lcmlog [LOG ...] --png FIG.png --table TABLE.md
+
+Reads every DRL_EPISODE / DRL_RUN message of the logs, groups them by problem and scheme, and
+writes a learning-curve figure (mean and standard deviation over runs, one curve per scheme,
+as the paper's Fig. 3 and Fig. 4) and a markdown table (as Table 2 / Table 3) with the
+paper's values beside ours. Any number of runs and episodes.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import drl_logs  # noqa: E402
+from drl_logs import LogError  # noqa: E402
+
+# The paper's numbers (Leottau et al. 2016; FACTS.md), by problem and scheme.
+PAPER = {
+    "mcar3d": {
+        "threshold": -240.91,
+        "drl": dict(label="DRL", params="alpha 0.2, lambda 0.95, epsilon 0.06", final=-205.49,
+                    ttt=71, cells=17496, hours=0.62),
+        "crl5": dict(label="CRL-5a", params="alpha 0.25, lambda 0.95, epsilon 0.06",
+                     final=-221.47, ttt=146, cells=None, hours=None),
+        "crl9": dict(label="CRL-9a", params="alpha 0.2, lambda 0.95, epsilon 0.06",
+                     final=-240.91, ttt=195, cells=26244, hours=0.97),
+    },
+    "ballpush": {
+        "threshold": 37.98,
+        "drl": dict(label="DRL", params="alpha 0.3, lambda 0.9, tau0 1, dec 10", final=75.28,
+                    ttt=441, cells=6250, hours=0.36, real=68.57),
+        "crl": dict(label="CRL", params="alpha 0.5, lambda 0.9, tau0 2, dec 7", final=62.15,
+                    ttt=None, cells=9375, hours=0.34, real=57.14),
+    },
+}
+ORDER = {"mcar3d": ["drl", "crl5", "crl9"], "ballpush": ["drl", "crl"]}
+COLOURS = {"drl": "tab:blue", "crl5": "tab:orange", "crl9": "tab:green", "crl": "tab:red"}
+
+
+def label(problem, scheme):
+    return PAPER.get(problem, {}).get(scheme, {}).get("label", scheme)
+
+
+def fmt(v, digits=2):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "n/a"
+    return f"{v:.{digits}f}" if isinstance(v, float) else str(v)
+
+
+def final_window(s):
+    """The paper's definition: the last 100 episodes (all, if fewer)."""
+    return min(100, s.nepisodes)
+
+
+def run_finals(curves, window):
+    return curves[:, -window:].mean(axis=1)
+
+
+def plot_curves(groups, png, problem):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    joint = problem == "mcar3d"
+    fig, axes = plt.subplots(1, 2 if joint else 1, figsize=(12 if joint else 7, 4.8),
+                             squeeze=False)
+    panels = [("paper_index", "paper's performance index")]
+    if joint:
+        panels.append(("global_return", "joint-goal return (how CRL is scored)"))
+    for ax, (attr, title) in zip(axes[0], panels):
+        for s in groups:
+            y = getattr(s, attr)
+            mean, std = y.mean(axis=0), y.std(axis=0)
+            ep = np.arange(1, s.nepisodes + 1)
+            c = COLOURS.get(s.scheme)
+            ax.plot(ep, mean, color=c, lw=1.4,
+                    label=f"{label(problem, s.scheme)} ({s.nruns} runs)")
+            step = max(1, s.nepisodes // 30)
+            ax.errorbar(ep[::step], mean[::step], yerr=std[::step], fmt="none", ecolor=c,
+                        alpha=0.5, capsize=2)
+        thr = PAPER.get(problem, {}).get("threshold")
+        if thr is not None:
+            ax.axhline(thr, color="grey", ls="--", lw=0.8, label=f"threshold {thr}")
+        ax.set_xlabel("episode")
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+        if problem == "mcar3d":
+            ax.set_ylabel("return per episode")
+            ax.set_ylim(-1500, -100)
+        elif problem == "ballpush":
+            ax.set_ylabel("% of scored goals so far")
+            ax.set_ylim(0, 100)
+        ax.legend(loc="lower right", fontsize=8)
+    fig.suptitle({"mcar3d": "3-D mountain car: learning evolution (mean and standard deviation "
+                            "over runs)",
+                  "ballpush": "Ball-pushing: learning evolution (mean and standard deviation "
+                              "over runs)"}.get(problem, problem))
+    fig.tight_layout()
+    Path(png).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
+def table_mcar3d(groups):
+    thr = PAPER["mcar3d"]["threshold"]
+    lines = [
+        "| scheme | parameters | runs x episodes | final perf., paper index (ours +- s.e.) | "
+        "paper | final perf., joint-goal return | final, authors' window | "
+        "time to threshold, paper index (first / second) | paper | "
+        "time to threshold, joint-goal | Q memory cells (ours / paper) | "
+        "compute time, sum of runs (ours / paper) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for s in groups:
+        p = PAPER["mcar3d"].get(s.scheme, {})
+        w = final_window(s)
+        fin = run_finals(s.paper_index, w)
+        jfin = run_finals(s.global_return, w)
+        mean_curve = s.paper_index.mean(axis=0)
+        joint_curve = s.global_return.mean(axis=0)
+        aw = math.ceil(0.7 * s.nepisodes)  # authors: episodes ceil(0.7E)..E, 1-based
+        authors = mean_curve[aw - 1:].mean()
+        params = s.params()
+        par = (f"alpha {params.get('alpha', float('nan')):g}, lambda "
+               f"{params.get('lambda', float('nan')):g}, epsilon "
+               f"{params.get('epsilon0', float('nan')):g}") if params else p.get("params", "")
+        cells = s.runs_info[0].q_cells if s.runs_info else None
+        secs = sum(r.wall_s for r in s.runs_info) if s.runs_info else None
+        first = drl_logs.first_at_or_above(mean_curve, thr, 1)
+        second = drl_logs.first_at_or_above(mean_curve, thr, 2)
+        jfirst = drl_logs.first_at_or_above(joint_curve, thr, 1)
+        se = fin.std(ddof=1) / math.sqrt(len(fin)) if len(fin) > 1 else float("nan")
+        paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
+        lines.append(
+            f"| {label('mcar3d', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | "
+            f"{fin.mean():.2f} +- {se:.2f} | {fmt(p.get('final'))} | {jfin.mean():.2f} | "
+            f"{authors:.2f} | {fmt(first)} / {fmt(second)} | {fmt(p.get('ttt'))} | "
+            f"{fmt(jfirst)} | {fmt(cells)} / {fmt(p.get('cells'))} | "
+            f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
+    lines += [
+        "",
+        f"Final performance: mean over runs of the mean return of the last {w} episodes (the "
+        "paper's definition); *authors' window* is the mean of the run-averaged curve over "
+        f"episodes {aw}..{s.nepisodes}, which is what the authors' code computes. Time to "
+        f"threshold: the first (and second) episode whose mean over runs is >= {thr}.",
+        "",
+        "The paper scores DRL by the **mean of the two agents' own returns** (each agent stops "
+        "paying -1 once its own coordinate is past 0.5) and CRL by the episode return. The DRL "
+        "index is never below the joint-goal return, so comparing it against CRL flatters DRL; "
+        "the *joint-goal return* columns score every scheme the same way (-1 per step until "
+        "both coordinates are at the goal) and are the fair comparison.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def table_ballpush(groups):
+    thr = PAPER["ballpush"]["threshold"]
+    lines = [
+        "| scheme | parameters | runs x episodes | % goals at the last episode (ours +- s.d.) | "
+        "time to threshold (ours / paper) | Q memory cells (ours / paper) | "
+        "compute time, sum of runs (ours / paper) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for s in groups:
+        p = PAPER["ballpush"].get(s.scheme, {})
+        curve = s.paper_index.mean(axis=0)
+        last = s.paper_index[:, -1]
+        params = s.params()
+        par = (f"alpha {params.get('alpha', float('nan')):g}, lambda "
+               f"{params.get('lambda', float('nan')):g}, tau0 {params.get('tau0', float('nan')):g}"
+               f", dec {params.get('tau_dec', float('nan')):g}") if params else p.get("params", "")
+        cells = s.runs_info[0].q_cells if s.runs_info else None
+        secs = sum(r.wall_s for r in s.runs_info) if s.runs_info else None
+        paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
+        lines.append(
+            f"| {label('ballpush', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | "
+            f"{last.mean():.2f} +- {last.std():.2f} | "
+            f"{fmt(drl_logs.first_at_or_above(curve, thr))} / {fmt(p.get('ttt'))} | "
+            f"{fmt(cells)} / {fmt(p.get('cells'))} | "
+            f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
+    lines += ["", f"Index: % of episodes so far that scored, per run, averaged over runs; time "
+              f"to threshold: the first episode whose mean is >= {thr} %."]
+    return "\n".join(lines) + "\n"
+
+
+def generic_table(groups):
+    lines = ["| problem | scheme | runs x episodes | final (last 100, paper index) |",
+             "|---|---|---|---|"]
+    for s in groups:
+        fin = run_finals(s.paper_index, final_window(s)).mean()
+        lines.append(f"| {s.problem} | {s.scheme} | {s.nruns} x {s.nepisodes} | {fin:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        prog="drl_plot.py",
+        description="Learning curves (PNG) and result tables (markdown) from drl-train LCM logs.")
+    ap.add_argument("logs", nargs="+", help="LCM log files written by drl-train")
+    ap.add_argument("--png", help="learning-curve figure to write")
+    ap.add_argument("--table", help="markdown table to write")
+    ap.add_argument("--print", action="store_true", help="also print the table")
+    args = ap.parse_args(argv)
+    if not args.png and not args.table:
+        ap.error("nothing to do: give --png and/or --table")
+    try:
+        data = drl_logs.load(args.logs)
+    except LogError as ex:
+        print(f"drl_plot: {ex}", file=sys.stderr)
+        return 1
+    problems = sorted({k[0] for k in data})
+    if len(problems) != 1:
+        print(f"drl_plot: the logs mix problems ({', '.join(problems)}); plot one problem at "
+              "a time", file=sys.stderr)
+        return 1
+    problem = problems[0]
+    order = ORDER.get(problem, [])
+    groups = sorted(data.values(),
+                    key=lambda s: (order.index(s.scheme) if s.scheme in order else 99, s.scheme))
+    if args.png:
+        plot_curves(groups, args.png, problem)
+    if args.table:
+        text = {"mcar3d": table_mcar3d, "ballpush": table_ballpush}.get(problem,
+                                                                        generic_table)(groups)
+        Path(args.table).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.table).write_text(text)
+        if args.print:
+            print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
