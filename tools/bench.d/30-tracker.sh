@@ -13,9 +13,9 @@ echo "-- tracker with a config from --calibrate on an empty frame"
 "$BIN/drl-track-bench" --frames 300 --passes 3 --calibrated | grep -v '^render_fps'
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-"$BIN/drl-camera" --script drive --frames 300 --codec ffv1 --out "$T/drive.mkv"
-echo "-- drl-track end to end on a 300-frame FFV1 video (includes decoding)"
-"$BIN/drl-track" --config "$(cd "$(dirname "$0")/../.." && pwd)/config/track-sim.yml" --video "$T/drive.mkv" \
+"$BIN/drl-camera" --script drive --frames 300 --out "$T/drive.avi"
+echo "-- drl-track end to end on a 300-frame MJPG video (includes decoding; FFV1 decodes at ~40 ms/frame here)"
+"$BIN/drl-track" --config "$(cd "$(dirname "$0")/../.." && pwd)/config/track-sim.yml" --video "$T/drive.avi" \
   --no-publish 2>&1 | sed 's/^drl-track: /drl-track --video: /'
 target=300
 fps=$("$BIN/drl-track-bench" --frames 100 --passes 5 | awk '/^tracker_fps_per_core/ {print int($2)}')
