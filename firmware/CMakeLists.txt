@@ -28,6 +28,19 @@ if(SIMAVR_LIB AND SIMAVR_INCLUDE AND ELF_LIB AND EXISTS ${CMAKE_CURRENT_SOURCE_D
   target_link_libraries(drl-avrsim PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_proto Threads::Threads)
 endif()
 
+# The AVR images (ATmega64 and the simavr ATmega128 build) through mk/firmware.mk, so that the
+# end-to-end test has the real image; `make firmware` builds the same thing.
+find_program(AVR_GCC avr-gcc)
+find_program(DRL_MAKE NAMES make gmake)
+if(AVR_GCC AND DRL_MAKE)
+  get_filename_component(DRL_TOP ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
+  add_custom_target(drl_fw_avr ALL
+    COMMAND ${DRL_MAKE} -s -C ${DRL_TOP} --no-print-directory firmware-avr
+            BUILD=${CMAKE_BINARY_DIR}
+    COMMENT "avr-gcc: firmware images in ${CMAKE_BINARY_DIR}/firmware" VERBATIM)
+  set(DRL_FW_SIM_ELF ${CMAKE_BINARY_DIR}/firmware/atmega128-sim/drl-fw.elf CACHE INTERNAL "")
+endif()
+
 # host/flash is not in the top-level list of parts; it belongs to this part.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../host/flash/CMakeLists.txt)
   add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../host/flash ${CMAKE_BINARY_DIR}/host/flash)

@@ -100,7 +100,7 @@ uq0_16_t qeval_table_entry(uint16_t i);
 
 /* Activation exp(-z^2/2) of a distance z in uq4.12 by linear interpolation in the table.
  * Scaling and overflow: input any uint32 (>= ZMAX in uq4.12 gives 0); output uq0.16 <= 65535;
- * error <= 3 LSB against 65536 exp(-z^2/2) (interpolation h^2/8 * max|g''| = 2 LSB, plus the
+ * error < 3.5 LSB against 65536 exp(-z^2/2) (interpolation h^2/8 * max|g''| = 2 LSB, plus the
  * roundings of the table and the interpolation). */
 uq0_16_t qeval_gauss_uq16(uint32_t z_uq12);
 

@@ -5,12 +5,14 @@
 #include <string.h>
 
 #include "export/polx.h"
+#include "fw/qeval.h"
 #include "rl/status.h"
 
 static void usage(void)
 {
     fprintf(stderr,
             "usage: drl-export [options] IN.qtab OUT.pol\n"
+            "       drl-export --c-source OUT.c IN.pol   (bake an existing policy)\n"
             "  --states FILE   also compare on logged states (one state per line, ndims numbers)\n"
             "  --grid N        dense comparison grid with N points per dimension (default 9)\n"
             "  --random N      also compare on N random states (default 0)\n"
@@ -109,6 +111,23 @@ int main(int argc, char **argv)
     if (!in || (!outp && !csrc) || per_dim < 1 || gmin < 0 || gmin >= 1) {
         usage();
         return 2;
+    }
+    {
+        /* A .pol input: nothing to quantise, only checked and written out (make flash-isp). */
+        uint8_t *raw;
+        size_t rawlen;
+        if (polx_read_file(in, &raw, &rawlen) == RL_OK && rawlen >= 4 && !memcmp(raw, "DPOL", 4)) {
+            qeval_policy_t p;
+            int bad = qeval_open(&p, FW_ADDR_OF(raw), (uint32_t)rawlen) != QEVAL_OK;
+            if (bad)
+                fprintf(stderr, "drl-export: %s: not a valid policy\n", in);
+            else if ((csrc && polx_write_c(csrc, raw, rawlen)) ||
+                     (outp && polx_write_file(outp, raw, rawlen)))
+                bad = 1;
+            free(raw);
+            return bad;
+        }
+        free(raw);
     }
     qtab_t q;
     int st = qtab_load(in, &q);

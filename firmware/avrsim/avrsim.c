@@ -1,0 +1,342 @@
+/* drl-avrsim: runs the real AVR firmware image (the ATmega128 simavr build) in libsimavr.
+ *
+ *   drl-avrsim [--link PATH] [--fast] [--quiet] [--stats FILE] [--max-seconds S] FIRMWARE.elf
+ *
+ * USART0 is bridged to a new pseudo-terminal whose name is printed first ("pty /dev/pts/N"), so
+ * drl-flash, drl-link or a terminal can talk to the firmware as to the robot. USART1 (the wheel
+ * processor link) is decoded and each wheel command printed ("wheels L R t=MS", simulated ms).
+ * Replies to STATE frames are decoded on their way out and their cycle count (Timer1, measured
+ * by the firmware around the decision) printed and summarised at exit ("decisions N cycles
+ * mean M min A max B"); --stats writes the summary to FILE too.
+ * The simulation is paced to wall-clock time (the firmware's timeouts are in simulated ms)
+ * unless --fast is given. SIGINT/SIGTERM end it. */
+#define _XOPEN_SOURCE 700
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <gelf.h>
+#include <libelf.h>
+
+#include "avr_uart.h"
+#include "sim_avr.h"
+#include "sim_elf.h"
+#include "sim_irq.h"
+
+#include "fw/proto.h"
+#include "fw/proto_msg.h"
+
+static volatile sig_atomic_t stop;
+static void on_signal(int sig) { (void)sig; stop = 1; }
+
+static avr_t *avr;
+static int pty_fd = -1;
+static avr_irq_t *uart0_in;
+static int xon = 1;
+static uint8_t inq[4096];
+static size_t inq_head, inq_tail;
+static int quiet;
+static char wline[64];
+static size_t wlen;
+static proto_parser_t out_parser;
+static uint64_t ndec, sum_cyc, min_cyc = UINT64_MAX, max_cyc;
+
+/* simavr's ELF loader takes .text and .data only; the firmware's SPM code lives in its own
+ * .bootloader section at the top of flash, so copy that (and any other loadable code section
+ * outside .text) into flash here. */
+static int load_extra_sections(const char *path)
+{
+    if (elf_version(EV_CURRENT) == EV_NONE)
+        return -1;
+    int fd = open(path, O_RDONLY);
+    if (fd < 0)
+        return -1;
+    Elf *e = elf_begin(fd, ELF_C_READ, NULL);
+    size_t shstrndx;
+    if (!e || elf_getshdrstrndx(e, &shstrndx) != 0) {
+        close(fd);
+        return -1;
+    }
+    Elf_Scn *scn = NULL;
+    while ((scn = elf_nextscn(e, scn))) {
+        GElf_Shdr sh;
+        gelf_getshdr(scn, &sh);
+        const char *name = elf_strptr(e, shstrndx, sh.sh_name);
+        if (!name || sh.sh_type != SHT_PROGBITS || !(sh.sh_flags & SHF_ALLOC))
+            continue;
+        if (strcmp(name, ".bootloader") && strcmp(name, ".polslot0"))
+            continue;
+        Elf_Data *d = elf_getdata(scn, NULL);
+        if (d && sh.sh_addr + d->d_size <= (uint64_t)avr->flashend + 1) {
+            memcpy(avr->flash + sh.sh_addr, d->d_buf, d->d_size);
+            if (!quiet)
+                printf("loaded %s: %zu bytes at 0x%05llx\n", name, d->d_size,
+                       (unsigned long long)sh.sh_addr);
+        }
+    }
+    elf_end(e);
+    close(fd);
+    return 0;
+}
+
+static uint32_t sim_ms(void)
+{
+    return (uint32_t)(avr->cycle * 1000ull / avr->frequency);
+}
+
+static void uart0_out(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)param;
+    uint8_t b = (uint8_t)value;
+    if (pty_fd >= 0) {
+        for (int tries = 0; tries < 100; tries++) {
+            ssize_t k = write(pty_fd, &b, 1);
+            if (k == 1 || (k < 0 && errno != EAGAIN))
+                break;
+            struct pollfd p = {.fd = pty_fd, .events = POLLOUT};
+            poll(&p, 1, 10);
+        }
+    }
+    if (proto_parser_feed(&out_parser, b, sim_ms()) == PROTO_EV_FRAME &&
+        out_parser.type == (PROTO_T_STATE | PROTO_T_REPLY)) {
+        proto_action_t a;
+        if (proto_action_unpack(out_parser.payload, out_parser.len, &a) == PROTO_OK && a.status == 0) {
+            ndec++;
+            sum_cyc += a.cycles;
+            if (a.cycles < min_cyc)
+                min_cyc = a.cycles;
+            if (a.cycles > max_cyc)
+                max_cyc = a.cycles;
+            if (!quiet) {
+                printf("decision cycles %u features %u actions", (unsigned)a.cycles,
+                       (unsigned)a.nfeat_used);
+                for (int i = 0; i < a.nagents && i < 4; i++)
+                    printf(" %u", a.action[i]);
+                printf(" t=%u\n", (unsigned)sim_ms());
+                fflush(stdout);
+            }
+        }
+    }
+}
+
+static void uart1_out(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)param;
+    char c = (char)value;
+    if (c == '\n') {
+        wline[wlen] = '\0';
+        int l, r;
+        if (sscanf(wline, "[=%d,%d]", &l, &r) == 2)
+            printf("wheels %d %d t=%u\n", l, r, (unsigned)sim_ms());
+        else
+            printf("wheel-link %s\n", wline);
+        fflush(stdout);
+        wlen = 0;
+    } else if (wlen < sizeof wline - 1) {
+        wline[wlen++] = c;
+    }
+}
+
+static void uart0_xon(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq; (void)value; (void)param;
+    xon = 1;
+}
+
+static void uart0_xoff(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq; (void)value; (void)param;
+    xon = 0;
+}
+
+static int open_pty(char *name, size_t cap)
+{
+    int m = posix_openpt(O_RDWR | O_NOCTTY);
+    if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0)
+        return -1;
+    const char *sn = ptsname(m);
+    if (!sn)
+        return -1;
+    snprintf(name, cap, "%s", sn);
+    int s = open(sn, O_RDWR | O_NOCTTY); /* kept open: see board/host/hal_host.c */
+    if (s < 0)
+        return -1;
+    struct termios t;
+    tcgetattr(s, &t);
+    t.c_iflag &= ~(tcflag_t)(IGNBRK | BRKINT | PARMRK | ISTRIP | INLCR | IGNCR | ICRNL | IXON);
+    t.c_oflag &= ~(tcflag_t)OPOST;
+    t.c_lflag &= ~(tcflag_t)(ECHO | ECHONL | ICANON | ISIG | IEXTEN);
+    t.c_cflag &= ~(tcflag_t)(CSIZE | PARENB);
+    t.c_cflag |= CS8;
+    tcsetattr(s, TCSANOW, &t);
+    fcntl(m, F_SETFL, fcntl(m, F_GETFL) | O_NONBLOCK);
+    return m;
+}
+
+static void no_stdio(char uart)
+{
+    uint32_t f = 0;
+    avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS(uart), &f);
+    f &= ~(uint32_t)(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS(uart), &f);
+}
+
+static double wall_s(const struct timespec *t0)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)(t.tv_sec - t0->tv_sec) + (t.tv_nsec - t0->tv_nsec) * 1e-9;
+}
+
+static void summary(FILE *f)
+{
+    fprintf(f, "decisions %llu cycles mean %.0f min %llu max %llu\n", (unsigned long long)ndec,
+            ndec ? (double)sum_cyc / (double)ndec : 0.0, (unsigned long long)(ndec ? min_cyc : 0),
+            (unsigned long long)max_cyc);
+}
+
+int main(int argc, char **argv)
+{
+    const char *elf = NULL, *link = NULL, *stats = NULL;
+    int fast = 0;
+    double max_seconds = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--link") && i + 1 < argc)
+            link = argv[++i];
+        else if (!strcmp(argv[i], "--stats") && i + 1 < argc)
+            stats = argv[++i];
+        else if (!strcmp(argv[i], "--max-seconds") && i + 1 < argc)
+            max_seconds = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--fast"))
+            fast = 1;
+        else if (!strcmp(argv[i], "--quiet"))
+            quiet = 1;
+        else if (argv[i][0] != '-' && !elf)
+            elf = argv[i];
+        else {
+            fprintf(stderr, "usage: drl-avrsim [--link PATH] [--fast] [--quiet] [--stats FILE] "
+                            "[--max-seconds S] FIRMWARE.elf\n");
+            return 2;
+        }
+    }
+    if (!elf) {
+        fprintf(stderr, "drl-avrsim: no firmware given\n");
+        return 2;
+    }
+    elf_firmware_t fw;
+    memset(&fw, 0, sizeof fw);
+    if (elf_read_firmware(elf, &fw) != 0) {
+        fprintf(stderr, "drl-avrsim: cannot read %s\n", elf);
+        return 1;
+    }
+    if (!fw.mmcu[0])
+        snprintf(fw.mmcu, sizeof fw.mmcu, "atmega128");
+    if (!fw.frequency)
+        fw.frequency = 14745600;
+    avr = avr_make_mcu_by_name(fw.mmcu);
+    if (!avr) {
+        fprintf(stderr, "drl-avrsim: simavr has no core %s\n", fw.mmcu);
+        return 1;
+    }
+    avr_init(avr);
+    avr_load_firmware(avr, &fw);
+    if (load_extra_sections(elf) != 0)
+        fprintf(stderr, "drl-avrsim: cannot read the sections of %s\n", elf);
+    avr->frequency = fw.frequency;
+    avr->log = getenv("DRL_AVRSIM_LOG") ? atoi(getenv("DRL_AVRSIM_LOG")) : 1;
+
+    no_stdio('0');
+    no_stdio('1');
+    proto_parser_init(&out_parser);
+    uart0_in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
+                            uart0_out, NULL);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON),
+                            uart0_xon, NULL);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF),
+                            uart0_xoff, NULL);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('1'), UART_IRQ_OUTPUT),
+                            uart1_out, NULL);
+
+    char name[128];
+    pty_fd = open_pty(name, sizeof name);
+    if (pty_fd < 0) {
+        perror("drl-avrsim: pty");
+        return 1;
+    }
+    if (link) {
+        unlink(link);
+        if (symlink(name, link) != 0)
+            perror("drl-avrsim: symlink");
+    }
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    signal(SIGPIPE, SIG_IGN);
+    printf("pty %s\nmcu %s %u Hz\n", name, fw.mmcu, (unsigned)avr->frequency);
+    fflush(stdout);
+
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    int state = cpu_Running;
+    /* DRL_AVRSIM_TRACE=1: keep the last 64 program counters and print them if the firmware
+     * crashes (a debugging aid; slows the simulation a little). */
+    int trace = getenv("DRL_AVRSIM_TRACE") != NULL;
+    uint32_t pcs[4096];
+    unsigned npc = 0;
+    while (!stop) {
+        for (int i = 0; i < 2000 && state != cpu_Done && state != cpu_Crashed; i++) {
+            if (trace)
+                pcs[npc++ % 4096] = avr->pc;
+            state = avr_run(avr);
+        }
+        if (state == cpu_Done || state == cpu_Crashed) {
+            for (unsigned k = npc > 4096 ? npc - 4096 : 0; trace && k < npc; k++)
+                fprintf(stderr, "pc 0x%05x\n", (unsigned)pcs[k % 4096]);
+            fprintf(stderr, "drl-avrsim: firmware %s at cycle %llu, pc 0x%05x\n",
+                    state == cpu_Done ? "stopped" : "crashed", (unsigned long long)avr->cycle,
+                    (unsigned)avr->pc);
+            break;
+        }
+        double sim = (double)avr->cycle / avr->frequency;
+        if (max_seconds > 0 && sim >= max_seconds)
+            break;
+        /* the pty: take what is there, hand bytes to the UART while it accepts them */
+        if (sizeof inq - (inq_head - inq_tail) > 256) {
+            uint8_t buf[256];
+            ssize_t k = read(pty_fd, buf, sizeof buf);
+            for (ssize_t j = 0; j < k; j++)
+                inq[(inq_head++) % sizeof inq] = buf[j];
+        }
+        while (xon && inq_tail != inq_head)
+            avr_raise_irq(uart0_in, inq[(inq_tail++) % sizeof inq]);
+        if (!fast) {
+            double ahead = sim - wall_s(&t0);
+            if (ahead > 0.002) {
+                struct pollfd p = {.fd = pty_fd, .events = POLLIN};
+                poll(&p, 1, (int)(ahead * 1000));
+            }
+        }
+    }
+    summary(stdout);
+    fflush(stdout);
+    if (stats) {
+        FILE *f = fopen(stats, "w");
+        if (f) {
+            summary(f);
+            fclose(f);
+        }
+    }
+    if (link)
+        unlink(link);
+    return 0;
+}

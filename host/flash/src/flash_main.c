@@ -1,0 +1,117 @@
+/* drl-flash: uploads a fixed-point policy (.pol) to the robot over its serial protocol and
+ * checks that the robot now runs it.
+ *   drl-flash --port DEV [--info] [--mode direct|greedy] [--timeout MS] [POLICY.pol]
+ * Test hooks (they make an upload fail on purpose): --stop-after BYTES, --corrupt-at BYTE. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "flash/link.h"
+
+static int read_file(const char *path, uint8_t **buf, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    *buf = n > 0 ? malloc((size_t)n) : NULL;
+    int ok = *buf && fread(*buf, 1, (size_t)n, f) == (size_t)n;
+    fclose(f);
+    *len = (size_t)n;
+    return ok ? 0 : -1;
+}
+
+static void print_info(const proto_info_t *i)
+{
+    printf("robot: firmware %u.%u board %u mode %s, slot capacity %u bytes\n", i->fw_major,
+           i->fw_minor, i->board, i->mode ? "greedy" : "direct", (unsigned)i->slot_capacity);
+    if (i->live_slot == 0xFF) {
+        printf("policy: none\n");
+        return;
+    }
+    printf("policy: slot %u seq %u, %s/%s, %u bytes, crc %08x, %u dims, %u features, agents",
+           i->live_slot, (unsigned)i->seq, i->problem, i->scheme, (unsigned)i->pol_bytes,
+           (unsigned)i->pol_crc, i->ndims, i->nfeatures);
+    for (int k = 0; k < i->nagents && k < 4; k++)
+        printf(" %u", i->nactions[k]);
+    printf(" actions\n");
+}
+
+int main(int argc, char **argv)
+{
+    const char *port = NULL, *policy = NULL, *mode = NULL;
+    int info_only = 0, timeout = 2000;
+    link_upload_opts_t o = {.stop_after = -1, .corrupt_at = -1, .verbose = 1};
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--port") && i + 1 < argc)
+            port = argv[++i];
+        else if (!strcmp(argv[i], "--info"))
+            info_only = 1;
+        else if (!strcmp(argv[i], "--mode") && i + 1 < argc)
+            mode = argv[++i];
+        else if (!strcmp(argv[i], "--timeout") && i + 1 < argc)
+            timeout = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--stop-after") && i + 1 < argc)
+            o.stop_after = atol(argv[++i]);
+        else if (!strcmp(argv[i], "--corrupt-at") && i + 1 < argc)
+            o.corrupt_at = atol(argv[++i]);
+        else if (!strcmp(argv[i], "--quiet"))
+            o.verbose = 0;
+        else if (argv[i][0] != '-' && !policy)
+            policy = argv[i];
+        else {
+            fprintf(stderr, "usage: drl-flash --port DEV [--info] [--mode direct|greedy] "
+                            "[--timeout MS] [POLICY.pol]\n");
+            return 2;
+        }
+    }
+    if (!port || (!policy && !info_only && !mode)) {
+        fprintf(stderr, "drl-flash: need --port and a policy (or --info / --mode)\n");
+        return 2;
+    }
+    link_t l;
+    if (link_open(&l, port)) {
+        perror(port);
+        return 1;
+    }
+    l.timeout_ms = timeout;
+    int rc = 0;
+    if (policy) {
+        uint8_t *pol;
+        size_t len;
+        if (read_file(policy, &pol, &len) || len < 8) {
+            fprintf(stderr, "drl-flash: cannot read %s\n", policy);
+            return 1;
+        }
+        int robot;
+        int st = link_upload(&l, pol, len, &o, &robot);
+        free(pol);
+        if (o.stop_after >= 0 && st == LINK_OK) {
+            printf("upload stopped after %ld bytes (test hook)\n", o.stop_after);
+        } else if (st) {
+            fprintf(stderr, "drl-flash: upload failed: status %d (robot %d)\n", st, robot);
+            rc = 1;
+        } else {
+            printf("uploaded and verified %s\n", policy);
+        }
+    }
+    if (mode) {
+        int st = link_mode(&l, strcmp(mode, "greedy") ? PROTO_MODE_DIRECT : PROTO_MODE_GREEDY);
+        if (st) {
+            fprintf(stderr, "drl-flash: mode: status %d\n", st);
+            rc = 1;
+        }
+    }
+    proto_info_t info;
+    int st = link_info(&l, &info);
+    if (st) {
+        fprintf(stderr, "drl-flash: no answer to INFO (status %d)\n", st);
+        rc = 1;
+    } else {
+        print_info(&info);
+    }
+    link_close(&l);
+    return rc;
+}
