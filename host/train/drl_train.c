@@ -17,11 +17,6 @@
 #include "train_log.h"
 #include "train_stats.h"
 
-static const problem_t *const problems[] = {&problem_mcar3d,
-#ifdef DRL_HAVE_BALLPUSH
-                                            &problem_ballpush,
-#endif
-                                            NULL};
 
 static void usage(FILE *f)
 {
@@ -34,11 +29,11 @@ static void usage(FILE *f)
             "Defaults come from the problem's preset (the paper's values).\n"
             "\n"
             "  --problem P            ");
-    for (int i = 0; problems[i]; i++)
-        fprintf(f, "%s%s", i ? "|" : "", problems[i]->name);
+    for (int i = 0; problem_list[i]; i++)
+        fprintf(f, "%s%s", i ? "|" : "", problem_list[i]->name);
     fprintf(f, "\n  --scheme S             ");
-    for (int i = 0; problems[i]; i++)
-        fprintf(f, "%s%s: %s", i ? "; " : "", problems[i]->name, problems[i]->schemes);
+    for (int i = 0; problem_list[i]; i++)
+        fprintf(f, "%s%s: %s", i ? "; " : "", problem_list[i]->name, problem_list[i]->schemes);
     fprintf(f,
             "\n  --preset NAME          conventions preset (default paper; mcar3d also textbook)\n"
             "  --log FILE             LCM log to write (replaced)\n"
@@ -63,9 +58,9 @@ static void usage(FILE *f)
             "                                    later episodes stop at once and score the worst\n"
             "  --quiet                           no progress line\n"
             "  --help\n");
-    for (int i = 0; problems[i]; i++)
-        if (problems[i]->options_help)
-            fputs(problems[i]->options_help, f);
+    for (int i = 0; problem_list[i]; i++)
+        if (problem_list[i]->options_help)
+            fputs(problem_list[i]->options_help, f);
 }
 
 static double now_s(clockid_t clk)
@@ -363,26 +358,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-train: --problem and --scheme are required (see --help)\n");
         return 2;
     }
-    const problem_t *prob = NULL;
-    for (int i = 0; problems[i]; i++)
-        if (!strcmp(problems[i]->name, problem_name))
-            prob = problems[i];
+    const problem_t *prob = problem_find(problem_name);
     if (!prob) {
         fprintf(stderr, "drl-train: unknown problem '%s' (have:", problem_name);
-        for (int i = 0; problems[i]; i++)
-            fprintf(stderr, " %s", problems[i]->name);
+        for (int i = 0; problem_list[i]; i++)
+            fprintf(stderr, " %s", problem_list[i]->name);
         fprintf(stderr, ")\n");
         return 2;
     }
     train_config_t cfg;
-    memset(&cfg, 0, sizeof cfg);
-    snprintf(cfg.problem, sizeof cfg.problem, "%s", prob->name);
-    snprintf(cfg.scheme, sizeof cfg.scheme, "%s", scheme);
-    snprintf(cfg.preset, sizeof cfg.preset, "%s", preset);
-    cfg.seed = 1;
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-    cfg.jobs = ncpu > 0 ? (int)ncpu : 1;
-    const char *err = prob->configure(&cfg, scheme, preset);
+    const char *err = problem_configure(prob, &cfg, scheme, preset);
     if (err) {
         fprintf(stderr, "drl-train: %s: --scheme %s --preset %s: %s\n", prob->name, scheme,
                 preset, err);
@@ -536,15 +521,22 @@ int main(int argc, char **argv)
     printf("%s %s (preset %s): %d runs x %d episodes, seed %llu\n", cfg.problem, cfg.scheme,
            cfg.preset, cfg.runs, E, (unsigned long long)cfg.seed);
     printf("  paper index: %s\n", cfg.index_name);
-    printf("  final performance (mean of the last %d episodes): %.2f (paper index), %.2f "
-           "(joint-goal return)\n",
-           cfg.final_window, stats_window_mean(curve, E, cfg.final_window),
-           stats_window_mean(joint, E, cfg.final_window));
-    printf("  time to threshold %.2f: ", cfg.threshold);
-    if (ttt >= 0) printf("episode %d (paper index), ", ttt + 1);
-    else printf("not reached (paper index), ");
-    if (ttt_joint >= 0) printf("episode %d (joint-goal return)\n", ttt_joint + 1);
-    else printf("not reached (joint-goal return)\n");
+    printf("  final performance (mean of the last %d episodes): %.2f (paper index)",
+           cfg.final_window, stats_window_mean(curve, E, cfg.final_window));
+    if (cfg.report_joint)
+        printf(", %.2f (joint-goal return)", stats_window_mean(joint, E, cfg.final_window));
+    printf("\n  time to threshold %.2f: ", cfg.threshold);
+    if (ttt >= 0)
+        printf("episode %d (paper index)", ttt + 1);
+    else
+        printf("not reached (paper index)");
+    if (cfg.report_joint) {
+        if (ttt_joint >= 0)
+            printf(", episode %d (joint-goal return)", ttt_joint + 1);
+        else
+            printf(", not reached (joint-goal return)");
+    }
+    printf("\n");
     printf("  Q memory cells: %ld\n", cells);
     printf("  environment steps: %ld (%.0f steps/s per core)\n", steps, cpu > 0 ? steps / cpu : 0.0);
     printf("  wall time: %.2f s on %d threads; log %s, policies in %s/\n", wall, jobs, cli.log,

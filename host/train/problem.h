@@ -30,6 +30,8 @@ typedef struct {
     double threshold;     /* time-to-threshold level of the paper index */
     int final_window;     /* final performance: mean over the last final_window episodes */
     const char *index_name; /* what the paper index is, for reports */
+    int report_joint;     /* 1: also report the joint-goal (global) return, scored alike for
+                             every scheme (mcar3d, where the paper's DRL index differs) */
     void *problem_params; /* the problem's own settings (owned by the problem) */
 } train_config_t;
 
@@ -46,11 +48,26 @@ typedef struct problem {
     /* Makes an environment for one worker; returns an opaque handle for env_destroy. */
     void *(*env_create)(const train_config_t *cfg, env_t *env);
     void (*env_destroy)(void *handle);
+    /* Optional: true poses of the world for trajectory logs: robot x, y, theta and ball x, y
+     * (field frame, m and rad). Returns 0, or -1 if the problem has no such notion. */
+    int (*poses)(void *handle, double *pose5);
     /* The paper's performance index of each episode of one run. */
     void (*paper_index)(const train_config_t *cfg, const exp_episode_t *rec, int n,
                         double *index);
 } problem_t;
 
 extern const problem_t problem_mcar3d;
+#ifdef DRL_HAVE_BALLPUSH
+extern const problem_t problem_ballpush;
+#endif
+
+/* The problems this build knows, NULL-terminated, and one by name (NULL if unknown). */
+extern const problem_t *const problem_list[];
+const problem_t *problem_find(const char *name);
+
+/* Fills cfg for problem/scheme/preset with the preset's defaults (cores, jobs, seed 1).
+ * Returns NULL or a message. */
+const char *problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
+                              const char *preset);
 
 #endif

@@ -108,6 +108,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->exp.giveup_total_steps = paper ? (long)(5000.0 * 300 / 2.5) : 0;
     cfg->threshold = -240.91;
     cfg->final_window = 100;
+    cfg->report_joint = 1;
     cfg->index_name = cfg->nagents > 1 ? "mean of the agents' own returns (the paper's DRL index)"
                                        : "episode return";
     return NULL;

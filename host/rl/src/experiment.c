@@ -147,6 +147,8 @@ exp_episode_t exp_greedy_episode(const exp_config_t *cfg, env_t *env, const rbf_
     double x[ENV_MAX_STATE], cmd[ENV_MAX_CMD], q[RL_MAX_ACTIONS];
     int a[RL_MAX_AGENTS];
     env->ops->reset(env->self, rng);
+    if (cb)
+        cb(ctx, 0, NULL, NULL);
     for (int steps = 1; steps <= cfg->max_steps; steps++) {
         env->ops->observe(env->self, x);
         double qs = rbf_features(grid, x, scratch);
@@ -164,7 +166,7 @@ exp_episode_t exp_greedy_episode(const exp_config_t *cfg, env_t *env, const rbf_
         for (int i = 0; i < s->nagents; i++)
             rec.agent_return[i] += agent_reward(&s->agent[i], &out);
         if (cb)
-            cb(ctx, steps - 1, cmd, &out);
+            cb(ctx, steps, cmd, &out);
         if (out.terminal) {
             rec.goal = out.goal;
             break;

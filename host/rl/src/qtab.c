@@ -118,6 +118,21 @@ int qtab_from_scheme(qtab_t *q, const char *problem, const char *scheme_name,
     return RL_OK;
 }
 
+int qtab_to_scheme(const qtab_t *q, const sarsa_params_t *p, scheme_t *s)
+{
+    size_t stride = rbf_padded(&q->grid);
+    int st = scheme_init(s, q->nagents, q->agent, q->ncmd, stride, p);
+    if (st)
+        return st;
+    size_t nf = (size_t)q->grid.nfeatures;
+    for (int i = 0; i < q->nagents; i++) {
+        sarsa_t *l = &s->agent[i].learner;
+        for (int a = 0; a < l->nactions; a++)
+            memcpy(l->w + (size_t)a * stride, q->w[i] + (size_t)a * nf, nf * sizeof(float));
+    }
+    return RL_OK;
+}
+
 void qtab_free(qtab_t *q)
 {
     for (int i = 0; i < RL_MAX_AGENTS; i++) {

@@ -36,7 +36,8 @@ typedef struct {
 long exp_run(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
              rl_rng_t *rng, float *scratch, exp_episode_t *records);
 
-/* Called after every step of a greedy episode (for logging trajectories); may be NULL. */
+/* Called once after the reset (step 0, cmd and out NULL) and after every step k = 1, 2, ...
+ * of a greedy episode, for logging trajectories; may be NULL. */
 typedef void (*exp_step_cb_t)(void *ctx, int step, const double *cmd, const env_step_t *out);
 
 /* Runs one greedy episode (no learning, no exploration; ties at random); returns its record. */

@@ -39,6 +39,10 @@ typedef struct {
 int qtab_from_scheme(qtab_t *q, const char *problem, const char *scheme_name,
                      const rbf_grid_t *grid, const scheme_t *s);
 
+/* Builds a scheme holding the policy's weights (padded layout), ready for greedy evaluation;
+ * p gives the learning parameters (may be zero for evaluation only). */
+int qtab_to_scheme(const qtab_t *q, const sarsa_params_t *p, scheme_t *s);
+
 /* Writes atomically (temporary file, then rename): an existing file is replaced only by a
  * complete one. Returns RL_OK or RL_ERR_IO. */
 int qtab_save(const char *path, const qtab_t *q);

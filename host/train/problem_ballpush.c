@@ -1,0 +1,158 @@
+/* Ball-pushing for drl-train: the paper's Table 3 schemes over the Box2D MiaBot Pro field.
+ * Every number comes from the preset in sim/include/sim/ballpush_preset.h. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "problem.h"
+#include "sim/ballpush.h"
+#include "sim/ballpush_preset.h"
+
+typedef struct {
+    ballpush_preset_t preset;
+} ballpush_problem_t;
+
+static ballpush_problem_t g_params;
+
+static const char *configure(train_config_t *cfg, const char *scheme, const char *preset)
+{
+    if (strcmp(preset, "paper") != 0)
+        return "unknown preset (ballpush has: paper)";
+    ballpush_preset_t *p = &g_params.preset;
+    *p = ballpush_default_preset();
+    cfg->problem_params = &g_params;
+    const ballpush_scheme_params_t *sp;
+    if (strcmp(scheme, "drl") == 0) {
+        sp = &p->drl;
+        /* Agent v_l sets the linear speed, agent a_w the angular acceleration; one common
+         * reward (the env reports it once per agent). */
+        cfg->nagents = 2;
+        rl_agent_spec_t *v = &cfg->agents[0], *w = &cfg->agents[1];
+        memset(cfg->agents, 0, sizeof cfg->agents);
+        snprintf(v->name, sizeof v->name, "v_l");
+        v->nactions = sp->vl_levels;
+        v->ncomp = 1;
+        v->comp[0] = BALLPUSH_CMD_VL;
+        v->reward_index = 0;
+        for (int a = 0; a < v->nactions; a++)
+            v->value[a][0] = ballpush_preset_vl_level(p, sp->vl_levels, a);
+        snprintf(w->name, sizeof w->name, "a_w");
+        w->nactions = p->aw_levels;
+        w->ncomp = 1;
+        w->comp[0] = BALLPUSH_CMD_AW;
+        w->reward_index = 1;
+        for (int a = 0; a < w->nactions; a++)
+            w->value[a][0] = ballpush_preset_aw_level(p, a);
+    } else if (strcmp(scheme, "crl") == 0) {
+        sp = &p->crl;
+        /* One agent over the joint list v_l x a_w (5 x 3 = 15 actions). */
+        cfg->nagents = 1;
+        rl_agent_spec_t *j = &cfg->agents[0];
+        memset(j, 0, sizeof *j);
+        snprintf(j->name, sizeof j->name, "joint");
+        j->nactions = sp->vl_levels * p->aw_levels;
+        j->ncomp = 2;
+        j->comp[0] = BALLPUSH_CMD_VL;
+        j->comp[1] = BALLPUSH_CMD_AW;
+        j->reward_index = -1;
+        if (j->nactions > RL_MAX_ACTIONS)
+            return "too many joint actions";
+        for (int a = 0; a < j->nactions; a++) {
+            j->value[a][0] = ballpush_preset_vl_level(p, sp->vl_levels, a / p->aw_levels);
+            j->value[a][1] = ballpush_preset_aw_level(p, a % p->aw_levels);
+        }
+    } else {
+        return "unknown scheme (ballpush has: drl, crl)";
+    }
+    cfg->ncmd = BALLPUSH_NCMD;
+    cfg->sarsa.alpha = sp->alpha;
+    cfg->sarsa.lambda = sp->lambda;
+    cfg->sarsa.gamma = p->discount;
+    cfg->sarsa.trace = SARSA_TRACE_ACCUMULATE;
+    cfg->sarsa.double_trace = 0;
+    cfg->sarsa.trace_normalised = 0;
+    rbf_grid_init(&cfg->grid);
+    for (int d = 0; d < BALLPUSH_NSTATE; d++)
+        if (rbf_grid_add_explicit(&cfg->grid, p->rbf_ncores[d], p->rbf_centre[d],
+                                  p->rbf_sigma[d]) != 0)
+            return "the preset's RBF grid is invalid";
+    cfg->dim_names[0] = "rho";
+    cfg->dim_names[1] = "gamma";
+    cfg->dim_names[2] = "phi";
+    cfg->dim_names[3] = "v_w";
+    cfg->runs = p->runs;
+    cfg->exp.episodes = p->episodes;
+    cfg->exp.max_steps = p->max_steps;
+    cfg->exp.explore = EXPLORE_SOFTMAX;
+    cfg->exp.tau0 = sp->tau0;
+    cfg->exp.tau_dec = sp->tau_dec;
+    cfg->exp.epsilon0 = 0.0;
+    cfg->exp.epsilon_decay = 1.0;
+    cfg->exp.terminal_bootstrap = 0;
+    cfg->exp.giveup_total_steps = 0;
+    cfg->threshold = 37.98;
+    cfg->final_window = 1; /* the index is already cumulative: its last value */
+    cfg->index_name = "% of episodes so far that scored (the paper's index)";
+    return NULL;
+}
+
+static const char *set_option(train_config_t *cfg, const char *name, const char *value)
+{
+    ballpush_preset_t *p = &((ballpush_problem_t *)cfg->problem_params)->preset;
+    if (strcmp(name, "noise") == 0) {
+        if (strcmp(value, "on") && strcmp(value, "off"))
+            return "--noise wants on or off";
+        p->noise = strcmp(value, "on") == 0;
+        return NULL;
+    }
+    return "unknown";
+}
+
+static void *env_create(const train_config_t *cfg, env_t *env)
+{
+    ballpush_t *bp = NULL;
+    if (ballpush_create(&((const ballpush_problem_t *)cfg->problem_params)->preset, &bp) != 0)
+        return NULL;
+    *env = ballpush_env(bp);
+    return bp;
+}
+
+static void env_destroy(void *handle) { ballpush_destroy(handle); }
+
+static int poses(void *handle, double *pose5)
+{
+    field_pose_t r;
+    field_point_t b;
+    ballpush_get_poses(handle, &r, &b);
+    pose5[0] = r.x;
+    pose5[1] = r.y;
+    pose5[2] = r.theta;
+    pose5[3] = b.x;
+    pose5[4] = b.y;
+    return 0;
+}
+
+static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int n,
+                        double *index)
+{
+    (void)cfg;
+    int goals = 0;
+    for (int e = 0; e < n; e++) {
+        goals += rec[e].goal != 0;
+        index[e] = 100.0 * goals / (e + 1);
+    }
+}
+
+const problem_t problem_ballpush = {
+    .name = "ballpush",
+    .schemes = "drl|crl",
+    .presets = "paper",
+    .configure = configure,
+    .set_option = set_option,
+    .options_help = "  ballpush options:\n"
+                    "    --noise on|off        observation and actuation noise (default on)\n",
+    .env_create = env_create,
+    .env_destroy = env_destroy,
+    .poses = poses,
+    .paper_index = paper_index,
+};
