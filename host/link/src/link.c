@@ -1,0 +1,440 @@
+#define _POSIX_C_SOURCE 200809L
+#include "link/link.h"
+
+#include <math.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <termios.h>
+#include <time.h>
+
+#include "drl_cmd_t.h"
+#include "drl_state_t.h"
+#include "drl_track_t.h"
+#include "fw/proto.h"
+#include "fw/proto_msg.h"
+#include "sim/ballpush_state.h"
+
+struct dlink {
+    dlink_config_t cfg;
+    lcm_t *lcm;
+    lcm_subscription_t *sub;
+    dlink_policy_t policy;
+    dlink_serial_t serial;
+    proto_parser_t rx;
+    dlink_counters_t cnt;
+    int lcm_error;
+
+    int stopped;
+    int64_t last_stop_us;
+    int64_t last_good_us; /* -1: never */
+    int64_t next_decision_us;
+    double vw;
+    int need_mode;
+
+    uint8_t seq;
+    int pending;          /* a STATE frame waits for its reply */
+    uint8_t pending_seq;
+    int64_t pending_us;
+    int64_t pending_frame_utime;
+    int32_t pending_frame_seq;
+};
+
+static int64_t clock_mono(void *ctx)
+{
+    (void)ctx;
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static int64_t now_us(const dlink_t *l) { return l->cfg.clock(l->cfg.clock_ctx); }
+static int64_t us(double s) { return (int64_t)llround(s * 1e6); }
+
+dlink_config_t dlink_default_config(void)
+{
+    dlink_config_t c;
+    memset(&c, 0, sizeof c);
+    c.mode = DLINK_MODE_ONBOARD;
+    c.baud = 115200;
+    c.track_channel = "DRL_TRACK";
+    c.state_channel = "DRL_STATE";
+    c.cmd_channel = "DRL_CMD";
+    c.period_s = 0.2;
+    c.period_slack_s = 0.02;
+    c.stale_s = 0.1;
+    c.reply_timeout_s = 0.1;
+    c.stop_repeat_s = 0.25;
+    c.units_per_mps = 500.0;
+    c.wheel_max = 2000;
+    c.field_margin_m = 0.1;
+    c.preset = ballpush_default_preset();
+    return c;
+}
+
+const dlink_counters_t *dlink_counters(const dlink_t *l) { return &l->cnt; }
+int dlink_stopped(const dlink_t *l) { return l->stopped; }
+double dlink_vw(const dlink_t *l) { return l->vw; }
+
+static void sync_counters(dlink_t *l)
+{
+    l->cnt.serial_opens = l->serial.opens;
+    l->cnt.serial_errors = l->serial.errors;
+    l->cnt.serial_tx_dropped = l->serial.tx_dropped;
+    l->cnt.serial_rx_garbage = l->rx.cnt.garbage + l->rx.cnt.crc + l->rx.cnt.truncated;
+}
+
+static void publish_cmd(dlink_t *l, int64_t t, int stop, int reason, const int *action, double vl,
+                        double aw, int16_t wl, int16_t wr, int64_t frame_utime, int32_t frame_seq)
+{
+    sync_counters(l);
+    drl_cmd_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = t;
+    m.frame_utime = frame_utime;
+    m.frame_seq = frame_seq;
+    m.mode = (int8_t)(l->cfg.mode == DLINK_MODE_ONBOARD ? DRL_CMD_T_MODE_ONBOARD : DRL_CMD_T_MODE_HOST);
+    m.stop = stop ? 1 : 0;
+    m.reason = (int8_t)reason;
+    m.action[0] = action ? action[0] : -1;
+    m.action[1] = action && (l->cfg.mode == DLINK_MODE_HOST ? l->policy.nagents : 2) > 1 ? action[1] : -1;
+    m.v_l = vl;
+    m.a_w = aw;
+    m.v_w = l->vw;
+    m.wheel_left = wl;
+    m.wheel_right = wr;
+    m.tracks = (int32_t)l->cnt.tracks;
+    m.tracks_malformed = (int32_t)l->cnt.tracks_malformed;
+    m.tracks_lost = (int32_t)l->cnt.tracks_lost;
+    m.tracks_range = (int32_t)l->cnt.tracks_range;
+    m.decisions = (int32_t)l->cnt.decisions;
+    m.stops = (int32_t)l->cnt.stops;
+    m.replies_missing = (int32_t)l->cnt.replies_missing;
+    m.replies_bad = (int32_t)l->cnt.replies_bad;
+    m.serial_opens = (int32_t)l->cnt.serial_opens;
+    m.serial_errors = (int32_t)l->cnt.serial_errors;
+    m.serial_rx_garbage = (int32_t)l->cnt.serial_rx_garbage;
+    drl_cmd_t_publish(l->lcm, l->cfg.cmd_channel, &m);
+}
+
+/* Sends "[s]"; a stop for a reason other than EXIT/RECONNECT holds the robot until a good
+ * track comes. */
+static void send_stop(dlink_t *l, int64_t t, int reason)
+{
+    dlink_serial_write(&l->serial, "[s]", 3, t);
+    l->cnt.stops++;
+    l->last_stop_us = t;
+    if (!l->stopped || reason == DLINK_REASON_EXIT)
+        publish_cmd(l, t, 1, reason, NULL, 0.0, 0.0, 0, 0, 0, 0);
+    l->stopped = 1;
+    l->pending = 0;
+}
+
+static void send_frame(dlink_t *l, uint8_t type, const uint8_t *payload, uint8_t len, int64_t t)
+{
+    uint8_t buf[PROTO_MAX_FRAME];
+    int n = proto_frame_encode(buf, sizeof buf, type, ++l->seq, payload, len);
+    if (n > 0)
+        dlink_serial_write(&l->serial, buf, (size_t)n, t);
+}
+
+static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
+
+/* 1 if a command is one the problem can give (a small tolerance for q16.16 rounding). */
+static int cmd_in_range(const dlink_t *l, double vl, double aw)
+{
+    const ballpush_preset_t *p = &l->cfg.preset;
+    const double eps = 1e-3;
+    return isfinite(vl) && isfinite(aw) && vl >= p->vl_min - eps && vl <= p->vl_max + eps &&
+           fabs(aw) <= p->aw_step * (p->aw_levels - 1) / 2.0 + eps;
+}
+
+static void integrate_vw(dlink_t *l, double aw)
+{
+    const ballpush_preset_t *p = &l->cfg.preset;
+    l->vw = clampd(l->vw + aw, p->state_lo[BALLPUSH_VW], p->state_hi[BALLPUSH_VW]);
+}
+
+static int16_t wheel_units(const dlink_t *l, double mps)
+{
+    double u = round(mps * l->cfg.units_per_mps);
+    return (int16_t)clampd(u, -l->cfg.wheel_max, l->cfg.wheel_max);
+}
+
+static void decide(dlink_t *l, const double *x, int64_t t, int64_t frame_utime, int32_t frame_seq)
+{
+    l->cnt.decisions++;
+    if (l->cfg.mode == DLINK_MODE_ONBOARD) {
+        if (l->need_mode) {
+            uint8_t m = PROTO_MODE_GREEDY;
+            send_frame(l, PROTO_T_MODE, &m, 1, t);
+            l->need_mode = 0;
+        }
+        uint32_t bits[BALLPUSH_NSTATE];
+        for (int d = 0; d < BALLPUSH_NSTATE; d++) {
+            float f = (float)x[d];
+            memcpy(&bits[d], &f, sizeof f);
+        }
+        uint8_t pl[PROTO_MAX_PAYLOAD];
+        uint8_t n = proto_state_pack(pl, bits, BALLPUSH_NSTATE);
+        if (l->pending)
+            l->cnt.replies_missing++;
+        send_frame(l, PROTO_T_STATE, pl, n, t);
+        l->pending = 1;
+        l->pending_seq = l->seq;
+        l->pending_us = t;
+        l->pending_frame_utime = frame_utime;
+        l->pending_frame_seq = frame_seq;
+        return;
+    }
+    int action[DLINK_MAX_AGENTS] = {-1, -1, -1, -1};
+    double cmd[BALLPUSH_NCMD];
+    if (dlink_policy_decide(&l->policy, x, action, cmd) != DLINK_OK ||
+        !cmd_in_range(l, cmd[BALLPUSH_CMD_VL], cmd[BALLPUSH_CMD_AW])) {
+        l->cnt.replies_bad++;
+        send_stop(l, t, DLINK_REASON_RANGE);
+        return;
+    }
+    double vl = cmd[BALLPUSH_CMD_VL], aw = cmd[BALLPUSH_CMD_AW];
+    integrate_vw(l, aw);
+    double half = l->cfg.preset.wheelbase / 2.0;
+    int16_t wl = wheel_units(l, vl - l->vw * half), wr = wheel_units(l, vl + l->vw * half);
+    char buf[32];
+    int n = snprintf(buf, sizeof buf, "[=%d,%d]", wl, wr);
+    dlink_serial_write(&l->serial, buf, (size_t)n, t);
+    publish_cmd(l, t, 0, DLINK_REASON_NONE, action, vl, aw, wl, wr, frame_utime, frame_seq);
+}
+
+static int track_in_range(const dlink_t *l, const drl_track_t *m)
+{
+    const ballpush_preset_t *p = &l->cfg.preset;
+    double hx = p->field_length / 2.0 + l->cfg.field_margin_m;
+    double hy = p->field_width / 2.0 + l->cfg.field_margin_m;
+    const double v[5] = {m->robot_x, m->robot_y, m->robot_theta, m->ball_x, m->ball_y};
+    for (int i = 0; i < 5; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return fabs(m->robot_x) <= hx && fabs(m->robot_y) <= hy && fabs(m->ball_x) <= hx &&
+           fabs(m->ball_y) <= hy && fabs(m->robot_theta) <= 12.6 /* 4 pi: any sane angle */;
+}
+
+static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    dlink_t *l = user;
+    drl_track_t m;
+    if (drl_track_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
+        l->cnt.tracks_malformed++;
+        return;
+    }
+    int64_t t = now_us(l);
+    l->cnt.tracks++;
+    drl_state_t st;
+    memset(&st, 0, sizeof st);
+    st.utime = t;
+    st.frame_utime = m.frame_utime;
+    st.frame_seq = m.frame_seq;
+    st.robot_x = m.robot_x;
+    st.robot_y = m.robot_y;
+    st.robot_theta = m.robot_theta;
+    st.ball_x = m.ball_x;
+    st.ball_y = m.ball_y;
+    int seen = m.robot_seen && m.ball_seen;
+    if (!seen) {
+        l->cnt.tracks_lost++;
+    } else if (!track_in_range(l, &m)) {
+        l->cnt.tracks_range++;
+        send_stop(l, t, DLINK_REASON_RANGE);
+    } else {
+        field_pose_t robot = {m.robot_x, m.robot_y, m.robot_theta};
+        field_point_t ball = {m.ball_x, m.ball_y};
+        field_point_t target = {l->cfg.preset.target_x, l->cfg.preset.target_y};
+        ballpush_state_t s = ballpush_state_compute(&robot, &ball, &target);
+        l->last_good_us = t;
+        if (l->stopped) {
+            /* Resume: the stopped robot is not turning, and the firmware's own integrator is
+             * reset by the MODE frame that goes before the next STATE. */
+            l->stopped = 0;
+            l->vw = 0.0;
+            l->need_mode = 1;
+            l->next_decision_us = t;
+        }
+        double x[BALLPUSH_NSTATE];
+        ballpush_state_vector(s, l->vw, &l->cfg.preset, x);
+        st.valid = 1;
+        st.rho = s.rho;
+        st.gamma = s.gamma;
+        st.phi = s.phi;
+        st.v_w = l->vw;
+        memcpy(st.x, x, sizeof st.x);
+        if (t >= l->next_decision_us && dlink_serial_is_open(&l->serial)) {
+            st.decision = 1;
+            int64_t step = us(l->cfg.period_s - l->cfg.period_slack_s);
+            l->next_decision_us = t + (step > 0 ? step : 0);
+            decide(l, x, t, m.frame_utime, m.frame_seq);
+        }
+    }
+    drl_state_t_publish(l->lcm, l->cfg.state_channel, &st);
+}
+
+static void on_frame(dlink_t *l, int64_t t)
+{
+    if (l->rx.type == (PROTO_T_STATE | PROTO_T_REPLY)) {
+        if (!l->pending || l->rx.seq != l->pending_seq)
+            return; /* late reply to a frame already given up on */
+        l->pending = 0;
+        l->cnt.replies++;
+        proto_action_t a;
+        if (proto_action_unpack(l->rx.payload, l->rx.len, &a) != PROTO_OK || a.status != 0 ||
+            a.ncmd < BALLPUSH_NCMD) {
+            l->cnt.replies_bad++;
+            send_stop(l, t, DLINK_REASON_FIRMWARE);
+            return;
+        }
+        double vl = a.cmd[BALLPUSH_CMD_VL] / 65536.0, aw = a.cmd[BALLPUSH_CMD_AW] / 65536.0;
+        if (!cmd_in_range(l, vl, aw)) {
+            l->cnt.replies_bad++;
+            send_stop(l, t, DLINK_REASON_RANGE);
+            return;
+        }
+        if (l->stopped)
+            return;
+        integrate_vw(l, aw);
+        int action[2] = {a.action[0], a.nagents > 1 ? a.action[1] : -1};
+        publish_cmd(l, t, 0, DLINK_REASON_NONE, action, vl, aw, a.wheel[0], a.wheel[1],
+                    l->pending_frame_utime, l->pending_frame_seq);
+    } else if (l->rx.type == PROTO_T_ERROR) {
+        l->cnt.replies_bad++;
+    }
+}
+
+static void read_serial(dlink_t *l, int64_t t)
+{
+    uint8_t buf[512];
+    for (;;) {
+        int n = dlink_serial_read(&l->serial, buf, sizeof buf, t);
+        if (n <= 0)
+            break;
+        for (int i = 0; i < n; i++)
+            if (proto_parser_feed(&l->rx, buf[i], (uint32_t)(t / 1000)) == PROTO_EV_FRAME)
+                on_frame(l, t);
+    }
+    proto_parser_tick(&l->rx, (uint32_t)(t / 1000));
+}
+
+static void timers(dlink_t *l, int64_t t)
+{
+    if (dlink_serial_service(&l->serial, t)) {
+        /* A fresh connection: the robot's state is unknown, so hold it until tracking says go. */
+        proto_parser_init(&l->rx);
+        l->stopped = 0;
+        send_stop(l, t, DLINK_REASON_RECONNECT);
+        l->need_mode = 1;
+        l->vw = 0.0;
+    }
+    if (!l->stopped && (l->last_good_us < 0 || t - l->last_good_us > us(l->cfg.stale_s)))
+        send_stop(l, t, DLINK_REASON_STALE);
+    else if (l->stopped && t - l->last_stop_us >= us(l->cfg.stop_repeat_s))
+        send_stop(l, t, DLINK_REASON_STALE);
+    if (l->pending && t - l->pending_us > us(l->cfg.reply_timeout_s)) {
+        l->pending = 0;
+        l->cnt.replies_missing++;
+    }
+}
+
+int dlink_create(const dlink_config_t *cfg, lcm_t *lcm, dlink_t **out)
+{
+    *out = NULL;
+    if (!cfg || !lcm || !cfg->port || (cfg->mode != DLINK_MODE_ONBOARD && cfg->mode != DLINK_MODE_HOST) ||
+        !(cfg->period_s >= 0) || !(cfg->stale_s > 0) || !(cfg->units_per_mps > 0) ||
+        !(cfg->reply_timeout_s > 0) || !(cfg->stop_repeat_s > 0) || cfg->wheel_max <= 0 ||
+        !cfg->track_channel || !cfg->state_channel || !cfg->cmd_channel) {
+        fprintf(stderr, "drl-link: bad configuration (port, mode, or a period/scale <= 0)\n");
+        return DLINK_ERR_ARG;
+    }
+    if (cfg->mode == DLINK_MODE_HOST && !cfg->policy_path) {
+        fprintf(stderr, "drl-link: --mode host needs --policy FILE (.qtab or .pol)\n");
+        return DLINK_ERR_ARG;
+    }
+    dlink_t *l = calloc(1, sizeof *l);
+    if (!l)
+        return DLINK_ERR_NOMEM;
+    l->cfg = *cfg;
+    if (!l->cfg.clock)
+        l->cfg.clock = clock_mono;
+    l->lcm = lcm;
+    l->last_good_us = -1;
+    l->stopped = 1; /* no tracking yet */
+    proto_parser_init(&l->rx);
+    if (dlink_serial_init(&l->serial, cfg->port, cfg->baud) != DLINK_OK) {
+        fprintf(stderr, "drl-link: bad port path or baud rate %d\n", cfg->baud);
+        free(l);
+        return DLINK_ERR_ARG;
+    }
+    if (cfg->mode == DLINK_MODE_HOST && dlink_policy_load(&l->policy, cfg->policy_path) != DLINK_OK) {
+        free(l);
+        return DLINK_ERR_POLICY;
+    }
+    l->sub = lcm_subscribe(lcm, cfg->track_channel, on_track, l);
+    if (!l->sub) {
+        dlink_policy_free(&l->policy);
+        free(l);
+        return DLINK_ERR_LCM;
+    }
+    l->serial.next_try_us = now_us(l);
+    timers(l, now_us(l));
+    *out = l;
+    return DLINK_OK;
+}
+
+int dlink_poll(dlink_t *l, int timeout_ms)
+{
+    int64_t t = now_us(l);
+    if (timeout_ms > 0) {
+        /* Wake for the stale deadline too, so a stop goes out on time with no input at all. */
+        int64_t deadline = t + (int64_t)timeout_ms * 1000;
+        if (!l->stopped && l->last_good_us >= 0) {
+            int64_t stale_at = l->last_good_us + us(l->cfg.stale_s) + 1;
+            if (stale_at < deadline)
+                deadline = stale_at;
+        }
+        int wait = (int)((deadline - t + 999) / 1000);
+        struct pollfd p[2] = {{.fd = lcm_get_fileno(l->lcm), .events = POLLIN},
+                              {.fd = l->serial.fd, .events = POLLIN}};
+        poll(p, l->serial.fd >= 0 ? 2 : 1, wait > 0 ? wait : 0);
+        t = now_us(l);
+    }
+    timers(l, t);
+    read_serial(l, t);
+    for (int k = 0; k < 1000; k++) {
+        int r = lcm_handle_timeout(l->lcm, 0);
+        if (r < 0)
+            return DLINK_ERR_LCM;
+        if (r == 0)
+            break;
+    }
+    t = now_us(l);
+    read_serial(l, t);
+    timers(l, t);
+    return DLINK_OK;
+}
+
+void dlink_shutdown(dlink_t *l)
+{
+    int64_t t = now_us(l);
+    send_stop(l, t, DLINK_REASON_EXIT);
+    if (l->serial.fd >= 0)
+        tcdrain(l->serial.fd);
+}
+
+void dlink_destroy(dlink_t *l)
+{
+    if (!l)
+        return;
+    if (l->sub)
+        lcm_unsubscribe(l->lcm, l->sub);
+    dlink_serial_close(&l->serial, 0);
+    dlink_policy_free(&l->policy);
+    free(l);
+}
