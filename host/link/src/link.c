@@ -417,6 +417,7 @@ int dlink_poll(dlink_t *l, int timeout_ms)
     t = now_us(l);
     read_serial(l, t);
     timers(l, t);
+    sync_counters(l);
     return DLINK_OK;
 }
 

@@ -109,8 +109,7 @@ int dlink_serial_read(dlink_serial_t *s, uint8_t *buf, size_t cap, int64_t now_u
         /* Raw mode with VMIN = VTIME = 0 reads 0 when nothing waits; a device that hung up
          * (rfcomm link lost) also reads 0, so ask poll which one it is. */
         struct pollfd p = {.fd = s->fd, .events = POLLIN};
-        if (poll(&p, 1, 0) == 1 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)) &&
-            !(p.revents & POLLIN)) {
+        if (poll(&p, 1, 0) == 1 && (p.revents & (POLLHUP | POLLERR | POLLNVAL))) {
             s->errors++;
             dlink_serial_close(s, now_us);
             return DLINK_ERR_IO;

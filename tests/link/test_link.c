@@ -1,0 +1,482 @@
+/* drl-link's logic in process: LCM over memq://, a hand-driven clock, and pty pairs made here
+ * standing in for the robot. Run one test: test_link -t NAME (CMocka's CMOCKA_TEST_ABORT aside,
+ * the name filter is cmocka_set_test_filter). */
+#define _XOPEN_SOURCE 700
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "drl_cmd_t.h"
+#include "drl_state_t.h"
+#include "drl_track_t.h"
+#include "export/polgen.h"
+#include "fw/proto.h"
+#include "fw/proto_msg.h"
+#include "link/link.h"
+#include "rl/qtab.h"
+#include "rl/status.h"
+#include "sim/ballpush.h"
+
+/* ---- fixture ---- */
+
+static int64_t fake_now;
+static int64_t fake_clock(void *ctx) { (void)ctx; return fake_now; }
+
+typedef struct {
+    lcm_t *lcm;
+    dlink_t *link;
+    int master;
+    char dir[64];
+    char port[96];
+    drl_state_t last_state;
+    int nstates;
+    drl_cmd_t last_cmd;
+    int ncmds, nstops;
+    uint8_t rx[65536]; /* bytes the "robot" received */
+    size_t nrx;
+    int32_t seq;
+} fx_t;
+
+static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    (void)ch;
+    fx_t *f = u;
+    drl_state_t m;
+    assert_true(drl_state_t_decode(rb->data, 0, (int)rb->data_size, &m) >= 0);
+    f->last_state = m;
+    f->nstates++;
+}
+
+static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    (void)ch;
+    fx_t *f = u;
+    drl_cmd_t m;
+    assert_true(drl_cmd_t_decode(rb->data, 0, (int)rb->data_size, &m) >= 0);
+    f->last_cmd = m;
+    f->ncmds++;
+    if (m.stop)
+        f->nstops++;
+}
+
+/* A new pty whose slave is reachable at f->port (a symlink, as drl-robot-emu --link makes). */
+static void robot_appear(fx_t *f)
+{
+    f->master = posix_openpt(O_RDWR | O_NOCTTY);
+    assert_true(f->master >= 0);
+    assert_int_equal(grantpt(f->master), 0);
+    assert_int_equal(unlockpt(f->master), 0);
+    fcntl(f->master, F_SETFL, O_NONBLOCK);
+    unlink(f->port);
+    assert_int_equal(symlink(ptsname(f->master), f->port), 0);
+}
+
+static void robot_vanish(fx_t *f)
+{
+    close(f->master);
+    f->master = -1;
+    unlink(f->port);
+}
+
+static void drain(fx_t *f)
+{
+    if (f->master < 0)
+        return;
+    for (;;) {
+        ssize_t k = read(f->master, f->rx + f->nrx, sizeof f->rx - f->nrx);
+        if (k <= 0)
+            break;
+        f->nrx += (size_t)k;
+    }
+}
+
+/* Advances the clock by ms in 1 ms turns of the link, reading what reaches the robot. */
+static void run_ms(fx_t *f, int ms)
+{
+    for (int i = 0; i < ms; i++) {
+        fake_now += 1000;
+        assert_int_equal(dlink_poll(f->link, 0), DLINK_OK);
+        drain(f);
+    }
+}
+
+static void publish_track(fx_t *f, double rx, double ry, double rth, double bx, double by, int seen)
+{
+    drl_track_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = fake_now;
+    m.frame_utime = fake_now;
+    m.frame_seq = f->seq++;
+    m.robot_seen = seen;
+    m.ball_seen = 1;
+    m.robot_x = rx;
+    m.robot_y = ry;
+    m.robot_theta = rth;
+    m.ball_x = bx;
+    m.ball_y = by;
+    assert_int_equal(drl_track_t_publish(f->lcm, "DRL_TRACK", &m), 0);
+}
+
+static void good_track(fx_t *f) { publish_track(f, 0.1, 0.05, 0.2, 0.55, 0.0, 1); }
+
+static int count_str(const fx_t *f, size_t from, const char *s)
+{
+    int n = 0;
+    size_t k = strlen(s);
+    for (size_t i = from; i + k <= f->nrx; i++)
+        if (!memcmp(f->rx + i, s, k))
+            n++;
+    return n;
+}
+
+/* Frames of one type in rx[from..); the payload of the last one goes to last (if not NULL). */
+static int count_frames(const fx_t *f, size_t from, uint8_t type, uint8_t *last, uint8_t *last_seq)
+{
+    proto_parser_t p;
+    proto_parser_init(&p);
+    int n = 0;
+    for (size_t i = from; i < f->nrx; i++)
+        if (proto_parser_feed(&p, f->rx[i], 0) == PROTO_EV_FRAME && p.type == type) {
+            n++;
+            if (last)
+                memcpy(last, p.payload, p.len);
+            if (last_seq)
+                *last_seq = p.seq;
+        }
+    return n;
+}
+
+static fx_t *fx_new(int mode, const char *policy)
+{
+    fx_t *f = calloc(1, sizeof *f);
+    snprintf(f->dir, sizeof f->dir, "/tmp/test_link.XXXXXX");
+    assert_non_null(mkdtemp(f->dir));
+    snprintf(f->port, sizeof f->port, "%s/robot", f->dir);
+    robot_appear(f);
+    f->lcm = lcm_create("memq://");
+    assert_non_null(f->lcm);
+    lcm_subscribe(f->lcm, "DRL_STATE", on_state, f);
+    lcm_subscribe(f->lcm, "DRL_CMD", on_cmd, f);
+    fake_now = 1000000;
+    dlink_config_t c = dlink_default_config();
+    c.port = f->port;
+    c.mode = mode;
+    c.policy_path = policy;
+    c.clock = fake_clock;
+    assert_int_equal(dlink_create(&c, f->lcm, &f->link), DLINK_OK);
+    run_ms(f, 5);
+    return f;
+}
+
+static void fx_free(fx_t *f)
+{
+    dlink_shutdown(f->link);
+    drain(f);
+    dlink_destroy(f->link);
+    lcm_destroy(f->lcm);
+    if (f->master >= 0)
+        close(f->master);
+    unlink(f->port);
+    rmdir(f->dir);
+    free(f);
+}
+
+/* ---- tests ---- */
+
+/* The state the link computes from tracked poses is the simulator's, bit for bit. */
+static void test_state_matches_ballpush(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    ballpush_t *bp;
+    assert_int_equal(ballpush_create(NULL, &bp), RL_OK);
+    const double poses[][5] = {{0.1, 0.05, 0.2, 0.55, 0.0},   {0.2, -0.3, -0.9, 0.55, 0.0},
+                               {-0.4, 0.3, 1.2, 0.3, 0.1},    {0.6, 0.2, 3.0, 0.2, -0.2},
+                               {-0.6, -0.4, -2.5, -0.1, 0.4}, {0.0, 0.0, 0.0, 0.7, 0.06}};
+    for (size_t i = 0; i < sizeof poses / sizeof poses[0]; i++) {
+        const double *q = poses[i];
+        field_pose_t r = {q[0], q[1], q[2]};
+        field_point_t b = {q[3], q[4]};
+        assert_int_equal(ballpush_set_poses(bp, &r, &b), RL_OK);
+        ballpush_get_poses(bp, &r, &b); /* as the simulator holds them (Box2D floats) */
+        ballpush_state_t s = ballpush_true_state(bp);
+        double x[BALLPUSH_NSTATE];
+        ballpush_observe(bp, x); /* noise-free after set_poses, v_w = 0 */
+        size_t from = f->nrx;
+        int before = f->nstates;
+        run_ms(f, 250); /* a new decision period */
+        publish_track(f, r.x, r.y, r.theta, b.x, b.y, 1);
+        run_ms(f, 1);
+        assert_int_equal(f->nstates, before + 1);
+        assert_true(f->last_state.valid);
+        assert_true(f->last_state.decision);
+        assert_true(f->last_state.rho == s.rho);
+        assert_true(f->last_state.gamma == s.gamma);
+        assert_true(f->last_state.phi == s.phi);
+        for (int d = 0; d < BALLPUSH_NSTATE; d++)
+            assert_true(f->last_state.x[d] == x[d]);
+        /* and the STATE frame on the wire carries the same numbers as float32 */
+        uint8_t pl[PROTO_MAX_PAYLOAD];
+        assert_true(count_frames(f, from, PROTO_T_STATE, pl, NULL) >= 1);
+        uint32_t bits[PROTO_MAX_STATE];
+        uint8_t n;
+        assert_int_equal(proto_state_unpack(pl, 1 + 4 * BALLPUSH_NSTATE, bits, &n), PROTO_OK);
+        assert_int_equal(n, BALLPUSH_NSTATE);
+        for (int d = 0; d < BALLPUSH_NSTATE; d++) {
+            float v;
+            memcpy(&v, &bits[d], sizeof v);
+            assert_true(v == (float)x[d]);
+        }
+    }
+    ballpush_destroy(bp);
+    fx_free(f);
+}
+
+/* Robot lost for 1 s: [s] within 100 ms of going stale (stale = 100 ms after the last good
+ * frame), nothing else sent meanwhile, control resumes when it is back. */
+static void test_stale_stops_and_resumes(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    for (int k = 0; k < 15; k++) {
+        good_track(f);
+        run_ms(f, 33);
+    }
+    assert_false(dlink_stopped(f->link));
+    assert_true(count_frames(f, 0, PROTO_T_STATE, NULL, NULL) >= 2);
+    good_track(f);
+    run_ms(f, 1);
+    int64_t last_good = fake_now;
+    size_t from = f->nrx;
+    int64_t stop_at = -1;
+    for (int k = 0; k < 1000; k++) { /* 1 s of frames without the robot */
+        if (k % 33 == 0)
+            publish_track(f, 0, 0, 0, 0.55, 0, 0);
+        run_ms(f, 1);
+        if (stop_at < 0 && count_str(f, from, "[s]") > 0)
+            stop_at = fake_now;
+    }
+    assert_true(stop_at > 0);
+    int64_t stale_at = last_good + 100000;
+    assert_true(stop_at >= stale_at);
+    assert_true(stop_at - stale_at <= 100000);
+    print_message("stop %lld ms after going stale\n", (long long)((stop_at - stale_at) / 1000));
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 0);
+    assert_true(f->last_cmd.stop);
+    assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_STALE);
+    assert_true(dlink_counters(f->link)->tracks_lost >= 30);
+    /* back */
+    from = f->nrx;
+    good_track(f);
+    run_ms(f, 2);
+    assert_false(dlink_stopped(f->link));
+    assert_int_equal(count_frames(f, from, PROTO_T_MODE, NULL, NULL), 1);
+    assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 1);
+    fx_free(f);
+}
+
+/* A value out of range stops the robot at once; finite values back in range resume. */
+static void test_out_of_range_stops(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    good_track(f);
+    run_ms(f, 5);
+    assert_false(dlink_stopped(f->link));
+    size_t from = f->nrx;
+    publish_track(f, NAN, 0.0, 0.0, 0.55, 0.0, 1);
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+    assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_RANGE);
+    good_track(f);
+    run_ms(f, 1);
+    assert_false(dlink_stopped(f->link));
+    from = f->nrx;
+    publish_track(f, 0.1, 0.0, 0.0, 3.0, 0.0, 1); /* ball 2 m off the field */
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+    assert_int_equal(dlink_counters(f->link)->tracks_range, 2);
+    fx_free(f);
+}
+
+/* Garbage and truncated messages on DRL_TRACK are dropped and counted; the link goes on. */
+static void test_malformed_dropped_and_counted(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    const char junk[] = "definitely not a drl.track_t";
+    lcm_publish(f->lcm, "DRL_TRACK", junk, sizeof junk);
+    lcm_publish(f->lcm, "DRL_TRACK", junk, 0);
+    drl_track_t m;
+    memset(&m, 0, sizeof m);
+    uint8_t buf[512];
+    int n = drl_track_t_encode(buf, 0, sizeof buf, &m);
+    assert_true(n > 10);
+    lcm_publish(f->lcm, "DRL_TRACK", buf, (unsigned)(n - 5)); /* truncated */
+    buf[0] ^= 0xFF;                                           /* wrong fingerprint */
+    lcm_publish(f->lcm, "DRL_TRACK", buf, (unsigned)n);
+    run_ms(f, 2);
+    assert_int_equal(dlink_counters(f->link)->tracks_malformed, 4);
+    assert_int_equal(dlink_counters(f->link)->tracks, 0);
+    good_track(f);
+    run_ms(f, 2);
+    assert_int_equal(dlink_counters(f->link)->tracks, 1);
+    assert_false(dlink_stopped(f->link));
+    dlink_shutdown(f->link); /* publishes the counters with its stop */
+    lcm_handle_timeout(f->lcm, 0);
+    assert_true(f->last_cmd.stop);
+    assert_int_equal(f->last_cmd.tracks_malformed, 4);
+    fx_free(f);
+}
+
+/* The serial device goes away and comes back: the link notices, reopens, stops the robot on
+ * the new connection and then drives it again. */
+static void test_reconnect(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    assert_int_equal(dlink_counters(f->link)->serial_opens, 1);
+    for (int k = 0; k < 5; k++) {
+        good_track(f);
+        run_ms(f, 33);
+    }
+    robot_vanish(f);
+    for (int k = 0; k < 20; k++) {
+        good_track(f);
+        run_ms(f, 33);
+    }
+    assert_true(dlink_counters(f->link)->serial_errors >= 1);
+    assert_int_equal(dlink_counters(f->link)->serial_opens, 1);
+    f->nrx = 0;
+    robot_appear(f);
+    for (int k = 0; k < 15; k++) {
+        good_track(f);
+        run_ms(f, 33);
+    }
+    assert_int_equal(dlink_counters(f->link)->serial_opens, 2);
+    assert_true(count_str(f, 0, "[s]") >= 1);
+    assert_int_equal(count_frames(f, 0, PROTO_T_MODE, NULL, NULL), 1);
+    assert_true(count_frames(f, 0, PROTO_T_STATE, NULL, NULL) >= 1);
+    fx_free(f);
+}
+
+/* Onboard: the firmware's reply gives a_w, which the link integrates into v_w; an error reply
+ * stops the robot. */
+static void test_onboard_reply_integrates_vw(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    const ballpush_preset_t p = ballpush_default_preset();
+    for (int k = 0; k < 3; k++) {
+        size_t from = f->nrx;
+        good_track(f);
+        run_ms(f, 1);
+        uint8_t seq = 0;
+        assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, &seq), 1);
+        proto_action_t a;
+        memset(&a, 0, sizeof a);
+        a.nagents = 2;
+        a.action[0] = 6;
+        a.action[1] = 2;
+        a.ncmd = 2;
+        a.cmd[0] = (int32_t)lround(p.vl_max * 65536.0);
+        a.cmd[1] = (int32_t)lround(p.aw_step * 65536.0);
+        uint8_t pl[PROTO_MAX_PAYLOAD], fr[PROTO_MAX_FRAME];
+        uint8_t n = proto_action_pack(pl, &a);
+        int len = proto_frame_encode(fr, sizeof fr, PROTO_T_STATE | PROTO_T_REPLY, seq, pl, n);
+        assert_int_equal(write(f->master, fr, (size_t)len), len);
+        run_ms(f, 2);
+        for (int j = 0; j < 6; j++) { /* frames at 30 fps until the next period */
+            good_track(f);
+            run_ms(f, 33);
+        }
+    }
+    assert_true(fabs(dlink_vw(f->link) - 3 * p.aw_step) < 1e-4);
+    assert_int_equal(f->last_cmd.action[0], 6);
+    assert_true(fabs(f->last_cmd.v_l - p.vl_max) < 1e-4);
+    /* the next state carries the integrated v_w */
+    good_track(f);
+    run_ms(f, 1);
+    assert_true(f->last_state.decision);
+    assert_true(fabs(f->last_state.x[BALLPUSH_VW] - 3 * p.aw_step) < 1e-4);
+    /* error reply: no policy on the robot */
+    uint8_t seq = 0;
+    assert_true(count_frames(f, 0, PROTO_T_STATE, NULL, &seq) >= 1);
+    proto_action_t a;
+    memset(&a, 0, sizeof a);
+    a.status = PROTO_ST_NO_POLICY;
+    uint8_t pl[PROTO_MAX_PAYLOAD], fr[PROTO_MAX_FRAME];
+    uint8_t n = proto_action_pack(pl, &a);
+    int len = proto_frame_encode(fr, sizeof fr, PROTO_T_STATE | PROTO_T_REPLY, seq, pl, n);
+    size_t from = f->nrx;
+    assert_int_equal(write(f->master, fr, (size_t)len), len);
+    run_ms(f, 2);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+    assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_FIRMWARE);
+    assert_int_equal(dlink_counters(f->link)->replies_bad, 1);
+    fx_free(f);
+}
+
+/* Host mode: the policy runs here and [=l,r] goes out in MiaBot units. */
+static void test_host_mode_wheel_command(void **st)
+{
+    (void)st;
+    char path[] = "/tmp/test_link_pol.XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    qtab_t q;
+    assert_int_equal(polgen_make(&q, "drl-ballpush", 7), RL_OK);
+    assert_int_equal(qtab_save(path, &q), RL_OK);
+    qtab_free(&q);
+    fx_t *f = fx_new(DLINK_MODE_HOST, path);
+    const ballpush_preset_t p = ballpush_default_preset();
+    for (int k = 0; k < 4; k++) {
+        size_t from = f->nrx;
+        good_track(f);
+        run_ms(f, 1);
+        assert_false(f->last_cmd.stop);
+        int l = f->last_cmd.wheel_left, r = f->last_cmd.wheel_right;
+        char want[32];
+        snprintf(want, sizeof want, "[=%d,%d]", l, r);
+        assert_int_equal(count_str(f, from, want), 1);
+        double half = p.wheelbase / 2;
+        assert_int_equal(l, (int)lround((f->last_cmd.v_l - f->last_cmd.v_w * half) * 500));
+        assert_int_equal(r, (int)lround((f->last_cmd.v_l + f->last_cmd.v_w * half) * 500));
+        assert_true(f->last_cmd.action[0] >= 0 && f->last_cmd.action[0] < 7);
+        assert_true(f->last_cmd.action[1] >= 0 && f->last_cmd.action[1] < 3);
+        run_ms(f, 200);
+        (void)from;
+    }
+    fx_free(f);
+    unlink(path);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc == 3 && !strcmp(argv[1], "-t"))
+        cmocka_set_test_filter(argv[2]);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_state_matches_ballpush),
+        cmocka_unit_test(test_stale_stops_and_resumes),
+        cmocka_unit_test(test_out_of_range_stops),
+        cmocka_unit_test(test_malformed_dropped_and_counted),
+        cmocka_unit_test(test_reconnect),
+        cmocka_unit_test(test_onboard_reply_integrates_vw),
+        cmocka_unit_test(test_host_mode_wheel_command),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
