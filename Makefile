@@ -4,7 +4,7 @@
 #   make deps      install Debian and Python packages (idempotent; apt-get only when missing)
 #   make           build everything (Release) into build/
 #   make test      deps + build + every C test (also under ASan/UBSan) + Python tests
-#   make train     deps + build + the paper's experiments into results/
+#   make train     deps + build + the paper's experiments into results/ (mcar3d, ballpush)
 #   make bench     speed figures (steps/s per scheme, wall time of the mcar3d experiment)
 #   make clean     remove build trees (results/ stays)
 
@@ -23,7 +23,7 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux
 
 .PHONY: all deps deps-apt deps-py build build-asan test test-c test-py train bench \
-        reproduce-mcar3d firmware fuzz clean help
+        reproduce-mcar3d reproduce-ballpush clean help
 
 all: build
 
@@ -70,10 +70,13 @@ test-py: build
 
 train: deps
 	$(MAKE) --no-print-directory build
-	$(MAKE) --no-print-directory reproduce-mcar3d
+	$(MAKE) --no-print-directory reproduce-mcar3d reproduce-ballpush
 
 reproduce-mcar3d: build
 	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
+
+reproduce-ballpush: build
+	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_ballpush.sh $(RESULTS)/ballpush
 
 bench: deps
 	$(MAKE) --no-print-directory build

@@ -129,3 +129,64 @@ def first_at_or_above(curve: np.ndarray, level: float, nth: int = 1):
     """1-based episode at which curve is >= level for the nth time, or None."""
     hits = np.flatnonzero(curve >= level)
     return int(hits[nth - 1]) + 1 if len(hits) >= nth else None
+
+
+@dataclass
+class EvalResult:
+    """Greedy evaluation episodes (drl-eval, channel DRL_EVAL) of one scheme's policy."""
+    problem: str
+    scheme: str
+    policy: int            # index among drl-eval's inputs; -1 for the random baseline
+    goal: np.ndarray       # per episode (bool)
+    steps: np.ndarray
+
+    @property
+    def percent(self) -> float:
+        return 100.0 * self.goal.mean()
+
+    @property
+    def stderr(self) -> float:
+        p = self.goal.mean()
+        return 100.0 * float(np.sqrt(p * (1 - p) / len(self.goal)))
+
+
+def load_eval(paths) -> list:
+    """Reads drl-eval logs: one EvalResult per (problem, scheme, policy) found."""
+    drl = import_types()
+    groups = {}
+    for path in paths:
+        for _, _, data in events(path, {"DRL_EVAL"}):
+            m = drl.episode_t.decode(data)
+            groups.setdefault((m.problem, m.scheme, m.run), []).append(m)
+    if not groups:
+        raise LogError(f"{', '.join(map(str, paths))}: holds no evaluation episodes "
+                       "(channel DRL_EVAL)")
+    out = []
+    for (prob, scheme, pol), eps in sorted(groups.items()):
+        eps.sort(key=lambda m: m.episode)
+        out.append(EvalResult(prob, scheme, pol, np.array([m.goal for m in eps], bool),
+                              np.array([m.steps for m in eps], int)))
+    return out
+
+
+def load_trajectories(path, max_episodes=None):
+    """Per-step poses of drl-eval's episodes: {episode: dict of arrays}."""
+    drl = import_types()
+    eps = {}
+    for _, _, data in events(path, {"DRL_EVAL_STEP"}):
+        m = drl.eval_step_t.decode(data)
+        if max_episodes is not None and m.episode >= max_episodes:
+            continue
+        eps.setdefault(m.episode, []).append(m)
+    out = {}
+    for e, steps in sorted(eps.items()):
+        steps.sort(key=lambda m: m.step)
+        out[e] = dict(
+            scheme=steps[0].scheme,
+            robot=np.array([m.robot for m in steps]),
+            ball=np.array([m.ball for m in steps]),
+            goal=any(m.goal for m in steps),
+            terminal=steps[-1].terminal)
+    if not out:
+        raise LogError(f"{path}: holds no evaluation steps (channel DRL_EVAL_STEP)")
+    return out

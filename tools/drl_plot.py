@@ -140,7 +140,8 @@ def table_mcar3d(groups):
         paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
         lines.append(
             f"| {label('mcar3d', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | "
-            f"{fin.mean():.2f} +- {se:.2f} | {fmt(p.get('final'))} | {jfin.mean():.2f} | "
+            f"{fin.mean():.2f} +- {se:.2f} (median run {np.median(fin):.2f}) | "
+            f"{fmt(p.get('final'))} | {jfin.mean():.2f} | "
             f"{authors:.2f} | {fmt(first)} / {fmt(second)} | {fmt(p.get('ttt'))} | "
             f"{fmt(jfirst)} | {fmt(cells)} / {fmt(p.get('cells'))} | "
             f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
@@ -160,13 +161,17 @@ def table_mcar3d(groups):
     return "\n".join(lines) + "\n"
 
 
-def table_ballpush(groups):
+def table_ballpush(groups, evals=()):
     thr = PAPER["ballpush"]["threshold"]
+    best = {e.scheme: e for e in evals if e.policy >= 0}
+    rand = {e.scheme: e for e in evals if e.policy < 0}
     lines = [
-        "| scheme | parameters | runs x episodes | % goals at the last episode (ours +- s.d.) | "
+        "| scheme | parameters | runs x episodes | final perf. sim: best policy, % goals over "
+        "greedy episodes (ours +- s.e.) | paper sim | paper real | "
+        "% goals during training at the last episode (ours +- s.d.) | "
         "time to threshold (ours / paper) | Q memory cells (ours / paper) | "
         "compute time, sum of runs (ours / paper) |",
-        "|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in groups:
         p = PAPER["ballpush"].get(s.scheme, {})
@@ -179,14 +184,26 @@ def table_ballpush(groups):
         cells = s.runs_info[0].q_cells if s.runs_info else None
         secs = sum(r.wall_s for r in s.runs_info) if s.runs_info else None
         paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
+        b = best.get(s.scheme)
+        bcell = (f"{b.percent:.2f} +- {b.stderr:.2f} ({len(b.goal)} episodes, run {b.policy})"
+                 if b else "not evaluated")
         lines.append(
-            f"| {label('ballpush', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | "
+            f"| {label('ballpush', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | {bcell} | "
+            f"{fmt(p.get('final'))} | {fmt(p.get('real'))} | "
             f"{last.mean():.2f} +- {last.std():.2f} | "
             f"{fmt(drl_logs.first_at_or_above(curve, thr))} / {fmt(p.get('ttt'))} | "
             f"{fmt(cells)} / {fmt(p.get('cells'))} | "
             f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
-    lines += ["", f"Index: % of episodes so far that scored, per run, averaged over runs; time "
-              f"to threshold: the first episode whose mean is >= {thr} %."]
+    for scheme, r in sorted(rand.items()):
+        lines.append(f"| random ({label('ballpush', scheme)} actions) | uniform random actions | "
+                     f"- | {r.percent:.2f} +- {r.stderr:.2f} ({len(r.goal)} episodes) | - | - | "
+                     "- | - | - | - |")
+    lines += ["", "Final performance (sim): the best of the runs' final policies, chosen by a "
+              "greedy score over separate selection episodes, then run greedily over new "
+              "episodes (drl-eval). Training index: % of episodes so far that scored, per run, "
+              f"averaged over runs; time to threshold: the first episode whose mean is >= {thr} "
+              "%. *Paper real*: 7 start poses x 10 trials on the physical robot (not simulated "
+              "here; see results/hil/)."]
     return "\n".join(lines) + "\n"
 
 
@@ -206,12 +223,15 @@ def main(argv=None):
     ap.add_argument("logs", nargs="+", help="LCM log files written by drl-train")
     ap.add_argument("--png", help="learning-curve figure to write")
     ap.add_argument("--table", help="markdown table to write")
+    ap.add_argument("--eval", nargs="+", default=[], metavar="LOG",
+                    help="drl-eval logs (greedy evaluations) for the final-performance column")
     ap.add_argument("--print", action="store_true", help="also print the table")
     args = ap.parse_args(argv)
     if not args.png and not args.table:
         ap.error("nothing to do: give --png and/or --table")
     try:
         data = drl_logs.load(args.logs)
+        evals = drl_logs.load_eval(args.eval) if args.eval else []
     except LogError as ex:
         print(f"drl_plot: {ex}", file=sys.stderr)
         return 1
@@ -227,8 +247,12 @@ def main(argv=None):
     if args.png:
         plot_curves(groups, args.png, problem)
     if args.table:
-        text = {"mcar3d": table_mcar3d, "ballpush": table_ballpush}.get(problem,
-                                                                        generic_table)(groups)
+        if problem == "ballpush":
+            text = table_ballpush(groups, evals)
+        elif problem == "mcar3d":
+            text = table_mcar3d(groups)
+        else:
+            text = generic_table(groups)
         Path(args.table).parent.mkdir(parents=True, exist_ok=True)
         Path(args.table).write_text(text)
         if args.print:

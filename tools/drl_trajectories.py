@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""drl_trajectories: draw evaluated ball-pushing episodes on the field.
+
+    drl_trajectories.py EVAL.lcmlog [EVAL.lcmlog ...] --png trajectories.png [--episodes 6]
+
+Reads drl-eval's per-step poses (DRL_EVAL_STEP) and draws, for the first few episodes of each
+log, the robot's path with its heading every few steps, the ball's path, and the goal, in the
+field frame (metres; origin at the field centre, goal at x = +0.75).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import drl_logs  # noqa: E402
+from drl_logs import LogError  # noqa: E402
+
+FIELD_L, FIELD_W, GOAL_HALF = 1.5, 1.0, 0.075
+
+
+def draw_field(ax):
+    ax.add_patch(__import__("matplotlib.patches", fromlist=["Rectangle"]).Rectangle(
+        (-FIELD_L / 2, -FIELD_W / 2), FIELD_L, FIELD_W, fill=True, color="#2e7d32", alpha=0.15))
+    ax.plot([-FIELD_L / 2, FIELD_L / 2, FIELD_L / 2, -FIELD_L / 2, -FIELD_L / 2],
+            [-FIELD_W / 2, -FIELD_W / 2, FIELD_W / 2, FIELD_W / 2, -FIELD_W / 2], "k-", lw=1)
+    ax.plot([FIELD_L / 2, FIELD_L / 2], [-GOAL_HALF, GOAL_HALF], color="gold", lw=5,
+            solid_capstyle="butt", label="goal")
+    ax.set_aspect("equal")
+    ax.set_xlim(-0.1, FIELD_L / 2 + 0.05)
+    ax.set_ylim(-FIELD_W / 2 - 0.02, FIELD_W / 2 + 0.02)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="drl_trajectories.py", description=__doc__.split("\n")[0])
+    ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
+    ap.add_argument("--png", required=True, help="figure to write")
+    ap.add_argument("--episodes", type=int, default=6, help="episodes per log (default 6)")
+    args = ap.parse_args(argv)
+    try:
+        per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
+    except LogError as ex:
+        print(f"drl_trajectories: {ex}", file=sys.stderr)
+        return 1
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(per_log), figsize=(6.5 * len(per_log), 5.2), squeeze=False)
+    colours = plt.cm.tab10(np.linspace(0, 1, 10))
+    for ax, eps, path in zip(axes[0], per_log, args.logs):
+        draw_field(ax)
+        scored = 0
+        for k, (e, t) in enumerate(eps.items()):
+            c = colours[k % 10]
+            r, b = t["robot"], t["ball"]
+            ax.plot(r[:, 0], r[:, 1], "-", color=c, lw=1.2)
+            every = max(1, len(r) // 8)
+            ax.quiver(r[::every, 0], r[::every, 1], np.cos(r[::every, 2]), np.sin(r[::every, 2]),
+                      color=c, scale=25, width=0.004)
+            ax.plot(b[:, 0], b[:, 1], ":", color=c, lw=1.5)
+            ax.plot(r[0, 0], r[0, 1], "s", color=c, ms=6)
+            ax.plot(b[-1, 0], b[-1, 1], "o", color="orange", mec=c, ms=6)
+            scored += t["goal"]
+        scheme = next(iter(eps.values()))["scheme"]
+        ax.set_title(f"{scheme.upper()}: {len(eps)} greedy episodes, {scored} scored\n"
+                     "(squares: robot start; arrows: heading; dotted: ball)", fontsize=10)
+        ax.grid(alpha=0.2)
+    fig.tight_layout()
+    Path(args.png).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.png, dpi=110)
+    plt.close(fig)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
