@@ -154,28 +154,119 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
     return QEVAL_OK;
 }
 
-/* uq0.16 (or 65536 for "one") times uq0.16 with rounding; a <= 65536 keeps a * b + 2^15 < 2^32. */
-static inline uint32_t mul_uq16(uint32_t a, uint16_t b)
+/* uq0.16 times uq0.16 with rounding: a * b + 2^15 < 2^32. */
+static inline uint16_t mul_uq16(uint16_t a, uint16_t b)
 {
-    return (a * b + 32768ul) >> 16;
+#ifdef __AVR__
+    /* The same bits as the C line below: bits 0..7 of a * b never carry (the cross products
+     * start at bit 8), and the rounding adds bit 15. */
+    uint16_t r;
+    uint8_t t, zero = 0;
+    __asm__("mul  %B[a], %B[b]  \n\t"
+            "movw %A[r], r0     \n\t"
+            "mul  %A[a], %A[b]  \n\t"
+            "mov  %[t], r1      \n\t"
+            "mul  %A[a], %B[b]  \n\t"
+            "add  %[t], r0      \n\t"
+            "adc  %A[r], r1     \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "mul  %B[a], %A[b]  \n\t"
+            "add  %[t], r0      \n\t"
+            "adc  %A[r], r1     \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "lsl  %[t]          \n\t"
+            "adc  %A[r], %[z]   \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "clr  r1            \n\t"
+            : [r] "=&r"(r), [t] "=&r"(t)
+            : [a] "r"(a), [b] "r"(b), [z] "r"(zero)
+            : "r0");
+    return r;
+#else
+    return (uint16_t)(((uint32_t)a * b + 32768ul) >> 16);
+#endif
 }
 
-/* Adds phi * w >> 8 for every action of every agent at feature f. The weights of one feature
- * are contiguous (feature-major), so they stream out of flash in order. */
-static inline void accumulate(const qeval_policy_t *p, qeval_work_t *w, uint16_t f, uint16_t phi)
+/* acc + ((phi * w) >> 8): the uint16 x int16 product is exact in 32 bits (|.| < 2^31) and the
+ * shift is a floor division by 256. On the AVR the product is four hardware multiplies and the
+ * low byte is never formed into the sum (the C helper would call a 32-bit multiply). Both
+ * versions give the same bits. */
+static inline int32_t mac_uq16_q15(int32_t acc, uint16_t phi, int16_t w)
 {
+#ifdef __AVR__
+    uint8_t t1, t2, t3, zero = 0;
+    __asm__("mul  %A[p], %A[w]   \n\t" /* bits 0..15: only the carry into byte 1 matters */
+            "mov  %[t1], r1      \n\t"
+            "mulsu %B[w], %B[p]  \n\t" /* bits 16..31, signed */
+            "mov  %[t2], r0      \n\t"
+            "mov  %[t3], r1      \n\t"
+            "mul  %B[p], %A[w]   \n\t" /* bits 8..23 */
+            "add  %[t1], r0      \n\t"
+            "adc  %[t2], r1      \n\t"
+            "adc  %[t3], %[z]    \n\t"
+            "mulsu %B[w], %A[p]  \n\t" /* bits 8..23, signed: C = sign of the product */
+            "sbc  %[t3], %[z]    \n\t"
+            "add  %[t1], r0      \n\t"
+            "adc  %[t2], r1      \n\t"
+            "adc  %[t3], %[z]    \n\t"
+            "clr  r1             \n\t"
+            "add  %A[acc], %[t1] \n\t"
+            "adc  %B[acc], %[t2] \n\t"
+            "adc  %C[acc], %[t3] \n\t"
+            "adc  %D[acc], %[z]  \n\t"
+            "sbrc %[t3], 7       \n\t" /* sign-extend bits 24..31 of the shifted product */
+            "dec  %D[acc]        \n\t"
+            : [acc] "+r"(acc), [t1] "=&r"(t1), [t2] "=&r"(t2), [t3] "=&r"(t3)
+            : [p] "a"(phi), [w] "a"(w), [z] "r"(zero)
+            : "r0", "r1");
+    return acc;
+#else
+    return acc + (((int32_t)phi * w) >> 8); /* >> of a negative value is arithmetic in gcc */
+#endif
+}
+
+/* Adds phi * w >> 8 of every batched feature to every action of every agent. Loop order:
+ * action outside, features inside, so the accumulator stays in registers and only the weight
+ * comes from flash per multiply-accumulate. Feature indices become byte offsets per agent. */
+static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
+{
+    uint8_t nb = w->nbatch;
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         uint8_t na = ag->nactions;
-        fw_addr_t wp = ag->w + (fw_addr_t)(2ul * f * na);
+        /* f * 2 na < 2^16 * 32 fits fw_addr_t on the host; on the AVR the policy is inside
+         * 64 KB, so the 16-bit product is exact there */
+        fw_addr_t off[QEVAL_BATCH];
+        for (uint8_t k = 0; k < nb; k++)
+            off[k] = (fw_addr_t)w->batch_f[k] * (fw_addr_t)(2u * na);
         int32_t *num = &w->num[ag->first];
-        for (uint8_t a = 0; a < na; a++) {
-            int16_t wt = (int16_t)FW_RD16(wp);
-            wp += 2;
-            /* |phi * wt| <= 65535 * 32768 < 2^31; >> of a negative value is arithmetic in gcc */
-            num[a] += ((int32_t)phi * wt) >> 8;
+        fw_addr_t wa = ag->w;
+        for (uint8_t a = 0; a < na; a++, wa += 2) {
+            int32_t acc = num[a];
+            const uq0_16_t *phi = w->batch_phi;
+            const fw_addr_t *o = off;
+            for (uint8_t k = nb; k; k--)
+                acc = mac_uq16_q15(acc, *phi++, (int16_t)FW_RD16(wa + *o++));
+            num[a] = acc;
         }
     }
+    w->nbatch = 0;
+}
+
+static inline void add_feature(const qeval_policy_t *p, qeval_work_t *w, uint16_t f, uint16_t phi)
+{
+    w->batch_phi[w->nbatch] = phi;
+    w->batch_f[w->nbatch] = f;
+    if (++w->nbatch == QEVAL_BATCH)
+        flush_batch(p, w);
+}
+
+/* Partial product of one grid level: a padding level passes prev through, the first real
+ * level starts the product with its activation, later levels multiply. */
+enum { LVL_PAD = 0, LVL_FIRST = 1, LVL_MUL = 2 };
+static inline uint16_t level(uint8_t kind, uint16_t prev, uint16_t g)
+{
+    return kind == LVL_MUL ? mul_uq16(prev, g) : kind == LVL_FIRST ? g : prev;
 }
 
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
@@ -203,6 +294,7 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
         w->n[d] = n;
         if (n == 0) {
             w->den = 0;
+            w->nfeat_used = 0;
             return QEVAL_ERR_NOFEATURE;
         }
     }
@@ -210,51 +302,66 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
         w->num[i] = 0;
     uint32_t den = 0;
     uint16_t used = 0;
+    w->nbatch = 0;
+    /* A feature, and every partial product on the way to it, below gmin is skipped: the
+     * factors still to come are <= 1, so the feature cannot grow back above it. gmin = 0
+     * skips only exact zeros. */
+    uint16_t gmin = p->gmin ? p->gmin : 1;
 
-    /* Odometer over the active cores; the grid is padded in front with one-core dimensions of
-     * activation exactly 1 (65536) so that four nested loops serve 1..4 dimensions. */
+    /* Odometer over the active cores; the grid is padded in front with one-core levels so that
+     * four nested loops serve 1..4 dimensions. */
     uint8_t pad = (uint8_t)(POL_MAX_DIMS - p->ndims);
-    uint8_t n[POL_MAX_DIMS];
+    uint8_t n[POL_MAX_DIMS], kind[POL_MAX_DIMS];
     const uint8_t *idx[POL_MAX_DIMS];
     const uq0_16_t *gl[POL_MAX_DIMS];
     uint16_t stride[POL_MAX_DIMS];
     static const uint8_t zero_idx[1] = {0};
+    static const uq0_16_t zero_g[1] = {0};
     for (uint8_t l = 0; l < POL_MAX_DIMS; l++) {
         if (l < pad) {
             n[l] = 1;
+            kind[l] = LVL_PAD;
             idx[l] = zero_idx;
-            gl[l] = 0;
+            gl[l] = zero_g;
             stride[l] = 0;
         } else {
             uint8_t d = (uint8_t)(l - pad);
             n[l] = w->n[d];
+            kind[l] = l == pad ? LVL_FIRST : LVL_MUL;
             idx[l] = w->idx[d];
             gl[l] = w->g[d];
             stride[l] = p->dim[d].stride;
         }
     }
+    uint8_t first3 = kind[3] == LVL_FIRST;
     for (uint8_t i0 = 0; i0 < n[0]; i0++) {
-        uint32_t p0 = gl[0] ? gl[0][i0] : 65536ul;
+        uint16_t p0 = level(kind[0], 0, gl[0][i0]);
         uint16_t f0 = (uint16_t)(idx[0][i0] * stride[0]);
         for (uint8_t i1 = 0; i1 < n[1]; i1++) {
-            uint32_t p1 = gl[1] ? mul_uq16(p0, gl[1][i1]) : p0;
+            uint16_t p1 = level(kind[1], p0, gl[1][i1]);
+            if (kind[1] != LVL_PAD && p1 < gmin)
+                continue;
             uint16_t f1 = (uint16_t)(f0 + idx[1][i1] * stride[1]);
             for (uint8_t i2 = 0; i2 < n[2]; i2++) {
-                uint32_t p2 = gl[2] ? mul_uq16(p1, gl[2][i2]) : p1;
-                uint16_t f2 = (uint16_t)(f1 + idx[2][i2] * stride[2]);
-                if (p2 == 0)
+                uint16_t p2 = level(kind[2], p1, gl[2][i2]);
+                if (kind[2] != LVL_PAD && p2 < gmin)
                     continue;
-                for (uint8_t i3 = 0; i3 < n[3]; i3++) {
-                    uint16_t phi = (uint16_t)mul_uq16(p2, gl[3][i3]);
-                    if (phi == 0)
+                uint16_t f2 = (uint16_t)(f1 + idx[2][i2] * stride[2]);
+                const uq0_16_t *g3 = gl[3];
+                const uint8_t *ix3 = idx[3];
+                for (uint8_t i3 = n[3]; i3; i3--, g3++, ix3++) {
+                    uint16_t phi = first3 ? *g3 : mul_uq16(p2, *g3);
+                    if (phi < gmin)
                         continue;
                     den += phi;
                     used++;
-                    accumulate(p, w, (uint16_t)(f2 + idx[3][i3]), phi);
+                    add_feature(p, w, (uint16_t)(f2 + *ix3), phi);
                 }
             }
         }
     }
+    if (w->nbatch)
+        flush_batch(p, w);
     w->den = den;
     w->nfeat_used = used;
     return den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;

@@ -4,4 +4,4 @@ target_include_directories(drl_link PUBLIC include)
 target_link_libraries(drl_link PUBLIC drl_proto)
 
 add_executable(drl-flash src/flash_main.c)
-target_link_libraries(drl-flash PRIVATE drl_link)
+target_link_libraries(drl-flash PRIVATE drl_link drl_qeval)

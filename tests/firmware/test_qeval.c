@@ -217,8 +217,8 @@ static void test_open_rejects_corruption(void **state)
 static void test_gmin_tradeoff(void **state)
 {
     (void)state;
-    const uint16_t gmins[] = {0, 64, 256, 1024};
-    for (size_t k = 0; k < 4; k++) {
+    const uint16_t gmins[] = {0, 4, 16, 64, 256};
+    for (size_t k = 0; k < sizeof gmins / sizeof gmins[0]; k++) {
         fixture_t f;
         make(&f, "drl-ballpush", gmins[k]);
         qeval_policy_t p;

@@ -17,8 +17,9 @@
  *    46   1   ncmd         command vector length, 1..POL_MAX_CMD
  *    47   1   flags        bit 0 POL_FLAG_NORMALISED: Q = w.phi / sum(phi), else Q = w.phi
  *    48   2   nfeatures    product of the ncores (<= POL_MAX_FEATURES)
- *    50   2   gmin         UQ0.16 core activation threshold: a core whose activation is below it
- *                          is skipped (0: skip only cores whose activation rounds to 0)
+ *    50   2   gmin         UQ0.16 activation threshold: a core, a partial product of cores, or a
+ *                          feature whose activation is below it is skipped (0: skip only exact
+ *                          zeros). A speed / accuracy trade-off chosen by drl-export --gmin.
  *    52   1   drive        POL_DRIVE_*: how the command becomes wheel speeds in greedy mode
  *    53   1   drive_v      command component holding the linear speed (m/s)
  *    54   1   drive_w      command component holding the angular speed (rad/s) or, for

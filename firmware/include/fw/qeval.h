@@ -17,8 +17,10 @@
  * LSB (<= 32767). The absolute part covers weight rounding (0.5 LSB) and the sum truncation;
  * the relative part covers the activation error (z rounded to 2^-12, table step 1/64 with
  * linear interpolation: about 1e-4 per factor, plus product rounding) and skipped cores.
- * With gmin > 0 the skipped mass adds up to (about) 2 * gmin / 65536 * ndims relative to max|w|;
- * drl-export reports the measured error and greedy agreement for the gmin it used. */
+ * With gmin > 0 features below gmin are skipped; the error then grows with the skipped mass
+ * (up to max|w| * skipped / sum(phi)) and is not covered by this bound: drl-export reports the
+ * measured error and greedy agreement for the gmin it used, test_gmin_tradeoff prints the
+ * trade-off on a synthetic ball-pushing policy. */
 #ifndef FW_QEVAL_H
 #define FW_QEVAL_H
 
@@ -80,8 +82,13 @@ typedef struct {
     qeval_agent_t agent[POL_MAX_AGENTS];
 } qeval_policy_t;
 
-/* Scratch of one evaluation (caller-owned; about 450 bytes). */
+#define QEVAL_BATCH 48 /* features gathered before their weights are read */
+
+/* Scratch of one evaluation (caller-owned; about 650 bytes). */
 typedef struct {
+    uq0_16_t batch_phi[QEVAL_BATCH];
+    uint16_t batch_f[QEVAL_BATCH];             /* feature index, then byte offset per agent */
+    uint8_t nbatch;
     uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
     uint8_t idx[POL_MAX_DIMS][POL_MAX_CORES];  /* their indices */
     uq0_16_t g[POL_MAX_DIMS][POL_MAX_CORES];   /* their activations */
@@ -123,7 +130,8 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
  * is < 5 * 2^28 + 2^16; phi = product of activations with uq0.16 rounding per factor (32-bit
  * intermediate, never above 2^32); num += (phi * w) >> 8 with int32 product (|.| < 2^31) and
  * int32 sum, safe while sum(phi) <= QEVAL_MAX_SUM_PHI (the exporter checks the grid's bound);
- * den <= 2^23. Cores below p->gmin are skipped. Returns QEVAL_ERR_NOFEATURE if den is 0. */
+ * den <= 2^23. Cores, partial products and features below p->gmin are skipped.
+ * Returns QEVAL_ERR_NOFEATURE if den is 0. */
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
 
 /* Greedy action of every agent from the sums of qeval_eval (argmax of num, which orders the

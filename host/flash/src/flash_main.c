@@ -1,12 +1,14 @@
 /* drl-flash: uploads a fixed-point policy (.pol) to the robot over its serial protocol and
  * checks that the robot now runs it.
  *   drl-flash --port DEV [--info] [--mode direct|greedy] [--timeout MS] [POLICY.pol]
- * Test hooks (they make an upload fail on purpose): --stop-after BYTES, --corrupt-at BYTE. */
+ * Test hooks (they make an upload fail on purpose): --stop-after BYTES, --corrupt-at BYTE.
+ * --bench N: after the upload, N random STATE frames; prints cycles per decision. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "flash/link.h"
+#include "fw/qeval.h"
 
 static int read_file(const char *path, uint8_t **buf, size_t *len)
 {
@@ -21,6 +23,61 @@ static int read_file(const char *path, uint8_t **buf, size_t *len)
     fclose(f);
     *len = (size_t)n;
     return ok ? 0 : -1;
+}
+
+static uint64_t rng_next(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+/* --bench N: N random states inside the policy's grid box (first to last centre per
+ * dimension) as STATE frames; reports the robot's cycles per decision and whether each answer
+ * equals the host build of the evaluator. */
+static int bench(link_t *l, const uint8_t *pol, size_t len, long n)
+{
+    qeval_policy_t p;
+    if (qeval_open(&p, FW_ADDR_OF(pol), (uint32_t)len) != QEVAL_OK) {
+        fprintf(stderr, "drl-flash: --bench: not a valid policy\n");
+        return 1;
+    }
+    static qeval_work_t w;
+    uint64_t seed = 1;
+    double sum = 0, feat = 0;
+    uint32_t mx = 0, mn = UINT32_MAX;
+    long same = 0, ok = 0;
+    for (long i = 0; i < n; i++) {
+        float x[POL_MAX_DIMS];
+        uint32_t bits[POL_MAX_DIMS];
+        for (int d = 0; d < p.ndims; d++) {
+            double lo = (int32_t)FW_RD32(p.dim[d].centre);
+            double hi = (int32_t)FW_RD32(p.dim[d].centre + 4u * (p.dim[d].ncores - 1u));
+            double u = (double)(rng_next(&seed) >> 11) * 0x1.0p-53;
+            x[d] = (float)((lo + (hi - lo) * u) / (double)(1ll << p.dim[d].xshift));
+        }
+        memcpy(bits, x, sizeof(float) * p.ndims);
+        proto_action_t a;
+        if (link_state(l, x, p.ndims, &a) != LINK_OK || a.status != 0)
+            continue;
+        ok++;
+        qeval_result_t r;
+        if (qeval_decide(&p, bits, p.ndims, &w, &r) == QEVAL_OK &&
+            !memcmp(r.action, a.action, p.nagents) && a.nfeat_used == w.nfeat_used)
+            same++;
+        sum += a.cycles;
+        feat += a.nfeat_used;
+        if (a.cycles > mx)
+            mx = a.cycles;
+        if (a.cycles < mn)
+            mn = a.cycles;
+    }
+    printf("bench: %ld states, cycles per decision mean %.0f min %u max %u (%.2f ms at 14.7456 "
+           "MHz), features used mean %.1f, equal to host evaluator %ld / %ld\n",
+           ok, ok ? sum / ok : 0.0, ok ? mn : 0, mx, ok ? sum / ok / 14745.6 : 0.0,
+           ok ? feat / ok : 0.0, same, ok);
+    return ok == n && same == ok ? 0 : 1;
 }
 
 static void print_info(const proto_info_t *i)
@@ -43,6 +100,7 @@ int main(int argc, char **argv)
 {
     const char *port = NULL, *policy = NULL, *mode = NULL;
     int info_only = 0, timeout = 2000;
+    long nbench = 0;
     link_upload_opts_t o = {.stop_after = -1, .corrupt_at = -1, .verbose = 1};
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--port") && i + 1 < argc)
@@ -57,13 +115,15 @@ int main(int argc, char **argv)
             o.stop_after = atol(argv[++i]);
         else if (!strcmp(argv[i], "--corrupt-at") && i + 1 < argc)
             o.corrupt_at = atol(argv[++i]);
+        else if (!strcmp(argv[i], "--bench") && i + 1 < argc)
+            nbench = atol(argv[++i]);
         else if (!strcmp(argv[i], "--quiet"))
             o.verbose = 0;
         else if (argv[i][0] != '-' && !policy)
             policy = argv[i];
         else {
             fprintf(stderr, "usage: drl-flash --port DEV [--info] [--mode direct|greedy] "
-                            "[--timeout MS] [POLICY.pol]\n");
+                            "[--timeout MS] [--bench N] [POLICY.pol]\n");
             return 2;
         }
     }
@@ -87,6 +147,8 @@ int main(int argc, char **argv)
         }
         int robot;
         int st = link_upload(&l, pol, len, &o, &robot);
+        if (st == LINK_OK && nbench > 0 && o.stop_after < 0 && bench(&l, pol, len, nbench))
+            rc = 1;
         free(pol);
         if (o.stop_after >= 0 && st == LINK_OK) {
             printf("upload stopped after %ld bytes (test hook)\n", o.stop_after);
