@@ -1,0 +1,325 @@
+#!/usr/bin/env python3
+"""drl-hil: the hardware-in-the-loop run of the ball-pushing policies (paper Table 3, "real").
+
+Starts, for each scheme, the firmware (drl-avrsim with the real AVR image if there is one, else
+drl-robot-emu), uploads the policy (drl-flash, onboard mode), then drl-track, drl-link and
+drl-field as separate processes that talk LCM over udpm:// inside a private network namespace
+made here (unshare --net; loopback up, multicast on, 224.0.0.0/4 routed to lo), so no packet
+leaves the machine. lcm-logger records every channel but the camera frames.
+
+Wheel commands reach the simulated field through the firmware's stdout: both drl-robot-emu and
+drl-avrsim print "wheels L R t=MS" for each change of the wheel command (MiaBot units), and that
+pipe is drl-field's stdin.
+
+Outputs in --out (default results/hil): hil.lcmlog (lcm-logger), trials-<scheme>.csv (one line
+per trial, from drl-field), table3-real.md (% goals per scheme), traj-<scheme>.png (trajectory
+pictures, tools/hil_plot.py), logs/ (each process's stderr).
+
+Every run is bounded: --poses x --trials trials per scheme, --trial-s simulated seconds per
+trial, and a wall-clock limit per scheme derived from them (or --max-wall-s).
+Exit status: 0 ok, 1 run-time error, 2 usage error, 77 no network namespace possible (skip).
+"""
+import argparse
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+CONFIGURED_ROOT = "@PROJECT_SOURCE_DIR@"  # filled in by CMake in the build tree's copy
+URL = "udpm://239.255.76.67:7667?ttl=0"
+LOG_CHANNELS = "DRL_(TRACK|STATE|CMD|SIM_POSE)"
+PAPER_REAL = {"drl": 68.57, "crl": 57.14}
+NETNS_ENV = "DRL_HIL_IN_NETNS"
+
+
+def die(msg, code=1):
+    print(f"drl-hil: {msg}", file=sys.stderr)
+    sys.exit(code)
+
+
+def find_root(args):
+    if args.root:
+        return Path(args.root).resolve()
+    if not CONFIGURED_ROOT.startswith("@"):
+        return Path(CONFIGURED_ROOT)
+    here = Path(__file__).resolve()
+    for p in [here.parent, *here.parents]:
+        if (p / "config" / "track-sim.yml").exists() and (p / "tools").is_dir():
+            return p
+    return Path.cwd()
+
+
+def enter_netns(argv):
+    """Re-executes this script inside a new network namespace (root, or a user namespace)."""
+    if os.environ.get(NETNS_ENV) == "1":
+        return
+    unshare = shutil.which("unshare")
+    if not unshare:
+        die("unshare (util-linux) not found: cannot make a private network namespace", 77)
+    for extra in ([], ["--map-root-user"]):
+        probe = subprocess.run([unshare, "--net", *extra, "true"], capture_output=True)
+        if probe.returncode == 0:
+            env = dict(os.environ, **{NETNS_ENV: "1"})
+            cmd = [unshare, "--net", *extra, sys.executable, os.path.abspath(__file__), *argv]
+            os.execve(unshare, cmd, env)
+    die("unshare --net is not permitted here (needs root or user namespaces): "
+        + probe.stderr.decode(errors="replace").strip(), 77)
+
+
+def setup_loopback():
+    for cmd in (["ip", "link", "set", "lo", "up"], ["ip", "link", "set", "lo", "multicast", "on"],
+                ["ip", "route", "add", "224.0.0.0/4", "dev", "lo"]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0 and "File exists" not in r.stderr:
+            die(f"{' '.join(cmd)}: {r.stderr.strip()}")
+
+
+class Procs:
+    """Children started by this run; stopped by pid only, in reverse order."""
+
+    def __init__(self, logdir):
+        self.logdir = logdir
+        self.items = []
+
+    def start(self, name, cmd, **kw):
+        err = open(self.logdir / f"{name}.err", "w")
+        kw.setdefault("stdout", subprocess.DEVNULL)
+        p = subprocess.Popen([str(c) for c in cmd], stderr=err, **kw)
+        self.items.append((name, p, err))
+        return p
+
+    def stop(self, p, timeout=5.0):
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+            try:
+                p.wait(timeout)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+    def stop_all(self):
+        for name, p, err in reversed(self.items):
+            self.stop(p)
+            err.close()
+        self.items = []
+
+
+def wait_path(path, proc, timeout):
+    t = time.monotonic() + timeout
+    while time.monotonic() < t:
+        if os.path.exists(path):
+            return True
+        if proc.poll() is not None:
+            return False
+        time.sleep(0.05)
+    return False
+
+
+def prepare_policy(bin_dir, src, work, name, mode):
+    """Onboard needs a .pol (drl-export from a .qtab); host mode takes either."""
+    src = Path(src)
+    if not src.exists():
+        die(f"policy {src} not found")
+    if mode == "host" or src.suffix == ".pol":
+        return src
+    out = work / f"{name}.pol"
+    r = subprocess.run([str(bin_dir / "drl-export"), str(src), str(out)], capture_output=True,
+                       text=True, timeout=120)
+    if r.returncode != 0:
+        die(f"drl-export {src}: {r.stderr.strip() or r.stdout.strip()}")
+    return out
+
+
+def run_scheme(a, bin_dir, root, name, policy, out, procs, work):
+    robot = work / f"robot-{name}"
+    fw_kind = a.firmware_used
+    if fw_kind == "avrsim":
+        fw = procs.start(f"firmware-{name}", [bin_dir / "drl-avrsim", "--link", robot, a.fw_elf],
+                         stdout=subprocess.PIPE)
+    else:
+        fw = procs.start(f"firmware-{name}", [bin_dir / "drl-robot-emu", "--link", robot],
+                         stdout=subprocess.PIPE)
+    if not wait_path(robot, fw, 15):
+        die(f"{fw_kind} did not create its pty link {robot} (see {procs.logdir}/firmware-{name}.err)")
+    if a.link_mode == "onboard":
+        r = subprocess.run([str(bin_dir / "drl-flash"), "--port", str(robot), "--timeout", "3000",
+                            str(policy)], capture_output=True, text=True, timeout=180)
+        (procs.logdir / f"flash-{name}.out").write_text(r.stdout + r.stderr)
+        if r.returncode != 0:
+            die(f"drl-flash {policy} failed: {r.stderr.strip() or r.stdout.strip()}")
+    procs.start(f"track-{name}", [bin_dir / "drl-track", "--config", a.config, "--lcm-in", URL,
+                                  "--quiet"])
+    link_cmd = [bin_dir / "drl-link", "--port", robot, "--mode", a.link_mode, "--lcm", URL,
+                "--units-per-mps", a.units_per_mps]
+    if a.link_mode == "host":
+        link_cmd += ["--policy", policy]
+    link = procs.start(f"link-{name}", link_cmd)
+    time.sleep(0.5)  # subscribers up before the first frame
+    ntrials = len(a.pose_list) * a.trials
+    bound = a.max_wall_s or (ntrials * (a.trial_s + a.hide_s) * 1.3 + 20)
+    csv_path = out / f"trials-{name}.csv"
+    field = procs.start(f"field-{name}",
+                        [bin_dir / "drl-field", "--lcm", URL, "--wheels", "-", "--tag", name,
+                         "--poses", a.poses, "--trials", a.trials, "--trial-s", a.trial_s,
+                         "--hide-s", a.hide_s, "--seed", a.seed, "--results", csv_path,
+                         "--units-per-mps", a.units_per_mps, "--max-wall-s", bound],
+                        stdin=fw.stdout)
+    fw.stdout.close()  # drl-field holds the read end now
+    try:
+        field.wait(bound + 30)
+    except subprocess.TimeoutExpired:
+        print(f"drl-hil: {name}: drl-field over its time bound, stopping", file=sys.stderr)
+    rc_link = link.poll()
+    procs.stop_all()
+    if rc_link is not None:
+        print(f"drl-hil: {name}: drl-link exited early ({rc_link}); see {procs.logdir}/link-{name}.err",
+              file=sys.stderr)
+    rows = []
+    if csv_path.exists():
+        with open(csv_path) as f:
+            rows = list(csv.DictReader(f))
+    return rows
+
+
+def write_table(out, a, results, policies):
+    lines = ["# Table 3, real robot: % goals (hardware-in-the-loop)", "",
+             f"{len(a.pose_list)} start poses x {a.trials} trials per scheme; a trial fails after "
+             f"{a.trial_s:g} s of simulated time. Firmware: {a.firmware_used} "
+             f"(link --mode {a.link_mode}); field: drl-field (Box2D, real time, synthetic camera "
+             "-> drl-track -> drl-link). Paper column: Leottau et al. 2016 Table 3, real robot, "
+             "7 poses x 10 trials with the best of 25 policies.", "",
+             "| scheme | policy | trials | goals | % goals | paper % (real) |",
+             "|---|---|---|---|---|---|"]
+    for name, rows in results.items():
+        n = len(rows)
+        g = sum(int(r["goal"]) for r in rows)
+        pct = f"{100.0 * g / n:.2f}" if n else "-"
+        paper = PAPER_REAL.get(name, None)
+        lines.append(f"| {name} | `{policies[name]}` | {n} | {g} | {pct} | "
+                     f"{paper if paper is not None else '-'} |")
+    lines += ["", "Per start pose (goals / trials):", "",
+              "| scheme | " + " | ".join(f"pose {p}" for p in a.pose_list) + " |",
+              "|---|" + "---|" * len(a.pose_list)]
+    for name, rows in results.items():
+        cells = []
+        for p in a.pose_list:
+            rp = [r for r in rows if int(r["pose"]) == p]
+            cells.append(f"{sum(int(r['goal']) for r in rp)}/{len(rp)}")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "Outcomes: goal = ball crossed the goal line between the posts; out = ball or "
+              "robot left the field (or the ball crossed the line outside the posts); timeout = "
+              "neither within the trial time.", ""]
+    (out / "table3-real.md").write_text("\n".join(lines))
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="drl-hil", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog="\n\n".join(__doc__.split("\n\n")[1:]))
+    ap.add_argument("--drl", help="DRL policy (.pol or .qtab), e.g. results/ballpush/policies/drl-best.qtab")
+    ap.add_argument("--crl", help="CRL policy (.pol or .qtab)")
+    ap.add_argument("--out", default="results/hil", help="output folder (default results/hil)")
+    ap.add_argument("--poses", default="0-6", help="start poses (default 0-6: all 7)")
+    ap.add_argument("--trials", type=int, default=10, help="trials per start pose (default 10)")
+    ap.add_argument("--trial-s", type=float, default=40.0,
+                    help="simulated seconds per trial before it fails (default 40)")
+    ap.add_argument("--hide-s", type=float, default=0.5, help="robot out of view between trials")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--firmware", choices=["auto", "avrsim", "emu"], default="auto",
+                    help="auto: drl-avrsim if the simavr image exists, else drl-robot-emu")
+    ap.add_argument("--fw-elf", help="simavr firmware image (default BUILD/firmware/atmega128-sim/drl-fw.elf)")
+    ap.add_argument("--link-mode", choices=["onboard", "host"], default="onboard")
+    ap.add_argument("--units-per-mps", type=float, default=500.0)
+    ap.add_argument("--build", default=os.environ.get("DRL_BUILD"), help="build tree (default $DRL_BUILD or ./build)")
+    ap.add_argument("--root", help="source tree (default: found from this script)")
+    ap.add_argument("--config", help="drl-track config (default config/track-sim.yml)")
+    ap.add_argument("--max-wall-s", type=float, default=0.0, help="wall-clock bound per scheme")
+    ap.add_argument("--no-plot", action="store_true")
+    a = ap.parse_args(argv)
+    policies = {k: v for k, v in (("drl", a.drl), ("crl", a.crl)) if v}
+    if not policies:
+        ap.error("give at least one of --drl, --crl")
+    if a.trials < 1 or a.trial_s <= 0:
+        ap.error("--trials >= 1 and --trial-s > 0")
+    root = find_root(a)
+    here = Path(__file__).resolve()
+    if a.build:
+        build = Path(a.build).resolve()
+    elif here.parent.name == "bin" and (here.parent / "drl-link").exists():
+        build = here.parent.parent  # the copy in BUILD/bin
+    else:
+        build = root / "build"
+    bin_dir = build / "bin"
+    a.config = a.config or str(root / "config" / "track-sim.yml")
+    a.pose_list = []
+    for part in a.poses.split(","):
+        lo, _, hi = part.partition("-")
+        a.pose_list += list(range(int(lo), int(hi or lo) + 1))
+    need = ["drl-field", "drl-track", "drl-link", "drl-robot-emu"] + (["drl-flash"] if a.link_mode == "onboard" else [])
+    for n in need:
+        if not (bin_dir / n).exists():
+            die(f"{bin_dir / n} missing: build first (make)")
+    if not shutil.which("lcm-logger"):
+        die("lcm-logger missing (Debian package liblcm-bin)")
+    a.fw_elf = a.fw_elf or str(build / "firmware" / "atmega128-sim" / "drl-fw.elf")
+    have_avrsim = (bin_dir / "drl-avrsim").exists() and Path(a.fw_elf).exists()
+    if a.firmware == "avrsim" and not have_avrsim:
+        die(f"--firmware avrsim needs {bin_dir / 'drl-avrsim'} and {a.fw_elf} (make firmware)")
+    a.firmware_used = "avrsim" if (a.firmware == "avrsim" or (a.firmware == "auto" and have_avrsim)) else "emu"
+
+    enter_netns(argv)
+    setup_loopback()
+    out = Path(a.out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    logdir = out / "logs"
+    logdir.mkdir(exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix="drl-hil."))
+    procs = Procs(logdir)
+    logger_procs = Procs(logdir)
+    stop = {"flag": False}
+
+    def on_sig(sig, frm):
+        stop["flag"] = True
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, on_sig)
+    results, used = {}, {}
+    try:
+        log = out / "hil.lcmlog"
+        logger_procs.start("lcm-logger", ["lcm-logger", "-q", "-f", "-l", URL, "-c", LOG_CHANNELS, log])
+        time.sleep(0.3)
+        for name, src in policies.items():
+            pol = prepare_policy(bin_dir, src, work, name, a.link_mode)
+            used[name] = src
+            print(f"drl-hil: {name}: {pol} on {a.firmware_used}, {len(a.pose_list)} poses x "
+                  f"{a.trials} trials", file=sys.stderr)
+            results[name] = run_scheme(a, bin_dir, root, name, pol, out, procs, work)
+            n, g = len(results[name]), sum(int(r["goal"]) for r in results[name])
+            print(f"drl-hil: {name}: {g}/{n} goals", file=sys.stderr)
+    except KeyboardInterrupt:
+        print("drl-hil: interrupted; stopping everything", file=sys.stderr)
+    finally:
+        procs.stop_all()
+        time.sleep(0.3)
+        logger_procs.stop_all()
+        shutil.rmtree(work, ignore_errors=True)
+    if results:
+        write_table(out, a, results, used)
+        print(f"drl-hil: wrote {out / 'table3-real.md'}", file=sys.stderr)
+        if not a.no_plot:
+            plot = root / "tools" / "hil_plot.py"
+            r = subprocess.run([sys.executable, str(plot), "--log", str(out / "hil.lcmlog"),
+                                "--build", str(build), "--out", str(out)],
+                               capture_output=True, text=True, timeout=300)
+            if r.returncode != 0:
+                print(f"drl-hil: trajectory plot failed: {r.stderr.strip()[-500:]}", file=sys.stderr)
+    return 1 if stop["flag"] or not results else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

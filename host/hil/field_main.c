@@ -1,0 +1,414 @@
+/* drl-field: the simulated field of the hardware-in-the-loop run. A Box2D ball-pushing world
+ * (sim/ballpush.h) whose robot is driven by the wheel commands the firmware prints
+ * ("wheels L R ..." lines from drl-robot-emu or drl-avrsim on stdout, read here from --wheels),
+ * seen by the synthetic overhead camera (sim/camera.h): every frame is published as
+ * drl.image_t (DRL_IMAGE) and its ground truth as drl.sim_pose_t (DRL_SIM_POSE).
+ *
+ * Time: real time. The firmware (its 300 ms watchdog, 50 ms frame timeouts, the emulator's
+ * monotonic clock), drl-track and drl-link (100 ms staleness) all run on the wall clock and
+ * have no way to follow a simulated one, so lockstep would mean changing all of them; instead
+ * the field advances one camera period (1/fps of simulated time) per 1/fps of wall time and
+ * reports late frames. Physics sub-steps stay at <= 10 ms.
+ *
+ * Protocol: for each start pose (start_poses.h) and trial, the robot is put at the pose and
+ * kept out of the camera's view for --hide-s (so the link sees it lost, stops it and forgets
+ * its v_w, as when an operator puts the robot down), then shown, and the trial runs until a
+ * goal, the ball or robot leaving the field, or --trial-s of simulated time. One CSV line per
+ * trial goes to --results. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <lcm/lcm.h>
+
+#include "drl_image_t.h"
+#include "drl_sim_pose_t.h"
+#include "field_jpeg.h"
+#include "rl/rng.h"
+#include "rl/status.h"
+#include "sim/ballpush.h"
+#include "sim/camera.h"
+#include "start_poses.h"
+
+static volatile sig_atomic_t stop_flag;
+static void on_signal(int sig) { (void)sig; stop_flag = 1; }
+
+typedef struct {
+    const char *url, *image_channel, *pose_channel, *wheels_path, *results_path, *tag;
+    double units_per_mps, trial_s, hide_s, fps, max_wall_s;
+    int trials, jpeg_q, noise, quiet;
+    uint64_t seed;
+    int poses[HIL_NPOSES], nposes;
+} opts_t;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+"usage: drl-field [options]\n"
+"Simulated ball-pushing field for the hardware-in-the-loop run: Box2D world driven by the\n"
+"firmware's wheel commands, rendered by the synthetic camera, in real time.\n"
+"  --lcm URL            LCM provider (default: LCM's default URL)\n"
+"  --image-channel C    drl.image_t channel (DRL_IMAGE)\n"
+"  --pose-channel C     drl.sim_pose_t channel (DRL_SIM_POSE)\n"
+"  --wheels FILE        where the firmware's \"wheels L R\" lines come from (default -: stdin)\n"
+"  --units-per-mps U    MiaBot wheel units per m/s (default 500, as the firmware uses)\n"
+"  --poses LIST         start poses, e.g. 0-6 (default) or 0,3,5 (see host/hil/start_poses.h)\n"
+"  --trials N           trials per start pose (default 10)\n"
+"  --trial-s S          simulated seconds before a trial counts as failed (default 60)\n"
+"  --hide-s S           robot out of view between trials (default 0.5)\n"
+"  --fps F              camera frames per simulated second (default 30)\n"
+"  --jpeg Q             JPEG quality of the frames (default 90; 0: raw BGR)\n"
+"  --no-noise           no actuation noise (default: the preset's)\n"
+"  --seed S             seed of the actuation noise and camera noise (default 1)\n"
+"  --tag NAME           run label in drl.sim_pose_t and the results (default run)\n"
+"  --results FILE.csv   one line per trial: tag,trial,pose,outcome,goal,goal_y,t_s,steps\n"
+"  --max-wall-s S       give up after S wall seconds (default 0: no limit)\n"
+"  --quiet              no per-trial lines on stderr\n"
+"  -h, --help           this text\n");
+}
+
+static int parse_poses(const char *s, opts_t *o)
+{
+    o->nposes = 0;
+    while (*s) {
+        char *end;
+        long a = strtol(s, &end, 10), b = a;
+        if (end == s)
+            return -1;
+        if (*end == '-') {
+            s = end + 1;
+            b = strtol(s, &end, 10);
+            if (end == s)
+                return -1;
+        }
+        for (long i = a; i <= b; i++) {
+            if (i < 0 || i >= HIL_NPOSES || o->nposes >= HIL_NPOSES)
+                return -1;
+            o->poses[o->nposes++] = (int)i;
+        }
+        s = end;
+        if (*s == ',')
+            s++;
+        else if (*s)
+            return -1;
+    }
+    return o->nposes > 0 ? 0 : -1;
+}
+
+static int parse_args(int argc, char **argv, opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->image_channel = "DRL_IMAGE";
+    o->pose_channel = "DRL_SIM_POSE";
+    o->wheels_path = "-";
+    o->tag = "run";
+    o->units_per_mps = 500.0;
+    o->trial_s = 60.0;
+    o->hide_s = 0.5;
+    o->fps = 30.0;
+    o->trials = 10;
+    o->jpeg_q = 90;
+    o->noise = 1;
+    o->seed = 1;
+    parse_poses("0-6", o);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            exit(0);
+        }
+        if (!strcmp(a, "--no-noise")) { o->noise = 0; continue; }
+        if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+        if (!v) {
+            fprintf(stderr, "drl-field: %s needs a value (or is unknown); see --help\n", a);
+            return -1;
+        }
+        i++;
+        if (!strcmp(a, "--lcm")) o->url = v;
+        else if (!strcmp(a, "--image-channel")) o->image_channel = v;
+        else if (!strcmp(a, "--pose-channel")) o->pose_channel = v;
+        else if (!strcmp(a, "--wheels")) o->wheels_path = v;
+        else if (!strcmp(a, "--results")) o->results_path = v;
+        else if (!strcmp(a, "--tag")) o->tag = v;
+        else if (!strcmp(a, "--units-per-mps")) o->units_per_mps = atof(v);
+        else if (!strcmp(a, "--trial-s")) o->trial_s = atof(v);
+        else if (!strcmp(a, "--hide-s")) o->hide_s = atof(v);
+        else if (!strcmp(a, "--fps")) o->fps = atof(v);
+        else if (!strcmp(a, "--max-wall-s")) o->max_wall_s = atof(v);
+        else if (!strcmp(a, "--trials")) o->trials = atoi(v);
+        else if (!strcmp(a, "--jpeg")) o->jpeg_q = atoi(v);
+        else if (!strcmp(a, "--seed")) o->seed = strtoull(v, NULL, 10);
+        else if (!strcmp(a, "--poses")) {
+            if (parse_poses(v, o) != 0) {
+                fprintf(stderr, "drl-field: --poses: \"%s\" is not a list of 0..%d\n", v, HIL_NPOSES - 1);
+                return -1;
+            }
+        } else {
+            fprintf(stderr, "drl-field: unknown option %s; see --help\n", a);
+            return -1;
+        }
+    }
+    if (!(o->units_per_mps > 0) || !(o->trial_s > 0) || !(o->hide_s >= 0) || !(o->fps >= 5) ||
+        o->fps > 200 || o->trials < 1 || o->jpeg_q < 0 || o->jpeg_q > 100) {
+        fprintf(stderr, "drl-field: need --units-per-mps > 0, --trial-s > 0, --hide-s >= 0, "
+                        "--fps 5..200, --trials >= 1, --jpeg 0..100\n");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- the firmware's wheel lines ---- */
+
+typedef struct {
+    int fd;
+    char buf[4096];
+    size_t len;
+    int16_t left, right;
+    long lines;
+} wheels_in_t;
+
+static void wheels_poll(wheels_in_t *w)
+{
+    if (w->fd < 0)
+        return;
+    for (;;) {
+        ssize_t k = read(w->fd, w->buf + w->len, sizeof w->buf - 1 - w->len);
+        if (k <= 0) {
+            if (k == 0) { /* the firmware ended: its wheels are dead */
+                close(w->fd);
+                w->fd = -1;
+                w->left = w->right = 0;
+            }
+            return;
+        }
+        w->len += (size_t)k;
+        w->buf[w->len] = '\0';
+        char *line = w->buf, *nl;
+        while ((nl = strchr(line, '\n'))) {
+            *nl = '\0';
+            int l, r;
+            if (sscanf(line, "wheels %d %d", &l, &r) == 2) {
+                w->left = (int16_t)l;
+                w->right = (int16_t)r;
+                w->lines++;
+            }
+            line = nl + 1;
+        }
+        w->len = strlen(line);
+        memmove(w->buf, line, w->len);
+        if (w->len >= sizeof w->buf - 1)
+            w->len = 0; /* a line that long is not ours */
+    }
+}
+
+/* ---- the loop ---- */
+
+static double mono_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+typedef struct {
+    opts_t o;
+    lcm_t *lcm;
+    ballpush_t *bp;
+    camera_t *cam;
+    uint8_t *img;
+    size_t stride;
+    wheels_in_t wheels;
+    uint64_t frame;
+    double t0;
+    long late;
+} field_t;
+
+/* Renders, publishes the frame and its truth, then waits for the frame's wall time. */
+static void emit(field_t *f, int robot_present, int trial, int pose, int phase, double t_trial)
+{
+    field_pose_t r;
+    field_point_t b;
+    ballpush_get_poses(f->bp, &r, &b);
+    camera_scene_t sc = {.robot = r, .ball = b, .robot_present = robot_present, .ball_present = 1};
+    const camera_config_t *cc = camera_config(f->cam);
+    camera_render(f->cam, &sc, f->frame, f->img, f->stride);
+    int64_t utime = (int64_t)llround((double)f->frame * 1e6 / f->o.fps);
+    drl_image_t im;
+    memset(&im, 0, sizeof im);
+    im.utime = utime;
+    im.seq = (int32_t)f->frame;
+    im.width = (int16_t)cc->width;
+    im.height = (int16_t)cc->height;
+    const uint8_t *jp;
+    size_t jlen;
+    if (f->o.jpeg_q > 0 &&
+        field_jpeg_encode(f->img, cc->width, cc->height, f->stride, f->o.jpeg_q, &jp, &jlen) == 0) {
+        im.pixelformat = DRL_IMAGE_T_FORMAT_JPEG;
+        im.row_stride = 0;
+        im.size = (int32_t)jlen;
+        im.data = (uint8_t *)jp;
+    } else {
+        im.pixelformat = DRL_IMAGE_T_FORMAT_BGR8;
+        im.row_stride = (int32_t)f->stride;
+        im.size = (int32_t)(f->stride * (size_t)cc->height);
+        im.data = f->img;
+    }
+    drl_image_t_publish(f->lcm, f->o.image_channel, &im);
+    drl_sim_pose_t sp;
+    memset(&sp, 0, sizeof sp);
+    sp.utime = utime;
+    sp.frame_seq = (int32_t)f->frame;
+    sp.tag = (char *)f->o.tag;
+    sp.trial = trial;
+    sp.start_pose = pose;
+    sp.phase = (int8_t)phase;
+    sp.t_trial = t_trial;
+    sp.robot_x = r.x;
+    sp.robot_y = r.y;
+    sp.robot_theta = r.theta;
+    sp.ball_x = b.x;
+    sp.ball_y = b.y;
+    sp.wheel_cmd[0] = f->wheels.left;
+    sp.wheel_cmd[1] = f->wheels.right;
+    ballpush_wheel_speeds(f->bp, &sp.wheel_speed[0], &sp.wheel_speed[1]);
+    drl_sim_pose_t_publish(f->lcm, f->o.pose_channel, &sp);
+    lcm_handle_timeout(f->lcm, 0); /* nothing is subscribed; keeps the provider's queue empty */
+    f->frame++;
+    double due = f->t0 + (double)f->frame / f->o.fps, now = mono_s();
+    if (now > due + 0.5 / f->o.fps)
+        f->late++;
+    while (!stop_flag && (now = mono_s()) < due) {
+        double d = due - now;
+        struct timespec ts = {(time_t)d, (long)((d - floor(d)) * 1e9)};
+        nanosleep(&ts, NULL);
+    }
+    wheels_poll(&f->wheels);
+}
+
+static int wall_over(const field_t *f)
+{
+    return f->o.max_wall_s > 0 && mono_s() - f->t0 > f->o.max_wall_s;
+}
+
+int main(int argc, char **argv)
+{
+    field_t f;
+    memset(&f, 0, sizeof f);
+    if (parse_args(argc, argv, &f.o) != 0)
+        return 2;
+    const opts_t *o = &f.o;
+    f.wheels.fd = strcmp(o->wheels_path, "-") ? open(o->wheels_path, O_RDONLY | O_NONBLOCK) : 0;
+    if (f.wheels.fd < 0) {
+        fprintf(stderr, "drl-field: cannot open %s: %s\n", o->wheels_path, strerror(errno));
+        return 1;
+    }
+    fcntl(f.wheels.fd, F_SETFL, fcntl(f.wheels.fd, F_GETFL) | O_NONBLOCK);
+    ballpush_preset_t p = ballpush_default_preset();
+    p.control_period = 1.0 / o->fps;
+    p.substeps = (int)ceil(p.control_period / 0.01 - 1e-9);
+    p.max_steps = (int)ceil(o->trial_s * o->fps) + 10; /* the trial limit below ends it first */
+    p.noise = o->noise;
+    if (ballpush_create(&p, &f.bp) != RL_OK) {
+        fprintf(stderr, "drl-field: cannot create the simulator\n");
+        return 1;
+    }
+    camera_config_t cc = camera_default_config();
+    cc.seed = o->seed;
+    if (camera_create(&cc, &f.cam) != CAMERA_OK) {
+        fprintf(stderr, "drl-field: cannot create the camera\n");
+        return 1;
+    }
+    f.stride = (size_t)cc.width * 3;
+    f.img = malloc(f.stride * (size_t)cc.height);
+    f.lcm = lcm_create(o->url);
+    if (!f.img || !f.lcm) {
+        fprintf(stderr, "drl-field: cannot create LCM on \"%s\"\n", o->url ? o->url : "(default)");
+        return 1;
+    }
+    FILE *res = NULL;
+    if (o->results_path) {
+        res = fopen(o->results_path, "w");
+        if (!res) {
+            fprintf(stderr, "drl-field: cannot write %s: %s\n", o->results_path, strerror(errno));
+            return 1;
+        }
+        fprintf(res, "tag,trial,pose,outcome,goal,goal_y,t_s,steps\n");
+        fflush(res);
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    const int hide_frames = (int)ceil(o->hide_s * o->fps);
+    const int max_frames = (int)ceil(o->trial_s * o->fps);
+    int ntrials = 0, ngoals = 0;
+    f.t0 = mono_s();
+    for (int pi = 0; pi < o->nposes && !stop_flag && !wall_over(&f); pi++) {
+        for (int k = 0; k < o->trials && !stop_flag && !wall_over(&f); k++) {
+            int pose = o->poses[pi], trial = pi * o->trials + k;
+            field_pose_t r;
+            field_point_t b;
+            hil_start_pose(&p, pose, &r, &b);
+            if (ballpush_set_poses(f.bp, &r, &b) != RL_OK) {
+                fprintf(stderr, "drl-field: start pose %d is not valid\n", pose);
+                return 1;
+            }
+            rl_rng_t rng;
+            rl_rng_seed(&rng, rl_rng_derive(o->seed, (uint64_t)trial));
+            for (int h = 0; h < hide_frames && !stop_flag; h++)
+                emit(&f, 0, trial, pose, DRL_SIM_POSE_T_PHASE_HIDDEN, 0.0);
+            f.wheels.left = f.wheels.right = 0; /* what the firmware said while hidden is past */
+            wheels_poll(&f.wheels);
+            int phase = DRL_SIM_POSE_T_PHASE_RUNNING, n = 0;
+            emit(&f, 1, trial, pose, phase, 0.0);
+            while (phase == DRL_SIM_POSE_T_PHASE_RUNNING && !stop_flag) {
+                env_step_t out;
+                ballpush_step_wheels(f.bp, f.wheels.left / o->units_per_mps,
+                                     f.wheels.right / o->units_per_mps, &rng, &out);
+                n++;
+                if (out.terminal)
+                    phase = out.goal ? DRL_SIM_POSE_T_PHASE_GOAL : DRL_SIM_POSE_T_PHASE_OUT;
+                else if (n >= max_frames)
+                    phase = DRL_SIM_POSE_T_PHASE_TIMEOUT;
+                emit(&f, 1, trial, pose, phase, n / o->fps);
+            }
+            if (stop_flag)
+                break;
+            int goal = phase == DRL_SIM_POSE_T_PHASE_GOAL;
+            const char *name = goal ? "goal" : phase == DRL_SIM_POSE_T_PHASE_OUT ? "out" : "timeout";
+            ntrials++;
+            ngoals += goal;
+            if (res) {
+                fprintf(res, "%s,%d,%d,%s,%d,%.4f,%.3f,%d\n", o->tag, trial, pose, name, goal,
+                        goal ? ballpush_last_goal_y(f.bp) : 0.0, n / o->fps, n);
+                fflush(res);
+            }
+            if (!o->quiet)
+                fprintf(stderr, "drl-field: %s trial %d pose %d: %s after %.1f s (%d/%d goals)\n",
+                        o->tag, trial, pose, name, n / o->fps, ngoals, ntrials);
+        }
+    }
+    /* Leave the robot out of view so the link stops it. */
+    for (int h = 0; h < 3; h++)
+        emit(&f, 0, -1, -1, DRL_SIM_POSE_T_PHASE_HIDDEN, 0.0);
+    if (!o->quiet)
+        fprintf(stderr, "drl-field: %s: %d/%d goals, %lu frames (%ld late), %ld wheel lines%s\n",
+                o->tag, ngoals, ntrials, (unsigned long)f.frame, f.late, f.wheels.lines,
+                stop_flag ? " (interrupted)" : wall_over(&f) ? " (wall-time limit)" : "");
+    if (res)
+        fclose(res);
+    lcm_destroy(f.lcm);
+    camera_destroy(f.cam);
+    ballpush_destroy(f.bp);
+    free(f.img);
+    return stop_flag ? 1 : 0;
+}

@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Trajectory pictures of a drl-hil run: reads drl.sim_pose_t (DRL_SIM_POSE) from the run's
+LCM log and draws, per scheme, one panel per start pose with every trial's robot path (line),
+ball path (dotted) and end (o goal, x otherwise), on the field of sim/field.h.
+
+    tools/hil_plot.py --log results/hil/hil.lcmlog --build build --out results/hil
+"""
+import argparse
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+FIELD_L, FIELD_W, GOAL_HW = 1.5, 1.0, 0.075
+PHASE_HIDDEN, PHASE_GOAL = 0, 2
+
+
+def read_poses(log, build):
+    sys.path.insert(0, str(Path(build) / "lcmtypes" / "python"))
+    import lcm
+    from drl import sim_pose_t
+
+    runs = defaultdict(lambda: defaultdict(list))  # tag -> (pose, trial) -> [msg]
+    for ev in lcm.EventLog(str(log), "r"):
+        if ev.channel != "DRL_SIM_POSE":
+            continue
+        try:
+            m = sim_pose_t.decode(ev.data)
+        except ValueError:
+            continue
+        if m.phase == PHASE_HIDDEN or m.trial < 0:
+            continue
+        runs[m.tag][(m.start_pose, m.trial)].append(m)
+    return runs
+
+
+def draw_field(ax):
+    ax.add_patch(plt.Rectangle((-FIELD_L / 2, -FIELD_W / 2), FIELD_L, FIELD_W, fill=False, lw=1))
+    ax.plot([FIELD_L / 2, FIELD_L / 2], [-GOAL_HW, GOAL_HW], lw=4, color="gold")
+    ax.set_xlim(-FIELD_L / 2 - 0.05, FIELD_L / 2 + 0.08)
+    ax.set_ylim(-FIELD_W / 2 - 0.05, FIELD_W / 2 + 0.05)
+    ax.set_aspect("equal")
+    ax.tick_params(labelsize=6)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--log", required=True)
+    ap.add_argument("--build", default="build")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    runs = read_poses(a.log, a.build)
+    if not runs:
+        print("hil_plot: no DRL_SIM_POSE messages in the log", file=sys.stderr)
+        return 1
+    for tag, trials in runs.items():
+        poses = sorted({p for p, _ in trials})
+        n = len(poses)
+        cols = min(n, 4)
+        rows = (n + cols - 1) // cols
+        fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.4 * rows), squeeze=False)
+        for ax in axes.flat[n:]:
+            ax.axis("off")
+        for ax, pose in zip(axes.flat, poses):
+            draw_field(ax)
+            goals = total = 0
+            for (p, trial), ms in sorted(trials.items()):
+                if p != pose:
+                    continue
+                total += 1
+                end = ms[-1]
+                goal = end.phase == PHASE_GOAL
+                goals += goal
+                c = "tab:green" if goal else "tab:red"
+                ax.plot([m.robot_x for m in ms], [m.robot_y for m in ms], lw=0.8, color=c, alpha=0.7)
+                ax.plot([m.ball_x for m in ms], [m.ball_y for m in ms], lw=0.8, ls=":", color="tab:orange")
+                ax.plot(ms[0].robot_x, ms[0].robot_y, "s", ms=3, color="k")
+                ax.plot(end.ball_x, end.ball_y, "o" if goal else "x", ms=4, color=c)
+            ax.set_title(f"{tag} pose {pose}: {goals}/{total} goals", fontsize=8)
+        fig.tight_layout()
+        path = Path(a.out) / f"traj-{tag}.png"
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        print(f"hil_plot: wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
