@@ -2,7 +2,9 @@
 # The paper's 3-D mountain car comparison (Table 2, Fig. 3): CRL-5a, CRL-9a and DRL, 25 runs x
 # 300 episodes each, into OUT/ (default results/mcar3d): one LCM log per scheme, each run's
 # final policy under OUT/policies/, fig3.png and table2.md. Extra arguments go to drl-train
-# (e.g. --preset textbook, --seed 2).
+# (e.g. --preset textbook). Then the same experiment with MCAR3D_EXTRA_SEEDS (default 2 3 4)
+# into OUT/seeds/, and their spread appended to table2.md: one 25-run mean is noisy, and a
+# reader should see how noisy before comparing it with the paper.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-results/mcar3d}
@@ -15,11 +17,29 @@ for scheme in drl crl5 crl9; do
       --policy-dir "$out/policies" "$@" | tee "$out/$scheme.summary.txt"
 done
 end=$(date +%s.%N)
+seed_dirs=("$out")
+names=(--name "the experiment above")
+for seed in ${MCAR3D_EXTRA_SEEDS-2 3 4}; do
+  d="$out/seeds/seed$seed"
+  mkdir -p "$d"
+  for scheme in drl crl5 crl9; do
+    "$bin/drl-train" --problem mcar3d --scheme "$scheme" --log "$d/$scheme.lcmlog" \
+        --policy-dir "$d/policies" --quiet "$@" --seed "$seed" > "$d/$scheme.summary.txt"
+  done
+  echo "seed $seed: done ($d)"
+  seed_dirs+=("$d")
+  names+=(--name "seed $seed")
+done
 python3 tools/drl_plot.py "$out/drl.lcmlog" "$out/crl5.lcmlog" "$out/crl9.lcmlog" \
     --png "$out/fig3.png" --table "$out/table2.md"
 awk -v a="$start" -v b="$end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of the three schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$out/table2.md"
+if [ ${#seed_dirs[@]} -gt 1 ]; then
+  python3 tools/drl_seeds.py --table "$out/seeds.md" "${names[@]}" "${seed_dirs[@]}"
+  { echo; echo "## Spread over independent 25-run experiments (drl-train --seed N)"; echo
+    cat "$out/seeds.md"; } >> "$out/table2.md"
+fi
 echo
 echo "== $out/table2.md"
 cat "$out/table2.md"
