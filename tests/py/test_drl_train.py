@@ -106,3 +106,33 @@ def test_drl_index_is_mean_of_agent_returns(small_logs):
     assert (s.paper_index >= s.global_return).all()
     assert s.runs_info[0].q_cells == 17496
     assert data[("mcar3d", "crl5")].runs_info[0].q_cells == 14580
+
+
+def test_killed_training_keeps_finished_runs(drl_train, tmp_path):
+    """SIGKILL mid-training: every run written before is complete in the log and on disk."""
+    import signal
+    import subprocess
+    import time
+    log = tmp_path / "k.lcmlog"
+    p = subprocess.Popen([str(drl_train), "--problem", "mcar3d", "--scheme", "crl9", "--runs",
+                          "40", "--episodes", "40", "--jobs", "1", "--quiet", "--log", str(log)],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    try:
+        while time.time() < deadline:
+            if log.exists() and b"DRL_RUN" in log.read_bytes():
+                break
+            time.sleep(0.05)
+        assert p.poll() is None, "training finished before it could be killed"
+        p.send_signal(signal.SIGKILL)
+    finally:
+        p.wait(timeout=10)
+    data = drl_logs.load([log])
+    s = data[("mcar3d", "crl9")]
+    assert 1 <= s.nruns < 40
+    assert s.nepisodes == 40 and len(s.runs_info) == s.nruns
+    for r in range(s.nruns):
+        assert (tmp_path / "policies" / f"crl9-run{r:02d}.qtab").exists()
+    # A policy file is whole or absent (written beside and renamed), never half-written.
+    sizes = {f.stat().st_size for f in (tmp_path / "policies").glob("*.qtab")}
+    assert len(sizes) == 1
