@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "fw/crc.h"
+#include "gauss.h"
 
 /* CRC-32 of bytes in policy memory, in small blocks (on the AVR they come out of flash). */
 static uint32_t crc_mem(fw_addr_t a, uint32_t n)
@@ -134,8 +135,15 @@ qeval_status_t qeval_fix_from_f32(uint32_t bits, int8_t xshift, int32_t *out)
     } else if (s < -25) {
         mag = 0;
     } else {
-        uint8_t r = (uint8_t)(-s);
-        mag = (m + (1ul << (r - 1u))) >> r;
+        /* round(m / 2^r): shift by r - 1 (whole bytes first: cheap on the AVR), then halve
+         * with the last bit as the rounding bit */
+        uint8_t r = (uint8_t)(-s - 1);
+        while (r >= 8) {
+            m >>= 8;
+            r = (uint8_t)(r - 8);
+        }
+        m >>= r;
+        mag = (m + 1u) >> 1;
     }
     *out = neg ? -(int32_t)mag : (int32_t)mag;
     return QEVAL_OK;
@@ -225,30 +233,87 @@ static inline int32_t mac_uq16_q15(int32_t acc, uint16_t phi, int16_t w)
 #endif
 }
 
+/* One accumulator over a batch: acc + sum_k (ent[k].phi * w[wa + ent[k].off]) >> 8, n >= 1.
+ * On the AVR the whole loop is assembly (the accumulator in registers, one LPM pair and four
+ * multiplies per feature, about 36 cycles); the host runs the same arithmetic in C. */
+typedef struct {
+    uint16_t phi;
+    uint16_t off; /* byte offset of the feature's first weight from the agent's weights */
+} qeval_ent_t;
+
+static inline int32_t dot_batch(int32_t acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t wa)
+{
+#ifdef __AVR__
+    uint8_t t1, t2, t3, zero = 0;
+    uint16_t ph, wt;
+    const qeval_ent_t *x = ent;
+    __asm__ __volatile__(
+        "1:                     \n\t"
+        "ld   %A[ph], X+        \n\t"
+        "ld   %B[ph], X+        \n\t"
+        "ld   r30, X+           \n\t"
+        "ld   r31, X+           \n\t"
+        "add  r30, %A[wa]       \n\t"
+        "adc  r31, %B[wa]       \n\t"
+        "lpm  %A[wt], Z+        \n\t"
+        "lpm  %B[wt], Z         \n\t"
+        "mul  %A[ph], %A[wt]    \n\t"
+        "mov  %[t1], r1         \n\t"
+        "mulsu %B[wt], %B[ph]   \n\t"
+        "mov  %[t2], r0         \n\t"
+        "mov  %[t3], r1         \n\t"
+        "mul  %B[ph], %A[wt]    \n\t"
+        "add  %[t1], r0         \n\t"
+        "adc  %[t2], r1         \n\t"
+        "adc  %[t3], %[z]       \n\t"
+        "mulsu %B[wt], %A[ph]   \n\t"
+        "sbc  %[t3], %[z]       \n\t"
+        "add  %[t1], r0         \n\t"
+        "adc  %[t2], r1         \n\t"
+        "adc  %[t3], %[z]       \n\t"
+        "add  %A[acc], %[t1]    \n\t"
+        "adc  %B[acc], %[t2]    \n\t"
+        "adc  %C[acc], %[t3]    \n\t"
+        "adc  %D[acc], %[z]     \n\t"
+        "sbrc %[t3], 7          \n\t"
+        "dec  %D[acc]           \n\t"
+        "dec  %[n]              \n\t"
+        "brne 1b                \n\t"
+        "clr  r1                \n\t"
+        : [acc] "+r"(acc), [n] "+r"(n), "+x"(x), [t1] "=&r"(t1), [t2] "=&r"(t2),
+          [t3] "=&r"(t3), [ph] "=&a"(ph), [wt] "=&a"(wt)
+        : [wa] "r"(wa), [z] "r"(zero)
+        : "r0", "r30", "r31", "memory");
+    return acc;
+#else
+    for (; n; n--, ent++)
+        acc = mac_uq16_q15(acc, ent->phi, (int16_t)FW_RD16(wa + ent->off));
+    return acc;
+#endif
+}
+
 /* Adds phi * w >> 8 of every batched feature to every action of every agent. Loop order:
  * action outside, features inside, so the accumulator stays in registers and only the weight
  * comes from flash per multiply-accumulate. Feature indices become byte offsets per agent. */
 static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
 {
     uint8_t nb = w->nbatch;
+    if (!nb)
+        return;
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         uint8_t na = ag->nactions;
-        /* f * 2 na < 2^16 * 32 fits fw_addr_t on the host; on the AVR the policy is inside
-         * 64 KB, so the 16-bit product is exact there */
-        fw_addr_t off[QEVAL_BATCH];
-        for (uint8_t k = 0; k < nb; k++)
-            off[k] = (fw_addr_t)w->batch_f[k] * (fw_addr_t)(2u * na);
+        /* f * 2 na < 2^16 * 32 on the host; on the AVR the policy is inside 64 KB, so the
+         * 16-bit product is exact there */
+        qeval_ent_t ent[QEVAL_BATCH];
+        for (uint8_t k = 0; k < nb; k++) {
+            ent[k].phi = w->batch_phi[k];
+            ent[k].off = (uint16_t)(w->batch_f[k] * (uint16_t)(2u * na));
+        }
         int32_t *num = &w->num[ag->first];
         fw_addr_t wa = ag->w;
-        for (uint8_t a = 0; a < na; a++, wa += 2) {
-            int32_t acc = num[a];
-            const uq0_16_t *phi = w->batch_phi;
-            const fw_addr_t *o = off;
-            for (uint8_t k = nb; k; k--)
-                acc = mac_uq16_q15(acc, *phi++, (int16_t)FW_RD16(wa + *o++));
-            num[a] = acc;
-        }
+        for (uint8_t a = 0; a < na; a++, wa += 2)
+            num[a] = dot_batch(num[a], ent, nb, wa);
     }
     w->nbatch = 0;
 }
@@ -284,7 +349,12 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
             if (ad > dlim)
                 continue;
             uint32_t isig = FW_RD32(dm->centre + 4u * dm->ncores + 4u * k);
-            uq0_16_t g = qeval_gauss_uq16((ad * isig) >> 16);
+            /* ad * isig < 5 * 2^28 + 2^16 (see pol_format.h); the exporter's xshift makes both
+             * fit 16 bits for the narrowest cores, which takes the cheap multiply */
+            uint32_t z = (ad <= 0xFFFFu && isig <= 0xFFFFu)
+                             ? ((uint32_t)(uint16_t)ad * (uint16_t)isig) >> 16
+                             : (ad * isig) >> 16;
+            uq0_16_t g = gauss_uq16(z);
             if (g == 0 || g < p->gmin)
                 continue;
             w->idx[d][n] = k;

@@ -129,8 +129,9 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
             smin = fmin(smin, g->sigma[d][k]);
         if (!(smin > 0))
             goto fail;
-        /* sigma_min * 2^xshift in (2^13, 2^14]: z resolves 2^-13 sigma or better */
-        int xshift = (int)floor(log2(16384.0 / smin));
+        /* sigma_min * 2^xshift in (2^12, 2^13]: x resolves 2^-12 sigma or better, and for the
+         * narrowest cores |x - c| <= 5 sigma and isig both fit 16 bits (the cheap multiply) */
+        int xshift = (int)floor(log2(8192.0 / smin));
         if (xshift < -128 || xshift > 127)
             goto fail;
         double X = ldexp(1.0, xshift);
