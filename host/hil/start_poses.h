@@ -15,16 +15,17 @@
 
 typedef struct {
     double dist;        /* m, robot centre to ball centre */
-    double bearing_deg; /* robot's direction seen from the ball, from -x, CCW */
+    double bearing_deg; /* robot's direction seen from the ball, CCW from -x: > 0 puts the
+                           robot on the y < 0 side (right of the ball-goal line) */
     double heading_deg; /* robot heading minus the direction robot -> ball */
 } hil_start_t;
 
 static const hil_start_t hil_start_poses[HIL_NPOSES] = {
     {0.40, 0.0, 0.0},    /* straight behind, facing the ball */
-    {0.30, 30.0, 0.0},   /* left of the line, facing the ball */
-    {0.30, -30.0, 0.0},  /* right of the line */
-    {0.55, 45.0, -20.0}, /* far left, looking right of the ball */
-    {0.55, -45.0, 20.0}, /* far right, looking left of the ball */
+    {0.30, 30.0, 0.0},   /* right of the line (y < 0), facing the ball */
+    {0.30, -30.0, 0.0},  /* left of the line (y > 0) */
+    {0.55, 45.0, -20.0}, /* far right, looking right of the ball */
+    {0.55, -45.0, 20.0}, /* far left, looking left of the ball */
     {0.20, 15.0, 30.0},  /* close, ball well to the right */
     {0.50, -15.0, -30.0} /* far, ball well to the left */
 };

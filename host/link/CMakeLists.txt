@@ -11,3 +11,9 @@ target_link_libraries(drl-link PRIVATE drl_dlink)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../hil/CMakeLists.txt)
   add_subdirectory(../hil ${CMAKE_BINARY_DIR}/host/hil)
 endif()
+
+# Latency bench (tools/bench.d/50-link.sh): frame publication -> command bytes on the pty.
+if(TARGET drl_camera AND TARGET drl_polexport)
+  add_executable(drl-link-bench src/link_bench.c)
+  target_link_libraries(drl-link-bench PRIVATE drl_polexport drl_camera drl_lcmtypes drl_proto m)
+endif()

@@ -1,0 +1,242 @@
+/* drl-link-bench: latency from a frame's publication to the command bytes on the serial line,
+ * with drl-link (and, for --source image, drl-track) as separate processes over LCM.
+ *
+ *   drl-link-bench --bin DIR [--source track|image] [--mode onboard|host] [--frames N]
+ *                  [--rate HZ] [--lcm URL] [--config TRACK.yml]
+ *
+ * Makes a pty pair (this program is the robot), starts DIR/drl-link --period 0 on its slave,
+ * publishes drl.track_t (or drl.image_t frames rendered by the synthetic camera, for drl-track)
+ * at --rate, and times each publication until the bytes of the resulting command (a STATE
+ * frame onboard, "[=l,r]" in host mode) have been read from the master. Prints the median,
+ * 99th percentile and maximum in microseconds. Needs a working LCM URL: udpm inside a private
+ * network namespace (tools/bench.d/50-link.sh makes one). */
+#define _XOPEN_SOURCE 700
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <lcm/lcm.h>
+
+#include "drl_image_t.h"
+#include "drl_track_t.h"
+#include "export/polgen.h"
+#include "fw/proto.h"
+#include "fw/proto_msg.h"
+#include "rl/qtab.h"
+#include "sim/camera.h"
+
+static int64_t mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void sleep_us(long u)
+{
+    struct timespec ts = {u / 1000000, (u % 1000000) * 1000};
+    nanosleep(&ts, NULL);
+}
+
+static pid_t spawn(char *const argv[])
+{
+    pid_t p = fork();
+    if (p == 0) {
+        int dn = open("/dev/null", O_WRONLY);
+        dup2(dn, 1);
+        execv(argv[0], argv);
+        perror(argv[0]);
+        _exit(127);
+    }
+    return p;
+}
+
+static void reap(pid_t p)
+{
+    if (p <= 0)
+        return;
+    kill(p, SIGTERM);
+    for (int i = 0; i < 100; i++) {
+        if (waitpid(p, NULL, WNOHANG) == p)
+            return;
+        sleep_us(20000);
+    }
+    kill(p, SIGKILL);
+    waitpid(p, NULL, 0);
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Reads the master until one command has arrived or the deadline passes. Returns 1 if one did. */
+static int wait_command(int master, int host_mode, proto_parser_t *pp, int64_t deadline)
+{
+    static char ascii[64];
+    static size_t alen;
+    for (;;) {
+        int64_t now = mono_us();
+        if (now >= deadline)
+            return 0;
+        struct pollfd p = {.fd = master, .events = POLLIN};
+        if (poll(&p, 1, (int)((deadline - now) / 1000) + 1) <= 0)
+            continue;
+        uint8_t buf[512];
+        ssize_t k = read(master, buf, sizeof buf);
+        for (ssize_t i = 0; i < k; i++) {
+            if (host_mode) {
+                if (buf[i] == '[')
+                    alen = 0;
+                if (alen < sizeof ascii - 1)
+                    ascii[alen++] = (char)buf[i];
+                if (buf[i] == ']' && alen > 2 && ascii[1] == '=')
+                    return 1;
+            } else if (proto_parser_feed(pp, buf[i], (uint32_t)(now / 1000)) == PROTO_EV_FRAME &&
+                       pp->type == PROTO_T_STATE) {
+                return 1;
+            }
+        }
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *bin = NULL, *source = "track", *mode = "onboard", *url = "udpm://239.255.76.67:7667?ttl=0";
+    const char *config = NULL;
+    int frames = 500;
+    double rate = 30.0;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (!strcmp(argv[i], "--bin")) bin = argv[i + 1];
+        else if (!strcmp(argv[i], "--source")) source = argv[i + 1];
+        else if (!strcmp(argv[i], "--mode")) mode = argv[i + 1];
+        else if (!strcmp(argv[i], "--frames")) frames = atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--rate")) rate = atof(argv[i + 1]);
+        else if (!strcmp(argv[i], "--lcm")) url = argv[i + 1];
+        else if (!strcmp(argv[i], "--config")) config = argv[i + 1];
+        else {
+            fprintf(stderr, "drl-link-bench: unknown option %s\n", argv[i]);
+            return 2;
+        }
+    }
+    int image = !strcmp(source, "image"), host_mode = !strcmp(mode, "host");
+    if (!bin || frames < 10 || !(rate > 0) || (image && !config)) {
+        fprintf(stderr, "usage: drl-link-bench --bin DIR [--source track|image --config TRACK.yml] "
+                        "[--mode onboard|host] [--frames N >= 10] [--rate HZ] [--lcm URL]\n");
+        return 2;
+    }
+    signal(SIGPIPE, SIG_IGN);
+    char dir[] = "/tmp/drl-link-bench.XXXXXX";
+    if (!mkdtemp(dir))
+        return 1;
+    char port[128], pol[128];
+    snprintf(port, sizeof port, "%s/robot", dir);
+    snprintf(pol, sizeof pol, "%s/p.qtab", dir);
+    int master = posix_openpt(O_RDWR | O_NOCTTY);
+    if (master < 0 || grantpt(master) || unlockpt(master) || symlink(ptsname(master), port)) {
+        perror("drl-link-bench: pty");
+        return 1;
+    }
+    fcntl(master, F_SETFL, O_NONBLOCK);
+    if (host_mode) {
+        qtab_t q;
+        if (polgen_make(&q, "drl-ballpush", 5) != 0 || qtab_save(pol, &q) != 0)
+            return 1;
+        qtab_free(&q);
+    }
+    lcm_t *lcm = lcm_create(url);
+    if (!lcm) {
+        fprintf(stderr, "drl-link-bench: cannot create LCM on %s\n", url);
+        return 1;
+    }
+    char link_exe[512], track_exe[512];
+    snprintf(link_exe, sizeof link_exe, "%s/drl-link", bin);
+    snprintf(track_exe, sizeof track_exe, "%s/drl-track", bin);
+    char *largv[] = {link_exe, "--port", port, "--mode", (char *)mode, "--lcm", (char *)url,
+                     "--period", "0", "--quiet", host_mode ? "--policy" : NULL, pol, NULL};
+    pid_t link_pid = spawn(largv), track_pid = -1;
+    if (image) {
+        char *targv[] = {track_exe, "--config", (char *)config, "--lcm-in", (char *)url, "--quiet", NULL};
+        track_pid = spawn(targv);
+    }
+    sleep_us(700000); /* subscribers up */
+
+    camera_t *cam = NULL;
+    uint8_t *img = NULL;
+    camera_config_t cc = camera_default_config();
+    if (image) {
+        if (camera_create(&cc, &cam) != CAMERA_OK || !(img = malloc((size_t)cc.width * 3 * cc.height)))
+            return 1;
+    }
+    int64_t *lat = calloc((size_t)frames, sizeof *lat);
+    int nlat = 0, missed = 0, warm = 5;
+    proto_parser_t pp;
+    proto_parser_init(&pp);
+    int64_t period = (int64_t)(1e6 / rate), next = mono_us();
+    for (int k = 0; k < frames + warm; k++) {
+        while (mono_us() < next)
+            sleep_us(200);
+        next += period;
+        /* the robot creeps towards the ball, so every frame differs */
+        double rx = 0.1 + 0.0005 * (k % 100), ry = 0.02, th = 0.1;
+        int64_t t0;
+        if (image) {
+            camera_scene_t sc = {.robot = {rx, ry, th}, .ball = {0.55, 0.0}, .robot_present = 1,
+                                 .ball_present = 1};
+            camera_render(cam, &sc, (uint64_t)k, img, (size_t)cc.width * 3);
+            drl_image_t m = {.utime = k * 33333, .seq = k, .width = (int16_t)cc.width,
+                             .height = (int16_t)cc.height, .row_stride = cc.width * 3,
+                             .pixelformat = DRL_IMAGE_T_FORMAT_BGR8,
+                             .size = cc.width * 3 * cc.height, .data = img};
+            t0 = mono_us();
+            drl_image_t_publish(lcm, "DRL_IMAGE", &m);
+        } else {
+            drl_track_t m;
+            memset(&m, 0, sizeof m);
+            m.frame_seq = k;
+            m.robot_seen = m.ball_seen = 1;
+            m.robot_x = rx;
+            m.robot_y = ry;
+            m.robot_theta = th;
+            m.ball_x = 0.55;
+            t0 = mono_us();
+            m.utime = m.frame_utime = t0;
+            drl_track_t_publish(lcm, "DRL_TRACK", &m);
+        }
+        int got = wait_command(master, host_mode, &pp, t0 + 200000);
+        if (k < warm)
+            continue;
+        if (got)
+            lat[nlat++] = mono_us() - t0;
+        else
+            missed++;
+    }
+    reap(link_pid);
+    reap(track_pid);
+    unlink(port);
+    unlink(pol);
+    rmdir(dir);
+    if (nlat < frames / 2) {
+        fprintf(stderr, "drl-link-bench: only %d of %d frames gave a command (is LCM up?)\n", nlat, frames);
+        return 1;
+    }
+    qsort(lat, (size_t)nlat, sizeof *lat, cmp_i64);
+    int64_t med = lat[nlat / 2], p99 = lat[(int)floor(0.99 * (nlat - 1))], mx = lat[nlat - 1];
+    printf("link_latency source=%s mode=%s frames=%d missed=%d median_us=%lld p99_us=%lld max_us=%lld\n",
+           source, mode, nlat, missed, (long long)med, (long long)p99, (long long)mx);
+    free(lat);
+    free(img);
+    camera_destroy(cam);
+    lcm_destroy(lcm);
+    close(master);
+    return 0;
+}
