@@ -32,6 +32,7 @@ struct dlink {
     int64_t next_decision_us;
     double vw;
     int need_mode;
+    int was_open, said_waiting;
 
     uint8_t seq;
     int pending;          /* a STATE frame waits for its reply */
@@ -323,8 +324,26 @@ static void read_serial(dlink_t *l, int64_t t)
     proto_parser_tick(&l->rx, (uint32_t)(t / 1000));
 }
 
+static void port_events(dlink_t *l)
+{
+    int open_now = dlink_serial_is_open(&l->serial);
+    if (l->cfg.verbose) {
+        if (l->was_open && !open_now)
+            fprintf(stderr, "drl-link: %s went away; reopening every %d ms\n", l->serial.path,
+                    (int)(l->serial.reopen_us / 1000));
+        else if (!l->was_open && open_now)
+            fprintf(stderr, "drl-link: %s open%s\n", l->serial.path, l->serial.opens > 1 ? " again" : "");
+        else if (!open_now && !l->said_waiting && l->serial.opens == 0)
+            fprintf(stderr, "drl-link: waiting for %s to appear\n", l->serial.path);
+    }
+    if (!open_now && l->serial.opens == 0)
+        l->said_waiting = 1;
+    l->was_open = open_now;
+}
+
 static void timers(dlink_t *l, int64_t t)
 {
+    port_events(l);
     if (dlink_serial_service(&l->serial, t)) {
         /* A fresh connection: the robot's state is unknown, so hold it until tracking says go. */
         proto_parser_init(&l->rx);
@@ -417,6 +436,7 @@ int dlink_poll(dlink_t *l, int timeout_ms)
     t = now_us(l);
     read_serial(l, t);
     timers(l, t);
+    port_events(l);
     sync_counters(l);
     return DLINK_OK;
 }

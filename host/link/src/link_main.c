@@ -41,7 +41,7 @@ static void usage(FILE *f)
 "  --track-channel C --state-channel C --cmd-channel C   (DRL_TRACK, DRL_STATE, DRL_CMD)\n"
 "Other:\n"
 "  --max-seconds S      exit after S seconds (default: run until SIGINT/SIGTERM)\n"
-"  --quiet              no counters at exit\n"
+"  --quiet              no port events, no counters at exit\n"
 "  -h, --help           this text\n"
 "The robot is sent [s] when tracking is stale or out of range, when the port (re)opens, and\n"
 "on exit (also on SIGINT/SIGTERM). Exit status: 0 ok, 1 run-time error, 2 usage error.\n");
@@ -129,6 +129,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-link: --port DEV is required; see --help\n");
         return 2;
     }
+    cfg.verbose = !quiet;
     lcm_t *lcm = lcm_create(url);
     if (!lcm) {
         fprintf(stderr, "drl-link: cannot create LCM on \"%s\" (udpm needs a multicast route, "

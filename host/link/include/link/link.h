@@ -74,6 +74,7 @@ typedef struct {
     double units_per_mps;      /* 500 MiaBot wheel units per m/s (host mode) */
     int wheel_max;             /* 2000 */
     double field_margin_m;     /* 0.1 */
+    int verbose;               /* 1: port events (waiting, gone, reopened) on stderr; default 0 */
     dlink_clock_fn clock;      /* NULL: CLOCK_MONOTONIC */
     void *clock_ctx;
     ballpush_preset_t preset;  /* the ball-pushing numbers (target, ranges, wheelbase) */
