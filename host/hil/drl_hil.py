@@ -211,10 +211,26 @@ def write_table(out, a, results, policies):
             rp = [r for r in rows if int(r["pose"]) == p]
             cells.append(f"{sum(int(r['goal']) for r in rp)}/{len(rp)}")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "Run health (last lines of each process's log in logs/):", ""]
+    for name in results:
+        for proc in ("field", "link"):
+            f = out / "logs" / f"{proc}-{name}.err"
+            last = [l for l in f.read_text().splitlines() if l.strip()][-1:] if f.exists() else []
+            if last:
+                lines.append(f"- {name}, {proc}: `{last[0]}`")
     lines += ["", "Outcomes: goal = ball crossed the goal line between the posts; out = ball or "
               "robot left the field (or the ball crossed the line outside the posts); timeout = "
               "neither within the trial time.", ""]
     (out / "table3-real.md").write_text("\n".join(lines))
+
+
+def plot_run(root, out, build):
+    plot = root / "tools" / "hil_plot.py"
+    r = subprocess.run([sys.executable, str(plot), "--log", str(out / "hil.lcmlog"),
+                        "--build", str(build), "--out", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    if r.returncode != 0:
+        print(f"drl-hil: trajectory plot failed: {r.stderr.strip()[-500:]}", file=sys.stderr)
 
 
 def main(argv):
@@ -240,6 +256,8 @@ def main(argv):
     ap.add_argument("--config", help="drl-track config (default config/track-sim.yml)")
     ap.add_argument("--max-wall-s", type=float, default=0.0, help="wall-clock bound per scheme")
     ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--report-only", action="store_true",
+                    help="only rewrite table3-real.md and the pictures from an earlier run in --out")
     a = ap.parse_args(argv)
     policies = {k: v for k, v in (("drl", a.drl), ("crl", a.crl)) if v}
     if not policies:
@@ -272,9 +290,18 @@ def main(argv):
         die(f"--firmware avrsim needs {bin_dir / 'drl-avrsim'} and {a.fw_elf} (make firmware)")
     a.firmware_used = "avrsim" if (a.firmware == "avrsim" or (a.firmware == "auto" and have_avrsim)) else "emu"
 
+    out = Path(a.out).resolve()
+    if a.report_only:
+        results = {}
+        for name in policies:
+            with open(out / f"trials-{name}.csv") as f:
+                results[name] = list(csv.DictReader(f))
+        write_table(out, a, results, policies)
+        if not a.no_plot:
+            plot_run(root, out, build)
+        return 0
     enter_netns(argv)
     setup_loopback()
-    out = Path(a.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     logdir = out / "logs"
     logdir.mkdir(exist_ok=True)
@@ -312,12 +339,7 @@ def main(argv):
         write_table(out, a, results, used)
         print(f"drl-hil: wrote {out / 'table3-real.md'}", file=sys.stderr)
         if not a.no_plot:
-            plot = root / "tools" / "hil_plot.py"
-            r = subprocess.run([sys.executable, str(plot), "--log", str(out / "hil.lcmlog"),
-                                "--build", str(build), "--out", str(out)],
-                               capture_output=True, text=True, timeout=300)
-            if r.returncode != 0:
-                print(f"drl-hil: trajectory plot failed: {r.stderr.strip()[-500:]}", file=sys.stderr)
+            plot_run(root, out, build)
     return 1 if stop["flag"] or not results else 0
 
 
