@@ -10,8 +10,8 @@
 #   make fuzz [FUZZ_TIME=300]           libFuzzer run of the frame parser (clang)
 #   make firmware-bench                 cycles per decision in simavr (tools/bench.d/40-firmware.sh)
 
-APT_PKGS += gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude clang \
-            libclang-rt-14-dev
+# Debian packages: gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude clang
+# libclang-rt-14-dev, all already in the Makefile's APT_PKGS.
 
 .PHONY: firmware firmware-avr flash flash-isp fuzz firmware-bench
 

@@ -300,6 +300,11 @@ static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
     uint8_t nb = w->nbatch;
     if (!nb)
         return;
+    uint32_t den = 0;
+    for (uint8_t k = 0; k < nb; k++)
+        den += w->batch_phi[k];
+    w->den += den;
+    w->nfeat_used = (uint16_t)(w->nfeat_used + nb);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         uint8_t na = ag->nactions;
@@ -318,14 +323,6 @@ static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
     w->nbatch = 0;
 }
 
-static inline void add_feature(const qeval_policy_t *p, qeval_work_t *w, uint16_t f, uint16_t phi)
-{
-    w->batch_phi[w->nbatch] = phi;
-    w->batch_f[w->nbatch] = f;
-    if (++w->nbatch == QEVAL_BATCH)
-        flush_batch(p, w);
-}
-
 /* Partial product of one grid level: a padding level passes prev through, the first real
  * level starts the product with its activation, later levels multiply. */
 enum { LVL_PAD = 0, LVL_FIRST = 1, LVL_MUL = 2 };
@@ -341,14 +338,15 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
         const qeval_dim_t *dm = &p->dim[d];
         uint8_t n = 0;
         int32_t x = x_fix[d];
-        for (uint8_t k = 0; k < dm->ncores; k++) {
-            int32_t c = (int32_t)FW_RD32(dm->centre + 4u * k);
-            uint32_t dlim = FW_RD32(dm->centre + 4u * dm->ncores * 2u + 4u * k);
+        uint8_t nc = dm->ncores;
+        fw_addr_t pc = dm->centre, pi = pc + 4u * nc, pd = pi + 4u * nc;
+        for (uint8_t k = 0; k < nc; k++, pc += 4, pi += 4, pd += 4) {
+            int32_t c = (int32_t)FW_RD32(pc);
             /* |x|, |c| <= 2^30, so x - c fits int32 */
             uint32_t ad = x >= c ? (uint32_t)(x - c) : (uint32_t)(c - x);
-            if (ad > dlim)
+            if (ad > FW_RD32(pd))
                 continue;
-            uint32_t isig = FW_RD32(dm->centre + 4u * dm->ncores + 4u * k);
+            uint32_t isig = FW_RD32(pi);
             /* ad * isig < 5 * 2^28 + 2^16 (see pol_format.h); the exporter's xshift makes both
              * fit 16 bits for the narrowest cores, which takes the cheap multiply */
             uint32_t z = (ad <= 0xFFFFu && isig <= 0xFFFFu)
@@ -370,8 +368,8 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
     }
     for (uint8_t i = 0; i < p->nact_total; i++)
         w->num[i] = 0;
-    uint32_t den = 0;
-    uint16_t used = 0;
+    w->den = 0;
+    w->nfeat_used = 0;
     w->nbatch = 0;
     /* A feature, and every partial product on the way to it, below gmin is skipped: the
      * factors still to come are <= 1, so the feature cannot grow back above it. gmin = 0
@@ -403,7 +401,7 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
             stride[l] = p->dim[d].stride;
         }
     }
-    uint8_t first3 = kind[3] == LVL_FIRST;
+    uint8_t first3 = kind[3] == LVL_FIRST, n3 = n[3];
     for (uint8_t i0 = 0; i0 < n[0]; i0++) {
         uint16_t p0 = level(kind[0], 0, gl[0][i0]);
         uint16_t f0 = (uint16_t)(idx[0][i0] * stride[0]);
@@ -417,24 +415,27 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
                 if (kind[2] != LVL_PAD && p2 < gmin)
                     continue;
                 uint16_t f2 = (uint16_t)(f1 + idx[2][i2] * stride[2]);
+                /* the innermost level writes straight into the batch (room for n[3] made
+                 * first); den and the feature count are summed when the batch is flushed */
+                if (w->nbatch + n3 > QEVAL_BATCH)
+                    flush_batch(p, w);
                 const uq0_16_t *g3 = gl[3];
                 const uint8_t *ix3 = idx[3];
-                for (uint8_t i3 = n[3]; i3; i3--, g3++, ix3++) {
+                uq0_16_t *bp = &w->batch_phi[w->nbatch];
+                uint16_t *bf = &w->batch_f[w->nbatch];
+                for (uint8_t i3 = n3; i3; i3--, g3++, ix3++) {
                     uint16_t phi = first3 ? *g3 : mul_uq16(p2, *g3);
                     if (phi < gmin)
                         continue;
-                    den += phi;
-                    used++;
-                    add_feature(p, w, (uint16_t)(f2 + *ix3), phi);
+                    *bp++ = phi;
+                    *bf++ = (uint16_t)(f2 + *ix3);
                 }
+                w->nbatch = (uint8_t)(bp - w->batch_phi);
             }
         }
     }
-    if (w->nbatch)
-        flush_batch(p, w);
-    w->den = den;
-    w->nfeat_used = used;
-    return den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
+    flush_batch(p, w);
+    return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
 }
 
 void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)

@@ -36,6 +36,7 @@ if(DRL_CLANG AND NOT DRL_SANITIZE)
     COMMENT "clang libFuzzer: fuzz_proto_parser")
   add_custom_target(fuzz_proto_parser ALL DEPENDS ${FUZZ_BIN})
   add_test(NAME test_firmware_fuzz_proto_short
-           COMMAND ${FUZZ_BIN} -runs=300000 -max_len=1024 -seed=1 -print_final_stats=1)
+           COMMAND ${FUZZ_BIN} -runs=2000000 -max_total_time=20 -max_len=1024 -seed=1
+                   -print_final_stats=1)
   set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120)
 endif()

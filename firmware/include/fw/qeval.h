@@ -84,10 +84,12 @@ typedef struct {
 
 #define QEVAL_BATCH 48 /* features gathered before their weights are read */
 
-/* Scratch of one evaluation (caller-owned; about 650 bytes). */
+/* Scratch of one evaluation (caller-owned; about 650 bytes). Features are gathered in batches
+ * of QEVAL_BATCH and their weights then read action by action, so each accumulator stays in
+ * registers on the AVR (about 37 cycles per multiply-accumulate). */
 typedef struct {
     uq0_16_t batch_phi[QEVAL_BATCH];
-    uint16_t batch_f[QEVAL_BATCH];             /* feature index, then byte offset per agent */
+    uint16_t batch_f[QEVAL_BATCH];             /* feature index */
     uint8_t nbatch;
     uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
     uint8_t idx[POL_MAX_DIMS][POL_MAX_CORES];  /* their indices */
