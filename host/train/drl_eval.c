@@ -2,13 +2,13 @@
  * policies over 1000 new episodes", and a random-policy baseline. */
 #include <errno.h>
 #include <math.h>
-#include <lcm/eventlog.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "drl_episode_t.h"
 #include "drl_eval_step_t.h"
+#include "event_out.h"
 #include "problem.h"
 #include "rl/qtab.h"
 #include "rl/status.h"
@@ -38,35 +38,14 @@ static void usage(FILE *f)
 }
 
 typedef struct {
-    lcm_eventlog_t *log;
+    event_out_t out;
+    int logging;
     const problem_t *prob;
     void *handle;
     env_t *env;
     const char *scheme;
     int policy, episode;
-    uint8_t *buf;
-    int cap;
 } step_log_t;
-
-static int write_msg(step_log_t *sl, const char *ch, int64_t utime, int size, const void *msg,
-                     int (*enc)(void *, int, int, const void *))
-{
-    if (size > sl->cap) {
-        uint8_t *p = realloc(sl->buf, (size_t)size);
-        if (!p)
-            return -1;
-        sl->buf = p;
-        sl->cap = size;
-    }
-    enc(sl->buf, 0, size, msg);
-    lcm_eventlog_event_t e = {0};
-    e.timestamp = utime;
-    e.channellen = (int32_t)strlen(ch);
-    e.channel = (char *)ch;
-    e.datalen = size;
-    e.data = sl->buf;
-    return lcm_eventlog_write_event(sl->log, &e);
-}
 
 static int enc_step(void *b, int o, int m, const void *msg)
 {
@@ -80,7 +59,7 @@ static int enc_ep(void *b, int o, int m, const void *msg)
 static void on_step(void *ctx, int step, const double *cmd, const env_step_t *out)
 {
     step_log_t *sl = ctx;
-    if (!sl->log)
+    if (!sl->logging)
         return;
     drl_eval_step_t m;
     memset(&m, 0, sizeof m);
@@ -105,7 +84,8 @@ static void on_step(void *ctx, int step, const double *cmd, const env_step_t *ou
     m.reward = out ? out->reward : 0.0;
     m.terminal = out ? (int8_t)out->terminal : 0;
     m.goal = out ? (int8_t)out->goal : 0;
-    write_msg(sl, "DRL_EVAL_STEP", m.utime, drl_eval_step_t_encoded_size(&m), &m, enc_step);
+    event_out_write(&sl->out, "DRL_EVAL_STEP", m.utime, drl_eval_step_t_encoded_size(&m),
+                    enc_step, &m);
 }
 
 /* Greedy episodes of one scheme; returns the number that reached the goal. */
@@ -132,7 +112,7 @@ static int evaluate(const train_config_t *cfg, const problem_t *prob, const sche
         exp_episode_t r = exp_greedy_episode(&cfg->exp, &env, &cfg->grid, s, &rng, scratch,
                                              sl ? on_step : NULL, sl);
         goals += r.goal != 0;
-        if (sl && sl->log) {
+        if (sl && sl->logging) {
             drl_episode_t m;
             memset(&m, 0, sizeof m);
             m.utime = (int64_t)e * 1000000 + 999999;
@@ -146,7 +126,8 @@ static int evaluate(const train_config_t *cfg, const problem_t *prob, const sche
             m.agent_return = r.agent_return;
             m.paper_index = 100.0 * goals / (e + 1);
             m.goal = (int8_t)r.goal;
-            write_msg(sl, "DRL_EVAL", m.utime, drl_episode_t_encoded_size(&m), &m, enc_ep);
+            event_out_write(&sl->out, "DRL_EVAL", m.utime, drl_episode_t_encoded_size(&m), enc_ep,
+                            &m);
         }
     }
     free(scratch);
@@ -254,8 +235,8 @@ int main(int argc, char **argv)
     }
     step_log_t sl = {.prob = prob, .scheme = scheme};
     if (log_path) {
-        sl.log = lcm_eventlog_create(log_path, "w");
-        if (!sl.log) {
+        sl.logging = 1;
+        if (event_out_open(&sl.out, log_path) != 0) {
             fprintf(stderr, "drl-eval: cannot open log %s for writing: %s\n", log_path,
                     strerror(errno));
             return 1;
@@ -314,9 +295,8 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    if (sl.log)
-        lcm_eventlog_destroy(sl.log);
-    free(sl.buf);
+    if (sl.logging)
+        event_out_close(&sl.out);
     scheme_free(&s);
     for (int i = 0; i < nfiles; i++)
         qtab_free(&q[i]);

@@ -1,18 +1,16 @@
 #include "train_log.h"
 
 #include <errno.h>
-#include <lcm/eventlog.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "drl_episode_t.h"
 #include "drl_run_t.h"
+#include "event_out.h"
 
 struct train_log {
-    lcm_eventlog_t *ev;
-    uint8_t *buf;
-    int cap;
+    event_out_t out;
 };
 
 train_log_t *train_log_open(const char *path)
@@ -20,38 +18,13 @@ train_log_t *train_log_open(const char *path)
     train_log_t *log = calloc(1, sizeof *log);
     if (!log)
         return NULL;
-    log->ev = lcm_eventlog_create(path, "w");
-    if (!log->ev) {
+    if (event_out_open(&log->out, path) != 0) {
         int saved = errno;
         free(log);
-        errno = saved ? saved : EIO;
+        errno = saved;
         return NULL;
     }
     return log;
-}
-
-static int write_event(train_log_t *log, const char *channel, int64_t utime, int size,
-                       int (*encode)(void *, int, int, const void *), const void *msg)
-{
-    if (size > log->cap) {
-        uint8_t *p = realloc(log->buf, (size_t)size);
-        if (!p)
-            return -1;
-        log->buf = p;
-        log->cap = size;
-    }
-    if (encode(log->buf, 0, size, msg) != size) {
-        errno = EINVAL;
-        return -1;
-    }
-    lcm_eventlog_event_t e;
-    memset(&e, 0, sizeof e);
-    e.timestamp = utime;
-    e.channellen = (int32_t)strlen(channel);
-    e.channel = (char *)channel;
-    e.datalen = size;
-    e.data = log->buf;
-    return lcm_eventlog_write_event(log->ev, &e) == 0 ? 0 : -1;
 }
 
 static int enc_episode(void *b, int off, int max, const void *m)
@@ -87,7 +60,7 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
         m.goal = (int8_t)rec[e].goal;
         m.explore = rec[e].explore;
         m.gave_up = (int8_t)rec[e].gave_up;
-        if (write_event(log, "DRL_EPISODE", m.utime, drl_episode_t_encoded_size(&m), enc_episode,
+        if (event_out_write(&log->out, "DRL_EPISODE", m.utime, drl_episode_t_encoded_size(&m), enc_episode,
                         &m))
             return -1;
     }
@@ -146,16 +119,15 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
     r.env_steps = env_steps;
     r.wall_s = wall_s;
     r.final_performance = final_performance;
-    if (write_event(log, "DRL_RUN", r.utime, drl_run_t_encoded_size(&r), enc_run, &r))
+    if (event_out_write(&log->out, "DRL_RUN", r.utime, drl_run_t_encoded_size(&r), enc_run, &r))
         return -1;
-    return fflush(log->ev->f) == 0 ? 0 : -1;
+    return event_out_flush(&log->out);
 }
 
 void train_log_close(train_log_t *log)
 {
     if (!log)
         return;
-    lcm_eventlog_destroy(log->ev);
-    free(log->buf);
+    event_out_close(&log->out);
     free(log);
 }

@@ -117,57 +117,46 @@ static void fold_trace_scale(sarsa_t *s)
     s->trace_scale = 1.0;
 }
 
-/* The taken action's row: add (or replace with) g / scale1 before the weight step, and
- * g / scale2 after it when the authors' double trace step is on (scale2 = 0: off). */
-static void update_taken_row(float *restrict w, float *restrict e, const float *restrict phi,
-                             float g1, float g2, sarsa_trace_t kind, float c, int nlook,
-                             const float *const *look, double *dots, size_t n)
+/* Vectors [i0, i1) of one action's row. Every row: w += c * e (the common decay is in the
+ * trace scale) and the updated weights' dot products with the look-ahead features, added to
+ * acc[0..1]. The taken action's row also gets g1 * phi added to (or replacing) its traces before
+ * the weight step, and g2 * phi after it when the authors' double trace step is on (g2 = 0:
+ * off); other rows' traces are only read. `taken` is loop-invariant, so the compiler splits the
+ * loop in two. */
+static void update_span(float *restrict w, float *restrict e, const float *restrict phi,
+                        int taken, float g1, float g2, sarsa_trace_t kind, float c, int nlook,
+                        const float *const *look, v8f *acc, size_t i0, size_t i1)
 {
     v8f *wv = (v8f *)w, *ev = (v8f *)e;
     const v8f *pv = (const v8f *)phi;
     const v8f *l0 = nlook > 0 ? (const v8f *)look[0] : NULL;
     const v8f *l1 = nlook > 1 ? (const v8f *)look[1] : NULL;
-    v8f a0 = {0}, a1 = {0};
-    for (size_t i = 0; i < n / 8; i++) {
+    v8f a0 = acc[0], a1 = acc[1];
+    for (size_t i = i0; i < i1; i++) {
         v8f ei = ev[i];
-        ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g1 : vmax(ei, pv[i] * g1);
+        if (taken)
+            ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g1 : vmax(ei, pv[i] * g1);
         v8f wi = wv[i] + ei * c;
         wv[i] = wi;
-        if (g2 != 0.0f)
-            ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g2 : vmax(ei, pv[i] * g2);
-        ev[i] = ei;
+        if (taken) {
+            if (g2 != 0.0f)
+                ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g2 : vmax(ei, pv[i] * g2);
+            ev[i] = ei;
+        }
         if (l0)
             a0 += wi * l0[i];
         if (l1)
             a1 += wi * l1[i];
     }
-    v8f z = {0};
-    dots[0] = hsum(a0, z);
-    dots[1] = hsum(a1, z);
+    acc[0] = a0;
+    acc[1] = a1;
 }
 
-/* Any other action's row: traces only decay (which trace_scale does for free), so this reads
- * the traces and moves the weights. */
-static void update_other_row(float *restrict w, const float *restrict e, float c, int nlook,
-                             const float *const *look, double *dots, size_t n)
-{
-    v8f *wv = (v8f *)w;
-    const v8f *ev = (const v8f *)e;
-    const v8f *l0 = nlook > 0 ? (const v8f *)look[0] : NULL;
-    const v8f *l1 = nlook > 1 ? (const v8f *)look[1] : NULL;
-    v8f a0 = {0}, a1 = {0};
-    for (size_t i = 0; i < n / 8; i++) {
-        v8f wi = wv[i] + ev[i] * c;
-        wv[i] = wi;
-        if (l0)
-            a0 += wi * l0[i];
-        if (l1)
-            a1 += wi * l1[i];
-    }
-    v8f z = {0};
-    dots[0] = hsum(a0, z);
-    dots[1] = hsum(a1, z);
-}
+/* Features are walked in chunks, all actions per chunk: the chunk of phi and of the look-ahead
+ * vectors (3 KiB) stays in L1 while every action's weights and traces stream past it, instead
+ * of being fetched again from L2 for each action.
+ * Each lane still sums in feature order, so the result is the same as row by row. */
+#define UPDATE_CHUNK 256 /* floats */
 
 void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double delta, int nlook,
                   const float *const *look, const double *look_scale,
@@ -190,16 +179,20 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
     float c = (float)(p->alpha * delta * scale1);
     float g1 = (float)(g / scale1);
     float g2 = scale2 > 0.0 ? (float)(g / scale2) : 0.0f;
-    for (int b = 0; b < s->nactions; b++) {
-        size_t off = (size_t)b * s->stride;
-        double dots[2];
-        if (b == a)
-            update_taken_row(s->w + off, s->e + off, phi, g1, g2, p->trace, c, nlook, look,
-                             dots, s->stride);
-        else
-            update_other_row(s->w + off, s->e + off, c, nlook, look, dots, s->stride);
-        for (int k = 0; k < nlook; k++)
-            q_look[k][b] = look_scale[k] * dots[k];
+    v8f acc[SARSA_MAX_ACTIONS][2];
+    memset(acc, 0, sizeof acc);
+    size_t nvec = s->stride / 8;
+    for (size_t i0 = 0; i0 < nvec; i0 += UPDATE_CHUNK / 8) {
+        size_t i1 = i0 + UPDATE_CHUNK / 8 < nvec ? i0 + UPDATE_CHUNK / 8 : nvec;
+        for (int b = 0; b < s->nactions; b++) {
+            size_t off = (size_t)b * s->stride;
+            update_span(s->w + off, s->e + off, phi, b == a, g1, g2, p->trace, c, nlook, look,
+                        acc[b], i0, i1);
+        }
     }
+    v8f z = {0};
+    for (int k = 0; k < nlook; k++)
+        for (int b = 0; b < s->nactions; b++)
+            q_look[k][b] = look_scale[k] * hsum(acc[b][k], z);
     s->trace_scale = scale2 > 0.0 ? scale2 : scale1;
 }

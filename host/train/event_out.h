@@ -1,0 +1,31 @@
+/* Writing LCM messages to a log file with chosen timestamps (the eventlog API, not a live LCM
+ * instance), so experiment logs repeat bit for bit. Shared by drl-train and drl-eval. */
+#ifndef TRAIN_EVENT_OUT_H
+#define TRAIN_EVENT_OUT_H
+
+#include <lcm/eventlog.h>
+#include <stdint.h>
+
+typedef struct {
+    lcm_eventlog_t *ev;
+    uint8_t *buf;
+    int cap;
+} event_out_t;
+
+/* An lcm-gen encoder: encode(buf, offset, maxlen, msg) -> bytes written or negative. */
+typedef int (*event_encode_t)(void *buf, int offset, int maxlen, const void *msg);
+
+/* Opens path for writing (replacing it). Returns 0, or -1 with errno set. */
+int event_out_open(event_out_t *out, const char *path);
+
+/* Encodes msg (size bytes, from the type's encoded_size) and writes it on channel with the
+ * given timestamp. Returns 0, or -1 with errno set. */
+int event_out_write(event_out_t *out, const char *channel, int64_t utime, int size,
+                    event_encode_t encode, const void *msg);
+
+/* Flushes to the file. Returns 0 or -1. */
+int event_out_flush(event_out_t *out);
+
+void event_out_close(event_out_t *out);
+
+#endif
