@@ -18,6 +18,7 @@
 #include "export/polgen.h"
 #include "export/polx.h"
 #include "flash/link.h"
+#include "fw/app.h"
 #include "fw/qeval.h"
 #include "rl/status.h"
 
@@ -204,13 +205,22 @@ int main(int argc, char **argv)
             moved = act.wheel[0] != 0 || act.wheel[1] != 0;
     }
     CHECK(moved, "greedy decisions should move the wheels");
-    sleep_ms(500);
+    /* The firmware's clock is simulated time, which may run slower than the wall clock on a
+     * busy machine: poll until the wheels stop (5 s of wall time at most) and check in
+     * simulated milliseconds that it took the watchdog's 300 ms, not less. */
     proto_telemetry_t t;
     CHECK(link_telemetry(&l, &t) == LINK_OK, "telemetry");
+    uint32_t t_moving = t.uptime_ms;
+    CHECK(t.wheel[0] != 0 || t.wheel[1] != 0, "wheels still turning right after the last state");
+    for (int i = 0; i < 100; i++) {
+        sleep_ms(50);
+        if (link_telemetry(&l, &t) == LINK_OK && t.wheel[0] == 0 && t.wheel[1] == 0)
+            break;
+    }
     CHECK(t.wheel[0] == 0 && t.wheel[1] == 0 && t.wheels_stopped_by_watchdog == 1 &&
-              t.watchdog_trips >= 1,
-          "watchdog: wheels %d %d stopped %u trips %u", t.wheel[0], t.wheel[1],
-          t.wheels_stopped_by_watchdog, t.watchdog_trips);
+              t.watchdog_trips >= 1 && t.uptime_ms - t_moving >= APP_WATCHDOG_MS - 10,
+          "watchdog: wheels %d %d stopped %u trips %u after %u ms", t.wheel[0], t.wheel[1],
+          t.wheels_stopped_by_watchdog, t.watchdog_trips, (unsigned)(t.uptime_ms - t_moving));
     printf("telemetry: decisions %u, rx frames %u crc errors %u garbage %u\n",
            (unsigned)t.decisions, t.rx.frames, t.rx.crc, t.rx.garbage);
     link_close(&l);
