@@ -78,7 +78,7 @@ flash-isp: build
 	@mkdir -p $(FW_OUT)/atmega64-baked
 	$(BUILD)/bin/drl-export --c-source $(FW_OUT)/atmega64-baked/policy.c $(POLICY)
 	avr-gcc -mmcu=atmega64 $(FW_CFLAGS) $(FW_SRCS) $(FW_OUT)/atmega64-baked/policy.c $(FW_LDFLAGS) \
-	    -Wl,--section-start=.bootloader=0xFC00 -Wl,--section-start=.polslot0=0x4000 \
+	    -Wl,--section-start=.bootloader=0xFC00 -Wl,--section-start=.polslot0=0x4000 -Wl,--undefined=fw_baked_slot0 \
 	    -o $(FW_OUT)/atmega64-baked/drl-fw.elf
 	avr-objcopy -O ihex -R .eeprom -R .fuse -R .lock -R .signature \
 	    $(FW_OUT)/atmega64-baked/drl-fw.elf $(FW_OUT)/atmega64-baked/drl-fw.hex

@@ -40,3 +40,12 @@ if(DRL_CLANG AND NOT DRL_SANITIZE)
                    -print_final_stats=1)
   set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120)
 endif()
+
+# drl-export on the command line, and the baked-policy image (the flash-isp path) in simavr.
+if(TARGET drl-avrsim)
+  add_test(NAME test_firmware_export_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_CURRENT_SOURCE_DIR}/../.. ${CMAKE_BINARY_DIR}/tests/firmware_export)
+  set_tests_properties(test_firmware_export_cli PROPERTIES LABELS "integration;firmware"
+                       TIMEOUT 120)
+endif()

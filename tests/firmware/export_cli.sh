@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# drl-export end to end: a synthetic .qtab -> .pol with the grid, random and --states reports;
+# --c-source from a .qtab and from a .pol; a corrupt .pol is refused. If avr-gcc is present the
+# baked C file is linked into the simavr image and drl-avrsim must boot that policy from slot 0
+# (the `make flash-isp` path, short of avrdude).
+#   export_cli.sh BIN_DIR SOURCE_DIR WORK_DIR
+set -euo pipefail
+BIN=$1 SRC=$2 W=$3
+mkdir -p "$W"
+"$BIN/drl-polgen" drl-ballpush 3 "$W/p.qtab"
+printf '# rho gamma phi v_w\n0.5 0.1 -0.2 0.01\n0.2,0.0,0.3,-0.1\n\n0.9 -0.5 0.5 0.15\n' > "$W/states.txt"
+out=$("$BIN/drl-export" --grid 5 --random 1000 --states "$W/states.txt" --c-source "$W/p.c" \
+      "$W/p.qtab" "$W/p.pol")
+echo "$out"
+grep -q '^grid: 625 states' <<<"$out"
+grep -q '^random: 1000 states' <<<"$out"
+grep -q '^states: 3 states' <<<"$out"
+grep -q 'section(".polslot0")' "$W/p.c"
+"$BIN/drl-export" --c-source "$W/p2.c" "$W/p.pol"
+cmp "$W/p.c" "$W/p2.c"
+cp "$W/p.pol" "$W/bad.pol"
+printf '\x55' | dd of="$W/bad.pol" bs=1 seek=700 conv=notrunc status=none
+if "$BIN/drl-export" --c-source "$W/bad.c" "$W/bad.pol" 2>/dev/null; then
+    echo "a corrupt .pol was accepted"; exit 1
+fi
+if command -v avr-gcc >/dev/null; then
+    F=$SRC/firmware
+    avr-gcc -mmcu=atmega128 -DBOARD_SIMAVR -I/usr/include/simavr/avr -std=gnu11 -O2 \
+        -DF_CPU=14745600UL -ffunction-sections -fdata-sections -I"$F/include" \
+        "$F"/common/crc.c "$F"/proto/proto.c "$F"/proto/proto_msg.c "$F"/qeval/qeval.c \
+        "$F"/qeval/gauss_table.c "$F"/store/store.c "$F"/app/app.c "$F"/board/atmega64/hal_avr.c \
+        "$F"/board/atmega64/main.c "$W/p.c" -Wl,--gc-sections \
+        -Wl,--section-start=.bootloader=0x1FC00 -Wl,--section-start=.polslot0=0x4000 -Wl,--undefined=fw_baked_slot0 \
+        -Wl,--section-start=.mmcu=0x910000 -o "$W/baked.elf"
+    "$BIN/drl-avrsim" --quiet "$W/baked.elf" > "$W/sim.log" 2>&1 &
+    SIM=$!
+    trap 'kill $SIM 2>/dev/null; wait $SIM 2>/dev/null || true' EXIT
+    for _ in $(seq 100); do grep -q '^pty ' "$W/sim.log" && break; sleep 0.05; done
+    PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log")
+    info=$("$BIN/drl-flash" --port "$PTY" --info)
+    echo "$info"
+    grep -q 'policy: slot 0 seq 1, ballpush/drl' <<<"$info"
+fi
+echo "export_cli OK"
