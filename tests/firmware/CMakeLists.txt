@@ -49,3 +49,9 @@ if(TARGET drl-avrsim)
   set_tests_properties(test_firmware_export_cli PROPERTIES LABELS "integration;firmware"
                        TIMEOUT 120)
 endif()
+
+# The robot emulator on its pseudo-terminal, driven by drl-flash and a bracket command.
+add_test(NAME test_firmware_emu_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/emu_cli.sh ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/tests/firmware_emu)
+set_tests_properties(test_firmware_emu_cli PROPERTIES LABELS "integration;firmware" TIMEOUT 60)
