@@ -193,23 +193,40 @@ def write_table(out, a, results, policies):
              f"(link --mode {a.link_mode}); field: drl-field (Box2D, real time, synthetic camera "
              "-> drl-track -> drl-link). Paper column: Leottau et al. 2016 Table 3, real robot, "
              "7 poses x 10 trials with the best of 25 policies.", "",
-             "| scheme | policy | trials | goals | % goals | paper % (real) |",
-             "|---|---|---|---|---|---|"]
+             "*Same poses, simulator only*: the same start poses, trials, seeds and trial time in the "
+             "simulator alone (drl-field --policy: the policy on the simulator's noisy observation "
+             "every 0.2 s; no camera, tracker, link, fixed point or firmware), to separate what "
+             "the loop costs from what the policy does from these poses.", "",
+             "| scheme | policy | trials | goals | % goals (HIL) | same poses, simulator only | paper % (real) |",
+             "|---|---|---|---|---|---|---|"]
     for name, rows in results.items():
         n = len(rows)
         g = sum(int(r["goal"]) for r in rows)
         pct = f"{100.0 * g / n:.2f}" if n else "-"
         paper = PAPER_REAL.get(name, None)
-        lines.append(f"| {name} | `{policies[name]}` | {n} | {g} | {pct} | "
+        sim = out / f"trials-sim-{name}.csv"
+        simtxt = "-"
+        if sim.exists():
+            with open(sim) as f:
+                srows = list(csv.DictReader(f))
+            sg = sum(int(r["goal"]) for r in srows)
+            simtxt = f"{sg}/{len(srows)} = {100.0 * sg / max(1, len(srows)):.2f}"
+        lines.append(f"| {name} | `{policies[name]}` | {n} | {g} | {pct} | {simtxt} | "
                      f"{paper if paper is not None else '-'} |")
-    lines += ["", "Per start pose (goals / trials):", "",
+    lines += ["", "Per start pose (goals / trials; in brackets: simulator only):", "",
               "| scheme | " + " | ".join(f"pose {p}" for p in a.pose_list) + " |",
               "|---|" + "---|" * len(a.pose_list)]
     for name, rows in results.items():
         cells = []
+        sim = out / f"trials-sim-{name}.csv"
+        srows = list(csv.DictReader(open(sim))) if sim.exists() else []
         for p in a.pose_list:
             rp = [r for r in rows if int(r["pose"]) == p]
-            cells.append(f"{sum(int(r['goal']) for r in rp)}/{len(rp)}")
+            sp = [r for r in srows if int(r["pose"]) == p]
+            cell = f"{sum(int(r['goal']) for r in rp)}/{len(rp)}"
+            if sp:
+                cell += f" ({sum(int(r['goal']) for r in sp)}/{len(sp)})"
+            cells.append(cell)
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     lines += ["", "Run health (last lines of each process's log in logs/):", ""]
     for name in results:
@@ -323,6 +340,10 @@ def main(argv):
         for name, src in policies.items():
             pol = prepare_policy(bin_dir, src, work, name, a.link_mode)
             used[name] = src
+            subprocess.run([str(bin_dir / "drl-field"), "--policy", str(src), "--tag", name,
+                            "--poses", a.poses, "--trials", str(a.trials), "--trial-s",
+                            str(a.trial_s), "--seed", str(a.seed), "--quiet",
+                            "--results", str(out / f"trials-sim-{name}.csv")], timeout=600)
             print(f"drl-hil: {name}: {pol} on {a.firmware_used}, {len(a.pose_list)} poses x "
                   f"{a.trials} trials", file=sys.stderr)
             results[name] = run_scheme(a, bin_dir, root, name, pol, out, procs, work)

@@ -31,6 +31,7 @@
 #include "drl_image_t.h"
 #include "drl_sim_pose_t.h"
 #include "field_jpeg.h"
+#include "link/policy.h"
 #include "rl/rng.h"
 #include "rl/status.h"
 #include "sim/ballpush.h"
@@ -42,6 +43,7 @@ static void on_signal(int sig) { (void)sig; stop_flag = 1; }
 
 typedef struct {
     const char *url, *image_channel, *pose_channel, *wheels_path, *results_path, *tag;
+    const char *policy_path;
     double units_per_mps, trial_s, hide_s, fps, max_wall_s;
     int trials, jpeg_q, noise, quiet;
     uint64_t seed;
@@ -70,6 +72,10 @@ static void usage(FILE *f)
 "  --tag NAME           run label in drl.sim_pose_t and the results (default run)\n"
 "  --results FILE.csv   one line per trial: tag,trial,pose,outcome,goal,goal_y,t_s,steps\n"
 "  --max-wall-s S       give up after S wall seconds (default 0: no limit)\n"
+"  --policy FILE        no camera, no firmware: run the same trials with this .qtab/.pol\n"
+"                       evaluated in process on the simulator's own noisy observation, at\n"
+"                       the preset's 0.2 s control period, as fast as possible (the\n"
+"                       simulator-only baseline of the same start poses)\n"
 "  --quiet              no per-trial lines on stderr\n"
 "  -h, --help           this text\n");
 }
@@ -137,6 +143,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
         else if (!strcmp(a, "--wheels")) o->wheels_path = v;
         else if (!strcmp(a, "--results")) o->results_path = v;
         else if (!strcmp(a, "--tag")) o->tag = v;
+        else if (!strcmp(a, "--policy")) o->policy_path = v;
         else if (!strcmp(a, "--units-per-mps")) o->units_per_mps = atof(v);
         else if (!strcmp(a, "--trial-s")) o->trial_s = atof(v);
         else if (!strcmp(a, "--hide-s")) o->hide_s = atof(v);
@@ -297,6 +304,72 @@ static int wall_over(const field_t *f)
     return f->o.max_wall_s > 0 && mono_s() - f->t0 > f->o.max_wall_s;
 }
 
+static const char *outcome_name(int terminal, int goal)
+{
+    return goal ? "goal" : terminal ? "out" : "timeout";
+}
+
+/* The same protocol without camera, tracker, link and firmware: the policy acts on the
+ * simulator's observation every control period. */
+static int run_direct(const opts_t *o)
+{
+    dlink_policy_t pol;
+    if (dlink_policy_load(&pol, o->policy_path) != 0)
+        return 1;
+    ballpush_preset_t p = ballpush_default_preset();
+    p.noise = o->noise;
+    int max_steps = (int)ceil(o->trial_s / p.control_period);
+    p.max_steps = max_steps + 10;
+    ballpush_t *bp;
+    if (ballpush_create(&p, &bp) != RL_OK)
+        return 1;
+    FILE *res = o->results_path ? fopen(o->results_path, "w") : NULL;
+    if (o->results_path && !res) {
+        fprintf(stderr, "drl-field: cannot write %s: %s\n", o->results_path, strerror(errno));
+        return 1;
+    }
+    if (res)
+        fprintf(res, "tag,trial,pose,outcome,goal,goal_y,t_s,steps\n");
+    int ntrials = 0, ngoals = 0;
+    for (int pi = 0; pi < o->nposes; pi++) {
+        for (int k = 0; k < o->trials; k++) {
+            int pose = o->poses[pi], trial = pi * o->trials + k;
+            field_pose_t r;
+            field_point_t b;
+            hil_start_pose(&p, pose, &r, &b);
+            ballpush_set_poses(bp, &r, &b);
+            rl_rng_t rng;
+            rl_rng_seed(&rng, rl_rng_derive(o->seed, (uint64_t)trial));
+            env_step_t out;
+            memset(&out, 0, sizeof out);
+            int n = 0;
+            while (!out.terminal && n < max_steps) {
+                double x[BALLPUSH_NSTATE], cmd[BALLPUSH_NCMD];
+                int act[DLINK_MAX_AGENTS];
+                ballpush_observe(bp, x);
+                if (dlink_policy_decide(&pol, x, act, cmd) != 0)
+                    cmd[0] = cmd[1] = 0.0;
+                ballpush_step(bp, cmd, &rng, &out);
+                n++;
+            }
+            ntrials++;
+            ngoals += out.goal;
+            if (res)
+                fprintf(res, "%s,%d,%d,%s,%d,%.4f,%.3f,%d\n", o->tag, trial, pose,
+                        outcome_name(out.terminal, out.goal), out.goal,
+                        out.goal ? ballpush_last_goal_y(bp) : 0.0, n * p.control_period, n);
+        }
+    }
+    if (!o->quiet)
+        fprintf(stderr, "drl-field: %s (simulator only, %s): %d/%d goals\n", o->tag,
+                o->policy_path, ngoals, ntrials);
+    if (res)
+        fclose(res);
+    ballpush_destroy(bp);
+    dlink_policy_free(&pol);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     field_t f;
@@ -304,6 +377,8 @@ int main(int argc, char **argv)
     if (parse_args(argc, argv, &f.o) != 0)
         return 2;
     const opts_t *o = &f.o;
+    if (o->policy_path)
+        return run_direct(o);
     f.wheels.fd = strcmp(o->wheels_path, "-") ? open(o->wheels_path, O_RDONLY | O_NONBLOCK) : 0;
     if (f.wheels.fd < 0) {
         fprintf(stderr, "drl-field: cannot open %s: %s\n", o->wheels_path, strerror(errno));
