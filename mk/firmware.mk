@@ -25,9 +25,9 @@ FW_CFLAGS  := -std=gnu11 -O2 -DF_CPU=$(FW_F_CPU) -Wall -Wextra -Werror -Wshadow 
               -Wmissing-prototypes -Wno-unused-parameter -ffunction-sections -fdata-sections \
               -fno-tree-loop-distribute-patterns -Ifirmware/include
 FW_LDFLAGS := -Wl,--gc-sections
-# Flash budget: the application must end below slot 0 (0x4000); RAM: .data + .bss must leave
+# Flash budget: the application must end below slot 0 (0x4800); RAM: .data + .bss must leave
 # FW_STACK bytes of the 4 KB for the stack (the deepest path, a STATE frame, uses about 200).
-FW_APP_MAX := 16384
+FW_APP_MAX := 18432
 FW_RAM     := 4096
 FW_STACK   := 512
 
@@ -78,7 +78,7 @@ flash-isp: build
 	@mkdir -p $(FW_OUT)/atmega64-baked
 	$(BUILD)/bin/drl-export --c-source $(FW_OUT)/atmega64-baked/policy.c $(POLICY)
 	avr-gcc -mmcu=atmega64 $(FW_CFLAGS) $(FW_SRCS) $(FW_OUT)/atmega64-baked/policy.c $(FW_LDFLAGS) \
-	    -Wl,--section-start=.bootloader=0xFC00 -Wl,--section-start=.polslot0=0x4000 -Wl,--undefined=fw_baked_slot0 \
+	    -Wl,--section-start=.bootloader=0xFC00 -Wl,--section-start=.polslot0=0x4800 -Wl,--undefined=fw_baked_slot0 \
 	    -o $(FW_OUT)/atmega64-baked/drl-fw.elf
 	avr-objcopy -O ihex -R .eeprom -R .fuse -R .lock -R .signature \
 	    $(FW_OUT)/atmega64-baked/drl-fw.elf $(FW_OUT)/atmega64-baked/drl-fw.hex

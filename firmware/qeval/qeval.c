@@ -295,6 +295,65 @@ static inline int32_t dot_batch(int32_t acc, const qeval_ent_t *ent, uint8_t n, 
 /* Adds phi * w >> 8 of every batched feature to every action of every agent. Loop order:
  * action outside, features inside, so the accumulator stays in registers and only the weight
  * comes from flash per multiply-accumulate. Feature indices become byte offsets per agent. */
+/* Two adjacent actions at once (their weights are adjacent in flash): acc0 += the batch dot
+ * product with w[.][a], acc1 with w[.][a + 1]. Each feature's phi and offset are loaded once. */
+static inline void dot_batch2(int32_t *acc0, int32_t *acc1, const qeval_ent_t *ent, uint8_t n,
+                              fw_addr_t wa)
+{
+#ifdef __AVR__
+    int32_t a0 = *acc0, a1 = *acc1;
+    uint8_t t1, t2, t3, zero = 0;
+    uint16_t ph, wt;
+    const qeval_ent_t *x = ent;
+#define QEVAL_MAC_ASM(ACC)                                                                          \
+    "lpm  %A[wt], Z+        \n\t"                                                                   \
+    "lpm  %B[wt], Z+        \n\t"                                                                   \
+    "mul  %A[ph], %A[wt]    \n\t"                                                                   \
+    "mov  %[t1], r1         \n\t"                                                                   \
+    "mulsu %B[wt], %B[ph]   \n\t"                                                                   \
+    "mov  %[t2], r0         \n\t"                                                                   \
+    "mov  %[t3], r1         \n\t"                                                                   \
+    "mul  %B[ph], %A[wt]    \n\t"                                                                   \
+    "add  %[t1], r0         \n\t"                                                                   \
+    "adc  %[t2], r1         \n\t"                                                                   \
+    "adc  %[t3], %[z]       \n\t"                                                                   \
+    "mulsu %B[wt], %A[ph]   \n\t"                                                                   \
+    "sbc  %[t3], %[z]       \n\t"                                                                   \
+    "add  %[t1], r0         \n\t"                                                                   \
+    "adc  %[t2], r1         \n\t"                                                                   \
+    "adc  %[t3], %[z]       \n\t"                                                                   \
+    "add  %A[" ACC "], %[t1] \n\t"                                                                  \
+    "adc  %B[" ACC "], %[t2] \n\t"                                                                  \
+    "adc  %C[" ACC "], %[t3] \n\t"                                                                  \
+    "adc  %D[" ACC "], %[z]  \n\t"                                                                  \
+    "sbrc %[t3], 7          \n\t"                                                                   \
+    "dec  %D[" ACC "]       \n\t"
+    __asm__ __volatile__(
+        "1:                     \n\t"
+        "ld   %A[ph], X+        \n\t"
+        "ld   %B[ph], X+        \n\t"
+        "ld   r30, X+           \n\t"
+        "ld   r31, X+           \n\t"
+        "add  r30, %A[wa]       \n\t"
+        "adc  r31, %B[wa]       \n\t"
+        QEVAL_MAC_ASM("a0")
+        QEVAL_MAC_ASM("a1")
+        "dec  %[n]              \n\t"
+        "brne 1b                \n\t"
+        "clr  r1                \n\t"
+        : [a0] "+r"(a0), [a1] "+r"(a1), [n] "+r"(n), "+x"(x), [t1] "=&r"(t1), [t2] "=&r"(t2),
+          [t3] "=&r"(t3), [ph] "=&a"(ph), [wt] "=&a"(wt)
+        : [wa] "r"(wa), [z] "r"(zero)
+        : "r0", "r30", "r31", "memory");
+#undef QEVAL_MAC_ASM
+    *acc0 = a0;
+    *acc1 = a1;
+#else
+    *acc0 = dot_batch(*acc0, ent, n, wa);
+    *acc1 = dot_batch(*acc1, ent, n, wa + 2);
+#endif
+}
+
 static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
 {
     uint8_t nb = w->nbatch;
@@ -317,7 +376,10 @@ static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
         }
         int32_t *num = &w->num[ag->first];
         fw_addr_t wa = ag->w;
-        for (uint8_t a = 0; a < na; a++, wa += 2)
+        uint8_t a = 0;
+        for (; a + 1u < na; a = (uint8_t)(a + 2u), wa += 4)
+            dot_batch2(&num[a], &num[a + 1], ent, nb, wa);
+        if (a < na)
             num[a] = dot_batch(num[a], ent, nb, wa);
     }
     w->nbatch = 0;

@@ -30,7 +30,7 @@ if command -v avr-gcc >/dev/null; then
         "$F"/common/crc.c "$F"/proto/proto.c "$F"/proto/proto_msg.c "$F"/qeval/qeval.c \
         "$F"/qeval/gauss_table.c "$F"/store/store.c "$F"/app/app.c "$F"/board/atmega64/hal_avr.c \
         "$F"/board/atmega64/main.c "$W/p.c" -Wl,--gc-sections \
-        -Wl,--section-start=.bootloader=0x1FC00 -Wl,--section-start=.polslot0=0x4000 -Wl,--undefined=fw_baked_slot0 \
+        -Wl,--section-start=.bootloader=0x1FC00 -Wl,--section-start=.polslot0=0x4800 -Wl,--undefined=fw_baked_slot0 \
         -Wl,--section-start=.mmcu=0x910000 -o "$W/baked.elf"
     "$BIN/drl-avrsim" --quiet "$W/baked.elf" > "$W/sim.log" 2>&1 &
     SIM=$!

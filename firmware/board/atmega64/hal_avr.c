@@ -14,8 +14,8 @@
  *   SPM     page erase and write from the boot section (.bootloader at 0xFC00 word 0x7E00, in
  *           every BOOTSZ setting's boot section; BOOTRST unprogrammed, boot lock bits open).
  *
- * Flash map (ATmega64, 64 KB): application 0x0000-0x3FFF, slot 0 0x4000-0x97FF, slot 1
- * 0x9800-0xEFFF (22 KB each, page 0 the slot header), free 0xF000-0xFBFF, boot 0xFC00-0xFFFF. */
+ * Flash map (ATmega64, 64 KB): application 0x0000-0x47FF (18 KB), slot 0 0x4800-0x9FFF, slot 1
+ * 0xA000-0xF7FF (22 KB each, page 0 the slot header), free 0xF800-0xFBFF, boot 0xFC00-0xFFFF. */
 #include <avr/boot.h>
 #include <avr/eeprom.h>
 #include <avr/interrupt.h>
@@ -31,7 +31,7 @@
 AVR_MCU(F_CPU, "atmega128");
 #endif
 
-#define SLOT0_ADDR 0x4000u
+#define SLOT0_ADDR 0x4800u
 #define SLOT_BYTES 0x5800u
 #define UBRR_115200 7u
 
