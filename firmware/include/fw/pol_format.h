@@ -49,8 +49,8 @@
  *   total-4   4   crc32        CRC-32 (IEEE 802.3, zlib's crc32) of bytes [0, total_bytes - 4)
  *
  * Sizes: header 64 + dims sum(4 + 12 n_d) + agents sum(20 + 4 nactions ncomp) + weights
- * 2 nfeatures sum(nactions) + 4. Ball pushing DRL (625 features, 7 + 3 actions): 12 952 bytes;
- * CRL (625 x 15): 19 148 bytes. A 3-D mountain car policy (2916 features) needs 29 KB (CRL-5a),
+ * 2 nfeatures sum(nactions) + 4. Ball pushing DRL (625 features, 7 + 3 actions): 12 908 bytes;
+ * CRL (625 x 15): 19 216 bytes. A 3-D mountain car policy (2916 features) needs 29 KB (CRL-5a),
  * 35 KB (DRL, 2 x 3 actions) or 52 KB (CRL-9a): none fits a robot slot (POL_SLOT_BYTES in store.h). */
 #ifndef FW_POL_FORMAT_H
 #define FW_POL_FORMAT_H

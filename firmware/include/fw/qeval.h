@@ -86,7 +86,7 @@ typedef struct {
 
 /* Scratch of one evaluation (caller-owned; about 650 bytes). Features are gathered in batches
  * of QEVAL_BATCH and their weights then read action by action, so each accumulator stays in
- * registers on the AVR (about 37 cycles per multiply-accumulate). */
+ * registers on the AVR (two actions per pass, about 35 cycles per multiply-accumulate). */
 typedef struct {
     uq0_16_t batch_phi[QEVAL_BATCH];
     uint16_t batch_f[QEVAL_BATCH];             /* feature index */
