@@ -16,5 +16,5 @@ for scheme in drl crl5 crl9; do
   set -- $steps
   printf 'mcar3d %-5s %9d env steps  %7d steps/s per core  %6.2f s wall\n' "$scheme" "$1" "$2" "$wall"
 done
-grep "Wall time of the three schemes" "$tmp/out.txt" | sed 's/^/mcar3d /'
+grep -m1 "Wall time of the three schemes" "$tmp/out.txt" | sed 's/^/mcar3d /'
 awk -v a="$t0" -v b="$t1" 'BEGIN { printf "mcar3d reproduce (make reproduce-mcar3d, with plots): %.1f s wall\n", b - a }'

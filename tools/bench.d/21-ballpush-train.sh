@@ -14,5 +14,5 @@ for scheme in drl crl; do
   sed -n "s/.*environment steps: \([0-9]*\) (\([0-9]*\) steps\/s per core).*/ballpush $scheme: \1 env steps, \2 steps\/s per core/p" "$f"
   grep "Q memory cells" "$f" | sed "s/^ */ballpush $scheme: /"
 done
-grep "Wall time of training" "$tmp/out.txt" | sed 's/^/ballpush /'
+grep -m1 "Wall time of training" "$tmp/out.txt" | sed 's/^/ballpush /'
 awk -v a="$t0" -v b="$t1" 'BEGIN { printf "ballpush reproduce (make reproduce-ballpush, with evaluation and plots): %.1f s wall\n", b - a }'
