@@ -21,14 +21,16 @@ static uint32_t crc_mem(fw_addr_t a, uint32_t n)
     return crc;
 }
 
-qeval_status_t qeval_open(qeval_policy_t *p, fw_addr_t base, uint32_t len)
+__attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_addr_t base, uint32_t len)
 {
     memset(p, 0, sizeof *p);
     qeval_policy_t q;
     memset(&q, 0, sizeof q);
     if (len < POL_HEADER_BYTES + 4u)
         return QEVAL_ERR_FORMAT;
-    if (FW_RD32(base + POL_OFF_MAGIC) != POL_MAGIC || FW_RD16(base + POL_OFF_VERSION) != POL_VERSION ||
+    uint16_t version = FW_RD16(base + POL_OFF_VERSION);
+    if (FW_RD32(base + POL_OFF_MAGIC) != POL_MAGIC ||
+        (version != POL_VERSION && version != POL_VERSION_NOSPREAD) ||
         FW_RD16(base + POL_OFF_HEADER_BYTES) != POL_HEADER_BYTES)
         return QEVAL_ERR_FORMAT;
     uint32_t total = FW_RD32(base + POL_OFF_TOTAL);
@@ -102,9 +104,21 @@ qeval_status_t qeval_open(qeval_policy_t *p, fw_addr_t base, uint32_t len)
         uint32_t woff = FW_RD32(base + off);
         off += 4u;
         uint32_t wbytes = 2ul * nf * ag->nactions;
+        if (version == POL_VERSION)
+            wbytes += 2ul * nf; /* the spread table follows the weights */
         if ((woff & 3u) || woff < off || woff > total - 4u || wbytes > total - 4u - woff)
             return QEVAL_ERR_FORMAT;
         ag->w = base + woff;
+        int16_t wlo = 0, whi = 0;
+        for (uint32_t k = 0; k < nf * ag->nactions; k++) {
+            int16_t v = (int16_t)FW_RD16(ag->w + 2u * k);
+            if (v < wlo)
+                wlo = v;
+            if (v > whi)
+                whi = v;
+        }
+        ag->wrange = (uint16_t)((int32_t)whi - wlo);
+        ag->spread = version == POL_VERSION ? ag->w + 2ul * nf * ag->nactions : 0;
         ag->first = first;
         first = (uint8_t)(first + ag->nactions);
     }
@@ -354,7 +368,7 @@ static inline void dot_batch2(int32_t *acc0, int32_t *acc1, const qeval_ent_t *e
 #endif
 }
 
-static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
+__attribute__((noinline)) static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
 {
     uint8_t nb = w->nbatch;
     if (!nb)
@@ -393,7 +407,8 @@ static inline uint16_t level(uint8_t kind, uint16_t prev, uint16_t g)
     return kind == LVL_MUL ? mul_uq16(prev, g) : kind == LVL_FIRST ? g : prev;
 }
 
-qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
+/* Per-dimension active cores (w->n, idx, g). */
+__attribute__((noinline)) static qeval_status_t eval_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
 {
     /* Per-dimension active cores first (sum of ncores Gaussians, not their product). */
     for (uint8_t d = 0; d < p->ndims; d++) {
@@ -428,6 +443,14 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
             return QEVAL_ERR_NOFEATURE;
         }
     }
+    return QEVAL_OK;
+}
+
+/* The sums num and den over the sub-grid of cores lo[d] .. lo[d] + cnt[d] - 1 of each dimension
+ * (indices into w->idx / w->g). */
+__attribute__((noinline)) static void eval_grid(const qeval_policy_t *p, qeval_work_t *w, const uint8_t *lo,
+                      const uint8_t *cnt)
+{
     for (uint8_t i = 0; i < p->nact_total; i++)
         w->num[i] = 0;
     w->den = 0;
@@ -456,10 +479,10 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
             stride[l] = 0;
         } else {
             uint8_t d = (uint8_t)(l - pad);
-            n[l] = w->n[d];
+            n[l] = cnt[d];
             kind[l] = l == pad ? LVL_FIRST : LVL_MUL;
-            idx[l] = w->idx[d];
-            gl[l] = w->g[d];
+            idx[l] = w->idx[d] + lo[d];
+            gl[l] = w->g[d] + lo[d];
             stride[l] = p->dim[d].stride;
         }
     }
@@ -497,6 +520,122 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
         }
     }
     flush_batch(p, w);
+}
+
+qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
+{
+    qeval_status_t st = eval_cores(p, x_fix, w);
+    if (st)
+        return st;
+    static const uint8_t zero_lo[POL_MAX_DIMS] = {0};
+    eval_grid(p, w, zero_lo, w->n);
+    w->fallback = 0;
+    return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
+}
+
+/* Bound of the skipped features' effect on action differences, per agent: over the features of
+ * the full active grid outside the kept box (some core outside lo[d] .. lo[d] + cnt[d] - 1), the
+ * sum of (phi * spread_f) >> 8 plus 2 (one for the floor of that product, one for the floors of
+ * the two terms), spread_f = max_a w - min_a w of feature f (the agent's whole range for a
+ * version 1 file). The same phi as eval_grid: the same product chain and the same gmin skips
+ * (a compact odometer; cold next to the multiply-accumulates). */
+__attribute__((noinline)) static void skip_bound(const qeval_policy_t *p,
+                                                                  const qeval_work_t *w,
+                                                                  const uint8_t *lo,
+                                                                  const uint8_t *cnt,
+                                                                  uint32_t *bound)
+{
+    uint16_t gmin = p->gmin ? p->gmin : 1;
+    for (uint8_t i = 0; i < p->nagents; i++)
+        bound[i] = 0;
+    uint8_t last = (uint8_t)(p->ndims - 1u), d = 0;
+    uint8_t ix[POL_MAX_DIMS], out[POL_MAX_DIMS];
+    uint16_t pp[POL_MAX_DIMS], ff[POL_MAX_DIMS];
+    ix[0] = 0;
+    for (;;) {
+        uint8_t k = ix[d];
+        if (k == w->n[d]) {
+            if (d == 0)
+                break;
+            d--; /* ix[d] already names the next core of the level above */
+            continue;
+        }
+        ix[d] = (uint8_t)(k + 1u);
+        uint16_t g = w->g[d][k];
+        uint16_t pr = d ? mul_uq16(pp[d - 1], g) : g;
+        if (pr < gmin)
+            continue;
+        uint8_t o = (uint8_t)((d ? out[d - 1] : 0) | (k < lo[d] || k >= lo[d] + cnt[d]));
+        uint16_t f = (uint16_t)((d ? ff[d - 1] : 0) + w->idx[d][k] * p->dim[d].stride);
+        if (d < last) {
+            pp[d] = pr;
+            ff[d] = f;
+            out[d] = o;
+            d++;
+            ix[d] = 0;
+            continue;
+        }
+        if (!o)
+            continue;
+        for (uint8_t i = 0; i < p->nagents; i++) {
+            const qeval_agent_t *ag = &p->agent[i];
+            uint16_t sp = ag->spread ? FW_RD16(ag->spread + 2u * f) : ag->wrange;
+            bound[i] += (((uint32_t)pr * sp) >> 8) + 2u;
+        }
+    }
+}
+
+/* See qeval.h. The kept cores of a dimension are its active range with the ends below
+ * QEVAL_FAST_GTHR trimmed off: a contiguous sub-range, so one grid pass serves both. */
+qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
+{
+    qeval_status_t st = eval_cores(p, x_fix, w);
+    if (st)
+        return st;
+    uint8_t lo[POL_MAX_DIMS] = {0}, cnt[POL_MAX_DIMS] = {0}, trimmed = 0;
+    for (uint8_t d = 0; d < p->ndims; d++) {
+        uint8_t n = w->n[d], a = 0, b = n;
+        const uq0_16_t *g = w->g[d];
+        while (a < b && g[a] < QEVAL_FAST_GTHR)
+            a++;
+        while (b > a && g[b - 1] < QEVAL_FAST_GTHR)
+            b--;
+        if (a == b) { /* nothing above the threshold: keep the whole dimension */
+            a = 0;
+            b = n;
+        }
+        trimmed |= (uint8_t)(a != 0 || b != n);
+        lo[d] = a;
+        cnt[d] = (uint8_t)(b - a);
+    }
+    eval_grid(p, w, lo, cnt);
+    w->fallback = 0;
+    if (!trimmed) /* the kept grid is the whole one: exact */
+        return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
+    uint16_t fast_used = w->nfeat_used;
+    uint8_t ok = w->den != 0;
+    if (ok) {
+        uint32_t bound[POL_MAX_AGENTS];
+        skip_bound(p, w, lo, cnt, bound);
+        for (uint8_t i = 0; ok && i < p->nagents; i++) {
+            const qeval_agent_t *ag = &p->agent[i];
+            const int32_t *num = &w->num[ag->first];
+            uint8_t best = 0;
+            for (uint8_t a = 1; a < ag->nactions; a++)
+                if (num[a] > num[best])
+                    best = a;
+            /* the true difference num[best] - num[a] is >= 0 and < 2^32 */
+            for (uint8_t a = 0; a < ag->nactions; a++)
+                if (a != best && (uint32_t)(num[best] - num[a]) <= bound[i])
+                    ok = 0;
+        }
+    }
+    if (ok)
+        return QEVAL_OK;
+    static const uint8_t zero_lo[POL_MAX_DIMS] = {0};
+    eval_grid(p, w, zero_lo, w->n);
+    w->nfeat_used = (uint16_t)(w->nfeat_used + fast_used);
+    w->fallback = 1;
     return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
 }
 
@@ -527,7 +666,11 @@ qeval_status_t qeval_decide(const qeval_policy_t *p, const uint32_t *state_bits,
     qeval_status_t st = qeval_state_from_f32(p, state_bits, n, x);
     if (st)
         return st;
+#if QEVAL_DECIDE_FAST
+    st = qeval_eval_fast(p, x, w);
+#else
     st = qeval_eval(p, x, w);
+#endif
     if (st)
         return st;
     qeval_greedy(p, w, r);

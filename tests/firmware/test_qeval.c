@@ -244,6 +244,65 @@ static void test_gmin_tradeoff(void **state)
     }
 }
 
+/* The certified fast path: on every state its greedy actions are qeval_eval's; when it falls
+ * back, the sums are qeval_eval's bit for bit; a version 1 file (no spread tables) still opens
+ * and is certified with the agent's whole weight range. */
+static void check_fast(const char *shape, uint16_t gmin, int as_v1)
+{
+    fixture_t f;
+    make(&f, shape, gmin);
+    if (as_v1) { /* drop the spread tables: rebuild the file as version 1 */
+        qeval_policy_t p2;
+        assert_int_equal(qeval_open(&p2, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+        assert_true(p2.agent[0].spread != 0);
+        f.pol[POL_OFF_VERSION] = POL_VERSION_NOSPREAD;
+        uint32_t crc = crc32_update(CRC32_INIT, f.pol, f.len - 4);
+        memcpy(f.pol + f.len - 4, &crc, 4); /* little-endian host */
+    }
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    assert_int_equal(p.agent[0].spread == 0, as_v1);
+    float *s;
+    long n = polx_random_states(&f.q, 4000, 11, &s);
+    static qeval_work_t we, wf;
+    long fallback = 0, feat = 0;
+    for (long i = 0; i < n; i++) {
+        uint32_t b[POL_MAX_DIMS];
+        int32_t xf[POL_MAX_DIMS];
+        memcpy(b, s + (size_t)i * p.ndims, 4u * p.ndims);
+        assert_int_equal(qeval_state_from_f32(&p, b, p.ndims, xf), QEVAL_OK);
+        qeval_status_t se = qeval_eval(&p, xf, &we), sf = qeval_eval_fast(&p, xf, &wf);
+        assert_int_equal(se, sf);
+        if (se)
+            continue;
+        qeval_result_t re, rf;
+        qeval_greedy(&p, &we, &re);
+        qeval_greedy(&p, &wf, &rf);
+        assert_memory_equal(re.action, rf.action, sizeof re.action);
+        if (wf.fallback) {
+            fallback++;
+            assert_memory_equal(we.num, wf.num, sizeof(int32_t) * p.nact_total);
+            assert_int_equal(we.den, wf.den);
+        }
+        feat += wf.nfeat_used;
+    }
+    printf("%s gmin %u%s: fast path %.1f features per state, exact fallback %.2f %%\n", shape,
+           gmin, as_v1 ? " v1" : "", (double)feat / n, 100.0 * fallback / n);
+    free(s);
+    unmake(&f);
+}
+
+static void test_fast_same_actions(void **state)
+{
+    (void)state;
+    check_fast("drl-ballpush", 0, 0);
+    check_fast("crl-ballpush", 0, 0);
+    check_fast("drl-ballpush", 16, 0);
+    check_fast("drl-ballpush", 0, 1);
+    check_fast("tiny", 0, 0);
+    check_fast("mcar-drl", 0, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -261,6 +320,7 @@ int main(void)
         cmocka_unit_test(test_far_state),
         cmocka_unit_test(test_open_rejects_corruption),
         cmocka_unit_test(test_gmin_tradeoff),
+        cmocka_unit_test(test_fast_same_actions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -45,20 +45,27 @@
  *                                           the order the evaluator reads them); the weight is
  *                                           w * 2^-wfrac in the Q function's units; the feature
  *                                           index is the rbf.h one (first dimension most
- *                                           significant). Padded with zero bytes to 4.
+ *                                           significant).
+ *               u16 spread[nfeatures]  (version 2 only) max_a w[f][a] - min_a w[f][a]: the
+ *                                           fast path's bound on what feature f can change
+ *                                           between two actions (qeval.h, qeval_eval_fast).
+ *                                           Padded with zero bytes to 4.
  *   total-4   4   crc32        CRC-32 (IEEE 802.3, zlib's crc32) of bytes [0, total_bytes - 4)
  *
- * Sizes: header 64 + dims sum(4 + 12 n_d) + agents sum(20 + 4 nactions ncomp) + weights
- * 2 nfeatures sum(nactions) + 4. Ball pushing DRL (625 features, 7 + 3 actions): 12 908 bytes;
- * CRL (625 x 15): 19 216 bytes. A 3-D mountain car policy (2916 features) needs 29 KB (CRL-5a),
- * 35 KB (DRL, 2 x 3 actions) or 52 KB (CRL-9a): none fits a robot slot (POL_SLOT_BYTES in store.h). */
+ * Sizes: header 64 + dims sum(4 + 12 n_d) + agents sum(20 + 4 nactions ncomp) + weights and
+ * spreads 2 nfeatures sum(nactions + 1) + 4. Ball pushing DRL (625 features, 7 + 3 actions):
+ * 15 408 bytes; CRL (625 x 15): 20 468 bytes. A 3-D mountain car policy (2916 features) needs
+ * 35 KB (CRL-5a), 47 KB (DRL, 2 x 3 actions) or 58 KB (CRL-9a): none fits a robot slot
+ * (POL_SLOT_BYTES in store.h). Version 1 files (no spread tables) still open; the fast path
+ * then uses the agent's whole weight range for every feature (looser, more exact fallbacks). */
 #ifndef FW_POL_FORMAT_H
 #define FW_POL_FORMAT_H
 
 #include <stdint.h>
 
 #define POL_MAGIC 0x4C4F5044ul /* "DPOL" read as a little-endian uint32 */
-#define POL_VERSION 1u
+#define POL_VERSION 2u          /* weights followed by per-feature spreads */
+#define POL_VERSION_NOSPREAD 1u /* older files: no spread tables */
 #define POL_HEADER_BYTES 64u
 
 #define POL_MAX_DIMS 4

@@ -20,7 +20,9 @@
  * With gmin > 0 features below gmin are skipped; the error then grows with the skipped mass
  * (up to max|w| * skipped / sum(phi)) and is not covered by this bound: drl-export reports the
  * measured error and greedy agreement for the gmin it used, test_gmin_tradeoff prints the
- * trade-off on a synthetic ball-pushing policy. */
+ * trade-off on a synthetic ball-pushing policy.
+ * qeval_eval_fast (below) has no Q-value bound of its own: it certifies the greedy action (the
+ * same as qeval_eval's, tested in test_fast_same_actions) and otherwise runs qeval_eval. */
 #ifndef FW_QEVAL_H
 #define FW_QEVAL_H
 
@@ -63,8 +65,10 @@ typedef struct {
     uint8_t comp[4];
     int8_t wfrac;
     uint8_t first;   /* index of this agent's first accumulator in qeval_work_t.num */
+    uint16_t wrange; /* max(w) - min(w) over the agent's weights (and 0), LSB; qeval_open */   /* index of this agent's first accumulator in qeval_work_t.num */
     fw_addr_t value; /* q16.16 [nactions][ncomp] */
     fw_addr_t w;     /* int16 [nfeatures][nactions] */
+    fw_addr_t spread; /* uint16 [nfeatures] (version 2), 0 for a version 1 file */
 } qeval_agent_t;
 
 /* A policy opened in place (the bytes stay where they are: flash on the robot). */
@@ -96,7 +100,8 @@ typedef struct {
     uq0_16_t g[POL_MAX_DIMS][POL_MAX_CORES];   /* their activations */
     int32_t num[QEVAL_MAX_ACT_TOTAL];          /* per agent and action, weight LSB * 2^8 */
     uint32_t den;                              /* sum of phi, uq16 */
-    uint16_t nfeat_used;                       /* features that entered the sums */
+    uint16_t nfeat_used;                       /* features that entered the sums (both passes) */
+    uint8_t fallback;                          /* qeval_eval_fast: 1 if the exact pass ran */
 } qeval_work_t;
 
 typedef struct {
@@ -136,12 +141,37 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
  * Returns QEVAL_ERR_NOFEATURE if den is 0. */
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
 
+/* Threshold of the fast path (uq0.16): per dimension, cores at either end of the active range
+ * whose activation is below it are left out of the first pass. */
+#ifndef QEVAL_FAST_GTHR
+#define QEVAL_FAST_GTHR 800u
+#endif
+
+/* Certified fast evaluation for greedy decisions: the same cores as qeval_eval, then a first
+ * pass over the sub-grid without the end cores of each dimension whose activation is below
+ * QEVAL_FAST_GTHR (at most 3^4 = 81 of the 625 ball-pushing features). For the features left
+ * out (phi_f exactly as qeval_eval computes it, the same gmin skips) the bound per agent is
+ *     B = sum_f ((phi_f * spread_f) >> 8) + 2     (num units; spread_f = max_a w - min_a w of
+ *                                                 feature f, from the file's spread table, or
+ *                                                 the agent's whole range in a version 1 file)
+ * which exceeds |skip_a - skip_b| for any two actions (each floor term errs by < 1). If every
+ * agent's best-vs-second margin of the first pass exceeds B, argmax num of the first pass is
+ * argmax num of qeval_eval: the greedy action is qeval_eval's. Otherwise (w->fallback = 1) the
+ * exact pass runs and w holds exactly what qeval_eval gives. In the first case num and den
+ * cover the kept features only (nfeat_used counts both passes); use qeval_eval for Q values. */
+qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
+
 /* Greedy action of every agent from the sums of qeval_eval (argmax of num, which orders the
  * actions as Q does because den > 0; ties go to the lowest index), and the command they make:
  * cmd[comp[j]] = value[action][j]. */
 void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r);
 
-/* Convenience: float32 state -> qeval_eval -> qeval_greedy. */
+/* Convenience: float32 state -> qeval_eval -> qeval_greedy (with QEVAL_DECIDE_FAST = 1:
+ * qeval_eval_fast, the same actions). The fast path is off by default: measured in simavr it is
+ * slower today (see firmware/README.md, "Decision cost"). */
+#ifndef QEVAL_DECIDE_FAST
+#define QEVAL_DECIDE_FAST 0
+#endif
 qeval_status_t qeval_decide(const qeval_policy_t *p, const uint32_t *state_bits, uint8_t n,
                             qeval_work_t *w, qeval_result_t *r);
 

@@ -92,7 +92,7 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     for (int i = 0; i < q->nagents; i++) {
         size = (size + 3u) & ~(size_t)3u;
         w_off[i] = size;
-        size += 2u * (size_t)g->nfeatures * (size_t)q->agent[i].nactions;
+        size += 2u * (size_t)g->nfeatures * ((size_t)q->agent[i].nactions + 1u);
     }
     size = (size + 3u) & ~(size_t)3u;
     size += 4u;
@@ -189,6 +189,18 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
                 put16(b, w_off[i] + 2u * (f * (size_t)a->nactions + (size_t)act),
                       (uint16_t)(int16_t)v);
             }
+        /* spread table (format version 2): max - min of each feature's quantised weights */
+        size_t so = w_off[i] + 2u * nf * (size_t)a->nactions;
+        for (size_t f = 0; f < nf; f++) {
+            int lo = 32767, hi = -32768;
+            for (int act = 0; act < a->nactions; act++) {
+                int v = (int16_t)(b[w_off[i] + 2u * (f * (size_t)a->nactions + (size_t)act)] |
+                                  b[w_off[i] + 2u * (f * (size_t)a->nactions + (size_t)act) + 1] << 8);
+                lo = v < lo ? v : lo;
+                hi = v > hi ? v : hi;
+            }
+            put16(b, so + 2u * f, (uint16_t)(hi - lo));
+        }
     }
     put32(b, size - 4, crc32_update(CRC32_INIT, b, size - 4));
     qeval_policy_t check;
@@ -247,6 +259,21 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
         }
         qeval_result_t res;
         qeval_greedy(&p, &w, &res);
+        {
+            /* the certified fast path (qeval_eval_fast) must give the exact sums' actions; its
+             * feature count and fallback rate are reported */
+            static qeval_work_t wf;
+            qeval_result_t rf;
+            if (qeval_eval_fast(&p, xf, &wf) != QEVAL_OK) {
+                r->fast_mismatch++;
+            } else {
+                qeval_greedy(&p, &wf, &rf);
+                if (memcmp(rf.action, res.action, sizeof res.action))
+                    r->fast_mismatch++;
+                r->fast_fallback += wf.fallback;
+                r->fast_features += wf.nfeat_used;
+            }
+        }
         int all = 1;
         for (int i = 0; i < q->nagents; i++) {
             double ref[RL_MAX_ACTIONS];
@@ -273,6 +300,10 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
         r->agree_all += all;
     }
     r->mean_err_lsb = nerr ? sum_err / (double)nerr : 0;
+    {
+        long ok = r->states - r->nofeature;
+        r->fast_features = ok ? r->fast_features / (double)ok : 0;
+    }
     return RL_OK;
 }
 

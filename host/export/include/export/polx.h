@@ -23,6 +23,9 @@ typedef struct {
     double max_err_lsb;           /* largest |Q_fix - Q_ref| over states, agents, actions (LSB) */
     double mean_err_lsb;          /* mean of the same */
     double max_err_rel;           /* largest |Q_fix - Q_ref| / max|w| (both LSB) */
+    long fast_fallback;           /* states where qeval_eval_fast fell back to the exact pass */
+    long fast_mismatch;           /* states where its greedy actions differ from qeval_eval's (0) */
+    double fast_features;         /* mean features it used per state */
 } polx_report_t;
 
 void polx_default_opts(polx_opts_t *o, const qtab_t *q);
