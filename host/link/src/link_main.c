@@ -153,6 +153,8 @@ int main(int argc, char **argv)
     int rc = 0;
     while (!stop_flag) {
         if (dlink_poll(l, 10) != DLINK_OK) {
+            if (stop_flag)
+                break; /* the signal interrupted LCM's wait: not an error */
             fprintf(stderr, "drl-link: LCM error\n");
             rc = 1;
             break;
