@@ -34,5 +34,18 @@ for shape in drl-ballpush crl-ballpush; do
         cat "$W/agree.txt"
     done
 done
+# The best trained ball-pushing policies, when `make reproduce-ballpush` has produced them
+# (same random states in the grid box as above; agreement on real evaluation states needs
+# drl-export --states, see firmware/README.md "Decision cost").
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+for scheme in drl crl; do
+    ev=$ROOT/results/ballpush/eval-$scheme.txt
+    [[ -f $ev ]] || continue
+    qt=$(sed -n 's/.*best policy:.* policy \([^ ]*\.qtab\).*/\1/p' "$ev" | head -1)
+    [[ -n $qt && -f $ROOT/$qt ]] || continue
+    "$B/bin/drl-export" "$ROOT/$qt" "$W/best-$scheme.pol" > /dev/null
+    out=$("$B/bin/drl-flash" --quiet --port "$PTY" --bench "$N" "$W/best-$scheme.pol" | grep '^bench:')
+    printf 'best real %s (%s): %s\n' "$scheme" "$qt" "${out#bench: }"
+done
 echo "== firmware: ATmega64 image size ($SIZE) =="
 cat "$SIZE"
