@@ -9,13 +9,26 @@ static int32_t clamp32(int32_t x, int32_t lim)
     return x > lim ? lim : (x < -lim ? -lim : x);
 }
 
+/* n / d rounded to the nearest integer, halves away from zero (d > 0, |n| < 2^31 - d). */
+static int32_t div_round(int32_t n, int32_t d)
+{
+    return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
+}
+
+/* Scaling: |v -+ dv| < 2^23 (q16.16, both clamped to 2^22 with dv <= 0.035 v), times
+ * units/4 <= 250 stays below 2^31; dividing by 2^14 instead of 2^16 takes the 4 back. */
+_Static_assert(APP_UNITS_PER_MPS % 4 == 0 && APP_UNITS_PER_MPS <= 1000,
+               "wheel scaling would overflow int32");
+
 void app_wheels_from_vw(int32_t v_q16, int32_t w_q16, int16_t *left, int16_t *right)
 {
     int32_t v = clamp32(v_q16, 1l << 22);
     int32_t w = clamp32(w_q16, 1l << 22);
     int32_t dv = (w * APP_HALF_BASE_MM) / 1000; /* q16.16 m/s at the wheel: |.| < 2^28 */
-    int32_t l = ((v - dv) / 256) * APP_UNITS_PER_MPS / 256;
-    int32_t r = ((v + dv) / 256) * APP_UNITS_PER_MPS / 256;
+    /* Round to the nearest unit: truncating before the scale (as this once did) turned slow
+     * turns in place, below about 6.4 deg/s, into wheels 0 0. */
+    int32_t l = div_round((v - dv) * (APP_UNITS_PER_MPS / 4), 16384);
+    int32_t r = div_round((v + dv) * (APP_UNITS_PER_MPS / 4), 16384);
     *left = (int16_t)clamp32(l, HAL_WHEEL_MAX);
     *right = (int16_t)clamp32(r, HAL_WHEEL_MAX);
 }

@@ -112,6 +112,28 @@ static void do_upload(const uint8_t *p, size_t len, uint32_t crc, int8_t expect_
     assert_int_equal((int8_t)r[0], expect_commit);
 }
 
+static void test_wheels_from_speeds(void **state)
+{
+    (void)state;
+    /* 500 units per m/s, half wheel base 35 mm: wheels = round((v -+ 0.035 w) * 500). */
+    int16_t l, r;
+    app_wheels_from_vw((int32_t)(0.1 * 65536), 0, &l, &r); /* 100 mm/s straight */
+    assert_int_equal(l, 50);
+    assert_int_equal(r, 50);
+    /* Turn in place at 10 deg/s: 0.035 * 0.17453 * 500 = 3.05 units per wheel. */
+    app_wheels_from_vw(0, (int32_t)(0.17453293 * 65536), &l, &r);
+    assert_int_equal(l, -3);
+    assert_int_equal(r, 3);
+    /* 4 deg/s: 1.22 units, which must not vanish. */
+    app_wheels_from_vw(0, (int32_t)(0.06981317 * 65536), &l, &r);
+    assert_int_equal(l, -1);
+    assert_int_equal(r, 1);
+    /* 60 mm/s turning right at 6 deg/s: 30 +- 1.83. */
+    app_wheels_from_vw((int32_t)(0.06 * 65536), (int32_t)(-0.10471976 * 65536), &l, &r);
+    assert_int_equal(l, 32);
+    assert_int_equal(r, 28);
+}
+
 static void test_no_policy_then_upload(void **state)
 {
     (void)state;
@@ -277,6 +299,7 @@ static void test_corrupt_upload_keeps_policy(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_wheels_from_speeds),
         cmocka_unit_test(test_no_policy_then_upload),
         cmocka_unit_test(test_actions_match_host_evaluator),
         cmocka_unit_test(test_modes_and_watchdog),
