@@ -8,9 +8,12 @@ target_include_directories(drl_proto PUBLIC include)
 add_library(drl_qeval STATIC qeval/qeval.c qeval/gauss_table.c)
 target_link_libraries(drl_qeval PUBLIC drl_proto)
 
+add_library(drl_pty STATIC board/host/pty.c)
+target_include_directories(drl_pty PUBLIC board/host)
+
 add_library(drl_board_host STATIC board/host/hal_host.c)
 target_include_directories(drl_board_host PUBLIC board/host)
-target_link_libraries(drl_board_host PUBLIC drl_proto)
+target_link_libraries(drl_board_host PUBLIC drl_proto drl_pty)
 
 add_library(drl_fw_app STATIC store/store.c app/app.c)
 target_link_libraries(drl_fw_app PUBLIC drl_qeval drl_proto drl_board_host)
@@ -25,7 +28,7 @@ find_library(ELF_LIB elf)
 if(SIMAVR_LIB AND SIMAVR_INCLUDE AND ELF_LIB AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/avrsim/avrsim.c)
   add_executable(drl-avrsim avrsim/avrsim.c)
   target_include_directories(drl-avrsim PRIVATE ${SIMAVR_INCLUDE}/simavr)
-  target_link_libraries(drl-avrsim PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_proto Threads::Threads)
+  target_link_libraries(drl-avrsim PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_proto drl_pty Threads::Threads)
 endif()
 
 # The AVR images (ATmega64 and the simavr ATmega128 build) through mk/firmware.mk, so that the

@@ -19,7 +19,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <termios.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -33,6 +32,7 @@
 
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
+#include "pty.h"
 
 static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig; stop = 1; }
@@ -159,30 +159,6 @@ static void uart0_xoff(struct avr_irq_t *irq, uint32_t value, void *param)
     xon = 0;
 }
 
-static int open_pty(char *name, size_t cap)
-{
-    int m = posix_openpt(O_RDWR | O_NOCTTY);
-    if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0)
-        return -1;
-    const char *sn = ptsname(m);
-    if (!sn)
-        return -1;
-    snprintf(name, cap, "%s", sn);
-    int s = open(sn, O_RDWR | O_NOCTTY); /* kept open: see board/host/hal_host.c */
-    if (s < 0)
-        return -1;
-    struct termios t;
-    tcgetattr(s, &t);
-    t.c_iflag &= ~(tcflag_t)(IGNBRK | BRKINT | PARMRK | ISTRIP | INLCR | IGNCR | ICRNL | IXON);
-    t.c_oflag &= ~(tcflag_t)OPOST;
-    t.c_lflag &= ~(tcflag_t)(ECHO | ECHONL | ICANON | ISIG | IEXTEN);
-    t.c_cflag &= ~(tcflag_t)(CSIZE | PARENB);
-    t.c_cflag |= CS8;
-    tcsetattr(s, TCSANOW, &t);
-    fcntl(m, F_SETFL, fcntl(m, F_GETFL) | O_NONBLOCK);
-    return m;
-}
-
 static void no_stdio(char uart)
 {
     uint32_t f = 0;
@@ -269,7 +245,8 @@ int main(int argc, char **argv)
                             uart1_out, NULL);
 
     char name[128];
-    pty_fd = open_pty(name, sizeof name);
+    int pty_slave; /* held open for the life of the program, as the host board does */
+    pty_fd = pty_open_raw(name, sizeof name, &pty_slave);
     if (pty_fd < 0) {
         perror("drl-avrsim: pty");
         return 1;

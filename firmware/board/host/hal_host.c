@@ -7,12 +7,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <termios.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "fw/hal.h"
 #include "fw/proto_msg.h"
+#include "pty.h"
 
 static uint8_t flash[2][BOARD_HOST_SLOT_BYTES];
 static char flash_path[512];
@@ -102,38 +102,11 @@ hal_status_t hal_flash_write_page(uint8_t slot, uint16_t page, const uint8_t *da
     return HAL_OK;
 }
 
-static int set_raw(int fd)
-{
-    struct termios t;
-    if (tcgetattr(fd, &t) != 0)
-        return -1;
-    t.c_iflag &= ~(tcflag_t)(IGNBRK | BRKINT | PARMRK | ISTRIP | INLCR | IGNCR | ICRNL | IXON);
-    t.c_oflag &= ~(tcflag_t)OPOST;
-    t.c_lflag &= ~(tcflag_t)(ECHO | ECHONL | ICANON | ISIG | IEXTEN);
-    t.c_cflag &= ~(tcflag_t)(CSIZE | PARENB);
-    t.c_cflag |= CS8;
-    t.c_cc[VMIN] = 1;
-    t.c_cc[VTIME] = 0;
-    cfsetispeed(&t, B115200);
-    cfsetospeed(&t, B115200);
-    return tcsetattr(fd, TCSANOW, &t);
-}
-
 int board_host_uart_pty(char *name, size_t cap)
 {
-    int m = posix_openpt(O_RDWR | O_NOCTTY);
-    if (m < 0 || grantpt(m) != 0 || unlockpt(m) != 0)
+    int m = pty_open_raw(name, cap, &pty_slave);
+    if (m < 0)
         return -1;
-    const char *sn = ptsname(m);
-    if (!sn)
-        return -1;
-    snprintf(name, cap, "%s", sn);
-    /* Holding the slave open keeps the master readable when no client is attached, and lets
-     * the raw settings stay in place for the client that opens it next. */
-    pty_slave = open(sn, O_RDWR | O_NOCTTY);
-    if (pty_slave < 0 || set_raw(pty_slave) != 0)
-        return -1;
-    fcntl(m, F_SETFL, fcntl(m, F_GETFL) | O_NONBLOCK);
     rx_fd = tx_fd = m;
     return 0;
 }
