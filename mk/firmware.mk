@@ -18,7 +18,7 @@
 FW_OUT     := $(BUILD)/firmware
 FW_F_CPU   := 14745600UL
 FW_SRCS    := firmware/common/crc.c firmware/proto/proto.c firmware/proto/proto_msg.c \
-              firmware/qeval/qeval.c firmware/qeval/gauss_table.c firmware/store/store.c \
+              firmware/qeval/qeval.c firmware/qeval/mac_avr.S firmware/qeval/gauss_table.c firmware/store/store.c \
               firmware/app/app.c firmware/board/atmega64/hal_avr.c firmware/board/atmega64/main.c
 FW_DEPS    := $(FW_SRCS) $(wildcard firmware/include/fw/*.h) mk/firmware.mk
 FW_CFLAGS  := -std=gnu11 -O2 -DF_CPU=$(FW_F_CPU) -Wall -Wextra -Werror -Wshadow \

@@ -247,164 +247,79 @@ static inline int32_t mac_uq16_q15(int32_t acc, uint16_t phi, int16_t w)
 #endif
 }
 
-/* One accumulator over a batch: acc + sum_k (ent[k].phi * w[wa + ent[k].off]) >> 8, n >= 1.
- * On the AVR the whole loop is assembly (the accumulator in registers, one LPM pair and four
- * multiplies per feature, about 36 cycles); the host runs the same arithmetic in C. */
-typedef struct {
-    uint16_t phi;
-    uint16_t off; /* byte offset of the feature's first weight from the agent's weights */
-} qeval_ent_t;
-
-static inline int32_t dot_batch(int32_t acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t wa)
-{
+/* The batch: features gathered by the grid pass before their weights are read, as (phi,
+ * feature index). Big features (phi >= 256) fill w->ent from the front, small ones (phi < 256)
+ * from the back. */
 #ifdef __AVR__
-    uint8_t t1, t2, t3, zero = 0;
-    uint16_t ph, wt;
-    const qeval_ent_t *x = ent;
-    __asm__ __volatile__(
-        "1:                     \n\t"
-        "ld   %A[ph], X+        \n\t"
-        "ld   %B[ph], X+        \n\t"
-        "ld   r30, X+           \n\t"
-        "ld   r31, X+           \n\t"
-        "add  r30, %A[wa]       \n\t"
-        "adc  r31, %B[wa]       \n\t"
-        "lpm  %A[wt], Z+        \n\t"
-        "lpm  %B[wt], Z         \n\t"
-        "mul  %A[ph], %A[wt]    \n\t"
-        "mov  %[t1], r1         \n\t"
-        "mulsu %B[wt], %B[ph]   \n\t"
-        "mov  %[t2], r0         \n\t"
-        "mov  %[t3], r1         \n\t"
-        "mul  %B[ph], %A[wt]    \n\t"
-        "add  %[t1], r0         \n\t"
-        "adc  %[t2], r1         \n\t"
-        "adc  %[t3], %[z]       \n\t"
-        "mulsu %B[wt], %A[ph]   \n\t"
-        "sbc  %[t3], %[z]       \n\t"
-        "add  %[t1], r0         \n\t"
-        "adc  %[t2], r1         \n\t"
-        "adc  %[t3], %[z]       \n\t"
-        "add  %A[acc], %[t1]    \n\t"
-        "adc  %B[acc], %[t2]    \n\t"
-        "adc  %C[acc], %[t3]    \n\t"
-        "adc  %D[acc], %[z]     \n\t"
-        "sbrc %[t3], 7          \n\t"
-        "dec  %D[acc]           \n\t"
-        "dec  %[n]              \n\t"
-        "brne 1b                \n\t"
-        "clr  r1                \n\t"
-        : [acc] "+r"(acc), [n] "+r"(n), "+x"(x), [t1] "=&r"(t1), [t2] "=&r"(t2),
-          [t3] "=&r"(t3), [ph] "=&a"(ph), [wt] "=&a"(wt)
-        : [wa] "r"(wa), [z] "r"(zero)
-        : "r0", "r30", "r31", "memory");
-    return acc;
-#else
-    for (; n; n--, ent++)
-        acc = mac_uq16_q15(acc, ent->phi, (int16_t)FW_RD16(wa + ent->off));
-    return acc;
+/* firmware/qeval/mac_avr.S: acc[j] += sum_k floor(ent[k].phi * (w + 32768) / 256) over the
+ * weights w of actions j = 0..G-1 at base + ent[k].f * m + 2 j, n >= 1 (see there). */
+typedef void mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base, uint8_t m);
+mac_fn qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4;
+mac_fn qeval_mac_small1, qeval_mac_small2, qeval_mac_small3, qeval_mac_small4;
+static mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4};
+static mac_fn *const mac_small[4] = {qeval_mac_small1, qeval_mac_small2, qeval_mac_small3,
+                                     qeval_mac_small4};
 #endif
+
+#ifndef __AVR__
+/* The host's form of the kernels: acc + sum_k floor(phi w / 256), w at base + f m. */
+static int32_t dot_host(int32_t acc, const qeval_ent_t *e, uint8_t n, fw_addr_t base, uint8_t m)
+{
+    for (; n; n--, e++)
+        acc = mac_uq16_q15(acc, e->phi, (int16_t)FW_RD16(base + (fw_addr_t)e->f * m));
+    return acc;
+}
+#endif
+
+/* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 2 / 1. */
+static inline uint8_t group_size(uint8_t rem)
+{
+    return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : rem;
 }
 
-/* Adds phi * w >> 8 of every batched feature to every action of every agent. Loop order:
- * action outside, features inside, so the accumulator stays in registers and only the weight
- * comes from flash per multiply-accumulate. Feature indices become byte offsets per agent. */
-/* Two adjacent actions at once (their weights are adjacent in flash): acc0 += the batch dot
- * product with w[.][a], acc1 with w[.][a + 1]. Each feature's phi and offset are loaded once. */
-static inline void dot_batch2(int32_t *acc0, int32_t *acc1, const qeval_ent_t *ent, uint8_t n,
-                              fw_addr_t wa)
-{
-#ifdef __AVR__
-    int32_t a0 = *acc0, a1 = *acc1;
-    uint8_t t1, t2, t3, zero = 0;
-    uint16_t ph, wt;
-    const qeval_ent_t *x = ent;
-#define QEVAL_MAC_ASM(ACC)                                                                          \
-    "lpm  %A[wt], Z+        \n\t"                                                                   \
-    "lpm  %B[wt], Z+        \n\t"                                                                   \
-    "mul  %A[ph], %A[wt]    \n\t"                                                                   \
-    "mov  %[t1], r1         \n\t"                                                                   \
-    "mulsu %B[wt], %B[ph]   \n\t"                                                                   \
-    "mov  %[t2], r0         \n\t"                                                                   \
-    "mov  %[t3], r1         \n\t"                                                                   \
-    "mul  %B[ph], %A[wt]    \n\t"                                                                   \
-    "add  %[t1], r0         \n\t"                                                                   \
-    "adc  %[t2], r1         \n\t"                                                                   \
-    "adc  %[t3], %[z]       \n\t"                                                                   \
-    "mulsu %B[wt], %A[ph]   \n\t"                                                                   \
-    "sbc  %[t3], %[z]       \n\t"                                                                   \
-    "add  %[t1], r0         \n\t"                                                                   \
-    "adc  %[t2], r1         \n\t"                                                                   \
-    "adc  %[t3], %[z]       \n\t"                                                                   \
-    "add  %A[" ACC "], %[t1] \n\t"                                                                  \
-    "adc  %B[" ACC "], %[t2] \n\t"                                                                  \
-    "adc  %C[" ACC "], %[t3] \n\t"                                                                  \
-    "adc  %D[" ACC "], %[z]  \n\t"                                                                  \
-    "sbrc %[t3], 7          \n\t"                                                                   \
-    "dec  %D[" ACC "]       \n\t"
-    __asm__ __volatile__(
-        "1:                     \n\t"
-        "ld   %A[ph], X+        \n\t"
-        "ld   %B[ph], X+        \n\t"
-        "ld   r30, X+           \n\t"
-        "ld   r31, X+           \n\t"
-        "add  r30, %A[wa]       \n\t"
-        "adc  r31, %B[wa]       \n\t"
-        QEVAL_MAC_ASM("a0")
-        QEVAL_MAC_ASM("a1")
-        "dec  %[n]              \n\t"
-        "brne 1b                \n\t"
-        "clr  r1                \n\t"
-        : [a0] "+r"(a0), [a1] "+r"(a1), [n] "+r"(n), "+x"(x), [t1] "=&r"(t1), [t2] "=&r"(t2),
-          [t3] "=&r"(t3), [ph] "=&a"(ph), [wt] "=&a"(wt)
-        : [wa] "r"(wa), [z] "r"(zero)
-        : "r0", "r30", "r31", "memory");
-#undef QEVAL_MAC_ASM
-    *acc0 = a0;
-    *acc1 = a1;
-#else
-    *acc0 = dot_batch(*acc0, ent, n, wa);
-    *acc1 = dot_batch(*acc1, ent, n, wa + 2);
-#endif
-}
-
+/* Adds floor(phi * w / 256) of every batched feature to every action of every agent and the
+ * batch's phi to den, then empties the batch. */
 __attribute__((noinline)) static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
 {
-    uint8_t nb = w->nbatch;
-    if (!nb)
+    uint8_t nb = w->nbig, ns = w->nsmall, s0 = (uint8_t)(QEVAL_BATCH - ns);
+    if (!nb && !ns)
         return;
     uint32_t den = 0;
     for (uint8_t k = 0; k < nb; k++)
-        den += w->batch_phi[k];
+        den += w->ent[k].phi;
+    for (uint8_t k = s0; k < QEVAL_BATCH; k++)
+        den += w->ent[k].phi;
     w->den += den;
-    w->nfeat_used = (uint16_t)(w->nfeat_used + nb);
+    w->nfeat_used = (uint16_t)(w->nfeat_used + nb + ns);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
-        uint8_t na = ag->nactions;
-        /* f * 2 na < 2^16 * 32 on the host; on the AVR the policy is inside 64 KB, so the
-         * 16-bit product is exact there */
-        qeval_ent_t ent[QEVAL_BATCH];
-        for (uint8_t k = 0; k < nb; k++) {
-            ent[k].phi = w->batch_phi[k];
-            ent[k].off = (uint16_t)(w->batch_f[k] * (uint16_t)(2u * na));
-        }
         int32_t *num = &w->num[ag->first];
-        fw_addr_t wa = ag->w;
-        uint8_t a = 0;
-        for (; a + 1u < na; a = (uint8_t)(a + 2u), wa += 4)
-            dot_batch2(&num[a], &num[a + 1], ent, nb, wa);
-        if (a < na)
-            num[a] = dot_batch(num[a], ent, nb, wa);
+        uint8_t m = (uint8_t)(2u * ag->nactions);
+        for (uint8_t a = 0, g; a < ag->nactions; a = (uint8_t)(a + g)) {
+            g = group_size((uint8_t)(ag->nactions - a));
+#ifdef __AVR__
+            uint32_t *acc = (uint32_t *)&num[a];
+            fw_addr_t base = (fw_addr_t)(ag->w + 2u * a);
+            if (nb)
+                mac_big[g - 1](acc, w->ent, nb, base, m);
+            if (ns)
+                mac_small[g - 1](acc, w->ent + s0, ns, base, m);
+            /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi */
+            for (uint8_t j = 0; j < g; j++)
+                acc[j] -= den << 7;
+#else
+            for (uint8_t j = 0; j < g; j++) {
+                int32_t s = num[a + j];
+                fw_addr_t base = ag->w + 2u * (fw_addr_t)(a + j);
+                s = dot_host(s, w->ent, nb, base, m);
+                s = dot_host(s, w->ent + s0, ns, base, m);
+                num[a + j] = s;
+            }
+#endif
+        }
     }
-    w->nbatch = 0;
-}
-
-/* Partial product of one grid level: a padding level passes prev through, the first real
- * level starts the product with its activation, later levels multiply. */
-enum { LVL_PAD = 0, LVL_FIRST = 1, LVL_MUL = 2 };
-static inline uint16_t level(uint8_t kind, uint16_t prev, uint16_t g)
-{
-    return kind == LVL_MUL ? mul_uq16(prev, g) : kind == LVL_FIRST ? g : prev;
+    w->nbig = 0;
+    w->nsmall = 0;
 }
 
 /* Per-dimension active cores (w->n, idx, g). */
@@ -446,8 +361,22 @@ __attribute__((noinline)) static qeval_status_t eval_cores(const qeval_policy_t 
     return QEVAL_OK;
 }
 
+/* How a feature's activation is formed, the same in every pass: the dimensions split into a
+ * front part A (the first ndims - nb) and a back part B (the last nb, one or two: two when
+ * their active cores make at most QEVAL_BLIST pairs), each a chain of rounded uq0.16 products
+ * in dimension order, and phi = pA * pB rounded (phi = pB when A is empty). The grid pass lists
+ * B's products once, sorted, and runs A as an odometer: each A product then meets B's list
+ * from the largest down and stops at the first feature below gmin. */
+static uint8_t b_dims(const qeval_policy_t *p, const qeval_work_t *w)
+{
+    uint8_t nd = p->ndims;
+    return nd >= 2 && w->n[nd - 2] * w->n[nd - 1] <= QEVAL_BLIST ? 2 : 1;
+}
+
 /* The sums num and den over the sub-grid of cores lo[d] .. lo[d] + cnt[d] - 1 of each dimension
- * (indices into w->idx / w->g). */
+ * (indices into w->idx / w->g). Features below gmin are skipped: a partial product below gmin
+ * cannot grow back (the factors still to come are <= 1), so the chains stop there too; gmin = 0
+ * skips only exact zeros. */
 __attribute__((noinline)) static void eval_grid(const qeval_policy_t *p, qeval_work_t *w, const uint8_t *lo,
                       const uint8_t *cnt)
 {
@@ -455,69 +384,87 @@ __attribute__((noinline)) static void eval_grid(const qeval_policy_t *p, qeval_w
         w->num[i] = 0;
     w->den = 0;
     w->nfeat_used = 0;
-    w->nbatch = 0;
-    /* A feature, and every partial product on the way to it, below gmin is skipped: the
-     * factors still to come are <= 1, so the feature cannot grow back above it. gmin = 0
-     * skips only exact zeros. */
+    w->nbig = 0;
+    w->nsmall = 0;
     uint16_t gmin = p->gmin ? p->gmin : 1;
+    uint8_t nd = p->ndims, nbd = b_dims(p, w), na_dims = (uint8_t)(nd - nbd);
 
-    /* Odometer over the active cores; the grid is padded in front with one-core levels so that
-     * four nested loops serve 1..4 dimensions. */
-    uint8_t pad = (uint8_t)(POL_MAX_DIMS - p->ndims);
-    uint8_t n[POL_MAX_DIMS], kind[POL_MAX_DIMS];
-    const uint8_t *idx[POL_MAX_DIMS];
-    const uq0_16_t *gl[POL_MAX_DIMS];
-    uint16_t stride[POL_MAX_DIMS];
-    static const uint8_t zero_idx[1] = {0};
-    static const uq0_16_t zero_g[1] = {0};
-    for (uint8_t l = 0; l < POL_MAX_DIMS; l++) {
-        if (l < pad) {
-            n[l] = 1;
-            kind[l] = LVL_PAD;
-            idx[l] = zero_idx;
-            gl[l] = zero_g;
-            stride[l] = 0;
-        } else {
-            uint8_t d = (uint8_t)(l - pad);
-            n[l] = cnt[d];
-            kind[l] = l == pad ? LVL_FIRST : LVL_MUL;
-            idx[l] = w->idx[d] + lo[d];
-            gl[l] = w->g[d] + lo[d];
-            stride[l] = p->dim[d].stride;
-        }
-    }
-    uint8_t first3 = kind[3] == LVL_FIRST, n3 = n[3];
-    for (uint8_t i0 = 0; i0 < n[0]; i0++) {
-        uint16_t p0 = level(kind[0], 0, gl[0][i0]);
-        uint16_t f0 = (uint16_t)(idx[0][i0] * stride[0]);
-        for (uint8_t i1 = 0; i1 < n[1]; i1++) {
-            uint16_t p1 = level(kind[1], p0, gl[1][i1]);
-            if (kind[1] != LVL_PAD && p1 < gmin)
-                continue;
-            uint16_t f1 = (uint16_t)(f0 + idx[1][i1] * stride[1]);
-            for (uint8_t i2 = 0; i2 < n[2]; i2++) {
-                uint16_t p2 = level(kind[2], p1, gl[2][i2]);
-                if (kind[2] != LVL_PAD && p2 < gmin)
+    /* B's list: products over the last nbd dimensions, with their feature-index part */
+    uint8_t nb = 0;
+    {
+        uint8_t d1 = (uint8_t)(nd - 1), d0 = nbd == 2 ? (uint8_t)(nd - 2) : d1;
+        uint8_t n0 = nbd == 2 ? cnt[d0] : 1;
+        for (uint8_t i = 0; i < n0; i++) {
+            uint8_t k0 = (uint8_t)(lo[d0] + i);
+            uint16_t g0 = nbd == 2 ? w->g[d0][k0] : 0;
+            uint16_t f0 = nbd == 2 ? (uint16_t)(w->idx[d0][k0] * p->dim[d0].stride) : 0;
+            for (uint8_t j = 0; j < cnt[d1]; j++) {
+                uint8_t k1 = (uint8_t)(lo[d1] + j);
+                uint16_t pb = nbd == 2 ? mul_uq16(g0, w->g[d1][k1]) : w->g[d1][k1];
+                if (pb < gmin)
                     continue;
-                uint16_t f2 = (uint16_t)(f1 + idx[2][i2] * stride[2]);
-                /* the innermost level writes straight into the batch (room for n[3] made
-                 * first); den and the feature count are summed when the batch is flushed */
-                if (w->nbatch + n3 > QEVAL_BATCH)
-                    flush_batch(p, w);
-                const uq0_16_t *g3 = gl[3];
-                const uint8_t *ix3 = idx[3];
-                uq0_16_t *bp = &w->batch_phi[w->nbatch];
-                uint16_t *bf = &w->batch_f[w->nbatch];
-                for (uint8_t i3 = n3; i3; i3--, g3++, ix3++) {
-                    uint16_t phi = first3 ? *g3 : mul_uq16(p2, *g3);
-                    if (phi < gmin)
-                        continue;
-                    *bp++ = phi;
-                    *bf++ = (uint16_t)(f2 + *ix3);
+                /* insertion by size, largest first */
+                uint8_t at = nb;
+                while (at && w->bl_p[at - 1] < pb) {
+                    w->bl_p[at] = w->bl_p[at - 1];
+                    w->bl_f[at] = w->bl_f[at - 1];
+                    at--;
                 }
-                w->nbatch = (uint8_t)(bp - w->batch_phi);
+                w->bl_p[at] = pb;
+                w->bl_f[at] = (uint16_t)(f0 + w->idx[d1][k1]);
+                nb++;
             }
         }
+    }
+    if (!nb)
+        return;
+
+    /* A's odometer over dimensions 0 .. fa_dims - 1 (none: one pass with pa unused) */
+    uint8_t ix[POL_MAX_DIMS];
+    uint16_t pp[POL_MAX_DIMS], ff[POL_MAX_DIMS];
+    uint8_t d = 0, last = (uint8_t)(na_dims - 1u);
+    ix[0] = 0;
+    for (;;) {
+        uint16_t pa = 0, fa = 0;
+        if (na_dims) {
+            uint8_t k = ix[d];
+            if (k == cnt[d]) {
+                if (d == 0)
+                    break;
+                d--; /* ix[d] already names the next core of the level above */
+                continue;
+            }
+            ix[d] = (uint8_t)(k + 1u);
+            uint8_t c = (uint8_t)(lo[d] + k);
+            uint16_t g = w->g[d][c];
+            uint16_t pr = d ? mul_uq16(pp[d - 1], g) : g;
+            if (pr < gmin)
+                continue;
+            uint16_t f = (uint16_t)((d ? ff[d - 1] : 0) + w->idx[d][c] * p->dim[d].stride);
+            if (d < last) {
+                pp[d] = pr;
+                ff[d] = f;
+                d++;
+                ix[d] = 0;
+                continue;
+            }
+            pa = pr;
+            fa = f;
+        }
+        /* room for the whole list first; den and the feature count are summed when the batch
+         * is flushed */
+        if (w->nbig + w->nsmall + nb > QEVAL_BATCH)
+            flush_batch(p, w);
+        for (uint8_t j = 0; j < nb; j++) {
+            uint16_t phi = na_dims ? mul_uq16(pa, w->bl_p[j]) : w->bl_p[j];
+            if (phi < gmin)
+                break; /* the rest of the list is no larger */
+            qeval_ent_t *e = &w->ent[phi >= 256u ? w->nbig++ : QEVAL_BATCH - ++w->nsmall];
+            e->phi = phi;
+            e->f = (uint16_t)(fa + w->bl_f[j]);
+        }
+        if (!na_dims)
+            break;
     }
     flush_batch(p, w);
 }
@@ -537,8 +484,8 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
  * the full active grid outside the kept box (some core outside lo[d] .. lo[d] + cnt[d] - 1), the
  * sum of (phi * spread_f) >> 8 plus 2 (one for the floor of that product, one for the floors of
  * the two terms), spread_f = max_a w - min_a w of feature f (the agent's whole range for a
- * version 1 file). The same phi as eval_grid: the same product chain and the same gmin skips
- * (a compact odometer; cold next to the multiply-accumulates). */
+ * version 1 file). The same phi as eval_grid (the A and B chains, the same gmin skips), from a
+ * compact odometer over all dimensions; cold next to the multiply-accumulates. */
 __attribute__((noinline)) static void skip_bound(const qeval_policy_t *p,
                                                                   const qeval_work_t *w,
                                                                   const uint8_t *lo,
@@ -548,7 +495,7 @@ __attribute__((noinline)) static void skip_bound(const qeval_policy_t *p,
     uint16_t gmin = p->gmin ? p->gmin : 1;
     for (uint8_t i = 0; i < p->nagents; i++)
         bound[i] = 0;
-    uint8_t last = (uint8_t)(p->ndims - 1u), d = 0;
+    uint8_t last = (uint8_t)(p->ndims - 1u), d = 0, fb = (uint8_t)(p->ndims - b_dims(p, w));
     uint8_t ix[POL_MAX_DIMS], out[POL_MAX_DIMS];
     uint16_t pp[POL_MAX_DIMS], ff[POL_MAX_DIMS];
     ix[0] = 0;
@@ -562,13 +509,14 @@ __attribute__((noinline)) static void skip_bound(const qeval_policy_t *p,
         }
         ix[d] = (uint8_t)(k + 1u);
         uint16_t g = w->g[d][k];
-        uint16_t pr = d ? mul_uq16(pp[d - 1], g) : g;
+        /* pp[d]: the chain of A (d < fb) or of B (d >= fb) up to d */
+        uint16_t pr = d == 0 || d == fb ? g : mul_uq16(pp[d - 1], g);
         if (pr < gmin)
             continue;
         uint8_t o = (uint8_t)((d ? out[d - 1] : 0) | (k < lo[d] || k >= lo[d] + cnt[d]));
         uint16_t f = (uint16_t)((d ? ff[d - 1] : 0) + w->idx[d][k] * p->dim[d].stride);
+        pp[d] = pr;
         if (d < last) {
-            pp[d] = pr;
             ff[d] = f;
             out[d] = o;
             d++;
@@ -577,10 +525,13 @@ __attribute__((noinline)) static void skip_bound(const qeval_policy_t *p,
         }
         if (!o)
             continue;
+        uint16_t phi = fb == 0 ? pr : mul_uq16(pp[fb - 1], pr);
+        if (phi < gmin)
+            continue;
         for (uint8_t i = 0; i < p->nagents; i++) {
             const qeval_agent_t *ag = &p->agent[i];
             uint16_t sp = ag->spread ? FW_RD16(ag->spread + 2u * f) : ag->wrange;
-            bound[i] += (((uint32_t)pr * sp) >> 8) + 2u;
+            bound[i] += (((uint32_t)phi * sp) >> 8) + 2u;
         }
     }
 }

@@ -28,7 +28,7 @@ if command -v avr-gcc >/dev/null; then
     avr-gcc -mmcu=atmega128 -DBOARD_SIMAVR -I/usr/include/simavr/avr -std=gnu11 -O2 \
         -DF_CPU=14745600UL -ffunction-sections -fdata-sections -I"$F/include" \
         "$F"/common/crc.c "$F"/proto/proto.c "$F"/proto/proto_msg.c "$F"/qeval/qeval.c \
-        "$F"/qeval/gauss_table.c "$F"/store/store.c "$F"/app/app.c "$F"/board/atmega64/hal_avr.c \
+        "$F"/qeval/mac_avr.S "$F"/qeval/gauss_table.c "$F"/store/store.c "$F"/app/app.c "$F"/board/atmega64/hal_avr.c \
         "$F"/board/atmega64/main.c "$W/p.c" -Wl,--gc-sections \
         -Wl,--section-start=.bootloader=0x1FC00 -Wl,--section-start=.polslot0=0x4800 -Wl,--undefined=fw_baked_slot0 \
         -Wl,--section-start=.mmcu=0x910000 -o "$W/baked.elf"

@@ -86,15 +86,24 @@ typedef struct {
     qeval_agent_t agent[POL_MAX_AGENTS];
 } qeval_policy_t;
 
-#define QEVAL_BATCH 48 /* features gathered before their weights are read */
+#define QEVAL_BATCH 64 /* features gathered before their weights are read */
+#define QEVAL_BLIST 64 /* longest list of back-dimension products (at most QEVAL_BATCH) */
 
-/* Scratch of one evaluation (caller-owned; about 650 bytes). Features are gathered in batches
- * of QEVAL_BATCH and their weights then read action by action, so each accumulator stays in
- * registers on the AVR (two actions per pass, about 35 cycles per multiply-accumulate). */
+/* A batched feature: its activation and index. */
 typedef struct {
-    uq0_16_t batch_phi[QEVAL_BATCH];
-    uint16_t batch_f[QEVAL_BATCH];             /* feature index */
-    uint8_t nbatch;
+    uq0_16_t phi;
+    uint16_t f;
+} qeval_ent_t;
+
+/* Scratch of one evaluation (caller-owned; about 1 KB on the AVR). Features are gathered in
+ * batches of QEVAL_BATCH and their weights then read by groups of up to 4 actions, so the
+ * accumulators stay in registers on the AVR (firmware/qeval/mac_avr.S: 18-30 cycles per
+ * multiply-accumulate). */
+typedef struct {
+    qeval_ent_t ent[QEVAL_BATCH];              /* big features from the front, small from the back */
+    uint8_t nbig, nsmall;
+    uq0_16_t bl_p[QEVAL_BLIST];                /* the B list (qeval.c, eval_grid), largest first */
+    uint16_t bl_f[QEVAL_BLIST];
     uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
     uint8_t idx[POL_MAX_DIMS][POL_MAX_CORES];  /* their indices */
     uq0_16_t g[POL_MAX_DIMS][POL_MAX_CORES];   /* their activations */

@@ -1,0 +1,260 @@
+/* AVR multiply-accumulate kernels of the Q-evaluator (qeval.c, flush_batch): the inner loop of
+ * a greedy decision, where nearly all of its cycles go. One kernel adds, for G = 1..4 adjacent
+ * actions of one agent, the contributions of a list of n >= 1 features:
+ *
+ *   void qeval_mac_{big,small}G(uint32_t *acc, const qeval_ent_t *ent, uint8_t n,
+ *                               uint16_t base, uint8_t m);
+ *
+ *   acc[j] += sum_k floor(ent[k].phi * u / 256),   u = w ^ 0x8000 = w + 32768 (unsigned)
+ *
+ * where w is the int16 weight of action j at flash address base + ent[k].f * m + 2 j (m: bytes
+ * per feature, 2 nactions; base: the agent's weights plus 2 x its first action). With u in
+ * place of w every product is unsigned (no sign handling), and because 128 phi is an integer,
+ * floor(phi u / 256) = floor(phi w / 256) + 128 phi exactly: the caller subtracts 128 sum(phi)
+ * and gets, bit for bit, the sum the host's C code forms (mac_uq16_q15 in qeval.c).
+ * The accumulators wrap modulo 2^32; the true sums fit int32 (qeval.h), so the result is exact.
+ *
+ * phi = ph 256 + pl, u = uh 256 + ul:  floor(phi u / 256) = ph uh 256 + ph ul + pl uh + hi(pl ul)
+ * (the low byte of pl ul is the only part below 2^8). "small" kernels take features with
+ * ph = 0 (phi < 256: most of a state's features) and need two multiplies instead of four.
+ *
+ * Cycles per multiply-accumulate (lpm 2 x 3, subi 1, mul 2 each):
+ *   big, G = 4: 30 (accumulates straight into the 16 accumulator registers)
+ *   big, G <= 3: 27 (a 24-bit temporary, then one 32-bit add)
+ *   small, G = 4: 19; small, G <= 3: 18
+ * plus 19 per feature and group (phi and index loads, the address f m + base, the loop) and
+ * about 70 per call.
+ *
+ * Registers (avr-gcc ABI: r2-r17 and r28-r29 are saved here, r1 is cleared on return):
+ *   X = entry list, Y = base, Z = weight in flash; r22:r23 = pl:ph, r20:r21 = ul:uh (first
+ *   the feature index), r19 = 0, r18 = n, r17 = m, accumulators r2.. (4 bytes each, G = 4
+ *   also r24:r25 after the acc pointer is pushed), temporaries r16 (byte 0), r14:r15 (bytes
+ *   1-2) for G <= 3.
+ */
+
+    .section .text.qeval_mac, "ax", @progbits
+
+    .macro PROLOGUE
+    push r2
+    push r3
+    push r4
+    push r5
+    push r6
+    push r7
+    push r8
+    push r9
+    push r10
+    push r11
+    push r12
+    push r13
+    push r14
+    push r15
+    push r16
+    push r17
+    push r28
+    push r29
+    push r24
+    push r25
+    movw r26, r22           /* X = entries */
+    movw r28, r18           /* Y = base (arguments: acc r24, ent r22, n r20, base r18, m r16) */
+    mov r17, r16            /* m */
+    mov r18, r20            /* n */
+    movw r30, r24           /* Z = acc while loading */
+    clr r19
+    .endm
+
+    .macro EPILOGUE
+    pop r31                 /* Z = acc */
+    pop r30
+    .endm
+
+    .macro RESTORE
+    pop r29
+    pop r28
+    pop r17
+    pop r16
+    pop r15
+    pop r14
+    pop r13
+    pop r12
+    pop r11
+    pop r10
+    pop r9
+    pop r8
+    pop r7
+    pop r6
+    pop r5
+    pop r4
+    pop r3
+    pop r2
+    clr r1
+    ret
+    .endm
+
+    /* one feature's phi and weight address base + f m (16 bits: the policy is in 64 KB) */
+    .macro NEXT_FEATURE
+    ld r22, X+
+    ld r23, X+
+    ld r20, X+
+    ld r21, X+
+    mul r20, r17
+    movw r30, r0
+    mul r21, r17
+    add r31, r0
+    add r30, r28
+    adc r31, r29
+    .endm
+
+    .macro LOAD_U
+    lpm r20, Z+
+    lpm r21, Z+
+    subi r21, 0x80
+    .endm
+
+    /* big feature, straight into a0..a3 */
+    .macro MAC_BIG_DIRECT a0, a1, a2, a3
+    LOAD_U
+    mul r23, r21            /* ph uh: bytes 1-2 */
+    add \a1, r0
+    adc \a2, r1
+    adc \a3, r19
+    mul r22, r20            /* hi(pl ul): byte 0 */
+    add \a0, r1
+    adc \a1, r19
+    adc \a2, r19
+    adc \a3, r19
+    mul r22, r21            /* pl uh: bytes 0-1 */
+    add \a0, r0
+    adc \a1, r1
+    adc \a2, r19
+    adc \a3, r19
+    mul r23, r20            /* ph ul: bytes 0-1 */
+    add \a0, r0
+    adc \a1, r1
+    adc \a2, r19
+    adc \a3, r19
+    .endm
+
+    /* big feature through the 24-bit temporary r16:r14:r15 (byte 0, 1, 2); the product
+     * over 256 is < 2^24, so the temporary cannot overflow */
+    .macro MAC_BIG_TEMP a0, a1, a2, a3
+    LOAD_U
+    mul r23, r21
+    movw r14, r0
+    mul r22, r20
+    mov r16, r1
+    mul r22, r21
+    add r16, r0
+    adc r14, r1
+    adc r15, r19
+    mul r23, r20
+    add r16, r0
+    adc r14, r1
+    adc r15, r19
+    add \a0, r16
+    adc \a1, r14
+    adc \a2, r15
+    adc \a3, r19
+    .endm
+
+    /* small feature (ph = 0), straight into a0..a3 */
+    .macro MAC_SMALL_DIRECT a0, a1, a2, a3
+    LOAD_U
+    mul r22, r21
+    add \a0, r0
+    adc \a1, r1
+    adc \a2, r19
+    adc \a3, r19
+    mul r22, r20
+    add \a0, r1
+    adc \a1, r19
+    adc \a2, r19
+    adc \a3, r19
+    .endm
+
+    /* small feature through r14:r15: pl uh + hi(pl ul) < 2^16 */
+    .macro MAC_SMALL_TEMP a0, a1, a2, a3
+    LOAD_U
+    mul r22, r21
+    movw r14, r0
+    mul r22, r20
+    add r14, r1
+    adc r15, r19
+    add \a0, r14
+    adc \a1, r15
+    adc \a2, r19
+    adc \a3, r19
+    .endm
+
+    .macro LD4 a0, a1, a2, a3
+    ld \a0, Z+
+    ld \a1, Z+
+    ld \a2, Z+
+    ld \a3, Z+
+    .endm
+
+    .macro ST4 a0, a1, a2, a3
+    st Z+, \a0
+    st Z+, \a1
+    st Z+, \a2
+    st Z+, \a3
+    .endm
+
+    /* kernel NAME for G accumulators with the multiply-accumulate macro MAC */
+    .macro KERNEL name, g, mac
+    .global \name
+    .type \name, @function
+\name:
+    PROLOGUE
+    LD4 r2, r3, r4, r5
+    .if \g >= 2
+    LD4 r6, r7, r8, r9
+    .endif
+    .if \g >= 3
+    LD4 r10, r11, r12, r13
+    .endif
+    .if \g == 4
+    ld r14, Z+
+    ld r15, Z+
+    ld r24, Z+
+    ld r25, Z+
+    .endif
+1:
+    NEXT_FEATURE
+    \mac r2, r3, r4, r5
+    .if \g >= 2
+    \mac r6, r7, r8, r9
+    .endif
+    .if \g >= 3
+    \mac r10, r11, r12, r13
+    .endif
+    .if \g == 4
+    \mac r14, r15, r24, r25
+    .endif
+    dec r18
+    breq 2f
+    rjmp 1b
+2:
+    EPILOGUE
+    ST4 r2, r3, r4, r5
+    .if \g >= 2
+    ST4 r6, r7, r8, r9
+    .endif
+    .if \g >= 3
+    ST4 r10, r11, r12, r13
+    .endif
+    .if \g == 4
+    ST4 r14, r15, r24, r25
+    .endif
+    RESTORE
+    .size \name, . - \name
+    .endm
+
+    KERNEL qeval_mac_big4, 4, MAC_BIG_DIRECT
+    KERNEL qeval_mac_big3, 3, MAC_BIG_TEMP
+    KERNEL qeval_mac_big2, 2, MAC_BIG_TEMP
+    KERNEL qeval_mac_big1, 1, MAC_BIG_TEMP
+    KERNEL qeval_mac_small4, 4, MAC_SMALL_DIRECT
+    KERNEL qeval_mac_small3, 3, MAC_SMALL_TEMP
+    KERNEL qeval_mac_small2, 2, MAC_SMALL_TEMP
+    KERNEL qeval_mac_small1, 1, MAC_SMALL_TEMP
