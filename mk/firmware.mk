@@ -21,9 +21,10 @@ FW_SRCS    := firmware/common/crc.c firmware/proto/proto.c firmware/proto/proto_
               firmware/qeval/qeval.c firmware/qeval/mac_avr.S firmware/qeval/gauss_table.c firmware/store/store.c \
               firmware/app/app.c firmware/board/atmega64/hal_avr.c firmware/board/atmega64/main.c
 FW_DEPS    := $(FW_SRCS) $(wildcard firmware/include/fw/*.h) mk/firmware.mk
-FW_CFLAGS  := -std=gnu11 -O2 -DF_CPU=$(FW_F_CPU) -Wall -Wextra -Werror -Wshadow \
+FW_CFLAGS  := -std=gnu11 -Os -DF_CPU=$(FW_F_CPU) -Wall -Wextra -Werror -Wshadow \
               -Wmissing-prototypes -Wno-unused-parameter -ffunction-sections -fdata-sections \
               -fno-tree-loop-distribute-patterns -Ifirmware/include
+# -Os for the flash budget; firmware/qeval/qeval.c raises itself to -O2 (the decision path).
 FW_LDFLAGS := -Wl,--gc-sections
 # Flash budget: the application must end below slot 0 (0x4800); RAM: .data + .bss must leave
 # FW_STACK bytes of the 4 KB for the stack (the deepest path, a STATE frame, uses about 200).

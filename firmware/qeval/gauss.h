@@ -56,12 +56,16 @@ static inline uq0_16_t gauss_uq16(uint32_t z_uq12)
 {
     if (z_uq12 >= ((uint32_t)QEVAL_ZMAX << 12))
         return 0;
-    uint16_t i = (uint16_t)(z_uq12 >> QEVAL_TABLE_STEP_LOG2);
-    uint8_t fr = (uint8_t)(z_uq12 & ((1u << QEVAL_TABLE_STEP_LOG2) - 1u));
+    uint16_t z = (uint16_t)z_uq12; /* < 5 * 2^12 */
+    uint16_t i = (uint16_t)(z >> QEVAL_TABLE_STEP_LOG2);
+    uint8_t fr = (uint8_t)(z & ((1u << QEVAL_TABLE_STEP_LOG2) - 1u));
     uint16_t a = QEVAL_TABLE_RD(i);
     uint16_t b = QEVAL_TABLE_RD(i + 1u);
-    /* the table falls monotonically, so a - b >= 0 and (a - b) * 63 fits 22 bits */
-    return (uq0_16_t)(a - (uint16_t)(((uint32_t)(a - b) * fr + 32u) >> QEVAL_TABLE_STEP_LOG2));
+    /* the table falls monotonically, by at most QEVAL_TABLE_MAX_STEP per entry (the steepest
+     * slope of exp(-z^2/2), e^-1/2 at z = 1, is 621 LSB per 1/64), so (a - b) * 63 + 32 fits
+     * 16 bits: a 16-bit multiply on the AVR (tests/firmware/test_qeval.c checks the bound) */
+    return (uq0_16_t)(a - (uint16_t)((uint16_t)((uint16_t)(a - b) * fr + 32u) >>
+                                     QEVAL_TABLE_STEP_LOG2));
 }
 
 #endif

@@ -25,6 +25,8 @@
  * plus 19 per feature and group (phi and index loads, the address f m + base, the loop) and
  * about 70 per call.
  *
+ * qeval_bound (at the end) is the fast path's bound pass over the spread table.
+ *
  * Registers (avr-gcc ABI: r2-r17 and r28-r29 are saved here, r1 is cleared on return):
  *   X = entry list, Y = base, Z = weight in flash; r22:r23 = pl:ph, r20:r21 = ul:uh (first
  *   the feature index), r19 = 0, r18 = n, r17 = m, accumulators r2.. (4 bytes each, G = 4
@@ -258,3 +260,36 @@
     KERNEL qeval_mac_small3, 3, MAC_SMALL_TEMP
     KERNEL qeval_mac_small2, 2, MAC_SMALL_TEMP
     KERNEL qeval_mac_small1, 1, MAC_SMALL_TEMP
+
+    /* The bound pass of the fast path (qeval.c, qeval_eval_fast), over the spread table:
+     * void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t hi, uint8_t m):
+     * acc += sum_k phi (s + 1), s = the byte at hi + m f (m = 2, hi = the high bytes of a
+     * uint16 table: s + 1 > entry / 256), so acc >= sum_k phi entry / 256. 34 cycles per
+     * feature. */
+    .global qeval_bound
+    .type qeval_bound, @function
+qeval_bound:
+    PROLOGUE
+    LD4 r2, r3, r4, r5
+1:
+    NEXT_FEATURE
+    lpm r20, Z
+    mul r22, r20            /* pl s */
+    add r2, r0
+    adc r3, r1
+    adc r4, r19
+    adc r5, r19
+    mul r23, r20            /* ph s */
+    add r3, r0
+    adc r4, r1
+    adc r5, r19
+    add r2, r22             /* + phi */
+    adc r3, r23
+    adc r4, r19
+    adc r5, r19
+    dec r18
+    brne 1b
+    EPILOGUE
+    ST4 r2, r3, r4, r5
+    RESTORE
+    .size qeval_bound, . - qeval_bound

@@ -2,6 +2,11 @@
 
 #include <string.h>
 
+#ifdef __AVR__
+/* The firmware is built with -Os to fit the flash; the decision path is worth -O2. */
+#pragma GCC optimize("O2")
+#endif
+
 #include "fw/crc.h"
 #include "gauss.h"
 
@@ -209,6 +214,35 @@ static inline uint16_t mul_uq16(uint16_t a, uint16_t b)
 #endif
 }
 
+/* floor(a * b / 2^16). On the AVR four hardware multiplies (gcc would call a 32-bit multiply);
+ * the same bits as the C line. */
+static inline uint16_t mulhi_u16(uint16_t a, uint16_t b)
+{
+#ifdef __AVR__
+    uint16_t r;
+    uint8_t t, zero = 0;
+    __asm__("mul  %B[a], %B[b]  \n\t"
+            "movw %A[r], r0     \n\t"
+            "mul  %A[a], %A[b]  \n\t"
+            "mov  %[t], r1      \n\t"
+            "mul  %A[a], %B[b]  \n\t"
+            "add  %[t], r0      \n\t"
+            "adc  %A[r], r1     \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "mul  %B[a], %A[b]  \n\t"
+            "add  %[t], r0      \n\t"
+            "adc  %A[r], r1     \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "clr  r1            \n\t"
+            : [r] "=&r"(r), [t] "=&r"(t)
+            : [a] "r"(a), [b] "r"(b), [z] "r"(zero)
+            : "r0");
+    return r;
+#else
+    return (uint16_t)(((uint32_t)a * b) >> 16);
+#endif
+}
+
 /* acc + ((phi * w) >> 8): the uint16 x int16 product is exact in 32 bits (|.| < 2^31) and the
  * shift is a floor division by 256. On the AVR the product is four hardware multiplies and the
  * low byte is never formed into the sum (the C helper would call a 32-bit multiply). Both
@@ -247,29 +281,46 @@ static inline int32_t mac_uq16_q15(int32_t acc, uint16_t phi, int16_t w)
 #endif
 }
 
-/* The batch: features gathered by the grid pass before their weights are read, as (phi,
- * feature index). Big features (phi >= 256) fill w->ent from the front, small ones (phi < 256)
- * from the back. */
+/* The feature list: (phi, feature index) entries gathered by the grid pass before their
+ * weights are read. "Front" features (phi >= the pass's split) fill w->ent from the front, the
+ * others from the back. The streaming pass (qeval_eval) splits at 256, so the front is the big
+ * features and the back the small ones (ph = 0), for the cheaper kernels; the fast path splits
+ * at QEVAL_FAST_PHI0. */
 #ifdef __AVR__
 /* firmware/qeval/mac_avr.S: acc[j] += sum_k floor(ent[k].phi * (w + 32768) / 256) over the
  * weights w of actions j = 0..G-1 at base + ent[k].f * m + 2 j, n >= 1 (see there). */
 typedef void mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base, uint8_t m);
 mac_fn qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4;
 mac_fn qeval_mac_small1, qeval_mac_small2, qeval_mac_small3, qeval_mac_small4;
+mac_fn qeval_bound;
 static mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4};
 static mac_fn *const mac_small[4] = {qeval_mac_small1, qeval_mac_small2, qeval_mac_small3,
                                      qeval_mac_small4};
 #endif
 
-#ifndef __AVR__
-/* The host's form of the kernels: acc + sum_k floor(phi w / 256), w at base + f m. */
-static int32_t dot_host(int32_t acc, const qeval_ent_t *e, uint8_t n, fw_addr_t base, uint8_t m)
+/* num[a + j] += sum_k floor(phi_k w_j / 256) for the g <= 4 actions a .. a + g - 1 of agent ag
+ * over n >= 1 entries whose phi sum to phisum; small: every phi < 256. */
+static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g,
+                     const qeval_ent_t *e, uint8_t n, uint8_t small, uint32_t phisum)
 {
-    for (; n; n--, e++)
-        acc = mac_uq16_q15(acc, e->phi, (int16_t)FW_RD16(base + (fw_addr_t)e->f * m));
-    return acc;
-}
+    uint8_t m = (uint8_t)(2u * ag->nactions);
+    fw_addr_t base = ag->w + 2u * (fw_addr_t)a;
+#ifdef __AVR__
+    (small ? mac_small : mac_big)[g - 1]((uint32_t *)&num[a], e, n, base, m);
+    /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi */
+    for (uint8_t j = 0; j < g; j++)
+        num[a + j] = (int32_t)((uint32_t)num[a + j] - (phisum << 7));
+#else
+    (void)small;
+    (void)phisum;
+    for (uint8_t j = 0; j < g; j++, base += 2u) {
+        int32_t s = num[a + j];
+        for (uint8_t k = 0; k < n; k++)
+            s = mac_uq16_q15(s, e[k].phi, (int16_t)FW_RD16(base + (fw_addr_t)e[k].f * m));
+        num[a + j] = s;
+    }
 #endif
+}
 
 /* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 2 / 1. */
 static inline uint8_t group_size(uint8_t rem)
@@ -277,49 +328,39 @@ static inline uint8_t group_size(uint8_t rem)
     return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : rem;
 }
 
-/* Adds floor(phi * w / 256) of every batched feature to every action of every agent and the
- * batch's phi to den, then empties the batch. */
-__attribute__((noinline)) static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
+/* Sum of the entries' phi. */
+static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
 {
-    uint8_t nb = w->nbig, ns = w->nsmall, s0 = (uint8_t)(QEVAL_BATCH - ns);
-    if (!nb && !ns)
+    uint32_t s = 0;
+    for (; n; n--, e++)
+        s += e->phi;
+    return s;
+}
+
+/* All actions of all agents over n entries. */
+static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e, uint8_t n,
+                    uint8_t small)
+{
+    if (!n)
         return;
-    uint32_t den = 0;
-    for (uint8_t k = 0; k < nb; k++)
-        den += w->ent[k].phi;
-    for (uint8_t k = s0; k < QEVAL_BATCH; k++)
-        den += w->ent[k].phi;
-    w->den += den;
-    w->nfeat_used = (uint16_t)(w->nfeat_used + nb + ns);
+    uint32_t ps = phi_sum(e, n);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
-        int32_t *num = &w->num[ag->first];
-        uint8_t m = (uint8_t)(2u * ag->nactions);
         for (uint8_t a = 0, g; a < ag->nactions; a = (uint8_t)(a + g)) {
             g = group_size((uint8_t)(ag->nactions - a));
-#ifdef __AVR__
-            uint32_t *acc = (uint32_t *)&num[a];
-            fw_addr_t base = (fw_addr_t)(ag->w + 2u * a);
-            if (nb)
-                mac_big[g - 1](acc, w->ent, nb, base, m);
-            if (ns)
-                mac_small[g - 1](acc, w->ent + s0, ns, base, m);
-            /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi */
-            for (uint8_t j = 0; j < g; j++)
-                acc[j] -= den << 7;
-#else
-            for (uint8_t j = 0; j < g; j++) {
-                int32_t s = num[a + j];
-                fw_addr_t base = ag->w + 2u * (fw_addr_t)(a + j);
-                s = dot_host(s, w->ent, nb, base, m);
-                s = dot_host(s, w->ent + s0, ns, base, m);
-                num[a + j] = s;
-            }
-#endif
+            mac_list(ag, &w->num[ag->first], a, g, e, n, small, ps);
         }
     }
-    w->nbig = 0;
-    w->nsmall = 0;
+    w->nfeat_used = (uint16_t)(w->nfeat_used + n);
+}
+
+/* The streaming pass's flush: every listed feature into every action, then an empty list. */
+__attribute__((noinline)) static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
+{
+    mac_all(p, w, w->ent, w->nfront, 0);
+    mac_all(p, w, w->ent + QEVAL_BATCH - w->nback, w->nback, 1);
+    w->nfront = 0;
+    w->nback = 0;
 }
 
 /* Per-dimension active cores (w->n, idx, g). */
@@ -342,7 +383,7 @@ __attribute__((noinline)) static qeval_status_t eval_cores(const qeval_policy_t 
             /* ad * isig < 5 * 2^28 + 2^16 (see pol_format.h); the exporter's xshift makes both
              * fit 16 bits for the narrowest cores, which takes the cheap multiply */
             uint32_t z = (ad <= 0xFFFFu && isig <= 0xFFFFu)
-                             ? ((uint32_t)(uint16_t)ad * (uint16_t)isig) >> 16
+                             ? mulhi_u16((uint16_t)ad, (uint16_t)isig)
                              : (ad * isig) >> 16;
             uq0_16_t g = gauss_uq16(z);
             if (g == 0 || g < p->gmin)
@@ -373,34 +414,33 @@ static uint8_t b_dims(const qeval_policy_t *p, const qeval_work_t *w)
     return nd >= 2 && w->n[nd - 2] * w->n[nd - 1] <= QEVAL_BLIST ? 2 : 1;
 }
 
-/* The sums num and den over the sub-grid of cores lo[d] .. lo[d] + cnt[d] - 1 of each dimension
- * (indices into w->idx / w->g). Features below gmin are skipped: a partial product below gmin
- * cannot grow back (the factors still to come are <= 1), so the chains stop there too; gmin = 0
- * skips only exact zeros. */
-__attribute__((noinline)) static void eval_grid(const qeval_policy_t *p, qeval_work_t *w, const uint8_t *lo,
-                      const uint8_t *cnt)
+/* Lists every feature of the active grid with phi >= gmin (gmin = 0 skips only exact zeros; a
+ * partial product below gmin cannot grow back, so the chains stop there too) and sums den.
+ * stream = 1 (qeval_eval): front = phi >= 256, the list is flushed into num whenever it could
+ * overflow. stream = 0 (the fast path): front = phi >= QEVAL_FAST_PHI0 and nothing is flushed;
+ * returns 1 if the list would overflow (then it is incomplete), else 0. */
+__attribute__((noinline)) static uint8_t eval_grid(const qeval_policy_t *p, qeval_work_t *w,
+                                                   uint8_t stream)
 {
     for (uint8_t i = 0; i < p->nact_total; i++)
         w->num[i] = 0;
     w->den = 0;
     w->nfeat_used = 0;
-    w->nbig = 0;
-    w->nsmall = 0;
-    uint16_t gmin = p->gmin ? p->gmin : 1;
+    w->nfront = 0;
+    w->nback = 0;
+    uint16_t gmin = p->gmin ? p->gmin : 1, split = stream ? 256u : QEVAL_FAST_PHI0;
     uint8_t nd = p->ndims, nbd = b_dims(p, w), na_dims = (uint8_t)(nd - nbd);
 
     /* B's list: products over the last nbd dimensions, with their feature-index part */
     uint8_t nb = 0;
     {
         uint8_t d1 = (uint8_t)(nd - 1), d0 = nbd == 2 ? (uint8_t)(nd - 2) : d1;
-        uint8_t n0 = nbd == 2 ? cnt[d0] : 1;
+        uint8_t n0 = nbd == 2 ? w->n[d0] : 1;
         for (uint8_t i = 0; i < n0; i++) {
-            uint8_t k0 = (uint8_t)(lo[d0] + i);
-            uint16_t g0 = nbd == 2 ? w->g[d0][k0] : 0;
-            uint16_t f0 = nbd == 2 ? (uint16_t)(w->idx[d0][k0] * p->dim[d0].stride) : 0;
-            for (uint8_t j = 0; j < cnt[d1]; j++) {
-                uint8_t k1 = (uint8_t)(lo[d1] + j);
-                uint16_t pb = nbd == 2 ? mul_uq16(g0, w->g[d1][k1]) : w->g[d1][k1];
+            uint16_t g0 = nbd == 2 ? w->g[d0][i] : 0;
+            uint16_t f0 = nbd == 2 ? (uint16_t)(w->idx[d0][i] * p->dim[d0].stride) : 0;
+            for (uint8_t j = 0; j < w->n[d1]; j++) {
+                uint16_t pb = nbd == 2 ? mul_uq16(g0, w->g[d1][j]) : w->g[d1][j];
                 if (pb < gmin)
                     continue;
                 /* insertion by size, largest first */
@@ -411,36 +451,36 @@ __attribute__((noinline)) static void eval_grid(const qeval_policy_t *p, qeval_w
                     at--;
                 }
                 w->bl_p[at] = pb;
-                w->bl_f[at] = (uint16_t)(f0 + w->idx[d1][k1]);
+                w->bl_f[at] = (uint16_t)(f0 + w->idx[d1][j]);
                 nb++;
             }
         }
     }
     if (!nb)
-        return;
+        return 0;
 
-    /* A's odometer over dimensions 0 .. fa_dims - 1 (none: one pass with pa unused) */
+    /* A's odometer over dimensions 0 .. na_dims - 1 (none: one pass with pa unused) */
     uint8_t ix[POL_MAX_DIMS];
     uint16_t pp[POL_MAX_DIMS], ff[POL_MAX_DIMS];
     uint8_t d = 0, last = (uint8_t)(na_dims - 1u);
+    uint32_t den = 0;
     ix[0] = 0;
     for (;;) {
         uint16_t pa = 0, fa = 0;
         if (na_dims) {
             uint8_t k = ix[d];
-            if (k == cnt[d]) {
+            if (k == w->n[d]) {
                 if (d == 0)
                     break;
                 d--; /* ix[d] already names the next core of the level above */
                 continue;
             }
             ix[d] = (uint8_t)(k + 1u);
-            uint8_t c = (uint8_t)(lo[d] + k);
-            uint16_t g = w->g[d][c];
+            uint16_t g = w->g[d][k];
             uint16_t pr = d ? mul_uq16(pp[d - 1], g) : g;
             if (pr < gmin)
                 continue;
-            uint16_t f = (uint16_t)((d ? ff[d - 1] : 0) + w->idx[d][c] * p->dim[d].stride);
+            uint16_t f = (uint16_t)((d ? ff[d - 1] : 0) + w->idx[d][k] * p->dim[d].stride);
             if (d < last) {
                 pp[d] = pr;
                 ff[d] = f;
@@ -451,22 +491,29 @@ __attribute__((noinline)) static void eval_grid(const qeval_policy_t *p, qeval_w
             pa = pr;
             fa = f;
         }
-        /* room for the whole list first; den and the feature count are summed when the batch
-         * is flushed */
-        if (w->nbig + w->nsmall + nb > QEVAL_BATCH)
+        if (w->nfront + w->nback + nb > QEVAL_BATCH) {
+            if (!stream) {
+                w->den += den;
+                return 1;
+            }
             flush_batch(p, w);
+        }
         for (uint8_t j = 0; j < nb; j++) {
             uint16_t phi = na_dims ? mul_uq16(pa, w->bl_p[j]) : w->bl_p[j];
             if (phi < gmin)
                 break; /* the rest of the list is no larger */
-            qeval_ent_t *e = &w->ent[phi >= 256u ? w->nbig++ : QEVAL_BATCH - ++w->nsmall];
+            den += phi;
+            qeval_ent_t *e = &w->ent[phi >= split ? w->nfront++ : QEVAL_BATCH - ++w->nback];
             e->phi = phi;
             e->f = (uint16_t)(fa + w->bl_f[j]);
         }
         if (!na_dims)
             break;
     }
-    flush_batch(p, w);
+    w->den += den;
+    if (stream)
+        flush_batch(p, w);
+    return 0;
 }
 
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
@@ -474,120 +521,82 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
     qeval_status_t st = eval_cores(p, x_fix, w);
     if (st)
         return st;
-    static const uint8_t zero_lo[POL_MAX_DIMS] = {0};
-    eval_grid(p, w, zero_lo, w->n);
+    eval_grid(p, w, 1);
     w->fallback = 0;
     return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
 }
 
-/* Bound of the skipped features' effect on action differences, per agent: over the features of
- * the full active grid outside the kept box (some core outside lo[d] .. lo[d] + cnt[d] - 1), the
- * sum of (phi * spread_f) >> 8 plus 2 (one for the floor of that product, one for the floors of
- * the two terms), spread_f = max_a w - min_a w of feature f (the agent's whole range for a
- * version 1 file). The same phi as eval_grid (the A and B chains, the same gmin skips), from a
- * compact odometer over all dimensions; cold next to the multiply-accumulates. */
-__attribute__((noinline)) static void skip_bound(const qeval_policy_t *p,
-                                                                  const qeval_work_t *w,
-                                                                  const uint8_t *lo,
-                                                                  const uint8_t *cnt,
-                                                                  uint32_t *bound)
-{
-    uint16_t gmin = p->gmin ? p->gmin : 1;
-    for (uint8_t i = 0; i < p->nagents; i++)
-        bound[i] = 0;
-    uint8_t last = (uint8_t)(p->ndims - 1u), d = 0, fb = (uint8_t)(p->ndims - b_dims(p, w));
-    uint8_t ix[POL_MAX_DIMS], out[POL_MAX_DIMS];
-    uint16_t pp[POL_MAX_DIMS], ff[POL_MAX_DIMS];
-    ix[0] = 0;
-    for (;;) {
-        uint8_t k = ix[d];
-        if (k == w->n[d]) {
-            if (d == 0)
-                break;
-            d--; /* ix[d] already names the next core of the level above */
-            continue;
-        }
-        ix[d] = (uint8_t)(k + 1u);
-        uint16_t g = w->g[d][k];
-        /* pp[d]: the chain of A (d < fb) or of B (d >= fb) up to d */
-        uint16_t pr = d == 0 || d == fb ? g : mul_uq16(pp[d - 1], g);
-        if (pr < gmin)
-            continue;
-        uint8_t o = (uint8_t)((d ? out[d - 1] : 0) | (k < lo[d] || k >= lo[d] + cnt[d]));
-        uint16_t f = (uint16_t)((d ? ff[d - 1] : 0) + w->idx[d][k] * p->dim[d].stride);
-        pp[d] = pr;
-        if (d < last) {
-            ff[d] = f;
-            out[d] = o;
-            d++;
-            ix[d] = 0;
-            continue;
-        }
-        if (!o)
-            continue;
-        uint16_t phi = fb == 0 ? pr : mul_uq16(pp[fb - 1], pr);
-        if (phi < gmin)
-            continue;
-        for (uint8_t i = 0; i < p->nagents; i++) {
-            const qeval_agent_t *ag = &p->agent[i];
-            uint16_t sp = ag->spread ? FW_RD16(ag->spread + 2u * f) : ag->wrange;
-            bound[i] += (((uint32_t)phi * sp) >> 8) + 2u;
-        }
-    }
-}
-
-/* See qeval.h. The kept cores of a dimension are its active range with the ends below
- * QEVAL_FAST_GTHR trimmed off: a contiguous sub-range, so one grid pass serves both. */
+/* See qeval.h. Stage 1: the front features (phi >= QEVAL_FAST_PHI0) into every action. Bound:
+ * per agent, B = sum over the back features of phi (s_f + 1) + 2 per feature, s_f = the high
+ * byte of spread_f (so s_f + 1 > spread_f / 256): B exceeds what the back features can change
+ * in num[a] - num[b] (each floor term errs by < 1). Stage 2, only for the actions still within
+ * B of their agent's best: the back features. */
 qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
 {
     qeval_status_t st = eval_cores(p, x_fix, w);
     if (st)
         return st;
-    uint8_t lo[POL_MAX_DIMS] = {0}, cnt[POL_MAX_DIMS] = {0}, trimmed = 0;
-    for (uint8_t d = 0; d < p->ndims; d++) {
-        uint8_t n = w->n[d], a = 0, b = n;
-        const uq0_16_t *g = w->g[d];
-        while (a < b && g[a] < QEVAL_FAST_GTHR)
-            a++;
-        while (b > a && g[b - 1] < QEVAL_FAST_GTHR)
-            b--;
-        if (a == b) { /* nothing above the threshold: keep the whole dimension */
-            a = 0;
-            b = n;
-        }
-        trimmed |= (uint8_t)(a != 0 || b != n);
-        lo[d] = a;
-        cnt[d] = (uint8_t)(b - a);
-    }
-    eval_grid(p, w, lo, cnt);
     w->fallback = 0;
-    if (!trimmed) /* the kept grid is the whole one: exact */
+    if (eval_grid(p, w, 0)) { /* too many features to list: the streaming pass */
+        eval_grid(p, w, 1);
+        w->fallback = 1;
         return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
-    uint16_t fast_used = w->nfeat_used;
-    uint8_t ok = w->den != 0;
-    if (ok) {
-        uint32_t bound[POL_MAX_AGENTS];
-        skip_bound(p, w, lo, cnt, bound);
-        for (uint8_t i = 0; ok && i < p->nagents; i++) {
-            const qeval_agent_t *ag = &p->agent[i];
-            const int32_t *num = &w->num[ag->first];
-            uint8_t best = 0;
-            for (uint8_t a = 1; a < ag->nactions; a++)
-                if (num[a] > num[best])
-                    best = a;
-            /* the true difference num[best] - num[a] is >= 0 and < 2^32 */
-            for (uint8_t a = 0; a < ag->nactions; a++)
-                if (a != best && (uint32_t)(num[best] - num[a]) <= bound[i])
-                    ok = 0;
+    }
+    if (!w->den)
+        return QEVAL_ERR_NOFEATURE;
+    uint8_t nf = w->nfront, nr = w->nback;
+    const qeval_ent_t *rest = w->ent + QEVAL_BATCH - nr;
+    mac_all(p, w, w->ent, nf, 0);
+    if (!nr)
+        return QEVAL_OK; /* every feature is in: exact */
+    uint32_t rest_phi = phi_sum(rest, nr);
+    for (uint8_t i = 0; i < p->nagents; i++) {
+        const qeval_agent_t *ag = &p->agent[i];
+        int32_t *num = &w->num[ag->first];
+        uint8_t na = ag->nactions, best = 0, alive = 0;
+        for (uint8_t a = 1; a < na; a++)
+            if (num[a] > num[best])
+                best = a;
+        uint32_t b;
+        if (ag->spread) {
+            b = 0;
+#ifdef __AVR__
+            qeval_bound(&b, rest, nr, (uint16_t)(ag->spread + 1u), 2);
+#else
+            for (uint8_t k = 0; k < nr; k++)
+                b += (uint32_t)rest[k].phi * (FW_RD8(ag->spread + 2u * rest[k].f + 1u) + 1u);
+#endif
+        } else { /* version 1 file: the agent's whole range for every feature */
+            b = ((rest_phi >> 8) + 1u) * ag->wrange;
+        }
+        b += 2u * nr;
+        /* actions whose partial sum is more than B below the best can't be the greedy one:
+         * num[best] - num[a] >= 0 is exact in uint32 */
+        uint16_t keep = 0;
+        for (uint8_t a = 0; a < na; a++)
+            if ((uint32_t)(num[best] - num[a]) <= b) {
+                keep |= (uint16_t)(1u << a);
+                alive++;
+            }
+        if (alive == 1)
+            continue; /* certified: best is the greedy action */
+        w->fallback = 1;
+        for (uint8_t a = 0; a < na;) {
+            if (!(keep >> a & 1u)) {
+                num[a] = INT32_MIN; /* out of the running */
+                a++;
+                continue;
+            }
+            uint8_t g = 1;
+            while (g < 4 && a + g < na && (keep >> (a + g) & 1u))
+                g++;
+            mac_list(ag, num, a, g, rest, nr, 0, rest_phi);
+            a = (uint8_t)(a + g);
         }
     }
-    if (ok)
-        return QEVAL_OK;
-    static const uint8_t zero_lo[POL_MAX_DIMS] = {0};
-    eval_grid(p, w, zero_lo, w->n);
-    w->nfeat_used = (uint16_t)(w->nfeat_used + fast_used);
-    w->fallback = 1;
-    return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
+    if (w->fallback)
+        w->nfeat_used = (uint16_t)(w->nfeat_used + nr);
+    return QEVAL_OK;
 }
 
 void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)

@@ -25,7 +25,7 @@ if "$BIN/drl-export" --c-source "$W/bad.c" "$W/bad.pol" 2>/dev/null; then
 fi
 if command -v avr-gcc >/dev/null; then
     F=$SRC/firmware
-    avr-gcc -mmcu=atmega128 -DBOARD_SIMAVR -I/usr/include/simavr/avr -std=gnu11 -O2 \
+    avr-gcc -mmcu=atmega128 -DBOARD_SIMAVR -I/usr/include/simavr/avr -std=gnu11 -Os \
         -DF_CPU=14745600UL -ffunction-sections -fdata-sections -I"$F/include" \
         "$F"/common/crc.c "$F"/proto/proto.c "$F"/proto/proto_msg.c "$F"/qeval/qeval.c \
         "$F"/qeval/mac_avr.S "$F"/qeval/gauss_table.c "$F"/store/store.c "$F"/app/app.c "$F"/board/atmega64/hal_avr.c \

@@ -23,6 +23,12 @@ static void test_table_matches_libm(void **state)
         double z = i / 64.0;
         double v = fmin(65535.0, nearbyint(65536.0 * exp(-0.5 * z * z)));
         assert_int_equal(qeval_table_entry(i), (uint16_t)v);
+        /* falling, and by little enough for the 16-bit interpolation in gauss.h */
+        if (i + 1u < QEVAL_TABLE_LEN) {
+            assert_true(qeval_table_entry(i) >= qeval_table_entry((uint16_t)(i + 1u)));
+            assert_true(qeval_table_entry(i) - qeval_table_entry((uint16_t)(i + 1u)) <=
+                        (int)QEVAL_TABLE_MAX_STEP);
+        }
     }
 }
 
@@ -244,9 +250,10 @@ static void test_gmin_tradeoff(void **state)
     }
 }
 
-/* The certified fast path: on every state its greedy actions are qeval_eval's; when it falls
- * back, the sums are qeval_eval's bit for bit; a version 1 file (no spread tables) still opens
- * and is certified with the agent's whole weight range. */
+/* The certified fast path: on every state its greedy actions are qeval_eval's, its den is
+ * qeval_eval's, and an action it drops (num = INT32_MIN) is never the greedy one; when an agent
+ * needed the second stage, the actions it kept have qeval_eval's sums bit for bit. A version 1
+ * file (no spread tables) still opens and is certified with the agent's whole weight range. */
 static void check_fast(const char *shape, uint16_t gmin, int as_v1)
 {
     fixture_t f;
@@ -265,7 +272,7 @@ static void check_fast(const char *shape, uint16_t gmin, int as_v1)
     float *s;
     long n = polx_random_states(&f.q, 4000, 11, &s);
     static qeval_work_t we, wf;
-    long fallback = 0, feat = 0;
+    long fallback = 0, feat = 0, dropped = 0;
     for (long i = 0; i < n; i++) {
         uint32_t b[POL_MAX_DIMS];
         int32_t xf[POL_MAX_DIMS];
@@ -279,15 +286,26 @@ static void check_fast(const char *shape, uint16_t gmin, int as_v1)
         qeval_greedy(&p, &we, &re);
         qeval_greedy(&p, &wf, &rf);
         assert_memory_equal(re.action, rf.action, sizeof re.action);
-        if (wf.fallback) {
-            fallback++;
-            assert_memory_equal(we.num, wf.num, sizeof(int32_t) * p.nact_total);
-            assert_int_equal(we.den, wf.den);
+        assert_int_equal(we.den, wf.den);
+        for (uint8_t ag = 0; ag < p.nagents; ag++) {
+            const qeval_agent_t *a = &p.agent[ag];
+            int second_stage = 0;
+            for (uint8_t k = 0; k < a->nactions; k++)
+                if (wf.num[a->first + k] == INT32_MIN) {
+                    assert_int_not_equal(k, re.action[ag]);
+                    second_stage = 1;
+                    dropped++;
+                }
+            for (uint8_t k = 0; second_stage && k < a->nactions; k++)
+                if (wf.num[a->first + k] != INT32_MIN)
+                    assert_int_equal(wf.num[a->first + k], we.num[a->first + k]);
         }
+        fallback += wf.fallback;
         feat += wf.nfeat_used;
     }
-    printf("%s gmin %u%s: fast path %.1f features per state, exact fallback %.2f %%\n", shape,
-           gmin, as_v1 ? " v1" : "", (double)feat / n, 100.0 * fallback / n);
+    printf("%s gmin %u%s: fast path %.1f features per state, second stage %.2f %% (%.2f actions "
+           "dropped per state)\n", shape, gmin, as_v1 ? " v1" : "", (double)feat / n,
+           100.0 * fallback / n, (double)dropped / n);
     free(s);
     unmake(&f);
 }

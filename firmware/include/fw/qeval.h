@@ -34,6 +34,7 @@
 #define QEVAL_ZMAX 5 /* activations with z >= 5 (exp(-12.5) < 2^-16) are 0 */
 #define QEVAL_TABLE_STEP_LOG2 6 /* table step 1/64 in z */
 #define QEVAL_TABLE_LEN (QEVAL_ZMAX * 64 + 1)
+#define QEVAL_TABLE_MAX_STEP 1023u /* largest table step the 16-bit interpolation allows */
 #define QEVAL_MAX_SUM_PHI 127 /* bound on sum(phi) that keeps num inside int32 (exporter checks) */
 #define QEVAL_MAX_ACT_TOTAL (POL_MAX_AGENTS * POL_MAX_ACTIONS)
 
@@ -86,7 +87,7 @@ typedef struct {
     qeval_agent_t agent[POL_MAX_AGENTS];
 } qeval_policy_t;
 
-#define QEVAL_BATCH 64 /* features gathered before their weights are read */
+#define QEVAL_BATCH 160 /* features listed before their weights are read */
 #define QEVAL_BLIST 64 /* longest list of back-dimension products (at most QEVAL_BATCH) */
 
 /* A batched feature: its activation and index. */
@@ -101,7 +102,7 @@ typedef struct {
  * multiply-accumulate). */
 typedef struct {
     qeval_ent_t ent[QEVAL_BATCH];              /* big features from the front, small from the back */
-    uint8_t nbig, nsmall;
+    uint8_t nfront, nback;
     uq0_16_t bl_p[QEVAL_BLIST];                /* the B list (qeval.c, eval_grid), largest first */
     uint16_t bl_f[QEVAL_BLIST];
     uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
@@ -150,24 +151,26 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
  * Returns QEVAL_ERR_NOFEATURE if den is 0. */
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
 
-/* Threshold of the fast path (uq0.16): per dimension, cores at either end of the active range
- * whose activation is below it are left out of the first pass. */
-#ifndef QEVAL_FAST_GTHR
-#define QEVAL_FAST_GTHR 800u
+/* Split of the fast path (uq0.16): features with phi at or above it go into every action
+ * first (on the ball-pushing evaluation states about 12 of 75-120 features). */
+#ifndef QEVAL_FAST_PHI0
+#define QEVAL_FAST_PHI0 4096u
 #endif
 
-/* Certified fast evaluation for greedy decisions: the same cores as qeval_eval, then a first
- * pass over the sub-grid without the end cores of each dimension whose activation is below
- * QEVAL_FAST_GTHR (at most 3^4 = 81 of the 625 ball-pushing features). For the features left
- * out (phi_f exactly as qeval_eval computes it, the same gmin skips) the bound per agent is
- *     B = sum_f ((phi_f * spread_f) >> 8) + 2     (num units; spread_f = max_a w - min_a w of
- *                                                 feature f, from the file's spread table, or
- *                                                 the agent's whole range in a version 1 file)
- * which exceeds |skip_a - skip_b| for any two actions (each floor term errs by < 1). If every
- * agent's best-vs-second margin of the first pass exceeds B, argmax num of the first pass is
- * argmax num of qeval_eval: the greedy action is qeval_eval's. Otherwise (w->fallback = 1) the
- * exact pass runs and w holds exactly what qeval_eval gives. In the first case num and den
- * cover the kept features only (nfeat_used counts both passes); use qeval_eval for Q values. */
+/* Certified fast evaluation for greedy decisions: the same features as qeval_eval (the same
+ * phi, the same gmin skips), listed first (at most QEVAL_BATCH of them; more and it runs the
+ * streaming pass of qeval_eval, w->fallback = 1). Stage 1 adds the features with
+ * phi >= QEVAL_FAST_PHI0 to every action. For the rest, per agent,
+ *     B = sum_f phi_f (floor(spread_f / 256) + 1) + 2          (num units; spread_f = max_a w -
+ *                                                              min_a w of feature f, from the
+ *                                                              file's table; the agent's whole
+ *                                                              range in a version 1 file)
+ * exceeds what they can change in num[a] - num[b] for any two actions (each floor term errs by
+ * < 1). An action whose stage-1 sum is more than B below its agent's best cannot be the greedy
+ * one: if only the best is left the decision is certified; otherwise (w->fallback = 1) stage 2
+ * adds the rest to the actions left, and sets the others' num to INT32_MIN. Either way
+ * qeval_greedy then gives qeval_eval's actions. num is not qeval_eval's (use qeval_eval for Q
+ * values); den is. nfeat_used counts a feature once per stage that read its weights. */
 qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
 
 /* Greedy action of every agent from the sums of qeval_eval (argmax of num, which orders the
@@ -175,11 +178,10 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
  * cmd[comp[j]] = value[action][j]. */
 void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r);
 
-/* Convenience: float32 state -> qeval_eval -> qeval_greedy (with QEVAL_DECIDE_FAST = 1:
- * qeval_eval_fast, the same actions). The fast path is off by default: measured in simavr it is
- * slower today (see firmware/README.md, "Decision cost"). */
+/* Convenience: float32 state -> qeval_eval_fast -> qeval_greedy (with QEVAL_DECIDE_FAST = 0:
+ * qeval_eval, the same actions, slower; see firmware/README.md, "Decision cost"). */
 #ifndef QEVAL_DECIDE_FAST
-#define QEVAL_DECIDE_FAST 0
+#define QEVAL_DECIDE_FAST 1
 #endif
 qeval_status_t qeval_decide(const qeval_policy_t *p, const uint32_t *state_bits, uint8_t n,
                             qeval_work_t *w, qeval_result_t *r);
