@@ -2,8 +2,8 @@
  * a greedy decision, where nearly all of its cycles go. One kernel adds, for G = 1..4 adjacent
  * actions of one agent, the contributions of a list of n >= 1 features:
  *
- *   void qeval_mac_{big,small}G(uint32_t *acc, const qeval_ent_t *ent, uint8_t n,
- *                               uint16_t base, uint8_t m);
+ *   void qeval_mac_bigG(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base,
+ *                       uint8_t m);
  *
  *   acc[j] += sum_k floor(ent[k].phi * u / 256),   u = w ^ 0x8000 = w + 32768 (unsigned)
  *
@@ -15,13 +15,13 @@
  * The accumulators wrap modulo 2^32; the true sums fit int32 (qeval.h), so the result is exact.
  *
  * phi = ph 256 + pl, u = uh 256 + ul:  floor(phi u / 256) = ph uh 256 + ph ul + pl uh + hi(pl ul)
- * (the low byte of pl ul is the only part below 2^8). "small" kernels take features with
- * ph = 0 (phi < 256: most of a state's features) and need two multiplies instead of four.
+ * (the low byte of pl ul is the only part below 2^8).
  *
  * Cycles per multiply-accumulate (lpm 2 x 3, subi 1, mul 2 each):
- *   big, G = 4: 30 (accumulates straight into the 16 accumulator registers)
- *   big, G <= 3: 27 (a 24-bit temporary, then one 32-bit add)
- *   small, G = 4: 19; small, G <= 3: 18
+ *   G = 4: 30 (accumulates straight into the 16 accumulator registers)
+ *   G <= 3: 27 (a 24-bit temporary, then one 32-bit add)
+ * (Kernels for phi < 256 with two multiplies, 18-19 cycles, were measured too; the fast path
+ * reads few small features, and the flash they took is needed.)
  * plus 19 per feature and group (phi and index loads, the address f m + base, the loop) and
  * about 70 per call.
  *
@@ -159,35 +159,6 @@
     adc \a3, r19
     .endm
 
-    /* small feature (ph = 0), straight into a0..a3 */
-    .macro MAC_SMALL_DIRECT a0, a1, a2, a3
-    LOAD_U
-    mul r22, r21
-    add \a0, r0
-    adc \a1, r1
-    adc \a2, r19
-    adc \a3, r19
-    mul r22, r20
-    add \a0, r1
-    adc \a1, r19
-    adc \a2, r19
-    adc \a3, r19
-    .endm
-
-    /* small feature through r14:r15: pl uh + hi(pl ul) < 2^16 */
-    .macro MAC_SMALL_TEMP a0, a1, a2, a3
-    LOAD_U
-    mul r22, r21
-    movw r14, r0
-    mul r22, r20
-    add r14, r1
-    adc r15, r19
-    add \a0, r14
-    adc \a1, r15
-    adc \a2, r19
-    adc \a3, r19
-    .endm
-
     .macro LD4 a0, a1, a2, a3
     ld \a0, Z+
     ld \a1, Z+
@@ -256,10 +227,6 @@
     KERNEL qeval_mac_big3, 3, MAC_BIG_TEMP
     KERNEL qeval_mac_big2, 2, MAC_BIG_TEMP
     KERNEL qeval_mac_big1, 1, MAC_BIG_TEMP
-    KERNEL qeval_mac_small4, 4, MAC_SMALL_DIRECT
-    KERNEL qeval_mac_small3, 3, MAC_SMALL_TEMP
-    KERNEL qeval_mac_small2, 2, MAC_SMALL_TEMP
-    KERNEL qeval_mac_small1, 1, MAC_SMALL_TEMP
 
     /* The bound pass of the fast path (qeval.c, qeval_eval_fast), over the spread table:
      * void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t hi, uint8_t m):
@@ -293,3 +260,113 @@ qeval_bound:
     ST4 r2, r3, r4, r5
     RESTORE
     .size qeval_bound, . - qeval_bound
+
+/* void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
+ *                uint16_t gmin, uint16_t split):
+ * the grid pass's inner loop (qeval.c, eval_grid): over the B list bl (largest phi first) for
+ * one A product pa with feature-index part fa, phi = (pa * bl[j].phi + 2^15) >> 16 (mul_uq16)
+ * until the first phi < gmin; each feature, as (phi, fa + bl[j].f), goes to r->front++ if
+ * phi >= split, else to --r->back, and its phi into r->den. nb >= 1. About 47 cycles per
+ * feature. qeval_row_t is {qeval_ent_t *front, *back; uint32_t den}.
+ * Registers: X = bl, Z = front, Y = back, r2:r5 = den, r25 = count, r18:r19 = pa,
+ * r16:r17 = fa, r14:r15 = gmin, r12:r13 = split (read only), r20:r23 = entry, r6:r7 = phi,
+ * r8 = product byte 1, r9 = 0. */
+    .section .text.qeval_row, "ax", @progbits
+    .global qeval_row
+    .type qeval_row, @function
+qeval_row:
+    push r2
+    push r3
+    push r4
+    push r5
+    push r6
+    push r7
+    push r8
+    push r9
+    push r28
+    push r29
+    push r24                /* r, for the write-back */
+    push r25
+    movw r26, r22           /* X = bl */
+    mov r22, r20            /* count */
+    movw r30, r24           /* Z = r: front, back, den */
+    ld r20, Z+
+    ld r21, Z+
+    ld r28, Z+
+    ld r29, Z+
+    ld r2, Z+
+    ld r3, Z+
+    ld r4, Z+
+    ld r5, Z+
+    movw r30, r20           /* Z = front */
+    mov r25, r22
+    clr r9
+1:
+    ld r20, X+              /* bl[j].phi */
+    ld r21, X+
+    ld r22, X+              /* bl[j].f */
+    ld r23, X+
+    mul r19, r21
+    movw r6, r0
+    mul r18, r20
+    mov r8, r1
+    mul r18, r21
+    add r8, r0
+    adc r6, r1
+    adc r7, r9
+    mul r19, r20
+    add r8, r0
+    adc r6, r1
+    adc r7, r9
+    lsl r8                  /* round by bit 15 */
+    adc r6, r9
+    adc r7, r9
+    cp r6, r14
+    cpc r7, r15
+    brlo 9f                 /* below gmin: so is the rest of the list */
+    add r2, r6
+    adc r3, r7
+    adc r4, r9
+    adc r5, r9
+    add r22, r16
+    adc r23, r17
+    cp r6, r12
+    cpc r7, r13
+    brlo 2f
+    st Z+, r6
+    st Z+, r7
+    st Z+, r22
+    st Z+, r23
+    rjmp 3f
+2:
+    st -Y, r23
+    st -Y, r22
+    st -Y, r7
+    st -Y, r6
+3:
+    dec r25
+    brne 1b
+9:
+    pop r27                 /* X = r */
+    pop r26
+    st X+, r30
+    st X+, r31
+    st X+, r28
+    st X+, r29
+    st X+, r2
+    st X+, r3
+    st X+, r4
+    st X+, r5
+    pop r29
+    pop r28
+    pop r9
+    pop r8
+    pop r7
+    pop r6
+    pop r5
+    pop r4
+    pop r3
+    pop r2
+    clr r1
+    ret
+    .size qeval_row, . - qeval_row

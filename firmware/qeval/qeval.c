@@ -283,35 +283,30 @@ static inline int32_t mac_uq16_q15(int32_t acc, uint16_t phi, int16_t w)
 
 /* The feature list: (phi, feature index) entries gathered by the grid pass before their
  * weights are read. "Front" features (phi >= the pass's split) fill w->ent from the front, the
- * others from the back. The streaming pass (qeval_eval) splits at 256, so the front is the big
- * features and the back the small ones (ph = 0), for the cheaper kernels; the fast path splits
- * at QEVAL_FAST_PHI0. */
+ * others from the back: the fast path splits at QEVAL_FAST_PHI0, the streaming pass
+ * (qeval_eval) puts everything in front. */
 #ifdef __AVR__
 /* firmware/qeval/mac_avr.S: acc[j] += sum_k floor(ent[k].phi * (w + 32768) / 256) over the
  * weights w of actions j = 0..G-1 at base + ent[k].f * m + 2 j, n >= 1 (see there). */
 typedef void mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base, uint8_t m);
 mac_fn qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4;
-mac_fn qeval_mac_small1, qeval_mac_small2, qeval_mac_small3, qeval_mac_small4;
 mac_fn qeval_bound;
 static mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4};
-static mac_fn *const mac_small[4] = {qeval_mac_small1, qeval_mac_small2, qeval_mac_small3,
-                                     qeval_mac_small4};
 #endif
 
 /* num[a + j] += sum_k floor(phi_k w_j / 256) for the g <= 4 actions a .. a + g - 1 of agent ag
- * over n >= 1 entries whose phi sum to phisum; small: every phi < 256. */
+ * over n >= 1 entries whose phi sum to phisum. */
 static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g,
-                     const qeval_ent_t *e, uint8_t n, uint8_t small, uint32_t phisum)
+                     const qeval_ent_t *e, uint8_t n, uint32_t phisum)
 {
     uint8_t m = (uint8_t)(2u * ag->nactions);
     fw_addr_t base = ag->w + 2u * (fw_addr_t)a;
 #ifdef __AVR__
-    (small ? mac_small : mac_big)[g - 1]((uint32_t *)&num[a], e, n, base, m);
+    mac_big[g - 1]((uint32_t *)&num[a], e, n, base, m);
     /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi */
     for (uint8_t j = 0; j < g; j++)
         num[a + j] = (int32_t)((uint32_t)num[a + j] - (phisum << 7));
 #else
-    (void)small;
     (void)phisum;
     for (uint8_t j = 0; j < g; j++, base += 2u) {
         int32_t s = num[a + j];
@@ -338,8 +333,7 @@ static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
 }
 
 /* All actions of all agents over n entries. */
-static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e, uint8_t n,
-                    uint8_t small)
+static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e, uint8_t n)
 {
     if (!n)
         return;
@@ -348,7 +342,7 @@ static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t 
         const qeval_agent_t *ag = &p->agent[i];
         for (uint8_t a = 0, g; a < ag->nactions; a = (uint8_t)(a + g)) {
             g = group_size((uint8_t)(ag->nactions - a));
-            mac_list(ag, &w->num[ag->first], a, g, e, n, small, ps);
+            mac_list(ag, &w->num[ag->first], a, g, e, n, ps);
         }
     }
     w->nfeat_used = (uint16_t)(w->nfeat_used + n);
@@ -357,8 +351,8 @@ static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t 
 /* The streaming pass's flush: every listed feature into every action, then an empty list. */
 __attribute__((noinline)) static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
 {
-    mac_all(p, w, w->ent, w->nfront, 0);
-    mac_all(p, w, w->ent + QEVAL_BATCH - w->nback, w->nback, 1);
+    mac_all(p, w, w->ent, w->nfront);
+    mac_all(p, w, w->ent + QEVAL_BATCH - w->nback, w->nback);
     w->nfront = 0;
     w->nback = 0;
 }
@@ -414,9 +408,35 @@ static uint8_t b_dims(const qeval_policy_t *p, const qeval_work_t *w)
     return nd >= 2 && w->n[nd - 2] * w->n[nd - 1] <= QEVAL_BLIST ? 2 : 1;
 }
 
+/* The grid pass's inner loop over B's list for one A product (pa, fa): features in order until
+ * the first below gmin, to the front (phi >= split) or the back of the list, phi into den.
+ * On the AVR firmware/qeval/mac_avr.S has it (qeval_row); a_empty: A has no dimensions, phi is
+ * B's product itself. */
+typedef struct {
+    qeval_ent_t *front, *back; /* the next front entry; the last back entry written */
+    uint32_t den;
+} qeval_row_t;
+#ifdef __AVR__
+void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
+               uint16_t gmin, uint16_t split);
+#endif
+static void row_c(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
+                  uint16_t gmin, uint16_t split, uint8_t a_empty)
+{
+    for (uint8_t j = 0; j < nb; j++) {
+        uint16_t phi = a_empty ? bl[j].phi : mul_uq16(pa, bl[j].phi);
+        if (phi < gmin)
+            break; /* the rest of the list is no larger */
+        r->den += phi;
+        qeval_ent_t *e = phi >= split ? r->front++ : --r->back;
+        e->phi = phi;
+        e->f = (uint16_t)(fa + bl[j].f);
+    }
+}
+
 /* Lists every feature of the active grid with phi >= gmin (gmin = 0 skips only exact zeros; a
  * partial product below gmin cannot grow back, so the chains stop there too) and sums den.
- * stream = 1 (qeval_eval): front = phi >= 256, the list is flushed into num whenever it could
+ * stream = 1 (qeval_eval): everything in front, the list is flushed into num whenever it could
  * overflow. stream = 0 (the fast path): front = phi >= QEVAL_FAST_PHI0 and nothing is flushed;
  * returns 1 if the list would overflow (then it is incomplete), else 0. */
 __attribute__((noinline)) static uint8_t eval_grid(const qeval_policy_t *p, qeval_work_t *w,
@@ -428,7 +448,7 @@ __attribute__((noinline)) static uint8_t eval_grid(const qeval_policy_t *p, qeva
     w->nfeat_used = 0;
     w->nfront = 0;
     w->nback = 0;
-    uint16_t gmin = p->gmin ? p->gmin : 1, split = stream ? 256u : QEVAL_FAST_PHI0;
+    uint16_t gmin = p->gmin ? p->gmin : 1, split = stream ? 0 : QEVAL_FAST_PHI0;
     uint8_t nd = p->ndims, nbd = b_dims(p, w), na_dims = (uint8_t)(nd - nbd);
 
     /* B's list: products over the last nbd dimensions, with their feature-index part */
@@ -445,13 +465,12 @@ __attribute__((noinline)) static uint8_t eval_grid(const qeval_policy_t *p, qeva
                     continue;
                 /* insertion by size, largest first */
                 uint8_t at = nb;
-                while (at && w->bl_p[at - 1] < pb) {
-                    w->bl_p[at] = w->bl_p[at - 1];
-                    w->bl_f[at] = w->bl_f[at - 1];
+                while (at && w->bl[at - 1].phi < pb) {
+                    w->bl[at] = w->bl[at - 1];
                     at--;
                 }
-                w->bl_p[at] = pb;
-                w->bl_f[at] = (uint16_t)(f0 + w->idx[d1][j]);
+                w->bl[at].phi = pb;
+                w->bl[at].f = (uint16_t)(f0 + w->idx[d1][j]);
                 nb++;
             }
         }
@@ -462,8 +481,8 @@ __attribute__((noinline)) static uint8_t eval_grid(const qeval_policy_t *p, qeva
     /* A's odometer over dimensions 0 .. na_dims - 1 (none: one pass with pa unused) */
     uint8_t ix[POL_MAX_DIMS];
     uint16_t pp[POL_MAX_DIMS], ff[POL_MAX_DIMS];
-    uint8_t d = 0, last = (uint8_t)(na_dims - 1u);
-    uint32_t den = 0;
+    uint8_t d = 0, last = (uint8_t)(na_dims - 1u), overflow = 0;
+    qeval_row_t row = {w->ent, w->ent + QEVAL_BATCH, 0};
     ix[0] = 0;
     for (;;) {
         uint16_t pa = 0, fa = 0;
@@ -491,29 +510,32 @@ __attribute__((noinline)) static uint8_t eval_grid(const qeval_policy_t *p, qeva
             pa = pr;
             fa = f;
         }
-        if (w->nfront + w->nback + nb > QEVAL_BATCH) {
+        if (row.back - row.front < nb) { /* room for the whole list first */
             if (!stream) {
-                w->den += den;
-                return 1;
+                overflow = 1;
+                break;
             }
+            w->nfront = (uint8_t)(row.front - w->ent);
+            w->nback = (uint8_t)(w->ent + QEVAL_BATCH - row.back);
             flush_batch(p, w);
+            row.front = w->ent;
+            row.back = w->ent + QEVAL_BATCH;
         }
-        for (uint8_t j = 0; j < nb; j++) {
-            uint16_t phi = na_dims ? mul_uq16(pa, w->bl_p[j]) : w->bl_p[j];
-            if (phi < gmin)
-                break; /* the rest of the list is no larger */
-            den += phi;
-            qeval_ent_t *e = &w->ent[phi >= split ? w->nfront++ : QEVAL_BATCH - ++w->nback];
-            e->phi = phi;
-            e->f = (uint16_t)(fa + w->bl_f[j]);
-        }
+#ifdef __AVR__
+        if (na_dims)
+            qeval_row(&row, w->bl, nb, pa, fa, gmin, split);
+        else
+#endif
+            row_c(&row, w->bl, nb, pa, fa, gmin, split, na_dims == 0);
         if (!na_dims)
             break;
     }
-    w->den += den;
+    w->nfront = (uint8_t)(row.front - w->ent);
+    w->nback = (uint8_t)(w->ent + QEVAL_BATCH - row.back);
+    w->den += row.den;
     if (stream)
         flush_batch(p, w);
-    return 0;
+    return overflow;
 }
 
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
@@ -546,7 +568,7 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
         return QEVAL_ERR_NOFEATURE;
     uint8_t nf = w->nfront, nr = w->nback;
     const qeval_ent_t *rest = w->ent + QEVAL_BATCH - nr;
-    mac_all(p, w, w->ent, nf, 0);
+    mac_all(p, w, w->ent, nf);
     if (!nr)
         return QEVAL_OK; /* every feature is in: exact */
     uint32_t rest_phi = phi_sum(rest, nr);
@@ -590,7 +612,7 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
             uint8_t g = 1;
             while (g < 4 && a + g < na && (keep >> (a + g) & 1u))
                 g++;
-            mac_list(ag, num, a, g, rest, nr, 0, rest_phi);
+            mac_list(ag, num, a, g, rest, nr, rest_phi);
             a = (uint8_t)(a + g);
         }
     }

@@ -103,8 +103,7 @@ typedef struct {
 typedef struct {
     qeval_ent_t ent[QEVAL_BATCH];              /* big features from the front, small from the back */
     uint8_t nfront, nback;
-    uq0_16_t bl_p[QEVAL_BLIST];                /* the B list (qeval.c, eval_grid), largest first */
-    uint16_t bl_f[QEVAL_BLIST];
+    qeval_ent_t bl[QEVAL_BLIST];               /* the B list (qeval.c, eval_grid), largest first */
     uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
     uint8_t idx[POL_MAX_DIMS][POL_MAX_CORES];  /* their indices */
     uq0_16_t g[POL_MAX_DIMS][POL_MAX_CORES];   /* their activations */
@@ -152,9 +151,9 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
 
 /* Split of the fast path (uq0.16): features with phi at or above it go into every action
- * first (on the ball-pushing evaluation states about 12 of 75-120 features). */
+ * first (on the ball-pushing evaluation states about 24 of 75-130 features). */
 #ifndef QEVAL_FAST_PHI0
-#define QEVAL_FAST_PHI0 4096u
+#define QEVAL_FAST_PHI0 1024u
 #endif
 
 /* Certified fast evaluation for greedy decisions: the same features as qeval_eval (the same
