@@ -571,7 +571,7 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
     mac_all(p, w, w->ent, nf);
     if (!nr)
         return QEVAL_OK; /* every feature is in: exact */
-    uint32_t rest_phi = phi_sum(rest, nr);
+    uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         int32_t *num = &w->num[ag->first];

@@ -48,6 +48,17 @@ def test_eval_best_of_runs_and_random(trained, tmp_path):
     rp = run([sys.executable, ROOT / "tools" / "drl_trajectories.py", log, "--png", png])
     assert rp.returncode == 0, rp.stderr
     assert png.read_bytes()[:4] == b"\x89PNG"
+    # The decision states for drl-export --states: one per non-terminal step, in state units.
+    st = tmp_path / "states.txt"
+    rs = run([sys.executable, ROOT / "tools" / "drl_states.py", log, "-o", st])
+    assert rs.returncode == 0, rs.stderr
+    rows = [list(map(float, line.split())) for line in st.read_text().splitlines()]
+    full = drl_logs.load_trajectories(log)
+    assert len(rows) == sum(len(t["robot"]) - int(t["terminal"]) for t in full.values())
+    assert all(len(x) == 4 and 0.0 <= x[0] <= 1.0 for x in rows)  # rho clipped to [0, 1] m
+    re_ = run([BIN / "drl-export", "--states", st, pols[0], tmp_path / "p.pol"])
+    assert re_.returncode == 0, re_.stderr
+    assert f"states: {len(rows)} states" in re_.stdout
     md = tmp_path / "t3.md"
     rt = run([sys.executable, ROOT / "tools" / "drl_plot.py", trained / "drl.lcmlog",
               trained / "crl.lcmlog", "--eval", log, "--table", md])

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Firmware figures: cycles per greedy decision of the real AVR image in simavr (drl-avrsim) for
 # synthetic policies of the ball-pushing shapes (4 dims x 5 cores = 625 features; DRL agents of
-# 7 and 3 actions, CRL 15 joint actions), exact (gmin 0) and with the fast threshold (gmin
-# 16/65536), and flash/RAM from the size report. Target: <= 20 000 cycles at 14.7456 MHz.
+# 7 and 3 actions, CRL 15 joint actions) and the best trained ones, with every feature down to
+# the format's resolution (gmin 0) and with features below 16/65536 skipped, and flash/RAM from
+# the size report. Target: <= 20 000 cycles at 14.7456 MHz.
 # Env: DRL_BUILD (the CMake build tree; its firmware/ holds the AVR images). BENCH_STATES (200).
 set -euo pipefail
 B=${DRL_BUILD:?DRL_BUILD must name the build tree}
@@ -34,18 +35,34 @@ for shape in drl-ballpush crl-ballpush; do
         cat "$W/agree.txt"
     done
 done
-# The best trained ball-pushing policies, when `make reproduce-ballpush` has produced them
-# (same random states in the grid box as above; agreement on real evaluation states needs
-# drl-export --states, see firmware/README.md "Decision cost").
+# The best trained ball-pushing policies, when `make reproduce-ballpush` has produced them:
+# the same random states as above, then the states they decided on in drl-eval's logged
+# greedy episodes (tools/drl_states.py; the distribution the robot meets), with the greedy
+# agreement of the fixed-point policy against the float one on all of those states.
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 for scheme in drl crl; do
     ev=$ROOT/results/ballpush/eval-$scheme.txt
     [[ -f $ev ]] || continue
     qt=$(sed -n 's/.*best policy:.* policy \([^ ]*\.qtab\).*/\1/p' "$ev" | head -1)
     [[ -n $qt && -f $ROOT/$qt ]] || continue
-    "$B/bin/drl-export" "$ROOT/$qt" "$W/best-$scheme.pol" > /dev/null
-    out=$("$B/bin/drl-flash" --quiet --port "$PTY" --bench "$N" "$W/best-$scheme.pol" | grep '^bench:')
-    printf 'best real %s (%s): %s\n' "$scheme" "$qt" "${out#bench: }"
+    for gmin in 0 0.000244140625; do
+        g=$(awk -v g="$gmin" 'BEGIN{printf "%d", g*65536}')
+        st=
+        if [[ -f $ROOT/results/ballpush/eval-$scheme.lcmlog ]] &&
+            python3 "$ROOT/tools/drl_states.py" "$ROOT/results/ballpush/eval-$scheme.lcmlog" \
+                -o "$W/states-$scheme.txt" > /dev/null; then
+            st=$W/states-$scheme.txt
+        fi
+        "$B/bin/drl-export" --gmin "$gmin" ${st:+--states "$st"} "$ROOT/$qt" "$W/best-$scheme.pol" \
+            | sed -n 's/^states: /  agreement vs float policy on the logged states: /p'
+        out=$("$B/bin/drl-flash" --quiet --port "$PTY" --bench "$N" "$W/best-$scheme.pol" | grep '^bench:')
+        printf 'best real %s (%s) gmin %s/65536: %s\n' "$scheme" "$qt" "$g" "${out#bench: }"
+        if [[ -n $st ]]; then
+            out=$("$B/bin/drl-flash" --quiet --port "$PTY" --bench "$N" --bench-states "$st" \
+                "$W/best-$scheme.pol" | grep '^bench:')
+            printf 'best real %s (%s) gmin %s/65536: %s\n' "$scheme" "$qt" "$g" "${out#bench: }"
+        fi
+    done
 done
 echo "== firmware: ATmega64 image size ($SIZE) =="
 cat "$SIZE"

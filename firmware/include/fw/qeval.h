@@ -87,7 +87,7 @@ typedef struct {
     qeval_agent_t agent[POL_MAX_AGENTS];
 } qeval_policy_t;
 
-#define QEVAL_BATCH 160 /* features listed before their weights are read */
+#define QEVAL_BATCH 255 /* features listed before their weights are read */
 #define QEVAL_BLIST 64 /* longest list of back-dimension products (at most QEVAL_BATCH) */
 
 /* A batched feature: its activation and index. */

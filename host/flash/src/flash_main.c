@@ -2,7 +2,8 @@
  * checks that the robot now runs it.
  *   drl-flash --port DEV [--info] [--mode direct|greedy] [--timeout MS] [POLICY.pol]
  * Test hooks (they make an upload fail on purpose): --stop-after BYTES, --corrupt-at BYTE.
- * --bench N: after the upload, N random STATE frames; prints cycles per decision. */
+ * --bench N [--bench-states FILE]: after the upload, N STATE frames (random, or spread over the
+ * logged states in FILE); prints cycles per decision. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,13 +35,52 @@ static uint64_t rng_next(uint64_t *s)
 }
 
 /* --bench N: N random states inside the policy's grid box (first to last centre per
- * dimension) as STATE frames; reports the robot's cycles per decision and whether each answer
- * equals the host build of the evaluator. */
-static int bench(link_t *l, const uint8_t *pol, size_t len, long n)
+ * dimension), or with --bench-states FILE N states spread evenly over the file's (one per
+ * line, ndims numbers: tools/drl_states.py), as STATE frames; reports the robot's cycles per
+ * decision and whether each answer equals the host build of the evaluator. */
+static float *read_states(const char *path, int ndims, long *count)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return NULL;
+    size_t cap = 1024, n = 0;
+    float *v = malloc(cap * sizeof *v);
+    double x;
+    while (v && fscanf(f, "%lf", &x) == 1) {
+        if (n == cap) {
+            float *nv = realloc(v, 2 * cap * sizeof *v);
+            if (!nv) {
+                free(v);
+                v = NULL;
+                break;
+            }
+            v = nv;
+            cap *= 2;
+        }
+        v[n++] = (float)x;
+    }
+    int bad = v && (!feof(f) || n == 0 || n % (size_t)ndims);
+    fclose(f);
+    if (!v || bad) {
+        free(v);
+        return NULL;
+    }
+    *count = (long)(n / (size_t)ndims);
+    return v;
+}
+
+static int bench(link_t *l, const uint8_t *pol, size_t len, long n, const char *states_path)
 {
     qeval_policy_t p;
     if (qeval_open(&p, FW_ADDR_OF(pol), (uint32_t)len) != QEVAL_OK) {
         fprintf(stderr, "drl-flash: --bench: not a valid policy\n");
+        return 1;
+    }
+    float *states = NULL;
+    long nstates = 0;
+    if (states_path && !(states = read_states(states_path, p.ndims, &nstates))) {
+        fprintf(stderr, "drl-flash: --bench-states %s: not a file of %d numbers per line\n",
+                states_path, p.ndims);
         return 1;
     }
     static qeval_work_t w;
@@ -51,7 +91,9 @@ static int bench(link_t *l, const uint8_t *pol, size_t len, long n)
     for (long i = 0; i < n; i++) {
         float x[POL_MAX_DIMS];
         uint32_t bits[POL_MAX_DIMS];
-        for (int d = 0; d < p.ndims; d++) {
+        for (int d = 0; d < p.ndims && states; d++)
+            x[d] = states[(size_t)(i * nstates / n) * (size_t)p.ndims + (size_t)d];
+        for (int d = 0; d < p.ndims && !states; d++) {
             double lo = (int32_t)FW_RD32(p.dim[d].centre);
             double hi = (int32_t)FW_RD32(p.dim[d].centre + 4u * (p.dim[d].ncores - 1u));
             double u = (double)(rng_next(&seed) >> 11) * 0x1.0p-53;
@@ -73,10 +115,12 @@ static int bench(link_t *l, const uint8_t *pol, size_t len, long n)
         if (a.cycles < mn)
             mn = a.cycles;
     }
-    printf("bench: %ld states, cycles per decision mean %.0f min %u max %u (%.2f ms at 14.7456 "
-           "MHz), features used mean %.1f, equal to host evaluator %ld / %ld\n",
-           ok, ok ? sum / ok : 0.0, ok ? mn : 0, mx, ok ? sum / ok / 14745.6 : 0.0,
-           ok ? feat / ok : 0.0, same, ok);
+    const char *kind = states ? "logged" : "random";
+    free(states);
+    printf("bench: %ld %s states, cycles per decision mean %.0f min %u max %u (%.2f ms at "
+           "14.7456 MHz), features used mean %.1f, equal to host evaluator %ld / %ld\n",
+           ok, kind, ok ? sum / ok : 0.0, ok ? mn : 0, mx,
+           ok ? sum / ok / 14745.6 : 0.0, ok ? feat / ok : 0.0, same, ok);
     return ok == n && same == ok ? 0 : 1;
 }
 
@@ -101,6 +145,7 @@ int main(int argc, char **argv)
     const char *port = NULL, *policy = NULL, *mode = NULL;
     int info_only = 0, timeout = 2000;
     long nbench = 0;
+    const char *bench_states = NULL;
     link_upload_opts_t o = {.stop_after = -1, .corrupt_at = -1, .verbose = 1};
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--port") && i + 1 < argc)
@@ -117,13 +162,15 @@ int main(int argc, char **argv)
             o.corrupt_at = atol(argv[++i]);
         else if (!strcmp(argv[i], "--bench") && i + 1 < argc)
             nbench = atol(argv[++i]);
+        else if (!strcmp(argv[i], "--bench-states") && i + 1 < argc)
+            bench_states = argv[++i];
         else if (!strcmp(argv[i], "--quiet"))
             o.verbose = 0;
         else if (argv[i][0] != '-' && !policy)
             policy = argv[i];
         else {
             fprintf(stderr, "usage: drl-flash --port DEV [--info] [--mode direct|greedy] "
-                            "[--timeout MS] [--bench N] [POLICY.pol]\n");
+                            "[--timeout MS] [--bench N [--bench-states FILE]] [POLICY.pol]\n");
             return 2;
         }
     }
@@ -147,7 +194,7 @@ int main(int argc, char **argv)
         }
         int robot;
         int st = link_upload(&l, pol, len, &o, &robot);
-        if (st == LINK_OK && nbench > 0 && o.stop_after < 0 && bench(&l, pol, len, nbench))
+        if (st == LINK_OK && nbench > 0 && o.stop_after < 0 && bench(&l, pol, len, nbench, bench_states))
             rc = 1;
         free(pol);
         if (o.stop_after >= 0 && st == LINK_OK) {

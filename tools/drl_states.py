@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""drl_states: the states a greedy policy decided on, from drl-eval logs, as a text file.
+
+    drl_states.py EVAL.lcmlog [EVAL.lcmlog ...] -o states.txt [--policy K]
+
+Writes one line per decision (the observed state of every non-terminal step of every episode in
+DRL_EVAL_STEP, the learners' state units, space-separated), the input of
+`drl-export --states` (fixed-point vs float agreement) and `drl-flash --bench-states`
+(cycles per decision on the robot). --policy keeps the steps of drl-eval's policy K only
+(by default all evaluated policies; -1 is the random baseline).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import drl_logs  # noqa: E402
+from drl_logs import LogError  # noqa: E402
+
+
+def decision_states(path, policy=None):
+    """Observed states of the non-terminal steps, in log order."""
+    drl = drl_logs.import_types()
+    out = []
+    for _, _, data in drl_logs.events(path, {"DRL_EVAL_STEP"}):
+        m = drl.eval_step_t.decode(data)
+        if m.terminal or (policy is not None and m.policy != policy):
+            continue
+        out.append(list(m.state))
+    if not out:
+        raise LogError(f"{path}: holds no non-terminal evaluation steps (channel DRL_EVAL_STEP)")
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="drl_states.py", description=__doc__.split("\n")[0])
+    ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
+    ap.add_argument("-o", "--out", required=True, help="text file to write")
+    ap.add_argument("--policy", type=int, default=None, help="only drl-eval's policy K")
+    args = ap.parse_args(argv)
+    try:
+        states = [s for p in args.logs for s in decision_states(p, args.policy)]
+    except LogError as ex:
+        print(f"drl_states: {ex}", file=sys.stderr)
+        return 1
+    n = {len(s) for s in states}
+    if len(n) != 1:
+        print(f"drl_states: states of different sizes {sorted(n)}", file=sys.stderr)
+        return 1
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    with open(args.out, "w") as f:
+        for s in states:
+            f.write(" ".join(f"{v:.9g}" for v in s) + "\n")
+    print(f"drl_states: {len(states)} states of {n.pop()} dimensions -> {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
