@@ -36,7 +36,8 @@
 
     .section .text.qeval_mac, "ax", @progbits
 
-    .macro PROLOGUE
+    /* the call-saved registers the kernels use (avr-gcc ABI) */
+    .macro SAVE
     push r2
     push r3
     push r4
@@ -55,6 +56,10 @@
     push r17
     push r28
     push r29
+    .endm
+
+    .macro PROLOGUE
+    SAVE
     push r24
     push r25
     movw r26, r22           /* X = entries */
@@ -173,52 +178,36 @@
     st Z+, \a3
     .endm
 
+    /* OP on each of the first G accumulators: r2-r5, r6-r9, r10-r13, r14-r15:r24-r25 */
+    .macro EACH_ACC g, op
+    \op r2, r3, r4, r5
+    .if \g >= 2
+    \op r6, r7, r8, r9
+    .endif
+    .if \g >= 3
+    \op r10, r11, r12, r13
+    .endif
+    .if \g == 4
+    \op r14, r15, r24, r25
+    .endif
+    .endm
+
     /* kernel NAME for G accumulators with the multiply-accumulate macro MAC */
     .macro KERNEL name, g, mac
     .global \name
     .type \name, @function
 \name:
     PROLOGUE
-    LD4 r2, r3, r4, r5
-    .if \g >= 2
-    LD4 r6, r7, r8, r9
-    .endif
-    .if \g >= 3
-    LD4 r10, r11, r12, r13
-    .endif
-    .if \g == 4
-    ld r14, Z+
-    ld r15, Z+
-    ld r24, Z+
-    ld r25, Z+
-    .endif
+    EACH_ACC \g, LD4
 1:
     NEXT_FEATURE
-    \mac r2, r3, r4, r5
-    .if \g >= 2
-    \mac r6, r7, r8, r9
-    .endif
-    .if \g >= 3
-    \mac r10, r11, r12, r13
-    .endif
-    .if \g == 4
-    \mac r14, r15, r24, r25
-    .endif
+    EACH_ACC \g, \mac
     dec r18
     breq 2f
     rjmp 1b
 2:
     EPILOGUE
-    ST4 r2, r3, r4, r5
-    .if \g >= 2
-    ST4 r6, r7, r8, r9
-    .endif
-    .if \g >= 3
-    ST4 r10, r11, r12, r13
-    .endif
-    .if \g == 4
-    ST4 r14, r15, r24, r25
-    .endif
+    EACH_ACC \g, ST4
     RESTORE
     .size \name, . - \name
     .endm
@@ -275,16 +264,7 @@ qeval_bound:
     .global qeval_row
     .type qeval_row, @function
 qeval_row:
-    push r2
-    push r3
-    push r4
-    push r5
-    push r6
-    push r7
-    push r8
-    push r9
-    push r28
-    push r29
+    SAVE
     push r24                /* r, for the write-back */
     push r25
     movw r26, r22           /* X = bl */
@@ -357,16 +337,5 @@ qeval_row:
     st X+, r3
     st X+, r4
     st X+, r5
-    pop r29
-    pop r28
-    pop r9
-    pop r8
-    pop r7
-    pop r6
-    pop r5
-    pop r4
-    pop r3
-    pop r2
-    clr r1
-    ret
+    RESTORE
     .size qeval_row, . - qeval_row

@@ -181,14 +181,15 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
     return QEVAL_OK;
 }
 
-/* uq0.16 times uq0.16 with rounding: a * b + 2^15 < 2^32. */
-static inline uint16_t mul_uq16(uint16_t a, uint16_t b)
+/* The high 16 bits of the uint16 product a * b, rounded (round = 1: + 2^15 first) or not; round
+ * is a constant at every call. On the AVR four hardware multiplies (gcc would call a 32-bit
+ * multiply): bits 0..7 of the product never carry (the cross products start at bit 8), and its
+ * bit 15, kept or masked off, is the rounding. The same bits as the C line. */
+static inline uint16_t mul16_hi(uint16_t a, uint16_t b, uint8_t round)
 {
 #ifdef __AVR__
-    /* The same bits as the C line below: bits 0..7 of a * b never carry (the cross products
-     * start at bit 8), and the rounding adds bit 15. */
     uint16_t r;
-    uint8_t t, zero = 0;
+    uint8_t t, zero = 0, mask = round ? 0x80u : 0;
     __asm__("mul  %B[a], %B[b]  \n\t"
             "movw %A[r], r0     \n\t"
             "mul  %A[a], %A[b]  \n\t"
@@ -201,47 +202,22 @@ static inline uint16_t mul_uq16(uint16_t a, uint16_t b)
             "add  %[t], r0      \n\t"
             "adc  %A[r], r1     \n\t"
             "adc  %B[r], %[z]   \n\t"
+            "and  %[t], %[m]    \n\t"
             "lsl  %[t]          \n\t"
             "adc  %A[r], %[z]   \n\t"
             "adc  %B[r], %[z]   \n\t"
             "clr  r1            \n\t"
             : [r] "=&r"(r), [t] "=&r"(t)
-            : [a] "r"(a), [b] "r"(b), [z] "r"(zero)
+            : [a] "r"(a), [b] "r"(b), [z] "r"(zero), [m] "r"(mask)
             : "r0");
     return r;
 #else
-    return (uint16_t)(((uint32_t)a * b + 32768ul) >> 16);
+    return (uint16_t)(((uint32_t)a * b + (round ? 32768ul : 0)) >> 16);
 #endif
 }
 
-/* floor(a * b / 2^16). On the AVR four hardware multiplies (gcc would call a 32-bit multiply);
- * the same bits as the C line. */
-static inline uint16_t mulhi_u16(uint16_t a, uint16_t b)
-{
-#ifdef __AVR__
-    uint16_t r;
-    uint8_t t, zero = 0;
-    __asm__("mul  %B[a], %B[b]  \n\t"
-            "movw %A[r], r0     \n\t"
-            "mul  %A[a], %A[b]  \n\t"
-            "mov  %[t], r1      \n\t"
-            "mul  %A[a], %B[b]  \n\t"
-            "add  %[t], r0      \n\t"
-            "adc  %A[r], r1     \n\t"
-            "adc  %B[r], %[z]   \n\t"
-            "mul  %B[a], %A[b]  \n\t"
-            "add  %[t], r0      \n\t"
-            "adc  %A[r], r1     \n\t"
-            "adc  %B[r], %[z]   \n\t"
-            "clr  r1            \n\t"
-            : [r] "=&r"(r), [t] "=&r"(t)
-            : [a] "r"(a), [b] "r"(b), [z] "r"(zero)
-            : "r0");
-    return r;
-#else
-    return (uint16_t)(((uint32_t)a * b) >> 16);
-#endif
-}
+/* uq0.16 times uq0.16 with rounding: a * b + 2^15 < 2^32. */
+static inline uint16_t mul_uq16(uint16_t a, uint16_t b) { return mul16_hi(a, b, 1); }
 
 /* acc + ((phi * w) >> 8): the uint16 x int16 product is exact in 32 bits (|.| < 2^31) and the
  * shift is a floor division by 256. On the AVR the product is four hardware multiplies and the
@@ -377,7 +353,7 @@ __attribute__((noinline)) static qeval_status_t eval_cores(const qeval_policy_t 
             /* ad * isig < 5 * 2^28 + 2^16 (see pol_format.h); the exporter's xshift makes both
              * fit 16 bits for the narrowest cores, which takes the cheap multiply */
             uint32_t z = (ad <= 0xFFFFu && isig <= 0xFFFFu)
-                             ? mulhi_u16((uint16_t)ad, (uint16_t)isig)
+                             ? mul16_hi((uint16_t)ad, (uint16_t)isig, 0)
                              : (ad * isig) >> 16;
             uq0_16_t g = gauss_uq16(z);
             if (g == 0 || g < p->gmin)

@@ -21,8 +21,9 @@
  * (up to max|w| * skipped / sum(phi)) and is not covered by this bound: drl-export reports the
  * measured error and greedy agreement for the gmin it used, test_gmin_tradeoff prints the
  * trade-off on a synthetic ball-pushing policy.
- * qeval_eval_fast (below) has no Q-value bound of its own: it certifies the greedy action (the
- * same as qeval_eval's, tested in test_fast_same_actions) and otherwise runs qeval_eval. */
+ * qeval_eval_fast (below, what qeval_decide uses) has no Q-value bound of its own: its greedy
+ * actions are qeval_eval's (certified by a bound on the features it reads last; tested in
+ * test_fast_same_actions). */
 #ifndef FW_QEVAL_H
 #define FW_QEVAL_H
 
@@ -96,12 +97,12 @@ typedef struct {
     uint16_t f;
 } qeval_ent_t;
 
-/* Scratch of one evaluation (caller-owned; about 1 KB on the AVR). Features are gathered in
- * batches of QEVAL_BATCH and their weights then read by groups of up to 4 actions, so the
- * accumulators stay in registers on the AVR (firmware/qeval/mac_avr.S: 18-30 cycles per
+/* Scratch of one evaluation (caller-owned; about 1.4 KB on the AVR). Features are listed (up
+ * to QEVAL_BATCH) and their weights then read by groups of up to 4 actions, so the
+ * accumulators stay in registers on the AVR (firmware/qeval/mac_avr.S: 27-30 cycles per
  * multiply-accumulate). */
 typedef struct {
-    qeval_ent_t ent[QEVAL_BATCH];              /* big features from the front, small from the back */
+    qeval_ent_t ent[QEVAL_BATCH];              /* the feature list: front and back (qeval.c) */
     uint8_t nfront, nback;
     qeval_ent_t bl[QEVAL_BLIST];               /* the B list (qeval.c, eval_grid), largest first */
     uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
