@@ -71,9 +71,9 @@ static void report(const char *what, const qtab_t *q, const polx_report_t *r)
            ok ? 100.0 * r->agree_all / ok : 0.0, r->max_err_lsb, r->mean_err_lsb, r->max_err_rel);
     if (r->nofeature)
         printf("; %ld states outside every core", r->nofeature);
-    printf("; certified fast path (qeval_eval_fast): %.1f features per state, exact fallback "
-           "%.3f %%, %ld decisions differing from qeval_eval\n", r->fast_features, ok ? 100.0 * r->fast_fallback / ok : 0.0,
-           r->fast_mismatch);
+    printf("; certified fast path (qeval_eval_fast, the robot's): %.1f feature reads per state, "
+           "second stage %.3f %%, %ld decisions differing from qeval_eval\n", r->fast_features,
+           ok ? 100.0 * r->fast_fallback / ok : 0.0, r->fast_mismatch);
 }
 
 int main(int argc, char **argv)

@@ -260,8 +260,8 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
         qeval_result_t res;
         qeval_greedy(&p, &w, &res);
         {
-            /* the certified fast path (qeval_eval_fast) must give the exact sums' actions; its
-             * feature count and fallback rate are reported */
+            /* the certified fast path (qeval_eval_fast, what the robot runs) must give the exact
+             * sums' actions; its feature reads and second-stage rate are reported */
             static qeval_work_t wf;
             qeval_result_t rf;
             if (qeval_eval_fast(&p, xf, &wf) != QEVAL_OK) {
