@@ -568,6 +568,8 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
             b = ((rest_phi >> 8) + 1u) * ag->wrange;
         }
         b += 2u * nr;
+        _Static_assert((uint64_t)QEVAL_BATCH * QEVAL_FAST_PHI0 * 256u + 2u * QEVAL_BATCH < 0xFFFFFFFFull,
+                       "the bound of the back features must fit 32 bits");
         /* actions whose partial sum is more than B below the best can't be the greedy one:
          * num[best] - num[a] >= 0 is exact in uint32 */
         uint16_t keep = 0;
