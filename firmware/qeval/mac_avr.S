@@ -36,8 +36,9 @@
 
     .section .text.qeval_mac, "ax", @progbits
 
-    /* the call-saved registers the kernels use (avr-gcc ABI) */
-    .macro SAVE
+    /* the call-saved registers a kernel uses (avr-gcc ABI): r2-r9, r28-r29, and r10-r17 unless
+     * high = 0 */
+    .macro SAVE high=1
     push r2
     push r3
     push r4
@@ -46,6 +47,7 @@
     push r7
     push r8
     push r9
+    .if \high
     push r10
     push r11
     push r12
@@ -54,6 +56,7 @@
     push r15
     push r16
     push r17
+    .endif
     push r28
     push r29
     .endm
@@ -75,9 +78,10 @@
     pop r30
     .endm
 
-    .macro RESTORE
+    .macro RESTORE high=1
     pop r29
     pop r28
+    .if \high
     pop r17
     pop r16
     pop r15
@@ -86,6 +90,7 @@
     pop r12
     pop r11
     pop r10
+    .endif
     pop r9
     pop r8
     pop r7
@@ -264,7 +269,7 @@ qeval_bound:
     .global qeval_row
     .type qeval_row, @function
 qeval_row:
-    SAVE
+    SAVE 0                  /* r10-r17 are only read */
     push r24                /* r, for the write-back */
     push r25
     movw r26, r22           /* X = bl */
@@ -337,5 +342,5 @@ qeval_row:
     st X+, r3
     st X+, r4
     st X+, r5
-    RESTORE
+    RESTORE 0
     .size qeval_row, . - qeval_row
