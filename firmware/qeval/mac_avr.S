@@ -222,6 +222,24 @@
     KERNEL qeval_mac_big2, 2, MAC_BIG_TEMP
     KERNEL qeval_mac_big1, 1, MAC_BIG_TEMP
 
+    /* a0..a3 += phi (s + 1), s = the byte at Z (read into register S), phi in r23:r22 */
+    .macro BOUND_TERM a0, a1, a2, a3, s
+    lpm \s, Z
+    mul r22, \s            /* pl s */
+    add \a0, r0
+    adc \a1, r1
+    adc \a2, r19
+    adc \a3, r19
+    mul r23, \s            /* ph s */
+    add \a1, r0
+    adc \a2, r1
+    adc \a3, r19
+    add \a0, r22           /* + phi */
+    adc \a1, r23
+    adc \a2, r19
+    adc \a3, r19
+    .endm
+
     /* The bound pass of the fast path (qeval.c, qeval_eval_fast), over the spread table:
      * void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t hi, uint8_t m):
      * acc += sum_k phi (s + 1), s = the byte at hi + m f (m = 2, hi = the high bytes of a
@@ -234,26 +252,53 @@ qeval_bound:
     LD4 r2, r3, r4, r5
 1:
     NEXT_FEATURE
-    lpm r20, Z
-    mul r22, r20            /* pl s */
-    add r2, r0
-    adc r3, r1
-    adc r4, r19
-    adc r5, r19
-    mul r23, r20            /* ph s */
-    add r3, r0
-    adc r4, r1
-    adc r5, r19
-    add r2, r22             /* + phi */
-    adc r3, r23
-    adc r4, r19
-    adc r5, r19
+    BOUND_TERM r2, r3, r4, r5, r20
     dec r18
     brne 1b
     EPILOGUE
     ST4 r2, r3, r4, r5
     RESTORE
     .size qeval_bound, . - qeval_bound
+
+    /* void qeval_bound2(uint32_t acc[2], const qeval_ent_t *ent, uint8_t n, uint16_t hi0,
+     *                   uint16_t hi1): qeval_bound for two agents in one pass (m = 2 each),
+     * acc[i] over the table at hi_i. 56 cycles per feature for both. */
+    .global qeval_bound2
+    .type qeval_bound2, @function
+qeval_bound2:
+    SAVE
+    push r24
+    push r25
+    movw r26, r22           /* X = entries */
+    movw r28, r18           /* Y = hi0 */
+    movw r10, r16           /* hi1 */
+    mov r18, r20            /* n */
+    movw r30, r24           /* Z = acc while loading */
+    clr r19
+    LD4 r2, r3, r4, r5
+    LD4 r6, r7, r8, r9
+1:
+    ld r22, X+              /* phi */
+    ld r23, X+
+    ld r20, X+              /* 2 f */
+    ld r21, X+
+    lsl r20
+    rol r21
+    movw r30, r20
+    add r30, r28
+    adc r31, r29
+    BOUND_TERM r2, r3, r4, r5, r24
+    movw r30, r20
+    add r30, r10
+    adc r31, r11
+    BOUND_TERM r6, r7, r8, r9, r24
+    dec r18
+    brne 1b
+    EPILOGUE
+    ST4 r2, r3, r4, r5
+    ST4 r6, r7, r8, r9
+    RESTORE
+    .size qeval_bound2, . - qeval_bound2
 
 /* void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
  *                uint16_t gmin, uint16_t split):

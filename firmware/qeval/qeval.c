@@ -3,8 +3,12 @@
 #include <string.h>
 
 #ifdef __AVR__
-/* The firmware is built with -Os to fit the flash; the decision path is worth -O2. */
+/* The firmware is built with -Os to fit the flash; the decision path is worth -O2, except its
+ * control code around the assembly loops (QEVAL_COLD), where size wins. */
 #pragma GCC optimize("O2")
+#define QEVAL_COLD __attribute__((optimize("Os")))
+#else
+#define QEVAL_COLD
 #endif
 
 #include "fw/crc.h"
@@ -267,6 +271,7 @@ static inline int32_t mac_uq16_q15(int32_t acc, uint16_t phi, int16_t w)
 typedef void mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base, uint8_t m);
 mac_fn qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4;
 mac_fn qeval_bound;
+void qeval_bound2(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t hi0, uint16_t hi1);
 static mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4};
 #endif
 
@@ -309,7 +314,8 @@ static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
 }
 
 /* All actions of all agents over n entries. */
-static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e, uint8_t n)
+QEVAL_COLD static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e,
+                               uint8_t n)
 {
     if (!n)
         return;
@@ -529,7 +535,8 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
  * byte of spread_f (so s_f + 1 > spread_f / 256): B exceeds what the back features can change
  * in num[a] - num[b] (each floor term errs by < 1). Stage 2, only for the actions still within
  * B of their agent's best: the back features. */
-qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
+QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix,
+                                           qeval_work_t *w)
 {
     qeval_status_t st = eval_cores(p, x_fix, w);
     if (st)
@@ -548,6 +555,22 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
     if (!nr)
         return QEVAL_OK; /* every feature is in: exact */
     uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
+    /* per agent, sum over the back features of phi (s_f + 1) */
+    uint32_t bnd[POL_MAX_AGENTS] = {0};
+#ifdef __AVR__
+    if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
+        qeval_bound2(bnd, rest, nr, (uint16_t)(p->agent[0].spread + 1u),
+                     (uint16_t)(p->agent[1].spread + 1u));
+    else
+        for (uint8_t i = 0; i < p->nagents; i++)
+            if (p->agent[i].spread)
+                qeval_bound(&bnd[i], rest, nr, (uint16_t)(p->agent[i].spread + 1u), 2);
+#else
+    for (uint8_t i = 0; i < p->nagents; i++)
+        for (uint8_t k = 0; p->agent[i].spread && k < nr; k++)
+            bnd[i] += (uint32_t)rest[k].phi *
+                      (FW_RD8(p->agent[i].spread + 2u * rest[k].f + 1u) + 1u);
+#endif
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         int32_t *num = &w->num[ag->first];
@@ -555,18 +578,8 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
         for (uint8_t a = 1; a < na; a++)
             if (num[a] > num[best])
                 best = a;
-        uint32_t b;
-        if (ag->spread) {
-            b = 0;
-#ifdef __AVR__
-            qeval_bound(&b, rest, nr, (uint16_t)(ag->spread + 1u), 2);
-#else
-            for (uint8_t k = 0; k < nr; k++)
-                b += (uint32_t)rest[k].phi * (FW_RD8(ag->spread + 2u * rest[k].f + 1u) + 1u);
-#endif
-        } else { /* version 1 file: the agent's whole range for every feature */
-            b = ((rest_phi >> 8) + 1u) * ag->wrange;
-        }
+        /* version 1 file: the agent's whole range for every feature */
+        uint32_t b = ag->spread ? bnd[i] : ((rest_phi >> 8) + 1u) * ag->wrange;
         b += 2u * nr;
         _Static_assert((uint64_t)QEVAL_BATCH * QEVAL_FAST_PHI0 * 256u + 2u * QEVAL_BATCH < 0xFFFFFFFFull,
                        "the bound of the back features must fit 32 bits");
@@ -599,7 +612,7 @@ qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qe
     return QEVAL_OK;
 }
 
-void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)
+QEVAL_COLD void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)
 {
     for (uint8_t j = 0; j < POL_MAX_CMD; j++)
         r->cmd[j] = 0;
