@@ -1,5 +1,6 @@
-/* AVR multiply-accumulate kernels of the Q-evaluator (qeval.c, flush_batch): the inner loop of
- * a greedy decision, where nearly all of its cycles go. One kernel adds, for G = 1..4 adjacent
+/* AVR inner loops of the Q-evaluator (qeval.c): the multiply-accumulate kernels, the fast
+ * path's bound pass and the grid pass's row loop, where nearly all of a greedy decision's
+ * cycles go. One multiply-accumulate kernel adds, for G = 1..4 adjacent
  * actions of one agent, the contributions of a list of n >= 1 features:
  *
  *   void qeval_mac_bigG(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base,
@@ -20,12 +21,11 @@
  * Cycles per multiply-accumulate (lpm 2 x 3, subi 1, mul 2 each):
  *   G = 4: 30 (accumulates straight into the 16 accumulator registers)
  *   G <= 3: 27 (a 24-bit temporary, then one 32-bit add)
- * (Kernels for phi < 256 with two multiplies, 18-19 cycles, were measured too; the fast path
- * reads few small features, and the flash they took is needed.)
  * plus 19 per feature and group (phi and index loads, the address f m + base, the loop) and
- * about 70 per call.
+ * about 70 per call. (Kernels for phi < 256 with two multiplies, 18-19 cycles, were measured
+ * too; the fast path reads few small features, and the flash they took is needed.)
  *
- * qeval_bound (at the end) is the fast path's bound pass over the spread table.
+ * qeval_bound / qeval_bound2 and qeval_row (further down) have their own notes.
  *
  * Registers (avr-gcc ABI: r2-r17 and r28-r29 are saved here, r1 is cleared on return):
  *   X = entry list, Y = base, Z = weight in flash; r22:r23 = pl:ph, r20:r21 = ul:uh (first
