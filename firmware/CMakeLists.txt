@@ -29,6 +29,10 @@ if(SIMAVR_LIB AND SIMAVR_INCLUDE AND ELF_LIB AND EXISTS ${CMAKE_CURRENT_SOURCE_D
   add_executable(drl-avrsim avrsim/avrsim.c)
   target_include_directories(drl-avrsim PRIVATE ${SIMAVR_INCLUDE}/simavr)
   target_link_libraries(drl-avrsim PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_proto drl_pty Threads::Threads)
+  # cycle profile of an AVR program (tools/avr_profile.py, firmware/profile/)
+  add_executable(drl-avrprof avrsim/avrprof.c)
+  target_include_directories(drl-avrprof PRIVATE ${SIMAVR_INCLUDE}/simavr)
+  target_link_libraries(drl-avrprof PRIVATE ${SIMAVR_LIB} ${ELF_LIB})
 endif()
 
 # The AVR images (ATmega64 and the simavr ATmega128 build) through mk/firmware.mk, so that the

@@ -9,11 +9,14 @@
 #                                       BOOTRST unprogrammed, boot lock bits open for SPM)
 #   make fuzz [FUZZ_TIME=300]           libFuzzer run of the frame parser (clang)
 #   make firmware-bench                 cycles per decision in simavr (tools/bench.d/40-firmware.sh)
+#   make firmware-profile POLICY=p.pol STATES=s.txt [PROFILE_N=200]
+#                                       where those cycles go, by function and source line
+#                                       (tools/avr_profile.py, drl-avrprof)
 
 # Debian packages: gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude clang
 # libclang-rt-14-dev, all already in the Makefile's APT_PKGS.
 
-.PHONY: firmware firmware-avr flash flash-isp fuzz firmware-bench
+.PHONY: firmware firmware-avr flash flash-isp fuzz firmware-bench firmware-profile
 
 FW_OUT     := $(BUILD)/firmware
 FW_F_CPU   := 14745600UL
@@ -94,3 +97,8 @@ fuzz: build
 
 firmware-bench: build firmware
 	DRL_BUILD=$(abspath $(BUILD)) tools/bench.d/40-firmware.sh
+
+PROFILE_N ?= 200
+firmware-profile: build
+	@test -n "$(POLICY)" -a -n "$(STATES)" || { echo "usage: make firmware-profile POLICY=p.pol STATES=states.txt [PROFILE_N=200]  (states: tools/drl_states.py)"; exit 2; }
+	DRL_BUILD=$(abspath $(BUILD)) python3 tools/avr_profile.py $(POLICY) $(STATES) -n $(PROFILE_N)

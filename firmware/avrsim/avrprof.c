@@ -1,0 +1,94 @@
+/* drl-avrprof: a cycle profile of an AVR program in libsimavr.
+ *
+ *   drl-avrprof [--mcu NAME] [--max-cycles N] PROGRAM.elf OUT.tsv
+ *
+ * Runs PROGRAM (ATmega128 core by default, the simavr stand-in for the ATmega64) until it
+ * sleeps with interrupts off (simavr's "done"), crashes, or has run N cycles (default 10^9),
+ * and writes OUT.tsv: one line "pc<TAB>cycles" (byte address in hex, cycles spent in the
+ * instruction at that address) for every instruction that ran. Prints the total cycles and how
+ * the run ended; exits 0 only if the program stopped by itself. tools/avr_profile.py turns
+ * the file into a table of functions and source lines (firmware/profile/README.md). */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_avr.h"
+#include "sim_elf.h"
+
+int main(int argc, char **argv)
+{
+    const char *mcu = "atmega128", *elf = NULL, *out = NULL;
+    unsigned long long max_cycles = 1000000000ull;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--mcu") && i + 1 < argc)
+            mcu = argv[++i];
+        else if (!strcmp(argv[i], "--max-cycles") && i + 1 < argc)
+            max_cycles = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: drl-avrprof [--mcu NAME] [--max-cycles N] PROGRAM.elf OUT.tsv\n");
+            return 0;
+        } else if (argv[i][0] != '-' && !elf)
+            elf = argv[i];
+        else if (argv[i][0] != '-' && !out)
+            out = argv[i];
+        else {
+            fprintf(stderr, "drl-avrprof: unknown argument %s (--help)\n", argv[i]);
+            return 2;
+        }
+    }
+    if (!elf || !out) {
+        fprintf(stderr, "usage: drl-avrprof [--mcu NAME] [--max-cycles N] PROGRAM.elf OUT.tsv\n");
+        return 2;
+    }
+    elf_firmware_t fw;
+    memset(&fw, 0, sizeof fw);
+    if (elf_read_firmware(elf, &fw) != 0) {
+        fprintf(stderr, "drl-avrprof: %s: not a readable AVR ELF file\n", elf);
+        return 1;
+    }
+    avr_t *avr = avr_make_mcu_by_name(mcu);
+    if (!avr) {
+        fprintf(stderr, "drl-avrprof: simavr has no core %s\n", mcu);
+        return 1;
+    }
+    avr_init(avr);
+    avr->frequency = 14745600;
+    avr_load_firmware(avr, &fw);
+    /* cycles per instruction address (word index); flash is at most 128 KB here */
+    size_t nwords = ((size_t)avr->flashend + 1u) / 2u;
+    unsigned long long *hist = calloc(nwords, sizeof *hist);
+    if (!hist) {
+        fprintf(stderr, "drl-avrprof: out of memory\n");
+        return 1;
+    }
+    int state = cpu_Running;
+    while (state != cpu_Done && state != cpu_Crashed && avr->cycle < max_cycles) {
+        uint32_t pc = avr->pc;
+        avr_cycle_count_t c0 = avr->cycle;
+        state = avr_run(avr);
+        hist[(pc / 2u) % nwords] += avr->cycle - c0;
+    }
+    FILE *f = fopen(out, "w");
+    if (!f) {
+        perror(out);
+        return 1;
+    }
+    unsigned long long total = 0;
+    for (size_t i = 0; i < nwords; i++)
+        if (hist[i]) {
+            fprintf(f, "%zx\t%llu\n", 2u * i, hist[i]);
+            total += hist[i];
+        }
+    if (fclose(f) != 0) {
+        perror(out);
+        return 1;
+    }
+    const char *how = state == cpu_Done      ? "stopped"
+                      : state == cpu_Crashed ? "crashed"
+                                             : "cycle limit";
+    printf("cycles %llu profiled %llu, %s at pc 0x%05x\n", (unsigned long long)avr->cycle, total,
+           how, (unsigned)avr->pc);
+    free(hist);
+    return state == cpu_Done ? 0 : 1;
+}
