@@ -7,7 +7,7 @@
  * and writes OUT.tsv: one line "pc<TAB>cycles" (byte address in hex, cycles spent in the
  * instruction at that address) for every instruction that ran. Prints the total cycles and how
  * the run ended; exits 0 only if the program stopped by itself. tools/avr_profile.py turns
- * the file into a table of functions and source lines (firmware/profile/README.md). */
+ * the file into a table of functions and source lines (firmware/README.md, "Decision cost"). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
