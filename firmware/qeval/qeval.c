@@ -223,43 +223,15 @@ static inline uint16_t mul16_hi(uint16_t a, uint16_t b, uint8_t round)
 /* uq0.16 times uq0.16 with rounding: a * b + 2^15 < 2^32. */
 static inline uint16_t mul_uq16(uint16_t a, uint16_t b) { return mul16_hi(a, b, 1); }
 
+#ifndef __AVR__
 /* acc + ((phi * w) >> 8): the uint16 x int16 product is exact in 32 bits (|.| < 2^31) and the
- * shift is a floor division by 256. On the AVR the product is four hardware multiplies and the
- * low byte is never formed into the sum (the C helper would call a 32-bit multiply). Both
- * versions give the same bits. */
+ * shift is a floor division by 256. The host's form of the sums; on the AVR the kernels of
+ * mac_avr.S give the same bits. */
 static inline int32_t mac_uq16_q15(int32_t acc, uint16_t phi, int16_t w)
 {
-#ifdef __AVR__
-    uint8_t t1, t2, t3, zero = 0;
-    __asm__("mul  %A[p], %A[w]   \n\t" /* bits 0..15: only the carry into byte 1 matters */
-            "mov  %[t1], r1      \n\t"
-            "mulsu %B[w], %B[p]  \n\t" /* bits 16..31, signed */
-            "mov  %[t2], r0      \n\t"
-            "mov  %[t3], r1      \n\t"
-            "mul  %B[p], %A[w]   \n\t" /* bits 8..23 */
-            "add  %[t1], r0      \n\t"
-            "adc  %[t2], r1      \n\t"
-            "adc  %[t3], %[z]    \n\t"
-            "mulsu %B[w], %A[p]  \n\t" /* bits 8..23, signed: C = sign of the product */
-            "sbc  %[t3], %[z]    \n\t"
-            "add  %[t1], r0      \n\t"
-            "adc  %[t2], r1      \n\t"
-            "adc  %[t3], %[z]    \n\t"
-            "clr  r1             \n\t"
-            "add  %A[acc], %[t1] \n\t"
-            "adc  %B[acc], %[t2] \n\t"
-            "adc  %C[acc], %[t3] \n\t"
-            "adc  %D[acc], %[z]  \n\t"
-            "sbrc %[t3], 7       \n\t" /* sign-extend bits 24..31 of the shifted product */
-            "dec  %D[acc]        \n\t"
-            : [acc] "+r"(acc), [t1] "=&r"(t1), [t2] "=&r"(t2), [t3] "=&r"(t3)
-            : [p] "a"(phi), [w] "a"(w), [z] "r"(zero)
-            : "r0", "r1");
-    return acc;
-#else
     return acc + (((int32_t)phi * w) >> 8); /* >> of a negative value is arithmetic in gcc */
-#endif
 }
+#endif
 
 /* The feature list: (phi, feature index) entries gathered by the grid pass before their
  * weights are read. "Front" features (phi >= the pass's split) fill w->ent from the front, the
@@ -330,13 +302,12 @@ QEVAL_COLD static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const q
     w->nfeat_used = (uint16_t)(w->nfeat_used + n);
 }
 
-/* The streaming pass's flush: every listed feature into every action, then an empty list. */
+/* The streaming pass's flush: every listed feature (the streaming pass lists all of them in
+ * front) into every action, then an empty list. */
 __attribute__((noinline)) static void flush_batch(const qeval_policy_t *p, qeval_work_t *w)
 {
     mac_all(p, w, w->ent, w->nfront);
-    mac_all(p, w, w->ent + QEVAL_BATCH - w->nback, w->nback);
     w->nfront = 0;
-    w->nback = 0;
 }
 
 /* Per-dimension active cores (w->n, idx, g). */
@@ -498,7 +469,6 @@ __attribute__((noinline)) static uint8_t eval_grid(const qeval_policy_t *p, qeva
                 break;
             }
             w->nfront = (uint8_t)(row.front - w->ent);
-            w->nback = (uint8_t)(w->ent + QEVAL_BATCH - row.back);
             flush_batch(p, w);
             row.front = w->ent;
             row.back = w->ent + QEVAL_BATCH;
