@@ -31,9 +31,18 @@ endif()
 enable_testing()
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
-find_library(LCM_LIB lcm REQUIRED)
-find_path(LCM_INCLUDE lcm/lcm.h REQUIRED)
-find_program(LCM_GEN lcm-gen REQUIRED)
+# liblcm and lcm-gen from one source (Debian's liblcm-dev and liblcm-bin): lcm-gen is looked up
+# only beside the library pkg-config reports, never on PATH (a pip-installed lcm-gen of another
+# version may come first there).
+pkg_check_modules(LCM REQUIRED lcm)
+pkg_get_variable(LCM_PREFIX lcm prefix)
+find_library(LCM_LIB lcm HINTS ${LCM_LIBRARY_DIRS} REQUIRED)
+find_path(LCM_INCLUDE lcm/lcm.h HINTS ${LCM_INCLUDE_DIRS} REQUIRED)
+find_program(LCM_GEN lcm-gen HINTS ${LCM_PREFIX}/bin NO_DEFAULT_PATH REQUIRED)
+message(STATUS "LCM ${LCM_VERSION}: ${LCM_LIB}, ${LCM_GEN}")
+# Python for the harness scripts the build installs (drl-hil): the venv `make deps` creates.
+set(DRL_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+    "Python interpreter (with the packages of requirements.txt) for the build's Python programs")
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # Each part owns its CMakeLists.txt; parts that are not there yet are skipped.

@@ -12,7 +12,12 @@ SHELL     := /bin/bash
 BUILD     ?= build
 ASAN      ?= build-asan
 JOBS      ?= $(shell nproc)
-PYTHON    ?= python3
+# Python runs from a virtual environment that `make deps` creates with Debian's own python3
+# (Debian 12's python3 is "externally managed", PEP 668: pip refuses to install outside a venv).
+VENV      ?= .venv
+SYSPYTHON ?= /usr/bin/python3
+PYTHON    := $(abspath $(VENV))/bin/python
+export DRL_PYTHON := $(PYTHON)
 RESULTS   ?= results
 
 # Debian packages, and why each is here (README.md says the same in prose).
@@ -20,10 +25,11 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             liblcm-dev liblcm-bin libglib2.0-dev \
             libbox2d-dev libcmocka-dev \
             gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude \
-            libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux
+            libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux \
+            python3 python3-venv
 
 .PHONY: all deps deps-apt deps-py build build-asan test test-c test-py train bench \
-        reproduce-mcar3d reproduce-ballpush clean help
+        reproduce-mcar3d reproduce-ballpush clean distclean help
 
 all: build
 
@@ -41,9 +47,18 @@ deps-apt:
 	    apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "deps: Debian packages present"; fi
 
-deps-py:
-	@$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements.txt \
-	    && echo "deps: Python packages present (requirements.txt)"
+# The venv is made once; pip runs again only when requirements.txt is newer than the stamp.
+$(VENV)/bin/python:
+	@test -x $(SYSPYTHON) || { echo "deps: $(SYSPYTHON) missing: run 'make deps-apt' (python3, python3-venv)" >&2; exit 1; }
+	$(SYSPYTHON) -m venv $(VENV)
+
+$(VENV)/.requirements.stamp: requirements.txt | $(VENV)/bin/python
+	$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements.txt
+	@touch $@
+
+deps-py: deps-apt
+	@$(MAKE) --no-print-directory $(VENV)/.requirements.stamp
+	@echo "deps: Python packages present in $(VENV) (requirements.txt)"
 
 $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
@@ -84,6 +99,9 @@ bench: deps
 
 clean:
 	rm -rf $(BUILD) $(ASAN)
+
+distclean: clean
+	rm -rf $(VENV)
 
 # Parts add their own targets and Debian packages in mk/*.mk (firmware, fuzz, hil, ...).
 -include mk/*.mk

@@ -101,4 +101,4 @@ firmware-bench: build firmware
 PROFILE_N ?= 200
 firmware-profile: build
 	@test -n "$(POLICY)" -a -n "$(STATES)" || { echo "usage: make firmware-profile POLICY=p.pol STATES=states.txt [PROFILE_N=200]  (states: tools/drl_states.py)"; exit 2; }
-	DRL_BUILD=$(abspath $(BUILD)) python3 tools/avr_profile.py $(POLICY) $(STATES) -n $(PROFILE_N)
+	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) tools/avr_profile.py $(POLICY) $(STATES) -n $(PROFILE_N)

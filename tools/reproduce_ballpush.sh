@@ -5,6 +5,9 @@
 # LCM logs, policies/, fig4.png, table3.md, trajectories.png. Extra arguments go to drl-train.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Python tools run from the project's virtual environment (made by `make deps`).
+DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
+[ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
 out=${1:-results/ballpush}
 shift || true
 bin=${DRL_BUILD:-$PWD/build}/bin
@@ -21,11 +24,11 @@ for scheme in drl crl; do
   "$bin/drl-eval" --problem ballpush --random "$scheme" --log "$out/eval-random-$scheme.lcmlog" \
       --summary "$out/eval-random-$scheme.txt"
 done
-python3 tools/drl_plot.py "$out/drl.lcmlog" "$out/crl.lcmlog" \
+"$DRL_PYTHON" tools/drl_plot.py "$out/drl.lcmlog" "$out/crl.lcmlog" \
     --eval "$out"/eval-drl.lcmlog "$out"/eval-crl.lcmlog "$out"/eval-random-drl.lcmlog \
            "$out"/eval-random-crl.lcmlog \
     --png "$out/fig4.png" --table "$out/table3.md"
-python3 tools/drl_trajectories.py "$out/eval-drl.lcmlog" "$out/eval-crl.lcmlog" \
+"$DRL_PYTHON" tools/drl_trajectories.py "$out/eval-drl.lcmlog" "$out/eval-crl.lcmlog" \
     --png "$out/trajectories.png"
 awk -v a="$start" -v b="$train_end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of training both schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \

@@ -7,6 +7,9 @@
 # reader should see how noisy before comparing it with the paper.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Python tools run from the project's virtual environment (made by `make deps`).
+DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
+[ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
 out=${1:-results/mcar3d}
 shift || true
 bin=${DRL_BUILD:-$PWD/build}/bin
@@ -30,13 +33,13 @@ for seed in ${MCAR3D_EXTRA_SEEDS-2 3 4}; do
   seed_dirs+=("$d")
   names+=(--name "seed $seed")
 done
-python3 tools/drl_plot.py "$out/drl.lcmlog" "$out/crl5.lcmlog" "$out/crl9.lcmlog" \
+"$DRL_PYTHON" tools/drl_plot.py "$out/drl.lcmlog" "$out/crl5.lcmlog" "$out/crl9.lcmlog" \
     --png "$out/fig3.png" --table "$out/table2.md"
 awk -v a="$start" -v b="$end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of the three schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$out/table2.md"
 if [ ${#seed_dirs[@]} -gt 1 ]; then
-  python3 tools/drl_seeds.py --table "$out/seeds.md" "${names[@]}" "${seed_dirs[@]}"
+  "$DRL_PYTHON" tools/drl_seeds.py --table "$out/seeds.md" "${names[@]}" "${seed_dirs[@]}"
   { echo; echo "## Spread over independent 25-run experiments (drl-train --seed N)"; echo
     cat "$out/seeds.md"; } >> "$out/table2.md"
 fi

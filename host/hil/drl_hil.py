@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!@DRL_PYTHON@
 """drl-hil: the hardware-in-the-loop run of the ball-pushing policies (paper Table 3, "real").
 
 Starts, for each scheme, the firmware (drl-avrsim with the real AVR image if there is one, else
@@ -335,7 +335,9 @@ def main(argv):
     results, used = {}, {}
     try:
         log = out / "hil.lcmlog"
-        logger_procs.start("lcm-logger", ["lcm-logger", "-q", "-f", "-l", URL, "-c", LOG_CHANNELS, log])
+        # --lcm-url= (long form): Debian's lcm-logger 1.3.1 lists -l but its option parser lacks it.
+        logger_procs.start("lcm-logger", ["lcm-logger", "-q", "-f", "--lcm-url=" + URL, "-c",
+                                          LOG_CHANNELS, log])
         time.sleep(0.3)
         for name, src in policies.items():
             pol = prepare_policy(bin_dir, src, work, name, a.link_mode)

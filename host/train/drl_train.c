@@ -49,7 +49,9 @@ static void usage(FILE *f)
             "  --tau0 T --dec D                  softmax: T * exp(-D * episode / episodes)\n"
             "  --explore egreedy|softmax\n"
             "  --trace accumulate|replace        eligibility traces\n"
-            "  --double-trace on|off             the authors' second trace step per update\n"
+            "  --double-trace off|before|after   the authors' second trace step per update: before\n"
+            "                                    the weight step (their Table 2 code; 'on' says the\n"
+            "                                    same) or after it (a later revision of their code)\n"
             "  --trace-features raw|normalised   what the trace receives: phi or phi/sum(phi)\n"
             "  --rbf-value normalised|raw        Q = w.phi/sum(phi) (default) or w.phi\n"
             "  --terminal-bootstrap on|off       keep gamma*Q(s',a') in the goal's TD error\n"
@@ -172,8 +174,10 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
         else if (!strcmp(v, "replace")) cfg->sarsa.trace = SARSA_TRACE_REPLACE;
         else BAD("wants accumulate or replace");
     } else if (!strcmp(name, "double-trace")) {
-        if (parse_onoff(v, &b)) BAD("wants on or off");
-        cfg->sarsa.double_trace = b;
+        if (!strcmp(v, "before") || !strcmp(v, "on")) cfg->sarsa.double_trace = SARSA_DOUBLE_BEFORE;
+        else if (!strcmp(v, "after")) cfg->sarsa.double_trace = SARSA_DOUBLE_AFTER;
+        else if (!strcmp(v, "off")) cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
+        else BAD("wants off, before (or on) or after");
     } else if (!strcmp(name, "trace-features")) {
         if (!strcmp(v, "raw")) cfg->sarsa.trace_normalised = 0;
         else if (!strcmp(v, "normalised")) cfg->sarsa.trace_normalised = 1;

@@ -69,7 +69,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->sarsa.lambda = sp->lambda;
     cfg->sarsa.gamma = p->discount;
     cfg->sarsa.trace = SARSA_TRACE_ACCUMULATE;
-    cfg->sarsa.double_trace = 0;
+    cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
     cfg->sarsa.trace_normalised = 0;
     rbf_grid_init(&cfg->grid);
     for (int d = 0; d < BALLPUSH_NSTATE; d++)

@@ -79,7 +79,8 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->sarsa.lambda = 0.95;
     cfg->sarsa.gamma = 0.99;
     cfg->sarsa.trace = SARSA_TRACE_ACCUMULATE;
-    cfg->sarsa.double_trace = paper;     /* the authors apply the trace step twice */
+    /* The authors' Table 2 code applies the trace step twice, both before the weight step. */
+    cfg->sarsa.double_trace = paper ? SARSA_DOUBLE_BEFORE : SARSA_DOUBLE_OFF;
     cfg->sarsa.trace_normalised = !paper; /* the authors' traces get the raw features */
 
     g_params.car = paper ? mcar3d_params_paper() : mcar3d_params_textbook();

@@ -44,7 +44,7 @@ static void fixture(fixture_t *f)
         sp[i].value[1][0] = -1;
         sp[i].value[2][0] = 1;
     }
-    sarsa_params_t sa = {.alpha = 0.2, .gamma = 0.99, .lambda = 0.95, .double_trace = 1};
+    sarsa_params_t sa = {.alpha = 0.2, .gamma = 0.99, .lambda = 0.95, .double_trace = SARSA_DOUBLE_BEFORE};
     assert_int_equal(scheme_init(&f->s, 2, sp, 2, rbf_padded(&f->grid), &sa), RL_OK);
     f->scratch = aligned_alloc(64, 3 * rbf_padded(&f->grid) * sizeof(float));
     f->cfg = (exp_config_t){.episodes = 20, .max_steps = 5000, .explore = EXPLORE_EGREEDY,

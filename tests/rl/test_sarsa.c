@@ -1,5 +1,5 @@
 /* SARSA(lambda): a two-step example worked by hand for both trace kinds, the authors' double
- * trace step, normalised trace features, and a long run against a plain double-precision
+ * trace step in both orders (a two-step example, and the update against the authors' formula), normalised trace features, and a long run against a plain double-precision
  * reference (which exercises the folding of the trace scale). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -22,7 +22,7 @@
 static float PHI_S[N] __attribute__((aligned(64))) = {1.0f, 0.5f};
 static float PHI_T[N] __attribute__((aligned(64))) = {0.25f, 1.0f};
 
-static sarsa_t make(sarsa_trace_t kind, int twice)
+static sarsa_t make(sarsa_trace_t kind, sarsa_double_t twice)
 {
     sarsa_params_t p = {.alpha = 0.5, .gamma = 0.9, .lambda = 0.8, .trace = kind,
                         .double_trace = twice, .trace_normalised = 0};
@@ -55,7 +55,7 @@ static void two_steps(sarsa_t *s, double *delta2)
 static void test_accumulating_by_hand(void **state)
 {
     (void)state;
-    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 0);
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_OFF);
     double d;
     two_steps(&s, &d);
     /* e_0 = 0.72*[1, 0.5] + [0.25, 1] = [0.97, 1.36];
@@ -71,7 +71,7 @@ static void test_accumulating_by_hand(void **state)
 static void test_replacing_by_hand(void **state)
 {
     (void)state;
-    sarsa_t s = make(SARSA_TRACE_REPLACE, 0);
+    sarsa_t s = make(SARSA_TRACE_REPLACE, SARSA_DOUBLE_OFF);
     double d;
     two_steps(&s, &d);
     /* e_0 = max(0.72*[1, 0.5], [0.25, 1]) = [0.72, 1];
@@ -83,12 +83,12 @@ static void test_replacing_by_hand(void **state)
     sarsa_free(&s);
 }
 
-static void test_double_trace_step(void **state)
+static void test_double_trace_after(void **state)
 {
     (void)state;
-    /* The authors' quirk: after the weight step the trace step runs again, so after one
+    /* The later revision's order: after the weight step the trace step runs again, so after one
      * update e_0 = 0.72*[1, 0.5] + [1, 0.5] = [1.72, 0.86], the weights as with one step. */
-    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 1);
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_AFTER);
     const float *look[1] = {PHI_T};
     double scale[1] = {1.0}, q[1][SARSA_MAX_ACTIONS];
     sarsa_update(&s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
@@ -99,11 +99,88 @@ static void test_double_trace_step(void **state)
     sarsa_free(&s);
 }
 
+static void test_double_trace_before_by_hand(void **state)
+{
+    (void)state;
+    /* The authors' Table 2 order: both trace steps, then the weight step.
+     * Step 1 (s, a = 0, delta = -1): e_0 = 0.72*(0.72*0 + phi) + phi = 1.72*[1, 0.5]
+     *   = [1.72, 0.86]; w_0 = 0.5*(-1)*e_0 = [-0.86, -0.43].
+     * Look-ahead Q(s', 0) = -0.86*0.25 - 0.43*1 = -0.645; Q(s, 0) = -0.86 - 0.215 = -1.075;
+     * step 2 (s', a = 0, next s): delta = -1 + 0.9*(-1.075) + 0.645 = -1.3225;
+     *   e_0 = 0.5184*[1.72, 0.86] + 1.72*[0.25, 1] = [1.321648, 2.165824];
+     *   w_0 = [-0.86, -0.43] + 0.5*(-1.3225)*e_0 = [-1.733939748, -1.8621511]. */
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_BEFORE);
+    const float *look[1] = {PHI_T};
+    double scale[1] = {1.0}, q[1][SARSA_MAX_ACTIONS];
+    sarsa_update(&s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
+    assert_near(s.w[0], -0.86, 1e-6);
+    assert_near(s.w[1], -0.43, 1e-6);
+    assert_near(sarsa_trace(&s, 0, 0), 1.72, 1e-6);
+    assert_near(sarsa_trace(&s, 0, 1), 0.86, 1e-6);
+    assert_near(q[0][0], -0.645, 1e-6);
+    double d = -1.0 + 0.9 * sarsa_value(&s, PHI_S, 1.0, 0) - q[0][0];
+    assert_near(d, -1.3225, 1e-6);
+    const float *look2[1] = {PHI_S};
+    sarsa_update(&s, PHI_T, 1.0, 0, d, 1, look2, scale, q);
+    assert_near(sarsa_trace(&s, 0, 0), 1.321648, 1e-5);
+    assert_near(sarsa_trace(&s, 0, 1), 2.165824, 1e-5);
+    assert_near(s.w[0], -1.733939748, 1e-5);
+    assert_near(s.w[1], -1.8621511, 1e-5);
+    assert_near(s.w[N + 0], 0.0, 0.0);
+    sarsa_free(&s);
+
+    /* Replacing trace, one update: max(0.72*max(0, phi), phi) = phi, so w_0 = -0.5*phi. */
+    s = make(SARSA_TRACE_REPLACE, SARSA_DOUBLE_BEFORE);
+    sarsa_update(&s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
+    assert_near(s.w[0], -0.5, 1e-7);
+    assert_near(s.w[1], -0.25, 1e-7);
+    assert_near(sarsa_trace(&s, 0, 0), 1.0, 1e-6);
+    sarsa_free(&s);
+}
+
+static void test_double_trace_before_formula(void **state)
+{
+    (void)state;
+    /* One update from given weights and traces against the authors' rule written out:
+     * e' = (gl)^2 e + (1 + gl) phi for the taken action, (gl)^2 e for the others, and
+     * w' = w + alpha delta e'. Random weights, traces and features over 40 features. */
+    enum { NF = 40, A = 3 };
+    sarsa_params_t p = {.alpha = 0.3, .gamma = 0.99, .lambda = 0.95,
+                        .double_trace = SARSA_DOUBLE_BEFORE};
+    sarsa_t s;
+    assert_int_equal(sarsa_init(&s, A, 48, &p), RL_OK);
+    float *phi = aligned_alloc(64, 48 * sizeof(float));
+    memset(phi, 0, 48 * sizeof(float));
+    double w0[A][NF], e0[A][NF];
+    rl_rng_t rng;
+    rl_rng_seed(&rng, 11);
+    for (int b = 0; b < A; b++)
+        for (int i = 0; i < NF; i++) {
+            s.w[(size_t)b * 48 + i] = (float)(rl_rng_uniform(&rng) - 0.5);
+            s.e[(size_t)b * 48 + i] = (float)rl_rng_uniform(&rng);
+            w0[b][i] = s.w[(size_t)b * 48 + i];
+            e0[b][i] = s.e[(size_t)b * 48 + i]; /* trace scale is 1 after init */
+        }
+    for (int i = 0; i < NF; i++)
+        phi[i] = (float)rl_rng_uniform(&rng);
+    double gl = 0.99 * 0.95, delta = -0.7;
+    sarsa_update(&s, phi, 1.0, 1, delta, 0, NULL, NULL, NULL);
+    for (int b = 0; b < A; b++)
+        for (int i = 0; i < NF; i++) {
+            double e = gl * gl * e0[b][i] + (b == 1 ? (1.0 + gl) * phi[i] : 0.0);
+            double w = w0[b][i] + 0.3 * delta * e;
+            assert_near(sarsa_trace(&s, b, i), e, 1e-5);
+            assert_near(s.w[(size_t)b * 48 + i], w, 1e-5);
+        }
+    free(phi);
+    sarsa_free(&s);
+}
+
 static void test_normalised_trace_features(void **state)
 {
     (void)state;
     /* With q_scale 0.5 (sum of features 2) the normalised trace gets 0.5*phi. */
-    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 0);
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_OFF);
     s.p.trace_normalised = 1;
     sarsa_update(&s, PHI_S, 0.5, 1, 2.0, 0, NULL, NULL, NULL);
     assert_near(sarsa_trace(&s, 1, 0), 0.5, 1e-7);
@@ -175,7 +252,7 @@ static void test_long_run_matches_reference(void **state)
 static void test_reset_and_bad_init(void **state)
 {
     (void)state;
-    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, 0);
+    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_OFF);
     sarsa_update(&s, PHI_S, 1.0, 0, 1.0, 0, NULL, NULL, NULL);
     sarsa_reset_traces(&s);
     assert_near(sarsa_trace(&s, 0, 0), 0.0, 0.0);
@@ -190,7 +267,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_accumulating_by_hand),
         cmocka_unit_test(test_replacing_by_hand),
-        cmocka_unit_test(test_double_trace_step),
+        cmocka_unit_test(test_double_trace_after),
+        cmocka_unit_test(test_double_trace_before_by_hand),
+        cmocka_unit_test(test_double_trace_before_formula),
         cmocka_unit_test(test_normalised_trace_features),
         cmocka_unit_test(test_long_run_matches_reference),
         cmocka_unit_test(test_reset_and_bad_init),

@@ -40,6 +40,7 @@ done
 # greedy episodes (tools/drl_states.py; the distribution the robot meets), with the greedy
 # agreement of the fixed-point policy against the float one on all of those states.
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+DRL_PYTHON=${DRL_PYTHON:-$ROOT/.venv/bin/python}
 for scheme in drl crl; do
     ev=$ROOT/results/ballpush/eval-$scheme.txt
     [[ -f $ev ]] || continue
@@ -49,7 +50,7 @@ for scheme in drl crl; do
         g=$(awk -v g="$gmin" 'BEGIN{printf "%d", g*65536}')
         st=
         if [[ -f $ROOT/results/ballpush/eval-$scheme.lcmlog ]] &&
-            python3 "$ROOT/tools/drl_states.py" "$ROOT/results/ballpush/eval-$scheme.lcmlog" \
+            "$DRL_PYTHON" "$ROOT/tools/drl_states.py" "$ROOT/results/ballpush/eval-$scheme.lcmlog" \
                 -o "$W/states-$scheme.txt" > /dev/null; then
             st=$W/states-$scheme.txt
         fi

@@ -43,7 +43,7 @@ int main(int argc, char **argv)
            "bound ns", "upd GB/s", "upd GF/s", "of bound");
     for (size_t k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
         int A = shapes[k];
-        sarsa_params_t p = {.alpha = 0.2, .gamma = 0.99, .lambda = 0.95, .double_trace = 1};
+        sarsa_params_t p = {.alpha = 0.2, .gamma = 0.99, .lambda = 0.95, .double_trace = SARSA_DOUBLE_BEFORE};
         sarsa_t s;
         if (sarsa_init(&s, A, F, &p) != 0)
             return 1;

@@ -120,9 +120,9 @@ static void fold_trace_scale(sarsa_t *s)
 /* Vectors [i0, i1) of one action's row. Every row: w += c * e (the common decay is in the
  * trace scale) and the updated weights' dot products with the look-ahead features, added to
  * acc[0..1]. The taken action's row also gets g1 * phi added to (or replacing) its traces before
- * the weight step, and g2 * phi after it when the authors' double trace step is on (g2 = 0:
- * off); other rows' traces are only read. `taken` is loop-invariant, so the compiler splits the
- * loop in two. */
+ * the weight step, and g2 * phi after it (the later authors' order of the double trace step;
+ * g2 = 0: none); other rows' traces are only read. `taken` is loop-invariant, so the compiler
+ * splits the loop in two. */
 static void update_span(float *restrict w, float *restrict e, const float *restrict phi,
                         int taken, float g1, float g2, sarsa_trace_t kind, float c, int nlook,
                         const float *const *look, v8f *acc, size_t i0, size_t i1)
@@ -173,12 +173,25 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
     }
     double g = p->trace_normalised ? q_scale : 1.0;
     /* The trace decays, then gets g; the authors' second step decays and adds g again (with
-     * no memory the second step changes nothing). */
+     * no memory the second step changes nothing). In stored units (true trace = scale * e)
+     * the first step adds g / scale1 and the second g / scale2. */
+    int twice = p->double_trace != SARSA_DOUBLE_OFF && !memoryless;
     double scale1 = memoryless ? 1.0 : s->trace_scale * gl;
-    double scale2 = p->double_trace && !memoryless ? scale1 * gl : 0.0;
-    float c = (float)(p->alpha * delta * scale1);
-    float g1 = (float)(g / scale1);
-    float g2 = scale2 > 0.0 ? (float)(g / scale2) : 0.0f;
+    double scale2 = twice ? scale1 * gl : 0.0;
+    double g1 = g / scale1, g2 = twice ? g / scale2 : 0.0;
+    float c, gb, ga;
+    if (twice && p->double_trace == SARSA_DOUBLE_BEFORE) {
+        /* Both steps before the weight step, fused into one: e <- gl^2 e + (1 + gl) g for an
+         * accumulating trace; for a replacing one max(max(e, g1 phi), g2 phi) = max(e, g2 phi)
+         * since phi >= 0 and g2 > g1. The weights move along the trace at scale2. */
+        gb = (float)(p->trace == SARSA_TRACE_ACCUMULATE ? g1 + g2 : g2);
+        ga = 0.0f;
+        c = (float)(p->alpha * delta * scale2);
+    } else {
+        gb = (float)g1;
+        ga = (float)g2;
+        c = (float)(p->alpha * delta * scale1);
+    }
     v8f acc[SARSA_MAX_ACTIONS][2];
     memset(acc, 0, sizeof acc);
     size_t nvec = s->stride / 8;
@@ -186,7 +199,7 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
         size_t i1 = i0 + UPDATE_CHUNK / 8 < nvec ? i0 + UPDATE_CHUNK / 8 : nvec;
         for (int b = 0; b < s->nactions; b++) {
             size_t off = (size_t)b * s->stride;
-            update_span(s->w + off, s->e + off, phi, b == a, g1, g2, p->trace, c, nlook, look,
+            update_span(s->w + off, s->e + off, phi, b == a, gb, ga, p->trace, c, nlook, look,
                         acc[b], i0, i1);
         }
     }
@@ -194,5 +207,5 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
     for (int k = 0; k < nlook; k++)
         for (int b = 0; b < s->nactions; b++)
             q_look[k][b] = look_scale[k] * hsum(acc[b][k], z);
-    s->trace_scale = scale2 > 0.0 ? scale2 : scale1;
+    s->trace_scale = twice ? scale2 : scale1;
 }

@@ -8,8 +8,12 @@
  *   accumulating trace: e <- gamma lambda e + g(s) [for action a]     (g as below)
  *   replacing trace:    e_a <- max(gamma lambda e_a, g(s)), other actions e <- gamma lambda e
  *   w <- w + alpha delta e
- *   double_trace (the authors' quirk, off by default): the trace step above is applied again
- *   after the weight update.
+ *   double_trace (the authors' quirk, off by default) applies the trace step twice per update:
+ *   SARSA_DOUBLE_BEFORE (the authors' code that produced the paper's Table 2): both trace
+ *     steps before the weight step, so the weights move along
+ *     e <- (gamma lambda)^2 e + (1 + gamma lambda) g   (accumulating; replacing: max(., g));
+ *   SARSA_DOUBLE_AFTER (a later revision of the authors' code): one trace step before the
+ *     weight step and one after it.
  * g(s) is phi(s) ("raw" trace features, the authors' choice) or q_scale(s) phi(s), the gradient
  * of Q ("normalised" trace features).
  *
@@ -21,12 +25,15 @@
 
 typedef enum { SARSA_TRACE_ACCUMULATE = 0, SARSA_TRACE_REPLACE = 1 } sarsa_trace_t;
 
+/* Where the authors' second trace step goes (see above); OFF: one trace step per update. */
+typedef enum { SARSA_DOUBLE_OFF = 0, SARSA_DOUBLE_BEFORE = 1, SARSA_DOUBLE_AFTER = 2 } sarsa_double_t;
+
 typedef struct {
     double alpha;          /* learning rate */
     double gamma;          /* discount */
     double lambda;         /* trace decay */
     sarsa_trace_t trace;   /* accumulating or replacing */
-    int double_trace;      /* 1: the authors' second trace step per update */
+    sarsa_double_t double_trace; /* the authors' second trace step per update, and where */
     int trace_normalised;  /* 1: traces receive q_scale * phi instead of phi */
 } sarsa_params_t;
 
