@@ -1,7 +1,26 @@
 # drl-train and drl-eval: the training host programs (problems plug in through problem.h).
-add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c problem_mcar3d.c)
+add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c problem_mcar3d.c
+            manifest.c)
 target_include_directories(drl_train_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_lcmtypes)
+# cJSON (Debian libcjson-dev) writes and reads the experiment manifest (manifest.c).
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_lcmtypes PkgConfig::CJSON)
+# What the manifest records as the code and library versions (taken at configure time; a
+# working tree with uncommitted changes says "-dirty").
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE DRL_CODE_VERSION
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(TARGET drl_ballpush)
+  find_package(box2d 2.4 CONFIG QUIET)
+endif()
+if(NOT box2d_VERSION)
+  set(box2d_VERSION "none")
+endif()
+if(NOT DRL_CODE_VERSION)
+  set(DRL_CODE_VERSION "unknown")
+endif()
+set_source_files_properties(manifest.c PROPERTIES COMPILE_DEFINITIONS
+  "DRL_CODE_VERSION=\"${DRL_CODE_VERSION}\";DRL_LCM_VERSION=\"${LCM_VERSION}\";DRL_BOX2D_VERSION=\"${box2d_VERSION}\"")
 if(TARGET drl_ballpush)
   target_sources(drl_train_core PRIVATE problem_ballpush.c)
   target_link_libraries(drl_train_core PUBLIC drl_ballpush)

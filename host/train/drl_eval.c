@@ -9,6 +9,7 @@
 #include "drl_episode_t.h"
 #include "drl_eval_step_t.h"
 #include "event_out.h"
+#include "manifest.h"
 #include "problem.h"
 #include "rl/qtab.h"
 #include "rl/status.h"
@@ -17,6 +18,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: drl-eval --problem P [options] POLICY.qtab [POLICY.qtab ...]\n"
+            "       drl-eval --problem P --experiment DIR [options]\n"
             "       drl-eval --problem P --random SCHEME [options]\n"
             "\n"
             "Runs greedy episodes (no learning, no exploration) of trained policies. With several\n"
@@ -32,6 +34,9 @@ static void usage(FILE *f)
             "  --log FILE.lcmlog      write drl_episode_t (DRL_EVAL) and every step's poses,\n"
             "                         state and command as drl_eval_step_t (DRL_EVAL_STEP)\n"
             "  --summary FILE         also write the result lines to FILE\n"
+            "  --experiment DIR       the policies drl-train --out DIR listed in DIR/manifest.json\n"
+            "                         (or a manifest file): the best of exactly that experiment's\n"
+            "                         runs, whatever else lies in its policies folder\n"
             "  --random SCHEME        evaluate a random policy instead of files\n"
             "  --noise on|off         (ballpush) observation and actuation noise, default on\n"
             "  --help\n");
@@ -156,7 +161,7 @@ static long parse_count(const char *opt, const char *v)
 int main(int argc, char **argv)
 {
     const char *problem = NULL, *random_scheme = NULL, *log_path = NULL, *summary = NULL,
-               *noise = NULL;
+               *noise = NULL, *experiment = NULL;
     int episodes = 1000, select_episodes = 100;
     uint64_t seed = 1000;
     const char **files = calloc((size_t)argc, sizeof *files);
@@ -183,6 +188,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--log")) log_path = v;
         else if (!strcmp(a, "--summary")) summary = v;
         else if (!strcmp(a, "--random")) random_scheme = v;
+        else if (!strcmp(a, "--experiment")) experiment = v;
         else if (!strcmp(a, "--noise")) noise = v;
         else {
             fprintf(stderr, "drl-eval: unknown option %s (see --help)\n", a);
@@ -197,6 +203,25 @@ int main(int argc, char **argv)
     if (!prob) {
         fprintf(stderr, "drl-eval: unknown problem '%s'\n", problem);
         return 2;
+    }
+    if (experiment) {
+        if (nfiles) {
+            fprintf(stderr, "drl-eval: give --experiment or policy files, not both\n");
+            return 2;
+        }
+        char **listed, merr[4200];
+        int complete = 0;
+        int n = manifest_read_policies(experiment, &listed, &complete, merr, sizeof merr);
+        if (n < 0) {
+            fprintf(stderr, "drl-eval: --experiment: %s\n", merr);
+            return 1;
+        }
+        if (!complete)
+            fprintf(stderr, "drl-eval: %s: the experiment did not finish; choosing among its "
+                            "%d finished run(s)\n", experiment, n);
+        free(files);
+        files = (const char **)listed;
+        nfiles = n;
     }
     if (!nfiles && !random_scheme) {
         fprintf(stderr, "drl-eval: give policy files or --random SCHEME (see --help)\n");

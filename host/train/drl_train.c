@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "manifest.h"
 #include "problem.h"
 #include "rl/qtab.h"
 #include "rl/rbf.h"
@@ -21,7 +22,8 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: drl-train --problem P --scheme S --log FILE.lcmlog [options]\n"
+            "usage: drl-train --problem P --scheme S --out DIR [options]\n"
+            "       drl-train --problem P --scheme S --log FILE.lcmlog [options]\n"
             "\n"
             "Trains a centralized (CRL) or decentralized (DRL) SARSA(lambda) scheme with Gaussian\n"
             "RBF features, --runs independent runs in parallel, and writes one drl_episode_t per\n"
@@ -36,7 +38,12 @@ static void usage(FILE *f)
         fprintf(f, "%s%s: %s", i ? "; " : "", problem_list[i]->name, problem_list[i]->schemes);
     fprintf(f,
             "\n  --preset NAME          conventions preset (default paper; mcar3d also textbook)\n"
-            "  --log FILE             LCM log to write (replaced)\n"
+            "  --out DIR              the experiment folder: DIR/train.lcmlog, DIR/policies/ and\n"
+            "                         DIR/manifest.json (command, configuration and its hash,\n"
+            "                         versions, per-run results); refused if not empty\n"
+            "  --overwrite            replace the experiment in a non-empty --out folder\n"
+            "  --log FILE             LCM log to write (replaced); without --out the manifest\n"
+            "                         goes beside it as FILE's name with .manifest.json\n"
             "  --policy-dir DIR       where each run's final Q functions go as .qtab\n"
             "                         (default: DIR/policies beside the log)\n"
             "  --runs N               independent runs (default 25)\n"
@@ -110,7 +117,9 @@ static int parse_onoff(const char *s, int *out)
 typedef struct {
     const char *log;
     const char *policy_dir;
+    const char *out;
     int quiet;
+    int overwrite;
 } cli_t;
 
 /* Applies one generic option; returns 0, -1 on a bad value (message printed), or 1 if the
@@ -129,6 +138,8 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
         cli->log = v;
     } else if (!strcmp(name, "policy-dir")) {
         cli->policy_dir = v;
+    } else if (!strcmp(name, "out")) {
+        cli->out = v;
     } else if (!strcmp(name, "runs")) {
         if (parse_long(v, 1, 100000, &l)) BAD("wants an integer in 1..100000");
         cfg->runs = (int)l;
@@ -203,7 +214,10 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
     return 0;
 }
 
-static int is_flag(const char *name) { return !strcmp(name, "quiet") || !strcmp(name, "help"); }
+static int is_flag(const char *name)
+{
+    return !strcmp(name, "quiet") || !strcmp(name, "help") || !strcmp(name, "overwrite");
+}
 
 /* Splits argv[i] into an option name and its value (--name value or --name=value). */
 static int next_option(int argc, char **argv, int *i, const char **name, const char **value,
@@ -379,6 +393,7 @@ int main(int argc, char **argv)
     }
     /* Second pass: everything else, in order. */
     cli_t cli = {0};
+    manifest_opts_t mopts = {0};
     for (int i = 1; i < argc; i++) {
         const char *name, *value;
         char nb[64];
@@ -389,6 +404,11 @@ int main(int argc, char **argv)
             cli.quiet = 1;
             continue;
         }
+        if (!strcmp(name, "overwrite")) {
+            cli.overwrite = 1;
+            continue;
+        }
+        manifest_note_option(&mopts, name, value);
         int r = apply_generic(&cfg, &cli, name, value);
         if (r < 0)
             return 2;
@@ -405,8 +425,27 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (!cli.log) {
-        fprintf(stderr, "drl-train: --log FILE.lcmlog is required (see --help)\n");
+    char out_log[4096], out_pol[4096], manifest_path[4096];
+    if (cli.out) {
+        char perr[4200];
+        if (manifest_prepare_dir(cli.out, cli.overwrite, perr, sizeof perr) != 0) {
+            fprintf(stderr, "drl-train: --out: %s\n", perr);
+            return 2;
+        }
+        snprintf(out_log, sizeof out_log, "%s/train.lcmlog", cli.out);
+        snprintf(out_pol, sizeof out_pol, "%s/policies", cli.out);
+        snprintf(manifest_path, sizeof manifest_path, "%s/%s", cli.out, MANIFEST_NAME);
+        if (!cli.log)
+            cli.log = out_log;
+        if (!cli.policy_dir)
+            cli.policy_dir = out_pol;
+    } else if (cli.log) {
+        size_t L = strlen(cli.log);
+        int cut = L > 7 && !strcmp(cli.log + L - 7, ".lcmlog") ? 7 : 0;
+        snprintf(manifest_path, sizeof manifest_path, "%.*s.manifest.json", (int)(L - cut),
+                 cli.log);
+    } else {
+        fprintf(stderr, "drl-train: --out DIR or --log FILE.lcmlog is required (see --help)\n");
         return 2;
     }
     if (cfg.final_window > cfg.exp.episodes)
@@ -431,6 +470,15 @@ int main(int argc, char **argv)
                 strerror(errno));
         return 1;
     }
+    int njobs = cfg.jobs < cfg.runs ? cfg.jobs : cfg.runs;
+    manifest_t *man = manifest_begin(manifest_path, &cfg, &mopts, argc, argv, cli.log,
+                                     policy_dir, njobs);
+    if (!man) {
+        fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
+                strerror(errno));
+        return 1;
+    }
+    train_log_set_identity(log, manifest_id(man), manifest_hash(man));
 
     int E = cfg.exp.episodes;
     run_result_t *res = calloc((size_t)cfg.runs, sizeof *res);
@@ -475,6 +523,12 @@ int main(int argc, char **argv)
             if (train_log_write_run(log, &cfg, written, rr->seed, rr->rec, rr->index,
                                     rr->env_steps, rr->wall_s, fp) != 0) {
                 fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", cli.log, strerror(errno));
+                return 1;
+            }
+            if (manifest_record_run(man, &cfg, written, rr->seed, rr->rec, fp, rr->env_steps,
+                                    rr->wall_s, policy_dir, !rr->failed) != 0) {
+                fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", manifest_path,
+                        strerror(errno));
                 return 1;
             }
             pthread_mutex_lock(&sh.mu);
@@ -545,6 +599,14 @@ int main(int argc, char **argv)
     printf("  environment steps: %ld (%.0f steps/s per core)\n", steps, cpu > 0 ? steps / cpu : 0.0);
     printf("  wall time: %.2f s on %d threads; log %s, policies in %s/\n", wall, jobs, cli.log,
            policy_dir);
+    if (manifest_finish(man, stats_window_mean(curve, E, cfg.final_window),
+                        stats_window_mean(joint, E, cfg.final_window), ttt >= 0 ? ttt + 1 : -1,
+                        ttt_joint >= 0 ? ttt_joint + 1 : -1, cells, steps, wall, failed) != 0)
+        fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
+                strerror(errno));
+    printf("  experiment %s (configuration %s), manifest %s\n", manifest_id(man),
+           manifest_hash(man), manifest_path);
+    manifest_free(man);
     if (failed)
         fprintf(stderr, "drl-train: %d run(s) could not save their policy\n", failed);
     for (int r = 0; r < cfg.runs; r++) {

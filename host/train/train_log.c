@@ -11,7 +11,15 @@
 
 struct train_log {
     event_out_t out;
+    char experiment[128];
+    char config_hash[32];
 };
+
+void train_log_set_identity(train_log_t *log, const char *experiment, const char *config_hash)
+{
+    snprintf(log->experiment, sizeof log->experiment, "%s", experiment ? experiment : "");
+    snprintf(log->config_hash, sizeof log->config_hash, "%s", config_hash ? config_hash : "");
+}
 
 train_log_t *train_log_open(const char *path)
 {
@@ -119,6 +127,9 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
     r.env_steps = env_steps;
     r.wall_s = wall_s;
     r.final_performance = final_performance;
+    r.experiment = log->experiment;
+    r.config_hash = log->config_hash;
+    r.base_seed = (int64_t)cfg->seed;
     if (event_out_write(&log->out, "DRL_RUN", r.utime, drl_run_t_encoded_size(&r), enc_run, &r))
         return -1;
     return event_out_flush(&log->out);

@@ -10,6 +10,9 @@ typedef struct train_log train_log_t;
 /* Opens path for writing (replacing it). Returns NULL and sets errno on failure. */
 train_log_t *train_log_open(const char *path);
 
+/* The experiment id and configuration hash every later drl_run_t carries (copied). */
+void train_log_set_identity(train_log_t *log, const char *experiment, const char *config_hash);
+
 /* Writes one finished run: its episodes (with the paper index) and its run record, then
  * flushes, so a killed training keeps every run written before. Returns 0 or -1 (errno). */
 int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, uint64_t seed,

@@ -1,0 +1,622 @@
+#define _DEFAULT_SOURCE /* realpath */
+#include "manifest.h"
+
+#include <dirent.h>
+#include <stdarg.h>
+#include <errno.h>
+#include <gnu/libc-version.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/utsname.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#ifndef DRL_CODE_VERSION
+#define DRL_CODE_VERSION "unknown"
+#endif
+#ifndef DRL_LCM_VERSION
+#define DRL_LCM_VERSION "unknown"
+#endif
+#ifndef DRL_BOX2D_VERSION
+#define DRL_BOX2D_VERSION "unknown"
+#endif
+
+/* ---------------------------------------------------------------- configuration and hash */
+
+void manifest_note_option(manifest_opts_t *o, const char *name, const char *value)
+{
+    for (int i = 0; i < o->n; i++)
+        if (!strcmp(o->name[i], name)) {
+            o->value[i] = value; /* the last one given wins, as in drl-train's parsing */
+            return;
+        }
+    if (o->n < MANIFEST_MAX_OPTS) {
+        o->name[o->n] = name;
+        o->value[o->n] = value;
+        o->n++;
+    }
+}
+
+/* Options that do not change what is learned, and options whose resolved value is written
+ * from train_config_t below (so --alpha 0.20, --alpha 0.2 and the default 0.2 agree). */
+static const char *const not_hashed[] = {
+    "log", "policy-dir", "out", "overwrite", "runs", "seed", "jobs", "quiet", "help",
+    "problem", "scheme", "preset", "episodes", "alpha", "lambda", "gamma", "epsilon",
+    "epsilon-decay", "tau0", "dec", "explore", "trace", "double-trace", "trace-features",
+    "rbf-value", "terminal-bootstrap", "max-steps", "giveup", NULL};
+
+static int is_not_hashed(const char *name)
+{
+    for (int i = 0; not_hashed[i]; i++)
+        if (!strcmp(not_hashed[i], name))
+            return 1;
+    return 0;
+}
+
+typedef struct {
+    char *buf;
+    size_t n, len;
+} sbuf_t;
+
+static void put(sbuf_t *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void put(sbuf_t *s, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    size_t room = s->len < s->n ? s->n - s->len : 0;
+    int k = vsnprintf(room ? s->buf + s->len : NULL, room, fmt, ap);
+    va_end(ap);
+    if (k > 0)
+        s->len += (size_t)k;
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+size_t manifest_config_text(const train_config_t *cfg, const manifest_opts_t *o, char *buf,
+                            size_t n)
+{
+    sbuf_t s = {buf, n, 0};
+    if (n)
+        buf[0] = '\0';
+    put(&s, "problem=%s\nscheme=%s\npreset=%s\nepisodes=%d\n", cfg->problem, cfg->scheme,
+        cfg->preset, cfg->exp.episodes);
+    put(&s, "alpha=%.17g\nlambda=%.17g\ngamma=%.17g\n", cfg->sarsa.alpha, cfg->sarsa.lambda,
+        cfg->sarsa.gamma);
+    put(&s, "trace=%d\ndouble_trace=%d\ntrace_normalised=%d\n", (int)cfg->sarsa.trace,
+        (int)cfg->sarsa.double_trace, cfg->sarsa.trace_normalised);
+    put(&s, "explore=%d\nepsilon0=%.17g\nepsilon_decay=%.17g\ntau0=%.17g\ntau_dec=%.17g\n",
+        (int)cfg->exp.explore, cfg->exp.epsilon0, cfg->exp.epsilon_decay, cfg->exp.tau0,
+        cfg->exp.tau_dec);
+    put(&s, "max_steps=%d\ngiveup_total_steps=%ld\nterminal_bootstrap=%d\n", cfg->exp.max_steps,
+        cfg->exp.giveup_total_steps, cfg->exp.terminal_bootstrap);
+    put(&s, "rbf_normalised=%d\nthreshold=%.17g\nfinal_window=%d\n", cfg->grid.normalised,
+        cfg->threshold, cfg->final_window);
+    for (int d = 0; d < cfg->grid.ndims; d++) {
+        put(&s, "rbf.%s=%d:", cfg->dim_names[d] ? cfg->dim_names[d] : "?", cfg->grid.ncores[d]);
+        for (int c = 0; c < cfg->grid.ncores[d]; c++)
+            put(&s, "%s%.17g/%.17g", c ? "," : "", cfg->grid.centre[d][c], cfg->grid.sigma[d][c]);
+        put(&s, "\n");
+    }
+    put(&s, "ncmd=%d\n", cfg->ncmd);
+    for (int i = 0; i < cfg->nagents; i++) {
+        const rl_agent_spec_t *a = &cfg->agents[i];
+        put(&s, "agent%d=%d:", i, a->nactions);
+        for (int k = 0; k < a->nactions; k++)
+            for (int j = 0; j < a->ncomp; j++)
+                put(&s, "%s%.17g", (k || j) ? "," : "", a->value[k][j]);
+        put(&s, "\n");
+    }
+    /* The problem's own options (and any option this file does not know), as given. */
+    const char *extra[MANIFEST_MAX_OPTS];
+    char lines[MANIFEST_MAX_OPTS][256];
+    int ne = 0;
+    for (int i = 0; o && i < o->n; i++) {
+        if (is_not_hashed(o->name[i]))
+            continue;
+        snprintf(lines[ne], sizeof lines[ne], "option.%s=%s", o->name[i],
+                 o->value[i] ? o->value[i] : "");
+        extra[ne] = lines[ne];
+        ne++;
+    }
+    qsort(extra, (size_t)ne, sizeof extra[0], cmp_str);
+    for (int i = 0; i < ne; i++)
+        put(&s, "%s\n", extra[i]);
+    return s.len;
+}
+
+static uint64_t fnv1a64(const char *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < n; i++) {
+        h ^= (unsigned char)p[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+void manifest_config_hash(const train_config_t *cfg, const manifest_opts_t *o, char hash[17])
+{
+    size_t len = manifest_config_text(cfg, o, NULL, 0);
+    char *text = malloc(len + 1);
+    if (!text) {
+        snprintf(hash, 17, "%016llx", 0ULL);
+        return;
+    }
+    manifest_config_text(cfg, o, text, len + 1);
+    snprintf(hash, 17, "%016llx", (unsigned long long)fnv1a64(text, len));
+    free(text);
+}
+
+/* ---------------------------------------------------------------- the folder */
+
+static int mkdir_p(const char *path)
+{
+    char buf[PATH_MAX];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *p = buf + 1; *p; p++) {
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    }
+    return (mkdir(buf, 0777) == 0 || errno == EEXIST) ? 0 : -1;
+}
+
+static int count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return errno == ENOENT ? 0 : -1;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            n++;
+    closedir(d);
+    return n;
+}
+
+int manifest_prepare_dir(const char *dir, int overwrite, char *err, size_t nerr)
+{
+    struct stat st;
+    if (stat(dir, &st) == 0 && !S_ISDIR(st.st_mode)) {
+        snprintf(err, nerr, "%s exists and is not a folder", dir);
+        return -1;
+    }
+    int n = count_entries(dir);
+    if (n < 0) {
+        snprintf(err, nerr, "cannot read folder %s: %s", dir, strerror(errno));
+        return -1;
+    }
+    if (n > 0 && !overwrite) {
+        snprintf(err, nerr,
+                 "experiment folder %s is not empty (%d entr%s); give --overwrite to replace "
+                 "the experiment in it, or another --out",
+                 dir, n, n == 1 ? "y" : "ies");
+        return -1;
+    }
+    if (n > 0) {
+        char p[PATH_MAX];
+        snprintf(p, sizeof p, "%s/%s", dir, MANIFEST_NAME);
+        unlink(p);
+        snprintf(p, sizeof p, "%s/train.lcmlog", dir);
+        unlink(p);
+        snprintf(p, sizeof p, "%s/policies", dir);
+        DIR *d = opendir(p);
+        if (d) {
+            struct dirent *e;
+            while ((e = readdir(d))) {
+                size_t L = strlen(e->d_name);
+                if (L > 5 && !strcmp(e->d_name + L - 5, ".qtab")) {
+                    char f[2 * PATH_MAX];
+                    if (snprintf(f, sizeof f, "%s/%s", p, e->d_name) >= (int)sizeof f ||
+                        unlink(f) != 0) {
+                        snprintf(err, nerr, "--overwrite: cannot remove %s: %s", f,
+                                 strerror(errno));
+                        closedir(d);
+                        return -1;
+                    }
+                }
+            }
+            closedir(d);
+        }
+    }
+    if (mkdir_p(dir) != 0) {
+        snprintf(err, nerr, "cannot create experiment folder %s: %s", dir, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- the manifest */
+
+struct manifest {
+    char path[PATH_MAX];
+    char dir[PATH_MAX]; /* absolute folder of the manifest */
+    char id[128];
+    char hash[17];
+    double t0;
+    cJSON *root;
+    cJSON *runs;
+};
+
+static double now_mono(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void utc_now(char *buf, size_t n, const char *fmt)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    struct tm tm;
+    gmtime_r(&ts.tv_sec, &tm);
+    strftime(buf, n, fmt, &tm);
+}
+
+/* path relative to the manifest's folder if it lies inside it, else absolute. */
+static void rel_path(const manifest_t *m, const char *path, char *out, size_t n)
+{
+    char abs[PATH_MAX];
+    char dirpart[PATH_MAX];
+    snprintf(dirpart, sizeof dirpart, "%s", path);
+    char *slash = strrchr(dirpart, '/');
+    const char *base = path;
+    if (slash) {
+        *slash = '\0';
+        base = path + (slash - dirpart) + 1;
+    } else {
+        snprintf(dirpart, sizeof dirpart, ".");
+    }
+    if (!realpath(dirpart[0] ? dirpart : "/", abs)) {
+        snprintf(out, n, "%s", path);
+        return;
+    }
+    size_t L = strlen(m->dir);
+    if (!strncmp(abs, m->dir, L) && (abs[L] == '/' || abs[L] == '\0')) {
+        if (abs[L] == '\0')
+            snprintf(out, n, "%s", base);
+        else if (snprintf(out, n, "%s/%s", abs + L + 1, base) >= (int)n)
+            snprintf(out, n, "%s", path);
+    } else {
+        if (snprintf(out, n, "%s/%s", abs, base) >= (int)n)
+            snprintf(out, n, "%s", path);
+    }
+}
+
+static int write_atomic(const manifest_t *m)
+{
+    char *text = cJSON_Print(m->root);
+    if (!text)
+        return -1;
+    char tmp[PATH_MAX + 16];
+    snprintf(tmp, sizeof tmp, "%s.tmp", m->path);
+    FILE *f = fopen(tmp, "w");
+    int ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
+    if (f && fclose(f) != 0)
+        ok = 0;
+    free(text);
+    if (!ok || rename(tmp, m->path) != 0) {
+        unlink(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static void add_config(cJSON *c, const train_config_t *cfg, const manifest_opts_t *o)
+{
+    cJSON_AddNumberToObject(c, "episodes", cfg->exp.episodes);
+    cJSON_AddNumberToObject(c, "alpha", cfg->sarsa.alpha);
+    cJSON_AddNumberToObject(c, "lambda", cfg->sarsa.lambda);
+    cJSON_AddNumberToObject(c, "gamma", cfg->sarsa.gamma);
+    cJSON_AddStringToObject(c, "explore",
+                            cfg->exp.explore == EXPLORE_SOFTMAX ? "softmax" : "egreedy");
+    cJSON_AddNumberToObject(c, "epsilon", cfg->exp.epsilon0);
+    cJSON_AddNumberToObject(c, "epsilon_decay", cfg->exp.epsilon_decay);
+    cJSON_AddNumberToObject(c, "tau0", cfg->exp.tau0);
+    cJSON_AddNumberToObject(c, "dec", cfg->exp.tau_dec);
+    cJSON_AddStringToObject(c, "trace",
+                            cfg->sarsa.trace == SARSA_TRACE_REPLACE ? "replace" : "accumulate");
+    const char *dt = cfg->sarsa.double_trace == SARSA_DOUBLE_BEFORE ? "before"
+                     : cfg->sarsa.double_trace == SARSA_DOUBLE_AFTER ? "after"
+                                                                     : "off";
+    cJSON_AddStringToObject(c, "double_trace", dt);
+    cJSON_AddStringToObject(c, "trace_features", cfg->sarsa.trace_normalised ? "normalised" : "raw");
+    cJSON_AddStringToObject(c, "rbf_value", cfg->grid.normalised ? "normalised" : "raw");
+    cJSON_AddBoolToObject(c, "terminal_bootstrap", cfg->exp.terminal_bootstrap);
+    cJSON_AddNumberToObject(c, "max_steps", cfg->exp.max_steps);
+    cJSON_AddNumberToObject(c, "giveup_total_steps", (double)cfg->exp.giveup_total_steps);
+    cJSON_AddNumberToObject(c, "threshold", cfg->threshold);
+    cJSON_AddNumberToObject(c, "final_window", cfg->final_window);
+    cJSON *cores = cJSON_AddObjectToObject(c, "rbf_cores");
+    for (int d = 0; d < cfg->grid.ndims; d++)
+        cJSON_AddNumberToObject(cores, cfg->dim_names[d] ? cfg->dim_names[d] : "?",
+                                cfg->grid.ncores[d]);
+    cJSON *na = cJSON_AddArrayToObject(c, "nactions");
+    for (int i = 0; i < cfg->nagents; i++)
+        cJSON_AddItemToArray(na, cJSON_CreateNumber(cfg->agents[i].nactions));
+    for (int i = 0; o && i < o->n; i++)
+        if (!is_not_hashed(o->name[i])) {
+            char key[96];
+            snprintf(key, sizeof key, "%s", o->name[i]);
+            for (char *p = key; *p; p++)
+                if (*p == '-')
+                    *p = '_';
+            cJSON_AddStringToObject(c, key, o->value[i] ? o->value[i] : "");
+        }
+}
+
+manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
+                           const manifest_opts_t *o, int argc, char **argv, const char *log,
+                           const char *policy_dir, int jobs)
+{
+    manifest_t *m = calloc(1, sizeof *m);
+    if (!m)
+        return NULL;
+    snprintf(m->path, sizeof m->path, "%s", path);
+    char d[PATH_MAX];
+    snprintf(d, sizeof d, "%s", path);
+    char *slash = strrchr(d, '/');
+    if (slash)
+        *slash = '\0';
+    if (!realpath(slash ? (d[0] ? d : "/") : ".", m->dir)) {
+        free(m);
+        return NULL;
+    }
+    manifest_config_hash(cfg, o, m->hash);
+    char stamp[32], start[40];
+    utc_now(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ");
+    utc_now(start, sizeof start, "%Y-%m-%dT%H:%M:%SZ");
+    snprintf(m->id, sizeof m->id, "%s-%s-%.8s-s%llu-%s-%ld", cfg->problem, cfg->scheme, m->hash,
+             (unsigned long long)cfg->seed, stamp, (long)getpid());
+    m->t0 = now_mono();
+
+    cJSON *r = m->root = cJSON_CreateObject();
+    cJSON_AddStringToObject(r, "format", MANIFEST_FORMAT);
+    cJSON_AddStringToObject(r, "experiment", m->id);
+    cJSON_AddStringToObject(r, "config_hash", m->hash);
+    cJSON_AddStringToObject(r, "status", "running");
+    cJSON_AddStringToObject(r, "problem", cfg->problem);
+    cJSON_AddStringToObject(r, "scheme", cfg->scheme);
+    cJSON_AddStringToObject(r, "preset", cfg->preset);
+    cJSON_AddNumberToObject(r, "seed", (double)cfg->seed);
+    cJSON_AddNumberToObject(r, "runs", cfg->runs);
+    cJSON_AddNumberToObject(r, "episodes", cfg->exp.episodes);
+    add_config(cJSON_AddObjectToObject(r, "config"), cfg, o);
+    size_t len = manifest_config_text(cfg, o, NULL, 0);
+    char *text = malloc(len + 1);
+    if (text) {
+        manifest_config_text(cfg, o, text, len + 1);
+        cJSON_AddStringToObject(r, "config_text", text);
+        free(text);
+    }
+    cJSON *cmd = cJSON_AddArrayToObject(r, "command");
+    for (int i = 0; i < argc; i++)
+        cJSON_AddItemToArray(cmd, cJSON_CreateString(argv[i]));
+    char cwd[PATH_MAX];
+    if (getcwd(cwd, sizeof cwd))
+        cJSON_AddStringToObject(r, "cwd", cwd);
+    cJSON_AddStringToObject(r, "code_version", DRL_CODE_VERSION);
+    cJSON *lib = cJSON_AddObjectToObject(r, "libraries");
+    cJSON_AddStringToObject(lib, "lcm", DRL_LCM_VERSION);
+    cJSON_AddStringToObject(lib, "box2d", DRL_BOX2D_VERSION);
+    cJSON_AddStringToObject(lib, "cjson", cJSON_Version());
+    cJSON_AddStringToObject(lib, "glibc", gnu_get_libc_version());
+    cJSON_AddStringToObject(lib, "compiler", __VERSION__);
+    struct utsname u;
+    if (uname(&u) == 0) {
+        cJSON_AddStringToObject(r, "host", u.nodename);
+        char sys[3 * sizeof u.release];
+        snprintf(sys, sizeof sys, "%s %s %s", u.sysname, u.release, u.machine);
+        cJSON_AddStringToObject(r, "system", sys);
+    }
+    cJSON_AddNumberToObject(r, "jobs", jobs);
+    cJSON_AddStringToObject(r, "start_utc", start);
+    char rel[PATH_MAX];
+    rel_path(m, log, rel, sizeof rel);
+    cJSON_AddStringToObject(r, "log", rel);
+    char pdir[PATH_MAX + 4];
+    snprintf(pdir, sizeof pdir, "%s/x", policy_dir);
+    rel_path(m, pdir, rel, sizeof rel);
+    rel[strlen(rel) - 2] = '\0';
+    cJSON_AddStringToObject(r, "policy_dir", rel[0] ? rel : ".");
+    m->runs = cJSON_AddArrayToObject(r, "run_results");
+    if (write_atomic(m) != 0) {
+        manifest_free(m);
+        return NULL;
+    }
+    return m;
+}
+
+const char *manifest_id(const manifest_t *m) { return m->id; }
+const char *manifest_hash(const manifest_t *m) { return m->hash; }
+
+int manifest_add_run(manifest_t *m, int run, uint64_t seed, double final_index,
+                     double final_joint, long env_steps, double wall_s, const char *policy,
+                     int policy_saved)
+{
+    cJSON *e = cJSON_CreateObject();
+    cJSON_AddNumberToObject(e, "run", run);
+    char s[32];
+    snprintf(s, sizeof s, "%llu", (unsigned long long)seed); /* 64 bits: a double would round */
+    cJSON_AddStringToObject(e, "run_seed", s);
+    cJSON_AddNumberToObject(e, "final_index", final_index);
+    cJSON_AddNumberToObject(e, "final_joint", final_joint);
+    cJSON_AddNumberToObject(e, "env_steps", (double)env_steps);
+    cJSON_AddNumberToObject(e, "wall_s", wall_s);
+    char rel[PATH_MAX];
+    rel_path(m, policy, rel, sizeof rel);
+    cJSON_AddStringToObject(e, "policy", rel);
+    cJSON_AddBoolToObject(e, "policy_saved", policy_saved);
+    cJSON_AddItemToArray(m->runs, e);
+    cJSON_ReplaceItemInObject(m->root, "runs_done",
+                              cJSON_CreateNumber(cJSON_GetArraySize(m->runs)));
+    if (!cJSON_GetObjectItem(m->root, "runs_done"))
+        cJSON_AddNumberToObject(m->root, "runs_done", cJSON_GetArraySize(m->runs));
+    return write_atomic(m);
+}
+
+int manifest_record_run(manifest_t *m, const train_config_t *cfg, int run, uint64_t seed,
+                        const exp_episode_t *rec, double final_index, long env_steps,
+                        double wall_s, const char *policy_dir, int policy_saved)
+{
+    int E = cfg->exp.episodes, w = cfg->final_window < E ? cfg->final_window : E;
+    double joint = 0.0;
+    for (int e = E - w; e < E; e++)
+        joint += rec[e].global_return / w;
+    char policy[PATH_MAX];
+    snprintf(policy, sizeof policy, "%s/%s-run%02d.qtab", policy_dir, cfg->scheme, run);
+    return manifest_add_run(m, run, seed, final_index, joint, env_steps, wall_s, policy,
+                            policy_saved);
+}
+
+int manifest_finish(manifest_t *m, double final_index, double final_joint, int ttt_index,
+                    int ttt_joint, long q_cells, long env_steps, double wall_s, int failed)
+{
+    char end[40];
+    utc_now(end, sizeof end, "%Y-%m-%dT%H:%M:%SZ");
+    cJSON_AddStringToObject(m->root, "end_utc", end);
+    cJSON_AddNumberToObject(m->root, "wall_s", wall_s);
+    cJSON *s = cJSON_AddObjectToObject(m->root, "summary");
+    cJSON_AddNumberToObject(s, "final_index", final_index);
+    cJSON_AddNumberToObject(s, "final_joint", final_joint);
+    if (ttt_index >= 0)
+        cJSON_AddNumberToObject(s, "ttt_index", ttt_index);
+    else
+        cJSON_AddNullToObject(s, "ttt_index");
+    if (ttt_joint >= 0)
+        cJSON_AddNumberToObject(s, "ttt_joint", ttt_joint);
+    else
+        cJSON_AddNullToObject(s, "ttt_joint");
+    cJSON_AddNumberToObject(s, "q_cells", (double)q_cells);
+    cJSON_AddNumberToObject(s, "env_steps", (double)env_steps);
+    cJSON_ReplaceItemInObject(m->root, "status", cJSON_CreateString(failed ? "failed" : "complete"));
+    return write_atomic(m);
+}
+
+void manifest_free(manifest_t *m)
+{
+    if (!m)
+        return;
+    cJSON_Delete(m->root);
+    free(m);
+}
+
+/* ---------------------------------------------------------------- reading (drl-eval) */
+
+static char *slurp(const char *path, char *err, size_t nerr)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, nerr, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap);
+    size_t k;
+    while (buf && (k = fread(buf + len, 1, cap - len - 1, f)) > 0) {
+        len += k;
+        if (cap - len - 1 == 0) {
+            char *nb = realloc(buf, cap *= 2);
+            if (!nb) {
+                free(buf);
+                buf = NULL;
+            }
+            buf = nb;
+        }
+    }
+    fclose(f);
+    if (!buf) {
+        snprintf(err, nerr, "%s: out of memory", path);
+        return NULL;
+    }
+    buf[len] = '\0';
+    return buf;
+}
+
+typedef struct {
+    int run;
+    char *path;
+} run_path_t;
+
+static int cmp_run(const void *a, const void *b)
+{
+    return ((const run_path_t *)a)->run - ((const run_path_t *)b)->run;
+}
+
+int manifest_read_policies(const char *arg, char ***out, int *complete, char *err, size_t nerr)
+{
+    char path[PATH_MAX];
+    struct stat st;
+    if (stat(arg, &st) == 0 && S_ISDIR(st.st_mode))
+        snprintf(path, sizeof path, "%s/%s", arg, MANIFEST_NAME);
+    else
+        snprintf(path, sizeof path, "%s", arg);
+    char *text = slurp(path, err, nerr);
+    if (!text)
+        return -1;
+    cJSON *root = cJSON_Parse(text);
+    free(text);
+    const cJSON *fmt = root ? cJSON_GetObjectItem(root, "format") : NULL;
+    if (!root || !cJSON_IsString(fmt) || strcmp(fmt->valuestring, MANIFEST_FORMAT)) {
+        snprintf(err, nerr, "%s: not a drl-train manifest (%s)", path,
+                 root ? "no \"format\": \"" MANIFEST_FORMAT "\"" : "not valid JSON");
+        cJSON_Delete(root);
+        return -1;
+    }
+    const cJSON *status = cJSON_GetObjectItem(root, "status");
+    *complete = cJSON_IsString(status) && !strcmp(status->valuestring, "complete");
+    char dir[PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = '\0';
+    else
+        snprintf(dir, sizeof dir, ".");
+    const cJSON *runs = cJSON_GetObjectItem(root, "run_results");
+    int n = cJSON_GetArraySize(runs);
+    run_path_t *rp = calloc((size_t)(n ? n : 1), sizeof *rp);
+    int k = 0;
+    const cJSON *e;
+    cJSON_ArrayForEach(e, runs)
+    {
+        const cJSON *r = cJSON_GetObjectItem(e, "run");
+        const cJSON *p = cJSON_GetObjectItem(e, "policy");
+        if (!rp || !cJSON_IsNumber(r) || !cJSON_IsString(p) ||
+            !cJSON_IsTrue(cJSON_GetObjectItem(e, "policy_saved")))
+            continue;
+        size_t L = strlen(dir) + strlen(p->valuestring) + 2;
+        rp[k].path = malloc(L);
+        if (!rp[k].path)
+            continue;
+        snprintf(rp[k].path, L, "%s%s%s", p->valuestring[0] == '/' ? "" : dir,
+                 p->valuestring[0] == '/' ? "" : "/", p->valuestring);
+        rp[k].run = r->valueint;
+        k++;
+    }
+    qsort(rp, (size_t)k, sizeof *rp, cmp_run);
+    char **list = calloc((size_t)(k ? k : 1), sizeof *list);
+    for (int i = 0; list && i < k; i++)
+        list[i] = rp[i].path;
+    free(rp);
+    cJSON_Delete(root);
+    if (k == 0) {
+        free(list);
+        snprintf(err, nerr, "%s: lists no saved policy (no finished run)", path);
+        return -1;
+    }
+    *out = list;
+    return k;
+}

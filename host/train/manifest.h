@@ -1,0 +1,77 @@
+/* Experiment identity for drl-train: the experiment folder, the configuration hash and the JSON
+ * manifest (manifest.json) that says what was run, with what, and what came out.
+ *
+ * An experiment is one drl-train invocation. Its configuration hash covers everything that
+ * changes what is learned (problem, scheme, preset, episodes, every learning and exploration
+ * parameter, the features, the problem's own options) and leaves out what only names or
+ * schedules the work (seed, run count, --jobs, paths): runs of two experiments with the same
+ * hash may be pooled, keyed by (hash, seed, run). */
+#ifndef TRAIN_MANIFEST_H
+#define TRAIN_MANIFEST_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "problem.h"
+
+#define MANIFEST_NAME "manifest.json"
+#define MANIFEST_FORMAT "drl-experiment/1"
+#define MANIFEST_MAX_OPTS 64
+
+/* The options as given on the command line (after the problem/scheme/preset pass), so that a
+ * problem's own options, which train_config_t keeps opaque, enter the hash as given. */
+typedef struct {
+    int n;
+    const char *name[MANIFEST_MAX_OPTS];
+    const char *value[MANIFEST_MAX_OPTS];
+} manifest_opts_t;
+
+void manifest_note_option(manifest_opts_t *o, const char *name, const char *value);
+
+/* The canonical configuration text ("key=value" lines, fixed order) and its 64-bit FNV-1a hash
+ * as 16 hex digits. Returns the text's length (written truncated to n if longer). */
+size_t manifest_config_text(const train_config_t *cfg, const manifest_opts_t *o, char *buf,
+                            size_t n);
+void manifest_config_hash(const train_config_t *cfg, const manifest_opts_t *o, char hash[17]);
+
+/* Prepares the experiment folder dir: creates it, or refuses it (returns -1, message in err)
+ * when it holds anything and overwrite is 0. With overwrite, removes what an experiment
+ * writes there (manifest.json, train.lcmlog, the .qtab files in policies/) and nothing else. */
+int manifest_prepare_dir(const char *dir, int overwrite, char *err, size_t nerr);
+
+typedef struct manifest manifest_t;
+
+/* Starts a manifest at path (written at once, status "running"). log and policy_dir are where
+ * the experiment writes; paths inside the manifest's folder are stored relative to it. */
+manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
+                           const manifest_opts_t *o, int argc, char **argv, const char *log,
+                           const char *policy_dir, int jobs);
+
+const char *manifest_id(const manifest_t *m);
+const char *manifest_hash(const manifest_t *m);
+
+/* Records one finished run and rewrites the manifest (atomically: a temporary file renamed),
+ * so a killed training leaves a manifest listing exactly the runs it finished. */
+int manifest_add_run(manifest_t *m, int run, uint64_t seed, double final_index,
+                     double final_joint, long env_steps, double wall_s, const char *policy,
+                     int policy_saved);
+
+/* manifest_add_run for drl-train's loop: the joint-goal final from the episode records, and
+ * the policy file name drl-train saves (POLICY_DIR/SCHEME-runNN.qtab). */
+int manifest_record_run(manifest_t *m, const train_config_t *cfg, int run, uint64_t seed,
+                        const exp_episode_t *rec, double final_index, long env_steps,
+                        double wall_s, const char *policy_dir, int policy_saved);
+
+/* Final summary; status "complete" (or "failed" if some run could not save its policy). */
+int manifest_finish(manifest_t *m, double final_index, double final_joint, int ttt_index,
+                    int ttt_joint, long q_cells, long env_steps, double wall_s, int failed);
+
+void manifest_free(manifest_t *m);
+
+/* For drl-eval: the policy files a manifest lists (finished runs whose policy was saved), in
+ * run order, resolved against the manifest's folder. arg is a manifest file or an experiment
+ * folder. Returns the count (>= 1) and a malloc'd array of malloc'd strings in *out, or -1
+ * with a message in err. *complete says whether the experiment finished. */
+int manifest_read_policies(const char *arg, char ***out, int *complete, char *err, size_t nerr);
+
+#endif
