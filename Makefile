@@ -90,8 +90,12 @@ train: deps
 reproduce-mcar3d: build
 	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
 
+# PRESET=authors: the authors' code conventions, into results/ballpush-authors/ (table3.md there
+# sets its numbers beside the paper preset's results/ballpush/).
+PRESET ?= paper
 reproduce-ballpush: build
-	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_ballpush.sh $(RESULTS)/ballpush
+	DRL_BUILD=$(abspath $(BUILD)) PRESET=$(PRESET) tools/reproduce_ballpush.sh \
+	    $(RESULTS)/ballpush$(if $(filter-out paper,$(PRESET)),-$(PRESET))
 
 bench: deps
 	$(MAKE) --no-print-directory build

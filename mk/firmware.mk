@@ -1,4 +1,4 @@
-# Robot firmware (issue 4): AVR images, size report, flashing, fuzzing.
+# Robot firmware: AVR images, size report, flashing, fuzzing.
 #
 #   make firmware                       build/firmware/atmega64/ (ELF, HEX, size report) and the
 #                                       simavr image build/firmware/atmega128-sim/; fails if flash
@@ -47,7 +47,7 @@ $(FW_OUT)/atmega64/drl-fw.elf: $(FW_DEPS)
 
 # simavr has no ATmega64: the same sources for an ATmega128 (same peripherals at the same
 # addresses for what the firmware uses), boot code at the ATmega128's last 1 KB, and the .mmcu
-# section moved out of the way (TOOLING.md: otherwise simavr loads .data wrongly).
+# section moved out of the way (otherwise simavr loads .data wrongly).
 $(FW_OUT)/atmega128-sim/drl-fw.elf: $(FW_DEPS)
 	@mkdir -p $(@D)
 	avr-gcc -mmcu=atmega128 -DBOARD_SIMAVR -I/usr/include/simavr/avr $(FW_CFLAGS) $(FW_SRCS) \

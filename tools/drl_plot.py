@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import drl_logs  # noqa: E402
 from drl_logs import LogError  # noqa: E402
 
-# The paper's numbers (Leottau et al. 2016; FACTS.md), by problem and scheme.
+# The paper's numbers (Leottau et al. 2016, Tables 2 and 3), by problem and scheme.
 PAPER = {
     "mcar3d": {
         "threshold": -240.91,

@@ -26,6 +26,8 @@ static void usage(FILE *f)
             "policy of SCHEME's action set as a baseline.\n"
             "\n"
             "  --problem P            ballpush|mcar3d\n"
+            "  --preset NAME          the preset the policies were trained with (default paper;\n"
+            "                         ballpush also has authors)\n"
             "  --episodes N           evaluation episodes (default 1000)\n"
             "  --select-episodes N    episodes per policy for choosing the best (default 100)\n"
             "  --seed N               base seed (default 1000)\n"
@@ -156,7 +158,7 @@ static long parse_count(const char *opt, const char *v)
 int main(int argc, char **argv)
 {
     const char *problem = NULL, *random_scheme = NULL, *log_path = NULL, *summary = NULL,
-               *noise = NULL;
+               *noise = NULL, *preset = "paper";
     int episodes = 1000, select_episodes = 100;
     uint64_t seed = 1000;
     const char **files = calloc((size_t)argc, sizeof *files);
@@ -184,6 +186,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--summary")) summary = v;
         else if (!strcmp(a, "--random")) random_scheme = v;
         else if (!strcmp(a, "--noise")) noise = v;
+        else if (!strcmp(a, "--preset")) preset = v;
         else {
             fprintf(stderr, "drl-eval: unknown option %s (see --help)\n", a);
             return 2;
@@ -220,10 +223,29 @@ int main(int argc, char **argv)
     }
     const char *scheme = random_scheme ? random_scheme : q[0].scheme;
     train_config_t cfg;
-    const char *err = problem_configure(prob, &cfg, scheme, "paper");
+    const char *err = problem_configure(prob, &cfg, scheme, preset);
     if (err) {
         fprintf(stderr, "drl-eval: %s %s: %s\n", prob->name, scheme, err);
         return 2;
+    }
+    /* A policy carries its own action values; the environment comes from the preset. A policy
+     * whose actions are not the preset's was trained under another preset (e.g. the authors'
+     * 60 mm/s cap): refuse it rather than evaluate it on the wrong field. */
+    for (int i = 0; i < nfiles; i++) {
+        int same = q[i].nagents == cfg.nagents && q[i].ncmd == cfg.ncmd;
+        for (int k = 0; same && k < cfg.nagents; k++) {
+            const rl_agent_spec_t *x = &q[i].agent[k], *y = &cfg.agents[k];
+            same = x->nactions == y->nactions && x->ncomp == y->ncomp;
+            for (int a = 0; same && a < x->nactions; a++)
+                for (int j = 0; same && j < x->ncomp; j++)
+                    same = fabs(x->value[a][j] - y->value[a][j]) <= 1e-6 * (1.0 + fabs(y->value[a][j]));
+        }
+        if (!same) {
+            fprintf(stderr, "drl-eval: %s: its actions are not those of %s %s under preset '%s'"
+                            " (trained with another --preset?)\n", files[i], prob->name,
+                    scheme, preset);
+            return 2;
+        }
     }
     if (noise) {
         const char *e2 = prob->set_option ? prob->set_option(&cfg, "noise", noise) : "unknown";

@@ -14,12 +14,35 @@ typedef struct {
 
 static ballpush_problem_t g_params;
 
+/* The `authors` preset: where the authors' ball-pushing code differs from the paper's text.
+ * A square 800 mm field with the goal centre on the middle of one side and the ball 200 mm in
+ * front of it, a 60 mm/s linear speed cap, 5 v_l actions for DRL as for CRL (every saved DRL
+ * policy of theirs has 5), their steeper softmax schedule and the zeroed first update of every
+ * episode (set in configure). The start poses are not in their saved files: the paper's (robot
+ * behind the ball, bearing within 45 deg) with the distance capped at 0.45 m so that every
+ * start lies inside the smaller field. DRL's tau0 is 1 (their 2016 rerun; 1.1 in 2015). */
+static void authors_conventions(ballpush_preset_t *p)
+{
+    p->field_length = 0.8;
+    p->field_width = 0.8;
+    p->target_x = p->field_length / 2;
+    p->target_y = 0.0;
+    p->ball_start_x = p->field_length / 2 - 0.2;
+    p->ball_start_y = 0.0;
+    p->start_dist_max = 0.45;
+    p->vl_max = 0.06;
+    p->drl.vl_levels = 5;
+}
+
 static const char *configure(train_config_t *cfg, const char *scheme, const char *preset)
 {
-    if (strcmp(preset, "paper") != 0)
-        return "unknown preset (ballpush has: paper)";
+    int authors = strcmp(preset, "authors") == 0;
+    if (strcmp(preset, "paper") != 0 && !authors)
+        return "unknown preset (ballpush has: paper, authors)";
     ballpush_preset_t *p = &g_params.preset;
     *p = ballpush_default_preset();
+    if (authors)
+        authors_conventions(p);
     cfg->problem_params = &g_params;
     const ballpush_scheme_params_t *sp;
     if (strcmp(scheme, "drl") == 0) {
@@ -86,6 +109,8 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->exp.explore = EXPLORE_SOFTMAX;
     cfg->exp.tau0 = sp->tau0;
     cfg->exp.tau_dec = sp->tau_dec;
+    cfg->exp.tau_schedule = authors ? TAU_SCHEDULE_AUTHORS : TAU_SCHEDULE_PAPER;
+    cfg->exp.zero_first_update = authors;
     cfg->exp.epsilon0 = 0.0;
     cfg->exp.epsilon_decay = 1.0;
     cfg->exp.terminal_bootstrap = 0;
@@ -146,7 +171,7 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
 const problem_t problem_ballpush = {
     .name = "ballpush",
     .schemes = "drl|crl",
-    .presets = "paper",
+    .presets = "paper|authors",
     .configure = configure,
     .set_option = set_option,
     .options_help = "  ballpush options:\n"

@@ -1,5 +1,5 @@
 /* The 3-D mountain car for drl-train: the paper's Table 2 as the preset `paper`, following the
- * authors' code (quirks included, FACTS.md), and `textbook` with the Taylor / RL-Library
+ * authors' code (quirks included; README.md, "Fidelity"), and `textbook` with the Taylor / RL-Library
  * conventions. Every default of this problem lives in this file. */
 #include <math.h>
 #include <stdio.h>

@@ -70,7 +70,8 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
     const char *names[] = {"alpha", "lambda", "gamma", "epsilon0", "epsilon_decay", "tau0",
                            "tau_dec", "max_steps", "giveup_total_steps", "double_trace",
                            "trace_normalised", "replacing_trace", "terminal_bootstrap",
-                           "rbf_normalised", "threshold", "final_window"};
+                           "rbf_normalised", "threshold", "final_window", "tau_schedule",
+                           "zero_first_update"};
     double values[] = {cfg->sarsa.alpha,
                        cfg->sarsa.lambda,
                        cfg->sarsa.gamma,
@@ -86,7 +87,9 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
                        cfg->exp.terminal_bootstrap,
                        cfg->grid.normalised,
                        cfg->threshold,
-                       cfg->final_window};
+                       cfg->final_window,
+                       cfg->exp.tau_schedule,
+                       cfg->exp.zero_first_update};
     r.utime = base + (int64_t)cfg->exp.episodes * 1000;
     r.problem = (char *)cfg->problem;
     r.scheme = (char *)cfg->scheme;

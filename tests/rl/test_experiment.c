@@ -1,5 +1,6 @@
 /* The experiment runner on the 3-D mountain car: same seed, same episodes; learning happens;
- * the authors' give-up guard scores what it cuts as the worst case. */
+ * the authors' give-up guard scores what it cuts as the worst case; the authors' ball-pushing
+ * conventions (zeroed first update, their softmax schedule). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -123,12 +124,73 @@ static void test_giveup_guard(void **state)
     assert_true(steps == r[0].steps + 5);
 }
 
+static int all_weights_zero(const scheme_t *s)
+{
+    for (int i = 0; i < s->nagents; i++) {
+        const sarsa_t *l = &s->agent[i].learner;
+        for (size_t k = 0; k < (size_t)l->nactions * l->stride; k++)
+            if (l->w[k] != 0.0f)
+                return 0;
+    }
+    return 1;
+}
+
+static void test_zero_first_update(void **state)
+{
+    (void)state;
+    /* One-step episodes: the only update of each is its first. With the authors' zeroed first
+     * update the weights never move; without it the -1 rewards move them at once. */
+    for (int zero = 0; zero <= 1; zero++) {
+        fixture_t f;
+        fixture(&f);
+        f.cfg.episodes = 3;
+        f.cfg.max_steps = 1;
+        f.cfg.zero_first_update = zero;
+        exp_episode_t rec[3];
+        rl_rng_t rng;
+        rl_rng_seed(&rng, 3);
+        exp_run(&f.cfg, &f.env, &f.grid, &f.s, &rng, f.scratch, rec);
+        if (zero)
+            assert_true(all_weights_zero(&f.s));
+        else
+            assert_false(all_weights_zero(&f.s));
+        release(&f);
+    }
+}
+
+static void test_authors_tau_schedule(void **state)
+{
+    (void)state;
+    /* tau_e = tau0 * exp(ln(0.05) * dec * e / E): with dec 1 it falls to 5 % of tau0 by e = E;
+     * the paper's form tau0 * exp(-dec * e / E) to exp(-1) = 36.8 %. */
+    for (int kind = 0; kind <= 1; kind++) {
+        fixture_t f;
+        fixture(&f);
+        f.cfg.episodes = 4;
+        f.cfg.max_steps = 2;
+        f.cfg.explore = EXPLORE_SOFTMAX;
+        f.cfg.tau0 = 2.0;
+        f.cfg.tau_dec = 1.0;
+        f.cfg.tau_schedule = kind ? TAU_SCHEDULE_AUTHORS : TAU_SCHEDULE_PAPER;
+        exp_episode_t rec[4];
+        rl_rng_t rng;
+        rl_rng_seed(&rng, 3);
+        exp_run(&f.cfg, &f.env, &f.grid, &f.s, &rng, f.scratch, rec);
+        for (int e = 0; e < 4; e++)
+            assert_near(rec[e].explore, kind ? 2.0 * pow(0.05, e / 4.0) : 2.0 * exp(-e / 4.0),
+                        1e-12);
+        release(&f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_same_seed_same_episodes),
         cmocka_unit_test(test_learning_shortens_episodes),
         cmocka_unit_test(test_giveup_guard),
+        cmocka_unit_test(test_zero_first_update),
+        cmocka_unit_test(test_authors_tau_schedule),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

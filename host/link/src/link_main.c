@@ -133,7 +133,7 @@ int main(int argc, char **argv)
     lcm_t *lcm = lcm_create(url);
     if (!lcm) {
         fprintf(stderr, "drl-link: cannot create LCM on \"%s\" (udpm needs a multicast route, "
-                        "e.g. inside a network namespace: see TOOLING.md)\n", url ? url : "(default)");
+                        "e.g. inside a network namespace: see README.md, \"LCM multicast\")\n", url ? url : "(default)");
         return 1;
     }
     dlink_t *l;

@@ -1,5 +1,6 @@
 #include "rl/experiment.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "rl/select.h"
@@ -20,7 +21,10 @@ static double agent_reward(const scheme_agent_t *ag, const env_step_t *out)
 static double explore_in_force(const exp_config_t *cfg, int episode)
 {
     if (cfg->explore == EXPLORE_SOFTMAX)
-        return select_tau_schedule(cfg->tau0, cfg->tau_dec, episode, cfg->episodes);
+        return cfg->tau_schedule == TAU_SCHEDULE_AUTHORS
+                   ? select_tau_schedule(cfg->tau0, -log(0.05) * cfg->tau_dec, episode,
+                                         cfg->episodes)
+                   : select_tau_schedule(cfg->tau0, cfg->tau_dec, episode, cfg->episodes);
     return select_epsilon_schedule(cfg->epsilon0, cfg->epsilon_decay, episode);
 }
 
@@ -67,7 +71,7 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
     for (int i = 0; i < s->nagents; i++)
         sarsa_values(&s->agent[i].learner, phi1, qs1, q_next[i]);
 
-    for (;;) {
+    for (int first = 1;; first = 0) {
         /* Transition t: (s_t, a_t) -> r_t, s_{t+1}; choose a_{t+1} from the old weights. */
         rec->global_return += out.reward;
         for (int i = 0; i < s->nagents; i++)
@@ -90,6 +94,8 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
             rec->agent_return[i] += r;
             double boot = (out.terminal && !cfg->terminal_bootstrap) ? 0.0 : l->p.gamma;
             double delta = r + boot * q_next[i][a_next[i]] - q_sa[i];
+            if (first && cfg->zero_first_update)
+                delta = 0.0;
             double q_look[2][SARSA_MAX_ACTIONS];
             sarsa_update(l, phi0, qs0, a[i], delta, more ? 2 : 1, look, look_scale, q_look);
             q_sa[i] = q_look[0][a_next[i]];

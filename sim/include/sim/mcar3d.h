@@ -21,7 +21,7 @@ typedef enum { MCAR3D_WALL_EITHER = 0, MCAR3D_WALL_OUTWARD = 1 } mcar3d_wall_t;
 
 typedef struct {
     double force;       /* 0.001 */
-    double gravity;     /* 0.0025 (the paper's text says 0.025: a typo, see FACTS.md) */
+    double gravity;     /* 0.0025 (the paper's text says 0.025: a typo; the authors' code and the 2-D task use 0.0025) */
     double friction;    /* speed factor per step: 0.999 in the authors' code, 1 textbook */
     double pos_min, pos_max; /* -1.2, 0.6 */
     double vel_max;     /* 0.07 */

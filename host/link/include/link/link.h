@@ -23,7 +23,7 @@
  *     (reason FIRMWARE / RANGE); a reply missing after reply_timeout_s is counted.
  *   host: the policy (link/policy.h) is evaluated here and "[=l,r]" sent, with
  *     l, r = round((v_l -+ v_w * wheelbase / 2) * units_per_mps) clamped to +-wheel_max, the
- *     MiaBot's wheel units (default 500 per m/s as public drivers use it; FACTS.md).
+ *     MiaBot's wheel units (default 500 per m/s, the scale public MiaBot drivers use).
  * Safety: "[s]" is sent when the last good track is older than stale_s (reason STALE), at once
  *   on an out-of-range value, on every (re)open of the serial port, and by dlink_shutdown();
  *   while stopped it is repeated every stop_repeat_s and no decision is taken. The first good

@@ -9,6 +9,10 @@
 
 typedef enum { EXPLORE_EGREEDY = 0, EXPLORE_SOFTMAX = 1 } explore_kind_t;
 
+/* Softmax temperature schedule: the paper's text, tau0 exp(-dec e / E), or the authors' code,
+ * tau0 exp(ln(0.05) dec e / E) (about 3x steeper). */
+typedef enum { TAU_SCHEDULE_PAPER = 0, TAU_SCHEDULE_AUTHORS = 1 } tau_schedule_t;
+
 typedef struct {
     int episodes;              /* episodes per run */
     int max_steps;             /* step cap per episode */
@@ -18,6 +22,9 @@ typedef struct {
     explore_kind_t explore;
     double epsilon0, epsilon_decay; /* epsilon-greedy: epsilon0 * decay^episode */
     double tau0, tau_dec;           /* softmax: tau0 * exp(-dec * episode / episodes) */
+    tau_schedule_t tau_schedule;    /* which of the two forms above (default: the paper's) */
+    int zero_first_update;     /* 1 (the authors' ball-pushing code): the first update of every
+                                  episode is made with delta 0, so it only builds the trace */
     int terminal_bootstrap;    /* 1 (authors): delta at the goal still adds gamma Q(s',a');
                                   0 (textbook): delta = r - Q(s,a) at a terminal step */
 } exp_config_t;
