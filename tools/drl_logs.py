@@ -1,3 +1,4 @@
+#!/usr/bin/env python3
 """Reading drl-train's LCM logs into numpy arrays.
 
 The generated Python message classes (package ``drl``) live in the build tree
@@ -6,6 +7,7 @@ through $DRL_BUILD or the ``build/`` folder beside this repository's tools/.
 """
 from __future__ import annotations
 
+import json
 import os
 import sys
 from dataclasses import dataclass, field
@@ -54,9 +56,16 @@ def events(path: str, channels=None):
             yield ev.channel, ev.timestamp, ev.data
 
 
+# What a run record says about its configuration, beside the named parameters: used to
+# label groups of runs by what differs between them.
+RUN_FIELDS = ("preset", "episodes")
+
+
 @dataclass
 class SchemeRuns:
-    """Every episode of one (problem, scheme) found in the logs, as run x episode arrays."""
+    """Every run of one configuration (problem, scheme, configuration hash) found in the logs,
+    as run x episode arrays. Runs are keyed by (seed, run): the same configuration trained
+    with several seeds pools here, while another configuration is another SchemeRuns."""
     problem: str
     scheme: str
     paper_index: np.ndarray       # runs x episodes
@@ -64,7 +73,13 @@ class SchemeRuns:
     goal: np.ndarray              # runs x episodes (bool)
     steps: np.ndarray             # runs x episodes
     gave_up: np.ndarray           # runs x episodes (bool)
-    runs_info: list = field(default_factory=list)  # drl.run_t of finished runs, by run
+    runs_info: list = field(default_factory=list)  # drl.run_t of the runs, row by row
+    config_hash: str = ""
+    agent_return: np.ndarray = None  # runs x episodes x agents
+    explore: np.ndarray = None       # runs x episodes
+    seeds: list = field(default_factory=list)  # base seed of each row
+    run_index: list = field(default_factory=list)  # run index of each row
+    differs: dict = field(default_factory=dict)  # what sets this group apart from its siblings
 
     @property
     def nruns(self) -> int:
@@ -74,54 +89,171 @@ class SchemeRuns:
     def nepisodes(self) -> int:
         return self.paper_index.shape[1]
 
+    @property
+    def experiments(self) -> list:
+        return sorted({r.experiment for r in self.runs_info})
+
     def params(self) -> dict:
         if not self.runs_info:
             return {}
         r = self.runs_info[0]
         return dict(zip(r.param_names, r.param_values))
 
+    def config(self) -> dict:
+        """Named parameters plus preset and episodes: what labels and export columns use."""
+        c = {"preset": self.runs_info[0].preset if self.runs_info else "",
+             "episodes": self.nepisodes}
+        c.update(self.params())
+        return c
 
-def load(paths) -> dict:
-    """Reads logs and groups their episodes by (problem, scheme).
+    def suffix(self) -> str:
+        """'alpha 0.1, lambda 0.9' when sibling groups of the same scheme differ, else ''."""
+        return ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}"
+                         for k, v in self.differs.items())
 
-    Runs are kept only if they have every episode (a run that was killed half-way is left
-    out, and said so on stderr). Raises LogError for a missing file, a file that is not an LCM
-    log, or logs with no episodes at all."""
+
+class Groups(dict):
+    """load()'s result: SchemeRuns keyed by (problem, scheme, configuration hash). A key
+    (problem, scheme) also works when exactly one configuration of that scheme is present."""
+
+    def _one(self, key):
+        hits = [k for k in self.keys() if k[:2] == tuple(key)]
+        if len(hits) != 1:
+            raise KeyError(key if not hits else
+                           f"{key}: {len(hits)} configurations; index by (problem, scheme, hash)")
+        return hits[0]
+
+    def __getitem__(self, key):
+        if len(key) == 2:
+            key = self._one(key)
+        return dict.__getitem__(self, key)
+
+    def __contains__(self, key):
+        if len(key) == 2:
+            return sum(k[:2] == tuple(key) for k in self.keys()) == 1
+        return dict.__contains__(self, key)
+
+
+def manifest_of(path):
+    """The manifest (dict) of an experiment folder or manifest file, or None for a bare log."""
+    p = Path(path)
+    m = p / "manifest.json" if p.is_dir() else (p if p.suffix == ".json" else None)
+    if m is None:
+        beside = p.with_name(p.name[:-len(".lcmlog")] + ".manifest.json") \
+            if p.name.endswith(".lcmlog") else None
+        m = beside if beside is not None and beside.is_file() else None
+        if m is None:
+            return None
+    if not m.is_file():
+        raise LogError(f"{path}: no manifest.json (not a drl-train --out experiment folder)")
+    try:
+        man = json.loads(m.read_text())
+    except (OSError, ValueError) as ex:
+        raise LogError(f"{m}: not a readable manifest ({ex})") from ex
+    if not isinstance(man, dict) or man.get("format") != "drl-experiment/1":
+        raise LogError(f"{m}: not a drl-train manifest (no \"format\": \"drl-experiment/1\")")
+    man["_dir"] = str(m.parent)
+    return man
+
+
+def log_paths(inputs):
+    """LCM logs of inputs, each an LCM log, an experiment folder or a manifest file."""
+    out = []
+    for x in inputs:
+        p = Path(x)
+        if p.is_dir() or p.suffix == ".json":
+            man = manifest_of(p)
+            out.append(str(Path(man["_dir"]) / man["log"]))
+        else:
+            out.append(str(p))
+    return out
+
+
+def _label_differences(groups):
+    """Fills SchemeRuns.differs for groups of one (problem, scheme) that differ."""
+    by = {}
+    for g in groups:
+        by.setdefault((g.problem, g.scheme), []).append(g)
+    for sib in by.values():
+        if len(sib) < 2:
+            continue
+        cfgs = [g.config() for g in sib]
+        keys = sorted({k for c in cfgs for k in c})
+        diff = [k for k in keys if len({repr(c.get(k)) for c in cfgs}) > 1]
+        for g, c in zip(sib, cfgs):
+            g.differs = {k: c.get(k) for k in diff}
+            if not diff:  # same named parameters: a problem option differs; name the hash
+                g.differs = {"config": g.config_hash[:8]}
+
+
+def load(paths) -> Groups:
+    """Reads logs (or experiment folders) and groups their runs by configuration.
+
+    A run is identified by (configuration hash, base seed, run index): the same configuration
+    with several seeds pools into one group; another configuration is another group, and
+    groups of one scheme are labelled by what differs (SchemeRuns.differs). The same run
+    found twice (the same log given twice) counts once. Runs are kept only if they finished
+    (their drl_run_t is there and they have every episode); runs left out are said so on
+    stderr. Raises LogError for a missing file, a file that is not an LCM log, or logs with
+    no episodes at all."""
     drl = import_types()
-    per = {}   # (problem, scheme) -> {run: {episode: msg}}
-    infos = {}
-    for path in paths:
+    per = {}   # (problem, scheme, hash) -> {(seed, run): (run_t, {episode: msg})}
+    seen_any = False
+    for path in log_paths(paths):
+        eps, infos = {}, {}
         for ch, _, data in events(path, {"DRL_EPISODE", "DRL_RUN"}):
             try:
                 if ch == "DRL_EPISODE":
                     m = drl.episode_t.decode(data)
-                    per.setdefault((m.problem, m.scheme), {}).setdefault(m.run, {})[m.episode] = m
+                    eps.setdefault((m.problem, m.scheme, m.run), {})[m.episode] = m
                 else:
                     r = drl.run_t.decode(data)
-                    infos.setdefault((r.problem, r.scheme), {})[r.run] = r
+                    infos[(r.problem, r.scheme, r.run)] = r
             except ValueError as ex:
-                raise LogError(f"{path}: a {ch} message does not decode ({ex})") from ex
-    if not per:
+                raise LogError(f"{path}: a {ch} message does not decode ({ex}); written by "
+                               "another version of drl-train?") from ex
+        seen_any = seen_any or bool(eps)
+        unfinished = len(set(eps) - set(infos))
+        if unfinished:
+            print(f"drl_logs: {path}: {unfinished} run(s) without a run record (unfinished) "
+                  "left out", file=sys.stderr)
+        for (prob, scheme, run), r in infos.items():
+            e = eps.get((prob, scheme, run), {})
+            key = (prob, scheme, r.config_hash)
+            rk = (r.base_seed, run)
+            g = per.setdefault(key, {})
+            if rk in g:
+                print(f"drl_logs: {prob} {scheme} configuration {r.config_hash[:8]} seed "
+                      f"{r.base_seed} run {run} appears twice ({path}); counted once",
+                      file=sys.stderr)
+                continue
+            g[rk] = (r, e)
+    if not seen_any:
         raise LogError(f"{', '.join(map(str, paths))}: holds no drl_episode_t messages "
                        "(channel DRL_EPISODE)")
-    out = {}
+    out = Groups()
     for key, runs in sorted(per.items()):
-        nep = max(len(eps) for eps in runs.values())
-        full = sorted(r for r, eps in runs.items() if len(eps) == nep)
+        nep = max(r.episodes for r, _ in runs.values())
+        full = sorted(k for k, (r, e) in runs.items() if len(e) == nep)
         if len(full) < len(runs):
-            print(f"drl_plot: {key[0]} {key[1]}: {len(runs) - len(full)} incomplete run(s) "
+            print(f"drl_logs: {key[0]} {key[1]}: {len(runs) - len(full)} incomplete run(s) "
                   "left out", file=sys.stderr)
+        if not full:
+            continue
 
         def arr(attr, dtype=float):
-            return np.array([[getattr(runs[r][e], attr) for e in range(nep)] for r in full],
+            return np.array([[getattr(runs[k][1][e], attr) for e in range(nep)] for k in full],
                             dtype=dtype)
 
-        info = infos.get(key, {})
         out[key] = SchemeRuns(
             problem=key[0], scheme=key[1],
             paper_index=arr("paper_index"), global_return=arr("global_return"),
             goal=arr("goal", bool), steps=arr("steps", int), gave_up=arr("gave_up", bool),
-            runs_info=[info[r] for r in full if r in info])
+            runs_info=[runs[k][0] for k in full], config_hash=key[2],
+            agent_return=np.array([[list(runs[k][1][e].agent_return) for e in range(nep)]
+                                   for k in full], float),
+            explore=arr("explore"), seeds=[k[0] for k in full], run_index=[k[1] for k in full])
+    _label_differences(out.values())
     return out
 
 
@@ -190,3 +322,178 @@ def load_trajectories(path, max_episodes=None):
     if not out:
         raise LogError(f"{path}: holds no evaluation steps (channel DRL_EVAL_STEP)")
     return out
+
+
+# ---------------------------------------------------------------- tidy tables and summaries
+
+def _threshold(g):
+    return g.params().get("threshold")
+
+
+def config_columns(groups):
+    """Configuration columns shared by the tidy tables: preset, episodes, then the named
+    parameters in the order drl-train writes them."""
+    cols = []
+    for g in groups:
+        for k in g.config():
+            if k not in cols:
+                cols.append(k)
+    return cols
+
+
+def episode_rows(groups):
+    """One dict per episode of every run of every group (the tidy episode table)."""
+    cols = config_columns(groups)
+    nag = max((g.agent_return.shape[2] for g in groups), default=0)
+    for g in groups:
+        cfg = g.config()
+        for i, info in enumerate(g.runs_info):
+            base = dict(experiment=info.experiment, config_hash=g.config_hash,
+                        problem=g.problem, scheme=g.scheme)
+            base.update({c: cfg.get(c, "") for c in cols})
+            base.update(seed=g.seeds[i], run=g.run_index[i])
+            for e in range(g.nepisodes):
+                row = dict(base)
+                row.update(episode=e + 1, steps=int(g.steps[i, e]),
+                           paper_index=float(g.paper_index[i, e]),
+                           joint_return=float(g.global_return[i, e]))
+                for a in range(nag):
+                    row[f"agent{a}_return"] = (float(g.agent_return[i, e, a])
+                                               if a < g.agent_return.shape[2] else "")
+                row.update(goal=int(g.goal[i, e]), explore=float(g.explore[i, e]),
+                           gave_up=int(g.gave_up[i, e]))
+                yield row
+
+
+def run_rows(groups):
+    """One dict per run (the tidy run table): final performance by both measures, the run's
+    own time to threshold, goals, steps and wall time."""
+    cols = config_columns(groups)
+    for g in groups:
+        cfg, thr = g.config(), _threshold(g)
+        w = final_window(g.nepisodes)
+        for i, info in enumerate(g.runs_info):
+            row = dict(experiment=info.experiment, config_hash=g.config_hash,
+                       problem=g.problem, scheme=g.scheme)
+            row.update({c: cfg.get(c, "") for c in cols})
+            t = first_at_or_above(g.paper_index[i], thr) if thr is not None else None
+            row.update(seed=g.seeds[i], run=g.run_index[i], run_seed=info.seed,
+                       episodes=g.nepisodes,
+                       final_index=float(g.paper_index[i, -w:].mean()),
+                       final_joint=float(g.global_return[i, -w:].mean()),
+                       ttt_index=t if t is not None else "",
+                       goals=int(g.goal[i].sum()), env_steps=int(info.env_steps),
+                       wall_s=float(info.wall_s), q_cells=int(info.q_cells))
+            yield row
+
+
+def final_window(nepisodes):
+    """The paper's definition of final performance: the last 100 episodes (all, if fewer)."""
+    return min(100, nepisodes)
+
+
+def summarise(g) -> dict:
+    """The numbers a table reports for one group, as plain JSON-ready values. +- is one
+    standard error of the mean over runs."""
+    w = final_window(g.nepisodes)
+    fin = g.paper_index[:, -w:].mean(axis=1)
+    jfin = g.global_return[:, -w:].mean(axis=1)
+    thr = _threshold(g)
+    curve, joint = g.paper_index.mean(axis=0), g.global_return.mean(axis=0)
+
+    def se(x):
+        return float(x.std(ddof=1) / np.sqrt(len(x))) if len(x) > 1 else None
+
+    return dict(
+        problem=g.problem, scheme=g.scheme, config_hash=g.config_hash, label_suffix=g.suffix(),
+        config=g.config(), seeds=sorted(set(int(s) for s in g.seeds)),
+        experiments=g.experiments, runs=g.nruns, episodes=g.nepisodes, final_window=w,
+        final_index=float(fin.mean()), final_index_se=se(fin),
+        final_index_median=float(np.median(fin)),
+        final_joint=float(jfin.mean()), final_joint_se=se(jfin),
+        threshold=thr,
+        ttt_index=first_at_or_above(curve, thr) if thr is not None else None,
+        ttt_joint=first_at_or_above(joint, thr) if thr is not None else None,
+        goals_last_episode=float(g.goal[:, -1].mean()),
+        env_steps=int(sum(r.env_steps for r in g.runs_info)),
+        wall_s=float(sum(r.wall_s for r in g.runs_info)),
+        q_cells=int(g.runs_info[0].q_cells) if g.runs_info else None,
+        error_convention="+- one standard error of the mean over runs")
+
+
+def write_csv(path, rows):
+    import csv
+    rows = iter(rows)
+    first = next(rows, None)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    n = 0
+    with open(path, "w", newline="") as f:
+        if first is None:
+            return 0
+        w = csv.DictWriter(f, fieldnames=list(first))
+        w.writeheader()
+        w.writerow(first)
+        n = 1
+        for r in rows:
+            w.writerow(r)
+            n += 1
+    return n
+
+
+def _cmd_export(args):
+    groups = list(load(args.inputs).values())
+    runs_csv = args.runs_csv or str(Path(args.csv).with_name(Path(args.csv).stem + "-runs.csv"))
+    ne = write_csv(args.csv, episode_rows(groups))
+    nr = write_csv(runs_csv, run_rows(groups))
+    print(f"drl_logs: {ne} episode rows -> {args.csv}, {nr} run rows -> {runs_csv}")
+    return 0
+
+
+def _cmd_summary(args):
+    groups = list(load(args.inputs).values())
+    out = [summarise(g) for g in groups]
+    for s in out:
+        lab = f"{s['problem']} {s['scheme']}" + (f" ({s['label_suffix']})" if s["label_suffix"]
+                                                 else "")
+        se = s["final_index_se"]
+        print(f"{lab}: {s['runs']} runs x {s['episodes']} episodes, seeds "
+              f"{','.join(map(str, s['seeds']))}; final {s['final_index']:.2f}"
+              f"{f' +- {se:.2f}' if se is not None else ''} (paper index), "
+              f"{s['final_joint']:.2f} (joint-goal); time to threshold "
+              f"{s['ttt_index'] or 'not reached'} / {s['ttt_joint'] or 'not reached'}")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(out, indent=1) + "\n")
+    return 0
+
+
+def main(argv=None):
+    import argparse
+    ap = argparse.ArgumentParser(
+        prog="drl_logs.py",
+        description="drl-train's results as data. Inputs are LCM logs or experiment folders "
+                    "(drl-train --out); runs are keyed by (configuration hash, seed, run).")
+    sub = ap.add_subparsers(dest="cmd", required=True, metavar="COMMAND")
+    ex = sub.add_parser("export", help="tidy CSV: one row per episode and one per run",
+                        description="Tidy CSV tables: one row per episode (OUT) and one row "
+                                    "per run (OUT's name with -runs.csv, or --runs-csv).")
+    ex.add_argument("inputs", nargs="+", metavar="LOG_OR_EXPERIMENT")
+    ex.add_argument("--csv", required=True, metavar="OUT.csv")
+    ex.add_argument("--runs-csv", metavar="RUNS.csv")
+    ex.set_defaults(fn=_cmd_export)
+    su = sub.add_parser("summary", help="per configuration: runs, final performance, time to "
+                        "threshold (text, and JSON with --json)",
+                        description="One line per configuration found in the inputs.")
+    su.add_argument("inputs", nargs="+", metavar="LOG_OR_EXPERIMENT")
+    su.add_argument("--json", metavar="OUT.json", help="also write the numbers as JSON")
+    su.set_defaults(fn=_cmd_summary)
+    args = ap.parse_args(argv)
+    try:
+        return args.fn(args)
+    except LogError as ex:
+        print(f"drl_logs: {ex}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
 """drl_plot: learning curves and result tables from drl-train's LCM logs.
 
-    drl_plot.py LOG.lcmlog [LOG ...] --png FIG.png --table TABLE.md
+    drl_plot.py LOG_OR_EXPERIMENT [...] --png FIG.png --table TABLE.md
 
-Reads every DRL_EPISODE / DRL_RUN message of the logs, groups them by problem and scheme, and
-writes a learning-curve figure (mean and standard deviation over runs, one curve per scheme,
-as the paper's Fig. 3 and Fig. 4) and a markdown table (as Table 2 / Table 3) with the
-paper's values beside ours. Any number of runs and episodes.
+Reads every DRL_EPISODE / DRL_RUN message of the logs (or of drl-train --out experiment
+folders) and groups runs by (configuration hash, seed, run): the same configuration trained
+with several seeds pools into one curve and one row; another configuration (say another
+alpha) is its own curve and row, labelled by what differs. Writes a learning-curve figure
+(mean over runs with a 95 % bootstrap band, or the paper's +- 1 s.d. with --band sd; time to
+threshold and the paper's values marked; PNG at 200 dpi and a PDF beside it) and a markdown
+table (as Table 2 / Table 3) with the paper's values beside ours, plus the same numbers as
+JSON beside the table. Any number of runs and episodes.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
@@ -19,6 +24,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import drl_logs  # noqa: E402
+import drl_stats  # noqa: E402
 from drl_logs import LogError  # noqa: E402
 
 # The paper's numbers (Leottau et al. 2016, Tables 2 and 3), by problem and scheme.
@@ -48,6 +54,18 @@ def label(problem, scheme):
     return PAPER.get(problem, {}).get(scheme, {}).get("label", scheme)
 
 
+def glabel(g):
+    """A group's name: the scheme's, plus what sets it apart from other configurations."""
+    suf = g.suffix()
+    return label(g.problem, g.scheme) + (f" ({suf})" if suf else "")
+
+
+THRESHOLD_ORIGIN = {
+    "mcar3d": "the paper's threshold: CRL-9a's final performance in Table 2",
+    "ballpush": "the paper's threshold for % of scored goals",
+}
+
+
 def fmt(v, digits=2):
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "n/a"
@@ -63,48 +81,72 @@ def run_finals(curves, window):
     return curves[:, -window:].mean(axis=1)
 
 
-def plot_curves(groups, png, problem):
+def plot_curves(groups, png, problem, band="bootstrap"):
+    """Learning curves: mean over runs with a 95 % bootstrap band (band='bootstrap') or the
+    paper's +- 1 s.d. (band='sd'); the whole y range (symlog for the mountain car's returns);
+    each scheme's time to threshold marked; the paper's final performance and time to
+    threshold marked as open symbols. Writes png (200 dpi) and the same figure as PDF."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     joint = problem == "mcar3d"
-    fig, axes = plt.subplots(1, 2 if joint else 1, figsize=(12 if joint else 7, 4.8),
+    fig, axes = plt.subplots(1, 2 if joint else 1, figsize=(13 if joint else 7.5, 5.2),
                              squeeze=False)
     panels = [("paper_index", "paper's performance index")]
     if joint:
         panels.append(("global_return", "joint-goal return (how CRL is scored)"))
+    thr = PAPER.get(problem, {}).get("threshold")
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, (attr, title) in zip(axes[0], panels):
-        for s in groups:
-            y = getattr(s, attr)
-            mean, std = y.mean(axis=0), y.std(axis=0)
-            ep = np.arange(1, s.nepisodes + 1)
-            c = COLOURS.get(s.scheme)
-            ax.plot(ep, mean, color=c, lw=1.4,
-                    label=f"{label(problem, s.scheme)} ({s.nruns} runs)")
-            step = max(1, s.nepisodes // 30)
-            ax.errorbar(ep[::step], mean[::step], yerr=std[::step], fmt="none", ecolor=c,
-                        alpha=0.5, capsize=2)
-        thr = PAPER.get(problem, {}).get("threshold")
+        for k, g in enumerate(groups):
+            y = getattr(g, attr)
+            mean = y.mean(axis=0)
+            if band == "sd":
+                lo, hi = mean - y.std(axis=0), mean + y.std(axis=0)
+            else:
+                lo, hi = drl_stats.bootstrap_band(y, n_boot=2000)
+            ep = np.arange(1, g.nepisodes + 1)
+            c = COLOURS.get(g.scheme) if not g.differs else cycle[k % len(cycle)]
+            ax.plot(ep, mean, color=c, lw=1.4, label=f"{glabel(g)} ({g.nruns} runs)")
+            ax.fill_between(ep, lo, hi, color=c, alpha=0.2, lw=0)
+            if thr is not None:
+                t = drl_stats.first_at_or_above(mean, thr)
+                if t is not None:
+                    ax.axvline(t, color=c, ls=":", lw=1.0)
+                    ax.plot([t], [thr], "o", color=c, ms=5)
+            if attr == "paper_index" and not g.differs:
+                p = PAPER.get(problem, {}).get(g.scheme, {})
+                if p.get("ttt") is not None and thr is not None:
+                    ax.plot([p["ttt"]], [thr], marker="v", mfc="none", mec=c, ms=8, ls="none")
+                if p.get("final") is not None and problem == "mcar3d":
+                    w = drl_stats.final_window(g.nepisodes)
+                    ax.plot([g.nepisodes - w + 1, g.nepisodes], [p["final"]] * 2, color=c,
+                            ls="--", lw=1.0)
         if thr is not None:
-            ax.axhline(thr, color="grey", ls="--", lw=0.8, label=f"threshold {thr}")
+            ax.axhline(thr, color="grey", ls="--", lw=0.8,
+                       label=f"threshold {thr} ({THRESHOLD_ORIGIN.get(problem, '')})")
         ax.set_xlabel("episode")
         ax.set_title(title)
-        ax.grid(alpha=0.3)
+        ax.grid(alpha=0.3, which="both")
         if problem == "mcar3d":
-            ax.set_ylabel("return per episode")
-            ax.set_ylim(-1500, -100)
+            ax.set_ylabel("return per episode (symlog scale: the whole range)")
+            ax.set_yscale("symlog", linthresh=100)
+            lo_all = min(float(getattr(g, attr).mean(axis=0).min()) for g in groups)
+            ax.set_ylim(min(lo_all * 1.1, -1000), -100)
         elif problem == "ballpush":
             ax.set_ylabel("% of scored goals so far")
             ax.set_ylim(0, 100)
-        ax.legend(loc="lower right", fontsize=8)
-    fig.suptitle({"mcar3d": "3-D mountain car: learning evolution (mean and standard deviation "
-                            "over runs)",
-                  "ballpush": "Ball-pushing: learning evolution (mean and standard deviation "
-                              "over runs)"}.get(problem, problem))
+        ax.legend(loc="lower right", fontsize=7)
+    what = ("95 % bootstrap band of the mean" if band != "sd" else "+- 1 s.d. over runs")
+    fig.suptitle({"mcar3d": "3-D mountain car: learning evolution",
+                  "ballpush": "Ball-pushing: learning evolution"}.get(problem, problem)
+                 + f" (mean over runs, {what}; dotted: time to threshold; open triangle and "
+                   "dashed segment: the paper's)", fontsize=9)
     fig.tight_layout()
     Path(png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=110)
+    fig.savefig(png, dpi=200)
+    fig.savefig(str(Path(png).with_suffix(".pdf")))
     plt.close(fig)
 
 
@@ -139,7 +181,7 @@ def table_mcar3d(groups):
         se = fin.std(ddof=1) / math.sqrt(len(fin)) if len(fin) > 1 else float("nan")
         paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
         lines.append(
-            f"| {label('mcar3d', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | "
+            f"| {glabel(s)} | {par} | {s.nruns} x {s.nepisodes}{seeds_note(s)} | "
             f"{fin.mean():.2f} +- {se:.2f} (median run {np.median(fin):.2f}) | "
             f"{fmt(p.get('final'))} | {jfin.mean():.2f} | "
             f"{authors:.2f} | {fmt(first)} / {fmt(second)} | {fmt(p.get('ttt'))} | "
@@ -150,7 +192,9 @@ def table_mcar3d(groups):
         f"Final performance: mean over runs of the mean return of the last {w} episodes (the "
         "paper's definition); *authors' window* is the mean of the run-averaged curve over "
         f"episodes {aw}..{s.nepisodes}, which is what the authors' code computes. Time to "
-        f"threshold: the first (and second) episode whose mean over runs is >= {thr}.",
+        f"threshold: the first (and second) episode whose mean over runs is >= {thr} "
+        f"({THRESHOLD_ORIGIN['mcar3d']}). +- is one standard error of the mean over runs "
+        "(the whole table). Runs are pooled by (configuration hash, seed, run).",
         "",
         "The paper scores DRL by the **mean of the two agents' own returns** (each agent stops "
         "paying -1 once its own coordinate is past 0.5) and CRL by the episode return. The DRL "
@@ -159,6 +203,11 @@ def table_mcar3d(groups):
         "both coordinates are at the goal) and are the fair comparison.",
     ]
     return "\n".join(lines) + "\n"
+
+
+def seeds_note(g):
+    seeds = sorted(set(int(x) for x in g.seeds))
+    return f" (seeds {', '.join(map(str, seeds))})" if len(seeds) > 1 else ""
 
 
 def table_ballpush(groups, evals=()):
@@ -185,26 +234,46 @@ def table_ballpush(groups, evals=()):
         secs = sum(r.wall_s for r in s.runs_info) if s.runs_info else None
         paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
         b = best.get(s.scheme)
-        bcell = (f"{b.percent:.2f} +- {b.stderr:.2f} ({len(b.goal)} episodes, run {b.policy})"
+        bcell = (f"{b.percent:.2f} [{wilson_pct(b)}] ({len(b.goal)} episodes, run {b.policy})"
                  if b else "not evaluated")
         lines.append(
-            f"| {label('ballpush', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | {bcell} | "
+            f"| {glabel(s)} | {par} | {s.nruns} x {s.nepisodes}{seeds_note(s)} | {bcell} | "
             f"{fmt(p.get('final'))} | {fmt(p.get('real'))} | "
-            f"{last.mean():.2f} +- {last.std():.2f} | "
+            f"{last.mean():.2f} +- {drl_stats.mean_se(last)[1]:.2f} | "
             f"{fmt(drl_logs.first_at_or_above(curve, thr))} / {fmt(p.get('ttt'))} | "
             f"{fmt(cells)} / {fmt(p.get('cells'))} | "
             f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
     for scheme, r in sorted(rand.items()):
         lines.append(f"| random ({label('ballpush', scheme)} actions) | uniform random actions | "
-                     f"- | {r.percent:.2f} +- {r.stderr:.2f} ({len(r.goal)} episodes) | - | - | "
+                     f"- | {r.percent:.2f} [{wilson_pct(r)}] ({len(r.goal)} episodes) | - | - | "
                      "- | - | - | - |")
     lines += ["", "Final performance (sim): the best of the runs' final policies, chosen by a "
               "greedy score over separate selection episodes, then run greedily over new "
               "episodes (drl-eval). Training index: % of episodes so far that scored, per run, "
               f"averaged over runs; time to threshold: the first episode whose mean is >= {thr} "
               "%. *Paper real*: 7 start poses x 10 trials on the physical robot (not simulated "
-              "here; see results/hil/)."]
+              "here; see results/hil/). Success rates over greedy episodes carry their 95 % "
+              "Wilson interval in brackets; the training column's +- is one standard error of "
+              "the mean over runs."]
     return "\n".join(lines) + "\n"
+
+
+def wilson_pct(e):
+    lo, hi = drl_stats.wilson(int(e.goal.sum()), len(e.goal))
+    return f"{100 * lo:.1f}-{100 * hi:.1f}"
+
+
+def summary_json(groups, evals=()):
+    """The numbers of the table as JSON-ready dicts (one per group, then the evaluations)."""
+    out = {"groups": [dict(drl_logs.summarise(g), label=glabel(g)) for g in groups],
+           "evaluations": []}
+    for e in evals:
+        k = int(e.goal.sum())
+        lo, hi = drl_stats.wilson(k, len(e.goal))
+        out["evaluations"].append(dict(problem=e.problem, scheme=e.scheme, policy=e.policy,
+                                       goals=k, episodes=len(e.goal), percent=e.percent,
+                                       wilson95=[100 * lo, 100 * hi]))
+    return out
 
 
 def generic_table(groups):
@@ -220,7 +289,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(
         prog="drl_plot.py",
         description="Learning curves (PNG) and result tables (markdown) from drl-train LCM logs.")
-    ap.add_argument("logs", nargs="+", help="LCM log files written by drl-train")
+    ap.add_argument("logs", nargs="+", metavar="LOG_OR_EXPERIMENT",
+                    help="LCM logs written by drl-train, or its --out experiment folders")
+    ap.add_argument("--band", choices=("bootstrap", "sd"), default="bootstrap",
+                    help="around the mean curve: 95 %% bootstrap band (default) or the "
+                         "paper's +- 1 standard deviation")
     ap.add_argument("--png", help="learning-curve figure to write")
     ap.add_argument("--table", help="markdown table to write")
     ap.add_argument("--eval", nargs="+", default=[], metavar="LOG",
@@ -243,9 +316,10 @@ def main(argv=None):
     problem = problems[0]
     order = ORDER.get(problem, [])
     groups = sorted(data.values(),
-                    key=lambda s: (order.index(s.scheme) if s.scheme in order else 99, s.scheme))
+                    key=lambda s: (order.index(s.scheme) if s.scheme in order else 99, s.scheme,
+                                   s.suffix()))
     if args.png:
-        plot_curves(groups, args.png, problem)
+        plot_curves(groups, args.png, problem, args.band)
     if args.table:
         if problem == "ballpush":
             text = table_ballpush(groups, evals)
@@ -255,6 +329,8 @@ def main(argv=None):
             text = generic_table(groups)
         Path(args.table).parent.mkdir(parents=True, exist_ok=True)
         Path(args.table).write_text(text)
+        Path(args.table).with_suffix(".json").write_text(
+            json.dumps(summary_json(groups, evals), indent=1) + "\n")
         if args.print:
             print(text)
     return 0

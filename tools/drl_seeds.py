@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """drl_seeds: the spread of a 25-run experiment over independent seeds.
 
-    drl_seeds.py --table OUT.md [--name NAME ...] SEED_DIR [SEED_DIR ...]
+    drl_seeds.py --table OUT.md [--png SPREAD.png] [--name NAME ...] SEED_DIR [SEED_DIR ...]
 
-Each SEED_DIR holds one complete experiment (the logs drl-train wrote with one --seed). Writes a
+Each SEED_DIR holds one complete experiment per scheme, all with one --seed: drl-train --out
+folders (SEED_DIR/<scheme>/manifest.json) or bare logs (SEED_DIR/*.lcmlog). Writes a
 markdown table with one row per seed: final performance (paper index and joint-goal return) and
 time to threshold for every scheme, then the mean and spread over seeds. The mean return over 25
 runs is dominated by the odd run that does not converge, so a single 25-run experiment can sit
@@ -12,6 +13,7 @@ several standard errors from another; this table shows how far.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -35,16 +37,19 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl_seeds.py", description=__doc__.split("\n")[0])
     ap.add_argument("dirs", nargs="+", help="one folder of drl-train logs per seed")
     ap.add_argument("--table", required=True)
+    ap.add_argument("--png", help="also a figure of the spread (PNG at 200 dpi, and a PDF)")
     ap.add_argument("--name", action="append", dest="names",
                     help="row name, once per folder in order (default: folder names)")
     args = ap.parse_args(argv)
     rows = []
     try:
         for d in args.dirs:
-            logs = sorted(Path(d).glob("*.lcmlog"))
-            if not logs:
-                raise LogError(f"{d}: no .lcmlog files")
-            rows.append(drl_logs.load([str(p) for p in logs if not p.name.startswith("eval")]))
+            inputs = [str(p.parent) for p in sorted(Path(d).glob("*/manifest.json"))]
+            inputs += [str(p) for p in sorted(Path(d).glob("*.lcmlog"))
+                       if not p.name.startswith("eval")]
+            if not inputs:
+                raise LogError(f"{d}: no experiment folders (*/manifest.json) or .lcmlog files")
+            rows.append(drl_logs.load(inputs))
     except LogError as ex:
         print(f"drl_seeds: {ex}", file=sys.stderr)
         return 1
@@ -79,7 +84,44 @@ def main(argv=None):
         cells.append(f"{p.get('final', 'n/a')} / n/a | {p.get('ttt', 'n/a')}")
     lines.append("| paper | " + " | ".join(cells) + " |")
     Path(args.table).write_text("\n".join(lines) + "\n")
+    Path(args.table).with_suffix(".json").write_text(json.dumps(
+        {label(problem, s): [dict(r, experiment=n) for r, n in zip(table[s], names)]
+         for s in schemes}, indent=1) + "\n")
+    if args.png:
+        plot_spread(problem, schemes, table, names, args.png)
     return 0
+
+
+def plot_spread(problem, schemes, table, names, png):
+    """Final performance and time to threshold of every experiment, per scheme, with the
+    paper's values: how far one 25-run experiment may sit from another."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    for k, s in enumerate(schemes):
+        p = PAPER.get(problem, {}).get(s, {})
+        for ax, key, pkey in ((axes[0], "final", "final"), (axes[1], "ttt", "ttt")):
+            v = [r[key] for r in table[s] if r[key] is not None]
+            x = k + np.linspace(-0.15, 0.15, len(v)) if len(v) > 1 else [k] * len(v)
+            ax.plot(x, v, "o", color=f"C{k}", label="experiments" if k == 0 else None)
+            if v:
+                ax.plot([k - 0.25, k + 0.25], [np.mean(v)] * 2, color=f"C{k}", lw=2)
+            if p.get(pkey) is not None:
+                ax.plot([k], [p[pkey]], marker="*", ms=12, mfc="none", mec="black",
+                        ls="none", label="paper" if k == 0 else None)
+    for ax, t in ((axes[0], "final performance (paper index)"),
+                  (axes[1], "time to threshold (episode)")):
+        ax.set_xticks(range(len(schemes)), [label(problem, s) for s in schemes])
+        ax.set_title(t)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"Spread over {len(names)} independent experiments (dots; bar: their mean; "
+                 "star: the paper)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=200)
+    fig.savefig(str(Path(png).with_suffix(".pdf")))
+    plt.close(fig)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 #define _DEFAULT_SOURCE /* realpath */
 #include "manifest.h"
+#include "train_log.h"
 
 #include <dirent.h>
 #include <stdarg.h>
@@ -88,17 +89,14 @@ size_t manifest_config_text(const train_config_t *cfg, const manifest_opts_t *o,
         buf[0] = '\0';
     put(&s, "problem=%s\nscheme=%s\npreset=%s\nepisodes=%d\n", cfg->problem, cfg->scheme,
         cfg->preset, cfg->exp.episodes);
-    put(&s, "alpha=%.17g\nlambda=%.17g\ngamma=%.17g\n", cfg->sarsa.alpha, cfg->sarsa.lambda,
-        cfg->sarsa.gamma);
-    put(&s, "trace=%d\ndouble_trace=%d\ntrace_normalised=%d\n", (int)cfg->sarsa.trace,
-        (int)cfg->sarsa.double_trace, cfg->sarsa.trace_normalised);
-    put(&s, "explore=%d\nepsilon0=%.17g\nepsilon_decay=%.17g\ntau0=%.17g\ntau_dec=%.17g\n",
-        (int)cfg->exp.explore, cfg->exp.epsilon0, cfg->exp.epsilon_decay, cfg->exp.tau0,
-        cfg->exp.tau_dec);
-    put(&s, "max_steps=%d\ngiveup_total_steps=%ld\nterminal_bootstrap=%d\n", cfg->exp.max_steps,
-        cfg->exp.giveup_total_steps, cfg->exp.terminal_bootstrap);
-    put(&s, "rbf_normalised=%d\nthreshold=%.17g\nfinal_window=%d\n", cfg->grid.normalised,
-        cfg->threshold, cfg->final_window);
+    /* The named parameters of every run record (train_log_params), so a parameter added
+     * there is covered here without another edit; then what they leave out. */
+    const char *names[TRAIN_MAX_PARAMS];
+    double values[TRAIN_MAX_PARAMS];
+    int np = train_log_params(cfg, names, values, TRAIN_MAX_PARAMS);
+    for (int i = 0; i < np && i < TRAIN_MAX_PARAMS; i++)
+        put(&s, "%s=%.17g\n", names[i], values[i]);
+    put(&s, "explore=%d\n", (int)cfg->exp.explore);
     for (int d = 0; d < cfg->grid.ndims; d++) {
         put(&s, "rbf.%s=%d:", cfg->dim_names[d] ? cfg->dim_names[d] : "?", cfg->grid.ncores[d]);
         for (int c = 0; c < cfg->grid.ncores[d]; c++)
@@ -376,11 +374,13 @@ manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
         return NULL;
     }
     manifest_config_hash(cfg, o, m->hash);
-    char stamp[32], start[40];
-    utc_now(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ");
+    char start[40];
     utc_now(start, sizeof start, "%Y-%m-%dT%H:%M:%SZ");
-    snprintf(m->id, sizeof m->id, "%s-%s-%.8s-s%llu-%s-%ld", cfg->problem, cfg->scheme, m->hash,
-             (unsigned long long)cfg->seed, stamp, (long)getpid());
+    /* The id names what was run, not when: the same configuration, seed and run count give
+     * the same runs bit for bit (for any --jobs), so they are the same experiment, and the
+     * log stays reproducible byte for byte. When it ran is in start_utc. */
+    snprintf(m->id, sizeof m->id, "%s-%s-%.8s-s%llu-n%d", cfg->problem, cfg->scheme, m->hash,
+             (unsigned long long)cfg->seed, cfg->runs);
     m->t0 = now_mono();
 
     cJSON *r = m->root = cJSON_CreateObject();

@@ -44,6 +44,40 @@ static int enc_run(void *b, int off, int max, const void *m)
     return drl_run_t_encode(b, off, max, m);
 }
 
+int train_log_params(const train_config_t *cfg, const char **names_out, double *values_out,
+                     int max)
+{
+    static const char *const names[] = {"alpha", "lambda", "gamma", "epsilon0", "epsilon_decay", "tau0",
+                           "tau_dec", "max_steps", "giveup_total_steps", "double_trace",
+                           "trace_normalised", "replacing_trace", "terminal_bootstrap",
+                           "rbf_normalised", "threshold", "final_window", "tau_schedule",
+                           "zero_first_update"};
+    double values[] = {cfg->sarsa.alpha,
+                       cfg->sarsa.lambda,
+                       cfg->sarsa.gamma,
+                       cfg->exp.epsilon0,
+                       cfg->exp.epsilon_decay,
+                       cfg->exp.tau0,
+                       cfg->exp.tau_dec,
+                       cfg->exp.max_steps,
+                       (double)cfg->exp.giveup_total_steps,
+                       cfg->sarsa.double_trace,
+                       cfg->sarsa.trace_normalised,
+                       cfg->sarsa.trace == SARSA_TRACE_REPLACE,
+                       cfg->exp.terminal_bootstrap,
+                       cfg->grid.normalised,
+                       cfg->threshold,
+                       cfg->final_window,
+                       cfg->exp.tau_schedule,
+                       cfg->exp.zero_first_update};
+    int n = (int)(sizeof values / sizeof values[0]);
+    for (int i = 0; i < n && i < max; i++) {
+        names_out[i] = names[i];
+        values_out[i] = values[i];
+    }
+    return n;
+}
+
 int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, uint64_t seed,
                         const exp_episode_t *rec, const double *index, long env_steps,
                         double wall_s, double final_performance)
@@ -75,29 +109,9 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
 
     drl_run_t r;
     memset(&r, 0, sizeof r);
-    const char *names[] = {"alpha", "lambda", "gamma", "epsilon0", "epsilon_decay", "tau0",
-                           "tau_dec", "max_steps", "giveup_total_steps", "double_trace",
-                           "trace_normalised", "replacing_trace", "terminal_bootstrap",
-                           "rbf_normalised", "threshold", "final_window", "tau_schedule",
-                           "zero_first_update"};
-    double values[] = {cfg->sarsa.alpha,
-                       cfg->sarsa.lambda,
-                       cfg->sarsa.gamma,
-                       cfg->exp.epsilon0,
-                       cfg->exp.epsilon_decay,
-                       cfg->exp.tau0,
-                       cfg->exp.tau_dec,
-                       cfg->exp.max_steps,
-                       (double)cfg->exp.giveup_total_steps,
-                       cfg->sarsa.double_trace,
-                       cfg->sarsa.trace_normalised,
-                       cfg->sarsa.trace == SARSA_TRACE_REPLACE,
-                       cfg->exp.terminal_bootstrap,
-                       cfg->grid.normalised,
-                       cfg->threshold,
-                       cfg->final_window,
-                       cfg->exp.tau_schedule,
-                       cfg->exp.zero_first_update};
+    const char *names[TRAIN_MAX_PARAMS];
+    double values[TRAIN_MAX_PARAMS];
+    int nparams = train_log_params(cfg, names, values, TRAIN_MAX_PARAMS);
     r.utime = base + (int64_t)cfg->exp.episodes * 1000;
     r.problem = (char *)cfg->problem;
     r.scheme = (char *)cfg->scheme;
@@ -106,7 +120,7 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
     r.runs = cfg->runs;
     r.episodes = cfg->exp.episodes;
     r.seed = (int64_t)seed;
-    r.nparams = (int16_t)(sizeof values / sizeof values[0]);
+    r.nparams = (int16_t)(nparams < TRAIN_MAX_PARAMS ? nparams : TRAIN_MAX_PARAMS);
     r.param_names = (char **)names;
     r.param_values = values;
     r.ndims = (int8_t)cfg->grid.ndims;

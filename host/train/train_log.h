@@ -10,6 +10,10 @@ typedef struct train_log train_log_t;
 /* Opens path for writing (replacing it). Returns NULL and sets errno on failure. */
 train_log_t *train_log_open(const char *path);
 
+/* The named parameters every drl_run_t carries (and the configuration hash covers): fills up
+ * to max names and values, returns how many there are. */
+int train_log_params(const train_config_t *cfg, const char **names, double *values, int max);
+
 /* The experiment id and configuration hash every later drl_run_t carries (copied). */
 void train_log_set_identity(train_log_t *log, const char *experiment, const char *config_hash);
 
