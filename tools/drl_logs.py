@@ -377,7 +377,7 @@ def run_rows(groups):
                        problem=g.problem, scheme=g.scheme)
             row.update({c: cfg.get(c, "") for c in cols})
             t = first_at_or_above(g.paper_index[i], thr) if thr is not None else None
-            row.update(seed=g.seeds[i], run=g.run_index[i], run_seed=info.seed,
+            row.update(seed=g.seeds[i], run=g.run_index[i], run_seed=info.seed % 2**64,
                        episodes=g.nepisodes,
                        final_index=float(g.paper_index[i, -w:].mean()),
                        final_joint=float(g.global_return[i, -w:].mean()),
