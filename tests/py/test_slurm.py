@@ -1,0 +1,73 @@
+"""drl-sweep's slurm backend on a real single-node cluster (tools/slurm-local.sh) in a private
+network namespace: the same results.csv as the local backend, job arrays with %A_%a output
+names, and a failed task reported (its gather job cancelled, not left waiting)."""
+import csv
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from conftest import BUILD, ROOT
+from test_sweep import GRID, read_results
+
+SWEEP = ROOT / "tools" / "drl-sweep"
+ENV = dict(os.environ, DRL_BUILD=str(BUILD))
+
+
+def have_slurm():
+    return all(shutil.which(p) or os.path.exists(f"/usr/sbin/{p}")
+               for p in ("sbatch", "slurmctld", "slurmd", "munged"))
+
+
+@pytest.mark.skipif(not have_slurm(), reason="Slurm not installed: make deps-slurm")
+def test_slurm_backend_matches_local(tmp_path):
+    if subprocess.run(["unshare", "--net", "true"], capture_output=True).returncode != 0:
+        pytest.skip("no private network namespace here (needs root or user namespaces)")
+    spec = tmp_path / "s.toml"
+    spec.write_text(GRID)
+    fail_spec = tmp_path / "f.toml"
+    fail_spec.write_text(GRID.replace('schemes = ["drl", "crl5"]', 'schemes = ["drl"]')
+                         .replace("lambda = [0.9, 0.95]", "lambda = [0.9]"))
+    blocker = tmp_path / "fail/experiments/drl/alpha_0.3__lambda_0.9/seed1"
+    blocker.parent.mkdir(parents=True)
+    blocker.write_text("a file where the experiment folder goes")
+    r = subprocess.run([sys.executable, SWEEP, "run", spec, "--backend", "local", "--out",
+                        tmp_path / "local"], capture_output=True, text=True, env=ENV)
+    assert r.returncode == 0, r.stderr
+    script = f"""
+set -u
+ip link set lo up
+export SLURM_LOCAL_DIR={tmp_path}/cluster
+cd {ROOT}
+tools/slurm-local.sh up || exit 10
+eval "$(tools/slurm-local.sh env)"
+{sys.executable} {SWEEP} run {spec} --backend slurm --throttle 3 --time 00:10:00 \\
+    --mem 400M --out {tmp_path}/slurm
+echo "rc_ok=$?"
+{sys.executable} {SWEEP} run {fail_spec} --backend slurm --out {tmp_path}/fail
+echo "rc_fail=$?"
+squeue -h -o '%i %T %j' | sed 's/^/queue: /'
+tools/slurm-local.sh down
+"""
+    r = subprocess.run(["unshare", "--net", "bash", "-c", script], capture_output=True,
+                       text=True, env=ENV, timeout=600)
+    out = r.stdout + r.stderr
+    assert "rc_ok=0" in out, out
+    assert read_results(tmp_path / "slurm" / "results.csv") == \
+        read_results(tmp_path / "local" / "results.csv")
+    d = tmp_path / "slurm" / "slurm" / "run"
+    jobs = json.loads((d / "jobs.json").read_text())
+    assert jobs["tasks"] == 8
+    names = sorted(p.name for p in d.glob("*.out"))
+    assert sum(bool(re.fullmatch(rf"{jobs['array']}_\d+\.out", n)) for n in names) == 8
+    assert f"gather_{jobs['gather']}.out" in names  # the afterok gather step ran
+    # the failing sweep: reported, rc 1, its gather job cancelled rather than left queued
+    assert "rc_fail=1" in out and "1 evaluation(s) failed: drl/alpha_0.3__lambda_0.9/seed1" \
+        in out
+    assert "queue:" not in out
+    assert [r["status"] for r in csv.DictReader(open(tmp_path / "fail" / "results.csv"))] \
+        == ["ok", "failed"]
