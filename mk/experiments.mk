@@ -1,0 +1,28 @@
+# Experiments as data: the manifest's JSON library, the optional Slurm packages for
+# drl-sweep's slurm backend, and the authors' parameter tuning.
+#
+#   make deps-slurm         slurmctld, slurmd, slurm-client and munge (for tools/slurm-local.sh
+#                           and the slurm backend's test; the test is skipped without them)
+#   make reproduce-tuning   hill-climb each 3-D mountain car scheme from alpha 0.5, lambda 0.8,
+#                           epsilon 0.2 and compare with Table 2's parameters (long: not in train)
+
+APT_PKGS += libcjson-dev
+SLURM_PKGS := slurmctld slurmd slurm-client munge
+
+.PHONY: deps-slurm reproduce-tuning
+
+# Debian's packages start their system daemons on install unless a policy-rc.d says no; a
+# temporary one (exit 101) keeps them stopped: tools/slurm-local.sh starts its own.
+deps-slurm: deps-apt
+	@missing=$$(for p in $(SLURM_PKGS); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -z "$$missing" ]; then echo "deps-slurm: Slurm packages present"; exit 0; fi; \
+	echo "deps-slurm: installing" $$missing; \
+	guard=; if [ ! -e /usr/sbin/policy-rc.d ]; then \
+	    printf '#!/bin/sh\nexit 101\n' > /usr/sbin/policy-rc.d && chmod +x /usr/sbin/policy-rc.d && guard=1; fi; \
+	export DEBIAN_FRONTEND=noninteractive; \
+	apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; rc=$$?; \
+	[ -n "$$guard" ] && rm -f /usr/sbin/policy-rc.d; exit $$rc
+
+reproduce-tuning: build
+	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_tuning.sh $(RESULTS)/tuning

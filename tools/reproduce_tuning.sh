@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The authors' parameter tuning of the 3-D mountain car, repeated: for DRL, CRL-5a and CRL-9a a
+# hill climb (tools/drl-sweep hillclimb) from a deliberately bad start (alpha 0.5, lambda 0.8,
+# epsilon 0.2) over the authors' grid (alpha 0.05..0.5 step 0.05, lambda 0.5..0.99 step 0.05,
+# epsilon 0..0.3 step 0.02, in that order; each point the mean of TUNING_RUNS runs x 300
+# episodes, the final performance by the paper's index maximised). Then the point it ends at and
+# the paper's Table 2 parameters, each as a full 25-run experiment, side by side in
+# OUT/tuning.md (and .json), with the cost. Into OUT/ (default results/tuning). Rerun to resume.
+# Extra arguments go to drl-sweep (e.g. --backend slurm --partition short).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
+[ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
+out=${1:-results/tuning}
+shift || true
+export DRL_BUILD=${DRL_BUILD:-$PWD/build}
+runs=${TUNING_RUNS:-5}
+episodes=${TUNING_EPISODES:-300}
+mkdir -p "$out"
+start=$(date +%s.%N)
+for scheme in drl crl5 crl9; do
+  cat > "$out/$scheme.toml" << SPEC
+# written by tools/reproduce_tuning.sh
+[hillclimb]
+problem = "mcar3d"
+scheme = "$scheme"
+runs = $runs
+episodes = $episodes
+seed = 1
+objective = "final_index"
+
+[[param]]
+name = "alpha"
+start = 0.5
+step = 0.05
+min = 0.05
+max = 0.5
+
+[[param]]
+name = "lambda"
+start = 0.8
+step = 0.05
+min = 0.5
+max = 0.99
+
+[[param]]
+name = "epsilon"
+start = 0.2
+step = 0.02
+min = 0.0
+max = 0.3
+SPEC
+  "$DRL_PYTHON" tools/drl-sweep hillclimb "$out/$scheme.toml" --out "$out/$scheme" "$@"
+done
+climb_end=$(date +%s.%N)
+"$DRL_PYTHON" tools/tuning_report.py "$out" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
+echo
+cat "$out/tuning.md"

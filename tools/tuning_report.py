@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""tuning_report: where the hill climbs of tools/reproduce_tuning.sh ended, against the
+paper's Table 2 parameters, both as full 25-run experiments.
+
+    tuning_report.py OUT [--runs 25] [--episodes 300] [--jobs N] [--climb-seconds S]
+
+OUT holds one drl-sweep hillclimb folder per scheme (OUT/drl, OUT/crl5, OUT/crl9). Trains the
+climbed point and the Table 2 point of each scheme (drl-train --out OUT/final/..., skipped when
+that experiment already finished) and writes OUT/tuning.md and OUT/tuning.json. The verdict per
+scheme: the climbed point's final performance is within one standard error (of the Table 2
+point's 25 runs) of the Table 2 point's, or better.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import drl_logs  # noqa: E402
+
+TABLE2 = {"drl": dict(alpha=0.2, **{"lambda": 0.95}, epsilon=0.06),
+          "crl5": dict(alpha=0.25, **{"lambda": 0.95}, epsilon=0.06),
+          "crl9": dict(alpha=0.2, **{"lambda": 0.95}, epsilon=0.06)}
+LABEL = {"drl": "DRL", "crl5": "CRL-5a", "crl9": "CRL-9a"}
+
+
+def train(folder, scheme, point, runs, episodes, jobs):
+    args = ["--problem", "mcar3d", "--scheme", scheme, "--runs", str(runs), "--episodes",
+            str(episodes), "--seed", "1", "--quiet"]
+    for k, v in point.items():
+        args += [f"--{k}", f"{v:g}"]
+    man = folder / "manifest.json"
+    if man.exists():
+        m = json.loads(man.read_text())
+        cmd = [c for c in m.get("command", [])[1:]]
+        if m.get("status") == "complete" and cmd[:len(args)] == args:
+            return
+    exe = Path(os.environ.get("DRL_BUILD", Path(__file__).resolve().parents[1] / "build")) \
+        / "bin" / "drl-train"
+    subprocess.run([str(exe), *args, "--jobs", str(jobs), "--out", str(folder), "--overwrite"],
+                   check=True, stdout=subprocess.DEVNULL)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="tuning_report.py", description=__doc__.split("\n")[0])
+    ap.add_argument("out")
+    ap.add_argument("--runs", type=int, default=25)
+    ap.add_argument("--episodes", type=int, default=300)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--climb-seconds", type=float, default=None)
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    rows, js = [], {}
+    for scheme in ("drl", "crl5", "crl9"):
+        f = out / scheme / "hillclimb.json"
+        if not f.exists():
+            print(f"tuning_report: {f} missing: run the hill climb first", file=sys.stderr)
+            return 1
+        hc = json.loads(f.read_text())
+        best = hc["best"]
+        res = {}
+        for name, point in (("climbed", best), ("table2", TABLE2[scheme])):
+            folder = out / "final" / f"{scheme}-{name}"
+            train(folder, scheme, point, args.runs, args.episodes, args.jobs)
+            res[name] = drl_logs.summarise(drl_logs.load([folder])[("mcar3d", scheme)])
+        c, t = res["climbed"], res["table2"]
+        ok = c["final_index"] >= t["final_index"] - t["final_index_se"]
+        js[scheme] = dict(hillclimb=hc, climbed=c, table2=t, within_one_se_or_better=ok)
+        pt = ", ".join(f"{k} {v:g}" for k, v in best.items())
+        tp = ", ".join(f"{k} {v:g}" for k, v in TABLE2[scheme].items())
+        rows.append(
+            f"| {LABEL[scheme]} | {pt} | {hc['evaluations']} ({hc['rounds']} rounds, "
+            f"{hc['sweeps']} sweeps) | {c['final_index']:.2f} +- {c['final_index_se']:.2f} | "
+            f"{tp} | {t['final_index']:.2f} +- {t['final_index_se']:.2f} | "
+            f"{'yes' if ok else 'no'} | {c['ttt_index'] or 'not reached'} / "
+            f"{t['ttt_index'] or 'not reached'} | {hc['env_steps'] / 1e6:.1f} M, "
+            f"{hc['training_wall_s_sum_of_runs'] / 60:.1f} min |")
+    hc0 = js["drl"]["hillclimb"]
+    lines = [
+        "# Hill climbing the 3-D mountain car's parameters, from a bad start",
+        "",
+        f"Start alpha 0.5, lambda 0.8, epsilon 0.2; each evaluated point is the mean of "
+        f"{js['drl']['hillclimb']['best_result']['runs']} runs x {hc0['best_result']['episodes']}"
+        " episodes (seed 1), maximising the final performance by the paper's index; the point "
+        f"reached and Table 2's are then each trained as {args.runs} runs x {args.episodes} "
+        "episodes (seed 1).",
+        "",
+        f"| scheme | climbed to | evaluations | final (climbed, {args.runs} runs, +- s.e.) | "
+        f"Table 2 parameters | final (Table 2, {args.runs} runs, +- s.e.) | within 1 s.e. or better | time to "
+        "threshold (climbed / Table 2) | cost of the climb (env steps, sum of run wall times) |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        "+- is one standard error of the mean over runs. The climb's own objective (a "
+        f"{hc0['best_result']['runs']}-run mean) is noisy, so its path can stop at a point a 25-run experiment ranks "
+        "differently.",
+    ]
+    if args.climb_seconds is not None:
+        lines.append(f"\nWall time of the three climbs: {args.climb_seconds / 60:.1f} min on "
+                     f"{os.cpu_count()} cores.")
+    (out / "tuning.md").write_text("\n".join(lines) + "\n")
+    (out / "tuning.json").write_text(json.dumps(js, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
