@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The paper's ball-pushing comparison (Fig. 4, Table 3 sim column): DRL and CRL, 25 runs x 1000
 # episodes each, then the best of each scheme's 25 final policies over 1000 new greedy episodes,
-# and a random-policy baseline. Into OUT/ (default results/ballpush): training and evaluation
-# LCM logs, policies/, fig4.png, table3.md, trajectories.png. Extra arguments go to drl-train.
+# and a random-policy baseline. Into OUT/ (default results/ballpush): one experiment folder per
+# scheme (OUT/<scheme>/: train.lcmlog, policies/, manifest.json), the evaluation logs, fig4.png,
+# table3.md (and .json), trajectories.png. The best of N is chosen among exactly the policies
+# the experiment's manifest lists. Extra arguments go to drl-train.
 # PRESET=authors (default paper) trains and evaluates with the authors' code conventions instead
 # of the paper's text, and adds the paper preset's results (from PAPER_OUT, default
 # results/ballpush) beside its own in table3.md.
@@ -19,16 +21,17 @@ start=$(date +%s.%N)
 preset=${PRESET:-paper}
 for scheme in drl crl; do
   "$bin/drl-train" --problem ballpush --scheme "$scheme" --preset "$preset" \
-      --log "$out/$scheme.lcmlog" --policy-dir "$out/policies" "$@" | tee "$out/$scheme.summary.txt"
+      --out "$out/$scheme" --overwrite "$@" | tee "$out/$scheme.summary.txt"
 done
 train_end=$(date +%s.%N)
 for scheme in drl crl; do
   "$bin/drl-eval" --problem ballpush --preset "$preset" --log "$out/eval-$scheme.lcmlog" \
-      --summary "$out/eval-$scheme.txt" "$out"/policies/"$scheme"-run*.qtab
+      --summary "$out/eval-$scheme.txt" --experiment "$out/$scheme" \
+      2> "$out/eval-$scheme.select.txt"
   "$bin/drl-eval" --problem ballpush --preset "$preset" --random "$scheme" \
       --log "$out/eval-random-$scheme.lcmlog" --summary "$out/eval-random-$scheme.txt"
 done
-"$DRL_PYTHON" tools/drl_plot.py "$out/drl.lcmlog" "$out/crl.lcmlog" \
+"$DRL_PYTHON" tools/drl_plot.py "$out/drl" "$out/crl" \
     --eval "$out"/eval-drl.lcmlog "$out"/eval-crl.lcmlog "$out"/eval-random-drl.lcmlog \
            "$out"/eval-random-crl.lcmlog \
     --png "$out/fig4.png" --table "$out/table3.md"
@@ -45,4 +48,4 @@ echo
 echo "== $out/table3.md"
 cat "$out/table3.md"
 echo
-echo "Figures: $out/fig4.png $out/trajectories.png   logs: $out/*.lcmlog   policies: $out/policies/"
+echo "Figures: $out/fig4.png $out/trajectories.png   experiments: $out/{drl,crl}/ (train.lcmlog, policies/, manifest.json)"

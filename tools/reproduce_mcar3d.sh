@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The paper's 3-D mountain car comparison (Table 2, Fig. 3): CRL-5a, CRL-9a and DRL, 25 runs x
-# 300 episodes each, into OUT/ (default results/mcar3d): one LCM log per scheme, each run's
-# final policy under OUT/policies/, fig3.png and table2.md. Extra arguments go to drl-train
+# 300 episodes each, into OUT/ (default results/mcar3d): one experiment folder per scheme
+# (OUT/<scheme>/: train.lcmlog, policies/, manifest.json), fig3.png (and .pdf), table2.md (and
+# .json). Extra arguments go to drl-train
 # (e.g. --preset textbook). Then the same experiment with MCAR3D_EXTRA_SEEDS (default 2 3 4)
 # into OUT/seeds/, and their spread appended to table2.md: one 25-run mean is noisy, and a
 # reader should see how noisy before comparing it with the paper.
@@ -16,8 +17,8 @@ bin=${DRL_BUILD:-$PWD/build}/bin
 mkdir -p "$out"
 start=$(date +%s.%N)
 for scheme in drl crl5 crl9; do
-  "$bin/drl-train" --problem mcar3d --scheme "$scheme" --log "$out/$scheme.lcmlog" \
-      --policy-dir "$out/policies" "$@" | tee "$out/$scheme.summary.txt"
+  "$bin/drl-train" --problem mcar3d --scheme "$scheme" --out "$out/$scheme" --overwrite \
+      "$@" | tee "$out/$scheme.summary.txt"
 done
 end=$(date +%s.%N)
 seed_dirs=("$out")
@@ -26,20 +27,21 @@ for seed in ${MCAR3D_EXTRA_SEEDS-2 3 4}; do
   d="$out/seeds/seed$seed"
   mkdir -p "$d"
   for scheme in drl crl5 crl9; do
-    "$bin/drl-train" --problem mcar3d --scheme "$scheme" --log "$d/$scheme.lcmlog" \
-        --policy-dir "$d/policies" --quiet "$@" --seed "$seed" > "$d/$scheme.summary.txt"
+    "$bin/drl-train" --problem mcar3d --scheme "$scheme" --out "$d/$scheme" --overwrite \
+        --quiet "$@" --seed "$seed" > "$d/$scheme.summary.txt"
   done
   echo "seed $seed: done ($d)"
   seed_dirs+=("$d")
   names+=(--name "seed $seed")
 done
-"$DRL_PYTHON" tools/drl_plot.py "$out/drl.lcmlog" "$out/crl5.lcmlog" "$out/crl9.lcmlog" \
+"$DRL_PYTHON" tools/drl_plot.py "$out/drl" "$out/crl5" "$out/crl9" \
     --png "$out/fig3.png" --table "$out/table2.md"
 awk -v a="$start" -v b="$end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of the three schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$out/table2.md"
 if [ ${#seed_dirs[@]} -gt 1 ]; then
-  "$DRL_PYTHON" tools/drl_seeds.py --table "$out/seeds.md" "${names[@]}" "${seed_dirs[@]}"
+  "$DRL_PYTHON" tools/drl_seeds.py --table "$out/seeds.md" --png "$out/seeds.png" \
+      "${names[@]}" "${seed_dirs[@]}"
   { echo; echo "## Spread over independent 25-run experiments (drl-train --seed N)"; echo
     cat "$out/seeds.md"; } >> "$out/table2.md"
 fi
@@ -47,4 +49,4 @@ echo
 echo "== $out/table2.md"
 cat "$out/table2.md"
 echo
-echo "Figure: $out/fig3.png   logs: $out/*.lcmlog   policies: $out/policies/"
+echo "Figures: $out/fig3.png $out/seeds.png   experiments: $out/{drl,crl5,crl9}/ (train.lcmlog, policies/, manifest.json)"

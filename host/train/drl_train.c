@@ -601,7 +601,8 @@ int main(int argc, char **argv)
            policy_dir);
     if (manifest_finish(man, stats_window_mean(curve, E, cfg.final_window),
                         stats_window_mean(joint, E, cfg.final_window), ttt >= 0 ? ttt + 1 : -1,
-                        ttt_joint >= 0 ? ttt_joint + 1 : -1, cells, steps, wall, failed) != 0)
+                        ttt_joint >= 0 ? ttt_joint + 1 : -1, cells, steps, wall, cpu,
+                        failed) != 0)
         fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
                 strerror(errno));
     printf("  experiment %s (configuration %s), manifest %s\n", manifest_id(man),

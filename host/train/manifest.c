@@ -483,7 +483,8 @@ int manifest_record_run(manifest_t *m, const train_config_t *cfg, int run, uint6
 }
 
 int manifest_finish(manifest_t *m, double final_index, double final_joint, int ttt_index,
-                    int ttt_joint, long q_cells, long env_steps, double wall_s, int failed)
+                    int ttt_joint, long q_cells, long env_steps, double wall_s, double cpu_s,
+                    int failed)
 {
     char end[40];
     utc_now(end, sizeof end, "%Y-%m-%dT%H:%M:%SZ");
@@ -502,6 +503,8 @@ int manifest_finish(manifest_t *m, double final_index, double final_joint, int t
         cJSON_AddNullToObject(s, "ttt_joint");
     cJSON_AddNumberToObject(s, "q_cells", (double)q_cells);
     cJSON_AddNumberToObject(s, "env_steps", (double)env_steps);
+    cJSON_AddNumberToObject(s, "cpu_s", cpu_s);
+    cJSON_AddNumberToObject(s, "steps_per_core_s", cpu_s > 0 ? env_steps / cpu_s : 0.0);
     cJSON_ReplaceItemInObject(m->root, "status", cJSON_CreateString(failed ? "failed" : "complete"));
     return write_atomic(m);
 }

@@ -64,7 +64,8 @@ int manifest_record_run(manifest_t *m, const train_config_t *cfg, int run, uint6
 
 /* Final summary; status "complete" (or "failed" if some run could not save its policy). */
 int manifest_finish(manifest_t *m, double final_index, double final_joint, int ttt_index,
-                    int ttt_joint, long q_cells, long env_steps, double wall_s, int failed);
+                    int ttt_joint, long q_cells, long env_steps, double wall_s, double cpu_s,
+                    int failed);
 
 void manifest_free(manifest_t *m);
 

@@ -10,9 +10,13 @@ t0=$(date +%s.%N)
 tools/reproduce_ballpush.sh "$tmp/ballpush" --quiet > "$tmp/out.txt"
 t1=$(date +%s.%N)
 for scheme in drl crl; do
-  f="$tmp/ballpush/$scheme.summary.txt"
-  sed -n "s/.*environment steps: \([0-9]*\) (\([0-9]*\) steps\/s per core).*/ballpush $scheme: \1 env steps, \2 steps\/s per core/p" "$f"
-  grep "Q memory cells" "$f" | sed "s/^ */ballpush $scheme: /"
+  "${DRL_PYTHON:-.venv/bin/python}" - "$tmp/ballpush/$scheme/manifest.json" "$scheme" << 'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))["summary"]
+print(f"ballpush {sys.argv[2]}: {s['env_steps']} env steps, {s['steps_per_core_s']:.0f} steps/s "
+      f"per core")
+print(f"ballpush {sys.argv[2]}: Q memory cells: {s['q_cells']}")
+PY
 done
 grep -m1 "Wall time of training" "$tmp/out.txt" | sed 's/^/ballpush /'
 awk -v a="$t0" -v b="$t1" 'BEGIN { printf "ballpush reproduce (make reproduce-ballpush, with evaluation and plots): %.1f s wall\n", b - a }'
