@@ -4,8 +4,10 @@
     drl_trajectories.py EVAL.lcmlog [EVAL.lcmlog ...] --png trajectories.png [--episodes 6]
 
 Reads drl-eval's per-step poses (DRL_EVAL_STEP) and draws, for the first few episodes of each
-log, the robot's path with its heading every few steps, the ball's path, and the goal, in the
-field frame (metres; origin at the field centre, goal at x = +0.75).
+log, the robot's path with its heading every few steps, the ball's path, and the goal, on the
+whole field (metres; origin at the field centre, goal at x = +0.75), with the ball's end marked
+as a goal (star) or a miss (cross). drl-eval seeds each episode on its own, so logs evaluated
+with the same --seed show the same start poses side by side. PNG at 200 dpi and a PDF.
 """
 from __future__ import annotations
 
@@ -30,7 +32,7 @@ def draw_field(ax):
     ax.plot([FIELD_L / 2, FIELD_L / 2], [-GOAL_HALF, GOAL_HALF], color="gold", lw=5,
             solid_capstyle="butt", label="goal")
     ax.set_aspect("equal")
-    ax.set_xlim(-0.1, FIELD_L / 2 + 0.05)
+    ax.set_xlim(-FIELD_L / 2 - 0.05, FIELD_L / 2 + 0.05)
     ax.set_ylim(-FIELD_W / 2 - 0.02, FIELD_W / 2 + 0.02)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -65,15 +67,27 @@ def main(argv=None):
                       color=c, scale=25, width=0.004)
             ax.plot(b[:, 0], b[:, 1], ":", color=c, lw=1.5)
             ax.plot(r[0, 0], r[0, 1], "s", color=c, ms=6)
-            ax.plot(b[-1, 0], b[-1, 1], "o", color="orange", mec=c, ms=6)
+            if t["goal"]:
+                ax.plot(b[-1, 0], b[-1, 1], "*", color="orange", mec=c, ms=13)
+            else:
+                ax.plot(b[-1, 0], b[-1, 1], "X", color="red", mec=c, ms=9)
             scored += t["goal"]
         scheme = next(iter(eps.values()))["scheme"]
-        ax.set_title(f"{scheme.upper()}: {len(eps)} greedy episodes, {scored} scored\n"
-                     "(squares: robot start; arrows: heading; dotted: ball)", fontsize=10)
+        ax.set_title(f"{scheme.upper()}: {len(eps)} greedy episodes, {scored} scored", fontsize=10)
         ax.grid(alpha=0.2)
+        from matplotlib.lines import Line2D
+        handles = [Line2D([], [], color="gold", lw=5, label="goal"),
+                   Line2D([], [], color="grey", marker="s", ls="-", label="robot start, path"),
+                   Line2D([], [], color="grey", ls=":", label="ball path"),
+                   Line2D([], [], color="orange", marker="*", ms=12, ls="none",
+                          label="ball's end: goal"),
+                   Line2D([], [], color="red", marker="X", ms=8, ls="none",
+                          label="ball's end: miss")]
+        ax.legend(handles=handles, loc="lower left", fontsize=7)
     fig.tight_layout()
     Path(args.png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(args.png, dpi=110)
+    fig.savefig(args.png, dpi=200)
+    fig.savefig(str(Path(args.png).with_suffix(".pdf")))
     plt.close(fig)
     return 0
 

@@ -107,9 +107,12 @@ static int evaluate(const train_config_t *cfg, const problem_t *prob, const sche
     }
     float *scratch = aligned_alloc(64, 3 * rbf_padded(&cfg->grid) * sizeof(float));
     rl_rng_t rng;
-    rl_rng_seed(&rng, seed);
     int goals = 0;
     for (int e = 0; e < episodes; e++) {
+        /* Episode e draws from its own stream: its start pose (and noise) do not depend on
+         * what earlier episodes consumed, so every policy evaluated with one seed meets the
+         * same start poses (DRL and CRL side by side in the trajectory figure). */
+        rl_rng_seed(&rng, rl_rng_derive(seed, (uint64_t)e));
         if (sl) {
             sl->handle = handle;
             sl->env = &env;
