@@ -117,9 +117,9 @@ def plot_curves(groups, png, problem, band="bootstrap"):
                     ax.plot([t], [thr], "o", color=c, ms=5)
             if attr == "paper_index" and not g.differs:
                 p = PAPER.get(problem, {}).get(g.scheme, {})
-                if p.get("ttt") is not None and thr is not None:
+                if p.get("ttt") is not None and thr is not None and p["ttt"] <= g.nepisodes:
                     ax.plot([p["ttt"]], [thr], marker="v", mfc="none", mec=c, ms=8, ls="none")
-                if p.get("final") is not None and problem == "mcar3d":
+                if p.get("final") is not None and problem == "mcar3d" and g.nepisodes >= 100:
                     w = drl_stats.final_window(g.nepisodes)
                     ax.plot([g.nepisodes - w + 1, g.nepisodes], [p["final"]] * 2, color=c,
                             ls="--", lw=1.0)
@@ -137,7 +137,7 @@ def plot_curves(groups, png, problem, band="bootstrap"):
         elif problem == "ballpush":
             ax.set_ylabel("% of scored goals so far")
             ax.set_ylim(0, 100)
-        ax.legend(loc="lower right", fontsize=7)
+        ax.legend(loc="best", fontsize=7)
     what = ("95 % bootstrap band of the mean" if band != "sd" else "+- 1 s.d. over runs")
     fig.suptitle({"mcar3d": "3-D mountain car: learning evolution",
                   "ballpush": "Ball-pushing: learning evolution"}.get(problem, problem)
