@@ -26,11 +26,11 @@ PAPER = {
     "mcar3d": {
         "threshold": -240.91,
         "drl": dict(label="DRL", params="alpha 0.2, lambda 0.95, epsilon 0.06", final=-205.49,
-                    ttt=71, cells=17496, hours=0.62),
+                    ttt=71, cells=17496, hours=0.62, steps=119.8e3),
         "crl5": dict(label="CRL-5a", params="alpha 0.25, lambda 0.95, epsilon 0.06",
-                     final=-221.47, ttt=146, cells=None, hours=None),
+                     final=-221.47, ttt=146, cells=None, hours=None, steps=148.5e3),
         "crl9": dict(label="CRL-9a", params="alpha 0.2, lambda 0.95, epsilon 0.06",
-                     final=-240.91, ttt=195, cells=26244, hours=0.97),
+                     final=-240.91, ttt=195, cells=26244, hours=0.97, steps=205.3e3),
     },
     "ballpush": {
         "threshold": 37.98,
@@ -115,8 +115,8 @@ def table_mcar3d(groups):
         "paper | final perf., joint-goal return | final, authors' window | "
         "time to threshold, paper index (first / second) | paper | "
         "time to threshold, joint-goal | Q memory cells (ours / paper) | "
-        "compute time, sum of runs (ours / paper) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "compute time, sum of runs (ours / paper) | env steps per run (ours / authors') |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for s in groups:
         p = PAPER["mcar3d"].get(s.scheme, {})
@@ -138,19 +138,28 @@ def table_mcar3d(groups):
         jfirst = drl_logs.first_at_or_above(joint_curve, thr, 1)
         se = fin.std(ddof=1) / math.sqrt(len(fin)) if len(fin) > 1 else float("nan")
         paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
+        steps = (sum(r.env_steps for r in s.runs_info) / len(s.runs_info)
+                 if s.runs_info else None)
+        steps_txt = (f"{steps / 1e3:.1f} k / " if steps is not None else "n/a / ") + (
+            f"{p['steps'] / 1e3:.1f} k" if p.get("steps") else "n/a")
         lines.append(
             f"| {label('mcar3d', s.scheme)} | {par} | {s.nruns} x {s.nepisodes} | "
             f"{fin.mean():.2f} +- {se:.2f} (median run {np.median(fin):.2f}) | "
             f"{fmt(p.get('final'))} | {jfin.mean():.2f} | "
             f"{authors:.2f} | {fmt(first)} / {fmt(second)} | {fmt(p.get('ttt'))} | "
             f"{fmt(jfirst)} | {fmt(cells)} / {fmt(p.get('cells'))} | "
-            f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
+            f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} | "
+            f"{steps_txt} |")
     lines += [
         "",
         f"Final performance: mean over runs of the mean return of the last {w} episodes (the "
         "paper's definition); *authors' window* is the mean of the run-averaged curve over "
         f"episodes {aw}..{s.nepisodes}, which is what the authors' code computes. Time to "
-        f"threshold: the first (and second) episode whose mean over runs is >= {thr}.",
+        f"threshold: the first (and second) episode whose mean over runs is >= {thr}. "
+        "Environment steps per run: the mean over runs of the steps a run took (all its "
+        "episodes); the authors' figures are the means of the step counts in their own saved "
+        "runs of this experiment (about 119.8 k, 148.5 k and 205.3 k; the paper gives none): "
+        "they check that both implementations learn at the same pace, not only to the same end.",
         "",
         "The paper scores DRL by the **mean of the two agents' own returns** (each agent stops "
         "paying -1 once its own coordinate is past 0.5) and CRL by the episode return. The DRL "
