@@ -135,6 +135,15 @@ static int all_weights_zero(const scheme_t *s)
     return 1;
 }
 
+/* episodes episodes of f's configuration from seed 3. */
+static void short_run(fixture_t *f, exp_episode_t *rec, int episodes)
+{
+    f->cfg.episodes = episodes;
+    rl_rng_t rng;
+    rl_rng_seed(&rng, 3);
+    exp_run(&f->cfg, &f->env, &f->grid, &f->s, &rng, f->scratch, rec);
+}
+
 static void test_zero_first_update(void **state)
 {
     (void)state;
@@ -143,13 +152,10 @@ static void test_zero_first_update(void **state)
     for (int zero = 0; zero <= 1; zero++) {
         fixture_t f;
         fixture(&f);
-        f.cfg.episodes = 3;
         f.cfg.max_steps = 1;
         f.cfg.zero_first_update = zero;
         exp_episode_t rec[3];
-        rl_rng_t rng;
-        rl_rng_seed(&rng, 3);
-        exp_run(&f.cfg, &f.env, &f.grid, &f.s, &rng, f.scratch, rec);
+        short_run(&f, rec, 3);
         if (zero)
             assert_true(all_weights_zero(&f.s));
         else
@@ -166,16 +172,13 @@ static void test_authors_tau_schedule(void **state)
     for (int kind = 0; kind <= 1; kind++) {
         fixture_t f;
         fixture(&f);
-        f.cfg.episodes = 4;
         f.cfg.max_steps = 2;
         f.cfg.explore = EXPLORE_SOFTMAX;
         f.cfg.tau0 = 2.0;
         f.cfg.tau_dec = 1.0;
         f.cfg.tau_schedule = kind ? TAU_SCHEDULE_AUTHORS : TAU_SCHEDULE_PAPER;
         exp_episode_t rec[4];
-        rl_rng_t rng;
-        rl_rng_seed(&rng, 3);
-        exp_run(&f.cfg, &f.env, &f.grid, &f.s, &rng, f.scratch, rec);
+        short_run(&f, rec, 4);
         for (int e = 0; e < 4; e++)
             assert_near(rec[e].explore, kind ? 2.0 * pow(0.05, e / 4.0) : 2.0 * exp(-e / 4.0),
                         1e-12);
