@@ -217,3 +217,32 @@ def test_figure_png_200_dpi_and_pdf(seeds_and_alpha, tmp_path):
     ppm = struct.unpack(">I", data[i + 4:i + 8])[0]
     assert round(ppm * 0.0254) == 200
     assert (tmp_path / "f.pdf").read_bytes()[:5] == b"%PDF-"
+
+
+def test_killed_training_keeps_a_manifest_of_its_finished_runs(drl_train, tmp_path):
+    import subprocess
+    import time
+    out = tmp_path / "e"
+    p = subprocess.Popen([str(drl_train), "--problem", "mcar3d", "--scheme", "drl", "--runs",
+                          "6", "--episodes", "40", "--jobs", "1", "--quiet", "--out", str(out)],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    done = []
+    while time.monotonic() < deadline and p.poll() is None:
+        try:
+            done = json.loads((out / "manifest.json").read_text())["run_results"]
+        except (OSError, ValueError, KeyError):
+            done = []
+        if len(done) >= 2:
+            break
+        time.sleep(0.02)
+    p.kill()
+    p.wait()
+    m = json.loads((out / "manifest.json").read_text())  # still valid JSON (atomic rewrite)
+    if p.returncode == 0:
+        pytest.skip("training finished before it could be killed")
+    assert m["status"] == "running" and 2 <= len(m["run_results"]) < 6
+    for r in m["run_results"]:
+        assert (out / r["policy"]).exists()
+    sel, _ = eval_selection(["--experiment", out])
+    assert len(sel) == len(m["run_results"])
