@@ -35,7 +35,8 @@ static void usage(FILE *f)
             "  --seed N               base seed (default 1000)\n"
             "  --log FILE.lcmlog      write drl_episode_t (DRL_EVAL) and every step's poses,\n"
             "                         state and command as drl_eval_step_t (DRL_EVAL_STEP)\n"
-            "  --summary FILE         also write the result lines to FILE\n"
+            "  --summary FILE         also write the result lines to FILE, and the same as JSON\n"
+            "                         to FILE's name with .json (percent, s.e., Wilson 95 %%)\n"
             "  --experiment DIR       the policies drl-train --out DIR listed in DIR/manifest.json\n"
             "                         (or a manifest file): the best of exactly that experiment's\n"
             "                         runs, whatever else lies in its policies folder\n"
@@ -342,6 +343,12 @@ int main(int argc, char **argv)
         FILE *f = fopen(summary, "w");
         if (!f || fputs(line, f) < 0 || fclose(f) != 0) {
             fprintf(stderr, "drl-eval: cannot write %s: %s\n", summary, strerror(errno));
+            return 1;
+        }
+        if (eval_summary_json(summary, prob->name, scheme, random_scheme ? NULL : files[best],
+                              goals, episodes, select_episodes, nfiles, seed) != 0) {
+            fprintf(stderr, "drl-eval: cannot write the JSON beside %s: %s\n", summary,
+                    strerror(errno));
             return 1;
         }
     }

@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <gnu/libc-version.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -622,4 +623,50 @@ int manifest_read_policies(const char *arg, char ***out, int *complete, char *er
     }
     *out = list;
     return k;
+}
+
+/* ---------------------------------------------------------------- drl-eval's summary */
+
+int eval_summary_json(const char *summary_path, const char *problem, const char *scheme,
+                      const char *policy, int goals, int episodes, int select_episodes,
+                      int candidates, uint64_t seed)
+{
+    char path[PATH_MAX];
+    const char *dot = strrchr(summary_path, '.');
+    const char *slash = strrchr(summary_path, '/');
+    int cut = (dot && (!slash || dot > slash)) ? (int)(dot - summary_path) : (int)strlen(summary_path);
+    if (snprintf(path, sizeof path, "%.*s.json", cut, summary_path) >= (int)sizeof path) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    double n = episodes, p = goals / n, z = 1.959963984540054, z2 = z * z;
+    double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+    double half = z * sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+    cJSON *r = cJSON_CreateObject();
+    cJSON_AddStringToObject(r, "problem", problem);
+    cJSON_AddStringToObject(r, "scheme", scheme);
+    if (policy)
+        cJSON_AddStringToObject(r, "policy", policy);
+    else
+        cJSON_AddStringToObject(r, "policy", "random");
+    cJSON_AddNumberToObject(r, "candidates", candidates);
+    cJSON_AddNumberToObject(r, "select_episodes", select_episodes);
+    char sd[32];
+    snprintf(sd, sizeof sd, "%llu", (unsigned long long)seed);
+    cJSON_AddStringToObject(r, "seed", sd);
+    cJSON_AddNumberToObject(r, "goals", goals);
+    cJSON_AddNumberToObject(r, "episodes", episodes);
+    cJSON_AddNumberToObject(r, "percent", 100.0 * p);
+    cJSON_AddNumberToObject(r, "percent_se", 100.0 * sqrt(p * (1 - p) / n));
+    cJSON *w = cJSON_AddArrayToObject(r, "percent_wilson95");
+    cJSON_AddItemToArray(w, cJSON_CreateNumber(100.0 * fmax(0.0, centre - half)));
+    cJSON_AddItemToArray(w, cJSON_CreateNumber(100.0 * fmin(1.0, centre + half)));
+    char *text = cJSON_Print(r);
+    cJSON_Delete(r);
+    FILE *f = text ? fopen(path, "w") : NULL;
+    int ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
+    if (f && fclose(f) != 0)
+        ok = 0;
+    free(text);
+    return ok ? 0 : -1;
 }

@@ -75,4 +75,11 @@ void manifest_free(manifest_t *m);
  * with a message in err. *complete says whether the experiment finished. */
 int manifest_read_policies(const char *arg, char ***out, int *complete, char *err, size_t nerr);
 
+/* drl-eval's result as JSON (path: the --summary file's name with .json for its extension):
+ * problem, scheme, policy file (NULL for the random baseline), goals out of episodes, the
+ * percentage, its standard error and its 95 % Wilson interval. Returns 0 or -1 (errno). */
+int eval_summary_json(const char *summary_path, const char *problem, const char *scheme,
+                      const char *policy, int goals, int episodes, int select_episodes,
+                      int candidates, uint64_t seed);
+
 #endif

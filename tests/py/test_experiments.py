@@ -246,3 +246,15 @@ def test_killed_training_keeps_a_manifest_of_its_finished_runs(drl_train, tmp_pa
         assert (out / r["policy"]).exists()
     sel, _ = eval_selection(["--experiment", out])
     assert len(sel) == len(m["run_results"])
+
+
+def test_eval_summary_as_json(drl_train, tmp_path):
+    train(drl_train, tmp_path / "e", runs=2, episodes=4)
+    r = run([BIN / "drl-eval", "--problem", "mcar3d", "--select-episodes", 1, "--episodes", 3,
+             "--experiment", tmp_path / "e", "--summary", tmp_path / "eval.txt"])
+    assert r.returncode == 0, r.stderr
+    js = json.loads((tmp_path / "eval.json").read_text())
+    assert js["episodes"] == 3 and js["candidates"] == 2
+    assert js["policy"].endswith(".qtab") and js["policy"] in (tmp_path / "eval.txt").read_text()
+    lo, hi = drl_stats.wilson(js["goals"], 3)
+    assert js["percent_wilson95"] == pytest.approx([100 * lo, 100 * hi])
