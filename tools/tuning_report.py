@@ -58,8 +58,10 @@ def main(argv=None):
     for scheme in ("drl", "crl5", "crl9"):
         f = out / scheme / "hillclimb.json"
         if not f.exists():
-            print(f"tuning_report: {f} missing: run the hill climb first", file=sys.stderr)
-            return 1
+            print(f"tuning_report: {f} missing: {scheme} not climbed (yet); left out",
+                  file=sys.stderr)
+            rows.append(f"| {LABEL[scheme]} | not climbed | | | | | | | |")
+            continue
         hc = json.loads(f.read_text())
         best = hc["best"]
         res = {}
@@ -79,12 +81,15 @@ def main(argv=None):
             f"{'yes' if ok else 'no'} | {c['ttt_index'] or 'not reached'} / "
             f"{t['ttt_index'] or 'not reached'} | {hc['env_steps'] / 1e6:.1f} M, "
             f"{hc['training_wall_s_sum_of_runs'] / 60:.1f} min |")
-    hc0 = js["drl"]["hillclimb"]
+    if not js:
+        print("tuning_report: no finished climb in " + str(out), file=sys.stderr)
+        return 1
+    hc0 = next(iter(js.values()))["hillclimb"]
     lines = [
         "# Hill climbing the 3-D mountain car's parameters, from a bad start",
         "",
         f"Start alpha 0.5, lambda 0.8, epsilon 0.2; each evaluated point is the mean of "
-        f"{js['drl']['hillclimb']['best_result']['runs']} runs x {hc0['best_result']['episodes']}"
+        f"{hc0['best_result']['runs']} runs x {hc0['best_result']['episodes']}"
         " episodes (seed 1), maximising the final performance by the paper's index; the point "
         f"reached and Table 2's are then each trained as {args.runs} runs x {args.episodes} "
         "episodes (seed 1).",
