@@ -10,4 +10,4 @@ target_link_libraries(drl_rl PUBLIC m ${Z_LIB})
 # when AVX is off (sanitizer build); nothing crosses a library boundary this way.
 target_compile_options(drl_rl PRIVATE -Wno-psabi)
 add_executable(bench-sarsa bench/bench_sarsa.c)
-target_link_libraries(bench-sarsa PRIVATE drl_rl)
+target_link_libraries(bench-sarsa PRIVATE drl_rl drl_cli)

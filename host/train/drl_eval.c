@@ -1,11 +1,14 @@
 /* drl-eval: greedy evaluation of trained policies (.qtab), the paper's "best of the 25 final
  * policies over 1000 new episodes", and a random-policy baseline. */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
+#include "cli/cli.h"
 #include "drl_episode_t.h"
 #include "drl_eval_step_t.h"
 #include "event_out.h"
@@ -26,15 +29,23 @@ static void usage(FILE *f)
             "policy of SCHEME's action set as a baseline.\n"
             "\n"
             "  --problem P            ballpush|mcar3d\n"
-            "  --episodes N           evaluation episodes (default 1000)\n"
-            "  --select-episodes N    episodes per policy for choosing the best (default 100)\n"
-            "  --seed N               base seed (default 1000)\n"
+            "  --episodes N           evaluation episodes, 1..100000000 (default 1000)\n"
+            "  --select-episodes N    episodes per policy for choosing the best, 1..100000000\n"
+            "                         (default 100; only with several policy files)\n"
+            "  --seed N               base seed, 0..2^64-1 (default 1000)\n"
             "  --log FILE.lcmlog      write drl_episode_t (DRL_EVAL) and every step's poses,\n"
-            "                         state and command as drl_eval_step_t (DRL_EVAL_STEP)\n"
+            "                         state and command as drl_eval_step_t (DRL_EVAL_STEP);\n"
+            "                         steps are stamped at the simulated control period (0.2 s\n"
+            "                         for ballpush, 20 ms for mcar3d) from the wall-clock start\n"
             "  --summary FILE         also write the result lines to FILE\n"
             "  --random SCHEME        evaluate a random policy instead of files\n"
-            "  --noise on|off         (ballpush) observation and actuation noise, default on\n"
-            "  --help\n");
+            "  --noise on|off         (ballpush only) observation and actuation noise, default on\n"
+            "  --quiet                no progress line\n"
+            "  -h, --help             this text\n"
+            "\n"
+            "A missing directory of --log or --summary is created (and said so). Progress: one\n"
+            "updating line on a terminal, a plain line every DRL_PROGRESS_S seconds (default 10)\n"
+            "otherwise.\n");
 }
 
 typedef struct {
@@ -45,7 +56,29 @@ typedef struct {
     env_t *env;
     const char *scheme;
     int policy, episode;
+    int64_t t0_us;      /* wall-clock start of the evaluation: the first step's stamp */
+    int64_t period_us;  /* simulated control period */
+    int64_t sim_steps;  /* steps stamped so far (continuous over episodes) */
+    int64_t last_us;    /* stamp of the last step written */
 } step_log_t;
+
+/* Progress over the selection and evaluation episodes. */
+typedef struct {
+    cli_progress_t pr;
+    long done, total;
+    const char *what;   /* "selecting policy 3/25" or "evaluating" */
+    int goals, episodes; /* of the current pass */
+} eval_progress_t;
+
+static eval_progress_t g_prog;
+
+static void progress_tick(int force)
+{
+    eval_progress_t *p = &g_prog;
+    cli_progress(&p->pr, p->total ? (double)p->done / p->total : 0.0, force,
+                 "%s, episodes %ld/%ld, goals %.1f %% of %d", p->what, p->done, p->total,
+                 p->episodes ? 100.0 * p->goals / p->episodes : 0.0, p->episodes);
+}
 
 static int enc_step(void *b, int o, int m, const void *msg)
 {
@@ -69,7 +102,9 @@ static void on_step(void *ctx, int step, const double *cmd, const env_step_t *ou
     sl->env->ops->observe(sl->env->self, x);
     if (cmd)
         memcpy(c, cmd, sizeof(double) * (size_t)sl->env->ncmd);
-    m.utime = (int64_t)sl->episode * 1000000 + (int64_t)step * 1000;
+    m.utime = sl->t0_us + sl->sim_steps * sl->period_us;
+    sl->last_us = m.utime;
+    sl->sim_steps++;
     m.problem = (char *)sl->prob->name;
     m.scheme = (char *)sl->scheme;
     m.policy = sl->policy;
@@ -102,6 +137,7 @@ static int evaluate(const train_config_t *cfg, const problem_t *prob, const sche
     rl_rng_t rng;
     rl_rng_seed(&rng, seed);
     int goals = 0;
+    g_prog.goals = g_prog.episodes = 0;
     for (int e = 0; e < episodes; e++) {
         if (sl) {
             sl->handle = handle;
@@ -112,10 +148,14 @@ static int evaluate(const train_config_t *cfg, const problem_t *prob, const sche
         exp_episode_t r = exp_greedy_episode(&cfg->exp, &env, &cfg->grid, s, &rng, scratch,
                                              sl ? on_step : NULL, sl);
         goals += r.goal != 0;
+        g_prog.done++;
+        g_prog.goals = goals;
+        g_prog.episodes = e + 1;
+        progress_tick(0);
         if (sl && sl->logging) {
             drl_episode_t m;
             memset(&m, 0, sizeof m);
-            m.utime = (int64_t)e * 1000000 + 999999;
+            m.utime = sl->last_us; /* with the episode's last step */
             m.problem = (char *)prob->name;
             m.scheme = (char *)sl->scheme;
             m.run = policy;
@@ -142,53 +182,65 @@ static double sqrt_binomial(int k, int n)
     return sqrt(p * (1.0 - p) / n);
 }
 
-static long parse_count(const char *opt, const char *v)
-{
-    char *end;
-    long n = strtol(v, &end, 10);
-    if (*end || end == v || n < 1 || n > 100000000) {
-        fprintf(stderr, "drl-eval: %s %s: wants a positive integer\n", opt, v);
-        exit(2);
-    }
-    return n;
-}
+static const char *const PROG = "drl-eval";
 
 int main(int argc, char **argv)
 {
     const char *problem = NULL, *random_scheme = NULL, *log_path = NULL, *summary = NULL,
                *noise = NULL;
-    int episodes = 1000, select_episodes = 100;
+    int episodes = 1000, select_episodes = 100, select_given = 0, quiet = 0;
     uint64_t seed = 1000;
-    const char **files = calloc((size_t)argc, sizeof *files);
-    int nfiles = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        }
-        if (strncmp(a, "--", 2) != 0) {
-            files[nfiles++] = a;
-            continue;
-        }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "drl-eval: option %s needs a value (see --help)\n", a);
+    enum { O_PROBLEM = 1000, O_EPISODES, O_SELECT, O_SEED, O_LOG, O_SUMMARY, O_RANDOM, O_NOISE,
+           O_QUIET };
+    static const struct option longopts[] = {
+        {"help", no_argument, NULL, 'h'},
+        {"problem", required_argument, NULL, O_PROBLEM},
+        {"episodes", required_argument, NULL, O_EPISODES},
+        {"select-episodes", required_argument, NULL, O_SELECT},
+        {"seed", required_argument, NULL, O_SEED},
+        {"log", required_argument, NULL, O_LOG},
+        {"summary", required_argument, NULL, O_SUMMARY},
+        {"random", required_argument, NULL, O_RANDOM},
+        {"noise", required_argument, NULL, O_NOISE},
+        {"quiet", no_argument, NULL, O_QUIET},
+        {NULL, 0, NULL, 0}};
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case O_PROBLEM: problem = optarg; break;
+        case O_EPISODES:
+            if (cli_int(PROG, "--episodes", optarg, 1, 100000000, &episodes)) return 2;
+            break;
+        case O_SELECT:
+            if (cli_int(PROG, "--select-episodes", optarg, 1, 100000000, &select_episodes))
+                return 2;
+            select_given = 1;
+            break;
+        case O_SEED:
+            if (cli_u64(PROG, "--seed", optarg, &seed)) return 2;
+            break;
+        case O_LOG: log_path = optarg; break;
+        case O_SUMMARY: summary = optarg; break;
+        case O_RANDOM: random_scheme = optarg; break;
+        case O_NOISE: noise = optarg; break;
+        case O_QUIET: quiet = 1; break;
+        case ':':
+            fprintf(stderr, "%s: option %s needs a value\n", PROG, argv[optind - 1]);
+            usage(stderr);
             return 2;
-        }
-        const char *v = argv[++i];
-        if (!strcmp(a, "--problem")) problem = v;
-        else if (!strcmp(a, "--episodes")) episodes = (int)parse_count(a, v);
-        else if (!strcmp(a, "--select-episodes")) select_episodes = (int)parse_count(a, v);
-        else if (!strcmp(a, "--seed")) seed = (uint64_t)strtoull(v, NULL, 10);
-        else if (!strcmp(a, "--log")) log_path = v;
-        else if (!strcmp(a, "--summary")) summary = v;
-        else if (!strcmp(a, "--random")) random_scheme = v;
-        else if (!strcmp(a, "--noise")) noise = v;
-        else {
-            fprintf(stderr, "drl-eval: unknown option %s (see --help)\n", a);
+        default:
+            if (optopt && optopt < 256)
+                fprintf(stderr, "%s: unknown option -%c\n", PROG, optopt);
+            else
+                fprintf(stderr, "%s: unknown option %s\n", PROG, argv[optind - 1]);
+            usage(stderr);
             return 2;
         }
     }
+    const char **files = (const char **)argv + optind;
+    int nfiles = argc - optind;
     if (!problem) {
         fprintf(stderr, "drl-eval: --problem is required (see --help)\n");
         return 2;
@@ -200,6 +252,17 @@ int main(int argc, char **argv)
     }
     if (!nfiles && !random_scheme) {
         fprintf(stderr, "drl-eval: give policy files or --random SCHEME (see --help)\n");
+        return 2;
+    }
+    if (nfiles && random_scheme) {
+        fprintf(stderr, "drl-eval: --random evaluates a random policy: give it or policy files, "
+                        "not both\n");
+        return 2;
+    }
+    if (select_given && nfiles < 2) {
+        fprintf(stderr, "drl-eval: option --select-episodes does not apply: it chooses the best of "
+                        "several policy files (%s)\n",
+                random_scheme ? "--random has none" : "one given");
         return 2;
     }
 
@@ -233,15 +296,27 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if ((log_path && cli_output_file(PROG, "--log", log_path) != 0) ||
+        (summary && cli_output_file(PROG, "--summary", summary) != 0))
+        return 1;
     step_log_t sl = {.prob = prob, .scheme = scheme};
     if (log_path) {
         sl.logging = 1;
+        double period = prob->control_period_s ? prob->control_period_s(&cfg) : 0.001;
+        sl.period_us = (int64_t)llround(period * 1e6);
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        sl.t0_us = (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
         if (event_out_open(&sl.out, log_path) != 0) {
             fprintf(stderr, "drl-eval: cannot open log %s for writing: %s\n", log_path,
                     strerror(errno));
             return 1;
         }
     }
+    cli_progress_init(&g_prog.pr, PROG, !quiet);
+    g_prog.total = (nfiles > 1 ? (long)nfiles * select_episodes : 0) + episodes;
+    char what[128];
+    g_prog.what = what;
     sarsa_params_t none = {0};
     scheme_t s;
     int best = -1;
@@ -262,9 +337,12 @@ int main(int argc, char **argv)
                     fprintf(stderr, "drl-eval: %s does not fit this build's limits\n", files[i]);
                     return 1;
                 }
+                snprintf(what, sizeof what, "%s %s: selecting policy %d/%d", prob->name, scheme,
+                         i + 1, nfiles);
                 int g = evaluate(&cfg, prob, &si, select_episodes, rl_rng_derive(seed, 1), NULL,
                                  i);
                 scheme_free(&si);
+                cli_progress_clear(&g_prog.pr);
                 fprintf(stderr, "drl-eval: select %2d/%d %s: %.1f %% goals\n", i + 1, nfiles,
                         files[i], 100.0 * g / select_episodes);
                 if (g > best_goals) {
@@ -278,7 +356,11 @@ int main(int argc, char **argv)
             return 1;
         }
     }
+    snprintf(what, sizeof what, "%s %s: evaluating %s", prob->name, scheme,
+             random_scheme ? "a random policy" : files[best]);
     int goals = evaluate(&cfg, prob, &s, episodes, rl_rng_derive(seed, 2), &sl, best);
+    progress_tick(1);
+    cli_progress_end(&g_prog.pr);
     double pct = 100.0 * goals / episodes;
     double se = 100.0 * sqrt_binomial(goals, episodes);
     char line[1024];
@@ -301,6 +383,5 @@ int main(int argc, char **argv)
     for (int i = 0; i < nfiles; i++)
         qtab_free(&q[i]);
     free(q);
-    free(files);
     return 0;
 }

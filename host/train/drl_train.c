@@ -1,6 +1,7 @@
 /* drl-train: trains CRL or DRL SARSA(lambda) schemes against a simulator, many runs in
  * parallel, and writes LCM logs, float policy files and a summary. */
 #include <errno.h>
+#include <getopt.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -10,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/cli.h"
 #include "problem.h"
 #include "rl/qtab.h"
 #include "rl/rbf.h"
@@ -36,7 +38,7 @@ static void usage(FILE *f)
         fprintf(f, "%s%s: %s", i ? "; " : "", problem_list[i]->name, problem_list[i]->schemes);
     fprintf(f,
             "\n  --preset NAME          conventions preset (default paper; mcar3d also textbook)\n"
-            "  --log FILE             LCM log to write (replaced)\n"
+            "  --log FILE             LCM log to write (replaced; a missing directory is created)\n"
             "  --policy-dir DIR       where each run's final Q functions go as .qtab\n"
             "                         (default: DIR/policies beside the log)\n"
             "  --runs N               independent runs (default 25)\n"
@@ -59,7 +61,15 @@ static void usage(FILE *f)
             "  --giveup N|off                    the authors' guard: after N total steps in a run,\n"
             "                                    later episodes stop at once and score the worst\n"
             "  --quiet                           no progress line\n"
-            "  --help\n");
+            "  --dry-run                         check the options, print the configuration and\n"
+            "                                    exit without training or writing anything\n"
+            "  -h, --help                        this text\n"
+            "\n"
+            "Options that do not apply are refused: --tau0/--dec with epsilon-greedy exploration,\n"
+            "--epsilon/--epsilon-decay with softmax, a problem's own options on another problem.\n"
+            "Progress: one updating line on a terminal; a plain line every DRL_PROGRESS_S seconds\n"
+            "(default 10) when stderr is not a terminal. Log records are stamped with the\n"
+            "wall-clock time they were produced (episode end, run end).\n");
     for (int i = 0; problem_list[i]; i++)
         if (problem_list[i]->options_help)
             fputs(problem_list[i]->options_help, f);
@@ -74,26 +84,17 @@ static double now_s(clockid_t clk)
 
 /* ---------------------------------------------------------------- argument parsing */
 
+static const char *const PROG = "drl-train";
+static char g_optname[64]; /* "--name" of the option being applied, for messages */
+
 static int parse_long(const char *s, long lo, long hi, long *out)
 {
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || *end || end == s || v < lo || v > hi)
-        return -1;
-    *out = v;
-    return 0;
+    return cli_long(PROG, g_optname, s, lo, hi, out);
 }
 
 static int parse_double(const char *s, double lo, double hi, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || *end || end == s || !(v >= lo && v <= hi))
-        return -1;
-    *out = v;
-    return 0;
+    return cli_double(PROG, g_optname, s, lo, hi, out);
 }
 
 static int parse_onoff(const char *s, int *out)
@@ -130,40 +131,38 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
     } else if (!strcmp(name, "policy-dir")) {
         cli->policy_dir = v;
     } else if (!strcmp(name, "runs")) {
-        if (parse_long(v, 1, 100000, &l)) BAD("wants an integer in 1..100000");
+        if (parse_long(v, 1, 100000, &l)) return -1;
         cfg->runs = (int)l;
     } else if (!strcmp(name, "episodes")) {
-        if (parse_long(v, 1, 10000000, &l)) BAD("wants an integer >= 1");
+        if (parse_long(v, 1, 10000000, &l)) return -1;
         cfg->exp.episodes = (int)l;
     } else if (!strcmp(name, "seed")) {
-        char *end;
-        errno = 0;
-        unsigned long long s = strtoull(v, &end, 10);
-        if (errno || *end || end == v || v[0] == '-') BAD("wants a non-negative integer");
-        cfg->seed = s;
+        uint64_t seed;
+        if (cli_u64(PROG, g_optname, v, &seed)) return -1;
+        cfg->seed = seed;
     } else if (!strcmp(name, "jobs")) {
-        if (parse_long(v, 1, 1024, &l)) BAD("wants an integer in 1..1024");
+        if (parse_long(v, 1, 1024, &l)) return -1;
         cfg->jobs = (int)l;
     } else if (!strcmp(name, "alpha")) {
-        if (parse_double(v, 0.0, 10.0, &d)) BAD("wants a learning rate in [0, 10]");
+        if (parse_double(v, 0.0, 10.0, &d)) return -1;
         cfg->sarsa.alpha = d;
     } else if (!strcmp(name, "lambda")) {
-        if (parse_double(v, 0.0, 1.0, &d)) BAD("wants a trace decay in [0, 1]");
+        if (parse_double(v, 0.0, 1.0, &d)) return -1;
         cfg->sarsa.lambda = d;
     } else if (!strcmp(name, "gamma")) {
-        if (parse_double(v, 0.0, 1.0, &d)) BAD("wants a discount in [0, 1]");
+        if (parse_double(v, 0.0, 1.0, &d)) return -1;
         cfg->sarsa.gamma = d;
     } else if (!strcmp(name, "epsilon")) {
-        if (parse_double(v, 0.0, 1.0, &d)) BAD("wants a probability in [0, 1]");
+        if (parse_double(v, 0.0, 1.0, &d)) return -1;
         cfg->exp.epsilon0 = d;
     } else if (!strcmp(name, "epsilon-decay")) {
-        if (parse_double(v, 0.0, 1.0, &d)) BAD("wants a factor in [0, 1]");
+        if (parse_double(v, 0.0, 1.0, &d)) return -1;
         cfg->exp.epsilon_decay = d;
     } else if (!strcmp(name, "tau0")) {
-        if (parse_double(v, 0.0, 1e6, &d)) BAD("wants a temperature >= 0");
+        if (parse_double(v, 0.0, 1e6, &d)) return -1;
         cfg->exp.tau0 = d;
     } else if (!strcmp(name, "dec")) {
-        if (parse_double(v, 0.0, 1e6, &d)) BAD("wants a decay rate >= 0");
+        if (parse_double(v, 0.0, 1e6, &d)) return -1;
         cfg->exp.tau_dec = d;
     } else if (!strcmp(name, "explore")) {
         if (!strcmp(v, "egreedy")) cfg->exp.explore = EXPLORE_EGREEDY;
@@ -190,11 +189,11 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
         if (parse_onoff(v, &b)) BAD("wants on or off");
         cfg->exp.terminal_bootstrap = b;
     } else if (!strcmp(name, "max-steps")) {
-        if (parse_long(v, 1, 100000000, &l)) BAD("wants an integer >= 1");
+        if (parse_long(v, 1, 100000000, &l)) return -1;
         cfg->exp.max_steps = (int)l;
     } else if (!strcmp(name, "giveup")) {
         if (!strcmp(v, "off")) cfg->exp.giveup_total_steps = 0;
-        else if (parse_long(v, 1, 1L << 60, &l)) BAD("wants a step count or off");
+        else if (parse_long(v, 1, 1L << 60, &l)) return -1;
         else cfg->exp.giveup_total_steps = l;
     } else {
         return 1;
@@ -203,46 +202,89 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
     return 0;
 }
 
-static int is_flag(const char *name) { return !strcmp(name, "quiet") || !strcmp(name, "help"); }
+/* Options that take a value and are not a problem's own (apply_generic handles them, with
+ * problem, scheme and preset read first). */
+static const char *const generic_value_opts[] = {
+    "problem", "scheme", "preset", "log", "policy-dir", "runs", "episodes", "seed", "jobs",
+    "alpha", "lambda", "gamma", "epsilon", "epsilon-decay", "tau0", "dec", "explore", "trace",
+    "double-trace", "trace-features", "rbf-value", "terminal-bootstrap", "max-steps", "giveup",
+    NULL};
+enum { OPT_HELP = 'h', OPT_QUIET = 1000, OPT_DRY_RUN, OPT_VALUE_BASE = 1100 };
+#define MAX_LONGOPTS 96
 
-/* Splits argv[i] into an option name and its value (--name value or --name=value). */
-static int next_option(int argc, char **argv, int *i, const char **name, const char **value,
-                       char *namebuf, size_t nbuf)
+/* The getopt_long table: the flags, the generic options, then every problem's own options
+ * (whether they apply to the chosen problem is decided after parsing). */
+static int build_longopts(struct option *lo, const char **names)
 {
-    const char *a = argv[*i];
-    if (strncmp(a, "--", 2) != 0 || a[2] == '\0') {
-        fprintf(stderr, "drl-train: unexpected argument '%s' (see --help)\n", a);
-        return -1;
+    int n = 0;
+    lo[n++] = (struct option){"help", no_argument, NULL, OPT_HELP};
+    lo[n++] = (struct option){"quiet", no_argument, NULL, OPT_QUIET};
+    lo[n++] = (struct option){"dry-run", no_argument, NULL, OPT_DRY_RUN};
+    int k = 0;
+    for (int i = 0; generic_value_opts[i]; i++, k++) {
+        names[k] = generic_value_opts[i];
+        lo[n++] = (struct option){generic_value_opts[i], required_argument, NULL,
+                                  OPT_VALUE_BASE + k};
     }
-    const char *eq = strchr(a, '=');
-    if (eq) {
-        size_t n = (size_t)(eq - a - 2);
-        if (n >= nbuf)
-            n = nbuf - 1;
-        memcpy(namebuf, a + 2, n);
-        namebuf[n] = '\0';
-        *name = namebuf;
-        *value = eq + 1;
-        return 0;
-    }
-    *name = a + 2;
-    if (is_flag(*name)) {
-        *value = NULL;
-        return 0;
-    }
-    if (*i + 1 >= argc) {
-        fprintf(stderr, "drl-train: option --%s needs a value (see --help)\n", *name);
-        return -1;
-    }
-    *value = argv[++*i];
-    return 0;
+    for (int p = 0; problem_list[p]; p++)
+        for (int i = 0; problem_list[p]->option_names && problem_list[p]->option_names[i]; i++) {
+            const char *nm = problem_list[p]->option_names[i];
+            int dup = 0;
+            for (int j = 0; j < k; j++)
+                dup |= !strcmp(names[j], nm);
+            if (dup || n >= MAX_LONGOPTS - 1)
+                continue;
+            names[k] = nm;
+            lo[n++] = (struct option){nm, required_argument, NULL, OPT_VALUE_BASE + k};
+            k++;
+        }
+    lo[n] = (struct option){NULL, 0, NULL, 0};
+    return k;
+}
+
+/* The exploration options that the configured exploration does not use. */
+static const char *inapplicable(const train_config_t *cfg, const char *name)
+{
+    int eg = cfg->exp.explore == EXPLORE_EGREEDY;
+    if (eg && (!strcmp(name, "tau0") || !strcmp(name, "dec")))
+        return "epsilon-greedy";
+    if (!eg && (!strcmp(name, "epsilon") || !strcmp(name, "epsilon-decay")))
+        return "softmax";
+    return NULL;
+}
+
+static void print_config(const train_config_t *cfg, const char *log, const char *policy_dir)
+{
+    printf("%s %s (preset %s): %d runs x %d episodes, seed %llu, %d jobs\n", cfg->problem,
+           cfg->scheme, cfg->preset, cfg->runs, cfg->exp.episodes,
+           (unsigned long long)cfg->seed, cfg->jobs);
+    printf("  alpha %g, lambda %g, gamma %g, trace %s, double trace %s, trace features %s\n",
+           cfg->sarsa.alpha, cfg->sarsa.lambda, cfg->sarsa.gamma,
+           cfg->sarsa.trace == SARSA_TRACE_REPLACE ? "replace" : "accumulate",
+           cfg->sarsa.double_trace == SARSA_DOUBLE_BEFORE  ? "before"
+           : cfg->sarsa.double_trace == SARSA_DOUBLE_AFTER ? "after"
+                                                           : "off",
+           cfg->sarsa.trace_normalised ? "normalised" : "raw");
+    if (cfg->exp.explore == EXPLORE_EGREEDY)
+        printf("  epsilon-greedy: epsilon %g, decay %g per episode\n", cfg->exp.epsilon0,
+               cfg->exp.epsilon_decay);
+    else
+        printf("  softmax: tau0 %g, dec %g\n", cfg->exp.tau0, cfg->exp.tau_dec);
+    printf("  max steps %d, give-up %ld, terminal bootstrap %s, RBF value %s\n",
+           cfg->exp.max_steps, cfg->exp.giveup_total_steps,
+           cfg->exp.terminal_bootstrap ? "on" : "off", cfg->grid.normalised ? "normalised" : "raw");
+    printf("  log %s, policies in %s/\n", log, policy_dir);
 }
 
 /* ---------------------------------------------------------------- the runs */
 
+#define PROGRESS_WINDOW 50
+
 typedef struct {
     exp_episode_t *rec;
     double *index;
+    int64_t *utime;   /* wall-clock end of each episode, us since 1970 (the log stamps) */
+    int64_t run_utime; /* wall-clock end of the run */
     long env_steps;
     double wall_s, cpu_s;
     int done;
@@ -260,7 +302,39 @@ typedef struct {
     atomic_long steps_done;
     pthread_mutex_t mu;
     pthread_cond_t cv;
+    /* The latest episodes' returns and goals over all runs, for the progress line. */
+    pthread_mutex_t pmu;
+    double recent_return[PROGRESS_WINDOW];
+    int recent_goal[PROGRESS_WINDOW];
+    long recent_n;
 } shared_t;
+
+static int64_t wall_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+typedef struct {
+    shared_t *sh;
+    run_result_t *out;
+} episode_ctx_t;
+
+/* After every training episode: its wall-clock stamp and the progress figures (reads the
+ * record only; the learning does not see this). */
+static void on_episode(void *ctx, int e, const exp_episode_t *rec)
+{
+    episode_ctx_t *ec = ctx;
+    ec->out->utime[e] = wall_us();
+    shared_t *sh = ec->sh;
+    pthread_mutex_lock(&sh->pmu);
+    int k = (int)(sh->recent_n++ % PROGRESS_WINDOW);
+    sh->recent_return[k] = rec->global_return;
+    sh->recent_goal[k] = rec->goal != 0;
+    pthread_mutex_unlock(&sh->pmu);
+    atomic_fetch_add(&sh->episodes_done, 1);
+}
 
 static int run_one(shared_t *sh, int run, run_result_t *out)
 {
@@ -282,10 +356,12 @@ static int run_one(shared_t *sh, int run, run_result_t *out)
     rl_rng_t rng;
     rl_rng_seed(&rng, out->seed);
     double t0 = now_s(CLOCK_MONOTONIC), c0 = now_s(CLOCK_THREAD_CPUTIME_ID);
-    out->env_steps = exp_run(&cfg->exp, &env, &cfg->grid, &s, &rng, scratch, out->rec);
+    episode_ctx_t ec = {sh, out};
+    out->env_steps = exp_run_cb(&cfg->exp, &env, &cfg->grid, &s, &rng, scratch, out->rec,
+                                on_episode, &ec);
     out->wall_s = now_s(CLOCK_MONOTONIC) - t0;
     out->cpu_s = now_s(CLOCK_THREAD_CPUTIME_ID) - c0;
-    atomic_fetch_add(&sh->episodes_done, cfg->exp.episodes);
+    out->run_utime = wall_us();
     atomic_fetch_add(&sh->steps_done, out->env_steps);
     sh->prob->paper_index(cfg, out->rec, cfg->exp.episodes, out->index);
 
@@ -306,6 +382,32 @@ static int run_one(shared_t *sh, int run, run_result_t *out)
     return st;
 }
 
+/* "runs 3/25, episodes 812/7500, mean return -312.4, goals 100 % (last 50 episodes)" */
+static void show_progress(cli_progress_t *pr, shared_t *sh, const train_config_t *cfg, int done,
+                          long total_episodes, int force)
+{
+    long eps = atomic_load(&sh->episodes_done);
+    pthread_mutex_lock(&sh->pmu);
+    long n = sh->recent_n < PROGRESS_WINDOW ? sh->recent_n : PROGRESS_WINDOW;
+    double ret = 0.0;
+    int goals = 0;
+    for (long i = 0; i < n; i++) {
+        ret += sh->recent_return[i];
+        goals += sh->recent_goal[i];
+    }
+    pthread_mutex_unlock(&sh->pmu);
+    if (n == 0) {
+        cli_progress(pr, 0.0, force, "%s %s: runs %d/%d, episodes 0/%ld", cfg->problem,
+                     cfg->scheme, done, cfg->runs, total_episodes);
+        return;
+    }
+    cli_progress(pr, (double)eps / (double)total_episodes, force,
+                 "%s %s: runs %d/%d, episodes %ld/%ld, mean return %.1f, goals %.0f %% "
+                 "(last %ld episodes)",
+                 cfg->problem, cfg->scheme, done, cfg->runs, eps, total_episodes, ret / n,
+                 100.0 * goals / n, n);
+}
+
 static void *worker(void *arg)
 {
     shared_t *sh = arg;
@@ -324,39 +426,53 @@ static void *worker(void *arg)
     return NULL;
 }
 
-static int mkdir_p(const char *path)
-{
-    char buf[4096];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *p = buf + 1; *p; p++) {
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    }
-    return (mkdir(buf, 0777) == 0 || errno == EEXIST) ? 0 : -1;
-}
-
 int main(int argc, char **argv)
 {
     const char *problem_name = NULL, *scheme = NULL, *preset = "paper";
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+    struct option longopts[MAX_LONGOPTS];
+    const char *names[MAX_LONGOPTS];
+    build_longopts(longopts, names);
+    /* Parse everything first (nothing is done before the whole line is known to be good);
+     * the values are applied in order once the problem's preset is configured. */
+    int nset = 0, dry_run = 0;
+    const char **set_name = calloc((size_t)argc + 1, sizeof *set_name);
+    const char **set_value = calloc((size_t)argc + 1, sizeof *set_value);
+    cli_t cli = {0};
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        if (c == OPT_HELP) {
             usage(stdout);
             return 0;
+        } else if (c == OPT_QUIET) {
+            cli.quiet = 1;
+        } else if (c == OPT_DRY_RUN) {
+            dry_run = 1;
+        } else if (c >= OPT_VALUE_BASE) {
+            const char *nm = names[c - OPT_VALUE_BASE];
+            if (!strcmp(nm, "problem")) problem_name = optarg;
+            else if (!strcmp(nm, "scheme")) scheme = optarg;
+            else if (!strcmp(nm, "preset")) preset = optarg;
+            else {
+                set_name[nset] = nm;
+                set_value[nset++] = optarg;
+            }
+        } else if (c == ':') {
+            fprintf(stderr, "%s: option %s needs a value\n", PROG, argv[optind - 1]);
+            usage(stderr);
+            return 2;
+        } else {
+            if (optopt && optopt < 256)
+                fprintf(stderr, "%s: unknown option -%c\n", PROG, optopt);
+            else
+                fprintf(stderr, "%s: unknown option %s\n", PROG, argv[optind - 1]);
+            usage(stderr);
+            return 2;
         }
     }
-    /* First pass: what to configure. */
-    for (int i = 1; i < argc; i++) {
-        const char *name, *value;
-        char nb[64];
-        if (next_option(argc, argv, &i, &name, &value, nb, sizeof nb))
-            return 2;
-        if (!strcmp(name, "problem")) problem_name = value;
-        else if (!strcmp(name, "scheme")) scheme = value;
-        else if (!strcmp(name, "preset")) preset = value;
+    if (optind < argc) {
+        fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", PROG, argv[optind]);
+        return 2;
     }
     if (!problem_name || !scheme) {
         fprintf(stderr, "drl-train: --problem and --scheme are required (see --help)\n");
@@ -377,18 +493,9 @@ int main(int argc, char **argv)
                 preset, err);
         return 2;
     }
-    /* Second pass: everything else, in order. */
-    cli_t cli = {0};
-    for (int i = 1; i < argc; i++) {
-        const char *name, *value;
-        char nb[64];
-        next_option(argc, argv, &i, &name, &value, nb, sizeof nb);
-        if (!strcmp(name, "problem") || !strcmp(name, "scheme") || !strcmp(name, "preset"))
-            continue;
-        if (!strcmp(name, "quiet")) {
-            cli.quiet = 1;
-            continue;
-        }
+    for (int i = 0; i < nset; i++) {
+        const char *name = set_name[i], *value = set_value[i];
+        snprintf(g_optname, sizeof g_optname, "--%s", name);
         int r = apply_generic(&cfg, &cli, name, value);
         if (r < 0)
             return 2;
@@ -396,8 +503,8 @@ int main(int argc, char **argv)
             continue;
         const char *perr = prob->set_option ? prob->set_option(&cfg, name, value) : "unknown";
         if (perr && !strcmp(perr, "unknown")) {
-            fprintf(stderr, "drl-train: unknown option --%s for problem %s (see --help)\n", name,
-                    prob->name);
+            fprintf(stderr, "drl-train: option --%s does not apply to problem %s (see --help)\n",
+                    name, prob->name);
             return 2;
         }
         if (perr) {
@@ -405,6 +512,20 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    /* An option the final configuration does not use is refused, not silently recorded. */
+    for (int i = 0; i < nset; i++) {
+        const char *how = inapplicable(&cfg, set_name[i]);
+        if (how) {
+            int eg = !strcmp(how, "epsilon-greedy");
+            fprintf(stderr,
+                    "drl-train: option --%s does not apply: %s %s explores %s (with --explore "
+                    "%s it would)\n",
+                    set_name[i], cfg.problem, cfg.scheme, how, eg ? "softmax" : "egreedy");
+            return 2;
+        }
+    }
+    free(set_name);
+    free(set_value);
     if (!cli.log) {
         fprintf(stderr, "drl-train: --log FILE.lcmlog is required (see --help)\n");
         return 2;
@@ -420,11 +541,13 @@ int main(int argc, char **argv)
         int n = slash ? (int)(slash - cli.log) : 0;
         snprintf(policy_dir, sizeof policy_dir, "%.*s%spolicies", n, cli.log, slash ? "/" : "");
     }
-    if (mkdir_p(policy_dir) != 0) {
-        fprintf(stderr, "drl-train: cannot create policy directory %s: %s\n", policy_dir,
-                strerror(errno));
-        return 1;
+    if (dry_run) {
+        print_config(&cfg, cli.log, policy_dir);
+        return 0;
     }
+    if (cli_output_file(PROG, "--log", cli.log) != 0 ||
+        cli_make_dir(PROG, "--policy-dir", policy_dir) != 0)
+        return 1;
     train_log_t *log = train_log_open(cli.log);
     if (!log) {
         fprintf(stderr, "drl-train: cannot open log %s for writing: %s\n", cli.log,
@@ -437,7 +560,8 @@ int main(int argc, char **argv)
     for (int r = 0; res && r < cfg.runs; r++) {
         res[r].rec = calloc((size_t)E, sizeof(exp_episode_t));
         res[r].index = calloc((size_t)E, sizeof(double));
-        if (!res[r].rec || !res[r].index) {
+        res[r].utime = calloc((size_t)E, sizeof(int64_t));
+        if (!res[r].rec || !res[r].index || !res[r].utime) {
             fprintf(stderr, "drl-train: out of memory for %d runs x %d episodes\n", cfg.runs, E);
             return 1;
         }
@@ -448,6 +572,7 @@ int main(int argc, char **argv)
     atomic_init(&sh.steps_done, 0);
     pthread_mutex_init(&sh.mu, NULL);
     pthread_cond_init(&sh.cv, NULL);
+    pthread_mutex_init(&sh.pmu, NULL);
     int jobs = cfg.jobs < cfg.runs ? cfg.jobs : cfg.runs;
     pthread_t *th = calloc((size_t)jobs, sizeof *th);
     double t0 = now_s(CLOCK_MONOTONIC);
@@ -456,14 +581,16 @@ int main(int argc, char **argv)
             fprintf(stderr, "drl-train: cannot start worker thread %d\n", j);
             return 1;
         }
-    int tty = isatty(2);
+    cli_progress_t pr;
+    cli_progress_init(&pr, PROG, !cli.quiet);
     if (!cli.quiet)
         fprintf(stderr, "drl-train: %s %s (preset %s): %d runs x %d episodes on %d threads\n",
                 cfg.problem, cfg.scheme, cfg.preset, cfg.runs, E, jobs);
 
     /* Write runs in run order as they finish, so the log holds the same events in the same
-     * order for any --jobs (only the measured wall times differ). */
-    int written = 0, failed = 0, last_print = -1;
+     * order for any --jobs (only the measured wall times and the wall-clock stamps differ). */
+    int written = 0, failed = 0;
+    long total_episodes = (long)cfg.runs * E;
     pthread_mutex_lock(&sh.mu);
     while (written < cfg.runs) {
         while (written < cfg.runs && res[written].done) {
@@ -472,8 +599,8 @@ int main(int argc, char **argv)
             if (rr->failed)
                 failed++;
             double fp = stats_window_mean(rr->index, E, cfg.final_window);
-            if (train_log_write_run(log, &cfg, written, rr->seed, rr->rec, rr->index,
-                                    rr->env_steps, rr->wall_s, fp) != 0) {
+            if (train_log_write_run(log, &cfg, written, rr->seed, rr->rec, rr->index, rr->utime,
+                                    rr->run_utime, rr->env_steps, rr->wall_s, fp) != 0) {
                 fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", cli.log, strerror(errno));
                 return 1;
             }
@@ -484,25 +611,26 @@ int main(int argc, char **argv)
             break;
         struct timespec until;
         clock_gettime(CLOCK_REALTIME, &until);
-        until.tv_sec += 1;
+        until.tv_nsec += 200000000L;
+        if (until.tv_nsec >= 1000000000L) {
+            until.tv_sec++;
+            until.tv_nsec -= 1000000000L;
+        }
         pthread_cond_timedwait(&sh.cv, &sh.mu, &until);
         int done = 0;
         for (int r = 0; r < cfg.runs; r++)
             done += res[r].done;
-        if (!cli.quiet && (tty || done != last_print)) {
-            fprintf(stderr, "%sdrl-train: %s %s: %d/%d runs done, %ld env steps, %.1f s%s",
-                    tty ? "\r" : "", cfg.problem, cfg.scheme, done, cfg.runs,
-                    atomic_load(&sh.steps_done), now_s(CLOCK_MONOTONIC) - t0, tty ? "" : "\n");
-            last_print = done;
-        }
+        pthread_mutex_unlock(&sh.mu);
+        show_progress(&pr, &sh, &cfg, done, total_episodes, 0);
+        pthread_mutex_lock(&sh.mu);
     }
     pthread_mutex_unlock(&sh.mu);
+    show_progress(&pr, &sh, &cfg, cfg.runs, total_episodes, 1);
+    cli_progress_end(&pr);
     for (int j = 0; j < jobs; j++)
         pthread_join(th[j], NULL);
     double wall = now_s(CLOCK_MONOTONIC) - t0;
     train_log_close(log);
-    if (!cli.quiet && tty)
-        fputc('\n', stderr);
 
     /* Summary: the paper's index and the joint-goal return, averaged over runs. */
     double *curve = calloc((size_t)E, sizeof(double));
@@ -550,6 +678,7 @@ int main(int argc, char **argv)
     for (int r = 0; r < cfg.runs; r++) {
         free(res[r].rec);
         free(res[r].index);
+        free(res[r].utime);
     }
     free(res);
     free(th);

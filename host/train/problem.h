@@ -45,12 +45,16 @@ typedef struct problem {
      * value is bad, or the string "unknown" if the problem has no such option. */
     const char *(*set_option)(train_config_t *cfg, const char *name, const char *value);
     const char *options_help; /* lines for --help */
+    const char *const *option_names; /* NULL-terminated names of set_option's options (each
+                                        takes a value), for the command-line parser */
     /* Makes an environment for one worker; returns an opaque handle for env_destroy. */
     void *(*env_create)(const train_config_t *cfg, env_t *env);
     void (*env_destroy)(void *handle);
     /* Optional: true poses of the world for trajectory logs: robot x, y, theta and ball x, y
      * (field frame, m and rad). Returns 0, or -1 if the problem has no such notion. */
     int (*poses)(void *handle, double *pose5);
+    /* Simulated seconds per environment step, for the stamps of drl-eval's step log. */
+    double (*control_period_s)(const train_config_t *cfg);
     /* The paper's performance index of each episode of one run. */
     void (*paper_index)(const train_config_t *cfg, const exp_episode_t *rec, int n,
                         double *index);

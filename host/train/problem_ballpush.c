@@ -143,6 +143,13 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
     }
 }
 
+static const char *const option_names[] = {"noise", NULL};
+
+static double control_period_s(const train_config_t *cfg)
+{
+    return ((const ballpush_problem_t *)cfg->problem_params)->preset.control_period;
+}
+
 const problem_t problem_ballpush = {
     .name = "ballpush",
     .schemes = "drl|crl",
@@ -151,8 +158,10 @@ const problem_t problem_ballpush = {
     .set_option = set_option,
     .options_help = "  ballpush options:\n"
                     "    --noise on|off        observation and actuation noise (default on)\n",
+    .option_names = option_names,
     .env_create = env_create,
     .env_destroy = env_destroy,
     .poses = poses,
+    .control_period_s = control_period_s,
     .paper_index = paper_index,
 };

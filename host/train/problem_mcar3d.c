@@ -175,6 +175,16 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
     }
 }
 
+/* The mountain car has no physical time; its steps are replayed 20 ms apart (50 Hz). */
+static double control_period_s(const train_config_t *cfg)
+{
+    (void)cfg;
+    return 0.02;
+}
+
+static const char *const option_names[] = {"friction", "wall", "start-noise",
+                                           "normalise-command", NULL};
+
 const problem_t problem_mcar3d = {
     .name = "mcar3d",
     .schemes = "drl|crl5|crl9",
@@ -187,7 +197,9 @@ const problem_t problem_mcar3d = {
         "    --wall either|outward zero the speed at either bound (paper) or only moving out\n"
         "    --start-noise H       uniform start offset half-width (default 0; RL-Library 0.005)\n"
         "    --normalise-command on|off  scale diagonal commands to unit norm (default on)\n",
+    .option_names = option_names,
     .env_create = env_create,
     .env_destroy = env_destroy,
+    .control_period_s = control_period_s,
     .paper_index = paper_index,
 };

@@ -37,14 +37,14 @@ static int enc_run(void *b, int off, int max, const void *m)
 }
 
 int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, uint64_t seed,
-                        const exp_episode_t *rec, const double *index, long env_steps,
-                        double wall_s, double final_performance)
+                        const exp_episode_t *rec, const double *index, const int64_t *utime,
+                        int64_t run_utime, long env_steps, double wall_s,
+                        double final_performance)
 {
-    int64_t base = (int64_t)run * 1000000000LL;
     for (int e = 0; e < cfg->exp.episodes; e++) {
         drl_episode_t m;
         memset(&m, 0, sizeof m);
-        m.utime = base + (int64_t)e * 1000;
+        m.utime = utime[e];
         m.problem = (char *)cfg->problem;
         m.scheme = (char *)cfg->scheme;
         m.run = run;
@@ -87,7 +87,7 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
                        cfg->grid.normalised,
                        cfg->threshold,
                        cfg->final_window};
-    r.utime = base + (int64_t)cfg->exp.episodes * 1000;
+    r.utime = run_utime;
     r.problem = (char *)cfg->problem;
     r.scheme = (char *)cfg->scheme;
     r.preset = (char *)cfg->preset;

@@ -1,5 +1,7 @@
 /* LCM log output of drl-train: drl_episode_t on DRL_EPISODE and drl_run_t on DRL_RUN, written
- * with the eventlog API and experiment-time stamps so the same run gives the same bytes. */
+ * with the eventlog API. Each record is stamped (event timestamp and utime) with the wall-clock
+ * time it was produced: an episode when it ended, a run record when its run ended. Runs are
+ * written in run order, so with several --jobs the stamps of consecutive runs overlap. */
 #ifndef TRAIN_LOG_H
 #define TRAIN_LOG_H
 
@@ -10,11 +12,13 @@ typedef struct train_log train_log_t;
 /* Opens path for writing (replacing it). Returns NULL and sets errno on failure. */
 train_log_t *train_log_open(const char *path);
 
-/* Writes one finished run: its episodes (with the paper index) and its run record, then
- * flushes, so a killed training keeps every run written before. Returns 0 or -1 (errno). */
+/* Writes one finished run: its episodes (with the paper index, stamped utime[e], us since
+ * 1970) and its run record (stamped run_utime), then flushes, so a killed training keeps
+ * every run written before. Returns 0 or -1 (errno). */
 int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, uint64_t seed,
-                        const exp_episode_t *rec, const double *index, long env_steps,
-                        double wall_s, double final_performance);
+                        const exp_episode_t *rec, const double *index, const int64_t *utime,
+                        int64_t run_utime, long env_steps, double wall_s,
+                        double final_performance);
 
 void train_log_close(train_log_t *log);
 

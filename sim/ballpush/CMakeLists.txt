@@ -13,4 +13,4 @@ target_link_libraries(drl_ballpush PUBLIC drl_ballpush_state drl_rl PRIVATE box2
 
 # Speed figure for tools/bench.d/20-ballpush-sim.sh: simulated control steps per second.
 add_executable(ballpush_bench ballpush_bench.c)
-target_link_libraries(ballpush_bench PRIVATE drl_ballpush)
+target_link_libraries(ballpush_bench PRIVATE drl_ballpush drl_cli)

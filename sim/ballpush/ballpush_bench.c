@@ -1,12 +1,14 @@
-/* ballpush_bench [steps] [seed]: simulated control steps per second on one core, with random
+/* ballpush_bench [--steps N] [--seed N]: simulated control steps per second on one core, with random
  * actions from the DRL action sets (7 v_l levels x 3 a_w levels), noise on, episodes reset as
  * they end, as a training run uses the simulator. Prints one line of figures, with a hash of the
  * observations at episode ends so that builds can be compared for bit-identical runs. */
+#include <getopt.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
+#include "cli/cli.h"
 #include "rl/rng.h"
 #include "sim/ballpush.h"
 
@@ -17,12 +19,54 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: ballpush_bench [--steps N] [--seed N]   (or: ballpush_bench [STEPS [SEED]])\n"
+               "\n"
+               "Simulated ball-pushing control steps per second on one core: random DRL actions,\n"
+               "noise on, episodes reset as they end. Prints one line of figures and a hash of\n"
+               "the observations at episode ends (equal hashes: bit-identical simulations).\n"
+               "\n"
+               "  --steps N    control steps to simulate, 1..1000000000 (default 200000)\n"
+               "  --seed N     random seed, 0..2^64-1 (default 1)\n"
+               "  -h, --help   this text\n");
+}
+
 int main(int argc, char **argv)
 {
-    long steps = argc > 1 ? atol(argv[1]) : 200000;
-    unsigned long long seed = argc > 2 ? strtoull(argv[2], NULL, 0) : 1;
-    if (steps < 1) {
-        fprintf(stderr, "usage: ballpush_bench [steps >= 1] [seed]\n");
+    long steps = 200000;
+    uint64_t seed = 1;
+    static const struct option longopts[] = {{"help", no_argument, NULL, 'h'},
+                                             {"steps", required_argument, NULL, 's'},
+                                             {"seed", required_argument, NULL, 'r'},
+                                             {NULL, 0, NULL, 0}};
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        if (c == 'h') {
+            usage(stdout);
+            return 0;
+        } else if (c == 's') {
+            if (cli_long("ballpush_bench", "--steps", optarg, 1, 1000000000L, &steps))
+                return 2;
+        } else if (c == 'r') {
+            if (cli_u64("ballpush_bench", "--seed", optarg, &seed))
+                return 2;
+        } else {
+            fprintf(stderr, "ballpush_bench: %s %s\n",
+                    c == ':' ? "option needs a value:" : "unknown option", argv[optind - 1]);
+            usage(stderr);
+            return 2;
+        }
+    }
+    /* The older positional form: STEPS [SEED]. */
+    if (optind < argc && cli_long("ballpush_bench", "STEPS", argv[optind++], 1, 1000000000L, &steps))
+        return 2;
+    if (optind < argc && cli_u64("ballpush_bench", "SEED", argv[optind++], &seed))
+        return 2;
+    if (optind < argc) {
+        fprintf(stderr, "ballpush_bench: unexpected argument '%s'\n", argv[optind]);
+        usage(stderr);
         return 2;
     }
     ballpush_t *bp;

@@ -7,11 +7,13 @@
  *   bound:   a plain triad w += c * e over the same arrays, the least work that reads every
  *            weight and trace and writes every weight (the update's unavoidable traffic)
  * and prints ns per call, GB/s of weight+trace traffic and GFLOP/s. */
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "cli/cli.h"
 #include "rl/rbf.h"
 #include "rl/rng.h"
 #include "rl/sarsa.h"
@@ -33,9 +35,47 @@ static void triad(float *restrict w, const float *restrict e, float c, size_t n)
         wv[i] += ev[i] * c;
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: bench-sarsa [--reps N]   (or: bench-sarsa [REPS])\n"
+               "\n"
+               "Times the dense SARSA(lambda) update (3, 5 and 9 actions x 2928 features)\n"
+               "against a plain triad over the same arrays (the memory bound) and prints ns per\n"
+               "call, GB/s and GFLOP/s.\n"
+               "\n"
+               "  --reps N     timed calls per kernel, 10..100000000 (default 20000)\n"
+               "  -h, --help   this text\n");
+}
+
 int main(int argc, char **argv)
 {
-    int reps = argc > 1 ? atoi(argv[1]) : 20000;
+    int reps = 20000;
+    static const struct option longopts[] = {{"help", no_argument, NULL, 'h'},
+                                             {"reps", required_argument, NULL, 'r'},
+                                             {NULL, 0, NULL, 0}};
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
+        if (c == 'h') {
+            usage(stdout);
+            return 0;
+        } else if (c == 'r') {
+            if (cli_int("bench-sarsa", "--reps", optarg, 10, 100000000, &reps))
+                return 2;
+        } else {
+            fprintf(stderr, "bench-sarsa: %s %s\n",
+                    c == ':' ? "option needs a value:" : "unknown option", argv[optind - 1]);
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (optind < argc && cli_int("bench-sarsa", "REPS", argv[optind++], 10, 100000000, &reps))
+        return 2;
+    if (optind < argc) {
+        fprintf(stderr, "bench-sarsa: unexpected argument '%s'\n", argv[optind]);
+        usage(stderr);
+        return 2;
+    }
     const size_t F = 2928; /* 9 x 6 x 9 x 6 = 2916 features, padded to 16 */
     const int shapes[] = {3, 5, 9};
     sarsa_fast_float_mode();

@@ -116,6 +116,13 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
 long exp_run(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
              rl_rng_t *rng, float *scratch, exp_episode_t *records)
 {
+    return exp_run_cb(cfg, env, grid, s, rng, scratch, records, NULL, NULL);
+}
+
+long exp_run_cb(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
+                rl_rng_t *rng, float *scratch, exp_episode_t *records, exp_episode_cb_t cb,
+                void *ctx)
+{
     size_t stride = rbf_padded(grid);
     float *buf[3] = {scratch, scratch + stride, scratch + 2 * stride};
     long total = 0;
@@ -134,6 +141,8 @@ long exp_run(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme
             for (int i = 0; i < s->nagents; i++)
                 r->agent_return[i] = -(double)cfg->max_steps;
         }
+        if (cb)
+            cb(ctx, e, &records[e]);
     }
     return total;
 }

@@ -36,6 +36,15 @@ typedef struct {
 long exp_run(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
              rl_rng_t *rng, float *scratch, exp_episode_t *records);
 
+/* Called after each finished episode of exp_run_cb with its index and record (for progress
+ * and timestamps; it must not touch the learner). */
+typedef void (*exp_episode_cb_t)(void *ctx, int episode, const exp_episode_t *rec);
+
+/* exp_run, calling cb (if not NULL) after every episode; the learning is the same. */
+long exp_run_cb(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, scheme_t *s,
+                rl_rng_t *rng, float *scratch, exp_episode_t *records, exp_episode_cb_t cb,
+                void *ctx);
+
 /* Called once after the reset (step 0, cmd and out NULL) and after every step k = 1, 2, ...
  * of a greedy episode, for logging trajectories; may be NULL. */
 typedef void (*exp_step_cb_t)(void *ctx, int step, const double *cmd, const env_step_t *out);

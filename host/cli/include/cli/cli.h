@@ -1,0 +1,64 @@
+/* Command-line helpers shared by the host programs: strict number parsing with range checks,
+ * the output-directory rule, and the progress line of long runs.
+ *
+ * Numbers: the whole argument must be the number (no leading blanks, no trailing characters),
+ * finite, and inside [lo, hi]; otherwise a message names the program, the option, the value
+ * and the accepted range on stderr, and the caller exits 2 (a usage error).
+ *
+ * Output directories: an output file whose directory does not exist gets that directory
+ * created, and the program says so on stderr ("created directory D for --log"). A directory
+ * that cannot be created is an error naming it. */
+#ifndef CLI_CLI_H
+#define CLI_CLI_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+/* Integer in [lo, hi]. Returns 0, or -1 after printing the message. */
+int cli_long(const char *prog, const char *opt, const char *s, long lo, long hi, long *out);
+/* int in [lo, hi], lo and hi within int. */
+int cli_int(const char *prog, const char *opt, const char *s, int lo, int hi, int *out);
+/* Unsigned 64-bit integer in [0, 2^64 - 1] (no sign accepted). */
+int cli_u64(const char *prog, const char *opt, const char *s, uint64_t *out);
+/* Finite real in [lo, hi] (NaN and infinities refused). */
+int cli_double(const char *prog, const char *opt, const char *s, double lo, double hi,
+               double *out);
+
+/* Creates directory dir (and missing parents) if it does not exist, saying so on stderr
+ * ("prog: created directory DIR for OPT"). Returns 0, or -1 after printing an error naming
+ * the directory (exists as a file, permission, ...). */
+int cli_make_dir(const char *prog, const char *opt, const char *dir);
+/* The same for the directory part of an output file's path (nothing to do for a bare name). */
+int cli_output_file(const char *prog, const char *opt, const char *path);
+
+/* ---------------------------------------------------------------- progress
+ * One line that updates in place on a terminal (carriage return, at most 5 times a second),
+ * or plain lines every `period` seconds when stderr is not a terminal (a log file, CI).
+ * The period is 10 s unless DRL_PROGRESS_S sets it (seconds, > 0). */
+typedef struct {
+    const char *prog;
+    int enabled;
+    int tty;
+    double t0;        /* monotonic start */
+    double last;      /* last print */
+    double period;    /* plain-line period */
+    int shown;        /* a tty line is on screen */
+} cli_progress_t;
+
+/* Seconds on the monotonic clock. */
+double cli_now(void);
+
+void cli_progress_init(cli_progress_t *p, const char *prog, int enabled);
+/* Prints "prog: TEXT, elapsed E, ETA T" when it is time to (or always when force is set);
+ * fraction is the share of the work done (0..1), for the ETA; text is printf-formatted. */
+void cli_progress(cli_progress_t *p, double fraction, int force, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+/* Ends the updating line (a newline on a terminal, keeping the last figures on screen). */
+void cli_progress_end(cli_progress_t *p);
+/* Erases the updating line (before another message; it is drawn again at the next update). */
+void cli_progress_clear(cli_progress_t *p);
+
+/* Formats seconds as "42 s", "3 min 05 s" or "1 h 02 min" into buf. */
+const char *cli_duration(double s, char *buf, size_t n);
+
+#endif

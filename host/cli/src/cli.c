@@ -1,0 +1,214 @@
+#include "cli/cli.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+static int bad(const char *prog, const char *opt, const char *s, const char *why,
+               const char *range)
+{
+    fprintf(stderr, "%s: %s %s: %s; wants %s\n", prog, opt, s, why, range);
+    return -1;
+}
+
+static int blank_or_empty(const char *s) { return !*s || isspace((unsigned char)*s); }
+
+int cli_long(const char *prog, const char *opt, const char *s, long lo, long hi, long *out)
+{
+    char range[96];
+    snprintf(range, sizeof range, "an integer in %ld..%ld", lo, hi);
+    if (blank_or_empty(s))
+        return bad(prog, opt, s, "not a number", range);
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (*end)
+        return bad(prog, opt, s, "not an integer", range);
+    if (errno == ERANGE || v < lo || v > hi)
+        return bad(prog, opt, s, "out of range", range);
+    *out = v;
+    return 0;
+}
+
+int cli_int(const char *prog, const char *opt, const char *s, int lo, int hi, int *out)
+{
+    long v;
+    if (cli_long(prog, opt, s, lo, hi, &v))
+        return -1;
+    *out = (int)v;
+    return 0;
+}
+
+int cli_u64(const char *prog, const char *opt, const char *s, uint64_t *out)
+{
+    const char *range = "an integer in 0..18446744073709551615";
+    if (blank_or_empty(s))
+        return bad(prog, opt, s, "not a number", range);
+    if (*s == '-' || *s == '+')
+        return bad(prog, opt, s, *s == '-' ? "negative" : "not an integer", range);
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(s, &end, 10);
+    if (*end)
+        return bad(prog, opt, s, "not an integer", range);
+    if (errno == ERANGE)
+        return bad(prog, opt, s, "out of range", range);
+    *out = (uint64_t)v;
+    return 0;
+}
+
+int cli_double(const char *prog, const char *opt, const char *s, double lo, double hi,
+               double *out)
+{
+    char range[128];
+    snprintf(range, sizeof range, "a number in [%g, %g]", lo, hi);
+    if (blank_or_empty(s))
+        return bad(prog, opt, s, "not a number", range);
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (*end || end == s)
+        return bad(prog, opt, s, "not a number", range);
+    if (!isfinite(v))
+        return bad(prog, opt, s, isnan(v) ? "not a number" : "not finite", range);
+    if (!(v >= lo && v <= hi))
+        return bad(prog, opt, s, "out of range", range);
+    *out = v;
+    return 0;
+}
+
+int cli_make_dir(const char *prog, const char *opt, const char *dir)
+{
+    struct stat st;
+    if (!*dir || stat(dir, &st) == 0) {
+        if (*dir && !S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "%s: %s: %s exists and is not a directory\n", prog, opt, dir);
+            return -1;
+        }
+        return 0;
+    }
+    char buf[4096];
+    if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf) {
+        fprintf(stderr, "%s: %s: directory name too long\n", prog, opt);
+        return -1;
+    }
+    for (char *p = buf + 1; *p; p++) {
+        if (*p != '/')
+            continue;
+        *p = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+            goto fail;
+        *p = '/';
+    }
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+        goto fail;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        errno = ENOTDIR;
+        goto fail;
+    }
+    fprintf(stderr, "%s: created directory %s for %s\n", prog, dir, opt);
+    return 0;
+fail:
+    fprintf(stderr, "%s: %s: cannot create directory %s: %s\n", prog, opt, dir, strerror(errno));
+    return -1;
+}
+
+int cli_output_file(const char *prog, const char *opt, const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash || slash == path)
+        return 0;
+    char dir[4096];
+    int n = (int)(slash - path);
+    if (n >= (int)sizeof dir) {
+        fprintf(stderr, "%s: %s: path too long\n", prog, opt);
+        return -1;
+    }
+    memcpy(dir, path, (size_t)n);
+    dir[n] = '\0';
+    return cli_make_dir(prog, opt, dir);
+}
+
+/* ---------------------------------------------------------------- progress */
+
+double cli_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+const char *cli_duration(double s, char *buf, size_t n)
+{
+    if (!(s >= 0) || s > 1e8)
+        snprintf(buf, n, "?");
+    else if (s < 60)
+        snprintf(buf, n, "%.0f s", s);
+    else if (s < 3600)
+        snprintf(buf, n, "%d min %02d s", (int)s / 60, (int)s % 60);
+    else
+        snprintf(buf, n, "%d h %02d min", (int)s / 3600, ((int)s % 3600) / 60);
+    return buf;
+}
+
+void cli_progress_init(cli_progress_t *p, const char *prog, int enabled)
+{
+    memset(p, 0, sizeof *p);
+    p->prog = prog;
+    p->enabled = enabled;
+    p->tty = isatty(2);
+    p->t0 = p->last = cli_now();
+    p->period = 10.0;
+    const char *e = getenv("DRL_PROGRESS_S");
+    if (e) {
+        char *end;
+        double v = strtod(e, &end);
+        if (!*end && end != e && isfinite(v) && v > 0)
+            p->period = v;
+    }
+}
+
+void cli_progress(cli_progress_t *p, double fraction, int force, const char *fmt, ...)
+{
+    if (!p->enabled)
+        return;
+    double t = cli_now();
+    if (!force && t - p->last < (p->tty ? 0.2 : p->period))
+        return;
+    p->last = t;
+    char text[512], el[32], eta[32];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    double elapsed = t - p->t0;
+    if (fraction > 0 && fraction < 1)
+        cli_duration(elapsed * (1.0 - fraction) / fraction, eta, sizeof eta);
+    else
+        snprintf(eta, sizeof eta, fraction >= 1 ? "0 s" : "?");
+    fprintf(stderr, "%s%s: %s, elapsed %s, ETA %s%s", p->tty ? "\r" : "", p->prog, text,
+            cli_duration(elapsed, el, sizeof el), eta, p->tty ? "\033[K" : "\n");
+    fflush(stderr);
+    p->shown = p->tty;
+}
+
+void cli_progress_clear(cli_progress_t *p)
+{
+    if (p->enabled && p->shown)
+        fputs("\r\033[K", stderr);
+    p->shown = 0;
+}
+
+void cli_progress_end(cli_progress_t *p)
+{
+    if (p->enabled && p->shown)
+        fputc('\n', stderr);
+    p->shown = 0;
+}
