@@ -28,15 +28,23 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux \
             python3 python3-venv
 
-.PHONY: all deps deps-apt deps-py build build-asan test test-c test-py train bench \
-        reproduce-mcar3d reproduce-ballpush clean distclean help
+.PHONY: all deps deps-apt deps-py deps-java build build-asan java spy test test-c test-py train \
+        bench reproduce-mcar3d reproduce-ballpush clean distclean help
 
+# `make help` prints every "#> target  text" line of this file and of mk/*.mk, in order: each
+# target of .PHONY has one (tests/py/test_make_help.py checks it).
+#> all                 the same as build
 all: build
 
+#> help                this list
 help:
-	@sed -n '1,12p' Makefile
+	@echo "usage: make TARGET [VAR=value ...]   (programs land in $(BUILD)/bin/)"
+	@awk '/^#> / { sub(/^#> /, ""); print "  make " $$0 }' Makefile $(sort $(wildcard mk/*.mk))
 
+#> deps                Debian and Python packages (idempotent; apt-get only when missing)
 deps: deps-apt deps-py
+
+#> deps-apt            only the Debian packages of APT_PKGS
 
 deps-apt:
 	@missing=$$(for p in $(APT_PKGS); do \
@@ -56,6 +64,7 @@ $(VENV)/.requirements.stamp: requirements.txt | $(VENV)/bin/python
 	$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements.txt
 	@touch $@
 
+#> deps-py             only the Python virtual environment .venv with requirements.txt
 deps-py: deps-apt
 	@$(MAKE) --no-print-directory $(VENV)/.requirements.stamp
 	@echo "deps: Python packages present in $(VENV) (requirements.txt)"
@@ -63,45 +72,84 @@ deps-py: deps-apt
 $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
 
+#> build               build everything (Release) into build/ (Java types only with make java)
 build: $(BUILD)/build.ninja
 	cmake --build $(BUILD) -j $(JOBS)
 
 $(ASAN)/build.ninja:
 	cmake -S . -B $(ASAN) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDRL_SANITIZE=ON
 
+#> build-asan          the Debug build with AddressSanitizer and UBSan into build-asan/
 build-asan: $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS)
 
+#> test                deps + build + every C test (also under ASan/UBSan) + Python tests
 test: deps
 	$(MAKE) --no-print-directory test-c test-py
 
+#> test-c              only the CTest tests (both trees)
 test-c: build build-asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	    ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS) -L unit
 
+#> test-py             only the Python tests (tests/py)
 test-py: build
 	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py
 
+#> train               deps + build + the paper's experiments into results/ (mcar3d, ballpush)
 train: deps
 	$(MAKE) --no-print-directory build
 	$(MAKE) --no-print-directory reproduce-mcar3d reproduce-ballpush
 
+#> reproduce-mcar3d    the 3-D mountain car experiment only (results/mcar3d)
 reproduce-mcar3d: build
 	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
 
+#> reproduce-ballpush  the ball-pushing experiment only (results/ballpush)
 reproduce-ballpush: build
 	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_ballpush.sh $(RESULTS)/ballpush
 
+#> bench               speed figures (tools/bench.sh: every script of tools/bench.d)
 bench: deps
 	$(MAKE) --no-print-directory build
 	DRL_BUILD=$(abspath $(BUILD)) tools/bench.sh
 
+#> clean               remove the build trees (results/ and .venv stay)
 clean:
 	rm -rf $(BUILD) $(ASAN)
 
+#> distclean           clean, and remove .venv
 distclean: clean
 	rm -rf $(VENV)
+
+# lcm-spy on the project's messages. Java is not needed by the rest of the build, so its
+# packages come only with deps-java, and the Java types only with `make java` (CMake option
+# DRL_JAVA=ON, which then requires javac and lcm.jar).
+JAVA_PKGS := default-jdk-headless liblcm-java libjchart2d-java
+LCM_JAR   ?= /usr/share/java/lcm.jar
+SPY_URL   ?=
+
+#> deps-java           the Java packages for lcm-spy (JDK, liblcm-java, libjchart2d-java)
+deps-java:
+	@missing=$$(for p in $(JAVA_PKGS); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	    echo "deps-java: installing Debian packages for lcm-spy:" $$missing; \
+	    export DEBIAN_FRONTEND=noninteractive; \
+	    apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "deps-java: Java packages present"; fi
+
+#> java                the Java message types: build/lcmtypes/drl_types.jar (lcm-gen -j, javac)
+java: deps-java $(BUILD)/build.ninja
+	cmake -S . -B $(BUILD) -DDRL_JAVA=ON > /dev/null
+	cmake --build $(BUILD) --target drl_types_jar
+
+#> spy                 lcm-spy decoding the drl types [SPY_URL=udpm://... or file://LOG]
+spy: java
+	java -Djava.net.preferIPv4Stack=true -Xmx256m \
+	    -cp $(LCM_JAR):/usr/share/java/jchart2d.jar:$(abspath $(BUILD))/lcmtypes/drl_types.jar \
+	    lcm.spy.Spy $(if $(SPY_URL),--lcm-url=$(SPY_URL))
 
 # Parts add their own targets and Debian packages in mk/*.mk (firmware, fuzz, hil, ...).
 -include mk/*.mk

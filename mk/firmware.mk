@@ -35,8 +35,10 @@ FW_APP_MAX := 18432
 FW_RAM     := 4096
 FW_STACK   := 512
 
+#> firmware            the AVR images (ATmega64 ELF/HEX with a size report, simavr image)
 firmware: firmware-avr
 
+#> firmware-avr        the same as firmware
 firmware-avr: $(FW_OUT)/atmega64/drl-fw.hex $(FW_OUT)/atmega64/size.txt \
               $(FW_OUT)/atmega128-sim/drl-fw.elf
 
@@ -71,12 +73,14 @@ $(FW_OUT)/atmega64/size.txt: $(FW_OUT)/atmega64/drl-fw.elf
 	@mv $@.tmp $@
 	@cat $@
 
+#> flash               upload a policy over the serial protocol: PORT=/dev/rfcomm0 POLICY=p.pol
 flash: build
 	@test -n "$(PORT)" -a -n "$(POLICY)" || { echo "usage: make flash PORT=/dev/rfcomm0 POLICY=p.pol"; exit 2; }
 	$(BUILD)/bin/drl-flash --port $(PORT) $(POLICY)
 
 ISP      ?= usbasp
 ISP_PORT ?= usb
+#> flash-isp           bake POLICY=p.pol into the image and write it with avrdude [ISP= ISP_PORT=]
 flash-isp: build
 	@test -n "$(POLICY)" || { echo "usage: make flash-isp POLICY=p.pol [ISP=usbasp ISP_PORT=usb]"; exit 2; }
 	@mkdir -p $(FW_OUT)/atmega64-baked
@@ -89,16 +93,19 @@ flash-isp: build
 	avrdude -p m64 -c $(ISP) -P $(ISP_PORT) -U flash:w:$(FW_OUT)/atmega64-baked/drl-fw.hex:i
 
 FUZZ_TIME ?= 300
+#> fuzz                libFuzzer run of the frame parser [FUZZ_TIME=300]
 fuzz: build
 	cmake --build $(BUILD) --target fuzz_proto_parser
 	mkdir -p $(BUILD)/fuzz/corpus
 	$(BUILD)/bin/fuzz_proto_parser -max_total_time=$(FUZZ_TIME) -max_len=1024 \
 	    -print_final_stats=1 $(BUILD)/fuzz/corpus
 
+#> firmware-bench      cycles per decision in simavr (tools/bench.d/40-firmware.sh)
 firmware-bench: build firmware
 	DRL_BUILD=$(abspath $(BUILD)) tools/bench.d/40-firmware.sh
 
 PROFILE_N ?= 200
+#> firmware-profile    where those cycles go: POLICY=p.pol STATES=s.txt [PROFILE_N=200]
 firmware-profile: build
 	@test -n "$(POLICY)" -a -n "$(STATES)" || { echo "usage: make firmware-profile POLICY=p.pol STATES=states.txt [PROFILE_N=200]  (states: tools/drl_states.py)"; exit 2; }
 	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) tools/avr_profile.py $(POLICY) $(STATES) -n $(PROFILE_N)

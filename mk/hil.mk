@@ -22,6 +22,7 @@ HIL_CRL     ?= $(call best_policy,crl)
 
 .PHONY: hil
 
+#> hil                 the paper's 7 x 10 robot protocol in the loop into results/hil [HIL_*=]
 hil: deps
 	$(MAKE) --no-print-directory build
 	@$(MAKE) --no-print-directory firmware || echo "hil: no simavr firmware image; drl-robot-emu stands in for the robot"

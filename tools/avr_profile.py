@@ -24,6 +24,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import drl_cli  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 FW = ROOT / "firmware"
 CALIB_CYCLES = 10000  # firmware/profile/qeval_profile.c, PROFILE_CALIB_CYCLES
@@ -83,12 +86,14 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="avr_profile.py", description=__doc__.split("\n")[0])
     ap.add_argument("policy", help=".pol file (drl-export)")
     ap.add_argument("states", help="states, one per line (tools/drl_states.py)")
-    ap.add_argument("-n", type=int, default=200, help="decisions to profile (default 200)")
+    ap.add_argument("-n", type=drl_cli.int_in(1, 2000), default=200,
+                    help="decisions to profile, 1..2000 (default 200)")
     ap.add_argument("--out", help="directory for the generated files (default: temporary)")
     ap.add_argument("--build", default=os.environ.get("DRL_BUILD", str(ROOT / "build")),
                     help="the CMake build tree with bin/drl-avrprof (default: build)")
     ap.add_argument("--cflags", default="", help="extra avr-gcc flags, e.g. -DQEVAL_DECIDE_FAST=0")
-    ap.add_argument("--lines", type=int, default=25, help="source lines to list (default 25)")
+    ap.add_argument("--lines", type=drl_cli.int_in(0, 100000), default=25,
+                    help="source lines to list (default 25)")
     args = ap.parse_args(argv)
     try:
         return run(args)
@@ -98,8 +103,6 @@ def main(argv=None):
 
 
 def run(args):
-    if not 1 <= args.n <= 2000:
-        raise ProfileError("-n must be 1..2000")
     pol = Path(args.policy).read_bytes()
     if len(pol) < 64 or pol[:4] != b"DPOL":
         raise ProfileError(f"{args.policy}: not a .pol file")
@@ -108,8 +111,8 @@ def run(args):
     prof = Path(args.build) / "bin" / "drl-avrprof"
     if not prof.exists():
         raise ProfileError(f"{prof} missing: build first (make)")
-    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="avr_profile."))
-    out.mkdir(parents=True, exist_ok=True)
+    out = (drl_cli.make_dir("avr_profile", "--out", args.out) if args.out
+           else Path(tempfile.mkdtemp(prefix="avr_profile.")))
     write_data(out / "profile_data.h", pol, states, ndims)
     elf = out / "profile.elf"
     cc = ["avr-gcc", *CFLAGS, *args.cflags.split(), f"-I{FW / 'include'}", f"-I{out}",

@@ -10,6 +10,10 @@ paper's values beside ours. Any number of runs and episodes.
 """
 from __future__ import annotations
 
+import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
+
+drl_cli.in_venv()
+
 import argparse
 import math
 import sys
@@ -232,7 +236,10 @@ def main(argv=None):
     try:
         data = drl_logs.load(args.logs)
         evals = drl_logs.load_eval(args.eval) if args.eval else []
-    except LogError as ex:
+        for opt in ("png", "table"):
+            if getattr(args, opt):
+                drl_cli.output_file("drl_plot", f"--{opt}", getattr(args, opt))
+    except (LogError, OSError) as ex:
         print(f"drl_plot: {ex}", file=sys.stderr)
         return 1
     problems = sorted({k[0] for k in data})

@@ -11,6 +11,10 @@ several standard errors from another; this table shows how far.
 """
 from __future__ import annotations
 
+import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
+
+drl_cli.in_venv()
+
 import argparse
 import sys
 from pathlib import Path
@@ -45,13 +49,16 @@ def main(argv=None):
             if not logs:
                 raise LogError(f"{d}: no .lcmlog files")
             rows.append(drl_logs.load([str(p) for p in logs if not p.name.startswith("eval")]))
-    except LogError as ex:
+        drl_cli.output_file("drl_seeds", "--table", args.table)
+    except (LogError, OSError) as ex:
         print(f"drl_seeds: {ex}", file=sys.stderr)
         return 1
     problem = next(iter(rows[0]))[0]
     thr = PAPER.get(problem, {}).get("threshold", 0.0)
     schemes = [s for s in ORDER.get(problem, []) if (problem, s) in rows[0]]
     names = args.names or [Path(d).name for d in args.dirs]
+    if len(names) != len(args.dirs):
+        ap.error(f"--name given {len(names)} times for {len(args.dirs)} folders")
     head = "| experiment | " + " | ".join(
         f"{label(problem, s)} final (paper index / joint-goal) | {label(problem, s)} time to th."
         for s in schemes) + " |"

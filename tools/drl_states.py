@@ -11,6 +11,10 @@ DRL_EVAL_STEP, the learners' state units, space-separated), the input of
 """
 from __future__ import annotations
 
+import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
+
+drl_cli.in_venv()
+
 import argparse
 import sys
 from pathlib import Path
@@ -38,7 +42,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl_states.py", description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
     ap.add_argument("-o", "--out", required=True, help="text file to write")
-    ap.add_argument("--policy", type=int, default=None, help="only drl-eval's policy K")
+    ap.add_argument("--policy", type=drl_cli.int_in(-1), default=None,
+                    help="only drl-eval's policy K (-1: the random baseline)")
     args = ap.parse_args(argv)
     try:
         states = [s for p in args.logs for s in decision_states(p, args.policy)]
@@ -49,7 +54,11 @@ def main(argv=None):
     if len(n) != 1:
         print(f"drl_states: states of different sizes {sorted(n)}", file=sys.stderr)
         return 1
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    try:
+        drl_cli.output_file("drl_states", "--out", args.out)
+    except OSError as ex:
+        print(f"drl_states: {ex}", file=sys.stderr)
+        return 1
     with open(args.out, "w") as f:
         for s in states:
             f.write(" ".join(f"{v:.9g}" for v in s) + "\n")

@@ -9,6 +9,10 @@ field frame (metres; origin at the field centre, goal at x = +0.75).
 """
 from __future__ import annotations
 
+import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
+
+drl_cli.in_venv()
+
 import argparse
 import sys
 from pathlib import Path
@@ -40,11 +44,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl_trajectories.py", description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
     ap.add_argument("--png", required=True, help="figure to write")
-    ap.add_argument("--episodes", type=int, default=6, help="episodes per log (default 6)")
+    ap.add_argument("--episodes", type=drl_cli.int_in(1, 1000), default=6,
+                    help="episodes per log, 1..1000 (default 6)")
     args = ap.parse_args(argv)
     try:
         per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
-    except LogError as ex:
+        drl_cli.output_file("drl_trajectories", "--png", args.png)
+    except (LogError, OSError) as ex:
         print(f"drl_trajectories: {ex}", file=sys.stderr)
         return 1
     import matplotlib
@@ -72,7 +78,6 @@ def main(argv=None):
                      "(squares: robot start; arrows: heading; dotted: ball)", fontsize=10)
         ax.grid(alpha=0.2)
     fig.tight_layout()
-    Path(args.png).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.png, dpi=110)
     plt.close(fig)
     return 0

@@ -3,33 +3,34 @@
 LCM log and draws, per scheme, one panel per start pose with every trial's robot path (line),
 ball path (dotted) and end (o goal, x otherwise), on the field of sim/field.h.
 
-    tools/hil_plot.py --log results/hil/hil.lcmlog --build build --out results/hil
+    tools/hil_plot.py --log results/hil/hil.lcmlog --out results/hil [--build build]
+
+The generated message types are looked up in --build (default $DRL_BUILD, else build/ beside
+tools/). Writes OUT/traj-<scheme>.png; a missing OUT is created (and said so).
 """
+
+import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
+
+drl_cli.in_venv()
 import argparse
 import sys
 from collections import defaultdict
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import drl_logs  # noqa: E402
+from drl_logs import LogError  # noqa: E402
 
 FIELD_L, FIELD_W, GOAL_HW = 1.5, 1.0, 0.075
 PHASE_HIDDEN, PHASE_GOAL = 0, 2
 
 
-def read_poses(log, build):
-    sys.path.insert(0, str(Path(build) / "lcmtypes" / "python"))
-    import lcm
-    from drl import sim_pose_t
-
+def read_poses(log):
+    drl = drl_logs.import_types()
     runs = defaultdict(lambda: defaultdict(list))  # tag -> (pose, trial) -> [msg]
-    for ev in lcm.EventLog(str(log), "r"):
-        if ev.channel != "DRL_SIM_POSE":
-            continue
+    for _, _, data in drl_logs.events(str(log), {"DRL_SIM_POSE"}):
         try:
-            m = sim_pose_t.decode(ev.data)
+            m = drl.sim_pose_t.decode(data)
         except ValueError:
             continue
         if m.phase == PHASE_HIDDEN or m.trial < 0:
@@ -38,7 +39,7 @@ def read_poses(log, build):
     return runs
 
 
-def draw_field(ax):
+def draw_field(ax, plt):
     ax.add_patch(plt.Rectangle((-FIELD_L / 2, -FIELD_W / 2), FIELD_L, FIELD_W, fill=False, lw=1))
     ax.plot([FIELD_L / 2, FIELD_L / 2], [-GOAL_HW, GOAL_HW], lw=4, color="gold")
     ax.set_xlim(-FIELD_L / 2 - 0.05, FIELD_L / 2 + 0.08)
@@ -47,16 +48,28 @@ def draw_field(ax):
     ax.tick_params(labelsize=6)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--log", required=True)
-    ap.add_argument("--build", default="build")
-    ap.add_argument("--out", required=True)
-    a = ap.parse_args()
-    runs = read_poses(a.log, a.build)
-    if not runs:
-        print("hil_plot: no DRL_SIM_POSE messages in the log", file=sys.stderr)
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="hil_plot.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--log", required=True, help="drl-hil's LCM log (OUT/hil.lcmlog)")
+    ap.add_argument("--build", help="build tree with lcmtypes/python (default $DRL_BUILD or "
+                    "build/ beside tools/)")
+    ap.add_argument("--out", required=True, help="folder for traj-<scheme>.png")
+    a = ap.parse_args(argv)
+    if a.build:
+        import os
+        os.environ["DRL_BUILD"] = a.build
+    try:
+        runs = read_poses(a.log)
+        if not runs:
+            raise LogError(f"{a.log}: no DRL_SIM_POSE messages of a trial")
+        out = drl_cli.make_dir("hil_plot", "--out", a.out)
+    except (LogError, OSError) as ex:
+        print(f"hil_plot: {ex}", file=sys.stderr)
         return 1
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     for tag, trials in runs.items():
         poses = sorted({p for p, _ in trials})
         n = len(poses)
@@ -66,7 +79,7 @@ def main():
         for ax in axes.flat[n:]:
             ax.axis("off")
         for ax, pose in zip(axes.flat, poses):
-            draw_field(ax)
+            draw_field(ax, plt)
             goals = total = 0
             for (p, trial), ms in sorted(trials.items()):
                 if p != pose:
@@ -82,7 +95,7 @@ def main():
                 ax.plot(end.ball_x, end.ball_y, "o" if goal else "x", ms=4, color=c)
             ax.set_title(f"{tag} pose {pose}: {goals}/{total} goals", fontsize=8)
         fig.tight_layout()
-        path = Path(a.out) / f"traj-{tag}.png"
+        path = out / f"traj-{tag}.png"
         fig.savefig(path, dpi=120)
         plt.close(fig)
         print(f"hil_plot: wrote {path}")

@@ -4,26 +4,53 @@
 # and a random-policy baseline. Into OUT/ (default results/ballpush): training and evaluation
 # LCM logs, policies/, fig4.png, table3.md, trajectories.png. Extra arguments go to drl-train.
 set -euo pipefail
+repro_usage() {
+  cat <<'USAGE'
+usage: tools/reproduce_ballpush.sh [OUT] [DRL-TRAIN OPTIONS ...]
+
+The ball-pushing experiment (Fig. 4, Table 3 simulated column): DRL and CRL, 25 runs x 1000
+episodes each; the best of each scheme's final policies over 1000 new greedy episodes; a
+random-policy baseline. Into OUT (default results/ballpush, created if missing): training and
+evaluation LCM logs, policies/, fig4.png, table3.md, trajectories.png.
+
+DRL-TRAIN OPTIONS go to both drl-train calls (e.g. --runs 5 --episodes 200, --noise off,
+--quiet); they are checked (drl-train --dry-run) before anything runs. --problem, --scheme,
+--log and --policy-dir are the script's own. Environment: DRL_BUILD (default build/),
+DRL_PYTHON (default .venv/bin/python).
+
+  -h, --help   this text
+USAGE
+}
+REPRO_PROG=reproduce_ballpush.sh
+REPRO_CALLER_PWD=$PWD
 cd "$(dirname "$0")/.."
+source tools/reproduce_lib.sh
+repro_parse results/ballpush "$@"
+set -- "${TRAIN_ARGS[@]}"
 # Python tools run from the project's virtual environment (made by `make deps`).
 DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
 [ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
-out=${1:-results/ballpush}
-shift || true
+out=$OUT
 bin=${DRL_BUILD:-$PWD/build}/bin
-mkdir -p "$out"
+REPRO_BIN=$bin
+repro_check ballpush drl
+REPRO_STAGES=7
+repro_outdir "$out"
 start=$(date +%s.%N)
 for scheme in drl crl; do
+  repro_stage "drl-train ballpush $scheme"
   "$bin/drl-train" --problem ballpush --scheme "$scheme" --log "$out/$scheme.lcmlog" \
       --policy-dir "$out/policies" "$@" | tee "$out/$scheme.summary.txt"
 done
 train_end=$(date +%s.%N)
 for scheme in drl crl; do
+  repro_stage "drl-eval ballpush $scheme: best of the runs, then a random policy"
   "$bin/drl-eval" --problem ballpush --log "$out/eval-$scheme.lcmlog" \
-      --summary "$out/eval-$scheme.txt" "$out"/policies/"$scheme"-run*.qtab 2>/dev/null
+      --summary "$out/eval-$scheme.txt" "$out"/policies/"$scheme"-run*.qtab
   "$bin/drl-eval" --problem ballpush --random "$scheme" --log "$out/eval-random-$scheme.lcmlog" \
       --summary "$out/eval-random-$scheme.txt"
 done
+repro_stage "plots and tables"
 "$DRL_PYTHON" tools/drl_plot.py "$out/drl.lcmlog" "$out/crl.lcmlog" \
     --eval "$out"/eval-drl.lcmlog "$out"/eval-crl.lcmlog "$out"/eval-random-drl.lcmlog \
            "$out"/eval-random-crl.lcmlog \

@@ -6,33 +6,65 @@
 # into OUT/seeds/, and their spread appended to table2.md: one 25-run mean is noisy, and a
 # reader should see how noisy before comparing it with the paper.
 set -euo pipefail
+repro_usage() {
+  cat <<'USAGE'
+usage: tools/reproduce_mcar3d.sh [OUT] [DRL-TRAIN OPTIONS ...]
+
+The 3-D mountain car experiment (Table 2, Fig. 3): DRL, CRL-5a and CRL-9a, 25 runs x 300
+episodes each, into OUT (default results/mcar3d, created if missing): one LCM log per scheme,
+policies/, fig3.png, table2.md; then the same with the seeds of MCAR3D_EXTRA_SEEDS (default
+"2 3 4"; "" for none) into OUT/seeds/, their spread appended to table2.md.
+
+DRL-TRAIN OPTIONS go to every drl-train call (e.g. --preset textbook, --runs 5, --quiet);
+they are checked (drl-train --dry-run) before anything runs. --problem, --scheme, --log and
+--policy-dir are the script's own. Environment: DRL_BUILD (default build/), DRL_PYTHON
+(default .venv/bin/python), MCAR3D_EXTRA_SEEDS.
+
+  -h, --help   this text
+USAGE
+}
+REPRO_PROG=reproduce_mcar3d.sh
+REPRO_CALLER_PWD=$PWD
 cd "$(dirname "$0")/.."
+source tools/reproduce_lib.sh
+repro_parse results/mcar3d "$@"
+set -- "${TRAIN_ARGS[@]}"
 # Python tools run from the project's virtual environment (made by `make deps`).
 DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
 [ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
-out=${1:-results/mcar3d}
-shift || true
+out=$OUT
 bin=${DRL_BUILD:-$PWD/build}/bin
-mkdir -p "$out"
+REPRO_BIN=$bin
+repro_check mcar3d drl
+extra_seeds=(${MCAR3D_EXTRA_SEEDS-2 3 4})
+for seed in "${extra_seeds[@]}"; do
+  [[ $seed =~ ^[0-9]{1,19}$ ]] || {
+    echo "$REPRO_PROG: MCAR3D_EXTRA_SEEDS: '$seed' is not a seed (an integer in 0..2^63)" >&2; exit 2; }
+done
+REPRO_STAGES=$((3 * (1 + ${#extra_seeds[@]}) + 1))
+repro_outdir "$out"
 start=$(date +%s.%N)
 for scheme in drl crl5 crl9; do
+  repro_stage "drl-train mcar3d $scheme"
   "$bin/drl-train" --problem mcar3d --scheme "$scheme" --log "$out/$scheme.lcmlog" \
       --policy-dir "$out/policies" "$@" | tee "$out/$scheme.summary.txt"
 done
 end=$(date +%s.%N)
 seed_dirs=("$out")
 names=(--name "the experiment above")
-for seed in ${MCAR3D_EXTRA_SEEDS-2 3 4}; do
+for seed in "${extra_seeds[@]}"; do
   d="$out/seeds/seed$seed"
   mkdir -p "$d"
   for scheme in drl crl5 crl9; do
+    repro_stage "drl-train mcar3d $scheme --seed $seed"
     "$bin/drl-train" --problem mcar3d --scheme "$scheme" --log "$d/$scheme.lcmlog" \
-        --policy-dir "$d/policies" --quiet "$@" --seed "$seed" > "$d/$scheme.summary.txt"
+        --policy-dir "$d/policies" "$@" --seed "$seed" > "$d/$scheme.summary.txt"
   done
   echo "seed $seed: done ($d)"
   seed_dirs+=("$d")
   names+=(--name "seed $seed")
 done
+repro_stage "plots and tables"
 "$DRL_PYTHON" tools/drl_plot.py "$out/drl.lcmlog" "$out/crl5.lcmlog" "$out/crl9.lcmlog" \
     --png "$out/fig3.png" --table "$out/table2.md"
 awk -v a="$start" -v b="$end" -v n="$(nproc)" \

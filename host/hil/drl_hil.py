@@ -35,6 +35,28 @@ URL = "udpm://239.255.76.67:7667?ttl=0"
 LOG_CHANNELS = "DRL_(TRACK|STATE|CMD|SIM_POSE)"
 PAPER_REAL = {"drl": 68.57, "crl": 57.14}
 NETNS_ENV = "DRL_HIL_IN_NETNS"
+NPOSES = 7  # host/hil/start_poses.h, HIL_NPOSES
+
+# The tools' shared command-line helpers (strict numbers, the output-folder rule).
+sys.path.insert(0, str((Path(CONFIGURED_ROOT) if not CONFIGURED_ROOT.startswith("@")
+                        else Path(__file__).resolve().parents[2]) / "tools"))
+import drl_cli  # noqa: E402
+
+
+def pose_list(s):
+    """argparse type: start poses as "0-6" or "0,2,5-6", each in 0..NPOSES-1."""
+    out = []
+    try:
+        for part in s.split(","):
+            lo, dash, hi = part.partition("-")
+            a, b = int(lo, 10), int(hi, 10) if dash else int(lo, 10)
+            if not (0 <= a <= b < NPOSES):
+                raise ValueError
+            out += range(a, b + 1)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{s!r}: wants poses in 0..{NPOSES - 1} as N, N-M or a comma list (e.g. 0-6)") from None
+    return out
 
 
 def die(msg, code=1):
@@ -257,21 +279,26 @@ def main(argv):
     ap.add_argument("--drl", help="DRL policy (.pol or .qtab), e.g. results/ballpush/policies/drl-best.qtab")
     ap.add_argument("--crl", help="CRL policy (.pol or .qtab)")
     ap.add_argument("--out", default="results/hil", help="output folder (default results/hil)")
-    ap.add_argument("--poses", default="0-6", help="start poses (default 0-6: all 7)")
-    ap.add_argument("--trials", type=int, default=10, help="trials per start pose (default 10)")
-    ap.add_argument("--trial-s", type=float, default=40.0,
-                    help="simulated seconds per trial before it fails (default 40)")
-    ap.add_argument("--hide-s", type=float, default=0.5, help="robot out of view between trials")
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--poses", default="0-6",
+                    help="start poses, N, N-M or a comma list of them (default 0-6: all 7)")
+    ap.add_argument("--trials", type=drl_cli.int_in(1, 1000), default=10,
+                    help="trials per start pose, 1..1000 (default 10)")
+    ap.add_argument("--trial-s", type=drl_cli.float_in(0, 3600, lo_open=True), default=40.0,
+                    help="simulated seconds per trial before it fails, (0, 3600] (default 40)")
+    ap.add_argument("--hide-s", type=drl_cli.float_in(0, 60), default=0.5,
+                    help="robot out of view between trials, [0, 60] s (default 0.5)")
+    ap.add_argument("--seed", type=drl_cli.int_in(0, 2**31 - 1), default=1)
     ap.add_argument("--firmware", choices=["auto", "avrsim", "emu"], default="auto",
                     help="auto: drl-avrsim if the simavr image exists, else drl-robot-emu")
     ap.add_argument("--fw-elf", help="simavr firmware image (default BUILD/firmware/atmega128-sim/drl-fw.elf)")
     ap.add_argument("--link-mode", choices=["onboard", "host"], default="onboard")
-    ap.add_argument("--units-per-mps", type=float, default=500.0)
+    ap.add_argument("--units-per-mps", type=drl_cli.float_in(0, 1e6, lo_open=True),
+                    default=500.0, help="MiaBot wheel units per m/s (default 500)")
     ap.add_argument("--build", default=os.environ.get("DRL_BUILD"), help="build tree (default $DRL_BUILD or ./build)")
     ap.add_argument("--root", help="source tree (default: found from this script)")
     ap.add_argument("--config", help="drl-track config (default config/track-sim.yml)")
-    ap.add_argument("--max-wall-s", type=float, default=0.0, help="wall-clock bound per scheme")
+    ap.add_argument("--max-wall-s", type=drl_cli.float_in(0, 1e6), default=0.0,
+                    help="wall-clock bound per scheme, s (default 0: derived from the trials)")
     ap.add_argument("--no-plot", action="store_true")
     ap.add_argument("--report-only", action="store_true",
                     help="only rewrite table3-real.md and the pictures from an earlier run in --out")
@@ -279,8 +306,6 @@ def main(argv):
     policies = {k: v for k, v in (("drl", a.drl), ("crl", a.crl)) if v}
     if not policies:
         ap.error("give at least one of --drl, --crl")
-    if a.trials < 1 or a.trial_s <= 0:
-        ap.error("--trials >= 1 and --trial-s > 0")
     root = find_root(a)
     here = Path(__file__).resolve()
     if a.build:
@@ -291,10 +316,10 @@ def main(argv):
         build = root / "build"
     bin_dir = build / "bin"
     a.config = a.config or str(root / "config" / "track-sim.yml")
-    a.pose_list = []
-    for part in a.poses.split(","):
-        lo, _, hi = part.partition("-")
-        a.pose_list += list(range(int(lo), int(hi or lo) + 1))
+    try:
+        a.pose_list = pose_list(a.poses)
+    except argparse.ArgumentTypeError as ex:
+        ap.error(f"argument --poses: {ex}")
     need = ["drl-field", "drl-track", "drl-link", "drl-robot-emu"] + (["drl-flash"] if a.link_mode == "onboard" else [])
     for n in need:
         if not (bin_dir / n).exists():
@@ -311,15 +336,18 @@ def main(argv):
     if a.report_only:
         results = {}
         for name in policies:
-            with open(out / f"trials-{name}.csv") as f:
-                results[name] = list(csv.DictReader(f))
+            f = out / f"trials-{name}.csv"
+            if not f.is_file():
+                die(f"--report-only: {f} missing (no earlier run of {name} in --out)", 2)
+            with open(f) as fh:
+                results[name] = list(csv.DictReader(fh))
         write_table(out, a, results, policies)
         if not a.no_plot:
             plot_run(root, out, build)
         return 0
     enter_netns(argv)
     setup_loopback()
-    out.mkdir(parents=True, exist_ok=True)
+    drl_cli.make_dir("drl-hil", "--out", out)
     logdir = out / "logs"
     logdir.mkdir(exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix="drl-hil."))

@@ -1,0 +1,52 @@
+# Sourced by tools/reproduce_*.sh: their command line and their progress lines.
+#
+#   repro_parse DEFAULT_OUT "$@"   sets OUT (absolute, from the caller's folder) and TRAIN_ARGS
+#                                  (the options passed on to drl-train); -h/--help prints the
+#                                  script's usage (the caller's repro_usage) and exits 0
+#   repro_check PROBLEM SCHEME     drl-train --dry-run with TRAIN_ARGS: a bad option stops the
+#                                  script (exit 2) before anything is written
+#   repro_outdir DIR               creates DIR if missing, saying so
+#   repro_stage TEXT               "[k/N] TEXT (elapsed ...)" before each long step; set
+#                                  REPRO_STAGES=N first
+
+repro_parse() {
+  local default=$1; shift
+  local a
+  for a in "$@"; do
+    case "$a" in -h|--help) repro_usage; exit 0 ;; esac
+  done
+  OUT=$default
+  if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then OUT=$1; shift; fi
+  TRAIN_ARGS=("$@")
+  for a in "${TRAIN_ARGS[@]}"; do
+    case "$a" in
+      --problem|--problem=*|--scheme|--scheme=*|--log|--log=*|--policy-dir|--policy-dir=*)
+        echo "$REPRO_PROG: ${a%%=*} is set by this script (see --help)" >&2; exit 2 ;;
+      --dry-run) echo "$REPRO_PROG: --dry-run: see drl-train --dry-run" >&2; exit 2 ;;
+    esac
+  done
+  case "$OUT" in /*) ;; *) OUT="$REPRO_CALLER_PWD/$OUT" ;; esac
+}
+
+repro_check() {
+  local problem=$1 scheme=$2
+  "$REPRO_BIN/drl-train" --problem "$problem" --scheme "$scheme" --log "$OUT/$scheme.lcmlog" \
+      --policy-dir "$OUT/policies" "${TRAIN_ARGS[@]}" --dry-run > /dev/null || {
+    echo "$REPRO_PROG: the drl-train options above were refused; nothing was run" >&2; exit 2; }
+}
+
+repro_outdir() {
+  if [ ! -d "$1" ]; then
+    mkdir -p "$1"
+    echo "$REPRO_PROG: created directory $1" >&2
+  fi
+}
+
+REPRO_STAGE=0
+REPRO_T0=$(date +%s)
+repro_stage() {
+  REPRO_STAGE=$((REPRO_STAGE + 1))
+  local el=$(( $(date +%s) - REPRO_T0 ))
+  printf '%s: [%d/%d] %s (elapsed %d min %02d s)\n' "$REPRO_PROG" "$REPRO_STAGE" \
+      "${REPRO_STAGES:-?}" "$*" $((el / 60)) $((el % 60)) >&2
+}
