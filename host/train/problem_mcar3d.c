@@ -1,6 +1,7 @@
 /* The 3-D mountain car for drl-train: the paper's Table 2 as the preset `paper`, following the
  * authors' code (quirks included, FACTS.md), and `textbook` with the Taylor / RL-Library
  * conventions. Every default of this problem lives in this file. */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -115,13 +116,25 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     return NULL;
 }
 
+/* A whole, finite number (no blanks, nothing after it). */
+static int strict_real(const char *s, double *out)
+{
+    char *end;
+    if (!*s || isspace((unsigned char)*s))
+        return -1;
+    double v = strtod(s, &end);
+    if (*end || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
 static const char *set_option(train_config_t *cfg, const char *name, const char *value)
 {
     mcar3d_params_t *c = &((mcar3d_problem_t *)cfg->problem_params)->car;
-    char *end;
     if (strcmp(name, "friction") == 0) {
-        double f = strtod(value, &end);
-        if (*end || !(f > 0.0 && f <= 1.0))
+        double f;
+        if (strict_real(value, &f) || !(f > 0.0 && f <= 1.0))
             return "--friction wants a speed factor in (0, 1] (authors 0.999, textbook 1)";
         c->friction = f;
     } else if (strcmp(name, "wall") == 0) {
@@ -132,8 +145,8 @@ static const char *set_option(train_config_t *cfg, const char *name, const char 
         else
             return "--wall wants either (authors) or outward (RL-Library)";
     } else if (strcmp(name, "start-noise") == 0) {
-        double f = strtod(value, &end);
-        if (*end || !(f >= 0.0 && f < 0.5))
+        double f;
+        if (strict_real(value, &f) || !(f >= 0.0 && f < 0.5))
             return "--start-noise wants a half-width in [0, 0.5) (RL-Library 0.005)";
         c->start_noise = f;
     } else if (strcmp(name, "normalise-command") == 0) {

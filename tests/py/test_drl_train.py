@@ -6,15 +6,16 @@ import drl_logs
 
 
 def records(path):
-    """Every event of a log except the run records' wall time, which is a measurement."""
+    """Every event of a log less what is measured: the run records' wall time and every
+    record's wall-clock stamp (event timestamp and utime)."""
     drl = drl_logs.import_types()
     out = []
-    for ch, utime, data in drl_logs.events(str(path)):
+    for ch, _, data in drl_logs.events(str(path)):
+        m = (drl.run_t if ch == "DRL_RUN" else drl.episode_t).decode(data)
+        m.utime = 0
         if ch == "DRL_RUN":
-            m = drl.run_t.decode(data)
             m.wall_s = 0.0
-            data = m.encode()
-        out.append((ch, utime, data))
+        out.append((ch, m.encode()))
     return out
 
 
@@ -26,7 +27,8 @@ def records(path):
     (["--problem", "mcar3d", "--scheme", "drl"], "--log FILE.lcmlog is required"),
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--runs", "0"], "--runs 0"),
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--alpha", "fast"], "--alpha fast"),
-    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--lambda", "1.5"], "trace decay"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--lambda", "1.5"],
+     "--lambda 1.5: out of range; wants a number in [0, 1]"),
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--trace", "dutch"],
      "accumulate or replace"),
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--frobnicate", "1"],
@@ -44,11 +46,12 @@ def test_bad_arguments_fail_clearly(drl_train, tmp_path, args, message):
 
 
 def test_unwritable_log_is_an_error(drl_train, tmp_path):
+    (tmp_path / "afile").write_text("")
     r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", "1", "--episodes",
-             "1", "--log", tmp_path / "no" / "such" / "dir" / "x.lcmlog",
-             "--policy-dir", tmp_path / "p"])
+             "1", "--log", tmp_path / "afile" / "x.lcmlog", "--policy-dir", tmp_path / "p"])
     assert r.returncode == 1
-    assert "cannot open log" in r.stderr
+    assert f"{tmp_path / 'afile'} exists and is not a directory" in r.stderr
+    assert not (tmp_path / "p").exists()
 
 
 def test_help_lists_options(drl_train):

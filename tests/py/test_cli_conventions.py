@@ -1,0 +1,369 @@
+"""The command-line conventions of drl-train, drl-eval, ballpush_bench, bench-sarsa,
+fuzz_proto_parser, tools/*.sh, tools/*.py and drl-hil: --help / -h prints a usage with every
+option to stdout, exits 0 and creates nothing; an unknown option prints the usage to stderr and
+exits 2; numbers are parsed whole and range-checked (message naming the option and the range,
+exit 2); options that do not apply are refused; a missing output folder is created, and said."""
+import os
+import re
+import sys
+
+import pytest
+
+from conftest import BIN, BUILD, ROOT, run
+
+PY = sys.executable
+TOOLS = ROOT / "tools"
+
+TRAIN_OPTS = ["--problem", "--scheme", "--preset", "--log", "--policy-dir", "--runs",
+              "--episodes", "--seed", "--jobs", "--alpha", "--lambda", "--gamma", "--epsilon",
+              "--epsilon-decay", "--tau0", "--dec", "--explore", "--trace", "--double-trace",
+              "--trace-features", "--rbf-value", "--terminal-bootstrap", "--max-steps",
+              "--giveup", "--quiet", "--dry-run", "--help", "--friction", "--wall",
+              "--start-noise", "--normalise-command", "--noise"]
+EVAL_OPTS = ["--problem", "--episodes", "--select-episodes", "--seed", "--log", "--summary",
+             "--random", "--noise", "--quiet", "--help"]
+
+# (command, options its usage must name)
+COMMANDS = {
+    "drl-train": ([BIN / "drl-train"], TRAIN_OPTS),
+    "drl-eval": ([BIN / "drl-eval"], EVAL_OPTS),
+    "ballpush_bench": ([BIN / "ballpush_bench"], ["--steps", "--seed", "--help"]),
+    "bench-sarsa": ([BIN / "bench-sarsa"], ["--reps", "--help"]),
+    "fuzz_proto_parser": ([BIN / "fuzz_proto_parser"],
+                          ["-max_total_time", "-runs", "-max_len", "-seed", "--help"]),
+    "bench.sh": ([TOOLS / "bench.sh"], ["--list", "--help", "NAME"]),
+    "reproduce_mcar3d.sh": ([TOOLS / "reproduce_mcar3d.sh"], ["OUT", "--help", "--dry-run"]),
+    "reproduce_ballpush.sh": ([TOOLS / "reproduce_ballpush.sh"], ["OUT", "--help", "--dry-run"]),
+    "drl_plot.py": ([PY, TOOLS / "drl_plot.py"], ["--png", "--table", "--eval", "--print"]),
+    "drl_seeds.py": ([PY, TOOLS / "drl_seeds.py"], ["--table", "--name"]),
+    "drl_states.py": ([PY, TOOLS / "drl_states.py"], ["--out", "--policy"]),
+    "drl_trajectories.py": ([PY, TOOLS / "drl_trajectories.py"], ["--png", "--episodes"]),
+    "hil_plot.py": ([PY, TOOLS / "hil_plot.py"], ["--log", "--build", "--out"]),
+    "avr_profile.py": ([PY, TOOLS / "avr_profile.py"], ["-n", "--out", "--build", "--cflags",
+                                                        "--lines"]),
+    "drl_logs.py": ([PY, TOOLS / "drl_logs.py"], ["summary"]),
+    "drl_logs.py summary": ([PY, TOOLS / "drl_logs.py", "summary"], ["LOG"]),
+    "drl-hil": ([BIN / "drl-hil"], ["--drl", "--crl", "--out", "--poses", "--trials",
+                                    "--trial-s", "--hide-s", "--seed", "--firmware", "--fw-elf",
+                                    "--link-mode", "--units-per-mps", "--build", "--root",
+                                    "--config", "--max-wall-s", "--no-plot",
+                                    "--report-only"]),
+}
+
+
+def available(name):
+    exe = COMMANDS[name][0][-1] if COMMANDS[name][0][0] != PY else COMMANDS[name][0][1]
+    if name.startswith("drl_logs.py"):
+        exe = TOOLS / "drl_logs.py"
+    if not exe.exists():
+        pytest.skip(f"{exe} not built here")
+
+
+@pytest.mark.parametrize("flag", ["--help", "-h"])
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+def test_help_prints_usage_and_does_nothing(name, flag, tmp_path):
+    available(name)
+    cmd, opts = COMMANDS[name]
+    before = set(os.listdir(ROOT))
+    r = run([*cmd, flag], cwd=tmp_path, timeout=60, env={**os.environ, "HOME": str(tmp_path)})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.lower().startswith("usage"), r.stdout[:200]
+    for opt in opts:
+        assert opt in r.stdout, f"{name} {flag}: usage does not name {opt}"
+    assert r.stderr == ""
+    assert [p for p in tmp_path.iterdir() if p.name != ".cache"] == []
+    assert set(os.listdir(ROOT)) == before  # nothing made in the repository either
+
+
+# What each Python tool requires besides options (argparse names missing ones first).
+REQUIRED = {"avr_profile.py": ["p.pol", "s.txt"], "drl_plot.py": ["x.lcmlog", "--png", "p.png"],
+            "drl_seeds.py": ["d", "--table", "t.md"], "drl_states.py": ["x", "-o", "s"],
+            "drl_trajectories.py": ["x", "--png", "p"],
+            "hil_plot.py": ["--log", "l", "--out", "o"], "drl_logs.py": ["summary", "x"],
+            "drl_logs.py summary": ["x"]}
+
+
+@pytest.mark.parametrize("name", sorted(set(COMMANDS) - {"drl-hil"}))
+def test_unknown_option_is_a_usage_error(name, tmp_path):
+    available(name)
+    cmd, _ = COMMANDS[name]
+    r = run([*cmd, *REQUIRED.get(name, []), "--no-such-option"], cwd=tmp_path, timeout=60)
+    assert r.returncode == 2, (r.stdout, r.stderr)
+    assert "--no-such-option" in r.stderr
+    assert "usage" in r.stderr.lower()
+    assert r.stdout == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_drl_hil_unknown_option(tmp_path):
+    if not (BIN / "drl-hil").exists():
+        pytest.skip("drl-hil not built")
+    r = run([BIN / "drl-hil", "--no-such-option"], cwd=tmp_path, timeout=60)
+    assert r.returncode == 2 and "--no-such-option" in r.stderr and "usage" in r.stderr
+
+
+# ---------------------------------------------------------------- numbers
+
+BAD_INTS = ["abc", "nan", "inf", "-5", "99999999999999999999999", "12x", "1e3", "", " 3"]
+BAD_REALS = ["abc", "nan", "inf", "-inf", "-5", "1e999", "0.5x", ""]
+TRAIN = [BIN / "drl-train", "--problem", "mcar3d", "--scheme", "drl", "--log", "x.lcmlog"]
+# --dry-run: a value wrongly accepted fails the test at once instead of starting a training.
+CHECK = [*TRAIN, "--dry-run"]
+
+
+@pytest.mark.parametrize("opt, lo, hi", [
+    ("--runs", 1, 100000), ("--episodes", 1, 10000000), ("--jobs", 1, 1024),
+    ("--max-steps", 1, 100000000), ("--giveup", 1, 1 << 60)])
+@pytest.mark.parametrize("value", BAD_INTS)
+def test_drl_train_integers(opt, lo, hi, value, tmp_path):
+    r = run([*CHECK, opt, value], cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    assert f"drl-train: {opt} {value}" in r.stderr
+    assert f"wants an integer in {lo}..{hi}" in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("value", ["abc", "-1", "18446744073709551616", "1.5", "", "+-1"])
+def test_seeds_are_unsigned_64_bit(value, tmp_path):
+    r = run([*CHECK, "--seed", value], cwd=tmp_path)
+    assert r.returncode == 2
+    assert "wants an integer in 0..18446744073709551615" in r.stderr
+    r = run([BIN / "drl-eval", "--problem", "ballpush", "--random", "drl", "--seed", value],
+            cwd=tmp_path)
+    assert r.returncode == 2
+    assert f"drl-eval: --seed {value}" in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_drl_eval_seed_abc_is_refused(tmp_path):
+    """drl-eval --seed abc used to run with seed 0."""
+    r = run([BIN / "drl-eval", "--problem", "ballpush", "--random", "drl", "--seed", "abc"],
+            cwd=tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.startswith(
+        "drl-eval: --seed abc: not an integer; wants an integer in 0..18446744073709551615")
+    assert r.stdout == ""
+
+
+@pytest.mark.parametrize("opt, lo, hi, extra", [
+    ("--alpha", 0, 10, []), ("--lambda", 0, 1, []), ("--gamma", 0, 1, []),
+    ("--epsilon", 0, 1, []), ("--epsilon-decay", 0, 1, []),
+    ("--tau0", 0, 1e6, ["--explore", "softmax"]), ("--dec", 0, 1e6, ["--explore", "softmax"])])
+@pytest.mark.parametrize("value", BAD_REALS)
+def test_drl_train_reals(opt, lo, hi, extra, value, tmp_path):
+    r = run([*CHECK, *extra, opt, value], cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    assert f"drl-train: {opt} {value}" in r.stderr
+    assert f"wants a number in [{lo:g}, {hi:g}]" in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("opt, range_text", [("--friction", "(0, 1]"),
+                                             ("--start-noise", "[0, 0.5)")])
+@pytest.mark.parametrize("value", BAD_REALS)
+def test_mcar3d_options(opt, range_text, value, tmp_path):
+    r = run([*CHECK, opt, value], cwd=tmp_path)
+    assert r.returncode == 2
+    assert opt in r.stderr and range_text in r.stderr
+
+
+@pytest.mark.parametrize("opt, lo, hi", [("--episodes", 1, 100000000),
+                                         ("--select-episodes", 1, 100000000)])
+@pytest.mark.parametrize("value", BAD_INTS)
+def test_drl_eval_counts(opt, lo, hi, value, tmp_path):
+    r = run([BIN / "drl-eval", "--problem", "ballpush", "--random", "drl", opt, value],
+            cwd=tmp_path)
+    assert r.returncode == 2
+    assert f"drl-eval: {opt} {value}" in r.stderr and f"in {lo}..{hi}" in r.stderr
+
+
+@pytest.mark.parametrize("cmd, message", [
+    ([BIN / "ballpush_bench", "--steps", "0"], "--steps 0: out of range; wants an integer in 1..1000000000"),
+    ([BIN / "ballpush_bench", "--steps", "nan"], "--steps nan: not an integer"),
+    ([BIN / "ballpush_bench", "--seed", "-3"], "--seed -3: negative"),
+    ([BIN / "ballpush_bench", "100x"], "STEPS 100x: not an integer"),
+    ([BIN / "ballpush_bench", "10", "1", "extra"], "unexpected argument 'extra'"),
+    ([BIN / "bench-sarsa", "--reps", "0"], "--reps 0: out of range; wants an integer in 10..100000000"),
+    ([BIN / "bench-sarsa", "--reps", "inf"], "--reps inf: not an integer"),
+    ([BIN / "bench-sarsa", "1e9"], "REPS 1e9: not an integer"),
+    ([BIN / "fuzz_proto_parser", "-max_total_time=abc"], "-max_total_time=abc: wants a whole integer >= 0"),
+    ([BIN / "fuzz_proto_parser", "-max_total_time=-1"], "-max_total_time=-1: wants a whole integer >= 0"),
+    ([BIN / "fuzz_proto_parser", "-runs=5x"], "-runs=5x: wants a whole integer >= -1"),
+    ([PY, TOOLS / "drl_trajectories.py", "x.lcmlog", "--png", "p.png", "--episodes", "0"],
+     "argument --episodes: 0 is out of range; wants an integer in 1..1000"),
+    ([PY, TOOLS / "drl_trajectories.py", "x.lcmlog", "--png", "p.png", "--episodes", "nan"],
+     "argument --episodes: 'nan' is not an integer"),
+    ([PY, TOOLS / "drl_states.py", "x.lcmlog", "-o", "s.txt", "--policy", "-2"],
+     "argument --policy: -2 is out of range; wants an integer >= -1"),
+    ([PY, TOOLS / "avr_profile.py", "p.pol", "s.txt", "-n", "5000"],
+     "argument -n: 5000 is out of range; wants an integer in 1..2000"),
+    ([PY, TOOLS / "avr_profile.py", "p.pol", "s.txt", "--lines", "-1"],
+     "argument --lines: -1 is out of range"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--trial-s", "nan"],
+     "argument --trial-s: nan is not finite; wants a number in (0, 3600]"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--trial-s", "0"], "argument --trial-s: 0 is out of range"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--trials", "-1"], "argument --trials: -1 is out of range"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--hide-s", "inf"], "argument --hide-s: inf is not finite"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--max-wall-s", "-5"], "argument --max-wall-s: -5 is out of range"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--units-per-mps", "abc"], "argument --units-per-mps: 'abc' is not a number"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--poses", "abc"], "argument --poses: 'abc': wants poses in 0..6"),
+    ([BIN / "drl-hil", "--drl", "p.qtab", "--poses", "0-9"], "argument --poses: '0-9': wants poses in 0..6"),
+    ([TOOLS / "bench.sh", "no-such-bench"], "no benchmark 'no-such-bench'"),
+    ([TOOLS / "reproduce_mcar3d.sh", "out", "--runs", "abc"], "--runs abc: not an integer"),
+    ([TOOLS / "reproduce_ballpush.sh", "out", "--episodes", "-1"], "--episodes -1: out of range"),
+    ([TOOLS / "reproduce_mcar3d.sh", "out", "--log", "x"], "--log is set by this script"),
+    ([TOOLS / "reproduce_ballpush.sh", "out", "--scheme=drl"], "--scheme is set by this script"),
+])
+def test_bad_values_are_usage_errors(cmd, message, tmp_path):
+    exe = cmd[1] if cmd[0] == PY else cmd[0]
+    if not exe.exists():
+        pytest.skip(f"{exe} not built")
+    r = run(cmd, cwd=tmp_path, timeout=60)
+    assert r.returncode == 2, (r.stdout, r.stderr)
+    assert message in r.stderr
+    assert "Traceback" not in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_reproduce_refuses_bad_extra_seeds(tmp_path):
+    r = run([TOOLS / "reproduce_mcar3d.sh", tmp_path / "out"], cwd=tmp_path,
+            env={**os.environ, "MCAR3D_EXTRA_SEEDS": "2 x3"})
+    assert r.returncode == 2
+    assert "MCAR3D_EXTRA_SEEDS: 'x3' is not a seed" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+# ---------------------------------------------------------------- options that do not apply
+
+@pytest.mark.parametrize("args, message", [
+    (["--problem", "mcar3d", "--scheme", "drl", "--tau0", "3"],
+     "option --tau0 does not apply: mcar3d drl explores epsilon-greedy"),
+    (["--problem", "mcar3d", "--scheme", "crl9", "--dec", "2"],
+     "option --dec does not apply: mcar3d crl9 explores epsilon-greedy"),
+    (["--problem", "ballpush", "--scheme", "drl", "--epsilon", "0.1"],
+     "option --epsilon does not apply: ballpush drl explores softmax"),
+    (["--problem", "ballpush", "--scheme", "crl", "--epsilon-decay", "0.9"],
+     "option --epsilon-decay does not apply: ballpush crl explores softmax"),
+    (["--problem", "ballpush", "--scheme", "drl", "--friction", "1"],
+     "option --friction does not apply to problem ballpush"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--noise", "off"],
+     "option --noise does not apply to problem mcar3d"),
+    (["--problem", "mcar3d", "--scheme", "drl", "extra"], "unexpected argument 'extra'"),
+])
+def test_drl_train_refuses_options_that_do_not_apply(args, message, tmp_path):
+    r = run([BIN / "drl-train", *args, "--log", "x.lcmlog", "--dry-run"], cwd=tmp_path)
+    assert r.returncode == 2
+    assert message in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_softmax_on_mcar3d_takes_tau0(tmp_path):
+    r = run([*TRAIN, "--explore", "softmax", "--tau0", "3", "--dec", "2", "--dry-run"],
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "softmax: tau0 3, dec 2" in r.stdout
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_dry_run_prints_the_configuration_and_writes_nothing(tmp_path):
+    r = run([*TRAIN, "--runs", "7", "--alpha", "0.3", "--log", "a/b/x.lcmlog", "--dry-run"],
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "mcar3d drl (preset paper): 7 runs x 300 episodes" in r.stdout
+    assert "alpha 0.3" in r.stdout and "policies in a/b/policies/" in r.stdout
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.fixture(scope="module")
+def one_policy(tmp_path_factory):
+    d = tmp_path_factory.mktemp("pol")
+    r = run([BIN / "drl-train", "--problem", "ballpush", "--scheme", "drl", "--runs", 1,
+             "--episodes", 2, "--quiet", "--log", d / "t.lcmlog"])
+    assert r.returncode == 0, r.stderr
+    return d / "policies" / "drl-run00.qtab"
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--problem", "mcar3d", "--random", "drl", "--noise", "off"],
+     "--noise: this problem has no noise switch"),
+    (["--problem", "ballpush", "--random", "drl", "--select-episodes", "5"],
+     "option --select-episodes does not apply"),
+    (["--problem", "ballpush", "--select-episodes", "5", "POLICY"],
+     "option --select-episodes does not apply"),
+    (["--problem", "ballpush", "--random", "drl", "POLICY"], "not both"),
+])
+def test_drl_eval_refuses_options_that_do_not_apply(args, message, one_policy, tmp_path):
+    args = [str(one_policy) if a == "POLICY" else a for a in args]
+    r = run([BIN / "drl-eval", *args, "--log", "e.lcmlog"], cwd=tmp_path)
+    assert r.returncode == 2
+    assert message in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------- output folders
+
+def test_missing_output_folders_are_created_and_said(tmp_path):
+    r = run([*TRAIN[:-1], "new/dir/t.lcmlog", "--runs", 1, "--episodes", 1, "--quiet"],
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "drl-train: created directory new/dir for --log" in r.stderr
+    assert "drl-train: created directory new/dir/policies for --policy-dir" in r.stderr
+    assert (tmp_path / "new" / "dir" / "t.lcmlog").is_file()
+    r = run([BIN / "drl-eval", "--problem", "mcar3d", "--random", "crl5", "--episodes", 1,
+             "--quiet", "--log", "e/v/e.lcmlog", "--summary", "s/s.txt"], cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "drl-eval: created directory e/v for --log" in r.stderr
+    assert "drl-eval: created directory s for --summary" in r.stderr
+    assert (tmp_path / "s" / "s.txt").read_text().startswith("mcar3d crl5: random policy")
+    # A second run into the folders that now exist says nothing about them.
+    r = run([*TRAIN[:-1], "new/dir/t.lcmlog", "--runs", 1, "--episodes", 1, "--quiet"],
+            cwd=tmp_path)
+    assert r.returncode == 0 and "created directory" not in r.stderr
+    r = run([PY, TOOLS / "drl_states.py", "e/v/e.lcmlog", "-o", "st/states.txt"],
+            cwd=tmp_path, env={**os.environ, "DRL_BUILD": str(BUILD)})
+    assert r.returncode == 0, r.stderr
+    assert "drl_states: created directory st for --out" in r.stderr
+
+
+def test_an_output_folder_that_is_a_file_is_an_error(tmp_path):
+    (tmp_path / "f").write_text("")
+    r = run([BIN / "drl-eval", "--problem", "mcar3d", "--random", "drl", "--episodes", 1,
+             "--log", "f/e.lcmlog"], cwd=tmp_path)
+    assert r.returncode == 1
+    assert "drl-eval: --log: f exists and is not a directory" in r.stderr
+
+
+# ---------------------------------------------------------------- hil_plot
+
+def test_hil_plot_without_log_is_a_usage_error(tmp_path):
+    r = run([PY, TOOLS / "hil_plot.py", "--out", tmp_path], cwd=tmp_path)
+    assert r.returncode == 2
+    assert "the following arguments are required: --log" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_hil_plot_finds_the_types_through_drl_build(tmp_path, one_policy):
+    log = one_policy.parent.parent / "t.lcmlog"  # a training log: no DRL_SIM_POSE in it
+    env = {**os.environ, "DRL_BUILD": str(BUILD)}
+    r = run([PY, TOOLS / "hil_plot.py", "--log", log, "--out", tmp_path / "o"], cwd=tmp_path,
+            env=env)
+    assert r.returncode == 1
+    assert "no DRL_SIM_POSE messages" in r.stderr and "Traceback" not in r.stderr
+    env["DRL_BUILD"] = str(tmp_path / "nowhere")
+    r = run([PY, TOOLS / "hil_plot.py", "--log", log, "--out", tmp_path / "o"], cwd=tmp_path,
+            env=env)
+    assert r.returncode == 1
+    assert f"generated LCM types not found in {tmp_path / 'nowhere'}" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_tools_run_directly_use_the_venv(tmp_path):
+    """tools/drl_logs.py started through its #! line (a Python without numpy/lcm) re-runs
+    itself in .venv."""
+    venv = ROOT / ".venv" / "bin" / "python"
+    if not venv.exists():
+        pytest.skip("no .venv")
+    r = run(["/usr/bin/env", "-i", "PATH=/usr/bin:/bin", f"DRL_BUILD={BUILD}",
+             TOOLS / "drl_logs.py", "summary", "/etc/hostname"], cwd=tmp_path)
+    assert r.returncode == 1
+    assert "not an LCM log" in r.stderr and "Traceback" not in r.stderr
