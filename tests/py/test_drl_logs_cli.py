@@ -1,0 +1,62 @@
+"""tools/drl_logs.py as a command: `summary LOG...` (channels, counts, runs, configurations)."""
+import re
+import sys
+
+import pytest
+
+from conftest import BIN, ROOT, run
+
+CMD = [sys.executable, ROOT / "tools" / "drl_logs.py"]
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sum")
+    r = run([BIN / "drl-train", "--problem", "mcar3d", "--scheme", "crl5", "--runs", 3,
+             "--episodes", 4, "--alpha", "0.3", "--seed", 7, "--quiet", "--log", d / "t.lcmlog"])
+    assert r.returncode == 0, r.stderr
+    r = run([BIN / "drl-eval", "--problem", "mcar3d", "--random", "drl", "--episodes", 2,
+             "--quiet", "--log", d / "e.lcmlog"])
+    assert r.returncode == 0, r.stderr
+    return d
+
+
+def test_summary_of_a_training_log(logs):
+    r = run([*CMD, "summary", logs / "t.lcmlog"])
+    assert r.returncode == 0, r.stderr
+    out = r.stdout
+    assert re.search(r"^  DRL_EPISODE +drl\.episode_t +12$", out, re.M), out
+    assert re.search(r"^  DRL_RUN +drl\.run_t +3$", out, re.M), out
+    assert "training mcar3d crl5: 3 finished run(s) of 3, 4 episodes each; 12 episode records" in out
+    assert "configuration (runs 0-2): preset paper, RBF cores 9x6x9x6, actions per agent 5, " \
+           "Q cells 14580" in out  # 9*6*9*6 features x 5 actions
+    assert "alpha 0.3, lambda 0.95" in out
+    assert re.search(r"time span: .* UTC \.\. .* UTC \(\d+\.\d s\)", out)
+
+
+def test_summary_of_an_eval_log_and_several_logs(logs):
+    r = run([*CMD, "summary", logs / "t.lcmlog", logs / "e.lcmlog"])
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count("MB,") == 2
+    assert re.search(r"^  DRL_EVAL +drl\.episode_t +2$", r.stdout, re.M)
+    assert "evaluation mcar3d drl random policy: 2 episodes" in r.stdout
+
+
+def test_summary_errors(tmp_path):
+    (tmp_path / "x.txt").write_text("not a log")
+    r = run([*CMD, "summary", tmp_path / "x.txt"])
+    assert r.returncode == 1 and "not an LCM log" in r.stderr and "Traceback" not in r.stderr
+    r = run([*CMD, "summary", tmp_path / "missing.lcmlog"])
+    assert r.returncode == 1 and "no such file" in r.stderr
+    r = run([*CMD, "summary"])
+    assert r.returncode == 2 and "usage" in r.stderr
+    r = run([*CMD])
+    assert r.returncode == 2 and "usage" in r.stderr
+    r = run([*CMD, "frobnicate"])
+    assert r.returncode == 2 and "invalid choice: 'frobnicate'" in r.stderr
+
+
+def test_executable_and_still_a_library():
+    assert (ROOT / "tools" / "drl_logs.py").stat().st_mode & 0o111
+    import drl_logs
+    assert callable(drl_logs.load) and callable(drl_logs.main)
