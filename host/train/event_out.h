@@ -1,5 +1,6 @@
 /* Writing LCM messages to a log file with chosen timestamps (the eventlog API, not a live LCM
- * instance), so experiment logs repeat bit for bit. Shared by drl-train and drl-eval. */
+ * instance): the caller decides what time each record carries (drl-train: the wall-clock time
+ * it was produced; drl-eval: its simulated step time). Shared by drl-train and drl-eval. */
 #ifndef TRAIN_EVENT_OUT_H
 #define TRAIN_EVENT_OUT_H
 
