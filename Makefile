@@ -106,9 +106,13 @@ train: deps
 reproduce-mcar3d: build
 	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
 
+# PRESET=authors: the authors' code conventions, into results/ballpush-authors/ (table3.md there
+# sets its numbers beside the paper preset's results/ballpush/).
+PRESET ?= paper
 #> reproduce-ballpush  the ball-pushing experiment only (results/ballpush)
 reproduce-ballpush: build
-	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_ballpush.sh $(RESULTS)/ballpush
+	DRL_BUILD=$(abspath $(BUILD)) PRESET=$(PRESET) tools/reproduce_ballpush.sh \
+	    $(RESULTS)/ballpush$(if $(filter-out paper,$(PRESET)),-$(PRESET))
 
 #> bench               speed figures (tools/bench.sh: every script of tools/bench.d)
 bench: deps

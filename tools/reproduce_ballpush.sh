@@ -3,6 +3,9 @@
 # episodes each, then the best of each scheme's 25 final policies over 1000 new greedy episodes,
 # and a random-policy baseline. Into OUT/ (default results/ballpush): training and evaluation
 # LCM logs, policies/, fig4.png, table3.md, trajectories.png. Extra arguments go to drl-train.
+# PRESET=authors (default paper) trains and evaluates with the authors' code conventions instead
+# of the paper's text, and adds the paper preset's results (from PAPER_OUT, default
+# results/ballpush) beside its own in table3.md.
 set -euo pipefail
 repro_usage() {
   cat <<'USAGE'
@@ -33,22 +36,23 @@ DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
 out=$OUT
 bin=${DRL_BUILD:-$PWD/build}/bin
 REPRO_BIN=$bin
-repro_check ballpush drl
+preset=${PRESET:-paper}
+repro_check ballpush drl --preset "$preset"
 REPRO_STAGES=7
 repro_outdir "$out"
 start=$(date +%s.%N)
 for scheme in drl crl; do
   repro_stage "drl-train ballpush $scheme"
-  "$bin/drl-train" --problem ballpush --scheme "$scheme" --log "$out/$scheme.lcmlog" \
-      --policy-dir "$out/policies" "$@" | tee "$out/$scheme.summary.txt"
+  "$bin/drl-train" --problem ballpush --scheme "$scheme" --preset "$preset" \
+      --log "$out/$scheme.lcmlog" --policy-dir "$out/policies" "$@" | tee "$out/$scheme.summary.txt"
 done
 train_end=$(date +%s.%N)
 for scheme in drl crl; do
   repro_stage "drl-eval ballpush $scheme: best of the runs, then a random policy"
-  "$bin/drl-eval" --problem ballpush --log "$out/eval-$scheme.lcmlog" \
+  "$bin/drl-eval" --problem ballpush --preset "$preset" --log "$out/eval-$scheme.lcmlog" \
       --summary "$out/eval-$scheme.txt" "$out"/policies/"$scheme"-run*.qtab
-  "$bin/drl-eval" --problem ballpush --random "$scheme" --log "$out/eval-random-$scheme.lcmlog" \
-      --summary "$out/eval-random-$scheme.txt"
+  "$bin/drl-eval" --problem ballpush --preset "$preset" --random "$scheme" \
+      --log "$out/eval-random-$scheme.lcmlog" --summary "$out/eval-random-$scheme.txt"
 done
 repro_stage "plots and tables"
 "$DRL_PYTHON" tools/drl_plot.py "$out/drl.lcmlog" "$out/crl.lcmlog" \
@@ -60,6 +64,10 @@ repro_stage "plots and tables"
 awk -v a="$start" -v b="$train_end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of training both schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$out/table3.md"
+if [ "$preset" != paper ]; then
+  "$DRL_PYTHON" tools/drl_presets.py --paper "${PAPER_OUT:-results/ballpush}" --other "$out" \
+      --name "$preset" | tee -a "$out/table3.md"
+fi
 echo
 echo "== $out/table3.md"
 cat "$out/table3.md"

@@ -3,8 +3,8 @@
 #   repro_parse DEFAULT_OUT "$@"   sets OUT (absolute, from the caller's folder) and TRAIN_ARGS
 #                                  (the options passed on to drl-train); -h/--help prints the
 #                                  script's usage (the caller's repro_usage) and exits 0
-#   repro_check PROBLEM SCHEME     drl-train --dry-run with TRAIN_ARGS: a bad option stops the
-#                                  script (exit 2) before anything is written
+#   repro_check PROBLEM SCHEME [ARGS]  drl-train --dry-run with ARGS and TRAIN_ARGS: a bad
+#                                  option stops the script (exit 2) before anything is written
 #   repro_outdir DIR               creates DIR if missing, saying so
 #   repro_stage TEXT               "[k/N] TEXT (elapsed ...)" before each long step; set
 #                                  REPRO_STAGES=N first
@@ -30,8 +30,9 @@ repro_parse() {
 
 repro_check() {
   local problem=$1 scheme=$2
+  shift 2
   "$REPRO_BIN/drl-train" --problem "$problem" --scheme "$scheme" --log "$OUT/$scheme.lcmlog" \
-      --policy-dir "$OUT/policies" "${TRAIN_ARGS[@]}" --dry-run > /dev/null || {
+      --policy-dir "$OUT/policies" "$@" "${TRAIN_ARGS[@]}" --dry-run > /dev/null || {
     echo "$REPRO_PROG: the drl-train options above were refused; nothing was run" >&2; exit 2; }
 }
 

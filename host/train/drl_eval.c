@@ -29,6 +29,8 @@ static void usage(FILE *f)
             "policy of SCHEME's action set as a baseline.\n"
             "\n"
             "  --problem P            ballpush|mcar3d\n"
+            "  --preset NAME          the preset the policies were trained with (default paper;\n"
+            "                         ballpush also has authors)\n"
             "  --episodes N           evaluation episodes, 1..100000000 (default 1000)\n"
             "  --select-episodes N    episodes per policy for choosing the best, 1..100000000\n"
             "                         (default 100; only with several policy files)\n"
@@ -187,11 +189,11 @@ static const char *const PROG = "drl-eval";
 int main(int argc, char **argv)
 {
     const char *problem = NULL, *random_scheme = NULL, *log_path = NULL, *summary = NULL,
-               *noise = NULL;
+               *noise = NULL, *preset = "paper";
     int episodes = 1000, select_episodes = 100, select_given = 0, quiet = 0;
     uint64_t seed = 1000;
     enum { O_PROBLEM = 1000, O_EPISODES, O_SELECT, O_SEED, O_LOG, O_SUMMARY, O_RANDOM, O_NOISE,
-           O_QUIET };
+           O_QUIET, O_PRESET };
     static const struct option longopts[] = {
         {"help", no_argument, NULL, 'h'},
         {"problem", required_argument, NULL, O_PROBLEM},
@@ -203,6 +205,7 @@ int main(int argc, char **argv)
         {"random", required_argument, NULL, O_RANDOM},
         {"noise", required_argument, NULL, O_NOISE},
         {"quiet", no_argument, NULL, O_QUIET},
+        {"preset", required_argument, NULL, O_PRESET},
         {NULL, 0, NULL, 0}};
     opterr = 0;
     int c;
@@ -226,6 +229,7 @@ int main(int argc, char **argv)
         case O_RANDOM: random_scheme = optarg; break;
         case O_NOISE: noise = optarg; break;
         case O_QUIET: quiet = 1; break;
+        case O_PRESET: preset = optarg; break;
         case ':':
             fprintf(stderr, "%s: option %s needs a value\n", PROG, argv[optind - 1]);
             usage(stderr);
@@ -283,10 +287,29 @@ int main(int argc, char **argv)
     }
     const char *scheme = random_scheme ? random_scheme : q[0].scheme;
     train_config_t cfg;
-    const char *err = problem_configure(prob, &cfg, scheme, "paper");
+    const char *err = problem_configure(prob, &cfg, scheme, preset);
     if (err) {
         fprintf(stderr, "drl-eval: %s %s: %s\n", prob->name, scheme, err);
         return 2;
+    }
+    /* A policy carries its own action values; the environment comes from the preset. A policy
+     * whose actions are not the preset's was trained under another preset (e.g. the authors'
+     * 60 mm/s cap): refuse it rather than evaluate it on the wrong field. */
+    for (int i = 0; i < nfiles; i++) {
+        int same = q[i].nagents == cfg.nagents && q[i].ncmd == cfg.ncmd;
+        for (int k = 0; same && k < cfg.nagents; k++) {
+            const rl_agent_spec_t *x = &q[i].agent[k], *y = &cfg.agents[k];
+            same = x->nactions == y->nactions && x->ncomp == y->ncomp;
+            for (int a = 0; same && a < x->nactions; a++)
+                for (int j = 0; same && j < x->ncomp; j++)
+                    same = fabs(x->value[a][j] - y->value[a][j]) <= 1e-6 * (1.0 + fabs(y->value[a][j]));
+        }
+        if (!same) {
+            fprintf(stderr, "drl-eval: %s: its actions are not those of %s %s under preset '%s'"
+                            " (trained with another --preset?)\n", files[i], prob->name,
+                    scheme, preset);
+            return 2;
+        }
     }
     if (noise) {
         const char *e2 = prob->set_option ? prob->set_option(&cfg, "noise", noise) : "unknown";
