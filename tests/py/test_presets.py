@@ -19,8 +19,9 @@ def train_and_eval(tmp, preset):
         assert r.returncode == 0, r.stderr
         (out / f"{scheme}.summary.txt").write_text(r.stdout)
         pol = sorted((out / "policies").glob(f"{scheme}-run*.qtab"))
+        select = ["--select-episodes", 2] if len(pol) > 1 else []  # refused for one policy
         r = run([BIN / "drl-eval", "--problem", "ballpush", "--preset", preset, "--episodes", 6,
-                 "--select-episodes", 2, "--summary", out / f"eval-{scheme}.txt", *pol])
+                 *select, "--summary", out / f"eval-{scheme}.txt", *pol])
         assert r.returncode == 0, r.stderr
         r = run([BIN / "drl-eval", "--problem", "ballpush", "--preset", preset, "--episodes", 6,
                  "--random", scheme, "--summary", out / f"eval-random-{scheme}.txt"])
