@@ -7,6 +7,7 @@
 #   make train     deps + build + the paper's experiments into results/ (mcar3d, ballpush)
 #   make bench     speed figures (steps/s per scheme, wall time of the mcar3d experiment)
 #   make clean     remove build trees (results/ stays)
+#   make help      every target, one line each
 
 SHELL     := /bin/bash
 BUILD     ?= build
@@ -151,6 +152,7 @@ java: deps-java $(BUILD)/build.ninja
 
 #> spy                 lcm-spy decoding the drl types [SPY_URL=udpm://... or file://LOG]
 spy: java
+	@test -n "$$DISPLAY" || { echo "make spy: lcm-spy is a window and there is no DISPLAY (headless: xvfb-run make spy ..., Debian package xvfb)" >&2; exit 2; }
 	java -Djava.net.preferIPv4Stack=true -Xmx256m \
 	    -cp $(LCM_JAR):/usr/share/java/jchart2d.jar:$(abspath $(BUILD))/lcmtypes/drl_types.jar \
 	    lcm.spy.Spy $(if $(SPY_URL),--lcm-url=$(SPY_URL))

@@ -6,8 +6,9 @@
 #   repro_check PROBLEM SCHEME [ARGS]  drl-train --dry-run with ARGS and TRAIN_ARGS: a bad
 #                                  option stops the script (exit 2) before anything is written
 #   repro_outdir DIR               creates DIR if missing, saying so
-#   repro_stage TEXT               "[k/N] TEXT (elapsed ...)" before each long step; set
-#                                  REPRO_STAGES=N first
+#   repro_stage TEXT               "[k/N] TEXT (elapsed ..., ETA about ...)" before each long
+#                                  step (the ETA: the mean stage so far times the stages left);
+#                                  set REPRO_STAGES=N first
 
 repro_parse() {
   local default=$1; shift
@@ -47,7 +48,12 @@ REPRO_STAGE=0
 REPRO_T0=$(date +%s)
 repro_stage() {
   REPRO_STAGE=$((REPRO_STAGE + 1))
-  local el=$(( $(date +%s) - REPRO_T0 ))
-  printf '%s: [%d/%d] %s (elapsed %d min %02d s)\n' "$REPRO_PROG" "$REPRO_STAGE" \
-      "${REPRO_STAGES:-?}" "$*" $((el / 60)) $((el % 60)) >&2
+  local el=$(( $(date +%s) - REPRO_T0 )) eta=""
+  # a rough ETA: the stages so far on average, times the stages left
+  if [ "$REPRO_STAGE" -gt 1 ] && [ -n "${REPRO_STAGES:-}" ]; then
+    local left=$(( el * (REPRO_STAGES - REPRO_STAGE + 1) / (REPRO_STAGE - 1) ))
+    eta=$(printf ', ETA about %d min %02d s' $((left / 60)) $((left % 60)))
+  fi
+  printf '%s: [%d/%d] %s (elapsed %d min %02d s%s)\n' "$REPRO_PROG" "$REPRO_STAGE" \
+      "${REPRO_STAGES:-?}" "$*" $((el / 60)) $((el % 60)) "$eta" >&2
 }

@@ -79,7 +79,9 @@ def test_reproduce_script_stages(tmp_path):
     r = run([ROOT / "tools" / "reproduce_mcar3d.sh", "out", "--runs", 1, "--episodes", 2],
             cwd=tmp_path, env={**os.environ, "MCAR3D_EXTRA_SEEDS": ""}, timeout=300)
     assert r.returncode == 0, r.stderr
-    stages = re.findall(r"reproduce_mcar3d.sh: \[(\d)/(\d)\] (.*) \(elapsed", r.stderr)
+    stages = re.findall(r"reproduce_mcar3d.sh: \[(\d)/(\d)\] (.*) \(elapsed \d+ min \d\d s"
+                        r"(?:, ETA about \d+ min \d\d s)?\)", r.stderr)
+    assert len(re.findall("ETA about", r.stderr)) == 3  # from the second stage on
     assert [(k, n) for k, n, _ in stages] == [("1", "4"), ("2", "4"), ("3", "4"), ("4", "4")]
     assert [t for _, _, t in stages] == ["drl-train mcar3d drl", "drl-train mcar3d crl5",
                                         "drl-train mcar3d crl9", "plots and tables"]
