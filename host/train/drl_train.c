@@ -193,8 +193,10 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
         cfg->exp.max_steps = (int)l;
     } else if (!strcmp(name, "giveup")) {
         if (!strcmp(v, "off")) cfg->exp.giveup_total_steps = 0;
-        else if (parse_long(v, 1, 1L << 60, &l)) return -1;
-        else cfg->exp.giveup_total_steps = l;
+        else if (parse_long(v, 1, 1L << 60, &l)) {
+            fprintf(stderr, "drl-train: (--giveup also takes off)\n");
+            return -1;
+        } else cfg->exp.giveup_total_steps = l;
     } else {
         return 1;
     }
