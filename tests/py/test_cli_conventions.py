@@ -42,6 +42,7 @@ COMMANDS = {
     "avr_profile.py": ([PY, TOOLS / "avr_profile.py"], ["-n", "--out", "--build", "--cflags",
                                                         "--lines"]),
     "drl_logs.py": ([PY, TOOLS / "drl_logs.py"], ["summary"]),
+    "drl_presets.py": ([PY, TOOLS / "drl_presets.py"], ["--paper", "--other", "--name"]),
     "drl_logs.py summary": ([PY, TOOLS / "drl_logs.py", "summary"], ["LOG"]),
     "drl-hil": ([BIN / "drl-hil"], ["--drl", "--crl", "--out", "--poses", "--trials",
                                     "--trial-s", "--hide-s", "--seed", "--firmware", "--fw-elf",
@@ -80,7 +81,7 @@ REQUIRED = {"avr_profile.py": ["p.pol", "s.txt"], "drl_plot.py": ["x.lcmlog", "-
             "drl_seeds.py": ["d", "--table", "t.md"], "drl_states.py": ["x", "-o", "s"],
             "drl_trajectories.py": ["x", "--png", "p"],
             "hil_plot.py": ["--log", "l", "--out", "o"], "drl_logs.py": ["summary", "x"],
-            "drl_logs.py summary": ["x"]}
+            "drl_logs.py summary": ["x"], "drl_presets.py": ["--paper", "a", "--other", "b"]}
 
 
 @pytest.mark.parametrize("name", sorted(set(COMMANDS) - {"drl-hil"}))
@@ -367,3 +368,10 @@ def test_tools_run_directly_use_the_venv(tmp_path):
              TOOLS / "drl_logs.py", "summary", "/etc/hostname"], cwd=tmp_path)
     assert r.returncode == 1
     assert "not an LCM log" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_every_tool_is_covered_here():
+    """A new script in tools/ gets its --help and unknown-option checks by being listed above."""
+    libraries = {"drl_cli.py", "reproduce_lib.sh"}  # imported or sourced, not run
+    scripts = {p.name for p in TOOLS.iterdir() if p.suffix in (".py", ".sh")} - libraries
+    assert scripts <= set(COMMANDS), sorted(scripts - set(COMMANDS))
