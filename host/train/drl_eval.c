@@ -271,7 +271,10 @@ int main(int argc, char **argv)
     }
 
     /* Load every policy first: a bad file is refused before any episode runs. */
-    qtab_t *q = calloc((size_t)(nfiles ? nfiles : 1), sizeof *q);
+    /* Kept in a static so that an early error exit leaves it reachable (no leak report under
+     * LeakSanitizer); the normal exit frees it. */
+    static qtab_t *q;
+    q = calloc((size_t)(nfiles ? nfiles : 1), sizeof *q);
     for (int i = 0; i < nfiles; i++) {
         int st = qtab_load(files[i], &q[i]);
         if (st) {

@@ -437,8 +437,14 @@ int main(int argc, char **argv)
     /* Parse everything first (nothing is done before the whole line is known to be good);
      * the values are applied in order once the problem's preset is configured. */
     int nset = 0, dry_run = 0;
-    const char **set_name = calloc((size_t)argc + 1, sizeof *set_name);
-    const char **set_value = calloc((size_t)argc + 1, sizeof *set_value);
+    /* Static: an early usage-error exit leaves them reachable (no LeakSanitizer report). */
+    static const char **set_name, **set_value;
+    set_name = calloc((size_t)argc + 1, sizeof *set_name);
+    set_value = calloc((size_t)argc + 1, sizeof *set_value);
+    if (!set_name || !set_value) {
+        fprintf(stderr, "drl-train: out of memory\n");
+        return 1;
+    }
     cli_t cli = {0};
     opterr = 0;
     int c;
