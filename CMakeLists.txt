@@ -47,7 +47,7 @@ pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # Each part owns its CMakeLists.txt; parts that are not there yet are skipped.
 foreach(part lcmtypes host/rl sim/mcar3d sim/ballpush sim/camera host/train host/export
-             host/link host/track firmware tests)
+             host/robot host/link host/track firmware tests)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -98,6 +98,7 @@ static void do_info(app_t *a, uint8_t seq)
         m.nfeatures = p->nfeatures;
         for (uint8_t i = 0; i < p->nagents; i++)
             m.nactions[i] = p->agent[i].nactions;
+        m.grid_crc = qeval_signature(p);
     }
     send_frame(a, PROTO_T_INFO | PROTO_T_REPLY, seq, proto_info_pack(a->reply, &m));
 }
@@ -291,9 +292,9 @@ static void do_ascii(app_t *a)
         set_wheels(a, 0, 0);
         return;
     case '?':
-        send_text(hal_board_id() == PROTO_BOARD_ATMEGA64 ? "<drl-fw 1.0 atmega64>"
-                  : hal_board_id() == PROTO_BOARD_SIMAVR ? "<drl-fw 1.0 simavr>"
-                                                          : "<drl-fw 1.0 host>");
+        send_text(hal_board_id() == PROTO_BOARD_ATMEGA64 ? "<drl-fw 1.1 atmega64>"
+                  : hal_board_id() == PROTO_BOARD_SIMAVR ? "<drl-fw 1.1 simavr>"
+                                                          : "<drl-fw 1.1 host>");
         return;
     case 't':
         send_text("<test#03>");

@@ -23,6 +23,7 @@ uint8_t proto_info_pack(uint8_t *b, const proto_info_t *m)
     b[57] = m->flags;
     proto_put_u16(b + 58, m->nfeatures);
     memcpy(b + 60, m->nactions, 4);
+    proto_put_u32(b + 64, m->grid_crc);
     return PROTO_INFO_BYTES;
 }
 
@@ -32,7 +33,7 @@ int proto_info_unpack(const uint8_t *b, uint8_t len, proto_info_t *m)
     if (len < 1)
         return PROTO_ERR_SHORT;
     m->status = (int8_t)b[0];
-    if (len < PROTO_INFO_BYTES)
+    if (len < PROTO_INFO_BYTES_V10)
         return m->status ? PROTO_OK : PROTO_ERR_SHORT;
     m->fw_major = b[1];
     m->fw_minor = b[2];
@@ -51,6 +52,10 @@ int proto_info_unpack(const uint8_t *b, uint8_t len, proto_info_t *m)
     m->flags = b[57];
     m->nfeatures = proto_get_u16(b + 58);
     memcpy(m->nactions, b + 60, 4);
+    if (len >= PROTO_INFO_BYTES) {
+        m->grid_crc = proto_get_u32(b + 64);
+        m->has_grid_crc = 1;
+    }
     return PROTO_OK;
 }
 

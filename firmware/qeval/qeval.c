@@ -30,6 +30,13 @@ static uint32_t crc_mem(fw_addr_t a, uint32_t n)
     return crc;
 }
 
+QEVAL_COLD uint32_t qeval_signature(const qeval_policy_t *p)
+{
+    /* the dimension tables end where the first agent's table begins */
+    fw_addr_t a = p->base + POL_OFF_DRIVE;
+    return crc_mem(a, p->agent[0].value - POL_AGENT_HEAD_BYTES - a);
+}
+
 __attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_addr_t base, uint32_t len)
 {
     memset(p, 0, sizeof *p);

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "fw/crc.h"
+#include "fw/proto.h" /* proto_put_u32: the header is little-endian like the frames */
 
 uint32_t store_capacity(void)
 {
@@ -21,15 +22,16 @@ static int slot_check(uint8_t slot, uint32_t *seq, qeval_policy_t *pol)
     uint8_t h[STORE_HEADER_BYTES];
     for (uint8_t i = 0; i < STORE_HEADER_BYTES; i++)
         h[i] = FW_RD8(a + i);
-    uint32_t magic = FW_RD32(a), len = FW_RD32(a + 8u), crc = FW_RD32(a + 12u);
-    if (magic != STORE_SLOT_MAGIC || crc32_update(CRC32_INIT, h, 16) != FW_RD32(a + 16u))
+    uint32_t len = proto_get_u32(h + 8);
+    if (proto_get_u32(h) != STORE_SLOT_MAGIC ||
+        crc32_update(CRC32_INIT, h, 16) != proto_get_u32(h + 16))
         return 0;
     if (len == 0 || len > store_capacity())
         return 0;
-    (void)crc; /* the policy's own CRC-32, checked by qeval_open, covers its bytes */
+    /* the policy's own CRC-32 (header bytes 12..15), checked by qeval_open, covers its bytes */
     if (qeval_open(pol, a + HAL_FLASH_PAGE_BYTES, len) != QEVAL_OK || pol->total != len)
         return 0;
-    *seq = FW_RD32(a + 4u);
+    *seq = proto_get_u32(h + 4);
     return 1;
 }
 
@@ -140,23 +142,18 @@ store_status_t store_commit(store_t *s)
     store_abort(s);
     /* The flash, not the RAM copy, is what the robot will evaluate: check it as written. */
     qeval_policy_t pol;
-    if (qeval_open(&pol, hal_slot_addr(slot) + HAL_FLASH_PAGE_BYTES, s->up_len) != QEVAL_OK ||
-        pol.total != s->up_len)
+    int8_t q = qeval_open(&pol, hal_slot_addr(slot) + HAL_FLASH_PAGE_BYTES, s->up_len);
+    if (q < QEVAL_ERR_FORMAT) /* CRC -2 -> -27, LIMIT -3 -> -28 */
+        return (store_status_t)(q + STORE_ERR_FORMAT);
+    if (q || pol.total != s->up_len)
         return STORE_ERR_FORMAT;
     uint32_t seq = s->live >= 0 ? s->seq + 1u : 1u;
     memset(s->page, 0xFF, sizeof s->page);
-    s->page[0] = (uint8_t)STORE_SLOT_MAGIC;
-    s->page[1] = (uint8_t)(STORE_SLOT_MAGIC >> 8);
-    s->page[2] = (uint8_t)(STORE_SLOT_MAGIC >> 16);
-    s->page[3] = (uint8_t)(STORE_SLOT_MAGIC >> 24);
-    for (uint8_t i = 0; i < 4; i++) {
-        s->page[4 + i] = (uint8_t)(seq >> (8 * i));
-        s->page[8 + i] = (uint8_t)(s->up_len >> (8 * i));
-        s->page[12 + i] = (uint8_t)(s->up_crc >> (8 * i));
-    }
-    uint32_t hcrc = crc32_update(CRC32_INIT, s->page, 16);
-    for (uint8_t i = 0; i < 4; i++)
-        s->page[16 + i] = (uint8_t)(hcrc >> (8 * i));
+    proto_put_u32(s->page, STORE_SLOT_MAGIC);
+    proto_put_u32(s->page + 4, seq);
+    proto_put_u32(s->page + 8, s->up_len);
+    proto_put_u32(s->page + 12, s->up_crc);
+    proto_put_u32(s->page + 16, crc32_update(CRC32_INIT, s->page, 16));
     if (hal_flash_write_page(slot, 0, s->page) != HAL_OK)
         return STORE_ERR_FLASH;
     s->pol = pol;

@@ -1,7 +1,3 @@
-# host/flash: the host side of the robot's serial protocol (drl_link) and drl-flash.
-add_library(drl_link STATIC src/link.c)
-target_include_directories(drl_link PUBLIC include)
-target_link_libraries(drl_link PUBLIC drl_proto)
-
+# host/flash: drl-flash, the upload / info / mode program (its client is host/robot).
 add_executable(drl-flash src/flash_main.c)
-target_link_libraries(drl-flash PRIVATE drl_link drl_qeval)
+target_link_libraries(drl-flash PRIVATE drl_robot drl_cli drl_qeval)

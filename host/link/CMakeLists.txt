@@ -1,12 +1,13 @@
-# host/link: drl-link (tracker poses -> ball-pushing state -> robot serial line), its library,
-# (Library target drl_dlink: host/flash already owns the name drl_link.)
-# and the hardware-in-the-loop harness in host/hil (drl-field, drl-hil).
-add_library(drl_dlink STATIC src/link.c src/serial.c src/policy.c)
-target_include_directories(drl_dlink PUBLIC include)
-target_link_libraries(drl_dlink PUBLIC drl_ballpush_state drl_rl drl_qeval drl_proto drl_lcmtypes m)
+# host/link: drl-link (tracker poses -> ball-pushing state -> decisions, with the safety stops),
+# its library drl_link (the serial line and protocol are host/robot's drl_robot), and the
+# hardware-in-the-loop harness in host/hil (drl-field, drl-hil).
+add_library(drl_link STATIC src/link.c src/policy.c)
+target_include_directories(drl_link PUBLIC include)
+target_link_libraries(drl_link PUBLIC drl_robot drl_ballpush_state drl_rl drl_qeval drl_proto
+                      drl_lcmtypes m)
 
 add_executable(drl-link src/link_main.c)
-target_link_libraries(drl-link PRIVATE drl_dlink)
+target_link_libraries(drl-link PRIVATE drl_link drl_cli)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../hil/CMakeLists.txt)
   add_subdirectory(../hil ${CMAKE_BINARY_DIR}/host/hil)
@@ -15,5 +16,6 @@ endif()
 # Latency bench (tools/bench.d/50-link.sh): frame publication -> command bytes on the pty.
 if(TARGET drl_camera AND TARGET drl_polexport)
   add_executable(drl-link-bench src/link_bench.c)
-  target_link_libraries(drl-link-bench PRIVATE drl_polexport drl_camera drl_lcmtypes drl_proto m)
+  target_link_libraries(drl-link-bench PRIVATE drl_polexport drl_camera drl_lcmtypes drl_proto drl_pty
+                        drl_cli m)
 endif()

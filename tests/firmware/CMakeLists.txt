@@ -9,7 +9,7 @@ drl_add_unit_test(test_firmware_app SOURCES test_app.c LIBS drl_fw_app drl_polex
 # firmware/CMakeLists.txt builds through mk/firmware.mk).
 if(TARGET drl-avrsim AND TARGET drl_fw_avr)
   add_executable(e2e_avrsim e2e_avrsim.c)
-  target_link_libraries(e2e_avrsim PRIVATE drl_link drl_polexport drl_qeval)
+  target_link_libraries(e2e_avrsim PRIVATE drl_robot drl_polexport drl_qeval)
   set_target_properties(e2e_avrsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_dependencies(e2e_avrsim drl-avrsim drl-flash drl_fw_avr)
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/tests/firmware_e2e)

@@ -17,7 +17,7 @@
 
 #include "export/polgen.h"
 #include "export/polx.h"
-#include "flash/link.h"
+#include "robot/client.h"
 #include "fw/app.h"
 #include "fw/qeval.h"
 #include "rl/status.h"
@@ -86,9 +86,10 @@ static int run(const char *bin, const char *pty, const char *pol, const char *ex
     pid_t p = fork();
     if (p == 0) {
         if (extra1)
-            execl(exe, exe, "--port", pty, "--quiet", extra1, extra2, pol, (char *)NULL);
+            execl(exe, exe, "--port", pty, "--quiet", "--replace-problem", extra1, extra2, pol,
+                  (char *)NULL);
         else
-            execl(exe, exe, "--port", pty, "--quiet", pol, (char *)NULL);
+            execl(exe, exe, "--port", pty, "--quiet", "--replace-problem", pol, (char *)NULL);
         _exit(127);
     }
     int st;
@@ -137,11 +138,11 @@ int main(int argc, char **argv)
 
     /* 1. upload with drl-flash, verify */
     CHECK(run(bin, pty, pol_a, NULL, NULL) == 0, "drl-flash upload of %s", pol_a);
-    link_t l;
-    CHECK(link_open(&l, pty) == LINK_OK, "open %s", pty);
+    robot_client_t l;
+    CHECK(robot_client_open(&l, pty) == ROBOT_OK, "open %s", pty);
     l.timeout_ms = 2000;
     proto_info_t info;
-    CHECK(link_info(&l, &info) == LINK_OK, "info");
+    CHECK(robot_client_info(&l, &info) == ROBOT_OK, "info");
     uint32_t crc_a;
     memcpy(&crc_a, a + la - 4, 4);
     CHECK(info.board == PROTO_BOARD_SIMAVR && info.pol_crc == crc_a && info.pol_bytes == la,
@@ -162,8 +163,8 @@ int main(int argc, char **argv)
         qeval_result_t ref;
         qeval_status_t hs = qeval_decide(&p, bits, 4, &w, &ref);
         proto_action_t act;
-        int st = link_state(&l, s + 4 * i, 4, &act);
-        CHECK(st == LINK_OK, "state %ld: link %d", i, st);
+        int st = robot_client_state(&l, s + 4 * i, 4, &act);
+        CHECK(st == ROBOT_OK, "state %ld: link %d", i, st);
         if (st)
             break;
         CHECK(act.status == hs, "state %ld: robot status %d host %d", i, act.status, hs);
@@ -184,24 +185,24 @@ int main(int argc, char **argv)
            n ? (double)cyc_sum / (double)n / 14745.6 : 0.0);
 
     /* 3. a cut upload and a corrupt upload leave the old policy live */
-    link_close(&l);
+    robot_client_close(&l);
     CHECK(run(bin, pty, pol_b, "--stop-after", "6000") == 0, "cut upload");
     CHECK(run(bin, pty, pol_b, "--corrupt-at", "9000") != 0, "corrupt upload must fail");
-    CHECK(link_open(&l, pty) == LINK_OK, "reopen");
+    CHECK(robot_client_open(&l, pty) == ROBOT_OK, "reopen");
     l.timeout_ms = 2000;
-    CHECK(link_info(&l, &info) == LINK_OK && info.pol_crc == crc_a && info.seq == 1,
+    CHECK(robot_client_info(&l, &info) == ROBOT_OK && info.pol_crc == crc_a && info.seq == 1,
           "old policy still live after cut/corrupt uploads: crc %08x seq %u",
           (unsigned)info.pol_crc, (unsigned)info.seq);
     float x[4] = {0.5f, 0.1f, 0.0f, 0.0f};
     proto_action_t act;
-    CHECK(link_state(&l, x, 4, &act) == LINK_OK && act.status == 0, "still answers states");
+    CHECK(robot_client_state(&l, x, 4, &act) == ROBOT_OK && act.status == 0, "still answers states");
 
     /* 4. greedy mode drives the wheels; silence stops them within 300 ms */
-    CHECK(link_mode(&l, PROTO_MODE_GREEDY) == LINK_OK, "greedy mode");
+    CHECK(robot_client_mode(&l, PROTO_MODE_GREEDY) == ROBOT_OK, "greedy mode");
     int moved = 0;
     for (int i = 0; i < 40 && !moved; i++) {
         float xs[4] = {0.1f + 0.02f * (float)i, 0.3f, -0.2f, 0.05f};
-        if (link_state(&l, xs, 4, &act) == LINK_OK)
+        if (robot_client_state(&l, xs, 4, &act) == ROBOT_OK)
             moved = act.wheel[0] != 0 || act.wheel[1] != 0;
     }
     CHECK(moved, "greedy decisions should move the wheels");
@@ -209,12 +210,12 @@ int main(int argc, char **argv)
      * busy machine: poll until the wheels stop (5 s of wall time at most) and check in
      * simulated milliseconds that it took the watchdog's 300 ms, not less. */
     proto_telemetry_t t;
-    CHECK(link_telemetry(&l, &t) == LINK_OK, "telemetry");
+    CHECK(robot_client_telemetry(&l, &t) == ROBOT_OK, "telemetry");
     uint32_t t_moving = t.uptime_ms;
     CHECK(t.wheel[0] != 0 || t.wheel[1] != 0, "wheels still turning right after the last state");
     for (int i = 0; i < 100; i++) {
         sleep_ms(50);
-        if (link_telemetry(&l, &t) == LINK_OK && t.wheel[0] == 0 && t.wheel[1] == 0)
+        if (robot_client_telemetry(&l, &t) == ROBOT_OK && t.wheel[0] == 0 && t.wheel[1] == 0)
             break;
     }
     CHECK(t.wheel[0] == 0 && t.wheel[1] == 0 && t.wheels_stopped_by_watchdog == 1 &&
@@ -223,7 +224,7 @@ int main(int argc, char **argv)
           t.wheels_stopped_by_watchdog, t.watchdog_trips, (unsigned)(t.uptime_ms - t_moving));
     printf("telemetry: decisions %u, rx frames %u crc errors %u garbage %u\n",
            (unsigned)t.decisions, t.rx.frames, t.rx.crc, t.rx.garbage);
-    link_close(&l);
+    robot_client_close(&l);
     stop_sim();
     /* the simulator printed the wheel commands, the last one a stop */
     FILE *f = fopen(log, "r");

@@ -22,7 +22,7 @@ trap '[[ -n $EMU ]] && stop' EXIT
 start
 grep -q '^policy none' "$W/emu.log"
 "$BIN/drl-flash" --quiet --port "$PTY" "$W/a.pol" | grep -q '^uploaded and verified'
-"$BIN/drl-flash" --quiet --port "$PTY" --stop-after 4000 "$W/b.pol" > /dev/null
+"$BIN/drl-flash" --quiet --port "$PTY" --replace-problem --stop-after 4000 "$W/b.pol" > /dev/null
 stop
 start
 grep -q '^policy live' "$W/emu.log"
@@ -35,5 +35,5 @@ printf '[?]' >&3
 IFS= read -r -t 2 -d '>' reply <&3 || true
 exec 3>&-
 echo "version reply: $reply>"
-[[ $reply == "<drl-fw 1.0 host" ]]
+[[ $reply == "<drl-fw 1.1 host" ]]
 echo "emu_cli OK"

@@ -257,7 +257,7 @@ static void test_ascii_and_errors(void **state)
     char txt[64] = {0};
     ssize_t k = read(sock[1], txt, sizeof txt - 1);
     assert_true(k > 0);
-    assert_string_equal(txt, "<drl-fw 1.0 host>");
+    assert_string_equal(txt, "<drl-fw 1.1 host>");
     send_raw("[t]", 3);
     app_poll(&app);
     memset(txt, 0, sizeof txt);

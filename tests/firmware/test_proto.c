@@ -226,11 +226,16 @@ static void test_messages_round_trip(void **state)
     proto_info_t i = {.status = 0, .fw_major = 1, .board = 3, .live_slot = 1, .seq = 7,
                       .pol_bytes = 12904, .pol_crc = 0xDEADBEEF, .problem = "ballpush",
                       .scheme = "drl", .ndims = 4, .nagents = 2, .nfeatures = 625,
-                      .nactions = {7, 3}};
+                      .nactions = {7, 3}, .grid_crc = 0x12345678, .has_grid_crc = 1};
     proto_info_t i2;
     assert_int_equal(proto_info_pack(b, &i), PROTO_INFO_BYTES);
     assert_int_equal(proto_info_unpack(b, PROTO_INFO_BYTES, &i2), PROTO_OK);
     assert_memory_equal(&i, &i2, sizeof i);
+    /* a firmware 1.0 reply (64 bytes) has no grid CRC, and says so */
+    assert_int_equal(proto_info_unpack(b, PROTO_INFO_BYTES_V10, &i2), PROTO_OK);
+    assert_int_equal(i2.has_grid_crc, 0);
+    assert_int_equal(i2.grid_crc, 0);
+    assert_int_equal(i2.nfeatures, 625);
     proto_telemetry_t t = {.mode = 1, .uptime_ms = 5, .decisions = 3, .rx = {.crc = 4}};
     proto_telemetry_t t2;
     assert_int_equal(proto_telemetry_pack(b, &t), PROTO_TELEMETRY_BYTES);

@@ -144,8 +144,9 @@ static void test_flipped_byte_keeps_old(void **state)
     /* announced CRC is that of the good file: the received bytes do not match */
     assert_int_equal(upload(&s, bad, len_b, crc_of(pol_b, len_b), -1), STORE_ERR_CRC);
     assert_int_equal(store_policy(&s)->nagents, 2);
-    /* announced CRC matches the corrupt bytes: the policy's own CRC-32 catches it */
-    assert_int_equal(upload(&s, bad, len_b, crc_of(bad, len_b), -1), STORE_ERR_FORMAT);
+    /* announced CRC matches the corrupt bytes: the policy's own CRC-32 catches it, and the
+     * reply says so (not FORMAT) */
+    assert_int_equal(upload(&s, bad, len_b, crc_of(bad, len_b), -1), STORE_ERR_POL_CRC);
     assert_int_equal(store_policy(&s)->nagents, 2);
     store_t s2;
     assert_int_equal(store_init(&s2), STORE_OK);

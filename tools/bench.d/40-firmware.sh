@@ -30,7 +30,7 @@ for shape in drl-ballpush crl-ballpush; do
     for gmin in 0 0.000244140625; do
         "$B/bin/drl-export" --gmin "$gmin" --random 20000 "$W/$shape.qtab" "$W/$shape.pol" \
             | sed -n 's/^random: /  agreement vs float policy: /p' > "$W/agree.txt"
-        out=$("$B/bin/drl-flash" --quiet --port "$PTY" --bench "$N" "$W/$shape.pol" | grep '^bench:')
+        out=$("$B/bin/drl-flash" --quiet --replace-problem --port "$PTY" --bench "$N" "$W/$shape.pol" | grep '^bench:')
         printf '%s gmin %s/65536: %s\n' "$shape" "$(awk -v g="$gmin" 'BEGIN{printf "%d", g*65536}')" "${out#bench: }"
         cat "$W/agree.txt"
     done
@@ -56,10 +56,10 @@ for scheme in drl crl; do
         fi
         "$B/bin/drl-export" --gmin "$gmin" ${st:+--states "$st"} "$ROOT/$qt" "$W/best-$scheme.pol" \
             | sed -n 's/^states: /  agreement vs float policy on the logged states: /p'
-        out=$("$B/bin/drl-flash" --quiet --port "$PTY" --bench "$N" "$W/best-$scheme.pol" | grep '^bench:')
+        out=$("$B/bin/drl-flash" --quiet --replace-problem --port "$PTY" --bench "$N" "$W/best-$scheme.pol" | grep '^bench:')
         printf 'best real %s (%s) gmin %s/65536: %s\n' "$scheme" "$qt" "$g" "${out#bench: }"
         if [[ -n $st ]]; then
-            out=$("$B/bin/drl-flash" --quiet --port "$PTY" --bench "$N" --bench-states "$st" \
+            out=$("$B/bin/drl-flash" --quiet --replace-problem --port "$PTY" --bench "$N" --bench-states "$st" \
                 "$W/best-$scheme.pol" | grep '^bench:')
             printf 'best real %s (%s) gmin %s/65536: %s\n' "$scheme" "$qt" "$g" "${out#bench: }"
         fi

@@ -11,7 +11,7 @@
 #include "fw/store.h"
 
 #define FW_VERSION_MAJOR 1u
-#define FW_VERSION_MINOR 0u
+#define FW_VERSION_MINOR 1u /* 1.1: INFO carries the policy's grid_crc */
 #define APP_WATCHDOG_MS 300u
 #define APP_UNITS_PER_MPS 500   /* MiaBot wheel units per m/s, as public drivers use */
 #define APP_HALF_BASE_MM 35     /* half the wheel base (70 mm) */

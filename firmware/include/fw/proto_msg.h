@@ -5,7 +5,8 @@
  * (PROTO_ST_*; -1..-5 are qeval_status_t, -10..-13 proto_status_t, -20.. store_status_t).
  *
  *  type  request payload                         reply payload (after int8 status)
- *  0x01  INFO       -                            see proto_info_t (proto_info_unpack)
+ *  0x01  INFO       -                            see proto_info_t (proto_info_unpack); firmware
+ *                                                1.1 on appends u32 grid_crc (68 bytes)
  *  0x02  MODE       u8 mode (PROTO_MODE_*)       u8 mode
  *  0x03  STATE      u8 n, f32 x[n] (IEEE bits)   see proto_action_t (proto_action_unpack)
  *  0x04  WHEELS     i16 left, i16 right          -
@@ -67,8 +68,11 @@ typedef struct {
     uint8_t ndims, nagents, ncmd, flags;
     uint16_t nfeatures;
     uint8_t nactions[4];
+    uint32_t grid_crc; /* qeval_signature() of the live policy (firmware 1.1 on) */
+    uint8_t has_grid_crc; /* unpack: 1 if the reply carried grid_crc */
 } proto_info_t;
-#define PROTO_INFO_BYTES 64u
+#define PROTO_INFO_BYTES 68u
+#define PROTO_INFO_BYTES_V10 64u /* firmware 1.0: no grid_crc */
 
 typedef struct {
     int8_t status;

@@ -119,6 +119,12 @@ typedef struct {
     q16_16_t cmd[POL_MAX_CMD]; /* components no agent sets are 0 */
 } qeval_result_t;
 
+/* The problem part of an opened policy: CRC-32 of its bytes from POL_OFF_DRIVE to the end of
+ * the dimension tables (drive mapping, drive_w_max, and every dimension's cores, centres,
+ * widths and limits; not gmin, the weights or their scales). Two exports of one problem have the
+ * same value; the robot reports it in INFO (grid_crc) and drl-flash compares it with the file's. */
+uint32_t qeval_signature(const qeval_policy_t *p);
+
 /* The Gaussian table: exp(-z^2/2) for z = i/64, i = 0..QEVAL_TABLE_LEN-1, uq0.16 saturated. */
 uq0_16_t qeval_table_entry(uint16_t i);
 

@@ -23,9 +23,12 @@ typedef enum {
     STORE_ERR_SIZE = -21,   /* the policy does not fit a slot, or is empty */
     STORE_ERR_STATE = -22,  /* chunk or commit without a begun upload */
     STORE_ERR_OFFSET = -23, /* chunk not at the next expected offset, or past the end */
-    STORE_ERR_CRC = -24,    /* the received bytes do not have the announced CRC-32 */
-    STORE_ERR_FORMAT = -25, /* CRC fine but qeval_open rejects the policy */
-    STORE_ERR_FLASH = -26   /* a page write failed */
+    STORE_ERR_CRC = -24,    /* the received bytes do not have the announced CRC-32 (damaged
+                               on the way) */
+    STORE_ERR_FORMAT = -25, /* qeval_open: bad magic, version, sizes or offsets */
+    STORE_ERR_FLASH = -26,  /* a page write failed */
+    STORE_ERR_POL_CRC = -27, /* qeval_open: the policy's own CRC-32 does not match its bytes */
+    STORE_ERR_LIMIT = -28   /* qeval_open: a count over a POL_MAX_* limit */
 } store_status_t;
 
 typedef struct {

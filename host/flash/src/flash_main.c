@@ -1,15 +1,18 @@
 /* drl-flash: uploads a fixed-point policy (.pol) to the robot over its serial protocol and
- * checks that the robot now runs it.
- *   drl-flash --port DEV [--info] [--mode direct|greedy] [--timeout MS] [POLICY.pol]
- * Test hooks (they make an upload fail on purpose): --stop-after BYTES, --corrupt-at BYTE.
- * --bench N [--bench-states FILE]: after the upload, N STATE frames (random, or spread over the
- * logged states in FILE); prints cycles per decision. */
+ * checks that the robot now runs it (see usage()). The file is checked on the host first, with
+ * the firmware's own evaluator (robot/policy_check.h), and refused before the port is opened if
+ * it is damaged; a policy for another problem than the robot's is refused unless
+ * --replace-problem. Every refusal names its cause. */
+#define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "flash/link.h"
 #include "fw/qeval.h"
+#include "robot/cli.h"
+#include "robot/client.h"
+#include "robot/policy_check.h"
 
 static int read_file(const char *path, uint8_t **buf, size_t *len)
 {
@@ -69,7 +72,7 @@ static float *read_states(const char *path, int ndims, long *count)
     return v;
 }
 
-static int bench(link_t *l, const uint8_t *pol, size_t len, long n, const char *states_path)
+static int bench(robot_client_t *l, const uint8_t *pol, size_t len, long n, const char *states_path)
 {
     qeval_policy_t p;
     if (qeval_open(&p, FW_ADDR_OF(pol), (uint32_t)len) != QEVAL_OK) {
@@ -101,7 +104,7 @@ static int bench(link_t *l, const uint8_t *pol, size_t len, long n, const char *
         }
         memcpy(bits, x, sizeof(float) * p.ndims);
         proto_action_t a;
-        if (link_state(l, x, p.ndims, &a) != LINK_OK || a.status != 0)
+        if (robot_client_state(l, x, (uint8_t)p.ndims, &a) != ROBOT_OK || a.status != 0)
             continue;
         ok++;
         qeval_result_t r;
@@ -138,89 +141,223 @@ static void print_info(const proto_info_t *i)
     for (int k = 0; k < i->nagents && k < 4; k++)
         printf(" %u", i->nactions[k]);
     printf(" actions\n");
+    robot_signature_t sig;
+    char line[200];
+    robot_signature_from_info(i, &sig);
+    robot_signature_format(&sig, line, sizeof line);
+    printf("problem signature: %s\n", line);
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+"usage: drl-flash --port DEV [options] [POLICY.pol]\n"
+"Uploads POLICY.pol to the robot (drl-robot-emu, drl-avrsim or the MiaBot's serial port) and\n"
+"checks that the robot now runs it; then prints the robot's INFO.\n"
+"  --port DEV            serial device or pseudo-terminal (required)\n"
+"  --info                only print the robot's firmware and live policy\n"
+"  --mode direct|greedy  set the robot's mode (after an upload, if one is given)\n"
+"  --timeout MS          reply timeout per attempt, 0..60000 (default 2000)\n"
+"  --replace-problem     upload even if the policy's problem signature (dimensions, feature\n"
+"                        grid, agents, actions, drive mapping) differs from the robot's\n"
+"  --check               only check the file on the host (no port needed)\n"
+"  --bench N             after the upload, N STATE frames (1..1000000): cycles per decision\n"
+"  --bench-states FILE   with --bench: states from FILE (tools/drl_states.py), else random\n"
+"  --quiet               no progress\n"
+"  --stop-after BYTES    test hook: cut the upload after BYTES (no commit)\n"
+"  --corrupt-at BYTE     test hook: flip one bit of byte BYTE on the way\n"
+"  -h, --help            this text\n"
+"The file is checked first (format, version, sizes, CRC-32, limits) and refused before the\n"
+"port is opened if it fails. Exit status: 0 ok, 1 refused or failed, 2 usage error.\n");
+}
+
+/* Reads a whole file; -1 on error (message printed). */
+static int load_policy(const char *path, uint8_t **buf, size_t *len)
+{
+    if (read_file(path, buf, len) != 0) {
+        fprintf(stderr, "drl-flash: cannot read %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+static void print_refusal(const char *policy, const char *step, int st, int robot)
+{
+    if (st == ROBOT_ERR_ROBOT)
+        fprintf(stderr, "drl-flash: upload of %s refused by the robot at %s: status %d: %s\n",
+                policy, step, robot, robot_status_str(robot));
+    else
+        fprintf(stderr, "drl-flash: upload of %s failed at %s: status %d: %s\n", policy, step, st,
+                robot_status_str(st));
 }
 
 int main(int argc, char **argv)
 {
-    const char *port = NULL, *policy = NULL, *mode = NULL;
-    int info_only = 0, timeout = 2000;
+    const char *port = NULL, *policy = NULL;
+    int info_only = 0, timeout = 2000, mode = -1, replace = 0, check_only = 0;
     long nbench = 0;
     const char *bench_states = NULL;
-    link_upload_opts_t o = {.stop_after = -1, .corrupt_at = -1, .verbose = 1};
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--port") && i + 1 < argc)
-            port = argv[++i];
-        else if (!strcmp(argv[i], "--info"))
-            info_only = 1;
-        else if (!strcmp(argv[i], "--mode") && i + 1 < argc)
-            mode = argv[++i];
-        else if (!strcmp(argv[i], "--timeout") && i + 1 < argc)
-            timeout = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--stop-after") && i + 1 < argc)
-            o.stop_after = atol(argv[++i]);
-        else if (!strcmp(argv[i], "--corrupt-at") && i + 1 < argc)
-            o.corrupt_at = atol(argv[++i]);
-        else if (!strcmp(argv[i], "--bench") && i + 1 < argc)
-            nbench = atol(argv[++i]);
-        else if (!strcmp(argv[i], "--bench-states") && i + 1 < argc)
-            bench_states = argv[++i];
-        else if (!strcmp(argv[i], "--quiet"))
-            o.verbose = 0;
-        else if (argv[i][0] != '-' && !policy)
-            policy = argv[i];
-        else {
-            fprintf(stderr, "usage: drl-flash --port DEV [--info] [--mode direct|greedy] "
-                            "[--timeout MS] [--bench N [--bench-states FILE]] [POLICY.pol]\n");
-            return 2;
+    robot_upload_opts_t o = {.stop_after = -1, .corrupt_at = -1, .verbose = 1};
+    static const struct option opts[] = {
+        {"port", required_argument, 0, 'p'},     {"info", no_argument, 0, 'i'},
+        {"mode", required_argument, 0, 'm'},     {"timeout", required_argument, 0, 't'},
+        {"stop-after", required_argument, 0, 'S'}, {"corrupt-at", required_argument, 0, 'C'},
+        {"bench", required_argument, 0, 'b'},    {"bench-states", required_argument, 0, 'B'},
+        {"quiet", no_argument, 0, 'q'},          {"replace-problem", no_argument, 0, 'R'},
+        {"check", no_argument, 0, 'c'},          {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
+    static const char *const modes[] = {"direct", "greedy", NULL};
+    int c;
+    opterr = 1;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case 'p': port = optarg; break;
+        case 'i': info_only = 1; break;
+        case 'm':
+            if ((mode = cli_choice("drl-flash", "--mode", optarg, modes)) < 0)
+                return 2;
+            break;
+        case 't':
+            if (cli_int("drl-flash", "--timeout", optarg, 0, 60000, &timeout))
+                return 2;
+            break;
+        case 'S':
+            if (cli_long("drl-flash", "--stop-after", optarg, 0, 1L << 30, &o.stop_after))
+                return 2;
+            break;
+        case 'C':
+            if (cli_long("drl-flash", "--corrupt-at", optarg, 0, 1L << 30, &o.corrupt_at))
+                return 2;
+            break;
+        case 'b':
+            if (cli_long("drl-flash", "--bench", optarg, 1, 1000000, &nbench))
+                return 2;
+            break;
+        case 'B': bench_states = optarg; break;
+        case 'q': o.verbose = 0; break;
+        case 'R': replace = 1; break;
+        case 'c': check_only = 1; break;
+        default: usage(stderr); return 2;
         }
     }
-    if (!port || (!policy && !info_only && !mode)) {
-        fprintf(stderr, "drl-flash: need --port and a policy (or --info / --mode)\n");
+    if (optind < argc)
+        policy = argv[optind++];
+    if (optind < argc) {
+        fprintf(stderr, "drl-flash: one policy at a time (extra argument \"%s\")\n", argv[optind]);
         return 2;
     }
-    link_t l;
-    if (link_open(&l, port)) {
-        perror(port);
+    if (check_only && !policy) {
+        fprintf(stderr, "drl-flash: --check needs a POLICY.pol\n");
+        return 2;
+    }
+    if (!check_only && (!port || (!policy && !info_only && mode < 0))) {
+        fprintf(stderr, "drl-flash: need --port DEV and a policy (or --info / --mode); see --help\n");
+        return 2;
+    }
+    if ((nbench || bench_states) && !policy) {
+        fprintf(stderr, "drl-flash: --bench needs a POLICY.pol to upload\n");
+        return 2;
+    }
+    uint8_t *pol = NULL;
+    size_t len = 0;
+    robot_signature_t fsig;
+    if (policy) {
+        if (load_policy(policy, &pol, &len))
+            return 1;
+        char why[256];
+        int st = robot_policy_check(pol, len, NULL, &fsig, why, sizeof why);
+        if (st != QEVAL_OK) {
+            fprintf(stderr, "drl-flash: %s refused before upload: %s\n", policy, why);
+            free(pol);
+            return 1;
+        }
+        if (len > ROBOT_SLOT_POLICY_BYTES) {
+            fprintf(stderr, "drl-flash: %s refused before upload: size: %zu bytes, a robot slot "
+                            "takes %u bytes of policy\n", policy, len, ROBOT_SLOT_POLICY_BYTES);
+            free(pol);
+            return 1;
+        }
+        if (check_only) {
+            char line[200];
+            robot_signature_format(&fsig, line, sizeof line);
+            printf("%s: valid, %zu bytes, %s\n", policy, len, line);
+            free(pol);
+            return 0;
+        }
+    }
+    robot_client_t l;
+    robot_status_t ost = robot_client_open(&l, port);
+    if (ost != ROBOT_OK) {
+        fprintf(stderr, "drl-flash: %s: %s\n", port,
+                ost == ROBOT_ERR_NOT_TTY ? "not a serial device or pseudo-terminal"
+                                         : "cannot open (is the robot or emulator running?)");
+        free(pol);
         return 1;
     }
     l.timeout_ms = timeout;
     int rc = 0;
+    proto_info_t info;
     if (policy) {
-        uint8_t *pol;
-        size_t len;
-        if (read_file(policy, &pol, &len) || len < 8) {
-            fprintf(stderr, "drl-flash: cannot read %s\n", policy);
-            return 1;
-        }
-        int robot;
-        int st = link_upload(&l, pol, len, &o, &robot);
-        if (st == LINK_OK && nbench > 0 && o.stop_after < 0 && bench(&l, pol, len, nbench, bench_states))
+        int st = robot_client_info(&l, &info);
+        if (st != ROBOT_OK) {
+            fprintf(stderr, "drl-flash: no answer to INFO before the upload (status %d: %s)\n",
+                    st, robot_status_str(st));
             rc = 1;
-        free(pol);
-        if (o.stop_after >= 0 && st == LINK_OK) {
+        } else if (len > info.slot_capacity) {
+            fprintf(stderr, "drl-flash: %s refused before upload: size: %zu bytes, the robot's "
+                            "slot takes %u\n", policy, len, (unsigned)info.slot_capacity);
+            rc = 1;
+        } else if (info.live_slot != 0xFF) {
+            robot_signature_t rsig;
+            robot_signature_from_info(&info, &rsig);
+            if (!robot_signature_equal(&fsig, &rsig)) {
+                char a[200], b[200];
+                robot_signature_format(&fsig, a, sizeof a);
+                robot_signature_format(&rsig, b, sizeof b);
+                fprintf(stderr, "drl-flash: %s is for another problem than the robot's%s\n"
+                                "  file:  %s\n  robot: %s\n", policy,
+                        replace ? "; replacing it (--replace-problem)" :
+                                  "; refused (give --replace-problem to replace it)", a, b);
+                if (!replace)
+                    rc = 1;
+            }
+        }
+        if (rc) {
+            free(pol);
+            robot_client_close(&l);
+            return rc;
+        }
+        int robot = 0;
+        const char *step = "";
+        int ust = robot_client_upload(&l, pol, len, &o, &robot, &step);
+        if (ust == ROBOT_OK && nbench > 0 && o.stop_after < 0 &&
+            bench(&l, pol, len, nbench, bench_states))
+            rc = 1;
+        if (o.stop_after >= 0 && ust == ROBOT_OK) {
             printf("upload stopped after %ld bytes (test hook)\n", o.stop_after);
-        } else if (st) {
-            fprintf(stderr, "drl-flash: upload failed: status %d (robot %d)\n", st, robot);
+        } else if (ust) {
+            print_refusal(policy, step, ust, robot);
             rc = 1;
         } else {
             printf("uploaded and verified %s\n", policy);
         }
+        free(pol);
     }
-    if (mode) {
-        int st = link_mode(&l, strcmp(mode, "greedy") ? PROTO_MODE_DIRECT : PROTO_MODE_GREEDY);
+    if (mode >= 0) {
+        int st = robot_client_mode(&l, mode ? PROTO_MODE_GREEDY : PROTO_MODE_DIRECT);
         if (st) {
-            fprintf(stderr, "drl-flash: mode: status %d\n", st);
+            fprintf(stderr, "drl-flash: mode: status %d: %s\n", st, robot_status_str(st));
             rc = 1;
         }
     }
-    proto_info_t info;
-    int st = link_info(&l, &info);
+    int st = robot_client_info(&l, &info);
     if (st) {
-        fprintf(stderr, "drl-flash: no answer to INFO (status %d)\n", st);
+        fprintf(stderr, "drl-flash: no answer to INFO (status %d: %s)\n", st, robot_status_str(st));
         rc = 1;
     } else {
         print_info(&info);
     }
-    link_close(&l);
+    robot_client_close(&l);
     return rc;
 }

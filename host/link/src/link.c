@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <termios.h>
 #include <time.h>
 
 #include "drl_cmd_t.h"
@@ -16,13 +15,14 @@
 #include "fw/proto_msg.h"
 #include "sim/ballpush_state.h"
 
+#define DLINK_LAT_WINDOW 64 /* tracks whose latencies give the base (about 2 s at 30 fps) */
+
 struct dlink {
     dlink_config_t cfg;
     lcm_t *lcm;
     lcm_subscription_t *sub;
     dlink_policy_t policy;
-    dlink_serial_t serial;
-    proto_parser_t rx;
+    robot_client_t robot; /* the serial line and the protocol (host/robot) */
     dlink_counters_t cnt;
     int lcm_error;
 
@@ -34,7 +34,14 @@ struct dlink {
     int need_mode;
     int was_open, said_waiting;
 
-    uint8_t seq;
+    /* order and age of tracks: the last track received, and the smallest recent latency
+     * (receive time minus capture time; the capture clock may have any origin) */
+    int have_last;
+    int32_t last_frame_seq;
+    int64_t last_frame_utime;
+    int64_t lat[DLINK_LAT_WINDOW];
+    int nlat, lat_pos;
+
     int pending;          /* a STATE frame waits for its reply */
     uint8_t pending_seq;
     int64_t pending_us;
@@ -70,6 +77,8 @@ dlink_config_t dlink_default_config(void)
     c.units_per_mps = 500.0;
     c.wheel_max = 2000;
     c.field_margin_m = 0.1;
+    c.max_frame_age_s = 0.15;
+    c.check_order = 1;
     c.preset = ballpush_default_preset();
     return c;
 }
@@ -80,10 +89,12 @@ double dlink_vw(const dlink_t *l) { return l->vw; }
 
 static void sync_counters(dlink_t *l)
 {
-    l->cnt.serial_opens = l->serial.opens;
-    l->cnt.serial_errors = l->serial.errors;
-    l->cnt.serial_tx_dropped = l->serial.tx_dropped;
-    l->cnt.serial_rx_garbage = l->rx.cnt.garbage + l->rx.cnt.crc + l->rx.cnt.truncated;
+    const robot_port_t *p = &l->robot.port;
+    const proto_counters_t *rc = &l->robot.rx.cnt;
+    l->cnt.serial_opens = p->opens;
+    l->cnt.serial_errors = p->errors;
+    l->cnt.serial_tx_dropped = p->tx_dropped;
+    l->cnt.serial_rx_garbage = rc->garbage + rc->crc + rc->truncated;
 }
 
 static void publish_cmd(dlink_t *l, int64_t t, int stop, int reason, const int *action, double vl,
@@ -123,7 +134,7 @@ static void publish_cmd(dlink_t *l, int64_t t, int stop, int reason, const int *
  * track comes. */
 static void send_stop(dlink_t *l, int64_t t, int reason)
 {
-    dlink_serial_write(&l->serial, "[s]", 3, t);
+    robot_port_write(&l->robot.port, "[s]", 3, t);
     l->cnt.stops++;
     l->last_stop_us = t;
     if (!l->stopped || reason == DLINK_REASON_EXIT)
@@ -134,10 +145,7 @@ static void send_stop(dlink_t *l, int64_t t, int reason)
 
 static void send_frame(dlink_t *l, uint8_t type, const uint8_t *payload, uint8_t len, int64_t t)
 {
-    uint8_t buf[PROTO_MAX_FRAME];
-    int n = proto_frame_encode(buf, sizeof buf, type, ++l->seq, payload, len);
-    if (n > 0)
-        dlink_serial_write(&l->serial, buf, (size_t)n, t);
+    robot_client_send(&l->robot, type, payload, len, NULL, t);
 }
 
 static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
@@ -183,7 +191,7 @@ static void decide(dlink_t *l, const double *x, int64_t t, int64_t frame_utime, 
             l->cnt.replies_missing++;
         send_frame(l, PROTO_T_STATE, pl, n, t);
         l->pending = 1;
-        l->pending_seq = l->seq;
+        l->pending_seq = l->robot.seq;
         l->pending_us = t;
         l->pending_frame_utime = frame_utime;
         l->pending_frame_seq = frame_seq;
@@ -203,7 +211,7 @@ static void decide(dlink_t *l, const double *x, int64_t t, int64_t frame_utime, 
     int16_t wl = wheel_units(l, vl - l->vw * half), wr = wheel_units(l, vl + l->vw * half);
     char buf[32];
     int n = snprintf(buf, sizeof buf, "[=%d,%d]", wl, wr);
-    dlink_serial_write(&l->serial, buf, (size_t)n, t);
+    robot_port_write(&l->robot.port, buf, (size_t)n, t);
     publish_cmd(l, t, 0, DLINK_REASON_NONE, action, vl, aw, wl, wr, frame_utime, frame_seq);
 }
 
@@ -218,6 +226,34 @@ static int track_in_range(const dlink_t *l, const drl_track_t *m)
             return 0;
     return fabs(m->robot_x) <= hx && fabs(m->robot_y) <= hy && fabs(m->ball_x) <= hx &&
            fabs(m->ball_y) <= hy && fabs(m->robot_theta) <= 12.6 /* 4 pi: any sane angle */;
+}
+
+/* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
+ * forward from the previous track's; 2 if it arrived more than max_frame_age_s later than the
+ * quickest of the recent tracks did (latency = receive time - capture time: the capture clock
+ * may have any origin, only its rate is taken to be the link's). */
+static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
+{
+    int backwards = l->have_last && (m->frame_seq <= l->last_frame_seq ||
+                                     m->frame_utime < l->last_frame_utime);
+    l->have_last = 1;
+    l->last_frame_seq = m->frame_seq;
+    l->last_frame_utime = m->frame_utime;
+    if (backwards) {
+        l->nlat = 0; /* a new stream (tracker restart) or a replayed frame: new latency base */
+        return l->cfg.check_order ? 1 : 0;
+    }
+    int64_t lat = t - m->frame_utime, best = lat;
+    for (int i = 0; i < l->nlat; i++)
+        if (l->lat[i] < best)
+            best = l->lat[i];
+    if (l->cfg.max_frame_age_s > 0 && lat - best > us(l->cfg.max_frame_age_s))
+        return 2;
+    l->lat[l->lat_pos] = lat;
+    l->lat_pos = (l->lat_pos + 1) % DLINK_LAT_WINDOW;
+    if (l->nlat < DLINK_LAT_WINDOW)
+        l->nlat++;
+    return 0;
 }
 
 static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -242,7 +278,14 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     st.ball_x = m.ball_x;
     st.ball_y = m.ball_y;
     int seen = m.robot_seen && m.ball_seen;
-    if (!seen) {
+    int order = track_order(l, &m, t);
+    if (order) {
+        if (order == 1)
+            l->cnt.tracks_backwards++;
+        else
+            l->cnt.tracks_stale++;
+        send_stop(l, t, DLINK_REASON_STALE);
+    } else if (!seen) {
         l->cnt.tracks_lost++;
     } else if (!track_in_range(l, &m)) {
         l->cnt.tracks_range++;
@@ -269,7 +312,7 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
         st.phi = s.phi;
         st.v_w = l->vw;
         memcpy(st.x, x, sizeof st.x);
-        if (t >= l->next_decision_us && dlink_serial_is_open(&l->serial)) {
+        if (t >= l->next_decision_us && robot_port_is_open(&l->robot.port)) {
             st.decision = 1;
             int64_t step = us(l->cfg.period_s - l->cfg.period_slack_s);
             l->next_decision_us = t + (step > 0 ? step : 0);
@@ -281,13 +324,14 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
 
 static void on_frame(dlink_t *l, int64_t t)
 {
-    if (l->rx.type == (PROTO_T_STATE | PROTO_T_REPLY)) {
-        if (!l->pending || l->rx.seq != l->pending_seq)
+    const proto_parser_t *rx = &l->robot.rx;
+    if (rx->type == (PROTO_T_STATE | PROTO_T_REPLY)) {
+        if (!l->pending || rx->seq != l->pending_seq)
             return; /* late reply to a frame already given up on */
         l->pending = 0;
         l->cnt.replies++;
         proto_action_t a;
-        if (proto_action_unpack(l->rx.payload, l->rx.len, &a) != PROTO_OK || a.status != 0 ||
+        if (proto_action_unpack(rx->payload, rx->len, &a) != PROTO_OK || a.status != 0 ||
             a.ncmd < BALLPUSH_NCMD) {
             l->cnt.replies_bad++;
             send_stop(l, t, DLINK_REASON_FIRMWARE);
@@ -305,38 +349,31 @@ static void on_frame(dlink_t *l, int64_t t)
         int action[2] = {a.action[0], a.nagents > 1 ? a.action[1] : -1};
         publish_cmd(l, t, 0, DLINK_REASON_NONE, action, vl, aw, a.wheel[0], a.wheel[1],
                     l->pending_frame_utime, l->pending_frame_seq);
-    } else if (l->rx.type == PROTO_T_ERROR) {
+    } else if (rx->type == PROTO_T_ERROR) {
         l->cnt.replies_bad++;
     }
 }
 
 static void read_serial(dlink_t *l, int64_t t)
 {
-    uint8_t buf[512];
-    for (;;) {
-        int n = dlink_serial_read(&l->serial, buf, sizeof buf, t);
-        if (n <= 0)
-            break;
-        for (int i = 0; i < n; i++)
-            if (proto_parser_feed(&l->rx, buf[i], (uint32_t)(t / 1000)) == PROTO_EV_FRAME)
-                on_frame(l, t);
-    }
-    proto_parser_tick(&l->rx, (uint32_t)(t / 1000));
+    while (robot_client_next_frame(&l->robot, t) == 1)
+        on_frame(l, t);
 }
 
 static void port_events(dlink_t *l)
 {
-    int open_now = dlink_serial_is_open(&l->serial);
+    const robot_port_t *port = &l->robot.port;
+    int open_now = robot_port_is_open(port);
     if (l->cfg.verbose) {
         if (l->was_open && !open_now)
-            fprintf(stderr, "drl-link: %s went away; reopening every %d ms\n", l->serial.path,
-                    (int)(l->serial.reopen_us / 1000));
+            fprintf(stderr, "drl-link: %s went away; reopening every %d ms\n", port->path,
+                    (int)(port->reopen_us / 1000));
         else if (!l->was_open && open_now)
-            fprintf(stderr, "drl-link: %s open%s\n", l->serial.path, l->serial.opens > 1 ? " again" : "");
-        else if (!open_now && !l->said_waiting && l->serial.opens == 0)
-            fprintf(stderr, "drl-link: waiting for %s to appear\n", l->serial.path);
+            fprintf(stderr, "drl-link: %s open%s\n", port->path, port->opens > 1 ? " again" : "");
+        else if (!open_now && !l->said_waiting && port->opens == 0)
+            fprintf(stderr, "drl-link: waiting for %s to appear\n", port->path);
     }
-    if (!open_now && l->serial.opens == 0)
+    if (!open_now && port->opens == 0)
         l->said_waiting = 1;
     l->was_open = open_now;
 }
@@ -344,9 +381,9 @@ static void port_events(dlink_t *l)
 static void timers(dlink_t *l, int64_t t)
 {
     port_events(l);
-    if (dlink_serial_service(&l->serial, t)) {
+    if (robot_port_service(&l->robot.port, t)) {
         /* A fresh connection: the robot's state is unknown, so hold it until tracking says go. */
-        proto_parser_init(&l->rx);
+        robot_client_reset(&l->robot);
         l->stopped = 0;
         send_stop(l, t, DLINK_REASON_RECONNECT);
         l->need_mode = 1;
@@ -368,8 +405,11 @@ int dlink_create(const dlink_config_t *cfg, lcm_t *lcm, dlink_t **out)
     if (!cfg || !lcm || !cfg->port || (cfg->mode != DLINK_MODE_ONBOARD && cfg->mode != DLINK_MODE_HOST) ||
         !(cfg->period_s >= 0) || !(cfg->stale_s > 0) || !(cfg->units_per_mps > 0) ||
         !(cfg->reply_timeout_s > 0) || !(cfg->stop_repeat_s > 0) || cfg->wheel_max <= 0 ||
+        !(cfg->field_margin_m >= 0 && cfg->field_margin_m <= 10) ||
+        !(cfg->max_frame_age_s >= 0 && cfg->max_frame_age_s <= 60) ||
         !cfg->track_channel || !cfg->state_channel || !cfg->cmd_channel) {
-        fprintf(stderr, "drl-link: bad configuration (port, mode, or a period/scale <= 0)\n");
+        fprintf(stderr, "drl-link: bad configuration (port, mode, a period/scale <= 0, field margin "
+                        "outside [0, 10] m or frame age outside [0, 60] s)\n");
         return DLINK_ERR_ARG;
     }
     if (cfg->mode == DLINK_MODE_HOST && !cfg->policy_path) {
@@ -385,9 +425,13 @@ int dlink_create(const dlink_config_t *cfg, lcm_t *lcm, dlink_t **out)
     l->lcm = lcm;
     l->last_good_us = -1;
     l->stopped = 1; /* no tracking yet */
-    proto_parser_init(&l->rx);
-    if (dlink_serial_init(&l->serial, cfg->port, cfg->baud) != DLINK_OK) {
+    if (robot_client_init(&l->robot, cfg->port, cfg->baud) != ROBOT_OK) {
         fprintf(stderr, "drl-link: bad port path or baud rate %d\n", cfg->baud);
+        free(l);
+        return DLINK_ERR_ARG;
+    }
+    if (robot_port_check_path(cfg->port) != ROBOT_OK) {
+        fprintf(stderr, "drl-link: --port %s: not a serial device or pseudo-terminal\n", cfg->port);
         free(l);
         return DLINK_ERR_ARG;
     }
@@ -401,7 +445,7 @@ int dlink_create(const dlink_config_t *cfg, lcm_t *lcm, dlink_t **out)
         free(l);
         return DLINK_ERR_LCM;
     }
-    l->serial.next_try_us = now_us(l);
+    l->robot.port.next_try_us = now_us(l);
     timers(l, now_us(l));
     *out = l;
     return DLINK_OK;
@@ -420,8 +464,8 @@ int dlink_poll(dlink_t *l, int timeout_ms)
         }
         int wait = (int)((deadline - t + 999) / 1000);
         struct pollfd p[2] = {{.fd = lcm_get_fileno(l->lcm), .events = POLLIN},
-                              {.fd = l->serial.fd, .events = POLLIN}};
-        poll(p, l->serial.fd >= 0 ? 2 : 1, wait > 0 ? wait : 0);
+                              {.fd = l->robot.port.fd, .events = POLLIN}};
+        poll(p, l->robot.port.fd >= 0 ? 2 : 1, wait > 0 ? wait : 0);
         t = now_us(l);
     }
     timers(l, t);
@@ -445,8 +489,7 @@ void dlink_shutdown(dlink_t *l)
 {
     int64_t t = now_us(l);
     send_stop(l, t, DLINK_REASON_EXIT);
-    if (l->serial.fd >= 0)
-        tcdrain(l->serial.fd);
+    robot_port_drain(&l->robot.port);
 }
 
 void dlink_destroy(dlink_t *l)
@@ -455,7 +498,7 @@ void dlink_destroy(dlink_t *l)
         return;
     if (l->sub)
         lcm_unsubscribe(l->lcm, l->sub);
-    dlink_serial_close(&l->serial, 0);
+    robot_port_close(&l->robot.port, 0);
     dlink_policy_free(&l->policy);
     free(l);
 }

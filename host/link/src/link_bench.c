@@ -12,6 +12,7 @@
  * network namespace (tools/bench.d/50-link.sh makes one). */
 #define _XOPEN_SOURCE 700
 #include <errno.h>
+#include <getopt.h>
 #include <fcntl.h>
 #include <math.h>
 #include <poll.h>
@@ -28,6 +29,8 @@
 #include "drl_image_t.h"
 #include "drl_track_t.h"
 #include "export/polgen.h"
+#include "pty.h"
+#include "robot/cli.h"
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "rl/qtab.h"
@@ -109,29 +112,52 @@ static int wait_command(int master, int host_mode, proto_parser_t *pp, int64_t d
     }
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: drl-link-bench --bin DIR [--source track|image --config TRACK.yml]\n"
+               "                      [--mode onboard|host] [--frames N] [--rate HZ] [--lcm URL]\n"
+               "Latency from a frame's publication to the command bytes on the serial line, with\n"
+               "DIR/drl-link (and drl-track for --source image) as separate processes.\n"
+               "  --frames N   10..1000000 (default 500)    --rate HZ   0.1..10000 (default 30)\n"
+               "  -h, --help   this text\n");
+}
+
 int main(int argc, char **argv)
 {
     const char *bin = NULL, *source = "track", *mode = "onboard", *url = "udpm://239.255.76.67:7667?ttl=0";
     const char *config = NULL;
     int frames = 500;
     double rate = 30.0;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (!strcmp(argv[i], "--bin")) bin = argv[i + 1];
-        else if (!strcmp(argv[i], "--source")) source = argv[i + 1];
-        else if (!strcmp(argv[i], "--mode")) mode = argv[i + 1];
-        else if (!strcmp(argv[i], "--frames")) frames = atoi(argv[i + 1]);
-        else if (!strcmp(argv[i], "--rate")) rate = atof(argv[i + 1]);
-        else if (!strcmp(argv[i], "--lcm")) url = argv[i + 1];
-        else if (!strcmp(argv[i], "--config")) config = argv[i + 1];
-        else {
-            fprintf(stderr, "drl-link-bench: unknown option %s\n", argv[i]);
-            return 2;
+    static const struct option opts[] = {
+        {"help", no_argument, 0, 'h'},          {"bin", required_argument, 0, 'b'},
+        {"source", required_argument, 0, 's'},  {"mode", required_argument, 0, 'm'},
+        {"frames", required_argument, 0, 'n'},  {"rate", required_argument, 0, 'r'},
+        {"lcm", required_argument, 0, 'l'},     {"config", required_argument, 0, 'c'},
+        {0, 0, 0, 0}};
+    static const char *const sources[] = {"track", "image", NULL};
+    static const char *const modes[] = {"onboard", "host", NULL};
+    const char *me = "drl-link-bench";
+    int c;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        int bad = 0;
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case 'b': bin = optarg; break;
+        case 's': bad = cli_choice(me, "--source", optarg, sources) < 0; source = optarg; break;
+        case 'm': bad = cli_choice(me, "--mode", optarg, modes) < 0; mode = optarg; break;
+        case 'n': bad = cli_int(me, "--frames", optarg, 10, 1000000, &frames); break;
+        case 'r': bad = cli_double(me, "--rate", optarg, 0.1, 10000, &rate); break;
+        case 'l': url = optarg; break;
+        case 'c': config = optarg; break;
+        default: usage(stderr); return 2;
         }
+        if (bad)
+            return 2;
     }
     int image = !strcmp(source, "image"), host_mode = !strcmp(mode, "host");
-    if (!bin || frames < 10 || !(rate > 0) || (image && !config)) {
-        fprintf(stderr, "usage: drl-link-bench --bin DIR [--source track|image --config TRACK.yml] "
-                        "[--mode onboard|host] [--frames N >= 10] [--rate HZ] [--lcm URL]\n");
+    if (!bin || optind < argc || (image && !config)) {
+        fprintf(stderr, "drl-link-bench: need --bin DIR (and --config with --source image)\n");
+        usage(stderr);
         return 2;
     }
     signal(SIGPIPE, SIG_IGN);
@@ -141,12 +167,13 @@ int main(int argc, char **argv)
     char port[128], pol[128];
     snprintf(port, sizeof port, "%s/robot", dir);
     snprintf(pol, sizeof pol, "%s/p.qtab", dir);
-    int master = posix_openpt(O_RDWR | O_NOCTTY);
-    if (master < 0 || grantpt(master) || unlockpt(master) || symlink(ptsname(master), port)) {
+    char pts[128];
+    int slave; /* held open, as drl-robot-emu does, so the line keeps its raw settings */
+    int master = pty_open_raw(pts, sizeof pts, &slave);
+    if (master < 0 || symlink(pts, port)) {
         perror("drl-link-bench: pty");
         return 1;
     }
-    fcntl(master, F_SETFL, O_NONBLOCK);
     if (host_mode) {
         qtab_t q;
         if (polgen_make(&q, "drl-ballpush", 5) != 0 || qtab_save(pol, &q) != 0)

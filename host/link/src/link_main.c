@@ -1,6 +1,6 @@
 /* drl-link: the camera tracker's poses to the robot's serial line (see link/link.h). */
 #define _POSIX_C_SOURCE 200809L
-#include <errno.h>
+#include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "link/link.h"
+#include "robot/cli.h"
 
 static volatile sig_atomic_t stop_flag;
 static void on_signal(int sig) { (void)sig; stop_flag = 1; }
@@ -35,7 +36,13 @@ static void usage(FILE *f)
 "  --stale S            stop the robot when no frame with robot and ball came for S\n"
 "                       (default 0.1)\n"
 "  --reply-timeout S    onboard: a STATE reply later than this is counted missing (0.1)\n"
-"  --field-margin M     a pose further than M outside the field is out of range (0.1)\n"
+"  --field-margin M     a pose further than M outside the field is out of range\n"
+"                       (default 0.1, 0..10 m)\n"
+"  --max-frame-age S    a track that arrives more than S later than the quickest recent\n"
+"                       ones (receive time - capture time) is stale: stop (default 0.15,\n"
+"                       0..60; 0 turns the check off)\n"
+"  --allow-backwards    accept tracks whose frame number or capture time goes backwards\n"
+"                       (default: such a track is rejected and the robot stopped)\n"
 "LCM:\n"
 "  --lcm URL            provider URL (default: LCM's default, e.g. udpm://239.255.76.67:7667?ttl=0)\n"
 "  --track-channel C --state-channel C --cmd-channel C   (DRL_TRACK, DRL_STATE, DRL_CMD)\n"
@@ -47,83 +54,61 @@ static void usage(FILE *f)
 "on exit (also on SIGINT/SIGTERM). Exit status: 0 ok, 1 run-time error, 2 usage error.\n");
 }
 
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || end == s || *end)
-        return -1;
-    *out = v;
-    return 0;
-}
-
 int main(int argc, char **argv)
 {
     dlink_config_t cfg = dlink_default_config();
     const char *url = NULL;
     double max_s = 0.0;
     int quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        double d;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--quiet")) {
-            quiet = 1;
-            continue;
+    static const struct option opts[] = {
+        {"help", no_argument, 0, 'h'},           {"quiet", no_argument, 0, 'q'},
+        {"port", required_argument, 0, 'p'},     {"policy", required_argument, 0, 'P'},
+        {"lcm", required_argument, 0, 'L'},      {"track-channel", required_argument, 0, 1},
+        {"state-channel", required_argument, 0, 2}, {"cmd-channel", required_argument, 0, 3},
+        {"mode", required_argument, 0, 'm'},     {"baud", required_argument, 0, 'b'},
+        {"units-per-mps", required_argument, 0, 'u'}, {"wheel-max", required_argument, 0, 'w'},
+        {"period", required_argument, 0, 'T'},   {"stale", required_argument, 0, 's'},
+        {"reply-timeout", required_argument, 0, 'r'}, {"field-margin", required_argument, 0, 'f'},
+        {"max-frame-age", required_argument, 0, 'a'}, {"allow-backwards", no_argument, 0, 'B'},
+        {"max-seconds", required_argument, 0, 'x'}, {0, 0, 0, 0}};
+    static const char *const modes[] = {"onboard", "host", NULL};
+    const char *me = "drl-link";
+    int opt, k;
+    while ((opt = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        int bad = 0;
+        switch (opt) {
+        case 'h': usage(stdout); return 0;
+        case 'q': quiet = 1; break;
+        case 'p': cfg.port = optarg; break;
+        case 'P': cfg.policy_path = optarg; break;
+        case 'L': url = optarg; break;
+        case 1: cfg.track_channel = optarg; break;
+        case 2: cfg.state_channel = optarg; break;
+        case 3: cfg.cmd_channel = optarg; break;
+        case 'm':
+            k = cli_choice(me, "--mode", optarg, modes);
+            bad = k < 0;
+            cfg.mode = k == 1 ? DLINK_MODE_HOST : DLINK_MODE_ONBOARD;
+            break;
+        case 'b': bad = cli_int(me, "--baud", optarg, 9600, 230400, &cfg.baud); break;
+        case 'u': bad = cli_double(me, "--units-per-mps", optarg, 1e-3, 1e6, &cfg.units_per_mps); break;
+        case 'w': bad = cli_int(me, "--wheel-max", optarg, 1, 32767, &cfg.wheel_max); break;
+        case 'T': bad = cli_double(me, "--period", optarg, 0, 60, &cfg.period_s); break;
+        case 's': bad = cli_double(me, "--stale", optarg, 1e-3, 60, &cfg.stale_s); break;
+        case 'r': bad = cli_double(me, "--reply-timeout", optarg, 1e-3, 60, &cfg.reply_timeout_s); break;
+        case 'f': bad = cli_double(me, "--field-margin", optarg, 0, 10, &cfg.field_margin_m); break;
+        case 'a': bad = cli_double(me, "--max-frame-age", optarg, 0, 60, &cfg.max_frame_age_s); break;
+        case 'B': cfg.check_order = 0; break;
+        case 'x': bad = cli_double(me, "--max-seconds", optarg, 0, 1e9, &max_s); break;
+        default: usage(stderr); return 2;
         }
-        if (!v) {
-            fprintf(stderr, "drl-link: %s needs a value (or is unknown); see --help\n", a);
+        if (bad)
             return 2;
-        }
-        i++;
-        if (!strcmp(a, "--port"))
-            cfg.port = v;
-        else if (!strcmp(a, "--policy"))
-            cfg.policy_path = v;
-        else if (!strcmp(a, "--lcm"))
-            url = v;
-        else if (!strcmp(a, "--track-channel"))
-            cfg.track_channel = v;
-        else if (!strcmp(a, "--state-channel"))
-            cfg.state_channel = v;
-        else if (!strcmp(a, "--cmd-channel"))
-            cfg.cmd_channel = v;
-        else if (!strcmp(a, "--mode")) {
-            if (!strcmp(v, "onboard"))
-                cfg.mode = DLINK_MODE_ONBOARD;
-            else if (!strcmp(v, "host"))
-                cfg.mode = DLINK_MODE_HOST;
-            else {
-                fprintf(stderr, "drl-link: --mode must be onboard or host, not \"%s\"\n", v);
-                return 2;
-            }
-        } else if (parse_double(v, &d) != 0) {
-            fprintf(stderr, "drl-link: %s: \"%s\" is not a number (or %s is unknown)\n", a, v, a);
-            return 2;
-        } else if (!strcmp(a, "--baud"))
-            cfg.baud = (int)d;
-        else if (!strcmp(a, "--units-per-mps"))
-            cfg.units_per_mps = d;
-        else if (!strcmp(a, "--wheel-max"))
-            cfg.wheel_max = (int)d;
-        else if (!strcmp(a, "--period"))
-            cfg.period_s = d;
-        else if (!strcmp(a, "--stale"))
-            cfg.stale_s = d;
-        else if (!strcmp(a, "--reply-timeout"))
-            cfg.reply_timeout_s = d;
-        else if (!strcmp(a, "--field-margin"))
-            cfg.field_margin_m = d;
-        else if (!strcmp(a, "--max-seconds"))
-            max_s = d;
-        else {
-            fprintf(stderr, "drl-link: unknown option %s; see --help\n", a);
-            return 2;
-        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "drl-link: unexpected argument \"%s\"\n", argv[optind]);
+        usage(stderr);
+        return 2;
     }
     if (!cfg.port) {
         fprintf(stderr, "drl-link: --port DEV is required; see --help\n");
@@ -133,7 +118,7 @@ int main(int argc, char **argv)
     lcm_t *lcm = lcm_create(url);
     if (!lcm) {
         fprintf(stderr, "drl-link: cannot create LCM on \"%s\" (udpm needs a multicast route, "
-                        "e.g. inside a network namespace: see TOOLING.md)\n", url ? url : "(default)");
+                        "e.g. inside a network namespace: see host/link/README.md)\n", url ? url : "(default)");
         return 1;
     }
     dlink_t *l;
@@ -169,10 +154,12 @@ int main(int argc, char **argv)
     if (!quiet) {
         const dlink_counters_t *c = dlink_counters(l);
         fprintf(stderr,
-                "drl-link: tracks %u (malformed %u, lost %u, out of range %u), decisions %u, "
+                "drl-link: tracks %u (malformed %u, lost %u, out of range %u, backwards %u, "
+                "stale %u), decisions %u, "
                 "stops %u, replies %u (missing %u, bad %u), serial opens %u errors %u "
                 "tx dropped %u rx garbage %u\n",
-                c->tracks, c->tracks_malformed, c->tracks_lost, c->tracks_range, c->decisions,
+                c->tracks, c->tracks_malformed, c->tracks_lost, c->tracks_range,
+                c->tracks_backwards, c->tracks_stale, c->decisions,
                 c->stops, c->replies, c->replies_missing, c->replies_bad, c->serial_opens,
                 c->serial_errors, c->serial_tx_dropped, c->serial_rx_garbage);
     }

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "link/serial.h"
 #include "sim/ballpush_preset.h"
 
 static int read_all(const char *path, uint8_t **buf, size_t *len)

@@ -28,8 +28,14 @@
  *   on an out-of-range value, on every (re)open of the serial port, and by dlink_shutdown();
  *   while stopped it is repeated every stop_repeat_s and no decision is taken. The first good
  *   track after a stop resumes control from v_w = 0 (the stopped robot is not turning).
- * Serial port: link/serial.h; a hang-up closes it and it is reopened every 200 ms until the
- *   device is back.
+ * Order and age: a track whose frame number or capture time does not move forward from the
+ *   previous track's (a replayed or reordered frame) is rejected and the robot stopped (reason
+ *   STALE, counted in tracks_backwards), as is a track that arrived more than max_frame_age_s
+ *   later than the quickest of the last 64 did (latency = receive time - frame_utime; the
+ *   capture clock may have any origin: a camera's wall time, a video's, drl-field's; counted in
+ *   tracks_stale). A frame-number reset (a restarted tracker) costs one rejected track.
+ * Serial port and protocol: robot/client.h (host/robot); a hang-up closes the port and it is
+ *   reopened every 200 ms until the device is back; its input is flushed on every open.
  * Time: every deadline uses the injected clock (microseconds, monotonic); utime fields of the
  *   published messages are that clock too. */
 #ifndef LINK_LINK_H
@@ -40,7 +46,7 @@
 #include <lcm/lcm.h>
 
 #include "link/policy.h"
-#include "link/serial.h"
+#include "robot/client.h"
 #include "sim/ballpush_preset.h"
 
 typedef enum { DLINK_MODE_ONBOARD = 1, DLINK_MODE_HOST = 2 } dlink_mode_t;
@@ -73,7 +79,9 @@ typedef struct {
     double stop_repeat_s;      /* 0.25 */
     double units_per_mps;      /* 500 MiaBot wheel units per m/s (host mode) */
     int wheel_max;             /* 2000 */
-    double field_margin_m;     /* 0.1 */
+    double field_margin_m;     /* 0.1, in [0, 10] */
+    double max_frame_age_s;    /* 0.15, in [0, 60] (0: no age check) */
+    int check_order;           /* 1: reject tracks whose frame_seq / frame_utime go backwards */
     int verbose;               /* 1: port events (waiting, gone, reopened) on stderr; default 0 */
     dlink_clock_fn clock;      /* NULL: CLOCK_MONOTONIC */
     void *clock_ctx;
@@ -81,7 +89,7 @@ typedef struct {
 } dlink_config_t;
 
 typedef struct {
-    uint32_t tracks, tracks_malformed, tracks_lost, tracks_range;
+    uint32_t tracks, tracks_malformed, tracks_lost, tracks_range, tracks_backwards, tracks_stale;
     uint32_t decisions, stops, replies, replies_missing, replies_bad;
     uint32_t serial_opens, serial_errors, serial_tx_dropped, serial_rx_garbage;
 } dlink_counters_t;

@@ -11,6 +11,16 @@
 #include "fw/qeval.h"
 #include "rl/qtab.h"
 
+/* Status of the link's functions (link.h, policy.h). The serial line's own codes are
+ * robot_status_t (robot/status.h, -50..-69). */
+typedef enum {
+    DLINK_OK = 0,
+    DLINK_ERR_ARG = -1,    /* bad argument or option value */
+    DLINK_ERR_POLICY = -4, /* the policy file could not be loaded or does not fit the problem */
+    DLINK_ERR_LCM = -5,    /* LCM could not be created or subscribed */
+    DLINK_ERR_NOMEM = -6
+} dlink_status_t;
+
 #define DLINK_MAX_AGENTS 4
 
 typedef enum { DLINK_POLICY_QTAB = 1, DLINK_POLICY_POL = 2 } dlink_policy_kind_t;
