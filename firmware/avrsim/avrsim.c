@@ -1,6 +1,7 @@
 /* drl-avrsim: runs the real AVR firmware image (the ATmega128 simavr build) in libsimavr.
  *
- *   drl-avrsim [--link PATH] [--fast] [--quiet] [--stats FILE] [--max-seconds S] FIRMWARE.elf
+ *   drl-avrsim [--link PATH] [--fast] [--quiet] [--stats FILE] [--max-seconds S]
+ *              [--flash-image FILE] FIRMWARE.elf
  *
  * USART0 is bridged to a new pseudo-terminal whose name is printed first ("pty /dev/pts/N"), so
  * drl-flash, drl-link or a terminal can talk to the firmware as to the robot. USART1 (the wheel
@@ -9,15 +10,24 @@
  * by the firmware around the decision) printed and summarised at exit ("decisions N cycles
  * mean M min A max B"); --stats writes the summary to FILE too.
  * The simulation is paced to wall-clock time (the firmware's timeouts are in simulated ms)
- * unless --fast is given. SIGINT/SIGTERM end it. */
+ * unless --fast is given. SIGINT/SIGTERM end it.
+ * --flash-image FILE keeps the chip's non-volatile memory across runs, as a real chip keeps it
+ * across power cuts: FILE holds the whole flash, then the whole EEPROM. At start the program
+ * (the ELF's .text/.data and .bootloader) is written over the flash FILE held, so the policy
+ * slots keep what the firmware wrote there; every flash page the firmware writes with SPM is
+ * written to FILE at once (one pwrite per page, in the order the firmware wrote them), and the
+ * EEPROM whenever it changed. Killing drl-avrsim at any point is then a power cut. */
 #define _XOPEN_SOURCE 700
 #include <errno.h>
 #include <fcntl.h>
+#include <getopt.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -25,6 +35,7 @@
 #include <gelf.h>
 #include <libelf.h>
 
+#include "avr_eeprom.h"
 #include "avr_uart.h"
 #include "sim_avr.h"
 #include "sim_elf.h"
@@ -33,6 +44,7 @@
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "pty.h"
+#include "robot/cli.h"
 
 static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig; stop = 1; }
@@ -49,10 +61,108 @@ static size_t wlen;
 static proto_parser_t out_parser;
 static uint64_t ndec, sum_cyc, min_cyc = UINT64_MAX, max_cyc;
 
+/* --flash-image: the non-volatile memory file (flash, then EEPROM). */
+static int nv_fd = -1;
+static uint8_t *nv_flash;  /* the flash as last written to the file */
+static uint8_t *nv_ee;     /* the EEPROM as last written */
+static uint32_t nv_flash_bytes, nv_ee_bytes;
+
+static int nv_read_ee(uint8_t *out)
+{
+    avr_eeprom_desc_t d = {.ee = NULL, .offset = 0, .size = nv_ee_bytes};
+    if (!nv_ee_bytes || avr_ioctl(avr, AVR_IOCTL_EEPROM_GET, &d) != 0 || !d.ee)
+        return -1;
+    memcpy(out, d.ee, nv_ee_bytes);
+    return 0;
+}
+
+/* Opens FILE (created from the ELF's flash and an erased EEPROM if missing or of another size),
+ * loads the flash outside the program's sections and the EEPROM from it. keep[] marks the
+ * program's bytes. */
+static int nv_open(const char *path, const uint8_t *keep)
+{
+    nv_flash_bytes = avr->flashend + 1u;
+    nv_ee_bytes = avr->e2end ? avr->e2end + 1u : 0;
+    size_t total = (size_t)nv_flash_bytes + nv_ee_bytes;
+    nv_flash = malloc(nv_flash_bytes);
+    nv_ee = malloc(nv_ee_bytes ? nv_ee_bytes : 1);
+    if (!nv_flash || !nv_ee)
+        return -1;
+    nv_fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (nv_fd < 0)
+        return -1;
+    struct stat st;
+    uint8_t *img = malloc(total);
+    if (!img || fstat(nv_fd, &st) != 0)
+        return -1;
+    int have = (size_t)st.st_size == total && pread(nv_fd, img, total, 0) == (ssize_t)total;
+    if (!have && st.st_size != 0) {
+        fprintf(stderr, "drl-avrsim: --flash-image %s: %lld bytes, not the %zu of a %s image "
+                        "(flash %u + EEPROM %u)\n", path, (long long)st.st_size, total, avr->mmcu,
+                (unsigned)nv_flash_bytes, (unsigned)nv_ee_bytes);
+        free(img);
+        return -2;
+    }
+    if (have) {
+        for (uint32_t a = 0; a < nv_flash_bytes; a++)
+            if (!keep[a])
+                avr->flash[a] = img[a];
+        avr_eeprom_desc_t d = {.ee = img + nv_flash_bytes, .offset = 0, .size = nv_ee_bytes};
+        if (nv_ee_bytes)
+            avr_ioctl(avr, AVR_IOCTL_EEPROM_SET, &d);
+    }
+    memcpy(nv_flash, avr->flash, nv_flash_bytes);
+    if (nv_read_ee(nv_ee) != 0)
+        memset(nv_ee, 0xFF, nv_ee_bytes);
+    memcpy(img, nv_flash, nv_flash_bytes);
+    memcpy(img + nv_flash_bytes, nv_ee, nv_ee_bytes);
+    /* the program as loaded now is what the chip holds: write the whole image once */
+    int ok = pwrite(nv_fd, img, total, 0) == (ssize_t)total;
+    free(img);
+    if (!quiet)
+        printf("flash image %s: %s\n", path, have ? "restored" : "new");
+    return ok ? 0 : -1;
+}
+
+/* After an SPM instruction: the page it addressed (RAMPZ:Z), if it changed, goes to the file. */
+static void nv_sync_flash(void)
+{
+    const uint32_t page = 256;
+    uint32_t z = (uint32_t)avr->data[30] | (uint32_t)avr->data[31] << 8;
+    if (avr->rampz)
+        z |= (uint32_t)avr->data[avr->rampz] << 16;
+    uint32_t a = z & ~(page - 1u);
+    if (a + page > nv_flash_bytes || !memcmp(avr->flash + a, nv_flash + a, page))
+        return;
+    memcpy(nv_flash + a, avr->flash + a, page);
+    if (pwrite(nv_fd, nv_flash + a, page, a) != (ssize_t)page)
+        fprintf(stderr, "drl-avrsim: flash image write failed: %s\n", strerror(errno));
+}
+
+static void nv_sync_ee(void)
+{
+    static uint8_t now[65536];
+    if (nv_ee_bytes > sizeof now || nv_read_ee(now) != 0 || !memcmp(now, nv_ee, nv_ee_bytes))
+        return;
+    memcpy(nv_ee, now, nv_ee_bytes);
+    if (pwrite(nv_fd, nv_ee, nv_ee_bytes, nv_flash_bytes) != (ssize_t)nv_ee_bytes)
+        fprintf(stderr, "drl-avrsim: EEPROM image write failed: %s\n", strerror(errno));
+}
+
+/* 1 if the instruction at the program counter is SPM (0x95E8) or SPM Z+ (0x95F8). */
+static int at_spm(void)
+{
+    uint32_t pc = avr->pc;
+    if (pc + 1 > avr->flashend)
+        return 0;
+    uint16_t op = (uint16_t)(avr->flash[pc] | avr->flash[pc + 1] << 8);
+    return op == 0x95E8 || op == 0x95F8;
+}
+
 /* simavr's ELF loader takes .text and .data only; the firmware's SPM code lives in its own
  * .bootloader section at the top of flash, so copy that (and any other loadable code section
  * outside .text) into flash here. */
-static int load_extra_sections(const char *path)
+static int load_extra_sections(const char *path, uint8_t *keep)
 {
     if (elf_version(EV_CURRENT) == EV_NONE)
         return -1;
@@ -77,6 +187,10 @@ static int load_extra_sections(const char *path)
         Elf_Data *d = elf_getdata(scn, NULL);
         if (d && sh.sh_addr + d->d_size <= (uint64_t)avr->flashend + 1) {
             memcpy(avr->flash + sh.sh_addr, d->d_buf, d->d_size);
+            /* the boot code is program; a baked policy (.polslot0) is only the first contents
+             * of its slot, which a flash image overrides */
+            if (keep && !strcmp(name, ".bootloader"))
+                memset(keep + sh.sh_addr, 1, d->d_size);
             if (!quiet)
                 printf("loaded %s: %zu bytes at 0x%05llx\n", name, d->d_size,
                        (unsigned long long)sh.sh_addr);
@@ -181,34 +295,87 @@ static void summary(FILE *f)
             (unsigned long long)max_cyc);
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f,
+"usage: drl-avrsim [options] FIRMWARE.elf\n"
+"Runs the AVR firmware image (build/firmware/atmega128-sim/drl-fw.elf) in libsimavr with\n"
+"USART0 on a new pseudo-terminal (its name printed first: \"pty /dev/pts/N\").\n"
+"  --link PATH          also make PATH a symbolic link to the pty\n"
+"  --flash-image FILE   keep flash and EEPROM in FILE across runs (created if missing)\n"
+"  --fast               do not pace the simulation to wall-clock time\n"
+"  --max-seconds S      stop after S simulated seconds (0 < S <= 1e6; default: run until\n"
+"                       SIGINT/SIGTERM)\n"
+"  --stats FILE         write the decision-cycle summary to FILE at exit\n"
+"  --quiet              no per-decision lines\n"
+"  -h, --help           this text\n"
+"Exit status: 0 stopped by a signal or --max-seconds, 1 the firmware crashed or could not be\n"
+"loaded, 2 usage error.\n");
+}
+
+/* An ELF file for the AVR (e_machine EM_AVR, 83) with something to run: else a message. */
+static int check_elf(const char *path)
+{
+    int fd = open(path, O_RDONLY);
+    if (fd < 0) {
+        fprintf(stderr, "drl-avrsim: cannot open %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    int ok = -1;
+    const char *why = "not an ELF file";
+    if (elf_version(EV_CURRENT) != EV_NONE) {
+        Elf *e = elf_begin(fd, ELF_C_READ, NULL);
+        GElf_Ehdr eh;
+        if (e && elf_kind(e) == ELF_K_ELF && gelf_getehdr(e, &eh)) {
+            if (eh.e_machine != 83 /* EM_AVR */)
+                why = "an ELF file for another machine than the AVR";
+            else
+                ok = 0;
+        }
+        if (e)
+            elf_end(e);
+    }
+    close(fd);
+    if (ok)
+        fprintf(stderr, "drl-avrsim: %s: %s (give the firmware image, e.g. "
+                        "build/firmware/atmega128-sim/drl-fw.elf)\n", path, why);
+    return ok;
+}
+
 int main(int argc, char **argv)
 {
-    const char *elf = NULL, *link = NULL, *stats = NULL;
+    const char *elf = NULL, *link = NULL, *stats = NULL, *image = NULL;
     int fast = 0;
     double max_seconds = 0;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--link") && i + 1 < argc)
-            link = argv[++i];
-        else if (!strcmp(argv[i], "--stats") && i + 1 < argc)
-            stats = argv[++i];
-        else if (!strcmp(argv[i], "--max-seconds") && i + 1 < argc)
-            max_seconds = atof(argv[++i]);
-        else if (!strcmp(argv[i], "--fast"))
-            fast = 1;
-        else if (!strcmp(argv[i], "--quiet"))
-            quiet = 1;
-        else if (argv[i][0] != '-' && !elf)
-            elf = argv[i];
-        else {
-            fprintf(stderr, "usage: drl-avrsim [--link PATH] [--fast] [--quiet] [--stats FILE] "
-                            "[--max-seconds S] FIRMWARE.elf\n");
-            return 2;
+    static const struct option opts[] = {
+        {"help", no_argument, 0, 'h'},         {"link", required_argument, 0, 'l'},
+        {"stats", required_argument, 0, 's'},  {"max-seconds", required_argument, 0, 'm'},
+        {"fast", no_argument, 0, 'f'},         {"quiet", no_argument, 0, 'q'},
+        {"flash-image", required_argument, 0, 'i'}, {0, 0, 0, 0}};
+    int c;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case 'l': link = optarg; break;
+        case 's': stats = optarg; break;
+        case 'm':
+            if (cli_double("drl-avrsim", "--max-seconds", optarg, 1e-6, 1e6, &max_seconds))
+                return 2;
+            break;
+        case 'f': fast = 1; break;
+        case 'q': quiet = 1; break;
+        case 'i': image = optarg; break;
+        default: usage(stderr); return 2;
         }
     }
-    if (!elf) {
-        fprintf(stderr, "drl-avrsim: no firmware given\n");
+    if (optind + 1 != argc) {
+        fprintf(stderr, "drl-avrsim: give exactly one FIRMWARE.elf\n");
+        usage(stderr);
         return 2;
     }
+    elf = argv[optind];
+    if (check_elf(elf) != 0)
+        return 1;
     elf_firmware_t fw;
     memset(&fw, 0, sizeof fw);
     if (elf_read_firmware(elf, &fw) != 0) {
@@ -224,10 +391,27 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-avrsim: simavr has no core %s\n", fw.mmcu);
         return 1;
     }
+    if (fw.flashsize == 0) {
+        fprintf(stderr, "drl-avrsim: %s has no code for the AVR's flash\n", elf);
+        return 1;
+    }
     avr_init(avr);
     avr_load_firmware(avr, &fw);
-    if (load_extra_sections(elf) != 0)
+    uint8_t *keep = calloc(avr->flashend + 1u, 1);
+    if (!keep)
+        return 1;
+    memset(keep, 1, fw.flashsize < avr->flashend + 1u ? fw.flashsize : avr->flashend + 1u);
+    if (load_extra_sections(elf, keep) != 0)
         fprintf(stderr, "drl-avrsim: cannot read the sections of %s\n", elf);
+    if (image) {
+        int st = nv_open(image, keep);
+        if (st != 0) {
+            if (st == -1)
+                fprintf(stderr, "drl-avrsim: --flash-image %s: %s\n", image, strerror(errno));
+            return st == -2 ? 2 : 1;
+        }
+    }
+    free(keep);
     avr->frequency = fw.frequency;
     avr->log = getenv("DRL_AVRSIM_LOG") ? atoi(getenv("DRL_AVRSIM_LOG")) : 1;
 
@@ -264,7 +448,7 @@ int main(int argc, char **argv)
 
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    int state = cpu_Running;
+    int state = cpu_Running, crashed = 0;
     /* DRL_AVRSIM_TRACE=1: keep the last 64 program counters and print them if the firmware
      * crashes (a debugging aid; slows the simulation a little). */
     int trace = getenv("DRL_AVRSIM_TRACE") != NULL;
@@ -274,14 +458,20 @@ int main(int argc, char **argv)
         for (int i = 0; i < 2000 && state != cpu_Done && state != cpu_Crashed; i++) {
             if (trace)
                 pcs[npc++ % 4096] = avr->pc;
+            int spm = nv_fd >= 0 && at_spm();
             state = avr_run(avr);
+            if (spm)
+                nv_sync_flash();
         }
+        if (nv_fd >= 0)
+            nv_sync_ee();
         if (state == cpu_Done || state == cpu_Crashed) {
             for (unsigned k = npc > 4096 ? npc - 4096 : 0; trace && k < npc; k++)
                 fprintf(stderr, "pc 0x%05x\n", (unsigned)pcs[k % 4096]);
             fprintf(stderr, "drl-avrsim: firmware %s at cycle %llu, pc 0x%05x\n",
                     state == cpu_Done ? "stopped" : "crashed", (unsigned long long)avr->cycle,
                     (unsigned)avr->pc);
+            crashed = 1;
             break;
         }
         double sim = (double)avr->cycle / avr->frequency;
@@ -315,5 +505,5 @@ int main(int argc, char **argv)
     }
     if (link)
         unlink(link);
-    return 0;
+    return crashed ? 1 : 0;
 }

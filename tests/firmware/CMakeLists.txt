@@ -18,6 +18,16 @@ if(TARGET drl-avrsim AND TARGET drl_fw_avr)
                    ${CMAKE_BINARY_DIR}/tests/firmware_e2e 200)
   set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
                        TIMEOUT 120 RUN_SERIAL TRUE)
+  # power cuts (SIGKILL of drl-avrsim --flash-image) at random points of uploads: 0 lost, 0 corrupt
+  add_test(NAME test_firmware_powercut_avrsim
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/powercut_avrsim.sh ${CMAKE_BINARY_DIR}/bin
+                   ${DRL_FW_SIM_ELF} ${CMAKE_BINARY_DIR}/tests/firmware_powercut 6 1)
+  # a reply an earlier drl-flash left on the line does not break the next session (10 of 10)
+  add_test(NAME test_firmware_stale_reply
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stale_reply.sh ${CMAKE_BINARY_DIR}/bin
+                   ${DRL_FW_SIM_ELF} ${CMAKE_BINARY_DIR}/tests/firmware_stale_reply 10)
+  set_tests_properties(test_firmware_powercut_avrsim test_firmware_stale_reply PROPERTIES
+                       LABELS "integration;firmware" TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 # libFuzzer target for the frame parser, built with clang whatever the main compiler is.

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Power cuts of the real AVR image: drl-avrsim with --flash-image is killed (SIGKILL: no chance
+# to save anything) at random points of policy uploads, then started again on the same image.
+# After every restart the robot must run the policy it had before the upload or the new one
+# (never none: 0 lost; never bytes of neither: 0 corrupt), and the new one if drl-flash had
+# already reported it verified.
+#   powercut_avrsim.sh BIN_DIR FIRMWARE.elf WORK_DIR [CUTS] [SEED]
+set -euo pipefail
+BIN=$1 ELF=$2 W=$3 CUTS=${4:-8} SEED=${5:-1}
+mkdir -p "$W"
+rm -f "$W/nv.img"
+RANDOM=$SEED
+"$BIN/drl-polgen" drl-ballpush 4 "$W/a.qtab"
+"$BIN/drl-polgen" drl-ballpush 5 "$W/b.qtab"
+"$BIN/drl-export" "$W/a.qtab" "$W/a.pol" > /dev/null
+"$BIN/drl-export" "$W/b.qtab" "$W/b.pol" > /dev/null
+crc() { od -An -tx4 -j $(( $(stat -c %s "$1") - 4 )) -N4 "$1" | tr -d ' '; }
+CA=$(crc "$W/a.pol") CB=$(crc "$W/b.pol")
+SIM= PTY=
+start() {
+    "$BIN/drl-avrsim" --quiet --flash-image "$W/nv.img" "$ELF" > "$W/sim.log" 2>&1 &
+    SIM=$!
+    PTY=
+    for _ in $(seq 200); do
+        PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log")
+        [[ -n $PTY ]] && break
+        sleep 0.02
+    done
+    [[ -n $PTY ]] || { echo "drl-avrsim did not start"; cat "$W/sim.log"; exit 1; }
+}
+cut() { kill -KILL "$SIM"; wait "$SIM" 2>/dev/null || true; SIM=; }
+trap '[[ -n $SIM ]] && kill -KILL "$SIM" 2>/dev/null; true' EXIT
+live_crc() {
+    "$BIN/drl-flash" --port "$PTY" --timeout 3000 --info | awk '/^policy: none/{print "none"}
+        /^policy: slot/{for (i = 1; i <= NF; i++) if ($i == "crc") {sub(",", "", $(i+1)); print $(i+1)}}'
+}
+start
+t0=$(date +%s%N)
+"$BIN/drl-flash" --quiet --port "$PTY" "$W/a.pol" | grep -q '^uploaded and verified'
+up_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+echo "a full upload took $up_ms ms; cuts fall in 0..$((up_ms * 11 / 10)) ms"
+cut
+start
+[[ $(live_crc) == "$CA" ]] || { echo "FAIL: a verified upload did not survive a power cut"; exit 1; }
+cur=$CA
+lost=0 corrupt=0 new_live=0
+for i in $(seq "$CUTS"); do
+    if [[ $cur == "$CA" ]]; then next=b want=$CB; else next=a want=$CA; fi
+    # anywhere in the upload, and a little after it (some cuts fall after the commit)
+    ms=$(( (RANDOM * 32768 + RANDOM) % (up_ms * 11 / 10) ))
+    "$BIN/drl-flash" --quiet --port "$PTY" --timeout 500 "$W/$next.pol" > "$W/flash.out" 2>&1 &
+    FL=$!
+    sleep "$(printf '%d.%03d' $((ms / 1000)) $((ms % 1000)))"
+    cut
+    wait "$FL" 2>/dev/null || true
+    verified=0
+    grep -q '^uploaded and verified' "$W/flash.out" && verified=1
+    start
+    got=$(live_crc)
+    if [[ $got == none || -z $got ]]; then
+        lost=$((lost + 1)); state=LOST
+    elif [[ $got != "$cur" && $got != "$want" ]]; then
+        corrupt=$((corrupt + 1)); state=CORRUPT
+    elif [[ $verified == 1 && $got != "$want" ]]; then
+        lost=$((lost + 1)); state="LOST (verified upload gone)"
+    else
+        state=ok
+    fi
+    [[ $got == "$want" ]] && { new_live=$((new_live + 1)); cur=$want; }
+    echo "cut $i at ${ms} ms into the upload of $next.pol: live crc $got (verified $verified) $state"
+done
+cut
+echo "power cuts $CUTS: lost $lost, corrupt $corrupt, new policy live after $new_live"
+[[ $lost == 0 && $corrupt == 0 ]]
+# the image must have mattered: the policies were kept across restarts, so a run without it
+# starts empty
+"$BIN/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
+SIM=$!
+for _ in $(seq 200); do PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log"); [[ -n $PTY ]] && break; sleep 0.02; done
+[[ $(live_crc) == none ]]
+cut
+echo "powercut OK"
