@@ -285,6 +285,88 @@ static void test_stale_stops_and_resumes(void **st)
     fx_free(f);
 }
 
+/* A track with given frame number and capture time (robot and ball seen, on the field). */
+static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
+{
+    drl_track_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = fake_now;
+    m.frame_utime = frame_utime;
+    m.frame_seq = seq;
+    m.robot_seen = 1;
+    m.ball_seen = 1;
+    m.robot_x = 0.1;
+    m.robot_y = 0.05;
+    m.robot_theta = 0.2;
+    m.ball_x = 0.55;
+    assert_int_equal(drl_track_t_publish(f->lcm, "DRL_TRACK", &m), 0);
+}
+
+/* A replayed frame (its number and capture time behind the last one's) stops the robot at
+ * once; the next frame in order resumes. */
+static void test_backwards_track_stops(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    /* a capture clock with another origin than the link's: only differences matter */
+    const int64_t origin = -123456789;
+    for (int i = 0; i < 5; i++) {
+        publish_frame(f, 100 + i, fake_now + origin);
+        run_ms(f, 10);
+    }
+    assert_false(dlink_stopped(f->link));
+    size_t from = f->nrx;
+    publish_frame(f, 50, fake_now + origin - 2000000); /* frame 50, two seconds old */
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+    assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_STALE);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 1);
+    /* the same frame number again is not "forward" either */
+    publish_frame(f, 50, fake_now + origin);
+    run_ms(f, 1);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 2);
+    assert_true(dlink_stopped(f->link));
+    publish_frame(f, 51, fake_now + origin);
+    run_ms(f, 1);
+    assert_false(dlink_stopped(f->link));
+    fx_free(f);
+}
+
+/* A frame that arrives far later than its capture time says (against the quickest recent
+ * ones) stops the robot; in-order frames with the usual latency drive. */
+static void test_late_track_stops(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    int32_t seq = 0;
+    int64_t cap = 5000000; /* capture clock of its own */
+    for (int i = 0; i < 5; i++) {
+        publish_frame(f, seq++, cap);
+        cap += 10000;
+        run_ms(f, 10);
+    }
+    assert_false(dlink_stopped(f->link));
+    /* the capture clock advances 10 ms while the link's advances 90 ms: each frame arrives
+     * 80 ms later (relative to its capture) than the one before. +80 ms: under the default
+     * 0.15 s, still driven */
+    run_ms(f, 80);
+    publish_frame(f, seq++, cap);
+    cap += 10000;
+    run_ms(f, 1);
+    assert_false(dlink_stopped(f->link));
+    assert_int_equal(dlink_counters(f->link)->tracks_stale, 0);
+    /* +160 ms: stale */
+    run_ms(f, 89);
+    size_t from = f->nrx;
+    publish_frame(f, seq++, cap);
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+    assert_int_equal(dlink_counters(f->link)->tracks_stale, 1);
+    fx_free(f);
+}
+
 /* A value out of range stops the robot at once; finite values back in range resume. */
 static void test_out_of_range_stops(void **st)
 {
@@ -473,6 +555,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_state_matches_ballpush),
         cmocka_unit_test(test_stale_stops_and_resumes),
         cmocka_unit_test(test_out_of_range_stops),
+        cmocka_unit_test(test_backwards_track_stops),
+        cmocka_unit_test(test_late_track_stops),
         cmocka_unit_test(test_malformed_dropped_and_counted),
         cmocka_unit_test(test_reconnect),
         cmocka_unit_test(test_onboard_reply_integrates_vw),
