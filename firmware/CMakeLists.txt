@@ -26,14 +26,14 @@ find_library(SIMAVR_LIB simavr)
 find_path(SIMAVR_INCLUDE simavr/sim_avr.h)
 find_library(ELF_LIB elf)
 if(SIMAVR_LIB AND SIMAVR_INCLUDE AND ELF_LIB AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/avrsim/avrsim.c)
-  add_executable(drl-avrsim avrsim/avrsim.c)
+  add_executable(drl-avrsim avrsim/avrsim.c avrsim/elfcheck.c)
   target_include_directories(drl-avrsim PRIVATE ${SIMAVR_INCLUDE}/simavr)
   target_link_libraries(drl-avrsim PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_proto drl_pty drl_cli
                         Threads::Threads)
   # cycle profile of an AVR program (tools/avr_profile.py, firmware/profile/)
-  add_executable(drl-avrprof avrsim/avrprof.c)
+  add_executable(drl-avrprof avrsim/avrprof.c avrsim/elfcheck.c)
   target_include_directories(drl-avrprof PRIVATE ${SIMAVR_INCLUDE}/simavr)
-  target_link_libraries(drl-avrprof PRIVATE ${SIMAVR_LIB} ${ELF_LIB})
+  target_link_libraries(drl-avrprof PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_cli)
 endif()
 
 # The AVR images (ATmega64 and the simavr ATmega128 build) through mk/firmware.mk, so that the

@@ -8,39 +8,58 @@
  * instruction at that address) for every instruction that ran. Prints the total cycles and how
  * the run ended; exits 0 only if the program stopped by itself. tools/avr_profile.py turns
  * the file into a table of functions and source lines (firmware/README.md, "Decision cost"). */
+#define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "elfcheck.h"
+#include "robot/cli.h"
 #include "sim_avr.h"
 #include "sim_elf.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: drl-avrprof [--mcu NAME] [--max-cycles N] PROGRAM.elf OUT.tsv\n"
+               "Cycle profile of an AVR program in libsimavr: OUT.tsv gets pc<TAB>cycles for\n"
+               "every instruction that ran.\n"
+               "  --mcu NAME        simavr core (default atmega128)\n"
+               "  --max-cycles N    stop after N cycles (1..10^12, default 10^9)\n"
+               "  -h, --help        this text\n");
+}
 
 int main(int argc, char **argv)
 {
     const char *mcu = "atmega128", *elf = NULL, *out = NULL;
     unsigned long long max_cycles = 1000000000ull;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--mcu") && i + 1 < argc)
-            mcu = argv[++i];
-        else if (!strcmp(argv[i], "--max-cycles") && i + 1 < argc)
-            max_cycles = strtoull(argv[++i], NULL, 10);
-        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: drl-avrprof [--mcu NAME] [--max-cycles N] PROGRAM.elf OUT.tsv\n");
-            return 0;
-        } else if (argv[i][0] != '-' && !elf)
-            elf = argv[i];
-        else if (argv[i][0] != '-' && !out)
-            out = argv[i];
-        else {
-            fprintf(stderr, "drl-avrprof: unknown argument %s (--help)\n", argv[i]);
-            return 2;
+    static const struct option opts[] = {{"help", no_argument, 0, 'h'},
+                                         {"mcu", required_argument, 0, 'm'},
+                                         {"max-cycles", required_argument, 0, 'c'},
+                                         {0, 0, 0, 0}};
+    int c;
+    double mc;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case 'm': mcu = optarg; break;
+        case 'c':
+            if (cli_double("drl-avrprof", "--max-cycles", optarg, 1, 1e12, &mc))
+                return 2;
+            max_cycles = (unsigned long long)mc;
+            break;
+        default: usage(stderr); return 2;
         }
     }
-    if (!elf || !out) {
-        fprintf(stderr, "usage: drl-avrprof [--mcu NAME] [--max-cycles N] PROGRAM.elf OUT.tsv\n");
+    if (optind + 2 != argc) {
+        usage(stderr);
         return 2;
     }
+    elf = argv[optind];
+    out = argv[optind + 1];
+    if (avr_elf_check("drl-avrprof", elf) != 0)
+        return 1;
     elf_firmware_t fw;
     memset(&fw, 0, sizeof fw);
     if (elf_read_firmware(elf, &fw) != 0) {

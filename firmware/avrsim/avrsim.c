@@ -43,6 +43,7 @@
 
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
+#include "elfcheck.h"
 #include "pty.h"
 #include "robot/cli.h"
 
@@ -313,35 +314,6 @@ static void usage(FILE *f)
 "loaded, 2 usage error.\n");
 }
 
-/* An ELF file for the AVR (e_machine EM_AVR, 83) with something to run: else a message. */
-static int check_elf(const char *path)
-{
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        fprintf(stderr, "drl-avrsim: cannot open %s: %s\n", path, strerror(errno));
-        return -1;
-    }
-    int ok = -1;
-    const char *why = "not an ELF file";
-    if (elf_version(EV_CURRENT) != EV_NONE) {
-        Elf *e = elf_begin(fd, ELF_C_READ, NULL);
-        GElf_Ehdr eh;
-        if (e && elf_kind(e) == ELF_K_ELF && gelf_getehdr(e, &eh)) {
-            if (eh.e_machine != 83 /* EM_AVR */)
-                why = "an ELF file for another machine than the AVR";
-            else
-                ok = 0;
-        }
-        if (e)
-            elf_end(e);
-    }
-    close(fd);
-    if (ok)
-        fprintf(stderr, "drl-avrsim: %s: %s (give the firmware image, e.g. "
-                        "build/firmware/atmega128-sim/drl-fw.elf)\n", path, why);
-    return ok;
-}
-
 int main(int argc, char **argv)
 {
     const char *elf = NULL, *link = NULL, *stats = NULL, *image = NULL;
@@ -374,7 +346,7 @@ int main(int argc, char **argv)
         return 2;
     }
     elf = argv[optind];
-    if (check_elf(elf) != 0)
+    if (avr_elf_check("drl-avrsim", elf) != 0)
         return 1;
     elf_firmware_t fw;
     memset(&fw, 0, sizeof fw);

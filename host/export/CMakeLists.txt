@@ -5,6 +5,6 @@ target_include_directories(drl_polexport PUBLIC include)
 target_link_libraries(drl_polexport PUBLIC drl_rl drl_qeval m)
 
 add_executable(drl-export src/export_main.c)
-target_link_libraries(drl-export PRIVATE drl_polexport)
+target_link_libraries(drl-export PRIVATE drl_polexport drl_cli)
 add_executable(drl-polgen src/polgen_main.c)
-target_link_libraries(drl-polgen PRIVATE drl_polexport)
+target_link_libraries(drl-polgen PRIVATE drl_polexport drl_cli)

@@ -23,7 +23,7 @@ def test_help_and_usage(drl_link):
     r = run([drl_link])
     assert r.returncode == 2 and "--port" in r.stderr
     r = run([drl_link, "--port", "/tmp/x", "--mode", "fast"])
-    assert r.returncode == 2 and "onboard or host" in r.stderr
+    assert r.returncode == 2 and "onboard, host" in r.stderr
     r = run([drl_link, "--port", "/tmp/x", "--mode", "host"])
     assert r.returncode == 2 and "--policy" in r.stderr
 

@@ -2,6 +2,7 @@
  * ("pty /dev/pts/N"), and runs the same application as the robot: bracket commands, binary
  * frames, policy uploads into an emulated flash (optionally a file), wheel commands printed. */
 #define _XOPEN_SOURCE 700
+#include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,21 +17,39 @@ static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig; stop = 1; }
 static app_t app;
 
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: drl-robot-emu [--flash FILE] [--link PATH] [--quiet]\n"
+               "The robot firmware on this host, on a new pseudo-terminal (\"pty /dev/pts/N\").\n"
+               "  --flash FILE  keep the policy slots in FILE across runs\n"
+               "  --link PATH   also make PATH a symbolic link to the pty\n"
+               "  --quiet       do not print wheel commands\n"
+               "  -h, --help    this text\n");
+}
+
 int main(int argc, char **argv)
 {
     const char *flash = NULL, *link = NULL;
     int quiet = 0;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--flash") && i + 1 < argc)
-            flash = argv[++i];
-        else if (!strcmp(argv[i], "--link") && i + 1 < argc)
-            link = argv[++i];
-        else if (!strcmp(argv[i], "--quiet"))
-            quiet = 1;
-        else {
-            fprintf(stderr, "usage: drl-robot-emu [--flash FILE] [--link PATH] [--quiet]\n");
-            return 2;
+    static const struct option opts[] = {{"help", no_argument, 0, 'h'},
+                                         {"flash", required_argument, 0, 'f'},
+                                         {"link", required_argument, 0, 'l'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {0, 0, 0, 0}};
+    int c;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case 'f': flash = optarg; break;
+        case 'l': link = optarg; break;
+        case 'q': quiet = 1; break;
+        default: usage(stderr); return 2;
         }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "drl-robot-emu: unexpected argument \"%s\"\n", argv[optind]);
+        usage(stderr);
+        return 2;
     }
     hal_init();
     if (flash && board_host_flash_file(flash) != 0) {

@@ -56,7 +56,7 @@
  * spreads 2 nfeatures sum(nactions + 1) + 4. Ball pushing DRL (625 features, 7 + 3 actions):
  * 15 408 bytes; CRL (625 x 15): 20 468 bytes. A 3-D mountain car policy (2916 features) needs
  * 35 KB (CRL-5a), 47 KB (DRL, 2 x 3 actions) or 58 KB (CRL-9a): none fits a robot slot
- * (POL_SLOT_BYTES in store.h). Version 1 files (no spread tables) still open; the fast path
+ * (STORE_ATMEGA64_POLICY_BYTES in store.h). Version 1 files (no spread tables) still open; the fast path
  * then uses the agent's whole weight range for every feature (looser, more exact fallbacks). */
 #ifndef FW_POL_FORMAT_H
 #define FW_POL_FORMAT_H

@@ -16,6 +16,8 @@
 
 #define STORE_SLOT_MAGIC 0x544F4C53ul /* "SLOT" */
 #define STORE_HEADER_BYTES 20u
+/* Bytes of policy an ATmega64 slot takes: 22 528-byte slot less its header page. */
+#define STORE_ATMEGA64_POLICY_BYTES 22272u
 
 typedef enum {
     STORE_OK = 0,

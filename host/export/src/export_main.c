@@ -1,31 +1,47 @@
 /* drl-export: quantises a float policy (.qtab) into a fixed-point policy (.pol) for the robot
  * and reports how far the robot's greedy choices and Q values are from the float policy's. */
+#define _POSIX_C_SOURCE 200809L
+#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "export/polx.h"
 #include "fw/qeval.h"
+#include "fw/store.h"
+#include "robot/cli.h"
 #include "rl/status.h"
 
-static void usage(void)
+static void usage(FILE *f)
 {
-    fprintf(stderr,
+    fprintf(f,
             "usage: drl-export [options] IN.qtab OUT.pol\n"
             "       drl-export --c-source OUT.c IN.pol   (bake an existing policy)\n"
+            "Quantises a float policy into the robot's fixed-point format and reports how far the\n"
+            "fixed-point greedy choices and Q values are from the float ones.\n"
             "  --states FILE   also compare on logged states (one state per line, ndims numbers)\n"
-            "  --grid N        dense comparison grid with N points per dimension (default 9)\n"
-            "  --random N      also compare on N random states (default 0)\n"
-            "  --gmin G        skip cores whose activation is below G (0..1, default 0)\n"
+            "  --grid N        dense comparison grid with N points per dimension (1..1000,\n"
+            "                  default 9; N^ndims at most 10 000 000 states)\n"
+            "  --random N      also compare on N random states (0..100 000 000, default 0)\n"
+            "  --gmin G        skip cores whose activation is below G (0..65535/65536, default 0)\n"
             "  --drive none|vw|va[:V:W:WMAX]  wheel mapping for greedy mode (default by problem)\n"
             "  --c-source OUT.c  also write a C file that bakes the policy into slot 0\n"
-            "  --min-agree P   exit 3 if grid agreement is below P percent\n");
+            "  --min-agree P   exit 3 if grid agreement is below P percent (0..100)\n"
+            "  -h, --help      this text\n"
+            "A robot slot takes %u bytes of policy; a larger policy is written all the same\n"
+            "(for the host evaluator, drl-link --mode host) and drl-export says it does not fit.\n"
+            "Exit status: 0 ok, 1 error, 2 usage error, 3 agreement below --min-agree.\n",
+            STORE_ATMEGA64_POLICY_BYTES);
 }
 
 static long read_states(const char *path, int nd, float **out)
 {
-    FILE *f = fopen(path, "r");
+    struct stat st;
     *out = NULL;
+    if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
+        return -1; /* a directory opens, but holds no states */
+    FILE *f = fopen(path, "r");
     if (!f)
         return -1;
     long cap = 1024, n = 0;
@@ -82,37 +98,44 @@ int main(int argc, char **argv)
     int per_dim = 9;
     long nrandom = 0;
     double gmin = 0, min_agree = -1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--states") && i + 1 < argc)
-            states_path = argv[++i];
-        else if (!strcmp(a, "--grid") && i + 1 < argc)
-            per_dim = atoi(argv[++i]);
-        else if (!strcmp(a, "--random") && i + 1 < argc)
-            nrandom = atol(argv[++i]);
-        else if (!strcmp(a, "--gmin") && i + 1 < argc)
-            gmin = atof(argv[++i]);
-        else if (!strcmp(a, "--drive") && i + 1 < argc)
-            drive = argv[++i];
-        else if (!strcmp(a, "--c-source") && i + 1 < argc)
-            csrc = argv[++i];
-        else if (!strcmp(a, "--min-agree") && i + 1 < argc)
-            min_agree = atof(argv[++i]);
-        else if (a[0] == '-') {
-            usage();
+    static const struct option opts[] = {
+        {"help", no_argument, 0, 'h'},          {"states", required_argument, 0, 's'},
+        {"grid", required_argument, 0, 'g'},    {"random", required_argument, 0, 'r'},
+        {"gmin", required_argument, 0, 'G'},    {"drive", required_argument, 0, 'd'},
+        {"c-source", required_argument, 0, 'c'}, {"min-agree", required_argument, 0, 'a'},
+        {0, 0, 0, 0}};
+    const char *me = "drl-export";
+    int c;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        int bad = 0;
+        switch (c) {
+        case 'h': usage(stdout); return 0;
+        case 's': states_path = optarg; break;
+        case 'g': bad = cli_int(me, "--grid", optarg, 1, 1000, &per_dim); break;
+        case 'r': bad = cli_long(me, "--random", optarg, 0, 100000000L, &nrandom); break;
+        case 'G': bad = cli_double(me, "--gmin", optarg, 0, 65535.0 / 65536.0, &gmin); break;
+        case 'd': drive = optarg; break;
+        case 'c': csrc = optarg; break;
+        case 'a': bad = cli_double(me, "--min-agree", optarg, 0, 100, &min_agree); break;
+        default: usage(stderr); return 2;
+        }
+        if (bad)
             return 2;
-        } else if (!in)
-            in = a;
-        else if (!outp)
-            outp = a;
-        else {
-            usage();
+    }
+    if (optind < argc)
+        in = argv[optind++];
+    if (optind < argc)
+        outp = argv[optind++];
+    if (!in || (!outp && !csrc) || optind < argc) {
+        usage(stderr);
+        return 2;
+    }
+    if (states_path) {
+        struct stat sst;
+        if (stat(states_path, &sst) != 0 || !S_ISREG(sst.st_mode)) {
+            fprintf(stderr, "drl-export: --states %s: not a readable file of states\n", states_path);
             return 2;
         }
-    }
-    if (!in || (!outp && !csrc) || per_dim < 1 || gmin < 0 || gmin >= 1) {
-        usage();
-        return 2;
     }
     {
         /* A .pol input: nothing to quantise, only checked and written out (make flash-isp). */
@@ -120,9 +143,12 @@ int main(int argc, char **argv)
         size_t rawlen;
         if (polx_read_file(in, &raw, &rawlen) == RL_OK && rawlen >= 4 && !memcmp(raw, "DPOL", 4)) {
             qeval_policy_t p;
-            int bad = qeval_open(&p, FW_ADDR_OF(raw), (uint32_t)rawlen) != QEVAL_OK;
+            int qs = qeval_open(&p, FW_ADDR_OF(raw), (uint32_t)rawlen);
+            int bad = qs != QEVAL_OK;
             if (bad)
-                fprintf(stderr, "drl-export: %s: not a valid policy\n", in);
+                fprintf(stderr, "drl-export: %s: not a valid policy (%s)\n", in,
+                        qs == QEVAL_ERR_CRC ? "CRC-32 mismatch" :
+                        qs == QEVAL_ERR_LIMIT ? "a count over the evaluator's limits" : "format");
             else if ((csrc && polx_write_c(csrc, raw, rawlen)) ||
                      (outp && polx_write_file(outp, raw, rawlen)))
                 bad = 1;
@@ -137,24 +163,44 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-export: %s: %s\n", in, rl_status_str(st));
         return 1;
     }
+    long grid_states = 1;
+    for (int d = 0; d < q.grid.ndims && grid_states <= POLX_MAX_GRID_STATES; d++)
+        grid_states *= per_dim;
+    if (grid_states > POLX_MAX_GRID_STATES) {
+        fprintf(stderr, "drl-export: --grid %d: %d^%d states, over the %ld a comparison takes\n",
+                per_dim, per_dim, q.grid.ndims, POLX_MAX_GRID_STATES);
+        qtab_free(&q);
+        return 2;
+    }
     polx_opts_t o;
     polx_default_opts(&o, &q);
     o.gmin = (uint16_t)(gmin * 65536.0);
     if (drive) {
         double wmax = o.drive_w_max;
-        if (!strncmp(drive, "none", 4))
+        int used = 0, nf = 0;
+        if (!strcmp(drive, "none")) {
             o.drive = 0;
-        else if (!strncmp(drive, "vw", 2) || !strncmp(drive, "va", 2)) {
+        } else if ((!strncmp(drive, "vw", 2) || !strncmp(drive, "va", 2)) &&
+                   (drive[2] == '\0' ||
+                    (drive[2] == ':' &&
+                     ((nf = sscanf(drive + 3, "%d:%d%n:%lf%n", &o.drive_v, &o.drive_w, &used, &wmax,
+                                   &used)) >= 2) && drive[3 + used] == '\0'))) {
             o.drive = drive[1] == 'w' ? 1 : 2;
-            if (drive[2] == ':' && sscanf(drive + 3, "%d:%d:%lf", &o.drive_v, &o.drive_w, &wmax) < 2) {
-                fprintf(stderr, "drl-export: bad --drive %s\n", drive);
+            if (o.drive_v < 0 || o.drive_w < 0 || o.drive_v >= q.ncmd || o.drive_w >= q.ncmd ||
+                !(wmax > 0 && wmax < 1000)) {
+                fprintf(stderr, "drl-export: --drive %s: components must be in [0, %d) and WMAX "
+                                "in (0, 1000) rad/s\n", drive, q.ncmd);
+                qtab_free(&q);
                 return 2;
             }
             o.drive_w_max = wmax;
         } else {
-            fprintf(stderr, "drl-export: bad --drive %s\n", drive);
+            fprintf(stderr, "drl-export: --drive \"%s\" is not none, vw, va, vw:V:W[:WMAX] or "
+                            "va:V:W[:WMAX]\n", drive);
+            qtab_free(&q);
             return 2;
         }
+        (void)nf;
     }
     uint8_t *pol;
     size_t len;
@@ -166,9 +212,22 @@ int main(int argc, char **argv)
     }
     printf("policy %s/%s: %d dims, %d features, %d agents, %zu bytes, gmin %u/65536\n", q.problem,
            q.scheme, q.grid.ndims, q.grid.nfeatures, q.nagents, len, o.gmin);
+    if (len > STORE_ATMEGA64_POLICY_BYTES)
+        printf("robot slot: does not fit: %zu bytes of policy, a robot slot takes %u (%zu too "
+               "many); drl-flash will refuse it, drl-link --mode host can run it\n", len,
+               STORE_ATMEGA64_POLICY_BYTES, len - STORE_ATMEGA64_POLICY_BYTES);
+    else
+        printf("robot slot: fits, %zu of %u bytes\n", len, STORE_ATMEGA64_POLICY_BYTES);
     int rc = 0;
     float *s;
     long n = polx_grid_states(&q, per_dim, &s);
+    if (n == 0) {
+        fprintf(stderr, "drl-export: --grid %d: %d^%d states, over the %ld a comparison takes\n",
+                per_dim, per_dim, q.grid.ndims, POLX_MAX_GRID_STATES);
+        free(pol);
+        qtab_free(&q);
+        return 2;
+    }
     polx_report_t r;
     polx_compare(&q, pol, len, s, n, &r);
     free(s);
@@ -184,8 +243,9 @@ int main(int argc, char **argv)
     }
     if (states_path) {
         n = read_states(states_path, q.grid.ndims, &s);
-        if (n < 0) {
-            fprintf(stderr, "drl-export: cannot read %s\n", states_path);
+        if (n <= 0) {
+            fprintf(stderr, "drl-export: --states %s: %s\n", states_path,
+                    n < 0 ? "cannot read it" : "no line of states with the policy's dimensions");
             rc = 1;
         } else {
             polx_compare(&q, pol, len, s, n, &r);

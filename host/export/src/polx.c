@@ -318,8 +318,14 @@ long polx_grid_states(const qtab_t *q, int per_dim, float **out)
 {
     int nd = q->grid.ndims;
     long total = 1;
-    for (int d = 0; d < nd; d++)
+    *out = NULL;
+    if (per_dim < 1)
+        return 0;
+    for (int d = 0; d < nd; d++) {
+        if (total > POLX_MAX_GRID_STATES / per_dim)
+            return 0; /* too many: refused, not wrapped */
         total *= per_dim;
+    }
     float *s = malloc((size_t)total * (size_t)nd * sizeof(float));
     *out = s;
     if (!s)

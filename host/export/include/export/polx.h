@@ -43,7 +43,8 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
 
 /* States on a dense grid: per dimension `per_dim` points evenly from the first centre minus
  * one sigma to the last centre plus one sigma. Returns the count (per_dim^ndims); *out is
- * malloc'ed. */
+ * malloc'ed. 0 (and *out NULL) if per_dim < 1 or per_dim^ndims is above POLX_MAX_GRID_STATES. */
+#define POLX_MAX_GRID_STATES 10000000L
 long polx_grid_states(const qtab_t *q, int per_dim, float **out);
 
 /* Random states, uniform over the same box, from a seeded generator (seed). */

@@ -17,9 +17,10 @@
 
 #include "fw/proto_msg.h"
 #include "fw/qeval.h"
+#include "fw/store.h"
 
-/* Bytes of policy an ATmega64 slot takes (22 528-byte slot less its header page; store.h). */
-#define ROBOT_SLOT_POLICY_BYTES 22272u
+/* Bytes of policy an ATmega64 slot takes (fw/store.h). */
+#define ROBOT_SLOT_POLICY_BYTES STORE_ATMEGA64_POLICY_BYTES
 
 typedef struct {
     char problem[17], scheme[17];
