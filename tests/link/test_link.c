@@ -155,7 +155,7 @@ static int count_frames(const fx_t *f, size_t from, uint8_t type, uint8_t *last,
     return n;
 }
 
-static fx_t *fx_new(int mode, const char *policy)
+static fx_t *fx_new_opts(int mode, const char *policy, int wheel_frames)
 {
     fx_t *f = calloc(1, sizeof *f);
     snprintf(f->dir, sizeof f->dir, "/tmp/test_link.XXXXXX");
@@ -172,10 +172,13 @@ static fx_t *fx_new(int mode, const char *policy)
     c.mode = mode;
     c.policy_path = policy;
     c.clock = fake_clock;
+    c.wheel_frames = wheel_frames;
     assert_int_equal(dlink_create(&c, f->lcm, &f->link), DLINK_OK);
     run_ms(f, 5);
     return f;
 }
+
+static fx_t *fx_new(int mode, const char *policy) { return fx_new_opts(mode, policy, 0); }
 
 static void fx_free(fx_t *f)
 {
@@ -547,6 +550,49 @@ static void test_host_mode_wheel_command(void **st)
     unlink(path);
 }
 
+/* Host mode with --wheels frame: the same wheel command as a CRC-16 WHEELS frame, and no
+ * bracket command; a copy with one bit flipped is refused by the frame parser. */
+static void test_host_mode_wheel_frames(void **st)
+{
+    (void)st;
+    char path[] = "/tmp/test_link_pol.XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    qtab_t q;
+    assert_int_equal(polgen_make(&q, "drl-ballpush", 7), RL_OK);
+    assert_int_equal(qtab_save(path, &q), RL_OK);
+    qtab_free(&q);
+    fx_t *f = fx_new_opts(DLINK_MODE_HOST, path, 1);
+    size_t from = f->nrx;
+    good_track(f);
+    run_ms(f, 1);
+    assert_false(f->last_cmd.stop);
+    uint8_t pl[PROTO_MAX_PAYLOAD];
+    assert_int_equal(count_frames(f, from, PROTO_T_WHEELS, pl, NULL), 1);
+    assert_int_equal((int16_t)proto_get_u16(pl), f->last_cmd.wheel_left);
+    assert_int_equal((int16_t)proto_get_u16(pl + 2), f->last_cmd.wheel_right);
+    assert_int_equal(count_str(f, from, "[="), 0);
+    /* flip one bit of the frame's payload: the parser drops it (CRC) */
+    size_t i = from;
+    while (i < f->nrx && f->rx[i] != PROTO_SOF1)
+        i++;
+    uint8_t copy[64];
+    size_t n = f->nrx - i < sizeof copy ? f->nrx - i : sizeof copy;
+    memcpy(copy, f->rx + i, n);
+    assert_true(n >= 9);
+    assert_int_equal(copy[3], PROTO_T_WHEELS); /* sof1 sof2 len type seq payload... */
+    copy[5] ^= 0x02;
+    proto_parser_t pp;
+    proto_parser_init(&pp);
+    int frames = 0;
+    for (size_t k = 0; k < n; k++)
+        frames += proto_parser_feed(&pp, copy[k], 0) == PROTO_EV_FRAME && pp.type == PROTO_T_WHEELS;
+    assert_int_equal(frames, 0);
+    fx_free(f);
+    unlink(path);
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 3 && !strcmp(argv[1], "-t"))
@@ -561,6 +607,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_reconnect),
         cmocka_unit_test(test_onboard_reply_integrates_vw),
         cmocka_unit_test(test_host_mode_wheel_command),
+        cmocka_unit_test(test_host_mode_wheel_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -130,11 +130,18 @@ static void publish_cmd(dlink_t *l, int64_t t, int stop, int reason, const int *
     drl_cmd_t_publish(l->lcm, l->cfg.cmd_channel, &m);
 }
 
+static void send_frame(dlink_t *l, uint8_t type, const uint8_t *payload, uint8_t len, int64_t t)
+{
+    robot_client_send(&l->robot, type, payload, len, NULL, t);
+}
+
 /* Sends "[s]"; a stop for a reason other than EXIT/RECONNECT holds the robot until a good
  * track comes. */
 static void send_stop(dlink_t *l, int64_t t, int reason)
 {
     robot_port_write(&l->robot.port, "[s]", 3, t);
+    if (l->cfg.wheel_frames)
+        send_frame(l, PROTO_T_STOP, NULL, 0, t); /* the same stop, CRC-protected */
     l->cnt.stops++;
     l->last_stop_us = t;
     if (!l->stopped || reason == DLINK_REASON_EXIT)
@@ -143,10 +150,6 @@ static void send_stop(dlink_t *l, int64_t t, int reason)
     l->pending = 0;
 }
 
-static void send_frame(dlink_t *l, uint8_t type, const uint8_t *payload, uint8_t len, int64_t t)
-{
-    robot_client_send(&l->robot, type, payload, len, NULL, t);
-}
 
 static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
 
@@ -209,9 +212,17 @@ static void decide(dlink_t *l, const double *x, int64_t t, int64_t frame_utime, 
     integrate_vw(l, aw);
     double half = l->cfg.preset.wheelbase / 2.0;
     int16_t wl = wheel_units(l, vl - l->vw * half), wr = wheel_units(l, vl + l->vw * half);
-    char buf[32];
-    int n = snprintf(buf, sizeof buf, "[=%d,%d]", wl, wr);
-    robot_port_write(&l->robot.port, buf, (size_t)n, t);
+    if (l->cfg.wheel_frames) {
+        /* CRC-16 protected: a bit flipped on the way drops the frame instead of driving */
+        uint8_t pl[4];
+        proto_put_u16(pl, (uint16_t)wl);
+        proto_put_u16(pl + 2, (uint16_t)wr);
+        send_frame(l, PROTO_T_WHEELS, pl, 4, t);
+    } else {
+        char buf[32];
+        int n = snprintf(buf, sizeof buf, "[=%d,%d]", wl, wr);
+        robot_port_write(&l->robot.port, buf, (size_t)n, t);
+    }
     publish_cmd(l, t, 0, DLINK_REASON_NONE, action, vl, aw, wl, wr, frame_utime, frame_seq);
 }
 

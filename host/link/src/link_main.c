@@ -28,6 +28,9 @@ static void usage(FILE *f)
 "                       policy in GREEDY mode and drives the wheels\n"
 "  --mode host          evaluate --policy here and send [=l,r] (a stock MiaBot)\n"
 "  --policy FILE        .qtab (float) or .pol (fixed point) ball-pushing policy (host mode)\n"
+"  --wheels bracket|frame  host mode: \"[=l,r]\" (default; a stock MiaBot, no checksum) or\n"
+"                       CRC-16 WHEELS frames (this project's firmware: a corrupted command\n"
+"                       is dropped, not driven)\n"
 "  --units-per-mps U    MiaBot wheel units per m/s for [=l,r] (default 500, as public\n"
 "                       drivers use; the manual's unit of 50 encoder pulses/s gives ~500)\n"
 "  --wheel-max N        clamp of each wheel command (default 2000)\n"
@@ -70,7 +73,9 @@ int main(int argc, char **argv)
         {"period", required_argument, 0, 'T'},   {"stale", required_argument, 0, 's'},
         {"reply-timeout", required_argument, 0, 'r'}, {"field-margin", required_argument, 0, 'f'},
         {"max-frame-age", required_argument, 0, 'a'}, {"allow-backwards", no_argument, 0, 'B'},
-        {"max-seconds", required_argument, 0, 'x'}, {0, 0, 0, 0}};
+        {"max-seconds", required_argument, 0, 'x'}, {"wheels", required_argument, 0, 'W'},
+        {0, 0, 0, 0}};
+    static const char *const wheel_kinds[] = {"bracket", "frame", NULL};
     static const char *const modes[] = {"onboard", "host", NULL};
     const char *me = "drl-link";
     int opt, k;
@@ -99,6 +104,11 @@ int main(int argc, char **argv)
         case 'f': bad = cli_double(me, "--field-margin", optarg, 0, 10, &cfg.field_margin_m); break;
         case 'a': bad = cli_double(me, "--max-frame-age", optarg, 0, 60, &cfg.max_frame_age_s); break;
         case 'B': cfg.check_order = 0; break;
+        case 'W':
+            k = cli_choice(me, "--wheels", optarg, wheel_kinds);
+            bad = k < 0;
+            cfg.wheel_frames = k == 1;
+            break;
         case 'x': bad = cli_double(me, "--max-seconds", optarg, 0, 1e9, &max_s); break;
         default: usage(stderr); return 2;
         }

@@ -23,7 +23,10 @@
  *     (reason FIRMWARE / RANGE); a reply missing after reply_timeout_s is counted.
  *   host: the policy (link/policy.h) is evaluated here and "[=l,r]" sent, with
  *     l, r = round((v_l -+ v_w * wheelbase / 2) * units_per_mps) clamped to +-wheel_max, the
- *     MiaBot's wheel units (default 500 per m/s as public drivers use it; FACTS.md).
+ *     MiaBot's wheel units (default 500 per m/s as public drivers use it). A bracket command
+ *     has no checksum (a flipped bit can turn [=100,100] into [=100,102] and it runs): with
+ *     wheel_frames the same command goes as a CRC-16 WHEELS frame instead (this firmware in
+ *     DIRECT mode; a stock MiaBot knows only brackets), and stops go as a STOP frame too.
  * Safety: "[s]" is sent when the last good track is older than stale_s (reason STALE), at once
  *   on an out-of-range value, on every (re)open of the serial port, and by dlink_shutdown();
  *   while stopped it is repeated every stop_repeat_s and no decision is taken. The first good
@@ -82,6 +85,7 @@ typedef struct {
     double field_margin_m;     /* 0.1, in [0, 10] */
     double max_frame_age_s;    /* 0.15, in [0, 60] (0: no age check) */
     int check_order;           /* 1: reject tracks whose frame_seq / frame_utime go backwards */
+    int wheel_frames;          /* host mode: 1 = WHEELS frames (CRC-16), 0 = "[=l,r]" (default) */
     int verbose;               /* 1: port events (waiting, gone, reopened) on stderr; default 0 */
     dlink_clock_fn clock;      /* NULL: CLOCK_MONOTONIC */
     void *clock_ctx;
