@@ -577,7 +577,7 @@ static void test_host_mode_wheel_frames(void **st)
     size_t i = from;
     while (i < f->nrx && f->rx[i] != PROTO_SOF1)
         i++;
-    uint8_t copy[64];
+    uint8_t copy[64] = {0};
     size_t n = f->nrx - i < sizeof copy ? f->nrx - i : sizeof copy;
     memcpy(copy, f->rx + i, n);
     assert_true(n >= 9);
