@@ -128,7 +128,7 @@ int main(int argc, char **argv)
     lcm_t *lcm = lcm_create(url);
     if (!lcm) {
         fprintf(stderr, "drl-link: cannot create LCM on \"%s\" (udpm needs a multicast route, "
-                        "e.g. inside a network namespace: see host/link/README.md)\n", url ? url : "(default)");
+                        "e.g. inside a network namespace: see README.md, \"LCM multicast\")\n", url ? url : "(default)");
         return 1;
     }
     dlink_t *l;
