@@ -154,8 +154,11 @@ def run_scheme(a, bin_dir, root, name, policy, out, procs, work):
             die(f"drl-flash {policy} failed: {r.stderr.strip() or r.stdout.strip()}")
     procs.start(f"track-{name}", [bin_dir / "drl-track", "--config", a.config, "--lcm-in", URL,
                                   "--quiet"])
+    # --max-frame-age 0: drl-field stamps each frame with its place in the simulation's
+    # schedule, which falls behind wall time when the host is busy, so there the "age" of a
+    # frame measures the host's load, not a stale camera; frame order is still checked.
     link_cmd = [bin_dir / "drl-link", "--port", robot, "--mode", a.link_mode, "--lcm", URL,
-                "--units-per-mps", a.units_per_mps]
+                "--units-per-mps", a.units_per_mps, "--max-frame-age", "0"]
     if a.link_mode == "host":
         link_cmd += ["--policy", policy]
     link = procs.start(f"link-{name}", link_cmd)
