@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "fw/crc.h"
+#include "fw/store.h"
 
 static uint8_t random_seq(void)
 {
@@ -203,10 +204,19 @@ robot_status_t robot_client_upload(robot_client_t *c, const uint8_t *pol, size_t
         }
     }
     *step = "commit";
+    /* The robot checks the whole policy in flash before it answers (0.15 s on the ATmega64,
+     * longer in a simulator on a busy host): give the commit more time than a chunk. */
+    int t = c->timeout_ms;
+    if (c->timeout_ms < 5000)
+        c->timeout_ms = 5000;
     st = robot_client_request(c, PROTO_T_UP_COMMIT, NULL, 0, r, &n);
+    c->timeout_ms = t;
     if (st)
         return st;
-    if (n < 1 || (int8_t)r[0] != 0)
+    /* "no upload begun" can be the answer to a retried commit whose first try went through
+     * (its reply came too late): the verify step below decides whether the robot runs the file. */
+    int retried_ok = n >= 1 && (int8_t)r[0] == STORE_ERR_STATE;
+    if ((n < 1 || (int8_t)r[0] != 0) && !retried_ok)
         return refused(robot_status, r, n);
     *step = "verify";
     proto_info_t info;
