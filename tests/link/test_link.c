@@ -22,6 +22,7 @@
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "link/link.h"
+#include "pty.h"
 #include "rl/qtab.h"
 #include "rl/status.h"
 #include "sim/ballpush.h"
@@ -34,7 +35,7 @@ static int64_t fake_clock(void *ctx) { (void)ctx; return fake_now; }
 typedef struct {
     lcm_t *lcm;
     dlink_t *link;
-    int master;
+    int master, slave;
     char dir[64];
     char port[96];
     drl_state_t last_state;
@@ -71,19 +72,18 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, void *u)
 /* A new pty whose slave is reachable at f->port (a symlink, as drl-robot-emu --link makes). */
 static void robot_appear(fx_t *f)
 {
-    f->master = posix_openpt(O_RDWR | O_NOCTTY);
+    char name[128];
+    f->master = pty_open_raw(name, sizeof name, &f->slave); /* the emulators' own helper */
     assert_true(f->master >= 0);
-    assert_int_equal(grantpt(f->master), 0);
-    assert_int_equal(unlockpt(f->master), 0);
-    fcntl(f->master, F_SETFL, O_NONBLOCK);
     unlink(f->port);
-    assert_int_equal(symlink(ptsname(f->master), f->port), 0);
+    assert_int_equal(symlink(name, f->port), 0);
 }
 
 static void robot_vanish(fx_t *f)
 {
     close(f->master);
-    f->master = -1;
+    close(f->slave);
+    f->master = f->slave = -1;
     unlink(f->port);
 }
 
@@ -186,8 +186,10 @@ static void fx_free(fx_t *f)
     drain(f);
     dlink_destroy(f->link);
     lcm_destroy(f->lcm);
-    if (f->master >= 0)
+    if (f->master >= 0) {
         close(f->master);
+        close(f->slave);
+    }
     unlink(f->port);
     rmdir(f->dir);
     free(f);
