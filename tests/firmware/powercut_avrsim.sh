@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Power cuts of the real AVR image: drl-avrsim with --flash-image is killed (SIGKILL: no chance
-# to save anything) at random points of policy uploads, then started again on the same image.
+# to save anything) at random points of policy uploads (odd cuts anywhere in the upload, even
+# cuts inside the commit: between the last byte sent and the verified reply, where the robot
+# checks the new slot and writes its header), then started again on the same image.
 # After every restart the robot must run the policy it had before the upload or the new one
 # (never none: 0 lost; never bytes of neither: 0 corrupt), and the new one if drl-flash had
 # already reported it verified.
@@ -34,11 +36,26 @@ live_crc() {
     "$BIN/drl-flash" --port "$PTY" --timeout 3000 --info | awk '/^policy: none/{print "none"}
         /^policy: slot/{for (i = 1; i <= NF; i++) if ($i == "crc") {sub(",", "", $(i+1)); print $(i+1)}}'
 }
+now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
+# waits until drl-flash's progress (in FILE) shows every byte sent; prints when, or nothing
+wait_all_sent() {
+    local f=$1 n=$2
+    for _ in $(seq 3000); do
+        grep -q "$n / $n bytes" "$f" 2>/dev/null && { now_ms; return; }
+        sleep 0.005
+    done
+}
 start
-t0=$(date +%s%N)
-"$BIN/drl-flash" --quiet --port "$PTY" "$W/a.pol" | grep -q '^uploaded and verified'
-up_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
-echo "a full upload took $up_ms ms; cuts fall in 0..$((up_ms * 11 / 10)) ms"
+LEN=$(stat -c %s "$W/a.pol")
+t0=$(now_ms)
+"$BIN/drl-flash" --port "$PTY" "$W/a.pol" > "$W/flash.out" 2>&1 &
+FL=$!
+t_sent=$(wait_all_sent "$W/flash.out" "$LEN")
+wait "$FL"
+grep -q '^uploaded and verified' "$W/flash.out"
+t1=$(now_ms)
+up_ms=$((t1 - t0)) commit_ms=$((t1 - ${t_sent:-$t0}))
+echo "a full upload took $up_ms ms, $commit_ms of them from the last byte sent to verified"
 cut
 start
 [[ $(live_crc) == "$CA" ]] || { echo "FAIL: a verified upload did not survive a power cut"; exit 1; }
@@ -46,10 +63,18 @@ cur=$CA
 lost=0 corrupt=0 new_live=0
 for i in $(seq "$CUTS"); do
     if [[ $cur == "$CA" ]]; then next=b want=$CB; else next=a want=$CA; fi
-    # anywhere in the upload, and a little after it (some cuts fall after the commit)
-    ms=$(( (RANDOM * 32768 + RANDOM) % (up_ms * 11 / 10) ))
-    "$BIN/drl-flash" --quiet --port "$PTY" --timeout 500 "$W/$next.pol" > "$W/flash.out" 2>&1 &
+    "$BIN/drl-flash" --port "$PTY" --timeout 500 "$W/$next.pol" > "$W/flash.out" 2>&1 &
     FL=$!
+    if (( i % 2 )); then
+        # anywhere in the upload, or a little after it
+        ms=$(( (RANDOM * 32768 + RANDOM) % (up_ms * 11 / 10) ))
+        where="${ms} ms into the upload"
+    else
+        # in the commit: after the last byte went out, before (or just after) verified
+        wait_all_sent "$W/flash.out" "$LEN" > /dev/null
+        ms=$(( (RANDOM * 32768 + RANDOM) % (commit_ms * 12 / 10 + 1) ))
+        where="${ms} ms after the last byte"
+    fi
     sleep "$(printf '%d.%03d' $((ms / 1000)) $((ms % 1000)))"
     cut
     wait "$FL" 2>/dev/null || true
@@ -67,7 +92,7 @@ for i in $(seq "$CUTS"); do
         state=ok
     fi
     [[ $got == "$want" ]] && { new_live=$((new_live + 1)); cur=$want; }
-    echo "cut $i at ${ms} ms into the upload of $next.pol: live crc $got (verified $verified) $state"
+    echo "cut $i ${where} of $next.pol: live crc $got (verified $verified) $state"
 done
 cut
 echo "power cuts $CUTS: lost $lost, corrupt $corrupt, new policy live after $new_live"
