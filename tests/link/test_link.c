@@ -517,11 +517,9 @@ static void test_onboard_reply_integrates_vw(void **st)
     fx_free(f);
 }
 
-/* Host mode: the policy runs here and [=l,r] goes out in MiaBot units. */
-static void test_host_mode_wheel_command(void **st)
+/* A synthetic ball-pushing policy for host mode, written to path (a mkstemp template). */
+static void host_policy(char *path)
 {
-    (void)st;
-    char path[] = "/tmp/test_link_pol.XXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     close(fd);
@@ -529,6 +527,14 @@ static void test_host_mode_wheel_command(void **st)
     assert_int_equal(polgen_make(&q, "drl-ballpush", 7), RL_OK);
     assert_int_equal(qtab_save(path, &q), RL_OK);
     qtab_free(&q);
+}
+
+/* Host mode: the policy runs here and [=l,r] goes out in MiaBot units. */
+static void test_host_mode_wheel_command(void **st)
+{
+    (void)st;
+    char path[] = "/tmp/test_link_pol.XXXXXX";
+    host_policy(path);
     fx_t *f = fx_new(DLINK_MODE_HOST, path);
     const ballpush_preset_t p = ballpush_default_preset();
     for (int k = 0; k < 4; k++) {
@@ -558,13 +564,7 @@ static void test_host_mode_wheel_frames(void **st)
 {
     (void)st;
     char path[] = "/tmp/test_link_pol.XXXXXX";
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    close(fd);
-    qtab_t q;
-    assert_int_equal(polgen_make(&q, "drl-ballpush", 7), RL_OK);
-    assert_int_equal(qtab_save(path, &q), RL_OK);
-    qtab_free(&q);
+    host_policy(path);
     fx_t *f = fx_new_opts(DLINK_MODE_HOST, path, 1);
     size_t from = f->nrx;
     good_track(f);
