@@ -22,6 +22,7 @@
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "link/link.h"
+#include "pty.h"
 #include "rl/qtab.h"
 #include "rl/status.h"
 #include "sim/ballpush.h"
@@ -34,7 +35,7 @@ static int64_t fake_clock(void *ctx) { (void)ctx; return fake_now; }
 typedef struct {
     lcm_t *lcm;
     dlink_t *link;
-    int master;
+    int master, slave;
     char dir[64];
     char port[96];
     drl_state_t last_state;
@@ -71,19 +72,18 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, void *u)
 /* A new pty whose slave is reachable at f->port (a symlink, as drl-robot-emu --link makes). */
 static void robot_appear(fx_t *f)
 {
-    f->master = posix_openpt(O_RDWR | O_NOCTTY);
+    char name[128];
+    f->master = pty_open_raw(name, sizeof name, &f->slave); /* the emulators' own helper */
     assert_true(f->master >= 0);
-    assert_int_equal(grantpt(f->master), 0);
-    assert_int_equal(unlockpt(f->master), 0);
-    fcntl(f->master, F_SETFL, O_NONBLOCK);
     unlink(f->port);
-    assert_int_equal(symlink(ptsname(f->master), f->port), 0);
+    assert_int_equal(symlink(name, f->port), 0);
 }
 
 static void robot_vanish(fx_t *f)
 {
     close(f->master);
-    f->master = -1;
+    close(f->slave);
+    f->master = f->slave = -1;
     unlink(f->port);
 }
 
@@ -155,7 +155,7 @@ static int count_frames(const fx_t *f, size_t from, uint8_t type, uint8_t *last,
     return n;
 }
 
-static fx_t *fx_new(int mode, const char *policy)
+static fx_t *fx_new_opts(int mode, const char *policy, int wheel_frames)
 {
     fx_t *f = calloc(1, sizeof *f);
     snprintf(f->dir, sizeof f->dir, "/tmp/test_link.XXXXXX");
@@ -172,10 +172,13 @@ static fx_t *fx_new(int mode, const char *policy)
     c.mode = mode;
     c.policy_path = policy;
     c.clock = fake_clock;
+    c.wheel_frames = wheel_frames;
     assert_int_equal(dlink_create(&c, f->lcm, &f->link), DLINK_OK);
     run_ms(f, 5);
     return f;
 }
+
+static fx_t *fx_new(int mode, const char *policy) { return fx_new_opts(mode, policy, 0); }
 
 static void fx_free(fx_t *f)
 {
@@ -183,8 +186,10 @@ static void fx_free(fx_t *f)
     drain(f);
     dlink_destroy(f->link);
     lcm_destroy(f->lcm);
-    if (f->master >= 0)
+    if (f->master >= 0) {
         close(f->master);
+        close(f->slave);
+    }
     unlink(f->port);
     rmdir(f->dir);
     free(f);
@@ -282,6 +287,88 @@ static void test_stale_stops_and_resumes(void **st)
     assert_false(dlink_stopped(f->link));
     assert_int_equal(count_frames(f, from, PROTO_T_MODE, NULL, NULL), 1);
     assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 1);
+    fx_free(f);
+}
+
+/* A track with given frame number and capture time (robot and ball seen, on the field). */
+static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
+{
+    drl_track_t m;
+    memset(&m, 0, sizeof m);
+    m.utime = fake_now;
+    m.frame_utime = frame_utime;
+    m.frame_seq = seq;
+    m.robot_seen = 1;
+    m.ball_seen = 1;
+    m.robot_x = 0.1;
+    m.robot_y = 0.05;
+    m.robot_theta = 0.2;
+    m.ball_x = 0.55;
+    assert_int_equal(drl_track_t_publish(f->lcm, "DRL_TRACK", &m), 0);
+}
+
+/* A replayed frame (its number and capture time behind the last one's) stops the robot at
+ * once; the next frame in order resumes. */
+static void test_backwards_track_stops(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    /* a capture clock with another origin than the link's: only differences matter */
+    const int64_t origin = -123456789;
+    for (int i = 0; i < 5; i++) {
+        publish_frame(f, 100 + i, fake_now + origin);
+        run_ms(f, 10);
+    }
+    assert_false(dlink_stopped(f->link));
+    size_t from = f->nrx;
+    publish_frame(f, 50, fake_now + origin - 2000000); /* frame 50, two seconds old */
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+    assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_STALE);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 1);
+    /* the same frame number again is not "forward" either */
+    publish_frame(f, 50, fake_now + origin);
+    run_ms(f, 1);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 2);
+    assert_true(dlink_stopped(f->link));
+    publish_frame(f, 51, fake_now + origin);
+    run_ms(f, 1);
+    assert_false(dlink_stopped(f->link));
+    fx_free(f);
+}
+
+/* A frame that arrives far later than its capture time says (against the quickest recent
+ * ones) stops the robot; in-order frames with the usual latency drive. */
+static void test_late_track_stops(void **st)
+{
+    (void)st;
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    int32_t seq = 0;
+    int64_t cap = 5000000; /* capture clock of its own */
+    for (int i = 0; i < 5; i++) {
+        publish_frame(f, seq++, cap);
+        cap += 10000;
+        run_ms(f, 10);
+    }
+    assert_false(dlink_stopped(f->link));
+    /* the capture clock advances 10 ms while the link's advances 90 ms: each frame arrives
+     * 80 ms later (relative to its capture) than the one before. +80 ms: under the default
+     * 0.15 s, still driven */
+    run_ms(f, 80);
+    publish_frame(f, seq++, cap);
+    cap += 10000;
+    run_ms(f, 1);
+    assert_false(dlink_stopped(f->link));
+    assert_int_equal(dlink_counters(f->link)->tracks_stale, 0);
+    /* +160 ms: stale */
+    run_ms(f, 89);
+    size_t from = f->nrx;
+    publish_frame(f, seq++, cap);
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+    assert_int_equal(dlink_counters(f->link)->tracks_stale, 1);
     fx_free(f);
 }
 
@@ -430,11 +517,9 @@ static void test_onboard_reply_integrates_vw(void **st)
     fx_free(f);
 }
 
-/* Host mode: the policy runs here and [=l,r] goes out in MiaBot units. */
-static void test_host_mode_wheel_command(void **st)
+/* A synthetic ball-pushing policy for host mode, written to path (a mkstemp template). */
+static void host_policy(char *path)
 {
-    (void)st;
-    char path[] = "/tmp/test_link_pol.XXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     close(fd);
@@ -442,6 +527,14 @@ static void test_host_mode_wheel_command(void **st)
     assert_int_equal(polgen_make(&q, "drl-ballpush", 7), RL_OK);
     assert_int_equal(qtab_save(path, &q), RL_OK);
     qtab_free(&q);
+}
+
+/* Host mode: the policy runs here and [=l,r] goes out in MiaBot units. */
+static void test_host_mode_wheel_command(void **st)
+{
+    (void)st;
+    char path[] = "/tmp/test_link_pol.XXXXXX";
+    host_policy(path);
     fx_t *f = fx_new(DLINK_MODE_HOST, path);
     const ballpush_preset_t p = ballpush_default_preset();
     for (int k = 0; k < 4; k++) {
@@ -465,6 +558,43 @@ static void test_host_mode_wheel_command(void **st)
     unlink(path);
 }
 
+/* Host mode with --wheels frame: the same wheel command as a CRC-16 WHEELS frame, and no
+ * bracket command; a copy with one bit flipped is refused by the frame parser. */
+static void test_host_mode_wheel_frames(void **st)
+{
+    (void)st;
+    char path[] = "/tmp/test_link_pol.XXXXXX";
+    host_policy(path);
+    fx_t *f = fx_new_opts(DLINK_MODE_HOST, path, 1);
+    size_t from = f->nrx;
+    good_track(f);
+    run_ms(f, 1);
+    assert_false(f->last_cmd.stop);
+    uint8_t pl[PROTO_MAX_PAYLOAD];
+    assert_int_equal(count_frames(f, from, PROTO_T_WHEELS, pl, NULL), 1);
+    assert_int_equal((int16_t)proto_get_u16(pl), f->last_cmd.wheel_left);
+    assert_int_equal((int16_t)proto_get_u16(pl + 2), f->last_cmd.wheel_right);
+    assert_int_equal(count_str(f, from, "[="), 0);
+    /* flip one bit of the frame's payload: the parser drops it (CRC) */
+    size_t i = from;
+    while (i < f->nrx && f->rx[i] != PROTO_SOF1)
+        i++;
+    uint8_t copy[64] = {0};
+    size_t n = f->nrx - i < sizeof copy ? f->nrx - i : sizeof copy;
+    memcpy(copy, f->rx + i, n);
+    assert_true(n >= 9);
+    assert_int_equal(copy[3], PROTO_T_WHEELS); /* sof1 sof2 len type seq payload... */
+    copy[5] ^= 0x02;
+    proto_parser_t pp;
+    proto_parser_init(&pp);
+    int frames = 0;
+    for (size_t k = 0; k < n; k++)
+        frames += proto_parser_feed(&pp, copy[k], 0) == PROTO_EV_FRAME && pp.type == PROTO_T_WHEELS;
+    assert_int_equal(frames, 0);
+    fx_free(f);
+    unlink(path);
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 3 && !strcmp(argv[1], "-t"))
@@ -473,10 +603,13 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_state_matches_ballpush),
         cmocka_unit_test(test_stale_stops_and_resumes),
         cmocka_unit_test(test_out_of_range_stops),
+        cmocka_unit_test(test_backwards_track_stops),
+        cmocka_unit_test(test_late_track_stops),
         cmocka_unit_test(test_malformed_dropped_and_counted),
         cmocka_unit_test(test_reconnect),
         cmocka_unit_test(test_onboard_reply_integrates_vw),
         cmocka_unit_test(test_host_mode_wheel_command),
+        cmocka_unit_test(test_host_mode_wheel_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -84,6 +84,18 @@ int cli_double(const char *prog, const char *opt, const char *s, double lo, doub
     return 0;
 }
 
+int cli_choice(const char *prog, const char *opt, const char *s, const char *const *choices)
+{
+    for (int i = 0; choices[i]; i++)
+        if (!strcmp(s, choices[i]))
+            return i;
+    fprintf(stderr, "%s: %s %s: not one of:", prog, opt, s);
+    for (int i = 0; choices[i]; i++)
+        fprintf(stderr, "%s %s", i ? "," : "", choices[i]);
+    fputc('\n', stderr);
+    return -1;
+}
+
 int cli_make_dir(const char *prog, const char *opt, const char *dir)
 {
     struct stat st;

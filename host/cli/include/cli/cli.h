@@ -27,6 +27,10 @@ int cli_double(const char *prog, const char *opt, const char *s, double lo, doub
 /* Creates directory dir (and missing parents) if it does not exist, saying so on stderr
  * ("prog: created directory DIR for OPT"). Returns 0, or -1 after printing an error naming
  * the directory (exists as a file, permission, ...). */
+/* s as one of the NULL-terminated words in choices: returns its index, or prints
+ * "PROG: OPT S: not one of: a, b, c" and returns -1. */
+int cli_choice(const char *prog, const char *opt, const char *s, const char *const *choices);
+
 int cli_make_dir(const char *prog, const char *opt, const char *dir);
 /* The same for the directory part of an output file's path (nothing to do for a bare name). */
 int cli_output_file(const char *prog, const char *opt, const char *path);
