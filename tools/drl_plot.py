@@ -14,6 +14,10 @@ JSON beside the table. Any number of runs and episodes.
 """
 from __future__ import annotations
 
+import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
+
+drl_cli.in_venv()
+
 import argparse
 import json
 import math
@@ -274,7 +278,7 @@ def wilson_pct(e):
 
 def summary_json(groups, evals=()):
     """The numbers of the table as JSON-ready dicts (one per group, then the evaluations)."""
-    out = {"groups": [dict(drl_logs.summarise(g), label=glabel(g)) for g in groups],
+    out = {"groups": [dict(drl_logs.summarise_group(g), label=glabel(g)) for g in groups],
            "evaluations": []}
     for e in evals:
         k = int(e.goal.sum())
@@ -314,7 +318,10 @@ def main(argv=None):
     try:
         data = drl_logs.load(args.logs)
         evals = drl_logs.load_eval(args.eval) if args.eval else []
-    except LogError as ex:
+        for opt in ("png", "table"):
+            if getattr(args, opt):
+                drl_cli.output_file("drl_plot", f"--{opt}", getattr(args, opt))
+    except (LogError, OSError) as ex:
         print(f"drl_plot: {ex}", file=sys.stderr)
         return 1
     problems = sorted({k[0] for k in data})

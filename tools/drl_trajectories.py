@@ -11,6 +11,10 @@ with the same --seed show the same start poses side by side. PNG at 200 dpi and 
 """
 from __future__ import annotations
 
+import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
+
+drl_cli.in_venv()
+
 import argparse
 import sys
 from pathlib import Path
@@ -42,11 +46,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl_trajectories.py", description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
     ap.add_argument("--png", required=True, help="figure to write")
-    ap.add_argument("--episodes", type=int, default=6, help="episodes per log (default 6)")
+    ap.add_argument("--episodes", type=drl_cli.int_in(1, 1000), default=6,
+                    help="episodes per log, 1..1000 (default 6)")
     args = ap.parse_args(argv)
     try:
         per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
-    except LogError as ex:
+        drl_cli.output_file("drl_trajectories", "--png", args.png)
+    except (LogError, OSError) as ex:
         print(f"drl_trajectories: {ex}", file=sys.stderr)
         return 1
     import matplotlib

@@ -68,7 +68,7 @@ def main(argv=None):
         for name, point in (("climbed", best), ("table2", TABLE2[scheme])):
             folder = out / "final" / f"{scheme}-{name}"
             train(folder, scheme, point, args.runs, args.episodes, args.jobs)
-            res[name] = drl_logs.summarise(drl_logs.load([folder])[("mcar3d", scheme)])
+            res[name] = drl_logs.summarise_group(drl_logs.load([folder])[("mcar3d", scheme)])
         c, t = res["climbed"], res["table2"]
         ok = c["final_index"] >= t["final_index"] - t["final_index_se"]
         js[scheme] = dict(hillclimb=hc, climbed=c, table2=t, within_one_se_or_better=ok)

@@ -4,7 +4,7 @@ add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems
 target_include_directories(drl_train_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # cJSON (Debian libcjson-dev) writes and reads the experiment manifest (manifest.c).
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
-target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_lcmtypes PkgConfig::CJSON)
+target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_lcmtypes drl_cli PkgConfig::CJSON)
 # What the manifest records as the code and library versions (taken at configure time; a
 # working tree with uncommitted changes says "-dirty").
 execute_process(COMMAND git describe --always --dirty --abbrev=12

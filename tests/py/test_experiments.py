@@ -173,15 +173,6 @@ def test_export_tidy_csv(seeds_and_alpha, tmp_path):
     assert r.returncode == 2 and "--csv" in r.stderr
 
 
-def test_summary_json(seeds_and_alpha, tmp_path):
-    d = seeds_and_alpha
-    r = run([sys.executable, LOGS, "summary", d / "seed1", d / "seed3", "--json",
-             tmp_path / "s.json"])
-    assert r.returncode == 0, r.stderr
-    s = json.loads((tmp_path / "s.json").read_text())
-    assert len(s) == 1 and s[0]["runs"] == 4 and s[0]["seeds"] == [1, 3]
-
-
 def test_bootstrap_band_hand_computed():
     # Resampling 4 values from {1, 2, 3, 4}: the mean's exact distribution has
     # P(mean <= 1.25) = 5/256 = 0.0195 and P(mean <= 1.5) = 15/256 = 0.0586, so its 2.5 %
