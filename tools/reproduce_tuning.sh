@@ -8,6 +8,24 @@
 # OUT/tuning.md (and .json), with the cost. Into OUT/ (default results/tuning). Rerun to resume.
 # Extra arguments go to drl-sweep (e.g. --backend slurm --partition short).
 set -euo pipefail
+usage() {
+  cat << 'USAGE'
+usage: tools/reproduce_tuning.sh [OUT] [DRL-SWEEP OPTIONS ...]
+
+Hill-climbs DRL, CRL-5a and CRL-9a of the 3-D mountain car from alpha 0.5, lambda 0.8,
+epsilon 0.2 (tools/drl-sweep hillclimb), then trains the point each climb reached and the
+paper's Table 2 parameters as 25-run experiments: OUT/tuning.md and OUT/tuning.json (default
+OUT results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
+go to drl-sweep. Environment: TUNING_RUNS (5), TUNING_EPISODES (300), TUNING_FINAL_RUNS (25),
+DRL_BUILD, DRL_PYTHON.
+
+  -h, --help   this text
+USAGE
+}
+for a in "$@"; do case $a in -h|--help) usage; exit 0 ;; esac; done
+case ${1:-} in
+  -*) echo "reproduce_tuning.sh: unknown option '$1' (OUT comes first)" >&2; usage >&2; exit 2 ;;
+esac
 cd "$(dirname "$0")/.."
 DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
 [ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }

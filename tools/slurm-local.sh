@@ -22,7 +22,19 @@ CONF=$DIR/slurm.conf
 ME=$(id -un)
 
 usage() {
-  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
+  cat << 'USAGE'
+usage: tools/slurm-local.sh up|down|status|env
+
+A one-node Slurm cluster on this machine (slurmctld, slurmd, munge from Debian), everything
+under SLURM_LOCAL_DIR (default /tmp/drl-slurm-$UID), ports SLURM_LOCAL_PORT and the next
+(default 6817, 6818).
+
+  up       start munged, slurmctld and slurmd (idempotent); waits for an idle node
+  down     stop the daemons this script started (by their pid files)
+  status   which daemons run, and the node's state (exit 3 if not all run)
+  env      prints the line to eval so sbatch/squeue/sinfo talk to this cluster
+  -h, --help   this text
+USAGE
 }
 
 need() {
@@ -154,5 +166,5 @@ case ${1:-} in
   status) status ;;
   env) echo "export SLURM_CONF=$CONF" ;;
   -h|--help|help) usage ;;
-  *) usage >&2; exit 2 ;;
+  *) echo "slurm-local.sh: unknown command '${1:-}'" >&2; usage >&2; exit 2 ;;
 esac

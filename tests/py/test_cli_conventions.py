@@ -44,6 +44,10 @@ COMMANDS = {
     "drl_logs.py": ([PY, TOOLS / "drl_logs.py"], ["summary"]),
     "drl_presets.py": ([PY, TOOLS / "drl_presets.py"], ["--paper", "--other", "--name"]),
     "drl_logs.py summary": ([PY, TOOLS / "drl_logs.py", "summary"], ["LOG"]),
+    "drl_logs.py export": ([PY, TOOLS / "drl_logs.py", "export"], ["--csv", "--runs-csv"]),
+    "tuning_report.py": ([PY, TOOLS / "tuning_report.py"], ["--runs", "--episodes", "--jobs"]),
+    "reproduce_tuning.sh": ([TOOLS / "reproduce_tuning.sh"], ["OUT", "--help"]),
+    "slurm-local.sh": ([TOOLS / "slurm-local.sh"], ["up", "down", "status", "env"]),
     "drl-hil": ([BIN / "drl-hil"], ["--drl", "--crl", "--out", "--poses", "--trials",
                                     "--trial-s", "--hide-s", "--seed", "--firmware", "--fw-elf",
                                     "--link-mode", "--units-per-mps", "--build", "--root",
@@ -81,7 +85,8 @@ REQUIRED = {"avr_profile.py": ["p.pol", "s.txt"], "drl_plot.py": ["x.lcmlog", "-
             "drl_seeds.py": ["d", "--table", "t.md"], "drl_states.py": ["x", "-o", "s"],
             "drl_trajectories.py": ["x", "--png", "p"],
             "hil_plot.py": ["--log", "l", "--out", "o"], "drl_logs.py": ["summary", "x"],
-            "drl_logs.py summary": ["x"], "drl_presets.py": ["--paper", "a", "--other", "b"]}
+            "drl_logs.py summary": ["x"], "drl_presets.py": ["--paper", "a", "--other", "b"],
+            "drl_logs.py export": ["x", "--csv", "c"], "tuning_report.py": ["o"]}
 
 
 @pytest.mark.parametrize("name", sorted(set(COMMANDS) - {"drl-hil"}))
@@ -372,6 +377,6 @@ def test_tools_run_directly_use_the_venv(tmp_path):
 
 def test_every_tool_is_covered_here():
     """A new script in tools/ gets its --help and unknown-option checks by being listed above."""
-    libraries = {"drl_cli.py", "reproduce_lib.sh"}  # imported or sourced, not run
+    libraries = {"drl_cli.py", "reproduce_lib.sh", "drl_stats.py"}  # imported or sourced
     scripts = {p.name for p in TOOLS.iterdir() if p.suffix in (".py", ".sh")} - libraries
     assert scripts <= set(COMMANDS), sorted(scripts - set(COMMANDS))
