@@ -24,7 +24,8 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: drl-train --problem P --scheme S --log FILE.lcmlog [options]\n"
+            "usage: drl-train --problem P --scheme S --out DIR [options]\n"
+            "       drl-train --problem P --scheme S --log FILE.lcmlog [options]\n"
             "\n"
             "Trains a centralized (CRL) or decentralized (DRL) SARSA(lambda) scheme with Gaussian\n"
             "RBF features, --runs independent runs in parallel, and writes one drl_episode_t per\n"

@@ -52,7 +52,7 @@ def sweep(*args):
     ("[sweep]\nproblem='mcar3d'\nschemes=['drl']\nruns=1\nepisodes=2\n[grid]\nalpha=0.1\n",
      "grid.alpha: wants a list"),
     ("[sweep]\nproblem='mcar3d'\nschemes=['drl']\nruns=1\nepisodes=2\n[grid]\nalpha=[12]\n",
-     "grid.alpha = 12: --alpha 12: wants a learning rate in [0, 10]"),
+     "grid.alpha = 12: --alpha 12: out of range; wants a number in [0, 10]"),
     ("[sweep]\nproblem='mcar3d'\nschemes=['drl']\nruns=1\nepisodes=2\n[grid]\nseed=[1, 2]\n",
      "'seed' is not a parameter to sweep"),
     ("[sweep]\nproblem='mcar3d'\nschemes=['crl7']\nruns=1\nepisodes=2\n[grid]\nalpha=[0.1]\n",
