@@ -97,6 +97,14 @@ def main(argv=None):
                    "equal": "both presets equally"}[c]
             print(f"- {scheme.upper()}, {label}: {who} closer to the paper's {ref} "
                   f"(paper preset {f(p[scheme][key])}, {a.name} {f(o[scheme][key])}).")
+    if a.name == "authors":
+        print("- What moves: the authors' preset changes the world (an 800 mm square field, so "
+              "the robot starts at most 0.45 m behind the ball instead of 0.6 m, and a 60 mm/s "
+              "speed cap instead of 100 mm/s) and the learning (5 DRL v_l actions instead of 7, "
+              "a softmax schedule 3x steeper, a zeroed first update per episode) at once. Both "
+              "schemes gain alike, which points at the world (a shorter approach is easier "
+              "for any learner) more than at the learning conventions, but this experiment does "
+              "not separate them: that needs one 25-run experiment per convention.")
     order_p = p["drl"]["best"] > p["crl"]["best"]
     order_o = o["drl"]["best"] > o["crl"]["best"]
     print(f"- The paper's order (best DRL policy above best CRL policy) holds with the paper "
