@@ -11,6 +11,7 @@ SLURM_PKGS := slurmctld slurmd slurm-client munge
 
 .PHONY: deps-slurm reproduce-tuning
 
+#> deps-slurm          Slurm and munge from Debian, for drl-sweep --backend slurm (optional)
 # Debian's packages start their system daemons on install unless a policy-rc.d says no; a
 # temporary one (exit 101) keeps them stopped: tools/slurm-local.sh starts its own.
 deps-slurm: deps-apt
@@ -24,5 +25,6 @@ deps-slurm: deps-apt
 	apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; rc=$$?; \
 	[ -n "$$guard" ] && rm -f /usr/sbin/policy-rc.d; exit $$rc
 
+#> reproduce-tuning    hill-climb each mcar3d scheme from a bad start (long; results/tuning)
 reproduce-tuning: build
 	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_tuning.sh $(RESULTS)/tuning
