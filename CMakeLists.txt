@@ -1,5 +1,7 @@
-# Host build of the whole project. The AVR firmware image has its own cross build
-# (firmware/, `make firmware`); this tree builds the host side and the host build of the firmware.
+# The whole project, host and robot. Every part is listed below and added from its own folder;
+# every dependency is REQUIRED, so a missing one stops the configure with its name instead of
+# leaving a program or a test out. The AVR images come from firmware/CMakeLists.txt configured a
+# second time with the avr-gcc toolchain (cmake/avr-gcc.cmake), as an ExternalProject.
 cmake_minimum_required(VERSION 3.20)
 project(drl_robots C CXX)
 
@@ -23,9 +25,12 @@ endif()
 if(DRL_NATIVE AND NOT DRL_SANITIZE)
   add_compile_options(-march=native)
 endif()
+# float-cast-overflow (a float converted to an integer type that cannot hold it) is not in
+# GCC's "undefined" group: it is named on its own.
+set(DRL_SANITIZERS address,undefined,float-cast-overflow)
 if(DRL_SANITIZE)
-  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-O1 -fsanitize=${DRL_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${DRL_SANITIZERS})
 endif()
 
 enable_testing()
@@ -45,10 +50,21 @@ set(DRL_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python interpreter (with the packages of requirements.txt) for the build's Python programs")
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
-# Each part owns its CMakeLists.txt; parts that are not there yet are skipped.
-foreach(part lcmtypes host/rl sim/mcar3d sim/ballpush sim/camera host/train host/export
-             host/link host/track firmware tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# Tools the tests run (not linked): clang for libFuzzer, bash for the program-level tests.
+find_program(DRL_CLANG clang REQUIRED)
+find_program(DRL_BASH bash REQUIRED)
+
+# Every part, each with its own CMakeLists.txt.
+add_subdirectory(lcmtypes)      # LCM messages: generated C and Python
+add_subdirectory(host/rl)       # the learning library
+add_subdirectory(sim/mcar3d)    # 3-D mountain car
+add_subdirectory(sim/ballpush)  # ball-pushing (Box2D)
+add_subdirectory(sim/camera)    # synthetic overhead camera (OpenCV)
+add_subdirectory(host/train)    # drl-train, drl-eval
+add_subdirectory(firmware)      # host libraries of the firmware, drl-robot-emu, drl-avrsim, AVR images
+add_subdirectory(host/export)   # drl-export, drl-polgen
+add_subdirectory(host/flash)    # drl-flash
+add_subdirectory(host/link)     # drl-link
+add_subdirectory(host/hil)      # drl-field, drl-hil
+add_subdirectory(host/track)    # drl-track
+add_subdirectory(tests)

@@ -1,9 +1,14 @@
-# Thin front door: every real build rule lives in CMake (CMakeLists.txt); this file only
-# installs dependencies and delegates. Programs land in build/bin/.
+# Thin front door: every build rule lives in CMake (CMakeLists.txt, and firmware/CMakeLists.txt
+# for the AVR images, cmake/avr-gcc.cmake); this file installs dependencies, configures the
+# build trees and delegates to CMake, CTest, pytest and the tools/ scripts. Programs land in
+# build/bin/.
 #
 #   make deps      install Debian and Python packages (idempotent; apt-get only when missing)
-#   make           build everything (Release) into build/
-#   make test      deps + build + every C test (also under ASan/UBSan) + Python tests
+#   make           build everything (Release, and the AVR images) into build/
+#   make test      deps + build + the whole CTest suite twice (Release; ASan/UBSan in
+#                  build-asan/) + the Python tests against both trees
+#   make valgrind  the program-level tests under valgrind (memcheck) in build-valgrind/
+#                  (DRL_NATIVE=OFF: no -march=native, whose AVX-512 valgrind cannot run)
 #   make train     deps + build + the paper's experiments into results/ (mcar3d, ballpush)
 #   make bench     speed figures (steps/s per scheme, wall time of the mcar3d experiment)
 #   make clean     remove build trees (results/ stays)
@@ -11,6 +16,7 @@
 SHELL     := /bin/bash
 BUILD     ?= build
 ASAN      ?= build-asan
+VALGRIND_BUILD ?= build-valgrind
 JOBS      ?= $(shell nproc)
 # Python runs from a virtual environment that `make deps` creates with Debian's own python3
 # (Debian 12's python3 is "externally managed", PEP 668: pip refuses to install outside a venv).
@@ -26,15 +32,15 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             libbox2d-dev libcmocka-dev \
             gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude \
             libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux \
-            python3 python3-venv
+            python3 python3-venv valgrind
 
-.PHONY: all deps deps-apt deps-py build build-asan test test-c test-py train bench \
-        reproduce-mcar3d reproduce-ballpush clean distclean help
+.PHONY: all deps deps-apt deps-py build build-asan build-valgrind test test-c test-py train \
+        bench valgrind reproduce-mcar3d reproduce-ballpush clean distclean help
 
 all: build
 
 help:
-	@sed -n '1,12p' Makefile
+	@sed -n '1,/^$$/p' Makefile
 
 deps: deps-apt deps-py
 
@@ -72,16 +78,37 @@ $(ASAN)/build.ninja:
 build-asan: $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS)
 
+# Sanitizer reports are errors with their own exit codes (tests/CMakeLists.txt sets the same
+# for CTest).
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86:strict_string_checks=1 \
+           UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87 LSAN_OPTIONS=exitcode=88
+
 test: deps
 	$(MAKE) --no-print-directory test-c test-py
 
 test-c: build build-asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
-	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-	    ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS) -L unit
+	ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS)
 
-test-py: build
+test-py: build build-asan
 	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py
+	$(SAN_ENV) DRL_BUILD=$(abspath $(ASAN)) $(PYTHON) -m pytest -q tests/py
+
+# valgrind runs the programs of a DRL_NATIVE=OFF build through wrappers (tools/valgrind_bin.sh),
+# and the program-level tests use those: memcheck errors and definite leaks fail them.
+$(VALGRIND_BUILD)/build.ninja:
+	cmake -S . -B $(VALGRIND_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRL_NATIVE=OFF
+
+build-valgrind: $(VALGRIND_BUILD)/build.ninja
+	cmake --build $(VALGRIND_BUILD) -j $(JOBS)
+
+VG_TESTS ?= tests/py/test_drl_train.py tests/py/test_ballpush_cli.py tests/py/test_link_cli.py
+valgrind: deps
+	$(MAKE) --no-print-directory build-valgrind
+	tools/valgrind_bin.sh $(abspath $(VALGRIND_BUILD)) $(abspath $(VALGRIND_BUILD))/valgrind
+	DRL_BUILD=$(abspath $(VALGRIND_BUILD))/valgrind $(PYTHON) -m pytest -q $(VG_TESTS)
+	bash tests/firmware/emu_cli.sh $(abspath $(VALGRIND_BUILD))/valgrind/bin \
+	    $(abspath $(VALGRIND_BUILD))/valgrind/work/emu
 
 train: deps
 	$(MAKE) --no-print-directory build
@@ -98,7 +125,7 @@ bench: deps
 	DRL_BUILD=$(abspath $(BUILD)) tools/bench.sh
 
 clean:
-	rm -rf $(BUILD) $(ASAN)
+	rm -rf $(BUILD) $(ASAN) $(VALGRIND_BUILD)
 
 distclean: clean
 	rm -rf $(VENV)

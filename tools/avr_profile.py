@@ -5,10 +5,10 @@
                    [--lines 25]
 
 Bakes POLICY and n states spread evenly over STATES (one per line, as tools/drl_states.py
-writes them) into firmware/profile/qeval_profile.c, builds it for the ATmega128 core with the
-firmware's flags (avr-gcc, -Os, the evaluator at -O2; --cflags=FLAGS adds e.g.
--DQEVAL_DECIDE_FAST=0), runs it in libsimavr with drl-avrprof (BUILD/bin), and prints the
-cycles per decision by function and by source line. Set-up (qeval_open's CRC check, start-up
+writes them) into firmware/profile/qeval_profile.c, builds it for the ATmega128 core as the
+drl-fw-profile target of firmware/CMakeLists.txt (the firmware's flags: -Os, the evaluator at
+-O2; --cflags=FLAGS adds e.g. -DQEVAL_DECIDE_FAST=0), runs it in libsimavr with drl-avrprof
+(BUILD/bin), and prints the cycles per decision by function and by source line. Set-up (qeval_open's CRC check, start-up
 code) is left out of the per-decision figures. A calibration call of known cost checks the
 profiler itself; the script fails if it is off. Files go to DIR (default: a temporary one).
 """
@@ -30,13 +30,6 @@ CALIB_CYCLES = 10000  # firmware/profile/qeval_profile.c, PROFILE_CALIB_CYCLES
 RET_CYCLES = 4        # ret on a core with a 16-bit program counter
 SETUP = ("main", "qeval_open", "crc_mem", "crc32_update", "profile_calibrate",
          "profile_open_failed")
-CFLAGS = ["-mmcu=atmega128", "-std=gnu11", "-Os", "-DF_CPU=14745600UL", "-Wall", "-Wextra",
-          "-Werror", "-ffunction-sections", "-fdata-sections",
-          "-fno-tree-loop-distribute-patterns", "-g"]
-SOURCES = ["profile/qeval_profile.c", "qeval/qeval.c", "qeval/mac_avr.S",
-           "qeval/gauss_table.c", "common/crc.c"]
-
-
 class ProfileError(Exception):
     pass
 
@@ -111,12 +104,18 @@ def run(args):
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="avr_profile."))
     out.mkdir(parents=True, exist_ok=True)
     write_data(out / "profile_data.h", pol, states, ndims)
-    elf = out / "profile.elf"
-    cc = ["avr-gcc", *CFLAGS, *args.cflags.split(), f"-I{FW / 'include'}", f"-I{out}",
-          *[str(FW / s) for s in SOURCES], "-Wl,--gc-sections", "-o", str(elf)]
-    r = subprocess.run(cc, capture_output=True, text=True)
-    if r.returncode:
-        raise ProfileError("avr-gcc failed:\n" + r.stderr)
+    # The image is firmware/CMakeLists.txt's drl-fw-profile target: the firmware's own flags
+    # and sources, configured with the avr-gcc toolchain in OUT/avr.
+    avr = out / "avr"
+    configure = ["cmake", "-S", str(FW), "-B", str(avr), "-G", "Ninja",
+                 f"-DCMAKE_TOOLCHAIN_FILE={ROOT / 'cmake' / 'avr-gcc.cmake'}",
+                 f"-DDRL_FW_OUT={avr / 'out'}", f"-DDRL_FW_PROFILE_DATA={out}",
+                 f"-DDRL_FW_EXTRA_CFLAGS={';'.join(args.cflags.split())}"]
+    for cmd in (configure, ["cmake", "--build", str(avr), "--target", "drl-fw-profile"]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode:
+            raise ProfileError(f"{' '.join(cmd[:3])} failed:\n{r.stdout}{r.stderr}")
+    elf = avr / "out" / "profile" / "drl-fw.elf"
     r = subprocess.run([str(prof), str(elf), str(out / "profile.tsv")], capture_output=True,
                        text=True)
     if r.returncode:

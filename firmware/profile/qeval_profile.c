@@ -15,6 +15,11 @@ static qeval_policy_t pol;
 static qeval_work_t work;
 volatile uint8_t profile_sink;
 
+/* Global, so that the profile finds them by name. */
+void profile_calibrate(void);
+void profile_open_failed(void);
+void profile_decisions(void);
+
 /* Exactly PROFILE_CALIB_CYCLES cycles plus its return: the profiler's check of itself. */
 __attribute__((noinline)) void profile_calibrate(void)
 {

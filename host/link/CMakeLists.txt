@@ -1,6 +1,5 @@
-# host/link: drl-link (tracker poses -> ball-pushing state -> robot serial line), its library,
+# host/link: drl-link (tracker poses -> ball-pushing state -> robot serial line) and its library.
 # (Library target drl_dlink: host/flash already owns the name drl_link.)
-# and the hardware-in-the-loop harness in host/hil (drl-field, drl-hil).
 add_library(drl_dlink STATIC src/link.c src/serial.c src/policy.c)
 target_include_directories(drl_dlink PUBLIC include)
 target_link_libraries(drl_dlink PUBLIC drl_ballpush_state drl_rl drl_qeval drl_proto drl_lcmtypes m)
@@ -8,12 +7,6 @@ target_link_libraries(drl_dlink PUBLIC drl_ballpush_state drl_rl drl_qeval drl_p
 add_executable(drl-link src/link_main.c)
 target_link_libraries(drl-link PRIVATE drl_dlink)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../hil/CMakeLists.txt)
-  add_subdirectory(../hil ${CMAKE_BINARY_DIR}/host/hil)
-endif()
-
 # Latency bench (tools/bench.d/50-link.sh): frame publication -> command bytes on the pty.
-if(TARGET drl_camera AND TARGET drl_polexport)
-  add_executable(drl-link-bench src/link_bench.c)
-  target_link_libraries(drl-link-bench PRIVATE drl_polexport drl_camera drl_lcmtypes drl_proto m)
-endif()
+add_executable(drl-link-bench src/link_bench.c)
+target_link_libraries(drl-link-bench PRIVATE drl_polexport drl_camera drl_lcmtypes drl_proto m)

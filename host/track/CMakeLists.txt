@@ -13,9 +13,7 @@ target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes opencv_imgcode
 add_executable(drl-track src/main.cpp)
 target_link_libraries(drl-track PRIVATE drl_track_lcm opencv_videoio opencv_imgcodecs)
 
-if(TARGET drl_camera)
-  add_library(drl_track_sim STATIC src/track_sim.cpp)
-  target_link_libraries(drl_track_sim PUBLIC drl_track drl_camera)
-  add_executable(drl-track-bench src/bench.cpp)
-  target_link_libraries(drl-track-bench PRIVATE drl_track_sim)
-endif()
+add_library(drl_track_sim STATIC src/track_sim.cpp)
+target_link_libraries(drl_track_sim PUBLIC drl_track drl_camera)
+add_executable(drl-track-bench src/bench.cpp)
+target_link_libraries(drl-track-bench PRIVATE drl_track_sim)

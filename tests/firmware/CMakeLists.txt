@@ -5,53 +5,44 @@ drl_add_unit_test(test_firmware_proto SOURCES test_proto.c LIBS drl_proto)
 drl_add_unit_test(test_firmware_store SOURCES test_store.c LIBS drl_fw_app drl_polexport)
 drl_add_unit_test(test_firmware_app SOURCES test_app.c LIBS drl_fw_app drl_polexport)
 
-# End to end with the real AVR image in simavr (needs drl-avrsim and the image that
-# firmware/CMakeLists.txt builds through mk/firmware.mk).
-if(TARGET drl-avrsim AND TARGET drl_fw_avr)
-  add_executable(e2e_avrsim e2e_avrsim.c)
-  target_link_libraries(e2e_avrsim PRIVATE drl_link drl_polexport drl_qeval)
-  set_target_properties(e2e_avrsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  add_dependencies(e2e_avrsim drl-avrsim drl-flash drl_fw_avr)
-  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/tests/firmware_e2e)
-  add_test(NAME test_firmware_e2e_avrsim
-           COMMAND e2e_avrsim ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
-                   ${CMAKE_BINARY_DIR}/tests/firmware_e2e 200)
-  set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
-                       TIMEOUT 120 RUN_SERIAL TRUE)
-endif()
+# End to end with the real AVR image (drl_fw_avr, firmware/CMakeLists.txt) in simavr.
+add_executable(e2e_avrsim e2e_avrsim.c)
+target_link_libraries(e2e_avrsim PRIVATE drl_link drl_polexport drl_qeval)
+set_target_properties(e2e_avrsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(e2e_avrsim drl-avrsim drl-flash drl_fw_avr)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/tests/firmware_e2e)
+add_test(NAME test_firmware_e2e_avrsim
+         COMMAND e2e_avrsim ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
+                 ${CMAKE_BINARY_DIR}/tests/firmware_e2e 200)
+set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
+                     TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
 
-# libFuzzer target for the frame parser, built with clang whatever the main compiler is.
-# A short bounded run is a test; `make fuzz` runs it longer.
-find_program(DRL_CLANG clang)
-if(DRL_CLANG AND NOT DRL_SANITIZE)
-  get_filename_component(FW ${CMAKE_CURRENT_SOURCE_DIR}/../../firmware ABSOLUTE)
-  set(FUZZ_BIN ${CMAKE_BINARY_DIR}/bin/fuzz_proto_parser)
-  add_custom_command(OUTPUT ${FUZZ_BIN}
-    COMMAND ${DRL_CLANG} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined
-            -D_POSIX_C_SOURCE=200809L -I${FW}/include
-            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_proto_parser.c ${FW}/proto/proto.c
-            ${FW}/proto/proto_msg.c ${FW}/common/crc.c -o ${FUZZ_BIN}
-    DEPENDS fuzz_proto_parser.c ${FW}/proto/proto.c ${FW}/proto/proto_msg.c ${FW}/common/crc.c
-            ${FW}/include/fw/proto.h ${FW}/include/fw/proto_msg.h
-    COMMENT "clang libFuzzer: fuzz_proto_parser")
-  add_custom_target(fuzz_proto_parser ALL DEPENDS ${FUZZ_BIN})
-  add_test(NAME test_firmware_fuzz_proto_short
-           COMMAND ${FUZZ_BIN} -runs=2000000 -max_total_time=20 -max_len=1024 -seed=1
-                   -print_final_stats=1)
-  set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120)
-endif()
+# libFuzzer target for the frame parser, built with clang (its own ASan and UBSan) whatever the
+# main compiler is, from the firmware's protocol sources. A short bounded run is a test;
+# `make fuzz` runs it longer.
+set(FW ${PROJECT_SOURCE_DIR}/firmware)
+set(FUZZ_SRCS ${FW}/proto/proto.c ${FW}/proto/proto_msg.c ${FW}/common/crc.c)
+set(FUZZ_BIN ${CMAKE_BINARY_DIR}/bin/fuzz_proto_parser)
+add_custom_command(OUTPUT ${FUZZ_BIN}
+  COMMAND ${DRL_CLANG} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined,float-cast-overflow
+          -D_POSIX_C_SOURCE=200809L -I${FW}/include
+          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_proto_parser.c ${FUZZ_SRCS} -o ${FUZZ_BIN}
+  DEPENDS fuzz_proto_parser.c ${FUZZ_SRCS} ${FW}/include/fw/proto.h ${FW}/include/fw/proto_msg.h
+  COMMENT "clang libFuzzer: fuzz_proto_parser")
+add_custom_target(fuzz_proto_parser ALL DEPENDS ${FUZZ_BIN})
+add_test(NAME test_firmware_fuzz_proto_short
+         COMMAND ${FUZZ_BIN} -runs=2000000 -max_total_time=20 -max_len=1024 -seed=1
+                 -print_final_stats=1)
+set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120)
 
-# drl-export on the command line, and the baked-policy image (the flash-isp path) in simavr.
-if(TARGET drl-avrsim)
-  add_test(NAME test_firmware_export_cli
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.sh ${CMAKE_BINARY_DIR}/bin
-                   ${CMAKE_CURRENT_SOURCE_DIR}/../.. ${CMAKE_BINARY_DIR}/tests/firmware_export)
-  set_tests_properties(test_firmware_export_cli PROPERTIES LABELS "integration;firmware"
-                       TIMEOUT 120)
-endif()
+# drl-export on the command line, and the baked-policy image (the flash-isp path) in simavr:
+# the script configures firmware/ with the avr-gcc toolchain and DRL_FW_BAKED_POLICY.
+drl_add_program_test(test_firmware_export_cli SCRIPT export_cli.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+                          ${CMAKE_BINARY_DIR}/tests/firmware_export
+                     PROGRAMS drl-polgen drl-export drl-avrsim drl-flash LABELS firmware)
 
 # The robot emulator on its pseudo-terminal, driven by drl-flash and a bracket command.
-add_test(NAME test_firmware_emu_cli
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/emu_cli.sh ${CMAKE_BINARY_DIR}/bin
-                 ${CMAKE_BINARY_DIR}/tests/firmware_emu)
-set_tests_properties(test_firmware_emu_cli PROPERTIES LABELS "integration;firmware" TIMEOUT 60)
+drl_add_program_test(test_firmware_emu_cli SCRIPT emu_cli.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests/firmware_emu
+                     PROGRAMS drl-robot-emu drl-flash LABELS firmware TIMEOUT 60)

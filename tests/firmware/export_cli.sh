@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # drl-export end to end: a synthetic .qtab -> .pol with the grid, random and --states reports;
-# --c-source from a .qtab and from a .pol; a corrupt .pol is refused. If avr-gcc is present the
-# baked C file is linked into the simavr image and drl-avrsim must boot that policy from slot 0
-# (the `make flash-isp` path, short of avrdude).
+# --c-source from a .qtab and from a .pol; a corrupt .pol is refused. The baked C file is
+# linked into the simavr image (firmware/CMakeLists.txt, target drl-fw-sim-baked) and drl-avrsim
+# must boot that policy from slot 0 (the `make flash-isp` path, short of avrdude).
 #   export_cli.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 BIN=$1 SRC=$2 W=$3
@@ -23,22 +23,17 @@ printf '\x55' | dd of="$W/bad.pol" bs=1 seek=700 conv=notrunc status=none
 if "$BIN/drl-export" --c-source "$W/bad.c" "$W/bad.pol" 2>/dev/null; then
     echo "a corrupt .pol was accepted"; exit 1
 fi
-if command -v avr-gcc >/dev/null; then
-    F=$SRC/firmware
-    avr-gcc -mmcu=atmega128 -DBOARD_SIMAVR -I/usr/include/simavr/avr -std=gnu11 -Os \
-        -DF_CPU=14745600UL -ffunction-sections -fdata-sections -I"$F/include" \
-        "$F"/common/crc.c "$F"/proto/proto.c "$F"/proto/proto_msg.c "$F"/qeval/qeval.c \
-        "$F"/qeval/mac_avr.S "$F"/qeval/gauss_table.c "$F"/store/store.c "$F"/app/app.c "$F"/board/atmega64/hal_avr.c \
-        "$F"/board/atmega64/main.c "$W/p.c" -Wl,--gc-sections \
-        -Wl,--section-start=.bootloader=0x1FC00 -Wl,--section-start=.polslot0=0x4800 -Wl,--undefined=fw_baked_slot0 \
-        -Wl,--section-start=.mmcu=0x910000 -o "$W/baked.elf"
-    "$BIN/drl-avrsim" --quiet "$W/baked.elf" > "$W/sim.log" 2>&1 &
-    SIM=$!
-    trap 'kill $SIM 2>/dev/null; wait $SIM 2>/dev/null || true' EXIT
-    for _ in $(seq 100); do grep -q '^pty ' "$W/sim.log" && break; sleep 0.05; done
-    PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log")
-    info=$("$BIN/drl-flash" --port "$PTY" --info)
-    echo "$info"
-    grep -q 'policy: slot 0 seq 1, ballpush/drl' <<<"$info"
-fi
+# The baked image: firmware/ configured with the avr-gcc toolchain and this policy.
+cmake -S "$SRC/firmware" -B "$W/avr" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$SRC/cmake/avr-gcc.cmake" \
+    -DDRL_FW_OUT="$W/avr/out" -DDRL_FW_BAKED_POLICY="$W/p.c" > "$W/avr-configure.log"
+cmake --build "$W/avr" --target drl-fw-sim-baked > "$W/avr-build.log"
+ELF="$W/avr/out/atmega128-sim-baked/drl-fw.elf"
+"$BIN/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
+SIM=$!
+trap 'kill $SIM 2>/dev/null; wait $SIM 2>/dev/null || true' EXIT
+for _ in $(seq 100); do grep -q '^pty ' "$W/sim.log" && break; sleep 0.05; done
+PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log")
+info=$("$BIN/drl-flash" --port "$PTY" --info)
+echo "$info"
+grep -q 'policy: slot 0 seq 1, ballpush/drl' <<<"$info"
 echo "export_cli OK"

@@ -1,12 +1,7 @@
 # drl-link logic over memq:// with a driven clock and pty pairs (unit), and the HIL loop smoke
 # test in a private network namespace (integration).
-if(TARGET drl_dlink)
-  drl_add_unit_test(test_link SOURCES test_link.c LIBS drl_dlink drl_ballpush drl_polexport)
-endif()
+drl_add_unit_test(test_link SOURCES test_link.c LIBS drl_dlink drl_ballpush drl_polexport)
 
-if(TARGET drl-field AND TARGET drl-link AND TARGET drl-robot-emu AND TARGET drl-track)
-  add_test(NAME test_link_hil_smoke
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hil_smoke.sh ${CMAKE_BINARY_DIR}/bin)
-  set_tests_properties(test_link_hil_smoke PROPERTIES LABELS "integration;link" TIMEOUT 120
-                       SKIP_RETURN_CODE 77)
-endif()
+drl_add_program_test(test_link_hil_smoke SCRIPT test_hil_smoke.sh ARGS ${CMAKE_BINARY_DIR}/bin
+                     PROGRAMS drl-field drl-link drl-robot-emu drl-track drl-polgen drl-export LABELS link TIMEOUT 120)
+set_tests_properties(test_link_hil_smoke PROPERTIES SKIP_RETURN_CODE 77)
