@@ -7,7 +7,9 @@
 # Sanitizer settings for every test (and every program a test starts): a report is an error
 # with a non-zero exit, leaks included.
 set(DRL_TEST_ENV "")
+set(DRL_TIMEOUT_SCALE 1)
 if(DRL_SANITIZE)
+  set(DRL_TIMEOUT_SCALE 3) # sanitized programs run 2-5 times slower
   set(DRL_TEST_ENV
       "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86:strict_string_checks=1"
       "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87"
@@ -21,7 +23,8 @@ function(drl_add_unit_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} PkgConfig::CMOCKA)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS "unit;${T_LABELS}" TIMEOUT 300
+  math(EXPR timeout "300 * ${DRL_TIMEOUT_SCALE}")
+  set_tests_properties(${name} PROPERTIES LABELS "unit;${T_LABELS}" TIMEOUT ${timeout}
                        ENVIRONMENT "${DRL_TEST_ENV}")
 endfunction()
 
@@ -40,7 +43,8 @@ function(drl_add_program_test name)
     set(T_TIMEOUT 120)
   endif()
   add_test(NAME ${name} COMMAND ${DRL_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/${T_SCRIPT} ${T_ARGS})
-  set_tests_properties(${name} PROPERTIES LABELS "integration;${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+  math(EXPR timeout "${T_TIMEOUT} * ${DRL_TIMEOUT_SCALE}")
+  set_tests_properties(${name} PROPERTIES LABELS "integration;${T_LABELS}" TIMEOUT ${timeout}
                        ENVIRONMENT "${DRL_TEST_ENV}")
 endfunction()
 

@@ -16,6 +16,8 @@
 #include "sim_avr.h"
 #include "sim_elf.h"
 
+#include "elf_release.h"
+
 int main(int argc, char **argv)
 {
     const char *mcu = "atmega128", *elf = NULL, *out = NULL;
@@ -90,5 +92,6 @@ int main(int argc, char **argv)
     printf("cycles %llu profiled %llu, %s at pc 0x%05x\n", (unsigned long long)avr->cycle, total,
            how, (unsigned)avr->pc);
     free(hist);
+    elf_firmware_release(&fw);
     return state == cpu_Done ? 0 : 1;
 }

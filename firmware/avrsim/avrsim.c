@@ -30,6 +30,8 @@
 #include "sim_elf.h"
 #include "sim_irq.h"
 
+#include "elf_release.h"
+
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "pty.h"
@@ -315,5 +317,6 @@ int main(int argc, char **argv)
     }
     if (link)
         unlink(link);
+    elf_firmware_release(&fw);
     return 0;
 }

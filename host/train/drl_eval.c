@@ -159,7 +159,7 @@ int main(int argc, char **argv)
                *noise = NULL;
     int episodes = 1000, select_episodes = 100;
     uint64_t seed = 1000;
-    const char **files = calloc((size_t)argc, sizeof *files);
+    const char *files[argc > 0 ? argc : 1];
     int nfiles = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -205,17 +205,28 @@ int main(int argc, char **argv)
 
     /* Load every policy first: a bad file is refused before any episode runs. */
     qtab_t *q = calloc((size_t)(nfiles ? nfiles : 1), sizeof *q);
+    sarsa_params_t none = {0};
+    scheme_t s;
+    memset(&s, 0, sizeof s);
+    step_log_t sl = {0};
+    int rc = 0;
+    if (!q) {
+        fprintf(stderr, "drl-eval: out of memory\n");
+        return 1;
+    }
     for (int i = 0; i < nfiles; i++) {
         int st = qtab_load(files[i], &q[i]);
         if (st) {
             fprintf(stderr, "drl-eval: %s: %s%s%s\n", files[i], rl_status_str(st),
                     st == RL_ERR_IO ? ": " : "", st == RL_ERR_IO ? strerror(errno) : "");
-            return 1;
+            rc = 1;
+            goto done;
         }
         if (strcmp(q[i].problem, prob->name) != 0) {
             fprintf(stderr, "drl-eval: %s is a %s policy, not %s\n", files[i], q[i].problem,
                     prob->name);
-            return 1;
+            rc = 1;
+            goto done;
         }
     }
     const char *scheme = random_scheme ? random_scheme : q[0].scheme;
@@ -223,34 +234,37 @@ int main(int argc, char **argv)
     const char *err = problem_configure(prob, &cfg, scheme, "paper");
     if (err) {
         fprintf(stderr, "drl-eval: %s %s: %s\n", prob->name, scheme, err);
-        return 2;
+        rc = 2;
+        goto done;
     }
     if (noise) {
         const char *e2 = prob->set_option ? prob->set_option(&cfg, "noise", noise) : "unknown";
         if (e2) {
             fprintf(stderr, "drl-eval: --noise: %s\n", strcmp(e2, "unknown") ? e2
                                                        : "this problem has no noise switch");
-            return 2;
+            rc = 2;
+            goto done;
         }
     }
-    step_log_t sl = {.prob = prob, .scheme = scheme};
+    sl.prob = prob;
+    sl.scheme = scheme;
     if (log_path) {
-        sl.logging = 1;
         if (event_out_open(&sl.out, log_path) != 0) {
             fprintf(stderr, "drl-eval: cannot open log %s for writing: %s\n", log_path,
                     strerror(errno));
-            return 1;
+            rc = 1;
+            goto done;
         }
+        sl.logging = 1;
     }
-    sarsa_params_t none = {0};
-    scheme_t s;
     int best = -1;
     if (random_scheme) {
         /* All-zero weights under greedy selection with random tie-breaking: every action is
          * equally likely at every step, i.e. the uniformly random policy. */
         if (scheme_init(&s, cfg.nagents, cfg.agents, cfg.ncmd, rbf_padded(&cfg.grid), &none)) {
             fprintf(stderr, "drl-eval: cannot set up scheme %s\n", scheme);
-            return 1;
+            rc = 1;
+            goto done;
         }
     } else {
         best = 0;
@@ -260,7 +274,8 @@ int main(int argc, char **argv)
                 scheme_t si;
                 if (qtab_to_scheme(&q[i], &none, &si)) {
                     fprintf(stderr, "drl-eval: %s does not fit this build's limits\n", files[i]);
-                    return 1;
+                    rc = 1;
+                    goto done;
                 }
                 int g = evaluate(&cfg, prob, &si, select_episodes, rl_rng_derive(seed, 1), NULL,
                                  i);
@@ -275,7 +290,8 @@ int main(int argc, char **argv)
         }
         if (qtab_to_scheme(&q[best], &none, &s)) {
             fprintf(stderr, "drl-eval: %s does not fit this build's limits\n", files[best]);
-            return 1;
+            rc = 1;
+            goto done;
         }
     }
     int goals = evaluate(&cfg, prob, &s, episodes, rl_rng_derive(seed, 2), &sl, best);
@@ -292,15 +308,15 @@ int main(int argc, char **argv)
         FILE *f = fopen(summary, "w");
         if (!f || fputs(line, f) < 0 || fclose(f) != 0) {
             fprintf(stderr, "drl-eval: cannot write %s: %s\n", summary, strerror(errno));
-            return 1;
+            rc = 1;
         }
     }
+done:
     if (sl.logging)
         event_out_close(&sl.out);
     scheme_free(&s);
     for (int i = 0; i < nfiles; i++)
         qtab_free(&q[i]);
     free(q);
-    free(files);
-    return 0;
+    return rc;
 }

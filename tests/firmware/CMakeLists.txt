@@ -14,8 +14,9 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/tests/firmware_e2e)
 add_test(NAME test_firmware_e2e_avrsim
          COMMAND e2e_avrsim ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
                  ${CMAKE_BINARY_DIR}/tests/firmware_e2e 200)
+math(EXPR timeout "120 * ${DRL_TIMEOUT_SCALE}")
 set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
-                     TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
+                     TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
 
 # libFuzzer target for the frame parser, built with clang (its own ASan and UBSan) whatever the
 # main compiler is, from the firmware's protocol sources. A short bounded run is a test;
