@@ -1,4 +1,4 @@
-# Hardware-in-the-loop run of the ball-pushing policies (issue 5, parts 3 and 4).
+# Hardware-in-the-loop run of the ball-pushing policies (the paper's physical protocol).
 #
 #   make hil                      the paper's real-robot protocol (7 start poses x 10 trials) for
 #                                 the best DRL and CRL policies of the training (drl-eval's

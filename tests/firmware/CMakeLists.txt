@@ -47,3 +47,23 @@ drl_add_program_test(test_firmware_export_cli SCRIPT export_cli.sh
 drl_add_program_test(test_firmware_emu_cli SCRIPT emu_cli.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests/firmware_emu
                      PROGRAMS drl-robot-emu drl-flash LABELS firmware TIMEOUT 60)
+
+# The image's size check (cmake/fw_size.cmake, run by the AVR build) on the built image: it
+# passes the real budget and refuses one below the image (16 000 bytes).
+find_program(DRL_AVR_SIZE avr-size REQUIRED)
+set(FW_ELF ${CMAKE_BINARY_DIR}/firmware/atmega64/drl-fw.elf)
+foreach(case fits:18432 refused:16000)
+  string(REPLACE ":" ";" c ${case})
+  list(GET c 0 what)
+  list(GET c 1 appmax)
+  add_test(NAME test_firmware_size_check_${what}
+           COMMAND ${CMAKE_COMMAND} -DAVR_SIZE=${DRL_AVR_SIZE} -DELF=${FW_ELF}
+                   -DOUT=${CMAKE_BINARY_DIR}/tests/size-${what}.txt -DAPP_MAX=${appmax}
+                   -DBOOT_MAX=1024 -DRAM=4096 -DSTACK=512
+                   -P ${PROJECT_SOURCE_DIR}/cmake/fw_size.cmake)
+  set_tests_properties(test_firmware_size_check_${what} PROPERTIES LABELS "unit;firmware")
+endforeach()
+set_tests_properties(test_firmware_size_check_fits PROPERTIES
+                     PASS_REGULAR_EXPRESSION "flash_app_bytes [0-9]+ of 18432")
+set_tests_properties(test_firmware_size_check_refused PROPERTIES
+                     PASS_REGULAR_EXPRESSION "FIRMWARE DOES NOT FIT")
