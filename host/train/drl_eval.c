@@ -256,7 +256,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "drl-eval: %s: its actions are not those of %s %s under preset '%s'"
                             " (trained with another --preset?)\n", files[i], prob->name,
                     scheme, preset);
-            return 2;
+            rc = 2;
+            goto done;
         }
     }
     if (noise) {
