@@ -102,11 +102,14 @@ $(VALGRIND_BUILD)/build.ninja:
 build-valgrind: $(VALGRIND_BUILD)/build.ninja
 	cmake --build $(VALGRIND_BUILD) -j $(JOBS)
 
-VG_TESTS ?= tests/py/test_drl_train.py tests/py/test_ballpush_cli.py tests/py/test_link_cli.py
+# The command-line tests (arguments, help, errors, signals; not the trainings, which valgrind
+# makes a hundred times slower) and the robot emulator driven by drl-flash.
+VG_TESTS ?= tests/py/test_drl_train.py tests/py/test_link_cli.py
+VG_SELECT ?= not jobs and not contents and not index and not killed
 valgrind: deps
 	$(MAKE) --no-print-directory build-valgrind
 	tools/valgrind_bin.sh $(abspath $(VALGRIND_BUILD)) $(abspath $(VALGRIND_BUILD))/valgrind
-	DRL_BUILD=$(abspath $(VALGRIND_BUILD))/valgrind $(PYTHON) -m pytest -q $(VG_TESTS)
+	DRL_BUILD=$(abspath $(VALGRIND_BUILD))/valgrind $(PYTHON) -m pytest -q $(VG_TESTS) -k "$(VG_SELECT)"
 	bash tests/firmware/emu_cli.sh $(abspath $(VALGRIND_BUILD))/valgrind/bin \
 	    $(abspath $(VALGRIND_BUILD))/valgrind/work/emu
 

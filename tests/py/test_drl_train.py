@@ -117,12 +117,14 @@ def test_killed_training_keeps_finished_runs(drl_train, tmp_path):
     p = subprocess.Popen([str(drl_train), "--problem", "mcar3d", "--scheme", "crl9", "--runs",
                           "40", "--episodes", "40", "--jobs", "1", "--quiet", "--log", str(log)],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 60
+    # the first run takes about a second in Release, much longer in the sanitizer build
+    deadline = time.time() + 600
     try:
         while time.time() < deadline:
             if log.exists() and b"DRL_RUN" in log.read_bytes():
                 break
             time.sleep(0.05)
+        assert time.time() < deadline, "no run finished in 600 s"
         assert p.poll() is None, "training finished before it could be killed"
         p.send_signal(signal.SIGKILL)
     finally:
