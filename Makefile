@@ -102,10 +102,11 @@ $(VALGRIND_BUILD)/build.ninja:
 build-valgrind: $(VALGRIND_BUILD)/build.ninja
 	cmake --build $(VALGRIND_BUILD) -j $(JOBS)
 
-# The command-line tests (arguments, help, errors, signals; not the trainings, which valgrind
-# makes a hundred times slower) and the robot emulator driven by drl-flash.
+# The command-line tests (arguments, help, errors; not the trainings, which valgrind
+# makes a hundred times slower, nor the signal tests, which expect a reply within 0.5 s) and
+# the robot emulator driven by drl-flash.
 VG_TESTS ?= tests/py/test_drl_train.py tests/py/test_link_cli.py
-VG_SELECT ?= not jobs and not contents and not index and not killed
+VG_SELECT ?= not jobs and not contents and not index and not killed and not signal
 valgrind: deps
 	$(MAKE) --no-print-directory build-valgrind
 	tools/valgrind_bin.sh $(abspath $(VALGRIND_BUILD)) $(abspath $(VALGRIND_BUILD))/valgrind
