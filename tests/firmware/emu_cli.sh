@@ -11,10 +11,11 @@ rm -f "$W/flash.bin"
 "$BIN/drl-export" "$W/a.qtab" "$W/a.pol" > /dev/null
 "$BIN/drl-export" "$W/b.qtab" "$W/b.pol" > /dev/null
 EMU=
+# start: up to 30 s for the pty line (seconds under valgrind or a sanitizer, on a busy machine)
 start() {
     "$BIN/drl-robot-emu" --quiet --flash "$W/flash.bin" > "$W/emu.log" 2>&1 &
     EMU=$!
-    for _ in $(seq 100); do grep -q '^pty ' "$W/emu.log" && break; sleep 0.05; done
+    for _ in $(seq 600); do grep -q '^pty ' "$W/emu.log" && break; sleep 0.05; done
     PTY=$(awk '/^pty /{print $2; exit}' "$W/emu.log")
 }
 stop() { kill "$EMU"; wait "$EMU" 2>/dev/null || true; EMU=; }

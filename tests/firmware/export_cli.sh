@@ -31,7 +31,7 @@ ELF="$W/avr/out/atmega128-sim-baked/drl-fw.elf"
 "$BIN/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
 SIM=$!
 trap 'kill $SIM 2>/dev/null; wait $SIM 2>/dev/null || true' EXIT
-for _ in $(seq 100); do grep -q '^pty ' "$W/sim.log" && break; sleep 0.05; done
+for _ in $(seq 600); do grep -q '^pty ' "$W/sim.log" && break; sleep 0.05; done
 PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log")
 info=$("$BIN/drl-flash" --port "$PTY" --info)
 echo "$info"
