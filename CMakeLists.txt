@@ -55,6 +55,7 @@ find_program(DRL_CLANG clang REQUIRED)
 find_program(DRL_BASH bash REQUIRED)
 
 # Every part, each with its own CMakeLists.txt.
+add_subdirectory(host/cli)      # command-line parsing shared by the programs
 add_subdirectory(lcmtypes)      # LCM messages: generated C and Python
 add_subdirectory(host/rl)       # the learning library
 add_subdirectory(sim/mcar3d)    # 3-D mountain car
@@ -63,6 +64,7 @@ add_subdirectory(sim/camera)    # synthetic overhead camera (OpenCV)
 add_subdirectory(host/train)    # drl-train, drl-eval
 add_subdirectory(firmware)      # host libraries of the firmware, drl-robot-emu, drl-avrsim, AVR images
 add_subdirectory(host/export)   # drl-export, drl-polgen
+add_subdirectory(host/robot)    # the robot client: port and protocol
 add_subdirectory(host/flash)    # drl-flash
 add_subdirectory(host/link)     # drl-link
 add_subdirectory(host/hil)      # drl-field, drl-hil

@@ -12,6 +12,7 @@
 #   make train     deps + build + the paper's experiments into results/ (mcar3d, ballpush)
 #   make bench     speed figures (steps/s per scheme, wall time of the mcar3d experiment)
 #   make clean     remove build trees (results/ stays)
+#   make help      every target, one line each
 
 SHELL     := /bin/bash
 BUILD     ?= build
@@ -34,15 +35,25 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux \
             python3 python3-venv valgrind
 
-.PHONY: all deps deps-apt deps-py build build-asan build-valgrind test test-c test-py train \
-        bench valgrind reproduce-mcar3d reproduce-ballpush clean distclean help
+.PHONY: all deps deps-apt deps-py deps-java build build-asan build-valgrind java spy test \
+        test-c test-py train bench valgrind reproduce-mcar3d reproduce-ballpush clean \
+        distclean help
 
+
+# `make help` prints every "#> target  text" line of this file and of mk/*.mk, in order: each
+# target of .PHONY has one (tests/py/test_make_help.py checks it).
+#> all                 the same as build
 all: build
 
+#> help                this list
 help:
-	@sed -n '1,/^$$/p' Makefile
+	@echo "usage: make TARGET [VAR=value ...]   (programs land in $(BUILD)/bin/)"
+	@awk '/^#> / { sub(/^#> /, ""); print "  make " $$0 }' Makefile $(sort $(wildcard mk/*.mk))
 
+#> deps                Debian and Python packages (idempotent; apt-get only when missing)
 deps: deps-apt deps-py
+
+#> deps-apt            only the Debian packages of APT_PKGS
 
 deps-apt:
 	@missing=$$(for p in $(APT_PKGS); do \
@@ -62,6 +73,7 @@ $(VENV)/.requirements.stamp: requirements.txt | $(VENV)/bin/python
 	$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements.txt
 	@touch $@
 
+#> deps-py             only the Python virtual environment .venv with requirements.txt
 deps-py: deps-apt
 	@$(MAKE) --no-print-directory $(VENV)/.requirements.stamp
 	@echo "deps: Python packages present in $(VENV) (requirements.txt)"
@@ -69,12 +81,14 @@ deps-py: deps-apt
 $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
 
+#> build               build everything (Release) into build/ (Java types only with make java)
 build: $(BUILD)/build.ninja
 	cmake --build $(BUILD) -j $(JOBS)
 
 $(ASAN)/build.ninja:
 	cmake -S . -B $(ASAN) -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDRL_SANITIZE=ON
 
+#> build-asan          the Debug build with AddressSanitizer and UBSan into build-asan/
 build-asan: $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS)
 
@@ -83,13 +97,16 @@ build-asan: $(ASAN)/build.ninja
 SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86:strict_string_checks=1 \
            UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87 LSAN_OPTIONS=exitcode=88
 
+#> test                deps + build + every test in build/ and in build-asan/ (ASan/UBSan)
 test: deps
 	$(MAKE) --no-print-directory test-c test-py
 
+#> test-c              only the CTest tests (both trees)
 test-c: build build-asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS)
 
+#> test-py             only the Python tests (tests/py), against build/ and build-asan/
 test-py: build build-asan
 	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py
 	$(SAN_ENV) DRL_BUILD=$(abspath $(ASAN)) $(PYTHON) -m pytest -q tests/py
@@ -99,6 +116,7 @@ test-py: build build-asan
 $(VALGRIND_BUILD)/build.ninja:
 	cmake -S . -B $(VALGRIND_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRL_NATIVE=OFF
 
+#> build-valgrind      the DRL_NATIVE=OFF build (no -march=native) valgrind can run, into build-valgrind/
 build-valgrind: $(VALGRIND_BUILD)/build.ninja
 	cmake --build $(VALGRIND_BUILD) -j $(JOBS)
 
@@ -107,6 +125,7 @@ build-valgrind: $(VALGRIND_BUILD)/build.ninja
 # the robot emulator driven by drl-flash.
 VG_TESTS ?= tests/py/test_drl_train.py tests/py/test_link_cli.py
 VG_SELECT ?= not jobs and not contents and not index and not killed and not signal
+#> valgrind            the command-line tests under valgrind (memcheck), in build-valgrind/
 valgrind: deps
 	$(MAKE) --no-print-directory build-valgrind
 	tools/valgrind_bin.sh $(abspath $(VALGRIND_BUILD)) $(abspath $(VALGRIND_BUILD))/valgrind
@@ -114,29 +133,64 @@ valgrind: deps
 	bash tests/firmware/emu_cli.sh $(abspath $(VALGRIND_BUILD))/valgrind/bin \
 	    $(abspath $(VALGRIND_BUILD))/valgrind/work/emu
 
+#> train               deps + build + the paper's experiments into results/ (mcar3d, ballpush)
 train: deps
 	$(MAKE) --no-print-directory build
 	$(MAKE) --no-print-directory reproduce-mcar3d reproduce-ballpush
 
+#> reproduce-mcar3d    the 3-D mountain car experiment only (results/mcar3d)
 reproduce-mcar3d: build
 	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
 
 # PRESET=authors: the authors' code conventions, into results/ballpush-authors/ (table3.md there
 # sets its numbers beside the paper preset's results/ballpush/).
 PRESET ?= paper
+#> reproduce-ballpush  the ball-pushing experiment only (results/ballpush)
 reproduce-ballpush: build
 	DRL_BUILD=$(abspath $(BUILD)) PRESET=$(PRESET) tools/reproduce_ballpush.sh \
 	    $(RESULTS)/ballpush$(if $(filter-out paper,$(PRESET)),-$(PRESET))
 
+#> bench               speed figures (tools/bench.sh: every script of tools/bench.d)
 bench: deps
 	$(MAKE) --no-print-directory build
 	DRL_BUILD=$(abspath $(BUILD)) tools/bench.sh
 
+#> clean               remove the build trees (results/ and .venv stay)
 clean:
 	rm -rf $(BUILD) $(ASAN) $(VALGRIND_BUILD)
 
+#> distclean           clean, and remove .venv
 distclean: clean
 	rm -rf $(VENV)
+
+# lcm-spy on the project's messages. Java is not needed by the rest of the build, so its
+# packages come only with deps-java, and the Java types only with `make java` (CMake option
+# DRL_JAVA=ON, which then requires javac and lcm.jar).
+JAVA_PKGS := default-jdk-headless liblcm-java libjchart2d-java
+LCM_JAR   ?= /usr/share/java/lcm.jar
+SPY_URL   ?=
+
+#> deps-java           the Java packages for lcm-spy (JDK, liblcm-java, libjchart2d-java)
+deps-java:
+	@missing=$$(for p in $(JAVA_PKGS); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	    echo "deps-java: installing Debian packages for lcm-spy:" $$missing; \
+	    export DEBIAN_FRONTEND=noninteractive; \
+	    apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "deps-java: Java packages present"; fi
+
+#> java                the Java message types: build/lcmtypes/drl_types.jar (lcm-gen -j, javac)
+java: deps-java $(BUILD)/build.ninja
+	cmake -S . -B $(BUILD) -DDRL_JAVA=ON > /dev/null
+	cmake --build $(BUILD) --target drl_types_jar
+
+#> spy                 lcm-spy decoding the drl types [SPY_URL=udpm://... or file://LOG]
+spy: java
+	@test -n "$$DISPLAY" || { echo "make spy: lcm-spy is a window and there is no DISPLAY (headless: xvfb-run make spy ..., Debian package xvfb)" >&2; exit 2; }
+	java -Djava.net.preferIPv4Stack=true -Xmx256m \
+	    -cp $(LCM_JAR):/usr/share/java/jchart2d.jar:$(abspath $(BUILD))/lcmtypes/drl_types.jar \
+	    lcm.spy.Spy $(if $(SPY_URL),--lcm-url=$(SPY_URL))
 
 # Parts add their own targets and Debian packages in mk/*.mk (firmware, fuzz, hil, ...).
 -include mk/*.mk

@@ -56,12 +56,13 @@ if(NOT DRL_FW_AVR)
   find_library(SIMAVR_LIB simavr REQUIRED)
   find_path(SIMAVR_INCLUDE simavr/sim_avr.h REQUIRED)
   find_library(ELF_LIB elf REQUIRED)
-  add_executable(drl-avrsim avrsim/avrsim.c)
+  add_executable(drl-avrsim avrsim/avrsim.c avrsim/elfcheck.c)
   target_include_directories(drl-avrsim PRIVATE ${SIMAVR_INCLUDE}/simavr)
-  target_link_libraries(drl-avrsim PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_proto drl_pty Threads::Threads)
-  add_executable(drl-avrprof avrsim/avrprof.c)
+  target_link_libraries(drl-avrsim PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_proto drl_pty drl_cli
+                        Threads::Threads)
+  add_executable(drl-avrprof avrsim/avrprof.c avrsim/elfcheck.c)
   target_include_directories(drl-avrprof PRIVATE ${SIMAVR_INCLUDE}/simavr)
-  target_link_libraries(drl-avrprof PRIVATE ${SIMAVR_LIB} ${ELF_LIB})
+  target_link_libraries(drl-avrprof PRIVATE ${SIMAVR_LIB} ${ELF_LIB} drl_cli)
 
   # The AVR images: this file again, configured with the avr-gcc toolchain.
   include(ExternalProject)

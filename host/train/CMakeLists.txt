@@ -2,7 +2,7 @@
 add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c problem_mcar3d.c
             problem_ballpush.c)
 target_include_directories(drl_train_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_ballpush drl_lcmtypes)
+target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_ballpush drl_lcmtypes drl_cli)
 target_compile_definitions(drl_train_core PUBLIC DRL_HAVE_BALLPUSH)
 add_executable(drl-train drl_train.c)
 target_link_libraries(drl-train PRIVATE drl_train_core Threads::Threads)

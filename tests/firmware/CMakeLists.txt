@@ -7,7 +7,7 @@ drl_add_unit_test(test_firmware_app SOURCES test_app.c LIBS drl_fw_app drl_polex
 
 # End to end with the real AVR image (drl_fw_avr, firmware/CMakeLists.txt) in simavr.
 add_executable(e2e_avrsim e2e_avrsim.c)
-target_link_libraries(e2e_avrsim PRIVATE drl_link drl_polexport drl_qeval)
+target_link_libraries(e2e_avrsim PRIVATE drl_robot drl_polexport drl_qeval)
 set_target_properties(e2e_avrsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(e2e_avrsim drl-avrsim drl-flash drl_fw_avr)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/tests/firmware_e2e)
@@ -17,6 +17,19 @@ add_test(NAME test_firmware_e2e_avrsim
 math(EXPR timeout "120 * ${DRL_TIMEOUT_SCALE}")
 set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
                      TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
+
+# Power cuts (SIGKILL of drl-avrsim --flash-image) at random points of uploads: 0 lost, 0 corrupt.
+drl_add_program_test(test_firmware_powercut_avrsim SCRIPT powercut_avrsim.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
+                          ${CMAKE_BINARY_DIR}/tests/firmware_powercut 6 1
+                     PROGRAMS drl-avrsim drl-flash LABELS firmware TIMEOUT 300)
+# A reply an earlier drl-flash left on the line does not break the next session (10 of 10).
+drl_add_program_test(test_firmware_stale_reply SCRIPT stale_reply.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
+                          ${CMAKE_BINARY_DIR}/tests/firmware_stale_reply 10
+                     PROGRAMS drl-avrsim drl-flash LABELS firmware TIMEOUT 300)
+set_tests_properties(test_firmware_powercut_avrsim test_firmware_stale_reply PROPERTIES
+                     RUN_SERIAL TRUE)
 
 # libFuzzer target for the frame parser, built with clang (its own ASan and UBSan) whatever the
 # main compiler is, from the firmware's protocol sources. A short bounded run is a test;

@@ -1,6 +1,6 @@
 # drl-link logic over memq:// with a driven clock and pty pairs (unit), and the HIL loop smoke
 # test in a private network namespace (integration).
-drl_add_unit_test(test_link SOURCES test_link.c LIBS drl_dlink drl_ballpush drl_polexport)
+drl_add_unit_test(test_link SOURCES test_link.c LIBS drl_link drl_ballpush drl_polexport drl_pty)
 
 drl_add_program_test(test_link_hil_smoke SCRIPT test_hil_smoke.sh ARGS ${CMAKE_BINARY_DIR}/bin
                      PROGRAMS drl-field drl-link drl-robot-emu drl-track drl-polgen drl-export LABELS link TIMEOUT 120)
