@@ -6,8 +6,14 @@
 # BUILD must not use -march=native (configure it with -DDRL_NATIVE=OFF): valgrind cannot run
 # AVX-512 code. Used by `make valgrind`.
 set -euo pipefail
-case "${1:-}" in -h|--help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
-[ $# -eq 2 ] || { echo "usage: valgrind_bin.sh BUILD OUT" >&2; exit 2; }
+usage() { echo "usage: valgrind_bin.sh BUILD OUT"; sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; }
+for a in "$@"; do
+    case "$a" in
+        -h|--help) usage; exit 0 ;;
+        -*) echo "valgrind_bin.sh: unknown option $a" >&2; usage >&2; exit 2 ;;
+    esac
+done
+[ $# -eq 2 ] || { usage >&2; exit 2; }
 BUILD=$(cd "$1" && pwd) OUT=$2
 [ -d "$BUILD/bin" ] || { echo "valgrind_bin.sh: $BUILD/bin: no such folder (build first)" >&2; exit 2; }
 command -v valgrind >/dev/null || { echo "valgrind_bin.sh: valgrind not installed (make deps)" >&2; exit 2; }

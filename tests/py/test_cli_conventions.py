@@ -34,6 +34,7 @@ COMMANDS = {
     "bench.sh": ([TOOLS / "bench.sh"], ["--list", "--help", "NAME"]),
     "reproduce_mcar3d.sh": ([TOOLS / "reproduce_mcar3d.sh"], ["OUT", "--help", "--dry-run"]),
     "reproduce_ballpush.sh": ([TOOLS / "reproduce_ballpush.sh"], ["OUT", "--help", "--dry-run"]),
+    "valgrind_bin.sh": ([TOOLS / "valgrind_bin.sh"], ["BUILD", "OUT", "valgrind"]),
     "drl_plot.py": ([PY, TOOLS / "drl_plot.py"], ["--png", "--table", "--eval", "--print"]),
     "drl_seeds.py": ([PY, TOOLS / "drl_seeds.py"], ["--table", "--name"]),
     "drl_states.py": ([PY, TOOLS / "drl_states.py"], ["--out", "--policy"]),
