@@ -20,6 +20,8 @@
 #include "sim_avr.h"
 #include "sim_elf.h"
 
+#include "elf_release.h"
+
 static void usage(FILE *f)
 {
     fprintf(f, "usage: drl-avrprof [--mcu NAME] [--max-cycles N] PROGRAM.elf OUT.tsv\n"
@@ -109,5 +111,6 @@ int main(int argc, char **argv)
     printf("cycles %llu profiled %llu, %s at pc 0x%05x\n", (unsigned long long)avr->cycle, total,
            how, (unsigned)avr->pc);
     free(hist);
+    elf_firmware_release(&fw);
     return state == cpu_Done ? 0 : 1;
 }

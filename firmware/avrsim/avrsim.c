@@ -41,6 +41,8 @@
 #include "sim_elf.h"
 #include "sim_irq.h"
 
+#include "elf_release.h"
+
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "elfcheck.h"
@@ -477,5 +479,6 @@ int main(int argc, char **argv)
     }
     if (link)
         unlink(link);
+    elf_firmware_release(&fw);
     return crashed ? 1 : 0;
 }
