@@ -1,11 +1,11 @@
 # host/track: drl-track, the overhead-camera tracker. Library drl_track (algorithm, no LCM),
 # drl_track_lcm (image messages, publishing), the thin main, and drl-track-bench.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs)
 
 add_library(drl_track STATIC src/track.cpp src/calibrate.cpp)
 target_include_directories(drl_track PUBLIC include ${CMAKE_SOURCE_DIR}/sim/include)
 target_include_directories(drl_track SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(drl_track PUBLIC opencv_core opencv_imgproc m)
+target_link_libraries(drl_track PUBLIC opencv_core opencv_imgproc opencv_calib3d m)
 
 add_library(drl_track_lcm STATIC src/track_lcm.cpp)
 target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes opencv_imgcodecs)

@@ -2,7 +2,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio imgcodecs)
 add_library(drl_camera STATIC src/camera.cpp)
 target_include_directories(drl_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
-target_link_libraries(drl_camera PUBLIC opencv_core opencv_imgproc m)
+target_link_libraries(drl_camera PUBLIC opencv_core opencv_imgproc opencv_imgcodecs m)
 target_include_directories(drl_camera SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(drl-camera src/drl_camera.cpp)

@@ -6,7 +6,10 @@
 #include <cstring>
 #include <new>
 
+#include <vector>
+
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace {
@@ -23,9 +26,15 @@ struct camera {
     camera_config_t cfg;
     cv::Matx33d R;   /* world (field) -> camera rotation */
     cv::Vec3d C;     /* camera centre, field frame */
-    double cx, cy;
-    cv::Mat background;  /* CV_8UC3: floor, carpet, lines, goal */
-    cv::Mat work;        /* CV_8UC3: background + objects, then blurred */
+    double cx, cy;       /* principal point of the output image */
+    bool lens;           /* any distortion: draw on a pinhole canvas, then resample */
+    double pad_x, pad_y; /* canvas origin relative to the image (canvas = image when !lens) */
+    cv::Mat map1, map2;  /* output pixel -> canvas pixel (cv::remap, fixed point) */
+    cv::Mat background;  /* CV_8UC3 canvas: floor, carpet, lines, goal */
+    cv::Mat canvas;      /* CV_8UC3 canvas: background + objects */
+    cv::Mat work;        /* CV_8UC3 image: through the lens, then blurred */
+    cv::Mat accum;       /* CV_32SC3: motion-blur sum of sub-frames */
+    std::vector<uint8_t> jpeg;
     cv::Mat gain;        /* CV_16U: illumination gain per pixel, 8.8 fixed point */
     cv::Mat noise;       /* CV_16SC3: this frame's noise */
 };
@@ -37,9 +46,32 @@ bool project(const camera *cam, const cv::Vec3d &p, cv::Point2d *px)
     cv::Vec3d q = cam->R * (p - cam->C);
     if (q[2] <= 1e-6)
         return false;
-    px->x = cam->cfg.focal_px * q[0] / q[2] + cam->cx;
-    px->y = cam->cfg.focal_px * q[1] / q[2] + cam->cy;
+    px->x = cam->cfg.focal_px * q[0] / q[2] + cam->cx + cam->pad_x;
+    px->y = cam->cfg.focal_px * q[1] / q[2] + cam->cy + cam->pad_y;
     return true;
+}
+
+/* OpenCV's distortion of normalised image coordinates (x, y). */
+void distort(const camera_config_t &c, double x, double y, double *xd, double *yd)
+{
+    const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+    const double rad = 1 + c.k1 * r2 + c.k2 * r4 + c.k3 * r6;
+    *xd = x * rad + 2 * c.p1 * x * y + c.p2 * (r2 + 2 * x * x);
+    *yd = y * rad + c.p1 * (r2 + 2 * y * y) + 2 * c.p2 * x * y;
+}
+
+/* Inverse of distort by fixed-point iteration (fine for the mild lenses accepted). */
+void undistort(const camera_config_t &c, double xd, double yd, double *x, double *y)
+{
+    double u = xd, v = yd;
+    for (int i = 0; i < 60; i++) {
+        double du, dv;
+        distort(c, u, v, &du, &dv);
+        u += xd - du;
+        v += yd - dv;
+    }
+    *x = u;
+    *y = v;
 }
 
 /* Fixed-point vertex for the drawing functions; false if behind the camera. */
@@ -126,6 +158,15 @@ void make_gain(camera *cam)
             double lin = 1.0 + c.light_gradient * (x * dx + y * dy) / (2 * half_diag);
             double r2 = (x * x + y * y) / (half_diag * half_diag);
             double g = lin * (1.0 - c.vignette * r2);
+            if (c.shadow > 0) {
+                /* Soft shadow: full strength inside the core, a Gaussian fall-off outside. */
+                double d = std::hypot(u - c.shadow_u * c.width, v - c.shadow_v * c.height) -
+                           c.shadow_radius_px;
+                double s = d <= 0 ? 1.0
+                                  : std::exp(-0.5 * d * d /
+                                             std::max(1e-6, c.shadow_soft_px * c.shadow_soft_px));
+                g *= 1.0 - c.shadow * s;
+            }
             row[u] = (uint16_t)std::lround(std::clamp(g, 0.0, 255.0) * 256.0);
         }
     }
@@ -289,6 +330,11 @@ camera_config_t camera_default_config(void)
     set3(c.robot_top_bgr, 25, 25, 25);
     set3(c.front_bgr, 200, 40, 230);
     set3(c.back_bgr, 220, 90, 20);
+    c.shadow_u = 0.3;
+    c.shadow_v = 0.4;
+    c.shadow_radius_px = 80;
+    c.shadow_soft_px = 40;
+    c.blur_steps = 8;
     return c;
 }
 
@@ -305,6 +351,15 @@ int camera_config_check(const camera_config_t *c)
         return CAMERA_ERR_ARG;
     if (!(c->ball_radius_m > 0) || !(c->robot_size_m > 0) || !(c->robot_height_m >= 0) ||
         !(c->line_width_m > 0) || !(c->patch_length_m > 0) || !(c->patch_width_m > 0))
+        return CAMERA_ERR_ARG;
+    if (!(std::fabs(c->k1) < 1) || !(std::fabs(c->k2) < 1) || !(std::fabs(c->k3) < 1) ||
+        !(std::fabs(c->p1) < 0.1) || !(std::fabs(c->p2) < 0.1))
+        return CAMERA_ERR_ARG;
+    if (!(c->shadow >= 0 && c->shadow <= 0.9) || !std::isfinite(c->shadow_u) ||
+        !std::isfinite(c->shadow_v) || !(c->shadow_radius_px >= 0) || !(c->shadow_soft_px >= 0))
+        return CAMERA_ERR_ARG;
+    if (!(c->exposure_s >= 0 && c->exposure_s <= 1) || c->blur_steps < 2 || c->blur_steps > 32 ||
+        c->jpeg_quality < 0 || c->jpeg_quality > 100)
         return CAMERA_ERR_ARG;
     return CAMERA_OK;
 }
@@ -335,8 +390,43 @@ int camera_create(const camera_config_t *cfg, camera_t **out)
         const cv::Matx33d Q = axis_angle(cv::Vec3d(std::sin(td), -std::cos(td), 0), t);
         const cv::Vec3d xc = Q * x0, yc = Q * y0, zc = Q * z0;
         cam->R = cv::Matx33d(xc[0], xc[1], xc[2], yc[0], yc[1], yc[2], zc[0], zc[1], zc[2]);
-        cam->background.create(cfg->height, cfg->width, CV_8UC3);
+        cam->lens = cfg->k1 != 0 || cfg->k2 != 0 || cfg->k3 != 0 || cfg->p1 != 0 || cfg->p2 != 0;
+        cam->pad_x = cam->pad_y = 0;
+        int cw = cfg->width, ch = cfg->height;
+        if (cam->lens) {
+            /* Where each output pixel looks on a pinhole canvas: undistort its coordinates. */
+            const double f = cfg->focal_px;
+            cv::Mat mx(cfg->height, cfg->width, CV_32F), my(cfg->height, cfg->width, CV_32F);
+            double lo_x = 0, lo_y = 0, hi_x = cfg->width - 1, hi_y = cfg->height - 1;
+            for (int v = 0; v < cfg->height; v++)
+                for (int u = 0; u < cfg->width; u++) {
+                    double x, y;
+                    undistort(*cfg, (u - cam->cx) / f, (v - cam->cy) / f, &x, &y);
+                    double pu = f * x + cam->cx, pv = f * y + cam->cy;
+                    mx.at<float>(v, u) = (float)pu;
+                    my.at<float>(v, u) = (float)pv;
+                    lo_x = std::min(lo_x, pu);
+                    lo_y = std::min(lo_y, pv);
+                    hi_x = std::max(hi_x, pu);
+                    hi_y = std::max(hi_y, pv);
+                }
+            if (hi_x - lo_x > 4 * cfg->width || hi_y - lo_y > 4 * cfg->height) {
+                delete cam;
+                return CAMERA_ERR_ARG; /* the lens folds over: not a usable camera */
+            }
+            cam->pad_x = std::ceil(-lo_x) + 4;
+            cam->pad_y = std::ceil(-lo_y) + 4;
+            cw = (int)std::ceil(hi_x + cam->pad_x) + 5;
+            ch = (int)std::ceil(hi_y + cam->pad_y) + 5;
+            mx += cam->pad_x;
+            my += cam->pad_y;
+            cv::convertMaps(mx, my, cam->map1, cam->map2, CV_16SC2);
+        }
+        cam->background.create(ch, cw, CV_8UC3);
+        cam->canvas.create(ch, cw, CV_8UC3);
         cam->work.create(cfg->height, cfg->width, CV_8UC3);
+        if (cfg->exposure_s > 0)
+            cam->accum.create(ch, cw, CV_32SC3);
         cam->gain.create(cfg->height, cfg->width, CV_16U);
         cam->noise.create(cfg->height, cfg->width, CV_16SC3);
         draw_background(cam);
@@ -364,16 +454,46 @@ int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, ui
     const camera_config_t &c = cam->cfg;
     if (stride < (size_t)c.width * 3)
         return CAMERA_ERR_ARG;
-    cam->background.copyTo(cam->work);
     /* Painter's order: along any ray the higher surface is nearer the camera. The robot's top
      * (75 mm) is above all of the ball (42.7 mm), so it goes last; the ball goes over the
      * robot's visible sides, which face the camera, so a ball there is in front of them. */
-    if (scene->robot_present)
-        draw_robot_sides(cam, cam->work, scene->robot);
-    if (scene->ball_present)
-        draw_ball(cam, cam->work, scene->ball);
-    if (scene->robot_present)
-        draw_robot_top(cam, cam->work, scene->robot);
+    auto draw = [&](cv::Mat &img, double dt) {
+        cam->background.copyTo(img);
+        field_pose_t rp = scene->robot;
+        rp.x += scene->robot_vel[0] * dt;
+        rp.y += scene->robot_vel[1] * dt;
+        rp.theta += scene->robot_vel[2] * dt;
+        field_point_t bp = scene->ball;
+        bp.x += scene->ball_vel[0] * dt;
+        bp.y += scene->ball_vel[1] * dt;
+        if (scene->robot_present)
+            draw_robot_sides(cam, img, rp);
+        if (scene->ball_present)
+            draw_ball(cam, img, bp);
+        if (scene->robot_present)
+            draw_robot_top(cam, img, rp);
+    };
+    const bool moving = c.exposure_s > 0 &&
+                        (scene->robot_vel[0] != 0 || scene->robot_vel[1] != 0 ||
+                         scene->robot_vel[2] != 0 || scene->ball_vel[0] != 0 ||
+                         scene->ball_vel[1] != 0);
+    if (moving) {
+        /* Motion blur: the mean of sub-frames spread evenly over the exposure. */
+        cam->accum.setTo(cv::Scalar::all(0));
+        const int n = c.blur_steps;
+        for (int k = 0; k < n; k++) {
+            draw(cam->canvas, c.exposure_s * ((k + 0.5) / n - 0.5));
+            cv::add(cam->accum, cam->canvas, cam->accum, cv::noArray(), CV_32S);
+        }
+        cam->accum.convertTo(cam->canvas, CV_8U, 1.0 / n);
+    } else {
+        draw(cam->canvas, 0.0);
+    }
+    if (cam->lens)
+        cv::remap(cam->canvas, cam->work, cam->map1, cam->map2, cv::INTER_LINEAR,
+                  cv::BORDER_REPLICATE);
+    else
+        cam->canvas.copyTo(cam->work);
     if (c.blur_sigma_px > 0)
         cv::GaussianBlur(cam->work, cam->work, cv::Size(0, 0), c.blur_sigma_px, c.blur_sigma_px,
                          cv::BORDER_REPLICATE);
@@ -394,16 +514,26 @@ int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, ui
             dst[i] = (uint8_t)(val < 0 ? 0 : val > 255 ? 255 : val);
         }
     }
+    if (c.jpeg_quality > 0) {
+        /* What an MJPG camera sends: libjpeg's default YCbCr with 2x2 (4:2:0) chroma. */
+        cv::Mat view(c.height, c.width, CV_8UC3, out, stride);
+        cv::imencode(".jpg", view, cam->jpeg, {cv::IMWRITE_JPEG_QUALITY, c.jpeg_quality});
+        cv::Mat dec = cv::imdecode(cam->jpeg, cv::IMREAD_COLOR);
+        if (dec.size() == view.size())
+            dec.copyTo(view);
+    }
     return CAMERA_OK;
 }
 
 int camera_project(const camera_t *cam, double x, double y, double z, double *u, double *v)
 {
-    cv::Point2d p;
-    if (!project(cam, cv::Vec3d(x, y, z), &p))
+    cv::Vec3d q = cam->R * (cv::Vec3d(x, y, z) - cam->C);
+    if (q[2] <= 1e-6)
         return CAMERA_ERR_BEHIND;
-    *u = p.x;
-    *v = p.y;
+    double xd, yd;
+    distort(cam->cfg, q[0] / q[2], q[1] / q[2], &xd, &yd);
+    *u = cam->cfg.focal_px * xd + cam->cx;
+    *v = cam->cfg.focal_px * yd + cam->cy;
     return CAMERA_OK;
 }
 
@@ -412,6 +542,24 @@ void camera_position(const camera_t *cam, double xyz[3])
     xyz[0] = cam->C[0];
     xyz[1] = cam->C[1];
     xyz[2] = cam->C[2];
+}
+
+void camera_model(const camera_t *cam, double K[4], double dist[5], double R[9], double t[3])
+{
+    const camera_config_t &c = cam->cfg;
+    K[0] = K[1] = c.focal_px;
+    K[2] = cam->cx;
+    K[3] = cam->cy;
+    dist[0] = c.k1;
+    dist[1] = c.k2;
+    dist[2] = c.p1;
+    dist[3] = c.p2;
+    dist[4] = c.k3;
+    cv::Vec3d tt = -(cam->R * cam->C);
+    for (int i = 0; i < 9; i++)
+        R[i] = cam->R.val[i];
+    for (int i = 0; i < 3; i++)
+        t[i] = tt[i];
 }
 
 }  // extern "C"

@@ -10,6 +10,9 @@
 #include <thread>
 #include <vector>
 
+#include <getopt.h>
+#include <sys/stat.h>
+
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -17,6 +20,7 @@
 
 #include "drl_image_t.h"
 #include "sim/camera.h"
+#include "sim/cli_num.h"
 
 namespace {
 
@@ -24,34 +28,102 @@ const char *USAGE =
     "usage: drl-camera [options]\n"
     "Renders frames of the ball-pushing field from the synthetic overhead camera (640 x 480 BGR).\n"
     "Outputs (at least one):\n"
-    "  --out FILE.avi       write a video (MJPG; --codec ffv1 for lossless, use .mkv or .avi)\n"
-    "  --lcm URL            publish drl.image_t on LCM (e.g. udpm://239.255.76.67:7667?ttl=0,\n"
-    "                       file:///tmp/cam.lcmlog?mode=w); \"\" means LCM's default URL\n"
-    "  --png FILE.png       write the first frame as PNG (e.g. for drl-track --calibrate)\n"
-    "  --truth FILE.csv     write the true scene of every frame (field frame, m and rad)\n"
+    "  --out FILE.avi         write a video (MJPG; --codec ffv1 for lossless, use .mkv or .avi)\n"
+    "  --codec NAME           mjpg (default) or ffv1\n"
+    "  --lcm URL              publish drl.image_t on LCM (e.g. udpm://239.255.76.67:7667?ttl=0,\n"
+    "                         file:///tmp/cam.lcmlog?mode=w); \"\" means LCM's default URL\n"
+    "  --png FILE.png         write the first frame as PNG (e.g. for drl-track --calibrate)\n"
+    "  --truth FILE.csv       write the true scene of every frame (field frame, m and rad)\n"
     "Scene:\n"
-    "  --script NAME        drive (default): the robot drives an arc to the ball and pushes it\n"
-    "                       towards the goal; random: a random robot pose and ball per frame;\n"
-    "                       empty: the field alone\n"
-    "  --frames N           number of frames (default 300)\n"
-    "  --fps F              frame rate, for utime and the video (default 30)\n"
-    "  --seed S             seed of the noise and of the random script (default 1)\n"
+    "  --script NAME          drive (default): the robot drives an arc to the ball and pushes it\n"
+    "                         towards the goal; random: a random robot pose and ball per frame;\n"
+    "                         empty: the field alone; still: robot and ball standing (for\n"
+    "                         drl-track --sample-colours)\n"
+    "  --frames N             number of frames, 1..1000000 (default 300)\n"
+    "  --fps F                frame rate, 0.1..1000, for utime and the video (default 30)\n"
+    "  --seed S               seed of the noise and of the random script, 0..2^53 (default 1)\n"
     "Camera (defaults from camera_default_config()):\n"
-    "  --noise SIGMA --blur SIGMA --tilt DEG --height M --gradient G\n"
+    "  --noise SIGMA          pixel noise, grey levels 0..50 (default 3)\n"
+    "  --blur SIGMA           optical blur, px 0..10 (default 0.7)\n"
+    "  --tilt DEG             tilt from straight down, -59..59 (default 2)\n"
+    "  --yaw DEG              image rotation, -360..360 (default 1)\n"
+    "  --height M             camera height, 0.2..20 m (default 2)\n"
+    "  --focal PX             focal length, 50..20000 px (default 700)\n"
+    "  --gradient G           lighting gradient across the image, 0..2 (default 0.3)\n"
+    "  --vignette V           gain loss at the corners, 0..0.9 (default 0.1)\n"
+    "  --k1 K --k2 K --k3 K   radial distortion, -0.9..0.9 each (default 0: pinhole)\n"
+    "  --p1 P --p2 P          tangential distortion, -0.09..0.09 each (default 0)\n"
+    "  --shadow S             soft shadow: gain loss 0..0.9 at its core (default 0: none)\n"
+    "  --shadow-at U,V        shadow centre as fractions of width, height (default 0.3,0.4)\n"
+    "  --shadow-radius PX     core radius, 0..5000 px (default 80)\n"
+    "  --shadow-soft PX       soft edge (Gaussian sigma), 0..5000 px (default 40)\n"
+    "  --exposure S           motion blur over an exposure of S seconds, 0..0.5 (default 0)\n"
+    "  --mjpg-quality Q       JPEG-compress every frame (4:2:0 chroma) at quality 1..100, as an\n"
+    "                         MJPG webcam does (default 0: off)\n"
+    "  --front-bgr B,G,R      front patch colour (default 200,40,230: magenta)\n"
+    "  --back-bgr B,G,R       back patch colour (default 220,90,20: blue)\n"
+    "  --ball-bgr B,G,R       ball colour (default 20,110,250: orange)\n"
     "LCM:\n"
-    "  --channel NAME       channel (default DRL_IMAGE)\n"
-    "  --jpeg Q             publish JPEG of quality Q instead of raw BGR\n"
-    "  --realtime           publish at --fps instead of as fast as possible\n"
-    "  -h, --help           this text\n";
+    "  --channel NAME         channel (default DRL_IMAGE)\n"
+    "  --jpeg Q               publish JPEG of quality 1..100 instead of raw BGR\n"
+    "  --realtime             publish at --fps instead of as fast as possible\n"
+    "  -h, --help             this text\n"
+    "Exit status: 0 ok, 1 run-time error (output cannot be written), 2 usage error.\n";
 
-bool parse_double(const char *s, double *out)
+const char *PROG = "drl-camera";
+
+void usage_error(const char *msg)
 {
-    char *end;
-    errno = 0;
-    double v = std::strtod(s, &end);
-    if (errno || end == s || *end)
+    if (msg)
+        std::fprintf(stderr, "%s: %s\n", PROG, msg);
+    std::fputs(USAGE, stderr);
+    std::exit(2);
+}
+
+/* "a,b,c" of `n` numbers in [lo, hi]. */
+void parse_list(const char *opt, const char *s, int n, double lo, double hi, double *out)
+{
+    std::string str(s ? s : "");
+    size_t pos = 0;
+    for (int i = 0; i < n; i++) {
+        size_t comma = str.find(',', pos);
+        if ((comma == std::string::npos) != (i == n - 1)) {
+            std::fprintf(stderr, "%s: --%s: want %d comma-separated numbers in %g..%g, got '%s'\n",
+                         PROG, opt, n, lo, hi, str.c_str());
+            std::exit(2);
+        }
+        std::string part = str.substr(pos, comma == std::string::npos ? std::string::npos
+                                                                       : comma - pos);
+        if (!cli_parse_double(part.c_str(), lo, hi, &out[i])) {
+            std::fprintf(stderr, "%s: --%s: want %d comma-separated numbers in %g..%g, got '%s'\n",
+                         PROG, opt, n, lo, hi, str.c_str());
+            std::exit(2);
+        }
+        pos = comma + 1;
+    }
+}
+
+void parse_bgr(const char *opt, const char *s, uint8_t out[3])
+{
+    double v[3];
+    parse_list(opt, s, 3, 0, 255, v);
+    for (int i = 0; i < 3; i++)
+        out[i] = (uint8_t)std::lround(v[i]);
+}
+
+/* The directory of a file to be written must exist. */
+bool dir_ok(const std::string &path)
+{
+    size_t slash = path.rfind('/');
+    if (slash == std::string::npos)
+        return true;
+    std::string dir = slash == 0 ? "/" : path.substr(0, slash);
+    struct stat st;
+    if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+        std::fprintf(stderr, "%s: output directory '%s' does not exist (for %s)\n", PROG,
+                     dir.c_str(), path.c_str());
         return false;
-    *out = v;
+    }
     return true;
 }
 
@@ -81,6 +153,45 @@ void script_drive(int i, int n, camera_scene_t *s)
     s->ball.y = 0.0;
 }
 
+/* Velocities of the drive script by central differences (for motion blur). */
+void script_drive_vel(int i, int n, double fps, camera_scene_t *s)
+{
+    camera_scene_t a, b;
+    std::memset(&a, 0, sizeof a);
+    std::memset(&b, 0, sizeof b);
+    /* The script is continuous in i: evaluate it a tenth of a frame either side. */
+    auto at = [&](double fi, camera_scene_t *o) {
+        int i0 = (int)std::floor(fi);
+        camera_scene_t p, q;
+        std::memset(&p, 0, sizeof p);
+        std::memset(&q, 0, sizeof q);
+        script_drive(i0, n, &p);
+        script_drive(i0 + 1, n, &q);
+        double w = fi - i0;
+        *o = p;
+        o->robot.x = (1 - w) * p.robot.x + w * q.robot.x;
+        o->robot.y = (1 - w) * p.robot.y + w * q.robot.y;
+        o->robot.theta = p.robot.theta + w * std::remainder(q.robot.theta - p.robot.theta, 2 * M_PI);
+        o->ball.x = (1 - w) * p.ball.x + w * q.ball.x;
+        o->ball.y = (1 - w) * p.ball.y + w * q.ball.y;
+    };
+    at(i - 0.5, &a);
+    at(i + 0.5, &b);
+    s->robot_vel[0] = (b.robot.x - a.robot.x) * fps;
+    s->robot_vel[1] = (b.robot.y - a.robot.y) * fps;
+    s->robot_vel[2] = std::remainder(b.robot.theta - a.robot.theta, 2 * M_PI) * fps;
+    s->ball_vel[0] = (b.ball.x - a.ball.x) * fps;
+    s->ball_vel[1] = (b.ball.y - a.ball.y) * fps;
+}
+
+void script_still(camera_scene_t *s)
+{
+    s->robot_present = 1;
+    s->ball_present = 1;
+    s->robot = field_pose_t{-0.3, 0.1, 0.4};
+    s->ball = field_point_t{0.25, -0.2};
+}
+
 void script_random(cv::RNG &rng, camera_scene_t *s)
 {
     s->robot_present = 1;
@@ -104,83 +215,132 @@ int main(int argc, char **argv)
     bool use_lcm = false, realtime = false;
     int frames = 300, jpeg_q = 0;
     double fps = 30.0;
-    for (int i = 1; i < argc; i++) {
-        std::string a = argv[i];
-        auto need = [&](const char *what) -> const char * {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "drl-camera: %s needs %s\n", a.c_str(), what);
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        auto num = [&](const char *what) {
-            const char *s = need(what);
-            double v;
-            if (!parse_double(s, &v)) {
-                std::fprintf(stderr, "drl-camera: %s: not a number: '%s'\n", a.c_str(), s);
-                std::exit(2);
-            }
-            return v;
-        };
-        if (a == "-h" || a == "--help") {
-            std::fputs(USAGE, stdout);
-            return 0;
-        } else if (a == "--out") {
-            out_video = need("a file name");
-        } else if (a == "--codec") {
-            codec = need("mjpg or ffv1");
-        } else if (a == "--lcm") {
-            lcm_url = need("a URL");
-            use_lcm = true;
-        } else if (a == "--png") {
-            png = need("a file name");
-        } else if (a == "--truth") {
-            truth = need("a file name");
-        } else if (a == "--script") {
-            script = need("drive, random or empty");
-        } else if (a == "--frames") {
-            frames = (int)num("a count");
-        } else if (a == "--fps") {
-            fps = num("frames per second");
-        } else if (a == "--seed") {
-            cfg.seed = (uint64_t)num("a seed");
-        } else if (a == "--noise") {
-            cfg.noise_sigma = num("grey levels");
-        } else if (a == "--blur") {
-            cfg.blur_sigma_px = num("pixels");
-        } else if (a == "--tilt") {
-            cfg.tilt_deg = num("degrees");
-        } else if (a == "--height") {
-            cfg.pos_z = num("metres");
-        } else if (a == "--gradient") {
-            cfg.light_gradient = num("a fraction");
-        } else if (a == "--channel") {
-            channel = need("a channel name");
-        } else if (a == "--jpeg") {
-            jpeg_q = (int)num("a quality 1..100");
-        } else if (a == "--realtime") {
-            realtime = true;
-        } else {
-            std::fprintf(stderr, "drl-camera: unknown option '%s' (see --help)\n", a.c_str());
-            return 2;
+    enum {
+        O_OUT = 256, O_CODEC, O_LCM, O_PNG, O_TRUTH, O_SCRIPT, O_FRAMES, O_FPS, O_SEED, O_NOISE,
+        O_BLUR, O_TILT, O_YAW, O_HEIGHT, O_FOCAL, O_GRADIENT, O_VIGNETTE, O_K1, O_K2, O_K3, O_P1,
+        O_P2, O_SHADOW, O_SHADOW_AT, O_SHADOW_R, O_SHADOW_SOFT, O_EXPOSURE, O_MJPG, O_FRONT,
+        O_BACK, O_BALL, O_CHANNEL, O_JPEG, O_REALTIME
+    };
+    static const struct option opts[] = {
+        {"help", no_argument, nullptr, 'h'},
+        {"out", required_argument, nullptr, O_OUT},
+        {"codec", required_argument, nullptr, O_CODEC},
+        {"lcm", required_argument, nullptr, O_LCM},
+        {"png", required_argument, nullptr, O_PNG},
+        {"truth", required_argument, nullptr, O_TRUTH},
+        {"script", required_argument, nullptr, O_SCRIPT},
+        {"frames", required_argument, nullptr, O_FRAMES},
+        {"fps", required_argument, nullptr, O_FPS},
+        {"seed", required_argument, nullptr, O_SEED},
+        {"noise", required_argument, nullptr, O_NOISE},
+        {"blur", required_argument, nullptr, O_BLUR},
+        {"tilt", required_argument, nullptr, O_TILT},
+        {"yaw", required_argument, nullptr, O_YAW},
+        {"height", required_argument, nullptr, O_HEIGHT},
+        {"focal", required_argument, nullptr, O_FOCAL},
+        {"gradient", required_argument, nullptr, O_GRADIENT},
+        {"vignette", required_argument, nullptr, O_VIGNETTE},
+        {"k1", required_argument, nullptr, O_K1},
+        {"k2", required_argument, nullptr, O_K2},
+        {"k3", required_argument, nullptr, O_K3},
+        {"p1", required_argument, nullptr, O_P1},
+        {"p2", required_argument, nullptr, O_P2},
+        {"shadow", required_argument, nullptr, O_SHADOW},
+        {"shadow-at", required_argument, nullptr, O_SHADOW_AT},
+        {"shadow-radius", required_argument, nullptr, O_SHADOW_R},
+        {"shadow-soft", required_argument, nullptr, O_SHADOW_SOFT},
+        {"exposure", required_argument, nullptr, O_EXPOSURE},
+        {"mjpg-quality", required_argument, nullptr, O_MJPG},
+        {"front-bgr", required_argument, nullptr, O_FRONT},
+        {"back-bgr", required_argument, nullptr, O_BACK},
+        {"ball-bgr", required_argument, nullptr, O_BALL},
+        {"channel", required_argument, nullptr, O_CHANNEL},
+        {"jpeg", required_argument, nullptr, O_JPEG},
+        {"realtime", no_argument, nullptr, O_REALTIME},
+        {nullptr, 0, nullptr, 0},
+    };
+    opterr = 0;
+    int o, idx;
+    while ((o = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
+        const char *name = (o >= 256) ? opts[idx].name : "";
+        auto num = [&](double lo, double hi) { return cli_double_or_exit(PROG, name, optarg, lo, hi); };
+        switch (o) {
+        case 'h': std::fputs(USAGE, stdout); return 0;
+        case O_OUT: out_video = optarg; break;
+        case O_CODEC: codec = optarg; break;
+        case O_LCM: lcm_url = optarg; use_lcm = true; break;
+        case O_PNG: png = optarg; break;
+        case O_TRUTH: truth = optarg; break;
+        case O_SCRIPT: script = optarg; break;
+        case O_FRAMES: frames = (int)cli_long_or_exit(PROG, name, optarg, 1, 1000000); break;
+        case O_FPS: fps = num(0.1, 1000); break;
+        case O_SEED: cfg.seed = (uint64_t)cli_long_or_exit(PROG, name, optarg, 0, 1L << 53); break;
+        case O_NOISE: cfg.noise_sigma = num(0, 50); break;
+        case O_BLUR: cfg.blur_sigma_px = num(0, 10); break;
+        case O_TILT: cfg.tilt_deg = num(-59, 59); break;
+        case O_YAW: cfg.yaw_deg = num(-360, 360); break;
+        case O_HEIGHT: cfg.pos_z = num(0.2, 20); break;
+        case O_FOCAL: cfg.focal_px = num(50, 20000); break;
+        case O_GRADIENT: cfg.light_gradient = num(0, 2); break;
+        case O_VIGNETTE: cfg.vignette = num(0, 0.9); break;
+        case O_K1: cfg.k1 = num(-0.9, 0.9); break;
+        case O_K2: cfg.k2 = num(-0.9, 0.9); break;
+        case O_K3: cfg.k3 = num(-0.9, 0.9); break;
+        case O_P1: cfg.p1 = num(-0.09, 0.09); break;
+        case O_P2: cfg.p2 = num(-0.09, 0.09); break;
+        case O_SHADOW: cfg.shadow = num(0, 0.9); break;
+        case O_SHADOW_AT: {
+            double uv[2];
+            parse_list(name, optarg, 2, -10, 10, uv);
+            cfg.shadow_u = uv[0];
+            cfg.shadow_v = uv[1];
+            break;
         }
+        case O_SHADOW_R: cfg.shadow_radius_px = num(0, 5000); break;
+        case O_SHADOW_SOFT: cfg.shadow_soft_px = num(0, 5000); break;
+        case O_EXPOSURE: cfg.exposure_s = num(0, 0.5); break;
+        case O_MJPG: cfg.jpeg_quality = (int)cli_long_or_exit(PROG, name, optarg, 1, 100); break;
+        case O_FRONT: parse_bgr(name, optarg, cfg.front_bgr); break;
+        case O_BACK: parse_bgr(name, optarg, cfg.back_bgr); break;
+        case O_BALL: parse_bgr(name, optarg, cfg.ball_bgr); break;
+        case O_CHANNEL: channel = optarg; break;
+        case O_JPEG: jpeg_q = (int)cli_long_or_exit(PROG, name, optarg, 1, 100); break;
+        case O_REALTIME: realtime = true; break;
+        case ':': {
+            std::string m = std::string(argv[optind - 1]) + " needs a value";
+            usage_error(m.c_str());
+            break;
+        }
+        default: {
+            std::string m = std::string("unknown option '") + argv[optind - 1] + "'";
+            usage_error(m.c_str());
+        }
+        }
+    }
+    if (optind < argc) {
+        std::string m = std::string("unexpected argument '") + argv[optind] + "'";
+        usage_error(m.c_str());
     }
     if (out_video.empty() && !use_lcm && png.empty() && truth.empty()) {
         std::fprintf(stderr, "drl-camera: no output: give --out, --lcm, --png or --truth\n");
         return 2;
     }
-    if (frames < 1 || !(fps > 0) || (jpeg_q && (jpeg_q < 1 || jpeg_q > 100))) {
-        std::fprintf(stderr, "drl-camera: --frames >= 1, --fps > 0, --jpeg 1..100\n");
+    if (codec != "mjpg" && codec != "ffv1") {
+        std::fprintf(stderr, "drl-camera: --codec: '%s' is not mjpg or ffv1\n", codec.c_str());
         return 2;
     }
-    if (script != "drive" && script != "random" && script != "empty") {
-        std::fprintf(stderr, "drl-camera: unknown script '%s' (drive, random, empty)\n",
+    if (script != "drive" && script != "random" && script != "empty" && script != "still") {
+        std::fprintf(stderr, "drl-camera: unknown script '%s' (drive, random, empty, still)\n",
                      script.c_str());
         return 2;
     }
+    for (const std::string *p : {&out_video, &png, &truth})
+        if (!p->empty() && !dir_ok(*p))
+            return 2;
     camera_t *cam;
     if (camera_create(&cfg, &cam) != CAMERA_OK) {
-        std::fprintf(stderr, "drl-camera: bad camera settings\n");
+        std::fprintf(stderr, "drl-camera: bad camera settings (a lens that folds over, or a "
+                             "camera below the robot's top)\n");
         return 2;
     }
     cv::Mat img(cfg.height, cfg.width, CV_8UC3);
@@ -218,10 +378,14 @@ int main(int argc, char **argv)
     for (int i = 0; i < frames; i++) {
         camera_scene_t sc;
         std::memset(&sc, 0, sizeof sc);
-        if (script == "drive")
+        if (script == "drive") {
             script_drive(i, frames, &sc);
-        else if (script == "random")
+            script_drive_vel(i, frames, fps, &sc);
+        } else if (script == "random") {
             script_random(rng, &sc);
+        } else if (script == "still") {
+            script_still(&sc);
+        }
         camera_render(cam, &sc, (uint64_t)i, img.data, img.step);
         const int64_t utime = (int64_t)std::llround(i * 1e6 / fps);
         if (writer.isOpened())

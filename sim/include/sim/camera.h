@@ -6,9 +6,14 @@
  * on its centre line, so their centres give the robot's position and heading. Front is magenta
  * rather than yellow because the blurred rim of an orange ball on green carpet has yellow hues.
  *
- * Camera model: a pinhole camera (no lens distortion) at camera_config_t.pos_* looking down,
- * tilted by tilt_deg, image rotated by yaw_deg; then an illumination gradient, a Gaussian blur
- * and Gaussian pixel noise. Frames are BGR, 8 bits per channel (OpenCV's CV_8UC3 layout).
+ * Camera model: OpenCV's pinhole camera with radial and tangential lens distortion (k1, k2, p1,
+ * p2, k3; all 0 by default) at camera_config_t.pos_* looking down, tilted by tilt_deg, image
+ * rotated by yaw_deg. What a real camera adds, each an option and off or mild by default: motion
+ * blur (objects averaged over the exposure, from the scene's velocities), a Gaussian optical
+ * blur, vignetting and a linear lighting gradient, a soft shadow (a darker disc with a smooth
+ * edge), Gaussian pixel noise, and JPEG compression with 4:2:0 chroma as an MJPG camera sends.
+ * With distortion, the scene is drawn by a pinhole camera onto a larger canvas and resampled
+ * through the lens model (bilinear). Frames are BGR, 8 bits per channel (CV_8UC3 layout).
  * Rendering is deterministic: the same config, scene and frame number give the same bytes.
  *
  * The implementation is C++ (OpenCV drawing); this interface is plain C. */
@@ -72,6 +77,16 @@ typedef struct {
     uint8_t robot_top_bgr[3];
     uint8_t front_bgr[3];    /* front patch (default magenta) */
     uint8_t back_bgr[3];     /* back patch (default blue) */
+
+    /* Added for a camera as labs have one; all off by default. */
+    double k1, k2, p1, p2, k3; /* OpenCV distortion coefficients (plumb bob). |k| < 1, |p| < 0.1 */
+    double shadow;           /* shadow: gain loss at its core, 0..0.9 (0 = none) */
+    double shadow_u, shadow_v; /* shadow centre, as fractions of the image width / height */
+    double shadow_radius_px; /* radius of the shadow's core, px */
+    double shadow_soft_px;   /* width of its soft edge (Gaussian sigma), px */
+    double exposure_s;       /* motion blur: exposure time, s (0 = none) */
+    int blur_steps;          /* sub-frames averaged over the exposure, 2..32. Default 8 */
+    int jpeg_quality;        /* 0 = none, else 1..100: JPEG-compress and decode each frame */
 } camera_config_t;
 
 /* What is on the field in one frame. */
@@ -80,6 +95,10 @@ typedef struct {
     field_point_t ball;      /* ball's centre, projected onto the carpet */
     int robot_present;       /* 0 leaves the robot out of the picture */
     int ball_present;        /* 0 leaves the ball out */
+    /* Velocities for motion blur (camera_config_t.exposure_s); zero-initialise if unused. The
+     * frame shows the objects averaged over the exposure centred on the poses above. */
+    double robot_vel[3];     /* vx, vy (m/s), omega (rad/s) */
+    double ball_vel[2];      /* vx, vy (m/s) */
 } camera_scene_t;
 
 typedef struct camera camera_t;
@@ -87,7 +106,8 @@ typedef struct camera camera_t;
 camera_config_t camera_default_config(void);
 
 /* Checks a config: sizes 16..8192 px, focal_px > 0, pos_z above the robot, sigmas and gains
- * non-negative, |tilt_deg| < 60. Returns CAMERA_OK or CAMERA_ERR_ARG. */
+ * non-negative, |tilt_deg| < 60, the distortion, shadow, exposure and JPEG ranges above.
+ * Returns CAMERA_OK or CAMERA_ERR_ARG. */
 int camera_config_check(const camera_config_t *cfg);
 
 /* Creates a camera (allocates its background and work images, ~4 frames). *out is NULL on
@@ -112,6 +132,11 @@ int camera_project(const camera_t *cam, double x, double y, double z, double *u,
 
 /* The camera centre in the field frame (x, y, z), m. */
 void camera_position(const camera_t *cam, double xyz[3]);
+
+/* The camera's exact model in OpenCV's terms: K = [fx 0 cx; 0 fy cy; 0 0 1] as fx, fy, cx, cy;
+ * dist = k1, k2, p1, p2, k3; R (row-major) and t map a field point X to camera coordinates
+ * R X + t. */
+void camera_model(const camera_t *cam, double K[4], double dist[5], double R[9], double t[3]);
 
 #ifdef __cplusplus
 }

@@ -7,10 +7,16 @@
  *   2. contours of the coarse masks give candidate blobs; the ball is the largest orange one,
  *      the robot the front/back pair whose distance on the field is closest to the patch distance;
  *   3. each chosen blob is re-segmented at full resolution in a small window, opened
- *      (morphology), and its largest connected component's moments give the centroid;
- *   4. centroids go through the carpet homography (field corners in pixels) and are corrected
- *      for the object's height (parallax, from the camera centre), so the robot's top patches
- *      (75 mm up) and the ball's centre (21 mm up) land where they are on the carpet;
+ *      (morphology), and its largest connected component is kept; the centroid is weighted by
+ *      each pixel's colour likelihood (a soft mask: full weight well inside the HSV window,
+ *      falling to 0 at its edges), which is steadier than a binary mask's on small patches.
+ *      Patches must have the size the geometry expects there; pixels next to the ball are
+ *      never counted in a patch (its blurred rim can take a patch's hue);
+ *   4. centroids are undistorted (cv::undistortPoints with the lens model) and their rays are
+ *      intersected with the plane of the object's height: the robot's top patches (75 mm up)
+ *      and the ball's centre (21.35 mm up) land where they are on the carpet. A config without
+ *      a lens model (the older form: four corners and the camera centre) uses the carpet
+ *      homography and the same parallax correction from the camera centre;
  *   5. a ball next to the robot can be partly hidden by the robot's top (it is higher, and
  *      off-centre the camera sees past its edge): then the ball's centre comes from a circle
  *      fitted to the part of its outline that does not touch the robot's top in the image.
@@ -52,8 +58,19 @@ typedef struct {
  * centre of the border line there (lines are centred on the field edges). */
 extern const double TRACK_CORNERS_M[4][2];
 
+/* OpenCV's camera model: K = [fx 0 cx; 0 fy cy; 0 0 1], distortion (k1, k2, p1, p2, k3), and
+ * the pose: a field point X (m) is at R(rvec) X + tvec in camera coordinates. */
+typedef struct {
+    double fx, fy, cx, cy;
+    double dist[5];
+    double rvec[3], tvec[3];
+} track_camera_t;
+
 typedef struct {
     int width, height;            /* expected image size, px; other sizes are malformed */
+    int has_camera;               /* 1: `camera` is the model used; corners_px and camera_xyz
+                                     are derived from it. 0: the older plane-homography form */
+    track_camera_t camera;
     double corners_px[4][2];      /* the four field corners in the image, TRACK_CORNERS_M order */
     double camera_xyz[3];         /* camera centre in the field frame, m (for parallax) */
     double robot_top_height_m;    /* height of the patches above the carpet. 0.075 */
@@ -63,11 +80,15 @@ typedef struct {
     double robot_centre_offset_m; /* robot centre = patch midpoint + this along the heading. 0 */
     double robot_size_m;          /* side of the robot's square top, m: where it may hide the
                                      ball (see process). 0.075 */
+    double patch_size_m[2];       /* each patch's length (along the heading) and width, m, for
+                                     the size check. 0.028, 0.06 */
+    double area_tol[2];           /* accepted blob area / expected area: low, high. 0.3, 3 */
     track_hsv_t ball, front, back;
     int min_patch_area_px;        /* smallest accepted patch, full-resolution pixels. 25 */
     int min_ball_area_px;         /* smallest accepted ball. 25 */
     int max_blob_area_px;         /* largest accepted blob of any class. 4000 */
-    int morph_px;                 /* opening kernel side, px (0 or 1: no opening). 3 */
+    int morph_px;                 /* opening kernel side, px: 0 or 1 (none) or odd, so the
+                                     kernel is centred. 3 */
     int coarse_step;              /* stride of the coarse pass, 1..4. 2 */
 } track_config_t;
 
@@ -80,22 +101,50 @@ track_config_t track_default_config();
 int track_config_check(const track_config_t *cfg, std::string *why);
 
 /* Reads / writes a config as OpenCV FileStorage YAML (format in config/README.md). Missing keys
- * keep the values already in *cfg, except the calibration (image size, corners, camera), which
- * is required. Load returns TRACK_OK, TRACK_ERR_IO or TRACK_ERR_FORMAT (reason in *why). */
+ * keep the values already in *cfg, except the calibration, which is required: the image size
+ * and either the camera model (camera_matrix, distortion_coefficients, camera_rvec,
+ * camera_tvec) or the older field_corners_px and camera_position_m. Load returns TRACK_OK,
+ * TRACK_ERR_IO or TRACK_ERR_FORMAT (reason in *why). */
 int track_config_load(const char *path, track_config_t *cfg, std::string *why);
 int track_config_save(const char *path, const track_config_t *cfg, std::string *why);
 
-/* Field geometry of a config: the homography of the carpet plane and the parallax correction. */
+/* Fills corners_px and camera_xyz from cfg->camera (has_camera must be 1). */
+void track_config_derive(track_config_t *cfg);
+
+/* Intrinsics of a real camera, from the YAML its calibration tool wrote: OpenCV's FileStorage
+ * form (camera_matrix and distortion_coefficients as opencv-matrix, image_width, image_height:
+ * what OpenCV's calibration sample and drl-track --calibrate-intrinsics write) or ROS's
+ * camera_info form (camera_matrix: {rows, cols, data}, distortion_model: plumb_bob,
+ * distortion_coefficients: {rows, cols, data}, as camera_calibration writes). Fills fx, fy, cx,
+ * cy and dist of *cam (pose untouched) and the image size. 4, 5, 8 or more coefficients are
+ * accepted; the model uses k1, k2, p1, p2, k3 and refuses a file whose further (rational)
+ * coefficients are not zero. Returns TRACK_OK, TRACK_ERR_IO or TRACK_ERR_FORMAT. */
+int track_intrinsics_load(const char *path, track_camera_t *cam, int *width, int *height,
+                          std::string *why);
+/* Writes intrinsics in OpenCV's FileStorage form (with the RMS reprojection error, px). */
+int track_intrinsics_save(const char *path, const track_camera_t &cam, int width, int height,
+                          double rms_px, std::string *why);
+
+/* Field geometry of a config: pixel <-> field point at a given height. With a camera model the
+ * pixel is undistorted (cv::undistortPoints) and its ray meets the plane z = height; without,
+ * the carpet homography gives the ray through the camera centre. */
 class track_geometry_t {
 public:
     explicit track_geometry_t(const track_config_t &cfg);
-    /* The carpet point under the image point (u, v) of an object at height z (m). */
+    /* The field point (x, y) at height z (m) seen at the image point (u, v). */
     field_point_t to_field(double u, double v, double z) const;
     /* The image point of the field point (x, y) at height z; false if behind the camera. */
     bool to_pixel(double x, double y, double z, double *u, double *v) const;
+    /* The camera centre in the field frame. */
+    cv::Vec3d centre() const { return C_; }
 
 private:
-    cv::Matx33d H_;    /* carpet (x, y, 1) -> pixel */
+    bool lens_;
+    cv::Matx33d K_;
+    cv::Matx<double, 1, 5> D_;
+    cv::Matx33d R_;    /* field -> camera */
+    cv::Vec3d t_;
+    cv::Matx33d H_;    /* carpet (x, y, 1) -> pixel (no camera model) */
     cv::Matx33d Hinv_; /* pixel -> carpet */
     cv::Vec3d C_;
 };
@@ -128,12 +177,16 @@ private:
     };
     void coarse(const cv::Mat &bgr);
     void candidates(int cls, std::vector<blob_t> *out, int min_area);
-    bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area);
+    bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area,
+                const double *avoid = nullptr);
+    double px_per_m(double u, double v, double z) const;
     bool ball_fit_unhidden(const track_result_t &r, double c[2]);
 
     track_config_t cfg_;
     track_geometry_t geo_;
     std::vector<uint8_t> lut_; /* (b>>2)<<12 | (g>>2)<<6 | (r>>2) -> class bits */
+    std::vector<uint8_t> wlut_[3]; /* same index -> colour likelihood 0..255 per class */
+    cv::Mat comp_dil_;
     cv::Mat coarse_[3];        /* coarse masks: ball, front, back */
     cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_, comp_;
     cv::Rect last_box_; /* refine's window and chosen component, for ball_fit_unhidden */
