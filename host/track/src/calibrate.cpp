@@ -1,16 +1,18 @@
-/* Field calibration from one frame: border lines -> corners -> homography -> camera centre. */
+/* Field calibration from one frame: border samples -> corners -> camera model (see track.h). */
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "track/track.h"
 
 namespace {
 
-bool fail(std::string *why, const char *msg)
+bool fail(std::string *why, const std::string &msg)
 {
     if (why)
         *why = msg;
@@ -32,17 +34,18 @@ float sample(const cv::Mat &img, double x, double y)
  * as (point, unit direction). `inward` points into the field. Samples skip the ends (corners)
  * and the middle (centre line on long sides, goal box on short sides). */
 bool fit_side(const cv::Mat &white, cv::Point2d a, cv::Point2d b, cv::Point2d inward,
-              double scan_px, cv::Vec4f *line)
+              double scan_px, double scan_out, cv::Vec4f *line, std::vector<cv::Point2f> *samples)
 {
-    std::vector<cv::Point2f> pts;
-    const int N = 48;
+    std::vector<cv::Point2f> &pts = *samples;
+    pts.clear();
+    const int N = 96;
     for (int i = 0; i <= N; i++) {
         double t = 0.1 + 0.8 * i / N;
         if (t > 0.38 && t < 0.62)
             continue;
         cv::Point2d p = a + t * (b - a);
         double sw = 0, sws = 0;
-        for (double s = -0.5 * scan_px; s <= scan_px; s += 0.25) {
+        for (double s = -scan_out; s <= scan_px; s += 0.25) {
             double w = sample(white, p.x + s * inward.x, p.y + s * inward.y);
             sw += w;
             sws += w * s;
@@ -122,94 +125,275 @@ int track_camera_from_homography(const cv::Matx33d &H, int width, int height,
     return TRACK_OK;
 }
 
-int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *cfg,
-                    std::string *why)
+
+namespace {
+
+struct sample_t {
+    cv::Point2f px;  /* image point (distorted) on a line's centre */
+    int axis;        /* 0: the line is x = value; 1: y = value */
+    double value;
+};
+
+/* The model being fitted: K (fx = fy = f unless intrinsics are given), distortion, pose. */
+struct model_t {
+    double fx, fy, cx, cy;
+    double dist[5];
+    cv::Vec3d rvec, tvec;
+};
+
+cv::Matx33d kmat(const model_t &m) { return cv::Matx33d(m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1); }
+
+/* Carpet points (z = 0) of image points under a model. */
+void to_carpet(const model_t &m, const std::vector<cv::Point2f> &px, std::vector<cv::Point2d> *out)
+{
+    std::vector<cv::Point2d> in(px.begin(), px.end()), und;
+    cv::undistortPoints(in, und, kmat(m), cv::Mat(1, 5, CV_64F, (void *)m.dist), cv::noArray(),
+                        cv::noArray(),
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 1e-12));
+    cv::Matx33d R;
+    cv::Rodrigues(m.rvec, R);
+    const cv::Vec3d C = -(R.t() * m.tvec);
+    out->resize(px.size());
+    for (size_t i = 0; i < px.size(); i++) {
+        cv::Vec3d d = R.t() * cv::Vec3d(und[i].x, und[i].y, 1.0);
+        double s = d[2] != 0 ? -C[2] / d[2] : 0;
+        (*out)[i] = cv::Point2d(C[0] + s * d[0], C[1] + s * d[1]);
+    }
+}
+
+/* Free parameters: 6 pose (+ f, k1, k2 when self-calibrating). */
+void unpack(const std::vector<double> &p, bool self_cal, model_t *m)
+{
+    m->rvec = cv::Vec3d(p[0], p[1], p[2]);
+    m->tvec = cv::Vec3d(p[3], p[4], p[5]);
+    if (self_cal) {
+        m->fx = m->fy = p[6];
+        m->dist[0] = p[7];
+        m->dist[1] = p[8];
+    }
+}
+
+struct problem_t {
+    const std::vector<sample_t> *samples;
+    std::vector<cv::Point2f> px;
+    bool self_cal;
+    double height_prior, height_sigma; /* sigma <= 0: no prior */
+    model_t base;
+
+    /* Residuals in metres: carpet distance of each sample from its line; then the prior. */
+    void residuals(const std::vector<double> &p, std::vector<double> *r) const
+    {
+        model_t m = base;
+        unpack(p, self_cal, &m);
+        std::vector<cv::Point2d> g;
+        to_carpet(m, px, &g);
+        r->resize(px.size() + (height_sigma > 0 ? 1 : 0));
+        for (size_t i = 0; i < px.size(); i++) {
+            const sample_t &s = (*samples)[i];
+            (*r)[i] = (s.axis == 0 ? g[i].x : g[i].y) - s.value;
+        }
+        if (height_sigma > 0) {
+            cv::Matx33d R;
+            cv::Rodrigues(m.rvec, R);
+            const cv::Vec3d C = -(R.t() * m.tvec);
+            /* In units of a 0.5 mm sample residual per sigma. */
+            r->back() = 0.0005 * (C[2] - height_prior) / height_sigma;
+        }
+    }
+};
+
+/* Levenberg-Marquardt with a numeric Jacobian and Huber weights (1.5 mm). */
+void solve(const problem_t &pb, std::vector<double> *p)
+{
+    const size_t n = p->size();
+    std::vector<double> r, r2, rp;
+    double lambda = 1e-3;
+    const double huber = 0.0015;
+    auto cost = [&](const std::vector<double> &res) {
+        double c = 0;
+        for (double e : res) {
+            double a = std::fabs(e);
+            c += a <= huber ? 0.5 * e * e : huber * (a - 0.5 * huber);
+        }
+        return c;
+    };
+    pb.residuals(*p, &r);
+    double c0 = cost(r);
+    for (int it = 0; it < 60; it++) {
+        const size_t m = r.size();
+        cv::Mat J((int)m, (int)n, CV_64F);
+        for (size_t j = 0; j < n; j++) {
+            std::vector<double> q = *p;
+            double h = std::max(1e-7, 1e-6 * std::fabs(q[j]));
+            q[j] += h;
+            pb.residuals(q, &rp);
+            for (size_t i = 0; i < m; i++)
+                J.at<double>((int)i, (int)j) = (rp[i] - r[i]) / h;
+        }
+        cv::Mat W((int)m, 1, CV_64F), rr((int)m, 1, CV_64F);
+        for (size_t i = 0; i < m; i++) {
+            double a = std::fabs(r[i]);
+            W.at<double>((int)i) = a <= huber ? 1.0 : huber / a;
+            rr.at<double>((int)i) = r[i];
+        }
+        cv::Mat JW = J.clone();
+        for (int i = 0; i < (int)m; i++)
+            JW.row(i) *= W.at<double>(i);
+        cv::Mat A = J.t() * JW, g = JW.t() * rr;
+        bool improved = false;
+        for (int tries = 0; tries < 10; tries++) {
+            cv::Mat Al = A.clone();
+            for (int j = 0; j < (int)n; j++)
+                Al.at<double>(j, j) *= 1 + lambda;
+            cv::Mat d;
+            if (!cv::solve(Al, -g, d, cv::DECOMP_CHOLESKY))
+                cv::solve(Al, -g, d, cv::DECOMP_SVD);
+            std::vector<double> q = *p;
+            for (size_t j = 0; j < n; j++)
+                q[j] += d.at<double>((int)j);
+            pb.residuals(q, &r2);
+            double c1 = cost(r2);
+            if (c1 < c0) {
+                double rel = (c0 - c1) / std::max(c0, 1e-30);
+                *p = q;
+                r = r2;
+                c0 = c1;
+                lambda = std::max(1e-9, lambda * 0.3);
+                improved = true;
+                if (rel < 1e-10)
+                    return;
+                break;
+            }
+            lambda *= 10;
+        }
+        if (!improved)
+            return;
+    }
+}
+
+const char *CORNERS_HINT =
+    " Try: even light on the field (no direct sun, no lamp reflections on the lines), the whole "
+    "border inside the image, or give the corners with --corners u0,v0,u1,v1,u2,v2,u3,v3 (the "
+    "centres of the border lines at field corners (-L/2,-W/2), (+L/2,-W/2), (+L/2,+W/2), "
+    "(-L/2,+W/2): own goal line's right end first, counter-clockwise seen from above), or "
+    "--click to click them.";
+
+}  // namespace
+
+int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, track_config_t *cfg,
+                          track_calib_report_t *report, std::string *why)
 {
     if (bgr.empty() || bgr.type() != CV_8UC3) {
         fail(why, "calibration needs a colour (BGR) frame");
         return TRACK_ERR_MALFORMED;
     }
-    if (!(camera_height_m > 0)) {
-        fail(why, "camera height must be > 0");
+    if (opts.intrinsics && (!(opts.intrinsics->fx > 0) || !(opts.intrinsics->fy > 0))) {
+        fail(why, "intrinsics: fx and fy must be > 0");
         return TRACK_ERR_ARG;
     }
-    /* Whiteness: min(B, G, R) is high only where all channels are (white lines). Threshold
-     * halfway between the typical pixel and the brightest white, so a light gradient is fine. */
+    const int W = bgr.cols, H = bgr.rows;
+    const double total = (double)W * H;
+    /* Whiteness over a local median: the lines' excess, whatever the light level there. */
     std::vector<cv::Mat> ch;
     cv::split(bgr, ch);
     cv::Mat wmin;
     cv::min(ch[0], ch[1], wmin);
     cv::min(wmin, ch[2], wmin);
-    int hist[256] = {0};
-    for (int r = 0; r < wmin.rows; r++)
-        for (int c = 0; c < wmin.cols; c++)
-            hist[wmin.at<uint8_t>(r, c)]++;
-    const int total = wmin.rows * wmin.cols;
-    auto percentile = [&](double p) {
-        int acc = 0;
-        for (int i = 0; i < 256; i++) {
-            acc += hist[i];
-            if (acc >= p * total)
-                return i;
-        }
-        return 255;
-    };
-    const double thr = 0.5 * (percentile(0.5) + percentile(0.995));
-    cv::Mat mask;
-    cv::threshold(wmin, mask, thr, 255, cv::THRESH_BINARY);
-    cv::Mat white;  /* weight for the line-centre fits: whiteness above the threshold */
-    wmin.convertTo(white, CV_32F);
-    white -= thr;
-    white = cv::max(white, 0.0);
+    int k = std::max(21, (std::min(W, H) / 20) | 1);
+    cv::Mat med, top, scale;
+    cv::medianBlur(wmin, med, std::min(k, 255) | 1);
+    cv::subtract(wmin, med, top);
+    const int kd = std::max(31, (std::min(W, H) / 12) | 1);
+    cv::dilate(top, scale, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kd, kd)));
+    cv::Mat topf, scalef, thr;
+    top.convertTo(topf, CV_32F);
+    scale.convertTo(scalef, CV_32F);
+    thr = cv::max(scalef * 0.4, 12.0);
+    cv::Mat mask = topf > thr;
+    cv::Mat white = cv::max(topf - thr * 0.75, 0.0);  /* weights for the line-centre fits */
+    white.setTo(0, topf < 8);
 
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    size_t best = 0;
-    double best_area = 0;
-    for (size_t i = 0; i < contours.size(); i++) {
-        double a = cv::contourArea(contours[i]);
-        if (a > best_area) {
-            best_area = a;
-            best = i;
+    cv::Point2d ext[4];  /* TL, TR, BR, BL in the image */
+    if (opts.corners_px) {
+        /* User corners, field order: put them in image order TL, TR, BR, BL by angle. */
+        std::vector<cv::Point2d> c(4);
+        for (int i = 0; i < 4; i++) {
+            c[(size_t)i] = cv::Point2d(opts.corners_px[i][0], opts.corners_px[i][1]);
+            if (!std::isfinite(c[(size_t)i].x) || !std::isfinite(c[(size_t)i].y)) {
+                fail(why, "--corners: not finite");
+                return TRACK_ERR_ARG;
+            }
         }
-    }
-    if (best_area < 0.1 * total) {
-        fail(why, "no white field border found (largest white outline covers < 10% of the image)");
-        return TRACK_ERR_NOTFOUND;
-    }
-    /* Outer corners: the outline's extreme points along the image diagonals. */
-    const std::vector<cv::Point> &ct = contours[best];
-    cv::Point2d ext[4];  /* min(u+v), max(u-v), max(u+v), min(u-v): TL, TR, BR, BL */
-    double e[4] = {1e18, -1e18, -1e18, 1e18};
-    for (const cv::Point &p : ct) {
-        double s = p.x + p.y, d = p.x - p.y;
-        if (s < e[0]) { e[0] = s; ext[0] = p; }
-        if (d > e[1]) { e[1] = d; ext[1] = p; }
-        if (s > e[2]) { e[2] = s; ext[2] = p; }
-        if (d < e[3]) { e[3] = d; ext[3] = p; }
+        double e[4] = {1e18, -1e18, -1e18, 1e18};
+        for (const cv::Point2d &p : c) {
+            double s = p.x + p.y, d = p.x - p.y;
+            if (s < e[0]) { e[0] = s; ext[0] = p; }
+            if (d > e[1]) { e[1] = d; ext[1] = p; }
+            if (s > e[2]) { e[2] = s; ext[2] = p; }
+            if (d < e[3]) { e[3] = d; ext[3] = p; }
+        }
+    } else {
+        std::vector<std::vector<cv::Point>> contours;
+        cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        size_t best = 0;
+        double best_area = 0;
+        for (size_t i = 0; i < contours.size(); i++) {
+            double a = cv::contourArea(contours[i]);
+            if (a > best_area) {
+                best_area = a;
+                best = i;
+            }
+        }
+        if (best_area < 0.1 * total) {
+            char buf[256];
+            std::snprintf(buf, sizeof buf,
+                          "no white field border found: %zu bright outline(s), the largest "
+                          "enclosing %.1f%% of the image (a border should enclose >= 10%%).",
+                          contours.size(), 100.0 * best_area / total);
+            fail(why, std::string(buf) + CORNERS_HINT);
+            return TRACK_ERR_NOTFOUND;
+        }
+        double e[4] = {1e18, -1e18, -1e18, 1e18};
+        for (const cv::Point &p : contours[best]) {
+            double s = p.x + p.y, d = p.x - p.y;
+            if (s < e[0]) { e[0] = s; ext[0] = p; }
+            if (d > e[1]) { e[1] = d; ext[1] = p; }
+            if (s > e[2]) { e[2] = s; ext[2] = p; }
+            if (d < e[3]) { e[3] = d; ext[3] = p; }
+        }
     }
     cv::Point2d centre = 0.25 * (ext[0] + ext[1] + ext[2] + ext[3]);
-    /* Line width in pixels is unknown; scan up to 1/15 of the shorter side inwards. */
     double side_min = 1e18;
     for (int i = 0; i < 4; i++)
         side_min = std::min(side_min, cv::norm(ext[(i + 1) % 4] - ext[i]));
+    if (side_min < 20) {
+        fail(why, "the field's corners are too close together (a side < 20 px)");
+        return TRACK_ERR_NOTFOUND;
+    }
     const double scan = std::max(6.0, side_min / 15);
     cv::Vec4f lines[4];
+    std::vector<cv::Point2f> side_px[4];
     for (int i = 0; i < 4; i++) {
         cv::Point2d a = ext[i], b = ext[(i + 1) % 4], mid = 0.5 * (a + b);
         cv::Point2d d = b - a, n(-d.y, d.x);
         n *= 1.0 / cv::norm(n);
         if (n.dot(centre - mid) < 0)
             n = -n;
-        if (!fit_side(white, a, b, n, scan, &lines[i])) {
-            fail(why, "a border line is too faint or hidden to fit");
+        /* Given corners are on the line centres; found ones on its outer edge. A barrel lens
+         * bows a side outwards between its corners: scan outwards too. */
+        if (!fit_side(white, a, b, n, scan, opts.corners_px ? scan : 0.8 * scan, &lines[i],
+                      &side_px[i])) {
+            fail(why, std::string("border side ") + std::to_string(i + 1) +
+                          " of 4 (image order: top, right, bottom, left) is too faint or hidden "
+                          "to fit (" + std::to_string(side_px[i].size()) + " of 12 samples needed)." +
+                          CORNERS_HINT);
             return TRACK_ERR_NOTFOUND;
         }
     }
     cv::Point2d corner[4];  /* corner[i] joins sides i-1 and i, i.e. at ext[i] */
     for (int i = 0; i < 4; i++)
         if (!intersect(lines[(i + 3) % 4], lines[i], &corner[i])) {
-            fail(why, "border lines do not meet");
+            fail(why, std::string("border lines do not meet.") + CORNERS_HINT);
             return TRACK_ERR_NOTFOUND;
         }
     /* Which end has the goal: the short side with white (the goal box) just outside its middle. */
@@ -218,58 +402,243 @@ int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *
         len[i] = cv::norm(corner[(i + 1) % 4] - corner[i]);
     int short0 = (len[0] + len[2] < len[1] + len[3]) ? 0 : 1;  /* sides short0, short0 + 2 */
     double goal_score[2];
-    for (int k = 0; k < 2; k++) {
-        int s = short0 + 2 * k;
-        cv::Point2d a = corner[s], b = corner[(s + 1) % 4], mid = 0.5 * (a + b);
+    for (int kk = 0; kk < 2; kk++) {
+        int sd = short0 + 2 * kk;
+        cv::Point2d a = corner[sd], b = corner[(sd + 1) % 4], mid = 0.5 * (a + b);
         cv::Point2d d = b - a, n(-d.y, d.x);
         n *= 1.0 / cv::norm(n);
         if (n.dot(centre - mid) > 0)
             n = -n;  /* outwards */
         double acc = 0;
         for (double t = 0.3; t <= 0.7; t += 0.02)
-            for (double s2 = 0.25 * scan; s2 <= 0.18 * len[s]; s2 += 0.5) {
+            for (double s2 = 0.25 * scan; s2 <= 0.18 * len[sd]; s2 += 0.5) {
                 cv::Point2d p = a + t * (b - a) + s2 * n;
                 acc += sample(white, p.x, p.y);
             }
-        goal_score[k] = acc;
+        goal_score[kk] = acc;
     }
     if (std::max(goal_score[0], goal_score[1]) < 4 * std::min(goal_score[0], goal_score[1]) + 1) {
-        fail(why, "cannot tell which end of the field has the goal (no goal box lines found)");
+        fail(why, "cannot tell which end of the field has the goal (no goal box lines found "
+                  "outside either short side); give the corners in field order with --corners");
         return TRACK_ERR_NOTFOUND;
     }
     const int goal_side = goal_score[0] > goal_score[1] ? short0 : short0 + 2;
-    /* Field corners c0..c3 (TRACK_CORNERS_M) go counter-clockwise seen from above, which in
-     * image coordinates (v down) is a negative shoelace area: a view from above is not
-     * mirrored. The goal side is c1 -> c2. corner[] is in image order TL, TR, BR, BL (positive
-     * area), so field order is index order reversed: c1 = corner[g + 1], c2 = corner[g]. */
     double area2 = 0;
     for (int i = 0; i < 4; i++)
         area2 += corner[i].x * corner[(i + 1) % 4].y - corner[(i + 1) % 4].x * corner[i].y;
+    int idx[4];  /* field corner k is image corner idx[k] */
+    for (int kk = 0; kk < 4; kk++)
+        idx[kk] = area2 > 0 ? (goal_side + 2 - kk + 4) % 4 : (goal_side - 1 + kk + 4) % 4;
+    /* Samples with their field lines: field side kk runs from corner kk to corner kk + 1. */
+    std::vector<sample_t> samples;
+    for (int kk = 0; kk < 4; kk++) {
+        int a = idx[kk], b = idx[(kk + 1) % 4], img_side = -1;
+        for (int i = 0; i < 4; i++)
+            if ((i == a && (i + 1) % 4 == b) || (i == b && (i + 1) % 4 == a))
+                img_side = i;
+        if (img_side < 0) {
+            fail(why, "internal: corner order");
+            return TRACK_ERR_NOTFOUND;
+        }
+        const int axis = (kk % 2 == 0) ? 1 : 0;
+        const double value = kk == 0 ? -FIELD_WIDTH / 2 : kk == 1 ? FIELD_LENGTH / 2
+                             : kk == 2 ? FIELD_WIDTH / 2 : -FIELD_LENGTH / 2;
+        for (const cv::Point2f &p : side_px[img_side])
+            samples.push_back(sample_t{p, axis, value});
+    }
+
+    /* Initial model. */
+    model_t m{};
+    const bool self_cal = opts.intrinsics == nullptr;
+    const double h_prior = opts.camera_height_m > 0 ? opts.camera_height_m : 2.0;
+    std::vector<cv::Point2d> corners_img(4);
+    std::vector<cv::Point3d> obj(4);
+    for (int kk = 0; kk < 4; kk++) {
+        corners_img[(size_t)kk] = corner[idx[kk]];
+        obj[(size_t)kk] = cv::Point3d(TRACK_CORNERS_M[kk][0], TRACK_CORNERS_M[kk][1], 0);
+    }
+    if (!self_cal) {
+        const track_camera_t &in = *opts.intrinsics;
+        m.fx = in.fx;
+        m.fy = in.fy;
+        m.cx = in.cx;
+        m.cy = in.cy;
+        std::memcpy(m.dist, in.dist, sizeof m.dist);
+        /* Undistort the samples, fit straight lines there, and take the corners from them. */
+        cv::Vec4f ul[4];
+        for (int i = 0; i < 4; i++) {
+            std::vector<cv::Point2f> und;
+            cv::undistortPoints(side_px[i], und, kmat(m), cv::Mat(1, 5, CV_64F, m.dist),
+                                cv::noArray(), kmat(m));
+            cv::fitLine(und, ul[i], cv::DIST_HUBER, 0, 0.01, 0.01);
+        }
+        for (int kk = 0; kk < 4; kk++) {
+            int i = idx[kk];
+            cv::Point2d q;
+            if (!intersect(ul[(i + 3) % 4], ul[i], &q)) {
+                fail(why, "border lines do not meet");
+                return TRACK_ERR_NOTFOUND;
+            }
+            corners_img[(size_t)kk] = q;
+        }
+        cv::solvePnP(obj, corners_img, kmat(m), cv::noArray(), m.rvec, m.tvec, false,
+                     cv::SOLVEPNP_IPPE);
+    } else {
+        m.cx = (W - 1) / 2.0;
+        m.cy = (H - 1) / 2.0;
+        cv::Point2f src[4], dst[4];
+        for (int kk = 0; kk < 4; kk++) {
+            src[kk] = cv::Point2f((float)obj[(size_t)kk].x, (float)obj[(size_t)kk].y);
+            dst[kk] = cv::Point2f((float)corners_img[(size_t)kk].x, (float)corners_img[(size_t)kk].y);
+        }
+        cv::Matx33d Hm(cv::getPerspectiveTransform(src, dst));
+        double xyz[3], f = 0;
+        if (track_camera_from_homography(Hm, W, H, h_prior, xyz, &f) != TRACK_OK) {
+            fail(why, "cannot place the camera from the corners and the height given");
+            return TRACK_ERR_NOTFOUND;
+        }
+        m.fx = m.fy = f;
+        cv::solvePnP(obj, corners_img, kmat(m), cv::noArray(), m.rvec, m.tvec, false,
+                     cv::SOLVEPNP_IPPE);
+    }
+    problem_t pb;
+    pb.samples = &samples;
+    pb.self_cal = self_cal;
+    pb.height_prior = h_prior;
+    pb.height_sigma = self_cal ? (opts.camera_height_m > 0 ? 0.05 : 0.5) : 0;
+    pb.base = m;
+    std::vector<double> p = {m.rvec[0], m.rvec[1], m.rvec[2], m.tvec[0], m.tvec[1], m.tvec[2]};
+    if (self_cal) {
+        p.push_back(m.fx);
+        p.push_back(0);
+        p.push_back(0);
+    }
+    auto refresh = [&]() {
+        pb.px.clear();
+        for (const sample_t &s : samples)
+            pb.px.push_back(s.px);
+    };
+    refresh();
+    solve(pb, &p);
+    unpack(p, self_cal, &m);
+    pb.base = m;
+
+    /* The centre line (x = 0) as more samples inside the field: scan across it where the model
+     * puts it, away from the centre circle and the border. */
+    {
+        track_config_t tmp = *cfg;
+        tmp.has_camera = 1;
+        tmp.camera = track_camera_t{m.fx, m.fy, m.cx, m.cy, {m.dist[0], m.dist[1], m.dist[2],
+                                    m.dist[3], m.dist[4]}, {m.rvec[0], m.rvec[1], m.rvec[2]},
+                                    {m.tvec[0], m.tvec[1], m.tvec[2]}};
+        track_geometry_t g(tmp);
+        size_t added = 0;
+        for (double y = -0.44; y <= 0.44; y += 0.01) {
+            if (std::fabs(y) < 0.2)
+                continue;
+            double u0, v0, u1, v1;
+            if (!g.to_pixel(-0.01, y, 0, &u0, &v0) || !g.to_pixel(0.01, y, 0, &u1, &v1))
+                continue;
+            cv::Point2d a(u0, v0), b(u1, v1), dir = b - a;
+            double L = cv::norm(dir);
+            if (L < 1e-6)
+                continue;
+            dir *= 1.0 / L;
+            cv::Point2d c0 = 0.5 * (a + b);
+            double sw = 0, sws = 0;
+            for (double s = -0.5 * scan; s <= 0.5 * scan; s += 0.25) {
+                double w = sample(white, c0.x + s * dir.x, c0.y + s * dir.y);
+                sw += w;
+                sws += w * s;
+            }
+            if (sw > 1.0) {
+                double s = sws / sw;
+                samples.push_back(sample_t{cv::Point2f((float)(c0.x + s * dir.x),
+                                                       (float)(c0.y + s * dir.y)), 0, 0.0});
+                added++;
+            }
+        }
+        if (added >= 10) {
+            refresh();
+            solve(pb, &p);
+            unpack(p, self_cal, &m);
+        } else {
+            samples.resize(samples.size() - added);
+            refresh();
+        }
+    }
+
     track_config_t c = *cfg;
-    c.width = bgr.cols;
-    c.height = bgr.rows;
-    for (int k = 0; k < 4; k++) {
-        int idx = area2 > 0 ? (goal_side + 2 - k + 4) % 4 : (goal_side - 1 + k + 4) % 4;
-        c.corners_px[k][0] = corner[idx].x;
-        c.corners_px[k][1] = corner[idx].y;
+    c.width = W;
+    c.height = H;
+    c.has_camera = 1;
+    c.camera.fx = m.fx;
+    c.camera.fy = m.fy;
+    c.camera.cx = m.cx;
+    c.camera.cy = m.cy;
+    std::memcpy(c.camera.dist, m.dist, sizeof m.dist);
+    for (int i = 0; i < 3; i++) {
+        c.camera.rvec[i] = m.rvec[i];
+        c.camera.tvec[i] = m.tvec[i];
     }
-    cv::Point2f src[4], dst[4];
-    for (int i = 0; i < 4; i++) {
-        src[i] = cv::Point2f((float)TRACK_CORNERS_M[i][0], (float)TRACK_CORNERS_M[i][1]);
-        dst[i] = cv::Point2f((float)c.corners_px[i][0], (float)c.corners_px[i][1]);
-    }
-    cv::Matx33d H(cv::getPerspectiveTransform(src, dst));
-    if (track_camera_from_homography(H, c.width, c.height, camera_height_m, c.camera_xyz,
-                                     nullptr) != TRACK_OK) {
-        fail(why, "cannot place the camera from the corners and the height given");
-        return TRACK_ERR_NOTFOUND;
-    }
+    track_config_derive(&c);
     std::string reason;
     if (track_config_check(&c, &reason) != TRACK_OK) {
         if (why)
-            *why = "calibration gave an invalid config: " + reason;
+            *why = "calibration gave an invalid camera: " + reason + "." + CORNERS_HINT;
+        return TRACK_ERR_NOTFOUND;
+    }
+    /* Report: carpet residuals of the samples, and corners. */
+    std::vector<cv::Point2d> gpts;
+    to_carpet(m, pb.px, &gpts);
+    double ss = 0, mx = 0;
+    std::vector<double> res;
+    for (size_t i = 0; i < gpts.size(); i++) {
+        double e = std::fabs((samples[i].axis == 0 ? gpts[i].x : gpts[i].y) - samples[i].value);
+        ss += e * e;
+        mx = std::max(mx, e);
+        res.push_back(e);
+    }
+    const double rms = std::sqrt(ss / std::max<size_t>(1, gpts.size()));
+    double crms = 0;
+    if (!self_cal || true) {
+        for (int kk = 0; kk < 4; kk++) {
+            double dx = c.corners_px[kk][0] - corner[idx[kk]].x,
+                   dy = c.corners_px[kk][1] - corner[idx[kk]].y;
+            crms += dx * dx + dy * dy;
+        }
+        crms = std::sqrt(crms / 4);
+    }
+    if (report) {
+        report->samples = (int)gpts.size();
+        report->rms_mm = 1000 * rms;
+        report->max_mm = 1000 * mx;
+        report->corner_rms_px = crms;
+        report->focal_px = m.fx;
+        report->k1 = m.dist[0];
+        report->k2 = m.dist[1];
+    }
+    if (rms > 0.01) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "the border does not fit the field's shape: the line samples are %.1f mm "
+                      "(RMS) off their lines after the fit.", 1000 * rms);
+        if (why)
+            *why = std::string(buf) + CORNERS_HINT;
         return TRACK_ERR_NOTFOUND;
     }
     *cfg = c;
     return TRACK_OK;
+}
+
+int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *cfg,
+                    std::string *why)
+{
+    if (!(camera_height_m > 0)) {
+        if (why)
+            *why = "camera height must be > 0";
+        return TRACK_ERR_ARG;
+    }
+    track_calib_opts_t o = {nullptr, camera_height_m, nullptr};
+    return track_calibrate_field(bgr, o, cfg, nullptr, why);
 }

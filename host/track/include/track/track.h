@@ -200,14 +200,45 @@ private:
 /* Class bits of the colour table. */
 enum { TRACK_CLASS_BALL = 0, TRACK_CLASS_FRONT = 1, TRACK_CLASS_BACK = 2 };
 
-/* Calibration from one frame of the empty (or nearly empty) field: finds the white border
- * lines (whiteness = min(B, G, R), line centres fitted per side, corners where sides meet), tells
- * the goal end from the goal box's white lines, and estimates the camera centre from the
- * homography given the camera's height above the carpet (assumes square pixels and the
- * principal point at the image centre). Fills cfg's size, corners and camera_xyz; the rest of
- * *cfg is kept. The field must fill a good part of the image with its sides roughly along the
- * image axes (any of the four 90-degree turns). Returns TRACK_OK, TRACK_ERR_MALFORMED or
- * TRACK_ERR_NOTFOUND (reason in *why). */
+/* Calibration from one still frame of the field (robot and ball may stand on it).
+ *
+ * Finding the border: whiteness = min(B, G, R); its excess over a local median (a top-hat that
+ * ignores slow light changes) is thresholded against the local contrast, so a soft shadow or a
+ * lighting gradient does not break the outline. The largest bright outline is the border; its
+ * extreme points along the image diagonals are first corner guesses (or the user gives the
+ * corners). Along each side, scan lines across the border line give line-centre samples; the goal
+ * end is the short side with white (the goal box) just outside its middle.
+ *
+ * The camera: every sample must lie, on the carpet, on its known field line (x = +-L/2 or
+ * y = +-W/2), and samples along the centre line on x = 0. With intrinsics given (a chessboard
+ * calibration) the samples are undistorted, four fitted lines give the corners, cv::solvePnP the
+ * pose, and a least-squares refinement over all samples polishes the pose. Without intrinsics
+ * the same least squares also fits the focal length and k1, k2 (principal point at the image
+ * centre, square pixels): straight field lines must come out straight and in place, which is a
+ * plumb-line calibration with the field as target. The focal length of a camera looking straight
+ * down is weakly determined (it trades against the camera's height): a prior on the camera height
+ * (camera_height_m, sigma 5 cm if given, else 2.0 m with sigma 0.5 m) keeps it sane. */
+typedef struct {
+    const track_camera_t *intrinsics; /* NULL: self-calibrate f, k1, k2 */
+    double camera_height_m;           /* prior on the camera height; <= 0: none given */
+    const double (*corners_px)[2];    /* NULL: find the border; else 4 corners, TRACK_CORNERS_M
+                                         order, at the centres of the border lines */
+} track_calib_opts_t;
+
+typedef struct {
+    int samples;          /* line-centre samples used */
+    double rms_mm, max_mm; /* their distance from their field line on the carpet */
+    double corner_rms_px; /* fitted corners vs the model's projection of the field corners */
+    double focal_px, k1, k2;
+} track_calib_report_t;
+
+/* Fills cfg's image size and camera model (has_camera = 1; corners and centre derived); the rest
+ * of *cfg is kept. Returns TRACK_OK, TRACK_ERR_MALFORMED, TRACK_ERR_ARG or TRACK_ERR_NOTFOUND
+ * (reason and what to try in *why). */
+int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, track_config_t *cfg,
+                          track_calib_report_t *report, std::string *why);
+
+/* The older entry: track_calibrate_field without intrinsics, with the given height prior. */
 int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *cfg,
                     std::string *why);
 
