@@ -2,7 +2,7 @@
 # drl_track_lcm (image messages, publishing), the thin main, and drl-track-bench.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs)
 
-add_library(drl_track STATIC src/track.cpp src/calibrate.cpp)
+add_library(drl_track STATIC src/track.cpp src/calibrate.cpp src/colours.cpp)
 target_include_directories(drl_track PUBLIC include ${CMAKE_SOURCE_DIR}/sim/include)
 target_include_directories(drl_track SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(drl_track PUBLIC opencv_core opencv_imgproc opencv_calib3d m)

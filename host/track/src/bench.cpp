@@ -1,5 +1,8 @@
 /* drl-track-bench: speed of the synthetic camera and of the tracker (one thread), and the
- * tracker's accuracy on rendered frames with random poses. Used by tools/bench.d/30-tracker.sh. */
+ * tracker's accuracy on rendered frames with random poses, for several camera settings and
+ * ways of calibrating. Used by tools/bench.d/30-tracker.sh. See --help. */
+#include <getopt.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,11 +13,33 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
+#include "sim/cli_num.h"
 #include "track/track.h"
 #include "track/track_sim.h"
 
 namespace {
+
+const char *USAGE =
+    "usage: drl-track-bench [options]\n"
+    "Renders N frames of random robot and ball poses with the synthetic camera, times the tracker\n"
+    "on one thread (P passes over raw BGR frames, and once with MJPG decoding), and reports its\n"
+    "accuracy against the true poses.\n"
+    "  --frames N         frames, 1..100000 (default 200)\n"
+    "  --passes P         tracking passes over the frames, 1..1000 (default 5)\n"
+    "  --seed S           scene and noise seed, 0..2^31 (default 7)\n"
+    "  --preset NAME      camera: default (pinhole, project colours), wide (k1 -0.1, k2 0.01,\n"
+    "                     f 560 px, more vignetting), lab (wide + soft shadow, MJPG quality 75,\n"
+    "                     motion blur 1/60 s, yellow/azure patches, robot out of view in 10%% of\n"
+    "                     frames), harsh (lab + k1 -0.15, k2 0.03, tilt 5 deg, more noise)\n"
+    "  --calib MODE       where the config comes from: exact (the camera's true model), self\n"
+    "                     (drl-track --calibrate on a still frame, no intrinsics), intrinsics\n"
+    "                     (the same with the camera's true intrinsics, as from a chessboard)\n"
+    "  --calibrated       the same as --calib self (older name)\n"
+    "  -h, --help         this text\n"
+    "With --calib self or intrinsics, colours are sampled from the still frame too (as\n"
+    "drl-track --sample-colours) whenever the preset's colours are not the defaults.\n";
 
 double pct(std::vector<double> v, double p)
 {
@@ -30,57 +55,164 @@ double secs_since(std::chrono::steady_clock::time_point t0)
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void set3(uint8_t d[3], int b, int g, int r)
+{
+    d[0] = (uint8_t)b;
+    d[1] = (uint8_t)g;
+    d[2] = (uint8_t)r;
+}
+
 }  // namespace
 
 int main(int argc, char **argv)
 {
+    const char *PROG = "drl-track-bench";
     int frames = 200, passes = 5;
-    unsigned long long seed = 7;
-    bool calibrated = false;
-    for (int i = 1; i < argc; i++) {
-        std::string a = argv[i];
-        if (a == "--frames" && i + 1 < argc)
-            frames = std::atoi(argv[++i]);
-        else if (a == "--passes" && i + 1 < argc)
-            passes = std::atoi(argv[++i]);
-        else if (a == "--seed" && i + 1 < argc)
-            seed = std::strtoull(argv[++i], nullptr, 10);
-        else if (a == "--calibrated")
-            calibrated = true;
-        else {
-            std::fprintf(stderr,
-                         "usage: drl-track-bench [--frames N] [--passes P] [--seed S] "
-                         "[--calibrated]\n  renders N random frames (default camera), times "
-                         "rendering and P tracking passes on one thread,\n  reports accuracy; "
-                         "--calibrated calibrates from an empty frame instead of using the\n"
-                         "  camera's exact projection\n");
+    long seed = 7;
+    std::string preset = "default", calib = "exact";
+    static const struct option opts[] = {
+        {"help", no_argument, nullptr, 'h'},
+        {"frames", required_argument, nullptr, 'f'},
+        {"passes", required_argument, nullptr, 'p'},
+        {"seed", required_argument, nullptr, 's'},
+        {"preset", required_argument, nullptr, 'P'},
+        {"calib", required_argument, nullptr, 'c'},
+        {"calibrated", no_argument, nullptr, 'C'},
+        {nullptr, 0, nullptr, 0},
+    };
+    opterr = 0;
+    int o;
+    while ((o = getopt_long(argc, argv, ":h", opts, nullptr)) != -1) {
+        switch (o) {
+        case 'h': std::fputs(USAGE, stdout); return 0;
+        case 'f': frames = (int)cli_long_or_exit(PROG, "frames", optarg, 1, 100000); break;
+        case 'p': passes = (int)cli_long_or_exit(PROG, "passes", optarg, 1, 1000); break;
+        case 's': seed = cli_long_or_exit(PROG, "seed", optarg, 0, 2147483647L); break;
+        case 'P': preset = optarg; break;
+        case 'c': calib = optarg; break;
+        case 'C': calib = "self"; break;
+        case ':':
+            std::fprintf(stderr, "%s: %s needs a value\n%s", PROG, argv[optind - 1], USAGE);
+            return 2;
+        default:
+            std::fprintf(stderr, "%s: unknown option '%s'\n%s", PROG, argv[optind - 1], USAGE);
             return 2;
         }
     }
-    if (frames < 1 || passes < 1)
+    if (optind < argc) {
+        std::fprintf(stderr, "%s: unexpected argument '%s'\n%s", PROG, argv[optind], USAGE);
         return 2;
+    }
+    if (preset != "default" && preset != "wide" && preset != "lab" && preset != "harsh") {
+        std::fprintf(stderr, "%s: --preset: '%s' is not default, wide, lab or harsh\n", PROG,
+                     preset.c_str());
+        return 2;
+    }
+    if (calib != "exact" && calib != "self" && calib != "intrinsics") {
+        std::fprintf(stderr, "%s: --calib: '%s' is not exact, self or intrinsics\n", PROG,
+                     calib.c_str());
+        return 2;
+    }
     cv::setNumThreads(1);
     camera_config_t cc = camera_default_config();
-    cc.seed = seed;
+    cc.seed = (uint64_t)seed;
+    double out_of_view = 0, speed = 0;
+    if (preset != "default") {
+        cc.k1 = -0.1;
+        cc.k2 = 0.01;
+        cc.focal_px = 560;
+        cc.vignette = 0.25;
+    }
+    if (preset == "lab" || preset == "harsh") {
+        cc.shadow = 0.45;
+        cc.shadow_u = 0.35;
+        cc.shadow_v = 0.45;
+        cc.shadow_radius_px = 90;
+        cc.shadow_soft_px = 50;
+        cc.jpeg_quality = 75;
+        cc.exposure_s = 1.0 / 60;
+        set3(cc.front_bgr, 30, 200, 230);  /* yellow */
+        set3(cc.back_bgr, 210, 140, 0);    /* azure */
+        out_of_view = 0.1;
+        speed = 0.4;
+    }
+    if (preset == "harsh") {
+        cc.k1 = -0.15;
+        cc.k2 = 0.03;
+        cc.tilt_deg = 5;
+        cc.noise_sigma = 5;
+        cc.light_gradient = 0.5;
+    }
     camera_t *cam;
-    if (camera_create(&cc, &cam) != CAMERA_OK)
+    if (camera_create(&cc, &cam) != CAMERA_OK) {
+        std::fprintf(stderr, "%s: camera settings rejected\n", PROG);
         return 1;
+    }
     track_config_t tc = track_config_from_camera(cam);
-    if (calibrated) {
-        cv::Mat empty(cc.height, cc.width, CV_8UC3);
-        camera_scene_t none;
-        std::memset(&none, 0, sizeof none);
-        camera_render(cam, &none, 999999, empty.data, empty.step);
+    std::string calib_note = "the camera's exact model";
+    if (calib != "exact") {
+        /* The still frame a user grabs: robot facing the goal, ball beside, nothing moving. */
+        cv::Mat still(cc.height, cc.width, CV_8UC3);
+        camera_scene_t st;
+        std::memset(&st, 0, sizeof st);
+        st.robot_present = st.ball_present = 1;
+        st.robot = field_pose_t{-0.25, 0.12, 0.3};
+        st.ball = field_point_t{0.3, -0.2};
+        camera_render(cam, &st, 999999, still.data, still.step);
+        track_config_t base = track_default_config();
+        track_camera_t in;
+        double R[9], t[3];
+        camera_model(cam, &in.fx, in.dist, R, t);
+        in.fy = in.fx;
+        {
+            double K[4];
+            camera_model(cam, K, in.dist, R, t);
+            in.fx = K[0];
+            in.fy = K[1];
+            in.cx = K[2];
+            in.cy = K[3];
+        }
+        track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, 0, nullptr};
+        track_calib_report_t rep;
         std::string why;
-        if (track_calibrate(empty, cc.pos_z, &tc, &why) != TRACK_OK) {
-            std::fprintf(stderr, "calibration failed: %s\n", why.c_str());
+        auto t0 = std::chrono::steady_clock::now();
+        if (track_calibrate_field(still, co, &base, &rep, &why) != TRACK_OK) {
+            std::fprintf(stderr, "%s: calibration failed: %s\n", PROG, why.c_str());
             return 1;
         }
+        double cal_s = secs_since(t0);
+        double C[3];
+        camera_position(cam, C);
+        calib_note = (calib == "self" ? "self-calibration on a still frame"
+                                      : "the true intrinsics + pose from a still frame");
+        std::printf("calibration: %.2f s, %d samples, rms %.3f mm, max %.3f mm; f %.1f px (true "
+                    "%.1f), k1 %.4f (true %.4f), k2 %.4f (true %.4f); camera (%.4f, %.4f, %.4f) "
+                    "m, true (%.4f, %.4f, %.4f)\n",
+                    cal_s, rep.samples, rep.rms_mm, rep.max_mm, rep.focal_px, cc.focal_px, rep.k1,
+                    cc.k1, rep.k2, cc.k2, base.camera_xyz[0], base.camera_xyz[1],
+                    base.camera_xyz[2], C[0], C[1], C[2]);
+        const bool default_colours = preset == "default" || preset == "wide";
+        if (!default_colours) {
+            std::string report;
+            if (track_sample_colours(still, &base, &report, &why) != TRACK_OK) {
+                std::fprintf(stderr, "%s: colour sampling failed: %s\n", PROG, why.c_str());
+                return 1;
+            }
+            std::printf("colours: %s\n", report.c_str());
+        }
+        tc = base;
+    } else if (preset == "lab" || preset == "harsh") {
+        /* The exact model but the project's colour windows would miss yellow: set them. */
+        tc.front = track_hsv_t{18, 38, 100, 255, 60, 255};
+        tc.back = track_hsv_t{90, 110, 120, 255, 60, 255};
     }
-    cv::RNG rng(seed);
+    cv::RNG rng((uint64_t)seed);
     std::vector<camera_scene_t> scenes((size_t)frames);
     std::vector<cv::Mat> imgs((size_t)frames);
-    for (auto &s : scenes) {
+    std::vector<int> in_view((size_t)frames, 1);
+    for (size_t i = 0; i < scenes.size(); i++) {
+        camera_scene_t &s = scenes[i];
+        std::memset(&s, 0, sizeof s);
         s.robot_present = s.ball_present = 1;
         s.robot.x = rng.uniform(-0.68, 0.68);
         s.robot.y = rng.uniform(-0.43, 0.43);
@@ -89,6 +221,19 @@ int main(int argc, char **argv)
             s.ball.x = rng.uniform(-0.72, 0.72);
             s.ball.y = rng.uniform(-0.47, 0.47);
         } while (std::hypot(s.ball.x - s.robot.x, s.ball.y - s.robot.y) < 0.1);
+        if (speed > 0) {
+            double a = rng.uniform(-M_PI, M_PI), v = rng.uniform(0.0, speed);
+            s.robot_vel[0] = v * std::cos(a);
+            s.robot_vel[1] = v * std::sin(a);
+            s.robot_vel[2] = rng.uniform(-2.0, 2.0);
+            s.ball_vel[0] = rng.uniform(-0.5, 0.5);
+            s.ball_vel[1] = rng.uniform(-0.5, 0.5);
+        }
+        if (rng.uniform(0.0, 1.0) < out_of_view) {
+            /* Lifted off the field (out of view). */
+            s.robot_present = 0;
+            in_view[i] = 0;
+        }
     }
     for (auto &m : imgs)
         m.create(cc.height, cc.width, CV_8UC3);
@@ -105,13 +250,28 @@ int main(int argc, char **argv)
         for (int i = 0; i < frames; i++)
             tracker.process(imgs[(size_t)i], &res[(size_t)i]);
     const double track_s = secs_since(t0);
+    /* With MJPG decoding, as from a webcam: frames as JPEG (quality 80), decode + track. */
+    std::vector<std::vector<uint8_t>> jpgs((size_t)frames);
+    for (int i = 0; i < frames; i++)
+        cv::imencode(".jpg", imgs[(size_t)i], jpgs[(size_t)i], {cv::IMWRITE_JPEG_QUALITY, 80});
+    cv::Mat dec;
+    track_result_t r2;
+    t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < frames; i++) {
+        dec = cv::imdecode(jpgs[(size_t)i], cv::IMREAD_COLOR);
+        tracker.process(dec, &r2);
+    }
+    const double mjpg_s = secs_since(t0);
 
     std::vector<double> epos, ehead, eball;
-    int rseen = 0, bseen = 0;
+    int rseen = 0, bseen = 0, nview = 0, false_seen = 0;
     for (int i = 0; i < frames; i++) {
         const camera_scene_t &s = scenes[(size_t)i];
         const track_result_t &r = res[(size_t)i];
-        if (r.robot_seen) {
+        nview += in_view[(size_t)i];
+        if (r.robot_seen && !in_view[(size_t)i])
+            false_seen++;
+        if (r.robot_seen && in_view[(size_t)i]) {
             rseen++;
             epos.push_back(1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
             ehead.push_back(180 / M_PI *
@@ -122,17 +282,24 @@ int main(int argc, char **argv)
             eball.push_back(1000 * std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y));
         }
     }
-    std::printf("camera: %d x %d, noise %.1f, blur %.1f px, gradient %.2f, tilt %.1f deg; "
-                "config from %s\n",
-                cc.width, cc.height, cc.noise_sigma, cc.blur_sigma_px, cc.light_gradient,
-                cc.tilt_deg, calibrated ? "--calibrate on an empty frame" : "the exact projection");
+    std::printf("camera: preset %s, %d x %d, f %.0f px, k1 %.3f k2 %.3f, noise %.1f, blur %.1f "
+                "px, gradient %.2f, shadow %.2f, mjpg %d, exposure %.4f s, tilt %.1f deg; config "
+                "from %s\n",
+                preset.c_str(), cc.width, cc.height, cc.focal_px, cc.k1, cc.k2, cc.noise_sigma,
+                cc.blur_sigma_px, cc.light_gradient, cc.shadow, cc.jpeg_quality, cc.exposure_s,
+                cc.tilt_deg, calib_note.c_str());
     std::printf("render_fps: %.1f (one thread, %d frames)\n", frames / render_s, frames);
-    std::printf("tracker_fps_per_core: %.1f (one thread, %d frames x %d passes, %.3f ms/frame)\n",
+    std::printf("tracker_fps_per_core: %.1f (one thread, raw BGR, %d frames x %d passes, %.3f "
+                "ms/frame)\n",
                 frames * passes / track_s, frames, passes, 1000 * track_s / (frames * passes));
-    std::printf("robot seen %d/%d, position error p50 %.2f p95 %.2f max %.2f mm; heading error "
-                "p50 %.2f p95 %.2f max %.2f deg\n",
-                rseen, frames, pct(epos, 0.5), pct(epos, 0.95), pct(epos, 1.0), pct(ehead, 0.5),
-                pct(ehead, 0.95), pct(ehead, 1.0));
+    std::printf("tracker_mjpg_fps_per_core: %.1f (one thread, JPEG decode + track, %.3f "
+                "ms/frame)\n",
+                frames / mjpg_s, 1000 * mjpg_s / frames);
+    std::printf("robot seen %d/%d in view (%.1f%%), %d times when out of view; position error "
+                "p50 %.2f p95 %.2f max %.2f mm; heading error p50 %.2f p95 %.2f max %.2f deg\n",
+                rseen, nview, 100.0 * rseen / std::max(1, nview), false_seen, pct(epos, 0.5),
+                pct(epos, 0.95), pct(epos, 1.0), pct(ehead, 0.5), pct(ehead, 0.95),
+                pct(ehead, 1.0));
     std::printf("ball seen %d/%d, position error p50 %.2f p95 %.2f max %.2f mm\n", bseen, frames,
                 pct(eball, 0.5), pct(eball, 0.95), pct(eball, 1.0));
     camera_destroy(cam);

@@ -242,6 +242,18 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
 int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *cfg,
                     std::string *why);
 
+/* Colours from one frame: the calibrated still frame with the robot and the ball standing on the
+ * field, the robot facing the goal (+x) within 90 degrees. Saturated blobs on the field whose
+ * hue is far from the carpet's are candidates; the pair at the patch distance (at the robot's
+ * top height, about a patch's size each) is the robot, the patch nearer the goal its front; the
+ * ball is the remaining blob of a ball's size. Each HSV window covers its blob's hues (10th..90th
+ * percentile of its core, widened by up to 10 units but at most half-way to another window or the carpet) and its saturation and value with room for shadows. Windows
+ * whose hues overlap are refused, and the message says which. On success sets cfg's
+ * hsv_front, hsv_back, hsv_ball and the measured patch distance. Returns TRACK_OK,
+ * TRACK_ERR_MALFORMED or TRACK_ERR_NOTFOUND (reason in *why); *report gets a summary. */
+int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *report,
+                         std::string *why);
+
 /* Camera centre from a carpet homography (field -> pixel) and the camera height: see above.
  * *focal_px gets the focal length that goes with it. Returns TRACK_OK or TRACK_ERR_NOTFOUND. */
 int track_camera_from_homography(const cv::Matx33d &H, int width, int height,

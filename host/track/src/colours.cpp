@@ -1,0 +1,291 @@
+/* Colour windows from one frame with the robot and the ball on the field (see track/track.h). */
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "track/track.h"
+
+namespace {
+
+struct blob_t {
+    double u, v, area;
+    int label;
+    int hue_med;
+};
+
+/* Signed circular hue difference a - b in -90..89. */
+int hdiff(int a, int b)
+{
+    int d = (a - b) % 180;
+    if (d < -90)
+        d += 180;
+    if (d >= 90)
+        d -= 180;
+    return d;
+}
+
+bool hue_overlap(const track_hsv_t &a, const track_hsv_t &b)
+{
+    auto in = [](const track_hsv_t &r, int h) {
+        return r.h_lo <= r.h_hi ? (h >= r.h_lo && h <= r.h_hi) : (h >= r.h_lo || h <= r.h_hi);
+    };
+    for (int h = 0; h < 180; h++)
+        if (in(a, h) && in(b, h))
+            return true;
+    return false;
+}
+
+std::string window_str(const track_hsv_t &h)
+{
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "[%d, %d, %d, %d, %d, %d]", h.h_lo, h.h_hi, h.s_lo, h.s_hi,
+                  h.v_lo, h.v_hi);
+    return buf;
+}
+
+double pct(std::vector<int> v, double p)
+{
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, (size_t)(p * (double)(v.size() - 1) + 0.5))];
+}
+
+}  // namespace
+
+int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *report,
+                         std::string *why)
+{
+    auto failmsg = [&](const std::string &m) {
+        if (why)
+            *why = m;
+        return TRACK_ERR_NOTFOUND;
+    };
+    if (bgr.empty() || bgr.type() != CV_8UC3 || bgr.cols != cfg->width || bgr.rows != cfg->height) {
+        if (why)
+            *why = "colour sampling needs a BGR frame of the calibrated size";
+        return TRACK_ERR_MALFORMED;
+    }
+    track_geometry_t geo(*cfg);
+    /* The field in the image: its border traced through the camera model. */
+    std::vector<cv::Point> poly;
+    for (int k = 0; k < 4; k++)
+        for (int i = 0; i < 40; i++) {
+            double t = i / 40.0, u, v;
+            const double *a = TRACK_CORNERS_M[k], *b = TRACK_CORNERS_M[(k + 1) % 4];
+            if (geo.to_pixel(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), 0, &u, &v))
+                poly.emplace_back((int)std::lround(u), (int)std::lround(v));
+        }
+    cv::Mat field = cv::Mat::zeros(bgr.size(), CV_8U);
+    cv::fillPoly(field, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255));
+    cv::Mat hsv;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    /* The carpet's hue: median over the field's saturated pixels. */
+    std::vector<int> hues;
+    for (int r = 0; r < hsv.rows; r += 2)
+        for (int c = 0; c < hsv.cols; c += 2) {
+            const cv::Vec3b &p = hsv.at<cv::Vec3b>(r, c);
+            if (field.at<uint8_t>(r, c) && p[1] > 50)
+                hues.push_back(p[0]);
+        }
+    if (hues.size() < 100)
+        return failmsg("colour sampling: the field has no coloured carpet to tell objects from");
+    const int carpet_h = (int)pct(hues, 0.5);
+    cv::Mat cand = cv::Mat::zeros(bgr.size(), CV_8U);
+    for (int r = 0; r < hsv.rows; r++)
+        for (int c = 0; c < hsv.cols; c++) {
+            const cv::Vec3b &p = hsv.at<cv::Vec3b>(r, c);
+            if (field.at<uint8_t>(r, c) && p[1] >= 90 && p[2] >= 60 &&
+                std::abs(hdiff(p[0], carpet_h)) > 15)
+                cand.at<uint8_t>(r, c) = 255;
+        }
+    cv::morphologyEx(cand, cand, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+    cv::Mat labels, stats, cents;
+    int n = cv::connectedComponentsWithStats(cand, labels, stats, cents, 8, CV_32S);
+    /* A blob of mixed hues (a patch touching the ball's rim) is split by hue first. */
+    std::vector<blob_t> blobs;
+    for (int i = 1; i < n; i++) {
+        int a = stats.at<int>(i, cv::CC_STAT_AREA);
+        if (a < 15)
+            continue;
+        blob_t b{cents.at<double>(i, 0), cents.at<double>(i, 1), (double)a, i, 0};
+        std::vector<int> h;
+        for (int r = stats.at<int>(i, cv::CC_STAT_TOP);
+             r < stats.at<int>(i, cv::CC_STAT_TOP) + stats.at<int>(i, cv::CC_STAT_HEIGHT); r++)
+            for (int c = stats.at<int>(i, cv::CC_STAT_LEFT);
+                 c < stats.at<int>(i, cv::CC_STAT_LEFT) + stats.at<int>(i, cv::CC_STAT_WIDTH); c++)
+                if (labels.at<int>(r, c) == i)
+                    h.push_back((hsv.at<cv::Vec3b>(r, c)[0] - carpet_h + 270) % 180);
+        b.hue_med = ((int)pct(h, 0.5) + carpet_h + 90) % 180;
+        blobs.push_back(b);
+    }
+    const double z = cfg->robot_top_height_m, zb = cfg->ball_height_m;
+    auto ppm = [&](double u, double v, double zz) {
+        field_point_t p = geo.to_field(u, v, zz);
+        double u0, v0, u1, v1;
+        if (!geo.to_pixel(p.x, p.y, zz, &u0, &v0) || !geo.to_pixel(p.x + 0.01, p.y, zz, &u1, &v1))
+            return 0.0;
+        return std::hypot(u1 - u0, v1 - v0) / 0.01;
+    };
+    const double patch_m2 = cfg->patch_size_m[0] * cfg->patch_size_m[1];
+    int bi = -1, bj = -1;
+    double best = 1e9;
+    for (size_t i = 0; i < blobs.size(); i++)
+        for (size_t j = 0; j < blobs.size(); j++) {
+            if (i == j)
+                continue;
+            const blob_t &a = blobs[i], &b = blobs[j];
+            double ka = ppm(a.u, a.v, z), kb = ppm(b.u, b.v, z);
+            if (a.area < 0.3 * patch_m2 * ka * ka || a.area > 3 * patch_m2 * ka * ka ||
+                b.area < 0.3 * patch_m2 * kb * kb || b.area > 3 * patch_m2 * kb * kb)
+                continue;
+            if (std::abs(hdiff(a.hue_med, b.hue_med)) < 12)
+                continue;
+            field_point_t pa = geo.to_field(a.u, a.v, z), pb = geo.to_field(b.u, b.v, z);
+            if (pa.x <= pb.x)
+                continue; /* front (a) is the one nearer the goal */
+            double d = std::hypot(pa.x - pb.x, pa.y - pb.y);
+            double err = std::fabs(d - cfg->patch_distance_m) / cfg->patch_distance_m;
+            if (err < cfg->patch_distance_tol && err < best) {
+                best = err;
+                bi = (int)i;
+                bj = (int)j;
+            }
+        }
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%zu coloured blob(s) on the field (carpet hue %d)",
+                  blobs.size(), carpet_h);
+    if (bi < 0)
+        return failmsg(std::string("colour sampling: no pair of patch-sized blobs about ") +
+                       std::to_string((int)std::lround(1000 * cfg->patch_distance_m)) +
+                       " mm apart: " + buf +
+                       ". Put the robot on the field facing the goal, fully in view, in even "
+                       "light, and the ball away from it.");
+    int ball = -1;
+    double ball_best = 1e9;
+    for (size_t i = 0; i < blobs.size(); i++) {
+        if ((int)i == bi || (int)i == bj)
+            continue;
+        double k = ppm(blobs[i].u, blobs[i].v, zb), expect = M_PI * std::pow(zb * k, 2);
+        double e = std::fabs(std::log(blobs[i].area / expect));
+        if (e < std::log(3.0) && e < ball_best) {
+            ball_best = e;
+            ball = (int)i;
+        }
+    }
+    if (ball < 0)
+        return failmsg(std::string("colour sampling: found the robot but no ball-sized blob: ") +
+                       buf + ". Put the ball on the field, in view, away from the robot.");
+    /* Windows from each blob's pixels. */
+    /* Each blob's core (eroded by two pixels): its blurred rim, and with 4:2:0 chroma a band
+     * two pixels wide, mixes in the carpet's colour (orange on green turns yellow). */
+    cv::Mat core;
+    cv::erode(cand, core, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    /* Core hue range (10th..90th percentile, relative to the blob's median) and the lower S, V
+     * percentiles of a blob. */
+    struct core_t {
+        int lo, hi; /* absolute hues, lo..hi going up (mod 180) */
+        int s10, v10;
+    };
+    auto core_of = [&](const blob_t &b) {
+        std::vector<int> h, sat, val;
+        const int i = b.label;
+        int n_core = 0;
+        const int r0 = stats.at<int>(i, cv::CC_STAT_TOP), r1 = r0 + stats.at<int>(i, cv::CC_STAT_HEIGHT);
+        const int c0 = stats.at<int>(i, cv::CC_STAT_LEFT), c1 = c0 + stats.at<int>(i, cv::CC_STAT_WIDTH);
+        for (int r = r0; r < r1; r++)
+            for (int c = c0; c < c1; c++)
+                n_core += labels.at<int>(r, c) == i && core.at<uint8_t>(r, c);
+        const bool use_core = n_core >= 10;
+        for (int r = r0; r < r1; r++)
+            for (int c = c0; c < c1; c++)
+                if (labels.at<int>(r, c) == i && (!use_core || core.at<uint8_t>(r, c))) {
+                    const cv::Vec3b &p = hsv.at<cv::Vec3b>(r, c);
+                    h.push_back(hdiff(p[0], b.hue_med));
+                    sat.push_back(p[1]);
+                    val.push_back(p[2]);
+                }
+        core_t k;
+        k.lo = ((b.hue_med + (int)pct(h, 0.1)) % 180 + 180) % 180;
+        k.hi = ((b.hue_med + (int)pct(h, 0.9)) % 180 + 180) % 180;
+        k.s10 = (int)pct(sat, 0.1);
+        k.v10 = (int)pct(val, 0.1);
+        return k;
+    };
+    core_t cores[4] = {core_of(blobs[(size_t)bi]), core_of(blobs[(size_t)bj]),
+                       core_of(blobs[(size_t)ball]),
+                       core_t{(carpet_h + 172) % 180, (carpet_h + 8) % 180, 0, 0}};
+    const char *names[4] = {"front patch", "back patch", "ball", "carpet"};
+    auto span = [](const core_t &k) { return ((k.hi - k.lo) % 180 + 180) % 180; };
+    /* Forward hue distance from a to b (0..179). */
+    auto fwd = [](int a, int b) { return ((b - a) % 180 + 180) % 180; };
+    track_hsv_t w[3];
+    for (int i = 0; i < 3; i++) {
+        /* Up to 10 hue units beyond the core on each side, but at most half-way to the nearest
+         * other core (or the carpet). */
+        int m_hi = 10, m_lo = 10;
+        for (int j = 0; j < 4; j++) {
+            if (j == i)
+                continue;
+            int d_hi = fwd(cores[i].hi, cores[j].lo), d_lo = fwd(cores[j].hi, cores[i].lo);
+            /* Overlapping cores: j starts inside i or i starts inside j. */
+            if (fwd(cores[i].lo, cores[j].lo) <= span(cores[i]) ||
+                fwd(cores[j].lo, cores[i].lo) <= span(cores[j])) {
+                char msg[200];
+                std::snprintf(msg, sizeof msg,
+                              "colour sampling: the %s and the %s hues overlap (%d..%d and "
+                              "%d..%d in OpenCV hue 0..179): the tracker could not tell them "
+                              "apart; use colours further apart in hue",
+                              names[i], names[j], cores[i].lo, cores[i].hi, cores[j].lo,
+                              cores[j].hi);
+                return failmsg(msg);
+            }
+            m_hi = std::min(m_hi, (d_hi - 1) / 2);
+            m_lo = std::min(m_lo, (d_lo - 1) / 2);
+        }
+        w[i].h_lo = (cores[i].lo - std::max(0, m_lo) + 180) % 180;
+        w[i].h_hi = (cores[i].hi + std::max(0, m_hi)) % 180;
+        /* Saturation and value drop at blurred edges and in shadow: generous lower bounds. */
+        w[i].s_lo = std::max(50, cores[i].s10 / 2);
+        w[i].s_hi = 255;
+        w[i].v_lo = std::max(30, (int)(0.4 * cores[i].v10));
+        w[i].v_hi = 255;
+    }
+    track_hsv_t wf = w[0], wb = w[1], wball = w[2];
+    struct named_t {
+        const char *name;
+        const track_hsv_t *w;
+    } all[3] = {{"front patch", &wf}, {"back patch", &wb}, {"ball", &wball}};
+    for (int i = 0; i < 3; i++) {
+        track_hsv_t carpet{carpet_h, carpet_h, 0, 255, 0, 255};
+        if (hue_overlap(*all[i].w, carpet))
+            return failmsg(std::string("colour sampling: the ") + all[i].name +
+                           " hue window takes in the carpet's hue");
+    }
+    field_point_t pa = geo.to_field(blobs[(size_t)bi].u, blobs[(size_t)bi].v, z),
+                  pb = geo.to_field(blobs[(size_t)bj].u, blobs[(size_t)bj].v, z);
+    const double dist = std::hypot(pa.x - pb.x, pa.y - pb.y);
+    cfg->front = wf;
+    cfg->back = wb;
+    cfg->ball = wball;
+    cfg->patch_distance_m = dist;
+    if (report) {
+        char r[512];
+        std::snprintf(r, sizeof r,
+                      "%s; front patch at (%.0f, %.0f) px, %.0f px, hsv_front %s; back patch at "
+                      "(%.0f, %.0f) px, %.0f px, hsv_back %s; ball at (%.0f, %.0f) px, %.0f px, "
+                      "hsv_ball %s; patch distance %.1f mm",
+                      buf, blobs[(size_t)bi].u, blobs[(size_t)bi].v, blobs[(size_t)bi].area,
+                      window_str(wf).c_str(), blobs[(size_t)bj].u, blobs[(size_t)bj].v,
+                      blobs[(size_t)bj].area, window_str(wb).c_str(), blobs[(size_t)ball].u,
+                      blobs[(size_t)ball].v, blobs[(size_t)ball].area, window_str(wball).c_str(),
+                      1000 * dist);
+        *report = r;
+    }
+    return TRACK_OK;
+}
