@@ -1,8 +1,8 @@
 # host/track: drl-track, the overhead-camera tracker. Library drl_track (algorithm, no LCM),
 # drl_track_lcm (image messages, publishing), the thin main, and drl-track-bench.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs highgui)
 
-add_library(drl_track STATIC src/track.cpp src/calibrate.cpp src/colours.cpp)
+add_library(drl_track STATIC src/track.cpp src/calibrate.cpp src/colours.cpp src/tools.cpp)
 target_include_directories(drl_track PUBLIC include ${CMAKE_SOURCE_DIR}/sim/include)
 target_include_directories(drl_track SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(drl_track PUBLIC opencv_core opencv_imgproc opencv_calib3d m)
@@ -11,7 +11,7 @@ add_library(drl_track_lcm STATIC src/track_lcm.cpp)
 target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes opencv_imgcodecs)
 
 add_executable(drl-track src/main.cpp)
-target_link_libraries(drl-track PRIVATE drl_track_lcm opencv_videoio opencv_imgcodecs)
+target_link_libraries(drl-track PRIVATE drl_track_lcm opencv_videoio opencv_imgcodecs opencv_highgui)
 
 if(TARGET drl_camera)
   add_library(drl_track_sim STATIC src/track_sim.cpp)

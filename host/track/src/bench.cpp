@@ -172,7 +172,7 @@ int main(int argc, char **argv)
             in.cx = K[2];
             in.cy = K[3];
         }
-        track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, 0, nullptr};
+        track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, 0, nullptr, 0, nullptr, nullptr};
         track_calib_report_t rep;
         std::string why;
         auto t0 = std::chrono::steady_clock::now();

@@ -501,6 +501,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         cv::solvePnP(obj, corners_img, kmat(m), cv::noArray(), m.rvec, m.tvec, false,
                      cv::SOLVEPNP_IPPE);
     }
+    if (opts.check_only) {
+        m.rvec = cv::Vec3d(opts.intrinsics->rvec[0], opts.intrinsics->rvec[1], opts.intrinsics->rvec[2]);
+        m.tvec = cv::Vec3d(opts.intrinsics->tvec[0], opts.intrinsics->tvec[1], opts.intrinsics->tvec[2]);
+    }
     problem_t pb;
     pb.samples = &samples;
     pb.self_cal = self_cal;
@@ -519,8 +523,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             pb.px.push_back(s.px);
     };
     refresh();
-    solve(pb, &p);
-    unpack(p, self_cal, &m);
+    if (!opts.check_only) {
+        solve(pb, &p);
+        unpack(p, self_cal, &m);
+    }
     pb.base = m;
 
     /* The centre line (x = 0) as more samples inside the field: scan across it where the model
@@ -560,8 +566,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         }
         if (added >= 10) {
             refresh();
-            solve(pb, &p);
-            unpack(p, self_cal, &m);
+            if (!opts.check_only) {
+                solve(pb, &p);
+                unpack(p, self_cal, &m);
+            }
         } else {
             samples.resize(samples.size() - added);
             refresh();
@@ -600,8 +608,15 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         res.push_back(e);
     }
     const double rms = std::sqrt(ss / std::max<size_t>(1, gpts.size()));
+    if (opts.samples_out)
+        *opts.samples_out = pb.px;
+    if (opts.residuals_out) {
+        opts.residuals_out->clear();
+        for (double e : res)
+            opts.residuals_out->push_back(1000 * e);
+    }
     double crms = 0;
-    if (!self_cal || true) {
+    {
         for (int kk = 0; kk < 4; kk++) {
             double dx = c.corners_px[kk][0] - corner[idx[kk]].x,
                    dy = c.corners_px[kk][1] - corner[idx[kk]].y;
@@ -617,6 +632,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         report->focal_px = m.fx;
         report->k1 = m.dist[0];
         report->k2 = m.dist[1];
+    }
+    if (opts.check_only) {
+        *cfg = c;
+        return TRACK_OK;
     }
     if (rms > 0.01) {
         char buf[200];
@@ -639,6 +658,6 @@ int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *
             *why = "camera height must be > 0";
         return TRACK_ERR_ARG;
     }
-    track_calib_opts_t o = {nullptr, camera_height_m, nullptr};
+    track_calib_opts_t o = {nullptr, camera_height_m, nullptr, 0, nullptr, nullptr};
     return track_calibrate_field(bgr, o, cfg, nullptr, why);
 }

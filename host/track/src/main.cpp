@@ -1,6 +1,11 @@
 /* drl-track: the overhead-camera tracker program (thin main over drl_track). See --help. */
+#include <dirent.h>
+#include <getopt.h>
 #include <sys/stat.h>
 #include <sys/time.h>
+
+#include <algorithm>
+#include <vector>
 
 #include <cerrno>
 #include <chrono>
@@ -12,23 +17,31 @@
 
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "sim/cli_num.h"
 #include "track/track.h"
 #include "track/track_lcm.h"
 
 namespace {
 
 const char *USAGE =
-    "usage: drl-track --config FILE.yml SOURCE [options]\n"
-    "       drl-track --calibrate OUT.yml SOURCE [--camera-height M] [--config BASE.yml]\n"
+    "usage: drl-track --config FILE.yml SOURCE [options]           track and publish\n"
+    "       drl-track --calibrate OUT.yml SOURCE [calibration options]\n"
+    "       drl-track --sample-colours --config CAL.yml SOURCE --out OUT.yml\n"
+    "       drl-track --check CONFIG.yml IMAGE [--png OUT.png]\n"
+    "       drl-track --calibrate-intrinsics OUT.yml (--video FILE | --images DIR)\n"
+    "                 --chessboard COLSxROWS --square M\n"
     "Finds the robot (front and back colour patches) and the ball in overhead camera frames and\n"
     "publishes drl.track_t (field frame of sim/field.h: m, rad) on LCM channel DRL_TRACK.\n"
     "Source (exactly one):\n"
     "  --device /dev/videoN  a V4L2 camera (asks for the config's image size)\n"
     "  --video FILE          a video file (e.g. drl-camera --out)\n"
     "  --image FILE          one still image (PNG, JPEG)\n"
+    "  --images DIR          the images (.png, .jpg, .jpeg, .bmp) in a folder, in name order\n"
     "  --lcm-in URL          drl.image_t messages on LCM (\"\" = LCM's default URL), e.g.\n"
     "                        udpm://239.255.76.67:7667?ttl=0 or file:///x.lcmlog?speed=0\n"
     "  --image-channel NAME  channel of --lcm-in (default DRL_IMAGE)\n"
@@ -36,19 +49,84 @@ const char *USAGE =
     "  --lcm-out URL         where to publish (default: the --lcm-in URL, else LCM's default)\n"
     "  --track-channel NAME  channel (default DRL_TRACK)\n"
     "  --no-publish          do not publish (e.g. with --print)\n"
-    "  --print               one CSV line per frame on stdout: seq,utime,robot_seen,x,y,theta,\n"
-    "                        ball_seen,x,y\n"
-    "Calibration:\n"
-    "  --calibrate OUT.yml   find the field's corners in the first frame of the source (the\n"
-    "                        field should be empty), write a config and exit; thresholds and\n"
-    "                        heights come from --config BASE.yml if given, else defaults\n"
-    "  --camera-height M     camera centre above the carpet, m (default 2.0)\n"
+    "  --print               CSV on stdout, a header line then one line per frame:\n"
+    "                        seq,utime,robot_seen,x,y,theta,ball_seen,ball_x,ball_y\n"
+    "  --csv FILE            CSV file: frame,utime,robot_x,robot_y,robot_theta,robot_seen,\n"
+    "                        ball_x,ball_y,ball_seen,front_area_px,back_area_px,ball_area_px\n"
+    "Calibration (one still frame of the field; see host/track/README.md):\n"
+    "  --calibrate OUT.yml   find the field in the first frame of the source, fit the camera\n"
+    "                        (pose; focal length, k1, k2 too without --intrinsics), write a\n"
+    "                        config and exit; colours, heights and thresholds come from\n"
+    "                        --config BASE.yml if given, else defaults\n"
+    "  --intrinsics FILE     the camera's intrinsics: OpenCV calibration YAML (camera_matrix,\n"
+    "                        distortion_coefficients) or ROS camera_info YAML\n"
+    "  --camera-height M     camera height above the carpet, 0.2..20 m, a prior for the\n"
+    "                        self-calibration (default: 2.0 m, held loosely)\n"
+    "  --corners LIST        u0,v0,u1,v1,u2,v2,u3,v3: the field corners in pixels (centres of\n"
+    "                        the border lines), field corners (-L/2,-W/2), (+L/2,-W/2),\n"
+    "                        (+L/2,+W/2), (-L/2,+W/2): the right end of the own goal line seen\n"
+    "                        from above first, then counter-clockwise (the goal is between the\n"
+    "                        second and third); instead of finding the border\n"
+    "  --click               click the four corners in that order in a window (needs a display)\n"
+    "  --sample-colours      also learn the HSV windows of the front patch, back patch and ball\n"
+    "                        from the frame (robot facing the goal, ball apart, both on the\n"
+    "                        field); with --calibrate into OUT.yml, else into --out\n"
+    "  --out FILE.yml        where --sample-colours without --calibrate writes\n"
+    "  --check CONFIG.yml    draw the config's field lines, the border samples, the blobs and\n"
+    "                        poses on IMAGE into a PNG and print the field points' error in mm\n"
+    "  --png FILE.png        the --check picture (default: IMAGE's name + _check.png)\n"
+    "Intrinsics from a chessboard:\n"
+    "  --calibrate-intrinsics OUT.yml  write OpenCV calibration YAML, print the RMS error\n"
+    "  --chessboard COLSxROWS  inner corners of the printed board, 3..50 each (e.g. 9x6)\n"
+    "  --square M            side of a square, 0.001..1 m\n"
     "Other:\n"
-    "  --max-frames N        stop after N frames\n"
-    "  --threads N           OpenCV threads (default 1: the tracker is single-threaded)\n"
+    "  --max-frames N        stop after N frames, 0..10^12\n"
+    "  --threads N           OpenCV threads, 1..64 (default 1: the tracker is single-threaded)\n"
     "  --quiet               no statistics at the end\n"
     "  -h, --help            this text\n"
-    "Exit status: 0 ok, 1 run-time error (source, config), 2 usage error.\n";
+    "Exit status: 0 ok, 1 run-time error (source, config, calibration), 2 usage error.\n";
+
+const char *PROG = "drl-track";
+
+[[noreturn]] void usage_error(const std::string &msg)
+{
+    std::fprintf(stderr, "%s: %s\n", PROG, msg.c_str());
+    std::fputs(USAGE, stderr);
+    std::exit(2);
+}
+
+/* The directory of a file to be written must exist. */
+bool dir_exists_for(const std::string &path, std::string *why)
+{
+    size_t slash = path.rfind('/');
+    if (slash == std::string::npos)
+        return true;
+    std::string dir = slash == 0 ? "/" : path.substr(0, slash);
+    struct stat st;
+    if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+        *why = "output directory '" + dir + "' does not exist (for " + path + ")";
+        return false;
+    }
+    return true;
+}
+
+bool parse_corners(const char *s, double out[4][2])
+{
+    std::string str(s);
+    size_t pos = 0;
+    for (int i = 0; i < 8; i++) {
+        size_t comma = str.find(',', pos);
+        if ((comma == std::string::npos) != (i == 7))
+            return false;
+        std::string part = str.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        double v;
+        if (!cli_parse_double(part.c_str(), -1e5, 1e5, &v))
+            return false;
+        out[i / 2][i % 2] = v;
+        pos = comma + 1;
+    }
+    return true;
+}
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -64,6 +142,86 @@ int die(const std::string &msg)
 {
     std::fprintf(stderr, "drl-track: %s\n", msg.c_str());
     return 1;
+}
+
+const char *PRINT_HEADER = "seq,utime,robot_seen,x,y,theta,ball_seen,ball_x,ball_y\n";
+const char *CSV_HEADER = "frame,utime,robot_x,robot_y,robot_theta,robot_seen,ball_x,ball_y,"
+                         "ball_seen,front_area_px,back_area_px,ball_area_px\n";
+
+void csv_result(FILE *f, int32_t seq, int64_t utime, const track_result_t &r)
+{
+    std::fprintf(f, "%d,%lld,%.5f,%.5f,%.5f,%d,%.5f,%.5f,%d,%.1f,%.1f,%.1f\n", seq,
+                 (long long)utime, r.robot.x, r.robot.y, r.robot.theta, r.robot_seen, r.ball.x,
+                 r.ball.y, r.ball_seen, r.front_area_px, r.back_area_px, r.ball_area_px);
+}
+
+/* Images of a folder, by name. */
+bool list_images(const std::string &dir, std::vector<std::string> *out, std::string *why)
+{
+    DIR *d = opendir(dir.c_str());
+    if (!d) {
+        *why = "cannot read folder " + dir + " (" + std::strerror(errno) + ")";
+        return false;
+    }
+    while (struct dirent *e = readdir(d)) {
+        std::string n = e->d_name, low = n;
+        std::transform(low.begin(), low.end(), low.begin(), ::tolower);
+        auto ends = [&](const char *x) {
+            size_t k = std::strlen(x);
+            return low.size() > k && low.compare(low.size() - k, k, x) == 0;
+        };
+        if (ends(".png") || ends(".jpg") || ends(".jpeg") || ends(".bmp"))
+            out->push_back(dir + "/" + n);
+    }
+    closedir(d);
+    std::sort(out->begin(), out->end());
+    if (out->empty()) {
+        *why = "no images (.png, .jpg, .jpeg, .bmp) in " + dir;
+        return false;
+    }
+    return true;
+}
+
+/* Click mode: the user clicks the four corners in field order. */
+bool click_corners(const cv::Mat &frame, double out[4][2], std::string *why)
+{
+    const char *disp = std::getenv("DISPLAY"), *way = std::getenv("WAYLAND_DISPLAY");
+    if ((!disp || !*disp) && (!way || !*way)) {
+        *why = "--click needs a display (DISPLAY is not set); give the corners with --corners";
+        return false;
+    }
+    struct st_t {
+        std::vector<cv::Point2d> pts;
+    } st;
+    try {
+        const char *win = "drl-track: click the corners (-L/2,-W/2) (+L/2,-W/2) (+L/2,+W/2) (-L/2,+W/2)";
+        cv::namedWindow(win, cv::WINDOW_AUTOSIZE);
+        cv::setMouseCallback(win, [](int ev, int x, int y, int, void *u) {
+            if (ev == cv::EVENT_LBUTTONDOWN)
+                static_cast<st_t *>(u)->pts.emplace_back(x, y);
+        }, &st);
+        while (st.pts.size() < 4) {
+            cv::Mat show = frame.clone();
+            for (size_t i = 0; i < st.pts.size(); i++)
+                cv::circle(show, st.pts[i], 4, cv::Scalar(0, 0, 255), 2);
+            cv::imshow(win, show);
+            int k = cv::waitKey(30);
+            if (k == 27) {
+                *why = "--click: cancelled";
+                cv::destroyAllWindows();
+                return false;
+            }
+        }
+        cv::destroyAllWindows();
+    } catch (const cv::Exception &e) {
+        *why = std::string("--click: cannot open a window: ") + e.msg;
+        return false;
+    }
+    for (int i = 0; i < 4; i++) {
+        out[i][0] = st.pts[(size_t)i].x;
+        out[i][1] = st.pts[(size_t)i].y;
+    }
+    return true;
 }
 
 void print_result(int32_t seq, int64_t utime, const track_result_t &r)
@@ -111,83 +269,194 @@ bool open_capture(const std::string &kind, const std::string &path, const track_
 int main(int argc, char **argv)
 {
     std::string config_path, calibrate_out, device, video, image, image_channel = "DRL_IMAGE";
-    std::string track_channel = "DRL_TRACK", lcm_in, lcm_out;
+    std::string track_channel = "DRL_TRACK", lcm_in, lcm_out, images_dir, intrinsics_path;
+    std::string csv_path, check_config, png_out, out_path, intr_out;
     bool have_lcm_in = false, have_lcm_out = false, publish = true, print = false, quiet = false;
-    double camera_height = 2.0;
+    bool click = false, sample = false, have_corners = false;
+    double camera_height = 0, square = 0;
+    double corners[4][2];
+    int board_cols = 0, board_rows = 0;
     long max_frames = -1;
     int threads = 1;
-    for (int i = 1; i < argc; i++) {
-        std::string a = argv[i];
-        auto need = [&]() -> std::string {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "drl-track: %s needs a value (see --help)\n", a.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        auto number = [&]() -> double {
-            std::string s = need();
-            char *end;
-            errno = 0;
-            double v = std::strtod(s.c_str(), &end);
-            if (errno || end == s.c_str() || *end) {
-                std::fprintf(stderr, "drl-track: %s: not a number: '%s'\n", a.c_str(), s.c_str());
-                std::exit(2);
-            }
-            return v;
-        };
-        if (a == "-h" || a == "--help") {
-            std::fputs(USAGE, stdout);
-            return 0;
-        } else if (a == "--config") {
-            config_path = need();
-        } else if (a == "--calibrate") {
-            calibrate_out = need();
-        } else if (a == "--camera-height") {
-            camera_height = number();
-        } else if (a == "--device") {
-            device = need();
-        } else if (a == "--video") {
-            video = need();
-        } else if (a == "--image") {
-            image = need();
-        } else if (a == "--lcm-in") {
-            lcm_in = need();
-            have_lcm_in = true;
-        } else if (a == "--image-channel") {
-            image_channel = need();
-        } else if (a == "--lcm-out") {
-            lcm_out = need();
-            have_lcm_out = true;
-        } else if (a == "--track-channel") {
-            track_channel = need();
-        } else if (a == "--no-publish") {
-            publish = false;
-        } else if (a == "--print") {
-            print = true;
-        } else if (a == "--max-frames") {
-            max_frames = (long)number();
-        } else if (a == "--threads") {
-            threads = (int)number();
-        } else if (a == "--quiet") {
-            quiet = true;
-        } else {
-            std::fprintf(stderr, "drl-track: unknown option '%s' (see --help)\n", a.c_str());
-            return 2;
+    enum {
+        O_CONFIG = 256, O_CALIBRATE, O_CAMH, O_DEVICE, O_VIDEO, O_IMAGE, O_IMAGES, O_LCMIN,
+        O_IMGCH, O_LCMOUT, O_TRKCH, O_NOPUB, O_PRINT, O_CSV, O_MAXF, O_THREADS, O_QUIET,
+        O_INTR, O_CORNERS, O_CLICK, O_SAMPLE, O_OUT, O_CHECK, O_PNG, O_CALINTR, O_BOARD, O_SQUARE
+    };
+    static const struct option opts[] = {
+        {"help", no_argument, nullptr, 'h'},
+        {"config", required_argument, nullptr, O_CONFIG},
+        {"calibrate", required_argument, nullptr, O_CALIBRATE},
+        {"camera-height", required_argument, nullptr, O_CAMH},
+        {"device", required_argument, nullptr, O_DEVICE},
+        {"video", required_argument, nullptr, O_VIDEO},
+        {"image", required_argument, nullptr, O_IMAGE},
+        {"images", required_argument, nullptr, O_IMAGES},
+        {"lcm-in", required_argument, nullptr, O_LCMIN},
+        {"image-channel", required_argument, nullptr, O_IMGCH},
+        {"lcm-out", required_argument, nullptr, O_LCMOUT},
+        {"track-channel", required_argument, nullptr, O_TRKCH},
+        {"no-publish", no_argument, nullptr, O_NOPUB},
+        {"print", no_argument, nullptr, O_PRINT},
+        {"csv", required_argument, nullptr, O_CSV},
+        {"max-frames", required_argument, nullptr, O_MAXF},
+        {"threads", required_argument, nullptr, O_THREADS},
+        {"quiet", no_argument, nullptr, O_QUIET},
+        {"intrinsics", required_argument, nullptr, O_INTR},
+        {"corners", required_argument, nullptr, O_CORNERS},
+        {"click", no_argument, nullptr, O_CLICK},
+        {"sample-colours", no_argument, nullptr, O_SAMPLE},
+        {"sample-colors", no_argument, nullptr, O_SAMPLE},
+        {"out", required_argument, nullptr, O_OUT},
+        {"check", required_argument, nullptr, O_CHECK},
+        {"png", required_argument, nullptr, O_PNG},
+        {"calibrate-intrinsics", required_argument, nullptr, O_CALINTR},
+        {"chessboard", required_argument, nullptr, O_BOARD},
+        {"square", required_argument, nullptr, O_SQUARE},
+        {nullptr, 0, nullptr, 0},
+    };
+    opterr = 0;
+    int o;
+    while ((o = getopt_long(argc, argv, ":h", opts, nullptr)) != -1) {
+        switch (o) {
+        case 'h': std::fputs(USAGE, stdout); return 0;
+        case O_CONFIG: config_path = optarg; break;
+        case O_CALIBRATE: calibrate_out = optarg; break;
+        case O_CAMH: camera_height = cli_double_or_exit(PROG, "camera-height", optarg, 0.2, 20); break;
+        case O_DEVICE: device = optarg; break;
+        case O_VIDEO: video = optarg; break;
+        case O_IMAGE: image = optarg; break;
+        case O_IMAGES: images_dir = optarg; break;
+        case O_LCMIN: lcm_in = optarg; have_lcm_in = true; break;
+        case O_IMGCH: image_channel = optarg; break;
+        case O_LCMOUT: lcm_out = optarg; have_lcm_out = true; break;
+        case O_TRKCH: track_channel = optarg; break;
+        case O_NOPUB: publish = false; break;
+        case O_PRINT: print = true; break;
+        case O_CSV: csv_path = optarg; break;
+        case O_MAXF: max_frames = cli_long_or_exit(PROG, "max-frames", optarg, 0, 1000000000000L); break;
+        case O_THREADS: threads = (int)cli_long_or_exit(PROG, "threads", optarg, 1, 64); break;
+        case O_QUIET: quiet = true; break;
+        case O_INTR: intrinsics_path = optarg; break;
+        case O_CORNERS:
+            if (!parse_corners(optarg, corners))
+                usage_error(std::string("--corners: want 8 comma-separated pixel values "
+                                        "u0,v0,u1,v1,u2,v2,u3,v3 (each -100000..100000), got '") +
+                            optarg + "'");
+            have_corners = true;
+            break;
+        case O_CLICK: click = true; break;
+        case O_SAMPLE: sample = true; break;
+        case O_OUT: out_path = optarg; break;
+        case O_CHECK: check_config = optarg; break;
+        case O_PNG: png_out = optarg; break;
+        case O_CALINTR: intr_out = optarg; break;
+        case O_BOARD: {
+            char x = 0, tail = 0;
+            if (std::sscanf(optarg, "%d%c%d%c", &board_cols, &x, &board_rows, &tail) != 3 ||
+                (x != 'x' && x != 'X') || board_cols < 3 || board_cols > 50 || board_rows < 3 ||
+                board_rows > 50)
+                usage_error(std::string("--chessboard: want COLSxROWS inner corners, 3..50 each "
+                                        "(e.g. 9x6), got '") + optarg + "'");
+            break;
+        }
+        case O_SQUARE: square = cli_double_or_exit(PROG, "square", optarg, 0.001, 1); break;
+        case ':': usage_error(std::string(argv[optind - 1]) + " needs a value");
+        default: usage_error(std::string("unknown option '") + argv[optind - 1] + "'");
         }
     }
-    int nsrc = !device.empty() + !video.empty() + !image.empty() + have_lcm_in;
+    /* --check CONFIG IMAGE: the image may come as the positional argument. */
+    if (!check_config.empty() && image.empty() && optind < argc)
+        image = argv[optind++];
+    if (optind < argc)
+        usage_error(std::string("unexpected argument '") + argv[optind] + "'");
+    const int modes = !calibrate_out.empty() + !check_config.empty() + !intr_out.empty() +
+                      (sample && calibrate_out.empty());
+    if (modes > 1)
+        usage_error("give one of --calibrate, --sample-colours (alone), --check, "
+                    "--calibrate-intrinsics");
+    if (have_corners && click)
+        usage_error("--corners and --click both give the corners: choose one");
+    if ((have_corners || click || !intrinsics_path.empty() || camera_height > 0) &&
+        calibrate_out.empty())
+        usage_error("--corners, --click, --intrinsics and --camera-height go with --calibrate");
+    if (!intr_out.empty() && (board_cols == 0 || !(square > 0)))
+        usage_error("--calibrate-intrinsics needs --chessboard COLSxROWS and --square M");
+    if (sample && calibrate_out.empty() && (out_path.empty() || config_path.empty()))
+        usage_error("--sample-colours without --calibrate needs --config CAL.yml and --out OUT.yml");
+    for (const std::string *p : {&calibrate_out, &csv_path, &png_out, &out_path, &intr_out}) {
+        std::string why;
+        if (!p->empty() && !dir_exists_for(*p, &why))
+            usage_error(why);
+    }
+    if (!check_config.empty()) {
+        if (image.empty())
+            usage_error("--check CONFIG.yml IMAGE: give the image (a still frame)");
+        config_path = check_config;
+    }
+    int nsrc = !device.empty() + !video.empty() + !image.empty() + have_lcm_in + !images_dir.empty();
     if (nsrc != 1) {
-        std::fprintf(stderr, "drl-track: give exactly one source: --device, --video, --image or "
-                             "--lcm-in (see --help)\n");
+        std::fprintf(stderr, "drl-track: give exactly one source: --device, --video, --image, "
+                             "--images or --lcm-in (see --help)\n");
         return 2;
     }
-    if (calibrate_out.empty() && config_path.empty()) {
+    if (!images_dir.empty() && intr_out.empty())
+        usage_error("--images (a folder) is for --calibrate-intrinsics");
+    if (!intr_out.empty() && video.empty() && images_dir.empty())
+        usage_error("--calibrate-intrinsics reads --video FILE or --images DIR");
+    if (calibrate_out.empty() && config_path.empty() && intr_out.empty()) {
         std::fprintf(stderr, "drl-track: --config FILE.yml is required (make one with "
                              "--calibrate; config/track-sim.yml fits drl-camera)\n");
         return 2;
     }
     cv::setNumThreads(threads);
+
+    if (!intr_out.empty()) {
+        /* Intrinsics from chessboard frames: a folder of images or (up to 60 evenly spread)
+         * frames of a video. */
+        std::vector<cv::Mat> frames;
+        std::string why;
+        if (!images_dir.empty()) {
+            std::vector<std::string> names;
+            if (!list_images(images_dir, &names, &why))
+                return die(why);
+            for (const std::string &n : names) {
+                cv::Mat m = cv::imread(n, cv::IMREAD_COLOR);
+                if (m.empty())
+                    return die(n + " is not an image this OpenCV can read");
+                frames.push_back(m);
+            }
+        } else {
+            cv::VideoCapture vc;
+            struct stat st;
+            if (stat(video.c_str(), &st) != 0)
+                return die("no such file: " + video);
+            if (!vc.open(video, cv::CAP_FFMPEG))
+                return die(video + " is not a video (or not in a format this OpenCV can read)");
+            std::vector<cv::Mat> all;
+            cv::Mat f;
+            while (vc.read(f) && !f.empty() && (max_frames < 0 || (long)all.size() < max_frames))
+                all.push_back(f.clone());
+            const size_t step = std::max<size_t>(1, all.size() / 60);
+            for (size_t i = 0; i < all.size(); i += step)
+                frames.push_back(all[i]);
+        }
+        track_camera_t k{};
+        double rms = 0;
+        int used = 0;
+        if (track_calibrate_intrinsics(frames, board_cols, board_rows, square, &k, &rms, &used,
+                                       &why) != TRACK_OK)
+            return die("intrinsics calibration failed: " + why);
+        if (track_intrinsics_save(intr_out.c_str(), k, frames[0].cols, frames[0].rows, rms,
+                                  &why) != TRACK_OK)
+            return die(why);
+        std::printf("drl-track: chessboard found in %d of %zu frames; RMS reprojection error "
+                    "%.3f px; fx %.2f fy %.2f cx %.2f cy %.2f; k1 %.5f k2 %.5f p1 %.5f p2 %.5f "
+                    "k3 %.5f; wrote %s\n",
+                    used, frames.size(), rms, k.fx, k.fy, k.cx, k.cy, k.dist[0], k.dist[1],
+                    k.dist[2], k.dist[3], k.dist[4], intr_out.c_str());
+        return 0;
+    }
 
     track_config_t cfg = track_default_config();
     std::string why;
@@ -250,24 +519,114 @@ int main(int argc, char **argv)
                            (g.err.empty() ? "" : " (last: " + g.err + ")"));
             frame = g.frame;
         }
-        int st = track_calibrate(frame, camera_height, &cfg, &why);
+        track_camera_t intr{};
+        int iw = 0, ih = 0;
+        if (!intrinsics_path.empty()) {
+            if (track_intrinsics_load(intrinsics_path.c_str(), &intr, &iw, &ih, &why) != TRACK_OK)
+                return die("bad intrinsics: " + why);
+            if (iw != frame.cols || ih != frame.rows)
+                return die("the intrinsics are for " + std::to_string(iw) + " x " +
+                           std::to_string(ih) + " images, the frame is " +
+                           std::to_string(frame.cols) + " x " + std::to_string(frame.rows));
+        }
+        if (click && !click_corners(frame, corners, &why))
+            return die(why);
+        track_calib_opts_t co = {intrinsics_path.empty() ? nullptr : &intr, camera_height,
+                                 (have_corners || click) ? corners : nullptr, 0, nullptr, nullptr};
+        track_calib_report_t rep{};
+        int st = track_calibrate_field(frame, co, &cfg, &rep, &why);
         if (st != TRACK_OK)
             return die("calibration failed: " + why);
+        std::string colours;
+        if (sample && track_sample_colours(frame, &cfg, &colours, &why) != TRACK_OK)
+            return die(why + " (nothing written)");
         st = track_config_save(calibrate_out.c_str(), &cfg, &why);
         if (st != TRACK_OK)
             return die(why);
         std::fprintf(stderr,
-                     "drl-track: wrote %s: corners (%.2f, %.2f) (%.2f, %.2f) (%.2f, %.2f) "
-                     "(%.2f, %.2f) px, camera at (%.3f, %.3f, %.3f) m\n",
-                     calibrate_out.c_str(), cfg.corners_px[0][0], cfg.corners_px[0][1],
-                     cfg.corners_px[1][0], cfg.corners_px[1][1], cfg.corners_px[2][0],
-                     cfg.corners_px[2][1], cfg.corners_px[3][0], cfg.corners_px[3][1],
-                     cfg.camera_xyz[0], cfg.camera_xyz[1], cfg.camera_xyz[2]);
+                     "drl-track: wrote %s: %d border samples, field points off their lines by "
+                     "%.2f mm RMS (max %.2f mm); corners (%.2f, %.2f) (%.2f, %.2f) (%.2f, %.2f) "
+                     "(%.2f, %.2f) px; camera at (%.3f, %.3f, %.3f) m; f %.1f px, k1 %.4f, k2 "
+                     "%.4f%s\n",
+                     calibrate_out.c_str(), rep.samples, rep.rms_mm, rep.max_mm,
+                     cfg.corners_px[0][0], cfg.corners_px[0][1], cfg.corners_px[1][0],
+                     cfg.corners_px[1][1], cfg.corners_px[2][0], cfg.corners_px[2][1],
+                     cfg.corners_px[3][0], cfg.corners_px[3][1], cfg.camera_xyz[0],
+                     cfg.camera_xyz[1], cfg.camera_xyz[2], rep.focal_px, rep.k1, rep.k2,
+                     intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)");
+        if (sample)
+            std::fprintf(stderr, "drl-track: colours: %s\n", colours.c_str());
         if (lin)
             lcm_destroy(lin);
         return 0;
     }
 
+    if (!check_config.empty()) {
+        if (!cfg.has_camera)
+            return die(check_config + " has no camera model (an older corners-only config): "
+                       "calibrate again with --calibrate");
+        std::vector<cv::Point2f> samples;
+        std::vector<double> res;
+        track_calib_opts_t co = {&cfg.camera, 0, cfg.corners_px, 1, &samples, &res};
+        track_calib_report_t rep{};
+        track_config_t tmp = cfg;
+        int st = track_calibrate_field(still, co, &tmp, &rep, &why);
+        if (st != TRACK_OK)
+            std::fprintf(stderr, "drl-track: no border samples measured: %s\n", why.c_str());
+        track_tracker_t tracker(cfg);
+        track_result_t r;
+        if (tracker.process(still, &r) != TRACK_OK)
+            return die("the image is " + std::to_string(still.cols) + " x " +
+                       std::to_string(still.rows) + ", the config wants " +
+                       std::to_string(cfg.width) + " x " + std::to_string(cfg.height));
+        cv::Mat pic;
+        track_draw_check(still, cfg, samples, res, r, &pic);
+        if (png_out.empty()) {
+            size_t dot = image.rfind('.');
+            png_out = (dot == std::string::npos || dot < image.rfind('/') + 1 ? image
+                                                                                : image.substr(0, dot)) +
+                      "_check.png";
+        }
+        if (!cv::imwrite(png_out, pic))
+            return die("cannot write " + png_out);
+        std::printf("check: %d field points (border and centre line samples) off their lines by "
+                    "%.2f mm RMS, max %.2f mm; robot %s; ball %s; wrote %s\n",
+                    rep.samples, rep.rms_mm, rep.max_mm,
+                    r.robot_seen ? "seen" : "not seen", r.ball_seen ? "seen" : "not seen",
+                    png_out.c_str());
+        if (r.robot_seen)
+            std::printf("robot: x %.4f y %.4f theta %.4f (patch areas %.0f, %.0f px, distance "
+                        "%.1f mm)\n",
+                        r.robot.x, r.robot.y, r.robot.theta, r.front_area_px, r.back_area_px,
+                        1000 * r.patch_distance_m);
+        if (r.ball_seen)
+            std::printf("ball: x %.4f y %.4f (area %.0f px)\n", r.ball.x, r.ball.y, r.ball_area_px);
+        return st == TRACK_OK ? 0 : 1;
+    }
+    if (sample) {
+        cv::Mat frame = still;
+        if (frame.empty() && cap.isOpened() && (!cap.read(frame) || frame.empty()))
+            return die("the source gave no frame to sample colours from");
+        if (frame.empty())
+            return die("--sample-colours reads a --image, --video or --device frame");
+        std::string rep;
+        if (track_sample_colours(frame, &cfg, &rep, &why) != TRACK_OK)
+            return die(why + " (nothing written)");
+        if (track_config_save(out_path.c_str(), &cfg, &why) != TRACK_OK)
+            return die(why);
+        std::fprintf(stderr, "drl-track: colours: %s; wrote %s\n", rep.c_str(), out_path.c_str());
+        return 0;
+    }
+
+    FILE *csv = nullptr;
+    if (!csv_path.empty()) {
+        csv = std::fopen(csv_path.c_str(), "w");
+        if (!csv)
+            return die("cannot write " + csv_path + ": " + std::strerror(errno));
+        std::fputs(CSV_HEADER, csv);
+    }
+    if (print)
+        std::fputs(PRINT_HEADER, stdout);
     if (publish) {
         if (!have_lcm_out && have_lcm_in) {
             lout = lin;
@@ -300,16 +659,21 @@ int main(int argc, char **argv)
         struct ctx_t {
             track_runner_t *runner;
             bool print;
-        } ctx = {&runner, print};
+            FILE *csv;
+        } ctx = {&runner, print, csv};
         auto h = [](const lcm_recv_buf_t *rb, const char *, void *u) {
             ctx_t *c = static_cast<ctx_t *>(u);
             track_result_t r;
             drl_image_t m;
             std::string e;
             int st = c->runner->on_image_bytes(rb->data, rb->data_size, &r);
-            if (st == TRACK_OK && c->print &&
-                track_image_view(rb->data, rb->data_size, &m, &e) == TRACK_OK)
-                print_result(m.seq, m.utime, r);
+            if (st == TRACK_OK && (c->print || c->csv) &&
+                track_image_view(rb->data, rb->data_size, &m, &e) == TRACK_OK) {
+                if (c->print)
+                    print_result(m.seq, m.utime, r);
+                if (c->csv)
+                    csv_result(c->csv, m.seq, m.utime, r);
+            }
         };
         lcm_subscription_t *s = lcm_subscribe(lin, image_channel.c_str(), h, &ctx);
         while (!done()) {
@@ -338,8 +702,12 @@ int main(int argc, char **argv)
                 utime = !video.empty() ? (int64_t)(cap.get(cv::CAP_PROP_POS_MSEC) * 1000.0)
                                        : now_us();
             }
-            if (runner.on_frame(frame, utime, seq, &res) == TRACK_OK && print)
-                print_result(seq, utime, res);
+            if (runner.on_frame(frame, utime, seq, &res) == TRACK_OK) {
+                if (print)
+                    print_result(seq, utime, res);
+                if (csv)
+                    csv_result(csv, seq, utime, res);
+            }
             report_malformed();
             seq++;
         }
@@ -355,6 +723,8 @@ int main(int argc, char **argv)
                      (long long)c.malformed, (long long)c.dropped, 100.0 * c.robot_seen / n,
                      100.0 * c.ball_seen / n);
     }
+    if (csv && std::fclose(csv) != 0)
+        return die("error writing " + csv_path);
     if (lout && lout != lin)
         lcm_destroy(lout);
     if (lin)

@@ -223,6 +223,10 @@ typedef struct {
     double camera_height_m;           /* prior on the camera height; <= 0: none given */
     const double (*corners_px)[2];    /* NULL: find the border; else 4 corners, TRACK_CORNERS_M
                                          order, at the centres of the border lines */
+    int check_only;                   /* 1: fit nothing; measure the samples' residuals under
+                                         `intrinsics` including its pose (for --check) */
+    std::vector<cv::Point2f> *samples_out;  /* if not NULL: the line samples found (pixels) */
+    std::vector<double> *residuals_out;     /* if not NULL: each sample's residual, mm */
 } track_calib_opts_t;
 
 typedef struct {
@@ -253,6 +257,21 @@ int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *
  * TRACK_ERR_MALFORMED or TRACK_ERR_NOTFOUND (reason in *why); *report gets a summary. */
 int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *report,
                          std::string *why);
+
+/* Intrinsics from frames of a printed chessboard of cols x rows inner corners, squares of
+ * square_m (cv::findChessboardCorners, cv::cornerSubPix, cv::calibrateCamera). Fills fx, fy,
+ * cx, cy, dist of *cam, the RMS reprojection error (px) and how many frames showed the board.
+ * Returns TRACK_OK, TRACK_ERR_ARG or TRACK_ERR_NOTFOUND (fewer than 3 frames with the board). */
+int track_calibrate_intrinsics(const std::vector<cv::Mat> &frames, int cols, int rows,
+                               double square_m, track_camera_t *cam, double *rms_px, int *used,
+                               std::string *why);
+
+/* The --check picture: bgr with the field lines reprojected through cfg (magenta), the border
+ * samples coloured by their residual (green < 1 mm, yellow < 3 mm, red beyond), the blobs and
+ * the poses of r. */
+void track_draw_check(const cv::Mat &bgr, const track_config_t &cfg,
+                      const std::vector<cv::Point2f> &samples, const std::vector<double> &res_mm,
+                      const track_result_t &r, cv::Mat *out);
 
 /* Camera centre from a carpet homography (field -> pixel) and the camera height: see above.
  * *focal_px gets the focal length that goes with it. Returns TRACK_OK or TRACK_ERR_NOTFOUND. */
