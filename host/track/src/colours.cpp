@@ -103,10 +103,65 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
                 std::abs(hdiff(p[0], carpet_h)) > 15)
                 cand.at<uint8_t>(r, c) = 255;
         }
-    cv::morphologyEx(cand, cand, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-    cv::Mat labels, stats, cents;
-    int n = cv::connectedComponentsWithStats(cand, labels, stats, cents, 8, CV_32S);
+    /* Touching blobs of different hues (the two patches, 3 px apart and blurred together) are
+     * split first: candidate pixels go to the nearest peak of the hue histogram. */
+    double hist[180] = {0}, sm[180];
+    for (int r = 0; r < hsv.rows; r++)
+        for (int c = 0; c < hsv.cols; c++)
+            if (cand.at<uint8_t>(r, c))
+                hist[hsv.at<cv::Vec3b>(r, c)[0]] += 1;
+    for (int h = 0; h < 180; h++) {
+        sm[h] = 0;
+        for (int d = -3; d <= 3; d++)
+            sm[h] += hist[(h + d + 180) % 180];
+    }
+    std::vector<int> peaks;
+    for (int h = 0; h < 180; h++) {
+        bool top = sm[h] >= 15;
+        for (int d = -6; d <= 6 && top; d++)
+            if (d != 0 && (sm[(h + d + 180) % 180] > sm[h] || (sm[(h + d + 180) % 180] == sm[h] && d < 0)))
+                top = false;
+        if (top)
+            peaks.push_back(h);
+    }
+    cv::Mat labels = cv::Mat::zeros(bgr.size(), CV_32S), stats, cents;
+    int n = 1;
+    std::vector<int> stat_rows;
+    cv::Mat all_stats(0, 5, CV_32S);
+    for (size_t pk = 0; pk < peaks.size(); pk++) {
+        cv::Mat m = cv::Mat::zeros(bgr.size(), CV_8U);
+        for (int r = 0; r < hsv.rows; r++)
+            for (int c = 0; c < hsv.cols; c++) {
+                if (!cand.at<uint8_t>(r, c))
+                    continue;
+                const int h = hsv.at<cv::Vec3b>(r, c)[0];
+                size_t best_p = 0;
+                for (size_t q = 1; q < peaks.size(); q++)
+                    if (std::abs(hdiff(h, peaks[q])) < std::abs(hdiff(h, peaks[best_p])))
+                        best_p = q;
+                if (best_p == pk)
+                    m.at<uint8_t>(r, c) = 255;
+            }
+        cv::morphologyEx(m, m, cv::MORPH_OPEN,
+                         cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+        cv::Mat lab, st, ce;
+        int k = cv::connectedComponentsWithStats(m, lab, st, ce, 8, CV_32S);
+        for (int i = 1; i < k; i++) {
+            labels.setTo(n, lab == i);
+            all_stats.push_back(st.row(i));
+            cents.push_back(ce.row(i));
+            n++;
+        }
+    }
+    stats = cv::Mat::zeros(1, 5, CV_32S);
+    if (!all_stats.empty())
+        stats.push_back(all_stats);
+    if (!cents.empty()) {
+        cv::Mat c0 = cv::Mat::zeros(1, 2, CV_64F);
+        c0.push_back(cents);
+        cents = c0;
+    }
+    cand = labels > 0;
     /* A blob of mixed hues (a patch touching the ball's rim) is split by hue first. */
     std::vector<blob_t> blobs;
     for (int i = 1; i < n; i++) {
@@ -157,9 +212,13 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
                 bj = (int)j;
             }
         }
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%zu coloured blob(s) on the field (carpet hue %d)",
-                  blobs.size(), carpet_h);
+    char buf[512];
+    int len = std::snprintf(buf, sizeof buf, "%zu coloured blob(s) on the field (carpet hue %d)",
+                            blobs.size(), carpet_h);
+    for (size_t i = 0; i < blobs.size() && i < 6 && len > 0 && len < (int)sizeof buf - 64; i++)
+        len += std::snprintf(buf + len, sizeof buf - (size_t)len, "%s(%.0f, %.0f) px %.0f px hue %d",
+                             i == 0 ? ": " : ", ", blobs[i].u, blobs[i].v, blobs[i].area,
+                             blobs[i].hue_med);
     if (bi < 0)
         return failmsg(std::string("colour sampling: no pair of patch-sized blobs about ") +
                        std::to_string((int)std::lround(1000 * cfg->patch_distance_m)) +
@@ -275,7 +334,7 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
     cfg->ball = wball;
     cfg->patch_distance_m = dist;
     if (report) {
-        char r[512];
+        char r[1200];
         std::snprintf(r, sizeof r,
                       "%s; front patch at (%.0f, %.0f) px, %.0f px, hsv_front %s; back patch at "
                       "(%.0f, %.0f) px, %.0f px, hsv_back %s; ball at (%.0f, %.0f) px, %.0f px, "

@@ -743,6 +743,10 @@ void track_tracker_t::candidates(int cls, std::vector<blob_t> *out, int min_area
         if (area < 0.5 * min_area || area > 2.0 * cfg_.max_blob_area_px)
             continue;
         cv::Rect br = cv::boundingRect(ct);
+        /* A blob cut by the image's edge is partly out of view: its centroid is biased. */
+        if (br.x == 0 || br.y == 0 || br.x + br.width >= coarse_[cls].cols ||
+            br.y + br.height >= coarse_[cls].rows)
+            continue;
         blob_t b;
         if (m.m00 > 0) {
             b.u = m.m10 / m.m00 * s;
@@ -766,24 +770,17 @@ void track_tracker_t::candidates(int cls, std::vector<blob_t> *out, int min_area
 }
 
 bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2],
-                             double *area, const double *avoid)
+                             double *area)
 {
     if (b.box.width <= 0 || b.box.height <= 0)
         return false;
     const uint8_t *lut = lut_.data();
     roi_mask_.create(b.box.height, b.box.width, CV_8U);
-    /* avoid = (u, v, r): pixels within r of (u, v) (the ball and its rim) are never this class. */
-    const double au = avoid ? avoid[0] - b.box.x : 0, av = avoid ? avoid[1] - b.box.y : 0,
-                 ar2 = avoid ? avoid[2] * avoid[2] : -1;
     for (int r = 0; r < b.box.height; r++) {
         const uint8_t *src = bgr.ptr<uint8_t>(b.box.y + r) + 3 * b.box.x;
         uint8_t *dst = roi_mask_.ptr<uint8_t>(r);
         for (int k = 0; k < b.box.width; k++)
             dst[k] = (uint8_t)(-((lut[lut_index(src + 3 * k)] >> cls) & 1));
-        if (avoid)
-            for (int k = 0; k < b.box.width; k++)
-                if ((k - au) * (k - au) + (r - av) * (r - av) <= ar2)
-                    dst[k] = 0;
     }
     const cv::Mat *mask = &roi_mask_;
     if (cfg_.morph_px > 1) {
@@ -825,8 +822,6 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
             if (lab0[k] != best && lab0[km] != best && lab0[kp] != best && labm[k] != best &&
                 labp[k] != best)
                 continue;
-            if (avoid && (k - au) * (k - au) + (r - av) * (r - av) <= ar2)
-                continue;
             const double w = wl[lut_index(src + 3 * k)];
             sw += w;
             su += w * k;
@@ -844,9 +839,11 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
     return true;
 }
 
-double track_tracker_t::px_per_m(double u, double v, double z) const
+double track_tracker_t::px_per_m(double u, double v, double z, field_point_t *where) const
 {
     field_point_t p = geo_.to_field(u, v, z);
+    if (where)
+        *where = p;
     double u0, v0, u1, v1, u2, v2;
     const double d = 0.01;
     if (!std::isfinite(p.x) || !geo_.to_pixel(p.x, p.y, z, &u0, &v0) ||
@@ -863,8 +860,6 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
         return TRACK_ERR_MALFORMED;
     coarse(bgr);
     candidates(TRACK_CLASS_BALL, &cand_[0], cfg_.min_ball_area_px);
-    candidates(TRACK_CLASS_FRONT, &cand_[1], cfg_.min_patch_area_px);
-    candidates(TRACK_CLASS_BACK, &cand_[2], cfg_.min_patch_area_px);
     const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
     const double lo = cfg_.area_tol[0], hi = cfg_.area_tol[1];
 
@@ -892,6 +887,18 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
         }
     }
 
+    /* The ball and its blurred rim (orange on green turns yellow) are never part of a patch:
+     * clear the ball's disc from the coarse patch masks, so a rim never joins or becomes a
+     * patch candidate. (At full resolution the opening cuts thin bridges.) */
+    if (out->ball_seen) {
+        const double s = cfg_.coarse_step;
+        for (int cls = 1; cls <= 2; cls++)
+            cv::circle(coarse_[cls], cv::Point((int)std::lround(ball_avoid[0] / s),
+                                               (int)std::lround(ball_avoid[1] / s)),
+                       (int)std::ceil((ball_avoid[2] - 1.5) / s), cv::Scalar(0), cv::FILLED);
+    }
+    candidates(TRACK_CLASS_FRONT, &cand_[1], cfg_.min_patch_area_px);
+    candidates(TRACK_CLASS_BACK, &cand_[2], cfg_.min_patch_area_px);
     /* Patch candidates of a patch's size; their field points at the robot's top. */
     const double patch_m2 = cfg_.patch_size_m[0] * cfg_.patch_size_m[1];
     field_point_t pf_c[6], pb_c[6];
@@ -900,7 +907,8 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
         std::vector<blob_t> &cv_ = cand_[cls];
         for (size_t i = 0; i < cv_.size() && i < 6; i++) {
             const blob_t &b = cv_[i];
-            const double k = px_per_m(b.u, b.v, z), expect = patch_m2 * k * k;
+            field_point_t fp;
+            const double k = px_per_m(b.u, b.v, z, &fp), expect = patch_m2 * k * k;
             bool ok = k > 0 && b.area >= lo * expect && b.area <= hi * expect;
             /* A blob centred on the ball is the ball's rim, never a patch. */
             if (ok && out->ball_seen &&
@@ -908,7 +916,7 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
                 ok = false;
             (cls == 1 ? ok_f : ok_b)[i] = ok;
             if (ok)
-                (cls == 1 ? pf_c : pb_c)[i] = geo_.to_field(b.u, b.v, z);
+                (cls == 1 ? pf_c : pb_c)[i] = fp;
         }
     }
     /* The robot: the front/back pair whose distance on the field fits the patch distance,
@@ -932,10 +940,9 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
         }
     if (bf) {
         double cf[2], cb[2], af, ab;
-        const double *avoid = out->ball_seen ? ball_avoid : nullptr;
         const double kf = px_per_m(bf->u, bf->v, z), kb = px_per_m(bb->u, bb->v, z);
-        if (refine(bgr, TRACK_CLASS_FRONT, *bf, cf, &af, avoid) &&
-            refine(bgr, TRACK_CLASS_BACK, *bb, cb, &ab, avoid) && af >= cfg_.min_patch_area_px &&
+        if (refine(bgr, TRACK_CLASS_FRONT, *bf, cf, &af) &&
+            refine(bgr, TRACK_CLASS_BACK, *bb, cb, &ab) && af >= cfg_.min_patch_area_px &&
             ab >= cfg_.min_patch_area_px && af <= cfg_.max_blob_area_px &&
             ab <= cfg_.max_blob_area_px && af >= lo * patch_m2 * kf * kf &&
             ab >= lo * patch_m2 * kb * kb) {

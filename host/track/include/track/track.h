@@ -10,8 +10,9 @@
  *      (morphology), and its largest connected component is kept; the centroid is weighted by
  *      each pixel's colour likelihood (a soft mask: full weight well inside the HSV window,
  *      falling to 0 at its edges), which is steadier than a binary mask's on small patches.
- *      Patches must have the size the geometry expects there; pixels next to the ball are
- *      never counted in a patch (its blurred rim can take a patch's hue);
+ *      Patches must have the size the geometry expects there, may not touch the image's edge
+ *      (partly out of view), and the ball's disc is cleared from the patch masks first (its
+ *      blurred rim can take a yellow patch's hue);
  *   4. centroids are undistorted (cv::undistortPoints with the lens model) and their rays are
  *      intersected with the plane of the object's height: the robot's top patches (75 mm up)
  *      and the ball's centre (21.35 mm up) land where they are on the carpet. A config without
@@ -177,9 +178,8 @@ private:
     };
     void coarse(const cv::Mat &bgr);
     void candidates(int cls, std::vector<blob_t> *out, int min_area);
-    bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area,
-                const double *avoid = nullptr);
-    double px_per_m(double u, double v, double z) const;
+    bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area);
+    double px_per_m(double u, double v, double z, field_point_t *where = nullptr) const;
     bool ball_fit_unhidden(const track_result_t &r, double c[2]);
 
     track_config_t cfg_;

@@ -1,0 +1,648 @@
+/* drl-track on a camera as labs have one: the lens model against hand-computed projections, the
+ * two intrinsics file formats, self-calibration from one rendered still frame, the border under
+ * a soft shadow, colours sampled from one frame, the ball's rim next to a patch, morph_px. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "track/track.h"
+#include "track/track_sim.h"
+
+extern "C" {
+#include <cmocka.h>
+}
+
+namespace {
+
+camera_t *make_camera(const camera_config_t &cc)
+{
+    camera_t *cam = nullptr;
+    assert_int_equal(camera_create(&cc, &cam), CAMERA_OK);
+    return cam;
+}
+
+cv::Mat render(camera_t *cam, const camera_scene_t &s, uint64_t frame)
+{
+    const camera_config_t *cc = camera_config(cam);
+    cv::Mat img(cc->height, cc->width, CV_8UC3);
+    assert_int_equal(camera_render(cam, &s, frame, img.data, img.step), CAMERA_OK);
+    return img;
+}
+
+std::string tmp_path(const char *name)
+{
+    const char *d = std::getenv("TMPDIR");
+    return std::string(d ? d : "/tmp") + "/drl_test_cam_" + std::to_string(::getpid()) + "_" + name;
+}
+
+void write_file(const std::string &p, const char *text)
+{
+    std::ofstream f(p);
+    f << text;
+}
+
+/* A wide-angle lab camera: barrel distortion, vignetting. */
+camera_config_t wide_camera()
+{
+    camera_config_t cc = camera_default_config();
+    cc.k1 = -0.1;
+    cc.k2 = 0.01;
+    cc.focal_px = 560;
+    cc.vignette = 0.25;
+    return cc;
+}
+
+camera_scene_t still_scene()
+{
+    camera_scene_t s;
+    std::memset(&s, 0, sizeof s);
+    s.robot_present = s.ball_present = 1;
+    s.robot = field_pose_t{-0.25, 0.12, 0.3};
+    s.ball = field_point_t{0.3, -0.2};
+    return s;
+}
+
+camera_scene_t random_scene(cv::RNG &rng)
+{
+    camera_scene_t s;
+    std::memset(&s, 0, sizeof s);
+    s.robot_present = s.ball_present = 1;
+    s.robot.x = rng.uniform(-0.68, 0.68);
+    s.robot.y = rng.uniform(-0.43, 0.43);
+    s.robot.theta = rng.uniform(-M_PI, M_PI);
+    do {
+        s.ball.x = rng.uniform(-0.72, 0.72);
+        s.ball.y = rng.uniform(-0.47, 0.47);
+    } while (std::hypot(s.ball.x - s.robot.x, s.ball.y - s.robot.y) < 0.1);
+    return s;
+}
+
+double pct95(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return v[(size_t)std::ceil(0.95 * (double)v.size()) - 1];
+}
+
+struct acc_t {
+    double pos, head, ball;
+    int missed;
+};
+
+acc_t accuracy(camera_t *cam, const track_config_t &tc, int n, uint64_t seed, double speed)
+{
+    track_tracker_t tr(tc);
+    cv::RNG rng(seed);
+    std::vector<double> p, h, b;
+    int missed = 0;
+    for (int i = 0; i < n; i++) {
+        camera_scene_t s = random_scene(rng);
+        if (speed > 0) {
+            s.robot_vel[0] = rng.uniform(-speed, speed);
+            s.robot_vel[1] = rng.uniform(-speed, speed);
+            s.robot_vel[2] = rng.uniform(-2.0, 2.0);
+        }
+        track_result_t r;
+        assert_int_equal(tr.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
+        if (!r.robot_seen || !r.ball_seen) {
+            missed++;
+            continue;
+        }
+        p.push_back(1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
+        h.push_back(180 / M_PI * std::fabs(std::remainder(r.robot.theta - s.robot.theta, 2 * M_PI)));
+        b.push_back(1000 * std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y));
+    }
+    return acc_t{pct95(p), pct95(h), pct95(b), missed};
+}
+
+/* ---- lens model ---- */
+
+void test_lens_model_hand_computed(void **)
+{
+    track_config_t c = track_default_config();
+    c.has_camera = 1;
+    c.camera = track_camera_t{500, 510, 320, 240, {-0.1, 0.01, 0.001, -0.002, 0}, {M_PI, 0, 0},
+                              {0, 0, 2}};
+    track_config_derive(&c);
+    track_geometry_t g(c);
+    /* rvec (pi, 0, 0) turns (x, y, z) into (x, -y, -z); the field point (0.4, 0.3, 0) is at
+     * (0.4, -0.3, 2) in the camera: a = 0.2, b = -0.15, r^2 = 0.0625,
+     * radial 1 - 0.1 * 0.0625 + 0.01 * 0.0625^2 = 0.9937890625,
+     * x' = 0.2 * radial + 2 * 0.001 * 0.2 * -0.15 + -0.002 * (0.0625 + 2 * 0.04) = 0.1984128125,
+     * y' = -0.15 * radial + 0.001 * (0.0625 + 2 * 0.0225) + 2 * -0.002 * 0.2 * -0.15
+     *    = -0.148840859375,
+     * u = 500 x' + 320 = 419.20640625, v = 510 y' + 240 = 164.091161719. */
+    double u, v;
+    assert_true(g.to_pixel(0.4, 0.3, 0, &u, &v));
+    assert_true(std::fabs(u - 419.20640625) < 1e-6);
+    assert_true(std::fabs(v - 164.09116172) < 1e-6);
+    /* The same point seen through the plane at the marker height (75 mm): camera z 1.925. */
+    assert_true(g.to_pixel(0.4, 0.3, 0.075, &u, &v));
+    field_point_t p = g.to_field(u, v, 0.075);
+    assert_true(std::hypot(p.x - 0.4, p.y - 0.3) < 1e-7);
+    /* Round trips over the field at both heights, and agreement with cv::projectPoints. */
+    cv::RNG rng(3);
+    for (int i = 0; i < 50; i++) {
+        double x = rng.uniform(-0.8, 0.8), y = rng.uniform(-0.55, 0.55);
+        for (double z : {0.0, 0.02135, 0.075}) {
+            assert_true(g.to_pixel(x, y, z, &u, &v));
+            std::vector<cv::Point3d> obj{cv::Point3d(x, y, z)};
+            std::vector<cv::Point2d> img;
+            cv::projectPoints(obj, cv::Vec3d(M_PI, 0, 0), cv::Vec3d(0, 0, 2),
+                              cv::Matx33d(500, 0, 320, 0, 510, 240, 0, 0, 1),
+                              std::vector<double>{-0.1, 0.01, 0.001, -0.002, 0}, img);
+            assert_true(std::hypot(img[0].x - u, img[0].y - v) < 1e-6);
+            field_point_t q = g.to_field(u, v, z);
+            assert_true(std::hypot(q.x - x, q.y - y) < 1e-6);
+        }
+    }
+    /* The camera centre is -R^T t = (0, 0, 2). */
+    assert_true(std::fabs(c.camera_xyz[2] - 2.0) < 1e-9 && std::fabs(c.camera_xyz[0]) < 1e-9);
+}
+
+void test_lens_model_matches_renderer(void **)
+{
+    /* The synthetic camera's own projection and the tracker's model agree to 0.01 px. */
+    camera_t *cam = make_camera(wide_camera());
+    track_config_t c = track_config_from_camera(cam);
+    track_geometry_t g(c);
+    cv::RNG rng(4);
+    for (int i = 0; i < 100; i++) {
+        double x = rng.uniform(-0.8, 0.8), y = rng.uniform(-0.55, 0.55), z = rng.uniform(0.0, 0.1);
+        double u, v, tu, tv;
+        assert_true(g.to_pixel(x, y, z, &u, &v));
+        camera_project(cam, x, y, z, &tu, &tv);
+        assert_true(std::hypot(u - tu, v - tv) < 0.01);
+    }
+    camera_destroy(cam);
+}
+
+/* ---- intrinsics files ---- */
+
+void test_intrinsics_opencv_yaml(void **)
+{
+    /* As OpenCV's calibration sample writes it. */
+    const std::string p = tmp_path("ocv.yml");
+    write_file(p, "%YAML:1.0\n---\ncalibration_time: \"Mon 01 Jan\"\nnframes: 20\n"
+                  "image_width: 640\nimage_height: 480\nboard_width: 9\nboard_height: 6\n"
+                  "square_size: 2.5e-02\nflags: 0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
+                  "   cols: 3\n   dt: d\n   data: [ 5.6012e+02, 0., 3.1950e+02, 0., 5.6134e+02,\n"
+                  "       2.3950e+02, 0., 0., 1. ]\n"
+                  "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
+                  "   data: [ -1.0123e-01, 1.2e-02, 3.0e-04, -2.0e-04, -1.5e-03 ]\n"
+                  "avg_reprojection_error: 2.1e-01\n");
+    track_camera_t k{};
+    int w = 0, h = 0;
+    std::string why;
+    int st = track_intrinsics_load(p.c_str(), &k, &w, &h, &why);
+    if (st != TRACK_OK)
+        std::printf("# %s\n", why.c_str());
+    assert_int_equal(st, TRACK_OK);
+    assert_int_equal(w, 640);
+    assert_int_equal(h, 480);
+    assert_true(k.fx == 560.12 && k.fy == 561.34 && k.cx == 319.5 && k.cy == 239.5);
+    assert_true(k.dist[0] == -0.10123 && k.dist[1] == 0.012 && k.dist[2] == 0.0003 &&
+                k.dist[3] == -0.0002 && k.dist[4] == -0.0015);
+    /* What we write reads back the same. */
+    const std::string q = tmp_path("ocv2.yml");
+    assert_int_equal(track_intrinsics_save(q.c_str(), k, 640, 480, 0.2, &why), TRACK_OK);
+    track_camera_t k2{};
+    assert_int_equal(track_intrinsics_load(q.c_str(), &k2, &w, &h, &why), TRACK_OK);
+    assert_true(std::memcmp(&k.dist, &k2.dist, sizeof k.dist) == 0 && k2.fx == k.fx);
+    /* Bad: skew, wrong sizes, rational model with non-zero k4. */
+    write_file(p, "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
+                  "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500, 2, 320, 0, "
+                  "500, 240, 0, 0, 1 ]\n");
+    assert_int_equal(track_intrinsics_load(p.c_str(), &k, &w, &h, &why), TRACK_ERR_FORMAT);
+    assert_true(why.find("skew") != std::string::npos);
+    write_file(p, "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
+                  "!!opencv-matrix\n   rows: 2\n   cols: 2\n   dt: d\n   data: [ 500, 0, 0, 500 ]\n");
+    assert_int_equal(track_intrinsics_load(p.c_str(), &k, &w, &h, &why), TRACK_ERR_FORMAT);
+    std::remove(p.c_str());
+    std::remove(q.c_str());
+}
+
+void test_intrinsics_ros_camera_info(void **)
+{
+    /* As ROS camera_calibration writes ost.yaml: no %YAML line, matrices as maps. */
+    const std::string p = tmp_path("ros.yaml");
+    write_file(p, "image_width: 640\nimage_height: 480\ncamera_name: overhead\ncamera_matrix:\n"
+                  "  rows: 3\n  cols: 3\n  data: [552.5, 0, 321.25, 0, 553.75, 238.5, 0, 0, 1]\n"
+                  "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+                  "  data: [-0.0987, 0.0112, -0.0004, 0.0006, 0]\n"
+                  "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
+                  "projection_matrix:\n  rows: 3\n  cols: 4\n"
+                  "  data: [530, 0, 320, 0, 0, 531, 240, 0, 0, 0, 1, 0]\n");
+    track_camera_t k{};
+    int w = 0, h = 0;
+    std::string why;
+    int st = track_intrinsics_load(p.c_str(), &k, &w, &h, &why);
+    if (st != TRACK_OK)
+        std::printf("# %s\n", why.c_str());
+    assert_int_equal(st, TRACK_OK);
+    assert_true(w == 640 && h == 480);
+    /* camera_matrix, not projection_matrix, is the raw camera's. */
+    assert_true(k.fx == 552.5 && k.fy == 553.75 && k.cx == 321.25 && k.cy == 238.5);
+    assert_true(k.dist[0] == -0.0987 && k.dist[1] == 0.0112 && k.dist[2] == -0.0004 &&
+                k.dist[3] == 0.0006 && k.dist[4] == 0);
+    write_file(p, "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+                  "  data: [552.5, 0, 321.25, 0, 553.75, 238.5, 0, 0, 1]\n"
+                  "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n  cols: 4\n"
+                  "  data: [0.1, 0.01, 0, 0]\n");
+    assert_int_equal(track_intrinsics_load(p.c_str(), &k, &w, &h, &why), TRACK_ERR_FORMAT);
+    assert_true(why.find("equidistant") != std::string::npos);
+    std::remove(p.c_str());
+}
+
+void test_config_with_camera_model_round_trip(void **)
+{
+    camera_t *cam = make_camera(wide_camera());
+    track_config_t c = track_config_from_camera(cam);
+    camera_destroy(cam);
+    const std::string p = tmp_path("model.yml");
+    std::string why;
+    assert_int_equal(track_config_save(p.c_str(), &c, &why), TRACK_OK);
+    track_config_t d = track_default_config();
+    assert_int_equal(track_config_load(p.c_str(), &d, &why), TRACK_OK);
+    assert_int_equal(d.has_camera, 1);
+    assert_true(std::memcmp(&c.camera, &d.camera, sizeof c.camera) == 0);
+    for (int i = 0; i < 4; i++)
+        assert_true(std::hypot(c.corners_px[i][0] - d.corners_px[i][0],
+                               c.corners_px[i][1] - d.corners_px[i][1]) < 1e-9);
+    std::remove(p.c_str());
+}
+
+/* ---- calibration from one frame ---- */
+
+/* Largest carpet error (mm) of cfg against the true camera over a grid of the field at z. */
+double model_error_mm(camera_t *cam, const track_config_t &cfg, double z)
+{
+    track_geometry_t g(cfg);
+    double worst = 0;
+    for (double x = -0.72; x <= 0.72; x += 0.06)
+        for (double y = -0.47; y <= 0.47; y += 0.047) {
+            double u, v;
+            camera_project(cam, x, y, z, &u, &v);
+            field_point_t p = g.to_field(u, v, z);
+            worst = std::max(worst, 1000 * std::hypot(p.x - x, p.y - y));
+        }
+    return worst;
+}
+
+void test_self_calibration_recovers_lens_and_pose(void **)
+{
+    /* No intrinsics: f, k1, k2 and the pose from one still frame, robot and ball on the field,
+     * a soft shadow across a corner of the border. */
+    for (int variant = 0; variant < 2; variant++) {
+        camera_config_t cc = wide_camera();
+        cc.shadow = 0.5;
+        cc.shadow_u = 0.15;
+        cc.shadow_v = 0.2;
+        if (variant == 1) {
+            cc.k1 = -0.15;
+            cc.k2 = 0.03;
+            cc.tilt_deg = 4;
+            cc.pos_z = 1.8;
+        }
+        camera_t *cam = make_camera(cc);
+        cv::Mat still = render(cam, still_scene(), 5);
+        track_config_t got = track_default_config();
+        track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
+        track_calib_report_t rep{};
+        std::string why;
+        int st = track_calibrate_field(still, o, &got, &rep, &why);
+        if (st != TRACK_OK)
+            std::printf("# %s\n", why.c_str());
+        assert_int_equal(st, TRACK_OK);
+        double C[3];
+        camera_position(cam, C);
+        const double e0 = model_error_mm(cam, got, 0), e75 = model_error_mm(cam, got, 0.075);
+        /* The lens: the radial displacement at the image corner must be recovered to 1 px. */
+        const double r2 = std::pow(400.0 / cc.focal_px, 2), rf2 = std::pow(400.0 / rep.focal_px, 2);
+        const double disp_true = 400 * (cc.k1 * r2 + cc.k2 * r2 * r2);
+        const double disp_got = 400 * (rep.k1 * rf2 + rep.k2 * rf2 * rf2);
+        std::printf("# self-calibration %d: rms %.3f mm, f %.1f (true %.1f), k1 %.4f (%.4f), k2 "
+                    "%.4f (%.4f); corner displacement %.2f px (true %.2f); camera (%.3f, %.3f, "
+                    "%.3f) true (%.3f, %.3f, %.3f); worst field error %.2f mm at 0, %.2f mm at "
+                    "75 mm\n",
+                    variant, rep.rms_mm, rep.focal_px, cc.focal_px, rep.k1, cc.k1, rep.k2, cc.k2,
+                    disp_got, disp_true, got.camera_xyz[0], got.camera_xyz[1], got.camera_xyz[2],
+                    C[0], C[1], C[2], e0, e75);
+        assert_true(rep.rms_mm < 0.5);
+        assert_true(std::fabs(disp_got - disp_true) < 1.0);
+        assert_true(std::fabs(rep.k1 - cc.k1) < 0.04);
+        assert_true(std::hypot(got.camera_xyz[0] - C[0], got.camera_xyz[1] - C[1]) < 0.02);
+        assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.06);
+        assert_true(e0 < 1.5 && e75 < 1.5);
+        /* With the true intrinsics, the pose alone is better still. */
+        double K[4], R[9], t[3];
+        track_camera_t in{};
+        camera_model(cam, K, in.dist, R, t);
+        in.fx = K[0];
+        in.fy = K[1];
+        in.cx = K[2];
+        in.cy = K[3];
+        track_config_t got2 = track_default_config();
+        track_calib_opts_t o2 = {&in, 0, nullptr, 0, nullptr, nullptr};
+        assert_int_equal(track_calibrate_field(still, o2, &got2, &rep, &why), TRACK_OK);
+        const double f0 = model_error_mm(cam, got2, 0), f75 = model_error_mm(cam, got2, 0.075);
+        std::printf("# with intrinsics %d: worst field error %.2f mm at 0, %.2f mm at 75 mm\n",
+                    variant, f0, f75);
+        assert_true(f0 < 0.7 && f75 < 0.7);
+        camera_destroy(cam);
+    }
+}
+
+void test_shadowed_field_and_corner_fallback(void **)
+{
+    /* A dark soft shadow over the border's top-left part and a strong light gradient: the border
+     * is still found. */
+    camera_config_t cc = wide_camera();
+    cc.shadow = 0.65;
+    cc.shadow_u = 0.1;
+    cc.shadow_v = 0.15;
+    cc.shadow_radius_px = 120;
+    cc.shadow_soft_px = 60;
+    cc.light_gradient = 0.6;
+    camera_t *cam = make_camera(cc);
+    camera_scene_t none;
+    std::memset(&none, 0, sizeof none);
+    cv::Mat img = render(cam, none, 8);
+    /* In the shadow the border line is darker than the sunlit carpet elsewhere: no global
+     * threshold separates them (the test's premise). */
+    double u, v;
+    camera_project(cam, -0.75, 0.5, 0, &u, &v);
+    const cv::Vec3b line_dark = img.at<cv::Vec3b>((int)std::lround(v), (int)std::lround(u));
+    const int min_line = std::min({line_dark[0], line_dark[1], line_dark[2]});
+    assert_true(min_line < 120);
+    track_config_t got = track_default_config();
+    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
+    track_calib_report_t rep{};
+    std::string why;
+    int st = track_calibrate_field(img, o, &got, &rep, &why);
+    if (st != TRACK_OK)
+        std::printf("# %s\n", why.c_str());
+    assert_int_equal(st, TRACK_OK);
+    track_config_t t = track_config_from_camera(cam);
+    double worst = 0;
+    for (int i = 0; i < 4; i++)
+        worst = std::max(worst, std::hypot(got.corners_px[i][0] - t.corners_px[i][0],
+                                           got.corners_px[i][1] - t.corners_px[i][1]));
+    std::printf("# shadowed field: worst corner %.3f px, rms %.3f mm\n", worst, rep.rms_mm);
+    assert_true(worst < 0.5);
+    /* Given corners (a few pixels off, as clicked) instead of the border search. */
+    double corners[4][2];
+    cv::RNG rng(9);
+    for (int i = 0; i < 4; i++) {
+        corners[i][0] = t.corners_px[i][0] + rng.uniform(-3.0, 3.0);
+        corners[i][1] = t.corners_px[i][1] + rng.uniform(-3.0, 3.0);
+    }
+    track_config_t got2 = track_default_config();
+    track_calib_opts_t o2 = {nullptr, cc.pos_z, corners, 0, nullptr, nullptr};
+    assert_int_equal(track_calibrate_field(img, o2, &got2, &rep, &why), TRACK_OK);
+    assert_true(model_error_mm(cam, got2, 0.075) < 1.5);
+    /* No border at all: the error says what was found and what to try. */
+    cv::Mat green(480, 640, CV_8UC3, cv::Scalar(40, 130, 30));
+    assert_int_equal(track_calibrate_field(green, o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
+    assert_true(why.find("enclosing") != std::string::npos);
+    assert_true(why.find("--corners") != std::string::npos);
+    camera_destroy(cam);
+}
+
+/* ---- colours ---- */
+
+void set3(uint8_t d[3], int b, int g, int r)
+{
+    d[0] = (uint8_t)b;
+    d[1] = (uint8_t)g;
+    d[2] = (uint8_t)r;
+}
+
+int hue_of(const uint8_t bgr[3])
+{
+    cv::Mat m(1, 1, CV_8UC3, cv::Scalar(bgr[0], bgr[1], bgr[2])), h;
+    cv::cvtColor(m, h, cv::COLOR_BGR2HSV);
+    return h.at<cv::Vec3b>(0, 0)[0];
+}
+
+bool hue_in(const track_hsv_t &r, int h)
+{
+    return r.h_lo <= r.h_hi ? (h >= r.h_lo && h <= r.h_hi) : (h >= r.h_lo || h <= r.h_hi);
+}
+
+void test_sample_colours_then_track(void **)
+{
+    /* Yellow front and azure back patches (not the defaults), MJPG, shadow: the default windows
+     * see no robot; sampled ones do, and track well. */
+    camera_config_t cc = wide_camera();
+    set3(cc.front_bgr, 30, 200, 230);
+    set3(cc.back_bgr, 210, 140, 0);
+    cc.jpeg_quality = 75;
+    cc.shadow = 0.45;
+    cc.shadow_u = 0.35;
+    cc.shadow_v = 0.45;
+    camera_t *cam = make_camera(cc);
+    track_config_t exact = track_config_from_camera(cam);
+    cv::RNG rng(2);
+    {
+        track_tracker_t tr(exact);
+        int seen = 0;
+        for (int i = 0; i < 20; i++) {
+            track_result_t r;
+            tr.process(render(cam, random_scene(rng), (uint64_t)i), &r);
+            seen += r.robot_seen;
+        }
+        assert_int_equal(seen, 0);
+    }
+    cv::Mat still = render(cam, still_scene(), 1);
+    track_config_t cfg = exact;
+    std::string rep, why;
+    int st = track_sample_colours(still, &cfg, &rep, &why);
+    if (st != TRACK_OK)
+        std::printf("# %s\n", why.c_str());
+    assert_int_equal(st, TRACK_OK);
+    std::printf("# %s\n", rep.c_str());
+    const int hf = hue_of(cc.front_bgr), hb = hue_of(cc.back_bgr), hball = hue_of(cc.ball_bgr);
+    assert_true(hue_in(cfg.front, hf) && !hue_in(cfg.front, hb) && !hue_in(cfg.front, hball));
+    assert_true(hue_in(cfg.back, hb) && !hue_in(cfg.back, hf) && !hue_in(cfg.back, hball));
+    assert_true(hue_in(cfg.ball, hball) && !hue_in(cfg.ball, hf) && !hue_in(cfg.ball, hb));
+    assert_true(std::fabs(cfg.patch_distance_m - 2 * cc.patch_offset_m) < 0.002);
+    acc_t a = accuracy(cam, cfg, 80, 6, 0);
+    std::printf("# sampled colours, MJPG, shadow, wide lens: p95 robot %.2f mm, heading %.2f deg, "
+                "ball %.2f mm, %d missed\n", a.pos, a.head, a.ball, a.missed);
+    assert_int_equal(a.missed, 0);
+    assert_true(a.pos < 3 && a.head < 5 && a.ball < 3);
+    camera_destroy(cam);
+}
+
+void test_sample_colours_refuses_overlap(void **)
+{
+    /* A front patch of nearly the ball's orange: refused, naming both. */
+    camera_config_t cc = wide_camera();
+    set3(cc.front_bgr, 20, 120, 250);
+    camera_t *cam = make_camera(cc);
+    track_config_t cfg = track_config_from_camera(cam);
+    const track_config_t before = cfg;
+    std::string rep, why;
+    assert_int_equal(track_sample_colours(render(cam, still_scene(), 1), &cfg, &rep, &why),
+                     TRACK_ERR_NOTFOUND);
+    std::printf("# %s\n", why.c_str());
+    assert_true(why.find("front patch") != std::string::npos && why.find("ball") != std::string::npos);
+    assert_true(std::memcmp(&before.front, &cfg.front, sizeof cfg.front) == 0);
+    camera_destroy(cam);
+}
+
+void test_ball_rim_never_joins_a_patch(void **)
+{
+    /* A yellow front patch with the orange ball touching the robot's front, blurred: the ball's
+     * yellowish rim must not pull the front patch's centroid (nor become a patch). */
+    camera_config_t cc = wide_camera();
+    set3(cc.front_bgr, 30, 200, 230);
+    set3(cc.back_bgr, 210, 140, 0);
+    cc.blur_sigma_px = 1.2;
+    camera_t *cam = make_camera(cc);
+    track_config_t cfg = track_config_from_camera(cam);
+    cfg.front = track_hsv_t{18, 40, 90, 255, 50, 255};  /* wide: takes in orange-yellow rims */
+    cfg.back = track_hsv_t{90, 112, 110, 255, 40, 255};
+    cfg.ball = track_hsv_t{0, 17, 100, 255, 60, 255};
+    track_tracker_t tr(cfg);
+    double worst_p = 0, worst_h = 0;
+    for (int i = 0; i < 12; i++) {
+        double th = -M_PI + i * M_PI / 6;
+        camera_scene_t s;
+        std::memset(&s, 0, sizeof s);
+        s.robot_present = s.ball_present = 1;
+        s.robot = field_pose_t{0.45 * std::cos(th), 0.3 * std::sin(th), th};
+        const double d = cc.robot_size_m / 2 + cc.ball_radius_m + 0.001;
+        s.ball.x = s.robot.x + d * std::cos(th);
+        s.ball.y = s.robot.y + d * std::sin(th);
+        track_result_t r;
+        assert_int_equal(tr.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
+        assert_true(r.robot_seen && r.ball_seen);
+        worst_p = std::max(worst_p, 1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
+        worst_h = std::max(worst_h, 180 / M_PI * std::fabs(std::remainder(r.robot.theta - th, 2 * M_PI)));
+        /* The patch pair is the real one: its front is not the ball. */
+        assert_true(std::hypot(r.front_px[0] - r.ball_px[0], r.front_px[1] - r.ball_px[1]) > 5);
+    }
+    std::printf("# ball touching a yellow front patch: worst robot %.2f mm, heading %.2f deg\n",
+                worst_p, worst_h);
+    assert_true(worst_p < 2.0);
+    assert_true(worst_h < 3.0);
+    camera_destroy(cam);
+}
+
+/* ---- morph_px ---- */
+
+void test_morph_px_odd_and_unbiased(void **)
+{
+    track_config_t c = track_default_config();
+    std::string why;
+    for (int m : {2, 4, 6}) {
+        c.morph_px = m;
+        assert_int_equal(track_config_check(&c, &why), TRACK_ERR_FORMAT);
+        assert_true(why.find("odd") != std::string::npos);
+    }
+    for (int m : {0, 1, 3, 5, 7}) {
+        c.morph_px = m;
+        assert_int_equal(track_config_check(&c, &why), TRACK_OK);
+    }
+    /* Centroids do not move with the kernel size: mean offset between morph 1 and 3 or 5 over
+     * frames stays below 0.05 px (an even kernel shifted it by half a pixel or more). */
+    camera_t *cam = make_camera(camera_default_config());
+    track_config_t base = track_config_from_camera(cam);
+    base.morph_px = 1;
+    track_tracker_t t1(base);
+    for (int m : {3, 5}) {
+        track_config_t cm = base;
+        cm.morph_px = m;
+        track_tracker_t tm(cm);
+        cv::RNG rng(12);
+        double du = 0, dv = 0;
+        int n = 0;
+        for (int i = 0; i < 30; i++) {
+            cv::Mat img = render(cam, random_scene(rng), (uint64_t)i);
+            track_result_t a, b;
+            t1.process(img, &a);
+            tm.process(img, &b);
+            if (!a.robot_seen || !b.robot_seen)
+                continue;
+            du += b.front_px[0] - a.front_px[0] + b.back_px[0] - a.back_px[0];
+            dv += b.front_px[1] - a.front_px[1] + b.back_px[1] - a.back_px[1];
+            n += 2;
+        }
+        assert_true(n > 40);
+        std::printf("# morph_px %d: mean centroid shift (%.3f, %.3f) px\n", m, du / n, dv / n);
+        assert_true(std::fabs(du / n) < 0.05 && std::fabs(dv / n) < 0.05);
+    }
+    camera_destroy(cam);
+}
+
+/* ---- a lab camera end to end ---- */
+
+void test_lab_camera_motion_blur_and_out_of_view(void **)
+{
+    camera_config_t cc = wide_camera();
+    cc.jpeg_quality = 75;
+    cc.exposure_s = 1.0 / 60;
+    camera_t *cam = make_camera(cc);
+    track_config_t cfg = track_config_from_camera(cam);
+    acc_t a = accuracy(cam, cfg, 80, 14, 0.4);
+    std::printf("# MJPG + motion blur, exact model: p95 robot %.2f mm, heading %.2f deg, ball %.2f "
+                "mm, %d missed\n", a.pos, a.head, a.ball, a.missed);
+    assert_int_equal(a.missed, 0);
+    assert_true(a.pos < 2.0 && a.head < 3.0 && a.ball < 2.0);
+    /* Out of view: off the carpet beyond the image edge, or only half in the image. */
+    track_tracker_t tr(cfg);
+    camera_scene_t s = still_scene();
+    s.robot_present = 0;
+    track_result_t r;
+    tr.process(render(cam, s, 3), &r);
+    assert_false(r.robot_seen);
+    s.robot_present = 1;
+    double u, v;
+    for (double x = 0.9; x < 1.5; x += 0.01) {
+        camera_project(cam, x, 0, 0.075, &u, &v);
+        if (u > cc.width)
+            break;
+        s.robot = field_pose_t{x, 0, M_PI / 2};  /* patches side by side across the edge */
+    }
+    s.robot.x += 0.005;
+    tr.process(render(cam, s, 4), &r);
+    assert_false(r.robot_seen);
+    camera_destroy(cam);
+}
+
+}  // namespace
+
+int main(void)
+{
+    cv::setNumThreads(1);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lens_model_hand_computed),
+        cmocka_unit_test(test_lens_model_matches_renderer),
+        cmocka_unit_test(test_intrinsics_opencv_yaml),
+        cmocka_unit_test(test_intrinsics_ros_camera_info),
+        cmocka_unit_test(test_config_with_camera_model_round_trip),
+        cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
+        cmocka_unit_test(test_shadowed_field_and_corner_fallback),
+        cmocka_unit_test(test_sample_colours_then_track),
+        cmocka_unit_test(test_sample_colours_refuses_overlap),
+        cmocka_unit_test(test_ball_rim_never_joins_a_patch),
+        cmocka_unit_test(test_morph_px_odd_and_unbiased),
+        cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
