@@ -40,7 +40,9 @@ expect 1 "bad config" -- "$TRACK" --config "$T/missing.yml" --video "$T/text.avi
   || bad "drl-camera --out"
 "$TRACK" --config "$CFG" --video "$T/drive.mkv" --print --no-publish > "$T/track.csv" 2> "$T/err" \
   || bad "drl-track --video: $(cat "$T/err")"
-if paste -d, <(tail -n +2 "$T/truth.csv") "$T/track.csv" | awk -F, '
+[ "$(head -1 "$T/track.csv")" = "seq,utime,robot_seen,x,y,theta,ball_seen,ball_x,ball_y" ] \
+  && ok "--print header" || bad "--print header: $(head -1 "$T/track.csv")"
+if paste -d, <(tail -n +2 "$T/truth.csv") <(tail -n +2 "$T/track.csv") | awk -F, '
     { n++; if ($12 != 1 || $16 != 1) { miss++; next }
       dr = sqrt(($13-$4)^2 + ($14-$5)^2); db = sqrt(($17-$8)^2 + ($18-$9)^2);
       if (dr > mr) mr = dr; if (db > mb) mb = db }
@@ -64,6 +66,56 @@ expect 0 "12 frames processed.*, 0 malformed, 0 dropped" -- "$TRACK" --config "$
 "$CAM" --script drive --frames 5 --jpeg 90 --lcm "file://$T/jpg.lcmlog?mode=w" || bad "drl-camera --jpeg"
 expect 0 "5 frames processed" -- "$TRACK" --config "$CFG" \
   --lcm-in "file://$T/jpg.lcmlog?mode=r&speed=0" --no-publish
+
+# CLI conventions: --help to stdout with no files, unknown options and bad numbers exit 2.
+for p in "$TRACK" "$CAM" "$BIN/drl-track-bench"; do
+  name=$(basename "$p")
+  (cd "$T" && mkdir -p help && cd help && "$p" --help > ../help.out 2> ../help.err); st=$?
+  if [ $st -eq 0 ] && grep -q "usage: $name" "$T/help.out" && [ ! -s "$T/help.err" ] \
+     && [ -z "$(ls -A "$T/help")" ]; then ok "$name --help"; else bad "$name --help (status $st)"; fi
+  "$p" -h > /dev/null 2>&1 && ok "$name -h" || bad "$name -h"
+  "$p" --no-such-option > "$T/u.out" 2> "$T/u.err"; st=$?
+  if [ $st -eq 2 ] && grep -q "usage:" "$T/u.err" && [ ! -s "$T/u.out" ]; then ok "$name unknown option"
+  else bad "$name unknown option (status $st)"; fi
+done
+expect 2 "threads.*1..64" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --threads 100000
+expect 2 "threads" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --threads 2x
+expect 2 "camera-height.*0.2..20" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --camera-height nan
+expect 2 "camera-height" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --camera-height inf
+expect 2 "max-frames" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --max-frames -1
+expect 2 "max-frames" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --max-frames 99999999999999999999
+expect 2 "output directory '$T/nodir' does not exist" -- "$TRACK" --calibrate "$T/nodir/c.yml" --image "$T/empty.png"
+expect 2 "output directory" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --csv "$T/nodir/x.csv"
+expect 2 "corners" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --corners 1,2,3
+expect 2 "frames.*1..1000000" -- "$CAM" --frames 0 --png "$T/x.png"
+expect 2 "k1.*-0.9..0.9" -- "$CAM" --k1 5 --png "$T/x.png"
+expect 2 "front-bgr" -- "$CAM" --front-bgr 1,2 --png "$T/x.png"
+expect 2 "output directory" -- "$CAM" --png "$T/nodir/x.png"
+expect 2 "frames" -- "$BIN/drl-track-bench" --frames abc
+expect 2 "preset" -- "$BIN/drl-track-bench" --preset nope
+
+# A lab camera: barrel lens, soft shadow, MJPG, yellow and azure patches. Calibrate and sample
+# colours from one still frame, check it, then track a motion-blurred video.
+LAB="--k1 -0.1 --k2 0.01 --focal 560 --shadow 0.45 --shadow-at 0.35,0.45 --front-bgr 30,200,230 --back-bgr 210,140,0"
+"$CAM" --script still --frames 1 --png "$T/still.png" $LAB --mjpg-quality 80 || bad "drl-camera still"
+expect 0 "self-calibrated" -- "$TRACK" --calibrate "$T/lab.yml" --image "$T/still.png" --sample-colours
+expect 0 "off their lines by 0\.[0-9]* mm RMS" -- "$TRACK" --check "$T/lab.yml" "$T/still.png" --png "$T/check.png"
+[ -s "$T/check.png" ] && ok "--check PNG" || bad "--check PNG missing"
+"$CAM" --script drive --frames 30 --exposure 0.016 --codec ffv1 --out "$T/lab.mkv" --truth "$T/labtruth.csv" $LAB \
+  || bad "drl-camera lab video"
+"$TRACK" --config "$T/lab.yml" --video "$T/lab.mkv" --no-publish --csv "$T/lab.csv" 2> "$T/err" \
+  || bad "drl-track lab video: $(cat "$T/err")"
+if paste -d, <(tail -n +2 "$T/labtruth.csv") <(tail -n +2 "$T/lab.csv") | awk -F, '
+    { n++; if ($15 != 1 || $18 != 1) { miss++; next }
+      dr = sqrt(($12-$4)^2 + ($13-$5)^2); db = sqrt(($16-$8)^2 + ($17-$9)^2);
+      if (dr > mr) mr = dr; if (db > mb) mb = db }
+    END { printf "lab video: %d frames, %d missed, worst robot %.2f mm, ball %.2f mm\n", n, miss, 1000*mr, 1000*mb;
+          exit !(n == 30 && miss == 0 && mr < 0.005 && mb < 0.005) }'; then ok "lab video tracking (csv)"
+else bad "lab video tracking"; fi
+# Intrinsics in both formats are accepted by --calibrate.
+printf 'image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [560, 0, 319.5, 0, 560, 239.5, 0, 0, 1]\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [-0.1, 0.01, 0, 0, 0]\n' > "$T/ros.yaml"
+expect 0 "from --intrinsics" -- "$TRACK" --calibrate "$T/lab2.yml" --image "$T/still.png" --intrinsics "$T/ros.yaml"
+expect 1 "bad intrinsics" -- "$TRACK" --calibrate "$T/lab3.yml" --image "$T/still.png" --intrinsics "$CFG"
 
 echo "$fails failure(s)"
 exit $((fails > 0))
