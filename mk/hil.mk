@@ -1,4 +1,4 @@
-# Hardware-in-the-loop run of the ball-pushing policies (issue 5, parts 3 and 4).
+# Hardware-in-the-loop run of the ball-pushing policies (the paper's real-robot protocol).
 #
 #   make hil                      the paper's real-robot protocol (7 start poses x 10 trials) for
 #                                 the best DRL and CRL policies of the training (drl-eval's
@@ -22,6 +22,7 @@ HIL_CRL     ?= $(call best_policy,crl)
 
 .PHONY: hil
 
+#> hil                 the paper's 7 x 10 robot protocol in the loop into results/hil [HIL_*=]
 hil: deps
 	$(MAKE) --no-print-directory build
 	@$(MAKE) --no-print-directory firmware || echo "hil: no simavr firmware image; drl-robot-emu stands in for the robot"

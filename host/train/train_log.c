@@ -37,14 +37,14 @@ static int enc_run(void *b, int off, int max, const void *m)
 }
 
 int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, uint64_t seed,
-                        const exp_episode_t *rec, const double *index, long env_steps,
-                        double wall_s, double final_performance)
+                        const exp_episode_t *rec, const double *index, const int64_t *utime,
+                        int64_t run_utime, long env_steps, double wall_s,
+                        double final_performance)
 {
-    int64_t base = (int64_t)run * 1000000000LL;
     for (int e = 0; e < cfg->exp.episodes; e++) {
         drl_episode_t m;
         memset(&m, 0, sizeof m);
-        m.utime = base + (int64_t)e * 1000;
+        m.utime = utime[e];
         m.problem = (char *)cfg->problem;
         m.scheme = (char *)cfg->scheme;
         m.run = run;
@@ -70,7 +70,8 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
     const char *names[] = {"alpha", "lambda", "gamma", "epsilon0", "epsilon_decay", "tau0",
                            "tau_dec", "max_steps", "giveup_total_steps", "double_trace",
                            "trace_normalised", "replacing_trace", "terminal_bootstrap",
-                           "rbf_normalised", "threshold", "final_window"};
+                           "rbf_normalised", "threshold", "final_window", "tau_schedule",
+                           "zero_first_update"};
     double values[] = {cfg->sarsa.alpha,
                        cfg->sarsa.lambda,
                        cfg->sarsa.gamma,
@@ -86,8 +87,10 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
                        cfg->exp.terminal_bootstrap,
                        cfg->grid.normalised,
                        cfg->threshold,
-                       cfg->final_window};
-    r.utime = base + (int64_t)cfg->exp.episodes * 1000;
+                       cfg->final_window,
+                       cfg->exp.tau_schedule,
+                       cfg->exp.zero_first_update};
+    r.utime = run_utime;
     r.problem = (char *)cfg->problem;
     r.scheme = (char *)cfg->scheme;
     r.preset = (char *)cfg->preset;
