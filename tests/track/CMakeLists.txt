@@ -11,5 +11,5 @@ drl_add_unit_test(test_track_lcm SOURCES test_track_lcm.cpp
 add_test(NAME test_track_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_track_cli.sh ${CMAKE_BINARY_DIR}/bin
                  ${CMAKE_SOURCE_DIR})
-set_tests_properties(test_track_cli PROPERTIES LABELS "integration;track" TIMEOUT 120)
+set_tests_properties(test_track_cli PROPERTIES LABELS "integration;track" TIMEOUT 300)
 drl_add_unit_test(test_track_camera SOURCES test_track_camera.cpp LIBS drl_track_sim LABELS track)

@@ -11,6 +11,12 @@ echo "-- tracker on rendered frames (config from the camera's exact projection)"
 "$BIN/drl-track-bench" --frames 300 --passes 10
 echo "-- tracker with a config from --calibrate on an empty frame"
 "$BIN/drl-track-bench" --frames 300 --passes 3 --calibrated | grep -v '^render_fps'
+for preset in wide lab; do
+  for calib in intrinsics self; do
+    echo "-- preset $preset, config from --calib $calib"
+    "$BIN/drl-track-bench" --frames 200 --passes 2 --preset "$preset" --calib "$calib" | grep -v '^render_fps'
+  done
+done
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 "$BIN/drl-camera" --script drive --frames 300 --out "$T/drive.avi"

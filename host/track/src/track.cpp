@@ -743,9 +743,10 @@ void track_tracker_t::candidates(int cls, std::vector<blob_t> *out, int min_area
         if (area < 0.5 * min_area || area > 2.0 * cfg_.max_blob_area_px)
             continue;
         cv::Rect br = cv::boundingRect(ct);
-        /* A blob cut by the image's edge is partly out of view: its centroid is biased. */
-        if (br.x == 0 || br.y == 0 || br.x + br.width >= coarse_[cls].cols ||
-            br.y + br.height >= coarse_[cls].rows)
+        /* A patch cut by the image's edge is partly out of view: its centroid is biased, and
+         * a robot half out of view is not reported. (A ball there still is.) */
+        if (cls != TRACK_CLASS_BALL && (br.x == 0 || br.y == 0 || br.x + br.width >= coarse_[cls].cols ||
+            br.y + br.height >= coarse_[cls].rows))
             continue;
         blob_t b;
         if (m.m00 > 0) {
@@ -869,12 +870,13 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
         const double k = px_per_m(b.u, b.v, zb);
         /* The ball's radius is its centre's height; with a height of 0 there is no size check. */
         const double expect = M_PI * std::pow(zb * k, 2);
-        /* A ball by the robot can be partly hidden by its top: the lower bound is loose. */
-        if (!(k > 0) || (expect > 0 && (b.area < 0.5 * lo * expect || b.area > hi * expect)))
+        /* Only an upper bound: a ball by the robot can be partly hidden by its top, one in a
+         * dark corner partly below the window's value bound. */
+        if (!(k > 0) || (expect > 0 && b.area > hi * expect))
             continue;
         double c[2], a;
         if (refine(bgr, TRACK_CLASS_BALL, b, c, &a) && a >= cfg_.min_ball_area_px &&
-            a <= cfg_.max_blob_area_px && a >= 0.5 * lo * expect) {
+            a <= cfg_.max_blob_area_px) {
             out->ball_seen = 1;
             ball_c[0] = c[0];
             ball_c[1] = c[1];
