@@ -625,6 +625,68 @@ void test_lab_camera_motion_blur_and_out_of_view(void **)
     camera_destroy(cam);
 }
 
+/* ---- intrinsics from a chessboard ---- */
+
+void test_chessboard_intrinsics(void **)
+{
+    /* Frames of a 9 x 6 (inner corners) board of 30 mm squares through a known lens, rendered
+     * pixel by pixel: each pixel's undistorted ray meets the board's plane. */
+    const cv::Matx33d K(560, 0, 319.5, 0, 560, 239.5, 0, 0, 1);
+    const std::vector<double> D{-0.1, 0.01, 0, 0, 0};
+    const int W = 640, H = 480;
+    std::vector<cv::Point2d> px, und;
+    for (int v = 0; v < H; v++)
+        for (int u = 0; u < W; u++)
+            px.emplace_back(u, v);
+    cv::undistortPoints(px, und, K, D);
+    const double sq = 0.03;
+    std::vector<cv::Mat> frames;
+    const double poses[6][6] = {{0.25, 0.1, 0.0, -0.12, -0.08, 0.55}, {-0.3, 0.2, 0.1, -0.15, -0.06, 0.6},
+                                {0.1, -0.35, -0.1, -0.1, -0.1, 0.5}, {0.2, 0.3, 0.2, -0.2, -0.05, 0.65},
+                                {-0.2, -0.25, 0.0, -0.05, -0.12, 0.55}, {0.0, 0.0, 0.3, -0.13, -0.09, 0.45}};
+    for (const auto &ps : poses) {
+        cv::Matx33d R;
+        cv::Rodrigues(cv::Vec3d(ps[0], ps[1], ps[2]), R);
+        const cv::Vec3d t(ps[3], ps[4], ps[5]);
+        /* Board plane z = 0 in board coordinates: camera point = R X + t. */
+        const cv::Vec3d n = R * cv::Vec3d(0, 0, 1);
+        const double dn = n.dot(t);
+        cv::Mat img(H, W, CV_8UC3);
+        for (int i = 0; i < W * H; i++) {
+            const cv::Vec3d ray(und[(size_t)i].x, und[(size_t)i].y, 1.0);
+            const double s = dn / n.dot(ray);
+            const cv::Vec3d X = R.t() * (s * ray - t);
+            /* Squares from -1 to 10 along x and -1 to 7 along y: inner corners 0..8 x 0..5. */
+            const int cx = (int)std::floor(X[0] / sq), cy = (int)std::floor(X[1] / sq);
+            uint8_t c = 200;
+            if (cx >= -1 && cx < 9 && cy >= -1 && cy < 6)
+                c = ((cx + cy) & 1) ? 230 : 25;
+            img.at<cv::Vec3b>(i / W, i % W) = cv::Vec3b(c, c, c);
+        }
+        cv::GaussianBlur(img, img, cv::Size(0, 0), 0.7);
+        frames.push_back(img);
+    }
+    track_camera_t k{};
+    double rms = 0;
+    int used = 0;
+    std::string why;
+    int st = track_calibrate_intrinsics(frames, 9, 6, sq, &k, &rms, &used, &why);
+    if (st != TRACK_OK)
+        std::printf("# %s\n", why.c_str());
+    assert_int_equal(st, TRACK_OK);
+    std::printf("# chessboard: %d of 6 frames, rms %.3f px, f %.1f %.1f, c %.1f %.1f, k1 %.4f k2 "
+                "%.4f\n", used, rms, k.fx, k.fy, k.cx, k.cy, k.dist[0], k.dist[1]);
+    assert_true(used >= 5);
+    assert_true(rms < 0.5); /* the frames are drawn without anti-aliasing */
+    assert_true(std::fabs(k.fx - 560) < 5 && std::fabs(k.fy - 560) < 5);
+    assert_true(std::fabs(k.cx - 319.5) < 5 && std::fabs(k.cy - 239.5) < 5);
+    assert_true(std::fabs(k.dist[0] + 0.1) < 0.03);
+    /* A wrong board size finds nothing, and says what to check. */
+    assert_int_equal(track_calibrate_intrinsics(frames, 7, 7, sq, &k, &rms, &used, &why),
+                     TRACK_ERR_NOTFOUND);
+    assert_true(why.find("inner corners") != std::string::npos);
+}
+
 }  // namespace
 
 int main(void)
@@ -643,6 +705,7 @@ int main(void)
         cmocka_unit_test(test_ball_rim_never_joins_a_patch),
         cmocka_unit_test(test_morph_px_odd_and_unbiased),
         cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
+        cmocka_unit_test(test_chessboard_intrinsics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
