@@ -7,4 +7,5 @@ drl_add_unit_test(test_track_lcm SOURCES test_track_lcm.cpp
 
 drl_add_program_test(test_track_cli SCRIPT test_track_cli.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
-                     PROGRAMS drl-track drl-camera LABELS track TIMEOUT 120)
+                     PROGRAMS drl-track drl-camera drl-track-bench LABELS track TIMEOUT 300)
+drl_add_unit_test(test_track_camera SOURCES test_track_camera.cpp LIBS drl_track_sim LABELS track)
