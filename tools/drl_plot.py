@@ -40,8 +40,14 @@ PAPER = {
                     ttt=None, cells=9375, hours=0.34, real=57.14),
     },
 }
-ORDER = {"mcar3d": ["drl", "crl5", "crl9"], "ballpush": ["drl", "crl"]}
-COLOURS = {"drl": "tab:blue", "crl5": "tab:orange", "crl9": "tab:green", "crl": "tab:red"}
+ORDER = {"mcar3d": ["drl", "drl-ca", "drl-ca-inc", "drl-lenient", "crl5", "crl9"],
+         "ballpush": ["drl", "drl-ca", "drl-ca-inc", "drl-lenient", "crl"]}
+COLOURS = {"drl": "tab:blue", "crl5": "tab:orange", "crl9": "tab:green", "crl": "tab:red",
+           "drl-ca": "tab:purple", "drl-ca-inc": "tab:brown", "drl-lenient": "tab:cyan"}
+# The coordinated DRL schemes (beyond the paper; no paper values).
+for _p in ("mcar3d", "ballpush"):
+    PAPER[_p].update({"drl-ca": dict(label="DRL-CA"), "drl-ca-inc": dict(label="DRL-CA-Inc"),
+                      "drl-lenient": dict(label="DRL-Lenient")})
 
 
 def label(problem, scheme):

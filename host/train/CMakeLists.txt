@@ -1,5 +1,6 @@
 # drl-train and drl-eval: the training host programs (problems plug in through problem.h).
-add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c problem_mcar3d.c)
+add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c problem_mcar3d.c
+  train_coord.c)
 target_include_directories(drl_train_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_lcmtypes)
 if(TARGET drl_ballpush)

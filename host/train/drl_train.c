@@ -14,6 +14,7 @@
 #include "rl/qtab.h"
 #include "rl/rbf.h"
 #include "rl/status.h"
+#include "train_coord.h"
 #include "train_log.h"
 #include "train_stats.h"
 
@@ -60,6 +61,7 @@ static void usage(FILE *f)
             "                                    later episodes stop at once and score the worst\n"
             "  --quiet                           no progress line\n"
             "  --help\n");
+    fputs(train_coord_help, f);
     for (int i = 0; problem_list[i]; i++)
         if (problem_list[i]->options_help)
             fputs(problem_list[i]->options_help, f);
@@ -272,6 +274,8 @@ static int run_one(shared_t *sh, int run, run_result_t *out)
     scheme_t s;
     size_t stride = rbf_padded(&cfg->grid);
     int st = scheme_init(&s, cfg->nagents, cfg->agents, cfg->ncmd, stride, &cfg->sarsa);
+    if (st == RL_OK && (st = scheme_set_coord(&s, &cfg->coord)) != RL_OK)
+        scheme_free(&s);
     float *scratch = st ? NULL : aligned_alloc(64, 3 * stride * sizeof(float));
     if (st || !scratch) {
         free(scratch);
@@ -389,7 +393,9 @@ int main(int argc, char **argv)
             cli.quiet = 1;
             continue;
         }
-        int r = apply_generic(&cfg, &cli, name, value);
+        int r = train_coord_option(&cfg, name, value);
+        if (r == 1)
+            r = apply_generic(&cfg, &cli, name, value);
         if (r < 0)
             return 2;
         if (r == 0)
@@ -542,6 +548,8 @@ int main(int argc, char **argv)
     }
     printf("\n");
     printf("  Q memory cells: %ld\n", cells);
+    if (train_coord_cells(&cfg))
+        printf("  coordination memory cells: %ld (lenient temperatures)\n", train_coord_cells(&cfg));
     printf("  environment steps: %ld (%.0f steps/s per core)\n", steps, cpu > 0 ? steps / cpu : 0.0);
     printf("  wall time: %.2f s on %d threads; log %s, policies in %s/\n", wall, jobs, cli.log,
            policy_dir);

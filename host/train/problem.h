@@ -6,6 +6,7 @@
 
 #include <stdint.h>
 
+#include "rl/coord.h"
 #include "rl/env.h"
 #include "rl/experiment.h"
 #include "rl/rbf.h"
@@ -26,6 +27,7 @@ typedef struct {
     int ncmd;
     rl_agent_spec_t agents[RL_MAX_AGENTS];
     sarsa_params_t sarsa;
+    coord_params_t coord; /* DRL-CA / DRL-Lenient; COORD_INDEPENDENT for drl and CRL */
     exp_config_t exp;
     double threshold;     /* time-to-threshold level of the paper index */
     int final_window;     /* final performance: mean over the last final_window episodes */

@@ -22,8 +22,34 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     *p = ballpush_default_preset();
     cfg->problem_params = &g_params;
     const ballpush_scheme_params_t *sp;
-    if (strcmp(scheme, "drl") == 0) {
-        sp = &p->drl;
+    static ballpush_scheme_params_t coord_sp;
+    int kind = coord_kind_parse(scheme);
+    if (kind >= 0) {
+        /* The coordinated DRL schemes (beyond the paper) take the authors' tuned values for
+         * ball-pushing: DRL-CA alpha 0.4, lambda 0.95, tau0 1.1, dec 10; DRL-CA-Inc alpha 0.3,
+         * lambda 0.95, tau0 0.5, dec 13; DRL-Lenient alpha 0.2, lambda 0.95, k 1, beta 0.6 with
+         * DRL's softmax schedule. CA subtracts the uniform probability 1/|A_m| (their
+         * ball-pushing form). Everything else (v_l levels, RBF grid) is DRL's. */
+        coord_sp = p->drl;
+        cfg->coord = coord_defaults((coord_kind_t)kind);
+        cfg->coord.ca_uniform_baseline = 1;
+        if (kind == COORD_CA_DEC) {
+            coord_sp.alpha = 0.4;
+            coord_sp.lambda = 0.95;
+            coord_sp.tau0 = 1.1;
+            coord_sp.tau_dec = 10.0;
+        } else if (kind == COORD_CA_INC) {
+            coord_sp.alpha = 0.3;
+            coord_sp.lambda = 0.95;
+            coord_sp.tau0 = 0.5;
+            coord_sp.tau_dec = 13.0;
+        } else if (kind == COORD_LENIENT) {
+            coord_sp.alpha = 0.2;
+            coord_sp.lambda = 0.95;
+            cfg->coord.lenient_k = 1.0;
+            cfg->coord.lenient_beta = 0.6;
+        }
+        sp = &coord_sp;
         /* Agent v_l sets the linear speed, agent a_w the angular acceleration; one common
          * reward (the env reports it once per agent). */
         cfg->nagents = 2;
@@ -62,7 +88,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
             j->value[a][1] = ballpush_preset_aw_level(p, a % p->aw_levels);
         }
     } else {
-        return "unknown scheme (ballpush has: drl, crl)";
+        return "unknown scheme (ballpush has: drl, drl-ca, drl-ca-inc, drl-lenient, crl)";
     }
     cfg->ncmd = BALLPUSH_NCMD;
     cfg->sarsa.alpha = sp->alpha;
@@ -145,7 +171,7 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
 
 const problem_t problem_ballpush = {
     .name = "ballpush",
-    .schemes = "drl|crl",
+    .schemes = "drl|drl-ca|drl-ca-inc|drl-lenient|crl",
     .presets = "paper",
     .configure = configure,
     .set_option = set_option,

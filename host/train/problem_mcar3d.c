@@ -58,12 +58,29 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     else
         return "unknown preset (mcar3d has: paper, textbook)";
 
-    /* Table 2: DRL alpha 0.2, CRL-5a 0.25, CRL-9a 0.2; lambda 0.95, epsilon 0.06 for all. */
-    if (strcmp(scheme, "drl") == 0) {
+    /* Table 2: DRL alpha 0.2, CRL-5a 0.25, CRL-9a 0.2; lambda 0.95, epsilon 0.06 for all.
+     * The coordinated DRL schemes (beyond the paper) take the values the authors' hill climbing
+     * found for their joint-state agents: DRL-CA alpha 0.2, epsilon 0.05; DRL-CA-Inc alpha 0.3,
+     * epsilon 0.02; DRL-Lenient alpha 0.15, epsilon 0.10, k 3, beta 0.75; lambda 0.95 for all. */
+    int kind = coord_kind_parse(scheme);
+    double epsilon0 = 0.06;
+    if (kind >= 0) {
         cfg->nagents = 2;
         spec_axis(&cfg->agents[0], "x", 0, 0);
         spec_axis(&cfg->agents[1], "y", 1, 1);
         cfg->sarsa.alpha = 0.2;
+        cfg->coord = coord_defaults((coord_kind_t)kind);
+        if (kind == COORD_CA_DEC) {
+            epsilon0 = 0.05;
+        } else if (kind == COORD_CA_INC) {
+            cfg->sarsa.alpha = 0.3;
+            epsilon0 = 0.02;
+        } else if (kind == COORD_LENIENT) {
+            cfg->sarsa.alpha = 0.15;
+            epsilon0 = 0.10;
+            cfg->coord.lenient_k = 3.0;
+            cfg->coord.lenient_beta = 0.75;
+        }
     } else if (strcmp(scheme, "crl5") == 0) {
         cfg->nagents = 1;
         spec_joint(&cfg->agents[0], 0);
@@ -73,7 +90,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
         spec_joint(&cfg->agents[0], 1);
         cfg->sarsa.alpha = 0.2;
     } else {
-        return "unknown scheme (mcar3d has: drl, crl5, crl9)";
+        return "unknown scheme (mcar3d has: drl, drl-ca, drl-ca-inc, drl-lenient, crl5, crl9)";
     }
     cfg->ncmd = 2;
     cfg->sarsa.lambda = 0.95;
@@ -103,7 +120,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->exp.episodes = 300;
     cfg->exp.max_steps = 5000;
     cfg->exp.explore = EXPLORE_EGREEDY;
-    cfg->exp.epsilon0 = 0.06;
+    cfg->exp.epsilon0 = epsilon0;
     cfg->exp.epsilon_decay = 0.99;
     cfg->exp.terminal_bootstrap = paper; /* the authors do not zero the goal's next value */
     cfg->exp.giveup_total_steps = paper ? (long)(5000.0 * 300 / 2.5) : 0;
@@ -177,7 +194,7 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
 
 const problem_t problem_mcar3d = {
     .name = "mcar3d",
-    .schemes = "drl|crl5|crl9",
+    .schemes = "drl|drl-ca|drl-ca-inc|drl-lenient|crl5|crl9",
     .presets = "paper|textbook",
     .configure = configure,
     .set_option = set_option,

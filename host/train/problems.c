@@ -26,6 +26,7 @@ const char *problem_configure(const problem_t *prob, train_config_t *cfg, const 
     snprintf(cfg->scheme, sizeof cfg->scheme, "%s", scheme);
     snprintf(cfg->preset, sizeof cfg->preset, "%s", preset);
     cfg->seed = 1;
+    cfg->coord = coord_defaults(COORD_INDEPENDENT);
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     cfg->jobs = ncpu > 0 ? (int)ncpu : 1;
     return prob->configure(cfg, scheme, preset);

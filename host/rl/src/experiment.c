@@ -12,6 +12,17 @@ static int choose(const exp_config_t *cfg, const double *q, int n, double explor
     return select_egreedy(q, n, explore, rng);
 }
 
+/* CA: the probability p_m with which an agent chose action a from values q (rl/coord.h). */
+static double ca_prob(const exp_config_t *cfg, const coord_t *co, const double *q, int n,
+                      double explore, int a, rl_rng_t *rng)
+{
+    if (co->p.ca_prob == CA_PROB_BOLTZMANN)
+        return coord_prob_boltzmann_draw(q, n, co->p.ca_tau, rng);
+    if (cfg->explore == EXPLORE_SOFTMAX)
+        return coord_prob_softmax(q, n, explore, a);
+    return coord_prob_egreedy(q, n, explore, a);
+}
+
 static double agent_reward(const scheme_agent_t *ag, const env_step_t *out)
 {
     return ag->spec.reward_index < 0 ? out->reward : out->agent_reward[ag->spec.reward_index];
@@ -42,6 +53,14 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
     float *phi0 = buf[0], *phi1 = buf[1], *phi2 = buf[2];
     double qs0, qs1, qs2 = 1.0;
     env_step_t out, out_next;
+    coord_t *co = &s->coord;
+    int ca = co->p.kind == COORD_CA_DEC || co->p.kind == COORD_CA_INC;
+    int lenient = co->p.kind == COORD_LENIENT && co->temp[0] != NULL;
+    double prob[RL_MAX_AGENTS];
+    int nact[RL_MAX_AGENTS];
+    double sigma = ca ? co->p.ca_sigma0 : 1.0, sigma_next = sigma;
+    for (int i = 0; i < s->nagents; i++)
+        nact[i] = s->agent[i].learner.nactions;
 
     memset(rec, 0, sizeof *rec);
     rec->explore = explore;
@@ -72,6 +91,12 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
         rec->global_return += out.reward;
         for (int i = 0; i < s->nagents; i++)
             a_next[i] = choose(cfg, q_next[i], s->agent[i].learner.nactions, explore, rng);
+        if (ca) {
+            /* The sigma of a_{t+1}: used by the next transition's update (one step of lag). */
+            for (int i = 0; i < s->nagents; i++)
+                prob[i] = ca_prob(cfg, co, q_next[i], nact[i], explore, a_next[i], rng);
+            sigma_next = coord_ca_sigma(&co->p, prob, nact, s->nagents);
+        }
         int more = !out.terminal && steps < step_limit;
         if (more) {
             memset(&out_next, 0, sizeof out_next);
@@ -91,12 +116,22 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
             double boot = (out.terminal && !cfg->terminal_bootstrap) ? 0.0 : l->p.gamma;
             double delta = r + boot * q_next[i][a_next[i]] - q_sa[i];
             double q_look[2][SARSA_MAX_ACTIONS];
-            sarsa_update(l, phi0, qs0, a[i], delta, more ? 2 : 1, look, look_scale, q_look);
+            if (lenient && !coord_lenient_visit(co, i, phi0, a[i], delta, rng, NULL)) {
+                /* Skipped: weights unchanged, one ordinary trace step. */
+                sarsa_double_t dt = l->p.double_trace;
+                l->p.double_trace = SARSA_DOUBLE_OFF;
+                sarsa_update(l, phi0, qs0, a[i], 0.0, more ? 2 : 1, look, look_scale, q_look);
+                l->p.double_trace = dt;
+            } else {
+                sarsa_update(l, phi0, qs0, a[i], sigma * delta, more ? 2 : 1, look, look_scale,
+                             q_look);
+            }
             q_sa[i] = q_look[0][a_next[i]];
             if (more)
                 memcpy(q_next[i], q_look[1], sizeof q_look[1]);
             a[i] = a_next[i];
         }
+        sigma = sigma_next;
         if (!more) {
             rec->goal = out.terminal && out.goal;
             break;

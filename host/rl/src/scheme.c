@@ -39,6 +39,8 @@ void scheme_free(scheme_t *s)
 {
     for (int i = 0; i < RL_MAX_AGENTS; i++)
         sarsa_free(&s->agent[i].learner);
+    coord_free(&s->coord);
+    memset(&s->coord, 0, sizeof s->coord);
     s->nagents = 0;
 }
 
@@ -59,4 +61,18 @@ void scheme_command(const scheme_t *s, const int *actions, double *cmd)
         for (int j = 0; j < sp->ncomp; j++)
             cmd[sp->comp[j]] = sp->value[actions[i]][j];
     }
+}
+
+int scheme_set_coord(scheme_t *s, const coord_params_t *p)
+{
+    int nactions[RL_MAX_AGENTS];
+    for (int i = 0; i < s->nagents; i++)
+        nactions[i] = s->agent[i].learner.nactions;
+    coord_free(&s->coord);
+    int st = coord_init(&s->coord, p, s->nagents, nactions, s->agent[0].learner.stride);
+    if (st) {
+        coord_free(&s->coord);
+        memset(&s->coord, 0, sizeof s->coord);
+    }
+    return st;
 }

@@ -7,6 +7,7 @@
 #ifndef RL_SCHEME_H
 #define RL_SCHEME_H
 
+#include "rl/coord.h"
 #include "rl/env.h"
 #include "rl/rbf.h"
 #include "rl/sarsa.h"
@@ -33,7 +34,11 @@ typedef struct {
     int nagents;
     int ncmd;
     scheme_agent_t agent[RL_MAX_AGENTS];
+    coord_t coord; /* how the agents' updates are coordinated (rl/coord.h); after scheme_init:
+                      COORD_INDEPENDENT, nothing allocated */
 } scheme_t;
+
+_Static_assert(RL_MAX_AGENTS == COORD_MAX_AGENTS, "coord.h and scheme.h agree on the agents");
 
 /* Sets up nagents agents with the same learning parameters over features of length stride.
  * Returns RL_OK, RL_ERR_ARG (bad spec: components out of range or claimed twice) or
@@ -41,6 +46,11 @@ typedef struct {
 int scheme_init(scheme_t *s, int nagents, const rl_agent_spec_t *specs, int ncmd, size_t stride,
                 const sarsa_params_t *p);
 void scheme_free(scheme_t *s);
+
+/* Makes the scheme's agents learn under coordination p (DRL-CA, DRL-Lenient; see rl/coord.h),
+ * allocating what it needs once. Returns RL_OK, RL_ERR_ARG or RL_ERR_NOMEM (the scheme stays
+ * independent then). */
+int scheme_set_coord(scheme_t *s, const coord_params_t *p);
 
 /* Memory cells of all Q functions: sum over agents of nactions * nfeatures. */
 long scheme_q_cells(const scheme_t *s, int nfeatures);

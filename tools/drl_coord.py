@@ -1,0 +1,184 @@
+#!/usr/bin/env python3
+"""drl_coord: the coordinated DRL schemes (DRL-CA, DRL-CA-Inc, DRL-Lenient) beside DRL-Independent
+and CRL, over several seeds.
+
+    drl_coord.py OUT_DIR --table coordination.md
+
+OUT_DIR is what tools/reproduce_coordination.sh writes: OUT_DIR/mcar3d/seedN/*.lcmlog and
+OUT_DIR/ballpush/seedN/*.lcmlog (+ eval-*.lcmlog). Each training log is read on its own and
+named by its file name (drl-ca-boltzmann is drl-ca with the authors' CA probabilities).
+
+3-D mountain car, per seed and scheme: final performance (mean over runs of the last 100
+episodes) by the paper's index (the mean of the agents' own returns for DRL) and by the
+joint-goal return (-1 per step until both coordinates are at the goal; the same score for every
+scheme), and the time to threshold (first episode whose run-averaged curve is >= -240.91) by
+both. Then the mean over seeds and the verdict the comparison asks for: does a DRL variant reach
+a joint-goal final at least CRL-5a's while reaching the threshold first?
+
+Ball-pushing: % goals at the last training episode, time to 37.98 %, and the best policy's
+greedy success with a 95 % Wilson interval.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import drl_logs  # noqa: E402
+from drl_logs import LogError  # noqa: E402
+
+MCAR_THR = -240.91
+PUSH_THR = 37.98
+ORDER = ["drl", "drl-ca", "drl-ca-boltzmann", "drl-ca-inc", "drl-ca-inc-boltzmann",
+         "drl-lenient", "crl5", "crl9", "crl"]
+
+
+def wilson(k: int, n: int, z: float = 1.959964):
+    """95 % Wilson score interval of a binomial proportion k/n, in %."""
+    if n == 0:
+        return float("nan"), float("nan")
+    p = k / n
+    den = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return 100 * (centre - half), 100 * (centre + half)
+
+
+def order_key(name):
+    return (ORDER.index(name) if name in ORDER else 99, name)
+
+
+def seed_dirs(root: Path):
+    return sorted((d for d in root.glob("seed*") if d.is_dir()),
+                  key=lambda d: int(d.name[4:]) if d.name[4:].isdigit() else 0)
+
+
+def load_one(path: Path):
+    data = drl_logs.load([str(path)])
+    if len(data) != 1:
+        raise LogError(f"{path}: holds {len(data)} schemes, expected one")
+    return next(iter(data.values()))
+
+
+def mcar_section(root: Path):
+    rows = {}  # name -> list of (seed, final paper, final joint, ttt paper, ttt joint)
+    for d in seed_dirs(root):
+        for log in sorted(d.glob("*.lcmlog")):
+            s = load_one(log)
+            w = min(100, s.nepisodes)
+            rows.setdefault(log.stem, []).append((
+                d.name[4:], s.paper_index[:, -w:].mean(), s.global_return[:, -w:].mean(),
+                drl_logs.first_at_or_above(s.paper_index.mean(axis=0), MCAR_THR),
+                drl_logs.first_at_or_above(s.global_return.mean(axis=0), MCAR_THR),
+                s.nruns, s.nepisodes))
+    if not rows:
+        return [], {}
+    lines = ["## 3-D mountain car", "",
+             "| scheme | seed | runs x episodes | final, paper index | final, joint-goal return | "
+             "time to threshold, paper index | time to threshold, joint-goal |",
+             "|---|---|---|---|---|---|---|"]
+    means = {}
+    for name in sorted(rows, key=order_key):
+        for seed, f, j, t, tj, nr, ne in rows[name]:
+            lines.append(f"| {name} | {seed} | {nr} x {ne} | {f:.2f} | {j:.2f} | "
+                         f"{t or 'not reached'} | {tj or 'not reached'} |")
+    lines += ["", "Mean over seeds (a threshold not reached counts as the last episode + 1, "
+              "so the mean is a lower bound then):", "",
+              "| scheme | seeds | final, paper index (sd over seeds) | final, joint-goal return "
+              "(sd) | time to threshold, paper index (range) | time to threshold, joint-goal "
+              "(range) |", "|---|---|---|---|---|---|"]
+    for name in sorted(rows, key=order_key):
+        r = rows[name]
+        ne = r[0][6]
+        f = np.array([x[1] for x in r])
+        j = np.array([x[2] for x in r])
+        t = np.array([x[3] or ne + 1 for x in r], float)
+        tj = np.array([x[4] or ne + 1 for x in r], float)
+        sd = (lambda a: a.std(ddof=1) if len(a) > 1 else 0.0)
+        means[name] = dict(final=f.mean(), joint=j.mean(), ttt=t.mean(), ttt_joint=tj.mean(),
+                           joints=j, ttts=t, n=len(r))
+        lines.append(f"| {name} | {len(r)} | {f.mean():.2f} ({sd(f):.2f}) | {j.mean():.2f} "
+                     f"({sd(j):.2f}) | {t.mean():.0f} ({t.min():.0f}-{t.max():.0f}) | "
+                     f"{tj.mean():.0f} ({tj.min():.0f}-{tj.max():.0f}) |")
+    ref = means.get("crl5")
+    if ref:
+        lines += ["", "Against CRL-5a (mean over the same seeds): a DRL variant meets the bar if "
+                  "its joint-goal final is at least CRL-5a's and its time to threshold (paper "
+                  "index, as the paper measures DRL's lead) is below CRL-5a's.", "",
+                  "| scheme | joint-goal final minus CRL-5a's | seeds where it is >= CRL-5a's | "
+                  "time to threshold minus CRL-5a's | meets the bar |", "|---|---|---|---|---|"]
+        for name in sorted(means, key=order_key):
+            if not name.startswith("drl"):
+                continue
+            m = means[name]
+            k = min(len(m["joints"]), len(ref["joints"]))
+            wins = int(np.sum(m["joints"][:k] >= ref["joints"][:k]))
+            ok = m["joint"] >= ref["joint"] and m["ttt"] < ref["ttt"]
+            lines.append(f"| {name} | {m['joint'] - ref['joint']:+.2f} | {wins} of {k} | "
+                         f"{m['ttt'] - ref['ttt']:+.0f} | {'yes' if ok else 'no'} |")
+    return lines, means
+
+
+def push_section(root: Path):
+    rows = []
+    for d in seed_dirs(root):
+        for log in sorted(d.glob("*.lcmlog"), key=lambda p: order_key(p.stem)):
+            if log.name.startswith("eval"):
+                continue
+            s = load_one(log)
+            curve = s.paper_index.mean(axis=0)
+            ev = d / f"eval-{log.stem}.lcmlog"
+            best = None
+            if ev.exists():
+                evs = [e for e in drl_logs.load_eval([str(ev)]) if e.policy >= 0]
+                if evs:
+                    best = evs[-1] if len(evs) == 1 else max(evs, key=lambda e: len(e.goal))
+            rows.append((log.stem, d.name[4:], s, curve, best))
+    if not rows:
+        return []
+    lines = ["## Ball-pushing", "",
+             "| scheme | seed | runs x episodes | % goals during training at the last episode "
+             "(mean over runs) | first episode >= 37.98 % | best policy: goals / greedy "
+             "episodes | % (95 % Wilson interval) |", "|---|---|---|---|---|---|---|"]
+    for name, seed, s, curve, best in rows:
+        t = drl_logs.first_at_or_above(curve, PUSH_THR)
+        if best is not None:
+            k, n = int(best.goal.sum()), len(best.goal)
+            lo, hi = wilson(k, n)
+            bcell = f"{k} / {n} | {100 * k / n:.1f} ({lo:.1f}-{hi:.1f})"
+        else:
+            bcell = "not evaluated | -"
+        lines.append(f"| {name} | {seed} | {s.nruns} x {s.nepisodes} | {curve[-1]:.2f} | "
+                     f"{t or 'not reached'} | {bcell} |")
+    lines += ["", "Best policy: drl-eval scores each run's final policy over 100 selection "
+              "episodes, keeps the best, and runs it over 1000 new greedy episodes."]
+    return lines
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="drl_coord.py", description=__doc__.split("\n")[0])
+    ap.add_argument("root", help="folder written by tools/reproduce_coordination.sh")
+    ap.add_argument("--table", required=True, help="markdown file to write")
+    args = ap.parse_args(argv)
+    root = Path(args.root)
+    try:
+        mlines, _ = mcar_section(root / "mcar3d")
+        plines = push_section(root / "ballpush")
+    except LogError as ex:
+        print(f"drl_coord: {ex}", file=sys.stderr)
+        return 1
+    if not mlines and not plines:
+        print(f"drl_coord: {root}: no mcar3d/seedN or ballpush/seedN logs", file=sys.stderr)
+        return 1
+    text = "\n".join(["# Coordinated DRL schemes", ""] + mlines + [""] + plines) + "\n"
+    Path(args.table).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.table).write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
