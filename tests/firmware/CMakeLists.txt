@@ -18,6 +18,15 @@ if(TARGET drl-avrsim AND TARGET drl_fw_avr)
                    ${CMAKE_BINARY_DIR}/tests/firmware_e2e 200)
   set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
                        TIMEOUT 120 RUN_SERIAL TRUE)
+  # The same with a trained DRL-Lenient ball-pushing policy.
+  if(TARGET drl-train)
+    add_test(NAME test_firmware_e2e_avrsim_lenient
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e_coord.sh ${CMAKE_BINARY_DIR}/bin
+                     ${CMAKE_BINARY_DIR}/tests ${DRL_FW_SIM_ELF}
+                     ${CMAKE_BINARY_DIR}/tests/firmware_e2e_lenient)
+    set_tests_properties(test_firmware_e2e_avrsim_lenient PROPERTIES
+                         LABELS "integration;firmware" TIMEOUT 180 RUN_SERIAL TRUE)
+  endif()
 endif()
 
 # libFuzzer target for the frame parser, built with clang whatever the main compiler is.

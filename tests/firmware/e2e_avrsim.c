@@ -2,8 +2,11 @@
  * drl-flash over the pseudo-terminal, STATE frames in and actions out, each equal to the host
  * build of the fixed-point evaluator; a cut and a corrupt upload keep the old policy; the
  * watchdog stops the wheels when the states stop. Prints the cycles per decision.
+ * With a fifth argument the first policy is a trained .qtab (e.g. a DRL-CA or DRL-Lenient
+ * ball-pushing policy) instead of a synthetic one: the robot must then also report its scheme
+ * name, and its greedy actions must agree with the float policy's on most states.
  *
- *   e2e_avrsim BIN_DIR FIRMWARE.elf WORK_DIR [NSTATES]      exit 0 on success */
+ *   e2e_avrsim BIN_DIR FIRMWARE.elf WORK_DIR [NSTATES [POLICY.qtab]]   exit 0 on success */
 #define _XOPEN_SOURCE 700
 #include <errno.h>
 #include <fcntl.h>
@@ -99,8 +102,14 @@ static int run(const char *bin, const char *pty, const char *pol, const char *ex
 static void make_policy(const char *shape, uint64_t seed, const char *path, qtab_t *q,
                         uint8_t **pol, size_t *len)
 {
-    if (polgen_make(q, shape, seed) != RL_OK)
+    if (!strncmp(shape, "file:", 5)) {
+        if (qtab_load(shape + 5, q) != RL_OK) {
+            fprintf(stderr, "e2e_avrsim: cannot load policy %s\n", shape + 5);
+            exit(2);
+        }
+    } else if (polgen_make(q, shape, seed) != RL_OK) {
         exit(2);
+    }
     polx_opts_t o;
     polx_default_opts(&o, q);
     if (polx_build(q, &o, pol, len) != RL_OK || polx_write_file(path, *pol, *len) != RL_OK)
@@ -115,6 +124,9 @@ int main(int argc, char **argv)
     }
     const char *bin = argv[1], *elf = argv[2], *work = argv[3];
     long nstates = argc > 4 ? atol(argv[4]) : 200;
+    char trained[1100] = "";
+    if (argc > 5)
+        snprintf(trained, sizeof trained, "file:%s", argv[5]);
     if (access(elf, R_OK) != 0) {
         fprintf(stderr, "e2e_avrsim: no firmware image %s (make firmware)\n", elf);
         return 2;
@@ -126,7 +138,7 @@ int main(int argc, char **argv)
     qtab_t qa, qb;
     uint8_t *a, *b;
     size_t la, lb;
-    make_policy("drl-ballpush", 21, pol_a, &qa, &a, &la);
+    make_policy(trained[0] ? trained : "drl-ballpush", 21, pol_a, &qa, &a, &la);
     make_policy("crl-ballpush", 22, pol_b, &qb, &b, &lb);
     atexit(stop_sim);
     if (start_sim(bin, elf, log, pty, sizeof pty) != 0) {
@@ -148,13 +160,18 @@ int main(int argc, char **argv)
           "info board %u crc %08x bytes %u", info.board, (unsigned)info.pol_crc,
           (unsigned)info.pol_bytes);
 
+    if (trained[0])
+        CHECK(!strcmp(info.scheme, qa.scheme) && !strcmp(info.problem, qa.problem),
+              "robot reports %s/%s, the policy file is %s/%s", info.problem, info.scheme,
+              qa.problem, qa.scheme);
+
     /* 2. states in, actions out, equal to the host evaluator */
     qeval_policy_t p;
     CHECK(qeval_open(&p, FW_ADDR_OF(a), (uint32_t)la) == QEVAL_OK, "open host policy");
     float *s;
     long n = polx_random_states(&qa, nstates, 5, &s);
     static qeval_work_t w;
-    long same = 0;
+    long same = 0, float_same = 0;
     unsigned long long cyc_sum = 0, cyc_max = 0;
     for (long i = 0; i < n; i++) {
         uint32_t bits[4];
@@ -173,6 +190,21 @@ int main(int argc, char **argv)
         CHECK(ok, "state %ld: robot %u %u host %u %u", i, act.action[0], act.action[1],
               ref.action[0], ref.action[1]);
         same += ok;
+        if (trained[0] && st == LINK_OK) {
+            /* the float policy's greedy actions at the same state */
+            double x[4], q[RL_MAX_ACTIONS];
+            int agree = 1;
+            for (int d = 0; d < 4; d++)
+                x[d] = s[4 * i + d];
+            for (int m = 0; m < qa.nagents; m++) {
+                qtab_values(&qa, m, x, q);
+                int best = 0;
+                for (int k = 1; k < qa.agent[m].nactions; k++)
+                    best = q[k] > q[best] ? k : best;
+                agree &= act.action[m] == best;
+            }
+            float_same += agree;
+        }
         cyc_sum += act.cycles;
         if (act.cycles > cyc_max)
             cyc_max = act.cycles;
@@ -182,6 +214,11 @@ int main(int argc, char **argv)
            "(%.2f ms at 14.7456 MHz)\n",
            n, same, n ? (double)cyc_sum / (double)n : 0.0, cyc_max,
            n ? (double)cyc_sum / (double)n / 14745.6 : 0.0);
+    if (trained[0]) {
+        printf("trained policy %s/%s: robot == float greedy policy on %ld of %ld states\n",
+               qa.problem, qa.scheme, float_same, n);
+        CHECK(n > 0 && float_same >= 0.9 * (double)n, "float agreement %ld of %ld", float_same, n);
+    }
 
     /* 3. a cut upload and a corrupt upload leave the old policy live */
     link_close(&l);
