@@ -46,7 +46,7 @@ set(DRL_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # Each part owns its CMakeLists.txt; parts that are not there yet are skipped.
-foreach(part lcmtypes host/rl sim/mcar3d sim/ballpush sim/camera host/train host/export
+foreach(part lcmtypes host/rl sim/mcar3d sim/ballpush sim/dribbling sim/camera host/train host/export
              host/link host/track firmware tests)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

@@ -8,6 +8,9 @@ const problem_t *const problem_list[] = {&problem_mcar3d,
 #ifdef DRL_HAVE_BALLPUSH
                                          &problem_ballpush,
 #endif
+#ifdef DRL_HAVE_DRIBBLING
+                                         &problem_dribbling,
+#endif
                                          NULL};
 
 const problem_t *problem_find(const char *name)

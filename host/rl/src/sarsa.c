@@ -193,7 +193,7 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
         c = (float)(p->alpha * delta * scale1);
     }
     v8f acc[SARSA_MAX_ACTIONS][2];
-    memset(acc, 0, sizeof acc);
+    memset(acc, 0, (size_t)s->nactions * sizeof acc[0]);
     size_t nvec = s->stride / 8;
     for (size_t i0 = 0; i0 < nvec; i0 += UPDATE_CHUNK / 8) {
         size_t i1 = i0 + UPDATE_CHUNK / 8 < nvec ? i0 + UPDATE_CHUNK / 8 : nvec;

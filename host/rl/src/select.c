@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "rl/sarsa.h"
+
 int select_greedy(const double *q, int n, rl_rng_t *rng)
 {
     /* Reservoir choice among the maxima: one pass, uniform over ties. */
@@ -34,7 +36,7 @@ int select_softmax(const double *q, int n, double tau, rl_rng_t *rng)
     for (int a = 1; a < n; a++)
         if (q[a] > qmax)
             qmax = q[a];
-    double p[64], total = 0.0;
+    double p[SARSA_MAX_ACTIONS], total = 0.0; /* n <= SARSA_MAX_ACTIONS (scheme_init) */
     for (int a = 0; a < n; a++) {
         p[a] = exp((q[a] - qmax) / tau);
         total += p[a];

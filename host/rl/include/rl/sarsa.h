@@ -48,7 +48,7 @@ typedef struct {
 
 /* How many feature vectors sarsa_update can return updated values for in its one pass. */
 #define SARSA_MAX_LOOKAHEAD 2
-#define SARSA_MAX_ACTIONS 32
+#define SARSA_MAX_ACTIONS 128 /* e.g. a coarse joint action list of 5 x 5 x 5 */
 
 /* Makes the calling thread flush subnormal floats to zero (x86 FTZ and DAZ). Traces decay
  * geometrically and far-away Gaussian features are tiny, so without this the hot loops run into
