@@ -159,6 +159,74 @@ def push_section(root: Path):
     return lines
 
 
+DRIB_FITNESS = 23.30  # the authors' DRL-Independent fitness, the time-to-threshold level
+
+
+def eval_fitness(path: Path):
+    """Greedy episodes of a drl-eval log: (goals, episodes, mean fitness) of the best policy
+    (the most episodes, i.e. the final 1000-episode run) or of the random baseline."""
+    drl = drl_logs.import_types()
+    groups = {}
+    for _, _, data in drl_logs.events(str(path), {"DRL_EVAL"}):
+        m = drl.episode_t.decode(data)
+        groups.setdefault(m.run, []).append(m)
+    if not groups:
+        return None
+    eps = max(groups.values(), key=len)
+    fit = [100.0 - m.global_return / m.steps for m in eps if m.steps > 0]
+    return sum(m.goal for m in eps), len(eps), float(np.mean(fit))
+
+
+def dribbling_section(root: Path):
+    d = root / "seed1"
+    if not d.is_dir():
+        return []
+    lines = ["## Ball-dribbling (three DRL agents, 17 actions each)", "",
+             "| scheme | runs x episodes | fitness, last 30 % of episodes (lower better; mean "
+             "over runs +- s.d.) | success, last 30 % | first episode with run-mean fitness <= "
+             f"{DRIB_FITNESS} | Q cells (+ lenient temperatures) | env steps | compute, sum of "
+             "runs | greedy best policy: success (95 % Wilson), fitness |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for log in sorted(d.glob("*.lcmlog"), key=lambda p: order_key(p.stem)):
+        if log.name.startswith("eval"):
+            continue
+        s = load_one(log)
+        w = max(1, int(round(0.3 * s.nepisodes)))
+        fit_runs = 100.0 - s.paper_index[:, -w:].mean(axis=1)
+        succ = 100.0 * s.goal[:, -w:].mean()
+        curve = 100.0 - s.paper_index.mean(axis=0)
+        hit = np.flatnonzero(curve <= DRIB_FITNESS)
+        cells = s.runs_info[0].q_cells if s.runs_info else 0
+        extra = f" (+ {cells})" if log.stem == "drl-lenient" else ""
+        steps = sum(r.env_steps for r in s.runs_info)
+        secs = sum(r.wall_s for r in s.runs_info)
+        ev = d / f"eval-{log.stem}.lcmlog"
+        e = eval_fitness(ev) if ev.exists() else None
+        if e:
+            lo, hi = wilson(e[0], e[1])
+            ecell = f"{e[0]} / {e[1]} = {100 * e[0] / e[1]:.1f} % ({lo:.1f}-{hi:.1f}), {e[2]:.2f}"
+        else:
+            ecell = "not evaluated"
+        lines.append(f"| {log.stem} | {s.nruns} x {s.nepisodes} | {fit_runs.mean():.2f} +- "
+                     f"{fit_runs.std():.2f} | {succ:.1f} % | "
+                     f"{int(hit[0]) + 1 if len(hit) else 'not reached'} | {cells}{extra} | "
+                     f"{steps} | {secs:.1f} s | {ecell} |")
+    ev = d / "eval-random.lcmlog"
+    e = eval_fitness(ev) if ev.exists() else None
+    if e:
+        lo, hi = wilson(e[0], e[1])
+        lines.append(f"| random (17 x 17 x 17 uniform) | - | - | - | - | 0 | - | - | {e[0]} / "
+                     f"{e[1]} = {100 * e[0] / e[1]:.1f} % ({lo:.1f}-{hi:.1f}), {e[2]:.2f} |")
+    lines.append("| CRL over 17^3 = 4913 joint actions | not run | - | - | - | 4913 x 1053 = "
+                 "5173389 (20.7 MB of float weights, as much again for traces, per run) | - | "
+                 "- | - |")
+    lines += ["", "Fitness = (100 - % of the maximum forward speed + % of steps with a fault) / "
+              "2, the speed term 0 for a failed episode. The greedy columns: drl-eval scores "
+              "each run's final policy over 100 selection episodes, keeps the best and runs it "
+              "over 1000 new episodes (actuator noise on)."]
+    return lines
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl_coord.py", description=__doc__.split("\n")[0])
     ap.add_argument("root", help="folder written by tools/reproduce_coordination.sh")
@@ -168,13 +236,15 @@ def main(argv=None):
     try:
         mlines, _ = mcar_section(root / "mcar3d")
         plines = push_section(root / "ballpush")
+        dlines = dribbling_section(root / "dribbling")
     except LogError as ex:
         print(f"drl_coord: {ex}", file=sys.stderr)
         return 1
-    if not mlines and not plines:
+    if not mlines and not plines and not dlines:
         print(f"drl_coord: {root}: no mcar3d/seedN or ballpush/seedN logs", file=sys.stderr)
         return 1
-    text = "\n".join(["# Coordinated DRL schemes", ""] + mlines + [""] + plines) + "\n"
+    text = "\n".join(["# Coordinated DRL schemes", ""] + mlines + [""] + plines + [""] +
+                     dlines) + "\n"
     Path(args.table).parent.mkdir(parents=True, exist_ok=True)
     Path(args.table).write_text(text)
     return 0

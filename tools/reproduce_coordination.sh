@@ -1,11 +1,27 @@
 #!/usr/bin/env bash
 # Beyond the paper: the coordinated DRL schemes (DRL-CA in both forms, DRL-Lenient) beside
-# DRL-Independent and CRL, on the 3-D mountain car (25 runs x 300 episodes, seeds COORD_SEEDS,
+# DRL-Independent and CRL on the 3-D mountain car (25 runs x 300 episodes, seeds COORD_SEEDS,
 # default 1 2 3 4) and on ball-pushing (25 runs x 1000 episodes, seeds COORD_PUSH_SEEDS,
-# default 1; each scheme's best policy over 1000 greedy episodes). Into OUT/ (default
-# results/coordination): mcar3d/seedN/ and ballpush/seedN/ with the LCM logs and policies,
-# the figures and coordination.md (per-seed numbers, means, Wilson intervals). Extra arguments
-# go to every drl-train call.
+# default 1; each scheme's best policy over 1000 greedy episodes), and ball-dribbling
+# (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000, seed 1). COORD_PARTS (default
+# "mcar3d ballpush dribbling") picks the parts, so that they can run side by side. Into OUT/
+# (default results/coordination): mcar3d/seedN/, ballpush/seedN/, dribbling/, with the LCM logs
+# and policies, figures and coordination.md (per-seed numbers, means, Wilson intervals). An experiment whose summary is already there is not run again, so a killed
+# reproduction resumes where it stopped. Extra arguments go to every drl-train call.
+#
+# 3-D mountain car variants (name: scheme and options):
+#   drl, crl5                     DRL-Independent and CRL-5a, the paper's
+#   drl-ca-boltzmann              DRL-CA (decreasing) with the authors' CA probabilities (a
+#                                 separate Boltzmann draw at temperature 1)
+#   drl-ca-inc                    DRL-CA (increasing), policy probabilities
+#   drl-ca-inc-boltzmann          the same with the authors' probabilities, on
+#                                 COORD_EXTRA_SEEDS (default 1)
+#   drl-lenient                   DRL-Lenient
+#   drl-ca                        DRL-CA (decreasing) with policy probabilities: under
+#                                 epsilon-greedy sigma is about epsilon while both agents act
+#                                 greedily, so it barely learns and each run runs into the
+#                                 give-up guard; it costs 10+ minutes a seed, so it runs only on
+#                                 COORD_CA_POLICY_SEEDS (default 1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
@@ -13,41 +29,61 @@ DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
 out=${1:-results/coordination}
 shift || true
 bin=${DRL_BUILD:-$PWD/build}/bin
-mcar_schemes=${COORD_MCAR_SCHEMES-drl drl-ca drl-ca-inc drl-lenient crl5}
-push_schemes=${COORD_PUSH_SCHEMES-drl drl-ca drl-ca-inc drl-lenient crl}
 mkdir -p "$out"
-for seed in ${COORD_SEEDS-1 2 3 4}; do
-  d="$out/mcar3d/seed$seed"
+
+# train NAME DIR PROBLEM SCHEME [drl-train options...]: one experiment, unless already done.
+train() {
+  local name=$1 d=$2 problem=$3 scheme=$4
+  shift 4
+  [ -s "$d/$name.summary.txt" ] && return 0
   mkdir -p "$d"
-  for scheme in $mcar_schemes; do
-    "$bin/drl-train" --problem mcar3d --scheme "$scheme" --seed "$seed" --quiet \
-        --log "$d/$scheme.lcmlog" --policy-dir "$d/policies" "$@" > "$d/$scheme.summary.txt"
-    # The authors' CA probabilities (a separate Boltzmann draw at temperature 1) as a variant.
-    case $scheme in drl-ca|drl-ca-inc)
-      "$bin/drl-train" --problem mcar3d --scheme "$scheme" --seed "$seed" --quiet \
-          --ca-prob boltzmann --log "$d/$scheme-boltzmann.lcmlog" \
-          --policy-dir "$d/policies-boltzmann" "$@" > "$d/$scheme-boltzmann.summary.txt" ;;
-    esac
-  done
+  "$bin/drl-train" --problem "$problem" --scheme "$scheme" --quiet --log "$d/$name.lcmlog" \
+      --policy-dir "$d/policies-$name" "$@" > "$d/$name.summary.tmp"
+  mv "$d/$name.summary.tmp" "$d/$name.summary.txt"
+}
+
+parts=" ${COORD_PARTS-mcar3d ballpush dribbling} "
+[[ $parts == *" mcar3d "* ]] && for seed in ${COORD_SEEDS-1 2 3 4}; do
+  d="$out/mcar3d/seed$seed"
+  train drl "$d" mcar3d drl --seed "$seed" "$@"
+  train crl5 "$d" mcar3d crl5 --seed "$seed" "$@"
+  train drl-lenient "$d" mcar3d drl-lenient --seed "$seed" "$@"
+  train drl-ca-inc "$d" mcar3d drl-ca-inc --seed "$seed" "$@"
+  train drl-ca-boltzmann "$d" mcar3d drl-ca --ca-prob boltzmann --seed "$seed" "$@"
   echo "mcar3d seed $seed: done ($d)"
 done
-for seed in ${COORD_PUSH_SEEDS-1}; do
+[[ $parts == *" mcar3d "* ]] && for seed in ${COORD_EXTRA_SEEDS-1}; do
+  train drl-ca-inc-boltzmann "$out/mcar3d/seed$seed" mcar3d drl-ca-inc --ca-prob boltzmann \
+      --seed "$seed" "$@"
+done
+[[ $parts == *" mcar3d "* ]] && for seed in ${COORD_CA_POLICY_SEEDS-1}; do
+  train drl-ca "$out/mcar3d/seed$seed" mcar3d drl-ca --seed "$seed" "$@"
+done
+[[ $parts == *" ballpush "* ]] && for seed in ${COORD_PUSH_SEEDS-1}; do
   d="$out/ballpush/seed$seed"
-  mkdir -p "$d"
-  for scheme in $push_schemes; do
-    "$bin/drl-train" --problem ballpush --scheme "$scheme" --seed "$seed" --quiet \
-        --log "$d/$scheme.lcmlog" --policy-dir "$d/policies" "$@" > "$d/$scheme.summary.txt"
-    "$bin/drl-eval" --problem ballpush --log "$d/eval-$scheme.lcmlog" \
-        --summary "$d/eval-$scheme.txt" "$d"/policies/"$scheme"-run*.qtab 2>/dev/null
+  for scheme in drl drl-ca drl-ca-inc drl-lenient crl; do
+    train "$scheme" "$d" ballpush "$scheme" --seed "$seed" "$@"
+    [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem ballpush \
+        --log "$d/eval-$scheme.lcmlog" --summary "$d/eval-$scheme.txt" \
+        "$d"/policies-"$scheme"/"$scheme"-run*.qtab 2>/dev/null
   done
   echo "ballpush seed $seed: done ($d)"
 done
+runs=${COORD_DRIB_RUNS-10}
+if [[ $parts == *" dribbling "* ]]; then
+  d="$out/dribbling/seed1"
+  for scheme in drl drl-ca drl-lenient crl5; do
+    train "$scheme" "$d" dribbling "$scheme" --runs "$runs" \
+        --episodes "${COORD_DRIB_EPISODES-1000}" "$@"
+  done
+  echo "dribbling: done ($d)"
+fi
 "$DRL_PYTHON" tools/drl_coord.py "$out" --table "$out/coordination.md"
-for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1; do
+for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1 "$out"/dribbling/seed1; do
   [ -d "$d" ] || continue
   logs=()
   for f in "$d"/*.lcmlog; do case $(basename "$f") in eval*|*boltzmann*) ;; *) logs+=("$f") ;; esac; done
-  "$DRL_PYTHON" tools/drl_plot.py "${logs[@]}" --png "$d/curves.png" --table "$d/table.md"
+  "$DRL_PYTHON" tools/drl_plot.py "${logs[@]}" --png "$d/curves.png"
 done
 echo
 echo "== $out/coordination.md"
