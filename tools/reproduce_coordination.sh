@@ -75,7 +75,12 @@ if [[ $parts == *" dribbling "* ]]; then
   for scheme in drl drl-ca drl-lenient crl5; do
     train "$scheme" "$d" dribbling "$scheme" --runs "$runs" \
         --episodes "${COORD_DRIB_EPISODES-1000}" "$@"
+    [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem dribbling \
+        --log "$d/eval-$scheme.lcmlog" --summary "$d/eval-$scheme.txt" \
+        "$d"/policies-"$scheme"/"$scheme"-run*.qtab 2>/dev/null
   done
+  [ -s "$d/eval-random.txt" ] || "$bin/drl-eval" --problem dribbling --random drl \
+      --log "$d/eval-random.lcmlog" --summary "$d/eval-random.txt"
   echo "dribbling: done ($d)"
 fi
 "$DRL_PYTHON" tools/drl_coord.py "$out" --table "$out/coordination.md"
