@@ -100,26 +100,31 @@ def mcar_section(root: Path):
         tj = np.array([x[4] or ne + 1 for x in r], float)
         sd = (lambda a: a.std(ddof=1) if len(a) > 1 else 0.0)
         means[name] = dict(final=f.mean(), joint=j.mean(), ttt=t.mean(), ttt_joint=tj.mean(),
-                           joints=j, ttts=t, n=len(r))
+                           by_seed={x[0]: (x[2], x[3] or ne + 1) for x in r}, n=len(r))
         lines.append(f"| {name} | {len(r)} | {f.mean():.2f} ({sd(f):.2f}) | {j.mean():.2f} "
                      f"({sd(j):.2f}) | {t.mean():.0f} ({t.min():.0f}-{t.max():.0f}) | "
                      f"{tj.mean():.0f} ({tj.min():.0f}-{tj.max():.0f}) |")
     ref = means.get("crl5")
     if ref:
-        lines += ["", "Against CRL-5a (mean over the same seeds): a DRL variant meets the bar if "
-                  "its joint-goal final is at least CRL-5a's and its time to threshold (paper "
-                  "index, as the paper measures DRL's lead) is below CRL-5a's.", "",
-                  "| scheme | joint-goal final minus CRL-5a's | seeds where it is >= CRL-5a's | "
-                  "time to threshold minus CRL-5a's | meets the bar |", "|---|---|---|---|---|"]
+        lines += ["", "Against CRL-5a, over the seeds both have: a DRL variant meets the bar if "
+                  "its mean joint-goal final is at least CRL-5a's and its mean time to threshold "
+                  "(paper index, as the paper measures DRL's lead) is below CRL-5a's.", "",
+                  "| scheme | seeds compared | joint-goal final minus CRL-5a's (mean) | seeds "
+                  "where it is >= CRL-5a's | time to threshold minus CRL-5a's (mean) | meets "
+                  "the bar |", "|---|---|---|---|---|---|"]
         for name in sorted(means, key=order_key):
             if not name.startswith("drl"):
                 continue
             m = means[name]
-            k = min(len(m["joints"]), len(ref["joints"]))
-            wins = int(np.sum(m["joints"][:k] >= ref["joints"][:k]))
-            ok = m["joint"] >= ref["joint"] and m["ttt"] < ref["ttt"]
-            lines.append(f"| {name} | {m['joint'] - ref['joint']:+.2f} | {wins} of {k} | "
-                         f"{m['ttt'] - ref['ttt']:+.0f} | {'yes' if ok else 'no'} |")
+            common = sorted(set(m["by_seed"]) & set(ref["by_seed"]), key=int)
+            if not common:
+                continue
+            dj = np.array([m["by_seed"][k][0] - ref["by_seed"][k][0] for k in common])
+            dt = np.array([m["by_seed"][k][1] - ref["by_seed"][k][1] for k in common])
+            ok = dj.mean() >= 0 and dt.mean() < 0
+            lines.append(f"| {name} | {', '.join(common)} | {dj.mean():+.2f} | "
+                         f"{int(np.sum(dj >= 0))} of {len(common)} | {dt.mean():+.0f} | "
+                         f"{'yes' if ok else 'no'} |")
     return lines, means
 
 

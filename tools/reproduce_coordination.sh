@@ -3,7 +3,8 @@
 # DRL-Independent and CRL on the 3-D mountain car (25 runs x 300 episodes, seeds COORD_SEEDS,
 # default 1 2 3 4) and on ball-pushing (25 runs x 1000 episodes, seeds COORD_PUSH_SEEDS,
 # default 1; each scheme's best policy over 1000 greedy episodes), and ball-dribbling
-# (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000, seed 1). COORD_PARTS (default
+# (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000, seed 1). COORD_PUSH_SCHEMES and
+# COORD_DRIB_SCHEMES pick the schemes of those two. COORD_PARTS (default
 # "mcar3d ballpush dribbling") picks the parts, so that they can run side by side. Into OUT/
 # (default results/coordination): mcar3d/seedN/, ballpush/seedN/, dribbling/, with the LCM logs
 # and policies, figures and coordination.md (per-seed numbers, means, Wilson intervals). An experiment whose summary is already there is not run again, so a killed
@@ -61,7 +62,7 @@ done
 done
 [[ $parts == *" ballpush "* ]] && for seed in ${COORD_PUSH_SEEDS-1}; do
   d="$out/ballpush/seed$seed"
-  for scheme in drl drl-ca drl-ca-inc drl-lenient crl; do
+  for scheme in ${COORD_PUSH_SCHEMES-drl drl-ca drl-lenient drl-ca-inc crl}; do
     train "$scheme" "$d" ballpush "$scheme" --seed "$seed" "$@"
     [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem ballpush \
         --log "$d/eval-$scheme.lcmlog" --summary "$d/eval-$scheme.txt" \
@@ -72,7 +73,7 @@ done
 runs=${COORD_DRIB_RUNS-10}
 if [[ $parts == *" dribbling "* ]]; then
   d="$out/dribbling/seed1"
-  for scheme in drl drl-ca drl-lenient crl5; do
+  for scheme in ${COORD_DRIB_SCHEMES-drl drl-lenient drl-ca crl5}; do
     train "$scheme" "$d" dribbling "$scheme" --runs "$runs" \
         --episodes "${COORD_DRIB_EPISODES-1000}" "$@"
     [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem dribbling \
