@@ -67,6 +67,8 @@ def main(argv=None):
             ax.plot(r[0, 0], r[0, 1], "s", color=c, ms=6)
             ax.plot(b[-1, 0], b[-1, 1], "o", color="orange", mec=c, ms=6)
             scored += t["goal"]
+            # Episodes that start further left (dribbling) widen the view.
+            ax.set_xlim(min(ax.get_xlim()[0], float(r[:, 0].min()) - 0.05), ax.get_xlim()[1])
         scheme = next(iter(eps.values()))["scheme"]
         ax.set_title(f"{scheme.upper()}: {len(eps)} greedy episodes, {scored} scored\n"
                      "(squares: robot start; arrows: heading; dotted: ball)", fontsize=10)

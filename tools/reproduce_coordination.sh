@@ -91,6 +91,12 @@ for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1 "$out"/dribbling/seed1; do
   for f in "$d"/*.lcmlog; do case $(basename "$f") in eval*|*boltzmann*) ;; *) logs+=("$f") ;; esac; done
   "$DRL_PYTHON" tools/drl_plot.py "${logs[@]}" --png "$d/curves.png"
 done
+evals=()
+for f in "$out"/dribbling/seed1/eval-*.lcmlog; do
+  [ -e "$f" ] && [ "$(basename "$f")" != eval-random.lcmlog ] && evals+=("$f")
+done
+[ ${#evals[@]} -eq 0 ] || "$DRL_PYTHON" tools/drl_trajectories.py "${evals[@]}" --episodes 4 \
+    --png "$out/dribbling/seed1/trajectories.png"
 echo
 echo "== $out/coordination.md"
 cat "$out/coordination.md"
