@@ -88,7 +88,15 @@ fi
 for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1 "$out"/dribbling/seed1; do
   [ -d "$d" ] || continue
   logs=()
-  for f in "$d"/*.lcmlog; do case $(basename "$f") in eval*|*boltzmann*) ;; *) logs+=("$f") ;; esac; done
+  # One curve per scheme name: on the mountain car DRL-CA is drawn in the authors' reading
+  # (drl-ca-boltzmann; drl-ca with policy probabilities sits at -5000), DRL-CA-Inc in ours.
+  for f in "$d"/*.lcmlog; do
+    case $d/$(basename "$f") in
+      */eval*|*-inc-boltzmann*) ;;
+      */mcar3d/*/drl-ca.lcmlog) [ -e "$d/drl-ca-boltzmann.lcmlog" ] || logs+=("$f") ;;
+      *) logs+=("$f") ;;
+    esac
+  done
   "$DRL_PYTHON" tools/drl_plot.py "${logs[@]}" --png "$d/curves.png"
 done
 evals=()
