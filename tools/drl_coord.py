@@ -58,6 +58,10 @@ def seed_dirs(root: Path):
 
 
 def load_one(path: Path):
+    if path.stat().st_size == 0:
+        # A training still running before its first run ended (or killed then): nothing yet.
+        print(f"drl_coord: {path}: empty, left out", file=sys.stderr)
+        return None
     data = drl_logs.load([str(path)])
     if len(data) != 1:
         raise LogError(f"{path}: holds {len(data)} schemes, expected one")
@@ -69,6 +73,8 @@ def mcar_section(root: Path):
     for d in seed_dirs(root):
         for log in sorted(d.glob("*.lcmlog")):
             s = load_one(log)
+            if s is None:
+                continue
             w = min(100, s.nepisodes)
             rows.setdefault(log.stem, []).append((
                 d.name[4:], s.paper_index[:, -w:].mean(), s.global_return[:, -w:].mean(),
@@ -135,6 +141,8 @@ def push_section(root: Path):
             if log.name.startswith("eval"):
                 continue
             s = load_one(log)
+            if s is None:
+                continue
             curve = s.paper_index.mean(axis=0)
             ev = d / f"eval-{log.stem}.lcmlog"
             best = None
@@ -196,6 +204,8 @@ def dribbling_section(root: Path):
         if log.name.startswith("eval"):
             continue
         s = load_one(log)
+        if s is None:
+            continue
         w = max(1, int(round(0.3 * s.nepisodes)))
         fit_runs = 100.0 - s.paper_index[:, -w:].mean(axis=1)
         succ = 100.0 * s.goal[:, -w:].mean()
@@ -206,7 +216,11 @@ def dribbling_section(root: Path):
         steps = sum(r.env_steps for r in s.runs_info)
         secs = sum(r.wall_s for r in s.runs_info)
         ev = d / f"eval-{log.stem}.lcmlog"
-        e = eval_fitness(ev) if ev.exists() else None
+        try:
+            e = eval_fitness(ev) if ev.exists() else None
+        except LogError as ex:
+            print(f"drl_coord: {ex}: left out", file=sys.stderr)
+            e = None
         if e:
             lo, hi = wilson(e[0], e[1])
             ecell = f"{e[0]} / {e[1]} = {100 * e[0] / e[1]:.1f} % ({lo:.1f}-{hi:.1f}), {e[2]:.2f}"
