@@ -162,6 +162,8 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
         index[e] = rec[e].steps > 0 ? rec[e].global_return / rec[e].steps : 0.0;
 }
 
+static const char *const option_names[] = {"noise", NULL};
+
 const problem_t problem_dribbling = {
     .name = "dribbling",
     .schemes = "drl|drl-ca|drl-ca-inc|drl-lenient|crl5",
@@ -170,6 +172,7 @@ const problem_t problem_dribbling = {
     .set_option = set_option,
     .options_help = "  dribbling options:\n"
                     "    --noise on|off        multiplicative actuator noise (default on)\n",
+    .option_names = option_names,
     .env_create = env_create,
     .env_destroy = env_destroy,
     .poses = poses,

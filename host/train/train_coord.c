@@ -7,6 +7,10 @@
 
 int train_coord_kind(const char *scheme) { return coord_kind_parse(scheme); }
 
+const char *const train_coord_option_names[] = {"ca-prob",   "ca-tau",    "ca-baseline",
+                                                "ca-floor",  "ca-sigma0", "lenient-k",
+                                                "lenient-beta", NULL};
+
 const char train_coord_help[] =
     "  coordination (schemes drl-ca, drl-ca-inc, drl-lenient; defaults from the preset):\n"
     "    --ca-prob policy|boltzmann  CA: p = the probability of the executed action under the\n"
@@ -36,11 +40,9 @@ int train_coord_option(train_config_t *cfg, const char *name, const char *v)
     int is_ca = !strncmp(name, "ca-", 3), is_len = !strncmp(name, "lenient-", 8);
     if (!is_ca && !is_len)
         return 1;
-    static const char *const known[] = {"ca-prob",  "ca-tau",    "ca-baseline", "ca-floor",
-                                        "ca-sigma0", "lenient-k", "lenient-beta"};
     int found = 0;
-    for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
-        found |= !strcmp(name, known[i]);
+    for (int i = 0; train_coord_option_names[i]; i++)
+        found |= !strcmp(name, train_coord_option_names[i]);
     if (!found)
         return 1;
     int kind = train_coord_kind(cfg->scheme);

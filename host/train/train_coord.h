@@ -15,6 +15,9 @@ int train_coord_kind(const char *scheme);
  * option that does not belong to the scheme (message printed). */
 int train_coord_option(train_config_t *cfg, const char *name, const char *value);
 
+/* The option names (without "--"), NULL-terminated, for the getopt_long table. */
+extern const char *const train_coord_option_names[];
+
 /* Lines for --help. */
 extern const char train_coord_help[];
 
