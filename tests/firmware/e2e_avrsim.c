@@ -191,7 +191,7 @@ int main(int argc, char **argv)
         CHECK(ok, "state %ld: robot %u %u host %u %u", i, act.action[0], act.action[1],
               ref.action[0], ref.action[1]);
         same += ok;
-        if (trained[0] && st == LINK_OK) {
+        if (trained[0] && st == ROBOT_OK) {
             /* the float policy's greedy actions at the same state */
             double x[4], q[RL_MAX_ACTIONS];
             int agree = 1;
