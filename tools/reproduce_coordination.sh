@@ -24,12 +24,37 @@
 #                                 give-up guard; it costs 10+ minutes a seed, so it runs only on
 #                                 COORD_CA_POLICY_SEEDS (default 1)
 set -euo pipefail
+repro_usage() {
+  cat <<'USAGE'
+usage: tools/reproduce_coordination.sh [OUT] [DRL-TRAIN OPTIONS ...]
+
+DRL-CA (both forms) and DRL-Lenient beside DRL-Independent and CRL on the 3-D mountain car
+(seeds COORD_SEEDS, default "1 2 3 4"), ball-pushing (COORD_PUSH_SEEDS, default "1") and
+ball-dribbling (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000), into OUT (default
+results/coordination): logs, policies, curves.png per problem, coordination.md. Experiments
+already done (their summary is there) are not run again. COORD_PARTS picks the parts
+("mcar3d ballpush dribbling"); COORD_PUSH_SCHEMES, COORD_DRIB_SCHEMES, COORD_EXTRA_SEEDS and
+COORD_CA_POLICY_SEEDS the rest (see the script's header).
+
+DRL-TRAIN OPTIONS go to every drl-train call; they are checked (drl-train --dry-run) before
+anything runs. --problem, --scheme, --log and --policy-dir are the script's own. Environment:
+DRL_BUILD (default build/), DRL_PYTHON (default .venv/bin/python).
+
+  -h, --help   this text
+USAGE
+}
+REPRO_PROG=reproduce_coordination.sh
+REPRO_CALLER_PWD=$PWD
 cd "$(dirname "$0")/.."
+source tools/reproduce_lib.sh
+repro_parse results/coordination "$@"
+set -- "${TRAIN_ARGS[@]}"
 DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
 [ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
-out=${1:-results/coordination}
-shift || true
+out=$OUT
 bin=${DRL_BUILD:-$PWD/build}/bin
+REPRO_BIN=$bin
+repro_check mcar3d drl-lenient
 mkdir -p "$out"
 
 # train NAME DIR PROBLEM SCHEME [drl-train options...]: one experiment, unless already done.

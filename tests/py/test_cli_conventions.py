@@ -34,6 +34,9 @@ COMMANDS = {
     "bench.sh": ([TOOLS / "bench.sh"], ["--list", "--help", "NAME"]),
     "reproduce_mcar3d.sh": ([TOOLS / "reproduce_mcar3d.sh"], ["OUT", "--help", "--dry-run"]),
     "reproduce_ballpush.sh": ([TOOLS / "reproduce_ballpush.sh"], ["OUT", "--help", "--dry-run"]),
+    "reproduce_coordination.sh": ([TOOLS / "reproduce_coordination.sh"],
+                                  ["OUT", "--help", "--dry-run"]),
+    "drl_coord.py": ([PY, TOOLS / "drl_coord.py"], ["--table"]),
     "drl_plot.py": ([PY, TOOLS / "drl_plot.py"], ["--png", "--table", "--eval", "--print"]),
     "drl_seeds.py": ([PY, TOOLS / "drl_seeds.py"], ["--table", "--name"]),
     "drl_states.py": ([PY, TOOLS / "drl_states.py"], ["--out", "--policy"]),
@@ -79,7 +82,7 @@ def test_help_prints_usage_and_does_nothing(name, flag, tmp_path):
 # What each Python tool requires besides options (argparse names missing ones first).
 REQUIRED = {"avr_profile.py": ["p.pol", "s.txt"], "drl_plot.py": ["x.lcmlog", "--png", "p.png"],
             "drl_seeds.py": ["d", "--table", "t.md"], "drl_states.py": ["x", "-o", "s"],
-            "drl_trajectories.py": ["x", "--png", "p"],
+            "drl_trajectories.py": ["x", "--png", "p"], "drl_coord.py": ["d", "--table", "t.md"],
             "hil_plot.py": ["--log", "l", "--out", "o"], "drl_logs.py": ["summary", "x"],
             "drl_logs.py summary": ["x"], "drl_presets.py": ["--paper", "a", "--other", "b"]}
 
