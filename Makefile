@@ -6,7 +6,6 @@
 #   make test      deps + build + every C test (also under ASan/UBSan) + Python tests
 #   make train     deps + build + the paper's experiments into results/ (mcar3d, ballpush)
 #   make bench     speed figures (steps/s per scheme, wall time of the mcar3d experiment)
-#   make reproduce-coordination   DRL-CA / DRL-Lenient beside DRL and CRL, and dribbling (long)
 #   make clean     remove build trees (results/ stays)
 #   make help      every target, one line each
 
