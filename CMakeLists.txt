@@ -60,6 +60,7 @@ add_subdirectory(lcmtypes)      # LCM messages: generated C and Python
 add_subdirectory(host/rl)       # the learning library
 add_subdirectory(sim/mcar3d)    # 3-D mountain car
 add_subdirectory(sim/ballpush)  # ball-pushing (Box2D)
+add_subdirectory(sim/dribbling) # ball-dribbling with an omnidirectional robot (Box2D)
 add_subdirectory(sim/camera)    # synthetic overhead camera (OpenCV)
 add_subdirectory(host/train)    # drl-train, drl-eval
 add_subdirectory(firmware)      # host libraries of the firmware, drl-robot-emu, drl-avrsim, AVR images

@@ -78,6 +78,8 @@ def main(argv=None):
             else:
                 ax.plot(b[-1, 0], b[-1, 1], "X", color="red", mec=c, ms=9)
             scored += t["goal"]
+            # Episodes that start further left (dribbling) widen the view.
+            ax.set_xlim(min(ax.get_xlim()[0], float(r[:, 0].min()) - 0.05), ax.get_xlim()[1])
         scheme = next(iter(eps.values()))["scheme"]
         ax.set_title(f"{scheme.upper()}: {len(eps)} greedy episodes, {scored} scored", fontsize=10)
         ax.grid(alpha=0.2)

@@ -17,6 +17,7 @@
 #include "rl/qtab.h"
 #include "rl/rbf.h"
 #include "rl/status.h"
+#include "train_coord.h"
 #include "train_log.h"
 #include "train_stats.h"
 
@@ -78,6 +79,7 @@ static void usage(FILE *f)
             "Progress: one updating line on a terminal; a plain line every DRL_PROGRESS_S seconds\n"
             "(default 10) when stderr is not a terminal. Log records are stamped with the\n"
             "wall-clock time they were produced (episode end, run end).\n");
+    fputs(train_coord_help, f);
     for (int i = 0; problem_list[i]; i++)
         if (problem_list[i]->options_help)
             fputs(problem_list[i]->options_help, f);
@@ -241,6 +243,11 @@ static int build_longopts(struct option *lo, const char **names)
         lo[n++] = (struct option){generic_value_opts[i], required_argument, NULL,
                                   OPT_VALUE_BASE + k};
     }
+    for (int i = 0; train_coord_option_names[i]; i++, k++) {
+        names[k] = train_coord_option_names[i];
+        lo[n++] = (struct option){train_coord_option_names[i], required_argument, NULL,
+                                  OPT_VALUE_BASE + k};
+    }
     for (int p = 0; problem_list[p]; p++)
         for (int i = 0; problem_list[p]->option_names && problem_list[p]->option_names[i]; i++) {
             const char *nm = problem_list[p]->option_names[i];
@@ -361,6 +368,8 @@ static int run_one(shared_t *sh, int run, run_result_t *out)
     scheme_t s;
     size_t stride = rbf_padded(&cfg->grid);
     int st = scheme_init(&s, cfg->nagents, cfg->agents, cfg->ncmd, stride, &cfg->sarsa);
+    if (st == RL_OK && (st = scheme_set_coord(&s, &cfg->coord)) != RL_OK)
+        scheme_free(&s);
     float *scratch = st ? NULL : aligned_alloc(64, 3 * stride * sizeof(float));
     if (st || !scratch) {
         free(scratch);
@@ -521,7 +530,9 @@ int main(int argc, char **argv)
         const char *name = set_name[i], *value = set_value[i];
         snprintf(g_optname, sizeof g_optname, "--%s", name);
         manifest_note_option(&mopts, name, value);
-        int r = apply_generic(&cfg, &cli, name, value);
+        int r = train_coord_option(&cfg, name, value);
+        if (r == 1)
+            r = apply_generic(&cfg, &cli, name, value);
         if (r < 0)
             return 2;
         if (r == 0)
@@ -731,6 +742,8 @@ int main(int argc, char **argv)
     }
     printf("\n");
     printf("  Q memory cells: %ld\n", cells);
+    if (train_coord_cells(&cfg))
+        printf("  coordination memory cells: %ld (lenient temperatures)\n", train_coord_cells(&cfg));
     printf("  environment steps: %ld (%.0f steps/s per core)\n", steps, cpu > 0 ? steps / cpu : 0.0);
     printf("  wall time: %.2f s on %d threads; log %s, policies in %s/\n", wall, jobs, cli.log,
            policy_dir);

@@ -6,6 +6,7 @@
 
 #include <stdint.h>
 
+#include "rl/coord.h"
 #include "rl/env.h"
 #include "rl/experiment.h"
 #include "rl/rbf.h"
@@ -26,6 +27,7 @@ typedef struct {
     int ncmd;
     rl_agent_spec_t agents[RL_MAX_AGENTS];
     sarsa_params_t sarsa;
+    coord_params_t coord; /* DRL-CA / DRL-Lenient; COORD_INDEPENDENT for drl and CRL */
     exp_config_t exp;
     double threshold;     /* time-to-threshold level of the paper index */
     int final_window;     /* final performance: mean over the last final_window episodes */
@@ -63,6 +65,9 @@ typedef struct problem {
 extern const problem_t problem_mcar3d;
 #ifdef DRL_HAVE_BALLPUSH
 extern const problem_t problem_ballpush;
+#endif
+#ifdef DRL_HAVE_DRIBBLING
+extern const problem_t problem_dribbling;
 #endif
 
 /* The problems this build knows, NULL-terminated, and one by name (NULL if unknown). */

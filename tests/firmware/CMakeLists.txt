@@ -17,6 +17,13 @@ add_test(NAME test_firmware_e2e_avrsim
 math(EXPR timeout "120 * ${DRL_TIMEOUT_SCALE}")
 set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
                      TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
+# The same with a trained DRL-Lenient ball-pushing policy.
+drl_add_program_test(test_firmware_e2e_avrsim_lenient SCRIPT e2e_coord.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests ${DRL_FW_SIM_ELF}
+                          ${CMAKE_BINARY_DIR}/tests/firmware_e2e_lenient
+                     PROGRAMS drl-train drl-export drl-avrsim drl-flash e2e_avrsim LABELS firmware
+                     TIMEOUT 180)
+set_tests_properties(test_firmware_e2e_avrsim_lenient PROPERTIES RUN_SERIAL TRUE)
 
 # Power cuts (SIGKILL of drl-avrsim --flash-image) at random points of uploads: 0 lost, 0 corrupt.
 drl_add_program_test(test_firmware_powercut_avrsim SCRIPT powercut_avrsim.sh

@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# Beyond the paper: the coordinated DRL schemes (DRL-CA in both forms, DRL-Lenient) beside
+# DRL-Independent and CRL on the 3-D mountain car (25 runs x 300 episodes, seeds COORD_SEEDS,
+# default 1 2 3 4) and on ball-pushing (25 runs x 1000 episodes, seeds COORD_PUSH_SEEDS,
+# default 1; each scheme's best policy over 1000 greedy episodes), and ball-dribbling
+# (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000, seed 1). COORD_PUSH_SCHEMES and
+# COORD_DRIB_SCHEMES pick the schemes of those two. COORD_PARTS (default
+# "mcar3d ballpush dribbling") picks the parts, so that they can run side by side. Into OUT/
+# (default results/coordination): mcar3d/seedN/, ballpush/seedN/, dribbling/, with the LCM logs
+# and policies, figures and coordination.md (per-seed numbers, means, Wilson intervals). An experiment whose summary is already there is not run again, so a killed
+# reproduction resumes where it stopped. Extra arguments go to every drl-train call.
+#
+# 3-D mountain car variants (name: scheme and options):
+#   drl, crl5                     DRL-Independent and CRL-5a, the paper's
+#   drl-ca-boltzmann              DRL-CA (decreasing) with the authors' CA probabilities (a
+#                                 separate Boltzmann draw at temperature 1)
+#   drl-ca-inc                    DRL-CA (increasing), policy probabilities
+#   drl-ca-inc-boltzmann          the same with the authors' probabilities, on
+#                                 COORD_EXTRA_SEEDS (default 1)
+#   drl-lenient                   DRL-Lenient
+#   drl-ca                        DRL-CA (decreasing) with policy probabilities: under
+#                                 epsilon-greedy sigma is about epsilon while both agents act
+#                                 greedily, so it barely learns and each run runs into the
+#                                 give-up guard; it costs 10+ minutes a seed, so it runs only on
+#                                 COORD_CA_POLICY_SEEDS (default 1)
+set -euo pipefail
+repro_usage() {
+  cat <<'USAGE'
+usage: tools/reproduce_coordination.sh [OUT] [DRL-TRAIN OPTIONS ...]
+
+DRL-CA (both forms) and DRL-Lenient beside DRL-Independent and CRL on the 3-D mountain car
+(seeds COORD_SEEDS, default "1 2 3 4"), ball-pushing (COORD_PUSH_SEEDS, default "1") and
+ball-dribbling (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000), into OUT (default
+results/coordination): logs, policies, curves.png per problem, coordination.md. Experiments
+already done (their summary is there) are not run again. COORD_PARTS picks the parts
+("mcar3d ballpush dribbling"); COORD_PUSH_SCHEMES, COORD_DRIB_SCHEMES, COORD_EXTRA_SEEDS and
+COORD_CA_POLICY_SEEDS the rest (see the script's header).
+
+DRL-TRAIN OPTIONS go to every drl-train call; they are checked (drl-train --dry-run) before
+anything runs. --problem, --scheme, --log and --policy-dir are the script's own. Environment:
+DRL_BUILD (default build/), DRL_PYTHON (default .venv/bin/python).
+
+  -h, --help   this text
+USAGE
+}
+REPRO_PROG=reproduce_coordination.sh
+REPRO_CALLER_PWD=$PWD
+cd "$(dirname "$0")/.."
+source tools/reproduce_lib.sh
+repro_parse results/coordination "$@"
+set -- "${TRAIN_ARGS[@]}"
+DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
+[ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
+out=$OUT
+bin=${DRL_BUILD:-$PWD/build}/bin
+REPRO_BIN=$bin
+repro_check mcar3d drl-lenient
+mkdir -p "$out"
+
+# train NAME DIR PROBLEM SCHEME [drl-train options...]: one experiment, unless already done.
+train() {
+  local name=$1 d=$2 problem=$3 scheme=$4
+  shift 4
+  [ -s "$d/$name.summary.txt" ] && return 0
+  mkdir -p "$d"
+  "$bin/drl-train" --problem "$problem" --scheme "$scheme" --quiet --log "$d/$name.lcmlog" \
+      --policy-dir "$d/policies-$name" "$@" > "$d/$name.summary.tmp"
+  mv "$d/$name.summary.tmp" "$d/$name.summary.txt"
+}
+
+parts=" ${COORD_PARTS-mcar3d ballpush dribbling} "
+[[ $parts == *" mcar3d "* ]] && for seed in ${COORD_SEEDS-1 2 3 4}; do
+  d="$out/mcar3d/seed$seed"
+  train drl "$d" mcar3d drl --seed "$seed" "$@"
+  train crl5 "$d" mcar3d crl5 --seed "$seed" "$@"
+  train drl-lenient "$d" mcar3d drl-lenient --seed "$seed" "$@"
+  train drl-ca-inc "$d" mcar3d drl-ca-inc --seed "$seed" "$@"
+  train drl-ca-boltzmann "$d" mcar3d drl-ca --ca-prob boltzmann --seed "$seed" "$@"
+  echo "mcar3d seed $seed: done ($d)"
+done
+[[ $parts == *" mcar3d "* ]] && for seed in ${COORD_EXTRA_SEEDS-1}; do
+  train drl-ca-inc-boltzmann "$out/mcar3d/seed$seed" mcar3d drl-ca-inc --ca-prob boltzmann \
+      --seed "$seed" "$@"
+done
+[[ $parts == *" mcar3d "* ]] && for seed in ${COORD_CA_POLICY_SEEDS-1}; do
+  train drl-ca "$out/mcar3d/seed$seed" mcar3d drl-ca --seed "$seed" "$@"
+done
+[[ $parts == *" ballpush "* ]] && for seed in ${COORD_PUSH_SEEDS-1}; do
+  d="$out/ballpush/seed$seed"
+  for scheme in ${COORD_PUSH_SCHEMES-drl drl-ca drl-lenient drl-ca-inc crl}; do
+    train "$scheme" "$d" ballpush "$scheme" --seed "$seed" "$@"
+    [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem ballpush \
+        --log "$d/eval-$scheme.lcmlog" --summary "$d/eval-$scheme.txt" \
+        "$d"/policies-"$scheme"/"$scheme"-run*.qtab 2>/dev/null
+  done
+  echo "ballpush seed $seed: done ($d)"
+done
+runs=${COORD_DRIB_RUNS-10}
+if [[ $parts == *" dribbling "* ]]; then
+  d="$out/dribbling/seed1"
+  for scheme in ${COORD_DRIB_SCHEMES-drl drl-lenient drl-ca crl5}; do
+    train "$scheme" "$d" dribbling "$scheme" --runs "$runs" \
+        --episodes "${COORD_DRIB_EPISODES-1000}" "$@"
+    [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem dribbling \
+        --log "$d/eval-$scheme.lcmlog" --summary "$d/eval-$scheme.txt" \
+        "$d"/policies-"$scheme"/"$scheme"-run*.qtab 2>/dev/null
+  done
+  [ -s "$d/eval-random.txt" ] || "$bin/drl-eval" --problem dribbling --random drl \
+      --log "$d/eval-random.lcmlog" --summary "$d/eval-random.txt"
+  echo "dribbling: done ($d)"
+fi
+"$DRL_PYTHON" tools/drl_coord.py "$out" --table "$out/coordination.md"
+for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1 "$out"/dribbling/seed1; do
+  [ -d "$d" ] || continue
+  logs=()
+  # One curve per scheme name: on the mountain car DRL-CA is drawn in the authors' reading
+  # (drl-ca-boltzmann; drl-ca with policy probabilities sits at -5000), DRL-CA-Inc in ours.
+  for f in "$d"/*.lcmlog; do
+    case $d/$(basename "$f") in
+      */eval*|*-inc-boltzmann*) ;;
+      */mcar3d/*/drl-ca.lcmlog) [ -e "$d/drl-ca-boltzmann.lcmlog" ] || logs+=("$f") ;;
+      *) logs+=("$f") ;;
+    esac
+  done
+  "$DRL_PYTHON" tools/drl_plot.py "${logs[@]}" --png "$d/curves.png"
+done
+evals=()
+for f in "$out"/dribbling/seed1/eval-*.lcmlog; do
+  [ -e "$f" ] && [ "$(basename "$f")" != eval-random.lcmlog ] && evals+=("$f")
+done
+[ ${#evals[@]} -eq 0 ] || "$DRL_PYTHON" tools/drl_trajectories.py "${evals[@]}" --episodes 4 \
+    --png "$out/dribbling/seed1/trajectories.png"
+echo
+echo "== $out/coordination.md"
+cat "$out/coordination.md"
