@@ -462,9 +462,12 @@ int manifest_add_run(manifest_t *m, int run, uint64_t seed, double final_index,
     cJSON_AddStringToObject(e, "policy", rel);
     cJSON_AddBoolToObject(e, "policy_saved", policy_saved);
     cJSON_AddItemToArray(m->runs, e);
-    cJSON_ReplaceItemInObject(m->root, "runs_done",
-                              cJSON_CreateNumber(cJSON_GetArraySize(m->runs)));
-    if (!cJSON_GetObjectItem(m->root, "runs_done"))
+    /* Replace only an item that is there: cJSON_ReplaceItemInObject does not take (or free)
+     * the new item when the key is missing. */
+    if (cJSON_GetObjectItem(m->root, "runs_done"))
+        cJSON_ReplaceItemInObject(m->root, "runs_done",
+                                  cJSON_CreateNumber(cJSON_GetArraySize(m->runs)));
+    else
         cJSON_AddNumberToObject(m->root, "runs_done", cJSON_GetArraySize(m->runs));
     return write_atomic(m);
 }
