@@ -36,7 +36,7 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             python3 python3-venv valgrind
 
 .PHONY: all deps deps-apt deps-py deps-java build build-asan build-valgrind java spy test \
-        test-c test-py train bench valgrind reproduce-mcar3d reproduce-ballpush clean \
+        test-c test-py test-py-asan train bench valgrind reproduce-mcar3d reproduce-ballpush clean \
         distclean help
 
 
@@ -106,9 +106,15 @@ test-c: build build-asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS)
 
-#> test-py             only the Python tests (tests/py), against build/ and build-asan/
-test-py: build build-asan
+#> test-py             only the Python tests (tests/py), against build/
+test-py: build
 	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py
+
+# The Python tests start the programs hundreds of times; against the sanitizer tree they take
+# longer than the rest of `make test` together, so they are a target of their own (the CTest
+# suite, programs and command-line tests included, already runs in build-asan/ in make test).
+#> test-py-asan        the Python tests against build-asan/ (ASan/UBSan programs)
+test-py-asan: deps build-asan
 	$(SAN_ENV) DRL_BUILD=$(abspath $(ASAN)) $(PYTHON) -m pytest -q tests/py
 
 # valgrind runs the programs of a DRL_NATIVE=OFF build through wrappers (tools/valgrind_bin.sh),
