@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include "../test_main.h"
 #include <math.h>
 #include <string.h>
 
@@ -555,11 +556,9 @@ static void test_create_and_set_poses_reject(void **unused)
     ballpush_destroy(NULL);
 }
 
-/* Optional argument: a test name pattern (CMocka's filter, '*' and '?' wildcards). */
 int main(int argc, char **argv)
 {
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_drive_straight),
         cmocka_unit_test(test_turn_on_the_spot),

@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include <cmocka.h>
+#include "../test_main.h"
 #include <math.h>
 
 #include "rl/status.h"
@@ -205,11 +206,9 @@ static void test_preset_check_rejects(void **unused)
     assert_int_equal(ballpush_preset_check(&p), RL_ERR_ARG);
 }
 
-/* Optional argument: a test name pattern (CMocka's filter, '*' and '?' wildcards). */
 int main(int argc, char **argv)
 {
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_state_straight_ahead_aligned),
         cmocka_unit_test(test_state_ball_left),

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "cli/cli.h"
 
@@ -108,8 +109,9 @@ static void test_duration(void **state)
     assert_string_equal(cli_duration(-1, b, sizeof b), "?");
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_long),           cmocka_unit_test(test_u64),
         cmocka_unit_test(test_double),         cmocka_unit_test(test_output_folders),

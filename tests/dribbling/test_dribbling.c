@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 #include <math.h>
 #include <string.h>
 
@@ -220,8 +221,9 @@ static void test_fitness_and_ends(void **state)
     dribbling_destroy(d);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_straight_drive),  cmocka_unit_test(test_sideways_drive),
         cmocka_unit_test(test_rotation),        cmocka_unit_test(test_ball_contact),

@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <fcntl.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "board_host.h"
 #include "export/polgen.h"
@@ -296,8 +297,9 @@ static void test_corrupt_upload_keeps_policy(void **state)
     assert_int_equal(info.seq, 1);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_wheels_from_speeds),
         cmocka_unit_test(test_no_policy_then_upload),

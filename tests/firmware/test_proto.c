@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "fw/crc.h"
 #include "fw/proto.h"
@@ -253,8 +254,9 @@ static void test_messages_round_trip(void **state)
     assert_int_equal(proto_state_unpack(b, len, bits2, &n), PROTO_ERR_ARG);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_check_values),
         cmocka_unit_test(test_round_trip_all_lengths),

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "export/polgen.h"
 #include "export/polx.h"
@@ -321,8 +322,9 @@ static void test_fast_same_actions(void **state)
     check_fast("mcar-drl", 0, 0);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_matches_libm),
         cmocka_unit_test(test_gauss_error),

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "board_host.h"
 #include "export/polgen.h"
@@ -197,8 +198,9 @@ static void test_corrupt_flash_falls_back(void **state)
     assert_int_equal(store_init(&s2), STORE_ERR_NONE);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_empty_then_first_upload),
         cmocka_unit_test(test_second_upload_replaces_and_alternates),

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include <fcntl.h>
 #include <math.h>
@@ -597,8 +598,7 @@ static void test_host_mode_wheel_frames(void **st)
 
 int main(int argc, char **argv)
 {
-    if (argc == 3 && !strcmp(argv[1], "-t"))
-        cmocka_set_test_filter(argv[2]);
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_state_matches_ballpush),
         cmocka_unit_test(test_stale_stops_and_resumes),

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 #include <math.h>
 
 #include "../near.h"
@@ -146,8 +147,9 @@ static void test_env_reset_and_observe(void **state)
     assert_int_equal(e.ncmd, 2);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_free_step_formula),
         cmocka_unit_test(test_diagonal_command_is_normalised),

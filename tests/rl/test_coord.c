@@ -12,6 +12,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -469,8 +470,9 @@ static void test_bad_parameters(void **state)
     assert_int_equal(coord_kind_parse("crl"), -1);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_probabilities_by_hand),
         cmocka_unit_test(test_ca_dec_two_steps),

@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -186,8 +187,9 @@ static void test_authors_tau_schedule(void **state)
     }
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_same_seed_same_episodes),
         cmocka_unit_test(test_learning_shortens_episodes),

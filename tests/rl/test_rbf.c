@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "../near.h"
 #include "rl/rbf.h"
@@ -86,8 +87,9 @@ static void test_explicit_centres_and_widths(void **state)
         assert_near(phi[i], want[i], 1e-7);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_uniform_centres_as_the_authors),
         cmocka_unit_test(test_bad_grids_are_refused),

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "../near.h"
 #include "rl/rng.h"
@@ -52,8 +53,9 @@ static void test_distributions(void **state)
         assert_near(count[k] / (double)N, 1.0 / 7.0, 0.005);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_same_seed_same_stream),
         cmocka_unit_test(test_distributions),

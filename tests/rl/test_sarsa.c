@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -262,8 +263,9 @@ static void test_reset_and_bad_init(void **state)
     assert_int_equal(sarsa_init(&s, 0, 16, &p), RL_ERR_ARG);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_accumulating_by_hand),
         cmocka_unit_test(test_replacing_by_hand),

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "../near.h"
 #include "rl/select.h"
@@ -75,8 +76,9 @@ static void test_schedules(void **state)
     assert_near(select_tau_schedule(2.0, 7.0, 500, 1000), 2.0 * exp(-3.5), 1e-15);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_greedy_breaks_ties_uniformly),
         cmocka_unit_test(test_egreedy_rates),

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include <cmocka.h>
+#include "../test_main.h"
 
 #include "sim/camera.h"
 
@@ -186,8 +187,9 @@ static void test_camera_draws_the_scene(void **state)
     free(f);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_camera_default_config_is_valid),
         cmocka_unit_test(test_camera_bad_config_is_rejected),

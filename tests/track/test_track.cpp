@@ -23,6 +23,7 @@
  * extern "C" of its own. */
 extern "C" {
 #include <cmocka.h>
+#include "../test_main.h"
 }
 
 namespace {
@@ -401,8 +402,9 @@ void test_track_geometry_inverts(void **)
 
 }  // namespace
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     cv::setNumThreads(1);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_track_accuracy_default_camera),

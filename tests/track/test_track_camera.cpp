@@ -24,6 +24,7 @@
 
 extern "C" {
 #include <cmocka.h>
+#include "../test_main.h"
 }
 
 namespace {
@@ -689,8 +690,9 @@ void test_chessboard_intrinsics(void **)
 
 }  // namespace
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     cv::setNumThreads(1);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lens_model_hand_computed),

@@ -20,6 +20,7 @@
  * extern "C" of its own. */
 extern "C" {
 #include <cmocka.h>
+#include "../test_main.h"
 }
 
 namespace {
@@ -221,8 +222,9 @@ void test_track_lcm_sequence_gaps_count_as_dropped(void **state)
 
 }  // namespace
 
-int main(void)
+int main(int argc, char **argv)
 {
+    drl_test_args(argc, argv);
     cv::setNumThreads(1);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_track_lcm_good_frame_is_tracked, setup, teardown),
