@@ -4,9 +4,11 @@ and CRL, over several seeds.
 
     drl_coord.py OUT_DIR --table coordination.md
 
-OUT_DIR is what tools/reproduce_coordination.sh writes: OUT_DIR/mcar3d/seedN/*.lcmlog and
-OUT_DIR/ballpush/seedN/*.lcmlog (+ eval-*.lcmlog). Each training log is read on its own and
-named by its file name (drl-ca-boltzmann is drl-ca with the authors' CA probabilities).
+OUT_DIR is what tools/reproduce_coordination.sh writes: one experiment folder per variant,
+OUT_DIR/{mcar3d,ballpush,dribbling}/seedN/NAME/ (train.lcmlog, policies/, manifest.json), and
+the evaluations OUT_DIR/.../seedN/eval-NAME.lcmlog (older NAME.lcmlog files are read too). Each
+training log is read on its own and named by its folder (drl-ca-boltzmann is drl-ca with the
+authors' CA probabilities).
 
 3-D mountain car, per seed and scheme: final performance (mean over runs of the last 100
 episodes) by the paper's index (the mean of the agents' own returns for DRL) and by the
@@ -57,6 +59,16 @@ def seed_dirs(root: Path):
                   key=lambda d: int(d.name[4:]) if d.name[4:].isdigit() else 0)
 
 
+def train_logs(d: Path):
+    """(name, training log) of each experiment in a seed folder: experiment folders NAME/ with
+    NAME/train.lcmlog (what reproduce_coordination.sh writes), or older NAME.lcmlog files."""
+    found = {p.parent.name: p for p in d.glob("*/train.lcmlog")}
+    for p in d.glob("*.lcmlog"):
+        if not p.name.startswith("eval") and p.stem not in found:
+            found[p.stem] = p
+    return sorted(found.items(), key=lambda kv: order_key(kv[0]))
+
+
 def load_one(path: Path):
     if path.stat().st_size == 0:
         # A training still running before its first run ended (or killed then): nothing yet.
@@ -71,12 +83,12 @@ def load_one(path: Path):
 def mcar_section(root: Path):
     rows = {}  # name -> list of (seed, final paper, final joint, ttt paper, ttt joint)
     for d in seed_dirs(root):
-        for log in sorted(d.glob("*.lcmlog")):
+        for name, log in train_logs(d):
             s = load_one(log)
             if s is None:
                 continue
             w = min(100, s.nepisodes)
-            rows.setdefault(log.stem, []).append((
+            rows.setdefault(name, []).append((
                 d.name[4:], s.paper_index[:, -w:].mean(), s.global_return[:, -w:].mean(),
                 drl_logs.first_at_or_above(s.paper_index.mean(axis=0), MCAR_THR),
                 drl_logs.first_at_or_above(s.global_return.mean(axis=0), MCAR_THR),
@@ -137,20 +149,18 @@ def mcar_section(root: Path):
 def push_section(root: Path):
     rows = []
     for d in seed_dirs(root):
-        for log in sorted(d.glob("*.lcmlog"), key=lambda p: order_key(p.stem)):
-            if log.name.startswith("eval"):
-                continue
+        for name, log in train_logs(d):
             s = load_one(log)
             if s is None:
                 continue
             curve = s.paper_index.mean(axis=0)
-            ev = d / f"eval-{log.stem}.lcmlog"
+            ev = d / f"eval-{name}.lcmlog"
             best = None
             if ev.exists():
                 evs = [e for e in drl_logs.load_eval([str(ev)]) if e.policy >= 0]
                 if evs:
                     best = evs[-1] if len(evs) == 1 else max(evs, key=lambda e: len(e.goal))
-            rows.append((log.stem, d.name[4:], s, curve, best))
+            rows.append((name, d.name[4:], s, curve, best))
     if not rows:
         return []
     lines = ["## Ball-pushing", "",
@@ -200,9 +210,7 @@ def dribbling_section(root: Path):
              f"{DRIB_FITNESS} | Q cells (+ lenient temperatures) | env steps | compute, sum of "
              "runs | greedy best policy: success (95 % Wilson), fitness |",
              "|---|---|---|---|---|---|---|---|---|"]
-    for log in sorted(d.glob("*.lcmlog"), key=lambda p: order_key(p.stem)):
-        if log.name.startswith("eval"):
-            continue
+    for name, log in train_logs(d):
         s = load_one(log)
         if s is None:
             continue
@@ -212,10 +220,10 @@ def dribbling_section(root: Path):
         curve = 100.0 - s.paper_index.mean(axis=0)
         hit = np.flatnonzero(curve <= DRIB_FITNESS)
         cells = s.runs_info[0].q_cells if s.runs_info else 0
-        extra = f" (+ {cells})" if log.stem == "drl-lenient" else ""
+        extra = f" (+ {cells})" if name == "drl-lenient" else ""
         steps = sum(r.env_steps for r in s.runs_info)
         secs = sum(r.wall_s for r in s.runs_info)
-        ev = d / f"eval-{log.stem}.lcmlog"
+        ev = d / f"eval-{name}.lcmlog"
         try:
             e = eval_fitness(ev) if ev.exists() else None
         except LogError as ex:
@@ -226,7 +234,7 @@ def dribbling_section(root: Path):
             ecell = f"{e[0]} / {e[1]} = {100 * e[0] / e[1]:.1f} % ({lo:.1f}-{hi:.1f}), {e[2]:.2f}"
         else:
             ecell = "not evaluated"
-        lines.append(f"| {log.stem} | {s.nruns} x {s.nepisodes} | {fit_runs.mean():.2f} +- "
+        lines.append(f"| {name} | {s.nruns} x {s.nepisodes} | {fit_runs.mean():.2f} +- "
                      f"{fit_runs.std():.2f} | {succ:.1f} % | "
                      f"{int(hit[0]) + 1 if len(hit) else 'not reached'} | {cells}{extra} | "
                      f"{steps} | {secs:.1f} s | {ecell} |")

@@ -6,9 +6,12 @@
 # (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000, seed 1). COORD_PUSH_SCHEMES and
 # COORD_DRIB_SCHEMES pick the schemes of those two. COORD_PARTS (default
 # "mcar3d ballpush dribbling") picks the parts, so that they can run side by side. Into OUT/
-# (default results/coordination): mcar3d/seedN/, ballpush/seedN/, dribbling/, with the LCM logs
-# and policies, figures and coordination.md (per-seed numbers, means, Wilson intervals). An experiment whose summary is already there is not run again, so a killed
-# reproduction resumes where it stopped. Extra arguments go to every drl-train call.
+# (default results/coordination): mcar3d/seedN/, ballpush/seedN/, dribbling/seed1/, each with one
+# experiment folder per variant (NAME/: train.lcmlog, policies/, manifest.json), the evaluations
+# (eval-NAME.lcmlog: the best of exactly the policies the manifest lists), figures and
+# coordination.md (per-seed numbers, means, Wilson intervals). An experiment whose manifest says
+# "complete" is not run again (an unfinished one is run anew), so a killed reproduction resumes
+# where it stopped. Extra arguments go to every drl-train call.
 #
 # 3-D mountain car variants (name: scheme and options):
 #   drl, crl5                     DRL-Independent and CRL-5a, the paper's
@@ -31,8 +34,9 @@ usage: tools/reproduce_coordination.sh [OUT] [DRL-TRAIN OPTIONS ...]
 DRL-CA (both forms) and DRL-Lenient beside DRL-Independent and CRL on the 3-D mountain car
 (seeds COORD_SEEDS, default "1 2 3 4"), ball-pushing (COORD_PUSH_SEEDS, default "1") and
 ball-dribbling (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000), into OUT (default
-results/coordination): logs, policies, curves.png per problem, coordination.md. Experiments
-already done (their summary is there) are not run again. COORD_PARTS picks the parts
+results/coordination): one experiment folder per variant (log, policies, manifest.json), the
+evaluations, curves.png per problem, coordination.md. Experiments already done (their manifest
+says complete) are not run again. COORD_PARTS picks the parts
 ("mcar3d ballpush dribbling"); COORD_PUSH_SCHEMES, COORD_DRIB_SCHEMES, COORD_EXTRA_SEEDS and
 COORD_CA_POLICY_SEEDS the rest (see the script's header).
 
@@ -57,15 +61,26 @@ REPRO_BIN=$bin
 repro_check mcar3d drl-lenient
 mkdir -p "$out"
 
-# train NAME DIR PROBLEM SCHEME [drl-train options...]: one experiment, unless already done.
+# done DIR: the experiment folder DIR holds a finished training.
+done_exp() { grep -q '"status":[[:space:]]*"complete"' "$1/manifest.json" 2>/dev/null; }
+
+# train NAME DIR PROBLEM SCHEME [drl-train options...]: experiment DIR/NAME, unless done.
 train() {
   local name=$1 d=$2 problem=$3 scheme=$4
   shift 4
-  [ -s "$d/$name.summary.txt" ] && return 0
+  done_exp "$d/$name" && return 0
   mkdir -p "$d"
-  "$bin/drl-train" --problem "$problem" --scheme "$scheme" --quiet --log "$d/$name.lcmlog" \
-      --policy-dir "$d/policies-$name" "$@" > "$d/$name.summary.tmp"
-  mv "$d/$name.summary.tmp" "$d/$name.summary.txt"
+  echo "$REPRO_PROG: drl-train $problem $scheme into $d/$name" >&2
+  "$bin/drl-train" --problem "$problem" --scheme "$scheme" --quiet --out "$d/$name" \
+      --overwrite "$@" > "$d/$name.summary.txt"
+}
+
+# evaluate PROBLEM DIR NAME: the best of experiment DIR/NAME's policies, unless done.
+evaluate() {
+  local problem=$1 d=$2 name=$3
+  [ -s "$d/eval-$name.txt" ] && [ "$d/eval-$name.txt" -nt "$d/$name/manifest.json" ] && return 0
+  "$bin/drl-eval" --problem "$problem" --log "$d/eval-$name.lcmlog" \
+      --summary "$d/eval-$name.txt" --experiment "$d/$name" 2> "$d/eval-$name.select.txt"
 }
 
 parts=" ${COORD_PARTS-mcar3d ballpush dribbling} "
@@ -89,9 +104,7 @@ done
   d="$out/ballpush/seed$seed"
   for scheme in ${COORD_PUSH_SCHEMES-drl drl-ca drl-lenient drl-ca-inc crl}; do
     train "$scheme" "$d" ballpush "$scheme" --seed "$seed" "$@"
-    [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem ballpush \
-        --log "$d/eval-$scheme.lcmlog" --summary "$d/eval-$scheme.txt" \
-        "$d"/policies-"$scheme"/"$scheme"-run*.qtab 2>/dev/null
+    evaluate ballpush "$d" "$scheme"
   done
   echo "ballpush seed $seed: done ($d)"
 done
@@ -101,9 +114,7 @@ if [[ $parts == *" dribbling "* ]]; then
   for scheme in ${COORD_DRIB_SCHEMES-drl drl-lenient drl-ca crl5}; do
     train "$scheme" "$d" dribbling "$scheme" --runs "$runs" \
         --episodes "${COORD_DRIB_EPISODES-1000}" "$@"
-    [ -s "$d/eval-$scheme.txt" ] || "$bin/drl-eval" --problem dribbling \
-        --log "$d/eval-$scheme.lcmlog" --summary "$d/eval-$scheme.txt" \
-        "$d"/policies-"$scheme"/"$scheme"-run*.qtab 2>/dev/null
+    evaluate dribbling "$d" "$scheme"
   done
   [ -s "$d/eval-random.txt" ] || "$bin/drl-eval" --problem dribbling --random drl \
       --log "$d/eval-random.lcmlog" --summary "$d/eval-random.txt"
@@ -115,10 +126,11 @@ for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1 "$out"/dribbling/seed1; do
   logs=()
   # One curve per scheme name: on the mountain car DRL-CA is drawn in the authors' reading
   # (drl-ca-boltzmann; drl-ca with policy probabilities sits at -5000), DRL-CA-Inc in ours.
-  for f in "$d"/*.lcmlog; do
-    case $d/$(basename "$f") in
-      */eval*|*-inc-boltzmann*) ;;
-      */mcar3d/*/drl-ca.lcmlog) [ -e "$d/drl-ca-boltzmann.lcmlog" ] || logs+=("$f") ;;
+  for f in "$d"/*/train.lcmlog; do
+    [ -e "$f" ] || continue
+    case $f in
+      *-inc-boltzmann/*) ;;
+      */mcar3d/*/drl-ca/train.lcmlog) [ -e "$d/drl-ca-boltzmann/train.lcmlog" ] || logs+=("$f") ;;
       *) logs+=("$f") ;;
     esac
   done

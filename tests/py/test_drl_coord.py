@@ -17,13 +17,15 @@ def test_wilson_known_values():
 
 
 def test_table_from_two_seeds(tmp_path, drl_train):
+    # Seed 1 as plain log files, seed 2 as experiment folders (what the reproduction writes).
     for seed in (1, 2):
         d = tmp_path / "mcar3d" / f"seed{seed}"
         d.mkdir(parents=True)
         for scheme in ("drl", "drl-lenient", "crl5"):
+            where = (["--log", d / f"{scheme}.lcmlog", "--policy-dir", d / "p"] if seed == 1
+                     else ["--out", d / scheme])
             r = run([drl_train, "--problem", "mcar3d", "--scheme", scheme, "--runs", 2,
-                     "--episodes", 5, "--seed", seed, "--quiet", "--log", d / f"{scheme}.lcmlog",
-                     "--policy-dir", d / "p"])
+                     "--episodes", 5, "--seed", seed, "--quiet", *where])
             assert r.returncode == 0, r.stderr
     md = tmp_path / "c.md"
     r = run([sys.executable, COORD, tmp_path, "--table", md])
