@@ -57,11 +57,12 @@ find_program(DRL_BASH bash REQUIRED)
 # Every part, each with its own CMakeLists.txt.
 add_subdirectory(host/cli)      # command-line parsing shared by the programs
 add_subdirectory(lcmtypes)      # LCM messages: generated C and Python
-add_subdirectory(host/rl)       # the learning library
+add_subdirectory(sim/core)      # env interface, rng, status codes, field frame: the bottom
 add_subdirectory(sim/mcar3d)    # 3-D mountain car
 add_subdirectory(sim/ballpush)  # ball-pushing (Box2D)
 add_subdirectory(sim/dribbling) # ball-dribbling with an omnidirectional robot (Box2D)
 add_subdirectory(sim/camera)    # synthetic overhead camera (OpenCV)
+add_subdirectory(host/rl)       # the learning library
 add_subdirectory(host/train)    # drl-train, drl-eval
 add_subdirectory(firmware)      # host libraries of the firmware, drl-robot-emu, drl-avrsim, AVR images
 add_subdirectory(host/export)   # drl-export, drl-polgen

@@ -2,10 +2,10 @@
 # No LCM, no simulator: everything problem-specific comes in through env_t.
 find_library(Z_LIB z REQUIRED)
 add_library(drl_rl STATIC
-  src/status.c src/rng.c src/rbf.c src/sarsa.c src/select.c src/scheme.c src/qtab.c
+  src/rbf.c src/sarsa.c src/select.c src/scheme.c src/qtab.c
   src/experiment.c src/coord.c)
 target_include_directories(drl_rl PUBLIC include)
-target_link_libraries(drl_rl PUBLIC m ${Z_LIB})
+target_link_libraries(drl_rl PUBLIC drl_simcore m ${Z_LIB})
 # 8-float vectors passed between inline helpers: GCC warns about the AVX calling convention
 # when AVX is off (sanitizer build); nothing crosses a library boundary this way.
 target_compile_options(drl_rl PRIVATE -Wno-psabi)

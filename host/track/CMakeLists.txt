@@ -5,7 +5,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs
 add_library(drl_track STATIC src/track.cpp src/calibrate.cpp src/colours.cpp src/tools.cpp)
 target_include_directories(drl_track PUBLIC include ${CMAKE_SOURCE_DIR}/sim/include)
 target_include_directories(drl_track SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(drl_track PUBLIC opencv_core opencv_imgproc opencv_calib3d m)
+target_link_libraries(drl_track PUBLIC drl_simcore opencv_core opencv_imgproc opencv_calib3d m)
 
 add_library(drl_track_lcm STATIC src/track_lcm.cpp)
 target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes opencv_imgcodecs)

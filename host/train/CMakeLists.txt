@@ -22,3 +22,6 @@ add_executable(drl-train drl_train.c)
 target_link_libraries(drl-train PRIVATE drl_train_core Threads::Threads)
 add_executable(drl-eval drl_eval.c)
 target_link_libraries(drl-eval PRIVATE drl_train_core)
+# Speed figure for tools/bench.d/20-ballpush-sim.sh: simulated control steps per second.
+add_executable(ballpush_bench bench/ballpush_bench.c)
+target_link_libraries(ballpush_bench PRIVATE drl_train_core)

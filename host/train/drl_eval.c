@@ -15,7 +15,7 @@
 #include "manifest.h"
 #include "problem.h"
 #include "rl/qtab.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 static void usage(FILE *f)
 {

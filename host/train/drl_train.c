@@ -16,7 +16,7 @@
 #include "problem.h"
 #include "rl/qtab.h"
 #include "rl/rbf.h"
-#include "rl/status.h"
+#include "sim/status.h"
 #include "train_coord.h"
 #include "train_log.h"
 #include "train_stats.h"

@@ -7,7 +7,7 @@
 #include <stdint.h>
 
 #include "rl/coord.h"
-#include "rl/env.h"
+#include "sim/env.h"
 #include "rl/experiment.h"
 #include "rl/rbf.h"
 #include "rl/scheme.h"

@@ -1,5 +1,6 @@
-/* Ball-pushing for drl-train: the paper's Table 3 schemes over the Box2D MiaBot Pro field.
- * Every number comes from the preset in sim/include/sim/ballpush_preset.h. */
+/* Ball-pushing for drl-train: the paper's Table 3 schemes over the Box2D MiaBot Pro field. The
+ * world and the task come from the simulator's preset (sim/ballpush_preset.h); how it is learnt
+ * (RBF grid, action counts, learning parameters) is set here. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,8 +9,61 @@
 #include "sim/ballpush.h"
 #include "sim/ballpush_preset.h"
 
+#define DEG (3.14159265358979323846 / 180.0)
+
+/* Learning parameters of one scheme (Table 3). Softmax: tau = tau0 * exp(-tau_dec * e / E). */
+typedef struct {
+    double alpha;
+    double lambda;
+    double tau0;
+    double tau_dec;
+    int vl_levels; /* v_l actions, evenly spaced over [vl_min, vl_max], both ends included */
+} ballpush_scheme_params_t;
+
+/* How the paper learns ball-pushing (Table 3). */
+typedef struct {
+    double discount;              /* SARSA gamma; 0.99 (the authors' code hard-codes it) */
+    int episodes;                 /* per run; 1000 */
+    int runs;                     /* 25 */
+    ballpush_scheme_params_t drl; /* alpha 0.3, lambda 0.9, tau0 1, dec 10, 7 v_l levels */
+    ballpush_scheme_params_t crl; /* alpha 0.5, lambda 0.9, tau0 2, dec 7, 5 v_l levels */
+} ballpush_learning_t;
+
+static ballpush_learning_t paper_learning(void)
+{
+    return (ballpush_learning_t){
+        .discount = 0.99,
+        .episodes = 1000,
+        .runs = 25,
+        .drl = {.alpha = 0.3, .lambda = 0.9, .tau0 = 1.0, .tau_dec = 10.0, .vl_levels = 7},
+        .crl = {.alpha = 0.5, .lambda = 0.9, .tau0 = 2.0, .tau_dec = 7.0, .vl_levels = 5},
+    };
+}
+
+/* The Gaussian RBF grid over [rho, gamma, phi, v_w], 5 cores each: rho and v_w evenly spaced
+ * over the state ranges; gamma and phi at the authors' -45, -15, 0, 15, 45 deg, denser near 0
+ * where aligning needs resolution. Every sigma is 0.5 * range / (n - 1) (the authors'
+ * mountain-car convention): 0.125 m, 11.25 deg, 11.25 deg, 2.5 deg/s. */
+static const char *ballpush_grid(const ballpush_preset_t *p, rbf_grid_t *g)
+{
+    static const double ang_deg[5] = {-45, -15, 0, 15, 45};
+    rbf_grid_init(g);
+    for (int d = 0; d < BALLPUSH_NSTATE; d++) {
+        double lo = p->state_lo[d], hi = p->state_hi[d], c[5], s[5];
+        for (int k = 0; k < 5; k++) {
+            int angle = d == BALLPUSH_GAMMA || d == BALLPUSH_PHI;
+            c[k] = angle ? ang_deg[k] * DEG : lo + (hi - lo) * k / 4;
+            s[k] = angle ? 0.5 * 90.0 / 4 * DEG : 0.5 * (hi - lo) / 4;
+        }
+        if (rbf_grid_add_explicit(g, 5, c, s) != 0)
+            return "the RBF grid is invalid";
+    }
+    return NULL;
+}
+
 typedef struct {
     ballpush_preset_t preset;
+    ballpush_learning_t learn;
 } ballpush_problem_t;
 
 static ballpush_problem_t g_params;
@@ -21,7 +75,7 @@ static ballpush_problem_t g_params;
  * episode (set in configure). The start poses are not in their saved files: the paper's (robot
  * behind the ball, bearing within 45 deg) with the distance capped at 0.45 m so that every
  * start lies inside the smaller field. DRL's tau0 is 1 (their 2016 rerun; 1.1 in 2015). */
-static void authors_conventions(ballpush_preset_t *p)
+static void authors_conventions(ballpush_preset_t *p, ballpush_learning_t *l)
 {
     p->field_length = 0.8;
     p->field_width = 0.8;
@@ -31,7 +85,7 @@ static void authors_conventions(ballpush_preset_t *p)
     p->ball_start_y = 0.0;
     p->start_dist_max = 0.45;
     p->vl_max = 0.06;
-    p->drl.vl_levels = 5;
+    l->drl.vl_levels = 5;
 }
 
 static const char *configure(train_config_t *cfg, const char *scheme, const char *preset)
@@ -40,9 +94,11 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     if (strcmp(preset, "paper") != 0 && !authors)
         return "unknown preset (ballpush has: paper, authors)";
     ballpush_preset_t *p = &g_params.preset;
+    ballpush_learning_t *l = &g_params.learn;
     *p = ballpush_default_preset();
+    *l = paper_learning();
     if (authors)
-        authors_conventions(p);
+        authors_conventions(p, l);
     cfg->problem_params = &g_params;
     const ballpush_scheme_params_t *sp;
     static ballpush_scheme_params_t coord_sp;
@@ -53,7 +109,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
          * lambda 0.95, tau0 0.5, dec 13; DRL-Lenient alpha 0.2, lambda 0.95, k 1, beta 0.6 with
          * DRL's softmax schedule. CA subtracts the uniform probability 1/|A_m| (their
          * ball-pushing form). Everything else (v_l levels, RBF grid) is DRL's. */
-        coord_sp = p->drl;
+        coord_sp = l->drl;
         cfg->coord = coord_defaults((coord_kind_t)kind);
         cfg->coord.ca_uniform_baseline = 1;
         if (kind == COORD_CA_DEC) {
@@ -93,7 +149,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
         for (int a = 0; a < w->nactions; a++)
             w->value[a][0] = ballpush_preset_aw_level(p, a);
     } else if (strcmp(scheme, "crl") == 0) {
-        sp = &p->crl;
+        sp = &l->crl;
         /* One agent over the joint list v_l x a_w (5 x 3 = 15 actions). */
         cfg->nagents = 1;
         rl_agent_spec_t *j = &cfg->agents[0];
@@ -116,21 +172,19 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->ncmd = BALLPUSH_NCMD;
     cfg->sarsa.alpha = sp->alpha;
     cfg->sarsa.lambda = sp->lambda;
-    cfg->sarsa.gamma = p->discount;
+    cfg->sarsa.gamma = l->discount;
     cfg->sarsa.trace = SARSA_TRACE_ACCUMULATE;
     cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
     cfg->sarsa.trace_normalised = 0;
-    rbf_grid_init(&cfg->grid);
-    for (int d = 0; d < BALLPUSH_NSTATE; d++)
-        if (rbf_grid_add_explicit(&cfg->grid, p->rbf_ncores[d], p->rbf_centre[d],
-                                  p->rbf_sigma[d]) != 0)
-            return "the preset's RBF grid is invalid";
+    const char *grid_err = ballpush_grid(p, &cfg->grid);
+    if (grid_err)
+        return grid_err;
     cfg->dim_names[0] = "rho";
     cfg->dim_names[1] = "gamma";
     cfg->dim_names[2] = "phi";
     cfg->dim_names[3] = "v_w";
-    cfg->runs = p->runs;
-    cfg->exp.episodes = p->episodes;
+    cfg->runs = l->runs;
+    cfg->exp.episodes = l->episodes;
     cfg->exp.max_steps = p->max_steps;
     cfg->exp.explore = EXPLORE_SOFTMAX;
     cfg->exp.tau0 = sp->tau0;

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 
 #include "ballpush_world.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 #define BP_PI 3.14159265358979323846 /* strict C11 gives no M_PI */
 

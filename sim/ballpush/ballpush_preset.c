@@ -5,7 +5,7 @@
 
 #include <math.h>
 
-#include "rl/status.h"
+#include "sim/status.h"
 #include "sim/field.h"
 
 /* Strict C11 with _POSIX_C_SOURCE does not give M_PI. */
@@ -13,16 +13,6 @@
 #define BP_SQRT1_2 0.70710678118654752440
 
 #define DEG (BP_PI / 180.0)
-
-/* Fills one RBF dimension with n evenly spaced cores over [lo, hi]. */
-static void uniform_cores(ballpush_preset_t *p, int d, int n, double lo, double hi)
-{
-    p->rbf_ncores[d] = n;
-    for (int k = 0; k < n; k++) {
-        p->rbf_centre[d][k] = lo + (hi - lo) * k / (n - 1);
-        p->rbf_sigma[d][k] = 0.5 * (hi - lo) / (n - 1);
-    }
-}
 
 ballpush_preset_t ballpush_default_preset(void)
 {
@@ -86,29 +76,8 @@ ballpush_preset_t ballpush_default_preset(void)
     p.state_lo[BALLPUSH_VW] = -10 * DEG;
     p.state_hi[BALLPUSH_VW] = 10 * DEG;
 
-    uniform_cores(&p, BALLPUSH_RHO, 5, 0.0, 1.0);
-    uniform_cores(&p, BALLPUSH_VW, 5, -10 * DEG, 10 * DEG);
-    /* The authors' gamma and phi cores are denser near 0, where aligning needs resolution;
-     * their widths keep the uniform convention (0.5 * range / (n - 1) = 11.25 deg). */
-    static const double ang_deg[5] = {-45, -15, 0, 15, 45};
-    for (int d = BALLPUSH_GAMMA; d <= BALLPUSH_PHI; d++) {
-        p.rbf_ncores[d] = 5;
-        for (int k = 0; k < 5; k++) {
-            p.rbf_centre[d][k] = ang_deg[k] * DEG;
-            p.rbf_sigma[d][k] = 0.5 * 90.0 / 4 * DEG;
-        }
-    }
-
     p.reward_k = 10.0;
     p.reward_goal_offset = 1.1;
-
-    p.discount = 0.99;
-    p.episodes = 1000;
-    p.runs = 25;
-    p.drl = (ballpush_scheme_params_t){.alpha = 0.3, .lambda = 0.9, .tau0 = 1.0, .tau_dec = 10.0,
-                                       .vl_levels = 7};
-    p.crl = (ballpush_scheme_params_t){.alpha = 0.5, .lambda = 0.9, .tau0 = 2.0, .tau_dec = 7.0,
-                                       .vl_levels = 5};
     return p;
 }
 
@@ -157,24 +126,12 @@ int ballpush_preset_check(const ballpush_preset_t *p)
         return RL_ERR_ARG;
     if (!(p->vl_max >= p->vl_min) || p->aw_levels < 1)
         return RL_ERR_ARG;
-    for (int d = 0; d < BALLPUSH_NSTATE; d++) {
+    for (int d = 0; d < BALLPUSH_NSTATE; d++)
         if (!(p->state_hi[d] > p->state_lo[d]))
             return RL_ERR_ARG;
-        int n = p->rbf_ncores[d];
-        if (n < 2 || n > BALLPUSH_RBF_MAX_CORES)
-            return RL_ERR_ARG;
-        for (int k = 0; k < n; k++) {
-            if (!positive(p->rbf_sigma[d][k]) || (k > 0 && !(p->rbf_centre[d][k] >
-                                                             p->rbf_centre[d][k - 1])))
-                return RL_ERR_ARG;
-        }
-    }
     for (int d = BALLPUSH_RHO; d <= BALLPUSH_PHI; d++)
         if (!positive(p->state_hi[d]))
             return RL_ERR_ARG; /* the reward divides by them */
-    if (!(p->discount > 0 && p->discount <= 1) || p->episodes < 1 || p->runs < 1 ||
-        p->drl.vl_levels < 2 || p->crl.vl_levels < 2)
-        return RL_ERR_ARG;
     return RL_OK;
 }
 

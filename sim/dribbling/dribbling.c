@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "dribbling_world.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)

@@ -11,8 +11,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "rl/rng.h"
-#include "rl/status.h"
+#include "sim/rng.h"
+#include "sim/status.h"
 #include "sim/ballpush.h"
 
 #define PI 3.14159265358979323846

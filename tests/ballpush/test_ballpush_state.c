@@ -9,7 +9,7 @@
 #include "../test_main.h"
 #include <math.h>
 
-#include "rl/status.h"
+#include "sim/status.h"
 #include "sim/ballpush_preset.h"
 #include "sim/ballpush_state.h"
 
@@ -148,30 +148,8 @@ static void test_preset_paper_values(void **unused)
     NEAR(p.state_hi[BALLPUSH_VW], 10 * DEG, 1e-15);
     NEAR(p.reward_k, 10.0, 0);
     NEAR(p.reward_goal_offset, 1.1, 0);
-    NEAR(p.drl.alpha, 0.3, 0);
-    NEAR(p.drl.lambda, 0.9, 0);
-    NEAR(p.drl.tau0, 1.0, 0);
-    NEAR(p.drl.tau_dec, 10.0, 0);
-    assert_int_equal(p.drl.vl_levels, 7);
-    NEAR(p.crl.alpha, 0.5, 0);
-    NEAR(p.crl.tau0, 2.0, 0);
-    NEAR(p.crl.tau_dec, 7.0, 0);
-    assert_int_equal(p.crl.vl_levels, 5);
     assert_int_equal(p.aw_levels, 3);
-    assert_int_equal(p.episodes, 1000);
-    assert_int_equal(p.runs, 25);
-    NEAR(p.discount, 0.99, 0);
     assert_int_equal(p.noise, 1);
-    for (int d = 0; d < BALLPUSH_NSTATE; d++)
-        assert_int_equal(p.rbf_ncores[d], 5);
-    static const double ang[5] = {-45, -15, 0, 15, 45};
-    for (int k = 0; k < 5; k++) {
-        NEAR(p.rbf_centre[BALLPUSH_GAMMA][k], ang[k] * DEG, 1e-15);
-        NEAR(p.rbf_centre[BALLPUSH_PHI][k], ang[k] * DEG, 1e-15);
-        NEAR(p.rbf_centre[BALLPUSH_RHO][k], 0.25 * k, 1e-15);
-        NEAR(p.rbf_centre[BALLPUSH_VW][k], (-10 + 5 * k) * DEG, 1e-15);
-    }
-    NEAR(p.rbf_sigma[BALLPUSH_RHO][0], 0.125, 1e-15);
 }
 
 static void test_preset_action_levels(void **unused)
@@ -202,7 +180,7 @@ static void test_preset_check_rejects(void **unused)
     p.ball_mass = -1;
     assert_int_equal(ballpush_preset_check(&p), RL_ERR_ARG);
     p = ballpush_default_preset();
-    p.rbf_centre[BALLPUSH_PHI][2] = p.rbf_centre[BALLPUSH_PHI][1];
+    p.state_lo[BALLPUSH_PHI] = p.state_hi[BALLPUSH_PHI];
     assert_int_equal(ballpush_preset_check(&p), RL_ERR_ARG);
 }
 

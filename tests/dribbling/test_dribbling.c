@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "../near.h"
-#include "rl/status.h"
+#include "sim/status.h"
 #include "sim/dribbling.h"
 
 #define DEG (3.14159265358979323846 / 180.0)

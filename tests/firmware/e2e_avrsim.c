@@ -23,7 +23,7 @@
 #include "robot/client.h"
 #include "fw/app.h"
 #include "fw/qeval.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 static int failures;
 #define CHECK(c, ...)                                                                              \

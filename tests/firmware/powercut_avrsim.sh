@@ -20,6 +20,9 @@ crc() { od -An -tx4 -j $(( $(stat -c %s "$1") - 4 )) -N4 "$1" | tr -d ' '; }
 CA=$(crc "$W/a.pol") CB=$(crc "$W/b.pol")
 SIM= PTY=
 start() {
+    # Empty the log here, not only in the background job's redirection: that one may run after
+    # the loop below has read the last run's pty name.
+    : > "$W/sim.log"
     "$BIN/drl-avrsim" --quiet --flash-image "$W/nv.img" "$ELF" > "$W/sim.log" 2>&1 &
     SIM=$!
     PTY=
@@ -99,6 +102,7 @@ echo "power cuts $CUTS: lost $lost, corrupt $corrupt, new policy live after $new
 [[ $lost == 0 && $corrupt == 0 ]]
 # the image must have mattered: the policies were kept across restarts, so a run without it
 # starts empty
+: > "$W/sim.log"
 "$BIN/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
 SIM=$!
 for _ in $(seq 200); do PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log"); [[ -n $PTY ]] && break; sleep 0.02; done

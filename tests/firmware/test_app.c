@@ -20,7 +20,7 @@
 #include "export/polx.h"
 #include "fw/app.h"
 #include "fw/crc.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 static app_t app;
 static int sock[2];

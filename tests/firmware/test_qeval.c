@@ -15,7 +15,7 @@
 #include "export/polx.h"
 #include "fw/crc.h"
 #include "fw/qeval.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 static void test_table_matches_libm(void **state)
 {

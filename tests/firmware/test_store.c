@@ -14,7 +14,7 @@
 #include "export/polx.h"
 #include "fw/crc.h"
 #include "fw/store.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 static uint8_t *pol_a, *pol_b;
 static size_t len_a, len_b;

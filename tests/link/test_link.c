@@ -25,7 +25,7 @@
 #include "link/link.h"
 #include "pty.h"
 #include "rl/qtab.h"
-#include "rl/status.h"
+#include "sim/status.h"
 #include "sim/ballpush.h"
 
 /* ---- fixture ---- */

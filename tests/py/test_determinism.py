@@ -48,8 +48,11 @@ PINS = {
     "ballpush-drl eval episodes": "6b80e9f8718413b6885bd719e28a02484db95dcd1d169a706c454aa58a2d3ef8",
     "ballpush-drl eval steps": "e6092734abf4f007f04366707525f3c002188d39af7d278133ea8698ccf06bcf",
     "ballpush-drl export pol": "d597263bae00ae78f0ecfd4eb1cf2e8308fffeba36c993ed7700342ad3330bb4",
-    "polgen drl-ballpush qtab": "6fbea1f24a238afb4016af3518fc401023283c9753cc5ccdcc071b63585dae26",
-    "polgen drl-ballpush pol": "83fa398d8347d80e1f1049d3610815d8d956bf48923dcc59e95f6a18e85557a5",
+    # drl-polgen takes its grid from drl-train's ball-pushing preset since the layering change
+    # (gamma and phi cores at -45, -15, 0, 15, 45 deg, not evenly spaced): pinned anew then,
+    # after checking that its .pol header equals a trained policy's but for the weight scale.
+    "polgen drl-ballpush qtab": "8138728f5ebbd8dcc6715929bfe59b917a7083869abb55f20239c23be81cb669",
+    "polgen drl-ballpush pol": "152b88670be252f4c6c8d1e47d301d954f705c0b66ffebab66cae3c339c5e1d6",
 }
 
 TRAININGS = [  # problem, scheme, runs, episodes

@@ -21,11 +21,11 @@
 #include "rl/coord.h"
 #include "rl/experiment.h"
 #include "rl/rbf.h"
-#include "rl/rng.h"
+#include "sim/rng.h"
 #include "rl/sarsa.h"
 #include "rl/scheme.h"
 #include "rl/select.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 #define N RBF_BLOCK
 

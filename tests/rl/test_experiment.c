@@ -12,7 +12,7 @@
 
 #include "../near.h"
 #include "rl/experiment.h"
-#include "rl/status.h"
+#include "sim/status.h"
 #include "sim/mcar3d.h"
 
 typedef struct {

@@ -13,8 +13,8 @@
 
 #include "../near.h"
 #include "rl/qtab.h"
-#include "rl/rng.h"
-#include "rl/status.h"
+#include "sim/rng.h"
+#include "sim/status.h"
 
 static char dir[64];
 static char path[128];

@@ -8,7 +8,7 @@
 
 #include "../near.h"
 #include "rl/rbf.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 static void test_uniform_centres_as_the_authors(void **state)
 {

@@ -7,7 +7,7 @@
 #include "../test_main.h"
 
 #include "../near.h"
-#include "rl/rng.h"
+#include "sim/rng.h"
 
 static void test_same_seed_same_stream(void **state)
 {

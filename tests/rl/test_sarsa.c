@@ -12,9 +12,9 @@
 
 #include "../near.h"
 #include "rl/rbf.h"
-#include "rl/rng.h"
+#include "sim/rng.h"
 #include "rl/sarsa.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 #define N RBF_BLOCK
 

@@ -11,7 +11,7 @@
 #include "fw/qeval.h"
 #include "fw/store.h"
 #include "cli/cli.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 static void usage(FILE *f)
 {

@@ -3,9 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rl/status.h"
-
-#define DEG (3.14159265358979323846 / 180.0)
+#include "problem.h"
+#include "sim/status.h"
 
 static uint64_t next(uint64_t *s)
 {
@@ -24,54 +23,35 @@ static void agent(rl_agent_spec_t *a, const char *name, int nactions, int ncomp)
     a->reward_index = -1;
 }
 
+/* Copies the grid and the agents drl-train configures for problem/scheme (paper preset). */
+static int from_problem(qtab_t *q, const char *problem, const char *scheme, const char *name)
+{
+    train_config_t cfg;
+    if (problem_configure(problem_find(problem), &cfg, scheme, "paper"))
+        return RL_ERR_ARG;
+    strncpy(q->problem, problem, sizeof q->problem - 1);
+    strncpy(q->scheme, name, sizeof q->scheme - 1);
+    q->grid = cfg.grid;
+    q->ncmd = cfg.ncmd;
+    q->nagents = cfg.nagents;
+    for (int i = 0; i < cfg.nagents; i++)
+        q->agent[i] = cfg.agents[i];
+    return RL_OK;
+}
+
 int polgen_make(qtab_t *q, const char *shape, uint64_t seed)
 {
     memset(q, 0, sizeof *q);
     rbf_grid_t *g = &q->grid;
-    rbf_grid_init(g);
-    if (!strcmp(shape, "drl-ballpush") || !strcmp(shape, "crl-ballpush")) {
-        int crl = shape[0] == 'c';
-        strcpy(q->problem, "ballpush");
-        strcpy(q->scheme, crl ? "crl15" : "drl");
-        rbf_grid_add_uniform(g, 5, 0.0, 1.0, 0.5);
-        rbf_grid_add_uniform(g, 5, -45 * DEG, 45 * DEG, 0.5);
-        rbf_grid_add_uniform(g, 5, -45 * DEG, 45 * DEG, 0.5);
-        rbf_grid_add_uniform(g, 5, -10 * DEG, 10 * DEG, 0.5);
-        q->ncmd = 2;
-        if (crl) {
-            q->nagents = 1;
-            agent(&q->agent[0], "joint", 15, 2);
-            q->agent[0].comp[1] = 1;
-            for (int a = 0; a < 15; a++) {
-                q->agent[0].value[a][0] = 0.1 * (a / 3) / 4.0;
-                q->agent[0].value[a][1] = (a % 3 - 1) * 2 * DEG;
-            }
-        } else {
-            q->nagents = 2;
-            agent(&q->agent[0], "v_l", 7, 1);
-            for (int a = 0; a < 7; a++)
-                q->agent[0].value[a][0] = 0.1 * a / 6.0;
-            agent(&q->agent[1], "a_w", 3, 1);
-            q->agent[1].comp[0] = 1;
-            for (int a = 0; a < 3; a++)
-                q->agent[1].value[a][0] = (a - 1) * 2 * DEG;
-        }
+    int st = RL_OK;
+    if (!strcmp(shape, "drl-ballpush")) {
+        st = from_problem(q, "ballpush", "drl", "drl");
+    } else if (!strcmp(shape, "crl-ballpush")) {
+        st = from_problem(q, "ballpush", "crl", "crl15");
     } else if (!strcmp(shape, "mcar-drl")) {
-        strcpy(q->problem, "mcar3d");
-        strcpy(q->scheme, "drl");
-        rbf_grid_add_uniform(g, 9, -1.2, 0.6, 0.5);
-        rbf_grid_add_uniform(g, 6, -0.07, 0.07, 0.5);
-        rbf_grid_add_uniform(g, 9, -1.2, 0.6, 0.5);
-        rbf_grid_add_uniform(g, 6, -0.07, 0.07, 0.5);
-        q->ncmd = 2;
-        q->nagents = 2;
-        for (int i = 0; i < 2; i++) {
-            agent(&q->agent[i], i ? "y" : "x", 3, 1);
-            q->agent[i].comp[0] = i;
-            for (int a = 0; a < 3; a++)
-                q->agent[i].value[a][0] = a - 1;
-        }
+        st = from_problem(q, "mcar3d", "drl", "drl");
     } else if (!strcmp(shape, "tiny")) {
+        rbf_grid_init(g);
         strcpy(q->problem, "tiny");
         strcpy(q->scheme, "crl4");
         rbf_grid_add_uniform(g, 4, -1.0, 1.0, 0.7);
@@ -85,6 +65,8 @@ int polgen_make(qtab_t *q, const char *shape, uint64_t seed)
     } else {
         return RL_ERR_ARG;
     }
+    if (st != RL_OK)
+        return st;
     for (int i = 0; i < q->nagents; i++) {
         size_t n = (size_t)g->nfeatures * (size_t)q->agent[i].nactions;
         q->w[i] = malloc(n * sizeof(float));

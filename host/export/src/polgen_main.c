@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "export/polgen.h"
-#include "rl/status.h"
+#include "sim/status.h"
 #include "cli/cli.h"
 
 static void usage(FILE *f)

@@ -9,7 +9,7 @@
 #include "fw/pol_format.h"
 #include "fw/qeval.h"
 #include "fw/store.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 void polx_default_opts(polx_opts_t *o, const qtab_t *q)
 {

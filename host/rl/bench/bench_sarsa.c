@@ -15,7 +15,7 @@
 
 #include "cli/cli.h"
 #include "rl/rbf.h"
-#include "rl/rng.h"
+#include "sim/rng.h"
 #include "rl/sarsa.h"
 
 static double now(void)

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "rl/rbf.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 /* 8-float vectors with a fixed lane order (as in sarsa.c): the same bits on any instruction
  * set. Feature vectors are padded to RBF_BLOCK floats and 64-byte aligned. */

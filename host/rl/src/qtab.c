@@ -9,7 +9,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "rl/status.h"
+#include "sim/status.h"
 
 #define QTAB_MAX_BYTES (256u << 20)
 

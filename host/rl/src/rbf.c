@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "rl/status.h"
+#include "sim/status.h"
 
 void rbf_grid_init(rbf_grid_t *grid)
 {

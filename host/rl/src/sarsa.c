@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "rl/rbf.h"
-#include "rl/status.h"
+#include "sim/status.h"
 
 /* The hot loops run over 8-float vectors (GCC/Clang vector extensions): each lane sums its own
  * partial products, and the lanes are added in a fixed order at the end, so the result does not

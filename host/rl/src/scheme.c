@@ -2,7 +2,7 @@
 
 #include <string.h>
 
-#include "rl/status.h"
+#include "sim/status.h"
 
 int scheme_init(scheme_t *s, int nagents, const rl_agent_spec_t *specs, int ncmd, size_t stride,
                 const sarsa_params_t *p)

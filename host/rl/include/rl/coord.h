@@ -36,7 +36,7 @@
 
 #include <stddef.h>
 
-#include "rl/rng.h"
+#include "sim/rng.h"
 
 #define COORD_MAX_AGENTS 4
 

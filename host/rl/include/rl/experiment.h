@@ -3,7 +3,7 @@
 #ifndef RL_EXPERIMENT_H
 #define RL_EXPERIMENT_H
 
-#include "rl/env.h"
+#include "sim/env.h"
 #include "rl/rbf.h"
 #include "rl/scheme.h"
 

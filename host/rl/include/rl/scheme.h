@@ -8,7 +8,7 @@
 #define RL_SCHEME_H
 
 #include "rl/coord.h"
-#include "rl/env.h"
+#include "sim/env.h"
 #include "rl/rbf.h"
 #include "rl/sarsa.h"
 

@@ -2,7 +2,7 @@
 #ifndef RL_SELECT_H
 #define RL_SELECT_H
 
-#include "rl/rng.h"
+#include "sim/rng.h"
 
 /* Index of the largest q[0..n-1]; ties are broken uniformly at random. */
 int select_greedy(const double *q, int n, rl_rng_t *rng);

@@ -32,8 +32,8 @@
 #ifndef SIM_DRIBBLING_H
 #define SIM_DRIBBLING_H
 
-#include "rl/env.h"
-#include "rl/rng.h"
+#include "sim/env.h"
+#include "sim/rng.h"
 #include "sim/field.h"
 
 #ifdef __cplusplus

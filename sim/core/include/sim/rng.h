@@ -1,8 +1,8 @@
 /* Seeded pseudo-random numbers. Every random draw in the project comes from an rl_rng_t passed
  * in explicitly (never rand()), so the same seed gives the same results bit for bit.
  * Generator: xoshiro256** (Blackman and Vigna), seeded through splitmix64. */
-#ifndef RL_RNG_H
-#define RL_RNG_H
+#ifndef SIM_RNG_H
+#define SIM_RNG_H
 
 #include <stdint.h>
 

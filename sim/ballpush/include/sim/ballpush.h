@@ -36,8 +36,8 @@
 #ifndef SIM_BALLPUSH_H
 #define SIM_BALLPUSH_H
 
-#include "rl/env.h"
-#include "rl/rng.h"
+#include "sim/env.h"
+#include "sim/rng.h"
 #include "sim/ballpush_preset.h"
 #include "sim/ballpush_state.h"
 #include "sim/field.h"

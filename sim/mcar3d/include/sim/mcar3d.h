@@ -15,7 +15,7 @@
 #ifndef SIM_MCAR3D_H
 #define SIM_MCAR3D_H
 
-#include "rl/env.h"
+#include "sim/env.h"
 
 typedef enum { MCAR3D_WALL_EITHER = 0, MCAR3D_WALL_OUTWARD = 1 } mcar3d_wall_t;
 

@@ -1,4 +1,4 @@
-#include "rl/status.h"
+#include "sim/status.h"
 
 const char *rl_status_str(int status)
 {

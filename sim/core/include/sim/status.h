@@ -1,6 +1,7 @@
-/* Status codes shared by the host libraries: 0 is success, negative values name the error. */
-#ifndef RL_STATUS_H
-#define RL_STATUS_H
+/* Status codes shared by the simulators and the host libraries: 0 is success, negative values
+ * name the error. */
+#ifndef SIM_STATUS_H
+#define SIM_STATUS_H
 
 typedef enum {
     RL_OK = 0,

@@ -1,4 +1,4 @@
-#include "rl/rng.h"
+#include "sim/rng.h"
 
 #include <math.h>
 

@@ -1,10 +1,11 @@
 /* The interface every simulator offers to the learners: reset with a generator, step with a
  * command vector, a global reward plus one reward per decentralised agent, and a terminal flag.
- * host/rl knows only this interface, never a particular problem. */
-#ifndef RL_ENV_H
-#define RL_ENV_H
+ * host/rl knows only this interface, never a particular problem; the simulators under sim/
+ * implement it without knowing any learner. */
+#ifndef SIM_ENV_H
+#define SIM_ENV_H
 
-#include "rl/rng.h"
+#include "sim/rng.h"
 
 #define ENV_MAX_STATE 8
 #define ENV_MAX_CMD 4

@@ -1,5 +1,5 @@
 /* ballpush_bench [--steps N] [--seed N]: simulated control steps per second on one core, with random
- * actions from the DRL action sets (7 v_l levels x 3 a_w levels), noise on, episodes reset as
+ * actions from drl-train's DRL action sets (7 v_l levels x 3 a_w levels), noise on, episodes reset as
  * they end, as a training run uses the simulator. Prints one line of figures, with a hash of the
  * observations at episode ends so that builds can be compared for bit-identical runs. */
 #include <getopt.h>
@@ -9,8 +9,9 @@
 #include <time.h>
 
 #include "cli/cli.h"
-#include "rl/rng.h"
+#include "problem.h"
 #include "sim/ballpush.h"
+#include "sim/rng.h"
 
 static double now(void)
 {
@@ -76,6 +77,14 @@ int main(int argc, char **argv)
     }
     const ballpush_preset_t *p = ballpush_preset(bp);
     env_t env = ballpush_env(bp);
+    train_config_t cfg;
+    const char *err = problem_configure(problem_find("ballpush"), &cfg, "drl", "paper");
+    if (err) {
+        fprintf(stderr, "ballpush_bench: %s\n", err);
+        ballpush_destroy(bp);
+        return 1;
+    }
+    const rl_agent_spec_t *vl = &cfg.agents[0], *aw = &cfg.agents[1];
     rl_rng_t rng;
     rl_rng_seed(&rng, seed);
 
@@ -85,11 +94,8 @@ int main(int argc, char **argv)
     env.ops->reset(env.self, &rng);
     for (long k = 0; k < steps; k++) {
         double cmd[BALLPUSH_NCMD];
-        cmd[BALLPUSH_CMD_VL] =
-            ballpush_preset_vl_level(p, p->drl.vl_levels,
-                                     (int)rl_rng_below(&rng, (uint32_t)p->drl.vl_levels));
-        cmd[BALLPUSH_CMD_AW] =
-            ballpush_preset_aw_level(p, (int)rl_rng_below(&rng, (uint32_t)p->aw_levels));
+        cmd[BALLPUSH_CMD_VL] = vl->value[rl_rng_below(&rng, (uint32_t)vl->nactions)][0];
+        cmd[BALLPUSH_CMD_AW] = aw->value[rl_rng_below(&rng, (uint32_t)aw->nactions)][0];
         env_step_t st;
         double x[BALLPUSH_NSTATE];
         env.ops->step(env.self, cmd, &rng, &st);

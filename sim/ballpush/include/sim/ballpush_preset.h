@@ -1,8 +1,10 @@
 /* The one set of numbers of the ball-pushing problem (Leottau et al. 2016, section 3.2, Tables 1
- * and 3): field, MiaBot Pro robot, golf ball, start poses, timing, noise, state features, RBF
- * grid, reward (eq. 1) and learning parameters. Every program, test and benchmark of the problem
- * reads them from ballpush_default_preset(); change a field of the returned struct, never the
- * defaults in place, so adding a field never breaks a caller (the b2DefaultWorldDef style).
+ * and 3): field, MiaBot Pro robot, golf ball, start poses, timing, noise, state, action ranges
+ * and the reward (eq. 1): the world and the task, not how it is learnt (the RBF grid, action
+ * counts and learning parameters are host/train/problem_ballpush.c's). Every program, test and
+ * benchmark of the problem reads them from ballpush_default_preset(); change a field of the
+ * returned struct, never the defaults in place, so adding a field never breaks a caller (the
+ * b2DefaultWorldDef style).
  *
  * Units: SI (m, kg, s, rad) unless a name says otherwise; the paper's mm and degrees appear only
  * as comments here. Frames: sim/field.h. Plain C, no Box2D: the robot link can use it. */
@@ -16,21 +18,11 @@ extern "C" {
 #define BALLPUSH_NSTATE 4       /* [rho, gamma, phi, v_w] */
 #define BALLPUSH_NCMD 2         /* [v_l, a_w] */
 #define BALLPUSH_NREWARDS 2     /* one per DRL agent (v_l, a_w); the reward is common */
-#define BALLPUSH_RBF_MAX_CORES 8
 
 /* State vector indices (observation order). */
 enum { BALLPUSH_RHO = 0, BALLPUSH_GAMMA = 1, BALLPUSH_PHI = 2, BALLPUSH_VW = 3 };
 /* Command vector indices. */
 enum { BALLPUSH_CMD_VL = 0, BALLPUSH_CMD_AW = 1 };
-
-/* Learning parameters of one scheme (Table 3). Softmax: tau = tau0 * exp(-tau_dec * e / E). */
-typedef struct {
-    double alpha;
-    double lambda;
-    double tau0;
-    double tau_dec;
-    int vl_levels; /* v_l actions, evenly spaced over [vl_min, vl_max], both ends included */
-} ballpush_scheme_params_t;
 
 typedef struct {
     /* --- Field (sim/field.h frame) --- */
@@ -95,30 +87,16 @@ typedef struct {
                                 the paper's "2 deg/s^2" read as deg/s per step: 2 deg/s */
     int aw_levels;           /* a_w actions {-aw_step, 0, +aw_step}; 3 */
 
-    /* --- State features (Table 1): observations are clipped to [state_lo, state_hi]; the
-     * commanded v_w itself is clipped to [state_lo[3], state_hi[3]] (+-10 deg/s); the reward
-     * normalises by state_hi[0..2] (rho_max 1 m, gamma_max = phi_max = 45 deg). --- */
+    /* --- State (Table 1): observations are clipped to [state_lo, state_hi]; the commanded
+     * v_w itself is clipped to [state_lo[3], state_hi[3]] (+-10 deg/s); the reward normalises
+     * by state_hi[0..2] (rho_max 1 m, gamma_max = phi_max = 45 deg). --- */
     double state_lo[BALLPUSH_NSTATE];
     double state_hi[BALLPUSH_NSTATE];
-    /* Gaussian RBF grid per state dimension: rbf_ncores[d] cores at rbf_centre[d][k] with width
-     * rbf_sigma[d][k] (feed to rbf_grid_add_explicit). rho and v_w: 5 evenly spaced; gamma and
-     * phi: the authors' -45, -15, 0, 15, 45 deg. Every sigma is 0.5 * range / (n - 1) (the
-     * authors' mountain-car convention): 0.125 m, 11.25 deg, 11.25 deg, 2.5 deg/s. */
-    int rbf_ncores[BALLPUSH_NSTATE];
-    double rbf_centre[BALLPUSH_NSTATE][BALLPUSH_RBF_MAX_CORES];
-    double rbf_sigma[BALLPUSH_NSTATE][BALLPUSH_RBF_MAX_CORES];
 
     /* --- Reward, eq. (1): goal: reward_k * (reward_goal_offset - |P_bg| / goal_half_width);
      * otherwise -(rho/rho_max + |gamma|/gamma_max + |phi|/phi_max) --- */
     double reward_k;           /* 10 */
     double reward_goal_offset; /* 1.1 */
-
-    /* --- Learning (Table 3) --- */
-    double discount;         /* SARSA gamma; 0.99 (the authors' code hard-codes 0.99) */
-    int episodes;            /* per run; 1000 */
-    int runs;                /* 25 */
-    ballpush_scheme_params_t drl; /* alpha 0.3, lambda 0.9, tau0 1, dec 10, 7 v_l levels */
-    ballpush_scheme_params_t crl; /* alpha 0.5, lambda 0.9, tau0 2, dec 7, 5 v_l levels */
 } ballpush_preset_t;
 
 /* The paper's problem as described above. */
@@ -126,8 +104,8 @@ ballpush_preset_t ballpush_default_preset(void);
 
 /* Checks a preset: positive sizes and masses, substeps >= 1 with the wheel speed limit moving
  * at most 1 cm per physics step (half of Box2D's translation limit, see ballpush_world.cpp), a
- * start region inside the field and clear of the ball, ranges lo < hi, and
- * 2..BALLPUSH_RBF_MAX_CORES increasing cores per dimension. Returns RL_OK (0) or RL_ERR_ARG. */
+ * start region inside the field and clear of the ball, and ranges lo < hi. Returns RL_OK (0)
+ * or RL_ERR_ARG. */
 int ballpush_preset_check(const ballpush_preset_t *p);
 
 /* Value of v_l action level i of n (evenly spaced over [vl_min, vl_max], both ends; n >= 2). */
