@@ -190,7 +190,7 @@ def eval_fitness(path: Path):
     (the most episodes, i.e. the final 1000-episode run) or of the random baseline."""
     drl = drl_logs.import_types()
     groups = {}
-    for _, _, data in drl_logs.events(str(path), {"DRL_EVAL"}):
+    for _, _, data in drl_logs.events(str(path), {drl_logs.constants().DRL_CHANNEL_EVAL}):
         m = drl.episode_t.decode(data)
         groups.setdefault(m.run, []).append(m)
     if not groups:

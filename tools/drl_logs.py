@@ -51,6 +51,14 @@ def import_types():
     return drl
 
 
+def constants():
+    """The generated module drl_constants: the channel names of lcmtypes/drl_channels.h and
+    the field size of sim/field.h (build/lcmtypes/python/drl_constants.py)."""
+    import_types()  # puts the generated folder on sys.path, or says how to make it
+    import drl_constants  # noqa: E402  (generated at build time)
+    return drl_constants
+
+
 def check_lcm_log(path: str) -> None:
     """Raises LogError unless path exists and starts like an LCM log."""
     p = Path(path)
@@ -212,14 +220,14 @@ def load(paths) -> Groups:
     (their drl_run_t is there and they have every episode); runs left out are said so on
     stderr. Raises LogError for a missing file, a file that is not an LCM log, or logs with
     no episodes at all."""
-    drl = import_types()
+    drl, C = import_types(), constants()
     per = {}   # (problem, scheme, hash) -> {(seed, run): (run_t, {episode: msg})}
     seen_any = False
     for path in log_paths(paths):
         eps, infos = {}, {}
-        for ch, _, data in events(path, {"DRL_EPISODE", "DRL_RUN"}):
+        for ch, _, data in events(path, {C.DRL_CHANNEL_EPISODE, C.DRL_CHANNEL_RUN}):
             try:
-                if ch == "DRL_EPISODE":
+                if ch == C.DRL_CHANNEL_EPISODE:
                     m = drl.episode_t.decode(data)
                     eps.setdefault((m.problem, m.scheme, m.run), {})[m.episode] = m
                 else:
@@ -300,10 +308,10 @@ class EvalResult:
 
 def load_eval(paths) -> list:
     """Reads drl-eval logs: one EvalResult per (problem, scheme, policy) found."""
-    drl = import_types()
+    drl, C = import_types(), constants()
     groups = {}
     for path in paths:
-        for _, _, data in events(path, {"DRL_EVAL"}):
+        for _, _, data in events(path, {C.DRL_CHANNEL_EVAL}):
             m = drl.episode_t.decode(data)
             groups.setdefault((m.problem, m.scheme, m.run), []).append(m)
     if not groups:
@@ -319,9 +327,9 @@ def load_eval(paths) -> list:
 
 def load_trajectories(path, max_episodes=None):
     """Per-step poses of drl-eval's episodes: {episode: dict of arrays}."""
-    drl = import_types()
+    drl, C = import_types(), constants()
     eps = {}
-    for _, _, data in events(path, {"DRL_EVAL_STEP"}):
+    for _, _, data in events(path, {C.DRL_CHANNEL_EVAL_STEP}):
         m = drl.eval_step_t.decode(data)
         if max_episodes is not None and m.episode >= max_episodes:
             continue
@@ -493,7 +501,7 @@ def _stamp(us: int) -> str:
 
 def summarise(path: str) -> str:
     """A text summary of one log: channels (type, count), time span, runs, evaluations."""
-    types = message_types()
+    types, C = message_types(), constants()
     channels = {}  # channel -> [type name, count]
     first = last = None
     runs = {}      # (problem, scheme, preset) -> [run_t]
@@ -511,12 +519,12 @@ def summarise(path: str) -> str:
             m = cls.decode(data)
         except ValueError as ex:
             raise LogError(f"{path}: a {ch} message does not decode ({ex})") from ex
-        if ch == "DRL_RUN":
+        if ch == C.DRL_CHANNEL_RUN:
             runs.setdefault((m.problem, m.scheme, m.preset), []).append(m)
-        elif ch == "DRL_EPISODE":
+        elif ch == C.DRL_CHANNEL_EPISODE:
             e = episodes.setdefault((m.problem, m.scheme), {})
             e[m.run] = e.get(m.run, 0) + 1
-        elif ch == "DRL_EVAL":
+        elif ch == C.DRL_CHANNEL_EVAL:
             v = evals.setdefault((m.problem, m.scheme, m.run), [0, 0])
             v[0] += 1
             v[1] += m.goal != 0

@@ -28,7 +28,7 @@ def decision_states(path, policy=None):
     """Observed states of the non-terminal steps, in log order."""
     drl = drl_logs.import_types()
     out = []
-    for _, _, data in drl_logs.events(path, {"DRL_EVAL_STEP"}):
+    for _, _, data in drl_logs.events(path, {drl_logs.constants().DRL_CHANNEL_EVAL_STEP}):
         m = drl.eval_step_t.decode(data)
         if m.terminal or (policy is not None and m.policy != policy):
             continue

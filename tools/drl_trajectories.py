@@ -25,10 +25,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import drl_logs  # noqa: E402
 from drl_logs import LogError  # noqa: E402
 
-FIELD_L, FIELD_W, GOAL_HALF = 1.5, 1.0, 0.075
-
-
-def draw_field(ax):
+def draw_field(ax, field):
+    FIELD_L, FIELD_W, GOAL_HALF = field
     ax.add_patch(__import__("matplotlib.patches", fromlist=["Rectangle"]).Rectangle(
         (-FIELD_L / 2, -FIELD_W / 2), FIELD_L, FIELD_W, fill=True, color="#2e7d32", alpha=0.15))
     ax.plot([-FIELD_L / 2, FIELD_L / 2, FIELD_L / 2, -FIELD_L / 2, -FIELD_L / 2],
@@ -48,9 +46,16 @@ def main(argv=None):
     ap.add_argument("--png", required=True, help="figure to write")
     ap.add_argument("--episodes", type=drl_cli.int_in(1, 1000), default=6,
                     help="episodes per log, 1..1000 (default 6)")
+    ap.add_argument("--field", nargs=2, type=drl_cli.float_in(0.1, 20.0),
+                    metavar=("LENGTH", "WIDTH"),
+                    help="field size in m, the goal in the middle of the short side at x = "
+                    "+LENGTH/2 (default: sim/field.h's, 1.5 x 1; the ball-pushing preset "
+                    "'authors' has 0.8 x 0.8)")
     args = ap.parse_args(argv)
     try:
         per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
+        C = drl_logs.constants()
+        field = (*(args.field or (C.FIELD_LENGTH, C.FIELD_WIDTH)), C.FIELD_GOAL_HALF_WIDTH)
         drl_cli.output_file("drl_trajectories", "--png", args.png)
     except (LogError, OSError) as ex:
         print(f"drl_trajectories: {ex}", file=sys.stderr)
@@ -62,7 +67,7 @@ def main(argv=None):
     fig, axes = plt.subplots(1, len(per_log), figsize=(6.5 * len(per_log), 5.2), squeeze=False)
     colours = plt.cm.tab10(np.linspace(0, 1, 10))
     for ax, eps, path in zip(axes[0], per_log, args.logs):
-        draw_field(ax)
+        draw_field(ax, field)
         scored = 0
         for k, (e, t) in enumerate(eps.items()):
             c = colours[k % 10]

@@ -21,14 +21,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import drl_logs  # noqa: E402
 from drl_logs import LogError  # noqa: E402
 
-FIELD_L, FIELD_W, GOAL_HW = 1.5, 1.0, 0.075
 PHASE_HIDDEN, PHASE_GOAL = 0, 2
 
 
 def read_poses(log):
     drl = drl_logs.import_types()
     runs = defaultdict(lambda: defaultdict(list))  # tag -> (pose, trial) -> [msg]
-    for _, _, data in drl_logs.events(str(log), {"DRL_SIM_POSE"}):
+    for _, _, data in drl_logs.events(str(log), {drl_logs.constants().DRL_CHANNEL_SIM_POSE}):
         try:
             m = drl.sim_pose_t.decode(data)
         except ValueError:
@@ -40,6 +39,8 @@ def read_poses(log):
 
 
 def draw_field(ax, plt):
+    C = drl_logs.constants()
+    FIELD_L, FIELD_W, GOAL_HW = C.FIELD_LENGTH, C.FIELD_WIDTH, C.FIELD_GOAL_HALF_WIDTH
     ax.add_patch(plt.Rectangle((-FIELD_L / 2, -FIELD_W / 2), FIELD_L, FIELD_W, fill=False, lw=1))
     ax.plot([FIELD_L / 2, FIELD_L / 2], [-GOAL_HW, GOAL_HW], lw=4, color="gold")
     ax.set_xlim(-FIELD_L / 2 - 0.05, FIELD_L / 2 + 0.08)

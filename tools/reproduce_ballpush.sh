@@ -62,8 +62,10 @@ repro_stage "plots and tables"
     --eval "$out"/eval-drl.lcmlog "$out"/eval-crl.lcmlog "$out"/eval-random-drl.lcmlog \
            "$out"/eval-random-crl.lcmlog \
     --png "$out/fig4.png" --table "$out/table3.md"
+field=()
+[ "$preset" = authors ] && field=(--field 0.8 0.8) # problem_ballpush.c's authors field
 "$DRL_PYTHON" tools/drl_trajectories.py "$out/eval-drl.lcmlog" "$out/eval-crl.lcmlog" \
-    --png "$out/trajectories.png"
+    "${field[@]}" --png "$out/trajectories.png"
 awk -v a="$start" -v b="$train_end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of training both schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$out/table3.md"

@@ -32,7 +32,6 @@ from pathlib import Path
 
 CONFIGURED_ROOT = "@PROJECT_SOURCE_DIR@"  # filled in by CMake in the build tree's copy
 URL = "udpm://239.255.76.67:7667?ttl=0"
-LOG_CHANNELS = "DRL_(TRACK|STATE|CMD|SIM_POSE)"
 PAPER_REAL = {"drl": 68.57, "crl": 57.14}
 NETNS_ENV = "DRL_HIL_IN_NETNS"
 NPOSES = 7  # host/hil/start_poses.h, HIL_NPOSES
@@ -367,8 +366,12 @@ def main(argv):
     try:
         log = out / "hil.lcmlog"
         # --lcm-url= (long form): Debian's lcm-logger 1.3.1 lists -l but its option parser lacks it.
+        sys.path.insert(0, str(build / "lcmtypes" / "python"))
+        import drl_constants as C  # the build's channel names (lcmtypes/drl_channels.h)
+        channels = "|".join([C.DRL_CHANNEL_TRACK, C.DRL_CHANNEL_STATE, C.DRL_CHANNEL_CMD,
+                             C.DRL_CHANNEL_SIM_POSE])
         logger_procs.start("lcm-logger", ["lcm-logger", "-q", "-f", "--lcm-url=" + URL, "-c",
-                                          LOG_CHANNELS, log])
+                                          f"({channels})", log])
         time.sleep(0.3)
         for name, src in policies.items():
             pol = prepare_policy(bin_dir, src, work, name, a.link_mode)

@@ -37,6 +37,7 @@
 #include "sim/ballpush.h"
 #include "sim/camera.h"
 #include "start_poses.h"
+#include "drl_channels.h"
 
 static volatile sig_atomic_t stop_flag;
 static void on_signal(int sig) { (void)sig; stop_flag = 1; }
@@ -111,8 +112,8 @@ static int parse_poses(const char *s, opts_t *o)
 static int parse_args(int argc, char **argv, opts_t *o)
 {
     memset(o, 0, sizeof *o);
-    o->image_channel = "DRL_IMAGE";
-    o->pose_channel = "DRL_SIM_POSE";
+    o->image_channel = DRL_CHANNEL_IMAGE;
+    o->pose_channel = DRL_CHANNEL_SIM_POSE;
     o->wheels_path = "-";
     o->tag = "run";
     o->units_per_mps = 500.0;

@@ -16,6 +16,7 @@
 #include "problem.h"
 #include "rl/qtab.h"
 #include "sim/status.h"
+#include "drl_channels.h"
 
 static void usage(FILE *f)
 {
@@ -127,7 +128,7 @@ static void on_step(void *ctx, int step, const double *cmd, const env_step_t *ou
     m.reward = out ? out->reward : 0.0;
     m.terminal = out ? (int8_t)out->terminal : 0;
     m.goal = out ? (int8_t)out->goal : 0;
-    event_out_write(&sl->out, "DRL_EVAL_STEP", m.utime, drl_eval_step_t_encoded_size(&m),
+    event_out_write(&sl->out, DRL_CHANNEL_EVAL_STEP, m.utime, drl_eval_step_t_encoded_size(&m),
                     enc_step, &m);
 }
 
@@ -177,7 +178,7 @@ static int evaluate(const train_config_t *cfg, const problem_t *prob, const sche
             m.agent_return = r.agent_return;
             m.paper_index = 100.0 * goals / (e + 1);
             m.goal = (int8_t)r.goal;
-            event_out_write(&sl->out, "DRL_EVAL", m.utime, drl_episode_t_encoded_size(&m), enc_ep,
+            event_out_write(&sl->out, DRL_CHANNEL_EVAL, m.utime, drl_episode_t_encoded_size(&m), enc_ep,
                             &m);
         }
     }

@@ -8,6 +8,7 @@
 #include "drl_episode_t.h"
 #include "drl_run_t.h"
 #include "event_out.h"
+#include "drl_channels.h"
 
 struct train_log {
     event_out_t out;
@@ -102,7 +103,7 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
         m.goal = (int8_t)rec[e].goal;
         m.explore = rec[e].explore;
         m.gave_up = (int8_t)rec[e].gave_up;
-        if (event_out_write(&log->out, "DRL_EPISODE", m.utime, drl_episode_t_encoded_size(&m), enc_episode,
+        if (event_out_write(&log->out, DRL_CHANNEL_EPISODE, m.utime, drl_episode_t_encoded_size(&m), enc_episode,
                         &m))
             return -1;
     }
@@ -147,7 +148,7 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
     r.experiment = log->experiment;
     r.config_hash = log->config_hash;
     r.base_seed = (int64_t)cfg->seed;
-    if (event_out_write(&log->out, "DRL_RUN", r.utime, drl_run_t_encoded_size(&r), enc_run, &r))
+    if (event_out_write(&log->out, DRL_CHANNEL_RUN, r.utime, drl_run_t_encoded_size(&r), enc_run, &r))
         return -1;
     return event_out_flush(&log->out);
 }

@@ -14,6 +14,7 @@
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "sim/ballpush_state.h"
+#include "drl_channels.h"
 
 #define DLINK_LAT_WINDOW 64 /* tracks whose latencies give the base (about 2 s at 30 fps) */
 
@@ -66,9 +67,9 @@ dlink_config_t dlink_default_config(void)
     memset(&c, 0, sizeof c);
     c.mode = DLINK_MODE_ONBOARD;
     c.baud = 115200;
-    c.track_channel = "DRL_TRACK";
-    c.state_channel = "DRL_STATE";
-    c.cmd_channel = "DRL_CMD";
+    c.track_channel = DRL_CHANNEL_TRACK;
+    c.state_channel = DRL_CHANNEL_STATE;
+    c.cmd_channel = DRL_CHANNEL_CMD;
     c.period_s = 0.2;
     c.period_slack_s = 0.02;
     c.stale_s = 0.1;

@@ -35,6 +35,7 @@
 #include "fw/proto_msg.h"
 #include "rl/qtab.h"
 #include "sim/camera.h"
+#include "drl_channels.h"
 
 static int64_t mono_us(void)
 {
@@ -225,7 +226,7 @@ int main(int argc, char **argv)
                              .pixelformat = DRL_IMAGE_T_FORMAT_BGR8,
                              .size = cc.width * 3 * cc.height, .data = img};
             t0 = mono_us();
-            drl_image_t_publish(lcm, "DRL_IMAGE", &m);
+            drl_image_t_publish(lcm, DRL_CHANNEL_IMAGE, &m);
         } else {
             drl_track_t m;
             memset(&m, 0, sizeof m);
@@ -237,7 +238,7 @@ int main(int argc, char **argv)
             m.ball_x = 0.55;
             t0 = mono_us();
             m.utime = m.frame_utime = t0;
-            drl_track_t_publish(lcm, "DRL_TRACK", &m);
+            drl_track_t_publish(lcm, DRL_CHANNEL_TRACK, &m);
         }
         int got = wait_command(master, host_mode, &pp, t0 + 200000);
         if (k < warm)

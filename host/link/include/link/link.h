@@ -73,9 +73,9 @@ typedef struct {
     const char *port;          /* serial device or pty path; required */
     int baud;                  /* 115200 */
     const char *policy_path;   /* .qtab or .pol; required for HOST, ignored for ONBOARD */
-    const char *track_channel; /* "DRL_TRACK" */
-    const char *state_channel; /* "DRL_STATE" */
-    const char *cmd_channel;   /* "DRL_CMD" */
+    const char *track_channel; /* DRL_CHANNEL_TRACK (drl_channels.h) */
+    const char *state_channel; /* DRL_CHANNEL_STATE */
+    const char *cmd_channel;   /* DRL_CHANNEL_CMD */
     double period_s;           /* 0.2: decision period (0: every good track) */
     double period_slack_s;     /* 0.02 */
     double stale_s;            /* 0.1 */
