@@ -58,6 +58,7 @@ find_program(DRL_BASH bash REQUIRED)
 add_subdirectory(host/cli)      # command-line parsing shared by the programs
 add_subdirectory(lcmtypes)      # LCM messages: generated C and Python
 add_subdirectory(sim/core)      # env interface, rng, status codes, field frame: the bottom
+add_subdirectory(sim/world2d)   # a robot and a ball on a Box2D field (ballpush, dribbling)
 add_subdirectory(sim/mcar3d)    # 3-D mountain car
 add_subdirectory(sim/ballpush)  # ball-pushing (Box2D)
 add_subdirectory(sim/dribbling) # ball-dribbling with an omnidirectional robot (Box2D)

@@ -1,19 +1,19 @@
 /* Ball-pushing environment: wheel model, noise, episode events and reward around the Box2D world
- * of ballpush_world.cpp. Contracts in sim/ballpush.h. */
+ * of sim/world2d. Contracts in sim/ballpush.h. */
 #include "sim/ballpush.h"
 
 #include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 
-#include "ballpush_world.h"
+#include "sim/world2d.h"
 #include "sim/status.h"
 
 #define BP_PI 3.14159265358979323846 /* strict C11 gives no M_PI */
 
 struct ballpush {
     ballpush_preset_t p;
-    bp_world_t *world;
+    w2d_t *world;
     field_pose_t robot;  /* true poses after the last physics step */
     field_point_t ball;
     double vw;           /* commanded angular speed, rad/s (the env's own state) */
@@ -68,10 +68,30 @@ static double distance_to_body(const field_pose_t *r, double size, double x, dou
     return hypot(lx, ly);
 }
 
+/* The Box2D world of the preset: the MiaBot's square body, the golf ball rolling (its mass
+ * times the inertia factor) against mu * m * g. */
+static w2d_def_t world_def(const ballpush_preset_t *p)
+{
+    double weight = p->ball_mass * p->gravity; /* N */
+    return (w2d_def_t){.robot_disc = 0,
+                       .robot_size = p->robot_size,
+                       .robot_friction = p->robot_friction,
+                       .robot_restitution = p->robot_restitution,
+                       .ball_radius = p->ball_diameter / 2,
+                       .ball_mass = p->ball_mass * p->ball_inertia_factor,
+                       .ball_friction = p->ball_friction,
+                       .ball_restitution = p->ball_restitution,
+                       .restitution_threshold = p->restitution_threshold,
+                       .ground_force = p->ball_rolling_mu * weight,
+                       .spin_force = p->ball_spin_mu * weight,
+                       .velocity_iterations = p->velocity_iterations,
+                       .position_iterations = p->position_iterations};
+}
+
 /* Episode state for a freshly built world. */
 static void clear_episode(ballpush_t *bp)
 {
-    bp_world_get(bp->world, &bp->robot, &bp->ball);
+    w2d_get(bp->world, &bp->robot, &bp->ball);
     bp->vw = 0;
     bp->wl = bp->wr = 0;
     bp->steps = 0;
@@ -81,7 +101,7 @@ static void clear_episode(ballpush_t *bp)
 
 static int start_episode(ballpush_t *bp, const field_pose_t *robot, const field_point_t *ball)
 {
-    if (bp_world_place(bp->world, robot, ball) != 0)
+    if (w2d_place(bp->world, robot, ball) != 0)
         return RL_ERR_NOMEM;
     clear_episode(bp);
     return RL_OK;
@@ -103,7 +123,8 @@ int ballpush_create(const ballpush_preset_t *p, ballpush_t **out)
     bp->p = *p;
     field_point_t ball = {p->ball_start_x, p->ball_start_y};
     field_pose_t robot = {p->ball_start_x - 0.4, p->ball_start_y, 0.0};
-    bp->world = bp_world_create(&bp->p, &robot, &ball);
+    w2d_def_t wd = world_def(p);
+    bp->world = w2d_create(&wd, &robot, &ball);
     if (!bp->world) {
         free(bp);
         return RL_ERR_NOMEM;
@@ -118,7 +139,7 @@ void ballpush_destroy(ballpush_t *bp)
 {
     if (!bp)
         return;
-    bp_world_destroy(bp->world);
+    w2d_destroy(bp->world);
     free(bp);
 }
 
@@ -222,8 +243,8 @@ void ballpush_step_wheels(ballpush_t *bp, double v_left, double v_right, rl_rng_
         double v = 0.5 * (ml + mr);
         double omega = (mr - ml) / p->wheelbase;
         field_point_t prev = bp->ball;
-        bp_world_step(bp->world, v, omega, dt);
-        bp_world_get(bp->world, &bp->robot, &bp->ball);
+        w2d_step_heading(bp->world, v, omega, dt);
+        w2d_get(bp->world, &bp->robot, &bp->ball);
         ended = check_events(bp, &prev);
     }
     finish_step(bp, ended, rng, out);

@@ -110,7 +110,7 @@ int ballpush_preset_check(const ballpush_preset_t *p)
         p->max_steps < 1)
         return RL_ERR_ARG;
     /* Box2D moves a body at most 2 length units per step; the simulator works in centimetres
-     * (see ballpush_world.cpp), so a wheel at full speed must stay well inside that. */
+     * (see sim/world2d), so a wheel at full speed must stay well inside that. */
     if (p->wheel_speed_max * p->control_period / p->substeps > 0.01 + 1e-12)
         return RL_ERR_ARG;
     if (!(p->start_dist_max >= p->start_dist_min) || p->start_bearing_max > BP_PI / 2)

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dribbling_world.h"
+#include "sim/world2d.h"
 #include "sim/status.h"
 
 #define PI 3.14159265358979323846
@@ -50,7 +50,7 @@ dribbling_preset_t dribbling_default_preset(void)
 
 struct dribbling {
     dribbling_preset_t p;
-    db_world_t *w;
+    w2d_t *w;
     double vel[3];       /* actual robot-frame speeds */
     int steps;
     int done, goal;
@@ -90,7 +90,17 @@ int dribbling_create(const dribbling_preset_t *p, dribbling_t **out)
     field_pose_t r;
     field_point_t b;
     start_poses(&dp, &r, &b);
-    d->w = db_world_create(&d->p, &r, &b);
+    w2d_def_t wd = {.robot_disc = 1,
+                    .robot_size = dp.robot_radius,
+                    .robot_restitution = dp.ball_restitution,
+                    .ball_radius = dp.ball_radius,
+                    .ball_mass = dp.ball_mass,
+                    .ball_restitution = dp.ball_restitution,
+                    .restitution_threshold = 0.005,
+                    .ground_force = dp.ball_mass * dp.ball_decel,
+                    .velocity_iterations = 8,
+                    .position_iterations = 3}; /* frictionless contact, no spin torque */
+    d->w = w2d_create(&wd, &r, &b);
     if (!d->w) {
         free(d);
         return RL_ERR_NOMEM;
@@ -103,13 +113,13 @@ void dribbling_destroy(dribbling_t *d)
 {
     if (!d)
         return;
-    db_world_destroy(d->w);
+    w2d_destroy(d->w);
     free(d);
 }
 
 int dribbling_place(dribbling_t *d, const field_pose_t *robot, const field_point_t *ball)
 {
-    if (db_world_place(d->w, robot, ball) != 0)
+    if (w2d_place(d->w, robot, ball) != 0)
         return -1;
     memset(d->vel, 0, sizeof d->vel);
     d->steps = 0;
@@ -134,7 +144,7 @@ static void raw_state(const dribbling_t *d, double *s)
 {
     field_pose_t r;
     field_point_t b;
-    db_world_get(d->w, &r, &b);
+    w2d_get(d->w, &r, &b);
     double dx = b.x - r.x, dy = b.y - r.y;
     double to_ball = atan2(dy, dx);
     s[0] = sqrt(dx * dx + dy * dy) - d->p.robot_radius - d->p.ball_radius;
@@ -155,7 +165,7 @@ void dribbling_observe(const dribbling_t *d, double *x)
 
 void dribbling_get(const dribbling_t *d, field_pose_t *robot, field_point_t *ball, double *vel3)
 {
-    db_world_get(d->w, robot, ball);
+    w2d_get(d->w, robot, ball);
     if (vel3)
         memcpy(vel3, d->vel, sizeof d->vel);
 }
@@ -179,9 +189,9 @@ void dribbling_step(dribbling_t *d, const double *cmd, rl_rng_t *rng, env_step_t
     double dt = p->control_period / p->substeps;
     for (int i = 0; i < p->substeps; i++) {
         field_pose_t r;
-        db_world_get(d->w, &r, NULL);
+        w2d_get(d->w, &r, NULL);
         double c = cos(r.theta), s = sin(r.theta);
-        db_world_step(d->w, c * v[0] - s * v[1], s * v[0] + c * v[1], v[2], dt);
+        w2d_step_xy(d->w, c * v[0] - s * v[1], s * v[0] + c * v[1], v[2], dt);
     }
     d->steps++;
 
@@ -211,7 +221,7 @@ void dribbling_step(dribbling_t *d, const double *cmd, rl_rng_t *rng, env_step_t
 
     field_pose_t r;
     field_point_t b;
-    db_world_get(d->w, &r, &b);
+    w2d_get(d->w, &r, &b);
     int success = b.x > p->success_x;
     int fail = !success &&
                (d->steps >= p->max_steps || fabs(r.y) > p->half_width ||

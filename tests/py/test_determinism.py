@@ -43,6 +43,11 @@ PINS = {
     "ballpush-crl episodes": "c0495073b636d02f38518306682a36c23014254724810a480d420f9c4d0bb441",
     "ballpush-crl runs": "aca6822766655a0c6ef04514ea99b3eb8eac57101e1096be3e06f5074880a4c9",
     "ballpush-crl policies": "c02edbbf33a6a3b7005aa3f24c536f1d1bef74419e0771e8ce46fa04fca932e7",
+    # Dribbling and a coordination scheme, pinned with the build from before sim/world2d (the
+    # Box2D world ballpush and dribbling share) and unchanged by it.
+    "dribbling-drl-lenient episodes": "7f240f761bc80136de0f1a0357fe3e868d48ab9d0e8344e83ea018fa735f2670",
+    "dribbling-drl-lenient runs": "77d48f01ee94b2511a76eea88ca49f3c9743501fb8948386859fc622df502ace",
+    "dribbling-drl-lenient policies": "04ad681abf23abe6be60705ff844759c363982971cf31cf79c728aa83e3dfe84",
     # drl-eval seeds every episode from (seed, episode) since the experiment-folder change, so
     # every policy meets the same start poses: the evaluation pins were taken anew then.
     "ballpush-drl eval episodes": "6b80e9f8718413b6885bd719e28a02484db95dcd1d169a706c454aa58a2d3ef8",
@@ -61,6 +66,7 @@ TRAININGS = [  # problem, scheme, runs, episodes
     ("mcar3d", "crl9", 2, 4),
     ("ballpush", "drl", 2, 20),
     ("ballpush", "crl", 2, 20),
+    ("dribbling", "drl-lenient", 2, 10),
 ]
 
 

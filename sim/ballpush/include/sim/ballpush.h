@@ -17,7 +17,7 @@
  *     it is out; when the ball centre or the robot centre leaves the field; or after max_steps
  *     control steps. Events are checked after every physics sub-step.
  *
- * Physics (ballpush_world.cpp): top-down, no gravity, control_period / substeps = 10 ms physics
+ * Physics (sim/world2d): top-down, no gravity, control_period / substeps = 10 ms physics
  * steps. The robot is a kinematic 75 mm square whose velocity is set before every physics step
  * from its two wheel speeds (v = (v_r + v_l) / 2 along the heading, omega = (v_r - v_l) /
  * wheelbase): wheels that grip and speed-controlled motors, so the ball neither slows nor turns

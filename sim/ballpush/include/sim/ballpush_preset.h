@@ -103,7 +103,7 @@ typedef struct {
 ballpush_preset_t ballpush_default_preset(void);
 
 /* Checks a preset: positive sizes and masses, substeps >= 1 with the wheel speed limit moving
- * at most 1 cm per physics step (half of Box2D's translation limit, see ballpush_world.cpp), a
+ * at most 1 cm per physics step (half of Box2D's translation limit, see sim/world2d), a
  * start region inside the field and clear of the ball, and ranges lo < hi. Returns RL_OK (0)
  * or RL_ERR_ARG. */
 int ballpush_preset_check(const ballpush_preset_t *p);

@@ -24,7 +24,7 @@
  *   end: success (goal = 1) when the ball centre passes success_x; failure when the episode
  *     reaches max_steps, the robot or ball leaves |y| <= half_width, the robot leaves
  *     [start_x, success_x] in x, the ball goes behind start_x, |gamma| > 90 deg or |phi| > 150 deg.
- * Physics (Box2D 2.4, dribbling_world.cpp): top-down, no gravity; the robot is a kinematic disc
+ * Physics (Box2D 2.4, sim/world2d): top-down, no gravity; the robot is a kinematic disc
  * moved at its actual speeds (it never slows for the ball), the ball a dynamic disc with ground
  * friction (deceleration ball_decel) and restitution against the robot. Start: robot at rest at
  * (start_x, 0) facing +x, ball at rest ball_start_gap in front of it. Memory is allocated at
