@@ -32,12 +32,8 @@ cd "$(dirname "$0")/.."
 source tools/reproduce_lib.sh
 repro_parse results/ballpush "$@"
 set -- "${TRAIN_ARGS[@]}"
-# Python tools run from the project's virtual environment (made by `make deps`).
-DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
-[ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
 out=$OUT
-bin=${DRL_BUILD:-$PWD/build}/bin
-REPRO_BIN=$bin
+bin=$REPRO_BIN
 preset=${PRESET:-paper}
 repro_check ballpush drl --preset "$preset"
 REPRO_STAGES=7

@@ -53,11 +53,8 @@ cd "$(dirname "$0")/.."
 source tools/reproduce_lib.sh
 repro_parse results/coordination "$@"
 set -- "${TRAIN_ARGS[@]}"
-DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
-[ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
 out=$OUT
-bin=${DRL_BUILD:-$PWD/build}/bin
-REPRO_BIN=$bin
+bin=$REPRO_BIN
 repro_check mcar3d drl-lenient
 mkdir -p "$out"
 

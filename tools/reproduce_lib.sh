@@ -1,8 +1,11 @@
 # Sourced by tools/reproduce_*.sh: their command line and their progress lines.
 #
-#   repro_parse DEFAULT_OUT "$@"   sets OUT (absolute, from the caller's folder) and TRAIN_ARGS
-#                                  (the options passed on to drl-train); -h/--help prints the
-#                                  script's usage (the caller's repro_usage) and exits 0
+#   repro_parse DEFAULT_OUT "$@"   sets OUT (absolute, from the caller's folder), TRAIN_ARGS
+#                                  (the options passed on to drl-train), REPRO_BIN (the build's
+#                                  bin/: DRL_BUILD, default build/) and DRL_PYTHON (default the
+#                                  project's .venv, made by `make deps`; stops if missing);
+#                                  -h/--help prints the script's usage (the caller's
+#                                  repro_usage) and exits 0
 #   repro_check PROBLEM SCHEME [ARGS]  drl-train --dry-run with ARGS and TRAIN_ARGS: a bad
 #                                  option stops the script (exit 2) before anything is written
 #   repro_outdir DIR               creates DIR if missing, saying so
@@ -27,6 +30,10 @@ repro_parse() {
     esac
   done
   case "$OUT" in /*) ;; *) OUT="$REPRO_CALLER_PWD/$OUT" ;; esac
+  REPRO_BIN=${DRL_BUILD:-$PWD/build}/bin
+  DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
+  [ -x "$DRL_PYTHON" ] || {
+    echo "$REPRO_PROG: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
 }
 
 repro_check() {

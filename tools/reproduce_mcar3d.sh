@@ -30,12 +30,8 @@ cd "$(dirname "$0")/.."
 source tools/reproduce_lib.sh
 repro_parse results/mcar3d "$@"
 set -- "${TRAIN_ARGS[@]}"
-# Python tools run from the project's virtual environment (made by `make deps`).
-DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
-[ -x "$DRL_PYTHON" ] || { echo "$0: no Python environment at $DRL_PYTHON: run 'make deps' first" >&2; exit 1; }
 out=$OUT
-bin=${DRL_BUILD:-$PWD/build}/bin
-REPRO_BIN=$bin
+bin=$REPRO_BIN
 repro_check mcar3d drl
 extra_seeds=(${MCAR3D_EXTRA_SEEDS-2 3 4})
 for seed in "${extra_seeds[@]}"; do

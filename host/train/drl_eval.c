@@ -242,15 +242,8 @@ int main(int argc, char **argv)
         case O_QUIET: quiet = 1; break;
         case O_PRESET: preset = optarg; break;
         case O_EXPERIMENT: experiment = optarg; break;
-        case ':':
-            fprintf(stderr, "%s: option %s needs a value\n", PROG, argv[optind - 1]);
-            usage(stderr);
-            return 2;
-        default:
-            if (optopt && optopt < 256)
-                fprintf(stderr, "%s: unknown option -%c\n", PROG, optopt);
-            else
-                fprintf(stderr, "%s: unknown option %s\n", PROG, argv[optind - 1]);
+        default: /* ':' or '?' */
+            cli_bad_option(PROG, c, argv);
             usage(stderr);
             return 2;
         }

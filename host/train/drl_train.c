@@ -489,15 +489,8 @@ int main(int argc, char **argv)
                 set_name[nset] = nm;
                 set_value[nset++] = optarg;
             }
-        } else if (c == ':') {
-            fprintf(stderr, "%s: option %s needs a value\n", PROG, argv[optind - 1]);
-            usage(stderr);
-            return 2;
         } else {
-            if (optopt && optopt < 256)
-                fprintf(stderr, "%s: unknown option -%c\n", PROG, optopt);
-            else
-                fprintf(stderr, "%s: unknown option %s\n", PROG, argv[optind - 1]);
+            cli_bad_option(PROG, c, argv);
             usage(stderr);
             return 2;
         }

@@ -74,6 +74,16 @@ extern const problem_t problem_dribbling;
 extern const problem_t *const problem_list[];
 const problem_t *problem_find(const char *name);
 
+/* For the problems' configure: SARSA(lambda) with discount gamma and the given trace, no
+ * double trace, raw trace features; softmax exploration tau0 * exp(-tau_dec * e / E) with the
+ * paper's schedule and no epsilon; no bootstrapping from terminal states. */
+void problem_sarsa_softmax(train_config_t *cfg, double alpha, double lambda, double gamma,
+                           sarsa_trace_t trace, double tau0, double tau_dec);
+
+/* For the problems' set_option: an "on"/"off" value of option --name into *out (1/0).
+ * Returns NULL or a message. */
+const char *problem_on_off(const char *name, const char *value, int *out);
+
 /* Fills cfg for problem/scheme/preset with the preset's defaults (cores, jobs, seed 1).
  * Returns NULL or a message. */
 const char *problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,

@@ -170,12 +170,8 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
         return "unknown scheme (ballpush has: drl, drl-ca, drl-ca-inc, drl-lenient, crl)";
     }
     cfg->ncmd = BALLPUSH_NCMD;
-    cfg->sarsa.alpha = sp->alpha;
-    cfg->sarsa.lambda = sp->lambda;
-    cfg->sarsa.gamma = l->discount;
-    cfg->sarsa.trace = SARSA_TRACE_ACCUMULATE;
-    cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
-    cfg->sarsa.trace_normalised = 0;
+    problem_sarsa_softmax(cfg, sp->alpha, sp->lambda, l->discount, SARSA_TRACE_ACCUMULATE,
+                          sp->tau0, sp->tau_dec);
     const char *grid_err = ballpush_grid(p, &cfg->grid);
     if (grid_err)
         return grid_err;
@@ -186,15 +182,8 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->runs = l->runs;
     cfg->exp.episodes = l->episodes;
     cfg->exp.max_steps = p->max_steps;
-    cfg->exp.explore = EXPLORE_SOFTMAX;
-    cfg->exp.tau0 = sp->tau0;
-    cfg->exp.tau_dec = sp->tau_dec;
     cfg->exp.tau_schedule = authors ? TAU_SCHEDULE_AUTHORS : TAU_SCHEDULE_PAPER;
     cfg->exp.zero_first_update = authors;
-    cfg->exp.epsilon0 = 0.0;
-    cfg->exp.epsilon_decay = 1.0;
-    cfg->exp.terminal_bootstrap = 0;
-    cfg->exp.giveup_total_steps = 0;
     cfg->threshold = 37.98;
     cfg->final_window = 1; /* the index is already cumulative: its last value */
     cfg->index_name = "% of episodes so far that scored (the paper's index)";
@@ -204,12 +193,8 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
 static const char *set_option(train_config_t *cfg, const char *name, const char *value)
 {
     ballpush_preset_t *p = &((ballpush_problem_t *)cfg->problem_params)->preset;
-    if (strcmp(name, "noise") == 0) {
-        if (strcmp(value, "on") && strcmp(value, "off"))
-            return "--noise wants on or off";
-        p->noise = strcmp(value, "on") == 0;
-        return NULL;
-    }
+    if (strcmp(name, "noise") == 0)
+        return problem_on_off(name, value, &p->noise);
     return "unknown";
 }
 

@@ -89,12 +89,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
                "crl17 only as a memory bill)";
     }
     cfg->ncmd = DRIBBLING_NCMD;
-    cfg->sarsa.alpha = alpha;
-    cfg->sarsa.lambda = lambda;
-    cfg->sarsa.gamma = 0.99;
-    cfg->sarsa.trace = SARSA_TRACE_REPLACE;
-    cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
-    cfg->sarsa.trace_normalised = 0;
+    problem_sarsa_softmax(cfg, alpha, lambda, 0.99, SARSA_TRACE_REPLACE, tau0, dec);
     rbf_grid_init(&cfg->grid);
     rbf_grid_add_uniform(&cfg->grid, 13, 0.0, 0.6, 0.5);
     rbf_grid_add_uniform(&cfg->grid, 9, -40.0 * DEG, 40.0 * DEG, 0.5);
@@ -105,12 +100,6 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->runs = 25;
     cfg->exp.episodes = 2000;
     cfg->exp.max_steps = g_params.preset.max_steps + 1; /* the simulator ends episodes itself */
-    cfg->exp.explore = EXPLORE_SOFTMAX;
-    cfg->exp.tau0 = tau0;
-    cfg->exp.tau_dec = dec;
-    cfg->exp.epsilon0 = 0.0;
-    cfg->exp.epsilon_decay = 1.0;
-    cfg->exp.terminal_bootstrap = 0;
     cfg->threshold = 100.0 - 23.30; /* the authors' DRL-Independent fitness 23.30 */
     cfg->final_window = 600;        /* the last 30 % of 2000 episodes */
     cfg->index_name = "100 - fitness, fitness = (100 - % max forward speed + % faulty steps) / 2";
@@ -120,12 +109,8 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
 static const char *set_option(train_config_t *cfg, const char *name, const char *value)
 {
     dribbling_preset_t *p = &((dribbling_problem_t *)cfg->problem_params)->preset;
-    if (strcmp(name, "noise") == 0) {
-        if (strcmp(value, "on") && strcmp(value, "off"))
-            return "--noise wants on or off";
-        p->noise = strcmp(value, "on") == 0;
-        return NULL;
-    }
+    if (strcmp(name, "noise") == 0)
+        return problem_on_off(name, value, &p->noise);
     return "unknown";
 }
 

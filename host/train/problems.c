@@ -21,6 +21,35 @@ const problem_t *problem_find(const char *name)
     return NULL;
 }
 
+void problem_sarsa_softmax(train_config_t *cfg, double alpha, double lambda, double gamma,
+                           sarsa_trace_t trace, double tau0, double tau_dec)
+{
+    cfg->sarsa.alpha = alpha;
+    cfg->sarsa.lambda = lambda;
+    cfg->sarsa.gamma = gamma;
+    cfg->sarsa.trace = trace;
+    cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
+    cfg->sarsa.trace_normalised = 0;
+    cfg->exp.explore = EXPLORE_SOFTMAX;
+    cfg->exp.tau0 = tau0;
+    cfg->exp.tau_dec = tau_dec;
+    cfg->exp.tau_schedule = TAU_SCHEDULE_PAPER;
+    cfg->exp.epsilon0 = 0.0;
+    cfg->exp.epsilon_decay = 1.0;
+    cfg->exp.terminal_bootstrap = 0;
+}
+
+const char *problem_on_off(const char *name, const char *value, int *out)
+{
+    static char msg[64];
+    if (strcmp(value, "on") && strcmp(value, "off")) {
+        snprintf(msg, sizeof msg, "--%s wants on or off", name);
+        return msg;
+    }
+    *out = strcmp(value, "on") == 0;
+    return NULL;
+}
+
 const char *problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
                               const char *preset)
 {

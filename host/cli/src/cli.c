@@ -224,3 +224,14 @@ void cli_progress_end(cli_progress_t *p)
         fputc('\n', stderr);
     p->shown = 0;
 }
+
+void cli_bad_option(const char *prog, int c, char **argv)
+{
+    const char *arg = optind > 0 ? argv[optind - 1] : "";
+    if (c == ':')
+        fprintf(stderr, "%s: option %s needs a value\n", prog, arg);
+    else if (optopt > 0 && optopt < 256 && strncmp(arg, "--", 2) != 0)
+        fprintf(stderr, "%s: unknown option -%c\n", prog, optopt);
+    else
+        fprintf(stderr, "%s: unknown option %s\n", prog, arg);
+}

@@ -63,8 +63,7 @@ int main(int argc, char **argv)
             if (cli_int("bench-sarsa", "--reps", optarg, 10, 100000000, &reps))
                 return 2;
         } else {
-            fprintf(stderr, "bench-sarsa: %s %s\n",
-                    c == ':' ? "option needs a value:" : "unknown option", argv[optind - 1]);
+            cli_bad_option("bench-sarsa", c, argv);
             usage(stderr);
             return 2;
         }

@@ -54,8 +54,7 @@ int main(int argc, char **argv)
             if (cli_u64("ballpush_bench", "--seed", optarg, &seed))
                 return 2;
         } else {
-            fprintf(stderr, "ballpush_bench: %s %s\n",
-                    c == ':' ? "option needs a value:" : "unknown option", argv[optind - 1]);
+            cli_bad_option("ballpush_bench", c, argv);
             usage(stderr);
             return 2;
         }

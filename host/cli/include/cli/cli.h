@@ -32,6 +32,11 @@ int cli_double(const char *prog, const char *opt, const char *s, double lo, doub
 int cli_choice(const char *prog, const char *opt, const char *s, const char *const *choices);
 
 int cli_make_dir(const char *prog, const char *opt, const char *dir);
+
+/* What getopt_long (with ":" first in its short options and opterr = 0) refused: for c == ':'
+ * "PROG: option X needs a value", else "PROG: unknown option X". The caller then prints its
+ * usage to stderr and exits 2. */
+void cli_bad_option(const char *prog, int c, char **argv);
 /* The same for the directory part of an output file's path (nothing to do for a bare name). */
 int cli_output_file(const char *prog, const char *opt, const char *path);
 
