@@ -6,7 +6,7 @@ As a library: drl-train's and drl-eval's logs into numpy arrays (``load``, ``loa
 
     drl_logs.py summary LOG [LOG ...]    channels, message counts, time span, training runs,
                                          their configurations, evaluations
-    drl_logs.py export LOG_OR_EXPERIMENT... --csv OUT.csv
+    drl_logs.py export LOG_OR_EXPERIMENT... --csv OUT.csv | --parquet OUT.parquet
                                          tidy tables: one row per episode, one per run
 
 The generated Python message classes (package ``drl``) live in the build tree
@@ -464,16 +464,41 @@ def write_csv(path, rows):
     return n
 
 
+def write_parquet(path, rows):
+    """The same table as write_csv, as Parquet (pyarrow): typed columns, a cell the CSV leaves
+    empty (a threshold not reached, an agent a scheme does not have) is null."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    rows = [{k: (None if v == "" else v) for k, v in r.items()} for r in rows]
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    cols = list(rows[0]) if rows else []
+
+    def column(values):
+        # 64-bit seeds do not fit Arrow's default int64
+        big = any(isinstance(v, int) and v > 2**63 - 1 for v in values)
+        return pa.array(values, type=pa.uint64() if big else None)
+
+    table = pa.table({c: column([r.get(c) for r in rows]) for c in cols})
+    pq.write_table(table, path)
+    return len(rows)
+
+
 def cmd_export(args) -> int:
     try:
         groups = list(load(args.inputs).values())
     except LogError as ex:
         print(f"drl_logs: {ex}", file=sys.stderr)
         return 1
-    runs_csv = args.runs_csv or str(Path(args.csv).with_name(Path(args.csv).stem + "-runs.csv"))
-    ne = write_csv(args.csv, episode_rows(groups))
-    nr = write_csv(runs_csv, run_rows(groups))
-    print(f"drl_logs: {ne} episode rows -> {args.csv}, {nr} run rows -> {runs_csv}")
+    out, ext = (args.csv, ".csv") if args.csv else (args.parquet, ".parquet")
+    write = write_csv if args.csv else write_parquet
+    runs_out = args.runs_out or str(Path(out).with_name(Path(out).stem + "-runs" + ext))
+    try:
+        ne = write(out, episode_rows(groups))
+        nr = write(runs_out, run_rows(groups))
+    except OSError as ex:
+        print(f"drl_logs: {ex}", file=sys.stderr)
+        return 1
+    print(f"drl_logs: {ne} episode rows -> {out}, {nr} run rows -> {runs_out}")
     return 0
 
 
@@ -602,14 +627,18 @@ def main(argv=None) -> int:
                        "their configurations, and the evaluations.")
     p.add_argument("logs", nargs="+", metavar="LOG", help="LCM log files")
     p.set_defaults(func=cmd_summary)
-    ex = sub.add_parser("export", help="tidy CSV: one row per episode and one per run",
-                        description="Tidy CSV tables of training logs or experiment folders "
-                                    "(runs keyed by configuration hash, seed, run): one row per "
-                                    "episode (OUT) and one row per run (OUT's name with "
-                                    "-runs.csv, or --runs-csv).")
+    ex = sub.add_parser("export", help="tidy CSV or Parquet: one row per episode and one per run",
+                        description="Tidy tables of training logs or experiment folders "
+                                    "(runs keyed by configuration hash, seed, run), as CSV or "
+                                    "Parquet: one row per episode (OUT) and one row per run "
+                                    "(OUT's name with -runs, or --runs-out). In Parquet a cell "
+                                    "the CSV leaves empty is null.")
     ex.add_argument("inputs", nargs="+", metavar="LOG_OR_EXPERIMENT")
-    ex.add_argument("--csv", required=True, metavar="OUT.csv")
-    ex.add_argument("--runs-csv", metavar="RUNS.csv")
+    fmt = ex.add_mutually_exclusive_group(required=True)
+    fmt.add_argument("--csv", metavar="OUT.csv")
+    fmt.add_argument("--parquet", metavar="OUT.parquet")
+    ex.add_argument("--runs-out", "--runs-csv", dest="runs_out", metavar="RUNS",
+                    help="the run table's file (default: OUT's name with -runs)")
     ex.set_defaults(func=cmd_export)
     args = ap.parse_args(argv)
     return args.func(args)

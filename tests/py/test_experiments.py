@@ -173,6 +173,33 @@ def test_export_tidy_csv(seeds_and_alpha, tmp_path):
     assert r.returncode == 2 and "--csv" in r.stderr
 
 
+def test_export_parquet_matches_csv(seeds_and_alpha, tmp_path):
+    import pyarrow.parquet as pq
+    d = seeds_and_alpha
+    ins = [d / "seed1", d / "seed2", d / "alpha"]
+    assert run([sys.executable, LOGS, "export", *ins, "--csv", tmp_path / "x.csv"]).returncode == 0
+    r = run([sys.executable, LOGS, "export", *ins, "--parquet", tmp_path / "x.parquet"])
+    assert r.returncode == 0, r.stderr
+    for name in ("x", "x-runs"):
+        rows = list(csv.DictReader((tmp_path / f"{name}.csv").open()))
+        table = pq.read_table(tmp_path / f"{name}.parquet").to_pylist()
+        assert len(table) == len(rows) and list(table[0]) == list(rows[0])
+        for a, b in zip(table, rows):
+            for k, v in b.items():
+                if v == "":
+                    assert a[k] is None, (name, k)
+                elif isinstance(a[k], float):
+                    assert a[k] == pytest.approx(float(v)), (name, k)
+                else:
+                    assert str(a[k]) == v, (name, k)
+    types = pq.read_schema(tmp_path / "x.parquet")
+    assert str(types.field("paper_index").type) == "double"
+    assert str(types.field("episode").type) == "int64"
+    r = run([sys.executable, LOGS, "export", *ins, "--csv", tmp_path / "y.csv", "--parquet",
+             tmp_path / "y.parquet"])
+    assert r.returncode == 2 and "not allowed with" in r.stderr
+
+
 def test_bootstrap_band_hand_computed():
     # Resampling 4 values from {1, 2, 3, 4}: the mean's exact distribution has
     # P(mean <= 1.25) = 5/256 = 0.0195 and P(mean <= 1.5) = 15/256 = 0.0586, so its 2.5 %
