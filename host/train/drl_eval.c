@@ -313,8 +313,8 @@ int main(int argc, char **argv)
     }
     const char *scheme = random_scheme ? random_scheme : q[0].scheme;
     train_config_t cfg;
-    const char *err = problem_configure(prob, &cfg, scheme, preset);
-    if (err) {
+    char err[512];
+    if (problem_configure(prob, &cfg, scheme, preset, err, sizeof err) != RL_OK) {
         fprintf(stderr, "drl-eval: %s %s: %s\n", prob->name, scheme, err);
         return 2;
     }
@@ -338,10 +338,11 @@ int main(int argc, char **argv)
         }
     }
     if (noise) {
-        const char *e2 = prob->set_option ? prob->set_option(&cfg, "noise", noise) : "unknown";
-        if (e2) {
-            fprintf(stderr, "drl-eval: --noise: %s\n", strcmp(e2, "unknown") ? e2
-                                                       : "this problem has no noise switch");
+        int st = prob->set_option ? prob->set_option(&cfg, "noise", noise, err, sizeof err)
+                                  : RL_ERR_UNKNOWN;
+        if (st != RL_OK) {
+            fprintf(stderr, "drl-eval: --noise: %s\n",
+                    st == RL_ERR_UNKNOWN ? "this problem has no noise switch" : err);
             return 2;
         }
     }

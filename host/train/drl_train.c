@@ -512,8 +512,8 @@ int main(int argc, char **argv)
         return 2;
     }
     train_config_t cfg;
-    const char *err = problem_configure(prob, &cfg, scheme, preset);
-    if (err) {
+    char err[512];
+    if (problem_configure(prob, &cfg, scheme, preset, err, sizeof err) != RL_OK) {
         fprintf(stderr, "drl-train: %s: --scheme %s --preset %s: %s\n", prob->name, scheme,
                 preset, err);
         return 2;
@@ -530,14 +530,15 @@ int main(int argc, char **argv)
             return 2;
         if (r == 0)
             continue;
-        const char *perr = prob->set_option ? prob->set_option(&cfg, name, value) : "unknown";
-        if (perr && !strcmp(perr, "unknown")) {
+        int st = prob->set_option ? prob->set_option(&cfg, name, value, err, sizeof err)
+                                  : RL_ERR_UNKNOWN;
+        if (st == RL_ERR_UNKNOWN) {
             fprintf(stderr, "drl-train: option --%s does not apply to problem %s (see --help)\n",
                     name, prob->name);
             return 2;
         }
-        if (perr) {
-            fprintf(stderr, "drl-train: %s\n", perr);
+        if (st != RL_OK) {
+            fprintf(stderr, "drl-train: %s\n", err);
             return 2;
         }
     }

@@ -4,6 +4,7 @@
 #ifndef TRAIN_PROBLEM_H
 #define TRAIN_PROBLEM_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "rl/coord.h"
@@ -11,6 +12,7 @@
 #include "rl/experiment.h"
 #include "rl/rbf.h"
 #include "rl/scheme.h"
+#include "sim/status.h"
 
 #define TRAIN_MAX_PARAMS 32
 
@@ -41,11 +43,14 @@ typedef struct problem {
     const char *name;
     const char *schemes;  /* "drl|crl5|crl9", for --help */
     const char *presets;  /* "paper|textbook" */
-    /* Fills cfg with the preset's defaults for a scheme. Returns 0 or a message. */
-    const char *(*configure)(train_config_t *cfg, const char *scheme, const char *preset);
-    /* Applies a problem-specific option --name value. Returns 0 if applied, a message if the
-     * value is bad, or the string "unknown" if the problem has no such option. */
-    const char *(*set_option)(train_config_t *cfg, const char *name, const char *value);
+    /* Fills cfg with the preset's defaults for a scheme. Returns RL_OK, or RL_ERR_ARG with the
+     * reason in msg (n bytes). */
+    int (*configure)(train_config_t *cfg, const char *scheme, const char *preset, char *msg,
+                     size_t n);
+    /* Applies a problem-specific option --name value. Returns RL_OK, RL_ERR_ARG (a bad value;
+     * the reason in msg) or RL_ERR_UNKNOWN (the problem has no such option). */
+    int (*set_option)(train_config_t *cfg, const char *name, const char *value, char *msg,
+                      size_t n);
     const char *options_help; /* lines for --help */
     const char *const *option_names; /* NULL-terminated names of set_option's options (each
                                         takes a value), for the command-line parser */
@@ -81,12 +86,17 @@ void problem_sarsa_softmax(train_config_t *cfg, double alpha, double lambda, dou
                            sarsa_trace_t trace, double tau0, double tau_dec);
 
 /* For the problems' set_option: an "on"/"off" value of option --name into *out (1/0).
- * Returns NULL or a message. */
-const char *problem_on_off(const char *name, const char *value, int *out);
+ * Returns RL_OK, or RL_ERR_ARG with the reason in msg. */
+int problem_on_off(const char *name, const char *value, int *out, char *msg, size_t n);
+
+/* For the problems' hooks: writes the message (printf format) into msg and returns
+ * RL_ERR_ARG. */
+int problem_fail(char *msg, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* Fills cfg for problem/scheme/preset with the preset's defaults (cores, jobs, seed 1).
- * Returns NULL or a message. */
-const char *problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
-                              const char *preset);
+ * Returns RL_OK, or RL_ERR_ARG with the reason in msg (n bytes; RL_ERR_ARG with a message
+ * too for a NULL problem). */
+int problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
+                      const char *preset, char *msg, size_t n);
 
 #endif

@@ -44,7 +44,7 @@ static ballpush_learning_t paper_learning(void)
  * over the state ranges; gamma and phi at the authors' -45, -15, 0, 15, 45 deg, denser near 0
  * where aligning needs resolution. Every sigma is 0.5 * range / (n - 1) (the authors'
  * mountain-car convention): 0.125 m, 11.25 deg, 11.25 deg, 2.5 deg/s. */
-static const char *ballpush_grid(const ballpush_preset_t *p, rbf_grid_t *g)
+static int ballpush_grid(const ballpush_preset_t *p, rbf_grid_t *g)
 {
     static const double ang_deg[5] = {-45, -15, 0, 15, 45};
     rbf_grid_init(g);
@@ -55,10 +55,11 @@ static const char *ballpush_grid(const ballpush_preset_t *p, rbf_grid_t *g)
             c[k] = angle ? ang_deg[k] * DEG : lo + (hi - lo) * k / 4;
             s[k] = angle ? 0.5 * 90.0 / 4 * DEG : 0.5 * (hi - lo) / 4;
         }
-        if (rbf_grid_add_explicit(g, 5, c, s) != 0)
-            return "the RBF grid is invalid";
+        int st = rbf_grid_add_explicit(g, 5, c, s);
+        if (st != RL_OK)
+            return st;
     }
-    return NULL;
+    return RL_OK;
 }
 
 typedef struct {
@@ -88,11 +89,12 @@ static void authors_conventions(ballpush_preset_t *p, ballpush_learning_t *l)
     l->drl.vl_levels = 5;
 }
 
-static const char *configure(train_config_t *cfg, const char *scheme, const char *preset)
+static int configure(train_config_t *cfg, const char *scheme, const char *preset, char *msg,
+                     size_t n)
 {
     int authors = strcmp(preset, "authors") == 0;
     if (strcmp(preset, "paper") != 0 && !authors)
-        return "unknown preset (ballpush has: paper, authors)";
+        return problem_fail(msg, n, "unknown preset (ballpush has: paper, authors)");
     ballpush_preset_t *p = &g_params.preset;
     ballpush_learning_t *l = &g_params.learn;
     *p = ballpush_default_preset();
@@ -161,20 +163,21 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
         j->comp[1] = BALLPUSH_CMD_AW;
         j->reward_index = -1;
         if (j->nactions > RL_MAX_ACTIONS)
-            return "too many joint actions";
+            return problem_fail(msg, n, "too many joint actions");
         for (int a = 0; a < j->nactions; a++) {
             j->value[a][0] = ballpush_preset_vl_level(p, sp->vl_levels, a / p->aw_levels);
             j->value[a][1] = ballpush_preset_aw_level(p, a % p->aw_levels);
         }
     } else {
-        return "unknown scheme (ballpush has: drl, drl-ca, drl-ca-inc, drl-lenient, crl)";
+        return problem_fail(msg, n,
+                            "unknown scheme (ballpush has: drl, drl-ca, drl-ca-inc, drl-lenient, "
+                            "crl)");
     }
     cfg->ncmd = BALLPUSH_NCMD;
     problem_sarsa_softmax(cfg, sp->alpha, sp->lambda, l->discount, SARSA_TRACE_ACCUMULATE,
                           sp->tau0, sp->tau_dec);
-    const char *grid_err = ballpush_grid(p, &cfg->grid);
-    if (grid_err)
-        return grid_err;
+    if (ballpush_grid(p, &cfg->grid) != RL_OK)
+        return problem_fail(msg, n, "the RBF grid is invalid");
     cfg->dim_names[0] = "rho";
     cfg->dim_names[1] = "gamma";
     cfg->dim_names[2] = "phi";
@@ -187,15 +190,16 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->threshold = 37.98;
     cfg->final_window = 1; /* the index is already cumulative: its last value */
     cfg->index_name = "% of episodes so far that scored (the paper's index)";
-    return NULL;
+    return RL_OK;
 }
 
-static const char *set_option(train_config_t *cfg, const char *name, const char *value)
+static int set_option(train_config_t *cfg, const char *name, const char *value, char *msg,
+                      size_t n)
 {
     ballpush_preset_t *p = &((ballpush_problem_t *)cfg->problem_params)->preset;
     if (strcmp(name, "noise") == 0)
-        return problem_on_off(name, value, &p->noise);
-    return "unknown";
+        return problem_on_off(name, value, &p->noise, msg, n);
+    return RL_ERR_UNKNOWN;
 }
 
 static void *env_create(const train_config_t *cfg, env_t *env)

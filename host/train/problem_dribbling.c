@@ -32,10 +32,12 @@ static double level(int k, int n, double lo, double hi) { return lo + (hi - lo) 
 static const double LO[3] = {0.0, -0.04, -40.0 * DEG}, HI[3] = {0.1, 0.04, 40.0 * DEG};
 static const char *const NAMES[3] = {"vx", "vy", "vtheta"};
 
-static const char *configure(train_config_t *cfg, const char *scheme, const char *preset)
+static int configure(train_config_t *cfg, const char *scheme, const char *preset, char *msg,
+                     size_t n)
 {
     if (strcmp(preset, "paper") != 0)
-        return "unknown preset (dribbling has: paper, the authors' later settings)";
+        return problem_fail(msg, n,
+                            "unknown preset (dribbling has: paper, the authors' later settings)");
     g_params.preset = dribbling_default_preset();
     cfg->problem_params = &g_params;
     int kind = coord_kind_parse(scheme);
@@ -80,13 +82,16 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
             j->value[a][2] = level(a % 5, 5, LO[2], HI[2]);
         }
     } else if (strcmp(scheme, "crl17") == 0) {
-        return "crl17 would need 17^3 = 4913 joint actions x 1053 features = 5173389 Q cells "
-               "(20.7 MB of float weights and 20.7 MB of traces per run, all read and written "
-               "at every step), against 3 x 17 x 1053 = 53703 for DRL; drl-train holds at most "
-               "128 actions per agent: use crl5 (5 x 5 x 5 = 125 joint actions)";
+        return problem_fail(msg, n,
+                            "crl17 would need 17^3 = 4913 joint actions x 1053 features = 5173389 "
+                            "Q cells (20.7 MB of float weights and 20.7 MB of traces per run, all "
+                            "read and written at every step), against 3 x 17 x 1053 = 53703 for "
+                            "DRL; drl-train holds at most 128 actions per agent: use crl5 (5 x 5 "
+                            "x 5 = 125 joint actions)");
     } else {
-        return "unknown scheme (dribbling has: drl, drl-ca, drl-ca-inc, drl-lenient, crl5; "
-               "crl17 only as a memory bill)";
+        return problem_fail(msg, n,
+                            "unknown scheme (dribbling has: drl, drl-ca, drl-ca-inc, drl-lenient, "
+                            "crl5; crl17 only as a memory bill)");
     }
     cfg->ncmd = DRIBBLING_NCMD;
     problem_sarsa_softmax(cfg, alpha, lambda, 0.99, SARSA_TRACE_REPLACE, tau0, dec);
@@ -103,15 +108,16 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->threshold = 100.0 - 23.30; /* the authors' DRL-Independent fitness 23.30 */
     cfg->final_window = 600;        /* the last 30 % of 2000 episodes */
     cfg->index_name = "100 - fitness, fitness = (100 - % max forward speed + % faulty steps) / 2";
-    return NULL;
+    return RL_OK;
 }
 
-static const char *set_option(train_config_t *cfg, const char *name, const char *value)
+static int set_option(train_config_t *cfg, const char *name, const char *value, char *msg,
+                      size_t n)
 {
     dribbling_preset_t *p = &((dribbling_problem_t *)cfg->problem_params)->preset;
     if (strcmp(name, "noise") == 0)
-        return problem_on_off(name, value, &p->noise);
-    return "unknown";
+        return problem_on_off(name, value, &p->noise, msg, n);
+    return RL_ERR_UNKNOWN;
 }
 
 static void *env_create(const train_config_t *cfg, env_t *env)

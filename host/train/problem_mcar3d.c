@@ -49,7 +49,8 @@ static void spec_joint(rl_agent_spec_t *sp, int nine)
             sp->value[a][j] = nine ? nine_a[a][j] : five[a][j];
 }
 
-static const char *configure(train_config_t *cfg, const char *scheme, const char *preset)
+static int configure(train_config_t *cfg, const char *scheme, const char *preset, char *msg,
+                     size_t n)
 {
     int paper;
     if (strcmp(preset, "paper") == 0)
@@ -57,7 +58,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     else if (strcmp(preset, "textbook") == 0)
         paper = 0;
     else
-        return "unknown preset (mcar3d has: paper, textbook)";
+        return problem_fail(msg, n, "unknown preset (mcar3d has: paper, textbook)");
 
     /* Table 2: DRL alpha 0.2, CRL-5a 0.25, CRL-9a 0.2; lambda 0.95, epsilon 0.06 for all.
      * The coordinated DRL schemes (beyond the paper) take the values the authors' hill climbing
@@ -91,7 +92,9 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
         spec_joint(&cfg->agents[0], 1);
         cfg->sarsa.alpha = 0.2;
     } else {
-        return "unknown scheme (mcar3d has: drl, drl-ca, drl-ca-inc, drl-lenient, crl5, crl9)";
+        return problem_fail(msg, n,
+                            "unknown scheme (mcar3d has: drl, drl-ca, drl-ca-inc, drl-lenient, "
+                            "crl5, crl9)");
     }
     cfg->ncmd = 2;
     cfg->sarsa.lambda = 0.95;
@@ -130,7 +133,7 @@ static const char *configure(train_config_t *cfg, const char *scheme, const char
     cfg->report_joint = 1;
     cfg->index_name = cfg->nagents > 1 ? "mean of the agents' own returns (the paper's DRL index)"
                                        : "episode return";
-    return NULL;
+    return RL_OK;
 }
 
 /* A whole, finite number (no blanks, nothing after it). */
@@ -146,13 +149,16 @@ static int strict_real(const char *s, double *out)
     return 0;
 }
 
-static const char *set_option(train_config_t *cfg, const char *name, const char *value)
+static int set_option(train_config_t *cfg, const char *name, const char *value, char *msg,
+                      size_t n)
 {
     mcar3d_params_t *c = &((mcar3d_problem_t *)cfg->problem_params)->car;
     if (strcmp(name, "friction") == 0) {
         double f;
         if (strict_real(value, &f) || !(f > 0.0 && f <= 1.0))
-            return "--friction wants a speed factor in (0, 1] (authors 0.999, textbook 1)";
+            return problem_fail(msg, n,
+                                "--friction wants a speed factor in (0, 1] (authors 0.999, "
+                                "textbook 1)");
         c->friction = f;
     } else if (strcmp(name, "wall") == 0) {
         if (strcmp(value, "either") == 0)
@@ -160,20 +166,21 @@ static const char *set_option(train_config_t *cfg, const char *name, const char 
         else if (strcmp(value, "outward") == 0)
             c->wall = MCAR3D_WALL_OUTWARD;
         else
-            return "--wall wants either (authors) or outward (RL-Library)";
+            return problem_fail(msg, n, "--wall wants either (authors) or outward (RL-Library)");
     } else if (strcmp(name, "start-noise") == 0) {
         double f;
         if (strict_real(value, &f) || !(f >= 0.0 && f < 0.5))
-            return "--start-noise wants a half-width in [0, 0.5) (RL-Library 0.005)";
+            return problem_fail(msg, n,
+                                "--start-noise wants a half-width in [0, 0.5) (RL-Library 0.005)");
         c->start_noise = f;
     } else if (strcmp(name, "normalise-command") == 0) {
         if (strcmp(value, "on") && strcmp(value, "off"))
-            return "--normalise-command wants on or off";
+            return problem_fail(msg, n, "--normalise-command wants on or off");
         c->normalise_command = strcmp(value, "on") == 0;
     } else {
-        return "unknown";
+        return RL_ERR_UNKNOWN;
     }
-    return NULL;
+    return RL_OK;
 }
 
 static void *env_create(const train_config_t *cfg, env_t *env)

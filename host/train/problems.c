@@ -1,3 +1,4 @@
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -39,20 +40,29 @@ void problem_sarsa_softmax(train_config_t *cfg, double alpha, double lambda, dou
     cfg->exp.terminal_bootstrap = 0;
 }
 
-const char *problem_on_off(const char *name, const char *value, int *out)
+int problem_fail(char *msg, size_t n, const char *fmt, ...)
 {
-    static char msg[64];
-    if (strcmp(value, "on") && strcmp(value, "off")) {
-        snprintf(msg, sizeof msg, "--%s wants on or off", name);
-        return msg;
-    }
-    *out = strcmp(value, "on") == 0;
-    return NULL;
+    va_list ap;
+    va_start(ap, fmt);
+    if (msg && n)
+        vsnprintf(msg, n, fmt, ap);
+    va_end(ap);
+    return RL_ERR_ARG;
 }
 
-const char *problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
-                              const char *preset)
+int problem_on_off(const char *name, const char *value, int *out, char *msg, size_t n)
 {
+    if (strcmp(value, "on") && strcmp(value, "off"))
+        return problem_fail(msg, n, "--%s wants on or off", name);
+    *out = strcmp(value, "on") == 0;
+    return RL_OK;
+}
+
+int problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
+                      const char *preset, char *msg, size_t n)
+{
+    if (!prob)
+        return problem_fail(msg, n, "no such problem");
     memset(cfg, 0, sizeof *cfg);
     snprintf(cfg->problem, sizeof cfg->problem, "%s", prob->name);
     snprintf(cfg->scheme, sizeof cfg->scheme, "%s", scheme);
@@ -61,5 +71,5 @@ const char *problem_configure(const problem_t *prob, train_config_t *cfg, const 
     cfg->coord = coord_defaults(COORD_INDEPENDENT);
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     cfg->jobs = ncpu > 0 ? (int)ncpu : 1;
-    return prob->configure(cfg, scheme, preset);
+    return prob->configure(cfg, scheme, preset, msg, n);
 }

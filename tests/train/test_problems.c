@@ -15,8 +15,8 @@
 static train_config_t configure(const char *scheme, const char *preset)
 {
     train_config_t cfg;
-    const char *err = problem_configure(problem_find("ballpush"), &cfg, scheme, preset);
-    if (err)
+    char err[256];
+    if (problem_configure(problem_find("ballpush"), &cfg, scheme, preset, err, sizeof err))
         fail_msg("%s %s: %s", scheme, preset, err);
     return cfg;
 }

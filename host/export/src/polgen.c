@@ -27,7 +27,7 @@ static void agent(rl_agent_spec_t *a, const char *name, int nactions, int ncomp)
 static int from_problem(qtab_t *q, const char *problem, const char *scheme, const char *name)
 {
     train_config_t cfg;
-    if (problem_configure(problem_find(problem), &cfg, scheme, "paper"))
+    if (problem_configure(problem_find(problem), &cfg, scheme, "paper", NULL, 0) != RL_OK)
         return RL_ERR_ARG;
     strncpy(q->problem, problem, sizeof q->problem - 1);
     strncpy(q->scheme, name, sizeof q->scheme - 1);

@@ -134,6 +134,7 @@ int main(int argc, char **argv)
     dlink_t *l;
     int st = dlink_create(&cfg, lcm, &l);
     if (st != DLINK_OK) {
+        fprintf(stderr, "drl-link: not started (%s)\n", dlink_status_str(st));
         lcm_destroy(lcm);
         return st == DLINK_ERR_ARG ? 2 : 1;
     }

@@ -142,3 +142,15 @@ void dlink_policy_free(dlink_policy_t *p)
     free(p->pol);
     memset(p, 0, sizeof *p);
 }
+
+const char *dlink_status_str(int status)
+{
+    switch (status) {
+    case DLINK_OK: return "ok";
+    case DLINK_ERR_ARG: return "invalid argument or option value";
+    case DLINK_ERR_POLICY: return "policy not loaded or not for this problem";
+    case DLINK_ERR_LCM: return "LCM could not be created or subscribed";
+    case DLINK_ERR_NOMEM: return "out of memory";
+    default: return "not a drl-link status";
+    }
+}

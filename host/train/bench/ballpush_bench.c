@@ -77,8 +77,8 @@ int main(int argc, char **argv)
     const ballpush_preset_t *p = ballpush_preset(bp);
     env_t env = ballpush_env(bp);
     train_config_t cfg;
-    const char *err = problem_configure(problem_find("ballpush"), &cfg, "drl", "paper");
-    if (err) {
+    char err[256];
+    if (problem_configure(problem_find("ballpush"), &cfg, "drl", "paper", err, sizeof err)) {
         fprintf(stderr, "ballpush_bench: %s\n", err);
         ballpush_destroy(bp);
         return 1;

@@ -563,3 +563,14 @@ void camera_model(const camera_t *cam, double K[4], double dist[5], double R[9],
 }
 
 }  // extern "C"
+
+extern "C" const char *camera_status_str(int status)
+{
+    switch (status) {
+    case CAMERA_OK: return "ok";
+    case CAMERA_ERR_ARG: return "a camera setting or argument out of range";
+    case CAMERA_ERR_NOMEM: return "out of memory";
+    case CAMERA_ERR_BEHIND: return "the point is behind the camera";
+    default: return "not a camera status";
+    }
+}

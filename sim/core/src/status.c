@@ -11,6 +11,7 @@ const char *rl_status_str(int status)
     case RL_ERR_CHECKSUM: return "checksum mismatch (file corrupt)";
     case RL_ERR_TRUNCATED: return "file truncated";
     case RL_ERR_LIMIT: return "size over a compiled-in limit";
+    case RL_ERR_UNKNOWN: return "no such name";
     default: return "unknown error";
     }
 }

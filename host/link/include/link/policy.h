@@ -11,15 +11,19 @@
 #include "fw/qeval.h"
 #include "rl/qtab.h"
 
-/* Status of the link's functions (link.h, policy.h). The serial line's own codes are
- * robot_status_t (robot/status.h, -50..-69). */
+/* Status of the link's functions (link.h, policy.h), in the link's own range -80..-89 (the
+ * host's ranges: docs/DESIGN.md, "Status codes"). The serial line's own codes are
+ * robot_status_t (robot/status.h, -50..-59). */
 typedef enum {
     DLINK_OK = 0,
-    DLINK_ERR_ARG = -1,    /* bad argument or option value */
-    DLINK_ERR_POLICY = -4, /* the policy file could not be loaded or does not fit the problem */
-    DLINK_ERR_LCM = -5,    /* LCM could not be created or subscribed */
-    DLINK_ERR_NOMEM = -6
+    DLINK_ERR_ARG = -80,    /* bad argument or option value */
+    DLINK_ERR_POLICY = -81, /* the policy file could not be loaded or does not fit the problem */
+    DLINK_ERR_LCM = -82,    /* LCM could not be created or subscribed */
+    DLINK_ERR_NOMEM = -83   /* allocation failed (set-up time only) */
 } dlink_status_t;
+
+/* A short English name of a status, for error messages. Never NULL. */
+const char *dlink_status_str(int status);
 
 #define DLINK_MAX_AGENTS 4
 

@@ -35,13 +35,14 @@
 
 #include "sim/field.h"
 
+/* The tracker's own range, -70..-79 (docs/DESIGN.md, "Status codes"). */
 typedef enum {
     TRACK_OK = 0,
-    TRACK_ERR_ARG = -1,       /* an argument is out of range */
-    TRACK_ERR_IO = -3,        /* a file could not be opened, read or written */
-    TRACK_ERR_FORMAT = -4,    /* a config file is not valid (missing or bad keys) */
-    TRACK_ERR_MALFORMED = -5, /* an image is malformed (size, type, format, undecodable) */
-    TRACK_ERR_NOTFOUND = -6   /* calibration could not find the field in the frame */
+    TRACK_ERR_ARG = -70,       /* an argument is out of range */
+    TRACK_ERR_IO = -71,        /* a file could not be opened, read or written */
+    TRACK_ERR_FORMAT = -72,    /* a config file is not valid (missing or bad keys) */
+    TRACK_ERR_MALFORMED = -73, /* an image is malformed (size, type, format, undecodable) */
+    TRACK_ERR_NOTFOUND = -74   /* calibration could not find the field in the frame */
 } track_status_t;
 
 /* A short English name of a status. Never NULL. */

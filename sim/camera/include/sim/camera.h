@@ -29,12 +29,16 @@
 extern "C" {
 #endif
 
+/* The camera's own range, -60..-69 (docs/DESIGN.md, "Status codes"). */
 typedef enum {
     CAMERA_OK = 0,
-    CAMERA_ERR_ARG = -1,    /* a config value or argument is out of its documented range */
-    CAMERA_ERR_NOMEM = -2,  /* allocation failed (camera_create only) */
-    CAMERA_ERR_BEHIND = -3  /* camera_project: the point is behind the camera */
+    CAMERA_ERR_ARG = -60,    /* a config value or argument is out of its documented range */
+    CAMERA_ERR_NOMEM = -61,  /* allocation failed (camera_create only) */
+    CAMERA_ERR_BEHIND = -62  /* camera_project: the point is behind the camera */
 } camera_status_t;
+
+/* A short English name of a status, for error messages. Never NULL. */
+const char *camera_status_str(int status);
 
 /* Everything about the camera and the scene's appearance. Get one from camera_default_config()
  * and change fields, so new fields never break callers. Colours are B, G, R. */

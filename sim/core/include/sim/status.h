@@ -11,7 +11,8 @@ typedef enum {
     RL_ERR_FORMAT = -4,    /* a file is not of the expected format (bad magic, version, sizes) */
     RL_ERR_CHECKSUM = -5,  /* a file's checksum does not match its contents */
     RL_ERR_TRUNCATED = -6, /* a file ends before its header says it should */
-    RL_ERR_LIMIT = -7      /* a size is over a compiled-in limit */
+    RL_ERR_LIMIT = -7,     /* a size is over a compiled-in limit */
+    RL_ERR_UNKNOWN = -8    /* no such name (a problem's scheme, preset or option) */
 } rl_status_t;
 
 /* A short English name of a status, for error messages. Never NULL. */
