@@ -1,11 +1,11 @@
 # drl-train and drl-eval: the training host programs (problems plug in through problem.h).
-add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c problem_mcar3d.c
+add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c run_pool.c problem_mcar3d.c
             problem_ballpush.c problem_dribbling.c train_coord.c manifest.c)
 target_include_directories(drl_train_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # cJSON (Debian libcjson-dev) writes and reads the experiment manifest (manifest.c).
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_ballpush drl_dribbling drl_lcmtypes
-                      drl_cli PkgConfig::CJSON)
+                      drl_cli PkgConfig::CJSON Threads::Threads)
 target_compile_definitions(drl_train_core PUBLIC DRL_HAVE_BALLPUSH DRL_HAVE_DRIBBLING)
 # What the manifest records as the code and library versions (taken at configure time; a
 # working tree with uncommitted changes says "-dirty").

@@ -2,8 +2,6 @@
  * parallel, and writes LCM logs, float policy files and a summary. */
 #include <errno.h>
 #include <getopt.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +12,7 @@
 #include "cli/cli.h"
 #include "manifest.h"
 #include "problem.h"
+#include "run_pool.h"
 #include "rl/qtab.h"
 #include "rl/rbf.h"
 #include "sim/status.h"
@@ -300,154 +299,22 @@ static void print_config(const train_config_t *cfg, const char *log, const char 
 
 /* ---------------------------------------------------------------- the runs */
 
-#define PROGRESS_WINDOW 50
-
-typedef struct {
-    exp_episode_t *rec;
-    double *index;
-    int64_t *utime;   /* wall-clock end of each episode, us since 1970 (the log stamps) */
-    int64_t run_utime; /* wall-clock end of the run */
-    long env_steps;
-    double wall_s, cpu_s;
-    int done;
-    int failed;
-    uint64_t seed;
-} run_result_t;
-
-typedef struct {
-    const problem_t *prob;
-    const train_config_t *cfg;
-    const char *policy_dir;
-    run_result_t *res;
-    atomic_int next_run;
-    atomic_long episodes_done;
-    atomic_long steps_done;
-    pthread_mutex_t mu;
-    pthread_cond_t cv;
-    /* The latest episodes' returns and goals over all runs, for the progress line. */
-    pthread_mutex_t pmu;
-    double recent_return[PROGRESS_WINDOW];
-    int recent_goal[PROGRESS_WINDOW];
-    long recent_n;
-} shared_t;
-
-static int64_t wall_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_REALTIME, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
-typedef struct {
-    shared_t *sh;
-    run_result_t *out;
-} episode_ctx_t;
-
-/* After every training episode: its wall-clock stamp and the progress figures (reads the
- * record only; the learning does not see this). */
-static void on_episode(void *ctx, int e, const exp_episode_t *rec)
-{
-    episode_ctx_t *ec = ctx;
-    ec->out->utime[e] = wall_us();
-    shared_t *sh = ec->sh;
-    pthread_mutex_lock(&sh->pmu);
-    int k = (int)(sh->recent_n++ % PROGRESS_WINDOW);
-    sh->recent_return[k] = rec->global_return;
-    sh->recent_goal[k] = rec->goal != 0;
-    pthread_mutex_unlock(&sh->pmu);
-    atomic_fetch_add(&sh->episodes_done, 1);
-}
-
-static int run_one(shared_t *sh, int run, run_result_t *out)
-{
-    const train_config_t *cfg = sh->cfg;
-    env_t env;
-    void *handle = sh->prob->env_create(cfg, &env);
-    if (!handle)
-        return RL_ERR_NOMEM;
-    scheme_t s;
-    size_t stride = rbf_padded(&cfg->grid);
-    int st = scheme_init(&s, cfg->nagents, cfg->agents, cfg->ncmd, stride, &cfg->sarsa);
-    if (st == RL_OK && (st = scheme_set_coord(&s, &cfg->coord)) != RL_OK)
-        scheme_free(&s);
-    float *scratch = st ? NULL : aligned_alloc(64, 3 * stride * sizeof(float));
-    if (st || !scratch) {
-        free(scratch);
-        sh->prob->env_destroy(handle);
-        return st ? st : RL_ERR_NOMEM;
-    }
-    out->seed = rl_rng_derive(cfg->seed, (uint64_t)run);
-    rl_rng_t rng;
-    rl_rng_seed(&rng, out->seed);
-    double t0 = now_s(CLOCK_MONOTONIC), c0 = now_s(CLOCK_THREAD_CPUTIME_ID);
-    episode_ctx_t ec = {sh, out};
-    out->env_steps = exp_run_cb(&cfg->exp, &env, &cfg->grid, &s, &rng, scratch, out->rec,
-                                on_episode, &ec);
-    out->wall_s = now_s(CLOCK_MONOTONIC) - t0;
-    out->cpu_s = now_s(CLOCK_THREAD_CPUTIME_ID) - c0;
-    out->run_utime = wall_us();
-    atomic_fetch_add(&sh->steps_done, out->env_steps);
-    sh->prob->paper_index(cfg, out->rec, cfg->exp.episodes, out->index);
-
-    qtab_t q;
-    st = qtab_from_scheme(&q, cfg->problem, cfg->scheme, &cfg->grid, &s);
-    if (st == RL_OK) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s/%s-run%02d.qtab", sh->policy_dir, cfg->scheme, run);
-        st = qtab_save(path, &q);
-        if (st)
-            fprintf(stderr, "\ndrl-train: cannot write policy %s: %s (%s)\n", path,
-                    rl_status_str(st), strerror(errno));
-        qtab_free(&q);
-    }
-    free(scratch);
-    scheme_free(&s);
-    sh->prob->env_destroy(handle);
-    return st;
-}
-
 /* "runs 3/25, episodes 812/7500, mean return -312.4, goals 100 % (last 50 episodes)" */
-static void show_progress(cli_progress_t *pr, shared_t *sh, const train_config_t *cfg, int done,
+static void show_progress(cli_progress_t *pr, run_pool_t *pool, const train_config_t *cfg,
                           long total_episodes, int force)
 {
-    long eps = atomic_load(&sh->episodes_done);
-    pthread_mutex_lock(&sh->pmu);
-    long n = sh->recent_n < PROGRESS_WINDOW ? sh->recent_n : PROGRESS_WINDOW;
-    double ret = 0.0;
-    int goals = 0;
-    for (long i = 0; i < n; i++) {
-        ret += sh->recent_return[i];
-        goals += sh->recent_goal[i];
-    }
-    pthread_mutex_unlock(&sh->pmu);
-    if (n == 0) {
+    run_pool_progress_t g;
+    run_pool_progress(pool, &g);
+    if (g.recent == 0) {
         cli_progress(pr, 0.0, force, "%s %s: runs %d/%d, episodes 0/%ld", cfg->problem,
-                     cfg->scheme, done, cfg->runs, total_episodes);
+                     cfg->scheme, g.runs_done, cfg->runs, total_episodes);
         return;
     }
-    cli_progress(pr, (double)eps / (double)total_episodes, force,
+    cli_progress(pr, (double)g.episodes_done / (double)total_episodes, force,
                  "%s %s: runs %d/%d, episodes %ld/%ld, mean return %.1f, goals %.0f %% "
                  "(last %ld episodes)",
-                 cfg->problem, cfg->scheme, done, cfg->runs, eps, total_episodes, ret / n,
-                 100.0 * goals / n, n);
-}
-
-static void *worker(void *arg)
-{
-    shared_t *sh = arg;
-    sarsa_fast_float_mode();
-    for (;;) {
-        int run = atomic_fetch_add(&sh->next_run, 1);
-        if (run >= sh->cfg->runs)
-            break;
-        int st = run_one(sh, run, &sh->res[run]);
-        pthread_mutex_lock(&sh->mu);
-        sh->res[run].failed = st != RL_OK;
-        sh->res[run].done = 1;
-        pthread_cond_broadcast(&sh->cv);
-        pthread_mutex_unlock(&sh->mu);
-    }
-    return NULL;
+                 cfg->problem, cfg->scheme, g.runs_done, cfg->runs, g.episodes_done,
+                 total_episodes, g.recent_return, 100.0 * g.recent_goals, g.recent);
 }
 
 int main(int argc, char **argv)
@@ -616,31 +483,15 @@ int main(int argc, char **argv)
     free(set_value);
 
     int E = cfg.exp.episodes;
-    run_result_t *res = calloc((size_t)cfg.runs, sizeof *res);
-    for (int r = 0; res && r < cfg.runs; r++) {
-        res[r].rec = calloc((size_t)E, sizeof(exp_episode_t));
-        res[r].index = calloc((size_t)E, sizeof(double));
-        res[r].utime = calloc((size_t)E, sizeof(int64_t));
-        if (!res[r].rec || !res[r].index || !res[r].utime) {
-            fprintf(stderr, "drl-train: out of memory for %d runs x %d episodes\n", cfg.runs, E);
-            return 1;
-        }
-    }
-    shared_t sh = {.prob = prob, .cfg = &cfg, .policy_dir = policy_dir, .res = res};
-    atomic_init(&sh.next_run, 0);
-    atomic_init(&sh.episodes_done, 0);
-    atomic_init(&sh.steps_done, 0);
-    pthread_mutex_init(&sh.mu, NULL);
-    pthread_cond_init(&sh.cv, NULL);
-    pthread_mutex_init(&sh.pmu, NULL);
     int jobs = cfg.jobs < cfg.runs ? cfg.jobs : cfg.runs;
-    pthread_t *th = calloc((size_t)jobs, sizeof *th);
     double t0 = now_s(CLOCK_MONOTONIC);
-    for (int j = 0; j < jobs; j++)
-        if (pthread_create(&th[j], NULL, worker, &sh) != 0) {
-            fprintf(stderr, "drl-train: cannot start worker thread %d\n", j);
-            return 1;
-        }
+    run_pool_t *pool;
+    int pst = run_pool_start(&pool, prob, &cfg, policy_dir, jobs);
+    if (pst != RL_OK) {
+        fprintf(stderr, "drl-train: cannot start %d runs x %d episodes: %s\n", cfg.runs, E,
+                pst == RL_ERR_NOMEM ? "out of memory" : "no worker thread");
+        return 1;
+    }
     cli_progress_t pr;
     cli_progress_init(&pr, PROG, !cli.quiet);
     if (!cli.quiet)
@@ -649,52 +500,34 @@ int main(int argc, char **argv)
 
     /* Write runs in run order as they finish, so the log holds the same events in the same
      * order for any --jobs (only the measured wall times and the wall-clock stamps differ). */
-    int written = 0, failed = 0;
+    int failed = 0;
     long total_episodes = (long)cfg.runs * E;
-    pthread_mutex_lock(&sh.mu);
-    while (written < cfg.runs) {
-        while (written < cfg.runs && res[written].done) {
-            run_result_t *rr = &res[written];
-            pthread_mutex_unlock(&sh.mu);
-            if (rr->failed)
-                failed++;
-            double fp = stats_window_mean(rr->index, E, cfg.final_window);
-            if (train_log_write_run(log, &cfg, written, rr->seed, rr->rec, rr->index, rr->utime,
-                                    rr->run_utime, rr->env_steps, rr->wall_s, fp) != 0) {
-                fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", cli.log, strerror(errno));
-                return 1;
-            }
-            if (manifest_record_run(man, &cfg, written, rr->seed, rr->rec, fp, rr->env_steps,
-                                    rr->wall_s, policy_dir, !rr->failed) != 0) {
-                fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", manifest_path,
-                        strerror(errno));
-                return 1;
-            }
-            pthread_mutex_lock(&sh.mu);
-            written++;
+    for (int written = 0; written < cfg.runs;) {
+        const run_result_t *rr = run_pool_wait(pool, written, 200);
+        if (!rr) {
+            show_progress(&pr, pool, &cfg, total_episodes, 0);
+            continue;
         }
-        if (written >= cfg.runs)
-            break;
-        struct timespec until;
-        clock_gettime(CLOCK_REALTIME, &until);
-        until.tv_nsec += 200000000L;
-        if (until.tv_nsec >= 1000000000L) {
-            until.tv_sec++;
-            until.tv_nsec -= 1000000000L;
+        if (rr->failed)
+            failed++;
+        double fp = stats_window_mean(rr->index, E, cfg.final_window);
+        if (train_log_write_run(log, &cfg, written, rr->seed, rr->rec, rr->index, rr->utime,
+                                rr->run_utime, rr->env_steps, rr->wall_s, fp) != 0) {
+            fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", cli.log, strerror(errno));
+            return 1;
         }
-        pthread_cond_timedwait(&sh.cv, &sh.mu, &until);
-        int done = 0;
-        for (int r = 0; r < cfg.runs; r++)
-            done += res[r].done;
-        pthread_mutex_unlock(&sh.mu);
-        show_progress(&pr, &sh, &cfg, done, total_episodes, 0);
-        pthread_mutex_lock(&sh.mu);
+        if (manifest_record_run(man, &cfg, written, rr->seed, rr->rec, fp, rr->env_steps,
+                                rr->wall_s, policy_dir, !rr->failed) != 0) {
+            fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", manifest_path,
+                    strerror(errno));
+            return 1;
+        }
+        written++;
+        show_progress(&pr, pool, &cfg, total_episodes, 0);
     }
-    pthread_mutex_unlock(&sh.mu);
-    show_progress(&pr, &sh, &cfg, cfg.runs, total_episodes, 1);
+    show_progress(&pr, pool, &cfg, total_episodes, 1);
     cli_progress_end(&pr);
-    for (int j = 0; j < jobs; j++)
-        pthread_join(th[j], NULL);
+    run_pool_join(pool);
     double wall = now_s(CLOCK_MONOTONIC) - t0;
     train_log_close(log);
 
@@ -704,12 +537,13 @@ int main(int argc, char **argv)
     long steps = 0;
     double cpu = 0.0;
     for (int r = 0; r < cfg.runs; r++) {
+        const run_result_t *rr = run_pool_result(pool, r);
         for (int e = 0; e < E; e++) {
-            curve[e] += res[r].index[e] / cfg.runs;
-            joint[e] += res[r].rec[e].global_return / cfg.runs;
+            curve[e] += rr->index[e] / cfg.runs;
+            joint[e] += rr->rec[e].global_return / cfg.runs;
         }
-        steps += res[r].env_steps;
-        cpu += res[r].cpu_s;
+        steps += rr->env_steps;
+        cpu += rr->cpu_s;
     }
     long cells = 0;
     for (int i = 0; i < cfg.nagents; i++)
@@ -752,13 +586,7 @@ int main(int argc, char **argv)
     manifest_free(man);
     if (failed)
         fprintf(stderr, "drl-train: %d run(s) could not save their policy\n", failed);
-    for (int r = 0; r < cfg.runs; r++) {
-        free(res[r].rec);
-        free(res[r].index);
-        free(res[r].utime);
-    }
-    free(res);
-    free(th);
+    run_pool_free(pool);
     free(curve);
     free(joint);
     return failed ? 1 : 0;
