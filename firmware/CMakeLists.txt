@@ -21,13 +21,16 @@ if(CMAKE_SYSTEM_PROCESSOR STREQUAL "avr")
   set(DRL_FW_AVR ON)
 endif()
 
-# The sources, once for every build. The multiply-accumulate kernels are assembly on the AVR
-# (qeval/mac_avr.S) and C inside qeval.c on the host.
+# The sources, once for every build. The evaluator's inner loops (qeval/mac.h) are assembly on
+# the AVR (qeval/mac_avr.S) and C on the host (qeval/mac_host.c).
 set(FW_PROTO_SRCS common/crc.c proto/proto.c proto/proto_msg.c)
-set(FW_QEVAL_SRCS qeval/qeval.c qeval/gauss_table.c)
 if(DRL_FW_AVR)
-  list(INSERT FW_QEVAL_SRCS 1 qeval/mac_avr.S)
+  set(FW_MAC_SRC qeval/mac_avr.S)
+else()
+  set(FW_MAC_SRC qeval/mac_host.c)
 endif()
+set(FW_QEVAL_SRCS qeval/open.c qeval/core.c qeval/grid.c qeval/fast.c ${FW_MAC_SRC}
+    qeval/gauss_table.c)
 set(FW_APP_SRCS store/store.c app/app.c)
 
 if(NOT DRL_FW_AVR)
@@ -91,8 +94,8 @@ set(DRL_FW_PROFILE_DATA "" CACHE PATH
     "a folder with profile_data.h (tools/avr_profile.py): adds drl-fw-profile")
 find_path(SIMAVR_AVR_INCLUDE avr_mcu_section.h PATHS /usr/include/simavr/avr REQUIRED)
 
-# The AVR flags, written once. -Os for the flash budget; firmware/qeval/qeval.c raises itself to
-# -O2 (the decision path).
+# The AVR flags, written once. -Os for the flash budget; the evaluator's files raise themselves
+# to -O2 (the decision path; firmware/qeval/internal.h).
 set(FW_F_CPU 14745600UL)
 set(FW_FLAGS -std=gnu11 -Os -DF_CPU=${FW_F_CPU} -Wall -Wextra -Werror -Wshadow
     -Wmissing-prototypes -Wno-unused-parameter -ffunction-sections -fdata-sections

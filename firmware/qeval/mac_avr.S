@@ -1,6 +1,6 @@
-/* AVR inner loops of the Q-evaluator (qeval.c): the multiply-accumulate kernels, the fast
- * path's bound pass and the grid pass's row loop, where nearly all of a greedy decision's
- * cycles go. One multiply-accumulate kernel adds, for G = 1..4 adjacent
+/* AVR inner loops of the Q-evaluator (the interface: mac.h; in C for the host: mac_host.c):
+ * the multiply-accumulate kernels, the fast path's bound pass and the grid pass's row loop,
+ * where nearly all of a greedy decision's cycles go. One multiply-accumulate kernel adds, for G = 1..4 adjacent
  * actions of one agent, the contributions of a list of n >= 1 features:
  *
  *   void qeval_mac_bigG(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base,
@@ -12,7 +12,7 @@
  * per feature, 2 nactions; base: the agent's weights plus 2 x its first action). With u in
  * place of w every product is unsigned (no sign handling), and because 128 phi is an integer,
  * floor(phi u / 256) = floor(phi w / 256) + 128 phi exactly: the caller subtracts 128 sum(phi)
- * and gets, bit for bit, the sum the host's C code forms (mac_uq16_q15 in qeval.c).
+ * (mac_list in fast.c) and gets, bit for bit, floor(phi w / 256) summed.
  * The accumulators wrap modulo 2^32; the true sums fit int32 (qeval.h), so the result is exact.
  *
  * phi = ph 256 + pl, u = uh 256 + ul:  floor(phi u / 256) = ph uh 256 + ph ul + pl uh + hi(pl ul)
@@ -240,7 +240,7 @@
     adc \a3, r19
     .endm
 
-    /* The bound pass of the fast path (qeval.c, qeval_eval_fast), over the spread table:
+    /* The bound pass of the fast path (fast.c, qeval_eval_fast), over the spread table:
      * void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t hi, uint8_t m):
      * acc += sum_k phi (s + 1), s = the byte at hi + m f (m = 2, hi = the high bytes of a
      * uint16 table: s + 1 > entry / 256), so acc >= sum_k phi entry / 256. 34 cycles per
@@ -302,7 +302,7 @@ qeval_bound2:
 
 /* void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
  *                uint16_t gmin, uint16_t split):
- * the grid pass's inner loop (qeval.c, eval_grid): over the B list bl (largest phi first) for
+ * the grid pass's inner loop (grid.c, qeval_grid): over the B list bl (largest phi first) for
  * one A product pa with feature-index part fa, phi = (pa * bl[j].phi + 2^15) >> 16 (mul_uq16)
  * until the first phi < gmin; each feature, as (phi, fa + bl[j].f), goes to r->front++ if
  * phi >= split, else to --r->back, and its phi into r->den. nb >= 1. About 47 cycles per

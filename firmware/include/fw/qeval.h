@@ -102,9 +102,9 @@ typedef struct {
  * accumulators stay in registers on the AVR (firmware/qeval/mac_avr.S: 27-30 cycles per
  * multiply-accumulate). */
 typedef struct {
-    qeval_ent_t ent[QEVAL_BATCH];              /* the feature list: front and back (qeval.c) */
+    qeval_ent_t ent[QEVAL_BATCH];              /* the feature list: front and back (qeval/grid.c) */
     uint8_t nfront, nback;
-    qeval_ent_t bl[QEVAL_BLIST];               /* the B list (qeval.c, eval_grid), largest first */
+    qeval_ent_t bl[QEVAL_BLIST];               /* the B list (qeval/grid.c), largest first */
     uint8_t n[POL_MAX_DIMS];                   /* active cores per dimension */
     uint8_t idx[POL_MAX_DIMS][POL_MAX_CORES];  /* their indices */
     uq0_16_t g[POL_MAX_DIMS][POL_MAX_CORES];   /* their activations */

@@ -1,0 +1,137 @@
+/* The sums of listed features into the actions, over the kernels of mac.h (qeval_flush: the
+ * streaming pass's; qeval_mac_all: the fast path's first stage; mac_list: its second stage),
+ * and the certified fast path of a greedy decision (qeval_eval_fast; the contract is in
+ * fw/qeval.h). */
+#include "internal.h"
+
+#include "mac.h"
+
+/* The kernels per group size (mac.h). */
+static qeval_mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big2, qeval_mac_big3,
+                                         qeval_mac_big4};
+
+/* num[a + j] += sum_k floor(phi_k w_j / 256) for the g <= 4 actions a .. a + g - 1 of agent ag
+ * over n >= 1 entries whose phi sum to phisum. */
+static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g,
+                     const qeval_ent_t *e, uint8_t n, uint32_t phisum)
+{
+    uint8_t m = (uint8_t)(2u * ag->nactions);
+    fw_addr_t base = ag->w + 2u * (fw_addr_t)a;
+    mac_big[g - 1]((uint32_t *)&num[a], e, n, base, m);
+    /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi */
+    for (uint8_t j = 0; j < g; j++)
+        num[a + j] = (int32_t)((uint32_t)num[a + j] - (phisum << 7));
+}
+
+/* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 2 / 1. */
+static inline uint8_t group_size(uint8_t rem)
+{
+    return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : rem;
+}
+
+/* Sum of the entries' phi. */
+static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
+{
+    uint32_t s = 0;
+    for (; n; n--, e++)
+        s += e->phi;
+    return s;
+}
+
+QEVAL_COLD void qeval_mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e,
+                              uint8_t n)
+{
+    if (!n)
+        return;
+    uint32_t ps = phi_sum(e, n);
+    for (uint8_t i = 0; i < p->nagents; i++) {
+        const qeval_agent_t *ag = &p->agent[i];
+        for (uint8_t a = 0, g; a < ag->nactions; a = (uint8_t)(a + g)) {
+            g = group_size((uint8_t)(ag->nactions - a));
+            mac_list(ag, &w->num[ag->first], a, g, e, n, ps);
+        }
+    }
+    w->nfeat_used = (uint16_t)(w->nfeat_used + n);
+}
+
+/* See qeval.h. Stage 1: the front features (phi >= QEVAL_FAST_PHI0) into every action. Bound:
+ * per agent, B = sum over the back features of phi (s_f + 1) + 2 per feature, s_f = the high
+ * byte of spread_f (so s_f + 1 > spread_f / 256): B exceeds what the back features can change
+ * in num[a] - num[b] (each floor term errs by < 1). Stage 2, only for the actions still within
+ * B of their agent's best: the back features. */
+QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix,
+                                           qeval_work_t *w)
+{
+    qeval_status_t st = qeval_cores(p, x_fix, w);
+    if (st)
+        return st;
+    w->fallback = 0;
+    if (qeval_grid(p, w, 0)) { /* too many features to list: the streaming pass */
+        qeval_grid(p, w, 1);
+        w->fallback = 1;
+        return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
+    }
+    if (!w->den)
+        return QEVAL_ERR_NOFEATURE;
+    uint8_t nf = w->nfront, nr = w->nback;
+    const qeval_ent_t *rest = w->ent + QEVAL_BATCH - nr;
+    qeval_mac_all(p, w, w->ent, nf);
+    if (!nr)
+        return QEVAL_OK; /* every feature is in: exact */
+    uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
+    /* per agent, sum over the back features of phi (s_f + 1) */
+    uint32_t bnd[POL_MAX_AGENTS] = {0};
+    if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
+        qeval_bound2(bnd, rest, nr, p->agent[0].spread + 1u, p->agent[1].spread + 1u);
+    else
+        for (uint8_t i = 0; i < p->nagents; i++)
+            if (p->agent[i].spread)
+                qeval_bound(&bnd[i], rest, nr, p->agent[i].spread + 1u, 2);
+    for (uint8_t i = 0; i < p->nagents; i++) {
+        const qeval_agent_t *ag = &p->agent[i];
+        int32_t *num = &w->num[ag->first];
+        uint8_t na = ag->nactions, best = 0, alive = 0;
+        for (uint8_t a = 1; a < na; a++)
+            if (num[a] > num[best])
+                best = a;
+        /* version 1 file: the agent's whole range for every feature */
+        uint32_t b = ag->spread ? bnd[i] : ((rest_phi >> 8) + 1u) * ag->wrange;
+        b += 2u * nr;
+        _Static_assert((uint64_t)QEVAL_BATCH * QEVAL_FAST_PHI0 * 256u + 2u * QEVAL_BATCH < 0xFFFFFFFFull,
+                       "the bound of the back features must fit 32 bits");
+        /* actions whose partial sum is more than B below the best can't be the greedy one:
+         * num[best] - num[a] >= 0 is exact in uint32 */
+        uint16_t keep = 0;
+        for (uint8_t a = 0; a < na; a++)
+            if ((uint32_t)(num[best] - num[a]) <= b) {
+                keep |= (uint16_t)(1u << a);
+                alive++;
+            }
+        if (alive == 1)
+            continue; /* certified: best is the greedy action */
+        w->fallback = 1;
+        for (uint8_t a = 0; a < na;) {
+            if (!(keep >> a & 1u)) {
+                num[a] = INT32_MIN; /* out of the running */
+                a++;
+                continue;
+            }
+            uint8_t g = 1;
+            while (g < 4 && a + g < na && (keep >> (a + g) & 1u))
+                g++;
+            mac_list(ag, num, a, g, rest, nr, rest_phi);
+            a = (uint8_t)(a + g);
+        }
+    }
+    if (w->fallback)
+        w->nfeat_used = (uint16_t)(w->nfeat_used + nr);
+    return QEVAL_OK;
+}
+
+/* The streaming pass's flush: every listed feature (the streaming pass lists all of them in
+ * front) into every action, then an empty list. */
+__attribute__((noinline)) void qeval_flush(const qeval_policy_t *p, qeval_work_t *w)
+{
+    qeval_mac_all(p, w, w->ent, w->nfront);
+    w->nfront = 0;
+}

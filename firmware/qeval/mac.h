@@ -1,0 +1,92 @@
+/* Private to firmware/qeval: the inner loops of a decision, where nearly all of its cycles go.
+ * One interface, two implementations with the same bits: mac_avr.S on the AVR (assembly,
+ * accumulators in registers) and mac_host.c on the host (C); firmware/CMakeLists.txt picks the
+ * one of the platform. The 16-bit multiply the other files use inline is here too. */
+#ifndef QEVAL_MAC_H
+#define QEVAL_MAC_H
+
+#include "fw/qeval.h"
+
+/* Multiply-accumulate for G = 1..4 adjacent actions of one agent over n >= 1 listed features:
+ *   acc[j] += sum_k floor(ent[k].phi * u / 256),   u = w ^ 0x8000 = w + 32768 (unsigned),
+ * w the int16 weight of action j at base + ent[k].f * m + 2 j (m: bytes per feature, 2 nactions;
+ * base: the agent's weights plus 2 x its first action). As 128 phi is an integer, this is
+ * floor(phi w / 256) + 128 phi exactly: the caller subtracts 128 sum(phi) (qeval_mac_list). The
+ * accumulators wrap modulo 2^32; the true sums fit int32 (qeval.h). */
+typedef void qeval_mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base,
+                          uint8_t m);
+qeval_mac_fn qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4;
+
+/* The fast path's bound: acc += sum_k phi (s + 1), s = the byte at hi + m f (with m = 2 and hi =
+ * the address of the first high byte of a uint16 table, s + 1 > entry / 256). */
+void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi, uint8_t m);
+/* The same for two agents in one pass (m = 2 each): acc[i] over the table at hi_i. */
+void qeval_bound2(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi0, fw_addr_t hi1);
+
+/* The grid pass's inner loop (grid.c) for one product pa of the front dimensions, with
+ * feature-index part fa: over the back list bl (largest phi first, nb >= 1),
+ * phi = qeval_mul_uq16(pa, bl[j].phi) until the first phi < gmin; each feature, as
+ * (phi, fa + bl[j].f), goes to r->front++ if phi >= split, else to --r->back, its phi into
+ * r->den. mac_avr.S relies on this layout. */
+typedef struct {
+    qeval_ent_t *front, *back; /* the next front entry; the last back entry written */
+    uint32_t den;
+} qeval_row_t;
+void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
+               uint16_t gmin, uint16_t split);
+
+/* The high 16 bits of the uint16 product a * b, rounded (round = 1: + 2^15 first) or not; round
+ * is a constant at every call. On the AVR four hardware multiplies (gcc would call a 32-bit
+ * multiply): bits 0..7 of the product never carry (the cross products start at bit 8), and its
+ * bit 15, kept or masked off, is the rounding. The same bits as the C line. */
+static inline uint16_t qeval_mul16_hi(uint16_t a, uint16_t b, uint8_t round)
+{
+#ifdef __AVR__
+    uint16_t r;
+    uint8_t t, zero = 0, mask = round ? 0x80u : 0;
+    __asm__("mul  %B[a], %B[b]  \n\t"
+            "movw %A[r], r0     \n\t"
+            "mul  %A[a], %A[b]  \n\t"
+            "mov  %[t], r1      \n\t"
+            "mul  %A[a], %B[b]  \n\t"
+            "add  %[t], r0      \n\t"
+            "adc  %A[r], r1     \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "mul  %B[a], %A[b]  \n\t"
+            "add  %[t], r0      \n\t"
+            "adc  %A[r], r1     \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "and  %[t], %[m]    \n\t"
+            "lsl  %[t]          \n\t"
+            "adc  %A[r], %[z]   \n\t"
+            "adc  %B[r], %[z]   \n\t"
+            "clr  r1            \n\t"
+            : [r] "=&r"(r), [t] "=&r"(t)
+            : [a] "r"(a), [b] "r"(b), [z] "r"(zero), [m] "r"(mask)
+            : "r0");
+    return r;
+#else
+    return (uint16_t)(((uint32_t)a * b + (round ? 32768ul : 0)) >> 16);
+#endif
+}
+
+/* uq0.16 times uq0.16 with rounding: a * b + 2^15 < 2^32. */
+static inline uint16_t qeval_mul_uq16(uint16_t a, uint16_t b) { return qeval_mul16_hi(a, b, 1); }
+
+/* qeval_row in C (a_empty = 0: mac_host.c), and the row when the front part has no dimensions
+ * (a_empty = 1: phi is the back product itself; grid.c, on every platform). */
+static inline void qeval_row_c(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa,
+                               uint16_t fa, uint16_t gmin, uint16_t split, uint8_t a_empty)
+{
+    for (uint8_t j = 0; j < nb; j++) {
+        uint16_t phi = a_empty ? bl[j].phi : qeval_mul_uq16(pa, bl[j].phi);
+        if (phi < gmin)
+            break; /* the rest of the list is no larger */
+        r->den += phi;
+        qeval_ent_t *e = phi >= split ? r->front++ : --r->back;
+        e->phi = phi;
+        e->f = (uint16_t)(fa + bl[j].f);
+    }
+}
+
+#endif
