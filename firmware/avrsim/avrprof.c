@@ -60,14 +60,9 @@ int main(int argc, char **argv)
     }
     elf = argv[optind];
     out = argv[optind + 1];
-    if (avr_elf_check("drl-avrprof", elf) != 0)
-        return 1;
     elf_firmware_t fw;
-    memset(&fw, 0, sizeof fw);
-    if (elf_read_firmware(elf, &fw) != 0) {
-        fprintf(stderr, "drl-avrprof: %s: not a readable AVR ELF file\n", elf);
+    if (avr_elf_load("drl-avrprof", elf, &fw) != 0)
         return 1;
-    }
     avr_t *avr = avr_make_mcu_by_name(mcu);
     if (!avr) {
         fprintf(stderr, "drl-avrprof: simavr has no core %s\n", mcu);

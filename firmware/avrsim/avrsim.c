@@ -348,14 +348,9 @@ int main(int argc, char **argv)
         return 2;
     }
     elf = argv[optind];
-    if (avr_elf_check("drl-avrsim", elf) != 0)
-        return 1;
     elf_firmware_t fw;
-    memset(&fw, 0, sizeof fw);
-    if (elf_read_firmware(elf, &fw) != 0) {
-        fprintf(stderr, "drl-avrsim: cannot read %s\n", elf);
+    if (avr_elf_load("drl-avrsim", elf, &fw) != 0)
         return 1;
-    }
     if (!fw.mmcu[0])
         snprintf(fw.mmcu, sizeof fw.mmcu, "atmega128");
     if (!fw.frequency)
@@ -409,11 +404,7 @@ int main(int argc, char **argv)
         perror("drl-avrsim: pty");
         return 1;
     }
-    if (link) {
-        unlink(link);
-        if (symlink(name, link) != 0)
-            perror("drl-avrsim: symlink");
-    }
+    pty_link("drl-avrsim", name, link);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     signal(SIGPIPE, SIG_IGN);

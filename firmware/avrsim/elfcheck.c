@@ -35,3 +35,15 @@ int avr_elf_check(const char *prog, const char *path)
                         "build/firmware/atmega128-sim/drl-fw.elf)\n", prog, path, why);
     return ok;
 }
+
+int avr_elf_load(const char *prog, const char *path, elf_firmware_t *fw)
+{
+    if (avr_elf_check(prog, path) != 0)
+        return -1;
+    memset(fw, 0, sizeof *fw);
+    if (elf_read_firmware(path, fw) != 0) {
+        fprintf(stderr, "%s: %s: not a readable AVR ELF file\n", prog, path);
+        return -1;
+    }
+    return 0;
+}

@@ -2,6 +2,21 @@
 
 #include <string.h>
 
+/* The start of a reply's unpack: m (size bytes) zeroed, then the status byte read. A refusal
+ * (status != 0) may come without the rest, a success must have body bytes. Returns 1 when
+ * the body follows, else what the unpack returns (PROTO_OK for a short refusal). */
+static int unpack_reply_head(const uint8_t *b, uint8_t len, uint8_t body, void *m, size_t size,
+                             int8_t *status)
+{
+    memset(m, 0, size);
+    if (len < 1)
+        return PROTO_ERR_SHORT;
+    *status = (int8_t)b[0];
+    if (len < body)
+        return *status ? PROTO_OK : PROTO_ERR_SHORT;
+    return 1;
+}
+
 uint8_t proto_info_pack(uint8_t *b, const proto_info_t *m)
 {
     memset(b, 0, PROTO_INFO_BYTES);
@@ -29,12 +44,9 @@ uint8_t proto_info_pack(uint8_t *b, const proto_info_t *m)
 
 int proto_info_unpack(const uint8_t *b, uint8_t len, proto_info_t *m)
 {
-    memset(m, 0, sizeof *m);
-    if (len < 1)
-        return PROTO_ERR_SHORT;
-    m->status = (int8_t)b[0];
-    if (len < PROTO_INFO_BYTES_V10)
-        return m->status ? PROTO_OK : PROTO_ERR_SHORT;
+    int rc = unpack_reply_head(b, len, PROTO_INFO_BYTES_V10, m, sizeof *m, &m->status);
+    if (rc != 1)
+        return rc;
     m->fw_major = b[1];
     m->fw_minor = b[2];
     m->board = b[3];
@@ -77,12 +89,9 @@ uint8_t proto_action_pack(uint8_t *b, const proto_action_t *m)
 
 int proto_action_unpack(const uint8_t *b, uint8_t len, proto_action_t *m)
 {
-    memset(m, 0, sizeof *m);
-    if (len < 1)
-        return PROTO_ERR_SHORT;
-    m->status = (int8_t)b[0];
-    if (len < PROTO_ACTION_BYTES)
-        return m->status ? PROTO_OK : PROTO_ERR_SHORT;
+    int rc = unpack_reply_head(b, len, PROTO_ACTION_BYTES, m, sizeof *m, &m->status);
+    if (rc != 1)
+        return rc;
     m->nagents = b[1];
     memcpy(m->action, b + 2, 4);
     m->ncmd = b[6];

@@ -8,8 +8,9 @@
 
 #include "fw/crc.h"
 
-/* CRC-32 of bytes in policy memory, in small blocks (on the AVR they come out of flash). */
-static uint32_t crc_mem(fw_addr_t a, uint32_t n)
+/* CRC-32 of bytes in policy memory, in small blocks (on the AVR they come out of flash). Not on
+ * the decision path (qeval_open, qeval_signature): size wins. */
+QEVAL_COLD static uint32_t crc_mem(fw_addr_t a, uint32_t n)
 {
     uint32_t crc = CRC32_INIT;
     uint8_t buf[32];

@@ -58,143 +58,161 @@ static int frame(uint8_t *out, uint8_t type, uint8_t seq, uint8_t len)
     return proto_frame_encode(out, PROTO_MAX_FRAME, type, seq, pl, len);
 }
 
+/* The fixture of the parser tests: a parser just initialised, what it has delivered so far,
+ * and room for a frame. */
+typedef struct {
+    proto_parser_t p;
+    seen_t s;
+    uint8_t f[PROTO_MAX_FRAME];
+} rx_t;
+
+static int setup_rx(void **state)
+{
+    rx_t *x = calloc(1, sizeof *x);
+    if (!x)
+        return -1;
+    proto_parser_init(&x->p);
+    *state = x;
+    return 0;
+}
+
+static int teardown_rx(void **state)
+{
+    free(*state);
+    return 0;
+}
+
 static void test_round_trip_all_lengths(void **state)
 {
-    (void)state;
-    proto_parser_t p;
-    proto_parser_init(&p);
-    seen_t s = {0};
-    uint8_t f[PROTO_MAX_FRAME];
+    rx_t *x = *state;
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
+    uint8_t *f = x->f;
     for (int len = 0; len <= (int)PROTO_MAX_PAYLOAD; len++) {
         int n = frame(f, 0x03, (uint8_t)len, (uint8_t)len);
         assert_int_equal(n, len + (int)PROTO_OVERHEAD);
-        feed(&p, f, (size_t)n, &s);
-        assert_int_equal(s.frames, len + 1);
-        assert_int_equal(s.last_len, len);
-        assert_int_equal(s.last_seq, len);
+        feed(p, f, (size_t)n, s);
+        assert_int_equal(s->frames, len + 1);
+        assert_int_equal(s->last_len, len);
+        assert_int_equal(s->last_seq, len);
         for (int i = 0; i < len; i++)
-            assert_int_equal(s.last_payload[i], (uint8_t)(i * 7 + len));
+            assert_int_equal(s->last_payload[i], (uint8_t)(i * 7 + len));
     }
-    assert_int_equal(p.cnt.frames, PROTO_MAX_PAYLOAD + 1);
-    assert_int_equal(p.cnt.garbage + p.cnt.crc + p.cnt.oversize + p.cnt.truncated, 0);
-    assert_int_equal(proto_frame_encode(f, sizeof f, 1, 1, f, PROTO_MAX_PAYLOAD + 1), PROTO_ERR_ARG);
+    assert_int_equal(p->cnt.frames, PROTO_MAX_PAYLOAD + 1);
+    assert_int_equal(p->cnt.garbage + p->cnt.crc + p->cnt.oversize + p->cnt.truncated, 0);
+    assert_int_equal(proto_frame_encode(f, PROTO_MAX_FRAME, 1, 1, f, PROTO_MAX_PAYLOAD + 1),
+                     PROTO_ERR_ARG);
     assert_int_equal(proto_frame_encode(f, 10, 1, 1, f, 4), PROTO_ERR_SPACE);
 }
 
 static void test_garbage_between_frames(void **state)
 {
-    (void)state;
-    proto_parser_t p;
-    proto_parser_init(&p);
-    seen_t s = {0};
-    uint8_t f[PROTO_MAX_FRAME];
+    rx_t *x = *state;
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
+    uint8_t *f = x->f;
     const uint8_t junk[] = {0x00, 0x13, 0xA5, 0x00, 0xFF, 0x5A, 0x42, 'x', 0xA5, 0xA5};
-    feed(&p, junk, sizeof junk, &s);
+    feed(p, junk, sizeof junk, s);
     int n = frame(f, 0x01, 9, 5);
-    feed(&p, f, (size_t)n, &s);
-    assert_int_equal(s.frames, 1);
-    assert_int_equal(s.last_seq, 9);
-    assert_true(p.cnt.garbage >= 6);
+    feed(p, f, (size_t)n, s);
+    assert_int_equal(s->frames, 1);
+    assert_int_equal(s->last_seq, 9);
+    assert_true(p->cnt.garbage >= 6);
 }
 
 static void test_bad_crc_dropped_and_counted(void **state)
 {
-    (void)state;
-    proto_parser_t p;
-    proto_parser_init(&p);
-    seen_t s = {0};
-    uint8_t f[PROTO_MAX_FRAME];
+    rx_t *x = *state;
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
+    uint8_t *f = x->f;
     int n = frame(f, 0x03, 1, 20);
     for (int m = 0; m < 2; m++)
         for (int i = 2; i < n; i++) { /* flip one bit anywhere after the sync bytes */
             uint8_t mask = m ? 0x20 : 0x04;
             f[i] ^= mask;
-            feed(&p, f, (size_t)n, &s);
+            feed(p, f, (size_t)n, s);
             f[i] ^= mask;
             now += 100; /* a frame whose length byte grew waits for bytes: let it time out */
-            proto_parser_tick(&p, now);
+            proto_parser_tick(p, now);
         }
-    assert_int_equal(s.frames, 0);
-    assert_true(p.cnt.crc + p.cnt.truncated + p.cnt.oversize >= 2 * (n - 2));
-    assert_true(p.cnt.crc >= 1 && p.cnt.truncated >= 1);
-    feed(&p, f, (size_t)n, &s);
-    assert_int_equal(s.frames, 1);
+    assert_int_equal(s->frames, 0);
+    assert_true(p->cnt.crc + p->cnt.truncated + p->cnt.oversize >= 2 * (n - 2));
+    assert_true(p->cnt.crc >= 1 && p->cnt.truncated >= 1);
+    feed(p, f, (size_t)n, s);
+    assert_int_equal(s->frames, 1);
 }
 
 static void test_oversize_dropped(void **state)
 {
-    (void)state;
-    proto_parser_t p;
-    proto_parser_init(&p);
-    seen_t s = {0};
+    rx_t *x = *state;
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
+    uint8_t *f = x->f;
     uint8_t big[] = {PROTO_SOF1, PROTO_SOF2, PROTO_MAX_PAYLOAD + 1, 3, 4, 5, 6, 7};
-    feed(&p, big, sizeof big, &s);
-    assert_int_equal(p.cnt.oversize, 1);
-    assert_false(proto_parser_busy(&p));
-    uint8_t f[PROTO_MAX_FRAME];
+    feed(p, big, sizeof big, s);
+    assert_int_equal(p->cnt.oversize, 1);
+    assert_false(proto_parser_busy(p));
     int n = frame(f, 0x02, 3, 1);
-    feed(&p, f, (size_t)n, &s);
-    assert_int_equal(s.frames, 1);
+    feed(p, f, (size_t)n, s);
+    assert_int_equal(s->frames, 1);
 }
 
 static void test_truncated_frame_times_out(void **state)
 {
-    (void)state;
-    proto_parser_t p;
-    proto_parser_init(&p);
-    seen_t s = {0};
-    uint8_t f[PROTO_MAX_FRAME];
+    rx_t *x = *state;
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
+    uint8_t *f = x->f;
     int n = frame(f, 0x03, 1, 40);
-    feed(&p, f, (size_t)n / 2, &s);
-    assert_true(proto_parser_busy(&p));
+    feed(p, f, (size_t)n / 2, s);
+    assert_true(proto_parser_busy(p));
     now += PROTO_TIMEOUT_MS + 1;
-    proto_parser_tick(&p, now);
-    assert_false(proto_parser_busy(&p));
-    assert_int_equal(p.cnt.truncated, 1);
-    feed(&p, f, (size_t)n, &s);
-    assert_int_equal(s.frames, 1);
+    proto_parser_tick(p, now);
+    assert_false(proto_parser_busy(p));
+    assert_int_equal(p->cnt.truncated, 1);
+    feed(p, f, (size_t)n, s);
+    assert_int_equal(s->frames, 1);
     /* the same without tick: the next byte after the gap does the check */
-    feed(&p, f, (size_t)n / 2, &s);
+    feed(p, f, (size_t)n / 2, s);
     now += PROTO_TIMEOUT_MS + 1;
-    feed(&p, f, (size_t)n, &s);
-    assert_int_equal(s.frames, 2);
-    assert_int_equal(p.cnt.truncated, 2);
+    feed(p, f, (size_t)n, s);
+    assert_int_equal(s->frames, 2);
+    assert_int_equal(p->cnt.truncated, 2);
 }
 
 static void test_bracket_commands(void **state)
 {
-    (void)state;
-    proto_parser_t p;
-    proto_parser_init(&p);
-    seen_t s = {0};
+    rx_t *x = *state;
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
+    uint8_t *f = x->f;
     const char *cmds = "[=100,-200]\r\n[s][?] [t]";
-    feed(&p, (const uint8_t *)cmds, strlen(cmds), &s);
-    assert_int_equal(s.ascii, 4);
-    assert_string_equal(s.last_ascii, "t");
+    feed(p, (const uint8_t *)cmds, strlen(cmds), s);
+    assert_int_equal(s->ascii, 4);
+    assert_string_equal(s->last_ascii, "t");
     const char *lng = "[=1111111111111111111111111111111,2][s]";
-    feed(&p, (const uint8_t *)lng, strlen(lng), &s);
-    assert_int_equal(p.cnt.ascii_overflow, 1);
-    assert_int_equal(s.ascii, 5);
-    assert_string_equal(s.last_ascii, "s");
+    feed(p, (const uint8_t *)lng, strlen(lng), s);
+    assert_int_equal(p->cnt.ascii_overflow, 1);
+    assert_int_equal(s->ascii, 5);
+    assert_string_equal(s->last_ascii, "s");
     /* a frame right after a cut command is still found */
     const char *cut = "[=10,";
-    feed(&p, (const uint8_t *)cut, strlen(cut), &s);
-    uint8_t f[PROTO_MAX_FRAME];
+    feed(p, (const uint8_t *)cut, strlen(cut), s);
     int n = frame(f, 0x05, 8, 0);
-    feed(&p, f, (size_t)n, &s);
-    assert_int_equal(s.frames, 1);
-    assert_int_equal(p.cnt.ascii_overflow, 2);
+    feed(p, f, (size_t)n, s);
+    assert_int_equal(s->frames, 1);
+    assert_int_equal(p->cnt.ascii_overflow, 2);
 }
 
 /* Random bytes, then a good frame: never stuck, and the counters stay consistent. */
 static void test_random_noise(void **state)
 {
-    (void)state;
-    proto_parser_t p;
-    proto_parser_init(&p);
-    seen_t s = {0};
+    rx_t *x = *state;
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
+    uint8_t *f = x->f;
     uint32_t r = 12345;
-    uint8_t f[PROTO_MAX_FRAME];
     int good = 0;
     for (int round = 0; round < 2000; round++) {
         uint8_t junk[64];
@@ -202,12 +220,12 @@ static void test_random_noise(void **state)
             r = r * 1103515245u + 12345u;
             junk[i] = (uint8_t)(r >> 16);
         }
-        feed(&p, junk, sizeof junk, &s);
+        feed(p, junk, sizeof junk, s);
         now += PROTO_TIMEOUT_MS + 1;
-        int before = s.frames;
+        int before = s->frames;
         int n = frame(f, 0x03, (uint8_t)round, (uint8_t)(round % 50));
-        feed(&p, f, (size_t)n, &s);
-        good += s.frames > before;
+        feed(p, f, (size_t)n, s);
+        good += s->frames > before;
     }
     assert_int_equal(good, 2000);
 }
@@ -259,13 +277,13 @@ int main(int argc, char **argv)
     drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_check_values),
-        cmocka_unit_test(test_round_trip_all_lengths),
-        cmocka_unit_test(test_garbage_between_frames),
-        cmocka_unit_test(test_bad_crc_dropped_and_counted),
-        cmocka_unit_test(test_oversize_dropped),
-        cmocka_unit_test(test_truncated_frame_times_out),
-        cmocka_unit_test(test_bracket_commands),
-        cmocka_unit_test(test_random_noise),
+        cmocka_unit_test_setup_teardown(test_round_trip_all_lengths, setup_rx, teardown_rx),
+        cmocka_unit_test_setup_teardown(test_garbage_between_frames, setup_rx, teardown_rx),
+        cmocka_unit_test_setup_teardown(test_bad_crc_dropped_and_counted, setup_rx, teardown_rx),
+        cmocka_unit_test_setup_teardown(test_oversize_dropped, setup_rx, teardown_rx),
+        cmocka_unit_test_setup_teardown(test_truncated_frame_times_out, setup_rx, teardown_rx),
+        cmocka_unit_test_setup_teardown(test_bracket_commands, setup_rx, teardown_rx),
+        cmocka_unit_test_setup_teardown(test_random_noise, setup_rx, teardown_rx),
         cmocka_unit_test(test_messages_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -139,85 +139,116 @@ static void agreement(const char *shape, uint16_t gmin, double min_pct)
 static void test_agreement_drl(void **state) { (void)state; agreement("drl-ballpush", 0, 99.9); }
 static void test_agreement_crl(void **state) { (void)state; agreement("crl-ballpush", 0, 99.9); }
 
+/* The fixture of the decision tests: a policy built (make) and opened, its work area and
+ * result. The setups differ in the policy; one teardown frees them all. */
+typedef struct {
+    fixture_t f;
+    qeval_policy_t p;
+    qeval_work_t w;
+    qeval_result_t r;
+} opened_t;
+
+static int open_fixture(void **state, opened_t *o)
+{
+    assert_int_equal(qeval_open(&o->p, FW_ADDR_OF(o->f.pol), (uint32_t)o->f.len), QEVAL_OK);
+    *state = o;
+    return 0;
+}
+
+/* the synthetic DRL ball-pushing policy, gmin 0 */
+static int setup_drl(void **state)
+{
+    opened_t *o = calloc(1, sizeof *o);
+    assert_non_null(o);
+    make(&o->f, "drl-ballpush", 0);
+    return open_fixture(state, o);
+}
+
+/* the same shape with every weight -3: every action ties */
+static int setup_drl_ties(void **state)
+{
+    opened_t *o = calloc(1, sizeof *o);
+    assert_non_null(o);
+    fixture_t *f = &o->f;
+    assert_int_equal(polgen_make(&f->q, "drl-ballpush", 1), RL_OK);
+    for (int i = 0; i < f->q.nagents; i++)
+        for (int k = 0; k < f->q.grid.nfeatures * f->q.agent[i].nactions; k++)
+            f->q.w[i][k] = -3.0f;
+    polx_opts_t opt;
+    polx_default_opts(&opt, &f->q);
+    assert_int_equal(polx_build(&f->q, &opt, &f->pol, &f->len), RL_OK);
+    return open_fixture(state, o);
+}
+
+/* the tiny policy, built but not opened (the test opens it, damaged or not) */
+static int setup_tiny(void **state)
+{
+    opened_t *o = calloc(1, sizeof *o);
+    assert_non_null(o);
+    make(&o->f, "tiny", 0);
+    *state = o;
+    return 0;
+}
+
+static int teardown_policy(void **state)
+{
+    opened_t *o = *state;
+    unmake(&o->f);
+    free(o);
+    return 0;
+}
+
 /* Equal weights everywhere: every action ties, the lowest index wins. */
 static void test_ties_lowest_index(void **state)
 {
-    (void)state;
-    fixture_t f;
-    assert_int_equal(polgen_make(&f.q, "drl-ballpush", 1), RL_OK);
-    for (int i = 0; i < f.q.nagents; i++)
-        for (int k = 0; k < f.q.grid.nfeatures * f.q.agent[i].nactions; k++)
-            f.q.w[i][k] = -3.0f;
-    polx_opts_t o;
-    polx_default_opts(&o, &f.q);
-    assert_int_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
-    qeval_policy_t p;
-    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
-    qeval_work_t w;
-    qeval_result_t r;
+    opened_t *o = *state;
     uint32_t x[4] = {bits_of(0.4f), bits_of(0.1f), bits_of(-0.2f), bits_of(0.0f)};
-    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_OK);
-    assert_int_equal(r.action[0], 0);
-    assert_int_equal(r.action[1], 0);
+    assert_int_equal(qeval_decide(&o->p, x, 4, &o->w, &o->r), QEVAL_OK);
+    assert_int_equal(o->r.action[0], 0);
+    assert_int_equal(o->r.action[1], 0);
     /* the command: v_l of action 0 (0 m/s), a_w of action 0 (-2 deg/s^2 in q16.16) */
-    assert_int_equal(r.cmd[0], 0);
-    assert_int_equal(r.cmd[1], (int32_t)nearbyint(-2 * 3.14159265358979 / 180 * 65536));
-    unmake(&f);
+    assert_int_equal(o->r.cmd[0], 0);
+    assert_int_equal(o->r.cmd[1], (int32_t)nearbyint(-2 * 3.14159265358979 / 180 * 65536));
 }
 
 static void test_command_combination(void **state)
 {
-    (void)state;
-    fixture_t f;
-    make(&f, "drl-ballpush", 0);
-    qeval_policy_t p;
-    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
-    qeval_work_t w;
-    qeval_result_t r;
+    opened_t *o = *state;
+    const qtab_t *q = &o->f.q;
     uint32_t x[4] = {bits_of(0.5f), bits_of(0.2f), bits_of(0.3f), bits_of(0.05f)};
-    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_OK);
-    assert_int_equal(r.cmd[0], (int32_t)nearbyint(f.q.agent[0].value[r.action[0]][0] * 65536));
-    assert_int_equal(r.cmd[1], (int32_t)nearbyint(f.q.agent[1].value[r.action[1]][0] * 65536));
-    assert_int_equal(qeval_decide(&p, x, 3, &w, &r), QEVAL_ERR_ARG);
-    unmake(&f);
+    assert_int_equal(qeval_decide(&o->p, x, 4, &o->w, &o->r), QEVAL_OK);
+    assert_int_equal(o->r.cmd[0], (int32_t)nearbyint(q->agent[0].value[o->r.action[0]][0] * 65536));
+    assert_int_equal(o->r.cmd[1], (int32_t)nearbyint(q->agent[1].value[o->r.action[1]][0] * 65536));
+    assert_int_equal(qeval_decide(&o->p, x, 3, &o->w, &o->r), QEVAL_ERR_ARG);
 }
 
 /* A state far outside every core has no features: a named error, not a division by zero. */
 static void test_far_state(void **state)
 {
-    (void)state;
-    fixture_t f;
-    make(&f, "drl-ballpush", 0);
-    qeval_policy_t p;
-    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
-    qeval_work_t w;
-    qeval_result_t r;
+    opened_t *o = *state;
     uint32_t x[4] = {bits_of(50.0f), bits_of(0.0f), bits_of(0.0f), bits_of(0.0f)};
-    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_ERR_NOFEATURE);
+    assert_int_equal(qeval_decide(&o->p, x, 4, &o->w, &o->r), QEVAL_ERR_NOFEATURE);
     x[0] = bits_of(-1e30f);
-    assert_int_equal(qeval_decide(&p, x, 4, &w, &r), QEVAL_ERR_NOFEATURE);
-    unmake(&f);
+    assert_int_equal(qeval_decide(&o->p, x, 4, &o->w, &o->r), QEVAL_ERR_NOFEATURE);
 }
 
 static void test_open_rejects_corruption(void **state)
 {
-    (void)state;
-    fixture_t f;
-    make(&f, "tiny", 0);
-    qeval_policy_t p;
-    for (size_t i = 0; i < f.len; i += 7) {
-        f.pol[i] ^= 0x10;
-        assert_int_not_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
-        f.pol[i] ^= 0x10;
+    opened_t *o = *state;
+    fixture_t *f = &o->f;
+    qeval_policy_t *p = &o->p;
+    for (size_t i = 0; i < f->len; i += 7) {
+        f->pol[i] ^= 0x10;
+        assert_int_not_equal(qeval_open(p, FW_ADDR_OF(f->pol), (uint32_t)f->len), QEVAL_OK);
+        f->pol[i] ^= 0x10;
     }
-    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
-    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len - 1), QEVAL_ERR_FORMAT);
+    assert_int_equal(qeval_open(p, FW_ADDR_OF(f->pol), (uint32_t)f->len), QEVAL_OK);
+    assert_int_equal(qeval_open(p, FW_ADDR_OF(f->pol), (uint32_t)f->len - 1), QEVAL_ERR_FORMAT);
     /* a header that claims more dimensions than allowed, with a CRC that matches */
-    f.pol[POL_OFF_NDIMS] = 5;
-    uint32_t crc = crc32_update(CRC32_INIT, f.pol, f.len - 4);
-    memcpy(f.pol + f.len - 4, &crc, 4);
-    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_ERR_LIMIT);
-    unmake(&f);
+    f->pol[POL_OFF_NDIMS] = 5;
+    uint32_t crc = crc32_update(CRC32_INIT, f->pol, f->len - 4);
+    memcpy(f->pol + f->len - 4, &crc, 4);
+    assert_int_equal(qeval_open(p, FW_ADDR_OF(f->pol), (uint32_t)f->len), QEVAL_ERR_LIMIT);
 }
 
 /* gmin trades accuracy for speed: report features used and agreement for a few thresholds. */
@@ -335,10 +366,11 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_bound_mcar),
         cmocka_unit_test(test_agreement_drl),
         cmocka_unit_test(test_agreement_crl),
-        cmocka_unit_test(test_ties_lowest_index),
-        cmocka_unit_test(test_command_combination),
-        cmocka_unit_test(test_far_state),
-        cmocka_unit_test(test_open_rejects_corruption),
+        cmocka_unit_test_setup_teardown(test_ties_lowest_index, setup_drl_ties, teardown_policy),
+        cmocka_unit_test_setup_teardown(test_command_combination, setup_drl, teardown_policy),
+        cmocka_unit_test_setup_teardown(test_far_state, setup_drl, teardown_policy),
+        cmocka_unit_test_setup_teardown(test_open_rejects_corruption, setup_tiny,
+                                        teardown_policy),
         cmocka_unit_test(test_gmin_tradeoff),
         cmocka_unit_test(test_fast_same_actions),
     };

@@ -64,6 +64,31 @@ static store_status_t upload(store_t *s, const uint8_t *pol, size_t len, uint32_
 
 static uint32_t crc_of(const uint8_t *p, size_t n) { return crc32_update(CRC32_INIT, p, n); }
 
+/* A flash erased, then policy A uploaded: A live in *s. */
+static void store_with_a(store_t *s)
+{
+    board_host_flash_reset();
+    store_init(s);
+    assert_int_equal(upload(s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
+}
+
+/* The fixture of most cases: a store with policy A live (store_with_a). */
+static int setup_store_a(void **state)
+{
+    store_t *s = malloc(sizeof *s);
+    if (!s)
+        return -1;
+    store_with_a(s);
+    *state = s;
+    return 0;
+}
+
+static int teardown_store(void **state)
+{
+    free(*state);
+    return 0;
+}
+
 static void test_empty_then_first_upload(void **state)
 {
     (void)state;
@@ -86,17 +111,13 @@ static void test_empty_then_first_upload(void **state)
 
 static void test_second_upload_replaces_and_alternates(void **state)
 {
-    (void)state;
-    board_host_flash_reset();
-    store_t s;
-    store_init(&s);
-    assert_int_equal(upload(&s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
-    int8_t first = s.live;
-    assert_int_equal(upload(&s, pol_b, len_b, crc_of(pol_b, len_b), -1), STORE_OK);
-    assert_int_not_equal(s.live, first);
-    assert_int_equal(store_policy(&s)->nagents, 1);
-    assert_int_equal(upload(&s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
-    assert_int_equal(s.live, first);
+    store_t *s = *state; /* policy A live */
+    int8_t first = s->live;
+    assert_int_equal(upload(s, pol_b, len_b, crc_of(pol_b, len_b), -1), STORE_OK);
+    assert_int_not_equal(s->live, first);
+    assert_int_equal(store_policy(s)->nagents, 1);
+    assert_int_equal(upload(s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
+    assert_int_equal(s->live, first);
     store_t s2;
     assert_int_equal(store_init(&s2), STORE_OK);
     assert_int_equal(s2.seq, 3);
@@ -105,14 +126,10 @@ static void test_second_upload_replaces_and_alternates(void **state)
 
 static void test_interrupted_upload_keeps_old(void **state)
 {
-    (void)state;
-    board_host_flash_reset();
-    store_t s;
-    store_init(&s);
-    assert_int_equal(upload(&s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
+    store_t *s = *state; /* policy A live */
     /* the link drops half way; the robot resets */
-    assert_int_equal(upload(&s, pol_b, len_b, crc_of(pol_b, len_b), (long)len_b / 2), STORE_OK);
-    assert_int_equal(store_policy(&s)->nagents, 2); /* still the old one while uploading */
+    assert_int_equal(upload(s, pol_b, len_b, crc_of(pol_b, len_b), (long)len_b / 2), STORE_OK);
+    assert_int_equal(store_policy(s)->nagents, 2); /* still the old one while uploading */
     store_t s2;
     assert_int_equal(store_init(&s2), STORE_OK);
     assert_int_equal(store_policy(&s2)->nagents, 2);
@@ -134,28 +151,24 @@ static void test_interrupted_upload_keeps_old(void **state)
 
 static void test_flipped_byte_keeps_old(void **state)
 {
-    (void)state;
-    board_host_flash_reset();
-    store_t s;
-    store_init(&s);
-    assert_int_equal(upload(&s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
+    store_t *s = *state; /* policy A live */
     uint8_t *bad = malloc(len_b);
     memcpy(bad, pol_b, len_b);
     bad[len_b / 3] ^= 0x01;
     /* announced CRC is that of the good file: the received bytes do not match */
-    assert_int_equal(upload(&s, bad, len_b, crc_of(pol_b, len_b), -1), STORE_ERR_CRC);
-    assert_int_equal(store_policy(&s)->nagents, 2);
+    assert_int_equal(upload(s, bad, len_b, crc_of(pol_b, len_b), -1), STORE_ERR_CRC);
+    assert_int_equal(store_policy(s)->nagents, 2);
     /* announced CRC matches the corrupt bytes: the policy's own CRC-32 catches it, and the
      * reply says so (not FORMAT) */
-    assert_int_equal(upload(&s, bad, len_b, crc_of(bad, len_b), -1), STORE_ERR_POL_CRC);
-    assert_int_equal(store_policy(&s)->nagents, 2);
+    assert_int_equal(upload(s, bad, len_b, crc_of(bad, len_b), -1), STORE_ERR_POL_CRC);
+    assert_int_equal(store_policy(s)->nagents, 2);
     store_t s2;
     assert_int_equal(store_init(&s2), STORE_OK);
     assert_int_equal(store_policy(&s2)->nagents, 2);
     free(bad);
     /* too big for a slot */
-    assert_int_equal(store_begin(&s, store_capacity() + 1, 0), STORE_ERR_SIZE);
-    assert_int_equal(store_begin(&s, 0, 0), STORE_ERR_SIZE);
+    assert_int_equal(store_begin(s, store_capacity() + 1, 0), STORE_ERR_SIZE);
+    assert_int_equal(store_begin(s, 0, 0), STORE_ERR_SIZE);
 }
 
 static void test_power_cut_during_writes(void **state)
@@ -164,10 +177,8 @@ static void test_power_cut_during_writes(void **state)
     /* Cut the power after every possible number of page writes of the second upload. */
     size_t pages = (len_b + 255) / 256 + 2;
     for (size_t cut = 0; cut <= pages; cut++) {
-        board_host_flash_reset();
         store_t s;
-        store_init(&s);
-        assert_int_equal(upload(&s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
+        store_with_a(&s);
         board_host_flash_fail_after((int)cut);
         store_status_t st = upload(&s, pol_b, len_b, crc_of(pol_b, len_b), -1);
         board_host_flash_fail_after(-1);
@@ -182,17 +193,13 @@ static void test_power_cut_during_writes(void **state)
 
 static void test_corrupt_flash_falls_back(void **state)
 {
-    (void)state;
-    board_host_flash_reset();
-    store_t s;
-    store_init(&s);
-    assert_int_equal(upload(&s, pol_a, len_a, crc_of(pol_a, len_a), -1), STORE_OK);
-    assert_int_equal(upload(&s, pol_b, len_b, crc_of(pol_b, len_b), -1), STORE_OK);
-    uint8_t *slot = board_host_flash_slot((uint8_t)s.live);
+    store_t *s = *state; /* policy A live */
+    assert_int_equal(upload(s, pol_b, len_b, crc_of(pol_b, len_b), -1), STORE_OK);
+    uint8_t *slot = board_host_flash_slot((uint8_t)s->live);
     slot[HAL_FLASH_PAGE_BYTES + 1000] ^= 0x80; /* a bit rots in the newest policy */
     store_t s2;
     assert_int_equal(store_init(&s2), STORE_OK);
-    assert_int_not_equal(s2.live, s.live);
+    assert_int_not_equal(s2.live, s->live);
     assert_int_equal(store_policy(&s2)->nagents, 2);
     board_host_flash_slot((uint8_t)s2.live)[8] ^= 1; /* and the header of the other */
     assert_int_equal(store_init(&s2), STORE_ERR_NONE);
@@ -203,11 +210,14 @@ int main(int argc, char **argv)
     drl_test_args(argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_empty_then_first_upload),
-        cmocka_unit_test(test_second_upload_replaces_and_alternates),
-        cmocka_unit_test(test_interrupted_upload_keeps_old),
-        cmocka_unit_test(test_flipped_byte_keeps_old),
+        cmocka_unit_test_setup_teardown(test_second_upload_replaces_and_alternates, setup_store_a,
+                                        teardown_store),
+        cmocka_unit_test_setup_teardown(test_interrupted_upload_keeps_old, setup_store_a,
+                                        teardown_store),
+        cmocka_unit_test_setup_teardown(test_flipped_byte_keeps_old, setup_store_a, teardown_store),
         cmocka_unit_test(test_power_cut_during_writes),
-        cmocka_unit_test(test_corrupt_flash_falls_back),
+        cmocka_unit_test_setup_teardown(test_corrupt_flash_falls_back, setup_store_a,
+                                        teardown_store),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

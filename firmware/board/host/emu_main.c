@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "board_host.h"
+#include "pty.h"
 #include "fw/app.h"
 #include "fw/hal.h"
 
@@ -61,11 +62,7 @@ int main(int argc, char **argv)
         perror("drl-robot-emu: pty");
         return 1;
     }
-    if (link) {
-        unlink(link);
-        if (symlink(name, link) != 0)
-            perror("drl-robot-emu: symlink");
-    }
+    pty_link("drl-robot-emu", name, link);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     board_host_print_wheels(!quiet);

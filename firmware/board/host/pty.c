@@ -1,9 +1,11 @@
 #define _XOPEN_SOURCE 700 /* posix_openpt, grantpt, unlockpt, ptsname */
 #include "pty.h"
 
+#include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -41,4 +43,13 @@ int pty_open_raw(char *name, size_t cap, int *slave)
     fcntl(m, F_SETFL, fcntl(m, F_GETFL) | O_NONBLOCK);
     *slave = s;
     return m;
+}
+
+void pty_link(const char *prog, const char *name, const char *link)
+{
+    if (!link)
+        return;
+    unlink(link);
+    if (symlink(name, link) != 0)
+        fprintf(stderr, "%s: symlink: %s\n", prog, strerror(errno));
 }

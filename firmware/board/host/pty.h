@@ -11,4 +11,8 @@
  * Returns the master fd, or -1 with errno set. */
 int pty_open_raw(char *name, size_t cap, int *slave);
 
+/* With link != NULL: makes link a symbolic link to the pty at name (replacing what link was);
+ * a failure is reported on stderr as "PROG: symlink: why" and the program goes on. */
+void pty_link(const char *prog, const char *name, const char *link);
+
 #endif
