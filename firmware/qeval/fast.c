@@ -69,7 +69,7 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     if (qeval_grid(p, w, 0)) { /* too many features to list: the streaming pass */
         qeval_grid(p, w, 1);
         w->fallback = 1;
-        return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
+        return w->den == 0 ? QEVAL_ERR_NOFEATURE : QEVAL_OK;
     }
     if (!w->den)
         return QEVAL_ERR_NOFEATURE;
