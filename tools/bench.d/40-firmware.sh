@@ -45,7 +45,8 @@ for scheme in drl crl; do
     ev=$ROOT/results/ballpush/eval-$scheme.txt
     [[ -f $ev ]] || continue
     qt=$(sed -n 's/.*best policy:.* policy \([^ ]*\.qtab\).*/\1/p' "$ev" | head -1)
-    [[ -n $qt && -f $ROOT/$qt ]] || continue
+    [[ -n $qt && $qt != /* ]] && qt=$ROOT/$qt # drl-eval names it relative to the tree or absolute
+    [[ -n $qt && -f $qt ]] || continue
     for gmin in 0 0.000244140625; do
         g=$(awk -v g="$gmin" 'BEGIN{printf "%d", g*65536}')
         st=
@@ -54,7 +55,7 @@ for scheme in drl crl; do
                 -o "$W/states-$scheme.txt" > /dev/null; then
             st=$W/states-$scheme.txt
         fi
-        "$B/bin/drl-export" --gmin "$gmin" ${st:+--states "$st"} "$ROOT/$qt" "$W/best-$scheme.pol" \
+        "$B/bin/drl-export" --gmin "$gmin" ${st:+--states "$st"} "$qt" "$W/best-$scheme.pol" \
             | sed -n 's/^states: /  agreement vs float policy on the logged states: /p'
         out=$("$B/bin/drl-flash" --quiet --replace-problem --port "$PTY" --bench "$N" "$W/best-$scheme.pol" | grep '^bench:')
         printf 'best real %s (%s) gmin %s/65536: %s\n' "$scheme" "$qt" "$g" "${out#bench: }"
