@@ -43,13 +43,21 @@ PINS = {
     "ballpush-crl episodes": "c0495073b636d02f38518306682a36c23014254724810a480d420f9c4d0bb441",
     "ballpush-crl runs": "aca6822766655a0c6ef04514ea99b3eb8eac57101e1096be3e06f5074880a4c9",
     "ballpush-crl policies": "c02edbbf33a6a3b7005aa3f24c536f1d1bef74419e0771e8ce46fa04fca932e7",
+    # Dribbling and a coordination scheme, pinned with the build from before sim/world2d (the
+    # Box2D world ballpush and dribbling share) and unchanged by it.
+    "dribbling-drl-lenient episodes": "7f240f761bc80136de0f1a0357fe3e868d48ab9d0e8344e83ea018fa735f2670",
+    "dribbling-drl-lenient runs": "77d48f01ee94b2511a76eea88ca49f3c9743501fb8948386859fc622df502ace",
+    "dribbling-drl-lenient policies": "04ad681abf23abe6be60705ff844759c363982971cf31cf79c728aa83e3dfe84",
     # drl-eval seeds every episode from (seed, episode) since the experiment-folder change, so
     # every policy meets the same start poses: the evaluation pins were taken anew then.
     "ballpush-drl eval episodes": "6b80e9f8718413b6885bd719e28a02484db95dcd1d169a706c454aa58a2d3ef8",
     "ballpush-drl eval steps": "e6092734abf4f007f04366707525f3c002188d39af7d278133ea8698ccf06bcf",
     "ballpush-drl export pol": "d597263bae00ae78f0ecfd4eb1cf2e8308fffeba36c993ed7700342ad3330bb4",
-    "polgen drl-ballpush qtab": "6fbea1f24a238afb4016af3518fc401023283c9753cc5ccdcc071b63585dae26",
-    "polgen drl-ballpush pol": "83fa398d8347d80e1f1049d3610815d8d956bf48923dcc59e95f6a18e85557a5",
+    # drl-polgen takes its grid from drl-train's ball-pushing preset since the layering change
+    # (gamma and phi cores at -45, -15, 0, 15, 45 deg, not evenly spaced): pinned anew then,
+    # after checking that its .pol header equals a trained policy's but for the weight scale.
+    "polgen drl-ballpush qtab": "8138728f5ebbd8dcc6715929bfe59b917a7083869abb55f20239c23be81cb669",
+    "polgen drl-ballpush pol": "152b88670be252f4c6c8d1e47d301d954f705c0b66ffebab66cae3c339c5e1d6",
 }
 
 TRAININGS = [  # problem, scheme, runs, episodes
@@ -58,6 +66,7 @@ TRAININGS = [  # problem, scheme, runs, episodes
     ("mcar3d", "crl9", 2, 4),
     ("ballpush", "drl", 2, 20),
     ("ballpush", "crl", 2, 20),
+    ("dribbling", "drl-lenient", 2, 10),
 ]
 
 
