@@ -1,5 +1,5 @@
 /* The sums of listed features into the actions, over the kernels of mac.h (qeval_flush: the
- * streaming pass's; qeval_mac_all: the fast path's first stage; mac_list: its second stage),
+ * streaming pass's; mac_all: the fast path's first stage; mac_list: its second stage),
  * and the certified fast path of a greedy decision (qeval_eval_fast; the contract is in
  * fw/qeval.h). */
 #include "internal.h"
@@ -38,8 +38,9 @@ static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
     return s;
 }
 
-QEVAL_COLD void qeval_mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e,
-                              uint8_t n)
+/* All actions of all agents over n entries (none: nothing); counts them in w->nfeat_used. */
+QEVAL_COLD static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e,
+                               uint8_t n)
 {
     if (!n)
         return;
@@ -75,7 +76,7 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
         return QEVAL_ERR_NOFEATURE;
     uint8_t nf = w->nfront, nr = w->nback;
     const qeval_ent_t *rest = w->ent + QEVAL_BATCH - nr;
-    qeval_mac_all(p, w, w->ent, nf);
+    mac_all(p, w, w->ent, nf);
     if (!nr)
         return QEVAL_OK; /* every feature is in: exact */
     uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
@@ -132,6 +133,6 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
  * front) into every action, then an empty list. */
 __attribute__((noinline)) void qeval_flush(const qeval_policy_t *p, qeval_work_t *w)
 {
-    qeval_mac_all(p, w, w->ent, w->nfront);
+    mac_all(p, w, w->ent, w->nfront);
     w->nfront = 0;
 }

@@ -7,7 +7,7 @@
  *   grid.c       the grid pass: lists the features of the active grid (phi, index)
  *   fast.c       the sums of listed features into the actions (both passes), and the certified
  *                fast path (qeval_eval_fast); one file, so that the compiler sees the sums and
- *                their callers together (the code, and the cycles, of the single file before)
+ *                their callers together (on the AVR, how it compiles them depends on that)
  *   mac.h        the inner loops, implemented twice: mac_avr.S (assembly) and mac_host.c (C)
  *   gauss.h      the Gaussian table and its interpolation
  *
@@ -29,10 +29,6 @@
 /* core.c: the active cores of every dimension at x_fix (w->n, idx, g); QEVAL_ERR_NOFEATURE
  * (and den = 0) if a dimension has none. */
 qeval_status_t qeval_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
-
-/* fast.c: all actions of all agents over n entries (none: nothing); counts them in
- * w->nfeat_used. */
-void qeval_mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e, uint8_t n);
 
 /* fast.c: the streaming pass's flush: the w->nfront listed features into every action, then an
  * empty list. */
