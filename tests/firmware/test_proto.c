@@ -23,7 +23,7 @@ static void test_crc_check_values(void **state)
     assert_int_equal(crc32_update(c, "56789", 5), 0xCBF43926u);
 }
 
-/* Feeds bytes at 1 ms each; returns how many events of each kind came out. */
+/* What the parser has delivered: feed() counts the events and keeps the last of each kind. */
 typedef struct {
     int frames, ascii;
     uint8_t last_type, last_seq, last_len;
@@ -31,10 +31,36 @@ typedef struct {
     char last_ascii[PROTO_MAX_ASCII + 1];
 } seen_t;
 
+/* The fixture of the parser tests: a parser just initialised, what it has delivered so far
+ * (feed), and room for a frame. */
+typedef struct {
+    proto_parser_t p;
+    seen_t s;
+    uint8_t f[PROTO_MAX_FRAME];
+} rx_t;
+
+static int setup_rx(void **state)
+{
+    rx_t *x = calloc(1, sizeof *x);
+    if (!x)
+        return -1;
+    proto_parser_init(&x->p);
+    *state = x;
+    return 0;
+}
+
+static int teardown_rx(void **state)
+{
+    free(*state);
+    return 0;
+}
+
 static uint32_t now;
 
-static void feed(proto_parser_t *p, const uint8_t *b, size_t n, seen_t *s)
+static void feed(rx_t *x, const uint8_t *b, size_t n)
 {
+    proto_parser_t *p = &x->p;
+    seen_t *s = &x->s;
     for (size_t i = 0; i < n; i++) {
         proto_event_t ev = proto_parser_feed(p, b[i], now++);
         if (ev == PROTO_EV_FRAME) {
@@ -58,160 +84,115 @@ static int frame(uint8_t *out, uint8_t type, uint8_t seq, uint8_t len)
     return proto_frame_encode(out, PROTO_MAX_FRAME, type, seq, pl, len);
 }
 
-/* The fixture of the parser tests: a parser just initialised, what it has delivered so far,
- * and room for a frame. */
-typedef struct {
-    proto_parser_t p;
-    seen_t s;
-    uint8_t f[PROTO_MAX_FRAME];
-} rx_t;
-
-static int setup_rx(void **state)
-{
-    rx_t *x = calloc(1, sizeof *x);
-    if (!x)
-        return -1;
-    proto_parser_init(&x->p);
-    *state = x;
-    return 0;
-}
-
-static int teardown_rx(void **state)
-{
-    free(*state);
-    return 0;
-}
-
 static void test_round_trip_all_lengths(void **state)
 {
     rx_t *x = *state;
-    proto_parser_t *p = &x->p;
-    seen_t *s = &x->s;
-    uint8_t *f = x->f;
     for (int len = 0; len <= (int)PROTO_MAX_PAYLOAD; len++) {
-        int n = frame(f, 0x03, (uint8_t)len, (uint8_t)len);
+        int n = frame(x->f, 0x03, (uint8_t)len, (uint8_t)len);
         assert_int_equal(n, len + (int)PROTO_OVERHEAD);
-        feed(p, f, (size_t)n, s);
-        assert_int_equal(s->frames, len + 1);
-        assert_int_equal(s->last_len, len);
-        assert_int_equal(s->last_seq, len);
+        feed(x, x->f, (size_t)n);
+        assert_int_equal(x->s.frames, len + 1);
+        assert_int_equal(x->s.last_len, len);
+        assert_int_equal(x->s.last_seq, len);
         for (int i = 0; i < len; i++)
-            assert_int_equal(s->last_payload[i], (uint8_t)(i * 7 + len));
+            assert_int_equal(x->s.last_payload[i], (uint8_t)(i * 7 + len));
     }
-    assert_int_equal(p->cnt.frames, PROTO_MAX_PAYLOAD + 1);
-    assert_int_equal(p->cnt.garbage + p->cnt.crc + p->cnt.oversize + p->cnt.truncated, 0);
-    assert_int_equal(proto_frame_encode(f, PROTO_MAX_FRAME, 1, 1, f, PROTO_MAX_PAYLOAD + 1),
+    assert_int_equal(x->p.cnt.frames, PROTO_MAX_PAYLOAD + 1);
+    assert_int_equal(x->p.cnt.garbage + x->p.cnt.crc + x->p.cnt.oversize + x->p.cnt.truncated, 0);
+    assert_int_equal(proto_frame_encode(x->f, PROTO_MAX_FRAME, 1, 1, x->f, PROTO_MAX_PAYLOAD + 1),
                      PROTO_ERR_ARG);
-    assert_int_equal(proto_frame_encode(f, 10, 1, 1, f, 4), PROTO_ERR_SPACE);
+    assert_int_equal(proto_frame_encode(x->f, 10, 1, 1, x->f, 4), PROTO_ERR_SPACE);
 }
 
 static void test_garbage_between_frames(void **state)
 {
     rx_t *x = *state;
-    proto_parser_t *p = &x->p;
-    seen_t *s = &x->s;
-    uint8_t *f = x->f;
     const uint8_t junk[] = {0x00, 0x13, 0xA5, 0x00, 0xFF, 0x5A, 0x42, 'x', 0xA5, 0xA5};
-    feed(p, junk, sizeof junk, s);
-    int n = frame(f, 0x01, 9, 5);
-    feed(p, f, (size_t)n, s);
-    assert_int_equal(s->frames, 1);
-    assert_int_equal(s->last_seq, 9);
-    assert_true(p->cnt.garbage >= 6);
+    feed(x, junk, sizeof junk);
+    int n = frame(x->f, 0x01, 9, 5);
+    feed(x, x->f, (size_t)n);
+    assert_int_equal(x->s.frames, 1);
+    assert_int_equal(x->s.last_seq, 9);
+    assert_true(x->p.cnt.garbage >= 6);
 }
 
 static void test_bad_crc_dropped_and_counted(void **state)
 {
     rx_t *x = *state;
-    proto_parser_t *p = &x->p;
-    seen_t *s = &x->s;
-    uint8_t *f = x->f;
-    int n = frame(f, 0x03, 1, 20);
+    int n = frame(x->f, 0x03, 1, 20);
     for (int m = 0; m < 2; m++)
         for (int i = 2; i < n; i++) { /* flip one bit anywhere after the sync bytes */
             uint8_t mask = m ? 0x20 : 0x04;
-            f[i] ^= mask;
-            feed(p, f, (size_t)n, s);
-            f[i] ^= mask;
+            x->f[i] ^= mask;
+            feed(x, x->f, (size_t)n);
+            x->f[i] ^= mask;
             now += 100; /* a frame whose length byte grew waits for bytes: let it time out */
-            proto_parser_tick(p, now);
+            proto_parser_tick(&x->p, now);
         }
-    assert_int_equal(s->frames, 0);
-    assert_true(p->cnt.crc + p->cnt.truncated + p->cnt.oversize >= 2 * (n - 2));
-    assert_true(p->cnt.crc >= 1 && p->cnt.truncated >= 1);
-    feed(p, f, (size_t)n, s);
-    assert_int_equal(s->frames, 1);
+    assert_int_equal(x->s.frames, 0);
+    assert_true(x->p.cnt.crc + x->p.cnt.truncated + x->p.cnt.oversize >= 2 * (n - 2));
+    assert_true(x->p.cnt.crc >= 1 && x->p.cnt.truncated >= 1);
+    feed(x, x->f, (size_t)n);
+    assert_int_equal(x->s.frames, 1);
 }
 
 static void test_oversize_dropped(void **state)
 {
     rx_t *x = *state;
-    proto_parser_t *p = &x->p;
-    seen_t *s = &x->s;
-    uint8_t *f = x->f;
     uint8_t big[] = {PROTO_SOF1, PROTO_SOF2, PROTO_MAX_PAYLOAD + 1, 3, 4, 5, 6, 7};
-    feed(p, big, sizeof big, s);
-    assert_int_equal(p->cnt.oversize, 1);
-    assert_false(proto_parser_busy(p));
-    int n = frame(f, 0x02, 3, 1);
-    feed(p, f, (size_t)n, s);
-    assert_int_equal(s->frames, 1);
+    feed(x, big, sizeof big);
+    assert_int_equal(x->p.cnt.oversize, 1);
+    assert_false(proto_parser_busy(&x->p));
+    int n = frame(x->f, 0x02, 3, 1);
+    feed(x, x->f, (size_t)n);
+    assert_int_equal(x->s.frames, 1);
 }
 
 static void test_truncated_frame_times_out(void **state)
 {
     rx_t *x = *state;
-    proto_parser_t *p = &x->p;
-    seen_t *s = &x->s;
-    uint8_t *f = x->f;
-    int n = frame(f, 0x03, 1, 40);
-    feed(p, f, (size_t)n / 2, s);
-    assert_true(proto_parser_busy(p));
+    int n = frame(x->f, 0x03, 1, 40);
+    feed(x, x->f, (size_t)n / 2);
+    assert_true(proto_parser_busy(&x->p));
     now += PROTO_TIMEOUT_MS + 1;
-    proto_parser_tick(p, now);
-    assert_false(proto_parser_busy(p));
-    assert_int_equal(p->cnt.truncated, 1);
-    feed(p, f, (size_t)n, s);
-    assert_int_equal(s->frames, 1);
+    proto_parser_tick(&x->p, now);
+    assert_false(proto_parser_busy(&x->p));
+    assert_int_equal(x->p.cnt.truncated, 1);
+    feed(x, x->f, (size_t)n);
+    assert_int_equal(x->s.frames, 1);
     /* the same without tick: the next byte after the gap does the check */
-    feed(p, f, (size_t)n / 2, s);
+    feed(x, x->f, (size_t)n / 2);
     now += PROTO_TIMEOUT_MS + 1;
-    feed(p, f, (size_t)n, s);
-    assert_int_equal(s->frames, 2);
-    assert_int_equal(p->cnt.truncated, 2);
+    feed(x, x->f, (size_t)n);
+    assert_int_equal(x->s.frames, 2);
+    assert_int_equal(x->p.cnt.truncated, 2);
 }
 
 static void test_bracket_commands(void **state)
 {
     rx_t *x = *state;
-    proto_parser_t *p = &x->p;
-    seen_t *s = &x->s;
-    uint8_t *f = x->f;
     const char *cmds = "[=100,-200]\r\n[s][?] [t]";
-    feed(p, (const uint8_t *)cmds, strlen(cmds), s);
-    assert_int_equal(s->ascii, 4);
-    assert_string_equal(s->last_ascii, "t");
+    feed(x, (const uint8_t *)cmds, strlen(cmds));
+    assert_int_equal(x->s.ascii, 4);
+    assert_string_equal(x->s.last_ascii, "t");
     const char *lng = "[=1111111111111111111111111111111,2][s]";
-    feed(p, (const uint8_t *)lng, strlen(lng), s);
-    assert_int_equal(p->cnt.ascii_overflow, 1);
-    assert_int_equal(s->ascii, 5);
-    assert_string_equal(s->last_ascii, "s");
+    feed(x, (const uint8_t *)lng, strlen(lng));
+    assert_int_equal(x->p.cnt.ascii_overflow, 1);
+    assert_int_equal(x->s.ascii, 5);
+    assert_string_equal(x->s.last_ascii, "s");
     /* a frame right after a cut command is still found */
     const char *cut = "[=10,";
-    feed(p, (const uint8_t *)cut, strlen(cut), s);
-    int n = frame(f, 0x05, 8, 0);
-    feed(p, f, (size_t)n, s);
-    assert_int_equal(s->frames, 1);
-    assert_int_equal(p->cnt.ascii_overflow, 2);
+    feed(x, (const uint8_t *)cut, strlen(cut));
+    int n = frame(x->f, 0x05, 8, 0);
+    feed(x, x->f, (size_t)n);
+    assert_int_equal(x->s.frames, 1);
+    assert_int_equal(x->p.cnt.ascii_overflow, 2);
 }
 
 /* Random bytes, then a good frame: never stuck, and the counters stay consistent. */
 static void test_random_noise(void **state)
 {
     rx_t *x = *state;
-    proto_parser_t *p = &x->p;
-    seen_t *s = &x->s;
-    uint8_t *f = x->f;
     uint32_t r = 12345;
     int good = 0;
     for (int round = 0; round < 2000; round++) {
@@ -220,12 +201,12 @@ static void test_random_noise(void **state)
             r = r * 1103515245u + 12345u;
             junk[i] = (uint8_t)(r >> 16);
         }
-        feed(p, junk, sizeof junk, s);
+        feed(x, junk, sizeof junk);
         now += PROTO_TIMEOUT_MS + 1;
-        int before = s->frames;
-        int n = frame(f, 0x03, (uint8_t)round, (uint8_t)(round % 50));
-        feed(p, f, (size_t)n, s);
-        good += s->frames > before;
+        int before = x->s.frames;
+        int n = frame(x->f, 0x03, (uint8_t)round, (uint8_t)(round % 50));
+        feed(x, x->f, (size_t)n);
+        good += x->s.frames > before;
     }
     assert_int_equal(good, 2000);
 }
