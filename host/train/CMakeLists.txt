@@ -6,7 +6,6 @@ target_include_directories(drl_train_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 target_link_libraries(drl_train_core PUBLIC drl_rl drl_mcar3d drl_ballpush drl_dribbling drl_lcmtypes
                       drl_cli PkgConfig::CJSON Threads::Threads)
-target_compile_definitions(drl_train_core PUBLIC DRL_HAVE_BALLPUSH DRL_HAVE_DRIBBLING)
 # What the manifest records as the code and library versions (taken at configure time; a
 # working tree with uncommitted changes says "-dirty").
 execute_process(COMMAND git describe --always --dirty --abbrev=12

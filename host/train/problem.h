@@ -68,12 +68,8 @@ typedef struct problem {
 } problem_t;
 
 extern const problem_t problem_mcar3d;
-#ifdef DRL_HAVE_BALLPUSH
 extern const problem_t problem_ballpush;
-#endif
-#ifdef DRL_HAVE_DRIBBLING
 extern const problem_t problem_dribbling;
-#endif
 
 /* The problems this build knows, NULL-terminated, and one by name (NULL if unknown). */
 extern const problem_t *const problem_list[];

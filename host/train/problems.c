@@ -5,13 +5,7 @@
 
 #include "problem.h"
 
-const problem_t *const problem_list[] = {&problem_mcar3d,
-#ifdef DRL_HAVE_BALLPUSH
-                                         &problem_ballpush,
-#endif
-#ifdef DRL_HAVE_DRIBBLING
-                                         &problem_dribbling,
-#endif
+const problem_t *const problem_list[] = {&problem_mcar3d, &problem_ballpush, &problem_dribbling,
                                          NULL};
 
 const problem_t *problem_find(const char *name)
