@@ -16,12 +16,17 @@ def run(cmd, **kw):
     return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, **kw)
 
 
-@pytest.fixture(scope="session")
-def drl_train():
-    exe = BIN / "drl-train"
+def program(name):
+    """The build's program bin/NAME; fails the test (not skips it) when it is not built."""
+    exe = BIN / name
     if not exe.exists():
         pytest.fail(f"{exe} missing: build first (make)")
     return exe
+
+
+@pytest.fixture(scope="session")
+def drl_train():
+    return program("drl-train")
 
 
 @pytest.fixture(scope="session")

@@ -6,15 +6,12 @@ import time
 
 import pytest
 
-from conftest import BIN, run
+from conftest import BIN, program, run
 
 
 @pytest.fixture(scope="module")
 def drl_link():
-    exe = BIN / "drl-link"
-    if not exe.exists():
-        pytest.fail(f"{exe} missing: build first (make)")
-    return exe
+    return program("drl-link")
 
 
 def test_help_and_usage(drl_link):
