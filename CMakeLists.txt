@@ -61,7 +61,7 @@ add_subdirectory(host/rl)       # the learning library
 add_subdirectory(sim/mcar3d)    # 3-D mountain car
 add_subdirectory(sim/ballpush)  # ball-pushing (Box2D)
 add_subdirectory(sim/dribbling) # ball-dribbling with an omnidirectional robot (Box2D)
-add_subdirectory(sim/camera)    # synthetic overhead camera (OpenCV)
+add_subdirectory(sim/camera)    # synthetic overhead camera (OpenCV), library drl_camera
 add_subdirectory(host/train)    # drl-train, drl-eval
 add_subdirectory(firmware)      # host libraries of the firmware, drl-robot-emu, drl-avrsim, AVR images
 add_subdirectory(host/export)   # drl-export, drl-polgen
@@ -69,5 +69,6 @@ add_subdirectory(host/robot)    # the robot client: port and protocol
 add_subdirectory(host/flash)    # drl-flash
 add_subdirectory(host/link)     # drl-link
 add_subdirectory(host/hil)      # drl-field, drl-hil
-add_subdirectory(host/track)    # drl-track
+add_subdirectory(host/track)    # drl-track, drl-track-bench
+add_subdirectory(host/camera)   # drl-camera (scripted scenes of the synthetic camera)
 add_subdirectory(tests)

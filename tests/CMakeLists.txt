@@ -48,6 +48,7 @@ function(drl_add_program_test name)
                        ENVIRONMENT "${DRL_TEST_ENV}")
 endfunction()
 
+add_subdirectory(cli)
 add_subdirectory(rl)
 add_subdirectory(mcar3d)
 add_subdirectory(ballpush)

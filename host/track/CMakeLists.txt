@@ -2,7 +2,8 @@
 # drl_track_lcm (image messages, publishing), the thin main, and drl-track-bench.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs highgui)
 
-add_library(drl_track STATIC src/track.cpp src/calibrate.cpp src/colours.cpp src/tools.cpp)
+add_library(drl_track STATIC src/track_config.cpp src/track_geometry.cpp src/tracker.cpp
+            src/calibrate.cpp src/colours.cpp src/tools.cpp)
 target_include_directories(drl_track PUBLIC include ${CMAKE_SOURCE_DIR}/sim/include)
 target_include_directories(drl_track SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(drl_track PUBLIC opencv_core opencv_imgproc opencv_calib3d m)
@@ -11,9 +12,9 @@ add_library(drl_track_lcm STATIC src/track_lcm.cpp)
 target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes opencv_imgcodecs)
 
 add_executable(drl-track src/main.cpp)
-target_link_libraries(drl-track PRIVATE drl_track_lcm opencv_videoio opencv_imgcodecs opencv_highgui)
+target_link_libraries(drl-track PRIVATE drl_track_lcm drl_cli opencv_videoio opencv_imgcodecs opencv_highgui)
 
 add_library(drl_track_sim STATIC src/track_sim.cpp)
 target_link_libraries(drl_track_sim PUBLIC drl_track drl_camera)
 add_executable(drl-track-bench src/bench.cpp)
-target_link_libraries(drl-track-bench PRIVATE drl_track_sim)
+target_link_libraries(drl-track-bench PRIVATE drl_track_sim drl_cli)

@@ -69,6 +69,24 @@ static void test_double(void **state)
     }
 }
 
+static void test_doubles(void **state)
+{
+    (void)state;
+    double v[3] = {-1, -1, -1};
+    assert_int_equal(cli_doubles("t", "--bgr", "30,200.5,0", 3, 0, 255, v), 0);
+    assert_true(v[0] == 30 && v[1] == 200.5 && v[2] == 0);
+    assert_int_equal(cli_doubles("t", "--at", "-0.25", 1, -1, 1, v), 0);
+    assert_true(v[0] == -0.25);
+    /* Wrong counts, empty items, blanks, trailing characters, non-finite, out of range. */
+    const char *bad[] = {"1,2", "1,2,3,4", "", ",1,2", "1,,2", "1,2,", " 1,2,3", "1,2 ,3",
+                         "1,2,3x", "1,nan,3", "inf,1,2", "1,2,256", "-1,2,3", "1;2;3"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        v[0] = v[1] = v[2] = 77;
+        assert_int_equal(cli_doubles("t", "--bgr", bad[i], 3, 0, 255, v), -1);
+        assert_true(v[0] == 77 && v[1] == 77 && v[2] == 77); /* untouched on error */
+    }
+}
+
 static void test_output_folders(void **state)
 {
     (void)state;
@@ -115,7 +133,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_long),           cmocka_unit_test(test_u64),
         cmocka_unit_test(test_double),         cmocka_unit_test(test_output_folders),
-        cmocka_unit_test(test_duration),
+        cmocka_unit_test(test_duration),       cmocka_unit_test(test_doubles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -12,7 +12,11 @@
 
 #include "sim/camera.h"
 
-enum { W = 640, H = 480 };
+enum { W = 640, H = 480, PAD = 64 };
+
+/* Two frame buffers for every test, each large enough for a frame with rows PAD bytes apart
+ * more than needed. */
+static uint8_t frame_a[(W * 3 + PAD) * H], frame_b[(W * 3 + PAD) * H];
 
 static camera_t *make(const camera_config_t *cfg)
 {
@@ -73,7 +77,7 @@ static void test_camera_render_is_deterministic(void **state)
     (void)state;
     camera_config_t c = camera_default_config();
     camera_t *a = make(&c), *b = make(&c);
-    uint8_t *fa = malloc(W * H * 3), *fb = malloc(W * H * 3);
+    uint8_t *fa = frame_a, *fb = frame_b;
     camera_scene_t s = scene(0.1, -0.2, 0.7, 0.4, 0.1);
     assert_int_equal(camera_render(a, &s, 5, fa, W * 3), CAMERA_OK);
     assert_int_equal(camera_render(b, &s, 5, fb, W * 3), CAMERA_OK);
@@ -90,8 +94,6 @@ static void test_camera_render_is_deterministic(void **state)
     camera_destroy(a);
     camera_destroy(b);
     camera_destroy(q);
-    free(fa);
-    free(fb);
 }
 
 static void test_camera_render_honours_stride(void **state)
@@ -99,8 +101,8 @@ static void test_camera_render_honours_stride(void **state)
     (void)state;
     camera_config_t c = camera_default_config();
     camera_t *cam = make(&c);
-    const size_t stride = W * 3 + 64;
-    uint8_t *wide = malloc(stride * H), *tight = malloc(W * H * 3);
+    const size_t stride = W * 3 + PAD;
+    uint8_t *wide = frame_a, *tight = frame_b;
     memset(wide, 0xAB, stride * H);
     camera_scene_t s = scene(-0.3, 0.2, -2.0, 0.5, -0.3);
     assert_int_equal(camera_render(cam, &s, 1, wide, stride), CAMERA_OK);
@@ -112,8 +114,6 @@ static void test_camera_render_honours_stride(void **state)
     assert_int_equal(camera_render(cam, &s, 1, tight, W * 3 - 1), CAMERA_ERR_ARG);
     assert_int_equal(camera_render(cam, &s, 1, NULL, W * 3), CAMERA_ERR_ARG);
     camera_destroy(cam);
-    free(wide);
-    free(tight);
 }
 
 static void test_camera_project_straight_down(void **state)
@@ -161,7 +161,7 @@ static void test_camera_draws_the_scene(void **state)
     c.light_gradient = 0;
     c.vignette = 0;
     camera_t *cam = make(&c);
-    uint8_t *f = malloc(W * H * 3);
+    uint8_t *f = frame_a;
     camera_scene_t s = scene(-0.3, 0.1, 1.5707963267948966 /* pi/2 */, 0.4, -0.2);
     camera_render(cam, &s, 0, f, W * 3);
     /* Ball centre is orange; the robot's front patch (heading +y) is magenta, back blue. */
@@ -184,7 +184,6 @@ static void test_camera_draws_the_scene(void **state)
     p = at(f, cam, 0.4, -0.2, 0);
     assert_true(p[1] > 100 && p[2] < 60);
     camera_destroy(cam);
-    free(f);
 }
 
 int main(int argc, char **argv)

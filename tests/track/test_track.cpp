@@ -1,74 +1,15 @@
 /* drl-track's algorithm on synthetic frames: accuracy over random poses with noise, absent
  * objects, malformed frames, config files and the calibration round trip. */
-#include <setjmp.h>
-#include <stdarg.h>
-#include <stddef.h>
-#include <stdint.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
-#include "track/track.h"
-#include "track/track_sim.h"
-
-/* Last: cmocka.h defines a fail() macro that breaks the C++ standard headers; and it has no
- * extern "C" of its own. */
-extern "C" {
-#include <cmocka.h>
-#include "../test_main.h"
-}
+#include "track_test.h"
 
 namespace {
-
-camera_t *make_camera(const camera_config_t &cc)
-{
-    camera_t *cam = nullptr;
-    assert_int_equal(camera_create(&cc, &cam), CAMERA_OK);
-    return cam;
-}
-
-cv::Mat render(camera_t *cam, const camera_scene_t &s, uint64_t frame)
-{
-    const camera_config_t *cc = camera_config(cam);
-    cv::Mat img(cc->height, cc->width, CV_8UC3);
-    assert_int_equal(camera_render(cam, &s, frame, img.data, img.step), CAMERA_OK);
-    return img;
-}
-
-camera_scene_t random_scene(cv::RNG &rng)
-{
-    camera_scene_t s;
-    std::memset(&s, 0, sizeof s);
-    s.robot_present = s.ball_present = 1;
-    s.robot.x = rng.uniform(-0.68, 0.68);
-    s.robot.y = rng.uniform(-0.43, 0.43);
-    s.robot.theta = rng.uniform(-M_PI, M_PI);
-    do {
-        s.ball.x = rng.uniform(-0.72, 0.72);
-        s.ball.y = rng.uniform(-0.47, 0.47);
-    } while (std::hypot(s.ball.x - s.robot.x, s.ball.y - s.robot.y) < 0.1);
-    return s;
-}
-
-double pct95(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    return v[(size_t)std::ceil(0.95 * (double)v.size()) - 1];
-}
-
-std::string tmp_path(const char *name)
-{
-    const char *d = std::getenv("TMPDIR");
-    return std::string(d ? d : "/tmp") + "/drl_test_track_" + std::to_string(::getpid()) + "_" + name;
-}
 
 struct errors_t {
     std::vector<double> pos_mm, head_deg, ball_mm;
@@ -83,19 +24,19 @@ errors_t run_accuracy(const camera_config_t &cc, const track_config_t *tc_in, in
     cv::RNG rng(seed);
     errors_t e;
     for (int i = 0; i < n; i++) {
-        camera_scene_t s = random_scene(rng);
+        camera_scene_t s = track_sim_random_scene(rng);
         cv::Mat img = render(cam, s, (uint64_t)i);
         track_result_t r;
         assert_int_equal(tracker.process(img, &r), TRACK_OK);
+        const track_sim_error_t err = track_sim_error(r, s);
         if (r.robot_seen) {
-            e.pos_mm.push_back(1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
-            e.head_deg.push_back(180 / M_PI *
-                                 std::fabs(std::remainder(r.robot.theta - s.robot.theta, 2 * M_PI)));
+            e.pos_mm.push_back(err.robot_mm);
+            e.head_deg.push_back(err.heading_deg);
         } else {
             e.robot_missed++;
         }
         if (r.ball_seen)
-            e.ball_mm.push_back(1000 * std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y));
+            e.ball_mm.push_back(err.ball_mm);
         else
             e.ball_missed++;
     }
@@ -159,7 +100,7 @@ void test_track_robot_absent(void **)
     track_tracker_t tracker(track_config_from_camera(cam));
     cv::RNG rng(5);
     for (int i = 0; i < 20; i++) {
-        camera_scene_t s = random_scene(rng);
+        camera_scene_t s = track_sim_random_scene(rng);
         s.robot_present = 0;
         track_result_t r;
         assert_int_equal(tracker.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
@@ -171,10 +112,8 @@ void test_track_robot_absent(void **)
         assert_true(r.robot_seen);
         assert_false(r.ball_seen);
     }
-    camera_scene_t none;
-    std::memset(&none, 0, sizeof none);
     track_result_t r;
-    assert_int_equal(tracker.process(render(cam, none, 0), &r), TRACK_OK);
+    assert_int_equal(tracker.process(render(cam, empty_scene(), 0), &r), TRACK_OK);
     assert_false(r.robot_seen);
     assert_false(r.ball_seen);
     camera_destroy(cam);
@@ -254,10 +193,7 @@ void test_track_config_save_load_round_trip(void **)
 int load_text(const char *text, std::string *why)
 {
     const std::string p = tmp_path("bad.yml");
-    {
-        std::ofstream f(p);
-        f << text;
-    }
+    write_file(p, text);
     track_config_t c = track_default_config();
     int st = track_config_load(p.c_str(), &c, why);
     std::remove(p.c_str());
@@ -304,10 +240,7 @@ void test_track_config_sim_file_fits_camera(void **)
      * projection, camera within 1 cm. */
     track_config_t c = track_default_config();
     std::string why;
-    int st = track_config_load(DRL_SOURCE_DIR "/config/track-sim.yml", &c, &why);
-    if (st != TRACK_OK)
-        std::printf("# %s\n", why.c_str());
-    assert_int_equal(st, TRACK_OK);
+    assert_track_ok(track_config_load(DRL_SOURCE_DIR "/config/track-sim.yml", &c, &why), why);
     camera_config_t cc = camera_default_config();
     camera_t *cam = make_camera(cc);
     track_config_t t = track_config_from_camera(cam);
@@ -324,15 +257,10 @@ void test_track_config_sim_file_fits_camera(void **)
 void calibrate_and_compare(const camera_config_t &cc, double corner_tol_px, double cam_tol_m)
 {
     camera_t *cam = make_camera(cc);
-    camera_scene_t none;
-    std::memset(&none, 0, sizeof none);
-    cv::Mat img = render(cam, none, 77);
+    cv::Mat img = render(cam, empty_scene(), 77);
     track_config_t got = track_default_config();
     std::string why;
-    int st = track_calibrate(img, cc.pos_z, &got, &why);
-    if (st != TRACK_OK)
-        std::printf("# calibrate: %s\n", why.c_str());
-    assert_int_equal(st, TRACK_OK);
+    assert_track_ok(track_calibrate(img, cc.pos_z, &got, &why), why);
     /* Through the file and back. */
     const std::string p = tmp_path("cal.yml");
     assert_int_equal(track_config_save(p.c_str(), &got, &why), TRACK_OK);

@@ -1,17 +1,10 @@
 /* drl-track on a camera as labs have one: the lens model against hand-computed projections, the
  * two intrinsics file formats, self-calibration from one rendered still frame, the border under
  * a soft shadow, colours sampled from one frame, the ball's rim next to a patch, morph_px. */
-#include <setjmp.h>
-#include <stdarg.h>
-#include <stddef.h>
-#include <stdint.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -19,84 +12,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "track/track.h"
-#include "track/track_sim.h"
-
-extern "C" {
-#include <cmocka.h>
-#include "../test_main.h"
-}
+#include "track_test.h"
 
 namespace {
-
-camera_t *make_camera(const camera_config_t &cc)
-{
-    camera_t *cam = nullptr;
-    assert_int_equal(camera_create(&cc, &cam), CAMERA_OK);
-    return cam;
-}
-
-cv::Mat render(camera_t *cam, const camera_scene_t &s, uint64_t frame)
-{
-    const camera_config_t *cc = camera_config(cam);
-    cv::Mat img(cc->height, cc->width, CV_8UC3);
-    assert_int_equal(camera_render(cam, &s, frame, img.data, img.step), CAMERA_OK);
-    return img;
-}
-
-std::string tmp_path(const char *name)
-{
-    const char *d = std::getenv("TMPDIR");
-    return std::string(d ? d : "/tmp") + "/drl_test_cam_" + std::to_string(::getpid()) + "_" + name;
-}
-
-void write_file(const std::string &p, const char *text)
-{
-    std::ofstream f(p);
-    f << text;
-}
-
-/* A wide-angle lab camera: barrel distortion, vignetting. */
-camera_config_t wide_camera()
-{
-    camera_config_t cc = camera_default_config();
-    cc.k1 = -0.1;
-    cc.k2 = 0.01;
-    cc.focal_px = 560;
-    cc.vignette = 0.25;
-    return cc;
-}
-
-camera_scene_t still_scene()
-{
-    camera_scene_t s;
-    std::memset(&s, 0, sizeof s);
-    s.robot_present = s.ball_present = 1;
-    s.robot = field_pose_t{-0.25, 0.12, 0.3};
-    s.ball = field_point_t{0.3, -0.2};
-    return s;
-}
-
-camera_scene_t random_scene(cv::RNG &rng)
-{
-    camera_scene_t s;
-    std::memset(&s, 0, sizeof s);
-    s.robot_present = s.ball_present = 1;
-    s.robot.x = rng.uniform(-0.68, 0.68);
-    s.robot.y = rng.uniform(-0.43, 0.43);
-    s.robot.theta = rng.uniform(-M_PI, M_PI);
-    do {
-        s.ball.x = rng.uniform(-0.72, 0.72);
-        s.ball.y = rng.uniform(-0.47, 0.47);
-    } while (std::hypot(s.ball.x - s.robot.x, s.ball.y - s.robot.y) < 0.1);
-    return s;
-}
-
-double pct95(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    return v[(size_t)std::ceil(0.95 * (double)v.size()) - 1];
-}
 
 struct acc_t {
     double pos, head, ball;
@@ -110,7 +28,7 @@ acc_t accuracy(camera_t *cam, const track_config_t &tc, int n, uint64_t seed, do
     std::vector<double> p, h, b;
     int missed = 0;
     for (int i = 0; i < n; i++) {
-        camera_scene_t s = random_scene(rng);
+        camera_scene_t s = track_sim_random_scene(rng);
         if (speed > 0) {
             s.robot_vel[0] = rng.uniform(-speed, speed);
             s.robot_vel[1] = rng.uniform(-speed, speed);
@@ -122,9 +40,10 @@ acc_t accuracy(camera_t *cam, const track_config_t &tc, int n, uint64_t seed, do
             missed++;
             continue;
         }
-        p.push_back(1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
-        h.push_back(180 / M_PI * std::fabs(std::remainder(r.robot.theta - s.robot.theta, 2 * M_PI)));
-        b.push_back(1000 * std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y));
+        const track_sim_error_t e = track_sim_error(r, s);
+        p.push_back(e.robot_mm);
+        h.push_back(e.heading_deg);
+        b.push_back(e.ball_mm);
     }
     return acc_t{pct95(p), pct95(h), pct95(b), missed};
 }
@@ -177,7 +96,7 @@ void test_lens_model_hand_computed(void **)
 void test_lens_model_matches_renderer(void **)
 {
     /* The synthetic camera's own projection and the tracker's model agree to 0.01 px. */
-    camera_t *cam = make_camera(wide_camera());
+    camera_t *cam = make_camera(preset_camera("wide"));
     track_config_t c = track_config_from_camera(cam);
     track_geometry_t g(c);
     cv::RNG rng(4);
@@ -193,25 +112,38 @@ void test_lens_model_matches_renderer(void **)
 
 /* ---- intrinsics files ---- */
 
+/* Writes text to the file p and reads it as intrinsics. */
+int intrinsics_from_text(const std::string &p, const char *text, track_camera_t *k, int *w,
+                         int *h, std::string *why)
+{
+    write_file(p, text);
+    return track_intrinsics_load(p.c_str(), k, w, h, why);
+}
+
 void test_intrinsics_opencv_yaml(void **)
 {
     /* As OpenCV's calibration sample writes it. */
+    const char *opencv =
+        "%YAML:1.0\n---\ncalibration_time: \"Mon 01 Jan\"\nnframes: 20\n"
+        "image_width: 640\nimage_height: 480\nboard_width: 9\nboard_height: 6\n"
+        "square_size: 2.5e-02\nflags: 0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
+        "   cols: 3\n   dt: d\n   data: [ 5.6012e+02, 0., 3.1950e+02, 0., 5.6134e+02,\n"
+        "       2.3950e+02, 0., 0., 1. ]\n"
+        "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
+        "   data: [ -1.0123e-01, 1.2e-02, 3.0e-04, -2.0e-04, -1.5e-03 ]\n"
+        "avg_reprojection_error: 2.1e-01\n";
+    /* Bad: skew, wrong sizes. */
+    const char *skew = "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
+                       "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500, 2, 320, "
+                       "0, 500, 240, 0, 0, 1 ]\n";
+    const char *two_by_two = "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
+                             "!!opencv-matrix\n   rows: 2\n   cols: 2\n   dt: d\n   data: [ 500, "
+                             "0, 0, 500 ]\n";
     const std::string p = tmp_path("ocv.yml");
-    write_file(p, "%YAML:1.0\n---\ncalibration_time: \"Mon 01 Jan\"\nnframes: 20\n"
-                  "image_width: 640\nimage_height: 480\nboard_width: 9\nboard_height: 6\n"
-                  "square_size: 2.5e-02\nflags: 0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
-                  "   cols: 3\n   dt: d\n   data: [ 5.6012e+02, 0., 3.1950e+02, 0., 5.6134e+02,\n"
-                  "       2.3950e+02, 0., 0., 1. ]\n"
-                  "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
-                  "   data: [ -1.0123e-01, 1.2e-02, 3.0e-04, -2.0e-04, -1.5e-03 ]\n"
-                  "avg_reprojection_error: 2.1e-01\n");
     track_camera_t k{};
     int w = 0, h = 0;
     std::string why;
-    int st = track_intrinsics_load(p.c_str(), &k, &w, &h, &why);
-    if (st != TRACK_OK)
-        std::printf("# %s\n", why.c_str());
-    assert_int_equal(st, TRACK_OK);
+    assert_track_ok(intrinsics_from_text(p, opencv, &k, &w, &h, &why), why);
     assert_int_equal(w, 640);
     assert_int_equal(h, 480);
     assert_true(k.fx == 560.12 && k.fy == 561.34 && k.cx == 319.5 && k.cy == 239.5);
@@ -223,15 +155,9 @@ void test_intrinsics_opencv_yaml(void **)
     track_camera_t k2{};
     assert_int_equal(track_intrinsics_load(q.c_str(), &k2, &w, &h, &why), TRACK_OK);
     assert_true(std::memcmp(&k.dist, &k2.dist, sizeof k.dist) == 0 && k2.fx == k.fx);
-    /* Bad: skew, wrong sizes, rational model with non-zero k4. */
-    write_file(p, "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
-                  "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500, 2, 320, 0, "
-                  "500, 240, 0, 0, 1 ]\n");
-    assert_int_equal(track_intrinsics_load(p.c_str(), &k, &w, &h, &why), TRACK_ERR_FORMAT);
+    assert_int_equal(intrinsics_from_text(p, skew, &k, &w, &h, &why), TRACK_ERR_FORMAT);
     assert_true(why.find("skew") != std::string::npos);
-    write_file(p, "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
-                  "!!opencv-matrix\n   rows: 2\n   cols: 2\n   dt: d\n   data: [ 500, 0, 0, 500 ]\n");
-    assert_int_equal(track_intrinsics_load(p.c_str(), &k, &w, &h, &why), TRACK_ERR_FORMAT);
+    assert_int_equal(intrinsics_from_text(p, two_by_two, &k, &w, &h, &why), TRACK_ERR_FORMAT);
     std::remove(p.c_str());
     std::remove(q.c_str());
 }
@@ -239,38 +165,37 @@ void test_intrinsics_opencv_yaml(void **)
 void test_intrinsics_ros_camera_info(void **)
 {
     /* As ROS camera_calibration writes ost.yaml: no %YAML line, matrices as maps. */
+    const char *ros =
+        "image_width: 640\nimage_height: 480\ncamera_name: overhead\ncamera_matrix:\n"
+        "  rows: 3\n  cols: 3\n  data: [552.5, 0, 321.25, 0, 553.75, 238.5, 0, 0, 1]\n"
+        "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+        "  data: [-0.0987, 0.0112, -0.0004, 0.0006, 0]\n"
+        "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
+        "projection_matrix:\n  rows: 3\n  cols: 4\n"
+        "  data: [530, 0, 320, 0, 0, 531, 240, 0, 0, 0, 1, 0]\n";
+    const char *fisheye =
+        "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+        "  data: [552.5, 0, 321.25, 0, 553.75, 238.5, 0, 0, 1]\n"
+        "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n  cols: 4\n"
+        "  data: [0.1, 0.01, 0, 0]\n";
     const std::string p = tmp_path("ros.yaml");
-    write_file(p, "image_width: 640\nimage_height: 480\ncamera_name: overhead\ncamera_matrix:\n"
-                  "  rows: 3\n  cols: 3\n  data: [552.5, 0, 321.25, 0, 553.75, 238.5, 0, 0, 1]\n"
-                  "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
-                  "  data: [-0.0987, 0.0112, -0.0004, 0.0006, 0]\n"
-                  "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
-                  "projection_matrix:\n  rows: 3\n  cols: 4\n"
-                  "  data: [530, 0, 320, 0, 0, 531, 240, 0, 0, 0, 1, 0]\n");
     track_camera_t k{};
     int w = 0, h = 0;
     std::string why;
-    int st = track_intrinsics_load(p.c_str(), &k, &w, &h, &why);
-    if (st != TRACK_OK)
-        std::printf("# %s\n", why.c_str());
-    assert_int_equal(st, TRACK_OK);
+    assert_track_ok(intrinsics_from_text(p, ros, &k, &w, &h, &why), why);
     assert_true(w == 640 && h == 480);
     /* camera_matrix, not projection_matrix, is the raw camera's. */
     assert_true(k.fx == 552.5 && k.fy == 553.75 && k.cx == 321.25 && k.cy == 238.5);
     assert_true(k.dist[0] == -0.0987 && k.dist[1] == 0.0112 && k.dist[2] == -0.0004 &&
                 k.dist[3] == 0.0006 && k.dist[4] == 0);
-    write_file(p, "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
-                  "  data: [552.5, 0, 321.25, 0, 553.75, 238.5, 0, 0, 1]\n"
-                  "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n  cols: 4\n"
-                  "  data: [0.1, 0.01, 0, 0]\n");
-    assert_int_equal(track_intrinsics_load(p.c_str(), &k, &w, &h, &why), TRACK_ERR_FORMAT);
+    assert_int_equal(intrinsics_from_text(p, fisheye, &k, &w, &h, &why), TRACK_ERR_FORMAT);
     assert_true(why.find("equidistant") != std::string::npos);
     std::remove(p.c_str());
 }
 
 void test_config_with_camera_model_round_trip(void **)
 {
-    camera_t *cam = make_camera(wide_camera());
+    camera_t *cam = make_camera(preset_camera("wide"));
     track_config_t c = track_config_from_camera(cam);
     camera_destroy(cam);
     const std::string p = tmp_path("model.yml");
@@ -308,7 +233,7 @@ void test_self_calibration_recovers_lens_and_pose(void **)
     /* No intrinsics: f, k1, k2 and the pose from one still frame, robot and ball on the field,
      * a soft shadow across a corner of the border. */
     for (int variant = 0; variant < 2; variant++) {
-        camera_config_t cc = wide_camera();
+        camera_config_t cc = preset_camera("wide");
         cc.shadow = 0.5;
         cc.shadow_u = 0.15;
         cc.shadow_v = 0.2;
@@ -319,15 +244,12 @@ void test_self_calibration_recovers_lens_and_pose(void **)
             cc.pos_z = 1.8;
         }
         camera_t *cam = make_camera(cc);
-        cv::Mat still = render(cam, still_scene(), 5);
+        cv::Mat still = render(cam, track_sim_still_scene(), 5);
         track_config_t got = track_default_config();
         track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
         track_calib_report_t rep{};
         std::string why;
-        int st = track_calibrate_field(still, o, &got, &rep, &why);
-        if (st != TRACK_OK)
-            std::printf("# %s\n", why.c_str());
-        assert_int_equal(st, TRACK_OK);
+        assert_track_ok(track_calibrate_field(still, o, &got, &rep, &why), why);
         double C[3];
         camera_position(cam, C);
         const double e0 = model_error_mm(cam, got, 0), e75 = model_error_mm(cam, got, 0.075);
@@ -349,13 +271,7 @@ void test_self_calibration_recovers_lens_and_pose(void **)
         assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.06);
         assert_true(e0 < 1.5 && e75 < 1.5);
         /* With the true intrinsics, the pose alone is better still. */
-        double K[4], R[9], t[3];
-        track_camera_t in{};
-        camera_model(cam, K, in.dist, R, t);
-        in.fx = K[0];
-        in.fy = K[1];
-        in.cx = K[2];
-        in.cy = K[3];
+        const track_camera_t in = track_sim_camera_model(cam); /* its pose is not used */
         track_config_t got2 = track_default_config();
         track_calib_opts_t o2 = {&in, 0, nullptr, 0, nullptr, nullptr};
         assert_int_equal(track_calibrate_field(still, o2, &got2, &rep, &why), TRACK_OK);
@@ -371,7 +287,7 @@ void test_shadowed_field_and_corner_fallback(void **)
 {
     /* A dark soft shadow over the border's top-left part and a strong light gradient: the border
      * is still found. */
-    camera_config_t cc = wide_camera();
+    camera_config_t cc = preset_camera("wide");
     cc.shadow = 0.65;
     cc.shadow_u = 0.1;
     cc.shadow_v = 0.15;
@@ -379,9 +295,7 @@ void test_shadowed_field_and_corner_fallback(void **)
     cc.shadow_soft_px = 60;
     cc.light_gradient = 0.6;
     camera_t *cam = make_camera(cc);
-    camera_scene_t none;
-    std::memset(&none, 0, sizeof none);
-    cv::Mat img = render(cam, none, 8);
+    cv::Mat img = render(cam, empty_scene(), 8);
     /* In the shadow the border line is darker than the sunlit carpet elsewhere: no global
      * threshold separates them (the test's premise). */
     double u, v;
@@ -393,10 +307,7 @@ void test_shadowed_field_and_corner_fallback(void **)
     track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
     track_calib_report_t rep{};
     std::string why;
-    int st = track_calibrate_field(img, o, &got, &rep, &why);
-    if (st != TRACK_OK)
-        std::printf("# %s\n", why.c_str());
-    assert_int_equal(st, TRACK_OK);
+    assert_track_ok(track_calibrate_field(img, o, &got, &rep, &why), why);
     track_config_t t = track_config_from_camera(cam);
     double worst = 0;
     for (int i = 0; i < 4; i++)
@@ -425,13 +336,6 @@ void test_shadowed_field_and_corner_fallback(void **)
 
 /* ---- colours ---- */
 
-void set3(uint8_t d[3], int b, int g, int r)
-{
-    d[0] = (uint8_t)b;
-    d[1] = (uint8_t)g;
-    d[2] = (uint8_t)r;
-}
-
 int hue_of(const uint8_t bgr[3])
 {
     cv::Mat m(1, 1, CV_8UC3, cv::Scalar(bgr[0], bgr[1], bgr[2])), h;
@@ -448,9 +352,8 @@ void test_sample_colours_then_track(void **)
 {
     /* Yellow front and azure back patches (not the defaults), MJPG, shadow: the default windows
      * see no robot; sampled ones do, and track well. */
-    camera_config_t cc = wide_camera();
-    set3(cc.front_bgr, 30, 200, 230);
-    set3(cc.back_bgr, 210, 140, 0);
+    camera_config_t cc = preset_camera("wide");
+    track_sim_lab_colours(&cc);
     cc.jpeg_quality = 75;
     cc.shadow = 0.45;
     cc.shadow_u = 0.35;
@@ -463,18 +366,15 @@ void test_sample_colours_then_track(void **)
         int seen = 0;
         for (int i = 0; i < 20; i++) {
             track_result_t r;
-            tr.process(render(cam, random_scene(rng), (uint64_t)i), &r);
+            tr.process(render(cam, track_sim_random_scene(rng), (uint64_t)i), &r);
             seen += r.robot_seen;
         }
         assert_int_equal(seen, 0);
     }
-    cv::Mat still = render(cam, still_scene(), 1);
+    cv::Mat still = render(cam, track_sim_still_scene(), 1);
     track_config_t cfg = exact;
     std::string rep, why;
-    int st = track_sample_colours(still, &cfg, &rep, &why);
-    if (st != TRACK_OK)
-        std::printf("# %s\n", why.c_str());
-    assert_int_equal(st, TRACK_OK);
+    assert_track_ok(track_sample_colours(still, &cfg, &rep, &why), why);
     std::printf("# %s\n", rep.c_str());
     const int hf = hue_of(cc.front_bgr), hb = hue_of(cc.back_bgr), hball = hue_of(cc.ball_bgr);
     assert_true(hue_in(cfg.front, hf) && !hue_in(cfg.front, hb) && !hue_in(cfg.front, hball));
@@ -492,13 +392,14 @@ void test_sample_colours_then_track(void **)
 void test_sample_colours_refuses_overlap(void **)
 {
     /* A front patch of nearly the ball's orange: refused, naming both. */
-    camera_config_t cc = wide_camera();
-    set3(cc.front_bgr, 20, 120, 250);
+    camera_config_t cc = preset_camera("wide");
+    const uint8_t orange[3] = {20, 120, 250};
+    std::memcpy(cc.front_bgr, orange, sizeof orange);
     camera_t *cam = make_camera(cc);
     track_config_t cfg = track_config_from_camera(cam);
     const track_config_t before = cfg;
     std::string rep, why;
-    assert_int_equal(track_sample_colours(render(cam, still_scene(), 1), &cfg, &rep, &why),
+    assert_int_equal(track_sample_colours(render(cam, track_sim_still_scene(), 1), &cfg, &rep, &why),
                      TRACK_ERR_NOTFOUND);
     std::printf("# %s\n", why.c_str());
     assert_true(why.find("front patch") != std::string::npos && why.find("ball") != std::string::npos);
@@ -510,9 +411,8 @@ void test_ball_rim_never_joins_a_patch(void **)
 {
     /* A yellow front patch with the orange ball touching the robot's front, blurred: the ball's
      * yellowish rim must not pull the front patch's centroid (nor become a patch). */
-    camera_config_t cc = wide_camera();
-    set3(cc.front_bgr, 30, 200, 230);
-    set3(cc.back_bgr, 210, 140, 0);
+    camera_config_t cc = preset_camera("wide");
+    track_sim_lab_colours(&cc);
     cc.blur_sigma_px = 1.2;
     camera_t *cam = make_camera(cc);
     track_config_t cfg = track_config_from_camera(cam);
@@ -574,7 +474,7 @@ void test_morph_px_odd_and_unbiased(void **)
         double du = 0, dv = 0;
         int n = 0;
         for (int i = 0; i < 30; i++) {
-            cv::Mat img = render(cam, random_scene(rng), (uint64_t)i);
+            cv::Mat img = render(cam, track_sim_random_scene(rng), (uint64_t)i);
             track_result_t a, b;
             t1.process(img, &a);
             tm.process(img, &b);
@@ -595,7 +495,7 @@ void test_morph_px_odd_and_unbiased(void **)
 
 void test_lab_camera_motion_blur_and_out_of_view(void **)
 {
-    camera_config_t cc = wide_camera();
+    camera_config_t cc = preset_camera("wide");
     cc.jpeg_quality = 75;
     cc.exposure_s = 1.0 / 60;
     camera_t *cam = make_camera(cc);
@@ -607,7 +507,7 @@ void test_lab_camera_motion_blur_and_out_of_view(void **)
     assert_true(a.pos < 2.0 && a.head < 3.0 && a.ball < 2.0);
     /* Out of view: off the carpet beyond the image edge, or only half in the image. */
     track_tracker_t tr(cfg);
-    camera_scene_t s = still_scene();
+    camera_scene_t s = track_sim_still_scene();
     s.robot_present = 0;
     track_result_t r;
     tr.process(render(cam, s, 3), &r);
@@ -671,10 +571,7 @@ void test_chessboard_intrinsics(void **)
     double rms = 0;
     int used = 0;
     std::string why;
-    int st = track_calibrate_intrinsics(frames, 9, 6, sq, &k, &rms, &used, &why);
-    if (st != TRACK_OK)
-        std::printf("# %s\n", why.c_str());
-    assert_int_equal(st, TRACK_OK);
+    assert_track_ok(track_calibrate_intrinsics(frames, 9, 6, sq, &k, &rms, &used, &why), why);
     std::printf("# chessboard: %d of 6 frames, rms %.3f px, f %.1f %.1f, c %.1f %.1f, k1 %.4f k2 "
                 "%.4f\n", used, rms, k.fx, k.fy, k.cx, k.cy, k.dist[0], k.dist[1]);
     assert_true(used >= 5);

@@ -17,6 +17,22 @@ expect() {
   if [ "$st" -eq "$want" ] && grep -qi -- "$pat" <<<"$out"; then ok "$*"
   else bad "$* (status $st, want $want, pattern '$pat'): $out"; fi
 }
+# tracked_within_5mm TRUTH TRACKED N NAME RSEEN RX RY BSEEN BX BY: all N frames of TRACKED (a
+# --print or --csv file; the columns of its seen flags and positions) have robot and ball seen
+# within 5 mm of TRUTH (drl-camera --truth).
+tracked_within_5mm() {
+  local truth=$1 tracked=$2 n=$3 name=$4; shift 4
+  # Columns of TRACKED after pasting it to the 9 of TRUTH.
+  local c=() k; for k in "$@"; do c+=($((k + 9))); done
+  if paste -d, <(tail -n +2 "$truth") <(tail -n +2 "$tracked") | awk -F, -v n="$n" -v name="$name" \
+       -v rs="${c[0]}" -v rx="${c[1]}" -v ry="${c[2]}" -v bs="${c[3]}" -v bx="${c[4]}" -v by="${c[5]}" '
+      { m++; if ($rs != 1 || $bs != 1) { miss++; next }
+        dr = sqrt(($rx-$4)^2 + ($ry-$5)^2); db = sqrt(($bx-$8)^2 + ($by-$9)^2);
+        if (dr > mr) mr = dr; if (db > mb) mb = db }
+      END { printf "%s: %d frames, %d missed, worst robot %.2f mm, ball %.2f mm\n", name, m, miss, 1000*mr, 1000*mb;
+            exit !(m == n && miss == 0 && mr < 0.005 && mb < 0.005) }'; then ok "$name tracking"
+  else bad "$name tracking"; fi
+}
 TRACK="$BIN/drl-track"
 CAM="$BIN/drl-camera"
 CFG="$SRC/config/track-sim.yml"
@@ -42,13 +58,8 @@ expect 1 "bad config" -- "$TRACK" --config "$T/missing.yml" --video "$T/text.avi
   || bad "drl-track --video: $(cat "$T/err")"
 [ "$(head -1 "$T/track.csv")" = "seq,utime,robot_seen,x,y,theta,ball_seen,ball_x,ball_y" ] \
   && ok "--print header" || bad "--print header: $(head -1 "$T/track.csv")"
-if paste -d, <(tail -n +2 "$T/truth.csv") <(tail -n +2 "$T/track.csv") | awk -F, '
-    { n++; if ($12 != 1 || $16 != 1) { miss++; next }
-      dr = sqrt(($13-$4)^2 + ($14-$5)^2); db = sqrt(($17-$8)^2 + ($18-$9)^2);
-      if (dr > mr) mr = dr; if (db > mb) mb = db }
-    END { printf "video: %d frames, %d missed, worst robot %.2f mm, ball %.2f mm\n", n, miss, 1000*mr, 1000*mb;
-          exit !(n == 40 && miss == 0 && mr < 0.005 && mb < 0.005) }'; then ok "video tracking"
-else bad "video tracking"; fi
+# --print: seq,utime,robot_seen,x,y,theta,ball_seen,ball_x,ball_y
+tracked_within_5mm "$T/truth.csv" "$T/track.csv" 40 video 3 4 5 7 8 9
 # MJPG as drl-camera writes by default: still tracked.
 "$CAM" --script drive --frames 10 --out "$T/drive.avi" || bad "drl-camera MJPG"
 expect 0 "10 frames processed" -- "$TRACK" --config "$CFG" --video "$T/drive.avi" --no-publish
@@ -78,21 +89,38 @@ for p in "$TRACK" "$CAM" "$BIN/drl-track-bench"; do
   if [ $st -eq 2 ] && grep -q "usage:" "$T/u.err" && [ ! -s "$T/u.out" ]; then ok "$name unknown option"
   else bad "$name unknown option (status $st)"; fi
 done
-expect 2 "threads.*1..64" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --threads 100000
+expect 2 "threads 100000: out of range; wants an integer in 1..64" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --threads 100000
 expect 2 "threads" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --threads 2x
-expect 2 "camera-height.*0.2..20" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --camera-height nan
+expect 2 "camera-height nan: not a number; wants a number in .0.2, 20." -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --camera-height nan
 expect 2 "camera-height" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --camera-height inf
 expect 2 "max-frames" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --max-frames -1
 expect 2 "max-frames" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --max-frames 99999999999999999999
-expect 2 "output directory '$T/nodir' does not exist" -- "$TRACK" --calibrate "$T/nodir/c.yml" --image "$T/empty.png"
-expect 2 "output directory" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --csv "$T/nodir/x.csv"
-expect 2 "corners" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --corners 1,2,3
-expect 2 "frames.*1..1000000" -- "$CAM" --frames 0 --png "$T/x.png"
-expect 2 "k1.*-0.9..0.9" -- "$CAM" --k1 5 --png "$T/x.png"
-expect 2 "front-bgr" -- "$CAM" --front-bgr 1,2 --png "$T/x.png"
-expect 2 "output directory" -- "$CAM" --png "$T/nodir/x.png"
-expect 2 "frames" -- "$BIN/drl-track-bench" --frames abc
-expect 2 "preset" -- "$BIN/drl-track-bench" --preset nope
+expect 2 "corners 1,2,3: 3 values; wants 8 comma-separated numbers" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --corners 1,2,3
+expect 2 "corners 1,2,3,4,5,6,7,x: value 8 'x' is not a number" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --corners 1,2,3,4,5,6,7,x
+expect 2 "frames 0: out of range; wants an integer in 1..1000000" -- "$CAM" --frames 0 --png "$T/x.png"
+expect 2 "k1 5: out of range; wants a number in .-0.9, 0.9." -- "$CAM" --k1 5 --png "$T/x.png"
+expect 2 "front-bgr 1,2: 2 values; wants 3 comma-separated numbers in .0, 255." -- "$CAM" --front-bgr 1,2 --png "$T/x.png"
+expect 2 "shadow-at 0.3,nan: value 2 'nan' is not a number" -- "$CAM" --shadow-at 0.3,nan --png "$T/x.png"
+expect 2 "frames abc: not an integer" -- "$BIN/drl-track-bench" --frames abc
+expect 2 "preset nope: not one of: default, wide, lab, harsh" -- "$BIN/drl-track-bench" --preset nope
+expect 2 "needs a value" -- "$TRACK" --config
+# A usage error writes nothing, not even the folder of an output.
+expect 2 "exactly one source" -- "$TRACK" --config "$CFG" --csv "$T/never/x.csv"
+[ ! -e "$T/never" ] && ok "no folder on a usage error" || bad "a usage error made $T/never"
+
+# A missing output folder is created, and said; one that cannot be made is an error naming it.
+expect 0 "drl-track: created directory $T/new/cal for --calibrate" -- "$TRACK" --calibrate "$T/new/cal/c.yml" --image "$T/empty.png" --camera-height 2.0
+[ -s "$T/new/cal/c.yml" ] && ok "--calibrate into a new folder" || bad "no $T/new/cal/c.yml"
+expect 0 "drl-track: created directory $T/new/csv for --csv" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --no-publish --csv "$T/new/csv/x.csv"
+[ "$(head -1 "$T/new/csv/x.csv" | cut -d, -f1)" = frame ] && ok "--csv into a new folder" || bad "no $T/new/csv/x.csv"
+"$TRACK" --config "$CFG" --image "$T/empty.png" --no-publish --csv "$T/new/csv/x.csv" > "$T/out" 2>&1
+grep -q "created directory" "$T/out" && bad "said 'created' for a folder that exists" || ok "silent for a folder that exists"
+expect 0 "drl-camera: created directory $T/new/png for --png" -- "$CAM" --script empty --frames 1 --png "$T/new/png/x.png"
+expect 0 "drl-camera: created directory $T/new/truth for --truth" -- "$CAM" --script drive --frames 2 --truth "$T/new/truth/t.csv"
+[ -s "$T/new/png/x.png" ] && [ "$(wc -l < "$T/new/truth/t.csv")" -eq 3 ] && ok "drl-camera into new folders" || bad "drl-camera outputs missing"
+: > "$T/afile"
+expect 1 "$T/afile exists and is not a directory" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --no-publish --csv "$T/afile/x.csv"
+expect 1 "cannot create directory $T/afile/sub" -- "$CAM" --script empty --frames 1 --png "$T/afile/sub/x.png"
 
 # A lab camera: barrel lens, soft shadow, MJPG, yellow and azure patches. Calibrate and sample
 # colours from one still frame, check it, then track a motion-blurred video.
@@ -105,13 +133,8 @@ expect 0 "off their lines by 0\.[0-9]* mm RMS" -- "$TRACK" --check "$T/lab.yml" 
   || bad "drl-camera lab video"
 "$TRACK" --config "$T/lab.yml" --video "$T/lab.mkv" --no-publish --csv "$T/lab.csv" 2> "$T/err" \
   || bad "drl-track lab video: $(cat "$T/err")"
-if paste -d, <(tail -n +2 "$T/labtruth.csv") <(tail -n +2 "$T/lab.csv") | awk -F, '
-    { n++; if ($15 != 1 || $18 != 1) { miss++; next }
-      dr = sqrt(($12-$4)^2 + ($13-$5)^2); db = sqrt(($16-$8)^2 + ($17-$9)^2);
-      if (dr > mr) mr = dr; if (db > mb) mb = db }
-    END { printf "lab video: %d frames, %d missed, worst robot %.2f mm, ball %.2f mm\n", n, miss, 1000*mr, 1000*mb;
-          exit !(n == 30 && miss == 0 && mr < 0.005 && mb < 0.005) }'; then ok "lab video tracking (csv)"
-else bad "lab video tracking"; fi
+# --csv: frame,utime,robot_x,robot_y,robot_theta,robot_seen,ball_x,ball_y,ball_seen,...
+tracked_within_5mm "$T/labtruth.csv" "$T/lab.csv" 30 "lab video (csv)" 6 3 4 9 7 8
 # Intrinsics in both formats are accepted by --calibrate.
 printf 'image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [560, 0, 319.5, 0, 560, 239.5, 0, 0, 1]\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [-0.1, 0.01, 0, 0, 0]\n' > "$T/ros.yaml"
 expect 0 "from --intrinsics" -- "$TRACK" --calibrate "$T/lab2.yml" --image "$T/still.png" --intrinsics "$T/ros.yaml"

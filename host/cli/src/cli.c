@@ -84,6 +84,48 @@ int cli_double(const char *prog, const char *opt, const char *s, double lo, doub
     return 0;
 }
 
+int cli_doubles(const char *prog, const char *opt, const char *s, int n, double lo, double hi,
+                double *out)
+{
+    char range[160], why[96];
+    snprintf(range, sizeof range, "%d comma-separated numbers in [%g, %g]", n, lo, hi);
+    int count = 1;
+    for (const char *p = s; *p; p++)
+        count += *p == ',';
+    if (count != n) {
+        snprintf(why, sizeof why, "%d value%s", count, count == 1 ? "" : "s");
+        return bad(prog, opt, s, why, range);
+    }
+    double v[64];
+    if (n < 1 || n > (int)(sizeof v / sizeof v[0]))
+        return bad(prog, opt, s, "too many values", range);
+    const char *p = s;
+    for (int i = 0; i < n; i++) {
+        const char *comma = strchr(p, ',');
+        const size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char item[64], *end;
+        if (len >= sizeof item) {
+            snprintf(why, sizeof why, "value %d is too long", i + 1);
+            return bad(prog, opt, s, why, range);
+        }
+        memcpy(item, p, len);
+        item[len] = '\0';
+        errno = 0;
+        v[i] = blank_or_empty(item) ? NAN : strtod(item, &end);
+        if (blank_or_empty(item) || *end || !isfinite(v[i])) {
+            snprintf(why, sizeof why, "value %d '%s' is not a number", i + 1, item);
+            return bad(prog, opt, s, why, range);
+        }
+        if (!(v[i] >= lo && v[i] <= hi)) {
+            snprintf(why, sizeof why, "value %d (%s) out of range", i + 1, item);
+            return bad(prog, opt, s, why, range);
+        }
+        p += len + 1;
+    }
+    memcpy(out, v, (size_t)n * sizeof *out);
+    return 0;
+}
+
 int cli_choice(const char *prog, const char *opt, const char *s, const char *const *choices)
 {
     for (int i = 0; choices[i]; i++)
@@ -146,6 +188,46 @@ int cli_output_file(const char *prog, const char *opt, const char *path)
     memcpy(dir, path, (size_t)n);
     dir[n] = '\0';
     return cli_make_dir(prog, opt, dir);
+}
+
+/* ---------------------------------------------------------------- options */
+
+int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[],
+               const struct option *opts, int *index)
+{
+    opterr = 0;
+    const int c = getopt_long(argc, argv, ":h", opts, index);
+    if (c == 'h') {
+        fputs(usage, stdout);
+        exit(0);
+    }
+    if (c != ':' && c != '?')
+        return c;
+    /* The option as given: a long one is argv[optind - 1] (up to any '='), a short one optopt. */
+    char given[128];
+    const char *arg = argv[optind - 1];
+    if (optopt && !(arg[0] == '-' && arg[1] == '-'))
+        snprintf(given, sizeof given, "-%c", optopt);
+    else
+        snprintf(given, sizeof given, "%.*s", (int)strcspn(arg, "="), arg);
+    if (c == ':')
+        fprintf(stderr, "%s: %s needs a value\n", prog, given);
+    else
+        fprintf(stderr, "%s: unknown option '%s'\n", prog, given);
+    fputs(usage, stderr);
+    exit(2);
+}
+
+void cli_usage_error(const char *prog, const char *usage, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "%s: ", prog);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    fputs(usage, stderr);
+    exit(2);
 }
 
 /* ---------------------------------------------------------------- progress */

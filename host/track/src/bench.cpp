@@ -15,12 +15,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "sim/cli_num.h"
+#include "cli/cli.h"
 #include "track/track.h"
 #include "track/track_sim.h"
 
 namespace {
 
+const char *PROG = "drl-track-bench";
 const char *USAGE =
     "usage: drl-track-bench [options]\n"
     "Renders N frames of random robot and ball poses with the synthetic camera, times the tracker\n"
@@ -41,32 +42,23 @@ const char *USAGE =
     "With --calib self or intrinsics, colours are sampled from the still frame too (as\n"
     "drl-track --sample-colours) whenever the preset's colours are not the defaults.\n";
 
-double pct(std::vector<double> v, double p)
-{
-    if (v.empty())
-        return NAN;
-    std::sort(v.begin(), v.end());
-    size_t i = (size_t)std::ceil(p * (double)v.size()) - 1;
-    return v[std::min(i, v.size() - 1)];
-}
-
 double secs_since(std::chrono::steady_clock::time_point t0)
 {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void set3(uint8_t d[3], int b, int g, int r)
+long integer(const char *opt, const char *s, long lo, long hi)
 {
-    d[0] = (uint8_t)b;
-    d[1] = (uint8_t)g;
-    d[2] = (uint8_t)r;
+    long v;
+    if (cli_long(PROG, opt, s, lo, hi, &v) != 0)
+        std::exit(2);
+    return v;
 }
 
 }  // namespace
 
 int main(int argc, char **argv)
 {
-    const char *PROG = "drl-track-bench";
     int frames = 200, passes = 5;
     long seed = 7;
     std::string preset = "default", calib = "exact";
@@ -80,69 +72,36 @@ int main(int argc, char **argv)
         {"calibrated", no_argument, nullptr, 'C'},
         {nullptr, 0, nullptr, 0},
     };
-    opterr = 0;
+    static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", nullptr};
+    static const char *const CALIBS[] = {"exact", "self", "intrinsics", nullptr};
     int o;
-    while ((o = getopt_long(argc, argv, ":h", opts, nullptr)) != -1) {
+    while ((o = cli_getopt(PROG, USAGE, argc, argv, opts, nullptr)) != -1) {
         switch (o) {
-        case 'h': std::fputs(USAGE, stdout); return 0;
-        case 'f': frames = (int)cli_long_or_exit(PROG, "frames", optarg, 1, 100000); break;
-        case 'p': passes = (int)cli_long_or_exit(PROG, "passes", optarg, 1, 1000); break;
-        case 's': seed = cli_long_or_exit(PROG, "seed", optarg, 0, 2147483647L); break;
-        case 'P': preset = optarg; break;
-        case 'c': calib = optarg; break;
+        case 'f': frames = (int)integer("--frames", optarg, 1, 100000); break;
+        case 'p': passes = (int)integer("--passes", optarg, 1, 1000); break;
+        case 's': seed = integer("--seed", optarg, 0, 2147483647L); break;
+        case 'P':
+            if (cli_choice(PROG, "--preset", optarg, PRESETS) < 0)
+                return 2;
+            preset = optarg;
+            break;
+        case 'c':
+            if (cli_choice(PROG, "--calib", optarg, CALIBS) < 0)
+                return 2;
+            calib = optarg;
+            break;
         case 'C': calib = "self"; break;
-        case ':':
-            std::fprintf(stderr, "%s: %s needs a value\n%s", PROG, argv[optind - 1], USAGE);
-            return 2;
-        default:
-            std::fprintf(stderr, "%s: unknown option '%s'\n%s", PROG, argv[optind - 1], USAGE);
-            return 2;
         }
     }
-    if (optind < argc) {
-        std::fprintf(stderr, "%s: unexpected argument '%s'\n%s", PROG, argv[optind], USAGE);
-        return 2;
-    }
-    if (preset != "default" && preset != "wide" && preset != "lab" && preset != "harsh") {
-        std::fprintf(stderr, "%s: --preset: '%s' is not default, wide, lab or harsh\n", PROG,
-                     preset.c_str());
-        return 2;
-    }
-    if (calib != "exact" && calib != "self" && calib != "intrinsics") {
-        std::fprintf(stderr, "%s: --calib: '%s' is not exact, self or intrinsics\n", PROG,
-                     calib.c_str());
-        return 2;
-    }
+    if (optind < argc)
+        cli_usage_error(PROG, USAGE, "unexpected argument '%s'", argv[optind]);
     cv::setNumThreads(1);
-    camera_config_t cc = camera_default_config();
+    camera_config_t cc;
+    track_sim_preset(preset, &cc);
     cc.seed = (uint64_t)seed;
-    double out_of_view = 0, speed = 0;
-    if (preset != "default") {
-        cc.k1 = -0.1;
-        cc.k2 = 0.01;
-        cc.focal_px = 560;
-        cc.vignette = 0.25;
-    }
-    if (preset == "lab" || preset == "harsh") {
-        cc.shadow = 0.45;
-        cc.shadow_u = 0.35;
-        cc.shadow_v = 0.45;
-        cc.shadow_radius_px = 90;
-        cc.shadow_soft_px = 50;
-        cc.jpeg_quality = 75;
-        cc.exposure_s = 1.0 / 60;
-        set3(cc.front_bgr, 30, 200, 230);  /* yellow */
-        set3(cc.back_bgr, 210, 140, 0);    /* azure */
-        out_of_view = 0.1;
-        speed = 0.4;
-    }
-    if (preset == "harsh") {
-        cc.k1 = -0.15;
-        cc.k2 = 0.03;
-        cc.tilt_deg = 5;
-        cc.noise_sigma = 5;
-        cc.light_gradient = 0.5;
-    }
+    /* The lab presets also lift the robot out of view in 10 % of the frames and move it. */
+    const bool lab = preset == "lab" || preset == "harsh";
+    const double out_of_view = lab ? 0.1 : 0, speed = lab ? 0.4 : 0;
     camera_t *cam;
     if (camera_create(&cc, &cam) != CAMERA_OK) {
         std::fprintf(stderr, "%s: camera settings rejected\n", PROG);
@@ -153,25 +112,11 @@ int main(int argc, char **argv)
     if (calib != "exact") {
         /* The still frame a user grabs: robot facing the goal, ball beside, nothing moving. */
         cv::Mat still(cc.height, cc.width, CV_8UC3);
-        camera_scene_t st;
-        std::memset(&st, 0, sizeof st);
-        st.robot_present = st.ball_present = 1;
-        st.robot = field_pose_t{-0.25, 0.12, 0.3};
-        st.ball = field_point_t{0.3, -0.2};
+        const camera_scene_t st = track_sim_still_scene();
         camera_render(cam, &st, 999999, still.data, still.step);
         track_config_t base = track_default_config();
-        track_camera_t in;
-        double R[9], t[3];
-        camera_model(cam, &in.fx, in.dist, R, t);
-        in.fy = in.fx;
-        {
-            double K[4];
-            camera_model(cam, K, in.dist, R, t);
-            in.fx = K[0];
-            in.fy = K[1];
-            in.cx = K[2];
-            in.cy = K[3];
-        }
+        /* With --calib intrinsics, only the model's intrinsics are used (not its pose). */
+        const track_camera_t in = track_sim_camera_model(cam);
         track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, 0, nullptr, 0, nullptr, nullptr};
         track_calib_report_t rep;
         std::string why;
@@ -201,7 +146,7 @@ int main(int argc, char **argv)
             std::printf("colours: %s\n", report.c_str());
         }
         tc = base;
-    } else if (preset == "lab" || preset == "harsh") {
+    } else if (lab) {
         /* The exact model but the project's colour windows would miss yellow: set them. */
         tc.front = track_hsv_t{18, 38, 100, 255, 60, 255};
         tc.back = track_hsv_t{90, 110, 120, 255, 60, 255};
@@ -212,15 +157,7 @@ int main(int argc, char **argv)
     std::vector<int> in_view((size_t)frames, 1);
     for (size_t i = 0; i < scenes.size(); i++) {
         camera_scene_t &s = scenes[i];
-        std::memset(&s, 0, sizeof s);
-        s.robot_present = s.ball_present = 1;
-        s.robot.x = rng.uniform(-0.68, 0.68);
-        s.robot.y = rng.uniform(-0.43, 0.43);
-        s.robot.theta = rng.uniform(-M_PI, M_PI);
-        do {
-            s.ball.x = rng.uniform(-0.72, 0.72);
-            s.ball.y = rng.uniform(-0.47, 0.47);
-        } while (std::hypot(s.ball.x - s.robot.x, s.ball.y - s.robot.y) < 0.1);
+        s = track_sim_random_scene(rng);
         if (speed > 0) {
             double a = rng.uniform(-M_PI, M_PI), v = rng.uniform(0.0, speed);
             s.robot_vel[0] = v * std::cos(a);
@@ -271,15 +208,15 @@ int main(int argc, char **argv)
         nview += in_view[(size_t)i];
         if (r.robot_seen && !in_view[(size_t)i])
             false_seen++;
+        const track_sim_error_t e = track_sim_error(r, s);
         if (r.robot_seen && in_view[(size_t)i]) {
             rseen++;
-            epos.push_back(1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
-            ehead.push_back(180 / M_PI *
-                            std::fabs(std::remainder(r.robot.theta - s.robot.theta, 2 * M_PI)));
+            epos.push_back(e.robot_mm);
+            ehead.push_back(e.heading_deg);
         }
         if (r.ball_seen) {
             bseen++;
-            eball.push_back(1000 * std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y));
+            eball.push_back(e.ball_mm);
         }
     }
     std::printf("camera: preset %s, %d x %d, f %.0f px, k1 %.3f k2 %.3f, noise %.1f, blur %.1f "
@@ -295,13 +232,13 @@ int main(int argc, char **argv)
     std::printf("tracker_mjpg_fps_per_core: %.1f (one thread, JPEG decode + track, %.3f "
                 "ms/frame)\n",
                 frames / mjpg_s, 1000 * mjpg_s / frames);
+    auto q = track_sim_quantile;
     std::printf("robot seen %d/%d in view (%.1f%%), %d times when out of view; position error "
                 "p50 %.2f p95 %.2f max %.2f mm; heading error p50 %.2f p95 %.2f max %.2f deg\n",
-                rseen, nview, 100.0 * rseen / std::max(1, nview), false_seen, pct(epos, 0.5),
-                pct(epos, 0.95), pct(epos, 1.0), pct(ehead, 0.5), pct(ehead, 0.95),
-                pct(ehead, 1.0));
+                rseen, nview, 100.0 * rseen / std::max(1, nview), false_seen, q(epos, 0.5),
+                q(epos, 0.95), q(epos, 1.0), q(ehead, 0.5), q(ehead, 0.95), q(ehead, 1.0));
     std::printf("ball seen %d/%d, position error p50 %.2f p95 %.2f max %.2f mm\n", bseen, frames,
-                pct(eball, 0.5), pct(eball, 0.95), pct(eball, 1.0));
+                q(eball, 0.5), q(eball, 0.95), q(eball, 1.0));
     camera_destroy(cam);
     return 0;
 }

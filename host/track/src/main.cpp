@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
@@ -22,7 +23,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "sim/cli_num.h"
+#include "cli/cli.h"
 #include "track/track.h"
 #include "track/track_lcm.h"
 
@@ -90,42 +91,24 @@ const char *PROG = "drl-track";
 
 [[noreturn]] void usage_error(const std::string &msg)
 {
-    std::fprintf(stderr, "%s: %s\n", PROG, msg.c_str());
-    std::fputs(USAGE, stderr);
-    std::exit(2);
+    cli_usage_error(PROG, USAGE, "%s", msg.c_str());
 }
 
-/* The directory of a file to be written must exist. */
-bool dir_exists_for(const std::string &path, std::string *why)
+/* A number of an option, or exit 2 with cli's message naming the option and the range. */
+double number(const char *opt, const char *s, double lo, double hi)
 {
-    size_t slash = path.rfind('/');
-    if (slash == std::string::npos)
-        return true;
-    std::string dir = slash == 0 ? "/" : path.substr(0, slash);
-    struct stat st;
-    if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-        *why = "output directory '" + dir + "' does not exist (for " + path + ")";
-        return false;
-    }
-    return true;
+    double v;
+    if (cli_double(PROG, opt, s, lo, hi, &v) != 0)
+        std::exit(2);
+    return v;
 }
 
-bool parse_corners(const char *s, double out[4][2])
+long integer(const char *opt, const char *s, long lo, long hi)
 {
-    std::string str(s);
-    size_t pos = 0;
-    for (int i = 0; i < 8; i++) {
-        size_t comma = str.find(',', pos);
-        if ((comma == std::string::npos) != (i == 7))
-            return false;
-        std::string part = str.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-        double v;
-        if (!cli_parse_double(part.c_str(), -1e5, 1e5, &v))
-            return false;
-        out[i / 2][i % 2] = v;
-        pos = comma + 1;
-    }
-    return true;
+    long v;
+    if (cli_long(PROG, opt, s, lo, hi, &v) != 0)
+        std::exit(2);
+    return v;
 }
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -315,14 +298,12 @@ int main(int argc, char **argv)
         {"square", required_argument, nullptr, O_SQUARE},
         {nullptr, 0, nullptr, 0},
     };
-    opterr = 0;
     int o;
-    while ((o = getopt_long(argc, argv, ":h", opts, nullptr)) != -1) {
+    while ((o = cli_getopt(PROG, USAGE, argc, argv, opts, nullptr)) != -1) {
         switch (o) {
-        case 'h': std::fputs(USAGE, stdout); return 0;
         case O_CONFIG: config_path = optarg; break;
         case O_CALIBRATE: calibrate_out = optarg; break;
-        case O_CAMH: camera_height = cli_double_or_exit(PROG, "camera-height", optarg, 0.2, 20); break;
+        case O_CAMH: camera_height = number("--camera-height", optarg, 0.2, 20); break;
         case O_DEVICE: device = optarg; break;
         case O_VIDEO: video = optarg; break;
         case O_IMAGE: image = optarg; break;
@@ -334,15 +315,14 @@ int main(int argc, char **argv)
         case O_NOPUB: publish = false; break;
         case O_PRINT: print = true; break;
         case O_CSV: csv_path = optarg; break;
-        case O_MAXF: max_frames = cli_long_or_exit(PROG, "max-frames", optarg, 0, 1000000000000L); break;
-        case O_THREADS: threads = (int)cli_long_or_exit(PROG, "threads", optarg, 1, 64); break;
+        case O_MAXF: max_frames = integer("--max-frames", optarg, 0, 1000000000000L); break;
+        case O_THREADS: threads = (int)integer("--threads", optarg, 1, 64); break;
         case O_QUIET: quiet = true; break;
         case O_INTR: intrinsics_path = optarg; break;
         case O_CORNERS:
-            if (!parse_corners(optarg, corners))
-                usage_error(std::string("--corners: want 8 comma-separated pixel values "
-                                        "u0,v0,u1,v1,u2,v2,u3,v3 (each -100000..100000), got '") +
-                            optarg + "'");
+            /* u0,v0,u1,v1,u2,v2,u3,v3: corners[i] = (u_i, v_i). */
+            if (cli_doubles(PROG, "--corners", optarg, 8, -1e5, 1e5, &corners[0][0]) != 0)
+                return 2;
             have_corners = true;
             break;
         case O_CLICK: click = true; break;
@@ -360,9 +340,7 @@ int main(int argc, char **argv)
                                         "(e.g. 9x6), got '") + optarg + "'");
             break;
         }
-        case O_SQUARE: square = cli_double_or_exit(PROG, "square", optarg, 0.001, 1); break;
-        case ':': usage_error(std::string(argv[optind - 1]) + " needs a value");
-        default: usage_error(std::string("unknown option '") + argv[optind - 1] + "'");
+        case O_SQUARE: square = number("--square", optarg, 0.001, 1); break;
         }
     }
     /* --check CONFIG IMAGE: the image may come as the positional argument. */
@@ -384,11 +362,6 @@ int main(int argc, char **argv)
         usage_error("--calibrate-intrinsics needs --chessboard COLSxROWS and --square M");
     if (sample && calibrate_out.empty() && (out_path.empty() || config_path.empty()))
         usage_error("--sample-colours without --calibrate needs --config CAL.yml and --out OUT.yml");
-    for (const std::string *p : {&calibrate_out, &csv_path, &png_out, &out_path, &intr_out}) {
-        std::string why;
-        if (!p->empty() && !dir_exists_for(*p, &why))
-            usage_error(why);
-    }
     if (!check_config.empty()) {
         if (image.empty())
             usage_error("--check CONFIG.yml IMAGE: give the image (a still frame)");
@@ -409,6 +382,13 @@ int main(int argc, char **argv)
                              "--calibrate; config/track-sim.yml fits drl-camera)\n");
         return 2;
     }
+    /* A missing output folder is created (and said); one that cannot be is a run-time error. */
+    const std::pair<const char *, const std::string *> outputs[] = {
+        {"--calibrate", &calibrate_out}, {"--csv", &csv_path}, {"--png", &png_out},
+        {"--out", &out_path}, {"--calibrate-intrinsics", &intr_out}};
+    for (const auto &out : outputs)
+        if (!out.second->empty() && cli_output_file(PROG, out.first, out.second->c_str()) != 0)
+            return 1;
     cv::setNumThreads(threads);
 
     if (!intr_out.empty()) {

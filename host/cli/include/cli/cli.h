@@ -11,8 +11,13 @@
 #ifndef CLI_CLI_H
 #define CLI_CLI_H
 
+#include <getopt.h>
 #include <stdint.h>
 #include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* Integer in [lo, hi]. Returns 0, or -1 after printing the message. */
 int cli_long(const char *prog, const char *opt, const char *s, long lo, long hi, long *out);
@@ -23,17 +28,35 @@ int cli_u64(const char *prog, const char *opt, const char *s, uint64_t *out);
 /* Finite real in [lo, hi] (NaN and infinities refused). */
 int cli_double(const char *prog, const char *opt, const char *s, double lo, double hi,
                double *out);
+/* n comma-separated finite reals, each in [lo, hi] ("0.35,0.45"), into out[0..n-1] (untouched
+ * on failure). Returns 0, or -1 after printing the message ("PROG: OPT S: 2 values; wants 3
+ * comma-separated numbers in [0, 255]"). */
+int cli_doubles(const char *prog, const char *opt, const char *s, int n, double lo, double hi,
+                double *out);
 
-/* Creates directory dir (and missing parents) if it does not exist, saying so on stderr
- * ("prog: created directory DIR for OPT"). Returns 0, or -1 after printing an error naming
- * the directory (exists as a file, permission, ...). */
 /* s as one of the NULL-terminated words in choices: returns its index, or prints
  * "PROG: OPT S: not one of: a, b, c" and returns -1. */
 int cli_choice(const char *prog, const char *opt, const char *s, const char *const *choices);
 
+/* Creates directory dir (and missing parents) if it does not exist, saying so on stderr
+ * ("prog: created directory DIR for OPT"). Returns 0, or -1 after printing an error naming
+ * the directory (exists as a file, permission, ...). */
 int cli_make_dir(const char *prog, const char *opt, const char *dir);
 /* The same for the directory part of an output file's path (nothing to do for a bare name). */
 int cli_output_file(const char *prog, const char *opt, const char *path);
+
+/* ---------------------------------------------------------------- options
+ * getopt_long with the command-line conventions built in: optstring ":h", so opts must hold
+ * {"help", no_argument, NULL, 'h'}. Returns the next option (and its index in opts through
+ * *index if not NULL), or -1 after the last. -h/--help prints `usage` to stdout and exits 0; an
+ * unknown option ("PROG: unknown option '--x'") or a missing value ("PROG: --x needs a value")
+ * prints the message and `usage` to stderr and exits 2. */
+int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[],
+               const struct option *opts, int *index);
+
+/* A usage error: "PROG: MESSAGE" (printf-formatted) and `usage` on stderr, then exit 2. */
+void cli_usage_error(const char *prog, const char *usage, const char *fmt, ...)
+    __attribute__((noreturn, format(printf, 3, 4)));
 
 /* ---------------------------------------------------------------- progress
  * One line that updates in place on a terminal (carriage return, at most 5 times a second),
@@ -64,5 +87,9 @@ void cli_progress_clear(cli_progress_t *p);
 
 /* Formats seconds as "42 s", "3 min 05 s" or "1 h 02 min" into buf. */
 const char *cli_duration(double s, char *buf, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

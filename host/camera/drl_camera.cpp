@@ -11,16 +11,15 @@
 #include <vector>
 
 #include <getopt.h>
-#include <sys/stat.h>
 
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "cli/cli.h"
 #include "drl_image_t.h"
 #include "sim/camera.h"
-#include "sim/cli_num.h"
 
 namespace {
 
@@ -72,59 +71,14 @@ const char *USAGE =
 
 const char *PROG = "drl-camera";
 
-void usage_error(const char *msg)
-{
-    if (msg)
-        std::fprintf(stderr, "%s: %s\n", PROG, msg);
-    std::fputs(USAGE, stderr);
-    std::exit(2);
-}
-
-/* "a,b,c" of `n` numbers in [lo, hi]. */
-void parse_list(const char *opt, const char *s, int n, double lo, double hi, double *out)
-{
-    std::string str(s ? s : "");
-    size_t pos = 0;
-    for (int i = 0; i < n; i++) {
-        size_t comma = str.find(',', pos);
-        if ((comma == std::string::npos) != (i == n - 1)) {
-            std::fprintf(stderr, "%s: --%s: want %d comma-separated numbers in %g..%g, got '%s'\n",
-                         PROG, opt, n, lo, hi, str.c_str());
-            std::exit(2);
-        }
-        std::string part = str.substr(pos, comma == std::string::npos ? std::string::npos
-                                                                       : comma - pos);
-        if (!cli_parse_double(part.c_str(), lo, hi, &out[i])) {
-            std::fprintf(stderr, "%s: --%s: want %d comma-separated numbers in %g..%g, got '%s'\n",
-                         PROG, opt, n, lo, hi, str.c_str());
-            std::exit(2);
-        }
-        pos = comma + 1;
-    }
-}
-
+/* "B,G,R" of 0..255 each; exits 2 on a bad value. */
 void parse_bgr(const char *opt, const char *s, uint8_t out[3])
 {
     double v[3];
-    parse_list(opt, s, 3, 0, 255, v);
+    if (cli_doubles(PROG, opt, s, 3, 0, 255, v) != 0)
+        std::exit(2);
     for (int i = 0; i < 3; i++)
         out[i] = (uint8_t)std::lround(v[i]);
-}
-
-/* The directory of a file to be written must exist. */
-bool dir_ok(const std::string &path)
-{
-    size_t slash = path.rfind('/');
-    if (slash == std::string::npos)
-        return true;
-    std::string dir = slash == 0 ? "/" : path.substr(0, slash);
-    struct stat st;
-    if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-        std::fprintf(stderr, "%s: output directory '%s' does not exist (for %s)\n", PROG,
-                     dir.c_str(), path.c_str());
-        return false;
-    }
-    return true;
 }
 
 /* The "drive" script: the robot follows a curve (quadratic Bezier) to just behind the ball,
@@ -259,22 +213,32 @@ int main(int argc, char **argv)
         {"realtime", no_argument, nullptr, O_REALTIME},
         {nullptr, 0, nullptr, 0},
     };
-    opterr = 0;
-    int o, idx;
-    while ((o = getopt_long(argc, argv, ":h", opts, &idx)) != -1) {
-        const char *name = (o >= 256) ? opts[idx].name : "";
-        auto num = [&](double lo, double hi) { return cli_double_or_exit(PROG, name, optarg, lo, hi); };
+    int o, idx = 0;
+    while ((o = cli_getopt(PROG, USAGE, argc, argv, opts, &idx)) != -1) {
+        const std::string opt = std::string("--") + opts[idx].name;
+        const char *name = opt.c_str();
+        auto num = [&](double lo, double hi) {
+            double v;
+            if (cli_double(PROG, name, optarg, lo, hi, &v) != 0)
+                std::exit(2);
+            return v;
+        };
+        auto integer = [&](long lo, long hi) {
+            long v;
+            if (cli_long(PROG, name, optarg, lo, hi, &v) != 0)
+                std::exit(2);
+            return v;
+        };
         switch (o) {
-        case 'h': std::fputs(USAGE, stdout); return 0;
         case O_OUT: out_video = optarg; break;
         case O_CODEC: codec = optarg; break;
         case O_LCM: lcm_url = optarg; use_lcm = true; break;
         case O_PNG: png = optarg; break;
         case O_TRUTH: truth = optarg; break;
         case O_SCRIPT: script = optarg; break;
-        case O_FRAMES: frames = (int)cli_long_or_exit(PROG, name, optarg, 1, 1000000); break;
+        case O_FRAMES: frames = (int)integer(1, 1000000); break;
         case O_FPS: fps = num(0.1, 1000); break;
-        case O_SEED: cfg.seed = (uint64_t)cli_long_or_exit(PROG, name, optarg, 0, 1L << 53); break;
+        case O_SEED: cfg.seed = (uint64_t)integer(0, 1L << 53); break;
         case O_NOISE: cfg.noise_sigma = num(0, 50); break;
         case O_BLUR: cfg.blur_sigma_px = num(0, 10); break;
         case O_TILT: cfg.tilt_deg = num(-59, 59); break;
@@ -291,7 +255,8 @@ int main(int argc, char **argv)
         case O_SHADOW: cfg.shadow = num(0, 0.9); break;
         case O_SHADOW_AT: {
             double uv[2];
-            parse_list(name, optarg, 2, -10, 10, uv);
+            if (cli_doubles(PROG, name, optarg, 2, -10, 10, uv) != 0)
+                return 2;
             cfg.shadow_u = uv[0];
             cfg.shadow_v = uv[1];
             break;
@@ -299,28 +264,17 @@ int main(int argc, char **argv)
         case O_SHADOW_R: cfg.shadow_radius_px = num(0, 5000); break;
         case O_SHADOW_SOFT: cfg.shadow_soft_px = num(0, 5000); break;
         case O_EXPOSURE: cfg.exposure_s = num(0, 0.5); break;
-        case O_MJPG: cfg.jpeg_quality = (int)cli_long_or_exit(PROG, name, optarg, 1, 100); break;
+        case O_MJPG: cfg.jpeg_quality = (int)integer(1, 100); break;
         case O_FRONT: parse_bgr(name, optarg, cfg.front_bgr); break;
         case O_BACK: parse_bgr(name, optarg, cfg.back_bgr); break;
         case O_BALL: parse_bgr(name, optarg, cfg.ball_bgr); break;
         case O_CHANNEL: channel = optarg; break;
-        case O_JPEG: jpeg_q = (int)cli_long_or_exit(PROG, name, optarg, 1, 100); break;
+        case O_JPEG: jpeg_q = (int)integer(1, 100); break;
         case O_REALTIME: realtime = true; break;
-        case ':': {
-            std::string m = std::string(argv[optind - 1]) + " needs a value";
-            usage_error(m.c_str());
-            break;
-        }
-        default: {
-            std::string m = std::string("unknown option '") + argv[optind - 1] + "'";
-            usage_error(m.c_str());
-        }
         }
     }
-    if (optind < argc) {
-        std::string m = std::string("unexpected argument '") + argv[optind] + "'";
-        usage_error(m.c_str());
-    }
+    if (optind < argc)
+        cli_usage_error(PROG, USAGE, "unexpected argument '%s'", argv[optind]);
     if (out_video.empty() && !use_lcm && png.empty() && truth.empty()) {
         std::fprintf(stderr, "drl-camera: no output: give --out, --lcm, --png or --truth\n");
         return 2;
@@ -334,14 +288,18 @@ int main(int argc, char **argv)
                      script.c_str());
         return 2;
     }
-    for (const std::string *p : {&out_video, &png, &truth})
-        if (!p->empty() && !dir_ok(*p))
-            return 2;
     camera_t *cam;
     if (camera_create(&cfg, &cam) != CAMERA_OK) {
         std::fprintf(stderr, "drl-camera: bad camera settings (a lens that folds over, or a "
                              "camera below the robot's top)\n");
         return 2;
+    }
+    /* A missing output folder is created (and said); one that cannot be is a run-time error. */
+    if ((!out_video.empty() && cli_output_file(PROG, "--out", out_video.c_str()) != 0) ||
+        (!png.empty() && cli_output_file(PROG, "--png", png.c_str()) != 0) ||
+        (!truth.empty() && cli_output_file(PROG, "--truth", truth.c_str()) != 0)) {
+        camera_destroy(cam);
+        return 1;
     }
     cv::Mat img(cfg.height, cfg.width, CV_8UC3);
     cv::VideoWriter writer;

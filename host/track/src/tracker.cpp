@@ -1,0 +1,437 @@
+/* drl-track's per-frame tracker: colour table, coarse masks, blobs, refined soft centroids,
+ * the robot's patch pair and the ball (see track_tracker_t in track/track.h). */
+#include "track/track.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/imgproc.hpp>
+
+namespace {
+
+/* The colour table: 6 bits per BGR channel. */
+constexpr int LUT_BITS = 6;
+constexpr int LUT_SHIFT = 8 - LUT_BITS;
+
+inline int lut_index(const uint8_t *p)
+{
+    return ((p[0] >> LUT_SHIFT) << (2 * LUT_BITS)) | ((p[1] >> LUT_SHIFT) << LUT_BITS) |
+           (p[2] >> LUT_SHIFT);
+}
+
+bool hsv_in(const track_hsv_t &r, int h, int s, int v)
+{
+    bool hue = r.h_lo <= r.h_hi ? (h >= r.h_lo && h <= r.h_hi) : (h >= r.h_lo || h <= r.h_hi);
+    return hue && s >= r.s_lo && s <= r.s_hi && v >= r.v_lo && v <= r.v_hi;
+}
+
+/* Colour likelihood in an HSV box: 1 well inside, falling linearly to a small value at the
+ * box's edges (within 6 hue units, 30 S or V levels of a bound that is not the scale's end). */
+double soft_weight(const track_hsv_t &r, int h, int s, int v)
+{
+    auto ramp = [](double d, double w) { return std::clamp((d + 1) / w, 0.05, 1.0); };
+    double dh;
+    if (r.h_lo <= r.h_hi)
+        dh = std::min(h - r.h_lo, r.h_hi - h);
+    else
+        dh = h >= r.h_lo ? std::min(h - r.h_lo, 180 - h + r.h_hi) : std::min(h + 180 - r.h_lo, r.h_hi - h);
+    double w = ramp(dh, 6);
+    if (r.s_lo > 0)
+        w = std::min(w, ramp(s - r.s_lo, 30));
+    if (r.s_hi < 255)
+        w = std::min(w, ramp(r.s_hi - s, 30));
+    if (r.v_lo > 0)
+        w = std::min(w, ramp(v - r.v_lo, 30));
+    if (r.v_hi < 255)
+        w = std::min(w, ramp(r.v_hi - v, 30));
+    return w;
+}
+
+}  // namespace
+
+track_tracker_t::track_tracker_t(const track_config_t &cfg) : cfg_(cfg), geo_(cfg)
+{
+    std::string why;
+    assert(track_config_check(&cfg, &why) == TRACK_OK);
+    /* The colour table: every 6-bit-per-channel BGR cell, classified at its centre by the
+     * same HSV conversion OpenCV uses, so thresholds mean what they mean in cvtColor. */
+    const int n = 1 << (3 * LUT_BITS);
+    cv::Mat cells(1, n, CV_8UC3), hsv;
+    for (int i = 0; i < n; i++) {
+        cv::Vec3b &c = cells.at<cv::Vec3b>(0, i);
+        const int half = 1 << (LUT_SHIFT - 1);
+        c[0] = (uint8_t)(((i >> (2 * LUT_BITS)) << LUT_SHIFT) + half);
+        c[1] = (uint8_t)((((i >> LUT_BITS) & ((1 << LUT_BITS) - 1)) << LUT_SHIFT) + half);
+        c[2] = (uint8_t)(((i & ((1 << LUT_BITS) - 1)) << LUT_SHIFT) + half);
+    }
+    cv::cvtColor(cells, hsv, cv::COLOR_BGR2HSV);
+    lut_.assign(n, 0);
+    const track_hsv_t *ranges[3] = {&cfg_.ball, &cfg_.front, &cfg_.back};
+    for (auto &w : wlut_)
+        w.assign(n, 0);
+    for (int i = 0; i < n; i++) {
+        const cv::Vec3b &h = hsv.at<cv::Vec3b>(0, i);
+        for (int k = 0; k < 3; k++)
+            if (hsv_in(*ranges[k], h[0], h[1], h[2])) {
+                lut_[i] |= (uint8_t)(1 << k);
+                wlut_[k][i] = (uint8_t)std::lround(255 * soft_weight(*ranges[k], h[0], h[1], h[2]));
+            }
+    }
+    const int s = cfg_.coarse_step;
+    for (auto &m : coarse_)
+        m.create((cfg_.height + s - 1) / s, (cfg_.width + s - 1) / s, CV_8U);
+    if (cfg_.morph_px > 1)
+        kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(cfg_.morph_px, cfg_.morph_px));
+    for (auto &c : cand_)
+        c.reserve(64);
+}
+
+void track_tracker_t::coarse(const cv::Mat &bgr)
+{
+    const int s = cfg_.coarse_step;
+    const uint8_t *lut = lut_.data();
+    for (int r = 0; r < coarse_[0].rows; r++) {
+        const uint8_t *src = bgr.ptr<uint8_t>(r * s);
+        uint8_t *m0 = coarse_[0].ptr<uint8_t>(r), *m1 = coarse_[1].ptr<uint8_t>(r),
+                *m2 = coarse_[2].ptr<uint8_t>(r);
+        for (int c = 0; c < coarse_[0].cols; c++) {
+            uint8_t bits = lut[lut_index(src + 3 * c * s)];
+            m0[c] = (uint8_t)(-(bits & 1));
+            m1[c] = (uint8_t)(-((bits >> 1) & 1));
+            m2[c] = (uint8_t)(-((bits >> 2) & 1));
+        }
+    }
+}
+
+void track_tracker_t::candidates(int cls, std::vector<blob_t> *out, int min_area)
+{
+    const int s = cfg_.coarse_step;
+    out->clear();
+    cv::findContours(coarse_[cls], contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    for (const auto &ct : contours_) {
+        cv::Moments m = cv::moments(ct);
+        /* The polygon through boundary pixel centres misses half a pixel all round. */
+        double area = (m.m00 + 0.5 * cv::arcLength(ct, true) + 1.0) * s * s;
+        if (area < 0.5 * min_area || area > 2.0 * cfg_.max_blob_area_px)
+            continue;
+        cv::Rect br = cv::boundingRect(ct);
+        /* A patch cut by the image's edge is partly out of view: its centroid is biased, and
+         * a robot half out of view is not reported. (A ball there still is.) */
+        if (cls != TRACK_CLASS_BALL && (br.x == 0 || br.y == 0 || br.x + br.width >= coarse_[cls].cols ||
+            br.y + br.height >= coarse_[cls].rows))
+            continue;
+        blob_t b;
+        if (m.m00 > 0) {
+            b.u = m.m10 / m.m00 * s;
+            b.v = m.m01 / m.m00 * s;
+        } else {
+            b.u = (br.x + 0.5 * (br.width - 1)) * s;
+            b.v = (br.y + 0.5 * (br.height - 1)) * s;
+        }
+        b.area = area;
+        const int pad = s + 2;
+        b.box = cv::Rect(br.x * s - pad, br.y * s - pad, br.width * s + 2 * pad,
+                         br.height * s + 2 * pad) &
+                cv::Rect(0, 0, cfg_.width, cfg_.height);
+        out->push_back(b);
+    }
+    std::sort(out->begin(), out->end(), [](const blob_t &a, const blob_t &b) {
+        return a.area > b.area;
+    });
+    if (out->size() > 6)
+        out->resize(6);
+}
+
+bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2],
+                             double *area)
+{
+    if (b.box.width <= 0 || b.box.height <= 0)
+        return false;
+    const uint8_t *lut = lut_.data();
+    roi_mask_.create(b.box.height, b.box.width, CV_8U);
+    for (int r = 0; r < b.box.height; r++) {
+        const uint8_t *src = bgr.ptr<uint8_t>(b.box.y + r) + 3 * b.box.x;
+        uint8_t *dst = roi_mask_.ptr<uint8_t>(r);
+        for (int k = 0; k < b.box.width; k++)
+            dst[k] = (uint8_t)(-((lut[lut_index(src + 3 * k)] >> cls) & 1));
+    }
+    const cv::Mat *mask = &roi_mask_;
+    if (cfg_.morph_px > 1) {
+        cv::morphologyEx(roi_mask_, roi_open_, cv::MORPH_OPEN, kernel_, cv::Point(-1, -1), 1,
+                         cv::BORDER_CONSTANT, cv::Scalar(0));
+        mask = &roi_open_;
+    }
+    int n = cv::connectedComponentsWithStats(*mask, cc_labels_, cc_stats_, cc_centroids_, 8,
+                                             CV_32S);
+    int best = -1, best_area = 0;
+    for (int i = 1; i < n; i++) {
+        int a = cc_stats_.at<int>(i, cv::CC_STAT_AREA);
+        if (a > best_area) {
+            best_area = a;
+            best = i;
+        }
+    }
+    if (best < 0)
+        return false;
+    last_box_ = b.box;
+    last_label_ = best;
+    /* Soft centroid over the component grown by one pixel: each pixel weighted by its colour
+     * likelihood, so partly covered edge pixels count in part. */
+    const int x0 = std::max(0, cc_stats_.at<int>(best, cv::CC_STAT_LEFT) - 1),
+              y0 = std::max(0, cc_stats_.at<int>(best, cv::CC_STAT_TOP) - 1),
+              x1 = std::min(b.box.width - 1, cc_stats_.at<int>(best, cv::CC_STAT_LEFT) +
+                                                 cc_stats_.at<int>(best, cv::CC_STAT_WIDTH)),
+              y1 = std::min(b.box.height - 1, cc_stats_.at<int>(best, cv::CC_STAT_TOP) +
+                                                  cc_stats_.at<int>(best, cv::CC_STAT_HEIGHT));
+    const uint8_t *wl = wlut_[cls].data();
+    double sw = 0, su = 0, sv = 0;
+    for (int r = y0; r <= y1; r++) {
+        const int *lab0 = cc_labels_.ptr<int>(r);
+        const int *labm = cc_labels_.ptr<int>(std::max(0, r - 1));
+        const int *labp = cc_labels_.ptr<int>(std::min(b.box.height - 1, r + 1));
+        const uint8_t *src = bgr.ptr<uint8_t>(b.box.y + r) + 3 * b.box.x;
+        for (int k = x0; k <= x1; k++) {
+            const int km = std::max(0, k - 1), kp = std::min(b.box.width - 1, k + 1);
+            if (lab0[k] != best && lab0[km] != best && lab0[kp] != best && labm[k] != best &&
+                labp[k] != best)
+                continue;
+            const double w = wl[lut_index(src + 3 * k)];
+            sw += w;
+            su += w * k;
+            sv += w * r;
+        }
+    }
+    if (sw > 0) {
+        c[0] = b.box.x + su / sw;
+        c[1] = b.box.y + sv / sw;
+    } else {
+        c[0] = b.box.x + cc_centroids_.at<double>(best, 0);
+        c[1] = b.box.y + cc_centroids_.at<double>(best, 1);
+    }
+    *area = best_area;
+    return true;
+}
+
+double track_tracker_t::px_per_m(double u, double v, double z, field_point_t *where) const
+{
+    field_point_t p = geo_.to_field(u, v, z);
+    if (where)
+        *where = p;
+    double u0, v0, u1, v1, u2, v2;
+    const double d = 0.01;
+    if (!std::isfinite(p.x) || !geo_.to_pixel(p.x, p.y, z, &u0, &v0) ||
+        !geo_.to_pixel(p.x + d, p.y, z, &u1, &v1) || !geo_.to_pixel(p.x, p.y + d, z, &u2, &v2))
+        return 0;
+    /* sqrt of the local area scale: pixels per metre averaged over directions. */
+    return std::sqrt(std::fabs((u1 - u0) * (v2 - v0) - (v1 - v0) * (u2 - u0))) / d;
+}
+
+int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
+{
+    std::memset(out, 0, sizeof *out);
+    if (bgr.type() != CV_8UC3 || bgr.cols != cfg_.width || bgr.rows != cfg_.height)
+        return TRACK_ERR_MALFORMED;
+    coarse(bgr);
+    candidates(TRACK_CLASS_BALL, &cand_[0], cfg_.min_ball_area_px);
+    const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
+    const double lo = cfg_.area_tol[0], hi = cfg_.area_tol[1];
+
+    /* The ball first: the largest orange blob of about a ball's size there. */
+    double ball_c[2] = {0, 0}, ball_avoid[3] = {0, 0, 0};
+    for (const blob_t &b : cand_[0]) {
+        const double k = px_per_m(b.u, b.v, zb);
+        /* The ball's radius is its centre's height; with a height of 0 there is no size check. */
+        const double expect = M_PI * std::pow(zb * k, 2);
+        /* Only an upper bound: a ball by the robot can be partly hidden by its top, one in a
+         * dark corner partly below the window's value bound. */
+        if (!(k > 0) || (expect > 0 && b.area > hi * expect))
+            continue;
+        double c[2], a;
+        if (refine(bgr, TRACK_CLASS_BALL, b, c, &a) && a >= cfg_.min_ball_area_px &&
+            a <= cfg_.max_blob_area_px) {
+            out->ball_seen = 1;
+            ball_c[0] = c[0];
+            ball_c[1] = c[1];
+            out->ball_area_px = a;
+            /* The disc a patch never takes pixels from: the ball's outline plus its blur. */
+            ball_avoid[0] = c[0];
+            ball_avoid[1] = c[1];
+            ball_avoid[2] = zb * k + 1.5;
+            break;
+        }
+    }
+
+    /* The ball and its blurred rim (orange on green turns yellow) are never part of a patch:
+     * clear the ball's disc from the coarse patch masks, so a rim never joins or becomes a
+     * patch candidate. (At full resolution the opening cuts thin bridges.) */
+    if (out->ball_seen) {
+        const double s = cfg_.coarse_step;
+        for (int cls = 1; cls <= 2; cls++)
+            cv::circle(coarse_[cls], cv::Point((int)std::lround(ball_avoid[0] / s),
+                                               (int)std::lround(ball_avoid[1] / s)),
+                       (int)std::ceil((ball_avoid[2] - 1.5) / s), cv::Scalar(0), cv::FILLED);
+    }
+    candidates(TRACK_CLASS_FRONT, &cand_[1], cfg_.min_patch_area_px);
+    candidates(TRACK_CLASS_BACK, &cand_[2], cfg_.min_patch_area_px);
+    /* Patch candidates of a patch's size; their field points at the robot's top. */
+    const double patch_m2 = cfg_.patch_size_m[0] * cfg_.patch_size_m[1];
+    field_point_t pf_c[6], pb_c[6];
+    bool ok_f[6] = {false}, ok_b[6] = {false};
+    for (int cls = 1; cls <= 2; cls++) {
+        std::vector<blob_t> &cv_ = cand_[cls];
+        for (size_t i = 0; i < cv_.size() && i < 6; i++) {
+            const blob_t &b = cv_[i];
+            field_point_t fp;
+            const double k = px_per_m(b.u, b.v, z, &fp), expect = patch_m2 * k * k;
+            bool ok = k > 0 && b.area >= lo * expect && b.area <= hi * expect;
+            /* A blob centred on the ball is the ball's rim, never a patch. */
+            if (ok && out->ball_seen &&
+                std::hypot(b.u - ball_avoid[0], b.v - ball_avoid[1]) < ball_avoid[2])
+                ok = false;
+            (cls == 1 ? ok_f : ok_b)[i] = ok;
+            if (ok)
+                (cls == 1 ? pf_c : pb_c)[i] = fp;
+        }
+    }
+    /* The robot: the front/back pair whose distance on the field fits the patch distance,
+     * larger pairs first among those that fit. */
+    const double D = cfg_.patch_distance_m, tol = cfg_.patch_distance_tol;
+    const blob_t *bf = nullptr, *bb = nullptr;
+    double best = -1;
+    for (size_t i = 0; i < cand_[1].size() && i < 6; i++)
+        for (size_t j = 0; j < cand_[2].size() && j < 6; j++) {
+            if (!ok_f[i] || !ok_b[j])
+                continue;
+            double d = std::hypot(pf_c[i].x - pb_c[j].x, pf_c[i].y - pb_c[j].y);
+            if (std::fabs(d - D) > tol * D)
+                continue;
+            double score = cand_[1][i].area + cand_[2][j].area;
+            if (score > best) {
+                best = score;
+                bf = &cand_[1][i];
+                bb = &cand_[2][j];
+            }
+        }
+    if (bf) {
+        double cf[2], cb[2], af, ab;
+        const double kf = px_per_m(bf->u, bf->v, z), kb = px_per_m(bb->u, bb->v, z);
+        if (refine(bgr, TRACK_CLASS_FRONT, *bf, cf, &af) &&
+            refine(bgr, TRACK_CLASS_BACK, *bb, cb, &ab) && af >= cfg_.min_patch_area_px &&
+            ab >= cfg_.min_patch_area_px && af <= cfg_.max_blob_area_px &&
+            ab <= cfg_.max_blob_area_px && af >= lo * patch_m2 * kf * kf &&
+            ab >= lo * patch_m2 * kb * kb) {
+            field_point_t pf = geo_.to_field(cf[0], cf[1], z), pb = geo_.to_field(cb[0], cb[1], z);
+            double dx = pf.x - pb.x, dy = pf.y - pb.y, d = std::hypot(dx, dy);
+            out->front_px[0] = cf[0];
+            out->front_px[1] = cf[1];
+            out->back_px[0] = cb[0];
+            out->back_px[1] = cb[1];
+            out->front_area_px = af;
+            out->back_area_px = ab;
+            out->patch_distance_m = d;
+            if (std::fabs(d - D) <= tol * D) {
+                double th = std::atan2(dy, dx);
+                out->robot_seen = 1;
+                out->robot.theta = th;
+                out->robot.x = 0.5 * (pf.x + pb.x) + cfg_.robot_centre_offset_m * std::cos(th);
+                out->robot.y = 0.5 * (pf.y + pb.y) + cfg_.robot_centre_offset_m * std::sin(th);
+            }
+        }
+    }
+    if (out->ball_seen) {
+        /* ball_fit_unhidden needs the ball's component: refine it again if patches came after. */
+        double c[2] = {ball_c[0], ball_c[1]};
+        if (out->robot_seen) {
+            for (const blob_t &b : cand_[0])
+                if (b.box.contains(cv::Point((int)ball_c[0], (int)ball_c[1]))) {
+                    double a;
+                    if (refine(bgr, TRACK_CLASS_BALL, b, c, &a))
+                        ball_fit_unhidden(*out, c);
+                    break;
+                }
+        }
+        out->ball_px[0] = c[0];
+        out->ball_px[1] = c[1];
+        out->ball = geo_.to_field(c[0], c[1], zb);
+    }
+    return TRACK_OK;
+}
+
+bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2])
+{
+    /* Only a ball within reach of the robot's top in the image can be hidden by it. */
+    const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
+    const double half = cfg_.robot_size_m / 2, ct = std::cos(r.robot.theta),
+                 st = std::sin(r.robot.theta);
+    std::vector<cv::Point2f> &poly = top_poly_;
+    poly.resize(4);
+    const double local[4][2] = {{half, half}, {-half, half}, {-half, -half}, {half, -half}};
+    for (int i = 0; i < 4; i++) {
+        double x = r.robot.x + ct * local[i][0] - st * local[i][1];
+        double y = r.robot.y + st * local[i][0] + ct * local[i][1], u, v;
+        if (!geo_.to_pixel(x, y, z, &u, &v))
+            return false;
+        poly[(size_t)i] = cv::Point2f((float)u, (float)v);
+    }
+    /* Expected ball radius in pixels, from the geometry at the ball's place. */
+    field_point_t b = geo_.to_field(c[0], c[1], zb);
+    double u0, v0, u1, v1;
+    if (!geo_.to_pixel(b.x, b.y, zb, &u0, &v0) ||
+        !geo_.to_pixel(b.x + cfg_.ball_height_m, b.y, zb, &u1, &v1))
+        return false;
+    const double r_px = std::hypot(u1 - u0, v1 - v0);
+    if (cv::pointPolygonTest(poly, cv::Point2f((float)c[0], (float)c[1]), true) < -(r_px + 4))
+        return false;
+    comp_ = (cc_labels_ == last_label_);
+    cv::findContours(comp_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    if (contours_.empty())
+        return false;
+    size_t best = 0;
+    for (size_t i = 1; i < contours_.size(); i++)
+        if (contours_[i].size() > contours_[best].size())
+            best = i;
+    /* Outline points more than 2.5 px outside the top's outline are the ball's own edge. */
+    outline_.clear();
+    size_t hidden = 0;
+    for (const cv::Point &p : contours_[best]) {
+        cv::Point q = p + last_box_.tl();
+        if (cv::pointPolygonTest(poly, cv::Point2f((float)q.x, (float)q.y), true) < -2.5)
+            outline_.push_back(q);
+        else
+            hidden++;
+    }
+    if (hidden == 0 || outline_.size() < 10)
+        return false;
+    /* Algebraic circle fit (Kasa): x^2 + y^2 + D x + E y + F = 0 in least squares, about the
+     * points' mean for conditioning. */
+    double mx = 0, my = 0;
+    for (const cv::Point &p : outline_) {
+        mx += p.x;
+        my += p.y;
+    }
+    mx /= (double)outline_.size();
+    my /= (double)outline_.size();
+    cv::Matx33d A = cv::Matx33d::zeros();
+    cv::Vec3d rhs(0, 0, 0);
+    for (const cv::Point &p : outline_) {
+        double x = p.x - mx, y = p.y - my, w = -(x * x + y * y);
+        cv::Vec3d row(x, y, 1);
+        A += row * row.t();
+        rhs += w * row;
+    }
+    cv::Vec3d sol;
+    if (!cv::solve(A, rhs, sol, cv::DECOMP_CHOLESKY))
+        return false;
+    double cx = -sol[0] / 2, cy = -sol[1] / 2, rr = cx * cx + cy * cy - sol[2];
+    if (!(rr > 0))
+        return false;
+    /* Outline points are boundary pixel centres, about half a pixel inside the edge. */
+    double R = std::sqrt(rr) + 0.5;
+    if (std::fabs(R - r_px) > 0.35 * r_px)
+        return false;
+    c[0] = cx + mx;
+    c[1] = cy + my;
+    return true;
+}
