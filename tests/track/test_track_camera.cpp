@@ -112,12 +112,22 @@ void test_lens_model_matches_renderer(void **)
 
 /* ---- intrinsics files ---- */
 
-/* Writes text to the file p and reads it as intrinsics. */
-int intrinsics_from_text(const std::string &p, const char *text, track_camera_t *k, int *w,
-                         int *h, std::string *why)
+/* An intrinsics file read back: track_intrinsics_load's status, camera, image size, reason. */
+struct intrinsics_t {
+    int status;
+    track_camera_t k;
+    int w, h;
+    std::string why;
+};
+
+intrinsics_t intrinsics_from_text(const char *text)
 {
+    const std::string p = tmp_path("intrinsics.yml");
     write_file(p, text);
-    return track_intrinsics_load(p.c_str(), k, w, h, why);
+    intrinsics_t in{};
+    in.status = track_intrinsics_load(p.c_str(), &in.k, &in.w, &in.h, &in.why);
+    std::remove(p.c_str());
+    return in;
 }
 
 void test_intrinsics_opencv_yaml(void **)
@@ -139,27 +149,27 @@ void test_intrinsics_opencv_yaml(void **)
     const char *two_by_two = "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: "
                              "!!opencv-matrix\n   rows: 2\n   cols: 2\n   dt: d\n   data: [ 500, "
                              "0, 0, 500 ]\n";
-    const std::string p = tmp_path("ocv.yml");
-    track_camera_t k{};
-    int w = 0, h = 0;
-    std::string why;
-    assert_track_ok(intrinsics_from_text(p, opencv, &k, &w, &h, &why), why);
-    assert_int_equal(w, 640);
-    assert_int_equal(h, 480);
+    const intrinsics_t in = intrinsics_from_text(opencv);
+    assert_track_ok(in.status, in.why);
+    assert_int_equal(in.w, 640);
+    assert_int_equal(in.h, 480);
+    const track_camera_t &k = in.k;
     assert_true(k.fx == 560.12 && k.fy == 561.34 && k.cx == 319.5 && k.cy == 239.5);
     assert_true(k.dist[0] == -0.10123 && k.dist[1] == 0.012 && k.dist[2] == 0.0003 &&
                 k.dist[3] == -0.0002 && k.dist[4] == -0.0015);
     /* What we write reads back the same. */
     const std::string q = tmp_path("ocv2.yml");
+    std::string why;
+    int w = 0, h = 0;
     assert_int_equal(track_intrinsics_save(q.c_str(), k, 640, 480, 0.2, &why), TRACK_OK);
     track_camera_t k2{};
     assert_int_equal(track_intrinsics_load(q.c_str(), &k2, &w, &h, &why), TRACK_OK);
     assert_true(std::memcmp(&k.dist, &k2.dist, sizeof k.dist) == 0 && k2.fx == k.fx);
-    assert_int_equal(intrinsics_from_text(p, skew, &k, &w, &h, &why), TRACK_ERR_FORMAT);
-    assert_true(why.find("skew") != std::string::npos);
-    assert_int_equal(intrinsics_from_text(p, two_by_two, &k, &w, &h, &why), TRACK_ERR_FORMAT);
-    std::remove(p.c_str());
     std::remove(q.c_str());
+    const intrinsics_t bad_skew = intrinsics_from_text(skew);
+    assert_int_equal(bad_skew.status, TRACK_ERR_FORMAT);
+    assert_true(bad_skew.why.find("skew") != std::string::npos);
+    assert_int_equal(intrinsics_from_text(two_by_two).status, TRACK_ERR_FORMAT);
 }
 
 void test_intrinsics_ros_camera_info(void **)
@@ -178,19 +188,17 @@ void test_intrinsics_ros_camera_info(void **)
         "  data: [552.5, 0, 321.25, 0, 553.75, 238.5, 0, 0, 1]\n"
         "distortion_model: equidistant\ndistortion_coefficients:\n  rows: 1\n  cols: 4\n"
         "  data: [0.1, 0.01, 0, 0]\n";
-    const std::string p = tmp_path("ros.yaml");
-    track_camera_t k{};
-    int w = 0, h = 0;
-    std::string why;
-    assert_track_ok(intrinsics_from_text(p, ros, &k, &w, &h, &why), why);
-    assert_true(w == 640 && h == 480);
+    const intrinsics_t in = intrinsics_from_text(ros);
+    assert_track_ok(in.status, in.why);
+    assert_true(in.w == 640 && in.h == 480);
     /* camera_matrix, not projection_matrix, is the raw camera's. */
+    const track_camera_t &k = in.k;
     assert_true(k.fx == 552.5 && k.fy == 553.75 && k.cx == 321.25 && k.cy == 238.5);
     assert_true(k.dist[0] == -0.0987 && k.dist[1] == 0.0112 && k.dist[2] == -0.0004 &&
                 k.dist[3] == 0.0006 && k.dist[4] == 0);
-    assert_int_equal(intrinsics_from_text(p, fisheye, &k, &w, &h, &why), TRACK_ERR_FORMAT);
-    assert_true(why.find("equidistant") != std::string::npos);
-    std::remove(p.c_str());
+    const intrinsics_t bad = intrinsics_from_text(fisheye);
+    assert_int_equal(bad.status, TRACK_ERR_FORMAT);
+    assert_true(bad.why.find("equidistant") != std::string::npos);
 }
 
 void test_config_with_camera_model_round_trip(void **)
