@@ -18,6 +18,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "cli/cli.h"
+#include "drl_channels.h"
 #include "drl_image_t.h"
 #include "sim/camera.h"
 
@@ -63,7 +64,7 @@ const char *USAGE =
     "  --back-bgr B,G,R       back patch colour (default 220,90,20: blue)\n"
     "  --ball-bgr B,G,R       ball colour (default 20,110,250: orange)\n"
     "LCM:\n"
-    "  --channel NAME         channel (default DRL_IMAGE)\n"
+    "  --channel NAME         channel (default " DRL_CHANNEL_IMAGE ")\n"
     "  --jpeg Q               publish JPEG of quality 1..100 instead of raw BGR\n"
     "  --realtime             publish at --fps instead of as fast as possible\n"
     "  -h, --help             this text\n"
@@ -164,7 +165,7 @@ void script_random(cv::RNG &rng, camera_scene_t *s)
 int main(int argc, char **argv)
 {
     camera_config_t cfg = camera_default_config();
-    std::string out_video, lcm_url, png, truth, script = "drive", channel = "DRL_IMAGE";
+    std::string out_video, lcm_url, png, truth, script = "drive", channel = DRL_CHANNEL_IMAGE;
     std::string codec = "mjpg";
     bool use_lcm = false, realtime = false;
     int frames = 300, jpeg_q = 0;

@@ -24,6 +24,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "cli/cli.h"
+#include "drl_channels.h"
 #include "track/track.h"
 #include "track/track_lcm.h"
 
@@ -37,7 +38,7 @@ const char *USAGE =
     "       drl-track --calibrate-intrinsics OUT.yml (--video FILE | --images DIR)\n"
     "                 --chessboard COLSxROWS --square M\n"
     "Finds the robot (front and back colour patches) and the ball in overhead camera frames and\n"
-    "publishes drl.track_t (field frame of sim/field.h: m, rad) on LCM channel DRL_TRACK.\n"
+    "publishes drl.track_t (field frame of sim/field.h: m, rad) on LCM channel " DRL_CHANNEL_TRACK ".\n"
     "Source (exactly one):\n"
     "  --device /dev/videoN  a V4L2 camera (asks for the config's image size)\n"
     "  --video FILE          a video file (e.g. drl-camera --out)\n"
@@ -45,10 +46,10 @@ const char *USAGE =
     "  --images DIR          the images (.png, .jpg, .jpeg, .bmp) in a folder, in name order\n"
     "  --lcm-in URL          drl.image_t messages on LCM (\"\" = LCM's default URL), e.g.\n"
     "                        udpm://239.255.76.67:7667?ttl=0 or file:///x.lcmlog?speed=0\n"
-    "  --image-channel NAME  channel of --lcm-in (default DRL_IMAGE)\n"
+    "  --image-channel NAME  channel of --lcm-in (default " DRL_CHANNEL_IMAGE ")\n"
     "Output:\n"
     "  --lcm-out URL         where to publish (default: the --lcm-in URL, else LCM's default)\n"
-    "  --track-channel NAME  channel (default DRL_TRACK)\n"
+    "  --track-channel NAME  channel (default " DRL_CHANNEL_TRACK ")\n"
     "  --no-publish          do not publish (e.g. with --print)\n"
     "  --print               CSV on stdout, a header line then one line per frame:\n"
     "                        seq,utime,robot_seen,x,y,theta,ball_seen,ball_x,ball_y\n"
@@ -251,8 +252,8 @@ bool open_capture(const std::string &kind, const std::string &path, const track_
 
 int main(int argc, char **argv)
 {
-    std::string config_path, calibrate_out, device, video, image, image_channel = "DRL_IMAGE";
-    std::string track_channel = "DRL_TRACK", lcm_in, lcm_out, images_dir, intrinsics_path;
+    std::string config_path, calibrate_out, device, video, image, image_channel = DRL_CHANNEL_IMAGE;
+    std::string track_channel = DRL_CHANNEL_TRACK, lcm_in, lcm_out, images_dir, intrinsics_path;
     std::string csv_path, check_config, png_out, out_path, intr_out;
     bool have_lcm_in = false, have_lcm_out = false, publish = true, print = false, quiet = false;
     bool click = false, sample = false, have_corners = false;

@@ -8,6 +8,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "drl_channels.h"
+
 namespace {
 
 bool bad(std::string *why, const std::string &msg)
@@ -124,7 +126,7 @@ int track_image_view(const void *buf, size_t len, drl_image_t *view, std::string
 }
 
 track_runner_t::track_runner_t(track_tracker_t *tracker, lcm_t *out, const char *track_channel)
-    : tracker_(tracker), out_(out), channel_(track_channel ? track_channel : "DRL_TRACK"),
+    : tracker_(tracker), out_(out), channel_(track_channel ? track_channel : DRL_CHANNEL_TRACK),
       last_seq_(-1), sub_lcm_(nullptr), sub_(nullptr)
 {
     std::memset(&counts_, 0, sizeof counts_);
