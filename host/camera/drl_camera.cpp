@@ -280,15 +280,11 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "drl-camera: no output: give --out, --lcm, --png or --truth\n");
         return 2;
     }
-    if (codec != "mjpg" && codec != "ffv1") {
-        std::fprintf(stderr, "drl-camera: --codec: '%s' is not mjpg or ffv1\n", codec.c_str());
+    static const char *const CODECS[] = {"mjpg", "ffv1", nullptr};
+    static const char *const SCRIPTS[] = {"drive", "random", "empty", "still", nullptr};
+    if (cli_choice(PROG, "--codec", codec.c_str(), CODECS) < 0 ||
+        cli_choice(PROG, "--script", script.c_str(), SCRIPTS) < 0)
         return 2;
-    }
-    if (script != "drive" && script != "random" && script != "empty" && script != "still") {
-        std::fprintf(stderr, "drl-camera: unknown script '%s' (drive, random, empty, still)\n",
-                     script.c_str());
-        return 2;
-    }
     camera_t *cam;
     if (camera_create(&cfg, &cam) != CAMERA_OK) {
         std::fprintf(stderr, "drl-camera: bad camera settings (a lens that folds over, or a "

@@ -100,6 +100,8 @@ expect 2 "corners 1,2,3,4,5,6,7,x: value 8 'x' is not a number" -- "$TRACK" --ca
 expect 2 "frames 0: out of range; wants an integer in 1..1000000" -- "$CAM" --frames 0 --png "$T/x.png"
 expect 2 "k1 5: out of range; wants a number in .-0.9, 0.9." -- "$CAM" --k1 5 --png "$T/x.png"
 expect 2 "front-bgr 1,2: 2 values; wants 3 comma-separated numbers in .0, 255." -- "$CAM" --front-bgr 1,2 --png "$T/x.png"
+expect 2 "script walk: not one of: drive, random, empty, still" -- "$CAM" --script walk --png "$T/x.png"
+expect 2 "codec h264: not one of: mjpg, ffv1" -- "$CAM" --codec h264 --out "$T/x.avi"
 expect 2 "shadow-at 0.3,nan: value 2 'nan' is not a number" -- "$CAM" --shadow-at 0.3,nan --png "$T/x.png"
 expect 2 "frames abc: not an integer" -- "$BIN/drl-track-bench" --frames abc
 expect 2 "preset nope: not one of: default, wide, lab, harsh" -- "$BIN/drl-track-bench" --preset nope

@@ -87,7 +87,7 @@ int cli_double(const char *prog, const char *opt, const char *s, double lo, doub
 int cli_doubles(const char *prog, const char *opt, const char *s, int n, double lo, double hi,
                 double *out)
 {
-    char range[160], why[96];
+    char range[160], why[160];
     snprintf(range, sizeof range, "%d comma-separated numbers in [%g, %g]", n, lo, hi);
     int count = 1;
     for (const char *p = s; *p; p++)
