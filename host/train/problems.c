@@ -1,3 +1,4 @@
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -21,9 +22,47 @@ const problem_t *problem_find(const char *name)
     return NULL;
 }
 
-const char *problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
-                              const char *preset)
+void problem_sarsa_softmax(train_config_t *cfg, double alpha, double lambda, double gamma,
+                           sarsa_trace_t trace, double tau0, double tau_dec)
 {
+    cfg->sarsa.alpha = alpha;
+    cfg->sarsa.lambda = lambda;
+    cfg->sarsa.gamma = gamma;
+    cfg->sarsa.trace = trace;
+    cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
+    cfg->sarsa.trace_normalised = 0;
+    cfg->exp.explore = EXPLORE_SOFTMAX;
+    cfg->exp.tau0 = tau0;
+    cfg->exp.tau_dec = tau_dec;
+    cfg->exp.tau_schedule = TAU_SCHEDULE_PAPER;
+    cfg->exp.epsilon0 = 0.0;
+    cfg->exp.epsilon_decay = 1.0;
+    cfg->exp.terminal_bootstrap = 0;
+}
+
+int problem_fail(char *msg, size_t n, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (msg && n)
+        vsnprintf(msg, n, fmt, ap);
+    va_end(ap);
+    return RL_ERR_ARG;
+}
+
+int problem_on_off(const char *name, const char *value, int *out, char *msg, size_t n)
+{
+    if (strcmp(value, "on") && strcmp(value, "off"))
+        return problem_fail(msg, n, "--%s wants on or off", name);
+    *out = strcmp(value, "on") == 0;
+    return RL_OK;
+}
+
+int problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
+                      const char *preset, char *msg, size_t n)
+{
+    if (!prob)
+        return problem_fail(msg, n, "no such problem");
     memset(cfg, 0, sizeof *cfg);
     snprintf(cfg->problem, sizeof cfg->problem, "%s", prob->name);
     snprintf(cfg->scheme, sizeof cfg->scheme, "%s", scheme);
@@ -32,5 +71,5 @@ const char *problem_configure(const problem_t *prob, train_config_t *cfg, const 
     cfg->coord = coord_defaults(COORD_INDEPENDENT);
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     cfg->jobs = ncpu > 0 ? (int)ncpu : 1;
-    return prob->configure(cfg, scheme, preset);
+    return prob->configure(cfg, scheme, preset, msg, n);
 }

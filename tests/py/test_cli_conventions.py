@@ -235,7 +235,7 @@ def test_drl_eval_counts(opt, lo, hi, value, tmp_path):
     ([BIN / "drl-track", "--calibrate", "c.yml", "--image", "i.png", "--corners", "1,2,3,4,5,6,7,"],
      "drl-track: --corners 1,2,3,4,5,6,7,: value 8 '' is not a number; wants 8 comma-separated"),
     ([BIN / "drl-track", "--config", "c.yml", "--image", "i.png", "--csv", "new/x.csv", "--bogus"],
-     "drl-track: unknown option '--bogus'"),
+     "drl-track: unknown option --bogus"),
     ([BIN / "drl-track-bench", "--passes", "1e3"],
      "drl-track-bench: --passes 1e3: not an integer; wants an integer in 1..1000"),
     ([BIN / "drl-track-bench", "--calib", "none"],

@@ -192,6 +192,17 @@ int cli_output_file(const char *prog, const char *opt, const char *path)
 
 /* ---------------------------------------------------------------- options */
 
+void cli_bad_option(const char *prog, int c, char **argv)
+{
+    const char *arg = optind > 0 ? argv[optind - 1] : "";
+    if (c == ':')
+        fprintf(stderr, "%s: option %s needs a value\n", prog, arg);
+    else if (optopt > 0 && optopt < 256 && strncmp(arg, "--", 2) != 0)
+        fprintf(stderr, "%s: unknown option -%c\n", prog, optopt);
+    else
+        fprintf(stderr, "%s: unknown option %s\n", prog, arg);
+}
+
 int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[],
                const struct option *opts, int *index)
 {
@@ -203,17 +214,7 @@ int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[]
     }
     if (c != ':' && c != '?')
         return c;
-    /* The option as given: a long one is argv[optind - 1] (up to any '='), a short one optopt. */
-    char given[128];
-    const char *arg = argv[optind - 1];
-    if (optopt && !(arg[0] == '-' && arg[1] == '-'))
-        snprintf(given, sizeof given, "-%c", optopt);
-    else
-        snprintf(given, sizeof given, "%.*s", (int)strcspn(arg, "="), arg);
-    if (c == ':')
-        fprintf(stderr, "%s: %s needs a value\n", prog, given);
-    else
-        fprintf(stderr, "%s: unknown option '%s'\n", prog, given);
+    cli_bad_option(prog, c, (char **)argv);
     fputs(usage, stderr);
     exit(2);
 }

@@ -45,12 +45,18 @@ int cli_make_dir(const char *prog, const char *opt, const char *dir);
 /* The same for the directory part of an output file's path (nothing to do for a bare name). */
 int cli_output_file(const char *prog, const char *opt, const char *path);
 
-/* ---------------------------------------------------------------- options
- * getopt_long with the command-line conventions built in: optstring ":h", so opts must hold
+/* ---------------------------------------------------------------- options */
+
+/* What getopt_long (with ":" first in its short options and opterr = 0) refused: for c == ':'
+ * "PROG: option X needs a value", else "PROG: unknown option X". The caller then prints its
+ * usage to stderr and exits 2. */
+void cli_bad_option(const char *prog, int c, char **argv);
+
+/* getopt_long with the command-line conventions built in: optstring ":h", so opts must hold
  * {"help", no_argument, NULL, 'h'}. Returns the next option (and its index in opts through
  * *index if not NULL), or -1 after the last. -h/--help prints `usage` to stdout and exits 0; an
- * unknown option ("PROG: unknown option '--x'") or a missing value ("PROG: --x needs a value")
- * prints the message and `usage` to stderr and exits 2. */
+ * unknown option or a missing value prints cli_bad_option's message and `usage` to stderr and
+ * exits 2. */
 int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[],
                const struct option *opts, int *index);
 
