@@ -33,7 +33,7 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             libbox2d-dev libcmocka-dev \
             gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude \
             libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux \
-            python3 python3-venv valgrind
+            python3 python3-venv valgrind xvfb xdotool
 
 .PHONY: all deps deps-apt deps-py deps-java build build-asan build-valgrind java spy test \
         test-c test-py test-py-asan train bench valgrind reproduce-mcar3d reproduce-ballpush clean \

@@ -9,3 +9,9 @@ drl_add_program_test(test_track_cli SCRIPT test_track_cli.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
                      PROGRAMS drl-track drl-camera drl-track-bench LABELS track TIMEOUT 300)
 drl_add_unit_test(test_track_camera SOURCES test_track_camera.cpp LIBS drl_track_sim LABELS track)
+
+# drl-track --click on a virtual display, clicked with xdotool (Debian: xvfb, xdotool).
+find_program(DRL_XVFB_RUN xvfb-run REQUIRED)
+find_program(DRL_XDOTOOL xdotool REQUIRED)
+drl_add_program_test(test_track_click SCRIPT click_xvfb.sh ARGS ${CMAKE_BINARY_DIR}/bin
+                     PROGRAMS drl-track drl-camera LABELS track TIMEOUT 240)

@@ -166,7 +166,11 @@ bool list_images(const std::string &dir, std::vector<std::string> *out, std::str
     return true;
 }
 
-/* Click mode: the user clicks the four corners in field order. */
+/* Click mode: the user clicks the four corners in field order, told on the image which corner
+ * comes next; Backspace takes the last click back, Esc cancels. The window has no toolbar (its
+ * pixels are the frame's, so a click is a frame pixel). */
+const char *const CLICK_WINDOW = "drl-track --click";
+
 bool click_corners(const cv::Mat &frame, double out[4][2], std::string *why)
 {
     const char *disp = std::getenv("DISPLAY"), *way = std::getenv("WAYLAND_DISPLAY");
@@ -174,27 +178,49 @@ bool click_corners(const cv::Mat &frame, double out[4][2], std::string *why)
         *why = "--click needs a display (DISPLAY is not set); give the corners with --corners";
         return false;
     }
+    static const char *const names[4] = {
+        "(-L/2,-W/2): far from the goal, right (looking at the goal)",
+        "(+L/2,-W/2): goal line, right", "(+L/2,+W/2): goal line, left",
+        "(-L/2,+W/2): far from the goal, left"};
     struct st_t {
         std::vector<cv::Point2d> pts;
     } st;
+    std::fprintf(stderr, "drl-track: click the field's four corners in the window, in this order:\n");
+    for (int i = 0; i < 4; i++)
+        std::fprintf(stderr, "  %d. %s\n", i + 1, names[i]);
+    std::fprintf(stderr, "  (Backspace: undo the last click; Esc: cancel)\n");
     try {
-        const char *win = "drl-track: click the corners (-L/2,-W/2) (+L/2,-W/2) (+L/2,+W/2) (-L/2,+W/2)";
-        cv::namedWindow(win, cv::WINDOW_AUTOSIZE);
-        cv::setMouseCallback(win, [](int ev, int x, int y, int, void *u) {
-            if (ev == cv::EVENT_LBUTTONDOWN)
-                static_cast<st_t *>(u)->pts.emplace_back(x, y);
+        cv::namedWindow(CLICK_WINDOW, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+        cv::setMouseCallback(CLICK_WINDOW, [](int ev, int x, int y, int, void *u) {
+            auto *s = static_cast<st_t *>(u);
+            if (ev == cv::EVENT_LBUTTONDOWN && s->pts.size() < 4)
+                s->pts.emplace_back(x, y);
         }, &st);
         while (st.pts.size() < 4) {
-            cv::Mat show = frame.clone();
-            for (size_t i = 0; i < st.pts.size(); i++)
+            cv::Mat show = frame.channels() == 1 ? cv::Mat() : frame.clone();
+            if (frame.channels() == 1)
+                cv::cvtColor(frame, show, cv::COLOR_GRAY2BGR);
+            for (size_t i = 0; i < st.pts.size(); i++) {
                 cv::circle(show, st.pts[i], 4, cv::Scalar(0, 0, 255), 2);
-            cv::imshow(win, show);
+                cv::putText(show, std::to_string(i + 1), st.pts[i] + cv::Point2d(6, -6),
+                            cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 255), 1);
+            }
+            std::string line = "corner " + std::to_string(st.pts.size() + 1) + "/4 " +
+                               names[st.pts.size()];
+            // outlined text, so that it reads on any field and hides little of it
+            cv::putText(show, line, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                        cv::Scalar(0, 0, 0), 3);
+            cv::putText(show, line, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                        cv::Scalar(255, 255, 255), 1);
+            cv::imshow(CLICK_WINDOW, show);
             int k = cv::waitKey(30);
             if (k == 27) {
                 *why = "--click: cancelled";
                 cv::destroyAllWindows();
                 return false;
             }
+            if ((k == 8 || k == 127) && !st.pts.empty())
+                st.pts.pop_back();
         }
         cv::destroyAllWindows();
     } catch (const cv::Exception &e) {
