@@ -310,6 +310,41 @@ void test_track_calibration_fails_cleanly(void **)
     assert_int_equal(track_calibrate(grey, 2.0, &c, &why), TRACK_ERR_MALFORMED);
 }
 
+void test_track_calibration_without_goal_box(void **)
+{
+    /* The goal box painted over with carpet (a field without one, or it is hidden): the border
+     * alone cannot say which end is which, so calibration refuses; given the corners in field
+     * order (what --corners and --click pass), it takes their order and fits the true camera. */
+    camera_config_t cc = camera_default_config();
+    camera_t *cam = make_camera(cc);
+    track_config_t t = track_config_from_camera(cam);
+    cv::Mat img = render(cam, empty_scene(), 78);
+    double gu, gv, gu2, gv2; /* the goal's posts, projected: the box is outside them */
+    camera_project(cam, FIELD_LENGTH / 2, -0.25, 0, &gu, &gv);
+    camera_project(cam, FIELD_LENGTH / 2 + 0.2, 0.25, 0, &gu2, &gv2);
+    int cu = std::min((int)gu2 + 25, img.cols - 2); /* carpet beyond the goal box */
+    cv::Vec3b carpet = img.at<cv::Vec3b>(img.rows / 2, cu);
+    cv::Rect box(cv::Point((int)std::min(gu, gu2) + 4, (int)std::min(gv, gv2)),
+                 cv::Point((int)std::max(gu, gu2), (int)std::max(gv, gv2)));
+    box &= cv::Rect(0, 0, img.cols, img.rows);
+    img(box).setTo(cv::Scalar(carpet[0], carpet[1], carpet[2]));
+    track_config_t got = track_default_config();
+    std::string why;
+    assert_int_equal(track_calibrate(img, cc.pos_z, &got, &why), TRACK_ERR_NOTFOUND);
+    assert_true(why.find("which end") != std::string::npos);
+    track_calib_opts_t o{};
+    o.camera_height_m = cc.pos_z;
+    o.corners_px = t.corners_px;
+    assert_track_ok(track_calibrate_field(img, o, &got, nullptr, &why), why);
+    double worst = 0;
+    for (int i = 0; i < 4; i++)
+        worst = std::max(worst, std::hypot(got.corners_px[i][0] - t.corners_px[i][0],
+                                           got.corners_px[i][1] - t.corners_px[i][1]));
+    std::printf("# without the goal box, from given corners: worst corner %.3f px\n", worst);
+    assert_true(worst < 0.5);
+    camera_destroy(cam);
+}
+
 void test_track_geometry_inverts(void **)
 {
     camera_config_t cc = camera_default_config();
@@ -347,6 +382,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_track_calibration_round_trip),
         cmocka_unit_test(test_track_calibration_camera_turned),
         cmocka_unit_test(test_track_calibration_fails_cleanly),
+        cmocka_unit_test(test_track_calibration_without_goal_box),
         cmocka_unit_test(test_track_geometry_inverts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

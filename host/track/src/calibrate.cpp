@@ -314,6 +314,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
     white.setTo(0, topf < 8);
 
     cv::Point2d ext[4];  /* TL, TR, BR, BL in the image */
+    int user_of_ext[4] = {-1, -1, -1, -1}; /* with given corners: which one each ext[] is */
     if (opts.corners_px) {
         /* User corners, field order: put them in image order TL, TR, BR, BL by angle. */
         std::vector<cv::Point2d> c(4);
@@ -332,6 +333,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             if (s > e[2]) { e[2] = s; ext[2] = p; }
             if (d < e[3]) { e[3] = d; ext[3] = p; }
         }
+        for (int q = 0; q < 4; q++)
+            for (int i = 0; i < 4; i++)
+                if (c[(size_t)i] == ext[q])
+                    user_of_ext[q] = i;
     } else {
         std::vector<std::vector<cv::Point>> contours;
         cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -417,18 +422,37 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             }
         goal_score[kk] = acc;
     }
-    if (std::max(goal_score[0], goal_score[1]) < 4 * std::min(goal_score[0], goal_score[1]) + 1) {
-        fail(why, "cannot tell which end of the field has the goal (no goal box lines found "
-                  "outside either short side); give the corners in field order with --corners");
-        return TRACK_ERR_NOTFOUND;
-    }
-    const int goal_side = goal_score[0] > goal_score[1] ? short0 : short0 + 2;
-    double area2 = 0;
-    for (int i = 0; i < 4; i++)
-        area2 += corner[i].x * corner[(i + 1) % 4].y - corner[(i + 1) % 4].x * corner[i].y;
+    const bool goal_seen =
+        std::max(goal_score[0], goal_score[1]) >= 4 * std::min(goal_score[0], goal_score[1]) + 1;
     int idx[4];  /* field corner k is image corner idx[k] */
-    for (int kk = 0; kk < 4; kk++)
-        idx[kk] = area2 > 0 ? (goal_side + 2 - kk + 4) % 4 : (goal_side - 1 + kk + 4) % 4;
+    if (goal_seen) {
+        /* The goal box decides, whatever order given corners came in. */
+        const int goal_side = goal_score[0] > goal_score[1] ? short0 : short0 + 2;
+        double area2 = 0;
+        for (int i = 0; i < 4; i++)
+            area2 += corner[i].x * corner[(i + 1) % 4].y - corner[(i + 1) % 4].x * corner[i].y;
+        for (int kk = 0; kk < 4; kk++)
+            idx[kk] = area2 > 0 ? (goal_side + 2 - kk + 4) % 4 : (goal_side - 1 + kk + 4) % 4;
+    } else {
+        /* No goal box to be seen (hidden, or a field without one): only the user's order of
+         * the corners can say which end is which. */
+        bool ordered = opts.corners_px != nullptr;
+        for (int q = 0; ordered && q < 4; q++) {
+            ordered = user_of_ext[q] >= 0;
+            for (int j = 0; ordered && j < q; j++)
+                ordered = user_of_ext[j] != user_of_ext[q];
+        }
+        if (!ordered) {
+            fail(why, opts.corners_px
+                          ? "the given corners are not four distinct corners of the field"
+                          : "cannot tell which end of the field has the goal (no goal box lines "
+                            "found outside either short side); give the corners in field order "
+                            "with --corners or --click");
+            return TRACK_ERR_NOTFOUND;
+        }
+        for (int q = 0; q < 4; q++)
+            idx[user_of_ext[q]] = q;
+    }
     /* Samples with their field lines: field side kk runs from corner kk to corner kk + 1. */
     std::vector<sample_t> samples;
     for (int kk = 0; kk < 4; kk++) {
