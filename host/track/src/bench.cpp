@@ -38,6 +38,8 @@ const char *USAGE =
     "                     (drl-track --calibrate on a still frame, no intrinsics), intrinsics\n"
     "                     (the same with the camera's true intrinsics, as from a chessboard)\n"
     "  --calibrated       the same as --calib self (older name)\n"
+    "  --camera-height H  with --calib self: the height a user measured, 0.2..20 m, as\n"
+    "                     drl-track --calibrate --camera-height (default: none given)\n"
     "  -h, --help         this text\n"
     "With --calib self or intrinsics, colours are sampled from the still frame too (as\n"
     "drl-track --sample-colours) whenever the preset's colours are not the defaults.\n";
@@ -62,6 +64,7 @@ int main(int argc, char **argv)
     int frames = 200, passes = 5;
     long seed = 7;
     std::string preset = "default", calib = "exact";
+    double height = 0;
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
         {"frames", required_argument, nullptr, 'f'},
@@ -70,6 +73,7 @@ int main(int argc, char **argv)
         {"preset", required_argument, nullptr, 'P'},
         {"calib", required_argument, nullptr, 'c'},
         {"calibrated", no_argument, nullptr, 'C'},
+        {"camera-height", required_argument, nullptr, 'H'},
         {nullptr, 0, nullptr, 0},
     };
     static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", nullptr};
@@ -91,10 +95,16 @@ int main(int argc, char **argv)
             calib = optarg;
             break;
         case 'C': calib = "self"; break;
+        case 'H':
+            if (cli_double(PROG, "--camera-height", optarg, 0.2, 20, &height) != 0)
+                return 2;
+            break;
         }
     }
     if (optind < argc)
         cli_usage_error(PROG, USAGE, "unexpected argument '%s'", argv[optind]);
+    if (height > 0 && calib != "self")
+        cli_usage_error(PROG, USAGE, "--camera-height goes with --calib self");
     cv::setNumThreads(1);
     camera_config_t cc;
     track_sim_preset(preset, &cc);
@@ -117,7 +127,8 @@ int main(int argc, char **argv)
         track_config_t base = track_default_config();
         /* With --calib intrinsics, only the model's intrinsics are used (not its pose). */
         const track_camera_t in = track_sim_camera_model(cam);
-        track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, 0, nullptr, 0, nullptr, nullptr};
+        track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, height, nullptr, 0,
+                                 nullptr, nullptr};
         track_calib_report_t rep;
         std::string why;
         auto t0 = std::chrono::steady_clock::now();
@@ -128,8 +139,9 @@ int main(int argc, char **argv)
         double cal_s = secs_since(t0);
         double C[3];
         camera_position(cam, C);
-        calib_note = (calib == "self" ? "self-calibration on a still frame"
-                                      : "the true intrinsics + pose from a still frame");
+        calib_note = (calib != "self" ? "the true intrinsics + pose from a still frame"
+                      : height > 0 ? "self-calibration on a still frame, camera height given"
+                                   : "self-calibration on a still frame");
         std::printf("calibration: %.2f s, %d samples, rms %.3f mm, max %.3f mm; f %.1f px (true "
                     "%.1f), k1 %.4f (true %.4f), k2 %.4f (true %.4f); camera (%.4f, %.4f, %.4f) "
                     "m, true (%.4f, %.4f, %.4f)\n",

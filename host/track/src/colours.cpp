@@ -286,7 +286,10 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
     track_hsv_t w[3];
     for (int i = 0; i < 3; i++) {
         /* Up to 10 hue units beyond the core on each side, but at most half-way to the nearest
-         * other core (or the carpet). */
+         * other core (or the carpet). Letting neighbours' margins overlap instead (up to the
+         * other core) halved the ball's p95 error on the lab camera, where half-way cuts its
+         * yellow side short, but merged the ball's rim with a yellow front patch when the robot
+         * pushed it (worst ball error 5.7 mm over a pushing video): kept half-way. */
         int m_hi = 10, m_lo = 10;
         for (int j = 0; j < 4; j++) {
             if (j == i)
@@ -309,10 +312,12 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
         }
         w[i].h_lo = (cores[i].lo - std::max(0, m_lo) + 180) % 180;
         w[i].h_hi = (cores[i].hi + std::max(0, m_hi)) % 180;
-        /* Saturation and value drop at blurred edges and in shadow: generous lower bounds. */
+        /* Saturation and value drop at blurred edges and in shadow: generous lower bounds, but
+         * not below V 60, where hue is mostly noise (dark rim pixels then bias the centroids:
+         * the robot's p95 on the lab camera was 1.2 mm with V >= 46, 0.8 mm with V >= 60). */
         w[i].s_lo = std::max(50, cores[i].s10 / 2);
         w[i].s_hi = 255;
-        w[i].v_lo = std::max(30, (int)(0.4 * cores[i].v10));
+        w[i].v_lo = std::max(60, (int)(0.4 * cores[i].v10));
         w[i].v_hi = 255;
     }
     track_hsv_t wf = w[0], wb = w[1], wball = w[2];

@@ -561,6 +561,15 @@ int main(int argc, char **argv)
                      cfg.corners_px[3][0], cfg.corners_px[3][1], cfg.camera_xyz[0],
                      cfg.camera_xyz[1], cfg.camera_xyz[2], rep.focal_px, rep.k1, rep.k2,
                      intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)");
+        if (intrinsics_path.empty() && camera_height <= 0)
+            std::fprintf(stderr,
+                         "drl-track: note: from one near-vertical view the camera's height trades "
+                         "against its focal length (found %.3f m, %.1f px); the robot's marker "
+                         "75 mm up is placed through that height. Measure it once with a tape "
+                         "and calibrate with --camera-height H (to +-5 cm; on a lab-like camera "
+                         "the robot's p95 error fell from 1.7 to 0.9-1.1 mm), or give "
+                         "--intrinsics from a chessboard\n",
+                         cfg.camera_xyz[2], rep.focal_px);
         if (sample)
             std::fprintf(stderr, "drl-track: colours: %s\n", colours.c_str());
         if (lin)
