@@ -9,6 +9,10 @@
 # Usage: click_xvfb.sh BIN_DIR
 set -euo pipefail
 BIN=$1
+# In the sanitizer build: the GUI libraries' own end-of-process allocations are not ours, and
+# libxkbcommon's strndup of a counted string trips strict_string_checks (a false positive).
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "$0")" && pwd)/lsan_gui.supp"
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}strict_string_checks=0"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -46,7 +50,8 @@ click_run() {
     local name=$1
     shift
     timeout 60 xvfb-run -a -s "-screen 0 1024x768x24" bash "$T/click.sh" "$T/$name.out" \
-        "$T/$name.yml" "$T/empty.png" "$BIN" "$@" || fail "$name: xvfb-run or drl-track hung"
+        "$T/$name.yml" "$T/empty.png" "$BIN" "$@" ||
+        { cat "$T/$name.out" 2> /dev/null; fail "$name: xvfb-run, xdotool or drl-track failed"; }
 }
 p0=${c[0]},${c[1]} p1=${c[2]},${c[3]} p2=${c[4]},${c[5]} p3=${c[6]},${c[7]}
 
