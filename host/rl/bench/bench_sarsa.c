@@ -35,17 +35,15 @@ static void triad(float *restrict w, const float *restrict e, float c, size_t n)
         wv[i] += ev[i] * c;
 }
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: bench-sarsa [--reps N]   (or: bench-sarsa [REPS])\n"
-               "\n"
-               "Times the dense SARSA(lambda) update (3, 5 and 9 actions x 2928 features)\n"
-               "against a plain triad over the same arrays (the memory bound) and prints ns per\n"
-               "call, GB/s and GFLOP/s.\n"
-               "\n"
-               "  --reps N     timed calls per kernel, 10..100000000 (default 20000)\n"
-               "  -h, --help   this text\n");
-}
+static const char USAGE[] =
+    "usage: bench-sarsa [--reps N]   (or: bench-sarsa [REPS])\n"
+    "\n"
+    "Times the dense SARSA(lambda) update (3, 5 and 9 actions x 2928 features)\n"
+    "against a plain triad over the same arrays (the memory bound) and prints ns per\n"
+    "call, GB/s and GFLOP/s.\n"
+    "\n"
+    "  --reps N     timed calls per kernel, 10..100000000 (default 20000)\n"
+    "  -h, --help   this text\n";
 
 int main(int argc, char **argv)
 {
@@ -53,26 +51,18 @@ int main(int argc, char **argv)
     static const struct option longopts[] = {{"help", no_argument, NULL, 'h'},
                                              {"reps", required_argument, NULL, 'r'},
                                              {NULL, 0, NULL, 0}};
-    opterr = 0;
     int c;
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        if (c == 'h') {
-            usage(stdout);
-            return 0;
-        } else if (c == 'r') {
+    while ((c = cli_getopt("bench-sarsa", USAGE, argc, argv, longopts, NULL)) != -1) {
+        if (c == 'r') {
             if (cli_int("bench-sarsa", "--reps", optarg, 10, 100000000, &reps))
                 return 2;
-        } else {
-            cli_bad_option("bench-sarsa", c, argv);
-            usage(stderr);
-            return 2;
         }
     }
     if (optind < argc && cli_int("bench-sarsa", "REPS", argv[optind++], 10, 100000000, &reps))
         return 2;
     if (optind < argc) {
         fprintf(stderr, "bench-sarsa: unexpected argument '%s'\n", argv[optind]);
-        usage(stderr);
+        fputs(USAGE, stderr);
         return 2;
     }
     const size_t F = 2928; /* 9 x 6 x 9 x 6 = 2916 features, padded to 16 */

@@ -20,18 +20,16 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: ballpush_bench [--steps N] [--seed N]   (or: ballpush_bench [STEPS [SEED]])\n"
-               "\n"
-               "Simulated ball-pushing control steps per second on one core: random DRL actions,\n"
-               "noise on, episodes reset as they end. Prints one line of figures and a hash of\n"
-               "the observations at episode ends (equal hashes: bit-identical simulations).\n"
-               "\n"
-               "  --steps N    control steps to simulate, 1..1000000000 (default 200000)\n"
-               "  --seed N     random seed, 0..2^64-1 (default 1)\n"
-               "  -h, --help   this text\n");
-}
+static const char USAGE[] =
+    "usage: ballpush_bench [--steps N] [--seed N]   (or: ballpush_bench [STEPS [SEED]])\n"
+    "\n"
+    "Simulated ball-pushing control steps per second on one core: random DRL actions,\n"
+    "noise on, episodes reset as they end. Prints one line of figures and a hash of\n"
+    "the observations at episode ends (equal hashes: bit-identical simulations).\n"
+    "\n"
+    "  --steps N    control steps to simulate, 1..1000000000 (default 200000)\n"
+    "  --seed N     random seed, 0..2^64-1 (default 1)\n"
+    "  -h, --help   this text\n";
 
 int main(int argc, char **argv)
 {
@@ -41,22 +39,14 @@ int main(int argc, char **argv)
                                              {"steps", required_argument, NULL, 's'},
                                              {"seed", required_argument, NULL, 'r'},
                                              {NULL, 0, NULL, 0}};
-    opterr = 0;
     int c;
-    while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
-        if (c == 'h') {
-            usage(stdout);
-            return 0;
-        } else if (c == 's') {
+    while ((c = cli_getopt("ballpush_bench", USAGE, argc, argv, longopts, NULL)) != -1) {
+        if (c == 's') {
             if (cli_long("ballpush_bench", "--steps", optarg, 1, 1000000000L, &steps))
                 return 2;
         } else if (c == 'r') {
             if (cli_u64("ballpush_bench", "--seed", optarg, &seed))
                 return 2;
-        } else {
-            cli_bad_option("ballpush_bench", c, argv);
-            usage(stderr);
-            return 2;
         }
     }
     /* The older positional form: STEPS [SEED]. */
@@ -66,7 +56,7 @@ int main(int argc, char **argv)
         return 2;
     if (optind < argc) {
         fprintf(stderr, "ballpush_bench: unexpected argument '%s'\n", argv[optind]);
-        usage(stderr);
+        fputs(USAGE, stderr);
         return 2;
     }
     ballpush_t *bp;
