@@ -313,7 +313,7 @@ double ballpush_last_goal_y(const ballpush_t *bp) { return bp->goal_y; }
 
 int ballpush_steps(const ballpush_t *bp) { return bp->steps; }
 
-/* env_t adapters: the void* signatures of rl/env.h. */
+/* env_t adapters: the void* signatures of sim/env.h. */
 static void env_reset(void *self, rl_rng_t *rng) { ballpush_reset(self, rng); }
 static void env_observe(const void *self, double *x) { ballpush_observe(self, x); }
 static void env_step(void *self, const double *cmd, rl_rng_t *rng, env_step_t *out)

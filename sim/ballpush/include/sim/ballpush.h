@@ -1,6 +1,6 @@
 /* Ball-pushing simulator (Leottau et al. 2016, section 3.2): a MiaBot Pro pushes a golf ball
  * towards the goal on a 1.5 m x 1.0 m field, simulated top-down with Box2D 2.4 behind this plain
- * C API, offered to the learners as an env_t (rl/env.h).
+ * C API, offered to the learners as an env_t (sim/env.h).
  *
  * Environment (numbers in sim/ballpush_preset.h, frame in sim/field.h, features and signs in
  * sim/ballpush_state.h):
