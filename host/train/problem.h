@@ -9,6 +9,7 @@
 
 #include "rl/coord.h"
 #include "sim/env.h"
+#include "sim/field.h"
 #include "rl/experiment.h"
 #include "rl/rbf.h"
 #include "rl/scheme.h"
@@ -84,6 +85,9 @@ void problem_sarsa_softmax(train_config_t *cfg, double alpha, double lambda, dou
 /* For the problems' set_option: an "on"/"off" value of option --name into *out (1/0).
  * Returns RL_OK, or RL_ERR_ARG with the reason in msg. */
 int problem_on_off(const char *name, const char *value, int *out, char *msg, size_t n);
+
+/* For the problems' poses hook: robot x, y, theta and ball x, y into pose5; returns 0. */
+int problem_pose5(const field_pose_t *robot, const field_point_t *ball, double *pose5);
 
 /* For the problems' hooks: writes the message (printf format) into msg and returns
  * RL_ERR_ARG. */

@@ -136,12 +136,7 @@ static int poses(void *handle, double *pose5)
     field_pose_t r;
     field_point_t b;
     dribbling_get(handle, &r, &b, NULL);
-    pose5[0] = r.x;
-    pose5[1] = r.y;
-    pose5[2] = r.theta;
-    pose5[3] = b.x;
-    pose5[4] = b.y;
-    return 0;
+    return problem_pose5(&r, &b, pose5);
 }
 
 static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int n,

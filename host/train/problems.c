@@ -44,6 +44,16 @@ int problem_fail(char *msg, size_t n, const char *fmt, ...)
     return RL_ERR_ARG;
 }
 
+int problem_pose5(const field_pose_t *robot, const field_point_t *ball, double *pose5)
+{
+    pose5[0] = robot->x;
+    pose5[1] = robot->y;
+    pose5[2] = robot->theta;
+    pose5[3] = ball->x;
+    pose5[4] = ball->y;
+    return 0;
+}
+
 int problem_on_off(const char *name, const char *value, int *out, char *msg, size_t n)
 {
     if (strcmp(value, "on") && strcmp(value, "off"))
