@@ -2,7 +2,7 @@
 # Beyond the paper: the coordinated DRL schemes (DRL-CA in both forms, DRL-Lenient) beside
 # DRL-Independent and CRL on the 3-D mountain car (25 runs x 300 episodes, seeds COORD_SEEDS,
 # default 1 2 3 4) and on ball-pushing (25 runs x 1000 episodes, seeds COORD_PUSH_SEEDS,
-# default 1; each scheme's best policy over 1000 greedy episodes), and ball-dribbling
+# default 1 2 3 4; each scheme's best policy over 1000 greedy episodes), and ball-dribbling
 # (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000, seed 1). COORD_PUSH_SCHEMES and
 # COORD_DRIB_SCHEMES pick the schemes of those two. COORD_PARTS (default
 # "mcar3d ballpush dribbling") picks the parts, so that they can run side by side. Into OUT/
@@ -32,7 +32,7 @@ repro_usage() {
 usage: tools/reproduce_coordination.sh [OUT] [DRL-TRAIN OPTIONS ...]
 
 DRL-CA (both forms) and DRL-Lenient beside DRL-Independent and CRL on the 3-D mountain car
-(seeds COORD_SEEDS, default "1 2 3 4"), ball-pushing (COORD_PUSH_SEEDS, default "1") and
+(seeds COORD_SEEDS, default "1 2 3 4"), ball-pushing (COORD_PUSH_SEEDS, default "1 2 3 4") and
 ball-dribbling (COORD_DRIB_RUNS x COORD_DRIB_EPISODES, default 10 x 1000), into OUT (default
 results/coordination): one experiment folder per variant (log, policies, manifest.json), the
 evaluations, curves.png per problem, coordination.md. Experiments already done (their manifest
@@ -97,7 +97,7 @@ done
 [[ $parts == *" mcar3d "* ]] && for seed in ${COORD_CA_POLICY_SEEDS-1}; do
   train drl-ca "$out/mcar3d/seed$seed" mcar3d drl-ca --seed "$seed" "$@"
 done
-[[ $parts == *" ballpush "* ]] && for seed in ${COORD_PUSH_SEEDS-1}; do
+[[ $parts == *" ballpush "* ]] && for seed in ${COORD_PUSH_SEEDS-1 2 3 4}; do
   d="$out/ballpush/seed$seed"
   for scheme in ${COORD_PUSH_SCHEMES-drl drl-ca drl-lenient drl-ca-inc crl}; do
     train "$scheme" "$d" ballpush "$scheme" --seed "$seed" "$@"
