@@ -144,6 +144,56 @@ void track_tracker_t::candidates(int cls, std::vector<blob_t> *out, int min_area
         out->resize(6);
 }
 
+/* The colour-mixing model of a patch's edge pixels: P, the mean colour of the component's
+ * pixels, and G, the per-channel median of the pixels around it that are of no tracked colour
+ * (the robot's top). An edge pixel p holds the fraction a = (p - G).(P - G) / |P - G|^2 of
+ * patch. All three channels count, so the full-resolution luminance carries the edge where a
+ * camera's 4:2:0 chroma (half resolution) blurs the hue. Fills P and PG = P - G; returns
+ * |P - G|^2, or 0 when there is too little around the patch to tell. */
+static double mixing_model(const cv::Mat &bgr, const cv::Rect &box, const cv::Mat &labels, int best,
+                           const uint8_t *lut, double P[3], double PG[3])
+{
+    int np = 0;
+    std::vector<uint8_t> bg[3];
+    P[0] = P[1] = P[2] = 0;
+    for (int r = 0; r < box.height; r++) {
+        const int *lab = labels.ptr<int>(r);
+        const uint8_t *src = bgr.ptr<uint8_t>(box.y + r) + 3 * box.x;
+        for (int k = 0; k < box.width; k++) {
+            const uint8_t *q = src + 3 * k;
+            if (lab[k] == best) {
+                for (int ch = 0; ch < 3; ch++)
+                    P[ch] += q[ch];
+                np++;
+                continue;
+            }
+            if (lut[lut_index(q)])
+                continue; /* a tracked colour: not the background */
+            bool near = false; /* within 2 px of the component: its blurred edge */
+            for (int dr = -2; dr <= 2 && !near; dr++)
+                for (int dk = -2; dk <= 2 && !near; dk++) {
+                    const int rr = r + dr, kk = k + dk;
+                    near = rr >= 0 && rr < box.height && kk >= 0 && kk < box.width &&
+                           labels.ptr<int>(rr)[kk] == best;
+                }
+            if (!near)
+                for (int ch = 0; ch < 3; ch++)
+                    bg[ch].push_back(q[ch]);
+        }
+    }
+    if (np == 0 || bg[0].size() < 8)
+        return 0;
+    double pg2 = 0;
+    for (int ch = 0; ch < 3; ch++) {
+        P[ch] /= np;
+        auto mid = bg[ch].begin() + (long)bg[ch].size() / 2;
+        std::nth_element(bg[ch].begin(), mid, bg[ch].end());
+        PG[ch] = P[ch] - *mid;
+        pg2 += PG[ch] * PG[ch];
+    }
+    return pg2 > 400 ? pg2 : 0; /* colours 20 levels apart at least */
+}
+
 bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2],
                              double *area)
 {
@@ -187,6 +237,13 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
                                                   cc_stats_.at<int>(best, cv::CC_STAT_HEIGHT));
     const uint8_t *wl = wlut_[cls].data();
     double sw = 0, su = 0, sv = 0;
+    /* Patches: each pixel weighted by its fraction of patch colour (the mixing model); the
+     * ball keeps the colour likelihood (around it the background is carpet, lines and the
+     * robot, too mixed for one background colour: the model made its p95 worse). */
+    double P[3] = {0, 0, 0}, PG[3] = {0, 0, 0};
+    const double pg2 =
+        cls == TRACK_CLASS_BALL ? 0 : mixing_model(bgr, b.box, cc_labels_, best, lut, P, PG);
+    const double G[3] = {P[0] - PG[0], P[1] - PG[1], P[2] - PG[2]};
     for (int r = y0; r <= y1; r++) {
         const int *lab0 = cc_labels_.ptr<int>(r);
         const int *labm = cc_labels_.ptr<int>(std::max(0, r - 1));
@@ -197,7 +254,13 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
             if (lab0[k] != best && lab0[km] != best && lab0[kp] != best && labm[k] != best &&
                 labp[k] != best)
                 continue;
-            const double w = wl[lut_index(src + 3 * k)];
+            const uint8_t *q = src + 3 * k;
+            double w = wl[lut_index(q)];
+            if (pg2 > 0) {
+                const double a =
+                    ((q[0] - G[0]) * PG[0] + (q[1] - G[1]) * PG[1] + (q[2] - G[2]) * PG[2]) / pg2;
+                w = 255 * std::clamp(a, 0.0, 1.0);
+            }
             sw += w;
             su += w * k;
             sv += w * r;
