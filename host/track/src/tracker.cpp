@@ -84,6 +84,7 @@ track_tracker_t::track_tracker_t(const track_config_t &cfg) : cfg_(cfg), geo_(cf
         m.create((cfg_.height + s - 1) / s, (cfg_.width + s - 1) / s, CV_8U);
     if (cfg_.morph_px > 1)
         kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(cfg_.morph_px, cfg_.morph_px));
+    mix_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
     for (auto &c : cand_)
         c.reserve(64);
 }
@@ -150,14 +151,20 @@ void track_tracker_t::candidates(int cls, std::vector<blob_t> *out, int min_area
  * patch. All three channels count, so the full-resolution luminance carries the edge where a
  * camera's 4:2:0 chroma (half resolution) blurs the hue. Fills P and PG = P - G; returns
  * |P - G|^2, or 0 when there is too little around the patch to tell. */
-static double mixing_model(const cv::Mat &bgr, const cv::Rect &box, const cv::Mat &labels, int best,
-                           const uint8_t *lut, double P[3], double PG[3])
+double track_tracker_t::mixing_model(const cv::Mat &bgr, const cv::Rect &box, int best, double P[3],
+                                     double PG[3])
 {
+    /* The component grown by 2 px: its blurred edge, never background. */
+    comp_ = (cc_labels_ == best);
+    cv::dilate(comp_, comp_dil_, mix_kernel_);
+    const uint8_t *lut = lut_.data();
     int np = 0;
-    std::vector<uint8_t> bg[3];
+    for (auto &v : mix_bg_)
+        v.clear();
     P[0] = P[1] = P[2] = 0;
     for (int r = 0; r < box.height; r++) {
-        const int *lab = labels.ptr<int>(r);
+        const int *lab = cc_labels_.ptr<int>(r);
+        const uint8_t *near = comp_dil_.ptr<uint8_t>(r);
         const uint8_t *src = bgr.ptr<uint8_t>(box.y + r) + 3 * box.x;
         for (int k = 0; k < box.width; k++) {
             const uint8_t *q = src + 3 * k;
@@ -165,29 +172,19 @@ static double mixing_model(const cv::Mat &bgr, const cv::Rect &box, const cv::Ma
                 for (int ch = 0; ch < 3; ch++)
                     P[ch] += q[ch];
                 np++;
-                continue;
-            }
-            if (lut[lut_index(q)])
-                continue; /* a tracked colour: not the background */
-            bool near = false; /* within 2 px of the component: its blurred edge */
-            for (int dr = -2; dr <= 2 && !near; dr++)
-                for (int dk = -2; dk <= 2 && !near; dk++) {
-                    const int rr = r + dr, kk = k + dk;
-                    near = rr >= 0 && rr < box.height && kk >= 0 && kk < box.width &&
-                           labels.ptr<int>(rr)[kk] == best;
-                }
-            if (!near)
+            } else if (!near[k] && !lut[lut_index(q)]) { /* no tracked colour, not the edge */
                 for (int ch = 0; ch < 3; ch++)
-                    bg[ch].push_back(q[ch]);
+                    mix_bg_[ch].push_back(q[ch]);
+            }
         }
     }
-    if (np == 0 || bg[0].size() < 8)
+    if (np == 0 || mix_bg_[0].size() < 8)
         return 0;
     double pg2 = 0;
     for (int ch = 0; ch < 3; ch++) {
         P[ch] /= np;
-        auto mid = bg[ch].begin() + (long)bg[ch].size() / 2;
-        std::nth_element(bg[ch].begin(), mid, bg[ch].end());
+        auto mid = mix_bg_[ch].begin() + (long)mix_bg_[ch].size() / 2;
+        std::nth_element(mix_bg_[ch].begin(), mid, mix_bg_[ch].end());
         PG[ch] = P[ch] - *mid;
         pg2 += PG[ch] * PG[ch];
     }
@@ -242,7 +239,7 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
      * robot, too mixed for one background colour: the model made its p95 worse). */
     double P[3] = {0, 0, 0}, PG[3] = {0, 0, 0};
     const double pg2 =
-        cls == TRACK_CLASS_BALL ? 0 : mixing_model(bgr, b.box, cc_labels_, best, lut, P, PG);
+        cls == TRACK_CLASS_BALL ? 0 : mixing_model(bgr, b.box, best, P, PG);
     const double G[3] = {P[0] - PG[0], P[1] - PG[1], P[2] - PG[2]};
     for (int r = y0; r <= y1; r++) {
         const int *lab0 = cc_labels_.ptr<int>(r);

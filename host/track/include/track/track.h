@@ -180,6 +180,8 @@ private:
     void coarse(const cv::Mat &bgr);
     void candidates(int cls, std::vector<blob_t> *out, int min_area);
     bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area);
+    double mixing_model(const cv::Mat &bgr, const cv::Rect &box, int best, double P[3],
+                        double PG[3]);
     double px_per_m(double u, double v, double z, field_point_t *where = nullptr) const;
     bool ball_fit_unhidden(const track_result_t &r, double c[2]);
 
@@ -187,7 +189,8 @@ private:
     track_geometry_t geo_;
     std::vector<uint8_t> lut_; /* (b>>2)<<12 | (g>>2)<<6 | (r>>2) -> class bits */
     std::vector<uint8_t> wlut_[3]; /* same index -> colour likelihood 0..255 per class */
-    cv::Mat comp_dil_;
+    cv::Mat comp_dil_, mix_kernel_; /* mixing_model: the component grown by 2 px, its kernel */
+    std::vector<uint8_t> mix_bg_[3]; /* mixing_model: the background's channels (kept, reused) */
     cv::Mat coarse_[3];        /* coarse masks: ball, front, back */
     cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_, comp_;
     cv::Rect last_box_; /* refine's window and chosen component, for ball_fit_unhidden */
