@@ -174,9 +174,7 @@ static int set_option(train_config_t *cfg, const char *name, const char *value, 
                                 "--start-noise wants a half-width in [0, 0.5) (RL-Library 0.005)");
         c->start_noise = f;
     } else if (strcmp(name, "normalise-command") == 0) {
-        if (strcmp(value, "on") && strcmp(value, "off"))
-            return problem_fail(msg, n, "--normalise-command wants on or off");
-        c->normalise_command = strcmp(value, "on") == 0;
+        return problem_on_off(name, value, &c->normalise_command, msg, n);
     } else {
         return RL_ERR_UNKNOWN;
     }
