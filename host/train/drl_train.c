@@ -84,13 +84,6 @@ static void usage(FILE *f)
             fputs(problem_list[i]->options_help, f);
 }
 
-static double now_s(clockid_t clk)
-{
-    struct timespec ts;
-    clock_gettime(clk, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* ---------------------------------------------------------------- argument parsing */
 
 static const char *const PROG = "drl-train";
@@ -484,7 +477,7 @@ int main(int argc, char **argv)
 
     int E = cfg.exp.episodes;
     int jobs = cfg.jobs < cfg.runs ? cfg.jobs : cfg.runs;
-    double t0 = now_s(CLOCK_MONOTONIC);
+    double t0 = cli_now();
     run_pool_t *pool;
     int pst = run_pool_start(&pool, prob, &cfg, policy_dir, jobs);
     if (pst != RL_OK) {
@@ -528,7 +521,7 @@ int main(int argc, char **argv)
     show_progress(&pr, pool, &cfg, total_episodes, 1);
     cli_progress_end(&pr);
     run_pool_join(pool);
-    double wall = now_s(CLOCK_MONOTONIC) - t0;
+    double wall = cli_now() - t0;
     train_log_close(log);
 
     /* Summary: the paper's index and the joint-goal return, averaged over runs. */
