@@ -6,7 +6,7 @@
  *   test_x -t PATTERN   the same (the form ctest users pass through)
  *   test_x -h|--help    this usage
  *
- * Call drl_test_args(argc, argv) first in main(). */
+ * Call drl_test_args(argc, argv) first in main(), or let DRL_TEST_MAIN below write main(). */
 #ifndef TESTS_TEST_MAIN_H
 #define TESTS_TEST_MAIN_H
 
@@ -34,5 +34,21 @@ static inline void drl_test_args(int argc, char **argv)
     if (pattern)
         cmocka_set_test_filter(pattern);
 }
+
+/* The main() of a test binary: the command line above, then the cases given after the group
+ * setup and teardown (NULL for none), each a cmocka_unit_test(...) or
+ * cmocka_unit_test_setup_teardown(...) entry, run as one CMocka group:
+ *
+ *   DRL_TEST_MAIN(NULL, NULL,
+ *                 cmocka_unit_test(test_a),
+ *                 cmocka_unit_test(test_b))
+ */
+#define DRL_TEST_MAIN(group_setup, group_teardown, ...)                    \
+    int main(int argc, char **argv)                                        \
+    {                                                                      \
+        drl_test_args(argc, argv);                                         \
+        const struct CMUnitTest tests[] = {__VA_ARGS__};                   \
+        return cmocka_run_group_tests(tests, group_setup, group_teardown); \
+    }
 
 #endif

@@ -184,22 +184,16 @@ static void test_preset_check_rejects(void **unused)
     assert_int_equal(ballpush_preset_check(&p), RL_ERR_ARG);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_state_straight_ahead_aligned),
-        cmocka_unit_test(test_state_ball_left),
-        cmocka_unit_test(test_state_ball_right),
-        cmocka_unit_test(test_state_heading),
-        cmocka_unit_test(test_state_behind_off_axis),
-        cmocka_unit_test(test_state_wraps),
-        cmocka_unit_test(test_state_vector_clips),
-        cmocka_unit_test(test_reward_step),
-        cmocka_unit_test(test_reward_goal),
-        cmocka_unit_test(test_preset_paper_values),
-        cmocka_unit_test(test_preset_action_levels),
-        cmocka_unit_test(test_preset_check_rejects),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_state_straight_ahead_aligned),
+    cmocka_unit_test(test_state_ball_left),
+    cmocka_unit_test(test_state_ball_right),
+    cmocka_unit_test(test_state_heading),
+    cmocka_unit_test(test_state_behind_off_axis),
+    cmocka_unit_test(test_state_wraps),
+    cmocka_unit_test(test_state_vector_clips),
+    cmocka_unit_test(test_reward_step),
+    cmocka_unit_test(test_reward_goal),
+    cmocka_unit_test(test_preset_paper_values),
+    cmocka_unit_test(test_preset_action_levels),
+    cmocka_unit_test(test_preset_check_rejects))

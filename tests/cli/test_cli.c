@@ -127,13 +127,10 @@ static void test_duration(void **state)
     assert_string_equal(cli_duration(-1, b, sizeof b), "?");
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_long),           cmocka_unit_test(test_u64),
-        cmocka_unit_test(test_double),         cmocka_unit_test(test_output_folders),
-        cmocka_unit_test(test_duration),       cmocka_unit_test(test_doubles),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_long),
+    cmocka_unit_test(test_u64),
+    cmocka_unit_test(test_double),
+    cmocka_unit_test(test_output_folders),
+    cmocka_unit_test(test_duration),
+    cmocka_unit_test(test_doubles))

@@ -221,13 +221,10 @@ static void test_fitness_and_ends(void **state)
     dribbling_destroy(d);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_straight_drive),  cmocka_unit_test(test_sideways_drive),
-        cmocka_unit_test(test_rotation),        cmocka_unit_test(test_ball_contact),
-        cmocka_unit_test(test_state_and_rewards), cmocka_unit_test(test_fitness_and_ends),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_straight_drive),
+    cmocka_unit_test(test_sideways_drive),
+    cmocka_unit_test(test_rotation),
+    cmocka_unit_test(test_ball_contact),
+    cmocka_unit_test(test_state_and_rewards),
+    cmocka_unit_test(test_fitness_and_ends))

@@ -297,16 +297,10 @@ static void test_corrupt_upload_keeps_policy(void **state)
     assert_int_equal(info.seq, 1);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_wheels_from_speeds),
-        cmocka_unit_test(test_no_policy_then_upload),
-        cmocka_unit_test(test_actions_match_host_evaluator),
-        cmocka_unit_test(test_modes_and_watchdog),
-        cmocka_unit_test(test_ascii_and_errors),
-        cmocka_unit_test(test_corrupt_upload_keeps_policy),
-    };
-    return cmocka_run_group_tests(tests, setup, teardown);
-}
+DRL_TEST_MAIN(setup, teardown,
+    cmocka_unit_test(test_wheels_from_speeds),
+    cmocka_unit_test(test_no_policy_then_upload),
+    cmocka_unit_test(test_actions_match_host_evaluator),
+    cmocka_unit_test(test_modes_and_watchdog),
+    cmocka_unit_test(test_ascii_and_errors),
+    cmocka_unit_test(test_corrupt_upload_keeps_policy))

@@ -253,19 +253,13 @@ static void test_messages_round_trip(void **state)
     assert_int_equal(proto_state_unpack(b, len, bits2, &n), PROTO_ERR_ARG);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_crc_check_values),
-        cmocka_unit_test_setup_teardown(test_round_trip_all_lengths, setup_rx, teardown_rx),
-        cmocka_unit_test_setup_teardown(test_garbage_between_frames, setup_rx, teardown_rx),
-        cmocka_unit_test_setup_teardown(test_bad_crc_dropped_and_counted, setup_rx, teardown_rx),
-        cmocka_unit_test_setup_teardown(test_oversize_dropped, setup_rx, teardown_rx),
-        cmocka_unit_test_setup_teardown(test_truncated_frame_times_out, setup_rx, teardown_rx),
-        cmocka_unit_test_setup_teardown(test_bracket_commands, setup_rx, teardown_rx),
-        cmocka_unit_test_setup_teardown(test_random_noise, setup_rx, teardown_rx),
-        cmocka_unit_test(test_messages_round_trip),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_crc_check_values),
+    cmocka_unit_test_setup_teardown(test_round_trip_all_lengths, setup_rx, teardown_rx),
+    cmocka_unit_test_setup_teardown(test_garbage_between_frames, setup_rx, teardown_rx),
+    cmocka_unit_test_setup_teardown(test_bad_crc_dropped_and_counted, setup_rx, teardown_rx),
+    cmocka_unit_test_setup_teardown(test_oversize_dropped, setup_rx, teardown_rx),
+    cmocka_unit_test_setup_teardown(test_truncated_frame_times_out, setup_rx, teardown_rx),
+    cmocka_unit_test_setup_teardown(test_bracket_commands, setup_rx, teardown_rx),
+    cmocka_unit_test_setup_teardown(test_random_noise, setup_rx, teardown_rx),
+    cmocka_unit_test(test_messages_round_trip))

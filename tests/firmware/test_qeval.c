@@ -353,26 +353,19 @@ static void test_fast_same_actions(void **state)
     check_fast("mcar-drl", 0, 0);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_table_matches_libm),
-        cmocka_unit_test(test_gauss_error),
-        cmocka_unit_test(test_fix_from_f32),
-        cmocka_unit_test(test_bound_drl_ballpush),
-        cmocka_unit_test(test_bound_crl_ballpush),
-        cmocka_unit_test(test_bound_tiny),
-        cmocka_unit_test(test_bound_mcar),
-        cmocka_unit_test(test_agreement_drl),
-        cmocka_unit_test(test_agreement_crl),
-        cmocka_unit_test_setup_teardown(test_ties_lowest_index, setup_drl_ties, teardown_policy),
-        cmocka_unit_test_setup_teardown(test_command_combination, setup_drl, teardown_policy),
-        cmocka_unit_test_setup_teardown(test_far_state, setup_drl, teardown_policy),
-        cmocka_unit_test_setup_teardown(test_open_rejects_corruption, setup_tiny,
-                                        teardown_policy),
-        cmocka_unit_test(test_gmin_tradeoff),
-        cmocka_unit_test(test_fast_same_actions),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_table_matches_libm),
+    cmocka_unit_test(test_gauss_error),
+    cmocka_unit_test(test_fix_from_f32),
+    cmocka_unit_test(test_bound_drl_ballpush),
+    cmocka_unit_test(test_bound_crl_ballpush),
+    cmocka_unit_test(test_bound_tiny),
+    cmocka_unit_test(test_bound_mcar),
+    cmocka_unit_test(test_agreement_drl),
+    cmocka_unit_test(test_agreement_crl),
+    cmocka_unit_test_setup_teardown(test_ties_lowest_index, setup_drl_ties, teardown_policy),
+    cmocka_unit_test_setup_teardown(test_command_combination, setup_drl, teardown_policy),
+    cmocka_unit_test_setup_teardown(test_far_state, setup_drl, teardown_policy),
+    cmocka_unit_test_setup_teardown(test_open_rejects_corruption, setup_tiny, teardown_policy),
+    cmocka_unit_test(test_gmin_tradeoff),
+    cmocka_unit_test(test_fast_same_actions))

@@ -205,19 +205,12 @@ static void test_corrupt_flash_falls_back(void **state)
     assert_int_equal(store_init(&s2), STORE_ERR_NONE);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_empty_then_first_upload),
-        cmocka_unit_test_setup_teardown(test_second_upload_replaces_and_alternates, setup_store_a,
-                                        teardown_store),
-        cmocka_unit_test_setup_teardown(test_interrupted_upload_keeps_old, setup_store_a,
-                                        teardown_store),
-        cmocka_unit_test_setup_teardown(test_flipped_byte_keeps_old, setup_store_a, teardown_store),
-        cmocka_unit_test(test_power_cut_during_writes),
-        cmocka_unit_test_setup_teardown(test_corrupt_flash_falls_back, setup_store_a,
-                                        teardown_store),
-    };
-    return cmocka_run_group_tests(tests, setup, teardown);
-}
+DRL_TEST_MAIN(setup, teardown,
+    cmocka_unit_test(test_empty_then_first_upload),
+    cmocka_unit_test_setup_teardown(test_second_upload_replaces_and_alternates,
+                                    setup_store_a, teardown_store),
+    cmocka_unit_test_setup_teardown(test_interrupted_upload_keeps_old,
+                                    setup_store_a, teardown_store),
+    cmocka_unit_test_setup_teardown(test_flipped_byte_keeps_old, setup_store_a, teardown_store),
+    cmocka_unit_test(test_power_cut_during_writes),
+    cmocka_unit_test_setup_teardown(test_corrupt_flash_falls_back, setup_store_a, teardown_store))

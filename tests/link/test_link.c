@@ -596,20 +596,14 @@ static void test_host_mode_wheel_frames(void **st)
     unlink(path);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_state_matches_ballpush),
-        cmocka_unit_test(test_stale_stops_and_resumes),
-        cmocka_unit_test(test_out_of_range_stops),
-        cmocka_unit_test(test_backwards_track_stops),
-        cmocka_unit_test(test_late_track_stops),
-        cmocka_unit_test(test_malformed_dropped_and_counted),
-        cmocka_unit_test(test_reconnect),
-        cmocka_unit_test(test_onboard_reply_integrates_vw),
-        cmocka_unit_test(test_host_mode_wheel_command),
-        cmocka_unit_test(test_host_mode_wheel_frames),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_state_matches_ballpush),
+    cmocka_unit_test(test_stale_stops_and_resumes),
+    cmocka_unit_test(test_out_of_range_stops),
+    cmocka_unit_test(test_backwards_track_stops),
+    cmocka_unit_test(test_late_track_stops),
+    cmocka_unit_test(test_malformed_dropped_and_counted),
+    cmocka_unit_test(test_reconnect),
+    cmocka_unit_test(test_onboard_reply_integrates_vw),
+    cmocka_unit_test(test_host_mode_wheel_command),
+    cmocka_unit_test(test_host_mode_wheel_frames))

@@ -147,15 +147,9 @@ static void test_env_reset_and_observe(void **state)
     assert_int_equal(e.ncmd, 2);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_free_step_formula),
-        cmocka_unit_test(test_diagonal_command_is_normalised),
-        cmocka_unit_test(test_speed_clip_and_walls),
-        cmocka_unit_test(test_goal_and_agent_rewards),
-        cmocka_unit_test(test_env_reset_and_observe),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_free_step_formula),
+    cmocka_unit_test(test_diagonal_command_is_normalised),
+    cmocka_unit_test(test_speed_clip_and_walls),
+    cmocka_unit_test(test_goal_and_agent_rewards),
+    cmocka_unit_test(test_env_reset_and_observe))

@@ -470,19 +470,13 @@ static void test_bad_parameters(void **state)
     assert_int_equal(coord_kind_parse("crl"), -1);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_probabilities_by_hand),
-        cmocka_unit_test(test_ca_dec_two_steps),
-        cmocka_unit_test(test_ca_inc_two_steps),
-        cmocka_unit_test(test_lenient_temperatures_by_hand),
-        cmocka_unit_test(test_lenient_branches_fixed_stream),
-        cmocka_unit_test(test_runner_independent),
-        cmocka_unit_test(test_runner_ca),
-        cmocka_unit_test(test_runner_lenient),
-        cmocka_unit_test(test_bad_parameters),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_probabilities_by_hand),
+    cmocka_unit_test(test_ca_dec_two_steps),
+    cmocka_unit_test(test_ca_inc_two_steps),
+    cmocka_unit_test(test_lenient_temperatures_by_hand),
+    cmocka_unit_test(test_lenient_branches_fixed_stream),
+    cmocka_unit_test(test_runner_independent),
+    cmocka_unit_test(test_runner_ca),
+    cmocka_unit_test(test_runner_lenient),
+    cmocka_unit_test(test_bad_parameters))

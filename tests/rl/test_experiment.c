@@ -187,15 +187,9 @@ static void test_authors_tau_schedule(void **state)
     }
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_same_seed_same_episodes),
-        cmocka_unit_test(test_learning_shortens_episodes),
-        cmocka_unit_test(test_giveup_guard),
-        cmocka_unit_test(test_zero_first_update),
-        cmocka_unit_test(test_authors_tau_schedule),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_same_seed_same_episodes),
+    cmocka_unit_test(test_learning_shortens_episodes),
+    cmocka_unit_test(test_giveup_guard),
+    cmocka_unit_test(test_zero_first_update),
+    cmocka_unit_test(test_authors_tau_schedule))

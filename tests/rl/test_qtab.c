@@ -158,12 +158,6 @@ static void test_bad_files_are_refused(void **state)
     scheme_free(&s);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_round_trip_and_reference_values),
-        cmocka_unit_test(test_bad_files_are_refused),
-    };
-    return cmocka_run_group_tests(tests, setup, teardown);
-}
+DRL_TEST_MAIN(setup, teardown,
+    cmocka_unit_test(test_round_trip_and_reference_values),
+    cmocka_unit_test(test_bad_files_are_refused))

@@ -87,14 +87,8 @@ static void test_explicit_centres_and_widths(void **state)
         assert_near(phi[i], want[i], 1e-7);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_uniform_centres_as_the_authors),
-        cmocka_unit_test(test_bad_grids_are_refused),
-        cmocka_unit_test(test_features_by_hand),
-        cmocka_unit_test(test_explicit_centres_and_widths),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_uniform_centres_as_the_authors),
+    cmocka_unit_test(test_bad_grids_are_refused),
+    cmocka_unit_test(test_features_by_hand),
+    cmocka_unit_test(test_explicit_centres_and_widths))

@@ -53,12 +53,6 @@ static void test_distributions(void **state)
         assert_near(count[k] / (double)N, 1.0 / 7.0, 0.005);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_same_seed_same_stream),
-        cmocka_unit_test(test_distributions),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_same_seed_same_stream),
+    cmocka_unit_test(test_distributions))

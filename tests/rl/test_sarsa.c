@@ -263,18 +263,12 @@ static void test_reset_and_bad_init(void **state)
     assert_int_equal(sarsa_init(&s, 0, 16, &p), RL_ERR_ARG);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_accumulating_by_hand),
-        cmocka_unit_test(test_replacing_by_hand),
-        cmocka_unit_test(test_double_trace_after),
-        cmocka_unit_test(test_double_trace_before_by_hand),
-        cmocka_unit_test(test_double_trace_before_formula),
-        cmocka_unit_test(test_normalised_trace_features),
-        cmocka_unit_test(test_long_run_matches_reference),
-        cmocka_unit_test(test_reset_and_bad_init),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_accumulating_by_hand),
+    cmocka_unit_test(test_replacing_by_hand),
+    cmocka_unit_test(test_double_trace_after),
+    cmocka_unit_test(test_double_trace_before_by_hand),
+    cmocka_unit_test(test_double_trace_before_formula),
+    cmocka_unit_test(test_normalised_trace_features),
+    cmocka_unit_test(test_long_run_matches_reference),
+    cmocka_unit_test(test_reset_and_bad_init))

@@ -76,14 +76,8 @@ static void test_schedules(void **state)
     assert_near(select_tau_schedule(2.0, 7.0, 500, 1000), 2.0 * exp(-3.5), 1e-15);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_greedy_breaks_ties_uniformly),
-        cmocka_unit_test(test_egreedy_rates),
-        cmocka_unit_test(test_softmax_probabilities),
-        cmocka_unit_test(test_schedules),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_greedy_breaks_ties_uniformly),
+    cmocka_unit_test(test_egreedy_rates),
+    cmocka_unit_test(test_softmax_probabilities),
+    cmocka_unit_test(test_schedules))

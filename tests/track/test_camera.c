@@ -186,16 +186,10 @@ static void test_camera_draws_the_scene(void **state)
     camera_destroy(cam);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_camera_default_config_is_valid),
-        cmocka_unit_test(test_camera_bad_config_is_rejected),
-        cmocka_unit_test(test_camera_render_is_deterministic),
-        cmocka_unit_test(test_camera_render_honours_stride),
-        cmocka_unit_test(test_camera_project_straight_down),
-        cmocka_unit_test(test_camera_draws_the_scene),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_camera_default_config_is_valid),
+    cmocka_unit_test(test_camera_bad_config_is_rejected),
+    cmocka_unit_test(test_camera_render_is_deterministic),
+    cmocka_unit_test(test_camera_render_honours_stride),
+    cmocka_unit_test(test_camera_project_straight_down),
+    cmocka_unit_test(test_camera_draws_the_scene))

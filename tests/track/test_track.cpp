@@ -365,25 +365,18 @@ void test_track_geometry_inverts(void **)
 
 }  // namespace
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    cv::setNumThreads(1);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_track_accuracy_default_camera),
-        cmocka_unit_test(test_track_accuracy_harsh_camera),
-        cmocka_unit_test(test_track_parallax_correction_matters),
-        cmocka_unit_test(test_track_robot_absent),
-        cmocka_unit_test(test_track_ball_touching_robot),
-        cmocka_unit_test(test_track_malformed_frame_is_rejected),
-        cmocka_unit_test(test_track_config_save_load_round_trip),
-        cmocka_unit_test(test_track_config_bad_files),
-        cmocka_unit_test(test_track_config_sim_file_fits_camera),
-        cmocka_unit_test(test_track_calibration_round_trip),
-        cmocka_unit_test(test_track_calibration_camera_turned),
-        cmocka_unit_test(test_track_calibration_fails_cleanly),
-        cmocka_unit_test(test_track_calibration_without_goal_box),
-        cmocka_unit_test(test_track_geometry_inverts),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(one_opencv_thread, NULL,
+    cmocka_unit_test(test_track_accuracy_default_camera),
+    cmocka_unit_test(test_track_accuracy_harsh_camera),
+    cmocka_unit_test(test_track_parallax_correction_matters),
+    cmocka_unit_test(test_track_robot_absent),
+    cmocka_unit_test(test_track_ball_touching_robot),
+    cmocka_unit_test(test_track_malformed_frame_is_rejected),
+    cmocka_unit_test(test_track_config_save_load_round_trip),
+    cmocka_unit_test(test_track_config_bad_files),
+    cmocka_unit_test(test_track_config_sim_file_fits_camera),
+    cmocka_unit_test(test_track_calibration_round_trip),
+    cmocka_unit_test(test_track_calibration_camera_turned),
+    cmocka_unit_test(test_track_calibration_fails_cleanly),
+    cmocka_unit_test(test_track_calibration_without_goal_box),
+    cmocka_unit_test(test_track_geometry_inverts))

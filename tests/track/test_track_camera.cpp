@@ -595,24 +595,17 @@ void test_chessboard_intrinsics(void **)
 
 }  // namespace
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    cv::setNumThreads(1);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_lens_model_hand_computed),
-        cmocka_unit_test(test_lens_model_matches_renderer),
-        cmocka_unit_test(test_intrinsics_opencv_yaml),
-        cmocka_unit_test(test_intrinsics_ros_camera_info),
-        cmocka_unit_test(test_config_with_camera_model_round_trip),
-        cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
-        cmocka_unit_test(test_shadowed_field_and_corner_fallback),
-        cmocka_unit_test(test_sample_colours_then_track),
-        cmocka_unit_test(test_sample_colours_refuses_overlap),
-        cmocka_unit_test(test_ball_rim_never_joins_a_patch),
-        cmocka_unit_test(test_morph_px_odd_and_unbiased),
-        cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
-        cmocka_unit_test(test_chessboard_intrinsics),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(one_opencv_thread, NULL,
+    cmocka_unit_test(test_lens_model_hand_computed),
+    cmocka_unit_test(test_lens_model_matches_renderer),
+    cmocka_unit_test(test_intrinsics_opencv_yaml),
+    cmocka_unit_test(test_intrinsics_ros_camera_info),
+    cmocka_unit_test(test_config_with_camera_model_round_trip),
+    cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
+    cmocka_unit_test(test_shadowed_field_and_corner_fallback),
+    cmocka_unit_test(test_sample_colours_then_track),
+    cmocka_unit_test(test_sample_colours_refuses_overlap),
+    cmocka_unit_test(test_ball_rim_never_joins_a_patch),
+    cmocka_unit_test(test_morph_px_odd_and_unbiased),
+    cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
+    cmocka_unit_test(test_chessboard_intrinsics))

@@ -220,19 +220,17 @@ void test_track_lcm_sequence_gaps_count_as_dropped(void **state)
     assert_int_equal(f->got.back().frames_dropped, 5);
 }
 
+/* The group setup: OpenCV on one thread. */
+int one_opencv_thread(void **)
+{
+    cv::setNumThreads(1);
+    return 0;
+}
+
 }  // namespace
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    cv::setNumThreads(1);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(test_track_lcm_good_frame_is_tracked, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_track_lcm_malformed_images_are_counted, setup,
-                                        teardown),
-        cmocka_unit_test_setup_teardown(test_track_lcm_jpeg_frame, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_track_lcm_sequence_gaps_count_as_dropped, setup,
-                                        teardown),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(one_opencv_thread, NULL,
+    cmocka_unit_test_setup_teardown(test_track_lcm_good_frame_is_tracked, setup, teardown),
+    cmocka_unit_test_setup_teardown(test_track_lcm_malformed_images_are_counted, setup, teardown),
+    cmocka_unit_test_setup_teardown(test_track_lcm_jpeg_frame, setup, teardown),
+    cmocka_unit_test_setup_teardown(test_track_lcm_sequence_gaps_count_as_dropped, setup, teardown))

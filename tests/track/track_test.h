@@ -83,4 +83,12 @@ inline void assert_track_ok(int status, const std::string &why)
 
 inline double pct95(const std::vector<double> &v) { return track_sim_quantile(v, 0.95); }
 
+/* The group setup of the tracker's test binaries (DRL_TEST_MAIN's first argument): OpenCV on
+ * one thread. */
+inline int one_opencv_thread(void **)
+{
+    cv::setNumThreads(1);
+    return 0;
+}
+
 #endif

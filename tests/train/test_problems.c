@@ -78,13 +78,7 @@ static void test_ballpush_authors(void **unused)
     assert_int_equal(c.grid.nfeatures, 625);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_ballpush_drl_paper),
-        cmocka_unit_test(test_ballpush_crl_paper),
-        cmocka_unit_test(test_ballpush_authors),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_ballpush_drl_paper),
+    cmocka_unit_test(test_ballpush_crl_paper),
+    cmocka_unit_test(test_ballpush_authors))
