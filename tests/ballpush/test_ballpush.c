@@ -187,18 +187,27 @@ static void test_ball_at_rest_stays(void **unused)
     ballpush_destroy(bp);
 }
 
-static env_step_t run_until_terminal(ballpush_t *bp, double vl, int cap, int *nsteps)
+/* A run from set poses, straight ahead at 0.1 m/s until the episode ends (at most 100 steps):
+ * it must end, with a goal or without one as expected. The caller destroys bp. */
+typedef struct {
+    ballpush_t *bp;
+    env_step_t st; /* the last step's result */
+    int n;         /* the steps it took */
+} run_t;
+
+static run_t drive_to_end(double rx, double ry, double rth, double bx, double by, int goal)
 {
-    env_step_t st = {0};
-    int k = 0;
-    while (k < cap) {
-        st = step(bp, vl, 0.0);
-        k++;
-        if (st.terminal)
+    run_t r = {.bp = make(0, 0)};
+    place(r.bp, rx, ry, rth, bx, by);
+    while (r.n < 100) {
+        r.st = step(r.bp, 0.1, 0.0);
+        r.n++;
+        if (r.st.terminal)
             break;
     }
-    *nsteps = k;
-    return st;
+    assert_int_equal(r.st.terminal, 1);
+    assert_int_equal(r.st.goal, goal);
+    return r;
 }
 
 /* The robot behind the ball on the goal axis drives straight: the flat face pushes the ball
@@ -206,100 +215,77 @@ static env_step_t run_until_terminal(ballpush_t *bp, double vl, int cap, int *ns
  * needs 1.9 s to reach the ball and the ball 0.2 m more to the line: about 20 steps. */
 static void test_push_into_goal_centre(void **unused)
 {
-    ballpush_t *bp = make(0, 0);
-    place(bp, 0.30, 0.0, 0.0, 0.55, 0.0);
-    int n;
-    env_step_t st = run_until_terminal(bp, 0.1, 100, &n);
-    assert_int_equal(st.terminal, 1);
-    assert_int_equal(st.goal, 1);
-    assert_true(n >= 18 && n <= 25);
-    double y = ballpush_last_goal_y(bp);
+    run_t run = drive_to_end(0.30, 0.0, 0.0, 0.55, 0.0, 1);
+    assert_true(run.n >= 18 && run.n <= 25);
+    double y = ballpush_last_goal_y(run.bp);
     NEAR(y, 0.0, 1e-4);
-    NEAR(st.reward, 10.0 * (1.1 - fabs(y) / 0.075), 1e-12);
-    NEAR(st.reward, 11.0, 0.02);
-    NEAR(st.agent_reward[0], st.reward, 0);
-    NEAR(st.agent_reward[1], st.reward, 0);
+    NEAR(run.st.reward, 10.0 * (1.1 - fabs(y) / 0.075), 1e-12);
+    NEAR(run.st.reward, 11.0, 0.02);
+    NEAR(run.st.agent_reward[0], run.st.reward, 0);
+    NEAR(run.st.agent_reward[1], run.st.reward, 0);
     /* A finished episode does not move on. */
     field_pose_t r0, r1;
-    ballpush_get_poses(bp, &r0, NULL);
-    env_step_t after = step(bp, 0.1, 0.0);
-    ballpush_get_poses(bp, &r1, NULL);
+    ballpush_get_poses(run.bp, &r0, NULL);
+    env_step_t after = step(run.bp, 0.1, 0.0);
+    ballpush_get_poses(run.bp, &r1, NULL);
     assert_int_equal(after.terminal, 1);
     assert_int_equal(after.goal, 1);
     NEAR(after.reward, 0.0, 0);
     assert_true(r0.x == r1.x && r0.y == r1.y);
-    ballpush_destroy(bp);
+    ballpush_destroy(run.bp);
 }
 
 /* Off-centre push with the flat face: the contact normal is the face normal, so the ball still
  * runs along x and scores at its own y = 0.04: reward 10 (1.1 - 0.04 / 0.075) = 5.667. */
 static void test_push_off_centre_flat_face(void **unused)
 {
-    ballpush_t *bp = make(0, 0);
-    place(bp, 0.30, 0.01, 0.0, 0.55, 0.04);
-    int n;
-    env_step_t st = run_until_terminal(bp, 0.1, 100, &n);
-    assert_int_equal(st.goal, 1);
-    double y = ballpush_last_goal_y(bp);
+    run_t run = drive_to_end(0.30, 0.01, 0.0, 0.55, 0.04, 1);
+    double y = ballpush_last_goal_y(run.bp);
     NEAR(y, 0.04, 1e-3);
-    NEAR(st.reward, 10.0 * (1.1 - y / 0.075), 1e-12);
-    NEAR(st.reward, 10.0 * (1.1 - 0.04 / 0.075), 0.15);
-    ballpush_destroy(bp);
+    NEAR(run.st.reward, 10.0 * (1.1 - y / 0.075), 1e-12);
+    NEAR(run.st.reward, 10.0 * (1.1 - 0.04 / 0.075), 0.15);
+    ballpush_destroy(run.bp);
 }
 
 /* Pushed over the goal line outside the posts (y = 0.2): the episode ends, no goal, the
  * non-goal reward. */
 static void test_ball_out_beside_goal(void **unused)
 {
-    ballpush_t *bp = make(0, 0);
-    place(bp, 0.30, 0.2, 0.0, 0.55, 0.2);
-    int n;
-    env_step_t st = run_until_terminal(bp, 0.1, 100, &n);
-    assert_int_equal(st.terminal, 1);
-    assert_int_equal(st.goal, 0);
-    assert_true(n < 60);
-    assert_true(isnan(ballpush_last_goal_y(bp)));
-    NEAR(st.reward, ballpush_reward_step(ballpush_true_state(bp), ballpush_preset(bp)), 1e-12);
-    assert_true(st.reward < 0);
+    run_t run = drive_to_end(0.30, 0.2, 0.0, 0.55, 0.2, 0);
+    assert_true(run.n < 60);
+    assert_true(isnan(ballpush_last_goal_y(run.bp)));
+    NEAR(run.st.reward, ballpush_reward_step(ballpush_true_state(run.bp), ballpush_preset(run.bp)),
+         1e-12);
+    assert_true(run.st.reward < 0);
     field_point_t b;
-    ballpush_get_poses(bp, NULL, &b);
+    ballpush_get_poses(run.bp, NULL, &b);
     assert_true(b.x >= 0.75);
-    ballpush_destroy(bp);
+    ballpush_destroy(run.bp);
 }
 
 /* The robot drives at the side line from y = 0 at 0.1 m/s: its centre reaches y = 0.5 after
  * (0.5 + 0.0025) / 0.1 = 5.025 s, i.e. in control step 26, which ends the episode. */
 static void test_robot_leaves_field(void **unused)
 {
-    ballpush_t *bp = make(0, 0);
-    place(bp, 0.0, 0.0, PI / 2, 0.55, 0.0);
-    int n;
-    env_step_t st = run_until_terminal(bp, 0.1, 100, &n);
-    assert_int_equal(st.terminal, 1);
-    assert_int_equal(st.goal, 0);
-    assert_int_equal(n, 26);
-    assert_int_equal(ballpush_steps(bp), 26);
+    run_t run = drive_to_end(0.0, 0.0, PI / 2, 0.55, 0.0, 0);
+    assert_int_equal(run.n, 26);
+    assert_int_equal(ballpush_steps(run.bp), 26);
     field_pose_t r;
-    ballpush_get_poses(bp, &r, NULL);
+    ballpush_get_poses(run.bp, &r, NULL);
     assert_true(r.y >= 0.5 && r.y < 0.5 + 0.011);
-    ballpush_destroy(bp);
+    ballpush_destroy(run.bp);
 }
 
 /* The ball pushed over the side line ends the episode too. */
 static void test_ball_leaves_side(void **unused)
 {
-    ballpush_t *bp = make(0, 0);
-    place(bp, 0.0, 0.32, PI / 2, 0.0, 0.44);
-    int n;
-    env_step_t st = run_until_terminal(bp, 0.1, 100, &n);
-    assert_int_equal(st.terminal, 1);
-    assert_int_equal(st.goal, 0);
+    run_t run = drive_to_end(0.0, 0.32, PI / 2, 0.0, 0.44, 0);
     field_pose_t r;
     field_point_t b;
-    ballpush_get_poses(bp, &r, &b);
+    ballpush_get_poses(run.bp, &r, &b);
     assert_true(b.y >= 0.5);
     assert_true(r.y < 0.5);
-    ballpush_destroy(bp);
+    ballpush_destroy(run.bp);
 }
 
 /* The step cap ends an episode unsuccessfully. */
@@ -556,28 +542,22 @@ static void test_create_and_set_poses_reject(void **unused)
     ballpush_destroy(NULL);
 }
 
-int main(int argc, char **argv)
-{
-    drl_test_args(argc, argv);
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_drive_straight),
-        cmocka_unit_test(test_turn_on_the_spot),
-        cmocka_unit_test(test_command_to_wheels),
-        cmocka_unit_test(test_vw_integration_and_clip),
-        cmocka_unit_test(test_ball_at_rest_stays),
-        cmocka_unit_test(test_push_into_goal_centre),
-        cmocka_unit_test(test_push_off_centre_flat_face),
-        cmocka_unit_test(test_ball_out_beside_goal),
-        cmocka_unit_test(test_robot_leaves_field),
-        cmocka_unit_test(test_ball_leaves_side),
-        cmocka_unit_test(test_step_cap),
-        cmocka_unit_test(test_observation_set_poses),
-        cmocka_unit_test(test_reward_non_goal_step),
-        cmocka_unit_test(test_reset_start_region),
-        cmocka_unit_test(test_same_seed_same_episodes),
-        cmocka_unit_test(test_noise_switch),
-        cmocka_unit_test(test_scripted_controller_scores),
-        cmocka_unit_test(test_create_and_set_poses_reject),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_drive_straight),
+    cmocka_unit_test(test_turn_on_the_spot),
+    cmocka_unit_test(test_command_to_wheels),
+    cmocka_unit_test(test_vw_integration_and_clip),
+    cmocka_unit_test(test_ball_at_rest_stays),
+    cmocka_unit_test(test_push_into_goal_centre),
+    cmocka_unit_test(test_push_off_centre_flat_face),
+    cmocka_unit_test(test_ball_out_beside_goal),
+    cmocka_unit_test(test_robot_leaves_field),
+    cmocka_unit_test(test_ball_leaves_side),
+    cmocka_unit_test(test_step_cap),
+    cmocka_unit_test(test_observation_set_poses),
+    cmocka_unit_test(test_reward_non_goal_step),
+    cmocka_unit_test(test_reset_start_region),
+    cmocka_unit_test(test_same_seed_same_episodes),
+    cmocka_unit_test(test_noise_switch),
+    cmocka_unit_test(test_scripted_controller_scores),
+    cmocka_unit_test(test_create_and_set_poses_reject))
