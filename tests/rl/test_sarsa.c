@@ -32,15 +32,31 @@ static sarsa_t make(sarsa_trace_t kind, sarsa_double_t twice)
     return s;
 }
 
+/* The update of the example's step 1: in s, a = 0, delta = -1, looking ahead to s' (its values
+ * under the new weights into q[0]). */
+static void step_one(sarsa_t *s, double q[1][SARSA_MAX_ACTIONS])
+{
+    const float *look[1] = {PHI_T};
+    double scale[1] = {1.0};
+    sarsa_update(s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
+}
+
+/* The update of the example's step 2: in s', a = 0, the given delta, looking ahead to s. */
+static void step_two(sarsa_t *s, double delta, double q[1][SARSA_MAX_ACTIONS])
+{
+    const float *look[1] = {PHI_S};
+    double scale[1] = {1.0};
+    sarsa_update(s, PHI_T, 1.0, 0, delta, 1, look, scale, q);
+}
+
 /* Step 1: in s take a = 0, r = -1, next s' with a' = 0; all values 0, so delta = -1.
  * Step 2: in s' take a = 0, r = -1, next s with a'' = 0:
  *   Q(s', 0) = -0.5*0.25 - 0.25*1 = -0.375, Q(s, 0) = -0.625,
  *   delta = -1 + 0.9*(-0.625) + 0.375 = -1.1875. */
 static void two_steps(sarsa_t *s, double *delta2)
 {
-    const float *look[1] = {PHI_T};
-    double scale[1] = {1.0}, q[1][SARSA_MAX_ACTIONS];
-    sarsa_update(s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
+    double q[1][SARSA_MAX_ACTIONS];
+    step_one(s, q);
     /* After step 1: w_0 = 0.5 * -1 * [1, 0.5] = [-0.5, -0.25]. */
     assert_near(s->w[0], -0.5, 1e-7);
     assert_near(s->w[1], -0.25, 1e-7);
@@ -48,55 +64,67 @@ static void two_steps(sarsa_t *s, double *delta2)
     assert_near(q[0][1], 0.0, 0.0);
     double d = -1.0 + 0.9 * sarsa_value(s, PHI_S, 1.0, 0) - q[0][0];
     assert_near(d, -1.1875, 1e-7);
-    const float *look2[1] = {PHI_S};
-    sarsa_update(s, PHI_T, 1.0, 0, d, 1, look2, scale, q);
+    step_two(s, d, q);
     *delta2 = d;
+}
+
+/* Both steps of the example with the given trace kind (no double step): then action 0's traces
+ * must be [e0, e1] and its weights [w0, w1], hand-computed by the caller; action 1 was never
+ * taken, so its weights stay 0. */
+static void check_two_steps(sarsa_trace_t kind, double e0, double e1, double w0, double w1)
+{
+    sarsa_t s = make(kind, SARSA_DOUBLE_OFF);
+    double d;
+    two_steps(&s, &d);
+    assert_near(sarsa_trace(&s, 0, 0), e0, 1e-6);
+    assert_near(sarsa_trace(&s, 0, 1), e1, 1e-6);
+    assert_near(s.w[0], w0, 1e-6);
+    assert_near(s.w[1], w1, 1e-6);
+    assert_near(s.w[N + 0], 0.0, 0.0);
+    sarsa_free(&s);
 }
 
 static void test_accumulating_by_hand(void **state)
 {
     (void)state;
-    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_OFF);
-    double d;
-    two_steps(&s, &d);
     /* e_0 = 0.72*[1, 0.5] + [0.25, 1] = [0.97, 1.36];
      * w_0 = [-0.5, -0.25] + 0.5*(-1.1875)*[0.97, 1.36] = [-1.0759375, -1.0575]. */
-    assert_near(sarsa_trace(&s, 0, 0), 0.97, 1e-6);
-    assert_near(sarsa_trace(&s, 0, 1), 1.36, 1e-6);
-    assert_near(s.w[0], -1.0759375, 1e-6);
-    assert_near(s.w[1], -1.0575, 1e-6);
-    assert_near(s.w[N + 0], 0.0, 0.0); /* action 1 was never taken */
-    sarsa_free(&s);
+    check_two_steps(SARSA_TRACE_ACCUMULATE, 0.97, 1.36, -1.0759375, -1.0575);
 }
 
 static void test_replacing_by_hand(void **state)
 {
     (void)state;
-    sarsa_t s = make(SARSA_TRACE_REPLACE, SARSA_DOUBLE_OFF);
-    double d;
-    two_steps(&s, &d);
     /* e_0 = max(0.72*[1, 0.5], [0.25, 1]) = [0.72, 1];
      * w_0 = [-0.5, -0.25] - 0.59375*[0.72, 1] = [-0.9275, -0.84375]. */
-    assert_near(sarsa_trace(&s, 0, 0), 0.72, 1e-6);
-    assert_near(sarsa_trace(&s, 0, 1), 1.0, 1e-6);
-    assert_near(s.w[0], -0.9275, 1e-6);
-    assert_near(s.w[1], -0.84375, 1e-6);
-    sarsa_free(&s);
+    check_two_steps(SARSA_TRACE_REPLACE, 0.72, 1.0, -0.9275, -0.84375);
+}
+
+/* The example's step 1 with the given trace kind and double-step order: then action 0's weights
+ * must be [w0, w1] and its traces [e0, e1], hand-computed by the caller, and action 1's trace 0.
+ * Returns the learner as the step left it (the look-ahead values Q(s', .) in q). */
+static sarsa_t check_step_one(sarsa_trace_t kind, sarsa_double_t twice, double w0, double w1,
+                              double e0, double e1, double q[1][SARSA_MAX_ACTIONS])
+{
+    sarsa_t s = make(kind, twice);
+    step_one(&s, q);
+    assert_near(s.w[0], w0, 1e-7);
+    assert_near(s.w[1], w1, 1e-7);
+    assert_near(sarsa_trace(&s, 0, 0), e0, 1e-6);
+    assert_near(sarsa_trace(&s, 0, 1), e1, 1e-6);
+    assert_near(sarsa_trace(&s, 1, 0), 0.0, 0.0);
+    return s;
 }
 
 static void test_double_trace_after(void **state)
 {
     (void)state;
     /* The later revision's order: after the weight step the trace step runs again, so after one
-     * update e_0 = 0.72*[1, 0.5] + [1, 0.5] = [1.72, 0.86], the weights as with one step. */
-    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_AFTER);
-    const float *look[1] = {PHI_T};
-    double scale[1] = {1.0}, q[1][SARSA_MAX_ACTIONS];
-    sarsa_update(&s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
-    assert_near(s.w[0], -0.5, 1e-7);
-    assert_near(sarsa_trace(&s, 0, 0), 1.72, 1e-6);
-    assert_near(sarsa_trace(&s, 0, 1), 0.86, 1e-6);
-    assert_near(sarsa_trace(&s, 1, 0), 0.0, 0.0);
+     * update e_0 = 0.72*[1, 0.5] + [1, 0.5] = [1.72, 0.86], the weights as with one step
+     * (w_0 = 0.5*(-1)*[1, 0.5] = [-0.5, -0.25]). */
+    double q[1][SARSA_MAX_ACTIONS];
+    sarsa_t s =
+        check_step_one(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_AFTER, -0.5, -0.25, 1.72, 0.86, q);
     sarsa_free(&s);
 }
 
@@ -110,19 +138,13 @@ static void test_double_trace_before_by_hand(void **state)
      * step 2 (s', a = 0, next s): delta = -1 + 0.9*(-1.075) + 0.645 = -1.3225;
      *   e_0 = 0.5184*[1.72, 0.86] + 1.72*[0.25, 1] = [1.321648, 2.165824];
      *   w_0 = [-0.86, -0.43] + 0.5*(-1.3225)*e_0 = [-1.733939748, -1.8621511]. */
-    sarsa_t s = make(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_BEFORE);
-    const float *look[1] = {PHI_T};
-    double scale[1] = {1.0}, q[1][SARSA_MAX_ACTIONS];
-    sarsa_update(&s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
-    assert_near(s.w[0], -0.86, 1e-6);
-    assert_near(s.w[1], -0.43, 1e-6);
-    assert_near(sarsa_trace(&s, 0, 0), 1.72, 1e-6);
-    assert_near(sarsa_trace(&s, 0, 1), 0.86, 1e-6);
+    double q[1][SARSA_MAX_ACTIONS];
+    sarsa_t s =
+        check_step_one(SARSA_TRACE_ACCUMULATE, SARSA_DOUBLE_BEFORE, -0.86, -0.43, 1.72, 0.86, q);
     assert_near(q[0][0], -0.645, 1e-6);
     double d = -1.0 + 0.9 * sarsa_value(&s, PHI_S, 1.0, 0) - q[0][0];
     assert_near(d, -1.3225, 1e-6);
-    const float *look2[1] = {PHI_S};
-    sarsa_update(&s, PHI_T, 1.0, 0, d, 1, look2, scale, q);
+    step_two(&s, d, q);
     assert_near(sarsa_trace(&s, 0, 0), 1.321648, 1e-5);
     assert_near(sarsa_trace(&s, 0, 1), 2.165824, 1e-5);
     assert_near(s.w[0], -1.733939748, 1e-5);
@@ -130,12 +152,9 @@ static void test_double_trace_before_by_hand(void **state)
     assert_near(s.w[N + 0], 0.0, 0.0);
     sarsa_free(&s);
 
-    /* Replacing trace, one update: max(0.72*max(0, phi), phi) = phi, so w_0 = -0.5*phi. */
-    s = make(SARSA_TRACE_REPLACE, SARSA_DOUBLE_BEFORE);
-    sarsa_update(&s, PHI_S, 1.0, 0, -1.0, 1, look, scale, q);
-    assert_near(s.w[0], -0.5, 1e-7);
-    assert_near(s.w[1], -0.25, 1e-7);
-    assert_near(sarsa_trace(&s, 0, 0), 1.0, 1e-6);
+    /* Replacing trace, one update: max(0.72*max(0, phi), phi) = phi = [1, 0.5], so
+     * w_0 = -0.5*phi = [-0.5, -0.25]. */
+    s = check_step_one(SARSA_TRACE_REPLACE, SARSA_DOUBLE_BEFORE, -0.5, -0.25, 1.0, 0.5, q);
     sarsa_free(&s);
 }
 
