@@ -136,13 +136,27 @@ static int all_weights_zero(const scheme_t *s)
     return 1;
 }
 
-/* episodes episodes of f's configuration from seed 3. */
-static void short_run(fixture_t *f, exp_episode_t *rec, int episodes)
+/* `episodes` episodes of at most `max_steps` steps from seed 3 in the fixture's configuration
+ * but for what set(cfg, on) changes. Returns whether the weights are all still zero. */
+static int short_run(void (*set)(exp_config_t *, int), int on, int max_steps, exp_episode_t *rec,
+                     int episodes)
 {
-    f->cfg.episodes = episodes;
+    fixture_t f;
+    fixture(&f);
+    f.cfg.max_steps = max_steps;
+    f.cfg.episodes = episodes;
+    set(&f.cfg, on);
     rl_rng_t rng;
     rl_rng_seed(&rng, 3);
-    exp_run(&f->cfg, &f->env, &f->grid, &f->s, &rng, f->scratch, rec);
+    exp_run(&f.cfg, &f.env, &f.grid, &f.s, &rng, f.scratch, rec);
+    int zero = all_weights_zero(&f.s);
+    release(&f);
+    return zero;
+}
+
+static void set_zero_first_update(exp_config_t *cfg, int on)
+{
+    cfg->zero_first_update = on;
 }
 
 static void test_zero_first_update(void **state)
@@ -151,18 +165,22 @@ static void test_zero_first_update(void **state)
     /* One-step episodes: the only update of each is its first. With the authors' zeroed first
      * update the weights never move; without it the -1 rewards move them at once. */
     for (int zero = 0; zero <= 1; zero++) {
-        fixture_t f;
-        fixture(&f);
-        f.cfg.max_steps = 1;
-        f.cfg.zero_first_update = zero;
         exp_episode_t rec[3];
-        short_run(&f, rec, 3);
+        int unmoved = short_run(set_zero_first_update, zero, 1, rec, 3);
         if (zero)
-            assert_true(all_weights_zero(&f.s));
+            assert_true(unmoved);
         else
-            assert_false(all_weights_zero(&f.s));
-        release(&f);
+            assert_false(unmoved);
     }
+}
+
+/* Softmax from tau0 = 2 with dec 1, on the authors' schedule or (authors = 0) the paper's. */
+static void set_tau_schedule(exp_config_t *cfg, int authors)
+{
+    cfg->explore = EXPLORE_SOFTMAX;
+    cfg->tau0 = 2.0;
+    cfg->tau_dec = 1.0;
+    cfg->tau_schedule = authors ? TAU_SCHEDULE_AUTHORS : TAU_SCHEDULE_PAPER;
 }
 
 static void test_authors_tau_schedule(void **state)
@@ -171,19 +189,11 @@ static void test_authors_tau_schedule(void **state)
     /* tau_e = tau0 * exp(ln(0.05) * dec * e / E): with dec 1 it falls to 5 % of tau0 by e = E;
      * the paper's form tau0 * exp(-dec * e / E) to exp(-1) = 36.8 %. */
     for (int kind = 0; kind <= 1; kind++) {
-        fixture_t f;
-        fixture(&f);
-        f.cfg.max_steps = 2;
-        f.cfg.explore = EXPLORE_SOFTMAX;
-        f.cfg.tau0 = 2.0;
-        f.cfg.tau_dec = 1.0;
-        f.cfg.tau_schedule = kind ? TAU_SCHEDULE_AUTHORS : TAU_SCHEDULE_PAPER;
         exp_episode_t rec[4];
-        short_run(&f, rec, 4);
+        short_run(set_tau_schedule, kind, 2, rec, 4);
         for (int e = 0; e < 4; e++)
             assert_near(rec[e].explore, kind ? 2.0 * pow(0.05, e / 4.0) : 2.0 * exp(-e / 4.0),
                         1e-12);
-        release(&f);
     }
 }
 
