@@ -80,15 +80,33 @@ static long file_size(const char *p)
     return n;
 }
 
+/* make_scheme's scheme, its grid, and the policy q made of them ("mcar3d", "drl"). */
+typedef struct {
+    scheme_t s;
+    rbf_grid_t g;
+    qtab_t q;
+} policy_t;
+
+/* A policy_t, saved to path. */
+static void save_policy(policy_t *p)
+{
+    make_scheme(&p->s, &p->g);
+    assert_int_equal(qtab_from_scheme(&p->q, "mcar3d", "drl", &p->g, &p->s), RL_OK);
+    assert_int_equal(qtab_save(path, &p->q), RL_OK);
+}
+
+static void free_policy(policy_t *p)
+{
+    qtab_free(&p->q);
+    scheme_free(&p->s);
+}
+
 static void test_round_trip_and_reference_values(void **state)
 {
     (void)state;
-    scheme_t s;
-    rbf_grid_t g;
-    make_scheme(&s, &g);
-    qtab_t q, back;
-    assert_int_equal(qtab_from_scheme(&q, "mcar3d", "drl", &g, &s), RL_OK);
-    assert_int_equal(qtab_save(path, &q), RL_OK);
+    policy_t p;
+    save_policy(&p);
+    qtab_t back;
     /* Header 8+4+16+16+16, dims (4+3*16) + (4+2*16), agents (16+4+4+4+4+3*8) + (16+4+4+4+4+
      * 2*8), weights 4*(3*6 + 2*6), crc 4. */
     assert_int_equal(file_size(path), 60 + 52 + 36 + 56 + 48 + 120 + 4);
@@ -99,18 +117,17 @@ static void test_round_trip_and_reference_values(void **state)
     assert_int_equal(back.grid.nfeatures, 6);
     assert_int_equal(back.agent[1].reward_index, -1);
     assert_near(back.agent[1].value[1][0], 0.25, 0.0);
-    assert_memory_equal(back.w[0], q.w[0], 3 * 6 * sizeof(float));
+    assert_memory_equal(back.w[0], p.q.w[0], 3 * 6 * sizeof(float));
     /* The double reference against the learner's own float evaluation. */
     float phi[RBF_BLOCK] __attribute__((aligned(64)));
     double x[2] = {0.3, 1.7}, ref[3], fl[3];
-    double sc = rbf_features(&g, x, phi);
+    double sc = rbf_features(&p.g, x, phi);
     qtab_values(&back, 0, x, ref);
-    sarsa_values(&s.agent[0].learner, phi, sc, fl);
+    sarsa_values(&p.s.agent[0].learner, phi, sc, fl);
     for (int a = 0; a < 3; a++)
         assert_near(ref[a], fl[a], 1e-5);
-    qtab_free(&q);
     qtab_free(&back);
-    scheme_free(&s);
+    free_policy(&p);
 }
 
 static void corrupt_byte(long off)
@@ -126,21 +143,18 @@ static void corrupt_byte(long off)
 static void test_bad_files_are_refused(void **state)
 {
     (void)state;
-    scheme_t s;
-    rbf_grid_t g;
-    make_scheme(&s, &g);
-    qtab_t q, back;
-    qtab_from_scheme(&q, "mcar3d", "drl", &g, &s);
-    assert_int_equal(qtab_save(path, &q), RL_OK);
+    policy_t p;
+    save_policy(&p);
+    qtab_t back;
     long n = file_size(path);
 
     corrupt_byte(n - 20); /* a weight */
     assert_int_equal(qtab_load(path, &back), RL_ERR_CHECKSUM);
     assert_null(back.w[0]);
-    qtab_save(path, &q);
+    qtab_save(path, &p.q);
     corrupt_byte(0); /* the magic */
     assert_int_equal(qtab_load(path, &back), RL_ERR_FORMAT);
-    qtab_save(path, &q);
+    qtab_save(path, &p.q);
     assert_int_equal(truncate(path, n - 30), 0);
     assert_int_equal(qtab_load(path, &back), RL_ERR_TRUNCATED);
     assert_int_equal(truncate(path, 20), 0);
@@ -148,14 +162,13 @@ static void test_bad_files_are_refused(void **state)
     assert_int_equal(qtab_load("/nonexistent/p.qtab", &back), RL_ERR_IO);
 
     /* A save that cannot complete leaves the previous file as it was. */
-    qtab_save(path, &q);
+    qtab_save(path, &p.q);
     char bad[160];
     snprintf(bad, sizeof bad, "%s/missing-dir/p.qtab", dir);
-    assert_int_equal(qtab_save(bad, &q), RL_ERR_IO);
+    assert_int_equal(qtab_save(bad, &p.q), RL_ERR_IO);
     assert_int_equal(qtab_load(path, &back), RL_OK);
     qtab_free(&back);
-    qtab_free(&q);
-    scheme_free(&s);
+    free_policy(&p);
 }
 
 DRL_TEST_MAIN(setup, teardown,
