@@ -10,18 +10,27 @@
 #include "../near.h"
 #include "sim/mcar3d.h"
 
+/* A car under p put at (x, xdot, y, ydot) and stepped once with the command (cx, cy): returns
+ * the car after the step, the step's result in out. */
+static mcar3d_t step_from(const mcar3d_params_t *p, double x, double xdot, double y, double ydot,
+                          double cx, double cy, env_step_t *out)
+{
+    mcar3d_t c;
+    mcar3d_init(&c, p);
+    c.x = x;
+    c.xdot = xdot;
+    c.y = y;
+    c.ydot = ydot;
+    mcar3d_step(&c, cx, cy, out);
+    return c;
+}
+
 static void test_free_step_formula(void **state)
 {
     (void)state;
     mcar3d_params_t p = mcar3d_params_paper();
-    mcar3d_t c;
-    mcar3d_init(&c, &p);
-    c.x = 0.0;
-    c.xdot = 0.01;
-    c.y = -0.5;
-    c.ydot = -0.02;
     env_step_t out;
-    mcar3d_step(&c, 1.0, 0.0, &out);
+    mcar3d_t c = step_from(&p, 0.0, 0.01, -0.5, -0.02, 1.0, 0.0, &out);
     /* x: v = (0.01 + 0.001 - 0.0025 cos 0) * 0.999 = 0.0084915; x = 0.0084915.
      * y: v = (-0.02 - 0.0025 cos(-1.5)) * 0.999; y = -0.5 + v. */
     assert_near(c.xdot, 0.0084915, 1e-15);
@@ -34,10 +43,7 @@ static void test_free_step_formula(void **state)
 
     /* Textbook: no friction. */
     mcar3d_params_t t = mcar3d_params_textbook();
-    mcar3d_init(&c, &t);
-    c.x = 0.0;
-    c.xdot = 0.01;
-    mcar3d_step(&c, 1.0, 0.0, &out);
+    c = step_from(&t, 0.0, 0.01, t.start_y, 0.0, 1.0, 0.0, &out);
     assert_near(c.xdot, 0.0085, 1e-15);
 }
 
@@ -45,17 +51,13 @@ static void test_diagonal_command_is_normalised(void **state)
 {
     (void)state;
     mcar3d_params_t p = mcar3d_params_textbook();
-    mcar3d_t c;
-    mcar3d_init(&c, &p);
-    c.x = c.y = M_PI / 6.0; /* cos(3x) = 0: only the command moves the car */
     env_step_t out;
-    mcar3d_step(&c, 1.0, -1.0, &out);
+    /* At x = y = pi/6 cos(3x) = 0: only the command moves the car. */
+    mcar3d_t c = step_from(&p, M_PI / 6.0, 0.0, M_PI / 6.0, 0.0, 1.0, -1.0, &out);
     assert_near(c.xdot, 0.001 / sqrt(2.0), 1e-15);
     assert_near(c.ydot, -0.001 / sqrt(2.0), 1e-15);
     p.normalise_command = 0;
-    mcar3d_init(&c, &p);
-    c.x = c.y = M_PI / 6.0;
-    mcar3d_step(&c, 1.0, -1.0, &out);
+    c = step_from(&p, M_PI / 6.0, 0.0, M_PI / 6.0, 0.0, 1.0, -1.0, &out);
     assert_near(c.xdot, 0.001, 1e-15);
 }
 
@@ -63,13 +65,9 @@ static void test_speed_clip_and_walls(void **state)
 {
     (void)state;
     mcar3d_params_t p = mcar3d_params_paper();
-    mcar3d_t c;
-    mcar3d_init(&c, &p);
-    /* Left wall: from x = -1.19 at -0.05 the car would pass -1.2: it stops there. */
-    c.x = -1.19;
-    c.xdot = -0.05;
     env_step_t out;
-    mcar3d_step(&c, -1.0, 0.0, &out);
+    /* Left wall: from x = -1.19 at -0.05 the car would pass -1.2: it stops there. */
+    mcar3d_t c = step_from(&p, -1.19, -0.05, p.start_y, 0.0, -1.0, 0.0, &out);
     assert_near(c.x, -1.2, 0.0);
     assert_near(c.xdot, 0.0, 0.0);
     /* Speed clipped to 0.07 (the raw update would give 0.0795...). */
@@ -91,10 +89,7 @@ static void test_speed_clip_and_walls(void **state)
     assert_near(c.xdot, 0.0, 0.0);
     /* The outward rule agrees here: the car moved out of bounds. */
     p.wall = MCAR3D_WALL_OUTWARD;
-    mcar3d_init(&c, &p);
-    c.x = -1.19;
-    c.xdot = -0.05;
-    mcar3d_step(&c, -1.0, 0.0, &out);
+    c = step_from(&p, -1.19, -0.05, p.start_y, 0.0, -1.0, 0.0, &out);
     assert_near(c.x, -1.2, 0.0);
     assert_near(c.xdot, 0.0, 0.0);
 }
@@ -103,15 +98,9 @@ static void test_goal_and_agent_rewards(void **state)
 {
     (void)state;
     mcar3d_params_t p = mcar3d_params_paper();
-    mcar3d_t c;
-    mcar3d_init(&c, &p);
     env_step_t out;
     /* x passes 0.5, y does not: agent x is paid 0, agent y -1, the joint reward -1. */
-    c.x = 0.49;
-    c.xdot = 0.03;
-    c.y = 0.3;
-    c.ydot = 0.0;
-    mcar3d_step(&c, 1.0, 0.0, &out);
+    mcar3d_t c = step_from(&p, 0.49, 0.03, 0.3, 0.0, 1.0, 0.0, &out);
     assert_true(c.x >= 0.5);
     assert_near(out.agent_reward[0], 0.0, 0.0);
     assert_near(out.agent_reward[1], -1.0, 0.0);
@@ -138,11 +127,12 @@ static void test_env_reset_and_observe(void **state)
     rl_rng_seed(&rng, 1);
     c.x = 0.3;
     e.ops->reset(e.self, &rng);
+    /* The start at the bottom of both hills, at rest: (x, xdot, y, ydot). */
+    const double start[4] = {-M_PI / 6, 0.0, -M_PI / 6, 0.0};
     double x[4];
     e.ops->observe(e.self, x);
-    assert_near(x[0], -M_PI / 6, 0.0);
-    assert_near(x[1], 0.0, 0.0);
-    assert_near(x[2], -M_PI / 6, 0.0);
+    for (int i = 0; i < 4; i++)
+        assert_near(x[i], start[i], 0.0);
     assert_int_equal(e.nstate, 4);
     assert_int_equal(e.ncmd, 2);
 }
