@@ -176,6 +176,21 @@ static void test_state_and_rewards(void **state)
     dribbling_destroy(d);
 }
 
+/* Steps with cmd until the episode ends or cap steps are done: returns the summed reward, the
+ * last step's result in out and the number of steps in steps. */
+static double run_episode(dribbling_t *d, const double cmd[3], int cap, env_step_t *out,
+                          int *steps)
+{
+    double ret = 0.0;
+    *steps = 0;
+    do {
+        dribbling_step(d, cmd, NULL, out);
+        ret += out->reward;
+        (*steps)++;
+    } while (!out->terminal && *steps < cap);
+    return ret;
+}
+
 /* The ends and the fitness encoding (global return / steps = 100 - fitness): a ball pushed
  * across the success line is a goal, with no fault and forward speed, so the index is above 50;
  * backing out of the course behind start_x fails at once; an episode whose every step is faulty
@@ -190,13 +205,8 @@ static void test_fitness_and_ends(void **state)
     place(d, p.success_x - 0.0825 - 0.01, 0.0, 0.0, p.success_x - 0.0005, 0.0);
     double go[3] = {0.1, 0.0, 0.0};
     env_step_t out;
-    double ret = 0.0;
-    int steps = 0;
-    do {
-        dribbling_step(d, go, NULL, &out);
-        ret += out.reward;
-        steps++;
-    } while (!out.terminal && steps < 50);
+    int steps;
+    double ret = run_episode(d, go, 50, &out, &steps);
     assert_int_equal(out.terminal, 1);
     assert_int_equal(out.goal, 1);
     assert_true(ret / steps > 50.0);
@@ -209,13 +219,7 @@ static void test_fitness_and_ends(void **state)
 
     /* Failure after forward speed: the speed earned so far is taken back at the end. */
     place(d, 0.0, 0.0, 0.0, 0.3, 0.4); /* ball far off to the left: rho and angles exceeded */
-    ret = 0.0;
-    steps = 0;
-    do {
-        dribbling_step(d, go, NULL, &out);
-        ret += out.reward;
-        steps++;
-    } while (!out.terminal && steps < 2000);
+    ret = run_episode(d, go, 2000, &out, &steps);
     assert_int_equal(out.goal, 0);
     assert_near(ret, 0.0, 1e-6);
     dribbling_destroy(d);
