@@ -56,13 +56,7 @@ deps: deps-apt deps-py
 #> deps-apt            only the Debian packages of APT_PKGS
 
 deps-apt:
-	@missing=$$(for p in $(APT_PKGS); do \
-	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	    echo "deps: installing Debian packages:" $$missing; \
-	    export DEBIAN_FRONTEND=noninteractive; \
-	    apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; \
-	else echo "deps: Debian packages present"; fi
+	@sh tools/deps_apt.sh deps $(APT_PKGS)
 
 # The venv is made once; pip runs again only when requirements.txt is newer than the stamp.
 $(VENV)/bin/python:
@@ -178,13 +172,7 @@ SPY_URL   ?=
 
 #> deps-java           the Java packages for lcm-spy (JDK, liblcm-java, libjchart2d-java)
 deps-java:
-	@missing=$$(for p in $(JAVA_PKGS); do \
-	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	    echo "deps-java: installing Debian packages for lcm-spy:" $$missing; \
-	    export DEBIAN_FRONTEND=noninteractive; \
-	    apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; \
-	else echo "deps-java: Java packages present"; fi
+	@sh tools/deps_apt.sh deps-java $(JAVA_PKGS)
 
 #> java                the Java message types: build/lcmtypes/drl_types.jar (lcm-gen -j, javac)
 java: deps-java $(BUILD)/build.ninja

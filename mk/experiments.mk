@@ -15,15 +15,7 @@ SLURM_PKGS := slurmctld slurmd slurm-client munge
 # Debian's packages start their system daemons on install unless a policy-rc.d says no; a
 # temporary one (exit 101) keeps them stopped: tools/slurm-local.sh starts its own.
 deps-slurm: deps-apt
-	@missing=$$(for p in $(SLURM_PKGS); do \
-	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
-	if [ -z "$$missing" ]; then echo "deps-slurm: Slurm packages present"; exit 0; fi; \
-	echo "deps-slurm: installing" $$missing; \
-	guard=; if [ ! -e /usr/sbin/policy-rc.d ]; then \
-	    printf '#!/bin/sh\nexit 101\n' > /usr/sbin/policy-rc.d && chmod +x /usr/sbin/policy-rc.d && guard=1; fi; \
-	export DEBIAN_FRONTEND=noninteractive; \
-	apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing; rc=$$?; \
-	[ -n "$$guard" ] && rm -f /usr/sbin/policy-rc.d; exit $$rc
+	@sh tools/deps_apt.sh --no-daemons deps-slurm $(SLURM_PKGS)
 
 #> reproduce-tuning    hill-climb each mcar3d scheme from a bad start (long; results/tuning)
 reproduce-tuning: build

@@ -22,55 +22,48 @@ DRL-TRAIN OPTIONS go to both drl-train calls (e.g. --runs 5 --episodes 200, --no
 --quiet); they are checked (drl-train --dry-run) before anything runs. --problem, --scheme,
 --out, --overwrite, --log and --policy-dir are the script's own. Environment: DRL_BUILD (default build/),
 DRL_PYTHON (default .venv/bin/python).
-
-  -h, --help   this text
 USAGE
 }
-REPRO_PROG=reproduce_ballpush.sh
-REPRO_CALLER_PWD=$PWD
-cd "$(dirname "$0")/.."
-source tools/reproduce_lib.sh
+source "$(dirname "$0")/reproduce_lib.sh"
 repro_parse results/ballpush "$@"
 set -- "${TRAIN_ARGS[@]}"
-out=$OUT
-bin=$REPRO_BIN
 preset=${PRESET:-paper}
 repro_check ballpush drl --preset "$preset"
 REPRO_STAGES=7
-repro_outdir "$out"
+repro_outdir "$OUT"
 start=$(date +%s.%N)
 for scheme in drl crl; do
   repro_stage "drl-train ballpush $scheme"
-  "$bin/drl-train" --problem ballpush --scheme "$scheme" --preset "$preset" \
-      --out "$out/$scheme" --overwrite "$@" | tee "$out/$scheme.summary.txt"
+  "$REPRO_BIN/drl-train" --problem ballpush --scheme "$scheme" --preset "$preset" \
+      --out "$OUT/$scheme" --overwrite "$@" | tee "$OUT/$scheme.summary.txt"
 done
 train_end=$(date +%s.%N)
 for scheme in drl crl; do
   repro_stage "drl-eval ballpush $scheme: best of the runs, then a random policy"
-  "$bin/drl-eval" --problem ballpush --preset "$preset" --log "$out/eval-$scheme.lcmlog" \
-      --summary "$out/eval-$scheme.txt" --experiment "$out/$scheme" \
-      2> "$out/eval-$scheme.select.txt"
-  "$bin/drl-eval" --problem ballpush --preset "$preset" --random "$scheme" \
-      --log "$out/eval-random-$scheme.lcmlog" --summary "$out/eval-random-$scheme.txt"
+  "$REPRO_BIN/drl-eval" --problem ballpush --preset "$preset" --log "$OUT/eval-$scheme.lcmlog" \
+      --summary "$OUT/eval-$scheme.txt" --experiment "$OUT/$scheme" \
+      2> "$OUT/eval-$scheme.select.txt"
+  "$REPRO_BIN/drl-eval" --problem ballpush --preset "$preset" --random "$scheme" \
+      --log "$OUT/eval-random-$scheme.lcmlog" --summary "$OUT/eval-random-$scheme.txt"
 done
 repro_stage "plots and tables"
-"$DRL_PYTHON" tools/drl_plot.py "$out/drl" "$out/crl" \
-    --eval "$out"/eval-drl.lcmlog "$out"/eval-crl.lcmlog "$out"/eval-random-drl.lcmlog \
-           "$out"/eval-random-crl.lcmlog \
-    --png "$out/fig4.png" --table "$out/table3.md"
+"$DRL_PYTHON" tools/drl_plot.py "$OUT/drl" "$OUT/crl" \
+    --eval "$OUT"/eval-drl.lcmlog "$OUT"/eval-crl.lcmlog "$OUT"/eval-random-drl.lcmlog \
+           "$OUT"/eval-random-crl.lcmlog \
+    --png "$OUT/fig4.png" --table "$OUT/table3.md"
 field=()
 [ "$preset" = authors ] && field=(--field 0.8 0.8) # problem_ballpush.c's authors field
-"$DRL_PYTHON" tools/drl_trajectories.py "$out/eval-drl.lcmlog" "$out/eval-crl.lcmlog" \
-    "${field[@]}" --png "$out/trajectories.png"
+"$DRL_PYTHON" tools/drl_trajectories.py "$OUT/eval-drl.lcmlog" "$OUT/eval-crl.lcmlog" \
+    "${field[@]}" --png "$OUT/trajectories.png"
 awk -v a="$start" -v b="$train_end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of training both schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
-    | tee -a "$out/table3.md"
+    | tee -a "$OUT/table3.md"
 if [ "$preset" != paper ]; then
-  "$DRL_PYTHON" tools/drl_presets.py --paper "${PAPER_OUT:-results/ballpush}" --other "$out" \
-      --name "$preset" | tee -a "$out/table3.md"
+  "$DRL_PYTHON" tools/drl_presets.py --paper "${PAPER_OUT:-results/ballpush}" --other "$OUT" \
+      --name "$preset" | tee -a "$OUT/table3.md"
 fi
 echo
-echo "== $out/table3.md"
-cat "$out/table3.md"
+echo "== $OUT/table3.md"
+cat "$OUT/table3.md"
 echo
-echo "Figures: $out/fig4.png $out/trajectories.png   experiments: $out/{drl,crl}/ (train.lcmlog, policies/, manifest.json)"
+echo "Figures: $OUT/fig4.png $OUT/trajectories.png   experiments: $OUT/{drl,crl}/ (train.lcmlog, policies/, manifest.json)"

@@ -43,20 +43,13 @@ COORD_CA_POLICY_SEEDS the rest (see the script's header).
 DRL-TRAIN OPTIONS go to every drl-train call; they are checked (drl-train --dry-run) before
 anything runs. --problem, --scheme, --log and --policy-dir are the script's own. Environment:
 DRL_BUILD (default build/), DRL_PYTHON (default .venv/bin/python).
-
-  -h, --help   this text
 USAGE
 }
-REPRO_PROG=reproduce_coordination.sh
-REPRO_CALLER_PWD=$PWD
-cd "$(dirname "$0")/.."
-source tools/reproduce_lib.sh
+source "$(dirname "$0")/reproduce_lib.sh"
 repro_parse results/coordination "$@"
 set -- "${TRAIN_ARGS[@]}"
-out=$OUT
-bin=$REPRO_BIN
 repro_check mcar3d drl-lenient
-mkdir -p "$out"
+mkdir -p "$OUT"
 
 # done DIR: the experiment folder DIR holds a finished training.
 done_exp() { grep -q '"status":[[:space:]]*"complete"' "$1/manifest.json" 2>/dev/null; }
@@ -68,7 +61,7 @@ train() {
   done_exp "$d/$name" && return 0
   mkdir -p "$d"
   echo "$REPRO_PROG: drl-train $problem $scheme into $d/$name" >&2
-  "$bin/drl-train" --problem "$problem" --scheme "$scheme" --quiet --out "$d/$name" \
+  "$REPRO_BIN/drl-train" --problem "$problem" --scheme "$scheme" --quiet --out "$d/$name" \
       --overwrite "$@" > "$d/$name.summary.txt"
 }
 
@@ -76,13 +69,13 @@ train() {
 evaluate() {
   local problem=$1 d=$2 name=$3
   [ -s "$d/eval-$name.txt" ] && [ "$d/eval-$name.txt" -nt "$d/$name/manifest.json" ] && return 0
-  "$bin/drl-eval" --problem "$problem" --log "$d/eval-$name.lcmlog" \
+  "$REPRO_BIN/drl-eval" --problem "$problem" --log "$d/eval-$name.lcmlog" \
       --summary "$d/eval-$name.txt" --experiment "$d/$name" 2> "$d/eval-$name.select.txt"
 }
 
 parts=" ${COORD_PARTS-mcar3d ballpush dribbling} "
 [[ $parts == *" mcar3d "* ]] && for seed in ${COORD_SEEDS-1 2 3 4}; do
-  d="$out/mcar3d/seed$seed"
+  d="$OUT/mcar3d/seed$seed"
   train drl "$d" mcar3d drl --seed "$seed" "$@"
   train crl5 "$d" mcar3d crl5 --seed "$seed" "$@"
   train drl-lenient "$d" mcar3d drl-lenient --seed "$seed" "$@"
@@ -91,14 +84,14 @@ parts=" ${COORD_PARTS-mcar3d ballpush dribbling} "
   echo "mcar3d seed $seed: done ($d)"
 done
 [[ $parts == *" mcar3d "* ]] && for seed in ${COORD_EXTRA_SEEDS-1}; do
-  train drl-ca-inc-boltzmann "$out/mcar3d/seed$seed" mcar3d drl-ca-inc --ca-prob boltzmann \
+  train drl-ca-inc-boltzmann "$OUT/mcar3d/seed$seed" mcar3d drl-ca-inc --ca-prob boltzmann \
       --seed "$seed" "$@"
 done
 [[ $parts == *" mcar3d "* ]] && for seed in ${COORD_CA_POLICY_SEEDS-1}; do
-  train drl-ca "$out/mcar3d/seed$seed" mcar3d drl-ca --seed "$seed" "$@"
+  train drl-ca "$OUT/mcar3d/seed$seed" mcar3d drl-ca --seed "$seed" "$@"
 done
 [[ $parts == *" ballpush "* ]] && for seed in ${COORD_PUSH_SEEDS-1 2 3 4}; do
-  d="$out/ballpush/seed$seed"
+  d="$OUT/ballpush/seed$seed"
   for scheme in ${COORD_PUSH_SCHEMES-drl drl-ca drl-lenient drl-ca-inc crl}; do
     train "$scheme" "$d" ballpush "$scheme" --seed "$seed" "$@"
     evaluate ballpush "$d" "$scheme"
@@ -107,18 +100,18 @@ done
 done
 runs=${COORD_DRIB_RUNS-10}
 if [[ $parts == *" dribbling "* ]]; then
-  d="$out/dribbling/seed1"
+  d="$OUT/dribbling/seed1"
   for scheme in ${COORD_DRIB_SCHEMES-drl drl-lenient drl-ca crl5}; do
     train "$scheme" "$d" dribbling "$scheme" --runs "$runs" \
         --episodes "${COORD_DRIB_EPISODES-1000}" "$@"
     evaluate dribbling "$d" "$scheme"
   done
-  [ -s "$d/eval-random.txt" ] || "$bin/drl-eval" --problem dribbling --random drl \
+  [ -s "$d/eval-random.txt" ] || "$REPRO_BIN/drl-eval" --problem dribbling --random drl \
       --log "$d/eval-random.lcmlog" --summary "$d/eval-random.txt"
   echo "dribbling: done ($d)"
 fi
-"$DRL_PYTHON" tools/drl_coord.py "$out" --table "$out/coordination.md"
-for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1 "$out"/dribbling/seed1; do
+"$DRL_PYTHON" tools/drl_coord.py "$OUT" --table "$OUT/coordination.md"
+for d in "$OUT"/mcar3d/seed1 "$OUT"/ballpush/seed1 "$OUT"/dribbling/seed1; do
   [ -d "$d" ] || continue
   logs=()
   # One curve per scheme name: on the mountain car DRL-CA is drawn in the authors' reading
@@ -134,11 +127,11 @@ for d in "$out"/mcar3d/seed1 "$out"/ballpush/seed1 "$out"/dribbling/seed1; do
   "$DRL_PYTHON" tools/drl_plot.py "${logs[@]}" --png "$d/curves.png"
 done
 evals=()
-for f in "$out"/dribbling/seed1/eval-*.lcmlog; do
+for f in "$OUT"/dribbling/seed1/eval-*.lcmlog; do
   [ -e "$f" ] && [ "$(basename "$f")" != eval-random.lcmlog ] && evals+=("$f")
 done
 [ ${#evals[@]} -eq 0 ] || "$DRL_PYTHON" tools/drl_trajectories.py "${evals[@]}" --episodes 4 \
-    --png "$out/dribbling/seed1/trajectories.png"
+    --png "$OUT/dribbling/seed1/trajectories.png"
 echo
-echo "== $out/coordination.md"
-cat "$out/coordination.md"
+echo "== $OUT/coordination.md"
+cat "$OUT/coordination.md"

@@ -1,11 +1,13 @@
-# Sourced by tools/reproduce_*.sh: their command line and their progress lines.
+# Sourced by tools/reproduce_*.sh (source "$(dirname "$0")/reproduce_lib.sh", first thing after
+# the script's repro_usage): their command line and their progress lines. Sourcing sets REPRO_PROG
+# (the script's name, for messages) and REPRO_CALLER_PWD, and goes to the repository's root.
 #
 #   repro_parse DEFAULT_OUT "$@"   sets OUT (absolute, from the caller's folder), TRAIN_ARGS
 #                                  (the options passed on to drl-train), REPRO_BIN (the build's
 #                                  bin/: DRL_BUILD, default build/) and DRL_PYTHON (default the
 #                                  project's .venv, made by `make deps`; stops if missing);
 #                                  -h/--help prints the script's usage (the caller's
-#                                  repro_usage) and exits 0
+#                                  repro_usage, then the -h line) and exits 0
 #   repro_check PROBLEM SCHEME [ARGS]  drl-train --dry-run with ARGS and TRAIN_ARGS: a bad
 #                                  option stops the script (exit 2) before anything is written
 #   repro_outdir DIR               creates DIR if missing, saying so
@@ -13,11 +15,15 @@
 #                                  step (the ETA: the mean stage so far times the stages left);
 #                                  set REPRO_STAGES=N first
 
+REPRO_PROG=$(basename "$0")
+REPRO_CALLER_PWD=$PWD
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
 repro_parse() {
   local default=$1; shift
   local a
   for a in "$@"; do
-    case "$a" in -h|--help) repro_usage; exit 0 ;; esac
+    case "$a" in -h|--help) repro_usage; printf '\n  -h, --help   this text\n'; exit 0 ;; esac
   done
   OUT=$default
   if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then OUT=$1; shift; fi

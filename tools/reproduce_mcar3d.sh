@@ -20,18 +20,11 @@ DRL-TRAIN OPTIONS go to every drl-train call (e.g. --preset textbook, --runs 5, 
 they are checked (drl-train --dry-run) before anything runs. --problem, --scheme, --log and
 --policy-dir are the script's own. Environment: DRL_BUILD (default build/), DRL_PYTHON
 (default .venv/bin/python), MCAR3D_EXTRA_SEEDS.
-
-  -h, --help   this text
 USAGE
 }
-REPRO_PROG=reproduce_mcar3d.sh
-REPRO_CALLER_PWD=$PWD
-cd "$(dirname "$0")/.."
-source tools/reproduce_lib.sh
+source "$(dirname "$0")/reproduce_lib.sh"
 repro_parse results/mcar3d "$@"
 set -- "${TRAIN_ARGS[@]}"
-out=$OUT
-bin=$REPRO_BIN
 repro_check mcar3d drl
 extra_seeds=(${MCAR3D_EXTRA_SEEDS-2 3 4})
 for seed in "${extra_seeds[@]}"; do
@@ -39,22 +32,22 @@ for seed in "${extra_seeds[@]}"; do
     echo "$REPRO_PROG: MCAR3D_EXTRA_SEEDS: '$seed' is not a seed (an integer in 0..2^63)" >&2; exit 2; }
 done
 REPRO_STAGES=$((3 * (1 + ${#extra_seeds[@]}) + 1))
-repro_outdir "$out"
+repro_outdir "$OUT"
 start=$(date +%s.%N)
 for scheme in drl crl5 crl9; do
   repro_stage "drl-train mcar3d $scheme"
-  "$bin/drl-train" --problem mcar3d --scheme "$scheme" --out "$out/$scheme" --overwrite \
-      "$@" | tee "$out/$scheme.summary.txt"
+  "$REPRO_BIN/drl-train" --problem mcar3d --scheme "$scheme" --out "$OUT/$scheme" --overwrite \
+      "$@" | tee "$OUT/$scheme.summary.txt"
 done
 end=$(date +%s.%N)
-seed_dirs=("$out")
+seed_dirs=("$OUT")
 names=(--name "the experiment above")
 for seed in "${extra_seeds[@]}"; do
-  d="$out/seeds/seed$seed"
+  d="$OUT/seeds/seed$seed"
   mkdir -p "$d"
   for scheme in drl crl5 crl9; do
     repro_stage "drl-train mcar3d $scheme --seed $seed"
-    "$bin/drl-train" --problem mcar3d --scheme "$scheme" --out "$d/$scheme" --overwrite \
+    "$REPRO_BIN/drl-train" --problem mcar3d --scheme "$scheme" --out "$d/$scheme" --overwrite \
         "$@" --seed "$seed" > "$d/$scheme.summary.txt"
   done
   echo "seed $seed: done ($d)"
@@ -62,19 +55,19 @@ for seed in "${extra_seeds[@]}"; do
   names+=(--name "seed $seed")
 done
 repro_stage "plots and tables"
-"$DRL_PYTHON" tools/drl_plot.py "$out/drl" "$out/crl5" "$out/crl9" \
-    --png "$out/fig3.png" --table "$out/table2.md"
+"$DRL_PYTHON" tools/drl_plot.py "$OUT/drl" "$OUT/crl5" "$OUT/crl9" \
+    --png "$OUT/fig3.png" --table "$OUT/table2.md"
 awk -v a="$start" -v b="$end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of the three schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
-    | tee -a "$out/table2.md"
+    | tee -a "$OUT/table2.md"
 if [ ${#seed_dirs[@]} -gt 1 ]; then
-  "$DRL_PYTHON" tools/drl_seeds.py --table "$out/seeds.md" --png "$out/seeds.png" \
+  "$DRL_PYTHON" tools/drl_seeds.py --table "$OUT/seeds.md" --png "$OUT/seeds.png" \
       "${names[@]}" "${seed_dirs[@]}"
   { echo; echo "## Spread over independent 25-run experiments (drl-train --seed N)"; echo
-    cat "$out/seeds.md"; } >> "$out/table2.md"
+    cat "$OUT/seeds.md"; } >> "$OUT/table2.md"
 fi
 echo
-echo "== $out/table2.md"
-cat "$out/table2.md"
+echo "== $OUT/table2.md"
+cat "$OUT/table2.md"
 echo
-echo "Figures: $out/fig3.png $out/seeds.png   experiments: $out/{drl,crl5,crl9}/ (train.lcmlog, policies/, manifest.json)"
+echo "Figures: $OUT/fig3.png $OUT/seeds.png   experiments: $OUT/{drl,crl5,crl9}/ (train.lcmlog, policies/, manifest.json)"

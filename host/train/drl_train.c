@@ -94,21 +94,6 @@ static int parse_long(const char *s, long lo, long hi, long *out)
     return cli_long(PROG, g_optname, s, lo, hi, out);
 }
 
-static int parse_double(const char *s, double lo, double hi, double *out)
-{
-    return cli_double(PROG, g_optname, s, lo, hi, out);
-}
-
-static int parse_onoff(const char *s, int *out)
-{
-    if (strcmp(s, "on") == 0)
-        *out = 1;
-    else if (strcmp(s, "off") == 0)
-        *out = 0;
-    else
-        return -1;
-    return 0;
-}
 
 typedef struct {
     const char *log;
@@ -118,95 +103,63 @@ typedef struct {
     int overwrite;
 } cli_t;
 
+/* The generic settings as data (host/cli's settings tables): name, kind, range or words, field. */
+static const char *const EXPLORE_W[] = {"egreedy", "softmax", NULL};
+static const int EXPLORE_V[] = {EXPLORE_EGREEDY, EXPLORE_SOFTMAX};
+static const char *const TRACE_W[] = {"accumulate", "replace", NULL};
+static const int TRACE_V[] = {SARSA_TRACE_ACCUMULATE, SARSA_TRACE_REPLACE};
+static const char *const DOUBLE_W[] = {"off", "before", "on", "after", NULL};
+static const int DOUBLE_V[] = {SARSA_DOUBLE_OFF, SARSA_DOUBLE_BEFORE, SARSA_DOUBLE_BEFORE,
+                               SARSA_DOUBLE_AFTER};
+static const char *const FEATURES_W[] = {"raw", "normalised", NULL};
+static const char *const ONOFF_W[] = {"off", "on", NULL};
+static const int ZERO_ONE[] = {0, 1};
+_Static_assert(sizeof(explore_kind_t) == sizeof(int) && sizeof(sarsa_trace_t) == sizeof(int) &&
+                   sizeof(sarsa_double_t) == sizeof(int),
+               "word settings are stored as int");
+#define CFG(field) offsetof(train_config_t, field)
+static const cli_setting_t GENERIC_SETTINGS[] = {
+    {"runs", CLI_SET_INT, 1, 100000, CFG(runs), NULL, NULL},
+    {"episodes", CLI_SET_INT, 1, 10000000, CFG(exp.episodes), NULL, NULL},
+    {"seed", CLI_SET_U64, 0, 0, CFG(seed), NULL, NULL},
+    {"jobs", CLI_SET_INT, 1, 1024, CFG(jobs), NULL, NULL},
+    {"alpha", CLI_SET_DOUBLE, 0.0, 10.0, CFG(sarsa.alpha), NULL, NULL},
+    {"lambda", CLI_SET_DOUBLE, 0.0, 1.0, CFG(sarsa.lambda), NULL, NULL},
+    {"gamma", CLI_SET_DOUBLE, 0.0, 1.0, CFG(sarsa.gamma), NULL, NULL},
+    {"epsilon", CLI_SET_DOUBLE, 0.0, 1.0, CFG(exp.epsilon0), NULL, NULL},
+    {"epsilon-decay", CLI_SET_DOUBLE, 0.0, 1.0, CFG(exp.epsilon_decay), NULL, NULL},
+    {"tau0", CLI_SET_DOUBLE, 0.0, 1e6, CFG(exp.tau0), NULL, NULL},
+    {"dec", CLI_SET_DOUBLE, 0.0, 1e6, CFG(exp.tau_dec), NULL, NULL},
+    {"max-steps", CLI_SET_INT, 1, 100000000, CFG(exp.max_steps), NULL, NULL},
+    {"explore", CLI_SET_WORD, 0, 0, CFG(exp.explore), EXPLORE_W, EXPLORE_V},
+    {"trace", CLI_SET_WORD, 0, 0, CFG(sarsa.trace), TRACE_W, TRACE_V},
+    {"double-trace", CLI_SET_WORD, 0, 0, CFG(sarsa.double_trace), DOUBLE_W, DOUBLE_V},
+    {"trace-features", CLI_SET_WORD, 0, 0, CFG(sarsa.trace_normalised), FEATURES_W, ZERO_ONE},
+    {"rbf-value", CLI_SET_WORD, 0, 0, CFG(grid.normalised), FEATURES_W, ZERO_ONE},
+    {"terminal-bootstrap", CLI_SET_WORD, 0, 0, CFG(exp.terminal_bootstrap), ONOFF_W, ZERO_ONE},
+    {NULL, CLI_SET_INT, 0, 0, 0, NULL, NULL}};
+#undef CFG
+
 /* Applies one generic option; returns 0, -1 on a bad value (message printed), or 1 if the
  * option is not generic. */
 static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, const char *v)
 {
-    long l;
-    double d;
-    int b;
-#define BAD(msg)                                                   \
-    do {                                                           \
-        fprintf(stderr, "drl-train: --%s %s: %s\n", name, v, msg); \
-        return -1;                                                 \
-    } while (0)
     if (!strcmp(name, "log")) {
         cli->log = v;
     } else if (!strcmp(name, "policy-dir")) {
         cli->policy_dir = v;
     } else if (!strcmp(name, "out")) {
         cli->out = v;
-    } else if (!strcmp(name, "runs")) {
-        if (parse_long(v, 1, 100000, &l)) return -1;
-        cfg->runs = (int)l;
-    } else if (!strcmp(name, "episodes")) {
-        if (parse_long(v, 1, 10000000, &l)) return -1;
-        cfg->exp.episodes = (int)l;
-    } else if (!strcmp(name, "seed")) {
-        uint64_t seed;
-        if (cli_u64(PROG, g_optname, v, &seed)) return -1;
-        cfg->seed = seed;
-    } else if (!strcmp(name, "jobs")) {
-        if (parse_long(v, 1, 1024, &l)) return -1;
-        cfg->jobs = (int)l;
-    } else if (!strcmp(name, "alpha")) {
-        if (parse_double(v, 0.0, 10.0, &d)) return -1;
-        cfg->sarsa.alpha = d;
-    } else if (!strcmp(name, "lambda")) {
-        if (parse_double(v, 0.0, 1.0, &d)) return -1;
-        cfg->sarsa.lambda = d;
-    } else if (!strcmp(name, "gamma")) {
-        if (parse_double(v, 0.0, 1.0, &d)) return -1;
-        cfg->sarsa.gamma = d;
-    } else if (!strcmp(name, "epsilon")) {
-        if (parse_double(v, 0.0, 1.0, &d)) return -1;
-        cfg->exp.epsilon0 = d;
-    } else if (!strcmp(name, "epsilon-decay")) {
-        if (parse_double(v, 0.0, 1.0, &d)) return -1;
-        cfg->exp.epsilon_decay = d;
-    } else if (!strcmp(name, "tau0")) {
-        if (parse_double(v, 0.0, 1e6, &d)) return -1;
-        cfg->exp.tau0 = d;
-    } else if (!strcmp(name, "dec")) {
-        if (parse_double(v, 0.0, 1e6, &d)) return -1;
-        cfg->exp.tau_dec = d;
-    } else if (!strcmp(name, "explore")) {
-        if (!strcmp(v, "egreedy")) cfg->exp.explore = EXPLORE_EGREEDY;
-        else if (!strcmp(v, "softmax")) cfg->exp.explore = EXPLORE_SOFTMAX;
-        else BAD("wants egreedy or softmax");
-    } else if (!strcmp(name, "trace")) {
-        if (!strcmp(v, "accumulate")) cfg->sarsa.trace = SARSA_TRACE_ACCUMULATE;
-        else if (!strcmp(v, "replace")) cfg->sarsa.trace = SARSA_TRACE_REPLACE;
-        else BAD("wants accumulate or replace");
-    } else if (!strcmp(name, "double-trace")) {
-        if (!strcmp(v, "before") || !strcmp(v, "on")) cfg->sarsa.double_trace = SARSA_DOUBLE_BEFORE;
-        else if (!strcmp(v, "after")) cfg->sarsa.double_trace = SARSA_DOUBLE_AFTER;
-        else if (!strcmp(v, "off")) cfg->sarsa.double_trace = SARSA_DOUBLE_OFF;
-        else BAD("wants off, before (or on) or after");
-    } else if (!strcmp(name, "trace-features")) {
-        if (!strcmp(v, "raw")) cfg->sarsa.trace_normalised = 0;
-        else if (!strcmp(v, "normalised")) cfg->sarsa.trace_normalised = 1;
-        else BAD("wants raw or normalised");
-    } else if (!strcmp(name, "rbf-value")) {
-        if (!strcmp(v, "normalised")) cfg->grid.normalised = 1;
-        else if (!strcmp(v, "raw")) cfg->grid.normalised = 0;
-        else BAD("wants normalised or raw");
-    } else if (!strcmp(name, "terminal-bootstrap")) {
-        if (parse_onoff(v, &b)) BAD("wants on or off");
-        cfg->exp.terminal_bootstrap = b;
-    } else if (!strcmp(name, "max-steps")) {
-        if (parse_long(v, 1, 100000000, &l)) return -1;
-        cfg->exp.max_steps = (int)l;
     } else if (!strcmp(name, "giveup")) {
+        long l;
         if (!strcmp(v, "off")) cfg->exp.giveup_total_steps = 0;
         else if (parse_long(v, 1, 1L << 60, &l)) {
             fprintf(stderr, "drl-train: (--giveup also takes off)\n");
             return -1;
         } else cfg->exp.giveup_total_steps = l;
     } else {
-        return 1;
+        return cli_apply_setting(PROG, GENERIC_SETTINGS, cfg, name, v);
     }
-#undef BAD
     return 0;
 }
 

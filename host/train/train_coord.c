@@ -1,9 +1,11 @@
 #include "train_coord.h"
 
-#include <errno.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "cli/cli.h"
 
 int train_coord_kind(const char *scheme) { return coord_kind_parse(scheme); }
 
@@ -23,16 +25,23 @@ const char train_coord_help[] =
     "    --lenient-k K         Lenient: leniency 1 - exp(-K T), K in (0, 1000]\n"
     "    --lenient-beta B      Lenient: temperature decay, in [0, 1]\n";
 
-static int num(const char *v, double lo, double hi, double *out)
-{
-    char *end;
-    errno = 0;
-    double d = strtod(v, &end);
-    if (errno || end == v || *end || !(d >= lo && d <= hi))
-        return -1;
-    *out = d;
-    return 0;
-}
+static const char *const CA_PROB_W[] = {"policy", "boltzmann", NULL};
+static const int CA_PROB_V[] = {CA_PROB_POLICY, CA_PROB_BOLTZMANN};
+static const char *const BASELINE_W[] = {"zero", "uniform", NULL};
+static const int ZERO_ONE[] = {0, 1};
+_Static_assert(sizeof(ca_prob_t) == sizeof(int), "word settings are stored as int");
+/* (0, X] ranges start at 1e-9. */
+#define CP(field) offsetof(coord_params_t, field)
+static const cli_setting_t COORD_SETTINGS[] = {
+    {"ca-prob", CLI_SET_WORD, 0, 0, CP(ca_prob), CA_PROB_W, CA_PROB_V},
+    {"ca-tau", CLI_SET_DOUBLE, 1e-9, 1e6, CP(ca_tau), NULL, NULL},
+    {"ca-baseline", CLI_SET_WORD, 0, 0, CP(ca_uniform_baseline), BASELINE_W, ZERO_ONE},
+    {"ca-floor", CLI_SET_DOUBLE, 0.0, 1.0, CP(ca_floor), NULL, NULL},
+    {"ca-sigma0", CLI_SET_DOUBLE, 0.0, 1.0, CP(ca_sigma0), NULL, NULL},
+    {"lenient-k", CLI_SET_DOUBLE, 1e-9, 1000.0, CP(lenient_k), NULL, NULL},
+    {"lenient-beta", CLI_SET_DOUBLE, 0.0, 1.0, CP(lenient_beta), NULL, NULL},
+    {NULL, CLI_SET_INT, 0, 0, 0, NULL, NULL}};
+#undef CP
 
 int train_coord_option(train_config_t *cfg, const char *name, const char *v)
 {
@@ -52,38 +61,7 @@ int train_coord_option(train_config_t *cfg, const char *name, const char *v)
                 is_ca ? "s drl-ca and drl-ca-inc" : " drl-lenient", cfg->scheme);
         return -1;
     }
-    double d;
-#define BAD(msg)                                                   \
-    do {                                                           \
-        fprintf(stderr, "drl-train: --%s %s: %s\n", name, v, msg); \
-        return -1;                                                 \
-    } while (0)
-    if (!strcmp(name, "ca-prob")) {
-        if (!strcmp(v, "policy")) p->ca_prob = CA_PROB_POLICY;
-        else if (!strcmp(v, "boltzmann")) p->ca_prob = CA_PROB_BOLTZMANN;
-        else BAD("wants policy or boltzmann");
-    } else if (!strcmp(name, "ca-tau")) {
-        if (num(v, 1e-9, 1e6, &d)) BAD("wants a temperature in (0, 1e6]");
-        p->ca_tau = d;
-    } else if (!strcmp(name, "ca-baseline")) {
-        if (!strcmp(v, "zero")) p->ca_uniform_baseline = 0;
-        else if (!strcmp(v, "uniform")) p->ca_uniform_baseline = 1;
-        else BAD("wants zero or uniform");
-    } else if (!strcmp(name, "ca-floor")) {
-        if (num(v, 0.0, 1.0, &d)) BAD("wants a value in [0, 1]");
-        p->ca_floor = d;
-    } else if (!strcmp(name, "ca-sigma0")) {
-        if (num(v, 0.0, 1.0, &d)) BAD("wants a value in [0, 1]");
-        p->ca_sigma0 = d;
-    } else if (!strcmp(name, "lenient-k")) {
-        if (num(v, 1e-9, 1000.0, &d)) BAD("wants a gain in (0, 1000]");
-        p->lenient_k = d;
-    } else if (!strcmp(name, "lenient-beta")) {
-        if (num(v, 0.0, 1.0, &d)) BAD("wants a decay in [0, 1]");
-        p->lenient_beta = d;
-    }
-#undef BAD
-    return 0;
+    return cli_apply_setting("drl-train", COORD_SETTINGS, p, name, v);
 }
 
 long train_coord_cells(const train_config_t *cfg)

@@ -30,7 +30,7 @@ def records(path):
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--lambda", "1.5"],
      "--lambda 1.5: out of range; wants a number in [0, 1]"),
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--trace", "dutch"],
-     "accumulate or replace"),
+     "--trace dutch: not one of: accumulate, replace"),
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--frobnicate", "1"],
      "unknown option --frobnicate"),
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--friction", "2"], "--friction"),

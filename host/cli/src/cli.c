@@ -67,17 +67,13 @@ int cli_u64(const char *prog, const char *opt, const char *s, uint64_t *out)
 int cli_double(const char *prog, const char *opt, const char *s, double lo, double hi,
                double *out)
 {
-    char range[128];
+    char range[128], *end = NULL;
     snprintf(range, sizeof range, "a number in [%g, %g]", lo, hi);
-    if (blank_or_empty(s))
-        return bad(prog, opt, s, "not a number", range);
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (*end || end == s)
+    const double v = blank_or_empty(s) ? NAN : strtod(s, &end);
+    if (!end || *end || end == s || isnan(v))
         return bad(prog, opt, s, "not a number", range);
     if (!isfinite(v))
-        return bad(prog, opt, s, isnan(v) ? "not a number" : "not finite", range);
+        return bad(prog, opt, s, "not finite", range);
     if (!(v >= lo && v <= hi))
         return bad(prog, opt, s, "out of range", range);
     *out = v;
@@ -136,6 +132,34 @@ int cli_choice(const char *prog, const char *opt, const char *s, const char *con
         fprintf(stderr, "%s %s", i ? "," : "", choices[i]);
     fputc('\n', stderr);
     return -1;
+}
+
+int cli_apply_setting(const char *prog, const cli_setting_t *table, void *base, const char *name,
+                      const char *value)
+{
+    const cli_setting_t *t = table;
+    while (t->name && strcmp(t->name, name))
+        t++;
+    if (!t->name)
+        return 1;
+    char opt[80];
+    snprintf(opt, sizeof opt, "--%s", name);
+    char *field = (char *)base + t->off;
+    int i;
+    switch (t->kind) {
+    case CLI_SET_INT:
+        return cli_int(prog, opt, value, (int)t->lo, (int)t->hi, (int *)(void *)field);
+    case CLI_SET_DOUBLE:
+        return cli_double(prog, opt, value, t->lo, t->hi, (double *)(void *)field);
+    case CLI_SET_U64:
+        return cli_u64(prog, opt, value, (uint64_t *)(void *)field);
+    case CLI_SET_WORD:
+        if ((i = cli_choice(prog, opt, value, t->words)) < 0)
+            return -1;
+        *(int *)(void *)field = t->values[i];
+        return 0;
+    }
+    return 1;
 }
 
 int cli_make_dir(const char *prog, const char *opt, const char *dir)

@@ -12,6 +12,7 @@
 #define CLI_CLI_H
 
 #include <getopt.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -44,6 +45,32 @@ int cli_choice(const char *prog, const char *opt, const char *s, const char *con
 int cli_make_dir(const char *prog, const char *opt, const char *dir);
 /* The same for the directory part of an output file's path (nothing to do for a bare name). */
 int cli_output_file(const char *prog, const char *opt, const char *path);
+
+/* ---------------------------------------------------------------- settings tables
+ * A configuration struct's options as data: a row names the option, the kind of its value and
+ * the accepted range or words, and where the value goes (offsetof the field in the struct).
+ * A table ends with a row whose name is NULL. */
+typedef enum {
+    CLI_SET_INT,    /* int field, range [lo, hi] */
+    CLI_SET_DOUBLE, /* double field, range [lo, hi] */
+    CLI_SET_U64,    /* uint64_t field, any value */
+    CLI_SET_WORD    /* int-sized (or enum) field: values[i] for words[i] */
+} cli_set_kind_t;
+
+typedef struct {
+    const char *name;         /* without the leading -- */
+    cli_set_kind_t kind;
+    double lo, hi;
+    size_t off;
+    const char *const *words; /* CLI_SET_WORD: NULL-terminated */
+    const int *values;
+} cli_setting_t;
+
+/* Applies "--NAME VALUE" to the struct at base if NAME is in table: returns 0, -1 after printing
+ * what is wrong with VALUE (the numbers' messages above; "not one of: a, b" for words), or 1 if
+ * NAME is not in the table. */
+int cli_apply_setting(const char *prog, const cli_setting_t *table, void *base, const char *name,
+                      const char *value);
 
 /* ---------------------------------------------------------------- options */
 
