@@ -48,25 +48,21 @@ typedef struct {
     int32_t seq;
 } fx_t;
 
-static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *u)
+/* The link's messages, decoded by their lcm-gen subscriptions (fixed-size types: a copy keeps
+ * all of them). */
+static void on_state(const lcm_recv_buf_t *rb, const char *ch, const drl_state_t *m, void *u)
 {
-    (void)ch;
     fx_t *f = u;
-    drl_state_t m;
-    assert_true(drl_state_t_decode(rb->data, 0, (int)rb->data_size, &m) >= 0);
-    f->last_state = m;
+    f->last_state = *m;
     f->nstates++;
 }
 
-static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, void *u)
+static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const drl_cmd_t *m, void *u)
 {
-    (void)ch;
     fx_t *f = u;
-    drl_cmd_t m;
-    assert_true(drl_cmd_t_decode(rb->data, 0, (int)rb->data_size, &m) >= 0);
-    f->last_cmd = m;
+    f->last_cmd = *m;
     f->ncmds++;
-    if (m.stop)
+    if (m->stop)
         f->nstops++;
 }
 
@@ -139,6 +135,15 @@ static int count_str(const fx_t *f, size_t from, const char *s)
     return n;
 }
 
+/* ms milliseconds on, the robot is stopped, with exactly one stop command ("[s]") sent since
+ * rx[from]. */
+static void run_until_stopped_once(fx_t *f, size_t from, int ms)
+{
+    run_ms(f, ms);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(count_str(f, from, "[s]"), 1);
+}
+
 /* Frames of one type in rx[from..); the payload of the last one goes to last (if not NULL). */
 static int count_frames(const fx_t *f, size_t from, uint8_t type, uint8_t *last, uint8_t *last_seq)
 {
@@ -165,8 +170,8 @@ static fx_t *fx_new_opts(int mode, const char *policy, int wheel_frames)
     robot_appear(f);
     f->lcm = lcm_create("memq://");
     assert_non_null(f->lcm);
-    lcm_subscribe(f->lcm, "DRL_STATE", on_state, f);
-    lcm_subscribe(f->lcm, "DRL_CMD", on_cmd, f);
+    assert_non_null(drl_state_t_subscribe(f->lcm, "DRL_STATE", on_state, f));
+    assert_non_null(drl_cmd_t_subscribe(f->lcm, "DRL_CMD", on_cmd, f));
     fake_now = 1000000;
     dlink_config_t c = dlink_default_config();
     c.port = f->port;
@@ -180,6 +185,24 @@ static fx_t *fx_new_opts(int mode, const char *policy, int wheel_frames)
 }
 
 static fx_t *fx_new(int mode, const char *policy) { return fx_new_opts(mode, policy, 0); }
+
+/* n good tracks at 30 fps: one, then 33 ms on, n times. */
+static void good_tracks(fx_t *f, int n)
+{
+    for (int k = 0; k < n; k++) {
+        good_track(f);
+        run_ms(f, 33);
+    }
+}
+
+/* The robot's reply to the STATE frame with sequence number seq: the action a. */
+static void reply_action(fx_t *f, uint8_t seq, const proto_action_t *a)
+{
+    uint8_t pl[PROTO_MAX_PAYLOAD], fr[PROTO_MAX_FRAME];
+    uint8_t n = proto_action_pack(pl, a);
+    int len = proto_frame_encode(fr, sizeof fr, PROTO_T_STATE | PROTO_T_REPLY, seq, pl, n);
+    assert_int_equal(write(f->master, fr, (size_t)len), len);
+}
 
 static void fx_free(fx_t *f)
 {
@@ -196,13 +219,28 @@ static void fx_free(fx_t *f)
     free(f);
 }
 
+/* The fixture of most tests: a link in onboard mode, its robot connected (the test's state). */
+static int setup_onboard(void **st)
+{
+    *st = fx_new(DLINK_MODE_ONBOARD, NULL);
+    return 0;
+}
+
+static int teardown_fx(void **st)
+{
+    fx_free(*st);
+    return 0;
+}
+
+/* A case run in that fixture. */
+#define ONBOARD_CASE(test) cmocka_unit_test_setup_teardown(test, setup_onboard, teardown_fx)
+
 /* ---- tests ---- */
 
 /* The state the link computes from tracked poses is the simulator's, bit for bit. */
 static void test_state_matches_ballpush(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    fx_t *f = *st;
     ballpush_t *bp;
     assert_int_equal(ballpush_create(NULL, &bp), RL_OK);
     const double poses[][5] = {{0.1, 0.05, 0.2, 0.55, 0.0},   {0.2, -0.3, -0.9, 0.55, 0.0},
@@ -244,19 +282,14 @@ static void test_state_matches_ballpush(void **st)
         }
     }
     ballpush_destroy(bp);
-    fx_free(f);
 }
 
 /* Robot lost for 1 s: [s] within 100 ms of going stale (stale = 100 ms after the last good
  * frame), nothing else sent meanwhile, control resumes when it is back. */
 static void test_stale_stops_and_resumes(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
-    for (int k = 0; k < 15; k++) {
-        good_track(f);
-        run_ms(f, 33);
-    }
+    fx_t *f = *st;
+    good_tracks(f, 15);
     assert_false(dlink_stopped(f->link));
     assert_true(count_frames(f, 0, PROTO_T_STATE, NULL, NULL) >= 2);
     good_track(f);
@@ -288,7 +321,6 @@ static void test_stale_stops_and_resumes(void **st)
     assert_false(dlink_stopped(f->link));
     assert_int_equal(count_frames(f, from, PROTO_T_MODE, NULL, NULL), 1);
     assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 1);
-    fx_free(f);
 }
 
 /* A track with given frame number and capture time (robot and ball seen, on the field). */
@@ -312,8 +344,7 @@ static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
  * once; the next frame in order resumes. */
 static void test_backwards_track_stops(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    fx_t *f = *st;
     /* a capture clock with another origin than the link's: only differences matter */
     const int64_t origin = -123456789;
     for (int i = 0; i < 5; i++) {
@@ -323,9 +354,7 @@ static void test_backwards_track_stops(void **st)
     assert_false(dlink_stopped(f->link));
     size_t from = f->nrx;
     publish_frame(f, 50, fake_now + origin - 2000000); /* frame 50, two seconds old */
-    run_ms(f, 1);
-    assert_true(dlink_stopped(f->link));
-    assert_int_equal(count_str(f, from, "[s]"), 1);
+    run_until_stopped_once(f, from, 1);
     assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_STALE);
     assert_int_equal(dlink_counters(f->link)->tracks_backwards, 1);
     /* the same frame number again is not "forward" either */
@@ -336,15 +365,13 @@ static void test_backwards_track_stops(void **st)
     publish_frame(f, 51, fake_now + origin);
     run_ms(f, 1);
     assert_false(dlink_stopped(f->link));
-    fx_free(f);
 }
 
 /* A frame that arrives far later than its capture time says (against the quickest recent
  * ones) stops the robot; in-order frames with the usual latency drive. */
 static void test_late_track_stops(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    fx_t *f = *st;
     int32_t seq = 0;
     int64_t cap = 5000000; /* capture clock of its own */
     for (int i = 0; i < 5; i++) {
@@ -366,44 +393,34 @@ static void test_late_track_stops(void **st)
     run_ms(f, 89);
     size_t from = f->nrx;
     publish_frame(f, seq++, cap);
-    run_ms(f, 1);
-    assert_true(dlink_stopped(f->link));
-    assert_int_equal(count_str(f, from, "[s]"), 1);
+    run_until_stopped_once(f, from, 1);
     assert_int_equal(dlink_counters(f->link)->tracks_stale, 1);
-    fx_free(f);
 }
 
 /* A value out of range stops the robot at once; finite values back in range resume. */
 static void test_out_of_range_stops(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    fx_t *f = *st;
     good_track(f);
     run_ms(f, 5);
     assert_false(dlink_stopped(f->link));
     size_t from = f->nrx;
     publish_track(f, NAN, 0.0, 0.0, 0.55, 0.0, 1);
-    run_ms(f, 1);
-    assert_true(dlink_stopped(f->link));
-    assert_int_equal(count_str(f, from, "[s]"), 1);
+    run_until_stopped_once(f, from, 1);
     assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_RANGE);
     good_track(f);
     run_ms(f, 1);
     assert_false(dlink_stopped(f->link));
     from = f->nrx;
     publish_track(f, 0.1, 0.0, 0.0, 3.0, 0.0, 1); /* ball 2 m off the field */
-    run_ms(f, 1);
-    assert_true(dlink_stopped(f->link));
-    assert_int_equal(count_str(f, from, "[s]"), 1);
+    run_until_stopped_once(f, from, 1);
     assert_int_equal(dlink_counters(f->link)->tracks_range, 2);
-    fx_free(f);
 }
 
 /* Garbage and truncated messages on DRL_TRACK are dropped and counted; the link goes on. */
 static void test_malformed_dropped_and_counted(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    fx_t *f = *st;
     const char junk[] = "definitely not a drl.track_t";
     lcm_publish(f->lcm, "DRL_TRACK", junk, sizeof junk);
     lcm_publish(f->lcm, "DRL_TRACK", junk, 0);
@@ -426,46 +443,33 @@ static void test_malformed_dropped_and_counted(void **st)
     lcm_handle_timeout(f->lcm, 0);
     assert_true(f->last_cmd.stop);
     assert_int_equal(f->last_cmd.tracks_malformed, 4);
-    fx_free(f);
 }
 
 /* The serial device goes away and comes back: the link notices, reopens, stops the robot on
  * the new connection and then drives it again. */
 static void test_reconnect(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    fx_t *f = *st;
     assert_int_equal(dlink_counters(f->link)->serial_opens, 1);
-    for (int k = 0; k < 5; k++) {
-        good_track(f);
-        run_ms(f, 33);
-    }
+    good_tracks(f, 5);
     robot_vanish(f);
-    for (int k = 0; k < 20; k++) {
-        good_track(f);
-        run_ms(f, 33);
-    }
+    good_tracks(f, 20);
     assert_true(dlink_counters(f->link)->serial_errors >= 1);
     assert_int_equal(dlink_counters(f->link)->serial_opens, 1);
     f->nrx = 0;
     robot_appear(f);
-    for (int k = 0; k < 15; k++) {
-        good_track(f);
-        run_ms(f, 33);
-    }
+    good_tracks(f, 15);
     assert_int_equal(dlink_counters(f->link)->serial_opens, 2);
     assert_true(count_str(f, 0, "[s]") >= 1);
     assert_int_equal(count_frames(f, 0, PROTO_T_MODE, NULL, NULL), 1);
     assert_true(count_frames(f, 0, PROTO_T_STATE, NULL, NULL) >= 1);
-    fx_free(f);
 }
 
 /* Onboard: the firmware's reply gives a_w, which the link integrates into v_w; an error reply
  * stops the robot. */
 static void test_onboard_reply_integrates_vw(void **st)
 {
-    (void)st;
-    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    fx_t *f = *st;
     const ballpush_preset_t p = ballpush_default_preset();
     for (int k = 0; k < 3; k++) {
         size_t from = f->nrx;
@@ -481,15 +485,9 @@ static void test_onboard_reply_integrates_vw(void **st)
         a.ncmd = 2;
         a.cmd[0] = (int32_t)lround(p.vl_max * 65536.0);
         a.cmd[1] = (int32_t)lround(p.aw_step * 65536.0);
-        uint8_t pl[PROTO_MAX_PAYLOAD], fr[PROTO_MAX_FRAME];
-        uint8_t n = proto_action_pack(pl, &a);
-        int len = proto_frame_encode(fr, sizeof fr, PROTO_T_STATE | PROTO_T_REPLY, seq, pl, n);
-        assert_int_equal(write(f->master, fr, (size_t)len), len);
+        reply_action(f, seq, &a);
         run_ms(f, 2);
-        for (int j = 0; j < 6; j++) { /* frames at 30 fps until the next period */
-            good_track(f);
-            run_ms(f, 33);
-        }
+        good_tracks(f, 6); /* frames at 30 fps until the next period */
     }
     assert_true(fabs(dlink_vw(f->link) - 3 * p.aw_step) < 1e-4);
     assert_int_equal(f->last_cmd.action[0], 6);
@@ -505,17 +503,11 @@ static void test_onboard_reply_integrates_vw(void **st)
     proto_action_t a;
     memset(&a, 0, sizeof a);
     a.status = PROTO_ST_NO_POLICY;
-    uint8_t pl[PROTO_MAX_PAYLOAD], fr[PROTO_MAX_FRAME];
-    uint8_t n = proto_action_pack(pl, &a);
-    int len = proto_frame_encode(fr, sizeof fr, PROTO_T_STATE | PROTO_T_REPLY, seq, pl, n);
     size_t from = f->nrx;
-    assert_int_equal(write(f->master, fr, (size_t)len), len);
-    run_ms(f, 2);
-    assert_true(dlink_stopped(f->link));
-    assert_int_equal(count_str(f, from, "[s]"), 1);
+    reply_action(f, seq, &a);
+    run_until_stopped_once(f, from, 2);
     assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_FIRMWARE);
     assert_int_equal(dlink_counters(f->link)->replies_bad, 1);
-    fx_free(f);
 }
 
 /* A synthetic ball-pushing policy for host mode, written to path (a mkstemp template). */
@@ -597,13 +589,13 @@ static void test_host_mode_wheel_frames(void **st)
 }
 
 DRL_TEST_MAIN(NULL, NULL,
-    cmocka_unit_test(test_state_matches_ballpush),
-    cmocka_unit_test(test_stale_stops_and_resumes),
-    cmocka_unit_test(test_out_of_range_stops),
-    cmocka_unit_test(test_backwards_track_stops),
-    cmocka_unit_test(test_late_track_stops),
-    cmocka_unit_test(test_malformed_dropped_and_counted),
-    cmocka_unit_test(test_reconnect),
-    cmocka_unit_test(test_onboard_reply_integrates_vw),
+    ONBOARD_CASE(test_state_matches_ballpush),
+    ONBOARD_CASE(test_stale_stops_and_resumes),
+    ONBOARD_CASE(test_out_of_range_stops),
+    ONBOARD_CASE(test_backwards_track_stops),
+    ONBOARD_CASE(test_late_track_stops),
+    ONBOARD_CASE(test_malformed_dropped_and_counted),
+    ONBOARD_CASE(test_reconnect),
+    ONBOARD_CASE(test_onboard_reply_integrates_vw),
     cmocka_unit_test(test_host_mode_wheel_command),
     cmocka_unit_test(test_host_mode_wheel_frames))
