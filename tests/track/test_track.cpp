@@ -126,26 +126,15 @@ void test_track_ball_touching_robot(void **)
     camera_t *cam = make_camera(cc);
     track_tracker_t tracker(track_config_from_camera(cam));
     double worst = 0;
-    for (int i = 0; i < 12; i++) {
-        double th = -M_PI + i * M_PI / 6;
-        camera_scene_t s;
-        std::memset(&s, 0, sizeof s);
-        s.robot_present = s.ball_present = 1;
-        /* Far out, where the camera looks past the robot's top edge onto the ball. */
-        s.robot = field_pose_t{0.55 * std::cos(th), 0.38 * std::sin(th), th};
-        s.ball.x = s.robot.x + (cc.robot_size_m / 2 + cc.ball_radius_m + 0.002) * std::cos(th);
-        s.ball.y = s.robot.y + (cc.robot_size_m / 2 + cc.ball_radius_m + 0.002) * std::sin(th);
-        track_result_t r;
-        assert_int_equal(tracker.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
-        assert_true(r.robot_seen && r.ball_seen);
-        assert_true(std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y) < 0.005);
-        assert_true(std::fabs(std::remainder(r.robot.theta - th, 2 * M_PI)) < 3 * M_PI / 180);
+    /* Far out, where the camera looks past the robot's top edge onto the ball. */
+    for (const ring_scene_t &c : ball_ring(cam, tracker, 0.55, 0.38, 0.002)) {
+        assert_true(c.err.robot_mm < 5.0);
+        assert_true(c.err.heading_deg < 3.0);
         /* The robot's top hides part of the ball (up to a third of it): still within 5 mm. */
-        double eb = std::hypot(r.ball.x - s.ball.x, r.ball.y - s.ball.y);
-        worst = std::max(worst, eb);
-        assert_true(eb < 0.005);
+        worst = std::max(worst, c.err.ball_mm);
+        assert_true(c.err.ball_mm < 5.0);
     }
-    std::printf("# ball touching the robot: worst ball error %.2f mm\n", 1000 * worst);
+    std::printf("# ball touching the robot: worst ball error %.2f mm\n", worst);
     camera_destroy(cam);
 }
 
@@ -350,16 +339,8 @@ void test_track_geometry_inverts(void **)
     camera_config_t cc = camera_default_config();
     camera_t *cam = make_camera(cc);
     track_geometry_t g(track_config_from_camera(cam));
-    cv::RNG rng(1);
-    for (int i = 0; i < 100; i++) {
-        double x = rng.uniform(-0.8, 0.8), y = rng.uniform(-0.55, 0.55), z = rng.uniform(0.0, 0.1);
-        double u, v, tu, tv;
-        assert_true(g.to_pixel(x, y, z, &u, &v));
-        camera_project(cam, x, y, z, &tu, &tv);
-        assert_true(std::hypot(u - tu, v - tv) < 1e-3);  /* the plane model is exact */
-        field_point_t p = g.to_field(u, v, z);
-        assert_true(std::hypot(p.x - x, p.y - y) < 1e-9);
-    }
+    /* The plane model is exact (1e-3 px), and to_field inverts to_pixel (1e-9 m). */
+    check_model_projects_as_camera(cam, g, 1, 1e-3, 1e-9);
     camera_destroy(cam);
 }
 

@@ -99,14 +99,7 @@ void test_lens_model_matches_renderer(void **)
     camera_t *cam = make_camera(preset_camera("wide"));
     track_config_t c = track_config_from_camera(cam);
     track_geometry_t g(c);
-    cv::RNG rng(4);
-    for (int i = 0; i < 100; i++) {
-        double x = rng.uniform(-0.8, 0.8), y = rng.uniform(-0.55, 0.55), z = rng.uniform(0.0, 0.1);
-        double u, v, tu, tv;
-        assert_true(g.to_pixel(x, y, z, &u, &v));
-        camera_project(cam, x, y, z, &tu, &tv);
-        assert_true(std::hypot(u - tu, v - tv) < 0.01);
-    }
+    check_model_projects_as_camera(cam, g, 4, 0.01);
     camera_destroy(cam);
 }
 
@@ -429,21 +422,11 @@ void test_ball_rim_never_joins_a_patch(void **)
     cfg.ball = track_hsv_t{0, 17, 100, 255, 60, 255};
     track_tracker_t tr(cfg);
     double worst_p = 0, worst_h = 0;
-    for (int i = 0; i < 12; i++) {
-        double th = -M_PI + i * M_PI / 6;
-        camera_scene_t s;
-        std::memset(&s, 0, sizeof s);
-        s.robot_present = s.ball_present = 1;
-        s.robot = field_pose_t{0.45 * std::cos(th), 0.3 * std::sin(th), th};
-        const double d = cc.robot_size_m / 2 + cc.ball_radius_m + 0.001;
-        s.ball.x = s.robot.x + d * std::cos(th);
-        s.ball.y = s.robot.y + d * std::sin(th);
-        track_result_t r;
-        assert_int_equal(tr.process(render(cam, s, (uint64_t)i), &r), TRACK_OK);
-        assert_true(r.robot_seen && r.ball_seen);
-        worst_p = std::max(worst_p, 1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y));
-        worst_h = std::max(worst_h, 180 / M_PI * std::fabs(std::remainder(r.robot.theta - th, 2 * M_PI)));
+    for (const ring_scene_t &c : ball_ring(cam, tr, 0.45, 0.3, 0.001)) {
+        worst_p = std::max(worst_p, c.err.robot_mm);
+        worst_h = std::max(worst_h, c.err.heading_deg);
         /* The patch pair is the real one: its front is not the ball. */
+        const track_result_t &r = c.r;
         assert_true(std::hypot(r.front_px[0] - r.ball_px[0], r.front_px[1] - r.ball_px[1]) > 5);
     }
     std::printf("# ball touching a yellow front patch: worst robot %.2f mm, heading %.2f deg\n",

@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -57,6 +58,67 @@ inline camera_scene_t empty_scene()
     camera_scene_t s;
     std::memset(&s, 0, sizeof s);
     return s;
+}
+
+/* The robot at (x, y) facing theta with the ball in front of it, touching its front face but
+ * for a gap (m). */
+inline camera_scene_t ball_at_front(const camera_config_t &cc, double x, double y, double theta,
+                                    double gap)
+{
+    camera_scene_t s = empty_scene();
+    s.robot_present = s.ball_present = 1;
+    s.robot = field_pose_t{x, y, theta};
+    const double d = cc.robot_size_m / 2 + cc.ball_radius_m + gap;
+    s.ball.x = x + d * std::cos(theta);
+    s.ball.y = y + d * std::sin(theta);
+    return s;
+}
+
+/* One pushing scene of ball_ring: the truth, the tracker's result and its errors. */
+struct ring_scene_t {
+    camera_scene_t truth;
+    track_result_t r;
+    track_sim_error_t err;
+};
+
+/* Twelve pushing scenes round the field (frame i: heading th = -pi + i pi/6, the robot at
+ * (ax cos th, ay sin th), the ball at its front but for gap), tracked by tr; both objects must
+ * be found in each. */
+inline std::vector<ring_scene_t> ball_ring(camera_t *cam, track_tracker_t &tr, double ax,
+                                           double ay, double gap)
+{
+    const camera_config_t &cc = *camera_config(cam);
+    std::vector<ring_scene_t> out;
+    for (int i = 0; i < 12; i++) {
+        double th = -M_PI + i * M_PI / 6;
+        ring_scene_t c;
+        c.truth = ball_at_front(cc, ax * std::cos(th), ay * std::sin(th), th, gap);
+        assert_int_equal(tr.process(render(cam, c.truth, (uint64_t)i), &c.r), TRACK_OK);
+        assert_true(c.r.robot_seen && c.r.ball_seen);
+        c.err = track_sim_error(c.r, c.truth);
+        out.push_back(c);
+    }
+    return out;
+}
+
+/* The tracker's camera model g against cam's own projection at 100 random points above the
+ * field (drawn from seed): the pixels agree within tol_px; with back_tol_m >= 0, to_field also
+ * takes each pixel back to its point within back_tol_m. */
+inline void check_model_projects_as_camera(camera_t *cam, const track_geometry_t &g,
+                                           uint64_t seed, double tol_px, double back_tol_m = -1)
+{
+    cv::RNG rng(seed);
+    for (int i = 0; i < 100; i++) {
+        double x = rng.uniform(-0.8, 0.8), y = rng.uniform(-0.55, 0.55), z = rng.uniform(0.0, 0.1);
+        double u, v, tu, tv;
+        assert_true(g.to_pixel(x, y, z, &u, &v));
+        camera_project(cam, x, y, z, &tu, &tv);
+        assert_true(std::hypot(u - tu, v - tv) < tol_px);
+        if (back_tol_m >= 0) {
+            field_point_t p = g.to_field(u, v, z);
+            assert_true(std::hypot(p.x - x, p.y - y) < back_tol_m);
+        }
+    }
 }
 
 /* A file name of this process in TMPDIR (or /tmp). */
