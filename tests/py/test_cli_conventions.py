@@ -296,20 +296,19 @@ def test_drl_train_refuses_options_that_do_not_apply(args, message, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_softmax_on_mcar3d_takes_tau0(tmp_path):
-    r = run([*TRAIN, "--explore", "softmax", "--tau0", "3", "--dec", "2", "--dry-run"],
-            cwd=tmp_path)
+@pytest.mark.parametrize("args, printed", [
+    pytest.param(["--runs", "7", "--alpha", "0.3", "--log", "a/b/x.lcmlog"],
+                 ["mcar3d drl (preset paper): 7 runs x 300 episodes", "alpha 0.3",
+                  "policies in a/b/policies/"], id="configuration"),
+    # softmax on mcar3d takes --tau0 and --dec
+    pytest.param(["--explore", "softmax", "--tau0", "3", "--dec", "2"],
+                 ["softmax: tau0 3, dec 2"], id="softmax_on_mcar3d_takes_tau0"),
+])
+def test_dry_run_prints_the_configuration_and_writes_nothing(args, printed, tmp_path):
+    r = run([*TRAIN, *args, "--dry-run"], cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert "softmax: tau0 3, dec 2" in r.stdout
-    assert list(tmp_path.iterdir()) == []
-
-
-def test_dry_run_prints_the_configuration_and_writes_nothing(tmp_path):
-    r = run([*TRAIN, "--runs", "7", "--alpha", "0.3", "--log", "a/b/x.lcmlog", "--dry-run"],
-            cwd=tmp_path)
-    assert r.returncode == 0, r.stderr
-    assert "mcar3d drl (preset paper): 7 runs x 300 episodes" in r.stdout
-    assert "alpha 0.3" in r.stdout and "policies in a/b/policies/" in r.stdout
+    for text in printed:
+        assert text in r.stdout
     assert list(tmp_path.iterdir()) == []
 
 
