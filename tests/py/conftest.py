@@ -2,6 +2,7 @@
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -22,6 +23,26 @@ def program(name):
     if not exe.exists():
         pytest.fail(f"{exe} missing: build first (make)")
     return exe
+
+
+def start_mcar3d_training(drl_train, scheme, runs, *output):
+    """drl-train on the 3-D mountain car in the background (40 episodes a run, one job, quiet),
+    writing where `output` says (--log FILE or --out FOLDER); the caller stops it."""
+    cmd = [drl_train, "--problem", "mcar3d", "--scheme", scheme, "--runs", runs, "--episodes", 40,
+           "--jobs", 1, "--quiet", *output]
+    return subprocess.Popen([str(c) for c in cmd], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+
+
+def wait_until(proc, ready, timeout, every=0.05):
+    """Polls ready() every `every` s until it is true, proc ends or `timeout` s have passed;
+    returns ready()'s last answer."""
+    deadline = time.monotonic() + timeout
+    while True:
+        ok = ready()
+        if ok or proc.poll() is not None or time.monotonic() >= deadline:
+            return ok
+        time.sleep(every)
 
 
 @pytest.fixture(scope="session")

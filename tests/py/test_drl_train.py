@@ -1,7 +1,7 @@
 """drl-train as a user runs it: arguments, outputs, determinism over --jobs."""
 import pytest
 
-from conftest import run
+from conftest import run, start_mcar3d_training, wait_until
 import drl_logs
 
 
@@ -114,21 +114,13 @@ def test_drl_index_is_mean_of_agent_returns(small_logs):
 def test_killed_training_keeps_finished_runs(drl_train, tmp_path):
     """SIGKILL mid-training: every run written before is complete in the log and on disk."""
     import signal
-    import subprocess
-    import time
     log = tmp_path / "k.lcmlog"
-    p = subprocess.Popen([str(drl_train), "--problem", "mcar3d", "--scheme", "crl9", "--runs",
-                          "40", "--episodes", "40", "--jobs", "1", "--quiet", "--log", str(log)],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    # the first run takes about a second in Release, much longer in the sanitizer build
-    deadline = time.time() + 600
+    p = start_mcar3d_training(drl_train, "crl9", 40, "--log", log)
     try:
-        while time.time() < deadline:
-            if log.exists() and b"DRL_RUN" in log.read_bytes():
-                break
-            time.sleep(0.05)
-        assert time.time() < deadline, "no run finished in 600 s"
+        # the first run takes about a second in Release, much longer in the sanitizer build
+        one_run = wait_until(p, lambda: log.exists() and b"DRL_RUN" in log.read_bytes(), 600)
         assert p.poll() is None, "training finished before it could be killed"
+        assert one_run, "no run finished in 600 s"
         p.send_signal(signal.SIGKILL)
     finally:
         p.wait(timeout=10)

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import BIN, ROOT, run
+from conftest import BIN, ROOT, run, start_mcar3d_training, wait_until
 import drl_logs
 import drl_stats
 
@@ -238,22 +238,16 @@ def test_figure_png_200_dpi_and_pdf(seeds_and_alpha, tmp_path):
 
 
 def test_killed_training_keeps_a_manifest_of_its_finished_runs(drl_train, tmp_path):
-    import subprocess
-    import time
     out = tmp_path / "e"
-    p = subprocess.Popen([str(drl_train), "--problem", "mcar3d", "--scheme", "drl", "--runs",
-                          "6", "--episodes", "40", "--jobs", "1", "--quiet", "--out", str(out)],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
-    done = []
-    while time.monotonic() < deadline and p.poll() is None:
+    p = start_mcar3d_training(drl_train, "drl", 6, "--out", out)
+
+    def two_runs_done():
         try:
-            done = json.loads((out / "manifest.json").read_text())["run_results"]
+            return len(json.loads((out / "manifest.json").read_text())["run_results"]) >= 2
         except (OSError, ValueError, KeyError):
-            done = []
-        if len(done) >= 2:
-            break
-        time.sleep(0.02)
+            return False
+
+    wait_until(p, two_runs_done, 120, every=0.02)
     p.kill()
     p.wait()
     m = json.loads((out / "manifest.json").read_text())  # still valid JSON (atomic rewrite)
