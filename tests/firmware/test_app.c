@@ -87,6 +87,16 @@ static uint8_t request(uint8_t type, const uint8_t *payload, uint8_t len, uint8_
     return 0;
 }
 
+/* The board's INFO reply, unpacked (it must unpack). */
+static proto_info_t board_info(void)
+{
+    uint8_t r[PROTO_MAX_PAYLOAD];
+    proto_info_t info;
+    uint8_t n = request(PROTO_T_INFO, NULL, 0, r);
+    assert_int_equal(proto_info_unpack(r, n, &info), PROTO_OK);
+    return info;
+}
+
 static uint32_t bits_of(float f)
 {
     uint32_t b;
@@ -139,17 +149,14 @@ static void test_no_policy_then_upload(void **state)
 {
     (void)state;
     uint8_t b[PROTO_MAX_PAYLOAD], r[PROTO_MAX_PAYLOAD];
-    proto_info_t info;
-    uint8_t n = request(PROTO_T_INFO, NULL, 0, r);
-    assert_int_equal(proto_info_unpack(r, n, &info), PROTO_OK);
+    proto_info_t info = board_info();
     assert_int_equal(info.live_slot, 0xFF);
     assert_int_equal(info.board, PROTO_BOARD_HOST);
     uint32_t x[4] = {bits_of(0.5f), 0, 0, 0};
-    n = request(PROTO_T_STATE, b, proto_state_pack(b, x, 4), r);
+    request(PROTO_T_STATE, b, proto_state_pack(b, x, 4), r);
     assert_int_equal((int8_t)r[0], PROTO_ST_NO_POLICY);
     do_upload(pol, pol_len, crc32_update(CRC32_INIT, pol, pol_len), 0);
-    n = request(PROTO_T_INFO, NULL, 0, r);
-    assert_int_equal(proto_info_unpack(r, n, &info), PROTO_OK);
+    info = board_info();
     assert_int_equal(info.live_slot, 0);
     assert_int_equal(info.pol_bytes, pol_len);
     assert_string_equal(info.problem, "ballpush");
@@ -284,15 +291,12 @@ static void test_ascii_and_errors(void **state)
 static void test_corrupt_upload_keeps_policy(void **state)
 {
     (void)state;
-    uint8_t r[PROTO_MAX_PAYLOAD];
     uint8_t *bad = malloc(pol_len);
     memcpy(bad, pol, pol_len);
     bad[500] ^= 0x40;
     do_upload(bad, pol_len, crc32_update(CRC32_INIT, pol, pol_len), STORE_ERR_CRC);
     free(bad);
-    proto_info_t info;
-    uint8_t n = request(PROTO_T_INFO, NULL, 0, r);
-    assert_int_equal(proto_info_unpack(r, n, &info), PROTO_OK);
+    proto_info_t info = board_info();
     assert_int_equal(info.live_slot, 0);
     assert_int_equal(info.seq, 1);
 }
