@@ -123,6 +123,10 @@ static void test_env_reset_and_observe(void **state)
     mcar3d_t c;
     mcar3d_init(&c, &p);
     env_t e = mcar3d_env(&c);
+    /* The view's sizes: state (x, xdot, y, ydot), command (x, y), one reward per agent. */
+    assert_int_equal(e.nstate, 4);
+    assert_int_equal(e.ncmd, 2);
+    assert_int_equal(e.nrewards, 2);
     rl_rng_t rng;
     rl_rng_seed(&rng, 1);
     c.x = 0.3;
@@ -133,8 +137,6 @@ static void test_env_reset_and_observe(void **state)
     e.ops->observe(e.self, x);
     for (int i = 0; i < 4; i++)
         assert_near(x[i], start[i], 0.0);
-    assert_int_equal(e.nstate, 4);
-    assert_int_equal(e.ncmd, 2);
 }
 
 DRL_TEST_MAIN(NULL, NULL,
