@@ -327,20 +327,18 @@ int main(int argc, char **argv)
         {"fast", no_argument, 0, 'f'},         {"quiet", no_argument, 0, 'q'},
         {"flash-image", required_argument, 0, 'i'}, {0, 0, 0, 0}};
     int c;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt_fn("drl-avrsim", usage, argc, argv, opts, NULL)) != -1) {
+        int bad = 0;
         switch (c) {
-        case 'h': usage(stdout); return 0;
         case 'l': link = optarg; break;
         case 's': stats = optarg; break;
-        case 'm':
-            if (cli_double("drl-avrsim", "--max-seconds", optarg, 1e-6, 1e6, &max_seconds))
-                return 2;
-            break;
+        case 'm': bad = cli_double("drl-avrsim", "--max-seconds", optarg, 1e-6, 1e6, &max_seconds); break;
         case 'f': fast = 1; break;
         case 'q': quiet = 1; break;
         case 'i': image = optarg; break;
-        default: usage(stderr); return 2;
         }
+        if (bad)
+            return 2;
     }
     if (optind + 1 != argc) {
         fprintf(stderr, "drl-avrsim: give exactly one FIRMWARE.elf\n");

@@ -269,22 +269,11 @@ static void emit(field_t *f, int robot_present, int trial, int pose, int phase, 
         im.data = f->img;
     }
     drl_image_t_publish(f->lcm, f->o.image_channel, &im);
-    drl_sim_pose_t sp;
-    memset(&sp, 0, sizeof sp);
-    sp.utime = utime;
-    sp.frame_seq = (int32_t)f->frame;
-    sp.tag = (char *)f->o.tag;
-    sp.trial = trial;
-    sp.start_pose = pose;
-    sp.phase = (int8_t)phase;
-    sp.t_trial = t_trial;
-    sp.robot_x = r.x;
-    sp.robot_y = r.y;
-    sp.robot_theta = r.theta;
-    sp.ball_x = b.x;
-    sp.ball_y = b.y;
-    sp.wheel_cmd[0] = f->wheels.left;
-    sp.wheel_cmd[1] = f->wheels.right;
+    drl_sim_pose_t sp = {.utime = utime, .frame_seq = (int32_t)f->frame, .tag = (char *)f->o.tag,
+                         .trial = trial, .start_pose = pose, .phase = (int8_t)phase,
+                         .t_trial = t_trial, .robot_x = r.x, .robot_y = r.y,
+                         .robot_theta = r.theta, .ball_x = b.x, .ball_y = b.y,
+                         .wheel_cmd = {f->wheels.left, f->wheels.right}};
     ballpush_wheel_speeds(f->bp, &sp.wheel_speed[0], &sp.wheel_speed[1]);
     drl_sim_pose_t_publish(f->lcm, f->o.pose_channel, &sp);
     lcm_handle_timeout(f->lcm, 0); /* nothing is subscribed; keeps the provider's queue empty */

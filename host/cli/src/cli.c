@@ -227,20 +227,33 @@ void cli_bad_option(const char *prog, int c, char **argv)
         fprintf(stderr, "%s: unknown option %s\n", prog, arg);
 }
 
-int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[],
-               const struct option *opts, int *index)
+static int next_option(const char *prog, const char *text, void (*print)(FILE *), int argc,
+                       char *const argv[], const struct option *opts, int *index)
 {
     opterr = 0;
     const int c = getopt_long(argc, argv, ":h", opts, index);
-    if (c == 'h') {
-        fputs(usage, stdout);
-        exit(0);
-    }
-    if (c != ':' && c != '?')
+    if (c != 'h' && c != ':' && c != '?')
         return c;
-    cli_bad_option(prog, c, (char **)argv);
-    fputs(usage, stderr);
-    exit(2);
+    FILE *to = c == 'h' ? stdout : stderr;
+    if (c != 'h')
+        cli_bad_option(prog, c, (char **)argv);
+    if (print)
+        print(to);
+    else if (text)
+        fputs(text, to);
+    exit(c == 'h' ? 0 : 2);
+}
+
+int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[],
+               const struct option *opts, int *index)
+{
+    return next_option(prog, usage, NULL, argc, argv, opts, index);
+}
+
+int cli_getopt_fn(const char *prog, void (*usage)(FILE *), int argc, char *const argv[],
+                  const struct option *opts, int *index)
+{
+    return next_option(prog, NULL, usage, argc, argv, opts, index);
 }
 
 void cli_usage_error(const char *prog, const char *usage, const char *fmt, ...)

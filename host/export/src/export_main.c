@@ -106,10 +106,9 @@ int main(int argc, char **argv)
         {0, 0, 0, 0}};
     const char *me = "drl-export";
     int c;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt_fn(me, usage, argc, argv, opts, NULL)) != -1) {
         int bad = 0;
         switch (c) {
-        case 'h': usage(stdout); return 0;
         case 's': states_path = optarg; break;
         case 'g': bad = cli_int(me, "--grid", optarg, 1, 1000, &per_dim); break;
         case 'r': bad = cli_long(me, "--random", optarg, 0, 100000000L, &nrandom); break;
@@ -117,7 +116,6 @@ int main(int argc, char **argv)
         case 'd': drive = optarg; break;
         case 'c': csrc = optarg; break;
         case 'a': bad = cli_double(me, "--min-agree", optarg, 0, 100, &min_agree); break;
-        default: usage(stderr); return 2;
         }
         if (bad)
             return 2;

@@ -207,39 +207,25 @@ int main(int argc, char **argv)
         {"check", no_argument, 0, 'c'},          {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     static const char *const modes[] = {"direct", "greedy", NULL};
+    const char *me = "drl-flash";
     int c;
-    opterr = 1;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt_fn(me, usage, argc, argv, opts, NULL)) != -1) {
+        int bad = 0;
         switch (c) {
-        case 'h': usage(stdout); return 0;
         case 'p': port = optarg; break;
         case 'i': info_only = 1; break;
-        case 'm':
-            if ((mode = cli_choice("drl-flash", "--mode", optarg, modes)) < 0)
-                return 2;
-            break;
-        case 't':
-            if (cli_int("drl-flash", "--timeout", optarg, 0, 60000, &timeout))
-                return 2;
-            break;
-        case 'S':
-            if (cli_long("drl-flash", "--stop-after", optarg, 0, 1L << 30, &o.stop_after))
-                return 2;
-            break;
-        case 'C':
-            if (cli_long("drl-flash", "--corrupt-at", optarg, 0, 1L << 30, &o.corrupt_at))
-                return 2;
-            break;
-        case 'b':
-            if (cli_long("drl-flash", "--bench", optarg, 1, 1000000, &nbench))
-                return 2;
-            break;
+        case 'm': bad = (mode = cli_choice(me, "--mode", optarg, modes)) < 0; break;
+        case 't': bad = cli_int(me, "--timeout", optarg, 0, 60000, &timeout); break;
+        case 'S': bad = cli_long(me, "--stop-after", optarg, 0, 1L << 30, &o.stop_after); break;
+        case 'C': bad = cli_long(me, "--corrupt-at", optarg, 0, 1L << 30, &o.corrupt_at); break;
+        case 'b': bad = cli_long(me, "--bench", optarg, 1, 1000000, &nbench); break;
         case 'B': bench_states = optarg; break;
         case 'q': o.verbose = 0; break;
         case 'R': replace = 1; break;
         case 'c': check_only = 1; break;
-        default: usage(stderr); return 2;
         }
+        if (bad)
+            return 2;
     }
     if (optind < argc)
         policy = argv[optind++];

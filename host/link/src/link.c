@@ -63,25 +63,15 @@ static int64_t us(double s) { return (int64_t)llround(s * 1e6); }
 
 dlink_config_t dlink_default_config(void)
 {
-    dlink_config_t c;
-    memset(&c, 0, sizeof c);
-    c.mode = DLINK_MODE_ONBOARD;
-    c.baud = 115200;
-    c.track_channel = DRL_CHANNEL_TRACK;
-    c.state_channel = DRL_CHANNEL_STATE;
-    c.cmd_channel = DRL_CHANNEL_CMD;
-    c.period_s = 0.2;
-    c.period_slack_s = 0.02;
-    c.stale_s = 0.1;
-    c.reply_timeout_s = 0.1;
-    c.stop_repeat_s = 0.25;
-    c.units_per_mps = 500.0;
-    c.wheel_max = 2000;
-    c.field_margin_m = 0.1;
-    c.max_frame_age_s = 0.15;
-    c.check_order = 1;
-    c.preset = ballpush_default_preset();
-    return c;
+    /* Fields not named are zero (no port, no image channel, no clock: the monotonic one). */
+    return (dlink_config_t){
+        .mode = DLINK_MODE_ONBOARD, .baud = 115200,
+        .track_channel = DRL_CHANNEL_TRACK, .state_channel = DRL_CHANNEL_STATE,
+        .cmd_channel = DRL_CHANNEL_CMD,
+        .period_s = 0.2, .period_slack_s = 0.02, .stale_s = 0.1, .reply_timeout_s = 0.1,
+        .stop_repeat_s = 0.25, .units_per_mps = 500.0, .wheel_max = 2000,
+        .field_margin_m = 0.1, .max_frame_age_s = 0.15, .check_order = 1,
+        .preset = ballpush_default_preset()};
 }
 
 const dlink_counters_t *dlink_counters(const dlink_t *l) { return &l->cnt; }
@@ -279,16 +269,9 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     }
     int64_t t = now_us(l);
     l->cnt.tracks++;
-    drl_state_t st;
-    memset(&st, 0, sizeof st);
-    st.utime = t;
-    st.frame_utime = m.frame_utime;
-    st.frame_seq = m.frame_seq;
-    st.robot_x = m.robot_x;
-    st.robot_y = m.robot_y;
-    st.robot_theta = m.robot_theta;
-    st.ball_x = m.ball_x;
-    st.ball_y = m.ball_y;
+    drl_state_t st = {.utime = t, .frame_utime = m.frame_utime, .frame_seq = m.frame_seq,
+                      .robot_x = m.robot_x, .robot_y = m.robot_y, .robot_theta = m.robot_theta,
+                      .ball_x = m.ball_x, .ball_y = m.ball_y};
     int seen = m.robot_seen && m.ball_seen;
     int order = track_order(l, &m, t);
     if (order) {

@@ -123,6 +123,8 @@ static void usage(FILE *f)
                "  -h, --help   this text\n");
 }
 
+#define PROG "drl-link-bench"
+
 int main(int argc, char **argv)
 {
     const char *bin = NULL, *source = "track", *mode = "onboard", *url = "udpm://239.255.76.67:7667?ttl=0";
@@ -137,20 +139,17 @@ int main(int argc, char **argv)
         {0, 0, 0, 0}};
     static const char *const sources[] = {"track", "image", NULL};
     static const char *const modes[] = {"onboard", "host", NULL};
-    const char *me = "drl-link-bench";
     int c;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = cli_getopt_fn(PROG, usage, argc, argv, opts, NULL)) != -1) {
         int bad = 0;
         switch (c) {
-        case 'h': usage(stdout); return 0;
         case 'b': bin = optarg; break;
-        case 's': bad = cli_choice(me, "--source", optarg, sources) < 0; source = optarg; break;
-        case 'm': bad = cli_choice(me, "--mode", optarg, modes) < 0; mode = optarg; break;
-        case 'n': bad = cli_int(me, "--frames", optarg, 10, 1000000, &frames); break;
-        case 'r': bad = cli_double(me, "--rate", optarg, 0.1, 10000, &rate); break;
+        case 's': bad = cli_choice(PROG, "--source", optarg, sources) < 0; source = optarg; break;
+        case 'm': bad = cli_choice(PROG, "--mode", optarg, modes) < 0; mode = optarg; break;
+        case 'n': bad = cli_int(PROG, "--frames", optarg, 10, 1000000, &frames); break;
+        case 'r': bad = cli_double(PROG, "--rate", optarg, 0.1, 10000, &rate); break;
         case 'l': url = optarg; break;
         case 'c': config = optarg; break;
-        default: usage(stderr); return 2;
         }
         if (bad)
             return 2;

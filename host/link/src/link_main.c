@@ -79,10 +79,9 @@ int main(int argc, char **argv)
     static const char *const modes[] = {"onboard", "host", NULL};
     const char *me = "drl-link";
     int opt, k;
-    while ((opt = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((opt = cli_getopt_fn(me, usage, argc, argv, opts, NULL)) != -1) {
         int bad = 0;
         switch (opt) {
-        case 'h': usage(stdout); return 0;
         case 'q': quiet = 1; break;
         case 'p': cfg.port = optarg; break;
         case 'P': cfg.policy_path = optarg; break;
@@ -110,7 +109,6 @@ int main(int argc, char **argv)
             cfg.wheel_frames = k == 1;
             break;
         case 'x': bad = cli_double(me, "--max-seconds", optarg, 0, 1e9, &max_s); break;
-        default: usage(stderr); return 2;
         }
         if (bad)
             return 2;

@@ -13,17 +13,9 @@ typedef float v8f __attribute__((vector_size(32), aligned(32)));
 
 coord_params_t coord_defaults(coord_kind_t kind)
 {
-    coord_params_t p;
-    memset(&p, 0, sizeof p);
-    p.kind = kind;
-    p.ca_prob = CA_PROB_POLICY;
-    p.ca_tau = 1.0;
-    p.ca_uniform_baseline = 0;
-    p.ca_floor = 0.0;
-    p.ca_sigma0 = 1.0;
-    p.lenient_k = 3.0;
-    p.lenient_beta = 0.75;
-    return p;
+    /* Fields not named are zero: the zero baseline, no sigma floor. */
+    return (coord_params_t){.kind = kind, .ca_prob = CA_PROB_POLICY, .ca_tau = 1.0,
+                            .ca_sigma0 = 1.0, .lenient_k = 3.0, .lenient_beta = 0.75};
 }
 
 static const char *const NAMES[] = {"drl", "drl-ca", "drl-ca-inc", "drl-lenient"};
@@ -105,12 +97,18 @@ size_t coord_bytes(const coord_t *c)
     return b;
 }
 
+static double max_of(const double *q, int n)
+{
+    double m = q[0];
+    for (int b = 1; b < n; b++)
+        if (q[b] > m)
+            m = q[b];
+    return m;
+}
+
 double coord_prob_egreedy(const double *q, int n, double eps, int a)
 {
-    double qmax = q[0];
-    for (int b = 1; b < n; b++)
-        if (q[b] > qmax)
-            qmax = q[b];
+    const double qmax = max_of(q, n);
     int ties = 0;
     for (int b = 0; b < n; b++)
         ties += q[b] == qmax;
@@ -122,10 +120,7 @@ double coord_prob_egreedy(const double *q, int n, double eps, int a)
 
 double coord_prob_softmax(const double *q, int n, double tau, int a)
 {
-    double qmax = q[0];
-    for (int b = 1; b < n; b++)
-        if (q[b] > qmax)
-            qmax = q[b];
+    const double qmax = max_of(q, n);
     if (!(tau > 1e-12))
         return coord_prob_egreedy(q, n, 0.0, a);
     double total = 0.0;

@@ -86,6 +86,9 @@ void cli_bad_option(const char *prog, int c, char **argv);
  * exits 2. */
 int cli_getopt(const char *prog, const char *usage, int argc, char *const argv[],
                const struct option *opts, int *index);
+/* The same for a program whose usage is printed by a function (usage(stdout), usage(stderr)). */
+int cli_getopt_fn(const char *prog, void (*usage)(FILE *), int argc, char *const argv[],
+                  const struct option *opts, int *index);
 
 /* A usage error: "PROG: MESSAGE" (printf-formatted) and `usage` on stderr, then exit 2. */
 void cli_usage_error(const char *prog, const char *usage, const char *fmt, ...)
