@@ -85,6 +85,8 @@ void problem_sarsa_softmax(train_config_t *cfg, double alpha, double lambda, dou
 /* For the problems' set_option: an "on"/"off" value of option --name into *out (1/0).
  * Returns RL_OK, or RL_ERR_ARG with the reason in msg. */
 int problem_on_off(const char *name, const char *value, int *out, char *msg, size_t n);
+/* The field problems' one option, --noise on|off, into *noise; RL_ERR_UNKNOWN for another name. */
+int problem_noise_option(int *noise, const char *name, const char *value, char *msg, size_t n);
 
 /* For the problems' poses hook: robot x, y, theta and ball x, y into pose5; returns 0. */
 int problem_pose5(const field_pose_t *robot, const field_point_t *ball, double *pose5);

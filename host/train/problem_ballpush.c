@@ -193,19 +193,22 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     return RL_OK;
 }
 
+/* The preset this problem trains on (drl-train's options change it before the workers start). */
+static ballpush_preset_t *preset_of(const train_config_t *cfg)
+{
+    return &((ballpush_problem_t *)cfg->problem_params)->preset;
+}
+
 static int set_option(train_config_t *cfg, const char *name, const char *value, char *msg,
                       size_t n)
 {
-    ballpush_preset_t *p = &((ballpush_problem_t *)cfg->problem_params)->preset;
-    if (strcmp(name, "noise") == 0)
-        return problem_on_off(name, value, &p->noise, msg, n);
-    return RL_ERR_UNKNOWN;
+    return problem_noise_option(&preset_of(cfg)->noise, name, value, msg, n);
 }
 
 static void *env_create(const train_config_t *cfg, env_t *env)
 {
     ballpush_t *bp = NULL;
-    if (ballpush_create(&((const ballpush_problem_t *)cfg->problem_params)->preset, &bp) != 0)
+    if (ballpush_create(preset_of(cfg), &bp) != 0)
         return NULL;
     *env = ballpush_env(bp);
     return bp;
@@ -236,7 +239,7 @@ static const char *const option_names[] = {"noise", NULL};
 
 static double control_period_s(const train_config_t *cfg)
 {
-    return ((const ballpush_problem_t *)cfg->problem_params)->preset.control_period;
+    return preset_of(cfg)->control_period;
 }
 
 const problem_t problem_ballpush = {

@@ -111,19 +111,22 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     return RL_OK;
 }
 
+/* The preset this problem trains on (drl-train's options change it before the workers start). */
+static dribbling_preset_t *preset_of(const train_config_t *cfg)
+{
+    return &((dribbling_problem_t *)cfg->problem_params)->preset;
+}
+
 static int set_option(train_config_t *cfg, const char *name, const char *value, char *msg,
                       size_t n)
 {
-    dribbling_preset_t *p = &((dribbling_problem_t *)cfg->problem_params)->preset;
-    if (strcmp(name, "noise") == 0)
-        return problem_on_off(name, value, &p->noise, msg, n);
-    return RL_ERR_UNKNOWN;
+    return problem_noise_option(&preset_of(cfg)->noise, name, value, msg, n);
 }
 
 static void *env_create(const train_config_t *cfg, env_t *env)
 {
     dribbling_t *d = NULL;
-    if (dribbling_create(&((const dribbling_problem_t *)cfg->problem_params)->preset, &d) != 0)
+    if (dribbling_create(preset_of(cfg), &d) != 0)
         return NULL;
     *env = dribbling_env(d);
     return d;
@@ -152,7 +155,7 @@ static const char *const option_names[] = {"noise", NULL};
 
 static double control_period_s(const train_config_t *cfg)
 {
-    return ((const dribbling_problem_t *)cfg->problem_params)->preset.control_period;
+    return preset_of(cfg)->control_period;
 }
 
 const problem_t problem_dribbling = {

@@ -62,6 +62,11 @@ int problem_on_off(const char *name, const char *value, int *out, char *msg, siz
     return RL_OK;
 }
 
+int problem_noise_option(int *noise, const char *name, const char *value, char *msg, size_t n)
+{
+    return strcmp(name, "noise") ? RL_ERR_UNKNOWN : problem_on_off(name, value, noise, msg, n);
+}
+
 int problem_configure(const problem_t *prob, train_config_t *cfg, const char *scheme,
                       const char *preset, char *msg, size_t n)
 {

@@ -313,19 +313,11 @@ double ballpush_last_goal_y(const ballpush_t *bp) { return bp->goal_y; }
 
 int ballpush_steps(const ballpush_t *bp) { return bp->steps; }
 
-/* env_t adapters: the void* signatures of sim/env.h. */
-static void env_reset(void *self, rl_rng_t *rng) { ballpush_reset(self, rng); }
-static void env_observe(const void *self, double *x) { ballpush_observe(self, x); }
-static void env_step(void *self, const double *cmd, rl_rng_t *rng, env_step_t *out)
-{
-    ballpush_step(self, cmd, rng, out);
-}
-
-static const env_ops_t ballpush_ops = {env_reset, env_observe, env_step};
+ENV_OPS_DEFINE(ballpush, ballpush_t);
 
 env_t ballpush_env(ballpush_t *bp)
 {
-    return (env_t){.ops = &ballpush_ops,
+    return (env_t){.ops = &ballpush_env_ops,
                    .self = bp,
                    .nstate = BALLPUSH_NSTATE,
                    .ncmd = BALLPUSH_NCMD,

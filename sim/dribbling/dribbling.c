@@ -237,17 +237,10 @@ void dribbling_step(dribbling_t *d, const double *cmd, rl_rng_t *rng, env_step_t
     }
 }
 
-static void env_reset(void *self, rl_rng_t *rng) { dribbling_reset(self, rng); }
-static void env_observe(const void *self, double *x) { dribbling_observe(self, x); }
-static void env_step(void *self, const double *cmd, rl_rng_t *rng, env_step_t *out)
-{
-    dribbling_step(self, cmd, rng, out);
-}
-
-static const env_ops_t OPS = {env_reset, env_observe, env_step};
+ENV_OPS_DEFINE(dribbling, dribbling_t);
 
 env_t dribbling_env(dribbling_t *d)
 {
-    env_t e = {&OPS, d, DRIBBLING_NSTATE, DRIBBLING_NCMD, DRIBBLING_NREWARDS};
+    env_t e = {&dribbling_env_ops, d, DRIBBLING_NSTATE, DRIBBLING_NCMD, DRIBBLING_NREWARDS};
     return e;
 }

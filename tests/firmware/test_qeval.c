@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 #include "../test_main.h"
 
@@ -353,7 +354,35 @@ static void test_fast_same_actions(void **state)
     check_fast("mcar-drl", 0, 0);
 }
 
+/* The state files drl-export --states and drl-flash --bench-states read: a header, a comment
+ * and a short line are skipped; blanks and commas both separate; a directory is unreadable. */
+static void test_read_states_file(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/drl-test-states-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs("rho gamma phi v_w\n0.5 0.1 -0.2 0.05\n# comment\n1, 2,3 ,4\n\n7 8 9\n-1e-3\t2.5 0 1 99\n",
+          f);
+    fclose(f);
+    float *s = NULL;
+    assert_int_equal(polx_read_states(path, 4, &s), 3);
+    const float want[12] = {0.5f, 0.1f, -0.2f, 0.05f, 1, 2, 3, 4, -1e-3f, 2.5f, 0, 1};
+    for (int i = 0; i < 12; i++)
+        assert_true(s[i] == want[i]);
+    free(s);
+    assert_int_equal(polx_read_states(path, 5, &s), 1); /* only the last line has 5 numbers */
+    assert_true(s[4] == 99.0f);
+    free(s);
+    assert_int_equal(polx_read_states(path, 17, &s), -1);
+    assert_int_equal(polx_read_states("/tmp", 4, &s), -1);
+    assert_null(s);
+    unlink(path);
+}
+
 DRL_TEST_MAIN(NULL, NULL,
+    cmocka_unit_test(test_read_states_file),
     cmocka_unit_test(test_table_matches_libm),
     cmocka_unit_test(test_gauss_error),
     cmocka_unit_test(test_fix_from_f32),

@@ -35,48 +35,6 @@ static void usage(FILE *f)
             STORE_ATMEGA64_POLICY_BYTES);
 }
 
-static long read_states(const char *path, int nd, float **out)
-{
-    struct stat st;
-    *out = NULL;
-    if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
-        return -1; /* a directory opens, but holds no states */
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return -1;
-    long cap = 1024, n = 0;
-    float *s = malloc((size_t)cap * (size_t)nd * sizeof(float));
-    char line[1024];
-    while (s && fgets(line, sizeof line, f)) {
-        char *p = line, *end;
-        float x[8];
-        int k = 0;
-        while (k < nd) {
-            double v = strtod(p, &end);
-            if (end == p)
-                break;
-            x[k++] = (float)v;
-            p = end;
-            while (*p == ',' || *p == ' ' || *p == '\t')
-                p++;
-        }
-        if (k != nd)
-            continue; /* blank lines, comments, headers */
-        if (n == cap) {
-            cap *= 2;
-            float *ns = realloc(s, (size_t)cap * (size_t)nd * sizeof(float));
-            if (!ns)
-                break;
-            s = ns;
-        }
-        memcpy(s + n * nd, x, (size_t)nd * sizeof(float));
-        n++;
-    }
-    fclose(f);
-    *out = s;
-    return s ? n : -1;
-}
-
 static void report(const char *what, const qtab_t *q, const polx_report_t *r)
 {
     long ok = r->states - r->nofeature;
@@ -240,7 +198,7 @@ int main(int argc, char **argv)
         report("random", &q, &r);
     }
     if (states_path) {
-        n = read_states(states_path, q.grid.ndims, &s);
+        n = polx_read_states(states_path, q.grid.ndims, &s);
         if (n <= 0) {
             fprintf(stderr, "drl-export: --states %s: %s\n", states_path,
                     n < 0 ? "cannot read it" : "no line of states with the policy's dimensions");

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "fw/crc.h"
 #include "fw/pol_format.h"
@@ -383,6 +384,50 @@ int polx_write_file(const char *path, const uint8_t *buf, size_t len)
     return RL_OK;
 }
 
+long polx_read_states(const char *path, int nd, float **out)
+{
+    struct stat st;
+    *out = NULL;
+    if (nd < 1 || nd > 16)
+        return -1;
+    if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
+        return -1; /* a directory opens, but holds no states */
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return -1;
+    long cap = 1024, n = 0;
+    float *s = malloc((size_t)cap * (size_t)nd * sizeof(float));
+    char line[1024];
+    while (s && fgets(line, sizeof line, f)) {
+        char *p = line, *end;
+        float x[16];
+        int k = 0;
+        while (k < nd) {
+            double v = strtod(p, &end);
+            if (end == p)
+                break;
+            x[k++] = (float)v;
+            p = end;
+            while (*p == ',' || *p == ' ' || *p == '\t')
+                p++;
+        }
+        if (k != nd)
+            continue; /* blank lines, comments, headers */
+        if (n == cap) {
+            cap *= 2;
+            float *ns = realloc(s, (size_t)cap * (size_t)nd * sizeof(float));
+            if (!ns)
+                break;
+            s = ns;
+        }
+        memcpy(s + n * nd, x, (size_t)nd * sizeof(float));
+        n++;
+    }
+    fclose(f);
+    *out = s;
+    return s ? n : -1;
+}
+
 int polx_read_file(const char *path, uint8_t **buf, size_t *len)
 {
     *buf = NULL;
@@ -410,7 +455,7 @@ int polx_read_file(const char *path, uint8_t **buf, size_t *len)
     fclose(f);
     if (!b || err) {
         free(b);
-        return b ? RL_ERR_IO : RL_ERR_NOMEM;
+        return b ? RL_ERR_IO : RL_ERR_NOMEM; /* the pointer's value only, not what it held */
     }
     *buf = b;
     *len = n;

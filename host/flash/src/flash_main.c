@@ -11,6 +11,7 @@
 
 #include "fw/qeval.h"
 #include "cli/cli.h"
+#include "export/polx.h"
 #include "robot/client.h"
 #include "robot/policy_check.h"
 
@@ -41,37 +42,6 @@ static uint64_t rng_next(uint64_t *s)
  * dimension), or with --bench-states FILE N states spread evenly over the file's (one per
  * line, ndims numbers: tools/drl_states.py), as STATE frames; reports the robot's cycles per
  * decision and whether each answer equals the host build of the evaluator. */
-static float *read_states(const char *path, int ndims, long *count)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return NULL;
-    size_t cap = 1024, n = 0;
-    float *v = malloc(cap * sizeof *v);
-    double x;
-    while (v && fscanf(f, "%lf", &x) == 1) {
-        if (n == cap) {
-            float *nv = realloc(v, 2 * cap * sizeof *v);
-            if (!nv) {
-                free(v);
-                v = NULL;
-                break;
-            }
-            v = nv;
-            cap *= 2;
-        }
-        v[n++] = (float)x;
-    }
-    int bad = v && (!feof(f) || n == 0 || n % (size_t)ndims);
-    fclose(f);
-    if (!v || bad) {
-        free(v);
-        return NULL;
-    }
-    *count = (long)(n / (size_t)ndims);
-    return v;
-}
-
 static int bench(robot_client_t *l, const uint8_t *pol, size_t len, long n, const char *states_path)
 {
     qeval_policy_t p;
@@ -81,9 +51,10 @@ static int bench(robot_client_t *l, const uint8_t *pol, size_t len, long n, cons
     }
     float *states = NULL;
     long nstates = 0;
-    if (states_path && !(states = read_states(states_path, p.ndims, &nstates))) {
-        fprintf(stderr, "drl-flash: --bench-states %s: not a file of %d numbers per line\n",
-                states_path, p.ndims);
+    if (states_path && (nstates = polx_read_states(states_path, p.ndims, &states)) <= 0) {
+        fprintf(stderr, "drl-flash: --bench-states %s: %s\n", states_path,
+                nstates < 0 ? "cannot read it" : "no line with the policy's number of values");
+        free(states);
         return 1;
     }
     static qeval_work_t w;

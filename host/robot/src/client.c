@@ -111,13 +111,17 @@ robot_status_t robot_client_request(robot_client_t *c, uint8_t type, const uint8
     return ROBOT_ERR_TIMEOUT;
 }
 
+/* A request's status, or else whether its reply unpacked (a proto_*_unpack result). */
+static robot_status_t unpacked(robot_status_t request, int unpack_rc)
+{
+    return request ? request : unpack_rc ? ROBOT_ERR_REPLY : ROBOT_OK;
+}
+
 robot_status_t robot_client_info(robot_client_t *c, proto_info_t *info)
 {
-    uint8_t r[PROTO_MAX_PAYLOAD], n;
+    uint8_t r[PROTO_MAX_PAYLOAD], n = 0;
     robot_status_t st = robot_client_request(c, PROTO_T_INFO, NULL, 0, r, &n);
-    if (st)
-        return st;
-    return proto_info_unpack(r, n, info) ? ROBOT_ERR_REPLY : ROBOT_OK;
+    return unpacked(st, st ? 0 : proto_info_unpack(r, n, info));
 }
 
 int robot_client_mode(robot_client_t *c, uint8_t mode)
@@ -137,18 +141,14 @@ robot_status_t robot_client_state(robot_client_t *c, const float *x, uint8_t n, 
     memcpy(bits, x, 4u * n);
     uint8_t b[PROTO_MAX_PAYLOAD], r[PROTO_MAX_PAYLOAD], rn;
     robot_status_t st = robot_client_request(c, PROTO_T_STATE, b, proto_state_pack(b, bits, n), r, &rn);
-    if (st)
-        return st;
-    return proto_action_unpack(r, rn, a) ? ROBOT_ERR_REPLY : ROBOT_OK;
+    return unpacked(st, st ? 0 : proto_action_unpack(r, rn, a));
 }
 
 robot_status_t robot_client_telemetry(robot_client_t *c, proto_telemetry_t *t)
 {
-    uint8_t r[PROTO_MAX_PAYLOAD], n;
+    uint8_t r[PROTO_MAX_PAYLOAD], n = 0;
     robot_status_t st = robot_client_request(c, PROTO_T_TELEMETRY, NULL, 0, r, &n);
-    if (st)
-        return st;
-    return proto_telemetry_unpack(r, n, t) ? ROBOT_ERR_REPLY : ROBOT_OK;
+    return unpacked(st, st ? 0 : proto_telemetry_unpack(r, n, t));
 }
 
 static robot_status_t refused(int *robot_status, const uint8_t *r, uint8_t n)

@@ -47,6 +47,12 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
 #define POLX_MAX_GRID_STATES 10000000L
 long polx_grid_states(const qtab_t *q, int per_dim, float **out);
 
+/* States from a text file (tools/drl_states.py writes them): one state per line, nd numbers
+ * (1..16) separated by blanks or commas; lines that do not start with nd numbers (blank lines,
+ * comments, a header) are skipped. Returns the number of states (into a malloc'd *out), 0 if
+ * no line had nd numbers, or -1 if the file cannot be read (a directory counts as unreadable). */
+long polx_read_states(const char *path, int nd, float **out);
+
 /* Random states, uniform over the same box, from a seeded generator (seed). */
 long polx_random_states(const qtab_t *q, long n, uint64_t seed, float **out);
 

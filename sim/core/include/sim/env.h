@@ -27,6 +27,22 @@ typedef struct env_ops {
     void (*step)(void *env, const double *cmd, rl_rng_t *rng, env_step_t *out);
 } env_ops_t;
 
+/* Defines `static const env_ops_t NAME_env_ops` for a simulator whose own functions are
+ * NAME_reset(TYPE *, rl_rng_t *), NAME_observe(const TYPE *, double *) and
+ * NAME_step(TYPE *, const double *, rl_rng_t *, env_step_t *): the adapters from the void*
+ * signatures above, written once. */
+#define ENV_OPS_DEFINE(name, type)                                                          \
+    static void name##_env_reset(void *self, rl_rng_t *rng) { name##_reset((type *)self, rng); } \
+    static void name##_env_observe(const void *self, double *x)                             \
+    {                                                                                       \
+        name##_observe((const type *)self, x);                                              \
+    }                                                                                       \
+    static void name##_env_step(void *self, const double *cmd, rl_rng_t *rng, env_step_t *out) \
+    {                                                                                       \
+        name##_step((type *)self, cmd, rng, out);                                           \
+    }                                                                                       \
+    static const env_ops_t name##_env_ops = {name##_env_reset, name##_env_observe, name##_env_step}
+
 typedef struct {
     const env_ops_t *ops;
     void *self;
