@@ -160,16 +160,22 @@ def plot_curves(groups, png, problem, band="bootstrap"):
     plt.close(fig)
 
 
+def costs(group, paper):
+    """Q memory cells of one run, the compute time summed over runs (s) and the paper's time."""
+    info = group.runs_info
+    cells = info[0].q_cells if info else None
+    secs = sum(r.wall_s for r in info) if info else None
+    return cells, secs, f"{paper['hours']} h" if paper.get("hours") else "n/a"
+
+
 def table_mcar3d(groups):
     thr = PAPER["mcar3d"]["threshold"]
-    lines = [
-        "| scheme | parameters | runs x episodes | final perf., paper index (ours +- s.e.) | "
-        "paper | final perf., joint-goal return | final, authors' window | "
-        "time to threshold, paper index (first / second) | paper | "
-        "time to threshold, joint-goal | Q memory cells (ours / paper) | "
-        "compute time, sum of runs (ours / paper) | env steps per run (ours / authors') |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
+    lines = drl_stats.md_head(
+        "scheme", "parameters", "runs x episodes", "final perf., paper index (ours +- s.e.)",
+        "paper", "final perf., joint-goal return", "final, authors' window",
+        "time to threshold, paper index (first / second)", "paper",
+        "time to threshold, joint-goal", "Q memory cells (ours / paper)",
+        "compute time, sum of runs (ours / paper)", "env steps per run (ours / authors')")
     for s in groups:
         p = PAPER["mcar3d"].get(s.scheme, {})
         w = final_window(s)
@@ -183,13 +189,11 @@ def table_mcar3d(groups):
         par = (f"alpha {params.get('alpha', float('nan')):g}, lambda "
                f"{params.get('lambda', float('nan')):g}, epsilon "
                f"{params.get('epsilon0', float('nan')):g}") if params else p.get("params", "")
-        cells = s.runs_info[0].q_cells if s.runs_info else None
-        secs = sum(r.wall_s for r in s.runs_info) if s.runs_info else None
+        cells, secs, paper_time = costs(s, p)
         first = drl_logs.first_at_or_above(mean_curve, thr, 1)
         second = drl_logs.first_at_or_above(mean_curve, thr, 2)
         jfirst = drl_logs.first_at_or_above(joint_curve, thr, 1)
-        se = fin.std(ddof=1) / math.sqrt(len(fin)) if len(fin) > 1 else float("nan")
-        paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
+        se = drl_stats.mean_se(fin)[1]
         steps = (sum(r.env_steps for r in s.runs_info) / len(s.runs_info)
                  if s.runs_info else None)
         steps_txt = (f"{steps / 1e3:.1f} k / " if steps is not None else "n/a / ") + (
@@ -233,14 +237,12 @@ def table_ballpush(groups, evals=()):
     thr = PAPER["ballpush"]["threshold"]
     best = {e.scheme: e for e in evals if e.policy >= 0}
     rand = {e.scheme: e for e in evals if e.policy < 0}
-    lines = [
-        "| scheme | parameters | runs x episodes | final perf. sim: best policy, % goals over "
-        "greedy episodes (ours +- s.e.) | paper sim | paper real | "
-        "% goals during training at the last episode (ours +- s.d.) | "
-        "time to threshold (ours / paper) | Q memory cells (ours / paper) | "
-        "compute time, sum of runs (ours / paper) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-    ]
+    lines = drl_stats.md_head(
+        "scheme", "parameters", "runs x episodes",
+        "final perf. sim: best policy, % goals over greedy episodes (ours +- s.e.)", "paper sim",
+        "paper real", "% goals during training at the last episode (ours +- s.d.)",
+        "time to threshold (ours / paper)", "Q memory cells (ours / paper)",
+        "compute time, sum of runs (ours / paper)")
     for s in groups:
         p = PAPER["ballpush"].get(s.scheme, {})
         curve = s.paper_index.mean(axis=0)
@@ -249,9 +251,7 @@ def table_ballpush(groups, evals=()):
         par = (f"alpha {params.get('alpha', float('nan')):g}, lambda "
                f"{params.get('lambda', float('nan')):g}, tau0 {params.get('tau0', float('nan')):g}"
                f", dec {params.get('tau_dec', float('nan')):g}") if params else p.get("params", "")
-        cells = s.runs_info[0].q_cells if s.runs_info else None
-        secs = sum(r.wall_s for r in s.runs_info) if s.runs_info else None
-        paper_time = f"{p['hours']} h" if p.get("hours") else "n/a"
+        cells, secs, paper_time = costs(s, p)
         b = best.get(s.scheme)
         bcell = (f"{b.percent:.2f} [{wilson_pct(b)}] ({len(b.goal)} episodes, run {b.policy})"
                  if b else "not evaluated")
@@ -296,8 +296,8 @@ def summary_json(groups, evals=()):
 
 
 def generic_table(groups):
-    lines = ["| problem | scheme | runs x episodes | final (last 100, paper index) |",
-             "|---|---|---|---|"]
+    lines = drl_stats.md_head("problem", "scheme", "runs x episodes",
+                              "final (last 100, paper index)")
     for s in groups:
         fin = run_finals(s.paper_index, final_window(s)).mean()
         lines.append(f"| {s.problem} | {s.scheme} | {s.nruns} x {s.nepisodes} | {fin:.2f} |")

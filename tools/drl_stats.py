@@ -61,6 +61,12 @@ def first_at_or_above(curve, level, nth=1):
     return int(hits[nth - 1]) + 1 if len(hits) >= nth else None
 
 
+def md_head(*columns):
+    """A markdown table's first two lines: the header row and a separator with one cell per
+    column (so the two cannot disagree)."""
+    return ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+
+
 def final_window(nepisodes):
     """The paper's final-performance window: the last 100 episodes (all, if fewer)."""
     return min(100, nepisodes)

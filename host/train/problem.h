@@ -88,6 +88,10 @@ int problem_on_off(const char *name, const char *value, int *out, char *msg, siz
 /* The field problems' one option, --noise on|off, into *noise; RL_ERR_UNKNOWN for another name. */
 int problem_noise_option(int *noise, const char *name, const char *value, char *msg, size_t n);
 
+/* A DRL agent that sets one command component: name, action count, the component, and the
+ * env reward it learns from; the rest of *sp zeroed (the caller fills value[a][0]). */
+void problem_agent_1d(rl_agent_spec_t *sp, const char *name, int nactions, int comp,
+                      int reward_index);
 /* For the problems' poses hook: robot x, y, theta and ball x, y into pose5; returns 0. */
 int problem_pose5(const field_pose_t *robot, const field_point_t *ball, double *pose5);
 

@@ -136,18 +136,10 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
         cfg->nagents = 2;
         rl_agent_spec_t *v = &cfg->agents[0], *w = &cfg->agents[1];
         memset(cfg->agents, 0, sizeof cfg->agents);
-        snprintf(v->name, sizeof v->name, "v_l");
-        v->nactions = sp->vl_levels;
-        v->ncomp = 1;
-        v->comp[0] = BALLPUSH_CMD_VL;
-        v->reward_index = 0;
+        problem_agent_1d(v, "v_l", sp->vl_levels, BALLPUSH_CMD_VL, 0);
         for (int a = 0; a < v->nactions; a++)
             v->value[a][0] = ballpush_preset_vl_level(p, sp->vl_levels, a);
-        snprintf(w->name, sizeof w->name, "a_w");
-        w->nactions = p->aw_levels;
-        w->ncomp = 1;
-        w->comp[0] = BALLPUSH_CMD_AW;
-        w->reward_index = 1;
+        problem_agent_1d(w, "a_w", p->aw_levels, BALLPUSH_CMD_AW, 1);
         for (int a = 0; a < w->nactions; a++)
             w->value[a][0] = ballpush_preset_aw_level(p, a);
     } else if (strcmp(scheme, "crl") == 0) {

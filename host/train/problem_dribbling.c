@@ -47,11 +47,7 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
         cfg->nagents = 3;
         for (int m = 0; m < 3; m++) {
             rl_agent_spec_t *sp = &cfg->agents[m];
-            snprintf(sp->name, sizeof sp->name, "%s", NAMES[m]);
-            sp->nactions = 17;
-            sp->ncomp = 1;
-            sp->comp[0] = m;
-            sp->reward_index = m;
+            problem_agent_1d(sp, NAMES[m], 17, m, m);
             for (int a = 0; a < 17; a++)
                 sp->value[a][0] = level(a, 17, LO[m], HI[m]);
         }

@@ -19,12 +19,7 @@ static mcar3d_problem_t g_params;
 
 static void spec_axis(rl_agent_spec_t *sp, const char *name, int comp, int reward_index)
 {
-    memset(sp, 0, sizeof *sp);
-    snprintf(sp->name, sizeof sp->name, "%s", name);
-    sp->nactions = 3;
-    sp->ncomp = 1;
-    sp->comp[0] = comp;
-    sp->reward_index = reward_index;
+    problem_agent_1d(sp, name, 3, comp, reward_index);
     /* {Neutral, minus, plus}: West/East for x, South/North for y (the paper's order). */
     sp->value[0][0] = 0.0;
     sp->value[1][0] = -1.0;

@@ -44,6 +44,17 @@ int problem_fail(char *msg, size_t n, const char *fmt, ...)
     return RL_ERR_ARG;
 }
 
+void problem_agent_1d(rl_agent_spec_t *sp, const char *name, int nactions, int comp,
+                      int reward_index)
+{
+    memset(sp, 0, sizeof *sp);
+    snprintf(sp->name, sizeof sp->name, "%s", name);
+    sp->nactions = nactions;
+    sp->ncomp = 1;
+    sp->comp[0] = comp;
+    sp->reward_index = reward_index;
+}
+
 int problem_pose5(const field_pose_t *robot, const field_point_t *ball, double *pose5)
 {
     pose5[0] = robot->x;
