@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "problem.h"
+#include "problem_field.h"
 #include "sim/ballpush.h"
 #include "sim/ballpush_preset.h"
 
@@ -185,36 +186,7 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     return RL_OK;
 }
 
-/* The preset this problem trains on (drl-train's options change it before the workers start). */
-static ballpush_preset_t *preset_of(const train_config_t *cfg)
-{
-    return &((ballpush_problem_t *)cfg->problem_params)->preset;
-}
-
-static int set_option(train_config_t *cfg, const char *name, const char *value, char *msg,
-                      size_t n)
-{
-    return problem_noise_option(&preset_of(cfg)->noise, name, value, msg, n);
-}
-
-static void *env_create(const train_config_t *cfg, env_t *env)
-{
-    ballpush_t *bp = NULL;
-    if (ballpush_create(preset_of(cfg), &bp) != 0)
-        return NULL;
-    *env = ballpush_env(bp);
-    return bp;
-}
-
-static void env_destroy(void *handle) { ballpush_destroy(handle); }
-
-static int poses(void *handle, double *pose5)
-{
-    field_pose_t r;
-    field_point_t b;
-    ballpush_get_poses(handle, &r, &b);
-    return problem_pose5(&r, &b, pose5);
-}
+PROBLEM_FIELD_HOOKS(ballpush);
 
 static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int n,
                         double *index)
@@ -227,25 +199,13 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
     }
 }
 
-static const char *const option_names[] = {"noise", NULL};
-
-static double control_period_s(const train_config_t *cfg)
-{
-    return preset_of(cfg)->control_period;
-}
-
 const problem_t problem_ballpush = {
     .name = "ballpush",
     .schemes = "drl|drl-ca|drl-ca-inc|drl-lenient|crl",
     .presets = "paper|authors",
     .configure = configure,
-    .set_option = set_option,
     .options_help = "  ballpush options:\n"
                     "    --noise on|off        observation and actuation noise (default on)\n",
-    .option_names = option_names,
-    .env_create = env_create,
-    .env_destroy = env_destroy,
-    .poses = poses,
-    .control_period_s = control_period_s,
     .paper_index = paper_index,
+    PROBLEM_FIELD_ENTRIES,
 };

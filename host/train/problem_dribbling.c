@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "problem.h"
+#include "problem_field.h"
 #include "sim/dribbling.h"
 
 typedef struct {
@@ -107,36 +108,7 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     return RL_OK;
 }
 
-/* The preset this problem trains on (drl-train's options change it before the workers start). */
-static dribbling_preset_t *preset_of(const train_config_t *cfg)
-{
-    return &((dribbling_problem_t *)cfg->problem_params)->preset;
-}
-
-static int set_option(train_config_t *cfg, const char *name, const char *value, char *msg,
-                      size_t n)
-{
-    return problem_noise_option(&preset_of(cfg)->noise, name, value, msg, n);
-}
-
-static void *env_create(const train_config_t *cfg, env_t *env)
-{
-    dribbling_t *d = NULL;
-    if (dribbling_create(preset_of(cfg), &d) != 0)
-        return NULL;
-    *env = dribbling_env(d);
-    return d;
-}
-
-static void env_destroy(void *handle) { dribbling_destroy(handle); }
-
-static int poses(void *handle, double *pose5)
-{
-    field_pose_t r;
-    field_point_t b;
-    dribbling_get(handle, &r, &b, NULL);
-    return problem_pose5(&r, &b, pose5);
-}
+PROBLEM_FIELD_HOOKS(dribbling);
 
 static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int n,
                         double *index)
@@ -147,25 +119,13 @@ static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int
         index[e] = rec[e].steps > 0 ? rec[e].global_return / rec[e].steps : 0.0;
 }
 
-static const char *const option_names[] = {"noise", NULL};
-
-static double control_period_s(const train_config_t *cfg)
-{
-    return preset_of(cfg)->control_period;
-}
-
 const problem_t problem_dribbling = {
     .name = "dribbling",
     .schemes = "drl|drl-ca|drl-ca-inc|drl-lenient|crl5",
     .presets = "paper",
     .configure = configure,
-    .set_option = set_option,
     .options_help = "  dribbling options:\n"
                     "    --noise on|off        multiplicative actuator noise (default on)\n",
-    .option_names = option_names,
-    .env_create = env_create,
-    .env_destroy = env_destroy,
-    .poses = poses,
     .paper_index = paper_index,
-    .control_period_s = control_period_s,
+    PROBLEM_FIELD_ENTRIES,
 };

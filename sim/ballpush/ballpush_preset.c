@@ -16,69 +16,69 @@
 
 ballpush_preset_t ballpush_default_preset(void)
 {
-    ballpush_preset_t p = {0};
+    /* Fields not named are zero. */
+    return (ballpush_preset_t){
+        .field_length = FIELD_LENGTH,
+        .field_width = FIELD_WIDTH,
+        .goal_half_width = FIELD_GOAL_HALF_WIDTH,
+        .target_x = FIELD_LENGTH / 2,
+        .target_y = 0.0,
+        .ball_start_x = FIELD_LENGTH / 2 - 0.2,
+        .ball_start_y = 0.0,
 
-    p.field_length = FIELD_LENGTH;
-    p.field_width = FIELD_WIDTH;
-    p.goal_half_width = FIELD_GOAL_HALF_WIDTH;
-    p.target_x = FIELD_LENGTH / 2;
-    p.target_y = 0.0;
-    p.ball_start_x = FIELD_LENGTH / 2 - 0.2;
-    p.ball_start_y = 0.0;
+        .robot_size = 0.075,
+        .robot_mass = 0.55,
+        .wheel_diameter = 0.052,
+        .wheelbase = 0.070,
+        .wheel_speed_max = 1.0,
+        .wheel_accel_max = 2.0,
+        .robot_friction = 0.2,
+        .robot_restitution = 0.0,
 
-    p.robot_size = 0.075;
-    p.robot_mass = 0.55;
-    p.wheel_diameter = 0.052;
-    p.wheelbase = 0.070;
-    p.wheel_speed_max = 1.0;
-    p.wheel_accel_max = 2.0;
-    p.robot_friction = 0.2;
-    p.robot_restitution = 0.0;
+        .ball_diameter = 0.0427,
+        .ball_mass = 0.046,
+        .ball_inertia_factor = 1.4,
+        .ball_rolling_mu = 0.05,
+        .ball_spin_mu = 0.05,
+        .ball_friction = 0.2,
+        .ball_restitution = 0.3,
+        .restitution_threshold = 0.01,
+        .gravity = 9.81,
 
-    p.ball_diameter = 0.0427;
-    p.ball_mass = 0.046;
-    p.ball_inertia_factor = 1.4;
-    p.ball_rolling_mu = 0.05;
-    p.ball_spin_mu = 0.05;
-    p.ball_friction = 0.2;
-    p.ball_restitution = 0.3;
-    p.restitution_threshold = 0.01;
-    p.gravity = 9.81;
+        .start_dist_min = 0.2,
+        .start_dist_max = 0.6,
+        .start_bearing_max = 45 * DEG,
+        .start_heading_max = 30 * DEG,
 
-    p.start_dist_min = 0.2;
-    p.start_dist_max = 0.6;
-    p.start_bearing_max = 45 * DEG;
-    p.start_heading_max = 30 * DEG;
+        .control_period = 0.2,
+        .substeps = 20,
+        .velocity_iterations = 8,
+        .position_iterations = 3,
+        .max_steps = 500,
 
-    p.control_period = 0.2;
-    p.substeps = 20;
-    p.velocity_iterations = 8;
-    p.position_iterations = 3;
-    p.max_steps = 500;
+        .noise = 1,
+        .obs_pos_sigma = 0.003,
+        .obs_theta_sigma = 1.5 * DEG,
+        .act_wheel_sigma = 0.001,
+        .act_wheel_rel_sigma = 0.02,
 
-    p.noise = 1;
-    p.obs_pos_sigma = 0.003;
-    p.obs_theta_sigma = 1.5 * DEG;
-    p.act_wheel_sigma = 0.001;
-    p.act_wheel_rel_sigma = 0.02;
+        .vl_min = 0.0,
+        .vl_max = 0.1,
+        .aw_step = 2 * DEG,
+        .aw_levels = 3,
 
-    p.vl_min = 0.0;
-    p.vl_max = 0.1;
-    p.aw_step = 2 * DEG;
-    p.aw_levels = 3;
+        .state_lo[BALLPUSH_RHO] = 0.0,
+        .state_hi[BALLPUSH_RHO] = 1.0,
+        .state_lo[BALLPUSH_GAMMA] = -45 * DEG,
+        .state_hi[BALLPUSH_GAMMA] = 45 * DEG,
+        .state_lo[BALLPUSH_PHI] = -45 * DEG,
+        .state_hi[BALLPUSH_PHI] = 45 * DEG,
+        .state_lo[BALLPUSH_VW] = -10 * DEG,
+        .state_hi[BALLPUSH_VW] = 10 * DEG,
 
-    p.state_lo[BALLPUSH_RHO] = 0.0;
-    p.state_hi[BALLPUSH_RHO] = 1.0;
-    p.state_lo[BALLPUSH_GAMMA] = -45 * DEG;
-    p.state_hi[BALLPUSH_GAMMA] = 45 * DEG;
-    p.state_lo[BALLPUSH_PHI] = -45 * DEG;
-    p.state_hi[BALLPUSH_PHI] = 45 * DEG;
-    p.state_lo[BALLPUSH_VW] = -10 * DEG;
-    p.state_hi[BALLPUSH_VW] = 10 * DEG;
-
-    p.reward_k = 10.0;
-    p.reward_goal_offset = 1.1;
-    return p;
+        .reward_k = 10.0,
+        .reward_goal_offset = 1.1,
+    };
 }
 
 static int positive(double v) { return v > 0 && isfinite(v); }

@@ -163,6 +163,11 @@ void dribbling_observe(const dribbling_t *d, double *x)
     x[2] = clip(s[2], -d->p.state_hi[2], d->p.state_hi[2]);
 }
 
+void dribbling_get_poses(const dribbling_t *d, field_pose_t *robot, field_point_t *ball)
+{
+    dribbling_get(d, robot, ball, NULL);
+}
+
 void dribbling_get(const dribbling_t *d, field_pose_t *robot, field_point_t *ball, double *vel3)
 {
     w2d_get(d->w, robot, ball);

@@ -78,6 +78,8 @@ void dribbling_step(dribbling_t *d, const double *cmd, rl_rng_t *rng, env_step_t
 
 /* True poses (robot x, y, theta; ball x, y) and the robot's actual speeds (vx, vy, vtheta). */
 void dribbling_get(const dribbling_t *d, field_pose_t *robot, field_point_t *ball, double *vel3);
+/* The same without the velocities (the signature ballpush_get_poses has). */
+void dribbling_get_poses(const dribbling_t *d, field_pose_t *robot, field_point_t *ball);
 
 /* Places robot and ball at rest (rebuilds the world; the episode restarts). Returns 0 or -1. */
 int dribbling_place(dribbling_t *d, const field_pose_t *robot, const field_point_t *ball);
