@@ -1,5 +1,6 @@
 #define _DEFAULT_SOURCE /* realpath */
 #include "manifest.h"
+#include "train_settings.h"
 #include "train_log.h"
 
 #include <dirent.h>
@@ -320,20 +321,21 @@ static void add_config(cJSON *c, const train_config_t *cfg, const manifest_opts_
     cJSON_AddNumberToObject(c, "alpha", cfg->sarsa.alpha);
     cJSON_AddNumberToObject(c, "lambda", cfg->sarsa.lambda);
     cJSON_AddNumberToObject(c, "gamma", cfg->sarsa.gamma);
-    cJSON_AddStringToObject(c, "explore",
-                            cfg->exp.explore == EXPLORE_SOFTMAX ? "softmax" : "egreedy");
     cJSON_AddNumberToObject(c, "epsilon", cfg->exp.epsilon0);
     cJSON_AddNumberToObject(c, "epsilon_decay", cfg->exp.epsilon_decay);
     cJSON_AddNumberToObject(c, "tau0", cfg->exp.tau0);
     cJSON_AddNumberToObject(c, "dec", cfg->exp.tau_dec);
-    cJSON_AddStringToObject(c, "trace",
-                            cfg->sarsa.trace == SARSA_TRACE_REPLACE ? "replace" : "accumulate");
-    const char *dt = cfg->sarsa.double_trace == SARSA_DOUBLE_BEFORE ? "before"
-                     : cfg->sarsa.double_trace == SARSA_DOUBLE_AFTER ? "after"
-                                                                     : "off";
-    cJSON_AddStringToObject(c, "double_trace", dt);
-    cJSON_AddStringToObject(c, "trace_features", cfg->sarsa.trace_normalised ? "normalised" : "raw");
-    cJSON_AddStringToObject(c, "rbf_value", cfg->grid.normalised ? "normalised" : "raw");
+    /* explore, trace, double_trace, trace_features, rbf_value: the option's word. */
+    static const char *const words[] = {"explore", "trace", "double-trace", "trace-features",
+                                        "rbf-value", NULL};
+    for (int i = 0; words[i]; i++) {
+        char key[32];
+        snprintf(key, sizeof key, "%s", words[i]);
+        for (char *p = key; *p; p++)
+            *p = *p == '-' ? '_' : *p;
+        const char *w = train_setting_word(cfg, words[i]);
+        cJSON_AddStringToObject(c, key, w ? w : "?");
+    }
     cJSON_AddBoolToObject(c, "terminal_bootstrap", cfg->exp.terminal_bootstrap);
     cJSON_AddNumberToObject(c, "max_steps", cfg->exp.max_steps);
     cJSON_AddNumberToObject(c, "giveup_total_steps", (double)cfg->exp.giveup_total_steps);

@@ -70,6 +70,9 @@ typedef struct {
 
 static ballpush_problem_t g_params;
 
+/* preset_of, set_option, env_create, env_destroy, poses, control_period_s (problem_field.h). */
+PROBLEM_FIELD_HOOKS(ballpush);
+
 /* The `authors` preset: where the authors' ball-pushing code differs from the paper's text.
  * A square 800 mm field with the goal centre on the middle of one side and the ball 200 mm in
  * front of it, a 60 mm/s linear speed cap, 5 v_l actions for DRL as for CRL (every saved DRL
@@ -185,8 +188,6 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     cfg->index_name = "% of episodes so far that scored (the paper's index)";
     return RL_OK;
 }
-
-PROBLEM_FIELD_HOOKS(ballpush);
 
 static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int n,
                         double *index)

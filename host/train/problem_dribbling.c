@@ -26,6 +26,9 @@ typedef struct {
 
 static dribbling_problem_t g_params;
 
+/* preset_of, set_option, env_create, env_destroy, poses, control_period_s (problem_field.h). */
+PROBLEM_FIELD_HOOKS(dribbling);
+
 #define DEG (3.14159265358979323846 / 180.0)
 
 static double level(int k, int n, double lo, double hi) { return lo + (hi - lo) * k / (n - 1); }
@@ -107,8 +110,6 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     cfg->index_name = "100 - fitness, fitness = (100 - % max forward speed + % faulty steps) / 2";
     return RL_OK;
 }
-
-PROBLEM_FIELD_HOOKS(dribbling);
 
 static void paper_index(const train_config_t *cfg, const exp_episode_t *rec, int n,
                         double *index)
