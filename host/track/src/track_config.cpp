@@ -32,38 +32,7 @@ const char *track_status_str(int status)
     }
 }
 
-track_config_t track_default_config()
-{
-    track_config_t c;
-    std::memset(&c, 0, sizeof c);
-    c.width = 640;
-    c.height = 480;
-    /* camera_default_config()'s corners and centre, rounded (config/track-sim.yml is exact). */
-    const double corners[4][2] = {{20.96, 419.23}, {549.14, 424.42}, {553.09, 78.08}, {29.65, 65.02}};
-    std::memcpy(c.corners_px, corners, sizeof corners);
-    c.camera_xyz[0] = 0.02;
-    c.camera_xyz[1] = -0.015;
-    c.camera_xyz[2] = 2.0;
-    c.robot_top_height_m = 0.075;
-    c.ball_height_m = 0.02135;
-    c.patch_distance_m = 0.038;
-    c.patch_distance_tol = 0.4;
-    c.robot_centre_offset_m = 0.0;
-    c.robot_size_m = 0.075;
-    c.patch_size_m[0] = 0.028;
-    c.patch_size_m[1] = 0.06;
-    c.area_tol[0] = 0.3;
-    c.area_tol[1] = 3.0;
-    c.ball = track_hsv_t{0, 22, 120, 255, 80, 255};
-    c.front = track_hsv_t{138, 172, 100, 255, 80, 255};
-    c.back = track_hsv_t{98, 124, 120, 255, 70, 255};
-    c.min_patch_area_px = 25;
-    c.min_ball_area_px = 25;
-    c.max_blob_area_px = 4000;
-    c.morph_px = 3;
-    c.coarse_step = 2;
-    return c;
-}
+track_config_t track_default_config() { return track_config_t{}; }
 
 namespace {
 

@@ -68,30 +68,38 @@ typedef struct {
     double rvec[3], tvec[3];
 } track_camera_t;
 
-typedef struct {
-    int width, height;            /* expected image size, px; other sizes are malformed */
-    int has_camera;               /* 1: `camera` is the model used; corners_px and camera_xyz
+/* The tracker's configuration; a default-constructed one (track_config_t{}) holds the defaults
+ * written here, which are those of the simulated camera (sim/camera's camera_default_config). */
+typedef struct track_config {
+    int width = 640, height = 480; /* expected image size, px; other sizes are malformed */
+    int has_camera = 0;           /* 1: `camera` is the model used; corners_px and camera_xyz
                                      are derived from it. 0: the older plane-homography form */
-    track_camera_t camera;
-    double corners_px[4][2];      /* the four field corners in the image, TRACK_CORNERS_M order */
-    double camera_xyz[3];         /* camera centre in the field frame, m (for parallax) */
-    double robot_top_height_m;    /* height of the patches above the carpet. 0.075 */
-    double ball_height_m;         /* height of the ball's centre (its radius). 0.02135 */
-    double patch_distance_m;      /* distance between the patch centres. 0.038 */
-    double patch_distance_tol;    /* accepted relative deviation of that distance. 0.4 */
-    double robot_centre_offset_m; /* robot centre = patch midpoint + this along the heading. 0 */
-    double robot_size_m;          /* side of the robot's square top, m: where it may hide the
-                                     ball (see process). 0.075 */
-    double patch_size_m[2];       /* each patch's length (along the heading) and width, m, for
-                                     the size check. 0.028, 0.06 */
-    double area_tol[2];           /* accepted blob area / expected area: low, high. 0.3, 3 */
-    track_hsv_t ball, front, back;
-    int min_patch_area_px;        /* smallest accepted patch, full-resolution pixels. 25 */
-    int min_ball_area_px;         /* smallest accepted ball. 25 */
-    int max_blob_area_px;         /* largest accepted blob of any class. 4000 */
-    int morph_px;                 /* opening kernel side, px: 0 or 1 (none) or odd, so the
-                                     kernel is centred. 3 */
-    int coarse_step;              /* stride of the coarse pass, 1..4. 2 */
+    track_camera_t camera{};
+    /* The four field corners in the image, TRACK_CORNERS_M order; the default is the simulated
+     * camera's, rounded (config/track-sim.yml is exact). */
+    double corners_px[4][2] = {{20.96, 419.23}, {549.14, 424.42}, {553.09, 78.08}, {29.65, 65.02}};
+    double camera_xyz[3] = {0.02, -0.015, 2.0}; /* camera centre in the field frame, m (for
+                                                   parallax) */
+    double robot_top_height_m = 0.075;   /* height of the patches above the carpet */
+    double ball_height_m = 0.02135;      /* height of the ball's centre (its radius) */
+    double patch_distance_m = 0.038;     /* distance between the patch centres */
+    double patch_distance_tol = 0.4;     /* accepted relative deviation of that distance */
+    double robot_centre_offset_m = 0.0;  /* robot centre = patch midpoint + this along the
+                                            heading */
+    double robot_size_m = 0.075;         /* side of the robot's square top, m: where it may hide
+                                            the ball (see process) */
+    double patch_size_m[2] = {0.028, 0.06}; /* each patch's length (along the heading) and
+                                               width, m, for the size check */
+    double area_tol[2] = {0.3, 3.0};     /* accepted blob area / expected area: low, high */
+    track_hsv_t ball{0, 22, 120, 255, 80, 255};
+    track_hsv_t front{138, 172, 100, 255, 80, 255};
+    track_hsv_t back{98, 124, 120, 255, 70, 255};
+    int min_patch_area_px = 25;          /* smallest accepted patch, full-resolution pixels */
+    int min_ball_area_px = 25;           /* smallest accepted ball */
+    int max_blob_area_px = 4000;         /* largest accepted blob of any class */
+    int morph_px = 3;                    /* opening kernel side, px: 0 or 1 (none) or odd, so the
+                                            kernel is centred */
+    int coarse_step = 2;                 /* stride of the coarse pass, 1..4 */
 } track_config_t;
 
 /* Defaults matching the synthetic camera's colours (sim/camera.h), with the corners and camera
