@@ -16,7 +16,8 @@ Hill-climbs DRL, CRL-5a and CRL-9a of the 3-D mountain car from alpha 0.5, lambd
 epsilon 0.2 (tools/drl-sweep hillclimb), then trains the point each climb reached and the
 paper's Table 2 parameters as 25-run experiments: OUT/tuning.md and OUT/tuning.json (default
 OUT results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
-go to drl-sweep. Environment: TUNING_RUNS (5), TUNING_EPISODES (300), TUNING_FINAL_RUNS (25),
+go to drl-sweep. Environment: TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
+TUNING_FINAL_RUNS (25),
 DRL_BUILD, DRL_PYTHON.
 
   -h, --help   this text
@@ -32,7 +33,7 @@ DRL_PYTHON=${DRL_PYTHON:-$PWD/.venv/bin/python}
 out=${1:-results/tuning}
 shift || true
 export DRL_BUILD=${DRL_BUILD:-$PWD/build}
-runs=${TUNING_RUNS:-5}
+runs=${TUNING_RUNS:-25}
 episodes=${TUNING_EPISODES:-300}
 mkdir -p "$out"
 start=$(date +%s.%N)

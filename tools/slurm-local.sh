@@ -49,8 +49,9 @@ need() {
   fi
 }
 
-alive() { # pidfile -> 0 if that process runs
-  [ -s "$1" ] && kill -0 "$(cat "$1")" 2> /dev/null
+alive() { # pidfile -> 0 if that process runs (a daemon may remove its file as it exits)
+  local pid
+  pid=$(cat "$1" 2> /dev/null) && [ -n "$pid" ] && kill -0 "$pid" 2> /dev/null
 }
 
 write_conf() {
@@ -133,14 +134,15 @@ up() {
 }
 
 down() {
-  local d p any=0
+  local d p pid any=0
   for d in slurmd slurmctld munged; do
     p=$DIR/run/$d.pid
     if alive "$p"; then
-      kill "$(cat "$p")"
+      pid=$(cat "$p")
+      kill "$pid" 2> /dev/null || true
       any=1
-      for _ in $(seq 1 50); do alive "$p" || break; sleep 0.1; done
-      if alive "$p"; then kill -9 "$(cat "$p")" 2> /dev/null || true; fi
+      for _ in $(seq 1 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
+      kill -0 "$pid" 2> /dev/null && { kill -9 "$pid" 2> /dev/null || true; }
     fi
     rm -f "$p"
   done

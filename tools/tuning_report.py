@@ -2,13 +2,15 @@
 """tuning_report: where the hill climbs of tools/reproduce_tuning.sh ended, against the
 paper's Table 2 parameters, both as full 25-run experiments.
 
-    tuning_report.py OUT [--runs 25] [--episodes 300] [--jobs N] [--climb-seconds S]
+    tuning_report.py OUT [--runs 25] [--episodes 300] [--seed 2] [--jobs N] [--climb-seconds S]
 
 OUT holds one drl-sweep hillclimb folder per scheme (OUT/drl, OUT/crl5, OUT/crl9). Trains the
 climbed point and the Table 2 point of each scheme (drl-train --out OUT/final/..., skipped when
 that experiment already finished) and writes OUT/tuning.md and OUT/tuning.json. The verdict per
 scheme: the climbed point's final performance is within one standard error (of the Table 2
-point's 25 runs) of the Table 2 point's, or better.
+point's 25 runs) of the Table 2 point's, or better. Both are trained with --seed (default 2),
+not with the climb's seed 1: the climb picked its point as the best of many noisy means on seed
+1's runs, so those runs flatter it; fresh runs measure it without that bias.
 """
 from __future__ import annotations
 
@@ -28,9 +30,9 @@ TABLE2 = {"drl": dict(alpha=0.2, **{"lambda": 0.95}, epsilon=0.06),
 LABEL = {"drl": "DRL", "crl5": "CRL-5a", "crl9": "CRL-9a"}
 
 
-def train(folder, scheme, point, runs, episodes, jobs):
+def train(folder, scheme, point, runs, episodes, seed, jobs):
     args = ["--problem", "mcar3d", "--scheme", scheme, "--runs", str(runs), "--episodes",
-            str(episodes), "--seed", "1", "--quiet"]
+            str(episodes), "--seed", str(seed), "--quiet"]
     for k, v in point.items():
         args += [f"--{k}", f"{v:g}"]
     man = folder / "manifest.json"
@@ -50,6 +52,8 @@ def main(argv=None):
     ap.add_argument("out")
     ap.add_argument("--runs", type=int, default=25)
     ap.add_argument("--episodes", type=int, default=300)
+    ap.add_argument("--seed", type=int, default=2,
+                    help="seed of the final experiments (default 2; the climbs use seed 1)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--climb-seconds", type=float, default=None)
     args = ap.parse_args(argv)
@@ -67,7 +71,7 @@ def main(argv=None):
         res = {}
         for name, point in (("climbed", best), ("table2", TABLE2[scheme])):
             folder = out / "final" / f"{scheme}-{name}"
-            train(folder, scheme, point, args.runs, args.episodes, args.jobs)
+            train(folder, scheme, point, args.runs, args.episodes, args.seed, args.jobs)
             res[name] = drl_logs.summarise_group(drl_logs.load([folder])[("mcar3d", scheme)])
         c, t = res["climbed"], res["table2"]
         ok = c["final_index"] >= t["final_index"] - t["final_index_se"]
@@ -92,7 +96,8 @@ def main(argv=None):
         f"{hc0['best_result']['runs']} runs x {hc0['best_result']['episodes']}"
         " episodes (seed 1), maximising the final performance by the paper's index; the point "
         f"reached and Table 2's are then each trained as {args.runs} runs x {args.episodes} "
-        "episodes (seed 1).",
+        f"episodes on seed {args.seed}: runs the climb never saw, so the point it picked as the "
+        "best of many noisy means is not flattered by the runs it was picked on.",
         "",
         f"| scheme | climbed to | evaluations | final (climbed, {args.runs} runs, +- s.e.) | "
         f"Table 2 parameters | final (Table 2, {args.runs} runs, +- s.e.) | within 1 s.e. or better | time to "

@@ -23,11 +23,17 @@ trap 'rm -rf "$T"' EXIT
 echo "-- drl-track end to end on a 300-frame MJPG video (includes decoding; FFV1 decodes at ~40 ms/frame here)"
 "$BIN/drl-track" --config "$(cd "$(dirname "$0")/../.." && pwd)/config/track-sim.yml" --video "$T/drive.avi" \
   --no-publish 2>&1 | sed 's/^drl-track: /drl-track --video: /'
-target=300
-fps=$("$BIN/drl-track-bench" --frames 100 --passes 5 | awk '/^tracker_fps_per_core/ {print int($2)}')
-if [ "$fps" -ge "$target" ]; then
-  echo "tracker_fps_per_core $fps >= target $target: ok"
-else
-  echo "tracker_fps_per_core $fps < target $target" >&2
-  exit 1
-fi
+# Targets, one core at 640 x 480: 500 frames/s from raw BGR, 300 including MJPG decoding.
+speeds=$("$BIN/drl-track-bench" --frames 100 --passes 5)
+fail=0
+for row in "tracker_fps_per_core 500" "tracker_mjpg_fps_per_core 300"; do
+  set -- $row
+  fps=$(awk -v k="$1:" '$1 == k {print int($2)}' <<< "$speeds")
+  if [ -n "$fps" ] && [ "$fps" -ge "$2" ]; then
+    echo "$1 $fps >= target $2: ok"
+  else
+    echo "$1 ${fps:-missing} < target $2 (a loaded machine measures less: see uptime)" >&2
+    fail=1
+  fi
+done
+exit $fail
