@@ -7,10 +7,27 @@
 # starting on install (a temporary /usr/sbin/policy-rc.d that answers 101, removed afterwards;
 # tools/slurm-local.sh starts its own daemons).
 set -u
+usage() {
+  cat << 'USAGE'
+usage: tools/deps_apt.sh [--no-daemons] LABEL PACKAGE...
+
+Installs those of the Debian packages that are not installed (apt-get update and install only
+when one is missing); every line it prints starts with LABEL.
+
+  --no-daemons   keep the packages' system services from starting on install
+  -h, --help     this text
+USAGE
+}
 guard_daemons=
-if [ "${1:-}" = --no-daemons ]; then guard_daemons=1; shift; fi
+case ${1:-} in
+  -h | --help) usage; exit 0 ;;
+  --no-daemons) guard_daemons=1; shift ;;
+esac
+case ${1:-} in
+  -*) echo "deps_apt.sh: unknown option $1" >&2; usage >&2; exit 2 ;;
+esac
 if [ $# -lt 1 ]; then
-  echo "usage: tools/deps_apt.sh [--no-daemons] LABEL PACKAGE..." >&2
+  usage >&2
   exit 2
 fi
 label=$1

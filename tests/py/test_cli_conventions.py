@@ -52,6 +52,7 @@ COMMANDS = {
     "tuning_report.py": ([PY, TOOLS / "tuning_report.py"], ["--runs", "--episodes", "--jobs"]),
     "reproduce_tuning.sh": ([TOOLS / "reproduce_tuning.sh"], ["OUT", "--help"]),
     "slurm-local.sh": ([TOOLS / "slurm-local.sh"], ["up", "down", "status", "env"]),
+    "deps_apt.sh": ([TOOLS / "deps_apt.sh"], ["LABEL", "--no-daemons"]),
     "drl-track": ([BIN / "drl-track"], ["--config", "--calibrate", "--device", "--video",
                                         "--image", "--images", "--lcm-in", "--lcm-out", "--csv",
                                         "--print", "--check", "--sample-colours", "--corners",
