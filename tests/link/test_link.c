@@ -35,6 +35,8 @@ static int64_t fake_clock(void *ctx) { (void)ctx; return fake_now; }
 
 typedef struct {
     lcm_t *lcm;
+    drl_state_t_subscription_t *state_sub; /* freed only by unsubscribing */
+    drl_cmd_t_subscription_t *cmd_sub;
     dlink_t *link;
     int master, slave;
     char dir[64];
@@ -170,8 +172,10 @@ static fx_t *fx_new_opts(int mode, const char *policy, int wheel_frames)
     robot_appear(f);
     f->lcm = lcm_create("memq://");
     assert_non_null(f->lcm);
-    assert_non_null(drl_state_t_subscribe(f->lcm, "DRL_STATE", on_state, f));
-    assert_non_null(drl_cmd_t_subscribe(f->lcm, "DRL_CMD", on_cmd, f));
+    f->state_sub = drl_state_t_subscribe(f->lcm, "DRL_STATE", on_state, f);
+    f->cmd_sub = drl_cmd_t_subscribe(f->lcm, "DRL_CMD", on_cmd, f);
+    assert_non_null(f->state_sub);
+    assert_non_null(f->cmd_sub);
     fake_now = 1000000;
     dlink_config_t c = dlink_default_config();
     c.port = f->port;
@@ -209,6 +213,8 @@ static void fx_free(fx_t *f)
     dlink_shutdown(f->link);
     drain(f);
     dlink_destroy(f->link);
+    drl_state_t_unsubscribe(f->lcm, f->state_sub);
+    drl_cmd_t_unsubscribe(f->lcm, f->cmd_sub);
     lcm_destroy(f->lcm);
     if (f->master >= 0) {
         close(f->master);
