@@ -95,7 +95,6 @@ static int parse_long(const char *s, long lo, long hi, long *out)
     return cli_long(PROG, g_optname, s, lo, hi, out);
 }
 
-
 typedef struct {
     const char *log;
     const char *policy_dir;
@@ -103,7 +102,6 @@ typedef struct {
     int quiet;
     int overwrite;
 } cli_t;
-
 
 /* Applies one generic option; returns 0, -1 on a bad value (message printed), or 1 if the
  * option is not generic. */

@@ -315,6 +315,15 @@ static int write_atomic(const manifest_t *m)
     return 0;
 }
 
+/* An option name as a JSON key: its dashes as underscores (double-trace -> double_trace). */
+static void json_key(const char *name, char *key, size_t n)
+{
+    snprintf(key, n, "%s", name);
+    for (char *p = key; *p; p++)
+        if (*p == '-')
+            *p = '_';
+}
+
 static void add_config(cJSON *c, const train_config_t *cfg, const manifest_opts_t *o)
 {
     cJSON_AddNumberToObject(c, "episodes", cfg->exp.episodes);
@@ -330,9 +339,7 @@ static void add_config(cJSON *c, const train_config_t *cfg, const manifest_opts_
                                         "rbf-value", NULL};
     for (int i = 0; words[i]; i++) {
         char key[32];
-        snprintf(key, sizeof key, "%s", words[i]);
-        for (char *p = key; *p; p++)
-            *p = *p == '-' ? '_' : *p;
+        json_key(words[i], key, sizeof key);
         const char *w = train_setting_word(cfg, words[i]);
         cJSON_AddStringToObject(c, key, w ? w : "?");
     }
@@ -351,10 +358,7 @@ static void add_config(cJSON *c, const train_config_t *cfg, const manifest_opts_
     for (int i = 0; o && i < o->n; i++)
         if (!is_not_hashed(o->name[i])) {
             char key[96];
-            snprintf(key, sizeof key, "%s", o->name[i]);
-            for (char *p = key; *p; p++)
-                if (*p == '-')
-                    *p = '_';
+            json_key(o->name[i], key, sizeof key);
             cJSON_AddStringToObject(c, key, o->value[i] ? o->value[i] : "");
         }
 }
