@@ -27,3 +27,4 @@ min_ball_area_px: 25
 max_blob_area_px: 4000
 morph_px: 3
 coarse_step: 2
+pose_fit: 1

@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -517,6 +520,54 @@ void test_lab_camera_motion_blur_and_out_of_view(void **)
     camera_destroy(cam);
 }
 
+/* The patch-rectangle fit against the patch centroids, on the lab camera (wide lens, MJPG,
+ * motion blur, lab colours): the fit must place the heading clearly better (it uses the patches'
+ * long edges, centroids only their areas) and the position no worse; with patch sizes in the
+ * config that are wrong by a third it still tracks (the sizes are fitted, or it falls back to
+ * the centroids), and pose_fit is checked and kept by a config round trip. */
+void test_pose_fit_beats_centroids(void **)
+{
+    camera_config_t cc = preset_camera("wide");
+    cc.jpeg_quality = 75;
+    cc.exposure_s = 1.0 / 60;
+    track_sim_lab_colours(&cc);
+    camera_t *cam = make_camera(cc);
+    track_config_t cfg = track_config_from_camera(cam);
+    cfg.front = track_hsv_t{20, 40, 100, 255, 60, 255};
+    cfg.back = track_hsv_t{90, 112, 110, 255, 60, 255};
+    track_config_t cen = cfg;
+    cen.pose_fit = 0;
+    const acc_t fit = accuracy(cam, cfg, 120, 21, 0.4), old = accuracy(cam, cen, 120, 21, 0.4);
+    std::printf("# pose fit: p95 robot %.2f mm, heading %.2f deg; centroids: %.2f mm, %.2f deg\n",
+                fit.pos, fit.head, old.pos, old.head);
+    assert_int_equal(fit.missed, 0);
+    assert_int_equal(old.missed, 0);
+    assert_true(fit.head < 0.9 && fit.head < 0.7 * old.head);
+    assert_true(fit.pos < old.pos + 0.05);
+    track_config_t wrong = cfg;
+    wrong.patch_size_m[0] = 0.038;
+    wrong.patch_size_m[1] = 0.045;
+    const acc_t w = accuracy(cam, wrong, 60, 22, 0.4);
+    std::printf("# pose fit, patch sizes wrong in the config: p95 robot %.2f mm, heading %.2f deg\n",
+                w.pos, w.head);
+    assert_int_equal(w.missed, 0);
+    assert_true(w.pos < 1.5 && w.head < 1.5);
+    std::string why;
+    cfg.pose_fit = 2;
+    assert_int_equal(track_config_check(&cfg, &why), TRACK_ERR_FORMAT);
+    assert_true(why.find("pose_fit") != std::string::npos);
+    char path[] = "/tmp/test_pose_fit_XXXXXX";
+    const int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    assert_int_equal(track_config_save(path, &cen, &why), TRACK_OK);
+    track_config_t back = track_default_config();
+    assert_int_equal(track_config_load(path, &back, &why), TRACK_OK);
+    assert_int_equal(back.pose_fit, 0);
+    unlink(path);
+    camera_destroy(cam);
+}
+
 /* ---- intrinsics from a chessboard ---- */
 
 void test_chessboard_intrinsics(void **)
@@ -591,4 +642,5 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_ball_rim_never_joins_a_patch),
     cmocka_unit_test(test_morph_px_odd_and_unbiased),
     cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
+    cmocka_unit_test(test_pose_fit_beats_centroids),
     cmocka_unit_test(test_chessboard_intrinsics))

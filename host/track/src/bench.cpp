@@ -25,14 +25,14 @@ const char *PROG = "drl-track-bench";
 const char *USAGE =
     "usage: drl-track-bench [options]\n"
     "Renders N frames of random robot and ball poses with the synthetic camera, times the tracker\n"
-    "on one thread (P passes over raw BGR frames, and once with MJPG decoding), and reports its\n"
-    "accuracy against the true poses.\n"
+    "on one thread (P passes over raw BGR frames, P more with MJPG decoding; mean and fastest\n"
+    "pass), and reports its accuracy against the true poses.\n"
     "  --frames N         frames, 1..100000 (default 200)\n"
     "  --passes P         tracking passes over the frames, 1..1000 (default 5)\n"
     "  --seed S           scene and noise seed, 0..2^31 (default 7)\n"
     "  --preset NAME      camera: default (pinhole, project colours), wide (k1 -0.1, k2 0.01,\n"
     "                     f 560 px, more vignetting), lab (wide + soft shadow, MJPG quality 75,\n"
-    "                     motion blur 1/60 s, yellow/azure patches, robot out of view in 10%% of\n"
+    "                     motion blur 1/60 s, yellow/azure patches, robot out of view in 10% of\n"
     "                     frames), harsh (lab + k1 -0.15, k2 0.03, tilt 5 deg, more noise)\n"
     "  --calib MODE       where the config comes from: exact (the camera's true model), self\n"
     "                     (drl-track --calibrate on a still frame, no intrinsics), intrinsics\n"
@@ -40,6 +40,8 @@ const char *USAGE =
     "  --calibrated       the same as --calib self (older name)\n"
     "  --camera-height H  with --calib self: the height a user measured, 0.2..20 m, as\n"
     "                     drl-track --calibrate --camera-height (default: none given)\n"
+    "  --pose-fit 0|1     1 (default): the robot's pose from the patch-rectangle fit; 0: from\n"
+    "                     the patch centroids alone (config key pose_fit)\n"
     "  -h, --help         this text\n"
     "With --calib self or intrinsics, colours are sampled from the still frame too (as\n"
     "drl-track --sample-colours) whenever the preset's colours are not the defaults.\n";
@@ -65,6 +67,7 @@ int main(int argc, char **argv)
     long seed = 7;
     std::string preset = "default", calib = "exact";
     double height = 0;
+    int pose_fit = 1;
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
         {"frames", required_argument, nullptr, 'f'},
@@ -74,6 +77,7 @@ int main(int argc, char **argv)
         {"calib", required_argument, nullptr, 'c'},
         {"calibrated", no_argument, nullptr, 'C'},
         {"camera-height", required_argument, nullptr, 'H'},
+        {"pose-fit", required_argument, nullptr, 'F'},
         {nullptr, 0, nullptr, 0},
     };
     static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", nullptr};
@@ -95,6 +99,7 @@ int main(int argc, char **argv)
             calib = optarg;
             break;
         case 'C': calib = "self"; break;
+        case 'F': pose_fit = (int)integer("--pose-fit", optarg, 0, 1); break;
         case 'H':
             if (cli_double(PROG, "--camera-height", optarg, 0.2, 20, &height) != 0)
                 return 2;
@@ -192,25 +197,37 @@ int main(int argc, char **argv)
                       imgs[(size_t)i].step);
     const double render_s = secs_since(t0);
 
+    tc.pose_fit = pose_fit;
     track_tracker_t tracker(tc);
     std::vector<track_result_t> res((size_t)frames);
-    t0 = std::chrono::steady_clock::now();
-    for (int p = 0; p < passes; p++)
+    /* Each pass timed on its own: the fastest is the tracker's speed with the least
+     * interference from other work on the machine, the mean what a busy machine gives. */
+    double track_s = 0, track_best = 1e30;
+    for (int p = 0; p < passes; p++) {
+        t0 = std::chrono::steady_clock::now();
         for (int i = 0; i < frames; i++)
             tracker.process(imgs[(size_t)i], &res[(size_t)i]);
-    const double track_s = secs_since(t0);
+        const double dt = secs_since(t0);
+        track_s += dt;
+        track_best = std::min(track_best, dt);
+    }
     /* With MJPG decoding, as from a webcam: frames as JPEG (quality 80), decode + track. */
     std::vector<std::vector<uint8_t>> jpgs((size_t)frames);
     for (int i = 0; i < frames; i++)
         cv::imencode(".jpg", imgs[(size_t)i], jpgs[(size_t)i], {cv::IMWRITE_JPEG_QUALITY, 80});
     cv::Mat dec;
     track_result_t r2;
-    t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < frames; i++) {
-        dec = cv::imdecode(jpgs[(size_t)i], cv::IMREAD_COLOR);
-        tracker.process(dec, &r2);
+    double mjpg_s = 0, mjpg_best = 1e30;
+    for (int p = 0; p < passes; p++) {
+        t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < frames; i++) {
+            dec = cv::imdecode(jpgs[(size_t)i], cv::IMREAD_COLOR);
+            tracker.process(dec, &r2);
+        }
+        const double dt = secs_since(t0);
+        mjpg_s += dt;
+        mjpg_best = std::min(mjpg_best, dt);
     }
-    const double mjpg_s = secs_since(t0);
 
     std::vector<double> epos, ehead, eball;
     int rseen = 0, bseen = 0, nview = 0, false_seen = 0;
@@ -239,11 +256,13 @@ int main(int argc, char **argv)
                 cc.tilt_deg, calib_note.c_str());
     std::printf("render_fps: %.1f (one thread, %d frames)\n", frames / render_s, frames);
     std::printf("tracker_fps_per_core: %.1f (one thread, raw BGR, %d frames x %d passes, %.3f "
-                "ms/frame)\n",
-                frames * passes / track_s, frames, passes, 1000 * track_s / (frames * passes));
-    std::printf("tracker_mjpg_fps_per_core: %.1f (one thread, JPEG decode + track, %.3f "
-                "ms/frame)\n",
-                frames / mjpg_s, 1000 * mjpg_s / frames);
+                "ms/frame; fastest pass %.1f)\n",
+                frames * passes / track_s, frames, passes, 1000 * track_s / (frames * passes),
+                frames / track_best);
+    std::printf("tracker_mjpg_fps_per_core: %.1f (one thread, JPEG decode + track, %d passes, "
+                "%.3f ms/frame; fastest pass %.1f)\n",
+                frames * passes / mjpg_s, passes, 1000 * mjpg_s / (frames * passes),
+                frames / mjpg_best);
     auto q = track_sim_quantile;
     std::printf("robot seen %d/%d in view (%.1f%%), %d times when out of view; position error "
                 "p50 %.2f p95 %.2f max %.2f mm; heading error p50 %.2f p95 %.2f max %.2f deg\n",

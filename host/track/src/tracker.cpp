@@ -241,6 +241,11 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
     const double pg2 =
         cls == TRACK_CLASS_BALL ? 0 : mixing_model(bgr, b.box, best, P, PG);
     const double G[3] = {P[0] - PG[0], P[1] - PG[1], P[2] - PG[2]};
+    for (int ch = 0; ch < 3; ch++) {
+        mixG_[cls][ch] = G[ch];
+        mixPG_[cls][ch] = PG[ch];
+    }
+    mixpg2_[cls] = pg2;
     for (int r = y0; r <= y1; r++) {
         const int *lab0 = cc_labels_.ptr<int>(r);
         const int *labm = cc_labels_.ptr<int>(std::max(0, r - 1));
@@ -392,11 +397,13 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
             out->back_area_px = ab;
             out->patch_distance_m = d;
             if (std::fabs(d - D) <= tol * D) {
-                double th = std::atan2(dy, dx);
+                double th = std::atan2(dy, dx), mid[2] = {0.5 * (pf.x + pb.x), 0.5 * (pf.y + pb.y)};
+                if (cfg_.pose_fit)
+                    fit_pose(bgr, mid, &th); /* keeps mid and th when it cannot do better */
                 out->robot_seen = 1;
                 out->robot.theta = th;
-                out->robot.x = 0.5 * (pf.x + pb.x) + cfg_.robot_centre_offset_m * std::cos(th);
-                out->robot.y = 0.5 * (pf.y + pb.y) + cfg_.robot_centre_offset_m * std::sin(th);
+                out->robot.x = mid[0] + cfg_.robot_centre_offset_m * std::cos(th);
+                out->robot.y = mid[1] + cfg_.robot_centre_offset_m * std::sin(th);
             }
         }
     }
@@ -493,5 +500,226 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2])
         return false;
     c[0] = cx + mx;
     c[1] = cy + my;
+    return true;
+}
+
+/* The robot's pose from the two patch rectangles (length L along the heading, width W, centres
+ * d either side of the midpoint), fitted to the pixels of the robot's top: each pixel's observed
+ * fraction of front and of back colour (refine's mixing models) against the rectangles' cover of
+ * it, their edges blurred over a half-width w. Levenberg-Marquardt over (x, y, theta, d, L, W, w);
+ * the sizes and the blur are fitted so that a config's nominal sizes, the optics and motion blur
+ * do not bias the pose. Centroids use a patch's area; the fit uses its edges, above all the long
+ * ones, which fix the heading several times better on a patch a dozen pixels across. Around the
+ * pose the image is mapped to the plane of the top by the camera's local affine map (lens and
+ * perspective vary little over the top). Keeps *mid and *theta, returning false, when the colour
+ * models are missing, too few pixels fit, the fit does not converge or ends far from the start. */
+bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
+{
+    if (!(mixpg2_[TRACK_CLASS_FRONT] > 0 && mixpg2_[TRACK_CLASS_BACK] > 0))
+        return false;
+    const double z = cfg_.robot_top_height_m;
+    double u0, v0, ux, vx, uy, vy;
+    const double h = 0.01;
+    if (!geo_.to_pixel(mid[0], mid[1], z, &u0, &v0) ||
+        !geo_.to_pixel(mid[0] + h, mid[1], z, &ux, &vx) ||
+        !geo_.to_pixel(mid[0], mid[1] + h, z, &uy, &vy))
+        return false;
+    /* pixel offset = J field offset; field offset = Ji pixel offset. */
+    const double J[4] = {(ux - u0) / h, (uy - u0) / h, (vx - v0) / h, (vy - v0) / h};
+    const double det = J[0] * J[3] - J[1] * J[2];
+    if (!(std::fabs(det) > 1e-6))
+        return false;
+    const double Ji[4] = {J[3] / det, -J[1] / det, -J[2] / det, J[0] / det};
+    const double px_m = std::sqrt(std::fabs(det)); /* pixels per metre */
+
+    const double off = cfg_.robot_centre_offset_m, L0 = cfg_.patch_size_m[0],
+                 W0 = cfg_.patch_size_m[1], d0 = 0.5 * cfg_.patch_distance_m;
+    /* The pixels used: the robot's top (shrunk by 1.5 mm, its edge mixes with the carpet), or
+     * where the top is not configured larger, the patches with a margin of 3 mm. */
+    double hs_lo = off - 0.5 * cfg_.robot_size_m + 0.0015, hs_hi = off + 0.5 * cfg_.robot_size_m - 0.0015,
+           ht = 0.5 * cfg_.robot_size_m - 0.0015;
+    hs_lo = std::min(hs_lo, -d0 - 0.5 * L0 - 0.003);
+    hs_hi = std::max(hs_hi, d0 + 0.5 * L0 + 0.003);
+    ht = std::max(ht, 0.5 * W0 + 0.003);
+    const double c0 = std::cos(*theta), s0 = std::sin(*theta);
+    /* The region's farthest point from the midpoint, in pixels (J's Frobenius norm bounds its
+     * gain), gives the window searched. */
+    const double reach = std::hypot(std::max(std::fabs(hs_lo), std::fabs(hs_hi)), ht) *
+                             std::sqrt(J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]) + 1;
+    const int ua = std::max(0, (int)std::floor(u0 - reach)),
+              ub = std::min(bgr.cols - 1, (int)std::ceil(u0 + reach)),
+              va = std::max(0, (int)std::floor(v0 - reach)),
+              vb = std::min(bgr.rows - 1, (int)std::ceil(v0 + reach));
+    const double *Gf = mixG_[TRACK_CLASS_FRONT], *PGf = mixPG_[TRACK_CLASS_FRONT],
+                 *Gb = mixG_[TRACK_CLASS_BACK], *PGb = mixPG_[TRACK_CLASS_BACK];
+    const double pf2 = mixpg2_[TRACK_CLASS_FRONT], pb2 = mixpg2_[TRACK_CLASS_BACK];
+    const double perp_max2 = 45.0 * 45.0; /* colour levels off both mixing lines: not top or patch */
+    const uint8_t *lut = lut_.data();
+    fit_px_.clear();
+    for (int v = va; v <= vb; v++) {
+        const uint8_t *row = bgr.ptr<uint8_t>(v);
+        for (int u = ua; u <= ub; u++) {
+            const double du = u - u0, dv = v - v0;
+            const double fx = Ji[0] * du + Ji[1] * dv, fy = Ji[2] * du + Ji[3] * dv;
+            const double s = c0 * fx + s0 * fy, t = -s0 * fx + c0 * fy;
+            if (s < hs_lo || s > hs_hi || std::fabs(t) > ht)
+                continue;
+            const uint8_t *q = row + 3 * u;
+            if (lut[lut_index(q)] & (1 << TRACK_CLASS_BALL))
+                continue;
+            double af = 0, ab = 0, ef = 0, eb = 0;
+            for (int ch = 0; ch < 3; ch++) {
+                af += (q[ch] - Gf[ch]) * PGf[ch];
+                ab += (q[ch] - Gb[ch]) * PGb[ch];
+            }
+            af /= pf2;
+            ab /= pb2;
+            for (int ch = 0; ch < 3; ch++) {
+                const double rf = q[ch] - Gf[ch] - af * PGf[ch], rb = q[ch] - Gb[ch] - ab * PGb[ch];
+                ef += rf * rf;
+                eb += rb * rb;
+            }
+            if (std::min(ef, eb) > perp_max2)
+                continue;
+            fit_px_t p{(float)fx, (float)fy, 0.f, 0.f};
+            if (ef <= eb)
+                p.obs_f = (float)std::clamp(af, -0.5, 1.5);
+            else
+                p.obs_b = (float)std::clamp(ab, -0.5, 1.5);
+            fit_px_.push_back(p);
+        }
+    }
+    if (fit_px_.size() < 40)
+        return false;
+
+    /* Parameters: x, y (offset of the midpoint from the start, m), theta, d, L, W, w (m). */
+    enum { NP = 7 };
+    const double huber_k = 0.3; /* residual (patch fraction) beyond which Huber's loss is linear */
+    /* Sizes and blur from the last frame's fit where there is one (they are the robot's and the
+     * camera's, not the frame's), else the config's, with a blur of 1.2 px. */
+    double prm[NP] = {0, 0, *theta, d0, L0, W0, 1.2 / px_m};
+    if (fit_shape_[0] > 0) {
+        prm[3] = fit_shape_[0];
+        prm[4] = fit_shape_[1];
+        prm[5] = fit_shape_[2];
+        prm[6] = fit_shape_[3] / px_m;
+    }
+    /* One evaluation: the cost, the normal equations' A (upper triangle filled; J^T W J) and g
+     * (J^T W r), and each side's squared residuals at its edges (for the weights). */
+    struct eval_t {
+        double cost = 0, A[NP][NP] = {}, g[NP] = {}, edge_r2[2] = {0, 0}, edge_n[2] = {0, 0};
+    };
+    const double side_w[2] = {fit_side_w_[0], fit_side_w_[1]};
+    auto evaluate = [&](const double *p, eval_t *e) {
+        *e = eval_t{};
+        const double c = std::cos(p[2]), sn = std::sin(p[2]), d = p[3], hl = 0.5 * p[4],
+                     hw = 0.5 * p[5], w = p[6];
+        for (const fit_px_t &px : fit_px_) {
+            const double qx = px.x - p[0], qy = px.y - p[1];
+            const double s = c * qx + sn * qy, t = -sn * qx + c * qy;
+            const double et = hw - std::fabs(t);
+            for (int side = 0; side < 2; side++) {
+                const double sc = side == 0 ? s - d : s + d; /* along the heading from the centre */
+                const double es = hl - std::fabs(sc), sd = std::min(es, et);
+                const double tau = (sd + w) / (2 * w);
+                const double obs = side == 0 ? px.obs_f : px.obs_b;
+                const double M = tau <= 0 ? 0 : tau >= 1 ? 1 : tau * tau * (3 - 2 * tau);
+                const double r = obs - M, ar = std::fabs(r);
+                /* Huber: JPEG ringing and stray pixels weigh linearly, not squared. */
+                const double hk = huber_k, wr = side_w[side] * (ar <= hk ? 1 : hk / ar);
+                e->cost += side_w[side] * (ar <= hk ? r * r : 2 * hk * ar - hk * hk);
+                if (tau <= 0 || tau >= 1)
+                    continue; /* no slope: the pixel is wholly in or out */
+                e->edge_r2[side] += r * r;
+                e->edge_n[side] += 1;
+                const double dM = 6 * tau * (1 - tau) / (2 * w); /* dM / d sd */
+                /* dM / dp, sparse: x, y, theta, w always; then d and L (an end edge) or W. */
+                double j[NP] = {0, 0, 0, 0, 0, 0, 0};
+                if (es <= et) {
+                    const double sg = sc >= 0 ? dM : -dM;
+                    j[0] = sg * c;
+                    j[1] = sg * sn;
+                    j[2] = -sg * t;
+                    j[3] = side == 0 ? sg : -sg;
+                    j[4] = 0.5 * dM;
+                } else {
+                    const double sg = t >= 0 ? dM : -dM;
+                    j[0] = -sg * sn;
+                    j[1] = sg * c;
+                    j[2] = sg * s;
+                    j[5] = 0.5 * dM;
+                }
+                j[6] = -dM * sd / w;
+                const int end = es <= et;
+                const int idx_end[6] = {0, 1, 2, 3, 4, 6}, idx_side[5] = {0, 1, 2, 5, 6};
+                const int *idx = end ? idx_end : idx_side, n = end ? 6 : 5;
+                for (int a = 0; a < n; a++) {
+                    const double ja = wr * j[idx[a]];
+                    e->g[idx[a]] += ja * r;
+                    for (int b = a; b < n; b++)
+                        e->A[idx[a]][idx[b]] += ja * j[idx[b]];
+                }
+            }
+        }
+    };
+    /* Each patch weighted by the inverse of its residuals' variance at its edges in the last
+     * fit (a patch that differs from the top mainly in hue, which 4:2:0 chroma blurs, is located
+     * less well than one that differs in brightness); equal weights at first. */
+    bool converged = false;
+    int iters = 0;
+    eval_t cur, trial_e;
+    evaluate(prm, &cur);
+    double lambda = 1e-3;
+    for (int it = 0; it < 12 && !converged; it++, iters++) {
+        cv::Matx<double, NP, NP> Ad;
+        cv::Vec<double, NP> gv;
+        for (int a = 0; a < NP; a++) {
+            gv[a] = cur.g[a];
+            for (int b = a; b < NP; b++)
+                Ad(a, b) = Ad(b, a) = cur.A[a][b];
+            Ad(a, a) += lambda * cur.A[a][a] + 1e-12;
+        }
+        cv::Vec<double, NP> step;
+        if (!cv::solve(Ad, gv, step, cv::DECOMP_CHOLESKY)) {
+            lambda *= 10;
+            continue;
+        }
+        double trial[NP];
+        for (int i = 0; i < NP; i++)
+            trial[i] = prm[i] + step[i];
+        if (!(trial[6] > 0.2 / px_m) || !(trial[4] > 0) || !(trial[5] > 0)) {
+            lambda *= 10;
+            continue;
+        }
+        evaluate(trial, &trial_e);
+        if (trial_e.cost < cur.cost) {
+            std::memcpy(prm, trial, sizeof prm);
+            cur = trial_e;
+            lambda = std::max(1e-6, lambda / 10);
+            /* 0.017 degree, 0.03 mm: far below the noise */
+            converged = std::fabs(step[2]) < 3e-4 && std::hypot(step[0], step[1]) < 3e-5;
+        } else {
+            lambda *= 10;
+            converged = lambda > 1e4;
+        }
+    }
+    /* Ends near the start, with sizes and blur a camera can give. */
+    const double moved = std::hypot(prm[0], prm[1]), turned = std::fabs(std::remainder(prm[2] - *theta, 2 * M_PI));
+    if (!(moved < 0.005 && turned < 0.1 && prm[3] > 0.6 * d0 && prm[3] < 1.4 * d0 &&
+          prm[4] > 0.5 * L0 && prm[4] < 1.6 * L0 && prm[5] > 0.5 * W0 && prm[5] < 1.6 * W0 &&
+          prm[6] * px_m < 6))
+        return false;
+    mid[0] += prm[0];
+    mid[1] += prm[1];
+    *theta = prm[2];
+    fit_shape_[0] = prm[3];
+    fit_shape_[1] = prm[4];
+    fit_shape_[2] = prm[5];
+    fit_shape_[3] = prm[6] * px_m;
+    if (cur.edge_n[0] > 10 && cur.edge_n[1] > 10 && cur.edge_r2[0] > 0 && cur.edge_r2[1] > 0) {
+        const double var_f = cur.edge_r2[0] / cur.edge_n[0], var_b = cur.edge_r2[1] / cur.edge_n[1];
+        fit_side_w_[0] = 2 * var_b / (var_f + var_b);
+        fit_side_w_[1] = 2 * var_f / (var_f + var_b);
+    }
     return true;
 }

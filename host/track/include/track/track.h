@@ -100,6 +100,9 @@ typedef struct track_config {
     int morph_px = 3;                    /* opening kernel side, px: 0 or 1 (none) or odd, so the
                                             kernel is centred */
     int coarse_step = 2;                 /* stride of the coarse pass, 1..4 */
+    int pose_fit = 1;                    /* 1: refine the robot's pose by fitting the two patch
+                                            rectangles to the frame's pixels (see process);
+                                            0: the patch centroids alone */
 } track_config_t;
 
 /* Defaults matching the synthetic camera's colours (sim/camera.h), with the corners and camera
@@ -192,6 +195,7 @@ private:
                         double PG[3]);
     double px_per_m(double u, double v, double z, field_point_t *where = nullptr) const;
     bool ball_fit_unhidden(const track_result_t &r, double c[2]);
+    bool fit_pose(const cv::Mat &bgr, double mid[2], double *theta);
 
     track_config_t cfg_;
     track_geometry_t geo_;
@@ -203,6 +207,14 @@ private:
     cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_, comp_;
     cv::Rect last_box_; /* refine's window and chosen component, for ball_fit_unhidden */
     int last_label_ = 0;
+    double mixG_[3][3] = {}, mixPG_[3][3] = {}, mixpg2_[3] = {}; /* refine's mixing model per
+                                                                   class (pg2 0: none) */
+    struct fit_px_t {
+        float x, y, obs_f, obs_b; /* field offset from the start (m), patch fractions */
+    };
+    std::vector<fit_px_t> fit_px_; /* fit_pose's pixels (kept, reused) */
+    double fit_shape_[4] = {0, 0, 0, 0}; /* the last fit's d, L, W (m) and blur (px); 0: none */
+    double fit_side_w_[2] = {1, 1};      /* the last fit's weights of front and back */
     std::vector<cv::Point> outline_;
     std::vector<cv::Point2f> top_poly_;
     std::vector<std::vector<cv::Point>> contours_;
