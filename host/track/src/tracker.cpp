@@ -618,46 +618,43 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
             const double qx = px.x - p[0], qy = px.y - p[1];
             const double s = c * qx + sn * qy, t = -sn * qx + c * qy;
             const double et = hw - std::fabs(t);
+            /* Across the patches: the cover of the side edges and its slope. */
+            const double tt = (et + w) / (2 * w);
+            const double Mt = tt <= 0 ? 0 : tt >= 1 ? 1 : tt * tt * (3 - 2 * tt),
+                         dMt = tt <= 0 || tt >= 1 ? 0 : 6 * tt * (1 - tt) / (2 * w);
             for (int side = 0; side < 2; side++) {
                 const double sc = side == 0 ? s - d : s + d; /* along the heading from the centre */
-                const double es = hl - std::fabs(sc), sd = std::min(es, et);
-                const double tau = (sd + w) / (2 * w);
+                const double es = hl - std::fabs(sc), ts = (es + w) / (2 * w);
+                const double Ms = ts <= 0 ? 0 : ts >= 1 ? 1 : ts * ts * (3 - 2 * ts),
+                             dMs = ts <= 0 || ts >= 1 ? 0 : 6 * ts * (1 - ts) / (2 * w);
+                /* A blurred rectangle's cover: the product of its two edge profiles (exact for
+                 * a separable blur). */
+                const double M = Ms * Mt;
                 const double obs = side == 0 ? px.obs_f : px.obs_b;
-                const double M = tau <= 0 ? 0 : tau >= 1 ? 1 : tau * tau * (3 - 2 * tau);
                 const double r = obs - M, ar = std::fabs(r);
                 /* Huber: JPEG ringing and stray pixels weigh linearly, not squared. */
                 const double hk = huber_k, wr = side_w[side] * (ar <= hk ? 1 : hk / ar);
                 e->cost += side_w[side] * (ar <= hk ? r * r : 2 * hk * ar - hk * hk);
-                if (tau <= 0 || tau >= 1)
+                const double gs = dMs * Mt, gt = dMt * Ms; /* dM / d es, dM / d et */
+                if (gs == 0 && gt == 0)
                     continue; /* no slope: the pixel is wholly in or out */
                 e->edge_r2[side] += r * r;
                 e->edge_n[side] += 1;
-                const double dM = 6 * tau * (1 - tau) / (2 * w); /* dM / d sd */
-                /* dM / dp, sparse: x, y, theta, w always; then d and L (an end edge) or W. */
-                double j[NP] = {0, 0, 0, 0, 0, 0, 0};
-                if (es <= et) {
-                    const double sg = sc >= 0 ? dM : -dM;
-                    j[0] = sg * c;
-                    j[1] = sg * sn;
-                    j[2] = -sg * t;
-                    j[3] = side == 0 ? sg : -sg;
-                    j[4] = 0.5 * dM;
-                } else {
-                    const double sg = t >= 0 ? dM : -dM;
-                    j[0] = -sg * sn;
-                    j[1] = sg * c;
-                    j[2] = sg * s;
-                    j[5] = 0.5 * dM;
-                }
-                j[6] = -dM * sd / w;
-                const int end = es <= et;
-                const int idx_end[6] = {0, 1, 2, 3, 4, 6}, idx_side[5] = {0, 1, 2, 5, 6};
-                const int *idx = end ? idx_end : idx_side, n = end ? 6 : 5;
-                for (int a = 0; a < n; a++) {
-                    const double ja = wr * j[idx[a]];
-                    e->g[idx[a]] += ja * r;
-                    for (int b = a; b < n; b++)
-                        e->A[idx[a]][idx[b]] += ja * j[idx[b]];
+                /* dM / dp through es (the end edges) and et (the side edges). */
+                const double ss = sc >= 0 ? gs : -gs, st = t >= 0 ? gt : -gt;
+                double j[NP];
+                j[0] = ss * c - st * sn;
+                j[1] = ss * sn + st * c;
+                j[2] = -ss * t + st * s;
+                j[3] = side == 0 ? ss : -ss;
+                j[4] = 0.5 * gs;
+                j[5] = 0.5 * gt;
+                j[6] = -(gs * es + gt * et) / w;
+                for (int a = 0; a < NP; a++) {
+                    const double ja = wr * j[a];
+                    e->g[a] += ja * r;
+                    for (int b = a; b < NP; b++)
+                        e->A[a][b] += ja * j[b];
                 }
             }
         }
