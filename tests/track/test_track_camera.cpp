@@ -542,8 +542,8 @@ void test_pose_fit_beats_centroids(void **)
                 fit.pos, fit.head, old.pos, old.head);
     assert_int_equal(fit.missed, 0);
     assert_int_equal(old.missed, 0);
-    assert_true(fit.head < 0.9 && fit.head < 0.7 * old.head);
-    assert_true(fit.pos < old.pos + 0.05);
+    assert_true(fit.head < 0.6 && fit.head < 0.5 * old.head);
+    assert_true(fit.pos < old.pos);
     track_config_t wrong = cfg;
     wrong.patch_size_m[0] = 0.038;
     wrong.patch_size_m[1] = 0.045;
@@ -551,7 +551,7 @@ void test_pose_fit_beats_centroids(void **)
     std::printf("# pose fit, patch sizes wrong in the config: p95 robot %.2f mm, heading %.2f deg\n",
                 w.pos, w.head);
     assert_int_equal(w.missed, 0);
-    assert_true(w.pos < 1.5 && w.head < 1.5);
+    assert_true(w.pos < 1.0 && w.head < 0.8);
     std::string why;
     cfg.pose_fit = 2;
     assert_int_equal(track_config_check(&cfg, &why), TRACK_ERR_FORMAT);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -242,6 +243,7 @@ int main(int argc, char **argv)
             rseen++;
             epos.push_back(e.robot_mm);
             ehead.push_back(e.heading_deg);
+            if (getenv("PERFRAME")) fprintf(stderr, "pf %d %.4f %.4f %.4f %.3f %.3f %.3f %.3f\n", i, s.robot.x, s.robot.y, s.robot.theta, 180/M_PI*std::remainder(r.robot.theta - s.robot.theta, 2*M_PI), 1000*(r.robot.x-s.robot.x), 1000*(r.robot.y-s.robot.y), e.ball_mm);
         }
         if (r.ball_seen) {
             bseen++;

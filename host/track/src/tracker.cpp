@@ -504,15 +504,19 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2])
 }
 
 /* The robot's pose from the two patch rectangles (length L along the heading, width W, centres
- * d either side of the midpoint), fitted to the pixels of the robot's top: each pixel's observed
- * fraction of front and of back colour (refine's mixing models) against the rectangles' cover of
- * it, their edges blurred over a half-width w. Levenberg-Marquardt over (x, y, theta, d, L, W, w);
- * the sizes and the blur are fitted so that a config's nominal sizes, the optics and motion blur
- * do not bias the pose. Centroids use a patch's area; the fit uses its edges, above all the long
- * ones, which fix the heading several times better on a patch a dozen pixels across. Around the
- * pose the image is mapped to the plane of the top by the camera's local affine map (lens and
- * perspective vary little over the top). Keeps *mid and *theta, returning false, when the colour
- * models are missing, too few pixels fit, the fit does not converge or ends far from the start. */
+ * d either side of the midpoint), fitted to the pixels of the robot's top, where a pixel's colour
+ * is the top's G, the front's Pf and the back's Pb mixed by the rectangles' cover of it:
+ * q = G + Mf (Pf - G) + Mb (Pb - G), their edges blurred over a half-width w. Levenberg-Marquardt
+ * over (x, y, theta, d, L, W, w); at every step the three colours are solved by linear least
+ * squares for the geometry, so shading, the shadow and the camera's colour response need no
+ * model, and the sizes and the blur are fitted so that a config's nominal sizes, the optics and
+ * motion blur do not bias the pose. Residuals are measured with luminance at full weight and
+ * chroma at a quarter (a camera's 4:2:0 chroma, as in MJPG, has a quarter of the samples), under
+ * Huber's loss. Centroids use a patch's area; the fit uses its edges, above all the long ones,
+ * which fix the heading several times better on a patch a dozen pixels across. Around the pose
+ * the image is mapped to the plane of the top by the camera's local affine map (lens and
+ * perspective vary little over the top). Keeps *mid and *theta, returning false, when too few
+ * pixels are there or the fit ends far from the start or with sizes no camera gives. */
 bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
 {
     if (!(mixpg2_[TRACK_CLASS_FRONT] > 0 && mixpg2_[TRACK_CLASS_BACK] > 0))
@@ -536,8 +540,8 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
                  W0 = cfg_.patch_size_m[1], d0 = 0.5 * cfg_.patch_distance_m;
     /* The pixels used: the robot's top (shrunk by 1.5 mm, its edge mixes with the carpet), or
      * where the top is not configured larger, the patches with a margin of 3 mm. */
-    double hs_lo = off - 0.5 * cfg_.robot_size_m + 0.0015, hs_hi = off + 0.5 * cfg_.robot_size_m - 0.0015,
-           ht = 0.5 * cfg_.robot_size_m - 0.0015;
+    double hs_lo = off - 0.5 * cfg_.robot_size_m + 0.0015,
+           hs_hi = off + 0.5 * cfg_.robot_size_m - 0.0015, ht = 0.5 * cfg_.robot_size_m - 0.0015;
     hs_lo = std::min(hs_lo, -d0 - 0.5 * L0 - 0.003);
     hs_hi = std::max(hs_hi, d0 + 0.5 * L0 + 0.003);
     ht = std::max(ht, 0.5 * W0 + 0.003);
@@ -550,11 +554,8 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
               ub = std::min(bgr.cols - 1, (int)std::ceil(u0 + reach)),
               va = std::max(0, (int)std::floor(v0 - reach)),
               vb = std::min(bgr.rows - 1, (int)std::ceil(v0 + reach));
-    const double *Gf = mixG_[TRACK_CLASS_FRONT], *PGf = mixPG_[TRACK_CLASS_FRONT],
-                 *Gb = mixG_[TRACK_CLASS_BACK], *PGb = mixPG_[TRACK_CLASS_BACK];
-    const double pf2 = mixpg2_[TRACK_CLASS_FRONT], pb2 = mixpg2_[TRACK_CLASS_BACK];
-    const double perp_max2 = 45.0 * 45.0; /* colour levels off both mixing lines: not top or patch */
     const uint8_t *lut = lut_.data();
+    /* The region's pixels, but for the ball's colour (a ball touching the robot). */
     fit_px_.clear();
     for (int v = va; v <= vb; v++) {
         const uint8_t *row = bgr.ptr<uint8_t>(v);
@@ -567,36 +568,17 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
             const uint8_t *q = row + 3 * u;
             if (lut[lut_index(q)] & (1 << TRACK_CLASS_BALL))
                 continue;
-            double af = 0, ab = 0, ef = 0, eb = 0;
-            for (int ch = 0; ch < 3; ch++) {
-                af += (q[ch] - Gf[ch]) * PGf[ch];
-                ab += (q[ch] - Gb[ch]) * PGb[ch];
-            }
-            af /= pf2;
-            ab /= pb2;
-            for (int ch = 0; ch < 3; ch++) {
-                const double rf = q[ch] - Gf[ch] - af * PGf[ch], rb = q[ch] - Gb[ch] - ab * PGb[ch];
-                ef += rf * rf;
-                eb += rb * rb;
-            }
-            if (std::min(ef, eb) > perp_max2)
-                continue;
-            fit_px_t p{(float)fx, (float)fy, 0.f, 0.f};
-            if (ef <= eb)
-                p.obs_f = (float)std::clamp(af, -0.5, 1.5);
-            else
-                p.obs_b = (float)std::clamp(ab, -0.5, 1.5);
-            fit_px_.push_back(p);
+            fit_px_.push_back(fit_px_t{(float)fx, (float)fy, {q[0], q[1], q[2]}});
         }
     }
     if (fit_px_.size() < 40)
         return false;
+    fit_m_.resize(fit_px_.size());
 
-    /* Parameters: x, y (offset of the midpoint from the start, m), theta, d, L, W, w (m). */
+    /* Parameters: x, y (offset of the midpoint from the start, m), theta, d, L, W, w (m). Sizes
+     * and blur start from the last frame's fit where there is one (they are the robot's and the
+     * camera's, not the frame's), else from the config's, with a blur of 1.2 px. */
     enum { NP = 7 };
-    const double huber_k = 0.3; /* residual (patch fraction) beyond which Huber's loss is linear */
-    /* Sizes and blur from the last frame's fit where there is one (they are the robot's and the
-     * camera's, not the frame's), else the config's, with a blur of 1.2 px. */
     double prm[NP] = {0, 0, *theta, d0, L0, W0, 1.2 / px_m};
     if (fit_shape_[0] > 0) {
         prm[3] = fit_shape_[0];
@@ -604,22 +586,46 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
         prm[5] = fit_shape_[2];
         prm[6] = fit_shape_[3] / px_m;
     }
-    /* One evaluation: the cost, the normal equations' A (upper triangle filled; J^T W J) and g
-     * (J^T W r), and each side's squared residuals at its edges (for the weights). */
-    struct eval_t {
-        double cost = 0, A[NP][NP] = {}, g[NP] = {}, edge_r2[2] = {0, 0}, edge_n[2] = {0, 0};
+    /* Prior colours (rows G, Pf, Pb) from refine's mixing models: a weak pull towards them keeps
+     * defined a colour the frame hardly shows (a top almost covered by its patches). */
+    double colour0[3][3];
+    for (int ch = 0; ch < 3; ch++) {
+        colour0[0][ch] = 0.5 * (mixG_[TRACK_CLASS_FRONT][ch] + mixG_[TRACK_CLASS_BACK][ch]);
+        colour0[1][ch] = mixG_[TRACK_CLASS_FRONT][ch] + mixPG_[TRACK_CLASS_FRONT][ch];
+        colour0[2][ch] = mixG_[TRACK_CLASS_BACK][ch] + mixPG_[TRACK_CLASS_BACK][ch];
+    }
+    const double prior_px = 0.5, huber_k = 20.0 /* grey levels */, chroma_w = 0.25;
+    /* The residual metric: chroma_w |x.y| + (1 - chroma_w) (x.l)(y.l), l the unit luminance
+     * direction in BGR (BT.601 weights). */
+    const double yn = std::sqrt(0.114 * 0.114 + 0.587 * 0.587 + 0.299 * 0.299);
+    const double yl[3] = {0.114 / yn, 0.587 / yn, 0.299 / yn};
+    auto dotw = [&](const double *x, const double *y) {
+        const double lx = yl[0] * x[0] + yl[1] * x[1] + yl[2] * x[2],
+                     ly = yl[0] * y[0] + yl[1] * y[1] + yl[2] * y[2];
+        return chroma_w * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]) + (1 - chroma_w) * lx * ly;
     };
-    const double side_w[2] = {fit_side_w_[0], fit_side_w_[1]};
+    /* One evaluation: the cost and the normal equations' A (upper triangle; J^T W J) and g
+     * (J^T W r), the colours held at their least-squares values for this geometry. */
+    struct eval_t {
+        double cost = 0, A[NP][NP] = {}, g[NP] = {};
+    };
     auto evaluate = [&](const double *p, eval_t *e) {
         *e = eval_t{};
         const double c = std::cos(p[2]), sn = std::sin(p[2]), d = p[3], hl = 0.5 * p[4],
                      hw = 0.5 * p[5], w = p[6];
-        for (const fit_px_t &px : fit_px_) {
+        /* The covers and their slopes; the colours' normal equations. */
+        cv::Matx33d N = cv::Matx33d::eye() * prior_px, R;
+        for (int r = 0; r < 3; r++)
+            for (int ch = 0; ch < 3; ch++)
+                R(r, ch) = prior_px * colour0[r][ch];
+        for (size_t k = 0; k < fit_px_.size(); k++) {
+            const fit_px_t &px = fit_px_[k];
+            fit_m_t &m = fit_m_[k];
             const double qx = px.x - p[0], qy = px.y - p[1];
             const double s = c * qx + sn * qy, t = -sn * qx + c * qy;
-            const double et = hw - std::fabs(t);
-            /* Across the patches: the cover of the side edges and its slope. */
-            const double tt = (et + w) / (2 * w);
+            /* A blurred rectangle's cover: the product of its two edge profiles (smoothsteps of
+             * the distances inside its end and side edges; exact for a separable blur). */
+            const double et = hw - std::fabs(t), tt = (et + w) / (2 * w);
             const double Mt = tt <= 0 ? 0 : tt >= 1 ? 1 : tt * tt * (3 - 2 * tt),
                          dMt = tt <= 0 || tt >= 1 ? 0 : 6 * tt * (1 - tt) / (2 * w);
             for (int side = 0; side < 2; side++) {
@@ -627,47 +633,65 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
                 const double es = hl - std::fabs(sc), ts = (es + w) / (2 * w);
                 const double Ms = ts <= 0 ? 0 : ts >= 1 ? 1 : ts * ts * (3 - 2 * ts),
                              dMs = ts <= 0 || ts >= 1 ? 0 : 6 * ts * (1 - ts) / (2 * w);
-                /* A blurred rectangle's cover: the product of its two edge profiles (exact for
-                 * a separable blur). */
-                const double M = Ms * Mt;
-                const double obs = side == 0 ? px.obs_f : px.obs_b;
-                const double r = obs - M, ar = std::fabs(r);
-                /* Huber: JPEG ringing and stray pixels weigh linearly, not squared. */
-                const double hk = huber_k, wr = side_w[side] * (ar <= hk ? 1 : hk / ar);
-                e->cost += side_w[side] * (ar <= hk ? r * r : 2 * hk * ar - hk * hk);
-                const double gs = dMs * Mt, gt = dMt * Ms; /* dM / d es, dM / d et */
-                if (gs == 0 && gt == 0)
-                    continue; /* no slope: the pixel is wholly in or out */
-                e->edge_r2[side] += r * r;
-                e->edge_n[side] += 1;
+                m.M[side] = (float)(Ms * Mt);
                 /* dM / dp through es (the end edges) and et (the side edges). */
+                const double gs = dMs * Mt, gt = dMt * Ms;
                 const double ss = sc >= 0 ? gs : -gs, st = t >= 0 ? gt : -gt;
-                double j[NP];
-                j[0] = ss * c - st * sn;
-                j[1] = ss * sn + st * c;
-                j[2] = -ss * t + st * s;
-                j[3] = side == 0 ? ss : -ss;
-                j[4] = 0.5 * gs;
-                j[5] = 0.5 * gt;
-                j[6] = -(gs * es + gt * et) / w;
-                for (int a = 0; a < NP; a++) {
-                    const double ja = wr * j[a];
-                    e->g[a] += ja * r;
-                    for (int b = a; b < NP; b++)
-                        e->A[a][b] += ja * j[b];
-                }
+                float *j = m.j[side];
+                j[0] = (float)(ss * c - st * sn);
+                j[1] = (float)(ss * sn + st * c);
+                j[2] = (float)(-ss * t + st * s);
+                j[3] = (float)(side == 0 ? ss : -ss);
+                j[4] = (float)(0.5 * gs);
+                j[5] = (float)(0.5 * gt);
+                j[6] = (float)(-(gs * es + gt * et) / w);
+            }
+            const double a[3] = {1 - m.M[0] - m.M[1], m.M[0], m.M[1]};
+            for (int r = 0; r < 3; r++) {
+                for (int q = 0; q < 3; q++)
+                    N(r, q) += a[r] * a[q];
+                for (int ch = 0; ch < 3; ch++)
+                    R(r, ch) += a[r] * px.bgr[ch];
+            }
+        }
+        cv::Matx33d X; /* rows G, Pf, Pb */
+        if (!cv::solve(N, R, X, cv::DECOMP_CHOLESKY)) {
+            e->cost = HUGE_VAL;
+            return;
+        }
+        double Df[3], Db[3];
+        for (int ch = 0; ch < 3; ch++) {
+            Df[ch] = X(1, ch) - X(0, ch);
+            Db[ch] = X(2, ch) - X(0, ch);
+        }
+        const double ff = dotw(Df, Df), bb = dotw(Db, Db), fb = dotw(Df, Db);
+        for (size_t k = 0; k < fit_px_.size(); k++) {
+            const fit_px_t &px = fit_px_[k];
+            const fit_m_t &m = fit_m_[k];
+            double r[3];
+            for (int ch = 0; ch < 3; ch++)
+                r[ch] = px.bgr[ch] - (X(0, ch) + m.M[0] * Df[ch] + m.M[1] * Db[ch]);
+            /* Huber: JPEG ringing and stray pixels weigh linearly, not squared. */
+            const double r2 = dotw(r, r), ar = std::sqrt(r2), wr = ar <= huber_k ? 1 : huber_k / ar;
+            e->cost += ar <= huber_k ? r2 : 2 * huber_k * ar - huber_k * huber_k;
+            const float *jf = m.j[0], *jb = m.j[1];
+            const double rf = wr * dotw(Df, r), rb = wr * dotw(Db, r);
+            for (int a = 0; a < NP; a++) {
+                if (jf[a] == 0 && jb[a] == 0)
+                    continue;
+                e->g[a] += jf[a] * rf + jb[a] * rb;
+                const double fa = wr * (ff * jf[a] + fb * jb[a]),
+                             ba = wr * (fb * jf[a] + bb * jb[a]);
+                for (int b = a; b < NP; b++)
+                    e->A[a][b] += fa * jf[b] + ba * jb[b];
             }
         }
     };
-    /* Each patch weighted by the inverse of its residuals' variance at its edges in the last
-     * fit (a patch that differs from the top mainly in hue, which 4:2:0 chroma blurs, is located
-     * less well than one that differs in brightness); equal weights at first. */
     bool converged = false;
-    int iters = 0;
     eval_t cur, trial_e;
     evaluate(prm, &cur);
     double lambda = 1e-3;
-    for (int it = 0; it < 12 && !converged; it++, iters++) {
+    for (int it = 0; it < 12 && !converged; it++) {
         cv::Matx<double, NP, NP> Ad;
         cv::Vec<double, NP> gv;
         for (int a = 0; a < NP; a++) {
@@ -701,7 +725,8 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
         }
     }
     /* Ends near the start, with sizes and blur a camera can give. */
-    const double moved = std::hypot(prm[0], prm[1]), turned = std::fabs(std::remainder(prm[2] - *theta, 2 * M_PI));
+    const double moved = std::hypot(prm[0], prm[1]),
+                 turned = std::fabs(std::remainder(prm[2] - *theta, 2 * M_PI));
     if (!(moved < 0.005 && turned < 0.1 && prm[3] > 0.6 * d0 && prm[3] < 1.4 * d0 &&
           prm[4] > 0.5 * L0 && prm[4] < 1.6 * L0 && prm[5] > 0.5 * W0 && prm[5] < 1.6 * W0 &&
           prm[6] * px_m < 6))
@@ -713,10 +738,5 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
     fit_shape_[1] = prm[4];
     fit_shape_[2] = prm[5];
     fit_shape_[3] = prm[6] * px_m;
-    if (cur.edge_n[0] > 10 && cur.edge_n[1] > 10 && cur.edge_r2[0] > 0 && cur.edge_r2[1] > 0) {
-        const double var_f = cur.edge_r2[0] / cur.edge_n[0], var_b = cur.edge_r2[1] / cur.edge_n[1];
-        fit_side_w_[0] = 2 * var_b / (var_f + var_b);
-        fit_side_w_[1] = 2 * var_f / (var_f + var_b);
-    }
     return true;
 }

@@ -20,7 +20,11 @@
  *      homography and the same parallax correction from the camera centre;
  *   5. a ball next to the robot can be partly hidden by the robot's top (it is higher, and
  *      off-centre the camera sees past its edge): then the ball's centre comes from a circle
- *      fitted to the part of its outline that does not touch the robot's top in the image.
+ *      fitted to the part of its outline that does not touch the robot's top in the image;
+ *   6. the robot's pose from the centroids is the start of a fit of the two patch rectangles to
+ *      the pixels of its top (config pose_fit; see fit_pose in tracker.cpp): position, heading,
+ *      patch sizes and edge blur, the colours solved per step, chroma weighted by a quarter.
+ *      The patches' edges fix the heading several times better than their centroids.
  * The tracker allocates its tables at construction; OpenCV may allocate small buffers per frame.
  *
  * C++ (OpenCV); error convention as elsewhere: 0 ok, negative track_status_t. */
@@ -210,11 +214,15 @@ private:
     double mixG_[3][3] = {}, mixPG_[3][3] = {}, mixpg2_[3] = {}; /* refine's mixing model per
                                                                    class (pg2 0: none) */
     struct fit_px_t {
-        float x, y, obs_f, obs_b; /* field offset from the start (m), patch fractions */
+        float x, y;     /* field offset from the start pose's midpoint, m */
+        uint8_t bgr[3]; /* its colour */
+    };
+    struct fit_m_t {
+        float M[2], j[2][7]; /* cover of front and back, their slopes in the fit's parameters */
     };
     std::vector<fit_px_t> fit_px_; /* fit_pose's pixels (kept, reused) */
+    std::vector<fit_m_t> fit_m_;   /* and their covers */
     double fit_shape_[4] = {0, 0, 0, 0}; /* the last fit's d, L, W (m) and blur (px); 0: none */
-    double fit_side_w_[2] = {1, 1};      /* the last fit's weights of front and back */
     std::vector<cv::Point> outline_;
     std::vector<cv::Point2f> top_poly_;
     std::vector<std::vector<cv::Point>> contours_;
