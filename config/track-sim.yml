@@ -28,3 +28,4 @@ max_blob_area_px: 4000
 morph_px: 3
 coarse_step: 2
 pose_fit: 1
+ball_fit: 1

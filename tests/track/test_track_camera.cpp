@@ -439,6 +439,50 @@ void test_ball_rim_never_joins_a_patch(void **)
     camera_destroy(cam);
 }
 
+/* The ball's centre from its outline's edges along rays, against the centroid of its colour
+ * likelihood, for a ball across a white line (half its background white, half carpet) on the
+ * lab camera with a sampled-like ball window that stops short of the rim's yellowish hues: the
+ * rays must place it within 2 mm and clearly better than the centroid. (The hardest places are
+ * those where the line's edge runs a fraction of a pixel outside the ball's: a third colour
+ * too thin to be seen on the ray.) */
+void test_ball_edges_across_a_line(void **)
+{
+    camera_config_t cc = preset_camera("wide");
+    track_sim_lab_colours(&cc);
+    cc.jpeg_quality = 75;
+    camera_t *cam = make_camera(cc);
+    track_config_t cfg = track_config_from_camera(cam);
+    cfg.ball = track_hsv_t{0, 17, 112, 255, 90, 255};
+    cfg.front = track_hsv_t{20, 40, 100, 255, 60, 255};
+    cfg.back = track_hsv_t{90, 112, 110, 255, 60, 255};
+    track_config_t cen = cfg;
+    cen.ball_fit = 0;
+    track_tracker_t rays(cfg), cent(cen);
+    double worst_rays = 0, worst_cent = 0;
+    int frame = 0;
+    for (double x : {-0.024, -0.012, 0.0, 0.012, 0.024})
+        for (double y : {-0.3, 0.35}) {
+            camera_scene_t s = track_sim_still_scene();
+            s.robot = field_pose_t{-0.5, 0.0, 0.4};
+            s.ball = field_point_t{x, y};
+            const cv::Mat img = render(cam, s, (uint64_t)frame++);
+            track_result_t a, b;
+            assert_int_equal(rays.process(img, &a), TRACK_OK);
+            assert_int_equal(cent.process(img, &b), TRACK_OK);
+            assert_true(a.ball_seen && b.ball_seen);
+            worst_rays = std::max(worst_rays, track_sim_error(a, s).ball_mm);
+            worst_cent = std::max(worst_cent, track_sim_error(b, s).ball_mm);
+        }
+    std::printf("# ball across the centre line: worst %.2f mm from edges, %.2f mm from the "
+                "centroid\n", worst_rays, worst_cent);
+    assert_true(worst_rays < 2.0 && worst_rays < 0.8 * worst_cent);
+    std::string why;
+    cfg.ball_fit = -1;
+    assert_int_equal(track_config_check(&cfg, &why), TRACK_ERR_FORMAT);
+    assert_true(why.find("ball_fit") != std::string::npos);
+    camera_destroy(cam);
+}
+
 /* ---- morph_px ---- */
 
 void test_morph_px_odd_and_unbiased(void **)
@@ -640,6 +684,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_sample_colours_then_track),
     cmocka_unit_test(test_sample_colours_refuses_overlap),
     cmocka_unit_test(test_ball_rim_never_joins_a_patch),
+    cmocka_unit_test(test_ball_edges_across_a_line),
     cmocka_unit_test(test_morph_px_odd_and_unbiased),
     cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
     cmocka_unit_test(test_pose_fit_beats_centroids),

@@ -43,6 +43,8 @@ const char *USAGE =
     "                     drl-track --calibrate --camera-height (default: none given)\n"
     "  --pose-fit 0|1     1 (default): the robot's pose from the patch-rectangle fit; 0: from\n"
     "                     the patch centroids alone (config key pose_fit)\n"
+    "  --ball-fit 0|1     1 (default): the ball from its outline's edges along rays; 0: from\n"
+    "                     the centroid of its colour likelihood (config key ball_fit)\n"
     "  -h, --help         this text\n"
     "With --calib self or intrinsics, colours are sampled from the still frame too (as\n"
     "drl-track --sample-colours) whenever the preset's colours are not the defaults.\n";
@@ -68,7 +70,7 @@ int main(int argc, char **argv)
     long seed = 7;
     std::string preset = "default", calib = "exact";
     double height = 0;
-    int pose_fit = 1;
+    int pose_fit = 1, ball_fit = 1;
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
         {"frames", required_argument, nullptr, 'f'},
@@ -79,6 +81,7 @@ int main(int argc, char **argv)
         {"calibrated", no_argument, nullptr, 'C'},
         {"camera-height", required_argument, nullptr, 'H'},
         {"pose-fit", required_argument, nullptr, 'F'},
+        {"ball-fit", required_argument, nullptr, 'B'},
         {nullptr, 0, nullptr, 0},
     };
     static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", nullptr};
@@ -101,6 +104,7 @@ int main(int argc, char **argv)
             break;
         case 'C': calib = "self"; break;
         case 'F': pose_fit = (int)integer("--pose-fit", optarg, 0, 1); break;
+        case 'B': ball_fit = (int)integer("--ball-fit", optarg, 0, 1); break;
         case 'H':
             if (cli_double(PROG, "--camera-height", optarg, 0.2, 20, &height) != 0)
                 return 2;
@@ -199,6 +203,7 @@ int main(int argc, char **argv)
     const double render_s = secs_since(t0);
 
     tc.pose_fit = pose_fit;
+    tc.ball_fit = ball_fit;
     track_tracker_t tracker(tc);
     std::vector<track_result_t> res((size_t)frames);
     /* Each pass timed on its own: the fastest is the tracker's speed with the least
@@ -243,7 +248,6 @@ int main(int argc, char **argv)
             rseen++;
             epos.push_back(e.robot_mm);
             ehead.push_back(e.heading_deg);
-            if (getenv("PERFRAME")) fprintf(stderr, "pf %d %.4f %.4f %.4f %.3f %.3f %.3f %.3f\n", i, s.robot.x, s.robot.y, s.robot.theta, 180/M_PI*std::remainder(r.robot.theta - s.robot.theta, 2*M_PI), 1000*(r.robot.x-s.robot.x), 1000*(r.robot.y-s.robot.y), e.ball_mm);
         }
         if (r.ball_seen) {
             bseen++;

@@ -103,6 +103,8 @@ bool check(const track_config_t &c, std::string *why)
         return fail(why, "coarse_step must be 1..4");
     if (c.pose_fit != 0 && c.pose_fit != 1)
         return fail(why, "pose_fit must be 0 or 1");
+    if (c.ball_fit != 0 && c.ball_fit != 1)
+        return fail(why, "ball_fit must be 0 or 1");
     if (c.has_camera) {
         const track_camera_t &k = c.camera;
         if (!(k.fx > 0) || !(k.fy > 0) || !std::isfinite(k.cx) || !std::isfinite(k.cy) ||
@@ -383,7 +385,8 @@ int track_config_load(const char *path, track_config_t *cfg, std::string *why)
                       read_num(fs, "max_blob_area_px", &c.max_blob_area_px, &err) &&
                       read_num(fs, "morph_px", &c.morph_px, &err) &&
                       read_num(fs, "coarse_step", &c.coarse_step, &err) &&
-                      read_num(fs, "pose_fit", &c.pose_fit, &err);
+                      read_num(fs, "pose_fit", &c.pose_fit, &err) &&
+                      read_num(fs, "ball_fit", &c.ball_fit, &err);
             if (ok)
                 check(c, &err);
         }
@@ -448,6 +451,7 @@ int track_config_save(const char *path, const track_config_t *cfg, std::string *
         fs << "morph_px" << cfg->morph_px;
         fs << "coarse_step" << cfg->coarse_step;
         fs << "pose_fit" << cfg->pose_fit;
+        fs << "ball_fit" << cfg->ball_fit;
     });
 }
 

@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <cstdlib>
-#include <string>
 
 #include <opencv2/calib3d.hpp>
 
@@ -82,16 +80,6 @@ bool track_sim_preset(const std::string &name, camera_config_t *out)
         cc.tilt_deg = 5;
         cc.noise_sigma = 5;
         cc.light_gradient = 0.5;
-    }
-    if (const char *off = getenv("LAB_OFF")) { /* TEMP */
-        std::string o(off);
-        if (o.find("jpeg") != std::string::npos) cc.jpeg_quality = 0;
-        if (o.find("exp") != std::string::npos) cc.exposure_s = 0;
-        if (o.find("shadow") != std::string::npos) cc.shadow = 0;
-        if (o.find("noise") != std::string::npos) cc.noise_sigma = 0;
-        if (o.find("blur") != std::string::npos) cc.blur_sigma_px = 0;
-        if (o.find("lens") != std::string::npos) { cc.k1 = 0; cc.k2 = 0; }
-        if (o.find("tilt") != std::string::npos) cc.tilt_deg = 0;
     }
     *out = cc;
     return true;

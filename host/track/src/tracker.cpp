@@ -49,6 +49,20 @@ double soft_weight(const track_hsv_t &r, int h, int s, int v)
     return w;
 }
 
+/* The colour metric of the model fits: luminance at full weight, chroma at chroma_w, since a
+ * camera's 4:2:0 chroma (MJPG) has a quarter of the samples and coarser quantisation:
+ * chroma_w x.y + (1 - chroma_w) (x.l)(y.l), l the unit luminance direction in BGR (BT.601). */
+constexpr double CHROMA_W = 0.25;
+
+double colour_dot(const double x[3], const double y[3])
+{
+    static const double yn = std::sqrt(0.114 * 0.114 + 0.587 * 0.587 + 0.299 * 0.299);
+    static const double yl[3] = {0.114 / yn, 0.587 / yn, 0.299 / yn};
+    const double lx = yl[0] * x[0] + yl[1] * x[1] + yl[2] * x[2],
+                 ly = yl[0] * y[0] + yl[1] * y[1] + yl[2] * y[2];
+    return CHROMA_W * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]) + (1 - CHROMA_W) * lx * ly;
+}
+
 }  // namespace
 
 track_tracker_t::track_tracker_t(const track_config_t &cfg) : cfg_(cfg), geo_(cfg)
@@ -410,15 +424,19 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
     if (out->ball_seen) {
         /* ball_fit_unhidden needs the ball's component: refine it again if patches came after. */
         double c[2] = {ball_c[0], ball_c[1]};
+        bool near_top = false;
         if (out->robot_seen) {
             for (const blob_t &b : cand_[0])
                 if (b.box.contains(cv::Point((int)ball_c[0], (int)ball_c[1]))) {
                     double a;
                     if (refine(bgr, TRACK_CLASS_BALL, b, c, &a))
-                        ball_fit_unhidden(*out, c);
+                        near_top = ball_fit_unhidden(*out, c, &near_top) || near_top;
                     break;
                 }
         }
+        /* A ball clear of the robot's top: its outline's edge along rays from the centre. */
+        if (!near_top && cfg_.ball_fit)
+            ball_fit_rays(bgr, c);
         out->ball_px[0] = c[0];
         out->ball_px[1] = c[1];
         out->ball = geo_.to_field(c[0], c[1], zb);
@@ -426,8 +444,9 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
     return TRACK_OK;
 }
 
-bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2])
+bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bool *near_top)
 {
+    *near_top = false;
     /* Only a ball within reach of the robot's top in the image can be hidden by it. */
     const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
     const double half = cfg_.robot_size_m / 2, ct = std::cos(r.robot.theta),
@@ -451,6 +470,7 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2])
     const double r_px = std::hypot(u1 - u0, v1 - v0);
     if (cv::pointPolygonTest(poly, cv::Point2f((float)c[0], (float)c[1]), true) < -(r_px + 4))
         return false;
+    *near_top = true;
     comp_ = (cc_labels_ == last_label_);
     cv::findContours(comp_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     if (contours_.empty())
@@ -594,16 +614,8 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
         colour0[1][ch] = mixG_[TRACK_CLASS_FRONT][ch] + mixPG_[TRACK_CLASS_FRONT][ch];
         colour0[2][ch] = mixG_[TRACK_CLASS_BACK][ch] + mixPG_[TRACK_CLASS_BACK][ch];
     }
-    const double prior_px = 0.5, huber_k = 20.0 /* grey levels */, chroma_w = 0.25;
-    /* The residual metric: chroma_w |x.y| + (1 - chroma_w) (x.l)(y.l), l the unit luminance
-     * direction in BGR (BT.601 weights). */
-    const double yn = std::sqrt(0.114 * 0.114 + 0.587 * 0.587 + 0.299 * 0.299);
-    const double yl[3] = {0.114 / yn, 0.587 / yn, 0.299 / yn};
-    auto dotw = [&](const double *x, const double *y) {
-        const double lx = yl[0] * x[0] + yl[1] * x[1] + yl[2] * x[2],
-                     ly = yl[0] * y[0] + yl[1] * y[1] + yl[2] * y[2];
-        return chroma_w * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]) + (1 - chroma_w) * lx * ly;
-    };
+    const double prior_px = 0.5, huber_k = 20.0; /* grey levels, in colour_dot's metric */
+    auto dotw = colour_dot;
     /* One evaluation: the cost and the normal equations' A (upper triangle; J^T W J) and g
      * (J^T W r), the colours held at their least-squares values for this geometry. */
     struct eval_t {
@@ -738,5 +750,134 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
     fit_shape_[1] = prm[4];
     fit_shape_[2] = prm[5];
     fit_shape_[3] = prm[6] * px_m;
+    return true;
+}
+
+/* The centre of a ball clear of the robot: on each of RAYS rays from the first centre, the
+ * ball's edge is where the colour passes from the ball's (just inside the rim, on that ray) to
+ * the background's (just outside, on that ray): the integral of the fraction of ball colour
+ * along the ray, exact for any symmetric blur of the edge. A circle fitted to those edge points
+ * (rays whose two colours are too alike dropped, then those far from the first fit) gives the
+ * centre. Each ray has its own background, so carpet, a white line or the shadow's edge on one
+ * side does not pull the centre as it pulls a centroid of thresholded pixels, nor does a colour
+ * window that cuts the blurred rim. Keeps c (returning false) when too few rays are left or the
+ * circle found is not the ball's size. */
+bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2])
+{
+    const double zb = cfg_.ball_height_m;
+    field_point_t b = geo_.to_field(c[0], c[1], zb);
+    double u0, v0, u1, v1;
+    if (!std::isfinite(b.x) || !geo_.to_pixel(b.x, b.y, zb, &u0, &v0) ||
+        !geo_.to_pixel(b.x + cfg_.ball_height_m, b.y, zb, &u1, &v1))
+        return false;
+    const double R = std::hypot(u1 - u0, v1 - v0); /* expected radius, px */
+    if (!(R > 2.5))
+        return false;
+    enum { RAYS = 32 };
+    const double off_max = 35.0; /* grey levels off the background-ball line: a third colour */
+    const double step = 0.5, in_lo = 0.35 * R, in_hi = std::max(0.35 * R + 1, R - 1.75),
+                 out_lo = R + 1.75, out_hi = R + 3.5;
+    auto sample = [&](double x, double y, double q[3]) {
+        const int x0 = (int)std::floor(x), y0 = (int)std::floor(y);
+        if (x0 < 0 || y0 < 0 || x0 + 1 >= bgr.cols || y0 + 1 >= bgr.rows)
+            return false;
+        const double fx = x - x0, fy = y - y0;
+        const uint8_t *p0 = bgr.ptr<uint8_t>(y0) + 3 * x0, *p1 = bgr.ptr<uint8_t>(y0 + 1) + 3 * x0;
+        for (int ch = 0; ch < 3; ch++)
+            q[ch] = (1 - fy) * ((1 - fx) * p0[ch] + fx * p0[3 + ch]) +
+                    fy * ((1 - fx) * p1[ch] + fx * p1[3 + ch]);
+        return true;
+    };
+    double ex[RAYS], ey[RAYS];
+    int n = 0;
+    for (int k = 0; k < RAYS; k++) {
+        const double a = 2 * M_PI * k / RAYS, dx = std::cos(a), dy = std::sin(a);
+        double pin[3] = {0, 0, 0}, pout[3] = {0, 0, 0}, q[3] = {0, 0, 0};
+        int nin = 0, nout = 0;
+        bool ok = true;
+        for (double rho = in_lo; rho <= in_hi + 1e-9 && ok; rho += step, nin++) {
+            ok = sample(c[0] + rho * dx, c[1] + rho * dy, q);
+            for (int ch = 0; ch < 3; ch++)
+                pin[ch] += q[ch];
+        }
+        for (double rho = out_lo; rho <= out_hi + 1e-9 && ok; rho += step, nout++) {
+            ok = sample(c[0] + rho * dx, c[1] + rho * dy, q);
+            for (int ch = 0; ch < 3; ch++)
+                pout[ch] += q[ch];
+        }
+        if (!ok || nin == 0 || nout == 0)
+            continue;
+        double D[3];
+        for (int ch = 0; ch < 3; ch++) {
+            pin[ch] /= nin;
+            pout[ch] /= nout;
+            D[ch] = pin[ch] - pout[ch];
+        }
+        const double d2 = D[0] * D[0] + D[1] * D[1] + D[2] * D[2];
+        if (d2 < 40.0 * 40.0)
+            continue; /* ball and background too alike on this ray */
+        /* Edge radius = in_hi + integral over (in_hi, out_lo) of the ball fraction. */
+        double edge = in_hi;
+        for (double rho = in_hi + 0.5 * step; rho < out_lo; rho += step) {
+            if (!sample(c[0] + rho * dx, c[1] + rho * dy, q)) {
+                ok = false;
+                break;
+            }
+            const double dq[3] = {q[0] - pout[0], q[1] - pout[1], q[2] - pout[2]};
+            const double f = (dq[0] * D[0] + dq[1] * D[1] + dq[2] * D[2]) / d2;
+            /* A colour off the line from background to ball is a third thing at the edge (a
+             * white line's border just outside it): this ray cannot tell where the ball ends. */
+            double off2 = 0;
+            for (int ch = 0; ch < 3; ch++)
+                off2 += (dq[ch] - f * D[ch]) * (dq[ch] - f * D[ch]);
+            if (off2 > off_max * off_max) {
+                ok = false;
+                break;
+            }
+            edge += step * std::clamp(f, 0.0, 1.0);
+        }
+        if (!ok)
+            continue;
+        ex[n] = c[0] + edge * dx;
+        ey[n] = c[1] + edge * dy;
+        n++;
+    }
+    if (n < RAYS / 2)
+        return false;
+    /* Algebraic circle fit (Kasa) about the first centre, twice: then without the edge points
+     * more than 1 px off the first circle. */
+    double cx = c[0], cy = c[1], rad = 0;
+    bool keep[RAYS];
+    for (int i = 0; i < n; i++)
+        keep[i] = true;
+    for (int pass = 0; pass < 2; pass++) {
+        cv::Matx33d A = cv::Matx33d::zeros();
+        cv::Vec3d rhs(0, 0, 0);
+        int used = 0;
+        for (int i = 0; i < n; i++) {
+            if (!keep[i])
+                continue;
+            const double x = ex[i] - c[0], y = ey[i] - c[1];
+            const cv::Vec3d row(x, y, 1);
+            A += row * row.t();
+            rhs += -(x * x + y * y) * row;
+            used++;
+        }
+        cv::Vec3d sol;
+        if (used < RAYS / 2 || !cv::solve(A, rhs, sol, cv::DECOMP_CHOLESKY))
+            return false;
+        const double ox = -sol[0] / 2, oy = -sol[1] / 2, rr = ox * ox + oy * oy - sol[2];
+        if (!(rr > 0))
+            return false;
+        cx = c[0] + ox;
+        cy = c[1] + oy;
+        rad = std::sqrt(rr);
+        for (int i = 0; i < n; i++)
+            keep[i] = std::fabs(std::hypot(ex[i] - cx, ey[i] - cy) - rad) < 1.0;
+    }
+    if (!(std::fabs(rad - R) < 0.35 * R) || std::hypot(cx - c[0], cy - c[1]) > 0.5 * R)
+        return false;
+    c[0] = cx;
+    c[1] = cy;
     return true;
 }

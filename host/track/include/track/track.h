@@ -24,7 +24,10 @@
  *   6. the robot's pose from the centroids is the start of a fit of the two patch rectangles to
  *      the pixels of its top (config pose_fit; see fit_pose in tracker.cpp): position, heading,
  *      patch sizes and edge blur, the colours solved per step, chroma weighted by a quarter.
- *      The patches' edges fix the heading several times better than their centroids.
+ *      The patches' edges fix the heading several times better than their centroids;
+ *   7. a ball clear of the robot's top: its centre from a circle through its outline's edges,
+ *      each found along a ray from the first centre between the ball's colour and that ray's
+ *      own background (config ball_fit; see ball_fit_rays).
  * The tracker allocates its tables at construction; OpenCV may allocate small buffers per frame.
  *
  * C++ (OpenCV); error convention as elsewhere: 0 ok, negative track_status_t. */
@@ -107,6 +110,10 @@ typedef struct track_config {
     int pose_fit = 1;                    /* 1: refine the robot's pose by fitting the two patch
                                             rectangles to the frame's pixels (see process);
                                             0: the patch centroids alone */
+    int ball_fit = 1;                    /* 1: the ball's centre from a circle through its
+                                            outline's edges, found along rays with each ray's
+                                            own background (see process); 0: the centroid of
+                                            its colour likelihood */
 } track_config_t;
 
 /* Defaults matching the synthetic camera's colours (sim/camera.h), with the corners and camera
@@ -198,7 +205,8 @@ private:
     double mixing_model(const cv::Mat &bgr, const cv::Rect &box, int best, double P[3],
                         double PG[3]);
     double px_per_m(double u, double v, double z, field_point_t *where = nullptr) const;
-    bool ball_fit_unhidden(const track_result_t &r, double c[2]);
+    bool ball_fit_unhidden(const track_result_t &r, double c[2], bool *near_top);
+    bool ball_fit_rays(const cv::Mat &bgr, double c[2]);
     bool fit_pose(const cv::Mat &bgr, double mid[2], double *theta);
 
     track_config_t cfg_;
