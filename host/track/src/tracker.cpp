@@ -54,13 +54,22 @@ double soft_weight(const track_hsv_t &r, int h, int s, int v)
  * chroma_w x.y + (1 - chroma_w) (x.l)(y.l), l the unit luminance direction in BGR (BT.601). */
 constexpr double CHROMA_W = 0.25;
 
-double colour_dot(const double x[3], const double y[3])
+constexpr double LUMA_NORM = 0.668555158532189; /* |(0.114, 0.587, 0.299)| */
+constexpr double LUMA_DIR[3] = {0.114 / LUMA_NORM, 0.587 / LUMA_NORM, 0.299 / LUMA_NORM};
+
+inline double colour_dot(const double x[3], const double y[3])
 {
-    static const double yn = std::sqrt(0.114 * 0.114 + 0.587 * 0.587 + 0.299 * 0.299);
-    static const double yl[3] = {0.114 / yn, 0.587 / yn, 0.299 / yn};
-    const double lx = yl[0] * x[0] + yl[1] * x[1] + yl[2] * x[2],
-                 ly = yl[0] * y[0] + yl[1] * y[1] + yl[2] * y[2];
+    const double lx = LUMA_DIR[0] * x[0] + LUMA_DIR[1] * x[1] + LUMA_DIR[2] * x[2],
+                 ly = LUMA_DIR[0] * y[0] + LUMA_DIR[1] * y[1] + LUMA_DIR[2] * y[2];
     return CHROMA_W * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]) + (1 - CHROMA_W) * lx * ly;
+}
+
+/* W x for the metric of colour_dot, so that colour_dot(x, y) = (W x).y. */
+inline void colour_metric(const double x[3], double out[3])
+{
+    const double lx = LUMA_DIR[0] * x[0] + LUMA_DIR[1] * x[1] + LUMA_DIR[2] * x[2];
+    for (int ch = 0; ch < 3; ch++)
+        out[ch] = CHROMA_W * x[ch] + (1 - CHROMA_W) * lx * LUMA_DIR[ch];
 }
 
 }  // namespace
@@ -615,7 +624,38 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
         colour0[2][ch] = mixG_[TRACK_CLASS_BACK][ch] + mixPG_[TRACK_CLASS_BACK][ch];
     }
     const double prior_px = 0.5, huber_k = 20.0; /* grey levels, in colour_dot's metric */
-    auto dotw = colour_dot;
+    /* Pixels well inside a patch or well away from both (1.5 px beyond the start's blurred
+     * edges) keep their cover through the fit: they count once, as sums per colour (count,
+     * sum of colours, sum of q^T W q), and only the rest, near the edges, per step. */
+    size_t nband = 0;
+    double fix_n[3] = {0, 0, 0}, fix_s[3][3] = {}, fix_q[3] = {0, 0, 0};
+    {
+        const double c = std::cos(prm[2]), sn = std::sin(prm[2]), d = prm[3], hl = 0.5 * prm[4],
+                     hw = 0.5 * prm[5], mg = prm[6] + 1.5 / px_m;
+        for (size_t k = 0; k < fit_px_.size(); k++) {
+            const fit_px_t px = fit_px_[k];
+            const double s = c * px.x + sn * px.y, t = -sn * px.x + c * px.y;
+            const double et = hw - std::fabs(t);
+            int cls = 0; /* 0 top, 1 front, 2 back; -1 near an edge */
+            for (int side = 0; side < 2 && cls >= 0; side++) {
+                const double es = hl - std::fabs(side == 0 ? s - d : s + d);
+                if (es > mg && et > mg)
+                    cls = 1 + side;
+                else if (!(es < -mg || et < -mg))
+                    cls = -1;
+            }
+            if (cls < 0) {
+                std::swap(fit_px_[nband], fit_px_[k]);
+                nband++;
+                continue;
+            }
+            const double q[3] = {(double)px.bgr[0], (double)px.bgr[1], (double)px.bgr[2]};
+            fix_n[cls] += 1;
+            for (int ch = 0; ch < 3; ch++)
+                fix_s[cls][ch] += q[ch];
+            fix_q[cls] += colour_dot(q, q);
+        }
+    }
     /* One evaluation: the cost and the normal equations' A (upper triangle; J^T W J) and g
      * (J^T W r), the colours held at their least-squares values for this geometry. */
     struct eval_t {
@@ -627,14 +667,17 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
                      hw = 0.5 * p[5], w = p[6];
         /* The covers and their slopes; the colours' normal equations. */
         cv::Matx33d N = cv::Matx33d::eye() * prior_px, R;
-        for (int r = 0; r < 3; r++)
+        for (int r = 0; r < 3; r++) {
+            N(r, r) += fix_n[r];
             for (int ch = 0; ch < 3; ch++)
-                R(r, ch) = prior_px * colour0[r][ch];
-        for (size_t k = 0; k < fit_px_.size(); k++) {
+                R(r, ch) = prior_px * colour0[r][ch] + fix_s[r][ch];
+        }
+        for (size_t k = 0; k < nband; k++) {
             const fit_px_t &px = fit_px_[k];
             fit_m_t &m = fit_m_[k];
             const double qx = px.x - p[0], qy = px.y - p[1];
             const double s = c * qx + sn * qy, t = -sn * qx + c * qy;
+            uint8_t edge = 0;
             /* A blurred rectangle's cover: the product of its two edge profiles (smoothsteps of
              * the distances inside its end and side edges; exact for a separable blur). */
             const double et = hw - std::fabs(t), tt = (et + w) / (2 * w);
@@ -657,7 +700,10 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
                 j[4] = (float)(0.5 * gs);
                 j[5] = (float)(0.5 * gt);
                 j[6] = (float)(-(gs * es + gt * et) / w);
+                if (gs != 0 || gt != 0)
+                    edge |= 1 << side;
             }
+            m.edge = edge;
             const double a[3] = {1 - m.M[0] - m.M[1], m.M[0], m.M[1]};
             for (int r = 0; r < 3; r++) {
                 for (int q = 0; q < 3; q++)
@@ -676,28 +722,55 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
             Df[ch] = X(1, ch) - X(0, ch);
             Db[ch] = X(2, ch) - X(0, ch);
         }
-        const double ff = dotw(Df, Df), bb = dotw(Db, Db), fb = dotw(Df, Db);
-        for (size_t k = 0; k < fit_px_.size(); k++) {
+        const double ff = colour_dot(Df, Df), bb = colour_dot(Db, Db), fb = colour_dot(Df, Db);
+        double WDf[3], WDb[3];
+        colour_metric(Df, WDf);
+        colour_metric(Db, WDb);
+        double sff[NP][NP] = {}, sbb[NP][NP] = {}, sfb[NP][NP] = {};
+        /* The fixed pixels' squared residuals from their sums (no Huber: pure colours). */
+        for (int cl = 0; cl < 3; cl++) {
+            const double x[3] = {X(cl, 0), X(cl, 1), X(cl, 2)};
+            e->cost += fix_q[cl] - 2 * colour_dot(x, fix_s[cl]) + fix_n[cl] * colour_dot(x, x);
+        }
+        for (size_t k = 0; k < nband; k++) {
             const fit_px_t &px = fit_px_[k];
             const fit_m_t &m = fit_m_[k];
             double r[3];
             for (int ch = 0; ch < 3; ch++)
                 r[ch] = px.bgr[ch] - (X(0, ch) + m.M[0] * Df[ch] + m.M[1] * Db[ch]);
             /* Huber: JPEG ringing and stray pixels weigh linearly, not squared. */
-            const double r2 = dotw(r, r), ar = std::sqrt(r2), wr = ar <= huber_k ? 1 : huber_k / ar;
+            const double r2 = colour_dot(r, r), ar = std::sqrt(r2),
+                         wr = ar <= huber_k ? 1 : huber_k / ar;
             e->cost += ar <= huber_k ? r2 : 2 * huber_k * ar - huber_k * huber_k;
             const float *jf = m.j[0], *jb = m.j[1];
-            const double rf = wr * dotw(Df, r), rb = wr * dotw(Db, r);
-            for (int a = 0; a < NP; a++) {
-                if (jf[a] == 0 && jb[a] == 0)
-                    continue;
-                e->g[a] += jf[a] * rf + jb[a] * rb;
-                const double fa = wr * (ff * jf[a] + fb * jb[a]),
-                             ba = wr * (fb * jf[a] + bb * jb[a]);
-                for (int b = a; b < NP; b++)
-                    e->A[a][b] += fa * jf[b] + ba * jb[b];
+            /* A = ff Sff + fb (Sfb + Sfb^T) + bb Sbb with S.. the wr-weighted sums of the slope
+             * products: a pixel on one patch's edge adds to one of them only. */
+            if (m.edge & 1) {
+                const double rf = wr * (WDf[0] * r[0] + WDf[1] * r[1] + WDf[2] * r[2]);
+                for (int a = 0; a < NP; a++) {
+                    e->g[a] += jf[a] * rf;
+                    const double fa = wr * jf[a];
+                    for (int b = a; b < NP; b++)
+                        sff[a][b] += fa * jf[b];
+                }
             }
+            if (m.edge & 2) {
+                const double rb = wr * (WDb[0] * r[0] + WDb[1] * r[1] + WDb[2] * r[2]);
+                for (int a = 0; a < NP; a++) {
+                    e->g[a] += jb[a] * rb;
+                    const double ba = wr * jb[a];
+                    for (int b = a; b < NP; b++)
+                        sbb[a][b] += ba * jb[b];
+                }
+            }
+            if (m.edge == 3)
+                for (int a = 0; a < NP; a++)
+                    for (int b = 0; b < NP; b++)
+                        sfb[a][b] += wr * jf[a] * jb[b];
         }
+        for (int a = 0; a < NP; a++)
+            for (int b = a; b < NP; b++)
+                e->A[a][b] = ff * sff[a][b] + fb * (sfb[a][b] + sfb[b][a]) + bb * sbb[a][b];
     };
     bool converged = false;
     eval_t cur, trial_e;

@@ -227,6 +227,7 @@ private:
     };
     struct fit_m_t {
         float M[2], j[2][7]; /* cover of front and back, their slopes in the fit's parameters */
+        uint8_t edge;        /* bit 0, 1: a slope in the front's, the back's cover */
     };
     std::vector<fit_px_t> fit_px_; /* fit_pose's pixels (kept, reused) */
     std::vector<fit_m_t> fit_m_;   /* and their covers */
