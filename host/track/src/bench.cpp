@@ -227,7 +227,7 @@ int main(int argc, char **argv)
     for (int p = 0; p < passes; p++) {
         t0 = std::chrono::steady_clock::now();
         for (int i = 0; i < frames; i++) {
-            dec = cv::imdecode(jpgs[(size_t)i], cv::IMREAD_COLOR);
+            cv::imdecode(jpgs[(size_t)i], cv::IMREAD_COLOR, &dec); /* into the same buffer */
             tracker.process(dec, &r2);
         }
         const double dt = secs_since(t0);
