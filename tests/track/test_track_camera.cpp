@@ -51,6 +51,25 @@ acc_t accuracy(camera_t *cam, const track_config_t &tc, int n, uint64_t seed, do
     return acc_t{pct95(p), pct95(h), pct95(b), missed};
 }
 
+/* HSV windows for the lab colours (yellow front, azure back), as a user would set them. */
+const track_hsv_t LAB_FRONT{20, 40, 100, 255, 60, 255}, LAB_BACK{90, 112, 110, 255, 60, 255};
+
+/* The wide-lens camera with the lab colours. */
+camera_config_t wide_lab_colours()
+{
+    camera_config_t cc = preset_camera("wide");
+    track_sim_lab_colours(&cc);
+    return cc;
+}
+
+void set_windows(track_config_t *c, const track_hsv_t &ball, const track_hsv_t &front,
+                 const track_hsv_t &back)
+{
+    c->ball = ball;
+    c->front = front;
+    c->back = back;
+}
+
 /* ---- lens model ---- */
 
 void test_lens_model_hand_computed(void **)
@@ -356,8 +375,7 @@ void test_sample_colours_then_track(void **)
 {
     /* Yellow front and azure back patches (not the defaults), MJPG, shadow: the default windows
      * see no robot; sampled ones do, and track well. */
-    camera_config_t cc = preset_camera("wide");
-    track_sim_lab_colours(&cc);
+    camera_config_t cc = wide_lab_colours();
     cc.jpeg_quality = 75;
     cc.shadow = 0.45;
     cc.shadow_u = 0.35;
@@ -415,14 +433,13 @@ void test_ball_rim_never_joins_a_patch(void **)
 {
     /* A yellow front patch with the orange ball touching the robot's front, blurred: the ball's
      * yellowish rim must not pull the front patch's centroid (nor become a patch). */
-    camera_config_t cc = preset_camera("wide");
-    track_sim_lab_colours(&cc);
+    camera_config_t cc = wide_lab_colours();
     cc.blur_sigma_px = 1.2;
     camera_t *cam = make_camera(cc);
     track_config_t cfg = track_config_from_camera(cam);
-    cfg.front = track_hsv_t{18, 40, 90, 255, 50, 255};  /* wide: takes in orange-yellow rims */
-    cfg.back = track_hsv_t{90, 112, 110, 255, 40, 255};
-    cfg.ball = track_hsv_t{0, 17, 100, 255, 60, 255};
+    /* A wide front window: it takes in orange-yellow rims. */
+    set_windows(&cfg, {0, 17, 100, 255, 60, 255}, {18, 40, 90, 255, 50, 255},
+                {90, 112, 110, 255, 40, 255});
     track_tracker_t tr(cfg);
     double worst_p = 0, worst_h = 0;
     for (const ring_scene_t &c : ball_ring(cam, tr, 0.45, 0.3, 0.001)) {
@@ -447,14 +464,11 @@ void test_ball_rim_never_joins_a_patch(void **)
  * too thin to be seen on the ray.) */
 void test_ball_edges_across_a_line(void **)
 {
-    camera_config_t cc = preset_camera("wide");
-    track_sim_lab_colours(&cc);
+    camera_config_t cc = wide_lab_colours();
     cc.jpeg_quality = 75;
     camera_t *cam = make_camera(cc);
     track_config_t cfg = track_config_from_camera(cam);
-    cfg.ball = track_hsv_t{0, 17, 112, 255, 90, 255};
-    cfg.front = track_hsv_t{20, 40, 100, 255, 60, 255};
-    cfg.back = track_hsv_t{90, 112, 110, 255, 60, 255};
+    set_windows(&cfg, {0, 17, 112, 255, 90, 255}, LAB_FRONT, LAB_BACK);
     track_config_t cen = cfg;
     cen.ball_fit = 0;
     track_tracker_t rays(cfg), cent(cen);
@@ -577,8 +591,7 @@ void test_pose_fit_beats_centroids(void **)
     track_sim_lab_colours(&cc);
     camera_t *cam = make_camera(cc);
     track_config_t cfg = track_config_from_camera(cam);
-    cfg.front = track_hsv_t{20, 40, 100, 255, 60, 255};
-    cfg.back = track_hsv_t{90, 112, 110, 255, 60, 255};
+    set_windows(&cfg, cfg.ball, LAB_FRONT, LAB_BACK);
     track_config_t cen = cfg;
     cen.pose_fit = 0;
     const acc_t fit = accuracy(cam, cfg, 120, 21, 0.4), old = accuracy(cam, cen, 120, 21, 0.4);

@@ -745,22 +745,18 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
             const float *jf = m.j[0], *jb = m.j[1];
             /* A = ff Sff + fb (Sfb + Sfb^T) + bb Sbb with S.. the wr-weighted sums of the slope
              * products: a pixel on one patch's edge adds to one of them only. */
-            if (m.edge & 1) {
-                const double rf = wr * (WDf[0] * r[0] + WDf[1] * r[1] + WDf[2] * r[2]);
+            for (int side = 0; side < 2; side++) {
+                if (!(m.edge & (1 << side)))
+                    continue;
+                const float *j = m.j[side];
+                const double *WD = side == 0 ? WDf : WDb;
+                double(*S)[NP] = side == 0 ? sff : sbb;
+                const double rs = wr * (WD[0] * r[0] + WD[1] * r[1] + WD[2] * r[2]);
                 for (int a = 0; a < NP; a++) {
-                    e->g[a] += jf[a] * rf;
-                    const double fa = wr * jf[a];
+                    e->g[a] += j[a] * rs;
+                    const double ja = wr * j[a];
                     for (int b = a; b < NP; b++)
-                        sff[a][b] += fa * jf[b];
-                }
-            }
-            if (m.edge & 2) {
-                const double rb = wr * (WDb[0] * r[0] + WDb[1] * r[1] + WDb[2] * r[2]);
-                for (int a = 0; a < NP; a++) {
-                    e->g[a] += jb[a] * rb;
-                    const double ba = wr * jb[a];
-                    for (int b = a; b < NP; b++)
-                        sbb[a][b] += ba * jb[b];
+                        S[a][b] += ja * j[b];
                 }
             }
             if (m.edge == 3)
