@@ -54,12 +54,21 @@ acc_t accuracy(camera_t *cam, const track_config_t &tc, int n, uint64_t seed, do
 /* HSV windows for the lab colours (yellow front, azure back), as a user would set them. */
 const track_hsv_t LAB_FRONT{20, 40, 100, 255, 60, 255}, LAB_BACK{90, 112, 110, 255, 60, 255};
 
-/* The wide-lens camera with the lab colours. */
-camera_config_t wide_lab_colours()
+/* The wide-lens camera with the lab colours, its frames through MJPG at jpeg_quality (0: not). */
+camera_config_t wide_lab_colours(int jpeg_quality)
 {
     camera_config_t cc = preset_camera("wide");
     track_sim_lab_colours(&cc);
+    cc.jpeg_quality = jpeg_quality;
     return cc;
+}
+
+/* A camera and the tracker config of its exact model. */
+camera_t *make_camera_config(const camera_config_t &cc, track_config_t *cfg)
+{
+    camera_t *cam = make_camera(cc);
+    *cfg = track_config_from_camera(cam);
+    return cam;
 }
 
 void set_windows(track_config_t *c, const track_hsv_t &ball, const track_hsv_t &front,
@@ -375,13 +384,12 @@ void test_sample_colours_then_track(void **)
 {
     /* Yellow front and azure back patches (not the defaults), MJPG, shadow: the default windows
      * see no robot; sampled ones do, and track well. */
-    camera_config_t cc = wide_lab_colours();
-    cc.jpeg_quality = 75;
+    camera_config_t cc = wide_lab_colours(75);
     cc.shadow = 0.45;
     cc.shadow_u = 0.35;
     cc.shadow_v = 0.45;
-    camera_t *cam = make_camera(cc);
-    track_config_t exact = track_config_from_camera(cam);
+    track_config_t exact;
+    camera_t *cam = make_camera_config(cc, &exact);
     cv::RNG rng(2);
     {
         track_tracker_t tr(exact);
@@ -417,8 +425,8 @@ void test_sample_colours_refuses_overlap(void **)
     camera_config_t cc = preset_camera("wide");
     const uint8_t orange[3] = {20, 120, 250};
     std::memcpy(cc.front_bgr, orange, sizeof orange);
-    camera_t *cam = make_camera(cc);
-    track_config_t cfg = track_config_from_camera(cam);
+    track_config_t cfg;
+    camera_t *cam = make_camera_config(cc, &cfg);
     const track_config_t before = cfg;
     std::string rep, why;
     assert_int_equal(track_sample_colours(render(cam, track_sim_still_scene(), 1), &cfg, &rep, &why),
@@ -433,10 +441,10 @@ void test_ball_rim_never_joins_a_patch(void **)
 {
     /* A yellow front patch with the orange ball touching the robot's front, blurred: the ball's
      * yellowish rim must not pull the front patch's centroid (nor become a patch). */
-    camera_config_t cc = wide_lab_colours();
+    camera_config_t cc = wide_lab_colours(0);
     cc.blur_sigma_px = 1.2;
-    camera_t *cam = make_camera(cc);
-    track_config_t cfg = track_config_from_camera(cam);
+    track_config_t cfg;
+    camera_t *cam = make_camera_config(cc, &cfg);
     /* A wide front window: it takes in orange-yellow rims. */
     set_windows(&cfg, {0, 17, 100, 255, 60, 255}, {18, 40, 90, 255, 50, 255},
                 {90, 112, 110, 255, 40, 255});
@@ -464,10 +472,9 @@ void test_ball_rim_never_joins_a_patch(void **)
  * too thin to be seen on the ray.) */
 void test_ball_edges_across_a_line(void **)
 {
-    camera_config_t cc = wide_lab_colours();
-    cc.jpeg_quality = 75;
-    camera_t *cam = make_camera(cc);
-    track_config_t cfg = track_config_from_camera(cam);
+    camera_config_t cc = wide_lab_colours(75);
+    track_config_t cfg;
+    camera_t *cam = make_camera_config(cc, &cfg);
     set_windows(&cfg, {0, 17, 112, 255, 90, 255}, LAB_FRONT, LAB_BACK);
     track_config_t cen = cfg;
     cen.ball_fit = 0;
@@ -550,8 +557,8 @@ void test_lab_camera_motion_blur_and_out_of_view(void **)
     camera_config_t cc = preset_camera("wide");
     cc.jpeg_quality = 75;
     cc.exposure_s = 1.0 / 60;
-    camera_t *cam = make_camera(cc);
-    track_config_t cfg = track_config_from_camera(cam);
+    track_config_t cfg;
+    camera_t *cam = make_camera_config(cc, &cfg);
     acc_t a = accuracy(cam, cfg, 80, 14, 0.4);
     std::printf("# MJPG + motion blur, exact model: p95 robot %.2f mm, heading %.2f deg, ball %.2f "
                 "mm, %d missed\n", a.pos, a.head, a.ball, a.missed);
@@ -585,12 +592,10 @@ void test_lab_camera_motion_blur_and_out_of_view(void **)
  * the centroids), and pose_fit is checked and kept by a config round trip. */
 void test_pose_fit_beats_centroids(void **)
 {
-    camera_config_t cc = preset_camera("wide");
-    cc.jpeg_quality = 75;
+    camera_config_t cc = wide_lab_colours(75);
     cc.exposure_s = 1.0 / 60;
-    track_sim_lab_colours(&cc);
-    camera_t *cam = make_camera(cc);
-    track_config_t cfg = track_config_from_camera(cam);
+    track_config_t cfg;
+    camera_t *cam = make_camera_config(cc, &cfg);
     set_windows(&cfg, cfg.ball, LAB_FRONT, LAB_BACK);
     track_config_t cen = cfg;
     cen.pose_fit = 0;

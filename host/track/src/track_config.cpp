@@ -11,6 +11,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 const double TRACK_CORNERS_M[4][2] = {
     {-FIELD_LENGTH / 2, -FIELD_WIDTH / 2},
@@ -433,25 +434,28 @@ int track_config_save(const char *path, const track_config_t *cfg, std::string *
         }
         vec("field_corners_px", corners, 8);
         vec("camera_position_m", cfg->camera_xyz, 3);
-        fs << "robot_top_height_m" << cfg->robot_top_height_m;
-        fs << "ball_height_m" << cfg->ball_height_m;
-        fs << "patch_distance_m" << cfg->patch_distance_m;
-        fs << "patch_distance_tol" << cfg->patch_distance_tol;
-        fs << "robot_centre_offset_m" << cfg->robot_centre_offset_m;
-        fs << "robot_size_m" << cfg->robot_size_m;
+        const std::pair<const char *, double> nums[] = {
+            {"robot_top_height_m", cfg->robot_top_height_m},
+            {"ball_height_m", cfg->ball_height_m},
+            {"patch_distance_m", cfg->patch_distance_m},
+            {"patch_distance_tol", cfg->patch_distance_tol},
+            {"robot_centre_offset_m", cfg->robot_centre_offset_m},
+            {"robot_size_m", cfg->robot_size_m}};
+        for (const auto &kv : nums)
+            fs << kv.first << kv.second;
         vec("patch_size_m", cfg->patch_size_m, 2);
         vec("area_tol", cfg->area_tol, 2);
         fs.writeComment("OpenCV HSV: H 0..179, S, V 0..255; [h_lo, h_hi, s_lo, s_hi, v_lo, v_hi]");
         hsv("hsv_ball", cfg->ball);
         hsv("hsv_front", cfg->front);
         hsv("hsv_back", cfg->back);
-        fs << "min_patch_area_px" << cfg->min_patch_area_px;
-        fs << "min_ball_area_px" << cfg->min_ball_area_px;
-        fs << "max_blob_area_px" << cfg->max_blob_area_px;
-        fs << "morph_px" << cfg->morph_px;
-        fs << "coarse_step" << cfg->coarse_step;
-        fs << "pose_fit" << cfg->pose_fit;
-        fs << "ball_fit" << cfg->ball_fit;
+        const std::pair<const char *, int> ints[] = {
+            {"min_patch_area_px", cfg->min_patch_area_px}, {"min_ball_area_px", cfg->min_ball_area_px},
+            {"max_blob_area_px", cfg->max_blob_area_px},   {"morph_px", cfg->morph_px},
+            {"coarse_step", cfg->coarse_step},             {"pose_fit", cfg->pose_fit},
+            {"ball_fit", cfg->ball_fit}};
+        for (const auto &kv : ints)
+            fs << kv.first << kv.second;
     });
 }
 
