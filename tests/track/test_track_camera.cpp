@@ -630,6 +630,101 @@ void test_pose_fit_beats_centroids(void **)
     camera_destroy(cam);
 }
 
+/* The camera's supersampled drawing averages over each pixel: with no noise, blur, lens or
+ * shading, the front patch's cover (each pixel's fraction of patch colour between the top's and
+ * the patch's) has the centroid of its projected quadrilateral (camera_project of its corners;
+ * a pinhole keeps it a quadrilateral) within 0.02 px and its area within 3 % (OpenCV's fill
+ * takes in the fine pixels its edges touch: half a fine pixel all round, 1/16 px at 8 times),
+ * at any heading; pixels away from the objects are the same as without supersampling. */
+/* The default camera without noise, optical blur and shading, drawing k times finer. */
+camera_config_t ideal_camera(int supersample)
+{
+    camera_config_t cc = camera_default_config();
+    cc.noise_sigma = cc.blur_sigma_px = cc.light_gradient = cc.vignette = 0;
+    cc.supersample = supersample;
+    return cc;
+}
+
+void test_camera_supersample_averages_pixels(void **)
+{
+    const camera_config_t cc = ideal_camera(8);
+    camera_t *cam = make_camera(cc), *cam1 = make_camera(ideal_camera(1));
+    for (double th : {0.0, 0.3, 0.8, 1.4}) {
+        camera_scene_t s = track_sim_still_scene();
+        s.ball_present = 0;
+        s.robot.theta = th;
+        const cv::Mat img = render(cam, s, 1), img1 = render(cam1, s, 1);
+        /* The front patch's corners, projected. */
+        const double ct = std::cos(th), st = std::sin(th), off = cc.patch_offset_m,
+                     hl = cc.patch_length_m / 2, hw = cc.patch_width_m / 2;
+        const double pl[4][2] = {{off + hl, hw}, {off - hl, hw}, {off - hl, -hw}, {off + hl, -hw}};
+        double u[4], v[4], area = 0, gx = 0, gy = 0;
+        for (int i = 0; i < 4; i++)
+            assert_int_equal(camera_project(cam, s.robot.x + ct * pl[i][0] - st * pl[i][1],
+                                            s.robot.y + st * pl[i][0] + ct * pl[i][1],
+                                            cc.robot_height_m, &u[i], &v[i]),
+                             CAMERA_OK);
+        for (int i = 0; i < 4; i++) {
+            const int n = (i + 1) % 4;
+            const double cr = u[i] * v[n] - u[n] * v[i];
+            area += cr / 2;
+            gx += (u[i] + u[n]) * cr / 6;
+            gy += (v[i] + v[n]) * cr / 6;
+        }
+        gx /= area;
+        gy /= area;
+        area = std::fabs(area);
+        const double P[3] = {(double)cc.front_bgr[0], (double)cc.front_bgr[1], (double)cc.front_bgr[2]},
+                     T[3] = {(double)cc.robot_top_bgr[0], (double)cc.robot_top_bgr[1],
+                             (double)cc.robot_top_bgr[2]};
+        double pt2 = 0, cover = 0, mx = 0, my = 0;
+        for (int ch = 0; ch < 3; ch++)
+            pt2 += (P[ch] - T[ch]) * (P[ch] - T[ch]);
+        const double cu = (u[0] + u[2]) / 2, cv_ = (v[0] + v[2]) / 2;
+        double bu, bv; /* the back patch's centre: count only the pixels nearer the front's */
+        assert_int_equal(camera_project(cam, s.robot.x - ct * off, s.robot.y - st * off,
+                                        cc.robot_height_m, &bu, &bv),
+                         CAMERA_OK);
+        /* ... and inside the robot's top (1 px in from its edge, which mixes with the carpet). */
+        std::vector<cv::Point2f> top;
+        const double h = cc.robot_size_m / 2;
+        const double corner[4][2] = {{h, h}, {-h, h}, {-h, -h}, {h, -h}};
+        for (const auto &c : corner) {
+            double tu, tv;
+            assert_int_equal(camera_project(cam, s.robot.x + ct * c[0] - st * c[1],
+                                            s.robot.y + st * c[0] + ct * c[1], cc.robot_height_m,
+                                            &tu, &tv),
+                             CAMERA_OK);
+            top.emplace_back((float)tu, (float)tv);
+        }
+        for (int y = (int)cv_ - 14; y <= (int)cv_ + 14; y++)
+            for (int x = (int)cu - 14; x <= (int)cu + 14; x++) {
+                if (std::hypot(x - cu, y - cv_) >= std::hypot(x - bu, y - bv) ||
+                    cv::pointPolygonTest(top, cv::Point2f((float)x, (float)y), true) < 1.0)
+                    continue;
+                const uint8_t *q = img.ptr<uint8_t>(y) + 3 * x;
+                double a = 0;
+                for (int ch = 0; ch < 3; ch++)
+                    a += (q[ch] - T[ch]) * (P[ch] - T[ch]);
+                const double f = std::clamp(a / pt2, 0.0, 1.0);
+                cover += f;
+                mx += f * x;
+                my += f * y;
+            }
+        mx /= cover;
+        my /= cover;
+        std::printf("# supersampled patch, heading %.1f rad: cover %.2f px, area %.2f px, centroid "
+                    "off by (%.3f, %.3f) px\n", th, cover, area, mx - gx, my - gy);
+        assert_true(std::fabs(cover - area) < 0.03 * area);
+        assert_true(std::hypot(mx - gx, my - gy) < 0.02);
+        /* Far from the robot (the field's opposite corner) nothing changed. */
+        assert_true(cv::norm(img(cv::Rect(500, 350, 100, 100)), img1(cv::Rect(500, 350, 100, 100)),
+                             cv::NORM_INF) == 0);
+    }
+    camera_destroy(cam1);
+    camera_destroy(cam);
+}
+
 /* ---- intrinsics from a chessboard ---- */
 
 void test_chessboard_intrinsics(void **)
@@ -706,4 +801,5 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_morph_px_odd_and_unbiased),
     cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
     cmocka_unit_test(test_pose_fit_beats_centroids),
+    cmocka_unit_test(test_camera_supersample_averages_pixels),
     cmocka_unit_test(test_chessboard_intrinsics))

@@ -43,6 +43,9 @@ const char *USAGE =
     "                     drl-track --calibrate --camera-height (default: none given)\n"
     "  --pose-fit 0|1     1 (default): the robot's pose from the patch-rectangle fit; 0: from\n"
     "                     the patch centroids alone (config key pose_fit)\n"
+    "  --supersample K    the camera draws the robot and the ball K times finer without\n"
+    "                     anti-aliasing and averages over each pixel (area-exact edges, another\n"
+    "                     renderer than OpenCV's anti-aliased polygons), 1..8 (default 1)\n"
     "  --ball-fit 0|1     1 (default): the ball from its outline's edges along rays; 0: from\n"
     "                     the centroid of its colour likelihood (config key ball_fit)\n"
     "  -h, --help         this text\n"
@@ -70,7 +73,7 @@ int main(int argc, char **argv)
     long seed = 7;
     std::string preset = "default", calib = "exact";
     double height = 0;
-    int pose_fit = 1, ball_fit = 1;
+    int pose_fit = 1, ball_fit = 1, supersample = 1;
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
         {"frames", required_argument, nullptr, 'f'},
@@ -82,6 +85,7 @@ int main(int argc, char **argv)
         {"camera-height", required_argument, nullptr, 'H'},
         {"pose-fit", required_argument, nullptr, 'F'},
         {"ball-fit", required_argument, nullptr, 'B'},
+        {"supersample", required_argument, nullptr, 'S'},
         {nullptr, 0, nullptr, 0},
     };
     static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", nullptr};
@@ -105,6 +109,7 @@ int main(int argc, char **argv)
         case 'C': calib = "self"; break;
         case 'F': pose_fit = (int)integer("--pose-fit", optarg, 0, 1); break;
         case 'B': ball_fit = (int)integer("--ball-fit", optarg, 0, 1); break;
+        case 'S': supersample = (int)integer("--supersample", optarg, 1, 8); break;
         case 'H':
             if (cli_double(PROG, "--camera-height", optarg, 0.2, 20, &height) != 0)
                 return 2;
@@ -118,6 +123,7 @@ int main(int argc, char **argv)
     cv::setNumThreads(1);
     camera_config_t cc;
     track_sim_preset(preset, &cc);
+    cc.supersample = supersample;
     cc.seed = (uint64_t)seed;
     /* The lab presets also lift the robot out of view in 10 % of the frames and move it. */
     const bool lab = preset == "lab" || preset == "harsh";

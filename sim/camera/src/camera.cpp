@@ -37,6 +37,12 @@ struct camera {
     std::vector<uint8_t> jpeg;
     cv::Mat gain;        /* CV_16U: illumination gain per pixel, 8.8 fixed point */
     cv::Mat noise;       /* CV_16SC3: this frame's noise */
+    /* Supersampled drawing (cfg.supersample > 1): vertices go to a k-times finer canvas of the
+     * window at ss_org; polygons are filled without anti-aliasing there. */
+    int ss = 1;
+    cv::Point2d ss_org{0, 0};
+    int line = cv::LINE_AA;
+    cv::Mat ss_big;
 };
 
 namespace {
@@ -80,6 +86,11 @@ bool vertex(const camera *cam, double x, double y, double z, cv::Point *out)
     cv::Point2d p;
     if (!project(cam, cv::Vec3d(x, y, z), &p))
         return false;
+    if (cam->ss > 1) {
+        /* Canvas pixel i covers fine pixels k i .. k i + k - 1: centre i maps to k i + (k - 1) / 2. */
+        p.x = (p.x - cam->ss_org.x + 0.5) * cam->ss - 0.5;
+        p.y = (p.y - cam->ss_org.y + 0.5) * cam->ss - 0.5;
+    }
     /* Far-off points would overflow the fixed-point coordinates; clamp well outside the image. */
     const double lim = 1e5;
     out->x = (int)std::lround(std::clamp(p.x, -lim, lim) * ONE);
@@ -96,7 +107,7 @@ void fill_quad(camera *cam, cv::Mat &img, const double xy[4][2], double z, const
     for (int i = 0; i < 4; i++)
         if (!vertex(cam, xy[i][0], xy[i][1], z, &pts[i]))
             return;
-    cv::fillConvexPoly(img, pts, 4, bgr(col), cv::LINE_AA, SHIFT);
+    cv::fillConvexPoly(img, pts, 4, bgr(col), cam->line, SHIFT);
 }
 
 /* Axis-aligned rectangle on the carpet, x0 < x1, y0 < y1. */
@@ -117,7 +128,7 @@ void fill_disc(camera *cam, cv::Mat &img, double x, double y, double r, const ui
         if (!vertex(cam, x + r * std::cos(a), y + r * std::sin(a), 0.0, &pts[i]))
             return;
     }
-    cv::fillConvexPoly(img, pts, N, bgr(col), cv::LINE_AA, SHIFT);
+    cv::fillConvexPoly(img, pts, N, bgr(col), cam->line, SHIFT);
 }
 
 void draw_background(camera *cam)
@@ -216,7 +227,7 @@ void draw_ball(camera *cam, cv::Mat &img, const field_point_t &b)
         if (!vertex(cam, p[0], p[1], p[2], &pts[i]))
             return;
     }
-    cv::fillConvexPoly(img, pts, BALL_LIMB_POINTS, bgr(cam->cfg.ball_bgr), cv::LINE_AA, SHIFT);
+    cv::fillConvexPoly(img, pts, BALL_LIMB_POINTS, bgr(cam->cfg.ball_bgr), cam->line, SHIFT);
 }
 
 /* The robot's footprint corners on the field. */
@@ -242,7 +253,7 @@ void draw_robot_sides(camera *cam, cv::Mat &img, const field_pose_t &p)
             !vertex(cam, sq[i][0], sq[i][1], c.robot_height_m, &corners[4 + i]))
             return;
     int nh = hull8(corners, 8, hull);
-    cv::fillConvexPoly(img, hull, nh, bgr(c.robot_side_bgr), cv::LINE_AA, SHIFT);
+    cv::fillConvexPoly(img, hull, nh, bgr(c.robot_side_bgr), cam->line, SHIFT);
 }
 
 void draw_robot_top(camera *cam, cv::Mat &img, const field_pose_t &p)
@@ -335,6 +346,7 @@ camera_config_t camera_default_config(void)
     c.shadow_radius_px = 80;
     c.shadow_soft_px = 40;
     c.blur_steps = 8;
+    c.supersample = 1;
     return c;
 }
 
@@ -359,7 +371,7 @@ int camera_config_check(const camera_config_t *c)
         !std::isfinite(c->shadow_v) || !(c->shadow_radius_px >= 0) || !(c->shadow_soft_px >= 0))
         return CAMERA_ERR_ARG;
     if (!(c->exposure_s >= 0 && c->exposure_s <= 1) || c->blur_steps < 2 || c->blur_steps > 32 ||
-        c->jpeg_quality < 0 || c->jpeg_quality > 100)
+        c->jpeg_quality < 0 || c->jpeg_quality > 100 || c->supersample < 1 || c->supersample > 8)
         return CAMERA_ERR_ARG;
     return CAMERA_OK;
 }
@@ -457,6 +469,41 @@ int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, ui
     /* Painter's order: along any ray the higher surface is nearer the camera. The robot's top
      * (75 mm) is above all of the ball (42.7 mm), so it goes last; the ball goes over the
      * robot's visible sides, which face the camera, so a ball there is in front of them. */
+    /* One object: directly, or (supersample k > 1) in a k-times finer copy of the window its
+     * bounding points span, then averaged back over each pixel. Pixels the object does not
+     * touch come back unchanged (k x k equal values average to themselves). */
+    auto object = [&](cv::Mat &img, const cv::Vec3d *bound, int nb, auto &&fn) {
+        const int k = c.supersample;
+        if (k <= 1) {
+            fn(img);
+            return;
+        }
+        double lo_x = 1e30, lo_y = 1e30, hi_x = -1e30, hi_y = -1e30;
+        for (int i = 0; i < nb; i++) {
+            cv::Point2d p;
+            if (!project(cam, bound[i], &p))
+                return;
+            lo_x = std::min(lo_x, p.x);
+            lo_y = std::min(lo_y, p.y);
+            hi_x = std::max(hi_x, p.x);
+            hi_y = std::max(hi_y, p.y);
+        }
+        const cv::Rect r = cv::Rect((int)std::floor(lo_x) - 2, (int)std::floor(lo_y) - 2,
+                                    (int)std::ceil(hi_x - lo_x) + 5,
+                                    (int)std::ceil(hi_y - lo_y) + 5) &
+                           cv::Rect(0, 0, img.cols, img.rows);
+        if (r.width <= 0 || r.height <= 0)
+            return;
+        cv::Mat roi = img(r);
+        cv::resize(roi, cam->ss_big, cv::Size(r.width * k, r.height * k), 0, 0, cv::INTER_NEAREST);
+        cam->ss = k;
+        cam->ss_org = cv::Point2d(r.x, r.y);
+        cam->line = cv::LINE_8;
+        fn(cam->ss_big);
+        cam->ss = 1;
+        cam->line = cv::LINE_AA;
+        cv::resize(cam->ss_big, roi, roi.size(), 0, 0, cv::INTER_AREA);
+    };
     auto draw = [&](cv::Mat &img, double dt) {
         cam->background.copyTo(img);
         field_pose_t rp = scene->robot;
@@ -466,12 +513,25 @@ int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, ui
         field_point_t bp = scene->ball;
         bp.x += scene->ball_vel[0] * dt;
         bp.y += scene->ball_vel[1] * dt;
+        /* Bounding points: the robot's box (a circle round its footprint, at both heights),
+         * the ball's cube. */
+        const double rr = c.robot_size_m * 0.75, br = c.ball_radius_m;
+        const cv::Vec3d rb[8] = {{rp.x - rr, rp.y - rr, 0}, {rp.x + rr, rp.y - rr, 0},
+                                 {rp.x - rr, rp.y + rr, 0}, {rp.x + rr, rp.y + rr, 0},
+                                 {rp.x - rr, rp.y - rr, c.robot_height_m},
+                                 {rp.x + rr, rp.y - rr, c.robot_height_m},
+                                 {rp.x - rr, rp.y + rr, c.robot_height_m},
+                                 {rp.x + rr, rp.y + rr, c.robot_height_m}};
+        const cv::Vec3d bb[8] = {{bp.x - br, bp.y - br, 0}, {bp.x + br, bp.y - br, 0},
+                                 {bp.x - br, bp.y + br, 0}, {bp.x + br, bp.y + br, 0},
+                                 {bp.x - br, bp.y - br, 2 * br}, {bp.x + br, bp.y - br, 2 * br},
+                                 {bp.x - br, bp.y + br, 2 * br}, {bp.x + br, bp.y + br, 2 * br}};
         if (scene->robot_present)
-            draw_robot_sides(cam, img, rp);
+            object(img, rb, 8, [&](cv::Mat &m) { draw_robot_sides(cam, m, rp); });
         if (scene->ball_present)
-            draw_ball(cam, img, bp);
+            object(img, bb, 8, [&](cv::Mat &m) { draw_ball(cam, m, bp); });
         if (scene->robot_present)
-            draw_robot_top(cam, img, rp);
+            object(img, rb, 8, [&](cv::Mat &m) { draw_robot_top(cam, m, rp); });
     };
     const bool moving = c.exposure_s > 0 &&
                         (scene->robot_vel[0] != 0 || scene->robot_vel[1] != 0 ||

@@ -91,6 +91,10 @@ typedef struct {
     double exposure_s;       /* motion blur: exposure time, s (0 = none) */
     int blur_steps;          /* sub-frames averaged over the exposure, 2..32. Default 8 */
     int jpeg_quality;        /* 0 = none, else 1..100: JPEG-compress and decode each frame */
+    int supersample;         /* 1: objects drawn with OpenCV's anti-aliased polygons; 2..8:
+                                drawn that many times finer without anti-aliasing and averaged
+                                over each pixel (area-exact edges, as a sensor integrates).
+                                Default 1 */
 } camera_config_t;
 
 /* What is on the field in one frame. */
