@@ -60,6 +60,9 @@ const char *USAGE =
     "  --exposure S           motion blur over an exposure of S seconds, 0..0.5 (default 0)\n"
     "  --mjpg-quality Q       JPEG-compress every frame (4:2:0 chroma) at quality 1..100, as an\n"
     "                         MJPG webcam does (default 0: off)\n"
+    "  --supersample K        draw the robot and the ball K times finer without anti-aliasing\n"
+    "                         and average over each pixel, as a sensor does, 1..8 (default 1:\n"
+    "                         OpenCV's anti-aliased polygons)\n"
     "  --front-bgr B,G,R      front patch colour (default 200,40,230: magenta)\n"
     "  --back-bgr B,G,R       back patch colour (default 220,90,20: blue)\n"
     "  --ball-bgr B,G,R       ball colour (default 20,110,250: orange)\n"
@@ -173,7 +176,7 @@ int main(int argc, char **argv)
     enum {
         O_OUT = 256, O_CODEC, O_LCM, O_PNG, O_TRUTH, O_SCRIPT, O_FRAMES, O_FPS, O_SEED, O_NOISE,
         O_BLUR, O_TILT, O_YAW, O_HEIGHT, O_FOCAL, O_GRADIENT, O_VIGNETTE, O_K1, O_K2, O_K3, O_P1,
-        O_P2, O_SHADOW, O_SHADOW_AT, O_SHADOW_R, O_SHADOW_SOFT, O_EXPOSURE, O_MJPG, O_FRONT,
+        O_P2, O_SHADOW, O_SHADOW_AT, O_SHADOW_R, O_SHADOW_SOFT, O_EXPOSURE, O_MJPG, O_SUPERSAMPLE, O_FRONT,
         O_BACK, O_BALL, O_CHANNEL, O_JPEG, O_REALTIME
     };
     static const struct option opts[] = {
@@ -206,6 +209,7 @@ int main(int argc, char **argv)
         {"shadow-soft", required_argument, nullptr, O_SHADOW_SOFT},
         {"exposure", required_argument, nullptr, O_EXPOSURE},
         {"mjpg-quality", required_argument, nullptr, O_MJPG},
+        {"supersample", required_argument, nullptr, O_SUPERSAMPLE},
         {"front-bgr", required_argument, nullptr, O_FRONT},
         {"back-bgr", required_argument, nullptr, O_BACK},
         {"ball-bgr", required_argument, nullptr, O_BALL},
@@ -266,6 +270,7 @@ int main(int argc, char **argv)
         case O_SHADOW_SOFT: cfg.shadow_soft_px = num(0, 5000); break;
         case O_EXPOSURE: cfg.exposure_s = num(0, 0.5); break;
         case O_MJPG: cfg.jpeg_quality = (int)integer(1, 100); break;
+        case O_SUPERSAMPLE: cfg.supersample = (int)integer(1, 8); break;
         case O_FRONT: parse_bgr(name, optarg, cfg.front_bgr); break;
         case O_BACK: parse_bgr(name, optarg, cfg.back_bgr); break;
         case O_BALL: parse_bgr(name, optarg, cfg.ball_bgr); break;
