@@ -214,32 +214,33 @@ int main(int argc, char **argv)
     std::vector<track_result_t> res((size_t)frames);
     /* Each pass timed on its own: the fastest is the tracker's speed with the least
      * interference from other work on the machine, the mean what a busy machine gives. */
-    double track_s = 0, track_best = 1e30;
-    for (int p = 0; p < passes; p++) {
-        t0 = std::chrono::steady_clock::now();
-        for (int i = 0; i < frames; i++)
-            tracker.process(imgs[(size_t)i], &res[(size_t)i]);
-        const double dt = secs_since(t0);
-        track_s += dt;
-        track_best = std::min(track_best, dt);
-    }
+    auto time_passes = [&](auto &&one_frame, double *total, double *best) {
+        *total = 0;
+        *best = 1e30;
+        for (int p = 0; p < passes; p++) {
+            const auto start = std::chrono::steady_clock::now();
+            for (int i = 0; i < frames; i++)
+                one_frame((size_t)i);
+            const double dt = secs_since(start);
+            *total += dt;
+            *best = std::min(*best, dt);
+        }
+    };
+    double track_s, track_best;
+    time_passes([&](size_t i) { tracker.process(imgs[i], &res[i]); }, &track_s, &track_best);
     /* With MJPG decoding, as from a webcam: frames as JPEG (quality 80), decode + track. */
     std::vector<std::vector<uint8_t>> jpgs((size_t)frames);
     for (int i = 0; i < frames; i++)
         cv::imencode(".jpg", imgs[(size_t)i], jpgs[(size_t)i], {cv::IMWRITE_JPEG_QUALITY, 80});
     cv::Mat dec;
     track_result_t r2;
-    double mjpg_s = 0, mjpg_best = 1e30;
-    for (int p = 0; p < passes; p++) {
-        t0 = std::chrono::steady_clock::now();
-        for (int i = 0; i < frames; i++) {
-            cv::imdecode(jpgs[(size_t)i], cv::IMREAD_COLOR, &dec); /* into the same buffer */
+    double mjpg_s, mjpg_best;
+    time_passes(
+        [&](size_t i) {
+            cv::imdecode(jpgs[i], cv::IMREAD_COLOR, &dec); /* into the same buffer */
             tracker.process(dec, &r2);
-        }
-        const double dt = secs_since(t0);
-        mjpg_s += dt;
-        mjpg_best = std::min(mjpg_best, dt);
-    }
+        },
+        &mjpg_s, &mjpg_best);
 
     std::vector<double> epos, ehead, eball;
     int rseen = 0, bseen = 0, nview = 0, false_seen = 0;

@@ -64,6 +64,52 @@ inline double colour_dot(const double x[3], const double y[3])
     return CHROMA_W * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]) + (1 - CHROMA_W) * lx * ly;
 }
 
+/* The cover of a blurred edge at signed distance dist inside it, blurred over a half-width w:
+ * a smoothstep from 0 at -w to 1 at +w; *slope is its derivative in dist. */
+inline double edge_cover(double dist, double w, double *slope)
+{
+    const double t = (dist + w) / (2 * w);
+    if (t <= 0 || t >= 1) {
+        *slope = 0;
+        return t <= 0 ? 0 : 1;
+    }
+    *slope = 6 * t * (1 - t) / (2 * w);
+    return t * t * (3 - 2 * t);
+}
+
+/* Algebraic circle fit (Kasa): x^2 + y^2 + D x + E y + F = 0 in least squares, about the points'
+ * mean for conditioning. False when the points give no circle. */
+bool circle_fit(const std::vector<cv::Point2d> &pts, double *cx, double *cy, double *r)
+{
+    if (pts.size() < 3)
+        return false;
+    double mx = 0, my = 0;
+    for (const cv::Point2d &p : pts) {
+        mx += p.x;
+        my += p.y;
+    }
+    mx /= (double)pts.size();
+    my /= (double)pts.size();
+    cv::Matx33d A = cv::Matx33d::zeros();
+    cv::Vec3d rhs(0, 0, 0);
+    for (const cv::Point2d &p : pts) {
+        const double x = p.x - mx, y = p.y - my;
+        const cv::Vec3d row(x, y, 1);
+        A += row * row.t();
+        rhs += -(x * x + y * y) * row;
+    }
+    cv::Vec3d sol;
+    if (!cv::solve(A, rhs, sol, cv::DECOMP_CHOLESKY))
+        return false;
+    const double ox = -sol[0] / 2, oy = -sol[1] / 2, rr = ox * ox + oy * oy - sol[2];
+    if (!(rr > 0))
+        return false;
+    *cx = mx + ox;
+    *cy = my + oy;
+    *r = std::sqrt(rr);
+    return true;
+}
+
 /* W x for the metric of colour_dot, so that colour_dot(x, y) = (W x).y. */
 inline void colour_metric(const double x[3], double out[3])
 {
@@ -439,7 +485,7 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
                 if (b.box.contains(cv::Point((int)ball_c[0], (int)ball_c[1]))) {
                     double a;
                     if (refine(bgr, TRACK_CLASS_BALL, b, c, &a))
-                        near_top = ball_fit_unhidden(*out, c, &near_top) || near_top;
+                        ball_fit_unhidden(*out, c, &near_top);
                     break;
                 }
         }
@@ -453,11 +499,22 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
     return TRACK_OK;
 }
 
+double track_tracker_t::ball_radius_px(const double c[2]) const
+{
+    const double zb = cfg_.ball_height_m;
+    const field_point_t b = geo_.to_field(c[0], c[1], zb);
+    double u0, v0, u1, v1;
+    if (!std::isfinite(b.x) || !geo_.to_pixel(b.x, b.y, zb, &u0, &v0) ||
+        !geo_.to_pixel(b.x + cfg_.ball_height_m, b.y, zb, &u1, &v1))
+        return 0;
+    return std::hypot(u1 - u0, v1 - v0);
+}
+
 bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bool *near_top)
 {
     *near_top = false;
     /* Only a ball within reach of the robot's top in the image can be hidden by it. */
-    const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
+    const double z = cfg_.robot_top_height_m;
     const double half = cfg_.robot_size_m / 2, ct = std::cos(r.robot.theta),
                  st = std::sin(r.robot.theta);
     std::vector<cv::Point2f> &poly = top_poly_;
@@ -471,12 +528,9 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bo
         poly[(size_t)i] = cv::Point2f((float)u, (float)v);
     }
     /* Expected ball radius in pixels, from the geometry at the ball's place. */
-    field_point_t b = geo_.to_field(c[0], c[1], zb);
-    double u0, v0, u1, v1;
-    if (!geo_.to_pixel(b.x, b.y, zb, &u0, &v0) ||
-        !geo_.to_pixel(b.x + cfg_.ball_height_m, b.y, zb, &u1, &v1))
+    const double r_px = ball_radius_px(c);
+    if (!(r_px > 0))
         return false;
-    const double r_px = std::hypot(u1 - u0, v1 - v0);
     if (cv::pointPolygonTest(poly, cv::Point2f((float)c[0], (float)c[1]), true) < -(r_px + 4))
         return false;
     *near_top = true;
@@ -494,41 +548,21 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bo
     for (const cv::Point &p : contours_[best]) {
         cv::Point q = p + last_box_.tl();
         if (cv::pointPolygonTest(poly, cv::Point2f((float)q.x, (float)q.y), true) < -2.5)
-            outline_.push_back(q);
+            outline_.emplace_back(q.x, q.y);
         else
             hidden++;
     }
     if (hidden == 0 || outline_.size() < 10)
         return false;
-    /* Algebraic circle fit (Kasa): x^2 + y^2 + D x + E y + F = 0 in least squares, about the
-     * points' mean for conditioning. */
-    double mx = 0, my = 0;
-    for (const cv::Point &p : outline_) {
-        mx += p.x;
-        my += p.y;
-    }
-    mx /= (double)outline_.size();
-    my /= (double)outline_.size();
-    cv::Matx33d A = cv::Matx33d::zeros();
-    cv::Vec3d rhs(0, 0, 0);
-    for (const cv::Point &p : outline_) {
-        double x = p.x - mx, y = p.y - my, w = -(x * x + y * y);
-        cv::Vec3d row(x, y, 1);
-        A += row * row.t();
-        rhs += w * row;
-    }
-    cv::Vec3d sol;
-    if (!cv::solve(A, rhs, sol, cv::DECOMP_CHOLESKY))
-        return false;
-    double cx = -sol[0] / 2, cy = -sol[1] / 2, rr = cx * cx + cy * cy - sol[2];
-    if (!(rr > 0))
+    double cx, cy, rad;
+    if (!circle_fit(outline_, &cx, &cy, &rad))
         return false;
     /* Outline points are boundary pixel centres, about half a pixel inside the edge. */
-    double R = std::sqrt(rr) + 0.5;
+    double R = rad + 0.5;
     if (std::fabs(R - r_px) > 0.35 * r_px)
         return false;
-    c[0] = cx + mx;
-    c[1] = cy + my;
+    c[0] = cx;
+    c[1] = cy;
     return true;
 }
 
@@ -680,14 +714,12 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
             uint8_t edge = 0;
             /* A blurred rectangle's cover: the product of its two edge profiles (smoothsteps of
              * the distances inside its end and side edges; exact for a separable blur). */
-            const double et = hw - std::fabs(t), tt = (et + w) / (2 * w);
-            const double Mt = tt <= 0 ? 0 : tt >= 1 ? 1 : tt * tt * (3 - 2 * tt),
-                         dMt = tt <= 0 || tt >= 1 ? 0 : 6 * tt * (1 - tt) / (2 * w);
+            const double et = hw - std::fabs(t);
+            double dMt, dMs;
+            const double Mt = edge_cover(et, w, &dMt);
             for (int side = 0; side < 2; side++) {
                 const double sc = side == 0 ? s - d : s + d; /* along the heading from the centre */
-                const double es = hl - std::fabs(sc), ts = (es + w) / (2 * w);
-                const double Ms = ts <= 0 ? 0 : ts >= 1 ? 1 : ts * ts * (3 - 2 * ts),
-                             dMs = ts <= 0 || ts >= 1 ? 0 : 6 * ts * (1 - ts) / (2 * w);
+                const double es = hl - std::fabs(sc), Ms = edge_cover(es, w, &dMs);
                 m.M[side] = (float)(Ms * Mt);
                 /* dM / dp through es (the end edges) and et (the side edges). */
                 const double gs = dMs * Mt, gt = dMt * Ms;
@@ -835,13 +867,7 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
  * circle found is not the ball's size. */
 bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2])
 {
-    const double zb = cfg_.ball_height_m;
-    field_point_t b = geo_.to_field(c[0], c[1], zb);
-    double u0, v0, u1, v1;
-    if (!std::isfinite(b.x) || !geo_.to_pixel(b.x, b.y, zb, &u0, &v0) ||
-        !geo_.to_pixel(b.x + cfg_.ball_height_m, b.y, zb, &u1, &v1))
-        return false;
-    const double R = std::hypot(u1 - u0, v1 - v0); /* expected radius, px */
+    const double R = ball_radius_px(c); /* expected radius, px */
     if (!(R > 2.5))
         return false;
     enum { RAYS = 32 };
@@ -859,8 +885,8 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2])
                     fy * ((1 - fx) * p1[ch] + fx * p1[3 + ch]);
         return true;
     };
-    double ex[RAYS], ey[RAYS];
-    int n = 0;
+    std::vector<cv::Point2d> &edges = ray_edges_;
+    edges.clear();
     for (int k = 0; k < RAYS; k++) {
         const double a = 2 * M_PI * k / RAYS, dx = std::cos(a), dy = std::sin(a);
         double pin[3] = {0, 0, 0}, pout[3] = {0, 0, 0}, q[3] = {0, 0, 0};
@@ -909,43 +935,20 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2])
         }
         if (!ok)
             continue;
-        ex[n] = c[0] + edge * dx;
-        ey[n] = c[1] + edge * dy;
-        n++;
+        edges.emplace_back(c[0] + edge * dx, c[1] + edge * dy);
     }
-    if (n < RAYS / 2)
-        return false;
-    /* Algebraic circle fit (Kasa) about the first centre, twice: then without the edge points
-     * more than 1 px off the first circle. */
+    /* A circle through the edge points, twice: then without those more than 1 px off the
+     * first circle. */
     double cx = c[0], cy = c[1], rad = 0;
-    bool keep[RAYS];
-    for (int i = 0; i < n; i++)
-        keep[i] = true;
-    for (int pass = 0; pass < 2; pass++) {
-        cv::Matx33d A = cv::Matx33d::zeros();
-        cv::Vec3d rhs(0, 0, 0);
-        int used = 0;
-        for (int i = 0; i < n; i++) {
-            if (!keep[i])
-                continue;
-            const double x = ex[i] - c[0], y = ey[i] - c[1];
-            const cv::Vec3d row(x, y, 1);
-            A += row * row.t();
-            rhs += -(x * x + y * y) * row;
-            used++;
-        }
-        cv::Vec3d sol;
-        if (used < RAYS / 2 || !cv::solve(A, rhs, sol, cv::DECOMP_CHOLESKY))
-            return false;
-        const double ox = -sol[0] / 2, oy = -sol[1] / 2, rr = ox * ox + oy * oy - sol[2];
-        if (!(rr > 0))
-            return false;
-        cx = c[0] + ox;
-        cy = c[1] + oy;
-        rad = std::sqrt(rr);
-        for (int i = 0; i < n; i++)
-            keep[i] = std::fabs(std::hypot(ex[i] - cx, ey[i] - cy) - rad) < 1.0;
-    }
+    if (edges.size() < RAYS / 2 || !circle_fit(edges, &cx, &cy, &rad))
+        return false;
+    const double cx0 = cx, cy0 = cy, rad0 = rad;
+    ray_kept_.clear();
+    for (const cv::Point2d &p : edges)
+        if (std::fabs(std::hypot(p.x - cx0, p.y - cy0) - rad0) < 1.0)
+            ray_kept_.push_back(p);
+    if (ray_kept_.size() < RAYS / 2 || !circle_fit(ray_kept_, &cx, &cy, &rad))
+        return false;
     if (!(std::fabs(rad - R) < 0.35 * R) || std::hypot(cx - c[0], cy - c[1]) > 0.5 * R)
         return false;
     c[0] = cx;

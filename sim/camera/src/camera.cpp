@@ -513,19 +513,15 @@ int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, ui
         field_point_t bp = scene->ball;
         bp.x += scene->ball_vel[0] * dt;
         bp.y += scene->ball_vel[1] * dt;
-        /* Bounding points: the robot's box (a circle round its footprint, at both heights),
-         * the ball's cube. */
-        const double rr = c.robot_size_m * 0.75, br = c.ball_radius_m;
-        const cv::Vec3d rb[8] = {{rp.x - rr, rp.y - rr, 0}, {rp.x + rr, rp.y - rr, 0},
-                                 {rp.x - rr, rp.y + rr, 0}, {rp.x + rr, rp.y + rr, 0},
-                                 {rp.x - rr, rp.y - rr, c.robot_height_m},
-                                 {rp.x + rr, rp.y - rr, c.robot_height_m},
-                                 {rp.x - rr, rp.y + rr, c.robot_height_m},
-                                 {rp.x + rr, rp.y + rr, c.robot_height_m}};
-        const cv::Vec3d bb[8] = {{bp.x - br, bp.y - br, 0}, {bp.x + br, bp.y - br, 0},
-                                 {bp.x - br, bp.y + br, 0}, {bp.x + br, bp.y + br, 0},
-                                 {bp.x - br, bp.y - br, 2 * br}, {bp.x + br, bp.y - br, 2 * br},
-                                 {bp.x - br, bp.y + br, 2 * br}, {bp.x + br, bp.y + br, 2 * br}};
+        /* Bounding points: an upright box round the object, half-side h, from the carpet to
+         * height top (for the robot, 0.75 of its side holds its footprint at any heading). */
+        auto box = [](double x, double y, double h, double top, cv::Vec3d corner[8]) {
+            for (int i = 0; i < 8; i++)
+                corner[i] = cv::Vec3d(x + (i & 1 ? h : -h), y + (i & 2 ? h : -h), i & 4 ? top : 0);
+        };
+        cv::Vec3d rb[8], bb[8];
+        box(rp.x, rp.y, 0.75 * c.robot_size_m, c.robot_height_m, rb);
+        box(bp.x, bp.y, c.ball_radius_m, 2 * c.ball_radius_m, bb);
         if (scene->robot_present)
             object(img, rb, 8, [&](cv::Mat &m) { draw_robot_sides(cam, m, rp); });
         if (scene->ball_present)

@@ -207,6 +207,7 @@ private:
     double px_per_m(double u, double v, double z, field_point_t *where = nullptr) const;
     bool ball_fit_unhidden(const track_result_t &r, double c[2], bool *near_top);
     bool ball_fit_rays(const cv::Mat &bgr, double c[2]);
+    double ball_radius_px(const double c[2]) const; /* expected, at image point c; 0: none */
     bool fit_pose(const cv::Mat &bgr, double mid[2], double *theta);
 
     track_config_t cfg_;
@@ -232,7 +233,7 @@ private:
     std::vector<fit_px_t> fit_px_; /* fit_pose's pixels (kept, reused) */
     std::vector<fit_m_t> fit_m_;   /* and their covers */
     double fit_shape_[4] = {0, 0, 0, 0}; /* the last fit's d, L, W (m) and blur (px); 0: none */
-    std::vector<cv::Point> outline_;
+    std::vector<cv::Point2d> outline_, ray_edges_, ray_kept_; /* circle fits' points (reused) */
     std::vector<cv::Point2f> top_poly_;
     std::vector<std::vector<cv::Point>> contours_;
     std::vector<blob_t> cand_[3];
