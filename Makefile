@@ -32,7 +32,7 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             liblcm-dev liblcm-bin libglib2.0-dev \
             libbox2d-dev libcmocka-dev \
             gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude \
-            libopencv-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux \
+            libopencv-dev libjpeg62-turbo-dev zlib1g-dev clang libclang-rt-14-dev iproute2 util-linux \
             python3 python3-venv valgrind xvfb xdotool
 
 .PHONY: all deps deps-apt deps-py deps-java build build-asan build-valgrind java spy test \

@@ -1,15 +1,16 @@
 # host/track: drl-track, the overhead-camera tracker. Library drl_track (algorithm, no LCM),
 # drl_track_lcm (image messages, publishing), the thin main, and drl-track-bench.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs highgui)
+find_package(JPEG REQUIRED) # libjpeg-turbo: JPEG frames decoded straight into the tracker's buffer
 
 add_library(drl_track STATIC src/track_config.cpp src/track_geometry.cpp src/tracker.cpp
-            src/calibrate.cpp src/colours.cpp src/tools.cpp)
+            src/calibrate.cpp src/colours.cpp src/tools.cpp src/jpeg.cpp)
 target_include_directories(drl_track PUBLIC include)
 target_include_directories(drl_track SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(drl_track PUBLIC drl_simcore opencv_core opencv_imgproc opencv_calib3d m)
+target_link_libraries(drl_track PUBLIC drl_simcore opencv_core opencv_imgproc opencv_calib3d JPEG::JPEG m)
 
 add_library(drl_track_lcm STATIC src/track_lcm.cpp)
-target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes opencv_imgcodecs)
+target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes)
 
 add_executable(drl-track src/main.cpp)
 target_link_libraries(drl-track PRIVATE drl_track_lcm drl_cli opencv_videoio opencv_imgcodecs opencv_highgui)

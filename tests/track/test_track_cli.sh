@@ -143,6 +143,19 @@ expect 0 "off their lines by 0\.[0-9]* mm RMS" -- "$TRACK" --check "$T/lab.yml" 
 # colour-mixing model, which brought the robot's worst from 2.7 to 2.1 mm and its error in the
 # pushing frames from 1-2.7 mm to 0.1-1.0 mm). Hence 3 mm for the robot and 7 mm for the ball.
 ROBOT_MM=3 BALL_MM=7 tracked_within_5mm "$T/labtruth.csv" "$T/lab.csv" 30 "lab video (csv)" 6 3 4 9 7 8
+# The same video as MJPG, as a lab's camera records it: drl-track reads its compressed frames and
+# decodes them with libjpeg (track_jpeg_decode), not with FFmpeg's decoder.
+"$CAM" --script drive --frames 30 --exposure 0.016 --out "$T/lab.avi" $LAB || bad "drl-camera lab MJPG video"
+"$TRACK" --config "$T/lab.yml" --video "$T/lab.avi" --no-publish --csv "$T/labm.csv" 2> "$T/err" \
+  || bad "drl-track lab MJPG video: $(cat "$T/err")"
+ROBOT_MM=3 BALL_MM=7 tracked_within_5mm "$T/labtruth.csv" "$T/labm.csv" 30 "lab MJPG video (csv)" 6 3 4 9 7 8
+# A damaged frame in an MJPG video (a restart marker written into frame 10's image data) is
+# dropped and counted; the frames around it are tracked.
+mapfile -t soi < <(LC_ALL=C grep -obUaP '\xff\xd8\xff' "$T/lab.avi" | cut -d: -f1)
+cp "$T/lab.avi" "$T/damaged.avi"
+printf '\xff\xd3' | dd of="$T/damaged.avi" bs=1 seek=$(( (soi[10] + soi[11]) / 2 )) conv=notrunc status=none
+expect 0 "29 frames processed .* 1 malformed" -- "$TRACK" --config "$T/lab.yml" --video "$T/damaged.avi" --no-publish
+expect 0 "dropped a malformed frame: corrupt JPEG data" -- "$TRACK" --config "$T/lab.yml" --video "$T/damaged.avi" --no-publish
 # Intrinsics in both formats are accepted by --calibrate.
 printf 'image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [560, 0, 319.5, 0, 560, 239.5, 0, 0, 1]\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [-0.1, 0.01, 0, 0, 0]\n' > "$T/ros.yaml"
 expect 0 "from --intrinsics" -- "$TRACK" --calibrate "$T/lab2.yml" --image "$T/still.png" --intrinsics "$T/ros.yaml"

@@ -12,6 +12,7 @@
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "track/track_lcm.h"
 #include "track/track_sim.h"
@@ -156,6 +157,17 @@ void test_track_lcm_malformed_images_are_counted(void **state)
     m.data = junk;
     drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
     expected++;
+    /* A JPEG cut off halfway: the decoder would fill the rest with grey. */
+    std::vector<uint8_t> cut;
+    cv::imencode(".jpg", f->frame, cut, {cv::IMWRITE_JPEG_QUALITY, 80});
+    cut.resize(cut.size() / 2);
+    m = image_msg(f->frame, 6);
+    m.pixelformat = DRL_IMAGE_T_FORMAT_JPEG;
+    m.row_stride = 0;
+    m.size = (int32_t)cut.size();
+    m.data = cut.data();
+    drl_image_t_publish(f->lcm, "DRL_IMAGE", &m);
+    expected++;
     /* Raw bytes: garbage, truncated message, a size field that is negative. */
     lcm_publish(f->lcm, "DRL_IMAGE", junk, sizeof junk);
     expected++;
@@ -206,6 +218,74 @@ void test_track_lcm_jpeg_frame(void **state)
     assert_true(std::hypot(f->got[0].robot_x - -0.2, f->got[0].robot_y - 0.15) < 0.005);
 }
 
+/* track_jpeg_decode against OpenCV's own decoder (the independent reference: the same library
+ * behind a different path), in colour (4:2:0) and greyscale. */
+void test_jpeg_decode_gives_opencvs_pixels(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    cv::Mat grey;
+    cv::cvtColor(f->frame, grey, cv::COLOR_BGR2GRAY);
+    for (const cv::Mat *src : {&f->frame, &grey}) {
+        std::vector<uint8_t> jpg;
+        assert_true(cv::imencode(".jpg", *src, jpg, {cv::IMWRITE_JPEG_QUALITY, 80}));
+        cv::Mat ours, ref = cv::imdecode(jpg, cv::IMREAD_COLOR);
+        std::string why;
+        assert_int_equal(track_jpeg_decode(jpg.data(), jpg.size(), &ours, &why), TRACK_OK);
+        assert_int_equal(ours.type(), CV_8UC3);
+        assert_int_equal(ours.cols, 640);
+        assert_int_equal(ours.rows, 480);
+        assert_true(cv::norm(ours, ref, cv::NORM_INF) == 0);
+    }
+}
+
+/* One buffer for frame after frame; a Mat over someone else's memory is never written into. */
+void test_jpeg_decode_buffers(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    std::vector<uint8_t> jpg;
+    cv::imencode(".jpg", f->frame, jpg, {cv::IMWRITE_JPEG_QUALITY, 80});
+    cv::Mat m;
+    assert_int_equal(track_jpeg_decode(jpg.data(), jpg.size(), &m, nullptr), TRACK_OK);
+    const uint8_t *first = m.data;
+    assert_int_equal(track_jpeg_decode(jpg.data(), jpg.size(), &m, nullptr), TRACK_OK);
+    assert_ptr_equal(m.data, first);
+    std::vector<uint8_t> theirs((size_t)640 * 480 * 3, 7);
+    cv::Mat view(480, 640, CV_8UC3, theirs.data());
+    assert_int_equal(track_jpeg_decode(jpg.data(), jpg.size(), &view, nullptr), TRACK_OK);
+    assert_true(view.data != theirs.data());
+    for (uint8_t b : theirs)
+        assert_int_equal(b, 7);
+}
+
+/* Refused, with the reason: not a JPEG, cut off, cut before its image data, damaged image data,
+ * no data at all. */
+void test_jpeg_decode_refuses_bad_data(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    std::vector<uint8_t> jpg;
+    cv::imencode(".jpg", f->frame, jpg, {cv::IMWRITE_JPEG_QUALITY, 80});
+    cv::Mat m;
+    std::string why;
+    const uint8_t png_magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    assert_int_equal(track_jpeg_decode(png_magic, sizeof png_magic, &m, &why), TRACK_ERR_MALFORMED);
+    assert_non_null(std::strstr(why.c_str(), "not a JPEG"));
+    assert_int_equal(track_jpeg_decode(jpg.data(), jpg.size() * 3 / 4, &m, &why),
+                     TRACK_ERR_MALFORMED);
+    assert_non_null(std::strstr(why.c_str(), "truncated"));
+    assert_int_equal(track_jpeg_decode(jpg.data(), 300, &m, &why), TRACK_ERR_MALFORMED);
+    assert_false(why.empty());
+    /* A restart-free scan with a marker in the middle of its data (0xFF 0xD0..0xD7 there means
+     * damaged bytes): libjpeg warns that the data segment ended early. */
+    std::vector<uint8_t> bad = jpg;
+    const size_t mid = bad.size() / 2;
+    bad[mid] = 0xFF;
+    bad[mid + 1] = 0xD3;
+    assert_int_equal(track_jpeg_decode(bad.data(), bad.size(), &m, &why), TRACK_ERR_MALFORMED);
+    assert_non_null(std::strstr(why.c_str(), "corrupt"));
+    assert_int_equal(track_jpeg_decode(nullptr, 0, &m, &why), TRACK_ERR_MALFORMED);
+    assert_int_equal(track_jpeg_decode(jpg.data(), jpg.size(), nullptr, &why), TRACK_ERR_ARG);
+}
+
 void test_track_lcm_sequence_gaps_count_as_dropped(void **state)
 {
     fixture_t *f = static_cast<fixture_t *>(*state);
@@ -233,4 +313,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test_setup_teardown(test_track_lcm_good_frame_is_tracked, setup, teardown),
     cmocka_unit_test_setup_teardown(test_track_lcm_malformed_images_are_counted, setup, teardown),
     cmocka_unit_test_setup_teardown(test_track_lcm_jpeg_frame, setup, teardown),
+    cmocka_unit_test_setup_teardown(test_jpeg_decode_gives_opencvs_pixels, setup, teardown),
+    cmocka_unit_test_setup_teardown(test_jpeg_decode_buffers, setup, teardown),
+    cmocka_unit_test_setup_teardown(test_jpeg_decode_refuses_bad_data, setup, teardown),
     cmocka_unit_test_setup_teardown(test_track_lcm_sequence_gaps_count_as_dropped, setup, teardown))

@@ -237,10 +237,16 @@ int main(int argc, char **argv)
     double mjpg_s, mjpg_best;
     time_passes(
         [&](size_t i) {
-            cv::imdecode(jpgs[i], cv::IMREAD_COLOR, &dec); /* into the same buffer */
+            track_jpeg_decode(jpgs[i].data(), jpgs[i].size(), &dec, nullptr); /* one buffer */
             tracker.process(dec, &r2);
         },
         &mjpg_s, &mjpg_best);
+    /* Decoding alone: the tracker's libjpeg path against cv::imdecode (the same pixels). */
+    double dec_s, dec_best, cvdec_s, cvdec_best;
+    time_passes([&](size_t i) { track_jpeg_decode(jpgs[i].data(), jpgs[i].size(), &dec, nullptr); },
+                &dec_s, &dec_best);
+    time_passes([&](size_t i) { cv::imdecode(jpgs[i], cv::IMREAD_COLOR, &dec); }, &cvdec_s,
+                &cvdec_best);
 
     std::vector<double> epos, ehead, eball;
     int rseen = 0, bseen = 0, nview = 0, false_seen = 0;
@@ -276,6 +282,10 @@ int main(int argc, char **argv)
                 "%.3f ms/frame; fastest pass %.1f)\n",
                 frames * passes / mjpg_s, passes, 1000 * mjpg_s / (frames * passes),
                 frames / mjpg_best);
+    std::printf("jpeg_decode_ms: %.3f (track_jpeg_decode, fastest pass %.3f); cv::imdecode %.3f "
+                "(fastest pass %.3f)\n",
+                1000 * dec_s / (frames * passes), 1000 * dec_best / frames,
+                1000 * cvdec_s / (frames * passes), 1000 * cvdec_best / frames);
     auto q = track_sim_quantile;
     std::printf("robot seen %d/%d in view (%.1f%%), %d times when out of view; position error "
                 "p50 %.2f p95 %.2f max %.2f mm; heading error p50 %.2f p95 %.2f max %.2f deg\n",

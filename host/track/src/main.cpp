@@ -274,6 +274,37 @@ bool open_capture(const std::string &kind, const std::string &path, const track_
     return true;
 }
 
+/* A capture's next frame. An MJPG video is read as its compressed frames (CAP_PROP_FORMAT -1)
+ * and decoded by track_jpeg_decode: the pixels drl.image_t JPEGs and drl-track-bench give, at
+ * less cost than FFmpeg's decoder and colour conversion. 1: a frame; 0: the end; -1: a frame
+ * that does not decode (reason in *why). */
+class frame_source_t {
+public:
+    void start(cv::VideoCapture *cap, bool is_file)
+    {
+        cap_ = cap;
+        const int fourcc = (int)cap->get(cv::CAP_PROP_FOURCC);
+        raw_jpeg_ = is_file && fourcc == cv::VideoWriter::fourcc('M', 'J', 'P', 'G') &&
+                    cap->set(cv::CAP_PROP_FORMAT, -1);
+    }
+    int next(cv::Mat *frame, std::string *why)
+    {
+        if (!raw_jpeg_)
+            return cap_->read(*frame) && !frame->empty() ? 1 : 0;
+        if (!cap_->read(packet_) || packet_.empty())
+            return 0;
+        return track_jpeg_decode(packet_.data, packet_.total() * packet_.elemSize(), frame, why) ==
+                       TRACK_OK
+                   ? 1
+                   : -1;
+    }
+
+private:
+    cv::VideoCapture *cap_ = nullptr;
+    bool raw_jpeg_ = false;
+    cv::Mat packet_;
+};
+
 }  // namespace
 
 int main(int argc, char **argv)
@@ -481,6 +512,9 @@ int main(int argc, char **argv)
         return die(why);
     if (!video.empty() && !open_capture("video", video, cfg, &cap, &why))
         return die(why);
+    frame_source_t source;
+    if (cap.isOpened())
+        source.start(&cap, !video.empty());
     if (!image.empty()) {
         struct stat st;
         if (stat(image.c_str(), &st) != 0)
@@ -500,8 +534,9 @@ int main(int argc, char **argv)
         if (!still.empty()) {
             frame = still;
         } else if (cap.isOpened()) {
-            if (!cap.read(frame) || frame.empty())
-                return die("the source gave no frame to calibrate on");
+            if (source.next(&frame, &why) != 1)
+                return die("the source gave no frame to calibrate on" +
+                           (why.empty() ? std::string() : ": " + why));
         } else {
             /* First well-formed drl.image_t on the channel. */
             struct grab_t {
@@ -621,8 +656,9 @@ int main(int argc, char **argv)
     }
     if (sample) {
         cv::Mat frame = still;
-        if (frame.empty() && cap.isOpened() && (!cap.read(frame) || frame.empty()))
-            return die("the source gave no frame to sample colours from");
+        if (frame.empty() && cap.isOpened() && source.next(&frame, &why) != 1)
+            return die("the source gave no frame to sample colours from" +
+                       (why.empty() ? std::string() : ": " + why));
         if (frame.empty())
             return die("--sample-colours reads a --image, --video or --device frame");
         std::string rep;
@@ -710,10 +746,17 @@ int main(int argc, char **argv)
                 frame = still;
                 utime = 0;
             } else {
-                if (!cap.read(frame) || frame.empty()) {
+                const int got = source.next(&frame, &why);
+                if (got == 0) {
                     if (seq == 0)
                         return die("the source gave no frames");
                     break;
+                }
+                if (got < 0) {
+                    runner.on_malformed(seq, why);
+                    report_malformed();
+                    seq++;
+                    continue;
                 }
                 utime = !video.empty() ? (int64_t)(cap.get(cv::CAP_PROP_POS_MSEC) * 1000.0)
                                        : now_us();

@@ -6,8 +6,6 @@
 #include <cstring>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "drl_channels.h"
 
 namespace {
@@ -52,23 +50,17 @@ int track_image_from_msg(const drl_image_t *m, cv::Mat *bgr, std::string *why)
         *bgr = cv::Mat(h, w, CV_8UC3, m->data, (size_t)m->row_stride);
         return TRACK_OK;
     case DRL_IMAGE_T_FORMAT_JPEG: {
-        if (m->size < 4) {
-            bad(why, "JPEG with no data");
+        std::string jwhy;
+        if (track_jpeg_decode(m->data, (size_t)m->size, bgr, &jwhy) != TRACK_OK) {
+            bad(why, jwhy);
             return TRACK_ERR_MALFORMED;
         }
-        cv::Mat buf(1, m->size, CV_8U, m->data);
-        cv::Mat img;
-        try {
-            img = cv::imdecode(buf, cv::IMREAD_COLOR);
-        } catch (const cv::Exception &) {
-            img.release();
-        }
-        if (img.empty() || img.cols != w || img.rows != h) {
-            bad(why, "JPEG does not decode to a " + std::to_string(w) + " x " + std::to_string(h) +
-                         " image");
+        if (bgr->cols != w || bgr->rows != h) {
+            bad(why, "JPEG decodes to " + std::to_string(bgr->cols) + " x " +
+                         std::to_string(bgr->rows) + ", the message says " + std::to_string(w) +
+                         " x " + std::to_string(h));
             return TRACK_ERR_MALFORMED;
         }
-        *bgr = img;
         return TRACK_OK;
     }
     case DRL_IMAGE_T_FORMAT_GRAY8:
@@ -187,14 +179,21 @@ int track_runner_t::on_image_bytes(const void *data, size_t size, track_result_t
 {
     drl_image_t m;
     int st = track_image_view(data, size, &m, &last_error_);
-    cv::Mat bgr;
     if (st == TRACK_OK)
-        st = track_image_from_msg(&m, &bgr, &last_error_);
+        st = track_image_from_msg(&m, &frame_, &last_error_);
     if (st != TRACK_OK) {
         counts_.malformed++;
         return TRACK_ERR_MALFORMED;
     }
-    return on_frame(bgr, m.utime, m.seq, res);
+    return on_frame(frame_, m.utime, m.seq, res);
+}
+
+void track_runner_t::on_malformed(int32_t seq, const std::string &why)
+{
+    counts_.malformed++;
+    last_error_ = why;
+    if (seq > last_seq_)
+        last_seq_ = seq;
 }
 
 void track_runner_t::handler(const lcm_recv_buf_t *rbuf, const char *channel, void *user)

@@ -315,6 +315,14 @@ void track_draw_check(const cv::Mat &bgr, const track_config_t &cfg,
                       const std::vector<cv::Point2f> &samples, const std::vector<double> &res_mm,
                       const track_result_t &r, cv::Mat *out);
 
+/* A JPEG frame (an MJPG camera's, a drl.image_t's) decoded by libjpeg into *bgr as CV_8UC3 BGR
+ * (accurate DCT, interpolated chroma: the same pixels as cv::imdecode, at about two thirds of
+ * its cost). *bgr's buffer is reused when it is its own and of the right size, so a caller
+ * decoding frame after frame into one Mat allocates once. Returns TRACK_OK, TRACK_ERR_ARG or
+ * TRACK_ERR_MALFORMED (not a JPEG, corrupt, truncated, over 8192 px; reason in *why if not
+ * NULL), and then *bgr holds no valid frame. */
+int track_jpeg_decode(const void *data, size_t size, cv::Mat *bgr, std::string *why);
+
 /* Camera centre from a carpet homography (field -> pixel) and the camera height: see above.
  * *focal_px gets the focal length that goes with it. Returns TRACK_OK or TRACK_ERR_NOTFOUND. */
 int track_camera_from_homography(const cv::Matx33d &H, int width, int height,

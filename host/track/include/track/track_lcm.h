@@ -22,7 +22,8 @@
 int track_image_view(const void *buf, size_t len, drl_image_t *view, std::string *why);
 
 /* Validates a decoded image message and gives a CV_8UC3 BGR view of it in *bgr: raw BGR8 is
- * wrapped without a copy (valid while msg is), JPEG is decoded. Malformed: width or height not
+ * wrapped without a copy (valid while msg is), JPEG is decoded (track_jpeg_decode, into *bgr's
+ * own buffer when it has one of the right size). Malformed: width or height not
  * in 1..8192, BGR8 with row_stride < 3 * width or size != row_stride * height, JPEG that does
  * not decode to a colour image of width x height, GRAY8 (no colour to track), any other format.
  * Returns TRACK_OK or TRACK_ERR_MALFORMED with a reason in *why (if not NULL). */
@@ -50,6 +51,9 @@ public:
     /* One encoded drl.image_t (as it arrives from LCM): viewed, checked, tracked; malformed
      * ones are counted and dropped. */
     int on_image_bytes(const void *data, size_t size, track_result_t *res);
+    /* A frame with sequence number seq that could not be decoded (e.g. a corrupt JPEG in an
+     * MJPG video): counted as malformed, not as dropped. */
+    void on_malformed(int32_t seq, const std::string &why);
     /* Subscribes to drl.image_t on `in` (raw subscription, so undecodable messages are counted
      * too). Returns TRACK_OK or TRACK_ERR_ARG. */
     int subscribe(lcm_t *in, const char *image_channel);
@@ -65,6 +69,7 @@ private:
     std::string channel_;
     track_counts_t counts_;
     std::string last_error_;
+    cv::Mat frame_; /* the last frame: a view of a BGR8 message, or JPEGs decoded into one buffer */
     int64_t last_seq_;
     lcm_t *sub_lcm_;
     lcm_subscription_t *sub_;
