@@ -149,6 +149,13 @@ ROBOT_MM=3 BALL_MM=7 tracked_within_5mm "$T/labtruth.csv" "$T/lab.csv" 30 "lab v
 "$TRACK" --config "$T/lab.yml" --video "$T/lab.avi" --no-publish --csv "$T/labm.csv" 2> "$T/err" \
   || bad "drl-track lab MJPG video: $(cat "$T/err")"
 ROBOT_MM=3 BALL_MM=7 tracked_within_5mm "$T/labtruth.csv" "$T/labm.csv" 30 "lab MJPG video (csv)" 6 3 4 9 7 8
+# In a Matroska file (another fourcc for the same MJPG frames) the frames are the same JPEGs and
+# are decoded the same way: the same poses.
+"$CAM" --script drive --frames 30 --exposure 0.016 --out "$T/labm.mkv" $LAB || bad "drl-camera lab MJPG mkv"
+"$TRACK" --config "$T/lab.yml" --video "$T/labm.mkv" --no-publish --csv "$T/labk.csv" 2> "$T/err" \
+  || bad "drl-track lab MJPG mkv: $(cat "$T/err")"
+if cmp -s <(cut -d, -f1,3- "$T/labm.csv") <(cut -d, -f1,3- "$T/labk.csv"); then ok "MJPG in AVI and MKV: the same poses"
+else bad "MJPG in AVI and MKV differ: $(diff <(cut -d, -f1,3- "$T/labm.csv") <(cut -d, -f1,3- "$T/labk.csv") | head -4)"; fi
 # A damaged frame in an MJPG video (a restart marker written into frame 10's image data) is
 # dropped and counted; the frames around it are tracked.
 mapfile -t soi < <(LC_ALL=C grep -obUaP '\xff\xd8\xff' "$T/lab.avi" | cut -d: -f1)

@@ -274,25 +274,33 @@ bool open_capture(const std::string &kind, const std::string &path, const track_
     return true;
 }
 
-/* A capture's next frame. An MJPG video is read as its compressed frames (CAP_PROP_FORMAT -1)
- * and decoded by track_jpeg_decode: the pixels drl.image_t JPEGs and drl-track-bench give, at
- * less cost than FFmpeg's decoder and colour conversion. 1: a frame; 0: the end; -1: a frame
- * that does not decode (reason in *why). */
+/* A capture's next frame. A video whose compressed frames are JPEGs (MJPG, in AVI, MKV or
+ * MOV, whatever its fourcc says) is read as those frames (CAP_PROP_FORMAT -1) and decoded by
+ * track_jpeg_decode: the pixels drl.image_t JPEGs and drl-track-bench give, at less cost than
+ * FFmpeg's decoder and colour conversion (whose chroma is not interpolated). Other videos and
+ * devices give OpenCV's frames. next(): 1 a frame; 0 the end; -1 a frame that does not decode
+ * (reason in *why). */
 class frame_source_t {
 public:
-    void start(cv::VideoCapture *cap, bool is_file)
+    void start(cv::VideoCapture *cap, const std::string &video)
     {
         cap_ = cap;
-        const int fourcc = (int)cap->get(cv::CAP_PROP_FOURCC);
-        raw_jpeg_ = is_file && fourcc == cv::VideoWriter::fourcc('M', 'J', 'P', 'G') &&
-                    cap->set(cv::CAP_PROP_FORMAT, -1);
+        if (video.empty() || !cap->set(cv::CAP_PROP_FORMAT, -1))
+            return;
+        if (cap->read(packet_) && packet_.total() * packet_.elemSize() > 3 &&
+            packet_.data[0] == 0xFF && packet_.data[1] == 0xD8 && packet_.data[2] == 0xFF) {
+            raw_jpeg_ = pending_ = true;
+            return;
+        }
+        cap->open(video, cv::CAP_FFMPEG); /* not JPEG frames: from the start, decoded */
     }
     int next(cv::Mat *frame, std::string *why)
     {
         if (!raw_jpeg_)
             return cap_->read(*frame) && !frame->empty() ? 1 : 0;
-        if (!cap_->read(packet_) || packet_.empty())
+        if (!pending_ && (!cap_->read(packet_) || packet_.empty()))
             return 0;
+        pending_ = false;
         return track_jpeg_decode(packet_.data, packet_.total() * packet_.elemSize(), frame, why) ==
                        TRACK_OK
                    ? 1
@@ -301,7 +309,7 @@ public:
 
 private:
     cv::VideoCapture *cap_ = nullptr;
-    bool raw_jpeg_ = false;
+    bool raw_jpeg_ = false, pending_ = false;
     cv::Mat packet_;
 };
 
@@ -514,7 +522,7 @@ int main(int argc, char **argv)
         return die(why);
     frame_source_t source;
     if (cap.isOpened())
-        source.start(&cap, !video.empty());
+        source.start(&cap, video);
     if (!image.empty()) {
         struct stat st;
         if (stat(image.c_str(), &st) != 0)
