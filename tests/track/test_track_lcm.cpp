@@ -238,6 +238,34 @@ void test_jpeg_decode_gives_opencvs_pixels(void **state)
     }
 }
 
+/* The frames of a UVC camera's MJPG carry no Huffman tables (DHT): the decoder must use the
+ * standard ones, which OpenCV's encoder writes, so the stripped JPEG gives the same pixels. */
+void test_jpeg_decode_without_huffman_tables(void **state)
+{
+    fixture_t *f = static_cast<fixture_t *>(*state);
+    std::vector<uint8_t> jpg, bare = {0xFF, 0xD8};
+    cv::imencode(".jpg", f->frame, jpg, {cv::IMWRITE_JPEG_QUALITY, 80});
+    int stripped = 0;
+    for (size_t i = 2; i + 4 <= jpg.size();) {
+        assert_int_equal(jpg[i], 0xFF);
+        const int marker = jpg[i + 1];
+        const size_t len = 2 + ((size_t)jpg[i + 2] << 8 | jpg[i + 3]);
+        if (marker == 0xDA) { /* start of scan: the rest is image data */
+            bare.insert(bare.end(), jpg.begin() + (long)i, jpg.end());
+            break;
+        }
+        if (marker == 0xC4)
+            stripped++;
+        else
+            bare.insert(bare.end(), jpg.begin() + (long)i, jpg.begin() + (long)(i + len));
+        i += len;
+    }
+    assert_true(stripped > 0);
+    cv::Mat ours, ref = cv::imdecode(jpg, cv::IMREAD_COLOR);
+    assert_int_equal(track_jpeg_decode(bare.data(), bare.size(), &ours, nullptr), TRACK_OK);
+    assert_true(cv::norm(ours, ref, cv::NORM_INF) == 0);
+}
+
 /* One buffer for frame after frame; a Mat over someone else's memory is never written into. */
 void test_jpeg_decode_buffers(void **state)
 {
@@ -314,6 +342,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test_setup_teardown(test_track_lcm_malformed_images_are_counted, setup, teardown),
     cmocka_unit_test_setup_teardown(test_track_lcm_jpeg_frame, setup, teardown),
     cmocka_unit_test_setup_teardown(test_jpeg_decode_gives_opencvs_pixels, setup, teardown),
+    cmocka_unit_test_setup_teardown(test_jpeg_decode_without_huffman_tables, setup, teardown),
     cmocka_unit_test_setup_teardown(test_jpeg_decode_buffers, setup, teardown),
     cmocka_unit_test_setup_teardown(test_jpeg_decode_refuses_bad_data, setup, teardown),
     cmocka_unit_test_setup_teardown(test_track_lcm_sequence_gaps_count_as_dropped, setup, teardown))
