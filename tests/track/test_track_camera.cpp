@@ -315,6 +315,36 @@ void test_self_calibration_recovers_lens_and_pose(void **)
     }
 }
 
+/* No intrinsics and no height: on a camera tilted 10 degrees (the field off-centre in the
+ * image) the perspective fixes the focal length, so the height comes out of the frame itself,
+ * 1.6 m here, not the 2 m the search starts from. (Before, the start was searched for on a
+ * range where a tilted camera's height is not monotonic in f, and calibration failed.) */
+void test_self_calibration_tilted_camera_without_height(void **)
+{
+    camera_config_t cc = preset_camera("wide");
+    cc.tilt_deg = 10;
+    cc.pos_z = 1.6;
+    cc.focal_px = 480;
+    camera_t *cam = make_camera(cc);
+    cv::Mat still = render(cam, track_sim_still_scene(), 5);
+    track_config_t got = track_default_config();
+    track_calib_opts_t o = {nullptr, 0, nullptr, 0, nullptr, nullptr};
+    track_calib_report_t rep{};
+    std::string why;
+    assert_track_ok(track_calibrate_field(still, o, &got, &rep, &why), why);
+    double C[3];
+    camera_position(cam, C);
+    const double e75 = model_error_mm(cam, got, 0.075);
+    std::printf("# tilted, no height: camera (%.3f, %.3f, %.3f) true (%.3f, %.3f, %.3f), f %.1f "
+                "(true %.1f); worst field error %.2f mm at 75 mm\n",
+                got.camera_xyz[0], got.camera_xyz[1], got.camera_xyz[2], C[0], C[1], C[2],
+                rep.focal_px, cc.focal_px, e75);
+    assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.02 * C[2]);
+    assert_true(std::fabs(rep.focal_px - cc.focal_px) < 0.02 * cc.focal_px);
+    assert_true(e75 < 1.5);
+    camera_destroy(cam);
+}
+
 void test_shadowed_field_and_corner_fallback(void **)
 {
     /* A dark soft shadow over the border's top-left part and a strong light gradient: the border
@@ -793,6 +823,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_intrinsics_ros_camera_info),
     cmocka_unit_test(test_config_with_camera_model_round_trip),
     cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
+    cmocka_unit_test(test_self_calibration_tilted_camera_without_height),
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
     cmocka_unit_test(test_sample_colours_then_track),
     cmocka_unit_test(test_sample_colours_refuses_overlap),

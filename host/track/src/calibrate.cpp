@@ -100,13 +100,20 @@ int track_camera_from_homography(const cv::Matx33d &H, int width, int height,
         cv::Matx33d R = cv::Matx33d(cv::Mat(svd.u * svd.vt));
         *C = -(R.t() * t);
     };
-    double lo = 10, hi = 1e5;
+    /* The height rises with f up to a peak and falls beyond it once the camera is tilted (a
+     * few degrees are enough by f = 1e5 px), so the bracket is the first step of a log scan
+     * that crosses the height, on the rising branch, not the ends of the range. */
+    double lo = 10, hi = 0;
     cv::Vec3d C;
-    centre(lo, &C);
-    double glo = C[2] - camera_height_m;
-    centre(hi, &C);
-    double ghi = C[2] - camera_height_m;
-    if (!(glo < 0 && ghi > 0))
+    for (int i = 1; i <= 80 && hi == 0; i++) {
+        const double f = 10 * std::pow(1e4, i / 80.0);
+        centre(f, &C);
+        if (C[2] >= camera_height_m)
+            hi = f;
+        else
+            lo = f;
+    }
+    if (hi == 0)
         return TRACK_ERR_NOTFOUND;
     for (int i = 0; i < 100; i++) {
         double mid = std::sqrt(lo * hi);
