@@ -209,6 +209,53 @@ struct problem_t {
     }
 };
 
+/* Camera centre of a parameter vector. */
+cv::Vec3d centre_of(const problem_t &pb, const std::vector<double> &p)
+{
+    model_t m = pb.base;
+    unpack(p, pb.self_cal, &m);
+    cv::Matx33d R;
+    cv::Rodrigues(m.rvec, R);
+    return -(R.t() * m.tvec);
+}
+
+/* How well the line samples alone (no height prior) fix the camera's height at p: three times
+ * the standard deviation of the height from the Gauss-Newton covariance s^2 (J^T J)^-1, s^2 the
+ * residuals' variance. That covariance treats the residuals as independent, which neighbouring
+ * samples along a JPEG-compressed line are not: on rendered stills (1.6 m, tilts 2 to 10 deg,
+ * MJPG quality 80) the height found was off by up to 3 of its standard deviations, hence the
+ * factor. A near-vertical camera gets decimetres (height and focal length trade), one tilted
+ * by 7 degrees or more about 1 %. Infinity when J^T J is singular. */
+double height_sd(const problem_t &pb_in, const std::vector<double> &p)
+{
+    problem_t pb = pb_in;
+    pb.height_sigma = 0;
+    std::vector<double> r, rp;
+    pb.residuals(p, &r);
+    const size_t n = p.size(), m = r.size();
+    if (m <= n)
+        return INFINITY;
+    cv::Mat J((int)m, (int)n, CV_64F), g((int)n, 1, CV_64F);
+    const double cz = centre_of(pb, p)[2];
+    for (size_t j = 0; j < n; j++) {
+        std::vector<double> q = p;
+        const double h = std::max(1e-7, 1e-6 * std::fabs(q[j]));
+        q[j] += h;
+        pb.residuals(q, &rp);
+        for (size_t i = 0; i < m; i++)
+            J.at<double>((int)i, (int)j) = (rp[i] - r[i]) / h;
+        g.at<double>((int)j) = (centre_of(pb, q)[2] - cz) / h;
+    }
+    double ss = 0;
+    for (double e : r)
+        ss += e * e;
+    cv::Mat A = J.t() * J, Ai;
+    if (cv::invert(A, Ai, cv::DECOMP_CHOLESKY) == 0)
+        return INFINITY;
+    const double var = ss / (double)(m - n) * cv::Mat(g.t() * Ai * g).at<double>(0);
+    return var > 0 ? 3 * std::sqrt(var) : INFINITY;
+}
+
 /* Levenberg-Marquardt with a numeric Jacobian and Huber weights (1.5 mm). */
 void solve(const problem_t &pb, std::vector<double> *p)
 {
@@ -663,6 +710,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         report->focal_px = m.fx;
         report->k1 = m.dist[0];
         report->k2 = m.dist[1];
+        report->height_sd_m = self_cal ? height_sd(pb, p) : 0;
+        cv::Matx33d R;
+        cv::Rodrigues(m.rvec, R);
+        report->tilt_deg = std::acos(std::min(1.0, std::fabs(R(2, 2)))) * 180 / M_PI;
     }
     if (opts.check_only) {
         *cfg = c;

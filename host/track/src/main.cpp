@@ -604,15 +604,27 @@ int main(int argc, char **argv)
                      cfg.corners_px[3][0], cfg.corners_px[3][1], cfg.camera_xyz[0],
                      cfg.camera_xyz[1], cfg.camera_xyz[2], rep.focal_px, rep.k1, rep.k2,
                      intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)");
-        if (intrinsics_path.empty() && camera_height <= 0)
-            std::fprintf(stderr,
-                         "drl-track: note: from one near-vertical view the camera's height trades "
-                         "against its focal length (found %.3f m, %.1f px); the robot's marker "
-                         "75 mm up is placed through that height. Measure it once with a tape "
-                         "and calibrate with --camera-height H (to +-5 cm; on a lab-like camera "
-                         "the robot's p95 error fell from 1.7 to 0.9-1.1 mm), or give "
-                         "--intrinsics from a chessboard\n",
-                         cfg.camera_xyz[2], rep.focal_px);
+        if (intrinsics_path.empty() && camera_height <= 0) {
+            /* Whether this frame fixes the height: 1.5 % of it is about 1 mm at the field's
+             * corners for the robot's marker 75 mm up. */
+            const double sd = rep.height_sd_m, hz = cfg.camera_xyz[2];
+            if (sd < 0.015 * hz)
+                std::fprintf(stderr,
+                             "drl-track: the camera's tilt (%.1f deg) fixes its focal length: "
+                             "height %.3f m, to +-%.3f m from this frame\n",
+                             rep.tilt_deg, hz, sd);
+            else
+                std::fprintf(stderr,
+                             "drl-track: note: this frame fixes the camera's height only to "
+                             "about +-%.2f m (found %.3f m, f %.1f px): a camera %.1f deg from "
+                             "straight down trades height against focal length, and the robot's "
+                             "marker 75 mm up is placed through that height (on a lab-like "
+                             "camera at 1.6 m a height 10 %% off put the robot 3.8 mm off at "
+                             "p95). Measure the height once with a tape and calibrate with "
+                             "--camera-height H (to +-5 cm: 0.6-1.1 mm), give --intrinsics from "
+                             "a chessboard, or tilt the camera by 7 degrees or more\n",
+                             std::min(sd, 9.99), hz, rep.focal_px, rep.tilt_deg);
+        }
         if (sample)
             std::fprintf(stderr, "drl-track: colours: %s\n", colours.c_str());
         if (lin)

@@ -276,6 +276,9 @@ typedef struct {
     double rms_mm, max_mm; /* their distance from their field line on the carpet */
     double corner_rms_px; /* fitted corners vs the model's projection of the field corners */
     double focal_px, k1, k2;
+    double tilt_deg;    /* the optical axis's angle from straight down */
+    double height_sd_m; /* self-calibration: how closely the frame alone fixes the camera's
+                         * height (3 standard deviations: height_sd in calibrate.cpp); else 0 */
 } track_calib_report_t;
 
 /* Fills cfg's image size and camera model (has_camera = 1; corners and centre derived); the rest
