@@ -260,6 +260,24 @@ double model_error_mm(camera_t *cam, const track_config_t &cfg, double z)
     return worst;
 }
 
+/* A camera of cc, its still frame (robot and ball on the field) and the config and report that
+ * self-calibration (no intrinsics; the height given, or none if 0) makes of it. */
+struct self_cal_t {
+    camera_t *cam;
+    cv::Mat still;
+    track_config_t got;
+    track_calib_report_t rep;
+};
+self_cal_t self_calibrated(const camera_config_t &cc, double height_m)
+{
+    self_cal_t r{make_camera(cc), cv::Mat(), track_default_config(), {}};
+    r.still = render(r.cam, track_sim_still_scene(), 5);
+    track_calib_opts_t o = {nullptr, height_m, nullptr, 0, nullptr, nullptr};
+    std::string why;
+    assert_track_ok(track_calibrate_field(r.still, o, &r.got, &r.rep, &why), why);
+    return r;
+}
+
 void test_self_calibration_recovers_lens_and_pose(void **)
 {
     /* No intrinsics: f, k1, k2 and the pose from one still frame, robot and ball on the field,
@@ -275,13 +293,8 @@ void test_self_calibration_recovers_lens_and_pose(void **)
             cc.tilt_deg = 4;
             cc.pos_z = 1.8;
         }
-        camera_t *cam = make_camera(cc);
-        cv::Mat still = render(cam, track_sim_still_scene(), 5);
-        track_config_t got = track_default_config();
-        track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
-        track_calib_report_t rep{};
+        auto [cam, still, got, rep] = self_calibrated(cc, cc.pos_z);
         std::string why;
-        assert_track_ok(track_calibrate_field(still, o, &got, &rep, &why), why);
         double C[3];
         camera_position(cam, C);
         const double e0 = model_error_mm(cam, got, 0), e75 = model_error_mm(cam, got, 0.075);
@@ -325,13 +338,7 @@ void test_self_calibration_tilted_camera_without_height(void **)
     cc.tilt_deg = 10;
     cc.pos_z = 1.6;
     cc.focal_px = 480;
-    camera_t *cam = make_camera(cc);
-    cv::Mat still = render(cam, track_sim_still_scene(), 5);
-    track_config_t got = track_default_config();
-    track_calib_opts_t o = {nullptr, 0, nullptr, 0, nullptr, nullptr};
-    track_calib_report_t rep{};
-    std::string why;
-    assert_track_ok(track_calibrate_field(still, o, &got, &rep, &why), why);
+    auto [cam, still, got, rep] = self_calibrated(cc, 0);
     double C[3];
     camera_position(cam, C);
     const double e75 = model_error_mm(cam, got, 0.075);
