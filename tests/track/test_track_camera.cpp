@@ -281,8 +281,12 @@ self_cal_t self_calibrated(const camera_config_t &cc, double height_m)
 void test_self_calibration_recovers_lens_and_pose(void **)
 {
     /* No intrinsics: f, k1, k2 and the pose from one still frame, robot and ball on the field,
-     * a soft shadow across a corner of the border. */
-    for (int variant = 0; variant < 2; variant++) {
+     * a soft shadow across a corner of the border; the camera's height given (variants 0, 1).
+     * Variant 2: no height, but a camera tilted 10 degrees (the field off-centre in the image),
+     * whose perspective fixes the focal length, so the height comes out of the frame itself:
+     * 1.6 m, not the 2 m the search starts from. (Tilted cameras used to fail: the start was
+     * searched for on a range where a tilted camera's height is not monotonic in f.) */
+    for (int variant = 0; variant < 3; variant++) {
         camera_config_t cc = preset_camera("wide");
         cc.shadow = 0.5;
         cc.shadow_u = 0.15;
@@ -293,7 +297,12 @@ void test_self_calibration_recovers_lens_and_pose(void **)
             cc.tilt_deg = 4;
             cc.pos_z = 1.8;
         }
-        auto [cam, still, got, rep] = self_calibrated(cc, cc.pos_z);
+        if (variant == 2) {
+            cc.tilt_deg = 10;
+            cc.pos_z = 1.6;
+            cc.focal_px = 480;
+        }
+        auto [cam, still, got, rep] = self_calibrated(cc, variant == 2 ? 0 : cc.pos_z);
         std::string why;
         double C[3];
         camera_position(cam, C);
@@ -315,6 +324,10 @@ void test_self_calibration_recovers_lens_and_pose(void **)
         assert_true(std::hypot(got.camera_xyz[0] - C[0], got.camera_xyz[1] - C[1]) < 0.02);
         assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.06);
         assert_true(e0 < 1.5 && e75 < 1.5);
+        if (variant == 2) {
+            assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.02 * C[2]);
+            assert_true(std::fabs(rep.focal_px - cc.focal_px) < 0.02 * cc.focal_px);
+        }
         /* With the true intrinsics, the pose alone is better still. */
         const track_camera_t in = track_sim_camera_model(cam); /* its pose is not used */
         track_config_t got2 = track_default_config();
@@ -326,30 +339,6 @@ void test_self_calibration_recovers_lens_and_pose(void **)
         assert_true(f0 < 0.7 && f75 < 0.7);
         camera_destroy(cam);
     }
-}
-
-/* No intrinsics and no height: on a camera tilted 10 degrees (the field off-centre in the
- * image) the perspective fixes the focal length, so the height comes out of the frame itself,
- * 1.6 m here, not the 2 m the search starts from. (Before, the start was searched for on a
- * range where a tilted camera's height is not monotonic in f, and calibration failed.) */
-void test_self_calibration_tilted_camera_without_height(void **)
-{
-    camera_config_t cc = preset_camera("wide");
-    cc.tilt_deg = 10;
-    cc.pos_z = 1.6;
-    cc.focal_px = 480;
-    auto [cam, still, got, rep] = self_calibrated(cc, 0);
-    double C[3];
-    camera_position(cam, C);
-    const double e75 = model_error_mm(cam, got, 0.075);
-    std::printf("# tilted, no height: camera (%.3f, %.3f, %.3f) true (%.3f, %.3f, %.3f), f %.1f "
-                "(true %.1f); worst field error %.2f mm at 75 mm\n",
-                got.camera_xyz[0], got.camera_xyz[1], got.camera_xyz[2], C[0], C[1], C[2],
-                rep.focal_px, cc.focal_px, e75);
-    assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.02 * C[2]);
-    assert_true(std::fabs(rep.focal_px - cc.focal_px) < 0.02 * cc.focal_px);
-    assert_true(e75 < 1.5);
-    camera_destroy(cam);
 }
 
 void test_shadowed_field_and_corner_fallback(void **)
@@ -830,7 +819,6 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_intrinsics_ros_camera_info),
     cmocka_unit_test(test_config_with_camera_model_round_trip),
     cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
-    cmocka_unit_test(test_self_calibration_tilted_camera_without_height),
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
     cmocka_unit_test(test_sample_colours_then_track),
     cmocka_unit_test(test_sample_colours_refuses_overlap),

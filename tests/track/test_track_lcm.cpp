@@ -337,12 +337,13 @@ int one_opencv_thread(void **)
 
 }  // namespace
 
-DRL_TEST_MAIN(one_opencv_thread, NULL,
-    cmocka_unit_test_setup_teardown(test_track_lcm_good_frame_is_tracked, setup, teardown),
-    cmocka_unit_test_setup_teardown(test_track_lcm_malformed_images_are_counted, setup, teardown),
-    cmocka_unit_test_setup_teardown(test_track_lcm_jpeg_frame, setup, teardown),
-    cmocka_unit_test_setup_teardown(test_jpeg_decode_gives_opencvs_pixels, setup, teardown),
-    cmocka_unit_test_setup_teardown(test_jpeg_decode_without_huffman_tables, setup, teardown),
-    cmocka_unit_test_setup_teardown(test_jpeg_decode_buffers, setup, teardown),
-    cmocka_unit_test_setup_teardown(test_jpeg_decode_refuses_bad_data, setup, teardown),
-    cmocka_unit_test_setup_teardown(test_track_lcm_sequence_gaps_count_as_dropped, setup, teardown))
+/* Every test runs on a fresh fixture. */
+#define FIXTURE_TEST(name) cmocka_unit_test_setup_teardown(name, setup, teardown)
+
+DRL_TEST_MAIN(one_opencv_thread, NULL, FIXTURE_TEST(test_track_lcm_good_frame_is_tracked),
+              FIXTURE_TEST(test_track_lcm_malformed_images_are_counted),
+              FIXTURE_TEST(test_track_lcm_jpeg_frame),
+              FIXTURE_TEST(test_jpeg_decode_gives_opencvs_pixels),
+              FIXTURE_TEST(test_jpeg_decode_without_huffman_tables),
+              FIXTURE_TEST(test_jpeg_decode_buffers), FIXTURE_TEST(test_jpeg_decode_refuses_bad_data),
+              FIXTURE_TEST(test_track_lcm_sequence_gaps_count_as_dropped))
