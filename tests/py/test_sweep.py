@@ -66,6 +66,9 @@ def sweep(*args):
     ("[hillclimb]\nproblem='mcar3d'\nscheme='drl'\nruns=1\nepisodes=2\n"
      "[[param]]\nname='alpha'\nstart=0.1\nstep=0\nmin=0.1\nmax=0.5\n",
      "param[0] (alpha).step: wants a positive step"),
+    ("[hillclimb]\nproblem='mcar3d'\nscheme='drl'\nruns=1\nepisodes=2\npeaks=0\n"
+     "[[param]]\nname='alpha'\nstart=0.1\nstep=0.1\nmin=0.1\nmax=0.5\n",
+     "hillclimb.peaks: wants an integer >= 1"),
     ("[sweep\nproblem=", "not valid TOML"),
 ])
 def test_spec_errors_name_the_key(tmp_path, text, message):
@@ -155,9 +158,10 @@ def test_failed_point_reported_then_retried(tmp_path):
     assert [r["status"] for r in read_results(out / "results.csv")] == ["ok", "ok"]
 
 
-def test_hillclimb_follows_the_authors_moves(tmp_path):
+@pytest.mark.parametrize("peaks", [None, 3])
+def test_hillclimb_follows_the_authors_moves(tmp_path, peaks):
     spec = tmp_path / "h.toml"
-    spec.write_text("""
+    spec.write_text(("" if peaks is None else f"peaks = {peaks}\n").join(["""
 [hillclimb]
 problem = "mcar3d"
 scheme = "drl"
@@ -165,13 +169,13 @@ runs = 1
 episodes = 2
 seed = 1
 objective = "final_index"
-
+""", """
 [[param]]
 name = "alpha"
-start = 0.3
+start = 0.5
 step = 0.1
 min = 0.1
-max = 0.5
+max = 0.9
 
 [[param]]
 name = "epsilon"
@@ -179,7 +183,7 @@ start = 0.0
 step = 0.1
 min = 0.0
 max = 0.2
-""")
+"""]))
     out = tmp_path / "o"
     r = sweep("hillclimb", spec, "--out", out)
     assert r.returncode == 0, r.stderr
@@ -187,11 +191,13 @@ max = 0.2
     score = {(float(p["alpha"]), float(p["epsilon"])): float(p["score"]) for p in pts}
     # Every point evaluated once.
     assert len(score) == len(pts)
-    # Replay the search on the evaluated values: probes +-1, +-2 steps clipped to the bounds,
-    # move to the best probe if it beats the current point and probe the same parameter again,
-    # else the next parameter; stop after a sweep without improvement.
-    grid = {0: [0.1, 0.2, 0.3, 0.4, 0.5], 1: [0.0, 0.1, 0.2]}
-    c = (0.3, 0.0)
+    # Replay the search on the evaluated values: probes +-1 .. +-peaks steps (the authors' 2
+    # unless given) clipped to the bounds, move to the best probe if it beats the current point
+    # and probe the same parameter again, else the next parameter; stop after a sweep without
+    # improvement.
+    steps = [d for d in range(-(peaks or 2), (peaks or 2) + 1) if d]
+    grid = {0: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], 1: [0.0, 0.1, 0.2]}
+    c = (0.5, 0.0)
     expected = {c}
     while True:
         before = score[c]
@@ -199,7 +205,7 @@ max = 0.2
             while True:
                 i = grid[j].index(c[j])
                 probes = []
-                for d in (-2, -1, 1, 2):
+                for d in steps:
                     v = grid[j][min(max(i + d, 0), len(grid[j]) - 1)]
                     q = (v, c[1]) if j == 0 else (c[0], v)
                     if q != c and q not in probes:
