@@ -150,6 +150,14 @@ struct model_t {
 
 cv::Matx33d kmat(const model_t &m) { return cv::Matx33d(m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1); }
 
+/* The camera centre of a model's pose (field frame): -R^T t. */
+cv::Vec3d camera_centre(const model_t &m)
+{
+    cv::Matx33d R;
+    cv::Rodrigues(m.rvec, R);
+    return -(R.t() * m.tvec);
+}
+
 /* Carpet points (z = 0) of image points under a model. */
 void to_carpet(const model_t &m, const std::vector<cv::Point2f> &px, std::vector<cv::Point2d> *out)
 {
@@ -199,13 +207,8 @@ struct problem_t {
             const sample_t &s = (*samples)[i];
             (*r)[i] = (s.axis == 0 ? g[i].x : g[i].y) - s.value;
         }
-        if (height_sigma > 0) {
-            cv::Matx33d R;
-            cv::Rodrigues(m.rvec, R);
-            const cv::Vec3d C = -(R.t() * m.tvec);
-            /* In units of a 0.5 mm sample residual per sigma. */
-            r->back() = 0.0005 * (C[2] - height_prior) / height_sigma;
-        }
+        if (height_sigma > 0) /* in units of a 0.5 mm sample residual per sigma */
+            r->back() = 0.0005 * (camera_centre(m)[2] - height_prior) / height_sigma;
     }
 };
 
@@ -214,9 +217,7 @@ cv::Vec3d centre_of(const problem_t &pb, const std::vector<double> &p)
 {
     model_t m = pb.base;
     unpack(p, pb.self_cal, &m);
-    cv::Matx33d R;
-    cv::Rodrigues(m.rvec, R);
-    return -(R.t() * m.tvec);
+    return camera_centre(m);
 }
 
 /* How well the line samples alone (no height prior) fix the camera's height at p: three times

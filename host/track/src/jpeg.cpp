@@ -1,9 +1,10 @@
 /* JPEG frames straight through libjpeg(-turbo): see track_jpeg_decode in track/track.h.
  *
  * cv::imdecode goes through the same library with the same settings (accurate integer DCT,
- * "fancy" triangular chroma upsampling) and gives the same pixels, but it costs about half as
- * much again per 640 x 480 frame (its own buffers and conversions around the decoder:
- * drl-track-bench prints both). Here the decoder writes BGR rows into the caller's buffer. */
+ * "fancy" triangular chroma upsampling) and gives the same pixels, but it costs about a third
+ * more per 640 x 480 frame (2.1 against 1.6 ms here: its own buffers and copies around the
+ * decoder; drl-track-bench prints both). Here the decoder writes BGR rows into the caller's
+ * buffer. */
 #include <csetjmp>
 #include <cstdio>
 #include <string>

@@ -296,6 +296,7 @@ public:
     }
     int next(cv::Mat *frame, std::string *why)
     {
+        why->clear();
         if (!raw_jpeg_)
             return cap_->read(*frame) && !frame->empty() ? 1 : 0;
         if (!pending_ && (!cap_->read(packet_) || packet_.empty()))

@@ -319,8 +319,8 @@ void track_draw_check(const cv::Mat &bgr, const track_config_t &cfg,
                       const track_result_t &r, cv::Mat *out);
 
 /* A JPEG frame (an MJPG camera's, a drl.image_t's) decoded by libjpeg into *bgr as CV_8UC3 BGR
- * (accurate DCT, interpolated chroma: the same pixels as cv::imdecode, at about two thirds of
- * its cost). *bgr's buffer is reused when it is its own and of the right size, so a caller
+ * (accurate DCT, interpolated chroma: the same pixels as cv::imdecode, at about three
+ * quarters of its cost). *bgr's buffer is reused when it is its own and of the right size, so a caller
  * decoding frame after frame into one Mat allocates once. Returns TRACK_OK, TRACK_ERR_ARG or
  * TRACK_ERR_MALFORMED (not a JPEG, corrupt, truncated, over 8192 px; reason in *why if not
  * NULL), and then *bgr holds no valid frame. */
