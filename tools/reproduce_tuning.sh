@@ -17,7 +17,8 @@ epsilon 0.2 (tools/drl-sweep hillclimb), then trains the point each climb reache
 paper's Table 2 parameters as 25-run experiments: OUT/tuning.md and OUT/tuning.json (default
 OUT results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
 go to drl-sweep. Environment: TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
-TUNING_FINAL_RUNS (25),
+TUNING_PEAKS (2, the authors' probes at +-1 and +-2 steps; 4 reaches further: give another
+OUT), TUNING_FINAL_RUNS (25),
 DRL_BUILD, DRL_PYTHON.
 
   -h, --help   this text
@@ -35,6 +36,7 @@ shift || true
 export DRL_BUILD=${DRL_BUILD:-$PWD/build}
 runs=${TUNING_RUNS:-25}
 episodes=${TUNING_EPISODES:-300}
+peaks=${TUNING_PEAKS:-2}
 mkdir -p "$out"
 start=$(date +%s.%N)
 for scheme in drl crl5 crl9; do
@@ -47,6 +49,7 @@ runs = $runs
 episodes = $episodes
 seed = 1
 objective = "final_index"
+peaks = $peaks
 
 [[param]]
 name = "alpha"

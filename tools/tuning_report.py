@@ -67,6 +67,8 @@ def main(argv=None):
             rows.append(f"| {LABEL[scheme]} | not climbed | | | | | | | |")
             continue
         hc = json.loads(f.read_text())
+        spec = out / scheme / "spec.json"
+        peaks = json.loads(spec.read_text()).get("peaks", 2) if spec.exists() else 2
         best = hc["best"]
         res = {}
         for name, point in (("climbed", best), ("table2", TABLE2[scheme])):
@@ -80,7 +82,7 @@ def main(argv=None):
         tp = ", ".join(f"{k} {v:g}" for k, v in TABLE2[scheme].items())
         rows.append(
             f"| {LABEL[scheme]} | {pt} | {hc['evaluations']} ({hc['rounds']} rounds, "
-            f"{hc['sweeps']} sweeps) | {c['final_index']:.2f} +- {c['final_index_se']:.2f} | "
+            f"{hc['sweeps']} sweeps, probes +-1..{peaks} steps) | {c['final_index']:.2f} +- {c['final_index_se']:.2f} | "
             f"{tp} | {t['final_index']:.2f} +- {t['final_index_se']:.2f} | "
             f"{'yes' if ok else 'no'} | {c['ttt_index'] or 'not reached'} / "
             f"{t['ttt_index'] or 'not reached'} | {hc['env_steps'] / 1e6:.1f} M, "
