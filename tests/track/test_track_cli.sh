@@ -149,6 +149,9 @@ ROBOT_MM=3 BALL_MM=7 tracked_within_5mm "$T/labtruth.csv" "$T/lab.csv" 30 "lab v
 "$TRACK" --config "$T/lab.yml" --video "$T/lab.avi" --no-publish --csv "$T/labm.csv" 2> "$T/err" \
   || bad "drl-track lab MJPG video: $(cat "$T/err")"
 ROBOT_MM=3 BALL_MM=7 tracked_within_5mm "$T/labtruth.csv" "$T/labm.csv" 30 "lab MJPG video (csv)" 6 3 4 9 7 8
+# Its frames carry the video's times: the camera's (frame k at k / 30 s, drl-camera --truth).
+if cmp -s <(cut -d, -f1,2 "$T/labtruth.csv") <(cut -d, -f1,2 "$T/labm.csv"); then ok "MJPG video: frame times"
+else bad "MJPG video frame times: $(sed -n 2,4p "$T/labm.csv" | cut -d, -f1,2 | tr '\n' ' ') (truth $(sed -n 2,4p "$T/labtruth.csv" | cut -d, -f1,2 | tr '\n' ' '))"; fi
 # In a Matroska file (another fourcc for the same MJPG frames) the frames are the same JPEGs and
 # are decoded the same way: the same poses.
 "$CAM" --script drive --frames 30 --exposure 0.016 --out "$T/labm.mkv" $LAB || bad "drl-camera lab MJPG mkv"

@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -306,6 +307,17 @@ public:
                        TRACK_OK
                    ? 1
                    : -1;
+    }
+
+    /* The last frame's time in the video, us: OpenCV's position, which its FFmpeg reader only
+     * keeps while it decodes; for compressed frames the frame index over the frame rate. */
+    int64_t video_utime() const
+    {
+        if (!raw_jpeg_)
+            return (int64_t)(cap_->get(cv::CAP_PROP_POS_MSEC) * 1000.0);
+        const double fps = cap_->get(cv::CAP_PROP_FPS);
+        const double index = cap_->get(cv::CAP_PROP_POS_FRAMES) - 1;
+        return fps > 0 && index > 0 ? (int64_t)std::llround(index * 1e6 / fps) : 0;
     }
 
 private:
@@ -779,8 +791,7 @@ int main(int argc, char **argv)
                     seq++;
                     continue;
                 }
-                utime = !video.empty() ? (int64_t)(cap.get(cv::CAP_PROP_POS_MSEC) * 1000.0)
-                                       : now_us();
+                utime = !video.empty() ? source.video_utime() : now_us();
             }
             if (runner.on_frame(frame, utime, seq, &res) == TRACK_OK) {
                 if (print)
