@@ -220,6 +220,29 @@ cv::Vec3d centre_of(const problem_t &pb, const std::vector<double> &p)
     return camera_centre(m);
 }
 
+/* Forward-difference Jacobian of pb's residuals r at p into *J (rows: residuals); with g, also
+ * the gradient of the camera's height over the same steps. */
+void jacobian(const problem_t &pb, const std::vector<double> &p, const std::vector<double> &r,
+              cv::Mat *J, cv::Mat *g)
+{
+    const size_t n = p.size(), m = r.size();
+    std::vector<double> rp;
+    J->create((int)m, (int)n, CV_64F);
+    if (g)
+        g->create((int)n, 1, CV_64F);
+    const double cz = g ? centre_of(pb, p)[2] : 0;
+    for (size_t j = 0; j < n; j++) {
+        std::vector<double> q = p;
+        const double h = std::max(1e-7, 1e-6 * std::fabs(q[j]));
+        q[j] += h;
+        pb.residuals(q, &rp);
+        for (size_t i = 0; i < m; i++)
+            J->at<double>((int)i, (int)j) = (rp[i] - r[i]) / h;
+        if (g)
+            g->at<double>((int)j) = (centre_of(pb, q)[2] - cz) / h;
+    }
+}
+
 /* How well the line samples alone (no height prior) fix the camera's height at p: three times
  * the standard deviation of the height from the Gauss-Newton covariance s^2 (J^T J)^-1, s^2 the
  * residuals' variance. That covariance treats the residuals as independent, which neighbouring
@@ -231,22 +254,13 @@ double height_sd(const problem_t &pb_in, const std::vector<double> &p)
 {
     problem_t pb = pb_in;
     pb.height_sigma = 0;
-    std::vector<double> r, rp;
+    std::vector<double> r;
     pb.residuals(p, &r);
     const size_t n = p.size(), m = r.size();
     if (m <= n)
         return INFINITY;
-    cv::Mat J((int)m, (int)n, CV_64F), g((int)n, 1, CV_64F);
-    const double cz = centre_of(pb, p)[2];
-    for (size_t j = 0; j < n; j++) {
-        std::vector<double> q = p;
-        const double h = std::max(1e-7, 1e-6 * std::fabs(q[j]));
-        q[j] += h;
-        pb.residuals(q, &rp);
-        for (size_t i = 0; i < m; i++)
-            J.at<double>((int)i, (int)j) = (rp[i] - r[i]) / h;
-        g.at<double>((int)j) = (centre_of(pb, q)[2] - cz) / h;
-    }
+    cv::Mat J, g;
+    jacobian(pb, p, r, &J, &g);
     double ss = 0;
     for (double e : r)
         ss += e * e;
@@ -261,7 +275,7 @@ double height_sd(const problem_t &pb_in, const std::vector<double> &p)
 void solve(const problem_t &pb, std::vector<double> *p)
 {
     const size_t n = p->size();
-    std::vector<double> r, r2, rp;
+    std::vector<double> r, r2;
     double lambda = 1e-3;
     const double huber = 0.0015;
     auto cost = [&](const std::vector<double> &res) {
@@ -276,15 +290,8 @@ void solve(const problem_t &pb, std::vector<double> *p)
     double c0 = cost(r);
     for (int it = 0; it < 60; it++) {
         const size_t m = r.size();
-        cv::Mat J((int)m, (int)n, CV_64F);
-        for (size_t j = 0; j < n; j++) {
-            std::vector<double> q = *p;
-            double h = std::max(1e-7, 1e-6 * std::fabs(q[j]));
-            q[j] += h;
-            pb.residuals(q, &rp);
-            for (size_t i = 0; i < m; i++)
-                J.at<double>((int)i, (int)j) = (rp[i] - r[i]) / h;
-        }
+        cv::Mat J;
+        jacobian(pb, *p, r, &J, nullptr);
         cv::Mat W((int)m, 1, CV_64F), rr((int)m, 1, CV_64F);
         for (size_t i = 0; i < m; i++) {
             double a = std::fabs(r[i]);
