@@ -66,6 +66,8 @@ const char *USAGE =
     "  --front-bgr B,G,R      front patch colour (default 200,40,230: magenta)\n"
     "  --back-bgr B,G,R       back patch colour (default 220,90,20: blue)\n"
     "  --ball-bgr B,G,R       ball colour (default 20,110,250: orange)\n"
+    "  --goal-style S         lined (default): a grey goal box edged by white lines; plain: the\n"
+    "                         box without lines; open: lined, and no border line across its mouth\n"
     "LCM:\n"
     "  --channel NAME         channel (default " DRL_CHANNEL_IMAGE ")\n"
     "  --jpeg Q               publish JPEG of quality 1..100 instead of raw BGR\n"
@@ -177,7 +179,7 @@ int main(int argc, char **argv)
         O_OUT = 256, O_CODEC, O_LCM, O_PNG, O_TRUTH, O_SCRIPT, O_FRAMES, O_FPS, O_SEED, O_NOISE,
         O_BLUR, O_TILT, O_YAW, O_HEIGHT, O_FOCAL, O_GRADIENT, O_VIGNETTE, O_K1, O_K2, O_K3, O_P1,
         O_P2, O_SHADOW, O_SHADOW_AT, O_SHADOW_R, O_SHADOW_SOFT, O_EXPOSURE, O_MJPG, O_SUPERSAMPLE, O_FRONT,
-        O_BACK, O_BALL, O_CHANNEL, O_JPEG, O_REALTIME
+        O_BACK, O_BALL, O_GOAL_STYLE, O_CHANNEL, O_JPEG, O_REALTIME
     };
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
@@ -213,6 +215,7 @@ int main(int argc, char **argv)
         {"front-bgr", required_argument, nullptr, O_FRONT},
         {"back-bgr", required_argument, nullptr, O_BACK},
         {"ball-bgr", required_argument, nullptr, O_BALL},
+        {"goal-style", required_argument, nullptr, O_GOAL_STYLE},
         {"channel", required_argument, nullptr, O_CHANNEL},
         {"jpeg", required_argument, nullptr, O_JPEG},
         {"realtime", no_argument, nullptr, O_REALTIME},
@@ -274,6 +277,14 @@ int main(int argc, char **argv)
         case O_FRONT: parse_bgr(name, optarg, cfg.front_bgr); break;
         case O_BACK: parse_bgr(name, optarg, cfg.back_bgr); break;
         case O_BALL: parse_bgr(name, optarg, cfg.ball_bgr); break;
+        case O_GOAL_STYLE: {
+            static const char *const STYLES[] = {"lined", "plain", "open", nullptr};
+            const int k = cli_choice(PROG, name, optarg, STYLES);
+            if (k < 0)
+                return 2;
+            cfg.goal_style = k; /* CAMERA_GOAL_LINED, _PLAIN, _OPEN in that order */
+            break;
+        }
         case O_CHANNEL: channel = optarg; break;
         case O_JPEG: jpeg_q = (int)integer(1, 100); break;
         case O_REALTIME: realtime = true; break;

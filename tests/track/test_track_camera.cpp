@@ -392,6 +392,59 @@ void test_shadowed_field_and_corner_fallback(void **)
     camera_destroy(cam);
 }
 
+void test_goal_end_in_every_goal_style(void **)
+{
+    /* Which end of the field has the goal decides the whole pose (a wrong end turns every
+     * position by 180 degrees): for a goal box edged by white lines, one without lines (only its
+     * grey), and a lined one with no border line across its mouth, with the goal seen on the
+     * image's right, bottom, left and top, on the lab camera (MJPG, the shadow, a floor lighter
+     * than the carpet beyond its margin). A plain goal used to give the wrong end on three of
+     * these four views: the whiteness beyond the whole short side, not just its middle, was
+     * counted, and the grey floor is whiter than the carpet. */
+    const int styles[3] = {CAMERA_GOAL_LINED, CAMERA_GOAL_PLAIN, CAMERA_GOAL_OPEN};
+    const double yaws[4] = {1, 90, 180, -90};
+    for (int si = 0; si < 3; si++)
+        for (int yi = 0; yi < 4; yi++) {
+            camera_config_t cc = preset_camera("lab");
+            cc.goal_style = styles[si];
+            cc.yaw_deg = yaws[yi];
+            if (yi % 2 == 1) { /* the field's long side along the image's short one */
+                cc.focal_px = 420;
+                cc.pos_z = 1.7;
+            }
+            auto [cam, still, got, rep] = self_calibrated(cc, cc.pos_z);
+            const double e75 = model_error_mm(cam, got, 0.075);
+            std::printf("# goal style %d, yaw %.0f: %s; worst error at 75 mm %.2f mm\n",
+                        styles[si], yaws[yi], rep.goal_cue, e75);
+            assert_true(e75 < 2.0);
+            assert_non_null(rep.goal_cue);
+            assert_non_null(std::strstr(rep.goal_cue, si == 1 ? "colour" : "lines"));
+            camera_destroy(cam);
+        }
+    /* A field whose goal looks like the carpet around it: no end can be told, and calibration
+     * says so instead of guessing (given corners in field order then decide). */
+    camera_config_t cc = preset_camera("lab");
+    cc.goal_style = CAMERA_GOAL_PLAIN;
+    std::memcpy(cc.goal_bgr, cc.carpet_bgr, 3);
+    camera_t *cam = make_camera(cc);
+    cv::Mat still = render(cam, track_sim_still_scene(), 5);
+    track_config_t got = track_default_config();
+    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
+    track_calib_report_t rep{};
+    std::string why;
+    assert_int_equal(track_calibrate_field(still, o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
+    std::printf("# no goal: %s\n", why.c_str());
+    assert_true(why.find("cannot tell which end") != std::string::npos);
+    const track_config_t t = track_config_from_camera(cam);
+    double corners[4][2];
+    std::memcpy(corners, t.corners_px, sizeof corners);
+    o.corners_px = corners;
+    assert_track_ok(track_calibrate_field(still, o, &got, &rep, &why), why);
+    assert_true(model_error_mm(cam, got, 0.075) < 2.0);
+    assert_non_null(std::strstr(rep.goal_cue, "order"));
+    camera_destroy(cam);
+}
+
 /* ---- colours ---- */
 
 int hue_of(const uint8_t bgr[3])
@@ -820,6 +873,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_config_with_camera_model_round_trip),
     cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
+    cmocka_unit_test(test_goal_end_in_every_goal_style),
     cmocka_unit_test(test_sample_colours_then_track),
     cmocka_unit_test(test_sample_colours_refuses_overlap),
     cmocka_unit_test(test_ball_rim_never_joins_a_patch),

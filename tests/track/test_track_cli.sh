@@ -130,6 +130,10 @@ expect 1 "cannot create directory $T/afile/sub" -- "$CAM" --script empty --frame
 LAB="--k1 -0.1 --k2 0.01 --focal 560 --shadow 0.45 --shadow-at 0.35,0.45 --front-bgr 30,200,230 --back-bgr 210,140,0"
 "$CAM" --script still --frames 1 --png "$T/still.png" $LAB --mjpg-quality 80 || bad "drl-camera still"
 expect 0 "self-calibrated" -- "$TRACK" --calibrate "$T/lab.yml" --image "$T/still.png" --sample-colours
+expect 0 "goal end told by the white goal-box lines" -- "$TRACK" --calibrate "$T/lab0.yml" --image "$T/still.png"
+"$CAM" --script still --frames 1 --png "$T/plain.png" $LAB --goal-style plain || bad "drl-camera --goal-style plain"
+expect 0 "goal end told by the goal's colour beyond the field" -- "$TRACK" --calibrate "$T/plain.yml" --image "$T/plain.png"
+expect 2 "goal-style round: not one of: lined, plain, open" -- "$CAM" --script still --frames 1 --png "$T/x.png" --goal-style round
 expect 0 "off their lines by 0\.[0-9]* mm RMS" -- "$TRACK" --check "$T/lab.yml" "$T/still.png" --png "$T/check.png"
 [ -s "$T/check.png" ] && ok "--check PNG" || bad "--check PNG missing"
 "$CAM" --script drive --frames 30 --exposure 0.016 --codec ffv1 --out "$T/lab.mkv" --truth "$T/labtruth.csv" $LAB \

@@ -340,6 +340,72 @@ const char *CORNERS_HINT =
     "(-L/2,+W/2): own goal line's right end first, counter-clockwise seen from above), or "
     "--click to click them.";
 
+/* How unlike its surroundings the goal's place beyond a short side a-b looks (n: outwards,
+ * s0..s1 the distances from the side to look at): the chromaticity (B, G, R over their sum,
+ * times 255) across distance from the side, in the middle of the side (inside the goal's
+ * posts: the goal is 0.15 m of the 1 m side) against each of its two flanks. Chromaticity
+ * does not change under a shadow, a lighting gradient or vignetting (gains on all three
+ * channels). What lies beyond the side (carpet, then floor) may sit a few pixels further out
+ * in the middle than at a flank (a barrel lens bows the side outwards, perspective narrows the
+ * carpet's margin towards one end): each distance is compared with a flank's nearest match
+ * within `slack` pixels, and the middle must differ from both flanks. Returns the largest
+ * such difference: a goal box of a colour unlike what lies beside it gives a large value,
+ * carpet or floor all along about 0. */
+double goal_colour_score(const cv::Mat &bgr, cv::Point2d a, cv::Point2d b, cv::Point2d n,
+                         double s0, double s1, double slack)
+{
+    /* Distances s0 - slack .. s1 + slack in steps of a pixel; the middle is scored on s0..s1. */
+    const int sl = (int)std::ceil(slack), core = (int)std::floor(s1 - s0) + 1, ns = core + 2 * sl;
+    if (core < 3)
+        return 0;
+    std::vector<cv::Vec3d> acc[3];
+    std::vector<int> cnt[3];
+    for (int k = 0; k < 3; k++) {
+        acc[k].assign((size_t)ns, cv::Vec3d());
+        cnt[k].assign((size_t)ns, 0);
+    }
+    for (int i = 0; i < ns; i++)
+        for (double t = 0.1; t <= 0.9 + 1e-9; t += 0.005) {
+            const int band = (t >= 0.44 && t <= 0.56) ? 0 : t <= 0.24 ? 1 : t >= 0.76 ? 2 : -1;
+            if (band < 0)
+                continue;
+            cv::Point2d p = a + t * (b - a) + (s0 - sl + i) * n;
+            int x = (int)std::lround(p.x), y = (int)std::lround(p.y);
+            if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows)
+                continue;
+            const cv::Vec3b &v = bgr.at<cv::Vec3b>(y, x);
+            acc[band][(size_t)i] += cv::Vec3d(v[0], v[1], v[2]);
+            cnt[band][(size_t)i]++;
+        }
+    /* Profiles over 3 pixels of distance each, to average the noise down. */
+    std::vector<cv::Vec3d> prof[3];
+    std::vector<bool> ok[3];
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < ns; i++) {
+            cv::Vec3d m{};
+            int c = 0;
+            for (int j = std::max(0, i - 1); j <= std::min(ns - 1, i + 1); j++) {
+                m += acc[k][(size_t)j];
+                c += cnt[k][(size_t)j];
+            }
+            ok[k].push_back(c >= 8);
+            prof[k].push_back(c > 0 ? 255.0 * m / (m[0] + m[1] + m[2] + 1.0) : m);
+        }
+    double best = 0;
+    for (int i = sl; i < sl + core; i++) {
+        if (!ok[0][(size_t)i])
+            continue;
+        double d[2] = {1e18, 1e18};
+        for (int f = 1; f <= 2; f++)
+            for (int j = i - sl; j <= i + sl; j++)
+                if (ok[f][(size_t)j])
+                    d[f - 1] = std::min(d[f - 1], cv::norm(prof[0][(size_t)i] - prof[f][(size_t)j]));
+        if (std::max(d[0], d[1]) < 1e17)
+            best = std::max(best, std::min(d[0], d[1]));
+    }
+    return best;
+}
+
 }  // namespace
 
 int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, track_config_t *cfg,
@@ -463,7 +529,8 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             fail(why, std::string("border lines do not meet.") + CORNERS_HINT);
             return TRACK_ERR_NOTFOUND;
         }
-    /* Which end has the goal: the short side with white (the goal box) just outside its middle. */
+    /* Which end has the goal: the short side with white (the goal box's lines) just outside its
+     * middle and not beside it; failing that, a colour there unlike that beside it. */
     double len[4];
     for (int i = 0; i < 4; i++)
         len[i] = cv::norm(corner[(i + 1) % 4] - corner[i]);
@@ -476,20 +543,55 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         n *= 1.0 / cv::norm(n);
         if (n.dot(centre - mid) > 0)
             n = -n;  /* outwards */
-        double acc = 0;
-        for (double t = 0.3; t <= 0.7; t += 0.02)
+        /* The mean whiteness beyond the side's middle over that beyond the whiter of its two
+         * flanks: what lies beyond the whole side (a lab floor lighter than the carpet, a
+         * wall) cancels; only the goal's lines, in the middle, count. */
+        double acc[3] = {0, 0, 0};
+        int cnt[3] = {0, 0, 0};
+        for (double t = 0.06; t <= 0.94 + 1e-9; t += 0.02) {
+            const int band = (t >= 0.3 - 1e-9 && t <= 0.7 + 1e-9) ? 0 : t < 0.5 ? 1 : 2;
+            if ((t > 0.24 && t < 0.3 - 1e-9) || (t > 0.7 + 1e-9 && t < 0.76))
+                continue;
             for (double s2 = 0.25 * scan; s2 <= 0.18 * len[sd]; s2 += 0.5) {
                 cv::Point2d p = a + t * (b - a) + s2 * n;
-                acc += sample(white, p.x, p.y);
+                acc[band] += sample(white, p.x, p.y);
+                cnt[band]++;
             }
-        goal_score[kk] = acc;
+        }
+        goal_score[kk] = std::max(0.0, acc[0] / std::max(1, cnt[0]) -
+                                           std::max(acc[1] / std::max(1, cnt[1]),
+                                                    acc[2] / std::max(1, cnt[2])));
     }
-    const bool goal_seen =
-        std::max(goal_score[0], goal_score[1]) >= 4 * std::min(goal_score[0], goal_score[1]) + 1;
+    bool goal_seen =
+        std::max(goal_score[0], goal_score[1]) >= 4 * std::min(goal_score[0], goal_score[1]) + 0.5;
+    int goal_kk = goal_score[0] > goal_score[1] ? 0 : 1;
+    const char *goal_cue = "the white goal-box lines";
+    if (!goal_seen) {
+        /* No white lines around the goal: a goal box whose colour differs from what lies beside
+         * it beyond the same side (a plain grey or coloured goal), on one short side only. */
+        double cs[2];
+        for (int kk = 0; kk < 2; kk++) {
+            int sd = short0 + 2 * kk;
+            cv::Point2d a = corner[sd], b = corner[(sd + 1) % 4], mid = 0.5 * (a + b);
+            cv::Point2d d = b - a, n(-d.y, d.x);
+            n *= 1.0 / cv::norm(n);
+            if (n.dot(centre - mid) > 0)
+                n = -n;
+            cs[kk] = goal_colour_score(bgr, a, b, n, 0.3 * scan, 0.12 * len[sd], 0.3 * scan);
+        }
+        const double hi = std::max(cs[0], cs[1]), lo = std::min(cs[0], cs[1]);
+        if (hi >= 25 && hi >= 3 * lo) {
+            goal_seen = true;
+            goal_kk = cs[0] > cs[1] ? 0 : 1;
+            goal_cue = "the goal's colour beyond the field";
+        }
+    }
+    if (report)
+        report->goal_cue = goal_seen ? goal_cue : "the order of the given corners";
     int idx[4];  /* field corner k is image corner idx[k] */
     if (goal_seen) {
-        /* The goal box decides, whatever order given corners came in. */
-        const int goal_side = goal_score[0] > goal_score[1] ? short0 : short0 + 2;
+        /* The goal decides, whatever order given corners came in. */
+        const int goal_side = short0 + 2 * goal_kk;
         double area2 = 0;
         for (int i = 0; i < 4; i++)
             area2 += corner[i].x * corner[(i + 1) % 4].y - corner[(i + 1) % 4].x * corner[i].y;
@@ -507,9 +609,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         if (!ordered) {
             fail(why, opts.corners_px
                           ? "the given corners are not four distinct corners of the field"
-                          : "cannot tell which end of the field has the goal (no goal box lines "
-                            "found outside either short side); give the corners in field order "
-                            "with --corners or --click");
+                          : "cannot tell which end of the field has the goal (neither white goal "
+                            "box lines nor a goal box coloured unlike its surroundings found "
+                            "outside one short side); give the corners in field order with "
+                            "--corners or --click");
             return TRACK_ERR_NOTFOUND;
         }
         for (int q = 0; q < 4; q++)

@@ -610,13 +610,14 @@ int main(int argc, char **argv)
                      "drl-track: wrote %s: %d border samples, field points off their lines by "
                      "%.2f mm RMS (max %.2f mm); corners (%.2f, %.2f) (%.2f, %.2f) (%.2f, %.2f) "
                      "(%.2f, %.2f) px; camera at (%.3f, %.3f, %.3f) m; f %.1f px, k1 %.4f, k2 "
-                     "%.4f%s\n",
+                     "%.4f%s; goal end told by %s\n",
                      calibrate_out.c_str(), rep.samples, rep.rms_mm, rep.max_mm,
                      cfg.corners_px[0][0], cfg.corners_px[0][1], cfg.corners_px[1][0],
                      cfg.corners_px[1][1], cfg.corners_px[2][0], cfg.corners_px[2][1],
                      cfg.corners_px[3][0], cfg.corners_px[3][1], cfg.camera_xyz[0],
                      cfg.camera_xyz[1], cfg.camera_xyz[2], rep.focal_px, rep.k1, rep.k2,
-                     intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)");
+                     intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)",
+                     rep.goal_cue ? rep.goal_cue : "?");
         if (intrinsics_path.empty() && camera_height <= 0) {
             /* Whether this frame fixes the height: 1.5 % of it is about 1 mm at the field's
              * corners for the robot's marker 75 mm up. */

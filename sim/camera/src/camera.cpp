@@ -141,14 +141,21 @@ void draw_background(camera *cam)
     fill_rect(cam, img, -L - m, -W - m, L + std::max(m, gd + 2 * lw), W + m, c.carpet_bgr);
     /* Goal box behind the goal line, then its white side and back lines. */
     fill_rect(cam, img, L, -gw, L + gd, gw, c.goal_bgr);
-    fill_rect(cam, img, L, -gw - lw, L + gd + lw, -gw + lw, c.line_bgr);
-    fill_rect(cam, img, L, gw - lw, L + gd + lw, gw + lw, c.line_bgr);
-    fill_rect(cam, img, L + gd - lw, -gw - lw, L + gd + lw, gw + lw, c.line_bgr);
+    if (c.goal_style != CAMERA_GOAL_PLAIN) {
+        fill_rect(cam, img, L, -gw - lw, L + gd + lw, -gw + lw, c.line_bgr);
+        fill_rect(cam, img, L, gw - lw, L + gd + lw, gw + lw, c.line_bgr);
+        fill_rect(cam, img, L + gd - lw, -gw - lw, L + gd + lw, gw + lw, c.line_bgr);
+    }
     /* Border lines are centred on the field edges (the tracker's calibration relies on it). */
     fill_rect(cam, img, -L - lw, -W - lw, L + lw, -W + lw, c.line_bgr);
     fill_rect(cam, img, -L - lw, W - lw, L + lw, W + lw, c.line_bgr);
     fill_rect(cam, img, -L - lw, -W - lw, -L + lw, W + lw, c.line_bgr);
-    fill_rect(cam, img, L - lw, -W - lw, L + lw, W + lw, c.line_bgr);
+    if (c.goal_style == CAMERA_GOAL_OPEN) {
+        fill_rect(cam, img, L - lw, -W - lw, L + lw, -gw + lw, c.line_bgr);
+        fill_rect(cam, img, L - lw, gw - lw, L + lw, W + lw, c.line_bgr);
+    } else {
+        fill_rect(cam, img, L - lw, -W - lw, L + lw, W + lw, c.line_bgr);
+    }
     /* Centre line and circle. */
     fill_rect(cam, img, -lw, -W, lw, W, c.line_bgr);
     fill_disc(cam, img, 0, 0, 0.15 + lw, c.line_bgr);
@@ -363,6 +370,8 @@ int camera_config_check(const camera_config_t *c)
         return CAMERA_ERR_ARG;
     if (!(c->ball_radius_m > 0) || !(c->robot_size_m > 0) || !(c->robot_height_m >= 0) ||
         !(c->line_width_m > 0) || !(c->patch_length_m > 0) || !(c->patch_width_m > 0))
+        return CAMERA_ERR_ARG;
+    if (c->goal_style < CAMERA_GOAL_LINED || c->goal_style > CAMERA_GOAL_OPEN)
         return CAMERA_ERR_ARG;
     if (!(std::fabs(c->k1) < 1) || !(std::fabs(c->k2) < 1) || !(std::fabs(c->k3) < 1) ||
         !(std::fabs(c->p1) < 0.1) || !(std::fabs(c->p2) < 0.1))

@@ -64,6 +64,7 @@ typedef struct {
     double line_width_m;     /* white lines. Default 0.02 */
     double carpet_margin_m;  /* carpet beyond the field edge, m. Default 0.12 */
     double goal_depth_m;     /* goal box behind the goal line. Default 0.06 */
+    int goal_style;          /* how the goal looks: CAMERA_GOAL_LINED (default), _PLAIN, _OPEN */
     double ball_radius_m;    /* golf ball: 42.7 mm diameter. Default 0.02135 */
     double robot_size_m;     /* robot footprint side. Default 0.075 */
     double robot_height_m;   /* height of the robot's top above the carpet. Default 0.075 */
@@ -96,6 +97,13 @@ typedef struct {
                                 over each pixel (area-exact edges, as a sensor integrates).
                                 Default 1 */
 } camera_config_t;
+
+/* Goal styles: fields differ in how their goal is marked. */
+enum {
+    CAMERA_GOAL_LINED = 0, /* a goal box (goal_bgr) edged by white lines behind the goal line */
+    CAMERA_GOAL_PLAIN = 1, /* the goal box's colour only, no white lines around it */
+    CAMERA_GOAL_OPEN = 2   /* lined box, and the border line left out between the posts */
+};
 
 /* What is on the field in one frame. */
 typedef struct {
