@@ -18,8 +18,9 @@ paper's Table 2 parameters as 25-run experiments: OUT/tuning.md and OUT/tuning.j
 OUT results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
 go to drl-sweep. Environment: TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
 TUNING_PEAKS (2, the authors' probes at +-1 and +-2 steps; 4 reaches further: give another
-OUT), TUNING_FINAL_RUNS (25),
-DRL_BUILD, DRL_PYTHON.
+OUT), TUNING_SEEDS (1; e.g. "1 2": each point pooled over those seeds' runs, less noise for
+twice the cost), TUNING_SCHEMES (drl crl5 crl9), TUNING_FINAL_RUNS (25), DRL_BUILD, DRL_PYTHON.
+The final experiments use the seed after the climb's last one: runs the climb never saw.
 
   -h, --help   this text
 USAGE
@@ -37,9 +38,19 @@ export DRL_BUILD=${DRL_BUILD:-$PWD/build}
 runs=${TUNING_RUNS:-25}
 episodes=${TUNING_EPISODES:-300}
 peaks=${TUNING_PEAKS:-2}
+seeds=${TUNING_SEEDS:-1}
+schemes=${TUNING_SCHEMES:-drl crl5 crl9}
+final_seed=1
+for s in $seeds; do
+  case $s in ''|*[!0-9]*) echo "$0: TUNING_SEEDS: '$s' is not a non-negative integer" >&2; exit 2 ;; esac
+  [ "$s" -lt "$final_seed" ] || final_seed=$((s + 1))
+done
+for scheme in $schemes; do
+  case $scheme in drl|crl5|crl9) ;; *) echo "$0: TUNING_SCHEMES: '$scheme' is not one of drl crl5 crl9" >&2; exit 2 ;; esac
+done
 mkdir -p "$out"
 start=$(date +%s.%N)
-for scheme in drl crl5 crl9; do
+for scheme in $schemes; do
   cat > "$out/$scheme.toml" << SPEC
 # written by tools/reproduce_tuning.sh
 [hillclimb]
@@ -47,7 +58,8 @@ problem = "mcar3d"
 scheme = "$scheme"
 runs = $runs
 episodes = $episodes
-seed = 1
+seed = ${seeds%% *}
+seeds = [$(echo $seeds | sed 's/ /, /g')]
 objective = "final_index"
 peaks = $peaks
 
@@ -75,6 +87,6 @@ SPEC
   "$DRL_PYTHON" tools/drl-sweep hillclimb "$out/$scheme.toml" --out "$out/$scheme" "$@"
 done
 climb_end=$(date +%s.%N)
-"$DRL_PYTHON" tools/tuning_report.py "$out" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
+"$DRL_PYTHON" tools/tuning_report.py "$out" --seed "$final_seed" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
 echo
 cat "$out/tuning.md"

@@ -2,15 +2,16 @@
 """tuning_report: where the hill climbs of tools/reproduce_tuning.sh ended, against the
 paper's Table 2 parameters, both as full 25-run experiments.
 
-    tuning_report.py OUT [--runs 25] [--episodes 300] [--seed 2] [--jobs N] [--climb-seconds S]
+    tuning_report.py OUT [--runs 25] [--episodes 300] [--seed S] [--jobs N] [--climb-seconds S]
 
 OUT holds one drl-sweep hillclimb folder per scheme (OUT/drl, OUT/crl5, OUT/crl9). Trains the
 climbed point and the Table 2 point of each scheme (drl-train --out OUT/final/..., skipped when
 that experiment already finished) and writes OUT/tuning.md and OUT/tuning.json. The verdict per
 scheme: the climbed point's final performance is within one standard error (of the Table 2
-point's 25 runs) of the Table 2 point's, or better. Both are trained with --seed (default 2),
-not with the climb's seed 1: the climb picked its point as the best of many noisy means on seed
-1's runs, so those runs flatter it; fresh runs measure it without that bias.
+point's 25 runs) of the Table 2 point's, or better. Both are trained with --seed (default: the
+seed after the climbs' last one, 2 for a climb on seed 1), not with a seed the climb used: the
+climb picked its point as the best of many noisy means on those runs, so they flatter it; fresh
+runs measure it without that bias.
 """
 from __future__ import annotations
 
@@ -52,12 +53,25 @@ def main(argv=None):
     ap.add_argument("out")
     ap.add_argument("--runs", type=int, default=25)
     ap.add_argument("--episodes", type=int, default=300)
-    ap.add_argument("--seed", type=int, default=2,
-                    help="seed of the final experiments (default 2; the climbs use seed 1)")
+    ap.add_argument("--seed", type=int, default=None,
+                    help="seed of the final experiments (default: the one after the climbs' "
+                    "last seed)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--climb-seconds", type=float, default=None)
     args = ap.parse_args(argv)
     out = Path(args.out)
+    specs = {}
+    for scheme in ("drl", "crl5", "crl9"):
+        try:
+            specs[scheme] = json.loads((out / scheme / "spec.json").read_text())
+        except (OSError, ValueError):
+            pass
+    climb_seeds = sorted({s for sp in specs.values() for s in sp.get("seeds", [1])}) or [1]
+    if args.seed is None:
+        args.seed = climb_seeds[-1] + 1
+    elif args.seed in climb_seeds:
+        print(f"tuning_report: warning: seed {args.seed} is one the climbs used; its runs "
+              "flatter the point they picked", file=sys.stderr)
     rows, js = [], {}
     for scheme in ("drl", "crl5", "crl9"):
         f = out / scheme / "hillclimb.json"
@@ -67,8 +81,7 @@ def main(argv=None):
             rows.append(f"| {LABEL[scheme]} | not climbed | | | | | | | |")
             continue
         hc = json.loads(f.read_text())
-        spec = out / scheme / "spec.json"
-        peaks = json.loads(spec.read_text()).get("peaks", 2) if spec.exists() else 2
+        peaks = specs.get(scheme, {}).get("peaks", 2)
         best = hc["best"]
         res = {}
         for name, point in (("climbed", best), ("table2", TABLE2[scheme])):
@@ -91,12 +104,16 @@ def main(argv=None):
         print("tuning_report: no finished climb in " + str(out), file=sys.stderr)
         return 1
     hc0 = next(iter(js.values()))["hillclimb"]
+    nseeds = len(climb_seeds)
+    seeds_txt = (f"seed {climb_seeds[0]}" if nseeds == 1 else
+                 "seeds " + ", ".join(map(str, climb_seeds)) + f" pooled: {nseeds} x "
+                 f"{hc0['best_result']['runs'] // nseeds} runs")
     lines = [
         "# Hill climbing the 3-D mountain car's parameters, from a bad start",
         "",
         f"Start alpha 0.5, lambda 0.8, epsilon 0.2; each evaluated point is the mean of "
         f"{hc0['best_result']['runs']} runs x {hc0['best_result']['episodes']}"
-        " episodes (seed 1), maximising the final performance by the paper's index; the point "
+        f" episodes ({seeds_txt}), maximising the final performance by the paper's index; the point "
         f"reached and Table 2's are then each trained as {args.runs} runs x {args.episodes} "
         f"episodes on seed {args.seed}: runs the climb never saw, so the point it picked as the "
         "best of many noisy means is not flattered by the runs it was picked on.",
@@ -112,7 +129,7 @@ def main(argv=None):
         "differently.",
     ]
     if args.climb_seconds is not None:
-        lines.append(f"\nWall time of the three climbs: {args.climb_seconds / 60:.1f} min on "
+        lines.append(f"\nWall time of the climbs: {args.climb_seconds / 60:.1f} min on "
                      f"{os.cpu_count()} cores.")
     (out / "tuning.md").write_text("\n".join(lines) + "\n")
     (out / "tuning.json").write_text(json.dumps(js, indent=1) + "\n")
