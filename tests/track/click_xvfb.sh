@@ -5,7 +5,8 @@
 # there must give the same calibration; Backspace must take a wrong click back; Esc must
 # cancel with an error and write nothing; corners clicked a quarter turn out of order must still
 # give the same calibration (the calibration finds the goal end from the goal box and orders the
-# corners itself, so a user's order slip cannot turn the field).
+# corners itself, so a user's order slip cannot turn the field); and --click-colours: the two
+# patches and the ball clicked where the colour search found them give the search's windows.
 # Usage: click_xvfb.sh BIN_DIR
 set -euo pipefail
 BIN=$1
@@ -29,11 +30,11 @@ read -r -a c <<< "$corners"
 # the given actions: "x,y" is a click at frame pixel (x, y), "key:NAME" a key press.
 cat > "$T/click.sh" <<'SH'
 set -euo pipefail
-out=$1 yml=$2 img=$3 bin=$4
-shift 4
-"$bin/drl-track" --calibrate "$yml" --image "$img" --click > "$out" 2>&1 &
+out=$1 yml=$2 img=$3 bin=$4 mode=$5
+shift 5
+"$bin/drl-track" --calibrate "$yml" --image "$img" "$mode" > "$out" 2>&1 &
 p=$!
-w=$(timeout 20 xdotool search --sync --onlyvisible --name 'drl-track --click' | head -1)
+w=$(timeout 20 xdotool search --sync --onlyvisible --name "drl-track $mode" | head -1)
 sleep 0.5
 for a in "$@"; do
     case $a in
@@ -50,7 +51,7 @@ click_run() {
     local name=$1
     shift
     timeout 60 xvfb-run -a -s "-screen 0 1024x768x24" bash "$T/click.sh" "$T/$name.out" \
-        "$T/$name.yml" "$T/empty.png" "$BIN" "$@" ||
+        "$T/$name.yml" "${IMG:-$T/empty.png}" "$BIN" "${MODE:---click}" "$@" ||
         { cat "$T/$name.out" 2> /dev/null; fail "$name: xvfb-run, xdotool or drl-track failed"; }
 }
 p0=${c[0]},${c[1]} p1=${c[2]},${c[3]} p2=${c[4]},${c[5]} p3=${c[6]},${c[7]}
@@ -88,4 +89,19 @@ awk -v a="$(refined "$T/auto.out")" -v b="$(refined "$T/turned.out")" 'BEGIN { n
     split(b, q); if (n != 8) exit 1; for (i = 1; i <= 8; i++) if ((p[i] - q[i])^2 > 0.25) exit 1 }' ||
     fail "out-of-order clicks gave corners $(refined "$T/turned.out"), not $(refined "$T/auto.out")"
 echo "ok: corners clicked out of order are put in field order (by the goal box)"
+
+# 4. --click-colours on a still with the robot and the ball: clicked where the search found
+# them, the same windows as the search's.
+"$BIN/drl-camera" --script still --frames 1 --png "$T/still.png" --front-bgr 30,200,230 \
+    --back-bgr 210,140,0 > /dev/null
+"$BIN/drl-track" --calibrate "$T/search.yml" --image "$T/still.png" --sample-colours > "$T/search.out" 2>&1 ||
+    { cat "$T/search.out"; fail "colour search"; }
+at() { grep -o "$1 at ([0-9.]*, [0-9.]*) px" "$T/search.out" | tr -d '(),' | awk '{printf "%d,%d", $(NF-2) + 0.5, $(NF-1) + 0.5}'; }
+IMG=$T/still.png MODE=--click-colours click_run colours "$(at "front patch")" "$(at "back patch")" "$(at ball)"
+grep -q '^exit 0' "$T/colours.out" || { cat "$T/colours.out"; fail "--click-colours failed"; }
+for w in hsv_front hsv_back hsv_ball; do
+    [[ $(grep "^$w:" "$T/colours.yml") == "$(grep "^$w:" "$T/search.yml")" ]] ||
+        fail "clicked $w $(grep "^$w:" "$T/colours.yml") is not the search's $(grep "^$w:" "$T/search.yml")"
+done
+echo "ok: patches and ball clicked give the search's colour windows"
 echo "click OK"

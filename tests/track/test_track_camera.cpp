@@ -498,6 +498,67 @@ void test_sample_colours_then_track(void **)
     camera_destroy(cam);
 }
 
+void test_sample_colours_at_given_pixels(void **)
+{
+    /* The robot facing away from the goal: the search, which takes the patch nearer the goal for
+     * the front, swaps the two windows (every heading would be 180 degrees off); with the
+     * patches' and the ball's pixels given (as clicked), the windows are right and the robot
+     * tracks, whichever way it faces. */
+    camera_config_t cc = wide_lab_colours(75);
+    track_config_t exact;
+    camera_t *cam = make_camera_config(cc, &exact);
+    camera_scene_t s = track_sim_still_scene();
+    s.robot.theta = M_PI - 0.3;
+    cv::Mat still = render(cam, s, 1);
+    const int hf = hue_of(cc.front_bgr), hb = hue_of(cc.back_bgr), hball = hue_of(cc.ball_bgr);
+    track_config_t cfg = exact;
+    std::string rep, why;
+    assert_track_ok(track_sample_colours(still, &cfg, &rep, &why), why);
+    assert_true(hue_in(cfg.front, hb) && hue_in(cfg.back, hf)); /* swapped, as documented */
+    /* The pixels: the patch centres at the top's height, the ball's centre; 3 px off, as a
+     * click is. */
+    double at[3][2];
+    const double ct = std::cos(s.robot.theta), st = std::sin(s.robot.theta);
+    for (int k = 0; k < 2; k++) {
+        const double off = k == 0 ? cc.patch_offset_m : -cc.patch_offset_m;
+        camera_project(cam, s.robot.x + off * ct, s.robot.y + off * st, cc.robot_height_m,
+                       &at[k][0], &at[k][1]);
+    }
+    camera_project(cam, s.ball.x, s.ball.y, cc.ball_radius_m, &at[2][0], &at[2][1]);
+    for (int k = 0; k < 3; k++)
+        at[k][0] += 2, at[k][1] -= 2;
+    cfg = exact;
+    assert_track_ok(track_sample_colours_at(still, &cfg, at, &rep, &why), why);
+    std::printf("# at given pixels: %s\n", rep.c_str());
+    assert_true(hue_in(cfg.front, hf) && !hue_in(cfg.front, hb) && !hue_in(cfg.front, hball));
+    assert_true(hue_in(cfg.back, hb) && !hue_in(cfg.back, hf) && !hue_in(cfg.back, hball));
+    assert_true(hue_in(cfg.ball, hball) && !hue_in(cfg.ball, hf) && !hue_in(cfg.ball, hb));
+    /* The blobs' centroids sit 1-3 mm further apart than the patches' centres over headings
+     * (measured: 39.0-40.9 mm for 38 mm; the seam between the patches is lost to the hue
+     * split), so this tolerance is wider than the search's test at its one heading. */
+    assert_true(std::fabs(cfg.patch_distance_m - 2 * cc.patch_offset_m) < 0.004);
+    acc_t a = accuracy(cam, cfg, 40, 6, 0);
+    std::printf("# colours from given pixels: p95 robot %.2f mm, heading %.2f deg, ball %.2f mm, "
+                "%d missed\n", a.pos, a.head, a.ball, a.missed);
+    assert_int_equal(a.missed, 0);
+    assert_true(a.pos < 3 && a.head < 5 && a.ball < 3);
+    /* A pixel on bare carpet, one blob given twice, a pixel outside the image. */
+    double bad[3][2];
+    std::memcpy(bad, at, sizeof bad);
+    camera_project(cam, 0.5, 0.3, 0, &bad[2][0], &bad[2][1]);
+    assert_int_equal(track_sample_colours_at(still, &cfg, bad, &rep, &why), TRACK_ERR_NOTFOUND);
+    assert_true(why.find("no coloured blob at") != std::string::npos);
+    assert_true(why.find("ball") != std::string::npos);
+    std::memcpy(bad, at, sizeof bad);
+    std::memcpy(bad[1], at[0], sizeof bad[1]);
+    assert_int_equal(track_sample_colours_at(still, &cfg, bad, &rep, &why), TRACK_ERR_NOTFOUND);
+    assert_true(why.find("front patch and the back patch are the same blob") != std::string::npos);
+    bad[1][0] = 5000;
+    assert_int_equal(track_sample_colours_at(still, &cfg, bad, &rep, &why), TRACK_ERR_ARG);
+    assert_true(why.find("outside the image") != std::string::npos);
+    camera_destroy(cam);
+}
+
 void test_sample_colours_refuses_overlap(void **)
 {
     /* A front patch of nearly the ball's orange: refused, naming both. */
@@ -875,6 +936,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
     cmocka_unit_test(test_goal_end_in_every_goal_style),
     cmocka_unit_test(test_sample_colours_then_track),
+    cmocka_unit_test(test_sample_colours_at_given_pixels),
     cmocka_unit_test(test_sample_colours_refuses_overlap),
     cmocka_unit_test(test_ball_rim_never_joins_a_patch),
     cmocka_unit_test(test_ball_edges_across_a_line),

@@ -131,6 +131,23 @@ LAB="--k1 -0.1 --k2 0.01 --focal 560 --shadow 0.45 --shadow-at 0.35,0.45 --front
 "$CAM" --script still --frames 1 --png "$T/still.png" $LAB --mjpg-quality 80 || bad "drl-camera still"
 expect 0 "self-calibrated" -- "$TRACK" --calibrate "$T/lab.yml" --image "$T/still.png" --sample-colours
 expect 0 "goal end told by the white goal-box lines" -- "$TRACK" --calibrate "$T/lab0.yml" --image "$T/still.png"
+# --colours-at: the pixels the search found give the same windows; the two patches given the
+# other way round give the two windows swapped (the user's word decides, not the heading).
+"$TRACK" --calibrate "$T/labs.yml" --image "$T/still.png" --sample-colours > "$T/labs.out" 2>&1 || bad "sample colours"
+at() { grep -o "$1 at ([0-9.]*, [0-9.]*) px" "$T/labs.out" | tr -d '(),' | awk '{print $(NF-2) "," $(NF-1)}'; }
+fp=$(at "front patch") bp=$(at "back patch") bl=$(at "ball")
+win() { grep -o "^$1: \[[^]]*\]" "$2"; }
+expect 0 "patch distance" -- "$TRACK" --calibrate "$T/at.yml" --image "$T/still.png" --colours-at "$fp,$bp,$bl"
+expect 0 "patch distance" -- "$TRACK" --calibrate "$T/sw.yml" --image "$T/still.png" --colours-at "$bp,$fp,$bl"
+[ -n "$(win hsv_front "$T/labs.yml")" ] && [ "$(win hsv_front "$T/at.yml")" = "$(win hsv_front "$T/labs.yml")" ] &&
+  [ "$(win hsv_ball "$T/at.yml")" = "$(win hsv_ball "$T/labs.yml")" ] && ok "--colours-at: the search's windows" ||
+  bad "--colours-at windows differ: $(win hsv_front "$T/at.yml") / $(win hsv_front "$T/labs.yml")"
+[ "$(win hsv_front "$T/sw.yml" | cut -d' ' -f2-)" = "$(win hsv_back "$T/labs.yml" | cut -d' ' -f2-)" ] &&
+  ok "--colours-at: patches given swapped, windows swapped" || bad "--colours-at swapped: $(win hsv_front "$T/sw.yml")"
+expect 1 "no coloured blob at (5, 5) px for the ball" -- "$TRACK" --calibrate "$T/x.yml" --image "$T/still.png" --colours-at "$fp,$bp,5,5"
+expect 2 "colours-at 1,2,3: 3 values; wants 6" -- "$TRACK" --calibrate "$T/x.yml" --image "$T/still.png" --colours-at 1,2,3
+expect 2 "choose one" -- "$TRACK" --calibrate "$T/x.yml" --image "$T/still.png" --colours-at "$fp,$bp,$bl" --click-colours
+expect 1 "click-colours needs a display" -- env -u DISPLAY -u WAYLAND_DISPLAY "$TRACK" --calibrate "$T/x.yml" --image "$T/still.png" --click-colours
 "$CAM" --script still --frames 1 --png "$T/plain.png" $LAB --goal-style plain || bad "drl-camera --goal-style plain"
 expect 0 "goal end told by the goal's colour beyond the field" -- "$TRACK" --calibrate "$T/plain.yml" --image "$T/plain.png"
 expect 2 "goal-style round: not one of: lined, plain, open" -- "$CAM" --script still --frames 1 --png "$T/x.png" --goal-style round

@@ -60,6 +60,12 @@ double pct(std::vector<int> v, double p)
 int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *report,
                          std::string *why)
 {
+    return track_sample_colours_at(bgr, cfg, nullptr, report, why);
+}
+
+int track_sample_colours_at(const cv::Mat &bgr, track_config_t *cfg, const double (*at_px)[2],
+                            std::string *report, std::string *why)
+{
     auto failmsg = [&](const std::string &m) {
         if (why)
             *why = m;
@@ -188,9 +194,59 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
         return std::hypot(u1 - u0, v1 - v0) / 0.01;
     };
     const double patch_m2 = cfg->patch_size_m[0] * cfg->patch_size_m[1];
-    int bi = -1, bj = -1;
+    int bi = -1, bj = -1, ball = -1;
     double best = 1e9;
-    for (size_t i = 0; i < blobs.size(); i++)
+    char buf[512];
+    int len = std::snprintf(buf, sizeof buf, "%zu coloured blob(s) on the field (carpet hue %d)",
+                            blobs.size(), carpet_h);
+    for (size_t i = 0; i < blobs.size() && i < 6 && len > 0 && len < (int)sizeof buf - 64; i++)
+        len += std::snprintf(buf + len, sizeof buf - (size_t)len, "%s(%.0f, %.0f) px %.0f px hue %d",
+                             i == 0 ? ": " : ", ", blobs[i].u, blobs[i].v, blobs[i].area,
+                             blobs[i].hue_med);
+    if (at_px) {
+        /* The user says where each is: the blob under the pixel, else the nearest within 12 px
+         * (a click a little off a small patch). No search, no assumption about the heading. */
+        const char *what[3] = {"front patch", "back patch", "ball"};
+        int pick[3];
+        for (int k = 0; k < 3; k++) {
+            const double u = at_px[k][0], v = at_px[k][1];
+            if (!std::isfinite(u) || !std::isfinite(v) || u < 0 || v < 0 || u > bgr.cols - 1 ||
+                v > bgr.rows - 1) {
+                if (why)
+                    *why = std::string("colour sampling: the ") + what[k] +
+                           "'s pixel is outside the image";
+                return TRACK_ERR_ARG;
+            }
+            pick[k] = -1;
+            const int lab = labels.at<int>((int)std::lround(v), (int)std::lround(u));
+            double near = 12;
+            for (size_t i = 0; i < blobs.size(); i++) {
+                if (blobs[i].label == lab) {
+                    pick[k] = (int)i;
+                    break;
+                }
+                const double d = std::hypot(blobs[i].u - u, blobs[i].v - v);
+                if (d < near) {
+                    near = d;
+                    pick[k] = (int)i;
+                }
+            }
+            if (pick[k] < 0) {
+                char m[160];
+                std::snprintf(m, sizeof m, "colour sampling: no coloured blob at (%.0f, %.0f) px "
+                              "for the %s: ", u, v, what[k]);
+                return failmsg(std::string(m) + buf);
+            }
+            for (int j = 0; j < k; j++)
+                if (pick[j] == pick[k])
+                    return failmsg(std::string("colour sampling: the ") + what[j] + " and the " +
+                                   what[k] + " are the same blob: " + buf);
+        }
+        bi = pick[0];
+        bj = pick[1];
+        ball = pick[2];
+    }
+    for (size_t i = 0; i < blobs.size() && !at_px; i++)
         for (size_t j = 0; j < blobs.size(); j++) {
             if (i == j)
                 continue;
@@ -212,22 +268,15 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
                 bj = (int)j;
             }
         }
-    char buf[512];
-    int len = std::snprintf(buf, sizeof buf, "%zu coloured blob(s) on the field (carpet hue %d)",
-                            blobs.size(), carpet_h);
-    for (size_t i = 0; i < blobs.size() && i < 6 && len > 0 && len < (int)sizeof buf - 64; i++)
-        len += std::snprintf(buf + len, sizeof buf - (size_t)len, "%s(%.0f, %.0f) px %.0f px hue %d",
-                             i == 0 ? ": " : ", ", blobs[i].u, blobs[i].v, blobs[i].area,
-                             blobs[i].hue_med);
     if (bi < 0)
         return failmsg(std::string("colour sampling: no pair of patch-sized blobs about ") +
                        std::to_string((int)std::lround(1000 * cfg->patch_distance_m)) +
                        " mm apart: " + buf +
                        ". Put the robot on the field facing the goal, fully in view, in even "
-                       "light, and the ball away from it.");
-    int ball = -1;
+                       "light, and the ball away from it, or say where they are (drl-track "
+                       "--colours-at or --click-colours).");
     double ball_best = 1e9;
-    for (size_t i = 0; i < blobs.size(); i++) {
+    for (size_t i = 0; i < blobs.size() && !at_px; i++) {
         if ((int)i == bi || (int)i == bj)
             continue;
         double k = ppm(blobs[i].u, blobs[i].v, zb), expect = M_PI * std::pow(zb * k, 2);
@@ -239,7 +288,8 @@ int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *r
     }
     if (ball < 0)
         return failmsg(std::string("colour sampling: found the robot but no ball-sized blob: ") +
-                       buf + ". Put the ball on the field, in view, away from the robot.");
+                       buf + ". Put the ball on the field, in view, away from the robot, or "
+                       "say where it is (drl-track --colours-at or --click-colours).");
     /* Windows from each blob's pixels. */
     /* Each blob's core (eroded by two pixels): its blurred rim, and with 4:2:0 chroma a band
      * two pixels wide, mixes in the carpet's colour (orange on green turns yellow). */

@@ -74,6 +74,10 @@ const char *USAGE =
     "  --sample-colours      also learn the HSV windows of the front patch, back patch and ball\n"
     "                        from the frame (robot facing the goal, ball apart, both on the\n"
     "                        field); with --calibrate into OUT.yml, else into --out\n"
+    "  --colours-at LIST     fu,fv,bu,bv,au,av: pixels on the front patch, the back patch and\n"
+    "                        the ball, for --sample-colours instead of its search (the robot\n"
+    "                        may then face any way)\n"
+    "  --click-colours       click those three in a window instead (needs a display)\n"
     "  --out FILE.yml        where --sample-colours without --calibrate writes\n"
     "  --check CONFIG.yml    draw the config's field lines, the border samples, the blobs and\n"
     "                        poses on IMAGE into a PNG and print the field points' error in mm\n"
@@ -167,37 +171,55 @@ bool list_images(const std::string &dir, std::vector<std::string> *out, std::str
     return true;
 }
 
-/* Click mode: the user clicks the four corners in field order, told on the image which corner
+/* Click mode: the user clicks n points in the order of names (the four field corners for
+ * --click, the front patch, back patch and ball for --click-colours), told on the image which
  * comes next; Backspace takes the last click back, Esc cancels. The window has no toolbar (its
  * pixels are the frame's, so a click is a frame pixel). */
-const char *const CLICK_WINDOW = "drl-track --click";
+struct click_task_t {
+    const char *opt;    /* "--click" */
+    const char *alt;    /* the option that gives the same by numbers: "--corners" */
+    const char *intro;  /* "the field's four corners" */
+    const char *item;   /* "corner" */
+    int n;
+    const char *const *names;
+};
 
-bool click_corners(const cv::Mat &frame, double out[4][2], std::string *why)
+const char *const CORNER_NAMES[4] = {
+    "(-L/2,-W/2): far from the goal, right (looking at the goal)",
+    "(+L/2,-W/2): goal line, right", "(+L/2,+W/2): goal line, left",
+    "(-L/2,+W/2): far from the goal, left"};
+const char *const COLOUR_NAMES[3] = {"the front patch", "the back patch", "the ball"};
+const click_task_t CLICK_CORNERS = {"--click", "--corners", "the field's four corners",
+                                    "corner", 4, CORNER_NAMES};
+const click_task_t CLICK_COLOURS = {"--click-colours", "--colours-at",
+                                    "the robot's two patches and the ball", "point", 3,
+                                    COLOUR_NAMES};
+
+bool click_points(const cv::Mat &frame, const click_task_t &t, double (*out)[2], std::string *why)
 {
     const char *disp = std::getenv("DISPLAY"), *way = std::getenv("WAYLAND_DISPLAY");
     if ((!disp || !*disp) && (!way || !*way)) {
-        *why = "--click needs a display (DISPLAY is not set); give the corners with --corners";
+        *why = std::string(t.opt) + " needs a display (DISPLAY is not set); give " + t.intro +
+               " with " + t.alt;
         return false;
     }
-    static const char *const names[4] = {
-        "(-L/2,-W/2): far from the goal, right (looking at the goal)",
-        "(+L/2,-W/2): goal line, right", "(+L/2,+W/2): goal line, left",
-        "(-L/2,+W/2): far from the goal, left"};
+    const std::string window = std::string("drl-track ") + t.opt;
     struct st_t {
         std::vector<cv::Point2d> pts;
-    } st;
-    std::fprintf(stderr, "drl-track: click the field's four corners in the window, in this order:\n");
-    for (int i = 0; i < 4; i++)
-        std::fprintf(stderr, "  %d. %s\n", i + 1, names[i]);
+        size_t n;
+    } st{{}, (size_t)t.n};
+    std::fprintf(stderr, "drl-track: click %s in the window, in this order:\n", t.intro);
+    for (int i = 0; i < t.n; i++)
+        std::fprintf(stderr, "  %d. %s\n", i + 1, t.names[i]);
     std::fprintf(stderr, "  (Backspace: undo the last click; Esc: cancel)\n");
     try {
-        cv::namedWindow(CLICK_WINDOW, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
-        cv::setMouseCallback(CLICK_WINDOW, [](int ev, int x, int y, int, void *u) {
+        cv::namedWindow(window, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+        cv::setMouseCallback(window, [](int ev, int x, int y, int, void *u) {
             auto *s = static_cast<st_t *>(u);
-            if (ev == cv::EVENT_LBUTTONDOWN && s->pts.size() < 4)
+            if (ev == cv::EVENT_LBUTTONDOWN && s->pts.size() < s->n)
                 s->pts.emplace_back(x, y);
         }, &st);
-        while (st.pts.size() < 4) {
+        while (st.pts.size() < st.n) {
             cv::Mat show = frame.channels() == 1 ? cv::Mat() : frame.clone();
             if (frame.channels() == 1)
                 cv::cvtColor(frame, show, cv::COLOR_GRAY2BGR);
@@ -206,17 +228,17 @@ bool click_corners(const cv::Mat &frame, double out[4][2], std::string *why)
                 cv::putText(show, std::to_string(i + 1), st.pts[i] + cv::Point2d(6, -6),
                             cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 255), 1);
             }
-            std::string line = "corner " + std::to_string(st.pts.size() + 1) + "/4 " +
-                               names[st.pts.size()];
+            std::string line = std::string(t.item) + " " + std::to_string(st.pts.size() + 1) +
+                               "/" + std::to_string(t.n) + " " + t.names[st.pts.size()];
             // outlined text, so that it reads on any field and hides little of it
             cv::putText(show, line, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
                         cv::Scalar(0, 0, 0), 3);
             cv::putText(show, line, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
                         cv::Scalar(255, 255, 255), 1);
-            cv::imshow(CLICK_WINDOW, show);
+            cv::imshow(window, show);
             int k = cv::waitKey(30);
             if (k == 27) {
-                *why = "--click: cancelled";
+                *why = std::string(t.opt) + ": cancelled";
                 cv::destroyAllWindows();
                 return false;
             }
@@ -225,10 +247,10 @@ bool click_corners(const cv::Mat &frame, double out[4][2], std::string *why)
         }
         cv::destroyAllWindows();
     } catch (const cv::Exception &e) {
-        *why = std::string("--click: cannot open a window: ") + e.msg;
+        *why = std::string(t.opt) + ": cannot open a window: " + e.msg;
         return false;
     }
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < t.n; i++) {
         out[i][0] = st.pts[(size_t)i].x;
         out[i][1] = st.pts[(size_t)i].y;
     }
@@ -334,16 +356,18 @@ int main(int argc, char **argv)
     std::string track_channel = DRL_CHANNEL_TRACK, lcm_in, lcm_out, images_dir, intrinsics_path;
     std::string csv_path, check_config, png_out, out_path, intr_out;
     bool have_lcm_in = false, have_lcm_out = false, publish = true, print = false, quiet = false;
-    bool click = false, sample = false, have_corners = false;
+    bool click = false, sample = false, have_corners = false, click_colours = false;
+    bool have_colours_at = false;
     double camera_height = 0, square = 0;
-    double corners[4][2];
+    double corners[4][2], colours_at[3][2];
     int board_cols = 0, board_rows = 0;
     long max_frames = -1;
     int threads = 1;
     enum {
         O_CONFIG = 256, O_CALIBRATE, O_CAMH, O_DEVICE, O_VIDEO, O_IMAGE, O_IMAGES, O_LCMIN,
         O_IMGCH, O_LCMOUT, O_TRKCH, O_NOPUB, O_PRINT, O_CSV, O_MAXF, O_THREADS, O_QUIET,
-        O_INTR, O_CORNERS, O_CLICK, O_SAMPLE, O_OUT, O_CHECK, O_PNG, O_CALINTR, O_BOARD, O_SQUARE
+        O_INTR, O_CORNERS, O_CLICK, O_SAMPLE, O_OUT, O_CHECK, O_PNG, O_CALINTR, O_BOARD, O_SQUARE,
+        O_COLAT, O_CLICKCOL
     };
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
@@ -369,6 +393,10 @@ int main(int argc, char **argv)
         {"click", no_argument, nullptr, O_CLICK},
         {"sample-colours", no_argument, nullptr, O_SAMPLE},
         {"sample-colors", no_argument, nullptr, O_SAMPLE},
+        {"colours-at", required_argument, nullptr, O_COLAT},
+        {"colors-at", required_argument, nullptr, O_COLAT},
+        {"click-colours", no_argument, nullptr, O_CLICKCOL},
+        {"click-colors", no_argument, nullptr, O_CLICKCOL},
         {"out", required_argument, nullptr, O_OUT},
         {"check", required_argument, nullptr, O_CHECK},
         {"png", required_argument, nullptr, O_PNG},
@@ -406,6 +434,13 @@ int main(int argc, char **argv)
             break;
         case O_CLICK: click = true; break;
         case O_SAMPLE: sample = true; break;
+        case O_COLAT:
+            /* fu,fv,bu,bv,au,av: colours_at[k] = (u_k, v_k), front, back, ball. */
+            if (cli_doubles(PROG, "--colours-at", optarg, 6, 0, 1e5, &colours_at[0][0]) != 0)
+                return 2;
+            have_colours_at = sample = true;
+            break;
+        case O_CLICKCOL: click_colours = sample = true; break;
         case O_OUT: out_path = optarg; break;
         case O_CHECK: check_config = optarg; break;
         case O_PNG: png_out = optarg; break;
@@ -434,6 +469,9 @@ int main(int argc, char **argv)
                     "--calibrate-intrinsics");
     if (have_corners && click)
         usage_error("--corners and --click both give the corners: choose one");
+    if (have_colours_at && click_colours)
+        usage_error("--colours-at and --click-colours both say where the patches and the ball "
+                    "are: choose one");
     if ((have_corners || click || !intrinsics_path.empty() || camera_height > 0) &&
         calibrate_out.empty())
         usage_error("--corners, --click, --intrinsics and --camera-height go with --calibrate");
@@ -592,7 +630,7 @@ int main(int argc, char **argv)
                            std::to_string(ih) + " images, the frame is " +
                            std::to_string(frame.cols) + " x " + std::to_string(frame.rows));
         }
-        if (click && !click_corners(frame, corners, &why))
+        if (click && !click_points(frame, CLICK_CORNERS, corners, &why))
             return die(why);
         track_calib_opts_t co = {intrinsics_path.empty() ? nullptr : &intr, camera_height,
                                  (have_corners || click) ? corners : nullptr, 0, nullptr, nullptr};
@@ -601,7 +639,12 @@ int main(int argc, char **argv)
         if (st != TRACK_OK)
             return die("calibration failed: " + why);
         std::string colours;
-        if (sample && track_sample_colours(frame, &cfg, &colours, &why) != TRACK_OK)
+        if (click_colours && !click_points(frame, CLICK_COLOURS, colours_at, &why))
+            return die(why + " (nothing written)");
+        if (sample && track_sample_colours_at(frame, &cfg,
+                                              (have_colours_at || click_colours) ? colours_at
+                                                                                 : nullptr,
+                                              &colours, &why) != TRACK_OK)
             return die(why + " (nothing written)");
         st = track_config_save(calibrate_out.c_str(), &cfg, &why);
         if (st != TRACK_OK)
@@ -696,7 +739,11 @@ int main(int argc, char **argv)
         if (frame.empty())
             return die("--sample-colours reads a --image, --video or --device frame");
         std::string rep;
-        if (track_sample_colours(frame, &cfg, &rep, &why) != TRACK_OK)
+        if (click_colours && !click_points(frame, CLICK_COLOURS, colours_at, &why))
+            return die(why + " (nothing written)");
+        if (track_sample_colours_at(frame, &cfg,
+                                    (have_colours_at || click_colours) ? colours_at : nullptr,
+                                    &rep, &why) != TRACK_OK)
             return die(why + " (nothing written)");
         if (track_config_save(out_path.c_str(), &cfg, &why) != TRACK_OK)
             return die(why);

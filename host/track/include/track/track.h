@@ -305,6 +305,13 @@ int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *
 int track_sample_colours(const cv::Mat &bgr, track_config_t *cfg, std::string *report,
                          std::string *why);
 
+/* The same with the user saying where each is: at_px[0..2] are image pixels on the front patch,
+ * the back patch and the ball (clicked, or read off the image); each takes the coloured blob
+ * under its pixel, or the nearest within 12 px. The robot may face any way. NULL at_px: the
+ * automatic search above. Also TRACK_ERR_ARG (a pixel outside the image). */
+int track_sample_colours_at(const cv::Mat &bgr, track_config_t *cfg, const double (*at_px)[2],
+                            std::string *report, std::string *why);
+
 /* Intrinsics from frames of a printed chessboard of cols x rows inner corners, squares of
  * square_m (cv::findChessboardCorners, cv::cornerSubPix, cv::calibrateCamera). Fills fx, fy,
  * cx, cy, dist of *cam, the RMS reprojection error (px) and how many frames showed the board.
