@@ -459,6 +459,25 @@ bool hue_in(const track_hsv_t &r, int h)
     return r.h_lo <= r.h_hi ? (h >= r.h_lo && h <= r.h_hi) : (h >= r.h_lo || h <= r.h_hi);
 }
 
+/* Each sampled window takes in its own colour's hue and neither other's, the patch distance is
+ * within dist_tol_m of the truth, and the robot then tracks over n random scenes (p95 robot
+ * < 3 mm, heading < 5 deg, ball < 3 mm, none missed). */
+void assert_windows_and_tracking(camera_t *cam, const camera_config_t &cc,
+                                 const track_config_t &cfg, double dist_tol_m, int n,
+                                 const char *what)
+{
+    const int hf = hue_of(cc.front_bgr), hb = hue_of(cc.back_bgr), hball = hue_of(cc.ball_bgr);
+    assert_true(hue_in(cfg.front, hf) && !hue_in(cfg.front, hb) && !hue_in(cfg.front, hball));
+    assert_true(hue_in(cfg.back, hb) && !hue_in(cfg.back, hf) && !hue_in(cfg.back, hball));
+    assert_true(hue_in(cfg.ball, hball) && !hue_in(cfg.ball, hf) && !hue_in(cfg.ball, hb));
+    assert_true(std::fabs(cfg.patch_distance_m - 2 * cc.patch_offset_m) < dist_tol_m);
+    acc_t a = accuracy(cam, cfg, n, 6, 0);
+    std::printf("# %s: p95 robot %.2f mm, heading %.2f deg, ball %.2f mm, %d missed\n", what,
+                a.pos, a.head, a.ball, a.missed);
+    assert_int_equal(a.missed, 0);
+    assert_true(a.pos < 3 && a.head < 5 && a.ball < 3);
+}
+
 void test_sample_colours_then_track(void **)
 {
     /* Yellow front and azure back patches (not the defaults), MJPG, shadow: the default windows
@@ -485,16 +504,7 @@ void test_sample_colours_then_track(void **)
     std::string rep, why;
     assert_track_ok(track_sample_colours(still, &cfg, &rep, &why), why);
     std::printf("# %s\n", rep.c_str());
-    const int hf = hue_of(cc.front_bgr), hb = hue_of(cc.back_bgr), hball = hue_of(cc.ball_bgr);
-    assert_true(hue_in(cfg.front, hf) && !hue_in(cfg.front, hb) && !hue_in(cfg.front, hball));
-    assert_true(hue_in(cfg.back, hb) && !hue_in(cfg.back, hf) && !hue_in(cfg.back, hball));
-    assert_true(hue_in(cfg.ball, hball) && !hue_in(cfg.ball, hf) && !hue_in(cfg.ball, hb));
-    assert_true(std::fabs(cfg.patch_distance_m - 2 * cc.patch_offset_m) < 0.002);
-    acc_t a = accuracy(cam, cfg, 80, 6, 0);
-    std::printf("# sampled colours, MJPG, shadow, wide lens: p95 robot %.2f mm, heading %.2f deg, "
-                "ball %.2f mm, %d missed\n", a.pos, a.head, a.ball, a.missed);
-    assert_int_equal(a.missed, 0);
-    assert_true(a.pos < 3 && a.head < 5 && a.ball < 3);
+    assert_windows_and_tracking(cam, cc, cfg, 0.002, 80, "sampled colours, MJPG, shadow, wide lens");
     camera_destroy(cam);
 }
 
@@ -510,7 +520,7 @@ void test_sample_colours_at_given_pixels(void **)
     camera_scene_t s = track_sim_still_scene();
     s.robot.theta = M_PI - 0.3;
     cv::Mat still = render(cam, s, 1);
-    const int hf = hue_of(cc.front_bgr), hb = hue_of(cc.back_bgr), hball = hue_of(cc.ball_bgr);
+    const int hf = hue_of(cc.front_bgr), hb = hue_of(cc.back_bgr);
     track_config_t cfg = exact;
     std::string rep, why;
     assert_track_ok(track_sample_colours(still, &cfg, &rep, &why), why);
@@ -530,18 +540,10 @@ void test_sample_colours_at_given_pixels(void **)
     cfg = exact;
     assert_track_ok(track_sample_colours_at(still, &cfg, at, &rep, &why), why);
     std::printf("# at given pixels: %s\n", rep.c_str());
-    assert_true(hue_in(cfg.front, hf) && !hue_in(cfg.front, hb) && !hue_in(cfg.front, hball));
-    assert_true(hue_in(cfg.back, hb) && !hue_in(cfg.back, hf) && !hue_in(cfg.back, hball));
-    assert_true(hue_in(cfg.ball, hball) && !hue_in(cfg.ball, hf) && !hue_in(cfg.ball, hb));
     /* The blobs' centroids sit 1-3 mm further apart than the patches' centres over headings
      * (measured: 39.0-40.9 mm for 38 mm; the seam between the patches is lost to the hue
-     * split), so this tolerance is wider than the search's test at its one heading. */
-    assert_true(std::fabs(cfg.patch_distance_m - 2 * cc.patch_offset_m) < 0.004);
-    acc_t a = accuracy(cam, cfg, 40, 6, 0);
-    std::printf("# colours from given pixels: p95 robot %.2f mm, heading %.2f deg, ball %.2f mm, "
-                "%d missed\n", a.pos, a.head, a.ball, a.missed);
-    assert_int_equal(a.missed, 0);
-    assert_true(a.pos < 3 && a.head < 5 && a.ball < 3);
+     * split), so the distance's tolerance is wider than the search's test at its one heading. */
+    assert_windows_and_tracking(cam, cc, cfg, 0.004, 40, "colours from given pixels");
     /* A pixel on bare carpet, one blob given twice, a pixel outside the image. */
     double bad[3][2];
     std::memcpy(bad, at, sizeof bad);

@@ -535,7 +535,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
     for (int i = 0; i < 4; i++)
         len[i] = cv::norm(corner[(i + 1) % 4] - corner[i]);
     int short0 = (len[0] + len[2] < len[1] + len[3]) ? 0 : 1;  /* sides short0, short0 + 2 */
-    double goal_score[2];
+    double goal_score[2], cs[2];
     for (int kk = 0; kk < 2; kk++) {
         int sd = short0 + 2 * kk;
         cv::Point2d a = corner[sd], b = corner[(sd + 1) % 4], mid = 0.5 * (a + b);
@@ -561,6 +561,8 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         goal_score[kk] = std::max(0.0, acc[0] / std::max(1, cnt[0]) -
                                            std::max(acc[1] / std::max(1, cnt[1]),
                                                     acc[2] / std::max(1, cnt[2])));
+        /* For a goal box without white lines (a plain grey or coloured goal). */
+        cs[kk] = goal_colour_score(bgr, a, b, n, 0.3 * scan, 0.12 * len[sd], 0.3 * scan);
     }
     bool goal_seen =
         std::max(goal_score[0], goal_score[1]) >= 4 * std::min(goal_score[0], goal_score[1]) + 0.5;
@@ -568,17 +570,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
     const char *goal_cue = "the white goal-box lines";
     if (!goal_seen) {
         /* No white lines around the goal: a goal box whose colour differs from what lies beside
-         * it beyond the same side (a plain grey or coloured goal), on one short side only. */
-        double cs[2];
-        for (int kk = 0; kk < 2; kk++) {
-            int sd = short0 + 2 * kk;
-            cv::Point2d a = corner[sd], b = corner[(sd + 1) % 4], mid = 0.5 * (a + b);
-            cv::Point2d d = b - a, n(-d.y, d.x);
-            n *= 1.0 / cv::norm(n);
-            if (n.dot(centre - mid) > 0)
-                n = -n;
-            cs[kk] = goal_colour_score(bgr, a, b, n, 0.3 * scan, 0.12 * len[sd], 0.3 * scan);
-        }
+         * it beyond the same side, on one short side only. */
         const double hi = std::max(cs[0], cs[1]), lo = std::min(cs[0], cs[1]);
         if (hi >= 25 && hi >= 3 * lo) {
             goal_seen = true;
