@@ -348,9 +348,11 @@ const char *CORNERS_HINT =
  * channels). What lies beyond the side (carpet, then floor) may sit a few pixels further out
  * in the middle than at a flank (a barrel lens bows the side outwards, perspective narrows the
  * carpet's margin towards one end): each distance is compared with a flank's nearest match
- * within `slack` pixels, and the middle must differ from both flanks. Returns the largest
- * such difference: a goal box of a colour unlike what lies beside it gives a large value,
- * carpet or floor all along about 0. */
+ * within `slack` pixels, and the middle must differ from both flanks. A goal is also narrow:
+ * just outside its posts (the shoulders, 0.12-0.2 m from the side's middle) it must look like
+ * the flanks again, which a person, a bag or a board lying beyond the whole end does not.
+ * Returns the largest difference of the middle less twice the shoulders': a goal box of a
+ * colour unlike what lies beside it gives a large value, carpet or floor all along about 0. */
 double goal_colour_score(const cv::Mat &bgr, cv::Point2d a, cv::Point2d b, cv::Point2d n,
                          double s0, double s1, double slack)
 {
@@ -358,15 +360,21 @@ double goal_colour_score(const cv::Mat &bgr, cv::Point2d a, cv::Point2d b, cv::P
     const int sl = (int)std::ceil(slack), core = (int)std::floor(s1 - s0) + 1, ns = core + 2 * sl;
     if (core < 3)
         return 0;
-    std::vector<cv::Vec3d> acc[3];
-    std::vector<int> cnt[3];
-    for (int k = 0; k < 3; k++) {
+    enum { MID, FLANK_L, FLANK_R, SHOULDER_L, SHOULDER_R, NBANDS };
+    auto band_of = [](double t) {
+        return (t >= 0.44 && t <= 0.56) ? MID : t <= 0.24 ? FLANK_L : t >= 0.76 ? FLANK_R
+               : (t >= 0.30 && t <= 0.38) ? SHOULDER_L : (t >= 0.62 && t <= 0.70) ? SHOULDER_R
+               : -1;
+    };
+    std::vector<cv::Vec3d> acc[NBANDS];
+    std::vector<int> cnt[NBANDS];
+    for (int k = 0; k < NBANDS; k++) {
         acc[k].assign((size_t)ns, cv::Vec3d());
         cnt[k].assign((size_t)ns, 0);
     }
     for (int i = 0; i < ns; i++)
         for (double t = 0.1; t <= 0.9 + 1e-9; t += 0.005) {
-            const int band = (t >= 0.44 && t <= 0.56) ? 0 : t <= 0.24 ? 1 : t >= 0.76 ? 2 : -1;
+            const int band = band_of(t);
             if (band < 0)
                 continue;
             cv::Point2d p = a + t * (b - a) + (s0 - sl + i) * n;
@@ -378,9 +386,9 @@ double goal_colour_score(const cv::Mat &bgr, cv::Point2d a, cv::Point2d b, cv::P
             cnt[band][(size_t)i]++;
         }
     /* Profiles over 3 pixels of distance each, to average the noise down. */
-    std::vector<cv::Vec3d> prof[3];
-    std::vector<bool> ok[3];
-    for (int k = 0; k < 3; k++)
+    std::vector<cv::Vec3d> prof[NBANDS];
+    std::vector<bool> ok[NBANDS];
+    for (int k = 0; k < NBANDS; k++)
         for (int i = 0; i < ns; i++) {
             cv::Vec3d m{};
             int c = 0;
@@ -391,17 +399,24 @@ double goal_colour_score(const cv::Mat &bgr, cv::Point2d a, cv::Point2d b, cv::P
             ok[k].push_back(c >= 8);
             prof[k].push_back(c > 0 ? 255.0 * m / (m[0] + m[1] + m[2] + 1.0) : m);
         }
+    /* How unlike both flanks band k looks at distance i (-1: not measured). */
+    auto unlike = [&](int k, int i) {
+        if (!ok[k][(size_t)i])
+            return -1.0;
+        double d[2] = {1e18, 1e18};
+        for (int f = 0; f < 2; f++)
+            for (int j = i - sl; j <= i + sl; j++)
+                if (ok[FLANK_L + f][(size_t)j])
+                    d[f] = std::min(d[f], cv::norm(prof[k][(size_t)i] - prof[FLANK_L + f][(size_t)j]));
+        return std::max(d[0], d[1]) < 1e17 ? std::min(d[0], d[1]) : -1.0;
+    };
     double best = 0;
     for (int i = sl; i < sl + core; i++) {
-        if (!ok[0][(size_t)i])
+        const double m = unlike(MID, i);
+        if (m < 0)
             continue;
-        double d[2] = {1e18, 1e18};
-        for (int f = 1; f <= 2; f++)
-            for (int j = i - sl; j <= i + sl; j++)
-                if (ok[f][(size_t)j])
-                    d[f - 1] = std::min(d[f - 1], cv::norm(prof[0][(size_t)i] - prof[f][(size_t)j]));
-        if (std::max(d[0], d[1]) < 1e17)
-            best = std::max(best, std::min(d[0], d[1]));
+        const double sh = std::max({0.0, unlike(SHOULDER_L, i), unlike(SHOULDER_R, i)});
+        best = std::max(best, m - 2 * sh);
     }
     return best;
 }
