@@ -325,6 +325,9 @@ void test_self_calibration_recovers_lens_and_pose(void **)
         assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.06);
         assert_true(e0 < 1.5 && e75 < 1.5);
         if (variant == 2) {
+            /* This view puts a field corner just outside the image (0.5 px); the rest of the
+             * border fits well, so it calibrates, with a warning. */
+            assert_int_equal(rep.corner_at_edge, 1);
             assert_true(std::fabs(got.camera_xyz[2] - C[2]) < 0.02 * C[2]);
             assert_true(std::fabs(rep.focal_px - cc.focal_px) < 0.02 * cc.focal_px);
         }
@@ -389,6 +392,34 @@ void test_shadowed_field_and_corner_fallback(void **)
     assert_int_equal(track_calibrate_field(green, o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
     assert_true(why.find("enclosing") != std::string::npos);
     assert_true(why.find("--corners") != std::string::npos);
+    camera_destroy(cam);
+}
+
+void test_field_cut_by_the_image_edge(void **)
+{
+    /* A long lens, tilted: the far end of the field runs off the image by a few pixels. The
+     * border then fits poorly (its cut side is fitted to what is left) and the field would be
+     * millimetres off; calibration refuses and says why, with the corner and the fit. */
+    camera_config_t cc = preset_camera("lab");
+    cc.focal_px = 688;
+    cc.pos_z = 2.374;
+    cc.tilt_deg = 8.1;
+    cc.yaw_deg = -6.5;
+    cc.k1 = -0.01;
+    camera_t *cam = make_camera(cc);
+    cv::Mat still = render(cam, track_sim_still_scene(), 5);
+    double u, v;
+    camera_project(cam, -FIELD_LENGTH / 2, FIELD_WIDTH / 2, 0, &u, &v);
+    std::printf("# the corner (-L/2, +W/2) is at (%.1f, %.1f) px\n", u, v);
+    assert_true(u < 0); /* the premise: out of the image */
+    track_config_t got = track_default_config();
+    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
+    track_calib_report_t rep{};
+    std::string why;
+    assert_int_equal(track_calibrate_field(still, o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
+    std::printf("# %s\n", why.c_str());
+    assert_true(why.find("image's edge") != std::string::npos);
+    assert_true(why.find("fits poorly") != std::string::npos);
     camera_destroy(cam);
 }
 
@@ -936,6 +967,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_config_with_camera_model_round_trip),
     cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
+    cmocka_unit_test(test_field_cut_by_the_image_edge),
     cmocka_unit_test(test_goal_end_in_every_goal_style),
     cmocka_unit_test(test_sample_colours_then_track),
     cmocka_unit_test(test_sample_colours_at_given_pixels),

@@ -792,6 +792,17 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             *why = "calibration gave an invalid camera: " + reason + "." + CORNERS_HINT;
         return TRACK_ERR_NOTFOUND;
     }
+    /* A border cut by the image's edge gives lines fitted to part of a side, or to the edge.
+     * Where the fitted model puts the field's corners says so (the straight lines' own
+     * intersections lie outside the corners under a barrel lens, and may leave the image while
+     * the border does not). A corner just outside can still fit well (the rest of its sides
+     * holds the model); with a poor fit (below) it is refused. */
+    int edge_corner = -1;
+    for (int kk = 0; kk < 4 && !opts.check_only; kk++) {
+        const double edge = 3, u = c.corners_px[kk][0], v = c.corners_px[kk][1];
+        if (edge_corner < 0 && (u < edge || v < edge || u > W - 1 - edge || v > H - 1 - edge))
+            edge_corner = kk;
+    }
     /* Report: carpet residuals of the samples, and corners. */
     std::vector<cv::Point2d> gpts;
     to_carpet(m, pb.px, &gpts);
@@ -804,6 +815,19 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         res.push_back(e);
     }
     const double rms = std::sqrt(ss / std::max<size_t>(1, gpts.size()));
+    if (edge_corner >= 0 && rms > 0.0005) {
+        char buf[500];
+        const int kk = edge_corner;
+        std::snprintf(buf, sizeof buf,
+                      "the field's corner (%+.2f, %+.2f) m is at or beyond the image's edge, at "
+                      "(%.1f, %.1f) px in a %d x %d image, and the border fits poorly (%.2f mm "
+                      "RMS, max %.2f mm): the whole border, with a few pixels of carpet around "
+                      "it, must be in view (move, turn or raise the camera, or use a wider lens)",
+                      TRACK_CORNERS_M[kk][0], TRACK_CORNERS_M[kk][1], c.corners_px[kk][0],
+                      c.corners_px[kk][1], W, H, 1000 * rms, 1000 * mx);
+        fail(why, buf);
+        return TRACK_ERR_NOTFOUND;
+    }
     if (opts.samples_out)
         *opts.samples_out = pb.px;
     if (opts.residuals_out) {
@@ -825,6 +849,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         report->rms_mm = 1000 * rms;
         report->max_mm = 1000 * mx;
         report->corner_rms_px = crms;
+        report->corner_at_edge = edge_corner >= 0;
         report->focal_px = m.fx;
         report->k1 = m.dist[0];
         report->k2 = m.dist[1];

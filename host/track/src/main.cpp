@@ -661,6 +661,17 @@ int main(int argc, char **argv)
                      cfg.camera_xyz[1], cfg.camera_xyz[2], rep.focal_px, rep.k1, rep.k2,
                      intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)",
                      rep.goal_cue ? rep.goal_cue : "?");
+        if (rep.corner_at_edge)
+            std::fprintf(stderr,
+                         "drl-track: warning: a field corner is at the image's edge (see the "
+                         "corners above): the border fitted well, but a camera that shows the "
+                         "whole border with some carpet around it is safer\n");
+        if (rep.rms_mm > 0.5)
+            std::fprintf(stderr,
+                         "drl-track: warning: the border fits poorly (%.2f mm RMS, max %.2f mm; "
+                         "0.1-0.3 mm is usual): look at drl-track --check %s with this frame "
+                         "for what lies on the lines (an object, a bent or hidden border)\n",
+                         rep.rms_mm, rep.max_mm, calibrate_out.c_str());
         if (intrinsics_path.empty() && camera_height <= 0) {
             /* Whether this frame fixes the height: 1.5 % of it is about 1 mm at the field's
              * corners for the robot's marker 75 mm up. */

@@ -279,6 +279,8 @@ typedef struct {
     double tilt_deg;    /* the optical axis's angle from straight down */
     double height_sd_m; /* self-calibration: how closely the frame alone fixes the camera's
                          * height (3 standard deviations: height_sd in calibrate.cpp); else 0 */
+    int corner_at_edge;   /* 1: a field corner within 3 px of the image's edge or beyond it
+                           * (then the border fitted well, else calibration fails) */
     const char *goal_cue; /* what told the goal's end: the white goal-box lines, the goal's
                            * colour beyond the field, or the order of the given corners */
 } track_calib_report_t;
