@@ -643,6 +643,46 @@ void test_ball_rim_never_joins_a_patch(void **)
  * rays must place it within 2 mm and clearly better than the centroid. (The hardest places are
  * those where the line's edge runs a fraction of a pixel outside the ball's: a third colour
  * too thin to be seen on the ray.) */
+void test_ball_half_hidden_by_the_top(void **)
+{
+    /* A camera 1.6 m up with a 480 px lens, MJPG, motion blur over 1/60 s, the robot pushing
+     * the ball outwards at 0.3 m/s near the end of the field: the top, 75 mm up, leans outwards
+     * in the image over up to half of the ball, and the blur thins what is left of its mask.
+     * The outline fit alone then failed (fewer than 10 outline pixels, the mask broken where
+     * the ball crosses the white goal line) and left the centroid of the visible crescent,
+     * millimetres outwards. */
+    camera_config_t cc = preset_camera("wide");
+    cc.pos_z = 1.6;
+    cc.focal_px = 480;
+    cc.jpeg_quality = 75;
+    cc.exposure_s = 1.0 / 60;
+    track_config_t exact;
+    camera_t *cam = make_camera_config(cc, &exact);
+    track_tracker_t tr(exact);
+    double worst = 0, mean = 0;
+    int n = 0;
+    for (double x = 0.40; x <= 0.68 + 1e-9; x += 0.02)
+        for (double th : {-0.4, 0.0, 0.3}) {
+            camera_scene_t s = ball_at_front(cc, x, 0.05, th, 0.0);
+            s.robot_vel[0] = s.ball_vel[0] = 0.3 * std::cos(th);
+            s.robot_vel[1] = s.ball_vel[1] = 0.3 * std::sin(th);
+            track_result_t r;
+            assert_int_equal(tr.process(render(cam, s, (uint64_t)n), &r), TRACK_OK);
+            assert_true(r.ball_seen && r.robot_seen);
+            const double e = track_sim_error(r, s).ball_mm;
+            worst = std::max(worst, e);
+            mean += e;
+            n++;
+        }
+    mean /= n;
+    std::printf("# ball pushed outwards, half hidden by the top: mean %.2f mm, worst %.2f mm over "
+                "%d frames\n", mean, worst, n);
+    /* Measured: mean 1.55 mm, worst 5.39 mm (at the goal line); the outline fit alone: mean
+     * 1.80 mm, worst 7.90 mm. */
+    assert_true(mean < 2.0 && worst < 6.5);
+    camera_destroy(cam);
+}
+
 void test_ball_edges_across_a_line(void **)
 {
     camera_config_t cc = wide_lab_colours(75);
@@ -974,6 +1014,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_sample_colours_refuses_overlap),
     cmocka_unit_test(test_ball_rim_never_joins_a_patch),
     cmocka_unit_test(test_ball_edges_across_a_line),
+    cmocka_unit_test(test_ball_half_hidden_by_the_top),
     cmocka_unit_test(test_morph_px_odd_and_unbiased),
     cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
     cmocka_unit_test(test_pose_fit_beats_centroids),

@@ -77,6 +77,43 @@ inline double edge_cover(double dist, double w, double *slope)
     return t * t * (3 - 2 * t);
 }
 
+/* Geometric circle fit: least squares of the points' distances from the circle, by
+ * Gauss-Newton from centre (*cx, *cy) and radius r0. Unlike the algebraic fit below, its radius
+ * is not biased short on a short arc. False when it does not converge to a circle. */
+bool circle_fit_geometric(const std::vector<cv::Point2d> &pts, double r0, double *cx,
+                          double *cy, double *r)
+{
+    if (pts.size() < 3 || !(r0 > 0))
+        return false;
+    double x = *cx, y = *cy, rr = r0;
+    for (int it = 0; it < 20; it++) {
+        cv::Matx33d A = cv::Matx33d::zeros();
+        cv::Vec3d g(0, 0, 0);
+        for (const cv::Point2d &p : pts) {
+            const double dx = p.x - x, dy = p.y - y, d = std::hypot(dx, dy);
+            if (!(d > 1e-9))
+                continue;
+            const cv::Vec3d J(-dx / d, -dy / d, -1.0);
+            A += J * J.t();
+            g += (d - rr) * J;
+        }
+        cv::Vec3d step;
+        if (!cv::solve(A, -g, step, cv::DECOMP_CHOLESKY))
+            return false;
+        x += step[0];
+        y += step[1];
+        rr += step[2];
+        if (std::fabs(step[0]) + std::fabs(step[1]) + std::fabs(step[2]) < 1e-6)
+            break;
+    }
+    if (!(rr > 0) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(rr))
+        return false;
+    *cx = x;
+    *cy = y;
+    *r = rr;
+    return true;
+}
+
 /* Algebraic circle fit (Kasa): x^2 + y^2 + D x + E y + F = 0 in least squares, about the points'
  * mean for conditioning. False when the points give no circle. */
 bool circle_fit(const std::vector<cv::Point2d> &pts, double *cx, double *cy, double *r)
@@ -489,9 +526,16 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
                     break;
                 }
         }
-        /* A ball clear of the robot's top: its outline's edge along rays from the centre. */
-        if (!near_top && cfg_.ball_fit)
-            ball_fit_rays(bgr, c);
+        /* Its outline's edges along rays from the centre; next to the robot's top only the rays
+         * clear of the top, with the radius held near the expected one (twice: the first
+         * centre of a half-hidden ball is off towards its visible side). */
+        if (cfg_.ball_fit) {
+            if (!near_top)
+                ball_fit_rays(bgr, c, nullptr);
+            else
+                for (int it = 0; it < 2 && ball_fit_rays(bgr, c, &top_poly_); it++) {
+                }
+        }
         out->ball_px[0] = c[0];
         out->ball_px[1] = c[1];
         out->ball = geo_.to_field(c[0], c[1], zb);
@@ -863,9 +907,12 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
  * (rays whose two colours are too alike dropped, then those far from the first fit) gives the
  * centre. Each ray has its own background, so carpet, a white line or the shadow's edge on one
  * side does not pull the centre as it pulls a centroid of thresholded pixels, nor does a colour
- * window that cuts the blurred rim. Keeps c (returning false) when too few rays are left or the
- * circle found is not the ball's size. */
-bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2])
+ * window that cuts the blurred rim. With `hide` (the robot's top in the image, for a ball next
+ * to it), rays that come within 2.5 px of it are dropped and the circle is fitted geometrically
+ * to the rest (at least 5). Keeps c (returning false) when too few rays are left or the circle
+ * found is not the ball's size. */
+bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
+                                    const std::vector<cv::Point2f> *hide)
 {
     const double R = ball_radius_px(c); /* expected radius, px */
     if (!(R > 2.5))
@@ -904,6 +951,13 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2])
         }
         if (!ok || nin == 0 || nout == 0)
             continue;
+        /* A ray that comes within 2.5 px of the robot's top sees the top, not the ball's edge. */
+        if (hide && cv::pointPolygonTest(*hide, cv::Point2f((float)(c[0] + out_hi * dx),
+                                                            (float)(c[1] + out_hi * dy)), true) > -2.5)
+            continue;
+        if (hide && cv::pointPolygonTest(*hide, cv::Point2f((float)(c[0] + in_hi * dx),
+                                                            (float)(c[1] + in_hi * dy)), true) > -2.5)
+            continue;
         double D[3];
         for (int ch = 0; ch < 3; ch++) {
             pin[ch] /= nin;
@@ -937,9 +991,30 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2])
             continue;
         edges.emplace_back(c[0] + edge * dx, c[1] + edge * dy);
     }
+    double cx = c[0], cy = c[1], rad = 0;
+    if (hide) {
+        /* Part of the outline is hidden: a geometric circle fit (an algebraic one's radius
+         * comes out short on a short arc, which puts the centre too far out), twice: then
+         * without the points more than 1 px off the first. (Holding the radius near the
+         * expected one as well was tried: worse at p95 on pushing videos, better only in the
+         * worst frame.) */
+        if (edges.size() < 5 || !circle_fit_geometric(edges, R, &cx, &cy, &rad))
+            return false;
+        const double cx0 = cx, cy0 = cy, rad0 = rad;
+        ray_kept_.clear();
+        for (const cv::Point2d &p : edges)
+            if (std::fabs(std::hypot(p.x - cx0, p.y - cy0) - rad0) < 1.0)
+                ray_kept_.push_back(p);
+        if (ray_kept_.size() < 5 || !circle_fit_geometric(ray_kept_, R, &cx, &cy, &rad))
+            return false;
+        if (!(std::fabs(rad - R) < 0.35 * R) || std::hypot(cx - c[0], cy - c[1]) > 0.5 * R)
+            return false;
+        c[0] = cx;
+        c[1] = cy;
+        return true;
+    }
     /* A circle through the edge points, twice: then without those more than 1 px off the
      * first circle. */
-    double cx = c[0], cy = c[1], rad = 0;
     if (edges.size() < RAYS / 2 || !circle_fit(edges, &cx, &cy, &rad))
         return false;
     const double cx0 = cx, cy0 = cy, rad0 = rad;

@@ -20,7 +20,8 @@
  *      homography and the same parallax correction from the camera centre;
  *   5. a ball next to the robot can be partly hidden by the robot's top (it is higher, and
  *      off-centre the camera sees past its edge): then the ball's centre comes from a circle
- *      fitted to the part of its outline that does not touch the robot's top in the image;
+ *      fitted to the part of its outline that does not touch the robot's top in the image,
+ *      then refined by the edges along the rays clear of the top (see ball_fit_rays);
  *   6. the robot's pose from the centroids is the start of a fit of the two patch rectangles to
  *      the pixels of its top (config pose_fit; see fit_pose in tracker.cpp): position, heading,
  *      patch sizes and edge blur, the colours solved per step, chroma weighted by a quarter.
@@ -206,7 +207,7 @@ private:
                         double PG[3]);
     double px_per_m(double u, double v, double z, field_point_t *where = nullptr) const;
     bool ball_fit_unhidden(const track_result_t &r, double c[2], bool *near_top);
-    bool ball_fit_rays(const cv::Mat &bgr, double c[2]);
+    bool ball_fit_rays(const cv::Mat &bgr, double c[2], const std::vector<cv::Point2f> *hide);
     double ball_radius_px(const double c[2]) const; /* expected, at image point c; 0: none */
     bool fit_pose(const cv::Mat &bgr, double mid[2], double *theta);
 
