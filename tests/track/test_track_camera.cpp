@@ -395,6 +395,20 @@ void test_shadowed_field_and_corner_fallback(void **)
     camera_destroy(cam);
 }
 
+/* Self-calibration of cam's still frame (the height given) refuses with TRACK_ERR_NOTFOUND;
+ * returns the reason, the frame and the options. */
+std::string calibration_refused(camera_t *cam, cv::Mat *still, track_calib_opts_t *o)
+{
+    *still = render(cam, track_sim_still_scene(), 5);
+    *o = track_calib_opts_t{nullptr, camera_config(cam)->pos_z, nullptr, 0, nullptr, nullptr};
+    track_config_t got = track_default_config();
+    track_calib_report_t rep{};
+    std::string why;
+    assert_int_equal(track_calibrate_field(*still, *o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
+    std::printf("# refused: %s\n", why.c_str());
+    return why;
+}
+
 void test_field_cut_by_the_image_edge(void **)
 {
     /* A long lens, tilted: the far end of the field runs off the image by a few pixels. The
@@ -407,17 +421,13 @@ void test_field_cut_by_the_image_edge(void **)
     cc.yaw_deg = -6.5;
     cc.k1 = -0.01;
     camera_t *cam = make_camera(cc);
-    cv::Mat still = render(cam, track_sim_still_scene(), 5);
     double u, v;
     camera_project(cam, -FIELD_LENGTH / 2, FIELD_WIDTH / 2, 0, &u, &v);
     std::printf("# the corner (-L/2, +W/2) is at (%.1f, %.1f) px\n", u, v);
     assert_true(u < 0); /* the premise: out of the image */
-    track_config_t got = track_default_config();
-    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
-    track_calib_report_t rep{};
-    std::string why;
-    assert_int_equal(track_calibrate_field(still, o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
-    std::printf("# %s\n", why.c_str());
+    cv::Mat still;
+    track_calib_opts_t o;
+    const std::string why = calibration_refused(cam, &still, &o);
     assert_true(why.find("image's edge") != std::string::npos);
     assert_true(why.find("fits poorly") != std::string::npos);
     camera_destroy(cam);
@@ -458,14 +468,12 @@ void test_goal_end_in_every_goal_style(void **)
     cc.goal_style = CAMERA_GOAL_PLAIN;
     std::memcpy(cc.goal_bgr, cc.carpet_bgr, 3);
     camera_t *cam = make_camera(cc);
-    cv::Mat still = render(cam, track_sim_still_scene(), 5);
-    track_config_t got = track_default_config();
-    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
-    track_calib_report_t rep{};
-    std::string why;
-    assert_int_equal(track_calibrate_field(still, o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
-    std::printf("# no goal: %s\n", why.c_str());
+    cv::Mat still;
+    track_calib_opts_t o;
+    std::string why = calibration_refused(cam, &still, &o);
     assert_true(why.find("cannot tell which end") != std::string::npos);
+    track_config_t got = track_default_config();
+    track_calib_report_t rep{};
     const track_config_t t = track_config_from_camera(cam);
     double corners[4][2];
     std::memcpy(corners, t.corners_px, sizeof corners);

@@ -991,38 +991,25 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
             continue;
         edges.emplace_back(c[0] + edge * dx, c[1] + edge * dy);
     }
+    /* A circle through the edge points, twice: then without those more than 1 px off the first
+     * circle. A clear ball: the algebraic fit, at least half the rays. Part of the outline
+     * hidden: a geometric fit (an algebraic one's radius comes out short on a short arc, which
+     * puts the centre too far out), at least 5 rays. (Holding the radius near the expected one
+     * as well was tried: worse at p95 on pushing videos, better only in the worst frame.) */
+    const size_t min_rays = hide ? 5 : RAYS / 2;
     double cx = c[0], cy = c[1], rad = 0;
-    if (hide) {
-        /* Part of the outline is hidden: a geometric circle fit (an algebraic one's radius
-         * comes out short on a short arc, which puts the centre too far out), twice: then
-         * without the points more than 1 px off the first. (Holding the radius near the
-         * expected one as well was tried: worse at p95 on pushing videos, better only in the
-         * worst frame.) */
-        if (edges.size() < 5 || !circle_fit_geometric(edges, R, &cx, &cy, &rad))
-            return false;
-        const double cx0 = cx, cy0 = cy, rad0 = rad;
-        ray_kept_.clear();
-        for (const cv::Point2d &p : edges)
-            if (std::fabs(std::hypot(p.x - cx0, p.y - cy0) - rad0) < 1.0)
-                ray_kept_.push_back(p);
-        if (ray_kept_.size() < 5 || !circle_fit_geometric(ray_kept_, R, &cx, &cy, &rad))
-            return false;
-        if (!(std::fabs(rad - R) < 0.35 * R) || std::hypot(cx - c[0], cy - c[1]) > 0.5 * R)
-            return false;
-        c[0] = cx;
-        c[1] = cy;
-        return true;
-    }
-    /* A circle through the edge points, twice: then without those more than 1 px off the
-     * first circle. */
-    if (edges.size() < RAYS / 2 || !circle_fit(edges, &cx, &cy, &rad))
+    auto fit = [&](const std::vector<cv::Point2d> &pts) {
+        return pts.size() >= min_rays &&
+               (hide ? circle_fit_geometric(pts, R, &cx, &cy, &rad) : circle_fit(pts, &cx, &cy, &rad));
+    };
+    if (!fit(edges))
         return false;
     const double cx0 = cx, cy0 = cy, rad0 = rad;
     ray_kept_.clear();
     for (const cv::Point2d &p : edges)
         if (std::fabs(std::hypot(p.x - cx0, p.y - cy0) - rad0) < 1.0)
             ray_kept_.push_back(p);
-    if (ray_kept_.size() < RAYS / 2 || !circle_fit(ray_kept_, &cx, &cy, &rad))
+    if (!fit(ray_kept_))
         return false;
     if (!(std::fabs(rad - R) < 0.35 * R) || std::hypot(cx - c[0], cy - c[1]) > 0.5 * R)
         return false;
