@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <unistd.h>
@@ -691,6 +692,38 @@ void test_ball_half_hidden_by_the_top(void **)
     camera_destroy(cam);
 }
 
+void test_min_ball_area_follows_the_camera(void **)
+{
+    /* A camera 2.4 m up with a 486 px lens (k1 -0.18, tilted 5.5 deg, the field along the
+     * image's height): a free ball is about 36 px, and pushed by the robot it is up to half
+     * hidden by the top. On lab-like videos of such cameras the default minimum of 25 px lost
+     * the ball in 10-14 of 16 pushing frames (and the robot in up to 5); calibration lowers the
+     * minimum to 30 % of the smallest ball image on the field, measured here against the true
+     * camera's projection of a ball at the field's corners. A close camera keeps the default. */
+    camera_config_t cc = preset_camera("lab");
+    std::tie(cc.pos_z, cc.focal_px, cc.k1, cc.tilt_deg, cc.yaw_deg, cc.shadow) =
+        std::make_tuple(2.4, 486.0, -0.18, 5.5, -90.0, 0.0);
+    auto [cam, still, got, rep] = self_calibrated(cc, cc.pos_z);
+    double r_min = 1e9;
+    for (int kk = 0; kk < 4; kk++) {
+        const double x = TRACK_CORNERS_M[kk][0], y = TRACK_CORNERS_M[kk][1], zb = cc.ball_radius_m;
+        double u0, v0, u1, v1;
+        camera_project(cam, x, y, zb, &u0, &v0);
+        camera_project(cam, x - std::copysign(zb, x), y, zb, &u1, &v1);
+        r_min = std::min(r_min, std::hypot(u1 - u0, v1 - v0));
+    }
+    const double want = 0.3 * M_PI * r_min * r_min;
+    std::printf("# camera 2.4 m up, f 486 px: min_ball_area_px %d (30 %% of the smallest ball "
+                "image, %.1f px, is %.1f)\n", got.min_ball_area_px, M_PI * r_min * r_min, want);
+    assert_true(std::fabs(got.min_ball_area_px - want) <= 1.0);
+    assert_true(got.min_ball_area_px < 25);
+    camera_destroy(cam);
+    /* The lab camera (2 m, 560 px): the ball is larger, the default stays. */
+    auto [cam2, still2, got2, rep2] = self_calibrated(preset_camera("lab"), 2.0);
+    assert_int_equal(got2.min_ball_area_px, track_default_config().min_ball_area_px);
+    camera_destroy(cam2);
+}
+
 void test_ball_edges_across_a_line(void **)
 {
     camera_config_t cc = wide_lab_colours(75);
@@ -1023,6 +1056,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_ball_rim_never_joins_a_patch),
     cmocka_unit_test(test_ball_edges_across_a_line),
     cmocka_unit_test(test_ball_half_hidden_by_the_top),
+    cmocka_unit_test(test_min_ball_area_follows_the_camera),
     cmocka_unit_test(test_morph_px_odd_and_unbiased),
     cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
     cmocka_unit_test(test_pose_fit_beats_centroids),

@@ -871,6 +871,24 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             *why = std::string(buf) + CORNERS_HINT;
         return TRACK_ERR_NOTFOUND;
     }
+    /* A ball pushed by the robot is up to half hidden by its top: with a camera far up or a
+     * wide lens the rest can fall under a fixed minimum area (the default 25 px lost the ball in
+     * most pushing frames of a camera 2.4 m up with f 486 px, where a free ball is 35-38 px).
+     * The minimum is lowered to 30 % of the smallest ball image on the field (at a corner), never
+     * raised above what the config had, and not below 6 px. */
+    {
+        track_geometry_t g(c);
+        double r_min = 1e9;
+        for (int kk = 0; kk < 4; kk++) {
+            const double x = TRACK_CORNERS_M[kk][0], y = TRACK_CORNERS_M[kk][1], zb = c.ball_height_m;
+            double u0, v0, u1, v1;
+            if (g.to_pixel(x, y, zb, &u0, &v0) && g.to_pixel(x - std::copysign(zb, x), y, zb, &u1, &v1))
+                r_min = std::min(r_min, std::hypot(u1 - u0, v1 - v0));
+        }
+        if (r_min < 1e9)
+            c.min_ball_area_px = std::min(c.min_ball_area_px,
+                                          std::max(6, (int)std::lround(0.3 * M_PI * r_min * r_min)));
+    }
     *cfg = c;
     return TRACK_OK;
 }
