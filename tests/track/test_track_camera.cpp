@@ -646,12 +646,6 @@ void test_ball_rim_never_joins_a_patch(void **)
     camera_destroy(cam);
 }
 
-/* The ball's centre from its outline's edges along rays, against the centroid of its colour
- * likelihood, for a ball across a white line (half its background white, half carpet) on the
- * lab camera with a sampled-like ball window that stops short of the rim's yellowish hues: the
- * rays must place it within 2 mm and clearly better than the centroid. (The hardest places are
- * those where the line's edge runs a fraction of a pixel outside the ball's: a third colour
- * too thin to be seen on the ray.) */
 void test_ball_half_hidden_by_the_top(void **)
 {
     /* A camera 1.6 m up with a 480 px lens, MJPG, motion blur over 1/60 s, the robot pushing
@@ -661,10 +655,8 @@ void test_ball_half_hidden_by_the_top(void **)
      * the ball crosses the white goal line) and left the centroid of the visible crescent,
      * millimetres outwards. */
     camera_config_t cc = preset_camera("wide");
-    cc.pos_z = 1.6;
-    cc.focal_px = 480;
-    cc.jpeg_quality = 75;
-    cc.exposure_s = 1.0 / 60;
+    std::tie(cc.pos_z, cc.focal_px, cc.jpeg_quality, cc.exposure_s) =
+        std::make_tuple(1.6, 480.0, 75, 1.0 / 60);
     track_config_t exact;
     camera_t *cam = make_camera_config(cc, &exact);
     track_tracker_t tr(exact);
@@ -724,6 +716,12 @@ void test_min_ball_area_follows_the_camera(void **)
     camera_destroy(cam2);
 }
 
+/* The ball's centre from its outline's edges along rays, against the centroid of its colour
+ * likelihood, for a ball across a white line (half its background white, half carpet) on the
+ * lab camera with a sampled-like ball window that stops short of the rim's yellowish hues: the
+ * rays must place it within 2 mm and clearly better than the centroid. (The hardest places are
+ * those where the line's edge runs a fraction of a pixel outside the ball's: a third colour
+ * too thin to be seen on the ray.) */
 void test_ball_edges_across_a_line(void **)
 {
     camera_config_t cc = wide_lab_colours(75);
