@@ -40,10 +40,8 @@ episodes=${TUNING_EPISODES:-300}
 peaks=${TUNING_PEAKS:-2}
 seeds=${TUNING_SEEDS:-1}
 schemes=${TUNING_SCHEMES:-drl crl5 crl9}
-final_seed=1
 for s in $seeds; do
   case $s in ''|*[!0-9]*) echo "$0: TUNING_SEEDS: '$s' is not a non-negative integer" >&2; exit 2 ;; esac
-  [ "$s" -lt "$final_seed" ] || final_seed=$((s + 1))
 done
 for scheme in $schemes; do
   case $scheme in drl|crl5|crl9) ;; *) echo "$0: TUNING_SCHEMES: '$scheme' is not one of drl crl5 crl9" >&2; exit 2 ;; esac
@@ -87,6 +85,6 @@ SPEC
   "$DRL_PYTHON" tools/drl-sweep hillclimb "$out/$scheme.toml" --out "$out/$scheme" "$@"
 done
 climb_end=$(date +%s.%N)
-"$DRL_PYTHON" tools/tuning_report.py "$out" --seed "$final_seed" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
+"$DRL_PYTHON" tools/tuning_report.py "$out" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
 echo
 cat "$out/tuning.md"

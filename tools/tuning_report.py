@@ -61,7 +61,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     out = Path(args.out)
     specs = {}
-    for scheme in ("drl", "crl5", "crl9"):
+    for scheme in TABLE2:
         try:
             specs[scheme] = json.loads((out / scheme / "spec.json").read_text())
         except (OSError, ValueError):
@@ -73,7 +73,7 @@ def main(argv=None):
         print(f"tuning_report: warning: seed {args.seed} is one the climbs used; its runs "
               "flatter the point they picked", file=sys.stderr)
     rows, js = [], {}
-    for scheme in ("drl", "crl5", "crl9"):
+    for scheme in TABLE2:
         f = out / scheme / "hillclimb.json"
         if not f.exists():
             print(f"tuning_report: {f} missing: {scheme} not climbed (yet); left out",

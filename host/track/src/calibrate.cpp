@@ -564,8 +564,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         double acc[3] = {0, 0, 0};
         int cnt[3] = {0, 0, 0};
         for (double t = 0.06; t <= 0.94 + 1e-9; t += 0.02) {
-            const int band = (t >= 0.3 - 1e-9 && t <= 0.7 + 1e-9) ? 0 : t < 0.5 ? 1 : 2;
-            if ((t > 0.24 && t < 0.3 - 1e-9) || (t > 0.7 + 1e-9 && t < 0.76))
+            /* middle 0.3..0.7, flanks up to 0.24 and from 0.76 */
+            const int band = (t >= 0.3 - 1e-9 && t <= 0.7 + 1e-9) ? 0
+                             : t <= 0.24 ? 1 : t >= 0.76 ? 2 : -1;
+            if (band < 0)
                 continue;
             for (double s2 = 0.25 * scan; s2 <= 0.18 * len[sd]; s2 += 0.5) {
                 cv::Point2d p = a + t * (b - a) + s2 * n;
@@ -798,9 +800,9 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
      * the border does not). A corner just outside can still fit well (the rest of its sides
      * holds the model); with a poor fit (below) it is refused. */
     int edge_corner = -1;
-    for (int kk = 0; kk < 4 && !opts.check_only; kk++) {
+    for (int kk = 0; kk < 4 && !opts.check_only && edge_corner < 0; kk++) {
         const double edge = 3, u = c.corners_px[kk][0], v = c.corners_px[kk][1];
-        if (edge_corner < 0 && (u < edge || v < edge || u > W - 1 - edge || v > H - 1 - edge))
+        if (u < edge || v < edge || u > W - 1 - edge || v > H - 1 - edge)
             edge_corner = kk;
     }
     /* Report: carpet residuals of the samples, and corners. */
@@ -877,13 +879,14 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
      * The minimum is lowered to 30 % of the smallest ball image on the field (at a corner), never
      * raised above what the config had, and not below 6 px. */
     {
+        /* The ball's radius in the image is its centre's height at the tracker's scale there. */
         track_geometry_t g(c);
         double r_min = 1e9;
         for (int kk = 0; kk < 4; kk++) {
-            const double x = TRACK_CORNERS_M[kk][0], y = TRACK_CORNERS_M[kk][1], zb = c.ball_height_m;
-            double u0, v0, u1, v1;
-            if (g.to_pixel(x, y, zb, &u0, &v0) && g.to_pixel(x - std::copysign(zb, x), y, zb, &u1, &v1))
-                r_min = std::min(r_min, std::hypot(u1 - u0, v1 - v0));
+            const double ppm = g.px_per_m(TRACK_CORNERS_M[kk][0], TRACK_CORNERS_M[kk][1],
+                                          c.ball_height_m);
+            if (ppm > 0)
+                r_min = std::min(r_min, c.ball_height_m * ppm);
         }
         if (r_min < 1e9)
             c.min_ball_area_px = std::min(c.min_ball_area_px,

@@ -562,6 +562,15 @@ int main(int argc, char **argv)
         if (st != TRACK_OK)
             return die("bad config: " + why);
     }
+    /* --sample-colours on a frame: the search, or the pixels --colours-at or --click-colours
+     * give. False with the reason in why. */
+    auto sample_colours = [&](const cv::Mat &frame, std::string *rep) {
+        if (click_colours && !click_points(frame, CLICK_COLOURS, colours_at, &why))
+            return false;
+        const bool given = have_colours_at || click_colours;
+        return track_sample_colours_at(frame, &cfg, given ? colours_at : nullptr, rep, &why) ==
+               TRACK_OK;
+    };
 
     /* Frames from a capture (device, video, image) or from LCM. */
     cv::VideoCapture cap;
@@ -639,12 +648,7 @@ int main(int argc, char **argv)
         if (st != TRACK_OK)
             return die("calibration failed: " + why);
         std::string colours;
-        if (click_colours && !click_points(frame, CLICK_COLOURS, colours_at, &why))
-            return die(why + " (nothing written)");
-        if (sample && track_sample_colours_at(frame, &cfg,
-                                              (have_colours_at || click_colours) ? colours_at
-                                                                                 : nullptr,
-                                              &colours, &why) != TRACK_OK)
+        if (sample && !sample_colours(frame, &colours))
             return die(why + " (nothing written)");
         st = track_config_save(calibrate_out.c_str(), &cfg, &why);
         if (st != TRACK_OK)
@@ -750,11 +754,7 @@ int main(int argc, char **argv)
         if (frame.empty())
             return die("--sample-colours reads a --image, --video or --device frame");
         std::string rep;
-        if (click_colours && !click_points(frame, CLICK_COLOURS, colours_at, &why))
-            return die(why + " (nothing written)");
-        if (track_sample_colours_at(frame, &cfg,
-                                    (have_colours_at || click_colours) ? colours_at : nullptr,
-                                    &rep, &why) != TRACK_OK)
+        if (!sample_colours(frame, &rep))
             return die(why + " (nothing written)");
         if (track_config_save(out_path.c_str(), &cfg, &why) != TRACK_OK)
             return die(why);

@@ -81,3 +81,12 @@ bool track_geometry_t::to_pixel(double x, double y, double z, double *u, double 
     return true;
 }
 
+double track_geometry_t::px_per_m(double x, double y, double z) const
+{
+    double u0, v0, u1, v1, u2, v2;
+    const double d = 0.01;
+    if (!std::isfinite(x) || !to_pixel(x, y, z, &u0, &v0) || !to_pixel(x + d, y, z, &u1, &v1) ||
+        !to_pixel(x, y + d, z, &u2, &v2))
+        return 0;
+    return std::sqrt(std::fabs((u1 - u0) * (v2 - v0) - (v1 - v0) * (u2 - u0))) / d;
+}

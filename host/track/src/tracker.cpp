@@ -390,13 +390,7 @@ double track_tracker_t::px_per_m(double u, double v, double z, field_point_t *wh
     field_point_t p = geo_.to_field(u, v, z);
     if (where)
         *where = p;
-    double u0, v0, u1, v1, u2, v2;
-    const double d = 0.01;
-    if (!std::isfinite(p.x) || !geo_.to_pixel(p.x, p.y, z, &u0, &v0) ||
-        !geo_.to_pixel(p.x + d, p.y, z, &u1, &v1) || !geo_.to_pixel(p.x, p.y + d, z, &u2, &v2))
-        return 0;
-    /* sqrt of the local area scale: pixels per metre averaged over directions. */
-    return std::sqrt(std::fabs((u1 - u0) * (v2 - v0) - (v1 - v0) * (u2 - u0))) / d;
+    return geo_.px_per_m(p.x, p.y, z);
 }
 
 int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
@@ -527,14 +521,13 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
                 }
         }
         /* Its outline's edges along rays from the centre; next to the robot's top only the rays
-         * clear of the top, with the radius held near the expected one (twice: the first
-         * centre of a half-hidden ball is off towards its visible side). */
+         * clear of the top, twice (the first centre of a half-hidden ball is off towards its
+         * visible side). */
         if (cfg_.ball_fit) {
             if (!near_top)
                 ball_fit_rays(bgr, c, nullptr);
-            else
-                for (int it = 0; it < 2 && ball_fit_rays(bgr, c, &top_poly_); it++) {
-                }
+            else if (ball_fit_rays(bgr, c, &top_poly_))
+                ball_fit_rays(bgr, c, &top_poly_);
         }
         out->ball_px[0] = c[0];
         out->ball_px[1] = c[1];
@@ -934,8 +927,16 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
     };
     std::vector<cv::Point2d> &edges = ray_edges_;
     edges.clear();
+    /* Whether the ray's sample at rho comes within 2.5 px of the robot's top (it would see the
+     * top, not the ball's edge). */
+    auto by_top = [&](double rho, double dx, double dy) {
+        return hide && cv::pointPolygonTest(*hide, cv::Point2f((float)(c[0] + rho * dx),
+                                                               (float)(c[1] + rho * dy)), true) > -2.5;
+    };
     for (int k = 0; k < RAYS; k++) {
         const double a = 2 * M_PI * k / RAYS, dx = std::cos(a), dy = std::sin(a);
+        if (by_top(out_hi, dx, dy) || by_top(in_hi, dx, dy))
+            continue;
         double pin[3] = {0, 0, 0}, pout[3] = {0, 0, 0}, q[3] = {0, 0, 0};
         int nin = 0, nout = 0;
         bool ok = true;
@@ -950,13 +951,6 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
                 pout[ch] += q[ch];
         }
         if (!ok || nin == 0 || nout == 0)
-            continue;
-        /* A ray that comes within 2.5 px of the robot's top sees the top, not the ball's edge. */
-        if (hide && cv::pointPolygonTest(*hide, cv::Point2f((float)(c[0] + out_hi * dx),
-                                                            (float)(c[1] + out_hi * dy)), true) > -2.5)
-            continue;
-        if (hide && cv::pointPolygonTest(*hide, cv::Point2f((float)(c[0] + in_hi * dx),
-                                                            (float)(c[1] + in_hi * dy)), true) > -2.5)
             continue;
         double D[3];
         for (int ch = 0; ch < 3; ch++) {

@@ -160,6 +160,9 @@ public:
     field_point_t to_field(double u, double v, double z) const;
     /* The image point of the field point (x, y) at height z; false if behind the camera. */
     bool to_pixel(double x, double y, double z, double *u, double *v) const;
+    /* Image pixels per metre at the field point (x, y) at height z, averaged over directions
+     * (the square root of the local area scale); 0 if it does not project. */
+    double px_per_m(double x, double y, double z) const;
     /* The camera centre in the field frame. */
     cv::Vec3d centre() const { return C_; }
 
