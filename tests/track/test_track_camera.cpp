@@ -269,11 +269,11 @@ struct self_cal_t {
     track_config_t got;
     track_calib_report_t rep;
 };
-self_cal_t self_calibrated(const camera_config_t &cc, double height_m)
+self_cal_t self_calibrated(const camera_config_t &cc, double height_m, int tangential = 0)
 {
     self_cal_t r{make_camera(cc), cv::Mat(), track_default_config(), {}};
     r.still = render(r.cam, track_sim_still_scene(), 5);
-    track_calib_opts_t o = {nullptr, height_m, nullptr, 0, nullptr, nullptr};
+    track_calib_opts_t o = {nullptr, height_m, nullptr, 0, nullptr, nullptr, tangential};
     std::string why;
     assert_track_ok(track_calibrate_field(r.still, o, &r.got, &r.rep, &why), why);
     return r;
@@ -335,7 +335,7 @@ void test_self_calibration_recovers_lens_and_pose(void **)
         /* With the true intrinsics, the pose alone is better still. */
         const track_camera_t in = track_sim_camera_model(cam); /* its pose is not used */
         track_config_t got2 = track_default_config();
-        track_calib_opts_t o2 = {&in, 0, nullptr, 0, nullptr, nullptr};
+        track_calib_opts_t o2 = {&in, 0, nullptr, 0, nullptr, nullptr, 0};
         assert_int_equal(track_calibrate_field(still, o2, &got2, &rep, &why), TRACK_OK);
         const double f0 = model_error_mm(cam, got2, 0), f75 = model_error_mm(cam, got2, 0.075);
         std::printf("# with intrinsics %d: worst field error %.2f mm at 0, %.2f mm at 75 mm\n",
@@ -343,6 +343,35 @@ void test_self_calibration_recovers_lens_and_pose(void **)
         assert_true(f0 < 0.7 && f75 < 0.7);
         camera_destroy(cam);
     }
+}
+
+void test_self_calibration_with_tangential_distortion(void **)
+{
+    /* The wide lens with tangential distortion too (p1 0.004, p2 -0.003: a lens off-centre on
+     * its sensor), the camera's height given. Fitting f, k1, k2 alone bends the field to fit
+     * (3-4 mm off at the marker height, tools/track_cameras.py's `tangential`); with
+     * fit_tangential p1 and p2 come back and the field is in place. */
+    camera_config_t cc = preset_camera("wide");
+    cc.p1 = 0.004;
+    cc.p2 = -0.003;
+    cc.tilt_deg = 5;
+    double worst[2];
+    for (int tang = 0; tang < 2; tang++) {
+        auto [cam, still, got, rep] = self_calibrated(cc, cc.pos_z, tang);
+        worst[tang] = std::max(model_error_mm(cam, got, 0), model_error_mm(cam, got, 0.075));
+        std::printf("# tangential lens, fit_tangential %d: f %.1f (true %.1f), k1 %.4f, p1 %.5f "
+                    "(true %.4f), p2 %.5f (true %.4f); worst field error %.2f mm\n", tang,
+                    rep.focal_px, cc.focal_px, rep.k1, rep.p1, cc.p1, rep.p2, cc.p2, worst[tang]);
+        if (tang) {
+            assert_true(std::fabs(rep.p1 - cc.p1) < 0.001);
+            assert_true(std::fabs(rep.p2 - cc.p2) < 0.001);
+        } else {
+            assert_true(rep.p1 == 0 && rep.p2 == 0);
+        }
+        camera_destroy(cam);
+    }
+    assert_true(worst[1] < 1.5); /* the bound of the self-calibration test above */
+    assert_true(worst[0] > 2 * worst[1]);
 }
 
 void test_shadowed_field_and_corner_fallback(void **)
@@ -366,7 +395,7 @@ void test_shadowed_field_and_corner_fallback(void **)
     const int min_line = std::min({line_dark[0], line_dark[1], line_dark[2]});
     assert_true(min_line < 120);
     track_config_t got = track_default_config();
-    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr};
+    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr, 0};
     track_calib_report_t rep{};
     std::string why;
     assert_track_ok(track_calibrate_field(img, o, &got, &rep, &why), why);
@@ -385,7 +414,7 @@ void test_shadowed_field_and_corner_fallback(void **)
         corners[i][1] = t.corners_px[i][1] + rng.uniform(-3.0, 3.0);
     }
     track_config_t got2 = track_default_config();
-    track_calib_opts_t o2 = {nullptr, cc.pos_z, corners, 0, nullptr, nullptr};
+    track_calib_opts_t o2 = {nullptr, cc.pos_z, corners, 0, nullptr, nullptr, 0};
     assert_int_equal(track_calibrate_field(img, o2, &got2, &rep, &why), TRACK_OK);
     assert_true(model_error_mm(cam, got2, 0.075) < 1.5);
     /* No border at all: the error says what was found and what to try. */
@@ -401,7 +430,7 @@ void test_shadowed_field_and_corner_fallback(void **)
 std::string calibration_refused(camera_t *cam, cv::Mat *still, track_calib_opts_t *o)
 {
     *still = render(cam, track_sim_still_scene(), 5);
-    *o = track_calib_opts_t{nullptr, camera_config(cam)->pos_z, nullptr, 0, nullptr, nullptr};
+    *o = track_calib_opts_t{nullptr, camera_config(cam)->pos_z, nullptr, 0, nullptr, nullptr, 0};
     track_config_t got = track_default_config();
     track_calib_report_t rep{};
     std::string why;
@@ -598,6 +627,41 @@ void test_sample_colours_at_given_pixels(void **)
     bad[1][0] = 5000;
     assert_int_equal(track_sample_colours_at(still, &cfg, bad, &rep, &why), TRACK_ERR_ARG);
     assert_true(why.find("outside the image") != std::string::npos);
+    camera_destroy(cam);
+}
+
+void test_robot_in_deep_shadow_is_seen(void **)
+{
+    /* A dim field (a strong lighting gradient, vignetting) with a deep soft shadow, 60 % gain
+     * loss at its core: the colours sampled from a still frame with the robot in the light
+     * must still find the patches at the field's dark end, in the shadow and the gradient's
+     * low side, where the blue patch falls to V 35-45 (the carpet there: V 40). A value floor
+     * of 60 lost the robot in 5 of 100 random frames of this camera, all there. */
+    camera_config_t cc = preset_camera("dim");
+    track_config_t cfg;
+    camera_t *cam = make_camera_config(cc, &cfg);
+    std::string rep, why;
+    assert_track_ok(track_sample_colours(render(cam, track_sim_still_scene(), 1), &cfg, &rep, &why),
+                    why);
+    std::printf("# %s\n", rep.c_str());
+    track_tracker_t tr(cfg);
+    int seen = 0, n = 0;
+    double worst = 0;
+    for (int k = 0; k < 16; k++, n++) {
+        camera_scene_t s = track_sim_still_scene();
+        s.robot.x = -0.6 + 0.03 * std::cos(3.0 * k);
+        s.robot.y = 0.02 + 0.017 * k;
+        s.robot.theta = -M_PI + k * (2 * M_PI / 16);
+        track_result_t r;
+        assert_int_equal(tr.process(render(cam, s, (uint64_t)k + 2), &r), TRACK_OK);
+        if (r.robot_seen) {
+            seen++;
+            worst = std::max(worst, track_sim_error(r, s).robot_mm);
+        }
+    }
+    std::printf("# robot at the dark end: seen %d of %d, worst %.2f mm\n", seen, n, worst);
+    assert_int_equal(seen, n);
+    assert_true(worst < 2.0);
     camera_destroy(cam);
 }
 
@@ -1045,11 +1109,13 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_intrinsics_ros_camera_info),
     cmocka_unit_test(test_config_with_camera_model_round_trip),
     cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
+    cmocka_unit_test(test_self_calibration_with_tangential_distortion),
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
     cmocka_unit_test(test_field_cut_by_the_image_edge),
     cmocka_unit_test(test_goal_end_in_every_goal_style),
     cmocka_unit_test(test_sample_colours_then_track),
     cmocka_unit_test(test_sample_colours_at_given_pixels),
+    cmocka_unit_test(test_robot_in_deep_shadow_is_seen),
     cmocka_unit_test(test_sample_colours_refuses_overlap),
     cmocka_unit_test(test_ball_rim_never_joins_a_patch),
     cmocka_unit_test(test_ball_edges_across_a_line),

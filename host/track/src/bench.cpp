@@ -34,7 +34,8 @@ const char *USAGE =
     "  --preset NAME      camera: default (pinhole, project colours), wide (k1 -0.1, k2 0.01,\n"
     "                     f 560 px, more vignetting), lab (wide + soft shadow, MJPG quality 75,\n"
     "                     motion blur 1/60 s, yellow/azure patches, robot out of view in 10% of\n"
-    "                     frames), harsh (lab + k1 -0.15, k2 0.03, tilt 5 deg, more noise)\n"
+    "                     frames), harsh (lab + k1 -0.15, k2 0.03, tilt 5 deg, more noise),\n"
+    "                     dim (pinhole; strong light gradient, vignetting, 60% shadow, noise)\n"
     "  --calib MODE       where the config comes from: exact (the camera's true model), self\n"
     "                     (drl-track --calibrate on a still frame, no intrinsics), intrinsics\n"
     "                     (the same with the camera's true intrinsics, as from a chessboard)\n"
@@ -88,7 +89,7 @@ int main(int argc, char **argv)
         {"supersample", required_argument, nullptr, 'S'},
         {nullptr, 0, nullptr, 0},
     };
-    static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", nullptr};
+    static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", "dim", nullptr};
     static const char *const CALIBS[] = {"exact", "self", "intrinsics", nullptr};
     int o;
     while ((o = cli_getopt(PROG, USAGE, argc, argv, opts, nullptr)) != -1) {
@@ -144,7 +145,7 @@ int main(int argc, char **argv)
         /* With --calib intrinsics, only the model's intrinsics are used (not its pose). */
         const track_camera_t in = track_sim_camera_model(cam);
         track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, height, nullptr, 0,
-                                 nullptr, nullptr};
+                                 nullptr, nullptr, 0};
         track_calib_report_t rep;
         std::string why;
         auto t0 = std::chrono::steady_clock::now();

@@ -185,6 +185,10 @@ void unpack(const std::vector<double> &p, bool self_cal, model_t *m)
         m->fx = m->fy = p[6];
         m->dist[0] = p[7];
         m->dist[1] = p[8];
+        if (p.size() > 9) {
+            m->dist[2] = p[9];
+            m->dist[3] = p[10];
+        }
     }
 }
 
@@ -714,6 +718,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         p.push_back(m.fx);
         p.push_back(0);
         p.push_back(0);
+        if (opts.fit_tangential) {
+            p.push_back(0);
+            p.push_back(0);
+        }
     }
     auto refresh = [&]() {
         pb.px.clear();
@@ -855,6 +863,8 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         report->focal_px = m.fx;
         report->k1 = m.dist[0];
         report->k2 = m.dist[1];
+        report->p1 = m.dist[2];
+        report->p2 = m.dist[3];
         report->height_sd_m = self_cal ? height_sd(pb, p) : 0;
         cv::Matx33d R;
         cv::Rodrigues(m.rvec, R);
@@ -904,6 +914,6 @@ int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *
             *why = "camera height must be > 0";
         return TRACK_ERR_ARG;
     }
-    track_calib_opts_t o = {nullptr, camera_height_m, nullptr, 0, nullptr, nullptr};
+    track_calib_opts_t o = {nullptr, camera_height_m, nullptr, 0, nullptr, nullptr, 0};
     return track_calibrate_field(bgr, o, cfg, nullptr, why);
 }

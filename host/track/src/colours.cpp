@@ -362,12 +362,16 @@ int track_sample_colours_at(const cv::Mat &bgr, track_config_t *cfg, const doubl
         }
         w[i].h_lo = (cores[i].lo - std::max(0, m_lo) + 180) % 180;
         w[i].h_hi = (cores[i].hi + std::max(0, m_hi)) % 180;
-        /* Saturation and value drop at blurred edges and in shadow: generous lower bounds, but
-         * not below V 60, where hue is mostly noise (dark rim pixels then bias the centroids:
-         * the robot's p95 on the lab camera was 1.2 mm with V >= 46, 0.8 mm with V >= 60). */
+        /* Saturation and value drop at blurred edges and in shadow: generous lower bounds
+         * (40 % of the patch's own darker pixels in the still frame), but not below V 30, where
+         * hue is mostly noise. With centroids alone a floor of 60 was better on the lab camera
+         * (robot p95 0.8 mm against 1.2 with V >= 46: dark rim pixels biased them); with the
+         * pose fit the floor changes nothing there (its windows start at V 60 or more anyway),
+         * and on a dim camera with a deep shadow a floor of 60 lost the robot where the light
+         * is lowest (the blue patch at V 35-45): test_robot_in_deep_shadow_is_seen. */
         w[i].s_lo = std::max(50, cores[i].s10 / 2);
         w[i].s_hi = 255;
-        w[i].v_lo = std::max(60, (int)(0.4 * cores[i].v10));
+        w[i].v_lo = std::max(30, (int)(0.4 * cores[i].v10));
         w[i].v_hi = 255;
     }
     track_hsv_t wf = w[0], wb = w[1], wball = w[2];

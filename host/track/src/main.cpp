@@ -65,6 +65,8 @@ const char *USAGE =
     "                        distortion_coefficients) or ROS camera_info YAML\n"
     "  --camera-height M     camera height above the carpet, 0.2..20 m, a prior for the\n"
     "                        self-calibration (default: 2.0 m, held loosely)\n"
+    "  --tangential          self-calibration also fits the tangential distortion p1, p2 (a\n"
+    "                        lens off-centre or tilted on its sensor; default: p1 = p2 = 0)\n"
     "  --corners LIST        u0,v0,u1,v1,u2,v2,u3,v3: the field corners in pixels (centres of\n"
     "                        the border lines), field corners (-L/2,-W/2), (+L/2,-W/2),\n"
     "                        (+L/2,+W/2), (-L/2,+W/2): the right end of the own goal line seen\n"
@@ -357,7 +359,7 @@ int main(int argc, char **argv)
     std::string csv_path, check_config, png_out, out_path, intr_out;
     bool have_lcm_in = false, have_lcm_out = false, publish = true, print = false, quiet = false;
     bool click = false, sample = false, have_corners = false, click_colours = false;
-    bool have_colours_at = false;
+    bool have_colours_at = false, tangential = false;
     double camera_height = 0, square = 0;
     double corners[4][2], colours_at[3][2];
     int board_cols = 0, board_rows = 0;
@@ -367,13 +369,14 @@ int main(int argc, char **argv)
         O_CONFIG = 256, O_CALIBRATE, O_CAMH, O_DEVICE, O_VIDEO, O_IMAGE, O_IMAGES, O_LCMIN,
         O_IMGCH, O_LCMOUT, O_TRKCH, O_NOPUB, O_PRINT, O_CSV, O_MAXF, O_THREADS, O_QUIET,
         O_INTR, O_CORNERS, O_CLICK, O_SAMPLE, O_OUT, O_CHECK, O_PNG, O_CALINTR, O_BOARD, O_SQUARE,
-        O_COLAT, O_CLICKCOL
+        O_COLAT, O_CLICKCOL, O_TANG
     };
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
         {"config", required_argument, nullptr, O_CONFIG},
         {"calibrate", required_argument, nullptr, O_CALIBRATE},
         {"camera-height", required_argument, nullptr, O_CAMH},
+        {"tangential", no_argument, nullptr, O_TANG},
         {"device", required_argument, nullptr, O_DEVICE},
         {"video", required_argument, nullptr, O_VIDEO},
         {"image", required_argument, nullptr, O_IMAGE},
@@ -411,6 +414,7 @@ int main(int argc, char **argv)
         case O_CONFIG: config_path = optarg; break;
         case O_CALIBRATE: calibrate_out = optarg; break;
         case O_CAMH: camera_height = number("--camera-height", optarg, 0.2, 20); break;
+        case O_TANG: tangential = true; break;
         case O_DEVICE: device = optarg; break;
         case O_VIDEO: video = optarg; break;
         case O_IMAGE: image = optarg; break;
@@ -472,9 +476,13 @@ int main(int argc, char **argv)
     if (have_colours_at && click_colours)
         usage_error("--colours-at and --click-colours both say where the patches and the ball "
                     "are: choose one");
-    if ((have_corners || click || !intrinsics_path.empty() || camera_height > 0) &&
+    if ((have_corners || click || !intrinsics_path.empty() || camera_height > 0 || tangential) &&
         calibrate_out.empty())
-        usage_error("--corners, --click, --intrinsics and --camera-height go with --calibrate");
+        usage_error("--corners, --click, --intrinsics, --camera-height and --tangential go with "
+                    "--calibrate");
+    if (tangential && !intrinsics_path.empty())
+        usage_error("--tangential is for self-calibration; with --intrinsics, p1 and p2 come "
+                    "from the intrinsics file");
     if (!intr_out.empty() && (board_cols == 0 || !(square > 0)))
         usage_error("--calibrate-intrinsics needs --chessboard COLSxROWS and --square M");
     if (sample && calibrate_out.empty() && (out_path.empty() || config_path.empty()))
@@ -642,7 +650,8 @@ int main(int argc, char **argv)
         if (click && !click_points(frame, CLICK_CORNERS, corners, &why))
             return die(why);
         track_calib_opts_t co = {intrinsics_path.empty() ? nullptr : &intr, camera_height,
-                                 (have_corners || click) ? corners : nullptr, 0, nullptr, nullptr};
+                                 (have_corners || click) ? corners : nullptr, 0, nullptr, nullptr,
+                                 tangential ? 1 : 0};
         track_calib_report_t rep{};
         int st = track_calibrate_field(frame, co, &cfg, &rep, &why);
         if (st != TRACK_OK)
@@ -653,16 +662,20 @@ int main(int argc, char **argv)
         st = track_config_save(calibrate_out.c_str(), &cfg, &why);
         if (st != TRACK_OK)
             return die(why);
+        char tang[64] = "";
+        if (tangential)
+            std::snprintf(tang, sizeof tang, ", p1 %.4f, p2 %.4f", rep.p1, rep.p2);
         std::fprintf(stderr,
                      "drl-track: wrote %s: %d border samples, field points off their lines by "
                      "%.2f mm RMS (max %.2f mm); corners (%.2f, %.2f) (%.2f, %.2f) (%.2f, %.2f) "
                      "(%.2f, %.2f) px; camera at (%.3f, %.3f, %.3f) m; f %.1f px, k1 %.4f, k2 "
-                     "%.4f%s; goal end told by %s\n",
+                     "%.4f%s%s; goal end told by %s\n",
                      calibrate_out.c_str(), rep.samples, rep.rms_mm, rep.max_mm,
                      cfg.corners_px[0][0], cfg.corners_px[0][1], cfg.corners_px[1][0],
                      cfg.corners_px[1][1], cfg.corners_px[2][0], cfg.corners_px[2][1],
                      cfg.corners_px[3][0], cfg.corners_px[3][1], cfg.camera_xyz[0],
                      cfg.camera_xyz[1], cfg.camera_xyz[2], rep.focal_px, rep.k1, rep.k2,
+                     tang,
                      intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)",
                      rep.goal_cue ? rep.goal_cue : "?");
         if (rep.corner_at_edge)
@@ -710,7 +723,7 @@ int main(int argc, char **argv)
                        "calibrate again with --calibrate");
         std::vector<cv::Point2f> samples;
         std::vector<double> res;
-        track_calib_opts_t co = {&cfg.camera, 0, cfg.corners_px, 1, &samples, &res};
+        track_calib_opts_t co = {&cfg.camera, 0, cfg.corners_px, 1, &samples, &res, 0};
         track_calib_report_t rep{};
         track_config_t tmp = cfg;
         int st = track_calibrate_field(still, co, &tmp, &rep, &why);

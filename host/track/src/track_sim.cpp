@@ -55,10 +55,17 @@ void track_sim_lab_colours(camera_config_t *cc)
 
 bool track_sim_preset(const std::string &name, camera_config_t *out)
 {
-    if (name != "default" && name != "wide" && name != "lab" && name != "harsh")
+    if (name != "default" && name != "wide" && name != "lab" && name != "harsh" && name != "dim")
         return false;
     camera_config_t cc = camera_default_config();
-    if (name != "default") {
+    if (name == "dim") { /* the default lens; low, uneven light and a deep shadow */
+        cc.light_gradient = 0.8;
+        cc.vignette = 0.35;
+        cc.shadow = 0.6;
+        cc.shadow_radius_px = 120;
+        cc.noise_sigma = 6;
+        cc.jpeg_quality = 80;
+    } else if (name != "default") {
         cc.k1 = -0.1;
         cc.k2 = 0.01;
         cc.focal_px = 560;

@@ -265,7 +265,7 @@ enum { TRACK_CLASS_BALL = 0, TRACK_CLASS_FRONT = 1, TRACK_CLASS_BACK = 2 };
  * down is weakly determined (it trades against the camera's height): a prior on the camera height
  * (camera_height_m, sigma 5 cm if given, else 2.0 m with sigma 0.5 m) keeps it sane. */
 typedef struct {
-    const track_camera_t *intrinsics; /* NULL: self-calibrate f, k1, k2 */
+    const track_camera_t *intrinsics; /* NULL: self-calibrate f, k1, k2 (and p1, p2) */
     double camera_height_m;           /* prior on the camera height; <= 0: none given */
     const double (*corners_px)[2];    /* NULL: find the border; else 4 corners, TRACK_CORNERS_M
                                          order, at the centres of the border lines */
@@ -273,13 +273,14 @@ typedef struct {
                                          `intrinsics` including its pose (for --check) */
     std::vector<cv::Point2f> *samples_out;  /* if not NULL: the line samples found (pixels) */
     std::vector<double> *residuals_out;     /* if not NULL: each sample's residual, mm */
+    int fit_tangential;               /* 1: self-calibration also fits p1, p2 (0: they stay 0) */
 } track_calib_opts_t;
 
 typedef struct {
     int samples;          /* line-centre samples used */
     double rms_mm, max_mm; /* their distance from their field line on the carpet */
     double corner_rms_px; /* fitted corners vs the model's projection of the field corners */
-    double focal_px, k1, k2;
+    double focal_px, k1, k2, p1, p2;
     double tilt_deg;    /* the optical axis's angle from straight down */
     double height_sd_m; /* self-calibration: how closely the frame alone fixes the camera's
                          * height (3 standard deviations: height_sd in calibrate.cpp); else 0 */
