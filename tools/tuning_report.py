@@ -82,6 +82,9 @@ def main(argv=None):
             continue
         hc = json.loads(f.read_text())
         peaks = specs.get(scheme, {}).get("peaks", 2)
+        pairs = specs.get(scheme, {}).get("pairs", 0)
+        probes = f"probes +-1..{peaks} steps" + (
+            f", pairs +-1..{pairs} (not the authors')" if pairs else "")
         best = hc["best"]
         res = {}
         for name, point in (("climbed", best), ("table2", TABLE2[scheme])):
@@ -95,7 +98,7 @@ def main(argv=None):
         tp = ", ".join(f"{k} {v:g}" for k, v in TABLE2[scheme].items())
         rows.append(
             f"| {LABEL[scheme]} | {pt} | {hc['evaluations']} ({hc['rounds']} rounds, "
-            f"{hc['sweeps']} sweeps, probes +-1..{peaks} steps) | {c['final_index']:.2f} +- {c['final_index_se']:.2f} | "
+            f"{hc['sweeps']} sweeps, {probes}) | {c['final_index']:.2f} +- {c['final_index_se']:.2f} | "
             f"{tp} | {t['final_index']:.2f} +- {t['final_index_se']:.2f} | "
             f"{'yes' if ok else 'no'} | {c['ttt_index'] or 'not reached'} / "
             f"{t['ttt_index'] or 'not reached'} | {hc['env_steps'] / 1e6:.1f} M, "

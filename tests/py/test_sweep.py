@@ -69,6 +69,9 @@ def sweep(*args):
     ("[hillclimb]\nproblem='mcar3d'\nscheme='drl'\nruns=1\nepisodes=2\npeaks=0\n"
      "[[param]]\nname='alpha'\nstart=0.1\nstep=0.1\nmin=0.1\nmax=0.5\n",
      "hillclimb.peaks: wants an integer >= 1"),
+    ("[hillclimb]\nproblem='mcar3d'\nscheme='drl'\nruns=1\nepisodes=2\npairs=-1\n"
+     "[[param]]\nname='alpha'\nstart=0.1\nstep=0.1\nmin=0.1\nmax=0.5\n",
+     "hillclimb.pairs: wants an integer >= 0"),
     ("[sweep\nproblem=", "not valid TOML"),
 ])
 def test_spec_errors_name_the_key(tmp_path, text, message):
@@ -158,10 +161,11 @@ def test_failed_point_reported_then_retried(tmp_path):
     assert [r["status"] for r in read_results(out / "results.csv")] == ["ok", "ok"]
 
 
-@pytest.mark.parametrize("peaks", [None, 3])
-def test_hillclimb_follows_the_authors_moves(tmp_path, peaks):
+@pytest.mark.parametrize("peaks,pairs", [(None, 0), (3, 0), (1, 1)])
+def test_hillclimb_follows_the_authors_moves(tmp_path, peaks, pairs):
     spec = tmp_path / "h.toml"
-    spec.write_text(("" if peaks is None else f"peaks = {peaks}\n").join(["""
+    extra = ("" if peaks is None else f"peaks = {peaks}\n") + (f"pairs = {pairs}\n" if pairs else "")
+    spec.write_text(extra.join(["""
 [hillclimb]
 problem = "mcar3d"
 scheme = "drl"
@@ -216,6 +220,17 @@ max = 0.2
                     c = b
                 else:
                     break
+        if not score[c] > before and pairs:
+            # pairs = N: then every move of both parameters by +-1 .. +-N steps each
+            i0, i1 = grid[0].index(c[0]), grid[1].index(c[1])
+            around = [d for d in range(-pairs, pairs + 1) if d]
+            probes = [(grid[0][min(max(i0 + a, 0), 8)], grid[1][min(max(i1 + b, 0), 2)])
+                      for a in around for b in around]
+            probes = [q for n, q in enumerate(probes) if q != c and q not in probes[:n]]
+            expected |= set(probes)
+            b = max(probes, key=lambda q: score[q])
+            if score[b] > score[c]:
+                c = b
         if not score[c] > before:
             break
     assert set(score) == expected
