@@ -52,6 +52,7 @@ CAMERAS = {
     "tangential": "--focal 520 --k1 -0.12 --p1 0.004 --p2 -0.003 --tilt 5",
     "colours": "--front-bgr 0,210,120 --back-bgr 200,60,160 --ball-bgr 40,140,255 --focal 600",
     "sensor": "--supersample 4 --blur 1.0 --k1 -0.1 --focal 560 --exposure 0.02",
+    "far": "--height 3.0 --focal 420 --k1 -0.1 --exposure 0.02 --shadow 0.4",
 }
 
 

@@ -780,6 +780,23 @@ void test_min_ball_area_follows_the_camera(void **)
     camera_destroy(cam2);
 }
 
+void test_small_field_calibrates_and_says_so(void **)
+{
+    /* A camera 3 m up with a 420 px lens looking straight down: the field fills under a tenth of
+     * the image (once refused: "a border should enclose >= 10 %"). It calibrates, and the report
+     * gives a patch's image size, which for a pinhole camera looking straight down is the
+     * patch's area at f / (height - 75 mm) pixels per metre: 0.028 x 0.06 x 143.6^2 = 34.6 px. */
+    camera_config_t cc = preset_camera("wide");
+    std::tie(cc.pos_z, cc.focal_px, cc.k1, cc.k2, cc.tilt_deg) = std::make_tuple(3.0, 420.0, 0.0, 0.0, 0.0);
+    auto [cam, still, got, rep] = self_calibrated(cc, cc.pos_z);
+    const double ppm = cc.focal_px / (cc.pos_z - 0.075);
+    const double want = 0.028 * 0.06 * ppm * ppm;
+    std::printf("# field small in the image: patch %.1f px (pinhole, straight down: %.1f)\n",
+                rep.patch_px, want);
+    assert_true(std::fabs(rep.patch_px - want) < 0.03 * want);
+    camera_destroy(cam);
+}
+
 /* The ball's centre from its outline's edges along rays, against the centroid of its colour
  * likelihood, for a ball across a white line (half its background white, half carpet) on the
  * lab camera with a sampled-like ball window that stops short of the rim's yellowish hues: the
@@ -1121,6 +1138,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_ball_edges_across_a_line),
     cmocka_unit_test(test_ball_half_hidden_by_the_top),
     cmocka_unit_test(test_min_ball_area_follows_the_camera),
+    cmocka_unit_test(test_small_field_calibrates_and_says_so),
     cmocka_unit_test(test_morph_px_odd_and_unbiased),
     cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
     cmocka_unit_test(test_pose_fit_beats_centroids),

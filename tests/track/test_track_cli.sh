@@ -150,6 +150,8 @@ expect 1 "no coloured blob at (5, 5) px for the ball" -- "$TRACK" --calibrate "$
 expect 2 "colours-at 1,2,3: 3 values; wants 6" -- "$TRACK" --calibrate "$T/x.yml" --image "$T/still.png" --colours-at 1,2,3
 expect 2 "choose one" -- "$TRACK" --calibrate "$T/x.yml" --image "$T/still.png" --colours-at "$fp,$bp,$bl" --click-colours
 expect 1 "click-colours needs a display" -- env -u DISPLAY -u WAYLAND_DISPLAY "$TRACK" --calibrate "$T/x.yml" --image "$T/still.png" --click-colours
+"$CAM" --script still --frames 1 --png "$T/far.png" --height 3 --focal 420 || bad "drl-camera far still"
+expect 0 "warning: the field is small in this image: a patch of the robot is 3[0-9] px" -- "$TRACK" --calibrate "$T/far.yml" --image "$T/far.png"
 "$CAM" --script still --frames 1 --png "$T/plain.png" $LAB --goal-style plain || bad "drl-camera --goal-style plain"
 expect 0 "goal end told by the goal's colour beyond the field" -- "$TRACK" --calibrate "$T/plain.yml" --image "$T/plain.png"
 expect 2 "goal-style round: not one of: lined, plain, open" -- "$CAM" --script still --frames 1 --png "$T/x.png" --goal-style round

@@ -496,11 +496,13 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
                 best = i;
             }
         }
-        if (best_area < 0.1 * total) {
+        /* 3 %: a field 150 px across in a 640 x 480 frame, where a patch is about 10 px (the
+         * calibration then says the image is too coarse). */
+        if (best_area < 0.03 * total) {
             char buf[256];
             std::snprintf(buf, sizeof buf,
                           "no white field border found: %zu bright outline(s), the largest "
-                          "enclosing %.1f%% of the image (a border should enclose >= 10%%).",
+                          "enclosing %.1f%% of the image (a border should enclose >= 3%%).",
                           contours.size(), 100.0 * best_area / total);
             fail(why, std::string(buf) + CORNERS_HINT);
             return TRACK_ERR_NOTFOUND;
@@ -887,20 +889,28 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
      * wide lens the rest can fall under a fixed minimum area (the default 25 px lost the ball in
      * most pushing frames of a camera 2.4 m up with f 486 px, where a free ball is 35-38 px).
      * The minimum is lowered to 30 % of the smallest ball image on the field (at a corner), never
-     * raised above what the config had, and not below 6 px. */
+     * raised above what the config had, and not below 6 px. (The patches' minimum is left as
+     * it is: on a camera 3 m up with f 420 px, where a patch is 33 px at the far corners, 25
+     * and 10 px saw the robot in the same frames, tools/track_cameras.py's `far`.) */
     {
         /* The ball's radius in the image is its centre's height at the tracker's scale there. */
         track_geometry_t g(c);
-        double r_min = 1e9;
+        double r_min = 1e9, patch_min = 1e9;
         for (int kk = 0; kk < 4; kk++) {
-            const double ppm = g.px_per_m(TRACK_CORNERS_M[kk][0], TRACK_CORNERS_M[kk][1],
-                                          c.ball_height_m);
+            const double x = TRACK_CORNERS_M[kk][0], y = TRACK_CORNERS_M[kk][1];
+            const double ppm = g.px_per_m(x, y, c.ball_height_m),
+                         ppm_top = g.px_per_m(x, y, c.robot_top_height_m);
             if (ppm > 0)
                 r_min = std::min(r_min, c.ball_height_m * ppm);
+            if (ppm_top > 0)
+                patch_min = std::min(patch_min, c.patch_size_m[0] * c.patch_size_m[1] *
+                                                    ppm_top * ppm_top);
         }
         if (r_min < 1e9)
             c.min_ball_area_px = std::min(c.min_ball_area_px,
                                           std::max(6, (int)std::lround(0.3 * M_PI * r_min * r_min)));
+        if (report && patch_min < 1e9)
+            report->patch_px = patch_min;
     }
     *cfg = c;
     return TRACK_OK;

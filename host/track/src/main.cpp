@@ -683,6 +683,13 @@ int main(int argc, char **argv)
                          "drl-track: warning: a field corner is at the image's edge (see the "
                          "corners above): the border fitted well, but a camera that shows the "
                          "whole border with some carpet around it is safer\n");
+        if (rep.patch_px > 0 && rep.patch_px < 60)
+            std::fprintf(stderr,
+                         "drl-track: warning: the field is small in this image: a patch of the "
+                         "robot is %.0f px at the field's far corners (about 60 or more give "
+                         "sub-millimetre poses); a camera nearer the field or a longer lens "
+                         "helps\n",
+                         rep.patch_px);
         if (rep.rms_mm > 0.5)
             std::fprintf(stderr,
                          "drl-track: warning: the border fits poorly (%.2f mm RMS, max %.2f mm; "

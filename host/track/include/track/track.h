@@ -288,6 +288,7 @@ typedef struct {
                            * (then the border fitted well, else calibration fails) */
     const char *goal_cue; /* what told the goal's end: the white goal-box lines, the goal's
                            * colour beyond the field, or the order of the given corners */
+    double patch_px;      /* the smallest image of a patch on the field (at a corner), px */
 } track_calib_report_t;
 
 /* Fills cfg's image size and camera model (has_camera = 1; corners and centre derived); the rest
