@@ -667,20 +667,28 @@ void test_robot_in_deep_shadow_is_seen(void **)
 
 void test_sample_colours_refuses_overlap(void **)
 {
-    /* A front patch of nearly the ball's orange: refused, naming both. */
-    camera_config_t cc = preset_camera("wide");
-    const uint8_t orange[3] = {20, 120, 250};
-    std::memcpy(cc.front_bgr, orange, sizeof orange);
-    track_config_t cfg;
-    camera_t *cam = make_camera_config(cc, &cfg);
-    const track_config_t before = cfg;
-    std::string rep, why;
-    assert_int_equal(track_sample_colours(render(cam, track_sim_still_scene(), 1), &cfg, &rep, &why),
-                     TRACK_ERR_NOTFOUND);
-    std::printf("# %s\n", why.c_str());
-    assert_true(why.find("front patch") != std::string::npos && why.find("ball") != std::string::npos);
-    assert_true(std::memcmp(&before.front, &cfg.front, sizeof cfg.front) == 0);
-    camera_destroy(cam);
+    /* A front patch of nearly the ball's orange: refused, naming both. Two blues for the two
+     * patches (hues about 103 and 114): refused, saying the pair was found at its distance and
+     * why it was not taken, not only that no pair was found. */
+    const uint8_t colours[2][2][3] = {{{20, 120, 250}, {220, 90, 20}}, {{230, 140, 20}, {220, 60, 20}}};
+    const char *says[2][2] = {{"front patch", "ball"}, {"38 mm apart", "too close to tell the patches apart"}};
+    for (int k = 0; k < 2; k++) {
+        camera_config_t cc = preset_camera("wide");
+        std::memcpy(cc.front_bgr, colours[k][0], 3);
+        std::memcpy(cc.back_bgr, colours[k][1], 3);
+        track_config_t cfg;
+        camera_t *cam = make_camera_config(cc, &cfg);
+        const track_config_t before = cfg;
+        std::string rep, why;
+        assert_int_equal(track_sample_colours(render(cam, track_sim_still_scene(), 1), &cfg, &rep,
+                                              &why),
+                         TRACK_ERR_NOTFOUND);
+        std::printf("# %s\n", why.c_str());
+        assert_true(why.find(says[k][0]) != std::string::npos &&
+                    why.find(says[k][1]) != std::string::npos);
+        assert_true(std::memcmp(&before.front, &cfg.front, sizeof cfg.front) == 0);
+        camera_destroy(cam);
+    }
 }
 
 void test_ball_rim_never_joins_a_patch(void **)

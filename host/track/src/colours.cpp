@@ -246,23 +246,40 @@ int track_sample_colours_at(const cv::Mat &bgr, track_config_t *cfg, const doubl
         bj = pick[1];
         ball = pick[2];
     }
+    /* Why no pair, when there is none: a pair at the patch distance whose hues are too close,
+     * or whose sizes are not a patch's. */
+    std::string near_miss;
     for (size_t i = 0; i < blobs.size() && !at_px; i++)
         for (size_t j = 0; j < blobs.size(); j++) {
             if (i == j)
                 continue;
             const blob_t &a = blobs[i], &b = blobs[j];
-            double ka = ppm(a.u, a.v, z), kb = ppm(b.u, b.v, z);
-            if (a.area < 0.3 * patch_m2 * ka * ka || a.area > 3 * patch_m2 * ka * ka ||
-                b.area < 0.3 * patch_m2 * kb * kb || b.area > 3 * patch_m2 * kb * kb)
-                continue;
-            if (std::abs(hdiff(a.hue_med, b.hue_med)) < 12)
-                continue;
             field_point_t pa = geo.to_field(a.u, a.v, z), pb = geo.to_field(b.u, b.v, z);
             if (pa.x <= pb.x)
                 continue; /* front (a) is the one nearer the goal */
             double d = std::hypot(pa.x - pb.x, pa.y - pb.y);
             double err = std::fabs(d - cfg->patch_distance_m) / cfg->patch_distance_m;
-            if (err < cfg->patch_distance_tol && err < best) {
+            if (!(err < cfg->patch_distance_tol))
+                continue;
+            double ka = ppm(a.u, a.v, z), kb = ppm(b.u, b.v, z);
+            char m[240];
+            if (a.area < 0.3 * patch_m2 * ka * ka || a.area > 3 * patch_m2 * ka * ka ||
+                b.area < 0.3 * patch_m2 * kb * kb || b.area > 3 * patch_m2 * kb * kb) {
+                std::snprintf(m, sizeof m, "; the blobs at (%.0f, %.0f) and (%.0f, %.0f) px are "
+                              "%.0f mm apart, but %.0f and %.0f px where a patch is about %.0f px",
+                              a.u, a.v, b.u, b.v, 1000 * d, a.area, b.area, patch_m2 * ka * ka);
+                near_miss = m;
+                continue;
+            }
+            if (std::abs(hdiff(a.hue_med, b.hue_med)) < 12) {
+                std::snprintf(m, sizeof m, "; the blobs at (%.0f, %.0f) and (%.0f, %.0f) px are "
+                              "%.0f mm apart, but their hues (%d and %d) are too close to tell "
+                              "the patches apart: use patch colours further apart in hue",
+                              a.u, a.v, b.u, b.v, 1000 * d, a.hue_med, b.hue_med);
+                near_miss = m;
+                continue;
+            }
+            if (err < best) {
                 best = err;
                 bi = (int)i;
                 bj = (int)j;
@@ -271,7 +288,7 @@ int track_sample_colours_at(const cv::Mat &bgr, track_config_t *cfg, const doubl
     if (bi < 0)
         return failmsg(std::string("colour sampling: no pair of patch-sized blobs about ") +
                        std::to_string((int)std::lround(1000 * cfg->patch_distance_m)) +
-                       " mm apart: " + buf +
+                       " mm apart: " + buf + near_miss +
                        ". Put the robot on the field facing the goal, fully in view, in even "
                        "light, and the ball away from it, or say where they are (drl-track "
                        "--colours-at or --click-colours).");
