@@ -265,9 +265,10 @@ void print_result(int32_t seq, int64_t utime, const track_result_t &r)
                 r.robot.x, r.robot.y, r.robot.theta, r.ball_seen, r.ball.x, r.ball.y);
 }
 
-/* Opens a V4L2 device, video or image; false with a message saying why not. */
+/* Opens a V4L2 device, video or image; false with a message saying why not. need_size: a
+ * device must give the config's image size. */
 bool open_capture(const std::string &kind, const std::string &path, const track_config_t &cfg,
-                  cv::VideoCapture *cap, std::string *why)
+                  bool need_size, cv::VideoCapture *cap, std::string *why)
 {
     struct stat st;
     if (stat(path.c_str(), &st) != 0) {
@@ -286,6 +287,17 @@ bool open_capture(const std::string &kind, const std::string &path, const track_
         }
         cap->set(cv::CAP_PROP_FRAME_WIDTH, cfg.width);
         cap->set(cv::CAP_PROP_FRAME_HEIGHT, cfg.height);
+        /* A camera without that mode gives another size; every frame would then be dropped as
+         * malformed. Say so once, before tracking. (0: the driver does not say.) */
+        const int gw = (int)cap->get(cv::CAP_PROP_FRAME_WIDTH),
+                  gh = (int)cap->get(cv::CAP_PROP_FRAME_HEIGHT);
+        if (need_size && gw > 0 && gh > 0 && (gw != cfg.width || gh != cfg.height)) {
+            *why = "camera " + path + " gives " + std::to_string(gw) + " x " + std::to_string(gh) +
+                   " frames, not the config's " + std::to_string(cfg.width) + " x " +
+                   std::to_string(cfg.height) + " (it has no such mode: calibrate a still "
+                   "frame of the size it gives, e.g. v4l2-ctl --list-formats-ext shows them)";
+            return false;
+        }
         return true;
     }
     if (!S_ISREG(st.st_mode)) {
@@ -584,9 +596,10 @@ int main(int argc, char **argv)
     cv::VideoCapture cap;
     cv::Mat still;
     lcm_t *lin = nullptr, *lout = nullptr;
-    if (!device.empty() && !open_capture("device", device, cfg, &cap, &why))
+    /* Calibration takes the size the camera gives; tracking needs the config's. */
+    if (!device.empty() && !open_capture("device", device, cfg, calibrate_out.empty(), &cap, &why))
         return die(why);
-    if (!video.empty() && !open_capture("video", video, cfg, &cap, &why))
+    if (!video.empty() && !open_capture("video", video, cfg, false, &cap, &why))
         return die(why);
     frame_source_t source;
     if (cap.isOpened())
