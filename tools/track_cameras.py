@@ -19,7 +19,8 @@ measured it with a tape would: from one still frame of a camera that looks nearl
 height and focal length trade, and the robot's marker 75 mm up is placed through that height.
 
 Writes DIR/cameras.md and DIR/cameras.json (default DIR: a temporary folder, removed after;
-give --out to keep the frames, configs and CSVs). Exit status 1 if a calibration fails.
+give --out to keep the frames, configs and CSVs). Exit status 1 if a calibration fails (the
+table says which and why) or a program fails.
 The settings are not the ones the tracker was developed on alone: add yours to CAMERAS.
 """
 from __future__ import annotations
@@ -200,7 +201,11 @@ def main(argv=None):
         d = out / n
         d.mkdir(parents=True, exist_ok=True)
         print(f"track_cameras: [{i + 1}/{len(names)}] {n}", file=sys.stderr, flush=True)
-        r = one(n, CAMERAS[n], d, binp, args.frames, args.tape, args.tangential)
+        try:
+            r = one(n, CAMERAS[n], d, binp, args.frames, args.tape, args.tangential)
+        except RuntimeError as ex:
+            print(f"track_cameras: {n}: {ex}", file=sys.stderr)
+            return 1
         failed += r["calibration"] != "ok"
         results.append(r)
     md = table(results)
