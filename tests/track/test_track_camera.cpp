@@ -731,28 +731,42 @@ void test_ball_half_hidden_by_the_top(void **)
         std::make_tuple(1.6, 480.0, 75, 1.0 / 60);
     track_config_t exact;
     camera_t *cam = make_camera_config(cc, &exact);
-    track_tracker_t tr(exact);
-    double worst = 0, mean = 0;
+    double worst[2] = {0, 0}, mean[2] = {0, 0};
     int n = 0;
-    for (double x = 0.40; x <= 0.68 + 1e-9; x += 0.02)
-        for (double th : {-0.4, 0.0, 0.3}) {
-            camera_scene_t s = ball_at_front(cc, x, 0.05, th, 0.0);
-            s.robot_vel[0] = s.ball_vel[0] = 0.3 * std::cos(th);
-            s.robot_vel[1] = s.ball_vel[1] = 0.3 * std::sin(th);
+    for (int primed = 0; primed < 2; primed++) {
+        track_tracker_t tr(exact);
+        cv::RNG rng(4);
+        /* primed: the tracker has seen the ball clear first (10 random scenes, the ball apart
+         * from the robot), so it holds a hidden ball's radius at the clear balls' one. */
+        for (int k = 0; k < 10 * primed; k++) {
             track_result_t r;
-            assert_int_equal(tr.process(render(cam, s, (uint64_t)n), &r), TRACK_OK);
-            assert_true(r.ball_seen && r.robot_seen);
-            const double e = track_sim_error(r, s).ball_mm;
-            worst = std::max(worst, e);
-            mean += e;
-            n++;
+            assert_int_equal(tr.process(render(cam, track_sim_random_scene(rng), 100 + k), &r),
+                             TRACK_OK);
         }
-    mean /= n;
-    std::printf("# ball pushed outwards, half hidden by the top: mean %.2f mm, worst %.2f mm over "
-                "%d frames\n", mean, worst, n);
-    /* Measured: mean 1.55 mm, worst 5.39 mm (at the goal line); the outline fit alone: mean
-     * 1.80 mm, worst 7.90 mm. */
-    assert_true(mean < 2.0 && worst < 6.5);
+        n = 0;
+        for (double x = 0.40; x <= 0.68 + 1e-9; x += 0.02)
+            for (double th : {-0.4, 0.0, 0.3}) {
+                camera_scene_t s = ball_at_front(cc, x, 0.05, th, 0.0);
+                s.robot_vel[0] = s.ball_vel[0] = 0.3 * std::cos(th);
+                s.robot_vel[1] = s.ball_vel[1] = 0.3 * std::sin(th);
+                track_result_t r;
+                assert_int_equal(tr.process(render(cam, s, (uint64_t)n), &r), TRACK_OK);
+                assert_true(r.ball_seen && r.robot_seen);
+                const double e = track_sim_error(r, s).ball_mm;
+                worst[primed] = std::max(worst[primed], e);
+                mean[primed] += e;
+                n++;
+            }
+        mean[primed] /= n;
+        std::printf("# ball pushed outwards, half hidden by the top%s: mean %.2f mm, worst %.2f mm "
+                    "over %d frames\n", primed ? ", radius from clear balls" : "", mean[primed],
+                    worst[primed], n);
+    }
+    /* Measured: fresh, mean 1.55 mm, worst 5.39 mm (at the goal line; the outline fit alone:
+     * mean 1.80 mm, worst 7.90 mm); primed, where a free fit's radius strays from the clear
+     * balls' the radius is held at theirs: mean 1.40 mm, the same worst. */
+    assert_true(mean[0] < 2.0 && worst[0] < 6.5);
+    assert_true(mean[1] < mean[0] && worst[1] < worst[0] + 0.5);
     camera_destroy(cam);
 }
 

@@ -168,14 +168,16 @@ expect 0 "off their lines by 0\.[0-9]* mm RMS" -- "$TRACK" --check "$T/lab.yml" 
 # colour-mixing model, which brought the robot's worst from 2.7 to 2.1 mm and its error in the
 # pushing frames from 1-2.7 mm to 0.1-1.0 mm). Hence 3 mm for the robot and 7 mm for the ball.
 # (The ball while pushed, partly hidden by the robot's top and smeared by motion blur: 7.2 mm
-# worst here, 1.9 mm mean over the pushing frames of six such videos: host/track/README.md.)
-ROBOT_MM=3 BALL_MM=8 tracked_within_5mm "$T/labtruth.csv" "$T/lab.csv" 30 "lab video (csv)" 6 3 4 9 7 8
+# worst here, 1.9 mm mean over the pushing frames of six such videos: host/track/README.md.
+# Since its radius is held at the clear balls' when a short visible arc cannot fix it: 2.3 mm
+# worst here, 1.7 mm on the MJPG video below; hence 4 mm.)
+ROBOT_MM=3 BALL_MM=4 tracked_within_5mm "$T/labtruth.csv" "$T/lab.csv" 30 "lab video (csv)" 6 3 4 9 7 8
 # The same video as MJPG, as a lab's camera records it: drl-track reads its compressed frames and
 # decodes them with libjpeg (track_jpeg_decode), not with FFmpeg's decoder.
 "$CAM" --script drive --frames 30 --exposure 0.016 --out "$T/lab.avi" $LAB || bad "drl-camera lab MJPG video"
 "$TRACK" --config "$T/lab.yml" --video "$T/lab.avi" --no-publish --csv "$T/labm.csv" 2> "$T/err" \
   || bad "drl-track lab MJPG video: $(cat "$T/err")"
-ROBOT_MM=3 BALL_MM=7 tracked_within_5mm "$T/labtruth.csv" "$T/labm.csv" 30 "lab MJPG video (csv)" 6 3 4 9 7 8
+ROBOT_MM=3 BALL_MM=4 tracked_within_5mm "$T/labtruth.csv" "$T/labm.csv" 30 "lab MJPG video (csv)" 6 3 4 9 7 8
 # Its frames carry the video's times: the camera's (frame k at k / 30 s, drl-camera --truth).
 if cmp -s <(cut -d, -f1,2 "$T/labtruth.csv") <(cut -d, -f1,2 "$T/labm.csv"); then ok "MJPG video: frame times"
 else bad "MJPG video frame times: $(sed -n 2,4p "$T/labm.csv" | cut -d, -f1,2 | tr '\n' ' ') (truth $(sed -n 2,4p "$T/labtruth.csv" | cut -d, -f1,2 | tr '\n' ' '))"; fi

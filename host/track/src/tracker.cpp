@@ -79,9 +79,10 @@ inline double edge_cover(double dist, double w, double *slope)
 
 /* Geometric circle fit: least squares of the points' distances from the circle, by
  * Gauss-Newton from centre (*cx, *cy) and radius r0. Unlike the algebraic fit below, its radius
- * is not biased short on a short arc. False when it does not converge to a circle. */
+ * is not biased short on a short arc. r_weight > 0 adds r_weight (r - r0) as a residual, holding
+ * the radius near r0 (10: practically at it). False when it does not converge to a circle. */
 bool circle_fit_geometric(const std::vector<cv::Point2d> &pts, double r0, double *cx,
-                          double *cy, double *r)
+                          double *cy, double *r, double r_weight = 0)
 {
     if (pts.size() < 3 || !(r0 > 0))
         return false;
@@ -97,6 +98,8 @@ bool circle_fit_geometric(const std::vector<cv::Point2d> &pts, double r0, double
             A += J * J.t();
             g += (d - rr) * J;
         }
+        A(2, 2) += r_weight * r_weight;
+        g[2] += r_weight * r_weight * (rr - r0);
         cv::Vec3d step;
         if (!cv::solve(A, -g, step, cv::DECOMP_CHOLESKY))
             return false;
@@ -988,13 +991,34 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
     /* A circle through the edge points, twice: then without those more than 1 px off the first
      * circle. A clear ball: the algebraic fit, at least half the rays. Part of the outline
      * hidden: a geometric fit (an algebraic one's radius comes out short on a short arc, which
-     * puts the centre too far out), at least 5 rays. (Holding the radius near the expected one
-     * as well was tried: worse at p95 on pushing videos, better only in the worst frame.) */
+     * puts the centre too far out), at least 5 rays. (Holding the radius at the expected one
+     * from the camera model was worse: the edges lie 5-13 % outside it, so the centre moved
+     * away from the visible arc; pushing frames of ten cameras: p95 4.6 -> 7.2 mm.) */
     const size_t min_rays = hide ? 5 : RAYS / 2;
     double cx = c[0], cy = c[1], rad = 0;
+    /* Part hidden, once 5 clear balls have been fitted: when the free fit's radius is more
+     * than 5 % of the expected one off the clear balls' (their fitted radius over the expected
+     * one is 1.05-1.13 on the cameras of tools/track_cameras.py: blur and the edge's colour mix
+     * widen it), the arc was too short to fix both, and the fit is redone with the radius held
+     * at theirs, so the arc fixes the centre alone. Pushing frames of 12 drive videos of six
+     * cameras not tuned on: mean 1.60 -> 1.37 mm, p95 4.68 -> 3.97 (holding it always: 1.43,
+     * 3.79, but a worse median and, moving balls being wider than still ones, a worse mean in
+     * test_ball_half_hidden_by_the_top). */
+    const bool radius_known = hide && ball_r_n_ >= 5;
+    const double r_start = radius_known ? R * ball_r_ratio_ : R;
     auto fit = [&](const std::vector<cv::Point2d> &pts) {
-        return pts.size() >= min_rays &&
-               (hide ? circle_fit_geometric(pts, R, &cx, &cy, &rad) : circle_fit(pts, &cx, &cy, &rad));
+        if (pts.size() < min_rays)
+            return false;
+        if (!hide)
+            return circle_fit(pts, &cx, &cy, &rad);
+        const double sx = cx, sy = cy;
+        if (!circle_fit_geometric(pts, r_start, &cx, &cy, &rad))
+            return false;
+        if (!radius_known || std::fabs(rad - r_start) <= 0.05 * R)
+            return true;
+        cx = sx;
+        cy = sy;
+        return circle_fit_geometric(pts, r_start, &cx, &cy, &rad, 10.0);
     };
     if (!fit(edges))
         return false;
@@ -1007,6 +1031,10 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
         return false;
     if (!(std::fabs(rad - R) < 0.35 * R) || std::hypot(cx - c[0], cy - c[1]) > 0.5 * R)
         return false;
+    if (!hide) { /* the clear balls' radius ratio: the mean of the first 50, then a moving one */
+        ball_r_n_ = std::min(ball_r_n_ + 1, 50);
+        ball_r_ratio_ += (rad / R - ball_r_ratio_) / ball_r_n_;
+    }
     c[0] = cx;
     c[1] = cy;
     return true;

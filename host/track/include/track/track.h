@@ -238,6 +238,8 @@ private:
     std::vector<fit_m_t> fit_m_;   /* and their covers */
     double fit_shape_[4] = {0, 0, 0, 0}; /* the last fit's d, L, W (m) and blur (px); 0: none */
     std::vector<cv::Point2d> outline_, ray_edges_, ray_kept_; /* circle fits' points (reused) */
+    double ball_r_ratio_ = 0; /* clear balls' fitted radius / the expected one (their mean) */
+    int ball_r_n_ = 0;        /* how many clear balls that mean is over (at most 50) */
     std::vector<cv::Point2f> top_poly_;
     std::vector<std::vector<cv::Point>> contours_;
     std::vector<blob_t> cand_[3];
