@@ -262,8 +262,8 @@ enum { TRACK_CLASS_BALL = 0, TRACK_CLASS_FRONT = 1, TRACK_CLASS_BACK = 2 };
  * calibration) the samples are undistorted, four fitted lines give the corners, cv::solvePnP the
  * pose, and a least-squares refinement over all samples polishes the pose. Without intrinsics
  * the same least squares also fits the focal length and k1, k2 (and p1, p2 with fit_tangential;
- * principal point at the image centre, square pixels): straight field lines must come out straight and in place, which is a
- * plumb-line calibration with the field as target. The focal length of a camera looking straight
+ * principal point at the image centre, square pixels): straight field lines must come out
+ * straight and in place, which is a plumb-line calibration with the field as target. The focal length of a camera looking straight
  * down is weakly determined (it trades against the camera's height): a prior on the camera height
  * (camera_height_m, sigma 5 cm if given, else 2.0 m with sigma 0.5 m) keeps it sane. */
 typedef struct {
