@@ -18,9 +18,10 @@ paper's Table 2 parameters as 25-run experiments: OUT/tuning.md and OUT/tuning.j
 OUT results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
 go to drl-sweep. Environment: TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
 TUNING_PEAKS (2, the authors' probes at +-1 and +-2 steps; 4 reaches further: give another
-OUT), TUNING_PAIRS (0, the authors' search; N: when a pass finds nothing, also every move of two
-parameters at once by +-1 .. +-N steps; not the authors'), TUNING_SEEDS (1; e.g. "1 2": each point pooled over those seeds' runs, less noise for
-twice the cost), TUNING_SCHEMES (drl crl5 crl9), TUNING_FINAL_RUNS (25), DRL_BUILD, DRL_PYTHON.
+OUT), TUNING_PAIRS (0, the authors' search; N: when a pass finds nothing, also every move of
+two parameters at once by +-1 .. +-N steps; not the authors'), TUNING_SEEDS (1; e.g. "1 2":
+each point pooled over those seeds' runs, less noise for twice the cost), TUNING_SCHEMES
+(drl crl5 crl9), TUNING_FINAL_RUNS (25), DRL_BUILD, DRL_PYTHON.
 The final experiments use the seed after the climb's last one: runs the climb never saw.
 
   -h, --help   this text

@@ -95,14 +95,13 @@ def compare(truth, tracked):
                 ball.append(math.hypot(float(k["ball_x"]) - float(t["ball_x"]),
                                        float(k["ball_y"]) - float(t["ball_y"])) * 1000)
 
-    def stats(v):
-        return (round(float(np.percentile(v, 95)), 2), round(max(v), 2)) if v else (None, None)
-
-    return dict(frames=len(truth), robot_in_view=in_view, robot_seen_in_view=seen_in_view,
-                robot_seen_out_of_view=false_seen, ball_in_view=ball_in, ball_seen=ball_seen,
-                robot_p95_mm=stats(pos)[0], robot_worst_mm=stats(pos)[1],
-                heading_p95_deg=stats(head)[0], heading_worst_deg=stats(head)[1],
-                ball_p95_mm=stats(ball)[0], ball_worst_mm=stats(ball)[1])
+    res = dict(frames=len(truth), robot_in_view=in_view, robot_seen_in_view=seen_in_view,
+               robot_seen_out_of_view=false_seen, ball_in_view=ball_in, ball_seen=ball_seen)
+    for name, v in (("robot", pos), ("heading", head), ("ball", ball)):
+        unit = "deg" if name == "heading" else "mm"
+        res[f"{name}_p95_{unit}"] = round(float(np.percentile(v, 95)), 2) if v else None
+        res[f"{name}_worst_{unit}"] = round(max(v), 2) if v else None
+    return res
 
 
 def true_height(opts):
