@@ -33,6 +33,16 @@ if(DRL_SANITIZE)
   add_link_options(-fsanitize=${DRL_SANITIZERS})
 endif()
 
+# The Python package (pyproject.toml, built by scikit-build-core) configures only what its
+# extension module links (below). scikit-build-core puts the venv's site-packages on
+# CMAKE_PREFIX_PATH, where PyPI's lcm wheel has a liblcm of its own: neither find_library nor
+# pkg-config may look there, so the package links Debian's liblcm as drl-train does.
+option(DRL_PYTHON_ONLY "Configure only the Python package's extension module and its libraries" OFF)
+if(DRL_PYTHON_ONLY)
+  set(CMAKE_PREFIX_PATH "")
+  set(PKG_CONFIG_USE_CMAKE_PREFIX_PATH OFF)
+endif()
+
 enable_testing()
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
@@ -49,6 +59,22 @@ message(STATUS "LCM ${LCM_VERSION}: ${LCM_LIB}, ${LCM_GEN}")
 set(DRL_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python interpreter (with the packages of requirements.txt) for the build's Python programs")
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+# The Python package: only what its extension module links, compiled position-independent.
+if(DRL_PYTHON_ONLY)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(host/cli)
+  add_subdirectory(lcmtypes)
+  add_subdirectory(sim/core)
+  add_subdirectory(sim/world2d)
+  add_subdirectory(sim/mcar3d)
+  add_subdirectory(sim/ballpush)
+  add_subdirectory(sim/dribbling)
+  add_subdirectory(host/rl)
+  add_subdirectory(host/train)
+  add_subdirectory(python)
+  return()
+endif()
 
 # Tools the tests run (not linked): clang for libFuzzer, bash for the program-level tests.
 find_program(DRL_CLANG clang REQUIRED)

@@ -67,10 +67,19 @@ $(VENV)/.requirements.stamp: requirements.txt | $(VENV)/bin/python
 	$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements.txt
 	@touch $@
 
-#> deps-py             only the Python virtual environment .venv with requirements.txt
+# The package decrl (pyproject.toml) is installed editable: its Python modules are read from
+# python/decrl/, its extension module is compiled by CMake into build/python/ and installed
+# again whenever a C source it is built from changes.
+PKG_SRCS := pyproject.toml CMakeLists.txt $(shell find python sim host/rl host/train host/cli lcmtypes \
+              -name '*.[ch]' -o -name '*.lcm' -o -name 'CMakeLists.txt' 2>/dev/null)
+$(VENV)/.package.stamp: $(VENV)/.requirements.stamp $(PKG_SRCS)
+	$(PYTHON) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
+	@touch $@
+
+#> deps-py             only the Python virtual environment .venv: requirements.txt and the package decrl
 deps-py: deps-apt
-	@$(MAKE) --no-print-directory $(VENV)/.requirements.stamp
-	@echo "deps: Python packages present in $(VENV) (requirements.txt)"
+	@$(MAKE) --no-print-directory $(VENV)/.package.stamp
+	@echo "deps: Python packages present in $(VENV) (requirements.txt, decrl)"
 
 $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release

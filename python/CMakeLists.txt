@@ -1,0 +1,12 @@
+# The extension module decrl._core: the C simulators, problems and learner of drl-train, for
+# the Python package (pyproject.toml). Configured only with DRL_PYTHON_ONLY (scikit-build-core).
+find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+Python_add_library(_core MODULE WITH_SOABI core/core.c)
+target_link_libraries(_core PRIVATE drl_train_core Python::NumPy)
+target_compile_definitions(_core PRIVATE NPY_NO_DEPRECATED_API=NPY_1_22_API_VERSION)
+install(TARGETS _core DESTINATION decrl)
+# The LCM message types lcm-gen makes (package drl, by the messages' own package name) and the
+# channel names, so the package's log readers import them like any module.
+install(DIRECTORY ${CMAKE_BINARY_DIR}/lcmtypes/python/drl DESTINATION .)
+install(FILES ${CMAKE_BINARY_DIR}/lcmtypes/python/drl_constants.py DESTINATION decrl
+        RENAME constants.py)
