@@ -11,7 +11,7 @@
 #   drl-fw (ATmega64: ELF, HEX, map, size.txt; the size check fails the build), drl-fw-sim (the
 #   same sources for simavr's ATmega128), and the variants named by the options: drl-fw-baked
 #   and drl-fw-sim-baked (a policy C file from drl-export --c-source in slot 0: make flash-isp,
-#   tests/firmware/export_cli.sh), drl-fw-profile (tools/avr_profile.py).
+#   tests/firmware/export_cli.sh), drl-fw-profile (drl-avr-profile).
 cmake_minimum_required(VERSION 3.20)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(drl_firmware C ASM)
@@ -91,7 +91,7 @@ set(DRL_FW_EXTRA_CFLAGS "" CACHE STRING "extra avr-gcc flags for every image (a 
 set(DRL_FW_BAKED_POLICY "" CACHE FILEPATH
     "a policy C file (drl-export --c-source) to bake into slot 0: adds drl-fw-baked, drl-fw-sim-baked")
 set(DRL_FW_PROFILE_DATA "" CACHE PATH
-    "a folder with profile_data.h (tools/avr_profile.py): adds drl-fw-profile")
+    "a folder with profile_data.h (drl-avr-profile): adds drl-fw-profile")
 find_path(SIMAVR_AVR_INCLUDE avr_mcu_section.h PATHS /usr/include/simavr/avr REQUIRED)
 
 # The AVR flags, written once. -Os for the flash budget; the evaluator's files raise themselves

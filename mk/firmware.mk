@@ -12,7 +12,7 @@
 #   make firmware-bench                 cycles per decision in simavr (tools/bench.d/40-firmware.sh)
 #   make firmware-profile POLICY=p.pol STATES=s.txt [PROFILE_N=200]
 #                                       where those cycles go, by function and source line
-#                                       (tools/avr_profile.py, drl-avrprof)
+#                                       (drl-avr-profile, drl-avrprof)
 
 # Debian packages: gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev avrdude clang
 # libclang-rt-14-dev, all already in the Makefile's APT_PKGS.
@@ -64,5 +64,5 @@ firmware-bench: build firmware
 PROFILE_N ?= 200
 #> firmware-profile    where those cycles go: POLICY=p.pol STATES=s.txt [PROFILE_N=200]
 firmware-profile: build
-	@test -n "$(POLICY)" -a -n "$(STATES)" || { echo "usage: make firmware-profile POLICY=p.pol STATES=states.txt [PROFILE_N=200]  (states: tools/drl_states.py)"; exit 2; }
-	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) tools/avr_profile.py $(POLICY) $(STATES) -n $(PROFILE_N)
+	@test -n "$(POLICY)" -a -n "$(STATES)" || { echo "usage: make firmware-profile POLICY=p.pol STATES=states.txt [PROFILE_N=200]  (states: drl-states)"; exit 2; }
+	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m decrl.tools.avr_profile $(POLICY) $(STATES) -n $(PROFILE_N)

@@ -47,19 +47,19 @@ for scheme in drl crl; do
       --log "$OUT/eval-random-$scheme.lcmlog" --summary "$OUT/eval-random-$scheme.txt"
 done
 repro_stage "plots and tables"
-"$DRL_PYTHON" tools/drl_plot.py "$OUT/drl" "$OUT/crl" \
+"$DRL_PYTHON" -m decrl.tools.plot "$OUT/drl" "$OUT/crl" \
     --eval "$OUT"/eval-drl.lcmlog "$OUT"/eval-crl.lcmlog "$OUT"/eval-random-drl.lcmlog \
            "$OUT"/eval-random-crl.lcmlog \
     --png "$OUT/fig4.png" --table "$OUT/table3.md"
 field=()
 [ "$preset" = authors ] && field=(--field 0.8 0.8) # problem_ballpush.c's authors field
-"$DRL_PYTHON" tools/drl_trajectories.py "$OUT/eval-drl.lcmlog" "$OUT/eval-crl.lcmlog" \
+"$DRL_PYTHON" -m decrl.tools.trajectories "$OUT/eval-drl.lcmlog" "$OUT/eval-crl.lcmlog" \
     "${field[@]}" --png "$OUT/trajectories.png"
 awk -v a="$start" -v b="$train_end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of training both schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$OUT/table3.md"
 if [ "$preset" != paper ]; then
-  "$DRL_PYTHON" tools/drl_presets.py --paper "${PAPER_OUT:-results/ballpush}" --other "$OUT" \
+  "$DRL_PYTHON" -m decrl.tools.presets --paper "${PAPER_OUT:-results/ballpush}" --other "$OUT" \
       --name "$preset" | tee -a "$OUT/table3.md"
 fi
 echo

@@ -110,7 +110,7 @@ if [[ $parts == *" dribbling "* ]]; then
       --log "$d/eval-random.lcmlog" --summary "$d/eval-random.txt"
   echo "dribbling: done ($d)"
 fi
-"$DRL_PYTHON" tools/drl_coord.py "$OUT" --table "$OUT/coordination.md"
+"$DRL_PYTHON" -m decrl.tools.coord "$OUT" --table "$OUT/coordination.md"
 for d in "$OUT"/mcar3d/seed1 "$OUT"/ballpush/seed1 "$OUT"/dribbling/seed1; do
   [ -d "$d" ] || continue
   logs=()
@@ -124,13 +124,13 @@ for d in "$OUT"/mcar3d/seed1 "$OUT"/ballpush/seed1 "$OUT"/dribbling/seed1; do
       *) logs+=("$f") ;;
     esac
   done
-  "$DRL_PYTHON" tools/drl_plot.py "${logs[@]}" --png "$d/curves.png"
+  "$DRL_PYTHON" -m decrl.tools.plot "${logs[@]}" --png "$d/curves.png"
 done
 evals=()
 for f in "$OUT"/dribbling/seed1/eval-*.lcmlog; do
   [ -e "$f" ] && [ "$(basename "$f")" != eval-random.lcmlog ] && evals+=("$f")
 done
-[ ${#evals[@]} -eq 0 ] || "$DRL_PYTHON" tools/drl_trajectories.py "${evals[@]}" --episodes 4 \
+[ ${#evals[@]} -eq 0 ] || "$DRL_PYTHON" -m decrl.tools.trajectories "${evals[@]}" --episodes 4 \
     --png "$OUT/dribbling/seed1/trajectories.png"
 echo
 echo "== $OUT/coordination.md"

@@ -55,13 +55,13 @@ for seed in "${extra_seeds[@]}"; do
   names+=(--name "seed $seed")
 done
 repro_stage "plots and tables"
-"$DRL_PYTHON" tools/drl_plot.py "$OUT/drl" "$OUT/crl5" "$OUT/crl9" \
+"$DRL_PYTHON" -m decrl.tools.plot "$OUT/drl" "$OUT/crl5" "$OUT/crl9" \
     --png "$OUT/fig3.png" --table "$OUT/table2.md"
 awk -v a="$start" -v b="$end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of the three schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$OUT/table2.md"
 if [ ${#seed_dirs[@]} -gt 1 ]; then
-  "$DRL_PYTHON" tools/drl_seeds.py --table "$OUT/seeds.md" --png "$OUT/seeds.png" \
+  "$DRL_PYTHON" -m decrl.tools.seeds --table "$OUT/seeds.md" --png "$OUT/seeds.png" \
       "${names[@]}" "${seed_dirs[@]}"
   { echo; echo "## Spread over independent 25-run experiments (drl-train --seed N)"; echo
     cat "$OUT/seeds.md"; } >> "$OUT/table2.md"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The authors' parameter tuning of the 3-D mountain car, repeated: for DRL, CRL-5a and CRL-9a a
-# hill climb (tools/drl-sweep hillclimb) from a deliberately bad start (alpha 0.5, lambda 0.8,
+# hill climb (drl-sweep hillclimb) from a deliberately bad start (alpha 0.5, lambda 0.8,
 # epsilon 0.2) over the authors' grid (alpha 0.05..0.5 step 0.05, lambda 0.5..0.99 step 0.05,
 # epsilon 0..0.3 step 0.02, in that order; each point the mean of TUNING_RUNS runs x 300
 # episodes, the final performance by the paper's index maximised). Then the point it ends at and
@@ -13,7 +13,7 @@ usage() {
 usage: tools/reproduce_tuning.sh [OUT] [DRL-SWEEP OPTIONS ...]
 
 Hill-climbs DRL, CRL-5a and CRL-9a of the 3-D mountain car from alpha 0.5, lambda 0.8,
-epsilon 0.2 (tools/drl-sweep hillclimb), then trains the point each climb reached and the
+epsilon 0.2 (drl-sweep hillclimb), then trains the point each climb reached and the
 paper's Table 2 parameters as 25-run experiments: OUT/tuning.md and OUT/tuning.json (default
 OUT results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
 go to drl-sweep. Environment: TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
@@ -86,9 +86,9 @@ step = 0.02
 min = 0.0
 max = 0.3
 SPEC
-  "$DRL_PYTHON" tools/drl-sweep hillclimb "$out/$scheme.toml" --out "$out/$scheme" "$@"
+  "$DRL_PYTHON" -m decrl.tools.sweep hillclimb "$out/$scheme.toml" --out "$out/$scheme" "$@"
 done
 climb_end=$(date +%s.%N)
-"$DRL_PYTHON" tools/tuning_report.py "$out" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
+"$DRL_PYTHON" -m decrl.tools.tuning_report "$out" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
 echo
 cat "$out/tuning.md"

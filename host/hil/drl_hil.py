@@ -13,7 +13,7 @@ pipe is drl-field's stdin.
 
 Outputs in --out (default results/hil): hil.lcmlog (lcm-logger), trials-<scheme>.csv (one line
 per trial, from drl-field), table3-real.md (% goals per scheme), traj-<scheme>.png (trajectory
-pictures, tools/hil_plot.py), logs/ (each process's stderr).
+pictures, drl-hil-plot), logs/ (each process's stderr).
 
 Every run is bounded: --poses x --trials trials per scheme, --trial-s simulated seconds per
 trial, and a wall-clock limit per scheme derived from them (or --max-wall-s).
@@ -36,10 +36,8 @@ PAPER_REAL = {"drl": 68.57, "crl": 57.14}
 NETNS_ENV = "DRL_HIL_IN_NETNS"
 NPOSES = 7  # host/hil/start_poses.h, HIL_NPOSES
 
-# The tools' shared command-line helpers (strict numbers, the output-folder rule).
-sys.path.insert(0, str((Path(CONFIGURED_ROOT) if not CONFIGURED_ROOT.startswith("@")
-                        else Path(__file__).resolve().parents[2]) / "tools"))
-import drl_cli  # noqa: E402
+# The package's shared command-line helpers (strict numbers, the output-folder rule).
+from decrl import cli as drl_cli  # noqa: E402
 
 
 def pose_list(s):
@@ -266,8 +264,7 @@ def write_table(out, a, results, policies):
 
 
 def plot_run(root, out, build):
-    plot = root / "tools" / "hil_plot.py"
-    r = subprocess.run([sys.executable, str(plot), "--log", str(out / "hil.lcmlog"),
+    r = subprocess.run([sys.executable, "-m", "decrl.tools.hil_plot", "--log", str(out / "hil.lcmlog"),
                         "--build", str(build), "--out", str(out)],
                        capture_output=True, text=True, timeout=300)
     if r.returncode != 0:
@@ -366,8 +363,7 @@ def main(argv):
     try:
         log = out / "hil.lcmlog"
         # --lcm-url= (long form): Debian's lcm-logger 1.3.1 lists -l but its option parser lacks it.
-        sys.path.insert(0, str(build / "lcmtypes" / "python"))
-        import drl_constants as C  # the build's channel names (lcmtypes/drl_channels.h)
+        from decrl import constants as C  # the channel names (lcmtypes/drl_channels.h)
         channels = "|".join([C.DRL_CHANNEL_TRACK, C.DRL_CHANNEL_STATE, C.DRL_CHANNEL_CMD,
                              C.DRL_CHANNEL_SIM_POSE])
         logger_procs.start("lcm-logger", ["lcm-logger", "-q", "-f", "--lcm-url=" + URL, "-c",

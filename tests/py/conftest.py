@@ -10,7 +10,13 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("DRL_BUILD", ROOT / "build"))
 BIN = BUILD / "bin"
-sys.path.insert(0, str(ROOT / "tools"))
+# The package's console scripts (drl-plot, drl-sweep, ...) beside the venv's python.
+SCRIPTS = Path(sys.executable).parent
+
+
+def tool(name):
+    """The installed console script NAME (pyproject.toml's [project.scripts])."""
+    return SCRIPTS / name
 
 
 def run(cmd, **kw):

@@ -1,10 +1,10 @@
-"""tools/avr_profile.py with drl-avrprof: a cycle profile of the robot's greedy decisions."""
+"""drl-avr-profile with drl-avrprof: a cycle profile of the robot's greedy decisions."""
 import re
 import sys
 
-from conftest import BIN, ROOT, run
+from conftest import BIN, ROOT, run, tool
 
-PROFILE = ROOT / "tools" / "avr_profile.py"
+PROFILE = tool("drl-avr-profile")
 
 
 def make_policy(tmp_path):

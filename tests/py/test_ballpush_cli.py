@@ -5,8 +5,8 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import BIN, ROOT, run
-import drl_logs
+from conftest import BIN, ROOT, run, tool
+from decrl import logs as drl_logs
 
 
 @pytest.fixture(scope="module")
@@ -45,12 +45,12 @@ def test_eval_best_of_runs_and_random(trained, tmp_path):
     rr = run([BIN / "drl-eval", "--problem", "ballpush", "--random", "crl", "--episodes", 10])
     assert rr.returncode == 0 and "random policy" in rr.stdout
     png = tmp_path / "t.png"
-    rp = run([sys.executable, ROOT / "tools" / "drl_trajectories.py", log, "--png", png])
+    rp = run([sys.executable, tool("drl-trajectories"), log, "--png", png])
     assert rp.returncode == 0, rp.stderr
     assert png.read_bytes()[:4] == b"\x89PNG"
     # The decision states for drl-export --states: one per non-terminal step, in state units.
     st = tmp_path / "states.txt"
-    rs = run([sys.executable, ROOT / "tools" / "drl_states.py", log, "-o", st])
+    rs = run([sys.executable, tool("drl-states"), log, "-o", st])
     assert rs.returncode == 0, rs.stderr
     rows = [list(map(float, line.split())) for line in st.read_text().splitlines()]
     full = drl_logs.load_trajectories(log)
@@ -60,7 +60,7 @@ def test_eval_best_of_runs_and_random(trained, tmp_path):
     assert re_.returncode == 0, re_.stderr
     assert f"states: {len(rows)} states" in re_.stdout
     md = tmp_path / "t3.md"
-    rt = run([sys.executable, ROOT / "tools" / "drl_plot.py", trained / "drl.lcmlog",
+    rt = run([sys.executable, tool("drl-plot"), trained / "drl.lcmlog",
               trained / "crl.lcmlog", "--eval", log, "--table", md])
     assert rt.returncode == 0, rt.stderr
     text = md.read_text()

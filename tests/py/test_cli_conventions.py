@@ -1,5 +1,5 @@
 """The command-line conventions of drl-train, drl-eval, ballpush_bench, bench-sarsa,
-fuzz_proto_parser, drl-track, drl-track-bench, drl-camera, tools/*.sh, tools/*.py and drl-hil: --help / -h prints a usage with every
+fuzz_proto_parser, drl-track, drl-track-bench, drl-camera, tools/*.sh, the package's console scripts and drl-hil: --help / -h prints a usage with every
 option to stdout, exits 0 and creates nothing; an unknown option prints the usage to stderr and
 exits 2; numbers are parsed whole and range-checked (message naming the option and the range,
 exit 2); options that do not apply are refused; a missing output folder is created, and said."""
@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from conftest import BIN, BUILD, ROOT, run
+from conftest import BIN, BUILD, ROOT, run, tool
 
 PY = sys.executable
 TOOLS = ROOT / "tools"
@@ -37,21 +37,21 @@ COMMANDS = {
     "valgrind_bin.sh": ([TOOLS / "valgrind_bin.sh"], ["BUILD", "OUT", "valgrind"]),
     "reproduce_coordination.sh": ([TOOLS / "reproduce_coordination.sh"],
                                   ["OUT", "--help", "--dry-run"]),
-    "drl_coord.py": ([PY, TOOLS / "drl_coord.py"], ["--table"]),
-    "drl_plot.py": ([PY, TOOLS / "drl_plot.py"], ["--png", "--table", "--eval", "--print"]),
-    "drl_seeds.py": ([PY, TOOLS / "drl_seeds.py"], ["--table", "--name"]),
-    "drl_states.py": ([PY, TOOLS / "drl_states.py"], ["--out", "--policy"]),
-    "drl_trajectories.py": ([PY, TOOLS / "drl_trajectories.py"], ["--png", "--episodes"]),
-    "hil_plot.py": ([PY, TOOLS / "hil_plot.py"], ["--log", "--build", "--out"]),
-    "avr_profile.py": ([PY, TOOLS / "avr_profile.py"], ["-n", "--out", "--build", "--cflags",
+    "drl-coord": ([PY, tool("drl-coord")], ["--table"]),
+    "drl-plot": ([PY, tool("drl-plot")], ["--png", "--table", "--eval", "--print"]),
+    "drl-seeds": ([PY, tool("drl-seeds")], ["--table", "--name"]),
+    "drl-states": ([PY, tool("drl-states")], ["--out", "--policy"]),
+    "drl-trajectories": ([PY, tool("drl-trajectories")], ["--png", "--episodes"]),
+    "drl-hil-plot": ([PY, tool("drl-hil-plot")], ["--log", "--build", "--out"]),
+    "drl-avr-profile": ([PY, tool("drl-avr-profile")], ["-n", "--out", "--build", "--cflags",
                                                         "--lines"]),
-    "drl_logs.py": ([PY, TOOLS / "drl_logs.py"], ["summary"]),
-    "drl_presets.py": ([PY, TOOLS / "drl_presets.py"], ["--paper", "--other", "--name"]),
-    "drl_logs.py summary": ([PY, TOOLS / "drl_logs.py", "summary"], ["LOG"]),
-    "drl_logs.py export": ([PY, TOOLS / "drl_logs.py", "export"], ["--csv", "--runs-csv"]),
-    "tuning_report.py": ([PY, TOOLS / "tuning_report.py"], ["--runs", "--episodes", "--jobs"]),
+    "drl-logs": ([PY, tool("drl-logs")], ["summary"]),
+    "drl-presets": ([PY, tool("drl-presets")], ["--paper", "--other", "--name"]),
+    "drl-logs summary": ([PY, tool("drl-logs"), "summary"], ["LOG"]),
+    "drl-logs export": ([PY, tool("drl-logs"), "export"], ["--csv", "--runs-csv"]),
+    "drl-tuning-report": ([PY, tool("drl-tuning-report")], ["--runs", "--episodes", "--jobs"]),
     "reproduce_tuning.sh": ([TOOLS / "reproduce_tuning.sh"], ["OUT", "--help"]),
-    "track_cameras.py": ([PY, TOOLS / "track_cameras.py"], ["--out", "--frames", "--tape",
+    "drl-track-cameras": ([PY, tool("drl-track-cameras")], ["--out", "--frames", "--tape",
                                                             "--tangential", "--only", "--list"]),
     "slurm-local.sh": ([TOOLS / "slurm-local.sh"], ["up", "down", "status", "env"]),
     "deps_apt.sh": ([TOOLS / "deps_apt.sh"], ["LABEL", "--no-daemons"]),
@@ -76,8 +76,6 @@ COMMANDS = {
 
 def available(name):
     exe = COMMANDS[name][0][-1] if COMMANDS[name][0][0] != PY else COMMANDS[name][0][1]
-    if name.startswith("drl_logs.py"):
-        exe = TOOLS / "drl_logs.py"
     if not exe.exists():
         pytest.skip(f"{exe} not built here")
 
@@ -99,12 +97,12 @@ def test_help_prints_usage_and_does_nothing(name, flag, tmp_path):
 
 
 # What each Python tool requires besides options (argparse names missing ones first).
-REQUIRED = {"avr_profile.py": ["p.pol", "s.txt"], "drl_plot.py": ["x.lcmlog", "--png", "p.png"],
-            "drl_seeds.py": ["d", "--table", "t.md"], "drl_states.py": ["x", "-o", "s"],
-            "drl_trajectories.py": ["x", "--png", "p"], "drl_coord.py": ["d", "--table", "t.md"],
-            "hil_plot.py": ["--log", "l", "--out", "o"], "drl_logs.py": ["summary", "x"],
-            "drl_logs.py summary": ["x"], "drl_presets.py": ["--paper", "a", "--other", "b"],
-            "drl_logs.py export": ["x", "--csv", "c"], "tuning_report.py": ["o"]}
+REQUIRED = {"drl-avr-profile": ["p.pol", "s.txt"], "drl-plot": ["x.lcmlog", "--png", "p.png"],
+            "drl-seeds": ["d", "--table", "t.md"], "drl-states": ["x", "-o", "s"],
+            "drl-trajectories": ["x", "--png", "p"], "drl-coord": ["d", "--table", "t.md"],
+            "drl-hil-plot": ["--log", "l", "--out", "o"], "drl-logs": ["summary", "x"],
+            "drl-logs summary": ["x"], "drl-presets": ["--paper", "a", "--other", "b"],
+            "drl-logs export": ["x", "--csv", "c"], "drl-tuning-report": ["o"]}
 
 
 @pytest.mark.parametrize("name", sorted(set(COMMANDS) - {"drl-hil"}))
@@ -213,15 +211,15 @@ def test_drl_eval_counts(opt, lo, hi, value, tmp_path):
     ([BIN / "fuzz_proto_parser", "-max_total_time=abc"], "-max_total_time=abc: wants a whole integer >= 0"),
     ([BIN / "fuzz_proto_parser", "-max_total_time=-1"], "-max_total_time=-1: wants a whole integer >= 0"),
     ([BIN / "fuzz_proto_parser", "-runs=5x"], "-runs=5x: wants a whole integer >= -1"),
-    ([PY, TOOLS / "drl_trajectories.py", "x.lcmlog", "--png", "p.png", "--episodes", "0"],
+    ([PY, tool("drl-trajectories"), "x.lcmlog", "--png", "p.png", "--episodes", "0"],
      "argument --episodes: 0 is out of range; wants an integer in 1..1000"),
-    ([PY, TOOLS / "drl_trajectories.py", "x.lcmlog", "--png", "p.png", "--episodes", "nan"],
+    ([PY, tool("drl-trajectories"), "x.lcmlog", "--png", "p.png", "--episodes", "nan"],
      "argument --episodes: 'nan' is not an integer"),
-    ([PY, TOOLS / "drl_states.py", "x.lcmlog", "-o", "s.txt", "--policy", "-2"],
+    ([PY, tool("drl-states"), "x.lcmlog", "-o", "s.txt", "--policy", "-2"],
      "argument --policy: -2 is out of range; wants an integer >= -1"),
-    ([PY, TOOLS / "avr_profile.py", "p.pol", "s.txt", "-n", "5000"],
+    ([PY, tool("drl-avr-profile"), "p.pol", "s.txt", "-n", "5000"],
      "argument -n: 5000 is out of range; wants an integer in 1..2000"),
-    ([PY, TOOLS / "avr_profile.py", "p.pol", "s.txt", "--lines", "-1"],
+    ([PY, tool("drl-avr-profile"), "p.pol", "s.txt", "--lines", "-1"],
      "argument --lines: -1 is out of range"),
     ([BIN / "drl-hil", "--drl", "p.qtab", "--trial-s", "nan"],
      "argument --trial-s: nan is not finite; wants a number in (0, 3600]"),
@@ -361,10 +359,10 @@ def test_missing_output_folders_are_created_and_said(tmp_path):
     r = run([*TRAIN[:-1], "new/dir/t.lcmlog", "--runs", 1, "--episodes", 1, "--quiet"],
             cwd=tmp_path)
     assert r.returncode == 0 and "created directory" not in r.stderr
-    r = run([PY, TOOLS / "drl_states.py", "e/v/e.lcmlog", "-o", "st/states.txt"],
+    r = run([PY, tool("drl-states"), "e/v/e.lcmlog", "-o", "st/states.txt"],
             cwd=tmp_path, env={**os.environ, "DRL_BUILD": str(BUILD)})
     assert r.returncode == 0, r.stderr
-    assert "drl_states: created directory st for --out" in r.stderr
+    assert "drl-states: created directory st for --out" in r.stderr
 
 
 def test_an_output_folder_that_is_a_file_is_an_error(tmp_path):
@@ -378,41 +376,39 @@ def test_an_output_folder_that_is_a_file_is_an_error(tmp_path):
 # ---------------------------------------------------------------- hil_plot
 
 def test_hil_plot_without_log_is_a_usage_error(tmp_path):
-    r = run([PY, TOOLS / "hil_plot.py", "--out", tmp_path], cwd=tmp_path)
+    r = run([PY, tool("drl-hil-plot"), "--out", tmp_path], cwd=tmp_path)
     assert r.returncode == 2
     assert "the following arguments are required: --log" in r.stderr
     assert "Traceback" not in r.stderr
 
 
-def test_hil_plot_finds_the_types_through_drl_build(tmp_path, one_policy):
+def test_hil_plot_reads_the_types_of_the_package(tmp_path, one_policy):
+    """The message types come with the package: no build folder is needed to read a log."""
     log = one_policy.parent.parent / "t.lcmlog"  # a training log: no DRL_SIM_POSE in it
-    env = {**os.environ, "DRL_BUILD": str(BUILD)}
-    r = run([PY, TOOLS / "hil_plot.py", "--log", log, "--out", tmp_path / "o"], cwd=tmp_path,
-            env=env)
-    assert r.returncode == 1
-    assert "no DRL_SIM_POSE messages" in r.stderr and "Traceback" not in r.stderr
-    env["DRL_BUILD"] = str(tmp_path / "nowhere")
-    r = run([PY, TOOLS / "hil_plot.py", "--log", log, "--out", tmp_path / "o"], cwd=tmp_path,
-            env=env)
-    assert r.returncode == 1
-    assert f"generated LCM types not found in {tmp_path / 'nowhere'}" in r.stderr
-    assert "Traceback" not in r.stderr
+    for build in (BUILD, tmp_path / "nowhere"):
+        r = run([PY, tool("drl-hil-plot"), "--log", log, "--out", tmp_path / "o"], cwd=tmp_path,
+                env={**os.environ, "DRL_BUILD": str(build)})
+        assert r.returncode == 1
+        assert "no DRL_SIM_POSE messages" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_tools_run_directly_use_the_venv(tmp_path):
-    """tools/drl_logs.py started through its #! line (a Python without numpy/lcm) re-runs
-    itself in .venv."""
+    """A console script started with a stock PATH (no venv activated) runs in .venv."""
     venv = ROOT / ".venv" / "bin" / "python"
     if not venv.exists():
         pytest.skip("no .venv")
     r = run(["/usr/bin/env", "-i", "PATH=/usr/bin:/bin", f"DRL_BUILD={BUILD}",
-             TOOLS / "drl_logs.py", "summary", "/etc/hostname"], cwd=tmp_path)
+             tool("drl-logs"), "summary", "/etc/hostname"], cwd=tmp_path)
     assert r.returncode == 1
     assert "not an LCM log" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_every_tool_is_covered_here():
-    """A new script in tools/ gets its --help and unknown-option checks by being listed above."""
-    libraries = {"drl_cli.py", "reproduce_lib.sh", "drl_stats.py"}  # imported or sourced
+    """A new script in tools/ or console script of the package gets its --help and
+    unknown-option checks by being listed above (drl-sweep: tests/py/test_sweep.py)."""
+    import tomllib
+    libraries = {"reproduce_lib.sh"}  # sourced
     scripts = {p.name for p in TOOLS.iterdir() if p.suffix in (".py", ".sh")} - libraries
+    scripts |= set(tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"])
+    scripts -= {"drl-sweep"}
     assert scripts <= set(COMMANDS), sorted(scripts - set(COMMANDS))

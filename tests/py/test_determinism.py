@@ -23,7 +23,7 @@ import struct
 import pytest
 
 from conftest import BIN, run
-import drl_logs
+from decrl import logs as drl_logs
 
 # Pinned on main at the commit that made the paper preset's double trace step the authors'
 # Table 2 order (both trace steps before the weight step).

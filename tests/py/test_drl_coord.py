@@ -1,19 +1,23 @@
-"""tools/drl_coord.py: the Wilson interval against known values, and the coordination table
+"""drl-coord: the Wilson interval against known values, and the coordination table
 from a small experiment laid out as reproduce_coordination.sh lays it out (two seeds)."""
 import sys
 
-from conftest import ROOT, run
+import pytest
 
-COORD = ROOT / "tools" / "drl_coord.py"
+from conftest import ROOT, run, tool
+
+COORD = tool("drl-coord")
 
 
 def test_wilson_known_values():
-    import drl_coord
+    from decrl import stats
     # 8 of 10: Wilson 95 % interval (0.4902, 0.9433); 0 of 20: (0, 0.1611).
-    lo, hi = drl_coord.wilson(8, 10)
+    lo, hi = stats.wilson_pct(8, 10)
     assert abs(lo - 49.02) < 0.01 and abs(hi - 94.33) < 0.01
-    lo, hi = drl_coord.wilson(0, 20)
+    lo, hi = stats.wilson_pct(0, 20)
     assert abs(lo) < 1e-9 and abs(hi - 16.11) < 0.01
+    with pytest.raises(ValueError):
+        stats.wilson_pct(0, 0)
 
 
 def test_table_from_two_seeds(tmp_path, drl_train):

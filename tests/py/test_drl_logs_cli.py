@@ -1,12 +1,12 @@
-"""tools/drl_logs.py as a command: `summary LOG...` (channels, counts, runs, configurations)."""
+"""drl-logs as a command: `summary LOG...` (channels, counts, runs, configurations)."""
 import re
 import sys
 
 import pytest
 
-from conftest import BIN, ROOT, run
+from conftest import BIN, ROOT, run, tool
 
-CMD = [sys.executable, ROOT / "tools" / "drl_logs.py"]
+CMD = [sys.executable, tool("drl-logs")]
 
 
 @pytest.fixture(scope="module")
@@ -57,6 +57,6 @@ def test_summary_errors(tmp_path):
 
 
 def test_executable_and_still_a_library():
-    assert (ROOT / "tools" / "drl_logs.py").stat().st_mode & 0o111
-    import drl_logs
+    assert (tool("drl-logs")).stat().st_mode & 0o111
+    from decrl import logs as drl_logs
     assert callable(drl_logs.load) and callable(drl_logs.main)

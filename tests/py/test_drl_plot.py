@@ -1,11 +1,11 @@
-"""tools/drl_plot.py on generated logs: a figure, a table with the paper beside ours, and
+"""drl-plot on generated logs: a figure, a table with the paper beside ours, and
 clear errors for files that are not usable."""
 import struct
 import sys
 
-from conftest import ROOT, run
+from conftest import ROOT, run, tool
 
-PLOT = ROOT / "tools" / "drl_plot.py"
+PLOT = tool("drl-plot")
 
 
 def test_figure_and_table(small_logs, tmp_path):

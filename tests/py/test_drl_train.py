@@ -2,7 +2,7 @@
 import pytest
 
 from conftest import run, start_mcar3d_training, wait_until
-import drl_logs
+from decrl import logs as drl_logs
 
 
 def records(path):

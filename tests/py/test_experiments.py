@@ -10,12 +10,12 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import BIN, ROOT, run, start_mcar3d_training, wait_until
-import drl_logs
-import drl_stats
+from conftest import BIN, ROOT, run, start_mcar3d_training, wait_until, tool
+from decrl import logs as drl_logs
+from decrl import stats as drl_stats
 
-PLOT = ROOT / "tools" / "drl_plot.py"
-LOGS = ROOT / "tools" / "drl_logs.py"
+PLOT = tool("drl-plot")
+LOGS = tool("drl-logs")
 
 
 def train(drl_train, out, *extra, runs=2, episodes=6, seed=1, scheme="drl"):

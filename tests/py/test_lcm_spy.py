@@ -7,7 +7,7 @@ import shutil
 import pytest
 
 from conftest import BIN, BUILD, run
-import drl_logs
+from decrl import logs as drl_logs
 
 LCM_JAR = "/usr/share/java/lcm.jar"
 TYPES = BUILD / "lcmtypes" / "drl_types.jar"

@@ -1,11 +1,11 @@
 """The ball-pushing `authors` preset end to end: its shape, drl-eval's preset check, and the
-side-by-side table of tools/drl_presets.py."""
+side-by-side table of drl-presets."""
 import re
 import sys
 
-from conftest import BIN, ROOT, run
+from conftest import BIN, ROOT, run, tool
 
-PRESETS = ROOT / "tools" / "drl_presets.py"
+PRESETS = tool("drl-presets")
 
 
 def train_and_eval(tmp, preset):

@@ -11,7 +11,7 @@ import time
 import pytest
 
 from conftest import BIN, ROOT, run
-import drl_logs
+from decrl import logs as drl_logs
 
 # (before the first episode ends there is no mean return yet)
 LINE = re.compile(r"drl-train: mcar3d crl9: runs (\d+)/2, episodes (\d+)/24(, mean return "

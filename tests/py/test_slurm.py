@@ -11,10 +11,10 @@ import sys
 
 import pytest
 
-from conftest import BUILD, ROOT
+from conftest import BUILD, ROOT, tool
 from test_sweep import GRID, read_results
 
-SWEEP = ROOT / "tools" / "drl-sweep"
+SWEEP = tool("drl-sweep")
 ENV = dict(os.environ, DRL_BUILD=str(BUILD))
 
 

@@ -1,4 +1,4 @@
-"""tools/drl-sweep: spec errors naming the key, a small grid, resume after a kill, failed
+"""drl-sweep: spec errors naming the key, a small grid, resume after a kill, failed
 points, and the hill climb's moves against a hand-traced search."""
 import csv
 import json
@@ -10,9 +10,9 @@ import time
 
 import pytest
 
-from conftest import BUILD, ROOT, run
+from conftest import BUILD, ROOT, run, tool
 
-SWEEP = ROOT / "tools" / "drl-sweep"
+SWEEP = tool("drl-sweep")
 ENV = dict(os.environ, DRL_BUILD=str(BUILD))
 
 GRID = """

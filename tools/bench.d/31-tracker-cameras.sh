@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The tracker as a lab uses it, over the synthetic cameras of tools/track_cameras.py: calibrated
+# The tracker as a lab uses it, over the synthetic cameras of drl-track-cameras: calibrated
 # and colour-sampled from one still frame with no intrinsics, then tracking a drive video and a
 # video of random poses; once from the still frame alone and once with the camera's height given
 # (--camera-height, as measured with a tape). Accuracy against the true poses; no target here
@@ -11,6 +11,6 @@ export DRL_BUILD
 PY=${DRL_PYTHON:-$PWD/.venv/bin/python}
 [ -x "$PY" ] || { echo "31-tracker-cameras: no Python environment at $PY (make deps)" >&2; exit 1; }
 echo "-- one still frame alone (no intrinsics, no height)"
-"$PY" tools/track_cameras.py --frames 150
+"$PY" -m decrl.tools.track_cameras --frames 150
 echo "-- one still frame and the camera's height (--camera-height)"
-"$PY" tools/track_cameras.py --frames 150 --tape
+"$PY" -m decrl.tools.track_cameras --frames 150 --tape

@@ -37,7 +37,7 @@ for shape in drl-ballpush crl-ballpush; do
 done
 # The best trained ball-pushing policies, when `make reproduce-ballpush` has produced them:
 # the same random states as above, then the states they decided on in drl-eval's logged
-# greedy episodes (tools/drl_states.py; the distribution the robot meets), with the greedy
+# greedy episodes (drl-states; the distribution the robot meets), with the greedy
 # agreement of the fixed-point policy against the float one on all of those states.
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 DRL_PYTHON=${DRL_PYTHON:-$ROOT/.venv/bin/python}
@@ -51,7 +51,7 @@ for scheme in drl crl; do
         g=$(awk -v g="$gmin" 'BEGIN{printf "%d", g*65536}')
         st=
         if [[ -f $ROOT/results/ballpush/eval-$scheme.lcmlog ]] &&
-            "$DRL_PYTHON" "$ROOT/tools/drl_states.py" "$ROOT/results/ballpush/eval-$scheme.lcmlog" \
+            "$DRL_PYTHON" -m decrl.tools.states "$ROOT/results/ballpush/eval-$scheme.lcmlog" \
                 -o "$W/states-$scheme.txt" > /dev/null; then
             st=$W/states-$scheme.txt
         fi

@@ -36,9 +36,9 @@ export SLURM_LOCAL_DIR=$tmp/cluster
 tools/slurm-local.sh up > /dev/null
 eval \"\$(tools/slurm-local.sh env)\"
 t0=\$(date +%s.%N)
-$PY tools/drl-sweep run $tmp/spec.toml --backend local --out $tmp/local > /dev/null 2>&1
+$PY -m decrl.tools.sweep run $tmp/spec.toml --backend local --out $tmp/local > /dev/null 2>&1
 t1=\$(date +%s.%N)
-$PY tools/drl-sweep run $tmp/spec.toml --backend slurm --out $tmp/slurm > /dev/null 2>&1
+$PY -m decrl.tools.sweep run $tmp/spec.toml --backend slurm --out $tmp/slurm > /dev/null 2>&1
 t2=\$(date +%s.%N)
 tools/slurm-local.sh down > /dev/null
 awk -v a=\$t0 -v b=\$t1 -v c=\$t2 'BEGIN { l = b - a; s = c - b;

@@ -74,22 +74,17 @@ def output_file(prog: str, opt: str, path) -> Path:
     return p
 
 
-def in_venv() -> None:
-    """Re-runs the current tool with the project's virtual environment (.venv, made by
-    `make deps`) when another Python started it, e.g. `tools/drl_logs.py` through its
-    `#!/usr/bin/env python3` line; without the venv and its packages, says how to get them."""
+def source_root() -> Path:
+    """The project's source tree (the package is installed editable from python/decrl/)."""
+    return Path(__file__).resolve().parents[2]
+
+
+def build_dir() -> Path:
+    """The C build the tools run: $DRL_BUILD, else build/ of the source tree."""
     import os
-    venv = Path(__file__).resolve().parent.parent / ".venv"
-    py = venv / "bin" / "python"
-    if Path(sys.prefix).resolve() == venv.resolve():
-        return
-    if py.exists() and sys.argv and sys.argv[0] and Path(sys.argv[0]).exists():
-        os.execv(str(py), [str(py), *sys.argv])
-    try:
-        import lcm  # noqa: F401
-        import numpy  # noqa: F401
-    except ImportError as ex:
-        print(f"{Path(sys.argv[0]).name}: Python package {ex.name} missing: run 'make deps' "
-              "(it makes .venv with requirements.txt), then run the tool again",
-              file=sys.stderr)
-        sys.exit(1)
+    return Path(os.environ.get("DRL_BUILD") or source_root() / "build")
+
+
+def program(name: str) -> Path:
+    """The build's program bin/NAME (drl-train, drl-eval, ...)."""
+    return build_dir() / "bin" / name

@@ -1,7 +1,7 @@
 """Statistics for results over runs: bootstrap confidence bands, Wilson intervals, standard
 errors and time to threshold, as plain functions of numpy arrays.
 
-Conventions used by every table and figure of tools/:
+Conventions used by every table and figure of the tools (decrl.tools):
 - a learning curve is the mean over runs, with a 95 % percentile bootstrap band: runs are
   resampled with replacement (whole runs, so each resample keeps a run's episodes together)
   and the band is the 2.5 and 97.5 percentiles of the resampled means, episode by episode;
@@ -46,6 +46,12 @@ def wilson(k, n, z=Z95):
     centre = (p + z2 / (2 * n)) / (1 + z2 / n)
     half = z * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
     return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def wilson_pct(k, n, z=Z95):
+    """The Wilson score interval of k/n as percentages (lo, hi)."""
+    lo, hi = wilson(k, n, z)
+    return 100.0 * lo, 100.0 * hi
 
 
 def mean_se(x):

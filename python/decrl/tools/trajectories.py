@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""drl_trajectories: draw evaluated ball-pushing episodes on the field.
+"""drl-trajectories: draw evaluated ball-pushing episodes on the field.
 
-    drl_trajectories.py EVAL.lcmlog [EVAL.lcmlog ...] --png trajectories.png [--episodes 6]
+    drl-trajectories EVAL.lcmlog [EVAL.lcmlog ...] --png trajectories.png [--episodes 6]
 
 Reads drl-eval's per-step poses (DRL_EVAL_STEP) and draws, for the first few episodes of each
 log, the robot's path with its heading every few steps, the ball's path, and the goal, on the
@@ -11,9 +10,6 @@ with the same --seed show the same start poses side by side. PNG at 200 dpi and 
 """
 from __future__ import annotations
 
-import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
-
-drl_cli.in_venv()
 
 import argparse
 import sys
@@ -21,27 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_logs  # noqa: E402
-from drl_logs import LogError  # noqa: E402
-
-def draw_field(ax, field):
-    FIELD_L, FIELD_W, GOAL_HALF = field
-    ax.add_patch(__import__("matplotlib.patches", fromlist=["Rectangle"]).Rectangle(
-        (-FIELD_L / 2, -FIELD_W / 2), FIELD_L, FIELD_W, fill=True, color="#2e7d32", alpha=0.15))
-    ax.plot([-FIELD_L / 2, FIELD_L / 2, FIELD_L / 2, -FIELD_L / 2, -FIELD_L / 2],
-            [-FIELD_W / 2, -FIELD_W / 2, FIELD_W / 2, FIELD_W / 2, -FIELD_W / 2], "k-", lw=1)
-    ax.plot([FIELD_L / 2, FIELD_L / 2], [-GOAL_HALF, GOAL_HALF], color="gold", lw=5,
-            solid_capstyle="butt", label="goal")
-    ax.set_aspect("equal")
-    ax.set_xlim(-FIELD_L / 2 - 0.05, FIELD_L / 2 + 0.05)
-    ax.set_ylim(-FIELD_W / 2 - 0.02, FIELD_W / 2 + 0.02)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-
+from decrl import logs as drl_logs
+from decrl.field import draw_field
+from decrl.logs import LogError
+from decrl import cli as drl_cli
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="drl_trajectories.py", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="drl-trajectories", description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
     ap.add_argument("--png", required=True, help="figure to write")
     ap.add_argument("--episodes", type=drl_cli.int_in(1, 1000), default=6,
@@ -54,11 +36,10 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
-        C = drl_logs.constants()
-        field = (*(args.field or (C.FIELD_LENGTH, C.FIELD_WIDTH)), C.FIELD_GOAL_HALF_WIDTH)
-        drl_cli.output_file("drl_trajectories", "--png", args.png)
+        field = args.field or (None, None)
+        drl_cli.output_file("drl-trajectories", "--png", args.png)
     except (LogError, OSError) as ex:
-        print(f"drl_trajectories: {ex}", file=sys.stderr)
+        print(f"drl-trajectories: {ex}", file=sys.stderr)
         return 1
     import matplotlib
     matplotlib.use("Agg")
@@ -67,7 +48,9 @@ def main(argv=None):
     fig, axes = plt.subplots(1, len(per_log), figsize=(6.5 * len(per_log), 5.2), squeeze=False)
     colours = plt.cm.tab10(np.linspace(0, 1, 10))
     for ax, eps, path in zip(axes[0], per_log, args.logs):
-        draw_field(ax, field)
+        draw_field(ax, *field)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
         scored = 0
         for k, (e, t) in enumerate(eps.items()):
             c = colours[k % 10]

@@ -1,25 +1,22 @@
-#!/usr/bin/env python3
 """Trajectory pictures of a drl-hil run: reads drl.sim_pose_t (DRL_SIM_POSE) from the run's
 LCM log and draws, per scheme, one panel per start pose with every trial's robot path (line),
 ball path (dotted) and end (o goal, x otherwise), on the field of sim/field.h.
 
-    tools/hil_plot.py --log results/hil/hil.lcmlog --out results/hil [--build build]
+    drl-hil-plot --log results/hil/hil.lcmlog --out results/hil [--build build]
 
 The generated message types are looked up in --build (default $DRL_BUILD, else build/ beside
 tools/). Writes OUT/traj-<scheme>.png; a missing OUT is created (and said so).
 """
 
-import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
-
-drl_cli.in_venv()
 import argparse
 import sys
 from collections import defaultdict
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_logs  # noqa: E402
-from drl_logs import LogError  # noqa: E402
+from decrl import logs as drl_logs
+from decrl.field import draw_field
+from decrl.logs import LogError
+from decrl import cli as drl_cli
 
 PHASE_HIDDEN, PHASE_GOAL = 0, 2
 
@@ -38,19 +35,8 @@ def read_poses(log):
     return runs
 
 
-def draw_field(ax, plt):
-    C = drl_logs.constants()
-    FIELD_L, FIELD_W, GOAL_HW = C.FIELD_LENGTH, C.FIELD_WIDTH, C.FIELD_GOAL_HALF_WIDTH
-    ax.add_patch(plt.Rectangle((-FIELD_L / 2, -FIELD_W / 2), FIELD_L, FIELD_W, fill=False, lw=1))
-    ax.plot([FIELD_L / 2, FIELD_L / 2], [-GOAL_HW, GOAL_HW], lw=4, color="gold")
-    ax.set_xlim(-FIELD_L / 2 - 0.05, FIELD_L / 2 + 0.08)
-    ax.set_ylim(-FIELD_W / 2 - 0.05, FIELD_W / 2 + 0.05)
-    ax.set_aspect("equal")
-    ax.tick_params(labelsize=6)
-
-
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="hil_plot.py", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="drl-hil-plot", description=__doc__.split("\n\n")[0])
     ap.add_argument("--log", required=True, help="drl-hil's LCM log (OUT/hil.lcmlog)")
     ap.add_argument("--build", help="build tree with lcmtypes/python (default $DRL_BUILD or "
                     "build/ beside tools/)")
@@ -63,9 +49,9 @@ def main(argv=None):
         runs = read_poses(a.log)
         if not runs:
             raise LogError(f"{a.log}: no DRL_SIM_POSE messages of a trial")
-        out = drl_cli.make_dir("hil_plot", "--out", a.out)
+        out = drl_cli.make_dir("drl-hil-plot", "--out", a.out)
     except (LogError, OSError) as ex:
-        print(f"hil_plot: {ex}", file=sys.stderr)
+        print(f"drl-hil-plot: {ex}", file=sys.stderr)
         return 1
     import matplotlib
     matplotlib.use("Agg")
@@ -80,7 +66,8 @@ def main(argv=None):
         for ax in axes.flat[n:]:
             ax.axis("off")
         for ax, pose in zip(axes.flat, poses):
-            draw_field(ax, plt)
+            draw_field(ax)
+            ax.tick_params(labelsize=6)
             goals = total = 0
             for (p, trial), ms in sorted(trials.items()):
                 if p != pose:
@@ -99,7 +86,7 @@ def main(argv=None):
         path = out / f"traj-{tag}.png"
         fig.savefig(path, dpi=120)
         plt.close(fig)
-        print(f"hil_plot: wrote {path}")
+        print(f"drl-hil-plot: wrote {path}")
     return 0
 
 

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """drl-sweep: parameter sweeps and the authors' hill-climbing search over drl-train, on this
 machine's cores or as Slurm job arrays.
 
@@ -27,9 +26,8 @@ import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-TOOLS = Path(__file__).resolve().parent
-sys.path.insert(0, str(TOOLS))
-import drl_logs  # noqa: E402
+from decrl import cli as drl_cli
+from decrl import logs as drl_logs
 
 RESERVED = {"runs", "episodes", "seed", "jobs", "out", "log", "policy-dir", "problem",
             "scheme", "preset", "quiet", "overwrite", "help"}
@@ -46,7 +44,7 @@ class SpecError(Exception):
 # ---------------------------------------------------------------- the spec
 
 def bin_dir():
-    return Path(os.environ.get("DRL_BUILD") or TOOLS.parent / "build") / "bin"
+    return drl_cli.build_dir() / "bin"
 
 
 def _want(table, key, kind, where, required=True, default=None):
@@ -329,7 +327,7 @@ def run_slurm(tasks, out, args, round_name):
         'exec bash -c "$line"\n')
     (d / "gather.sh").write_text(
         "#!/bin/bash\n# Runs once every task succeeded: checks each experiment's manifest.\n"
-        f"exec {shlex.quote(sys.executable)} {shlex.quote(str(Path(__file__).resolve()))} "
+        f"exec {shlex.quote(sys.executable)} -m decrl.tools.sweep "
         f"check {shlex.quote(str(d / 'tasks.txt'))}\n")
     n = len(tasks)
     throttle = f"%{args.throttle}" if args.throttle else ""

@@ -1,27 +1,18 @@
-#!/usr/bin/env python3
-"""drl_logs: reading the project's LCM logs, as a library and as a command.
+"""decrl.logs: reading the project's LCM logs, as a library and as the command drl-logs.
 
 As a library: drl-train's and drl-eval's logs into numpy arrays (``load``, ``load_eval``,
 ``load_trajectories``). As a command:
 
-    drl_logs.py summary LOG [LOG ...]    channels, message counts, time span, training runs,
+    drl-logs summary LOG [LOG ...]         channels, message counts, time span, training runs,
                                          their configurations, evaluations
-    drl_logs.py export LOG_OR_EXPERIMENT... --csv OUT.csv | --parquet OUT.parquet
+    drl-logs export LOG_OR_EXPERIMENT...    --csv OUT.csv | --parquet OUT.parquet
                                          tidy tables: one row per episode, one per run
 
-The generated Python message classes (package ``drl``) live in the build tree
-(``build/lcmtypes/python``, made by lcm-gen at build time); ``import_types`` finds them
-through $DRL_BUILD or the ``build/`` folder beside this repository's tools/.
+The message classes (package ``drl``) are made by lcm-gen from lcmtypes/*.lcm when the
+package is built and installed with it, as is ``decrl.constants`` (the channel names and the
+field's size).
 """
 from __future__ import annotations
-
-import sys as _sys
-from pathlib import Path as _Path
-
-_sys.path.insert(0, str(_Path(__file__).resolve().parent))
-import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
-
-drl_cli.in_venv()
 
 import json
 import os
@@ -31,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from decrl.stats import final_window, first_at_or_above
+
 LCM_SYNC = b"\xed\xa1\xda\x01"  # every LCM log event starts with this sync word
 
 
@@ -39,24 +32,16 @@ class LogError(Exception):
 
 
 def import_types():
-    """Imports and returns the generated ``drl`` package."""
-    build = os.environ.get("DRL_BUILD") or str(Path(__file__).resolve().parent.parent / "build")
-    gen = Path(build) / "lcmtypes" / "python"
-    if not (gen / "drl" / "__init__.py").exists():
-        raise LogError(f"generated LCM types not found in {gen}: run 'make' first "
-                       "(or set DRL_BUILD to the build directory)")
-    if str(gen) not in sys.path:
-        sys.path.insert(0, str(gen))
-    import drl  # noqa: E402  (generated at build time)
+    """The generated ``drl`` package of message classes."""
+    import drl
     return drl
 
 
 def constants():
-    """The generated module drl_constants: the channel names of lcmtypes/drl_channels.h and
-    the field size of sim/field.h (build/lcmtypes/python/drl_constants.py)."""
-    import_types()  # puts the generated folder on sys.path, or says how to make it
-    import drl_constants  # noqa: E402  (generated at build time)
-    return drl_constants
+    """decrl.constants: the channel names of lcmtypes/drl_channels.h and the field size of
+    sim/field.h, generated when the package is built."""
+    from decrl import constants as c
+    return c
 
 
 def check_lcm_log(path: str) -> None:
@@ -239,7 +224,7 @@ def load(paths) -> Groups:
         seen_any = seen_any or bool(eps)
         unfinished = len(set(eps) - set(infos))
         if unfinished:
-            print(f"drl_logs: {path}: {unfinished} run(s) without a run record (unfinished) "
+            print(f"drl-logs: {path}: {unfinished} run(s) without a run record (unfinished) "
                   "left out", file=sys.stderr)
         for (prob, scheme, run), r in infos.items():
             e = eps.get((prob, scheme, run), {})
@@ -247,7 +232,7 @@ def load(paths) -> Groups:
             rk = (r.base_seed, run)
             g = per.setdefault(key, {})
             if rk in g:
-                print(f"drl_logs: {prob} {scheme} configuration {r.config_hash[:8]} seed "
+                print(f"drl-logs: {prob} {scheme} configuration {r.config_hash[:8]} seed "
                       f"{r.base_seed} run {run} appears twice ({path}); counted once",
                       file=sys.stderr)
                 continue
@@ -260,7 +245,7 @@ def load(paths) -> Groups:
         nep = max(r.episodes for r, _ in runs.values())
         full = sorted(k for k, (r, e) in runs.items() if len(e) == nep)
         if len(full) < len(runs):
-            print(f"drl_logs: {key[0]} {key[1]}: {len(runs) - len(full)} incomplete run(s) "
+            print(f"drl-logs: {key[0]} {key[1]}: {len(runs) - len(full)} incomplete run(s) "
                   "left out", file=sys.stderr)
         if not full:
             continue
@@ -279,12 +264,6 @@ def load(paths) -> Groups:
             explore=arr("explore"), seeds=[k[0] for k in full], run_index=[k[1] for k in full])
     _label_differences(out.values())
     return out
-
-
-def first_at_or_above(curve: np.ndarray, level: float, nth: int = 1):
-    """1-based episode at which curve is >= level for the nth time, or None."""
-    hits = np.flatnonzero(curve >= level)
-    return int(hits[nth - 1]) + 1 if len(hits) >= nth else None
 
 
 @dataclass
@@ -411,11 +390,6 @@ def run_rows(groups):
             yield row
 
 
-def final_window(nepisodes):
-    """The paper's definition of final performance: the last 100 episodes (all, if fewer)."""
-    return min(100, nepisodes)
-
-
 def summarise_group(g) -> dict:
     """The numbers a table reports for one group, as plain JSON-ready values. +- is one
     standard error of the mean over runs."""
@@ -487,7 +461,7 @@ def cmd_export(args) -> int:
     try:
         groups = list(load(args.inputs).values())
     except LogError as ex:
-        print(f"drl_logs: {ex}", file=sys.stderr)
+        print(f"drl-logs: {ex}", file=sys.stderr)
         return 1
     out, ext = (args.csv, ".csv") if args.csv else (args.parquet, ".parquet")
     write = write_csv if args.csv else write_parquet
@@ -496,9 +470,9 @@ def cmd_export(args) -> int:
         ne = write(out, episode_rows(groups))
         nr = write(runs_out, run_rows(groups))
     except OSError as ex:
-        print(f"drl_logs: {ex}", file=sys.stderr)
+        print(f"drl-logs: {ex}", file=sys.stderr)
         return 1
-    print(f"drl_logs: {ne} episode rows -> {out}, {nr} run rows -> {runs_out}")
+    print(f"drl-logs: {ne} episode rows -> {out}, {nr} run rows -> {runs_out}")
     return 0
 
 
@@ -608,7 +582,7 @@ def cmd_summary(args) -> int:
     try:
         texts = [summarise(p) for p in args.logs]
     except LogError as ex:
-        print(f"drl_logs: {ex}", file=sys.stderr)
+        print(f"drl-logs: {ex}", file=sys.stderr)
         return 1
     print("\n\n".join(texts))
     return 0
@@ -617,8 +591,8 @@ def cmd_summary(args) -> int:
 def main(argv=None) -> int:
     import argparse
     import signal
-    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `drl_logs.py summary LOG | head` ends quietly
-    ap = argparse.ArgumentParser(prog="drl_logs.py",
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `drl-logs summary LOG | head` ends quietly
+    ap = argparse.ArgumentParser(prog="drl-logs",
                                  description="What the project's LCM logs hold.")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND", required=True)
     p = sub.add_parser("summary", help="channels, counts, time span, runs, configurations",

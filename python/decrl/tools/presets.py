@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Ball-pushing results of two presets side by side (Table 3's simulated column).
 
 Reads what tools/reproduce_ballpush.sh leaves in each experiment folder: the training summaries
@@ -6,7 +5,7 @@ Reads what tools/reproduce_ballpush.sh leaves in each experiment folder: the tra
 eval-random-<scheme>.txt, printed by drl-eval), and prints a markdown table with one column per
 preset and the paper's values, then one sentence per number saying which preset is closer.
 
-Usage: tools/drl_presets.py --paper results/ballpush --other results/ballpush-authors
+Usage: drl-presets --paper results/ballpush --other results/ballpush-authors
            [--name authors]
 """
 import argparse
@@ -14,9 +13,12 @@ import re
 import sys
 from pathlib import Path
 
+from decrl import labels
+
 # Leottau et al. 2016, Table 3 and section 4.2: best-policy success in simulation, and the
 # episode at which DRL's cumulative % of goals first reaches 37.98 (CRL: "more than twice").
-PAPER = {"drl": {"best": 75.28, "tth": 441}, "crl": {"best": 62.15, "tth": None}}
+PAPER = {s: {"best": labels.PAPER["ballpush"][s]["final"], "tth": labels.PAPER["ballpush"][s]["ttt"]}
+         for s in ("drl", "crl")}
 
 BEST_RE = re.compile(r"(\d+)/(\d+) greedy episodes scored = ([0-9.]+) %")
 TTH_RE = re.compile(r"time to threshold [0-9.]+: (?:episode )?(\d+|not reached)")
@@ -27,7 +29,7 @@ def read_text(path):
     try:
         return Path(path).read_text()
     except OSError as e:
-        sys.exit(f"drl_presets.py: cannot read {path}: {e.strerror} "
+        sys.exit(f"drl-presets: cannot read {path}: {e.strerror} "
                  "(run tools/reproduce_ballpush.sh for that preset first)")
 
 
@@ -41,7 +43,7 @@ def results(folder):
         tth = TTH_RE.search(train)
         final = FINAL_RE.search(train)
         if not (ev and rnd and tth and final):
-            sys.exit(f"drl_presets.py: {folder}: a summary of {scheme} is not in the expected "
+            sys.exit(f"drl-presets: {folder}: a summary of {scheme} is not in the expected "
                      "form (drl-train / drl-eval output)")
         out[scheme] = {
             "best": float(ev.group(3)), "goals": int(ev.group(1)), "n": int(ev.group(2)),

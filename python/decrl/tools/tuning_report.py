@@ -1,8 +1,7 @@
-#!/usr/bin/env python3
-"""tuning_report: where the hill climbs of tools/reproduce_tuning.sh ended, against the
+"""drl-tuning-report: where the hill climbs of tools/reproduce_tuning.sh ended, against the
 paper's Table 2 parameters, both as full 25-run experiments.
 
-    tuning_report.py OUT [--runs 25] [--episodes 300] [--seed S] [--jobs N] [--climb-seconds S]
+    drl-tuning-report OUT [--runs 25] [--episodes 300] [--seed S] [--jobs N] [--climb-seconds S]
 
 OUT holds one drl-sweep hillclimb folder per scheme (OUT/drl, OUT/crl5, OUT/crl9). Trains the
 climbed point and the Table 2 point of each scheme (drl-train --out OUT/final/..., skipped when
@@ -22,8 +21,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_logs  # noqa: E402
+from decrl import cli as drl_cli
+from decrl import logs as drl_logs
 
 TABLE2 = {"drl": dict(alpha=0.2, **{"lambda": 0.95}, epsilon=0.06),
           "crl5": dict(alpha=0.25, **{"lambda": 0.95}, epsilon=0.06),
@@ -42,14 +41,13 @@ def train(folder, scheme, point, runs, episodes, seed, jobs):
         cmd = [c for c in m.get("command", [])[1:]]
         if m.get("status") == "complete" and cmd[:len(args)] == args:
             return
-    exe = Path(os.environ.get("DRL_BUILD", Path(__file__).resolve().parents[1] / "build")) \
-        / "bin" / "drl-train"
+    exe = drl_cli.program("drl-train")
     subprocess.run([str(exe), *args, "--jobs", str(jobs), "--out", str(folder), "--overwrite"],
                    check=True, stdout=subprocess.DEVNULL)
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="tuning_report.py", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="drl-tuning-report", description=__doc__.split("\n")[0])
     ap.add_argument("out")
     ap.add_argument("--runs", type=int, default=25)
     ap.add_argument("--episodes", type=int, default=300)
@@ -70,13 +68,13 @@ def main(argv=None):
     if args.seed is None:
         args.seed = climb_seeds[-1] + 1
     elif args.seed in climb_seeds:
-        print(f"tuning_report: warning: seed {args.seed} is one the climbs used; its runs "
+        print(f"drl-tuning-report: warning: seed {args.seed} is one the climbs used; its runs "
               "flatter the point they picked", file=sys.stderr)
     rows, js = [], {}
     for scheme in TABLE2:
         f = out / scheme / "hillclimb.json"
         if not f.exists():
-            print(f"tuning_report: {f} missing: {scheme} not climbed (yet); left out",
+            print(f"drl-tuning-report: {f} missing: {scheme} not climbed (yet); left out",
                   file=sys.stderr)
             rows.append(f"| {LABEL[scheme]} | not climbed | | | | | | | |")
             continue
@@ -104,7 +102,7 @@ def main(argv=None):
             f"{t['ttt_index'] or 'not reached'} | {hc['env_steps'] / 1e6:.1f} M, "
             f"{hc['training_wall_s_sum_of_runs'] / 60:.1f} min |")
     if not js:
-        print("tuning_report: no finished climb in " + str(out), file=sys.stderr)
+        print("drl-tuning-report: no finished climb in " + str(out), file=sys.stderr)
         return 1
     hc0 = next(iter(js.values()))["hillclimb"]
     nseeds = len(climb_seeds)

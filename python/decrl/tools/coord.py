@@ -1,8 +1,7 @@
-#!/usr/bin/env python3
-"""drl_coord: the coordinated DRL schemes (DRL-CA, DRL-CA-Inc, DRL-Lenient) beside DRL-Independent
+"""drl-coord: the coordinated DRL schemes (DRL-CA, DRL-CA-Inc, DRL-Lenient) beside DRL-Independent
 and CRL, over several seeds.
 
-    drl_coord.py OUT_DIR --table coordination.md
+    drl-coord OUT_DIR --table coordination.md
 
 OUT_DIR is what tools/reproduce_coordination.sh writes: one experiment folder per variant,
 OUT_DIR/{mcar3d,ballpush,dribbling}/seedN/NAME/ (train.lcmlog, policies/, manifest.json), and
@@ -29,25 +28,14 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_logs  # noqa: E402
-from drl_logs import LogError  # noqa: E402
+from decrl import logs as drl_logs
+from decrl import stats as drl_stats
+from decrl.logs import LogError
 
 MCAR_THR = -240.91
 PUSH_THR = 37.98
 ORDER = ["drl", "drl-ca", "drl-ca-boltzmann", "drl-ca-inc", "drl-ca-inc-boltzmann",
          "drl-lenient", "crl5", "crl9", "crl"]
-
-
-def wilson(k: int, n: int, z: float = 1.959964):
-    """95 % Wilson score interval of a binomial proportion k/n, in %."""
-    if n == 0:
-        return float("nan"), float("nan")
-    p = k / n
-    den = 1 + z * z / n
-    centre = (p + z * z / (2 * n)) / den
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return 100 * (centre - half), 100 * (centre + half)
 
 
 def order_key(name):
@@ -72,7 +60,7 @@ def train_logs(d: Path):
 def load_one(path: Path):
     if path.stat().st_size == 0:
         # A training still running before its first run ended (or killed then): nothing yet.
-        print(f"drl_coord: {path}: empty, left out", file=sys.stderr)
+        print(f"drl-coord: {path}: empty, left out", file=sys.stderr)
         return None
     data = drl_logs.load([str(path)])
     if len(data) != 1:
@@ -90,8 +78,8 @@ def mcar_section(root: Path):
             w = min(100, s.nepisodes)
             rows.setdefault(name, []).append((
                 d.name[4:], s.paper_index[:, -w:].mean(), s.global_return[:, -w:].mean(),
-                drl_logs.first_at_or_above(s.paper_index.mean(axis=0), MCAR_THR),
-                drl_logs.first_at_or_above(s.global_return.mean(axis=0), MCAR_THR),
+                drl_stats.first_at_or_above(s.paper_index.mean(axis=0), MCAR_THR),
+                drl_stats.first_at_or_above(s.global_return.mean(axis=0), MCAR_THR),
                 s.nruns, s.nepisodes))
     if not rows:
         return [], {}
@@ -168,10 +156,10 @@ def push_section(root: Path):
              "(mean over runs) | first episode >= 37.98 % | best policy: goals / greedy "
              "episodes | % (95 % Wilson interval) |", "|---|---|---|---|---|---|---|"]
     for name, seed, s, curve, best in rows:
-        t = drl_logs.first_at_or_above(curve, PUSH_THR)
+        t = drl_stats.first_at_or_above(curve, PUSH_THR)
         if best is not None:
             k, n = int(best.goal.sum()), len(best.goal)
-            lo, hi = wilson(k, n)
+            lo, hi = drl_stats.wilson_pct(k, n)
             bcell = f"{k} / {n} | {100 * k / n:.1f} ({lo:.1f}-{hi:.1f})"
         else:
             bcell = "not evaluated | -"
@@ -227,10 +215,10 @@ def dribbling_section(root: Path):
         try:
             e = eval_fitness(ev) if ev.exists() else None
         except LogError as ex:
-            print(f"drl_coord: {ex}: left out", file=sys.stderr)
+            print(f"drl-coord: {ex}: left out", file=sys.stderr)
             e = None
         if e:
-            lo, hi = wilson(e[0], e[1])
+            lo, hi = drl_stats.wilson_pct(e[0], e[1])
             ecell = f"{e[0]} / {e[1]} = {100 * e[0] / e[1]:.1f} % ({lo:.1f}-{hi:.1f}), {e[2]:.2f}"
         else:
             ecell = "not evaluated"
@@ -241,7 +229,7 @@ def dribbling_section(root: Path):
     ev = d / "eval-random.lcmlog"
     e = eval_fitness(ev) if ev.exists() else None
     if e:
-        lo, hi = wilson(e[0], e[1])
+        lo, hi = drl_stats.wilson_pct(e[0], e[1])
         lines.append(f"| random (17 x 17 x 17 uniform) | - | - | - | - | 0 | - | - | {e[0]} / "
                      f"{e[1]} = {100 * e[0] / e[1]:.1f} % ({lo:.1f}-{hi:.1f}), {e[2]:.2f} |")
     lines.append("| CRL over 17^3 = 4913 joint actions | not run | - | - | - | 4913 x 1053 = "
@@ -255,7 +243,7 @@ def dribbling_section(root: Path):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="drl_coord.py", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="drl-coord", description=__doc__.split("\n")[0])
     ap.add_argument("root", help="folder written by tools/reproduce_coordination.sh")
     ap.add_argument("--table", required=True, help="markdown file to write")
     args = ap.parse_args(argv)
@@ -265,10 +253,10 @@ def main(argv=None):
         plines = push_section(root / "ballpush")
         dlines = dribbling_section(root / "dribbling")
     except LogError as ex:
-        print(f"drl_coord: {ex}", file=sys.stderr)
+        print(f"drl-coord: {ex}", file=sys.stderr)
         return 1
     if not mlines and not plines and not dlines:
-        print(f"drl_coord: {root}: no mcar3d/seedN or ballpush/seedN logs", file=sys.stderr)
+        print(f"drl-coord: {root}: no mcar3d/seedN or ballpush/seedN logs", file=sys.stderr)
         return 1
     text = "\n".join(["# Coordinated DRL schemes", ""] + mlines + [""] + plines + [""] +
                      dlines) + "\n"

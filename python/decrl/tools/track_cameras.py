@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""track_cameras: the tracker calibrated as a user would, over many synthetic cameras.
+"""drl-track-cameras: the tracker calibrated as a user would, over many synthetic cameras.
 
-    track_cameras.py [--out DIR] [--frames N] [--only NAME ...] [--list]
+    drl-track-cameras [--out DIR] [--frames N] [--only NAME ...] [--list]
 
 For each camera setting below (lens, height, tilt, light, shadow, compression, motion blur,
 patch colours), drl-camera renders one still frame with the robot and the ball standing on the
@@ -25,9 +24,6 @@ The settings are not the ones the tracker was developed on alone: add yours to C
 """
 from __future__ import annotations
 
-import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
-
-drl_cli.in_venv()
 
 import argparse
 import csv
@@ -40,6 +36,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+from decrl import cli as drl_cli
 
 # name -> drl-camera options (each also gets the video's own MJPG compression)
 CAMERAS = {
@@ -163,7 +160,7 @@ def table(results):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="track_cameras.py", description=__doc__.split("\n")[0],
+    ap = argparse.ArgumentParser(prog="drl-track-cameras", description=__doc__.split("\n")[0],
                                  epilog="Settings: " + ", ".join(CAMERAS))
     ap.add_argument("--out", help="keep everything in this folder (default: a temporary one)")
     ap.add_argument("--frames", type=drl_cli.int_in(10, 100000), default=150,
@@ -184,14 +181,14 @@ def main(argv=None):
     for n in names:
         if n not in CAMERAS:
             ap.error(f"--only {n}: no such setting (have: {', '.join(CAMERAS)})")
-    binp = Path(os.environ.get("DRL_BUILD", Path(__file__).resolve().parents[1] / "build")) / "bin"
+    binp = drl_cli.build_dir() / "bin"
     for p in ("drl-camera", "drl-track"):
         if not (binp / p).exists():
-            print(f"track_cameras: {binp / p} not built (make build)", file=sys.stderr)
+            print(f"drl-track-cameras: {binp / p} not built (make build)", file=sys.stderr)
             return 1
     tmp = None
     if args.out:
-        out = drl_cli.make_dir("track_cameras", "--out", args.out)
+        out = drl_cli.make_dir("drl-track-cameras", "--out", args.out)
     else:
         tmp = tempfile.TemporaryDirectory(prefix="track-cameras-")
         out = Path(tmp.name)
@@ -199,11 +196,11 @@ def main(argv=None):
     for i, n in enumerate(names):
         d = out / n
         d.mkdir(parents=True, exist_ok=True)
-        print(f"track_cameras: [{i + 1}/{len(names)}] {n}", file=sys.stderr, flush=True)
+        print(f"drl-track-cameras: [{i + 1}/{len(names)}] {n}", file=sys.stderr, flush=True)
         try:
             r = one(n, CAMERAS[n], d, binp, args.frames, args.tape, args.tangential)
         except RuntimeError as ex:
-            print(f"track_cameras: {n}: {ex}", file=sys.stderr)
+            print(f"drl-track-cameras: {n}: {ex}", file=sys.stderr)
             return 1
         failed += r["calibration"] != "ok"
         results.append(r)

@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
-"""avr_profile: where the cycles of the robot's greedy decisions go, by function and line.
+"""drl-avr-profile: where the cycles of the robot's greedy decisions go, by function and line.
 
-    avr_profile.py POLICY.pol STATES.txt [-n 200] [--out DIR] [--build DIR] [--cflags=FLAGS]
+    drl-avr-profile POLICY.pol STATES.txt [-n 200] [--out DIR] [--build DIR] [--cflags=FLAGS]
                    [--lines 25]
 
-Bakes POLICY and n states spread evenly over STATES (one per line, as tools/drl_states.py
+Bakes POLICY and n states spread evenly over STATES (one per line, as drl-states
 writes them) into firmware/profile/qeval_profile.c, builds it for the ATmega128 core as the
 drl-fw-profile target of firmware/CMakeLists.txt (the firmware's flags: -Os, the evaluator at
 -O2; --cflags=FLAGS adds e.g. -DQEVAL_DECIDE_FAST=0), runs it in libsimavr with drl-avrprof
@@ -24,10 +23,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_cli  # noqa: E402
+from decrl import cli as drl_cli
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = drl_cli.source_root()
 FW = ROOT / "firmware"
 CALIB_CYCLES = 10000  # firmware/profile/qeval_profile.c, PROFILE_CALIB_CYCLES
 RET_CYCLES = 4        # ret on a core with a 16-bit program counter
@@ -57,7 +55,7 @@ def read_states(path, ndims, n):
 def write_data(path, pol, states, ndims):
     words = [struct.unpack("<I", struct.pack("<f", v))[0] for s in states for v in s]
     with open(path, "w") as f:
-        f.write("/* written by tools/avr_profile.py */\n#include <avr/pgmspace.h>\n#include <stdint.h>\n")
+        f.write("/* written by drl-avr-profile */\n#include <avr/pgmspace.h>\n#include <stdint.h>\n")
         f.write(f"#define PROFILE_POL_LEN {len(pol)}u\n#define PROFILE_NDIMS {ndims}\n")
         f.write(f"#define PROFILE_NSTATES {len(states)}u\n")
         f.write("static const uint8_t profile_pol[] PROGMEM __attribute__((aligned(4))) = {\n")
@@ -76,13 +74,13 @@ def symbols(elf):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="avr_profile.py", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="drl-avr-profile", description=__doc__.split("\n")[0])
     ap.add_argument("policy", help=".pol file (drl-export)")
-    ap.add_argument("states", help="states, one per line (tools/drl_states.py)")
+    ap.add_argument("states", help="states, one per line (drl-states)")
     ap.add_argument("-n", type=drl_cli.int_in(1, 2000), default=200,
                     help="decisions to profile, 1..2000 (default 200)")
     ap.add_argument("--out", help="directory for the generated files (default: temporary)")
-    ap.add_argument("--build", default=os.environ.get("DRL_BUILD", str(ROOT / "build")),
+    ap.add_argument("--build", default=str(drl_cli.build_dir()),
                     help="the CMake build tree with bin/drl-avrprof (default: build)")
     ap.add_argument("--cflags", default="", help="extra avr-gcc flags, e.g. -DQEVAL_DECIDE_FAST=0")
     ap.add_argument("--lines", type=drl_cli.int_in(0, 100000), default=25,
@@ -91,7 +89,7 @@ def main(argv=None):
     try:
         return run(args)
     except (ProfileError, OSError) as ex:
-        print(f"avr_profile: {ex}", file=sys.stderr)
+        print(f"drl-avr-profile: {ex}", file=sys.stderr)
         return 1
 
 
@@ -104,7 +102,7 @@ def run(args):
     prof = Path(args.build) / "bin" / "drl-avrprof"
     if not prof.exists():
         raise ProfileError(f"{prof} missing: build first (make)")
-    out = (drl_cli.make_dir("avr_profile", "--out", args.out) if args.out
+    out = (drl_cli.make_dir("drl-avr-profile", "--out", args.out) if args.out
            else Path(tempfile.mkdtemp(prefix="avr_profile.")))
     write_data(out / "profile_data.h", pol, states, ndims)
     # The image is firmware/CMakeLists.txt's drl-fw-profile target: the firmware's own flags

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""drl_seeds: the spread of a 25-run experiment over independent seeds.
+"""drl-seeds: the spread of a 25-run experiment over independent seeds.
 
-    drl_seeds.py --table OUT.md [--png SPREAD.png] [--name NAME ...] SEED_DIR [SEED_DIR ...]
+    drl-seeds --table OUT.md [--png SPREAD.png] [--name NAME ...] SEED_DIR [SEED_DIR ...]
 
 Each SEED_DIR holds one complete experiment per scheme, all with one --seed: drl-train --out
 folders (SEED_DIR/<scheme>/manifest.json) or bare logs (SEED_DIR/*.lcmlog). Writes a
@@ -12,9 +11,6 @@ several standard errors from another; this table shows how far.
 """
 from __future__ import annotations
 
-import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
-
-drl_cli.in_venv()
 
 import argparse
 import json
@@ -23,22 +19,23 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_logs  # noqa: E402
-from drl_logs import LogError  # noqa: E402
-from drl_plot import ORDER, PAPER, label  # noqa: E402
+from decrl import logs as drl_logs
+from decrl import stats as drl_stats
+from decrl.logs import LogError
+from decrl.labels import ORDER, PAPER, label
+from decrl import cli as drl_cli
 
 
 def summarise(s, thr):
     w = min(100, s.nepisodes)
     curve = s.paper_index.mean(axis=0)
     return dict(final=s.paper_index[:, -w:].mean(), joint=s.global_return[:, -w:].mean(),
-                ttt=drl_logs.first_at_or_above(curve, thr),
+                ttt=drl_stats.first_at_or_above(curve, thr),
                 seed=s.runs_info[0].seed if s.runs_info else None)
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="drl_seeds.py", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="drl-seeds", description=__doc__.split("\n")[0])
     ap.add_argument("dirs", nargs="+", help="one folder of drl-train logs per seed")
     ap.add_argument("--table", required=True)
     ap.add_argument("--png", help="also a figure of the spread (PNG at 200 dpi, and a PDF)")
@@ -54,9 +51,9 @@ def main(argv=None):
             if not inputs:
                 raise LogError(f"{d}: no experiment folders (*/manifest.json) or .lcmlog files")
             rows.append(drl_logs.load(inputs))
-        drl_cli.output_file("drl_seeds", "--table", args.table)
+        drl_cli.output_file("drl-seeds", "--table", args.table)
     except (LogError, OSError) as ex:
-        print(f"drl_seeds: {ex}", file=sys.stderr)
+        print(f"drl-seeds: {ex}", file=sys.stderr)
         return 1
     problem = next(iter(rows[0]))[0]
     thr = PAPER.get(problem, {}).get("threshold", 0.0)

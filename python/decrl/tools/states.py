@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""drl_states: the states a greedy policy decided on, from drl-eval logs, as a text file.
+"""drl-states: the states a greedy policy decided on, from drl-eval logs, as a text file.
 
-    drl_states.py EVAL.lcmlog [EVAL.lcmlog ...] -o states.txt [--policy K]
+    drl-states EVAL.lcmlog [EVAL.lcmlog ...] -o states.txt [--policy K]
 
 Writes one line per decision (the observed state of every non-terminal step of every episode in
 DRL_EVAL_STEP, the learners' state units, space-separated), the input of
@@ -11,17 +10,14 @@ DRL_EVAL_STEP, the learners' state units, space-separated), the input of
 """
 from __future__ import annotations
 
-import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
-
-drl_cli.in_venv()
 
 import argparse
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_logs  # noqa: E402
-from drl_logs import LogError  # noqa: E402
+from decrl import logs as drl_logs
+from decrl.logs import LogError
+from decrl import cli as drl_cli
 
 
 def decision_states(path, policy=None):
@@ -39,7 +35,7 @@ def decision_states(path, policy=None):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="drl_states.py", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="drl-states", description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
     ap.add_argument("-o", "--out", required=True, help="text file to write")
     ap.add_argument("--policy", type=drl_cli.int_in(-1), default=None,
@@ -48,21 +44,21 @@ def main(argv=None):
     try:
         states = [s for p in args.logs for s in decision_states(p, args.policy)]
     except LogError as ex:
-        print(f"drl_states: {ex}", file=sys.stderr)
+        print(f"drl-states: {ex}", file=sys.stderr)
         return 1
     n = {len(s) for s in states}
     if len(n) != 1:
-        print(f"drl_states: states of different sizes {sorted(n)}", file=sys.stderr)
+        print(f"drl-states: states of different sizes {sorted(n)}", file=sys.stderr)
         return 1
     try:
-        drl_cli.output_file("drl_states", "--out", args.out)
+        drl_cli.output_file("drl-states", "--out", args.out)
     except OSError as ex:
-        print(f"drl_states: {ex}", file=sys.stderr)
+        print(f"drl-states: {ex}", file=sys.stderr)
         return 1
     with open(args.out, "w") as f:
         for s in states:
             f.write(" ".join(f"{v:.9g}" for v in s) + "\n")
-    print(f"drl_states: {len(states)} states of {n.pop()} dimensions -> {args.out}")
+    print(f"drl-states: {len(states)} states of {n.pop()} dimensions -> {args.out}")
     return 0
 
 

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""drl_plot: learning curves and result tables from drl-train's LCM logs.
+"""drl-plot: learning curves and result tables from drl-train's LCM logs.
 
-    drl_plot.py LOG_OR_EXPERIMENT [...] --png FIG.png --table TABLE.md
+    drl-plot LOG_OR_EXPERIMENT [...] --png FIG.png --table TABLE.md
 
 Reads every DRL_EPISODE / DRL_RUN message of the logs (or of drl-train --out experiment
 folders) and groups runs by (configuration hash, seed, run): the same configuration trained
@@ -14,9 +13,6 @@ JSON beside the table. Any number of runs and episodes.
 """
 from __future__ import annotations
 
-import drl_cli  # noqa: E402  (first: re-runs the tool in .venv when started by another Python)
-
-drl_cli.in_venv()
 
 import argparse
 import json
@@ -26,43 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import drl_logs  # noqa: E402
-import drl_stats  # noqa: E402
-from drl_logs import LogError  # noqa: E402
-
-# The paper's numbers (Leottau et al. 2016, Tables 2 and 3), by problem and scheme.
-PAPER = {
-    "mcar3d": {
-        "threshold": -240.91,
-        "drl": dict(label="DRL", params="alpha 0.2, lambda 0.95, epsilon 0.06", final=-205.49,
-                    ttt=71, cells=17496, hours=0.62, steps=119.8e3),
-        "crl5": dict(label="CRL-5a", params="alpha 0.25, lambda 0.95, epsilon 0.06",
-                     final=-221.47, ttt=146, cells=None, hours=None, steps=148.5e3),
-        "crl9": dict(label="CRL-9a", params="alpha 0.2, lambda 0.95, epsilon 0.06",
-                     final=-240.91, ttt=195, cells=26244, hours=0.97, steps=205.3e3),
-    },
-    "ballpush": {
-        "threshold": 37.98,
-        "drl": dict(label="DRL", params="alpha 0.3, lambda 0.9, tau0 1, dec 10", final=75.28,
-                    ttt=441, cells=6250, hours=0.36, real=68.57),
-        "crl": dict(label="CRL", params="alpha 0.5, lambda 0.9, tau0 2, dec 7", final=62.15,
-                    ttt=None, cells=9375, hours=0.34, real=57.14),
-    },
-}
-ORDER = {"mcar3d": ["drl", "drl-ca", "drl-ca-inc", "drl-lenient", "crl5", "crl9"],
-         "ballpush": ["drl", "drl-ca", "drl-ca-inc", "drl-lenient", "crl"]}
-COLOURS = {"drl": "tab:blue", "crl5": "tab:orange", "crl9": "tab:green", "crl": "tab:red",
-           "drl-ca": "tab:purple", "drl-ca-inc": "tab:brown", "drl-lenient": "tab:cyan"}
-# The coordinated DRL schemes (beyond the paper; no paper values).
-for _p in ("mcar3d", "ballpush"):
-    PAPER[_p].update({"drl-ca": dict(label="DRL-CA"), "drl-ca-inc": dict(label="DRL-CA-Inc"),
-                      "drl-lenient": dict(label="DRL-Lenient")})
-
-
-def label(problem, scheme):
-    return PAPER.get(problem, {}).get(scheme, {}).get("label", scheme)
-
+from decrl import logs as drl_logs
+from decrl import stats as drl_stats
+from decrl.labels import COLOURS, ORDER, PAPER, label
+from decrl.logs import LogError
+from decrl import cli as drl_cli
 
 def glabel(g):
     """A group's name: the scheme's, plus what sets it apart from other configurations."""
@@ -80,11 +44,6 @@ def fmt(v, digits=2):
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "n/a"
     return f"{v:.{digits}f}" if isinstance(v, float) else str(v)
-
-
-def final_window(s):
-    """The paper's definition: the last 100 episodes (all, if fewer)."""
-    return min(100, s.nepisodes)
 
 
 def run_finals(curves, window):
@@ -178,7 +137,7 @@ def table_mcar3d(groups):
         "compute time, sum of runs (ours / paper)", "env steps per run (ours / authors')")
     for s in groups:
         p = PAPER["mcar3d"].get(s.scheme, {})
-        w = final_window(s)
+        w = drl_stats.final_window(s.nepisodes)
         fin = run_finals(s.paper_index, w)
         jfin = run_finals(s.global_return, w)
         mean_curve = s.paper_index.mean(axis=0)
@@ -190,9 +149,9 @@ def table_mcar3d(groups):
                f"{params.get('lambda', float('nan')):g}, epsilon "
                f"{params.get('epsilon0', float('nan')):g}") if params else p.get("params", "")
         cells, secs, paper_time = costs(s, p)
-        first = drl_logs.first_at_or_above(mean_curve, thr, 1)
-        second = drl_logs.first_at_or_above(mean_curve, thr, 2)
-        jfirst = drl_logs.first_at_or_above(joint_curve, thr, 1)
+        first = drl_stats.first_at_or_above(mean_curve, thr, 1)
+        second = drl_stats.first_at_or_above(mean_curve, thr, 2)
+        jfirst = drl_stats.first_at_or_above(joint_curve, thr, 1)
         se = drl_stats.mean_se(fin)[1]
         steps = (sum(r.env_steps for r in s.runs_info) / len(s.runs_info)
                  if s.runs_info else None)
@@ -259,7 +218,7 @@ def table_ballpush(groups, evals=()):
             f"| {glabel(s)} | {par} | {s.nruns} x {s.nepisodes}{seeds_note(s)} | {bcell} | "
             f"{fmt(p.get('final'))} | {fmt(p.get('real'))} | "
             f"{last.mean():.2f} +- {drl_stats.mean_se(last)[1]:.2f} | "
-            f"{fmt(drl_logs.first_at_or_above(curve, thr))} / {fmt(p.get('ttt'))} | "
+            f"{fmt(drl_stats.first_at_or_above(curve, thr))} / {fmt(p.get('ttt'))} | "
             f"{fmt(cells)} / {fmt(p.get('cells'))} | "
             f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
     for scheme, r in sorted(rand.items()):
@@ -278,8 +237,8 @@ def table_ballpush(groups, evals=()):
 
 
 def wilson_pct(e):
-    lo, hi = drl_stats.wilson(int(e.goal.sum()), len(e.goal))
-    return f"{100 * lo:.1f}-{100 * hi:.1f}"
+    lo, hi = drl_stats.wilson_pct(int(e.goal.sum()), len(e.goal))
+    return f"{lo:.1f}-{hi:.1f}"
 
 
 def summary_json(groups, evals=()):
@@ -299,14 +258,14 @@ def generic_table(groups):
     lines = drl_stats.md_head("problem", "scheme", "runs x episodes",
                               "final (last 100, paper index)")
     for s in groups:
-        fin = run_finals(s.paper_index, final_window(s)).mean()
+        fin = run_finals(s.paper_index, drl_stats.final_window(s.nepisodes)).mean()
         lines.append(f"| {s.problem} | {s.scheme} | {s.nruns} x {s.nepisodes} | {fin:.2f} |")
     return "\n".join(lines) + "\n"
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(
-        prog="drl_plot.py",
+        prog="drl-plot",
         description="Learning curves (PNG) and result tables (markdown) from drl-train LCM logs.")
     ap.add_argument("logs", nargs="+", metavar="LOG_OR_EXPERIMENT",
                     help="LCM logs written by drl-train, or its --out experiment folders")
@@ -326,13 +285,13 @@ def main(argv=None):
         evals = drl_logs.load_eval(args.eval) if args.eval else []
         for opt in ("png", "table"):
             if getattr(args, opt):
-                drl_cli.output_file("drl_plot", f"--{opt}", getattr(args, opt))
+                drl_cli.output_file("drl-plot", f"--{opt}", getattr(args, opt))
     except (LogError, OSError) as ex:
-        print(f"drl_plot: {ex}", file=sys.stderr)
+        print(f"drl-plot: {ex}", file=sys.stderr)
         return 1
     problems = sorted({k[0] for k in data})
     if len(problems) != 1:
-        print(f"drl_plot: the logs mix problems ({', '.join(problems)}); plot one problem at "
+        print(f"drl-plot: the logs mix problems ({', '.join(problems)}); plot one problem at "
               "a time", file=sys.stderr)
         return 1
     problem = problems[0]
