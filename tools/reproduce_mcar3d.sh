@@ -63,7 +63,7 @@ awk -v a="$start" -v b="$end" -v n="$(nproc)" \
 if [ ${#seed_dirs[@]} -gt 1 ]; then
   "$DRL_PYTHON" -m decrl.tools.seeds --table "$OUT/seeds.md" --png "$OUT/seeds.png" \
       "${names[@]}" "${seed_dirs[@]}"
-  { echo; echo "## Spread over independent 25-run experiments (drl-train --seed N)"; echo
+  { echo; echo "## Spread over independent experiments of the same configuration, one per seed (drl-train --seed N)"; echo
     cat "$OUT/seeds.md"; } >> "$OUT/table2.md"
 fi
 echo

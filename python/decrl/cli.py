@@ -1,5 +1,6 @@
 """What the Python tools' command lines share: argparse types that parse numbers strictly
-(whole argument, finite, inside a range) and the output-folder rule.
+(whole argument, finite, inside a range), the output-folder rule, files written whole or not
+at all, and the way every tool ends on an error.
 
 A bad number is a usage error (argparse prints the usage, names the option and the accepted
 range, and exits 2). An output file whose folder does not exist gets the folder created, and
@@ -8,8 +9,12 @@ the tool says so on stderr, as the C programs do (host/cli).
 from __future__ import annotations
 
 import argparse
+import functools
 import math
+import os
 import sys
+import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -88,3 +93,67 @@ def build_dir() -> Path:
 def program(name: str) -> Path:
     """The build's program bin/NAME (drl-train, drl-eval, ...)."""
     return build_dir() / "bin" / name
+
+
+@contextmanager
+def atomic(path, mode="w", **kw):
+    """Opens a temporary file beside path for writing; when the block ends without an error
+    the file is flushed, synced and renamed over path, so path holds either its old content
+    or the whole new one, never a part (a full disk, a size limit or Ctrl-C midway leave it
+    as it was). On an error the temporary file is removed and the error raised."""
+    path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(21, "is a directory, not a file", str(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    try:
+        with os.fdopen(fd, mode, **kw) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def write_text(path, text):
+    """path's new text, written atomically."""
+    with atomic(path, "w", encoding="utf-8") as f:
+        f.write(text)
+
+
+def savefig(fig, path, **kw):
+    """A matplotlib figure saved atomically, in the format its suffix names."""
+    path = Path(path)
+    with atomic(path, "wb") as f:
+        fig.savefig(f, format=path.suffix.lstrip(".") or "png", **kw)
+
+
+def command(prog: str):
+    """Decorates a tool's main(argv): an operating-system error (a file that cannot be read
+    or written, a full disk, a size limit: Python ignores SIGXFSZ, so it is EFBIG here) ends
+    the tool with one line naming the file and exit 1, Ctrl-C with exit 130, a closed pipe on
+    stdout quietly; never a traceback."""
+    def wrap(main):
+        @functools.wraps(main)
+        def run(argv=None):
+            try:
+                return main(argv)
+            except KeyboardInterrupt:
+                print(f"{prog}: interrupted", file=sys.stderr)
+                return 130
+            except BrokenPipeError:
+                try:  # the reader went away: say nothing more on stdout
+                    sys.stdout = open(os.devnull, "w")
+                except OSError:
+                    pass
+                return 1
+            except OSError as ex:
+                where = f"{ex.filename}: " if ex.filename else ""
+                print(f"{prog}: {where}{ex.strerror or ex}", file=sys.stderr)
+                return 1
+        return run
+    return wrap

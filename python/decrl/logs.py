@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from decrl.stats import final_window, first_at_or_above
+from decrl import cli as drl_cli
 
 LCM_SYNC = b"\xed\xa1\xda\x01"  # every LCM log event starts with this sync word
 
@@ -390,6 +391,23 @@ def run_rows(groups):
             yield row
 
 
+def frame(inputs, per="episode"):
+    """Logs or experiment folders (one path or a list) as one pandas DataFrame of the tidy
+    rows `drl-logs export` writes: per="episode" (a row per episode of every run) or per="run"
+    (a row per run: final performance, time to threshold, goals, steps, wall time). A cell the
+    CSV leaves empty (a threshold not reached, an agent a scheme does not have) is NA. For the
+    same data as NumPy arrays (runs x episodes per configuration), use load()."""
+    import pandas as pd
+    if per not in ("episode", "run"):
+        raise ValueError(f"per={per!r}: wants 'episode' or 'run'")
+    paths = [inputs] if isinstance(inputs, (str, Path)) else list(inputs)
+    groups = list(load([str(x) for x in paths]).values())
+    rows = episode_rows(groups) if per == "episode" else run_rows(groups)
+    df = pd.DataFrame.from_records(
+        [{k: (pd.NA if v == "" else v) for k, v in r.items()} for r in rows])
+    return df.convert_dtypes() if len(df) else df
+
+
 def summarise_group(g) -> dict:
     """The numbers a table reports for one group, as plain JSON-ready values. +- is one
     standard error of the mean over runs."""
@@ -425,7 +443,7 @@ def write_csv(path, rows):
     first = next(rows, None)
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     n = 0
-    with open(path, "w", newline="") as f:
+    with drl_cli.atomic(path, "w", newline="") as f:
         if first is None:
             return 0
         w = csv.DictWriter(f, fieldnames=list(first))
@@ -453,7 +471,8 @@ def write_parquet(path, rows):
         return pa.array(values, type=pa.uint64() if big else None)
 
     table = pa.table({c: column([r.get(c) for r in rows]) for c in cols})
-    pq.write_table(table, path)
+    with drl_cli.atomic(path, "wb") as f:
+        pq.write_table(table, f)
     return len(rows)
 
 
@@ -588,6 +607,7 @@ def cmd_summary(args) -> int:
     return 0
 
 
+@drl_cli.command("drl-logs")
 def main(argv=None) -> int:
     import argparse
     import signal

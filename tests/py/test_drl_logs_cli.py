@@ -60,3 +60,27 @@ def test_executable_and_still_a_library():
     assert (tool("drl-logs")).stat().st_mode & 0o111
     from decrl import logs as drl_logs
     assert callable(drl_logs.load) and callable(drl_logs.main)
+
+
+def test_logs_into_a_dataframe(tmp_path, drl_train):
+    """frame(): one row per episode (or run); the values are the logged episodes', and a
+    run's final window mean equals the final performance drl-train wrote in its manifest."""
+    import json
+    from decrl import logs as drl_logs
+    out = tmp_path / "e"
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 2,
+             "--episodes", 12, "--quiet", "--out", out])
+    assert r.returncode == 0, r.stderr
+    df = drl_logs.frame(out)
+    assert len(df) == 2 * 12
+    assert list(df.groupby("run")["episode"].max()) == [12, 12]
+    runs = drl_logs.frame([out], per="run")
+    assert len(runs) == 2
+    man = json.loads((out / "manifest.json").read_text())
+    w = drl_logs.final_window(12)
+    last = df[df.episode > 12 - w].groupby("run")["paper_index"].mean()
+    assert abs(last.mean() - man["summary"]["final_index"]) < 1e-3
+    assert list(runs.final_index.round(6)) == list(last.round(6))
+    # agent columns are numbers, the index a float, the run an integer
+    assert df["paper_index"].dtype.kind == "f" and df["run"].dtype.kind in "iu"
+    assert (df["steps"] > 0).all()

@@ -54,3 +54,48 @@ def test_nothing_to_do(small_logs):
     r = run([sys.executable, PLOT, small_logs[0]])
     assert r.returncode == 2
     assert "nothing to do" in r.stderr
+
+
+def _figure(logs, problem):
+    from decrl import logs as drl_logs
+    from decrl.tools import plot
+    groups = [g for key, g in drl_logs.load(logs).items() if key[0] == problem]
+    return plot.figure_curves(groups, problem)
+
+
+def test_short_mountain_car_figure_is_readable(small_logs):
+    """8 episodes: integer episode ticks, more than the two decade labels on the symlog axis,
+    the title inside the figure and promising no paper mark (all lie past episode 8)."""
+    import matplotlib.pyplot as plt
+    fig = _figure(small_logs, "mcar3d")
+    try:
+        fig.canvas.draw()
+        title = fig._suptitle.get_text()
+        assert "triangle" not in title and "dashed" not in title
+        box = fig._suptitle.get_window_extent()
+        assert box.x0 >= 0 and box.x1 <= fig.bbox.width
+        for ax in fig.axes:
+            xs = [t for t in ax.get_xticks() if 1 <= t <= 8]
+            assert xs and all(float(t).is_integer() for t in xs)
+            lo, hi = ax.get_ylim()
+            labels = [t.get_text() for t in ax.get_yticklabels()
+                      if lo <= t.get_position()[1] <= hi and t.get_text()]
+            assert len(labels) >= 4, labels
+            assert "-100" in labels and "-1000" in labels
+    finally:
+        plt.close(fig)
+
+
+def test_ballpush_title_fits(tmp_path, drl_train):
+    import matplotlib.pyplot as plt
+    log = tmp_path / "b.lcmlog"
+    r = run([drl_train, "--problem", "ballpush", "--scheme", "drl", "--runs", 1,
+             "--episodes", 3, "--quiet", "--log", log])
+    assert r.returncode == 0, r.stderr
+    fig = _figure([log], "ballpush")
+    try:
+        fig.canvas.draw()
+        box = fig._suptitle.get_window_extent()
+        assert box.x0 >= 0 and box.x1 <= fig.bbox.width, (box, fig.bbox)
+    finally:
+        plt.close(fig)

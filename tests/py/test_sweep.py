@@ -118,7 +118,8 @@ def test_grid_results_and_resume_after_kill(tmp_path):
     assert len(stamps) >= 2 and not (out / "results.csv").exists()
     r = sweep("run", spec, "--out", out)
     assert r.returncode == 0, r.stderr
-    assert f"{len(stamps)} of 8 evaluations already finished" in r.stderr or len(stamps) == 8
+    assert f"reusing {len(stamps)} of 8 evaluations finished before" in r.stderr \
+        or len(stamps) == 8
     assert all(m.stat().st_mtime_ns == t for m, t in stamps.items())  # not recomputed
     rows = read_results(out / "results.csv")
     assert [(r["scheme"], r["alpha"], r["lambda"]) for r in rows] == [
@@ -135,7 +136,7 @@ def test_grid_results_and_resume_after_kill(tmp_path):
         assert (out / f).read_bytes()[:4] == b"\x89PNG"
     # a third run recomputes nothing and writes the same results
     r = sweep("run", spec, "--out", out)
-    assert "8 of 8 evaluations already finished" in r.stderr
+    assert "reusing 8 of 8 evaluations finished before" in r.stderr and "; 0 to run" in r.stderr
     assert read_results(out / "results.csv") == rows
 
 
@@ -157,8 +158,51 @@ def test_failed_point_reported_then_retried(tmp_path):
     blocker.unlink()
     r = sweep("run", spec, "--out", out, "--retry-failed")
     assert r.returncode == 0, r.stderr
-    assert "1 of 2 evaluations already finished" in r.stderr
+    assert "reusing 1 of 2 evaluations finished before" in r.stderr
     assert [r["status"] for r in read_results(out / "results.csv")] == ["ok", "ok"]
+
+
+def test_progress_lines_without_a_terminal(tmp_path):
+    spec = tmp_path / "s.toml"
+    spec.write_text(GRID)
+    r = subprocess.run([sys.executable, SWEEP, "run", spec, "--out", tmp_path / "o", "--jobs",
+                        "1"], capture_output=True, text=True,
+                       env=dict(ENV, DRL_PROGRESS_S="0.01"))
+    assert r.returncode == 0, r.stderr
+    lines = [l for l in r.stderr.splitlines() if "evaluations done" in l]
+    assert len(lines) >= 2 and "\r" not in r.stderr
+    counts = [int(l.split(": ")[2].split(" of ")[0]) for l in lines]
+    assert counts == sorted(counts) and counts[-1] == 8
+    assert lines[-1].startswith("drl-sweep: run: 8 of 8 evaluations done (0 running, 0 failed)")
+    assert any("ETA" in l for l in lines[:-1] if " 0 of " not in l) or counts[0] == 8
+    bad = subprocess.run([sys.executable, SWEEP, "run", spec, "--out", tmp_path / "p"],
+                         capture_output=True, text=True, env=dict(ENV, DRL_PROGRESS_S="soon"))
+    assert bad.returncode != 0 and "DRL_PROGRESS_S='soon'" in bad.stderr
+    assert "Traceback" not in bad.stderr
+
+
+def test_ctrl_c_marks_nothing_failed_and_a_rerun_finishes(tmp_path):
+    spec = tmp_path / "s.toml"
+    spec.write_text(GRID.replace("runs = 1", "runs = 2").replace("episodes = 3",
+                                                                  "episodes = 150"))
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, SWEEP, "run", spec, "--out", out, "--jobs", "2"],
+                         env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(list(out.glob("logs/*.out"))) < 2:
+        time.sleep(0.02)
+    os.killpg(p.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the sweep and its drl-trains
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err
+    assert not list(out.glob("experiments/**/*.failed"))
+    left = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True)
+    assert left.stdout == ""  # its drl-train processes were stopped with it
+    r = sweep("run", spec, "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert "not retried" not in r.stderr
+    assert all(row["status"] == "ok" for row in read_results(out / "results.csv"))
 
 
 @pytest.mark.parametrize("peaks,pairs", [(None, 0), (3, 0), (1, 1)])

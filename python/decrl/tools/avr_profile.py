@@ -73,6 +73,7 @@ def symbols(elf):
     return out
 
 
+@drl_cli.command("drl-avr-profile")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-avr-profile", description=__doc__.split("\n")[0])
     ap.add_argument("policy", help=".pol file (drl-export)")

@@ -31,6 +31,7 @@ import numpy as np
 from decrl import logs as drl_logs
 from decrl import stats as drl_stats
 from decrl.logs import LogError
+from decrl import cli as drl_cli
 
 MCAR_THR = -240.91
 PUSH_THR = 37.98
@@ -242,6 +243,7 @@ def dribbling_section(root: Path):
     return lines
 
 
+@drl_cli.command("drl-coord")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-coord", description=__doc__.split("\n")[0])
     ap.add_argument("root", help="folder written by tools/reproduce_coordination.sh")

@@ -35,6 +35,7 @@ def read_poses(log):
     return runs
 
 
+@drl_cli.command("drl-hil-plot")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-hil-plot", description=__doc__.split("\n\n")[0])
     ap.add_argument("--log", required=True, help="drl-hil's LCM log (OUT/hil.lcmlog)")

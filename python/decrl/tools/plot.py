@@ -18,6 +18,7 @@ import argparse
 import json
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -50,14 +51,30 @@ def run_finals(curves, window):
     return curves[:, -window:].mean(axis=1)
 
 
+# The mountain car's y ticks on its symlog axis (returns run from -5000 up to about -100).
+SYMLOG_TICKS = (-5000, -3000, -2000, -1000, -500, -300, -200, -100)
+
+
 def plot_curves(groups, png, problem, band="bootstrap"):
+    """Writes figure_curves' figure as png (200 dpi) and the same figure as PDF beside it."""
+    import matplotlib.pyplot as plt
+    fig = figure_curves(groups, problem, band)
+    Path(png).parent.mkdir(parents=True, exist_ok=True)
+    drl_cli.savefig(fig, png, dpi=200)
+    drl_cli.savefig(fig, Path(png).with_suffix(".pdf"))
+    plt.close(fig)
+
+
+def figure_curves(groups, problem, band="bootstrap"):
     """Learning curves: mean over runs with a 95 % bootstrap band (band='bootstrap') or the
     paper's +- 1 s.d. (band='sd'); the whole y range (symlog for the mountain car's returns);
     each scheme's time to threshold marked; the paper's final performance and time to
-    threshold marked as open symbols. Writes png (200 dpi) and the same figure as PDF."""
+    threshold marked as open symbols where they fall inside the episodes plotted, and the
+    title names only the marks that are drawn. Returns the matplotlib figure."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FixedLocator, FuncFormatter, MaxNLocator, NullLocator
 
     joint = problem == "mcar3d"
     fig, axes = plt.subplots(1, 2 if joint else 1, figsize=(13 if joint else 7.5, 5.2),
@@ -67,6 +84,7 @@ def plot_curves(groups, png, problem, band="bootstrap"):
         panels.append(("global_return", "joint-goal return (how CRL is scored)"))
     thr = PAPER.get(problem, {}).get("threshold")
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    drawn = set()  # which of the paper's marks fall inside the plotted episodes
     for ax, (attr, title) in zip(axes[0], panels):
         for k, g in enumerate(groups):
             y = getattr(g, attr)
@@ -88,35 +106,46 @@ def plot_curves(groups, png, problem, band="bootstrap"):
                 p = PAPER.get(problem, {}).get(g.scheme, {})
                 if p.get("ttt") is not None and thr is not None and p["ttt"] <= g.nepisodes:
                     ax.plot([p["ttt"]], [thr], marker="v", mfc="none", mec=c, ms=8, ls="none")
+                    drawn.add("open triangle")
                 if p.get("final") is not None and problem == "mcar3d" and g.nepisodes >= 100:
                     w = drl_stats.final_window(g.nepisodes)
                     ax.plot([g.nepisodes - w + 1, g.nepisodes], [p["final"]] * 2, color=c,
                             ls="--", lw=1.0)
+                    drawn.add("dashed segment")
         if thr is not None:
             ax.axhline(thr, color="grey", ls="--", lw=0.8,
                        label=f"threshold {thr} ({THRESHOLD_ORIGIN.get(problem, '')})")
         ax.set_xlabel("episode")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_title(title)
         ax.grid(alpha=0.3, which="both")
         if problem == "mcar3d":
             ax.set_ylabel("return per episode (symlog scale: the whole range)")
             ax.set_yscale("symlog", linthresh=100)
             lo_all = min(float(getattr(g, attr).mean(axis=0).min()) for g in groups)
-            ax.set_ylim(min(lo_all * 1.1, -1000), -100)
+            bottom = min(lo_all * 1.1, -1000)
+            ax.set_ylim(bottom, -100)
+            # Plain numbers at a readable spacing: symlog's own locator labels only the
+            # decades, two labels over the whole range.
+            ax.yaxis.set_major_locator(FixedLocator(
+                [v for v in SYMLOG_TICKS if v >= bottom]))
+            ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+            ax.yaxis.set_minor_locator(NullLocator())
         elif problem == "ballpush":
             ax.set_ylabel("% of scored goals so far")
             ax.set_ylim(0, 100)
         ax.legend(loc="best", fontsize=7)
     what = ("95 % bootstrap band of the mean" if band != "sd" else "+- 1 s.d. over runs")
-    fig.suptitle({"mcar3d": "3-D mountain car: learning evolution",
-                  "ballpush": "Ball-pushing: learning evolution"}.get(problem, problem)
-                 + f" (mean over runs, {what}; dotted: time to threshold; open triangle and "
-                   "dashed segment: the paper's)", fontsize=9)
+    marks = " and ".join(m for m in ("open triangle", "dashed segment") if m in drawn)
+    title = ({"mcar3d": "3-D mountain car: learning evolution",
+              "ballpush": "Ball-pushing: learning evolution"}.get(problem, problem)
+             + f" (mean over runs, {what}; dotted: time to threshold"
+             + (f"; {marks}: the paper's" if marks else "") + ")")
+    # Wrapped to the figure's width (about 1.3 characters per point of width at 9 pt).
+    fig.suptitle("\n".join(textwrap.wrap(title, int(fig.get_figwidth() * 72 / 5.6))),
+                 fontsize=9)
     fig.tight_layout()
-    Path(png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=200)
-    fig.savefig(str(Path(png).with_suffix(".pdf")))
-    plt.close(fig)
+    return fig
 
 
 def costs(group, paper):
@@ -199,7 +228,7 @@ def table_ballpush(groups, evals=()):
     lines = drl_stats.md_head(
         "scheme", "parameters", "runs x episodes",
         "final perf. sim: best policy, % goals over greedy episodes (ours +- s.e.)", "paper sim",
-        "paper real", "% goals during training at the last episode (ours +- s.d.)",
+        "paper real", "% goals during training at the last episode (ours +- s.e.)",
         "time to threshold (ours / paper)", "Q memory cells (ours / paper)",
         "compute time, sum of runs (ours / paper)")
     for s in groups:
@@ -263,6 +292,7 @@ def generic_table(groups):
     return "\n".join(lines) + "\n"
 
 
+@drl_cli.command("drl-plot")
 def main(argv=None):
     ap = argparse.ArgumentParser(
         prog="drl-plot",
@@ -309,9 +339,9 @@ def main(argv=None):
         else:
             text = generic_table(groups)
         Path(args.table).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.table).write_text(text)
-        Path(args.table).with_suffix(".json").write_text(
-            json.dumps(summary_json(groups, evals), indent=1) + "\n")
+        drl_cli.write_text(args.table, text)
+        drl_cli.write_text(Path(args.table).with_suffix(".json"),
+                           json.dumps(summary_json(groups, evals), indent=1) + "\n")
         if args.print:
             print(text)
     return 0

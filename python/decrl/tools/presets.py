@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from decrl import labels
+from decrl import cli as drl_cli
 
 # Leottau et al. 2016, Table 3 and section 4.2: best-policy success in simulation, and the
 # episode at which DRL's cumulative % of goals first reaches 37.98 (CRL: "more than twice").
@@ -66,6 +67,7 @@ def closer(a, b, ref):
     return "equal" if da == db else ("first" if da < db else "second")
 
 
+@drl_cli.command("drl-presets")
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -1,4 +1,4 @@
-"""drl-seeds: the spread of a 25-run experiment over independent seeds.
+"""drl-seeds: the spread of an experiment (the paper's: 25 runs) over independent seeds.
 
     drl-seeds --table OUT.md [--png SPREAD.png] [--name NAME ...] SEED_DIR [SEED_DIR ...]
 
@@ -34,6 +34,7 @@ def summarise(s, thr):
                 seed=s.runs_info[0].seed if s.runs_info else None)
 
 
+@drl_cli.command("drl-seeds")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-seeds", description=__doc__.split("\n")[0])
     ap.add_argument("dirs", nargs="+", help="one folder of drl-train logs per seed")
@@ -87,8 +88,8 @@ def main(argv=None):
         p = PAPER.get(problem, {}).get(s, {})
         cells.append(f"{p.get('final', 'n/a')} / n/a | {p.get('ttt', 'n/a')}")
     lines.append("| paper | " + " | ".join(cells) + " |")
-    Path(args.table).write_text("\n".join(lines) + "\n")
-    Path(args.table).with_suffix(".json").write_text(json.dumps(
+    drl_cli.write_text(args.table, "\n".join(lines) + "\n")
+    drl_cli.write_text(Path(args.table).with_suffix(".json"), json.dumps(
         {label(problem, s): [dict(r, experiment=n) for r, n in zip(table[s], names)]
          for s in schemes}, indent=1) + "\n")
     if args.png:
@@ -123,8 +124,8 @@ def plot_spread(problem, schemes, table, names, png):
     fig.suptitle(f"Spread over {len(names)} independent experiments (dots; bar: their mean; "
                  "star: the paper)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(png, dpi=200)
-    fig.savefig(str(Path(png).with_suffix(".pdf")))
+    drl_cli.savefig(fig, png, dpi=200)
+    drl_cli.savefig(fig, Path(png).with_suffix(".pdf"))
     plt.close(fig)
 
 

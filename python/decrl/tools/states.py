@@ -34,6 +34,7 @@ def decision_states(path, policy=None):
     return out
 
 
+@drl_cli.command("drl-states")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-states", description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")
@@ -55,7 +56,7 @@ def main(argv=None):
     except OSError as ex:
         print(f"drl-states: {ex}", file=sys.stderr)
         return 1
-    with open(args.out, "w") as f:
+    with drl_cli.atomic(args.out) as f:
         for s in states:
             f.write(" ".join(f"{v:.9g}" for v in s) + "\n")
     print(f"drl-states: {len(states)} states of {n.pop()} dimensions -> {args.out}")

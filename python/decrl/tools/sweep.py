@@ -18,12 +18,14 @@ import json
 import math
 import os
 import shlex
+import signal
 import subprocess
 import sys
 import tempfile
 import time
 import tomllib
-from concurrent.futures import ThreadPoolExecutor
+import threading
+from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 
 from decrl import cli as drl_cli
@@ -117,9 +119,12 @@ def fmt_value(v):
 
 def load_spec(path, mode):
     try:
-        spec = tomllib.loads(Path(path).read_text())
+        spec = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except OSError as ex:
         raise SpecError(f"{path}: {ex.strerror}") from ex
+    except UnicodeDecodeError as ex:
+        raise SpecError(f"{path}: not a text file (byte {ex.start} is not UTF-8); "
+                        "a spec is a TOML file") from ex
     except tomllib.TOMLDecodeError as ex:
         raise SpecError(f"{path}: not valid TOML ({ex})") from ex
     if not (bin_dir() / "drl-train").exists():
@@ -266,22 +271,123 @@ class Task:
         return self.folder.parent / f"seed{self.seed}.failed"
 
 
-def run_local(tasks, out, jobs):
+class Progress:
+    """The state of a round of evaluations on stderr: one line rewritten in place on a
+    terminal, a plain line every DRL_PROGRESS_S seconds (default 10) otherwise, and a last
+    line when the round ends."""
+
+    def __init__(self, name, total, stream=None):
+        self.name, self.total, self.t0 = name, total, time.monotonic()
+        self.stream = stream or sys.stderr
+        self.tty = self.stream.isatty()
+        self.every = progress_interval()
+        self.last = None
+        self.done = self.running = self.failed = 0
+
+    def line(self):
+        el = time.monotonic() - self.t0
+        ended = self.done + self.failed
+        eta = ""
+        if 0 < ended < self.total:
+            eta = f", ETA {clock(el / ended * (self.total - ended))}"
+        return (f"drl-sweep: {self.name}: {ended} of {self.total} evaluations done "
+                f"({self.running} running, {self.failed} failed), {clock(el)} elapsed{eta}")
+
+    def update(self, done, running, failed, force=False):
+        changed = (done, running, failed) != (self.done, self.running, self.failed)
+        self.done, self.running, self.failed = done, running, failed
+        now = time.monotonic()
+        if self.tty:
+            if changed or force or self.last is None or now - self.last >= 1:
+                self.stream.write("\r\033[K" + self.line())
+                self.stream.flush()
+                self.last = now
+        elif force or self.last is None or now - self.last >= self.every:
+            print(self.line(), file=self.stream, flush=True)
+            self.last = now
+
+    def close(self):
+        if self.tty:
+            self.stream.write("\r\033[K")
+        print(self.line(), file=self.stream, flush=True)
+
+
+def clock(sec):
+    sec = int(round(sec))
+    if sec >= 3600:
+        return f"{sec // 3600}h{sec // 60 % 60:02d}m"
+    return f"{sec // 60}m{sec % 60:02d}s"
+
+
+def progress_interval():
+    """DRL_PROGRESS_S, checked as the C programs check it: seconds in (0, 86400]."""
+    v = os.environ.get("DRL_PROGRESS_S", "")
+    if v == "":
+        return 10.0
+    try:
+        x = float(v)
+    except ValueError:
+        x = float("nan")
+    if not 0 < x <= 86400:
+        raise RuntimeError(f"DRL_PROGRESS_S={v!r}: wants seconds in (0, 86400]")
+    return x
+
+
+class Interrupted(Exception):
+    """Ctrl-C during a round: the evaluations that were running are not marked failed, so
+    a rerun with the same --out runs them again."""
+
+
+def run_local(tasks, out, jobs, progress):
     logs = Path(out) / "logs"
     logs.mkdir(parents=True, exist_ok=True)
+    lock = threading.Lock()
+    state = {"running": 0, "done": 0, "failed": 0, "stop": False}
+    procs = set()
 
     def one(t):
+        with lock:
+            if state["stop"]:
+                return None
+            state["running"] += 1
         t.folder.parent.mkdir(parents=True, exist_ok=True)
         with open(logs / (t.name.replace("/", "--") + ".out"), "w") as f:
-            r = subprocess.run(t.command(1), stdout=f, stderr=subprocess.STDOUT)
-        if r.returncode != 0:
-            t.failed_mark.write_text(f"drl-train exit {r.returncode}; see {f.name}\n")
+            proc = subprocess.Popen(t.command(1), stdout=f, stderr=subprocess.STDOUT)
+            with lock:
+                procs.add(proc)
+            code = proc.wait()
+            with lock:
+                procs.discard(proc)
+        with lock:
+            state["running"] -= 1
+            # stopped by us, or by the terminal's Ctrl-C that reached the whole process
+            # group: neither finished nor failed
+            if state["stop"] or code in (-signal.SIGINT, 128 + signal.SIGINT):
+                return None
+            state["done" if code == 0 else "failed"] += 1
+        if code != 0:
+            t.failed_mark.write_text(f"drl-train exit {code}; see {f.name}\n")
         else:
             t.failed_mark.unlink(missing_ok=True)
-        return r.returncode
+        return code
 
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
-        return list(ex.map(one, tasks))
+    ex = ThreadPoolExecutor(max_workers=max(1, jobs))
+    futures = [ex.submit(one, t) for t in tasks]
+    try:
+        while not all(f.done() for f in futures):
+            wait(futures, timeout=0.5)
+            with lock:
+                progress.update(state["done"], state["running"], state["failed"])
+    except KeyboardInterrupt:
+        with lock:
+            state["stop"] = True
+            for proc in procs:
+                proc.terminate()
+        ex.shutdown(wait=True, cancel_futures=True)
+        raise Interrupted() from None
+    ex.shutdown(wait=True)
+    progress.update(state["done"], state["running"], state["failed"])
+    return [f.result() for f in futures]
 
 
 def slurm_opts(args):
@@ -300,14 +406,17 @@ def _sh(cmd, **kw):
     return r.stdout.strip()
 
 
-def wait_job(job, poll=0.5):
-    """Waits until no record of job (all array tasks) is pending or running."""
+def wait_job(job, poll=0.5, tick=None):
+    """Waits until no record of job (all array tasks) is pending or running; tick() is
+    called on every poll."""
     while True:
         r = subprocess.run(["squeue", "-h", "-j", job, "-o", "%T"], capture_output=True,
                            text=True)
         states = r.stdout.split()
         if r.returncode != 0 or not states:
             return
+        if tick:
+            tick()
         time.sleep(poll)
 
 
@@ -341,7 +450,13 @@ def run_slurm(tasks, out, args, round_name):
     (d / "jobs.json").write_text(json.dumps({"array": job, "gather": gather, "tasks": n}) + "\n")
     print(f"drl-sweep: {round_name}: job array {job} ({n} tasks), gather job {gather}",
           file=sys.stderr)
-    wait_job(job)
+    progress = Progress(round_name, n)
+    try:
+        wait_job(job, tick=lambda: progress.update(sum(t.finished() for t in tasks), 0, 0))
+    except KeyboardInterrupt:
+        subprocess.run(["scancel", job, gather], capture_output=True)
+        raise Interrupted() from None
+    progress.close()
     codes = []
     for t in tasks:
         ok = t.finished()
@@ -367,10 +482,12 @@ def evaluate(tasks, out, args, round_name):
             failed_before.append(t.name)
             continue
         todo.append(t)
-    done = len(tasks) - len(todo) - len(failed_before)
+    done = [t for t in tasks if t not in todo and t.name not in failed_before]
     if done:
-        print(f"drl-sweep: {round_name}: {done} of {len(tasks)} evaluations already finished",
-              file=sys.stderr)
+        shown = ", ".join(t.name for t in done[:4]) + (", ..." if len(done) > 4 else "")
+        print(f"drl-sweep: {round_name}: reusing {len(done)} of {len(tasks)} evaluations "
+              f"finished before (experiment folders under {Path(out) / 'experiments'}: "
+              f"{shown}); {len(todo)} to run", file=sys.stderr)
     if failed_before:
         print(f"drl-sweep: {round_name}: {len(failed_before)} evaluation(s) failed before and "
               "are not retried (give --retry-failed): " + ", ".join(failed_before),
@@ -379,7 +496,9 @@ def evaluate(tasks, out, args, round_name):
         if args.backend == "slurm":
             codes = run_slurm(todo, out, args, round_name)
         else:
-            codes = run_local(todo, out, args.jobs)
+            progress = Progress(round_name, len(todo))
+            codes = run_local(todo, out, args.jobs, progress)
+            progress.close()
         newly = [t.name for t, c in zip(todo, codes) if c != 0]
         if newly:
             print(f"drl-sweep: {round_name}: {len(newly)} evaluation(s) failed: "
@@ -699,8 +818,15 @@ def cmd_check(args):
     return 1 if bad else 0
 
 
+@drl_cli.command("drl-sweep")
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="drl-sweep", description=__doc__.split("\n")[0],
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["check"]:  # the slurm gather job's own step, not for people
+        c = argparse.ArgumentParser(prog="drl-sweep check")
+        c.add_argument("tasks")
+        return cmd_check(c.parse_args(argv[1:]))
+    ap = argparse.ArgumentParser(prog="drl-sweep", description=" ".join(
+                                     __doc__.split("\n\n")[0].split()),
                                  epilog="Spec format: tools/README.md (drl-sweep).")
     sub = ap.add_subparsers(dest="cmd", required=True, metavar="COMMAND")
     for name, fn, h in (("run", cmd_run, "every point of a [grid], per scheme (results.csv)"),
@@ -724,9 +850,6 @@ def main(argv=None):
         g.add_argument("--cpus", type=int, default=1,
                        help="CPUs per task (drl-train --jobs inside it; default 1)")
         p.set_defaults(fn=fn)
-    c = sub.add_parser("check", help=argparse.SUPPRESS)
-    c.add_argument("tasks")
-    c.set_defaults(fn=cmd_check)
     args = ap.parse_args(argv)
     if getattr(args, "jobs", 1) < 1:
         ap.error("--jobs wants an integer >= 1")
@@ -741,6 +864,10 @@ def main(argv=None):
     except RuntimeError as ex:
         print(f"drl-sweep: {ex}", file=sys.stderr)
         return 1
+    except (Interrupted, KeyboardInterrupt):
+        print("drl-sweep: interrupted; the evaluations that were running are not marked "
+              f"failed: rerun with --out {args.out} to go on", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

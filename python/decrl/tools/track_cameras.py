@@ -159,6 +159,7 @@ def table(results):
     return "\n".join(lines) + "\n"
 
 
+@drl_cli.command("drl-track-cameras")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-track-cameras", description=__doc__.split("\n")[0],
                                  epilog="Settings: " + ", ".join(CAMERAS))

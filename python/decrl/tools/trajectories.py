@@ -22,6 +22,7 @@ from decrl.field import draw_field
 from decrl.logs import LogError
 from decrl import cli as drl_cli
 
+@drl_cli.command("drl-trajectories")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-trajectories", description=__doc__.split("\n")[0])
     ap.add_argument("logs", nargs="+", help="drl-eval LCM logs")

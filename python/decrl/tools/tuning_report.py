@@ -46,6 +46,7 @@ def train(folder, scheme, point, runs, episodes, seed, jobs):
                    check=True, stdout=subprocess.DEVNULL)
 
 
+@drl_cli.command("drl-tuning-report")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-tuning-report", description=__doc__.split("\n")[0])
     ap.add_argument("out")

@@ -1,0 +1,51 @@
+"""Every Python tool ends an operating-system error with one line naming the file and a
+non-zero exit, never a traceback, and leaves an existing output as it was."""
+import subprocess
+import sys
+
+from conftest import run, tool
+
+PLOT, SWEEP = tool("drl-plot"), tool("drl-sweep")
+
+
+def limited(cmd, kib):
+    """cmd under a file-size limit of kib KiB (Python ignores SIGXFSZ: writes fail EFBIG)."""
+    return subprocess.run(["bash", "-c", f'ulimit -f {kib}; exec "$@"', "limited",
+                           *map(str, cmd)], capture_output=True, text=True)
+
+
+def test_plot_under_a_size_limit_keeps_the_old_figure(small_logs, tmp_path):
+    png = tmp_path / "fig.png"
+    png.write_bytes(b"the old figure")
+    r = limited([sys.executable, PLOT, *small_logs, "--png", png], 4)
+    assert r.returncode == 1, r.stderr
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert r.stderr.startswith("drl-plot: ") and "too large" in r.stderr.lower()
+    assert png.read_bytes() == b"the old figure"  # not cut, not replaced
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig.png"]  # no temporary left
+
+
+def test_plot_into_a_path_below_a_file(small_logs, tmp_path):
+    (tmp_path / "f").write_text("x")
+    r = run([sys.executable, PLOT, *small_logs, "--table", tmp_path / "f" / "t.md"])
+    assert r.returncode != 0 and "Traceback" not in r.stderr, r.stderr
+    assert "f" in r.stderr and "not a directory" in r.stderr
+
+
+def test_sweep_spec_that_is_not_text(tmp_path):
+    spec = tmp_path / "fig.png"
+    spec.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe")
+    r = run([sys.executable, SWEEP, "run", spec, "--out", tmp_path / "o"])
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "not a text file" in r.stderr and "fig.png" in r.stderr
+
+
+def test_sweep_out_that_is_a_file(tmp_path):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[sweep]\nproblem = "mcar3d"\nschemes = ["drl"]\nruns = 1\nepisodes = 2\n'
+                    'seed = 1\n\n[grid]\nalpha = [0.1]\n')
+    out = tmp_path / "taken"
+    out.write_text("a user's file")
+    r = run([sys.executable, SWEEP, "run", spec, "--out", out])
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    assert str(out) in r.stderr and out.read_text() == "a user's file"
