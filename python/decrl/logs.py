@@ -56,14 +56,51 @@ def check_lcm_log(path: str) -> None:
         raise LogError(f"{path}: not an LCM log (no LCM event sync word at its start)")
 
 
+EVENT_HEADER = 4 + 8 + 8 + 4 + 4  # sync word, event number, time, channel and data lengths
+
+
 def events(path: str, channels=None):
-    """Yields (channel, utime, data) of a log's events, optionally only some channels."""
+    """Yields (channel, utime, data) of a log's events, optionally only some channels.
+
+    Every byte of the file is accounted for: LCM's reader skips damaged bytes until the next
+    sync word and stops at a cut event without a word, so once the log is read through, the
+    stretches it skipped and a tail that is not a whole event (a log cut by a kill or a full
+    disk) are reported on stderr (damage_report), and the whole events are used."""
     import lcm
     check_lcm_log(path)
-    log = lcm.EventLog(path, "r")
-    for ev in log:
-        if channels is None or ev.channel in channels:
-            yield ev.channel, ev.timestamp, ev.data
+    log = lcm.EventLog(str(path), "r")
+    size, pos, n, skipped = log.size(), 0, 0, []
+    try:
+        while True:
+            ev = log.read_next_event()
+            if ev is None:
+                break
+            end = log.tell()
+            whole = EVENT_HEADER + len(ev.channel.encode()) + len(ev.data)
+            if end - pos != whole:
+                skipped.append((pos, end - pos - whole))
+            pos, n = end, n + 1
+            if channels is None or ev.channel in channels:
+                yield ev.channel, ev.timestamp, ev.data
+    finally:
+        log.close()
+    msg = damage_report(path, n, skipped, size - pos, pos)
+    if msg:
+        print(f"{Path(sys.argv[0]).name}: warning: {msg}", file=sys.stderr)
+
+
+def damage_report(path, whole, skipped, tail, tail_at):
+    """The sentence that says what of a log could not be read, or '' if all of it could."""
+    parts = []
+    if skipped:
+        parts.append(f"{sum(b for _, b in skipped)} damaged byte(s) in {len(skipped)} "
+                     f"place(s) skipped, the first before offset {skipped[0][0] + skipped[0][1]}")
+    if tail > 0:
+        parts.append(f"its last {tail} byte(s), from offset {tail_at}, could not be read as "
+                     "events (the log is cut there or damaged)")
+    if not parts:
+        return ""
+    return f"{path}: " + "; ".join(parts) + f"; the {whole} whole event(s) are used"
 
 
 # What a run record says about its configuration, beside the named parameters: used to
@@ -318,7 +355,7 @@ def load_trajectories(path, max_episodes=None):
     for e, steps in sorted(eps.items()):
         steps.sort(key=lambda m: m.step)
         out[e] = dict(
-            scheme=steps[0].scheme,
+            problem=steps[0].problem, scheme=steps[0].scheme,
             robot=np.array([m.robot for m in steps]),
             ball=np.array([m.ball for m in steps]),
             goal=any(m.goal for m in steps),

@@ -84,3 +84,37 @@ def test_logs_into_a_dataframe(tmp_path, drl_train):
     # agent columns are numbers, the index a float, the run an integer
     assert df["paper_index"].dtype.kind == "f" and df["run"].dtype.kind in "iu"
     assert (df["steps"] > 0).all()
+
+
+def test_a_cut_or_damaged_log_is_reported(tmp_path, small_logs):
+    """The events before the damage are used and the damage is said, with its offset."""
+    LOGS = tool("drl-logs")
+    data = small_logs[0].read_bytes()
+    whole = run([sys.executable, LOGS, "summary", small_logs[0]])
+    assert whole.returncode == 0 and "warning" not in whole.stderr
+    cut = tmp_path / "cut.lcmlog"
+    cut.write_bytes(data[:len(data) // 2])
+    r = run([sys.executable, LOGS, "summary", cut])
+    assert r.returncode == 0, r.stderr
+    n_whole = int(r.stdout.split(" messages")[0].rsplit(" ", 1)[1])
+    assert 0 < n_whole
+    # the tail starts where the last whole event ends: count the sync words before it
+    at = int(r.stderr.split("from offset ")[1].split(",")[0])
+    assert data[:at].count(b"\xed\xa1\xda\x01") == n_whole and at < len(data) // 2
+    assert f"last {len(data) // 2 - at} byte(s)" in r.stderr
+    head = tmp_path / "head.lcmlog"
+    head.write_bytes(data[:100])
+    r = run([sys.executable, LOGS, "summary", head])
+    assert "could not be read" in r.stderr and "0 whole event(s)" in r.stderr
+    flipped = bytearray(data)
+    i = data.find(b"\xed\xa1\xda\x01", len(data) // 3)
+    flipped[i] ^= 0xFF
+    bad = tmp_path / "flipped.lcmlog"
+    bad.write_bytes(bytes(flipped))
+    r = run([sys.executable, LOGS, "summary", bad])
+    # LCM's reader checks that an event is followed by a sync word, so the event before the
+    # damage is refused too: what is used ends at or before the damaged word
+    at = int(r.stderr.split("from offset ")[1].split(",")[0])
+    n_whole = int(r.stdout.split(" messages")[0].rsplit(" ", 1)[1])
+    assert at <= i and data[:at].count(b"\xed\xa1\xda\x01") == n_whole
+    assert f"{len(data) - at} byte(s)" in r.stderr

@@ -73,6 +73,10 @@ def sweep(*args):
      "[[param]]\nname='alpha'\nstart=0.1\nstep=0.1\nmin=0.1\nmax=0.5\n",
      "hillclimb.pairs: wants an integer >= 0"),
     ("[sweep\nproblem=", "not valid TOML"),
+    (GRID.replace("seed = 1", "seed = 100000000000000000000000"),
+     "sweep.seed: wants an integer in 0..2^64-1"),
+    (GRID.replace("seed = 1", "seeds = [1, 18446744073709551616]"),
+     "sweep.seeds: wants a non-empty list of integers in 0..2^64-1"),
 ])
 def test_spec_errors_name_the_key(tmp_path, text, message):
     spec = tmp_path / "s.toml"

@@ -325,6 +325,11 @@ def main(argv=None):
               "a time", file=sys.stderr)
         return 1
     problem = problems[0]
+    other = sorted({e.problem for e in evals} - {problem})
+    if other:
+        print(f"drl-plot: --eval: the evaluation logs are of {', '.join(other)}, the training "
+              f"logs of {problem}: give the evaluations of the same problem", file=sys.stderr)
+        return 1
     order = ORDER.get(problem, [])
     groups = sorted(data.values(),
                     key=lambda s: (order.index(s.scheme) if s.scheme in order else 99, s.scheme,

@@ -21,17 +21,28 @@ from decrl import cli as drl_cli
 
 
 def decision_states(path, policy=None):
-    """Observed states of the non-terminal steps, in log order."""
+    """(problem, observed states of the non-terminal steps in log order)."""
     drl = drl_logs.import_types()
-    out = []
+    out, problems, policies = [], set(), set()
     for _, _, data in drl_logs.events(path, {drl_logs.constants().DRL_CHANNEL_EVAL_STEP}):
-        m = drl.eval_step_t.decode(data)
+        try:
+            m = drl.eval_step_t.decode(data)
+        except ValueError as ex:
+            raise LogError(f"{path}: an evaluation step does not decode ({ex})") from ex
+        policies.add(m.policy)
         if m.terminal or (policy is not None and m.policy != policy):
             continue
+        problems.add(m.problem)
         out.append(list(m.state))
+    if not out and policy is not None and policies and policy not in policies:
+        raise LogError(f"{path}: holds no steps of policy {policy}; its evaluations are of "
+                       f"policy {', '.join(map(str, sorted(policies)))} (-1: the random "
+                       "baseline)")
     if not out:
         raise LogError(f"{path}: holds no non-terminal evaluation steps (channel DRL_EVAL_STEP)")
-    return out
+    if len(problems) > 1:
+        raise LogError(f"{path}: mixes problems ({', '.join(sorted(problems))})")
+    return problems.pop(), out
 
 
 @drl_cli.command("drl-states")
@@ -43,10 +54,16 @@ def main(argv=None):
                     help="only drl-eval's policy K (-1: the random baseline)")
     args = ap.parse_args(argv)
     try:
-        states = [s for p in args.logs for s in decision_states(p, args.policy)]
+        per_log = [decision_states(p, args.policy) for p in args.logs]
     except LogError as ex:
         print(f"drl-states: {ex}", file=sys.stderr)
         return 1
+    problems = sorted({prob for prob, _ in per_log})
+    if len(problems) > 1:
+        print(f"drl-states: the logs are of different problems ({', '.join(problems)}); one "
+              "states file is for one policy's problem", file=sys.stderr)
+        return 1
+    states = [s for _, ss in per_log for s in ss]
     n = {len(s) for s in states}
     if len(n) != 1:
         print(f"drl-states: states of different sizes {sorted(n)}", file=sys.stderr)

@@ -33,6 +33,7 @@ from decrl import logs as drl_logs
 
 RESERVED = {"runs", "episodes", "seed", "jobs", "out", "log", "policy-dir", "problem",
             "scheme", "preset", "quiet", "overwrite", "help"}
+SEED_MAX = 2**64 - 1  # drl-train's --seed range
 OBJECTIVES = {  # name -> (result key, +1 maximise / -1 minimise)
     "final_index": ("final_index", 1), "final_joint": ("final_joint", 1),
     "ttt_index": ("ttt_index", -1), "ttt_joint": ("ttt_joint", -1),
@@ -78,13 +79,15 @@ def _common(t, where, scheme_key):
     for k in ("runs", "episodes"):
         if out[k] < 1:
             raise SpecError(f"{where}.{k}: wants an integer >= 1, got {out[k]}")
-    if out["seed"] < 0:
-        raise SpecError(f"{where}.seed: wants a non-negative integer")
+    if not 0 <= out["seed"] <= SEED_MAX:
+        raise SpecError(f"{where}.seed: wants an integer in 0..2^64-1 (drl-train's --seed)")
     seeds = t.get("seeds")
     if seeds is not None:
         if (not isinstance(seeds, list) or not seeds or
-                not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)):
-            raise SpecError(f"{where}.seeds: wants a non-empty list of non-negative integers")
+                not all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s <= SEED_MAX
+                        for s in seeds)):
+            raise SpecError(f"{where}.seeds: wants a non-empty list of integers in 0..2^64-1 "
+                            "(drl-train's --seed)")
         out["seeds"] = list(dict.fromkeys(seeds))
     else:
         out["seeds"] = [out["seed"]]

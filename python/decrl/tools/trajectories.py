@@ -22,6 +22,9 @@ from decrl.field import draw_field
 from decrl.logs import LogError
 from decrl import cli as drl_cli
 
+# The problems whose evaluation steps carry poses on the field.
+FIELD_PROBLEMS = {"ballpush", "dribbling"}
+
 @drl_cli.command("drl-trajectories")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-trajectories", description=__doc__.split("\n")[0])
@@ -37,6 +40,11 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
+        for p, eps in zip(args.logs, per_log):
+            probs = sorted({t["problem"] for t in eps.values()} - FIELD_PROBLEMS)
+            if probs:
+                raise LogError(f"{p}: an evaluation of {', '.join(probs)}, which has no field "
+                               "to draw (trajectories are of ballpush and dribbling)")
         field = args.field or (None, None)
         drl_cli.output_file("drl-trajectories", "--png", args.png)
     except (LogError, OSError) as ex:
