@@ -20,6 +20,7 @@ struct ballpush {
     double wl, wr;       /* actual wheel ground speeds, m/s */
     int steps;
     int done, goal;
+    int timed_out;       /* the episode ended at max_steps with no other event */
     double goal_y;       /* NAN unless this episode scored */
     double obs[BALLPUSH_NSTATE];
 };
@@ -95,7 +96,7 @@ static void clear_episode(ballpush_t *bp)
     bp->vw = 0;
     bp->wl = bp->wr = 0;
     bp->steps = 0;
-    bp->done = bp->goal = 0;
+    bp->done = bp->goal = bp->timed_out = 0;
     bp->goal_y = NAN;
 }
 
@@ -192,7 +193,7 @@ static void finish_step(ballpush_t *bp, int ended, rl_rng_t *rng, env_step_t *ou
 {
     bp->steps++;
     if (!ended && bp->steps >= bp->p.max_steps)
-        ended = 1;
+        ended = bp->timed_out = 1;
     bp->done = ended;
     double r;
     if (bp->goal) {
@@ -310,6 +311,8 @@ void ballpush_wheel_speeds(const ballpush_t *bp, double *v_left, double *v_right
 }
 
 double ballpush_last_goal_y(const ballpush_t *bp) { return bp->goal_y; }
+
+int ballpush_timed_out(const ballpush_t *bp) { return bp->timed_out; }
 
 int ballpush_steps(const ballpush_t *bp) { return bp->steps; }
 

@@ -54,6 +54,7 @@ struct dribbling {
     double vel[3];       /* actual robot-frame speeds */
     int steps;
     int done, goal;
+    int timed_out;       /* failed only by reaching max_steps */
     double speed_part;   /* sum over the episode of 50 max(vx, 0) / vx_max */
 };
 
@@ -123,7 +124,7 @@ int dribbling_place(dribbling_t *d, const field_pose_t *robot, const field_point
         return -1;
     memset(d->vel, 0, sizeof d->vel);
     d->steps = 0;
-    d->done = d->goal = 0;
+    d->done = d->goal = d->timed_out = 0;
     d->speed_part = 0.0;
     return 0;
 }
@@ -162,6 +163,8 @@ void dribbling_observe(const dribbling_t *d, double *x)
     x[1] = clip(s[1], -d->p.state_hi[1], d->p.state_hi[1]);
     x[2] = clip(s[2], -d->p.state_hi[2], d->p.state_hi[2]);
 }
+
+int dribbling_timed_out(const dribbling_t *d) { return d->timed_out; }
 
 void dribbling_get_poses(const dribbling_t *d, field_pose_t *robot, field_point_t *ball)
 {
@@ -228,10 +231,11 @@ void dribbling_step(dribbling_t *d, const double *cmd, rl_rng_t *rng, env_step_t
     field_point_t b;
     w2d_get(d->w, &r, &b);
     int success = b.x > p->success_x;
-    int fail = !success &&
-               (d->steps >= p->max_steps || fabs(r.y) > p->half_width ||
-                fabs(b.y) > p->half_width || r.x < p->start_x || r.x > p->success_x ||
-                b.x < p->start_x || ag > p->fail_gamma || ap > p->fail_phi);
+    int lost = !success &&
+               (fabs(r.y) > p->half_width || fabs(b.y) > p->half_width || r.x < p->start_x ||
+                r.x > p->success_x || b.x < p->start_x || ag > p->fail_gamma || ap > p->fail_phi);
+    d->timed_out = !success && !lost && d->steps >= p->max_steps;
+    int fail = lost || d->timed_out;
     if (success || fail) {
         d->done = 1;
         d->goal = success;

@@ -98,6 +98,10 @@ void ballpush_wheel_speeds(const ballpush_t *bp, double *v_left, double *v_right
  * ended in a goal (P_bg = this - target_y); NAN otherwise. */
 double ballpush_last_goal_y(const ballpush_t *bp);
 
+/* 1 if the current episode ended only because it reached max_steps (no goal, no ball or robot
+ * leaving the field, no line crossing): a time limit, not a terminal state of the task. */
+int ballpush_timed_out(const ballpush_t *bp);
+
 /* Control steps taken in the current episode. */
 int ballpush_steps(const ballpush_t *bp);
 

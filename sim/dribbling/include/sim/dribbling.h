@@ -81,6 +81,10 @@ void dribbling_get(const dribbling_t *d, field_pose_t *robot, field_point_t *bal
 /* The same without the velocities (the signature ballpush_get_poses has). */
 void dribbling_get_poses(const dribbling_t *d, field_pose_t *robot, field_point_t *ball);
 
+/* 1 if the current episode failed only by reaching max_steps (a time limit; the reward still
+ * takes the speed part back, as for every failure). */
+int dribbling_timed_out(const dribbling_t *d);
+
 /* Places robot and ball at rest (rebuilds the world; the episode restarts). Returns 0 or -1. */
 int dribbling_place(dribbling_t *d, const field_pose_t *robot, const field_point_t *ball);
 
