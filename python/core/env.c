@@ -5,6 +5,8 @@
 #include <string.h>
 
 #include "rl/scheme.h"
+#include "sim/ballpush.h"
+#include "sim/dribbling.h"
 #include "sim/rng.h"
 
 typedef struct {
@@ -89,6 +91,11 @@ static PyObject *env_seed(core_env_t *e, PyObject *arg)
         return NULL;
     rl_rng_seed(&e->rng, s);
     Py_RETURN_NONE;
+}
+
+static PyObject *env_observe(core_env_t *e, PyObject *unused)
+{
+    return env_ready(e) ? NULL : observation(e);
 }
 
 static PyObject *env_reset(core_env_t *e, PyObject *unused)
@@ -262,9 +269,41 @@ static PyObject *env_info(core_env_t *e, PyObject *unused)
                          bounds_array(e->hi, e->env.nstate), "steps", e->steps);
 }
 
+
+/* field() -> dict of the field's geometry (m) for drawing, or None (mcar3d): x_min, x_max,
+ * y_half (the field or lane), goal_x and goal_half_width (ballpush's goal line and posts;
+ * dribbling's success line, half_width the lane), target (x, y), robot_radius (half the side of
+ * ballpush's square body), robot_square, ball_radius. */
+static PyObject *env_field(core_env_t *e, PyObject *unused)
+{
+    if (env_ready(e))
+        return NULL;
+    if (e->prob == &problem_ballpush) {
+        const ballpush_preset_t *p = ballpush_preset(e->handle);
+        return Py_BuildValue("{s:d,s:d,s:d,s:d,s:d,s:(dd),s:d,s:O,s:d}", "x_min",
+                             -p->field_length / 2, "x_max", p->field_length / 2, "y_half",
+                             p->field_width / 2, "goal_x", p->field_length / 2,
+                             "goal_half_width", p->goal_half_width, "target", p->target_x,
+                             p->target_y, "robot_radius", p->robot_size / 2, "robot_square",
+                             Py_True, "ball_radius", p->ball_diameter / 2);
+    }
+    if (e->prob == &problem_dribbling) {
+        /* geometry is not an option: the default preset's is the simulator's */
+        dribbling_preset_t p = dribbling_default_preset();
+        return Py_BuildValue("{s:d,s:d,s:d,s:d,s:d,s:(dd),s:d,s:O,s:d}", "x_min",
+                             p.start_x - 0.15, "x_max", p.success_x + 0.15,
+                             "y_half", p.half_width, "goal_x", p.success_x, "goal_half_width",
+                             p.half_width, "target", p.target_x, p.target_y, "robot_radius",
+                             p.robot_radius, "robot_square", Py_False, "ball_radius",
+                             p.ball_radius);
+    }
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef env_methods[] = {
-    {"seed", (PyCFunction)env_seed, METH_O, "seed(n): seeds the simulator's generator (64 bits)"},
+    {"rng_seed", (PyCFunction)env_seed, METH_O, "rng_seed(n): seeds the simulator's generator (64 bits)"},
     {"reset", (PyCFunction)env_reset, METH_NOARGS, "reset() -> observation of a new episode"},
+    {"observe", (PyCFunction)env_observe, METH_NOARGS, "observe() -> the current observation"},
     {"step", (PyCFunction)env_step, METH_O,
      "step(action) -> (obs, reward, terminated, truncated, {}) (one-agent schemes)"},
     {"step_agents", (PyCFunction)env_step_agents, METH_O,
@@ -274,6 +313,7 @@ static PyMethodDef env_methods[] = {
     {"poses", (PyCFunction)env_poses, METH_NOARGS, "poses() -> robot x, y, theta, ball x, y"},
     {"agents", (PyCFunction)env_agents, METH_NOARGS,
      "agents() -> ((name, nactions, commands), ...) of the scheme"},
+    {"field", (PyCFunction)env_field, METH_NOARGS, "field() -> the field's geometry, or None"},
     {"info", (PyCFunction)env_info, METH_NOARGS, "info() -> the configuration in force"},
     {NULL, NULL, 0, NULL},
 };

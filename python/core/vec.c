@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "rl/scheme.h"
+#include "sim/mcar3d.h"
 #include "sim/rng.h"
 
 typedef struct {
@@ -25,6 +26,7 @@ typedef struct {
     int n, nstate;
     vec_slot_t *slot;
     scheme_t cmdmap; /* only nagents, ncmd and the one agent's spec: for scheme_command */
+    double cmd[RL_MAX_ACTIONS][ENV_MAX_CMD]; /* the command of each action */
     int reward_index;
     double lo[ENV_MAX_STATE], hi[ENV_MAX_STATE];
 } core_vec_t;
@@ -91,6 +93,8 @@ static int vec_init(core_vec_t *v, PyObject *args, PyObject *kw)
     v->cmdmap.ncmd = v->cfg.ncmd;
     v->cmdmap.agent[0].spec = v->cfg.agents[0];
     v->reward_index = v->cfg.agents[0].reward_index;
+    for (int a = 0; a < v->cfg.agents[0].nactions; a++)
+        scheme_command(&v->cmdmap, &a, v->cmd[a]);
     return 0;
 }
 
@@ -119,7 +123,7 @@ static PyArrayObject *as_array(PyObject *obj, int type, npy_intp n, const char *
     return a;
 }
 
-/* seed(seeds): one 64-bit seed per environment (an array of num_envs integers). */
+/* rng_seed(seeds): one 64-bit seed per environment (an array of num_envs integers). */
 static PyObject *vec_seed(core_vec_t *v, PyObject *seeds)
 {
     if (vec_ready(v))
@@ -174,18 +178,54 @@ static PyObject *vec_reset(core_vec_t *v, PyObject *args)
     return obs;
 }
 
+/* The mountain car's loop: the simulator's own step and state, without the env_t indirection
+ * (the vector environment's speed is this loop's). */
+static void step_mcar3d(core_vec_t *v, const npy_int64 *act, double *o, double *rew,
+                        npy_bool *term, npy_bool *trunc)
+{
+    const int max_steps = v->cfg.exp.max_steps;
+    for (int i = 0; i < v->n; i++) {
+        vec_slot_t *s = &v->slot[i];
+        mcar3d_t *car = s->handle;
+        if (s->pending_reset) {
+            reset_slot(s);
+            rew[i] = 0.0;
+            term[i] = trunc[i] = 0;
+        } else {
+            const double *c = v->cmd[act[i]];
+            env_step_t out;
+            mcar3d_step(car, c[0], c[1], &out);
+            s->steps++;
+            term[i] = out.terminal != 0;
+            trunc[i] = !term[i] && s->steps >= max_steps;
+            rew[i] = v->reward_index < 0 ? out.reward : out.agent_reward[v->reward_index];
+            s->pending_reset = term[i] || trunc[i];
+        }
+        double *x = o + (size_t)i * 4;
+        x[0] = car->x;
+        x[1] = car->xdot;
+        x[2] = car->y;
+        x[3] = car->ydot;
+    }
+}
+
 /* The loop of step(): every environment once (stepped, or reset if its episode ended). */
 static int step_all(core_vec_t *v, const npy_int64 *act, double *o, double *rew, npy_bool *term,
                     npy_bool *trunc)
 {
-    const rl_agent_spec_t *sp = &v->cmdmap.agent[0].spec;
+    const int nactions = v->cmdmap.agent[0].spec.nactions;
     for (int i = 0; i < v->n; i++)
-        if (act[i] < 0 || act[i] >= sp->nactions) {
+        if (act[i] < 0 || act[i] >= nactions) {
             PyErr_Format(PyExc_ValueError, "action %lld of environment %d is outside 0..%d",
-                         (long long)act[i], i, sp->nactions - 1);
+                         (long long)act[i], i, nactions - 1);
             return -1;
         }
     unsigned fp = core_fp_enter();
+    if (v->prob == &problem_mcar3d) {
+        step_mcar3d(v, act, o, rew, term, trunc);
+        core_fp_leave(fp);
+        return 0;
+    }
     for (int i = 0; i < v->n; i++) {
         vec_slot_t *s = &v->slot[i];
         if (s->pending_reset) {
@@ -193,12 +233,9 @@ static int step_all(core_vec_t *v, const npy_int64 *act, double *o, double *rew,
             rew[i] = 0.0;
             term[i] = trunc[i] = 0;
         } else {
-            double cmd[ENV_MAX_CMD];
-            int a = (int)act[i];
-            scheme_command(&v->cmdmap, &a, cmd);
             env_step_t out;
             memset(&out, 0, sizeof out);
-            s->env.ops->step(s->env.self, cmd, &s->rng, &out);
+            s->env.ops->step(s->env.self, v->cmd[act[i]], &s->rng, &out);
             s->steps++;
             int cap = core_timed_out(v->prob, s->handle);
             term[i] = out.terminal && !cap;
@@ -256,7 +293,7 @@ static PyObject *vec_bounds(core_vec_t *v, PyObject *unused)
 }
 
 static PyMethodDef vec_methods[] = {
-    {"seed", (PyCFunction)vec_seed, METH_O, "seed(seeds): one 64-bit seed per environment"},
+    {"rng_seed", (PyCFunction)vec_seed, METH_O, "rng_seed(seeds): one 64-bit seed per environment"},
     {"reset", (PyCFunction)vec_reset, METH_VARARGS,
      "reset(mask=None) -> observations (num_envs, nstate)"},
     {"step", (PyCFunction)vec_step, METH_O,
