@@ -7,3 +7,11 @@ experiment folders.
 """
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name):
+    """decrl.train and decrl.learn (decrl.learner's), imported on first use."""
+    if name in ("train", "learn"):
+        from . import learner
+        return getattr(learner, name)
+    raise AttributeError(f"module 'decrl' has no attribute {name!r}")

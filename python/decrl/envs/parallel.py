@@ -17,7 +17,9 @@ class CoreParallelEnv(ParallelEnv):
     """The agents of drl-train's `drl` scheme of a problem (names and action counts from the
     preset). reset(seed=s) seeds the C generator from a generator seeded with s;
     options={"rng_seed": n} seeds it with n itself. Agents leave `agents` when the episode
-    ends (terminated at the goal or failure, truncated at the step cap)."""
+    ends (terminated at the goal or failure, truncated at the step cap). Every step's info
+    holds "joint_reward", the problem's global reward (what reward="joint" gives every agent,
+    and what decrl.learn scores an episode by)."""
 
     metadata = {"render_modes": ["rgb_array"], "name": "decrl_parallel", "render_fps": 5}
 
@@ -72,7 +74,7 @@ class CoreParallelEnv(ParallelEnv):
         names = self.agents
         rewards = {a: (joint if self.joint else r) for a, r in zip(names, own)}
         out = ({a: obs.copy() for a in names}, rewards, {a: term for a in names},
-               {a: trunc for a in names}, {a: {} for a in names})
+               {a: trunc for a in names}, {a: {"joint_reward": joint} for a in names})
         if term or trunc:
             self.agents = []
         return out
