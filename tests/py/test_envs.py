@@ -222,3 +222,20 @@ def test_train_gives_drl_trains_returns_bit_for_bit(tmp_path, problem, scheme, e
     assert np.array_equal(got["global_return"][0], ret)  # exact, not approximate
     assert np.array_equal(got["agent_return"][0], agent)
     assert np.array_equal(got["steps"][0], steps)
+
+
+def test_gymnasium_make_finds_the_ids_through_the_module_name():
+    """In a fresh interpreter with only gymnasium imported, "decrl.envs:ID" registers and
+    makes the environment (Gymnasium 1.x loads no plugin entry points, so the bare id needs
+    `import decrl.envs` first)."""
+    import subprocess
+    import sys
+    code = ("import gymnasium, sys\n"
+            "env = gymnasium.make('decrl.envs:decrl/MountainCar3D-9a-v0')\n"
+            "assert env.action_space.n == 9 and 'decrl' in sys.modules\n"
+            "vec = gymnasium.make_vec('decrl.envs:decrl/Dribbling-v0', num_envs=3,\n"
+            "                         vectorization_mode='vector_entry_point')\n"
+            "assert vec.reset(seed=1)[0].shape == (3, 3)\n")
+    r = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
