@@ -7,7 +7,9 @@
 # N = 256 >= 10 M steps/s; ball pushing >= LunarLander-v3 per step. LunarLander-v3 needs
 # Box2D (pip install 'gymnasium[box2d]==1.4.0' into .venv); without it the figure of the same
 # machine's earlier measurement, 23.7 k steps/s, stands in (said so in the output).
-# PY_BENCH_SECONDS (default 2) is the time spent on each environment.
+# Rates are per second of the process's CPU time (one thread: per core-second), so that other
+# work on the machine costs its share of the cores but not the figures; the wall-clock rates
+# follow in brackets. PY_BENCH_SECONDS (default 2) is the CPU time spent on each environment.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 PY=${DRL_PYTHON:-$PWD/.venv/bin/python}
@@ -32,7 +34,7 @@ def single(env_id, **kw):
     n = env.action_space.n
     acts = np.random.default_rng(0).integers(0, n, 1 << 16).tolist()
     step, reset = env.step, env.reset
-    done, k, t0 = 0, 0, time.perf_counter()
+    done, k, c0, w0 = 0, 0, time.process_time(), time.perf_counter()
     while True:
         for _ in range(2000):
             _, _, term, trunc, _ = step(acts[k & 0xFFFF])
@@ -40,9 +42,9 @@ def single(env_id, **kw):
             if term or trunc:
                 reset()
         done += 2000
-        t = time.perf_counter() - t0
+        t = time.process_time() - c0
         if t >= SECONDS:
-            return done / t
+            return done / t, done / (time.perf_counter() - w0)
 
 
 def vector(env_id, num_envs=256, **kw):
@@ -52,22 +54,24 @@ def vector(env_id, num_envs=256, **kw):
     n = env.single_action_space.n
     acts = np.random.default_rng(0).integers(0, n, (64, num_envs))
     step = env.step
-    calls, t0 = 0, time.perf_counter()
+    calls, c0, w0 = 0, time.process_time(), time.perf_counter()
     while True:
         for i in range(64):
             step(acts[i])
         calls += 64
-        t = time.perf_counter() - t0
+        t = time.process_time() - c0
         if t >= SECONDS:
-            return calls * num_envs / t
+            return calls * num_envs / t, calls * num_envs / (time.perf_counter() - w0)
 
 
-def row(name, rate, note=""):
-    print(f"  {name:44s} {rate / 1e3:10.1f} k steps/s{note}")
-    return rate
+def row(name, rates):
+    cpu, wall = rates
+    print(f"  {name:40s} {cpu / 1e3:9.1f} k steps/s  ({wall / 1e3:.1f} k wall)")
+    return cpu
 
 
-print("python-envs: steps/s on one core, random actions (gymnasium.make, default wrappers)")
+print("python-envs: steps per CPU second, one core, random actions (gymnasium.make, default "
+      "wrappers)")
 mc = row("gymnasium MountainCar-v0", single("MountainCar-v0"))
 row("gymnasium CartPole-v1", single("CartPole-v1"))
 try:

@@ -1,7 +1,8 @@
 """Gymnasium and PettingZoo environments over the project's C simulators.
 
 Importing this module registers the Gymnasium ids (``import decrl`` alone does not, so the log
-tools stay quick to start):
+tools stay quick to start; Gymnasium 1.x loads no plugin entry points, but
+``gymnasium.make("decrl.envs:decrl/BallPushing-v0")`` imports this module itself):
 
     decrl/MountainCar3D-5a-v0     CRL-5a (Discrete(5)); kwargs preset="paper"|"textbook"
     decrl/MountainCar3D-9a-v0     CRL-9a (Discrete(9), with the diagonals)
