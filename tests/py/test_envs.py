@@ -239,3 +239,24 @@ def test_gymnasium_make_finds_the_ids_through_the_module_name():
     r = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True,
                        text=True, timeout=60)
     assert r.returncode == 0, r.stderr
+
+
+def test_vector_reset_mask_resets_only_those_environments():
+    vec = gymnasium.make_vec("decrl/BallPushing-v0", num_envs=4,
+                             vectorization_mode="vector_entry_point")
+    twin = gymnasium.make_vec("decrl/BallPushing-v0", num_envs=4,
+                              vectorization_mode="vector_entry_point")
+    start, _ = vec.reset(seed=8)
+    twin.reset(seed=8)
+    acts = np.array([1, 4, 7, 10])
+    moved, *_ = vec.step(acts)
+    twin.step(acts)
+    mask = np.array([True, False, True, False])
+    obs, _ = vec.reset(options={"reset_mask": mask})
+    assert np.array_equal(obs[~mask], moved[~mask])  # untouched
+    assert not np.array_equal(obs[mask], moved[mask])
+    # the environments left running keep their generators: their next noisy step is the
+    # one their twins take without any reset
+    after, *_ = vec.step(acts)
+    ref, *_ = twin.step(acts)
+    assert np.array_equal(after[~mask], ref[~mask])

@@ -17,7 +17,9 @@ class CoreVectorEnv(_core.VecEnv, VectorEnv):
     terminated, truncated, {}); an environment whose episode ended at the previous step is
     reset instead of stepped (AutoresetMode.NEXT_STEP: reward 0, flags false).
     reset(seed=s) seeds every environment's C generator from np_random;
-    reset(options={"reset_mask": mask}) resets only where mask is true."""
+    reset(options={"reset_mask": mask}) resets only where mask is true, each environment
+    continuing its own generator (as an autoreset does; with seed= as well, all are seeded
+    anew)."""
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
@@ -37,9 +39,11 @@ class CoreVectorEnv(_core.VecEnv, VectorEnv):
         unknown = set(options) - {"reset_mask"}
         if unknown:
             raise ValueError(f"reset options: unknown {sorted(unknown)} (known: reset_mask)")
-        self.rng_seed(self.np_random.integers(0, _U64, size=self.num_envs, dtype=np.uint64,
-                                          endpoint=True))
-        return _core.VecEnv.reset(self, options.get("reset_mask")), {}
+        mask = options.get("reset_mask")
+        if seed is not None or mask is None:
+            self.rng_seed(self.np_random.integers(0, _U64, size=self.num_envs, dtype=np.uint64,
+                                                  endpoint=True))
+        return _core.VecEnv.reset(self, mask), {}
 
 
 def _noise(noise, options):
