@@ -260,3 +260,12 @@ def test_vector_reset_mask_resets_only_those_environments():
     after, *_ = vec.step(acts)
     ref, *_ = twin.step(acts)
     assert np.array_equal(after[~mask], ref[~mask])
+
+
+@pytest.mark.parametrize("cls", [E.BallPushingEnv, E.DribblingEnv])
+def test_the_step_cap_truncates_rather_than_terminates(cls):
+    env = cls(noise=False, options={"max-steps": 3})
+    still = env.commands.index(tuple([0.0] * len(env.commands[0])))  # standing still
+    env.reset(seed=4)
+    flags = [env.step(still)[2:4] for _ in range(3)]
+    assert flags == [(False, False), (False, False), (False, True)]
