@@ -71,7 +71,7 @@ $(VENV)/.requirements.stamp: requirements.txt | $(VENV)/bin/python
 # python/decrl/, its extension module is compiled by CMake into build/python/ and installed
 # again whenever a C source it is built from changes.
 PKG_SRCS := pyproject.toml CMakeLists.txt $(shell find python sim host/rl host/train host/cli lcmtypes \
-              -name '*.[ch]' -o -name '*.lcm' -o -name 'CMakeLists.txt' 2>/dev/null)
+              -name '*.[ch]' -o -name '*.cpp' -o -name '*.lcm' -o -name 'CMakeLists.txt' 2>/dev/null)
 $(VENV)/.package.stamp: $(VENV)/.requirements.stamp $(PKG_SRCS)
 	$(PYTHON) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
 	@touch $@

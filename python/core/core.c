@@ -192,7 +192,8 @@ static PyMethodDef core_methods[] = {
      "train(problem, scheme, preset='paper', seed=1, runs=None, episodes=None, options=None)\n"
      "-> dict of arrays: drl-train's runs, bit for bit"},
     {"learn", (PyCFunction)(void (*)(void))core_learn, METH_VARARGS | METH_KEYWORDS,
-     "learn(env_step, env_reset, ...) -> per-episode records (decrl.learner uses this)"},
+     "learn(reset, step, low, high, cores, nactions, scheme, episodes, max_steps, ...)\n"
+     "-> per-episode records (decrl.learner.learn is the way in)"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -269,3 +269,33 @@ def test_the_step_cap_truncates_rather_than_terminates(cls):
     env.reset(seed=4)
     flags = [env.step(still)[2:4] for _ in range(3)]
     assert flags == [(False, False), (False, False), (False, True)]
+
+
+def _magenta_centre(img):
+    """Centre (column, row) of the robot's magenta front patch in an RGB frame."""
+    r, g, b = (img[..., i].astype(int) for i in range(3))
+    rows, cols = np.nonzero((r > 150) & (b > 150) & (g < 100))
+    assert cols.size > 20, "no magenta patch in the frame"
+    return cols.mean(), rows.mean()
+
+
+def test_ballpush_camera_frames_show_the_robot_where_it_is():
+    from decrl import _camera
+    left = _camera.camera_frame((-0.3, 0.0, 0.0, 0.2, 0.1))
+    right = _camera.camera_frame((0.3, 0.0, 0.0, 0.2, 0.1))
+    assert left.shape == (480, 640, 3) and left.dtype == np.uint8
+    (cl, rl), (cr, rr) = _magenta_centre(left), _magenta_centre(right)
+    # field +x is image right (the camera 2 m up, focal 700 px: 0.6 m is about 210 px)
+    assert 150 < cr - cl < 270 and abs(rr - rl) < 15
+    env = gymnasium.make("decrl/BallPushing-v0", render_mode="camera_rgb_array")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+    env.reset(seed=1)
+    first = env.render()
+    assert first.shape == (480, 640, 3)
+    pe = E.BallPushingParallelEnv(render_mode="camera_rgb_array")
+    pe.reset(seed=1)
+    assert pe.render().shape == (480, 640, 3)
+    with pytest.raises(ValueError, match="has rgb_array$"):
+        E.MountainCar3DParallelEnv(render_mode="camera_rgb_array")

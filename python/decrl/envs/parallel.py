@@ -27,7 +27,8 @@ class CoreParallelEnv(ParallelEnv):
         if reward not in ("own", "joint"):
             raise ValueError(f"reward must be 'own' or 'joint', not {reward!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode {render_mode!r}: this environment draws rgb_array only")
+            raise ValueError(f"render_mode {render_mode!r}: this environment has "
+                             f"{', '.join(self.metadata['render_modes'])}")
         self.core = _core.Env(problem, "drl", preset, options)
         conf = self.core.info()
         agents = self.core.agents()
@@ -41,6 +42,7 @@ class CoreParallelEnv(ParallelEnv):
         self.render_mode = render_mode
         self._rng = np.random.default_rng()
         self._canvas = None
+        self._frames = 0
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent):
@@ -83,6 +85,10 @@ class CoreParallelEnv(ParallelEnv):
         return self.core.observe()
 
     def render(self):
+        if self.render_mode == "camera_rgb_array":
+            from .. import _camera  # OpenCV: loaded only for this
+            self._frames += 1
+            return _camera.camera_frame(self.core.poses(), frame=self._frames - 1)
         if self.render_mode != "rgb_array":
             return None
         if self._canvas is None:
@@ -112,9 +118,11 @@ class MountainCar3DParallelEnv(CoreParallelEnv):
 
 class BallPushingParallelEnv(CoreParallelEnv):
     """The two ball-pushing agents v_l (7 actions in the paper preset, 5 in authors) and a_w
-    (3); their own reward is the common reward of eq. (1), as in the paper."""
+    (3); their own reward is the common reward of eq. (1), as in the paper. render_mode
+    "camera_rgb_array": the synthetic overhead camera's frame (as BallPushingEnv)."""
 
-    metadata = dict(CoreParallelEnv.metadata, name="decrl_ball_pushing_v0")
+    metadata = dict(CoreParallelEnv.metadata, name="decrl_ball_pushing_v0",
+                    render_modes=["rgb_array", "camera_rgb_array"])
 
     def __init__(self, preset="paper", noise=True, options=None, reward="own", render_mode=None):
         opts = dict(options or {}, noise="on" if noise else "off")

@@ -23,7 +23,8 @@ class CoreEnv(_core.Env, gym.Env):
     def __init__(self, problem, scheme, preset="paper", options=None, render_mode=None):
         _core.Env.__init__(self, problem, scheme, preset, options)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode {render_mode!r}: this environment draws rgb_array only")
+            raise ValueError(f"render_mode {render_mode!r}: this environment has "
+                             f"{', '.join(self.metadata['render_modes'])}")
         conf = self.info()
         ((_, nactions, commands),) = self.agents()  # CRL: one agent over the joint actions
         self.commands = commands  # the command values of each joint action
@@ -32,6 +33,7 @@ class CoreEnv(_core.Env, gym.Env):
         self.max_episode_steps = conf["max_steps"]
         self.render_mode = render_mode
         self._canvas = None
+        self._frames = 0
 
     def reset(self, *, seed=None, options=None):
         gym.Env.reset(self, seed=seed)
@@ -46,6 +48,10 @@ class CoreEnv(_core.Env, gym.Env):
         return _core.Env.reset(self), {}
 
     def render(self):
+        if self.render_mode == "camera_rgb_array":
+            from .. import _camera  # OpenCV: loaded only for this
+            self._frames += 1
+            return _camera.camera_frame(self.poses(), frame=self._frames - 1)
         if self.render_mode != "rgb_array":
             return None
         if self._canvas is None:
@@ -76,9 +82,12 @@ class MountainCar3DEnv(CoreEnv):
 
 class BallPushingEnv(CoreEnv):
     """MiaBot ball-pushing (observation rho, gamma, phi, v_w), the CRL view: 15 joint actions
-    v_l x a_w; preset paper or authors; noise=False turns off the camera and actuation noise."""
+    v_l x a_w; preset paper or authors; noise=False turns off the camera and actuation noise.
+    render_mode "rgb_array" draws the field from above, "camera_rgb_array" gives the synthetic
+    overhead camera's 640 x 480 frame (the tracker's view: perspective, lighting, pixel
+    noise)."""
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
+    metadata = {"render_modes": ["rgb_array", "camera_rgb_array"], "render_fps": 5}
 
     def __init__(self, preset="paper", noise=True, options=None, render_mode=None):
         opts = dict(options or {}, noise="on" if noise else "off")
