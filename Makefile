@@ -76,6 +76,11 @@ $(VENV)/.package.stamp: $(VENV)/.requirements.stamp $(PKG_SRCS)
 	$(PYTHON) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
 	@touch $@
 
+# make bench's own Python packages (Gymnasium's Box2D environments to compare with)
+$(VENV)/.bench.stamp: requirements-bench.txt $(VENV)/.requirements.stamp
+	$(PYTHON) -m pip install -q --disable-pip-version-check -r requirements-bench.txt
+	@touch $@
+
 #> deps-py             only the Python virtual environment .venv: requirements.txt and the package decrl
 deps-py: deps-apt
 	@$(MAKE) --no-print-directory $(VENV)/.package.stamp
@@ -160,7 +165,7 @@ reproduce-ballpush: build
 	    $(RESULTS)/ballpush$(if $(filter-out paper,$(PRESET)),-$(PRESET))
 
 #> bench               speed figures (tools/bench.sh: every script of tools/bench.d)
-bench: deps
+bench: deps $(VENV)/.bench.stamp
 	$(MAKE) --no-print-directory build
 	DRL_BUILD=$(abspath $(BUILD)) tools/bench.sh
 

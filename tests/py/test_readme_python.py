@@ -18,13 +18,14 @@ def _examples():
 
 def test_the_section_has_its_examples():
     blocks = _examples()
-    assert len(blocks) == 3
+    assert len(blocks) == 4
     joined = "\n".join(blocks)
-    for needle in ("gymnasium.make(", "ParallelEnv", "make_vec(", "decrl.learn(", "decrl.train("):
+    for needle in ("gymnasium.make(", "ParallelEnv", "make_vec(", "decrl.learn(", "decrl.train(",
+                   "logs.frame("):
         assert needle in joined
 
 
-@pytest.mark.parametrize("index", range(3))
+@pytest.mark.parametrize("index", range(4))
 def test_example_runs(index):
     code = _examples()[index]
     r = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True,

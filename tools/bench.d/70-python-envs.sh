@@ -5,8 +5,8 @@
 # wrappers, and of the vector environments at N = 256 (gymnasium.make_vec, vector entry
 # point). Targets: the 3-D mountain car >= 5x MountainCar-v0; its vector environment at
 # N = 256 >= 10 M steps/s; ball pushing >= LunarLander-v3 per step. LunarLander-v3 needs
-# Box2D (.venv/bin/pip install 'gymnasium[box2d]==1.4.0', pyproject's extra `bench`: it
-# installs here from wheels); without it the figure of the same
+# Box2D (requirements-bench.txt, which make bench installs into .venv from wheels); run
+# without it (tools/bench.sh alone) the figure of the same
 # machine's earlier measurement, 23.7 k steps/s, stands in (said so in the output).
 # Rates are per second of the process's CPU time (one thread: per core-second), so that other
 # work on the machine costs its share of the cores but not the figures; the wall-clock rates
