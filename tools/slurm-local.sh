@@ -141,8 +141,11 @@ down() {
       pid=$(cat "$p")
       kill "$pid" 2> /dev/null || true
       any=1
-      for _ in $(seq 1 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
-      kill -0 "$pid" 2> /dev/null && { kill -9 "$pid" 2> /dev/null || true; }
+      for _ in $(seq 1 20); do kill -0 "$pid" 2> /dev/null || break; sleep 0.05; done
+      if kill -0 "$pid" 2> /dev/null; then # 1 s after SIGTERM: SIGKILL, and wait for it
+        kill -9 "$pid" 2> /dev/null || true
+        for _ in $(seq 1 20); do kill -0 "$pid" 2> /dev/null || break; sleep 0.05; done
+      fi
     fi
     rm -f "$p"
   done

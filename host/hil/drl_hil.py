@@ -21,6 +21,7 @@ Exit status: 0 ok, 1 run-time error, 2 usage error, 77 no network namespace poss
 """
 import argparse
 import csv
+import ctypes
 import os
 import shutil
 import signal
@@ -100,8 +101,30 @@ def setup_loopback():
             die(f"{' '.join(cmd)}: {r.stderr.strip()}")
 
 
+try:
+    _LIBC = ctypes.CDLL(None, use_errno=True)  # prctl, in the children
+except OSError:
+    _LIBC = None
+STOP_GRACE_S = 1.0  # a helper that has not ended this long after SIGTERM gets SIGKILL
+END_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+def _child_setup():
+    """Runs in each child between fork and exec: the end signals unblocked (the parent blocks
+    them around the fork) and SIGTERM when drl-hil itself dies, even by SIGKILL, so no helper
+    outlives the run."""
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, END_SIGNALS)
+    if _LIBC is not None:
+        _LIBC.prctl(1, int(signal.SIGTERM), 0, 0, 0)  # PR_SET_PDEATHSIG
+    if os.getppid() == 1:  # the parent died before prctl took effect
+        os._exit(1)
+
+
 class Procs:
-    """Children started by this run; stopped by pid only, in reverse order."""
+    """Helpers started by this run (and their pids, in logs/pids.txt). Each is stopped by its
+    pid, in reverse order: SIGTERM, and SIGKILL if it has not ended STOP_GRACE_S later; every
+    one is waited for. The end signals are blocked while a child starts, so an interrupt
+    cannot fall between the fork and the bookkeeping and leave a helper nobody knows of."""
 
     def __init__(self, logdir):
         self.logdir = logdir
@@ -110,24 +133,48 @@ class Procs:
     def start(self, name, cmd, **kw):
         err = open(self.logdir / f"{name}.err", "w")
         kw.setdefault("stdout", subprocess.DEVNULL)
-        p = subprocess.Popen([str(c) for c in cmd], stderr=err, **kw)
-        self.items.append((name, p, err))
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, END_SIGNALS)
+        try:
+            p = subprocess.Popen([str(c) for c in cmd], stderr=err, preexec_fn=_child_setup,
+                                 **kw)
+            self.items.append((name, p, err))
+            with open(self.logdir / "pids.txt", "a") as f:
+                f.write(f"{p.pid} {name}\n")
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
         return p
 
-    def stop(self, p, timeout=5.0):
-        if p.poll() is None:
-            p.send_signal(signal.SIGTERM)
+    def run(self, name, cmd, timeout, **kw):
+        """Starts a helper, waits for it (at most timeout s, then stops it) and returns
+        (returncode, its stderr); its stdout goes to logs/NAME.out."""
+        with open(self.logdir / f"{name}.out", "w") as out:
+            p = self.start(name, cmd, stdout=out, **kw)
             try:
                 p.wait(timeout)
             except subprocess.TimeoutExpired:
+                print(f"drl-hil: {name} over its {timeout:g} s, stopping it", file=sys.stderr)
+            finally:
+                self.stop(p)
+                self.items = [it for it in self.items if it[1] is not p]
+        err = (self.logdir / f"{name}.err").read_text(errors="replace")
+        out = (self.logdir / f"{name}.out").read_text(errors="replace")
+        return p.returncode, out, err
+
+    @staticmethod
+    def stop(p):
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+            try:
+                p.wait(STOP_GRACE_S)
+            except subprocess.TimeoutExpired:
                 p.kill()
-                p.wait()
+        p.wait()
 
     def stop_all(self):
-        for name, p, err in reversed(self.items):
+        while self.items:
+            name, p, err = self.items.pop()
             self.stop(p)
             err.close()
-        self.items = []
 
 
 def wait_path(path, proc, timeout):
@@ -141,7 +188,7 @@ def wait_path(path, proc, timeout):
     return False
 
 
-def prepare_policy(bin_dir, src, work, name, mode):
+def prepare_policy(bin_dir, src, work, name, mode, procs):
     """Onboard needs a .pol (drl-export from a .qtab); host mode takes either."""
     src = Path(src)
     if not src.exists():
@@ -149,10 +196,9 @@ def prepare_policy(bin_dir, src, work, name, mode):
     if mode == "host" or src.suffix == ".pol":
         return src
     out = work / f"{name}.pol"
-    r = subprocess.run([str(bin_dir / "drl-export"), str(src), str(out)], capture_output=True,
-                       text=True, timeout=120)
-    if r.returncode != 0:
-        die(f"drl-export {src}: {r.stderr.strip() or r.stdout.strip()}")
+    rc, sout, serr = procs.run(f"export-{name}", [bin_dir / "drl-export", src, out], 120)
+    if rc != 0:
+        die(f"drl-export {src}: {serr.strip() or sout.strip()}")
     return out
 
 
@@ -168,11 +214,10 @@ def run_scheme(a, bin_dir, root, name, policy, out, procs, work):
     if not wait_path(robot, fw, 15):
         die(f"{fw_kind} did not create its pty link {robot} (see {procs.logdir}/firmware-{name}.err)")
     if a.link_mode == "onboard":
-        r = subprocess.run([str(bin_dir / "drl-flash"), "--port", str(robot), "--timeout", "3000",
-                            str(policy)], capture_output=True, text=True, timeout=180)
-        (procs.logdir / f"flash-{name}.out").write_text(r.stdout + r.stderr)
-        if r.returncode != 0:
-            die(f"drl-flash {policy} failed: {r.stderr.strip() or r.stdout.strip()}")
+        rc, sout, serr = procs.run(f"flash-{name}", [bin_dir / "drl-flash", "--port", robot,
+                                                     "--timeout", "3000", policy], 180)
+        if rc != 0:
+            die(f"drl-flash {policy} failed: {serr.strip() or sout.strip()}")
     procs.start(f"track-{name}", [bin_dir / "drl-track", "--config", a.config, "--lcm-in", URL,
                                   "--quiet"])
     # --max-frame-age 0: drl-field stamps each frame with its place in the simulation's
@@ -265,13 +310,12 @@ def write_table(out, a, results, policies):
     (out / "table3-real.md").write_text("\n".join(lines))
 
 
-def plot_run(root, out, build):
+def plot_run(root, out, build, procs):
     plot = root / "tools" / "hil_plot.py"
-    r = subprocess.run([sys.executable, str(plot), "--log", str(out / "hil.lcmlog"),
-                        "--build", str(build), "--out", str(out)],
-                       capture_output=True, text=True, timeout=300)
-    if r.returncode != 0:
-        print(f"drl-hil: trajectory plot failed: {r.stderr.strip()[-500:]}", file=sys.stderr)
+    rc, _, serr = procs.run("plot", [sys.executable, plot, "--log", out / "hil.lcmlog",
+                                     "--build", build, "--out", out], 300)
+    if rc != 0:
+        print(f"drl-hil: trajectory plot failed: {serr.strip()[-500:]}", file=sys.stderr)
 
 
 def main(argv):
@@ -345,7 +389,12 @@ def main(argv):
                 results[name] = list(csv.DictReader(fh))
         write_table(out, a, results, policies)
         if not a.no_plot:
-            plot_run(root, out, build)
+            (out / "logs").mkdir(exist_ok=True)
+            plot_procs = Procs(out / "logs")
+            try:
+                plot_run(root, out, build, plot_procs)
+            finally:
+                plot_procs.stop_all()
         return 0
     enter_netns(argv)
     setup_loopback()
@@ -353,6 +402,7 @@ def main(argv):
     logdir = out / "logs"
     logdir.mkdir(exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix="drl-hil."))
+    (logdir / "pids.txt").write_text("")  # the helpers of this run, "PID NAME" a line
     procs = Procs(logdir)
     logger_procs = Procs(logdir)
     stop = {"flag": False}
@@ -361,7 +411,8 @@ def main(argv):
         stop["flag"] = True
         raise KeyboardInterrupt
 
-    signal.signal(signal.SIGTERM, on_sig)
+    for sig in END_SIGNALS:
+        signal.signal(sig, on_sig)
     results, used = {}, {}
     try:
         log = out / "hil.lcmlog"
@@ -374,12 +425,12 @@ def main(argv):
                                           f"({channels})", log])
         time.sleep(0.3)
         for name, src in policies.items():
-            pol = prepare_policy(bin_dir, src, work, name, a.link_mode)
+            pol = prepare_policy(bin_dir, src, work, name, a.link_mode, procs)
             used[name] = src
-            subprocess.run([str(bin_dir / "drl-field"), "--policy", str(src), "--tag", name,
-                            "--poses", a.poses, "--trials", str(a.trials), "--trial-s",
-                            str(a.trial_s), "--seed", str(a.seed), "--quiet",
-                            "--results", str(out / f"trials-sim-{name}.csv")], timeout=600)
+            procs.run(f"sim-{name}", [bin_dir / "drl-field", "--policy", src, "--tag", name,
+                                      "--poses", a.poses, "--trials", a.trials, "--trial-s",
+                                      a.trial_s, "--seed", a.seed, "--quiet", "--results",
+                                      out / f"trials-sim-{name}.csv"], 600)
             print(f"drl-hil: {name}: {pol} on {a.firmware_used}, {len(a.pose_list)} poses x "
                   f"{a.trials} trials", file=sys.stderr)
             results[name] = run_scheme(a, bin_dir, root, name, pol, out, procs, work)
@@ -388,15 +439,28 @@ def main(argv):
     except KeyboardInterrupt:
         print("drl-hil: interrupted; stopping everything", file=sys.stderr)
     finally:
+        # No second interrupt may cut the clean-up short: each helper takes at most
+        # STOP_GRACE_S before SIGKILL, so this ends soon in any case.
+        signal.pthread_sigmask(signal.SIG_BLOCK, END_SIGNALS)
         procs.stop_all()
-        time.sleep(0.3)
+        time.sleep(0.3)  # the logger takes the last messages
         logger_procs.stop_all()
         shutil.rmtree(work, ignore_errors=True)
-    if results:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, END_SIGNALS)
+    if results and not stop["flag"]:
         write_table(out, a, results, used)
         print(f"drl-hil: wrote {out / 'table3-real.md'}", file=sys.stderr)
         if not a.no_plot:
-            plot_run(root, out, build)
+            try:
+                plot_run(root, out, build, procs)
+            except KeyboardInterrupt:
+                stop["flag"] = True
+            finally:
+                signal.pthread_sigmask(signal.SIG_BLOCK, END_SIGNALS)
+                procs.stop_all()
+    elif results:
+        write_table(out, a, results, used)
+        print(f"drl-hil: wrote {out / 'table3-real.md'} (interrupted run)", file=sys.stderr)
     return 1 if stop["flag"] or not results else 0
 
 

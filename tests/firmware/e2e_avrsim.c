@@ -38,19 +38,38 @@ static int failures;
 
 static pid_t sim_pid = -1;
 
-static void stop_sim(void)
-{
-    if (sim_pid > 0) {
-        kill(sim_pid, SIGTERM);
-        waitpid(sim_pid, NULL, 0);
-        sim_pid = -1;
-    }
-}
-
 static void sleep_ms(int ms)
 {
     struct timespec t = {.tv_sec = ms / 1000, .tv_nsec = (long)(ms % 1000) * 1000000L};
     nanosleep(&t, NULL);
+}
+
+/* SIGTERM, SIGKILL if the simulator has not ended 1 s later, and wait for it either way. */
+static void stop_sim(void)
+{
+    if (sim_pid <= 0)
+        return;
+    kill(sim_pid, SIGTERM);
+    int gone = 0;
+    for (int i = 0; i < 50 && !gone; i++) {
+        gone = waitpid(sim_pid, NULL, WNOHANG) == sim_pid;
+        if (!gone)
+            sleep_ms(20);
+    }
+    if (!gone) {
+        kill(sim_pid, SIGKILL);
+        waitpid(sim_pid, NULL, 0);
+    }
+    sim_pid = -1;
+}
+
+/* SIGINT/SIGTERM (a test runner's timeout): the simulator goes too. stop_sim makes only
+ * async-signal-safe calls. */
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_sim();
+    _exit(1);
 }
 
 /* Starts drl-avrsim with its stdout in log; waits for the "pty" line. */
@@ -142,6 +161,11 @@ int main(int argc, char **argv)
     make_policy(trained[0] ? trained : "drl-ballpush", 21, pol_a, &qa, &a, &la);
     make_policy("crl-ballpush", 22, pol_b, &qb, &b, &lb);
     atexit(stop_sim);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     if (start_sim(bin, elf, log, pty, sizeof pty) != 0) {
         fprintf(stderr, "e2e_avrsim: drl-avrsim did not start (see %s)\n", log);
         return 1;

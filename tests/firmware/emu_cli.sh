@@ -3,6 +3,7 @@
 # policy across a restart, answers bracket commands; a cut upload leaves the old policy.
 #   emu_cli.sh BIN_DIR WORK_DIR
 set -euo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/procs.sh"
 BIN=$1 W=$2
 mkdir -p "$W"
 rm -f "$W/flash.bin"
@@ -15,11 +16,11 @@ EMU=
 start() {
     "$BIN/drl-robot-emu" --quiet --flash "$W/flash.bin" > "$W/emu.log" 2>&1 &
     EMU=$!
+    procs_add "$EMU"
     for _ in $(seq 600); do grep -q '^pty ' "$W/emu.log" && break; sleep 0.05; done
     PTY=$(awk '/^pty /{print $2; exit}' "$W/emu.log")
 }
-stop() { kill "$EMU"; wait "$EMU" 2>/dev/null || true; EMU=; }
-trap '[[ -n $EMU ]] && stop' EXIT
+stop() { procs_stop "$EMU"; EMU=; }
 start
 grep -q '^policy none' "$W/emu.log"
 "$BIN/drl-flash" --quiet --port "$PTY" "$W/a.pol" | grep -q '^uploaded and verified'

@@ -5,6 +5,7 @@
 # must boot that policy from slot 0 (the `make flash-isp` path, short of avrdude).
 #   export_cli.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/procs.sh"
 BIN=$1 SRC=$2 W=$3
 mkdir -p "$W"
 "$BIN/drl-polgen" drl-ballpush 3 "$W/p.qtab"
@@ -29,8 +30,7 @@ cmake -S "$SRC/firmware" -B "$W/avr" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$SRC/cmake
 cmake --build "$W/avr" --target drl-fw-sim-baked > "$W/avr-build.log"
 ELF="$W/avr/out/atmega128-sim-baked/drl-fw.elf"
 "$BIN/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
-SIM=$!
-trap 'kill $SIM 2>/dev/null; wait $SIM 2>/dev/null || true' EXIT
+procs_add $!
 for _ in $(seq 600); do grep -q '^pty ' "$W/sim.log" && break; sleep 0.05; done
 PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log")
 info=$("$BIN/drl-flash" --port "$PTY" --info)

@@ -8,6 +8,7 @@
 # already reported it verified.
 #   powercut_avrsim.sh BIN_DIR FIRMWARE.elf WORK_DIR [CUTS] [SEED]
 set -euo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/procs.sh"
 BIN=$1 ELF=$2 W=$3 CUTS=${4:-8} SEED=${5:-1}
 mkdir -p "$W"
 rm -f "$W/nv.img"
@@ -25,6 +26,7 @@ start() {
     : > "$W/sim.log"
     "$BIN/drl-avrsim" --quiet --flash-image "$W/nv.img" "$ELF" > "$W/sim.log" 2>&1 &
     SIM=$!
+    procs_add "$SIM"
     PTY=
     for _ in $(seq 200); do
         PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log")
@@ -33,8 +35,7 @@ start() {
     done
     [[ -n $PTY ]] || { echo "drl-avrsim did not start"; cat "$W/sim.log"; exit 1; }
 }
-cut() { kill -KILL "$SIM"; wait "$SIM" 2>/dev/null || true; SIM=; }
-trap '[[ -n $SIM ]] && kill -KILL "$SIM" 2>/dev/null; true' EXIT
+cut() { kill -KILL "$SIM"; wait "$SIM" 2>/dev/null || true; procs_forget "$SIM"; SIM=; }
 live_crc() {
     "$BIN/drl-flash" --port "$PTY" --timeout 3000 --info | awk '/^policy: none/{print "none"}
         /^policy: slot/{for (i = 1; i <= NF; i++) if ($i == "crc") {sub(",", "", $(i+1)); print $(i+1)}}'
@@ -53,8 +54,10 @@ LEN=$(stat -c %s "$W/a.pol")
 t0=$(now_ms)
 "$BIN/drl-flash" --port "$PTY" "$W/a.pol" > "$W/flash.out" 2>&1 &
 FL=$!
+procs_add "$FL"
 t_sent=$(wait_all_sent "$W/flash.out" "$LEN")
 wait "$FL"
+procs_forget "$FL"
 grep -q '^uploaded and verified' "$W/flash.out"
 t1=$(now_ms)
 up_ms=$((t1 - t0)) commit_ms=$((t1 - ${t_sent:-$t0}))
@@ -68,6 +71,7 @@ for i in $(seq "$CUTS"); do
     if [[ $cur == "$CA" ]]; then next=b want=$CB; else next=a want=$CA; fi
     "$BIN/drl-flash" --port "$PTY" --timeout 500 "$W/$next.pol" > "$W/flash.out" 2>&1 &
     FL=$!
+    procs_add "$FL"
     if (( i % 2 )); then
         # anywhere in the upload, or a little after it
         ms=$(( (RANDOM * 32768 + RANDOM) % (up_ms * 11 / 10) ))
@@ -81,6 +85,7 @@ for i in $(seq "$CUTS"); do
     sleep "$(printf '%d.%03d' $((ms / 1000)) $((ms % 1000)))"
     cut
     wait "$FL" 2>/dev/null || true
+    procs_forget "$FL"
     verified=0
     grep -q '^uploaded and verified' "$W/flash.out" && verified=1
     start
@@ -105,6 +110,7 @@ echo "power cuts $CUTS: lost $lost, corrupt $corrupt, new policy live after $new
 : > "$W/sim.log"
 "$BIN/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
 SIM=$!
+procs_add "$SIM"
 for _ in $(seq 200); do PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log"); [[ -n $PTY ]] && break; sleep 0.02; done
 [[ $(live_crc) == none ]]
 cut

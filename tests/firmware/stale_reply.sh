@@ -4,11 +4,11 @@
 # drl-flash --mode greedy must get its own reply, 10 times of 10, against the real AVR image.
 #   stale_reply.sh BIN_DIR FIRMWARE.elf WORK_DIR [ROUNDS]
 set -euo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/procs.sh"
 BIN=$1 ELF=$2 W=$3 N=${4:-10}
 mkdir -p "$W"
 "$BIN/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
-SIM=$!
-trap 'kill "$SIM" 2>/dev/null; wait "$SIM" 2>/dev/null; true' EXIT
+procs_add $!
 PTY=
 for _ in $(seq 200); do PTY=$(awk '/^pty /{print $2; exit}' "$W/sim.log"); [[ -n $PTY ]] && break; sleep 0.02; done
 [[ -n $PTY ]] || { echo "drl-avrsim did not start"; exit 1; }

@@ -34,6 +34,18 @@ def start_mcar3d_training(drl_train, scheme, runs, *output):
                             stderr=subprocess.DEVNULL)
 
 
+def stop_process(proc, grace=1.0):
+    """Ends a helper a test started: SIGTERM, SIGKILL if it has not ended `grace` s later, and
+    waits for it either way (a test leaves nothing running, whatever it asserted)."""
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(grace)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    proc.wait()
+
+
 def wait_until(proc, ready, timeout, every=0.05):
     """Polls ready() every `every` s until it is true, proc ends or `timeout` s have passed;
     returns ready()'s last answer."""

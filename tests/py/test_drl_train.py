@@ -1,7 +1,7 @@
 """drl-train as a user runs it: arguments, outputs, determinism over --jobs."""
 import pytest
 
-from conftest import run, start_mcar3d_training, wait_until
+from conftest import run, start_mcar3d_training, stop_process, wait_until
 import drl_logs
 
 
@@ -123,7 +123,7 @@ def test_killed_training_keeps_finished_runs(drl_train, tmp_path):
         assert one_run, "no run finished in 600 s"
         p.send_signal(signal.SIGKILL)
     finally:
-        p.wait(timeout=10)
+        stop_process(p)
     data = drl_logs.load([log])
     s = data[("mcar3d", "crl9")]
     assert 1 <= s.nruns < 40

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import BIN, ROOT, run, start_mcar3d_training, wait_until
+from conftest import BIN, ROOT, run, start_mcar3d_training, stop_process, wait_until
 import drl_logs
 import drl_stats
 
@@ -247,9 +247,11 @@ def test_killed_training_keeps_a_manifest_of_its_finished_runs(drl_train, tmp_pa
         except (OSError, ValueError, KeyError):
             return False
 
-    wait_until(p, two_runs_done, 120, every=0.02)
-    p.kill()
-    p.wait()
+    try:
+        wait_until(p, two_runs_done, 120, every=0.02)
+        p.kill()
+    finally:
+        stop_process(p)
     m = json.loads((out / "manifest.json").read_text())  # still valid JSON (atomic rewrite)
     if p.returncode == 0:
         pytest.skip("training finished before it could be killed")

@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from conftest import BIN, program, run
+from conftest import BIN, program, run, stop_process
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +53,6 @@ def test_stop_sent_on_signal(drl_link, tmp_path, sig):
         assert p.returncode == 0
         assert "stops" in p.stderr.read()
     finally:
-        if p.poll() is None:
-            p.kill()
+        stop_process(p)
         os.close(master)
         os.close(slave)

@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from conftest import BIN, ROOT, run
+from conftest import BIN, ROOT, run, stop_process
 import drl_logs
 
 # (before the first episode ends there is no mean return yet)
@@ -46,16 +46,19 @@ def test_one_updating_line_on_a_terminal(tmp_path):
                          stdout=subprocess.DEVNULL, stderr=slave)
     os.close(slave)
     out = b""
-    while True:
-        try:
-            chunk = os.read(master, 4096)
-        except OSError:
-            break
-        if not chunk:
-            break
-        out += chunk
-    p.wait(timeout=60)
-    os.close(master)
+    try:
+        while True:
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:
+                break
+            if not chunk:
+                break
+            out += chunk
+        p.wait(timeout=60)
+    finally:
+        stop_process(p)
+        os.close(master)
     assert p.returncode == 0
     text = out.decode()
     updates = [u for u in text.split("\r") if "ETA" in u]

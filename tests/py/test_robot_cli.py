@@ -12,7 +12,7 @@ import zlib
 
 import pytest
 
-from conftest import BIN, run
+from conftest import BIN, run, stop_process
 
 PROGRAMS = ["drl-flash", "drl-link", "drl-link-bench", "drl-avrsim", "drl-robot-emu",
             "drl-export", "drl-polgen", "drl-avrprof"]
@@ -160,10 +160,11 @@ def test_flash_refuses_a_policy_too_big_for_a_slot(policies, tmp_path):
 def emu(tmp_path):
     p = subprocess.Popen([str(exe("drl-robot-emu")), "--quiet", "--flash", str(tmp_path / "f.bin")],
                          stdout=subprocess.PIPE, text=True)
-    pty = p.stdout.readline().split()[1]
-    yield pty
-    p.terminate()
-    p.wait(timeout=10)
+    try:
+        pty = p.stdout.readline().split()[1]
+        yield pty
+    finally:
+        stop_process(p)
 
 
 def info(pty):

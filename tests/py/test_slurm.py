@@ -6,6 +6,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -43,6 +44,8 @@ set -u
 ip link set lo up
 export SLURM_LOCAL_DIR={tmp_path}/cluster
 cd {ROOT}
+trap 'tools/slurm-local.sh down' EXIT
+trap 'exit 143' TERM
 tools/slurm-local.sh up || exit 10
 eval "$(tools/slurm-local.sh env)"
 {sys.executable} {SWEEP} run {spec} --backend slurm --throttle 3 --time 00:10:00 \\
@@ -51,11 +54,17 @@ echo "rc_ok=$?"
 {sys.executable} {SWEEP} run {fail_spec} --backend slurm --out {tmp_path}/fail
 echo "rc_fail=$?"
 squeue -h -o '%i %T %j' | sed 's/^/queue: /'
-tools/slurm-local.sh down
 """
-    r = subprocess.run(["unshare", "--net", "bash", "-c", script], capture_output=True,
-                       text=True, env=ENV, timeout=600)
-    out = r.stdout + r.stderr
+    # its own session, so that on a timeout SIGTERM reaches drl-sweep too and the script's trap
+    # takes the daemons down
+    p = subprocess.Popen(["unshare", "--net", "bash", "-c", script], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, env=ENV, start_new_session=True)
+    try:
+        out, _ = p.communicate(timeout=600)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGTERM)
+        out, _ = p.communicate(timeout=60)
+        pytest.fail(f"the slurm sweep took over 600 s:\n{out}")
     assert "rc_ok=0" in out, out
     assert read_results(tmp_path / "slurm" / "results.csv") == \
         read_results(tmp_path / "local" / "results.csv")

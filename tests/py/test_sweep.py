@@ -105,15 +105,17 @@ def test_grid_results_and_resume_after_kill(tmp_path):
     p = subprocess.Popen([sys.executable, SWEEP, "run", spec, "--out", out, "--jobs", "1"],
                          env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                          start_new_session=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        done = [m for m in out.glob("experiments/*/*/seed1/manifest.json")
-                if json.loads(m.read_text()).get("status") == "complete"]
-        if len(done) >= 2 or p.poll() is not None:
-            break
-        time.sleep(0.05)
-    os.killpg(p.pid, signal.SIGKILL)
-    p.wait()
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            done = [m for m in out.glob("experiments/*/*/seed1/manifest.json")
+                    if json.loads(m.read_text()).get("status") == "complete"]
+            if len(done) >= 2 or p.poll() is not None:
+                break
+            time.sleep(0.05)
+    finally:
+        os.killpg(p.pid, signal.SIGKILL)  # drl-sweep and the drl-train it started
+        p.wait()
     stamps = {m: m.stat().st_mtime_ns for m in done}
     assert len(stamps) >= 2 and not (out / "results.csv").exists()
     r = sweep("run", spec, "--out", out)

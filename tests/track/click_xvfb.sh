@@ -14,6 +14,7 @@ BIN=$1
 # libxkbcommon's strndup of a counted string trips strict_string_checks (a false positive).
 export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "$0")" && pwd)/lsan_gui.supp"
 export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}strict_string_checks=0"
+export PROCS_LIB="$(cd "$(dirname "$0")/../lib" && pwd)/procs.sh"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -30,10 +31,12 @@ read -r -a c <<< "$corners"
 # the given actions: "x,y" is a click at frame pixel (x, y), "key:NAME" a key press.
 cat > "$T/click.sh" <<'SH'
 set -euo pipefail
+. "$PROCS_LIB"
 out=$1 yml=$2 img=$3 bin=$4 mode=$5
 shift 5
 "$bin/drl-track" --calibrate "$yml" --image "$img" "$mode" > "$out" 2>&1 &
 p=$!
+procs_add "$p"
 w=$(timeout 20 xdotool search --sync --onlyvisible --name "drl-track $mode" | head -1)
 sleep 0.5
 for a in "$@"; do
@@ -45,6 +48,7 @@ for a in "$@"; do
 done
 st=0
 wait "$p" || st=$?
+procs_forget "$p"
 echo "exit $st" >> "$out"
 SH
 click_run() {

@@ -63,18 +63,39 @@ static pid_t spawn(char *const argv[])
     return p;
 }
 
+/* SIGTERM, SIGKILL if the child has not ended 1 s later, and wait for it either way. */
 static void reap(pid_t p)
 {
     if (p <= 0)
         return;
     kill(p, SIGTERM);
-    for (int i = 0; i < 100; i++) {
+    for (int i = 0; i < 50; i++) {
         if (waitpid(p, NULL, WNOHANG) == p)
             return;
         sleep_us(20000);
     }
     kill(p, SIGKILL);
     waitpid(p, NULL, 0);
+}
+
+/* The children (drl-link, drl-track): ended on every way out, a signal included. Only
+ * async-signal-safe calls in reap, so the handler may run it. */
+static volatile pid_t children[2] = {-1, -1};
+
+static void reap_children(void)
+{
+    for (int i = 0; i < 2; i++) {
+        pid_t p = children[i];
+        children[i] = -1;
+        reap(p);
+    }
+}
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    reap_children();
+    _exit(1);
 }
 
 static int cmp_i64(const void *a, const void *b)
@@ -190,10 +211,16 @@ int main(int argc, char **argv)
     snprintf(track_exe, sizeof track_exe, "%s/drl-track", bin);
     char *largv[] = {link_exe, "--port", port, "--mode", (char *)mode, "--lcm", (char *)url,
                      "--period", "0", "--quiet", host_mode ? "--policy" : NULL, pol, NULL};
-    pid_t link_pid = spawn(largv), track_pid = -1;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    atexit(reap_children);
+    children[0] = spawn(largv);
     if (image) {
         char *targv[] = {track_exe, "--config", (char *)config, "--lcm-in", (char *)url, "--quiet", NULL};
-        track_pid = spawn(targv);
+        children[1] = spawn(targv);
     }
     sleep_us(700000); /* subscribers up */
 
@@ -247,8 +274,7 @@ int main(int argc, char **argv)
         else
             missed++;
     }
-    reap(link_pid);
-    reap(track_pid);
+    reap_children();
     unlink(port);
     unlink(pol);
     rmdir(dir);
