@@ -48,6 +48,8 @@ typedef struct {
     uint8_t rx[65536]; /* bytes the "robot" received */
     size_t nrx;
     int32_t seq;
+    int32_t bad_lo, bad_hi; /* frame numbers that must never give a valid state (empty: lo > hi) */
+    int bad_valid;          /* valid states of those frames */
 } fx_t;
 
 /* The link's messages, decoded by their lcm-gen subscriptions (fixed-size types: a copy keeps
@@ -57,6 +59,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, const drl_state_t
     fx_t *f = u;
     f->last_state = *m;
     f->nstates++;
+    if (m->valid && m->frame_seq >= f->bad_lo && m->frame_seq <= f->bad_hi)
+        f->bad_valid++;
 }
 
 static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const drl_cmd_t *m, void *u)
@@ -166,6 +170,8 @@ static int count_frames(const fx_t *f, size_t from, uint8_t type, uint8_t *last,
 static fx_t *fx_new_opts(int mode, const char *policy, int wheel_frames)
 {
     fx_t *f = calloc(1, sizeof *f);
+    f->bad_lo = 1;
+    f->bad_hi = 0;
     snprintf(f->dir, sizeof f->dir, "/tmp/test_link.XXXXXX");
     assert_non_null(mkdtemp(f->dir));
     snprintf(f->port, sizeof f->port, "%s/robot", f->dir);
@@ -290,8 +296,9 @@ static void test_state_matches_ballpush(void **st)
     ballpush_destroy(bp);
 }
 
-/* Robot lost for 1 s: [s] within 100 ms of going stale (stale = 100 ms after the last good
- * frame), nothing else sent meanwhile, control resumes when it is back. */
+/* Robot lost for 1 s: [s] at most stale_s (100 ms) after the last good track, and not much
+ * before it (no more than the link's 2 ms guard for a late wake-up), nothing else sent
+ * meanwhile, control resumes when it is back. */
 static void test_stale_stops_and_resumes(void **st)
 {
     fx_t *f = *st;
@@ -311,10 +318,8 @@ static void test_stale_stops_and_resumes(void **st)
             stop_at = fake_now;
     }
     assert_true(stop_at > 0);
-    int64_t stale_at = last_good + 100000;
-    assert_true(stop_at >= stale_at);
-    assert_true(stop_at - stale_at <= 100000);
-    print_message("stop %lld ms after going stale\n", (long long)((stop_at - stale_at) / 1000));
+    assert_true(stop_at <= last_good + 100000);
+    assert_true(stop_at >= last_good + 98000);
     assert_true(dlink_stopped(f->link));
     assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 0);
     assert_true(f->last_cmd.stop);
@@ -329,8 +334,9 @@ static void test_stale_stops_and_resumes(void **st)
     assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 1);
 }
 
-/* A track with given frame number and capture time (robot and ball seen, on the field). */
-static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
+/* A track with given frame number, capture time and tracker's count of processed frames
+ * (robot and ball seen, on the field). */
+static void publish_frame_n(fx_t *f, int32_t seq, int64_t frame_utime, int32_t processed)
 {
     drl_track_t m;
     memset(&m, 0, sizeof m);
@@ -343,11 +349,18 @@ static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
     m.robot_y = 0.05;
     m.robot_theta = 0.2;
     m.ball_x = 0.55;
+    m.frames_processed = processed;
     assert_int_equal(drl_track_t_publish(f->lcm, "DRL_TRACK", &m), 0);
 }
 
-/* A replayed frame (its number and capture time behind the last one's) stops the robot at
- * once; the next frame in order resumes. */
+static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
+{
+    publish_frame_n(f, seq, frame_utime, 1000 + seq);
+}
+
+/* A replayed frame (its number and capture time behind the last accepted one's) stops the
+ * robot at once; so do the frames after it that are in order among themselves but still behind
+ * the last accepted one; the next frame past it resumes. */
 static void test_backwards_track_stops(void **st)
 {
     fx_t *f = *st;
@@ -368,9 +381,145 @@ static void test_backwards_track_stops(void **st)
     run_ms(f, 1);
     assert_int_equal(dlink_counters(f->link)->tracks_backwards, 2);
     assert_true(dlink_stopped(f->link));
-    publish_frame(f, 51, fake_now + origin);
+    publish_frame(f, 51, fake_now + origin); /* forward from 50, not from 104 */
+    run_ms(f, 1);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 3);
+    assert_true(dlink_stopped(f->link));
+    publish_frame(f, 105, fake_now + origin);
     run_ms(f, 1);
     assert_false(dlink_stopped(f->link));
+}
+
+/* A live stream at 30 fps: n tracks from frame seq on, capture clock at fake_now + origin. */
+static void live_stream(fx_t *f, int32_t *seq, int64_t origin, int n)
+{
+    for (int i = 0; i < n; i++) {
+        publish_frame(f, (*seq)++, fake_now + origin);
+        run_ms(f, 33);
+    }
+}
+
+/* Streams that go back in time, 30 tracks each, after a live one: not one of their tracks
+ * drives (no valid state, no STATE frame), however long they go on in order among
+ * themselves. kind 0: capture times jump back 0.5 s (frame numbers go on); 1: the live stream's
+ * earlier part replayed 10 s behind; 2: that replay interleaved with the live stream, which
+ * keeps driving. */
+static void replay_case(int kind)
+{
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    const int64_t origin = 777000000;
+    int32_t seq = 5000;
+    live_stream(f, &seq, origin, 20);
+    assert_false(dlink_stopped(f->link));
+    int32_t rseq = kind == 0 ? seq : seq - 300; /* 300 frames = 10 s at 30 fps */
+    int64_t back = kind == 0 ? 500000 : 10000000;
+    f->bad_lo = kind == 0 ? seq : rseq;
+    f->bad_hi = kind == 0 ? seq + 29 : rseq + 29;
+    size_t from = f->nrx;
+    int live_driven = 0;
+    for (int i = 0; i < 30; i++) {
+        if (kind == 2) {
+            int before = f->nstates;
+            publish_frame(f, seq++, fake_now + origin);
+            run_ms(f, 16);
+            live_driven += f->nstates == before + 1 && f->last_state.valid;
+        }
+        if (kind == 0)
+            seq++;
+        publish_frame(f, rseq++, fake_now + origin - back);
+        run_ms(f, kind == 2 ? 17 : 33);
+        if (kind != 2)
+            assert_true(dlink_stopped(f->link));
+    }
+    assert_int_equal(f->bad_valid, 0);
+    /* the jumped-back capture times pass the last accepted one's after 0.5 s: from then on
+     * they are in order but 0.5 s late */
+    const dlink_counters_t *c = dlink_counters(f->link);
+    assert_int_equal(c->tracks_backwards + c->tracks_stale, 30);
+    assert_int_equal(c->tracks_stale, kind == 0 ? 15 : 0);
+    assert_int_equal(c->tracks_resync, 0);
+    if (kind != 2)
+        assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 0);
+    else
+        assert_int_equal(live_driven, 30);
+    fx_free(f);
+}
+
+static void test_jump_back_never_drives(void **st) { (void)st; replay_case(0); }
+static void test_replay_never_drives(void **st) { (void)st; replay_case(1); }
+static void test_interleaved_replay_never_drives(void **st) { (void)st; replay_case(2); }
+
+/* A restarted tracker (its count of processed frames and its frame numbers from the start, its
+ * capture clock 2 s behind the old one's) after the old stream has been silent for 0.3 s: its
+ * first track is refused and re-synchronises, every one after it drives; the latency base is
+ * its own (a base mixed with the old stream's latencies refused the new stream from its third
+ * track on). */
+static void test_restart_costs_one_track(void **st)
+{
+    fx_t *f = *st;
+    const int64_t origin = 5000000;
+    int32_t seq = 40000;
+    live_stream(f, &seq, origin, 25); /* the window's cursor away from slot 0 */
+    run_ms(f, 300);
+    assert_true(dlink_stopped(f->link));
+    for (int i = 0; i < 30; i++) {
+        int before = f->nstates;
+        publish_frame_n(f, i, fake_now + origin - 2000000, i + 1);
+        run_ms(f, 1);
+        assert_int_equal(f->nstates, before + 1);
+        if (i == 0) {
+            assert_false(f->last_state.valid);
+            assert_true(dlink_stopped(f->link));
+        } else {
+            assert_true(f->last_state.valid);
+            assert_false(dlink_stopped(f->link));
+        }
+        run_ms(f, 32);
+    }
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 1);
+    assert_int_equal(dlink_counters(f->link)->tracks_stale, 0);
+    assert_int_equal(dlink_counters(f->link)->tracks_resync, 1);
+}
+
+/* A track that looks like a restart while the old stream is still live (not silent for
+ * stale_s) does not re-synchronise: the old stream goes on driving, the "restart" never does. */
+static void test_restart_lookalike_while_live_refused(void **st)
+{
+    fx_t *f = *st;
+    const int64_t origin = 5000000;
+    int32_t seq = 40000;
+    live_stream(f, &seq, origin, 10);
+    f->bad_lo = 0;
+    f->bad_hi = 9;
+    for (int i = 0; i < 10; i++) {
+        publish_frame_n(f, i, fake_now + origin - 2000000, i + 1);
+        run_ms(f, 16);
+        publish_frame(f, seq++, fake_now + origin);
+        run_ms(f, 17);
+        assert_false(dlink_stopped(f->link));
+    }
+    assert_int_equal(f->bad_valid, 0);
+    assert_int_equal(dlink_counters(f->link)->tracks_resync, 0);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 10);
+}
+
+/* A flood of bad tracks (NaN poses, 10 a millisecond for 200 ms) while the robot is stopped
+ * sends one stop per 50 ms, not one per track: at most 200 / 50 + 1 on the line. */
+static void test_stop_flood_rate_limited(void **st)
+{
+    fx_t *f = *st;
+    good_tracks(f, 3);
+    assert_false(dlink_stopped(f->link));
+    size_t from = f->nrx;
+    for (int ms = 0; ms < 200; ms++) {
+        for (int k = 0; k < 10; k++)
+            publish_track(f, NAN, 0.0, 0.0, 0.55, 0.0, 1);
+        run_ms(f, 1);
+    }
+    assert_int_equal(dlink_counters(f->link)->tracks_range, 2000);
+    int stops = count_str(f, from, "[s]");
+    print_message("%d stops for 2000 bad tracks in 200 ms\n", stops);
+    assert_true(stops >= 4 && stops <= 5);
 }
 
 /* A frame that arrives far later than its capture time says (against the quickest recent
@@ -600,6 +749,12 @@ DRL_TEST_MAIN(NULL, NULL,
     ONBOARD_CASE(test_out_of_range_stops),
     ONBOARD_CASE(test_backwards_track_stops),
     ONBOARD_CASE(test_late_track_stops),
+    cmocka_unit_test(test_jump_back_never_drives),
+    cmocka_unit_test(test_replay_never_drives),
+    cmocka_unit_test(test_interleaved_replay_never_drives),
+    ONBOARD_CASE(test_restart_costs_one_track),
+    ONBOARD_CASE(test_restart_lookalike_while_live_refused),
+    ONBOARD_CASE(test_stop_flood_rate_limited),
     ONBOARD_CASE(test_malformed_dropped_and_counted),
     ONBOARD_CASE(test_reconnect),
     ONBOARD_CASE(test_onboard_reply_integrates_vw),

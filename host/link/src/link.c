@@ -17,6 +17,17 @@
 #include "drl_channels.h"
 
 #define DLINK_LAT_WINDOW 64 /* tracks whose latencies give the base (about 2 s at 30 fps) */
+/* A bad track while the robot is already stopped sends a stop again only this long after the
+ * last one (the timer repeats it every stop_repeat_s anyway): a flood of bad tracks is not a
+ * flood of stop frames on the serial line. */
+#define DLINK_STOP_MIN_GAP_US 50000
+/* The stale stop is due this long before stale_s has passed since the last good track: poll()
+ * counts in whole milliseconds and the wake-up comes a little late, so the stop is on the line
+ * within stale_s. */
+#define DLINK_STALE_GUARD_US 2000
+/* A stream's beginning, for a re-synchronisation: its first frames (about 2 s at 30 fps), by
+ * the tracker's count of processed frames or by the frame number. */
+#define DLINK_RESYNC_FRAMES 64
 
 struct dlink {
     dlink_config_t cfg;
@@ -35,11 +46,14 @@ struct dlink {
     int need_mode;
     int was_open, said_waiting;
 
-    /* order and age of tracks: the last track received, and the smallest recent latency
-     * (receive time minus capture time; the capture clock may have any origin) */
-    int have_last;
-    int32_t last_frame_seq;
-    int64_t last_frame_utime;
+    /* order and age of tracks: the reference (the last accepted track, or the first track of
+     * a re-synchronised stream) and the latencies (receive time minus capture time; the
+     * capture clock may have any origin) of the accepted tracks since the last new base */
+    int have_ref;
+    int32_t ref_seq, ref_processed;
+    int64_t ref_frame_utime;
+    int64_t ref_us; /* when the reference arrived */
+    int said_refusing;
     int64_t lat[DLINK_LAT_WINDOW];
     int nlat, lat_pos;
 
@@ -230,20 +244,68 @@ static int track_in_range(const dlink_t *l, const drl_track_t *m)
            fabs(m->ball_y) <= hy && fabs(m->robot_theta) <= 12.6 /* 4 pi: any sane angle */;
 }
 
+/* The reference becomes m, and the latency window holds m's latency alone: a new base, the
+ * whole window emptied (its slots and its cursor), not only its count. */
+static void new_base(dlink_t *l, const drl_track_t *m, int64_t t)
+{
+    l->nlat = 0;
+    l->lat_pos = 0;
+    l->have_ref = 1;
+    l->ref_seq = m->frame_seq;
+    l->ref_processed = m->frames_processed;
+    l->ref_frame_utime = m->frame_utime;
+    l->ref_us = t;
+    l->lat[0] = t - m->frame_utime;
+    l->nlat = 1;
+    l->lat_pos = 1;
+}
+
+static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
+{
+    l->ref_seq = m->frame_seq;
+    l->ref_processed = m->frames_processed;
+    l->ref_frame_utime = m->frame_utime;
+    l->ref_us = t;
+    l->lat[l->lat_pos] = t - m->frame_utime;
+    l->lat_pos = (l->lat_pos + 1) % DLINK_LAT_WINDOW;
+    if (l->nlat < DLINK_LAT_WINDOW)
+        l->nlat++;
+    l->said_refusing = 0;
+}
+
 /* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
- * forward from the previous track's; 2 if it arrived more than max_frame_age_s later than the
- * quickest of the recent tracks did (latency = receive time - capture time: the capture clock
- * may have any origin, only its rate is taken to be the link's). */
+ * forward from the reference's; 2 if it arrived more than max_frame_age_s later than the
+ * quickest of the accepted tracks did (latency = receive time - capture time: the capture
+ * clock may have any origin, only its rate is taken to be the link's).
+ * A refused track never becomes the reference, so no number of stale tracks in a row lets one
+ * of them drive. The one way to a new reference is an explicit re-synchronisation: a track
+ * from a restarted tracker (frames_processed, counted since the tracker started, below the
+ * reference's, or a frame number below it, either among a stream's first DLINK_RESYNC_FRAMES)
+ * once the old stream has been silent for stale_s (it is gone; the robot is stopped by then).
+ * That track is refused too and becomes the reference and the whole latency base, so a
+ * restart costs one track. What this cannot tell from a restart: the beginning of an old
+ * recording replayed after the live stream fell silent for stale_s. */
 static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
 {
-    int backwards = l->have_last && (m->frame_seq <= l->last_frame_seq ||
-                                     m->frame_utime < l->last_frame_utime);
-    l->have_last = 1;
-    l->last_frame_seq = m->frame_seq;
-    l->last_frame_utime = m->frame_utime;
+    if (!l->have_ref) {
+        new_base(l, m, t);
+        return 0;
+    }
+    int backwards = m->frame_seq <= l->ref_seq || m->frame_utime < l->ref_frame_utime;
     if (backwards) {
-        l->nlat = 0; /* a new stream (tracker restart) or a replayed frame: new latency base */
-        return l->cfg.check_order ? 1 : 0;
+        if (!l->cfg.check_order) {
+            new_base(l, m, t); /* --allow-backwards: any track starts a new base */
+            return 0;
+        }
+        int restarted = (m->frames_processed >= 1 && m->frames_processed <= DLINK_RESYNC_FRAMES &&
+                         m->frames_processed < l->ref_processed) ||
+                        (m->frame_seq >= 0 && m->frame_seq < DLINK_RESYNC_FRAMES &&
+                         m->frame_seq < l->ref_seq);
+        if (restarted && t - l->ref_us > us(l->cfg.stale_s)) {
+            new_base(l, m, t);
+            l->cnt.tracks_resync++;
+        }
+        return 1;
     }
     int64_t lat = t - m->frame_utime, best = lat;
     for (int i = 0; i < l->nlat; i++)
@@ -251,11 +313,16 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
             best = l->lat[i];
     if (l->cfg.max_frame_age_s > 0 && lat - best > us(l->cfg.max_frame_age_s))
         return 2;
-    l->lat[l->lat_pos] = lat;
-    l->lat_pos = (l->lat_pos + 1) % DLINK_LAT_WINDOW;
-    if (l->nlat < DLINK_LAT_WINDOW)
-        l->nlat++;
+    accept_track(l, m, t);
     return 0;
+}
+
+/* A refused track (order, age or range) stops the robot; one that comes while it is already
+ * stopped sends the stop again only DLINK_STOP_MIN_GAP_US after the last. */
+static void stop_for_track(dlink_t *l, int64_t t, int reason)
+{
+    if (!l->stopped || t - l->last_stop_us >= DLINK_STOP_MIN_GAP_US)
+        send_stop(l, t, reason);
 }
 
 static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -279,12 +346,18 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
             l->cnt.tracks_backwards++;
         else
             l->cnt.tracks_stale++;
-        send_stop(l, t, DLINK_REASON_STALE);
+        if (l->cfg.verbose && !l->said_refusing)
+            fprintf(stderr, "drl-link: frame %d refused (%s); the robot stays stopped until tracks "
+                    "come in order and on time again (or from a restarted tracker)\n", (int)m.frame_seq,
+                    order == 1 ? "number or capture time behind the last accepted one's"
+                               : "arrived late for its capture time");
+        l->said_refusing = 1;
+        stop_for_track(l, t, DLINK_REASON_STALE);
     } else if (!seen) {
         l->cnt.tracks_lost++;
     } else if (!track_in_range(l, &m)) {
         l->cnt.tracks_range++;
-        send_stop(l, t, DLINK_REASON_RANGE);
+        stop_for_track(l, t, DLINK_REASON_RANGE);
     } else {
         field_pose_t robot = {m.robot_x, m.robot_y, m.robot_theta};
         field_point_t ball = {m.ball_x, m.ball_y};
@@ -373,6 +446,13 @@ static void port_events(dlink_t *l)
     l->was_open = open_now;
 }
 
+/* When the stale stop is due (last_good_us >= 0). */
+static int64_t stale_due(const dlink_t *l)
+{
+    int64_t d = us(l->cfg.stale_s) - DLINK_STALE_GUARD_US;
+    return l->last_good_us + (d > 0 ? d : 0);
+}
+
 static void timers(dlink_t *l, int64_t t)
 {
     port_events(l);
@@ -384,7 +464,7 @@ static void timers(dlink_t *l, int64_t t)
         l->need_mode = 1;
         l->vw = 0.0;
     }
-    if (!l->stopped && (l->last_good_us < 0 || t - l->last_good_us > us(l->cfg.stale_s)))
+    if (!l->stopped && (l->last_good_us < 0 || t >= stale_due(l)))
         send_stop(l, t, DLINK_REASON_STALE);
     else if (l->stopped && t - l->last_stop_us >= us(l->cfg.stop_repeat_s))
         send_stop(l, t, DLINK_REASON_STALE);
@@ -452,12 +532,10 @@ int dlink_poll(dlink_t *l, int timeout_ms)
     if (timeout_ms > 0) {
         /* Wake for the stale deadline too, so a stop goes out on time with no input at all. */
         int64_t deadline = t + (int64_t)timeout_ms * 1000;
-        if (!l->stopped && l->last_good_us >= 0) {
-            int64_t stale_at = l->last_good_us + us(l->cfg.stale_s) + 1;
-            if (stale_at < deadline)
-                deadline = stale_at;
-        }
-        int wait = (int)((deadline - t + 999) / 1000);
+        if (!l->stopped && l->last_good_us >= 0 && stale_due(l) < deadline)
+            deadline = stale_due(l);
+        /* rounded down: a wake-up a little early only costs one more turn */
+        int wait = (int)((deadline - t) / 1000);
         struct pollfd p[2] = {{.fd = lcm_get_fileno(l->lcm), .events = POLLIN},
                               {.fd = l->robot.port.fd, .events = POLLIN}};
         poll(p, l->robot.port.fd >= 0 ? 2 : 1, wait > 0 ? wait : 0);

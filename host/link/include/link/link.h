@@ -28,16 +28,23 @@
  *     it runs): with wheel_frames the same command goes as a CRC-16 WHEELS frame instead (this
  *     firmware in DIRECT mode; a stock MiaBot knows only brackets), and stops go as a STOP
  *     frame too.
- * Safety: "[s]" is sent when the last good track is older than stale_s (reason STALE), at once
+ * Safety: "[s]" is sent once the last good track is stale_s old (2 ms early, so that it is on
+ *   the line within stale_s; reason STALE), at once
  *   on an out-of-range value, on every (re)open of the serial port, and by dlink_shutdown();
  *   while stopped it is repeated every stop_repeat_s and no decision is taken. The first good
  *   track after a stop resumes control from v_w = 0 (the stopped robot is not turning).
- * Order and age: a track whose frame number or capture time does not move forward from the
- *   previous track's (a replayed or reordered frame) is rejected and the robot stopped (reason
- *   STALE, counted in tracks_backwards), as is a track that arrived more than max_frame_age_s
- *   later than the quickest of the last 64 did (latency = receive time - frame_utime; the
- *   capture clock may have any origin: a camera's wall time, a video's, drl-field's; counted in
- *   tracks_stale). A frame-number reset (a restarted tracker) costs one rejected track.
+ * Order and age: a track whose frame number or capture time is behind the last accepted
+ *   track's (a replayed, reordered or jumped-back frame) is refused and the robot stopped
+ *   (reason STALE, counted in tracks_backwards), as is a track that arrived more than
+ *   max_frame_age_s later than the quickest of the last 64 accepted ones did (latency = receive
+ *   time - frame_utime; the capture clock may have any origin: a camera's wall time, a
+ *   video's, drl-field's; counted in tracks_stale). A refused track never becomes the
+ *   reference, so a stream behind the last accepted track never drives, however many of its
+ *   tracks come in order. The one way back is an explicit re-synchronisation (tracks_resync):
+ *   a track of a restarted tracker (frames_processed or frame_seq among a stream's first 64 and
+ *   below the reference's) after the old stream has been silent for stale_s; it is refused
+ *   and becomes the reference and the whole latency base, so a restart costs one track.
+ *   While the robot is stopped, a refused track re-sends the stop at most every 50 ms.
  * Serial port and protocol: robot/client.h (host/robot); a hang-up closes the port and it is
  *   reopened every 200 ms until the device is back; its input is flushed on every open.
  * Time: every deadline uses the injected clock (microseconds, monotonic); utime fields of the
@@ -95,6 +102,7 @@ typedef struct {
 
 typedef struct {
     uint32_t tracks, tracks_malformed, tracks_lost, tracks_range, tracks_backwards, tracks_stale;
+    uint32_t tracks_resync; /* re-synchronisations to a restarted tracker's stream */
     uint32_t decisions, stops, replies, replies_missing, replies_bad;
     uint32_t serial_opens, serial_errors, serial_tx_dropped, serial_rx_garbage;
 } dlink_counters_t;
