@@ -25,6 +25,14 @@ start
 grep -q '^policy none' "$W/emu.log"
 "$BIN/drl-flash" --quiet --port "$PTY" "$W/a.pol" | grep -q '^uploaded and verified'
 "$BIN/drl-flash" --quiet --port "$PTY" --replace-problem --stop-after 4000 "$W/b.pol" > /dev/null
+# cut inside the last chunk, at the file's end, past it: never committed
+size=$(stat -c %s "$W/b.pol")
+for cut in $((size - 1)) "$size" $((size + 100)); do
+    out=$("$BIN/drl-flash" --quiet --port "$PTY" --replace-problem --stop-after "$cut" "$W/b.pol")
+    grep -q '^upload stopped after' <<<"$out"
+    "$BIN/drl-flash" --port "$PTY" --info | grep -q 'ballpush/drl' || {
+        echo "emu_cli: --stop-after $cut of $size bytes committed the policy" >&2; exit 1; }
+done
 stop
 start
 grep -q '^policy live' "$W/emu.log"

@@ -179,10 +179,11 @@ robot_status_t robot_client_upload(robot_client_t *c, const uint8_t *pol, size_t
         return refused(robot_status, r, n);
     }
     *step = "chunk";
-    for (size_t off = 0; off < len;) {
-        if (o->stop_after >= 0 && (long)off >= o->stop_after)
-            return ROBOT_OK; /* test hook: the upload is cut here */
-        uint8_t k = (uint8_t)(len - off < PROTO_MAX_CHUNK ? len - off : PROTO_MAX_CHUNK);
+    /* test hook: the upload is cut after stop_after bytes (a chunk shortened to end there), and
+     * never committed, even when stop_after reaches the end of the file */
+    size_t end = o->stop_after >= 0 && (unsigned long)o->stop_after < len ? (size_t)o->stop_after : len;
+    for (size_t off = 0; off < end;) {
+        uint8_t k = (uint8_t)(end - off < PROTO_MAX_CHUNK ? end - off : PROTO_MAX_CHUNK);
         proto_put_u32(b, (uint32_t)off);
         memcpy(b + 4, pol + off, k);
         if (o->corrupt_at >= (long)off && o->corrupt_at < (long)(off + k))
@@ -197,12 +198,14 @@ robot_status_t robot_client_upload(robot_client_t *c, const uint8_t *pol, size_t
         if ((int8_t)r[0] != 0 && next != off + k)
             return refused(robot_status, r, n);
         off += k;
-        if (o->verbose && (off % 2048 < PROTO_MAX_CHUNK || off == len)) {
+        if (o->verbose && (off % 2048 < PROTO_MAX_CHUNK || off == end)) {
             fprintf(stderr, "\rdrl-flash: %zu / %zu bytes", off, len);
-            if (off == len)
+            if (off == end)
                 fputc('\n', stderr);
         }
     }
+    if (o->stop_after >= 0)
+        return ROBOT_OK;
     *step = "commit";
     /* The robot checks the whole policy in flash before it answers (0.15 s on the ATmega64,
      * longer in a simulator on a busy host): give the commit more time than a chunk. */
