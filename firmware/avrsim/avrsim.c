@@ -5,7 +5,14 @@
  *
  * USART0 is bridged to a new pseudo-terminal whose name is printed first ("pty /dev/pts/N"), so
  * drl-flash, drl-link or a terminal can talk to the firmware as to the robot. USART1 (the wheel
- * processor link) is decoded and each wheel command printed ("wheels L R t=MS", simulated ms).
+ * processor link) is decoded and each change of the wheel command printed ("wheels L R t=MS",
+ * simulated ms; the firmware repeats the command on every stop, and a flood of stops printed
+ * line by line blocked the simulation once its reader fell behind: it went deaf).
+ * The pty is read as fast as it fills, into a queue that holds what a host's serial driver
+ * holds in flight (4096 bytes, 0.36 s at 115200 baud); the UART model takes bytes at its baud
+ * rate, and what arrives beyond the queue is dropped and counted ("line overrun N bytes" on
+ * stderr at exit), as a real line loses it. Before, the pty's own buffer (about 19 KB) queued
+ * in front as well, and a flood left seconds of old bytes for every new frame to wait behind.
  * Replies to STATE frames are decoded on their way out and their cycle count (Timer1, measured
  * by the firmware around the decision) printed and summarised at exit ("decisions N cycles
  * mean M min A max B"); --stats writes the summary to FILE too.
@@ -61,6 +68,8 @@ static size_t inq_head, inq_tail;
 static int quiet;
 static char wline[64];
 static size_t wlen;
+static int wheels_known, wheel_l, wheel_r; /* the last wheel command printed */
+static unsigned long long overrun;       /* bytes from the pty dropped: the queue was full */
 static proto_parser_t out_parser;
 static uint64_t ndec, sum_cyc, min_cyc = UINT64_MAX, max_cyc;
 
@@ -253,11 +262,18 @@ static void uart1_out(struct avr_irq_t *irq, uint32_t value, void *param)
     if (c == '\n') {
         wline[wlen] = '\0';
         int l, r;
-        if (sscanf(wline, "[=%d,%d]", &l, &r) == 2)
-            printf("wheels %d %d t=%u\n", l, r, (unsigned)sim_ms());
-        else
+        if (sscanf(wline, "[=%d,%d]", &l, &r) == 2) {
+            if (!wheels_known || l != wheel_l || r != wheel_r) {
+                printf("wheels %d %d t=%u\n", l, r, (unsigned)sim_ms());
+                fflush(stdout);
+            }
+            wheels_known = 1;
+            wheel_l = l;
+            wheel_r = r;
+        } else {
             printf("wheel-link %s\n", wline);
-        fflush(stdout);
+            fflush(stdout);
+        }
         wlen = 0;
     } else if (wlen < sizeof wline - 1) {
         wline[wlen++] = c;
@@ -441,11 +457,17 @@ int main(int argc, char **argv)
         if (max_seconds > 0 && sim >= max_seconds)
             break;
         /* the pty: take what is there, hand bytes to the UART while it accepts them */
-        if (sizeof inq - (inq_head - inq_tail) > 256) {
-            uint8_t buf[256];
+        for (;;) {
+            uint8_t buf[1024];
             ssize_t k = read(pty_fd, buf, sizeof buf);
-            for (ssize_t j = 0; j < k; j++)
-                inq[(inq_head++) % sizeof inq] = buf[j];
+            if (k <= 0)
+                break;
+            for (ssize_t j = 0; j < k; j++) {
+                if (inq_head - inq_tail < sizeof inq)
+                    inq[(inq_head++) % sizeof inq] = buf[j];
+                else
+                    overrun++;
+            }
         }
         while (xon && inq_tail != inq_head)
             avr_raise_irq(uart0_in, inq[(inq_tail++) % sizeof inq]);
@@ -459,6 +481,9 @@ int main(int argc, char **argv)
     }
     summary(stdout);
     fflush(stdout);
+    if (overrun)
+        fprintf(stderr, "drl-avrsim: line overrun %llu bytes (sent faster than 115200 baud "
+                "carries them)\n", overrun);
     if (stats) {
         FILE *f = fopen(stats, "w");
         if (f) {

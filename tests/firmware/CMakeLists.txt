@@ -17,6 +17,17 @@ add_test(NAME test_firmware_e2e_avrsim
 math(EXPR timeout "120 * ${DRL_TIMEOUT_SCALE}")
 set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
                      TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
+# A flood of 15 000 stop commands at the AVR image in drl-avrsim, its output read by no one
+# meanwhile: the robot answers within 1 s after it.
+add_executable(flood_avrsim flood_avrsim.c)
+set_target_properties(flood_avrsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(flood_avrsim drl-avrsim drl_fw_avr)
+add_test(NAME test_firmware_flood_avrsim
+         COMMAND flood_avrsim ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
+                 ${CMAKE_BINARY_DIR}/tests/firmware_flood 15000)
+math(EXPR timeout "90 * ${DRL_TIMEOUT_SCALE}")
+set_tests_properties(test_firmware_flood_avrsim PROPERTIES LABELS "integration;firmware;robot"
+                     TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
 # The same with a trained DRL-Lenient ball-pushing policy.
 drl_add_program_test(test_firmware_e2e_avrsim_lenient SCRIPT e2e_coord.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests ${DRL_FW_SIM_ELF}
