@@ -297,7 +297,7 @@ static void test_state_matches_ballpush(void **st)
 }
 
 /* Robot lost for 1 s: [s] at most stale_s (100 ms) after the last good track, and not much
- * before it (no more than the link's 2 ms guard for a late wake-up), nothing else sent
+ * before it (no more than the link's 5 ms guard for a late wake-up), nothing else sent
  * meanwhile, control resumes when it is back. */
 static void test_stale_stops_and_resumes(void **st)
 {
@@ -319,7 +319,7 @@ static void test_stale_stops_and_resumes(void **st)
     }
     assert_true(stop_at > 0);
     assert_true(stop_at <= last_good + 100000);
-    assert_true(stop_at >= last_good + 98000);
+    assert_true(stop_at >= last_good + 95000);
     assert_true(dlink_stopped(f->link));
     assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 0);
     assert_true(f->last_cmd.stop);

@@ -24,7 +24,7 @@
 /* The stale stop is due this long before stale_s has passed since the last good track: poll()
  * counts in whole milliseconds and the wake-up comes a little late, so the stop is on the line
  * within stale_s. */
-#define DLINK_STALE_GUARD_US 2000
+#define DLINK_STALE_GUARD_US 5000
 /* A stream's beginning, for a re-synchronisation: its first frames (about 2 s at 30 fps), by
  * the tracker's count of processed frames or by the frame number. */
 #define DLINK_RESYNC_FRAMES 64

@@ -26,6 +26,7 @@
 
 #include <lcm/lcm.h>
 
+#include "drl_cmd_t.h"
 #include "drl_image_t.h"
 #include "drl_track_t.h"
 #include "export/polgen.h"
@@ -134,13 +135,142 @@ static int wait_command(int master, int host_mode, proto_parser_t *pp, int64_t d
     }
 }
 
+static void publish_good(lcm_t *lcm, int32_t seq, double rx)
+{
+    drl_track_t m;
+    memset(&m, 0, sizeof m);
+    m.frame_seq = seq;
+    m.frames_processed = seq + 1;
+    m.robot_seen = m.ball_seen = 1;
+    m.robot_x = rx;
+    m.robot_y = 0.02;
+    m.robot_theta = 0.1;
+    m.ball_x = 0.55;
+    m.utime = m.frame_utime = mono_us();
+    drl_track_t_publish(lcm, DRL_CHANNEL_TRACK, &m);
+}
+
+/* The stale stop's latency over n trials: min, median, max in microseconds on stdout. */
+static int stale_trials(lcm_t *lcm, int master, int n, double rate)
+{
+    int64_t *lat = calloc((size_t)n, sizeof *lat);
+    int32_t seq = 0;
+    int64_t period = (int64_t)(1e6 / rate);
+    for (int k = 0; k < n; k++) {
+        int64_t last = 0;
+        for (int i = 0; i < (int)(0.4 * rate) + 1; i++) {
+            publish_good(lcm, seq++, 0.1 + 0.001 * (i % 50));
+            last = mono_us();
+            sleep_us(period);
+            uint8_t junk[4096];
+            while (read(master, junk, sizeof junk) > 0) /* commands of the good tracks */
+                ;
+        }
+        /* then nothing: read until "[s]" */
+        int64_t got = 0;
+        char win[3] = {0};
+        while (!got && mono_us() - last < 2000000) {
+            struct pollfd p = {.fd = master, .events = POLLIN};
+            if (poll(&p, 1, 50) <= 0)
+                continue;
+            uint8_t buf[512];
+            ssize_t r = read(master, buf, sizeof buf);
+            for (ssize_t i = 0; i < r && !got; i++) {
+                win[0] = win[1];
+                win[1] = win[2];
+                win[2] = (char)buf[i];
+                if (!memcmp(win, "[s]", 3))
+                    got = mono_us();
+            }
+        }
+        if (!got) {
+            fprintf(stderr, "drl-link-bench: trial %d: no stop within 2 s\n", k);
+            free(lat);
+            return 1;
+        }
+        lat[k] = got - last;
+        sleep_us(300000);
+    }
+    qsort(lat, (size_t)n, sizeof *lat, cmp_i64);
+    printf("stale_stop trials=%d min_us=%lld median_us=%lld max_us=%lld\n", n, (long long)lat[0],
+           (long long)lat[n / 2], (long long)lat[n - 1]);
+    free(lat);
+    return 0;
+}
+
+static int64_t answered_us; /* when the last drl.cmd_t with stop 0 came */
+static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const drl_cmd_t *m, void *u)
+{
+    (void)rb; (void)ch; (void)u;
+    if (!m->stop)
+        answered_us = mono_us();
+}
+
+static void handle_for(lcm_t *lcm, int64_t us)
+{
+    int64_t end = mono_us() + us;
+    while (mono_us() < end)
+        lcm_handle_timeout(lcm, 1);
+}
+
+/* The robot's answer time after a flood of n bad tracks. */
+static int flood(lcm_t *lcm, int n, double rate, double flood_rate)
+{
+    drl_cmd_t_subscribe(lcm, DRL_CHANNEL_CMD, on_cmd, NULL);
+    int64_t period = (int64_t)(1e6 / rate);
+    int32_t seq = 0;
+    for (int i = 0; i < (int)rate; i++) { /* 1 s of good tracks: the robot answers */
+        publish_good(lcm, seq++, 0.1);
+        handle_for(lcm, period);
+    }
+    if (!answered_us) {
+        fprintf(stderr, "drl-link-bench: the robot did not answer before the flood\n");
+        return 1;
+    }
+    int64_t t0 = mono_us();
+    for (int i = 0; i < n; i++) {
+        while (mono_us() < t0 + (int64_t)(i * 1e6 / flood_rate))
+            ;
+        drl_track_t m;
+        memset(&m, 0, sizeof m);
+        m.frame_seq = seq++;
+        m.frames_processed = seq;
+        m.robot_seen = m.ball_seen = 1;
+        m.robot_x = NAN;
+        m.ball_x = 0.55;
+        m.utime = m.frame_utime = mono_us();
+        drl_track_t_publish(lcm, DRL_CHANNEL_TRACK, &m);
+        if (i % 64 == 0)
+            lcm_handle_timeout(lcm, 0);
+    }
+    int64_t t1 = mono_us();
+    answered_us = 0;
+    int64_t got = 0;
+    while (!got && mono_us() - t1 < 20000000) {
+        publish_good(lcm, seq++, 0.1);
+        int64_t end = mono_us() + period;
+        while (!got && mono_us() < end) {
+            lcm_handle_timeout(lcm, 1);
+            got = answered_us;
+        }
+    }
+    printf("flood tracks=%d rate_hz=%.0f answer_ms=%s%.1f\n", n, n / ((t1 - t0) / 1e6),
+           got ? "" : ">", (got ? got - t1 : mono_us() - t1) / 1000.0);
+    return got ? 0 : 1;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f, "usage: drl-link-bench --bin DIR [--source track|image --config TRACK.yml]\n"
                "                      [--mode onboard|host] [--frames N] [--rate HZ] [--lcm URL]\n"
+               "       drl-link-bench --bin DIR --stale-trials N [--rate HZ] [--lcm URL]\n"
+               "       drl-link-bench --bin DIR --flood N --robot PATH [--rate HZ] [--lcm URL]\n"
                "Latency from a frame's publication to the command bytes on the serial line, with\n"
                "DIR/drl-link (and drl-track for --source image) as separate processes.\n"
                "  --frames N   10..1000000 (default 500)    --rate HZ   0.1..10000 (default 30)\n"
+               "  --stale-trials N  1..1000: the stale stop's latency over N trials\n"
+               "  --flood N    1..10000000 NaN tracks, then the time until the robot at --robot\n"
+               "               answers again; --flood-rate HZ (default 6500) paces the flood\n"
                "  -h, --help   this text\n");
 }
 
@@ -150,13 +280,16 @@ int main(int argc, char **argv)
 {
     const char *bin = NULL, *source = "track", *mode = "onboard", *url = "udpm://239.255.76.67:7667?ttl=0";
     const char *config = NULL;
-    int frames = 500;
-    double rate = 30.0;
+    int frames = 500, trials = 0, nflood = 0;
+    const char *robot = NULL;
+    double rate = 30.0, flood_rate = 6500.0;
     static const struct option opts[] = {
         {"help", no_argument, 0, 'h'},          {"bin", required_argument, 0, 'b'},
         {"source", required_argument, 0, 's'},  {"mode", required_argument, 0, 'm'},
         {"frames", required_argument, 0, 'n'},  {"rate", required_argument, 0, 'r'},
         {"lcm", required_argument, 0, 'l'},     {"config", required_argument, 0, 'c'},
+        {"stale-trials", required_argument, 0, 'T'}, {"flood", required_argument, 0, 'F'},
+        {"robot", required_argument, 0, 'R'},   {"flood-rate", required_argument, 0, 'f'},
         {0, 0, 0, 0}};
     static const char *const sources[] = {"track", "image", NULL};
     static const char *const modes[] = {"onboard", "host", NULL};
@@ -171,13 +304,19 @@ int main(int argc, char **argv)
         case 'r': bad = cli_double(PROG, "--rate", optarg, 0.1, 10000, &rate); break;
         case 'l': url = optarg; break;
         case 'c': config = optarg; break;
+        case 'T': bad = cli_int(PROG, "--stale-trials", optarg, 1, 1000, &trials); break;
+        case 'F': bad = cli_int(PROG, "--flood", optarg, 1, 10000000, &nflood); break;
+        case 'R': robot = optarg; break;
+        case 'f': bad = cli_double(PROG, "--flood-rate", optarg, 1, 1e6, &flood_rate); break;
         }
         if (bad)
             return 2;
     }
     int image = !strcmp(source, "image"), host_mode = !strcmp(mode, "host");
-    if (!bin || optind < argc || (image && !config)) {
-        fprintf(stderr, "drl-link-bench: need --bin DIR (and --config with --source image)\n");
+    if (!bin || optind < argc || (image && !config) || (nflood > 0) != (robot != NULL) ||
+        (trials && nflood)) {
+        fprintf(stderr, "drl-link-bench: need --bin DIR (and --config with --source image, "
+                        "--robot with --flood and only with it; --stale-trials or --flood, not both)\n");
         usage(stderr);
         return 2;
     }
@@ -211,13 +350,24 @@ int main(int argc, char **argv)
     snprintf(track_exe, sizeof track_exe, "%s/drl-track", bin);
     char *largv[] = {link_exe, "--port", port, "--mode", (char *)mode, "--lcm", (char *)url,
                      "--period", "0", "--quiet", host_mode ? "--policy" : NULL, pol, NULL};
+    char *sargv[] = {link_exe, "--port", robot ? (char *)robot : port, "--mode", "onboard",
+                     "--lcm", (char *)url, "--quiet", NULL};
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     atexit(reap_children);
-    children[0] = spawn(largv);
+    children[0] = spawn(trials || nflood ? sargv : largv);
+    if (trials || nflood) {
+        sleep_us(700000); /* subscribers up */
+        int rc = trials ? stale_trials(lcm, master, trials, rate) : flood(lcm, nflood, rate, flood_rate);
+        reap_children();
+        unlink(port);
+        rmdir(dir);
+        lcm_destroy(lcm);
+        return rc;
+    }
     if (image) {
         char *targv[] = {track_exe, "--config", (char *)config, "--lcm-in", (char *)url, "--quiet", NULL};
         children[1] = spawn(targv);

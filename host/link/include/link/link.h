@@ -28,7 +28,7 @@
  *     it runs): with wheel_frames the same command goes as a CRC-16 WHEELS frame instead (this
  *     firmware in DIRECT mode; a stock MiaBot knows only brackets), and stops go as a STOP
  *     frame too.
- * Safety: "[s]" is sent once the last good track is stale_s old (2 ms early, so that it is on
+ * Safety: "[s]" is sent once the last good track is stale_s old (5 ms early, so that it is on
  *   the line within stale_s; reason STALE), at once
  *   on an out-of-range value, on every (re)open of the serial port, and by dlink_shutdown();
  *   while stopped it is repeated every stop_repeat_s and no decision is taken. The first good
