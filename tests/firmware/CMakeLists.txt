@@ -4,6 +4,8 @@ drl_add_unit_test(test_firmware_qeval SOURCES test_qeval.c LIBS drl_polexport dr
 drl_add_unit_test(test_firmware_proto SOURCES test_proto.c LIBS drl_proto)
 drl_add_unit_test(test_firmware_store SOURCES test_store.c LIBS drl_fw_app drl_polexport)
 drl_add_unit_test(test_firmware_app SOURCES test_app.c LIBS drl_fw_app drl_polexport)
+drl_add_unit_test(test_firmware_policy_check SOURCES test_policy_check.c
+                  LIBS drl_robot drl_polexport)
 
 # End to end with the real AVR image (drl_fw_avr, firmware/CMakeLists.txt) in simavr.
 add_executable(e2e_avrsim e2e_avrsim.c)

@@ -178,7 +178,7 @@ def test_flash_wrong_problem_refused_with_both_signatures(policies, emu):
     assert run([exe("drl-flash"), "--quiet", "--port", emu, a], timeout=60).returncode == 0
     crc_a = "%08x" % struct.unpack("<I", a.read_bytes()[-4:])[0]
     r = run([exe("drl-flash"), "--quiet", "--port", emu, tiny], timeout=60)
-    assert r.returncode == 1 and "is for another problem than the robot's" in r.stderr
+    assert r.returncode == 1 and "is for another problem or scheme than the robot's" in r.stderr
     file_line = re.search(r"^  file: +(.*)$", r.stderr, re.M).group(1)
     robot_line = re.search(r"^  robot: +(.*)$", r.stderr, re.M).group(1)
     assert file_line.startswith("tiny/") and "2 dims" in file_line

@@ -1,8 +1,8 @@
 /* drl-flash: uploads a fixed-point policy (.pol) to the robot over its serial protocol and
  * checks that the robot now runs it (see usage()). The file is checked on the host first, with
  * the firmware's own evaluator (robot/policy_check.h), and refused before the port is opened if
- * it is damaged; a policy for another problem than the robot's is refused unless
- * --replace-problem. Every refusal names its cause. */
+ * it is damaged or its scheme name contradicts its agents; a policy for another problem or
+ * scheme than the robot's is refused unless --replace-problem. Every refusal names its cause. */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
 #include <stdio.h>
@@ -117,6 +117,9 @@ static void print_info(const proto_info_t *i)
     robot_signature_from_info(i, &sig);
     robot_signature_format(&sig, line, sizeof line);
     printf("problem signature: %s\n", line);
+    char why[160];
+    if (robot_scheme_mismatch(i->scheme, i->nagents, why, sizeof why))
+        printf("warning: the live policy is not what its name says: %s\n", why);
 }
 
 static void usage(FILE *f)
@@ -129,8 +132,9 @@ static void usage(FILE *f)
 "  --info                only print the robot's firmware and live policy\n"
 "  --mode direct|greedy  set the robot's mode (after an upload, if one is given)\n"
 "  --timeout MS          reply timeout per attempt, 0..60000 (default 2000)\n"
-"  --replace-problem     upload even if the policy's problem signature (dimensions, feature\n"
-"                        grid, agents, actions, drive mapping) differs from the robot's\n"
+"  --replace-problem     upload even if the policy's problem signature (problem and scheme,\n"
+"                        dimensions, feature grid, agents, actions, drive mapping) differs\n"
+"                        from the robot's\n"
 "  --check               only check the file on the host (no port needed)\n"
 "  --bench N             after the upload, N STATE frames (1..1000000): cycles per decision\n"
 "  --bench-states FILE   with --bench: states from FILE (tools/drl_states.py), else random\n"
@@ -272,7 +276,7 @@ int main(int argc, char **argv)
                 char a[200], b[200];
                 robot_signature_format(&fsig, a, sizeof a);
                 robot_signature_format(&rsig, b, sizeof b);
-                fprintf(stderr, "drl-flash: %s is for another problem than the robot's%s\n"
+                fprintf(stderr, "drl-flash: %s is for another problem or scheme than the robot's%s\n"
                                 "  file:  %s\n  robot: %s\n", policy,
                         replace ? "; replacing it (--replace-problem)" :
                                   "; refused (give --replace-problem to replace it)", a, b);

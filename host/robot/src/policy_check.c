@@ -13,6 +13,22 @@ static uint32_t le32(const uint8_t *b)
 
 static uint16_t le16(const uint8_t *b) { return (uint16_t)(b[0] | b[1] << 8); }
 
+const char *robot_scheme_mismatch(const char *scheme, unsigned nagents, char *msg, size_t cap)
+{
+    char name[17];
+    memcpy(name, scheme, 16);
+    name[16] = '\0';
+    if (!strncmp(name, "crl", 3) && nagents != 1)
+        snprintf(msg, cap, "the scheme name \"%s\" says centralised (one agent over the joint "
+                 "actions), the file has %u agents", name, nagents);
+    else if (!strncmp(name, "drl", 3) && nagents < 2)
+        snprintf(msg, cap, "the scheme name \"%s\" says decentralised (an agent per command "
+                 "component), the file has 1 agent", name);
+    else
+        return NULL;
+    return msg;
+}
+
 int robot_policy_check(const uint8_t *buf, size_t len, qeval_policy_t *pol,
                        robot_signature_t *sig, char *msg, size_t cap)
 {
@@ -67,6 +83,11 @@ int robot_policy_check(const uint8_t *buf, size_t len, qeval_policy_t *pol,
                  "or drive mapping)", st);
         return st;
     }
+    char why[160];
+    if (robot_scheme_mismatch((const char *)buf + POL_OFF_SCHEME, pol->nagents, why, sizeof why)) {
+        snprintf(msg, cap, "scheme: %s", why);
+        return QEVAL_ERR_FORMAT;
+    }
     if (sig) {
         memset(sig, 0, sizeof *sig);
         memcpy(sig->problem, buf + POL_OFF_PROBLEM, 16);
@@ -101,7 +122,7 @@ void robot_signature_from_info(const proto_info_t *info, robot_signature_t *sig)
 
 int robot_signature_equal(const robot_signature_t *a, const robot_signature_t *b)
 {
-    if (strncmp(a->problem, b->problem, 16) || a->ndims != b->ndims || a->nagents != b->nagents ||
+    if (strncmp(a->problem, b->problem, 16) || strncmp(a->scheme, b->scheme, 16) || a->ndims != b->ndims || a->nagents != b->nagents ||
         a->ncmd != b->ncmd || (a->flags & POL_FLAG_NORMALISED) != (b->flags & POL_FLAG_NORMALISED) ||
         a->nfeatures != b->nfeatures)
         return 0;

@@ -2,11 +2,14 @@
  * evaluator (qeval_open, fw/qeval.h: format, version, sizes, offsets, limits, CRC-32), and the
  * problem signature that says whether a policy fits the problem the robot runs.
  *
- * A problem signature: the problem name, dimensions, features (the grid's size), agents and
+ * A problem signature: the problem and scheme names, dimensions, features (the grid's size), agents and
  * their action counts, command components, the normalisation flag, and qeval_signature() (a
  * CRC-32 of the drive mapping and of the feature grid: cores, centres and widths of every
  * dimension). Two policies of one problem (another training run, another --gmin) have equal
- * signatures; drl-polgen's tiny policy and a ball-pushing one do not. The robot reports its
+ * signatures, policies of two schemes do not, nor do drl-polgen's tiny policy and a
+ * ball-pushing one. A scheme name must agree with the file's agents: "crl..." (centralised) one
+ * agent, "drl..." (decentralised) two or more; a file whose name says otherwise (a relabelled
+ * file, its CRC fixed) is refused. The robot reports its
  * live policy's signature in its INFO reply (firmware 1.1 on; older firmware reports no grid
  * CRC, and then only the other fields are compared). */
 #ifndef ROBOT_POLICY_CHECK_H
@@ -40,7 +43,11 @@ int robot_policy_check(const uint8_t *buf, size_t len, qeval_policy_t *pol,
 /* The signature of the robot's live policy from its INFO reply (info->live_slot != 0xFF). */
 void robot_signature_from_info(const proto_info_t *info, robot_signature_t *sig);
 
-/* 1 if a and b are the same problem (the grid CRCs compared only when both have one). */
+/* NULL if the scheme name (16 bytes, zero-padded) agrees with nagents; else a sentence in msg
+ * saying how it does not, and msg. Names of other families make no claim. */
+const char *robot_scheme_mismatch(const char *scheme, unsigned nagents, char *msg, size_t cap);
+
+/* 1 if a and b are the same problem and scheme (the grid CRCs compared only when both have one). */
 int robot_signature_equal(const robot_signature_t *a, const robot_signature_t *b);
 
 /* One line: "ballpush 4 dims, 625 features, agents 7+3 actions, 2 cmd, normalised, grid+drive
