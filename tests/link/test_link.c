@@ -552,6 +552,49 @@ static void test_late_track_stops(void **st)
     assert_int_equal(dlink_counters(f->link)->tracks_stale, 1);
 }
 
+/* A stream that falls behind step by step (each track 2 ms later for its capture time than the
+ * one before: a queue filling up) is refused once it is 0.15 s behind its quickest track, not
+ * followed for ever (a window of the last 64 latencies followed it: 2 ms x 63 < 0.15 s). */
+static void test_latency_creep_refused(void **st)
+{
+    fx_t *f = *st;
+    int32_t seq = 100;
+    int64_t cap = 9000000;
+    int first_refused = -1;
+    for (int i = 0; i < 400 && first_refused < 0; i++) {
+        publish_frame(f, seq++, cap);
+        run_ms(f, 1);
+        if (dlink_counters(f->link)->tracks_stale)
+            first_refused = i;
+        cap += 31000; /* the capture clock 31 ms on, the link's 33 */
+        run_ms(f, 32);
+    }
+    /* track i arrives 2 i ms late, less 0.1 % of its 33 i ms: refused at the first i with
+     * 1.967 i > 150, i = 77 */
+    assert_int_equal(first_refused, 77);
+    assert_true(dlink_stopped(f->link));
+}
+
+/* A capture clock 500 ppm slow against the link's (the most NTP slews a clock by), for 10 min
+ * at 30 fps: 0.3 s behind in the end, and every track still drives. The clock goes 33 ms a
+ * turn here (tracks come every 33 ms, so no deadline falls between). */
+static void test_clock_drift_followed(void **st)
+{
+    fx_t *f = *st;
+    int32_t seq = 100;
+    double cap = 9000000;
+    for (int i = 0; i < 10 * 60 * 30; i++) {
+        publish_frame(f, seq++, (int64_t)cap);
+        fake_now += 33000;
+        assert_int_equal(dlink_poll(f->link, 0), DLINK_OK);
+        drain(f);
+        cap += 33000 * (1 - 500e-6);
+    }
+    assert_int_equal(dlink_counters(f->link)->tracks_stale, 0);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 0);
+    assert_false(dlink_stopped(f->link));
+}
+
 /* A value out of range stops the robot at once; finite values back in range resume. */
 static void test_out_of_range_stops(void **st)
 {
@@ -755,6 +798,8 @@ DRL_TEST_MAIN(NULL, NULL,
     ONBOARD_CASE(test_restart_costs_one_track),
     ONBOARD_CASE(test_restart_lookalike_while_live_refused),
     ONBOARD_CASE(test_stop_flood_rate_limited),
+    ONBOARD_CASE(test_latency_creep_refused),
+    ONBOARD_CASE(test_clock_drift_followed),
     ONBOARD_CASE(test_malformed_dropped_and_counted),
     ONBOARD_CASE(test_reconnect),
     ONBOARD_CASE(test_onboard_reply_integrates_vw),

@@ -16,7 +16,13 @@
 #include "sim/ballpush_state.h"
 #include "drl_channels.h"
 
-#define DLINK_LAT_WINDOW 64 /* tracks whose latencies give the base (about 2 s at 30 fps) */
+/* The latency base: the smallest latency (receive time - capture time) of the accepted tracks
+ * since the base was set, allowed to rise by this much per second since that track: a capture
+ * clock that runs slow against the link's (two hosts' clocks while NTP slews one, up to 500
+ * ppm) is followed; a latency that grows faster (a queue filling up, a stream falling behind)
+ * is refused once it is max_frame_age_s above the base. A window of recent latencies instead
+ * let a latency that grew by less than max_frame_age_s per window drift behind without end. */
+#define DLINK_DRIFT_PPM 1000
 /* A bad track while the robot is already stopped sends a stop again only this long after the
  * last one (the timer repeats it every stop_repeat_s anyway): a flood of bad tracks is not a
  * flood of stop frames on the serial line. */
@@ -54,8 +60,7 @@ struct dlink {
     int64_t ref_frame_utime;
     int64_t ref_us; /* when the reference arrived */
     int said_refusing;
-    int64_t lat[DLINK_LAT_WINDOW];
-    int nlat, lat_pos;
+    int64_t lat_min, lat_min_us; /* the latency base and when it was set */
 
     int pending;          /* a STATE frame waits for its reply */
     uint8_t pending_seq;
@@ -244,20 +249,18 @@ static int track_in_range(const dlink_t *l, const drl_track_t *m)
            fabs(m->ball_y) <= hy && fabs(m->robot_theta) <= 12.6 /* 4 pi: any sane angle */;
 }
 
-/* The reference becomes m, and the latency window holds m's latency alone: a new base, the
- * whole window emptied (its slots and its cursor), not only its count. */
+/* The reference becomes m, and the latency base m's latency alone: nothing of the old stream's
+ * latencies is left (a window whose count was reset but not its slots once compared a restarted
+ * tracker's latencies with the old stream's and refused it for ever). */
 static void new_base(dlink_t *l, const drl_track_t *m, int64_t t)
 {
-    l->nlat = 0;
-    l->lat_pos = 0;
     l->have_ref = 1;
     l->ref_seq = m->frame_seq;
     l->ref_processed = m->frames_processed;
     l->ref_frame_utime = m->frame_utime;
     l->ref_us = t;
-    l->lat[0] = t - m->frame_utime;
-    l->nlat = 1;
-    l->lat_pos = 1;
+    l->lat_min = t - m->frame_utime;
+    l->lat_min_us = t;
 }
 
 static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
@@ -266,17 +269,14 @@ static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
     l->ref_processed = m->frames_processed;
     l->ref_frame_utime = m->frame_utime;
     l->ref_us = t;
-    l->lat[l->lat_pos] = t - m->frame_utime;
-    l->lat_pos = (l->lat_pos + 1) % DLINK_LAT_WINDOW;
-    if (l->nlat < DLINK_LAT_WINDOW)
-        l->nlat++;
     l->said_refusing = 0;
 }
 
 /* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
  * forward from the reference's; 2 if it arrived more than max_frame_age_s later than the
- * quickest of the accepted tracks did (latency = receive time - capture time: the capture
- * clock may have any origin, only its rate is taken to be the link's).
+ * latency base says (the quickest accepted track since the base was set, plus 0.1 % of the time
+ * since it; latency = receive time - capture time: the capture clock may have any origin, and
+ * its rate is taken to be the link's within 0.1 %).
  * A refused track never becomes the reference, so no number of stale tracks in a row lets one
  * of them drive. The one way to a new reference is an explicit re-synchronisation: a track
  * from a restarted tracker (frames_processed, counted since the tracker started, below the
@@ -307,12 +307,14 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
         }
         return 1;
     }
-    int64_t lat = t - m->frame_utime, best = lat;
-    for (int i = 0; i < l->nlat; i++)
-        if (l->lat[i] < best)
-            best = l->lat[i];
-    if (l->cfg.max_frame_age_s > 0 && lat - best > us(l->cfg.max_frame_age_s))
+    int64_t lat = t - m->frame_utime;
+    int64_t base = l->lat_min + (t - l->lat_min_us) * DLINK_DRIFT_PPM / 1000000;
+    if (l->cfg.max_frame_age_s > 0 && lat - base > us(l->cfg.max_frame_age_s))
         return 2;
+    if (lat < base) {
+        l->lat_min = lat;
+        l->lat_min_us = t;
+    }
     accept_track(l, m, t);
     return 0;
 }

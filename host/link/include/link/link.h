@@ -36,8 +36,9 @@
  * Order and age: a track whose frame number or capture time is behind the last accepted
  *   track's (a replayed, reordered or jumped-back frame) is refused and the robot stopped
  *   (reason STALE, counted in tracks_backwards), as is a track that arrived more than
- *   max_frame_age_s later than the quickest of the last 64 accepted ones did (latency = receive
- *   time - frame_utime; the capture clock may have any origin: a camera's wall time, a
+ *   max_frame_age_s later than the quickest accepted one since the latency base was set did
+ *   (latency = receive time - frame_utime; the base may rise by 0.1 % of the time since that
+ *   track, for clock drift; the capture clock may have any origin: a camera's wall time, a
  *   video's, drl-field's; counted in tracks_stale). A refused track never becomes the
  *   reference, so a stream behind the last accepted track never drives, however many of its
  *   tracks come in order. The one way back is an explicit re-synchronisation (tracks_resync):
