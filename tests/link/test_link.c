@@ -188,6 +188,7 @@ static fx_t *fx_new_opts(int mode, const char *policy, int wheel_frames)
     c.mode = mode;
     c.policy_path = policy;
     c.clock = fake_clock;
+    c.wall_clock = fake_clock; /* the tracker's stamps (utime) are fake_now when fresh */
     c.wheel_frames = wheel_frames;
     assert_int_equal(dlink_create(&c, f->lcm, &f->link), DLINK_OK);
     run_ms(f, 5);
@@ -334,13 +335,14 @@ static void test_stale_stops_and_resumes(void **st)
     assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 1);
 }
 
-/* A track with given frame number, capture time and tracker's count of processed frames
- * (robot and ball seen, on the field). */
-static void publish_frame_n(fx_t *f, int32_t seq, int64_t frame_utime, int32_t processed)
+/* A track with given frame number, capture time, tracker's count of processed frames and
+ * tracker's stamp (robot and ball seen, on the field). */
+static void publish_frame_u(fx_t *f, int32_t seq, int64_t frame_utime, int32_t processed,
+                            int64_t utime)
 {
     drl_track_t m;
     memset(&m, 0, sizeof m);
-    m.utime = fake_now;
+    m.utime = utime;
     m.frame_utime = frame_utime;
     m.frame_seq = seq;
     m.robot_seen = 1;
@@ -351,6 +353,11 @@ static void publish_frame_n(fx_t *f, int32_t seq, int64_t frame_utime, int32_t p
     m.ball_x = 0.55;
     m.frames_processed = processed;
     assert_int_equal(drl_track_t_publish(f->lcm, "DRL_TRACK", &m), 0);
+}
+
+static void publish_frame_n(fx_t *f, int32_t seq, int64_t frame_utime, int32_t processed)
+{
+    publish_frame_u(f, seq, frame_utime, processed, fake_now);
 }
 
 static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
@@ -479,6 +486,29 @@ static void test_restart_costs_one_track(void **st)
     assert_int_equal(dlink_counters(f->link)->tracks_backwards, 1);
     assert_int_equal(dlink_counters(f->link)->tracks_stale, 0);
     assert_int_equal(dlink_counters(f->link)->tracks_resync, 1);
+}
+
+/* The beginning of an old recording replayed after the live stream fell silent: its counts
+ * look like a restarted tracker's, but its stamps (utime) are 10 s old, as a replay keeps them:
+ * no re-synchronisation, not one of its tracks drives. */
+static void test_replayed_start_after_silence_never_drives(void **st)
+{
+    fx_t *f = *st;
+    const int64_t origin = 5000000;
+    int32_t seq = 40000;
+    live_stream(f, &seq, origin, 25);
+    run_ms(f, 300);
+    assert_true(dlink_stopped(f->link));
+    f->bad_lo = 0;
+    f->bad_hi = 29;
+    for (int i = 0; i < 30; i++) {
+        publish_frame_u(f, i, fake_now + origin - 10000000, i + 1, fake_now - 10000000);
+        run_ms(f, 33);
+        assert_true(dlink_stopped(f->link));
+    }
+    assert_int_equal(f->bad_valid, 0);
+    assert_int_equal(dlink_counters(f->link)->tracks_resync, 0);
+    assert_int_equal(dlink_counters(f->link)->tracks_backwards, 30);
 }
 
 /* A track that looks like a restart while the old stream is still live (not silent for
@@ -797,6 +827,7 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_interleaved_replay_never_drives),
     ONBOARD_CASE(test_restart_costs_one_track),
     ONBOARD_CASE(test_restart_lookalike_while_live_refused),
+    ONBOARD_CASE(test_replayed_start_after_silence_never_drives),
     ONBOARD_CASE(test_stop_flood_rate_limited),
     ONBOARD_CASE(test_latency_creep_refused),
     ONBOARD_CASE(test_clock_drift_followed),

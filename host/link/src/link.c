@@ -77,6 +77,14 @@ static int64_t clock_mono(void *ctx)
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
+static int64_t clock_wall(void *ctx)
+{
+    (void)ctx;
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
 static int64_t now_us(const dlink_t *l) { return l->cfg.clock(l->cfg.clock_ctx); }
 static int64_t us(double s) { return (int64_t)llround(s * 1e6); }
 
@@ -281,10 +289,12 @@ static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
  * of them drive. The one way to a new reference is an explicit re-synchronisation: a track
  * from a restarted tracker (frames_processed, counted since the tracker started, below the
  * reference's, or a frame number below it, either among a stream's first DLINK_RESYNC_FRAMES)
- * once the old stream has been silent for stale_s (it is gone; the robot is stopped by then).
- * That track is refused too and becomes the reference and the whole latency base, so a
- * restart costs one track. What this cannot tell from a restart: the beginning of an old
- * recording replayed after the live stream fell silent for stale_s. */
+ * once the old stream has been silent for stale_s (it is gone; the robot is stopped by then),
+ * and stamped now: its utime (the tracker's wall clock when it finished the frame) within
+ * max_frame_age_s of the link's wall clock (unless the age check is off), which the beginning
+ * of an old recording replayed (its messages as they were, old stamps) is not. That track is
+ * refused too and becomes the reference and the whole latency base, so a restart costs one
+ * track. */
 static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
 {
     if (!l->have_ref) {
@@ -301,7 +311,13 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
                          m->frames_processed < l->ref_processed) ||
                         (m->frame_seq >= 0 && m->frame_seq < DLINK_RESYNC_FRAMES &&
                          m->frame_seq < l->ref_seq);
-        if (restarted && t - l->ref_us > us(l->cfg.stale_s)) {
+        int64_t skew = l->cfg.wall_clock(l->cfg.wall_clock_ctx) - m->utime;
+        int stamped_now = l->cfg.max_frame_age_s <= 0 || llabs(skew) <= us(l->cfg.max_frame_age_s);
+        if (restarted && !stamped_now && l->cfg.verbose && !l->said_refusing)
+            fprintf(stderr, "drl-link: frame %d looks like a restarted tracker's but was stamped "
+                    "%.3f s %s the link's wall clock (a replay?): not re-synchronising\n",
+                    (int)m->frame_seq, fabs((double)skew) / 1e6, skew > 0 ? "behind" : "ahead of");
+        if (restarted && stamped_now && t - l->ref_us > us(l->cfg.stale_s)) {
             new_base(l, m, t);
             l->cnt.tracks_resync++;
         }
@@ -499,6 +515,8 @@ int dlink_create(const dlink_config_t *cfg, lcm_t *lcm, dlink_t **out)
     l->cfg = *cfg;
     if (!l->cfg.clock)
         l->cfg.clock = clock_mono;
+    if (!l->cfg.wall_clock)
+        l->cfg.wall_clock = clock_wall;
     l->lcm = lcm;
     l->last_good_us = -1;
     l->stopped = 1; /* no tracking yet */

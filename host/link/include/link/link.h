@@ -43,8 +43,10 @@
  *   reference, so a stream behind the last accepted track never drives, however many of its
  *   tracks come in order. The one way back is an explicit re-synchronisation (tracks_resync):
  *   a track of a restarted tracker (frames_processed or frame_seq among a stream's first 64 and
- *   below the reference's) after the old stream has been silent for stale_s; it is refused
- *   and becomes the reference and the whole latency base, so a restart costs one track.
+ *   below the reference's, its utime within max_frame_age_s of the link's wall clock when the
+ *   age check is on: a replayed recording keeps its old stamps) after the old stream has been
+ *   silent for stale_s; it is refused and becomes the reference and the whole latency base,
+ *   so a restart costs one track.
  *   While the robot is stopped, a refused track re-sends the stop at most every 50 ms.
  * Serial port and protocol: robot/client.h (host/robot); a hang-up closes the port and it is
  *   reopened every 200 ms until the device is back; its input is flushed on every open.
@@ -98,6 +100,8 @@ typedef struct {
     int verbose;               /* 1: port events (waiting, gone, reopened) on stderr; default 0 */
     dlink_clock_fn clock;      /* NULL: CLOCK_MONOTONIC */
     void *clock_ctx;
+    dlink_clock_fn wall_clock; /* NULL: CLOCK_REALTIME (drl-track's utime is gettimeofday) */
+    void *wall_clock_ctx;
     ballpush_preset_t preset;  /* the ball-pushing numbers (target, ranges, wheelbase) */
 } dlink_config_t;
 
