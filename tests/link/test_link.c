@@ -367,7 +367,7 @@ static void publish_frame(fx_t *f, int32_t seq, int64_t frame_utime)
 
 /* A replayed frame (its number and capture time behind the last accepted one's) stops the
  * robot at once; so do the frames after it that are in order among themselves but still behind
- * the last accepted one; the next frame past it resumes. */
+ * the last accepted one; the next frame past it resumes (50 ms after the last refused one). */
 static void test_backwards_track_stops(void **st)
 {
     fx_t *f = *st;
@@ -392,6 +392,7 @@ static void test_backwards_track_stops(void **st)
     run_ms(f, 1);
     assert_int_equal(dlink_counters(f->link)->tracks_backwards, 3);
     assert_true(dlink_stopped(f->link));
+    run_ms(f, 50); /* clean for 50 ms */
     publish_frame(f, 105, fake_now + origin);
     run_ms(f, 1);
     assert_false(dlink_stopped(f->link));
@@ -409,8 +410,9 @@ static void live_stream(fx_t *f, int32_t *seq, int64_t origin, int n)
 /* Streams that go back in time, 30 tracks each, after a live one: not one of their tracks
  * drives (no valid state, no STATE frame), however long they go on in order among
  * themselves. kind 0: capture times jump back 0.5 s (frame numbers go on); 1: the live stream's
- * earlier part replayed 10 s behind; 2: that replay interleaved with the live stream, which
- * keeps driving. */
+ * earlier part replayed 10 s behind; 2: that replay interleaved with the live stream: the
+ * robot stays stopped (a good track resumes only 50 ms after the last refused one) and the
+ * stops on the line are one per 50 ms at most, not one per replayed track. */
 static void replay_case(int kind)
 {
     fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
@@ -423,20 +425,17 @@ static void replay_case(int kind)
     f->bad_lo = kind == 0 ? seq : rseq;
     f->bad_hi = kind == 0 ? seq + 29 : rseq + 29;
     size_t from = f->nrx;
-    int live_driven = 0;
     for (int i = 0; i < 30; i++) {
         if (kind == 2) {
-            int before = f->nstates;
             publish_frame(f, seq++, fake_now + origin);
             run_ms(f, 16);
-            live_driven += f->nstates == before + 1 && f->last_state.valid;
+            assert_int_equal(dlink_stopped(f->link), i > 0);
         }
         if (kind == 0)
             seq++;
         publish_frame(f, rseq++, fake_now + origin - back);
         run_ms(f, kind == 2 ? 17 : 33);
-        if (kind != 2)
-            assert_true(dlink_stopped(f->link));
+        assert_true(dlink_stopped(f->link));
     }
     assert_int_equal(f->bad_valid, 0);
     /* the jumped-back capture times pass the last accepted one's after 0.5 s: from then on
@@ -445,10 +444,12 @@ static void replay_case(int kind)
     assert_int_equal(c->tracks_backwards + c->tracks_stale, 30);
     assert_int_equal(c->tracks_stale, kind == 0 ? 15 : 0);
     assert_int_equal(c->tracks_resync, 0);
-    if (kind != 2)
-        assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 0);
-    else
-        assert_int_equal(live_driven, 30);
+    size_t first_stop = from;
+    while (first_stop + 3 <= f->nrx && memcmp(f->rx + first_stop, "[s]", 3))
+        first_stop++;
+    assert_int_equal(count_frames(f, first_stop, PROTO_T_STATE, NULL, NULL), 0);
+    /* 30 tracks 33 ms apart: about 1 s, a stop per 50 ms at most */
+    assert_true(count_str(f, from, "[s]") <= 21);
     fx_free(f);
 }
 
@@ -512,7 +513,8 @@ static void test_replayed_start_after_silence_never_drives(void **st)
 }
 
 /* A track that looks like a restart while the old stream is still live (not silent for
- * stale_s) does not re-synchronise: the old stream goes on driving, the "restart" never does. */
+ * stale_s) does not re-synchronise: the "restart" never drives (nor, while it interleaves, the
+ * old stream: a good track resumes only 50 ms after the last refused one). */
 static void test_restart_lookalike_while_live_refused(void **st)
 {
     fx_t *f = *st;
@@ -526,7 +528,7 @@ static void test_restart_lookalike_while_live_refused(void **st)
         run_ms(f, 16);
         publish_frame(f, seq++, fake_now + origin);
         run_ms(f, 17);
-        assert_false(dlink_stopped(f->link));
+        assert_true(dlink_stopped(f->link));
     }
     assert_int_equal(f->bad_valid, 0);
     assert_int_equal(dlink_counters(f->link)->tracks_resync, 0);
@@ -550,6 +552,32 @@ static void test_stop_flood_rate_limited(void **st)
     int stops = count_str(f, from, "[s]");
     print_message("%d stops for 2000 bad tracks in 200 ms\n", stops);
     assert_true(stops >= 4 && stops <= 5);
+}
+
+/* Good and NaN tracks alternating, one each a millisecond for 200 ms (a tracker that emits NaN
+ * every other frame): the robot stays stopped, and again one stop per 50 ms, not a stop and a
+ * resume (MODE and STATE frames) per pair. */
+static void test_alternating_flood_rate_limited(void **st)
+{
+    fx_t *f = *st;
+    good_tracks(f, 3);
+    assert_false(dlink_stopped(f->link));
+    size_t from = f->nrx;
+    for (int ms = 0; ms < 200; ms++) {
+        publish_track(f, NAN, 0.0, 0.0, 0.55, 0.0, 1);
+        good_track(f);
+        run_ms(f, 1);
+        assert_true(dlink_stopped(f->link));
+    }
+    int stops = count_str(f, from, "[s]");
+    assert_true(stops >= 4 && stops <= 5);
+    assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 0);
+    assert_int_equal(count_frames(f, from, PROTO_T_MODE, NULL, NULL), 0);
+    run_ms(f, 50); /* clean for 50 ms: the next good track drives */
+    good_track(f);
+    run_ms(f, 1);
+    assert_false(dlink_stopped(f->link));
+    assert_int_equal(count_frames(f, from, PROTO_T_STATE, NULL, NULL), 1);
 }
 
 /* A frame that arrives far later than its capture time says (against the quickest recent
@@ -625,7 +653,8 @@ static void test_clock_drift_followed(void **st)
     assert_false(dlink_stopped(f->link));
 }
 
-/* A value out of range stops the robot at once; finite values back in range resume. */
+/* A value out of range stops the robot at once; finite values back in range resume, once the
+ * tracks have been clean for 50 ms. */
 static void test_out_of_range_stops(void **st)
 {
     fx_t *f = *st;
@@ -636,6 +665,11 @@ static void test_out_of_range_stops(void **st)
     publish_track(f, NAN, 0.0, 0.0, 0.55, 0.0, 1);
     run_until_stopped_once(f, from, 1);
     assert_int_equal(f->last_cmd.reason, DRL_CMD_T_REASON_RANGE);
+    /* a good track within 50 ms of the bad one does not resume yet; one after does */
+    good_track(f);
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    run_ms(f, 49);
     good_track(f);
     run_ms(f, 1);
     assert_false(dlink_stopped(f->link));
@@ -829,6 +863,7 @@ DRL_TEST_MAIN(NULL, NULL,
     ONBOARD_CASE(test_restart_lookalike_while_live_refused),
     ONBOARD_CASE(test_replayed_start_after_silence_never_drives),
     ONBOARD_CASE(test_stop_flood_rate_limited),
+    ONBOARD_CASE(test_alternating_flood_rate_limited),
     ONBOARD_CASE(test_latency_creep_refused),
     ONBOARD_CASE(test_clock_drift_followed),
     ONBOARD_CASE(test_malformed_dropped_and_counted),

@@ -27,6 +27,11 @@
  * last one (the timer repeats it every stop_repeat_s anyway): a flood of bad tracks is not a
  * flood of stop frames on the serial line. */
 #define DLINK_STOP_MIN_GAP_US 50000
+/* After a refused track the robot resumes only on a good track this long after it: tracks
+ * alternating good and bad (a stale stream interleaved with the live one, a tracker emitting
+ * NaN every other frame) keep it stopped, instead of a stop and a resume (MODE and STATE
+ * frames) for every pair of them on the serial line. */
+#define DLINK_RESUME_CLEAN_US 50000
 /* The stale stop is due this long before stale_s has passed since the last good track: poll()
  * counts in whole milliseconds and the wake-up comes a little late, so the stop is on the line
  * within stale_s. */
@@ -47,6 +52,7 @@ struct dlink {
     int stopped;
     int64_t last_stop_us;
     int64_t last_good_us; /* -1: never */
+    int64_t last_bad_us;  /* the last refused or out-of-range track; -1: none */
     int64_t next_decision_us;
     double vw;
     int need_mode;
@@ -281,7 +287,8 @@ static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
 }
 
 /* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
- * forward from the reference's; 2 if it arrived more than max_frame_age_s later than the
+ * forward from the reference's (3: and it re-synchronised to a restarted tracker, see below);
+ * 2 if it arrived more than max_frame_age_s later than the
  * latency base says (the quickest accepted track since the base was set, plus 0.1 % of the time
  * since it; latency = receive time - capture time: the capture clock may have any origin, and
  * its rate is taken to be the link's within 0.1 %).
@@ -320,6 +327,7 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
         if (restarted && stamped_now && t - l->ref_us > us(l->cfg.stale_s)) {
             new_base(l, m, t);
             l->cnt.tracks_resync++;
+            return 3;
         }
         return 1;
     }
@@ -360,21 +368,27 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     int seen = m.robot_seen && m.ball_seen;
     int order = track_order(l, &m, t);
     if (order) {
-        if (order == 1)
+        if (order != 2)
             l->cnt.tracks_backwards++;
         else
             l->cnt.tracks_stale++;
-        if (l->cfg.verbose && !l->said_refusing)
+        if (l->cfg.verbose && order == 3)
+            fprintf(stderr, "drl-link: frame %d starts a new stream (a restarted tracker): "
+                    "re-synchronised, the next track drives\n", (int)m.frame_seq);
+        else if (l->cfg.verbose && !l->said_refusing)
             fprintf(stderr, "drl-link: frame %d refused (%s); the robot stays stopped until tracks "
                     "come in order and on time again (or from a restarted tracker)\n", (int)m.frame_seq,
-                    order == 1 ? "number or capture time behind the last accepted one's"
+                    order != 2 ? "number or capture time behind the last accepted one's"
                                : "arrived late for its capture time");
         l->said_refusing = 1;
+        if (order != 3) /* a re-synchronisation holds nothing back: the next track drives */
+            l->last_bad_us = t;
         stop_for_track(l, t, DLINK_REASON_STALE);
     } else if (!seen) {
         l->cnt.tracks_lost++;
     } else if (!track_in_range(l, &m)) {
         l->cnt.tracks_range++;
+        l->last_bad_us = t;
         stop_for_track(l, t, DLINK_REASON_RANGE);
     } else {
         field_pose_t robot = {m.robot_x, m.robot_y, m.robot_theta};
@@ -382,7 +396,8 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
         field_point_t target = {l->cfg.preset.target_x, l->cfg.preset.target_y};
         ballpush_state_t s = ballpush_state_compute(&robot, &ball, &target);
         l->last_good_us = t;
-        if (l->stopped) {
+        int held = l->last_bad_us >= 0 && t - l->last_bad_us < DLINK_RESUME_CLEAN_US;
+        if (l->stopped && !held) {
             /* Resume: the stopped robot is not turning, and the firmware's own integrator is
              * reset by the MODE frame that goes before the next STATE. */
             l->stopped = 0;
@@ -398,7 +413,7 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
         st.phi = s.phi;
         st.v_w = l->vw;
         memcpy(st.x, x, sizeof st.x);
-        if (t >= l->next_decision_us && robot_port_is_open(&l->robot.port)) {
+        if (!l->stopped && t >= l->next_decision_us && robot_port_is_open(&l->robot.port)) {
             st.decision = 1;
             int64_t step = us(l->cfg.period_s - l->cfg.period_slack_s);
             l->next_decision_us = t + (step > 0 ? step : 0);
@@ -519,6 +534,7 @@ int dlink_create(const dlink_config_t *cfg, lcm_t *lcm, dlink_t **out)
         l->cfg.wall_clock = clock_wall;
     l->lcm = lcm;
     l->last_good_us = -1;
+    l->last_bad_us = -1;
     l->stopped = 1; /* no tracking yet */
     if (robot_client_init(&l->robot, cfg->port, cfg->baud) != ROBOT_OK) {
         fprintf(stderr, "drl-link: bad port path or baud rate %d\n", cfg->baud);

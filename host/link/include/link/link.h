@@ -32,7 +32,8 @@
  *   the line within stale_s; reason STALE), at once
  *   on an out-of-range value, on every (re)open of the serial port, and by dlink_shutdown();
  *   while stopped it is repeated every stop_repeat_s and no decision is taken. The first good
- *   track after a stop resumes control from v_w = 0 (the stopped robot is not turning).
+ *   track after a stop (50 ms after the last bad track, if one caused it) resumes control from
+ *   v_w = 0 (the stopped robot is not turning).
  * Order and age: a track whose frame number or capture time is behind the last accepted
  *   track's (a replayed, reordered or jumped-back frame) is refused and the robot stopped
  *   (reason STALE, counted in tracks_backwards), as is a track that arrived more than
@@ -47,7 +48,9 @@
  *   age check is on: a replayed recording keeps its old stamps) after the old stream has been
  *   silent for stale_s; it is refused and becomes the reference and the whole latency base,
  *   so a restart costs one track.
- *   While the robot is stopped, a refused track re-sends the stop at most every 50 ms.
+ *   While the robot is stopped, a refused track re-sends the stop at most every 50 ms, and a
+ *   good track resumes only 50 ms after the last refused or out-of-range one (tracks
+ *   alternating good and bad keep the robot stopped, with a stop per 50 ms on the line).
  * Serial port and protocol: robot/client.h (host/robot); a hang-up closes the port and it is
  *   reopened every 200 ms until the device is back; its input is flushed on every open.
  * Time: every deadline uses the injected clock (microseconds, monotonic); utime fields of the
