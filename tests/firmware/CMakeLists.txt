@@ -26,7 +26,7 @@ set_target_properties(flood_avrsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_dependencies(flood_avrsim drl-avrsim drl_fw_avr)
 add_test(NAME test_firmware_flood_avrsim
          COMMAND flood_avrsim ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
-                 ${CMAKE_BINARY_DIR}/tests/firmware_flood 15000)
+                 ${CMAKE_BINARY_DIR}/tests/firmware_flood 15000 ${DRL_TIMEOUT_SCALE})
 math(EXPR timeout "90 * ${DRL_TIMEOUT_SCALE}")
 set_tests_properties(test_firmware_flood_avrsim PROPERTIES LABELS "integration;firmware;robot"
                      TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")

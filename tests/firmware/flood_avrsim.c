@@ -8,7 +8,8 @@
  * model (the pty's buffer, about 19 KB, and drl-avrsim's own 4 KB) took 2 s to reach the
  * firmware, every later frame waiting behind them.
  *
- *   flood_avrsim BIN_DIR FIRMWARE.elf WORK_DIR [STOPS]   exit 0 on success */
+ *   flood_avrsim BIN_DIR FIRMWARE.elf WORK_DIR [STOPS [BOUND_S]]   exit 0 on success
+ * BOUND_S (default 1) is the answer's bound: the sanitizer tree gives more. */
 #define _XOPEN_SOURCE 700
 #include <errno.h>
 #include <fcntl.h>
@@ -100,6 +101,11 @@ int main(int argc, char **argv)
     }
     const char *bin = argv[1], *elf = argv[2], *work = argv[3];
     long stops = argc > 4 ? strtol(argv[4], NULL, 10) : 15000;
+    double bound = argc > 5 ? strtod(argv[5], NULL) : 1.0;
+    if (stops < 1 || !(bound > 0 && bound < 60)) {
+        fprintf(stderr, "flood_avrsim: STOPS must be >= 1 and BOUND_S in (0, 60)\n");
+        return 2;
+    }
     mkdir(work, 0755);
     char sim[512], link[512], errf[512];
     snprintf(sim, sizeof sim, "%s/drl-avrsim", bin);
@@ -160,13 +166,13 @@ int main(int argc, char **argv)
         }
     }
     double t1 = now_s();
-    double after = ask(fd, 5);
+    double after = ask(fd, 5 * bound);
     printf("%ld stops in %.2f s; [?] answered %.1f ms before, %.1f ms after the flood%s\n", stops,
-           t1 - t0, before * 1e3, after * 1e3, after < 0 ? " (no answer in 5 s)" : "");
-    rc = after >= 0 && after <= 1.0 ? 0 : 1;
+           t1 - t0, before * 1e3, after * 1e3, after < 0 ? " (no answer)" : "");
+    rc = after >= 0 && after <= bound ? 0 : 1;
     if (rc)
-        fprintf(stderr, "FAIL: the robot answered %s after the flood (at most 1 s)\n",
-                after < 0 ? "nothing within 5 s" : "too late");
+        fprintf(stderr, "FAIL: the robot answered %s after the flood (at most %g s)\n",
+                after < 0 ? "nothing" : "too late", bound);
 done:
     if (fd >= 0)
         close(fd);
