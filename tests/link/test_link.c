@@ -653,6 +653,28 @@ static void test_clock_drift_followed(void **st)
     assert_false(dlink_stopped(f->link));
 }
 
+/* Time stamps at the ends of int64 (a corrupt or hostile track) are handled without overflow
+ * (the sanitizer tree checks) and none of those behind the last accepted track drives. */
+static void test_extreme_stamps(void **st)
+{
+    fx_t *f = *st;
+    int32_t seq = 100;
+    live_stream(f, &seq, 0, 5);
+    f->bad_lo = 1000;
+    f->bad_hi = 1003;
+    publish_frame_u(f, 1000, INT64_MIN, 1, INT64_MIN); /* in order by number, capture far behind */
+    run_ms(f, 60);
+    publish_frame_u(f, 1001, INT64_MIN, 1, INT64_MAX);
+    run_ms(f, 200);
+    publish_frame_u(f, 1002, INT64_MIN + 1, 2, INT64_MIN);
+    run_ms(f, 200);
+    publish_frame_u(f, 3, INT64_MIN, 3, INT64_MAX); /* a "restart" stamped absurdly */
+    run_ms(f, 5);
+    assert_int_equal(f->bad_valid, 0);
+    assert_int_equal(dlink_counters(f->link)->tracks_resync, 0);
+    assert_true(dlink_stopped(f->link));
+}
+
 /* A value out of range stops the robot at once; finite values back in range resume, once the
  * tracks have been clean for 50 ms. */
 static void test_out_of_range_stops(void **st)
@@ -865,6 +887,7 @@ DRL_TEST_MAIN(NULL, NULL,
     ONBOARD_CASE(test_stop_flood_rate_limited),
     ONBOARD_CASE(test_alternating_flood_rate_limited),
     ONBOARD_CASE(test_latency_creep_refused),
+    ONBOARD_CASE(test_extreme_stamps),
     ONBOARD_CASE(test_clock_drift_followed),
     ONBOARD_CASE(test_malformed_dropped_and_counted),
     ONBOARD_CASE(test_reconnect),

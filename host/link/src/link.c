@@ -263,6 +263,15 @@ static int track_in_range(const dlink_t *l, const drl_track_t *m)
            fabs(m->ball_y) <= hy && fabs(m->robot_theta) <= 12.6 /* 4 pi: any sane angle */;
 }
 
+/* a - b, saturated: a track's time stamps come from outside and may be anything. */
+static int64_t sub_sat(int64_t a, int64_t b)
+{
+    int64_t d;
+    if (__builtin_sub_overflow(a, b, &d))
+        return b < 0 ? INT64_MAX : INT64_MIN;
+    return d;
+}
+
 /* The reference becomes m, and the latency base m's latency alone: nothing of the old stream's
  * latencies is left (a window whose count was reset but not its slots once compared a restarted
  * tracker's latencies with the old stream's and refused it for ever). */
@@ -273,7 +282,7 @@ static void new_base(dlink_t *l, const drl_track_t *m, int64_t t)
     l->ref_processed = m->frames_processed;
     l->ref_frame_utime = m->frame_utime;
     l->ref_us = t;
-    l->lat_min = t - m->frame_utime;
+    l->lat_min = sub_sat(t, m->frame_utime);
     l->lat_min_us = t;
 }
 
@@ -318,8 +327,9 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
                          m->frames_processed < l->ref_processed) ||
                         (m->frame_seq >= 0 && m->frame_seq < DLINK_RESYNC_FRAMES &&
                          m->frame_seq < l->ref_seq);
-        int64_t skew = l->cfg.wall_clock(l->cfg.wall_clock_ctx) - m->utime;
-        int stamped_now = l->cfg.max_frame_age_s <= 0 || llabs(skew) <= us(l->cfg.max_frame_age_s);
+        int64_t skew = sub_sat(l->cfg.wall_clock(l->cfg.wall_clock_ctx), m->utime);
+        int64_t lim = us(l->cfg.max_frame_age_s);
+        int stamped_now = l->cfg.max_frame_age_s <= 0 || (skew <= lim && skew >= -lim);
         if (restarted && !stamped_now && l->cfg.verbose && !l->said_refusing)
             fprintf(stderr, "drl-link: frame %d looks like a restarted tracker's but was stamped "
                     "%.3f s %s the link's wall clock (a replay?): not re-synchronising\n",
@@ -331,9 +341,11 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
         }
         return 1;
     }
-    int64_t lat = t - m->frame_utime;
-    int64_t base = l->lat_min + (t - l->lat_min_us) * DLINK_DRIFT_PPM / 1000000;
-    if (l->cfg.max_frame_age_s > 0 && lat - base > us(l->cfg.max_frame_age_s))
+    int64_t lat = sub_sat(t, m->frame_utime);
+    int64_t base;
+    if (__builtin_add_overflow(l->lat_min, (t - l->lat_min_us) * DLINK_DRIFT_PPM / 1000000, &base))
+        base = INT64_MAX;
+    if (l->cfg.max_frame_age_s > 0 && sub_sat(lat, base) > us(l->cfg.max_frame_age_s))
         return 2;
     if (lat < base) {
         l->lat_min = lat;
