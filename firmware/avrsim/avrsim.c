@@ -8,11 +8,12 @@
  * processor link) is decoded and each change of the wheel command printed ("wheels L R t=MS",
  * simulated ms; the firmware repeats the command on every stop, and a flood of stops printed
  * line by line blocked the simulation once its reader fell behind: it went deaf).
- * The pty is read as fast as it fills, into a queue that holds what a host's serial driver
- * holds in flight (4096 bytes, 0.36 s at 115200 baud); the UART model takes bytes at its baud
- * rate, and what arrives beyond the queue is dropped and counted ("line overrun N bytes" on
- * stderr at exit), as a real line loses it. Before, the pty's own buffer (about 19 KB) queued
- * in front as well, and a flood left seconds of old bytes for every new frame to wait behind.
+ * The pty is read as fast as it fills, into a queue of 1024 bytes (89 ms at 115200 baud, a
+ * USB serial adapter's buffer); the UART model takes bytes at its baud rate, and what arrives
+ * beyond the queue is dropped and counted ("line overrun N bytes" on stderr at exit), as a
+ * real line loses what is sent faster than it carries. Before, the pty's own buffer (about
+ * 19 KB) queued in front as well, and a flood left seconds of old bytes for every new frame to
+ * wait behind.
  * Replies to STATE frames are decoded on their way out and their cycle count (Timer1, measured
  * by the firmware around the decision) printed and summarised at exit ("decisions N cycles
  * mean M min A max B"); --stats writes the summary to FILE too.
@@ -63,7 +64,7 @@ static avr_t *avr;
 static int pty_fd = -1;
 static avr_irq_t *uart0_in;
 static int xon = 1;
-static uint8_t inq[4096];
+static uint8_t inq[1024];
 static size_t inq_head, inq_tail;
 static int quiet;
 static char wline[64];
