@@ -12,7 +12,7 @@ import zlib
 
 import pytest
 
-from conftest import BIN, run
+from conftest import BIN, run, stop_process
 
 PROGRAMS = ["drl-flash", "drl-link", "drl-link-bench", "drl-avrsim", "drl-robot-emu",
             "drl-export", "drl-polgen", "drl-avrprof"]
@@ -160,10 +160,11 @@ def test_flash_refuses_a_policy_too_big_for_a_slot(policies, tmp_path):
 def emu(tmp_path):
     p = subprocess.Popen([str(exe("drl-robot-emu")), "--quiet", "--flash", str(tmp_path / "f.bin")],
                          stdout=subprocess.PIPE, text=True)
-    pty = p.stdout.readline().split()[1]
-    yield pty
-    p.terminate()
-    p.wait(timeout=10)
+    try:
+        pty = p.stdout.readline().split()[1]
+        yield pty
+    finally:
+        stop_process(p)
 
 
 def info(pty):
@@ -177,7 +178,7 @@ def test_flash_wrong_problem_refused_with_both_signatures(policies, emu):
     assert run([exe("drl-flash"), "--quiet", "--port", emu, a], timeout=60).returncode == 0
     crc_a = "%08x" % struct.unpack("<I", a.read_bytes()[-4:])[0]
     r = run([exe("drl-flash"), "--quiet", "--port", emu, tiny], timeout=60)
-    assert r.returncode == 1 and "is for another problem than the robot's" in r.stderr
+    assert r.returncode == 1 and "is for another problem or scheme than the robot's" in r.stderr
     file_line = re.search(r"^  file: +(.*)$", r.stderr, re.M).group(1)
     robot_line = re.search(r"^  robot: +(.*)$", r.stderr, re.M).group(1)
     assert file_line.startswith("tiny/") and "2 dims" in file_line

@@ -16,7 +16,29 @@
 #include "sim/ballpush_state.h"
 #include "drl_channels.h"
 
-#define DLINK_LAT_WINDOW 64 /* tracks whose latencies give the base (about 2 s at 30 fps) */
+/* The latency base: the smallest latency (receive time - capture time) of the accepted tracks
+ * since the base was set, allowed to rise by this much per second since that track: a capture
+ * clock that runs slow against the link's (two hosts' clocks while NTP slews one, up to 500
+ * ppm) is followed; a latency that grows faster (a queue filling up, a stream falling behind)
+ * is refused once it is max_frame_age_s above the base. A window of recent latencies instead
+ * let a latency that grew by less than max_frame_age_s per window drift behind without end. */
+#define DLINK_DRIFT_PPM 1000
+/* A bad track while the robot is already stopped sends a stop again only this long after the
+ * last one (the timer repeats it every stop_repeat_s anyway): a flood of bad tracks is not a
+ * flood of stop frames on the serial line. */
+#define DLINK_STOP_MIN_GAP_US 50000
+/* After a refused track the robot resumes only on a good track this long after it: tracks
+ * alternating good and bad (a stale stream interleaved with the live one, a tracker emitting
+ * NaN every other frame) keep it stopped, instead of a stop and a resume (MODE and STATE
+ * frames) for every pair of them on the serial line. */
+#define DLINK_RESUME_CLEAN_US 50000
+/* The stale stop is due this long before stale_s has passed since the last good track: poll()
+ * counts in whole milliseconds and the wake-up comes a little late, so the stop is on the line
+ * within stale_s. */
+#define DLINK_STALE_GUARD_US 5000
+/* A stream's beginning, for a re-synchronisation: its first frames (about 2 s at 30 fps), by
+ * the tracker's count of processed frames or by the frame number. */
+#define DLINK_RESYNC_FRAMES 64
 
 struct dlink {
     dlink_config_t cfg;
@@ -30,18 +52,21 @@ struct dlink {
     int stopped;
     int64_t last_stop_us;
     int64_t last_good_us; /* -1: never */
+    int64_t last_bad_us;  /* the last refused or out-of-range track; -1: none */
     int64_t next_decision_us;
     double vw;
     int need_mode;
     int was_open, said_waiting;
 
-    /* order and age of tracks: the last track received, and the smallest recent latency
-     * (receive time minus capture time; the capture clock may have any origin) */
-    int have_last;
-    int32_t last_frame_seq;
-    int64_t last_frame_utime;
-    int64_t lat[DLINK_LAT_WINDOW];
-    int nlat, lat_pos;
+    /* order and age of tracks: the reference (the last accepted track, or the first track of
+     * a re-synchronised stream) and the latencies (receive time minus capture time; the
+     * capture clock may have any origin) of the accepted tracks since the last new base */
+    int have_ref;
+    int32_t ref_seq, ref_processed;
+    int64_t ref_frame_utime;
+    int64_t ref_us; /* when the reference arrived */
+    int said_refusing;
+    int64_t lat_min, lat_min_us; /* the latency base and when it was set */
 
     int pending;          /* a STATE frame waits for its reply */
     uint8_t pending_seq;
@@ -55,6 +80,14 @@ static int64_t clock_mono(void *ctx)
     (void)ctx;
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static int64_t clock_wall(void *ctx)
+{
+    (void)ctx;
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
@@ -230,32 +263,104 @@ static int track_in_range(const dlink_t *l, const drl_track_t *m)
            fabs(m->ball_y) <= hy && fabs(m->robot_theta) <= 12.6 /* 4 pi: any sane angle */;
 }
 
+/* a - b, saturated: a track's time stamps come from outside and may be anything. */
+static int64_t sub_sat(int64_t a, int64_t b)
+{
+    int64_t d;
+    if (__builtin_sub_overflow(a, b, &d))
+        return b < 0 ? INT64_MAX : INT64_MIN;
+    return d;
+}
+
+/* The reference becomes m, and the latency base m's latency alone: nothing of the old stream's
+ * latencies is left (a window whose count was reset but not its slots once compared a restarted
+ * tracker's latencies with the old stream's and refused it for ever). */
+static void new_base(dlink_t *l, const drl_track_t *m, int64_t t)
+{
+    l->have_ref = 1;
+    l->ref_seq = m->frame_seq;
+    l->ref_processed = m->frames_processed;
+    l->ref_frame_utime = m->frame_utime;
+    l->ref_us = t;
+    l->lat_min = sub_sat(t, m->frame_utime);
+    l->lat_min_us = t;
+}
+
+static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
+{
+    l->ref_seq = m->frame_seq;
+    l->ref_processed = m->frames_processed;
+    l->ref_frame_utime = m->frame_utime;
+    l->ref_us = t;
+    l->said_refusing = 0;
+}
+
 /* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
- * forward from the previous track's; 2 if it arrived more than max_frame_age_s later than the
- * quickest of the recent tracks did (latency = receive time - capture time: the capture clock
- * may have any origin, only its rate is taken to be the link's). */
+ * forward from the reference's (3: and it re-synchronised to a restarted tracker, see below);
+ * 2 if it arrived more than max_frame_age_s later than the
+ * latency base says (the quickest accepted track since the base was set, plus 0.1 % of the time
+ * since it; latency = receive time - capture time: the capture clock may have any origin, and
+ * its rate is taken to be the link's within 0.1 %).
+ * A refused track never becomes the reference, so no number of stale tracks in a row lets one
+ * of them drive. The one way to a new reference is an explicit re-synchronisation: a track
+ * from a restarted tracker (frames_processed, counted since the tracker started, below the
+ * reference's, or a frame number below it, either among a stream's first DLINK_RESYNC_FRAMES)
+ * once the old stream has been silent for stale_s (it is gone; the robot is stopped by then),
+ * and stamped now: its utime (the tracker's wall clock when it finished the frame) within
+ * max_frame_age_s of the link's wall clock (unless the age check is off), which the beginning
+ * of an old recording replayed (its messages as they were, old stamps) is not. That track is
+ * refused too and becomes the reference and the whole latency base, so a restart costs one
+ * track. */
 static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
 {
-    int backwards = l->have_last && (m->frame_seq <= l->last_frame_seq ||
-                                     m->frame_utime < l->last_frame_utime);
-    l->have_last = 1;
-    l->last_frame_seq = m->frame_seq;
-    l->last_frame_utime = m->frame_utime;
-    if (backwards) {
-        l->nlat = 0; /* a new stream (tracker restart) or a replayed frame: new latency base */
-        return l->cfg.check_order ? 1 : 0;
+    if (!l->have_ref) {
+        new_base(l, m, t);
+        return 0;
     }
-    int64_t lat = t - m->frame_utime, best = lat;
-    for (int i = 0; i < l->nlat; i++)
-        if (l->lat[i] < best)
-            best = l->lat[i];
-    if (l->cfg.max_frame_age_s > 0 && lat - best > us(l->cfg.max_frame_age_s))
+    int backwards = m->frame_seq <= l->ref_seq || m->frame_utime < l->ref_frame_utime;
+    if (backwards) {
+        if (!l->cfg.check_order) {
+            new_base(l, m, t); /* --allow-backwards: any track starts a new base */
+            return 0;
+        }
+        int restarted = (m->frames_processed >= 1 && m->frames_processed <= DLINK_RESYNC_FRAMES &&
+                         m->frames_processed < l->ref_processed) ||
+                        (m->frame_seq >= 0 && m->frame_seq < DLINK_RESYNC_FRAMES &&
+                         m->frame_seq < l->ref_seq);
+        int64_t skew = sub_sat(l->cfg.wall_clock(l->cfg.wall_clock_ctx), m->utime);
+        int64_t lim = us(l->cfg.max_frame_age_s);
+        int stamped_now = l->cfg.max_frame_age_s <= 0 || (skew <= lim && skew >= -lim);
+        if (restarted && !stamped_now && l->cfg.verbose && !l->said_refusing)
+            fprintf(stderr, "drl-link: frame %d looks like a restarted tracker's but was stamped "
+                    "%.3f s %s the link's wall clock (a replay?): not re-synchronising\n",
+                    (int)m->frame_seq, fabs((double)skew) / 1e6, skew > 0 ? "behind" : "ahead of");
+        if (restarted && stamped_now && t - l->ref_us > us(l->cfg.stale_s)) {
+            new_base(l, m, t);
+            l->cnt.tracks_resync++;
+            return 3;
+        }
+        return 1;
+    }
+    int64_t lat = sub_sat(t, m->frame_utime);
+    int64_t base;
+    if (__builtin_add_overflow(l->lat_min, (t - l->lat_min_us) * DLINK_DRIFT_PPM / 1000000, &base))
+        base = INT64_MAX;
+    if (l->cfg.max_frame_age_s > 0 && sub_sat(lat, base) > us(l->cfg.max_frame_age_s))
         return 2;
-    l->lat[l->lat_pos] = lat;
-    l->lat_pos = (l->lat_pos + 1) % DLINK_LAT_WINDOW;
-    if (l->nlat < DLINK_LAT_WINDOW)
-        l->nlat++;
+    if (lat < base) {
+        l->lat_min = lat;
+        l->lat_min_us = t;
+    }
+    accept_track(l, m, t);
     return 0;
+}
+
+/* A refused track (order, age or range) stops the robot; one that comes while it is already
+ * stopped sends the stop again only DLINK_STOP_MIN_GAP_US after the last. */
+static void stop_for_track(dlink_t *l, int64_t t, int reason)
+{
+    if (!l->stopped || t - l->last_stop_us >= DLINK_STOP_MIN_GAP_US)
+        send_stop(l, t, reason);
 }
 
 static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -275,23 +380,36 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     int seen = m.robot_seen && m.ball_seen;
     int order = track_order(l, &m, t);
     if (order) {
-        if (order == 1)
+        if (order != 2)
             l->cnt.tracks_backwards++;
         else
             l->cnt.tracks_stale++;
-        send_stop(l, t, DLINK_REASON_STALE);
+        if (l->cfg.verbose && order == 3)
+            fprintf(stderr, "drl-link: frame %d starts a new stream (a restarted tracker): "
+                    "re-synchronised, the next track drives\n", (int)m.frame_seq);
+        else if (l->cfg.verbose && !l->said_refusing)
+            fprintf(stderr, "drl-link: frame %d refused (%s); the robot stays stopped until tracks "
+                    "come in order and on time again (or from a restarted tracker)\n", (int)m.frame_seq,
+                    order != 2 ? "number or capture time behind the last accepted one's"
+                               : "arrived late for its capture time");
+        l->said_refusing = 1;
+        if (order != 3) /* a re-synchronisation holds nothing back: the next track drives */
+            l->last_bad_us = t;
+        stop_for_track(l, t, DLINK_REASON_STALE);
     } else if (!seen) {
         l->cnt.tracks_lost++;
     } else if (!track_in_range(l, &m)) {
         l->cnt.tracks_range++;
-        send_stop(l, t, DLINK_REASON_RANGE);
+        l->last_bad_us = t;
+        stop_for_track(l, t, DLINK_REASON_RANGE);
     } else {
         field_pose_t robot = {m.robot_x, m.robot_y, m.robot_theta};
         field_point_t ball = {m.ball_x, m.ball_y};
         field_point_t target = {l->cfg.preset.target_x, l->cfg.preset.target_y};
         ballpush_state_t s = ballpush_state_compute(&robot, &ball, &target);
         l->last_good_us = t;
-        if (l->stopped) {
+        int held = l->last_bad_us >= 0 && t - l->last_bad_us < DLINK_RESUME_CLEAN_US;
+        if (l->stopped && !held) {
             /* Resume: the stopped robot is not turning, and the firmware's own integrator is
              * reset by the MODE frame that goes before the next STATE. */
             l->stopped = 0;
@@ -307,7 +425,7 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
         st.phi = s.phi;
         st.v_w = l->vw;
         memcpy(st.x, x, sizeof st.x);
-        if (t >= l->next_decision_us && robot_port_is_open(&l->robot.port)) {
+        if (!l->stopped && t >= l->next_decision_us && robot_port_is_open(&l->robot.port)) {
             st.decision = 1;
             int64_t step = us(l->cfg.period_s - l->cfg.period_slack_s);
             l->next_decision_us = t + (step > 0 ? step : 0);
@@ -373,6 +491,13 @@ static void port_events(dlink_t *l)
     l->was_open = open_now;
 }
 
+/* When the stale stop is due (last_good_us >= 0). */
+static int64_t stale_due(const dlink_t *l)
+{
+    int64_t d = us(l->cfg.stale_s) - DLINK_STALE_GUARD_US;
+    return l->last_good_us + (d > 0 ? d : 0);
+}
+
 static void timers(dlink_t *l, int64_t t)
 {
     port_events(l);
@@ -384,7 +509,7 @@ static void timers(dlink_t *l, int64_t t)
         l->need_mode = 1;
         l->vw = 0.0;
     }
-    if (!l->stopped && (l->last_good_us < 0 || t - l->last_good_us > us(l->cfg.stale_s)))
+    if (!l->stopped && (l->last_good_us < 0 || t >= stale_due(l)))
         send_stop(l, t, DLINK_REASON_STALE);
     else if (l->stopped && t - l->last_stop_us >= us(l->cfg.stop_repeat_s))
         send_stop(l, t, DLINK_REASON_STALE);
@@ -417,8 +542,11 @@ int dlink_create(const dlink_config_t *cfg, lcm_t *lcm, dlink_t **out)
     l->cfg = *cfg;
     if (!l->cfg.clock)
         l->cfg.clock = clock_mono;
+    if (!l->cfg.wall_clock)
+        l->cfg.wall_clock = clock_wall;
     l->lcm = lcm;
     l->last_good_us = -1;
+    l->last_bad_us = -1;
     l->stopped = 1; /* no tracking yet */
     if (robot_client_init(&l->robot, cfg->port, cfg->baud) != ROBOT_OK) {
         fprintf(stderr, "drl-link: bad port path or baud rate %d\n", cfg->baud);
@@ -452,12 +580,10 @@ int dlink_poll(dlink_t *l, int timeout_ms)
     if (timeout_ms > 0) {
         /* Wake for the stale deadline too, so a stop goes out on time with no input at all. */
         int64_t deadline = t + (int64_t)timeout_ms * 1000;
-        if (!l->stopped && l->last_good_us >= 0) {
-            int64_t stale_at = l->last_good_us + us(l->cfg.stale_s) + 1;
-            if (stale_at < deadline)
-                deadline = stale_at;
-        }
-        int wait = (int)((deadline - t + 999) / 1000);
+        if (!l->stopped && l->last_good_us >= 0 && stale_due(l) < deadline)
+            deadline = stale_due(l);
+        /* rounded down: a wake-up a little early only costs one more turn */
+        int wait = (int)((deadline - t) / 1000);
         struct pollfd p[2] = {{.fd = lcm_get_fileno(l->lcm), .events = POLLIN},
                               {.fd = l->robot.port.fd, .events = POLLIN}};
         poll(p, l->robot.port.fd >= 0 ? 2 : 1, wait > 0 ? wait : 0);

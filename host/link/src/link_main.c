@@ -41,9 +41,9 @@ static void usage(FILE *f)
 "  --reply-timeout S    onboard: a STATE reply later than this is counted missing (0.1)\n"
 "  --field-margin M     a pose further than M outside the field is out of range\n"
 "                       (default 0.1, 0..10 m)\n"
-"  --max-frame-age S    a track that arrives more than S later than the quickest recent\n"
-"                       ones (receive time - capture time) is stale: stop (default 0.15,\n"
-"                       0..60; 0 turns the check off)\n"
+"  --max-frame-age S    a track that arrives more than S later than the quickest accepted\n"
+"                       one (receive time - capture time; plus 0.1 %% of the time since it)\n"
+"                       is stale: stop (default 0.15, 0..60; 0 turns the check off)\n"
 "  --allow-backwards    accept tracks whose frame number or capture time goes backwards\n"
 "                       (default: such a track is rejected and the robot stopped)\n"
 "LCM:\n"
@@ -164,11 +164,11 @@ int main(int argc, char **argv)
         const dlink_counters_t *c = dlink_counters(l);
         fprintf(stderr,
                 "drl-link: tracks %u (malformed %u, lost %u, out of range %u, backwards %u, "
-                "stale %u), decisions %u, "
+                "stale %u, resync %u), decisions %u, "
                 "stops %u, replies %u (missing %u, bad %u), serial opens %u errors %u "
                 "tx dropped %u rx garbage %u\n",
                 c->tracks, c->tracks_malformed, c->tracks_lost, c->tracks_range,
-                c->tracks_backwards, c->tracks_stale, c->decisions,
+                c->tracks_backwards, c->tracks_stale, c->tracks_resync, c->decisions,
                 c->stops, c->replies, c->replies_missing, c->replies_bad, c->serial_opens,
                 c->serial_errors, c->serial_tx_dropped, c->serial_rx_garbage);
     }
