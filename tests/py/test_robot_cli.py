@@ -133,6 +133,9 @@ def damaged(src, dst, how):
         b = b[:-8]
     elif how == "magic":
         b[0:4] = b"XPOL"
+    elif how == "scheme":  # a DRL policy relabelled CRL, its CRC made right again
+        b[28:44] = b"crl15".ljust(16, b"\0")
+        b[-4:] = struct.pack("<I", zlib.crc32(bytes(b[:-4])))
     dst.write_bytes(bytes(b))
     return dst
 
@@ -140,7 +143,10 @@ def damaged(src, dst, how):
 @pytest.mark.parametrize("how,msg", [("crc", "CRC: CRC-32 mismatch"),
                                      ("version", "version: format version 9"),
                                      ("size", "size: the header says"),
-                                     ("magic", "format: not a .pol file")])
+                                     ("magic", "format: not a .pol file"),
+                                     ("scheme", 'scheme: the scheme name "crl15" says '
+                                                "centralised (one agent over the joint actions), "
+                                                "the file has 2 agents")])
 def test_flash_checks_the_file_before_the_port(policies, tmp_path, how, msg):
     bad = damaged(policies[("drl-ballpush", 4)][1], tmp_path / "bad.pol", how)
     # the port does not exist: a message about the file, not the port, proves the order
@@ -248,3 +254,7 @@ def test_link_bench_bad_values():
     assert r.returncode == 2 and '--frames abc: not an integer; wants an integer in 10..1000000' in r.stderr
     r = run([exe("drl-link-bench"), "--bin", BIN, "--rate", "nan"], timeout=10)
     assert r.returncode == 2 and '--rate nan: not a number' in r.stderr
+    r = run([exe("drl-link-bench"), "--bin", BIN, "--flood", "100"], timeout=10)
+    assert r.returncode == 2 and "--robot with --flood" in r.stderr
+    r = run([exe("drl-link-bench"), "--bin", BIN, "--stale-trials", "0"], timeout=10)
+    assert r.returncode == 2 and "--stale-trials 0" in r.stderr
