@@ -147,9 +147,14 @@ train: deps
 	$(MAKE) --no-print-directory build
 	$(MAKE) --no-print-directory reproduce-mcar3d reproduce-ballpush
 
-#> reproduce-mcar3d    the 3-D mountain car experiment only (results/mcar3d)
+# SEEDS=N: seeds 1..N (N 25-run experiments per scheme; 24 compares with the authors' 24 saved
+# runs over many draws), pooled into results/mcar3d/table2-pooled.md; default seeds 1-4.
+SEEDS ?=
+#> reproduce-mcar3d    the 3-D mountain car experiment only (results/mcar3d; SEEDS=24 for 24 seeds)
 reproduce-mcar3d: build
-	DRL_BUILD=$(abspath $(BUILD)) tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
+	$(if $(SEEDS),$(if $(shell [ "$(SEEDS)" -ge 1 ] 2>/dev/null && echo ok),,$(error SEEDS=$(SEEDS): give a number of seeds, an integer >= 1)))
+	DRL_BUILD=$(abspath $(BUILD)) $(if $(SEEDS),MCAR3D_EXTRA_SEEDS="$(shell seq 2 $(SEEDS))") \
+	    tools/reproduce_mcar3d.sh $(RESULTS)/mcar3d
 
 # PRESET=authors: the authors' code conventions, into results/ballpush-authors/ (table3.md there
 # sets its numbers beside the paper preset's results/ballpush/).

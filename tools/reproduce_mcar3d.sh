@@ -5,7 +5,8 @@
 # .json). Extra arguments go to drl-train
 # (e.g. --preset textbook). Then the same experiment with MCAR3D_EXTRA_SEEDS (default 2 3 4)
 # into OUT/seeds/, and their spread appended to table2.md: one 25-run mean is noisy, and a
-# reader should see how noisy before comparing it with the paper.
+# reader should see how noisy before comparing it with the paper; all seeds pooled into
+# table2-pooled.md and profiles-pooled.png. `make reproduce-mcar3d SEEDS=24` runs seeds 1-24.
 set -euo pipefail
 repro_usage() {
   cat <<'USAGE'
@@ -14,7 +15,9 @@ usage: tools/reproduce_mcar3d.sh [OUT] [DRL-TRAIN OPTIONS ...]
 The 3-D mountain car experiment (Table 2, Fig. 3): DRL, CRL-5a and CRL-9a, 25 runs x 300
 episodes each, into OUT (default results/mcar3d, created if missing): one LCM log per scheme,
 policies/, fig3.png, table2.md; then the same with the seeds of MCAR3D_EXTRA_SEEDS (default
-"2 3 4"; "" for none) into OUT/seeds/, their spread appended to table2.md.
+"2 3 4"; "" for none) into OUT/seeds/, their spread and all seeds pooled
+(table2-pooled.md, profiles-pooled.png) appended to table2.md; profiles.png: the
+performance profiles of the first experiment.
 
 DRL-TRAIN OPTIONS go to every drl-train call (e.g. --preset textbook, --runs 5, --quiet);
 they are checked (drl-train --dry-run) before anything runs. --problem, --scheme, --log and
@@ -56,7 +59,7 @@ for seed in "${extra_seeds[@]}"; do
 done
 repro_stage "plots and tables"
 "$DRL_PYTHON" -m decrl.tools.plot "$OUT/drl" "$OUT/crl5" "$OUT/crl9" \
-    --png "$OUT/fig3.png" --table "$OUT/table2.md"
+    --png "$OUT/fig3.png" --table "$OUT/table2.md" --profile "$OUT/profiles.png"
 awk -v a="$start" -v b="$end" -v n="$(nproc)" \
     'BEGIN { printf "\nWall time of the three schemes (drl-train only): %.1f s on %d cores\n", b - a, n }' \
     | tee -a "$OUT/table2.md"
@@ -65,6 +68,13 @@ if [ ${#seed_dirs[@]} -gt 1 ]; then
       "${names[@]}" "${seed_dirs[@]}"
   { echo; echo "## Spread over independent 25-run experiments (drl-train --seed N)"; echo
     cat "$OUT/seeds.md"; } >> "$OUT/table2.md"
+  # every seed's runs pooled into one row per scheme (IQM and P(DRL better) stratified by seed)
+  pooled=()
+  for d in "${seed_dirs[@]}"; do pooled+=("$d/drl" "$d/crl5" "$d/crl9"); done
+  "$DRL_PYTHON" -m decrl.tools.plot "${pooled[@]}" --table "$OUT/table2-pooled.md" \
+      --profile "$OUT/profiles-pooled.png"
+  { echo; echo "## All ${#seed_dirs[@]} seeds pooled (table2-pooled.md)"; echo
+    cat "$OUT/table2-pooled.md"; } >> "$OUT/table2.md"
 fi
 echo
 echo "== $OUT/table2.md"

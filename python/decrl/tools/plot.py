@@ -50,6 +50,45 @@ def run_finals(curves, window):
     return curves[:, -window:].mean(axis=1)
 
 
+BOOT_SEED = 20211206  # the bootstrap's seed: every table's intervals are reproducible
+
+
+def per_run_scores(g, problem, attr="paper_index"):
+    """The per-run score the aggregate statistics are taken over: the mean over the
+    authors' final window for the mountain car, the last episode's value for ball pushing."""
+    y = getattr(g, attr)
+    return y[:, -1] if problem == "ballpush" else drl_stats.authors_window_finals(y)
+
+
+def aggregates(groups, problem):
+    """IQM with its stratified-bootstrap 95 % interval (strata: the seeds pooled in a group)
+    and the probability of improvement of DRL over every other scheme with its interval, per
+    group (a list of dicts, same order), on the paper index and, for the mountain car, on the
+    joint-goal return."""
+    attrs = ["paper_index"] + (["global_return"] if problem == "mcar3d" else [])
+    drl = next((g for g in groups if g.scheme == "drl" and not g.differs), None)
+    out = []
+    for g in groups:
+        d = {}
+        for attr in attrs:
+            x = per_run_scores(g, problem, attr)
+            m, lo, hi = drl_stats.iqm_ci(x, strata=g.seeds, seed=BOOT_SEED)
+            d[attr] = dict(iqm=m, iqm_ci95=[lo, hi])
+            if drl is not None and g is not drl:
+                p, plo, phi = drl_stats.prob_improvement_ci(
+                    per_run_scores(drl, problem, attr), x, drl.seeds, g.seeds, seed=BOOT_SEED)
+                d[attr].update(p_drl_better=p, p_drl_better_ci95=[plo, phi])
+        out.append(d)
+    return out
+
+
+def ci_cell(d, key, digits=2):
+    if key not in d:
+        return "-"
+    lo, hi = d[key + "_ci95"]
+    return f"{d[key]:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
 def plot_curves(groups, png, problem, band="bootstrap"):
     """Learning curves: mean over runs with a 95 % bootstrap band (band='bootstrap') or the
     paper's +- 1 s.d. (band='sd'); the whole y range (symlog for the mountain car's returns);
@@ -130,14 +169,21 @@ def costs(group, paper):
 def table_mcar3d(groups):
     thr = PAPER["mcar3d"]["threshold"]
     lines = drl_stats.md_head(
-        "scheme", "parameters", "runs x episodes", "final perf., paper index (ours +- s.e.)",
-        "paper", "final perf., joint-goal return", "final, authors' window",
+        "scheme", "parameters", "runs x episodes",
+        "final perf., paper index, authors' window (ours +- s.e.)", "paper",
+        "final perf., paper index, last 100 (ours +- s.e.)",
+        "final perf., joint-goal return, authors' window / last 100",
+        "IQM, paper index [95 % CI]", "P(DRL better), paper index [95 % CI]",
+        "IQM, joint-goal [95 % CI]", "P(DRL better), joint-goal [95 % CI]",
         "time to threshold, paper index (first / second)", "paper",
         "time to threshold, joint-goal", "Q memory cells (ours / paper)",
         "compute time, sum of runs (ours / paper)", "env steps per run (ours / authors')")
-    for s in groups:
+    agg = aggregates(groups, "mcar3d")
+    for s, a in zip(groups, agg):
         p = PAPER["mcar3d"].get(s.scheme, {})
         w = drl_stats.final_window(s.nepisodes)
+        afin = drl_stats.authors_window_finals(s.paper_index)
+        ajfin = drl_stats.authors_window_finals(s.global_return)
         fin = run_finals(s.paper_index, w)
         jfin = run_finals(s.global_return, w)
         mean_curve = s.paper_index.mean(axis=0)
@@ -159,17 +205,29 @@ def table_mcar3d(groups):
             f"{p['steps'] / 1e3:.1f} k" if p.get("steps") else "n/a")
         lines.append(
             f"| {glabel(s)} | {par} | {s.nruns} x {s.nepisodes}{seeds_note(s)} | "
+            f"{authors:.2f} +- {drl_stats.mean_se(afin)[1]:.2f} | "
+            f"{fmt(p.get('final'))}{paper_se(p)} | "
             f"{fin.mean():.2f} +- {se:.2f} (median run {np.median(fin):.2f}) | "
-            f"{fmt(p.get('final'))} | {jfin.mean():.2f} | "
-            f"{authors:.2f} | {fmt(first)} / {fmt(second)} | {fmt(p.get('ttt'))} | "
+            f"{ajfin.mean():.2f} / {jfin.mean():.2f} | "
+            f"{ci_cell(a['paper_index'], 'iqm')} | {ci_cell(a['paper_index'], 'p_drl_better')} | "
+            f"{ci_cell(a['global_return'], 'iqm')} | "
+            f"{ci_cell(a['global_return'], 'p_drl_better')} | "
+            f"{fmt(first)} / {fmt(second)} | {fmt(p.get('ttt'))} | "
             f"{fmt(jfirst)} | {fmt(cells)} / {fmt(p.get('cells'))} | "
             f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} | "
             f"{steps_txt} |")
     lines += [
         "",
-        f"Final performance: mean over runs of the mean return of the last {w} episodes (the "
-        "paper's definition); *authors' window* is the mean of the run-averaged curve over "
-        f"episodes {aw}..{s.nepisodes}, which is what the authors' code computes. Time to "
+        f"Final performance, *authors' window*: the mean of the run-averaged curve over "
+        f"episodes {aw}..{s.nepisodes} (ceil(0.7 E)..E), which is what the authors' code "
+        "computes and what produced Table 2's numbers (over their 24 saved runs; the paper's own "
+        "standard error is given beside its value where known); *last 100*: the mean over runs of "
+        f"the mean return of the last {w} episodes, the definition the paper's text gives. "
+        "IQM: the interquartile mean of the per-run authors'-window scores (the mean of the "
+        "middle half of the runs); P(DRL better): the probability that a DRL run scores above "
+        "a run of this row's scheme (ties count one half; 0.5 is no difference); both with "
+        "95 % percentile intervals of a bootstrap over runs stratified by seed (2000 resamples, "
+        f"seed {BOOT_SEED}: the same data always give the same intervals). Time to "
         f"threshold: the first (and second) episode whose mean over runs is >= {thr} "
         f"({THRESHOLD_ORIGIN['mcar3d']}). +- is one standard error of the mean over runs "
         "(the whole table). Runs are pooled by (configuration hash, seed, run). "
@@ -187,6 +245,10 @@ def table_mcar3d(groups):
     return "\n".join(lines) + "\n"
 
 
+def paper_se(p):
+    return f" +- {p['final_se']:.2f}" if p.get("final_se") else ""
+
+
 def seeds_note(g):
     seeds = sorted(set(int(x) for x in g.seeds))
     return f" (seeds {', '.join(map(str, seeds))})" if len(seeds) > 1 else ""
@@ -199,10 +261,12 @@ def table_ballpush(groups, evals=()):
     lines = drl_stats.md_head(
         "scheme", "parameters", "runs x episodes",
         "final perf. sim: best policy, % goals over greedy episodes (ours +- s.e.)", "paper sim",
-        "paper real", "% goals during training at the last episode (ours +- s.d.)",
+        "paper real", "% goals during training at the last episode (ours +- s.e.)",
+        "IQM of the same [95 % CI]", "P(DRL better), same [95 % CI]",
         "time to threshold (ours / paper)", "Q memory cells (ours / paper)",
         "compute time, sum of runs (ours / paper)")
-    for s in groups:
+    agg = aggregates(groups, "ballpush")
+    for s, a in zip(groups, agg):
         p = PAPER["ballpush"].get(s.scheme, {})
         curve = s.paper_index.mean(axis=0)
         last = s.paper_index[:, -1]
@@ -218,13 +282,14 @@ def table_ballpush(groups, evals=()):
             f"| {glabel(s)} | {par} | {s.nruns} x {s.nepisodes}{seeds_note(s)} | {bcell} | "
             f"{fmt(p.get('final'))} | {fmt(p.get('real'))} | "
             f"{last.mean():.2f} +- {drl_stats.mean_se(last)[1]:.2f} | "
+            f"{ci_cell(a['paper_index'], 'iqm')} | {ci_cell(a['paper_index'], 'p_drl_better')} | "
             f"{fmt(drl_stats.first_at_or_above(curve, thr))} / {fmt(p.get('ttt'))} | "
             f"{fmt(cells)} / {fmt(p.get('cells'))} | "
             f"{fmt(secs, 1) + ' s' if secs is not None else 'n/a'} / {paper_time} |")
     for scheme, r in sorted(rand.items()):
         lines.append(f"| random ({label('ballpush', scheme)} actions) | uniform random actions | "
                      f"- | {r.percent:.2f} [{wilson_pct(r)}] ({len(r.goal)} episodes) | - | - | "
-                     "- | - | - | - |")
+                     "- | - | - | - | - | - |")
     lines += ["", "Final performance (sim): the best of the runs' final policies, chosen by a "
               "greedy score over separate selection episodes, then run greedily over new "
               "episodes (drl-eval). Training index: % of episodes so far that scored, per run, "
@@ -232,7 +297,11 @@ def table_ballpush(groups, evals=()):
               "%. *Paper real*: 7 start poses x 10 trials on the physical robot (not simulated "
               "here; see results/hil/). Success rates over greedy episodes carry their 95 % "
               "Wilson interval in brackets; the training column's +- is one standard error of "
-              "the mean over runs."]
+              "the mean over runs. IQM: the interquartile mean over runs of the training "
+              "index at the last episode; P(DRL better): the probability that a DRL run ends "
+              "above a run of this row's scheme (ties one half); both with 95 % percentile "
+              "intervals of a bootstrap over runs stratified by seed (2000 resamples, seed "
+              f"{BOOT_SEED})."]
     return "\n".join(lines) + "\n"
 
 
@@ -241,10 +310,25 @@ def wilson_pct(e):
     return f"{lo:.1f}-{hi:.1f}"
 
 
+def authors_json(g, problem):
+    if problem != "mcar3d":
+        return {}
+    f = drl_stats.authors_window_finals(g.paper_index)
+    j = drl_stats.authors_window_finals(g.global_return)
+    return dict(authors_window=[drl_stats.authors_window_start(g.nepisodes), g.nepisodes],
+                final_index_authors=float(f.mean()), final_index_authors_se=drl_stats.mean_se(f)[1],
+                final_joint_authors=float(j.mean()), final_joint_authors_se=drl_stats.mean_se(j)[1])
+
+
 def summary_json(groups, evals=()):
     """The numbers of the table as JSON-ready dicts (one per group, then the evaluations)."""
-    out = {"groups": [dict(drl_logs.summarise_group(g), label=glabel(g)) for g in groups],
-           "evaluations": []}
+    problem = groups[0].problem if groups else ""
+    agg = aggregates(groups, problem) if problem in ("mcar3d", "ballpush") else [{}] * len(groups)
+    out = {"groups": [dict(drl_logs.summarise_group(g), label=glabel(g), aggregate=a,
+                           **authors_json(g, problem))
+                      for g, a in zip(groups, agg)],
+           "evaluations": [], "bootstrap": dict(resamples=2000, seed=BOOT_SEED,
+                                                 strata="seed", interval="percentile 95 %")}
     for e in evals:
         k = int(e.goal.sum())
         lo, hi = drl_stats.wilson(k, len(e.goal))
@@ -263,6 +347,21 @@ def generic_table(groups):
     return "\n".join(lines) + "\n"
 
 
+def profile_figure(groups, png, problem):
+    from decrl.profiles import plot_profiles
+    what = ("last episode's % of scored goals" if problem == "ballpush"
+            else "final performance, authors' window")
+    panels = [(f"{what}, paper index", lambda g: per_run_scores(g, problem))]
+    if problem == "mcar3d":
+        panels.append((f"{what}, joint-goal return",
+                       lambda g: per_run_scores(g, problem, "global_return")))
+    cycle = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+    plot_profiles(groups, png, panels, glabel,
+                  lambda g: (COLOURS.get(g.scheme) if not g.differs
+                             else cycle[groups.index(g) % len(cycle)]),
+                  seed=BOOT_SEED)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(
         prog="drl-plot",
@@ -274,16 +373,19 @@ def main(argv=None):
                          "paper's +- 1 standard deviation")
     ap.add_argument("--png", help="learning-curve figure to write")
     ap.add_argument("--table", help="markdown table to write")
+    ap.add_argument("--profile", metavar="FIG.png",
+                    help="performance profiles to write: fraction of runs above each final "
+                         "score, per scheme, with 95 %% bootstrap bands")
     ap.add_argument("--eval", nargs="+", default=[], metavar="LOG",
                     help="drl-eval logs (greedy evaluations) for the final-performance column")
     ap.add_argument("--print", action="store_true", help="also print the table")
     args = ap.parse_args(argv)
-    if not args.png and not args.table:
-        ap.error("nothing to do: give --png and/or --table")
+    if not args.png and not args.table and not args.profile:
+        ap.error("nothing to do: give --png, --table and/or --profile")
     try:
         data = drl_logs.load(args.logs)
         evals = drl_logs.load_eval(args.eval) if args.eval else []
-        for opt in ("png", "table"):
+        for opt in ("png", "table", "profile"):
             if getattr(args, opt):
                 drl_cli.output_file("drl-plot", f"--{opt}", getattr(args, opt))
     except (LogError, OSError) as ex:
@@ -301,6 +403,8 @@ def main(argv=None):
                                    s.suffix()))
     if args.png:
         plot_curves(groups, args.png, problem, args.band)
+    if args.profile:
+        profile_figure(groups, args.profile, problem)
     if args.table:
         if problem == "ballpush":
             text = table_ballpush(groups, evals)

@@ -4,7 +4,8 @@
 
 Each SEED_DIR holds one complete experiment per scheme, all with one --seed: drl-train --out
 folders (SEED_DIR/<scheme>/manifest.json) or bare logs (SEED_DIR/*.lcmlog). Writes a
-markdown table with one row per seed: final performance (paper index and joint-goal return) and
+markdown table with one row per seed: final performance (paper index and joint-goal return, over
+the authors' window: episodes ceil(0.7 E)..E, 210-300 of 300) and
 time to threshold for every scheme, then the mean and spread over seeds. The mean return over 25
 runs is dominated by the odd run that does not converge, so a single 25-run experiment can sit
 several standard errors from another; this table shows how far.
@@ -27,9 +28,13 @@ from decrl import cli as drl_cli
 
 
 def summarise(s, thr):
-    w = min(100, s.nepisodes)
+    """final and joint: the authors' window (episodes ceil(0.7 E)..E, what produced Table 2);
+    final_last100: the last 100 episodes (the paper's text)."""
+    w = drl_stats.final_window(s.nepisodes)
     curve = s.paper_index.mean(axis=0)
-    return dict(final=s.paper_index[:, -w:].mean(), joint=s.global_return[:, -w:].mean(),
+    return dict(final=float(drl_stats.authors_window_finals(s.paper_index).mean()),
+                joint=float(drl_stats.authors_window_finals(s.global_return).mean()),
+                final_last100=float(s.paper_index[:, -w:].mean()),
                 ttt=drl_stats.first_at_or_above(curve, thr),
                 seed=s.runs_info[0].seed if s.runs_info else None)
 
@@ -62,7 +67,8 @@ def main(argv=None):
     if len(names) != len(args.dirs):
         ap.error(f"--name given {len(names)} times for {len(args.dirs)} folders")
     head = "| experiment | " + " | ".join(
-        f"{label(problem, s)} final (paper index / joint-goal) | {label(problem, s)} time to th."
+        f"{label(problem, s)} final, authors' window (paper index / joint-goal) | "
+        f"{label(problem, s)} time to th."
         for s in schemes) + " |"
     lines = [head, "|---|" + "---|---|" * len(schemes)]
     table = {s: [] for s in schemes}
@@ -114,7 +120,7 @@ def plot_spread(problem, schemes, table, names, png):
             if p.get(pkey) is not None:
                 ax.plot([k], [p[pkey]], marker="*", ms=12, mfc="none", mec="black",
                         ls="none", label="paper" if k == 0 else None)
-    for ax, t in ((axes[0], "final performance (paper index)"),
+    for ax, t in ((axes[0], "final performance (paper index, authors' window)"),
                   (axes[1], "time to threshold (episode)")):
         ax.set_xticks(range(len(schemes)), [label(problem, s) for s in schemes])
         ax.set_title(t)
