@@ -3,6 +3,7 @@ machine's cores or as Slurm job arrays.
 
     drl-sweep run SPEC.toml [--backend local|slurm] --out DIR
     drl-sweep hillclimb SPEC.toml [--backend local|slurm] --out DIR
+    drl-sweep optimize SPEC.toml [--backend local|slurm] --out DIR
 
 Every evaluation is one drl-train experiment folder (DIR/experiments/...), so a sweep that is
 killed and rerun with the same --out finishes without recomputing what finished; failed points
@@ -682,6 +683,11 @@ def plot_climb(out, spec, names, rows, path):
     plt.close(fig)
 
 
+def cmd_optimize(args):
+    from decrl.optimize import cmd_optimize as run
+    return run(args)
+
+
 def cmd_check(args):
     """The slurm gather step: every task's experiment finished?"""
     bad = 0
@@ -704,7 +710,9 @@ def main(argv=None):
                                  epilog="Spec format: tools/README.md (drl-sweep).")
     sub = ap.add_subparsers(dest="cmd", required=True, metavar="COMMAND")
     for name, fn, h in (("run", cmd_run, "every point of a [grid], per scheme (results.csv)"),
-                        ("hillclimb", cmd_hillclimb, "the authors' hill-climbing search")):
+                        ("hillclimb", cmd_hillclimb, "the authors' hill-climbing search"),
+                        ("optimize", cmd_optimize,
+                         "model-based search with Optuna (TPE, CMA-ES, random; decrl.optimize)")):
         p = sub.add_parser(name, help=h, description=h)
         p.add_argument("spec", metavar="SPEC.toml")
         p.add_argument("--out", required=True, metavar="DIR",

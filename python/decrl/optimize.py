@@ -1,0 +1,356 @@
+"""drl-sweep optimize: model-based search over drl-train's parameters with Optuna.
+
+    drl-sweep optimize SPEC.toml [--backend local|slurm] --out DIR
+
+The spec has one [optimize] table and [[param]] entries:
+
+    [optimize]
+    problem = "mcar3d"      scheme = "drl"      preset = "paper" (default)
+    runs = 25               episodes = 300      seeds = [1] (the seeds of every trial, pooled)
+    objective = "final_index"   (final_index, final_joint: maximised; ttt_index, ttt_joint:
+                                 time to threshold, minimised)
+    trials = 100            parallel = 2 (trials evaluated at once: one batch per round)
+    sampler = "tpe"         (tpe, cmaes, random)      sampler_seed = 0
+
+    [[param]]
+    name = "alpha"  low = 0.05  high = 0.5  log = false  (type = "float" by default)
+    [[param]]
+    name = "lambda" type = "choice"  choices = [0.9, 0.95]
+    (type = "int" for integers between low and high)
+
+The study lives in DIR/study.journal (Optuna's journal file: no database server). This driver
+asks the sampler for `parallel` trials at a time, runs each as one drl-train experiment folder
+per seed (DIR/trials/trial_NNNN/seedS) through the sweep's runner (local processes or one
+Slurm job array per batch), and tells the sampler the scores, in trial order, so that one spec
+with one sampler seed gives the same trials on either backend. A killed study resumes with the
+same --out: finished trials are kept, trials that were asked but never told are evaluated
+again from their folders (drl-train experiments that had finished are not rerun).
+
+Writes DIR/results.csv (every trial: parameters, results, score, cost), DIR/best.json (the
+best trial's parameters and results, the search's cost), DIR/history.png (objective per trial
+and best so far) and DIR/importance.png (the parameters' importance by PED-ANOVA, Optuna's own
+evaluator that needs no scikit-learn), each with a PDF beside it.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+from decrl.tools import sweep as sw
+
+SAMPLERS = ("tpe", "cmaes", "random")
+PARAM_TYPES = ("float", "int", "choice")
+STUDY = "drl-sweep-optimize"
+
+
+def load_spec(path):
+    """The spec as a dict; SpecError naming the key for anything that cannot run."""
+    try:
+        spec = tomllib.loads(Path(path).read_text())
+    except OSError as ex:
+        raise sw.SpecError(f"{path}: {ex.strerror}") from ex
+    except tomllib.TOMLDecodeError as ex:
+        raise sw.SpecError(f"{path}: not valid TOML ({ex})") from ex
+    if not (sw.bin_dir() / "drl-train").exists():
+        raise sw.SpecError(f"{sw.bin_dir() / 'drl-train'} missing: build first (make)")
+    sw._unknown(spec, {"optimize", "param"}, "spec")
+    if "optimize" not in spec:
+        raise sw.SpecError("optimize: missing table [optimize]")
+    t = spec["optimize"]
+    sw._unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
+                    "objective", "trials", "parallel", "sampler", "sampler_seed"}, "optimize")
+    out = sw._common(t, "optimize", "scheme")
+    out["scheme"] = sw._want(t, "scheme", "str", "optimize")
+    out["objective"] = sw._want(t, "objective", "str", "optimize", False, "final_index")
+    if out["objective"] not in sw.OBJECTIVES:
+        raise sw.SpecError(f"optimize.objective: '{out['objective']}' is not one of "
+                           f"{', '.join(sw.OBJECTIVES)}")
+    for k, default in (("trials", None), ("parallel", 1), ("sampler_seed", 0)):
+        out[k] = sw._want(t, k, "int", "optimize", default is None, default)
+    if out["trials"] < 1:
+        raise sw.SpecError(f"optimize.trials: wants an integer >= 1, got {out['trials']}")
+    if out["parallel"] < 1:
+        raise sw.SpecError(f"optimize.parallel: wants an integer >= 1, got {out['parallel']}")
+    if out["sampler_seed"] < 0:
+        raise sw.SpecError("optimize.sampler_seed: wants a non-negative integer")
+    out["sampler"] = sw._want(t, "sampler", "str", "optimize", False, "tpe")
+    if out["sampler"] not in SAMPLERS:
+        raise sw.SpecError(f"optimize.sampler: '{out['sampler']}' is not one of "
+                           f"{', '.join(SAMPLERS)}")
+    sw.check_scheme(out, out["scheme"], "optimize.scheme")
+    params = spec.get("param")
+    if not isinstance(params, list) or not params:
+        raise sw.SpecError("param: missing [[param]] entries (name, low, high or choices)")
+    out["params"] = []
+    for i, p in enumerate(params):
+        where = f"param[{i}]"
+        sw._unknown(p, {"name", "low", "high", "log", "type", "choices"}, where)
+        q = dict(name=sw._want(p, "name", "str", where))
+        where = f"param[{i}] ({q['name']})"
+        if any(x["name"] == q["name"] for x in out["params"]):
+            raise sw.SpecError(f"{where}.name: '{q['name']}' given twice")
+        q["type"] = sw._want(p, "type", "str", where, False, "float")
+        if q["type"] not in PARAM_TYPES:
+            raise sw.SpecError(f"{where}.type: '{q['type']}' is not one of "
+                               f"{', '.join(PARAM_TYPES)}")
+        if q["type"] == "choice":
+            for k in ("low", "high", "log"):
+                if k in p:
+                    raise sw.SpecError(f"{where}.{k}: not for type = \"choice\" (give choices)")
+            ch = p.get("choices")
+            if (not isinstance(ch, list) or not ch or not all(
+                    isinstance(v, (int, float, str)) and not isinstance(v, bool) for v in ch)):
+                raise sw.SpecError(f"{where}.choices: wants a non-empty list of numbers or "
+                                   "strings")
+            if len(set(map(sw.fmt_value, ch))) != len(ch):
+                raise sw.SpecError(f"{where}.choices: repeated values")
+            q["choices"] = ch
+            probe = ch
+        else:
+            if "choices" in p:
+                raise sw.SpecError(f"{where}.choices: only for type = \"choice\"")
+            kind = "int" if q["type"] == "int" else "num"
+            q["low"] = sw._want(p, "low", kind, where)
+            q["high"] = sw._want(p, "high", kind, where)
+            q["log"] = p.get("log", False)
+            if not isinstance(q["log"], bool):
+                raise sw.SpecError(f"{where}.log: wants true or false, got {q['log']!r}")
+            if not q["low"] < q["high"]:
+                raise sw.SpecError(f"{where}.high: wants high > low, got low {q['low']}, "
+                                   f"high {q['high']}")
+            if q["log"] and q["low"] <= 0:
+                raise sw.SpecError(f"{where}.low: wants low > 0 for log = true")
+            probe = [q["low"], q["high"]]
+        for v in probe:
+            sw.check_option(out["problem"], out["scheme"], out["preset"], q["name"], v,
+                            f"param.{q['name']}")
+        out["params"].append(q)
+    return out
+
+
+def _optuna():
+    import optuna
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    return optuna
+
+
+def sampler_of(spec):
+    optuna = _optuna()
+    s, seed = spec["sampler"], spec["sampler_seed"]
+    if s == "tpe":
+        return optuna.samplers.TPESampler(seed=seed)
+    if s == "cmaes":
+        return optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
+    return optuna.samplers.RandomSampler(seed=seed)
+
+
+def distributions(spec):
+    d = _optuna().distributions
+    out = {}
+    for q in spec["params"]:
+        if q["type"] == "choice":
+            out[q["name"]] = d.CategoricalDistribution(q["choices"])
+        elif q["type"] == "int":
+            out[q["name"]] = d.IntDistribution(q["low"], q["high"], log=q["log"])
+        else:
+            out[q["name"]] = d.FloatDistribution(float(q["low"]), float(q["high"]), log=q["log"])
+    return out
+
+
+def open_study(spec, out):
+    optuna = _optuna()
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+    storage = JournalStorage(JournalFileBackend(str(Path(out) / "study.journal")))
+    study = optuna.create_study(study_name=STUDY, storage=storage, sampler=sampler_of(spec),
+                                direction="maximize", load_if_exists=True)
+    return study
+
+
+def trial_tasks(out, spec, number, params):
+    tasks = []
+    for seed in spec["seeds"]:
+        t = sw.Task(out, spec, spec["scheme"], params, seed)
+        t.folder = Path(out) / "trials" / f"trial_{number:04d}" / f"seed{seed}"
+        t.name = f"trial_{number:04d}/seed{seed}"
+        tasks.append(t)
+    return tasks
+
+
+def run_batch(study, spec, out, args, trials, round_name):
+    """Evaluates the trials (asked, not told) as one round and tells their scores in trial
+    order; a failed evaluation makes its trial FAIL."""
+    optuna = _optuna()
+    tasks = {tr.number: trial_tasks(out, spec, tr.number, tr.params) for tr in trials}
+    failed = set(sw.evaluate([t for ts in tasks.values() for t in ts], out, args, round_name))
+    for tr in sorted(trials, key=lambda t: t.number):
+        ts = tasks[tr.number]
+        if any(t.name in failed or not t.finished() for t in ts):
+            study.tell(tr.number, state=optuna.trial.TrialState.FAIL)
+            continue
+        res = sw.point_result([t.folder for t in ts], spec["episodes"])
+        sc = sw.score(res, spec["objective"], spec["episodes"])
+        study.tell(tr.number, sc)
+    return failed
+
+
+class _Asked:
+    """A trial asked by an earlier, killed driver: its number and parameters."""
+
+    def __init__(self, ft):
+        self.number, self.params, self._trial_id = ft.number, ft.params, ft._trial_id
+
+
+def cmd_optimize(args):
+    spec = load_spec(args.spec)
+    optuna = _optuna()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    spec_file = out / "spec.json"
+    if spec_file.exists():
+        old = json.loads(spec_file.read_text())
+        if old != json.loads(json.dumps(spec)):
+            raise sw.SpecError(f"{out} holds a study of another spec ({spec_file}); give a new "
+                               "--out, or the same spec to resume")
+    spec_file.write_text(json.dumps(spec, indent=1) + "\n")
+    study = open_study(spec, out)
+    dists = distributions(spec)
+    t0 = time.monotonic()
+    S = optuna.trial.TrialState
+    # trials asked by a killed driver and never told: evaluate them first
+    pending = [_Asked(ft) for ft in study.get_trials(deepcopy=False, states=(S.RUNNING,))]
+    done = len(study.get_trials(deepcopy=False, states=(S.COMPLETE, S.FAIL, S.PRUNED)))
+    if done or pending:
+        print(f"drl-sweep: optimize: resuming {out}: {done} trial(s) finished, "
+              f"{len(pending)} to finish", file=sys.stderr)
+    rnd = 0
+    if pending:
+        rnd += 1
+        run_batch(study, spec, out, args, pending, f"resume{rnd:03d}")
+    while True:
+        n = len(study.get_trials(deepcopy=False))
+        if n >= spec["trials"]:
+            break
+        k = min(spec["parallel"], spec["trials"] - n)
+        batch = [study.ask(dists) for _ in range(k)]
+        rnd += 1
+        first = batch[0].number
+        run_batch(study, spec, out, args, batch, f"trials{first:04d}")
+        best = _best(study)
+        print(f"drl-sweep: optimize: {n + k} of {spec['trials']} trials"
+              + (f", best {best.value:.2f} (trial {best.number})" if best else ""),
+              file=sys.stderr)
+    rows = write_results(study, spec, out)
+    best = _best(study)
+    summary = dict(scheme=spec["scheme"], objective=spec["objective"], sampler=spec["sampler"],
+                   sampler_seed=spec["sampler_seed"], trials=len(rows),
+                   failed=sum(r["state"] != "COMPLETE" for r in rows),
+                   evaluations=sum(len(spec["seeds"]) for r in rows if r["state"] == "COMPLETE"),
+                   env_steps=sum(int(r["env_steps"]) for r in rows if r["state"] == "COMPLETE"),
+                   training_wall_s_sum_of_runs=round(
+                       sum(float(r["wall_s"]) for r in rows if r["state"] == "COMPLETE"), 1),
+                   driver_wall_s_this_call=round(time.monotonic() - t0, 1))
+    if best is not None:
+        row = next(r for r in rows if r["trial"] == best.number)
+        summary.update(best_trial=best.number, best_params=best.params, best_score=best.value,
+                       best_result={k: row[k] for k in row if k not in best.params})
+    (out / "best.json").write_text(json.dumps(summary, indent=1) + "\n")
+    plot_history(out, spec, rows)
+    plot_importance(out, spec, study)
+    if best is None:
+        print(f"drl-sweep: optimize: no trial finished; see {out / 'logs'}", file=sys.stderr)
+        return 1
+    print(f"drl-sweep: optimize {spec['scheme']}: best trial {best.number} "
+          f"{sw.point_name(best.params)} (score {best.value:.4g}) of {len(rows)} trials; "
+          f"{out / 'results.csv'}, {out / 'best.json'}")
+    return 0
+
+
+def _best(study):
+    S = _optuna().trial.TrialState
+    done = study.get_trials(deepcopy=False, states=(S.COMPLETE,))
+    return max(done, key=lambda t: (t.value, -t.number)) if done else None
+
+
+def write_results(study, spec, out):
+    """results.csv: one row per trial, in trial order."""
+    names = [q["name"] for q in spec["params"]]
+    rows = []
+    for tr in study.get_trials(deepcopy=False):
+        row = dict(trial=tr.number, state=tr.state.name, **{n: tr.params.get(n, "") for n in names})
+        if tr.state.name == "COMPLETE":
+            ts = trial_tasks(out, spec, tr.number, tr.params)
+            row.update(sw.point_result([t.folder for t in ts], spec["episodes"]),
+                       score=tr.value)
+        rows.append(row)
+    cols = []
+    for r in rows:
+        cols += [k for k in r if k not in cols]
+    rows = [{c: r.get(c, "") for c in cols} for r in rows]
+    if rows:
+        sw.write_rows(out / "results.csv", rows)
+    return rows
+
+
+def plot_history(out, spec, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    ok = [r for r in rows if r["state"] == "COMPLETE"]
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    if ok:
+        x = [r["trial"] for r in ok]
+        y = [float(r["score"]) for r in ok]
+        ax.plot(x, y, "o", ms=3, color="grey", label="trial")
+        ax.plot(x, [max(y[:i + 1]) for i in range(len(y))], color="C0", label="best so far")
+        ax.legend(fontsize=8)
+    ax.set_xlabel("trial")
+    ax.set_ylabel(f"objective ({spec['objective']}, higher is better)")
+    ax.grid(alpha=0.3)
+    ax.set_title(f"optimisation history, {spec['problem']} {spec['scheme']} "
+                 f"({spec['sampler']}, seed {spec['sampler_seed']})", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "history.png", dpi=200)
+    fig.savefig(out / "history.pdf")
+    plt.close(fig)
+
+
+def importances(study):
+    """Each parameter's importance (PED-ANOVA, sums to 1), or {} when too few trials."""
+    optuna = _optuna()
+    S = optuna.trial.TrialState
+    if len(study.get_trials(deepcopy=False, states=(S.COMPLETE,))) < 4:
+        return {}
+    import warnings
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # "importances will be equal" on a flat landscape
+            ev = optuna.importance.PedAnovaImportanceEvaluator()
+            return dict(optuna.importance.get_param_importances(study, evaluator=ev,
+                                                                normalize=True))
+    except (RuntimeError, ValueError, ZeroDivisionError):
+        return {}
+
+
+def plot_importance(out, spec, study):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    imp = importances(study)
+    fig, ax = plt.subplots(figsize=(6, 0.6 * max(1, len(spec["params"])) + 1.4))
+    if imp:
+        names = list(imp)[::-1]
+        ax.barh(names, [imp[n] for n in names], color="C0")
+        ax.set_xlabel("importance (PED-ANOVA, normalised to sum 1)")
+    else:
+        ax.text(0.5, 0.5, "too few finished trials for importances", ha="center",
+                transform=ax.transAxes)
+    ax.set_title(f"parameter importance, {spec['problem']} {spec['scheme']}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "importance.png", dpi=200)
+    fig.savefig(out / "importance.pdf")
+    plt.close(fig)
+    (out / "importance.json").write_text(json.dumps(imp, indent=1) + "\n")

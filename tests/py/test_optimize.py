@@ -1,0 +1,156 @@
+"""drl-sweep optimize: spec errors naming the key, a tiny study whose rows are its trials' own
+experiments, the same trials for the same sampler seed, and a killed study resumed without
+redoing what finished."""
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import BUILD, tool
+
+SWEEP = tool("drl-sweep")
+ENV = dict(os.environ, DRL_BUILD=str(BUILD))
+
+SPEC = """
+[optimize]
+problem = "mcar3d"
+scheme = "drl"
+runs = 1
+episodes = 4
+seeds = [1]
+trials = {trials}
+parallel = {parallel}
+sampler = "{sampler}"
+sampler_seed = 3
+
+[[param]]
+name = "alpha"
+low = 0.05
+high = 0.5
+log = true
+
+[[param]]
+name = "lambda"
+type = "choice"
+choices = [0.9, 0.95]
+"""
+
+
+def spec_file(tmp_path, trials=4, parallel=2, sampler="tpe", name="s.toml"):
+    p = tmp_path / name
+    p.write_text(SPEC.format(trials=trials, parallel=parallel, sampler=sampler))
+    return p
+
+
+def optimize(*args):
+    return subprocess.run([sys.executable, SWEEP, "optimize", *map(str, args)],
+                          capture_output=True, text=True, env=ENV)
+
+
+def rows(out):
+    rs = list(csv.DictReader(open(out / "results.csv")))
+    for r in rs:
+        r.pop("wall_s")
+    return rs
+
+
+HEAD = "[optimize]\nproblem='mcar3d'\nscheme='drl'\nruns=1\nepisodes=2\ntrials=2\n"
+PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
+
+
+@pytest.mark.parametrize("text, message", [
+    (HEAD.replace("trials=2\n", "") + PARAM, "optimize.trials: missing"),
+    (HEAD + "sampler='grid'\n" + PARAM, "optimize.sampler: 'grid' is not one of tpe, cmaes"),
+    (HEAD + "parallel=0\n" + PARAM, "optimize.parallel: wants an integer >= 1"),
+    (HEAD + "objective='speed'\n" + PARAM, "optimize.objective: 'speed' is not one of"),
+    (HEAD + "budget=3\n" + PARAM, "optimize.budget: unknown key"),
+    (HEAD, "param: missing [[param]] entries"),
+    (HEAD + "[[param]]\nname='alpha'\nlow=0.5\nhigh=0.1\n", "param[0] (alpha).high: wants high > low"),
+    (HEAD + "[[param]]\nname='alpha'\nlow=0\nhigh=0.5\nlog=true\n",
+     "param[0] (alpha).low: wants low > 0 for log = true"),
+    (HEAD + "[[param]]\nname='alpha'\nlow=0.1\nhigh=12\n",
+     "param.alpha = 12: --alpha 12: out of range"),
+    (HEAD + "[[param]]\nname='frob'\nlow=0.1\nhigh=1\n",
+     "param.frob = 0.1: drl-train has no option --frob"),
+    (HEAD + "[[param]]\nname='lambda'\ntype='choice'\nchoices=[]\n",
+     "param[0] (lambda).choices: wants a non-empty list"),
+    (HEAD + "[[param]]\nname='alpha'\ntype='real'\nlow=0.1\nhigh=0.5\n",
+     "param[0] (alpha).type: 'real' is not one of float, int, choice"),
+    (HEAD + PARAM + PARAM, "param[1] (alpha).name: 'alpha' given twice"),
+])
+def test_spec_errors_name_the_key(tmp_path, text, message):
+    spec = tmp_path / "s.toml"
+    spec.write_text(text)
+    r = optimize(spec, "--out", tmp_path / "o")
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert message in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_tiny_study_and_same_trials_for_the_same_seed(tmp_path):
+    spec = spec_file(tmp_path)
+    a, b = tmp_path / "a", tmp_path / "b"
+    r = optimize(spec, "--out", a, "--jobs", "2")
+    assert r.returncode == 0, r.stderr
+    ra = rows(a)
+    assert [r["trial"] for r in ra] == ["0", "1", "2", "3"]
+    assert all(r["state"] == "COMPLETE" for r in ra)
+    for r in ra:
+        assert 0.05 <= float(r["alpha"]) <= 0.5 and r["lambda"] in ("0.9", "0.95")
+        # each row is its trial's own experiment: the manifest has the same point and result
+        m = json.loads((a / f"trials/trial_{int(r['trial']):04d}/seed1/manifest.json")
+                       .read_text())
+        assert m["config"]["alpha"] == pytest.approx(float(r["alpha"]), rel=1e-9)
+        assert m["config"]["lambda"] == float(r["lambda"])
+        assert float(r["final_index"]) == pytest.approx(m["summary"]["final_index"], abs=1e-5)
+        assert float(r["score"]) == pytest.approx(float(r["final_index"]))
+    best = json.loads((a / "best.json").read_text())
+    top = max(ra, key=lambda r: (float(r["score"]), -int(r["trial"])))
+    assert best["best_trial"] == int(top["trial"]) and best["trials"] == 4
+    assert best["env_steps"] == sum(int(r["env_steps"]) for r in ra)
+    for f in ("history.png", "importance.png"):
+        assert (a / f).read_bytes()[:4] == b"\x89PNG"
+    assert (a / "study.journal").stat().st_size > 0
+    # the same spec (same sampler seed) elsewhere, one evaluation at a time: the same trials
+    r = optimize(spec, "--out", b, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    assert rows(b) == ra
+    # rerun in place: nothing to do, the same results
+    r = optimize(spec, "--out", a)
+    assert r.returncode == 0 and "resuming" in r.stderr and rows(a) == ra
+    # another spec into the same folder is refused
+    r = optimize(spec_file(tmp_path, sampler="random", name="r.toml"), "--out", a)
+    assert r.returncode == 2 and "holds a study of another spec" in r.stderr
+
+
+def test_killed_study_resumes_without_redoing_finished_trials(tmp_path):
+    spec = spec_file(tmp_path, trials=5, parallel=1, sampler="random")
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, SWEEP, "optimize", spec, "--out", out, "--jobs", "1"],
+                         env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         start_new_session=True)
+
+    def complete():
+        return [m for m in out.glob("trials/*/seed1/manifest.json")
+                if json.loads(m.read_text()).get("status") == "complete"]
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(complete()) < 2 and p.poll() is None:
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    done = complete()
+    stamps = {m: m.stat().st_mtime_ns for m in done}
+    assert len(stamps) >= 2 and not (out / "results.csv").exists()
+    r = optimize(spec, "--out", out, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    assert "resuming" in r.stderr
+    assert all(m.stat().st_mtime_ns == t for m, t in stamps.items())  # not recomputed
+    rs = rows(out)
+    assert [r["trial"] for r in rs] == ["0", "1", "2", "3", "4"]
+    assert all(r["state"] == "COMPLETE" for r in rs)
+    assert len(list(out.glob("trials/*/seed1/manifest.json"))) == 5
