@@ -170,6 +170,23 @@ static int set_option(train_config_t *cfg, const char *name, const char *value, 
         c->start_noise = f;
     } else if (strcmp(name, "normalise-command") == 0) {
         return problem_on_off(name, value, &c->normalise_command, msg, n);
+    } else if (strcmp(name, "reward") == 0) {
+        /* Beyond the paper: what each DRL agent learns from. own (the paper's): -1 per step
+         * until its own coordinate is at the goal; shared: the joint-goal reward, -1 per step
+         * until both are (what CRL learns from and is scored by). */
+        int shared;
+        if (strcmp(value, "own") == 0)
+            shared = 0;
+        else if (strcmp(value, "shared") == 0)
+            shared = 1;
+        else
+            return problem_fail(msg, n, "--reward wants own (the paper's) or shared (the "
+                                        "joint-goal reward for every agent)");
+        if (cfg->nagents < 2)
+            return problem_fail(msg, n, "--reward applies to the DRL schemes only (CRL's one "
+                                        "agent learns from the joint-goal reward already)");
+        for (int i = 0; i < cfg->nagents; i++)
+            cfg->agents[i].reward_index = shared ? -1 : i;
     } else {
         return RL_ERR_UNKNOWN;
     }
@@ -213,7 +230,7 @@ static double control_period_s(const train_config_t *cfg)
 }
 
 static const char *const option_names[] = {"friction", "wall", "start-noise",
-                                           "normalise-command", NULL};
+                                           "normalise-command", "reward", NULL};
 
 const problem_t problem_mcar3d = {
     .name = "mcar3d",
@@ -226,7 +243,9 @@ const problem_t problem_mcar3d = {
         "    --friction F          speed factor per step (paper preset 0.999, textbook 1)\n"
         "    --wall either|outward zero the speed at either bound (paper) or only moving out\n"
         "    --start-noise H       uniform start offset half-width (default 0; RL-Library 0.005)\n"
-        "    --normalise-command on|off  scale diagonal commands to unit norm (default on)\n",
+        "    --normalise-command on|off  scale diagonal commands to unit norm (default on)\n"
+        "    --reward own|shared   DRL agents learn from their own coordinate's reward (paper)\n"
+        "                          or all from the joint-goal reward (shared)\n",
     .option_names = option_names,
     .env_create = env_create,
     .env_destroy = env_destroy,
