@@ -2,6 +2,7 @@
  * parallel, and writes LCM logs, float policy files and a summary. */
 #include <errno.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -466,6 +467,16 @@ int main(int argc, char **argv)
            cfg.final_window, stats_window_mean(curve, E, cfg.final_window));
     if (cfg.report_joint)
         printf(", %.2f (joint-goal return)", stats_window_mean(joint, E, cfg.final_window));
+    if (cfg.authors_window > 0.0) {
+        int from = (int)ceil(cfg.authors_window * E - 1e-9); /* 1-based first episode */
+        if (from < 1)
+            from = 1;
+        int w = E - from + 1;
+        printf("\n  final performance, authors' window (episodes %d-%d): %.2f (paper index)", from,
+               E, stats_window_mean(curve, E, w));
+        if (cfg.report_joint)
+            printf(", %.2f (joint-goal return)", stats_window_mean(joint, E, w));
+    }
     printf("\n  time to threshold %.2f: ", cfg.threshold);
     if (ttt >= 0)
         printf("episode %d (paper index)", ttt + 1);

@@ -34,6 +34,8 @@ typedef struct {
     exp_config_t exp;
     double threshold;     /* time-to-threshold level of the paper index */
     int final_window;     /* final performance: mean over the last final_window episodes */
+    double authors_window; /* > 0: also report the authors' final window, episodes
+                              ceil(authors_window * E)..E (mcar3d: 0.7, episodes 210-300) */
     const char *index_name; /* what the paper index is, for reports */
     int report_joint;     /* 1: also report the joint-goal (global) return, scored alike for
                              every scheme (mcar3d, where the paper's DRL index differs) */

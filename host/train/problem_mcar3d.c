@@ -125,6 +125,7 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     cfg->exp.giveup_total_steps = paper ? (long)(5000.0 * 300 / 2.5) : 0;
     cfg->threshold = -240.91;
     cfg->final_window = 100;
+    cfg->authors_window = 0.7; /* MC3D_run.m: ceil(0.7 * 300) = 210 .. 300, Table 2's numbers */
     cfg->report_joint = 1;
     cfg->index_name = cfg->nagents > 1 ? "mean of the agents' own returns (the paper's DRL index)"
                                        : "episode return";

@@ -135,3 +135,18 @@ def test_seeds_table_uses_the_authors_window(small_logs, tmp_path):
     assert js["CRL-5a"][0]["final"] == pytest.approx(want)
     assert js["CRL-5a"][0]["final_last100"] == pytest.approx(g.paper_index.mean())
     assert "authors' window" in md.read_text()
+
+
+def test_drl_train_prints_the_authors_window(drl_train, tmp_path):
+    import re
+    from decrl import logs
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 2, "--episodes", 10,
+             "--quiet", "--out", tmp_path / "e"])
+    assert r.returncode == 0, r.stderr
+    m = re.search(r"authors' window \(episodes (\d+)-(\d+)\): (-?[0-9.]+) \(paper index\), "
+                  r"(-?[0-9.]+) \(joint-goal return\)", r.stdout)
+    assert m, r.stdout
+    assert (int(m[1]), int(m[2])) == (7, 10)  # ceil(0.7 * 10) = 7
+    g = logs.load([str(tmp_path / "e")])[("mcar3d", "drl")]
+    assert float(m[3]) == pytest.approx(g.paper_index[:, 6:].mean(), abs=0.006)
+    assert float(m[4]) == pytest.approx(g.global_return[:, 6:].mean(), abs=0.006)
