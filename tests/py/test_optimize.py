@@ -4,6 +4,7 @@ redoing what finished."""
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -11,7 +12,7 @@ import time
 
 import pytest
 
-from conftest import BUILD, tool
+from conftest import BUILD, ROOT, tool
 
 SWEEP = tool("drl-sweep")
 ENV = dict(os.environ, DRL_BUILD=str(BUILD))
@@ -154,3 +155,33 @@ def test_killed_study_resumes_without_redoing_finished_trials(tmp_path):
     assert [r["trial"] for r in rs] == ["0", "1", "2", "3", "4"]
     assert all(r["state"] == "COMPLETE" for r in rs)
     assert len(list(out.glob("trials/*/seed1/manifest.json"))) == 5
+
+
+@pytest.mark.skipif(not all(shutil.which(p) or os.path.exists(f"/usr/sbin/{p}")
+                            for p in ("sbatch", "slurmctld", "slurmd", "munged")),
+                    reason="Slurm not installed: make deps-slurm")
+def test_slurm_backend_gives_the_same_trials(tmp_path):
+    if subprocess.run(["unshare", "--net", "true"], capture_output=True).returncode != 0:
+        pytest.skip("no private network namespace here (needs root or user namespaces)")
+    spec = spec_file(tmp_path)
+    r = optimize(spec, "--out", tmp_path / "local", "--jobs", "2")
+    assert r.returncode == 0, r.stderr
+    script = f"""
+set -u
+ip link set lo up
+export SLURM_LOCAL_DIR={tmp_path}/cluster
+cd {ROOT}
+tools/slurm-local.sh up || exit 10
+eval "$(tools/slurm-local.sh env)"
+{sys.executable} {SWEEP} optimize {spec} --backend slurm --time 00:10:00 --mem 400M \\
+    --out {tmp_path}/slurm
+echo "rc_ok=$?"
+tools/slurm-local.sh down
+"""
+    r = subprocess.run(["unshare", "--net", "bash", "-c", script], capture_output=True,
+                       text=True, env=ENV, timeout=600)
+    assert "rc_ok=0" in r.stdout + r.stderr, r.stdout + r.stderr
+    assert rows(tmp_path / "slurm") == rows(tmp_path / "local")
+    # one job array per batch of `parallel` trials: two batches of two
+    arrays = sorted((tmp_path / "slurm" / "slurm").glob("trials*/jobs.json"))
+    assert [json.loads(a.read_text())["tasks"] for a in arrays] == [2, 2]
