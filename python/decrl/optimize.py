@@ -11,6 +11,9 @@ The spec has one [optimize] table and [[param]] entries:
                                  time to threshold, minimised)
     trials = 100            parallel = 2 (trials evaluated at once: one batch per round)
     sampler = "tpe"         (tpe, cmaes, random)      sampler_seed = 0
+    final_top = 3           final_seeds = [1001, 1002, 1003, 1004]: after the search, the best
+                            final_top distinct trials trained again on these seeds (never the
+                            search's), reported with intervals in DIR/final.csv (0: none)
 
     [[param]]
     name = "alpha"  low = 0.05  high = 0.5  log = false  (type = "float" by default)
@@ -61,7 +64,8 @@ def load_spec(path):
         raise sw.SpecError("optimize: missing table [optimize]")
     t = spec["optimize"]
     sw._unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
-                    "objective", "trials", "parallel", "sampler", "sampler_seed"}, "optimize")
+                    "objective", "trials", "parallel", "sampler", "sampler_seed", "final_top",
+                    "final_seeds"}, "optimize")
     out = sw._common(t, "optimize", "scheme")
     out["scheme"] = sw._want(t, "scheme", "str", "optimize")
     out["objective"] = sw._want(t, "objective", "str", "optimize", False, "final_index")
@@ -76,6 +80,22 @@ def load_spec(path):
         raise sw.SpecError(f"optimize.parallel: wants an integer >= 1, got {out['parallel']}")
     if out["sampler_seed"] < 0:
         raise sw.SpecError("optimize.sampler_seed: wants a non-negative integer")
+    # the honest final numbers: the best few trials again, on seeds the search never used
+    out["final_top"] = sw._want(t, "final_top", "int", "optimize", False, 3)
+    if out["final_top"] < 0:
+        raise sw.SpecError("optimize.final_top: wants an integer >= 0 (0: no re-evaluation)")
+    fs = t.get("final_seeds", [1001, 1002, 1003, 1004])
+    if (not isinstance(fs, list) or not fs or not all(
+            isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in fs)):
+        raise sw.SpecError("optimize.final_seeds: wants a non-empty list of non-negative "
+                           "integers")
+    if len(set(fs)) != len(fs):
+        raise sw.SpecError("optimize.final_seeds: repeated seeds")
+    used = sorted(set(fs) & set(out["seeds"]))
+    if used:
+        raise sw.SpecError(f"optimize.final_seeds: {', '.join(map(str, used))} also in "
+                           "optimize.seeds (the re-evaluation wants seeds the search never saw)")
+    out["final_seeds"] = fs
     out["sampler"] = sw._want(t, "sampler", "str", "optimize", False, "tpe")
     if out["sampler"] not in SAMPLERS:
         raise sw.SpecError(f"optimize.sampler: '{out['sampler']}' is not one of "
@@ -245,6 +265,7 @@ def cmd_optimize(args):
               file=sys.stderr)
     rows = write_results(study, spec, out)
     best = _best(study)
+    finals = final_evaluation(study, spec, out, args)
     summary = dict(scheme=spec["scheme"], objective=spec["objective"], sampler=spec["sampler"],
                    sampler_seed=spec["sampler_seed"], trials=len(rows),
                    failed=sum(r["state"] != "COMPLETE" for r in rows),
@@ -252,11 +273,15 @@ def cmd_optimize(args):
                    env_steps=sum(int(r["env_steps"]) for r in rows if r["state"] == "COMPLETE"),
                    training_wall_s_sum_of_runs=round(
                        sum(float(r["wall_s"]) for r in rows if r["state"] == "COMPLETE"), 1),
+                   cpu_s=round(sum(cpu_s(t.folder) for r in rows if r["state"] == "COMPLETE"
+                                   for t in trial_tasks(out, spec, r["trial"], {})), 1),
                    driver_wall_s_this_call=round(time.monotonic() - t0, 1))
     if best is not None:
         row = next(r for r in rows if r["trial"] == best.number)
         summary.update(best_trial=best.number, best_params=best.params, best_score=best.value,
                        best_result={k: row[k] for k in row if k not in best.params})
+    if finals:
+        summary["final"] = finals
     (out / "best.json").write_text(json.dumps(summary, indent=1) + "\n")
     plot_history(out, spec, rows)
     plot_importance(out, spec, study)
@@ -354,3 +379,75 @@ def plot_importance(out, spec, study):
     fig.savefig(out / "importance.pdf")
     plt.close(fig)
     (out / "importance.json").write_text(json.dumps(imp, indent=1) + "\n")
+
+
+def cpu_s(folder):
+    try:
+        return float(json.loads((Path(folder) / "manifest.json").read_text())["summary"]["cpu_s"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return 0.0
+
+
+def final_evaluation(study, spec, out, args):
+    """The best final_top trials (by the search's score) trained again on final_seeds (seeds
+    the search never used), their results pooled over those seeds with intervals: mean +- s.e.,
+    a 95 % bootstrap interval of the mean and the IQM with its stratified-bootstrap interval,
+    over the per-run final performances (the objective's measure). Writes final.csv; returns
+    the rows with the cost of the re-evaluation."""
+    import numpy as np
+    from decrl import logs as drl_logs
+    from decrl import stats
+    S = _optuna().trial.TrialState
+    done = sorted(study.get_trials(deepcopy=False, states=(S.COMPLETE,)),
+                  key=lambda t: (-t.value, t.number))
+    top, seen = [], set()
+    for t in done:  # distinct parameter sets only
+        key = sw.point_name(t.params)
+        if key not in seen:
+            seen.add(key)
+            top.append(t)
+        if len(top) == spec["final_top"]:
+            break
+    if not top:
+        return []
+    fresh = dict(spec, seeds=spec["final_seeds"])
+    tasks = {}
+    for t in top:
+        ts = []
+        for seed in spec["final_seeds"]:
+            k = sw.Task(out, fresh, spec["scheme"], t.params, seed)
+            k.folder = Path(out) / "final" / f"trial_{t.number:04d}" / f"seed{seed}"
+            k.name = f"final/trial_{t.number:04d}/seed{seed}"
+            ts.append(k)
+        tasks[t.number] = ts
+    failed = set(sw.evaluate([k for ts in tasks.values() for k in ts], out, args, "final"))
+    rows = []
+    key = sw.OBJECTIVES[spec["objective"]][0]
+    for t in top:
+        ts = tasks[t.number]
+        row = dict(trial=t.number, **t.params, search_score=t.value)
+        if any(k.name in failed or not k.finished() for k in ts):
+            rows.append(dict(row, status="failed"))
+            continue
+        res = sw.point_result([k.folder for k in ts], spec["episodes"])
+        g = next(iter(drl_logs.load([str(k.folder) for k in ts]).values()))
+        attr = "global_return" if key.endswith("joint") else "paper_index"
+        w = stats.final_window(g.nepisodes)
+        per_run = getattr(g, attr)[:, -w:].mean(axis=1)
+        lo, hi = stats.bootstrap_band(per_run, seed=20211206)
+        m, ilo, ihi = stats.iqm_ci(per_run, strata=g.seeds, seed=20211206)
+        row.update(status="ok", fresh_seeds=res["seeds"], runs=res["runs"],
+                   fresh_final_index=res["final_index"], fresh_final_index_se=res["final_index_se"],
+                   fresh_final_joint=res["final_joint"], fresh_final_joint_se=res["final_joint_se"],
+                   fresh_ci95_mean=[round(float(lo), 4), round(float(hi), 4)],
+                   fresh_iqm=round(m, 4), fresh_iqm_ci95=[round(ilo, 4), round(ihi, 4)],
+                   fresh_ttt_index=res["ttt_index"], fresh_ttt_joint=res["ttt_joint"],
+                   fresh_score=sw.score(res, spec["objective"], spec["episodes"]),
+                   env_steps=res["env_steps"], wall_s=res["wall_s"],
+                   cpu_s=round(sum(cpu_s(k.folder) for k in ts), 1))
+        rows.append(row)
+    cols = []
+    for r in rows:
+        cols += [c for c in r if c not in cols]
+    sw.write_rows(Path(out) / "final.csv", [{c: r.get(c, "") for c in cols} for r in rows])
+    return rows

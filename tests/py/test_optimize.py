@@ -28,6 +28,8 @@ trials = {trials}
 parallel = {parallel}
 sampler = "{sampler}"
 sampler_seed = 3
+final_top = 2
+final_seeds = [7, 8]
 
 [[param]]
 name = "alpha"
@@ -83,6 +85,9 @@ PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
     (HEAD + "[[param]]\nname='alpha'\ntype='real'\nlow=0.1\nhigh=0.5\n",
      "param[0] (alpha).type: 'real' is not one of float, int, choice"),
     (HEAD + PARAM + PARAM, "param[1] (alpha).name: 'alpha' given twice"),
+    (HEAD + "seeds=[1, 2]\nfinal_seeds=[2, 9]\n" + PARAM,
+     "optimize.final_seeds: 2 also in optimize.seeds"),
+    (HEAD + "final_top=-1\n" + PARAM, "optimize.final_top: wants an integer >= 0"),
 ])
 def test_spec_errors_name_the_key(tmp_path, text, message):
     spec = tmp_path / "s.toml"
@@ -114,6 +119,21 @@ def test_tiny_study_and_same_trials_for_the_same_seed(tmp_path):
     top = max(ra, key=lambda r: (float(r["score"]), -int(r["trial"])))
     assert best["best_trial"] == int(top["trial"]) and best["trials"] == 4
     assert best["env_steps"] == sum(int(r["env_steps"]) for r in ra)
+    # the honest final numbers: the two best distinct trials again on seeds 7 and 8
+    fin = list(csv.DictReader(open(a / "final.csv")))
+    ranked = sorted(ra, key=lambda r: (-float(r["score"]), int(r["trial"])))
+    distinct = []
+    for r in ranked:
+        if (r["alpha"], r["lambda"]) not in [(d["alpha"], d["lambda"]) for d in distinct]:
+            distinct.append(r)
+    assert [f["trial"] for f in fin] == [d["trial"] for d in distinct[:2]]
+    for f in fin:
+        assert f["status"] == "ok" and f["fresh_seeds"] == "7 8" and f["runs"] == "2"
+        m7 = json.loads((a / f"final/trial_{int(f['trial']):04d}/seed7/manifest.json").read_text())
+        assert m7["config"]["alpha"] == pytest.approx(float(f["alpha"]), rel=1e-9)
+        lo, hi = json.loads(f["fresh_iqm_ci95"])
+        assert lo <= float(f["fresh_iqm"]) <= hi
+    assert len(best["final"]) == 2 and best["cpu_s"] > 0
     for f in ("history.png", "importance.png"):
         assert (a / f).read_bytes()[:4] == b"\x89PNG"
     assert (a / "study.journal").stat().st_size > 0
