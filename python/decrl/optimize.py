@@ -17,6 +17,7 @@ The spec has one [optimize] table and [[param]] entries:
 
     [[param]]
     name = "alpha"  low = 0.05  high = 0.5  log = false  (type = "float" by default)
+                    start = 0.5 (optional: trial 0's value, a search from a given start)
     [[param]]
     name = "lambda" type = "choice"  choices = [0.9, 0.95]
     (type = "int" for integers between low and high)
@@ -107,7 +108,7 @@ def load_spec(path):
     out["params"] = []
     for i, p in enumerate(params):
         where = f"param[{i}]"
-        sw._unknown(p, {"name", "low", "high", "log", "type", "choices"}, where)
+        sw._unknown(p, {"name", "low", "high", "log", "type", "choices", "start"}, where)
         q = dict(name=sw._want(p, "name", "str", where))
         where = f"param[{i}] ({q['name']})"
         if any(x["name"] == q["name"] for x in out["params"]):
@@ -144,6 +145,17 @@ def load_spec(path):
             if q["log"] and q["low"] <= 0:
                 raise sw.SpecError(f"{where}.low: wants low > 0 for log = true")
             probe = [q["low"], q["high"]]
+        if "start" in p:  # the first trial's value (a search from a given start)
+            v = p["start"]
+            ok = (v in q["choices"]) if q["type"] == "choice" else (
+                isinstance(v, (int, float)) and not isinstance(v, bool)
+                and (q["type"] != "int" or isinstance(v, int)) and q["low"] <= v <= q["high"])
+            if not ok:
+                raise sw.SpecError(f"{where}.start: {v!r} is not " + (
+                    "one of the choices" if q["type"] == "choice" else
+                    f"{'an integer ' if q['type'] == 'int' else 'a number '}in [low, high] = "
+                    f"[{q['low']}, {q['high']}]"))
+            q["start"] = v
         for v in probe:
             sw.check_option(out["problem"], out["scheme"], out["preset"], q["name"], v,
                             f"param.{q['name']}")
@@ -246,6 +258,9 @@ def cmd_optimize(args):
     if done or pending:
         print(f"drl-sweep: optimize: resuming {out}: {done} trial(s) finished, "
               f"{len(pending)} to finish", file=sys.stderr)
+    starts = {q["name"]: q["start"] for q in spec["params"] if "start" in q}
+    if starts and not study.get_trials(deepcopy=False):
+        study.enqueue_trial(starts)  # trial 0 at the given start; the sampler fills the rest
     rnd = 0
     if pending:
         rnd += 1
@@ -397,6 +412,8 @@ def final_evaluation(study, spec, out, args):
     import numpy as np
     from decrl import logs as drl_logs
     from decrl import stats
+    if spec["final_top"] == 0:
+        return []
     S = _optuna().trial.TrialState
     done = sorted(study.get_trials(deepcopy=False, states=(S.COMPLETE,)),
                   key=lambda t: (-t.value, t.number))

@@ -88,6 +88,7 @@ PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
     (HEAD + "seeds=[1, 2]\nfinal_seeds=[2, 9]\n" + PARAM,
      "optimize.final_seeds: 2 also in optimize.seeds"),
     (HEAD + "final_top=-1\n" + PARAM, "optimize.final_top: wants an integer >= 0"),
+    (HEAD + PARAM + "start=0.7\n", "param[0] (alpha).start: 0.7 is not a number in [low, high]"),
 ])
 def test_spec_errors_name_the_key(tmp_path, text, message):
     spec = tmp_path / "s.toml"
@@ -147,6 +148,18 @@ def test_tiny_study_and_same_trials_for_the_same_seed(tmp_path):
     # another spec into the same folder is refused
     r = optimize(spec_file(tmp_path, sampler="random", name="r.toml"), "--out", a)
     assert r.returncode == 2 and "holds a study of another spec" in r.stderr
+
+
+def test_first_trial_at_the_start(tmp_path):
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC.format(trials=2, parallel=1, sampler="random")
+                    .replace("log = true", "log = true\nstart = 0.45")
+                    .replace("final_top = 2", "final_top = 0"))
+    r = optimize(spec, "--out", tmp_path / "o")
+    assert r.returncode == 0, r.stderr
+    rs = rows(tmp_path / "o")
+    assert float(rs[0]["alpha"]) == 0.45 and float(rs[1]["alpha"]) != 0.45
+    assert not (tmp_path / "o" / "final.csv").exists()
 
 
 def test_killed_study_resumes_without_redoing_finished_trials(tmp_path):
