@@ -111,9 +111,16 @@ def test_tables_carry_iqm_and_probability_of_improvement(small_logs, tmp_path):
     assert md2.read_text() == text
 
 
-def test_profile_figure(small_logs, tmp_path):
+def test_profile_figure(small_logs, drl_train, tmp_path):
     png = tmp_path / "profiles.png"
     r = run([sys.executable, tool("drl-plot"), *small_logs, "--profile", png])
+    assert r.returncode == 0, r.stderr
+    # two configurations of one scheme (their own colours), beside the three schemes
+    log = tmp_path / "alpha.lcmlog"
+    assert run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 3,
+                "--episodes", 8, "--alpha", 0.3, "--quiet", "--log", log]).returncode == 0
+    r = run([sys.executable, tool("drl-plot"), *small_logs, log, "--profile",
+             tmp_path / "two.png"])
     assert r.returncode == 0, r.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert png.with_suffix(".pdf").read_bytes()[:5] == b"%PDF-"

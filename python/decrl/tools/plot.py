@@ -356,9 +356,10 @@ def profile_figure(groups, png, problem):
         panels.append((f"{what}, joint-goal return",
                        lambda g: per_run_scores(g, problem, "global_return")))
     cycle = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+    place = {id(g): k for k, g in enumerate(groups)}  # groups hold arrays: no == on them
     plot_profiles(groups, png, panels, glabel,
                   lambda g: (COLOURS.get(g.scheme) if not g.differs
-                             else cycle[groups.index(g) % len(cycle)]),
+                             else cycle[place[id(g)] % len(cycle)]),
                   seed=BOOT_SEED)
 
 
