@@ -404,45 +404,57 @@ def cpu_s(folder):
 
 
 def final_evaluation(study, spec, out, args):
-    """The best final_top trials (by the search's score) trained again on final_seeds (seeds
-    the search never used), their results pooled over those seeds with intervals: mean +- s.e.,
-    a 95 % bootstrap interval of the mean and the IQM with its stratified-bootstrap interval,
-    over the per-run final performances (the objective's measure). Writes final.csv; returns
-    the rows with the cost of the re-evaluation."""
-    import numpy as np
-    from decrl import logs as drl_logs
-    from decrl import stats
+    """The best final_top distinct trials (by the search's score) trained again on
+    final_seeds, seeds the search never used (reevaluate). Writes final.csv."""
     if spec["final_top"] == 0:
         return []
     S = _optuna().trial.TrialState
     done = sorted(study.get_trials(deepcopy=False, states=(S.COMPLETE,)),
                   key=lambda t: (-t.value, t.number))
+    cands = [(dict(trial=t.number), f"trial_{t.number:04d}", t.params, t.value) for t in done]
+    return reevaluate(spec, out, args, top_distinct(cands, spec["final_top"]),
+                      spec["final_seeds"])
+
+
+def top_distinct(cands, k):
+    """The first k candidates (label, folder name, params, score) with distinct params."""
     top, seen = [], set()
-    for t in done:  # distinct parameter sets only
-        key = sw.point_name(t.params)
+    for c in cands:
+        key = sw.point_name(c[2])
         if key not in seen:
             seen.add(key)
-            top.append(t)
-        if len(top) == spec["final_top"]:
+            top.append(c)
+        if len(top) == k:
             break
-    if not top:
+    return top
+
+
+def reevaluate(spec, out, args, cands, seeds):
+    """Each candidate (label dict, folder name, params, the search's score) trained again on
+    seeds, as one round (DIR/final/NAME/seedS); results pooled over those seeds with intervals
+    over the per-run final performances (the objective's measure): mean +- s.e., a 95 %
+    bootstrap interval of the mean and the IQM with its stratified-bootstrap interval. Writes
+    DIR/final.csv and returns its rows (with each candidate's cost)."""
+    from decrl import logs as drl_logs
+    from decrl import stats
+    if not cands:
         return []
-    fresh = dict(spec, seeds=spec["final_seeds"])
+    fresh = dict(spec, seeds=seeds)
     tasks = {}
-    for t in top:
+    for _, name, params, _ in cands:
         ts = []
-        for seed in spec["final_seeds"]:
-            k = sw.Task(out, fresh, spec["scheme"], t.params, seed)
-            k.folder = Path(out) / "final" / f"trial_{t.number:04d}" / f"seed{seed}"
-            k.name = f"final/trial_{t.number:04d}/seed{seed}"
+        for seed in seeds:
+            k = sw.Task(out, fresh, spec["scheme"], params, seed)
+            k.folder = Path(out) / "final" / name / f"seed{seed}"
+            k.name = f"final/{name}/seed{seed}"
             ts.append(k)
-        tasks[t.number] = ts
+        tasks[name] = ts
     failed = set(sw.evaluate([k for ts in tasks.values() for k in ts], out, args, "final"))
     rows = []
     key = sw.OBJECTIVES[spec["objective"]][0]
-    for t in top:
-        ts = tasks[t.number]
-        row = dict(trial=t.number, **t.params, search_score=t.value)
+    for label, name, params, search_score in cands:
+        ts = tasks[name]
+        row = dict(label, **params, search_score=search_score)
         if any(k.name in failed or not k.finished() for k in ts):
             rows.append(dict(row, status="failed"))
             continue
@@ -468,3 +480,69 @@ def final_evaluation(study, spec, out, args):
         cols += [c for c in r if c not in cols]
     sw.write_rows(Path(out) / "final.csv", [{c: r.get(c, "") for c in cols} for r in rows])
     return rows
+
+
+def cmd_final(args):
+    """drl-sweep final SPEC.toml --out DIR: the honest final numbers of a finished search in
+    DIR (a hill climb's points.csv or a study's results.csv): its best --top distinct points
+    trained again on --final-seeds, never the search's; DIR/final.csv and DIR/final.json
+    (with the search's cost and the re-evaluation's)."""
+    import csv
+    try:
+        text = tomllib.loads(Path(args.spec).read_text())
+    except (OSError, tomllib.TOMLDecodeError) as ex:
+        raise sw.SpecError(f"{args.spec}: cannot read ({ex})") from ex
+    out = Path(args.out)
+    if "optimize" in text:
+        spec, table = load_spec(args.spec), out / "results.csv"
+    elif "hillclimb" in text:
+        spec, table = sw.load_spec(args.spec, "hillclimb"), out / "points.csv"
+    else:
+        raise sw.SpecError("spec: neither [optimize] nor [hillclimb]: no search to finish")
+    if not table.exists():
+        raise RuntimeError(f"{table} missing: run the search first (drl-sweep "
+                           f"{'optimize' if 'optimize' in text else 'hillclimb'})")
+    seeds = list(dict.fromkeys(args.final_seeds))
+    if any(x < 0 for x in seeds):
+        raise sw.SpecError("--final-seeds: wants non-negative integers")
+    used = sorted(set(seeds) & set(spec["seeds"]))
+    if used:
+        raise sw.SpecError(f"--final-seeds: {', '.join(map(str, used))} also in the search's "
+                           "seeds (the re-evaluation wants seeds the search never saw)")
+    if args.top < 1:
+        raise sw.SpecError("--top: wants an integer >= 1")
+    names = [q["name"] for q in spec["params"]]
+    rows = [r for r in csv.DictReader(open(table)) if r.get("state", "COMPLETE") == "COMPLETE"]
+    idx = "trial" if "optimize" in text else "evaluation"
+    rows.sort(key=lambda r: (-float(r["score"]), int(r[idx])))
+    cands = [({idx: int(r[idx])}, f"{idx}_{int(r[idx]):04d}",
+              {n: _number(r[n]) for n in names}, float(r["score"])) for r in rows]
+    finals = reevaluate(spec, out, args, top_distinct(cands, args.top), seeds)
+    cost = dict(evaluations=len(rows) * len(spec["seeds"]),
+                env_steps=sum(int(r["env_steps"]) for r in rows),
+                training_wall_s_sum_of_runs=round(sum(float(r["wall_s"]) for r in rows), 1))
+    fcost = dict(evaluations=sum(len(seeds) for f in finals if f["status"] == "ok"),
+                 env_steps=sum(int(f.get("env_steps", 0) or 0) for f in finals),
+                 training_wall_s_sum_of_runs=round(sum(float(f.get("wall_s", 0) or 0)
+                                                       for f in finals), 1),
+                 cpu_s=round(sum(float(f.get("cpu_s", 0) or 0) for f in finals), 1))
+    (out / "final.json").write_text(json.dumps(dict(search_cost=cost, final_cost=fcost,
+                                                    final_seeds=seeds, final=finals),
+                                               indent=1) + "\n")
+    bad = [f for f in finals if f["status"] != "ok"]
+    for f in finals:
+        if f["status"] == "ok":
+            print(f"drl-sweep: final {sw.point_name({n: f[n] for n in names})}: search "
+                  f"{f['search_score']:.2f}, fresh seeds {f['fresh_seeds']}: "
+                  f"{f['fresh_final_index']:.2f} +- {f['fresh_final_index_se']:.2f} "
+                  f"(IQM {f['fresh_iqm']:.2f} [{f['fresh_iqm_ci95'][0]:.2f}, "
+                  f"{f['fresh_iqm_ci95'][1]:.2f}])")
+    return 1 if bad else 0
+
+
+def _number(text):
+    try:
+        v = float(text)
+    except ValueError:
+        return text
+    return int(v) if v.is_integer() and "." not in text and "e" not in text.lower() else v

@@ -218,3 +218,51 @@ tools/slurm-local.sh down
     # one job array per batch of `parallel` trials: two batches of two
     arrays = sorted((tmp_path / "slurm" / "slurm").glob("trials*/jobs.json"))
     assert [json.loads(a.read_text())["tasks"] for a in arrays] == [2, 2]
+
+
+HILL = """
+[hillclimb]
+problem = "mcar3d"
+scheme = "drl"
+runs = 1
+episodes = 3
+seed = 1
+objective = "final_index"
+
+[[param]]
+name = "alpha"
+start = 0.3
+step = 0.1
+min = 0.1
+max = 0.4
+"""
+
+
+def test_final_reevaluates_a_hill_climbs_best_points_on_fresh_seeds(tmp_path):
+    spec = tmp_path / "h.toml"
+    spec.write_text(HILL)
+    out = tmp_path / "o"
+    r = subprocess.run([sys.executable, SWEEP, "hillclimb", spec, "--out", out],
+                       capture_output=True, text=True, env=ENV)
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run([sys.executable, SWEEP, "final", spec, "--out", out, "--top", "2",
+                        "--final-seeds", "5", "6"], capture_output=True, text=True, env=ENV)
+    assert r.returncode == 0, r.stderr
+    pts = sorted(csv.DictReader(open(out / "points.csv")),
+                 key=lambda p: (-float(p["score"]), int(p["evaluation"])))
+    fin = list(csv.DictReader(open(out / "final.csv")))
+    assert [f["alpha"] for f in fin] == [p["alpha"] for p in pts[:2]]
+    for f in fin:
+        # the fresh result is the pooled mean of the two fresh experiments' own manifests
+        ms = [json.loads((out / f"final/evaluation_{int(f['evaluation']):04d}/seed{s}/"
+                          "manifest.json").read_text()) for s in (5, 6)]
+        assert all(m["config"]["alpha"] == float(f["alpha"]) for m in ms)
+        assert [m["command"][m["command"].index("--seed") + 1] for m in ms] == ["5", "6"]
+        assert float(f["fresh_final_index"]) == pytest.approx(
+            sum(m["summary"]["final_index"] for m in ms) / 2, abs=1e-4)
+    js = json.loads((out / "final.json").read_text())
+    assert js["search_cost"]["evaluations"] == len(pts) and js["final_cost"]["evaluations"] == 4
+    # seeds the search used are refused
+    r = subprocess.run([sys.executable, SWEEP, "final", spec, "--out", out, "--final-seeds", "1"],
+                       capture_output=True, text=True, env=ENV)
+    assert r.returncode == 2 and "--final-seeds: 1 also in the search's seeds" in r.stderr

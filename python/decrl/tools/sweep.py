@@ -4,6 +4,7 @@ machine's cores or as Slurm job arrays.
     drl-sweep run SPEC.toml [--backend local|slurm] --out DIR
     drl-sweep hillclimb SPEC.toml [--backend local|slurm] --out DIR
     drl-sweep optimize SPEC.toml [--backend local|slurm] --out DIR
+    drl-sweep final SPEC.toml --out DIR [--top 3] [--final-seeds 1001 1002 1003 1004]
 
 Every evaluation is one drl-train experiment folder (DIR/experiments/...), so a sweep that is
 killed and rerun with the same --out finishes without recomputing what finished; failed points
@@ -688,6 +689,11 @@ def cmd_optimize(args):
     return run(args)
 
 
+def cmd_final(args):
+    from decrl.optimize import cmd_final as run
+    return run(args)
+
+
 def cmd_check(args):
     """The slurm gather step: every task's experiment finished?"""
     bad = 0
@@ -712,9 +718,15 @@ def main(argv=None):
     for name, fn, h in (("run", cmd_run, "every point of a [grid], per scheme (results.csv)"),
                         ("hillclimb", cmd_hillclimb, "the authors' hill-climbing search"),
                         ("optimize", cmd_optimize,
-                         "model-based search with Optuna (TPE, CMA-ES, random; decrl.optimize)")):
+                         "model-based search with Optuna (TPE, CMA-ES, random; decrl.optimize)"),
+                        ("final", cmd_final, "a finished search's best points again on fresh "
+                                             "seeds (final.csv; decrl.optimize)")):
         p = sub.add_parser(name, help=h, description=h)
         p.add_argument("spec", metavar="SPEC.toml")
+        if name == "final":
+            p.add_argument("--top", type=int, default=3, help="points to re-evaluate (3)")
+            p.add_argument("--final-seeds", type=int, nargs="+", default=[1001, 1002, 1003, 1004],
+                           metavar="SEED", help="fresh seeds (default 1001-1004)")
         p.add_argument("--out", required=True, metavar="DIR",
                        help="output folder; rerun with the same DIR to resume")
         p.add_argument("--backend", choices=("local", "slurm"), default="local")
