@@ -265,8 +265,9 @@ def cmd_optimize(args):
     if pending:
         rnd += 1
         run_batch(study, spec, out, args, pending, f"resume{rnd:03d}")
-    while True:
-        n = len(study.get_trials(deepcopy=False))
+    while True:  # (an enqueued start is WAITING until asked: not counted as a trial yet)
+        n = len(study.get_trials(deepcopy=False, states=(S.COMPLETE, S.FAIL, S.PRUNED,
+                                                          S.RUNNING)))
         if n >= spec["trials"]:
             break
         k = min(spec["parallel"], spec["trials"] - n)
