@@ -11,9 +11,10 @@ The spec has one [optimize] table and [[param]] entries:
                                  time to threshold, minimised)
     trials = 100            parallel = 2 (trials evaluated at once: one batch per round)
     sampler = "tpe"         (tpe, cmaes, random)      sampler_seed = 0
-    final_top = 3           final_seeds = [1001, 1002, 1003, 1004]: after the search, the best
-                            final_top distinct trials trained again on these seeds (never the
-                            search's), reported with intervals in DIR/final.csv (0: none)
+    final_top = 3           final_seeds = [1001, 1002, 1003, 1004]  final_runs = 25: after the
+                            search, the best final_top distinct trials trained again on these
+                            seeds (never the search's), final_runs runs each, reported with
+                            intervals in DIR/final.csv (final_top = 0: none)
 
     [[param]]
     name = "alpha"  low = 0.05  high = 0.5  log = false  (type = "float" by default)
@@ -66,7 +67,7 @@ def load_spec(path):
     t = spec["optimize"]
     sw._unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
                     "objective", "trials", "parallel", "sampler", "sampler_seed", "final_top",
-                    "final_seeds"}, "optimize")
+                    "final_seeds", "final_runs"}, "optimize")
     out = sw._common(t, "optimize", "scheme")
     out["scheme"] = sw._want(t, "scheme", "str", "optimize")
     out["objective"] = sw._want(t, "objective", "str", "optimize", False, "final_index")
@@ -97,6 +98,9 @@ def load_spec(path):
         raise sw.SpecError(f"optimize.final_seeds: {', '.join(map(str, used))} also in "
                            "optimize.seeds (the re-evaluation wants seeds the search never saw)")
     out["final_seeds"] = fs
+    out["final_runs"] = sw._want(t, "final_runs", "int", "optimize", False, 25)
+    if out["final_runs"] < 1:
+        raise sw.SpecError("optimize.final_runs: wants an integer >= 1 (runs per fresh seed)")
     out["sampler"] = sw._want(t, "sampler", "str", "optimize", False, "tpe")
     if out["sampler"] not in SAMPLERS:
         raise sw.SpecError(f"optimize.sampler: '{out['sampler']}' is not one of "
@@ -414,7 +418,7 @@ def final_evaluation(study, spec, out, args):
                   key=lambda t: (-t.value, t.number))
     cands = [(dict(trial=t.number), f"trial_{t.number:04d}", t.params, t.value) for t in done]
     return reevaluate(spec, out, args, top_distinct(cands, spec["final_top"]),
-                      spec["final_seeds"])
+                      spec["final_seeds"], spec["final_runs"])
 
 
 def top_distinct(cands, k):
@@ -430,9 +434,9 @@ def top_distinct(cands, k):
     return top
 
 
-def reevaluate(spec, out, args, cands, seeds):
+def reevaluate(spec, out, args, cands, seeds, runs):
     """Each candidate (label dict, folder name, params, the search's score) trained again on
-    seeds, as one round (DIR/final/NAME/seedS); results pooled over those seeds with intervals
+    seeds with `runs` runs each, as one round (DIR/final/NAME/seedS); results pooled over those seeds with intervals
     over the per-run final performances (the objective's measure): mean +- s.e., a 95 %
     bootstrap interval of the mean and the IQM with its stratified-bootstrap interval. Writes
     DIR/final.csv and returns its rows (with each candidate's cost)."""
@@ -440,7 +444,7 @@ def reevaluate(spec, out, args, cands, seeds):
     from decrl import stats
     if not cands:
         return []
-    fresh = dict(spec, seeds=seeds)
+    fresh = dict(spec, seeds=seeds, runs=runs)
     tasks = {}
     for _, name, params, _ in cands:
         ts = []
@@ -518,7 +522,9 @@ def cmd_final(args):
     rows.sort(key=lambda r: (-float(r["score"]), int(r[idx])))
     cands = [({idx: int(r[idx])}, f"{idx}_{int(r[idx]):04d}",
               {n: _number(r[n]) for n in names}, float(r["score"])) for r in rows]
-    finals = reevaluate(spec, out, args, top_distinct(cands, args.top), seeds)
+    if args.final_runs < 1:
+        raise sw.SpecError("--final-runs: wants an integer >= 1")
+    finals = reevaluate(spec, out, args, top_distinct(cands, args.top), seeds, args.final_runs)
     cost = dict(evaluations=len(rows) * len(spec["seeds"]),
                 env_steps=sum(int(r["env_steps"]) for r in rows),
                 training_wall_s_sum_of_runs=round(sum(float(r["wall_s"]) for r in rows), 1))

@@ -30,6 +30,7 @@ sampler = "{sampler}"
 sampler_seed = 3
 final_top = 2
 final_seeds = [7, 8]
+final_runs = 1
 
 [[param]]
 name = "alpha"
@@ -129,7 +130,7 @@ def test_tiny_study_and_same_trials_for_the_same_seed(tmp_path):
             distinct.append(r)
     assert [f["trial"] for f in fin] == [d["trial"] for d in distinct[:2]]
     for f in fin:
-        assert f["status"] == "ok" and f["fresh_seeds"] == "7 8" and f["runs"] == "2"
+        assert f["status"] == "ok" and f["fresh_seeds"] == "7 8" and f["runs"] == "2"  # 2 x 1
         m7 = json.loads((a / f"final/trial_{int(f['trial']):04d}/seed7/manifest.json").read_text())
         assert m7["config"]["alpha"] == pytest.approx(float(f["alpha"]), rel=1e-9)
         lo, hi = json.loads(f["fresh_iqm_ci95"])
@@ -246,7 +247,8 @@ def test_final_reevaluates_a_hill_climbs_best_points_on_fresh_seeds(tmp_path):
                        capture_output=True, text=True, env=ENV)
     assert r.returncode == 0, r.stderr
     r = subprocess.run([sys.executable, SWEEP, "final", spec, "--out", out, "--top", "2",
-                        "--final-seeds", "5", "6"], capture_output=True, text=True, env=ENV)
+                        "--final-seeds", "5", "6", "--final-runs", "2"],
+                       capture_output=True, text=True, env=ENV)
     assert r.returncode == 0, r.stderr
     pts = sorted(csv.DictReader(open(out / "points.csv")),
                  key=lambda p: (-float(p["score"]), int(p["evaluation"])))
@@ -257,6 +259,7 @@ def test_final_reevaluates_a_hill_climbs_best_points_on_fresh_seeds(tmp_path):
         ms = [json.loads((out / f"final/evaluation_{int(f['evaluation']):04d}/seed{s}/"
                           "manifest.json").read_text()) for s in (5, 6)]
         assert all(m["config"]["alpha"] == float(f["alpha"]) for m in ms)
+        assert f["runs"] == "4"  # 2 fresh seeds x --final-runs 2
         assert [m["command"][m["command"].index("--seed") + 1] for m in ms] == ["5", "6"]
         assert float(f["fresh_final_index"]) == pytest.approx(
             sum(m["summary"]["final_index"] for m in ms) / 2, abs=1e-4)

@@ -727,6 +727,8 @@ def main(argv=None):
             p.add_argument("--top", type=int, default=3, help="points to re-evaluate (3)")
             p.add_argument("--final-seeds", type=int, nargs="+", default=[1001, 1002, 1003, 1004],
                            metavar="SEED", help="fresh seeds (default 1001-1004)")
+            p.add_argument("--final-runs", type=int, default=25, metavar="N",
+                           help="runs per fresh seed (default 25)")
         p.add_argument("--out", required=True, metavar="DIR",
                        help="output folder; rerun with the same DIR to resume")
         p.add_argument("--backend", choices=("local", "slurm"), default="local")
