@@ -157,3 +157,15 @@ def test_drl_train_prints_the_authors_window(drl_train, tmp_path):
     g = logs.load([str(tmp_path / "e")])[("mcar3d", "drl")]
     assert float(m[3]) == pytest.approx(g.paper_index[:, 6:].mean(), abs=0.006)
     assert float(m[4]) == pytest.approx(g.global_return[:, 6:].mean(), abs=0.006)
+
+
+def test_make_seeds_option():
+    import subprocess
+    from conftest import ROOT
+    r = subprocess.run(["make", "-n", "--no-print-directory", "reproduce-mcar3d", "SEEDS=3"],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert 'MCAR3D_EXTRA_SEEDS="2 3"' in r.stdout
+    r = subprocess.run(["make", "-n", "--no-print-directory", "reproduce-mcar3d", "SEEDS=many"],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode != 0 and "SEEDS=many: give a number of seeds" in r.stderr
