@@ -17,6 +17,7 @@
 #include "rl/rbf.h"
 #include "sim/status.h"
 #include "train_coord.h"
+#include "train_features.h"
 #include "train_settings.h"
 #include "train_log.h"
 #include "train_stats.h"
@@ -80,6 +81,7 @@ static void usage(FILE *f)
             "(default 10) when stderr is not a terminal. Log records are stamped with the\n"
             "wall-clock time they were produced (episode end, run end).\n");
     fputs(train_coord_help, f);
+    fputs(train_features_help, f);
     for (int i = 0; problem_list[i]; i++)
         if (problem_list[i]->options_help)
             fputs(problem_list[i]->options_help, f);
@@ -151,6 +153,11 @@ static int build_longopts(struct option *lo, const char **names)
         lo[n++] = (struct option){generic_value_opts[i], required_argument, NULL,
                                   OPT_VALUE_BASE + k};
     }
+    for (int i = 0; train_features_option_names[i]; i++, k++) {
+        names[k] = train_features_option_names[i];
+        lo[n++] = (struct option){train_features_option_names[i], required_argument, NULL,
+                                  OPT_VALUE_BASE + k};
+    }
     for (int i = 0; train_coord_option_names[i]; i++, k++) {
         names[k] = train_coord_option_names[i];
         lo[n++] = (struct option){train_coord_option_names[i], required_argument, NULL,
@@ -203,6 +210,9 @@ static void print_config(const train_config_t *cfg, const char *log, const char 
     printf("  max steps %d, give-up %ld, terminal bootstrap %s, RBF value %s\n",
            cfg->exp.max_steps, cfg->exp.giveup_total_steps,
            cfg->exp.terminal_bootstrap ? "on" : "off", cfg->grid.normalised ? "normalised" : "raw");
+    char feat[160];
+    train_features_describe(cfg, feat, sizeof feat);
+    printf("  features %s\n", feat);
     printf("  log %s, policies in %s/\n", log, policy_dir);
 }
 
@@ -301,6 +311,8 @@ int main(int argc, char **argv)
         manifest_note_option(&mopts, name, value);
         int r = train_coord_option(&cfg, name, value);
         if (r == 1)
+            r = train_features_option(&cfg, name, value);
+        if (r == 1)
             r = apply_generic(&cfg, &cli, name, value);
         if (r < 0)
             return 2;
@@ -329,6 +341,10 @@ int main(int argc, char **argv)
                     set_name[i], cfg.problem, cfg.scheme, how, eg ? "softmax" : "egreedy");
             return 2;
         }
+    }
+    if (train_features_apply(&cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "drl-train: %s\n", err);
+        return 2;
     }
     char out_log[4096], out_pol[4096], manifest_path[4096];
     if (cli.out) {

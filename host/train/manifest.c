@@ -51,7 +51,8 @@ static const char *const not_hashed[] = {
     "log", "policy-dir", "out", "overwrite", "runs", "seed", "jobs", "quiet", "help",
     "problem", "scheme", "preset", "episodes", "alpha", "lambda", "gamma", "epsilon",
     "epsilon-decay", "tau0", "dec", "explore", "trace", "double-trace", "trace-features",
-    "rbf-value", "terminal-bootstrap", "max-steps", "giveup", NULL};
+    "rbf-value", "terminal-bootstrap", "max-steps", "giveup", "features", "support", "tilings",
+    "tile-width", "trace-cutoff", NULL};
 
 static int is_not_hashed(const char *name)
 {
@@ -352,6 +353,18 @@ static void add_config(cJSON *c, const train_config_t *cfg, const manifest_opts_
     for (int d = 0; d < cfg->grid.ndims; d++)
         cJSON_AddNumberToObject(cores, cfg->dim_names[d] ? cfg->dim_names[d] : "?",
                                 cfg->grid.ncores[d]);
+    const train_features_t *f = &cfg->features;
+    cJSON_AddStringToObject(c, "features", rbf_kind_name(f->kind));
+    if (f->kind == RBF_COMPACT)
+        cJSON_AddNumberToObject(c, "support", f->support);
+    if (f->kind == RBF_TILES) {
+        cJSON_AddNumberToObject(c, "tilings", f->tilings);
+        cJSON_AddNumberToObject(c, "tile_width", f->tile_width);
+    }
+    if (f->kind != RBF_GAUSS) {
+        cJSON_AddNumberToObject(c, "trace_cutoff", f->trace_cutoff);
+        cJSON_AddNumberToObject(c, "nfeatures", cfg->grid.nfeatures);
+    }
     cJSON *na = cJSON_AddArrayToObject(c, "nactions");
     for (int i = 0; i < cfg->nagents; i++)
         cJSON_AddItemToArray(na, cJSON_CreateNumber(cfg->agents[i].nactions));

@@ -17,6 +17,17 @@
 
 #define TRAIN_MAX_PARAMS 32
 
+/* The feature representation asked for (train_features.h; applied to grid once all options
+ * are read). */
+typedef struct {
+    rbf_kind_t kind;
+    double support;      /* RBF_COMPACT: support radius in grid spacings */
+    int tilings;         /* RBF_TILES */
+    double tile_width;   /* RBF_TILES: in grid spacings */
+    double trace_cutoff; /* compact kinds: sparse traces below this are dropped */
+    int given;           /* which parameters the command line set (train_features.c) */
+} train_features_t;
+
 typedef struct {
     char problem[16];
     char scheme[16];
@@ -38,6 +49,7 @@ typedef struct {
     int report_joint;     /* 1: also report the joint-goal (global) return, scored alike for
                              every scheme (mcar3d, where the paper's DRL index differs) */
     void *problem_params; /* the problem's own settings (owned by the problem) */
+    train_features_t features; /* RBF_GAUSS unless --features says otherwise */
 } train_config_t;
 
 typedef struct problem {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include "problem.h"
+#include "train_features.h"
 
 const problem_t *const problem_list[] = {&problem_mcar3d, &problem_ballpush, &problem_dribbling,
                                          NULL};
@@ -89,6 +90,7 @@ int problem_configure(const problem_t *prob, train_config_t *cfg, const char *sc
     snprintf(cfg->preset, sizeof cfg->preset, "%s", preset);
     cfg->seed = 1;
     cfg->coord = coord_defaults(COORD_INDEPENDENT);
+    train_features_defaults(cfg);
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     cfg->jobs = ncpu > 0 ? (int)ncpu : 1;
     return prob->configure(cfg, scheme, preset, msg, n);

@@ -76,6 +76,20 @@ int train_log_params(const train_config_t *cfg, const char **names_out, double *
         names_out[i] = names[i];
         values_out[i] = values[i];
     }
+    /* The compact representations' parameters follow; a dense run's record is as it was. */
+    const train_features_t *f = &cfg->features;
+    if (f->kind != RBF_GAUSS) {
+        static const char *const fnames[] = {"features", "support", "tilings", "tile_width",
+                                              "trace_cutoff"};
+        double fvalues[] = {f->kind, f->kind == RBF_COMPACT ? f->support : 0.0,
+                            f->kind == RBF_TILES ? f->tilings : 0.0,
+                            f->kind == RBF_TILES ? f->tile_width : 0.0, f->trace_cutoff};
+        for (int i = 0; i < 5; i++, n++)
+            if (n < max) {
+                names_out[n] = fnames[i];
+                values_out[n] = fvalues[i];
+            }
+    }
     return n;
 }
 

@@ -1,7 +1,7 @@
 """drl-train as a user runs it: arguments, outputs, determinism over --jobs."""
 import pytest
 
-from conftest import run, start_mcar3d_training, wait_until
+from conftest import program, run, start_mcar3d_training, wait_until
 import drl_logs
 
 
@@ -37,6 +37,18 @@ def records(path):
     (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--seed"], "needs a value"),
     (["--problem", "mcar3d", "--scheme", "drl", "--preset", "fancy", "--log", "x"],
      "unknown preset"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--features", "hat"],
+     "--features hat: not one of: gauss, compact, tiles"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--support", "1.5"],
+     "--support does not apply to --features gauss"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--features", "compact",
+      "--tilings", "4"], "--tilings does not apply to --features compact"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--features", "compact",
+      "--support", "0.5"], "--support 0.5: out of range"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--features", "compact",
+      "--support", "3"], "too many features"),
+    (["--problem", "mcar3d", "--scheme", "drl", "--log", "x", "--trace-cutoff", "0.1"],
+     "--trace-cutoff does not apply to --features gauss"),
 ])
 def test_bad_arguments_fail_clearly(drl_train, tmp_path, args, message):
     r = run([drl_train, *args], cwd=tmp_path)
@@ -133,3 +145,42 @@ def test_killed_training_keeps_finished_runs(drl_train, tmp_path):
     # A policy file is whole or absent (written beside and renamed), never half-written.
     sizes = {f.stat().st_size for f in (tmp_path / "policies").glob("*.qtab")}
     assert len(sizes) == 1
+
+
+@pytest.mark.parametrize("features, params", [
+    (["--features", "compact", "--support", "1.5"], {"features": 1, "support": 1.5}),
+    (["--features", "tiles", "--tilings", "4", "--tile-width", "3"],
+     {"features": 2, "tilings": 4, "tile_width": 3}),
+])
+def test_compact_features_recorded_and_evaluated(drl_train, tmp_path, features,
+                                                  params):
+    """A compact representation is in the manifest and every run record, its policy is a
+    version 2 .qtab that drl-eval evaluates, and runs are the same for any --jobs."""
+    import json
+    outs = []
+    for jobs in (1, 2):
+        out = tmp_path / f"j{jobs}"
+        r = run([drl_train, "--problem", "ballpush", "--scheme", "drl", "--runs", 2,
+                 "--episodes", 4, "--jobs", jobs, "--quiet", "--out", out, *features])
+        assert r.returncode == 0, r.stderr
+        outs.append(out)
+    assert records(outs[0] / "train.lcmlog") == records(outs[1] / "train.lcmlog")
+    cfg = json.loads((outs[0] / "manifest.json").read_text())["config"]
+    assert cfg["features"] == features[1]
+    data = drl_logs.load([outs[0] / "train.lcmlog"])
+    got = data[("ballpush", "drl")].params()
+    for k, v in params.items():
+        assert got[k] == pytest.approx(v)
+    pol = outs[0] / "policies" / "drl-run00.qtab"
+    assert pol.read_bytes()[8] == 2
+    r = run([program("drl-eval"), "--problem", "ballpush", "--episodes", 3, pol])
+    assert r.returncode == 0, r.stderr
+
+
+def test_dense_default_record_has_no_feature_params(drl_train, tmp_path):
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 1, "--episodes", 2,
+             "--quiet", "--out", tmp_path / "o"])
+    assert r.returncode == 0, r.stderr
+    got = drl_logs.load([tmp_path / "o" / "train.lcmlog"])[("mcar3d", "drl")].params()
+    assert "features" not in got and "support" not in got
+    assert (tmp_path / "o" / "policies" / "drl-run00.qtab").read_bytes()[8] == 1

@@ -470,6 +470,47 @@ static void test_bad_parameters(void **state)
     assert_int_equal(coord_kind_parse("crl"), -1);
 }
 
+/* The sparse visit against the dense one on the same features (the inactive ones zero):
+ * the same temperatures, Tbar and decisions over a random sequence. */
+static void test_lenient_sparse_matches_dense(void **state)
+{
+    (void)state;
+    rbf_grid_t g;
+    rbf_grid_init(&g);
+    rbf_grid_add_uniform(&g, 6, 0.0, 1.0, 0.5);
+    rbf_grid_add_uniform(&g, 5, 0.0, 1.0, 0.5);
+    assert_int_equal(rbf_grid_set_compact(&g, 1.4), RL_OK);
+    size_t stride = rbf_padded(&g);
+    coord_params_t p = coord_defaults(COORD_LENIENT);
+    int n[1] = {3};
+    coord_t cd, cs;
+    assert_int_equal(coord_init(&cd, &p, 1, n, stride), RL_OK);
+    assert_int_equal(coord_init(&cs, &p, 1, n, stride), RL_OK);
+    float *phi = aligned_alloc(64, stride * sizeof(float));
+    rl_rng_t rd, rs, pick;
+    rl_rng_seed(&rd, 5);
+    rl_rng_seed(&rs, 5);
+    rl_rng_seed(&pick, 6);
+    for (int step = 0; step < 200; step++) {
+        double x[2] = {rl_rng_uniform(&pick), rl_rng_uniform(&pick)};
+        int a = (int)(3 * rl_rng_uniform(&pick));
+        double delta = rl_rng_uniform(&pick) - 0.7;
+        rbf_features(&g, x, phi);
+        rbf_active_t act;
+        rbf_active(&g, x, &act);
+        double td, ts;
+        int ad = coord_lenient_visit(&cd, 0, phi, a, delta, &rd, &td);
+        int as = coord_lenient_visit_sparse(&cs, 0, &act, a, delta, &rs, &ts);
+        assert_int_equal(as, ad);
+        assert_near(ts, td, 1e-5);
+        for (size_t i = 0; i < 3 * stride; i++)
+            assert_near(cs.temp[0][i], cd.temp[0][i], 1e-5);
+    }
+    free(phi);
+    coord_free(&cd);
+    coord_free(&cs);
+}
+
 DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_probabilities_by_hand),
     cmocka_unit_test(test_ca_dec_two_steps),
@@ -479,4 +520,5 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_runner_independent),
     cmocka_unit_test(test_runner_ca),
     cmocka_unit_test(test_runner_lenient),
-    cmocka_unit_test(test_bad_parameters))
+    cmocka_unit_test(test_bad_parameters),
+    cmocka_unit_test(test_lenient_sparse_matches_dense))

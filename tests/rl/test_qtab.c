@@ -171,6 +171,67 @@ static void test_bad_files_are_refused(void **state)
     free_policy(&p);
 }
 
+/* A compact or tile-coded policy is a version 2 file carrying its kind and parameters; it loads
+ * as the same representation, and its double reference values agree with the learner's sparse
+ * float evaluation. */
+static void round_trip_compact(int tiles)
+{
+    policy_t p;
+    make_scheme(&p.s, &p.g);
+    rbf_grid_t g = p.g;
+    assert_int_equal(tiles ? rbf_grid_set_tiles(&g, 3, 1.5) : rbf_grid_set_compact(&g, 1.2),
+                     RL_OK);
+    /* A tile grid has more weights than the scheme made for the dense one: a new scheme. */
+    scheme_free(&p.s);
+    rl_agent_spec_t sp[1];
+    memset(sp, 0, sizeof sp);
+    snprintf(sp[0].name, sizeof sp[0].name, "x");
+    sp[0].nactions = 2;
+    sp[0].ncomp = 1;
+    sarsa_params_t sprm = {.alpha = 0.1, .gamma = 1, .lambda = 0};
+    assert_int_equal(scheme_init(&p.s, 1, sp, 1, rbf_padded(&g), &sprm), RL_OK);
+    sarsa_t *l = &p.s.agent[0].learner;
+    for (size_t k = 0; k < 2 * l->stride; k++)
+        l->w[k] = (k % l->stride) < (size_t)g.nfeatures ? (float)(k % 7) - 3.0f : 0.0f;
+    assert_int_equal(qtab_from_scheme(&p.q, "mcar3d", "drl", &g, &p.s), RL_OK);
+    assert_int_equal(qtab_save(path, &p.q), RL_OK);
+    FILE *f = fopen(path, "rb");
+    unsigned char head[12];
+    assert_int_equal(fread(head, 1, 12, f), 12);
+    fclose(f);
+    assert_int_equal(head[8], 2); /* version 2 */
+    qtab_t back;
+    assert_int_equal(qtab_load(path, &back), RL_OK);
+    assert_int_equal(back.grid.kind, tiles ? RBF_TILES : RBF_COMPACT);
+    assert_int_equal(back.grid.nfeatures, g.nfeatures);
+    if (tiles) {
+        assert_int_equal(back.grid.ntilings, 3);
+        assert_near(back.grid.tile_width, 1.5, 0.0);
+    } else {
+        assert_near(back.grid.support, 1.2, 0.0);
+    }
+    double xs[3][2] = {{0.3, 1.7}, {-1.0, 0.0}, {2.0, 5.0}};
+    for (int t = 0; t < 3; t++) {
+        rbf_active_t a;
+        rbf_active(&back.grid, xs[t], &a);
+        double ref[2], fl[2];
+        qtab_values(&back, 0, xs[t], ref);
+        sarsa_values_sparse(l, &a, fl);
+        for (int b = 0; b < 2; b++)
+            assert_near(ref[b], fl[b], 1e-5);
+    }
+    qtab_free(&back);
+    free_policy(&p);
+}
+
+static void test_compact_kinds_round_trip(void **state)
+{
+    (void)state;
+    round_trip_compact(0);
+    round_trip_compact(1);
+}
+
 DRL_TEST_MAIN(setup, teardown,
     cmocka_unit_test(test_round_trip_and_reference_values),
-    cmocka_unit_test(test_bad_files_are_refused))
+    cmocka_unit_test(test_bad_files_are_refused),
+    cmocka_unit_test(test_compact_kinds_round_trip))

@@ -282,6 +282,127 @@ static void test_reset_and_bad_init(void **state)
     assert_int_equal(sarsa_init(&s, 0, 16, &p), RL_ERR_ARG);
 }
 
+/* ---------------------------------------------------------------- sparse traces */
+
+/* A 3-D compact grid (5 x 4 x 6 cores, R = 1.3) for the sparse-against-dense comparisons. */
+static void small_compact_grid(rbf_grid_t *g)
+{
+    rbf_grid_init(g);
+    rbf_grid_add_uniform(g, 5, 0.0, 1.0, 0.5);
+    rbf_grid_add_uniform(g, 4, -1.0, 1.0, 0.5);
+    rbf_grid_add_uniform(g, 6, 2.0, 7.0, 0.5);
+    assert_int_equal(rbf_grid_set_compact(g, 1.3), RL_OK);
+}
+
+static void random_state(rl_rng_t *rng, double *x)
+{
+    x[0] = -0.1 + 1.2 * rl_rng_uniform(rng);
+    x[1] = -1.0 + 2.0 * rl_rng_uniform(rng);
+    x[2] = 2.0 + 5.0 * rl_rng_uniform(rng);
+}
+
+/* The same random transitions through a dense learner (the compact features as dense vectors,
+ * zero outside the support) and a sparse one with no cut-off: weights and look-ahead values
+ * agree after every step, for both trace kinds and every double-trace placement. */
+static void sparse_matches_dense(sarsa_trace_t kind, sarsa_double_t twice, int normalised)
+{
+    rbf_grid_t g;
+    small_compact_grid(&g);
+    size_t stride = rbf_padded(&g);
+    sarsa_params_t p = {.alpha = 0.3, .gamma = 0.95, .lambda = 0.9, .trace = kind,
+                        .double_trace = twice, .trace_normalised = normalised};
+    sarsa_t dense, sparse;
+    assert_int_equal(sarsa_init(&dense, 3, stride, &p), RL_OK);
+    p.sparse_traces = 1;
+    p.trace_cutoff = 0.0;
+    assert_int_equal(sarsa_init(&sparse, 3, stride, &p), RL_OK);
+    float *phi = aligned_alloc(64, 3 * stride * sizeof(float));
+    rbf_active_t act[3];
+    rl_rng_t rng;
+    rl_rng_seed(&rng, 11);
+    for (int step = 0; step < 400; step++) {
+        if (step % 50 == 0) {
+            sarsa_reset_traces(&dense);
+            sarsa_reset_traces(&sparse);
+        }
+        double x[3][3], scale[3];
+        for (int k = 0; k < 3; k++) {
+            random_state(&rng, x[k]);
+            scale[k] = rbf_features(&g, x[k], phi + k * stride);
+            rbf_active(&g, x[k], &act[k]);
+        }
+        int a = (int)(rl_rng_uniform(&rng) * 3);
+        double delta = 2.0 * rl_rng_uniform(&rng) - 1.0;
+        const float *look[2] = {phi + stride, phi + 2 * stride};
+        const rbf_active_t *alook[2] = {&act[1], &act[2]};
+        double qd[2][SARSA_MAX_ACTIONS], qs[2][SARSA_MAX_ACTIONS];
+        sarsa_update(&dense, phi, scale[0], a, delta, 2, look, scale + 1, qd);
+        sarsa_update_sparse(&sparse, &act[0], a, delta, 2, alook, qs);
+        for (int k = 0; k < 2; k++)
+            for (int b = 0; b < 3; b++)
+                assert_near(qs[k][b], qd[k][b], 1e-4 * (1.0 + fabs(qd[k][b])));
+        for (int b = 0; b < 3; b++)
+            for (int i = 0; i < g.nfeatures; i++) {
+                size_t at = (size_t)b * stride + (size_t)i;
+                assert_near(sparse.w[at], dense.w[at], 1e-4 * (1.0 + fabs(dense.w[at])));
+                assert_near(sarsa_trace(&sparse, b, (size_t)i), sarsa_trace(&dense, b, (size_t)i),
+                            1e-4 * (1.0 + fabs(sarsa_trace(&dense, b, (size_t)i))));
+            }
+        double qv[SARSA_MAX_ACTIONS], qw[SARSA_MAX_ACTIONS];
+        sarsa_values(&dense, phi, scale[0], qv);
+        sarsa_values_sparse(&sparse, &act[0], qw);
+        for (int b = 0; b < 3; b++)
+            assert_near(qw[b], qv[b], 1e-4 * (1.0 + fabs(qv[b])));
+    }
+    free(phi);
+    sarsa_free(&dense);
+    sarsa_free(&sparse);
+}
+
+static void test_sparse_update_matches_dense(void **state)
+{
+    (void)state;
+    for (int kind = 0; kind < 2; kind++)
+        for (int twice = 0; twice < 3; twice++)
+            sparse_matches_dense((sarsa_trace_t)kind, (sarsa_double_t)twice, twice == 1);
+}
+
+/* One feature visited once, then another every step: its trace gamma lambda^k after k more
+ * steps leaves the list at the first k with (gamma lambda)^k < cutoff: 0.8^k < 0.3 -> k = 6. */
+static void test_sparse_cutoff_drops_old_traces(void **state)
+{
+    (void)state;
+    rbf_grid_t g;
+    rbf_grid_init(&g);
+    rbf_grid_add_uniform(&g, 4, 0.0, 3.0, 0.5);
+    assert_int_equal(rbf_grid_set_tiles(&g, 1, 1.0), RL_OK); /* one tile per core, value 1 */
+    sarsa_params_t p = {.alpha = 0.1, .gamma = 1.0, .lambda = 0.8,
+                        .trace = SARSA_TRACE_REPLACE, .sparse_traces = 1, .trace_cutoff = 0.3};
+    sarsa_t s;
+    assert_int_equal(sarsa_init(&s, 1, rbf_padded(&g), &p), RL_OK);
+    rbf_active_t a0, a3;
+    double x0 = 0.2, x3 = 3.0;
+    rbf_active(&g, &x0, &a0);
+    rbf_active(&g, &x3, &a3);
+    double q[1][SARSA_MAX_ACTIONS];
+    sarsa_update_sparse(&s, &a0, 0, 0.0, 0, NULL, q);
+    for (int k = 1; k <= 6; k++) {
+        sarsa_update_sparse(&s, &a3, 0, 1.0, 0, NULL, q);
+        double want = k < 6 ? pow(0.8, k) : 0.0;
+        assert_near(sarsa_trace(&s, 0, (size_t)a0.idx[0]), want, 1e-6);
+        assert_int_equal(sarsa_trace_count(&s), k < 6 ? 2 : 1);
+    }
+    /* The dropped weight kept what it had learned: 0.1 * (0.8 + ... + 0.8^5). */
+    double learned = 0.0;
+    for (int k = 1; k < 6; k++)
+        learned += 0.1 * pow(0.8, k);
+    assert_near(s.w[a0.idx[0]], learned, 1e-6);
+    sarsa_reset_traces(&s);
+    assert_int_equal(sarsa_trace_count(&s), 0);
+    assert_near(sarsa_trace(&s, 0, (size_t)a3.idx[0]), 0.0, 0.0);
+    sarsa_free(&s);
+}
+
 DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_accumulating_by_hand),
     cmocka_unit_test(test_replacing_by_hand),
@@ -290,4 +411,6 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_double_trace_before_formula),
     cmocka_unit_test(test_normalised_trace_features),
     cmocka_unit_test(test_long_run_matches_reference),
-    cmocka_unit_test(test_reset_and_bad_init))
+    cmocka_unit_test(test_reset_and_bad_init),
+    cmocka_unit_test(test_sparse_update_matches_dense),
+    cmocka_unit_test(test_sparse_cutoff_drops_old_traces))

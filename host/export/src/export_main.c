@@ -119,6 +119,13 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-export: %s: %s\n", in, rl_status_str(st));
         return 1;
     }
+    if (q.grid.kind != RBF_GAUSS) {
+        /* The .pol format and the firmware carry the dense Gaussian grid only. */
+        fprintf(stderr, "drl-export: %s: a policy with --features %s; the firmware evaluates "
+                        "gauss policies only\n", in, rbf_kind_name(q.grid.kind));
+        qtab_free(&q);
+        return 2;
+    }
     long grid_states = 1;
     for (int d = 0; d < q.grid.ndims && grid_states <= POLX_MAX_GRID_STATES; d++)
         grid_states *= per_dim;

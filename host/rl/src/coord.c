@@ -176,6 +176,9 @@ static double lane_sum(v8f a)
     return t;
 }
 
+static int lenient_decide(coord_t *c, double tbar, double delta, rl_rng_t *rng,
+                          double *tbar_out);
+
 int coord_lenient_visit(coord_t *c, int m, const float *phi, int a, double delta, rl_rng_t *rng,
                         double *tbar_out)
 {
@@ -199,6 +202,30 @@ int coord_lenient_visit(coord_t *c, int m, const float *phi, int a, double delta
         v8i pos = v > zero;
         t[i] = (v8f)((v8i)v & pos);
     }
+    return lenient_decide(c, tbar, delta, rng, tbar_out);
+}
+
+int coord_lenient_visit_sparse(coord_t *c, int m, const rbf_active_t *phi, int a, double delta,
+                               rl_rng_t *rng, double *tbar_out)
+{
+    float *t = c->temp[m] + (size_t)a * c->stride;
+    double num = 0.0, den = 0.0;
+    for (int j = 0; j < phi->n; j++) {
+        num += (double)phi->val[j] * (double)t[phi->idx[j]];
+        den += (double)phi->val[j];
+    }
+    double tbar = den > 0.0 ? num / den : 1.0;
+    float k = (float)((1.0 - c->p.lenient_beta) * tbar);
+    for (int j = 0; j < phi->n; j++) {
+        float v = t[phi->idx[j]] - k * phi->val[j];
+        t[phi->idx[j]] = v > 0.0f ? v : 0.0f;
+    }
+    return lenient_decide(c, tbar, delta, rng, tbar_out);
+}
+
+/* The leniency draw, shared by the dense and sparse visits. */
+static int lenient_decide(coord_t *c, double tbar, double delta, rl_rng_t *rng, double *tbar_out)
+{
     if (tbar_out)
         *tbar_out = tbar;
     int apply = delta > 0.0;

@@ -1,5 +1,6 @@
 #include "rl/experiment.h"
 
+#include <assert.h>
 #include <math.h>
 #include <string.h>
 
@@ -39,23 +40,72 @@ static double explore_in_force(const exp_config_t *cfg, int episode)
     return select_epsilon_schedule(cfg->epsilon0, cfg->epsilon_decay, episode);
 }
 
+/* The features of one state in the form the learners take: the dense vector (RBF_GAUSS, or
+ * learners without sparse traces) or the active list (compact kinds with sparse learners). */
+typedef struct {
+    float *phi;
+    double qs;
+    rbf_active_t *act;
+} feat_state_t;
+
+static void feat_observe(const rbf_grid_t *grid, const double *x, feat_state_t *f)
+{
+    if (f->act) {
+        rbf_active(grid, x, f->act);
+        f->qs = f->act->q_scale;
+    } else {
+        f->qs = rbf_features(grid, x, f->phi);
+    }
+}
+
+static void feat_values(const sarsa_t *l, const feat_state_t *f, double *q)
+{
+    if (f->act)
+        sarsa_values_sparse(l, f->act, q);
+    else
+        sarsa_values(l, f->phi, f->qs, q);
+}
+
+/* One learner's update of the transition from f0, with the values under the new weights at the
+ * nlook states look (f1, f2). */
+static void feat_update(sarsa_t *l, const feat_state_t *f0, int a, double delta, int nlook,
+                        const feat_state_t *f1, const feat_state_t *f2,
+                        double (*q_look)[SARSA_MAX_ACTIONS])
+{
+    if (f0->act) {
+        const rbf_active_t *look[2] = {f1->act, f2->act};
+        sarsa_update_sparse(l, f0->act, a, delta, nlook, look, q_look);
+    } else {
+        const float *look[2] = {f1->phi, f2->phi};
+        double look_scale[2] = {f1->qs, f2->qs};
+        sarsa_update(l, f0->phi, f0->qs, a, delta, nlook, look, look_scale, q_look);
+    }
+}
+
+static int lenient_visit(coord_t *co, int m, const feat_state_t *f, int a, double delta,
+                         rl_rng_t *rng)
+{
+    return f->act ? coord_lenient_visit_sparse(co, m, f->act, a, delta, rng, NULL)
+                  : coord_lenient_visit(co, m, f->phi, a, delta, rng, NULL);
+}
+
 /* One learning episode, software-pipelined: the environment step for the next action is taken
  * before the weight update of the current transition (the step does not depend on the
  * weights), so the update's single pass over the weights also yields the values the next
  * step needs: Q(s', .) for the next TD error and Q(s'', .) for the next action choice.
  * Per step and agent that is one pass over the weights instead of two.
  *
- * phi[0..2] are three feature buffers, rotated: s_t, s_{t+1}, s_{t+2}. Returns env steps. */
+ * fs[0..2] are three feature states, rotated: s_t, s_{t+1}, s_{t+2}. Returns env steps. */
 static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid,
-                         scheme_t *s, rl_rng_t *rng, float *buf[3], int step_limit,
+                         scheme_t *s, rl_rng_t *rng, feat_state_t fs[3], int step_limit,
                          double explore, exp_episode_t *rec)
 {
     double x[ENV_MAX_STATE], cmd[ENV_MAX_CMD];
     double q_next[RL_MAX_AGENTS][SARSA_MAX_ACTIONS]; /* Q(s_{t+1}, .), old weights */
     double q_sa[RL_MAX_AGENTS];                      /* Q(s_t, a_t), current weights */
     int a[RL_MAX_AGENTS], a_next[RL_MAX_AGENTS];
-    float *phi0 = buf[0], *phi1 = buf[1], *phi2 = buf[2];
-    double qs0, qs1, qs2 = 1.0;
+    feat_state_t *f0 = &fs[0], *f1 = &fs[1], *f2 = &fs[2];
+    f2->qs = 1.0;
     env_step_t out, out_next;
     coord_t *co = &s->coord;
     int ca = co->p.kind == COORD_CA_DEC || co->p.kind == COORD_CA_INC;
@@ -72,11 +122,11 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
         sarsa_reset_traces(&s->agent[i].learner);
     env->ops->reset(env->self, rng);
     env->ops->observe(env->self, x);
-    qs0 = rbf_features(grid, x, phi0);
+    feat_observe(grid, x, f0);
     for (int i = 0; i < s->nagents; i++) {
         sarsa_t *l = &s->agent[i].learner;
         double q[SARSA_MAX_ACTIONS];
-        sarsa_values(l, phi0, qs0, q);
+        feat_values(l, f0, q);
         a[i] = choose(cfg, q, l->nactions, explore, rng);
         q_sa[i] = q[a[i]];
     }
@@ -86,9 +136,9 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
     env->ops->step(env->self, cmd, rng, &out);
     int steps = 1;
     env->ops->observe(env->self, x);
-    qs1 = rbf_features(grid, x, phi1);
+    feat_observe(grid, x, f1);
     for (int i = 0; i < s->nagents; i++)
-        sarsa_values(&s->agent[i].learner, phi1, qs1, q_next[i]);
+        feat_values(&s->agent[i].learner, f1, q_next[i]);
 
     for (int first = 1;; first = 0) {
         /* Transition t: (s_t, a_t) -> r_t, s_{t+1}; choose a_{t+1} from the old weights. */
@@ -108,10 +158,8 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
             env->ops->step(env->self, cmd, rng, &out_next);
             steps++;
             env->ops->observe(env->self, x);
-            qs2 = rbf_features(grid, x, phi2);
+            feat_observe(grid, x, f2);
         }
-        const float *look[2] = {phi1, phi2};
-        double look_scale[2] = {qs1, qs2};
         for (int i = 0; i < s->nagents; i++) {
             scheme_agent_t *ag = &s->agent[i];
             sarsa_t *l = &ag->learner;
@@ -122,15 +170,14 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
             if (first && cfg->zero_first_update)
                 delta = 0.0;
             double q_look[2][SARSA_MAX_ACTIONS];
-            if (lenient && !coord_lenient_visit(co, i, phi0, a[i], delta, rng, NULL)) {
+            if (lenient && !lenient_visit(co, i, f0, a[i], delta, rng)) {
                 /* Skipped: weights unchanged, one ordinary trace step. */
                 sarsa_double_t dt = l->p.double_trace;
                 l->p.double_trace = SARSA_DOUBLE_OFF;
-                sarsa_update(l, phi0, qs0, a[i], 0.0, more ? 2 : 1, look, look_scale, q_look);
+                feat_update(l, f0, a[i], 0.0, more ? 2 : 1, f1, f2, q_look);
                 l->p.double_trace = dt;
             } else {
-                sarsa_update(l, phi0, qs0, a[i], sigma * delta, more ? 2 : 1, look, look_scale,
-                             q_look);
+                feat_update(l, f0, a[i], sigma * delta, more ? 2 : 1, f1, f2, q_look);
             }
             q_sa[i] = q_look[0][a_next[i]];
             if (more)
@@ -142,12 +189,10 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
             rec->goal = out.terminal && out.goal;
             break;
         }
-        float *t = phi0;
-        phi0 = phi1;
-        phi1 = phi2;
-        phi2 = t;
-        qs0 = qs1;
-        qs1 = qs2;
+        feat_state_t *t = f0;
+        f0 = f1;
+        f1 = f2;
+        f2 = t;
         out = out_next;
     }
     rec->steps = steps;
@@ -165,12 +210,18 @@ long exp_run_cb(const exp_config_t *cfg, env_t *env, const rbf_grid_t *grid, sch
                 void *ctx)
 {
     size_t stride = rbf_padded(grid);
-    float *buf[3] = {scratch, scratch + stride, scratch + 2 * stride};
+    /* Learners with sparse traces take the active lists; the scratch vectors are then unused. */
+    rbf_active_t act[3];
+    int sparse = s->agent[0].learner.p.sparse_traces;
+    assert(!sparse || grid->kind != RBF_GAUSS || grid->nfeatures <= RBF_MAX_ACTIVE);
+    feat_state_t fs[3];
+    for (int k = 0; k < 3; k++)
+        fs[k] = (feat_state_t){scratch + k * stride, 1.0, sparse ? &act[k] : NULL};
     long total = 0;
     for (int e = 0; e < cfg->episodes; e++) {
         double explore = explore_in_force(cfg, e);
         int gave_up = cfg->giveup_total_steps > 0 && total > cfg->giveup_total_steps;
-        total += learn_episode(cfg, env, grid, s, rng, buf, gave_up ? 1 : cfg->max_steps,
+        total += learn_episode(cfg, env, grid, s, rng, fs, gave_up ? 1 : cfg->max_steps,
                                explore, &records[e]);
         if (gave_up) {
             /* The authors' guard: a run that has not converged is scored as the worst case. */
@@ -199,12 +250,15 @@ exp_episode_t exp_greedy_episode(const exp_config_t *cfg, env_t *env, const rbf_
     env->ops->reset(env->self, rng);
     if (cb)
         cb(ctx, 0, NULL, NULL);
+    /* A compact kind is evaluated through its active list whatever the learners' traces. */
+    rbf_active_t act;
+    feat_state_t f = {scratch, 1.0, grid->kind != RBF_GAUSS ? &act : NULL};
     for (int steps = 1; steps <= cfg->max_steps; steps++) {
         env->ops->observe(env->self, x);
-        double qs = rbf_features(grid, x, scratch);
+        feat_observe(grid, x, &f);
         for (int i = 0; i < s->nagents; i++) {
             const sarsa_t *l = &s->agent[i].learner;
-            sarsa_values(l, scratch, qs, q);
+            feat_values(l, &f, q);
             a[i] = select_greedy(q, l->nactions, rng);
         }
         scheme_command(s, a, cmd);

@@ -146,7 +146,8 @@ int qtab_save(const char *path, const qtab_t *q)
     wbuf_t b = {0};
     char magic[8] = QTAB_MAGIC;
     put(&b, magic, 8);
-    put_u32(&b, QTAB_VERSION);
+    /* A dense policy stays a version 1 file, byte for byte as before the compact kinds. */
+    put_u32(&b, q->grid.kind == RBF_GAUSS ? 1u : QTAB_VERSION);
     put_name(&b, q->problem);
     put_name(&b, q->scheme);
     put_u32(&b, (uint32_t)q->grid.ndims);
@@ -159,6 +160,12 @@ int qtab_save(const char *path, const qtab_t *q)
             put_f64(&b, q->grid.centre[d][k]);
         for (int k = 0; k < q->grid.ncores[d]; k++)
             put_f64(&b, q->grid.sigma[d][k]);
+    }
+    if (q->grid.kind != RBF_GAUSS) {
+        put_u32(&b, (uint32_t)q->grid.kind);
+        put_f64(&b, q->grid.kind == RBF_COMPACT ? q->grid.support : 0.0);
+        put_u32(&b, (uint32_t)(q->grid.kind == RBF_TILES ? q->grid.ntilings : 0));
+        put_f64(&b, q->grid.kind == RBF_TILES ? q->grid.tile_width : 0.0);
     }
     for (int i = 0; i < q->nagents; i++) {
         const rl_agent_spec_t *sp = &q->agent[i];
@@ -214,7 +221,8 @@ static int parse(rbuf_t *b, qtab_t *q)
     get(b, magic, 8);
     if (memcmp(magic, QTAB_MAGIC, 8) != 0)
         return RL_ERR_FORMAT;
-    if (get_u32(b) != QTAB_VERSION)
+    uint32_t version = get_u32(b);
+    if (version < 1 || version > QTAB_VERSION)
         return RL_ERR_FORMAT;
     get_name(b, q->problem);
     get_name(b, q->scheme);
@@ -241,6 +249,19 @@ static int parse(rbuf_t *b, qtab_t *q)
         if (b->short_read)
             return RL_ERR_TRUNCATED;
         if (rbf_grid_add_explicit(&q->grid, (int)n, c, sg) != RL_OK)
+            return RL_ERR_FORMAT;
+    }
+    if (version >= 2) {
+        uint32_t kind = get_u32(b);
+        double support = get_f64(b);
+        uint32_t ntilings = get_u32(b);
+        double width = get_f64(b);
+        if (b->short_read)
+            return RL_ERR_TRUNCATED;
+        int st = kind == RBF_COMPACT ? rbf_grid_set_compact(&q->grid, support)
+                 : kind == RBF_TILES ? rbf_grid_set_tiles(&q->grid, (int)ntilings, width)
+                                     : RL_ERR_FORMAT;
+        if (st != RL_OK)
             return RL_ERR_FORMAT;
     }
     q->ncmd = (int)ncmd;
@@ -343,6 +364,18 @@ void qtab_values(const qtab_t *q, int agent, const double *x, double *values)
     int na = q->agent[agent].nactions;
     for (int a = 0; a < na; a++)
         values[a] = 0.0;
+    if (g->kind != RBF_GAUSS) {
+        /* The compact kinds' reference is their active set in double precision. */
+        int idx[RBF_MAX_ACTIVE];
+        double val[RBF_MAX_ACTIVE], scale;
+        int n = rbf_active_exact(g, x, idx, val, &scale);
+        for (int a = 0; a < na; a++) {
+            for (int j = 0; j < n; j++)
+                values[a] += (double)q->w[agent][(size_t)a * nf + idx[j]] * val[j];
+            values[a] *= scale;
+        }
+        return;
+    }
     double total = 0.0;
     for (int idx = 0; idx < nf; idx++) {
         int rem = idx;

@@ -4,6 +4,8 @@
 #include <xmmintrin.h>
 #endif
 
+#include <assert.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,17 +38,28 @@ void sarsa_fast_float_mode(void)
 int sarsa_init(sarsa_t *s, int nactions, size_t stride, const sarsa_params_t *p)
 {
     memset(s, 0, sizeof *s);
-    if (nactions < 1 || stride == 0 || stride % RBF_BLOCK != 0)
+    if (nactions < 1 || stride == 0 || stride % RBF_BLOCK != 0 || !(p->trace_cutoff >= 0) ||
+        (size_t)nactions * stride > (size_t)INT_MAX)
         return RL_ERR_ARG;
-    size_t bytes = (size_t)nactions * stride * sizeof(float);
+    size_t nw = (size_t)nactions * stride, bytes = nw * sizeof(float);
     s->w = aligned_alloc(64, bytes);
-    s->e = aligned_alloc(64, bytes);
-    if (!s->w || !s->e) {
+    if (p->sparse_traces) {
+        /* Every weight can be in the list at most once, so its capacity is the weight count. */
+        s->tr_idx = malloc(nw * sizeof *s->tr_idx);
+        s->tr_val = malloc(nw * sizeof *s->tr_val);
+        s->tr_pos = malloc(nw * sizeof *s->tr_pos);
+    } else {
+        s->e = aligned_alloc(64, bytes);
+    }
+    if (!s->w || (p->sparse_traces ? !s->tr_idx || !s->tr_val || !s->tr_pos : !s->e)) {
         sarsa_free(s);
         return RL_ERR_NOMEM;
     }
     memset(s->w, 0, bytes);
-    memset(s->e, 0, bytes);
+    if (s->e)
+        memset(s->e, 0, bytes);
+    for (size_t i = 0; p->sparse_traces && i < nw; i++)
+        s->tr_pos[i] = -1;
     s->nactions = nactions;
     s->stride = stride;
     s->p = *p;
@@ -58,12 +71,23 @@ void sarsa_free(sarsa_t *s)
 {
     free(s->w);
     free(s->e);
+    free(s->tr_idx);
+    free(s->tr_val);
+    free(s->tr_pos);
     s->w = s->e = NULL;
+    s->tr_idx = s->tr_pos = NULL;
+    s->tr_val = NULL;
 }
 
 void sarsa_reset_traces(sarsa_t *s)
 {
     s->trace_scale = 1.0;
+    if (s->p.sparse_traces) {
+        for (int j = 0; j < s->tr_n; j++)
+            s->tr_pos[s->tr_idx[j]] = -1;
+        s->tr_n = 0;
+        return;
+    }
     memset(s->e, 0, (size_t)s->nactions * s->stride * sizeof(float));
 }
 
@@ -104,6 +128,10 @@ static inline v8f vmax(v8f a, v8f b)
 
 double sarsa_trace(const sarsa_t *s, int a, size_t i)
 {
+    if (s->p.sparse_traces) {
+        int j = s->tr_pos[(size_t)a * s->stride + i];
+        return j < 0 ? 0.0 : (double)s->tr_val[j];
+    }
     return s->trace_scale * (double)s->e[(size_t)a * s->stride + i];
 }
 
@@ -163,6 +191,7 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
                   double (*q_look)[SARSA_MAX_ACTIONS])
 {
     const sarsa_params_t *p = &s->p;
+    assert(!p->sparse_traces);
     double gl = p->gamma * p->lambda;
     int memoryless = gl == 0.0; /* lambda or gamma 0: the trace is only this step's g */
     if (memoryless) {
@@ -208,4 +237,92 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
         for (int b = 0; b < s->nactions; b++)
             q_look[k][b] = look_scale[k] * hsum(acc[b][k], z);
     s->trace_scale = twice ? scale2 : scale1;
+}
+
+/* ---------------------------------------------------------------- sparse traces */
+
+int sarsa_trace_count(const sarsa_t *s)
+{
+    return s->p.sparse_traces ? s->tr_n : 0;
+}
+
+void sarsa_values_sparse(const sarsa_t *s, const rbf_active_t *phi, double *q)
+{
+    for (int a = 0; a < s->nactions; a++) {
+        const float *w = s->w + (size_t)a * s->stride;
+        double sum = 0.0;
+        for (int j = 0; j < phi->n; j++)
+            sum += (double)w[phi->idx[j]] * (double)phi->val[j];
+        q[a] = phi->q_scale * sum;
+    }
+}
+
+/* Every trace times k; the ones that fall below `below` (and exact zeros) leave the list,
+ * which stays in its order otherwise (so sums over it are reproducible). */
+static void trace_decay(sarsa_t *s, double k, float below)
+{
+    int n = 0;
+    for (int j = 0; j < s->tr_n; j++) {
+        int i = s->tr_idx[j];
+        float v = (float)(k * (double)s->tr_val[j]);
+        if (!(v > 0.0f) || v < below) {
+            s->tr_pos[i] = -1;
+            continue;
+        }
+        s->tr_idx[n] = i;
+        s->tr_val[n] = v;
+        s->tr_pos[i] = n++;
+    }
+    s->tr_n = n;
+}
+
+/* The taken action's active weights get gain * val added to their trace (accumulating) or
+ * their trace raised to it (replacing); a weight not yet in the list joins it at the end. */
+static void trace_add(sarsa_t *s, const rbf_active_t *phi, int a, double gain)
+{
+    int replace = s->p.trace == SARSA_TRACE_REPLACE;
+    size_t base = (size_t)a * s->stride;
+    for (int j = 0; j < phi->n; j++) {
+        int i = (int)(base + (size_t)phi->idx[j]);
+        float v = (float)(gain * (double)phi->val[j]);
+        int at = s->tr_pos[i];
+        if (at < 0) {
+            at = s->tr_n++;
+            s->tr_idx[at] = i;
+            s->tr_val[at] = 0.0f;
+            s->tr_pos[i] = at;
+        }
+        float *t = &s->tr_val[at];
+        *t = replace ? (v > *t ? v : *t) : *t + v;
+    }
+}
+
+void sarsa_update_sparse(sarsa_t *s, const rbf_active_t *phi, int a, double delta, int nlook,
+                         const rbf_active_t *const *look, double (*q_look)[SARSA_MAX_ACTIONS])
+{
+    const sarsa_params_t *p = &s->p;
+    assert(p->sparse_traces);
+    double gl = p->gamma * p->lambda;
+    int memoryless = gl == 0.0;
+    double g = p->trace_normalised ? phi->q_scale : 1.0;
+    float below = (float)(p->trace_cutoff * g);
+    int twice = p->double_trace != SARSA_DOUBLE_OFF && !memoryless;
+    /* The same trace steps as sarsa_update's, in true units (no common scale: the decay pass
+     * over the list is needed anyway to drop what falls below the cut-off). */
+    if (twice && p->double_trace == SARSA_DOUBLE_BEFORE) {
+        trace_decay(s, gl * gl, below);
+        trace_add(s, phi, a, p->trace == SARSA_TRACE_ACCUMULATE ? (1.0 + gl) * g : g);
+    } else {
+        trace_decay(s, gl, below);
+        trace_add(s, phi, a, g);
+    }
+    float c = (float)(p->alpha * delta);
+    for (int j = 0; j < s->tr_n; j++)
+        s->w[s->tr_idx[j]] += c * s->tr_val[j];
+    if (twice && p->double_trace == SARSA_DOUBLE_AFTER) {
+        trace_decay(s, gl, below);
+        trace_add(s, phi, a, g);
+    }
+    for (int k = 0; k < nlook; k++)
+        sarsa_values_sparse(s, look[k], q_look[k]);
 }

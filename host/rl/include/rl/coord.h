@@ -36,6 +36,7 @@
 
 #include <stddef.h>
 
+#include "rl/rbf.h"
 #include "sim/rng.h"
 
 #define COORD_MAX_AGENTS 4
@@ -110,5 +111,10 @@ double coord_ca_sigma(const coord_params_t *p, const double *prob, const int *na
  * *tbar receives the pre-decay temperature (may be NULL). */
 int coord_lenient_visit(coord_t *c, int m, const float *phi, int a, double delta, rl_rng_t *rng,
                         double *tbar);
+
+/* coord_lenient_visit over the active features of the visited state (the same result as the
+ * dense call with the inactive features zero, up to float rounding), at their cost. */
+int coord_lenient_visit_sparse(coord_t *c, int m, const rbf_active_t *phi, int a, double delta,
+                               rl_rng_t *rng, double *tbar);
 
 #endif

@@ -3,7 +3,7 @@
  *
  * Layout, all little-endian, no padding:
  *   char     magic[8]      "DRLQTAB" followed by a zero byte
- *   uint32   version       QTAB_VERSION
+ *   uint32   version       1 for RBF_GAUSS, QTAB_VERSION (2) for a compact kind
  *   char     problem[16]   zero-padded, e.g. "mcar3d", "ballpush"
  *   char     scheme[16]    e.g. "drl", "crl9"
  *   uint32   ndims         state dimensions of the RBF grid (1..RBF_MAX_DIMS)
@@ -11,6 +11,8 @@
  *   uint32   ncmd          command vector length
  *   uint32   nagents       1..RL_MAX_AGENTS
  *   per dimension:  uint32 ncores; float64 centre[ncores]; float64 sigma[ncores]
+ *   version 2 only: uint32 kind (rbf_kind_t); float64 support; uint32 ntilings;
+ *                   float64 tile_width (rl/rbf.h; the unused ones 0)
  *   per agent:      char name[16]; uint32 nactions; uint32 ncomp; uint32 comp[ncomp];
  *                   int32 reward_index; float64 value[nactions * ncomp] (row per action)
  *   per agent:      float32 w[nactions * nfeatures] (action-major, feature index as in rbf.h)
@@ -22,7 +24,7 @@
 #include "rl/rbf.h"
 #include "rl/scheme.h"
 
-#define QTAB_VERSION 1u
+#define QTAB_VERSION 2u
 #define QTAB_MAGIC "DRLQTAB"
 
 typedef struct {

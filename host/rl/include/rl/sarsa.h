@@ -17,11 +17,22 @@
  * g(s) is phi(s) ("raw" trace features, the authors' choice) or q_scale(s) phi(s), the gradient
  * of Q ("normalised" trace features).
  *
+ * Sparse traces (sparse_traces = 1, for the compact feature kinds of rl/rbf.h): the traces are
+ * a list of the weights whose trace is nonzero, and sarsa_values_sparse / sarsa_update_sparse
+ * take the state's active features (rbf_active_t). The trace rule is the same as above (the
+ * taken action's active weights get g(s) val added or replacing, the double trace likewise),
+ * except that after each decay a trace below trace_cutoff * g(s) is dropped (set to zero):
+ * a step's cost is the list's length plus the active count times the actions, not the grid's
+ * size. With trace_cutoff 0 the sparse update is the dense one restricted to the weights
+ * whose features were active since the last reset (up to float rounding).
+ *
  * Memory is allocated by sarsa_init and freed by sarsa_free; no step allocates. */
 #ifndef RL_SARSA_H
 #define RL_SARSA_H
 
 #include <stddef.h>
+
+#include "rl/rbf.h"
 
 typedef enum { SARSA_TRACE_ACCUMULATE = 0, SARSA_TRACE_REPLACE = 1 } sarsa_trace_t;
 
@@ -35,6 +46,8 @@ typedef struct {
     sarsa_trace_t trace;   /* accumulating or replacing */
     sarsa_double_t double_trace; /* the authors' second trace step per update, and where */
     int trace_normalised;  /* 1: traces receive q_scale * phi instead of phi */
+    int sparse_traces;     /* 1: a trace list for the sparse calls (dense calls refused) */
+    double trace_cutoff;   /* sparse: traces below this times g(s) are dropped (>= 0) */
 } sarsa_params_t;
 
 typedef struct {
@@ -44,6 +57,12 @@ typedef struct {
     float *e;          /* nactions * stride scaled traces: the trace is trace_scale * e */
     double trace_scale;
     sarsa_params_t p;
+    /* sparse traces: tr_n entries, weight index tr_idx[j] with trace tr_val[j]; tr_pos[i] is
+     * the entry of weight i or -1 */
+    int tr_n;
+    int *tr_idx;
+    float *tr_val;
+    int *tr_pos;
 } sarsa_t;
 
 /* How many feature vectors sarsa_update can return updated values for in its one pass. */
@@ -82,5 +101,16 @@ double sarsa_value(const sarsa_t *s, const float *phi, double q_scale, int a);
  * (renormalised into the traces before it underflows). */
 void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double delta, int nlook,
                   const float *const *look, const double *look_scale, double (*q_look)[SARSA_MAX_ACTIONS]);
+
+/* q[a] = phi->q_scale * sum_j w_a[phi->idx[j]] phi->val[j] for every action (any learner). */
+void sarsa_values_sparse(const sarsa_t *s, const rbf_active_t *phi, double *q);
+
+/* sarsa_update for a learner with sparse traces, over the active features phi of s and of the
+ * nlook look-ahead states. Cost: O(trace list + nactions * (active counts)). */
+void sarsa_update_sparse(sarsa_t *s, const rbf_active_t *phi, int a, double delta, int nlook,
+                         const rbf_active_t *const *look, double (*q_look)[SARSA_MAX_ACTIONS]);
+
+/* Entries in the trace list (sparse learners; 0 otherwise). */
+int sarsa_trace_count(const sarsa_t *s);
 
 #endif
