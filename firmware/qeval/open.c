@@ -41,7 +41,8 @@ __attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_
         return QEVAL_ERR_FORMAT;
     uint16_t version = FW_RD16(base + POL_OFF_VERSION);
     if (FW_RD32(base + POL_OFF_MAGIC) != POL_MAGIC ||
-        (version != POL_VERSION && version != POL_VERSION_NOSPREAD) ||
+        (version != POL_VERSION && version != POL_VERSION_NOSPREAD &&
+         version != POL_VERSION_COMPACT) ||
         FW_RD16(base + POL_OFF_HEADER_BYTES) != POL_HEADER_BYTES)
         return QEVAL_ERR_FORMAT;
     uint32_t total = FW_RD32(base + POL_OFF_TOTAL);
@@ -63,6 +64,13 @@ __attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_
     q.drive_v = FW_RD8(base + POL_OFF_DRIVE_V);
     q.drive_w = FW_RD8(base + POL_OFF_DRIVE_W);
     q.drive_w_max = (int32_t)FW_RD32(base + POL_OFF_DRIVE_W_MAX);
+    q.kind = FW_RD8(base + POL_OFF_KIND);
+    q.kback = FW_RD8(base + POL_OFF_KBACK);
+    /* a compact file is version 3 (older firmware refuses it by its version) and a dense one
+     * is not; the index estimate's step back is bounded */
+    if ((q.kind == POL_KIND_COMPACT) != (version == POL_VERSION_COMPACT) ||
+        q.kind > POL_KIND_COMPACT || q.kback > POL_MAX_KBACK)
+        return QEVAL_ERR_FORMAT;
     if (q.ndims < 1 || q.ndims > POL_MAX_DIMS || q.nagents < 1 || q.nagents > POL_MAX_AGENTS ||
         q.ncmd < 1 || q.ncmd > POL_MAX_CMD)
         return QEVAL_ERR_LIMIT;
@@ -82,7 +90,7 @@ __attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_
         q.dim[d].ncores = n;
         q.dim[d].xshift = (int8_t)FW_RD8(base + off + 1u);
         q.dim[d].centre = base + off + POL_DIM_HEAD_BYTES;
-        off += POL_DIM_HEAD_BYTES + 12u * n;
+        off += POL_DIM_HEAD_BYTES + (q.kind == POL_KIND_COMPACT ? 16u : 12u) * n;
         nf *= n;
     }
     if (nf != q.nfeatures || nf > POL_MAX_FEATURES)
@@ -115,7 +123,7 @@ __attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_
         uint32_t woff = FW_RD32(base + off);
         off += 4u;
         uint32_t wbytes = 2ul * nf * ag->nactions;
-        if (version == POL_VERSION)
+        if (version != POL_VERSION_NOSPREAD)
             wbytes += 2ul * nf; /* the spread table follows the weights */
         if ((woff & 3u) || woff < off || woff > total - 4u || wbytes > total - 4u - woff)
             return QEVAL_ERR_FORMAT;
@@ -129,7 +137,7 @@ __attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_
                 whi = v;
         }
         ag->wrange = (uint16_t)((int32_t)whi - wlo);
-        ag->spread = version == POL_VERSION ? ag->w + 2ul * nf * ag->nactions : 0;
+        ag->spread = version != POL_VERSION_NOSPREAD ? ag->w + 2ul * nf * ag->nactions : 0;
         ag->first = first;
         first = (uint8_t)(first + ag->nactions);
     }

@@ -354,6 +354,190 @@ static void test_fast_same_actions(void **state)
     check_fast("mcar-drl", 0, 0);
 }
 
+/* ---------------------------------------------------------------- compact policies */
+
+/* A synthetic policy of one shape made compact with support r: evenly spaced centres over the
+ * same range (the widths kept, as drl-train --features compact does), then polx_build. */
+static void make_compact(fixture_t *f, const char *shape, double r)
+{
+    assert_int_equal(polgen_make(&f->q, shape, 42), RL_OK);
+    rbf_grid_t *g = &f->q.grid, u;
+    rbf_grid_init(&u);
+    u.normalised = g->normalised;
+    for (int d = 0; d < g->ndims; d++) {
+        int n = g->ncores[d];
+        double c[RBF_MAX_CORES];
+        for (int k = 0; k < n; k++)
+            c[k] = g->centre[d][0] + k * (g->centre[d][n - 1] - g->centre[d][0]) / (n - 1);
+        assert_int_equal(rbf_grid_add_explicit(&u, n, c, g->sigma[d]), RL_OK);
+    }
+    assert_int_equal(rbf_grid_set_compact(&u, r), RL_OK);
+    *g = u;
+    polx_opts_t o;
+    polx_default_opts(&o, &f->q);
+    assert_int_equal(polx_build(&f->q, &o, &f->pol, &f->len), RL_OK);
+}
+
+/* States for the compact tests: random ones in the box around the grid (some outside it,
+ * where both sides hold the state to the grid's range), and ones placed exactly on centres,
+ * on the grid's ends and a hair inside and outside a support's edge. */
+static long compact_states(const qtab_t *q, long nrand, float **out)
+{
+    const rbf_grid_t *g = &q->grid;
+    int nd = g->ndims;
+    float *rs;
+    long nr = polx_random_states(q, nrand, 5, &rs);
+    long total = nr * 2;
+    float *s = malloc((size_t)total * (size_t)nd * sizeof(float));
+    assert_non_null(s);
+    memcpy(s, rs, (size_t)nr * (size_t)nd * sizeof(float));
+    uint64_t seed = 99;
+    for (long i = nr; i < total; i++)
+        for (int d = 0; d < nd; d++) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            int n = g->ncores[d], k = (int)((seed >> 33) % (uint64_t)n), how = (int)((seed >> 20) % 5);
+            double h = (g->centre[d][n - 1] - g->centre[d][0]) / (n - 1);
+            double e[5] = {0, g->support * h * (1 - 1e-6), -g->support * h * (1 - 1e-6),
+                           g->support * h * (1 + 1e-6), 0.5 * h};
+            s[i * nd + d] = (float)(g->centre[d][k] + e[how]);
+        }
+    free(rs);
+    *out = s;
+    return total;
+}
+
+/* The firmware's compact evaluation against the host's double-precision one (qtab_values on
+ * the RBF_COMPACT grid): the Q values within the documented bound, the fast path's actions
+ * the exact pass's, and the firmware's active cores per dimension those of the host's active
+ * cells, up to cores whose host activation is below 8 / 65536 (at the support's edge the
+ * fixed-point activation, two table look-ups of 3.5 LSB error each, may round to 0). At most ceil(2R) cores per dimension
+ * whatever the grid's size. */
+static void check_compact(const char *shape, double r, double min_agree)
+{
+    fixture_t f;
+    make_compact(&f, shape, r);
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    assert_int_equal(p.kind, POL_KIND_COMPACT);
+    assert_int_equal(p.kback, (int)ceil(r));
+    float *s;
+    long n = compact_states(&f.q, 3000, &s);
+    polx_report_t rep;
+    assert_int_equal(polx_compare(&f.q, f.pol, f.len, s, n, &rep), RL_OK);
+    long ok = rep.states - rep.nofeature;
+    double agree = 100.0 * rep.agree_all / (double)ok;
+    printf("compact %s R %.1f: %ld states, max err %.3f LSB (%.2e of max|w|), agreement %.3f %%, "
+           "fast path %.1f feature reads, %ld differing\n", shape, r, rep.states, rep.max_err_lsb,
+           rep.max_err_rel, agree, rep.fast_features, rep.fast_mismatch);
+    assert_int_equal(rep.nofeature, 0);
+    assert_int_equal(rep.fast_mismatch, 0);
+    assert_true(rep.max_err_rel <= QEVAL_BOUND_REL + QEVAL_BOUND_ABS_LSB / 16384.0);
+    assert_true(agree >= min_agree);
+
+    const rbf_grid_t *g = &f.q.grid;
+    int nd = g->ndims, per = (int)ceil(2 * r);
+    static qeval_work_t w;
+    for (long i = 0; i < n; i++) {
+        uint32_t b[POL_MAX_DIMS];
+        int32_t xf[POL_MAX_DIMS];
+        double x[POL_MAX_DIMS];
+        memcpy(b, s + (size_t)i * nd, 4u * nd);
+        for (int d = 0; d < nd; d++)
+            x[d] = s[(size_t)i * nd + d];
+        assert_int_equal(qeval_state_from_f32(&p, b, (uint8_t)nd, xf), QEVAL_OK);
+        assert_int_equal(qeval_eval(&p, xf, &w), QEVAL_OK);
+        static int idx[RBF_MAX_ACTIVE];
+        static double val[RBF_MAX_ACTIVE];
+        double qs;
+        int na = rbf_active_exact(g, x, idx, val, &qs);
+        /* per dimension: the cores of the host's active cells */
+        for (int d = 0; d < nd; d++) {
+            int stride = 1;
+            for (int e = d + 1; e < nd; e++)
+                stride *= g->ncores[e];
+            double host[RBF_MAX_CORES] = {0};
+            for (int j = 0; j < na; j++) {
+                int k = idx[j] / stride % g->ncores[d];
+                host[k] = 1;
+            }
+            int nfw = w.n[d];
+            assert_true(nfw >= 1 && nfw <= per);
+            uint8_t fw_has[RBF_MAX_CORES] = {0};
+            for (int j = 0; j < nfw; j++)
+                fw_has[w.idx[d][j]] = 1;
+            for (int k = 0; k < g->ncores[d]; k++) {
+                if (fw_has[k] == (host[k] != 0))
+                    continue;
+                /* a disagreement only where the host's 1-D activation is tiny */
+                double xc = x[d] < g->centre[d][0] ? g->centre[d][0]
+                          : x[d] > g->centre[d][g->ncores[d] - 1] ? g->centre[d][g->ncores[d] - 1]
+                                                                  : x[d];
+                double hh = (g->centre[d][g->ncores[d] - 1] - g->centre[d][0]) /
+                            (g->ncores[d] - 1);
+                double z = (xc - g->centre[d][k]) / g->sigma[d][k], zr = r * hh / g->sigma[d][k];
+                double v = exp(-0.5 * z * z) - exp(-0.5 * zr * zr);
+                if (!(fabs(v) < 8.0 / 65536)) {
+                    printf("state %ld dim %d core %d: firmware %d host %d (activation %g)\n", i, d,
+                           k, fw_has[k], host[k] != 0, v);
+                    fail();
+                }
+            }
+        }
+    }
+    free(s);
+    unmake(&f);
+}
+
+static void test_compact_against_host(void **state)
+{
+    (void)state;
+    check_compact("drl-ballpush", 1.0, 99.9);
+    check_compact("crl-ballpush", 1.0, 99.9);
+    check_compact("drl-ballpush", 1.5, 99.9);
+    check_compact("mcar-drl", 1.0, 99.9);
+    check_compact("mcar-drl", 2.2, 99.9);
+}
+
+/* A compact file names its kind and version 3 together: either alone is a format error, and
+ * tile coding is not exported. */
+static void test_compact_format(void **state)
+{
+    (void)state;
+    fixture_t f;
+    make_compact(&f, "tiny", 1.0);
+    qeval_policy_t p;
+    assert_int_equal(FW_RD16(FW_ADDR_OF(f.pol) + POL_OFF_VERSION), POL_VERSION_COMPACT);
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    /* tiny: 4 and 3 cores over [-1, 1] and [0, 2]: the spacings' index factors */
+    for (int d = 0; d < 2; d++) {
+        double hx = (f.q.grid.centre[d][f.q.grid.ncores[d] - 1] - f.q.grid.centre[d][0]) /
+                    (f.q.grid.ncores[d] - 1) * ldexp(1.0, p.dim[d].xshift);
+        assert_int_equal(FW_RD16(p.dim[d].centre - 2), (int)floor(16777216.0 / hx));
+    }
+    uint8_t *b = f.pol;
+    b[POL_OFF_KIND] = POL_KIND_GAUSS;
+    uint32_t crc = crc32_update(CRC32_INIT, b, f.len - 4);
+    memcpy(b + f.len - 4, &crc, 4);
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(b), (uint32_t)f.len), QEVAL_ERR_FORMAT);
+    b[POL_OFF_KIND] = POL_KIND_COMPACT;
+    b[POL_OFF_VERSION] = POL_VERSION;
+    crc = crc32_update(CRC32_INIT, b, f.len - 4);
+    memcpy(b + f.len - 4, &crc, 4);
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(b), (uint32_t)f.len), QEVAL_ERR_FORMAT);
+    unmake(&f);
+
+    qtab_t q;
+    assert_int_equal(polgen_make(&q, "tiny", 3), RL_OK);
+    assert_int_equal(rbf_grid_set_tiles(&q.grid, 4, 2.0), RL_OK);
+    polx_opts_t o;
+    polx_default_opts(&o, &q);
+    uint8_t *pol;
+    size_t len;
+    assert_int_equal(polx_build(&q, &o, &pol, &len), RL_ERR_ARG);
+    qtab_free(&q);
+}
+
+
 /* The state files drl-export --states and drl-flash --bench-states read: a header, a comment
  * and a short line are skipped; blanks and commas both separate; a directory is unreadable. */
 static void test_read_states_file(void **state)
@@ -397,4 +581,6 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test_setup_teardown(test_far_state, setup_drl, teardown_policy),
     cmocka_unit_test_setup_teardown(test_open_rejects_corruption, setup_tiny, teardown_policy),
     cmocka_unit_test(test_gmin_tradeoff),
-    cmocka_unit_test(test_fast_same_actions))
+    cmocka_unit_test(test_fast_same_actions),
+    cmocka_unit_test(test_compact_against_host),
+    cmocka_unit_test(test_compact_format))

@@ -24,14 +24,20 @@
  *    53   1   drive_v      command component holding the linear speed (m/s)
  *    54   1   drive_w      command component holding the angular speed (rad/s) or, for
  *                          POL_DRIVE_VA, the angular acceleration per decision (rad/s per step)
- *    55   1   reserved     0
+ *    55   1   kind         POL_KIND_GAUSS (0; versions 1 and 2) or POL_KIND_COMPACT (version 3)
  *    56   4   drive_w_max  Q16.16 rad/s: |w| limit of the integrated angular speed (POL_DRIVE_VA)
- *    60   4   reserved     0
+ *    60   1   kback        POL_KIND_COMPACT: ceil(R), the cores an index estimate steps back
+ *                          (below); 0 for POL_KIND_GAUSS
+ *    61   3   reserved     0
  *    64       dimensions, ndims times:
- *               u8 ncores (1..POL_MAX_CORES), i8 xshift, u16 reserved (0),
+ *               u8 ncores (1..POL_MAX_CORES), i8 xshift, u16 ih (POL_KIND_COMPACT: floor(2^24 /
+ *                                   (h * 2^xshift)), h the even core spacing; else 0),
  *               i32 centre[ncores]  centre in state units times 2^xshift
  *               i32 isig[ncores]    round(2^28 / (sigma * 2^xshift))
  *               i32 dlim[ncores]    floor(QEVAL_ZMAX * sigma * 2^xshift): |x - c| above it gives 0
+ *                                   (POL_KIND_COMPACT: floor(R h 2^xshift), the support's edge)
+ *               u32 goff[ncores]    (POL_KIND_COMPACT only) the shift g(z_R) in uq0.16, z_R =
+ *                                   (dlim isig) >> 16 through the evaluator's table
  *             A state value x (SI) enters as x_fix = round(x * 2^xshift), saturated to
  *             +-POL_X_LIMIT; the exporter picks xshift so that sigma_min * 2^xshift lies in
  *             (2^13, 2^14] and checks that every |centre| + dlim stays below POL_X_LIMIT.
@@ -52,7 +58,13 @@
  *                                           Padded with zero bytes to 4.
  *   total-4   4   crc32        CRC-32 (IEEE 802.3, zlib's crc32) of bytes [0, total_bytes - 4)
  *
- * Sizes: header 64 + dims sum(4 + 12 n_d) + agents sum(20 + 4 nactions ncomp) + weights and
+ * POL_KIND_COMPACT (host/rl's RBF_COMPACT with support R spacings): the centres are evenly
+ * spaced, c_k = c_0 + k h; the state is first held to [c_0, c_{n-1}] per dimension; a core's
+ * activation is g(z) - goff, z = |x - c| / sigma through the table, 0 once |x - c| reaches dlim; the active cores of a dimension are found from
+ * k = floor((x - c_0) ih / 2^24) - kback upward, stopping at the first core past the support,
+ * so at most ceil(2R) + kback + 1 cores are looked at whatever ncores is.
+ *
+ * Sizes: header 64 + dims sum(4 + 12 n_d) (compact: 16 n_d) + agents sum(20 + 4 nactions ncomp) + weights and
  * spreads 2 nfeatures sum(nactions + 1) + 4. Ball pushing DRL (625 features, 7 + 3 actions):
  * 15 408 bytes; CRL (625 x 15): 20 468 bytes. A 3-D mountain car policy (2916 features) needs
  * 35 KB (CRL-5a), 47 KB (DRL, 2 x 3 actions) or 58 KB (CRL-9a): none fits a robot slot
@@ -66,6 +78,7 @@
 #define POL_MAGIC 0x4C4F5044ul /* "DPOL" read as a little-endian uint32 */
 #define POL_VERSION 2u          /* weights followed by per-feature spreads */
 #define POL_VERSION_NOSPREAD 1u /* older files: no spread tables */
+#define POL_VERSION_COMPACT 3u  /* version 2's layout with kind POL_KIND_COMPACT */
 #define POL_HEADER_BYTES 64u
 
 #define POL_MAX_DIMS 4
@@ -77,6 +90,10 @@
 #define POL_X_LIMIT 0x40000000l /* 2^30: state and centres saturate here so x - c fits int32 */
 
 #define POL_FLAG_NORMALISED 0x01u
+
+#define POL_KIND_GAUSS 0u   /* the paper's Gaussian RBFs, every core everywhere */
+#define POL_KIND_COMPACT 1u /* Gaussians truncated at a support radius and shifted to 0 there */
+#define POL_MAX_KBACK 8u
 
 #define POL_DRIVE_NONE 0u /* greedy mode answers with the action but leaves the wheels alone */
 #define POL_DRIVE_VW 1u   /* cmd[drive_v] m/s and cmd[drive_w] rad/s */
@@ -98,9 +115,11 @@
 #define POL_OFF_DRIVE 52u
 #define POL_OFF_DRIVE_V 53u
 #define POL_OFF_DRIVE_W 54u
+#define POL_OFF_KIND 55u
 #define POL_OFF_DRIVE_W_MAX 56u
+#define POL_OFF_KBACK 60u
 
-#define POL_DIM_HEAD_BYTES 4u    /* ncores, xshift, reserved */
+#define POL_DIM_HEAD_BYTES 4u    /* ncores, xshift, ih */
 #define POL_AGENT_HEAD_BYTES 16u /* name .. reserved */
 #define POL_NAME_BYTES 8u
 

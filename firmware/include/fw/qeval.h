@@ -58,7 +58,8 @@ typedef struct {
     uint8_t ncores;
     int8_t xshift;
     uint16_t stride;  /* feature index step of one core of this dimension */
-    fw_addr_t centre; /* i32[ncores]; isig follows at +4 ncores, dlim at +8 ncores */
+    fw_addr_t centre; /* i32[ncores]; isig follows at +4 ncores, dlim at +8 ncores (compact:
+                       * then u32 goff at +12 ncores; ih is the u16 before centre) */
 } qeval_dim_t;
 
 typedef struct {
@@ -86,6 +87,7 @@ typedef struct {
     uint8_t nact_total;
     qeval_dim_t dim[POL_MAX_DIMS];
     qeval_agent_t agent[POL_MAX_AGENTS];
+    uint8_t kind, kback; /* POL_KIND_*; POL_KIND_COMPACT: cores the index estimate steps back */
 } qeval_policy_t;
 
 #define QEVAL_BATCH 255 /* features listed before their weights are read */

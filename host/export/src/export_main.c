@@ -119,10 +119,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-export: %s: %s\n", in, rl_status_str(st));
         return 1;
     }
-    if (q.grid.kind != RBF_GAUSS) {
-        /* The .pol format and the firmware carry the dense Gaussian grid only. */
+    if (q.grid.kind == RBF_TILES) {
+        /* The .pol format and the firmware carry the Gaussian grids, dense and compact. */
         fprintf(stderr, "drl-export: %s: a policy with --features %s; the firmware evaluates "
-                        "gauss policies only\n", in, rbf_kind_name(q.grid.kind));
+                        "gauss and compact policies only\n", in, rbf_kind_name(q.grid.kind));
         qtab_free(&q);
         return 2;
     }

@@ -68,6 +68,12 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     *out = NULL;
     *len = 0;
     const rbf_grid_t *g = &q->grid;
+    /* the firmware carries the dense grid and the compact Gaussians, not tiles */
+    if (g->kind != RBF_GAUSS && g->kind != RBF_COMPACT)
+        return RL_ERR_ARG;
+    int compact = g->kind == RBF_COMPACT;
+    if (compact && !(g->support > 0.5 && ceil(g->support) <= POL_MAX_KBACK))
+        return RL_ERR_ARG;
     if (g->ndims < 1 || g->ndims > POL_MAX_DIMS || q->nagents < 1 || q->nagents > POL_MAX_AGENTS ||
         q->ncmd < 1 || q->ncmd > POL_MAX_CMD || g->nfeatures > (int)POL_MAX_FEATURES)
         return RL_ERR_LIMIT;
@@ -76,7 +82,7 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     for (int d = 0; d < g->ndims; d++) {
         if (g->ncores[d] < 1 || g->ncores[d] > POL_MAX_CORES)
             return RL_ERR_LIMIT;
-        size += POL_DIM_HEAD_BYTES + 12u * (size_t)g->ncores[d];
+        size += POL_DIM_HEAD_BYTES + (compact ? 16u : 12u) * (size_t)g->ncores[d];
         sum_bound *= max_dim_sum(g, d);
     }
     if (sum_bound > QEVAL_MAX_SUM_PHI)
@@ -103,7 +109,7 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     int st = RL_ERR_LIMIT;
 
     put32(b, POL_OFF_MAGIC, POL_MAGIC);
-    put16(b, POL_OFF_VERSION, POL_VERSION);
+    put16(b, POL_OFF_VERSION, compact ? POL_VERSION_COMPACT : POL_VERSION);
     put16(b, POL_OFF_HEADER_BYTES, POL_HEADER_BYTES);
     put32(b, POL_OFF_TOTAL, (uint32_t)size);
     memcpy(b + POL_OFF_PROBLEM, q->problem, strnlen(q->problem, 15));
@@ -121,6 +127,10 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     if (q16(o->drive_w_max, &wmax))
         goto fail;
     put32(b, POL_OFF_DRIVE_W_MAX, (uint32_t)wmax);
+    if (compact) {
+        b[POL_OFF_KIND] = POL_KIND_COMPACT;
+        b[POL_OFF_KBACK] = (uint8_t)ceil(g->support);
+    }
 
     size_t off = POL_HEADER_BYTES;
     for (int d = 0; d < g->ndims; d++) {
@@ -138,19 +148,33 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
         double X = ldexp(1.0, xshift);
         b[off] = (uint8_t)n;
         b[off + 1] = (uint8_t)(int8_t)xshift;
+        /* compact: the even spacing in fixed point, its index factor and the support's edge */
+        double hx = n > 1 ? (g->centre[d][n - 1] - g->centre[d][0]) / (n - 1) * X : 0;
+        if (compact) {
+            double ih = floor(16777216.0 / hx);
+            if (n < 2 || !(ih >= 1 && ih <= 65535))
+                goto fail;
+            put16(b, off + 2, (uint16_t)ih);
+        }
         for (int k = 0; k < n; k++) {
             double c = nearbyint(g->centre[d][k] * X);
             double sx = g->sigma[d][k] * X;
             double isig = nearbyint(268435456.0 / sx);
-            double dlim = floor(QEVAL_ZMAX * sx);
+            double dlim = compact ? floor(g->support * hx) : floor(QEVAL_ZMAX * sx);
             if (fabs(c) + dlim >= (double)POL_X_LIMIT || isig < 1 ||
                 dlim * isig >= 4294967296.0 - 65536.0)
                 goto fail;
             put32(b, off + 4 + 4u * (size_t)k, (uint32_t)(int32_t)c);
             put32(b, off + 4 + 4u * (size_t)(n + k), (uint32_t)isig);
             put32(b, off + 4 + 4u * (size_t)(2 * n + k), (uint32_t)dlim);
+            if (compact) {
+                /* the shift g(z_R) by the firmware's own arithmetic (core.c: z = (|x - c|
+                 * isig) >> 16 through the table), so that g(z) - g(z_R) >= 0 on the support */
+                uint32_t zr = (uint32_t)(((uint64_t)dlim * (uint64_t)isig) >> 16);
+                put32(b, off + 4 + 4u * (size_t)(3 * n + k), qeval_gauss_uq16(zr));
+            }
         }
-        off += POL_DIM_HEAD_BYTES + 12u * (size_t)n;
+        off += POL_DIM_HEAD_BYTES + (compact ? 16u : 12u) * (size_t)n;
     }
     for (int i = 0; i < q->nagents; i++) {
         const rl_agent_spec_t *a = &q->agent[i];
