@@ -419,7 +419,7 @@ static void check_compact(const char *shape, double r, double min_agree)
     qeval_policy_t p;
     assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
     assert_int_equal(p.kind, POL_KIND_COMPACT);
-    assert_int_equal(p.kback, (int)ceil(r));
+    assert_int_equal(p.kback, (int)ceil(r) - 1);
     float *s;
     long n = compact_states(&f.q, 3000, &s);
     polx_report_t rep;

@@ -26,8 +26,8 @@
  *                          POL_DRIVE_VA, the angular acceleration per decision (rad/s per step)
  *    55   1   kind         POL_KIND_GAUSS (0; versions 1 and 2) or POL_KIND_COMPACT (version 3)
  *    56   4   drive_w_max  Q16.16 rad/s: |w| limit of the integrated angular speed (POL_DRIVE_VA)
- *    60   1   kback        POL_KIND_COMPACT: ceil(R), the cores an index estimate steps back
- *                          (below); 0 for POL_KIND_GAUSS
+ *    60   1   kback        POL_KIND_COMPACT: ceil(R) - 1, the cores an index estimate steps
+ *                          back (below); 0 for POL_KIND_GAUSS
  *    61   3   reserved     0
  *    64       dimensions, ndims times:
  *               u8 ncores (1..POL_MAX_CORES), i8 xshift, u16 ih (POL_KIND_COMPACT: floor(2^24 /
@@ -62,7 +62,9 @@
  * spaced, c_k = c_0 + k h; the state is first held to [c_0, c_{n-1}] per dimension; a core's
  * activation is g(z) - goff, z = |x - c| / sigma through the table, 0 once |x - c| reaches dlim; the active cores of a dimension are found from
  * k = floor((x - c_0) ih / 2^24) - kback upward, stopping at the first core past the support,
- * so at most ceil(2R) + kback + 1 cores are looked at whatever ncores is.
+ * so at most ceil(2R) + 2 cores are looked at whatever ncores is. The estimate e lies in
+ * {floor(u) - 1, floor(u)}, u = (x - c_0) / h (ih is rounded down, (n - 1) / ih < 1), and the
+ * first active core is floor(u - R) + 1 >= floor(u) - ceil(R) + 1 >= e - kback.
  *
  * Sizes: header 64 + dims sum(4 + 12 n_d) (compact: 16 n_d) + agents sum(20 + 4 nactions ncomp) + weights and
  * spreads 2 nfeatures sum(nactions + 1) + 4. Ball pushing DRL (625 features, 7 + 3 actions):

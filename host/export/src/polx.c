@@ -72,7 +72,7 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     if (g->kind != RBF_GAUSS && g->kind != RBF_COMPACT)
         return RL_ERR_ARG;
     int compact = g->kind == RBF_COMPACT;
-    if (compact && !(g->support > 0.5 && ceil(g->support) <= POL_MAX_KBACK))
+    if (compact && !(g->support > 0.5 && ceil(g->support) - 1 <= POL_MAX_KBACK))
         return RL_ERR_ARG;
     if (g->ndims < 1 || g->ndims > POL_MAX_DIMS || q->nagents < 1 || q->nagents > POL_MAX_AGENTS ||
         q->ncmd < 1 || q->ncmd > POL_MAX_CMD || g->nfeatures > (int)POL_MAX_FEATURES)
@@ -129,7 +129,7 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     put32(b, POL_OFF_DRIVE_W_MAX, (uint32_t)wmax);
     if (compact) {
         b[POL_OFF_KIND] = POL_KIND_COMPACT;
-        b[POL_OFF_KBACK] = (uint8_t)ceil(g->support);
+        b[POL_OFF_KBACK] = (uint8_t)(ceil(g->support) - 1);
     }
 
     size_t off = POL_HEADER_BYTES;
