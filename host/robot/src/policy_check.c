@@ -33,9 +33,17 @@ int robot_policy_check(const uint8_t *buf, size_t len, qeval_policy_t *pol,
         return QEVAL_ERR_FORMAT;
     }
     unsigned version = le16(buf + POL_OFF_VERSION);
-    if (version != POL_VERSION && version != POL_VERSION_NOSPREAD) {
-        snprintf(msg, cap, "version: format version %u, this firmware reads %u and %u", version,
-                 POL_VERSION_NOSPREAD, POL_VERSION);
+    if (version != POL_VERSION && version != POL_VERSION_NOSPREAD &&
+        version != POL_VERSION_COMPACT) {
+        snprintf(msg, cap, "version: format version %u, this firmware reads %u, %u and %u (compact)",
+                 version, POL_VERSION_NOSPREAD, POL_VERSION, POL_VERSION_COMPACT);
+        return QEVAL_ERR_FORMAT;
+    }
+    unsigned kind = buf[POL_OFF_KIND];
+    if (kind > POL_KIND_COMPACT || (kind == POL_KIND_COMPACT) != (version == POL_VERSION_COMPACT)) {
+        snprintf(msg, cap, "format: feature kind %u with format version %u (a compact policy, "
+                 "kind %u, is version %u and only it)", kind, version, POL_KIND_COMPACT,
+                 POL_VERSION_COMPACT);
         return QEVAL_ERR_FORMAT;
     }
     if (le16(buf + POL_OFF_HEADER_BYTES) != POL_HEADER_BYTES) {
