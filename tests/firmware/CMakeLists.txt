@@ -61,7 +61,7 @@ set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firm
 drl_add_program_test(test_firmware_export_cli SCRIPT export_cli.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
                           ${CMAKE_BINARY_DIR}/tests/firmware_export
-                     PROGRAMS drl-polgen drl-export drl-avrsim drl-flash LABELS firmware)
+                     PROGRAMS drl-polgen drl-train drl-export drl-avrsim drl-flash LABELS firmware)
 
 # The robot emulator on its pseudo-terminal, driven by drl-flash and a bracket command.
 drl_add_program_test(test_firmware_emu_cli SCRIPT emu_cli.sh

@@ -173,8 +173,12 @@ int main(int argc, char **argv)
         qtab_free(&q);
         return 1;
     }
-    printf("policy %s/%s: %d dims, %d features, %d agents, %zu bytes, gmin %u/65536\n", q.problem,
-           q.scheme, q.grid.ndims, q.grid.nfeatures, q.nagents, len, o.gmin);
+    char kind[64] = "";
+    if (q.grid.kind == RBF_COMPACT)
+        snprintf(kind, sizeof kind, " (compact, support %g spacings, format version %u)",
+                 q.grid.support, POL_VERSION_COMPACT);
+    printf("policy %s/%s: %d dims, %d features%s, %d agents, %zu bytes, gmin %u/65536\n",
+           q.problem, q.scheme, q.grid.ndims, q.grid.nfeatures, kind, q.nagents, len, o.gmin);
     if (len > STORE_ATMEGA64_POLICY_BYTES)
         printf("robot slot: does not fit: %zu bytes of policy, a robot slot takes %u (%zu too "
                "many); drl-flash will refuse it, drl-link --mode host can run it\n", len,
