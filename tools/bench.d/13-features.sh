@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Trainer speed per feature representation (drl-train --features gauss|compact|tiles, each
+# kind's default parameters): environment steps per second per core on both problems, and the
+# wall time of the 3-D mountain car's three schemes x 25 runs x 300 episodes on 2 cores per
+# representation (target for a compact kind: under 8 s). Each line also gives the run-mean
+# final paper index (last episodes, as drl-train's summary) and the first episode at the
+# threshold, so that a speed-up bought by learning less is seen; learning quality itself is
+# judged over more runs (README, "Compact features").
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+bin=${DRL_BUILD:-build}/bin
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+py=${DRL_PYTHON:-.venv/bin/python}
+summary() {
+  "$py" - "$1" "$2" << 'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+s = m["summary"]
+print(f"{sys.argv[2]:<22} {s['env_steps']:9d} env steps {s['steps_per_core_s']:8.0f} "
+      f"steps/s per core {m['wall_s']:7.2f} s wall, final index {s['final_index']:.2f}, "
+      f"threshold at episode {s['ttt_index']}")
+PY
+}
+for feat in gauss compact tiles; do
+  extra=()
+  # tile coding's Q is a sum of binary features: the dense preset's alpha 0.2 diverges there
+  [ "$feat" = tiles ] && extra=(--alpha 0.1)
+  t0=$(date +%s.%N)
+  for scheme in drl crl5 crl9; do
+    "$bin/drl-train" --problem mcar3d --scheme "$scheme" --features "$feat" "${extra[@]}" \
+      --runs 25 --jobs 2 --quiet --out "$tmp/m-$feat-$scheme" > /dev/null 2> "$tmp/err" ||
+      { cat "$tmp/err" >&2; exit 1; }
+    summary "$tmp/m-$feat-$scheme/manifest.json" "mcar3d $feat $scheme"
+  done
+  t1=$(date +%s.%N)
+  awk -v a="$t0" -v b="$t1" -v f="$feat" \
+    'BEGIN { printf "mcar3d %s: three schemes x 25 x 300 in %.2f s wall on 2 jobs\n", f, b - a }'
+done
+for feat in gauss compact tiles; do
+  for scheme in drl crl; do
+    "$bin/drl-train" --problem ballpush --scheme "$scheme" --features "$feat" --runs 2 \
+      --episodes 200 --jobs 2 --quiet --out "$tmp/b-$feat-$scheme" > /dev/null 2> "$tmp/err" ||
+      { cat "$tmp/err" >&2; exit 1; }
+    summary "$tmp/b-$feat-$scheme/manifest.json" "ballpush $feat $scheme"
+  done
+done
