@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Trainer speed per feature representation (drl-train --features gauss|compact|tiles, each
-# kind's default parameters): environment steps per second per core on both problems, and the
-# wall time of the 3-D mountain car's three schemes x 25 runs x 300 episodes on 2 cores per
-# representation (target for a compact kind: under 8 s). Each line also gives the run-mean
-# final paper index (last episodes, as drl-train's summary) and the first episode at the
-# threshold, so that a speed-up bought by learning less is seen; learning quality itself is
-# judged over more runs (README, "Compact features").
+# Trainer speed per feature representation (drl-train --features gauss|compact|tiles; mcar3d
+# compact at support 1.5, tiles at alpha 0.1, else each kind's defaults): environment steps
+# per second per core on both problems, and the wall time of the 3-D mountain car's three
+# schemes x 25 runs x 300 episodes on 2 cores per representation (target for a compact kind:
+# under 8 s). Each line also gives the run-mean final paper index (drl-train's summary) and
+# the first episode at the threshold, so that a speed-up bought by learning less is seen;
+# learning quality itself is judged over more runs (README, "Compact features").
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bin=${DRL_BUILD:-build}/bin
@@ -26,6 +26,9 @@ for feat in gauss compact tiles; do
   extra=()
   # tile coding's Q is a sum of binary features: the dense preset's alpha 0.2 diverges there
   [ "$feat" = tiles ] && extra=(--alpha 0.1)
+  # support 1.5: the compact support that learns the mountain car as the dense features do
+  # (README, "Compact features"; support 1 ends about 25 worse)
+  [ "$feat" = compact ] && extra=(--support 1.5)
   t0=$(date +%s.%N)
   for scheme in drl crl5 crl9; do
     "$bin/drl-train" --problem mcar3d --scheme "$scheme" --features "$feat" "${extra[@]}" \
