@@ -27,13 +27,13 @@ fi
 # A compact policy (drl-train --features compact) exports as format version 3 and boots below
 # like a dense one would; tile coding is refused by name.
 "$BIN/drl-train" --problem ballpush --scheme drl --features compact --runs 1 --episodes 5 \
-    --quiet --out "$W/compact" > /dev/null 2>&1
+    --quiet --overwrite --out "$W/compact" > /dev/null 2>&1
 out=$("$BIN/drl-export" --random 1000 "$W/compact/policies/drl-run00.qtab" "$W/c.pol")
 echo "$out"
 grep -q '^policy ballpush/drl: 4 dims, 625 features (compact, support 1 spacings, format version 3)' <<<"$out"
 [[ $(od -An -tu2 -j4 -N2 "$W/c.pol" | tr -d ' ') == 3 ]]
 "$BIN/drl-train" --problem ballpush --scheme drl --features tiles --runs 1 --episodes 2 \
-    --quiet --out "$W/tiles" > /dev/null 2>&1
+    --quiet --overwrite --out "$W/tiles" > /dev/null 2>&1
 if "$BIN/drl-export" "$W/tiles/policies/drl-run00.qtab" "$W/t.pol" 2> "$W/t.err"; then
     echo "a tile-coded policy was exported"; exit 1
 fi
