@@ -129,6 +129,9 @@ def damaged(src, dst, how):
     elif how == "version":
         b[4] = 9
         b[-4:] = struct.pack("<I", zlib.crc32(bytes(b[:-4])))
+    elif how == "kind":  # a dense (version 2) file claiming the compact kind
+        b[55] = 1
+        b[-4:] = struct.pack("<I", zlib.crc32(bytes(b[:-4])))
     elif how == "size":
         b = b[:-8]
     elif how == "magic":
@@ -139,6 +142,7 @@ def damaged(src, dst, how):
 
 @pytest.mark.parametrize("how,msg", [("crc", "CRC: CRC-32 mismatch"),
                                      ("version", "version: format version 9"),
+                                     ("kind", "format: feature kind 1 with format version 2"),
                                      ("size", "size: the header says"),
                                      ("magic", "format: not a .pol file")])
 def test_flash_checks_the_file_before_the_port(policies, tmp_path, how, msg):
