@@ -114,6 +114,10 @@ static int configure(train_config_t *cfg, const char *scheme, const char *preset
     cfg->dim_names[1] = "xdot";
     cfg->dim_names[2] = "y";
     cfg->dim_names[3] = "ydot";
+    /* --features compact's default support here: 1.5 spacings learn as the dense grid does
+     * (DRL, 100 runs: final index -206.7 +- 4.0 against -207.5 +- 4.0), 1 ends about 25 worse
+     * (README, "Compact features"). */
+    cfg->features.support = 1.5;
 
     cfg->runs = 25;
     cfg->exp.episodes = 300;

@@ -177,6 +177,17 @@ def test_compact_features_recorded_and_evaluated(drl_train, tmp_path, features,
     assert r.returncode == 0, r.stderr
 
 
+@pytest.mark.parametrize("problem, support", [("mcar3d", 1.5), ("ballpush", 1.0)])
+def test_compact_default_support_per_problem(drl_train, tmp_path, problem, support):
+    """--features compact without --support: 1.5 spacings for the mountain car (where 1 learns
+    worse), 1 for ball pushing (the robot's cheap decision)."""
+    r = run([drl_train, "--problem", problem, "--scheme", "drl", "--runs", 1, "--episodes", 1,
+             "--quiet", "--features", "compact", "--out", tmp_path / "o"])
+    assert r.returncode == 0, r.stderr
+    got = drl_logs.load([tmp_path / "o" / "train.lcmlog"])[(problem, "drl")].params()
+    assert got["features"] == 1 and got["support"] == pytest.approx(support)
+
+
 def test_dense_default_record_has_no_feature_params(drl_train, tmp_path):
     r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 1, "--episodes", 2,
              "--quiet", "--out", tmp_path / "o"])
