@@ -6,8 +6,8 @@
  * sleeps with interrupts off (simavr's "done"), crashes, or has run N cycles (default 10^9),
  * and writes OUT.tsv: one line "pc<TAB>cycles" (byte address in hex, cycles spent in the
  * instruction at that address) for every instruction that ran. Prints the total cycles and how
- * the run ended; exits 0 only if the program stopped by itself. tools/avr_profile.py turns
- * the file into a table of functions and source lines (firmware/README.md, "Decision cost"). */
+ * the run ended; exits 0 only if the program stopped by itself. drl-avr-profile turns the
+ * file into a table of functions and source lines (firmware/README.md, "Decision cost"). */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
 #include <stdint.h>

@@ -1,4 +1,4 @@
-/* The AVR program tools/avr_profile.py builds and drl-avrprof runs: one policy and a list of
+/* The AVR program drl-avr-profile builds and drl-avrprof runs: one policy and a list of
  * states baked in (profile_data.h, written by the script), a calibration call of known cost,
  * then one greedy decision (qeval_decide, as the firmware makes it) per state, then sleep with
  * interrupts off, which ends the simulation. Not part of the robot's firmware. */
