@@ -67,7 +67,23 @@ const char *USAGE =
     "  --back-bgr B,G,R       back patch colour (default 220,90,20: blue)\n"
     "  --ball-bgr B,G,R       ball colour (default 20,110,250: orange)\n"
     "  --goal-style S         lined (default): a grey goal box edged by white lines; plain: the\n"
-    "                         box without lines; open: lined, and no border line across its mouth\n"
+    "                         box without lines; open: lined, and no border line across its mouth;\n"
+    "                         bars: light-grey posts and crossbar over a net floor, no box lines\n"
+    "Field styles:\n"
+    "  --line-width M         white lines' width, 0.002..0.1 m (default 0.02)\n"
+    "  --no-centre-marks      leave out the centre line and circle\n"
+    "  --carpet-margin M      carpet beyond the field's edge, 0..2 m (default 0.1)\n"
+    "  --floor-bgr B,G,R      the floor beyond the carpet (default 70,72,78)\n"
+    "  --carpet-bgr B,G,R     the carpet (default 40,130,30)\n"
+    "  --carpet-texture A     carpet pile of +-A grey levels, 0..60 (default 0: flat)\n"
+    "  --hot-spot G           a lamp's reflection adding gain G at its centre, 0..2 (default 0)\n"
+    "  --hot-spot-at U,V      its centre as fractions of width, height (default 0.6,0.35)\n"
+    "  --hot-spot-radius PX   its Gaussian sigma, 1..5000 px (default 60)\n"
+    "  --pole-shadow S        a pole's thin shadow, gain loss 0..0.9 (default 0: none)\n"
+    "  --pole-at U,V          a point on it as fractions of width, height (default 0.15,0.2)\n"
+    "  --pole-dir DEG         its direction in the image, -360..360 (default 35)\n"
+    "  --pole-width PX        its width, 0.5..500 px (default 6)\n"
+    "  --round-patches        round colour patches (discs as wide as a patch is long)\n"
     "LCM:\n"
     "  --channel NAME         channel (default " DRL_CHANNEL_IMAGE ")\n"
     "  --jpeg Q               publish JPEG of quality 1..100 instead of raw BGR\n"
@@ -179,7 +195,9 @@ int main(int argc, char **argv)
         O_OUT = 256, O_CODEC, O_LCM, O_PNG, O_TRUTH, O_SCRIPT, O_FRAMES, O_FPS, O_SEED, O_NOISE,
         O_BLUR, O_TILT, O_YAW, O_HEIGHT, O_FOCAL, O_GRADIENT, O_VIGNETTE, O_K1, O_K2, O_K3, O_P1,
         O_P2, O_SHADOW, O_SHADOW_AT, O_SHADOW_R, O_SHADOW_SOFT, O_EXPOSURE, O_MJPG, O_SUPERSAMPLE, O_FRONT,
-        O_BACK, O_BALL, O_GOAL_STYLE, O_CHANNEL, O_JPEG, O_REALTIME
+        O_BACK, O_BALL, O_GOAL_STYLE, O_CHANNEL, O_JPEG, O_REALTIME, O_LINE_WIDTH,
+        O_NO_CENTRE, O_MARGIN, O_FLOOR, O_CARPET, O_TEXTURE, O_HOT, O_HOT_AT, O_HOT_R, O_POLE,
+        O_POLE_AT, O_POLE_DIR, O_POLE_W, O_ROUND
     };
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
@@ -219,6 +237,20 @@ int main(int argc, char **argv)
         {"channel", required_argument, nullptr, O_CHANNEL},
         {"jpeg", required_argument, nullptr, O_JPEG},
         {"realtime", no_argument, nullptr, O_REALTIME},
+        {"line-width", required_argument, nullptr, O_LINE_WIDTH},
+        {"no-centre-marks", no_argument, nullptr, O_NO_CENTRE},
+        {"carpet-margin", required_argument, nullptr, O_MARGIN},
+        {"floor-bgr", required_argument, nullptr, O_FLOOR},
+        {"carpet-bgr", required_argument, nullptr, O_CARPET},
+        {"carpet-texture", required_argument, nullptr, O_TEXTURE},
+        {"hot-spot", required_argument, nullptr, O_HOT},
+        {"hot-spot-at", required_argument, nullptr, O_HOT_AT},
+        {"hot-spot-radius", required_argument, nullptr, O_HOT_R},
+        {"pole-shadow", required_argument, nullptr, O_POLE},
+        {"pole-at", required_argument, nullptr, O_POLE_AT},
+        {"pole-dir", required_argument, nullptr, O_POLE_DIR},
+        {"pole-width", required_argument, nullptr, O_POLE_W},
+        {"round-patches", no_argument, nullptr, O_ROUND},
         {nullptr, 0, nullptr, 0},
     };
     int o, idx = 0;
@@ -278,11 +310,32 @@ int main(int argc, char **argv)
         case O_BACK: parse_bgr(name, optarg, cfg.back_bgr); break;
         case O_BALL: parse_bgr(name, optarg, cfg.ball_bgr); break;
         case O_GOAL_STYLE: {
-            static const char *const STYLES[] = {"lined", "plain", "open", nullptr};
+            static const char *const STYLES[] = {"lined", "plain", "open", "bars", nullptr};
             const int k = cli_choice(PROG, name, optarg, STYLES);
             if (k < 0)
                 return 2;
-            cfg.goal_style = k; /* CAMERA_GOAL_LINED, _PLAIN, _OPEN in that order */
+            cfg.goal_style = k; /* CAMERA_GOAL_LINED, _PLAIN, _OPEN, _BARS in that order */
+            break;
+        }
+        case O_LINE_WIDTH: cfg.line_width_m = num(0.002, 0.1); break;
+        case O_NO_CENTRE: cfg.centre_marks = 0; break;
+        case O_MARGIN: cfg.carpet_margin_m = num(0, 2); break;
+        case O_FLOOR: parse_bgr(name, optarg, cfg.floor_bgr); break;
+        case O_CARPET: parse_bgr(name, optarg, cfg.carpet_bgr); break;
+        case O_TEXTURE: cfg.carpet_texture = num(0, 60); break;
+        case O_HOT: cfg.hot_spot = num(0, 2); break;
+        case O_HOT_R: cfg.hot_spot_radius_px = num(1, 5000); break;
+        case O_POLE: cfg.pole_shadow = num(0, 0.9); break;
+        case O_POLE_DIR: cfg.pole_dir_deg = num(-360, 360); break;
+        case O_POLE_W: cfg.pole_width_px = num(0.5, 500); break;
+        case O_ROUND: cfg.round_patches = 1; break;
+        case O_HOT_AT:
+        case O_POLE_AT: {
+            double uv[2];
+            if (cli_doubles(PROG, name, optarg, 2, -10, 10, uv) != 0)
+                return 2;
+            (o == O_HOT_AT ? cfg.hot_spot_u : cfg.pole_u) = uv[0];
+            (o == O_HOT_AT ? cfg.hot_spot_v : cfg.pole_v) = uv[1];
             break;
         }
         case O_CHANNEL: channel = optarg; break;

@@ -15,3 +15,6 @@ find_program(DRL_XVFB_RUN xvfb-run REQUIRED)
 find_program(DRL_XDOTOOL xdotool REQUIRED)
 drl_add_program_test(test_track_click SCRIPT click_xvfb.sh ARGS ${CMAKE_BINARY_DIR}/bin
                      PROGRAMS drl-track drl-camera LABELS track TIMEOUT 240)
+
+# The style matrix: fields drawn unlike the project's, calibrated without --corners and tracked.
+drl_add_unit_test(test_track_styles SOURCES test_track_styles.cpp LIBS drl_track_sim LABELS track)

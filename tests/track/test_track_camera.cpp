@@ -420,7 +420,7 @@ void test_shadowed_field_and_corner_fallback(void **)
     /* No border at all: the error says what was found and what to try. */
     cv::Mat green(480, 640, CV_8UC3, cv::Scalar(40, 130, 30));
     assert_int_equal(track_calibrate_field(green, o, &got, &rep, &why), TRACK_ERR_NOTFOUND);
-    assert_true(why.find("enclosing") != std::string::npos);
+    assert_true(why.find("line candidate") != std::string::npos);
     assert_true(why.find("--corners") != std::string::npos);
     camera_destroy(cam);
 }
@@ -442,8 +442,8 @@ std::string calibration_refused(camera_t *cam, cv::Mat *still, track_calib_opts_
 void test_field_cut_by_the_image_edge(void **)
 {
     /* A long lens, tilted: the far end of the field runs off the image by a few pixels. The
-     * border then fits poorly (its cut side is fitted to what is left) and the field would be
-     * millimetres off; calibration refuses and says why, with the corner and the fit. */
+     * border's lines are fitted to what is in view and the corner taken from their
+     * intersection, so the cut corner still counts and the field comes out right. */
     camera_config_t cc = preset_camera("lab");
     cc.focal_px = 688;
     cc.pos_z = 2.374;
@@ -453,13 +453,19 @@ void test_field_cut_by_the_image_edge(void **)
     camera_t *cam = make_camera(cc);
     double u, v;
     camera_project(cam, -FIELD_LENGTH / 2, FIELD_WIDTH / 2, 0, &u, &v);
-    std::printf("# the corner (-L/2, +W/2) is at (%.1f, %.1f) px\n", u, v);
     assert_true(u < 0); /* the premise: out of the image */
-    cv::Mat still;
-    track_calib_opts_t o;
-    const std::string why = calibration_refused(cam, &still, &o);
-    assert_true(why.find("image's edge") != std::string::npos);
-    assert_true(why.find("fits poorly") != std::string::npos);
+    const cv::Mat still = render(cam, track_sim_still_scene(), 5);
+    const track_calib_opts_t o{nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr, 0};
+    track_config_t got = track_default_config();
+    track_calib_report_t rep{};
+    std::string why;
+    assert_track_ok(track_calibrate_field(still, o, &got, &rep, &why), why);
+    const double e0 = model_error_mm(cam, got, 0), e75 = model_error_mm(cam, got, 0.075);
+    std::printf("# the corner (-L/2, +W/2) at (%.1f, %.1f) px, found at (%.1f, %.1f) px; rms "
+                "%.2f mm; worst field error %.2f mm at 0, %.2f mm at 75 mm\n", u, v,
+                got.corners_px[3][0], got.corners_px[3][1], rep.rms_mm, e0, e75);
+    assert_true(rep.rms_mm < 0.5);
+    assert_true(e0 < 1.0 && e75 < 2.0);
     camera_destroy(cam);
 }
 

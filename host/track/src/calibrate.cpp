@@ -10,6 +10,8 @@
 
 #include "track/track.h"
 
+#include "border.h"
+
 namespace {
 
 bool fail(std::string *why, const std::string &msg)
@@ -30,7 +32,44 @@ float sample(const cv::Mat &img, double x, double y)
     return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
 }
 
-/* Line through the centre of a white border line near the side a-b (outer-edge estimates),
+/* Where along c + s dir, s in s0..s1, the centre of a white line lies: the weighted centroid of
+ * the whiteness over the unbroken run of it around its strongest point, so other bright specks
+ * in the scan (carpet pile, a net's cords, noise) do not pull it. (A run cut at a fraction of
+ * the peak instead truncates the line's blurred flanks unevenly and moved a near-vertical
+ * camera's self-calibrated height by 0.13 m.) False when there is too little whiteness. */
+bool line_centre(const cv::Mat &white, cv::Point2d c, cv::Point2d dir, double s0, double s1,
+                 double *s_out)
+{
+    const double step = 0.25;
+    const int n = (int)std::floor((s1 - s0) / step) + 1;
+    if (n < 3)
+        return false;
+    float prof[2048];
+    const int m = std::min(n, 2048);
+    int peak = 0;
+    for (int i = 0; i < m; i++) {
+        const double s = s0 + i * step;
+        prof[i] = sample(white, c.x + s * dir.x, c.y + s * dir.y);
+        if (prof[i] > prof[peak])
+            peak = i;
+    }
+    int lo = peak, hi = peak;
+    while (lo > 0 && prof[lo - 1] > 0.f)
+        lo--;
+    while (hi + 1 < m && prof[hi + 1] > 0.f)
+        hi++;
+    double sw = 0, sws = 0;
+    for (int i = lo; i <= hi; i++) {
+        sw += prof[i];
+        sws += prof[i] * (s0 + i * step);
+    }
+    if (sw <= 1.0)
+        return false;
+    *s_out = sws / sw;
+    return true;
+}
+
+/* Line through the centre of a white border line near the side a-b (corner estimates),
  * as (point, unit direction). `inward` points into the field. Samples skip the ends (corners)
  * and the middle (centre line on long sides, goal box on short sides). */
 bool fit_side(const cv::Mat &white, cv::Point2d a, cv::Point2d b, cv::Point2d inward,
@@ -44,16 +83,9 @@ bool fit_side(const cv::Mat &white, cv::Point2d a, cv::Point2d b, cv::Point2d in
         if (t > 0.38 && t < 0.62)
             continue;
         cv::Point2d p = a + t * (b - a);
-        double sw = 0, sws = 0;
-        for (double s = -scan_out; s <= scan_px; s += 0.25) {
-            double w = sample(white, p.x + s * inward.x, p.y + s * inward.y);
-            sw += w;
-            sws += w * s;
-        }
-        if (sw > 1.0) {
-            double s = sws / sw;
+        double s;
+        if (line_centre(white, p, inward, -scan_out, scan_px, &s))
             pts.emplace_back((float)(p.x + s * inward.x), (float)(p.y + s * inward.y));
-        }
     }
     if (pts.size() < 12)
         return false;
@@ -485,35 +517,26 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
                 if (c[(size_t)i] == ext[q])
                     user_of_ext[q] = i;
     } else {
-        std::vector<std::vector<cv::Point>> contours;
-        cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-        size_t best = 0;
-        double best_area = 0;
-        for (size_t i = 0; i < contours.size(); i++) {
-            double a = cv::contourArea(contours[i]);
-            if (a > best_area) {
-                best_area = a;
-                best = i;
-            }
-        }
-        /* 3 %: a field 150 px across in a 640 x 480 frame, where a patch is about 10 px (the
-         * calibration then says the image is too coarse). */
-        if (best_area < 0.03 * total) {
-            char buf[256];
-            std::snprintf(buf, sizeof buf,
-                          "no white field border found: %zu bright outline(s), the largest "
-                          "enclosing %.1f%% of the image (a border should enclose >= 3%%).",
-                          contours.size(), 100.0 * best_area / total);
-            fail(why, std::string(buf) + CORNERS_HINT);
+        /* Four lines, not one closed outline: a real border is broken by shadows, a hot spot,
+         * the robot, or the image's edge (border.h). */
+        std::string found;
+        if (!track_border_find(mask, ext, &found)) {
+            fail(why, "no white field border found: " + found + "." + CORNERS_HINT);
             return TRACK_ERR_NOTFOUND;
         }
-        double e[4] = {1e18, -1e18, -1e18, 1e18};
-        for (const cv::Point &p : contours[best]) {
-            double s = p.x + p.y, d = p.x - p.y;
-            if (s < e[0]) { e[0] = s; ext[0] = p; }
-            if (d > e[1]) { e[1] = d; ext[1] = p; }
-            if (s > e[2]) { e[2] = s; ext[2] = p; }
-            if (d < e[3]) { e[3] = d; ext[3] = p; }
+        double area2 = 0;
+        for (int i = 0; i < 4; i++)
+            area2 += ext[i].x * ext[(i + 1) % 4].y - ext[(i + 1) % 4].x * ext[i].y;
+        /* 3 %: a field 150 px across in a 640 x 480 frame, where a patch is about 10 px (the
+         * calibration then says the image is too coarse). */
+        if (0.5 * std::fabs(area2) < 0.03 * total) {
+            char buf[256];
+            std::snprintf(buf, sizeof buf,
+                          "no white field border found: the best four lines (%s) enclose "
+                          "%.1f%% of the image (a border should enclose >= 3%%).",
+                          found.c_str(), 50.0 * std::fabs(area2) / total);
+            fail(why, std::string(buf) + CORNERS_HINT);
+            return TRACK_ERR_NOTFOUND;
         }
     }
     cv::Point2d centre = 0.25 * (ext[0] + ext[1] + ext[2] + ext[3]);
@@ -533,9 +556,9 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         n *= 1.0 / cv::norm(n);
         if (n.dot(centre - mid) < 0)
             n = -n;
-        /* Given corners are on the line centres; found ones on its outer edge. A barrel lens
-         * bows a side outwards between its corners: scan outwards too. */
-        if (!fit_side(white, a, b, n, scan, opts.corners_px ? scan : 0.8 * scan, &lines[i],
+        /* Given and found corners are on the line centres. A barrel lens bows a side outwards
+         * between its corners: scan outwards too. */
+        if (!fit_side(white, a, b, n, scan, scan, &lines[i],
                       &side_px[i])) {
             fail(why, std::string("border side ") + std::to_string(i + 1) +
                           " of 4 (image order: top, right, bottom, left) is too faint or hidden "
@@ -738,7 +761,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
     pb.base = m;
 
     /* The centre line (x = 0) as more samples inside the field: scan across it where the model
-     * puts it, away from the centre circle and the border. */
+     * puts it, away from the centre circle and the border. Many fields have none: then the
+     * scan finds carpet pile or noise anywhere across it. A sample counts only within 4 mm of
+     * where the border's model puts the line (it is good to about a millimetre there), and the
+     * line only when at least half of the scans find it. */
     {
         track_config_t tmp = *cfg;
         tmp.has_camera = 1;
@@ -746,7 +772,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
                                     m.dist[3], m.dist[4]}, {m.rvec[0], m.rvec[1], m.rvec[2]},
                                     {m.tvec[0], m.tvec[1], m.tvec[2]}};
         track_geometry_t g(tmp);
-        size_t added = 0;
+        size_t added = 0, tried = 0;
         for (double y = -0.44; y <= 0.44; y += 0.01) {
             if (std::fabs(y) < 0.2)
                 continue;
@@ -759,20 +785,16 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
                 continue;
             dir *= 1.0 / L;
             cv::Point2d c0 = 0.5 * (a + b);
-            double sw = 0, sws = 0;
-            for (double s = -0.5 * scan; s <= 0.5 * scan; s += 0.25) {
-                double w = sample(white, c0.x + s * dir.x, c0.y + s * dir.y);
-                sw += w;
-                sws += w * s;
-            }
-            if (sw > 1.0) {
-                double s = sws / sw;
+            double s;
+            tried++;
+            if (line_centre(white, c0, dir, -0.5 * scan, 0.5 * scan, &s) &&
+                std::fabs(g.to_field(c0.x + s * dir.x, c0.y + s * dir.y, 0).x) < 0.004) {
                 samples.push_back(sample_t{cv::Point2f((float)(c0.x + s * dir.x),
                                                        (float)(c0.y + s * dir.y)), 0, 0.0});
                 added++;
             }
         }
-        if (added >= 10) {
+        if (added >= 10 && 2 * added >= tried) {
             refresh();
             if (!opts.check_only) {
                 solve(pb, &p);
@@ -782,6 +804,32 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             samples.resize(samples.size() - added);
             refresh();
         }
+    }
+
+    /* Samples far off their lines after the fit: a line crossed by a thin shadow (a pole, a
+     * cable) or a hot spot has half its width darkened or washed out there, and the centre
+     * found moves to the other half; an object lying on the line does the same. Those beyond
+     * four robust deviations (and 0.5 mm) are dropped and the fit made again, twice at most,
+     * and never more than a fifth of the samples in all. */
+    for (int round = 0; round < 2 && !opts.check_only; round++) {
+        std::vector<cv::Point2d> gp;
+        to_carpet(m, pb.px, &gp);
+        std::vector<double> e(gp.size());
+        for (size_t i = 0; i < gp.size(); i++)
+            e[i] = std::fabs((samples[i].axis == 0 ? gp[i].x : gp[i].y) - samples[i].value);
+        std::vector<double> sorted = e;
+        std::nth_element(sorted.begin(), sorted.begin() + (long)sorted.size() / 2, sorted.end());
+        const double lim = std::max(0.0005, 4 * 1.4826 * sorted[sorted.size() / 2]);
+        std::vector<sample_t> kept;
+        for (size_t i = 0; i < e.size(); i++)
+            if (e[i] <= lim)
+                kept.push_back(samples[i]);
+        if (kept.size() == samples.size() || kept.size() < 0.8 * samples.size())
+            break;
+        samples.swap(kept);
+        refresh();
+        solve(pb, &p);
+        unpack(p, self_cal, &m);
     }
 
     track_config_t c = *cfg;

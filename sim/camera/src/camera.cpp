@@ -118,17 +118,64 @@ void fill_rect(camera *cam, cv::Mat &img, double x0, double y0, double x1, doubl
     fill_quad(cam, img, q, 0.0, col);
 }
 
-/* A disc on the carpet as a polygon (the projection of a circle is an ellipse, convex). */
-void fill_disc(camera *cam, cv::Mat &img, double x, double y, double r, const uint8_t col[3])
+/* A disc on the plane z as a polygon (the projection of a circle is an ellipse, convex). */
+void fill_disc(camera *cam, cv::Mat &img, double x, double y, double r, const uint8_t col[3],
+               double z = 0.0)
 {
     enum { N = 96 };
     cv::Point pts[N];
     for (int i = 0; i < N; i++) {
         double a = 2 * M_PI * i / N;
-        if (!vertex(cam, x + r * std::cos(a), y + r * std::sin(a), 0.0, &pts[i]))
+        if (!vertex(cam, x + r * std::cos(a), y + r * std::sin(a), z, &pts[i]))
             return;
     }
     cv::fillConvexPoly(img, pts, N, bgr(col), cam->line, SHIFT);
+}
+
+/* The goal of CAMERA_GOAL_BARS: a net floor (a grey mesh over the carpet, 2 mm cords 15 mm
+ * apart) behind the goal line, under two posts and a crossbar 8 mm wide, light grey, drawn at
+ * the bars' height (4 cm), so they lean away from the camera's foot point like a real goal. */
+void draw_goal_bars(camera *cam, cv::Mat &img)
+{
+    const camera_config_t &c = cam->cfg;
+    const double L = FIELD_LENGTH / 2, gw = FIELD_GOAL_HALF_WIDTH, gd = c.goal_depth_m;
+    const uint8_t cord[3] = {150, 150, 150}, bar[3] = {200, 200, 200};
+    const double cw = 0.001, pitch = 0.015, bw = 0.004, zb = 0.04;
+    for (double x = L + pitch; x < L + gd; x += pitch)
+        fill_rect(cam, img, x - cw, -gw, x + cw, gw, cord);
+    for (double y = -gw; y <= gw + 1e-9; y += pitch)
+        fill_rect(cam, img, L, y - cw, L + gd, y + cw, cord);
+    const double posts[3][4][2] = {
+        {{L, -gw - bw}, {L + gd, -gw - bw}, {L + gd, -gw + bw}, {L, -gw + bw}},
+        {{L, gw - bw}, {L + gd, gw - bw}, {L + gd, gw + bw}, {L, gw + bw}},
+        {{L + gd - bw, -gw - bw}, {L + gd + bw, -gw - bw}, {L + gd + bw, gw + bw},
+         {L + gd - bw, gw + bw}}};
+    for (const auto &q : posts)
+        fill_quad(cam, img, q, zb, bar);
+}
+
+/* Carpet pile: a fixed pattern (its own seed, the same every frame) of blotches 2-6 px across,
+ * +-carpet_texture grey levels, on the pixels of the carpet's own colour (not the lines). */
+void texture_carpet(camera *cam, cv::Mat &img)
+{
+    const camera_config_t &c = cam->cfg;
+    cv::Mat n(img.rows, img.cols, CV_32F);
+    cv::RNG rng(0x5eedca7ull);
+    rng.fill(n, cv::RNG::NORMAL, 0.0, 1.0);
+    cv::GaussianBlur(n, n, cv::Size(0, 0), 1.2);
+    /* A blur of sigma 1.2 leaves about 1 / (2 sqrt(pi) 1.2) of the unit deviation. */
+    n *= c.carpet_texture * 2 * std::sqrt(M_PI) * 1.2;
+    for (int v = 0; v < img.rows; v++) {
+        cv::Vec3b *row = img.ptr<cv::Vec3b>(v);
+        const float *nr = n.ptr<float>(v);
+        for (int u = 0; u < img.cols; u++) {
+            cv::Vec3b &p = row[u];
+            if (p[0] != c.carpet_bgr[0] || p[1] != c.carpet_bgr[1] || p[2] != c.carpet_bgr[2])
+                continue;
+            for (int k = 0; k < 3; k++)
+                p[k] = cv::saturate_cast<uint8_t>(p[k] + nr[u]);
+        }
+    }
 }
 
 void draw_background(camera *cam)
@@ -140,8 +187,9 @@ void draw_background(camera *cam)
     const double lw = c.line_width_m / 2, gw = FIELD_GOAL_HALF_WIDTH, gd = c.goal_depth_m;
     fill_rect(cam, img, -L - m, -W - m, L + std::max(m, gd + 2 * lw), W + m, c.carpet_bgr);
     /* Goal box behind the goal line, then its white side and back lines. */
-    fill_rect(cam, img, L, -gw, L + gd, gw, c.goal_bgr);
-    if (c.goal_style != CAMERA_GOAL_PLAIN) {
+    if (c.goal_style != CAMERA_GOAL_BARS)
+        fill_rect(cam, img, L, -gw, L + gd, gw, c.goal_bgr);
+    if (c.goal_style == CAMERA_GOAL_LINED || c.goal_style == CAMERA_GOAL_OPEN) {
         fill_rect(cam, img, L, -gw - lw, L + gd + lw, -gw + lw, c.line_bgr);
         fill_rect(cam, img, L, gw - lw, L + gd + lw, gw + lw, c.line_bgr);
         fill_rect(cam, img, L + gd - lw, -gw - lw, L + gd + lw, gw + lw, c.line_bgr);
@@ -156,11 +204,16 @@ void draw_background(camera *cam)
     } else {
         fill_rect(cam, img, L - lw, -W - lw, L + lw, W + lw, c.line_bgr);
     }
-    /* Centre line and circle. */
-    fill_rect(cam, img, -lw, -W, lw, W, c.line_bgr);
-    fill_disc(cam, img, 0, 0, 0.15 + lw, c.line_bgr);
-    fill_disc(cam, img, 0, 0, 0.15 - lw, c.carpet_bgr);
-    fill_rect(cam, img, -lw, -0.15, lw, 0.15, c.line_bgr);
+    if (c.centre_marks) {
+        fill_rect(cam, img, -lw, -W, lw, W, c.line_bgr);
+        fill_disc(cam, img, 0, 0, 0.15 + lw, c.line_bgr);
+        fill_disc(cam, img, 0, 0, 0.15 - lw, c.carpet_bgr);
+        fill_rect(cam, img, -lw, -0.15, lw, 0.15, c.line_bgr);
+    }
+    if (c.carpet_texture > 0)
+        texture_carpet(cam, img);
+    if (c.goal_style == CAMERA_GOAL_BARS)
+        draw_goal_bars(cam, img);
 }
 
 /* Gain = linear gradient along light_dir times a quadratic vignette, 8.8 fixed point. */
@@ -184,6 +237,19 @@ void make_gain(camera *cam)
                                   : std::exp(-0.5 * d * d /
                                              std::max(1e-6, c.shadow_soft_px * c.shadow_soft_px));
                 g *= 1.0 - c.shadow * s;
+            }
+            if (c.hot_spot > 0) {
+                const double hu = u - c.hot_spot_u * c.width, hv = v - c.hot_spot_v * c.height,
+                             sg = std::max(1.0, c.hot_spot_radius_px);
+                g *= 1.0 + c.hot_spot * std::exp(-0.5 * (hu * hu + hv * hv) / (sg * sg));
+            }
+            if (c.pole_shadow > 0) {
+                /* Distance across the pole's line; a logistic edge of a quarter of its width. */
+                const double pa = deg2rad(c.pole_dir_deg);
+                const double d = std::fabs(-(u - c.pole_u * c.width) * std::sin(pa) +
+                                           (v - c.pole_v * c.height) * std::cos(pa));
+                const double hw = 0.5 * c.pole_width_px, soft = std::max(0.25, 0.25 * hw);
+                g *= 1.0 - c.pole_shadow / (1.0 + std::exp((d - hw) / soft));
             }
             row[u] = (uint16_t)std::lround(std::clamp(g, 0.0, 255.0) * 256.0);
         }
@@ -279,7 +345,11 @@ void draw_robot_top(camera *cam, cv::Mat &img, const field_pose_t &p)
             q[i][0] = p.x + ct * pl[i][0] - st * pl[i][1];
             q[i][1] = p.y + st * pl[i][0] + ct * pl[i][1];
         }
-        fill_quad(cam, img, q, top, side == 0 ? c.front_bgr : c.back_bgr);
+        if (c.round_patches)
+            fill_disc(cam, img, p.x + ct * off, p.y + st * off, hl,
+                      side == 0 ? c.front_bgr : c.back_bgr, top);
+        else
+            fill_quad(cam, img, q, top, side == 0 ? c.front_bgr : c.back_bgr);
     }
 }
 
@@ -354,6 +424,14 @@ camera_config_t camera_default_config(void)
     c.shadow_soft_px = 40;
     c.blur_steps = 8;
     c.supersample = 1;
+    c.centre_marks = 1;
+    c.hot_spot_u = 0.6;
+    c.hot_spot_v = 0.35;
+    c.hot_spot_radius_px = 60;
+    c.pole_u = 0.15;
+    c.pole_v = 0.2;
+    c.pole_dir_deg = 35;
+    c.pole_width_px = 6;
     return c;
 }
 
@@ -371,7 +449,15 @@ int camera_config_check(const camera_config_t *c)
     if (!(c->ball_radius_m > 0) || !(c->robot_size_m > 0) || !(c->robot_height_m >= 0) ||
         !(c->line_width_m > 0) || !(c->patch_length_m > 0) || !(c->patch_width_m > 0))
         return CAMERA_ERR_ARG;
-    if (c->goal_style < CAMERA_GOAL_LINED || c->goal_style > CAMERA_GOAL_OPEN)
+    if (c->goal_style < CAMERA_GOAL_LINED || c->goal_style > CAMERA_GOAL_BARS)
+        return CAMERA_ERR_ARG;
+    if ((c->centre_marks != 0 && c->centre_marks != 1) ||
+        (c->round_patches != 0 && c->round_patches != 1) ||
+        !(c->carpet_texture >= 0 && c->carpet_texture <= 60) ||
+        !(c->hot_spot >= 0 && c->hot_spot <= 2) || !std::isfinite(c->hot_spot_u) ||
+        !std::isfinite(c->hot_spot_v) || !(c->hot_spot_radius_px > 0) ||
+        !(c->pole_shadow >= 0 && c->pole_shadow <= 0.9) || !std::isfinite(c->pole_u) ||
+        !std::isfinite(c->pole_v) || !std::isfinite(c->pole_dir_deg) || !(c->pole_width_px > 0))
         return CAMERA_ERR_ARG;
     if (!(std::fabs(c->k1) < 1) || !(std::fabs(c->k2) < 1) || !(std::fabs(c->k3) < 1) ||
         !(std::fabs(c->p1) < 0.1) || !(std::fabs(c->p2) < 0.1))

@@ -96,13 +96,29 @@ typedef struct {
                                 drawn that many times finer without anti-aliasing and averaged
                                 over each pixel (area-exact edges, as a sensor integrates).
                                 Default 1 */
+
+    /* Field styles: how labs' fields differ from the default drawing. */
+    int centre_marks;        /* 1 (default): centre line and circle drawn; 0: neither */
+    double carpet_texture;   /* carpet pile: a fixed pattern of +-this many grey levels (blotches
+                                2-6 px across) over carpet and margin (0 = flat). Default 0 */
+    double hot_spot;         /* a lamp's reflection: gain added at its centre, 0..2 (0 = none) */
+    double hot_spot_u, hot_spot_v; /* its centre, fractions of the image width / height */
+    double hot_spot_radius_px; /* its Gaussian sigma, px. Default 60 */
+    double pole_shadow;      /* a thin occluder's shadow (a pole or a cable), gain loss 0..0.9 */
+    double pole_u, pole_v;   /* a point on it, fractions of the image width / height */
+    double pole_dir_deg;     /* its direction in the image, deg (0 = image right) */
+    double pole_width_px;    /* its width, px (soft edges of a quarter of it). Default 6 */
+    int round_patches;       /* 1: the patches are discs of diameter patch_length_m instead of
+                                rectangles; 0 (default): rectangles */
 } camera_config_t;
 
 /* Goal styles: fields differ in how their goal is marked. */
 enum {
     CAMERA_GOAL_LINED = 0, /* a goal box (goal_bgr) edged by white lines behind the goal line */
     CAMERA_GOAL_PLAIN = 1, /* the goal box's colour only, no white lines around it */
-    CAMERA_GOAL_OPEN = 2   /* lined box, and the border line left out between the posts */
+    CAMERA_GOAL_OPEN = 2,  /* lined box, and the border line left out between the posts */
+    CAMERA_GOAL_BARS = 3   /* no box and no box lines: thin light-grey bars (two posts and the
+                              crossbar, seen from above as a U) over a net floor (a grey mesh) */
 };
 
 /* What is on the field in one frame. */
