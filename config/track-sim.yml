@@ -1,23 +1,41 @@
 %YAML:1.0
 ---
-# For the synthetic camera's defaults (camera_default_config()). Made with:
-#   drl-camera --script empty --frames 1 --png empty.png
-#   drl-track --calibrate config/track-sim.yml --image empty.png --camera-height 2.0
+# Made by: drl-track --calibrate config/track-sim.yml --image empty.png --camera-height 2.0
 # drl-track config: calibration and colour thresholds (config/README.md)
 # Field frame of sim/field.h; metres. Corners: (-L/2,-W/2) (+L/2,-W/2) (+L/2,+W/2) (-L/2,+W/2) as u0 v0 u1 v1 ...
 image_width: 640
 image_height: 480
-field_corners_px: [ 2.0966605631198512e+01, 4.1927497699114247e+02,
-    5.4916125066311724e+02, 4.2437156669086346e+02,
-    5.5305301704273040e+02, 7.8164447705022141e+01,
-    2.9685036542829742e+01, 6.4972998414039168e+01 ]
-camera_position_m: [ 1.7984005743974924e-02, -1.5697791130230697e-02,
-    1.9999999999999996e+00 ]
+# Camera model (OpenCV): intrinsics, distortion k1 k2 p1 p2 k3, and pose: a field point X is at R(camera_rvec) X + camera_tvec
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 7.0167889808791392e+02, 0., 3.1950000000000000e+02, 0.,
+       7.0167889808791392e+02, 2.3950000000000000e+02, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ 3.7399422196349721e-03, -1.6097126484102480e-02, 0., 0., 0. ]
+camera_rvec: [ 3.1238546122324919e+00, 2.7331275457968464e-02,
+    4.7917404954510856e-02 ]
+camera_tvec: [ -8.0745526400737636e-02, 1.8495588196287337e-02,
+    2.0036437867049965e+00 ]
+# Derived from the camera model (for reading; ignored on load):
+field_corners_px: [ 2.1021552504347390e+01, 4.1918929473809737e+02,
+    5.4911120841381978e+02, 4.2441434322874869e+02,
+    5.5308046001943899e+02, 7.8112244089653714e+01,
+    2.9708533889906889e+01, 6.5035412482165611e+01 ]
+camera_position_m: [ 1.9224309386334407e-02, -1.5214350121637674e-02,
+    2.0052055506348947e+00 ]
 robot_top_height_m: 7.4999999999999997e-02
 ball_height_m: 2.1350000000000001e-02
 patch_distance_m: 3.7999999999999999e-02
 patch_distance_tol: 4.0000000000000002e-01
 robot_centre_offset_m: 0.
+robot_size_m: 7.4999999999999997e-02
+patch_size_m: [ 2.8000000000000001e-02, 5.9999999999999998e-02 ]
+area_tol: [ 2.9999999999999999e-01, 3. ]
 # OpenCV HSV: H 0..179, S, V 0..255; [h_lo, h_hi, s_lo, s_hi, v_lo, v_hi]
 hsv_ball: [ 0, 22, 120, 255, 80, 255 ]
 hsv_front: [ 138, 172, 100, 255, 80, 255 ]

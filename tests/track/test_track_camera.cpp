@@ -246,20 +246,6 @@ void test_config_with_camera_model_round_trip(void **)
 
 /* ---- calibration from one frame ---- */
 
-/* Largest carpet error (mm) of cfg against the true camera over a grid of the field at z. */
-double model_error_mm(camera_t *cam, const track_config_t &cfg, double z)
-{
-    track_geometry_t g(cfg);
-    double worst = 0;
-    for (double x = -0.72; x <= 0.72; x += 0.06)
-        for (double y = -0.47; y <= 0.47; y += 0.047) {
-            double u, v;
-            camera_project(cam, x, y, z, &u, &v);
-            field_point_t p = g.to_field(u, v, z);
-            worst = std::max(worst, 1000 * std::hypot(p.x - x, p.y - y));
-        }
-    return worst;
-}
 
 /* A camera of cc, its still frame (robot and ball on the field) and the config and report that
  * self-calibration (no intrinsics; the height given, or none if 0) makes of it. */
@@ -946,6 +932,142 @@ void test_lab_camera_motion_blur_and_out_of_view(void **)
     camera_destroy(cam);
 }
 
+/* The largest image u of a patch (side 0 front, 1 back) of a robot at pose p, or of its top
+ * (side 2), on the renderer's own projection: rectangles by their corners, discs by 64 points. */
+double max_u_of(camera_t *cam, const field_pose_t &p, int side)
+{
+    const camera_config_t &c = *camera_config(cam);
+    const double ct = std::cos(p.theta), st = std::sin(p.theta), z = c.robot_height_m;
+    const double off = side == 0 ? c.patch_offset_m : -c.patch_offset_m;
+    const double hl = side == 2 ? c.robot_size_m / 2 : c.patch_length_m / 2,
+                 hw = side == 2 ? c.robot_size_m / 2 : c.patch_width_m / 2;
+    const double cx = side == 2 ? 0 : off;
+    double best = -1e9, u, v;
+    for (int i = 0; i < 64; i++) {
+        double a, b;
+        if (side < 2 && c.round_patches) {
+            a = cx + hl * std::cos(2 * M_PI * i / 64);
+            b = hl * std::sin(2 * M_PI * i / 64);
+        } else {
+            a = cx + (i & 1 ? hl : -hl);
+            b = i & 2 ? hw : -hw;
+        }
+        camera_project(cam, p.x + ct * a - st * b, p.y + st * a + ct * b, z, &u, &v);
+        best = std::max(best, u);
+    }
+    return best;
+}
+
+void test_robot_half_out_of_view(void **)
+{
+    /* A long lens cuts the field's ends off the image. The robot driven out across the right
+     * edge: while both patches are whole in the image (all of them at least 2 px inside) it is
+     * reported, in place, even with its top cut by the edge; once a patch is cut (any of it
+     * beyond the last pixel's centre) never. The patches side by side along the edge (heading
+     * 90 deg): rectangles leave 7.5 mm of the top beyond them, discs 30 mm across 22.5 mm. */
+    for (int round = 0; round < 2; round++) {
+        camera_config_t cc = camera_default_config();
+        cc.focal_px = 1000;
+        if (round) {
+            cc.round_patches = 1;
+            cc.patch_length_m = 0.03;
+        }
+        track_config_t cfg;
+        camera_t *cam = make_camera_config(cc, &cfg);
+        if (round)
+            cfg.patch_size_m[0] = cfg.patch_size_m[1] = 0.03;
+        track_tracker_t tr(cfg);
+        const double last = cc.width - 1;
+        int whole_top_cut = 0, whole = 0, cut = 0;
+        double worst = 0;
+        for (double x = 0.62; x < 0.72; x += 0.001) {
+            camera_scene_t s = empty_scene();
+            s.robot_present = 1;
+            s.robot = field_pose_t{x, 0.05, M_PI / 2};
+            const double pu = std::max(max_u_of(cam, s.robot, 0), max_u_of(cam, s.robot, 1));
+            const double tu = max_u_of(cam, s.robot, 2);
+            track_result_t r;
+            assert_int_equal(tr.process(render(cam, s, 1), &r), TRACK_OK);
+            if (pu < last - 2) {
+                whole++;
+                whole_top_cut += tu > last;
+                if (!r.robot_seen)
+                    std::printf("# x %.3f: patches to u %.1f, top to %.1f: not seen\n", x, pu, tu);
+                assert_true(r.robot_seen);
+                const double e = 1000 * std::hypot(r.robot.x - s.robot.x, r.robot.y - s.robot.y);
+                if (tu > last)
+                    worst = std::max(worst, e);
+            } else if (pu > last) {
+                cut++;
+                if (r.robot_seen)
+                    std::printf("# x %.3f: patches to u %.1f: seen\n", x, pu);
+                assert_false(r.robot_seen);
+            }
+        }
+        std::printf("# %s patches: %d frames whole (%d with the top cut, worst %.2f mm there), %d "
+                    "cut\n", round ? "round" : "rectangular", whole, whole_top_cut, worst, cut);
+        assert_true(whole_top_cut >= 3 && cut >= 10);
+        assert_true(worst < 1.5);
+        camera_destroy(cam);
+    }
+}
+
+void test_nothing_off_the_field_disturbs(void **)
+{
+    /* Beyond the carpet (more than 0.15 m off the field, where the default camera sees floor):
+     * a decoy robot (two patch-coloured rectangles 38 mm apart, larger than the real patches),
+     * a decoy ball larger than the real one, and a large block of each tracked colour. The
+     * real robot and ball are found where they are, as without the clutter; with nothing on
+     * the field nothing is reported. (A shorter lens than the default, to see floor.) */
+    camera_config_t cc = camera_default_config();
+    cc.focal_px = 500;
+    track_config_t cfg;
+    camera_t *cam = make_camera_config(cc, &cfg);
+    const track_geometry_t g(cfg);
+    auto off_field = [&](int u, int v) {
+        for (double z : {0.0, 0.075}) {
+            const field_point_t p = g.to_field(u, v, z);
+            if (std::fabs(p.x) < FIELD_LENGTH / 2 + 0.15 && std::fabs(p.y) < FIELD_WIDTH / 2 + 0.15)
+                return false;
+        }
+        return true;
+    };
+    /* The decoys at the image's right edge, in the middle, and the blocks at the corners. */
+    const int du = cc.width - 40, dv = cc.height / 2;
+    assert_true(off_field(du - 20, dv - 60) && off_field(du + 20, dv + 60));
+    assert_true(off_field(0, 0) && off_field(cc.width - 1, 0) && off_field(0, cc.height - 1));
+    auto clutter = [&](cv::Mat img) {
+        const cv::Scalar ball(cc.ball_bgr[0], cc.ball_bgr[1], cc.ball_bgr[2]),
+            front(cc.front_bgr[0], cc.front_bgr[1], cc.front_bgr[2]),
+            back(cc.back_bgr[0], cc.back_bgr[1], cc.back_bgr[2]);
+        cv::rectangle(img, cv::Rect(du - 10, dv - 40, 9, 20), front, cv::FILLED);
+        cv::rectangle(img, cv::Rect(du + 1, dv - 40, 9, 20), back, cv::FILLED);
+        cv::circle(img, cv::Point(du, dv + 40), 7, ball, cv::FILLED);
+        cv::rectangle(img, cv::Rect(0, 0, 14, 14), ball, cv::FILLED);
+        cv::rectangle(img, cv::Rect(cc.width - 14, 0, 14, 14), front, cv::FILLED);
+        cv::rectangle(img, cv::Rect(0, cc.height - 14, 14, 14), back, cv::FILLED);
+        return img;
+    };
+    const camera_scene_t s = track_sim_still_scene();
+    track_tracker_t tr(cfg);
+    track_result_t clean, r;
+    assert_int_equal(tr.process(render(cam, s, 1), &clean), TRACK_OK);
+    assert_true(clean.robot_seen && clean.ball_seen);
+    track_tracker_t tr2(cfg);
+    assert_int_equal(tr2.process(clutter(render(cam, s, 1)), &r), TRACK_OK);
+    assert_true(r.robot_seen && r.ball_seen);
+    std::printf("# with clutter off the field: robot moved %.3f mm, ball %.3f mm\n",
+                1000 * std::hypot(r.robot.x - clean.robot.x, r.robot.y - clean.robot.y),
+                1000 * std::hypot(r.ball.x - clean.ball.x, r.ball.y - clean.ball.y));
+    assert_true(std::hypot(r.robot.x - clean.robot.x, r.robot.y - clean.robot.y) < 1e-4);
+    assert_true(std::hypot(r.ball.x - clean.ball.x, r.ball.y - clean.ball.y) < 1e-4);
+    track_tracker_t tr3(cfg);
+    assert_int_equal(tr3.process(clutter(render(cam, empty_scene(), 1)), &r), TRACK_OK);
+    assert_false(r.robot_seen);
+    assert_false(r.ball_seen);
+    camera_destroy(cam);
+}
+
 /* The patch-rectangle fit against the patch centroids, on the lab camera (wide lens, MJPG,
  * motion blur, lab colours): the fit must place the heading clearly better (it uses the patches'
  * long edges, centroids only their areas) and the position no worse; with patch sizes in the
@@ -1169,6 +1291,8 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_small_field_calibrates_and_says_so),
     cmocka_unit_test(test_morph_px_odd_and_unbiased),
     cmocka_unit_test(test_lab_camera_motion_blur_and_out_of_view),
+    cmocka_unit_test(test_robot_half_out_of_view),
+    cmocka_unit_test(test_nothing_off_the_field_disturbs),
     cmocka_unit_test(test_pose_fit_beats_centroids),
     cmocka_unit_test(test_camera_supersample_averages_pixels),
     cmocka_unit_test(test_chessboard_intrinsics))

@@ -68,6 +68,21 @@ expect 0 "10 frames processed" -- "$TRACK" --config "$CFG" --video "$T/drive.avi
 # Calibration from a still of the empty field, then tracking with it.
 "$CAM" --script empty --frames 1 --png "$T/empty.png" || bad "drl-camera --png"
 expect 0 "wrote" -- "$TRACK" --calibrate "$T/cal.yml" --image "$T/empty.png" --camera-height 2.0
+# config/track-sim.yml is current: the command in its "Made by" comment (config/README.md), run
+# on the renderer's empty frame, writes the same keys in the same order, and the same numbers
+# to 1e-3 relative (1e-4 absolute; a machine's rounding may differ, a stale file by far more).
+made_by=$(sed -n 's/^# Made by: drl-track //p' "$CFG")
+[ "$made_by" = "--calibrate config/track-sim.yml --image empty.png --camera-height 2.0" ] &&
+  ok "track-sim.yml: made by the documented command" || bad "track-sim.yml made by: '$made_by'"
+(cd "$T" && mkdir -p config && "$TRACK" $made_by > /dev/null 2>&1) || bad "remaking track-sim.yml"
+shape() { grep -v '^#' "$1" | sed -E 's/-?[0-9][0-9.e+-]*/N/g'; }
+numbers() { grep -v '^#' "$1" | grep -oE -- '-?[0-9][0-9.e+-]*'; }
+if [ -s "$T/config/track-sim.yml" ] && [ "$(shape "$CFG")" = "$(shape "$T/config/track-sim.yml")" ] &&
+   paste <(numbers "$CFG") <(numbers "$T/config/track-sim.yml") | awk '
+     { d = $1 - $2; if (d < 0) d = -d; a = $1 < 0 ? -$1 : $1; if (d > 1e-3 * a + 1e-4) { bad++; print "  " $1 " vs " $2 } }
+     END { exit bad > 0 }'; then ok "track-sim.yml: the same as the command writes today"
+else bad "config/track-sim.yml differs from what its command writes now (config/README.md says how to remake it)"; fi
+expect 0 "off their lines by 0\.[01][0-9]* mm RMS" -- "$TRACK" --check "$CFG" "$T/empty.png"
 expect 0 "robot seen in 100.0%" -- "$TRACK" --config "$T/cal.yml" --video "$T/drive.mkv" --no-publish
 
 # LCM log files in and out: images from drl-camera, tracks from drl-track.
@@ -198,7 +213,9 @@ expect 0 "dropped a malformed frame: corrupt JPEG data" -- "$TRACK" --config "$T
 # Intrinsics in both formats are accepted by --calibrate.
 printf 'image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [560, 0, 319.5, 0, 560, 239.5, 0, 0, 1]\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [-0.1, 0.01, 0, 0, 0]\n' > "$T/ros.yaml"
 expect 0 "from --intrinsics" -- "$TRACK" --calibrate "$T/lab2.yml" --image "$T/still.png" --intrinsics "$T/ros.yaml"
-expect 1 "bad intrinsics" -- "$TRACK" --calibrate "$T/lab3.yml" --image "$T/still.png" --intrinsics "$CFG"
+# An older corners-only drl-track config holds no intrinsics.
+printf '%%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\nfield_corners_px: [21, 419, 549, 424, 553, 78, 30, 65]\ncamera_position_m: [0.02, -0.015, 2.0]\n' > "$T/corners-only.yml"
+expect 1 "bad intrinsics" -- "$TRACK" --calibrate "$T/lab3.yml" --image "$T/still.png" --intrinsics "$T/corners-only.yml"
 
 echo "$fails failure(s)"
 exit $((fails > 0))

@@ -87,20 +87,6 @@ camera_config_t styled_camera(const style_t &st, int lens, int light, int mjpg)
     return cc;
 }
 
-/* Largest carpet error (mm) of cfg against the true camera over a grid of the field at z. */
-double field_error_mm(camera_t *cam, const track_config_t &cfg, double z)
-{
-    track_geometry_t g(cfg);
-    double worst = 0;
-    for (double x = -0.72; x <= 0.72; x += 0.06)
-        for (double y = -0.47; y <= 0.47; y += 0.047) {
-            double u, v;
-            camera_project(cam, x, y, z, &u, &v);
-            const field_point_t p = g.to_field(u, v, z);
-            worst = std::max(worst, 1000 * std::hypot(p.x - x, p.y - y));
-        }
-    return worst;
-}
 
 void test_style_matrix_calibrates_and_tracks(void **)
 {
@@ -125,7 +111,7 @@ void test_style_matrix_calibrates_and_tracks(void **)
                             LIGHT_NAMES[light], why.c_str());
             assert_track_ok(st_cal, why);
             assert_track_ok(track_sample_colours(still, &cfg, &colours, &why), why);
-            const double e75 = field_error_mm(cam, cfg, 0.075);
+            const double e75 = model_error_mm(cam, cfg, 0.075);
             /* Random poses, the robot and the ball anywhere on the field. */
             track_tracker_t tr(cfg);
             cv::RNG rng((uint64_t)(100 + combo));

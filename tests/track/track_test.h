@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -99,6 +100,21 @@ inline std::vector<ring_scene_t> ball_ring(camera_t *cam, track_tracker_t &tr, d
         out.push_back(c);
     }
     return out;
+}
+
+/* Largest carpet error (mm) of cfg against the true camera over a grid of the field at z. */
+inline double model_error_mm(camera_t *cam, const track_config_t &cfg, double z)
+{
+    track_geometry_t g(cfg);
+    double worst = 0;
+    for (double x = -0.72; x <= 0.72; x += 0.06)
+        for (double y = -0.47; y <= 0.47; y += 0.047) {
+            double u, v;
+            camera_project(cam, x, y, z, &u, &v);
+            field_point_t p = g.to_field(u, v, z);
+            worst = std::max(worst, 1000 * std::hypot(p.x - x, p.y - y));
+        }
+    return worst;
 }
 
 /* The tracker's camera model g against cam's own projection at 100 random points above the

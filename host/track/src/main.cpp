@@ -362,6 +362,27 @@ private:
     cv::Mat packet_;
 };
 
+/* The command as typed, for the config it writes: the program's own name without its folder,
+ * arguments with spaces or quotes single-quoted. */
+std::string command_line(int argc, char **argv)
+{
+    const char *slash = std::strrchr(argv[0], '/');
+    std::string out = slash ? slash + 1 : argv[0];
+    for (int i = 1; i < argc; i++) {
+        const std::string a = argv[i];
+        out += ' ';
+        if (a.find_first_of(" \t'\"\\$") == std::string::npos && !a.empty()) {
+            out += a;
+            continue;
+        }
+        out += '\'';
+        for (char ch : a)
+            out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+        out += '\'';
+    }
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char **argv)
@@ -672,7 +693,8 @@ int main(int argc, char **argv)
         std::string colours;
         if (sample && !sample_colours(frame, &colours))
             return die(why + " (nothing written)");
-        st = track_config_save(calibrate_out.c_str(), &cfg, &why);
+        st = track_config_save(calibrate_out.c_str(), &cfg, &why,
+                               command_line(argc, argv).c_str());
         if (st != TRACK_OK)
             return die(why);
         char tang[64] = "";

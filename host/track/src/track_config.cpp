@@ -400,11 +400,12 @@ int track_config_load(const char *path, track_config_t *cfg, std::string *why)
     return TRACK_OK;
 }
 
-int track_config_save(const char *path, const track_config_t *cfg, std::string *why)
+int track_config_save(const char *path, const track_config_t *cfg, std::string *why,
+                      const char *made_by)
 {
     if (!path || !cfg)
         return TRACK_ERR_ARG;
-    return save_yaml(path, why, [cfg](cv::FileStorage &fs) {
+    return save_yaml(path, why, [cfg, made_by](cv::FileStorage &fs) {
         auto vec = [&](const char *key, const double *v, int n) {
             fs << key << "[:";
             for (int i = 0; i < n; i++)
@@ -414,6 +415,8 @@ int track_config_save(const char *path, const track_config_t *cfg, std::string *
         auto hsv = [&](const char *key, const track_hsv_t &h) {
             fs << key << "[:" << h.h_lo << h.h_hi << h.s_lo << h.s_hi << h.v_lo << h.v_hi << "]";
         };
+        if (made_by)
+            fs.writeComment(std::string("Made by: ") + made_by);
         fs.writeComment("drl-track config: calibration and colour thresholds (config/README.md)");
         fs.writeComment("Field frame of sim/field.h; metres. Corners: (-L/2,-W/2) (+L/2,-W/2) "
                         "(+L/2,+W/2) (-L/2,+W/2) as u0 v0 u1 v1 ...");

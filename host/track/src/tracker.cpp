@@ -191,11 +191,46 @@ track_tracker_t::track_tracker_t(const track_config_t &cfg) : cfg_(cfg), geo_(cf
     const int s = cfg_.coarse_step;
     for (auto &m : coarse_)
         m.create((cfg_.height + s - 1) / s, (cfg_.width + s - 1) / s, CV_8U);
+    reach();
     if (cfg_.morph_px > 1)
         kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(cfg_.morph_px, cfg_.morph_px));
     mix_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
     for (auto &c : cand_)
         c.reserve(64);
+}
+
+/* Where the ball and the patches can be: the coarse cells whose ray meets the field, grown by
+ * 0.1 m all round, at the ball's centre height or at the robot's top. What lies
+ * beyond (the floor past the carpet, furniture, a person's clothing, a cable), whatever its
+ * colour and size, is never a candidate and never crowds one out. The distance outside the
+ * field is computed on a grid of 8 px and interpolated (to_field undistorts one point at a
+ * time; a grid keeps a tracker's construction to milliseconds). */
+void track_tracker_t::reach()
+{
+    const double margin = 0.1, L = 0.5 * FIELD_LENGTH, W = 0.5 * FIELD_WIDTH;
+    const int g = 8, gc = (cfg_.width + g - 1) / g + 1, gr = (cfg_.height + g - 1) / g + 1;
+    cv::Mat out(gr, gc, CV_32F);
+    for (int r = 0; r < gr; r++)
+        for (int c = 0; c < gc; c++) {
+            double d = 1e3;
+            for (double z : {cfg_.ball_height_m, cfg_.robot_top_height_m}) {
+                const field_point_t p = geo_.to_field(c * g, r * g, z);
+                if (std::isfinite(p.x) && std::isfinite(p.y))
+                    d = std::min(d, std::max(std::fabs(p.x) - L, std::fabs(p.y) - W));
+            }
+            out.at<float>(r, c) = (float)std::min(d, 1e3);
+        }
+    const int s = cfg_.coarse_step;
+    reach_.create(coarse_[0].size(), CV_8U);
+    for (int r = 0; r < reach_.rows; r++)
+        for (int c = 0; c < reach_.cols; c++) {
+            const double x = (double)c * s / g, y = (double)r * s / g;
+            const int x0 = std::min((int)x, gc - 2), y0 = std::min((int)y, gr - 2);
+            const double fx = x - x0, fy = y - y0;
+            const double d = (1 - fy) * ((1 - fx) * out.at<float>(y0, x0) + fx * out.at<float>(y0, x0 + 1)) +
+                             fy * ((1 - fx) * out.at<float>(y0 + 1, x0) + fx * out.at<float>(y0 + 1, x0 + 1));
+            reach_.at<uint8_t>(r, c) = d <= margin ? 0xff : 0;
+        }
 }
 
 void track_tracker_t::coarse(const cv::Mat &bgr)
@@ -206,8 +241,9 @@ void track_tracker_t::coarse(const cv::Mat &bgr)
         const uint8_t *src = bgr.ptr<uint8_t>(r * s);
         uint8_t *m0 = coarse_[0].ptr<uint8_t>(r), *m1 = coarse_[1].ptr<uint8_t>(r),
                 *m2 = coarse_[2].ptr<uint8_t>(r);
+        const uint8_t *in = reach_.ptr<uint8_t>(r);
         for (int c = 0; c < coarse_[0].cols; c++) {
-            uint8_t bits = lut[lut_index(src + 3 * c * s)];
+            uint8_t bits = lut[lut_index(src + 3 * c * s)] & in[c];
             m0[c] = (uint8_t)(-(bits & 1));
             m1[c] = (uint8_t)(-((bits >> 1) & 1));
             m2[c] = (uint8_t)(-((bits >> 2) & 1));
@@ -227,11 +263,6 @@ void track_tracker_t::candidates(int cls, std::vector<blob_t> *out, int min_area
         if (area < 0.5 * min_area || area > 2.0 * cfg_.max_blob_area_px)
             continue;
         cv::Rect br = cv::boundingRect(ct);
-        /* A patch cut by the image's edge is partly out of view: its centroid is biased, and
-         * a robot half out of view is not reported. (A ball there still is.) */
-        if (cls != TRACK_CLASS_BALL && (br.x == 0 || br.y == 0 || br.x + br.width >= coarse_[cls].cols ||
-            br.y + br.height >= coarse_[cls].rows))
-            continue;
         blob_t b;
         if (m.m00 > 0) {
             b.u = m.m10 / m.m00 * s;
@@ -331,6 +362,19 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
     }
     if (best < 0)
         return false;
+    /* A patch cut by the image's edge is partly out of view: its centroid is biased, so a robot
+     * with a patch on the image's outermost pixels is not reported. This is judged here at full
+     * resolution, not on the coarse masks (whose last column or row is a pixel or two inside):
+     * a robot half out of view, its top cut by the edge but both patches whole, still is. (A
+     * ball there still is too.) */
+    if (cls != TRACK_CLASS_BALL) {
+        const int x0 = b.box.x + cc_stats_.at<int>(best, cv::CC_STAT_LEFT),
+                  y0 = b.box.y + cc_stats_.at<int>(best, cv::CC_STAT_TOP),
+                  x1 = x0 + cc_stats_.at<int>(best, cv::CC_STAT_WIDTH),
+                  y1 = y0 + cc_stats_.at<int>(best, cv::CC_STAT_HEIGHT);
+        if (x0 == 0 || y0 == 0 || x1 >= cfg_.width || y1 >= cfg_.height)
+            return false;
+    }
     last_box_ = b.box;
     last_label_ = best;
     /* Soft centroid over the component grown by one pixel: each pixel weighted by its colour
@@ -351,10 +395,10 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
         cls == TRACK_CLASS_BALL ? 0 : mixing_model(bgr, b.box, best, P, PG);
     const double G[3] = {P[0] - PG[0], P[1] - PG[1], P[2] - PG[2]};
     for (int ch = 0; ch < 3; ch++) {
-        mixG_[cls][ch] = G[ch];
-        mixPG_[cls][ch] = PG[ch];
+        mix_top_bgr_[cls][ch] = G[ch];
+        mix_patch_minus_top_[cls][ch] = PG[ch];
     }
-    mixpg2_[cls] = pg2;
+    mix_contrast2_[cls] = pg2;
     for (int r = y0; r <= y1; r++) {
         const int *lab0 = cc_labels_.ptr<int>(r);
         const int *labm = cc_labels_.ptr<int>(std::max(0, r - 1));
@@ -622,7 +666,7 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bo
  * pixels are there or the fit ends far from the start or with sizes no camera gives. */
 bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
 {
-    if (!(mixpg2_[TRACK_CLASS_FRONT] > 0 && mixpg2_[TRACK_CLASS_BACK] > 0))
+    if (!(mix_contrast2_[TRACK_CLASS_FRONT] > 0 && mix_contrast2_[TRACK_CLASS_BACK] > 0))
         return false;
     const double z = cfg_.robot_top_height_m;
     double u0, v0, ux, vx, uy, vy;
@@ -681,21 +725,21 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
     /* Parameters: x, y (offset of the midpoint from the start, m), theta, d, L, W, w (m). Sizes
      * and blur start from the last frame's fit where there is one (they are the robot's and the
      * camera's, not the frame's), else from the config's, with a blur of 1.2 px. */
-    enum { NP = 7 };
+    enum { P_X, P_Y, P_THETA, P_HALF_DIST, P_LENGTH, P_WIDTH, P_BLUR, NP };
     double prm[NP] = {0, 0, *theta, d0, L0, W0, 1.2 / px_m};
-    if (fit_shape_[0] > 0) {
-        prm[3] = fit_shape_[0];
-        prm[4] = fit_shape_[1];
-        prm[5] = fit_shape_[2];
-        prm[6] = fit_shape_[3] / px_m;
+    if (fit_shape_.half_distance_m > 0) {
+        prm[P_HALF_DIST] = fit_shape_.half_distance_m;
+        prm[P_LENGTH] = fit_shape_.length_m;
+        prm[P_WIDTH] = fit_shape_.width_m;
+        prm[P_BLUR] = fit_shape_.blur_px / px_m;
     }
     /* Prior colours (rows G, Pf, Pb) from refine's mixing models: a weak pull towards them keeps
      * defined a colour the frame hardly shows (a top almost covered by its patches). */
     double colour0[3][3];
     for (int ch = 0; ch < 3; ch++) {
-        colour0[0][ch] = 0.5 * (mixG_[TRACK_CLASS_FRONT][ch] + mixG_[TRACK_CLASS_BACK][ch]);
-        colour0[1][ch] = mixG_[TRACK_CLASS_FRONT][ch] + mixPG_[TRACK_CLASS_FRONT][ch];
-        colour0[2][ch] = mixG_[TRACK_CLASS_BACK][ch] + mixPG_[TRACK_CLASS_BACK][ch];
+        colour0[0][ch] = 0.5 * (mix_top_bgr_[TRACK_CLASS_FRONT][ch] + mix_top_bgr_[TRACK_CLASS_BACK][ch]);
+        colour0[1][ch] = mix_top_bgr_[TRACK_CLASS_FRONT][ch] + mix_patch_minus_top_[TRACK_CLASS_FRONT][ch];
+        colour0[2][ch] = mix_top_bgr_[TRACK_CLASS_BACK][ch] + mix_patch_minus_top_[TRACK_CLASS_BACK][ch];
     }
     const double prior_px = 0.5, huber_k = 20.0; /* grey levels, in colour_dot's metric */
     /* Pixels well inside a patch or well away from both (1.5 px beyond the start's blurred
@@ -704,8 +748,9 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
     size_t nband = 0;
     double fix_n[3] = {0, 0, 0}, fix_s[3][3] = {}, fix_q[3] = {0, 0, 0};
     {
-        const double c = std::cos(prm[2]), sn = std::sin(prm[2]), d = prm[3], hl = 0.5 * prm[4],
-                     hw = 0.5 * prm[5], mg = prm[6] + 1.5 / px_m;
+        const double c = std::cos(prm[P_THETA]), sn = std::sin(prm[P_THETA]),
+                     d = prm[P_HALF_DIST], hl = 0.5 * prm[P_LENGTH], hw = 0.5 * prm[P_WIDTH],
+                     mg = prm[P_BLUR] + 1.5 / px_m;
         for (size_t k = 0; k < fit_px_.size(); k++) {
             const fit_px_t px = fit_px_[k];
             const double s = c * px.x + sn * px.y, t = -sn * px.x + c * px.y;
@@ -737,8 +782,8 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
     };
     auto evaluate = [&](const double *p, eval_t *e) {
         *e = eval_t{};
-        const double c = std::cos(p[2]), sn = std::sin(p[2]), d = p[3], hl = 0.5 * p[4],
-                     hw = 0.5 * p[5], w = p[6];
+        const double c = std::cos(p[P_THETA]), sn = std::sin(p[P_THETA]), d = p[P_HALF_DIST],
+                     hl = 0.5 * p[P_LENGTH], hw = 0.5 * p[P_WIDTH], w = p[P_BLUR];
         /* The covers and their slopes; the colours' normal equations. */
         cv::Matx33d N = cv::Matx33d::eye() * prior_px, R;
         for (int r = 0; r < 3; r++) {
@@ -749,7 +794,7 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
         for (size_t k = 0; k < nband; k++) {
             const fit_px_t &px = fit_px_[k];
             fit_m_t &m = fit_m_[k];
-            const double qx = px.x - p[0], qy = px.y - p[1];
+            const double qx = px.x - p[P_X], qy = px.y - p[P_Y];
             const double s = c * qx + sn * qy, t = -sn * qx + c * qy;
             uint8_t edge = 0;
             /* A blurred rectangle's cover: the product of its two edge profiles (smoothsteps of
@@ -765,13 +810,13 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
                 const double gs = dMs * Mt, gt = dMt * Ms;
                 const double ss = sc >= 0 ? gs : -gs, st = t >= 0 ? gt : -gt;
                 float *j = m.j[side];
-                j[0] = (float)(ss * c - st * sn);
-                j[1] = (float)(ss * sn + st * c);
-                j[2] = (float)(-ss * t + st * s);
-                j[3] = (float)(side == 0 ? ss : -ss);
-                j[4] = (float)(0.5 * gs);
-                j[5] = (float)(0.5 * gt);
-                j[6] = (float)(-(gs * es + gt * et) / w);
+                j[P_X] = (float)(ss * c - st * sn);
+                j[P_Y] = (float)(ss * sn + st * c);
+                j[P_THETA] = (float)(-ss * t + st * s);
+                j[P_HALF_DIST] = (float)(side == 0 ? ss : -ss);
+                j[P_LENGTH] = (float)(0.5 * gs);
+                j[P_WIDTH] = (float)(0.5 * gt);
+                j[P_BLUR] = (float)(-(gs * es + gt * et) / w);
                 if (gs != 0 || gt != 0)
                     edge |= 1 << side;
             }
@@ -863,7 +908,7 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
         double trial[NP];
         for (int i = 0; i < NP; i++)
             trial[i] = prm[i] + step[i];
-        if (!(trial[6] > 0.2 / px_m) || !(trial[4] > 0) || !(trial[5] > 0)) {
+        if (!(trial[P_BLUR] > 0.2 / px_m) || !(trial[P_LENGTH] > 0) || !(trial[P_WIDTH] > 0)) {
             lambda *= 10;
             continue;
         }
@@ -880,19 +925,16 @@ bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
         }
     }
     /* Ends near the start, with sizes and blur a camera can give. */
-    const double moved = std::hypot(prm[0], prm[1]),
-                 turned = std::fabs(std::remainder(prm[2] - *theta, 2 * M_PI));
-    if (!(moved < 0.005 && turned < 0.1 && prm[3] > 0.6 * d0 && prm[3] < 1.4 * d0 &&
-          prm[4] > 0.5 * L0 && prm[4] < 1.6 * L0 && prm[5] > 0.5 * W0 && prm[5] < 1.6 * W0 &&
-          prm[6] * px_m < 6))
+    const double moved = std::hypot(prm[P_X], prm[P_Y]),
+                 turned = std::fabs(std::remainder(prm[P_THETA] - *theta, 2 * M_PI));
+    if (!(moved < 0.005 && turned < 0.1 && prm[P_HALF_DIST] > 0.6 * d0 &&
+          prm[P_HALF_DIST] < 1.4 * d0 && prm[P_LENGTH] > 0.5 * L0 && prm[P_LENGTH] < 1.6 * L0 &&
+          prm[P_WIDTH] > 0.5 * W0 && prm[P_WIDTH] < 1.6 * W0 && prm[P_BLUR] * px_m < 6))
         return false;
-    mid[0] += prm[0];
-    mid[1] += prm[1];
-    *theta = prm[2];
-    fit_shape_[0] = prm[3];
-    fit_shape_[1] = prm[4];
-    fit_shape_[2] = prm[5];
-    fit_shape_[3] = prm[6] * px_m;
+    mid[0] += prm[P_X];
+    mid[1] += prm[P_Y];
+    *theta = prm[P_THETA];
+    fit_shape_ = patch_shape_t{prm[P_HALF_DIST], prm[P_LENGTH], prm[P_WIDTH], prm[P_BLUR] * px_m};
     return true;
 }
 

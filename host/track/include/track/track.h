@@ -129,9 +129,11 @@ int track_config_check(const track_config_t *cfg, std::string *why);
  * keep the values already in *cfg, except the calibration, which is required: the image size
  * and either the camera model (camera_matrix, distortion_coefficients, camera_rvec,
  * camera_tvec) or the older field_corners_px and camera_position_m. Load returns TRACK_OK,
- * TRACK_ERR_IO or TRACK_ERR_FORMAT (reason in *why). */
+ * TRACK_ERR_IO or TRACK_ERR_FORMAT (reason in *why). Save writes `made_by` (if not NULL: the
+ * command that made the config) as a comment at the top. */
 int track_config_load(const char *path, track_config_t *cfg, std::string *why);
-int track_config_save(const char *path, const track_config_t *cfg, std::string *why);
+int track_config_save(const char *path, const track_config_t *cfg, std::string *why,
+                      const char *made_by = nullptr);
 
 /* Fills corners_px and camera_xyz from cfg->camera (has_camera must be 1). */
 void track_config_derive(track_config_t *cfg);
@@ -221,11 +223,14 @@ private:
     cv::Mat comp_dil_, mix_kernel_; /* mixing_model: the component grown by 2 px, its kernel */
     std::vector<uint8_t> mix_bg_[3]; /* mixing_model: the background's channels (kept, reused) */
     cv::Mat coarse_[3];        /* coarse masks: ball, front, back */
+    cv::Mat reach_;            /* coarse cells that can hold the ball or a patch (see reach) */
+    void reach();
     cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_, comp_;
     cv::Rect last_box_; /* refine's window and chosen component, for ball_fit_unhidden */
     int last_label_ = 0;
-    double mixG_[3][3] = {}, mixPG_[3][3] = {}, mixpg2_[3] = {}; /* refine's mixing model per
-                                                                   class (pg2 0: none) */
+    /* refine's mixing model per class: the colour G around the patch (the robot's top), the
+     * patch's P - G, and |P - G|^2 (0: no model). */
+    double mix_top_bgr_[3][3] = {}, mix_patch_minus_top_[3][3] = {}, mix_contrast2_[3] = {};
     struct fit_px_t {
         float x, y;     /* field offset from the start pose's midpoint, m */
         uint8_t bgr[3]; /* its colour */
@@ -236,7 +241,11 @@ private:
     };
     std::vector<fit_px_t> fit_px_; /* fit_pose's pixels (kept, reused) */
     std::vector<fit_m_t> fit_m_;   /* and their covers */
-    double fit_shape_[4] = {0, 0, 0, 0}; /* the last fit's d, L, W (m) and blur (px); 0: none */
+    struct patch_shape_t {  /* fit_pose's patch geometry, kept from frame to frame */
+        double half_distance_m, length_m, width_m; /* patch centres' half distance, a patch's size */
+        double blur_px;                            /* the edges' blur half-width */
+    };
+    patch_shape_t fit_shape_ = {0, 0, 0, 0}; /* the last fit's; half_distance_m 0: none yet */
     std::vector<cv::Point2d> outline_, ray_edges_, ray_kept_; /* circle fits' points (reused) */
     double ball_r_ratio_ = 0; /* clear balls' fitted radius / the expected one (their mean) */
     int ball_r_n_ = 0;        /* how many clear balls that mean is over (at most 50) */
@@ -252,10 +261,16 @@ enum { TRACK_CLASS_BALL = 0, TRACK_CLASS_FRONT = 1, TRACK_CLASS_BACK = 2 };
  *
  * Finding the border: whiteness = min(B, G, R); its excess over a local median (a top-hat that
  * ignores slow light changes) is thresholded against the local contrast, so a soft shadow or a
- * lighting gradient does not break the outline. The largest bright outline is the border; its
- * extreme points along the image diagonals are first corner guesses (or the user gives the
- * corners). Along each side, scan lines across the border line give line-centre samples; the goal
- * end is the short side with white (the goal box) just outside its middle.
+ * lighting gradient does not break the lines. The border is four fitted lines, not one closed
+ * outline (src/border.h): Hough candidates, the quadrilateral of about the field's 1.5 : 1 whose
+ * sides the line pixels cover best, each side refitted by least squares, corners at their
+ * intersections; a line broken by a shadow, a hot spot or an object, or a corner a few pixels
+ * off the image, still counts (or the user gives the corners). Along each side, scan lines
+ * across the border line give line-centre samples (the unbroken run of whiteness around the
+ * peak, so a carpet's pile or a net does not pull them); the goal end is the short side with
+ * white (the goal box's lines or bars) just outside its middle, or failing that a colour there
+ * unlike that beside it. Samples far off their lines after the fit (a pole's shadow across a
+ * line) are dropped and the fit made again.
  *
  * The camera: every sample must lie, on the carpet, on its known field line (x = +-L/2 or
  * y = +-W/2), and samples along the centre line on x = 0. With intrinsics given (a chessboard
