@@ -457,6 +457,106 @@ double goal_colour_score(const cv::Mat &bgr, cv::Point2d a, cv::Point2d b, cv::P
     return best;
 }
 
+/* Samples far off their lines after the fit: a line crossed by a thin shadow (a pole, a
+ * cable) or a hot spot has half its width darkened or washed out there, and the centre
+ * found moves to the other half; an object lying on the line does the same. Those beyond
+ * four robust deviations (and 0.5 mm) are dropped and the fit made again, twice at most,
+ * a fifth of the samples at most in a round. */
+void drop_far_samples(std::vector<sample_t> *samples, problem_t *pb, std::vector<double> *p,
+                      bool self_cal, model_t *m)
+{
+    for (int round = 0; round < 2; round++) {
+        std::vector<cv::Point2d> gp;
+        to_carpet(*m, pb->px, &gp);
+        std::vector<double> e(gp.size());
+        for (size_t i = 0; i < gp.size(); i++) {
+            const sample_t &sm = (*samples)[i];
+            e[i] = std::fabs((sm.axis == 0 ? gp[i].x : gp[i].y) - sm.value);
+        }
+        std::vector<double> sorted = e;
+        std::nth_element(sorted.begin(), sorted.begin() + (long)sorted.size() / 2, sorted.end());
+        const double lim = std::max(0.0005, 4 * 1.4826 * sorted[sorted.size() / 2]);
+        std::vector<sample_t> kept;
+        for (size_t i = 0; i < e.size(); i++)
+            if (e[i] <= lim)
+                kept.push_back((*samples)[i]);
+        if (kept.size() == samples->size() || kept.size() < 0.8 * samples->size())
+            break;
+        samples->swap(kept);
+        pb->px.clear();
+        for (const sample_t &sm : *samples)
+            pb->px.push_back(sm.px);
+        solve(*pb, p);
+        unpack(*p, self_cal, m);
+    }
+}
+
+/* Which end has the goal, from the border's corners (image order) and the field's centre: the
+ * short side with white (the goal box's lines, or a goal's bars) just outside its middle and
+ * not beside it; failing that, a colour there unlike that beside it. */
+struct goal_end_t {
+    int short0;      /* the short sides are short0 and short0 + 2 */
+    bool seen;       /* false: neither cue told the ends apart */
+    int kk;          /* the goal is beyond side short0 + 2 kk */
+    const char *cue; /* which cue told */
+};
+goal_end_t find_goal_end(const cv::Mat &bgr, const cv::Mat &white, const cv::Point2d corner[4],
+                         cv::Point2d centre, double scan)
+{
+    double len[4];
+    for (int i = 0; i < 4; i++)
+        len[i] = cv::norm(corner[(i + 1) % 4] - corner[i]);
+    goal_end_t g;
+    g.short0 = (len[0] + len[2] < len[1] + len[3]) ? 0 : 1;  /* sides short0, short0 + 2 */
+    const int short0 = g.short0;
+    double goal_score[2], cs[2];
+    for (int kk = 0; kk < 2; kk++) {
+        int sd = short0 + 2 * kk;
+        cv::Point2d a = corner[sd], b = corner[(sd + 1) % 4], mid = 0.5 * (a + b);
+        cv::Point2d d = b - a, n(-d.y, d.x);
+        n *= 1.0 / cv::norm(n);
+        if (n.dot(centre - mid) > 0)
+            n = -n;  /* outwards */
+        /* The mean whiteness beyond the side's middle over that beyond the whiter of its two
+         * flanks: what lies beyond the whole side (a lab floor lighter than the carpet, a
+         * wall) cancels; only the goal's lines, in the middle, count. */
+        double acc[3] = {0, 0, 0};
+        int cnt[3] = {0, 0, 0};
+        for (double t = 0.06; t <= 0.94 + 1e-9; t += 0.02) {
+            /* middle 0.3..0.7, flanks up to 0.24 and from 0.76 */
+            const int band = (t >= 0.3 - 1e-9 && t <= 0.7 + 1e-9) ? 0
+                             : t <= 0.24 ? 1 : t >= 0.76 ? 2 : -1;
+            if (band < 0)
+                continue;
+            for (double s2 = 0.25 * scan; s2 <= 0.18 * len[sd]; s2 += 0.5) {
+                cv::Point2d p = a + t * (b - a) + s2 * n;
+                acc[band] += sample(white, p.x, p.y);
+                cnt[band]++;
+            }
+        }
+        goal_score[kk] = std::max(0.0, acc[0] / std::max(1, cnt[0]) -
+                                           std::max(acc[1] / std::max(1, cnt[1]),
+                                                    acc[2] / std::max(1, cnt[2])));
+        /* For a goal box without white lines (a plain grey or coloured goal). */
+        cs[kk] = goal_colour_score(bgr, a, b, n, 0.3 * scan, 0.12 * len[sd], 0.3 * scan);
+    }
+    g.seen =
+        std::max(goal_score[0], goal_score[1]) >= 4 * std::min(goal_score[0], goal_score[1]) + 0.5;
+    g.kk = goal_score[0] > goal_score[1] ? 0 : 1;
+    g.cue = "the white goal-box lines";
+    if (!g.seen) {
+        /* No white lines around the goal: a goal box whose colour differs from what lies beside
+         * it beyond the same side, on one short side only. */
+        const double hi = std::max(cs[0], cs[1]), lo = std::min(cs[0], cs[1]);
+        if (hi >= 25 && hi >= 3 * lo) {
+            g.seen = true;
+            g.kk = cs[0] > cs[1] ? 0 : 1;
+            g.cue = "the goal's colour beyond the field";
+        }
+    }
+    return g;
+}
+
 }  // namespace
 
 int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, track_config_t *cfg,
@@ -573,57 +673,10 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             fail(why, std::string("border lines do not meet.") + CORNERS_HINT);
             return TRACK_ERR_NOTFOUND;
         }
-    /* Which end has the goal: the short side with white (the goal box's lines) just outside its
-     * middle and not beside it; failing that, a colour there unlike that beside it. */
-    double len[4];
-    for (int i = 0; i < 4; i++)
-        len[i] = cv::norm(corner[(i + 1) % 4] - corner[i]);
-    int short0 = (len[0] + len[2] < len[1] + len[3]) ? 0 : 1;  /* sides short0, short0 + 2 */
-    double goal_score[2], cs[2];
-    for (int kk = 0; kk < 2; kk++) {
-        int sd = short0 + 2 * kk;
-        cv::Point2d a = corner[sd], b = corner[(sd + 1) % 4], mid = 0.5 * (a + b);
-        cv::Point2d d = b - a, n(-d.y, d.x);
-        n *= 1.0 / cv::norm(n);
-        if (n.dot(centre - mid) > 0)
-            n = -n;  /* outwards */
-        /* The mean whiteness beyond the side's middle over that beyond the whiter of its two
-         * flanks: what lies beyond the whole side (a lab floor lighter than the carpet, a
-         * wall) cancels; only the goal's lines, in the middle, count. */
-        double acc[3] = {0, 0, 0};
-        int cnt[3] = {0, 0, 0};
-        for (double t = 0.06; t <= 0.94 + 1e-9; t += 0.02) {
-            /* middle 0.3..0.7, flanks up to 0.24 and from 0.76 */
-            const int band = (t >= 0.3 - 1e-9 && t <= 0.7 + 1e-9) ? 0
-                             : t <= 0.24 ? 1 : t >= 0.76 ? 2 : -1;
-            if (band < 0)
-                continue;
-            for (double s2 = 0.25 * scan; s2 <= 0.18 * len[sd]; s2 += 0.5) {
-                cv::Point2d p = a + t * (b - a) + s2 * n;
-                acc[band] += sample(white, p.x, p.y);
-                cnt[band]++;
-            }
-        }
-        goal_score[kk] = std::max(0.0, acc[0] / std::max(1, cnt[0]) -
-                                           std::max(acc[1] / std::max(1, cnt[1]),
-                                                    acc[2] / std::max(1, cnt[2])));
-        /* For a goal box without white lines (a plain grey or coloured goal). */
-        cs[kk] = goal_colour_score(bgr, a, b, n, 0.3 * scan, 0.12 * len[sd], 0.3 * scan);
-    }
-    bool goal_seen =
-        std::max(goal_score[0], goal_score[1]) >= 4 * std::min(goal_score[0], goal_score[1]) + 0.5;
-    int goal_kk = goal_score[0] > goal_score[1] ? 0 : 1;
-    const char *goal_cue = "the white goal-box lines";
-    if (!goal_seen) {
-        /* No white lines around the goal: a goal box whose colour differs from what lies beside
-         * it beyond the same side, on one short side only. */
-        const double hi = std::max(cs[0], cs[1]), lo = std::min(cs[0], cs[1]);
-        if (hi >= 25 && hi >= 3 * lo) {
-            goal_seen = true;
-            goal_kk = cs[0] > cs[1] ? 0 : 1;
-            goal_cue = "the goal's colour beyond the field";
-        }
-    }
+    const goal_end_t ge = find_goal_end(bgr, white, corner, centre, scan);
+    const int short0 = ge.short0, goal_kk = ge.kk;
+    const bool goal_seen = ge.seen;
+    const char *goal_cue = ge.cue;
     if (report)
         report->goal_cue = goal_seen ? goal_cue : "the order of the given corners";
     int idx[4];  /* field corner k is image corner idx[k] */
@@ -806,31 +859,8 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         }
     }
 
-    /* Samples far off their lines after the fit: a line crossed by a thin shadow (a pole, a
-     * cable) or a hot spot has half its width darkened or washed out there, and the centre
-     * found moves to the other half; an object lying on the line does the same. Those beyond
-     * four robust deviations (and 0.5 mm) are dropped and the fit made again, twice at most,
-     * and never more than a fifth of the samples in all. */
-    for (int round = 0; round < 2 && !opts.check_only; round++) {
-        std::vector<cv::Point2d> gp;
-        to_carpet(m, pb.px, &gp);
-        std::vector<double> e(gp.size());
-        for (size_t i = 0; i < gp.size(); i++)
-            e[i] = std::fabs((samples[i].axis == 0 ? gp[i].x : gp[i].y) - samples[i].value);
-        std::vector<double> sorted = e;
-        std::nth_element(sorted.begin(), sorted.begin() + (long)sorted.size() / 2, sorted.end());
-        const double lim = std::max(0.0005, 4 * 1.4826 * sorted[sorted.size() / 2]);
-        std::vector<sample_t> kept;
-        for (size_t i = 0; i < e.size(); i++)
-            if (e[i] <= lim)
-                kept.push_back(samples[i]);
-        if (kept.size() == samples.size() || kept.size() < 0.8 * samples.size())
-            break;
-        samples.swap(kept);
-        refresh();
-        solve(pb, &p);
-        unpack(p, self_cal, &m);
-    }
+    if (!opts.check_only)
+        drop_far_samples(&samples, &pb, &p, self_cal, &m);
 
     track_config_t c = *cfg;
     c.width = W;
