@@ -335,7 +335,7 @@ void test_self_calibration_with_tangential_distortion(void **)
 {
     /* The wide lens with tangential distortion too (p1 0.004, p2 -0.003: a lens off-centre on
      * its sensor), the camera's height given. Fitting f, k1, k2 alone bends the field to fit
-     * (3-4 mm off at the marker height, tools/track_cameras.py's `tangential`); with
+     * (3-4 mm off at the marker height, drl-track-cameras' `tangential`); with
      * fit_tangential p1 and p2 come back and the field is in place. */
     camera_config_t cc = preset_camera("wide");
     cc.p1 = 0.004;

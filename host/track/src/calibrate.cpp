@@ -969,7 +969,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
      * The minimum is lowered to 30 % of the smallest ball image on the field (at a corner), never
      * raised above what the config had, and not below 6 px. (The patches' minimum is left as
      * it is: on a camera 3 m up with f 420 px, where a patch is 33 px at the far corners, 25
-     * and 10 px saw the robot in the same frames, tools/track_cameras.py's `far`.) */
+     * and 10 px saw the robot in the same frames, drl-track-cameras' `far`.) */
     {
         /* The ball's radius in the image is its centre's height at the tracker's scale there. */
         track_geometry_t g(c);

@@ -1040,7 +1040,7 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
     double cx = c[0], cy = c[1], rad = 0;
     /* Part hidden, once 5 clear balls have been fitted: when the free fit's radius is more
      * than 5 % of the expected one off the clear balls' (their fitted radius over the expected
-     * one is 1.05-1.13 on the cameras of tools/track_cameras.py: blur and the edge's colour mix
+     * one is 1.05-1.13 on the cameras of drl-track-cameras: blur and the edge's colour mix
      * widen it), the arc was too short to fix both, and the fit is redone with the radius held
      * at theirs, so the arc fixes the centre alone. Pushing frames of 12 drive videos of six
      * cameras not tuned on: mean 1.60 -> 1.37 mm, p95 4.68 -> 3.97 (holding it always: 1.43,
