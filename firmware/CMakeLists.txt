@@ -52,7 +52,7 @@ if(NOT DRL_FW_AVR)
   target_link_libraries(drl_fw_app PUBLIC drl_qeval drl_proto drl_board_host)
 
   add_executable(drl-robot-emu board/host/emu_main.c)
-  target_link_libraries(drl-robot-emu PRIVATE drl_fw_app)
+  target_link_libraries(drl-robot-emu PRIVATE drl_fw_app drl_cli)
 
   # The simavr harness and the cycle profiler: libsimavr and libelf (Debian simavr,
   # libsimavr-dev, libelf-dev).

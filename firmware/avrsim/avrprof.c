@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/io.h"
 #include "elfcheck.h"
 #include "cli/cli.h"
 #include "sim_avr.h"
@@ -34,6 +35,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    io_init("drl-avrprof");
     const char *mcu = "atmega128", *elf = NULL, *out = NULL;
     unsigned long long max_cycles = 1000000000ull;
     static const struct option opts[] = {{"help", no_argument, 0, 'h'},

@@ -35,6 +35,7 @@
 #include <gelf.h>
 #include <libelf.h>
 
+#include "cli/io.h"
 #include "avr_eeprom.h"
 #include "avr_uart.h"
 #include "sim_avr.h"
@@ -284,13 +285,6 @@ static void no_stdio(char uart)
     avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS(uart), &f);
 }
 
-static double wall_s(const struct timespec *t0)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)(t.tv_sec - t0->tv_sec) + (t.tv_nsec - t0->tv_nsec) * 1e-9;
-}
-
 static void summary(FILE *f)
 {
     fprintf(f, "decisions %llu cycles mean %.0f min %llu max %llu\n", (unsigned long long)ndec,
@@ -318,6 +312,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    io_init("drl-avrsim");
     const char *elf = NULL, *link = NULL, *stats = NULL, *image = NULL;
     int fast = 0;
     double max_seconds = 0;
@@ -402,15 +397,24 @@ int main(int argc, char **argv)
         perror("drl-avrsim: pty");
         return 1;
     }
-    pty_link("drl-avrsim", name, link);
+    if (pty_link("drl-avrsim", name, link) != 0)
+        return 1;
+    /* --stats is opened (beside its final name) before the run, so a folder or a read-only
+     * place is refused now, not after the simulation. */
+    io_atomic_t stats_out;
+    if (stats && io_atomic_open(&stats_out, stats) != 0) {
+        fprintf(stderr, "drl-avrsim: --stats %s: %s\n", stats, strerror(errno));
+        pty_unlink(name, link);
+        return 1;
+    }
+
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     signal(SIGPIPE, SIG_IGN);
     printf("pty %s\nmcu %s %u Hz\n", name, fw.mmcu, (unsigned)avr->frequency);
     fflush(stdout);
 
-    struct timespec t0;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    const double t0 = io_now();
     int state = cpu_Running, crashed = 0;
     /* DRL_AVRSIM_TRACE=1: keep the last 64 program counters and print them if the firmware
      * crashes (a debugging aid; slows the simulation a little). */
@@ -450,7 +454,7 @@ int main(int argc, char **argv)
         while (xon && inq_tail != inq_head)
             avr_raise_irq(uart0_in, inq[(inq_tail++) % sizeof inq]);
         if (!fast) {
-            double ahead = sim - wall_s(&t0);
+            double ahead = sim - (io_now() - t0);
             if (ahead > 0.002) {
                 struct pollfd p = {.fd = pty_fd, .events = POLLIN};
                 poll(&p, 1, (int)(ahead * 1000));
@@ -459,15 +463,16 @@ int main(int argc, char **argv)
     }
     summary(stdout);
     fflush(stdout);
+    int rc = crashed;
     if (stats) {
-        FILE *f = fopen(stats, "w");
-        if (f) {
-            summary(f);
-            fclose(f);
+        summary(stats_out.f);
+        if (io_atomic_commit(&stats_out) != 0) {
+            fprintf(stderr, "drl-avrsim: writing --stats %s failed: %s\n", stats,
+                    strerror(errno));
+            rc = 1;
         }
     }
-    if (link)
-        unlink(link);
+    pty_unlink(name, link);
     elf_firmware_release(&fw);
-    return crashed ? 1 : 0;
+    return rc;
 }

@@ -11,12 +11,15 @@
 #include <vector>
 
 #include <getopt.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "cli/io.h"
 #include "cli/cli.h"
 #include "drl_channels.h"
 #include "drl_image_t.h"
@@ -167,8 +170,59 @@ void script_random(cv::RNG &rng, camera_scene_t *s)
 
 }  // namespace
 
+/* A temporary name beside the video, keeping its extension (which picks the container):
+ * "DIR/.NAME.XXXXXX.EXT", created empty; "" if it cannot be made. */
+static std::string video_temp_name(const std::string &path)
+{
+    const size_t slash = path.rfind('/');
+    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+    const size_t dot = base.rfind('.');
+    const std::string ext = dot == std::string::npos ? "" : base.substr(dot);
+    std::string t = dir + "." + base + ".XXXXXX" + ext;
+    std::vector<char> buf(t.begin(), t.end());
+    buf.push_back('\0');
+    const int fd = mkstemps(buf.data(), (int)ext.size());
+    if (fd < 0)
+        return "";
+    const mode_t mask = umask(0); /* mkstemps makes it 0600; a video is an ordinary file */
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+    close(fd);
+    return std::string(buf.data());
+}
+
+/* OpenCV's writer reports no write error (a full disk, `ulimit -f`): the video is read back
+ * and must hold every frame before it is renamed over `path`; otherwise it is removed and
+ * the error named. */
+static int finish_video(cv::VideoWriter &writer, const std::string &tmp, const std::string &path,
+                        int frames)
+{
+    writer.release();
+    int n = 0;
+    {
+        cv::VideoCapture cap(tmp, cv::CAP_FFMPEG);
+        cv::Mat f;
+        while (cap.isOpened() && n <= frames && cap.read(f))
+            n++;
+    }
+    if (n == frames && std::rename(tmp.c_str(), path.c_str()) == 0)
+        return 0;
+    const int e = errno;
+    std::remove(tmp.c_str());
+    if (n != frames)
+        std::fprintf(stderr,
+                     "drl-camera: writing --out %s failed: %d of %d frames could be read back "
+                     "(a full disk or a file-size limit?)\n",
+                     path.c_str(), n, frames);
+    else
+        std::fprintf(stderr, "drl-camera: --out %s: %s\n", path.c_str(), std::strerror(e));
+    return -1;
+}
+
 int main(int argc, char **argv)
 {
+    io_init("drl-camera");
     camera_config_t cfg = camera_default_config();
     std::string out_video, lcm_url, png, truth, script = "drive", channel = DRL_CHANNEL_IMAGE;
     std::string codec = "mjpg";
@@ -316,12 +370,22 @@ int main(int argc, char **argv)
     }
     cv::Mat img(cfg.height, cfg.width, CV_8UC3);
     cv::VideoWriter writer;
+    std::string tmp_video;
     if (!out_video.empty()) {
+        if (io_is_dir(out_video.c_str())) {
+            std::fprintf(stderr, "drl-camera: --out %s is a folder; wants a video file name\n",
+                         out_video.c_str());
+            return 1;
+        }
+        tmp_video = video_temp_name(out_video);
         int fourcc = codec == "ffv1" ? cv::VideoWriter::fourcc('F', 'F', 'V', '1')
                                      : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-        if (!writer.open(out_video, cv::CAP_FFMPEG, fourcc, fps, img.size(), true)) {
+        if (tmp_video.empty() ||
+            !writer.open(tmp_video, cv::CAP_FFMPEG, fourcc, fps, img.size(), true)) {
             std::fprintf(stderr, "drl-camera: cannot write video '%s' (codec %s)\n",
                          out_video.c_str(), codec.c_str());
+            if (!tmp_video.empty())
+                std::remove(tmp_video.c_str());
             return 1;
         }
     }
@@ -330,16 +394,22 @@ int main(int argc, char **argv)
         lcm = lcm_create(lcm_url.empty() ? nullptr : lcm_url.c_str());
         if (!lcm) {
             std::fprintf(stderr, "drl-camera: cannot open LCM '%s'\n", lcm_url.c_str());
+            if (!tmp_video.empty())
+                std::remove(tmp_video.c_str());
             return 1;
         }
     }
     FILE *tf = nullptr;
+    io_atomic_t truth_out;
     if (!truth.empty()) {
-        tf = std::fopen(truth.c_str(), "w");
-        if (!tf) {
-            std::fprintf(stderr, "drl-camera: %s: %s\n", truth.c_str(), std::strerror(errno));
+        if (io_atomic_open(&truth_out, truth.c_str()) != 0) {
+            std::fprintf(stderr, "drl-camera: --truth %s: %s\n", truth.c_str(),
+                         std::strerror(errno));
+            if (!tmp_video.empty())
+                std::remove(tmp_video.c_str());
             return 1;
         }
+        tf = truth_out.f;
         std::fprintf(tf, "frame,utime,robot_present,robot_x,robot_y,robot_theta,"
                          "ball_present,ball_x,ball_y\n");
     }
@@ -361,9 +431,17 @@ int main(int argc, char **argv)
         const int64_t utime = (int64_t)std::llround(i * 1e6 / fps);
         if (writer.isOpened())
             writer.write(img);
-        if (i == 0 && !png.empty() && !cv::imwrite(png, img)) {
-            std::fprintf(stderr, "drl-camera: cannot write '%s'\n", png.c_str());
-            return 1;
+        if (i == 0 && !png.empty()) {
+            std::vector<uint8_t> buf;
+            if (!cv::imencode(".png", img, buf) || io_write_file(png.c_str(), buf.data(), buf.size())) {
+                std::fprintf(stderr, "drl-camera: writing --png %s failed: %s\n", png.c_str(),
+                             std::strerror(errno));
+                if (!tmp_video.empty())
+                    std::remove(tmp_video.c_str());
+                if (tf)
+                    io_atomic_abort(&truth_out);
+                return 1;
+            }
         }
         if (tf)
             std::fprintf(tf, "%d,%lld,%d,%.6f,%.6f,%.6f,%d,%.6f,%.6f\n", i, (long long)utime,
@@ -393,10 +471,16 @@ int main(int argc, char **argv)
                 std::fprintf(stderr, "drl-camera: publish failed at frame %d\n", i);
         }
     }
-    if (tf)
-        std::fclose(tf);
+    int rc = 0;
+    if (tf && io_atomic_commit(&truth_out) != 0) {
+        std::fprintf(stderr, "drl-camera: writing --truth %s failed: %s\n", truth.c_str(),
+                     std::strerror(errno));
+        rc = 1;
+    }
+    if (writer.isOpened() && finish_video(writer, tmp_video, out_video, frames) != 0)
+        rc = 1;
     if (lcm)
         lcm_destroy(lcm);
     camera_destroy(cam);
-    return 0;
+    return rc;
 }

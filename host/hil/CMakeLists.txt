@@ -4,7 +4,7 @@
 add_executable(drl-field field_main.c field_jpeg.cpp)
 target_include_directories(drl-field PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(drl-field SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(drl-field PRIVATE drl_ballpush drl_link drl_camera drl_lcmtypes opencv_imgcodecs m)
+target_link_libraries(drl-field PRIVATE drl_cli drl_ballpush drl_link drl_camera drl_lcmtypes opencv_imgcodecs m)
 
 # The harness is Python (process management, lcm-logger, matplotlib); it lands beside the
 # programs it starts.

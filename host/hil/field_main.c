@@ -28,6 +28,7 @@
 
 #include <lcm/lcm.h>
 
+#include "cli/io.h"
 #include "drl_image_t.h"
 #include "drl_sim_pose_t.h"
 #include "field_jpeg.h"
@@ -218,13 +219,6 @@ static void wheels_poll(wheels_in_t *w)
 
 /* ---- the loop ---- */
 
-static double mono_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 typedef struct {
     opts_t o;
     lcm_t *lcm;
@@ -278,10 +272,10 @@ static void emit(field_t *f, int robot_present, int trial, int pose, int phase, 
     drl_sim_pose_t_publish(f->lcm, f->o.pose_channel, &sp);
     lcm_handle_timeout(f->lcm, 0); /* nothing is subscribed; keeps the provider's queue empty */
     f->frame++;
-    double due = f->t0 + (double)f->frame / f->o.fps, now = mono_s();
+    double due = f->t0 + (double)f->frame / f->o.fps, now = io_now();
     if (now > due + 0.5 / f->o.fps)
         f->late++;
-    while (!stop_flag && (now = mono_s()) < due) {
+    while (!stop_flag && (now = io_now()) < due) {
         double d = due - now;
         struct timespec ts = {(time_t)d, (long)((d - floor(d)) * 1e9)};
         nanosleep(&ts, NULL);
@@ -291,7 +285,7 @@ static void emit(field_t *f, int robot_present, int trial, int pose, int phase, 
 
 static int wall_over(const field_t *f)
 {
-    return f->o.max_wall_s > 0 && mono_s() - f->t0 > f->o.max_wall_s;
+    return f->o.max_wall_s > 0 && io_now() - f->t0 > f->o.max_wall_s;
 }
 
 static const char *outcome_name(int terminal, int goal)
@@ -353,15 +347,19 @@ static int run_direct(const opts_t *o)
     if (!o->quiet)
         fprintf(stderr, "drl-field: %s (simulator only, %s): %d/%d goals\n", o->tag,
                 o->policy_path, ngoals, ntrials);
-    if (res)
-        fclose(res);
+    int rc = 0;
+    if (res && io_close(res) != 0) {
+        fprintf(stderr, "drl-field: writing %s failed: %s\n", o->results_path, strerror(errno));
+        rc = 1;
+    }
     ballpush_destroy(bp);
     dlink_policy_free(&pol);
-    return 0;
+    return rc;
 }
 
 int main(int argc, char **argv)
 {
+    io_init("drl-field");
     field_t f;
     memset(&f, 0, sizeof f);
     if (parse_args(argc, argv, &f.o) != 0)
@@ -416,7 +414,7 @@ int main(int argc, char **argv)
     const int hide_frames = (int)ceil(o->hide_s * o->fps);
     const int max_frames = (int)ceil(o->trial_s * o->fps);
     int ntrials = 0, ngoals = 0;
-    f.t0 = mono_s();
+    f.t0 = io_now();
     for (int pi = 0; pi < o->nposes && !stop_flag && !wall_over(&f); pi++) {
         for (int k = 0; k < o->trials && !stop_flag && !wall_over(&f); k++) {
             int pose = o->poses[pi], trial = pi * o->trials + k;
@@ -469,11 +467,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-field: %s: %d/%d goals, %lu frames (%ld late), %ld wheel lines%s\n",
                 o->tag, ngoals, ntrials, (unsigned long)f.frame, f.late, f.wheels.lines,
                 stop_flag ? " (interrupted)" : wall_over(&f) ? " (wall-time limit)" : "");
-    if (res)
-        fclose(res);
+    int rc = stop_flag ? 1 : 0;
+    if (res && io_close(res) != 0) {
+        fprintf(stderr, "drl-field: writing %s failed: %s\n", o->results_path, strerror(errno));
+        rc = 1;
+    }
     lcm_destroy(f.lcm);
     camera_destroy(f.cam);
     ballpush_destroy(f.bp);
     free(f.img);
-    return stop_flag ? 1 : 0;
+    return rc;
 }

@@ -2,7 +2,7 @@
 # and its library drl_link (the serial line and protocol are host/robot's drl_robot).
 add_library(drl_link STATIC src/link.c src/policy.c)
 target_include_directories(drl_link PUBLIC include)
-target_link_libraries(drl_link PUBLIC drl_robot drl_ballpush_state drl_rl drl_qeval drl_proto
+target_link_libraries(drl_link PUBLIC drl_cli drl_robot drl_ballpush_state drl_rl drl_qeval drl_proto
                       drl_lcmtypes m)
 
 add_executable(drl-link src/link_main.c)

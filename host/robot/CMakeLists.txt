@@ -4,4 +4,4 @@
 # check and problem signature. Their command-line helpers are host/cli's.
 add_library(drl_robot STATIC src/port.c src/client.c src/policy_check.c src/status.c)
 target_include_directories(drl_robot PUBLIC include)
-target_link_libraries(drl_robot PUBLIC drl_proto drl_qeval)
+target_link_libraries(drl_robot PUBLIC drl_proto drl_qeval drl_cli)

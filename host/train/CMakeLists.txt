@@ -1,6 +1,6 @@
 # drl-train and drl-eval: the training host programs (problems plug in through problem.h).
 add_library(drl_train_core STATIC event_out.c train_log.c train_stats.c problems.c run_pool.c problem_mcar3d.c
-            problem_ballpush.c problem_dribbling.c train_coord.c train_settings.c manifest.c)
+            problem_ballpush.c problem_dribbling.c train_coord.c train_settings.c manifest.c train_resume.c)
 target_include_directories(drl_train_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # cJSON (Debian libcjson-dev) writes and reads the experiment manifest (manifest.c).
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)

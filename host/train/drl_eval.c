@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "cli/cli.h"
+#include "cli/io.h"
 #include "drl_episode_t.h"
 #include "drl_eval_step_t.h"
 #include "event_out.h"
@@ -60,6 +61,7 @@ static void usage(FILE *f)
 typedef struct {
     event_out_t out;
     int logging;
+    const char *path;   /* --log, for the message when a write fails */
     const problem_t *prob;
     void *handle;
     env_t *env;
@@ -98,6 +100,18 @@ static int enc_ep(void *b, int o, int m, const void *msg)
     return drl_episode_t_encode(b, o, m, msg);
 }
 
+/* A record that cannot be written ends the evaluation at once (a full disk, ulimit -f, ...):
+ * a log cut short would otherwise pass for a whole one. */
+static void log_event(step_log_t *sl, const char *channel, int64_t utime, int size,
+                      event_encode_t enc, const void *m)
+{
+    if (event_out_write(&sl->out, channel, utime, size, enc, m) == 0)
+        return;
+    cli_progress_clear(&g_prog.pr);
+    fprintf(stderr, "drl-eval: writing %s failed: %s\n", sl->path, strerror(errno));
+    exit(1);
+}
+
 static void on_step(void *ctx, int step, const double *cmd, const env_step_t *out)
 {
     step_log_t *sl = ctx;
@@ -128,8 +142,8 @@ static void on_step(void *ctx, int step, const double *cmd, const env_step_t *ou
     m.reward = out ? out->reward : 0.0;
     m.terminal = out ? (int8_t)out->terminal : 0;
     m.goal = out ? (int8_t)out->goal : 0;
-    event_out_write(&sl->out, DRL_CHANNEL_EVAL_STEP, m.utime, drl_eval_step_t_encoded_size(&m),
-                    enc_step, &m);
+    log_event(sl, DRL_CHANNEL_EVAL_STEP, m.utime, drl_eval_step_t_encoded_size(&m), enc_step,
+              &m);
 }
 
 /* Greedy episodes of one scheme; returns the number that reached the goal. */
@@ -178,8 +192,7 @@ static int evaluate(const train_config_t *cfg, const problem_t *prob, const sche
             m.agent_return = r.agent_return;
             m.paper_index = 100.0 * goals / (e + 1);
             m.goal = (int8_t)r.goal;
-            event_out_write(&sl->out, DRL_CHANNEL_EVAL, m.utime, drl_episode_t_encoded_size(&m), enc_ep,
-                            &m);
+            log_event(sl, DRL_CHANNEL_EVAL, m.utime, drl_episode_t_encoded_size(&m), enc_ep, &m);
         }
     }
     free(scratch);
@@ -198,6 +211,7 @@ static const char *const PROG = "drl-eval";
 
 int main(int argc, char **argv)
 {
+    io_init("drl-eval");
     const char *problem = NULL, *random_scheme = NULL, *log_path = NULL, *summary = NULL,
                *noise = NULL, *preset = "paper", *experiment = NULL;
     int episodes = 1000, select_episodes = 100, select_given = 0, quiet = 0;
@@ -352,6 +366,7 @@ int main(int argc, char **argv)
     step_log_t sl = {.prob = prob, .scheme = scheme};
     if (log_path) {
         sl.logging = 1;
+        sl.path = log_path;
         double period = prob->control_period_s ? prob->control_period_s(&cfg) : 0.001;
         sl.period_us = (int64_t)llround(period * 1e6);
         struct timespec ts;
@@ -421,8 +436,7 @@ int main(int argc, char **argv)
              random_scheme ? "" : files[best]);
     fputs(line, stdout);
     if (summary) {
-        FILE *f = fopen(summary, "w");
-        if (!f || fputs(line, f) < 0 || fclose(f) != 0) {
+        if (io_write_file(summary, line, strlen(line)) != 0) {
             fprintf(stderr, "drl-eval: cannot write %s: %s\n", summary, strerror(errno));
             return 1;
         }
@@ -433,8 +447,10 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    if (sl.logging)
-        event_out_close(&sl.out);
+    if (sl.logging && event_out_close(&sl.out) != 0) {
+        fprintf(stderr, "drl-eval: writing %s failed: %s\n", log_path, strerror(errno));
+        return 1;
+    }
     scheme_free(&s);
     for (int i = 0; i < nfiles; i++)
         qtab_free(&q[i]);

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/io.h"
 #include "cli/cli.h"
 #include "manifest.h"
 #include "problem.h"
@@ -228,6 +229,7 @@ static void show_progress(cli_progress_t *pr, run_pool_t *pool, const train_conf
 
 int main(int argc, char **argv)
 {
+    io_init("drl-train");
     const char *problem_name = NULL, *scheme = NULL, *preset = "paper";
     struct option longopts[MAX_LONGOPTS];
     const char *names[MAX_LONGOPTS];
@@ -438,7 +440,10 @@ int main(int argc, char **argv)
     cli_progress_end(&pr);
     run_pool_join(pool);
     double wall = cli_now() - t0;
-    train_log_close(log);
+    if (train_log_close(log) != 0) {
+        fprintf(stderr, "drl-train: writing %s failed: %s\n", cli.log, strerror(errno));
+        return 1;
+    }
 
     /* Summary: the paper's index and the joint-goal return, averaged over runs. */
     double *curve = calloc((size_t)E, sizeof(double));
@@ -487,9 +492,11 @@ int main(int argc, char **argv)
     if (manifest_finish(man, stats_window_mean(curve, E, cfg.final_window),
                         stats_window_mean(joint, E, cfg.final_window), ttt >= 0 ? ttt + 1 : -1,
                         ttt_joint >= 0 ? ttt_joint + 1 : -1, cells, steps, wall, cpu,
-                        failed) != 0)
+                        failed) != 0) {
         fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
                 strerror(errno));
+        return 1;
+    }
     printf("  experiment %s (configuration %s), manifest %s\n", manifest_id(man),
            manifest_hash(man), manifest_path);
     manifest_free(man);

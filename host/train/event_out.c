@@ -4,6 +4,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+#include "cli/io.h"
 
 int event_out_open(event_out_t *out, const char *path)
 {
@@ -42,12 +45,30 @@ int event_out_write(event_out_t *out, const char *channel, int64_t utime, int si
     return lcm_eventlog_write_event(out->ev, &e) == 0 ? 0 : -1;
 }
 
-int event_out_flush(event_out_t *out) { return fflush(out->ev->f) == 0 ? 0 : -1; }
-
-void event_out_close(event_out_t *out)
+int event_out_flush(event_out_t *out)
 {
-    if (out->ev)
+    if (ferror(out->ev->f)) {
+        if (!errno)
+            errno = EIO;
+        return -1;
+    }
+    return fflush(out->ev->f) == 0 ? 0 : -1;
+}
+
+int event_out_close(event_out_t *out)
+{
+    int rc = 0, e = 0;
+    if (out->ev) {
+        /* lcm_eventlog_destroy's fclose is not checked by LCM: everything that can fail
+         * (an earlier write, the last flush, fsync) is checked here first. */
+        if (io_sync(out->ev->f) != 0) {
+            rc = -1;
+            e = errno;
+        }
         lcm_eventlog_destroy(out->ev);
+    }
     free(out->buf);
     memset(out, 0, sizeof *out);
+    errno = e;
+    return rc;
 }

@@ -27,6 +27,8 @@ int event_out_write(event_out_t *out, const char *channel, int64_t utime, int si
 /* Flushes to the file. Returns 0 or -1. */
 int event_out_flush(event_out_t *out);
 
-void event_out_close(event_out_t *out);
+/* Closes the log: an earlier write error, the last flush or fsync failing returns -1 with
+ * errno (ENOSPC, EFBIG, ...); the log is closed and out cleared whatever happens. */
+int event_out_close(event_out_t *out);
 
 #endif

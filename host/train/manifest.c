@@ -2,6 +2,7 @@
 #include "manifest.h"
 #include "train_settings.h"
 #include "train_log.h"
+#include "train_resume.h"
 
 #include <dirent.h>
 #include <stdarg.h>
@@ -18,6 +19,8 @@
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
+
+#include "cli/io.h"
 
 #ifndef DRL_CODE_VERSION
 #define DRL_CODE_VERSION "unknown"
@@ -157,21 +160,6 @@ void manifest_config_hash(const train_config_t *cfg, const manifest_opts_t *o, c
 
 /* ---------------------------------------------------------------- the folder */
 
-static int mkdir_p(const char *path)
-{
-    char buf[PATH_MAX];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *p = buf + 1; *p; p++) {
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    }
-    return (mkdir(buf, 0777) == 0 || errno == EEXIST) ? 0 : -1;
-}
-
 static int count_entries(const char *dir)
 {
     DIR *d = opendir(dir);
@@ -193,6 +181,12 @@ int manifest_prepare_dir(const char *dir, int overwrite, char *err, size_t nerr)
         snprintf(err, nerr, "%s exists and is not a folder", dir);
         return -1;
     }
+    if (io_mkdir_p(dir) != 0) {
+        snprintf(err, nerr, "cannot create experiment folder %s: %s", dir, strerror(errno));
+        return -1;
+    }
+    if (resume_lock_dir(dir, err, nerr) < 0)
+        return -1;
     int n = count_entries(dir);
     if (n < 0) {
         snprintf(err, nerr, "cannot read folder %s: %s", dir, strerror(errno));
@@ -231,7 +225,7 @@ int manifest_prepare_dir(const char *dir, int overwrite, char *err, size_t nerr)
             closedir(d);
         }
     }
-    if (mkdir_p(dir) != 0) {
+    if (io_mkdir_p(dir) != 0) {
         snprintf(err, nerr, "cannot create experiment folder %s: %s", dir, strerror(errno));
         return -1;
     }
@@ -249,13 +243,6 @@ struct manifest {
     cJSON *root;
     cJSON *runs;
 };
-
-static double now_mono(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void utc_now(char *buf, size_t n, const char *fmt)
 {
@@ -296,23 +283,29 @@ static void rel_path(const manifest_t *m, const char *path, char *out, size_t n)
     }
 }
 
+/* text and a newline as the file at path, atomically. */
+static int write_text(const char *path, const char *text)
+{
+    io_atomic_t a;
+    if (io_atomic_open(&a, path) != 0)
+        return -1;
+    io_atomic_write(&a, text, strlen(text));
+    io_atomic_write(&a, "\n", 1);
+    return io_atomic_commit(&a);
+}
+
 static int write_atomic(const manifest_t *m)
 {
     char *text = cJSON_Print(m->root);
-    if (!text)
-        return -1;
-    char tmp[PATH_MAX + 16];
-    snprintf(tmp, sizeof tmp, "%s.tmp", m->path);
-    FILE *f = fopen(tmp, "w");
-    int ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
-    if (f && fclose(f) != 0)
-        ok = 0;
-    free(text);
-    if (!ok || rename(tmp, m->path) != 0) {
-        unlink(tmp);
+    if (!text) {
+        errno = ENOMEM;
         return -1;
     }
-    return 0;
+    const int rc = write_text(m->path, text);
+    const int e = errno;
+    free(text);
+    errno = e;
+    return rc;
 }
 
 /* An option name as a JSON key: its dashes as underscores (double-trace -> double_trace). */
@@ -388,7 +381,7 @@ manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
      * log stays reproducible byte for byte. When it ran is in start_utc. */
     snprintf(m->id, sizeof m->id, "%s-%s-%.8s-s%llu-n%d", cfg->problem, cfg->scheme, m->hash,
              (unsigned long long)cfg->seed, cfg->runs);
-    m->t0 = now_mono();
+    m->t0 = io_now();
 
     cJSON *r = m->root = cJSON_CreateObject();
     cJSON_AddStringToObject(r, "format", MANIFEST_FORMAT);
@@ -445,6 +438,48 @@ manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
         return NULL;
     }
     return m;
+}
+
+int manifest_adopt_runs(manifest_t *m, const char *old_text, int n)
+{
+    cJSON *old = cJSON_Parse(old_text);
+    if (!old) {
+        errno = EINVAL;
+        return -1;
+    }
+    const cJSON *start = cJSON_GetObjectItem(old, "start_utc");
+    if (cJSON_IsString(start))
+        cJSON_ReplaceItemInObject(m->root, "start_utc", cJSON_CreateString(start->valuestring));
+    cJSON *resumed = cJSON_DetachItemFromObject(old, "resumed_utc");
+    if (!cJSON_IsArray(resumed)) {
+        cJSON_Delete(resumed);
+        resumed = cJSON_CreateArray();
+    }
+    char now[40];
+    utc_now(now, sizeof now, "%Y-%m-%dT%H:%M:%SZ");
+    cJSON_AddItemToArray(resumed, cJSON_CreateString(now));
+    cJSON_AddItemToObject(m->root, "resumed_utc", resumed);
+    const cJSON *runs = cJSON_GetObjectItem(old, "run_results");
+    for (int k = 0; k < n; k++) {
+        const cJSON *e;
+        cJSON_ArrayForEach(e, runs)
+        {
+            const cJSON *r = cJSON_GetObjectItem(e, "run");
+            if (cJSON_IsNumber(r) && r->valueint == k) {
+                cJSON_AddItemToArray(m->runs, cJSON_Duplicate(e, 1));
+                break;
+            }
+        }
+    }
+    cJSON_Delete(old);
+    cJSON_AddNumberToObject(m->root, "runs_done", cJSON_GetArraySize(m->runs));
+    return write_atomic(m);
+}
+
+int manifest_set_status(manifest_t *m, const char *status)
+{
+    cJSON_ReplaceItemInObject(m->root, "status", cJSON_CreateString(status));
+    return write_atomic(m);
 }
 
 const char *manifest_id(const manifest_t *m) { return m->id; }
@@ -531,34 +566,14 @@ void manifest_free(manifest_t *m)
 
 static char *slurp(const char *path, char *err, size_t nerr)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
+    uint8_t *buf;
+    size_t len;
+    if (io_read_file(path, 0, &buf, &len) != 0) {
         snprintf(err, nerr, "%s: %s", path, strerror(errno));
         return NULL;
     }
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    size_t k;
-    while (buf && (k = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += k;
-        if (cap - len - 1 == 0) {
-            char *nb = realloc(buf, cap *= 2);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-            }
-            buf = nb;
-        }
-    }
-    fclose(f);
-    if (!buf) {
-        snprintf(err, nerr, "%s: out of memory", path);
-        return NULL;
-    }
-    buf[len] = '\0';
-    return buf;
+    return (char *)buf;
 }
-
 typedef struct {
     int run;
     char *path;
@@ -672,10 +687,7 @@ int eval_summary_json(const char *summary_path, const char *problem, const char 
     cJSON_AddItemToArray(w, cJSON_CreateNumber(100.0 * fmin(1.0, centre + half)));
     char *text = cJSON_Print(r);
     cJSON_Delete(r);
-    FILE *f = text ? fopen(path, "w") : NULL;
-    int ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
-    if (f && fclose(f) != 0)
-        ok = 0;
+    const int rc = text ? write_text(path, text) : -1;
     free(text);
-    return ok ? 0 : -1;
+    return rc;
 }

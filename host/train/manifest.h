@@ -35,7 +35,9 @@ size_t manifest_config_text(const train_config_t *cfg, const manifest_opts_t *o,
 void manifest_config_hash(const train_config_t *cfg, const manifest_opts_t *o, char hash[17]);
 
 /* Prepares the experiment folder dir: creates it, or refuses it (returns -1, message in err)
- * when it holds anything and overwrite is 0. With overwrite, removes what an experiment
+ * when it holds anything and overwrite is 0, or when another drl-train holds its lock (see
+ * train_resume.h; the lock is taken here, before the folder is looked at, and kept until
+ * exit). With overwrite, removes what an experiment
  * writes there (manifest.json, train.lcmlog, the .qtab files in policies/) and nothing else. */
 int manifest_prepare_dir(const char *dir, int overwrite, char *err, size_t nerr);
 
@@ -46,6 +48,14 @@ typedef struct manifest manifest_t;
 manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
                            const manifest_opts_t *o, int argc, char **argv, const char *log,
                            const char *policy_dir, int jobs);
+
+/* For a resumed training, right after manifest_begin: takes from the old manifest's text
+ * (read before manifest_begin replaced the file) its runs 0..n-1 and its start time, adds the
+ * time of this resume to "resumed_utc", and rewrites the manifest. Returns 0 or -1 (errno). */
+int manifest_adopt_runs(manifest_t *m, const char *old_text, int n);
+
+/* Sets "status" ("interrupted" when a signal ends the training) and rewrites the manifest. */
+int manifest_set_status(manifest_t *m, const char *status);
 
 const char *manifest_id(const manifest_t *m);
 const char *manifest_hash(const manifest_t *m);

@@ -1,4 +1,5 @@
 #include "run_pool.h"
+#include "cli/io.h"
 
 #include <errno.h>
 #include <pthread.h>
@@ -32,10 +33,10 @@ struct run_pool {
     long recent_n;
 };
 
-static double now_s(clockid_t clk)
+static double cpu_s(void)
 {
     struct timespec ts;
-    clock_gettime(clk, &ts);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -87,12 +88,12 @@ static int run_one(run_pool_t *p, int run, run_result_t *out)
     out->seed = rl_rng_derive(cfg->seed, (uint64_t)run);
     rl_rng_t rng;
     rl_rng_seed(&rng, out->seed);
-    double t0 = now_s(CLOCK_MONOTONIC), c0 = now_s(CLOCK_THREAD_CPUTIME_ID);
+    double t0 = io_now(), c0 = cpu_s();
     episode_ctx_t ec = {p, out};
     out->env_steps = exp_run_cb(&cfg->exp, &env, &cfg->grid, &s, &rng, scratch, out->rec,
                                 on_episode, &ec);
-    out->wall_s = now_s(CLOCK_MONOTONIC) - t0;
-    out->cpu_s = now_s(CLOCK_THREAD_CPUTIME_ID) - c0;
+    out->wall_s = io_now() - t0;
+    out->cpu_s = cpu_s() - c0;
     out->run_utime = wall_us();
     p->prob->paper_index(cfg, out->rec, cfg->exp.episodes, out->index);
 
@@ -131,8 +132,8 @@ static void *worker(void *arg)
     return NULL;
 }
 
-int run_pool_start(run_pool_t **out, const problem_t *prob, const train_config_t *cfg,
-                   const char *policy_dir, int jobs)
+int run_pool_create(run_pool_t **out, const problem_t *prob, const train_config_t *cfg,
+                    const char *policy_dir, int jobs)
 {
     *out = NULL;
     run_pool_t *p = calloc(1, sizeof *p);
@@ -140,6 +141,7 @@ int run_pool_start(run_pool_t **out, const problem_t *prob, const train_config_t
         return RL_ERR_NOMEM;
     p->prob = prob;
     p->cfg = cfg;
+    p->joined = 1; /* no thread yet */
     snprintf(p->policy_dir, sizeof p->policy_dir, "%s", policy_dir);
     p->jobs = jobs < cfg->runs ? jobs : cfg->runs;
     size_t E = (size_t)cfg->exp.episodes;
@@ -154,7 +156,6 @@ int run_pool_start(run_pool_t **out, const problem_t *prob, const train_config_t
         ok = p->res[r].rec && p->res[r].index && p->res[r].utime;
     }
     if (!ok) {
-        p->joined = 1;
         run_pool_free(p);
         return RL_ERR_NOMEM;
     }
@@ -163,19 +164,48 @@ int run_pool_start(run_pool_t **out, const problem_t *prob, const train_config_t
     pthread_mutex_init(&p->mu, NULL);
     pthread_cond_init(&p->cv, NULL);
     pthread_mutex_init(&p->pmu, NULL);
+    *out = p;
+    return RL_OK;
+}
+
+run_result_t *run_pool_slot(run_pool_t *p, int run) { return &p->res[run]; }
+
+int run_pool_run(run_pool_t *p, int first_run)
+{
+    for (int r = 0; r < first_run && r < p->cfg->runs; r++)
+        p->done[r] = 1;
+    atomic_store(&p->next_run, first_run);
+    atomic_store(&p->episodes_done, (long)first_run * p->cfg->exp.episodes);
+    const int left = p->cfg->runs - first_run;
+    if (p->jobs > left)
+        p->jobs = left;
+    if (p->jobs <= 0) {
+        p->jobs = 0;
+        return RL_OK;
+    }
+    p->joined = 0;
     for (int j = 0; j < p->jobs; j++)
         if (pthread_create(&p->threads[j], NULL, worker, p) != 0) {
             /* the ones started finish the runs; nothing more is started */
             p->jobs = j;
             if (j == 0) {
                 p->joined = 1;
-                run_pool_free(p);
                 return RL_ERR_ARG;
             }
             break;
         }
-    *out = p;
     return RL_OK;
+}
+
+int run_pool_start(run_pool_t **out, const problem_t *prob, const train_config_t *cfg,
+                   const char *policy_dir, int jobs)
+{
+    int st = run_pool_create(out, prob, cfg, policy_dir, jobs);
+    if (st == RL_OK && (st = run_pool_run(*out, 0)) != RL_OK) {
+        run_pool_free(*out);
+        *out = NULL;
+    }
+    return st;
 }
 
 const run_result_t *run_pool_wait(run_pool_t *p, int run, int timeout_ms)

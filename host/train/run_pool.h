@@ -40,6 +40,15 @@ typedef struct run_pool run_pool_t;
 int run_pool_start(run_pool_t **out, const problem_t *prob, const train_config_t *cfg,
                    const char *policy_dir, int jobs);
 
+/* The same in two steps, for a resumed training: create allocates the results (no thread
+ * yet); the caller fills the slots of the runs it already has (run_pool_slot, runs below
+ * first_run), then run_pool_run starts the workers on runs first_run.. (those below count as
+ * done). Returns as run_pool_start; run_pool_free frees a pool in either state. */
+int run_pool_create(run_pool_t **out, const problem_t *prob, const train_config_t *cfg,
+                    const char *policy_dir, int jobs);
+run_result_t *run_pool_slot(run_pool_t *pool, int run);
+int run_pool_run(run_pool_t *pool, int first_run);
+
 /* Waits up to timeout_ms for run `run` to finish: its result, or NULL if it has not yet. */
 const run_result_t *run_pool_wait(run_pool_t *pool, int run, int timeout_ms);
 

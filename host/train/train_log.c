@@ -153,10 +153,13 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
     return event_out_flush(&log->out);
 }
 
-void train_log_close(train_log_t *log)
+int train_log_close(train_log_t *log)
 {
     if (!log)
-        return;
-    event_out_close(&log->out);
+        return 0;
+    const int rc = event_out_close(&log->out);
+    const int e = errno;
     free(log);
+    errno = e;
+    return rc;
 }

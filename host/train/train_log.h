@@ -27,6 +27,7 @@ int train_log_write_run(train_log_t *log, const train_config_t *cfg, int run, ui
                         int64_t run_utime, long env_steps, double wall_s,
                         double final_performance);
 
-void train_log_close(train_log_t *log);
+/* Closes the log; -1 with errno if anything written could not reach the file. */
+int train_log_close(train_log_t *log);
 
 #endif

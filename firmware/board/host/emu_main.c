@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli/io.h"
 #include "board_host.h"
 #include "pty.h"
 #include "fw/app.h"
@@ -30,6 +31,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    io_init("drl-robot-emu");
     const char *flash = NULL, *link = NULL;
     int quiet = 0;
     static const struct option opts[] = {{"help", no_argument, 0, 'h'},
@@ -62,7 +64,8 @@ int main(int argc, char **argv)
         perror("drl-robot-emu: pty");
         return 1;
     }
-    pty_link("drl-robot-emu", name, link);
+    if (pty_link("drl-robot-emu", name, link) != 0)
+        return 1;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     board_host_print_wheels(!quiet);
@@ -73,7 +76,6 @@ int main(int argc, char **argv)
     fflush(stdout);
     while (!stop)
         app_poll(&app);
-    if (link)
-        unlink(link);
+    pty_unlink(name, link);
     return 0;
 }

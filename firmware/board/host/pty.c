@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -45,11 +46,41 @@ int pty_open_raw(char *name, size_t cap, int *slave)
     return m;
 }
 
-void pty_link(const char *prog, const char *name, const char *link)
+/* Where a symbolic link points, or "" (not a link, unreadable). */
+static void link_target(const char *link, char *out, size_t cap)
+{
+    const ssize_t n = readlink(link, out, cap - 1);
+    out[n > 0 ? n : 0] = '\0';
+}
+
+int pty_link(const char *prog, const char *name, const char *link)
+{
+    if (!link)
+        return 0;
+    struct stat st;
+    if (lstat(link, &st) == 0) {
+        char target[256];
+        link_target(link, target, sizeof target);
+        if (!S_ISLNK(st.st_mode) || strncmp(target, "/dev/pts/", 9) != 0) {
+            fprintf(stderr, "%s: --link %s: exists and is not an old pty link; not replacing "
+                    "it (remove it or choose another name)\n", prog, link);
+            return -1;
+        }
+        unlink(link);
+    }
+    if (symlink(name, link) != 0) {
+        fprintf(stderr, "%s: --link %s: %s\n", prog, link, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+void pty_unlink(const char *name, const char *link)
 {
     if (!link)
         return;
-    unlink(link);
-    if (symlink(name, link) != 0)
-        fprintf(stderr, "%s: symlink: %s\n", prog, strerror(errno));
+    char target[256];
+    link_target(link, target, sizeof target);
+    if (!strcmp(target, name))
+        unlink(link);
 }

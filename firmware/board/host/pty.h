@@ -11,8 +11,14 @@
  * Returns the master fd, or -1 with errno set. */
 int pty_open_raw(char *name, size_t cap, int *slave);
 
-/* With link != NULL: makes link a symbolic link to the pty at name (replacing what link was);
- * a failure is reported on stderr as "PROG: symlink: why" and the program goes on. */
-void pty_link(const char *prog, const char *name, const char *link);
+/* With link != NULL: makes link a symbolic link to the pty at name. An existing link is
+ * replaced only when it is an old link of this kind (a symbolic link into /dev/pts/, left by
+ * an earlier run); any other file there is the user's and is refused. Returns 0 (also for
+ * link == NULL), or -1 after "PROG: --link PATH: why" on stderr. */
+int pty_link(const char *prog, const char *name, const char *link);
+
+/* At exit: removes link if it is still the symbolic link to name that pty_link made (never a
+ * file that replaced it meanwhile). */
+void pty_unlink(const char *name, const char *link);
 
 #endif

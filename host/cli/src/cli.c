@@ -1,4 +1,5 @@
 #include "cli/cli.h"
+#include "cli/io.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -164,38 +165,20 @@ int cli_apply_setting(const char *prog, const cli_setting_t *table, void *base, 
 
 int cli_make_dir(const char *prog, const char *opt, const char *dir)
 {
-    struct stat st;
-    if (!*dir || stat(dir, &st) == 0) {
-        if (*dir && !S_ISDIR(st.st_mode)) {
-            fprintf(stderr, "%s: %s: %s exists and is not a directory\n", prog, opt, dir);
-            return -1;
-        }
+    if (!*dir || io_is_dir(dir))
         return 0;
-    }
-    char buf[4096];
-    if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf) {
-        fprintf(stderr, "%s: %s: directory name too long\n", prog, opt);
+    struct stat st;
+    if (stat(dir, &st) == 0) {
+        fprintf(stderr, "%s: %s: %s exists and is not a directory\n", prog, opt, dir);
         return -1;
     }
-    for (char *p = buf + 1; *p; p++) {
-        if (*p != '/')
-            continue;
-        *p = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-            goto fail;
-        *p = '/';
-    }
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-        goto fail;
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        errno = ENOTDIR;
-        goto fail;
+    if (io_mkdir_p(dir) != 0) {
+        fprintf(stderr, "%s: %s: cannot create directory %s: %s\n", prog, opt, dir,
+                strerror(errno));
+        return -1;
     }
     fprintf(stderr, "%s: created directory %s for %s\n", prog, dir, opt);
     return 0;
-fail:
-    fprintf(stderr, "%s: %s: cannot create directory %s: %s\n", prog, opt, dir, strerror(errno));
-    return -1;
 }
 
 int cli_output_file(const char *prog, const char *opt, const char *path)
@@ -270,12 +253,7 @@ void cli_usage_error(const char *prog, const char *usage, const char *fmt, ...)
 
 /* ---------------------------------------------------------------- progress */
 
-double cli_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+double cli_now(void) { return io_now(); }
 
 const char *cli_duration(double s, char *buf, size_t n)
 {
@@ -298,13 +276,11 @@ void cli_progress_init(cli_progress_t *p, const char *prog, int enabled)
     p->tty = isatty(2);
     p->t0 = p->last = cli_now();
     p->period = 10.0;
+    /* An environment variable is an option like the others: a bad value is a usage error,
+     * not a silent default. */
     const char *e = getenv("DRL_PROGRESS_S");
-    if (e) {
-        char *end;
-        double v = strtod(e, &end);
-        if (!*end && end != e && isfinite(v) && v > 0)
-            p->period = v;
-    }
+    if (e && cli_double(prog, "DRL_PROGRESS_S", e, 1e-3, 1e6, &p->period) != 0)
+        exit(2);
 }
 
 void cli_progress(cli_progress_t *p, double fraction, int force, const char *fmt, ...)

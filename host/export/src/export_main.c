@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "cli/io.h"
 #include "export/polx.h"
 #include "fw/qeval.h"
 #include "fw/store.h"
@@ -52,6 +53,7 @@ static void report(const char *what, const qtab_t *q, const polx_report_t *r)
 
 int main(int argc, char **argv)
 {
+    io_init("drl-export");
     const char *states_path = NULL, *csrc = NULL, *drive = NULL, *in = NULL, *outp = NULL;
     int per_dim = 9;
     long nrandom = 0;

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/io.h"
 #include "export/polgen.h"
 #include "sim/status.h"
 #include "cli/cli.h"
@@ -24,6 +25,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    io_init("drl-polgen");
     static const struct option opts[] = {{"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     static const char *const shapes[] = {"drl-ballpush", "crl-ballpush", "mcar-drl", "tiny", NULL};
     int c;

@@ -4,6 +4,7 @@
  * it is damaged; a policy for another problem than the robot's is refused unless
  * --replace-problem. Every refusal names its cause. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,24 +12,10 @@
 
 #include "fw/qeval.h"
 #include "cli/cli.h"
+#include "cli/io.h"
 #include "export/polx.h"
 #include "robot/client.h"
 #include "robot/policy_check.h"
-
-static int read_file(const char *path, uint8_t **buf, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    *buf = n > 0 ? malloc((size_t)n) : NULL;
-    int ok = *buf && fread(*buf, 1, (size_t)n, f) == (size_t)n;
-    fclose(f);
-    *len = (size_t)n;
-    return ok ? 0 : -1;
-}
 
 static uint64_t rng_next(uint64_t *s)
 {
@@ -145,8 +132,8 @@ static void usage(FILE *f)
 /* Reads a whole file; -1 on error (message printed). */
 static int load_policy(const char *path, uint8_t **buf, size_t *len)
 {
-    if (read_file(path, buf, len) != 0) {
-        fprintf(stderr, "drl-flash: cannot read %s\n", path);
+    if (io_read_file(path, 0, buf, len) != 0) {
+        fprintf(stderr, "drl-flash: cannot read %s: %s\n", path, strerror(errno));
         return -1;
     }
     return 0;
@@ -179,6 +166,7 @@ int main(int argc, char **argv)
         {0, 0, 0, 0}};
     static const char *const modes[] = {"direct", "greedy", NULL};
     const char *me = "drl-flash";
+    io_init(me);
     int c;
     while ((c = cli_getopt_fn(me, usage, argc, argv, opts, NULL)) != -1) {
         int bad = 0;
@@ -210,6 +198,11 @@ int main(int argc, char **argv)
     }
     if (!check_only && (!port || (!policy && !info_only && mode < 0))) {
         fprintf(stderr, "drl-flash: need --port DEV and a policy (or --info / --mode); see --help\n");
+        return 2;
+    }
+    if (bench_states && !nbench) {
+        fprintf(stderr, "drl-flash: --bench-states does not apply without --bench N (see "
+                        "--help)\n");
         return 2;
     }
     if ((nbench || bench_states) && !policy) {

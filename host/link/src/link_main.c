@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli/io.h"
 #include "link/link.h"
 #include "cli/cli.h"
 
@@ -59,6 +60,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    io_init("drl-link");
     dlink_config_t cfg = dlink_default_config();
     const char *url = NULL;
     double max_s = 0.0;

@@ -1,40 +1,14 @@
 #include "link/policy.h"
 
+#include <errno.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/io.h"
 #include "sim/ballpush_preset.h"
-
-static int read_all(const char *path, uint8_t **buf, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    uint8_t *b = NULL;
-    size_t n = 0, cap = 0;
-    for (;;) {
-        if (n == cap) {
-            cap = cap ? cap * 2 : 65536;
-            uint8_t *nb = realloc(b, cap);
-            if (!nb) {
-                free(b);
-                fclose(f);
-                return -1;
-            }
-            b = nb;
-        }
-        size_t k = fread(b + n, 1, cap - n, f);
-        n += k;
-        if (k == 0)
-            break;
-    }
-    fclose(f);
-    *buf = b;
-    *len = n;
-    return 0;
-}
 
 static int check_shape(dlink_policy_t *p, const char *path)
 {
@@ -54,8 +28,8 @@ int dlink_policy_load(dlink_policy_t *p, const char *path)
     memset(p, 0, sizeof *p);
     uint8_t *buf;
     size_t len;
-    if (read_all(path, &buf, &len) != 0) {
-        fprintf(stderr, "drl-link: cannot read policy %s\n", path);
+    if (io_read_file(path, 0, &buf, &len) != 0) {
+        fprintf(stderr, "drl-link: cannot read policy %s: %s\n", path, strerror(errno));
         return DLINK_ERR_POLICY;
     }
     if (len >= 8 && memcmp(buf, QTAB_MAGIC, 8) == 0) {

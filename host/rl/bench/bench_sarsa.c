@@ -13,17 +13,11 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli/io.h"
 #include "cli/cli.h"
 #include "rl/rbf.h"
 #include "sim/rng.h"
 #include "rl/sarsa.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 typedef float v8f __attribute__((vector_size(32)));
 
@@ -91,22 +85,22 @@ int main(int argc, char **argv)
         double sink = 0;
         for (int i = 0; i < reps / 10; i++) /* warm the caches */
             sarsa_update(&s, phi[0], 1e-3, i % A, 1e-3, 2, look, ls, q);
-        double t0 = now();
+        double t0 = io_now();
         for (int i = 0; i < reps; i++) {
             sarsa_update(&s, phi[0], 1e-3, i % A, (i & 1) ? 1e-3 : -1e-3, 2, look, ls, q);
             sink += q[1][0];
         }
-        double t_upd = (now() - t0) / reps;
-        t0 = now();
+        double t_upd = (io_now() - t0) / reps;
+        t0 = io_now();
         for (int i = 0; i < reps; i++) {
             sarsa_values(&s, phi[i % 3], 1e-3, qv);
             sink += qv[0];
         }
-        double t_val = (now() - t0) / reps;
-        t0 = now();
+        double t_val = (io_now() - t0) / reps;
+        t0 = io_now();
         for (int i = 0; i < reps; i++)
             triad(s.w, s.e, (i & 1) ? 1e-7f : -1e-7f, (size_t)A * F);
-        double t_tri = (now() - t0) / reps;
+        double t_tri = (io_now() - t0) / reps;
         double bytes = 3.0 * A * F * sizeof(float); /* read w, read e, write w */
         double flops = A * F * (2.0 + 4.0);          /* w += c e; two dot products */
         printf("%-8d %8.0f %10.0f %10.0f %10.0f %9.1f %9.1f %6.0f%%\n", A,

@@ -1,5 +1,7 @@
 #include "rl/qtab.h"
 
+#include "cli/io.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -183,28 +185,10 @@ int qtab_save(const char *path, const qtab_t *q)
 
     /* Write beside the target and rename over it: a reader never sees half a file, and a
      * crash mid-write leaves the previous policy in place. */
-    size_t plen = strlen(path);
-    char *tmp = malloc(plen + 16);
-    if (!tmp) {
-        free(b.p);
-        return RL_ERR_NOMEM;
-    }
-    snprintf(tmp, plen + 16, "%s.tmp%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    int st = RL_OK;
-    if (!f || fwrite(b.p, 1, b.n, f) != b.n || fflush(f) != 0 || fsync(fileno(f)) != 0)
-        st = RL_ERR_IO;
-    if (f && fclose(f) != 0)
-        st = RL_ERR_IO;
-    if (st == RL_OK && rename(tmp, path) != 0)
-        st = RL_ERR_IO;
-    if (st != RL_OK) {
-        int saved = errno;
-        unlink(tmp);
-        errno = saved;
-    }
-    free(tmp);
+    const int st = io_write_file(path, b.p, b.n) == 0 ? RL_OK : RL_ERR_IO;
+    const int saved = errno;
     free(b.p);
+    errno = saved;
     return st;
 }
 
@@ -282,55 +266,37 @@ static int parse(rbuf_t *b, qtab_t *q)
     return RL_OK;
 }
 
-int qtab_load(const char *path, qtab_t *q)
+int qtab_parse(const uint8_t *buf, size_t n, qtab_t *q)
 {
     memset(q, 0, sizeof *q);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return RL_ERR_IO;
-    uint8_t *buf = NULL;
-    size_t n = 0, cap = 0;
-    int st = RL_OK;
-    for (;;) {
-        if (n == cap) {
-            cap = cap ? cap * 2 : 65536;
-            if (cap > QTAB_MAX_BYTES) {
-                st = RL_ERR_LIMIT;
-                break;
-            }
-            uint8_t *p = realloc(buf, cap);
-            if (!p) {
-                st = RL_ERR_NOMEM;
-                break;
-            }
-            buf = p;
-        }
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
-        if (got == 0) {
-            if (ferror(f))
-                st = RL_ERR_IO;
-            break;
-        }
-    }
-    fclose(f);
+    if (n > QTAB_MAX_BYTES)
+        return RL_ERR_LIMIT;
+    rbuf_t b = {buf, n, 0, 0};
+    int st = parse(&b, q);
+    /* A structurally complete file is then held to its checksum; a truncated or malformed
+     * one is reported as such (more useful than "checksum mismatch"). */
     if (st == RL_OK) {
-        rbuf_t b = {buf, n, 0, 0};
-        st = parse(&b, q);
-        /* A structurally complete file is then held to its checksum; a truncated or
-         * malformed one is reported as such (more useful than "checksum mismatch"). */
-        if (st == RL_OK) {
-            uint32_t stored = (uint32_t)buf[n - 4] | (uint32_t)buf[n - 3] << 8 |
-                              (uint32_t)buf[n - 2] << 16 | (uint32_t)buf[n - 1] << 24;
-            if ((uint32_t)crc32(0L, buf, (uInt)(n - 4)) != stored)
-                st = RL_ERR_CHECKSUM;
-        }
+        uint32_t stored = (uint32_t)buf[n - 4] | (uint32_t)buf[n - 3] << 8 |
+                          (uint32_t)buf[n - 2] << 16 | (uint32_t)buf[n - 1] << 24;
+        if ((uint32_t)crc32(0L, buf, (uInt)(n - 4)) != stored)
+            st = RL_ERR_CHECKSUM;
     }
-    free(buf);
     if (st != RL_OK) {
         qtab_free(q);
         memset(q, 0, sizeof *q);
     }
+    return st;
+}
+
+int qtab_load(const char *path, qtab_t *q)
+{
+    memset(q, 0, sizeof *q);
+    uint8_t *buf;
+    size_t n;
+    if (io_read_file(path, QTAB_MAX_BYTES, &buf, &n) != 0)
+        return errno == EFBIG ? RL_ERR_LIMIT : errno == ENOMEM ? RL_ERR_NOMEM : RL_ERR_IO;
+    const int st = qtab_parse(buf, n, q);
+    free(buf);
     return st;
 }
 
@@ -360,4 +326,21 @@ void qtab_values(const qtab_t *q, int agent, const double *x, double *values)
     if (g->normalised)
         for (int a = 0; a < na; a++)
             values[a] /= total;
+}
+
+int qtab_check_weights(const qtab_t *q, char *why, size_t n)
+{
+    for (int a = 0; a < q->nagents; a++) {
+        const size_t nw = (size_t)q->agent[a].nactions * (size_t)q->grid.nfeatures;
+        for (size_t i = 0; i < nw; i++) {
+            const double w = q->w[a][i];
+            if (isfinite(w) && fabs(w) <= QTAB_MAX_WEIGHT)
+                continue;
+            snprintf(why, n, "agent %d action %zu feature %zu: weight %g; wants a finite number "
+                     "within +-%g", a, i / (size_t)q->grid.nfeatures,
+                     i % (size_t)q->grid.nfeatures, w, QTAB_MAX_WEIGHT);
+            return RL_ERR_FORMAT;
+        }
+    }
+    return RL_OK;
 }

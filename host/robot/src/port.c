@@ -1,4 +1,5 @@
 #define _DEFAULT_SOURCE /* cfmakeraw, B230400 */
+#include "cli/io.h"
 #include "robot/port.h"
 
 #include <errno.h>
@@ -11,12 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
-int64_t robot_now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
+int64_t robot_now_us(void) { return io_now_us(); }
 
 static speed_t baud_code(int baud)
 {

@@ -4,7 +4,6 @@
 #include <getopt.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -16,6 +15,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli/io.h"
 #include "cli/cli.h"
 #include "track/track.h"
 #include "track/track_sim.h"
@@ -53,10 +53,7 @@ const char *USAGE =
     "With --calib self or intrinsics, colours are sampled from the still frame too (as\n"
     "drl-track --sample-colours) whenever the preset's colours are not the defaults.\n";
 
-double secs_since(std::chrono::steady_clock::time_point t0)
-{
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+double secs_since(double t0) { return io_now() - t0; }
 
 long integer(const char *opt, const char *s, long lo, long hi)
 {
@@ -70,6 +67,7 @@ long integer(const char *opt, const char *s, long lo, long hi)
 
 int main(int argc, char **argv)
 {
+    io_init("drl-track-bench");
     int frames = 200, passes = 5;
     long seed = 7;
     std::string preset = "default", calib = "exact";
@@ -148,7 +146,7 @@ int main(int argc, char **argv)
                                  nullptr, nullptr, 0};
         track_calib_report_t rep;
         std::string why;
-        auto t0 = std::chrono::steady_clock::now();
+        auto t0 = io_now();
         if (track_calibrate_field(still, co, &base, &rep, &why) != TRACK_OK) {
             std::fprintf(stderr, "%s: calibration failed: %s\n", PROG, why.c_str());
             return 1;
@@ -203,7 +201,7 @@ int main(int argc, char **argv)
     }
     for (auto &m : imgs)
         m.create(cc.height, cc.width, CV_8UC3);
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = io_now();
     for (int i = 0; i < frames; i++)
         camera_render(cam, &scenes[(size_t)i], (uint64_t)i, imgs[(size_t)i].data,
                       imgs[(size_t)i].step);
@@ -219,7 +217,7 @@ int main(int argc, char **argv)
         *total = 0;
         *best = 1e30;
         for (int p = 0; p < passes; p++) {
-            const auto start = std::chrono::steady_clock::now();
+            const auto start = io_now();
             for (int i = 0; i < frames; i++)
                 one_frame((size_t)i);
             const double dt = secs_since(start);

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "cli/io.h"
 #include "cli/cli.h"
 #include "drl_channels.h"
 #include "track/track.h"
@@ -366,6 +366,7 @@ private:
 
 int main(int argc, char **argv)
 {
+    io_init("drl-track");
     std::string config_path, calibrate_out, device, video, image, image_channel = DRL_CHANNEL_IMAGE;
     std::string track_channel = DRL_CHANNEL_TRACK, lcm_in, lcm_out, images_dir, intrinsics_path;
     std::string csv_path, check_config, png_out, out_path, intr_out;
@@ -763,8 +764,9 @@ int main(int argc, char **argv)
                                                                                 : image.substr(0, dot)) +
                       "_check.png";
         }
-        if (!cv::imwrite(png_out, pic))
-            return die("cannot write " + png_out);
+        std::vector<uint8_t> png;
+        if (!cv::imencode(".png", pic, png) || io_write_file(png_out.c_str(), png.data(), png.size()))
+            return die("cannot write " + png_out + ": " + std::strerror(errno));
         std::printf("check: %d field points (border and centre line samples) off their lines by "
                     "%.2f mm RMS, max %.2f mm; robot %s; ball %s; wrote %s\n",
                     rep.samples, rep.rms_mm, rep.max_mm,
@@ -820,7 +822,7 @@ int main(int argc, char **argv)
     track_tracker_t tracker(cfg);
     track_runner_t runner(&tracker, lout, track_channel.c_str());
     track_result_t res;
-    auto t0 = std::chrono::steady_clock::now();
+    const double t0 = io_now();
     int64_t last_malformed = 0;
     auto report_malformed = [&]() {
         if (runner.counts().malformed != last_malformed && !quiet)
@@ -895,7 +897,7 @@ int main(int argc, char **argv)
             seq++;
         }
     }
-    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double secs = io_now() - t0;
     const track_counts_t &c = runner.counts();
     if (!quiet) {
         double n = c.processed > 0 ? (double)c.processed : 1.0;
@@ -906,8 +908,8 @@ int main(int argc, char **argv)
                      (long long)c.malformed, (long long)c.dropped, 100.0 * c.robot_seen / n,
                      100.0 * c.ball_seen / n);
     }
-    if (csv && std::fclose(csv) != 0)
-        return die("error writing " + csv_path);
+    if (csv && io_close(csv) != 0)
+        return die("writing " + csv_path + " failed: " + std::strerror(errno));
     if (lout && lout != lin)
         lcm_destroy(lout);
     if (lin)

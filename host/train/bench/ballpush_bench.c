@@ -8,17 +8,11 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "cli/io.h"
 #include "cli/cli.h"
 #include "problem.h"
 #include "sim/ballpush.h"
 #include "sim/rng.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static const char USAGE[] =
     "usage: ballpush_bench [--steps N] [--seed N]   (or: ballpush_bench [STEPS [SEED]])\n"
@@ -79,7 +73,7 @@ int main(int argc, char **argv)
 
     long episodes = 0, goals = 0;
     uint64_t hash = 14695981039346656037ull; /* FNV-1a */
-    double t0 = now();
+    double t0 = io_now();
     env.ops->reset(env.self, &rng);
     for (long k = 0; k < steps; k++) {
         double cmd[BALLPUSH_NCMD];
@@ -98,7 +92,7 @@ int main(int argc, char **argv)
             env.ops->reset(env.self, &rng);
         }
     }
-    double secs = now() - t0;
+    double secs = io_now() - t0;
     printf("ballpush-sim: %.0f control steps/s per core (%ld steps, %d physics sub-steps each, "
            "%.3f s; %ld episodes ended, %ld random-action goals, hash %016llx)\n",
            steps / secs, steps, p->substeps, secs, episodes, goals, (unsigned long long)hash);

@@ -97,7 +97,9 @@ void cli_usage_error(const char *prog, const char *usage, const char *fmt, ...)
 /* ---------------------------------------------------------------- progress
  * One line that updates in place on a terminal (carriage return, at most 5 times a second),
  * or plain lines every `period` seconds when stderr is not a terminal (a log file, CI).
- * The period is 10 s unless DRL_PROGRESS_S sets it (seconds, > 0). */
+ * The period is 10 s unless DRL_PROGRESS_S sets it (seconds, 0.001..1e6); a value that is
+ * not such a number ("abc", "-1", "nan", "0") is a usage error: cli_progress_init prints
+ * "PROG: DRL_PROGRESS_S V: why; wants ..." and exits 2. */
 typedef struct {
     const char *prog;
     int enabled;

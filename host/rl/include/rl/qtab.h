@@ -50,6 +50,16 @@ int qtab_save(const char *path, const qtab_t *q);
 /* Reads and validates a file. On any error (RL_ERR_IO, RL_ERR_FORMAT, RL_ERR_TRUNCATED,
  * RL_ERR_CHECKSUM, RL_ERR_LIMIT) *q is left zeroed with nothing allocated. */
 int qtab_load(const char *path, qtab_t *q);
+/* The same checks on a file's n bytes already in memory (qtab_load reads the file and calls
+ * this; the fuzz harness calls it directly). */
+int qtab_parse(const uint8_t *buf, size_t n, qtab_t *q);
+
+/* Every weight finite and |w| <= QTAB_MAX_WEIGHT? Returns RL_OK, or RL_ERR_FORMAT with the
+ * first bad one named in why ("agent 1 action 3 feature 17: weight nan; wants a finite
+ * number within +-1e+06"). A training that diverged writes such a file; drl-eval and
+ * drl-export refuse it here rather than score or export it. */
+#define QTAB_MAX_WEIGHT 1e6
+int qtab_check_weights(const qtab_t *q, char *why, size_t n);
 
 /* Frees the weights. */
 void qtab_free(qtab_t *q);
