@@ -2,6 +2,7 @@
  * parallel, and writes LCM logs, float policy files and a summary. */
 #include <errno.h>
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,6 +21,7 @@
 #include "train_coord.h"
 #include "train_settings.h"
 #include "train_log.h"
+#include "train_resume.h"
 #include "train_stats.h"
 
 
@@ -46,6 +48,11 @@ static void usage(FILE *f)
             "                         DIR/manifest.json (command, configuration and its hash,\n"
             "                         versions, per-run results); refused if not empty\n"
             "  --overwrite            replace the experiment in a non-empty --out folder\n"
+            "  --resume DIR           finish the experiment in folder DIR that was killed or\n"
+            "                         interrupted: its finished runs are kept, the others\n"
+            "                         trained, with the options its manifest recorded (only\n"
+            "                         --jobs and --quiet may be given with it); the records and\n"
+            "                         policies are those of an uninterrupted training\n"
             "  --log FILE             LCM log to write (replaced; a missing directory is created);\n"
             "                         without --out the manifest goes beside it as FILE's name\n"
             "                         with .manifest.json\n"
@@ -75,6 +82,8 @@ static void usage(FILE *f)
             "                                    exit without training or writing anything\n"
             "  -h, --help                        this text\n"
             "\n"
+            "SIGINT and SIGTERM end a training with its manifest's status \"interrupted\" and\n"
+            "the runs finished so far kept (--resume finishes it).\n"
             "Options that do not apply are refused: --tau0/--dec with epsilon-greedy exploration,\n"
             "--epsilon/--epsilon-decay with softmax, a problem's own options on another problem.\n"
             "Progress: one updating line on a terminal; a plain line every DRL_PROGRESS_S seconds\n"
@@ -133,7 +142,7 @@ static const char *const generic_value_opts[] = {
     "problem", "scheme", "preset", "log", "policy-dir", "out", "runs", "episodes", "seed", "jobs",
     "alpha", "lambda", "gamma", "epsilon", "epsilon-decay", "tau0", "dec", "explore", "trace",
     "double-trace", "trace-features", "rbf-value", "terminal-bootstrap", "max-steps", "giveup",
-    NULL};
+    "resume", NULL};
 enum { OPT_HELP = 'h', OPT_QUIET = 1000, OPT_DRY_RUN, OPT_OVERWRITE, OPT_VALUE_BASE = 1100 };
 #define MAX_LONGOPTS 96
 
@@ -227,10 +236,112 @@ static void show_progress(cli_progress_t *pr, run_pool_t *pool, const train_conf
                  total_episodes, g.recent_return, 100.0 * g.recent_goals, g.recent);
 }
 
+/* ---------------------------------------------------------------- interruption */
+
+/* The signal that asked the training to end (0: none). The main loop looks at it between
+ * waits (at most 200 ms apart); the manifest is marked there, not in the handler. */
+static volatile sig_atomic_t g_stop;
+/* What an interrupted exit leaves reachable (its workers are still running). */
+static run_pool_t *g_pool;
+
+static void on_stop_signal(int sig) { g_stop = sig; }
+
+static void catch_stop_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    /* A second Ctrl-C while the manifest is being marked ends the program at once. */
+    sa.sa_flags = SA_RESTART | SA_RESETHAND;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+static int train_main(int argc, char **argv, const char *resume_dir, int rec_argc,
+                      char **rec_argv);
+
+/* drl-train --resume DIR [--jobs N] [--quiet]: the experiment's recorded command, run again
+ * on the folder with its finished runs kept. */
+static int resume_main(const char *dir, const char *jobs, int quiet)
+{
+    char err[4400];
+    if (!io_is_dir(dir)) {
+        fprintf(stderr, "drl-train: --resume %s: %s\n", dir,
+                access(dir, F_OK) == 0 ? "not a folder" : "no such experiment folder");
+        return 2;
+    }
+    /* Locked before its manifest is read: a training still writing it is refused here. */
+    if (resume_lock_dir(dir, err, sizeof err) < 0) {
+        fprintf(stderr, "drl-train: --resume: %s\n", err);
+        return 2;
+    }
+    char manifest_path[4200];
+    snprintf(manifest_path, sizeof manifest_path, "%s/%s", dir, MANIFEST_NAME);
+    if (access(manifest_path, F_OK) != 0) {
+        fprintf(stderr, "drl-train: --resume %s: no %s there (not a drl-train --out "
+                "experiment folder)\n", dir, MANIFEST_NAME);
+        return 2;
+    }
+    char **rec, status[32];
+    const int n = resume_read_command(manifest_path, &rec, status, sizeof status, err,
+                                      sizeof err);
+    if (n < 0) {
+        fprintf(stderr, "drl-train: --resume: %s\n", err);
+        return 2;
+    }
+    if (!strcmp(status, "complete")) {
+        fprintf(stderr, "drl-train: --resume %s: the experiment is complete; nothing to "
+                "resume\n", dir);
+        free(rec);
+        return 2;
+    }
+    if (strcmp(status, "running") && strcmp(status, "interrupted") && strcmp(status, "failed")) {
+        fprintf(stderr, "drl-train: --resume %s: %s: unknown status '%s'\n", dir,
+                manifest_path, status);
+        free(rec);
+        return 2;
+    }
+    /* The recorded options (less --overwrite, which a resume must not act on), then the
+     * resume's own --jobs and --quiet, which change nothing that is learned. */
+    static char **argv2; /* static: reachable at any exit */
+    argv2 = calloc((size_t)n + 5, sizeof *argv2);
+    if (!argv2) {
+        fprintf(stderr, "drl-train: out of memory\n");
+        return 1;
+    }
+    int m = 0;
+    for (int i = 0; i < n; i++)
+        if (strcmp(rec[i], "--overwrite"))
+            argv2[m++] = rec[i];
+    static char jobs_opt[] = "--jobs", quiet_opt[] = "--quiet";
+    if (jobs) {
+        argv2[m++] = jobs_opt;
+        argv2[m++] = (char *)jobs;
+    }
+    if (quiet)
+        argv2[m++] = quiet_opt;
+    argv2[m] = NULL;
+    const int rc = train_main(m, argv2, dir, n, rec);
+    free(argv2);
+    free(rec);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     io_init("drl-train");
+    return train_main(argc, argv, NULL, argc, argv);
+}
+
+/* The training: argv the command line (in a resume, the recorded one with the resume's own
+ * options; rec_argv is what the manifest records). */
+static int train_main(int argc, char **argv, const char *resume_dir, int rec_argc,
+                      char **rec_argv)
+{
     const char *problem_name = NULL, *scheme = NULL, *preset = "paper";
+    const char *resume_arg = NULL;
+    int preset_given = 0;
     struct option longopts[MAX_LONGOPTS];
     const char *names[MAX_LONGOPTS];
     build_longopts(longopts, names);
@@ -247,6 +358,7 @@ int main(int argc, char **argv)
     }
     cli_t cli = {0};
     opterr = 0;
+    optind = 0; /* a resume parses a second command line */
     int c;
     while ((c = getopt_long(argc, argv, ":h", longopts, NULL)) != -1) {
         if (c == OPT_HELP) {
@@ -262,7 +374,8 @@ int main(int argc, char **argv)
             const char *nm = names[c - OPT_VALUE_BASE];
             if (!strcmp(nm, "problem")) problem_name = optarg;
             else if (!strcmp(nm, "scheme")) scheme = optarg;
-            else if (!strcmp(nm, "preset")) preset = optarg;
+            else if (!strcmp(nm, "preset")) preset = optarg, preset_given = 1;
+            else if (!strcmp(nm, "resume")) resume_arg = optarg;
             else {
                 set_name[nset] = nm;
                 set_value[nset++] = optarg;
@@ -276,6 +389,39 @@ int main(int argc, char **argv)
     if (optind < argc) {
         fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", PROG, argv[optind]);
         return 2;
+    }
+    if (resume_arg && resume_dir) {
+        fprintf(stderr, "drl-train: --resume %s: its manifest's command holds --resume\n",
+                resume_dir);
+        return 2;
+    }
+    if (resume_arg) {
+        /* Everything that is learned comes from the manifest: only what does not change the
+         * results goes with --resume. */
+        const char *jobs = NULL, *other = problem_name ? "--problem" : scheme ? "--scheme"
+                                          : preset_given ? "--preset" : dry_run ? "--dry-run"
+                                          : cli.overwrite ? "--overwrite" : NULL;
+        for (int i = 0; i < nset && !other; i++) {
+            if (!strcmp(set_name[i], "jobs"))
+                jobs = set_value[i];
+            else
+                other = set_name[i];
+        }
+        if (other) {
+            fprintf(stderr, "drl-train: --resume takes the experiment's options from its "
+                    "manifest; %s%s does not go with it (only --jobs and --quiet do)\n",
+                    other[0] == '-' ? "" : "--", other);
+            return 2;
+        }
+        if (jobs) {
+            long j;
+            snprintf(g_optname, sizeof g_optname, "--jobs");
+            if (parse_long(jobs, 1, 4096, &j))
+                return 2;
+        }
+        free(set_name);
+        free(set_value);
+        return resume_main(resume_arg, jobs, cli.quiet);
     }
     if (!problem_name || !scheme) {
         fprintf(stderr, "drl-train: --problem and --scheme are required (see --help)\n");
@@ -333,6 +479,17 @@ int main(int argc, char **argv)
         }
     }
     char out_log[4096], out_pol[4096], manifest_path[4096];
+    if (resume_dir) {
+        if (cli.log || cli.policy_dir || !cli.out) {
+            fprintf(stderr, "drl-train: --resume %s: only an experiment whose log and "
+                    "policies are in its --out folder can be resumed (its command gave "
+                    "%s)\n", resume_dir, cli.log ? "--log" : cli.policy_dir ? "--policy-dir"
+                                                                      : "no --out");
+            return 2;
+        }
+        /* The folder as named now (the recorded --out may be relative to another cwd). */
+        cli.out = resume_dir;
+    }
     if (cli.out) {
         snprintf(out_log, sizeof out_log, "%s/train.lcmlog", cli.out);
         snprintf(out_pol, sizeof out_pol, "%s/policies", cli.out);
@@ -365,7 +522,7 @@ int main(int argc, char **argv)
         print_config(&cfg, cli.log, policy_dir);
         return 0;
     }
-    if (cli.out) {
+    if (cli.out && !resume_dir) {
         char perr[4200];
         if (manifest_prepare_dir(cli.out, cli.overwrite, perr, sizeof perr) != 0) {
             fprintf(stderr, "drl-train: --out: %s\n", perr);
@@ -375,32 +532,65 @@ int main(int argc, char **argv)
     if (cli_output_file(PROG, "--log", cli.log) != 0 ||
         cli_make_dir(PROG, "--policy-dir", policy_dir) != 0)
         return 1;
-    train_log_t *log = train_log_open(cli.log);
+    int E = cfg.exp.episodes;
+    int jobs = cfg.jobs < cfg.runs ? cfg.jobs : cfg.runs;
+    double t0 = cli_now();
+    run_pool_t *pool;
+    int pst = run_pool_create(&pool, prob, &cfg, policy_dir, jobs);
+    if (pst != RL_OK) {
+        fprintf(stderr, "drl-train: cannot start %d runs x %d episodes: out of memory\n",
+                cfg.runs, E);
+        return 1;
+    }
+    g_pool = pool;
+    /* A resume: the runs the manifest lists as finished come back from the log (cut after
+     * them), the rest are trained and appended. */
+    int kept = 0;
+    long kept_events = -1;
+    static uint8_t *old_manifest; /* static: reachable at any exit */
+    if (resume_dir) {
+        char rerr[4600], hash[17];
+        size_t len;
+        manifest_config_hash(&cfg, &mopts, hash);
+        if (io_read_file(manifest_path, 0, &old_manifest, &len) != 0) {
+            fprintf(stderr, "drl-train: --resume: cannot read %s: %s\n", manifest_path,
+                    strerror(errno));
+            return 1;
+        }
+        kept = resume_finished_runs(manifest_path, policy_dir, &cfg, hash, rerr, sizeof rerr);
+        if (kept < 0 ||
+            resume_restore_runs(cli.log, &cfg, pool, kept, &kept_events, rerr, sizeof rerr)) {
+            fprintf(stderr, "drl-train: --resume: %s\n", rerr);
+            return 1;
+        }
+        resume_remove_temporaries(cli.out);
+        resume_remove_temporaries(policy_dir);
+        fprintf(stderr, "drl-train: resuming %s: %d of %d runs kept\n", cli.out, kept,
+                cfg.runs);
+    }
+    train_log_t *log = train_log_open(cli.log, kept_events);
     if (!log) {
         fprintf(stderr, "drl-train: cannot open log %s for writing: %s\n", cli.log,
                 strerror(errno));
         return 1;
     }
-    int njobs = cfg.jobs < cfg.runs ? cfg.jobs : cfg.runs;
-    manifest_t *man = manifest_begin(manifest_path, &cfg, &mopts, argc, argv, cli.log,
-                                     policy_dir, njobs);
-    if (!man) {
+    manifest_t *man = manifest_begin(manifest_path, &cfg, &mopts, rec_argc, rec_argv, cli.log,
+                                     policy_dir, jobs);
+    if (!man || (old_manifest && manifest_adopt_runs(man, (const char *)old_manifest, kept))) {
         fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
                 strerror(errno));
         return 1;
     }
+    free(old_manifest);
+    old_manifest = NULL;
     train_log_set_identity(log, manifest_id(man), manifest_hash(man));
     free(set_name);
     free(set_value);
-
-    int E = cfg.exp.episodes;
-    int jobs = cfg.jobs < cfg.runs ? cfg.jobs : cfg.runs;
-    double t0 = cli_now();
-    run_pool_t *pool;
-    int pst = run_pool_start(&pool, prob, &cfg, policy_dir, jobs);
+    catch_stop_signals();
+    pst = run_pool_run(pool, kept);
     if (pst != RL_OK) {
-        fprintf(stderr, "drl-train: cannot start %d runs x %d episodes: %s\n", cfg.runs, E,
-                pst == RL_ERR_NOMEM ? "out of memory" : "no worker thread");
+        fprintf(stderr, "drl-train: cannot start %d runs x %d episodes: no worker thread\n",
+                cfg.runs, E);
         return 1;
     }
     cli_progress_t pr;
@@ -413,7 +603,30 @@ int main(int argc, char **argv)
      * order for any --jobs (only the measured wall times and the wall-clock stamps differ). */
     int failed = 0;
     long total_episodes = (long)cfg.runs * E;
-    for (int written = 0; written < cfg.runs;) {
+    for (int written = kept; written < cfg.runs;) {
+        if (g_stop) {
+            /* The runs written so far stay (log and manifest agree on them); the ones in
+             * progress are lost and a --resume trains them again. */
+            const int sig = g_stop;
+            cli_progress_end(&pr);
+            const int lrc = train_log_close(log);
+            if (lrc != 0)
+                fprintf(stderr, "drl-train: writing %s failed: %s\n", cli.log,
+                        strerror(errno));
+            if (manifest_set_status(man, "interrupted") != 0) {
+                fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
+                        strerror(errno));
+                return 1;
+            }
+            manifest_free(man);
+            fprintf(stderr, "drl-train: interrupted by %s: %d of %d runs finished and kept; ",
+                    sig == SIGINT ? "SIGINT" : "SIGTERM", written, cfg.runs);
+            if (cli.out)
+                fprintf(stderr, "drl-train --resume %s finishes the experiment\n", cli.out);
+            else
+                fprintf(stderr, "it cannot be resumed (it was not given --out)\n");
+            return 128 + sig;
+        }
         const run_result_t *rr = run_pool_wait(pool, written, 200);
         if (!rr) {
             show_progress(&pr, pool, &cfg, total_episodes, 0);
@@ -448,7 +661,7 @@ int main(int argc, char **argv)
     /* Summary: the paper's index and the joint-goal return, averaged over runs. */
     double *curve = calloc((size_t)E, sizeof(double));
     double *joint = calloc((size_t)E, sizeof(double));
-    long steps = 0;
+    long steps = 0, steps_here = 0; /* steps_here: of the runs trained by this process */
     double cpu = 0.0;
     for (int r = 0; r < cfg.runs; r++) {
         const run_result_t *rr = run_pool_result(pool, r);
@@ -457,6 +670,8 @@ int main(int argc, char **argv)
             joint[e] += rr->rec[e].global_return / cfg.runs;
         }
         steps += rr->env_steps;
+        if (r >= kept)
+            steps_here += rr->env_steps;
         cpu += rr->cpu_s;
     }
     long cells = 0;
@@ -486,7 +701,8 @@ int main(int argc, char **argv)
     printf("  Q memory cells: %ld\n", cells);
     if (train_coord_cells(&cfg))
         printf("  coordination memory cells: %ld (lenient temperatures)\n", train_coord_cells(&cfg));
-    printf("  environment steps: %ld (%.0f steps/s per core)\n", steps, cpu > 0 ? steps / cpu : 0.0);
+    printf("  environment steps: %ld (%.0f steps/s per core)\n", steps,
+           cpu > 0 ? steps_here / cpu : 0.0);
     printf("  wall time: %.2f s on %d threads; log %s, policies in %s/\n", wall, jobs, cli.log,
            policy_dir);
     if (manifest_finish(man, stats_window_mean(curve, E, cfg.final_window),

@@ -8,16 +8,21 @@
 
 #include "cli/io.h"
 
-int event_out_open(event_out_t *out, const char *path)
+int event_out_open(event_out_t *out, const char *path) { return event_out_open_mode(out, path, -1); }
+
+int event_out_open_mode(event_out_t *out, const char *path, long append_after)
 {
     memset(out, 0, sizeof *out);
     errno = 0;
-    out->ev = lcm_eventlog_create(path, "w");
+    out->ev = lcm_eventlog_create(path, append_after >= 0 ? "a" : "w");
     if (!out->ev) {
         if (!errno)
             errno = EIO;
         return -1;
     }
+    /* The events appended go on numbering after the ones kept, as if never interrupted. */
+    if (append_after > 0)
+        out->ev->eventcount = append_after;
     return 0;
 }
 

@@ -18,6 +18,10 @@ typedef int (*event_encode_t)(void *buf, int offset, int maxlen, const void *msg
 
 /* Opens path for writing (replacing it). Returns 0, or -1 with errno set. */
 int event_out_open(event_out_t *out, const char *path);
+/* The same with append_after < 0; with append_after >= 0, appends to the existing log at path
+ * (created if missing), which holds that many events: the new ones are numbered on from there
+ * (a resumed training). */
+int event_out_open_mode(event_out_t *out, const char *path, long append_after);
 
 /* Encodes msg (size bytes, from the type's encoded_size) and writes it on channel with the
  * given timestamp. Returns 0, or -1 with errno set. */

@@ -22,12 +22,12 @@ void train_log_set_identity(train_log_t *log, const char *experiment, const char
     snprintf(log->config_hash, sizeof log->config_hash, "%s", config_hash ? config_hash : "");
 }
 
-train_log_t *train_log_open(const char *path)
+train_log_t *train_log_open(const char *path, long append_after)
 {
     train_log_t *log = calloc(1, sizeof *log);
     if (!log)
         return NULL;
-    if (event_out_open(&log->out, path) != 0) {
+    if (event_out_open_mode(&log->out, path, append_after) != 0) {
         int saved = errno;
         free(log);
         errno = saved;

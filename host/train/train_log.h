@@ -9,8 +9,9 @@
 
 typedef struct train_log train_log_t;
 
-/* Opens path for writing (replacing it). Returns NULL and sets errno on failure. */
-train_log_t *train_log_open(const char *path);
+/* Opens path for writing: replacing it (append_after < 0), or adding to the end of a log that
+ * holds append_after events (a resumed training). Returns NULL and sets errno on failure. */
+train_log_t *train_log_open(const char *path, long append_after);
 
 /* The named parameters every drl_run_t carries (and the configuration hash covers): fills up
  * to max names and values, returns how many there are. */

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -103,11 +104,21 @@ int resume_read_command(const char *manifest_path, char ***argv, char *status, s
 }
 
 int resume_finished_runs(const char *manifest_path, const char *policy_dir,
-                         const train_config_t *cfg, char *err, size_t nerr)
+                         const train_config_t *cfg, const char *config_hash, char *err,
+                         size_t nerr)
 {
     cJSON *root = read_manifest(manifest_path, err, nerr);
     if (!root)
         return -1;
+    const cJSON *h = cJSON_GetObjectItem(root, "config_hash");
+    if (!cJSON_IsString(h) || strcmp(h->valuestring, config_hash) != 0) {
+        snprintf(err, nerr, "%s: its configuration hash %s is not the one its command gives "
+                 "now (%s): the code changed what the options mean; train it again with "
+                 "--overwrite", manifest_path, cJSON_IsString(h) ? h->valuestring : "(none)",
+                 config_hash);
+        cJSON_Delete(root);
+        return -1;
+    }
     const cJSON *runs = cJSON_GetObjectItem(root, "run_results");
     int n = 0;
     for (;; n++) {
@@ -189,9 +200,43 @@ static int restore_event(const lcm_eventlog_event_t *ev, const train_config_t *c
     return 0; /* another channel: not drl-train's; kept */
 }
 
-int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_pool_t *pool,
-                        int n, char *err, size_t nerr)
+/* ".NAME.XXXXXX" where NAME ends in .qtab or is the manifest's. */
+static int is_temporary(const char *name)
 {
+    const size_t L = strlen(name);
+    if (name[0] != '.' || L < 8 || name[L - 7] != '.')
+        return 0;
+    const char *end = name + L - 7;
+    static const char *const kinds[] = {".qtab", "manifest.json"};
+    for (int i = 0; i < 2; i++) {
+        const size_t k = strlen(kinds[i]);
+        if ((size_t)(end - name) > k && !strncmp(end - k, kinds[i], k))
+            return 1;
+    }
+    return 0;
+}
+
+int resume_remove_temporaries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return 0;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        char p[4400];
+        if (is_temporary(e->d_name) &&
+            snprintf(p, sizeof p, "%s/%s", dir, e->d_name) < (int)sizeof p && unlink(p) == 0)
+            n++;
+    }
+    closedir(d);
+    return n;
+}
+
+int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_pool_t *pool,
+                        int n, long *events, char *err, size_t nerr)
+{
+    *events = 0;
     if (n == 0) {
         /* Nothing kept: the log starts again empty. */
         if (truncate(log_path, 0) != 0 && errno != ENOENT) {
@@ -206,7 +251,7 @@ int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_poo
         return -1;
     }
     int run = 0, episode = 0, rc = 0;
-    long end = 0;
+    long end = 0, kept = 0;
     char why[400] = "";
     lcm_eventlog_event_t *ev;
     while (run < n && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
@@ -215,6 +260,7 @@ int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_poo
         if (rc != 0)
             break;
         end = ftell(log->f);
+        kept++;
     }
     lcm_eventlog_destroy(log);
     if (rc == 0 && run < n)
@@ -227,5 +273,6 @@ int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_poo
         snprintf(err, nerr, "cannot cut %s after run %d: %s", log_path, n - 1, strerror(errno));
         return -1;
     }
+    *events = kept;
     return 0;
 }

@@ -34,16 +34,22 @@ int resume_read_command(const char *manifest_path, char ***argv, char *status, s
 
 /* How many runs, from run 0 on, the manifest lists as finished with their policy saved and
  * whose policy file exists (they are kept; the others are trained again). -1 with a message
- * in err if the manifest cannot be read. */
+ * in err if the manifest cannot be read or its configuration hash is not config_hash (the
+ * command now configures something else than it did: another code version). */
 int resume_finished_runs(const char *manifest_path, const char *policy_dir,
-                         const train_config_t *cfg, char *err, size_t nerr);
+                         const train_config_t *cfg, const char *config_hash, char *err,
+                         size_t nerr);
+
+/* Removes the temporary files a killed writer can leave (".NAME.XXXXXX" of an atomic write
+ * of a .qtab or of the manifest) in folder dir. Returns how many went. */
+int resume_remove_temporaries(const char *dir);
 
 /* Reads runs 0..n-1 back from the log at log_path into the pool's restored slots (episode
  * records, paper index, stamps, environment steps, wall time, seed), checking that each
  * run's records are complete and belong to this configuration (run number, seed, episode
- * count), and cuts the log after the n-th run record. Returns 0, or -1 with a message in err
- * (the log is left as it was). */
+ * count), and cuts the log after the n-th run record; *events is how many events it keeps.
+ * Returns 0, or -1 with a message in err (the log is left as it was). */
 int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_pool_t *pool,
-                        int n, char *err, size_t nerr);
+                        int n, long *events, char *err, size_t nerr);
 
 #endif
