@@ -209,6 +209,15 @@ static double sqrt_binomial(int k, int n)
 
 static const char *const PROG = "drl-eval";
 
+/* The policy files of --experiment, freed at exit (an error exit included). */
+static char **g_listed;
+static int g_nlisted;
+static void free_listed(void)
+{
+    manifest_free_policies(g_listed, g_nlisted);
+    g_listed = NULL;
+}
+
 int main(int argc, char **argv)
 {
     io_init("drl-eval");
@@ -278,17 +287,19 @@ int main(int argc, char **argv)
             fprintf(stderr, "drl-eval: give --experiment or policy files, not both\n");
             return 2;
         }
-        char **listed, merr[4200];
+        char merr[4200];
         int complete = 0;
-        int n = manifest_read_policies(experiment, &listed, &complete, merr, sizeof merr);
+        int n = manifest_read_policies(experiment, &g_listed, &complete, merr, sizeof merr);
         if (n < 0) {
             fprintf(stderr, "drl-eval: --experiment: %s\n", merr);
             return 1;
         }
+        g_nlisted = n;
+        atexit(free_listed); /* whichever way the program ends */
         if (!complete)
             fprintf(stderr, "drl-eval: %s: the experiment did not finish; choosing among its "
                             "%d finished run(s)\n", experiment, n);
-        files = (const char **)listed; /* kept to the end: the process exits with it */
+        files = (const char **)g_listed;
         nfiles = n;
     }
     if (!nfiles && !random_scheme) {
@@ -315,13 +326,20 @@ int main(int argc, char **argv)
     for (int i = 0; i < nfiles; i++) {
         int st = qtab_load(files[i], &q[i]);
         if (st) {
-            fprintf(stderr, "drl-eval: %s: %s%s%s\n", files[i], rl_status_str(st),
-                    st == RL_ERR_IO ? ": " : "", st == RL_ERR_IO ? strerror(errno) : "");
+            if (st == RL_ERR_IO)
+                fprintf(stderr, "drl-eval: cannot read %s: %s\n", files[i], strerror(errno));
+            else
+                fprintf(stderr, "drl-eval: %s: %s\n", files[i], rl_status_str(st));
             return 1;
         }
         if (strcmp(q[i].problem, prob->name) != 0) {
             fprintf(stderr, "drl-eval: %s is a %s policy, not %s\n", files[i], q[i].problem,
                     prob->name);
+            return 1;
+        }
+        char why[200];
+        if (qtab_check_weights(&q[i], why, sizeof why) != RL_OK) {
+            fprintf(stderr, "drl-eval: %s: %s\n", files[i], why);
             return 1;
         }
     }

@@ -649,6 +649,13 @@ int manifest_read_policies(const char *arg, char ***out, int *complete, char *er
     return k;
 }
 
+void manifest_free_policies(char **list, int n)
+{
+    for (int i = 0; list && i < n; i++)
+        free(list[i]);
+    free(list);
+}
+
 /* ---------------------------------------------------------------- drl-eval's summary */
 
 int eval_summary_json(const char *summary_path, const char *problem, const char *scheme,

@@ -84,6 +84,8 @@ void manifest_free(manifest_t *m);
  * folder. Returns the count (>= 1) and a malloc'd array of malloc'd strings in *out, or -1
  * with a message in err. *complete says whether the experiment finished. */
 int manifest_read_policies(const char *arg, char ***out, int *complete, char *err, size_t nerr);
+/* Frees what manifest_read_policies returned (n strings and the array; NULL is fine). */
+void manifest_free_policies(char **list, int n);
 
 /* drl-eval's result as JSON (path: the --summary file's name with .json for its extension):
  * problem, scheme, policy file (NULL for the random baseline), goals out of episodes, the

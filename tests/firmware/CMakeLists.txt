@@ -63,6 +63,17 @@ drl_add_program_test(test_firmware_export_cli SCRIPT export_cli.sh
                           ${CMAKE_BINARY_DIR}/tests/firmware_export
                      PROGRAMS drl-polgen drl-export drl-avrsim drl-flash LABELS firmware)
 
+# What drl-export and drl-eval refuse (bad weights, problem names, .pol inputs, outputs that are
+# inputs, --states lines); qtab_patch makes the bad .qtab files.
+add_executable(qtab_patch qtab_patch.c)
+target_link_libraries(qtab_patch PRIVATE drl_rl)
+set_target_properties(qtab_patch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+drl_add_program_test(test_firmware_export_refusals SCRIPT export_refusals.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests
+                          ${CMAKE_BINARY_DIR}/tests/firmware_export_refusals
+                     PROGRAMS drl-polgen drl-export drl-eval drl-train qtab_patch
+                     LABELS firmware TIMEOUT 60)
+
 # The robot emulator on its pseudo-terminal, driven by drl-flash and a bracket command.
 drl_add_program_test(test_firmware_emu_cli SCRIPT emu_cli.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests/firmware_emu

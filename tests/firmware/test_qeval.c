@@ -354,35 +354,86 @@ static void test_fast_same_actions(void **state)
     check_fast("mcar-drl", 0, 0);
 }
 
-/* The state files drl-export --states and drl-flash --bench-states read: a header, a comment
- * and a short line are skipped; blanks and commas both separate; a directory is unreadable. */
-static void test_read_states_file(void **state)
+/* Writes text to a temporary file; its name in path (a char[32] template). */
+static void states_file(char *path, const char *text)
 {
-    (void)state;
-    char path[] = "/tmp/drl-test-states-XXXXXX";
+    strcpy(path, "/tmp/drl-test-states-XXXXXX");
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     FILE *f = fdopen(fd, "w");
-    fputs("rho gamma phi v_w\n0.5 0.1 -0.2 0.05\n# comment\n1, 2,3 ,4\n\n7 8 9\n-1e-3\t2.5 0 1 99\n",
-          f);
+    fputs(text, f);
     fclose(f);
+}
+
+/* The state files drl-export --states and drl-flash --bench-states read: a first line of
+ * column names, comments and blank lines are skipped; blanks and commas both separate. */
+static void test_read_states_file(void **state)
+{
+    (void)state;
+    char path[32], why[200];
+    states_file(path, "rho gamma phi v_w\n0.5 0.1 -0.2 0.05\n# comment\n1, 2,3 ,4\n\n"
+                      "  # indented comment\n-1e-3\t2.5 0 1\r\n");
     float *s = NULL;
-    assert_int_equal(polx_read_states(path, 4, &s), 3);
+    assert_int_equal(polx_read_states(path, 4, &s, why, sizeof why), 3);
     const float want[12] = {0.5f, 0.1f, -0.2f, 0.05f, 1, 2, 3, 4, -1e-3f, 2.5f, 0, 1};
     for (int i = 0; i < 12; i++)
         assert_true(s[i] == want[i]);
     free(s);
-    assert_int_equal(polx_read_states(path, 5, &s), 1); /* only the last line has 5 numbers */
-    assert_true(s[4] == 99.0f);
-    free(s);
-    assert_int_equal(polx_read_states(path, 17, &s), -1);
-    assert_int_equal(polx_read_states("/tmp", 4, &s), -1);
+    /* The same file for a 5-D policy: line 2 is the first with 4 numbers. */
+    assert_int_equal(polx_read_states(path, 5, &s, why, sizeof why), -1);
+    assert_string_equal(why, "line 2: 4 numbers; the policy's states have 5");
     assert_null(s);
+    assert_int_equal(polx_read_states(path, 17, &s, why, sizeof why), -1);
+    assert_int_equal(polx_read_states("/tmp", 4, &s, why, sizeof why), -1);
+    assert_string_equal(why, "Is a directory");
+    assert_null(s);
+    unlink(path);
+}
+
+/* Every line that is not a state is refused with its number: nan, inf, 1e400, a half number,
+ * a word among numbers, a count other than the policy's, column names after the first line. */
+static void test_read_states_strict(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *text, *why;
+    } cases[] = {
+        {"0 0 0 0\nnan 0 0 0\n", "line 2: nan is not a finite number in float's range"},
+        {"0 0 0 inf\n", "line 1: inf is not a finite number in float's range"},
+        {"0 0 0 -Infinity\n", "line 1: -Infinity is not a finite number in float's range"},
+        {"#\n0 1e400 0 0\n", "line 2: 1e400 is not a finite number in float's range"},
+        {"0 1e39 0 0\n", "line 1: 1e39 is not a finite number in float's range"},
+        {"0 0 0 0x\n", "line 1: '0x' is not a number"},
+        {"0 0 0 1.5abc\n", "line 1: '1.5abc' is not a number"},
+        {"\n\n0 0 0 0 0\n", "line 3: 5 numbers; the policy's states have 4"},
+        {"0 0 0\n", "line 1: 3 numbers; the policy's states have 4"},
+        {"0 0 rho 0\n", "line 1: a word among the numbers"},
+        {"0 0 0 0\nrho gamma phi v\n", "line 2: column names after the first line"},
+        {"# only a comment\n\n", "no states in it (one state a line, 4 numbers)"},
+        {"", "no states in it (one state a line, 4 numbers)"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char path[32], why[200] = "";
+        states_file(path, cases[i].text);
+        float *s = (float *)&why; /* must come back NULL */
+        assert_int_equal(polx_read_states(path, 4, &s, why, sizeof why), -1);
+        assert_null(s);
+        assert_string_equal(why, cases[i].why);
+        unlink(path);
+    }
+    /* 1e-320 underflows to 0 (not an error); 3.4e38 is within float's range. */
+    char path[32], why[200];
+    states_file(path, "1e-320 3.4e38 -0 +2\n");
+    float *s;
+    assert_int_equal(polx_read_states(path, 4, &s, why, sizeof why), 1);
+    assert_true(s[0] == 0.0f && s[1] == 3.4e38f && s[3] == 2.0f);
+    free(s);
     unlink(path);
 }
 
 DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_read_states_file),
+    cmocka_unit_test(test_read_states_strict),
     cmocka_unit_test(test_table_matches_libm),
     cmocka_unit_test(test_gauss_error),
     cmocka_unit_test(test_fix_from_f32),

@@ -9,7 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "../near.h"
 #include "rl/qtab.h"
@@ -171,6 +173,75 @@ static void test_bad_files_are_refused(void **state)
     free_policy(&p);
 }
 
+/* The saved file's bytes with the 16 bytes at off replaced by fill and the CRC made right
+ * again: a file a careless writer (not qtab_save) could make. */
+static int parse_with_name(long off, const char fill[16], qtab_t *back)
+{
+    long n = file_size(path);
+    uint8_t *b = malloc((size_t)n);
+    FILE *f = fopen(path, "rb");
+    assert_int_equal(fread(b, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    memcpy(b + off, fill, 16);
+    uint32_t crc = (uint32_t)crc32(0L, b, (uInt)(n - 4));
+    for (int k = 0; k < 4; k++)
+        b[n - 4 + k] = (uint8_t)(crc >> (8 * k));
+    int st = qtab_parse(b, (size_t)n, back);
+    free(b);
+    return st;
+}
+
+/* A name field without its terminating zero byte (16 x 'A') is a format error, not a name cut
+ * to 15 letters; a field with one is read as it is. */
+static void test_unterminated_names_are_refused(void **state)
+{
+    (void)state;
+    policy_t p;
+    save_policy(&p);
+    qtab_t back;
+    char a16[16], a15[16] = {0};
+    memset(a16, 'A', 16);
+    memset(a15, 'A', 15);
+    assert_int_equal(parse_with_name(12, a16, &back), RL_ERR_FORMAT);      /* problem */
+    assert_null(back.w[0]);
+    assert_int_equal(parse_with_name(28, a16, &back), RL_ERR_FORMAT);      /* scheme */
+    /* The first agent's name: after the header (60) and the two dimensions (52 + 36). */
+    assert_int_equal(parse_with_name(60 + 52 + 36, a16, &back), RL_ERR_FORMAT);
+    assert_int_equal(parse_with_name(12, a15, &back), RL_OK);
+    assert_string_equal(back.problem, "AAAAAAAAAAAAAAA");
+    qtab_free(&back);
+    free_policy(&p);
+}
+
+/* qtab_check_weights names the first weight that is not finite or beyond +-QTAB_MAX_WEIGHT. */
+static void test_weight_check(void **state)
+{
+    (void)state;
+    policy_t p;
+    save_policy(&p);
+    char why[200] = "";
+    assert_int_equal(qtab_check_weights(&p.q, why, sizeof why), RL_OK);
+    p.q.w[0][0] = (float)QTAB_MAX_WEIGHT; /* the bound itself is fine */
+    p.q.w[0][1] = (float)-QTAB_MAX_WEIGHT;
+    assert_int_equal(qtab_check_weights(&p.q, why, sizeof why), RL_OK);
+    p.q.w[1][2 * 6 - 1] = 3e38f; /* agent 1, action 1, feature 5 */
+    p.q.w[1][6 + 5] = 3e38f;
+    assert_int_equal(qtab_check_weights(&p.q, why, sizeof why), RL_ERR_FORMAT);
+    assert_string_equal(why, "agent 1 action 1 feature 5: weight 3e+38; wants a finite number "
+                             "within +-1e+06");
+    p.q.w[0][7] = NAN; /* agent 0, action 1, feature 1: comes first */
+    assert_int_equal(qtab_check_weights(&p.q, why, sizeof why), RL_ERR_FORMAT);
+    assert_string_equal(why, "agent 0 action 1 feature 1: weight nan; wants a finite number "
+                             "within +-1e+06");
+    p.q.w[0][7] = -INFINITY;
+    assert_int_equal(qtab_check_weights(&p.q, why, sizeof why), RL_ERR_FORMAT);
+    assert_string_equal(why, "agent 0 action 1 feature 1: weight -inf; wants a finite number "
+                             "within +-1e+06");
+    free_policy(&p);
+}
+
 DRL_TEST_MAIN(setup, teardown,
     cmocka_unit_test(test_round_trip_and_reference_values),
-    cmocka_unit_test(test_bad_files_are_refused))
+    cmocka_unit_test(test_bad_files_are_refused),
+    cmocka_unit_test(test_unterminated_names_are_refused),
+    cmocka_unit_test(test_weight_check))

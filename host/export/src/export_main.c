@@ -13,6 +13,7 @@
 #include "fw/store.h"
 #include "cli/cli.h"
 #include "sim/status.h"
+#include "problem.h"
 
 static void usage(FILE *f)
 {
@@ -65,9 +66,13 @@ int main(int argc, char **argv)
         {"c-source", required_argument, 0, 'c'}, {"min-agree", required_argument, 0, 'a'},
         {0, 0, 0, 0}};
     const char *me = "drl-export";
+    const char *quantise_opt = NULL; /* the last option that only applies to a .qtab input */
     int c;
     while ((c = cli_getopt_fn(me, usage, argc, argv, opts, NULL)) != -1) {
         int bad = 0;
+        for (int k = 0; opts[k].name; k++)
+            if (opts[k].val == c && c != 'c' && c != 'h')
+                quantise_opt = opts[k].name;
         switch (c) {
         case 's': states_path = optarg; break;
         case 'g': bad = cli_int(me, "--grid", optarg, 1, 1000, &per_dim); break;
@@ -95,11 +100,51 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    /* No output may be one of the inputs (or the other output): the policy would be lost. */
+    {
+        const char *ins[] = {in, states_path}, *in_names[] = {"the input policy", "--states"};
+        const char *outs[] = {outp, csrc}, *out_names[] = {"the output policy", "--c-source"};
+        for (int o = 0; o < 2; o++)
+            for (int i = 0; i < 2; i++)
+                if (outs[o] && ins[i] && (!strcmp(outs[o], ins[i]) || io_same_file(outs[o], ins[i]))) {
+                    fprintf(stderr, "drl-export: %s %s is %s: refused (it would be "
+                            "overwritten)\n", out_names[o], outs[o], in_names[i]);
+                    return 2;
+                }
+        if (outp && csrc && (!strcmp(outp, csrc) || io_same_file(outp, csrc))) {
+            fprintf(stderr, "drl-export: --c-source %s is the output policy too: refused\n",
+                    csrc);
+            return 2;
+        }
+    }
+    {
+        struct stat ist;
+        if (stat(in, &ist) == 0 && S_ISREG(ist.st_mode) && ist.st_size == 0) {
+            fprintf(stderr, "drl-export: %s is empty (0 bytes): not a policy\n", in);
+            return 1;
+        }
+    }
     {
         /* A .pol input: nothing to quantise, only checked and written out (make flash-isp). */
         uint8_t *raw;
         size_t rawlen;
         if (polx_read_file(in, &raw, &rawlen) == RL_OK && rawlen >= 4 && !memcmp(raw, "DPOL", 4)) {
+            free(raw);
+            if (outp) {
+                fprintf(stderr, "drl-export: %s is already a fixed-point policy (.pol): "
+                        "drl-export quantises a float policy (.qtab); to bake a .pol into a "
+                        "firmware image give --c-source OUT.c %s alone\n", in, in);
+                return 2;
+            }
+            if (quantise_opt) {
+                fprintf(stderr, "drl-export: --%s does not apply to a fixed-point policy (.pol) "
+                        "input: it is not quantised (only --c-source is)\n", quantise_opt);
+                return 2;
+            }
+            if (polx_read_file(in, &raw, &rawlen) != RL_OK) {
+                fprintf(stderr, "drl-export: cannot read %s\n", in);
+                return 1;
+            }
             qeval_policy_t p;
             int qs = qeval_open(&p, FW_ADDR_OF(raw), (uint32_t)rawlen);
             int bad = qs != QEVAL_OK;
@@ -121,12 +166,36 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-export: %s: %s\n", in, rl_status_str(st));
         return 1;
     }
+    char why[320];
+    if (!problem_find(q.problem)) {
+        fprintf(stderr, "drl-export: %s: unknown problem '%s' (have:", in, q.problem);
+        for (int i = 0; problem_list[i]; i++)
+            fprintf(stderr, " %s", problem_list[i]->name);
+        fprintf(stderr, ")\n");
+        qtab_free(&q);
+        return 1;
+    }
+    if (qtab_check_weights(&q, why, sizeof why) != RL_OK) {
+        fprintf(stderr, "drl-export: %s: %s\n", in, why);
+        qtab_free(&q);
+        return 1;
+    }
+    /* The states are read before anything is written: a bad line is an error up front. */
+    float *states = NULL;
+    long nstates = 0;
+    if (states_path &&
+        (nstates = polx_read_states(states_path, q.grid.ndims, &states, why, sizeof why)) < 0) {
+        fprintf(stderr, "drl-export: --states %s: %s\n", states_path, why);
+        qtab_free(&q);
+        return 2;
+    }
     long grid_states = 1;
     for (int d = 0; d < q.grid.ndims && grid_states <= POLX_MAX_GRID_STATES; d++)
         grid_states *= per_dim;
     if (grid_states > POLX_MAX_GRID_STATES) {
         fprintf(stderr, "drl-export: --grid %d: %d^%d states, over the %ld a comparison takes\n",
                 per_dim, per_dim, q.grid.ndims, POLX_MAX_GRID_STATES);
+        free(states);
         qtab_free(&q);
         return 2;
     }
@@ -148,6 +217,7 @@ int main(int argc, char **argv)
                 !(wmax > 0 && wmax < 1000)) {
                 fprintf(stderr, "drl-export: --drive %s: components must be in [0, %d) and WMAX "
                                 "in (0, 1000) rad/s\n", drive, q.ncmd);
+                free(states);
                 qtab_free(&q);
                 return 2;
             }
@@ -155,6 +225,7 @@ int main(int argc, char **argv)
         } else {
             fprintf(stderr, "drl-export: --drive \"%s\" is not none, vw, va, vw:V:W[:WMAX] or "
                             "va:V:W[:WMAX]\n", drive);
+            free(states);
             qtab_free(&q);
             return 2;
         }
@@ -165,6 +236,7 @@ int main(int argc, char **argv)
     st = polx_build(&q, &o, &pol, &len);
     if (st) {
         fprintf(stderr, "drl-export: %s: cannot quantise: %s\n", in, rl_status_str(st));
+        free(states);
         qtab_free(&q);
         return 1;
     }
@@ -183,6 +255,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "drl-export: --grid %d: %d^%d states, over the %ld a comparison takes\n",
                 per_dim, per_dim, q.grid.ndims, POLX_MAX_GRID_STATES);
         free(pol);
+        free(states);
         qtab_free(&q);
         return 2;
     }
@@ -199,17 +272,9 @@ int main(int argc, char **argv)
         free(s);
         report("random", &q, &r);
     }
-    if (states_path) {
-        n = polx_read_states(states_path, q.grid.ndims, &s);
-        if (n <= 0) {
-            fprintf(stderr, "drl-export: --states %s: %s\n", states_path,
-                    n < 0 ? "cannot read it" : "no line of states with the policy's dimensions");
-            rc = 1;
-        } else {
-            polx_compare(&q, pol, len, s, n, &r);
-            report("states", &q, &r);
-        }
-        free(s);
+    if (states) {
+        polx_compare(&q, pol, len, states, nstates, &r);
+        report("states", &q, &r);
     }
     if (outp && polx_write_file(outp, pol, len)) {
         fprintf(stderr, "drl-export: cannot write %s\n", outp);
@@ -220,6 +285,7 @@ int main(int argc, char **argv)
         rc = 1;
     }
     free(pol);
+    free(states);
     qtab_free(&q);
     return rc;
 }

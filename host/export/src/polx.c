@@ -4,6 +4,8 @@
 
 #include <errno.h>
 #include <math.h>
+#include <ctype.h>
+#include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,6 +76,10 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
     if (g->ndims < 1 || g->ndims > POL_MAX_DIMS || q->nagents < 1 || q->nagents > POL_MAX_AGENTS ||
         q->ncmd < 1 || q->ncmd > POL_MAX_CMD || g->nfeatures > (int)POL_MAX_FEATURES)
         return RL_ERR_LIMIT;
+    /* A NaN or huge weight has no fixed-point value (converting it to int16 is undefined). */
+    char why[160];
+    if (qtab_check_weights(q, why, sizeof why) != RL_OK)
+        return RL_ERR_FORMAT;
     double sum_bound = 1;
     size_t size = POL_HEADER_BYTES;
     for (int d = 0; d < g->ndims; d++) {
@@ -377,48 +383,147 @@ int polx_write_file(const char *path, const uint8_t *buf, size_t len)
     return io_write_file(path, buf, len) == 0 ? RL_OK : RL_ERR_IO;
 }
 
-long polx_read_states(const char *path, int nd, float **out)
+/* A column name of a header line: a word that is not a number (nan, inf are numbers). */
+static int is_name(const char *tok, size_t len)
 {
-    struct stat st;
-    *out = NULL;
-    if (nd < 1 || nd > 16)
-        return -1;
-    if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
-        return -1; /* a directory opens, but holds no states */
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return -1;
-    long cap = 1024, n = 0;
-    float *s = malloc((size_t)cap * (size_t)nd * sizeof(float));
-    char line[1024];
-    while (s && fgets(line, sizeof line, f)) {
-        char *p = line, *end;
-        float x[16];
-        int k = 0;
-        while (k < nd) {
-            double v = strtod(p, &end);
-            if (end == p)
-                break;
-            x[k++] = (float)v;
-            p = end;
-            while (*p == ',' || *p == ' ' || *p == '\t')
-                p++;
+    if (!len || !(isalpha((unsigned char)tok[0]) || tok[0] == '_'))
+        return 0;
+    for (size_t i = 0; i < len; i++)
+        if (!(isalnum((unsigned char)tok[i]) || tok[i] == '_'))
+            return 0;
+    char w[16];
+    snprintf(w, sizeof w, "%.*s", (int)(len < 15 ? len : 15), tok);
+    for (char *c = w; *c; c++)
+        *c = (char)tolower((unsigned char)*c);
+    return strcmp(w, "nan") && strcmp(w, "inf") && strcmp(w, "infinity");
+}
+
+/* One line's tokens (separated by blanks and commas): nd finite numbers into x, or a message
+ * in why. *header is set for a line of column names only. */
+static int parse_state_line(const char *line, int nd, float *x, int *header, char *why,
+                            size_t nwhy)
+{
+    const char *p = line;
+    int k = 0, names = 0, tokens = 0;
+    *header = 0;
+    for (;;) {
+        while (*p == ',' || *p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')
+            p++;
+        if (!*p)
+            break;
+        const char *t = p;
+        while (*p && *p != ',' && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n')
+            p++;
+        const size_t len = (size_t)(p - t);
+        tokens++;
+        if (is_name(t, len)) {
+            names++;
+            continue;
         }
-        if (k != nd)
-            continue; /* blank lines, comments, headers */
-        if (n == cap) {
-            cap *= 2;
-            float *ns = realloc(s, (size_t)cap * (size_t)nd * sizeof(float));
-            if (!ns)
-                break;
-            s = ns;
+        char tok[64];
+        snprintf(tok, sizeof tok, "%.*s", (int)(len < 63 ? len : 63), t);
+        char *end;
+        errno = 0;
+        const double v = strtod(tok, &end);
+        if (end == tok || *end) {
+            snprintf(why, nwhy, "'%s' is not a number", tok);
+            return -1;
         }
-        memcpy(s + n * nd, x, (size_t)nd * sizeof(float));
-        n++;
+        if (!isfinite(v) || fabs(v) > FLT_MAX) { /* an underflow to 0 is fine */
+            snprintf(why, nwhy, "%s is not a finite number in float's range", tok);
+            return -1;
+        }
+        if (k < 16)
+            x[k] = (float)v;
+        k++;
     }
-    fclose(f);
+    if (names && names == tokens) {
+        *header = 1;
+        return 0;
+    }
+    if (names) {
+        snprintf(why, nwhy, "a word among the numbers");
+        return -1;
+    }
+    if (k != nd) {
+        snprintf(why, nwhy, "%d number%s; the policy's states have %d", k, k == 1 ? "" : "s",
+                 nd);
+        return -1;
+    }
+    return 0;
+}
+
+long polx_read_states(const char *path, int nd, float **out, char *why, size_t nwhy)
+{
+    *out = NULL;
+    if (nd < 1 || nd > 16) {
+        snprintf(why, nwhy, "states of %d dimensions are not supported (1..16)", nd);
+        return -1;
+    }
+    uint8_t *text;
+    size_t len;
+    if (io_read_file(path, 0, &text, &len) != 0) {
+        snprintf(why, nwhy, "%s", strerror(errno));
+        return -1;
+    }
+    if (memchr(text, '\0', len)) {
+        snprintf(why, nwhy, "a NUL byte: not a text file");
+        free(text);
+        return -1;
+    }
+    long cap = 1024, n = 0, lineno = 0, content = 0;
+    float *s = malloc((size_t)cap * (size_t)nd * sizeof(float));
+    char *line = (char *)text;
+    while (s && line && *line) {
+        char *nl = strchr(line, '\n');
+        if (nl)
+            *nl = '\0';
+        lineno++;
+        const char *q = line;
+        while (*q == ' ' || *q == '\t' || *q == '\r')
+            q++;
+        int header = 0;
+        float x[16];
+        char lwhy[160];
+        if (*q && *q != '#') {
+            if (parse_state_line(q, nd, x, &header, lwhy, sizeof lwhy) != 0 ||
+                (header && content)) {
+                snprintf(why, nwhy, "line %ld: %s", lineno,
+                         header ? "column names after the first line" : lwhy);
+                free(s);
+                free(text);
+                return -1;
+            }
+            content++;
+            if (!header) {
+                if (n == cap) {
+                    cap *= 2;
+                    float *ns = realloc(s, (size_t)cap * (size_t)nd * sizeof(float));
+                    if (!ns) {
+                        free(s);
+                        s = NULL;
+                        break;
+                    }
+                    s = ns;
+                }
+                memcpy(s + n * nd, x, (size_t)nd * sizeof(float));
+                n++;
+            }
+        }
+        line = nl ? nl + 1 : NULL;
+    }
+    free(text);
+    if (!s) {
+        snprintf(why, nwhy, "out of memory");
+        return -1;
+    }
+    if (n == 0) {
+        snprintf(why, nwhy, "no states in it (one state a line, %d numbers)", nd);
+        free(s);
+        return -1;
+    }
     *out = s;
-    return s ? n : -1;
+    return n;
 }
 
 int polx_read_file(const char *path, uint8_t **buf, size_t *len)

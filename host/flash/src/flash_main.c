@@ -38,9 +38,10 @@ static int bench(robot_client_t *l, const uint8_t *pol, size_t len, long n, cons
     }
     float *states = NULL;
     long nstates = 0;
-    if (states_path && (nstates = polx_read_states(states_path, p.ndims, &states)) <= 0) {
-        fprintf(stderr, "drl-flash: --bench-states %s: %s\n", states_path,
-                nstates < 0 ? "cannot read it" : "no line with the policy's number of values");
+    char why[200];
+    if (states_path &&
+        (nstates = polx_read_states(states_path, p.ndims, &states, why, sizeof why)) < 0) {
+        fprintf(stderr, "drl-flash: --bench-states %s: %s\n", states_path, why);
         free(states);
         return 1;
     }

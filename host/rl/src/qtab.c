@@ -90,10 +90,13 @@ static double get_f64(rbuf_t *b)
     get(b, &v, 8);
     return v;
 }
-static void get_name(rbuf_t *b, char *dst)
+/* A 16-byte name field; 0 if it does not end in a zero byte (not a name this format writes). */
+static int get_name(rbuf_t *b, char *dst)
 {
     get(b, dst, 16);
+    const int ok = dst[15] == '\0';
     dst[15] = '\0';
+    return ok;
 }
 
 int qtab_from_scheme(qtab_t *q, const char *problem, const char *scheme_name,
@@ -200,13 +203,12 @@ static int parse(rbuf_t *b, qtab_t *q)
         return RL_ERR_FORMAT;
     if (get_u32(b) != QTAB_VERSION)
         return RL_ERR_FORMAT;
-    get_name(b, q->problem);
-    get_name(b, q->scheme);
+    const int names_ok = get_name(b, q->problem) & get_name(b, q->scheme);
     uint32_t ndims = get_u32(b), normalised = get_u32(b), ncmd = get_u32(b),
              nagents = get_u32(b);
     if (b->short_read)
         return RL_ERR_TRUNCATED;
-    if (ndims < 1 || ndims > RBF_MAX_DIMS || normalised > 1 || ncmd < 1 ||
+    if (!names_ok || ndims < 1 || ndims > RBF_MAX_DIMS || normalised > 1 || ncmd < 1 ||
         ncmd > ENV_MAX_CMD || nagents < 1 || nagents > RL_MAX_AGENTS)
         return RL_ERR_FORMAT;
     rbf_grid_init(&q->grid);
@@ -231,11 +233,11 @@ static int parse(rbuf_t *b, qtab_t *q)
     q->nagents = (int)nagents;
     for (uint32_t i = 0; i < nagents; i++) {
         rl_agent_spec_t *sp = &q->agent[i];
-        get_name(b, sp->name);
+        const int name_ok = get_name(b, sp->name);
         uint32_t na = get_u32(b), nc = get_u32(b);
         if (b->short_read)
             return RL_ERR_TRUNCATED;
-        if (na < 1 || na > RL_MAX_ACTIONS || nc < 1 || nc > ncmd)
+        if (!name_ok || na < 1 || na > RL_MAX_ACTIONS || nc < 1 || nc > ncmd)
             return RL_ERR_FORMAT;
         sp->nactions = (int)na;
         sp->ncomp = (int)nc;

@@ -47,11 +47,14 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
 #define POLX_MAX_GRID_STATES 10000000L
 long polx_grid_states(const qtab_t *q, int per_dim, float **out);
 
-/* States from a text file (tools/drl_states.py writes them): one state per line, nd numbers
- * (1..16) separated by blanks or commas; lines that do not start with nd numbers (blank lines,
- * comments, a header) are skipped. Returns the number of states (into a malloc'd *out), 0 if
- * no line had nd numbers, or -1 if the file cannot be read (a directory counts as unreadable). */
-long polx_read_states(const char *path, int nd, float **out);
+/* States from a text file (tools/drl_states.py writes them): one state per line, nd finite
+ * numbers (1..16 of them, each within float's range) separated by blanks or commas. Blank lines
+ * and comment lines (first non-blank character '#') are skipped, and so is a first line of
+ * column names (words only). Anything else is an error: a line with another count of numbers,
+ * nan, inf, 1e400, a token that is not wholly a number ("0x", "1.5abc"). Returns the number of
+ * states (>= 1, into a malloc'd *out), or -1 with the reason in why ("line 7: 5 numbers; the
+ * policy's states have 4", "no states in it", a directory: "Is a directory"). */
+long polx_read_states(const char *path, int nd, float **out, char *why, size_t nwhy);
 
 /* Random states, uniform over the same box, from a seeded generator (seed). */
 long polx_random_states(const qtab_t *q, long n, uint64_t seed, float **out);
