@@ -8,7 +8,8 @@
 #   make flash-isp POLICY=p.pol [ISP=usbasp ISP_PORT=usb]   bake the policy into slot 0 and
 #                                       write the whole image with avrdude (fuses unchanged:
 #                                       BOOTRST unprogrammed, boot lock bits open for SPM)
-#   make fuzz [FUZZ_TIME=300]           libFuzzer run of the frame parser (clang)
+#   make fuzz [FUZZ_TIME=300]           libFuzzer runs (clang): the frame parser, then
+#                                       tests/fuzz/run_fuzz.sh: policy checks, store, .qtab
 #   make firmware-bench                 cycles per decision in simavr (tools/bench.d/40-firmware.sh)
 #   make firmware-profile POLICY=p.pol STATES=s.txt [PROFILE_N=200]
 #                                       where those cycles go, by function and source line
@@ -50,12 +51,13 @@ flash-isp: build
 	avrdude -p m64 -c $(ISP) -P $(ISP_PORT) -U flash:w:$(FW_OUT)/atmega64-baked/drl-fw.hex:i
 
 FUZZ_TIME ?= 300
-#> fuzz                libFuzzer run of the frame parser [FUZZ_TIME=300]
+#> fuzz                libFuzzer runs: frame parser, policy checks, store, .qtab reader [FUZZ_TIME=300 each]
 fuzz: build
-	cmake --build $(BUILD) --target fuzz_proto_parser
+	cmake --build $(BUILD) --target fuzz_proto_parser fuzz_qeval_open fuzz_store fuzz_qtab
 	mkdir -p $(BUILD)/fuzz/corpus
 	$(BUILD)/bin/fuzz_proto_parser -max_total_time=$(FUZZ_TIME) -max_len=1024 \
 	    -print_final_stats=1 $(BUILD)/fuzz/corpus
+	bash tests/fuzz/run_fuzz.sh $(abspath $(BUILD))/bin $(BUILD)/fuzz/policies $(FUZZ_TIME)
 
 #> firmware-bench      cycles per decision in simavr (tools/bench.d/40-firmware.sh)
 firmware-bench: build firmware

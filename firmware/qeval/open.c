@@ -82,6 +82,15 @@ __attribute__((optimize("Os"))) qeval_status_t qeval_open(qeval_policy_t *p, fw_
         q.dim[d].ncores = n;
         q.dim[d].xshift = (int8_t)FW_RD8(base + off + 1u);
         q.dim[d].centre = base + off + POL_DIM_HEAD_BYTES;
+        if (off + POL_DIM_HEAD_BYTES + 12u * n > total - 4u)
+            return QEVAL_ERR_FORMAT;
+        /* Centres inside +-POL_X_LIMIT, as the evaluator's x - c (x saturated there) needs to
+         * fit int32: the exporter keeps them well inside; a file that does not is refused. */
+        for (uint8_t k = 0; k < n; k++) {
+            int32_t c = (int32_t)FW_RD32(q.dim[d].centre + 4u * k);
+            if (c >= (int32_t)POL_X_LIMIT || c <= -(int32_t)POL_X_LIMIT)
+                return QEVAL_ERR_FORMAT;
+        }
         off += POL_DIM_HEAD_BYTES + 12u * n;
         nf *= n;
     }

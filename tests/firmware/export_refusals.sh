@@ -39,7 +39,7 @@ expect 1 "inf.qtab: agent 0 action 0 feature 0: weight -inf" \
 # Problem names: only the problems that exist.
 "$TBIN/qtab_patch" p.qtab none.qtab problem nonesuch
 "$TBIN/qtab_patch" p.qtab aaa.qtab problem AAAAAAAAAAAAAAAA
-expect 1 "none.qtab: unknown problem 'nonesuch' (have: mcar3d ballpush dribbling)" \
+expect 1 "none.qtab: unknown problem 'nonesuch' (have: mcar3d ballpush dribbling tiny)" \
     "$BIN/drl-export" none.qtab o.pol
 expect 1 "unknown problem 'AAAAAAAAAAAAAAA'" "$BIN/drl-export" aaa.qtab o.pol
 

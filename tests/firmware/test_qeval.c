@@ -252,6 +252,36 @@ static void test_open_rejects_corruption(void **state)
     assert_int_equal(qeval_open(p, FW_ADDR_OF(f->pol), (uint32_t)f->len), QEVAL_ERR_LIMIT);
 }
 
+/* A centre at or beyond +-POL_X_LIMIT (CRC made right) is refused: the evaluator's x - c with x
+ * saturated at the limit would overflow int32 (a fuzzer found it: 1191187797 - -2^30). One just
+ * inside is accepted and evaluates. */
+static void test_open_rejects_centre_out_of_range(void **state)
+{
+    (void)state;
+    fixture_t f;
+    make(&f, "tiny", 0);
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    const size_t c0 = POL_HEADER_BYTES + POL_DIM_HEAD_BYTES; /* dimension 0, centre 0 */
+    const int32_t cases[] = {(int32_t)POL_X_LIMIT, -(int32_t)POL_X_LIMIT, 1191187797,
+                             INT32_MIN, (int32_t)POL_X_LIMIT - 1};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        memcpy(f.pol + c0, &cases[i], 4);
+        uint32_t crc = crc32_update(CRC32_INIT, f.pol, f.len - 4);
+        memcpy(f.pol + f.len - 4, &crc, 4);
+        const int inside = cases[i] == (int32_t)POL_X_LIMIT - 1;
+        assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len),
+                         inside ? QEVAL_OK : QEVAL_ERR_FORMAT);
+    }
+    /* the one inside, evaluated at the most negative state (x - c = -2^31 + 1: fits) */
+    static qeval_work_t w;
+    qeval_result_t r;
+    uint32_t x[2] = {bits_of(-1e30f), bits_of(0.0f)};
+    const qeval_status_t st = qeval_decide(&p, x, 2, &w, &r);
+    assert_true(st == QEVAL_OK || st == QEVAL_ERR_NOFEATURE);
+    unmake(&f);
+}
+
 /* gmin trades accuracy for speed: report features used and agreement for a few thresholds. */
 static void test_gmin_tradeoff(void **state)
 {
@@ -434,6 +464,7 @@ static void test_read_states_strict(void **state)
 DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_read_states_file),
     cmocka_unit_test(test_read_states_strict),
+    cmocka_unit_test(test_open_rejects_centre_out_of_range),
     cmocka_unit_test(test_table_matches_libm),
     cmocka_unit_test(test_gauss_error),
     cmocka_unit_test(test_fix_from_f32),

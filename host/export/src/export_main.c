@@ -167,11 +167,12 @@ int main(int argc, char **argv)
         return 1;
     }
     char why[320];
-    if (!problem_find(q.problem)) {
+    /* The problems that exist: drl-train's, and drl-polgen's synthetic test shape "tiny". */
+    if (!problem_find(q.problem) && strcmp(q.problem, "tiny")) {
         fprintf(stderr, "drl-export: %s: unknown problem '%s' (have:", in, q.problem);
         for (int i = 0; problem_list[i]; i++)
             fprintf(stderr, " %s", problem_list[i]->name);
-        fprintf(stderr, ")\n");
+        fprintf(stderr, " tiny)\n");
         qtab_free(&q);
         return 1;
     }
