@@ -8,6 +8,10 @@ drl_add_unit_test(test_track_lcm SOURCES test_track_lcm.cpp
 drl_add_program_test(test_track_cli SCRIPT test_track_cli.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
                      PROGRAMS drl-track drl-camera drl-track-bench LABELS track TIMEOUT 300)
+drl_add_program_test(test_track_video_still SCRIPT video_still.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
+                          ${CMAKE_BINARY_DIR}/tests/track_video_still
+                     PROGRAMS drl-track drl-camera LABELS track TIMEOUT 60)
 drl_add_unit_test(test_track_camera SOURCES test_track_camera.cpp LIBS drl_track_sim LABELS track)
 
 # drl-track --click on a virtual display, clicked with xdotool (Debian: xvfb, xdotool).

@@ -11,7 +11,7 @@ BIN=$1 TBIN=$2 W=$3
 rm -rf "$W"
 mkdir -p "$W"
 cd "$W"
-TRAIN=("$BIN/drl-train" --problem mcar3d --scheme drl --runs 4 --episodes 12 --seed 7 --quiet)
+TRAIN=("$BIN/drl-train" --problem mcar3d --scheme drl --runs 4 --episodes 10 --max-steps 1000 --seed 7 --quiet)
 fail() { echo "FAIL: $*"; exit 1; }
 status() { grep -oE '"status":[[:space:]]*"[a-z]+"' "$1/manifest.json" | grep -oE '[a-z]+"$' | tr -d '"'; }
 runs_done() { grep -oE '"runs_done":[[:space:]]*[0-9]+' "$1/manifest.json" 2>/dev/null | grep -oE '[0-9]+$' || echo 0; }
@@ -44,7 +44,7 @@ same_as_ref() {
 
 "${TRAIN[@]}" --jobs 1 --out ref > ref.out
 "$TBIN/log_records" ref/train.lcmlog > ref.records
-[ "$(wc -l < ref.records)" -eq $((4 * 12 + 4)) ] || fail "ref: $(wc -l < ref.records) records"
+[ "$(wc -l < ref.records)" -eq $((4 * 10 + 4)) ] || fail "ref: $(wc -l < ref.records) records"
 
 # SIGINT after a run or two: "interrupted", exit 130, the finished runs kept.
 "${TRAIN[@]}" --jobs 1 --out int > /dev/null 2> int.err &

@@ -349,11 +349,17 @@ public:
      * keeps while it decodes; for compressed frames the frame index over the frame rate. */
     int64_t video_utime() const
     {
-        if (!raw_jpeg_)
-            return (int64_t)(cap_->get(cv::CAP_PROP_POS_MSEC) * 1000.0);
+        /* A reader that knows no time (a still image under a video's name gives -3.7e23 ms)
+         * gives 0, not a conversion out of int64's range. */
+        const double max_us = 9.2e18;
+        if (!raw_jpeg_) {
+            const double us = cap_->get(cv::CAP_PROP_POS_MSEC) * 1000.0;
+            return std::isfinite(us) && us > 0 && us < max_us ? (int64_t)us : 0;
+        }
         const double fps = cap_->get(cv::CAP_PROP_FPS);
         const double index = cap_->get(cv::CAP_PROP_POS_FRAMES) - 1;
-        return fps > 0 && index > 0 ? (int64_t)std::llround(index * 1e6 / fps) : 0;
+        const double us = fps > 0 && index > 0 ? index * 1e6 / fps : 0.0;
+        return std::isfinite(us) && us < max_us ? (int64_t)std::llround(us) : 0;
     }
 
 private:
