@@ -252,6 +252,26 @@ static void test_open_rejects_corruption(void **state)
     assert_int_equal(qeval_open(p, FW_ADDR_OF(f->pol), (uint32_t)f->len), QEVAL_ERR_LIMIT);
 }
 
+/* A grid whose narrowest core is subnormal or infinite (a file the reader accepts) is refused by
+ * the exporter, not converted: log2(8192 / sigma) is +-inf there (a fuzzer found it; UBSan's
+ * float-cast-overflow in the sanitizer tree). */
+static void test_export_refuses_degenerate_widths(void **state)
+{
+    (void)state;
+    const double widths[] = {4.9e-324, 1e-310, INFINITY, 1e300};
+    for (size_t i = 0; i < sizeof widths / sizeof widths[0]; i++) {
+        fixture_t f;
+        make(&f, "tiny", 0);
+        free(f.pol);
+        f.q.grid.sigma[0][1] = widths[i];
+        polx_opts_t o;
+        polx_default_opts(&o, &f.q);
+        assert_int_not_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
+        assert_null(f.pol);
+        qtab_free(&f.q);
+    }
+}
+
 /* A centre at or beyond +-POL_X_LIMIT (CRC made right) is refused: the evaluator's x - c with x
  * saturated at the limit would overflow int32 (a fuzzer found it: 1191187797 - -2^30). One just
  * inside is accepted and evaluates. */
@@ -465,6 +485,7 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_read_states_file),
     cmocka_unit_test(test_read_states_strict),
     cmocka_unit_test(test_open_rejects_centre_out_of_range),
+    cmocka_unit_test(test_export_refuses_degenerate_widths),
     cmocka_unit_test(test_table_matches_libm),
     cmocka_unit_test(test_gauss_error),
     cmocka_unit_test(test_fix_from_f32),

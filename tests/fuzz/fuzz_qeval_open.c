@@ -2,7 +2,7 @@
  * drl-link and the firmware) on any bytes, and every policy they accept evaluated. Input: one
  * flag byte, then the policy image. Flag bit 0 sets the header's total length to the image's
  * (rounded down to 4), bit 1 writes the right CRC-32 at the end, so that most inputs get past
- * the checksum to the tables behind it; the other bits pick the states evaluated.
+ * the checksum to the tables behind it; bits 2-3 pick the two states evaluated.
  * A refused image must leave the policy zeroed; an accepted one must evaluate without reading
  * outside its image (ASan, with the image in its own exact-size allocation), with qeval_eval
  * and qeval_eval_fast agreeing on whether any feature is active and every greedy action in
@@ -87,7 +87,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     (void)qeval_signature(&p);
     static qeval_work_t w, wf;
-    for (int k = 0; k < 4; k++) {
+    /* Two states an input (flag bits 2-3 pick the kinds): a big policy costs one evaluation a
+     * state, and the fuzzer's time is better spent on more images. */
+    for (int k = 0; k < 2; k++) {
         uint32_t bits[POL_MAX_DIMS];
         pick_state(&p, (uint32_t)size * 2654435761u + flags, (k + (flags >> 2)) & 3, bits);
         int32_t x[POL_MAX_DIMS];

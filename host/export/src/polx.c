@@ -141,9 +141,11 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
             goto fail;
         /* sigma_min * 2^xshift in (2^12, 2^13]: x resolves 2^-12 sigma or better, and for the
          * narrowest cores |x - c| <= 5 sigma and isig both fit 16 bits (the cheap multiply) */
-        int xshift = (int)floor(log2(8192.0 / smin));
-        if (xshift < -128 || xshift > 127)
+        /* a subnormal or infinite width gives +-inf here: refused before any conversion */
+        const double lx = floor(log2(8192.0 / smin));
+        if (!(lx >= -128 && lx <= 127))
             goto fail;
+        int xshift = (int)lx;
         double X = ldexp(1.0, xshift);
         b[off] = (uint8_t)n;
         b[off + 1] = (uint8_t)(int8_t)xshift;

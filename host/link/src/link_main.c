@@ -80,9 +80,17 @@ int main(int argc, char **argv)
     static const char *const wheel_kinds[] = {"bracket", "frame", NULL};
     static const char *const modes[] = {"onboard", "host", NULL};
     const char *me = "drl-link";
+    /* The last option given that only one mode uses (refused in the other, not ignored). */
+    const char *host_only = NULL, *onboard_only = NULL;
     int opt, k;
     while ((opt = cli_getopt_fn(me, usage, argc, argv, opts, NULL)) != -1) {
         int bad = 0;
+        if (opt == 'P')
+            host_only = "--policy";
+        else if (opt == 'W')
+            host_only = "--wheels";
+        else if (opt == 'r')
+            onboard_only = "--reply-timeout";
         switch (opt) {
         case 'q': quiet = 1; break;
         case 'p': cfg.port = optarg; break;
@@ -122,6 +130,17 @@ int main(int argc, char **argv)
     }
     if (!cfg.port) {
         fprintf(stderr, "drl-link: --port DEV is required; see --help\n");
+        return 2;
+    }
+    if (cfg.mode == DLINK_MODE_ONBOARD && host_only) {
+        fprintf(stderr, "drl-link: %s does not apply in --mode onboard (the robot evaluates "
+                "its own flashed policy and drives its wheels); it is for --mode host\n",
+                host_only);
+        return 2;
+    }
+    if (cfg.mode == DLINK_MODE_HOST && onboard_only) {
+        fprintf(stderr, "drl-link: %s does not apply in --mode host (no STATE replies are "
+                "awaited); it is for --mode onboard\n", onboard_only);
         return 2;
     }
     cfg.verbose = !quiet;
