@@ -557,12 +557,15 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
                     strerror(errno));
             return 1;
         }
+        char note[400];
         kept = resume_finished_runs(manifest_path, policy_dir, &cfg, hash, rerr, sizeof rerr);
-        if (kept < 0 ||
-            resume_restore_runs(cli.log, &cfg, pool, kept, &kept_events, rerr, sizeof rerr)) {
+        if (kept < 0 || resume_restore_runs(cli.log, &cfg, pool, kept, &kept_events, note,
+                                            sizeof note, rerr, sizeof rerr)) {
             fprintf(stderr, "drl-train: --resume: %s\n", rerr);
             return 1;
         }
+        if (note[0])
+            fprintf(stderr, "drl-train: --resume: %s: %s\n", cli.log, note);
         resume_remove_temporaries(cli.out);
         resume_remove_temporaries(policy_dir);
         fprintf(stderr, "drl-train: resuming %s: %d of %d runs kept\n", cli.out, kept,

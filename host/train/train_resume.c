@@ -234,10 +234,16 @@ int resume_remove_temporaries(const char *dir)
 }
 
 int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_pool_t *pool,
-                        int n, long *events, char *err, size_t nerr)
+                        int n, long *events, char *note, size_t nnote, char *err, size_t nerr)
 {
     *events = 0;
+    note[0] = '\0';
+    struct stat lst;
+    const long size = stat(log_path, &lst) == 0 ? (long)lst.st_size : 0;
     if (n == 0) {
+        if (size > 0)
+            snprintf(note, nnote, "cut all of its %ld bytes (the manifest lists no finished run)",
+                     size);
         /* Nothing kept: the log starts again empty. */
         if (truncate(log_path, 0) != 0 && errno != ENOENT) {
             snprintf(err, nerr, "cannot cut %s: %s", log_path, strerror(errno));
@@ -264,10 +270,38 @@ int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_poo
     }
     lcm_eventlog_destroy(log);
     if (rc == 0 && run < n)
-        snprintf(why, sizeof why, "it holds %d whole run(s), the manifest lists %d", run, n);
+        snprintf(why, sizeof why, "it holds %d whole run(s), the manifest lists %d (%ld "
+                 "readable records, then %s at offset %ld)", run, n, kept,
+                 end < size ? "an unreadable or cut-short record" : "its end", end);
     if (rc != 0 || run < n) {
         snprintf(err, nerr, "%s does not match its manifest: %s", log_path, why);
         return -1;
+    }
+    if (end < size) {
+        /* What goes: whole records of runs the manifest does not list, and a torn tail. */
+        lcm_eventlog_t *t = lcm_eventlog_create(log_path, "r");
+        long whole = 0, after = end;
+        if (t && fseek(t->f, end, SEEK_SET) == 0) {
+            lcm_eventlog_event_t *e;
+            while ((e = lcm_eventlog_read_next_event(t)) != NULL) {
+                lcm_eventlog_free_event(e);
+                whole++;
+                after = ftell(t->f);
+            }
+        }
+        if (t)
+            lcm_eventlog_destroy(t);
+        char torn[80] = "";
+        if (after < size)
+            snprintf(torn, sizeof torn, "%s%ld bytes of a record cut short", whole ? ", and " : "",
+                     size - after);
+        char what[160];
+        if (whole)
+            snprintf(what, sizeof what, "%ld whole record%s of runs the manifest does not list%s",
+                     whole, whole == 1 ? "" : "s", torn);
+        else
+            snprintf(what, sizeof what, "%s", torn);
+        snprintf(note, nnote, "cut %ld bytes at offset %ld (%s)", size - end, end, what);
     }
     if (truncate(log_path, end) != 0) {
         snprintf(err, nerr, "cannot cut %s after run %d: %s", log_path, n - 1, strerror(errno));

@@ -47,9 +47,12 @@ int resume_remove_temporaries(const char *dir);
 /* Reads runs 0..n-1 back from the log at log_path into the pool's restored slots (episode
  * records, paper index, stamps, environment steps, wall time, seed), checking that each
  * run's records are complete and belong to this configuration (run number, seed, episode
- * count), and cuts the log after the n-th run record; *events is how many events it keeps.
- * Returns 0, or -1 with a message in err (the log is left as it was). */
+ * count), and cuts the log after the n-th run record; *events is how many events it keeps, and
+ * what was cut is said in note ("" if nothing: "cut 1234 bytes at offset 5678 (2 whole
+ * records of a run the manifest did not list, and 37 bytes of a record cut short)").
+ * Returns 0, or -1 with a message in err (the log is left as it was; a log that ends or turns
+ * unreadable before the n-th run says at which offset, after how many records). */
 int resume_restore_runs(const char *log_path, const train_config_t *cfg, run_pool_t *pool,
-                        int n, long *events, char *err, size_t nerr);
+                        int n, long *events, char *note, size_t nnote, char *err, size_t nerr);
 
 #endif

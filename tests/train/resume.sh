@@ -59,6 +59,7 @@ kept=$(runs_done int)
 grep -q "drl-train --resume int finishes the experiment" int.err || fail "SIGINT: no hint: $(cat int.err)"
 "$BIN/drl-train" --resume int --jobs 2 > int.out 2> int.err2 || fail "resume int: $(cat int.err2)"
 grep -q "resuming int: $kept of 4 runs kept" int.err2 || fail "resume int: $(cat int.err2)"
+grep -q "cut" int.err2 && fail "resume int: cut something of a log that agreed: $(cat int.err2)"
 same_as_ref int
 
 # SIGKILL: left "running"; a torn record at the log's end (the kill landed inside a write)
@@ -71,7 +72,14 @@ wait $pid || true
 [ "$(status kill)" = running ] || fail "SIGKILL: status $(status kill)"
 head -c 37 ref/train.lcmlog >> kill/train.lcmlog
 : > kill/policies/.drl-run03.qtab.Ab12Cd
+size=$(stat -c %s kill/train.lcmlog)
 "$BIN/drl-train" --resume kill --quiet > kill.out 2> kill.err || fail "resume kill: $(cat kill.err)"
+# The cut is reported: where, how much, and what it was (the 37 torn bytes at least).
+grep -qE "^drl-train: --resume: kill/train.lcmlog: cut [0-9]+ bytes at offset [0-9]+ \(.*37 bytes of a record cut short\)$" kill.err ||
+  fail "resume kill: no report of the cut tail: $(cat kill.err)"
+off=$(grep -oE 'at offset [0-9]+' kill.err | grep -oE '[0-9]+$')
+cut=$(grep -oE 'cut [0-9]+ bytes' kill.err | grep -oE '[0-9]+')
+[ $((off + cut)) -eq "$size" ] || fail "resume kill: offset $off + $cut bytes is not the log's $size"
 same_as_ref kill
 
 # A second writer while one trains: refused at once, the first unharmed; then SIGTERM.
@@ -93,6 +101,16 @@ kill -TERM $pid
 rc=0; wait $pid || rc=$?
 [ $rc -eq 143 ] || fail "SIGTERM: exit $rc, expected 143"
 [ "$(status busy)" = interrupted ] || fail "SIGTERM: status $(status busy)"
+# A log cut inside its first run, under a manifest that lists finished runs: refused, with
+# how many records were read and where reading stopped; nothing is changed.
+cp -r busy short
+truncate -s 100 short/train.lcmlog
+rc=0; "$BIN/drl-train" --resume short > /dev/null 2> short.err || rc=$?
+[ $rc -eq 1 ] || fail "short log: exit $rc, expected 1"
+grep -qE "short/train.lcmlog does not match its manifest: it holds 0 whole run\(s\), the manifest lists [1-3] \([0-9]+ readable records, then an unreadable or cut-short record at offset [0-9]+\)" short.err ||
+  fail "short log: $(cat short.err)"
+[ "$(stat -c %s short/train.lcmlog)" -eq 100 ] || fail "short log: changed"
+[ "$(status short)" = interrupted ] || fail "short log: manifest changed"
 "$BIN/drl-train" --resume busy --quiet > busy.out 2> busy.err || fail "resume busy: $(cat busy.err)"
 same_as_ref busy
 
