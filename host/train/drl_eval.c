@@ -318,6 +318,23 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    /* No output may be a policy file given (or the other output): it would be replaced. */
+    {
+        const char *outs[2] = {log_path, summary}, *names[2] = {"--log", "--summary"};
+        for (int o = 0; o < 2; o++)
+            for (int i = 0; outs[o] && i < nfiles; i++)
+                if (!strcmp(outs[o], files[i]) || io_same_file(outs[o], files[i])) {
+                    fprintf(stderr, "drl-eval: %s %s is the policy file %s: refused (it would "
+                            "be overwritten)\n", names[o], outs[o], files[i]);
+                    return 2;
+                }
+        if (log_path && summary && (!strcmp(log_path, summary) || io_same_file(log_path, summary))) {
+            fprintf(stderr, "drl-eval: --log and --summary are the same file %s: refused\n",
+                    summary);
+            return 2;
+        }
+    }
+
     /* Load every policy first: a bad file is refused before any episode runs. */
     /* Kept in a static so that an early error exit leaves it reachable (no leak report under
      * LeakSanitizer); the normal exit frees it. */

@@ -86,6 +86,19 @@ expect 1 "nan.qtab: agent 0 action 0 feature 7: weight nan" \
     "$BIN/drl-eval" --problem ballpush --episodes 2 nan.qtab
 expect 1 "huge.qtab: agent 1 action 0 feature 0: weight 3e+38" \
     "$BIN/drl-eval" --problem ballpush --episodes 2 huge.qtab
+# drl-eval: an output that is a policy given is refused; the policy stays.
+cp p.qtab keep2.qtab
+rc=0; "$BIN/drl-eval" --problem ballpush --episodes 2 --log p.qtab p.qtab > /dev/null 2> err.txt || rc=$?
+[ $rc -eq 2 ] && grep -qF -- "--log p.qtab is the policy file p.qtab: refused" err.txt ||
+  fail "drl-eval --log over its policy: exit $rc: $(cat err.txt)"
+rc=0; "$BIN/drl-eval" --problem ballpush --episodes 2 --summary ./p.qtab p.qtab > /dev/null 2> err.txt || rc=$?
+[ $rc -eq 2 ] && grep -qF -- "--summary ./p.qtab is the policy file p.qtab" err.txt ||
+  fail "drl-eval --summary over its policy: exit $rc: $(cat err.txt)"
+rc=0; "$BIN/drl-eval" --problem ballpush --episodes 2 --log s.txt --summary s.txt p.qtab > /dev/null 2> err.txt || rc=$?
+[ $rc -eq 2 ] && grep -qF -- "--log and --summary are the same file s.txt" err.txt ||
+  fail "drl-eval --log = --summary: exit $rc: $(cat err.txt)"
+cmp -s p.qtab keep2.qtab || fail "drl-eval changed the policy"
+
 # drl-eval --experiment of an unfinished experiment whose listed policy is missing: refused
 # with the file named (and, in the sanitizer tree, without a leak report).
 "$BIN/drl-train" --problem mcar3d --scheme drl --runs 2 --episodes 2 --quiet --out exp > /dev/null 2>&1
