@@ -86,6 +86,9 @@ expect 1 "nan.qtab: agent 0 action 0 feature 7: weight nan" \
     "$BIN/drl-eval" --problem ballpush --episodes 2 nan.qtab
 expect 1 "huge.qtab: agent 1 action 0 feature 0: weight 3e+38" \
     "$BIN/drl-eval" --problem ballpush --episodes 2 huge.qtab
+# drl-polgen: a negative seed is a seed out of range, not an unknown option "-1".
+expect 2 "SEED -1: out of range; wants an integer in 0.." "$BIN/drl-polgen" tiny -1 o.pol
+
 # drl-eval: an output that is a policy given is refused; the policy stays.
 cp p.qtab keep2.qtab
 rc=0; "$BIN/drl-eval" --problem ballpush --episodes 2 --log p.qtab p.qtab > /dev/null 2> err.txt || rc=$?

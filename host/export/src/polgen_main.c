@@ -29,11 +29,15 @@ int main(int argc, char **argv)
     static const struct option opts[] = {{"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     static const char *const shapes[] = {"drl-ballpush", "crl-ballpush", "mcar-drl", "tiny", NULL};
     int c;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    /* "+": options only before SHAPE, so a negative SEED reaches the range check ("SEED -1:
+     * out of range") instead of getopt's "invalid option -- '1'". */
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "+h", opts, NULL)) != -1) {
         if (c == 'h') {
             usage(stdout);
             return 0;
         }
+        cli_bad_option("drl-polgen", c, argv);
         usage(stderr);
         return 2;
     }
