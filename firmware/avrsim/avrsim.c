@@ -335,6 +335,11 @@ int main(int argc, char **argv)
         if (bad)
             return 2;
     }
+    /* simavr's log level, checked like an option (0 none .. 4 trace; default 1, errors) */
+    int log_level = 1;
+    if (getenv("DRL_AVRSIM_LOG") &&
+        cli_int("drl-avrsim", "DRL_AVRSIM_LOG", getenv("DRL_AVRSIM_LOG"), 0, 4, &log_level))
+        return 2;
     if (optind + 1 != argc) {
         fprintf(stderr, "drl-avrsim: give exactly one FIRMWARE.elf\n");
         usage(stderr);
@@ -375,7 +380,7 @@ int main(int argc, char **argv)
     }
     free(keep);
     avr->frequency = fw.frequency;
-    avr->log = getenv("DRL_AVRSIM_LOG") ? atoi(getenv("DRL_AVRSIM_LOG")) : 1;
+    avr->log = (uint8_t)log_level;
 
     no_stdio('0');
     no_stdio('1');

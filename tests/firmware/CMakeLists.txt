@@ -74,6 +74,11 @@ drl_add_program_test(test_firmware_export_refusals SCRIPT export_refusals.sh
                      PROGRAMS drl-polgen drl-export drl-eval drl-train qtab_patch
                      LABELS firmware TIMEOUT 60)
 
+# Environment variables checked like options (DRL_AVRSIM_LOG).
+drl_add_program_test(test_firmware_env_checked SCRIPT env_checked.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
+                     PROGRAMS drl-avrsim LABELS firmware TIMEOUT 60)
+
 # The robot emulator on its pseudo-terminal, driven by drl-flash and a bracket command.
 drl_add_program_test(test_firmware_emu_cli SCRIPT emu_cli.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests/firmware_emu
