@@ -242,7 +242,7 @@ static void show_progress(cli_progress_t *pr, run_pool_t *pool, const train_conf
  * waits (at most 200 ms apart); the manifest is marked there, not in the handler. */
 static volatile sig_atomic_t g_stop;
 /* What an interrupted exit leaves reachable (its workers are still running). */
-static run_pool_t *g_pool;
+static run_pool_t *volatile g_pool; /* volatile: a store the compiler keeps */
 
 static void on_stop_signal(int sig) { g_stop = sig; }
 
