@@ -12,8 +12,9 @@
  *   7 write errors off
  * What must hold: a commit that succeeds makes exactly the uploaded bytes live with a higher
  * sequence number; any other op leaves the live policy and its sequence as they were (damage to
- * the live slot aside); after a reboot the live policy, if any, opens again with qeval_open and
- * is never an upload that did not commit. */
+ * the live slot aside: then only the next claim holds); after a reboot the live policy, if any,
+ * opens again with qeval_open and is one that was committed (sequence and CRC), never an upload
+ * that did not commit. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,8 +59,22 @@ typedef struct {
     int live;
     uint32_t seq, len;
     uint8_t bytes[BOARD_HOST_SLOT_BYTES];
-    int damaged; /* the live slot was damaged since: no claim on it */
+    int damaged; /* the live slot was damaged: from then on only the weaker claims hold */
+    int ncommitted;
+    uint32_t committed_seq[64], committed_crc[64]; /* every commit's sequence and policy CRC */
 } model_t;
+
+/* A live policy after damage must still be one that was committed (sequence and CRC): a later
+ * flip can undo an earlier one and bring an older commit back, never an uncommitted upload. */
+static void check_committed(const store_t *s, const model_t *m)
+{
+    if (s->live < 0)
+        return;
+    for (int i = 0; i < m->ncommitted; i++)
+        if (m->committed_seq[i] == s->seq && m->committed_crc[i] == s->pol.crc)
+            return;
+    abort();
+}
 
 static void check_live(const store_t *s, const model_t *m)
 {
@@ -104,6 +119,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     m.seq = 0;
     m.len = 0;
     m.damaged = 0;
+    m.ncommitted = 0;
     store_init(&s);
     check_live(&s, &m);
     uint32_t up_len = 0, sent = 0;
@@ -155,7 +171,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 m.seq = s.seq;
                 m.len = up_len;
                 memcpy(m.bytes, up, up_len);
-                m.damaged = 0;
+                if (m.ncommitted < 64) {
+                    m.committed_seq[m.ncommitted] = s.seq;
+                    m.committed_crc[m.ncommitted++] = s.pol.crc;
+                }
             }
             uploading = s.up_active;
             break;
@@ -175,16 +194,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                                s.pol.total) != QEVAL_OK || again.crc != s.pol.crc)
                     abort();
             }
-            if (m.damaged) {
-                m.live = s.live;
-                m.seq = s.seq;
-                if (s.live >= 0) {
-                    m.len = s.pol.total;
-                    memcpy(m.bytes, board_host_flash_slot((uint8_t)s.live) + HAL_FLASH_PAGE_BYTES,
-                           m.len);
-                }
-                m.damaged = 0;
-            }
+            if (m.damaged && m.ncommitted < 64)
+                check_committed(&s, &m);
             break;
         case 5:
             board_host_flash_fail_after((int)take(&in, 1));
