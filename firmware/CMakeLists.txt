@@ -52,7 +52,7 @@ if(NOT DRL_FW_AVR)
   target_link_libraries(drl_fw_app PUBLIC drl_qeval drl_proto drl_board_host)
 
   add_executable(drl-robot-emu board/host/emu_main.c)
-  target_link_libraries(drl-robot-emu PRIVATE drl_fw_app)
+  target_link_libraries(drl-robot-emu PRIVATE drl_fw_app drl_cli)
 
   # The simavr harness and the cycle profiler: libsimavr and libelf (Debian simavr,
   # libsimavr-dev, libelf-dev).
@@ -94,8 +94,9 @@ set(DRL_FW_PROFILE_DATA "" CACHE PATH
     "a folder with profile_data.h (drl-avr-profile): adds drl-fw-profile")
 find_path(SIMAVR_AVR_INCLUDE avr_mcu_section.h PATHS /usr/include/simavr/avr REQUIRED)
 
-# The AVR flags, written once. -Os for the flash budget; the evaluator's files raise themselves
-# to -O2 (the decision path; firmware/qeval/internal.h).
+# The AVR flags, written once. -Os for the flash budget (and -mrelax at link: calls and jumps
+# within reach become rcall/rjmp, 2 bytes and a cycle shorter each: 266 bytes); the
+# evaluator's files raise themselves to -O2 (the decision path; firmware/qeval/internal.h).
 set(FW_F_CPU 14745600UL)
 set(FW_FLAGS -std=gnu11 -Os -DF_CPU=${FW_F_CPU} -Wall -Wextra -Werror -Wshadow
     -Wmissing-prototypes -Wno-unused-parameter -ffunction-sections -fdata-sections
@@ -120,7 +121,7 @@ function(drl_fw_image name)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME drl-fw RUNTIME_OUTPUT_DIRECTORY ${out})
   target_include_directories(${name} PRIVATE include)
   target_compile_options(${name} PRIVATE -mmcu=${I_MCU} ${FW_FLAGS} ${I_FLAGS})
-  set(link -mmcu=${I_MCU} -Wl,--gc-sections -Wl,--section-start=.bootloader=${FW_BOOT_${I_MCU}})
+  set(link -mmcu=${I_MCU} -mrelax -Wl,--gc-sections -Wl,--section-start=.bootloader=${FW_BOOT_${I_MCU}})
   if(I_SIM)
     # simavr has no ATmega64: the ATmega128 has the same peripherals at the same addresses for
     # what the firmware uses; the .mmcu section (simavr's metadata) is moved out of the way,

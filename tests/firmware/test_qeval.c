@@ -252,6 +252,56 @@ static void test_open_rejects_corruption(void **state)
     assert_int_equal(qeval_open(p, FW_ADDR_OF(f->pol), (uint32_t)f->len), QEVAL_ERR_LIMIT);
 }
 
+/* A grid whose narrowest core is subnormal or infinite (a file the reader accepts) is refused by
+ * the exporter, not converted: log2(8192 / sigma) is +-inf there (a fuzzer found it; UBSan's
+ * float-cast-overflow in the sanitizer tree). */
+static void test_export_refuses_degenerate_widths(void **state)
+{
+    (void)state;
+    const double widths[] = {4.9e-324, 1e-310, INFINITY, 1e300};
+    for (size_t i = 0; i < sizeof widths / sizeof widths[0]; i++) {
+        fixture_t f;
+        make(&f, "tiny", 0);
+        free(f.pol);
+        f.q.grid.sigma[0][1] = widths[i];
+        polx_opts_t o;
+        polx_default_opts(&o, &f.q);
+        assert_int_not_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
+        assert_null(f.pol);
+        qtab_free(&f.q);
+    }
+}
+
+/* A centre at or beyond +-POL_X_LIMIT (CRC made right) is refused: the evaluator's x - c with x
+ * saturated at the limit would overflow int32 (a fuzzer found it: 1191187797 - -2^30). One just
+ * inside is accepted and evaluates. */
+static void test_open_rejects_centre_out_of_range(void **state)
+{
+    (void)state;
+    fixture_t f;
+    make(&f, "tiny", 0);
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    const size_t c0 = POL_HEADER_BYTES + POL_DIM_HEAD_BYTES; /* dimension 0, centre 0 */
+    const int32_t cases[] = {(int32_t)POL_X_LIMIT, -(int32_t)POL_X_LIMIT, 1191187797,
+                             INT32_MIN, (int32_t)POL_X_LIMIT - 1};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        memcpy(f.pol + c0, &cases[i], 4);
+        uint32_t crc = crc32_update(CRC32_INIT, f.pol, f.len - 4);
+        memcpy(f.pol + f.len - 4, &crc, 4);
+        const int inside = cases[i] == (int32_t)POL_X_LIMIT - 1;
+        assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len),
+                         inside ? QEVAL_OK : QEVAL_ERR_FORMAT);
+    }
+    /* the one inside, evaluated at the most negative state (x - c = -2^31 + 1: fits) */
+    static qeval_work_t w;
+    qeval_result_t r;
+    uint32_t x[2] = {bits_of(-1e30f), bits_of(0.0f)};
+    const qeval_status_t st = qeval_decide(&p, x, 2, &w, &r);
+    assert_true(st == QEVAL_OK || st == QEVAL_ERR_NOFEATURE);
+    unmake(&f);
+}
+
 /* gmin trades accuracy for speed: report features used and agreement for a few thresholds. */
 static void test_gmin_tradeoff(void **state)
 {
@@ -538,35 +588,88 @@ static void test_compact_format(void **state)
 }
 
 
-/* The state files drl-export --states and drl-flash --bench-states read: a header, a comment
- * and a short line are skipped; blanks and commas both separate; a directory is unreadable. */
-static void test_read_states_file(void **state)
+/* Writes text to a temporary file; its name in path (a char[32] template). */
+static void states_file(char *path, const char *text)
 {
-    (void)state;
-    char path[] = "/tmp/drl-test-states-XXXXXX";
+    strcpy(path, "/tmp/drl-test-states-XXXXXX");
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     FILE *f = fdopen(fd, "w");
-    fputs("rho gamma phi v_w\n0.5 0.1 -0.2 0.05\n# comment\n1, 2,3 ,4\n\n7 8 9\n-1e-3\t2.5 0 1 99\n",
-          f);
+    fputs(text, f);
     fclose(f);
+}
+
+/* The state files drl-export --states and drl-flash --bench-states read: a first line of
+ * column names, comments and blank lines are skipped; blanks and commas both separate. */
+static void test_read_states_file(void **state)
+{
+    (void)state;
+    char path[32], why[200];
+    states_file(path, "rho gamma phi v_w\n0.5 0.1 -0.2 0.05\n# comment\n1, 2,3 ,4\n\n"
+                      "  # indented comment\n-1e-3\t2.5 0 1\r\n");
     float *s = NULL;
-    assert_int_equal(polx_read_states(path, 4, &s), 3);
+    assert_int_equal(polx_read_states(path, 4, &s, why, sizeof why), 3);
     const float want[12] = {0.5f, 0.1f, -0.2f, 0.05f, 1, 2, 3, 4, -1e-3f, 2.5f, 0, 1};
     for (int i = 0; i < 12; i++)
         assert_true(s[i] == want[i]);
     free(s);
-    assert_int_equal(polx_read_states(path, 5, &s), 1); /* only the last line has 5 numbers */
-    assert_true(s[4] == 99.0f);
-    free(s);
-    assert_int_equal(polx_read_states(path, 17, &s), -1);
-    assert_int_equal(polx_read_states("/tmp", 4, &s), -1);
+    /* The same file for a 5-D policy: line 2 is the first with 4 numbers. */
+    assert_int_equal(polx_read_states(path, 5, &s, why, sizeof why), -1);
+    assert_string_equal(why, "line 2: 4 numbers; the policy's states have 5");
     assert_null(s);
+    assert_int_equal(polx_read_states(path, 17, &s, why, sizeof why), -1);
+    assert_int_equal(polx_read_states("/tmp", 4, &s, why, sizeof why), -1);
+    assert_string_equal(why, "Is a directory");
+    assert_null(s);
+    unlink(path);
+}
+
+/* Every line that is not a state is refused with its number: nan, inf, 1e400, a half number,
+ * a word among numbers, a count other than the policy's, column names after the first line. */
+static void test_read_states_strict(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *text, *why;
+    } cases[] = {
+        {"0 0 0 0\nnan 0 0 0\n", "line 2: nan is not a finite number in float's range"},
+        {"0 0 0 inf\n", "line 1: inf is not a finite number in float's range"},
+        {"0 0 0 -Infinity\n", "line 1: -Infinity is not a finite number in float's range"},
+        {"#\n0 1e400 0 0\n", "line 2: 1e400 is not a finite number in float's range"},
+        {"0 1e39 0 0\n", "line 1: 1e39 is not a finite number in float's range"},
+        {"0 0 0 0x\n", "line 1: '0x' is not a number"},
+        {"0 0 0 1.5abc\n", "line 1: '1.5abc' is not a number"},
+        {"\n\n0 0 0 0 0\n", "line 3: 5 numbers; the policy's states have 4"},
+        {"0 0 0\n", "line 1: 3 numbers; the policy's states have 4"},
+        {"0 0 rho 0\n", "line 1: a word among the numbers"},
+        {"0 0 0 0\nrho gamma phi v\n", "line 2: column names after the first line"},
+        {"# only a comment\n\n", "no states in it (one state a line, 4 numbers)"},
+        {"", "no states in it (one state a line, 4 numbers)"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char path[32], why[200] = "";
+        states_file(path, cases[i].text);
+        float *s = (float *)&why; /* must come back NULL */
+        assert_int_equal(polx_read_states(path, 4, &s, why, sizeof why), -1);
+        assert_null(s);
+        assert_string_equal(why, cases[i].why);
+        unlink(path);
+    }
+    /* 1e-320 underflows to 0 (not an error); 3.4e38 is within float's range. */
+    char path[32], why[200];
+    states_file(path, "1e-320 3.4e38 -0 +2\n");
+    float *s;
+    assert_int_equal(polx_read_states(path, 4, &s, why, sizeof why), 1);
+    assert_true(s[0] == 0.0f && s[1] == 3.4e38f && s[3] == 2.0f);
+    free(s);
     unlink(path);
 }
 
 DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_read_states_file),
+    cmocka_unit_test(test_read_states_strict),
+    cmocka_unit_test(test_open_rejects_centre_out_of_range),
+    cmocka_unit_test(test_export_refuses_degenerate_widths),
     cmocka_unit_test(test_table_matches_libm),
     cmocka_unit_test(test_gauss_error),
     cmocka_unit_test(test_fix_from_f32),
