@@ -85,6 +85,24 @@ else bad "config/track-sim.yml differs from what its command writes now (config/
 expect 0 "off their lines by 0\.[01][0-9]* mm RMS" -- "$TRACK" --check "$CFG" "$T/empty.png"
 expect 0 "robot seen in 100.0%" -- "$TRACK" --config "$T/cal.yml" --video "$T/drive.mkv" --no-publish
 
+# A config is read strictly: unknown and repeated keys, a whole number given as a fraction, a
+# value that is not finite and a camera model half given are refused, naming the key.
+bad_cfg() { # NAME SED-SCRIPT: config/track-sim.yml edited
+  sed -e "$2" "$CFG" > "$T/bad-$1.yml"; echo "$T/bad-$1.yml"; }
+expect 1 "morf_px: unknown key (did you mean morph_px?)" -- "$TRACK" --check \
+  "$(bad_cfg unknown 's/^morph_px:/morf_px:/')" "$T/empty.png"
+expect 1 "ball_fit: given twice" -- "$TRACK" --check \
+  "$(bad_cfg twice '$a ball_fit: 0')" "$T/empty.png"
+expect 1 "image_width: want a whole number" -- "$TRACK" --check \
+  "$(bad_cfg width 's/^image_width: 640/image_width: 640.5/')" "$T/empty.png"
+expect 1 "robot_top_height_m: want a finite number" -- "$TRACK" --check \
+  "$(bad_cfg nan 's/^robot_top_height_m: .*/robot_top_height_m: .nan/')" "$T/empty.png"
+expect 1 "morph_px: want a whole number" -- "$TRACK" --check \
+  "$(bad_cfg frac 's/^morph_px: 3/morph_px: 2.5/')" "$T/empty.png"
+expect 1 "but no camera_matrix: a camera model half given" -- "$TRACK" --check \
+  "$(bad_cfg half '/^camera_matrix:/,/^   data:.*/{/^camera_matrix:/d;/^   /d};/^       7.0/d')" \
+  "$T/empty.png"
+
 # LCM log files in and out: images from drl-camera, tracks from drl-track.
 "$CAM" --script drive --frames 12 --lcm "file://$T/cam.lcmlog?mode=w" || bad "drl-camera --lcm"
 expect 0 "12 frames processed.*, 0 malformed, 0 dropped" -- "$TRACK" --config "$CFG" \

@@ -11,6 +11,9 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
 #include <utility>
 
 const double TRACK_CORNERS_M[4][2] = {
@@ -179,11 +182,89 @@ template <typename T> bool read_num(const cv::FileStorage &fs, const char *key, 
     cv::FileNode n = fs[key];
     if (n.empty())
         return true;
-    if (!n.isReal() && !n.isInt()) {
-        *err = std::string(key) + ": want a number";
+    const bool integer = std::is_integral<T>::value;
+    if (integer ? !n.isInt() : (!n.isReal() && !n.isInt())) {
+        *err = std::string(key) + (integer ? ": want a whole number" : ": want a number");
         return false;
     }
-    *out = (T)(double)n;
+    const double v = (double)n;
+    if (!std::isfinite(v)) {
+        *err = std::string(key) + ": want a finite number, not " + std::to_string(v);
+        return false;
+    }
+    *out = (T)v;
+    return true;
+}
+
+/* The keys a config may hold: what track_config_save writes, and the ROS camera file's own
+ * (a camera_info YAML pasted in). */
+const char *const CONFIG_KEYS[] = {
+    "image_width", "image_height", "camera_matrix", "distortion_coefficients",
+    "distortion_model", "camera_rvec", "camera_tvec", "field_corners_px", "camera_position_m",
+    "robot_top_height_m", "ball_height_m", "patch_distance_m", "patch_distance_tol",
+    "robot_centre_offset_m", "robot_size_m", "patch_size_m", "area_tol", "hsv_ball",
+    "hsv_front", "hsv_back", "min_patch_area_px", "min_ball_area_px", "max_blob_area_px",
+    "morph_px", "coarse_step", "pose_fit", "ball_fit", "camera_name", "rectification_matrix",
+    "projection_matrix", "avg_reprojection_error", "calibration_time"};
+
+/* The camera model's keys besides camera_matrix: one of them without it is a model half given. */
+const char *const MODEL_KEYS[] = {"distortion_coefficients", "distortion_model", "camera_rvec",
+                                  "camera_tvec"};
+
+size_t edit_distance(const std::string &a, const std::string &b)
+{
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); j++)
+        row[j] = j;
+    for (size_t i = 1; i <= a.size(); i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); j++) {
+            const size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+/* Unknown and repeated top-level keys, a camera model half given: the first found in *err. */
+bool check_keys(const cv::FileStorage &fs, std::string *err)
+{
+    std::vector<std::string> seen;
+    const cv::FileNode root = fs.root();
+    for (cv::FileNodeIterator it = root.begin(); it != root.end(); ++it) {
+        const std::string k = (*it).name();
+        if (std::find(seen.begin(), seen.end(), k) != seen.end()) {
+            *err = k + ": given twice (one value per key)";
+            return false;
+        }
+        seen.push_back(k);
+        bool known = false;
+        const char *near = CONFIG_KEYS[0];
+        for (const char *c : CONFIG_KEYS) {
+            known = known || k == c;
+            if (edit_distance(k, c) < edit_distance(k, near))
+                near = c;
+        }
+        if (!known) {
+            *err = k + ": unknown key (did you mean " + near + "?)";
+            return false;
+        }
+    }
+    if (fs["camera_matrix"].empty())
+        for (const char *m : MODEL_KEYS)
+            if (!fs[m].empty()) {
+                *err = std::string("has ") + m + " but no camera_matrix: a camera model half "
+                       "given (give the whole model, or only field_corners_px and "
+                       "camera_position_m)";
+                return false;
+            }
+    for (const char *k : {"image_width", "image_height"})
+        if (!fs[k].empty() && !fs[k].isInt()) {
+            *err = std::string(k) + ": want a whole number of pixels";
+            return false;
+        }
     return true;
 }
 
@@ -339,7 +420,9 @@ int track_config_load(const char *path, track_config_t *cfg, std::string *why)
             return st;
         double corners[8], cam[3];
         const bool model = !fs["camera_matrix"].empty();
-        if (fs["image_width"].empty() || fs["image_height"].empty()) {
+        if (!check_keys(fs, &err)) {
+            /* err names the key */
+        } else if (fs["image_width"].empty() || fs["image_height"].empty()) {
             err = "needs image_width and image_height (run drl-track --calibrate)";
         } else if (model) {
             c.width = (int)fs["image_width"];

@@ -108,7 +108,8 @@ def check_option(problem, scheme, preset, name, value, where):
                             f"{d}/e", f"--{name}", fmt_value(value)],
                            capture_output=True, text=True)
     if r.returncode != 0:
-        lines = [l for l in r.stderr.splitlines() if l.startswith("drl-train:")]
+        lines = [l for l in r.stderr.splitlines()
+                 if l.startswith("drl-train:") and "created directory" not in l]
         msg = lines[0] if lines else f"exit {r.returncode}"
         msg = msg.replace("drl-train: ", "").replace(" (see --help)", "")
         if "unknown option" in msg or "does not apply to problem" in msg:
@@ -224,7 +225,8 @@ def check_scheme(spec, scheme, where):
                             "--episodes", "1", "--max-steps", "1", "--jobs", "1", "--quiet",
                             "--out", f"{d}/e"], capture_output=True, text=True)
     if r.returncode != 0:
-        lines = [l for l in r.stderr.splitlines() if l.startswith("drl-train:")]
+        lines = [l for l in r.stderr.splitlines()
+                 if l.startswith("drl-train:") and "created directory" not in l]
         msg = (lines[0] if lines else f"exit {r.returncode}").replace("drl-train: ", "")
         raise SpecError(f"{where} = {scheme!r}: {msg}")
 
@@ -878,6 +880,11 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if getattr(args, "jobs", 1) < 1:
         ap.error("--jobs wants an integer >= 1")
+    try:
+        progress_interval()  # checked like an option, before any work
+    except RuntimeError as ex:
+        print(f"drl-sweep: {ex}", file=sys.stderr)
+        return 2
     try:
         return args.fn(args)
     except SpecError as ex:
