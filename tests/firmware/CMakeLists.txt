@@ -59,9 +59,10 @@ set(FUZZ_SRCS ${FW}/proto/proto.c ${FW}/proto/proto_msg.c ${FW}/common/crc.c)
 set(FUZZ_BIN ${CMAKE_BINARY_DIR}/bin/fuzz_proto_parser)
 add_custom_command(OUTPUT ${FUZZ_BIN}
   COMMAND ${DRL_CLANG} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined,float-cast-overflow
-          -D_POSIX_C_SOURCE=200809L -I${FW}/include
+          -D_POSIX_C_SOURCE=200809L -I${FW}/include -I${PROJECT_SOURCE_DIR}/tests/fuzz
           ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_proto_parser.c ${FUZZ_SRCS} -o ${FUZZ_BIN}
-  DEPENDS fuzz_proto_parser.c ${FUZZ_SRCS} ${FW}/include/fw/proto.h ${FW}/include/fw/proto_msg.h
+  DEPENDS fuzz_proto_parser.c ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_flags.h ${FUZZ_SRCS}
+          ${FW}/include/fw/proto.h ${FW}/include/fw/proto_msg.h
   COMMENT "clang libFuzzer: fuzz_proto_parser")
 add_custom_target(fuzz_proto_parser ALL DEPENDS ${FUZZ_BIN})
 add_test(NAME test_firmware_fuzz_proto_short

@@ -1,84 +1,24 @@
 /* libFuzzer target: any byte stream through the frame parser, with the clock advancing by the
  * first byte's low bits per byte; every frame is also handed to the message unpackers. The
  * parser must never read or write out of bounds, never stall, and keep its counters sane. */
-#include <ctype.h>
-#include <errno.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "fuzz_flags.h"
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: fuzz_proto_parser [-FLAG=VALUE ...] [CORPUS_DIR ...]\n"
-            "\n"
-            "libFuzzer run of the firmware's frame parser (any byte stream; every frame is also\n"
-            "unpacked and re-encoded). Without -max_total_time or -runs it fuzzes until stopped.\n"
-            "libFuzzer's flags take one dash; the ones used here (whole non-negative integers):\n"
-            "  -max_total_time=S   stop after S seconds (0: no limit)\n"
-            "  -runs=N             stop after N inputs (-1: no limit)\n"
-            "  -max_len=N          longest input in bytes\n"
-            "  -seed=N             random seed (0: from the clock)\n"
-            "  -timeout=S          one input's time limit\n"
-            "  -print_final_stats=0|1\n"
-            "  -help=1             every libFuzzer flag\n"
-            "  -h, --help          this text\n"
-            "`make fuzz [FUZZ_TIME=300]` runs it with a corpus in build/fuzz/corpus.\n");
-}
-
-/* A whole integer, >= lo, without trailing characters. */
-static int strict_int(const char *s, long lo)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    return *s && !isspace((unsigned char)*s) && !*end && errno != ERANGE && v >= lo;
-}
-
-/* Called by libFuzzer before it reads its flags: the conventional --help, and strict values
- * for the numeric flags above (libFuzzer itself reads "-max_total_time=abc" as 0, forever). */
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
-    static const struct {
-        const char *name;
-        long lo;
-    } numeric[] = {{"max_total_time", 0}, {"runs", -1}, {"max_len", 0}, {"seed", 0},
-                   {"timeout", 0}, {"print_final_stats", 0}, {"jobs", 0}, {"workers", 0},
-                   {"rss_limit_mb", 0}};
-    for (int i = 1; i < *argc; i++) {
-        const char *a = (*argv)[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            exit(0);
-        }
-        if (!strncmp(a, "--", 2)) {
-            fprintf(stderr, "fuzz_proto_parser: unknown option %s (libFuzzer flags take one "
-                            "dash, -name=value)\n", a);
-            usage(stderr);
-            exit(2);
-        }
-        if (a[0] != '-')
-            continue;
-        for (size_t k = 0; k < sizeof numeric / sizeof numeric[0]; k++) {
-            size_t n = strlen(numeric[k].name);
-            if (strncmp(a + 1, numeric[k].name, n) || a[1 + n] != '=')
-                continue;
-            if (!strict_int(a + 2 + n, numeric[k].lo)) {
-                fprintf(stderr, "fuzz_proto_parser: -%s=%s: wants a whole integer >= %ld\n",
-                        numeric[k].name, a + 2 + n, numeric[k].lo);
-                exit(2);
-            }
-        }
-    }
-    return 0;
+    return fuzz_flags(argc, argv, "fuzz_proto_parser",
+                      "the firmware's frame parser (any byte stream; every frame is also "
+                      "unpacked and re-encoded)");
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
