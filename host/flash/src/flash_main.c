@@ -27,7 +27,7 @@ static uint64_t rng_next(uint64_t *s)
 
 /* --bench N: N random states inside the policy's grid box (first to last centre per
  * dimension), or with --bench-states FILE N states spread evenly over the file's (one per
- * line, ndims numbers: tools/drl_states.py), as STATE frames; reports the robot's cycles per
+ * line, ndims numbers: drl-states), as STATE frames; reports the robot's cycles per
  * decision and whether each answer equals the host build of the evaluator. */
 static int bench(robot_client_t *l, const uint8_t *pol, size_t len, long n, const char *states_path)
 {
@@ -125,7 +125,7 @@ static void usage(FILE *f)
 "                        from the robot's\n"
 "  --check               only check the file on the host (no port needed)\n"
 "  --bench N             after the upload, N STATE frames (1..1000000): cycles per decision\n"
-"  --bench-states FILE   with --bench: states from FILE (tools/drl_states.py), else random\n"
+"  --bench-states FILE   with --bench: states from FILE (drl-states), else random\n"
 "  --quiet               no progress\n"
 "  --stop-after BYTES    test hook: cut the upload after BYTES (no commit)\n"
 "  --corrupt-at BYTE     test hook: flip one bit of byte BYTE on the way\n"

@@ -47,7 +47,7 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
 #define POLX_MAX_GRID_STATES 10000000L
 long polx_grid_states(const qtab_t *q, int per_dim, float **out);
 
-/* States from a text file (tools/drl_states.py writes them): one state per line, nd finite
+/* States from a text file (drl-states writes them): one state per line, nd finite
  * numbers (1..16 of them, each within float's range) separated by blanks or commas. Blank lines
  * and comment lines (first non-blank character '#') are skipped, and so is a first line of
  * column names (words only). Anything else is an error: a line with another count of numbers,
