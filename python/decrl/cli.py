@@ -95,6 +95,21 @@ def program(name: str) -> Path:
     return build_dir() / "bin" / name
 
 
+def _umask():
+    """The process's umask, read without changing it (Linux: /proc/self/status), else by
+    setting and restoring it."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    m = os.umask(0)
+    os.umask(m)
+    return m
+
+
 @contextmanager
 def atomic(path, mode="w", **kw):
     """Opens a temporary file beside path for writing; when the block ends without an error
@@ -106,6 +121,11 @@ def atomic(path, mode="w", **kw):
         raise IsADirectoryError(21, "is a directory, not a file", str(path))
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
     try:
+        # mkstemp's file is 0600: give it the mode the file has, or a new file's (umask)
+        try:
+            os.fchmod(fd, os.stat(path).st_mode & 0o7777)
+        except FileNotFoundError:
+            os.fchmod(fd, 0o666 & ~_umask())
         with os.fdopen(fd, mode, **kw) as f:
             yield f
             f.flush()

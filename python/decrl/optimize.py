@@ -45,6 +45,7 @@ import tomllib
 from pathlib import Path
 
 from decrl.tools import sweep as sw
+from decrl import cli as drl_cli
 
 SAMPLERS = ("tpe", "cmaes", "random")
 PARAM_TYPES = ("float", "int", "choice")
@@ -251,7 +252,7 @@ def cmd_optimize(args):
         if old != json.loads(json.dumps(spec)):
             raise sw.SpecError(f"{out} holds a study of another spec ({spec_file}); give a new "
                                "--out, or the same spec to resume")
-    spec_file.write_text(json.dumps(spec, indent=1) + "\n")
+    drl_cli.write_text(spec_file, json.dumps(spec, indent=1) + "\n")
     study = open_study(spec, out)
     dists = distributions(spec)
     t0 = time.monotonic()
@@ -302,7 +303,7 @@ def cmd_optimize(args):
                        best_result={k: row[k] for k in row if k not in best.params})
     if finals:
         summary["final"] = finals
-    (out / "best.json").write_text(json.dumps(summary, indent=1) + "\n")
+    drl_cli.write_text(out / "best.json", json.dumps(summary, indent=1) + "\n")
     plot_history(out, spec, rows)
     plot_importance(out, spec, study)
     if best is None:
@@ -358,8 +359,8 @@ def plot_history(out, spec, rows):
     ax.set_title(f"optimisation history, {spec['problem']} {spec['scheme']} "
                  f"({spec['sampler']}, seed {spec['sampler_seed']})", fontsize=9)
     fig.tight_layout()
-    fig.savefig(out / "history.png", dpi=200)
-    fig.savefig(out / "history.pdf")
+    drl_cli.savefig(fig, out / "history.png", dpi=200)
+    drl_cli.savefig(fig, out / "history.pdf")
     plt.close(fig)
 
 
@@ -395,10 +396,10 @@ def plot_importance(out, spec, study):
                 transform=ax.transAxes)
     ax.set_title(f"parameter importance, {spec['problem']} {spec['scheme']}", fontsize=9)
     fig.tight_layout()
-    fig.savefig(out / "importance.png", dpi=200)
-    fig.savefig(out / "importance.pdf")
+    drl_cli.savefig(fig, out / "importance.png", dpi=200)
+    drl_cli.savefig(fig, out / "importance.pdf")
     plt.close(fig)
-    (out / "importance.json").write_text(json.dumps(imp, indent=1) + "\n")
+    drl_cli.write_text(out / "importance.json", json.dumps(imp, indent=1) + "\n")
 
 
 def cpu_s(folder):
@@ -533,7 +534,7 @@ def cmd_final(args):
                  training_wall_s_sum_of_runs=round(sum(float(f.get("wall_s", 0) or 0)
                                                        for f in finals), 1),
                  cpu_s=round(sum(float(f.get("cpu_s", 0) or 0) for f in finals), 1))
-    (out / "final.json").write_text(json.dumps(dict(search_cost=cost, final_cost=fcost,
+    drl_cli.write_text(out / "final.json", json.dumps(dict(search_cost=cost, final_cost=fcost,
                                                     final_seeds=seeds, final=finals),
                                                indent=1) + "\n")
     bad = [f for f in finals if f["status"] != "ok"]

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from decrl import stats
+from decrl import cli as drl_cli
 
 
 def plot_profiles(groups, png, panels, label_of, colour_of, seed=0, title=""):
@@ -37,6 +38,6 @@ def plot_profiles(groups, png, panels, label_of, colour_of, seed=0, title=""):
     fig.suptitle(title or "Performance profiles (95 % stratified bootstrap bands)", fontsize=9)
     fig.tight_layout()
     Path(png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=200)
-    fig.savefig(str(Path(png).with_suffix(".pdf")))
+    drl_cli.savefig(fig, png, dpi=200)
+    drl_cli.savefig(fig, str(Path(png).with_suffix(".pdf")))
     plt.close(fig)

@@ -49,3 +49,22 @@ def test_sweep_out_that_is_a_file(tmp_path):
     r = run([sys.executable, SWEEP, "run", spec, "--out", out])
     assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
     assert str(out) in r.stderr and out.read_text() == "a user's file"
+
+
+def test_atomic_outputs_keep_the_usual_file_mode(tmp_path):
+    """A file written whole through a temporary one gets the mode a plain write would give:
+    the umask's for a new file, its own for one replaced (not mkstemp's 0600)."""
+    import os
+    from decrl import cli
+    old = os.umask(0o022)
+    try:
+        new = tmp_path / "new.md"
+        cli.write_text(new, "x")
+        assert new.stat().st_mode & 0o777 == 0o644
+        kept = tmp_path / "kept.sh"
+        kept.write_text("old")
+        kept.chmod(0o750)
+        cli.write_text(kept, "new")
+        assert kept.read_text() == "new" and kept.stat().st_mode & 0o777 == 0o750
+    finally:
+        os.umask(old)

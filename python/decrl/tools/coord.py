@@ -263,7 +263,7 @@ def main(argv=None):
     text = "\n".join(["# Coordinated DRL schemes", ""] + mlines + [""] + plines + [""] +
                      dlines) + "\n"
     Path(args.table).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.table).write_text(text)
+    drl_cli.write_text(args.table, text)
     return 0
 
 

@@ -85,7 +85,7 @@ def main(argv=None):
             ax.set_title(f"{tag} pose {pose}: {goals}/{total} goals", fontsize=8)
         fig.tight_layout()
         path = out / f"traj-{tag}.png"
-        fig.savefig(path, dpi=120)
+        drl_cli.savefig(fig, path, dpi=120)
         plt.close(fig)
         print(f"drl-hil-plot: wrote {path}")
     return 0

@@ -434,14 +434,14 @@ def run_slurm(tasks, out, args, round_name):
     d.mkdir(parents=True, exist_ok=True)
     for t in tasks:
         t.folder.parent.mkdir(parents=True, exist_ok=True)
-    (d / "tasks.txt").write_text("".join(shlex.join(t.command(args.cpus)) + "\n"
+    drl_cli.write_text(d / "tasks.txt", "".join(shlex.join(t.command(args.cpus)) + "\n"
                                          for t in tasks))
-    (d / "task.sh").write_text(
+    drl_cli.write_text(d / "task.sh",
         "#!/bin/bash\n# One evaluation: line SLURM_ARRAY_TASK_ID + 1 of tasks.txt.\n"
         "set -euo pipefail\n"
         f'line=$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" {shlex.quote(str(d / "tasks.txt"))})\n'
         'exec bash -c "$line"\n')
-    (d / "gather.sh").write_text(
+    drl_cli.write_text(d / "gather.sh",
         "#!/bin/bash\n# Runs once every task succeeded: checks each experiment's manifest.\n"
         f"exec {shlex.quote(sys.executable)} -m decrl.tools.sweep "
         f"check {shlex.quote(str(d / 'tasks.txt'))}\n")
@@ -454,7 +454,8 @@ def run_slurm(tasks, out, args, round_name):
     gather = _sh(["sbatch", *common, f"--dependency=afterok:{job}", "--kill-on-invalid-dep=yes",
                   "--job-name", f"drl-sweep-{round_name}-gather", "--output",
                   str(d / "gather_%j.out"), str(d / "gather.sh")]).split(";")[0]
-    (d / "jobs.json").write_text(json.dumps({"array": job, "gather": gather, "tasks": n}) + "\n")
+    drl_cli.write_text(d / "jobs.json",
+                       json.dumps({"array": job, "gather": gather, "tasks": n}) + "\n")
     print(f"drl-sweep: {round_name}: job array {job} ({n} tasks), gather job {gather}",
           file=sys.stderr)
     progress = Progress(round_name, n)
@@ -557,7 +558,7 @@ def cmd_run(args):
     points = [dict(zip(keys, vals)) for vals in itertools.product(*spec["grid"].values())]
     tasks = [Task(out, spec, s, p, seed) for s in spec["schemes"] for p in points
              for seed in spec["seeds"]]
-    (out / "spec.json").write_text(json.dumps(spec, indent=1) + "\n")
+    drl_cli.write_text(out / "spec.json", json.dumps(spec, indent=1) + "\n")
     failed = set(evaluate(tasks, out, args, "run"))
     rows = []
     for s in spec["schemes"]:
@@ -610,8 +611,8 @@ def plot_sweep(out, spec, keys, rows):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
         fig.tight_layout()
-        fig.savefig(out / f"sensitivity-{k}.png", dpi=200)
-        fig.savefig(out / f"sensitivity-{k}.pdf")
+        drl_cli.savefig(fig, out / f"sensitivity-{k}.png", dpi=200)
+        drl_cli.savefig(fig, out / f"sensitivity-{k}.pdf")
         plt.close(fig)
     if len(keys) == 2:
         a, b = keys
@@ -634,8 +635,8 @@ def plot_sweep(out, spec, keys, rows):
                                 bbox=dict(boxstyle="round", fc="white", alpha=0.7, lw=0))
             fig.colorbar(im, ax=ax, label="final performance (paper index)")
         fig.tight_layout()
-        fig.savefig(out / f"heatmap-{a}-{b}.png", dpi=200)
-        fig.savefig(out / f"heatmap-{a}-{b}.pdf")
+        drl_cli.savefig(fig, out / f"heatmap-{a}-{b}.png", dpi=200)
+        drl_cli.savefig(fig, out / f"heatmap-{a}-{b}.pdf")
         plt.close(fig)
 
 
@@ -748,7 +749,7 @@ def cmd_hillclimb(args):
     spec = load_spec(args.spec, "hillclimb")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "spec.json").write_text(json.dumps(spec, indent=1) + "\n")
+    drl_cli.write_text(out / "spec.json", json.dumps(spec, indent=1) + "\n")
     cl = Climber(spec, out, args)
     t0 = time.monotonic()
     try:
@@ -771,7 +772,7 @@ def cmd_hillclimb(args):
                    env_steps=sum(int(r["env_steps"]) for r in rows),
                    training_wall_s_sum_of_runs=round(wall, 1),
                    driver_wall_s=round(time.monotonic() - t0, 1))
-    (out / "hillclimb.json").write_text(json.dumps(summary, indent=1) + "\n")
+    drl_cli.write_text(out / "hillclimb.json", json.dumps(summary, indent=1) + "\n")
     plot_climb(out, spec, names, rows, path)
     print(f"drl-sweep: {spec['scheme']}: best {point_name(b['point'])} "
           f"({spec['objective']} {b['result'][OBJECTIVES[spec['objective']][0]]}) after "
@@ -803,8 +804,8 @@ def plot_climb(out, spec, names, rows, path):
         ax.legend(fontsize=7)
     fig.suptitle(f"hill climbing, {spec['problem']} {spec['scheme']}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(out / "hillclimb.png", dpi=200)
-    fig.savefig(out / "hillclimb.pdf")
+    drl_cli.savefig(fig, out / "hillclimb.png", dpi=200)
+    drl_cli.savefig(fig, out / "hillclimb.pdf")
     plt.close(fig)
 
 

@@ -120,7 +120,7 @@ def one(name, opts, d, binp, frames, tape, tangential):
     if tangential:
         cal += ["--tangential"]
     r = run(cal)
-    (d / "calibrate.txt").write_text(r.stdout + r.stderr)
+    drl_cli.write_text(d / "calibrate.txt", r.stdout + r.stderr)
     if r.returncode:
         res["calibration"] = "failed: " + (r.stderr.strip().splitlines() or ["?"])[-1]
         return res
@@ -208,11 +208,11 @@ def main(argv=None):
     md = table(results)
     print(md, end="")
     if args.out:
-        (out / "cameras.md").write_text(
+        drl_cli.write_text(out / "cameras.md",
             "# drl-track over synthetic cameras, self-calibrated from one still frame"
             + (" and the camera's height" if args.tape else "")
             + (", p1 and p2 fitted" if args.tangential else "") + "\n\n" + md)
-        (out / "cameras.json").write_text(json.dumps(results, indent=1) + "\n")
+        drl_cli.write_text(out / "cameras.json", json.dumps(results, indent=1) + "\n")
     return 1 if failed else 0
 
 
