@@ -27,6 +27,7 @@ typedef struct {
     vec_slot_t *slot;
     scheme_t cmdmap; /* only nagents, ncmd and the one agent's spec: for scheme_command */
     double cmd[RL_MAX_ACTIONS][ENV_MAX_CMD]; /* the command of each action */
+    double car_cmd[RL_MAX_ACTIONS][2]; /* mountain car: each action's command, mcar3d_command'ed */
     int reward_index;
     double lo[ENV_MAX_STATE], hi[ENV_MAX_STATE];
 } core_vec_t;
@@ -95,6 +96,14 @@ static int vec_init(core_vec_t *v, PyObject *args, PyObject *kw)
     v->reward_index = v->cfg.agents[0].reward_index;
     for (int a = 0; a < v->cfg.agents[0].nactions; a++)
         scheme_command(&v->cmdmap, &a, v->cmd[a]);
+    if (v->prob == &problem_mcar3d) {
+        const mcar3d_t *car = v->slot[0].handle;
+        for (int a = 0; a < v->cfg.agents[0].nactions; a++) {
+            v->car_cmd[a][0] = v->cmd[a][0];
+            v->car_cmd[a][1] = v->cmd[a][1];
+            mcar3d_command(&car->p, &v->car_cmd[a][0], &v->car_cmd[a][1]);
+        }
+    }
     return 0;
 }
 
@@ -178,12 +187,18 @@ static PyObject *vec_reset(core_vec_t *v, PyObject *args)
     return obs;
 }
 
-/* The mountain car's loop: the simulator's own step and state, without the env_t indirection
- * (the vector environment's speed is this loop's). */
+/* The mountain car's loop: the simulator's own step (mcar3d_step's two halves, the command's
+ * normalisation done once per action at construction) and state, without the env_t
+ * indirection (the vector environment's speed is this loop's). The rewards are
+ * mcar3d_step's: an agent's 0 at its coordinate's goal, the joint 0 at both, else -1. */
 static void step_mcar3d(core_vec_t *v, const npy_int64 *act, double *o, double *rew,
                         npy_bool *term, npy_bool *trunc)
 {
     const int max_steps = v->cfg.exp.max_steps;
+    const int paid = v->reward_index < 0 ? MCAR3D_GOAL_BOTH
+                     : v->reward_index == 0 ? MCAR3D_GOAL_X
+                     : v->reward_index == 1 ? MCAR3D_GOAL_Y
+                                            : 0; /* no such reward: mcar3d_step leaves it 0 */
     for (int i = 0; i < v->n; i++) {
         vec_slot_t *s = &v->slot[i];
         mcar3d_t *car = s->handle;
@@ -192,13 +207,12 @@ static void step_mcar3d(core_vec_t *v, const npy_int64 *act, double *o, double *
             rew[i] = 0.0;
             term[i] = trunc[i] = 0;
         } else {
-            const double *c = v->cmd[act[i]];
-            env_step_t out;
-            mcar3d_step(car, c[0], c[1], &out);
+            const double *c = v->car_cmd[act[i]];
+            int goals = mcar3d_advance(car, c[0], c[1]);
             s->steps++;
-            term[i] = out.terminal != 0;
+            term[i] = goals == MCAR3D_GOAL_BOTH;
             trunc[i] = !term[i] && s->steps >= max_steps;
-            rew[i] = v->reward_index < 0 ? out.reward : out.agent_reward[v->reward_index];
+            rew[i] = (goals & paid) == paid ? 0.0 : -1.0;
             s->pending_reset = term[i] || trunc[i];
         }
         double *x = o + (size_t)i * 4;

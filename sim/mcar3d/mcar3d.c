@@ -57,23 +57,33 @@ static void axis(const mcar3d_params_t *p, double f, double *pos, double *vel)
     *vel = v;
 }
 
-void mcar3d_step(mcar3d_t *car, double fx, double fy, env_step_t *out)
+void mcar3d_command(const mcar3d_params_t *p, double *fx, double *fy)
 {
-    const mcar3d_params_t *p = &car->p;
     if (p->normalise_command) {
-        double n = sqrt(fx * fx + fy * fy);
+        double n = sqrt(*fx * *fx + *fy * *fy);
         if (n > 0.0) {
-            fx /= n;
-            fy /= n;
+            *fx /= n;
+            *fy /= n;
         }
     }
+}
+
+int mcar3d_advance(mcar3d_t *car, double fx, double fy)
+{
+    const mcar3d_params_t *p = &car->p;
     axis(p, fx, &car->x, &car->xdot);
     axis(p, fy, &car->y, &car->ydot);
-    int gx = car->x >= p->goal, gy = car->y >= p->goal;
+    return (car->x >= p->goal ? MCAR3D_GOAL_X : 0) | (car->y >= p->goal ? MCAR3D_GOAL_Y : 0);
+}
+
+void mcar3d_step(mcar3d_t *car, double fx, double fy, env_step_t *out)
+{
+    mcar3d_command(&car->p, &fx, &fy);
+    int goals = mcar3d_advance(car, fx, fy);
     memset(out, 0, sizeof *out);
-    out->agent_reward[0] = gx ? 0.0 : -1.0;
-    out->agent_reward[1] = gy ? 0.0 : -1.0;
-    out->goal = out->terminal = gx && gy;
+    out->agent_reward[0] = goals & MCAR3D_GOAL_X ? 0.0 : -1.0;
+    out->agent_reward[1] = goals & MCAR3D_GOAL_Y ? 0.0 : -1.0;
+    out->goal = out->terminal = goals == MCAR3D_GOAL_BOTH;
     out->reward = out->goal ? 0.0 : -1.0;
 }
 

@@ -157,6 +157,67 @@ def test_vector_env_matches_single_envs_and_autoresets_next_step():
         vec.step(np.full(n, 15))
 
 
+def _pumping_actions(actions):
+    """{(sign of the x push, sign of the y push): action} of the mountain car with `actions`
+    actions, found by stepping a car at rest once with each action."""
+    table = {}
+    for a in range(actions):
+        env = E.MountainCar3DEnv(actions=actions)
+        o0, _ = env.reset(seed=0)
+        o1 = env.step(a)[0]
+        rest = E.MountainCar3DEnv(actions=actions)
+        rest.reset(seed=0)
+        n = rest.step(0)[0]  # action 0 is neutral: gravity alone
+        table[(int(np.sign(round(o1[1] - n[1], 12))), int(np.sign(round(o1[3] - n[3], 12))))] = a
+    return table
+
+
+@pytest.mark.parametrize("actions,preset", [(9, "paper"), (5, "paper"), (9, "textbook")])
+def test_mountain_car_vector_env_matches_single_envs(actions, preset):
+    """The vector environment's own mountain-car loop (commands normalised once per action)
+    against single environments: the same observations, rewards and flags, bit for bit, over
+    episodes that reach the goal, time out and reset on the next step."""
+    n, cap = 6, 300
+    table = _pumping_actions(actions)
+    assert table[(0, 0)] == 0 and len(table) == actions
+    opts = {"max-steps": cap}
+    vec = gymnasium.make_vec(f"decrl/MountainCar3D-{actions}a-v0", num_envs=n,
+                             vectorization_mode="vector_entry_point", preset=preset,
+                             options=opts)
+    obs, _ = vec.reset(seed=11)
+    seeds = seeding.np_random(11)[0].integers(0, _U64, size=n, dtype=np.uint64, endpoint=True)
+    singles = [E.MountainCar3DEnv(actions=actions, preset=preset, options=opts)
+               for _ in range(n)]
+    want = [s.reset(options={"rng_seed": int(c)})[0] for s, c in zip(singles, seeds)]
+    assert np.array_equal(obs, np.array(want))
+    rng = np.random.default_rng(3)
+    ended = np.zeros(n, bool)
+    goals = truncations = 0
+    for t in range(3 * cap):
+        # push with the velocity (energy pumping) on both axes where the table has the pair,
+        # else on x and y in turn (on y alone once x is at the goal); the second half of the
+        # cars takes random actions (and times out)
+        acts = []
+        for i, o in enumerate(obs):
+            sx, sy = (1 if o[1] >= 0 else -1), (1 if o[3] >= 0 else -1)
+            on_x = o[0] < 0.5 and (o[2] >= 0.5 or t % 2)
+            a = table.get((sx, sy), table[(sx, 0)] if on_x else table[(0, sy)])
+            acts.append(int(rng.integers(0, actions)) if i >= n // 2 else a)
+        obs, rew, term, trunc, _ = vec.step(np.array(acts))
+        for i, s in enumerate(singles):
+            if ended[i]:
+                o, r, te, tr = _core.Env.reset(s), 0.0, False, False
+            else:
+                o, r, te, tr, _ = s.step(acts[i])
+            assert np.array_equal(obs[i], o) and rew[i] == r
+            assert (term[i], trunc[i]) == (te, tr)
+        goals += int(term.sum())
+        truncations += int(trunc.sum())
+        ended = term | trunc
+    assert goals > 0 and truncations > 0, (goals, truncations)  # both ends of an episode were exercised
+    assert set(np.unique(rew)) <= {-1.0, 0.0}
+
+
 def _eval_steps(log):
     drl, C = import_types(), constants()
     eps = {}

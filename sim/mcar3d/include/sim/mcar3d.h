@@ -47,7 +47,17 @@ void mcar3d_init(mcar3d_t *car, const mcar3d_params_t *p);
 /* The env_t view of a car (nstate 4, ncmd 2, nrewards 2). The car must outlive it. */
 env_t mcar3d_env(mcar3d_t *car);
 
-/* One step with command (fx, fy); fills out (rewards, terminal, goal). */
+/* One step with command (fx, fy); fills out (rewards, terminal, goal): mcar3d_command, then
+ * mcar3d_advance. Each agent's reward is 0 at its coordinate's goal, else -1; the joint
+ * reward and the end of the episode follow both coordinates at the goal. */
 void mcar3d_step(mcar3d_t *car, double fx, double fy, env_step_t *out);
+
+/* The two halves of mcar3d_step, for a caller that applies one of a few fixed commands many
+ * times (the vector environment): mcar3d_command turns a command into the one the car
+ * applies (scaled to unit length under normalise_command; a zero command stays zero), and
+ * mcar3d_advance applies such a command and says which coordinates are at the goal. */
+enum { MCAR3D_GOAL_X = 1, MCAR3D_GOAL_Y = 2, MCAR3D_GOAL_BOTH = 3 };
+void mcar3d_command(const mcar3d_params_t *p, double *fx, double *fy);
+int mcar3d_advance(mcar3d_t *car, double fx, double fy);
 
 #endif
