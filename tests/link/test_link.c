@@ -535,6 +535,107 @@ static void test_restart_lookalike_while_live_refused(void **st)
     assert_int_equal(dlink_counters(f->link)->tracks_backwards, 10);
 }
 
+/* One track from ahead of the stream, by its capture time (1000 s on) or by its frame number
+ * (10^9 frames on within 33 ms), costs itself only: it is refused (counted ahead), it does not
+ * become the reference, and the live stream drives again 50 ms after it. */
+static void ahead_case(int by_number)
+{
+    fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
+    const int64_t origin = 42000000;
+    int32_t seq = 700;
+    live_stream(f, &seq, origin, 10);
+    assert_false(dlink_stopped(f->link));
+    f->bad_lo = f->bad_hi = by_number ? seq + 1000000000 : seq;
+    if (by_number)
+        publish_frame(f, seq + 1000000000, fake_now + origin);
+    else
+        publish_frame(f, seq++, fake_now + origin + 1000000000);
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(dlink_counters(f->link)->tracks_ahead, 1);
+    run_ms(f, 32);
+    int before = f->nstates;
+    live_stream(f, &seq, origin, 10); /* the first at 33 ms, held back; from 66 ms on driving */
+    assert_int_equal(f->nstates, before + 10);
+    assert_true(f->last_state.valid);
+    assert_false(dlink_stopped(f->link));
+    assert_int_equal(f->bad_valid, 0);
+    const dlink_counters_t *c = dlink_counters(f->link);
+    assert_int_equal(c->tracks_ahead, 1);
+    assert_int_equal(c->tracks_backwards + c->tracks_stale + c->tracks_resync, 0);
+    fx_free(f);
+}
+
+static void test_track_from_the_future_costs_itself(void **st) { (void)st; ahead_case(0); }
+static void test_frame_number_leap_costs_itself(void **st) { (void)st; ahead_case(1); }
+
+/* The tracker's capture clock steps 5 s forward (its stamps now): the first track after the
+ * step is refused as ahead, the second follows it and re-synchronises (refused too), every
+ * one after drives. */
+static void test_clock_step_forward_resyncs(void **st)
+{
+    fx_t *f = *st;
+    int32_t seq = 900;
+    live_stream(f, &seq, 0, 10);
+    const int64_t step = 5000000;
+    for (int i = 0; i < 10; i++) {
+        int before = f->nstates;
+        publish_frame(f, seq++, fake_now + step);
+        run_ms(f, 1);
+        assert_int_equal(f->nstates, before + 1);
+        assert_int_equal(f->last_state.valid, i >= 2);
+        run_ms(f, 32);
+    }
+    const dlink_counters_t *c = dlink_counters(f->link);
+    assert_int_equal(c->tracks_ahead, 2); /* both refused; the second re-synchronised */
+    assert_int_equal(c->tracks_resync, 1);
+    assert_int_equal(c->tracks_backwards + c->tracks_stale, 0);
+}
+
+/* Tracks ahead whose own stamps (utime) are not now (a corrupt or hostile stream, 1000 s on in
+ * both clocks) never re-synchronise and never drive, however many come in order; the live
+ * stream they interleave with is followed between them. */
+static void test_future_stream_never_drives(void **st)
+{
+    fx_t *f = *st;
+    int32_t seq = 300;
+    live_stream(f, &seq, 0, 10);
+    f->bad_lo = 1000000;
+    f->bad_hi = 1000000 + 29;
+    for (int i = 0; i < 30; i++)
+        publish_frame_u(f, 1000000 + i, fake_now + 1000000000, 2000 + i, fake_now + 1000000000),
+            run_ms(f, 33);
+    assert_int_equal(f->bad_valid, 0);
+    assert_true(dlink_stopped(f->link));
+    const dlink_counters_t *c = dlink_counters(f->link);
+    assert_int_equal(c->tracks_ahead, 30);
+    assert_int_equal(c->tracks_resync, 0);
+    live_stream(f, &seq, 0, 5);
+    assert_false(dlink_stopped(f->link));
+    assert_true(f->last_state.valid);
+}
+
+/* The link's very first track stamped wrongly (its capture time 1000 s ahead): the live
+ * stream's first track after it, behind it, replaces that lone base (refused, counted as a
+ * re-synchronisation) and the rest drive; a wrong first track does not hold the link. */
+static void test_misstamped_first_track_replaced(void **st)
+{
+    fx_t *f = *st;
+    f->bad_lo = f->bad_hi = 10;
+    publish_frame(f, 10, fake_now + 1000000000);
+    run_ms(f, 33);
+    int32_t seq = 11;
+    for (int i = 0; i < 8; i++) {
+        publish_frame(f, seq++, fake_now);
+        run_ms(f, 1);
+        assert_int_equal(f->last_state.valid, i >= 1);
+        run_ms(f, 32);
+    }
+    const dlink_counters_t *c = dlink_counters(f->link);
+    assert_int_equal(c->tracks_resync, 1);
+    assert_int_equal(c->tracks_backwards, 1);
+}
+
 /* A flood of bad tracks (NaN poses, 10 a millisecond for 200 ms) while the robot is stopped
  * sends one stop per 50 ms, not one per track: at most 200 / 50 + 1 on the line. */
 static void test_stop_flood_rate_limited(void **st)
@@ -884,6 +985,11 @@ DRL_TEST_MAIN(NULL, NULL,
     ONBOARD_CASE(test_restart_costs_one_track),
     ONBOARD_CASE(test_restart_lookalike_while_live_refused),
     ONBOARD_CASE(test_replayed_start_after_silence_never_drives),
+    cmocka_unit_test(test_track_from_the_future_costs_itself),
+    cmocka_unit_test(test_frame_number_leap_costs_itself),
+    ONBOARD_CASE(test_clock_step_forward_resyncs),
+    ONBOARD_CASE(test_future_stream_never_drives),
+    ONBOARD_CASE(test_misstamped_first_track_replaced),
     ONBOARD_CASE(test_stop_flood_rate_limited),
     ONBOARD_CASE(test_alternating_flood_rate_limited),
     ONBOARD_CASE(test_latency_creep_refused),

@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "link/link.h"
 
+#include <limits.h>
 #include <math.h>
 #include <poll.h>
 #include <stdio.h>
@@ -39,6 +40,8 @@
 /* A stream's beginning, for a re-synchronisation: its first frames (about 2 s at 30 fps), by
  * the tracker's count of processed frames or by the frame number. */
 #define DLINK_RESYNC_FRAMES 64
+/* More frames a second than any camera of a tracker gives (track_ahead's frame-number test). */
+#define DLINK_MAX_FRAME_RATE 10000.0
 
 struct dlink {
     dlink_config_t cfg;
@@ -62,11 +65,17 @@ struct dlink {
      * a re-synchronised stream) and the latencies (receive time minus capture time; the
      * capture clock may have any origin) of the accepted tracks since the last new base */
     int have_ref;
+    int base_tracks; /* tracks accepted since the last new base, the base's own included */
     int32_t ref_seq, ref_processed;
     int64_t ref_frame_utime;
     int64_t ref_us; /* when the reference arrived */
     int said_refusing;
     int64_t lat_min, lat_min_us; /* the latency base and when it was set */
+    /* the last track refused as ahead of the stream (see track_ahead), while no track has been
+     * accepted since it: a second one in order after it re-synchronises */
+    int have_cand;
+    int32_t cand_seq;
+    int64_t cand_frame_utime, cand_lat;
 
     int pending;          /* a STATE frame waits for its reply */
     uint8_t pending_seq;
@@ -278,6 +287,8 @@ static int64_t sub_sat(int64_t a, int64_t b)
 static void new_base(dlink_t *l, const drl_track_t *m, int64_t t)
 {
     l->have_ref = 1;
+    l->base_tracks = 1;
+    l->have_cand = 0;
     l->ref_seq = m->frame_seq;
     l->ref_processed = m->frames_processed;
     l->ref_frame_utime = m->frame_utime;
@@ -288,6 +299,8 @@ static void new_base(dlink_t *l, const drl_track_t *m, int64_t t)
 
 static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
 {
+    if (l->base_tracks < INT_MAX)
+        l->base_tracks++;
     l->ref_seq = m->frame_seq;
     l->ref_processed = m->frames_processed;
     l->ref_frame_utime = m->frame_utime;
@@ -295,9 +308,61 @@ static void accept_track(dlink_t *l, const drl_track_t *m, int64_t t)
     l->said_refusing = 0;
 }
 
+/* The track's utime (the tracker's wall clock when it finished the frame) is within
+ * max_frame_age_s of the link's wall clock (always true with the age check off). */
+static int stamped_now(const dlink_t *l, const drl_track_t *m, int64_t *skew)
+{
+    *skew = sub_sat(l->cfg.wall_clock(l->cfg.wall_clock_ctx), m->utime);
+    int64_t lim = us(l->cfg.max_frame_age_s);
+    return l->cfg.max_frame_age_s <= 0 || (*skew <= lim && *skew >= -lim);
+}
+
+/* A track that moves forward from the reference by more than time allows: its latency (lat) is
+ * below the latency base by more than max_frame_age_s (its capture time runs ahead of every
+ * track's so far: a corrupt stamp, or a clock that stepped forward), or its frame number is
+ * more than DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE frames a second of capture time past
+ * the reference's. Such a track, taken as the reference, would hold every later live track
+ * "behind" it; it is refused instead (a single one costs only itself). */
+static int track_ahead(const dlink_t *l, const drl_track_t *m, int64_t lat, int64_t base,
+                       int32_t from_seq, int64_t from_frame_utime)
+{
+    if (l->cfg.max_frame_age_s <= 0)
+        return 0;
+    if (sub_sat(base, lat) > us(l->cfg.max_frame_age_s))
+        return 1;
+    double dt = (double)sub_sat(m->frame_utime, from_frame_utime) / 1e6;
+    return (double)m->frame_seq - (double)from_seq > DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE * dt;
+}
+
+/* After a refusal as ahead: the track becomes the candidate of a new stream; if it follows the
+ * candidate before it in order and in time (frame number and capture time forward by what
+ * time allows, latency within max_frame_age_s of it), or the base is a lone track, and it is
+ * stamped now, the link re-synchronises to it (a clock that stepped forward; a first track
+ * stamped wrongly): 3, else 4. */
+static int ahead_or_resync(dlink_t *l, const drl_track_t *m, int64_t t, int64_t lat)
+{
+    int64_t skew;
+    l->cnt.tracks_ahead++;
+    int follows = l->have_cand && m->frame_seq > l->cand_seq &&
+                  m->frame_utime > l->cand_frame_utime &&
+                  llabs(sub_sat(lat, l->cand_lat)) <= us(l->cfg.max_frame_age_s) &&
+                  !track_ahead(l, m, lat, lat, l->cand_seq, l->cand_frame_utime);
+    if ((follows || l->base_tracks == 1) && stamped_now(l, m, &skew)) {
+        new_base(l, m, t);
+        l->cnt.tracks_resync++;
+        return 3;
+    }
+    l->have_cand = 1;
+    l->cand_seq = m->frame_seq;
+    l->cand_frame_utime = m->frame_utime;
+    l->cand_lat = lat;
+    return 4;
+}
+
 /* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
  * forward from the reference's (3: and it re-synchronised to a restarted tracker, see below);
- * 2 if it arrived more than max_frame_age_s later than the
+ * 4 if it moves forward by more than time allows (track_ahead; 3 when it is the second of a
+ * new stream, ahead_or_resync); 2 if it arrived more than max_frame_age_s later than the
  * latency base says (the quickest accepted track since the base was set, plus 0.1 % of the time
  * since it; latency = receive time - capture time: the capture clock may have any origin, and
  * its rate is taken to be the link's within 0.1 %).
@@ -323,18 +388,21 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
             new_base(l, m, t); /* --allow-backwards: any track starts a new base */
             return 0;
         }
+        l->cnt.tracks_backwards++;
         int restarted = (m->frames_processed >= 1 && m->frames_processed <= DLINK_RESYNC_FRAMES &&
                          m->frames_processed < l->ref_processed) ||
                         (m->frame_seq >= 0 && m->frame_seq < DLINK_RESYNC_FRAMES &&
                          m->frame_seq < l->ref_seq);
-        int64_t skew = sub_sat(l->cfg.wall_clock(l->cfg.wall_clock_ctx), m->utime);
-        int64_t lim = us(l->cfg.max_frame_age_s);
-        int stamped_now = l->cfg.max_frame_age_s <= 0 || (skew <= lim && skew >= -lim);
-        if (restarted && !stamped_now && l->cfg.verbose && !l->said_refusing)
+        int64_t skew;
+        int now = stamped_now(l, m, &skew);
+        if (restarted && !now && l->cfg.verbose && !l->said_refusing)
             fprintf(stderr, "drl-link: frame %d looks like a restarted tracker's but was stamped "
                     "%.3f s %s the link's wall clock (a replay?): not re-synchronising\n",
                     (int)m->frame_seq, fabs((double)skew) / 1e6, skew > 0 ? "behind" : "ahead of");
-        if (restarted && stamped_now && t - l->ref_us > us(l->cfg.stale_s)) {
+        /* a base of one track that the next does not follow (the link's first track, or a
+         * re-synchronisation's, stamped wrongly) is replaced by that next one if it is stamped
+         * now, as a restart is */
+        if (now && ((restarted && t - l->ref_us > us(l->cfg.stale_s)) || l->base_tracks == 1)) {
             new_base(l, m, t);
             l->cnt.tracks_resync++;
             return 3;
@@ -345,8 +413,13 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
     int64_t base;
     if (__builtin_add_overflow(l->lat_min, (t - l->lat_min_us) * DLINK_DRIFT_PPM / 1000000, &base))
         base = INT64_MAX;
-    if (l->cfg.max_frame_age_s > 0 && sub_sat(lat, base) > us(l->cfg.max_frame_age_s))
+    if (l->cfg.max_frame_age_s > 0 && sub_sat(lat, base) > us(l->cfg.max_frame_age_s)) {
+        l->cnt.tracks_stale++;
         return 2;
+    }
+    if (track_ahead(l, m, lat, base, l->ref_seq, l->ref_frame_utime))
+        return ahead_or_resync(l, m, t, lat);
+    l->have_cand = 0;
     if (lat < base) {
         l->lat_min = lat;
         l->lat_min_us = t;
@@ -380,18 +453,16 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     int seen = m.robot_seen && m.ball_seen;
     int order = track_order(l, &m, t);
     if (order) {
-        if (order != 2)
-            l->cnt.tracks_backwards++;
-        else
-            l->cnt.tracks_stale++;
         if (l->cfg.verbose && order == 3)
             fprintf(stderr, "drl-link: frame %d starts a new stream (a restarted tracker): "
                     "re-synchronised, the next track drives\n", (int)m.frame_seq);
         else if (l->cfg.verbose && !l->said_refusing)
             fprintf(stderr, "drl-link: frame %d refused (%s); the robot stays stopped until tracks "
                     "come in order and on time again (or from a restarted tracker)\n", (int)m.frame_seq,
-                    order != 2 ? "number or capture time behind the last accepted one's"
-                               : "arrived late for its capture time");
+                    order == 2   ? "arrived late for its capture time"
+                    : order == 4 ? "number or capture time ahead of what the time since the last "
+                                   "accepted one allows"
+                                 : "number or capture time behind the last accepted one's");
         l->said_refusing = 1;
         if (order != 3) /* a re-synchronisation holds nothing back: the next track drives */
             l->last_bad_us = t;

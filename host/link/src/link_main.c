@@ -185,11 +185,11 @@ int main(int argc, char **argv)
         const dlink_counters_t *c = dlink_counters(l);
         fprintf(stderr,
                 "drl-link: tracks %u (malformed %u, lost %u, out of range %u, backwards %u, "
-                "stale %u, resync %u), decisions %u, "
+                "ahead %u, stale %u, resync %u), decisions %u, "
                 "stops %u, replies %u (missing %u, bad %u), serial opens %u errors %u "
                 "tx dropped %u rx garbage %u\n",
                 c->tracks, c->tracks_malformed, c->tracks_lost, c->tracks_range,
-                c->tracks_backwards, c->tracks_stale, c->tracks_resync, c->decisions,
+                c->tracks_backwards, c->tracks_ahead, c->tracks_stale, c->tracks_resync, c->decisions,
                 c->stops, c->replies, c->replies_missing, c->replies_bad, c->serial_opens,
                 c->serial_errors, c->serial_tx_dropped, c->serial_rx_garbage);
     }

@@ -48,6 +48,14 @@
  *   age check is on: a replayed recording keeps its old stamps) after the old stream has been
  *   silent for stale_s; it is refused and becomes the reference and the whole latency base,
  *   so a restart costs one track.
+ *   A track that moves forward by more than time allows (its capture time more than
+ *   max_frame_age_s ahead of what the latency base gives, or its frame number more than 64 +
+ *   10 000 a second of capture time past the reference's: a corrupt stamp) is refused too
+ *   (tracks_ahead) and does not become the reference, so it costs itself only; a second one
+ *   that follows it in order and in time, stamped now, re-synchronises (a capture clock that
+ *   stepped forward costs two tracks); tracks ahead that are not stamped now never do. A base
+ *   of one track (the link's first, or a re-synchronisation's) that the next track stamped now
+ *   does not follow is replaced by it, so a wrongly stamped first track does not hold the link.
  *   While the robot is stopped, a refused track re-sends the stop at most every 50 ms, and a
  *   good track resumes only 50 ms after the last refused or out-of-range one (tracks
  *   alternating good and bad keep the robot stopped, with a stop per 50 ms on the line).
@@ -110,6 +118,7 @@ typedef struct {
 
 typedef struct {
     uint32_t tracks, tracks_malformed, tracks_lost, tracks_range, tracks_backwards, tracks_stale;
+    uint32_t tracks_ahead;  /* refused as ahead of what the time since the last allows */
     uint32_t tracks_resync; /* re-synchronisations to a restarted tracker's stream */
     uint32_t decisions, stops, replies, replies_missing, replies_bad;
     uint32_t serial_opens, serial_errors, serial_tx_dropped, serial_rx_garbage;
