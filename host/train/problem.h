@@ -52,6 +52,8 @@ typedef struct {
                              every scheme (mcar3d, where the paper's DRL index differs) */
     void *problem_params; /* the problem's own settings (owned by the problem) */
     train_features_t features; /* RBF_GAUSS unless --features says otherwise */
+    int reward_kind; /* what DRL agents learn from: 0 the problem's own rewards (the paper's),
+                        1 the joint-goal reward (shared), 2 shaped (mcar3d --reward) */
 } train_config_t;
 
 typedef struct problem {

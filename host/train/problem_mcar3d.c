@@ -178,20 +178,25 @@ static int set_option(train_config_t *cfg, const char *name, const char *value, 
     } else if (strcmp(name, "reward") == 0) {
         /* Beyond the paper: what each DRL agent learns from. own (the paper's): -1 per step
          * until its own coordinate is at the goal; shared: the joint-goal reward, -1 per step
-         * until both are (what CRL learns from and is scored by). */
-        int shared;
+         * until both are (what CRL learns from and is scored by); shaped: the mean of the two
+         * (mcar3d_reward), so each agent keeps its own signal and is paid for the joint goal. */
+        int kind;
         if (strcmp(value, "own") == 0)
-            shared = 0;
+            kind = 0;
         else if (strcmp(value, "shared") == 0)
-            shared = 1;
+            kind = 1;
+        else if (strcmp(value, "shaped") == 0)
+            kind = 2;
         else
-            return problem_fail(msg, n, "--reward wants own (the paper's) or shared (the "
-                                        "joint-goal reward for every agent)");
+            return problem_fail(msg, n, "--reward wants own (the paper's), shared (the "
+                                        "joint-goal reward for every agent) or shaped (the mean "
+                                        "of the agent's own and the joint-goal reward)");
         if (cfg->nagents < 2)
             return problem_fail(msg, n, "--reward applies to the DRL schemes only (CRL's one "
                                         "agent learns from the joint-goal reward already)");
         for (int i = 0; i < cfg->nagents; i++)
-            cfg->agents[i].reward_index = shared ? -1 : i;
+            cfg->agents[i].reward_index = kind == 1 ? -1 : kind == 2 ? MCAR3D_REWARD_SHAPED + i : i;
+        cfg->reward_kind = kind;
     } else {
         return RL_ERR_UNKNOWN;
     }
@@ -249,8 +254,9 @@ const problem_t problem_mcar3d = {
         "    --wall either|outward zero the speed at either bound (paper) or only moving out\n"
         "    --start-noise H       uniform start offset half-width (default 0; RL-Library 0.005)\n"
         "    --normalise-command on|off  scale diagonal commands to unit norm (default on)\n"
-        "    --reward own|shared   DRL agents learn from their own coordinate's reward (paper)\n"
-        "                          or all from the joint-goal reward (shared)\n",
+        "    --reward own|shared|shaped  DRL agents learn from their own coordinate's reward\n"
+        "                          (paper), all from the joint-goal reward (shared), or from\n"
+        "                          the mean of the two (shaped)\n",
     .option_names = option_names,
     .env_create = env_create,
     .env_destroy = env_destroy,

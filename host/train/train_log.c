@@ -90,6 +90,14 @@ int train_log_params(const train_config_t *cfg, const char **names_out, double *
                 values_out[n] = fvalues[i];
             }
     }
+    /* And the reward DRL agents learn from, when it is not the problem's own. */
+    if (cfg->reward_kind) {
+        if (n < max) {
+            names_out[n] = "reward";
+            values_out[n] = cfg->reward_kind;
+        }
+        n++;
+    }
     return n;
 }
 

@@ -189,16 +189,12 @@ static PyObject *vec_reset(core_vec_t *v, PyObject *args)
 
 /* The mountain car's loop: the simulator's own step (mcar3d_step's two halves, the command's
  * normalisation done once per action at construction) and state, without the env_t
- * indirection (the vector environment's speed is this loop's). The rewards are
- * mcar3d_step's: an agent's 0 at its coordinate's goal, the joint 0 at both, else -1. */
+ * indirection (the vector environment's speed is this loop's); the rewards mcar3d_reward's. */
 static void step_mcar3d(core_vec_t *v, const npy_int64 *act, double *o, double *rew,
                         npy_bool *term, npy_bool *trunc)
 {
     const int max_steps = v->cfg.exp.max_steps;
-    const int paid = v->reward_index < 0 ? MCAR3D_GOAL_BOTH
-                     : v->reward_index == 0 ? MCAR3D_GOAL_X
-                     : v->reward_index == 1 ? MCAR3D_GOAL_Y
-                                            : 0; /* no such reward: mcar3d_step leaves it 0 */
+    const int ri = v->reward_index;
     for (int i = 0; i < v->n; i++) {
         vec_slot_t *s = &v->slot[i];
         mcar3d_t *car = s->handle;
@@ -212,7 +208,7 @@ static void step_mcar3d(core_vec_t *v, const npy_int64 *act, double *o, double *
             s->steps++;
             term[i] = goals == MCAR3D_GOAL_BOTH;
             trunc[i] = !term[i] && s->steps >= max_steps;
-            rew[i] = (goals & paid) == paid ? 0.0 : -1.0;
+            rew[i] = mcar3d_reward(goals, ri);
             s->pending_reset = term[i] || trunc[i];
         }
         double *x = o + (size_t)i * 4;

@@ -154,9 +154,28 @@ class SchemeRuns:
         return c
 
     def suffix(self) -> str:
-        """'alpha 0.1, lambda 0.9' when sibling groups of the same scheme differ, else ''."""
-        return ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}"
-                         for k, v in self.differs.items())
+        """'alpha 0.1, lambda 0.9' when sibling groups of the same scheme differ, else ''; a
+        parameter that is a choice is named by its word ('reward shared', 'features
+        compact'), and one a group does not have by its default ('reward own')."""
+        return ", ".join(_setting(k, v) for k, v in self.differs.items())
+
+
+# The named parameters of drl_run_t that code a choice (host/train/train_log.c): their words,
+# and the word of a run that does not carry the parameter (the default).
+CHOICE_WORDS = {
+    "reward": ({1: "shared", 2: "shaped"}, "own"),
+    "features": ({0: "gauss", 1: "compact", 2: "tiles"}, "gauss"),
+}
+
+
+def _setting(name, value):
+    words, default = CHOICE_WORDS.get(name, (None, None))
+    if words is not None:
+        word = default if value is None else words.get(int(value), f"{value:g}")
+        return f"{name} {word}"
+    if value is None:
+        return f"{name} -"
+    return f"{name} {value:g}" if isinstance(value, float) else f"{name} {value}"
 
 
 class Groups(dict):

@@ -81,10 +81,10 @@ void mcar3d_step(mcar3d_t *car, double fx, double fy, env_step_t *out)
     mcar3d_command(&car->p, &fx, &fy);
     int goals = mcar3d_advance(car, fx, fy);
     memset(out, 0, sizeof *out);
-    out->agent_reward[0] = goals & MCAR3D_GOAL_X ? 0.0 : -1.0;
-    out->agent_reward[1] = goals & MCAR3D_GOAL_Y ? 0.0 : -1.0;
+    for (int i = 0; i < 4; i++)
+        out->agent_reward[i] = mcar3d_reward(goals, i);
     out->goal = out->terminal = goals == MCAR3D_GOAL_BOTH;
-    out->reward = out->goal ? 0.0 : -1.0;
+    out->reward = mcar3d_reward(goals, -1);
 }
 
 static void env_reset(void *self, rl_rng_t *rng)

@@ -105,6 +105,9 @@ static void test_goal_and_agent_rewards(void **state)
     assert_near(out.agent_reward[0], 0.0, 0.0);
     assert_near(out.agent_reward[1], -1.0, 0.0);
     assert_near(out.reward, -1.0, 0.0);
+    /* the shaped rewards, the mean of own and joint: x (-0 + -1) / 2, y (-1 + -1) / 2 */
+    assert_near(out.agent_reward[2], -0.5, 0.0);
+    assert_near(out.agent_reward[3], -1.0, 0.0);
     assert_false(out.terminal);
     /* Both past 0.5: the goal, reward 0, terminal. */
     c.y = 0.49;
@@ -114,6 +117,14 @@ static void test_goal_and_agent_rewards(void **state)
     assert_true(out.goal && out.terminal);
     assert_near(out.reward, 0.0, 0.0);
     assert_near(out.agent_reward[1], 0.0, 0.0);
+    assert_near(out.agent_reward[2], 0.0, 0.0);
+    assert_near(out.agent_reward[3], 0.0, 0.0);
+    /* Only y at the goal: the shaped rewards -1 (x) and -0.5 (y), by the formula alone. */
+    assert_near(mcar3d_reward(MCAR3D_GOAL_Y, 2), -1.0, 0.0);
+    assert_near(mcar3d_reward(MCAR3D_GOAL_Y, 3), -0.5, 0.0);
+    assert_near(mcar3d_reward(MCAR3D_GOAL_Y, 1), 0.0, 0.0);
+    assert_near(mcar3d_reward(MCAR3D_GOAL_Y, -1), -1.0, 0.0);
+    assert_near(mcar3d_reward(0, 3), -1.0, 0.0);
 }
 
 static void test_env_reset_and_observe(void **state)

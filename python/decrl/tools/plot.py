@@ -65,13 +65,24 @@ def per_run_scores(g, problem, attr="paper_index"):
     return y[:, -1] if problem == "ballpush" else drl_stats.authors_window_finals(y)
 
 
+def reference_drl(groups):
+    """The DRL group the probabilities of improvement are of: the only DRL configuration, or
+    among several the paper's (the one that does not carry a parameter its siblings set, such
+    as --reward shared), if exactly one is."""
+    drl = [g for g in groups if g.scheme == "drl"]
+    if len(drl) == 1 or not drl:
+        return drl[0] if drl else None
+    plain = [g for g in drl if not g.differs or all(v is None for v in g.differs.values())]
+    return plain[0] if len(plain) == 1 else None
+
+
 def aggregates(groups, problem):
     """IQM with its stratified-bootstrap 95 % interval (strata: the seeds pooled in a group)
     and the probability of improvement of DRL over every other scheme with its interval, per
     group (a list of dicts, same order), on the paper index and, for the mountain car, on the
     joint-goal return."""
     attrs = ["paper_index"] + (["global_return"] if problem == "mcar3d" else [])
-    drl = next((g for g in groups if g.scheme == "drl" and not g.differs), None)
+    drl = reference_drl(groups)
     out = []
     for g in groups:
         d = {}

@@ -44,12 +44,13 @@ mcar3d_params_t mcar3d_params_textbook(void);
 
 void mcar3d_init(mcar3d_t *car, const mcar3d_params_t *p);
 
-/* The env_t view of a car (nstate 4, ncmd 2, nrewards 2). The car must outlive it. */
+/* The env_t view of a car (nstate 4, ncmd 2, nrewards 2: the agents' own rewards; the shaped
+ * ones follow them in agent_reward). The car must outlive it. */
 env_t mcar3d_env(mcar3d_t *car);
 
 /* One step with command (fx, fy); fills out (rewards, terminal, goal): mcar3d_command, then
- * mcar3d_advance. Each agent's reward is 0 at its coordinate's goal, else -1; the joint
- * reward and the end of the episode follow both coordinates at the goal. */
+ * mcar3d_advance; the rewards are mcar3d_reward's, the end of the episode is both coordinates
+ * at the goal. */
 void mcar3d_step(mcar3d_t *car, double fx, double fy, env_step_t *out);
 
 /* The two halves of mcar3d_step, for a caller that applies one of a few fixed commands many
@@ -59,5 +60,21 @@ void mcar3d_step(mcar3d_t *car, double fx, double fy, env_step_t *out);
 enum { MCAR3D_GOAL_X = 1, MCAR3D_GOAL_Y = 2, MCAR3D_GOAL_BOTH = 3 };
 void mcar3d_command(const mcar3d_params_t *p, double *fx, double *fy);
 int mcar3d_advance(mcar3d_t *car, double fx, double fy);
+
+/* The rewards of a step whose coordinates at the goal are `goals` (mcar3d_advance's bits):
+ * index -1 the joint-goal reward (0 at both, else -1; env_step_t.reward); 0 and 1 the x and
+ * y agents' own (0 at their coordinate's goal, else -1; the paper's DRL rewards); 2 and 3 the
+ * shaped ones, the mean of the agent's own and the joint-goal reward (0, -0.5 or -1: each
+ * agent keeps its own signal and is paid for the joint goal too). env_step_t.agent_reward
+ * holds all four. */
+#define MCAR3D_REWARD_SHAPED 2 /* the index of the x agent's shaped reward; y's is one more */
+static inline double mcar3d_reward(int goals, int index)
+{
+    double joint = goals == MCAR3D_GOAL_BOTH ? 0.0 : -1.0;
+    if (index < 0)
+        return joint;
+    double own = goals & (index % 2 ? MCAR3D_GOAL_Y : MCAR3D_GOAL_X) ? 0.0 : -1.0;
+    return index < MCAR3D_REWARD_SHAPED ? own : 0.5 * (own + joint);
+}
 
 #endif
