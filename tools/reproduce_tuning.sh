@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# The authors' parameter tuning of the 3-D mountain car, repeated: for DRL, CRL-5a and CRL-9a a
-# hill climb (drl-sweep hillclimb) from a deliberately bad start (alpha 0.5, lambda 0.8,
-# epsilon 0.2) over the authors' grid (alpha 0.05..0.5 step 0.05, lambda 0.5..0.99 step 0.05,
-# epsilon 0..0.3 step 0.02, in that order; each point the mean of TUNING_RUNS runs x 300
-# episodes, the final performance by the paper's index maximised). Then the point it ends at and
-# the paper's Table 2 parameters, each as a full 25-run experiment, side by side in
-# OUT/tuning.md (and .json), with the cost. Into OUT/ (default results/tuning). Rerun to resume.
+# The authors' parameter tuning of the 3-D mountain car, repeated, and a model-based search
+# beside it: for DRL, CRL-5a and CRL-9a a hill climb (drl-sweep hillclimb) from a deliberately
+# bad start (alpha 0.5, lambda 0.8, epsilon 0.2) over the authors' grid (alpha 0.05..0.5 step
+# 0.05, lambda 0.5..0.99 step 0.05, epsilon 0..0.3 step 0.02, in that order; each point the mean
+# of TUNING_RUNS runs x 300 episodes, the final performance by the paper's index maximised), and
+# a TPE study (drl-sweep optimize) over the same ranges from the same start. Then the point each
+# climb ends at and the paper's Table 2 parameters as full 25-run experiments, and each study's
+# best point against Table 2's on the study's fresh seeds, in OUT/tuning.md (and .json), with
+# the cost. Into OUT/ (default results/tuning). Rerun to resume.
 # Extra arguments go to drl-sweep (e.g. --backend slurm --partition short).
 set -euo pipefail
 usage() {
@@ -13,10 +15,14 @@ usage() {
 usage: tools/reproduce_tuning.sh [OUT] [DRL-SWEEP OPTIONS ...]
 
 Hill-climbs DRL, CRL-5a and CRL-9a of the 3-D mountain car from alpha 0.5, lambda 0.8,
-epsilon 0.2 (drl-sweep hillclimb), then trains the point each climb reached and the
-paper's Table 2 parameters as 25-run experiments: OUT/tuning.md and OUT/tuning.json (default
-OUT results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
-go to drl-sweep. Environment: TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
+epsilon 0.2 (drl-sweep hillclimb), and searches the same ranges from the same start with
+Optuna's TPE (drl-sweep optimize, into OUT/opt-SCHEME); then trains the point each climb
+reached and the paper's Table 2 parameters as 25-run experiments, and Table 2's parameters
+on each study's fresh seeds: OUT/tuning.md and OUT/tuning.json (default OUT
+results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
+go to drl-sweep. Environment: TUNING_SEARCH ("hillclimb optimize"; either alone),
+TUNING_TRIALS (200 trials a study), TUNING_PARALLEL (2 trials at a time),
+TUNING_SAMPLER (tpe; cmaes or random), TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
 TUNING_PEAKS (2, the authors' probes at +-1 and +-2 steps; 4 reaches further: give another
 OUT), TUNING_PAIRS (0, the authors' search; N: when a pass finds nothing, also every move of
 two parameters at once by +-1 .. +-N steps; not the authors'), TUNING_SEEDS (1; e.g. "1 2":
@@ -43,6 +49,16 @@ peaks=${TUNING_PEAKS:-2}
 pairs=${TUNING_PAIRS:-0}
 seeds=${TUNING_SEEDS:-1}
 schemes=${TUNING_SCHEMES:-drl crl5 crl9}
+search=${TUNING_SEARCH:-hillclimb optimize}
+trials=${TUNING_TRIALS:-200}
+parallel=${TUNING_PARALLEL:-2}
+sampler=${TUNING_SAMPLER:-tpe}
+for k in $search; do
+  case $k in hillclimb|optimize) ;; *) echo "$0: TUNING_SEARCH: '$k' is not hillclimb or optimize" >&2; exit 2 ;; esac
+done
+for v in "$trials" "$parallel"; do
+  case $v in ''|*[!0-9]*|0) echo "$0: TUNING_TRIALS and TUNING_PARALLEL want positive integers, not '$v'" >&2; exit 2 ;; esac
+done
 for s in $seeds; do
   case $s in ''|*[!0-9]*) echo "$0: TUNING_SEEDS: '$s' is not a non-negative integer" >&2; exit 2 ;; esac
 done
@@ -51,6 +67,7 @@ for scheme in $schemes; do
 done
 mkdir -p "$out"
 start=$(date +%s.%N)
+case " $search " in *" hillclimb "*)
 for scheme in $schemes; do
   cat > "$out/$scheme.toml" << SPEC
 # written by tools/reproduce_tuning.sh
@@ -87,8 +104,49 @@ min = 0.0
 max = 0.3
 SPEC
   "$DRL_PYTHON" -m decrl.tools.sweep hillclimb "$out/$scheme.toml" --out "$out/$scheme" "$@"
-done
+done ;;
+esac
 climb_end=$(date +%s.%N)
-"$DRL_PYTHON" -m decrl.tools.tuning_report "$out" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" --climb-seconds "$(awk -v a="$start" -v b="$climb_end" 'BEGIN{print b-a}')"
+case " $search " in *" optimize "*)
+for scheme in $schemes; do
+  cat > "$out/opt-$scheme.toml" << SPEC
+# written by tools/reproduce_tuning.sh
+[optimize]
+problem = "mcar3d"
+scheme = "$scheme"
+runs = $runs
+episodes = $episodes
+seeds = [$(echo $seeds | sed 's/ /, /g')]
+objective = "final_index"
+trials = $trials
+parallel = $parallel
+sampler = "$sampler"
+sampler_seed = 0
+
+[[param]]
+name = "alpha"
+low = 0.05
+high = 0.5
+start = 0.5
+
+[[param]]
+name = "lambda"
+low = 0.5
+high = 0.99
+start = 0.8
+
+[[param]]
+name = "epsilon"
+low = 0.0
+high = 0.3
+start = 0.2
+SPEC
+  "$DRL_PYTHON" -m decrl.tools.sweep optimize "$out/opt-$scheme.toml" --out "$out/opt-$scheme" "$@"
+done ;;
+esac
+opt_end=$(date +%s.%N)
+secs() { awk -v a="$1" -v b="$2" 'BEGIN{print b-a}'; }
+"$DRL_PYTHON" -m decrl.tools.tuning_report "$out" --runs "${TUNING_FINAL_RUNS:-25}" --episodes "$episodes" \
+  --climb-seconds "$(secs "$start" "$climb_end")" --optimize-seconds "$(secs "$climb_end" "$opt_end")"
 echo
 cat "$out/tuning.md"

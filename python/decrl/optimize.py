@@ -267,6 +267,7 @@ def cmd_optimize(args):
     if starts and not study.get_trials(deepcopy=False):
         study.enqueue_trial(starts)  # trial 0 at the given start; the sampler fills the rest
     rnd = 0
+    cache = {}
     if pending:
         rnd += 1
         run_batch(study, spec, out, args, pending, f"resume{rnd:03d}")
@@ -284,26 +285,13 @@ def cmd_optimize(args):
         print(f"drl-sweep: optimize: {n + k} of {spec['trials']} trials"
               + (f", best {best.value:.2f} (trial {best.number})" if best else ""),
               file=sys.stderr)
-    rows = write_results(study, spec, out)
+        # results.csv and best.json as they stand, after every batch: a study stopped early
+        # is readable (and drl-sweep final re-evaluates its best points)
+        write_summary(study, spec, out, write_results(study, spec, out, cache), t0)
+    rows = write_results(study, spec, out, cache)
     best = _best(study)
     finals = final_evaluation(study, spec, out, args)
-    summary = dict(scheme=spec["scheme"], objective=spec["objective"], sampler=spec["sampler"],
-                   sampler_seed=spec["sampler_seed"], trials=len(rows),
-                   failed=sum(r["state"] != "COMPLETE" for r in rows),
-                   evaluations=sum(len(spec["seeds"]) for r in rows if r["state"] == "COMPLETE"),
-                   env_steps=sum(int(r["env_steps"]) for r in rows if r["state"] == "COMPLETE"),
-                   training_wall_s_sum_of_runs=round(
-                       sum(float(r["wall_s"]) for r in rows if r["state"] == "COMPLETE"), 1),
-                   cpu_s=round(sum(cpu_s(t.folder) for r in rows if r["state"] == "COMPLETE"
-                                   for t in trial_tasks(out, spec, r["trial"], {})), 1),
-                   driver_wall_s_this_call=round(time.monotonic() - t0, 1))
-    if best is not None:
-        row = next(r for r in rows if r["trial"] == best.number)
-        summary.update(best_trial=best.number, best_params=best.params, best_score=best.value,
-                       best_result={k: row[k] for k in row if k not in best.params})
-    if finals:
-        summary["final"] = finals
-    drl_cli.write_text(out / "best.json", json.dumps(summary, indent=1) + "\n")
+    write_summary(study, spec, out, rows, t0, finals)
     plot_history(out, spec, rows)
     plot_importance(out, spec, study)
     if best is None:
@@ -315,22 +303,54 @@ def cmd_optimize(args):
     return 0
 
 
+def write_summary(study, spec, out, rows, t0, finals=None):
+    """best.json: the study so far (trials, failures, cost), its best trial, and the
+    re-evaluation of its best points once there is one."""
+    best = _best(study)
+    done = [r for r in rows if r["state"] == "COMPLETE"]
+    summary = dict(scheme=spec["scheme"], objective=spec["objective"], sampler=spec["sampler"],
+                   sampler_seed=spec["sampler_seed"], trials=len(rows),
+                   trials_wanted=spec["trials"],
+                   failed=sum(r["state"] not in ("COMPLETE", "RUNNING") for r in rows),
+                   evaluations=sum(len(spec["seeds"]) for _ in done),
+                   env_steps=sum(int(r["env_steps"]) for r in done),
+                   training_wall_s_sum_of_runs=round(sum(float(r["wall_s"]) for r in done), 1),
+                   cpu_s=round(sum(cpu_s(t.folder) for r in done
+                                   for t in trial_tasks(out, spec, r["trial"], {})), 1),
+                   driver_wall_s_this_call=round(time.monotonic() - t0, 1))
+    if best is not None:
+        row = next(r for r in rows if r["trial"] == best.number)
+        summary.update(best_trial=best.number, best_params=best.params, best_score=best.value,
+                       best_result={k: row[k] for k in row if k not in best.params})
+    if finals:
+        summary["final"] = finals
+    drl_cli.write_text(out / "best.json", json.dumps(summary, indent=1) + "\n")
+
+
 def _best(study):
     S = _optuna().trial.TrialState
     done = study.get_trials(deepcopy=False, states=(S.COMPLETE,))
     return max(done, key=lambda t: (t.value, -t.number)) if done else None
 
 
-def write_results(study, spec, out):
-    """results.csv: one row per trial, in trial order."""
+def write_results(study, spec, out, cache=None):
+    """results.csv: one row per trial, in trial order. cache (a dict, trial number -> row)
+    keeps the finished trials' rows between calls, so that writing it after every batch
+    reads each trial's logs once."""
     names = [q["name"] for q in spec["params"]]
     rows = []
+    cache = {} if cache is None else cache
     for tr in study.get_trials(deepcopy=False):
+        if tr.number in cache:
+            rows.append(cache[tr.number])
+            continue
         row = dict(trial=tr.number, state=tr.state.name, **{n: tr.params.get(n, "") for n in names})
         if tr.state.name == "COMPLETE":
             ts = trial_tasks(out, spec, tr.number, tr.params)
             row.update(sw.point_result([t.folder for t in ts], spec["episodes"]),
                        score=tr.value)
+        if tr.state.name in ("COMPLETE", "FAIL", "PRUNED"):
+            cache[tr.number] = row
         rows.append(row)
     cols = []
     for r in rows:

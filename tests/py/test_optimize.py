@@ -180,7 +180,17 @@ def test_killed_study_resumes_without_redoing_finished_trials(tmp_path):
     p.wait()
     done = complete()
     stamps = {m: m.stat().st_mtime_ns for m in done}
-    assert len(stamps) >= 2 and not (out / "results.csv").exists()
+    assert len(stamps) >= 2
+    if (out / "results.csv").exists():  # written after every batch: the trials told so far
+        early = rows(out)
+        finished = {str(int(m.parent.parent.name[len("trial_"):])) for m in done}
+        assert early and all(r["state"] == "COMPLETE" for r in early)
+        assert {r["trial"] for r in early} <= finished
+        # best.json follows results.csv: a kill between the two leaves it a batch behind
+        if (out / "best.json").exists():
+            best = json.loads((out / "best.json").read_text())
+            assert best["trials"] in (len(early), len(early) - 1) and best["trials_wanted"] == 5
+            assert "final" not in best
     r = optimize(spec, "--out", out, "--jobs", "1")
     assert r.returncode == 0, r.stderr
     assert "resuming" in r.stderr
@@ -269,3 +279,35 @@ def test_final_reevaluates_a_hill_climbs_best_points_on_fresh_seeds(tmp_path):
     r = subprocess.run([sys.executable, SWEEP, "final", spec, "--out", out, "--final-seeds", "1"],
                        capture_output=True, text=True, env=ENV)
     assert r.returncode == 2 and "--final-seeds: 1 also in the search's seeds" in r.stderr
+
+
+def test_tuning_report_compares_the_search_with_table2_on_its_fresh_seeds(tmp_path):
+    """drl-tuning-report over a finished study (OUT/opt-drl, no climbs): Table 2's DRL point is
+    trained on the study's final seeds with its final runs, and the verdict is the search's own
+    best point, as re-evaluated, within one standard error of that or better, recomputed here
+    from the two experiments' logs."""
+    from decrl import logs
+    spec = spec_file(tmp_path, trials=2, parallel=2)
+    r = optimize(spec, "--out", tmp_path / "t" / "opt-drl")
+    assert r.returncode == 0, r.stderr
+    rep = subprocess.run([sys.executable, tool("drl-tuning-report"), tmp_path / "t",
+                          "--episodes", "4", "--jobs", "1"],
+                         capture_output=True, text=True, env=ENV)
+    assert rep.returncode == 0, rep.stderr
+    js = json.loads((tmp_path / "t" / "tuning.json").read_text())["optimize"]["drl"]
+    t2 = [tmp_path / "t" / "final" / "drl-table2-fresh" / f"seed{s}" for s in (7, 8)]
+    for f in t2:
+        cmd = json.loads((f / "manifest.json").read_text())["command"]
+        assert cmd[cmd.index("--alpha") + 1] == "0.2" and cmd[cmd.index("--lambda") + 1] == "0.95"
+        assert cmd[cmd.index("--epsilon") + 1] == "0.06" and cmd[cmd.index("--runs") + 1] == "1"
+    g = logs.load([str(f) for f in t2])[("mcar3d", "drl")]
+    fin = g.paper_index[:, -4:].mean(axis=1)
+    t2_mean, t2_se = fin.mean(), fin.std(ddof=1) / len(fin) ** 0.5
+    best = json.loads((tmp_path / "t" / "opt-drl" / "best.json").read_text())
+    first = best["final"][0]  # the search's own best, re-evaluated
+    assert first["trial"] == best["best_trial"]
+    assert js["picked"]["trial"] == best["best_trial"]
+    assert abs(js["table2_fresh"]["final_index"] - t2_mean) < 1e-9
+    assert js["within_one_se_or_better"] == bool(first["fresh_final_index"] >= t2_mean - t2_se)
+    md = (tmp_path / "t" / "tuning.md").read_text()
+    assert "Model-based search" in md and "| DRL | tpe (seed 3), 2 trials" in md

@@ -1,9 +1,17 @@
-"""drl-tuning-report: where the hill climbs of tools/reproduce_tuning.sh ended, against the
-paper's Table 2 parameters, both as full 25-run experiments.
+"""drl-tuning-report: where the hill climbs and model-based searches of
+tools/reproduce_tuning.sh ended, against the paper's Table 2 parameters, on fresh seeds.
 
     drl-tuning-report OUT [--runs 25] [--episodes 300] [--seed S] [--jobs N] [--climb-seconds S]
+                      [--optimize-seconds S]
 
-OUT holds one drl-sweep hillclimb folder per scheme (OUT/drl, OUT/crl5, OUT/crl9). Trains the
+OUT holds one drl-sweep hillclimb folder per scheme (OUT/drl, OUT/crl5, OUT/crl9) and one
+drl-sweep optimize folder per scheme (OUT/opt-drl, OUT/opt-crl5, OUT/opt-crl9); either may be
+missing. For a search: its best point (the best trial by the search's own score, as the study
+re-evaluated it on its final seeds, which the search never used: best.json's "final", or for a
+study stopped early final.json from drl-sweep final) against
+Table 2's point trained
+on the same seeds with the same runs (OUT/final/SCHEME-table2-fresh/seedS), pooled: within one
+standard error of Table 2's or better. For a climb: trains the
 climbed point and the Table 2 point of each scheme (drl-train --out OUT/final/..., skipped when
 that experiment already finished) and writes OUT/tuning.md and OUT/tuning.json. The verdict per
 scheme: the climbed point's final performance is within one standard error (of the Table 2
@@ -57,6 +65,7 @@ def main(argv=None):
                     "last seed)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--climb-seconds", type=float, default=None)
+    ap.add_argument("--optimize-seconds", type=float, default=None)
     args = ap.parse_args(argv)
     out = Path(args.out)
     specs = {}
@@ -75,9 +84,10 @@ def main(argv=None):
     for scheme in TABLE2:
         f = out / scheme / "hillclimb.json"
         if not f.exists():
-            print(f"drl-tuning-report: {f} missing: {scheme} not climbed (yet); left out",
-                  file=sys.stderr)
-            rows.append(f"| {LABEL[scheme]} | not climbed | | | | | | | |")
+            if (out / scheme).exists():
+                print(f"drl-tuning-report: {f} missing: {scheme} not climbed (yet); left out",
+                      file=sys.stderr)
+                rows.append(f"| {LABEL[scheme]} | not climbed | | | | | | | |")
             continue
         hc = json.loads(f.read_text())
         peaks = specs.get(scheme, {}).get("peaks", 2)
@@ -102,9 +112,12 @@ def main(argv=None):
             f"{'yes' if ok else 'no'} | {c['ttt_index'] or 'not reached'} / "
             f"{t['ttt_index'] or 'not reached'} | {hc['env_steps'] / 1e6:.1f} M, "
             f"{hc['training_wall_s_sum_of_runs'] / 60:.1f} min |")
-    if not js:
-        print("drl-tuning-report: no finished climb in " + str(out), file=sys.stderr)
+    opt_lines, opt_js = optimize_section(out, args)
+    if not js and not opt_js:
+        print("drl-tuning-report: no finished climb or search in " + str(out), file=sys.stderr)
         return 1
+    if not js:
+        return write_report(out, args, [], {}, opt_lines, opt_js)
     hc0 = next(iter(js.values()))["hillclimb"]
     nseeds = len(climb_seeds)
     seeds_txt = (f"seed {climb_seeds[0]}" if nseeds == 1 else
@@ -133,9 +146,102 @@ def main(argv=None):
     if args.climb_seconds is not None:
         lines.append(f"\nWall time of the climbs: {args.climb_seconds / 60:.1f} min on "
                      f"{os.cpu_count()} cores.")
-    (out / "tuning.md").write_text("\n".join(lines) + "\n")
-    (out / "tuning.json").write_text(json.dumps(js, indent=1) + "\n")
+    return write_report(out, args, lines, js, opt_lines, opt_js)
+
+
+def write_report(out, args, lines, js, opt_lines, opt_js):
+    if opt_lines:
+        lines = lines + ([""] if lines else []) + opt_lines
+    if opt_js:
+        js = dict(js, optimize=opt_js)
+    drl_cli.write_text(out / "tuning.md", "\n".join(lines) + "\n")
+    drl_cli.write_text(out / "tuning.json", json.dumps(js, indent=1) + "\n")
     return 0
+
+
+def best_fresh(final_rows):
+    """Of the re-evaluated points (in the search's order, best first), the first whose
+    re-evaluation finished: the search's own choice, not the best on the fresh seeds (that
+    would select on them too). None if none finished."""
+    return next((r for r in final_rows if r.get("status") == "ok"), None)
+
+
+def trials_text(best):
+    want = best.get("trials_wanted", best["trials"])
+    return (f"{best['trials']} trials" if best["trials"] >= want else
+            f"{best['trials']} of {want} trials (stopped early)")
+
+
+def optimize_section(out, args):
+    """The model-based searches' table (markdown lines) and JSON, [] and {} without any."""
+    rows, js = [], {}
+    for scheme in TABLE2:
+        folder = out / f"opt-{scheme}"
+        try:
+            best = json.loads((folder / "best.json").read_text())
+            spec = json.loads((folder / "spec.json").read_text())
+        except (OSError, ValueError):
+            continue
+        finals = best.get("final")
+        if not finals and (folder / "final.json").exists():  # drl-sweep final, after a stop
+            finals = json.loads((folder / "final.json").read_text()).get("final")
+        pick = best_fresh(finals or [])
+        if pick is None:
+            print(f"drl-tuning-report: {folder}: no re-evaluated point (final_top = 0, or the "
+                  "search has not finished: drl-sweep final re-evaluates a stopped one); left "
+                  "out", file=sys.stderr)
+            continue
+        params = best["best_params"]
+        point = {q["name"]: pick[q["name"]] for q in spec["params"]}
+        fseeds, fruns = spec["final_seeds"], spec["final_runs"]
+        t2folders = []
+        for seed in fseeds:
+            f = out / "final" / f"{scheme}-table2-fresh" / f"seed{seed}"
+            train(f, scheme, TABLE2[scheme], fruns, spec["episodes"], seed, args.jobs)
+            t2folders.append(f)
+        t2 = drl_logs.summarise_group(drl_logs.load(t2folders)[("mcar3d", scheme)])
+        ok = pick["fresh_final_index"] >= t2["final_index"] - t2["final_index_se"]
+        js[scheme] = dict(search=best, picked=pick, table2_fresh=t2,
+                          within_one_se_or_better=ok)
+        pt = ", ".join(f"{k} {v:.3g}" for k, v in point.items())
+        top = ", ".join(f"{k} {v:.3g}" for k, v in params.items())
+        rows.append(
+            f"| {LABEL[scheme]} | {spec['sampler']} (seed {spec['sampler_seed']}), "
+            f"{trials_text(best)} ({best['failed']} failed) | {top} ({best['best_score']:.2f}) | "
+            f"{pt} | {pick['fresh_final_index']:.2f} +- {pick['fresh_final_index_se']:.2f} | "
+            f"{t2['final_index']:.2f} +- {t2['final_index_se']:.2f} | {'yes' if ok else 'no'} | "
+            f"{pick['fresh_ttt_index'] or 'not reached'} / {t2['ttt_index'] or 'not reached'} | "
+            f"{best['env_steps'] / 1e6:.0f} M steps, {best['training_wall_s_sum_of_runs'] / 60:.0f} "
+            f"min of run time, {best['cpu_s'] / 60:.0f} CPU min |")
+    if not rows:
+        return [], {}
+    spec0 = json.loads((out / f"opt-{next(iter(js))}" / "spec.json").read_text())
+    nfresh = len(spec0["final_seeds"]) * spec0["final_runs"]
+    lines = [
+        "# Model-based search (drl-sweep optimize) from the same bad start",
+        "",
+        f"Each trial is {spec0['runs']} runs x {spec0['episodes']} episodes on seed(s) "
+        f"{', '.join(map(str, spec0['seeds']))}, the objective the final performance by the "
+        "paper's index (mean of the last 100 episodes); trial 0 is the climbs' start. After the "
+        f"search its best {spec0['final_top']} distinct points are trained again on seeds "
+        f"{', '.join(map(str, spec0['final_seeds']))} ({nfresh} runs, seeds the search never "
+        "used); the first of them, the search's own choice, is compared with Table 2's point "
+        "trained on the same seeds.",
+        "",
+        f"| scheme | sampler, trials | search's best (its own score) | the same, as re-evaluated | "
+        f"final, fresh seeds ({nfresh} runs, +- s.e.) | Table 2 parameters, same seeds | within 1 "
+        "s.e. of Table 2 or better | time to threshold (found / Table 2) | cost of the search |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        "The search's own score of its best trial is the maximum of many noisy means and is "
+        "biased upwards; only the fresh-seed columns are results (the other re-evaluated "
+        "points are in each search's final.csv).",
+    ]
+    if args.optimize_seconds is not None:
+        lines.append(f"\nWall time of the searches: {args.optimize_seconds / 60:.1f} min on "
+                     f"{os.cpu_count()} cores.")
+    return lines, js
 
 
 if __name__ == "__main__":
