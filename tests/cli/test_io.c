@@ -14,6 +14,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <dirent.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -247,6 +248,52 @@ static void test_clock(void **state)
     assert_true(fabs((double)ua * 1e-6 - a) < 0.5);
 }
 
+/* io_reap_child: a child that ends on SIGTERM is reaped at once; one that ignores it gets
+ * SIGKILL after the grace time and is reaped too (no zombie left: waitpid has no child); a
+ * pid already reaped returns at once, with errno as it was. */
+static void test_reap_child(void **st)
+{
+    (void)st;
+    pid_t p = fork();
+    if (p == 0) {
+        pause();
+        _exit(0);
+    }
+    assert_true(p > 0);
+    double t0 = io_now();
+    io_reap_child(p, 2000);
+    assert_true(io_now() - t0 < 1.0);
+    assert_int_equal(waitpid(p, NULL, WNOHANG), -1);
+    assert_int_equal(errno, ECHILD);
+
+    int ready[2];
+    assert_int_equal(pipe(ready), 0);
+    p = fork();
+    if (p == 0) {
+        signal(SIGTERM, SIG_IGN);
+        (void)!write(ready[1], "x", 1);
+        for (;;)
+            pause();
+    }
+    char c;
+    assert_int_equal(read(ready[0], &c, 1), 1); /* SIGTERM ignored from here on */
+    close(ready[0]);
+    close(ready[1]);
+    t0 = io_now();
+    io_reap_child(p, 200);
+    double took = io_now() - t0;
+    assert_true(took >= 0.19);
+    assert_int_equal(waitpid(p, NULL, WNOHANG), -1);
+
+    errno = EDOM;
+    t0 = io_now();
+    io_reap_child(p, 2000); /* reaped already: not a child any more */
+    assert_true(io_now() - t0 < 0.5);
+    assert_int_equal(errno, EDOM);
+    io_reap_child(0, 1000);
+    io_reap_child(-1, 1000);
+}
+
 DRL_TEST_MAIN(NULL, NULL,
               cmocka_unit_test_setup_teardown(test_read_file, setup, teardown),
               cmocka_unit_test_setup_teardown(test_write_atomic, setup, teardown),
@@ -254,4 +301,5 @@ DRL_TEST_MAIN(NULL, NULL,
               cmocka_unit_test_setup_teardown(test_close_full_device, setup, teardown),
               cmocka_unit_test_setup_teardown(test_write_device_and_link, setup, teardown),
               cmocka_unit_test_setup_teardown(test_mkdir_and_same, setup, teardown),
-              cmocka_unit_test(test_clock))
+              cmocka_unit_test(test_clock),
+              cmocka_unit_test(test_reap_child))

@@ -22,6 +22,7 @@ set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;fir
 # A flood of 15 000 stop commands at the AVR image in drl-avrsim, its output read by no one
 # meanwhile: the robot answers within 1 s after it.
 add_executable(flood_avrsim flood_avrsim.c)
+target_link_libraries(flood_avrsim PRIVATE drl_cli)
 set_target_properties(flood_avrsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_dependencies(flood_avrsim drl-avrsim drl_fw_avr)
 add_test(NAME test_firmware_flood_avrsim

@@ -23,36 +23,16 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/io.h"
+
 static pid_t sim_pid = -1;
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + t.tv_nsec * 1e-9;
-}
-
-static void sleep_ms(int ms)
-{
-    struct timespec t = {.tv_sec = ms / 1000, .tv_nsec = (long)(ms % 1000) * 1000000L};
-    nanosleep(&t, NULL);
-}
 
 /* SIGTERM, SIGKILL if the simulator has not ended 1 s later, and wait for it either way. */
 static void stop_sim(void)
 {
     pid_t p = sim_pid;
     sim_pid = -1;
-    if (p <= 0)
-        return;
-    kill(p, SIGTERM);
-    for (int i = 0; i < 50; i++) {
-        if (waitpid(p, NULL, WNOHANG) == p)
-            return;
-        sleep_ms(20);
-    }
-    kill(p, SIGKILL);
-    waitpid(p, NULL, 0);
+    io_reap_child(p, 1000);
 }
 
 static void on_signal(int sig)
@@ -68,9 +48,9 @@ static double ask(int fd, double timeout_s)
 {
     char got[256];
     size_t n = 0;
-    double t0 = now_s(), next = t0;
-    while (now_s() - t0 < timeout_s) {
-        if (now_s() >= next) {
+    double t0 = io_now(), next = t0;
+    while (io_now() - t0 < timeout_s) {
+        if (io_now() >= next) {
             if (write(fd, "[?]", 3) < 0 && errno != EAGAIN)
                 return -1;
             next += 0.1;
@@ -84,7 +64,7 @@ static double ask(int fd, double timeout_s)
         n += (size_t)k;
         got[n] = '\0';
         if (strstr(got, "<drl-fw"))
-            return now_s() - t0;
+            return io_now() - t0;
         if (n > sizeof got / 2) { /* keep the tail */
             memmove(got, got + n - 16, 16);
             n = 16;
@@ -135,7 +115,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < 600 && fd < 0; i++) { /* up to 30 s on a loaded machine */
         fd = open(link, O_RDWR | O_NOCTTY | O_NONBLOCK);
         if (fd < 0)
-            sleep_ms(50);
+            io_sleep_us(50000);
     }
     int rc = 1;
     if (fd < 0) {
@@ -149,23 +129,23 @@ int main(int argc, char **argv)
         goto done;
     }
     /* the flood: as fast as the line takes it */
-    double t0 = now_s();
+    double t0 = io_now();
     for (long i = 0; i < stops;) {
         ssize_t k = write(fd, "[s]", 3);
         if (k == 3)
             i++;
         else if (k < 0 && errno == EAGAIN)
-            sleep_ms(1);
+            io_sleep_us(1000);
         else if (k < 0) {
             perror("flood write");
             goto done;
         }
-        if (now_s() - t0 > 60) {
+        if (io_now() - t0 > 60) {
             fprintf(stderr, "FAIL: the line took only %ld stops in 60 s\n", i);
             goto done;
         }
     }
-    double t1 = now_s();
+    double t1 = io_now();
     double after = ask(fd, 5 * bound);
     printf("%ld stops in %.2f s; [?] answered %.1f ms before, %.1f ms after the flood%s\n", stops,
            t1 - t0, before * 1e3, after * 1e3, after < 0 ? " (no answer)" : "");

@@ -11,20 +11,17 @@ ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 for p in drl-link drl-link-bench drl-track; do
   [ -x "$BIN/$p" ] || { echo "50-link: $BIN/$p not built" >&2; exit 1; }
 done
-NS=""
-if unshare --net true 2>/dev/null; then NS="unshare --net"
-elif unshare --net --map-root-user true 2>/dev/null; then NS="unshare --net --map-root-user"
-else
-  echo "50-link: skipped: unshare --net is not permitted here (udpm needs a private network namespace)"
-  exit 0
-fi
-$NS bash -c '
-set -euo pipefail
-ip link set lo up; ip link set lo multicast on; ip route add 224.0.0.0/4 dev lo
-B="$1"; CFG="$2"
+. "$ROOT/tools/netns.sh"
+rc=0
+drl_netns_run 'B="$1"; CFG="$2"
 "$B/drl-link-bench" --bin "$B" --source track --mode onboard --frames 1000 --rate 100
 "$B/drl-link-bench" --bin "$B" --source track --mode host --frames 1000 --rate 100
 # 921 KB frames: a receive buffer as large as the kernel allows (net.core.rmem_max here: 4 MB)
 "$B/drl-link-bench" --bin "$B" --source image --mode onboard --frames 300 --rate 30 --config "$CFG" \
   --lcm "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
-' _ "$BIN" "$ROOT/config/track-sim.yml"
+' "$BIN" "$ROOT/config/track-sim.yml" || rc=$?
+if [ "$rc" -eq 125 ]; then
+  echo "50-link: skipped: unshare --net is not permitted here (udpm needs a private network namespace)"
+  exit 0
+fi
+exit "$rc"

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -265,4 +266,36 @@ int64_t io_now_us(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+void io_sleep_us(int64_t us)
+{
+    if (us <= 0)
+        return;
+    struct timespec ts = {(time_t)(us / 1000000), (long)(us % 1000000) * 1000};
+    nanosleep(&ts, NULL);
+}
+
+void io_reap_child(pid_t pid, int grace_ms)
+{
+    if (pid <= 0)
+        return;
+    int saved = errno; /* a signal handler's caller keeps its errno */
+    pid_t r0 = waitpid(pid, NULL, WNOHANG);
+    if (r0 != 0) /* ended (now reaped), or not a child: never signal a pid not ours */
+        goto out;
+    kill(pid, SIGTERM);
+    for (int waited = 0;; waited += 20) {
+        pid_t r = waitpid(pid, NULL, WNOHANG);
+        if (r == pid || (r < 0 && errno != EINTR)) /* ended, or not a child (reaped already) */
+            goto out;
+        if (waited >= grace_ms)
+            break;
+        io_sleep_us(20000);
+    }
+    kill(pid, SIGKILL);
+    while (waitpid(pid, NULL, 0) < 0 && errno == EINTR)
+        ;
+out:
+    errno = saved;
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli/io.h"
 #include "drl_cmd_t.h"
 #include "drl_state_t.h"
 #include "drl_track_t.h"
@@ -87,9 +88,7 @@ struct dlink {
 static int64_t clock_mono(void *ctx)
 {
     (void)ctx;
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+    return io_now_us();
 }
 
 static int64_t clock_wall(void *ctx)

@@ -32,24 +32,12 @@
 #include "export/polgen.h"
 #include "pty.h"
 #include "cli/cli.h"
+#include "cli/io.h"
 #include "fw/proto.h"
 #include "fw/proto_msg.h"
 #include "rl/qtab.h"
 #include "sim/camera.h"
 #include "drl_channels.h"
-
-static int64_t mono_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
-static void sleep_us(long u)
-{
-    struct timespec ts = {u / 1000000, (u % 1000000) * 1000};
-    nanosleep(&ts, NULL);
-}
 
 static pid_t spawn(char *const argv[])
 {
@@ -64,23 +52,8 @@ static pid_t spawn(char *const argv[])
     return p;
 }
 
-/* SIGTERM, SIGKILL if the child has not ended 1 s later, and wait for it either way. */
-static void reap(pid_t p)
-{
-    if (p <= 0)
-        return;
-    kill(p, SIGTERM);
-    for (int i = 0; i < 50; i++) {
-        if (waitpid(p, NULL, WNOHANG) == p)
-            return;
-        sleep_us(20000);
-    }
-    kill(p, SIGKILL);
-    waitpid(p, NULL, 0);
-}
-
 /* The children (drl-link, drl-track): ended on every way out, a signal included. Only
- * async-signal-safe calls in reap, so the handler may run it. */
+  * async-signal-safe calls in io_reap_child, so the handler may run it. */
 static volatile pid_t children[2] = {-1, -1};
 
 static void reap_children(void)
@@ -88,7 +61,7 @@ static void reap_children(void)
     for (int i = 0; i < 2; i++) {
         pid_t p = children[i];
         children[i] = -1;
-        reap(p);
+        io_reap_child(p, 1000);
     }
 }
 
@@ -111,7 +84,7 @@ static int wait_command(int master, int host_mode, proto_parser_t *pp, int64_t d
     static char ascii[64];
     static size_t alen;
     for (;;) {
-        int64_t now = mono_us();
+        int64_t now = io_now_us();
         if (now >= deadline)
             return 0;
         struct pollfd p = {.fd = master, .events = POLLIN};
@@ -146,7 +119,7 @@ static void publish_good(lcm_t *lcm, int32_t seq, double rx)
     m.robot_y = 0.02;
     m.robot_theta = 0.1;
     m.ball_x = 0.55;
-    m.utime = m.frame_utime = mono_us();
+    m.utime = m.frame_utime = io_now_us();
     drl_track_t_publish(lcm, DRL_CHANNEL_TRACK, &m);
 }
 
@@ -160,8 +133,8 @@ static int stale_trials(lcm_t *lcm, int master, int n, double rate)
         int64_t last = 0;
         for (int i = 0; i < (int)(0.4 * rate) + 1; i++) {
             publish_good(lcm, seq++, 0.1 + 0.001 * (i % 50));
-            last = mono_us();
-            sleep_us(period);
+            last = io_now_us();
+            io_sleep_us(period);
             uint8_t junk[4096];
             while (read(master, junk, sizeof junk) > 0) /* commands of the good tracks */
                 ;
@@ -169,7 +142,7 @@ static int stale_trials(lcm_t *lcm, int master, int n, double rate)
         /* then nothing: read until "[s]" */
         int64_t got = 0;
         char win[3] = {0};
-        while (!got && mono_us() - last < 2000000) {
+        while (!got && io_now_us() - last < 2000000) {
             struct pollfd p = {.fd = master, .events = POLLIN};
             if (poll(&p, 1, 50) <= 0)
                 continue;
@@ -180,7 +153,7 @@ static int stale_trials(lcm_t *lcm, int master, int n, double rate)
                 win[1] = win[2];
                 win[2] = (char)buf[i];
                 if (!memcmp(win, "[s]", 3))
-                    got = mono_us();
+                    got = io_now_us();
             }
         }
         if (!got) {
@@ -189,7 +162,7 @@ static int stale_trials(lcm_t *lcm, int master, int n, double rate)
             return 1;
         }
         lat[k] = got - last;
-        sleep_us(300000);
+        io_sleep_us(300000);
     }
     qsort(lat, (size_t)n, sizeof *lat, cmp_i64);
     printf("stale_stop trials=%d min_us=%lld median_us=%lld max_us=%lld\n", n, (long long)lat[0],
@@ -203,13 +176,13 @@ static void on_cmd(const lcm_recv_buf_t *rb, const char *ch, const drl_cmd_t *m,
 {
     (void)rb; (void)ch; (void)u;
     if (!m->stop)
-        answered_us = mono_us();
+        answered_us = io_now_us();
 }
 
 static void handle_for(lcm_t *lcm, int64_t us)
 {
-    int64_t end = mono_us() + us;
-    while (mono_us() < end)
+    int64_t end = io_now_us() + us;
+    while (io_now_us() < end)
         lcm_handle_timeout(lcm, 1);
 }
 
@@ -227,9 +200,9 @@ static int flood(lcm_t *lcm, int n, double rate, double flood_rate)
         fprintf(stderr, "drl-link-bench: the robot did not answer before the flood\n");
         return 1;
     }
-    int64_t t0 = mono_us();
+    int64_t t0 = io_now_us();
     for (int i = 0; i < n; i++) {
-        while (mono_us() < t0 + (int64_t)(i * 1e6 / flood_rate))
+        while (io_now_us() < t0 + (int64_t)(i * 1e6 / flood_rate))
             ;
         drl_track_t m;
         memset(&m, 0, sizeof m);
@@ -238,24 +211,24 @@ static int flood(lcm_t *lcm, int n, double rate, double flood_rate)
         m.robot_seen = m.ball_seen = 1;
         m.robot_x = NAN;
         m.ball_x = 0.55;
-        m.utime = m.frame_utime = mono_us();
+        m.utime = m.frame_utime = io_now_us();
         drl_track_t_publish(lcm, DRL_CHANNEL_TRACK, &m);
         if (i % 64 == 0)
             lcm_handle_timeout(lcm, 0);
     }
-    int64_t t1 = mono_us();
+    int64_t t1 = io_now_us();
     answered_us = 0;
     int64_t got = 0;
-    while (!got && mono_us() - t1 < 20000000) {
+    while (!got && io_now_us() - t1 < 20000000) {
         publish_good(lcm, seq++, 0.1);
-        int64_t end = mono_us() + period;
-        while (!got && mono_us() < end) {
+        int64_t end = io_now_us() + period;
+        while (!got && io_now_us() < end) {
             lcm_handle_timeout(lcm, 1);
             got = answered_us;
         }
     }
     printf("flood tracks=%d rate_hz=%.0f answer_ms=%s%.1f\n", n, n / ((t1 - t0) / 1e6),
-           got ? "" : ">", (got ? got - t1 : mono_us() - t1) / 1000.0);
+           got ? "" : ">", (got ? got - t1 : io_now_us() - t1) / 1000.0);
     return got ? 0 : 1;
 }
 
@@ -360,7 +333,7 @@ int main(int argc, char **argv)
     atexit(reap_children);
     children[0] = spawn(trials || nflood ? sargv : largv);
     if (trials || nflood) {
-        sleep_us(700000); /* subscribers up */
+        io_sleep_us(700000); /* subscribers up */
         int rc = trials ? stale_trials(lcm, master, trials, rate) : flood(lcm, nflood, rate, flood_rate);
         reap_children();
         unlink(port);
@@ -372,7 +345,7 @@ int main(int argc, char **argv)
         char *targv[] = {track_exe, "--config", (char *)config, "--lcm-in", (char *)url, "--quiet", NULL};
         children[1] = spawn(targv);
     }
-    sleep_us(700000); /* subscribers up */
+    io_sleep_us(700000); /* subscribers up */
 
     camera_t *cam = NULL;
     uint8_t *img = NULL;
@@ -385,10 +358,10 @@ int main(int argc, char **argv)
     int nlat = 0, missed = 0, warm = 5;
     proto_parser_t pp;
     proto_parser_init(&pp);
-    int64_t period = (int64_t)(1e6 / rate), next = mono_us();
+    int64_t period = (int64_t)(1e6 / rate), next = io_now_us();
     for (int k = 0; k < frames + warm; k++) {
-        while (mono_us() < next)
-            sleep_us(200);
+        while (io_now_us() < next)
+            io_sleep_us(200);
         next += period;
         /* the robot creeps towards the ball, so every frame differs */
         double rx = 0.1 + 0.0005 * (k % 100), ry = 0.02, th = 0.1;
@@ -401,7 +374,7 @@ int main(int argc, char **argv)
                              .height = (int16_t)cc.height, .row_stride = cc.width * 3,
                              .pixelformat = DRL_IMAGE_T_FORMAT_BGR8,
                              .size = cc.width * 3 * cc.height, .data = img};
-            t0 = mono_us();
+            t0 = io_now_us();
             drl_image_t_publish(lcm, DRL_CHANNEL_IMAGE, &m);
         } else {
             drl_track_t m;
@@ -412,7 +385,7 @@ int main(int argc, char **argv)
             m.robot_y = ry;
             m.robot_theta = th;
             m.ball_x = 0.55;
-            t0 = mono_us();
+            t0 = io_now_us();
             m.utime = m.frame_utime = t0;
             drl_track_t_publish(lcm, DRL_CHANNEL_TRACK, &m);
         }
@@ -420,7 +393,7 @@ int main(int argc, char **argv)
         if (k < warm)
             continue;
         if (got)
-            lat[nlat++] = mono_us() - t0;
+            lat[nlat++] = io_now_us() - t0;
         else
             missed++;
     }

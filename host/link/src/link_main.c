@@ -163,8 +163,7 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    double t0 = io_now();
     int rc = 0;
     while (!stop_flag) {
         if (dlink_poll(l, 10) != DLINK_OK) {
@@ -174,11 +173,8 @@ int main(int argc, char **argv)
             rc = 1;
             break;
         }
-        if (max_s > 0) {
-            clock_gettime(CLOCK_MONOTONIC, &t1);
-            if ((double)(t1.tv_sec - t0.tv_sec) + (t1.tv_nsec - t0.tv_nsec) * 1e-9 >= max_s)
-                break;
-        }
+        if (max_s > 0 && io_now() - t0 >= max_s)
+            break;
     }
     dlink_shutdown(l);
     if (!quiet) {

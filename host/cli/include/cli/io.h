@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <sys/types.h>
 #include <stdio.h>
 
 #ifdef __cplusplus
@@ -78,6 +79,15 @@ int io_is_dir(const char *path);
 /* The monotonic clock (CLOCK_MONOTONIC): seconds, and whole microseconds. */
 double io_now(void);
 int64_t io_now_us(void);
+
+/* Sleeps us microseconds (nanosleep; a signal may end it early). Async-signal-safe. */
+void io_sleep_us(int64_t us);
+
+/* Ends a child process and reaps it: SIGTERM, then SIGKILL if it has not ended grace_ms
+ * later, waiting for it either way. Nothing for pid <= 0 or a pid that is not a running
+ * child (reaped already: it is never signalled). Async-signal-safe (kill, waitpid and
+ * nanosleep only), so a signal handler may call it; errno is kept. */
+void io_reap_child(pid_t pid, int grace_ms);
 
 #ifdef __cplusplus
 }
