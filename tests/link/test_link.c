@@ -536,8 +536,10 @@ static void test_restart_lookalike_while_live_refused(void **st)
 }
 
 /* One track from ahead of the stream, by its capture time (1000 s on) or by its frame number
- * (10^9 frames on within 33 ms), costs itself only: it is refused (counted ahead), it does not
- * become the reference, and the live stream drives again 50 ms after it. */
+ * (10^9 frames on within 33 ms), stamped now: it is no older than anything accepted, so it
+ * drives, but it does not become the reference or the latency base, so the live stream goes
+ * on driving after it without a stop (taken as the reference it held every live track
+ * "behind" it until a restart). */
 static void ahead_case(int by_number)
 {
     fx_t *f = fx_new(DLINK_MODE_ONBOARD, NULL);
@@ -545,34 +547,38 @@ static void ahead_case(int by_number)
     int32_t seq = 700;
     live_stream(f, &seq, origin, 10);
     assert_false(dlink_stopped(f->link));
-    f->bad_lo = f->bad_hi = by_number ? seq + 1000000000 : seq;
+    int before = f->nstates;
     if (by_number)
         publish_frame(f, seq + 1000000000, fake_now + origin);
     else
         publish_frame(f, seq++, fake_now + origin + 1000000000);
     run_ms(f, 1);
-    assert_true(dlink_stopped(f->link));
+    assert_int_equal(f->nstates, before + 1);
+    assert_true(f->last_state.valid);
     assert_int_equal(dlink_counters(f->link)->tracks_ahead, 1);
     run_ms(f, 32);
-    int before = f->nstates;
-    live_stream(f, &seq, origin, 10); /* the first at 33 ms, held back; from 66 ms on driving */
-    assert_int_equal(f->nstates, before + 10);
-    assert_true(f->last_state.valid);
-    assert_false(dlink_stopped(f->link));
-    assert_int_equal(f->bad_valid, 0);
+    for (int i = 0; i < 10; i++) {
+        before = f->nstates;
+        publish_frame(f, seq++, fake_now + origin);
+        run_ms(f, 1);
+        assert_int_equal(f->nstates, before + 1);
+        assert_true(f->last_state.valid);
+        assert_false(dlink_stopped(f->link));
+        run_ms(f, 32);
+    }
     const dlink_counters_t *c = dlink_counters(f->link);
     assert_int_equal(c->tracks_ahead, 1);
     assert_int_equal(c->tracks_backwards + c->tracks_stale + c->tracks_resync, 0);
     fx_free(f);
 }
 
-static void test_track_from_the_future_costs_itself(void **st) { (void)st; ahead_case(0); }
-static void test_frame_number_leap_costs_itself(void **st) { (void)st; ahead_case(1); }
+static void test_track_from_the_future_costs_nothing(void **st) { (void)st; ahead_case(0); }
+static void test_frame_number_leap_costs_nothing(void **st) { (void)st; ahead_case(1); }
 
-/* The tracker's capture clock steps 5 s forward (its stamps now): the first track after the
- * step is refused as ahead, the second follows it and re-synchronises (refused too), every
- * one after drives. */
-static void test_clock_step_forward_resyncs(void **st)
+/* The tracker's capture clock steps 5 s forward (its stamps now), or its queue drains (the
+ * latency drops by more than max_frame_age_s): every track drives; the second after the step
+ * follows the first and becomes the new base. */
+static void test_clock_step_forward_followed(void **st)
 {
     fx_t *f = *st;
     int32_t seq = 900;
@@ -583,18 +589,24 @@ static void test_clock_step_forward_resyncs(void **st)
         publish_frame(f, seq++, fake_now + step);
         run_ms(f, 1);
         assert_int_equal(f->nstates, before + 1);
-        assert_int_equal(f->last_state.valid, i >= 2);
+        assert_true(f->last_state.valid);
+        assert_false(dlink_stopped(f->link));
         run_ms(f, 32);
     }
     const dlink_counters_t *c = dlink_counters(f->link);
-    assert_int_equal(c->tracks_ahead, 2); /* both refused; the second re-synchronised */
+    assert_int_equal(c->tracks_ahead, 2); /* the first, and the second, which re-based */
     assert_int_equal(c->tracks_resync, 1);
     assert_int_equal(c->tracks_backwards + c->tracks_stale, 0);
+    /* a track of the old clock now is behind the new base: refused */
+    publish_frame(f, seq++, fake_now);
+    run_ms(f, 1);
+    assert_true(dlink_stopped(f->link));
+    assert_int_equal(c->tracks_backwards, 1);
 }
 
 /* Tracks ahead whose own stamps (utime) are not now (a corrupt or hostile stream, 1000 s on in
- * both clocks) never re-synchronise and never drive, however many come in order; the live
- * stream they interleave with is followed between them. */
+ * both clocks) never drive and never re-synchronise, however many come in order; the live
+ * stream drives again after them. */
 static void test_future_stream_never_drives(void **st)
 {
     fx_t *f = *st;
@@ -602,9 +614,10 @@ static void test_future_stream_never_drives(void **st)
     live_stream(f, &seq, 0, 10);
     f->bad_lo = 1000000;
     f->bad_hi = 1000000 + 29;
-    for (int i = 0; i < 30; i++)
-        publish_frame_u(f, 1000000 + i, fake_now + 1000000000, 2000 + i, fake_now + 1000000000),
-            run_ms(f, 33);
+    for (int i = 0; i < 30; i++) {
+        publish_frame_u(f, 1000000 + i, fake_now + 1000000000, 2000 + i, fake_now + 1000000000);
+        run_ms(f, 33);
+    }
     assert_int_equal(f->bad_valid, 0);
     assert_true(dlink_stopped(f->link));
     const dlink_counters_t *c = dlink_counters(f->link);
@@ -621,7 +634,6 @@ static void test_future_stream_never_drives(void **st)
 static void test_misstamped_first_track_replaced(void **st)
 {
     fx_t *f = *st;
-    f->bad_lo = f->bad_hi = 10;
     publish_frame(f, 10, fake_now + 1000000000);
     run_ms(f, 33);
     int32_t seq = 11;
@@ -985,9 +997,9 @@ DRL_TEST_MAIN(NULL, NULL,
     ONBOARD_CASE(test_restart_costs_one_track),
     ONBOARD_CASE(test_restart_lookalike_while_live_refused),
     ONBOARD_CASE(test_replayed_start_after_silence_never_drives),
-    cmocka_unit_test(test_track_from_the_future_costs_itself),
-    cmocka_unit_test(test_frame_number_leap_costs_itself),
-    ONBOARD_CASE(test_clock_step_forward_resyncs),
+    cmocka_unit_test(test_track_from_the_future_costs_nothing),
+    cmocka_unit_test(test_frame_number_leap_costs_nothing),
+    ONBOARD_CASE(test_clock_step_forward_followed),
     ONBOARD_CASE(test_future_stream_never_drives),
     ONBOARD_CASE(test_misstamped_first_track_replaced),
     ONBOARD_CASE(test_stop_flood_rate_limited),

@@ -321,7 +321,7 @@ static int stamped_now(const dlink_t *l, const drl_track_t *m, int64_t *skew)
  * track's so far: a corrupt stamp, or a clock that stepped forward), or its frame number is
  * more than DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE frames a second of capture time past
  * the reference's. Such a track, taken as the reference, would hold every later live track
- * "behind" it; it is refused instead (a single one costs only itself). */
+ * "behind" it (or late against the base it set): ahead_track decides what it may do. */
 static int track_ahead(const dlink_t *l, const drl_track_t *m, int64_t lat, int64_t base,
                        int32_t from_seq, int64_t from_frame_utime)
 {
@@ -333,35 +333,40 @@ static int track_ahead(const dlink_t *l, const drl_track_t *m, int64_t lat, int6
     return (double)m->frame_seq - (double)from_seq > DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE * dt;
 }
 
-/* After a refusal as ahead: the track becomes the candidate of a new stream; if it follows the
- * candidate before it in order and in time (frame number and capture time forward by what
- * time allows, latency within max_frame_age_s of it), or the base is a lone track, and it is
- * stamped now, the link re-synchronises to it (a clock that stepped forward; a first track
- * stamped wrongly): 3, else 4. */
-static int ahead_or_resync(dlink_t *l, const drl_track_t *m, int64_t t, int64_t lat)
+/* A track ahead of the stream (track_ahead): stamped now (its utime within max_frame_age_s of
+ * the link's wall clock), it is no older than anything accepted, so it drives (0), but it
+ * does not become the reference or move the latency base: it is the candidate of a new
+ * stream instead. One that follows the candidate before it in order and in time (frame
+ * number and capture time forward by what time allows, latency within max_frame_age_s of
+ * it), or comes after a base of one lone track, becomes the new base (a tracker's queue that
+ * drained, a capture clock that stepped forward: counted in tracks_resync) and drives too.
+ * Not stamped now, it is refused (4): a stream from the future never drives. */
+static int ahead_track(dlink_t *l, const drl_track_t *m, int64_t t, int64_t lat)
 {
     int64_t skew;
     l->cnt.tracks_ahead++;
+    if (!stamped_now(l, m, &skew))
+        return 4;
     int follows = l->have_cand && m->frame_seq > l->cand_seq &&
                   m->frame_utime > l->cand_frame_utime &&
                   llabs(sub_sat(lat, l->cand_lat)) <= us(l->cfg.max_frame_age_s) &&
                   !track_ahead(l, m, lat, lat, l->cand_seq, l->cand_frame_utime);
-    if ((follows || l->base_tracks == 1) && stamped_now(l, m, &skew)) {
+    if (follows || l->base_tracks == 1) {
         new_base(l, m, t);
         l->cnt.tracks_resync++;
-        return 3;
+        return 0;
     }
     l->have_cand = 1;
     l->cand_seq = m->frame_seq;
     l->cand_frame_utime = m->frame_utime;
     l->cand_lat = lat;
-    return 4;
+    return 0;
 }
 
 /* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
  * forward from the reference's (3: and it re-synchronised to a restarted tracker, see below);
- * 4 if it moves forward by more than time allows (track_ahead; 3 when it is the second of a
- * new stream, ahead_or_resync); 2 if it arrived more than max_frame_age_s later than the
+ * 4 if it moves forward by more than time allows (track_ahead) and is not stamped now
+ * (ahead_track: stamped now, it drives without becoming the reference); 2 if it arrived more than max_frame_age_s later than the
  * latency base says (the quickest accepted track since the base was set, plus 0.1 % of the time
  * since it; latency = receive time - capture time: the capture clock may have any origin, and
  * its rate is taken to be the link's within 0.1 %).
@@ -417,7 +422,7 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
         return 2;
     }
     if (track_ahead(l, m, lat, base, l->ref_seq, l->ref_frame_utime))
-        return ahead_or_resync(l, m, t, lat);
+        return ahead_track(l, m, t, lat);
     l->have_cand = 0;
     if (lat < base) {
         l->lat_min = lat;
@@ -460,7 +465,7 @@ static void on_track(const lcm_recv_buf_t *rbuf, const char *channel, void *user
                     "come in order and on time again (or from a restarted tracker)\n", (int)m.frame_seq,
                     order == 2   ? "arrived late for its capture time"
                     : order == 4 ? "number or capture time ahead of what the time since the last "
-                                   "accepted one allows"
+                                   "accepted one allows, and not stamped now"
                                  : "number or capture time behind the last accepted one's");
         l->said_refusing = 1;
         if (order != 3) /* a re-synchronisation holds nothing back: the next track drives */

@@ -50,12 +50,14 @@
  *   so a restart costs one track.
  *   A track that moves forward by more than time allows (its capture time more than
  *   max_frame_age_s ahead of what the latency base gives, or its frame number more than 64 +
- *   10 000 a second of capture time past the reference's: a corrupt stamp) is refused too
- *   (tracks_ahead) and does not become the reference, so it costs itself only; a second one
- *   that follows it in order and in time, stamped now, re-synchronises (a capture clock that
- *   stepped forward costs two tracks); tracks ahead that are not stamped now never do. A base
- *   of one track (the link's first, or a re-synchronisation's) that the next track stamped now
- *   does not follow is replaced by it, so a wrongly stamped first track does not hold the link.
+ *   10 000 a second of capture time past the reference's: a corrupt stamp, a queue that
+ *   drained, a clock stepped forward; counted in tracks_ahead) drives if it is stamped now,
+ *   but does not become the reference or move the latency base, so a single corrupt stamp
+ *   costs nothing; the next one that follows it in order and in time becomes the new base
+ *   (tracks_resync). Not stamped now it is refused: a stream from the future never drives.
+ *   A base of one track (the link's first, or a re-synchronisation's) that the next track
+ *   stamped now does not follow is replaced by it, so a wrongly stamped first track does not
+ *   hold the link.
  *   While the robot is stopped, a refused track re-sends the stop at most every 50 ms, and a
  *   good track resumes only 50 ms after the last refused or out-of-range one (tracks
  *   alternating good and bad keep the robot stopped, with a stop per 50 ms on the line).
