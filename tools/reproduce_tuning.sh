@@ -66,6 +66,23 @@ for scheme in $schemes; do
   case $scheme in drl|crl5|crl9) ;; *) echo "$0: TUNING_SCHEMES: '$scheme' is not one of drl crl5 crl9" >&2; exit 2 ;; esac
 done
 mkdir -p "$out"
+# The authors' ranges and steps, and the bad start: name, start, step, min, max.
+PARAMS="alpha 0.5 0.05 0.05 0.5
+lambda 0.8 0.05 0.5 0.99
+epsilon 0.2 0.02 0.0 0.3"
+# params_toml hillclimb|optimize: the [[param]] entries of a spec (a grid with steps for the
+# climb; the same ranges, continuous, from the same start for the study)
+params_toml() {
+  echo "$PARAMS" | while read -r name start step min max; do
+    if [ "$1" = hillclimb ]; then
+      printf '\n[[param]]\nname = "%s"\nstart = %s\nstep = %s\nmin = %s\nmax = %s\n' \
+        "$name" "$start" "$step" "$min" "$max"
+    else
+      printf '\n[[param]]\nname = "%s"\nlow = %s\nhigh = %s\nstart = %s\n' \
+        "$name" "$min" "$max" "$start"
+    fi
+  done
+}
 start=$(date +%s.%N)
 case " $search " in *" hillclimb "*)
 for scheme in $schemes; do
@@ -81,28 +98,8 @@ seeds = [$(echo $seeds | sed 's/ /, /g')]
 objective = "final_index"
 peaks = $peaks
 pairs = $pairs
-
-[[param]]
-name = "alpha"
-start = 0.5
-step = 0.05
-min = 0.05
-max = 0.5
-
-[[param]]
-name = "lambda"
-start = 0.8
-step = 0.05
-min = 0.5
-max = 0.99
-
-[[param]]
-name = "epsilon"
-start = 0.2
-step = 0.02
-min = 0.0
-max = 0.3
 SPEC
+  params_toml hillclimb >> "$out/$scheme.toml"
   "$DRL_PYTHON" -m decrl.tools.sweep hillclimb "$out/$scheme.toml" --out "$out/$scheme" "$@"
 done ;;
 esac
@@ -122,25 +119,8 @@ trials = $trials
 parallel = $parallel
 sampler = "$sampler"
 sampler_seed = 0
-
-[[param]]
-name = "alpha"
-low = 0.05
-high = 0.5
-start = 0.5
-
-[[param]]
-name = "lambda"
-low = 0.5
-high = 0.99
-start = 0.8
-
-[[param]]
-name = "epsilon"
-low = 0.0
-high = 0.3
-start = 0.2
 SPEC
+  params_toml optimize >> "$out/opt-$scheme.toml"
   "$DRL_PYTHON" -m decrl.tools.sweep optimize "$out/opt-$scheme.toml" --out "$out/opt-$scheme" "$@"
 done ;;
 esac

@@ -535,6 +535,21 @@ static void test_restart_lookalike_while_live_refused(void **st)
     assert_int_equal(dlink_counters(f->link)->tracks_backwards, 10);
 }
 
+/* n tracks at 30 fps from frame *seq on, captured at fake_now + origin: each one drives
+ * (a valid state published at once, the robot not stopped). */
+static void each_drives(fx_t *f, int32_t *seq, int64_t origin, int n)
+{
+    for (int i = 0; i < n; i++) {
+        int before = f->nstates;
+        publish_frame(f, (*seq)++, fake_now + origin);
+        run_ms(f, 1);
+        assert_int_equal(f->nstates, before + 1);
+        assert_true(f->last_state.valid);
+        assert_false(dlink_stopped(f->link));
+        run_ms(f, 32);
+    }
+}
+
 /* One track from ahead of the stream, by its capture time (1000 s on) or by its frame number
  * (10^9 frames on within 33 ms), stamped now: it is no older than anything accepted, so it
  * drives, but it does not become the reference or the latency base, so the live stream goes
@@ -557,15 +572,7 @@ static void ahead_case(int by_number)
     assert_true(f->last_state.valid);
     assert_int_equal(dlink_counters(f->link)->tracks_ahead, 1);
     run_ms(f, 32);
-    for (int i = 0; i < 10; i++) {
-        before = f->nstates;
-        publish_frame(f, seq++, fake_now + origin);
-        run_ms(f, 1);
-        assert_int_equal(f->nstates, before + 1);
-        assert_true(f->last_state.valid);
-        assert_false(dlink_stopped(f->link));
-        run_ms(f, 32);
-    }
+    each_drives(f, &seq, origin, 10);
     const dlink_counters_t *c = dlink_counters(f->link);
     assert_int_equal(c->tracks_ahead, 1);
     assert_int_equal(c->tracks_backwards + c->tracks_stale + c->tracks_resync, 0);
@@ -583,16 +590,7 @@ static void test_clock_step_forward_followed(void **st)
     fx_t *f = *st;
     int32_t seq = 900;
     live_stream(f, &seq, 0, 10);
-    const int64_t step = 5000000;
-    for (int i = 0; i < 10; i++) {
-        int before = f->nstates;
-        publish_frame(f, seq++, fake_now + step);
-        run_ms(f, 1);
-        assert_int_equal(f->nstates, before + 1);
-        assert_true(f->last_state.valid);
-        assert_false(dlink_stopped(f->link));
-        run_ms(f, 32);
-    }
+    each_drives(f, &seq, 5000000, 10);
     const dlink_counters_t *c = dlink_counters(f->link);
     assert_int_equal(c->tracks_ahead, 2); /* the first, and the second, which re-based */
     assert_int_equal(c->tracks_resync, 1);
