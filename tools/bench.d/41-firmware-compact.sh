@@ -7,7 +7,8 @@
 # drl-avrprof, 200 decisions, mean) and mean / max over BENCH_STATES decisions of the simavr
 # image (drl-flash --bench-states against drl-avrsim). Targets: worst <= 20 000 cycles, mean
 # <= 12 000.
-# Env: DRL_BUILD (the build tree), BENCH_RUNS (4), BENCH_EPISODES (1000), BENCH_STATES (2000).
+# Env: DRL_BUILD (the build tree), BENCH_RUNS (4), BENCH_EPISODES (1000), BENCH_STATES (2000),
+# BENCH_KEEP (a directory: the policies, their .qtab files and states are copied there).
 set -euo pipefail
 B=${DRL_BUILD:?DRL_BUILD must name the build tree}
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -22,7 +23,11 @@ for f in "$B/bin/drl-avrsim" "$B/bin/drl-flash" "$B/bin/drl-train" "$B/bin/drl-e
 done
 W=$(mktemp -d)
 SIM=
-cleanup() { [[ -n $SIM ]] && kill "$SIM" 2>/dev/null; wait 2>/dev/null; rm -rf "$W"; }
+cleanup() {
+    [[ -n $SIM ]] && kill "$SIM" 2>/dev/null
+    wait 2>/dev/null
+    rm -rf "$W"
+}
 trap cleanup EXIT
 
 "$B/bin/drl-avrsim" --quiet "$ELF" > "$W/sim.log" 2>&1 &
@@ -48,4 +53,9 @@ for scheme in drl crl; do
     out=$("$B/bin/drl-flash" --quiet --replace-problem --port "$PTY" --bench "$N" \
         --bench-states "$W/states-$scheme.txt" "$W/$scheme.pol" 2> /dev/null | grep '^bench:')
     printf '  simavr %s: %s\n' "$scheme" "${out#bench: }"
+    if [[ -n ${BENCH_KEEP:-} ]]; then
+        mkdir -p "$BENCH_KEEP"
+        cp "$W/$scheme.pol" "$W/states-$scheme.txt" "$BENCH_KEEP/"
+        cp "$qt" "$BENCH_KEEP/$scheme.qtab"
+    fi
 done
