@@ -429,8 +429,9 @@ static void make_compact(fixture_t *f, const char *shape, double r)
 }
 
 /* States for the compact tests: random ones in the box around the grid (some outside it,
- * where both sides hold the state to the grid's range), and ones placed exactly on centres,
- * on the grid's ends and a hair inside and outside a support's edge. */
+ * where both sides hold the state to the grid's range), and ones placed per dimension exactly
+ * on a centre, a hair inside and outside a support's edge, half-way between two centres,
+ * exactly on either end of the grid, and half a spacing beyond either end (held to it). */
 static long compact_states(const qtab_t *q, long nrand, float **out)
 {
     const rbf_grid_t *g = &q->grid;
@@ -445,11 +446,13 @@ static long compact_states(const qtab_t *q, long nrand, float **out)
     for (long i = nr; i < total; i++)
         for (int d = 0; d < nd; d++) {
             seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-            int n = g->ncores[d], k = (int)((seed >> 33) % (uint64_t)n), how = (int)((seed >> 20) % 5);
+            int n = g->ncores[d], k = (int)((seed >> 33) % (uint64_t)n), how = (int)((seed >> 20) % 9);
             double h = (g->centre[d][n - 1] - g->centre[d][0]) / (n - 1);
             double e[5] = {0, g->support * h * (1 - 1e-6), -g->support * h * (1 - 1e-6),
                            g->support * h * (1 + 1e-6), 0.5 * h};
-            s[i * nd + d] = (float)(g->centre[d][k] + e[how]);
+            double lo = g->centre[d][0], hi = g->centre[d][n - 1];
+            double edge[4] = {lo, hi, lo - 0.5 * h, hi + 0.5 * h};
+            s[i * nd + d] = (float)(how < 5 ? g->centre[d][k] + e[how] : edge[how - 5]);
         }
     free(rs);
     *out = s;
@@ -461,7 +464,12 @@ static long compact_states(const qtab_t *q, long nrand, float **out)
  * the exact pass's, and the firmware's active cores per dimension those of the host's active
  * cells, up to cores whose host activation is below 8 / 65536 (at the support's edge the
  * fixed-point activation, two table look-ups of 3.5 LSB error each, may round to 0). At most ceil(2R) cores per dimension
- * whatever the grid's size. */
+ * whatever the grid's size.
+ * The refusal property of a decision certified by that bound: with E = QEVAL_BOUND_ABS_LSB +
+ * QEVAL_BOUND_REL max|w| per Q value (LSB), an agent whose fixed-point best action leads every
+ * other by more than 2 E is decided, and then its action must be the host's double-precision
+ * argmax; the others are refused (counted and printed: the bound is wide, so this is a check
+ * of the bound's consequence, not a certified decision the firmware makes). */
 static void check_compact(const char *shape, double r, double min_agree)
 {
     fixture_t f;
@@ -486,6 +494,7 @@ static void check_compact(const char *shape, double r, double min_agree)
 
     const rbf_grid_t *g = &f.q.grid;
     int nd = g->ndims, per = (int)ceil(2 * r);
+    long refused = 0, decisions = 0;
     static qeval_work_t w;
     for (long i = 0; i < n; i++) {
         uint32_t b[POL_MAX_DIMS];
@@ -500,6 +509,31 @@ static void check_compact(const char *shape, double r, double min_agree)
         static double val[RBF_MAX_ACTIVE];
         double qs;
         int na = rbf_active_exact(g, x, idx, val, &qs);
+        for (int ag = 0; ag < f.q.nagents; ag++) {
+            int nact = p.agent[ag].nactions;
+            double ref[RL_MAX_ACTIONS], maxw = 0, scale = ldexp(1.0, p.agent[ag].wfrac);
+            int32_t q8[POL_MAX_ACTIONS];
+            qtab_values(&f.q, ag, x, ref);
+            qeval_values_q8(&p, &w, (uint8_t)ag, q8);
+            for (long k = 0; k < (long)g->nfeatures * nact; k++)
+                maxw = fmax(maxw, fabs((double)(int16_t)FW_RD16(p.agent[ag].w + 2u * (fw_addr_t)k)));
+            double e2 = 2.0 * (QEVAL_BOUND_ABS_LSB + QEVAL_BOUND_REL * maxw);
+            int best = 0, host = 0, decided = 1;
+            for (int a = 1; a < nact; a++) {
+                best = q8[a] > q8[best] ? a : best;
+                host = ref[a] > ref[host] ? a : host;
+            }
+            for (int a = 0; a < nact; a++)
+                if (a != best && (q8[best] - q8[a]) / 256.0 <= e2)
+                    decided = 0;
+            if (decided && best != host) {
+                printf("state %ld agent %d: decided %d (lead over the bound), host %d: Q %.3f vs "
+                       "%.3f LSB\n", i, ag, best, host, ref[best] * scale, ref[host] * scale);
+                fail();
+            }
+            refused += !decided;
+            decisions++;
+        }
         /* per dimension: the cores of the host's active cells */
         for (int d = 0; d < nd; d++) {
             int stride = 1;
@@ -534,6 +568,8 @@ static void check_compact(const char *shape, double r, double min_agree)
             }
         }
     }
+    printf("compact %s R %.1f: %ld of %ld agent decisions within the bound of the runner-up "
+           "(refused), none decided wrong\n", shape, r, refused, decisions);
     free(s);
     unmake(&f);
 }
