@@ -491,6 +491,11 @@ static void check_compact(const char *shape, double r, double min_agree)
     assert_int_equal(rep.fast_mismatch, 0);
     assert_true(rep.max_err_rel <= QEVAL_BOUND_REL + QEVAL_BOUND_ABS_LSB / 16384.0);
     assert_true(agree >= min_agree);
+    long agent_agree = 0;
+    for (int ag = 0; ag < f.q.nagents; ag++)
+        agent_agree += rep.agree[ag];
+    assert_int_equal(rep.differing, (long)f.q.nagents * ok - agent_agree);
+    assert_true(rep.differing_weights <= rep.differing);
 
     const rbf_grid_t *g = &f.q.grid;
     int nd = g->ndims, per = (int)ceil(2 * r);
@@ -574,9 +579,44 @@ static void check_compact(const char *shape, double r, double min_agree)
     unmake(&f);
 }
 
+/* drl-export's account of the differing decisions (polx_report_t.differing_weights): with
+ * weights that are exact multiples of their LSB the rounding changes nothing, so no decision
+ * can be the weights' alone, however many the activation arithmetic flips (on these states
+ * the R 2.2 mountain-car policy has a few). */
+static void check_compact_exact_weights(const char *shape, double r)
+{
+    fixture_t f;
+    make_compact(&f, shape, r);
+    size_t nf = (size_t)f.q.grid.nfeatures;
+    for (int i = 0; i < f.q.nagents; i++) {
+        size_t nw = nf * (size_t)f.q.agent[i].nactions;
+        double maxw = 0;
+        for (size_t k = 0; k < nw; k++)
+            maxw = fmax(maxw, fabs((double)f.q.w[i][k]));
+        double scale = ldexp(1.0, (int)floor(log2(32767.0 / maxw)));
+        for (size_t k = 0; k < nw; k++)
+            f.q.w[i][k] = (float)(nearbyint(f.q.w[i][k] * scale) / scale);
+    }
+    free(f.pol);
+    polx_opts_t o;
+    polx_default_opts(&o, &f.q);
+    assert_int_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
+    float *s;
+    long n = compact_states(&f.q, 3000, &s);
+    polx_report_t rep;
+    assert_int_equal(polx_compare(&f.q, f.pol, f.len, s, n, &rep), RL_OK);
+    printf("compact %s R %.1f, weights exact in 16 bits: %ld agent decisions differ, %ld of them "
+           "the weights'\n", shape, r, rep.differing, rep.differing_weights);
+    assert_int_equal(rep.differing_weights, 0);
+    free(s);
+    unmake(&f);
+}
+
 static void test_compact_against_host(void **state)
 {
     (void)state;
+    check_compact_exact_weights("crl-ballpush", 1.0);
+    check_compact_exact_weights("mcar-drl", 2.2);
     check_compact("drl-ballpush", 1.0, 99.9);
     check_compact("crl-ballpush", 1.0, 99.9);
     check_compact("drl-ballpush", 1.5, 99.9);

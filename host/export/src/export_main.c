@@ -45,6 +45,9 @@ static void report(const char *what, const qtab_t *q, const polx_report_t *r)
         printf(", agent %s %.3f %%", q->agent[i].name, ok ? 100.0 * r->agree[i] / ok : 0.0);
     printf(", all agents %.3f %%; Q error max %.2f LSB mean %.3f LSB (max %.2e of max|w|)",
            ok ? 100.0 * r->agree_all / ok : 0.0, r->max_err_lsb, r->mean_err_lsb, r->max_err_rel);
+    if (r->differing)
+        printf("; %ld agent decisions differ, %ld of them with the 16-bit weights alone "
+               "(double-precision activations)", r->differing, r->differing_weights);
     if (r->nofeature)
         printf("; %ld states outside every core", r->nofeature);
     printf("; certified fast path (qeval_eval_fast, the robot's): %.1f feature reads per state, "

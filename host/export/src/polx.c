@@ -252,6 +252,27 @@ fail:
     return st;
 }
 
+/* Whether, with the double-precision activations of state x and agent i's rounded weights of
+ * the policy p, action fw leads action ref or ties it from a lower index (polx_report_t,
+ * differing_weights). 0 where the active features cannot be listed. */
+static int rounded_weights_choose(const qtab_t *q, const qeval_policy_t *p, int i,
+                                  const double *x, int ref, int fw)
+{
+    const rbf_grid_t *g = &q->grid;
+    if (g->kind != RBF_COMPACT && !(g->kind == RBF_GAUSS && g->nfeatures <= RBF_MAX_ACTIVE))
+        return 0;
+    static int idx[RBF_MAX_ACTIVE];
+    static double val[RBF_MAX_ACTIVE];
+    double qs, vr = 0, vf = 0;
+    int n = rbf_active_exact(g, x, idx, val, &qs), na = p->agent[i].nactions;
+    for (int j = 0; j < n; j++) {
+        fw_addr_t wf = p->agent[i].w + 2u * (fw_addr_t)idx[j] * (fw_addr_t)na;
+        vr += val[j] * (int16_t)FW_RD16(wf + 2u * (fw_addr_t)ref);
+        vf += val[j] * (int16_t)FW_RD16(wf + 2u * (fw_addr_t)fw);
+    }
+    return vf > vr || (vf == vr && fw < ref);
+}
+
 static void ref_greedy(const double *v, int n, int *best)
 {
     *best = 0;
@@ -318,10 +339,14 @@ int polx_compare(const qtab_t *q, const uint8_t *pol, size_t len, const float *s
             qeval_values_q8(&p, &w, (uint8_t)i, q8);
             int best;
             ref_greedy(ref, q->agent[i].nactions, &best);
-            if (best == res.action[i])
+            if (best == res.action[i]) {
                 r->agree[i]++;
-            else
+            } else {
                 all = 0;
+                r->differing++;
+                if (rounded_weights_choose(q, &p, i, x, best, res.action[i]))
+                    r->differing_weights++;
+            }
             double scale = ldexp(1.0, p.agent[i].wfrac);
             for (int a = 0; a < q->agent[i].nactions; a++) {
                 double e = fabs(q8[a] / 256.0 - ref[a] * scale);

@@ -26,6 +26,14 @@ typedef struct {
     long fast_fallback;           /* states where qeval_eval_fast fell back to the exact pass */
     long fast_mismatch;           /* states where its greedy actions differ from qeval_eval's (0) */
     double fast_features;         /* mean features it used per state */
+    long differing;               /* agent decisions whose action is not the float one */
+    long differing_weights;       /* of them, those where the 16-bit weights alone choose the
+                                   * robot's action: with the host's double-precision
+                                   * activations and the policy's rounded weights it leads the
+                                   * float argmax, or ties it from a lower index (weight rounding
+                                   * at a near-tie, not the activation arithmetic); counted where
+                                   * the active features can be listed (compact grids, or at most
+                                   * RBF_MAX_ACTIVE features) */
 } polx_report_t;
 
 void polx_default_opts(polx_opts_t *o, const qtab_t *q);
