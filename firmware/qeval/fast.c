@@ -6,11 +6,26 @@
 
 #include "mac.h"
 
-/* The kernels per group size (mac.h). */
-static qeval_mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big2, qeval_mac_big3,
+#ifdef __AVR__
+#include <stddef.h>
+/* qeval_compact_list in mac_avr.S reads these fields at fixed offsets */
+_Static_assert(offsetof(qeval_work_t, nfront) == 1020 && offsetof(qeval_work_t, nback) == 1021 &&
+                   offsetof(qeval_work_t, bl) == 1022 && offsetof(qeval_work_t, n) == 1278 &&
+                   offsetof(qeval_work_t, idx) == 1282 && offsetof(qeval_work_t, g) == 1346 &&
+                   offsetof(qeval_work_t, num) == 1474 && offsetof(qeval_work_t, den) == 1730 &&
+                   offsetof(qeval_work_t, nfeat_used) == 1734 && QEVAL_BATCH == 255 &&
+                   QEVAL_BLIST == 64 && QEVAL_FAST_PHI0 == 1024,
+               "qeval_work_t as mac_avr.S has it");
+_Static_assert(sizeof(qeval_dim_t) == 6 && offsetof(qeval_dim_t, stride) == 2,
+               "qeval_dim_t as mac_avr.S has it");
+#endif
+
+/* The kernels per group size (mac.h; none for two actions, which go one by one: that kernel's
+ * flash went to the compact list). */
+static qeval_mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big1, qeval_mac_big3,
                                          qeval_mac_big4};
 
-/* num[a + j] += sum_k floor(phi_k w_j / 256) for the g <= 4 actions a .. a + g - 1 of agent ag
+/* num[a + j] += sum_k floor(phi_k w_j / 256) for the g = 1, 3 or 4 actions a .. a + g - 1 of agent ag
  * over n >= 1 entries whose phi sum to phisum. */
 static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g,
                      const qeval_ent_t *e, uint8_t n, uint32_t phisum)
@@ -23,10 +38,10 @@ static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g
         num[a + j] = (int32_t)((uint32_t)num[a + j] - (phisum << 7));
 }
 
-/* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 2 / 1. */
+/* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 1. */
 static inline uint8_t group_size(uint8_t rem)
 {
-    return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : rem;
+    return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : 1;
 }
 
 /* Sum of the entries' phi. */
@@ -67,7 +82,11 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     if (st)
         return st;
     w->fallback = 0;
-    if (qeval_grid(p, w, 0)) { /* too many features to list: the streaming pass */
+    /* a compact policy of four dimensions: its short lists (mac.h), else the grid pass */
+    if ((p->kind != POL_KIND_COMPACT || p->ndims != 4 ||
+         qeval_compact_list(w, p->dim, p->gmin ? p->gmin : 1, p->nact_total)) &&
+        qeval_grid(p, w, 0)) {
+        /* too many features to list: the streaming pass */
         qeval_grid(p, w, 1);
         w->fallback = 1;
         return w->den == 0 ? QEVAL_ERR_NOFEATURE : QEVAL_OK;
@@ -81,13 +100,11 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
         return QEVAL_OK; /* every feature is in: exact */
     uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
     /* per agent, sum over the back features of phi (s_f + 1) */
+    /* (one pass per agent: the two-agent pass's flash went to the compact list) */
     uint32_t bnd[POL_MAX_AGENTS] = {0};
-    if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
-        qeval_bound2(bnd, rest, nr, p->agent[0].spread + 1u, p->agent[1].spread + 1u);
-    else
-        for (uint8_t i = 0; i < p->nagents; i++)
-            if (p->agent[i].spread)
-                qeval_bound(&bnd[i], rest, nr, p->agent[i].spread + 1u, 2);
+    for (uint8_t i = 0; i < p->nagents; i++)
+        if (p->agent[i].spread)
+            qeval_bound(&bnd[i], rest, nr, p->agent[i].spread + 1u, 2);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         int32_t *num = &w->num[ag->first];
@@ -120,6 +137,8 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
             uint8_t g = 1;
             while (g < 4 && a + g < na && (keep >> (a + g) & 1u))
                 g++;
+            if (g == 2)
+                g = 1; /* no kernel for two */
             mac_list(ag, num, a, g, rest, nr, rest_phi);
             a = (uint8_t)(a + g);
         }

@@ -7,7 +7,7 @@
 
 #include "fw/qeval.h"
 
-/* Multiply-accumulate for G = 1..4 adjacent actions of one agent over n >= 1 listed features:
+/* Multiply-accumulate for G = 1, 3 or 4 adjacent actions of one agent over n >= 1 listed features:
  *   acc[j] += sum_k floor(ent[k].phi * u / 256),   u = w ^ 0x8000 = w + 32768 (unsigned),
  * w the int16 weight of action j at base + ent[k].f * m + 2 j (m: bytes per feature, 2 nactions;
  * base: the agent's weights plus 2 x its first action). As 128 phi is an integer, this is
@@ -15,13 +15,11 @@
  * accumulators wrap modulo 2^32; the true sums fit int32 (qeval.h). */
 typedef void qeval_mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base,
                           uint8_t m);
-qeval_mac_fn qeval_mac_big1, qeval_mac_big2, qeval_mac_big3, qeval_mac_big4;
+qeval_mac_fn qeval_mac_big1, qeval_mac_big3, qeval_mac_big4;
 
 /* The fast path's bound: acc += sum_k phi (s + 1), s = the byte at hi + m f (with m = 2 and hi =
  * the address of the first high byte of a uint16 table, s + 1 > entry / 256). */
 void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi, uint8_t m);
-/* The same for two agents in one pass (m = 2 each): acc[i] over the table at hi_i. */
-void qeval_bound2(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi0, fw_addr_t hi1);
 
 /* The grid pass's inner loop (grid.c) for one product pa of the front dimensions, with
  * feature-index part fa: over the back list bl (largest phi first, nb >= 1),
@@ -34,6 +32,22 @@ typedef struct {
 } qeval_row_t;
 void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
                uint16_t gmin, uint16_t split);
+
+/* The grid pass of a compact policy of four dimensions (fast.c, qeval_eval_fast), where each
+ * dimension has a few active cores (w->n, idx, g from qeval_cores): the features qeval_grid(p,
+ * w, 0) lists, with the same phi (its chains of rounded products: pA = g0 g1, pB = g2 g3, phi =
+ * pA pB, a product below gmin skipped; a rounded uq0.16 product is never above either factor,
+ * so this skips what qeval_grid skips) and the same den, in another order and without its
+ * sorted list and odometer: the cores of each dimension as (g, idx * stride) at w->bl + 8 d,
+ * the products of dimensions 0-1 at w->bl + 32 and of 2-3 at w->bl + 48, then every pair of
+ * the two into w->ent, front if phi >= QEVAL_FAST_PHI0, else back. num[0 .. nact) and
+ * nfeat_used are zeroed, den, nfront and nback set. Returns 0; or 1, having listed nothing
+ * (num zeroed), for another shape: a dimension with more than 7 cores (qeval_cores leaves
+ * none with 0, which the AVR code relies on), more than 16
+ * products of a pair, more than QEVAL_BATCH features (then qeval_grid lists them). dim: the
+ * policy's dim[4] (the strides). mac_avr.S relies on qeval_work_t's and qeval_dim_t's layout
+ * (fast.c checks it). About 50 cycles per product on the AVR. */
+uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact);
 
 /* The high 16 bits of the uint16 product a * b, rounded (round = 1: + 2^15 first) or not; round
  * is a constant at every call. On the AVR four hardware multiplies (gcc would call a 32-bit

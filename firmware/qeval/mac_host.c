@@ -19,11 +19,6 @@ void qeval_mac_big1(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t 
     mac_big(acc, ent, n, base, m, 1);
 }
 
-void qeval_mac_big2(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m)
-{
-    mac_big(acc, ent, n, base, m, 2);
-}
-
 void qeval_mac_big3(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m)
 {
     mac_big(acc, ent, n, base, m, 3);
@@ -40,14 +35,53 @@ void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi,
         *acc += (uint32_t)ent[k].phi * (FW_RD8(hi + (fw_addr_t)m * ent[k].f) + 1u);
 }
 
-void qeval_bound2(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi0, fw_addr_t hi1)
-{
-    qeval_bound(&acc[0], ent, n, hi0, 2);
-    qeval_bound(&acc[1], ent, n, hi1, 2);
-}
-
 void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,
                uint16_t gmin, uint16_t split)
 {
     qeval_row_c(r, bl, nb, pa, fa, gmin, split, 0);
+}
+
+/* Every pair of x[0 .. nx) and y[0 .. ny) into r (qeval_row's placement, nothing stops early). */
+static void cross(qeval_row_t *r, const qeval_ent_t *x, uint8_t nx, const qeval_ent_t *y,
+                  uint8_t ny, uint16_t gmin, uint16_t split)
+{
+    for (uint8_t i = 0; i < nx; i++)
+        for (uint8_t j = 0; j < ny; j++) {
+            uint16_t phi = qeval_mul_uq16(x[i].phi, y[j].phi);
+            if (phi < gmin)
+                continue;
+            r->den += phi;
+            qeval_ent_t *e = phi >= split ? r->front++ : --r->back;
+            e->phi = phi;
+            e->f = (uint16_t)(x[i].f + y[j].f);
+        }
+}
+
+uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact)
+{
+    for (uint8_t i = 0; i < nact; i++)
+        w->num[i] = 0;
+    for (uint8_t d = 0; d < 4; d++)
+        if (w->n[d] > 7)
+            return 1;
+    if (w->n[0] * w->n[1] > 16 || w->n[2] * w->n[3] > 16)
+        return 1;
+    for (uint8_t d = 0; d < 4; d++)
+        for (uint8_t i = 0; i < w->n[d]; i++) {
+            w->bl[8 * d + i].phi = w->g[d][i];
+            w->bl[8 * d + i].f = (uint16_t)(w->idx[d][i] * dim[d].stride);
+        }
+    qeval_row_t ra = {w->bl + 32, w->bl + 48, 0}, rb = {w->bl + 48, w->bl + 64, 0};
+    cross(&ra, w->bl, w->n[0], w->bl + 8, w->n[1], gmin, 0);
+    cross(&rb, w->bl + 16, w->n[2], w->bl + 24, w->n[3], gmin, 0);
+    uint8_t na = (uint8_t)(ra.front - (w->bl + 32)), nb = (uint8_t)(rb.front - (w->bl + 48));
+    if (na * nb > QEVAL_BATCH)
+        return 1;
+    qeval_row_t r = {w->ent, w->ent + QEVAL_BATCH, 0};
+    cross(&r, w->bl + 32, na, w->bl + 48, nb, gmin, QEVAL_FAST_PHI0);
+    w->den = r.den;
+    w->nfeat_used = 0;
+    w->nfront = (uint8_t)(r.front - w->ent);
+    w->nback = (uint8_t)(w->ent + QEVAL_BATCH - r.back);
+    return 0;
 }

@@ -18,6 +18,9 @@
 #include "fw/qeval.h"
 #include "sim/status.h"
 
+#include "../../firmware/qeval/internal.h"
+#include "../../firmware/qeval/mac.h"
+
 static void test_table_matches_libm(void **state)
 {
     (void)state;
@@ -624,6 +627,74 @@ static void test_compact_against_host(void **state)
     check_compact("mcar-drl", 2.2, 99.9);
 }
 
+static int ent_cmp(const void *a, const void *b)
+{
+    const qeval_ent_t *x = a, *y = b;
+    return x->f != y->f ? (x->f < y->f ? -1 : 1) : (x->phi > y->phi) - (x->phi < y->phi);
+}
+
+/* qeval_compact_list (the fast path's grid pass for compact policies of four dimensions)
+ * against qeval_grid(p, w, 0) on the same cores: the same features, front and back, with the
+ * same phi, and the same den (the order may differ), at gmin 0 and 16 / 65536. */
+static void check_compact_list(const char *shape, double r, uint16_t gmin)
+{
+    fixture_t f;
+    make_compact(&f, shape, r);
+    if (gmin) {
+        free(f.pol);
+        polx_opts_t o;
+        polx_default_opts(&o, &f.q);
+        o.gmin = gmin;
+        assert_int_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
+    }
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    assert_int_equal(p.ndims, 4);
+    float *s;
+    long n = compact_states(&f.q, 2000, &s), listed = 0;
+    static qeval_work_t a, b;
+    for (long i = 0; i < n; i++) {
+        uint32_t bits[POL_MAX_DIMS];
+        int32_t xf[POL_MAX_DIMS];
+        memcpy(bits, s + (size_t)i * 4, 16);
+        assert_int_equal(qeval_state_from_f32(&p, bits, 4, xf), QEVAL_OK);
+        assert_int_equal(qeval_cores(&p, xf, &a), QEVAL_OK);
+        b = a;
+        memset(b.num, 0x5A, sizeof b.num);
+        assert_int_equal(qeval_grid(&p, &a, 0), 0);
+        if (qeval_compact_list(&b, p.dim, p.gmin ? p.gmin : 1, p.nact_total))
+            continue; /* a shape it leaves to qeval_grid */
+        listed++;
+        assert_int_equal(b.den, a.den);
+        assert_int_equal(b.nfront, a.nfront);
+        assert_int_equal(b.nback, a.nback);
+        assert_int_equal(b.nfeat_used, 0);
+        for (uint8_t k = 0; k < p.nact_total; k++)
+            assert_int_equal(b.num[k], 0);
+        qsort(a.ent, a.nfront, sizeof a.ent[0], ent_cmp);
+        qsort(b.ent, b.nfront, sizeof b.ent[0], ent_cmp);
+        qsort(a.ent + QEVAL_BATCH - a.nback, a.nback, sizeof a.ent[0], ent_cmp);
+        qsort(b.ent + QEVAL_BATCH - b.nback, b.nback, sizeof b.ent[0], ent_cmp);
+        assert_memory_equal(a.ent, b.ent, a.nfront * sizeof a.ent[0]);
+        assert_memory_equal(a.ent + QEVAL_BATCH - a.nback, b.ent + QEVAL_BATCH - b.nback,
+                            a.nback * sizeof a.ent[0]);
+    }
+    printf("compact list %s R %.1f gmin %u: %ld of %ld states listed, as qeval_grid\n", shape, r,
+           gmin, listed, n);
+    assert_true(listed == n); /* at R <= 1.5 every state's shape is one it takes */
+    free(s);
+    unmake(&f);
+}
+
+static void test_compact_list_as_grid(void **state)
+{
+    (void)state;
+    check_compact_list("drl-ballpush", 1.0, 0);
+    check_compact_list("crl-ballpush", 1.0, 0);
+    check_compact_list("drl-ballpush", 1.5, 0);
+    check_compact_list("drl-ballpush", 1.0, 16);
+}
+
 /* A compact file names its kind and version 3 together: either alone is a format error, and
  * tile coding is not exported. */
 static void test_compact_format(void **state)
@@ -762,4 +833,5 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_gmin_tradeoff),
     cmocka_unit_test(test_fast_same_actions),
     cmocka_unit_test(test_compact_against_host),
+    cmocka_unit_test(test_compact_list_as_grid),
     cmocka_unit_test(test_compact_format))
