@@ -2,6 +2,8 @@
  * state in fixed point, the active cores of each dimension, greedy selection, and the two ways
  * to a decision: the streaming evaluation (qeval_eval: the grid pass flushing into the sums,
  * exact Q values) and qeval_decide (the fast path of fast.c by default). */
+#include <string.h>
+
 #include "internal.h"
 
 #include "gauss.h"
@@ -135,8 +137,7 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
 
 QEVAL_COLD void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)
 {
-    for (uint8_t j = 0; j < POL_MAX_CMD; j++)
-        r->cmd[j] = 0;
+    memset(r, 0, sizeof *r); /* the actions of absent agents and the unset components */
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         const int32_t *num = &w->num[ag->first];
@@ -149,8 +150,6 @@ QEVAL_COLD void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qev
         for (uint8_t j = 0; j < ag->ncomp; j++)
             r->cmd[ag->comp[j]] = (int32_t)FW_RD32(v + 4u * j);
     }
-    for (uint8_t i = p->nagents; i < POL_MAX_AGENTS; i++)
-        r->action[i] = 0;
 }
 
 qeval_status_t qeval_decide(const qeval_policy_t *p, const uint32_t *state_bits, uint8_t n,

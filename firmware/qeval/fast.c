@@ -100,11 +100,13 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
         return QEVAL_OK; /* every feature is in: exact */
     uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
     /* per agent, sum over the back features of phi (s_f + 1) */
-    /* (one pass per agent: the two-agent pass's flash went to the compact list) */
-    uint32_t bnd[POL_MAX_AGENTS] = {0};
-    for (uint8_t i = 0; i < p->nagents; i++)
-        if (p->agent[i].spread)
-            qeval_bound(&bnd[i], rest, nr, p->agent[i].spread + 1u, 2);
+    uint32_t bnd[POL_MAX_AGENTS + 1] = {0}; /* + 1: qeval_bound's acc[1] for the last agent */
+    if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
+        qeval_bound(bnd, rest, nr, p->agent[0].spread + 1u, p->agent[1].spread + 1u);
+    else
+        for (uint8_t i = 0; i < p->nagents; i++)
+            if (p->agent[i].spread)
+                qeval_bound(&bnd[i], rest, nr, p->agent[i].spread + 1u, 0);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         int32_t *num = &w->num[ag->first];

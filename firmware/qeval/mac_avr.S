@@ -240,24 +240,57 @@
     adc \a3, r19
     .endm
 
-    /* The bound pass of the fast path (fast.c, qeval_eval_fast), over the spread table:
-     * void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t hi, uint8_t m):
-     * acc += sum_k phi (s + 1), s = the byte at hi + m f (m = 2, hi = the high bytes of a
-     * uint16 table: s + 1 > entry / 256), so acc >= sum_k phi entry / 256. 34 cycles per
-     * feature. */
+    /* The bound pass of the fast path (fast.c, qeval_eval_fast), over the spread tables:
+     * void qeval_bound(uint32_t acc[2], const qeval_ent_t *ent, uint8_t n, uint16_t hi0,
+     *                  uint16_t hi1):
+     * acc[i] += sum_k phi (s + 1), s = the byte at hi_i + 2 f (hi_i = the high bytes of a
+     * uint16 table: s + 1 > entry / 256), so acc[i] >= sum_k phi entry / 256; two agents in
+     * one pass, or one (hi1 = 0: acc[1] is read and written back unchanged). 36 cycles per
+     * feature for one, 58 for both. */
     .global qeval_bound
     .type qeval_bound, @function
 qeval_bound:
-    PROLOGUE
+    SAVE 0
+    push r10
+    push r11
+    push r24
+    push r25
+    movw r26, r22           /* X = entries */
+    movw r28, r18           /* Y = hi0 */
+    movw r10, r16           /* hi1 */
+    mov r18, r20            /* n */
+    movw r30, r24           /* Z = acc while loading */
+    mov r25, r16
+    or r25, r17             /* 0: one table */
+    clr r19
     LD4 r2, r3, r4, r5
+    LD4 r6, r7, r8, r9
 1:
-    NEXT_FEATURE
-    BOUND_TERM r2, r3, r4, r5, r20
+    ld r22, X+              /* phi */
+    ld r23, X+
+    ld r20, X+              /* 2 f */
+    ld r21, X+
+    lsl r20
+    rol r21
+    movw r30, r20
+    add r30, r28
+    adc r31, r29
+    BOUND_TERM r2, r3, r4, r5, r24
+    tst r25
+    breq 2f
+    movw r30, r20
+    add r30, r10
+    adc r31, r11
+    BOUND_TERM r6, r7, r8, r9, r24
+2:
     dec r18
     brne 1b
     EPILOGUE
     ST4 r2, r3, r4, r5
-    RESTORE
+    ST4 r6, r7, r8, r9
+    pop r11
+    pop r10
+    RESTORE 0
     .size qeval_bound, . - qeval_bound
 
 
@@ -531,22 +564,21 @@ qeval_compact_list:
     clr r1
     pop r27                 /* X = w */
     pop r26
-    /* nfront = (front - w) / 4, nback = (w + 1020 - back) / 4 */
+    /* nfront = (front - w) / 4, nback = (w + 1020 - back) / 4 = 255 - (back - w) / 4 */
     sub r30, r26
     sbc r31, r27
     lsr r31
     ror r30
     lsr r31
     ror r30
-    movw r20, r26
-    subi r20, lo8(-(W_NFRONT))
-    sbci r21, hi8(-(W_NFRONT))
-    sub r20, r28
-    sbc r21, r29
+    movw r20, r28
+    sub r20, r26
+    sbc r21, r27
     lsr r21
     ror r20
     lsr r21
     ror r20
+    com r20
     movw r28, r26
     subi r28, lo8(-(W_NFRONT))
     sbci r29, hi8(-(W_NFRONT))
