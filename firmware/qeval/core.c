@@ -11,9 +11,10 @@
 
 qeval_status_t qeval_fix_from_f32(uint32_t bits, int8_t xshift, int32_t *out)
 {
-    uint8_t e = (uint8_t)(bits >> 23);
+    uint16_t hi = (uint16_t)(bits >> 16); /* the top half: byte moves, not a 23-bit shift */
+    uint8_t e = (uint8_t)(hi >> 7);
     uint32_t m = bits & 0x7FFFFFul;
-    int neg = (bits >> 31) != 0;
+    int neg = (hi >> 15) != 0;
     *out = 0;
     if (e == 0xFF)
         return QEVAL_ERR_ARG;
@@ -142,9 +143,12 @@ QEVAL_COLD void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qev
         const qeval_agent_t *ag = &p->agent[i];
         const int32_t *num = &w->num[ag->first];
         uint8_t best = 0;
+        int32_t top = num[0];
         for (uint8_t a = 1; a < ag->nactions; a++)
-            if (num[a] > num[best])
+            if (num[a] > top) { /* ties stay with the lowest index */
+                top = num[a];
                 best = a;
+            }
         r->action[i] = best;
         fw_addr_t v = ag->value + 4u * (fw_addr_t)best * ag->ncomp;
         for (uint8_t j = 0; j < ag->ncomp; j++)

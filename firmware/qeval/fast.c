@@ -33,9 +33,11 @@ static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g
     uint8_t m = (uint8_t)(2u * ag->nactions);
     fw_addr_t base = ag->w + 2u * (fw_addr_t)a;
     mac_big[g - 1]((uint32_t *)&num[a], e, n, base, m);
-    /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi */
+    /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi;
+     * phisum < 2^24, and a byte move and one shift are cheaper on the AVR than << 7 */
+    uint32_t bias = (phisum << 8) >> 1;
     for (uint8_t j = 0; j < g; j++)
-        num[a + j] = (int32_t)((uint32_t)num[a + j] - (phisum << 7));
+        num[a + j] = (int32_t)((uint32_t)num[a + j] - bias);
 }
 
 /* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 1. */
@@ -110,20 +112,21 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         int32_t *num = &w->num[ag->first];
-        uint8_t na = ag->nactions, best = 0, alive = 0;
+        uint8_t na = ag->nactions, alive = 0;
+        int32_t top = num[0];
         for (uint8_t a = 1; a < na; a++)
-            if (num[a] > num[best])
-                best = a;
+            if (num[a] > top)
+                top = num[a];
         /* version 1 file: the agent's whole range for every feature */
         uint32_t b = ag->spread ? bnd[i] : ((rest_phi >> 8) + 1u) * ag->wrange;
         b += 2u * nr;
         _Static_assert((uint64_t)QEVAL_BATCH * QEVAL_FAST_PHI0 * 256u + 2u * QEVAL_BATCH < 0xFFFFFFFFull,
                        "the bound of the back features must fit 32 bits");
         /* actions whose partial sum is more than B below the best can't be the greedy one:
-         * num[best] - num[a] >= 0 is exact in uint32 */
+         * top - num[a] >= 0 is exact in uint32 (top: the agent's best partial sum) */
         uint16_t keep = 0;
         for (uint8_t a = 0; a < na; a++)
-            if ((uint32_t)(num[best] - num[a]) <= b) {
+            if ((uint32_t)(top - num[a]) <= b) {
                 keep |= (uint16_t)(1u << a);
                 alive++;
             }
