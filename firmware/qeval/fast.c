@@ -6,20 +6,6 @@
 
 #include "mac.h"
 
-#ifdef __AVR__
-#include <stddef.h>
-/* qeval_compact_list in mac_avr.S reads these fields at fixed offsets */
-_Static_assert(offsetof(qeval_work_t, nfront) == 1020 && offsetof(qeval_work_t, nback) == 1021 &&
-                   offsetof(qeval_work_t, bl) == 1022 && offsetof(qeval_work_t, n) == 1278 &&
-                   offsetof(qeval_work_t, idx) == 1282 && offsetof(qeval_work_t, g) == 1346 &&
-                   offsetof(qeval_work_t, num) == 1474 && offsetof(qeval_work_t, den) == 1730 &&
-                   offsetof(qeval_work_t, nfeat_used) == 1734 && QEVAL_BATCH == 255 &&
-                   QEVAL_BLIST == 64 && QEVAL_FAST_PHI0 == 1024,
-               "qeval_work_t as mac_avr.S has it");
-_Static_assert(sizeof(qeval_dim_t) == 6 && offsetof(qeval_dim_t, stride) == 2,
-               "qeval_dim_t as mac_avr.S has it");
-#endif
-
 /* The kernels per group size (mac.h; none for two actions, which go one by one: that kernel's
  * flash went to the compact list). */
 static qeval_mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big1, qeval_mac_big3,

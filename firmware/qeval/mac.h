@@ -48,8 +48,22 @@ void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, u
  * none with 0, which the AVR code relies on), more than 16
  * products of a pair, more than QEVAL_BATCH features (then qeval_grid lists them). dim: the
  * policy's dim[4] (the strides). mac_avr.S relies on qeval_work_t's and qeval_dim_t's layout
- * (fast.c checks it). About 50 cycles per product on the AVR. */
+ * (checked below). About 50 cycles per product on the AVR. */
 uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact);
+
+#ifdef __AVR__
+#include <stddef.h>
+/* mac_avr.S's qeval_compact_list reads these fields at fixed offsets */
+_Static_assert(offsetof(qeval_work_t, nfront) == 1020 && offsetof(qeval_work_t, nback) == 1021 &&
+                   offsetof(qeval_work_t, bl) == 1022 && offsetof(qeval_work_t, n) == 1278 &&
+                   offsetof(qeval_work_t, idx) == 1282 && offsetof(qeval_work_t, g) == 1346 &&
+                   offsetof(qeval_work_t, num) == 1474 && offsetof(qeval_work_t, den) == 1730 &&
+                   offsetof(qeval_work_t, nfeat_used) == 1734 && QEVAL_BATCH == 255 &&
+                   QEVAL_BLIST == 64 && QEVAL_FAST_PHI0 == 1024,
+               "qeval_work_t as mac_avr.S has it");
+_Static_assert(sizeof(qeval_dim_t) == 6 && offsetof(qeval_dim_t, stride) == 2,
+               "qeval_dim_t as mac_avr.S has it");
+#endif
 
 /* The high 16 bits of the uint16 product a * b, rounded (round = 1: + 2^15 first) or not; round
  * is a constant at every call. On the AVR four hardware multiplies (gcc would call a 32-bit
