@@ -37,6 +37,13 @@ drl_add_program_test(test_firmware_e2e_avrsim_lenient SCRIPT e2e_coord.sh
                      PROGRAMS drl-train drl-export drl-avrsim drl-flash e2e_avrsim LABELS firmware
                      TIMEOUT 180)
 set_tests_properties(test_firmware_e2e_avrsim_lenient PROPERTIES RUN_SERIAL TRUE)
+# The same with a trained compact-support DRL policy (the AVR's compact grid pass).
+drl_add_program_test(test_firmware_e2e_avrsim_compact SCRIPT e2e_compact.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests ${DRL_FW_SIM_ELF}
+                          ${CMAKE_BINARY_DIR}/tests/firmware_e2e_compact
+                     PROGRAMS drl-train drl-export drl-avrsim drl-flash e2e_avrsim LABELS firmware
+                     TIMEOUT 180)
+set_tests_properties(test_firmware_e2e_avrsim_compact PROPERTIES RUN_SERIAL TRUE)
 
 # Power cuts (SIGKILL of drl-avrsim --flash-image) at random points of uploads: 0 lost, 0 corrupt.
 drl_add_program_test(test_firmware_powercut_avrsim SCRIPT powercut_avrsim.sh
