@@ -1,8 +1,8 @@
 /* AVR inner loops of the Q-evaluator (the interface: mac.h; in C for the host: mac_host.c):
  * the multiply-accumulate kernels, the fast path's bound pass, the grid pass's row loop and the
- * compact policies' grid pass,
- * where nearly all of a greedy decision's cycles go. One multiply-accumulate kernel adds, for G = 1, 3 or 4 adjacent
- * actions of one agent, the contributions of a list of n >= 1 features:
+ * compact policies' grid pass, where nearly all of a greedy decision's cycles go. One
+ * multiply-accumulate kernel adds, for G = 1, 3 or 4 adjacent actions of one agent (two go
+ * through the one-action kernel twice), the contributions of a list of n >= 1 features:
  *
  *   void qeval_mac_bigG(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base,
  *                       uint8_t m);
