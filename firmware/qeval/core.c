@@ -2,6 +2,8 @@
  * state in fixed point, the active cores of each dimension, greedy selection, and the two ways
  * to a decision: the streaming evaluation (qeval_eval: the grid pass flushing into the sums,
  * exact Q values) and qeval_decide (the fast path of fast.c by default). */
+#include <string.h>
+
 #include "internal.h"
 
 #include "gauss.h"
@@ -9,9 +11,10 @@
 
 qeval_status_t qeval_fix_from_f32(uint32_t bits, int8_t xshift, int32_t *out)
 {
-    uint8_t e = (uint8_t)(bits >> 23);
+    uint16_t hi = (uint16_t)(bits >> 16); /* the top half: byte moves, not a 23-bit shift */
+    uint8_t e = (uint8_t)(hi >> 7);
     uint32_t m = bits & 0x7FFFFFul;
-    int neg = (bits >> 31) != 0;
+    int neg = (hi >> 15) != 0;
     *out = 0;
     if (e == 0xFF)
         return QEVAL_ERR_ARG;
@@ -135,22 +138,22 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
 
 QEVAL_COLD void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)
 {
-    for (uint8_t j = 0; j < POL_MAX_CMD; j++)
-        r->cmd[j] = 0;
+    memset(r, 0, sizeof *r); /* the actions of absent agents and the unset components */
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         const int32_t *num = &w->num[ag->first];
         uint8_t best = 0;
+        int32_t top = num[0];
         for (uint8_t a = 1; a < ag->nactions; a++)
-            if (num[a] > num[best])
+            if (num[a] > top) { /* ties stay with the lowest index */
+                top = num[a];
                 best = a;
+            }
         r->action[i] = best;
         fw_addr_t v = ag->value + 4u * (fw_addr_t)best * ag->ncomp;
         for (uint8_t j = 0; j < ag->ncomp; j++)
             r->cmd[ag->comp[j]] = (int32_t)FW_RD32(v + 4u * j);
     }
-    for (uint8_t i = p->nagents; i < POL_MAX_AGENTS; i++)
-        r->action[i] = 0;
 }
 
 qeval_status_t qeval_decide(const qeval_policy_t *p, const uint32_t *state_bits, uint8_t n,

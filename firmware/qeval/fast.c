@@ -6,11 +6,12 @@
 
 #include "mac.h"
 
-/* The kernels per group size (mac.h). */
-static qeval_mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big2, qeval_mac_big3,
+/* The kernels per group size (mac.h; none for two actions, which go one by one: that kernel's
+ * flash went to the compact list). */
+static qeval_mac_fn *const mac_big[4] = {qeval_mac_big1, qeval_mac_big1, qeval_mac_big3,
                                          qeval_mac_big4};
 
-/* num[a + j] += sum_k floor(phi_k w_j / 256) for the g <= 4 actions a .. a + g - 1 of agent ag
+/* num[a + j] += sum_k floor(phi_k w_j / 256) for the g = 1, 3 or 4 actions a .. a + g - 1 of agent ag
  * over n >= 1 entries whose phi sum to phisum. */
 static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g,
                      const qeval_ent_t *e, uint8_t n, uint32_t phisum)
@@ -18,15 +19,17 @@ static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g
     uint8_t m = (uint8_t)(2u * ag->nactions);
     fw_addr_t base = ag->w + 2u * (fw_addr_t)a;
     mac_big[g - 1]((uint32_t *)&num[a], e, n, base, m);
-    /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi */
+    /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi;
+     * phisum < 2^24, and a byte move and one shift are cheaper on the AVR than << 7 */
+    uint32_t bias = (phisum << 8) >> 1;
     for (uint8_t j = 0; j < g; j++)
-        num[a + j] = (int32_t)((uint32_t)num[a + j] - (phisum << 7));
+        num[a + j] = (int32_t)((uint32_t)num[a + j] - bias);
 }
 
-/* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 2 / 1. */
+/* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 1. */
 static inline uint8_t group_size(uint8_t rem)
 {
-    return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : rem;
+    return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : 1;
 }
 
 /* Sum of the entries' phi. */
@@ -67,7 +70,11 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     if (st)
         return st;
     w->fallback = 0;
-    if (qeval_grid(p, w, 0)) { /* too many features to list: the streaming pass */
+    /* a compact policy of four dimensions: its short lists (mac.h), else the grid pass */
+    if ((p->kind != POL_KIND_COMPACT || p->ndims != 4 ||
+         qeval_compact_list(w, p->dim, p->gmin ? p->gmin : 1, p->nact_total)) &&
+        qeval_grid(p, w, 0)) {
+        /* too many features to list: the streaming pass */
         qeval_grid(p, w, 1);
         w->fallback = 1;
         return w->den == 0 ? QEVAL_ERR_NOFEATURE : QEVAL_OK;
@@ -81,30 +88,31 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
         return QEVAL_OK; /* every feature is in: exact */
     uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
     /* per agent, sum over the back features of phi (s_f + 1) */
-    uint32_t bnd[POL_MAX_AGENTS] = {0};
+    uint32_t bnd[POL_MAX_AGENTS + 1] = {0}; /* + 1: qeval_bound's acc[1] for the last agent */
     if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
-        qeval_bound2(bnd, rest, nr, p->agent[0].spread + 1u, p->agent[1].spread + 1u);
+        qeval_bound(bnd, rest, nr, p->agent[0].spread + 1u, p->agent[1].spread + 1u);
     else
         for (uint8_t i = 0; i < p->nagents; i++)
             if (p->agent[i].spread)
-                qeval_bound(&bnd[i], rest, nr, p->agent[i].spread + 1u, 2);
+                qeval_bound(&bnd[i], rest, nr, p->agent[i].spread + 1u, 0);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         int32_t *num = &w->num[ag->first];
-        uint8_t na = ag->nactions, best = 0, alive = 0;
+        uint8_t na = ag->nactions, alive = 0;
+        int32_t top = num[0];
         for (uint8_t a = 1; a < na; a++)
-            if (num[a] > num[best])
-                best = a;
+            if (num[a] > top)
+                top = num[a];
         /* version 1 file: the agent's whole range for every feature */
         uint32_t b = ag->spread ? bnd[i] : ((rest_phi >> 8) + 1u) * ag->wrange;
         b += 2u * nr;
         _Static_assert((uint64_t)QEVAL_BATCH * QEVAL_FAST_PHI0 * 256u + 2u * QEVAL_BATCH < 0xFFFFFFFFull,
                        "the bound of the back features must fit 32 bits");
         /* actions whose partial sum is more than B below the best can't be the greedy one:
-         * num[best] - num[a] >= 0 is exact in uint32 */
+         * top - num[a] >= 0 is exact in uint32 (top: the agent's best partial sum) */
         uint16_t keep = 0;
         for (uint8_t a = 0; a < na; a++)
-            if ((uint32_t)(num[best] - num[a]) <= b) {
+            if ((uint32_t)(top - num[a]) <= b) {
                 keep |= (uint16_t)(1u << a);
                 alive++;
             }
@@ -120,6 +128,8 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
             uint8_t g = 1;
             while (g < 4 && a + g < na && (keep >> (a + g) & 1u))
                 g++;
+            if (g == 2)
+                g = 1; /* no kernel for two */
             mac_list(ag, num, a, g, rest, nr, rest_phi);
             a = (uint8_t)(a + g);
         }

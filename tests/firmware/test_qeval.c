@@ -18,6 +18,9 @@
 #include "fw/qeval.h"
 #include "sim/status.h"
 
+#include "../../firmware/qeval/internal.h"
+#include "../../firmware/qeval/mac.h"
+
 static void test_table_matches_libm(void **state)
 {
     (void)state;
@@ -429,8 +432,9 @@ static void make_compact(fixture_t *f, const char *shape, double r)
 }
 
 /* States for the compact tests: random ones in the box around the grid (some outside it,
- * where both sides hold the state to the grid's range), and ones placed exactly on centres,
- * on the grid's ends and a hair inside and outside a support's edge. */
+ * where both sides hold the state to the grid's range), and ones placed per dimension exactly
+ * on a centre, a hair inside and outside a support's edge, half-way between two centres,
+ * exactly on either end of the grid, and half a spacing beyond either end (held to it). */
 static long compact_states(const qtab_t *q, long nrand, float **out)
 {
     const rbf_grid_t *g = &q->grid;
@@ -445,11 +449,13 @@ static long compact_states(const qtab_t *q, long nrand, float **out)
     for (long i = nr; i < total; i++)
         for (int d = 0; d < nd; d++) {
             seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-            int n = g->ncores[d], k = (int)((seed >> 33) % (uint64_t)n), how = (int)((seed >> 20) % 5);
+            int n = g->ncores[d], k = (int)((seed >> 33) % (uint64_t)n), how = (int)((seed >> 20) % 9);
             double h = (g->centre[d][n - 1] - g->centre[d][0]) / (n - 1);
             double e[5] = {0, g->support * h * (1 - 1e-6), -g->support * h * (1 - 1e-6),
                            g->support * h * (1 + 1e-6), 0.5 * h};
-            s[i * nd + d] = (float)(g->centre[d][k] + e[how]);
+            double lo = g->centre[d][0], hi = g->centre[d][n - 1];
+            double edge[4] = {lo, hi, lo - 0.5 * h, hi + 0.5 * h};
+            s[i * nd + d] = (float)(how < 5 ? g->centre[d][k] + e[how] : edge[how - 5]);
         }
     free(rs);
     *out = s;
@@ -461,7 +467,12 @@ static long compact_states(const qtab_t *q, long nrand, float **out)
  * the exact pass's, and the firmware's active cores per dimension those of the host's active
  * cells, up to cores whose host activation is below 8 / 65536 (at the support's edge the
  * fixed-point activation, two table look-ups of 3.5 LSB error each, may round to 0). At most ceil(2R) cores per dimension
- * whatever the grid's size. */
+ * whatever the grid's size.
+ * The refusal property of a decision certified by that bound: with E = QEVAL_BOUND_ABS_LSB +
+ * QEVAL_BOUND_REL max|w| per Q value (LSB), an agent whose fixed-point best action leads every
+ * other by more than 2 E is decided, and then its action must be the host's double-precision
+ * argmax; the others are refused (counted and printed: the bound is wide, so this is a check
+ * of the bound's consequence, not a certified decision the firmware makes). */
 static void check_compact(const char *shape, double r, double min_agree)
 {
     fixture_t f;
@@ -483,9 +494,15 @@ static void check_compact(const char *shape, double r, double min_agree)
     assert_int_equal(rep.fast_mismatch, 0);
     assert_true(rep.max_err_rel <= QEVAL_BOUND_REL + QEVAL_BOUND_ABS_LSB / 16384.0);
     assert_true(agree >= min_agree);
+    long agent_agree = 0;
+    for (int ag = 0; ag < f.q.nagents; ag++)
+        agent_agree += rep.agree[ag];
+    assert_int_equal(rep.differing, (long)f.q.nagents * ok - agent_agree);
+    assert_true(rep.differing_weights <= rep.differing);
 
     const rbf_grid_t *g = &f.q.grid;
     int nd = g->ndims, per = (int)ceil(2 * r);
+    long refused = 0, decisions = 0;
     static qeval_work_t w;
     for (long i = 0; i < n; i++) {
         uint32_t b[POL_MAX_DIMS];
@@ -500,6 +517,31 @@ static void check_compact(const char *shape, double r, double min_agree)
         static double val[RBF_MAX_ACTIVE];
         double qs;
         int na = rbf_active_exact(g, x, idx, val, &qs);
+        for (int ag = 0; ag < f.q.nagents; ag++) {
+            int nact = p.agent[ag].nactions;
+            double ref[RL_MAX_ACTIONS], maxw = 0, scale = ldexp(1.0, p.agent[ag].wfrac);
+            int32_t q8[POL_MAX_ACTIONS];
+            qtab_values(&f.q, ag, x, ref);
+            qeval_values_q8(&p, &w, (uint8_t)ag, q8);
+            for (long k = 0; k < (long)g->nfeatures * nact; k++)
+                maxw = fmax(maxw, fabs((double)(int16_t)FW_RD16(p.agent[ag].w + 2u * (fw_addr_t)k)));
+            double e2 = 2.0 * (QEVAL_BOUND_ABS_LSB + QEVAL_BOUND_REL * maxw);
+            int best = 0, host = 0, decided = 1;
+            for (int a = 1; a < nact; a++) {
+                best = q8[a] > q8[best] ? a : best;
+                host = ref[a] > ref[host] ? a : host;
+            }
+            for (int a = 0; a < nact; a++)
+                if (a != best && (q8[best] - q8[a]) / 256.0 <= e2)
+                    decided = 0;
+            if (decided && best != host) {
+                printf("state %ld agent %d: decided %d (lead over the bound), host %d: Q %.3f vs "
+                       "%.3f LSB\n", i, ag, best, host, ref[best] * scale, ref[host] * scale);
+                fail();
+            }
+            refused += !decided;
+            decisions++;
+        }
         /* per dimension: the cores of the host's active cells */
         for (int d = 0; d < nd; d++) {
             int stride = 1;
@@ -534,6 +576,41 @@ static void check_compact(const char *shape, double r, double min_agree)
             }
         }
     }
+    printf("compact %s R %.1f: %ld of %ld agent decisions within the bound of the runner-up "
+           "(refused), none decided wrong\n", shape, r, refused, decisions);
+    free(s);
+    unmake(&f);
+}
+
+/* drl-export's account of the differing decisions (polx_report_t.differing_weights): with
+ * weights that are exact multiples of their LSB the rounding changes nothing, so no decision
+ * can be the weights' alone, however many the activation arithmetic flips (on these states
+ * the R 2.2 mountain-car policy has a few). */
+static void check_compact_exact_weights(const char *shape, double r)
+{
+    fixture_t f;
+    make_compact(&f, shape, r);
+    size_t nf = (size_t)f.q.grid.nfeatures;
+    for (int i = 0; i < f.q.nagents; i++) {
+        size_t nw = nf * (size_t)f.q.agent[i].nactions;
+        double maxw = 0;
+        for (size_t k = 0; k < nw; k++)
+            maxw = fmax(maxw, fabs((double)f.q.w[i][k]));
+        double scale = ldexp(1.0, (int)floor(log2(32767.0 / maxw)));
+        for (size_t k = 0; k < nw; k++)
+            f.q.w[i][k] = (float)(nearbyint(f.q.w[i][k] * scale) / scale);
+    }
+    free(f.pol);
+    polx_opts_t o;
+    polx_default_opts(&o, &f.q);
+    assert_int_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
+    float *s;
+    long n = compact_states(&f.q, 3000, &s);
+    polx_report_t rep;
+    assert_int_equal(polx_compare(&f.q, f.pol, f.len, s, n, &rep), RL_OK);
+    printf("compact %s R %.1f, weights exact in 16 bits: %ld agent decisions differ, %ld of them "
+           "the weights'\n", shape, r, rep.differing, rep.differing_weights);
+    assert_int_equal(rep.differing_weights, 0);
     free(s);
     unmake(&f);
 }
@@ -541,11 +618,81 @@ static void check_compact(const char *shape, double r, double min_agree)
 static void test_compact_against_host(void **state)
 {
     (void)state;
+    check_compact_exact_weights("crl-ballpush", 1.0);
+    check_compact_exact_weights("mcar-drl", 2.2);
     check_compact("drl-ballpush", 1.0, 99.9);
     check_compact("crl-ballpush", 1.0, 99.9);
     check_compact("drl-ballpush", 1.5, 99.9);
     check_compact("mcar-drl", 1.0, 99.9);
     check_compact("mcar-drl", 2.2, 99.9);
+}
+
+static int ent_cmp(const void *a, const void *b)
+{
+    const qeval_ent_t *x = a, *y = b;
+    return x->f != y->f ? (x->f < y->f ? -1 : 1) : (x->phi > y->phi) - (x->phi < y->phi);
+}
+
+/* qeval_compact_list (the fast path's grid pass for compact policies of four dimensions)
+ * against qeval_grid(p, w, 0) on the same cores: the same features, front and back, with the
+ * same phi, and the same den (the order may differ), at gmin 0 and 16 / 65536. */
+static void check_compact_list(const char *shape, double r, uint16_t gmin)
+{
+    fixture_t f;
+    make_compact(&f, shape, r);
+    if (gmin) {
+        free(f.pol);
+        polx_opts_t o;
+        polx_default_opts(&o, &f.q);
+        o.gmin = gmin;
+        assert_int_equal(polx_build(&f.q, &o, &f.pol, &f.len), RL_OK);
+    }
+    qeval_policy_t p;
+    assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
+    assert_int_equal(p.ndims, 4);
+    float *s;
+    long n = compact_states(&f.q, 2000, &s), listed = 0;
+    static qeval_work_t a, b;
+    for (long i = 0; i < n; i++) {
+        uint32_t bits[POL_MAX_DIMS];
+        int32_t xf[POL_MAX_DIMS];
+        memcpy(bits, s + (size_t)i * 4, 16);
+        assert_int_equal(qeval_state_from_f32(&p, bits, 4, xf), QEVAL_OK);
+        assert_int_equal(qeval_cores(&p, xf, &a), QEVAL_OK);
+        b = a;
+        memset(b.num, 0x5A, sizeof b.num);
+        assert_int_equal(qeval_grid(&p, &a, 0), 0);
+        if (qeval_compact_list(&b, p.dim, p.gmin ? p.gmin : 1, p.nact_total))
+            continue; /* a shape it leaves to qeval_grid */
+        listed++;
+        assert_int_equal(b.den, a.den);
+        assert_int_equal(b.nfront, a.nfront);
+        assert_int_equal(b.nback, a.nback);
+        assert_int_equal(b.nfeat_used, 0);
+        for (uint8_t k = 0; k < p.nact_total; k++)
+            assert_int_equal(b.num[k], 0);
+        qsort(a.ent, a.nfront, sizeof a.ent[0], ent_cmp);
+        qsort(b.ent, b.nfront, sizeof b.ent[0], ent_cmp);
+        qsort(a.ent + QEVAL_BATCH - a.nback, a.nback, sizeof a.ent[0], ent_cmp);
+        qsort(b.ent + QEVAL_BATCH - b.nback, b.nback, sizeof b.ent[0], ent_cmp);
+        assert_memory_equal(a.ent, b.ent, a.nfront * sizeof a.ent[0]);
+        assert_memory_equal(a.ent + QEVAL_BATCH - a.nback, b.ent + QEVAL_BATCH - b.nback,
+                            a.nback * sizeof a.ent[0]);
+    }
+    printf("compact list %s R %.1f gmin %u: %ld of %ld states listed, as qeval_grid\n", shape, r,
+           gmin, listed, n);
+    assert_true(listed == n); /* at R <= 1.5 every state's shape is one it takes */
+    free(s);
+    unmake(&f);
+}
+
+static void test_compact_list_as_grid(void **state)
+{
+    (void)state;
+    check_compact_list("drl-ballpush", 1.0, 0);
+    check_compact_list("crl-ballpush", 1.0, 0);
+    check_compact_list("drl-ballpush", 1.5, 0);
+    check_compact_list("drl-ballpush", 1.0, 16);
 }
 
 /* A compact file names its kind and version 3 together: either alone is a format error, and
@@ -686,4 +833,5 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_gmin_tradeoff),
     cmocka_unit_test(test_fast_same_actions),
     cmocka_unit_test(test_compact_against_host),
+    cmocka_unit_test(test_compact_list_as_grid),
     cmocka_unit_test(test_compact_format))
