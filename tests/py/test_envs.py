@@ -360,3 +360,23 @@ def test_ballpush_camera_frames_show_the_robot_where_it_is():
     assert pe.render().shape == (480, 640, 3)
     with pytest.raises(ValueError, match="has rgb_array$"):
         E.MountainCar3DParallelEnv(render_mode="camera_rgb_array")
+
+
+def test_mountain_car_agents_learn_from_the_problems_reward_option():
+    """options={"reward": "shaped"} (drl-train's --reward) sets what each agent of the
+    ParallelEnv is paid: the mean of its own reward and the joint-goal reward: -0.5 for the
+    x agent once x is at the goal (y not), -1 for the y agent, joint -1."""
+    env = E.MountainCar3DParallelEnv(options={"reward": "shaped"})
+    obs, _ = env.reset(seed=0)
+    seen = set()
+    for _ in range(3000):
+        o = obs["x"]
+        push = 1 if o[1] >= 0 else -1  # pump x with its velocity; y stays neutral
+        ax = next(a for a, c in enumerate(env.commands["x"]) if c[0] == push)
+        obs, r, _, _, info = env.step({"x": ax, "y": 0})
+        seen.add((o[0] >= 0.5, r["x"], r["y"], info["x"]["joint_reward"]))
+        if not env.agents:
+            break
+    assert (False, -1.0, -1.0, -1.0) in seen
+    assert any(r == (-0.5, -1.0, -1.0) for _, *r in seen)  # x arrived, y did not
+    assert {r[1] for r in seen} <= {-1.0, -0.5} and {r[2] for r in seen} == {-1.0}

@@ -1,6 +1,8 @@
 """PettingZoo ParallelEnvs for the decentralized (DRL) views of the C simulators: one agent per
 command component, each observing the joint state, each with its own reward as in the paper
-(reward="own") or all with the joint-goal (global) reward (reward="joint")."""
+(reward="own") or all with the joint-goal (global) reward (reward="joint"). The problem's own
+options of drl-train go in options: for the mountain car options={"reward": "shaped"} pays each
+agent the mean of its own and the joint-goal reward, as drl-train --reward shaped."""
 import functools
 
 import numpy as np
