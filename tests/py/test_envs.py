@@ -378,5 +378,5 @@ def test_mountain_car_agents_learn_from_the_problems_reward_option():
         if not env.agents:
             break
     assert (False, -1.0, -1.0, -1.0) in seen
-    assert any(r == (-0.5, -1.0, -1.0) for _, *r in seen)  # x arrived, y did not
+    assert any(tuple(r) == (-0.5, -1.0, -1.0) for _, *r in seen)  # x arrived, y did not
     assert {r[1] for r in seen} <= {-1.0, -0.5} and {r[2] for r in seen} == {-1.0}
