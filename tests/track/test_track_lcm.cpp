@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "track/track_jpeg.h"
 #include "track/track_lcm.h"
 #include "track/track_sim.h"
 

@@ -21,7 +21,12 @@
 
 #include <opencv2/core.hpp>
 
-#include "track/track.h"
+#include "track/track_calibrate.h"
+#include "track/track_colours.h"
+#include "track/track_config.h"
+#include "track/track_geometry.h"
+#include "track/track_jpeg.h"
+#include "track/track_tracker.h"
 #include "track/track_sim.h"
 
 /* cmocka.h has no extern "C" of its own. */

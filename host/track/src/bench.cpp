@@ -17,7 +17,10 @@
 
 #include "cli/io.h"
 #include "cli/cli.h"
-#include "track/track.h"
+#include "track/track_calibrate.h"
+#include "track/track_colours.h"
+#include "track/track_jpeg.h"
+#include "track/track_tracker.h"
 #include "track/track_sim.h"
 
 namespace {

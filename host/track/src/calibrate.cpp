@@ -1,4 +1,4 @@
-/* Field calibration from one frame: border samples -> corners -> camera model (see track.h). */
+/* Field calibration from one frame: border samples -> corners -> camera model (see track/track_calibrate.h). */
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -8,7 +8,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "track/track.h"
+#include "track/track_calibrate.h"
+#include "track/track_geometry.h"
 
 #include "border.h"
 

@@ -1,4 +1,4 @@
-/* Colour windows from one frame with the robot and the ball on the field (see track/track.h). */
+/* Colour windows from one frame with the robot and the ball on the field (see track/track_colours.h). */
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,7 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "track/track.h"
+#include "track/track_colours.h"
+#include "track/track_geometry.h"
 
 namespace {
 

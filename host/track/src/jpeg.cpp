@@ -1,4 +1,4 @@
-/* JPEG frames straight through libjpeg(-turbo): see track_jpeg_decode in track/track.h.
+/* JPEG frames straight through libjpeg(-turbo): see track_jpeg_decode in track/track_jpeg.h.
  *
  * cv::imdecode goes through the same library with the same settings (accurate integer DCT,
  * "fancy" triangular chroma upsampling) and gives the same pixels, but it costs about a third
@@ -12,7 +12,7 @@
 #include <jerror.h>
 #include <jpeglib.h>
 
-#include "track/track.h"
+#include "track/track_jpeg.h"
 
 namespace {
 

@@ -26,7 +26,11 @@
 #include "cli/io.h"
 #include "cli/cli.h"
 #include "drl_channels.h"
-#include "track/track.h"
+#include "track/track_calibrate.h"
+#include "track/track_colours.h"
+#include "track/track_config.h"
+#include "track/track_jpeg.h"
+#include "track/track_tracker.h"
 #include "track/track_lcm.h"
 
 namespace {

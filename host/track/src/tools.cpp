@@ -1,5 +1,5 @@
 /* Calibration helpers around the tracker: intrinsics from chessboard frames and the --check
- * picture (see track/track.h). */
+ * picture (see track/track_calibrate.h). */
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,7 +9,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "track/track.h"
+#include "track/track_calibrate.h"
+#include "track/track_geometry.h"
 
 int track_calibrate_intrinsics(const std::vector<cv::Mat> &frames, int cols, int rows,
                                double square_m, track_camera_t *cam, double *rms_px, int *used,

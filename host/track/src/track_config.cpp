@@ -1,6 +1,11 @@
 /* drl-track's config: defaults, range checks, the config file (OpenCV FileStorage YAML) and
- * the camera intrinsics files of OpenCV and ROS (see track/track.h, config/README.md). */
-#include "track/track.h"
+ * the camera intrinsics files of OpenCV and ROS (see track/track_config.h, config/README.md). */
+#include "track/track_config.h"
+
+#include <opencv2/core.hpp>
+
+#include "sim/field.h"
+#include "track/track_geometry.h"
 
 #include <sys/stat.h>
 

@@ -1,6 +1,6 @@
 /* drl-track's field geometry: pixel <-> field point at a height, through OpenCV's lens model
- * or the older carpet homography (see track_geometry_t in track/track.h). */
-#include "track/track.h"
+ * or the older carpet homography (see track_geometry_t in track/track_geometry.h). */
+#include "track/track_geometry.h"
 
 #include <cmath>
 

@@ -1,6 +1,8 @@
 /* drl-track's message side: see track/track_lcm.h. */
 #include "track/track_lcm.h"
 
+#include "track/track_jpeg.h"
+
 #include <sys/time.h>
 
 #include <cstring>

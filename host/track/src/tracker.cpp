@@ -1,6 +1,6 @@
 /* drl-track's per-frame tracker: colour table, coarse masks, blobs, refined soft centroids,
- * the robot's patch pair and the ball (see track_tracker_t in track/track.h). */
-#include "track/track.h"
+ * the robot's patch pair and the ball (see track/track_tracker.h). */
+#include "track/track_tracker.h"
 
 #include <algorithm>
 #include <cassert>

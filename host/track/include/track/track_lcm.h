@@ -1,6 +1,12 @@
 /* drl-track's message side: checks drl.image_t messages, runs the tracker on frames from any
  * source and publishes drl.track_t, keeping the counts of processed, malformed and dropped
- * frames. Separate from track.h so the algorithm itself knows no LCM. */
+ * frames. Separate from the other parts so the algorithm itself knows no LCM.
+ *
+ * Contract. Inputs: encoded drl.image_t messages (raw BGR8 or JPEG) or BGR frames with a time
+ * (us) and a sequence number. Outputs: drl.track_t on the given channel (field frame of
+ * sim/field.h, m and rad; the frame's time and number) and the counts. Errors: a malformed
+ * message or frame is TRACK_ERR_MALFORMED, counted and dropped with its reason kept; nothing is
+ * published for it. */
 #ifndef TRACK_TRACK_LCM_H
 #define TRACK_TRACK_LCM_H
 
@@ -13,7 +19,7 @@
 
 #include "drl_image_t.h"
 #include "drl_track_t.h"
-#include "track/track.h"
+#include "track/track_tracker.h"
 
 /* A view of an encoded drl.image_t (the bytes LCM delivers) without decoding or copying:
  * checks the fingerprint and that the size field matches the bytes there, then fills *view

@@ -11,7 +11,8 @@
 #include <opencv2/core.hpp>
 
 #include "sim/camera.h"
-#include "track/track.h"
+#include "track/track_config.h"
+#include "track/track_tracker.h"
 
 /* track_default_config() with the calibration (image size, the camera's exact model, corners
  * and camera centre derived from it) and the object heights and patch distance taken from the
