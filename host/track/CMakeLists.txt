@@ -1,5 +1,6 @@
 # host/track: drl-track, the overhead-camera tracker. Library drl_track (algorithm, no LCM),
-# drl_track_lcm (image messages, publishing), the thin main, and drl-track-bench.
+# drl_track_lcm (image messages, publishing), the program (a dispatcher over one file per mode)
+# and drl-track-bench.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs highgui)
 find_package(JPEG REQUIRED) # libjpeg-turbo: JPEG frames decoded straight into the tracker's buffer
 
@@ -12,7 +13,9 @@ target_link_libraries(drl_track PUBLIC drl_simcore opencv_core opencv_imgproc op
 add_library(drl_track_lcm STATIC src/track_lcm.cpp)
 target_link_libraries(drl_track_lcm PUBLIC drl_track drl_lcmtypes)
 
-add_executable(drl-track src/main.cpp)
+add_executable(drl-track src/main.cpp src/cli_track.cpp src/click.cpp src/mode_track.cpp
+               src/mode_calibrate.cpp src/mode_check.cpp src/mode_colours.cpp
+               src/mode_intrinsics.cpp)
 target_link_libraries(drl-track PRIVATE drl_track_lcm drl_cli opencv_videoio opencv_imgcodecs opencv_highgui)
 
 add_library(drl_track_sim STATIC src/track_sim.cpp)
