@@ -4,7 +4,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs highgui)
 find_package(JPEG REQUIRED) # libjpeg-turbo: JPEG frames decoded straight into the tracker's buffer
 
-add_library(drl_track STATIC src/track_config.cpp src/track_geometry.cpp src/tracker.cpp
+add_library(drl_track STATIC src/track_config.cpp src/track_geometry.cpp src/tracker.cpp src/pose_fit.cpp
             src/calibrate.cpp src/border.cpp src/colours.cpp src/tools.cpp src/jpeg.cpp)
 target_include_directories(drl_track PUBLIC include)
 target_include_directories(drl_track SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

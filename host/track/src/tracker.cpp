@@ -2,6 +2,9 @@
  * the robot's patch pair and the ball (see track/track_tracker.h). */
 #include "track/track_tracker.h"
 
+#include "pose_fit.h"
+#include "track_lut.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -10,16 +13,6 @@
 #include <opencv2/imgproc.hpp>
 
 namespace {
-
-/* The colour table: 6 bits per BGR channel. */
-constexpr int LUT_BITS = 6;
-constexpr int LUT_SHIFT = 8 - LUT_BITS;
-
-inline int lut_index(const uint8_t *p)
-{
-    return ((p[0] >> LUT_SHIFT) << (2 * LUT_BITS)) | ((p[1] >> LUT_SHIFT) << LUT_BITS) |
-           (p[2] >> LUT_SHIFT);
-}
 
 bool hsv_in(const track_hsv_t &r, int h, int s, int v)
 {
@@ -47,34 +40,6 @@ double soft_weight(const track_hsv_t &r, int h, int s, int v)
     if (r.v_hi < 255)
         w = std::min(w, ramp(r.v_hi - v, 30));
     return w;
-}
-
-/* The colour metric of the model fits: luminance at full weight, chroma at chroma_w, since a
- * camera's 4:2:0 chroma (MJPG) has a quarter of the samples and coarser quantisation:
- * chroma_w x.y + (1 - chroma_w) (x.l)(y.l), l the unit luminance direction in BGR (BT.601). */
-constexpr double CHROMA_W = 0.25;
-
-constexpr double LUMA_NORM = 0.668555158532189; /* |(0.114, 0.587, 0.299)| */
-constexpr double LUMA_DIR[3] = {0.114 / LUMA_NORM, 0.587 / LUMA_NORM, 0.299 / LUMA_NORM};
-
-inline double colour_dot(const double x[3], const double y[3])
-{
-    const double lx = LUMA_DIR[0] * x[0] + LUMA_DIR[1] * x[1] + LUMA_DIR[2] * x[2],
-                 ly = LUMA_DIR[0] * y[0] + LUMA_DIR[1] * y[1] + LUMA_DIR[2] * y[2];
-    return CHROMA_W * (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]) + (1 - CHROMA_W) * lx * ly;
-}
-
-/* The cover of a blurred edge at signed distance dist inside it, blurred over a half-width w:
- * a smoothstep from 0 at -w to 1 at +w; *slope is its derivative in dist. */
-inline double edge_cover(double dist, double w, double *slope)
-{
-    const double t = (dist + w) / (2 * w);
-    if (t <= 0 || t >= 1) {
-        *slope = 0;
-        return t <= 0 ? 0 : 1;
-    }
-    *slope = 6 * t * (1 - t) / (2 * w);
-    return t * t * (3 - 2 * t);
 }
 
 /* Geometric circle fit: least squares of the points' distances from the circle, by
@@ -150,17 +115,10 @@ bool circle_fit(const std::vector<cv::Point2d> &pts, double *cx, double *cy, dou
     return true;
 }
 
-/* W x for the metric of colour_dot, so that colour_dot(x, y) = (W x).y. */
-inline void colour_metric(const double x[3], double out[3])
-{
-    const double lx = LUMA_DIR[0] * x[0] + LUMA_DIR[1] * x[1] + LUMA_DIR[2] * x[2];
-    for (int ch = 0; ch < 3; ch++)
-        out[ch] = CHROMA_W * x[ch] + (1 - CHROMA_W) * lx * LUMA_DIR[ch];
-}
-
 }  // namespace
 
-track_tracker_t::track_tracker_t(const track_config_t &cfg) : cfg_(cfg), geo_(cfg)
+track_tracker_t::track_tracker_t(const track_config_t &cfg)
+    : cfg_(cfg), geo_(cfg), pose_fit_(new track_pose_fit_t)
 {
     std::string why;
     assert(track_config_check(&cfg, &why) == TRACK_OK);
@@ -176,28 +134,30 @@ track_tracker_t::track_tracker_t(const track_config_t &cfg) : cfg_(cfg), geo_(cf
         c[2] = (uint8_t)(((i & ((1 << LUT_BITS) - 1)) << LUT_SHIFT) + half);
     }
     cv::cvtColor(cells, hsv, cv::COLOR_BGR2HSV);
-    lut_.assign(n, 0);
+    class_lut_.assign(n, 0);
     const track_hsv_t *ranges[3] = {&cfg_.ball, &cfg_.front, &cfg_.back};
-    for (auto &w : wlut_)
+    for (auto &w : likelihood_lut_)
         w.assign(n, 0);
     for (int i = 0; i < n; i++) {
         const cv::Vec3b &h = hsv.at<cv::Vec3b>(0, i);
         for (int k = 0; k < 3; k++)
             if (hsv_in(*ranges[k], h[0], h[1], h[2])) {
-                lut_[i] |= (uint8_t)(1 << k);
-                wlut_[k][i] = (uint8_t)std::lround(255 * soft_weight(*ranges[k], h[0], h[1], h[2]));
+                class_lut_[i] |= (uint8_t)(1 << k);
+                likelihood_lut_[k][i] = (uint8_t)std::lround(255 * soft_weight(*ranges[k], h[0], h[1], h[2]));
             }
     }
     const int s = cfg_.coarse_step;
     for (auto &m : coarse_)
         m.create((cfg_.height + s - 1) / s, (cfg_.width + s - 1) / s, CV_8U);
-    reach();
+    build_reach();
     if (cfg_.morph_px > 1)
-        kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(cfg_.morph_px, cfg_.morph_px));
-    mix_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
-    for (auto &c : cand_)
+        open_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(cfg_.morph_px, cfg_.morph_px));
+    grow_kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
+    for (auto &c : blobs_)
         c.reserve(64);
 }
+
+track_tracker_t::~track_tracker_t() = default;
 
 /* Where the ball and the patches can be: the coarse cells whose ray meets the field, grown by
  * 0.1 m all round, at the ball's centre height or at the robot's top. What lies
@@ -205,7 +165,7 @@ track_tracker_t::track_tracker_t(const track_config_t &cfg) : cfg_(cfg), geo_(cf
  * colour and size, is never a candidate and never crowds one out. The distance outside the
  * field is computed on a grid of 8 px and interpolated (to_field undistorts one point at a
  * time; a grid keeps a tracker's construction to milliseconds). */
-void track_tracker_t::reach()
+void track_tracker_t::build_reach()
 {
     const double margin = 0.1, L = 0.5 * FIELD_LENGTH, W = 0.5 * FIELD_WIDTH;
     const int g = 8, gc = (cfg_.width + g - 1) / g + 1, gr = (cfg_.height + g - 1) / g + 1;
@@ -221,27 +181,27 @@ void track_tracker_t::reach()
             out.at<float>(r, c) = (float)std::min(d, 1e3);
         }
     const int s = cfg_.coarse_step;
-    reach_.create(coarse_[0].size(), CV_8U);
-    for (int r = 0; r < reach_.rows; r++)
-        for (int c = 0; c < reach_.cols; c++) {
+    reach_mask_.create(coarse_[0].size(), CV_8U);
+    for (int r = 0; r < reach_mask_.rows; r++)
+        for (int c = 0; c < reach_mask_.cols; c++) {
             const double x = (double)c * s / g, y = (double)r * s / g;
             const int x0 = std::min((int)x, gc - 2), y0 = std::min((int)y, gr - 2);
             const double fx = x - x0, fy = y - y0;
             const double d = (1 - fy) * ((1 - fx) * out.at<float>(y0, x0) + fx * out.at<float>(y0, x0 + 1)) +
                              fy * ((1 - fx) * out.at<float>(y0 + 1, x0) + fx * out.at<float>(y0 + 1, x0 + 1));
-            reach_.at<uint8_t>(r, c) = d <= margin ? 0xff : 0;
+            reach_mask_.at<uint8_t>(r, c) = d <= margin ? 0xff : 0;
         }
 }
 
 void track_tracker_t::coarse(const cv::Mat &bgr)
 {
     const int s = cfg_.coarse_step;
-    const uint8_t *lut = lut_.data();
+    const uint8_t *lut = class_lut_.data();
     for (int r = 0; r < coarse_[0].rows; r++) {
         const uint8_t *src = bgr.ptr<uint8_t>(r * s);
         uint8_t *m0 = coarse_[0].ptr<uint8_t>(r), *m1 = coarse_[1].ptr<uint8_t>(r),
                 *m2 = coarse_[2].ptr<uint8_t>(r);
-        const uint8_t *in = reach_.ptr<uint8_t>(r);
+        const uint8_t *in = reach_mask_.ptr<uint8_t>(r);
         for (int c = 0; c < coarse_[0].cols; c++) {
             uint8_t bits = lut[lut_index(src + 3 * c * s)] & in[c];
             m0[c] = (uint8_t)(-(bits & 1));
@@ -295,16 +255,16 @@ double track_tracker_t::mixing_model(const cv::Mat &bgr, const cv::Rect &box, in
                                      double PG[3])
 {
     /* The component grown by 2 px: its blurred edge, never background. */
-    comp_ = (cc_labels_ == best);
-    cv::dilate(comp_, comp_dil_, mix_kernel_);
-    const uint8_t *lut = lut_.data();
+    component_ = (labels_ == best);
+    cv::dilate(component_, component_grown_, grow_kernel_);
+    const uint8_t *lut = class_lut_.data();
     int np = 0;
-    for (auto &v : mix_bg_)
+    for (auto &v : around_)
         v.clear();
     P[0] = P[1] = P[2] = 0;
     for (int r = 0; r < box.height; r++) {
-        const int *lab = cc_labels_.ptr<int>(r);
-        const uint8_t *near = comp_dil_.ptr<uint8_t>(r);
+        const int *lab = labels_.ptr<int>(r);
+        const uint8_t *near = component_grown_.ptr<uint8_t>(r);
         const uint8_t *src = bgr.ptr<uint8_t>(box.y + r) + 3 * box.x;
         for (int k = 0; k < box.width; k++) {
             const uint8_t *q = src + 3 * k;
@@ -314,17 +274,17 @@ double track_tracker_t::mixing_model(const cv::Mat &bgr, const cv::Rect &box, in
                 np++;
             } else if (!near[k] && !lut[lut_index(q)]) { /* no tracked colour, not the edge */
                 for (int ch = 0; ch < 3; ch++)
-                    mix_bg_[ch].push_back(q[ch]);
+                    around_[ch].push_back(q[ch]);
             }
         }
     }
-    if (np == 0 || mix_bg_[0].size() < 8)
+    if (np == 0 || around_[0].size() < 8)
         return 0;
     double pg2 = 0;
     for (int ch = 0; ch < 3; ch++) {
         P[ch] /= np;
-        auto mid = mix_bg_[ch].begin() + (long)mix_bg_[ch].size() / 2;
-        std::nth_element(mix_bg_[ch].begin(), mid, mix_bg_[ch].end());
+        auto mid = around_[ch].begin() + (long)around_[ch].size() / 2;
+        std::nth_element(around_[ch].begin(), mid, around_[ch].end());
         PG[ch] = P[ch] - *mid;
         pg2 += PG[ch] * PG[ch];
     }
@@ -336,25 +296,25 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
 {
     if (b.box.width <= 0 || b.box.height <= 0)
         return false;
-    const uint8_t *lut = lut_.data();
-    roi_mask_.create(b.box.height, b.box.width, CV_8U);
+    const uint8_t *lut = class_lut_.data();
+    window_mask_.create(b.box.height, b.box.width, CV_8U);
     for (int r = 0; r < b.box.height; r++) {
         const uint8_t *src = bgr.ptr<uint8_t>(b.box.y + r) + 3 * b.box.x;
-        uint8_t *dst = roi_mask_.ptr<uint8_t>(r);
+        uint8_t *dst = window_mask_.ptr<uint8_t>(r);
         for (int k = 0; k < b.box.width; k++)
             dst[k] = (uint8_t)(-((lut[lut_index(src + 3 * k)] >> cls) & 1));
     }
-    const cv::Mat *mask = &roi_mask_;
+    const cv::Mat *mask = &window_mask_;
     if (cfg_.morph_px > 1) {
-        cv::morphologyEx(roi_mask_, roi_open_, cv::MORPH_OPEN, kernel_, cv::Point(-1, -1), 1,
+        cv::morphologyEx(window_mask_, window_opened_, cv::MORPH_OPEN, open_kernel_, cv::Point(-1, -1), 1,
                          cv::BORDER_CONSTANT, cv::Scalar(0));
-        mask = &roi_open_;
+        mask = &window_opened_;
     }
-    int n = cv::connectedComponentsWithStats(*mask, cc_labels_, cc_stats_, cc_centroids_, 8,
+    int n = cv::connectedComponentsWithStats(*mask, labels_, label_stats_, label_centroids_, 8,
                                              CV_32S);
     int best = -1, best_area = 0;
     for (int i = 1; i < n; i++) {
-        int a = cc_stats_.at<int>(i, cv::CC_STAT_AREA);
+        int a = label_stats_.at<int>(i, cv::CC_STAT_AREA);
         if (a > best_area) {
             best_area = a;
             best = i;
@@ -368,24 +328,24 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
      * a robot half out of view, its top cut by the edge but both patches whole, still is. (A
      * ball there still is too.) */
     if (cls != TRACK_CLASS_BALL) {
-        const int x0 = b.box.x + cc_stats_.at<int>(best, cv::CC_STAT_LEFT),
-                  y0 = b.box.y + cc_stats_.at<int>(best, cv::CC_STAT_TOP),
-                  x1 = x0 + cc_stats_.at<int>(best, cv::CC_STAT_WIDTH),
-                  y1 = y0 + cc_stats_.at<int>(best, cv::CC_STAT_HEIGHT);
+        const int x0 = b.box.x + label_stats_.at<int>(best, cv::CC_STAT_LEFT),
+                  y0 = b.box.y + label_stats_.at<int>(best, cv::CC_STAT_TOP),
+                  x1 = x0 + label_stats_.at<int>(best, cv::CC_STAT_WIDTH),
+                  y1 = y0 + label_stats_.at<int>(best, cv::CC_STAT_HEIGHT);
         if (x0 == 0 || y0 == 0 || x1 >= cfg_.width || y1 >= cfg_.height)
             return false;
     }
-    last_box_ = b.box;
+    last_window_ = b.box;
     last_label_ = best;
     /* Soft centroid over the component grown by one pixel: each pixel weighted by its colour
      * likelihood, so partly covered edge pixels count in part. */
-    const int x0 = std::max(0, cc_stats_.at<int>(best, cv::CC_STAT_LEFT) - 1),
-              y0 = std::max(0, cc_stats_.at<int>(best, cv::CC_STAT_TOP) - 1),
-              x1 = std::min(b.box.width - 1, cc_stats_.at<int>(best, cv::CC_STAT_LEFT) +
-                                                 cc_stats_.at<int>(best, cv::CC_STAT_WIDTH)),
-              y1 = std::min(b.box.height - 1, cc_stats_.at<int>(best, cv::CC_STAT_TOP) +
-                                                  cc_stats_.at<int>(best, cv::CC_STAT_HEIGHT));
-    const uint8_t *wl = wlut_[cls].data();
+    const int x0 = std::max(0, label_stats_.at<int>(best, cv::CC_STAT_LEFT) - 1),
+              y0 = std::max(0, label_stats_.at<int>(best, cv::CC_STAT_TOP) - 1),
+              x1 = std::min(b.box.width - 1, label_stats_.at<int>(best, cv::CC_STAT_LEFT) +
+                                                 label_stats_.at<int>(best, cv::CC_STAT_WIDTH)),
+              y1 = std::min(b.box.height - 1, label_stats_.at<int>(best, cv::CC_STAT_TOP) +
+                                                  label_stats_.at<int>(best, cv::CC_STAT_HEIGHT));
+    const uint8_t *wl = likelihood_lut_[cls].data();
     double sw = 0, su = 0, sv = 0;
     /* Patches: each pixel weighted by its fraction of patch colour (the mixing model); the
      * ball keeps the colour likelihood (around it the background is carpet, lines and the
@@ -395,14 +355,14 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
         cls == TRACK_CLASS_BALL ? 0 : mixing_model(bgr, b.box, best, P, PG);
     const double G[3] = {P[0] - PG[0], P[1] - PG[1], P[2] - PG[2]};
     for (int ch = 0; ch < 3; ch++) {
-        mix_top_bgr_[cls][ch] = G[ch];
-        mix_patch_minus_top_[cls][ch] = PG[ch];
+        mix_[cls].top_bgr[ch] = G[ch];
+        mix_[cls].patch_minus_top[ch] = PG[ch];
     }
-    mix_contrast2_[cls] = pg2;
+    mix_[cls].contrast2 = pg2;
     for (int r = y0; r <= y1; r++) {
-        const int *lab0 = cc_labels_.ptr<int>(r);
-        const int *labm = cc_labels_.ptr<int>(std::max(0, r - 1));
-        const int *labp = cc_labels_.ptr<int>(std::min(b.box.height - 1, r + 1));
+        const int *lab0 = labels_.ptr<int>(r);
+        const int *labm = labels_.ptr<int>(std::max(0, r - 1));
+        const int *labp = labels_.ptr<int>(std::min(b.box.height - 1, r + 1));
         const uint8_t *src = bgr.ptr<uint8_t>(b.box.y + r) + 3 * b.box.x;
         for (int k = x0; k <= x1; k++) {
             const int km = std::max(0, k - 1), kp = std::min(b.box.width - 1, k + 1);
@@ -425,8 +385,8 @@ bool track_tracker_t::refine(const cv::Mat &bgr, int cls, const blob_t &b, doubl
         c[0] = b.box.x + su / sw;
         c[1] = b.box.y + sv / sw;
     } else {
-        c[0] = b.box.x + cc_centroids_.at<double>(best, 0);
-        c[1] = b.box.y + cc_centroids_.at<double>(best, 1);
+        c[0] = b.box.x + label_centroids_.at<double>(best, 0);
+        c[1] = b.box.y + label_centroids_.at<double>(best, 1);
     }
     *area = best_area;
     return true;
@@ -446,13 +406,13 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
     if (bgr.type() != CV_8UC3 || bgr.cols != cfg_.width || bgr.rows != cfg_.height)
         return TRACK_ERR_MALFORMED;
     coarse(bgr);
-    candidates(TRACK_CLASS_BALL, &cand_[0], cfg_.min_ball_area_px);
+    candidates(TRACK_CLASS_BALL, &blobs_[0], cfg_.min_ball_area_px);
     const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
     const double lo = cfg_.area_tol[0], hi = cfg_.area_tol[1];
 
     /* The ball first: the largest orange blob of about a ball's size there. */
     double ball_c[2] = {0, 0}, ball_avoid[3] = {0, 0, 0};
-    for (const blob_t &b : cand_[0]) {
+    for (const blob_t &b : blobs_[0]) {
         const double k = px_per_m(b.u, b.v, zb);
         /* The ball's radius is its centre's height; with a height of 0 there is no size check. */
         const double expect = M_PI * std::pow(zb * k, 2);
@@ -485,14 +445,14 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
                                                (int)std::lround(ball_avoid[1] / s)),
                        (int)std::ceil((ball_avoid[2] - 1.5) / s), cv::Scalar(0), cv::FILLED);
     }
-    candidates(TRACK_CLASS_FRONT, &cand_[1], cfg_.min_patch_area_px);
-    candidates(TRACK_CLASS_BACK, &cand_[2], cfg_.min_patch_area_px);
+    candidates(TRACK_CLASS_FRONT, &blobs_[1], cfg_.min_patch_area_px);
+    candidates(TRACK_CLASS_BACK, &blobs_[2], cfg_.min_patch_area_px);
     /* Patch candidates of a patch's size; their field points at the robot's top. */
     const double patch_m2 = cfg_.patch_size_m[0] * cfg_.patch_size_m[1];
     field_point_t pf_c[6], pb_c[6];
     bool ok_f[6] = {false}, ok_b[6] = {false};
     for (int cls = 1; cls <= 2; cls++) {
-        std::vector<blob_t> &cv_ = cand_[cls];
+        std::vector<blob_t> &cv_ = blobs_[cls];
         for (size_t i = 0; i < cv_.size() && i < 6; i++) {
             const blob_t &b = cv_[i];
             field_point_t fp;
@@ -512,18 +472,18 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
     const double D = cfg_.patch_distance_m, tol = cfg_.patch_distance_tol;
     const blob_t *bf = nullptr, *bb = nullptr;
     double best = -1;
-    for (size_t i = 0; i < cand_[1].size() && i < 6; i++)
-        for (size_t j = 0; j < cand_[2].size() && j < 6; j++) {
+    for (size_t i = 0; i < blobs_[1].size() && i < 6; i++)
+        for (size_t j = 0; j < blobs_[2].size() && j < 6; j++) {
             if (!ok_f[i] || !ok_b[j])
                 continue;
             double d = std::hypot(pf_c[i].x - pb_c[j].x, pf_c[i].y - pb_c[j].y);
             if (std::fabs(d - D) > tol * D)
                 continue;
-            double score = cand_[1][i].area + cand_[2][j].area;
+            double score = blobs_[1][i].area + blobs_[2][j].area;
             if (score > best) {
                 best = score;
-                bf = &cand_[1][i];
-                bb = &cand_[2][j];
+                bf = &blobs_[1][i];
+                bb = &blobs_[2][j];
             }
         }
     if (bf) {
@@ -559,7 +519,7 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
         double c[2] = {ball_c[0], ball_c[1]};
         bool near_top = false;
         if (out->robot_seen) {
-            for (const blob_t &b : cand_[0])
+            for (const blob_t &b : blobs_[0])
                 if (b.box.contains(cv::Point((int)ball_c[0], (int)ball_c[1]))) {
                     double a;
                     if (refine(bgr, TRACK_CLASS_BALL, b, c, &a))
@@ -573,8 +533,8 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
         if (cfg_.ball_fit) {
             if (!near_top)
                 ball_fit_rays(bgr, c, nullptr);
-            else if (ball_fit_rays(bgr, c, &top_poly_))
-                ball_fit_rays(bgr, c, &top_poly_);
+            else if (ball_fit_rays(bgr, c, &ball_.top_poly))
+                ball_fit_rays(bgr, c, &ball_.top_poly);
         }
         out->ball_px[0] = c[0];
         out->ball_px[1] = c[1];
@@ -601,7 +561,7 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bo
     const double z = cfg_.robot_top_height_m;
     const double half = cfg_.robot_size_m / 2, ct = std::cos(r.robot.theta),
                  st = std::sin(r.robot.theta);
-    std::vector<cv::Point2f> &poly = top_poly_;
+    std::vector<cv::Point2f> &poly = ball_.top_poly;
     poly.resize(4);
     const double local[4][2] = {{half, half}, {-half, half}, {-half, -half}, {half, -half}};
     for (int i = 0; i < 4; i++) {
@@ -618,8 +578,8 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bo
     if (cv::pointPolygonTest(poly, cv::Point2f((float)c[0], (float)c[1]), true) < -(r_px + 4))
         return false;
     *near_top = true;
-    comp_ = (cc_labels_ == last_label_);
-    cv::findContours(comp_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    component_ = (labels_ == last_label_);
+    cv::findContours(component_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     if (contours_.empty())
         return false;
     size_t best = 0;
@@ -627,19 +587,19 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bo
         if (contours_[i].size() > contours_[best].size())
             best = i;
     /* Outline points more than 2.5 px outside the top's outline are the ball's own edge. */
-    outline_.clear();
+    ball_.outline.clear();
     size_t hidden = 0;
     for (const cv::Point &p : contours_[best]) {
-        cv::Point q = p + last_box_.tl();
+        cv::Point q = p + last_window_.tl();
         if (cv::pointPolygonTest(poly, cv::Point2f((float)q.x, (float)q.y), true) < -2.5)
-            outline_.emplace_back(q.x, q.y);
+            ball_.outline.emplace_back(q.x, q.y);
         else
             hidden++;
     }
-    if (hidden == 0 || outline_.size() < 10)
+    if (hidden == 0 || ball_.outline.size() < 10)
         return false;
     double cx, cy, rad;
-    if (!circle_fit(outline_, &cx, &cy, &rad))
+    if (!circle_fit(ball_.outline, &cx, &cy, &rad))
         return false;
     /* Outline points are boundary pixel centres, about half a pixel inside the edge. */
     double R = rad + 0.5;
@@ -650,292 +610,23 @@ bool track_tracker_t::ball_fit_unhidden(const track_result_t &r, double c[2], bo
     return true;
 }
 
-/* The robot's pose from the two patch rectangles (length L along the heading, width W, centres
- * d either side of the midpoint), fitted to the pixels of the robot's top, where a pixel's colour
- * is the top's G, the front's Pf and the back's Pb mixed by the rectangles' cover of it:
- * q = G + Mf (Pf - G) + Mb (Pb - G), their edges blurred over a half-width w. Levenberg-Marquardt
- * over (x, y, theta, d, L, W, w); at every step the three colours are solved by linear least
- * squares for the geometry, so shading, the shadow and the camera's colour response need no
- * model, and the sizes and the blur are fitted so that a config's nominal sizes, the optics and
- * motion blur do not bias the pose. Residuals are measured with luminance at full weight and
- * chroma at a quarter (a camera's 4:2:0 chroma, as in MJPG, has a quarter of the samples), under
- * Huber's loss. Centroids use a patch's area; the fit uses its edges, above all the long ones,
- * which fix the heading several times better on a patch a dozen pixels across. Around the pose
- * the image is mapped to the plane of the top by the camera's local affine map (lens and
- * perspective vary little over the top). Keeps *mid and *theta, returning false, when too few
- * pixels are there or the fit ends far from the start or with sizes no camera gives. */
+/* Step 6 (src/pose_fit.h): the start pose refined by the rectangle fit, with the colours of
+ * refine's mixing models as its prior. Keeps *mid and *theta (false) when the patches had no
+ * model or the fit cannot do better. */
 bool track_tracker_t::fit_pose(const cv::Mat &bgr, double mid[2], double *theta)
 {
-    if (!(mix_contrast2_[TRACK_CLASS_FRONT] > 0 && mix_contrast2_[TRACK_CLASS_BACK] > 0))
+    const mix_model_t &f = mix_[TRACK_CLASS_FRONT], &b = mix_[TRACK_CLASS_BACK];
+    if (!(f.contrast2 > 0 && b.contrast2 > 0))
         return false;
-    const double z = cfg_.robot_top_height_m;
-    double u0, v0, ux, vx, uy, vy;
-    const double h = 0.01;
-    if (!geo_.to_pixel(mid[0], mid[1], z, &u0, &v0) ||
-        !geo_.to_pixel(mid[0] + h, mid[1], z, &ux, &vx) ||
-        !geo_.to_pixel(mid[0], mid[1] + h, z, &uy, &vy))
-        return false;
-    /* pixel offset = J field offset; field offset = Ji pixel offset. */
-    const double J[4] = {(ux - u0) / h, (uy - u0) / h, (vx - v0) / h, (vy - v0) / h};
-    const double det = J[0] * J[3] - J[1] * J[2];
-    if (!(std::fabs(det) > 1e-6))
-        return false;
-    const double Ji[4] = {J[3] / det, -J[1] / det, -J[2] / det, J[0] / det};
-    const double px_m = std::sqrt(std::fabs(det)); /* pixels per metre */
-
-    const double off = cfg_.robot_centre_offset_m, L0 = cfg_.patch_size_m[0],
-                 W0 = cfg_.patch_size_m[1], d0 = 0.5 * cfg_.patch_distance_m;
-    /* The pixels used: the robot's top (shrunk by 1.5 mm, its edge mixes with the carpet), or
-     * where the top is not configured larger, the patches with a margin of 3 mm. */
-    double hs_lo = off - 0.5 * cfg_.robot_size_m + 0.0015,
-           hs_hi = off + 0.5 * cfg_.robot_size_m - 0.0015, ht = 0.5 * cfg_.robot_size_m - 0.0015;
-    hs_lo = std::min(hs_lo, -d0 - 0.5 * L0 - 0.003);
-    hs_hi = std::max(hs_hi, d0 + 0.5 * L0 + 0.003);
-    ht = std::max(ht, 0.5 * W0 + 0.003);
-    const double c0 = std::cos(*theta), s0 = std::sin(*theta);
-    /* The region's farthest point from the midpoint, in pixels (J's Frobenius norm bounds its
-     * gain), gives the window searched. */
-    const double reach = std::hypot(std::max(std::fabs(hs_lo), std::fabs(hs_hi)), ht) *
-                             std::sqrt(J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3]) + 1;
-    const int ua = std::max(0, (int)std::floor(u0 - reach)),
-              ub = std::min(bgr.cols - 1, (int)std::ceil(u0 + reach)),
-              va = std::max(0, (int)std::floor(v0 - reach)),
-              vb = std::min(bgr.rows - 1, (int)std::ceil(v0 + reach));
-    const uint8_t *lut = lut_.data();
-    /* The region's pixels, but for the ball's colour (a ball touching the robot). */
-    fit_px_.clear();
-    for (int v = va; v <= vb; v++) {
-        const uint8_t *row = bgr.ptr<uint8_t>(v);
-        for (int u = ua; u <= ub; u++) {
-            const double du = u - u0, dv = v - v0;
-            const double fx = Ji[0] * du + Ji[1] * dv, fy = Ji[2] * du + Ji[3] * dv;
-            const double s = c0 * fx + s0 * fy, t = -s0 * fx + c0 * fy;
-            if (s < hs_lo || s > hs_hi || std::fabs(t) > ht)
-                continue;
-            const uint8_t *q = row + 3 * u;
-            if (lut[lut_index(q)] & (1 << TRACK_CLASS_BALL))
-                continue;
-            fit_px_.push_back(fit_px_t{(float)fx, (float)fy, {q[0], q[1], q[2]}});
-        }
-    }
-    if (fit_px_.size() < 40)
-        return false;
-    fit_m_.resize(fit_px_.size());
-
-    /* Parameters: x, y (offset of the midpoint from the start, m), theta, d, L, W, w (m). Sizes
-     * and blur start from the last frame's fit where there is one (they are the robot's and the
-     * camera's, not the frame's), else from the config's, with a blur of 1.2 px. */
-    enum { P_X, P_Y, P_THETA, P_HALF_DIST, P_LENGTH, P_WIDTH, P_BLUR, NP };
-    double prm[NP] = {0, 0, *theta, d0, L0, W0, 1.2 / px_m};
-    if (fit_shape_.half_distance_m > 0) {
-        prm[P_HALF_DIST] = fit_shape_.half_distance_m;
-        prm[P_LENGTH] = fit_shape_.length_m;
-        prm[P_WIDTH] = fit_shape_.width_m;
-        prm[P_BLUR] = fit_shape_.blur_px / px_m;
-    }
-    /* Prior colours (rows G, Pf, Pb) from refine's mixing models: a weak pull towards them keeps
-     * defined a colour the frame hardly shows (a top almost covered by its patches). */
-    double colour0[3][3];
+    /* Prior colours (rows G, Pf, Pb): a weak pull towards them keeps defined a colour the
+     * frame hardly shows (a top almost covered by its patches). */
+    double prior[3][3];
     for (int ch = 0; ch < 3; ch++) {
-        colour0[0][ch] = 0.5 * (mix_top_bgr_[TRACK_CLASS_FRONT][ch] + mix_top_bgr_[TRACK_CLASS_BACK][ch]);
-        colour0[1][ch] = mix_top_bgr_[TRACK_CLASS_FRONT][ch] + mix_patch_minus_top_[TRACK_CLASS_FRONT][ch];
-        colour0[2][ch] = mix_top_bgr_[TRACK_CLASS_BACK][ch] + mix_patch_minus_top_[TRACK_CLASS_BACK][ch];
+        prior[0][ch] = 0.5 * (f.top_bgr[ch] + b.top_bgr[ch]);
+        prior[1][ch] = f.top_bgr[ch] + f.patch_minus_top[ch];
+        prior[2][ch] = b.top_bgr[ch] + b.patch_minus_top[ch];
     }
-    const double prior_px = 0.5, huber_k = 20.0; /* grey levels, in colour_dot's metric */
-    /* Pixels well inside a patch or well away from both (1.5 px beyond the start's blurred
-     * edges) keep their cover through the fit: they count once, as sums per colour (count,
-     * sum of colours, sum of q^T W q), and only the rest, near the edges, per step. */
-    size_t nband = 0;
-    double fix_n[3] = {0, 0, 0}, fix_s[3][3] = {}, fix_q[3] = {0, 0, 0};
-    {
-        const double c = std::cos(prm[P_THETA]), sn = std::sin(prm[P_THETA]),
-                     d = prm[P_HALF_DIST], hl = 0.5 * prm[P_LENGTH], hw = 0.5 * prm[P_WIDTH],
-                     mg = prm[P_BLUR] + 1.5 / px_m;
-        for (size_t k = 0; k < fit_px_.size(); k++) {
-            const fit_px_t px = fit_px_[k];
-            const double s = c * px.x + sn * px.y, t = -sn * px.x + c * px.y;
-            const double et = hw - std::fabs(t);
-            int cls = 0; /* 0 top, 1 front, 2 back; -1 near an edge */
-            for (int side = 0; side < 2 && cls >= 0; side++) {
-                const double es = hl - std::fabs(side == 0 ? s - d : s + d);
-                if (es > mg && et > mg)
-                    cls = 1 + side;
-                else if (!(es < -mg || et < -mg))
-                    cls = -1;
-            }
-            if (cls < 0) {
-                std::swap(fit_px_[nband], fit_px_[k]);
-                nband++;
-                continue;
-            }
-            const double q[3] = {(double)px.bgr[0], (double)px.bgr[1], (double)px.bgr[2]};
-            fix_n[cls] += 1;
-            for (int ch = 0; ch < 3; ch++)
-                fix_s[cls][ch] += q[ch];
-            fix_q[cls] += colour_dot(q, q);
-        }
-    }
-    /* One evaluation: the cost and the normal equations' A (upper triangle; J^T W J) and g
-     * (J^T W r), the colours held at their least-squares values for this geometry. */
-    struct eval_t {
-        double cost = 0, A[NP][NP] = {}, g[NP] = {};
-    };
-    auto evaluate = [&](const double *p, eval_t *e) {
-        *e = eval_t{};
-        const double c = std::cos(p[P_THETA]), sn = std::sin(p[P_THETA]), d = p[P_HALF_DIST],
-                     hl = 0.5 * p[P_LENGTH], hw = 0.5 * p[P_WIDTH], w = p[P_BLUR];
-        /* The covers and their slopes; the colours' normal equations. */
-        cv::Matx33d N = cv::Matx33d::eye() * prior_px, R;
-        for (int r = 0; r < 3; r++) {
-            N(r, r) += fix_n[r];
-            for (int ch = 0; ch < 3; ch++)
-                R(r, ch) = prior_px * colour0[r][ch] + fix_s[r][ch];
-        }
-        for (size_t k = 0; k < nband; k++) {
-            const fit_px_t &px = fit_px_[k];
-            fit_m_t &m = fit_m_[k];
-            const double qx = px.x - p[P_X], qy = px.y - p[P_Y];
-            const double s = c * qx + sn * qy, t = -sn * qx + c * qy;
-            uint8_t edge = 0;
-            /* A blurred rectangle's cover: the product of its two edge profiles (smoothsteps of
-             * the distances inside its end and side edges; exact for a separable blur). */
-            const double et = hw - std::fabs(t);
-            double dMt, dMs;
-            const double Mt = edge_cover(et, w, &dMt);
-            for (int side = 0; side < 2; side++) {
-                const double sc = side == 0 ? s - d : s + d; /* along the heading from the centre */
-                const double es = hl - std::fabs(sc), Ms = edge_cover(es, w, &dMs);
-                m.M[side] = (float)(Ms * Mt);
-                /* dM / dp through es (the end edges) and et (the side edges). */
-                const double gs = dMs * Mt, gt = dMt * Ms;
-                const double ss = sc >= 0 ? gs : -gs, st = t >= 0 ? gt : -gt;
-                float *j = m.j[side];
-                j[P_X] = (float)(ss * c - st * sn);
-                j[P_Y] = (float)(ss * sn + st * c);
-                j[P_THETA] = (float)(-ss * t + st * s);
-                j[P_HALF_DIST] = (float)(side == 0 ? ss : -ss);
-                j[P_LENGTH] = (float)(0.5 * gs);
-                j[P_WIDTH] = (float)(0.5 * gt);
-                j[P_BLUR] = (float)(-(gs * es + gt * et) / w);
-                if (gs != 0 || gt != 0)
-                    edge |= 1 << side;
-            }
-            m.edge = edge;
-            const double a[3] = {1 - m.M[0] - m.M[1], m.M[0], m.M[1]};
-            for (int r = 0; r < 3; r++) {
-                for (int q = 0; q < 3; q++)
-                    N(r, q) += a[r] * a[q];
-                for (int ch = 0; ch < 3; ch++)
-                    R(r, ch) += a[r] * px.bgr[ch];
-            }
-        }
-        cv::Matx33d X; /* rows G, Pf, Pb */
-        if (!cv::solve(N, R, X, cv::DECOMP_CHOLESKY)) {
-            e->cost = HUGE_VAL;
-            return;
-        }
-        double Df[3], Db[3];
-        for (int ch = 0; ch < 3; ch++) {
-            Df[ch] = X(1, ch) - X(0, ch);
-            Db[ch] = X(2, ch) - X(0, ch);
-        }
-        const double ff = colour_dot(Df, Df), bb = colour_dot(Db, Db), fb = colour_dot(Df, Db);
-        double WDf[3], WDb[3];
-        colour_metric(Df, WDf);
-        colour_metric(Db, WDb);
-        double sff[NP][NP] = {}, sbb[NP][NP] = {}, sfb[NP][NP] = {};
-        /* The fixed pixels' squared residuals from their sums (no Huber: pure colours). */
-        for (int cl = 0; cl < 3; cl++) {
-            const double x[3] = {X(cl, 0), X(cl, 1), X(cl, 2)};
-            e->cost += fix_q[cl] - 2 * colour_dot(x, fix_s[cl]) + fix_n[cl] * colour_dot(x, x);
-        }
-        for (size_t k = 0; k < nband; k++) {
-            const fit_px_t &px = fit_px_[k];
-            const fit_m_t &m = fit_m_[k];
-            double r[3];
-            for (int ch = 0; ch < 3; ch++)
-                r[ch] = px.bgr[ch] - (X(0, ch) + m.M[0] * Df[ch] + m.M[1] * Db[ch]);
-            /* Huber: JPEG ringing and stray pixels weigh linearly, not squared. */
-            const double r2 = colour_dot(r, r), ar = std::sqrt(r2),
-                         wr = ar <= huber_k ? 1 : huber_k / ar;
-            e->cost += ar <= huber_k ? r2 : 2 * huber_k * ar - huber_k * huber_k;
-            const float *jf = m.j[0], *jb = m.j[1];
-            /* A = ff Sff + fb (Sfb + Sfb^T) + bb Sbb with S.. the wr-weighted sums of the slope
-             * products: a pixel on one patch's edge adds to one of them only. */
-            for (int side = 0; side < 2; side++) {
-                if (!(m.edge & (1 << side)))
-                    continue;
-                const float *j = m.j[side];
-                const double *WD = side == 0 ? WDf : WDb;
-                double(*S)[NP] = side == 0 ? sff : sbb;
-                const double rs = wr * (WD[0] * r[0] + WD[1] * r[1] + WD[2] * r[2]);
-                for (int a = 0; a < NP; a++) {
-                    e->g[a] += j[a] * rs;
-                    const double ja = wr * j[a];
-                    for (int b = a; b < NP; b++)
-                        S[a][b] += ja * j[b];
-                }
-            }
-            if (m.edge == 3)
-                for (int a = 0; a < NP; a++)
-                    for (int b = 0; b < NP; b++)
-                        sfb[a][b] += wr * jf[a] * jb[b];
-        }
-        for (int a = 0; a < NP; a++)
-            for (int b = a; b < NP; b++)
-                e->A[a][b] = ff * sff[a][b] + fb * (sfb[a][b] + sfb[b][a]) + bb * sbb[a][b];
-    };
-    bool converged = false;
-    eval_t cur, trial_e;
-    evaluate(prm, &cur);
-    double lambda = 1e-3;
-    /* With sizes and blur carried over from the last frame, two steps reach what twelve do on
-     * the benchmark's frames; four at most. */
-    for (int it = 0; it < 4 && !converged; it++) {
-        cv::Matx<double, NP, NP> Ad;
-        cv::Vec<double, NP> gv;
-        for (int a = 0; a < NP; a++) {
-            gv[a] = cur.g[a];
-            for (int b = a; b < NP; b++)
-                Ad(a, b) = Ad(b, a) = cur.A[a][b];
-            Ad(a, a) += lambda * cur.A[a][a] + 1e-12;
-        }
-        cv::Vec<double, NP> step;
-        if (!cv::solve(Ad, gv, step, cv::DECOMP_CHOLESKY)) {
-            lambda *= 10;
-            continue;
-        }
-        double trial[NP];
-        for (int i = 0; i < NP; i++)
-            trial[i] = prm[i] + step[i];
-        if (!(trial[P_BLUR] > 0.2 / px_m) || !(trial[P_LENGTH] > 0) || !(trial[P_WIDTH] > 0)) {
-            lambda *= 10;
-            continue;
-        }
-        evaluate(trial, &trial_e);
-        if (trial_e.cost < cur.cost) {
-            std::memcpy(prm, trial, sizeof prm);
-            cur = trial_e;
-            lambda = std::max(1e-6, lambda / 10);
-            /* 0.017 degree, 0.03 mm: far below the noise */
-            converged = std::fabs(step[2]) < 3e-4 && std::hypot(step[0], step[1]) < 3e-5;
-        } else {
-            lambda *= 10;
-            converged = lambda > 1e4;
-        }
-    }
-    /* Ends near the start, with sizes and blur a camera can give. */
-    const double moved = std::hypot(prm[P_X], prm[P_Y]),
-                 turned = std::fabs(std::remainder(prm[P_THETA] - *theta, 2 * M_PI));
-    if (!(moved < 0.005 && turned < 0.1 && prm[P_HALF_DIST] > 0.6 * d0 &&
-          prm[P_HALF_DIST] < 1.4 * d0 && prm[P_LENGTH] > 0.5 * L0 && prm[P_LENGTH] < 1.6 * L0 &&
-          prm[P_WIDTH] > 0.5 * W0 && prm[P_WIDTH] < 1.6 * W0 && prm[P_BLUR] * px_m < 6))
-        return false;
-    mid[0] += prm[P_X];
-    mid[1] += prm[P_Y];
-    *theta = prm[P_THETA];
-    fit_shape_ = patch_shape_t{prm[P_HALF_DIST], prm[P_LENGTH], prm[P_WIDTH], prm[P_BLUR] * px_m};
-    return true;
+    return pose_fit_->fit(bgr, cfg_, geo_, class_lut_.data(), prior, mid, theta);
 }
 
 /* The centre of a ball clear of the robot: on each of RAYS rays from the first centre, the
@@ -970,7 +661,7 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
                     fy * ((1 - fx) * p1[ch] + fx * p1[3 + ch]);
         return true;
     };
-    std::vector<cv::Point2d> &edges = ray_edges_;
+    std::vector<cv::Point2d> &edges = ball_.ray_edges;
     edges.clear();
     /* Whether the ray's sample at rho comes within 2.5 px of the robot's top (it would see the
      * top, not the ball's edge). */
@@ -1046,8 +737,8 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
      * cameras not tuned on: mean 1.60 -> 1.37 mm, p95 4.68 -> 3.97 (holding it always: 1.43,
      * 3.79, but a worse median and, moving balls being wider than still ones, a worse mean in
      * test_ball_half_hidden_by_the_top). */
-    const bool radius_known = hide && ball_r_n_ >= 5;
-    const double r_start = radius_known ? R * ball_r_ratio_ : R;
+    const bool radius_known = hide && ball_.radius_n >= 5;
+    const double r_start = radius_known ? R * ball_.radius_ratio : R;
     auto fit = [&](const std::vector<cv::Point2d> &pts) {
         if (pts.size() < min_rays)
             return false;
@@ -1065,17 +756,17 @@ bool track_tracker_t::ball_fit_rays(const cv::Mat &bgr, double c[2],
     if (!fit(edges))
         return false;
     const double cx0 = cx, cy0 = cy, rad0 = rad;
-    ray_kept_.clear();
+    ball_.ray_kept.clear();
     for (const cv::Point2d &p : edges)
         if (std::fabs(std::hypot(p.x - cx0, p.y - cy0) - rad0) < 1.0)
-            ray_kept_.push_back(p);
-    if (!fit(ray_kept_))
+            ball_.ray_kept.push_back(p);
+    if (!fit(ball_.ray_kept))
         return false;
     if (!(std::fabs(rad - R) < 0.35 * R) || std::hypot(cx - c[0], cy - c[1]) > 0.5 * R)
         return false;
     if (!hide) { /* the clear balls' radius ratio: the mean of the first 50, then a moving one */
-        ball_r_n_ = std::min(ball_r_n_ + 1, 50);
-        ball_r_ratio_ += (rad / R - ball_r_ratio_) / ball_r_n_;
+        ball_.radius_n = std::min(ball_.radius_n + 1, 50);
+        ball_.radius_ratio += (rad / R - ball_.radius_ratio) / ball_.radius_n;
     }
     c[0] = cx;
     c[1] = cy;

@@ -62,10 +62,15 @@ typedef struct {
     double patch_distance_m;                    /* measured, 0 when no pair was found */
 } track_result_t;
 
+class track_pose_fit_t; /* the rectangle fit of step 6 (src/pose_fit.h) */
+
 class track_tracker_t {
 public:
     /* cfg must pass track_config_check (asserted). */
     explicit track_tracker_t(const track_config_t &cfg);
+    ~track_tracker_t();
+    track_tracker_t(const track_tracker_t &) = delete;
+    track_tracker_t &operator=(const track_tracker_t &) = delete;
     /* Finds robot and ball in a CV_8UC3 BGR frame of the configured size. Returns TRACK_OK
      * (also when nothing is seen: see the flags) or TRACK_ERR_MALFORMED (type or size wrong;
      * *out then says nothing seen). */
@@ -78,6 +83,19 @@ private:
         double u, v, area; /* coarse centroid, area (full-resolution pixels) */
         cv::Rect box;      /* full-resolution bounding box */
     };
+    /* refine's mixing model of one class: the colour G around the patch (the robot's top), the
+     * patch's P - G, and |P - G|^2 (0: no model). */
+    struct mix_model_t {
+        double top_bgr[3], patch_minus_top[3], contrast2;
+    };
+    /* The ball fits' scratch (reused from frame to frame) and what they learn over frames. */
+    struct ball_fit_state_t {
+        std::vector<cv::Point2d> outline, ray_edges, ray_kept; /* circle fits' points */
+        std::vector<cv::Point2f> top_poly; /* the robot's top in the image */
+        double radius_ratio = 0; /* clear balls' fitted radius / the expected one (their mean) */
+        int radius_n = 0;        /* how many clear balls that mean is over (at most 50) */
+    };
+    void build_reach();
     void coarse(const cv::Mat &bgr);
     void candidates(int cls, std::vector<blob_t> *out, int min_area);
     bool refine(const cv::Mat &bgr, int cls, const blob_t &b, double c[2], double *area);
@@ -91,40 +109,23 @@ private:
 
     track_config_t cfg_;
     track_geometry_t geo_;
-    std::vector<uint8_t> lut_; /* (b>>2)<<12 | (g>>2)<<6 | (r>>2) -> class bits */
-    std::vector<uint8_t> wlut_[3]; /* same index -> colour likelihood 0..255 per class */
-    cv::Mat comp_dil_, mix_kernel_; /* mixing_model: the component grown by 2 px, its kernel */
-    std::vector<uint8_t> mix_bg_[3]; /* mixing_model: the background's channels (kept, reused) */
-    cv::Mat coarse_[3];        /* coarse masks: ball, front, back */
-    cv::Mat reach_;            /* coarse cells that can hold the ball or a patch (see reach) */
-    void reach();
-    cv::Mat roi_mask_, roi_open_, cc_labels_, cc_stats_, cc_centroids_, kernel_, comp_;
-    cv::Rect last_box_; /* refine's window and chosen component, for ball_fit_unhidden */
-    int last_label_ = 0;
-    /* refine's mixing model per class: the colour G around the patch (the robot's top), the
-     * patch's P - G, and |P - G|^2 (0: no model). */
-    double mix_top_bgr_[3][3] = {}, mix_patch_minus_top_[3][3] = {}, mix_contrast2_[3] = {};
-    struct fit_px_t {
-        float x, y;     /* field offset from the start pose's midpoint, m */
-        uint8_t bgr[3]; /* its colour */
-    };
-    struct fit_m_t {
-        float M[2], j[2][7]; /* cover of front and back, their slopes in the fit's parameters */
-        uint8_t edge;        /* bit 0, 1: a slope in the front's, the back's cover */
-    };
-    std::vector<fit_px_t> fit_px_; /* fit_pose's pixels (kept, reused) */
-    std::vector<fit_m_t> fit_m_;   /* and their covers */
-    struct patch_shape_t {  /* fit_pose's patch geometry, kept from frame to frame */
-        double half_distance_m, length_m, width_m; /* patch centres' half distance, a patch's size */
-        double blur_px;                            /* the edges' blur half-width */
-    };
-    patch_shape_t fit_shape_ = {0, 0, 0, 0}; /* the last fit's; half_distance_m 0: none yet */
-    std::vector<cv::Point2d> outline_, ray_edges_, ray_kept_; /* circle fits' points (reused) */
-    double ball_r_ratio_ = 0; /* clear balls' fitted radius / the expected one (their mean) */
-    int ball_r_n_ = 0;        /* how many clear balls that mean is over (at most 50) */
-    std::vector<cv::Point2f> top_poly_;
+    std::vector<uint8_t> class_lut_; /* (b>>2)<<12 | (g>>2)<<6 | (r>>2) -> class bits */
+    std::vector<uint8_t> likelihood_lut_[3]; /* same index -> colour likelihood 0..255 per class */
+    cv::Mat coarse_[3];   /* coarse masks: ball, front, back */
+    cv::Mat reach_mask_;  /* coarse cells that can hold the ball or a patch (see build_reach) */
     std::vector<std::vector<cv::Point>> contours_;
-    std::vector<blob_t> cand_[3];
+    std::vector<blob_t> blobs_[3]; /* candidates per class, largest first */
+    /* refine: the window's mask, opened by open_kernel_, its components; the chosen one */
+    cv::Mat window_mask_, window_opened_, open_kernel_, labels_, label_stats_, label_centroids_;
+    cv::Mat component_;
+    cv::Rect last_window_; /* refine's last window and component, for ball_fit_unhidden */
+    int last_label_ = 0;
+    /* mixing_model: the component grown by 2 px, its kernel, the channels of the pixels around */
+    cv::Mat component_grown_, grow_kernel_;
+    std::vector<uint8_t> around_[3];
+    mix_model_t mix_[3] = {};
+    std::unique_ptr<track_pose_fit_t> pose_fit_;
+    ball_fit_state_t ball_;
 };
 
 /* Class bits of the colour table. */
