@@ -209,20 +209,39 @@ void to_carpet(const model_t &m, const std::vector<cv::Point2f> &px, std::vector
     }
 }
 
-/* Free parameters: 6 pose (+ f, k1, k2 when self-calibrating). */
+/* The fitted parameters as a vector (for the generic least squares below): the pose's rvec at
+ * P_RVEC.., tvec at P_TVEC..; self-calibrating, also the focal length, k1, k2 and with the
+ * tangential terms p1, p2. */
+enum { P_RVEC = 0, P_TVEC = 3, P_FOCAL = 6, P_K1 = 7, P_K2 = 8, P_P1 = 9, P_P2 = 10 };
+
+/* The parameters into *m. */
 void unpack(const std::vector<double> &p, bool self_cal, model_t *m)
 {
-    m->rvec = cv::Vec3d(p[0], p[1], p[2]);
-    m->tvec = cv::Vec3d(p[3], p[4], p[5]);
+    m->rvec = cv::Vec3d(p[P_RVEC], p[P_RVEC + 1], p[P_RVEC + 2]);
+    m->tvec = cv::Vec3d(p[P_TVEC], p[P_TVEC + 1], p[P_TVEC + 2]);
     if (self_cal) {
-        m->fx = m->fy = p[6];
-        m->dist[0] = p[7];
-        m->dist[1] = p[8];
-        if (p.size() > 9) {
-            m->dist[2] = p[9];
-            m->dist[3] = p[10];
+        m->fx = m->fy = p[P_FOCAL];
+        m->dist[0] = p[P_K1];
+        m->dist[1] = p[P_K2];
+        if (p.size() > P_P1) {
+            m->dist[2] = p[P_P1];
+            m->dist[3] = p[P_P2];
         }
     }
+}
+
+/* The starting parameters of model m: its pose, and self-calibrating its focal length with
+ * no distortion (k1 = k2 = 0, and p1 = p2 = 0 when they are fitted too). */
+std::vector<double> pack_start(const model_t &m, bool self_cal, bool tangential)
+{
+    std::vector<double> p(self_cal ? (tangential ? P_P2 + 1 : P_K2 + 1) : P_TVEC + 3, 0.0);
+    for (int i = 0; i < 3; i++) {
+        p[P_RVEC + i] = m.rvec[i];
+        p[P_TVEC + i] = m.tvec[i];
+    }
+    if (self_cal)
+        p[P_FOCAL] = m.fx;
+    return p;
 }
 
 struct problem_t {
@@ -248,6 +267,20 @@ struct problem_t {
             r->back() = 0.0005 * (camera_centre(m)[2] - height_prior) / height_sigma;
     }
 };
+
+/* The samples' pixels into pb (after the samples changed). */
+void refresh_px(problem_t *pb, const std::vector<sample_t> &samples)
+{
+    pb->px.clear();
+    for (const sample_t &s : samples)
+        pb->px.push_back(s.px);
+}
+
+/* The camera height the self-calibration is held near: the one given, else 2.0 m. */
+double camera_height_prior(const track_calib_opts_t &opts)
+{
+    return opts.camera_height_m > 0 ? opts.camera_height_m : 2.0;
+}
 
 /* Camera centre of a parameter vector. */
 cv::Vec3d centre_of(const problem_t &pb, const std::vector<double> &p)
@@ -484,9 +517,7 @@ void drop_far_samples(std::vector<sample_t> *samples, problem_t *pb, std::vector
         if (kept.size() == samples->size() || kept.size() < 0.8 * samples->size())
             break;
         samples->swap(kept);
-        pb->px.clear();
-        for (const sample_t &sm : *samples)
-            pb->px.push_back(sm.px);
+        refresh_px(pb, *samples);
         solve(*pb, p);
         unpack(*p, self_cal, m);
     }
@@ -558,22 +589,36 @@ goal_end_t find_goal_end(const cv::Mat &bgr, const cv::Mat &white, const cv::Poi
     return g;
 }
 
-}  // namespace
+/* The calibration's state from step to step (track_calibrate_field). */
+struct field_calib_t {
+    field_calib_t(const cv::Mat &frame, const track_calib_opts_t &o, std::string *w)
+        : bgr(frame), opts(o), why(w), W(frame.cols), H(frame.rows)
+    {
+    }
+    const cv::Mat &bgr;
+    const track_calib_opts_t &opts;
+    std::string *why;
+    int W, H;
+    cv::Mat mask, white;            /* line pixels; their weights for the line-centre fits */
+    cv::Point2d ext[4];             /* TL, TR, BR, BL in the image */
+    int user_of_ext[4] = {-1, -1, -1, -1}; /* with given corners: which one each ext[] is */
+    cv::Point2d centre;             /* the field's centre in the image */
+    double scan = 0;                /* half-length of the scans across a line, px */
+    cv::Vec4f lines[4];             /* the sides, image order */
+    std::vector<cv::Point2f> side_px[4]; /* their line-centre samples */
+    cv::Point2d corner[4];          /* corner[i] joins sides i-1 and i, i.e. at ext[i] */
+    int idx[4];                     /* field corner k is image corner idx[k] */
+    std::vector<sample_t> samples;  /* with their field lines */
+    bool self_cal = false;
+    model_t m{};
+    problem_t pb;
+    std::vector<double> p;          /* pb's parameters (pack) */
+};
 
-int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, track_config_t *cfg,
-                          track_calib_report_t *report, std::string *why)
+/* Whiteness over a local median: the lines' excess, whatever the light level there. */
+void line_evidence(const cv::Mat &bgr, cv::Mat *mask_out, cv::Mat *white_out)
 {
-    if (bgr.empty() || bgr.type() != CV_8UC3) {
-        fail(why, "calibration needs a colour (BGR) frame");
-        return TRACK_ERR_MALFORMED;
-    }
-    if (opts.intrinsics && (!(opts.intrinsics->fx > 0) || !(opts.intrinsics->fy > 0))) {
-        fail(why, "intrinsics: fx and fy must be > 0");
-        return TRACK_ERR_ARG;
-    }
     const int W = bgr.cols, H = bgr.rows;
-    const double total = (double)W * H;
-    /* Whiteness over a local median: the lines' excess, whatever the light level there. */
     std::vector<cv::Mat> ch;
     cv::split(bgr, ch);
     cv::Mat wmin;
@@ -589,12 +634,21 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
     top.convertTo(topf, CV_32F);
     scale.convertTo(scalef, CV_32F);
     thr = cv::max(scalef * 0.4, 12.0);
-    cv::Mat mask = topf > thr;
+    *mask_out = topf > thr;
     cv::Mat white = cv::max(topf - thr * 0.75, 0.0);  /* weights for the line-centre fits */
     white.setTo(0, topf < 8);
+    *white_out = white;
+}
 
-    cv::Point2d ext[4];  /* TL, TR, BR, BL in the image */
-    int user_of_ext[4] = {-1, -1, -1, -1}; /* with given corners: which one each ext[] is */
+/* The border's corners in image order (st->ext): the user's, or four fitted lines'. */
+int border_corners(field_calib_t *st)
+{
+    const track_calib_opts_t &opts = st->opts;
+    std::string *why = st->why;
+    cv::Point2d *ext = st->ext;
+    int *user_of_ext = st->user_of_ext;
+    const cv::Mat &mask = st->mask;
+    const double total = (double)st->W * st->H;
     if (opts.corners_px) {
         /* User corners, field order: put them in image order TL, TR, BR, BL by angle. */
         std::vector<cv::Point2d> c(4);
@@ -640,7 +694,20 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             return TRACK_ERR_NOTFOUND;
         }
     }
-    cv::Point2d centre = 0.25 * (ext[0] + ext[1] + ext[2] + ext[3]);
+    return TRACK_OK;
+}
+
+/* Each side refitted on the line centres scanned across it (st->lines, st->side_px), and the
+ * corners where the lines meet (st->corner). */
+int fit_border_sides(field_calib_t *st)
+{
+    std::string *why = st->why;
+    const cv::Point2d *ext = st->ext;
+    cv::Vec4f *lines = st->lines;
+    std::vector<cv::Point2f> *side_px = st->side_px;
+    cv::Point2d *corner = st->corner;
+    const cv::Mat &white = st->white;
+    const cv::Point2d centre = st->centre = 0.25 * (ext[0] + ext[1] + ext[2] + ext[3]);
     double side_min = 1e18;
     for (int i = 0; i < 4; i++)
         side_min = std::min(side_min, cv::norm(ext[(i + 1) % 4] - ext[i]));
@@ -648,9 +715,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         fail(why, "the field's corners are too close together (a side < 20 px)");
         return TRACK_ERR_NOTFOUND;
     }
-    const double scan = std::max(6.0, side_min / 15);
-    cv::Vec4f lines[4];
-    std::vector<cv::Point2f> side_px[4];
+    const double scan = st->scan = std::max(6.0, side_min / 15);
     for (int i = 0; i < 4; i++) {
         cv::Point2d a = ext[i], b = ext[(i + 1) % 4], mid = 0.5 * (a + b);
         cv::Point2d d = b - a, n(-d.y, d.x);
@@ -668,19 +733,29 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             return TRACK_ERR_NOTFOUND;
         }
     }
-    cv::Point2d corner[4];  /* corner[i] joins sides i-1 and i, i.e. at ext[i] */
     for (int i = 0; i < 4; i++)
         if (!intersect(lines[(i + 3) % 4], lines[i], &corner[i])) {
             fail(why, std::string("border lines do not meet.") + CORNERS_HINT);
             return TRACK_ERR_NOTFOUND;
         }
-    const goal_end_t ge = find_goal_end(bgr, white, corner, centre, scan);
+    return TRACK_OK;
+}
+
+/* Which image corner is which field corner (st->idx): the goal's end decides, or else the
+ * order of the given corners. */
+int order_field_corners(field_calib_t *st, track_calib_report_t *report)
+{
+    const track_calib_opts_t &opts = st->opts;
+    std::string *why = st->why;
+    const cv::Point2d *corner = st->corner;
+    const int *user_of_ext = st->user_of_ext;
+    int *idx = st->idx;
+    const goal_end_t ge = find_goal_end(st->bgr, st->white, corner, st->centre, st->scan);
     const int short0 = ge.short0, goal_kk = ge.kk;
     const bool goal_seen = ge.seen;
     const char *goal_cue = ge.cue;
     if (report)
         report->goal_cue = goal_seen ? goal_cue : "the order of the given corners";
-    int idx[4];  /* field corner k is image corner idx[k] */
     if (goal_seen) {
         /* The goal decides, whatever order given corners came in. */
         const int goal_side = short0 + 2 * goal_kk;
@@ -710,8 +785,16 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         for (int q = 0; q < 4; q++)
             idx[user_of_ext[q]] = q;
     }
-    /* Samples with their field lines: field side kk runs from corner kk to corner kk + 1. */
-    std::vector<sample_t> samples;
+    return TRACK_OK;
+}
+
+/* The sides' samples with their field lines (st->samples): field side kk runs from corner kk
+ * to corner kk + 1. */
+int collect_samples(field_calib_t *st)
+{
+    std::string *why = st->why;
+    const int *idx = st->idx;
+    std::vector<sample_t> &samples = st->samples;
     for (int kk = 0; kk < 4; kk++) {
         int a = idx[kk], b = idx[(kk + 1) % 4], img_side = -1;
         for (int i = 0; i < 4; i++)
@@ -724,14 +807,24 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         const int axis = (kk % 2 == 0) ? 1 : 0;
         const double value = kk == 0 ? -FIELD_WIDTH / 2 : kk == 1 ? FIELD_LENGTH / 2
                              : kk == 2 ? FIELD_WIDTH / 2 : -FIELD_LENGTH / 2;
-        for (const cv::Point2f &p : side_px[img_side])
+        for (const cv::Point2f &p : st->side_px[img_side])
             samples.push_back(sample_t{p, axis, value});
     }
+    return TRACK_OK;
+}
 
-    /* Initial model. */
-    model_t m{};
-    const bool self_cal = opts.intrinsics == nullptr;
-    const double h_prior = opts.camera_height_m > 0 ? opts.camera_height_m : 2.0;
+/* The starting model (st->m): with intrinsics, the pose of the undistorted sides' corners;
+ * without, the focal length from the corners' homography and the height prior, then the pose. */
+int initial_model(field_calib_t *st)
+{
+    const track_calib_opts_t &opts = st->opts;
+    std::string *why = st->why;
+    const cv::Point2d *corner = st->corner;
+    const int *idx = st->idx;
+    const int W = st->W, H = st->H;
+    model_t &m = st->m;
+    const bool self_cal = st->self_cal = opts.intrinsics == nullptr;
+    const double h_prior = camera_height_prior(opts);
     std::vector<cv::Point2d> corners_img(4);
     std::vector<cv::Point3d> obj(4);
     for (int kk = 0; kk < 4; kk++) {
@@ -749,7 +842,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         cv::Vec4f ul[4];
         for (int i = 0; i < 4; i++) {
             std::vector<cv::Point2f> und;
-            cv::undistortPoints(side_px[i], und, kmat(m), cv::Mat(1, 5, CV_64F, m.dist),
+            cv::undistortPoints(st->side_px[i], und, kmat(m), cv::Mat(1, 5, CV_64F, m.dist),
                                 cv::noArray(), kmat(m));
             cv::fitLine(und, ul[i], cv::DIST_HUBER, 0, 0.01, 0.01);
         }
@@ -786,41 +879,46 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         m.rvec = cv::Vec3d(opts.intrinsics->rvec[0], opts.intrinsics->rvec[1], opts.intrinsics->rvec[2]);
         m.tvec = cv::Vec3d(opts.intrinsics->tvec[0], opts.intrinsics->tvec[1], opts.intrinsics->tvec[2]);
     }
-    problem_t pb;
-    pb.samples = &samples;
-    pb.self_cal = self_cal;
-    pb.height_prior = h_prior;
-    pb.height_sigma = self_cal ? (opts.camera_height_m > 0 ? 0.05 : 0.5) : 0;
-    pb.base = m;
-    std::vector<double> p = {m.rvec[0], m.rvec[1], m.rvec[2], m.tvec[0], m.tvec[1], m.tvec[2]};
-    if (self_cal) {
-        p.push_back(m.fx);
-        p.push_back(0);
-        p.push_back(0);
-        if (opts.fit_tangential) {
-            p.push_back(0);
-            p.push_back(0);
-        }
-    }
-    auto refresh = [&]() {
-        pb.px.clear();
-        for (const sample_t &s : samples)
-            pb.px.push_back(s.px);
-    };
-    refresh();
-    if (!opts.check_only) {
-        solve(pb, &p);
-        unpack(p, self_cal, &m);
-    }
-    pb.base = m;
+    return TRACK_OK;
+}
 
-    /* The centre line (x = 0) as more samples inside the field: scan across it where the model
-     * puts it, away from the centre circle and the border. Many fields have none: then the
-     * scan finds carpet pile or noise anywhere across it. A sample counts only within 4 mm of
-     * where the border's model puts the line (it is good to about a millimetre there), and the
-     * line only when at least half of the scans find it. */
+/* The least-squares problem over the samples (st->pb, st->p) and its first solution. */
+void first_fit(field_calib_t *st)
+{
+    const track_calib_opts_t &opts = st->opts;
+    const bool self_cal = st->self_cal;
+    problem_t &pb = st->pb;
+    pb.samples = &st->samples;
+    pb.self_cal = self_cal;
+    pb.height_prior = camera_height_prior(opts);
+    pb.height_sigma = self_cal ? (opts.camera_height_m > 0 ? 0.05 : 0.5) : 0;
+    pb.base = st->m;
+    st->p = pack_start(st->m, self_cal, opts.fit_tangential != 0);
+    refresh_px(&pb, st->samples);
+    if (!opts.check_only) {
+        solve(pb, &st->p);
+        unpack(st->p, self_cal, &st->m);
+    }
+    pb.base = st->m;
+}
+
+/* The centre line (x = 0) as more samples inside the field: scan across it where the model
+ * puts it, away from the centre circle and the border. Many fields have none: then the
+ * scan finds carpet pile or noise anywhere across it. A sample counts only within 4 mm of
+ * where the border's model puts the line (it is good to about a millimetre there), and the
+ * line only when at least half of the scans find it. */
+void add_centre_line(field_calib_t *st, const track_config_t &cfg)
+{
+    const track_calib_opts_t &opts = st->opts;
+    const cv::Mat &white = st->white;
+    const double scan = st->scan;
+    const bool self_cal = st->self_cal;
+    std::vector<sample_t> &samples = st->samples;
+    model_t &m = st->m;
+    problem_t &pb = st->pb;
+    std::vector<double> &p = st->p;
     {
-        track_config_t tmp = *cfg;
+        track_config_t tmp = cfg;
         tmp.has_camera = 1;
         tmp.camera = track_camera_t{m.fx, m.fy, m.cx, m.cy, {m.dist[0], m.dist[1], m.dist[2],
                                     m.dist[3], m.dist[4]}, {m.rvec[0], m.rvec[1], m.rvec[2]},
@@ -849,21 +947,27 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             }
         }
         if (added >= 10 && 2 * added >= tried) {
-            refresh();
+            refresh_px(&pb, samples);
             if (!opts.check_only) {
                 solve(pb, &p);
                 unpack(p, self_cal, &m);
             }
         } else {
             samples.resize(samples.size() - added);
-            refresh();
+            refresh_px(&pb, samples);
         }
     }
+}
 
-    if (!opts.check_only)
-        drop_far_samples(&samples, &pb, &p, self_cal, &m);
-
-    track_config_t c = *cfg;
+/* The config of the fitted model (*out: cfg's with the image size and the camera model,
+ * corners and centre derived); TRACK_ERR_NOTFOUND when it fails the config's checks. */
+int model_config(const field_calib_t &st, const track_config_t &cfg, track_config_t *out)
+{
+    const model_t &m = st.m;
+    std::string *why = st.why;
+    const int W = st.W, H = st.H;
+    track_config_t &c = *out;
+    c = cfg;
     c.width = W;
     c.height = H;
     c.has_camera = 1;
@@ -883,6 +987,23 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
             *why = "calibration gave an invalid camera: " + reason + "." + CORNERS_HINT;
         return TRACK_ERR_NOTFOUND;
     }
+    return TRACK_OK;
+}
+
+/* The samples' residuals on the carpet under the fitted model (c its config), into the
+ * options' outputs and *report, their RMS in *rms_m. TRACK_ERR_NOTFOUND for a field corner at
+ * the image's edge when the border fits poorly. */
+int measure_fit(field_calib_t *st, const track_config_t &c, track_calib_report_t *report,
+                double *rms_m)
+{
+    const track_calib_opts_t &opts = st->opts;
+    std::string *why = st->why;
+    const int W = st->W, H = st->H;
+    const model_t &m = st->m;
+    const problem_t &pb = st->pb;
+    const std::vector<sample_t> &samples = st->samples;
+    const cv::Point2d *corner = st->corner;
+    const int *idx = st->idx;
     /* A border cut by the image's edge gives lines fitted to part of a side, or to the edge.
      * Where the fitted model puts the field's corners says so (the straight lines' own
      * intersections lie outside the corners under a barrel lens, and may leave the image while
@@ -946,31 +1067,26 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         report->k2 = m.dist[1];
         report->p1 = m.dist[2];
         report->p2 = m.dist[3];
-        report->height_sd_m = self_cal ? height_sd(pb, p) : 0;
+        report->height_sd_m = st->self_cal ? height_sd(pb, st->p) : 0;
         cv::Matx33d R;
         cv::Rodrigues(m.rvec, R);
         report->tilt_deg = std::acos(std::min(1.0, std::fabs(R(2, 2)))) * 180 / M_PI;
     }
-    if (opts.check_only) {
-        *cfg = c;
-        return TRACK_OK;
-    }
-    if (rms > 0.01) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "the border does not fit the field's shape: the line samples are %.1f mm "
-                      "(RMS) off their lines after the fit.", 1000 * rms);
-        if (why)
-            *why = std::string(buf) + CORNERS_HINT;
-        return TRACK_ERR_NOTFOUND;
-    }
-    /* A ball pushed by the robot is up to half hidden by its top: with a camera far up or a
-     * wide lens the rest can fall under a fixed minimum area (the default 25 px lost the ball in
-     * most pushing frames of a camera 2.4 m up with f 486 px, where a free ball is 35-38 px).
-     * The minimum is lowered to 30 % of the smallest ball image on the field (at a corner), never
-     * raised above what the config had, and not below 6 px. (The patches' minimum is left as
-     * it is: on a camera 3 m up with f 420 px, where a patch is 33 px at the far corners, 25
-     * and 10 px saw the robot in the same frames, drl-track-cameras' `far`.) */
+    *rms_m = rms;
+    return TRACK_OK;
+}
+
+/* A ball pushed by the robot is up to half hidden by its top: with a camera far up or a
+ * wide lens the rest can fall under a fixed minimum area (the default 25 px lost the ball in
+ * most pushing frames of a camera 2.4 m up with f 486 px, where a free ball is 35-38 px).
+ * The minimum is lowered to 30 % of the smallest ball image on the field (at a corner), never
+ * raised above what the config had, and not below 6 px. (The patches' minimum is left as
+ * it is: on a camera 3 m up with f 420 px, where a patch is 33 px at the far corners, 25
+ * and 10 px saw the robot in the same frames, drl-track-cameras' `far`.) Also the smallest
+ * patch image on the field into *report. */
+void lower_min_ball_area(track_config_t *cfg, track_calib_report_t *report)
+{
+    track_config_t &c = *cfg;
     {
         /* The ball's radius in the image is its centre's height at the tracker's scale there. */
         track_geometry_t g(c);
@@ -991,6 +1107,60 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
         if (report && patch_min < 1e9)
             report->patch_px = patch_min;
     }
+}
+
+}  // namespace
+
+int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, track_config_t *cfg,
+                          track_calib_report_t *report, std::string *why)
+{
+    if (bgr.empty() || bgr.type() != CV_8UC3) {
+        fail(why, "calibration needs a colour (BGR) frame");
+        return TRACK_ERR_MALFORMED;
+    }
+    if (opts.intrinsics && (!(opts.intrinsics->fx > 0) || !(opts.intrinsics->fy > 0))) {
+        fail(why, "intrinsics: fx and fy must be > 0");
+        return TRACK_ERR_ARG;
+    }
+    field_calib_t st(bgr, opts, why);
+    line_evidence(bgr, &st.mask, &st.white);
+    int status = border_corners(&st);
+    if (status == TRACK_OK)
+        status = fit_border_sides(&st);
+    if (status == TRACK_OK)
+        status = order_field_corners(&st, report);
+    if (status == TRACK_OK)
+        status = collect_samples(&st);
+    if (status == TRACK_OK)
+        status = initial_model(&st);
+    if (status != TRACK_OK)
+        return status;
+    first_fit(&st);
+    add_centre_line(&st, *cfg);
+    if (!opts.check_only)
+        drop_far_samples(&st.samples, &st.pb, &st.p, st.self_cal, &st.m);
+
+    track_config_t c;
+    double rms = 0;
+    status = model_config(st, *cfg, &c);
+    if (status == TRACK_OK)
+        status = measure_fit(&st, c, report, &rms);
+    if (status != TRACK_OK)
+        return status;
+    if (opts.check_only) {
+        *cfg = c;
+        return TRACK_OK;
+    }
+    if (rms > 0.01) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "the border does not fit the field's shape: the line samples are %.1f mm "
+                      "(RMS) off their lines after the fit.", 1000 * rms);
+        if (why)
+            *why = std::string(buf) + CORNERS_HINT;
+        return TRACK_ERR_NOTFOUND;
+    }
+    lower_min_ball_area(&c, report);
     *cfg = c;
     return TRACK_OK;
 }
