@@ -66,16 +66,18 @@ long integer(const char *opt, const char *s, long lo, long hi)
     return v;
 }
 
-}  // namespace
-
-int main(int argc, char **argv)
-{
-    io_init("drl-track-bench");
+/* The command line. */
+struct bench_options_t {
     int frames = 200, passes = 5;
     long seed = 7;
     std::string preset = "default", calib = "exact";
     double height = 0;
     int pose_fit = 1, ball_fit = 1, supersample = 1;
+};
+
+/* The options into *o. Returns -1 to go on, else the exit status. */
+int parse_options(int argc, char **argv, bench_options_t *o)
+{
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
         {"frames", required_argument, nullptr, 'f'},
@@ -92,99 +94,105 @@ int main(int argc, char **argv)
     };
     static const char *const PRESETS[] = {"default", "wide", "lab", "harsh", "dim", nullptr};
     static const char *const CALIBS[] = {"exact", "self", "intrinsics", nullptr};
-    int o;
-    while ((o = cli_getopt(PROG, USAGE, argc, argv, opts, nullptr)) != -1) {
-        switch (o) {
-        case 'f': frames = (int)integer("--frames", optarg, 1, 100000); break;
-        case 'p': passes = (int)integer("--passes", optarg, 1, 1000); break;
-        case 's': seed = integer("--seed", optarg, 0, 2147483647L); break;
+    int opt;
+    while ((opt = cli_getopt(PROG, USAGE, argc, argv, opts, nullptr)) != -1) {
+        switch (opt) {
+        case 'f': o->frames = (int)integer("--frames", optarg, 1, 100000); break;
+        case 'p': o->passes = (int)integer("--passes", optarg, 1, 1000); break;
+        case 's': o->seed = integer("--seed", optarg, 0, 2147483647L); break;
         case 'P':
             if (cli_choice(PROG, "--preset", optarg, PRESETS) < 0)
                 return 2;
-            preset = optarg;
+            o->preset = optarg;
             break;
         case 'c':
             if (cli_choice(PROG, "--calib", optarg, CALIBS) < 0)
                 return 2;
-            calib = optarg;
+            o->calib = optarg;
             break;
-        case 'C': calib = "self"; break;
-        case 'F': pose_fit = (int)integer("--pose-fit", optarg, 0, 1); break;
-        case 'B': ball_fit = (int)integer("--ball-fit", optarg, 0, 1); break;
-        case 'S': supersample = (int)integer("--supersample", optarg, 1, 8); break;
+        case 'C': o->calib = "self"; break;
+        case 'F': o->pose_fit = (int)integer("--pose-fit", optarg, 0, 1); break;
+        case 'B': o->ball_fit = (int)integer("--ball-fit", optarg, 0, 1); break;
+        case 'S': o->supersample = (int)integer("--supersample", optarg, 1, 8); break;
         case 'H':
-            if (cli_double(PROG, "--camera-height", optarg, 0.2, 20, &height) != 0)
+            if (cli_double(PROG, "--camera-height", optarg, 0.2, 20, &o->height) != 0)
                 return 2;
             break;
         }
     }
     if (optind < argc)
         cli_usage_error(PROG, USAGE, "unexpected argument '%s'", argv[optind]);
-    if (height > 0 && calib != "self")
+    if (o->height > 0 && o->calib != "self")
         cli_usage_error(PROG, USAGE, "--camera-height goes with --calib self");
-    cv::setNumThreads(1);
-    camera_config_t cc;
-    track_sim_preset(preset, &cc);
-    cc.supersample = supersample;
-    cc.seed = (uint64_t)seed;
-    /* The lab presets also lift the robot out of view in 10 % of the frames and move it. */
-    const bool lab = preset == "lab" || preset == "harsh";
-    const double out_of_view = lab ? 0.1 : 0, speed = lab ? 0.4 : 0;
-    camera_t *cam;
-    if (camera_create(&cc, &cam) != CAMERA_OK) {
-        std::fprintf(stderr, "%s: camera settings rejected\n", PROG);
+    return -1;
+}
+
+/* The config from a still frame, as a user makes it (--calib self or intrinsics): calibrated,
+ * and with colours sampled where the preset's are not the defaults. Returns 0, or 1 after
+ * saying why. */
+int calibrate_from_still(const bench_options_t &o, camera_t *cam, const camera_config_t &cc,
+                         track_config_t *tc, std::string *calib_note)
+{
+    const std::string &preset = o.preset, &calib = o.calib;
+    const double height = o.height;
+    /* The still frame a user grabs: robot facing the goal, ball beside, nothing moving. */
+    cv::Mat still(cc.height, cc.width, CV_8UC3);
+    const camera_scene_t st = track_sim_still_scene();
+    camera_render(cam, &st, 999999, still.data, still.step);
+    track_config_t base = track_default_config();
+    /* With --calib intrinsics, only the model's intrinsics are used (not its pose). */
+    const track_camera_t in = track_sim_camera_model(cam);
+    track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, height, nullptr, 0,
+                             nullptr, nullptr, 0};
+    track_calib_report_t rep;
+    std::string why;
+    auto t0 = io_now();
+    if (track_calibrate_field(still, co, &base, &rep, &why) != TRACK_OK) {
+        std::fprintf(stderr, "%s: calibration failed: %s\n", PROG, why.c_str());
         return 1;
     }
-    track_config_t tc = track_config_from_camera(cam);
-    std::string calib_note = "the camera's exact model";
-    if (calib != "exact") {
-        /* The still frame a user grabs: robot facing the goal, ball beside, nothing moving. */
-        cv::Mat still(cc.height, cc.width, CV_8UC3);
-        const camera_scene_t st = track_sim_still_scene();
-        camera_render(cam, &st, 999999, still.data, still.step);
-        track_config_t base = track_default_config();
-        /* With --calib intrinsics, only the model's intrinsics are used (not its pose). */
-        const track_camera_t in = track_sim_camera_model(cam);
-        track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, height, nullptr, 0,
-                                 nullptr, nullptr, 0};
-        track_calib_report_t rep;
-        std::string why;
-        auto t0 = io_now();
-        if (track_calibrate_field(still, co, &base, &rep, &why) != TRACK_OK) {
-            std::fprintf(stderr, "%s: calibration failed: %s\n", PROG, why.c_str());
+    double cal_s = secs_since(t0);
+    double C[3];
+    camera_position(cam, C);
+    *calib_note = (calib != "self" ? "the true intrinsics + pose from a still frame"
+                  : height > 0 ? "self-calibration on a still frame, camera height given"
+                               : "self-calibration on a still frame");
+    std::printf("calibration: %.2f s, %d samples, rms %.3f mm, max %.3f mm; f %.1f px (true "
+                "%.1f), k1 %.4f (true %.4f), k2 %.4f (true %.4f); camera (%.4f, %.4f, %.4f) "
+                "m, true (%.4f, %.4f, %.4f)\n",
+                cal_s, rep.samples, rep.rms_mm, rep.max_mm, rep.focal_px, cc.focal_px, rep.k1,
+                cc.k1, rep.k2, cc.k2, base.camera_xyz[0], base.camera_xyz[1],
+                base.camera_xyz[2], C[0], C[1], C[2]);
+    const bool default_colours = preset == "default" || preset == "wide";
+    if (!default_colours) {
+        std::string report;
+        if (track_sample_colours(still, &base, &report, &why) != TRACK_OK) {
+            std::fprintf(stderr, "%s: colour sampling failed: %s\n", PROG, why.c_str());
             return 1;
         }
-        double cal_s = secs_since(t0);
-        double C[3];
-        camera_position(cam, C);
-        calib_note = (calib != "self" ? "the true intrinsics + pose from a still frame"
-                      : height > 0 ? "self-calibration on a still frame, camera height given"
-                                   : "self-calibration on a still frame");
-        std::printf("calibration: %.2f s, %d samples, rms %.3f mm, max %.3f mm; f %.1f px (true "
-                    "%.1f), k1 %.4f (true %.4f), k2 %.4f (true %.4f); camera (%.4f, %.4f, %.4f) "
-                    "m, true (%.4f, %.4f, %.4f)\n",
-                    cal_s, rep.samples, rep.rms_mm, rep.max_mm, rep.focal_px, cc.focal_px, rep.k1,
-                    cc.k1, rep.k2, cc.k2, base.camera_xyz[0], base.camera_xyz[1],
-                    base.camera_xyz[2], C[0], C[1], C[2]);
-        const bool default_colours = preset == "default" || preset == "wide";
-        if (!default_colours) {
-            std::string report;
-            if (track_sample_colours(still, &base, &report, &why) != TRACK_OK) {
-                std::fprintf(stderr, "%s: colour sampling failed: %s\n", PROG, why.c_str());
-                return 1;
-            }
-            std::printf("colours: %s\n", report.c_str());
-        }
-        tc = base;
-    } else if (lab) {
-        /* The exact model but the project's colour windows would miss yellow: set them. */
-        tc.front = track_hsv_t{18, 38, 100, 255, 60, 255};
-        tc.back = track_hsv_t{90, 110, 120, 255, 60, 255};
+        std::printf("colours: %s\n", report.c_str());
     }
+    *tc = base;
+    return 0;
+}
+
+/* The frames: random scenes (lab presets: moving, the robot out of view in 10 % of them), and
+ * how long rendering them took. */
+double render_scenes(const bench_options_t &o, camera_t *cam, const camera_config_t &cc,
+                     std::vector<camera_scene_t> *scenes_out, std::vector<cv::Mat> *imgs_out,
+                     std::vector<int> *in_view_out)
+{
+    const int frames = o.frames;
+    const long seed = o.seed;
+    const bool lab = o.preset == "lab" || o.preset == "harsh";
+    const double out_of_view = lab ? 0.1 : 0, speed = lab ? 0.4 : 0;
+    std::vector<camera_scene_t> &scenes = *scenes_out;
+    std::vector<cv::Mat> &imgs = *imgs_out;
+    std::vector<int> &in_view = *in_view_out;
     cv::RNG rng((uint64_t)seed);
-    std::vector<camera_scene_t> scenes((size_t)frames);
-    std::vector<cv::Mat> imgs((size_t)frames);
-    std::vector<int> in_view((size_t)frames, 1);
+    scenes.assign((size_t)frames, camera_scene_t{});
+    imgs.assign((size_t)frames, cv::Mat());
+    in_view.assign((size_t)frames, 1);
     for (size_t i = 0; i < scenes.size(); i++) {
         camera_scene_t &s = scenes[i];
         s = track_sim_random_scene(rng);
@@ -208,48 +216,70 @@ int main(int argc, char **argv)
     for (int i = 0; i < frames; i++)
         camera_render(cam, &scenes[(size_t)i], (uint64_t)i, imgs[(size_t)i].data,
                       imgs[(size_t)i].step);
-    const double render_s = secs_since(t0);
+    return secs_since(t0);
 
-    tc.pose_fit = pose_fit;
-    tc.ball_fit = ball_fit;
-    track_tracker_t tracker(tc);
-    std::vector<track_result_t> res((size_t)frames);
-    /* Each pass timed on its own: the fastest is the tracker's speed with the least
-     * interference from other work on the machine, the mean what a busy machine gives. */
-    auto time_passes = [&](auto &&one_frame, double *total, double *best) {
-        *total = 0;
-        *best = 1e30;
-        for (int p = 0; p < passes; p++) {
-            const auto start = io_now();
-            for (int i = 0; i < frames; i++)
-                one_frame((size_t)i);
-            const double dt = secs_since(start);
-            *total += dt;
-            *best = std::min(*best, dt);
-        }
-    };
-    double track_s, track_best;
-    time_passes([&](size_t i) { tracker.process(imgs[i], &res[i]); }, &track_s, &track_best);
+}
+
+/* Each pass timed on its own: the fastest is the tracker's speed with the least
+ * interference from other work on the machine, the mean what a busy machine gives. */
+template <class F>
+void time_passes(int passes, int frames, F &&one_frame, double *total, double *best)
+{
+    *total = 0;
+    *best = 1e30;
+    for (int p = 0; p < passes; p++) {
+        const auto start = io_now();
+        for (int i = 0; i < frames; i++)
+            one_frame((size_t)i);
+        const double dt = secs_since(start);
+        *total += dt;
+        *best = std::min(*best, dt);
+    }
+}
+
+/* The timings: total over the passes and the fastest pass, s. */
+struct timings_t {
+    double track_s, track_best, mjpg_s, mjpg_best, dec_s, dec_best, cvdec_s, cvdec_best;
+};
+
+/* The tracker on raw frames (results into res), on JPEG frames with decoding, and the decoders
+ * alone. */
+timings_t time_tracker(const bench_options_t &o, track_tracker_t &tracker,
+                       const std::vector<cv::Mat> &imgs, std::vector<track_result_t> *res_out)
+{
+    const int frames = o.frames, passes = o.passes;
+    std::vector<track_result_t> &res = *res_out;
+    timings_t t;
+    time_passes(passes, frames, [&](size_t i) { tracker.process(imgs[i], &res[i]); }, &t.track_s, &t.track_best);
     /* With MJPG decoding, as from a webcam: frames as JPEG (quality 80), decode + track. */
     std::vector<std::vector<uint8_t>> jpgs((size_t)frames);
     for (int i = 0; i < frames; i++)
         cv::imencode(".jpg", imgs[(size_t)i], jpgs[(size_t)i], {cv::IMWRITE_JPEG_QUALITY, 80});
     cv::Mat dec;
     track_result_t r2;
-    double mjpg_s, mjpg_best;
-    time_passes(
+    time_passes(passes, frames, 
         [&](size_t i) {
             track_jpeg_decode(jpgs[i].data(), jpgs[i].size(), &dec, nullptr); /* one buffer */
             tracker.process(dec, &r2);
         },
-        &mjpg_s, &mjpg_best);
+        &t.mjpg_s, &t.mjpg_best);
     /* Decoding alone: the tracker's libjpeg path against cv::imdecode (the same pixels). */
-    double dec_s, dec_best, cvdec_s, cvdec_best;
-    time_passes([&](size_t i) { track_jpeg_decode(jpgs[i].data(), jpgs[i].size(), &dec, nullptr); },
-                &dec_s, &dec_best);
-    time_passes([&](size_t i) { cv::imdecode(jpgs[i], cv::IMREAD_COLOR, &dec); }, &cvdec_s,
-                &cvdec_best);
+    time_passes(passes, frames, [&](size_t i) { track_jpeg_decode(jpgs[i].data(), jpgs[i].size(), &dec, nullptr); },
+                &t.dec_s, &t.dec_best);
+    time_passes(passes, frames, [&](size_t i) { cv::imdecode(jpgs[i], cv::IMREAD_COLOR, &dec); }, &t.cvdec_s,
+                &t.cvdec_best);
 
+    return t;
+}
+
+/* The timings and the accuracy against the true scenes, printed. */
+void print_results(const bench_options_t &o, const camera_config_t &cc,
+                   const std::string &calib_note, double render_s, const timings_t &t,
+                   const std::vector<camera_scene_t> &scenes, const std::vector<int> &in_view,
+                   const std::vector<track_result_t> &res)
+{
+    const int frames = o.frames, passes = o.passes;
+    const std::string &preset = o.preset;
     std::vector<double> epos, ehead, eball;
     int rseen = 0, bseen = 0, nview = 0, false_seen = 0;
     for (int i = 0; i < frames; i++) {
@@ -278,16 +308,16 @@ int main(int argc, char **argv)
     std::printf("render_fps: %.1f (one thread, %d frames)\n", frames / render_s, frames);
     std::printf("tracker_fps_per_core: %.1f (one thread, raw BGR, %d frames x %d passes, %.3f "
                 "ms/frame; fastest pass %.1f)\n",
-                frames * passes / track_s, frames, passes, 1000 * track_s / (frames * passes),
-                frames / track_best);
+                frames * passes / t.track_s, frames, passes, 1000 * t.track_s / (frames * passes),
+                frames / t.track_best);
     std::printf("tracker_mjpg_fps_per_core: %.1f (one thread, JPEG decode + track, %d passes, "
                 "%.3f ms/frame; fastest pass %.1f)\n",
-                frames * passes / mjpg_s, passes, 1000 * mjpg_s / (frames * passes),
-                frames / mjpg_best);
+                frames * passes / t.mjpg_s, passes, 1000 * t.mjpg_s / (frames * passes),
+                frames / t.mjpg_best);
     std::printf("jpeg_decode_ms: %.3f (track_jpeg_decode, fastest pass %.3f); cv::imdecode %.3f "
                 "(fastest pass %.3f)\n",
-                1000 * dec_s / (frames * passes), 1000 * dec_best / frames,
-                1000 * cvdec_s / (frames * passes), 1000 * cvdec_best / frames);
+                1000 * t.dec_s / (frames * passes), 1000 * t.dec_best / frames,
+                1000 * t.cvdec_s / (frames * passes), 1000 * t.cvdec_best / frames);
     auto q = track_sim_quantile;
     std::printf("robot seen %d/%d in view (%.1f%%), %d times when out of view; position error "
                 "p50 %.2f p95 %.2f max %.2f mm; heading error p50 %.2f p95 %.2f max %.2f deg\n",
@@ -295,6 +325,47 @@ int main(int argc, char **argv)
                 q(epos, 0.95), q(epos, 1.0), q(ehead, 0.5), q(ehead, 0.95), q(ehead, 1.0));
     std::printf("ball seen %d/%d, position error p50 %.2f p95 %.2f max %.2f mm\n", bseen, frames,
                 q(eball, 0.5), q(eball, 0.95), q(eball, 1.0));
+}
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    io_init("drl-track-bench");
+    bench_options_t o;
+    const int status = parse_options(argc, argv, &o);
+    if (status >= 0)
+        return status;
+    cv::setNumThreads(1);
+    camera_config_t cc;
+    track_sim_preset(o.preset, &cc);
+    cc.supersample = o.supersample;
+    cc.seed = (uint64_t)o.seed;
+    camera_t *cam;
+    if (camera_create(&cc, &cam) != CAMERA_OK) {
+        std::fprintf(stderr, "%s: camera settings rejected\n", PROG);
+        return 1;
+    }
+    track_config_t tc = track_config_from_camera(cam);
+    std::string calib_note = "the camera's exact model";
+    if (o.calib != "exact") {
+        if (calibrate_from_still(o, cam, cc, &tc, &calib_note) != 0)
+            return 1;
+    } else if (o.preset == "lab" || o.preset == "harsh") {
+        /* The exact model but the project's colour windows would miss yellow: set them. */
+        tc.front = track_hsv_t{18, 38, 100, 255, 60, 255};
+        tc.back = track_hsv_t{90, 110, 120, 255, 60, 255};
+    }
+    std::vector<camera_scene_t> scenes;
+    std::vector<cv::Mat> imgs;
+    std::vector<int> in_view;
+    const double render_s = render_scenes(o, cam, cc, &scenes, &imgs, &in_view);
+    tc.pose_fit = o.pose_fit;
+    tc.ball_fit = o.ball_fit;
+    track_tracker_t tracker(tc);
+    std::vector<track_result_t> res((size_t)o.frames);
+    const timings_t t = time_tracker(o, tracker, imgs, &res);
+    print_results(o, cc, calib_note, render_s, t, scenes, in_view, res);
     camera_destroy(cam);
     return 0;
 }
