@@ -1,4 +1,4 @@
-/* drl-track's shared command-line helpers: frames in (captures, the JPEG frames of a video,
+/* What drl-track's modes share: frames in (captures, the JPEG frames of a video,
  * stills, image folders), results out (--print, --csv), messages (see drl_track.h). */
 #include <dirent.h>
 #include <sys/stat.h>

@@ -1,5 +1,5 @@
 /* drl-track, the program (not the library): the options main.cpp parses and checks, the modes it
- * dispatches to, one file each, and the helpers they share.
+ * dispatches to, one file each, and the functions they share.
  *
  *   mode_intrinsics.cpp  --calibrate-intrinsics: intrinsics from chessboard frames
  *   mode_calibrate.cpp   --calibrate: the camera model from one still frame (and its colours)
