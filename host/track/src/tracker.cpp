@@ -400,18 +400,12 @@ double track_tracker_t::px_per_m(double u, double v, double z, field_point_t *wh
     return geo_.px_per_m(p.x, p.y, z);
 }
 
-int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
+/* Step 2 for the ball: the largest orange blob of about a ball's size there: its centroid in
+ * ball_c, and the disc no patch takes pixels from in ball_avoid (u, v, radius px). */
+void track_tracker_t::find_ball(const cv::Mat &bgr, track_result_t *out, double ball_c[2],
+                                double ball_avoid[3])
 {
-    std::memset(out, 0, sizeof *out);
-    if (bgr.type() != CV_8UC3 || bgr.cols != cfg_.width || bgr.rows != cfg_.height)
-        return TRACK_ERR_MALFORMED;
-    coarse(bgr);
-    candidates(TRACK_CLASS_BALL, &blobs_[0], cfg_.min_ball_area_px);
-    const double z = cfg_.robot_top_height_m, zb = cfg_.ball_height_m;
-    const double lo = cfg_.area_tol[0], hi = cfg_.area_tol[1];
-
-    /* The ball first: the largest orange blob of about a ball's size there. */
-    double ball_c[2] = {0, 0}, ball_avoid[3] = {0, 0, 0};
+    const double zb = cfg_.ball_height_m, hi = cfg_.area_tol[1];
     for (const blob_t &b : blobs_[0]) {
         const double k = px_per_m(b.u, b.v, zb);
         /* The ball's radius is its centre's height; with a height of 0 there is no size check. */
@@ -434,17 +428,16 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
             break;
         }
     }
+}
 
-    /* The ball and its blurred rim (orange on green turns yellow) are never part of a patch:
-     * clear the ball's disc from the coarse patch masks, so a rim never joins or becomes a
-     * patch candidate. (At full resolution the opening cuts thin bridges.) */
-    if (out->ball_seen) {
-        const double s = cfg_.coarse_step;
-        for (int cls = 1; cls <= 2; cls++)
-            cv::circle(coarse_[cls], cv::Point((int)std::lround(ball_avoid[0] / s),
-                                               (int)std::lround(ball_avoid[1] / s)),
-                       (int)std::ceil((ball_avoid[2] - 1.5) / s), cv::Scalar(0), cv::FILLED);
-    }
+/* Steps 2 to 4 and 6 for the robot: the front/back pair of patch-sized blobs whose distance on the field fits
+ * the patch distance (none near the ball's disc ball_avoid); its pose from their centroids,
+ * then the pose fit. */
+void track_tracker_t::find_robot(const cv::Mat &bgr, track_result_t *out,
+                                 const double ball_avoid[3])
+{
+    const double z = cfg_.robot_top_height_m;
+    const double lo = cfg_.area_tol[0], hi = cfg_.area_tol[1];
     candidates(TRACK_CLASS_FRONT, &blobs_[1], cfg_.min_patch_area_px);
     candidates(TRACK_CLASS_BACK, &blobs_[2], cfg_.min_patch_area_px);
     /* Patch candidates of a patch's size; their field points at the robot's top. */
@@ -514,32 +507,61 @@ int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
             }
         }
     }
-    if (out->ball_seen) {
-        /* ball_fit_unhidden needs the ball's component: refine it again if patches came after. */
-        double c[2] = {ball_c[0], ball_c[1]};
-        bool near_top = false;
-        if (out->robot_seen) {
-            for (const blob_t &b : blobs_[0])
-                if (b.box.contains(cv::Point((int)ball_c[0], (int)ball_c[1]))) {
-                    double a;
-                    if (refine(bgr, TRACK_CLASS_BALL, b, c, &a))
-                        ball_fit_unhidden(*out, c, &near_top);
-                    break;
-                }
-        }
-        /* Its outline's edges along rays from the centre; next to the robot's top only the rays
-         * clear of the top, twice (the first centre of a half-hidden ball is off towards its
-         * visible side). */
-        if (cfg_.ball_fit) {
-            if (!near_top)
-                ball_fit_rays(bgr, c, nullptr);
-            else if (ball_fit_rays(bgr, c, &ball_.top_poly))
-                ball_fit_rays(bgr, c, &ball_.top_poly);
-        }
-        out->ball_px[0] = c[0];
-        out->ball_px[1] = c[1];
-        out->ball = geo_.to_field(c[0], c[1], zb);
+}
+
+/* Steps 5 and 7 for the ball: its centre from its outline, the part clear of the robot's top when it
+ * is next to it, then by the edges along rays; into the result in pixels and on the field. */
+void track_tracker_t::place_ball(const cv::Mat &bgr, track_result_t *out, const double ball_c[2])
+{
+    const double zb = cfg_.ball_height_m;
+    /* ball_fit_unhidden needs the ball's component: refine it again if patches came after. */
+    double c[2] = {ball_c[0], ball_c[1]};
+    bool near_top = false;
+    if (out->robot_seen) {
+        for (const blob_t &b : blobs_[0])
+            if (b.box.contains(cv::Point((int)ball_c[0], (int)ball_c[1]))) {
+                double a;
+                if (refine(bgr, TRACK_CLASS_BALL, b, c, &a))
+                    ball_fit_unhidden(*out, c, &near_top);
+                break;
+            }
     }
+    /* Its outline's edges along rays from the centre; next to the robot's top only the rays
+     * clear of the top, twice (the first centre of a half-hidden ball is off towards its
+     * visible side). */
+    if (cfg_.ball_fit) {
+        if (!near_top)
+            ball_fit_rays(bgr, c, nullptr);
+        else if (ball_fit_rays(bgr, c, &ball_.top_poly))
+            ball_fit_rays(bgr, c, &ball_.top_poly);
+    }
+    out->ball_px[0] = c[0];
+    out->ball_px[1] = c[1];
+    out->ball = geo_.to_field(c[0], c[1], zb);
+}
+
+int track_tracker_t::process(const cv::Mat &bgr, track_result_t *out)
+{
+    std::memset(out, 0, sizeof *out);
+    if (bgr.type() != CV_8UC3 || bgr.cols != cfg_.width || bgr.rows != cfg_.height)
+        return TRACK_ERR_MALFORMED;
+    coarse(bgr);
+    candidates(TRACK_CLASS_BALL, &blobs_[0], cfg_.min_ball_area_px);
+    double ball_c[2] = {0, 0}, ball_avoid[3] = {0, 0, 0};
+    find_ball(bgr, out, ball_c, ball_avoid);
+    /* The ball and its blurred rim (orange on green turns yellow) are never part of a patch:
+     * clear the ball's disc from the coarse patch masks, so a rim never joins or becomes a
+     * patch candidate. (At full resolution the opening cuts thin bridges.) */
+    if (out->ball_seen) {
+        const double s = cfg_.coarse_step;
+        for (int cls = 1; cls <= 2; cls++)
+            cv::circle(coarse_[cls], cv::Point((int)std::lround(ball_avoid[0] / s),
+                                               (int)std::lround(ball_avoid[1] / s)),
+                       (int)std::ceil((ball_avoid[2] - 1.5) / s), cv::Scalar(0), cv::FILLED);
+    }
+    find_robot(bgr, out, ball_avoid);
+    if (out->ball_seen)
+        place_ball(bgr, out, ball_c);
     return TRACK_OK;
 }
 

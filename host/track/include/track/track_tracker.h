@@ -102,6 +102,9 @@ private:
     double mixing_model(const cv::Mat &bgr, const cv::Rect &box, int best, double P[3],
                         double PG[3]);
     double px_per_m(double u, double v, double z, field_point_t *where = nullptr) const;
+    void find_ball(const cv::Mat &bgr, track_result_t *out, double ball_c[2], double ball_avoid[3]);
+    void find_robot(const cv::Mat &bgr, track_result_t *out, const double ball_avoid[3]);
+    void place_ball(const cv::Mat &bgr, track_result_t *out, const double ball_c[2]);
     bool ball_fit_unhidden(const track_result_t &r, double c[2], bool *near_top);
     bool ball_fit_rays(const cv::Mat &bgr, double c[2], const std::vector<cv::Point2f> *hide);
     double ball_radius_px(const double c[2]) const; /* expected, at image point c; 0: none */
