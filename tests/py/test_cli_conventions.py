@@ -407,7 +407,7 @@ def test_every_tool_is_covered_here():
     """A new script in tools/ or console script of the package gets its --help and
     unknown-option checks by being listed above (drl-sweep: tests/py/test_sweep.py)."""
     import tomllib
-    libraries = {"reproduce_lib.sh"}  # sourced
+    libraries = {"reproduce_lib.sh", "netns.sh"}  # sourced
     scripts = {p.name for p in TOOLS.iterdir() if p.suffix in (".py", ".sh")} - libraries
     scripts |= set(tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"])
     scripts -= {"drl-sweep"}
