@@ -28,6 +28,7 @@
 
 #include <lcm/lcm.h>
 
+#include "cli/cli.h"
 #include "cli/io.h"
 #include "drl_image_t.h"
 #include "drl_sim_pose_t.h"
@@ -77,32 +78,38 @@ static void usage(FILE *f)
 "  --policy FILE        no camera, no firmware: run the same trials with this .qtab/.pol\n"
 "                       evaluated in process on the simulator's own noisy observation, at\n"
 "                       the preset's 0.2 s control period, as fast as possible (the\n"
-"                       simulator-only baseline of the same start poses)\n"
+"                       simulator-only baseline of the same start poses); --lcm, the\n"
+"                       channels, --wheels, --units-per-mps, --fps, --jpeg, --hide-s and\n"
+"                       --max-wall-s do not apply to it and are refused\n"
 "  --quiet              no per-trial lines on stderr\n"
 "  -h, --help           this text\n");
 }
 
+/* "0-6", "0,3,5", "1-2,5": every pose in 0..HIL_NPOSES-1, a range ascending, at most
+ * HIL_NPOSES poses in all; digits only (no sign, no blanks). */
 static int parse_poses(const char *s, opts_t *o)
 {
     o->nposes = 0;
     while (*s) {
         char *end;
-        long a = strtol(s, &end, 10), b = a;
-        if (end == s)
+        if (*s < '0' || *s > '9')
             return -1;
+        long a = strtol(s, &end, 10), b = a;
         if (*end == '-') {
             s = end + 1;
-            b = strtol(s, &end, 10);
-            if (end == s)
+            if (*s < '0' || *s > '9')
                 return -1;
+            b = strtol(s, &end, 10);
         }
+        if (a < 0 || b >= HIL_NPOSES || b < a)
+            return -1;
         for (long i = a; i <= b; i++) {
-            if (i < 0 || i >= HIL_NPOSES || o->nposes >= HIL_NPOSES)
+            if (o->nposes >= HIL_NPOSES)
                 return -1;
             o->poses[o->nposes++] = (int)i;
         }
         s = end;
-        if (*s == ',')
+        if (*s == ',' && s[1])
             s++;
         else if (*s)
             return -1;
@@ -126,50 +133,72 @@ static int parse_args(int argc, char **argv, opts_t *o)
     o->noise = 1;
     o->seed = 1;
     parse_poses("0-6", o);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            exit(0);
-        }
-        if (!strcmp(a, "--no-noise")) { o->noise = 0; continue; }
-        if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
-        if (!v) {
-            fprintf(stderr, "drl-field: %s needs a value (or is unknown); see --help\n", a);
-            return -1;
-        }
-        i++;
-        if (!strcmp(a, "--lcm")) o->url = v;
-        else if (!strcmp(a, "--image-channel")) o->image_channel = v;
-        else if (!strcmp(a, "--pose-channel")) o->pose_channel = v;
-        else if (!strcmp(a, "--wheels")) o->wheels_path = v;
-        else if (!strcmp(a, "--results")) o->results_path = v;
-        else if (!strcmp(a, "--tag")) o->tag = v;
-        else if (!strcmp(a, "--policy")) o->policy_path = v;
-        else if (!strcmp(a, "--units-per-mps")) o->units_per_mps = atof(v);
-        else if (!strcmp(a, "--trial-s")) o->trial_s = atof(v);
-        else if (!strcmp(a, "--hide-s")) o->hide_s = atof(v);
-        else if (!strcmp(a, "--fps")) o->fps = atof(v);
-        else if (!strcmp(a, "--max-wall-s")) o->max_wall_s = atof(v);
-        else if (!strcmp(a, "--trials")) o->trials = atoi(v);
-        else if (!strcmp(a, "--jpeg")) o->jpeg_q = atoi(v);
-        else if (!strcmp(a, "--seed")) o->seed = strtoull(v, NULL, 10);
-        else if (!strcmp(a, "--poses")) {
-            if (parse_poses(v, o) != 0) {
-                fprintf(stderr, "drl-field: --poses: \"%s\" is not a list of 0..%d\n", v, HIL_NPOSES - 1);
-                return -1;
+    static const struct option opts[] = {
+        {"help", no_argument, 0, 'h'},           {"no-noise", no_argument, 0, 'N'},
+        {"quiet", no_argument, 0, 'q'},          {"lcm", required_argument, 0, 'L'},
+        {"image-channel", required_argument, 0, 'I'}, {"pose-channel", required_argument, 0, 'C'},
+        {"wheels", required_argument, 0, 'W'},   {"results", required_argument, 0, 'R'},
+        {"tag", required_argument, 0, 'g'},      {"policy", required_argument, 0, 'P'},
+        {"units-per-mps", required_argument, 0, 'u'}, {"trial-s", required_argument, 0, 't'},
+        {"hide-s", required_argument, 0, 'H'},   {"fps", required_argument, 0, 'f'},
+        {"max-wall-s", required_argument, 0, 'x'}, {"trials", required_argument, 0, 'n'},
+        {"jpeg", required_argument, 0, 'j'},     {"seed", required_argument, 0, 's'},
+        {"poses", required_argument, 0, 'p'},    {0, 0, 0, 0}};
+    const char *me = "drl-field";
+    /* The last option given that only the camera-and-firmware run uses (refused with
+     * --policy, not ignored). */
+    const char *live_only = NULL;
+    int c, index;
+    while ((c = cli_getopt_fn(me, usage, argc, argv, opts, &index)) != -1) {
+        int bad = 0;
+        if (strchr("LICWuHfxj", c))
+            live_only = opts[index].name;
+        switch (c) {
+        case 'N': o->noise = 0; break;
+        case 'q': o->quiet = 1; break;
+        case 'L': o->url = optarg; break;
+        case 'I': o->image_channel = optarg; break;
+        case 'C': o->pose_channel = optarg; break;
+        case 'W': o->wheels_path = optarg; break;
+        case 'R': o->results_path = optarg; break;
+        case 'g': o->tag = optarg; break;
+        case 'P': o->policy_path = optarg; break;
+        case 'u': bad = cli_double(me, "--units-per-mps", optarg, 1e-3, 1e6, &o->units_per_mps); break;
+        case 't': bad = cli_double(me, "--trial-s", optarg, 1e-3, 86400, &o->trial_s); break;
+        case 'H': bad = cli_double(me, "--hide-s", optarg, 0, 3600, &o->hide_s); break;
+        case 'f': bad = cli_double(me, "--fps", optarg, 5, 200, &o->fps); break;
+        case 'x': bad = cli_double(me, "--max-wall-s", optarg, 0, 1e9, &o->max_wall_s); break;
+        case 'n': bad = cli_int(me, "--trials", optarg, 1, 1000000, &o->trials); break;
+        case 'j': bad = cli_int(me, "--jpeg", optarg, 0, 100, &o->jpeg_q); break;
+        case 's': bad = cli_u64(me, "--seed", optarg, &o->seed); break;
+        case 'p':
+            if (parse_poses(optarg, o) != 0) {
+                fprintf(stderr, "drl-field: --poses \"%s\": not a list of poses 0..%d "
+                        "(e.g. 0-6 or 0,3,5; a range ascending, at most %d poses)\n",
+                        optarg, HIL_NPOSES - 1, HIL_NPOSES);
+                bad = 1;
             }
-        } else {
-            fprintf(stderr, "drl-field: unknown option %s; see --help\n", a);
-            return -1;
+            break;
         }
+        if (bad)
+            return -1;
     }
-    if (!(o->units_per_mps > 0) || !(o->trial_s > 0) || !(o->hide_s >= 0) || !(o->fps >= 5) ||
-        o->fps > 200 || o->trials < 1 || o->jpeg_q < 0 || o->jpeg_q > 100) {
-        fprintf(stderr, "drl-field: need --units-per-mps > 0, --trial-s > 0, --hide-s >= 0, "
-                        "--fps 5..200, --trials >= 1, --jpeg 0..100\n");
+    if (optind < argc) {
+        fprintf(stderr, "drl-field: unexpected argument \"%s\"; see --help\n", argv[optind]);
         return -1;
     }
+    if (o->policy_path && live_only) {
+        fprintf(stderr, "drl-field: --%s does not apply with --policy (no camera, no firmware, "
+                "no LCM: the trials run in process as fast as possible)\n", live_only);
+        return -1;
+    }
+    const char *ins[] = {o->policy_path, strcmp(o->wheels_path, "-") ? o->wheels_path : NULL};
+    for (int k = 0; k < 2 && o->results_path; k++)
+        if (ins[k] && (!strcmp(ins[k], o->results_path) || io_same_file(ins[k], o->results_path))) {
+            fprintf(stderr, "drl-field: --results %s is the input %s %s; refusing to overwrite it\n",
+                    o->results_path, k ? "--wheels" : "--policy", ins[k]);
+            return -1;
+        }
     return 0;
 }
 
@@ -297,6 +326,11 @@ static const char *outcome_name(int terminal, int goal)
  * simulator's observation every control period. */
 static int run_direct(const opts_t *o)
 {
+    struct sigaction sa; /* first: a signal at any time ends the run with its message */
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     dlink_policy_t pol;
     if (dlink_policy_load(&pol, o->policy_path) != 0)
         return 1;
@@ -305,18 +339,28 @@ static int run_direct(const opts_t *o)
     int max_steps = (int)ceil(o->trial_s / p.control_period);
     p.max_steps = max_steps + 10;
     ballpush_t *bp;
-    if (ballpush_create(&p, &bp) != RL_OK)
-        return 1;
-    FILE *res = o->results_path ? fopen(o->results_path, "w") : NULL;
-    if (o->results_path && !res) {
-        fprintf(stderr, "drl-field: cannot write %s: %s\n", o->results_path, strerror(errno));
+    if (ballpush_create(&p, &bp) != RL_OK) {
+        fprintf(stderr, "drl-field: cannot create the simulator\n");
+        dlink_policy_free(&pol);
         return 1;
     }
-    if (res)
+    /* The results appear whole at the end (a temporary file renamed over the path), so an
+     * interrupted or failed run leaves an existing file as it was. */
+    io_atomic_t resf;
+    FILE *res = NULL;
+    if (o->results_path) {
+        if (io_atomic_open(&resf, o->results_path) != 0) {
+            fprintf(stderr, "drl-field: cannot write %s: %s\n", o->results_path, strerror(errno));
+            ballpush_destroy(bp);
+            dlink_policy_free(&pol);
+            return 1;
+        }
+        res = resf.f;
         fprintf(res, "tag,trial,pose,outcome,goal,goal_y,t_s,steps\n");
+    }
     int ntrials = 0, ngoals = 0;
-    for (int pi = 0; pi < o->nposes; pi++) {
-        for (int k = 0; k < o->trials; k++) {
+    for (int pi = 0; pi < o->nposes && !stop_flag; pi++) {
+        for (int k = 0; k < o->trials && !stop_flag; k++) {
             int pose = o->poses[pi], trial = pi * o->trials + k;
             field_pose_t r;
             field_point_t b;
@@ -344,13 +388,22 @@ static int run_direct(const opts_t *o)
                         out.goal ? ballpush_last_goal_y(bp) : 0.0, n * p.control_period, n);
         }
     }
-    if (!o->quiet)
-        fprintf(stderr, "drl-field: %s (simulator only, %s): %d/%d goals\n", o->tag,
-                o->policy_path, ngoals, ntrials);
     int rc = 0;
-    if (res && io_close(res) != 0) {
-        fprintf(stderr, "drl-field: writing %s failed: %s\n", o->results_path, strerror(errno));
+    if (stop_flag) {
+        fprintf(stderr, "drl-field: %s (simulator only, %s): interrupted after %d trials "
+                "(%d goals)%s\n", o->tag, o->policy_path, ntrials, ngoals,
+                res ? "; no results written" : "");
+        if (res)
+            io_atomic_abort(&resf);
         rc = 1;
+    } else {
+        if (!o->quiet)
+            fprintf(stderr, "drl-field: %s (simulator only, %s): %d/%d goals\n", o->tag,
+                    o->policy_path, ngoals, ntrials);
+        if (res && io_atomic_commit(&resf) != 0) {
+            fprintf(stderr, "drl-field: writing %s failed: %s\n", o->results_path, strerror(errno));
+            rc = 1;
+        }
     }
     ballpush_destroy(bp);
     dlink_policy_free(&pol);

@@ -66,6 +66,9 @@ COMMANDS = {
     "drl-camera": ([BIN / "drl-camera"], ["--out", "--png", "--truth", "--lcm", "--script",
                                           "--frames", "--k1", "--shadow-at", "--mjpg-quality",
                                           "--front-bgr", "--help"]),
+    "drl-field": ([BIN / "drl-field"], ["--lcm", "--wheels", "--poses", "--trials", "--trial-s",
+                                        "--hide-s", "--fps", "--jpeg", "--seed", "--results",
+                                        "--max-wall-s", "--policy", "--quiet", "--help"]),
     "drl-hil": ([BIN / "drl-hil"], ["--drl", "--crl", "--out", "--poses", "--trials",
                                     "--trial-s", "--hide-s", "--seed", "--firmware", "--fw-elf",
                                     "--link-mode", "--units-per-mps", "--build", "--root",
@@ -412,3 +415,85 @@ def test_every_tool_is_covered_here():
     scripts |= set(tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"])
     scripts -= {"drl-sweep"}
     assert scripts <= set(COMMANDS), sorted(scripts - set(COMMANDS))
+
+
+# ---------------------------------------------------------------- drl-field
+
+FIELD_INTS = ["", "-1", "1.5", "5x", "1e400", "99999999999999999999999"]
+FIELD_REALS = ["", "nan", "inf", "-inf", "5x", "1e400"]
+
+
+@pytest.fixture(scope="module")
+def field_policy(tmp_path_factory):
+    pol = tmp_path_factory.mktemp("field") / "p.qtab"
+    r = run([BIN / "drl-polgen", "drl-ballpush", 3, pol])
+    assert r.returncode == 0, r.stderr
+    return pol
+
+
+@pytest.mark.parametrize("opt, value", [(o, v) for o in ("--trials", "--jpeg", "--seed")
+                                        for v in FIELD_INTS]
+                         + [(o, v) for o in ("--units-per-mps", "--trial-s", "--hide-s", "--fps",
+                                             "--max-wall-s") for v in FIELD_REALS + ["-1"]])
+def test_drl_field_numbers(opt, value, tmp_path):
+    """Every number of drl-field is parsed whole and range-checked before anything starts
+    (they were read with atoi/atof: "5x" ran as 5, "" as 0, --seed -1 as 2^64-1)."""
+    r = run([BIN / "drl-field", "--wheels", "/dev/null", opt, value], cwd=tmp_path, timeout=20)
+    assert r.returncode == 2, (opt, value, r.stderr)
+    assert opt in r.stderr and repr(value)[1:-1] in r.stderr, r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("poses", ["", "7", "0-", "-1", "3-1", "0,3-1", "0,,1", "0,", "a", "0-99",
+                                   "+1", "0,0,0,0,0,0,0,0"])
+def test_drl_field_poses_list(poses, field_policy, tmp_path):
+    r = run([BIN / "drl-field", "--policy", field_policy, "--poses", poses], cwd=tmp_path,
+            timeout=20)
+    assert r.returncode == 2 and "--poses" in r.stderr and "0..6" in r.stderr, r.stderr
+
+
+def test_drl_field_poses_list_accepted(field_policy, tmp_path):
+    out = tmp_path / "r.csv"
+    r = run([BIN / "drl-field", "--policy", field_policy, "--poses", "1-2,5", "--trials", 1,
+             "--trial-s", 1, "--quiet", "--results", out], cwd=tmp_path, timeout=60)
+    assert r.returncode == 0, r.stderr
+    rows = out.read_text().splitlines()[1:]
+    assert [row.split(",")[2] for row in rows] == ["1", "2", "5"]
+
+
+@pytest.mark.parametrize("opt, value", [("--lcm", "memq://"), ("--image-channel", "X"),
+                                        ("--pose-channel", "X"), ("--wheels", "/dev/null"),
+                                        ("--fps", "30"), ("--jpeg", "0"), ("--hide-s", "1"),
+                                        ("--max-wall-s", "5"), ("--units-per-mps", "500")])
+def test_drl_field_refuses_camera_options_with_policy(opt, value, field_policy, tmp_path):
+    """--policy runs the trials in process: the camera run's options would be ignored."""
+    r = run([BIN / "drl-field", "--policy", field_policy, opt, value], cwd=tmp_path, timeout=20)
+    assert r.returncode == 2, r.stderr
+    assert f"{opt} does not apply with --policy" in r.stderr
+
+
+def test_drl_field_results_onto_the_policy(field_policy, tmp_path):
+    pol = tmp_path / "p.qtab"
+    pol.write_bytes(field_policy.read_bytes())
+    r = run([BIN / "drl-field", "--policy", pol, "--results", tmp_path / "." / "p.qtab"],
+            cwd=tmp_path, timeout=20)
+    assert r.returncode == 2 and "is the input --policy" in r.stderr, r.stderr
+    assert pol.read_bytes() == field_policy.read_bytes()
+
+
+def test_drl_field_interrupted_keeps_old_results(field_policy, tmp_path):
+    """SIGINT in a --policy run: exit 1, said, and an existing results file kept as it was
+    (written whole at the end, not line by line over the old one)."""
+    import signal
+    import subprocess
+    import time
+    out = tmp_path / "r.csv"
+    out.write_text("old results\n")
+    p = subprocess.Popen([str(BIN / "drl-field"), "--policy", str(field_policy), "--trials",
+                          "1000000", "--results", str(out)], stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    err = p.communicate(timeout=20)[1]
+    assert p.returncode == 1 and "interrupted after" in err and "no results written" in err, err
+    assert out.read_text() == "old results\n"
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["r.csv"]
