@@ -68,3 +68,54 @@ def test_atomic_outputs_keep_the_usual_file_mode(tmp_path):
         assert kept.read_text() == "new" and kept.stat().st_mode & 0o777 == 0o750
     finally:
         os.umask(old)
+
+
+# ---------------------------------------------------------------- C programs' input files
+
+def _polgen(tmp_path):
+    from conftest import BIN
+    q = tmp_path / "p.qtab"
+    r = run([BIN / "drl-polgen", "drl-ballpush", 5, q])
+    assert r.returncode == 0, r.stderr
+    return BIN, q
+
+
+def test_export_names_why_its_input_cannot_be_read(tmp_path):
+    """A missing input and a folder were both 'input/output error'."""
+    BIN, _ = _polgen(tmp_path)
+    (tmp_path / "d.qtab").mkdir()
+    for args, why in [([tmp_path / "missing.qtab", tmp_path / "o.pol"], "No such file or directory"),
+                      ([tmp_path / "d.qtab", tmp_path / "o.pol"], "Is a directory"),
+                      (["--c-source", tmp_path / "o.c", tmp_path / "missing.pol"],
+                       "No such file or directory")]:
+        r = run([BIN / "drl-export", *args])
+        assert r.returncode == 1, r.stderr
+        assert "input/output error" not in r.stderr and why in r.stderr, r.stderr
+        assert str(args[-1] if args[0] == "--c-source" else args[0]) in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d.qtab", "p.qtab"]
+
+
+def test_policy_loader_says_what_is_wrong_in_words(tmp_path):
+    """drl-field (and drl-link) named a damaged policy by a status number ('status -5'), under
+    drl-link's name even in drl-field."""
+    BIN, q = _polgen(tmp_path)
+    data = bytearray(q.read_bytes())
+    cut = tmp_path / "cut.qtab"
+    cut.write_bytes(data[:len(data) // 2])
+    data[len(data) // 2] ^= 0x10
+    flipped = tmp_path / "flipped.qtab"
+    flipped.write_bytes(data)
+    pol = tmp_path / "p.pol"
+    assert run([BIN / "drl-export", "--grid", 2, q, pol]).returncode == 0
+    pdata = bytearray(pol.read_bytes())
+    pdata[len(pdata) // 2] ^= 0x01
+    badpol = tmp_path / "bad.pol"
+    badpol.write_bytes(pdata)
+    for f, why in [(cut, "file truncated"), (flipped, "checksum mismatch"), (badpol, "CRC-32 mismatch")]:
+        r = run([BIN / "drl-field", "--policy", f, "--trials", 1, "--quiet"])
+        assert r.returncode == 1, r.stderr
+        assert r.stderr.startswith(f"drl-field: {f}: bad ") and why in r.stderr, r.stderr
+        assert "status -" not in r.stderr
+    r = run([BIN / "drl-link", "--port", tmp_path / "none", "--mode", "host", "--lcm", "memq://",
+             "--max-seconds", 0.1, "--policy", flipped])
+    assert r.returncode != 0 and f"drl-link: {flipped}: bad .qtab file: checksum mismatch" in r.stderr

@@ -4,6 +4,7 @@
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -128,7 +129,13 @@ int main(int argc, char **argv)
         /* A .pol input: nothing to quantise, only checked and written out (make flash-isp). */
         uint8_t *raw;
         size_t rawlen;
-        if (polx_read_file(in, &raw, &rawlen) == RL_OK && rawlen >= 4 && !memcmp(raw, "DPOL", 4)) {
+        int rs = polx_read_file(in, &raw, &rawlen);
+        if (rs != RL_OK) { /* a missing file, a folder, no permission: say which */
+            fprintf(stderr, "drl-export: cannot read %s: %s\n", in,
+                    rs == RL_ERR_NOMEM ? "out of memory" : strerror(errno));
+            return 1;
+        }
+        if (rawlen >= 4 && !memcmp(raw, "DPOL", 4)) {
             free(raw);
             if (outp) {
                 fprintf(stderr, "drl-export: %s is already a fixed-point policy (.pol): "

@@ -1,6 +1,7 @@
+#define _GNU_SOURCE /* program_invocation_short_name */
 #include "link/policy.h"
 
-#include <errno.h>
+#include <errno.h> /* program_invocation_short_name (GNU) */
 
 #include <math.h>
 #include <stdio.h>
@@ -9,15 +10,29 @@
 
 #include "cli/io.h"
 #include "sim/ballpush_preset.h"
+#include "sim/status.h"
+
+/* Messages name the program that loads the policy (drl-link, drl-field). */
+#define ME program_invocation_short_name
+
+static const char *qeval_status_text(int st)
+{
+    switch (st) {
+    case QEVAL_ERR_FORMAT: return "bad magic, version, sizes or offsets";
+    case QEVAL_ERR_CRC: return "CRC-32 mismatch (file corrupt)";
+    case QEVAL_ERR_LIMIT: return "a count over the evaluator's limits";
+    default: return "refused by the evaluator";
+    }
+}
 
 static int check_shape(dlink_policy_t *p, const char *path)
 {
     if (strcmp(p->problem, "ballpush") != 0 || p->ndims != BALLPUSH_NSTATE ||
         p->ncmd != BALLPUSH_NCMD || p->nagents < 1 || p->nagents > DLINK_MAX_AGENTS) {
         fprintf(stderr,
-                "drl-link: %s: not a ball-pushing policy (problem \"%s\", %d dims, %d command "
+                "%s: %s: not a ball-pushing policy (problem \"%s\", %d dims, %d command "
                 "components, %d agents; need \"ballpush\", 4, 2, 1..4)\n",
-                path, p->problem, p->ndims, p->ncmd, p->nagents);
+                ME, path, p->problem, p->ndims, p->ncmd, p->nagents);
         return DLINK_ERR_POLICY;
     }
     return DLINK_OK;
@@ -29,14 +44,14 @@ int dlink_policy_load(dlink_policy_t *p, const char *path)
     uint8_t *buf;
     size_t len;
     if (io_read_file(path, 0, &buf, &len) != 0) {
-        fprintf(stderr, "drl-link: cannot read policy %s: %s\n", path, strerror(errno));
+        fprintf(stderr, "%s: cannot read policy %s: %s\n", ME, path, strerror(errno));
         return DLINK_ERR_POLICY;
     }
     if (len >= 8 && memcmp(buf, QTAB_MAGIC, 8) == 0) {
         free(buf);
         int st = qtab_load(path, &p->q);
         if (st != 0) {
-            fprintf(stderr, "drl-link: %s: bad .qtab file (status %d)\n", path, st);
+            fprintf(stderr, "%s: %s: bad .qtab file: %s\n", ME, path, rl_status_str(st));
             return DLINK_ERR_POLICY;
         }
         p->kind = DLINK_POLICY_QTAB;
@@ -48,7 +63,7 @@ int dlink_policy_load(dlink_policy_t *p, const char *path)
     } else if (len >= 4 && buf[0] == 'D' && buf[1] == 'P' && buf[2] == 'O' && buf[3] == 'L') {
         int st = qeval_open(&p->qp, FW_ADDR_OF(buf), (uint32_t)len);
         if (st != QEVAL_OK) {
-            fprintf(stderr, "drl-link: %s: bad .pol file (qeval status %d)\n", path, st);
+            fprintf(stderr, "%s: %s: bad .pol file: %s\n", ME, path, qeval_status_text(st));
             free(buf);
             return DLINK_ERR_POLICY;
         }
@@ -62,7 +77,7 @@ int dlink_policy_load(dlink_policy_t *p, const char *path)
         p->ncmd = p->qp.ncmd;
     } else {
         free(buf);
-        fprintf(stderr, "drl-link: %s: neither a .qtab nor a .pol file (bad magic)\n", path);
+        fprintf(stderr, "%s: %s: neither a .qtab nor a .pol file (bad magic)\n", ME, path);
         return DLINK_ERR_POLICY;
     }
     if (check_shape(p, path) != DLINK_OK) {
