@@ -49,7 +49,9 @@ def check_lcm_log(path: str) -> None:
     """Raises LogError unless path exists and starts like an LCM log."""
     p = Path(path)
     if not p.is_file():
-        raise LogError(f"{path}: no such file")
+        raise LogError(f"{path}: " + ("a folder, not an LCM log" if p.is_dir() else
+                                      "no such file" if not p.exists() else
+                                      "not a regular file (an LCM log is one)"))
     with open(p, "rb") as f:
         head = f.read(4)
     if head != LCM_SYNC:
@@ -583,6 +585,8 @@ def summarise(path: str) -> str:
             v = evals.setdefault((m.problem, m.scheme, m.run), [0, 0])
             v[0] += 1
             v[1] += m.goal != 0
+    if first is None:  # the sync word and then nothing whole: nothing to summarise
+        raise LogError(f"{path}: holds no whole event (cut or damaged before its first one)")
     size = Path(path).stat().st_size
     lines = [f"{path}: {size / 1e6:.2f} MB, {sum(c[1] for c in channels.values())} messages"]
     if first is not None:

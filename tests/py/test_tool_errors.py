@@ -119,3 +119,38 @@ def test_policy_loader_says_what_is_wrong_in_words(tmp_path):
     r = run([BIN / "drl-link", "--port", tmp_path / "none", "--mode", "host", "--lcm", "memq://",
              "--max-seconds", 0.1, "--policy", flipped])
     assert r.returncode != 0 and f"drl-link: {flipped}: bad .qtab file: checksum mismatch" in r.stderr
+
+
+# ---------------------------------------------------------------- Python tools' input files
+
+def test_a_folder_given_as_a_log_is_called_a_folder(tmp_path):
+    d = tmp_path / "run.lcmlog"
+    d.mkdir()
+    r = run([sys.executable, tool("drl-logs"), "summary", d])
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert f"{d}: a folder, not an LCM log" in r.stderr, r.stderr
+
+
+def test_logs_summary_of_a_log_without_a_whole_event(tmp_path):
+    """The sync word and a few bytes: a summary of nothing was printed with exit 0."""
+    log = tmp_path / "cut.lcmlog"
+    log.write_bytes(b"\xed\xa1\xda\x01\x00\x00\x00")
+    r = run([sys.executable, tool("drl-logs"), "summary", log])
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    assert "holds no whole event" in r.stderr and str(log) in r.stderr
+    assert r.stdout == ""
+
+
+def test_avr_profile_states_that_are_not_text(tmp_path):
+    from conftest import BIN
+    q, pol = tmp_path / "p.qtab", tmp_path / "p.pol"
+    assert run([BIN / "drl-polgen", "drl-ballpush", 5, q]).returncode == 0
+    assert run([BIN / "drl-export", "--grid", 2, q, pol]).returncode == 0
+    png = tmp_path / "states.png"
+    png.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe\x00")
+    r = run([sys.executable, tool("drl-avr-profile"), "-n", 3, pol, png])
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    assert f"{png}: not a text file" in r.stderr
+    r = run([sys.executable, tool("drl-avr-profile"), "-n", 3, pol, tmp_path])
+    assert r.returncode == 1 and f"{tmp_path}: Is a directory" in r.stderr, r.stderr
+    assert "[Errno" not in r.stderr

@@ -37,7 +37,12 @@ class ProfileError(Exception):
 
 def read_states(path, ndims, n):
     rows = []
-    for k, line in enumerate(Path(path).read_text().splitlines(), 1):
+    try:
+        text = Path(path).read_text()
+    except UnicodeDecodeError:
+        raise ProfileError(f"{path}: not a text file of states (one state a line, drl-states)") \
+            from None
+    for k, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         vals = line.split()
@@ -89,8 +94,12 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         return run(args)
-    except (ProfileError, OSError) as ex:
+    except ProfileError as ex:
         print(f"drl-avr-profile: {ex}", file=sys.stderr)
+        return 1
+    except OSError as ex:
+        where = f"{ex.filename}: " if ex.filename else ""
+        print(f"drl-avr-profile: {where}{ex.strerror or ex}", file=sys.stderr)
         return 1
 
 
