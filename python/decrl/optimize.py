@@ -41,7 +41,6 @@ from __future__ import annotations
 import json
 import sys
 import time
-import tomllib
 from pathlib import Path
 
 from decrl.tools import sweep as sw
@@ -54,12 +53,7 @@ STUDY = "drl-sweep-optimize"
 
 def load_spec(path):
     """The spec as a dict; SpecError naming the key for anything that cannot run."""
-    try:
-        spec = tomllib.loads(Path(path).read_text())
-    except OSError as ex:
-        raise sw.SpecError(f"{path}: {ex.strerror}") from ex
-    except tomllib.TOMLDecodeError as ex:
-        raise sw.SpecError(f"{path}: not valid TOML ({ex})") from ex
+    spec = sw.read_toml(path)
     if not (sw.bin_dir() / "drl-train").exists():
         raise sw.SpecError(f"{sw.bin_dir() / 'drl-train'} missing: build first (make)")
     sw._unknown(spec, {"optimize", "param"}, "spec")
@@ -494,10 +488,7 @@ def cmd_final(args):
     trained again on --final-seeds, never the search's; DIR/final.csv and DIR/final.json
     (with the search's cost and the re-evaluation's)."""
     import csv
-    try:
-        text = tomllib.loads(Path(args.spec).read_text())
-    except (OSError, tomllib.TOMLDecodeError) as ex:
-        raise sw.SpecError(f"{args.spec}: cannot read ({ex})") from ex
+    text = sw.read_toml(args.spec)
     out = Path(args.out)
     if "optimize" in text:
         spec, table = load_spec(args.spec), out / "results.csv"

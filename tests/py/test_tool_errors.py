@@ -3,6 +3,8 @@ non-zero exit, never a traceback, and leaves an existing output as it was."""
 import subprocess
 import sys
 
+import pytest
+
 from conftest import run, tool
 
 PLOT, SWEEP = tool("drl-plot"), tool("drl-sweep")
@@ -154,3 +156,20 @@ def test_avr_profile_states_that_are_not_text(tmp_path):
     r = run([sys.executable, tool("drl-avr-profile"), "-n", 3, pol, tmp_path])
     assert r.returncode == 1 and f"{tmp_path}: Is a directory" in r.stderr, r.stderr
     assert "[Errno" not in r.stderr
+
+
+@pytest.mark.parametrize("sub", ["run", "hillclimb", "optimize", "final"])
+@pytest.mark.parametrize("content, why", [(b"\x89PNG\r\n\x1a\n\xff\xfe", "not a text file"),
+                                          (b"[sweep\nproblem=", "not valid TOML")])
+@pytest.mark.parametrize("how", ["script", "module"])
+def test_every_sweep_command_refuses_a_spec_it_cannot_read(sub, content, why, how, tmp_path):
+    """optimize and final read the spec themselves: a binary file was a UnicodeDecodeError
+    traceback; run as `python -m decrl.tools.sweep` their SpecError escaped main (another copy
+    of the class); and the file was named twice."""
+    spec = tmp_path / "spec.toml"
+    spec.write_bytes(content)
+    cmd = [sys.executable, SWEEP] if how == "script" else [sys.executable, "-m", "decrl.tools.sweep"]
+    r = run([*cmd, sub, spec, "--out", tmp_path / "o"])
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr.strip() == f"drl-sweep: {spec}: " + r.stderr.strip().split(": ", 2)[2]
+    assert why in r.stderr and r.stderr.count(str(spec)) == 1, r.stderr

@@ -123,16 +123,21 @@ def fmt_value(v):
     return str(v)
 
 
-def load_spec(path, mode):
+def read_toml(path):
+    """The spec file as a dict, or SpecError saying why not (main names the file)."""
     try:
-        spec = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        return tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except OSError as ex:
-        raise SpecError(f"{path}: {ex.strerror}") from ex
+        raise SpecError(ex.strerror) from ex
     except UnicodeDecodeError as ex:
-        raise SpecError(f"{path}: not a text file (byte {ex.start} is not UTF-8); "
+        raise SpecError(f"not a text file (byte {ex.start} is not UTF-8); "
                         "a spec is a TOML file") from ex
     except tomllib.TOMLDecodeError as ex:
-        raise SpecError(f"{path}: not valid TOML ({ex})") from ex
+        raise SpecError(f"not valid TOML ({ex})") from ex
+
+
+def load_spec(path, mode):
+    spec = read_toml(path)
     if not (bin_dir() / "drl-train").exists():
         raise SpecError(f"{bin_dir() / 'drl-train'} missing: build first (make)")
     if mode == "run":
@@ -904,4 +909,7 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Through the package's module, not this __main__ copy: decrl.optimize raises the
+    # package module's SpecError, which main must be the one to catch.
+    from decrl.tools.sweep import main as package_main
+    sys.exit(package_main())
