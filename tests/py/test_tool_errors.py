@@ -173,3 +173,17 @@ def test_every_sweep_command_refuses_a_spec_it_cannot_read(sub, content, why, ho
     assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
     assert r.stderr.strip() == f"drl-sweep: {spec}: " + r.stderr.strip().split(": ", 2)[2]
     assert why in r.stderr and r.stderr.count(str(spec)) == 1, r.stderr
+
+
+def test_export_says_why_an_output_cannot_be_written(tmp_path):
+    """--c-source of a .pol that cannot be written ended with exit 1 and no word."""
+    BIN, q = _polgen(tmp_path)
+    pol = tmp_path / "p.pol"
+    assert run([BIN / "drl-export", "--grid", 2, q, pol]).returncode == 0
+    d = tmp_path / "d.c"
+    d.mkdir()
+    for args in (["--c-source", d, pol], ["--grid", 2, "--c-source", d, q, tmp_path / "o.pol"],
+                 ["--grid", 2, q, d]):
+        r = run([BIN / "drl-export", *args])
+        assert r.returncode == 1, r.stderr
+        assert f"drl-export: cannot write {d}: Is a directory" in r.stderr, r.stderr

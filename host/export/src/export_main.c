@@ -159,9 +159,10 @@ int main(int argc, char **argv)
                 fprintf(stderr, "drl-export: %s: not a valid policy (%s)\n", in,
                         qs == QEVAL_ERR_CRC ? "CRC-32 mismatch" :
                         qs == QEVAL_ERR_LIMIT ? "a count over the evaluator's limits" : "format");
-            else if ((csrc && polx_write_c(csrc, raw, rawlen)) ||
-                     (outp && polx_write_file(outp, raw, rawlen)))
+            else if (csrc && polx_write_c(csrc, raw, rawlen)) {
+                fprintf(stderr, "drl-export: cannot write %s: %s\n", csrc, strerror(errno));
                 bad = 1;
+            }
             free(raw);
             return bad;
         }
@@ -296,11 +297,11 @@ int main(int argc, char **argv)
         report("states", &q, &r);
     }
     if (outp && polx_write_file(outp, pol, len)) {
-        fprintf(stderr, "drl-export: cannot write %s\n", outp);
+        fprintf(stderr, "drl-export: cannot write %s: %s\n", outp, strerror(errno));
         rc = 1;
     }
     if (csrc && polx_write_c(csrc, pol, len)) {
-        fprintf(stderr, "drl-export: cannot write %s\n", csrc);
+        fprintf(stderr, "drl-export: cannot write %s: %s\n", csrc, strerror(errno));
         rc = 1;
     }
     free(pol);
