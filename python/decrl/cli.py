@@ -119,7 +119,10 @@ def atomic(path, mode="w", **kw):
     path = Path(path)
     if path.is_dir():
         raise IsADirectoryError(21, "is a directory, not a file", str(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    except OSError as ex:  # a read-only or missing folder: name the file asked for
+        raise _named(ex, path) from None
     try:
         # mkstemp's file is 0600: give it the mode the file has, or a new file's (umask)
         try:
@@ -131,12 +134,20 @@ def atomic(path, mode="w", **kw):
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as ex:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(ex, OSError) and ex.filename in (None, tmp):
+            # a write, flush or sync of the temporary file (a full disk, a size limit)
+            raise _named(ex, path) from None
         raise
+
+
+def _named(ex, path):
+    """The same operating-system error, naming path (not a temporary file, or no file)."""
+    return type(ex)(ex.errno, ex.strerror or str(ex), str(path)) if ex.errno else ex
 
 
 def write_text(path, text):
@@ -145,18 +156,29 @@ def write_text(path, text):
         f.write(text)
 
 
+class FigureFormatError(ValueError):
+    """A figure's file name whose suffix is not a format matplotlib writes (command: exit 2)."""
+
+
 def savefig(fig, path, **kw):
-    """A matplotlib figure saved atomically, in the format its suffix names."""
+    """A matplotlib figure saved atomically, in the format its suffix names (none: PNG); a
+    suffix matplotlib cannot write is FigureFormatError, before any file is made."""
     path = Path(path)
+    fmt = path.suffix.lstrip(".").lower() or "png"
+    formats = fig.canvas.get_supported_filetypes()
+    if fmt not in formats:
+        raise FigureFormatError(f"{path}: '.{fmt}' is not a figure format (give a file name "
+                                f"ending in one of: {', '.join('.' + k for k in sorted(formats))})")
     with atomic(path, "wb") as f:
-        fig.savefig(f, format=path.suffix.lstrip(".") or "png", **kw)
+        fig.savefig(f, format=fmt, **kw)
 
 
 def command(prog: str):
     """Decorates a tool's main(argv): an operating-system error (a file that cannot be read
     or written, a full disk, a size limit: Python ignores SIGXFSZ, so it is EFBIG here) ends
     the tool with one line naming the file and exit 1, Ctrl-C with exit 130, a closed pipe on
-    stdout quietly; never a traceback."""
+    stdout quietly, a figure named with a suffix that is no format with exit 2; never a
+    traceback."""
     def wrap(main):
         @functools.wraps(main)
         def run(argv=None):
@@ -165,6 +187,9 @@ def command(prog: str):
             except KeyboardInterrupt:
                 print(f"{prog}: interrupted", file=sys.stderr)
                 return 130
+            except FigureFormatError as ex:
+                print(f"{prog}: {ex}", file=sys.stderr)
+                return 2
             except BrokenPipeError:
                 try:  # the reader went away: say nothing more on stdout
                     sys.stdout = open(os.devnull, "w")

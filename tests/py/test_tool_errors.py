@@ -187,3 +187,53 @@ def test_export_says_why_an_output_cannot_be_written(tmp_path):
         r = run([BIN / "drl-export", *args])
         assert r.returncode == 1, r.stderr
         assert f"drl-export: cannot write {d}: Is a directory" in r.stderr, r.stderr
+
+
+def test_a_figure_name_that_is_no_format_is_a_usage_error(small_logs, tmp_path):
+    """--png fig.txt was matplotlib's ValueError traceback after all the work."""
+    r = run([sys.executable, PLOT, *small_logs, "--png", tmp_path / "fig.txt"])
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert f"{tmp_path / 'fig.txt'}: '.txt' is not a figure format" in r.stderr
+    assert ".png" in r.stderr and list(tmp_path.iterdir()) == []
+
+
+def test_a_failed_atomic_write_names_the_file_asked_for(small_logs, tmp_path):
+    """Past a size limit the error named no file ('File too large'); the file asked for is
+    named, not the temporary one."""
+    table = tmp_path / "t.md"
+    r = limited([sys.executable, PLOT, *small_logs, "--png", tmp_path / "fig.png",
+                 "--table", table], 4)
+    assert r.returncode == 1, r.stderr
+    assert r.stderr.startswith(f"drl-plot: {tmp_path / 'fig.png'}: "), r.stderr
+    assert ".tmp" not in r.stderr
+    from decrl import cli
+    ro = tmp_path / "missing-folder" / "x.md"
+    with pytest.raises(FileNotFoundError) as e:
+        cli.write_text(ro, "x")
+    assert e.value.filename == str(ro)
+
+
+@pytest.fixture(scope="module")
+def ballpush_eval_log(tmp_path_factory):
+    from conftest import BIN
+    d = tmp_path_factory.mktemp("bpeval")
+    assert run([BIN / "drl-polgen", "drl-ballpush", 2, d / "p.qtab"]).returncode == 0
+    r = run([BIN / "drl-eval", "--problem", "ballpush", "--episodes", 2, "--quiet", "--log",
+             d / "e.lcmlog", d / "p.qtab"])
+    assert r.returncode == 0, r.stderr
+    return d / "e.lcmlog"
+
+
+def test_trajectories_figure_is_written_whole(ballpush_eval_log, tmp_path):
+    """drl-trajectories saved with matplotlib directly: past a size limit the old figure was
+    cut; a name with no figure format was a traceback."""
+    png = tmp_path / "t.png"
+    png.write_bytes(b"the old figure")
+    r = limited([sys.executable, tool("drl-trajectories"), "--png", png, ballpush_eval_log], 4)
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    assert f"{png}: " in r.stderr and "too large" in r.stderr.lower()
+    assert png.read_bytes() == b"the old figure"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.png"]
+    r = run([sys.executable, tool("drl-trajectories"), "--png", tmp_path / "t.qtab",
+             ballpush_eval_log])
+    assert r.returncode == 2 and "'.qtab' is not a figure format" in r.stderr, r.stderr

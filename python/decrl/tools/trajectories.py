@@ -90,9 +90,8 @@ def main(argv=None):
                           label="ball's end: miss")]
         ax.legend(handles=handles, loc="lower left", fontsize=7)
     fig.tight_layout()
-    Path(args.png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(args.png, dpi=200)
-    fig.savefig(str(Path(args.png).with_suffix(".pdf")))
+    drl_cli.savefig(fig, args.png, dpi=200)
+    drl_cli.savefig(fig, Path(args.png).with_suffix(".pdf"))
     plt.close(fig)
     return 0
 
