@@ -237,3 +237,29 @@ def test_trajectories_figure_is_written_whole(ballpush_eval_log, tmp_path):
     r = run([sys.executable, tool("drl-trajectories"), "--png", tmp_path / "t.qtab",
              ballpush_eval_log])
     assert r.returncode == 2 and "'.qtab' is not a figure format" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("value, ok", [("", False), ("0.0001", False), ("1e7", False),
+                                       (" 5", False), ("0.001", True), ("100000", True)])
+def test_sweep_checks_the_progress_period_as_drl_train_does(value, ok, tmp_path):
+    """drl-sweep took '' and 0.0001 (then every drl-train it started refused them, reported as
+    an error of sweep.schemes) and refused 1e5, which drl-train takes."""
+    import os
+    from decrl.tools import sweep
+    from conftest import BIN
+    old = os.environ.get("DRL_PROGRESS_S")
+    os.environ["DRL_PROGRESS_S"] = value
+    try:
+        if ok:
+            assert sweep.progress_interval() == float(value)
+        else:
+            with pytest.raises(RuntimeError, match="DRL_PROGRESS_S="):
+                sweep.progress_interval()
+        r = run([BIN / "drl-train", "--problem", "mcar3d", "--scheme", "drl", "--runs", 1,
+                 "--episodes", 1, "--log", tmp_path / "l.lcmlog"])  # the C programs' verdict
+        assert (r.returncode == 0) == ok, r.stderr
+    finally:
+        if old is None:
+            del os.environ["DRL_PROGRESS_S"]
+        else:
+            os.environ["DRL_PROGRESS_S"] = old

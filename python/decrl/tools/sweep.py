@@ -332,16 +332,19 @@ def clock(sec):
 
 
 def progress_interval():
-    """DRL_PROGRESS_S, checked as the C programs check it: seconds in (0, 86400]."""
-    v = os.environ.get("DRL_PROGRESS_S", "")
-    if v == "":
+    """DRL_PROGRESS_S, checked as the C programs check it (cli_progress_init): seconds in
+    [0.001, 1e6]; set but empty is no number either. A value they would refuse would only
+    fail every drl-train this sweep starts."""
+    v = os.environ.get("DRL_PROGRESS_S")
+    if v is None:
         return 10.0
     try:
-        x = float(v)
+        x = float(v) if v.strip() == v else float("nan")
     except ValueError:
         x = float("nan")
-    if not 0 < x <= 86400:
-        raise RuntimeError(f"DRL_PROGRESS_S={v!r}: wants seconds in (0, 86400]")
+    if not 1e-3 <= x <= 1e6:
+        raise RuntimeError(f"DRL_PROGRESS_S={v!r}: wants seconds in [0.001, 1e6], as drl-train "
+                           "does (unset for the default, 10)")
     return x
 
 
