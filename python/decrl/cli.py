@@ -156,8 +156,36 @@ def write_text(path, text):
         f.write(text)
 
 
-class FigureFormatError(ValueError):
-    """A figure's file name whose suffix is not a format matplotlib writes (command: exit 2)."""
+class UsageError(ValueError):
+    """A command line that cannot be carried out as given (command: the message, exit 2)."""
+
+
+class FigureFormatError(UsageError):
+    """A figure's file name whose suffix is not a format matplotlib writes."""
+
+
+def _same(a: Path, b: Path) -> bool:
+    try:
+        return a.exists() and b.exists() and os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def refuse_inputs_as_outputs(outputs, inputs):
+    """UsageError if an output file is one of the inputs (it would be replaced by what is
+    made from it). outputs: {option: path or None}; inputs: paths, where a folder stands for
+    the experiment files in it that the tools read (train.lcmlog, manifest.json)."""
+    files = []
+    for i in inputs:
+        i = Path(i)
+        files += [i / "train.lcmlog", i / "manifest.json"] if i.is_dir() else [i]
+    for opt, out in outputs.items():
+        if out is None:
+            continue
+        for f in files:
+            if _same(Path(out), f):
+                raise UsageError(f"{opt} {out} is the input {f}: refused (it would be "
+                                 "overwritten)")
 
 
 def savefig(fig, path, **kw):
@@ -177,8 +205,8 @@ def command(prog: str):
     """Decorates a tool's main(argv): an operating-system error (a file that cannot be read
     or written, a full disk, a size limit: Python ignores SIGXFSZ, so it is EFBIG here) ends
     the tool with one line naming the file and exit 1, Ctrl-C with exit 130, a closed pipe on
-    stdout quietly, a figure named with a suffix that is no format with exit 2; never a
-    traceback."""
+    stdout quietly, a UsageError (a figure named with a suffix that is no format, an output
+    that is an input) with exit 2; never a traceback."""
     def wrap(main):
         @functools.wraps(main)
         def run(argv=None):
@@ -187,7 +215,7 @@ def command(prog: str):
             except KeyboardInterrupt:
                 print(f"{prog}: interrupted", file=sys.stderr)
                 return 130
-            except FigureFormatError as ex:
+            except UsageError as ex:
                 print(f"{prog}: {ex}", file=sys.stderr)
                 return 2
             except BrokenPipeError:

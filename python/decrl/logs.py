@@ -676,6 +676,9 @@ def main(argv=None) -> int:
                     help="the run table's file (default: OUT's name with -runs)")
     ex.set_defaults(func=cmd_export)
     args = ap.parse_args(argv)
+    if args.func is cmd_export:
+        drl_cli.refuse_inputs_as_outputs({"--csv": args.csv, "--parquet": args.parquet,
+                                          "--runs-out": args.runs_out}, args.inputs)
     return args.func(args)
 
 

@@ -263,3 +263,29 @@ def test_sweep_checks_the_progress_period_as_drl_train_does(value, ok, tmp_path)
             del os.environ["DRL_PROGRESS_S"]
         else:
             os.environ["DRL_PROGRESS_S"] = old
+
+
+def test_outputs_that_are_an_input_are_refused(small_logs, ballpush_eval_log, tmp_path):
+    """drl-plot --table, drl-logs export --csv, drl-states -o and drl-trajectories --png
+    replaced the very log they read (its data gone, exit 0)."""
+    from conftest import BIN
+    exp = tmp_path / "exp"
+    r = run([BIN / "drl-train", "--problem", "mcar3d", "--scheme", "drl", "--runs", 1,
+             "--episodes", 2, "--quiet", "--out", exp])
+    assert r.returncode == 0, r.stderr
+    log = tmp_path / "t.lcmlog"
+    log.write_bytes(small_logs[0].read_bytes())
+    ev = tmp_path / "e.lcmlog"
+    ev.write_bytes(ballpush_eval_log.read_bytes())
+    kept = {p: p.read_bytes() for p in (log, ev, exp / "train.lcmlog")}
+    for cmd, opt, out in [
+            ([tool("drl-plot"), exp, "--table"], "--table", exp / "train.lcmlog"),
+            ([tool("drl-plot"), log, "--png"], "--png", log),
+            ([tool("drl-logs"), "export", log, "--csv"], "--csv", tmp_path / "." / "t.lcmlog"),
+            ([tool("drl-states"), ev, "-o"], "--out", ev),
+            ([tool("drl-trajectories"), ev, "--png"], "--png", ev)]:
+        r = run([sys.executable, *cmd, out])
+        assert r.returncode == 2 and "Traceback" not in r.stderr, (cmd, r.stderr)
+        assert f"{opt} {out} is the input" in r.stderr, r.stderr
+    for p, data in kept.items():
+        assert p.read_bytes() == data

@@ -411,6 +411,11 @@ def main(argv=None):
                     help="drl-eval logs (greedy evaluations) for the final-performance column")
     ap.add_argument("--print", action="store_true", help="also print the table")
     args = ap.parse_args(argv)
+    pdf = lambda png: str(Path(png).with_suffix(".pdf")) if png else None  # noqa: E731
+    drl_cli.refuse_inputs_as_outputs(
+        {"--png": args.png, "--png (its PDF)": pdf(args.png), "--table": args.table,
+         "--profile": args.profile, "--profile (its PDF)": pdf(args.profile)},
+        [*args.logs, *(args.eval or [])])
     if not args.png and not args.table and not args.profile:
         ap.error("nothing to do: give --png, --table and/or --profile")
     try:

@@ -53,6 +53,7 @@ def main(argv=None):
     ap.add_argument("--policy", type=drl_cli.int_in(-1), default=None,
                     help="only drl-eval's policy K (-1: the random baseline)")
     args = ap.parse_args(argv)
+    drl_cli.refuse_inputs_as_outputs({"--out": args.out}, args.logs)
     try:
         per_log = [decision_states(p, args.policy) for p in args.logs]
     except LogError as ex:

@@ -38,6 +38,8 @@ def main(argv=None):
                     "+LENGTH/2 (default: sim/field.h's, 1.5 x 1; the ball-pushing preset "
                     "'authors' has 0.8 x 0.8)")
     args = ap.parse_args(argv)
+    drl_cli.refuse_inputs_as_outputs(
+        {"--png": args.png, "--png (its PDF)": str(Path(args.png).with_suffix(".pdf"))}, args.logs)
     try:
         per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
         for p, eps in zip(args.logs, per_log):
