@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -402,6 +403,25 @@ int main(int argc, char **argv)
     if (out_video.empty() && !use_lcm && png.empty() && truth.empty()) {
         std::fprintf(stderr, "drl-camera: no output: give --out, --lcm, --png or --truth\n");
         return 2;
+    }
+    {
+        /* Two outputs in one file: the later would replace the earlier without a word. */
+        const std::string *outs[] = {&out_video, &png, &truth};
+        const char *names[] = {"--out", "--png", "--truth"};
+        auto same_path = [](const std::string &x, const std::string &y) {
+            std::error_code e1, e2; /* also for files not made yet: x.png and ./x.png */
+            namespace fs = std::filesystem;
+            auto cx = fs::weakly_canonical(fs::absolute(x), e1);
+            auto cy = fs::weakly_canonical(fs::absolute(y), e2);
+            return x == y || io_same_file(x.c_str(), y.c_str()) || (!e1 && !e2 && cx == cy);
+        };
+        for (int a = 0; a < 3; a++)
+            for (int b = a + 1; b < 3; b++)
+                if (!outs[a]->empty() && !outs[b]->empty() && same_path(*outs[a], *outs[b])) {
+                    std::fprintf(stderr, "drl-camera: %s and %s are the same file %s: give each "
+                                 "output its own\n", names[a], names[b], outs[b]->c_str());
+                    return 2;
+                }
     }
     static const char *const CODECS[] = {"mjpg", "ffv1", nullptr};
     static const char *const SCRIPTS[] = {"drive", "random", "empty", "still", nullptr};

@@ -497,3 +497,13 @@ def test_drl_field_interrupted_keeps_old_results(field_policy, tmp_path):
     assert p.returncode == 1 and "interrupted after" in err and "no results written" in err, err
     assert out.read_text() == "old results\n"
     assert sorted(x.name for x in tmp_path.iterdir()) == ["r.csv"]
+
+
+@pytest.mark.parametrize("a, b", [("--png", "--truth"), ("--out", "--truth"), ("--out", "--png")])
+def test_drl_camera_refuses_two_outputs_in_one_file(a, b, tmp_path):
+    """--png x.png --truth ./x.png wrote the picture and then the CSV over it, exit 0."""
+    r = run([BIN / "drl-camera", "--frames", 1, a, "x.png", b, "./x.png"], cwd=tmp_path,
+            timeout=60)
+    assert r.returncode == 2, r.stderr
+    assert f"{a} and {b} are the same file ./x.png" in r.stderr
+    assert list(tmp_path.iterdir()) == []
