@@ -289,3 +289,14 @@ def test_outputs_that_are_an_input_are_refused(small_logs, ballpush_eval_log, tm
         assert f"{opt} {out} is the input" in r.stderr, r.stderr
     for p, data in kept.items():
         assert p.read_bytes() == data
+
+
+def test_polgen_says_why_it_cannot_write(tmp_path):
+    """A write that failed was 'input/output error' whatever the cause."""
+    from conftest import BIN
+    r = run([BIN / "drl-polgen", "tiny", 1, tmp_path])
+    assert r.returncode == 1 and f"drl-polgen: {tmp_path}: Is a directory" in r.stderr, r.stderr
+    out = tmp_path / "big.qtab"
+    r = limited([BIN / "drl-polgen", "mcar-drl", 1, out], 1)
+    assert r.returncode == 1 and f"drl-polgen: {out}: File too large" in r.stderr, r.stderr
+    assert list(tmp_path.iterdir()) == []

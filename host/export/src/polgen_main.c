@@ -4,6 +4,7 @@
  *   actions), crl-ballpush (625 x 15), mcar-drl (2916 features, 2 x 3), tiny (2 dims). */
 #define _POSIX_C_SOURCE 200809L
 #include <getopt.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,9 +58,11 @@ int main(int argc, char **argv)
         return 2;
     }
     st = qtab_save(out, &q);
+    int e = errno; /* qtab_save's, for an I/O error */
     qtab_free(&q);
     if (st) {
-        fprintf(stderr, "drl-polgen: %s: %s\n", out, rl_status_str(st));
+        fprintf(stderr, "drl-polgen: %s: %s\n", out,
+                st == RL_ERR_IO && e ? strerror(e) : rl_status_str(st));
         return 1;
     }
     return 0;
