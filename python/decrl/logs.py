@@ -480,7 +480,7 @@ def write_csv(path, rows):
     import csv
     rows = iter(rows)
     first = next(rows, None)
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    drl_cli.output_file("drl-logs", "export", path)
     n = 0
     with drl_cli.atomic(path, "w", newline="") as f:
         if first is None:
@@ -501,7 +501,7 @@ def write_parquet(path, rows):
     import pyarrow as pa
     import pyarrow.parquet as pq
     rows = [{k: (None if v == "" else v) for k, v in r.items()} for r in rows]
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    drl_cli.output_file("drl-logs", "export", path)
     cols = list(rows[0]) if rows else []
 
     def column(values):
@@ -524,11 +524,14 @@ def cmd_export(args) -> int:
     out, ext = (args.csv, ".csv") if args.csv else (args.parquet, ".parquet")
     write = write_csv if args.csv else write_parquet
     runs_out = args.runs_out or str(Path(out).with_name(Path(out).stem + "-runs" + ext))
+    drl_cli.refuse_inputs_as_outputs({"--csv" if args.csv else "--parquet": out,
+                                      "--runs-out": runs_out}, args.inputs)
     try:
         ne = write(out, episode_rows(groups))
         nr = write(runs_out, run_rows(groups))
     except OSError as ex:
-        print(f"drl-logs: {ex}", file=sys.stderr)
+        where = f"{ex.filename}: " if ex.filename else ""
+        print(f"drl-logs: {where}{ex.strerror or ex}", file=sys.stderr)
         return 1
     print(f"drl-logs: {ne} episode rows -> {out}, {nr} run rows -> {runs_out}")
     return 0
@@ -676,9 +679,6 @@ def main(argv=None) -> int:
                     help="the run table's file (default: OUT's name with -runs)")
     ex.set_defaults(func=cmd_export)
     args = ap.parse_args(argv)
-    if args.func is cmd_export:
-        drl_cli.refuse_inputs_as_outputs({"--csv": args.csv, "--parquet": args.parquet,
-                                          "--runs-out": args.runs_out}, args.inputs)
     return args.func(args)
 
 

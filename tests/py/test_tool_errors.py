@@ -300,3 +300,21 @@ def test_polgen_says_why_it_cannot_write(tmp_path):
     r = limited([BIN / "drl-polgen", "mcar-drl", 1, out], 1)
     assert r.returncode == 1 and f"drl-polgen: {out}: File too large" in r.stderr, r.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_logs_export_names_the_file_it_cannot_write(small_logs, tmp_path):
+    """drl-logs export printed Python's '[Errno 28] No space left on device' with no file,
+    'File exists' for a path below a file, and replaced the log given as --runs-out."""
+    logs = tool("drl-logs")
+    out = tmp_path / "e.csv"
+    r = limited([sys.executable, logs, "export", small_logs[0], "--csv", out], 4)
+    assert r.returncode == 1 and "[Errno" not in r.stderr, r.stderr
+    assert r.stderr.startswith(f"drl-logs: {out}: File too large"), r.stderr
+    (tmp_path / "f").write_text("x")
+    r = run([sys.executable, logs, "export", small_logs[0], "--csv", tmp_path / "f" / "e.csv"])
+    assert r.returncode == 1 and f"{tmp_path / 'f'} exists and is not a directory" in r.stderr
+    log = tmp_path / "t.lcmlog"
+    log.write_bytes(small_logs[0].read_bytes())
+    r = run([sys.executable, logs, "export", log, "--csv", out, "--runs-out", log])
+    assert r.returncode == 2 and f"--runs-out {log} is the input" in r.stderr, r.stderr
+    assert log.read_bytes() == small_logs[0].read_bytes()
