@@ -7,6 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 #include "cli/io.h"
@@ -53,9 +56,10 @@ static void usage(FILE *f)
             "  --quiet                no progress line\n"
             "  -h, --help             this text\n"
             "\n"
-            "A missing directory of --log or --summary is created (and said so). Progress: one\n"
-            "updating line on a terminal, a plain line every DRL_PROGRESS_S seconds (default 10)\n"
-            "otherwise.\n");
+            "A missing directory of --log or --summary is created (and said so); an existing\n"
+            "file there is replaced only by a whole new one (a failed or interrupted evaluation\n"
+            "leaves it as it was). Progress: one updating line on a terminal, a plain line every\n"
+            "DRL_PROGRESS_S seconds (default 10) otherwise.\n");
 }
 
 typedef struct {
@@ -98,6 +102,66 @@ static int enc_step(void *b, int o, int m, const void *msg)
 static int enc_ep(void *b, int o, int m, const void *msg)
 {
     return drl_episode_t_encode(b, o, m, msg);
+}
+
+/* The --log is written to a temporary file beside it (".NAME.XXXXXX") and renamed over it
+ * once whole, so a failed or interrupted evaluation leaves an existing log as it was; the
+ * temporary file is removed on any exit before that (an error's exit, SIGINT, SIGTERM).
+ * A log that is not a regular file (/dev/null, a fifo) is written in place. */
+static char g_log_tmp[4096 + 16];
+
+static void remove_log_tmp(void)
+{
+    if (g_log_tmp[0])
+        unlink(g_log_tmp);
+}
+
+static void on_fatal_signal(int sig)
+{
+    remove_log_tmp(); /* unlink is async-signal-safe */
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static int open_log_tmp(event_out_t *out, const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) { /* /dev/null, a fifo, a folder */
+        g_log_tmp[0] = 0;
+        return event_out_open(out, path); /* in place (a folder fails there, EISDIR) */
+    }
+    const char *slash = strrchr(path, '/');
+    int dlen = slash ? (int)(slash - path + 1) : 0;
+    if (snprintf(g_log_tmp, sizeof g_log_tmp, "%.*s.%s.XXXXXX", dlen, path,
+                 slash ? slash + 1 : path) >= (int)sizeof g_log_tmp) {
+        g_log_tmp[0] = 0;
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    int fd = mkstemp(g_log_tmp);
+    if (fd < 0) {
+        g_log_tmp[0] = 0;
+        return -1;
+    }
+    /* the mode a plain write would give: the old log's, else 0666 less the umask */
+    mode_t um = umask(0);
+    umask(um);
+    fchmod(fd, stat(path, &st) == 0 ? (st.st_mode & 07777) : (0666 & ~um));
+    close(fd);
+    atexit(remove_log_tmp);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_fatal_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    if (event_out_open(out, g_log_tmp) != 0) {
+        int e = errno;
+        remove_log_tmp();
+        g_log_tmp[0] = 0;
+        errno = e;
+        return -1;
+    }
+    return 0;
 }
 
 /* A record that cannot be written ends the evaluation at once (a full disk, ulimit -f, ...):
@@ -407,7 +471,7 @@ int main(int argc, char **argv)
         struct timespec ts;
         clock_gettime(CLOCK_REALTIME, &ts);
         sl.t0_us = (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-        if (event_out_open(&sl.out, log_path) != 0) {
+        if (open_log_tmp(&sl.out, log_path) != 0) {
             fprintf(stderr, "drl-eval: cannot open log %s for writing: %s\n", log_path,
                     strerror(errno));
             return 1;
@@ -482,10 +546,12 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    if (sl.logging && event_out_close(&sl.out) != 0) {
+    if (sl.logging && (event_out_close(&sl.out) != 0 ||
+                        (g_log_tmp[0] && rename(g_log_tmp, log_path) != 0))) {
         fprintf(stderr, "drl-eval: writing %s failed: %s\n", log_path, strerror(errno));
         return 1;
     }
+    g_log_tmp[0] = 0; /* renamed: nothing to remove */
     scheme_free(&s);
     for (int i = 0; i < nfiles; i++)
         qtab_free(&q[i]);

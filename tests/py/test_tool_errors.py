@@ -318,3 +318,32 @@ def test_logs_export_names_the_file_it_cannot_write(small_logs, tmp_path):
     r = run([sys.executable, logs, "export", log, "--csv", out, "--runs-out", log])
     assert r.returncode == 2 and f"--runs-out {log} is the input" in r.stderr, r.stderr
     assert log.read_bytes() == small_logs[0].read_bytes()
+
+
+def test_eval_log_is_replaced_only_when_whole(tmp_path):
+    """drl-eval --log over an existing log: past a size limit (a full disk) or on SIGINT the
+    old log was already cut to nothing; now it stays as it was, with no temporary file."""
+    import signal
+    import time
+    from conftest import BIN
+    q = tmp_path / "p.qtab"
+    assert run([BIN / "drl-polgen", "mcar-drl", 4, q]).returncode == 0
+    log = tmp_path / "e.lcmlog"
+    log.write_bytes(b"the old log")
+    cmd = [BIN / "drl-eval", "--problem", "mcar3d", "--episodes", 20, "--quiet", "--log", log, q]
+    r = limited(cmd, 16)
+    assert r.returncode == 1 and f"writing {log} failed: File too large" in r.stderr, r.stderr
+    assert log.read_bytes() == b"the old log"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["e.lcmlog", "p.qtab"]
+    p = subprocess.Popen([str(c) for c in cmd[:4]] + ["100000", *map(str, cmd[5:])],
+                         stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    p.wait(20)
+    assert p.returncode == -signal.SIGINT
+    assert log.read_bytes() == b"the old log"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["e.lcmlog", "p.qtab"]
+    r = run(cmd)
+    assert r.returncode == 0, r.stderr
+    assert log.read_bytes()[:4] == b"\xed\xa1\xda\x01"  # an LCM log now
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["e.lcmlog", "p.qtab"]
