@@ -448,6 +448,7 @@ int main(int argc, char **argv)
         if (io_is_dir(out_video.c_str())) {
             std::fprintf(stderr, "drl-camera: --out %s is a folder; wants a video file name\n",
                          out_video.c_str());
+            camera_destroy(cam);
             return 1;
         }
         tmp_video = video_temp_name(out_video);
@@ -459,6 +460,7 @@ int main(int argc, char **argv)
                          out_video.c_str(), codec.c_str());
             if (!tmp_video.empty())
                 std::remove(tmp_video.c_str());
+            camera_destroy(cam);
             return 1;
         }
     }
@@ -467,8 +469,10 @@ int main(int argc, char **argv)
         lcm = lcm_create(lcm_url.empty() ? nullptr : lcm_url.c_str());
         if (!lcm) {
             std::fprintf(stderr, "drl-camera: cannot open LCM '%s'\n", lcm_url.c_str());
+            writer.release();
             if (!tmp_video.empty())
                 std::remove(tmp_video.c_str());
+            camera_destroy(cam);
             return 1;
         }
     }
@@ -478,8 +482,12 @@ int main(int argc, char **argv)
         if (io_atomic_open(&truth_out, truth.c_str()) != 0) {
             std::fprintf(stderr, "drl-camera: --truth %s: %s\n", truth.c_str(),
                          std::strerror(errno));
+            writer.release();
             if (!tmp_video.empty())
                 std::remove(tmp_video.c_str());
+            if (lcm)
+                lcm_destroy(lcm);
+            camera_destroy(cam);
             return 1;
         }
         tf = truth_out.f;
@@ -509,10 +517,14 @@ int main(int argc, char **argv)
             if (!cv::imencode(".png", img, buf) || io_write_file(png.c_str(), buf.data(), buf.size())) {
                 std::fprintf(stderr, "drl-camera: writing --png %s failed: %s\n", png.c_str(),
                              std::strerror(errno));
+                writer.release();
                 if (!tmp_video.empty())
                     std::remove(tmp_video.c_str());
                 if (tf)
                     io_atomic_abort(&truth_out);
+                if (lcm)
+                    lcm_destroy(lcm);
+                camera_destroy(cam);
                 return 1;
             }
         }

@@ -534,27 +534,32 @@ int main(int argc, char **argv)
              episodes, pct, se, random_scheme ? "" : ", policy ",
              random_scheme ? "" : files[best]);
     fputs(line, stdout);
+    int rc = 0;
     if (summary) {
         if (io_write_file(summary, line, strlen(line)) != 0) {
             fprintf(stderr, "drl-eval: cannot write %s: %s\n", summary, strerror(errno));
-            return 1;
-        }
-        if (eval_summary_json(summary, prob->name, scheme, random_scheme ? NULL : files[best],
-                              goals, episodes, select_episodes, nfiles, seed) != 0) {
+            rc = 1;
+        } else if (eval_summary_json(summary, prob->name, scheme,
+                                     random_scheme ? NULL : files[best], goals, episodes,
+                                     select_episodes, nfiles, seed) != 0) {
             fprintf(stderr, "drl-eval: cannot write the JSON beside %s: %s\n", summary,
                     strerror(errno));
-            return 1;
+            rc = 1;
         }
     }
-    if (sl.logging && (event_out_close(&sl.out) != 0 ||
-                        (g_log_tmp[0] && rename(g_log_tmp, log_path) != 0))) {
-        fprintf(stderr, "drl-eval: writing %s failed: %s\n", log_path, strerror(errno));
-        return 1;
+    if (sl.logging) {
+        int bad = event_out_close(&sl.out) != 0 ||
+                  (rc == 0 && g_log_tmp[0] && rename(g_log_tmp, log_path) != 0);
+        if (bad) {
+            fprintf(stderr, "drl-eval: writing %s failed: %s\n", log_path, strerror(errno));
+            rc = 1;
+        }
+        if (rc == 0)
+            g_log_tmp[0] = 0; /* renamed: nothing to remove */
     }
-    g_log_tmp[0] = 0; /* renamed: nothing to remove */
     scheme_free(&s);
     for (int i = 0; i < nfiles; i++)
         qtab_free(&q[i]);
     free(q);
-    return 0;
+    return rc;
 }

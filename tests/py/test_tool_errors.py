@@ -347,3 +347,19 @@ def test_eval_log_is_replaced_only_when_whole(tmp_path):
     assert r.returncode == 0, r.stderr
     assert log.read_bytes()[:4] == b"\xed\xa1\xda\x01"  # an LCM log now
     assert sorted(p.name for p in tmp_path.iterdir()) == ["e.lcmlog", "p.qtab"]
+
+
+def test_eval_summary_that_cannot_be_written_keeps_an_old_log(tmp_path):
+    """A --summary that cannot be written fails the evaluation: its --log is not put in
+    place either (an existing one stays), and nothing is left behind."""
+    from conftest import BIN
+    q = tmp_path / "p.qtab"
+    assert run([BIN / "drl-polgen", "mcar-drl", 4, q]).returncode == 0
+    log = tmp_path / "e.lcmlog"
+    log.write_bytes(b"the old log")
+    (tmp_path / "s.txt").mkdir()
+    r = run([BIN / "drl-eval", "--problem", "mcar3d", "--episodes", 2, "--quiet", "--log", log,
+             "--summary", tmp_path / "s.txt", q])
+    assert r.returncode == 1 and f"cannot write {tmp_path / 's.txt'}" in r.stderr, r.stderr
+    assert log.read_bytes() == b"the old log"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["e.lcmlog", "p.qtab", "s.txt"]
