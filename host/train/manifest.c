@@ -443,7 +443,11 @@ manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
     char pdir[PATH_MAX + 4];
     snprintf(pdir, sizeof pdir, "%s/x", policy_dir);
     rel_path(m, pdir, rel, sizeof rel);
-    rel[strlen(rel) - 2] = '\0';
+    size_t rl = strlen(rel); /* "P/x", or "x" alone when the policies sit beside the manifest */
+    if (rl >= 2 && !strcmp(rel + rl - 2, "/x"))
+        rel[rl - 2] = '\0';
+    else if (!strcmp(rel, "x"))
+        rel[0] = '\0';
     cJSON_AddStringToObject(r, "policy_dir", rel[0] ? rel : ".");
     m->runs = cJSON_AddArrayToObject(r, "run_results");
     if (write_atomic(m) != 0) {

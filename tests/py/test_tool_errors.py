@@ -363,3 +363,16 @@ def test_eval_summary_that_cannot_be_written_keeps_an_old_log(tmp_path):
     assert r.returncode == 1 and f"cannot write {tmp_path / 's.txt'}" in r.stderr, r.stderr
     assert log.read_bytes() == b"the old log"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["e.lcmlog", "p.qtab", "s.txt"]
+
+
+def test_train_manifest_of_policies_beside_it(tmp_path):
+    """--policy-dir the manifest's own folder: the manifest said policy_dir "x" (and wrote
+    before its buffer: UBSan 'index 18446744073709551615 out of bounds')."""
+    import json
+    from conftest import BIN
+    r = run([BIN / "drl-train", "--problem", "mcar3d", "--scheme", "drl", "--runs", 1,
+             "--episodes", 2, "--quiet", "--log", tmp_path / "t.lcmlog", "--policy-dir", tmp_path])
+    assert r.returncode == 0 and "runtime error" not in r.stderr, r.stderr
+    man = json.loads((tmp_path / "t.manifest.json").read_text())
+    assert man["policy_dir"] == "."
+    assert (tmp_path / man["policy_dir"] / "drl-run00.qtab").exists()
