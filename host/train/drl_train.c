@@ -599,6 +599,12 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
     if (!man || (old_manifest && manifest_adopt_runs(man, (const char *)old_manifest, kept))) {
         fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
                 strerror(errno));
+        if (man)
+            manifest_free(man);
+        train_log_close(log);
+        free(old_manifest);
+        free(set_name);
+        free(set_value);
         return 1;
     }
     free(old_manifest);

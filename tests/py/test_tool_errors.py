@@ -376,3 +376,15 @@ def test_train_manifest_of_policies_beside_it(tmp_path):
     man = json.loads((tmp_path / "t.manifest.json").read_text())
     assert man["policy_dir"] == "."
     assert (tmp_path / man["policy_dir"] / "drl-run00.qtab").exists()
+
+
+def test_train_manifest_that_cannot_be_written_frees_what_it_opened(tmp_path):
+    """Under ASan (DRL_BUILD=build-asan) LeakSanitizer reported the log and the manifest left
+    open when the manifest could not be written; in any build it is an error naming it."""
+    from conftest import BIN
+    man = tmp_path / "t.manifest.json"
+    man.mkdir()  # the manifest's path is taken by a folder
+    r = run([BIN / "drl-train", "--problem", "mcar3d", "--scheme", "drl", "--runs", 1,
+             "--episodes", 2, "--quiet", "--log", tmp_path / "t.lcmlog"])
+    assert r.returncode == 1, r.stderr
+    assert f"cannot write manifest {man}" in r.stderr and "Sanitizer" not in r.stderr, r.stderr
