@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -403,6 +404,25 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "drl-camera: no output: give --out, --lcm, --png or --truth\n");
         return 2;
     }
+    {
+        /* Two outputs in one file: the later would replace the earlier without a word. */
+        const std::string *outs[] = {&out_video, &png, &truth};
+        const char *names[] = {"--out", "--png", "--truth"};
+        auto same_path = [](const std::string &x, const std::string &y) {
+            std::error_code e1, e2; /* also for files not made yet: x.png and ./x.png */
+            namespace fs = std::filesystem;
+            auto cx = fs::weakly_canonical(fs::absolute(x), e1);
+            auto cy = fs::weakly_canonical(fs::absolute(y), e2);
+            return x == y || io_same_file(x.c_str(), y.c_str()) || (!e1 && !e2 && cx == cy);
+        };
+        for (int a = 0; a < 3; a++)
+            for (int b = a + 1; b < 3; b++)
+                if (!outs[a]->empty() && !outs[b]->empty() && same_path(*outs[a], *outs[b])) {
+                    std::fprintf(stderr, "drl-camera: %s and %s are the same file %s: give each "
+                                 "output its own\n", names[a], names[b], outs[b]->c_str());
+                    return 2;
+                }
+    }
     static const char *const CODECS[] = {"mjpg", "ffv1", nullptr};
     static const char *const SCRIPTS[] = {"drive", "random", "empty", "still", nullptr};
     if (cli_choice(PROG, "--codec", codec.c_str(), CODECS) < 0 ||
@@ -428,6 +448,7 @@ int main(int argc, char **argv)
         if (io_is_dir(out_video.c_str())) {
             std::fprintf(stderr, "drl-camera: --out %s is a folder; wants a video file name\n",
                          out_video.c_str());
+            camera_destroy(cam);
             return 1;
         }
         tmp_video = video_temp_name(out_video);
@@ -439,6 +460,7 @@ int main(int argc, char **argv)
                          out_video.c_str(), codec.c_str());
             if (!tmp_video.empty())
                 std::remove(tmp_video.c_str());
+            camera_destroy(cam);
             return 1;
         }
     }
@@ -447,8 +469,10 @@ int main(int argc, char **argv)
         lcm = lcm_create(lcm_url.empty() ? nullptr : lcm_url.c_str());
         if (!lcm) {
             std::fprintf(stderr, "drl-camera: cannot open LCM '%s'\n", lcm_url.c_str());
+            writer.release();
             if (!tmp_video.empty())
                 std::remove(tmp_video.c_str());
+            camera_destroy(cam);
             return 1;
         }
     }
@@ -458,8 +482,12 @@ int main(int argc, char **argv)
         if (io_atomic_open(&truth_out, truth.c_str()) != 0) {
             std::fprintf(stderr, "drl-camera: --truth %s: %s\n", truth.c_str(),
                          std::strerror(errno));
+            writer.release();
             if (!tmp_video.empty())
                 std::remove(tmp_video.c_str());
+            if (lcm)
+                lcm_destroy(lcm);
+            camera_destroy(cam);
             return 1;
         }
         tf = truth_out.f;
@@ -489,10 +517,14 @@ int main(int argc, char **argv)
             if (!cv::imencode(".png", img, buf) || io_write_file(png.c_str(), buf.data(), buf.size())) {
                 std::fprintf(stderr, "drl-camera: writing --png %s failed: %s\n", png.c_str(),
                              std::strerror(errno));
+                writer.release();
                 if (!tmp_video.empty())
                     std::remove(tmp_video.c_str());
                 if (tf)
                     io_atomic_abort(&truth_out);
+                if (lcm)
+                    lcm_destroy(lcm);
+                camera_destroy(cam);
                 return 1;
             }
         }

@@ -49,7 +49,9 @@ def check_lcm_log(path: str) -> None:
     """Raises LogError unless path exists and starts like an LCM log."""
     p = Path(path)
     if not p.is_file():
-        raise LogError(f"{path}: no such file")
+        raise LogError(f"{path}: " + ("a folder, not an LCM log" if p.is_dir() else
+                                      "no such file" if not p.exists() else
+                                      "not a regular file (an LCM log is one)"))
     with open(p, "rb") as f:
         head = f.read(4)
     if head != LCM_SYNC:
@@ -497,7 +499,7 @@ def write_csv(path, rows):
     import csv
     rows = iter(rows)
     first = next(rows, None)
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    drl_cli.output_file("drl-logs", "export", path)
     n = 0
     with drl_cli.atomic(path, "w", newline="") as f:
         if first is None:
@@ -518,7 +520,7 @@ def write_parquet(path, rows):
     import pyarrow as pa
     import pyarrow.parquet as pq
     rows = [{k: (None if v == "" else v) for k, v in r.items()} for r in rows]
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    drl_cli.output_file("drl-logs", "export", path)
     cols = list(rows[0]) if rows else []
 
     def column(values):
@@ -541,11 +543,14 @@ def cmd_export(args) -> int:
     out, ext = (args.csv, ".csv") if args.csv else (args.parquet, ".parquet")
     write = write_csv if args.csv else write_parquet
     runs_out = args.runs_out or str(Path(out).with_name(Path(out).stem + "-runs" + ext))
+    drl_cli.refuse_inputs_as_outputs({"--csv" if args.csv else "--parquet": out,
+                                      "--runs-out": runs_out}, args.inputs)
     try:
         ne = write(out, episode_rows(groups))
         nr = write(runs_out, run_rows(groups))
     except OSError as ex:
-        print(f"drl-logs: {ex}", file=sys.stderr)
+        where = f"{ex.filename}: " if ex.filename else ""
+        print(f"drl-logs: {where}{ex.strerror or ex}", file=sys.stderr)
         return 1
     print(f"drl-logs: {ne} episode rows -> {out}, {nr} run rows -> {runs_out}")
     return 0
@@ -602,6 +607,8 @@ def summarise(path: str) -> str:
             v = evals.setdefault((m.problem, m.scheme, m.run), [0, 0])
             v[0] += 1
             v[1] += m.goal != 0
+    if first is None:  # the sync word and then nothing whole: nothing to summarise
+        raise LogError(f"{path}: holds no whole event (cut or damaged before its first one)")
     size = Path(path).stat().st_size
     lines = [f"{path}: {size / 1e6:.2f} MB, {sum(c[1] for c in channels.values())} messages"]
     if first is not None:

@@ -4,6 +4,7 @@
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -131,7 +132,13 @@ int main(int argc, char **argv)
         /* A .pol input: nothing to quantise, only checked and written out (make flash-isp). */
         uint8_t *raw;
         size_t rawlen;
-        if (polx_read_file(in, &raw, &rawlen) == RL_OK && rawlen >= 4 && !memcmp(raw, "DPOL", 4)) {
+        int rs = polx_read_file(in, &raw, &rawlen);
+        if (rs != RL_OK) { /* a missing file, a folder, no permission: say which */
+            fprintf(stderr, "drl-export: cannot read %s: %s\n", in,
+                    rs == RL_ERR_NOMEM ? "out of memory" : strerror(errno));
+            return 1;
+        }
+        if (rawlen >= 4 && !memcmp(raw, "DPOL", 4)) {
             free(raw);
             if (outp) {
                 fprintf(stderr, "drl-export: %s is already a fixed-point policy (.pol): "
@@ -155,9 +162,10 @@ int main(int argc, char **argv)
                 fprintf(stderr, "drl-export: %s: not a valid policy (%s)\n", in,
                         qs == QEVAL_ERR_CRC ? "CRC-32 mismatch" :
                         qs == QEVAL_ERR_LIMIT ? "a count over the evaluator's limits" : "format");
-            else if ((csrc && polx_write_c(csrc, raw, rawlen)) ||
-                     (outp && polx_write_file(outp, raw, rawlen)))
+            else if (csrc && polx_write_c(csrc, raw, rawlen)) {
+                fprintf(stderr, "drl-export: cannot write %s: %s\n", csrc, strerror(errno));
                 bad = 1;
+            }
             free(raw);
             return bad;
         }
@@ -292,11 +300,11 @@ int main(int argc, char **argv)
         report("states", &q, &r);
     }
     if (outp && polx_write_file(outp, pol, len)) {
-        fprintf(stderr, "drl-export: cannot write %s\n", outp);
+        fprintf(stderr, "drl-export: cannot write %s: %s\n", outp, strerror(errno));
         rc = 1;
     }
     if (csrc && polx_write_c(csrc, pol, len)) {
-        fprintf(stderr, "drl-export: cannot write %s\n", csrc);
+        fprintf(stderr, "drl-export: cannot write %s: %s\n", csrc, strerror(errno));
         rc = 1;
     }
     free(pol);

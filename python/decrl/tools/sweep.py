@@ -123,16 +123,21 @@ def fmt_value(v):
     return str(v)
 
 
-def load_spec(path, mode):
+def read_toml(path):
+    """The spec file as a dict, or SpecError saying why not (main names the file)."""
     try:
-        spec = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        return tomllib.loads(Path(path).read_text(encoding="utf-8"))
     except OSError as ex:
-        raise SpecError(f"{path}: {ex.strerror}") from ex
+        raise SpecError(ex.strerror) from ex
     except UnicodeDecodeError as ex:
-        raise SpecError(f"{path}: not a text file (byte {ex.start} is not UTF-8); "
+        raise SpecError(f"not a text file (byte {ex.start} is not UTF-8); "
                         "a spec is a TOML file") from ex
     except tomllib.TOMLDecodeError as ex:
-        raise SpecError(f"{path}: not valid TOML ({ex})") from ex
+        raise SpecError(f"not valid TOML ({ex})") from ex
+
+
+def load_spec(path, mode):
+    spec = read_toml(path)
     if not (bin_dir() / "drl-train").exists():
         raise SpecError(f"{bin_dir() / 'drl-train'} missing: build first (make)")
     if mode == "run":
@@ -327,16 +332,19 @@ def clock(sec):
 
 
 def progress_interval():
-    """DRL_PROGRESS_S, checked as the C programs check it: seconds in (0, 86400]."""
-    v = os.environ.get("DRL_PROGRESS_S", "")
-    if v == "":
+    """DRL_PROGRESS_S, checked as the C programs check it (cli_progress_init): seconds in
+    [0.001, 1e6]; set but empty is no number either. A value they would refuse would only
+    fail every drl-train this sweep starts."""
+    v = os.environ.get("DRL_PROGRESS_S")
+    if v is None:
         return 10.0
     try:
-        x = float(v)
+        x = float(v) if v.strip() == v else float("nan")
     except ValueError:
         x = float("nan")
-    if not 0 < x <= 86400:
-        raise RuntimeError(f"DRL_PROGRESS_S={v!r}: wants seconds in (0, 86400]")
+    if not 1e-3 <= x <= 1e6:
+        raise RuntimeError(f"DRL_PROGRESS_S={v!r}: wants seconds in [0.001, 1e6], as drl-train "
+                           "does (unset for the default, 10)")
     return x
 
 
@@ -904,4 +912,7 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Through the package's module, not this __main__ copy: decrl.optimize raises the
+    # package module's SpecError, which main must be the one to catch.
+    from decrl.tools.sweep import main as package_main
+    sys.exit(package_main())

@@ -38,6 +38,8 @@ def main(argv=None):
                     "+LENGTH/2 (default: sim/field.h's, 1.5 x 1; the ball-pushing preset "
                     "'authors' has 0.8 x 0.8)")
     args = ap.parse_args(argv)
+    drl_cli.refuse_inputs_as_outputs(
+        {"--png": args.png, "--png (its PDF)": str(Path(args.png).with_suffix(".pdf"))}, args.logs)
     try:
         per_log = [drl_logs.load_trajectories(p, args.episodes) for p in args.logs]
         for p, eps in zip(args.logs, per_log):
@@ -90,9 +92,8 @@ def main(argv=None):
                           label="ball's end: miss")]
         ax.legend(handles=handles, loc="lower left", fontsize=7)
     fig.tight_layout()
-    Path(args.png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(args.png, dpi=200)
-    fig.savefig(str(Path(args.png).with_suffix(".pdf")))
+    drl_cli.savefig(fig, args.png, dpi=200)
+    drl_cli.savefig(fig, Path(args.png).with_suffix(".pdf"))
     plt.close(fig)
     return 0
 
