@@ -9,6 +9,7 @@
  * the run ended; exits 0 only if the program stopped by itself. drl-avr-profile turns the
  * file into a table of functions and source lines (firmware/README.md, "Decision cost"). */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -62,6 +63,15 @@ int main(int argc, char **argv)
     }
     elf = argv[optind];
     out = argv[optind + 1];
+    if (io_same_file(elf, out)) {
+        fprintf(stderr, "drl-avrprof: OUT.tsv %s is the program %s itself: give another name\n",
+                out, elf);
+        return 2;
+    }
+    if (io_is_dir(out)) {
+        fprintf(stderr, "drl-avrprof: OUT.tsv %s is a folder: give a file name\n", out);
+        return 2;
+    }
     elf_firmware_t fw;
     if (avr_elf_load("drl-avrprof", elf, &fw) != 0)
         return 1;
@@ -87,19 +97,21 @@ int main(int argc, char **argv)
         state = avr_run(avr);
         hist[(pc / 2u) % nwords] += avr->cycle - c0;
     }
-    FILE *f = fopen(out, "w");
-    if (!f) {
-        perror(out);
+    io_atomic_t a;
+    if (io_atomic_open(&a, out) != 0) {
+        fprintf(stderr, "drl-avrprof: cannot write %s: %s\n", out, strerror(errno));
         return 1;
     }
     unsigned long long total = 0;
     for (size_t i = 0; i < nwords; i++)
         if (hist[i]) {
-            fprintf(f, "%zx\t%llu\n", 2u * i, hist[i]);
+            char line[64];
+            int n = snprintf(line, sizeof line, "%zx\t%llu\n", 2u * i, hist[i]);
+            io_atomic_write(&a, line, (size_t)n);
             total += hist[i];
         }
-    if (fclose(f) != 0) {
-        perror(out);
+    if (io_atomic_commit(&a) != 0) {
+        fprintf(stderr, "drl-avrprof: cannot write %s: %s\n", out, strerror(errno));
         return 1;
     }
     const char *how = state == cpu_Done      ? "stopped"

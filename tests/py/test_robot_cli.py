@@ -238,6 +238,34 @@ def test_avrsim_bad_input(tmp_path, prog, args, msg, code):
     assert not (tmp_path / "out.tsv").exists()
 
 
+def test_avrprof_never_writes_over_its_program_or_a_folder(tmp_path):
+    """OUT.tsv naming the ELF itself (by another spelling) or a folder is refused before the
+    run, and the ELF is left as it was; a profile is written whole."""
+    elf = BIN.parent / "firmware" / "atmega128-sim" / "drl-fw.elf"
+    if not elf.exists():
+        pytest.skip("no simavr firmware image in this build")
+    mine = tmp_path / "w.elf"
+    mine.write_bytes(elf.read_bytes())
+    r = run([exe("drl-avrprof"), "--max-cycles", "1000", mine, f"{tmp_path}/./w.elf"], timeout=30)
+    assert r.returncode == 2 and "is the program" in r.stderr, r.stderr
+    assert mine.read_bytes() == elf.read_bytes()
+    r = run([exe("drl-avrprof"), "--max-cycles", "1000", mine, tmp_path], timeout=30)
+    assert r.returncode == 2 and "is a folder" in r.stderr, r.stderr
+    out = tmp_path / "p.tsv"
+    r = run([exe("drl-avrprof"), "--max-cycles", "1000", mine, out], timeout=30)
+    rows = [l.split("\t") for l in out.read_text().splitlines()]
+    profiled = int(re.search(r"profiled (\d+)", r.stdout).group(1))
+    assert rows and sum(int(c) for _, c in rows) == profiled >= 1000  # the whole profile
+
+
+def test_robot_emu_says_why_a_flash_file_is_refused(tmp_path):
+    (tmp_path / "x.png").write_bytes(b"\x89PNG" + bytes(45))
+    r = run([exe("drl-robot-emu"), "--flash", tmp_path / "x.png"], timeout=10)
+    assert r.returncode == 1 and "is 49 bytes, not a flash file" in r.stderr, r.stderr
+    r = run([exe("drl-robot-emu"), "--flash", tmp_path], timeout=10)
+    assert r.returncode == 1 and "is a folder" in r.stderr, r.stderr
+
+
 LINK_BAD = [
     (["--port", "/tmp/x", "--field-margin", "nan"], '--field-margin nan: not a number; wants a number in [0, 10]', 2),
     (["--port", "/tmp/x", "--field-margin", "-5"], '--field-margin -5: out of range; wants a number in [0, 10]', 2),

@@ -2,11 +2,13 @@
  * ("pty /dev/pts/N"), and runs the same application as the robot: bracket commands, binary
  * frames, policy uploads into an emulated flash (optionally a file), wheel commands printed. */
 #define _XOPEN_SOURCE 700
+#include <errno.h>
 #include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli/io.h"
@@ -56,7 +58,17 @@ int main(int argc, char **argv)
     }
     hal_init();
     if (flash && board_host_flash_file(flash) != 0) {
-        fprintf(stderr, "drl-robot-emu: cannot use flash file %s\n", flash);
+        struct stat st;
+        const unsigned long want = 2ul * BOARD_HOST_SLOT_BYTES;
+        if (stat(flash, &st) == 0 && S_ISDIR(st.st_mode))
+            fprintf(stderr, "drl-robot-emu: --flash %s is a folder, not a flash file\n", flash);
+        else if (stat(flash, &st) == 0 && S_ISREG(st.st_mode) && (unsigned long)st.st_size != want)
+            fprintf(stderr, "drl-robot-emu: --flash %s is %lld bytes, not a flash file of this "
+                    "emulator (%lu bytes: two policy slots; give a path that does not exist yet "
+                    "and it is made)\n", flash, (long long)st.st_size, want);
+        else
+            fprintf(stderr, "drl-robot-emu: cannot use flash file %s: %s\n", flash,
+                    strerror(errno));
         return 1;
     }
     char name[128];
