@@ -272,6 +272,27 @@ static void catch_stop_signals(void)
 static int train_main(int argc, char **argv, const char *resume_dir, int rec_argc,
                       char **rec_argv);
 
+/* A write of the log or the manifest failed mid-training (a full disk, a size limit): the runs
+ * written before stay, the log is closed, the manifest marked "interrupted" if it can still be
+ * written, and the user told how to finish. Returns the exit status, 1. */
+static int stop_after_write_error(cli_progress_t *pr, train_log_t *log, manifest_t *man,
+                                  const char *manifest_path, const char *out, int written,
+                                  int runs)
+{
+    cli_progress_end(pr);
+    train_log_close(log); /* its error was reported; the runs before it are whole */
+    int marked = manifest_set_status(man, "interrupted") == 0;
+    manifest_free(man);
+    fprintf(stderr, "drl-train: stopped: %d of %d runs finished and kept", written, runs);
+    if (out && marked)
+        fprintf(stderr, "; make room, then drl-train --resume %s finishes the experiment\n", out);
+    else if (!marked)
+        fprintf(stderr, "; the manifest %s could not be marked either\n", manifest_path);
+    else
+        fprintf(stderr, " (it cannot be resumed: it was not given --out)\n");
+    return 1;
+}
+
 /* drl-train --resume DIR [--jobs N] [--quiet]: the experiment's recorded command, run again
  * on the folder with its finished runs kept. */
 static int resume_main(const char *dir, const char *jobs, int quiet)
@@ -664,13 +685,15 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
         if (train_log_write_run(log, &cfg, written, rr->seed, rr->rec, rr->index, rr->utime,
                                 rr->run_utime, rr->env_steps, rr->wall_s, fp) != 0) {
             fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", cli.log, strerror(errno));
-            return 1;
+            return stop_after_write_error(&pr, log, man, manifest_path, cli.out, written,
+                                          cfg.runs);
         }
         if (manifest_record_run(man, &cfg, written, rr->seed, rr->rec, fp, rr->env_steps,
                                 rr->wall_s, policy_dir, !rr->failed) != 0) {
             fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", manifest_path,
                     strerror(errno));
-            return 1;
+            return stop_after_write_error(&pr, log, man, manifest_path, cli.out, written,
+                                          cfg.runs);
         }
         written++;
         show_progress(&pr, pool, &cfg, total_episodes, 0);

@@ -388,3 +388,31 @@ def test_train_manifest_that_cannot_be_written_frees_what_it_opened(tmp_path):
              "--episodes", 2, "--quiet", "--log", tmp_path / "t.lcmlog"])
     assert r.returncode == 1, r.stderr
     assert f"cannot write manifest {man}" in r.stderr and "Sanitizer" not in r.stderr, r.stderr
+
+
+def test_train_stopped_by_a_write_error_keeps_its_runs_and_resumes(tmp_path):
+    """A log write that fails mid-training (here a file-size limit: EFBIG) stops drl-train with
+    exit 1, the runs written before it kept and the manifest marked "interrupted" with the way
+    on; --resume then finishes it, and its records equal an uninterrupted training's."""
+    import json
+    from conftest import BIN
+    from decrl import logs
+    args = ["--problem", "mcar3d", "--scheme", "drl", "--runs", 8, "--episodes", 60,
+            "--jobs", 1, "--quiet"]
+    out = tmp_path / "exp"
+    r = limited([BIN / "drl-train", *args, "--out", out], 24)
+    assert r.returncode == 1, r.stderr
+    assert "writing" in r.stderr and "train.lcmlog failed" in r.stderr
+    assert f"drl-train --resume {out} finishes the experiment" in r.stderr
+    m = json.loads((out / "manifest.json").read_text())
+    assert m["status"] == "interrupted"
+    kept = int(r.stderr.split("stopped: ")[1].split(" of ")[0])
+    assert 0 < kept < 8
+    r = run([BIN / "drl-train", "--resume", out, "--quiet"])
+    assert r.returncode == 0, r.stderr
+    whole = tmp_path / "whole"
+    r = run([BIN / "drl-train", *args, "--out", whole])
+    assert r.returncode == 0, r.stderr
+    a = logs.load([str(out)])[("mcar3d", "drl")]
+    b = logs.load([str(whole)])[("mcar3d", "drl")]
+    assert (a.paper_index == b.paper_index).all() and (a.global_return == b.global_return).all()
