@@ -186,10 +186,20 @@ static void handle_for(lcm_t *lcm, int64_t us)
         lcm_handle_timeout(lcm, 1);
 }
 
+static int flood_answer(lcm_t *lcm, int n, double rate, double flood_rate);
+
 /* The robot's answer time after a flood of n bad tracks. */
 static int flood(lcm_t *lcm, int n, double rate, double flood_rate)
 {
-    drl_cmd_t_subscribe(lcm, DRL_CHANNEL_CMD, on_cmd, NULL);
+    drl_cmd_t_subscription_t *sub = drl_cmd_t_subscribe(lcm, DRL_CHANNEL_CMD, on_cmd, NULL);
+    int rc = flood_answer(lcm, n, rate, flood_rate);
+    drl_cmd_t_unsubscribe(lcm, sub);
+    return rc;
+}
+
+/* flood's run, with its subscription to the link's commands made. */
+static int flood_answer(lcm_t *lcm, int n, double rate, double flood_rate)
+{
     int64_t period = (int64_t)(1e6 / rate);
     int32_t seq = 0;
     for (int i = 0; i < (int)rate; i++) { /* 1 s of good tracks: the robot answers */
