@@ -293,3 +293,29 @@ max = 0.2
     assert r.returncode == 0
     assert {p: p.stat().st_mtime_ns for p in out.glob("experiments/*/*/*/manifest.json")} \
         == before
+
+
+def test_an_interrupted_evaluation_stops_the_sweep_and_is_not_failed(tmp_path):
+    """An evaluation whose drl-train ends by SIGINT (exit 130) while the driver did not get it
+    (a driver started in the background ignores SIGINT) stops the sweep as a Ctrl-C would: exit
+    130, nothing marked failed, and a rerun with a working drl-train finishes it."""
+    import os
+    real = BUILD / "bin" / "drl-train"
+    fake = tmp_path / "build" / "bin"
+    fake.mkdir(parents=True)
+    (fake / "drl-train").write_text(
+        "#!/bin/sh\n"
+        "case \" $* \" in *' --max-steps 1 '*) exec " + str(real) + " \"$@\" ;; esac\n"
+        "exit 130\n")  # the option checks pass; every evaluation is 'interrupted'
+    os.chmod(fake / "drl-train", 0o755)
+    spec = tmp_path / "s.toml"
+    spec.write_text(GRID)
+    r = subprocess.run([sys.executable, SWEEP, "run", spec, "--out", tmp_path / "o"],
+                       capture_output=True, text=True,
+                       env=dict(ENV, DRL_BUILD=str(tmp_path / "build")))
+    assert r.returncode == 130, r.stderr
+    assert "interrupted" in r.stderr and "evaluation(s) failed" not in r.stderr
+    assert not list((tmp_path / "o").rglob("*.failed*"))
+    r = sweep("run", spec, "--out", tmp_path / "o")
+    assert r.returncode == 0, r.stderr
+    assert len(read_results(tmp_path / "o" / "results.csv")) == 8

@@ -515,6 +515,11 @@ def evaluate(tasks, out, args, round_name):
             progress = Progress(round_name, len(todo))
             codes = run_local(todo, out, args.jobs, progress)
             progress.close()
+        if any(c is None for c in codes):
+            # an evaluation's drl-train was interrupted (SIGINT reached it but not this
+            # driver, e.g. a driver started in the background): stop as a Ctrl-C here does,
+            # the interrupted ones neither finished nor failed
+            raise Interrupted()
         newly = [t.name for t, c in zip(todo, codes) if c != 0]
         if newly:
             print(f"drl-sweep: {round_name}: {len(newly)} evaluation(s) failed: "
