@@ -72,8 +72,8 @@ struct dlink {
     int64_t ref_us; /* when the reference arrived */
     int said_refusing;
     int64_t lat_min, lat_min_us; /* the latency base and when it was set */
-    /* the last track refused as ahead of the stream (see track_ahead), while no track has been
-     * accepted since it: a second one in order after it re-synchronises */
+    /* the last track ahead of the stream (track_ahead, ahead_track) while none has been
+     * accepted since it: the next one that follows it becomes the new base */
     int have_cand;
     int32_t cand_seq;
     int64_t cand_frame_utime, cand_lat;
@@ -366,8 +366,8 @@ static int ahead_track(dlink_t *l, const drl_track_t *m, int64_t t, int64_t lat)
 /* 0 if the track is in order and fresh; 1 if its frame number or capture time does not move
  * forward from the reference's (3: and it re-synchronised to a restarted tracker, see below);
  * 4 if it moves forward by more than time allows (track_ahead) and is not stamped now
- * (ahead_track: stamped now, it drives without becoming the reference); 2 if it arrived more than max_frame_age_s later than the
- * latency base says (the quickest accepted track since the base was set, plus 0.1 % of the time
+ * (ahead_track: stamped now, it drives without becoming the reference); 2 if it arrived more
+ * than max_frame_age_s later than the latency base says (the quickest accepted track since the base was set, plus 0.1 % of the time
  * since it; latency = receive time - capture time: the capture clock may have any origin, and
  * its rate is taken to be the link's within 0.1 %).
  * A refused track never becomes the reference, so no number of stale tracks in a row lets one
