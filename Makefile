@@ -36,7 +36,7 @@ APT_PKGS := cmake ninja-build gcc g++ pkg-config \
             python3 python3-venv valgrind xvfb xdotool
 
 .PHONY: all deps deps-apt deps-py deps-java build build-asan build-valgrind java spy test \
-        test-c test-py test-py-asan train bench valgrind reproduce-mcar3d reproduce-ballpush clean \
+        test-c test-py test-py-asan test-slurm train bench valgrind reproduce-mcar3d reproduce-ballpush clean \
         distclean help
 
 
@@ -117,6 +117,13 @@ test-c: build build-asan
 #> test-py             only the Python tests (tests/py), against build/
 test-py: build
 	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py
+
+# The tests of drl-sweep's slurm backend bring up a one-node cluster each (tools/slurm-local.sh,
+# in a private network namespace): a minute or two, so they are a target of their own.
+#> test-slurm          the Slurm backend's tests on a local one-node cluster (installs Slurm)
+test-slurm: deps deps-slurm build
+	DRL_TEST_SLURM=1 DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py/test_slurm.py \
+	    tests/py/test_optimize.py -k slurm
 
 # The Python tests start the programs hundreds of times; against the sanitizer tree they take
 # longer than the rest of `make test` together, so they are a target of their own (the CTest

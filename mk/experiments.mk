@@ -2,7 +2,7 @@
 # drl-sweep's slurm backend, and the authors' parameter tuning.
 #
 #   make deps-slurm         slurmctld, slurmd, slurm-client and munge (for tools/slurm-local.sh
-#                           and the slurm backend's test; the test is skipped without them)
+#                           and make test-slurm, the slurm backend's tests)
 #   make reproduce-tuning   hill-climb each 3-D mountain car scheme from alpha 0.5, lambda 0.8,
 #                           epsilon 0.2 and compare with Table 2's parameters (long: not in train)
 

@@ -201,9 +201,11 @@ def test_killed_study_resumes_without_redoing_finished_trials(tmp_path):
     assert len(list(out.glob("trials/*/seed1/manifest.json"))) == 5
 
 
-@pytest.mark.skipif(not all(shutil.which(p) or os.path.exists(f"/usr/sbin/{p}")
-                            for p in ("sbatch", "slurmctld", "slurmd", "munged")),
-                    reason="Slurm not installed: make deps-slurm")
+@pytest.mark.skipif(os.environ.get("DRL_TEST_SLURM") != "1"
+                    or not all(shutil.which(p) or os.path.exists(f"/usr/sbin/{p}")
+                               for p in ("sbatch", "slurmctld", "slurmd", "munged")),
+                    reason="Slurm tests run with make test-slurm (DRL_TEST_SLURM=1, Slurm "
+                    "installed)")
 def test_slurm_backend_gives_the_same_trials(tmp_path):
     if subprocess.run(["unshare", "--net", "true"], capture_output=True).returncode != 0:
         pytest.skip("no private network namespace here (needs root or user namespaces)")

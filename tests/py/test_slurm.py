@@ -24,7 +24,16 @@ def have_slurm():
                for p in ("sbatch", "slurmctld", "slurmd", "munged"))
 
 
-@pytest.mark.skipif(not have_slurm(), reason="Slurm not installed: make deps-slurm")
+# A one-node cluster per test takes a minute or two: `make test-slurm` runs these (with the
+# packages of make deps-slurm), `make test` leaves them out, on every machine alike.
+SLURM_SKIP = "Slurm tests run with make test-slurm (DRL_TEST_SLURM=1, Slurm installed)"
+
+
+def slurm_wanted():
+    return os.environ.get("DRL_TEST_SLURM") == "1" and have_slurm()
+
+
+@pytest.mark.skipif(not slurm_wanted(), reason=SLURM_SKIP)
 def test_slurm_backend_matches_local(tmp_path):
     if subprocess.run(["unshare", "--net", "true"], capture_output=True).returncode != 0:
         pytest.skip("no private network namespace here (needs root or user namespaces)")
