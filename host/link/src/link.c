@@ -322,15 +322,20 @@ static int stamped_now(const dlink_t *l, const drl_track_t *m, int64_t *skew)
  * more than DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE frames a second of capture time past
  * the reference's. Such a track, taken as the reference, would hold every later live track
  * "behind" it (or late against the base it set): ahead_track decides what it may do. */
-static int track_ahead(const dlink_t *l, const drl_track_t *m, int64_t lat, int64_t base,
-                       int32_t from_seq, int64_t from_frame_utime)
+/* The track's frame number is past from_seq by more than the capture time since
+ * from_frame_utime allows (DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE a second). */
+static int seq_leaps(const drl_track_t *m, int32_t from_seq, int64_t from_frame_utime)
+{
+    double dt = (double)sub_sat(m->frame_utime, from_frame_utime) / 1e6;
+    return (double)m->frame_seq - (double)from_seq > DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE * dt;
+}
+
+static int track_ahead(const dlink_t *l, const drl_track_t *m, int64_t lat, int64_t base)
 {
     if (l->cfg.max_frame_age_s <= 0)
         return 0;
-    if (sub_sat(base, lat) > us(l->cfg.max_frame_age_s))
-        return 1;
-    double dt = (double)sub_sat(m->frame_utime, from_frame_utime) / 1e6;
-    return (double)m->frame_seq - (double)from_seq > DLINK_RESYNC_FRAMES + DLINK_MAX_FRAME_RATE * dt;
+    return sub_sat(base, lat) > us(l->cfg.max_frame_age_s) ||
+           seq_leaps(m, l->ref_seq, l->ref_frame_utime);
 }
 
 /* A track ahead of the stream (track_ahead): stamped now (its utime within max_frame_age_s of
@@ -350,7 +355,7 @@ static int ahead_track(dlink_t *l, const drl_track_t *m, int64_t t, int64_t lat)
     int follows = l->have_cand && m->frame_seq > l->cand_seq &&
                   m->frame_utime > l->cand_frame_utime &&
                   llabs(sub_sat(lat, l->cand_lat)) <= us(l->cfg.max_frame_age_s) &&
-                  !track_ahead(l, m, lat, lat, l->cand_seq, l->cand_frame_utime);
+                  !seq_leaps(m, l->cand_seq, l->cand_frame_utime);
     if (follows || l->base_tracks == 1) {
         new_base(l, m, t);
         l->cnt.tracks_resync++;
@@ -421,7 +426,7 @@ static int track_order(dlink_t *l, const drl_track_t *m, int64_t t)
         l->cnt.tracks_stale++;
         return 2;
     }
-    if (track_ahead(l, m, lat, base, l->ref_seq, l->ref_frame_utime))
+    if (track_ahead(l, m, lat, base))
         return ahead_track(l, m, t, lat);
     l->have_cand = 0;
     if (lat < base) {
