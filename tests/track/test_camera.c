@@ -96,6 +96,62 @@ static void test_camera_render_is_deterministic(void **state)
     camera_destroy(q);
 }
 
+/* The pixel noise is round(sigma * Z) with Z standard normal, independent between samples: the
+ * difference of a noisy frame and the same frame without noise (pixels away from 0 and 255, where
+ * clipping would bias it), against the normal's own probabilities of each integer. */
+static void test_camera_noise_is_rounded_gaussian(void **state)
+{
+    (void)state;
+    const double sigma = 3.0;
+    camera_config_t c = camera_default_config();
+    c.noise_sigma = sigma;
+    camera_t *noisy = make(&c);
+    c.noise_sigma = 0;
+    camera_t *clean = make(&c);
+    camera_scene_t s = scene(0.1, -0.2, 0.7, 0.4, 0.1);
+    enum { K = 8 };
+    long count[2 * K + 1] = {0}, n = 0, outside = 0;
+    double sum = 0, sum2 = 0, lag = 0;
+    int prev = 0;
+    for (unsigned frame = 1; frame <= 2; frame++) {
+        assert_int_equal(camera_render(noisy, &s, frame, frame_a, W * 3), CAMERA_OK);
+        assert_int_equal(camera_render(clean, &s, frame, frame_b, W * 3), CAMERA_OK);
+        for (int i = 0; i < W * H * 3; i++) {
+            if (frame_b[i] < 40 || frame_b[i] > 215)
+                continue;
+            const int d = frame_a[i] - frame_b[i];
+            if (d < -K || d > K) {
+                outside++;
+            } else {
+                count[d + K]++;
+            }
+            sum += d;
+            sum2 += (double)d * d;
+            lag += (double)d * prev;
+            prev = d;
+            n++;
+        }
+    }
+    assert_true(n > 500000);
+    /* Each integer's share within 4.5 binomial standard deviations of its probability
+     * Phi((k + 0.5) / sigma) - Phi((k - 0.5) / sigma). */
+    for (int k = -K; k <= K; k++) {
+        const double p = 0.5 * (erfc(-(k + 0.5) / sigma / sqrt(2.0)) -
+                                erfc(-(k - 0.5) / sigma / sqrt(2.0)));
+        const double sd = sqrt(n * p * (1 - p));
+        if (fabs(count[k + K] - n * p) > 4.5 * sd + 1)
+            fail_msg("noise %+d: %ld samples, expected %.0f +- %.0f", k, count[k + K], n * p, sd);
+    }
+    /* Beyond 8 grey levels (|3 Z| >= 8.5): 0.46 % of a normal; mean 0, variance sigma^2 + 1/12
+     * (the rounding), neighbours uncorrelated. */
+    assert_true(fabs((double)outside / n - 0.0046) < 0.0008);
+    assert_true(fabs(sum / n) < 0.02);
+    assert_true(fabs(sum2 / n - (sigma * sigma + 1.0 / 12)) < 0.1);
+    assert_true(fabs(lag / sum2) < 0.01);
+    camera_destroy(noisy);
+    camera_destroy(clean);
+}
+
 static void test_camera_render_honours_stride(void **state)
 {
     (void)state;
@@ -190,6 +246,7 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_camera_default_config_is_valid),
     cmocka_unit_test(test_camera_bad_config_is_rejected),
     cmocka_unit_test(test_camera_render_is_deterministic),
+    cmocka_unit_test(test_camera_noise_is_rounded_gaussian),
     cmocka_unit_test(test_camera_render_honours_stride),
     cmocka_unit_test(test_camera_project_straight_down),
     cmocka_unit_test(test_camera_draws_the_scene))

@@ -36,7 +36,9 @@ struct camera {
     cv::Mat accum;       /* CV_32SC3: motion-blur sum of sub-frames */
     std::vector<uint8_t> jpeg;
     cv::Mat gain;        /* CV_16U: illumination gain per pixel, 8.8 fixed point */
-    cv::Mat noise;       /* CV_16SC3: this frame's noise */
+    /* Pixel noise: round(noise_sigma * N(0, 1)) by its quantile table, indexed by 16 random bits
+     * (make_noise_table); empty without noise. */
+    std::vector<int16_t> noise_table;
     /* Supersampled drawing (cfg.supersample > 1): vertices go to a k-times finer canvas of the
      * window at ss_org; polygons are filled without anti-aliasing there. */
     int ss = 1;
@@ -368,6 +370,25 @@ uint64_t splitmix64(uint64_t x)
     return x ^ (x >> 31);
 }
 
+/* The table of round(sigma * Z), Z standard normal, at the 65536 probabilities (u + 0.5) / 65536:
+ * entry u is the smallest integer k with P(round(sigma Z) <= k) = Phi((k + 0.5) / sigma) above
+ * that probability. Indexed by 16 uniform random bits it draws the rounded normal that a pixel
+ * gets, to within 2^-16 in probability (the tails beyond about 4.2 sigma are cut), at a table
+ * look-up a pixel instead of a normal variate. */
+void make_noise_table(double sigma, std::vector<int16_t> &table)
+{
+    auto below = [sigma](int k) { return 0.5 * std::erfc(-(k + 0.5) / sigma / std::sqrt(2.0)); };
+    table.resize(65536);
+    int k = (int)std::floor(-6 * sigma) - 1;
+    double cdf = below(k);
+    for (int u = 0; u < 65536; u++) {
+        const double p = (u + 0.5) / 65536;
+        while (cdf <= p)
+            cdf = below(++k);
+        table[u] = (int16_t)k;
+    }
+}
+
 void set3(uint8_t d[3], uint8_t b, uint8_t g, uint8_t r)
 {
     d[0] = b;
@@ -535,7 +556,8 @@ int camera_create(const camera_config_t *cfg, camera_t **out)
         if (cfg->exposure_s > 0)
             cam->accum.create(ch, cw, CV_32SC3);
         cam->gain.create(cfg->height, cfg->width, CV_16U);
-        cam->noise.create(cfg->height, cfg->width, CV_16SC3);
+        if (cfg->noise_sigma > 0)
+            make_noise_table(cfg->noise_sigma, cam->noise_table);
         draw_background(cam);
         make_gain(cam);
     } catch (const std::bad_alloc &) {
@@ -648,20 +670,28 @@ int camera_render(camera_t *cam, const camera_scene_t *scene, uint64_t frame, ui
     if (c.blur_sigma_px > 0)
         cv::GaussianBlur(cam->work, cam->work, cv::Size(0, 0), c.blur_sigma_px, c.blur_sigma_px,
                          cv::BORDER_REPLICATE);
-    const bool noisy = c.noise_sigma > 0;
-    if (noisy) {
-        cv::RNG rng(splitmix64(c.seed ^ splitmix64(frame)));
-        rng.fill(cam->noise, cv::RNG::NORMAL, 0.0, c.noise_sigma);
-    }
+    /* The noise of (seed, frame): 64-bit words of splitmix64 at consecutive counters, four
+     * 16-bit table indices each, in pixel order. */
+    const bool noisy = !cam->noise_table.empty();
+    const int16_t *nt = noisy ? cam->noise_table.data() : nullptr;
+    const uint64_t noise_base = splitmix64(c.seed ^ splitmix64(frame));
+    uint64_t word_at = 0, bits = 0;
+    int left = 0;
     for (int v = 0; v < c.height; v++) {
         const uint8_t *src = cam->work.ptr<uint8_t>(v);
         const uint16_t *g = cam->gain.ptr<uint16_t>(v);
-        const int16_t *n = cam->noise.ptr<int16_t>(v);
         uint8_t *dst = out + (size_t)v * stride;
         for (int i = 0; i < c.width * 3; i++) {
             int val = (src[i] * g[i / 3] + 128) >> 8;
-            if (noisy)
-                val += n[i];
+            if (noisy) {
+                if (left == 0) {
+                    bits = splitmix64(noise_base + word_at++);
+                    left = 4;
+                }
+                val += nt[bits & 0xffffu];
+                bits >>= 16;
+                left--;
+            }
             dst[i] = (uint8_t)(val < 0 ? 0 : val > 255 ? 255 : val);
         }
     }
