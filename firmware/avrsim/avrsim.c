@@ -444,7 +444,12 @@ int main(int argc, char **argv)
     uint32_t pcs[4096];
     unsigned npc = 0;
     while (!stop) {
-        for (int i = 0; i < 2000 && state != cpu_Done && state != cpu_Crashed; i++) {
+        /* A slice of at most 2000 instructions or 0.25 ms of simulated time (the firmware
+         * sleeps between interrupts, and a sleep jumps to the next timer event): then the pty. */
+        const avr_cycle_count_t slice_end = avr->cycle + avr->frequency / 4000;
+        for (int i = 0; i < 2000 && avr->cycle < slice_end && state != cpu_Done &&
+                        state != cpu_Crashed;
+             i++) {
             if (trace)
                 pcs[npc++ % 4096] = avr->pc;
             int spm = nv_fd >= 0 && at_spm();

@@ -18,7 +18,7 @@ add_test(NAME test_firmware_e2e_avrsim
                  ${CMAKE_BINARY_DIR}/tests/firmware_e2e 200)
 math(EXPR timeout "120 * ${DRL_TIMEOUT_SCALE}")
 set_tests_properties(test_firmware_e2e_avrsim PROPERTIES LABELS "integration;firmware"
-                     TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
+                     TIMEOUT ${timeout} ENVIRONMENT "${DRL_TEST_ENV}")
 # A flood of 15 000 stop commands at the AVR image in drl-avrsim, its output read by no one
 # meanwhile: the robot answers within 1 s after it.
 add_executable(flood_avrsim flood_avrsim.c)
@@ -30,21 +30,19 @@ add_test(NAME test_firmware_flood_avrsim
                  ${CMAKE_BINARY_DIR}/tests/firmware_flood 15000 ${DRL_TIMEOUT_SCALE})
 math(EXPR timeout "90 * ${DRL_TIMEOUT_SCALE}")
 set_tests_properties(test_firmware_flood_avrsim PROPERTIES LABELS "integration;firmware;robot"
-                     TIMEOUT ${timeout} RUN_SERIAL TRUE ENVIRONMENT "${DRL_TEST_ENV}")
+                     TIMEOUT ${timeout} ENVIRONMENT "${DRL_TEST_ENV}")
 # The same with a trained DRL-Lenient ball-pushing policy.
 drl_add_program_test(test_firmware_e2e_avrsim_lenient SCRIPT e2e_coord.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests ${DRL_FW_SIM_ELF}
                           ${CMAKE_BINARY_DIR}/tests/firmware_e2e_lenient
                      PROGRAMS drl-train drl-export drl-avrsim drl-flash e2e_avrsim LABELS firmware
                      TIMEOUT 180)
-set_tests_properties(test_firmware_e2e_avrsim_lenient PROPERTIES RUN_SERIAL TRUE)
 # The same with a trained compact-support DRL policy (the AVR's compact grid pass).
 drl_add_program_test(test_firmware_e2e_avrsim_compact SCRIPT e2e_compact.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests ${DRL_FW_SIM_ELF}
                           ${CMAKE_BINARY_DIR}/tests/firmware_e2e_compact
                      PROGRAMS drl-train drl-export drl-avrsim drl-flash e2e_avrsim LABELS firmware
                      TIMEOUT 180)
-set_tests_properties(test_firmware_e2e_avrsim_compact PROPERTIES RUN_SERIAL TRUE)
 
 # Power cuts (SIGKILL of drl-avrsim --flash-image) at random points of uploads: 0 lost, 0 corrupt.
 drl_add_program_test(test_firmware_powercut_avrsim SCRIPT powercut_avrsim.sh
@@ -56,8 +54,6 @@ drl_add_program_test(test_firmware_stale_reply SCRIPT stale_reply.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
                           ${CMAKE_BINARY_DIR}/tests/firmware_stale_reply 10
                      PROGRAMS drl-avrsim drl-flash LABELS firmware TIMEOUT 300)
-set_tests_properties(test_firmware_powercut_avrsim test_firmware_stale_reply PROPERTIES
-                     RUN_SERIAL TRUE)
 
 # libFuzzer target for the frame parser, built with clang (its own ASan and UBSan) whatever the
 # main compiler is, from the firmware's protocol sources. A short bounded run is a test;
@@ -73,10 +69,14 @@ add_custom_command(OUTPUT ${FUZZ_BIN}
           ${FW}/include/fw/proto.h ${FW}/include/fw/proto_msg.h
   COMMENT "clang libFuzzer: fuzz_proto_parser")
 add_custom_target(fuzz_proto_parser ALL DEPENDS ${FUZZ_BIN})
-add_test(NAME test_firmware_fuzz_proto_short
-         COMMAND ${FUZZ_BIN} -runs=2000000 -max_total_time=20 -max_len=1024 -seed=1
-                 -print_final_stats=1)
-set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120)
+# The fuzz binary is the same in every tree (clang, its own flags): the sanitizer tree leaves
+# the run to the main one.
+if(NOT DRL_SANITIZE)
+  add_test(NAME test_firmware_fuzz_proto_short
+           COMMAND ${FUZZ_BIN} -runs=2000000 -max_total_time=20 -max_len=1024 -seed=1
+                   -print_final_stats=1)
+  set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120)
+endif()
 
 # drl-export on the command line, and the baked-policy image (the flash-isp path) in simavr:
 # the script configures firmware/ with the avr-gcc toolchain and DRL_FW_BAKED_POLICY.

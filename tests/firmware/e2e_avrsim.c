@@ -45,6 +45,13 @@ static void sleep_ms(int ms)
 }
 
 /* SIGTERM, SIGKILL if the simulator has not ended 1 s later, and wait for it either way. */
+static double wall_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
 static void stop_sim(void)
 {
     if (sim_pid <= 0)
@@ -261,18 +268,23 @@ int main(int argc, char **argv)
     /* 4. greedy mode drives the wheels; silence stops them within 300 ms */
     CHECK(robot_client_mode(&l, PROTO_MODE_GREEDY) == ROBOT_OK, "greedy mode");
     int moved = 0;
+    double w_state = 0;
     for (int i = 0; i < 40 && !moved; i++) {
         float xs[4] = {0.1f + 0.02f * (float)i, 0.3f, -0.2f, 0.05f};
         if (robot_client_state(&l, xs, 4, &act) == ROBOT_OK)
             moved = act.wheel[0] != 0 || act.wheel[1] != 0;
+        w_state = wall_ms();
     }
     CHECK(moved, "greedy decisions should move the wheels");
-    /* The firmware's clock is simulated time, which may run slower than the wall clock on a
-     * busy machine: poll until the wheels stop (5 s of wall time at most) and check in
-     * simulated milliseconds that it took the watchdog's 300 ms, not less. */
+    /* The firmware's clock is simulated time, paced to the wall clock (slower on a busy
+     * machine): poll until the wheels stop (5 s of wall time at most) and check in simulated
+     * milliseconds that it took the watchdog's 300 ms from the last state, not less. The
+     * telemetry's uptime is later than that state by up to the wall time between the two
+     * replies (a busy host's delay), which is allowed for. */
     proto_telemetry_t t;
     CHECK(robot_client_telemetry(&l, &t) == ROBOT_OK, "telemetry");
     uint32_t t_moving = t.uptime_ms;
+    const unsigned gap_ms = (unsigned)(wall_ms() - w_state + 1);
     CHECK(t.wheel[0] != 0 || t.wheel[1] != 0, "wheels still turning right after the last state");
     for (int i = 0; i < 100; i++) {
         sleep_ms(50);
@@ -280,9 +292,10 @@ int main(int argc, char **argv)
             break;
     }
     CHECK(t.wheel[0] == 0 && t.wheel[1] == 0 && t.wheels_stopped_by_watchdog == 1 &&
-              t.watchdog_trips >= 1 && t.uptime_ms - t_moving >= APP_WATCHDOG_MS - 10,
-          "watchdog: wheels %d %d stopped %u trips %u after %u ms", t.wheel[0], t.wheel[1],
-          t.wheels_stopped_by_watchdog, t.watchdog_trips, (unsigned)(t.uptime_ms - t_moving));
+              t.watchdog_trips >= 1 && t.uptime_ms - t_moving + gap_ms >= APP_WATCHDOG_MS - 10,
+          "watchdog: wheels %d %d stopped %u trips %u after %u ms (+ up to %u ms)", t.wheel[0],
+          t.wheel[1], t.wheels_stopped_by_watchdog, t.watchdog_trips,
+          (unsigned)(t.uptime_ms - t_moving), gap_ms);
     printf("telemetry: decisions %u, rx frames %u crc errors %u garbage %u\n",
            (unsigned)t.decisions, t.rx.frames, t.rx.crc, t.rx.garbage);
     robot_client_close(&l);

@@ -20,6 +20,7 @@
 #include <avr/eeprom.h>
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/sleep.h>
 #include <avr/wdt.h>
 #include <util/atomic.h>
 
@@ -204,7 +205,23 @@ hal_status_t hal_flash_write_page(uint8_t slot, uint16_t page, const uint8_t *da
     return HAL_OK;
 }
 
-void hal_idle(void) { wdt_reset(); }
+/* With nothing received, idle sleep until the next interrupt: the millisecond tick at the latest,
+ * or a received byte (the timers and the USARTs run on). The check and the sleep are one step:
+ * SEI takes effect after the next instruction, so a byte that arrives after the check wakes the
+ * SLEEP at once. The sleep mode bits keep their reset value, idle. (simavr skips the sleeping
+ * cycles instead of simulating them.) */
+void hal_idle(void)
+{
+    wdt_reset();
+    cli();
+    if (rx_head == rx_tail) {
+        sleep_enable();
+        sei();
+        sleep_cpu();
+        sleep_disable();
+    }
+    sei();
+}
 
 uint8_t hal_board_id(void)
 {
