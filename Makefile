@@ -114,9 +114,9 @@ test-c: build build-asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS)
 
-#> test-py             only the Python tests (tests/py), against build/
+#> test-py             only the Python tests (tests/py), against build/, on JOBS workers
 test-py: build
-	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q tests/py
+	DRL_BUILD=$(abspath $(BUILD)) $(PYTHON) -m pytest -q -n $(JOBS) tests/py
 
 # The tests of drl-sweep's slurm backend bring up a one-node cluster each (tools/slurm-local.sh,
 # in a private network namespace): a minute or two, so they are a target of their own.
@@ -130,7 +130,7 @@ test-slurm: deps deps-slurm build
 # suite, programs and command-line tests included, already runs in build-asan/ in make test).
 #> test-py-asan        the Python tests against build-asan/ (ASan/UBSan programs)
 test-py-asan: deps build-asan
-	$(SAN_ENV) DRL_BUILD=$(abspath $(ASAN)) $(PYTHON) -m pytest -q tests/py
+	$(SAN_ENV) DRL_BUILD=$(abspath $(ASAN)) $(PYTHON) -m pytest -q -n $(JOBS) tests/py
 
 # valgrind runs the programs of a DRL_NATIVE=OFF build through wrappers (tools/valgrind_bin.sh),
 # and the program-level tests use those: memcheck errors and definite leaks fail them.
