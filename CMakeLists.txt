@@ -80,6 +80,20 @@ endif()
 find_program(DRL_CLANG clang REQUIRED)
 find_program(DRL_BASH bash REQUIRED)
 
+# OpenCV's headers are most of the compile time of each C++ file that includes them (about 3 s
+# of a small file's 4): the C++ targets over OpenCV share one precompiled header of its core,
+# imgproc and calib3d (drl_use_opencv_pch). Every target has the same flags, so one fits all.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
+add_library(drl_opencv_pch OBJECT cmake/opencv_pch.cpp)
+target_include_directories(drl_opencv_pch SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_precompile_headers(drl_opencv_pch PRIVATE <opencv2/core.hpp> <opencv2/imgproc.hpp>
+                          <opencv2/calib3d.hpp>)
+function(drl_use_opencv_pch)
+  foreach(t ${ARGN})
+    target_precompile_headers(${t} REUSE_FROM drl_opencv_pch)
+  endforeach()
+endfunction()
+
 # Every part, each with its own CMakeLists.txt.
 add_subdirectory(host/cli)      # command-line parsing shared by the programs
 add_subdirectory(lcmtypes)      # LCM messages: generated C and Python

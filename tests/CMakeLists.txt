@@ -57,4 +57,8 @@ add_subdirectory(dribbling)
 add_subdirectory(firmware)
 add_subdirectory(link)
 add_subdirectory(track)
-add_subdirectory(fuzz)
+# The libFuzzer harnesses are clang builds with their own sanitizers, the same binaries in every
+# tree: built and run in the main tree only (make fuzz uses that one too).
+if(NOT DRL_SANITIZE)
+  add_subdirectory(fuzz)
+endif()

@@ -5,3 +5,4 @@ add_executable(drl-camera drl_camera.cpp)
 target_include_directories(drl-camera SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(drl-camera PRIVATE drl_camera drl_cli drl_lcmtypes opencv_videoio
                       opencv_imgcodecs)
+drl_use_opencv_pch(drl-camera)

@@ -69,8 +69,8 @@ add_custom_command(OUTPUT ${FUZZ_BIN}
           ${FW}/include/fw/proto.h ${FW}/include/fw/proto_msg.h
   COMMENT "clang libFuzzer: fuzz_proto_parser")
 add_custom_target(fuzz_proto_parser ALL DEPENDS ${FUZZ_BIN})
-# The fuzz binary is the same in every tree (clang, its own flags): the sanitizer tree leaves
-# the run to the main one.
+# The fuzz binary is the same in every tree (clang, its own sanitizers): the sanitizer tree
+# builds it (for the Python tests of its command line) and leaves the run to the main one.
 if(NOT DRL_SANITIZE)
   add_test(NAME test_firmware_fuzz_proto_short
            COMMAND ${FUZZ_BIN} -runs=2000000 -max_total_time=20 -max_len=1024 -seed=1

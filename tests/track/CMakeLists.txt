@@ -22,3 +22,4 @@ drl_add_program_test(test_track_click SCRIPT click_xvfb.sh ARGS ${CMAKE_BINARY_D
 
 # The style matrix: fields drawn unlike the project's, calibrated without --corners and tracked.
 drl_add_unit_test(test_track_styles SOURCES test_track_styles.cpp LIBS drl_track_sim LABELS track)
+drl_use_opencv_pch(test_track test_track_lcm test_track_camera test_track_styles)
