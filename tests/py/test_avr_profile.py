@@ -1,4 +1,5 @@
 """drl-avr-profile with drl-avrprof: a cycle profile of the robot's greedy decisions."""
+import os
 import re
 import sys
 
@@ -50,3 +51,15 @@ def test_profile_bad_input(tmp_path):
     assert r.returncode == 1 and "the policy has 4 dimensions" in r.stderr
     r = run([sys.executable, PROFILE, st, st, "--out", tmp_path / "d"])
     assert r.returncode == 1 and "not a .pol file" in r.stderr
+
+
+def test_profile_without_out_leaves_no_files(tmp_path):
+    """Without --out the generated sources and the image's build live in a temporary folder,
+    which is gone afterwards."""
+    pol, st = make_policy(tmp_path)
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    r = run([sys.executable, PROFILE, pol, st, "-n", 2], env={**os.environ, "TMPDIR": str(tmp)})
+    assert r.returncode == 0, r.stderr
+    assert "cycles per decision" in r.stdout
+    assert list(tmp.iterdir()) == []

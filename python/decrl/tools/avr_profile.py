@@ -85,7 +85,7 @@ def main(argv=None):
     ap.add_argument("states", help="states, one per line (drl-states)")
     ap.add_argument("-n", type=drl_cli.int_in(1, 2000), default=200,
                     help="decisions to profile, 1..2000 (default 200)")
-    ap.add_argument("--out", help="directory for the generated files (default: temporary)")
+    ap.add_argument("--out", help="directory for the generated files, kept (default: a temporary one, removed)")
     ap.add_argument("--build", default=str(drl_cli.build_dir()),
                     help="the CMake build tree with bin/drl-avrprof (default: build)")
     ap.add_argument("--cflags", default="", help="extra avr-gcc flags, e.g. -DQEVAL_DECIDE_FAST=0")
@@ -112,8 +112,16 @@ def run(args):
     prof = Path(args.build) / "bin" / "drl-avrprof"
     if not prof.exists():
         raise ProfileError(f"{prof} missing: build first (make)")
-    out = (drl_cli.make_dir("drl-avr-profile", "--out", args.out) if args.out
-           else Path(tempfile.mkdtemp(prefix="avr_profile.")))
+    if args.out:
+        return profile(args, pol, states, ndims, prof,
+                       drl_cli.make_dir("drl-avr-profile", "--out", args.out))
+    # Without --out the generated files and the image's build go to a temporary folder that
+    # is removed afterwards, whatever happens.
+    with tempfile.TemporaryDirectory(prefix="drl-avr-profile.") as tmp:
+        return profile(args, pol, states, ndims, prof, Path(tmp))
+
+
+def profile(args, pol, states, ndims, prof, out):
     write_data(out / "profile_data.h", pol, states, ndims)
     # The image is firmware/CMakeLists.txt's drl-fw-profile target: the firmware's own flags
     # and sources, configured with the avr-gcc toolchain in OUT/avr.
