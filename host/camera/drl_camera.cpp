@@ -38,6 +38,9 @@ const char *USAGE =
     "                         file:///tmp/cam.lcmlog?mode=w); \"\" means LCM's default URL\n"
     "  --png FILE.png         write the first frame as PNG (e.g. for drl-track --calibrate)\n"
     "  --truth FILE.csv       write the true scene of every frame (field frame, m and rad)\n"
+    "  --intrinsics-out FILE.yml  write the camera's true intrinsics (OpenCV calibration YAML:\n"
+    "                         camera_matrix, distortion_coefficients, image size), as a\n"
+    "                         chessboard calibration would give them, for drl-track --intrinsics\n"
     "Scene:\n"
     "  --script NAME          drive (default): the robot drives an arc to the ball and pushes it\n"
     "                         towards the goal; random: a random robot pose and ball per frame;\n"
@@ -53,6 +56,8 @@ const char *USAGE =
     "  --yaw DEG              image rotation, -360..360 (default 1)\n"
     "  --height M             camera height, 0.2..20 m (default 2)\n"
     "  --focal PX             focal length, 50..20000 px (default 700)\n"
+    "  --principal U,V        principal point (and centre of distortion), px, 0..image size\n"
+    "                         (default: the image centre, ((w - 1) / 2, (h - 1) / 2))\n"
     "  --gradient G           lighting gradient across the image, 0..2 (default 0.3)\n"
     "  --vignette V           gain loss at the corners, 0..0.9 (default 0.1)\n"
     "  --k1 K --k2 K --k3 K   radial distortion, -0.9..0.9 each (default 0: pinhole)\n"
@@ -105,6 +110,25 @@ void parse_bgr(const char *opt, const char *s, uint8_t out[3])
         std::exit(2);
     for (int i = 0; i < 3; i++)
         out[i] = (uint8_t)std::lround(v[i]);
+}
+
+/* The camera's exact intrinsics as OpenCV's calibration YAML (what drl-track --intrinsics
+ * reads). Returns 0, or -1 after saying why. */
+int write_intrinsics(const camera_t *cam, const camera_config_t &cfg, const std::string &path)
+{
+    double K[4], dist[5], R[9], t[3];
+    camera_model(cam, K, dist, R, t);
+    cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    fs << "image_width" << cfg.width << "image_height" << cfg.height;
+    fs << "camera_matrix" << cv::Mat(cv::Matx33d(K[0], 0, K[2], 0, K[1], K[3], 0, 0, 1));
+    fs << "distortion_coefficients" << cv::Mat(1, 5, CV_64F, dist).clone();
+    const std::string text = fs.releaseAndGetString();
+    if (io_write_file(path.c_str(), text.data(), text.size())) {
+        std::fprintf(stderr, "drl-camera: writing --intrinsics-out %s failed: %s\n", path.c_str(),
+                     std::strerror(errno));
+        return -1;
+    }
+    return 0;
 }
 
 /* The "drive" script: the robot follows a curve (quadratic Bezier) to just behind the ball,
@@ -242,7 +266,7 @@ int main(int argc, char **argv)
     io_init("drl-camera");
     camera_config_t cfg = camera_default_config();
     std::string out_video, lcm_url, png, truth, script = "drive", channel = DRL_CHANNEL_IMAGE;
-    std::string codec = "mjpg";
+    std::string codec = "mjpg", intrinsics_out;
     bool use_lcm = false, realtime = false;
     int frames = 300, jpeg_q = 0;
     double fps = 30.0;
@@ -252,7 +276,7 @@ int main(int argc, char **argv)
         O_P2, O_SHADOW, O_SHADOW_AT, O_SHADOW_R, O_SHADOW_SOFT, O_EXPOSURE, O_MJPG, O_SUPERSAMPLE, O_FRONT,
         O_BACK, O_BALL, O_GOAL_STYLE, O_CHANNEL, O_JPEG, O_REALTIME, O_LINE_WIDTH,
         O_NO_CENTRE, O_MARGIN, O_FLOOR, O_CARPET, O_TEXTURE, O_HOT, O_HOT_AT, O_HOT_R, O_POLE,
-        O_POLE_AT, O_POLE_DIR, O_POLE_W, O_ROUND
+        O_POLE_AT, O_POLE_DIR, O_POLE_W, O_ROUND, O_PRINCIPAL, O_INTRINSICS_OUT
     };
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
@@ -271,6 +295,8 @@ int main(int argc, char **argv)
         {"yaw", required_argument, nullptr, O_YAW},
         {"height", required_argument, nullptr, O_HEIGHT},
         {"focal", required_argument, nullptr, O_FOCAL},
+        {"principal", required_argument, nullptr, O_PRINCIPAL},
+        {"intrinsics-out", required_argument, nullptr, O_INTRINSICS_OUT},
         {"gradient", required_argument, nullptr, O_GRADIENT},
         {"vignette", required_argument, nullptr, O_VIGNETTE},
         {"k1", required_argument, nullptr, O_K1},
@@ -340,6 +366,15 @@ int main(int argc, char **argv)
         case O_YAW: cfg.yaw_deg = num(-360, 360); break;
         case O_HEIGHT: cfg.pos_z = num(0.2, 20); break;
         case O_FOCAL: cfg.focal_px = num(50, 20000); break;
+        case O_PRINCIPAL: {
+            double uv[2];
+            if (cli_doubles(PROG, name, optarg, 2, 0, 8192, uv) != 0)
+                return 2;
+            cfg.cx_px = uv[0];
+            cfg.cy_px = uv[1];
+            break;
+        }
+        case O_INTRINSICS_OUT: intrinsics_out = optarg; break;
         case O_GRADIENT: cfg.light_gradient = num(0, 2); break;
         case O_VIGNETTE: cfg.vignette = num(0, 0.9); break;
         case O_K1: cfg.k1 = num(-0.9, 0.9); break;
@@ -400,14 +435,15 @@ int main(int argc, char **argv)
     }
     if (optind < argc)
         cli_usage_error(PROG, USAGE, "unexpected argument '%s'", argv[optind]);
-    if (out_video.empty() && !use_lcm && png.empty() && truth.empty()) {
-        std::fprintf(stderr, "drl-camera: no output: give --out, --lcm, --png or --truth\n");
+    if (out_video.empty() && !use_lcm && png.empty() && truth.empty() && intrinsics_out.empty()) {
+        std::fprintf(stderr, "drl-camera: no output: give --out, --lcm, --png, --truth or "
+                             "--intrinsics-out\n");
         return 2;
     }
     {
         /* Two outputs in one file: the later would replace the earlier without a word. */
-        const std::string *outs[] = {&out_video, &png, &truth};
-        const char *names[] = {"--out", "--png", "--truth"};
+        const std::string *outs[] = {&out_video, &png, &truth, &intrinsics_out};
+        const char *names[] = {"--out", "--png", "--truth", "--intrinsics-out"};
         auto same_path = [](const std::string &x, const std::string &y) {
             std::error_code e1, e2; /* also for files not made yet: x.png and ./x.png */
             namespace fs = std::filesystem;
@@ -415,8 +451,8 @@ int main(int argc, char **argv)
             auto cy = fs::weakly_canonical(fs::absolute(y), e2);
             return x == y || io_same_file(x.c_str(), y.c_str()) || (!e1 && !e2 && cx == cy);
         };
-        for (int a = 0; a < 3; a++)
-            for (int b = a + 1; b < 3; b++)
+        for (int a = 0; a < 4; a++)
+            for (int b = a + 1; b < 4; b++)
                 if (!outs[a]->empty() && !outs[b]->empty() && same_path(*outs[a], *outs[b])) {
                     std::fprintf(stderr, "drl-camera: %s and %s are the same file %s: give each "
                                  "output its own\n", names[a], names[b], outs[b]->c_str());
@@ -437,7 +473,13 @@ int main(int argc, char **argv)
     /* A missing output folder is created (and said); one that cannot be is a run-time error. */
     if ((!out_video.empty() && cli_output_file(PROG, "--out", out_video.c_str()) != 0) ||
         (!png.empty() && cli_output_file(PROG, "--png", png.c_str()) != 0) ||
-        (!truth.empty() && cli_output_file(PROG, "--truth", truth.c_str()) != 0)) {
+        (!truth.empty() && cli_output_file(PROG, "--truth", truth.c_str()) != 0) ||
+        (!intrinsics_out.empty() &&
+         cli_output_file(PROG, "--intrinsics-out", intrinsics_out.c_str()) != 0)) {
+        camera_destroy(cam);
+        return 1;
+    }
+    if (!intrinsics_out.empty() && write_intrinsics(cam, cfg, intrinsics_out) != 0) {
         camera_destroy(cam);
         return 1;
     }

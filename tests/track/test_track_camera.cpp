@@ -259,7 +259,7 @@ self_cal_t self_calibrated(const camera_config_t &cc, double height_m, int tange
 {
     self_cal_t r{make_camera(cc), cv::Mat(), track_default_config(), {}};
     r.still = render(r.cam, track_sim_still_scene(), 5);
-    track_calib_opts_t o = {nullptr, height_m, nullptr, 0, nullptr, nullptr, tangential};
+    track_calib_opts_t o = {nullptr, height_m, nullptr, 0, nullptr, nullptr, tangential, 0};
     std::string why;
     assert_track_ok(track_calibrate_field(r.still, o, &r.got, &r.rep, &why), why);
     return r;
@@ -321,12 +321,54 @@ void test_self_calibration_recovers_lens_and_pose(void **)
         /* With the true intrinsics, the pose alone is better still. */
         const track_camera_t in = track_sim_camera_model(cam); /* its pose is not used */
         track_config_t got2 = track_default_config();
-        track_calib_opts_t o2 = {&in, 0, nullptr, 0, nullptr, nullptr, 0};
+        track_calib_opts_t o2 = {&in, 0, nullptr, 0, nullptr, nullptr, 0, 0};
         assert_int_equal(track_calibrate_field(still, o2, &got2, &rep, &why), TRACK_OK);
         const double f0 = model_error_mm(cam, got2, 0), f75 = model_error_mm(cam, got2, 0.075);
         std::printf("# with intrinsics %d: worst field error %.2f mm at 0, %.2f mm at 75 mm\n",
                     variant, f0, f75);
         assert_true(f0 < 0.7 && f75 < 0.7);
+        camera_destroy(cam);
+    }
+}
+
+/* A wide lens looking nearly straight down (2 m, tilt 1 degree, k1 -0.25, k2 0.06) whose
+ * principal point, the centre of its distortion, is 12 px right of and 7 px above the image
+ * centre, as a webcam's often is. Self-calibrated from one still with a tape height 5 cm short
+ * and 5 cm long: the principal point must come back within 3 px, and the field at the robot's
+ * top (75 mm) within 1.5 mm everywhere. The 1.5 mm: a height off by dh moves a point at height
+ * z and distance rho from the camera's foot point by z rho dh / h^2 (focal length and k1, k2
+ * follow the height; carpet points stay), 0.075 * 0.92 * 0.05 / 4 = 0.86 mm at the far corner,
+ * plus the carpet's own error (0.3-0.5 mm in the tests above); measured 0.83-1.31 mm. With
+ * the principal point held at the image centre (--centred-principal) the bowed border lines are
+ * straightened about the wrong point: 1.26 mm off on the carpet and 1.85 mm at the top
+ * (measured), so both bounds fail. The frame alone must also say that it does not fix the
+ * height (three standard deviations over 0.5 m; 1.1-1.2 m here). */
+void test_self_calibration_off_centre_principal_point(void **)
+{
+    for (int variant = 0; variant < 2; variant++) {
+        camera_config_t cc = camera_default_config();
+        track_sim_lab_colours(&cc);
+        cc.focal_px = 580;
+        cc.k1 = -0.25;
+        cc.k2 = 0.06;
+        cc.tilt_deg = 1;
+        cc.yaw_deg = 2;
+        cc.cx_px = (cc.width - 1) / 2.0 + 12;
+        cc.cy_px = (cc.height - 1) / 2.0 - 7;
+        cc.jpeg_quality = 80;
+        const double tape = cc.pos_z + (variant == 0 ? -0.05 : 0.05);
+        auto [cam, still, got, rep] = self_calibrated(cc, tape);
+        const double e0 = model_error_mm(cam, got, 0), e75 = model_error_mm(cam, got, 0.075);
+        std::printf("# off-centre principal point, tape %.2f m (true %.2f): principal point "
+                    "(%.1f, %.1f) px (true %.1f, %.1f), f %.1f (%.1f), k1 %.4f, k2 %.4f, "
+                    "height %.3f m; worst field error %.2f mm at 0, %.2f mm at 75 mm; height "
+                    "fixed by the frame to +-%.2f m\n",
+                    tape, cc.pos_z, rep.cx, rep.cy, cc.cx_px, cc.cy_px, rep.focal_px,
+                    cc.focal_px, rep.k1, rep.k2, got.camera_xyz[2], e0, e75, rep.height_sd_m);
+        assert_true(std::hypot(rep.cx - cc.cx_px, rep.cy - cc.cy_px) < 3.0);
+        assert_true(e0 < 1.0);
+        assert_true(e75 < 1.5);
+        assert_true(rep.height_sd_m > 0.5);
         camera_destroy(cam);
     }
 }
@@ -381,7 +423,7 @@ void test_shadowed_field_and_corner_fallback(void **)
     const int min_line = std::min({line_dark[0], line_dark[1], line_dark[2]});
     assert_true(min_line < 120);
     track_config_t got = track_default_config();
-    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr, 0};
+    track_calib_opts_t o = {nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr, 0, 0};
     track_calib_report_t rep{};
     std::string why;
     assert_track_ok(track_calibrate_field(img, o, &got, &rep, &why), why);
@@ -400,7 +442,7 @@ void test_shadowed_field_and_corner_fallback(void **)
         corners[i][1] = t.corners_px[i][1] + rng.uniform(-3.0, 3.0);
     }
     track_config_t got2 = track_default_config();
-    track_calib_opts_t o2 = {nullptr, cc.pos_z, corners, 0, nullptr, nullptr, 0};
+    track_calib_opts_t o2 = {nullptr, cc.pos_z, corners, 0, nullptr, nullptr, 0, 0};
     assert_int_equal(track_calibrate_field(img, o2, &got2, &rep, &why), TRACK_OK);
     assert_true(model_error_mm(cam, got2, 0.075) < 1.5);
     /* No border at all: the error says what was found and what to try. */
@@ -416,7 +458,7 @@ void test_shadowed_field_and_corner_fallback(void **)
 std::string calibration_refused(camera_t *cam, cv::Mat *still, track_calib_opts_t *o)
 {
     *still = render(cam, track_sim_still_scene(), 5);
-    *o = track_calib_opts_t{nullptr, camera_config(cam)->pos_z, nullptr, 0, nullptr, nullptr, 0};
+    *o = track_calib_opts_t{nullptr, camera_config(cam)->pos_z, nullptr, 0, nullptr, nullptr, 0, 0};
     track_config_t got = track_default_config();
     track_calib_report_t rep{};
     std::string why;
@@ -441,7 +483,7 @@ void test_field_cut_by_the_image_edge(void **)
     camera_project(cam, -FIELD_LENGTH / 2, FIELD_WIDTH / 2, 0, &u, &v);
     assert_true(u < 0); /* the premise: out of the image */
     const cv::Mat still = render(cam, track_sim_still_scene(), 5);
-    const track_calib_opts_t o{nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr, 0};
+    const track_calib_opts_t o{nullptr, cc.pos_z, nullptr, 0, nullptr, nullptr, 0, 0};
     track_config_t got = track_default_config();
     track_calib_report_t rep{};
     std::string why;
@@ -1276,6 +1318,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_intrinsics_ros_camera_info),
     cmocka_unit_test(test_config_with_camera_model_round_trip),
     cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
+    cmocka_unit_test(test_self_calibration_off_centre_principal_point),
     cmocka_unit_test(test_self_calibration_with_tangential_distortion),
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
     cmocka_unit_test(test_field_cut_by_the_image_edge),

@@ -127,7 +127,9 @@ expect 2 "threads 100000: out of range; wants an integer in 1..64" -- "$TRACK" -
 expect 2 "threads" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --threads 2x
 expect 2 "camera-height nan: not a number; wants a number in .0.2, 20." -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --camera-height nan
 expect 2 "camera-height" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --camera-height inf
-expect 2 "tangential go with --calibrate" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --tangential
+expect 2 "centred-principal go with --calibrate" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --tangential
+expect 2 "centred-principal go with --calibrate" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --centred-principal
+expect 2 "centred-principal is for self-calibration" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --centred-principal --intrinsics "$T/none.yml"
 expect 2 "tangential is for self-calibration" -- "$TRACK" --calibrate "$T/c.yml" --image "$T/empty.png" --tangential --intrinsics "$T/none.yml"
 expect 2 "max-frames" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --max-frames -1
 expect 2 "max-frames" -- "$TRACK" --config "$CFG" --image "$T/empty.png" --max-frames 99999999999999999999

@@ -102,7 +102,7 @@ void test_style_matrix_calibrates_and_tracks(void **)
             track_config_t cfg = track_default_config();
             if (st.round_patches) /* the user's robot: discs 30 mm across */
                 cfg.patch_size_m[0] = cfg.patch_size_m[1] = cc.patch_length_m;
-            track_calib_opts_t o = {nullptr, cc.pos_z + 0.03, nullptr, 0, nullptr, nullptr, 0};
+            track_calib_opts_t o = {nullptr, cc.pos_z + 0.03, nullptr, 0, nullptr, nullptr, 0, 0};
             track_calib_report_t rep{};
             std::string why, colours;
             const int st_cal = track_calibrate_field(still, o, &cfg, &rep, &why);

@@ -143,7 +143,7 @@ int calibrate_from_still(const bench_options_t &o, camera_t *cam, const camera_c
     /* With --calib intrinsics, only the model's intrinsics are used (not its pose). */
     const track_camera_t in = track_sim_camera_model(cam);
     track_calib_opts_t co = {calib == "intrinsics" ? &in : nullptr, height, nullptr, 0,
-                             nullptr, nullptr, 0};
+                             nullptr, nullptr, 0, 0};
     track_calib_report_t rep;
     std::string why;
     auto t0 = io_now();

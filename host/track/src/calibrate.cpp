@@ -210,61 +210,95 @@ void to_carpet(const model_t &m, const std::vector<cv::Point2f> &px, std::vector
 }
 
 /* The fitted parameters as a vector (for the generic least squares below): the pose's rvec at
- * P_RVEC.., tvec at P_TVEC..; self-calibrating, also the focal length, k1, k2 and with the
- * tangential terms p1, p2. */
-enum { P_RVEC = 0, P_TVEC = 3, P_FOCAL = 6, P_K1 = 7, P_K2 = 8, P_P1 = 9, P_P2 = 10 };
+ * P_RVEC.., tvec at P_TVEC..; self-calibrating, also the focal length, k1, k2, then the principal
+ * point (cx, cy) unless it is held at the image centre, then with the tangential terms p1, p2. */
+enum { P_RVEC = 0, P_TVEC = 3, P_FOCAL = 6, P_K1 = 7, P_K2 = 8 };
+
+/* Which parameters a vector holds. */
+struct layout_t {
+    bool self_cal = false, principal = false, tangential = false;
+    int cx() const { return P_K2 + 1; }                 /* cx, cy when principal */
+    int p1() const { return cx() + (principal ? 2 : 0); } /* p1, p2 when tangential */
+    size_t size() const
+    {
+        return self_cal ? (size_t)(p1() + (tangential ? 2 : 0)) : (size_t)(P_TVEC + 3);
+    }
+};
 
 /* The parameters into *m. */
-void unpack(const std::vector<double> &p, bool self_cal, model_t *m)
+void unpack(const std::vector<double> &p, const layout_t &lay, model_t *m)
 {
     m->rvec = cv::Vec3d(p[P_RVEC], p[P_RVEC + 1], p[P_RVEC + 2]);
     m->tvec = cv::Vec3d(p[P_TVEC], p[P_TVEC + 1], p[P_TVEC + 2]);
-    if (self_cal) {
+    if (lay.self_cal) {
         m->fx = m->fy = p[P_FOCAL];
         m->dist[0] = p[P_K1];
         m->dist[1] = p[P_K2];
-        if (p.size() > P_P1) {
-            m->dist[2] = p[P_P1];
-            m->dist[3] = p[P_P2];
+        if (lay.principal) {
+            m->cx = p[(size_t)lay.cx()];
+            m->cy = p[(size_t)lay.cx() + 1];
+        }
+        if (lay.tangential) {
+            m->dist[2] = p[(size_t)lay.p1()];
+            m->dist[3] = p[(size_t)lay.p1() + 1];
         }
     }
 }
 
-/* The starting parameters of model m: its pose, and self-calibrating its focal length with
- * no distortion (k1 = k2 = 0, and p1 = p2 = 0 when they are fitted too). */
-std::vector<double> pack_start(const model_t &m, bool self_cal, bool tangential)
+/* The parameters of model m under a layout (self-calibration starts from k1 = k2 = 0, and
+ * p1 = p2 = 0 when they are fitted too: initial_model's). */
+std::vector<double> pack(const model_t &m, const layout_t &lay)
 {
-    std::vector<double> p(self_cal ? (tangential ? P_P2 + 1 : P_K2 + 1) : P_TVEC + 3, 0.0);
+    std::vector<double> p(lay.size(), 0.0);
     for (int i = 0; i < 3; i++) {
         p[P_RVEC + i] = m.rvec[i];
         p[P_TVEC + i] = m.tvec[i];
     }
-    if (self_cal)
-        p[P_FOCAL] = m.fx;
+    if (!lay.self_cal)
+        return p;
+    p[P_FOCAL] = m.fx;
+    p[P_K1] = m.dist[0];
+    p[P_K2] = m.dist[1];
+    if (lay.principal) {
+        p[(size_t)lay.cx()] = m.cx;
+        p[(size_t)lay.cx() + 1] = m.cy;
+    }
+    if (lay.tangential) {
+        p[(size_t)lay.p1()] = m.dist[2];
+        p[(size_t)lay.p1() + 1] = m.dist[3];
+    }
     return p;
 }
 
 struct problem_t {
     const std::vector<sample_t> *samples;
     std::vector<cv::Point2f> px;
-    bool self_cal;
+    layout_t lay;
     double height_prior, height_sigma; /* sigma <= 0: no prior */
+    double centre_u, centre_v, principal_sigma; /* the principal point's prior (lay.principal) */
     model_t base;
 
-    /* Residuals in metres: carpet distance of each sample from its line; then the prior. */
+    /* Residuals in metres: carpet distance of each sample from its line; then the priors, in
+     * units of a 0.5 mm sample residual per sigma. */
     void residuals(const std::vector<double> &p, std::vector<double> *r) const
     {
         model_t m = base;
-        unpack(p, self_cal, &m);
+        unpack(p, lay, &m);
         std::vector<cv::Point2d> g;
         to_carpet(m, px, &g);
-        r->resize(px.size() + (height_sigma > 0 ? 1 : 0));
+        const bool pp = lay.self_cal && lay.principal;
+        r->resize(px.size() + (height_sigma > 0 ? 1 : 0) + (pp ? 2 : 0));
+        size_t k = px.size();
         for (size_t i = 0; i < px.size(); i++) {
             const sample_t &s = (*samples)[i];
             (*r)[i] = (s.axis == 0 ? g[i].x : g[i].y) - s.value;
         }
-        if (height_sigma > 0) /* in units of a 0.5 mm sample residual per sigma */
-            r->back() = 0.0005 * (camera_centre(m)[2] - height_prior) / height_sigma;
+        if (pp) {
+            (*r)[k++] = 0.0005 * (m.cx - centre_u) / principal_sigma;
+            (*r)[k++] = 0.0005 * (m.cy - centre_v) / principal_sigma;
+        }
+        if (height_sigma > 0)
+            (*r)[k++] = 0.0005 * (camera_centre(m)[2] - height_prior) / height_sigma;
     }
 };
 
@@ -274,6 +308,28 @@ void refresh_px(problem_t *pb, const std::vector<sample_t> &samples)
     pb->px.clear();
     for (const sample_t &s : samples)
         pb->px.push_back(s.px);
+}
+
+/* The principal point's prior sigma, a fraction of the image width (see first_fit). */
+const double PRINCIPAL_SIGMA = 0.03;
+
+/* The principal point is fitted only when the lens moves the samples by this much (px) at
+ * most: a lens with little distortion shows no centre of distortion, and the principal point
+ * then trades against the tilt and the focal length. Under a nearly distortion-free lens
+ * (k1 -0.01) with a field corner cut by the image's edge, fitting it anyway put the field
+ * 10 mm off (test_field_cut_by_the_image_edge). */
+const double PRINCIPAL_MIN_BEND_PX = 8;
+
+/* The largest radial displacement (px) model m's distortion gives any of the pixels px. */
+double distortion_px(const model_t &m, const std::vector<cv::Point2f> &px)
+{
+    double worst = 0;
+    for (const cv::Point2f &q : px) {
+        const double x = (q.x - m.cx) / m.fx, y = (q.y - m.cy) / m.fy, r2 = x * x + y * y;
+        worst = std::max(worst, m.fx * std::sqrt(r2) * std::fabs(m.dist[0] * r2 +
+                                                                 m.dist[1] * r2 * r2));
+    }
+    return worst;
 }
 
 /* The camera height the self-calibration is held near: the one given, else 2.0 m. */
@@ -286,7 +342,7 @@ double camera_height_prior(const track_calib_opts_t &opts)
 cv::Vec3d centre_of(const problem_t &pb, const std::vector<double> &p)
 {
     model_t m = pb.base;
-    unpack(p, pb.self_cal, &m);
+    unpack(p, pb.lay, &m);
     return camera_centre(m);
 }
 
@@ -497,7 +553,7 @@ double goal_colour_score(const cv::Mat &bgr, cv::Point2d a, cv::Point2d b, cv::P
  * four robust deviations (and 0.5 mm) are dropped and the fit made again, twice at most,
  * a fifth of the samples at most in a round. */
 void drop_far_samples(std::vector<sample_t> *samples, problem_t *pb, std::vector<double> *p,
-                      bool self_cal, model_t *m)
+                      model_t *m)
 {
     for (int round = 0; round < 2; round++) {
         std::vector<cv::Point2d> gp;
@@ -519,7 +575,7 @@ void drop_far_samples(std::vector<sample_t> *samples, problem_t *pb, std::vector
         samples->swap(kept);
         refresh_px(pb, *samples);
         solve(*pb, p);
-        unpack(*p, self_cal, m);
+        unpack(*p, pb->lay, m);
     }
 }
 
@@ -889,15 +945,32 @@ void first_fit(field_calib_t *st)
     const bool self_cal = st->self_cal;
     problem_t &pb = st->pb;
     pb.samples = &st->samples;
-    pb.self_cal = self_cal;
+    pb.lay.self_cal = self_cal;
+    pb.lay.principal = self_cal && !opts.centred_principal;
+    pb.lay.tangential = self_cal && opts.fit_tangential != 0;
     pb.height_prior = camera_height_prior(opts);
     pb.height_sigma = self_cal ? (opts.camera_height_m > 0 ? 0.05 : 0.5) : 0;
+    pb.centre_u = (st->W - 1) / 2.0;
+    pb.centre_v = (st->H - 1) / 2.0;
+    pb.principal_sigma = PRINCIPAL_SIGMA * st->W;
     pb.base = st->m;
-    st->p = pack_start(st->m, self_cal, opts.fit_tangential != 0);
     refresh_px(&pb, st->samples);
-    if (!opts.check_only) {
+    if (opts.check_only) {
+        st->p = pack(st->m, pb.lay);
+    } else {
+        /* The principal point is freed only from the fit with it at the image centre, and only
+         * when that fit's lens bends the border enough to show where its centre is. */
+        const layout_t lay = pb.lay;
+        pb.lay.principal = false;
+        st->p = pack(st->m, pb.lay);
         solve(pb, &st->p);
-        unpack(st->p, self_cal, &st->m);
+        unpack(st->p, pb.lay, &st->m);
+        if (lay.principal && distortion_px(st->m, pb.px) >= PRINCIPAL_MIN_BEND_PX) {
+            pb.lay = lay;
+            st->p = pack(st->m, pb.lay);
+            solve(pb, &st->p);
+            unpack(st->p, pb.lay, &st->m);
+        }
     }
     pb.base = st->m;
 }
@@ -912,7 +985,6 @@ void add_centre_line(field_calib_t *st, const track_config_t &cfg)
     const track_calib_opts_t &opts = st->opts;
     const cv::Mat &white = st->white;
     const double scan = st->scan;
-    const bool self_cal = st->self_cal;
     std::vector<sample_t> &samples = st->samples;
     model_t &m = st->m;
     problem_t &pb = st->pb;
@@ -950,7 +1022,7 @@ void add_centre_line(field_calib_t *st, const track_config_t &cfg)
             refresh_px(&pb, samples);
             if (!opts.check_only) {
                 solve(pb, &p);
-                unpack(p, self_cal, &m);
+                unpack(p, pb.lay, &m);
             }
         } else {
             samples.resize(samples.size() - added);
@@ -1067,6 +1139,8 @@ int measure_fit(field_calib_t *st, const track_config_t &c, track_calib_report_t
         report->k2 = m.dist[1];
         report->p1 = m.dist[2];
         report->p2 = m.dist[3];
+        report->cx = m.cx;
+        report->cy = m.cy;
         report->height_sd_m = st->self_cal ? height_sd(pb, st->p) : 0;
         cv::Matx33d R;
         cv::Rodrigues(m.rvec, R);
@@ -1138,7 +1212,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
     first_fit(&st);
     add_centre_line(&st, *cfg);
     if (!opts.check_only)
-        drop_far_samples(&st.samples, &st.pb, &st.p, st.self_cal, &st.m);
+        drop_far_samples(&st.samples, &st.pb, &st.p, &st.m);
 
     track_config_t c;
     double rms = 0;
@@ -1173,6 +1247,6 @@ int track_calibrate(const cv::Mat &bgr, double camera_height_m, track_config_t *
             *why = "camera height must be > 0";
         return TRACK_ERR_ARG;
     }
-    track_calib_opts_t o = {nullptr, camera_height_m, nullptr, 0, nullptr, nullptr, 0};
+    track_calib_opts_t o = {nullptr, camera_height_m, nullptr, 0, nullptr, nullptr, 0, 0};
     return track_calibrate_field(bgr, o, cfg, nullptr, why);
 }

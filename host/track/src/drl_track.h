@@ -36,7 +36,7 @@ struct track_options_t {
     std::string command; /* the command as typed (command_line), for the configs written */
     bool have_lcm_in = false, have_lcm_out = false, publish = true, print = false, quiet = false;
     bool click = false, sample = false, have_corners = false, click_colours = false;
-    bool have_colours_at = false, tangential = false;
+    bool have_colours_at = false, tangential = false, centred_principal = false;
     double camera_height = 0, square = 0;
     double corners[4][2] = {}, colours_at[3][2] = {}; /* (u, v) px: --corners, --colours-at */
     int board_cols = 0, board_rows = 0;

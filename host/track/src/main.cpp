@@ -53,6 +53,9 @@ const char *USAGE =
     "                        self-calibration (default: 2.0 m, held loosely)\n"
     "  --tangential          self-calibration also fits the tangential distortion p1, p2 (a\n"
     "                        lens off-centre or tilted on its sensor; default: p1 = p2 = 0)\n"
+    "  --centred-principal   self-calibration holds the principal point (the centre of the\n"
+    "                        lens's distortion) at the image centre (default: fitted, held\n"
+    "                        within about 3 % of the image width of the centre)\n"
     "  --corners LIST        u0,v0,u1,v1,u2,v2,u3,v3: the field corners in pixels (centres of\n"
     "                        the border lines), field corners (-L/2,-W/2), (+L/2,-W/2),\n"
     "                        (+L/2,+W/2), (-L/2,+W/2): the right end of the own goal line seen\n"
@@ -113,7 +116,7 @@ int parse_options(int argc, char **argv, track_options_t *o)
         O_CONFIG = 256, O_CALIBRATE, O_CAMH, O_DEVICE, O_VIDEO, O_IMAGE, O_IMAGES, O_LCMIN,
         O_IMGCH, O_LCMOUT, O_TRKCH, O_NOPUB, O_PRINT, O_CSV, O_MAXF, O_THREADS, O_QUIET,
         O_INTR, O_CORNERS, O_CLICK, O_SAMPLE, O_OUT, O_CHECK, O_PNG, O_CALINTR, O_BOARD, O_SQUARE,
-        O_COLAT, O_CLICKCOL, O_TANG
+        O_COLAT, O_CLICKCOL, O_TANG, O_CENTRED
     };
     static const struct option opts[] = {
         {"help", no_argument, nullptr, 'h'},
@@ -121,6 +124,7 @@ int parse_options(int argc, char **argv, track_options_t *o)
         {"calibrate", required_argument, nullptr, O_CALIBRATE},
         {"camera-height", required_argument, nullptr, O_CAMH},
         {"tangential", no_argument, nullptr, O_TANG},
+        {"centred-principal", no_argument, nullptr, O_CENTRED},
         {"device", required_argument, nullptr, O_DEVICE},
         {"video", required_argument, nullptr, O_VIDEO},
         {"image", required_argument, nullptr, O_IMAGE},
@@ -159,6 +163,7 @@ int parse_options(int argc, char **argv, track_options_t *o)
         case O_CALIBRATE: o->calibrate_out = optarg; break;
         case O_CAMH: o->camera_height = number("--camera-height", optarg, 0.2, 20); break;
         case O_TANG: o->tangential = true; break;
+        case O_CENTRED: o->centred_principal = true; break;
         case O_DEVICE: o->device = optarg; break;
         case O_VIDEO: o->video = optarg; break;
         case O_IMAGE: o->image = optarg; break;
@@ -227,13 +232,17 @@ int check_options(int argc, char **argv, track_options_t *o)
     if (o->have_colours_at && o->click_colours)
         usage_error("--colours-at and --click-colours both say where the patches and the ball "
                     "are: choose one");
-    if ((o->have_corners || o->click || !o->intrinsics_path.empty() || o->camera_height > 0 || o->tangential) &&
+    if ((o->have_corners || o->click || !o->intrinsics_path.empty() || o->camera_height > 0 ||
+         o->tangential || o->centred_principal) &&
         o->calibrate_out.empty())
-        usage_error("--corners, --click, --intrinsics, --camera-height and --tangential go with "
-                    "--calibrate");
+        usage_error("--corners, --click, --intrinsics, --camera-height, --tangential and "
+                    "--centred-principal go with --calibrate");
     if (o->tangential && !o->intrinsics_path.empty())
         usage_error("--tangential is for self-calibration; with --intrinsics, p1 and p2 come "
                     "from the intrinsics file");
+    if (o->centred_principal && !o->intrinsics_path.empty())
+        usage_error("--centred-principal is for self-calibration; with --intrinsics, the "
+                    "principal point comes from the intrinsics file");
     if (!o->intr_out.empty() && (o->board_cols == 0 || !(o->square > 0)))
         usage_error("--calibrate-intrinsics needs --chessboard COLSxROWS and --square M");
     if (o->sample && o->calibrate_out.empty() && (o->out_path.empty() || o->config_path.empty()))

@@ -2,6 +2,7 @@
  * the first frame of the source, written as a config with what the fit says about it (see
  * drl_track.h). */
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -56,6 +57,62 @@ int grab_frame(const track_options_t &o, track_inputs_t *in, cv::Mat *frame)
     return 0;
 }
 
+/* How far the robot's marker moves for a camera height off by dh: a near-vertical camera's
+ * focal length, k1 and k2 follow the height (f and the height scale together, k1 with its square,
+ * k2 with its fourth power), which keeps every carpet point in place and moves a point at height
+ * z, at a distance rho from the camera's foot point, by z rho dh / h^2. rho is the field's
+ * farthest corner from the foot point. Metres. */
+double marker_shift(const track_config_t &cfg, double dh)
+{
+    const double h = cfg.camera_xyz[2];
+    double rho = 0;
+    for (int k = 0; k < 4; k++)
+        rho = std::max(rho, std::hypot(TRACK_CORNERS_M[k][0] - cfg.camera_xyz[0],
+                                       TRACK_CORNERS_M[k][1] - cfg.camera_xyz[1]));
+    return cfg.robot_top_height_m * rho * std::fabs(dh) / (h * h);
+}
+
+/* Self-calibration: how closely this frame alone fixes the camera's height (the fit's
+ * covariance without the height prior, three standard deviations), what that means for the
+ * robot's position, and what to do about it. */
+void print_height(const track_options_t &o, const track_config_t &cfg,
+                  const track_calib_report_t &rep)
+{
+    const double sd = std::min(rep.height_sd_m, 9.99), hz = cfg.camera_xyz[2];
+    const double e_sd = 1000 * marker_shift(cfg, sd), e_tape = 1000 * marker_shift(cfg, 0.05);
+    if (sd < 0.25 * hz)
+        std::fprintf(stderr,
+                     "drl-track: height: %.3f m; this frame alone fixes it to +-%.3f m (tilt "
+                     "%.1f deg); a height off by that moves the robot's marker (%.0f mm up) by "
+                     "up to %.1f mm at the field's far corner, one off by 5 cm by %.1f mm\n",
+                     hz, sd, rep.tilt_deg, 1000 * cfg.robot_top_height_m, e_sd, e_tape);
+    else
+        std::fprintf(stderr,
+                     "drl-track: height: %.3f m; this frame alone does not fix it (+-%.2f m, "
+                     "tilt %.1f deg); a height off by 5 cm moves the robot's marker (%.0f mm "
+                     "up) by up to %.1f mm at the field's far corner\n",
+                     hz, sd, rep.tilt_deg, 1000 * cfg.robot_top_height_m, e_tape);
+    if (e_sd <= 0.5)
+        std::fprintf(stderr,
+                     "drl-track: the camera's tilt fixes its height: no tape measure needed%s\n",
+                     o.camera_height > 0 ? " (the --camera-height given changed little)" : "");
+    else if (o.camera_height > 0)
+        std::fprintf(stderr,
+                     "drl-track: the height is held near the --camera-height given (%.3f m, "
+                     "+-5 cm): the frame cannot check it, so measure it to a few centimetres\n",
+                     o.camera_height);
+    else
+        std::fprintf(stderr,
+                     "drl-track: note: %s, so the height found leans on a default guess of "
+                     "2.0 m (+-0.5 m). Measure the height once with a tape (floor to lens) and "
+                     "calibrate with --camera-height H: to 5 cm that is %.1f mm at most; or give "
+                     "--intrinsics from a chessboard, or tilt the camera by 7 degrees or more\n",
+                     sd < 0.25 * hz ? "this frame fixes the camera's height only loosely"
+                                    : "this frame cannot fix the camera's height (it looks "
+                                      "nearly straight down: height and focal length trade)",
+                     e_tape);
+}
+
 /* What the calibration found, on stderr, and the warnings it calls for: a corner at the
  * image's edge, a field too small in the image, a poor fit, a height the frame fixes only
  * loosely. */
@@ -69,13 +126,13 @@ void print_report(const track_options_t &o, const track_config_t &cfg,
                  "drl-track: wrote %s: %d border samples, field points off their lines by "
                  "%.2f mm RMS (max %.2f mm); corners (%.2f, %.2f) (%.2f, %.2f) (%.2f, %.2f) "
                  "(%.2f, %.2f) px; camera at (%.3f, %.3f, %.3f) m; f %.1f px, k1 %.4f, k2 "
-                 "%.4f%s%s; goal end told by %s\n",
+                 "%.4f%s, principal point (%.1f, %.1f) px%s; goal end told by %s\n",
                  o.calibrate_out.c_str(), rep.samples, rep.rms_mm, rep.max_mm,
                  cfg.corners_px[0][0], cfg.corners_px[0][1], cfg.corners_px[1][0],
                  cfg.corners_px[1][1], cfg.corners_px[2][0], cfg.corners_px[2][1],
                  cfg.corners_px[3][0], cfg.corners_px[3][1], cfg.camera_xyz[0],
                  cfg.camera_xyz[1], cfg.camera_xyz[2], rep.focal_px, rep.k1, rep.k2,
-                 tang,
+                 tang, rep.cx, rep.cy,
                  o.intrinsics_path.empty() ? " (self-calibrated)" : " (from --intrinsics)",
                  rep.goal_cue ? rep.goal_cue : "?");
     if (rep.corner_at_edge)
@@ -96,27 +153,8 @@ void print_report(const track_options_t &o, const track_config_t &cfg,
                      "0.1-0.3 mm is usual): look at drl-track --check %s with this frame "
                      "for what lies on the lines (an object, a bent or hidden border)\n",
                      rep.rms_mm, rep.max_mm, o.calibrate_out.c_str());
-    if (o.intrinsics_path.empty() && o.camera_height <= 0) {
-        /* Whether this frame fixes the height: 1.5 % of it is about 1 mm at the field's
-         * corners for the robot's marker 75 mm up. */
-        const double sd = rep.height_sd_m, hz = cfg.camera_xyz[2];
-        if (sd < 0.015 * hz)
-            std::fprintf(stderr,
-                         "drl-track: the camera's tilt (%.1f deg) fixes its focal length: "
-                         "height %.3f m, to +-%.3f m from this frame\n",
-                         rep.tilt_deg, hz, sd);
-        else
-            std::fprintf(stderr,
-                         "drl-track: note: this frame fixes the camera's height only to "
-                         "about +-%.2f m (found %.3f m, f %.1f px): a camera %.1f deg from "
-                         "straight down trades height against focal length, and the robot's "
-                         "marker 75 mm up is placed through that height (on a lab-like "
-                         "camera at 1.6 m a height 10 %% off put the robot 3.8 mm off at "
-                         "p95). Measure the height once with a tape and calibrate with "
-                         "--camera-height H (to +-5 cm: 0.6-1.1 mm), give --intrinsics from "
-                         "a chessboard, or tilt the camera by 7 degrees or more\n",
-                         std::min(sd, 9.99), hz, rep.focal_px, rep.tilt_deg);
-    }
+    if (o.intrinsics_path.empty())
+        print_height(o, cfg, rep);
 }
 
 }  // namespace
@@ -143,7 +181,7 @@ int mode_calibrate(const track_options_t &o, track_config_t *cfg, track_inputs_t
         return die(why);
     track_calib_opts_t co = {o.intrinsics_path.empty() ? nullptr : &intr, o.camera_height,
                              (o.have_corners || o.click) ? corners : nullptr, 0, nullptr, nullptr,
-                             o.tangential ? 1 : 0};
+                             o.tangential ? 1 : 0, o.centred_principal ? 1 : 0};
     track_calib_report_t rep{};
     int st = track_calibrate_field(frame, co, cfg, &rep, &why);
     if (st != TRACK_OK)

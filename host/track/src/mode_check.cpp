@@ -55,7 +55,7 @@ int mode_check(const track_options_t &o, const track_config_t &cfg, const track_
     std::string why;
     std::vector<cv::Point2f> samples;
     std::vector<double> res;
-    track_calib_opts_t co = {&cfg.camera, 0, cfg.corners_px, 1, &samples, &res, 0};
+    track_calib_opts_t co = {&cfg.camera, 0, cfg.corners_px, 1, &samples, &res, 0, 0};
     track_calib_report_t rep{};
     track_config_t tmp = cfg;
     int st = track_calibrate_field(still, co, &tmp, &rep, &why);

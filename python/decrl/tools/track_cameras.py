@@ -16,6 +16,9 @@ tracks both videos into CSV. The tracked poses are compared with the truth:
 With --tape the calibration is also given the camera's height (--camera-height), as a user who
 measured it with a tape would: from one still frame of a camera that looks nearly straight down,
 height and focal length trade, and the robot's marker 75 mm up is placed through that height.
+--tape-off M gives that height M metres off (a tape read 5 cm short: --tape-off -0.05).
+--intrinsics gives the camera's true intrinsics (drl-camera --intrinsics-out), as a chessboard
+calibration would, so that only the pose comes from the still.
 
 Writes DIR/cameras.md and DIR/cameras.json (default DIR: a temporary folder, removed after;
 give --out to keep the frames, configs and CSVs). Exit status 1 if a calibration fails (the
@@ -30,6 +33,7 @@ import csv
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -51,6 +55,12 @@ CAMERAS = {
     "colours": "--front-bgr 0,210,120 --back-bgr 200,60,160 --ball-bgr 40,140,255 --focal 600",
     "sensor": "--supersample 4 --blur 1.0 --k1 -0.1 --focal 560 --exposure 0.02",
     "far": "--height 3.0 --focal 420 --k1 -0.1 --exposure 0.02 --shadow 0.4",
+    "vertical-wide": "--height 2.0 --focal 580 --k1 -0.25 --k2 0.06 --tilt 1 --yaw 2 "
+                     "--shadow 0.45 --shadow-at 0.35,0.45 --front-bgr 30,200,230 "
+                     "--back-bgr 210,140,0 --exposure 0.016",
+    "vertical-offset": "--height 2.1 --focal 570 --k1 -0.22 --k2 0.05 --tilt 0.5 --yaw -2 "
+                       "--principal 331,233 --shadow 0.45 --shadow-at 0.35,0.45 "
+                       "--front-bgr 30,200,230 --back-bgr 210,140,0 --exposure 0.016",
 }
 
 
@@ -106,17 +116,19 @@ def true_height(opts):
     return float(o[o.index("--height") + 1]) if "--height" in o else 2.0  # drl-camera's default
 
 
-def one(name, opts, d, binp, frames, tape, tangential):
+def one(name, opts, d, binp, frames, tape, tangential, intrinsics=False):
     cam, track = binp / "drl-camera", binp / "drl-track"
     o = opts.split()
     res = dict(camera=name, options=opts)
     r = run([cam, "--script", "still", "--frames", 1, "--png", d / "still.png",
-             "--mjpg-quality", 80, *o])
+             "--mjpg-quality", 80, "--intrinsics-out", d / "intrinsics.yml", *o])
     if r.returncode:
         raise RuntimeError(f"drl-camera still: {r.stderr.strip()}")
     cal = [track, "--calibrate", d / "cal.yml", "--image", d / "still.png", "--sample-colours"]
-    if tape:
-        cal += ["--camera-height", true_height(opts)]
+    if tape is not None:
+        cal += ["--camera-height", f"{true_height(opts) + tape:.4f}"]
+    if intrinsics:
+        cal += ["--intrinsics", d / "intrinsics.yml"]
     if tangential:
         cal += ["--tangential"]
     r = run(cal)
@@ -125,6 +137,7 @@ def one(name, opts, d, binp, frames, tape, tangential):
         res["calibration"] = "failed: " + (r.stderr.strip().splitlines() or ["?"])[-1]
         return res
     res["calibration"] = "ok"
+    res["height_found_m"] = calibrated_height(r.stderr)
     rows = {}
     for script, n in (("drive", frames), ("random", frames)):
         video, truth, out = d / f"{script}.avi", d / f"{script}-truth.csv", d / f"{script}.csv"
@@ -141,18 +154,26 @@ def one(name, opts, d, binp, frames, tape, tangential):
     return res
 
 
+def calibrated_height(report):
+    """The camera height drl-track --calibrate reports ("camera at (x, y, z) m"), m; None if
+    the report has none."""
+    m = re.search(r"camera at \(([-+\d.]+), ([-+\d.]+), ([-+\d.]+)\) m", report)
+    return float(m.group(3)) if m else None
+
+
 def table(results):
-    head = ("| camera | video | robot p95 / worst (mm) | heading p95 / worst (deg) | "
-            "ball p95 / worst (mm) | robot seen in view | seen out of view |")
-    lines = [head, "|" + "---|" * 7]
+    head = ("| camera | height found (m) | video | robot p95 / worst (mm) | "
+            "heading p95 / worst (deg) | ball p95 / worst (mm) | robot seen in view | "
+            "seen out of view |")
+    lines = [head, "|" + "---|" * 8]
     for r in results:
         if r["calibration"] != "ok":
-            lines.append(f"| {r['camera']} | calibration {r['calibration']} | | | | | |")
+            lines.append(f"| {r['camera']} | | calibration {r['calibration']} | | | | | |")
             continue
         for s in ("drive", "random"):
             e = r[s]
             lines.append(
-                f"| {r['camera']} | {s} | {e['robot_p95_mm']} / {e['robot_worst_mm']} | "
+                f"| {r['camera']} | {r['height_found_m']} | {s} | {e['robot_p95_mm']} / {e['robot_worst_mm']} | "
                 f"{e['heading_p95_deg']} / {e['heading_worst_deg']} | {e['ball_p95_mm']} / "
                 f"{e['ball_worst_mm']} | {e['robot_seen_in_view']} of {e['robot_in_view']} | "
                 f"{e['robot_seen_out_of_view']} of {e['frames'] - e['robot_in_view']} |")
@@ -170,6 +191,10 @@ def main(argv=None):
     ap.add_argument("--tape", action="store_true",
                     help="give --calibrate the true camera height (--camera-height), as if "
                     "measured with a tape")
+    ap.add_argument("--tape-off", type=drl_cli.float_in(-1.0, 1.0), default=None, metavar="M",
+                    help="with --tape: give the height M metres off the true one (e.g. -0.05)")
+    ap.add_argument("--intrinsics", action="store_true",
+                    help="give --calibrate the camera's true intrinsics (--intrinsics)")
     ap.add_argument("--tangential", action="store_true",
                     help="self-calibrate p1, p2 too (drl-track --calibrate --tangential)")
     ap.add_argument("--list", action="store_true", help="print the settings and exit")
@@ -178,6 +203,10 @@ def main(argv=None):
         for k, v in CAMERAS.items():
             print(f"{k}: {v or '(renderer defaults)'}")
         return 0
+    if args.tape_off is not None and not args.tape:
+        ap.error("--tape-off needs --tape (it shifts the height --tape gives)")
+    if args.tape and args.intrinsics:
+        ap.error("--tape and --intrinsics: with intrinsics the height comes from the still")
     names = args.only or list(CAMERAS)
     for n in names:
         if n not in CAMERAS:
@@ -199,7 +228,9 @@ def main(argv=None):
         d.mkdir(parents=True, exist_ok=True)
         print(f"drl-track-cameras: [{i + 1}/{len(names)}] {n}", file=sys.stderr, flush=True)
         try:
-            r = one(n, CAMERAS[n], d, binp, args.frames, args.tape, args.tangential)
+            tape = (args.tape_off or 0.0) if args.tape else None
+            r = one(n, CAMERAS[n], d, binp, args.frames, tape, args.tangential,
+                    args.intrinsics)
         except RuntimeError as ex:
             print(f"drl-track-cameras: {n}: {ex}", file=sys.stderr)
             return 1

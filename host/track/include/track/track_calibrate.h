@@ -54,6 +54,8 @@ typedef struct {
     std::vector<cv::Point2f> *samples_out;  /* if not NULL: the line samples found (pixels) */
     std::vector<double> *residuals_out;     /* if not NULL: each sample's residual, mm */
     int fit_tangential;               /* 1: self-calibration also fits p1, p2 (0: they stay 0) */
+    int centred_principal;            /* 1: self-calibration holds the principal point at the
+                                         image centre (0: fits it, held near the centre) */
 } track_calib_opts_t;
 
 typedef struct {
@@ -61,6 +63,7 @@ typedef struct {
     double rms_mm, max_mm; /* their distance from their field line on the carpet */
     double corner_rms_px; /* fitted corners vs the model's projection of the field corners */
     double focal_px, k1, k2, p1, p2;
+    double cx, cy;        /* the principal point, px */
     double tilt_deg;    /* the optical axis's angle from straight down */
     double height_sd_m; /* self-calibration: how closely the frame alone fixes the camera's
                          * height (3 standard deviations: height_sd in calibrate.cpp); else 0 */
