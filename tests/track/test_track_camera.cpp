@@ -373,6 +373,53 @@ void test_self_calibration_off_centre_principal_point(void **)
     }
 }
 
+/* From the frame alone (no height given). Variant 0: the `lab` camera (k1 -0.1, f 560, 2 m
+ * up, 2 degrees of tilt) with its principal point at (331, 232) px, 11.5 px right of and 7.5 px
+ * above the centre. Held at the centre, the offset reads as extra tilt, whose perspective
+ * then "fixes" the height: 1.23 m, 39 % short (measured with free_principal off), against the
+ * 2.0 m default guess. Fitted (to within 5 px), the false tilt goes and the height is left to
+ * the guess (+-0.5 m) and the frame's weak pull: within 12 % of the truth (measured 8 %). The
+ * truth here is the guess, so this checks that the false tilt no longer overrides it, not
+ * that the frame finds the height (it cannot: +-0.4 m). Variant 1: tangential distortion (p1
+ * 0.004, p2 -0.003) that the model without --tangential cannot follow: fitting the principal
+ * point then runs to 0.70 m and f 183 px (measured with the rule off), over two sigmas of the
+ * height prior from it, so the centred fit must stand and the report say so. */
+void test_self_calibration_frame_alone_principal_point(void **)
+{
+    for (int variant = 0; variant < 2; variant++) {
+        camera_config_t cc = preset_camera("lab");
+        cc.jpeg_quality = 80;
+        if (variant == 0) {
+            cc.cx_px = 331;
+            cc.cy_px = 232;
+        } else {
+            cc.focal_px = 520;
+            cc.k1 = -0.12;
+            cc.k2 = 0;
+            cc.p1 = 0.004;
+            cc.p2 = -0.003;
+            cc.tilt_deg = 5;
+        }
+        auto [cam, still, got, rep] = self_calibrated(cc, 0);
+        std::printf("# frame alone %d: principal point (%.1f, %.1f) px, %s, height %.3f m "
+                    "(true %.3f), f %.1f (%.1f); height fixed by the frame to +-%.2f m\n",
+                    variant, rep.cx, rep.cy,
+                    rep.principal == PRINCIPAL_FITTED ? "fitted"
+                    : rep.principal == PRINCIPAL_REJECTED ? "rejected" : "held",
+                    got.camera_xyz[2], cc.pos_z, rep.focal_px, cc.focal_px, rep.height_sd_m);
+        if (variant == 0) {
+            assert_int_equal(rep.principal, PRINCIPAL_FITTED);
+            assert_true(std::hypot(rep.cx - cc.cx_px, rep.cy - cc.cy_px) < 5.0);
+            assert_true(std::fabs(got.camera_xyz[2] - cc.pos_z) < 0.12 * cc.pos_z);
+        } else {
+            assert_int_equal(rep.principal, PRINCIPAL_REJECTED);
+            assert_true(rep.cx == (cc.width - 1) / 2.0 && rep.cy == (cc.height - 1) / 2.0);
+            assert_true(got.camera_xyz[2] > 1.2);
+        }
+        camera_destroy(cam);
+    }
+}
+
 void test_self_calibration_with_tangential_distortion(void **)
 {
     /* The wide lens with tangential distortion too (p1 0.004, p2 -0.003: a lens off-centre on
@@ -1319,6 +1366,7 @@ DRL_TEST_MAIN(one_opencv_thread, NULL,
     cmocka_unit_test(test_config_with_camera_model_round_trip),
     cmocka_unit_test(test_self_calibration_recovers_lens_and_pose),
     cmocka_unit_test(test_self_calibration_off_centre_principal_point),
+    cmocka_unit_test(test_self_calibration_frame_alone_principal_point),
     cmocka_unit_test(test_self_calibration_with_tangential_distortion),
     cmocka_unit_test(test_shadowed_field_and_corner_fallback),
     cmocka_unit_test(test_field_cut_by_the_image_edge),

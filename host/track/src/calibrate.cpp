@@ -316,9 +316,11 @@ const double PRINCIPAL_SIGMA = 0.03;
 /* The principal point is fitted only when the lens moves the samples by this much (px) at
  * most: a lens with little distortion shows no centre of distortion, and the principal point
  * then trades against the tilt and the focal length. Under a nearly distortion-free lens
- * (k1 -0.01) with a field corner cut by the image's edge, fitting it anyway put the field
- * 10 mm off (test_field_cut_by_the_image_edge). */
-const double PRINCIPAL_MIN_BEND_PX = 8;
+ * (k1 -0.01: 0.7 px) with a field corner cut by the image's edge, fitting it anyway put the
+ * field 10 mm off (test_field_cut_by_the_image_edge); the `lab` lens (k1 -0.1, f 560) moves
+ * its border samples by about 5 px, and with its principal point 12 px off-centre fitting it
+ * took the robot from 1.76 to 0.66 mm p95 with the height given. */
+const double PRINCIPAL_MIN_BEND_PX = 3;
 
 /* The largest radial displacement (px) model m's distortion gives any of the pixels px. */
 double distortion_px(const model_t &m, const std::vector<cv::Point2f> &px)
@@ -666,6 +668,8 @@ struct field_calib_t {
     int idx[4];                     /* field corner k is image corner idx[k] */
     std::vector<sample_t> samples;  /* with their field lines */
     bool self_cal = false;
+    int principal = PRINCIPAL_CENTRED_ASKED; /* what became of the principal point (report) */
+    double principal_height_change = 0;      /* freeing it changed the height by this, relative */
     model_t m{};
     problem_t pb;
     std::vector<double> p;          /* pb's parameters (pack) */
@@ -946,7 +950,7 @@ void first_fit(field_calib_t *st)
     problem_t &pb = st->pb;
     pb.samples = &st->samples;
     pb.lay.self_cal = self_cal;
-    pb.lay.principal = self_cal && !opts.centred_principal;
+    pb.lay.principal = false; /* free_principal frees it at the end */
     pb.lay.tangential = self_cal && opts.fit_tangential != 0;
     pb.height_prior = camera_height_prior(opts);
     pb.height_sigma = self_cal ? (opts.camera_height_m > 0 ? 0.05 : 0.5) : 0;
@@ -955,22 +959,10 @@ void first_fit(field_calib_t *st)
     pb.principal_sigma = PRINCIPAL_SIGMA * st->W;
     pb.base = st->m;
     refresh_px(&pb, st->samples);
-    if (opts.check_only) {
-        st->p = pack(st->m, pb.lay);
-    } else {
-        /* The principal point is freed only from the fit with it at the image centre, and only
-         * when that fit's lens bends the border enough to show where its centre is. */
-        const layout_t lay = pb.lay;
-        pb.lay.principal = false;
-        st->p = pack(st->m, pb.lay);
+    st->p = pack(st->m, pb.lay);
+    if (!opts.check_only) {
         solve(pb, &st->p);
         unpack(st->p, pb.lay, &st->m);
-        if (lay.principal && distortion_px(st->m, pb.px) >= PRINCIPAL_MIN_BEND_PX) {
-            pb.lay = lay;
-            st->p = pack(st->m, pb.lay);
-            solve(pb, &st->p);
-            unpack(st->p, pb.lay, &st->m);
-        }
     }
     pb.base = st->m;
 }
@@ -1029,6 +1021,50 @@ void add_centre_line(field_calib_t *st, const track_config_t &cfg)
             refresh_px(&pb, samples);
         }
     }
+}
+
+/* The principal point freed once the fit with it at the image centre is done (centre line
+ * added, far samples dropped), and only when that fit's lens bends the border enough to show
+ * where its centre is. (Freed in the first fit, from a start that had not yet found the
+ * height, a field corner cut by the image's edge went to a minimum 10 mm off.) */
+void free_principal(field_calib_t *st)
+{
+    problem_t &pb = st->pb;
+    if (!st->self_cal || st->opts.centred_principal || st->opts.check_only)
+        return;
+    if (distortion_px(st->m, pb.px) < PRINCIPAL_MIN_BEND_PX) {
+        st->principal = PRINCIPAL_NO_BEND;
+        return;
+    }
+    st->principal = PRINCIPAL_FITTED;
+    const model_t centred = st->m;
+    const std::vector<double> p_centred = st->p;
+    const std::vector<sample_t> samples_centred = st->samples;
+    pb.lay.principal = true;
+    pb.base = st->m;
+    st->p = pack(st->m, pb.lay);
+    solve(pb, &st->p);
+    unpack(st->p, pb.lay, &st->m);
+    drop_far_samples(&st->samples, &pb, &st->p, &st->m);
+    /* A lens the model cannot follow (tangential distortion without --tangential) can pull
+     * the principal point and take the height and focal length far away with it
+     * (drl-track-cameras' `tangential`: 1.63 -> 0.76 m, f 424 -> 197 px, against a prior of
+     * 2.0 +- 0.5 m). A fit that ends more than two of the prior's sigmas from it, and farther
+     * than the centred fit, is not taken. (The height's change alone does not tell: an
+     * off-centre principal point held at the centre reads as a tilt, and that tilt's
+     * perspective puts the height wrong: `lab-offset`, 1.42 m, true 2.0; freed, 1.89 m.) */
+    const double h_c = camera_centre(centred)[2], h_p = camera_centre(st->m)[2];
+    st->principal_height_change = h_p / h_c - 1;
+    const double off_c = std::fabs(h_c - pb.height_prior), off_p = std::fabs(h_p - pb.height_prior);
+    if (off_p > 2 * pb.height_sigma && off_p > off_c) {
+        st->principal = PRINCIPAL_REJECTED;
+        pb.lay.principal = false;
+        st->m = centred;
+        st->p = p_centred;
+        st->samples = samples_centred;
+        refresh_px(&pb, st->samples);
+    }
+    pb.base = st->m;
 }
 
 /* The config of the fitted model (*out: cfg's with the image size and the camera model,
@@ -1141,6 +1177,8 @@ int measure_fit(field_calib_t *st, const track_config_t &c, track_calib_report_t
         report->p2 = m.dist[3];
         report->cx = m.cx;
         report->cy = m.cy;
+        report->principal = st->self_cal ? st->principal : PRINCIPAL_GIVEN;
+        report->principal_height_change = st->principal_height_change;
         report->height_sd_m = st->self_cal ? height_sd(pb, st->p) : 0;
         cv::Matx33d R;
         cv::Rodrigues(m.rvec, R);
@@ -1213,6 +1251,7 @@ int track_calibrate_field(const cv::Mat &bgr, const track_calib_opts_t &opts, tr
     add_centre_line(&st, *cfg);
     if (!opts.check_only)
         drop_far_samples(&st.samples, &st.pb, &st.p, &st.m);
+    free_principal(&st);
 
     track_config_t c;
     double rms = 0;

@@ -153,6 +153,12 @@ void print_report(const track_options_t &o, const track_config_t &cfg,
                      "0.1-0.3 mm is usual): look at drl-track --check %s with this frame "
                      "for what lies on the lines (an object, a bent or hidden border)\n",
                      rep.rms_mm, rep.max_mm, o.calibrate_out.c_str());
+    if (rep.principal == PRINCIPAL_REJECTED)
+        std::fprintf(stderr,
+                     "drl-track: warning: fitting the principal point moved the camera height "
+                     "by %+.0f %%, so it was held at the image centre: a lens the model does not "
+                     "follow, often a lens off-centre or tilted on its sensor; try --tangential\n",
+                     100 * rep.principal_height_change);
     if (o.intrinsics_path.empty())
         print_height(o, cfg, rep);
 }

@@ -58,6 +58,9 @@ CAMERAS = {
     "vertical-wide": "--height 2.0 --focal 580 --k1 -0.25 --k2 0.06 --tilt 1 --yaw 2 "
                      "--shadow 0.45 --shadow-at 0.35,0.45 --front-bgr 30,200,230 "
                      "--back-bgr 210,140,0 --exposure 0.016",
+    "lab-offset": "--k1 -0.1 --k2 0.01 --focal 560 --principal 331,232 --shadow 0.45 "
+                  "--shadow-at 0.35,0.45 --front-bgr 30,200,230 --back-bgr 210,140,0 "
+                  "--exposure 0.016",
     "vertical-offset": "--height 2.1 --focal 570 --k1 -0.22 --k2 0.05 --tilt 0.5 --yaw -2 "
                        "--principal 331,233 --shadow 0.45 --shadow-at 0.35,0.45 "
                        "--front-bgr 30,200,230 --back-bgr 210,140,0 --exposure 0.016",

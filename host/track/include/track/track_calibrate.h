@@ -58,12 +58,25 @@ typedef struct {
                                          image centre (0: fits it, held near the centre) */
 } track_calib_opts_t;
 
+/* What self-calibration did with the principal point (track_calib_report_t.principal). */
+typedef enum {
+    PRINCIPAL_GIVEN = 0,      /* from the intrinsics */
+    PRINCIPAL_CENTRED_ASKED,  /* held at the image centre: centred_principal */
+    PRINCIPAL_NO_BEND,        /* held there: the lens bends the border too little to show its
+                                 centre */
+    PRINCIPAL_FITTED,         /* fitted, held near the centre (3 % of the width, 1 sigma) */
+    PRINCIPAL_REJECTED        /* held there: fitting it moved the height by over 6 % */
+} track_principal_t;
+
 typedef struct {
     int samples;          /* line-centre samples used */
     double rms_mm, max_mm; /* their distance from their field line on the carpet */
     double corner_rms_px; /* fitted corners vs the model's projection of the field corners */
     double focal_px, k1, k2, p1, p2;
     double cx, cy;        /* the principal point, px */
+    int principal;        /* how it was found: track_principal_t */
+    double principal_height_change; /* PRINCIPAL_REJECTED: freeing it changed the height by
+                                     * this (relative), so it was held at the centre */
     double tilt_deg;    /* the optical axis's angle from straight down */
     double height_sd_m; /* self-calibration: how closely the frame alone fixes the camera's
                          * height (3 standard deviations: height_sd in calibrate.cpp); else 0 */
