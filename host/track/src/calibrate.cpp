@@ -322,6 +322,10 @@ const double PRINCIPAL_SIGMA = 0.03;
  * took the robot from 1.76 to 0.66 mm p95 with the height given. */
 const double PRINCIPAL_MIN_BEND_PX = 3;
 
+/* The tilt from which the principal point stays at the image centre (free_principal): at 5
+ * degrees the frame fixes the height to about +-0.03 m (README). */
+const double PRINCIPAL_MAX_TILT_DEG = 5;
+
 /* The largest radial displacement (px) model m's distortion gives any of the pixels px. */
 double distortion_px(const model_t &m, const std::vector<cv::Point2f> &px)
 {
@@ -1034,6 +1038,16 @@ void free_principal(field_calib_t *st)
         return;
     if (distortion_px(st->m, pb.px) < PRINCIPAL_MIN_BEND_PX) {
         st->principal = PRINCIPAL_NO_BEND;
+        return;
+    }
+    /* A tilted camera's perspective fixes its height (and so the focal length) only with the
+     * principal point known: freed, it trades against the tilt. drl-track-cameras' `tilted`
+     * (8 degrees, principal point at the centre) went from 2.201 to 2.281 m (true 2.2) and the
+     * robot from 0.22 to 1.10 mm p95. From PRINCIPAL_MAX_TILT_DEG on it stays at the centre. */
+    cv::Matx33d R;
+    cv::Rodrigues(st->m.rvec, R);
+    if (std::acos(std::min(1.0, std::fabs(R(2, 2)))) * 180 / M_PI >= PRINCIPAL_MAX_TILT_DEG) {
+        st->principal = PRINCIPAL_TILTED;
         return;
     }
     st->principal = PRINCIPAL_FITTED;

@@ -40,10 +40,15 @@
  * calibration) the samples are undistorted, four fitted lines give the corners, cv::solvePnP the
  * pose, and a least-squares refinement over all samples polishes the pose. Without intrinsics
  * the same least squares also fits the focal length and k1, k2 (and p1, p2 with fit_tangential;
- * principal point at the image centre, square pixels): straight field lines must come out
- * straight and in place, which is a plumb-line calibration with the field as target. The focal length of a camera looking straight
- * down is weakly determined (it trades against the camera's height): a prior on the camera height
- * (camera_height_m, sigma 5 cm if given, else 2.0 m with sigma 0.5 m) keeps it sane. */
+ * square pixels): straight field lines must come out straight and in place, which is a
+ * plumb-line calibration with the field as target. The principal point (the centre of the
+ * distortion) starts at the image centre and is freed at the end, held near it (sigma 3 % of the
+ * width), when the lens bends the border by 3 px or more, the camera is tilted by less than 5
+ * degrees and centred_principal is 0; a freed fit
+ * that runs far from the height prior is not taken (report.principal says which). The focal
+ * length of a camera looking straight down is weakly determined (it trades against the camera's
+ * height): a prior on the camera height (camera_height_m, sigma 5 cm if given, else 2.0 m with
+ * sigma 0.5 m) keeps it sane. */
 typedef struct {
     const track_camera_t *intrinsics; /* NULL: self-calibrate f, k1, k2 (and p1, p2) */
     double camera_height_m;           /* prior on the camera height; <= 0: none given */
@@ -64,6 +69,8 @@ typedef enum {
     PRINCIPAL_CENTRED_ASKED,  /* held at the image centre: centred_principal */
     PRINCIPAL_NO_BEND,        /* held there: the lens bends the border too little to show its
                                  centre */
+    PRINCIPAL_TILTED,         /* held there: the camera is tilted by 5 degrees or more, and
+                                 its perspective fixes the height only with it known */
     PRINCIPAL_FITTED,         /* fitted, held near the centre (3 % of the width, 1 sigma) */
     PRINCIPAL_REJECTED        /* held there: fitting it moved the height by over 6 % */
 } track_principal_t;
