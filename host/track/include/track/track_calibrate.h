@@ -40,10 +40,15 @@
  * calibration) the samples are undistorted, four fitted lines give the corners, cv::solvePnP the
  * pose, and a least-squares refinement over all samples polishes the pose. Without intrinsics
  * the same least squares also fits the focal length and k1, k2 (and p1, p2 with fit_tangential;
- * principal point at the image centre, square pixels): straight field lines must come out
- * straight and in place, which is a plumb-line calibration with the field as target. The focal length of a camera looking straight
- * down is weakly determined (it trades against the camera's height): a prior on the camera height
- * (camera_height_m, sigma 5 cm if given, else 2.0 m with sigma 0.5 m) keeps it sane. */
+ * square pixels): straight field lines must come out straight and in place, which is a
+ * plumb-line calibration with the field as target. The principal point (the centre of the
+ * distortion) starts at the image centre and is freed at the end, held near it (sigma 3 % of the
+ * width), when the lens bends the border by 3 px or more, the camera is tilted by less than 5
+ * degrees and centred_principal is 0; a freed fit
+ * that runs far from the height prior is not taken (report.principal says which). The focal
+ * length of a camera looking straight down is weakly determined (it trades against the camera's
+ * height): a prior on the camera height (camera_height_m, sigma 5 cm if given, else 2.0 m with
+ * sigma 0.5 m) keeps it sane. */
 typedef struct {
     const track_camera_t *intrinsics; /* NULL: self-calibrate f, k1, k2 (and p1, p2) */
     double camera_height_m;           /* prior on the camera height; <= 0: none given */
@@ -54,13 +59,31 @@ typedef struct {
     std::vector<cv::Point2f> *samples_out;  /* if not NULL: the line samples found (pixels) */
     std::vector<double> *residuals_out;     /* if not NULL: each sample's residual, mm */
     int fit_tangential;               /* 1: self-calibration also fits p1, p2 (0: they stay 0) */
+    int centred_principal;            /* 1: self-calibration holds the principal point at the
+                                         image centre (0: fits it, held near the centre) */
 } track_calib_opts_t;
+
+/* What self-calibration did with the principal point (track_calib_report_t.principal). */
+typedef enum {
+    PRINCIPAL_GIVEN = 0,      /* from the intrinsics */
+    PRINCIPAL_CENTRED_ASKED,  /* held at the image centre: centred_principal */
+    PRINCIPAL_NO_BEND,        /* held there: the lens bends the border too little to show its
+                                 centre */
+    PRINCIPAL_TILTED,         /* held there: the camera is tilted by 5 degrees or more, and
+                                 its perspective fixes the height only with it known */
+    PRINCIPAL_FITTED,         /* fitted, held near the centre (3 % of the width, 1 sigma) */
+    PRINCIPAL_REJECTED        /* held there: fitting it moved the height by over 6 % */
+} track_principal_t;
 
 typedef struct {
     int samples;          /* line-centre samples used */
     double rms_mm, max_mm; /* their distance from their field line on the carpet */
     double corner_rms_px; /* fitted corners vs the model's projection of the field corners */
     double focal_px, k1, k2, p1, p2;
+    double cx, cy;        /* the principal point, px */
+    int principal;        /* how it was found: track_principal_t */
+    double principal_height_change; /* PRINCIPAL_REJECTED: freeing it changed the height by
+                                     * this (relative), so it was held at the centre */
     double tilt_deg;    /* the optical axis's angle from straight down */
     double height_sd_m; /* self-calibration: how closely the frame alone fixes the camera's
                          * height (3 standard deviations: height_sd in calibrate.cpp); else 0 */
