@@ -204,8 +204,11 @@ def run_scheme(a, bin_dir, root, name, policy, out, procs, work):
     robot = work / f"robot-{name}"
     fw_kind = a.firmware_used
     if fw_kind == "avrsim":
-        fw = procs.start(f"firmware-{name}", [bin_dir / "drl-avrsim", "--link", robot, a.fw_elf],
-                         stdout=subprocess.PIPE)
+        # --stats: the decision-cycle summary drl-avrsim also prints on its stdout at exit,
+        # where drl-field has stopped reading by then
+        fw = procs.start(f"firmware-{name}", [bin_dir / "drl-avrsim", "--link", robot,
+                                              "--stats", procs.logdir / f"firmware-{name}.stats",
+                                              a.fw_elf], stdout=subprocess.PIPE)
     else:
         fw = procs.start(f"firmware-{name}", [bin_dir / "drl-robot-emu", "--link", robot],
                          stdout=subprocess.PIPE)
@@ -302,6 +305,11 @@ def write_table(out, a, results, policies):
             last = [l for l in f.read_text().splitlines() if l.strip()][-1:] if f.exists() else []
             if last:
                 lines.append(f"- {name}, {proc}: `{last[0]}`")
+        stats = out / "logs" / f"firmware-{name}.stats"
+        if stats.exists():
+            text = stats.read_text().strip()
+            lines.append(f"- {name}, firmware: `{text}` (CPU cycles per decision on the "
+                         "simulated chip, Timer1, over the decisions it replied to)")
     lines += ["", "Outcomes: goal = ball crossed the goal line between the posts; out = ball or "
               "robot left the field (or the ball crossed the line outside the posts); timeout = "
               "neither within the trial time.", ""]

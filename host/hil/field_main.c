@@ -516,10 +516,16 @@ int main(int argc, char **argv)
     /* Leave the robot out of view so the link stops it. */
     for (int h = 0; h < 3; h++)
         emit(&f, 0, -1, -1, DRL_SIM_POSE_T_PHASE_HIDDEN, 0.0);
-    if (!o->quiet)
-        fprintf(stderr, "drl-field: %s: %d/%d goals, %lu frames (%ld late), %ld wheel lines%s\n",
-                o->tag, ngoals, ntrials, (unsigned long)f.frame, f.late, f.wheels.lines,
+    if (!o->quiet) {
+        /* late: frames published more than half a period after their place in the wall-clock
+         * schedule; once the field has fallen behind it stays behind, so the pace says more */
+        double sim_s = (double)f.frame / o->fps, wall_s = io_now() - f.t0;
+        fprintf(stderr, "drl-field: %s: %d/%d goals, %lu frames (%ld late), %ld wheel lines, "
+                "%.2f s simulated in %.2f s of wall time (%.2f of real time)%s\n",
+                o->tag, ngoals, ntrials, (unsigned long)f.frame, f.late, f.wheels.lines, sim_s,
+                wall_s, wall_s > 0 ? sim_s / wall_s : 0.0,
                 stop_flag ? " (interrupted)" : wall_over(&f) ? " (wall-time limit)" : "");
+    }
     int rc = stop_flag ? 1 : 0;
     if (res && io_close(res) != 0) {
         fprintf(stderr, "drl-field: writing %s failed: %s\n", o->results_path, strerror(errno));

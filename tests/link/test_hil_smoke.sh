@@ -80,6 +80,19 @@ grep -E "replies [1-9][0-9]* \(missing [0-9]+, bad 0\)" "$T/out/logs/link-drl.er
 grep -E "malformed 0" "$T/out/logs/link-drl.err"
 # the firmware's wheel commands reached the field
 grep -E "[1-9][0-9]* wheel lines" "$T/out/logs/field-drl.err"
+# the field's pace: its simulated time is its frames at 30 per second, the ratio to the wall
+# time it names is the one it prints, and it never runs ahead of the wall clock
+awk '/ frames \(/ && / of real time\)/ {
+       for (i = 1; i <= NF; i++) {
+         if ($(i + 1) == "frames") f = $i
+         if ($(i + 1) == "s" && $(i + 2) == "simulated") s = $i
+         if ($(i + 1) == "s" && $(i + 2) == "of" && $(i + 3) == "wall") w = $i
+         if ($(i + 1) == "of" && $(i + 2) == "real") r = substr($i, 2)
+       }
+       ok = f > 0 && w > 0 && (s - f / 30) ^ 2 < 0.01 ^ 2 && (r - s / w) ^ 2 < 0.01 ^ 2 && r <= 1.01
+     }
+     END { if (!ok) { print "FAIL: pace " s " s in " w " s (" r ") for " f " frames"; exit 1 } }' \
+  "$T/out/logs/field-drl.err"
 left "$T/out"
 
 # SIGTERM while the loop runs (drl-field started): everything ends, exit 1
