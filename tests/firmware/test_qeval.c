@@ -305,18 +305,21 @@ static void test_open_rejects_centre_out_of_range(void **state)
     unmake(&f);
 }
 
-/* gmin trades accuracy for speed: report features used and agreement for a few thresholds. */
+/* gmin trades accuracy for speed: the higher the threshold, the fewer features enter a decision
+ * and the larger the worst error; at gmin 0 (every feature the format resolves) the robot agrees
+ * with the float policy on every random state. Printed for reading, checked as properties. */
 static void test_gmin_tradeoff(void **state)
 {
     (void)state;
     const uint16_t gmins[] = {0, 4, 16, 64, 256};
+    double prev_used = 1e9, prev_err = -1;
     for (size_t k = 0; k < sizeof gmins / sizeof gmins[0]; k++) {
         fixture_t f;
         make(&f, "drl-ballpush", gmins[k]);
         qeval_policy_t p;
         assert_int_equal(qeval_open(&p, FW_ADDR_OF(f.pol), (uint32_t)f.len), QEVAL_OK);
         float *s;
-        long n = polx_random_states(&f.q, 5000, 3, &s);
+        long n = polx_random_states(&f.q, 2000, 3, &s);
         qeval_work_t w;
         double used = 0;
         for (long i = 0; i < n; i++) {
@@ -329,8 +332,15 @@ static void test_gmin_tradeoff(void **state)
         }
         polx_report_t r;
         polx_compare(&f.q, f.pol, f.len, s, n, &r);
+        const double agree = 100.0 * r.agree_all / (double)(r.states - r.nofeature);
         printf("gmin %4u: %.1f features per state, agreement %.3f %%, max err %.1f LSB\n", gmins[k],
-               used / n, 100.0 * r.agree_all / (double)(r.states - r.nofeature), r.max_err_lsb);
+               used / n, agree, r.max_err_lsb);
+        assert_true(used / n < prev_used);
+        assert_true(r.max_err_lsb >= prev_err);
+        if (gmins[k] == 0)
+            assert_true(agree == 100.0);
+        prev_used = used / n;
+        prev_err = r.max_err_lsb;
         free(s);
         unmake(&f);
     }
