@@ -13,7 +13,8 @@ if(DRL_SANITIZE)
   set(DRL_TEST_ENV
       "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:exitcode=86:strict_string_checks=1"
       "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87"
-      "LSAN_OPTIONS=exitcode=88")
+      "LSAN_OPTIONS=exitcode=88"
+      "DRL_TEST_SANITIZED=1") # a test may leave out cases that only repeat others' code at length
 endif()
 
 # drl_add_unit_test(NAME SOURCES file.c... LIBS lib... [LABELS more...])

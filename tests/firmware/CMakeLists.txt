@@ -49,6 +49,7 @@ drl_add_program_test(test_firmware_powercut_avrsim SCRIPT powercut_avrsim.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
                           ${CMAKE_BINARY_DIR}/tests/firmware_powercut 6 1
                      PROGRAMS drl-avrsim drl-flash LABELS firmware TIMEOUT 300)
+set_tests_properties(test_firmware_powercut_avrsim PROPERTIES COST 22) # COST: see tests/track
 # A reply an earlier drl-flash left on the line does not break the next session (10 of 10).
 drl_add_program_test(test_firmware_stale_reply SCRIPT stale_reply.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
@@ -75,7 +76,8 @@ if(NOT DRL_SANITIZE)
   add_test(NAME test_firmware_fuzz_proto_short
            COMMAND ${FUZZ_BIN} -runs=2000000 -max_total_time=20 -max_len=1024 -seed=1
                    -print_final_stats=1)
-  set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120)
+  set_tests_properties(test_firmware_fuzz_proto_short PROPERTIES LABELS "fuzz;firmware" TIMEOUT 120
+                       COST 21) # COST: see tests/track
 endif()
 
 # drl-export on the command line, and the baked-policy image (the flash-isp path) in simavr:

@@ -23,3 +23,9 @@ drl_add_program_test(test_track_click SCRIPT click_xvfb.sh ARGS ${CMAKE_BINARY_D
 # The style matrix: fields drawn unlike the project's, calibrated without --corners and tracked.
 drl_add_unit_test(test_track_styles SOURCES test_track_styles.cpp LIBS drl_track_sim LABELS track)
 drl_use_opencv_pch(test_track test_track_lcm test_track_camera test_track_styles)
+# ctest -j starts the costliest tests first, but a fresh tree has no timings yet and would start
+# these last, leaving one core idle while they finish: their measured seconds (Release) as COST.
+set_tests_properties(test_track_cli PROPERTIES COST 70)
+set_tests_properties(test_track_camera PROPERTIES COST 45)
+set_tests_properties(test_track_styles test_track_click PROPERTIES COST 17)
+set_tests_properties(test_track PROPERTIES COST 13)

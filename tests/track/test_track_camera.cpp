@@ -544,8 +544,18 @@ void test_field_cut_by_the_image_edge(void **)
     camera_destroy(cam);
 }
 
+/* Under the sanitizers (DRL_TEST_SANITIZED, tests/CMakeLists.txt) the two accuracy studies over
+ * hundreds of frames are left out: every other case runs their code (calibration of each goal
+ * style, the pose fit), and they were a third of this binary's time there. */
+void skip_when_sanitized()
+{
+    if (std::getenv("DRL_TEST_SANITIZED"))
+        skip();
+}
+
 void test_goal_end_in_every_goal_style(void **)
 {
+    skip_when_sanitized();
     /* Which end of the field has the goal decides the whole pose (a wrong end turns every
      * position by 180 degrees): for a goal box edged by white lines, one without lines (only its
      * grey), and a lined one with no border line across its mouth, with the goal seen on the
@@ -1164,6 +1174,7 @@ void test_nothing_off_the_field_disturbs(void **)
  * the centroids), and pose_fit is checked and kept by a config round trip. */
 void test_pose_fit_beats_centroids(void **)
 {
+    skip_when_sanitized();
     camera_config_t cc = wide_lab_colours(75);
     cc.exposure_s = 1.0 / 60;
     track_config_t cfg;
