@@ -18,6 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/io.h"
 #include "export/polgen.h"
 #include "export/polx.h"
 #include "robot/client.h"
@@ -45,13 +46,6 @@ static void sleep_ms(int ms)
 }
 
 /* SIGTERM, SIGKILL if the simulator has not ended 1 s later, and wait for it either way. */
-static double wall_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
 static void stop_sim(void)
 {
     if (sim_pid <= 0)
@@ -273,7 +267,7 @@ int main(int argc, char **argv)
         float xs[4] = {0.1f + 0.02f * (float)i, 0.3f, -0.2f, 0.05f};
         if (robot_client_state(&l, xs, 4, &act) == ROBOT_OK)
             moved = act.wheel[0] != 0 || act.wheel[1] != 0;
-        w_state = wall_ms();
+        w_state = io_now();
     }
     CHECK(moved, "greedy decisions should move the wheels");
     /* The firmware's clock is simulated time, paced to the wall clock (slower on a busy
@@ -284,7 +278,7 @@ int main(int argc, char **argv)
     proto_telemetry_t t;
     CHECK(robot_client_telemetry(&l, &t) == ROBOT_OK, "telemetry");
     uint32_t t_moving = t.uptime_ms;
-    const unsigned gap_ms = (unsigned)(wall_ms() - w_state + 1);
+    const unsigned gap_ms = (unsigned)((io_now() - w_state) * 1e3 + 1);
     CHECK(t.wheel[0] != 0 || t.wheel[1] != 0, "wheels still turning right after the last state");
     for (int i = 0; i < 100; i++) {
         sleep_ms(50);
