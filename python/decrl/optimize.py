@@ -15,6 +15,8 @@ The spec has one [optimize] table and [[param]] entries:
                             search, the best final_top distinct trials trained again on these
                             seeds (never the search's), final_runs runs each, reported with
                             intervals in DIR/final.csv (final_top = 0: none)
+    options = { features = "tiles" }  (optional: drl-train options every trial and every
+                            re-evaluation runs with, checked together with each parameter)
 
     [[param]]
     name = "alpha"  low = 0.05  high = 0.5  log = false  (type = "float" by default)
@@ -62,7 +64,7 @@ def load_spec(path):
     t = spec["optimize"]
     sw._unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
                     "objective", "trials", "parallel", "sampler", "sampler_seed", "final_top",
-                    "final_seeds", "final_runs"}, "optimize")
+                    "final_seeds", "final_runs", "options"}, "optimize")
     out = sw._common(t, "optimize", "scheme")
     out["scheme"] = sw._want(t, "scheme", "str", "optimize")
     out["objective"] = sw._want(t, "objective", "str", "optimize", False, "final_index")
@@ -101,6 +103,7 @@ def load_spec(path):
         raise sw.SpecError(f"optimize.sampler: '{out['sampler']}' is not one of "
                            f"{', '.join(SAMPLERS)}")
     sw.check_scheme(out, out["scheme"], "optimize.scheme")
+    sw.check_options(out, out["scheme"], "optimize")
     params = spec.get("param")
     if not isinstance(params, list) or not params:
         raise sw.SpecError("param: missing [[param]] entries (name, low, high or choices)")
@@ -157,7 +160,7 @@ def load_spec(path):
             q["start"] = v
         for v in probe:
             sw.check_option(out["problem"], out["scheme"], out["preset"], q["name"], v,
-                            f"param.{q['name']}")
+                            f"param.{q['name']}", sw.option_args(out))
         out["params"].append(q)
     return out
 

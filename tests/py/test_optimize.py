@@ -90,6 +90,13 @@ PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
      "optimize.final_seeds: 2 also in optimize.seeds"),
     (HEAD + "final_top=-1\n" + PARAM, "optimize.final_top: wants an integer >= 0"),
     (HEAD + PARAM + "start=0.7\n", "param[0] (alpha).start: 0.7 is not a number in [low, high]"),
+    (HEAD + "options={features='hexagons'}\n" + PARAM, "optimize.options: --features"),
+    (HEAD + "options={runs=3}\n" + PARAM, "optimize.options.runs: not an option to fix here"),
+    (HEAD + "options={features=true}\n" + PARAM,
+     "optimize.options.features: wants a number or a string"),
+    # a parameter that needs the fixed options is checked with them (without: refused)
+    (HEAD + "[[param]]\nname='tilings'\ntype='int'\nlow=2\nhigh=8\n",
+     "param.tilings = 2: --tilings does not apply to --features gauss"),
 ])
 def test_spec_errors_name_the_key(tmp_path, text, message):
     spec = tmp_path / "s.toml"
@@ -149,6 +156,28 @@ def test_tiny_study_and_same_trials_for_the_same_seed(tmp_path):
     # another spec into the same folder is refused
     r = optimize(spec_file(tmp_path, sampler="random", name="r.toml"), "--out", a)
     assert r.returncode == 2 and "holds a study of another spec" in r.stderr
+
+
+def test_fixed_options_reach_every_trial_and_the_final(tmp_path):
+    """options = { features = "tiles" }: every trial's and every re-evaluation's drl-train
+    runs with it, so a parameter of the tile coding (tilings) can be searched."""
+    spec = tmp_path / "s.toml"
+    spec.write_text(HEAD + "options={features='tiles', tile-width=2.5}\nfinal_top=1\n"
+                    "final_seeds=[5]\nfinal_runs=1\n"
+                    "[[param]]\nname='tilings'\ntype='int'\nlow=2\nhigh=6\n")
+    out = tmp_path / "o"
+    r = optimize(spec, "--out", out)
+    assert r.returncode == 0, r.stderr
+    rs = rows(out)
+    assert len(rs) == 2
+    mans = [json.loads(p.read_text()) for p in out.glob("trials/*/seed1/manifest.json")]
+    mans += [json.loads(p.read_text()) for p in out.glob("final/*/seed5/manifest.json")]
+    assert len(mans) == 3
+    for m in mans:
+        c = m["config"]
+        assert c["features"] == "tiles" and c["tile_width"] == 2.5, c
+    assert sorted(m["config"]["tilings"] for m in mans[:2]) == \
+        sorted(int(r["tilings"]) for r in rs)
 
 
 def test_first_trial_at_the_start(tmp_path):

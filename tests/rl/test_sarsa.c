@@ -344,15 +344,19 @@ static void sparse_matches_dense(sarsa_trace_t kind, sarsa_double_t twice, int n
         for (int b = 0; b < 3; b++)
             for (int i = 0; i < g.nfeatures; i++) {
                 size_t at = (size_t)b * stride + (size_t)i;
-                assert_near(sparse.w[at], dense.w[at], 1e-4 * (1.0 + fabs(dense.w[at])));
+                assert_near(sarsa_weight(&sparse, b, (size_t)i), dense.w[at],
+                            1e-4 * (1.0 + fabs(dense.w[at])));
                 assert_near(sarsa_trace(&sparse, b, (size_t)i), sarsa_trace(&dense, b, (size_t)i),
                             1e-4 * (1.0 + fabs(sarsa_trace(&dense, b, (size_t)i))));
             }
         double qv[SARSA_MAX_ACTIONS], qw[SARSA_MAX_ACTIONS];
         sarsa_values(&dense, phi, scale[0], qv);
         sarsa_values_sparse(&sparse, &act[0], qw);
-        for (int b = 0; b < 3; b++)
+        for (int b = 0; b < 3; b++) {
             assert_near(qw[b], qv[b], 1e-4 * (1.0 + fabs(qv[b])));
+            /* one action's value: the same bits as in the all-actions pass */
+            assert_true(sarsa_value_sparse(&sparse, &act[0], b) == qw[b]);
+        }
     }
     free(phi);
     sarsa_free(&dense);
@@ -367,8 +371,11 @@ static void test_sparse_update_matches_dense(void **state)
             sparse_matches_dense((sarsa_trace_t)kind, (sarsa_double_t)twice, twice == 1);
 }
 
-/* One feature visited once, then another every step: its trace gamma lambda^k after k more
- * steps leaves the list at the first k with (gamma lambda)^k < cutoff: 0.8^k < 0.3 -> k = 6. */
+/* One feature visited once, then another every step (gamma lambda 0.8, cut-off 0.3): the
+ * first one's trace is 0.8^k after k more steps, exactly, until the first fold, when the common
+ * decay since the reset, 0.8^(k + 1) with its own step, falls below 1/256: k + 1 = 25 (0.8^24 =
+ * 0.0047, 0.8^25 = 0.0038). There its trace, below 0.3, leaves the list; the other's trace
+ * (about 5) stays, and the next fold is 25 steps later. */
 static void test_sparse_cutoff_drops_old_traces(void **state)
 {
     (void)state;
@@ -377,29 +384,68 @@ static void test_sparse_cutoff_drops_old_traces(void **state)
     rbf_grid_add_uniform(&g, 4, 0.0, 3.0, 0.5);
     assert_int_equal(rbf_grid_set_tiles(&g, 1, 1.0), RL_OK); /* one tile per core, value 1 */
     sarsa_params_t p = {.alpha = 0.1, .gamma = 1.0, .lambda = 0.8,
-                        .trace = SARSA_TRACE_REPLACE, .sparse_traces = 1, .trace_cutoff = 0.3};
+                        .trace = SARSA_TRACE_ACCUMULATE, .sparse_traces = 1, .trace_cutoff = 0.3};
     sarsa_t s;
     assert_int_equal(sarsa_init(&s, 1, rbf_padded(&g), &p), RL_OK);
     rbf_active_t a0, a3;
     double x0 = 0.2, x3 = 3.0;
     rbf_active(&g, &x0, &a0);
     rbf_active(&g, &x3, &a3);
+    size_t i0 = (size_t)a0.idx[0], i3 = (size_t)a3.idx[0];
     double q[1][SARSA_MAX_ACTIONS];
     sarsa_update_sparse(&s, &a0, 0, 0.0, 0, NULL, q);
-    for (int k = 1; k <= 6; k++) {
+    double e3 = 0.0, w3 = 0.0, w0 = 0.0;
+    for (int k = 1; k <= 30; k++) {
         sarsa_update_sparse(&s, &a3, 0, 1.0, 0, NULL, q);
-        double want = k < 6 ? pow(0.8, k) : 0.0;
-        assert_near(sarsa_trace(&s, 0, (size_t)a0.idx[0]), want, 1e-6);
-        assert_int_equal(sarsa_trace_count(&s), k < 6 ? 2 : 1);
+        double e0 = k < 24 ? pow(0.8, k) : 0.0;
+        e3 = 0.8 * e3 + 1.0;
+        w0 += 0.1 * e0;
+        w3 += 0.1 * e3;
+        assert_near(sarsa_trace(&s, 0, i0), e0, 1e-12);
+        assert_near(sarsa_trace(&s, 0, i3), e3, 1e-12);
+        assert_int_equal(sarsa_trace_count(&s), k < 24 ? 2 : 1);
+        /* The dropped weight keeps what it learned: 0.1 (0.8 + ... + 0.8^23). */
+        assert_near(sarsa_weight(&s, 0, i0), w0, 1e-12);
+        assert_near(sarsa_weight(&s, 0, i3), w3, 1e-12);
     }
-    /* The dropped weight kept what it had learned: 0.1 * (0.8 + ... + 0.8^5). */
-    double learned = 0.0;
-    for (int k = 1; k < 6; k++)
-        learned += 0.1 * pow(0.8, k);
-    assert_near(s.w[a0.idx[0]], learned, 1e-6);
+    /* The float weights are current after a reset (not before: the steps since the fold at
+     * k = 24 are pending), and the traces gone. */
+    assert_true(fabs((double)s.w[i3] - w3) > 0.1);
     sarsa_reset_traces(&s);
     assert_int_equal(sarsa_trace_count(&s), 0);
-    assert_near(sarsa_trace(&s, 0, (size_t)a3.idx[0]), 0.0, 0.0);
+    assert_near(sarsa_trace(&s, 0, i3), 0.0, 0.0);
+    assert_near(s.w[i0], w0, 1e-6);
+    assert_near(s.w[i3], w3, 1e-6);
+    sarsa_free(&s);
+}
+
+/* A sparse learner loaded from float weights starts from them, whatever it learned before. */
+static void test_sparse_load_weights(void **state)
+{
+    (void)state;
+    rbf_grid_t g;
+    rbf_grid_init(&g);
+    rbf_grid_add_uniform(&g, 4, 0.0, 3.0, 0.5);
+    assert_int_equal(rbf_grid_set_tiles(&g, 1, 1.0), RL_OK);
+    sarsa_params_t p = {.alpha = 0.5, .gamma = 0.9, .lambda = 0.5, .sparse_traces = 1};
+    sarsa_t s;
+    assert_int_equal(sarsa_init(&s, 2, rbf_padded(&g), &p), RL_OK);
+    rbf_active_t a1;
+    double x1 = 1.0;
+    rbf_active(&g, &x1, &a1);
+    double q[1][SARSA_MAX_ACTIONS];
+    sarsa_update_sparse(&s, &a1, 1, 2.0, 0, NULL, q); /* weight 1 of action 1: 0.5 * 2 * 1 */
+    assert_near(sarsa_weight(&s, 1, (size_t)a1.idx[0]), 1.0, 1e-12);
+    for (size_t i = 0; i < 2 * s.stride; i++)
+        s.w[i] = (float)i;
+    sarsa_load_weights(&s);
+    assert_int_equal(sarsa_trace_count(&s), 0);
+    for (int b = 0; b < 2; b++)
+        for (size_t i = 0; i < 4; i++)
+            assert_near(sarsa_weight(&s, b, i), (double)(b * s.stride + i), 0.0);
+    double v[SARSA_MAX_ACTIONS];
+    sarsa_values_sparse(&s, &a1, v);
+    assert_near(v[1], a1.q_scale * (double)(s.stride + (size_t)a1.idx[0]), 1e-12);
     sarsa_free(&s);
 }
 
@@ -413,4 +459,5 @@ DRL_TEST_MAIN(NULL, NULL,
     cmocka_unit_test(test_long_run_matches_reference),
     cmocka_unit_test(test_reset_and_bad_init),
     cmocka_unit_test(test_sparse_update_matches_dense),
-    cmocka_unit_test(test_sparse_cutoff_drops_old_traces))
+    cmocka_unit_test(test_sparse_cutoff_drops_old_traces),
+    cmocka_unit_test(test_sparse_load_weights))

@@ -66,20 +66,25 @@ static void feat_values(const sarsa_t *l, const feat_state_t *f, double *q)
         sarsa_values(l, f->phi, f->qs, q);
 }
 
-/* One learner's update of the transition from f0, with the values under the new weights at the
- * nlook states look (f1, f2). */
-static void feat_update(sarsa_t *l, const feat_state_t *f0, int a, double delta, int nlook,
-                        const feat_state_t *f1, const feat_state_t *f2,
-                        double (*q_look)[SARSA_MAX_ACTIONS])
+/* One learner's update of the transition from f0; returns Q(f1, a1) under the new weights,
+ * and if f2 is given, its values under them into q2. */
+static double feat_update(sarsa_t *l, const feat_state_t *f0, int a, double delta,
+                          const feat_state_t *f1, int a1, const feat_state_t *f2, double *q2)
 {
     if (f0->act) {
-        const rbf_active_t *look[2] = {f1->act, f2->act};
-        sarsa_update_sparse(l, f0->act, a, delta, nlook, look, q_look);
-    } else {
-        const float *look[2] = {f1->phi, f2->phi};
-        double look_scale[2] = {f1->qs, f2->qs};
-        sarsa_update(l, f0->phi, f0->qs, a, delta, nlook, look, look_scale, q_look);
+        /* Sparse: only the one value of f1 that SARSA's next TD error needs. */
+        sarsa_update_sparse(l, f0->act, a, delta, 0, NULL, NULL);
+        if (f2)
+            sarsa_values_sparse(l, f2->act, q2);
+        return sarsa_value_sparse(l, f1->act, a1);
     }
+    double q_look[2][SARSA_MAX_ACTIONS];
+    const float *look[2] = {f1->phi, f2 ? f2->phi : NULL};
+    double look_scale[2] = {f1->qs, f2 ? f2->qs : 1.0};
+    sarsa_update(l, f0->phi, f0->qs, a, delta, f2 ? 2 : 1, look, look_scale, q_look);
+    if (f2)
+        memcpy(q2, q_look[1], (size_t)l->nactions * sizeof q_look[1][0]);
+    return q_look[0][a1];
 }
 
 static int lenient_visit(coord_t *co, int m, const feat_state_t *f, int a, double delta,
@@ -169,19 +174,16 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
             double delta = r + boot * q_next[i][a_next[i]] - q_sa[i];
             if (first && cfg->zero_first_update)
                 delta = 0.0;
-            double q_look[2][SARSA_MAX_ACTIONS];
+            const feat_state_t *look2 = more ? f2 : NULL;
             if (lenient && !lenient_visit(co, i, f0, a[i], delta, rng)) {
                 /* Skipped: weights unchanged, one ordinary trace step. */
                 sarsa_double_t dt = l->p.double_trace;
                 l->p.double_trace = SARSA_DOUBLE_OFF;
-                feat_update(l, f0, a[i], 0.0, more ? 2 : 1, f1, f2, q_look);
+                q_sa[i] = feat_update(l, f0, a[i], 0.0, f1, a_next[i], look2, q_next[i]);
                 l->p.double_trace = dt;
             } else {
-                feat_update(l, f0, a[i], sigma * delta, more ? 2 : 1, f1, f2, q_look);
+                q_sa[i] = feat_update(l, f0, a[i], sigma * delta, f1, a_next[i], look2, q_next[i]);
             }
-            q_sa[i] = q_look[0][a_next[i]];
-            if (more)
-                memcpy(q_next[i], q_look[1], sizeof q_look[1]);
             a[i] = a_next[i];
         }
         sigma = sigma_next;
@@ -195,6 +197,10 @@ static int learn_episode(const exp_config_t *cfg, env_t *env, const rbf_grid_t *
         f2 = t;
         out = out_next;
     }
+    /* A sparse learner's float weights take its pending steps (rl/sarsa.h). */
+    for (int i = 0; i < s->nagents; i++)
+        if (s->agent[i].learner.p.sparse_traces)
+            sarsa_reset_traces(&s->agent[i].learner);
     rec->steps = steps;
     return steps;
 }

@@ -134,6 +134,7 @@ int qtab_to_scheme(const qtab_t *q, const sarsa_params_t *p, scheme_t *s)
         sarsa_t *l = &s->agent[i].learner;
         for (int a = 0; a < l->nactions; a++)
             memcpy(l->w + (size_t)a * stride, q->w[i] + (size_t)a * nf, nf * sizeof(float));
+        sarsa_load_weights(l);
     }
     return RL_OK;
 }

@@ -6,6 +6,7 @@
 
 #include <assert.h>
 #include <limits.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -46,20 +47,17 @@ int sarsa_init(sarsa_t *s, int nactions, size_t stride, const sarsa_params_t *p)
     if (p->sparse_traces) {
         /* Every weight can be in the list at most once, so its capacity is the weight count. */
         s->tr_idx = malloc(nw * sizeof *s->tr_idx);
-        s->tr_val = malloc(nw * sizeof *s->tr_val);
-        s->tr_pos = malloc(nw * sizeof *s->tr_pos);
+        s->wt = calloc(2 * nw + 4 * 8, sizeof *s->wt); /* + the tail pair_sums reads */
     } else {
         s->e = aligned_alloc(64, bytes);
     }
-    if (!s->w || (p->sparse_traces ? !s->tr_idx || !s->tr_val || !s->tr_pos : !s->e)) {
+    if (!s->w || (p->sparse_traces ? !s->tr_idx || !s->wt : !s->e)) {
         sarsa_free(s);
         return RL_ERR_NOMEM;
     }
     memset(s->w, 0, bytes);
     if (s->e)
         memset(s->e, 0, bytes);
-    for (size_t i = 0; p->sparse_traces && i < nw; i++)
-        s->tr_pos[i] = -1;
     s->nactions = nactions;
     s->stride = stride;
     s->p = *p;
@@ -72,22 +70,21 @@ void sarsa_free(sarsa_t *s)
     free(s->w);
     free(s->e);
     free(s->tr_idx);
-    free(s->tr_val);
-    free(s->tr_pos);
+    free(s->wt);
     s->w = s->e = NULL;
-    s->tr_idx = s->tr_pos = NULL;
-    s->tr_val = NULL;
+    s->tr_idx = NULL;
+    s->wt = NULL;
 }
+
+static void sparse_fold(sarsa_t *s, double below);
 
 void sarsa_reset_traces(sarsa_t *s)
 {
-    s->trace_scale = 1.0;
     if (s->p.sparse_traces) {
-        for (int j = 0; j < s->tr_n; j++)
-            s->tr_pos[s->tr_idx[j]] = -1;
-        s->tr_n = 0;
+        sparse_fold(s, INFINITY);
         return;
     }
+    s->trace_scale = 1.0;
     memset(s->e, 0, (size_t)s->nactions * s->stride * sizeof(float));
 }
 
@@ -122,16 +119,21 @@ static inline v8f vmax(v8f a, v8f b)
     return (v8f)(((v8i)a & m) | ((v8i)b & ~m));
 }
 
+/* A sparse learner's cell of weight i of action a: all actions of one feature side by side
+ * (wt and the trace list use cells; w stays action-major). */
+static inline size_t cell(const sarsa_t *s, int a, size_t i)
+{
+    return i * (size_t)s->nactions + (size_t)a;
+}
+
 /* Below this the trace scale is folded back into the traces, long before float underflow of
  * scale * trace (traces stay below about 1/TRACE_RESCALE_AT times the features). */
 #define TRACE_RESCALE_AT 1e-24
 
 double sarsa_trace(const sarsa_t *s, int a, size_t i)
 {
-    if (s->p.sparse_traces) {
-        int j = s->tr_pos[(size_t)a * s->stride + i];
-        return j < 0 ? 0.0 : (double)s->tr_val[j];
-    }
+    if (s->p.sparse_traces)
+        return s->trace_scale * s->wt[2 * cell(s, a, i) + 1];
     return s->trace_scale * (double)s->e[(size_t)a * s->stride + i];
 }
 
@@ -246,54 +248,167 @@ int sarsa_trace_count(const sarsa_t *s)
     return s->p.sparse_traces ? s->tr_n : 0;
 }
 
+/* Sparse learners keep each weight as a pair (u, t): w = u + t D, with t its trace in units
+ * of the common decay trace_scale since the last fold (true trace = trace_scale * t) and D the
+ * sum of alpha delta trace_scale over the weight steps since then. A weight step is then
+ * D += alpha delta trace_scale, touching no weight; giving a trace Delta more (in t units)
+ * takes Delta D from u, so w is unchanged by it. The trace list holds the weights with t != 0;
+ * it is walked only at a fold. */
+double sarsa_weight(const sarsa_t *s, int a, size_t i)
+{
+    if (!s->p.sparse_traces)
+        return (double)s->w[(size_t)a * s->stride + i];
+    const double *p = s->wt + 2 * cell(s, a, i);
+    return p[0] + p[1] * s->dsum;
+}
+
+void sarsa_load_weights(sarsa_t *s)
+{
+    if (!s->p.sparse_traces) {
+        sarsa_reset_traces(s);
+        return;
+    }
+    s->tr_n = 0;
+    s->trace_scale = 1.0;
+    s->dsum = 0.0;
+    for (int a = 0; a < s->nactions; a++)
+        for (size_t i = 0; i < s->stride; i++) {
+            double *p = s->wt + 2 * cell(s, a, i);
+            p[0] = (double)s->w[(size_t)a * s->stride + i];
+            p[1] = 0.0;
+        }
+}
+
+/* Each action's sum runs over the features in list order; the actions' sums advance together
+ * (up to VALUES_BLOCK at a time), so the additions of different actions overlap instead of
+ * waiting on one chain. */
+#define VALUES_BLOCK 16
+typedef double v4d __attribute__((vector_size(32), aligned(8)));
+
+/* sum (u + t D) v = sum u v + D sum t v: the (u, t) pairs of actions a0.. of one feature are
+ * one contiguous run, multiplied by v into one run of sums, nv vectors of 4 (the run's tail
+ * past the block's actions is read, wt is padded for it, and its sums are not used). nv is a
+ * constant at each call, so the sums stay in registers. */
+static inline __attribute__((always_inline)) void pair_sums(const sarsa_t *s, int a0,
+                                                             const rbf_active_t *phi,
+                                                             const int nv, double *out)
+{
+    v4d acc[8] = {{0}};
+    const double *wt = s->wt + 2 * (size_t)a0;
+    size_t row = 2 * (size_t)s->nactions;
+    for (int j = 0; j < phi->n; j++) {
+        const double *p = wt + (size_t)phi->idx[j] * row;
+        double v = (double)phi->val[j];
+        for (int k = 0; k < nv; k++) {
+            v4d x;
+            memcpy(&x, p + 4 * k, sizeof x);
+            acc[k] += x * v;
+        }
+    }
+    for (int k = 0; k < nv; k++)
+        memcpy(out + 4 * k, &acc[k], sizeof acc[k]);
+}
 void sarsa_values_sparse(const sarsa_t *s, const rbf_active_t *phi, double *q)
 {
-    for (int a = 0; a < s->nactions; a++) {
+    for (int a0 = 0; a0 < s->nactions; a0 += VALUES_BLOCK) {
+        int na = s->nactions - a0 < VALUES_BLOCK ? s->nactions - a0 : VALUES_BLOCK;
+        double sum[VALUES_BLOCK] = {0};
+        if (s->p.sparse_traces) {
+            double ut[2 * VALUES_BLOCK];
+            switch ((2 * na + 3) / 4) {
+            case 1: pair_sums(s, a0, phi, 1, ut); break;
+            case 2: pair_sums(s, a0, phi, 2, ut); break;
+            case 3: pair_sums(s, a0, phi, 3, ut); break;
+            case 4: pair_sums(s, a0, phi, 4, ut); break;
+            case 5: pair_sums(s, a0, phi, 5, ut); break;
+            case 6: pair_sums(s, a0, phi, 6, ut); break;
+            case 7: pair_sums(s, a0, phi, 7, ut); break;
+            default: pair_sums(s, a0, phi, 8, ut); break;
+            }
+            for (int b = 0; b < na; b++)
+                sum[b] = ut[2 * b] + ut[2 * b + 1] * s->dsum;
+        } else {
+            const float *w = s->w + (size_t)a0 * s->stride;
+            for (int j = 0; j < phi->n; j++) {
+                const float *wj = w + phi->idx[j];
+                double v = (double)phi->val[j];
+                for (int b = 0; b < na; b++)
+                    sum[b] += (double)wj[(size_t)b * s->stride] * v;
+            }
+        }
+        for (int b = 0; b < na; b++)
+            q[a0 + b] = phi->q_scale * sum[b];
+    }
+}
+
+double sarsa_value_sparse(const sarsa_t *s, const rbf_active_t *phi, int a)
+{
+    if (!s->p.sparse_traces) {
         const float *w = s->w + (size_t)a * s->stride;
         double sum = 0.0;
         for (int j = 0; j < phi->n; j++)
             sum += (double)w[phi->idx[j]] * (double)phi->val[j];
-        q[a] = phi->q_scale * sum;
+        return phi->q_scale * sum;
     }
+    double ut[4];
+    pair_sums(s, a, phi, 1, ut); /* the same sums, in the same order, as in a block */
+    return phi->q_scale * (ut[0] + ut[1] * s->dsum);
 }
 
-/* Every trace times k; the ones that fall below `below` (and exact zeros) leave the list,
- * which stays in its order otherwise (so sums over it are reproducible). */
-static void trace_decay(sarsa_t *s, double k, float below)
+/* The pending weight steps go into u (and the float copy w), the common decay into the traces
+ * (trace_scale 1, D 0 afterwards); traces now below `below` (and exact zeros) leave the list,
+ * which keeps its order otherwise. INFINITY: every trace leaves (the episode's end). */
+static void sparse_fold(sarsa_t *s, double below)
 {
     int n = 0;
+    double d = s->dsum, k = s->trace_scale;
     for (int j = 0; j < s->tr_n; j++) {
         int i = s->tr_idx[j];
-        float v = (float)(k * (double)s->tr_val[j]);
-        if (!(v > 0.0f) || v < below) {
-            s->tr_pos[i] = -1;
+        double *p = s->wt + 2 * (size_t)i;
+        p[0] += p[1] * d;
+        s->w[(size_t)(i % s->nactions) * s->stride + (size_t)(i / s->nactions)] = (float)p[0];
+        double t = p[1] * k;
+        if (!(t > 0.0) || t < below) {
+            p[1] = 0.0;
             continue;
         }
-        s->tr_idx[n] = i;
-        s->tr_val[n] = v;
-        s->tr_pos[i] = n++;
+        p[1] = t;
+        s->tr_idx[n++] = i;
     }
     s->tr_n = n;
+    s->trace_scale = 1.0;
+    s->dsum = 0.0;
+}
+
+/* The common decay is folded in when it falls below this: often enough that u and t D stay
+ * within a few hundred times the weights (no precision lost in double), rarely enough that
+ * the fold's walk over the list costs little per step. */
+#define SPARSE_FOLD_AT (1.0 / 256.0)
+
+static void sparse_decay(sarsa_t *s, double k, double below)
+{
+    s->trace_scale *= k;
+    if (s->trace_scale < SPARSE_FOLD_AT)
+        sparse_fold(s, below);
 }
 
 /* The taken action's active weights get gain * val added to their trace (accumulating) or
  * their trace raised to it (replacing); a weight not yet in the list joins it at the end. */
-static void trace_add(sarsa_t *s, const rbf_active_t *phi, int a, double gain)
+static void sparse_add(sarsa_t *s, const rbf_active_t *phi, int a, double gain)
 {
     int replace = s->p.trace == SARSA_TRACE_REPLACE;
-    size_t base = (size_t)a * s->stride;
+    double unit = gain / s->trace_scale, d = s->dsum;
     for (int j = 0; j < phi->n; j++) {
-        int i = (int)(base + (size_t)phi->idx[j]);
-        float v = (float)(gain * (double)phi->val[j]);
-        int at = s->tr_pos[i];
-        if (at < 0) {
-            at = s->tr_n++;
-            s->tr_idx[at] = i;
-            s->tr_val[at] = 0.0f;
-            s->tr_pos[i] = at;
-        }
-        float *t = &s->tr_val[at];
-        *t = replace ? (v > *t ? v : *t) : *t + v;
+        int i = (int)cell(s, a, (size_t)phi->idx[j]);
+        double *p = s->wt + 2 * (size_t)i;
+        double v = unit * (double)phi->val[j];
+        double add = replace ? (v > p[1] ? v - p[1] : 0.0) : v;
+        if (!(add > 0.0))
+            continue;
+        if (p[1] == 0.0) /* not in the list (its members' traces are > 0) */
+            s->tr_idx[s->tr_n++] = i;
+        p[1] += add;
+        p[0] -= add * d;
     }
 }
 
@@ -305,23 +420,23 @@ void sarsa_update_sparse(sarsa_t *s, const rbf_active_t *phi, int a, double delt
     double gl = p->gamma * p->lambda;
     int memoryless = gl == 0.0;
     double g = p->trace_normalised ? phi->q_scale : 1.0;
-    float below = (float)(p->trace_cutoff * g);
+    double below = p->trace_cutoff * g;
     int twice = p->double_trace != SARSA_DOUBLE_OFF && !memoryless;
-    /* The same trace steps as sarsa_update's, in true units (no common scale: the decay pass
-     * over the list is needed anyway to drop what falls below the cut-off). */
-    if (twice && p->double_trace == SARSA_DOUBLE_BEFORE) {
-        trace_decay(s, gl * gl, below);
-        trace_add(s, phi, a, p->trace == SARSA_TRACE_ACCUMULATE ? (1.0 + gl) * g : g);
+    /* The same trace steps as sarsa_update's. */
+    if (memoryless) {
+        sparse_fold(s, INFINITY);
+        sparse_add(s, phi, a, g);
+    } else if (twice && p->double_trace == SARSA_DOUBLE_BEFORE) {
+        sparse_decay(s, gl * gl, below);
+        sparse_add(s, phi, a, p->trace == SARSA_TRACE_ACCUMULATE ? (1.0 + gl) * g : g);
     } else {
-        trace_decay(s, gl, below);
-        trace_add(s, phi, a, g);
+        sparse_decay(s, gl, below);
+        sparse_add(s, phi, a, g);
     }
-    float c = (float)(p->alpha * delta);
-    for (int j = 0; j < s->tr_n; j++)
-        s->w[s->tr_idx[j]] += c * s->tr_val[j];
+    s->dsum += p->alpha * delta * s->trace_scale;
     if (twice && p->double_trace == SARSA_DOUBLE_AFTER) {
-        trace_decay(s, gl, below);
-        trace_add(s, phi, a, g);
+        sparse_decay(s, gl, below);
+        sparse_add(s, phi, a, g);
     }
     for (int k = 0; k < nlook; k++)
         sarsa_values_sparse(s, look[k], q_look[k]);

@@ -93,25 +93,57 @@ def _common(t, where, scheme_key):
         out["seeds"] = list(dict.fromkeys(seeds))
     else:
         out["seeds"] = [out["seed"]]
+    opts = t.get("options")
+    if opts is not None:
+        if not isinstance(opts, dict) or not opts:
+            raise SpecError(f"{where}.options: wants a table of drl-train options held fixed, "
+                            "e.g. options = {{ features = \"tiles\" }}")
+        for k, v in opts.items():
+            if k in RESERVED or k.startswith("-"):
+                raise SpecError(f"{where}.options.{k}: not an option to fix here (set it in the "
+                                "spec's main table; names go without --)")
+            if isinstance(v, bool) or not isinstance(v, (int, float, str)):
+                raise SpecError(f"{where}.options.{k}: wants a number or a string, got {v!r}")
+        out["options"] = dict(opts)  # only when given: older specs stay as they were
     return out
 
 
-def check_option(problem, scheme, preset, name, value, where):
-    """Asks drl-train whether --name value applies to problem (a 1-step, 1-episode run)."""
+def option_args(spec):
+    """drl-train arguments of the spec's fixed options (its `options` table)."""
+    args = []
+    for k, v in spec.get("options", {}).items():
+        args += [f"--{k}", fmt_value(v)]
+    return args
+
+
+def check_options(spec, scheme, where):
+    """The fixed options together, on this scheme: SpecError naming the first refused."""
+    if spec.get("options"):
+        check_option(spec["problem"], scheme, spec["preset"], None, None, f"{where}.options",
+                     option_args(spec))
+
+
+def check_option(problem, scheme, preset, name, value, where, fixed=()):
+    """Asks drl-train whether --name value applies to problem (a 1-step, 1-episode run), with
+    the spec's fixed options (`fixed`, drl-train arguments) beside it; name None: those
+    alone."""
     if name in RESERVED:
         raise SpecError(f"{where}: '{name}' is not a parameter to sweep (set it in the spec's "
                         "main table)")
+    mine = [] if name is None else [f"--{name}", fmt_value(value)]
     with tempfile.TemporaryDirectory() as d:
         r = subprocess.run([str(bin_dir() / "drl-train"), "--problem", problem, "--scheme",
                             scheme, "--preset", preset, "--runs", "1", "--episodes", "1",
                             "--max-steps", "1", "--jobs", "1", "--quiet", "--out",
-                            f"{d}/e", f"--{name}", fmt_value(value)],
+                            f"{d}/e", *fixed, *mine],
                            capture_output=True, text=True)
     if r.returncode != 0:
         lines = [l for l in r.stderr.splitlines()
                  if l.startswith("drl-train:") and "created directory" not in l]
         msg = lines[0] if lines else f"exit {r.returncode}"
         msg = msg.replace("drl-train: ", "").replace(" (see --help)", "")
+        if name is None:
+            raise SpecError(f"{where}: {msg}")
         if "unknown option" in msg or "does not apply to problem" in msg:
             msg = f"drl-train has no option --{name} for problem {problem}"
         raise SpecError(f"{where} = {value!r}: {msg}")
@@ -145,15 +177,16 @@ def load_spec(path, mode):
         if "sweep" not in spec:
             raise SpecError("sweep: missing table [sweep]")
         t = spec["sweep"]
-        _unknown(t, {"problem", "schemes", "runs", "episodes", "seed", "seeds", "preset"},
-                 "sweep")
+        _unknown(t, {"problem", "schemes", "runs", "episodes", "seed", "seeds", "preset",
+                     "options"}, "sweep")
         out = _common(t, "sweep", "schemes")
         sch = t.get("schemes")
         if not isinstance(sch, list) or not sch or not all(isinstance(s, str) for s in sch):
             raise SpecError("sweep.schemes: wants a non-empty list of scheme names")
         out["schemes"] = sch
-        for sc in sch:  # the scheme itself (and problem, preset) first
+        for sc in sch:  # the scheme itself (and problem, preset, fixed options) first
             check_scheme(out, sc, "sweep.schemes")
+            check_options(out, sc, "sweep")
         grid = spec.get("grid")
         if not isinstance(grid, dict) or not grid:
             raise SpecError("grid: missing or empty table [grid] (give parameter lists, e.g. "
@@ -171,7 +204,8 @@ def load_spec(path, mode):
                 raise SpecError(f"grid.{k}: repeated values")
             for s in sch:
                 for v in vals:
-                    check_option(out["problem"], s, out["preset"], k, v, f"grid.{k}")
+                    check_option(out["problem"], s, out["preset"], k, v, f"grid.{k}",
+                                 option_args(out))
             out["grid"][k] = vals
         return out
     _unknown(spec, {"hillclimb", "param"}, "spec")
@@ -179,7 +213,7 @@ def load_spec(path, mode):
         raise SpecError("hillclimb: missing table [hillclimb]")
     t = spec["hillclimb"]
     _unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
-                 "objective", "peaks", "pairs"}, "hillclimb")
+                 "objective", "peaks", "pairs", "options"}, "hillclimb")
     out = _common(t, "hillclimb", "scheme")
     out["scheme"] = _want(t, "scheme", "str", "hillclimb")
     out["objective"] = _want(t, "objective", "str", "hillclimb", False, "final_index")
@@ -187,6 +221,7 @@ def load_spec(path, mode):
         raise SpecError(f"hillclimb.objective: '{out['objective']}' is not one of "
                         f"{', '.join(OBJECTIVES)}")
     check_scheme(out, out["scheme"], "hillclimb.scheme")
+    check_options(out, out["scheme"], "hillclimb")
     # The authors' hilloptions.m `peaks`: probes at +-1 .. +-peaks steps (theirs: 2).
     out["peaks"] = _want(t, "peaks", "int", "hillclimb", False, 2)
     if out["peaks"] < 1:
@@ -218,7 +253,7 @@ def load_spec(path, mode):
             raise SpecError(f"{where}.name: '{q['name']}' given twice")
         for v in (q["min"], q["max"], q["start"]):
             check_option(out["problem"], out["scheme"], out["preset"], q["name"], v,
-                         f"param.{q['name']}")
+                         f"param.{q['name']}", option_args(out))
         out["params"].append(q)
     return out
 
@@ -250,7 +285,7 @@ class Task:
         self.folder = Path(out) / "experiments" / scheme / point_name(point) / f"seed{seed}"
         self.args = ["--problem", spec["problem"], "--scheme", scheme, "--preset",
                      spec["preset"], "--runs", str(spec["runs"]), "--episodes",
-                     str(spec["episodes"]), "--seed", str(seed), "--quiet"]
+                     str(spec["episodes"]), "--seed", str(seed), "--quiet", *option_args(spec)]
         for k, v in point.items():
             self.args += [f"--{k}", fmt_value(v)]
         self.name = f"{scheme}/{point_name(point)}/seed{seed}"

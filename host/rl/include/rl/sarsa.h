@@ -20,11 +20,15 @@
  * Sparse traces (sparse_traces = 1, for the compact feature kinds of rl/rbf.h): the traces are
  * a list of the weights whose trace is nonzero, and sarsa_values_sparse / sarsa_update_sparse
  * take the state's active features (rbf_active_t). The trace rule is the same as above (the
- * taken action's active weights get g(s) val added or replacing, the double trace likewise),
- * except that after each decay a trace below trace_cutoff * g(s) is dropped (set to zero):
- * a step's cost is the list's length plus the active count times the actions, not the grid's
- * size. With trace_cutoff 0 the sparse update is the dense one restricted to the weights
- * whose features were active since the last reset (up to float rounding).
+ * taken action's active weights get g(s) val added or replacing, the double trace likewise).
+ * The common decay and the weight steps are kept as two numbers (sarsa.c), so a step costs
+ * the active count times the actions, not the list's length nor the grid's size: the list is
+ * walked only when the common decay since the last walk falls below 1/256 (a "fold", every
+ * log(256) / -log(gamma lambda) trace steps), and there the traces below trace_cutoff * g(s)
+ * are dropped (set to zero). With trace_cutoff 0 the sparse update is the dense one restricted
+ * to the weights whose features were active since the last reset (up to rounding; the sparse
+ * learner's arithmetic is double). Its float weights w are current after
+ * sarsa_reset_traces (an episode's start and end); sarsa_weight reads any weight at any time.
  *
  * Memory is allocated by sarsa_init and freed by sarsa_free; no step allocates. */
 #ifndef RL_SARSA_H
@@ -57,12 +61,13 @@ typedef struct {
     float *e;          /* nactions * stride scaled traces: the trace is trace_scale * e */
     double trace_scale;
     sarsa_params_t p;
-    /* sparse traces: tr_n entries, weight index tr_idx[j] with trace tr_val[j]; tr_pos[i] is
-     * the entry of weight i or -1 */
+    /* sparse traces (sarsa.c): weight i of action a, cell c = i * nactions + a, is wt[2c] +
+     * wt[2c+1] * dsum, its trace trace_scale * wt[2c+1]; w is their float copy, current after
+     * sarsa_reset_traces. The list: the tr_n cells tr_idx[j] with a nonzero trace. */
+    double *wt;
+    double dsum;
     int tr_n;
     int *tr_idx;
-    float *tr_val;
-    int *tr_pos;
 } sarsa_t;
 
 /* How many feature vectors sarsa_update can return updated values for in its one pass. */
@@ -81,6 +86,12 @@ void sarsa_free(sarsa_t *s);
 
 /* Zeroes the traces (start of an episode). */
 void sarsa_reset_traces(sarsa_t *s);
+
+/* Weight i of action a (sparse learners: including the weight steps not yet folded into w). */
+double sarsa_weight(const sarsa_t *s, int a, size_t i);
+
+/* Takes the float weights w, written by the caller, as the learner's weights; traces zeroed. */
+void sarsa_load_weights(sarsa_t *s);
 
 /* The eligibility trace of weight i of action a. */
 double sarsa_trace(const sarsa_t *s, int a, size_t i);
@@ -105,8 +116,12 @@ void sarsa_update(sarsa_t *s, const float *phi, double q_scale, int a, double de
 /* q[a] = phi->q_scale * sum_j w_a[phi->idx[j]] phi->val[j] for every action (any learner). */
 void sarsa_values_sparse(const sarsa_t *s, const rbf_active_t *phi, double *q);
 
+/* The same for one action: the same bits as q[a] of sarsa_values_sparse. */
+double sarsa_value_sparse(const sarsa_t *s, const rbf_active_t *phi, int a);
+
 /* sarsa_update for a learner with sparse traces, over the active features phi of s and of the
- * nlook look-ahead states. Cost: O(trace list + nactions * (active counts)). */
+ * nlook look-ahead states. Cost: O(nactions * (active counts)), plus a walk over the trace
+ * list at a fold. */
 void sarsa_update_sparse(sarsa_t *s, const rbf_active_t *phi, int a, double delta, int nlook,
                          const rbf_active_t *const *look, double (*q_look)[SARSA_MAX_ACTIONS]);
 
