@@ -21,7 +21,8 @@ evaluation LCM logs, one experiment folder per scheme, fig4.png, table3.md, traj
 DRL-TRAIN OPTIONS go to both drl-train calls (e.g. --runs 5 --episodes 200, --noise off,
 --quiet); they are checked (drl-train --dry-run) before anything runs. --problem, --scheme,
 --out, --overwrite, --log and --policy-dir are the script's own. Environment: DRL_BUILD (default build/),
-DRL_PYTHON (default .venv/bin/python).
+DRL_PYTHON (default .venv/bin/python). Killed and run again with the same arguments, it keeps
+the experiments that finished and finishes the one it was in.
 USAGE
 }
 source "$(dirname "$0")/reproduce_lib.sh"
@@ -34,8 +35,8 @@ repro_outdir "$OUT"
 start=$(date +%s.%N)
 for scheme in drl crl; do
   repro_stage "drl-train ballpush $scheme"
-  "$REPRO_BIN/drl-train" --problem ballpush --scheme "$scheme" --preset "$preset" \
-      --out "$OUT/$scheme" --overwrite "$@" | tee "$OUT/$scheme.summary.txt"
+  repro_train "$OUT/$scheme" "$OUT/$scheme.summary.txt" tee --problem ballpush \
+      --scheme "$scheme" --preset "$preset" "$@"
 done
 train_end=$(date +%s.%N)
 for scheme in drl crl; do

@@ -9,9 +9,10 @@
 # (default results/coordination): mcar3d/seedN/, ballpush/seedN/, dribbling/seed1/, each with one
 # experiment folder per variant (NAME/: train.lcmlog, policies/, manifest.json), the evaluations
 # (eval-NAME.lcmlog: the best of exactly the policies the manifest lists), figures and
-# coordination.md (per-seed numbers, means, Wilson intervals). An experiment whose manifest says
-# "complete" is not run again (an unfinished one is run anew), so a killed reproduction resumes
-# where it stopped. Extra arguments go to every drl-train call.
+# coordination.md (per-seed numbers, means, Wilson intervals). An experiment folder that holds
+# the very experiment asked for (the same drl-train id: configuration, seed, runs) is kept when
+# complete and finished when killed part way (drl-train --resume), so a killed reproduction
+# resumes where it stopped. Extra arguments go to every drl-train call.
 #
 # 3-D mountain car variants (name: scheme and options):
 #   drl, crl5                     DRL-Independent and CRL-5a, the paper's
@@ -52,17 +53,15 @@ repro_check mcar3d drl-lenient
 mkdir -p "$OUT"
 
 # done DIR: the experiment folder DIR holds a finished training.
-done_exp() { grep -q '"status":[[:space:]]*"complete"' "$1/manifest.json" 2>/dev/null; }
-
-# train NAME DIR PROBLEM SCHEME [drl-train options...]: experiment DIR/NAME, unless done.
+# train NAME DIR PROBLEM SCHEME [drl-train options...]: experiment DIR/NAME, unless done
+# (repro_train: kept if complete, finished if killed part way).
 train() {
   local name=$1 d=$2 problem=$3 scheme=$4
   shift 4
-  done_exp "$d/$name" && return 0
   mkdir -p "$d"
   echo "$REPRO_PROG: drl-train $problem $scheme into $d/$name" >&2
-  "$REPRO_BIN/drl-train" --problem "$problem" --scheme "$scheme" --quiet --out "$d/$name" \
-      --overwrite "$@" > "$d/$name.summary.txt"
+  repro_train "$d/$name" "$d/$name.summary.txt" quiet --problem "$problem" --scheme "$scheme" \
+      --quiet "$@"
 }
 
 # evaluate PROBLEM DIR NAME: the best of experiment DIR/NAME's policies, unless done.

@@ -14,6 +14,14 @@
 #   repro_stage TEXT               "[k/N] TEXT (elapsed ..., ETA about ...)" before each long
 #                                  step (the ETA: the mean stage so far times the stages left);
 #                                  set REPRO_STAGES=N first
+#   repro_train DIR SUMMARY tee|quiet OPTIONS...
+#                                  drl-train OPTIONS --out DIR, its summary into SUMMARY (tee:
+#                                  also on stdout), unless DIR already holds that very
+#                                  experiment (the id drl-train --dry-run gives: configuration
+#                                  hash, seed, runs): complete, it is kept; killed part way, it
+#                                  is finished (drl-train --resume, its finished runs kept).
+#                                  Anything else in DIR is replaced. So a killed script, run
+#                                  again, goes on where it stopped.
 
 REPRO_PROG=$(basename "$0")
 REPRO_CALLER_PWD=$PWD
@@ -69,4 +77,38 @@ repro_stage() {
   fi
   printf '%s: [%d/%d] %s (elapsed %d min %02d s%s)\n' "$REPRO_PROG" "$REPRO_STAGE" \
       "${REPRO_STAGES:-?}" "$*" $((el / 60)) $((el % 60)) "$eta" >&2
+}
+
+# the value of a "key": "value" line of a drl-train manifest (cJSON's layout), or nothing
+repro_manifest_field() {
+  sed -n "s/^[[:space:]]*\"$2\":[[:space:]]*\"\([^\"]*\)\",\{0,1\}\$/\1/p" "$1" 2>/dev/null | head -n 1 || true
+}
+
+repro_train() {
+  local dir=$1 summary=$2 mode=$3
+  shift 3
+  local want have status jobs=() prev=""
+  want=$("$REPRO_BIN/drl-train" "$@" --out "$dir" --dry-run |
+         sed -n 's/^  experiment \([^ ]*\) (configuration .*/\1/p')
+  have=$(repro_manifest_field "$dir/manifest.json" experiment)
+  status=$(repro_manifest_field "$dir/manifest.json" status)
+  for a in "$@"; do
+    [ "$prev" = --jobs ] && jobs=(--jobs "$a")
+    case $a in --jobs=*) jobs=("$a") ;; esac
+    prev=$a
+  done
+  local out=/dev/stdout
+  [ "$mode" = tee ] || out=/dev/null
+  if [ -n "$want" ] && [ "$want" = "$have" ] && [ "$status" = complete ]; then
+    echo "$REPRO_PROG: $dir holds this experiment ($want), complete: kept" >&2
+    [ -s "$summary" ] && cat "$summary" > "$out"
+    return 0
+  fi
+  if [ -n "$want" ] && [ "$want" = "$have" ]; then
+    echo "$REPRO_PROG: $dir holds this experiment ($want), $status: finishing it" >&2
+    "$REPRO_BIN/drl-train" --resume "$dir" "${jobs[@]}" | tee "$summary" > "$out"
+    return "${PIPESTATUS[0]}"
+  fi
+  "$REPRO_BIN/drl-train" "$@" --out "$dir" --overwrite | tee "$summary" > "$out"
+  return "${PIPESTATUS[0]}"
 }

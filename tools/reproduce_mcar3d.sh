@@ -7,6 +7,8 @@
 # into OUT/seeds/, and their spread appended to table2.md: one 25-run mean is noisy, and a
 # reader should see how noisy before comparing it with the paper; all seeds pooled into
 # table2-pooled.md and profiles-pooled.png. `make reproduce-mcar3d SEEDS=24` runs seeds 1-24.
+# Run again after a kill, it goes on where it stopped (repro_train: an experiment already there
+# is kept when complete, finished when not).
 set -euo pipefail
 repro_usage() {
   cat <<'USAGE'
@@ -22,7 +24,8 @@ performance profiles of the first experiment.
 DRL-TRAIN OPTIONS go to every drl-train call (e.g. --preset textbook, --runs 5, --quiet);
 they are checked (drl-train --dry-run) before anything runs. --problem, --scheme, --log and
 --policy-dir are the script's own. Environment: DRL_BUILD (default build/), DRL_PYTHON
-(default .venv/bin/python), MCAR3D_EXTRA_SEEDS.
+(default .venv/bin/python), MCAR3D_EXTRA_SEEDS. Killed and run again with the same
+arguments, it keeps the experiments that finished and finishes the one it was in.
 USAGE
 }
 source "$(dirname "$0")/reproduce_lib.sh"
@@ -39,8 +42,8 @@ repro_outdir "$OUT"
 start=$(date +%s.%N)
 for scheme in drl crl5 crl9; do
   repro_stage "drl-train mcar3d $scheme"
-  "$REPRO_BIN/drl-train" --problem mcar3d --scheme "$scheme" --out "$OUT/$scheme" --overwrite \
-      "$@" | tee "$OUT/$scheme.summary.txt"
+  repro_train "$OUT/$scheme" "$OUT/$scheme.summary.txt" tee --problem mcar3d --scheme "$scheme" \
+      "$@"
 done
 end=$(date +%s.%N)
 seed_dirs=("$OUT")
@@ -50,8 +53,8 @@ for seed in "${extra_seeds[@]}"; do
   mkdir -p "$d"
   for scheme in drl crl5 crl9; do
     repro_stage "drl-train mcar3d $scheme --seed $seed"
-    "$REPRO_BIN/drl-train" --problem mcar3d --scheme "$scheme" --out "$d/$scheme" --overwrite \
-        "$@" --seed "$seed" > "$d/$scheme.summary.txt"
+    repro_train "$d/$scheme" "$d/$scheme.summary.txt" quiet --problem mcar3d --scheme "$scheme" \
+        "$@" --seed "$seed"
   done
   echo "seed $seed: done ($d)"
   seed_dirs+=("$d")

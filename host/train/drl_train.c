@@ -558,6 +558,12 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
     }
     if (dry_run) {
         print_config(&cfg, cli.log, policy_dir);
+        /* The experiment it would be (the manifest's "experiment" and "config_hash"), so a
+         * script can tell whether a folder already holds it. */
+        char hash[17], id[200];
+        manifest_config_hash(&cfg, &mopts, hash);
+        manifest_experiment_id(&cfg, hash, id, sizeof id);
+        printf("  experiment %s (configuration %s)\n", id, hash);
         return 0;
     }
     if (cli.out && !resume_dir) {

@@ -146,6 +146,12 @@ static uint64_t fnv1a64(const char *p, size_t n)
     return h;
 }
 
+void manifest_experiment_id(const train_config_t *cfg, const char *hash, char *id, size_t n)
+{
+    snprintf(id, n, "%s-%s-%.8s-s%llu-n%d", cfg->problem, cfg->scheme, hash,
+             (unsigned long long)cfg->seed, cfg->runs);
+}
+
 void manifest_config_hash(const train_config_t *cfg, const manifest_opts_t *o, char hash[17])
 {
     size_t len = manifest_config_text(cfg, o, NULL, 0);
@@ -392,8 +398,7 @@ manifest_t *manifest_begin(const char *path, const train_config_t *cfg,
     /* The id names what was run, not when: the same configuration, seed and run count give
      * the same runs bit for bit (for any --jobs), so they are the same experiment, and the
      * log stays reproducible byte for byte. When it ran is in start_utc. */
-    snprintf(m->id, sizeof m->id, "%s-%s-%.8s-s%llu-n%d", cfg->problem, cfg->scheme, m->hash,
-             (unsigned long long)cfg->seed, cfg->runs);
+    manifest_experiment_id(cfg, m->hash, m->id, sizeof m->id);
     m->t0 = io_now();
 
     cJSON *r = m->root = cJSON_CreateObject();

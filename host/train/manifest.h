@@ -34,6 +34,9 @@ size_t manifest_config_text(const train_config_t *cfg, const manifest_opts_t *o,
                             size_t n);
 void manifest_config_hash(const train_config_t *cfg, const manifest_opts_t *o, char hash[17]);
 
+/* The experiment's id, "PROBLEM-SCHEME-HASH8-sSEED-nRUNS": what was run, not when. */
+void manifest_experiment_id(const train_config_t *cfg, const char *hash, char *id, size_t n);
+
 /* Prepares the experiment folder dir: creates it, or refuses it (returns -1, message in err)
  * when it holds anything and overwrite is 0, or when another drl-train holds its lock (see
  * train_resume.h; the lock is taken here, before the folder is looked at, and kept until
