@@ -24,6 +24,7 @@ import csv
 import ctypes
 import os
 import shutil
+import shlex
 import signal
 import subprocess
 import sys
@@ -138,6 +139,8 @@ class Procs:
             self.items.append((name, p, err))
             with open(self.logdir / "pids.txt", "a") as f:
                 f.write(f"{p.pid} {name}\n")
+            with open(self.logdir / "commands.txt", "a") as f:  # what exactly ran
+                f.write(f"{name}: {shlex.join(str(c) for c in cmd)}\n")
         finally:
             signal.pthread_sigmask(signal.SIG_SETMASK, old)
         return p
@@ -225,7 +228,7 @@ def run_scheme(a, bin_dir, root, name, policy, out, procs, work):
     # schedule, which falls behind wall time when the host is busy, so there the "age" of a
     # frame measures the host's load, not a stale camera; frame order is still checked.
     link_cmd = [bin_dir / "drl-link", "--port", robot, "--mode", a.link_mode, "--lcm", URL,
-                "--units-per-mps", a.units_per_mps, "--max-frame-age", "0"]
+                "--units-per-mps", a.units_per_mps, "--max-frame-age", "0", "--stale", a.stale]
     if a.link_mode == "host":
         link_cmd += ["--policy", policy]
     link = procs.start(f"link-{name}", link_cmd)
@@ -343,6 +346,13 @@ def main(argv):
                     help="auto: drl-avrsim if the simavr image exists, else drl-robot-emu")
     ap.add_argument("--fw-elf", help="simavr firmware image (default BUILD/firmware/atmega128-sim/drl-fw.elf)")
     ap.add_argument("--link-mode", choices=["onboard", "host"], default="onboard")
+    ap.add_argument("--stale", type=drl_cli.float_in(0, 10, lo_open=True), default=0.1,
+                    help="drl-link's --stale: the robot is stopped when no frame with robot and "
+                         "ball came for S s of wall time (default 0.1, drl-link's). On a host "
+                         "too busy to run the simulated field in real time (drl-field's pace "
+                         "line below 1) the field's frames come further apart than that and "
+                         "the robot is stopped between them; a larger S measures the policy, "
+                         "not the host"),
     ap.add_argument("--units-per-mps", type=drl_cli.float_in(0, 1e6, lo_open=True),
                     default=500.0, help="MiaBot wheel units per m/s (default 500)")
     ap.add_argument("--build", default=os.environ.get("DRL_BUILD"), help="build tree (default $DRL_BUILD or ./build)")

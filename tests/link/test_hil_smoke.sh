@@ -22,7 +22,7 @@ hil() {
   rm -f "$T/sid"
   setsid -w bash -c 'echo $$ > "$0.tmp" && mv "$0.tmp" "$0" && exec "$@"' "$T/sid" \
     "$BIN/drl-hil" --drl "$T/p.qtab" --firmware emu --out "$1" --poses 0 --trials 1 \
-    --trial-s 6 --no-plot &
+    --trial-s 6 --stale 0.25 --no-plot &
   JOB=$!
   procs_add "$JOB"
   for _ in $(seq 200); do [ -s "$T/sid" ] && break; sleep 0.05; done
@@ -78,6 +78,12 @@ n=$(tail -n +2 "$T/out/trials-drl.csv" | wc -l)
 grep -E "decisions [1-9][0-9]*," "$T/out/logs/link-drl.err"
 grep -E "replies [1-9][0-9]* \(missing [0-9]+, bad 0\)" "$T/out/logs/link-drl.err"
 grep -E "malformed 0" "$T/out/logs/link-drl.err"
+# every helper's command line is in logs/commands.txt, drl-link's with the --stale given
+grep -E "^link-drl: .*/drl-link .*--stale 0\.25( |$)" "$T/out/logs/commands.txt" ||
+  { echo "FAIL: drl-link without --stale 0.25:"; cat "$T/out/logs/commands.txt"; exit 1; }
+for name in firmware-drl track-drl field-drl; do
+  grep -q "^$name: " "$T/out/logs/commands.txt" || { echo "FAIL: $name not in commands.txt"; exit 1; }
+done
 # the firmware's wheel commands reached the field
 grep -E "[1-9][0-9]* wheel lines" "$T/out/logs/field-drl.err"
 # the field's pace: its simulated time is its frames at 30 per second, the ratio to the wall
