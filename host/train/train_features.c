@@ -19,7 +19,8 @@ const char train_features_help[] =
     "    --tilings N           tiles: tilings, 1..64 (default 8)\n"
     "    --tile-width W        tiles: tile width in grid spacings, (0, 64] (default 2)\n"
     "    --trace-cutoff C      compact kinds: traces below C (times the trace gain) are\n"
-    "                          dropped, [0, 1] (default 0.01)\n";
+    "                          dropped where the trace list is walked (each time the\n"
+    "                          common decay falls below 1/256), [0, 1] (default 0.01)\n";
 
 static const char *const KIND_W[] = {"gauss", "compact", "tiles", NULL};
 static const int KIND_V[] = {RBF_GAUSS, RBF_COMPACT, RBF_TILES};
