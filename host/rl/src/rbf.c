@@ -240,20 +240,25 @@ static int compact_dim(const rbf_grid_t *grid, int d, double x, int *k, double *
 static int tiles_active(const rbf_grid_t *grid, const double *x, int *idx)
 {
     int n = grid->ntilings, per_tiling = grid->nfeatures / n;
-    for (int t = 0; t < n; t++) {
-        int index = 0;
-        for (int d = 0; d < grid->ndims; d++) {
-            double w = grid->tile_width * spacing(grid, d);
+    int index[RBF_MAX_TILINGS] = {0};
+    /* Dimension by dimension (what depends on the dimension alone once), every tiling's
+     * index with the same arithmetic as one tiling at a time. */
+    for (int d = 0; d < grid->ndims; d++) {
+        double w = grid->tile_width * spacing(grid, d);
+        double u = clamp_dim(grid, d, x[d]) - grid->centre[d][0];
+        int top = grid->ntiles[d] - 1;
+        for (int t = 0; t < n; t++) {
             double off = (double)((t * (2 * d + 1)) % n) * w / n;
-            int j = (int)floor((clamp_dim(grid, d, x[d]) - grid->centre[d][0] + off) / w);
-            if (j > grid->ntiles[d] - 1)
-                j = grid->ntiles[d] - 1;
+            int j = (int)floor((u + off) / w);
+            if (j > top)
+                j = top;
             if (j < 0)
                 j = 0;
-            index = index * grid->ntiles[d] + j;
+            index[t] = index[t] * grid->ntiles[d] + j;
         }
-        idx[t] = t * per_tiling + index;
     }
+    for (int t = 0; t < n; t++)
+        idx[t] = t * per_tiling + index[t];
     return n;
 }
 
