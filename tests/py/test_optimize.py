@@ -342,3 +342,14 @@ def test_tuning_report_compares_the_search_with_table2_on_its_fresh_seeds(tmp_pa
     assert js["within_one_se_or_better"] == bool(first["fresh_final_index"] >= t2_mean - t2_se)
     md = (tmp_path / "t" / "tuning.md").read_text()
     assert "Model-based search" in md and "| DRL | tpe (seed 3), 2 trials" in md
+
+
+def test_the_shipped_study_specs_are_valid():
+    """config/sweeps/*.toml (the studies the README reports) pass the spec checks, options and
+    parameters asked of drl-train together."""
+    from decrl import optimize as opt
+    specs = sorted((ROOT / "config" / "sweeps").glob("*.toml"))
+    assert specs
+    for p in specs:
+        spec = opt.load_spec(p)
+        assert spec["options"]["features"] in ("tiles", "compact"), p
