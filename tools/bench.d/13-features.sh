@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Trainer speed per feature representation (drl-train --features gauss|compact|tiles; mcar3d
-# compact at support 1.5, tiles at alpha 0.1, else each kind's defaults): environment steps
+# compact at support 1.5 and 1, tiles at alpha 0.1 and with DRL's tuned 16 tilings, else each
+# kind's defaults): environment steps
 # per second per core on both problems, and the wall time of the 3-D mountain car's three
 # schemes x 25 runs x 300 episodes on 2 cores per representation (target for a compact kind:
 # under 8 s). Each line also gives the run-mean final paper index (drl-train's summary) and
@@ -22,22 +23,31 @@ print(f"{sys.argv[2]:<22} {s['env_steps']:9d} env steps {s['steps_per_core_s']:8
       f"threshold at episode {s['ttt_index']}")
 PY
 }
-for feat in gauss compact tiles; do
-  extra=()
+# representation: label and drl-train options (each scheme's own preset values otherwise)
+configs=(
+  "gauss|--features gauss"
+  # support 1.5: learns the mountain car as the dense features do with the paper's parameters
+  "compact-1.5|--features compact --support 1.5"
+  # support 1 (the robot's) with the paper's parameters
+  "compact-1|--features compact --support 1"
   # tile coding's Q is a sum of binary features: the dense preset's alpha 0.2 diverges there
-  [ "$feat" = tiles ] && extra=(--alpha 0.1)
-  # support 1.5: the compact support that learns the mountain car as the dense features do
-  # (README, "Compact features"; support 1 ends about 25 worse)
-  [ "$feat" = compact ] && extra=(--support 1.5)
+  "tiles|--features tiles --alpha 0.1"
+  # the tiling and parameters DRL's TPE study found (config/sweeps/mcar3d-tiles-drl.toml),
+  # for every scheme
+  "tiles-16|--features tiles --tilings 16 --tile-width 1.8495 --alpha 0.1006 --lambda 0.6673 --epsilon 0.2320"
+)
+for c in "${configs[@]}"; do
+  name=${c%%|*}
+  read -r -a opts <<< "${c#*|}"
   t0=$(date +%s.%N)
   for scheme in drl crl5 crl9; do
-    "$bin/drl-train" --problem mcar3d --scheme "$scheme" --features "$feat" "${extra[@]}" \
-      --runs 25 --jobs 2 --quiet --out "$tmp/m-$feat-$scheme" > /dev/null 2> "$tmp/err" ||
+    "$bin/drl-train" --problem mcar3d --scheme "$scheme" "${opts[@]}" \
+      --runs 25 --jobs 2 --quiet --out "$tmp/m-$name-$scheme" > /dev/null 2> "$tmp/err" ||
       { cat "$tmp/err" >&2; exit 1; }
-    summary "$tmp/m-$feat-$scheme/manifest.json" "mcar3d $feat $scheme"
+    summary "$tmp/m-$name-$scheme/manifest.json" "mcar3d $name $scheme"
   done
   t1=$(date +%s.%N)
-  awk -v a="$t0" -v b="$t1" -v f="$feat" \
+  awk -v a="$t0" -v b="$t1" -v f="$name" \
     'BEGIN { printf "mcar3d %s: three schemes x 25 x 300 in %.2f s wall on 2 jobs\n", f, b - a }'
 done
 for feat in gauss compact tiles; do

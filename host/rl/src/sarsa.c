@@ -308,6 +308,7 @@ static inline __attribute__((always_inline)) void pair_sums(const sarsa_t *s, in
     for (int k = 0; k < nv; k++)
         memcpy(out + 4 * k, &acc[k], sizeof acc[k]);
 }
+
 void sarsa_values_sparse(const sarsa_t *s, const rbf_active_t *phi, double *q)
 {
     for (int a0 = 0; a0 < s->nactions; a0 += VALUES_BLOCK) {
