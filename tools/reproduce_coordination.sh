@@ -52,7 +52,6 @@ set -- "${TRAIN_ARGS[@]}"
 repro_check mcar3d drl-lenient
 mkdir -p "$OUT"
 
-# done DIR: the experiment folder DIR holds a finished training.
 # train NAME DIR PROBLEM SCHEME [drl-train options...]: experiment DIR/NAME, unless done
 # (repro_train: kept if complete, finished if killed part way).
 train() {
