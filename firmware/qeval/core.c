@@ -59,71 +59,15 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
     return QEVAL_OK;
 }
 
-/* z = |x - c| / sigma in uq4.12: ad * isig < 5 * 2^28 + 2^16 (see pol_format.h); the
- * exporter's xshift makes both fit 16 bits for the narrowest cores, which takes the cheap
- * multiply. */
-static inline uint32_t qeval_z(uint32_t ad, uint32_t isig)
-{
-    return (ad <= 0xFFFFu && isig <= 0xFFFFu) ? qeval_mul16_hi((uint16_t)ad, (uint16_t)isig, 0)
-                                              : (ad * isig) >> 16;
-}
-
-/* A compact policy's dimension: x held to the grid's range, and the first core to look at,
- * by index arithmetic at or below the first core whose support holds x (pol_format.h). Out
- * of line and for size: the flash is nearly full. */
-static QEVAL_COLD __attribute__((noinline)) uint8_t compact_start(const qeval_policy_t *p,
-                                                                  const qeval_dim_t *dm,
-                                                                  int32_t *x)
-{
-    fw_addr_t pc = dm->centre;
-    int32_t c0 = (int32_t)FW_RD32(pc), c1 = (int32_t)FW_RD32(pc + 4u * (dm->ncores - 1u));
-    int32_t v = *x < c0 ? c0 : *x > c1 ? c1 : *x;
-    *x = v;
-    uint8_t e = (uint8_t)(((uint32_t)(v - c0) * FW_RD16(pc - 2u)) >> 24);
-    return e > p->kback ? (uint8_t)(e - p->kback) : 0;
-}
-
 /* Per-dimension active cores (sum of ncores Gaussians, not their product; for a compact
- * policy only the few around x, pol_format.h). */
-__attribute__((noinline)) qeval_status_t qeval_cores(const qeval_policy_t *p, const int32_t *x_fix,
-                                                     qeval_work_t *w)
+ * policy only the few around x, pol_format.h): mac.h's qeval_active_cores. */
+qeval_status_t qeval_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)
 {
-    for (uint8_t d = 0; d < p->ndims; d++) {
-        const qeval_dim_t *dm = &p->dim[d];
-        uint8_t n = 0;
-        int32_t x = x_fix[d];
-        uint8_t nc = dm->ncores, k = 0, compact = p->kind == POL_KIND_COMPACT;
-        if (compact)
-            k = compact_start(p, dm, &x);
-        fw_addr_t pc = dm->centre + 4u * k, pi = pc + 4u * nc, pd = pi + 4u * nc;
-        for (; k < nc; k++, pc += 4, pi += 4, pd += 4) {
-            int32_t c = (int32_t)FW_RD32(pc);
-            /* |x|, |c| <= 2^30, so x - c fits int32 */
-            uint32_t ad = x >= c ? (uint32_t)(x - c) : (uint32_t)(c - x);
-            uint32_t dl = FW_RD32(pd);
-            if (ad > dl) {
-                if (compact && c > x)
-                    break; /* every further core is past the support too */
-                continue;
-            }
-            uint32_t isig = FW_RD32(pi);
-            uq0_16_t g = gauss_uq16(qeval_z(ad, isig));
-            if (compact) /* the shift to 0 at the support's edge, g(z_R) from the exporter */
-                g = (uq0_16_t)(g - FW_RD16(pd + 4u * nc));
-            if (g == 0 || g < p->gmin)
-                continue;
-            w->idx[d][n] = k;
-            w->g[d][n] = g;
-            n++;
-        }
-        w->n[d] = n;
-        if (n == 0) {
-            w->den = 0;
-            w->nfeat_used = 0;
-            return QEVAL_ERR_NOFEATURE;
-        }
-    }
-    return QEVAL_OK;
+    if (!qeval_active_cores(p, x_fix, w, FW_ADDR_OF(gauss_tab)))
+        return QEVAL_OK;
+    w->den = 0;
+    w->nfeat_used = 0;
+    return QEVAL_ERR_NOFEATURE;
 }
 
 qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w)

@@ -51,6 +51,19 @@ void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, u
  * (checked below). About 50 cycles per product on the AVR. */
 uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact);
 
+/* The active cores of every dimension (qeval_cores' work): per dimension d, for each core k
+ * looked at, ad = |x - c_k|; ad > dlim_k: outside; else g = gauss_uq16((ad isig_k modulo 2^32)
+ * >> 16) (gauss.h), kept as (k, g) in w->idx[d], w->g[d] unless g == 0 or g < p->gmin; w->n[d]
+ * their count. A Gaussian policy looks at every core with x = x_fix[d]. A compact one
+ * (pol_format.h) holds x to [c_0, c_{n-1}], starts at k = floor((x - c_0) ih / 2^24) - kback
+ * (0 at least; the product modulo 2^32), stops at the first core outside and above x, and
+ * subtracts goff_k from g (uint16). Returns 0; or 1 at the first dimension with no core (its
+ * w->n[d] = 0, later dimensions untouched). tab: the address of gauss.h's table (the AVR code
+ * reads it; the host's has its own). On the AVR about 60 cycles a core looked at, 100 more a
+ * core inside. mac_avr.S relies on qeval_policy_t's layout (below). */
+uint8_t qeval_active_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w,
+                           fw_addr_t tab);
+
 #ifdef __AVR__
 #include <stddef.h>
 /* mac_avr.S's qeval_compact_list reads these fields at fixed offsets */
@@ -61,8 +74,13 @@ _Static_assert(offsetof(qeval_work_t, nfront) == 1020 && offsetof(qeval_work_t, 
                    offsetof(qeval_work_t, nfeat_used) == 1734 && QEVAL_BATCH == 255 &&
                    QEVAL_BLIST == 64 && QEVAL_FAST_PHI0 == 1024,
                "qeval_work_t as mac_avr.S has it");
-_Static_assert(sizeof(qeval_dim_t) == 6 && offsetof(qeval_dim_t, stride) == 2,
+_Static_assert(sizeof(qeval_dim_t) == 6 && offsetof(qeval_dim_t, stride) == 2 &&
+                   offsetof(qeval_dim_t, ncores) == 0 && offsetof(qeval_dim_t, centre) == 4,
                "qeval_dim_t as mac_avr.S has it");
+_Static_assert(offsetof(qeval_policy_t, ndims) == 10 && offsetof(qeval_policy_t, gmin) == 16 &&
+                   offsetof(qeval_policy_t, dim) == 26 && offsetof(qeval_policy_t, kind) == 114 &&
+                   offsetof(qeval_policy_t, kback) == 115 && POL_MAX_KBACK < 0x80,
+               "qeval_policy_t as mac_avr.S has it");
 #endif
 
 /* The high 16 bits of the uint16 product a * b, rounded (round = 1: + 2^15 first) or not; round

@@ -668,3 +668,376 @@ cross:
     brne 1b
     ret
     .size qeval_compact_list, . - qeval_compact_list
+
+
+/* uint8_t qeval_active_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w,
+ *                            fw_addr_t tab): the active cores of every dimension (mac.h has
+ * the contract; mac_host.c the same in C). The offsets are qeval_policy_t's, qeval_dim_t's and
+ * qeval_work_t's on the AVR (mac.h checks them). Three pointers and a count live on the stack
+ * for the whole call, read and written through Z = SP: SP+1:2 the next w->n[d], SP+3:4 the
+ * next x_fix[d], SP+5:6 the next qeval_dim_t, SP+7 the dimensions left.
+ * Registers in the core loop: r2:r5 = x (a compact policy's held to the grid), r6 = cores kept,
+ * r7 = kback, bit 7 set for a Gaussian policy (kback <= POL_MAX_KBACK), r8 = k, r9 = ncores,
+ * r10:r11 = tab, r12:r13 = 4 ncores (the distance between the centre, isig, dlim and goff
+ * tables), r14:r15 = gmin, r16:r17 = the centre of core k, X = w->idx[d] + kept, Y = w->g[d]
+ * + 2 kept; r18-r25, r30:r31, r0:r1 scratch. T: the centre is above x. */
+    .equ P_NDIMS, 10
+    .equ P_GMIN, 16
+    .equ P_DIM, 26
+    .equ P_KIND, 114          /* kback follows */
+    .equ D_CENTRE, 4
+    .equ W_IDXD, 1282         /* qeval_work_t: idx[4][16] */
+    .equ W_GD, 1346           /* g[4][16] (uint16) */
+    .equ W_ND, 1278           /* n[4] */
+
+    .section .text.qeval_active_cores, "ax", @progbits
+    .global qeval_active_cores
+    .type qeval_active_cores, @function
+qeval_active_cores:
+    SAVE
+    movw r10, r18           /* tab */
+    movw r30, r24           /* Z = p */
+    ldd r0, Z + P_NDIMS
+    push r0                 /* SP+7: dimensions left (>= 1) */
+    ldd r14, Z + P_GMIN
+    ldd r15, Z + P_GMIN + 1
+    adiw r30, P_DIM
+    push r30                /* SP+5:6: the next dimension */
+    push r31
+    subi r30, lo8(-(P_KIND - P_DIM))
+    sbci r31, hi8(-(P_KIND - P_DIM))
+    ld r0, Z+               /* kind */
+    ld r7, Z                /* kback */
+    tst r0
+    brne 1f
+    ldi r24, 0x80
+    mov r7, r24             /* Gaussian: every core from 0 */
+1:
+    push r22                /* SP+3:4: the next x_fix */
+    push r23
+    movw r26, r20
+    subi r26, lo8(-(W_ND))
+    sbci r27, hi8(-(W_ND))
+    push r26                /* SP+1:2: the next w->n */
+    push r27
+    movw r28, r20
+    subi r28, lo8(-(W_GD))
+    sbci r29, hi8(-(W_GD))  /* Y = g[0] */
+    movw r26, r20
+    subi r26, lo8(-(W_IDXD))
+    sbci r27, hi8(-(W_IDXD)) /* X = idx[0] */
+2:
+    /* one dimension: x, its table addresses and the first core to look at */
+    in r30, 0x3d            /* SP */
+    in r31, 0x3e
+    ldd r18, Z + 4          /* x_fix */
+    ldd r19, Z + 3
+    ldd r20, Z + 6          /* dim */
+    ldd r21, Z + 5
+    movw r22, r18
+    subi r22, lo8(-4)
+    sbci r23, hi8(-4)
+    std Z + 4, r22
+    std Z + 3, r23
+    movw r24, r20
+    adiw r24, 6
+    std Z + 6, r24
+    std Z + 5, r25
+    movw r30, r18
+    ld r2, Z+
+    ld r3, Z+
+    ld r4, Z+
+    ld r5, Z
+    movw r30, r20
+    ld r9, Z                /* ncores */
+    ldd r16, Z + D_CENTRE
+    ldd r17, Z + D_CENTRE + 1
+    mov r12, r9
+    clr r13
+    lsl r12
+    rol r13
+    lsl r12
+    rol r13                 /* 4 ncores */
+    clr r6
+    clr r8
+    sbrc r7, 7
+    rjmp 5f                 /* Gaussian: from core 0 */
+    movw r30, r16
+    sbiw r30, 2
+    lpm r24, Z+             /* ih */
+    lpm r25, Z+
+    add r30, r12
+    adc r31, r13
+    sbiw r30, 4             /* the last centre */
+    lpm r18, Z+
+    lpm r19, Z+
+    lpm r20, Z+
+    lpm r21, Z
+    cp r18, r2
+    cpc r19, r3
+    cpc r20, r4
+    cpc r21, r5
+    brge 3f                 /* x <= c_last */
+    movw r2, r18
+    movw r4, r20
+3:
+    movw r30, r16
+    lpm r18, Z+             /* c_0 */
+    lpm r19, Z+
+    lpm r20, Z+
+    lpm r21, Z
+    cp r2, r18
+    cpc r3, r19
+    cpc r4, r20
+    cpc r5, r21
+    brge 4f                 /* x >= c_0 */
+    movw r2, r18
+    movw r4, r20
+4:
+    /* x - c_0 (>= 0) in r18:r21, as -(c_0 - x) */
+    sub r18, r2
+    sbc r19, r3
+    sbc r20, r4
+    sbc r21, r5
+    com r21
+    com r20
+    com r19
+    neg r18
+    sbci r19, 0xFF
+    sbci r20, 0xFF
+    sbci r21, 0xFF
+    /* e = byte 3 of (x - c_0) ih modulo 2^32, in r24 (bytes 1-2 in r22:r23; ih in r30:r31) */
+    movw r30, r24
+    mul r18, r30
+    mov r22, r1
+    clr r23
+    clr r24
+    clr r25
+    mul r18, r31
+    add r22, r0
+    adc r23, r1
+    adc r24, r25
+    mul r19, r30
+    add r22, r0
+    adc r23, r1
+    adc r24, r25
+    mul r19, r31
+    add r23, r0
+    adc r24, r1
+    mul r20, r30
+    add r23, r0
+    adc r24, r1
+    mul r20, r31
+    add r24, r0
+    mul r21, r30
+    add r24, r0
+    sub r24, r7
+    brcs 5f                 /* e < kback: from core 0 */
+    mov r8, r24             /* k = e - kback */
+    lsl r24
+    lsl r24                 /* 4 k < 64 */
+    add r16, r24
+    adc r17, r25            /* the centre of core k (r25 = 0) */
+5:
+    cp r8, r9
+    brlo 6f
+    rjmp 19f
+6:
+    /* core k: ad = |x - c| in r22:r25, T = (c > x) */
+    movw r30, r16
+    lpm r18, Z+
+    lpm r19, Z+
+    lpm r20, Z+
+    lpm r21, Z
+    movw r22, r2
+    movw r24, r4
+    sub r22, r18
+    sbc r23, r19
+    sbc r24, r20
+    sbc r25, r21
+    clt
+    brpl 7f
+    set
+    com r25
+    com r24
+    com r23
+    neg r22
+    sbci r23, 0xFF
+    sbci r24, 0xFF
+    sbci r25, 0xFF
+7:
+    movw r30, r16
+    add r30, r12
+    adc r31, r13
+    add r30, r12
+    adc r31, r13
+    lpm r18, Z+             /* dlim */
+    lpm r19, Z+
+    lpm r20, Z+
+    lpm r21, Z+
+    cp r18, r22
+    cpc r19, r23
+    cpc r20, r24
+    cpc r21, r25
+    brcc 9f                 /* ad <= dlim: inside */
+    brtc 8f                 /* below x: the next core */
+    sbrs r7, 7
+    rjmp 19f                /* compact, above x: every further core is outside too */
+8:
+    rjmp 17f
+9:
+    sub r30, r12
+    sbc r31, r13
+    sbiw r30, 4             /* isig */
+    lpm r18, Z+
+    lpm r19, Z+
+    lpm r20, Z+
+    lpm r21, Z
+    mov r0, r24
+    or r0, r25
+    or r0, r20
+    or r0, r21
+    brne 10f
+    /* z = (ad isig) >> 16 in r20:r21 (16 x 16 bits; r25 = 0) */
+    mul r23, r19
+    movw r20, r0
+    mul r22, r18
+    mov r24, r1
+    mul r22, r19
+    add r24, r0
+    adc r20, r1
+    adc r21, r25
+    mul r23, r18
+    add r24, r0
+    adc r20, r1
+    adc r21, r25
+    rjmp 11f
+10:
+    /* over 16 bits: (ad isig modulo 2^32) >> 16 by libgcc (it clobbers X) */
+    push r26
+    push r27
+    clr r1
+    call __mulsi3
+    pop r27
+    pop r26
+    movw r20, r24           /* z: the product's high half */
+11:
+    /* g = gauss_uq16(z) in r22:r23 (gauss.h): 0 from z = 5 (0x5000 in uq4.12) */
+    clr r22
+    clr r23
+    cpi r21, 0x50
+    brsh 12f
+    mov r25, r20
+    andi r25, 0x3F          /* fr */
+    movw r30, r20
+    lsr r31
+    ror r30
+    lsr r31
+    ror r30
+    lsr r31
+    ror r30
+    lsr r31
+    ror r30
+    lsr r31
+    ror r30
+    andi r30, 0xFE          /* 2 (z >> 6) */
+    add r30, r10
+    adc r31, r11
+    lpm r22, Z+             /* a */
+    lpm r23, Z+
+    lpm r18, Z+             /* b */
+    lpm r19, Z
+    movw r20, r22
+    sub r20, r18
+    sbc r21, r19            /* a - b <= 1023 */
+    mul r20, r25
+    movw r18, r0
+    mul r21, r25
+    add r19, r0             /* (a - b) fr < 2^16 */
+    subi r18, lo8(-32)
+    sbci r19, hi8(-32)
+    clr r24
+    lsl r18
+    rol r19
+    rol r24
+    lsl r18
+    rol r19
+    rol r24                 /* r24:r19 = ((a - b) fr + 32) >> 6 */
+    sub r22, r19
+    sbc r23, r24
+12:
+    sbrc r7, 7
+    rjmp 13f                /* Gaussian: no shift */
+    movw r30, r16
+    add r30, r12
+    adc r31, r13
+    add r30, r12
+    adc r31, r13
+    add r30, r12
+    adc r31, r13
+    lpm r18, Z+             /* goff */
+    lpm r19, Z
+    sub r22, r18
+    sbc r23, r19
+13:
+    mov r0, r22
+    or r0, r23
+    breq 17f                /* 0 */
+    cp r22, r14
+    cpc r23, r15
+    brlo 17f                /* below gmin */
+    st X+, r8
+    st Y+, r22
+    st Y+, r23
+    inc r6
+17:
+    subi r16, lo8(-4)
+    sbci r17, hi8(-4)
+    inc r8
+    cp r8, r9
+    brsh 19f
+    rjmp 6b
+19:
+    /* the dimension's count; a dimension with none ends the call */
+    in r30, 0x3d
+    in r31, 0x3e
+    ldd r18, Z + 2          /* w->n[d] */
+    ldd r19, Z + 1
+    movw r20, r18
+    subi r20, lo8(-1)
+    sbci r21, hi8(-1)
+    std Z + 2, r20
+    std Z + 1, r21
+    ldd r24, Z + 7
+    dec r24
+    std Z + 7, r24
+    movw r30, r18
+    st Z, r6
+    clr r1
+    ldi r25, 1              /* the result if this dimension has none */
+    tst r6
+    breq 20f
+    /* X = idx[d + 1], Y = g[d + 1] */
+    sub r26, r6
+    sbc r27, r1
+    adiw r26, 16
+    sub r28, r6
+    sbc r29, r1
+    sub r28, r6
+    sbc r29, r1
+    adiw r28, 32
+    clr r25
+    tst r24
+    breq 20f
+    rjmp 2b
+20:
+    mov r24, r25
+    pop r0
+    pop r0
+    pop r0
+    pop r0
+    pop r0
+    pop r0
+    pop r0
+    RESTORE
+    .size qeval_active_cores, . - qeval_active_cores

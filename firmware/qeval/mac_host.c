@@ -1,6 +1,8 @@
 /* The inner loops of mac.h in C, for the host: the same sums as mac_avr.S, bit for bit. */
 #include "mac.h"
 
+#include "gauss.h"
+
 static void mac_big(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m,
                     uint8_t g)
 {
@@ -90,5 +92,46 @@ uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmi
     w->nfeat_used = 0;
     w->nfront = (uint8_t)(r.front - w->ent);
     w->nback = (uint8_t)(w->ent + QEVAL_BATCH - r.back);
+    return 0;
+}
+
+uint8_t qeval_active_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w,
+                           fw_addr_t tab)
+{
+    (void)tab;
+    uint8_t compact = p->kind == POL_KIND_COMPACT;
+    for (uint8_t d = 0; d < p->ndims; d++) {
+        const qeval_dim_t *dm = &p->dim[d];
+        uint8_t nc = dm->ncores, n = 0, k = 0;
+        fw_addr_t pc = dm->centre, o4 = 4u * (fw_addr_t)nc;
+        int32_t x = x_fix[d];
+        if (compact) {
+            int32_t c0 = (int32_t)FW_RD32(pc), c1 = (int32_t)FW_RD32(pc + o4 - 4u);
+            x = x < c0 ? c0 : x > c1 ? c1 : x;
+            uint8_t e = (uint8_t)(((uint32_t)(x - c0) * FW_RD16(pc - 2u)) >> 24);
+            k = e > p->kback ? (uint8_t)(e - p->kback) : 0;
+        }
+        for (pc += 4u * k; k < nc; k++, pc += 4) {
+            int32_t c = (int32_t)FW_RD32(pc);
+            /* |x|, |c| <= 2^30, so x - c fits int32 */
+            uint32_t ad = x >= c ? (uint32_t)(x - c) : (uint32_t)(c - x);
+            if (ad > FW_RD32(pc + 2u * o4)) {
+                if (compact && c > x)
+                    break; /* every further core is past the support too */
+                continue;
+            }
+            uint16_t g = gauss_uq16((uint32_t)(ad * FW_RD32(pc + o4)) >> 16);
+            if (compact)
+                g = (uint16_t)(g - FW_RD16(pc + 3u * o4));
+            if (g == 0 || g < p->gmin)
+                continue;
+            w->idx[d][n] = k;
+            w->g[d][n] = g;
+            n++;
+        }
+        w->n[d] = n;
+        if (n == 0)
+            return 1;
+    }
     return 0;
 }
