@@ -18,12 +18,10 @@ static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g
 {
     uint8_t m = (uint8_t)(2u * ag->nactions);
     fw_addr_t base = ag->w + 2u * (fw_addr_t)a;
-    mac_big[g - 1]((uint32_t *)&num[a], e, n, base, m);
-    /* the kernels summed floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi;
-     * phisum < 2^24, and a byte move and one shift are cheaper on the AVR than << 7 */
-    uint32_t bias = (phisum << 8) >> 1;
-    for (uint8_t j = 0; j < g; j++)
-        num[a + j] = (int32_t)((uint32_t)num[a + j] - bias);
+    /* the kernels sum floor(phi (w + 32768) / 256) = floor(phi w / 256) + 128 phi and take
+     * the bias off; phisum < 2^24, and a byte move and one shift are cheaper on the AVR than
+     * << 7 */
+    mac_big[g - 1]((uint32_t *)&num[a], e, n, base, m, (phisum << 8) >> 1);
 }
 
 /* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 1. */

@@ -8,13 +8,14 @@
 #include "fw/qeval.h"
 
 /* Multiply-accumulate for G = 1, 3 or 4 adjacent actions of one agent over n >= 1 listed features:
- *   acc[j] += sum_k floor(ent[k].phi * u / 256),   u = w ^ 0x8000 = w + 32768 (unsigned),
+ *   acc[j] += sum_k floor(ent[k].phi * u / 256) - bias,   u = w ^ 0x8000 = w + 32768 (unsigned),
  * w the int16 weight of action j at base + ent[k].f * m + 2 j (m: bytes per feature, 2 nactions;
- * base: the agent's weights plus 2 x its first action). As 128 phi is an integer, this is
- * floor(phi w / 256) + 128 phi exactly: the caller subtracts 128 sum(phi) (qeval_mac_list). The
- * accumulators wrap modulo 2^32; the true sums fit int32 (qeval.h). */
+ * base: the agent's weights plus 2 x its first action). As 128 phi is an integer, the sum is
+ * floor(phi w / 256) + 128 phi exactly: with bias = 128 sum(phi) (mac_list in fast.c) it is
+ * floor(phi w / 256) summed. The accumulators wrap modulo 2^32; the true sums fit int32
+ * (qeval.h). */
 typedef void qeval_mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base,
-                          uint8_t m);
+                          uint8_t m, uint32_t bias);
 qeval_mac_fn qeval_mac_big1, qeval_mac_big3, qeval_mac_big4;
 
 /* The fast path's bound: acc[i] += sum_k phi (s + 1), s = the byte at hi_i + 2 f (hi_i the

@@ -5,15 +5,15 @@
  * through the one-action kernel twice), the contributions of a list of n >= 1 features:
  *
  *   void qeval_mac_bigG(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t base,
- *                       uint8_t m);
+ *                       uint8_t m, uint32_t bias);
  *
- *   acc[j] += sum_k floor(ent[k].phi * u / 256),   u = w ^ 0x8000 = w + 32768 (unsigned)
+ *   acc[j] += sum_k floor(ent[k].phi * u / 256) - bias,   u = w ^ 0x8000 = w + 32768 (unsigned)
  *
  * where w is the int16 weight of action j at flash address base + ent[k].f * m + 2 j (m: bytes
  * per feature, 2 nactions; base: the agent's weights plus 2 x its first action). With u in
  * place of w every product is unsigned (no sign handling), and because 128 phi is an integer,
- * floor(phi u / 256) = floor(phi w / 256) + 128 phi exactly: the caller subtracts 128 sum(phi)
- * (mac_list in fast.c) and gets, bit for bit, floor(phi w / 256) summed.
+ * floor(phi u / 256) = floor(phi w / 256) + 128 phi exactly: the caller gives bias = 128
+ * sum(phi) (mac_list in fast.c) and gets, bit for bit, floor(phi w / 256) summed.
  * The accumulators wrap modulo 2^32; the true sums fit int32 (qeval.h), so the result is exact.
  *
  * phi = ph 256 + pl, u = uh 256 + ul:  floor(phi u / 256) = ph uh 256 + ph ul + pl uh + hi(pl ul)
@@ -67,11 +67,14 @@
     push r24
     push r25
     movw r26, r22           /* X = entries */
-    movw r28, r18           /* Y = base (arguments: acc r24, ent r22, n r20, base r18, m r16) */
+    movw r28, r18           /* Y = base (arguments: acc r24, ent r22, n r20, base r18, m r16,
+                             * bias r12:r15) */
     mov r17, r16            /* m */
     mov r18, r20            /* n */
     movw r30, r24           /* Z = acc while loading */
     clr r19
+    movw r20, r12           /* bias, until the accumulators have it */
+    movw r22, r14
     .endm
 
     .macro EPILOGUE
@@ -177,6 +180,13 @@
     ld \a3, Z+
     .endm
 
+    .macro SUB_BIAS a0, a1, a2, a3
+    sub \a0, r20
+    sbc \a1, r21
+    sbc \a2, r22
+    sbc \a3, r23
+    .endm
+
     .macro ST4 a0, a1, a2, a3
     st Z+, \a0
     st Z+, \a1
@@ -205,6 +215,7 @@
 \name:
     PROLOGUE
     EACH_ACC \g, LD4
+    EACH_ACC \g, SUB_BIAS
 1:
     NEXT_FEATURE
     EACH_ACC \g, \mac

@@ -4,10 +4,10 @@
 #include "gauss.h"
 
 static void mac_big(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m,
-                    uint8_t g)
+                    uint32_t bias, uint8_t g)
 {
     for (uint8_t j = 0; j < g; j++) {
-        uint32_t s = acc[j];
+        uint32_t s = acc[j] - bias;
         for (uint8_t k = 0; k < n; k++) {
             uint16_t u = (uint16_t)(FW_RD16(base + (fw_addr_t)ent[k].f * m + 2u * j) ^ 0x8000u);
             s += ((uint32_t)ent[k].phi * u) >> 8; /* < 2^24: no carry out of a term */
@@ -16,19 +16,22 @@ static void mac_big(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t 
     }
 }
 
-void qeval_mac_big1(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m)
+void qeval_mac_big1(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m,
+                    uint32_t bias)
 {
-    mac_big(acc, ent, n, base, m, 1);
+    mac_big(acc, ent, n, base, m, bias, 1);
 }
 
-void qeval_mac_big3(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m)
+void qeval_mac_big3(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m,
+                    uint32_t bias)
 {
-    mac_big(acc, ent, n, base, m, 3);
+    mac_big(acc, ent, n, base, m, bias, 3);
 }
 
-void qeval_mac_big4(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m)
+void qeval_mac_big4(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m,
+                    uint32_t bias)
 {
-    mac_big(acc, ent, n, base, m, 4);
+    mac_big(acc, ent, n, base, m, bias, 4);
 }
 
 static void bound1(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi)
