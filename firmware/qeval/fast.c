@@ -107,29 +107,34 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
         _Static_assert((uint64_t)QEVAL_BATCH * QEVAL_FAST_PHI0 * 256u + 2u * QEVAL_BATCH < 0xFFFFFFFFull,
                        "the bound of the back features must fit 32 bits");
         /* actions whose partial sum is more than B below the best can't be the greedy one:
-         * top - num[a] >= 0 is exact in uint32 (top: the agent's best partial sum) */
-        uint16_t keep = 0;
-        for (uint8_t a = 0; a < na; a++)
+         * top - num[a] >= 0 is exact in uint32 (top: the agent's best partial sum); bit a of
+         * keep for action a (masks moved one place a step: the AVR shifts by a variable count
+         * one bit at a time) */
+        uint16_t keep = 0, bit = 1;
+        for (uint8_t a = 0; a < na; a++, bit = (uint16_t)(bit << 1))
             if ((uint32_t)(top - num[a]) <= b) {
-                keep |= (uint16_t)(1u << a);
+                keep |= bit;
                 alive++;
             }
         if (alive == 1)
             continue; /* certified: best is the greedy action */
         w->fallback = 1;
         for (uint8_t a = 0; a < na;) {
-            if (!(keep >> a & 1u)) {
+            if (!(keep & 1u)) {
                 num[a] = INT32_MIN; /* out of the running */
                 a++;
+                keep >>= 1;
                 continue;
             }
             uint8_t g = 1;
-            while (g < 4 && a + g < na && (keep >> (a + g) & 1u))
+            for (uint16_t k = keep >> 1; g < 4 && a + g < na && (k & 1u); k >>= 1)
                 g++;
             if (g == 2)
                 g = 1; /* no kernel for two */
             mac_list(ag, num, a, g, rest, nr, rest_phi);
             a = (uint8_t)(a + g);
+            for (uint8_t j = 0; j < g; j++)
+                keep >>= 1;
         }
     }
     if (w->fallback)
