@@ -39,13 +39,13 @@ static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
     return s;
 }
 
-/* All actions of all agents over n entries (none: nothing); counts them in w->nfeat_used. */
+/* All actions of all agents over n entries whose phi sum to ps (none: nothing); counts them
+ * in w->nfeat_used. */
 QEVAL_COLD static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e,
-                               uint8_t n)
+                               uint8_t n, uint32_t ps)
 {
     if (!n)
         return;
-    uint32_t ps = phi_sum(e, n);
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         for (uint8_t a = 0, g; a < ag->nactions; a = (uint8_t)(a + g)) {
@@ -81,10 +81,12 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
         return QEVAL_ERR_NOFEATURE;
     uint8_t nf = w->nfront, nr = w->nback;
     const qeval_ent_t *rest = w->ent + QEVAL_BATCH - nr;
-    mac_all(p, w, w->ent, nf);
-    if (!nr)
-        return QEVAL_OK; /* every feature is in: exact */
-    uint32_t rest_phi = w->den - phi_sum(w->ent, nf);
+    if (!nr) { /* every feature is in front (always for a compact policy): exact */
+        mac_all(p, w, w->ent, nf, w->den);
+        return QEVAL_OK;
+    }
+    uint32_t front_phi = phi_sum(w->ent, nf), rest_phi = w->den - front_phi;
+    mac_all(p, w, w->ent, nf, front_phi);
     /* per agent, sum over the back features of phi (s_f + 1) */
     uint32_t bnd[POL_MAX_AGENTS + 1] = {0}; /* + 1: qeval_bound's acc[1] for the last agent */
     if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
@@ -146,6 +148,6 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
  * front) into every action, then an empty list. */
 __attribute__((noinline)) void qeval_flush(const qeval_policy_t *p, qeval_work_t *w)
 {
-    mac_all(p, w, w->ent, w->nfront);
+    mac_all(p, w, w->ent, w->nfront, phi_sum(w->ent, w->nfront));
     w->nfront = 0;
 }

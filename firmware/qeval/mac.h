@@ -43,8 +43,11 @@ void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, u
  * so this skips what qeval_grid skips) and the same den, in another order and without its
  * sorted list and odometer: the cores of each dimension as (g, idx * stride) at w->bl + 8 d,
  * the products of dimensions 0-1 at w->bl + 32 and of 2-3 at w->bl + 48, then every pair of
- * the two into w->ent, front if phi >= QEVAL_FAST_PHI0, else back. num[0 .. nact) and
- * nfeat_used are zeroed, den, nfront and nback set. Returns 0; or 1, having listed nothing
+ * the two into w->ent, all in front (nback = 0: the fast path then sums every feature into
+ * every action, exactly, with no bound and no second stage: on the ball-pushing policies'
+ * logged states that costs about 2 % more on average than the split at QEVAL_FAST_PHI0 and
+ * takes a quarter off the worst case). num[0 .. nact) and nfeat_used are zeroed, den, nfront
+ * and nback set. Returns 0; or 1, having listed nothing
  * (num zeroed), for another shape: a dimension with more than 7 cores (qeval_cores leaves
  * none with 0, which the AVR code relies on), more than 16
  * products of a pair, more than QEVAL_BATCH features (then qeval_grid lists them). dim: the
@@ -73,7 +76,7 @@ _Static_assert(offsetof(qeval_work_t, nfront) == 1020 && offsetof(qeval_work_t, 
                    offsetof(qeval_work_t, idx) == 1282 && offsetof(qeval_work_t, g) == 1346 &&
                    offsetof(qeval_work_t, num) == 1474 && offsetof(qeval_work_t, den) == 1730 &&
                    offsetof(qeval_work_t, nfeat_used) == 1734 && QEVAL_BATCH == 255 &&
-                   QEVAL_BLIST == 64 && QEVAL_FAST_PHI0 == 1024,
+                   QEVAL_BLIST == 64,
                "qeval_work_t as mac_avr.S has it");
 _Static_assert(sizeof(qeval_dim_t) == 6 && offsetof(qeval_dim_t, stride) == 2 &&
                    offsetof(qeval_dim_t, ncores) == 0 && offsetof(qeval_dim_t, centre) == 4,

@@ -411,7 +411,6 @@ qeval_row:
     .equ W_DEN, 1730
     .equ D_STRIDE, 2          /* qeval_dim_t: stride, and the size of one */
     .equ D_SIZE, 6
-    .equ PHI0, 1024           /* QEVAL_FAST_PHI0 */
 
     /* Z = w (in r24:r25 / Y) + off */
     .macro PTR lo, hi, base_lo, base_hi, off
@@ -552,14 +551,10 @@ qeval_compact_list:
     mul r18, r19
     tst r1
     brne 90f                /* 256 features */
-    /* A x B into the feature list: front from w->ent, back from w->ent + QEVAL_BATCH */
+    /* A x B into the feature list, all in front from w->ent (split 0 still in r12:r13) */
     clr r2
     clr r3
     movw r4, r2
-    ldi r16, lo8(PHI0)
-    mov r12, r16
-    ldi r16, hi8(PHI0)
-    mov r13, r16
     PTR r26, r27, r28, r28, W_BL + 128
     PTR r20, r21, r28, r28, W_BL + 192
     movw r10, r20

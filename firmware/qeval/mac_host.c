@@ -90,7 +90,7 @@ uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmi
     if (na * nb > QEVAL_BATCH)
         return 1;
     qeval_row_t r = {w->ent, w->ent + QEVAL_BATCH, 0};
-    cross(&r, w->bl + 32, na, w->bl + 48, nb, gmin, QEVAL_FAST_PHI0);
+    cross(&r, w->bl + 32, na, w->bl + 48, nb, gmin, 0); /* all in front: exact */
     w->den = r.den;
     w->nfeat_used = 0;
     w->nfront = (uint8_t)(r.front - w->ent);

@@ -644,8 +644,9 @@ static int ent_cmp(const void *a, const void *b)
 }
 
 /* qeval_compact_list (the fast path's grid pass for compact policies of four dimensions)
- * against qeval_grid(p, w, 0) on the same cores: the same features, front and back, with the
- * same phi, and the same den (the order may differ), at gmin 0 and 16 / 65536. */
+ * against qeval_grid(p, w, 0) on the same cores: the same features (qeval_grid's front and
+ * back together; qeval_compact_list puts every one in front) with the same phi, and the same
+ * den (the order may differ), at gmin 0 and 16 / 65536. */
 static void check_compact_list(const char *shape, double r, uint16_t gmin)
 {
     fixture_t f;
@@ -676,18 +677,17 @@ static void check_compact_list(const char *shape, double r, uint16_t gmin)
             continue; /* a shape it leaves to qeval_grid */
         listed++;
         assert_int_equal(b.den, a.den);
-        assert_int_equal(b.nfront, a.nfront);
-        assert_int_equal(b.nback, a.nback);
+        assert_int_equal(b.nfront, a.nfront + a.nback);
+        assert_int_equal(b.nback, 0);
         assert_int_equal(b.nfeat_used, 0);
         for (uint8_t k = 0; k < p.nact_total; k++)
             assert_int_equal(b.num[k], 0);
-        qsort(a.ent, a.nfront, sizeof a.ent[0], ent_cmp);
+        qeval_ent_t all[QEVAL_BATCH];
+        memcpy(all, a.ent, a.nfront * sizeof a.ent[0]);
+        memcpy(all + a.nfront, a.ent + QEVAL_BATCH - a.nback, a.nback * sizeof a.ent[0]);
+        qsort(all, b.nfront, sizeof all[0], ent_cmp);
         qsort(b.ent, b.nfront, sizeof b.ent[0], ent_cmp);
-        qsort(a.ent + QEVAL_BATCH - a.nback, a.nback, sizeof a.ent[0], ent_cmp);
-        qsort(b.ent + QEVAL_BATCH - b.nback, b.nback, sizeof b.ent[0], ent_cmp);
-        assert_memory_equal(a.ent, b.ent, a.nfront * sizeof a.ent[0]);
-        assert_memory_equal(a.ent + QEVAL_BATCH - a.nback, b.ent + QEVAL_BATCH - b.nback,
-                            a.nback * sizeof a.ent[0]);
+        assert_memory_equal(all, b.ent, b.nfront * sizeof all[0]);
     }
     printf("compact list %s R %.1f gmin %u: %ld of %ld states listed, as qeval_grid\n", shape, r,
            gmin, listed, n);
