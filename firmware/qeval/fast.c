@@ -24,12 +24,6 @@ static void mac_list(const qeval_agent_t *ag, int32_t *num, uint8_t a, uint8_t g
     mac_big[g - 1]((uint32_t *)&num[a], e, n, base, m, (phisum << 8) >> 1);
 }
 
-/* Actions per kernel call: 4 while that leaves 0, 3, 4 or more; 3 for 3, 5 and 6; else 1. */
-static inline uint8_t group_size(uint8_t rem)
-{
-    return rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : 1;
-}
-
 /* Sum of the entries' phi. */
 static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
 {
@@ -46,12 +40,10 @@ QEVAL_COLD static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const q
 {
     if (!n)
         return;
+    uint32_t bias = (ps << 8) >> 1; /* mac_list */
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
-        for (uint8_t a = 0, g; a < ag->nactions; a = (uint8_t)(a + g)) {
-            g = group_size((uint8_t)(ag->nactions - a));
-            mac_list(ag, &w->num[ag->first], a, g, e, n, ps);
-        }
+        qeval_mac_agent((uint32_t *)&w->num[ag->first], e, n, ag->w, ag->nactions, bias);
     }
     w->nfeat_used = (uint16_t)(w->nfeat_used + n);
 }

@@ -18,6 +18,12 @@ typedef void qeval_mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_a
                           uint8_t m, uint32_t bias);
 qeval_mac_fn qeval_mac_big1, qeval_mac_big3, qeval_mac_big4;
 
+/* Every action of one agent (na of them, weights at w) through the kernels above, in groups of
+ * 4 while that leaves 0, 3, 4 or more actions, 3 for 3, 5 and 6, else 1: acc[a] += the sum for
+ * action a, bias as above. */
+void qeval_mac_agent(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t w, uint8_t na,
+                     uint32_t bias);
+
 /* The fast path's bound: acc[i] += sum_k phi (s + 1), s = the byte at hi_i + 2 f (hi_i the
  * address of the first high byte of a uint16 table, s + 1 > entry / 256), for two tables in
  * one pass, or for one when hi1 = 0 (acc[1] is then read and written back unchanged, so it

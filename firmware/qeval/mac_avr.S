@@ -233,6 +233,58 @@
     KERNEL qeval_mac_big3, 3, MAC_BIG_TEMP
     KERNEL qeval_mac_big1, 1, MAC_BIG_TEMP
 
+    /* void qeval_mac_agent(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, uint16_t w,
+     *                      uint8_t na, uint32_t bias): every action of one agent through the
+     * kernels (mac.h has the groups). The kernels keep r2-r17, so the loop's state stays in
+     * r2-r10 across their calls and m (r16) and bias (r12:r15) are their arguments throughout.
+     * r2 = actions left, r4:r5 = acc, r6:r7 = the group's weights, r8:r9 = ent, r10 = n, r17
+     * the group's size. */
+    .global qeval_mac_agent
+    .type qeval_mac_agent, @function
+qeval_mac_agent:
+    SAVE
+    mov r2, r16             /* na */
+    lsl r16                 /* m = 2 na */
+    movw r4, r24
+    movw r6, r18
+    movw r8, r22
+    mov r10, r20
+1:
+    movw r24, r4
+    movw r22, r8
+    mov r20, r10
+    movw r18, r6
+    mov r17, r2             /* actions left (r17: free here, the kernels keep it) */
+    cpi r17, 7
+    brsh 4f
+    cpi r17, 4
+    breq 4f
+    cpi r17, 3
+    brsh 3f
+    call qeval_mac_big1
+    ldi r17, 1
+    rjmp 5f
+3:
+    call qeval_mac_big3
+    ldi r17, 3
+    rjmp 5f
+4:
+    call qeval_mac_big4
+    ldi r17, 4
+5:
+    sub r2, r17             /* actions left */
+    mov r0, r17
+    lsl r0
+    add r6, r0              /* weights += 2 g */
+    adc r7, r1              /* r1 = 0 after a kernel */
+    lsl r0
+    add r4, r0              /* acc += 4 g */
+    adc r5, r1
+    tst r2
+    brne 1b
+    RESTORE
+    .size qeval_mac_agent, . - qeval_mac_agent
+
     /* a0..a3 += phi (s + 1), s = the byte at Z (read into register S), phi in r23:r22 */
     .macro BOUND_TERM a0, a1, a2, a3, s
     lpm \s, Z

@@ -34,6 +34,17 @@ void qeval_mac_big4(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t 
     mac_big(acc, ent, n, base, m, bias, 4);
 }
 
+void qeval_mac_agent(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t w, uint8_t na,
+                     uint32_t bias)
+{
+    uint8_t m = (uint8_t)(2u * na);
+    for (uint8_t a = 0, g; a < na; a = (uint8_t)(a + g)) {
+        uint8_t rem = (uint8_t)(na - a);
+        g = rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : 1;
+        mac_big(acc + a, ent, n, w + 2u * (fw_addr_t)a, m, bias, g);
+    }
+}
+
 static void bound1(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi)
 {
     for (uint8_t k = 0; k < n; k++)
