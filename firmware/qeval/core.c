@@ -51,12 +51,7 @@ qeval_status_t qeval_state_from_f32(const qeval_policy_t *p, const uint32_t *bit
 {
     if (n != p->ndims)
         return QEVAL_ERR_ARG;
-    for (uint8_t d = 0; d < n; d++) {
-        qeval_status_t st = qeval_fix_from_f32(bits[d], p->dim[d].xshift, &x_fix[d]);
-        if (st)
-            return st;
-    }
-    return QEVAL_OK;
+    return qeval_fix_all(p, bits, x_fix) ? QEVAL_ERR_ARG : QEVAL_OK; /* mac.h */
 }
 
 /* Per-dimension active cores (sum of ncores Gaussians, not their product; for a compact

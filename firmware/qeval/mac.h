@@ -61,6 +61,11 @@ void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, u
  * (checked below). About 50 cycles per product on the AVR. */
 uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact);
 
+/* qeval_fix_from_f32 for every dimension: x_fix[d] from bits[d] with p->dim[d].xshift, d <
+ * p->ndims. Returns 0; or 1 at the first NaN or infinity (its x_fix[d] = 0, later ones
+ * untouched). mac_avr.S: about 40 cycles a dimension (the C function's bits). */
+uint8_t qeval_fix_all(const qeval_policy_t *p, const uint32_t *bits, int32_t *x_fix);
+
 /* The active cores of every dimension (qeval_cores' work): per dimension d, for each core k
  * looked at, ad = |x - c_k|; ad > dlim_k: outside; else g = gauss_uq16((ad isig_k modulo 2^32)
  * >> 16) (gauss.h), kept as (k, g) in w->idx[d], w->g[d] unless g == 0 or g < p->gmin; w->n[d]

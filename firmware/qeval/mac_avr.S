@@ -1099,3 +1099,144 @@ qeval_active_cores:
     pop r0
     RESTORE
     .size qeval_active_cores, . - qeval_active_cores
+
+/* uint8_t qeval_fix_all(const qeval_policy_t *p, const uint32_t *bits, int32_t *x_fix):
+ * qeval_fix_from_f32 (core.c) for every dimension, the same bits (mac.h). Per value: the
+ * exponent e from the top bits, the 24-bit mantissa m, s = e - 150 + xshift; s >= 0: m << s,
+ * saturated at 2^30 (s >= 7 always); -25 <= s < 0: r = -s - 1 shifts (whole bytes first), then
+ * (m + 1) >> 1; s < -25, zero and subnormals: 0; the sign last. X = bits, Y = x_fix, Z = the
+ * next dimension's xshift, r18 = dimensions left, m in r20:r23, s in r24:r25, T = sign. */
+    .section .text.qeval_fix_all, "ax", @progbits
+    .global qeval_fix_all
+    .type qeval_fix_all, @function
+qeval_fix_all:
+    push r28
+    push r29
+    movw r30, r24
+    ldd r18, Z + P_NDIMS
+    adiw r30, P_DIM + 1     /* dim[0].xshift */
+    movw r26, r22
+    movw r28, r20
+1:
+    ld r20, X+
+    ld r21, X+
+    ld r22, X+
+    ld r23, X+
+    ld r19, Z               /* xshift */
+    adiw r30, 6
+    bst r23, 7              /* sign */
+    mov r24, r22
+    lsl r24                 /* C = the exponent's low bit */
+    mov r24, r23
+    rol r24                 /* e */
+    cpi r24, 0xFF
+    brne 14f
+    rjmp 8f                 /* NaN or infinity */
+14:
+    tst r24
+    brne 12f
+    rjmp 6f                 /* zero or subnormal: 0 */
+12:
+    ori r22, 0x80
+    clr r23                 /* m < 2^24 */
+    clr r25
+    subi r24, 150
+    sbc r25, r25            /* e - 150 (e <= 254: r25 = 0 or -1) */
+    mov r0, r19
+    lsl r0
+    sbc r0, r0              /* xshift's sign */
+    add r24, r19
+    adc r25, r0             /* s */
+    brmi 3f
+    tst r25
+    brne 5f                 /* s >= 256 */
+    cpi r24, 7
+    brsh 5f
+2:
+    tst r24
+    breq 7f
+    lsl r20
+    rol r21
+    rol r22
+    rol r23
+    dec r24
+    rjmp 2b
+3:
+    /* s < 0: 0 below -25, else r = -s - 1 = ~s in r24 (0..24) */
+    cpi r25, 0xFF
+    brne 6f
+    cpi r24, 231            /* -25 */
+    brlo 6f
+    com r24
+4:
+    cpi r24, 8
+    brlo 41f
+    mov r20, r21
+    mov r21, r22
+    clr r22
+    subi r24, 8
+    rjmp 4b
+41:
+    tst r24
+    breq 42f
+    lsr r22
+    ror r21
+    ror r20
+    dec r24
+    rjmp 41b
+42:
+    subi r20, 0xFF          /* m + 1 */
+    sbci r21, 0xFF
+    sbci r22, 0xFF
+    sbci r23, 0xFF
+    lsr r23
+    ror r22
+    ror r21
+    ror r20
+    rjmp 9f
+7:
+    /* m << s: saturated from 2^30 */
+    cpi r23, 0x40
+    brlo 9f
+5:
+    ldi r20, 0
+    ldi r21, 0
+    ldi r22, 0
+    ldi r23, 0x40           /* 2^30 */
+9:
+    brtc 10f
+    com r23
+    com r22
+    com r21
+    neg r20
+    sbci r21, 0xFF
+    sbci r22, 0xFF
+    sbci r23, 0xFF
+    rjmp 10f
+6:
+    clr r20
+    clr r21
+    movw r22, r20
+10:
+    st Y+, r20
+    st Y+, r21
+    st Y+, r22
+    st Y+, r23
+    dec r18
+    breq 13f
+    rjmp 1b
+13:
+    clr r24
+    rjmp 11f
+8:
+    clr r20
+    st Y+, r20
+    st Y+, r20
+    st Y+, r20
+    st Y+, r20
+    ldi r24, 1
+11:
+    pop r29
+    pop r28
+    ret
+    .size qeval_fix_all, . - qeval_fix_all

@@ -149,3 +149,11 @@ uint8_t qeval_active_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_
     }
     return 0;
 }
+
+uint8_t qeval_fix_all(const qeval_policy_t *p, const uint32_t *bits, int32_t *x_fix)
+{
+    for (uint8_t d = 0; d < p->ndims; d++)
+        if (qeval_fix_from_f32(bits[d], p->dim[d].xshift, &x_fix[d]))
+            return 1;
+    return 0;
+}
