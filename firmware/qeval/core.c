@@ -77,7 +77,10 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
 
 QEVAL_COLD void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r)
 {
-    memset(r, 0, sizeof *r); /* the actions of absent agents and the unset components */
+    /* the actions of absent agents and the unset components: stores, not memset's loop */
+    _Static_assert(POL_MAX_AGENTS == 4 && POL_MAX_CMD == 4, "qeval_result_t as cleared here");
+    r->action[0] = r->action[1] = r->action[2] = r->action[3] = 0;
+    r->cmd[0] = r->cmd[1] = r->cmd[2] = r->cmd[3] = 0;
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         const int32_t *num = &w->num[ag->first];

@@ -33,17 +33,22 @@ static uint32_t phi_sum(const qeval_ent_t *e, uint8_t n)
     return s;
 }
 
-/* All actions of all agents over n entries whose phi sum to ps (none: nothing); counts them
- * in w->nfeat_used. */
+/* All actions of all agents over n entries whose phi sum to ps: num += their sums, or (set =
+ * 0x80) num = them; none: nothing (set: num = 0); counts them in w->nfeat_used. */
 QEVAL_COLD static void mac_all(const qeval_policy_t *p, qeval_work_t *w, const qeval_ent_t *e,
-                               uint8_t n, uint32_t ps)
+                               uint8_t n, uint32_t ps, uint8_t set)
 {
-    if (!n)
+    if (!n) {
+        if (set)
+            for (uint8_t i = 0; i < p->nact_total; i++)
+                w->num[i] = 0;
         return;
+    }
     uint32_t bias = (ps << 8) >> 1; /* mac_list */
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
-        qeval_mac_agent((uint32_t *)&w->num[ag->first], e, n, ag->w, ag->nactions, bias);
+        qeval_mac_agent((uint32_t *)&w->num[ag->first], e, n, ag->w,
+                        (uint8_t)(ag->nactions | set), bias);
     }
     w->nfeat_used = (uint16_t)(w->nfeat_used + n);
 }
@@ -74,11 +79,11 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     uint8_t nf = w->nfront, nr = w->nback;
     const qeval_ent_t *rest = w->ent + QEVAL_BATCH - nr;
     if (!nr) { /* every feature is in front (always for a compact policy): exact */
-        mac_all(p, w, w->ent, nf, w->den);
+        mac_all(p, w, w->ent, nf, w->den, 0x80);
         return QEVAL_OK;
     }
     uint32_t front_phi = phi_sum(w->ent, nf), rest_phi = w->den - front_phi;
-    mac_all(p, w, w->ent, nf, front_phi);
+    mac_all(p, w, w->ent, nf, front_phi, 0x80);
     /* per agent, sum over the back features of phi (s_f + 1) */
     uint32_t bnd[POL_MAX_AGENTS + 1] = {0}; /* + 1: qeval_bound's acc[1] for the last agent */
     if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
@@ -140,6 +145,6 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
  * front) into every action, then an empty list. */
 __attribute__((noinline)) void qeval_flush(const qeval_policy_t *p, qeval_work_t *w)
 {
-    mac_all(p, w, w->ent, w->nfront, phi_sum(w->ent, w->nfront));
+    mac_all(p, w, w->ent, w->nfront, phi_sum(w->ent, w->nfront), 0);
     w->nfront = 0;
 }

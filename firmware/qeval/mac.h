@@ -9,8 +9,9 @@
 
 /* Multiply-accumulate for G = 1, 3 or 4 adjacent actions of one agent over n >= 1 listed features:
  *   acc[j] += sum_k floor(ent[k].phi * u / 256) - bias,   u = w ^ 0x8000 = w + 32768 (unsigned),
- * w the int16 weight of action j at base + ent[k].f * m + 2 j (m: bytes per feature, 2 nactions;
- * base: the agent's weights plus 2 x its first action). As 128 phi is an integer, the sum is
+ * w the int16 weight of action j at base + ent[k].f * m + 2 j (m: bytes per feature, 2 nactions,
+ * plus 0x80 for acc[j] = the sum instead of +=; base: the agent's weights plus 2 x its first
+ * action). As 128 phi is an integer, the sum is
  * floor(phi w / 256) + 128 phi exactly: with bias = 128 sum(phi) (mac_list in fast.c) it is
  * floor(phi w / 256) summed. The accumulators wrap modulo 2^32; the true sums fit int32
  * (qeval.h). */
@@ -18,9 +19,9 @@ typedef void qeval_mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_a
                           uint8_t m, uint32_t bias);
 qeval_mac_fn qeval_mac_big1, qeval_mac_big3, qeval_mac_big4;
 
-/* Every action of one agent (na of them, weights at w) through the kernels above, in groups of
- * 4 while that leaves 0, 3, 4 or more actions, 3 for 3, 5 and 6, else 1: acc[a] += the sum for
- * action a, bias as above. */
+/* Every action of one agent (na & 0x7F of them, weights at w) through the kernels above, in
+ * groups of 4 while that leaves 0, 3, 4 or more actions, 3 for 3, 5 and 6, else 1: acc[a] +=
+ * the sum for action a (= with bit 7 of na set), bias as above. */
 void qeval_mac_agent(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t w, uint8_t na,
                      uint32_t bias);
 
@@ -52,8 +53,8 @@ void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, u
  * the two into w->ent, all in front (nback = 0: the fast path then sums every feature into
  * every action, exactly, with no bound and no second stage: on the ball-pushing policies'
  * logged states that costs about 2 % more on average than the split at QEVAL_FAST_PHI0 and
- * takes a quarter off the worst case). num[0 .. nact) and nfeat_used are zeroed, den, nfront
- * and nback set. Returns 0; or 1, having listed nothing
+ * takes a quarter off the worst case). nfeat_used is zeroed, den, nfront and nback set; num
+ * is left alone (the first stage sets it; nact is unused). Returns 0; or 1, having listed nothing
  * (num zeroed), for another shape: a dimension with more than 7 cores (qeval_cores leaves
  * none with 0, which the AVR code relies on), more than 16
  * products of a pair, more than QEVAL_BATCH features (then qeval_grid lists them). dim: the

@@ -9,6 +9,8 @@
  *
  *   acc[j] += sum_k floor(ent[k].phi * u / 256) - bias,   u = w ^ 0x8000 = w + 32768 (unsigned)
  *
+ * (acc[j] = instead of += when bit 7 of m is set)
+ *
  * where w is the int16 weight of action j at flash address base + ent[k].f * m + 2 j (m: bytes
  * per feature, 2 nactions; base: the agent's weights plus 2 x its first action). With u in
  * place of w every product is unsigned (no sign handling), and because 128 phi is an integer,
@@ -180,6 +182,12 @@
     ld \a3, Z+
     .endm
 
+    .macro CLR4 a0, a1, a2, a3
+    clr \a0
+    clr \a1
+    movw \a2, \a0
+    .endm
+
     .macro SUB_BIAS a0, a1, a2, a3
     sub \a0, r20
     sbc \a1, r21
@@ -214,7 +222,14 @@
     .type \name, @function
 \name:
     PROLOGUE
+    sbrc r17, 7
+    rjmp 3f
     EACH_ACC \g, LD4
+    rjmp 4f
+3:
+    EACH_ACC \g, CLR4      /* m's bit 7: acc = the sum, not acc += */
+    andi r17, 0x7F
+4:
     EACH_ACC \g, SUB_BIAS
 1:
     NEXT_FEATURE
@@ -243,8 +258,13 @@
     .type qeval_mac_agent, @function
 qeval_mac_agent:
     SAVE
-    mov r2, r16             /* na */
-    lsl r16                 /* m = 2 na */
+    mov r17, r16
+    andi r17, 0x7F
+    mov r2, r17             /* na */
+    lsl r17                 /* m = 2 na */
+    sbrc r16, 7
+    ori r17, 0x80           /* acc = (set) for the kernels */
+    mov r16, r17
     movw r4, r24
     movw r6, r18
     movw r8, r22
@@ -479,15 +499,6 @@ qeval_compact_list:
     push r24                /* w, for the end */
     push r25
     movw r14, r20           /* gmin */
-    /* num[0 .. nact) = 0 (r1 is 0 on entry) */
-    PTR r30, r31, r24, r24, W_NUM
-1:
-    st Z+, r1
-    st Z+, r1
-    st Z+, r1
-    st Z+, r1
-    dec r18
-    brne 1b
     /* the strides into r2:r3 .. r8:r9, the core counts into r10 .. r13 (each 1..8) */
     movw r30, r22
     ldd r2, Z + D_STRIDE

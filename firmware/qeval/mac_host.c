@@ -6,8 +6,10 @@
 static void mac_big(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base, uint8_t m,
                     uint32_t bias, uint8_t g)
 {
+    uint8_t set = m & 0x80u;
+    m &= 0x7Fu;
     for (uint8_t j = 0; j < g; j++) {
-        uint32_t s = acc[j] - bias;
+        uint32_t s = (set ? 0u : acc[j]) - bias;
         for (uint8_t k = 0; k < n; k++) {
             uint16_t u = (uint16_t)(FW_RD16(base + (fw_addr_t)ent[k].f * m + 2u * j) ^ 0x8000u);
             s += ((uint32_t)ent[k].phi * u) >> 8; /* < 2^24: no carry out of a term */
@@ -37,7 +39,8 @@ void qeval_mac_big4(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t 
 void qeval_mac_agent(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t w, uint8_t na,
                      uint32_t bias)
 {
-    uint8_t m = (uint8_t)(2u * na);
+    uint8_t m = (uint8_t)(2u * (na & 0x7Fu) | (na & 0x80u));
+    na &= 0x7Fu;
     for (uint8_t a = 0, g; a < na; a = (uint8_t)(a + g)) {
         uint8_t rem = (uint8_t)(na - a);
         g = rem >= 7 || rem == 4 ? 4 : rem >= 3 ? 3 : 1;
@@ -82,8 +85,7 @@ static void cross(qeval_row_t *r, const qeval_ent_t *x, uint8_t nx, const qeval_
 
 uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact)
 {
-    for (uint8_t i = 0; i < nact; i++)
-        w->num[i] = 0;
+    (void)nact;
     for (uint8_t d = 0; d < 4; d++)
         if (w->n[d] > 7)
             return 1;

@@ -680,8 +680,6 @@ static void check_compact_list(const char *shape, double r, uint16_t gmin)
         assert_int_equal(b.nfront, a.nfront + a.nback);
         assert_int_equal(b.nback, 0);
         assert_int_equal(b.nfeat_used, 0);
-        for (uint8_t k = 0; k < p.nact_total; k++)
-            assert_int_equal(b.num[k], 0);
         qeval_ent_t all[QEVAL_BATCH];
         memcpy(all, a.ent, a.nfront * sizeof a.ent[0]);
         memcpy(all + a.nfront, a.ent + QEVAL_BATCH - a.nback, a.nback * sizeof a.ent[0]);
