@@ -81,6 +81,7 @@ if(NOT DRL_FW_AVR)
     BUILD_ALWAYS ON
     BUILD_BYPRODUCTS ${DRL_FW_OUT}/atmega64/drl-fw.elf ${DRL_FW_OUT}/atmega64/drl-fw.hex
                      ${DRL_FW_OUT}/atmega64/size.txt ${DRL_FW_SIM_ELF}
+                     ${DRL_FW_OUT}/selftest/drl-fw.elf
     USES_TERMINAL_BUILD ON)
   return()
 endif()
@@ -172,6 +173,10 @@ if(DRL_FW_BAKED_POLICY)
   drl_fw_image(drl-fw-sim-baked MCU atmega128 DIR atmega128-sim-baked SOURCES ${FW_IMAGE_SRCS}
                BAKED ${DRL_FW_BAKED_POLICY} SIM)
 endif()
+
+# The evaluator's assembly against its C on the chip (tests/firmware/avr_selftest.sh).
+drl_fw_image(drl-fw-selftest MCU atmega128 DIR selftest
+             SOURCES profile/qeval_selftest.c ${FW_QEVAL_SRCS} common/crc.c)
 
 if(DRL_FW_PROFILE_DATA)
   # One policy and its states baked into a program that only decides (profile/qeval_profile.c),

@@ -44,6 +44,12 @@ drl_add_program_test(test_firmware_e2e_avrsim_compact SCRIPT e2e_compact.sh
                      PROGRAMS drl-train drl-export drl-avrsim drl-flash e2e_avrsim LABELS firmware
                      TIMEOUT 180)
 
+# The evaluator's assembly against its C on the chip itself (firmware/profile/qeval_selftest.c).
+drl_add_program_test(test_firmware_avr_selftest SCRIPT avr_selftest.sh
+                     ARGS ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/firmware/selftest/drl-fw.elf
+                          ${CMAKE_BINARY_DIR}/tests/firmware_selftest
+                     PROGRAMS drl-avrprof LABELS firmware TIMEOUT 120)
+
 # Power cuts (SIGKILL of drl-avrsim --flash-image) at random points of uploads: 0 lost, 0 corrupt.
 drl_add_program_test(test_firmware_powercut_avrsim SCRIPT powercut_avrsim.sh
                      ARGS ${CMAKE_BINARY_DIR}/bin ${DRL_FW_SIM_ELF}
