@@ -1,9 +1,8 @@
 /* The fixed-point core of the evaluator (number formats and bounds: fw/qeval.h): the float32
- * state in fixed point, the active cores of each dimension, greedy selection, and the two ways
+ * state in fixed point (per dimension through mac.h's qeval_fix_all), the active cores of each
+ * dimension (mac.h's qeval_active_cores), greedy selection, and the two ways
  * to a decision: the streaming evaluation (qeval_eval: the grid pass flushing into the sums,
  * exact Q values) and qeval_decide (the fast path of fast.c by default). */
-#include <string.h>
-
 #include "internal.h"
 
 #include "gauss.h"

@@ -8,7 +8,8 @@
  *   fast.c       the sums of listed features into the actions (both passes), and the certified
  *                fast path (qeval_eval_fast); one file, so that the compiler sees the sums and
  *                their callers together (on the AVR, how it compiles them depends on that)
- *   mac.h        the inner loops, implemented twice: mac_avr.S (assembly) and mac_host.c (C)
+ *   mac.h        the inner loops (state conversion, active cores, lists, multiply-accumulate
+ *                kernels, the bound), implemented twice: mac_avr.S (assembly) and mac_host.c (C)
  *   gauss.h      the Gaussian table and its interpolation
  *
  * Code generation on the AVR: the firmware is built with -Os to fit the flash; the decision

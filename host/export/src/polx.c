@@ -179,8 +179,9 @@ int polx_build(const qtab_t *q, const polx_opts_t *o, uint8_t **out, size_t *len
             put32(b, off + 4 + 4u * (size_t)(n + k), (uint32_t)isig);
             put32(b, off + 4 + 4u * (size_t)(2 * n + k), (uint32_t)dlim);
             if (compact) {
-                /* the shift g(z_R) by the firmware's own arithmetic (core.c: z = (|x - c|
-                 * isig) >> 16 through the table), so that g(z) - g(z_R) >= 0 on the support */
+                /* the shift g(z_R) by the firmware's own arithmetic (mac.h's
+                 * qeval_active_cores: z = (|x - c| isig) >> 16 through the table), so that
+                 * g(z) - g(z_R) >= 0 on the support */
                 uint32_t zr = (uint32_t)(((uint64_t)dlim * (uint64_t)isig) >> 16);
                 put32(b, off + 4 + 4u * (size_t)(3 * n + k), qeval_gauss_uq16(zr));
             }
