@@ -65,9 +65,15 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     if (st)
         return st;
     w->fallback = 0;
-    /* a compact policy of four dimensions: its short lists (mac.h), else the grid pass */
+    /* a compact policy of four dimensions: its short lists (mac.h), else the grid pass. Its
+     * split: the bound and the second stage pay for themselves when the agents have many
+     * actions (a front feature costs a multiply-accumulate an action, the bound one a
+     * feature): measured on ball pushing's logged states, the 15-action CRL gains 300-700
+     * cycles on the mean with QEVAL_FAST_PHI0 and DRL's 7 + 3 loses 250 (firmware/README.md),
+     * so every feature goes in front (exact sums) below 8 actions an agent on average */
+    uint16_t split = p->nact_total >= 8u * p->nagents ? QEVAL_FAST_PHI0 : 0;
     if ((p->kind != POL_KIND_COMPACT || p->ndims != 4 ||
-         qeval_compact_list(w, p->dim, p->gmin ? p->gmin : 1, p->nact_total)) &&
+         qeval_compact_list(w, p->dim, p->gmin ? p->gmin : 1, split)) &&
         qeval_grid(p, w, 0)) {
         /* too many features to list: the streaming pass */
         qeval_grid(p, w, 1);

@@ -50,17 +50,17 @@ void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, u
  * so this skips what qeval_grid skips) and the same den, in another order and without its
  * sorted list and odometer: the cores of each dimension as (g, idx * stride) at w->bl + 8 d,
  * the products of dimensions 0-1 at w->bl + 32 and of 2-3 at w->bl + 48, then every pair of
- * the two into w->ent, all in front (nback = 0: the fast path then sums every feature into
- * every action, exactly, with no bound and no second stage: on the ball-pushing policies'
- * logged states that costs about 2 % more on average than the split at QEVAL_FAST_PHI0 and
- * takes a quarter off the worst case). nfeat_used is zeroed, den, nfront and nback set; num
- * is left alone (the first stage sets it; nact is unused). Returns 0; or 1, having listed nothing
- * (num zeroed), for another shape: a dimension with more than 7 cores (qeval_cores leaves
- * none with 0, which the AVR code relies on), more than 16
+ * the two into w->ent, front if phi >= split, else back. split 0 puts every feature in front:
+ * the fast path then sums every feature into every action, exactly, with no bound and no
+ * second stage (fast.c picks it for agents of few actions, where the bound costs more than it
+ * saves). nfeat_used is zeroed, den, nfront and nback set; num is left alone (the first stage
+ * sets it). Returns 0; or 1, having listed nothing, for another shape: a dimension with more
+ * than 7 cores (qeval_cores leaves none with 0, which the AVR code relies on), more than 16
  * products of a pair, more than QEVAL_BATCH features (then qeval_grid lists them). dim: the
  * policy's dim[4] (the strides). mac_avr.S relies on qeval_work_t's and qeval_dim_t's layout
  * (checked below). About 50 cycles per product on the AVR. */
-uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact);
+uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin,
+                           uint16_t split);
 
 /* qeval_fix_from_f32 for every dimension: x_fix[d] from bits[d] with p->dim[d].xshift, d <
  * p->ndims. Returns 0; or 1 at the first NaN or infinity (its x_fix[d] = 0, later ones

@@ -468,7 +468,7 @@ qeval_row:
     .size qeval_row, . - qeval_row
 
 /* uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin,
- *                            uint8_t nact): the grid pass of a compact policy of four
+ *                            uint16_t split): the grid pass of a compact policy of four
  * dimensions (mac.h has the contract). The offsets below are qeval_work_t's and qeval_dim_t's
  * on the AVR (fast.c checks them). The core lists are built in a loop over the dimensions, with
  * the four strides and core counts shifted down a register per dimension; then the pair
@@ -498,6 +498,8 @@ qeval_compact_list:
     SAVE
     push r24                /* w, for the end */
     push r25
+    push r18                /* split, for the last pair loop */
+    push r19
     movw r14, r20           /* gmin */
     /* the strides into r2:r3 .. r8:r9, the core counts into r10 .. r13 (each 1..8) */
     movw r30, r22
@@ -614,10 +616,13 @@ qeval_compact_list:
     mul r18, r19
     tst r1
     brne 90f                /* 256 features */
-    /* A x B into the feature list, all in front from w->ent (split 0 still in r12:r13) */
+    /* A x B into the feature list: front (phi >= split) from w->ent, back from w->ent +
+     * QEVAL_BATCH */
     clr r2
     clr r3
     movw r4, r2
+    pop r13                 /* split */
+    pop r12
     PTR r26, r27, r28, r28, W_BL + 128
     PTR r20, r21, r28, r28, W_BL + 192
     movw r10, r20
@@ -664,6 +669,8 @@ qeval_compact_list:
     rjmp 91f
 90:
     clr r1
+    pop r0                  /* split */
+    pop r0
     pop r25
     pop r24
     ldi r24, 1

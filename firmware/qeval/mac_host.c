@@ -83,9 +83,8 @@ static void cross(qeval_row_t *r, const qeval_ent_t *x, uint8_t nx, const qeval_
         }
 }
 
-uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint8_t nact)
+uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmin, uint16_t split)
 {
-    (void)nact;
     for (uint8_t d = 0; d < 4; d++)
         if (w->n[d] > 7)
             return 1;
@@ -103,7 +102,7 @@ uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmi
     if (na * nb > QEVAL_BATCH)
         return 1;
     qeval_row_t r = {w->ent, w->ent + QEVAL_BATCH, 0};
-    cross(&r, w->bl + 32, na, w->bl + 48, nb, gmin, 0); /* all in front: exact */
+    cross(&r, w->bl + 32, na, w->bl + 48, nb, gmin, split);
     w->den = r.den;
     w->nfeat_used = 0;
     w->nfront = (uint8_t)(r.front - w->ent);

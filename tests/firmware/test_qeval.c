@@ -644,9 +644,10 @@ static int ent_cmp(const void *a, const void *b)
 }
 
 /* qeval_compact_list (the fast path's grid pass for compact policies of four dimensions)
- * against qeval_grid(p, w, 0) on the same cores: the same features (qeval_grid's front and
- * back together; qeval_compact_list puts every one in front) with the same phi, and the same
- * den (the order may differ), at gmin 0 and 16 / 65536. */
+ * against qeval_grid(p, w, 0) on the same cores: the same features with the same phi and the
+ * same den (the order may differ), at gmin 0 and 16 / 65536; with the split at
+ * QEVAL_FAST_PHI0, the same front and back as qeval_grid's; with split 0, every feature in
+ * front. */
 static void check_compact_list(const char *shape, double r, uint16_t gmin)
 {
     fixture_t f;
@@ -673,9 +674,26 @@ static void check_compact_list(const char *shape, double r, uint16_t gmin)
         b = a;
         memset(b.num, 0x5A, sizeof b.num);
         assert_int_equal(qeval_grid(&p, &a, 0), 0);
-        if (qeval_compact_list(&b, p.dim, p.gmin ? p.gmin : 1, p.nact_total))
+        if (qeval_compact_list(&b, p.dim, p.gmin ? p.gmin : 1, QEVAL_FAST_PHI0))
             continue; /* a shape it leaves to qeval_grid */
         listed++;
+        assert_int_equal(b.den, a.den);
+        assert_int_equal(b.nfront, a.nfront);
+        assert_int_equal(b.nback, a.nback);
+        qeval_ent_t sa[QEVAL_BATCH], sb[QEVAL_BATCH];
+        memcpy(sa, a.ent, a.nfront * sizeof a.ent[0]);
+        memcpy(sb, b.ent, b.nfront * sizeof b.ent[0]);
+        qsort(sa, a.nfront, sizeof sa[0], ent_cmp);
+        qsort(sb, b.nfront, sizeof sb[0], ent_cmp);
+        assert_memory_equal(sa, sb, a.nfront * sizeof sa[0]);
+        memcpy(sa, a.ent + QEVAL_BATCH - a.nback, a.nback * sizeof a.ent[0]);
+        memcpy(sb, b.ent + QEVAL_BATCH - b.nback, b.nback * sizeof b.ent[0]);
+        qsort(sa, a.nback, sizeof sa[0], ent_cmp);
+        qsort(sb, b.nback, sizeof sb[0], ent_cmp);
+        assert_memory_equal(sa, sb, a.nback * sizeof sa[0]);
+        b = a; /* the cores again, then split 0 */
+        assert_int_equal(qeval_cores(&p, xf, &b), QEVAL_OK);
+        assert_int_equal(qeval_compact_list(&b, p.dim, p.gmin ? p.gmin : 1, 0), 0);
         assert_int_equal(b.den, a.den);
         assert_int_equal(b.nfront, a.nfront + a.nback);
         assert_int_equal(b.nback, 0);
