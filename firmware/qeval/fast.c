@@ -84,7 +84,7 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
         return QEVAL_ERR_NOFEATURE;
     uint8_t nf = w->nfront, nr = w->nback;
     const qeval_ent_t *rest = w->ent + QEVAL_BATCH - nr;
-    if (!nr) { /* every feature is in front (always for a compact policy): exact */
+    if (!nr) { /* every feature in front (a compact policy of few actions an agent): exact */
         mac_all(p, w, w->ent, nf, w->den, 0x80);
         return QEVAL_OK;
     }
