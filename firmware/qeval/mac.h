@@ -11,9 +11,8 @@
  *   acc[j] += sum_k floor(ent[k].phi * u / 256) - bias,   u = w ^ 0x8000 = w + 32768 (unsigned),
  * w the int16 weight of action j at base + ent[k].f * m + 2 j (m: bytes per feature, 2 nactions,
  * plus 0x80 for acc[j] = the sum instead of +=; base: the agent's weights plus 2 x its first
- * action). As 128 phi is an integer, the sum is
- * floor(phi w / 256) + 128 phi exactly: with bias = 128 sum(phi) (mac_list in fast.c) it is
- * floor(phi w / 256) summed. The accumulators wrap modulo 2^32; the true sums fit int32
+ * action). As 128 phi is an integer, the sum is floor(phi w / 256) + 128 phi exactly: with
+ * bias = 128 sum(phi) (mac_list in fast.c) it is floor(phi w / 256) summed. The accumulators wrap modulo 2^32; the true sums fit int32
  * (qeval.h). */
 typedef void qeval_mac_fn(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t base,
                           uint8_t m, uint32_t bias);
@@ -64,7 +63,7 @@ uint8_t qeval_compact_list(qeval_work_t *w, const qeval_dim_t *dim, uint16_t gmi
 
 /* qeval_fix_from_f32 for every dimension: x_fix[d] from bits[d] with p->dim[d].xshift, d <
  * p->ndims. Returns 0; or 1 at the first NaN or infinity (its x_fix[d] = 0, later ones
- * untouched). mac_avr.S: about 40 cycles a dimension (the C function's bits). */
+ * untouched). mac_avr.S: about 95 cycles a dimension (the C function's bits). */
 uint8_t qeval_fix_all(const qeval_policy_t *p, const uint32_t *bits, int32_t *x_fix);
 
 /* The active cores of every dimension (qeval_cores' work): per dimension d, for each core k
@@ -75,8 +74,8 @@ uint8_t qeval_fix_all(const qeval_policy_t *p, const uint32_t *bits, int32_t *x_
  * (0 at least; the product modulo 2^32), stops at the first core outside and above x, and
  * subtracts goff_k from g (uint16). Returns 0; or 1 at the first dimension with no core (its
  * w->n[d] = 0, later dimensions untouched). tab: the address of gauss.h's table (the AVR code
- * reads it; the host's has its own). On the AVR about 60 cycles a core looked at, 100 more a
- * core inside. mac_avr.S relies on qeval_policy_t's layout (below). */
+ * reads it; the host's has its own). On the AVR about 55 cycles a core looked at, 120 more a
+ * core inside, 160 a dimension. mac_avr.S relies on qeval_policy_t's layout (below). */
 uint8_t qeval_active_cores(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w,
                            fw_addr_t tab);
 
