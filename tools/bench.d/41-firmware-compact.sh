@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
 # Firmware figures for compact-support policies (drl-train --features compact, support 1
 # spacing): ball-pushing DRL and CRL policies trained here (BENCH_RUNS runs x BENCH_EPISODES
-# episodes, the best of them by drl-eval), then on the states they decided on in drl-eval's
-# logged greedy episodes: the greedy agreement of the fixed-point policy with the float one
+# episodes on seed 1, the paper's 25 x 1000 by default: the README's policies; the best of
+# them by drl-eval, as reproduce_ballpush.sh chooses it), then on the states they decided on
+# in drl-eval's logged greedy episodes: the greedy agreement of the fixed-point policy with the float one
 # (drl-export --states), the exact cycles per decision by the profiler (drl-avr-profile,
 # drl-avrprof, 200 decisions, mean) and mean / max over BENCH_STATES decisions of the simavr
 # image (drl-flash --bench-states against drl-avrsim). Targets: worst <= 20 000 cycles, mean
 # <= 12 000.
-# Env: DRL_BUILD (the build tree), BENCH_RUNS (4), BENCH_EPISODES (1000), BENCH_STATES (2000),
+# The cycle means grow with the active features a state, so weak policies (fewer runs) flatter
+# them.
+# Env: DRL_BUILD (the build tree), BENCH_RUNS (25), BENCH_EPISODES (1000), BENCH_STATES (2000),
 # BENCH_KEEP (a directory: the policies, their .qtab files and states are copied there).
 set -euo pipefail
 B=${DRL_BUILD:?DRL_BUILD must name the build tree}
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 PY=${DRL_PYTHON:-$ROOT/.venv/bin/python}
-RUNS=${BENCH_RUNS:-4}
+RUNS=${BENCH_RUNS:-25}
 EPISODES=${BENCH_EPISODES:-1000}
 N=${BENCH_STATES:-2000}
 ELF=$B/firmware/atmega128-sim/drl-fw.elf
@@ -41,7 +44,7 @@ for scheme in drl crl; do
     "$B/bin/drl-train" --problem ballpush --scheme "$scheme" --features compact --runs "$RUNS" \
         --episodes "$EPISODES" --quiet --out "$W/$scheme" > /dev/null 2> "$W/err" ||
         { cat "$W/err" >&2; exit 1; }
-    "$B/bin/drl-eval" --problem ballpush --experiment "$W/$scheme" --episodes 300 --quiet \
+    "$B/bin/drl-eval" --problem ballpush --experiment "$W/$scheme" --quiet \
         --log "$W/eval-$scheme.lcmlog" > "$W/eval-$scheme.txt" 2> "$W/err" || { cat "$W/err" >&2; exit 1; }
     qt=$(sed -n 's/.*best policy:.* policy \([^ ]*\.qtab\).*/\1/p' "$W/eval-$scheme.txt" | head -1)
     sed -n 's/.*best policy: /  best policy: /p' "$W/eval-$scheme.txt"
