@@ -121,5 +121,7 @@ int main(int argc, char **argv)
            how, (unsigned)avr->pc);
     free(hist);
     elf_firmware_release(&fw);
+    avr_terminate(avr); /* the core's own allocations (flash, data, io, irqs) */
+    free(avr);
     return state == cpu_Done ? 0 : 1;
 }

@@ -6,7 +6,9 @@
 set -euo pipefail
 BIN=$1 ELF=$2 W=$3
 mkdir -p "$W"
-out=$("$BIN/drl-avrprof" "$ELF" "$W/selftest.tsv")
+# in a sanitizer build: libsimavr's own leftovers suppressed (lsan-simavr.supp), the rest checked
+out=$(LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(dirname "$0")/lsan-simavr.supp" \
+    "$BIN/drl-avrprof" "$ELF" "$W/selftest.tsv")
 echo "$out"
 pc=$(sed -n 's/.*stopped at pc 0x\([0-9a-fA-F]*\).*/\1/p' <<< "$out")
 [[ -n $pc ]] || { echo "avr_selftest: no stop address in drl-avrprof's output"; exit 1; }
