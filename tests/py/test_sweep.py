@@ -191,14 +191,23 @@ def test_ctrl_c_marks_nothing_failed_and_a_rerun_finishes(tmp_path):
     spec = tmp_path / "s.toml"
     spec.write_text(GRID.replace("runs = 1", "runs = 2").replace("episodes = 3",
                                                                   "episodes = 150"))
-    out = tmp_path / "o"
-    p = subprocess.Popen([sys.executable, SWEEP, "run", spec, "--out", out, "--jobs", "2"],
-                         env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         start_new_session=True)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and len(list(out.glob("logs/*.out"))) < 2:
-        time.sleep(0.02)
-    os.killpg(p.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the sweep and its drl-trains
+    # On a loaded machine the watcher below can be starved until the whole sweep is over; then
+    # there is nothing to interrupt, and the attempt is made again in a fresh folder.
+    for attempt in range(3):
+        out = tmp_path / f"o{attempt}"
+        p = subprocess.Popen([sys.executable, SWEEP, "run", spec, "--out", out, "--jobs", "2"],
+                             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+        deadline = time.monotonic() + 60
+        while (time.monotonic() < deadline and p.poll() is None
+               and len(list(out.glob("logs/*.out"))) < 2):
+            time.sleep(0.02)
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the sweep and its drl-trains
+            break
+        p.communicate()
+    else:
+        pytest.fail("the sweep finished three times before it could be interrupted")
     _, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
