@@ -479,7 +479,6 @@ qeval_row:
     .equ W_N, 1278
     .equ W_IDX, 1282
     .equ W_G, 1346
-    .equ W_NUM, 1474
     .equ W_DEN, 1730
     .equ D_STRIDE, 2          /* qeval_dim_t: stride, and the size of one */
     .equ D_SIZE, 6
@@ -762,9 +761,7 @@ cross:
     .equ P_DIM, 26
     .equ P_KIND, 114          /* kback follows */
     .equ D_CENTRE, 4
-    .equ W_IDXD, 1282         /* qeval_work_t: idx[4][16] */
-    .equ W_GD, 1346           /* g[4][16] (uint16) */
-    .equ W_ND, 1278           /* n[4] */
+    /* and qeval_compact_list's W_N, W_IDX, W_G (qeval_work_t's n, idx, g) and PTR */
 
     .section .text.qeval_active_cores, "ax", @progbits
     .global qeval_active_cores
@@ -791,17 +788,11 @@ qeval_active_cores:
 1:
     push r22                /* SP+3:4: the next x_fix */
     push r23
-    movw r26, r20
-    subi r26, lo8(-(W_ND))
-    sbci r27, hi8(-(W_ND))
+    PTR r26, r27, r20, r20, W_N
     push r26                /* SP+1:2: the next w->n */
     push r27
-    movw r28, r20
-    subi r28, lo8(-(W_GD))
-    sbci r29, hi8(-(W_GD))  /* Y = g[0] */
-    movw r26, r20
-    subi r26, lo8(-(W_IDXD))
-    sbci r27, hi8(-(W_IDXD)) /* X = idx[0] */
+    PTR r28, r29, r20, r20, W_G     /* Y = g[0] */
+    PTR r26, r27, r20, r20, W_IDX   /* X = idx[0] */
 2:
     /* one dimension: x, its table addresses and the first core to look at */
     in r30, 0x3d            /* SP */
