@@ -71,6 +71,7 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
         return st;
     qeval_grid(p, w, 1);
     w->fallback = 0;
+    w->best[0] = w->best[1] = w->best[2] = w->best[3] = 0xFF;
     return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
 }
 
@@ -83,13 +84,16 @@ QEVAL_COLD void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qev
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         const int32_t *num = &w->num[ag->first];
-        uint8_t best = 0;
-        int32_t top = num[0];
-        for (uint8_t a = 1; a < ag->nactions; a++)
-            if (num[a] > top) { /* ties stay with the lowest index */
-                top = num[a];
-                best = a;
-            }
+        uint8_t best = w->best[i];
+        if (best >= ag->nactions) { /* not certified by the fast path's first stage */
+            best = 0;
+            int32_t top = num[0];
+            for (uint8_t a = 1; a < ag->nactions; a++)
+                if (num[a] > top) { /* ties stay with the lowest index */
+                    top = num[a];
+                    best = a;
+                }
+        }
         r->action[i] = best;
         fw_addr_t v = ag->value + 4u * (fw_addr_t)best * ag->ncomp;
         for (uint8_t j = 0; j < ag->ncomp; j++)

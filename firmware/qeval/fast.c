@@ -65,6 +65,8 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     if (st)
         return st;
     w->fallback = 0;
+    _Static_assert(POL_MAX_AGENTS == 4, "w->best as cleared here");
+    w->best[0] = w->best[1] = w->best[2] = w->best[3] = 0xFF;
     /* a compact policy of four dimensions: its short lists (mac.h), else the grid pass. Its
      * split: the bound and the second stage pay for themselves when the agents have many
      * actions (a front feature costs a multiply-accumulate an action, the bound one a
@@ -91,7 +93,9 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     uint32_t front_phi = phi_sum(w->ent, nf), rest_phi = w->den - front_phi;
     mac_all(p, w, w->ent, nf, front_phi, 0x80);
     /* per agent, sum over the back features of phi (s_f + 1) */
-    uint32_t bnd[POL_MAX_AGENTS + 1] = {0}; /* + 1: qeval_bound's acc[1] for the last agent */
+    /* bnd[i] set for the agents with spread tables (the others' unread); + 1: qeval_bound's
+     * acc[1] for the last agent */
+    uint32_t bnd[POL_MAX_AGENTS + 1];
     if (p->nagents == 2 && p->agent[0].spread && p->agent[1].spread)
         qeval_bound(bnd, rest, nr, p->agent[0].spread + 1u, p->agent[1].spread + 1u);
     else
@@ -101,28 +105,36 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     for (uint8_t i = 0; i < p->nagents; i++) {
         const qeval_agent_t *ag = &p->agent[i];
         int32_t *num = &w->num[ag->first];
-        uint8_t na = ag->nactions, alive = 0;
-        int32_t top = num[0];
-        for (uint8_t a = 1; a < na; a++)
-            if (num[a] > top)
-                top = num[a];
+        uint8_t na = ag->nactions, best = 0;
+        int32_t top = num[0], second = INT32_MIN; /* the best partial sum and the next */
+        for (uint8_t a = 1; a < na; a++) {
+            int32_t v = num[a];
+            if (v > top) { /* ties stay with the lowest index, as in qeval_greedy */
+                second = top;
+                top = v;
+                best = a;
+            } else if (v > second) {
+                second = v;
+            }
+        }
         /* version 1 file: the agent's whole range for every feature */
         uint32_t b = ag->spread ? bnd[i] : ((rest_phi >> 8) + 1u) * ag->wrange;
         b += 2u * nr;
         _Static_assert((uint64_t)QEVAL_BATCH * QEVAL_FAST_PHI0 * 256u + 2u * QEVAL_BATCH < 0xFFFFFFFFull,
                        "the bound of the back features must fit 32 bits");
         /* actions whose partial sum is more than B below the best can't be the greedy one:
-         * top - num[a] >= 0 is exact in uint32 (top: the agent's best partial sum); bit a of
-         * keep for action a (masks moved one place a step: the AVR shifts by a variable count
-         * one bit at a time) */
+         * the rest have num[a] >= top - B (exact integers; when top - B is below INT32_MIN,
+         * every action); bit a of keep for action a (masks moved one place a step: the AVR
+         * shifts by a variable count one bit at a time) */
+        int32_t thr = b > ((uint32_t)top ^ 0x80000000u) ? INT32_MIN : (int32_t)((uint32_t)top - b);
+        if (second < thr) {
+            w->best[i] = best; /* certified: top's action is the greedy one */
+            continue;
+        }
         uint16_t keep = 0, bit = 1;
         for (uint8_t a = 0; a < na; a++, bit = (uint16_t)(bit << 1))
-            if ((uint32_t)(top - num[a]) <= b) {
+            if (num[a] >= thr)
                 keep |= bit;
-                alive++;
-            }
-        if (alive == 1)
-            continue; /* certified: best is the greedy action */
         w->fallback = 1;
         for (uint8_t a = 0; a < na;) {
             if (!(keep & 1u)) {

@@ -24,10 +24,9 @@ qeval_mac_fn qeval_mac_big1, qeval_mac_big3, qeval_mac_big4;
 void qeval_mac_agent(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t w, uint8_t na,
                      uint32_t bias);
 
-/* The fast path's bound: acc[i] += sum_k phi (s + 1), s = the byte at hi_i + 2 f (hi_i the
+/* The fast path's bound: acc[i] = sum_k phi (s + 1), s = the byte at hi_i + 2 f (hi_i the
  * address of the first high byte of a uint16 table, s + 1 > entry / 256), for two tables in
- * one pass, or for one when hi1 = 0 (acc[1] is then read and written back unchanged, so it
- * must exist). */
+ * one pass, or for one when hi1 = 0 (acc[1] is then set to 0, so it must exist). */
 void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi0, fw_addr_t hi1);
 
 /* The grid pass's inner loop (grid.c) for one product pa of the front dimensions, with

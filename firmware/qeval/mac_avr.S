@@ -326,10 +326,9 @@ qeval_mac_agent:
     /* The bound pass of the fast path (fast.c, qeval_eval_fast), over the spread tables:
      * void qeval_bound(uint32_t acc[2], const qeval_ent_t *ent, uint8_t n, uint16_t hi0,
      *                  uint16_t hi1):
-     * acc[i] += sum_k phi (s + 1), s = the byte at hi_i + 2 f (hi_i = the high bytes of a
+     * acc[i] = sum_k phi (s + 1), s = the byte at hi_i + 2 f (hi_i = the high bytes of a
      * uint16 table: s + 1 > entry / 256), so acc[i] >= sum_k phi entry / 256; two agents in
-     * one pass, or one (hi1 = 0: acc[1] is read and written back unchanged). 36 cycles per
-     * feature for one, 58 for both. */
+     * one pass, or one (hi1 = 0: acc[1] = 0). 36 cycles per feature for one, 58 for both. */
     .global qeval_bound
     .type qeval_bound, @function
 qeval_bound:
@@ -342,12 +341,14 @@ qeval_bound:
     movw r28, r18           /* Y = hi0 */
     movw r10, r16           /* hi1 */
     mov r18, r20            /* n */
-    movw r30, r24           /* Z = acc while loading */
     mov r25, r16
     or r25, r17             /* 0: one table */
     clr r19
-    LD4 r2, r3, r4, r5
-    LD4 r6, r7, r8, r9
+    clr r2                  /* the sums start at 0 */
+    clr r3
+    movw r4, r2
+    movw r6, r2
+    movw r8, r2
 1:
     ld r22, X+              /* phi */
     ld r23, X+

@@ -48,17 +48,18 @@ void qeval_mac_agent(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t
     }
 }
 
-static void bound1(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi)
+static uint32_t bound1(const qeval_ent_t *ent, uint8_t n, fw_addr_t hi)
 {
+    uint32_t acc = 0;
     for (uint8_t k = 0; k < n; k++)
-        *acc += (uint32_t)ent[k].phi * (FW_RD8(hi + 2u * (fw_addr_t)ent[k].f) + 1u);
+        acc += (uint32_t)ent[k].phi * (FW_RD8(hi + 2u * (fw_addr_t)ent[k].f) + 1u);
+    return acc;
 }
 
 void qeval_bound(uint32_t *acc, const qeval_ent_t *ent, uint8_t n, fw_addr_t hi0, fw_addr_t hi1)
 {
-    bound1(&acc[0], ent, n, hi0);
-    if (hi1)
-        bound1(&acc[1], ent, n, hi1);
+    acc[0] = bound1(ent, n, hi0);
+    acc[1] = hi1 ? bound1(ent, n, hi1) : 0;
 }
 
 void qeval_row(qeval_row_t *r, const qeval_ent_t *bl, uint8_t nb, uint16_t pa, uint16_t fa,

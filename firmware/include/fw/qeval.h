@@ -114,6 +114,9 @@ typedef struct {
     uint32_t den;                              /* sum of phi, uq16 */
     uint16_t nfeat_used;                       /* features that entered the sums (both passes) */
     uint8_t fallback;                          /* qeval_eval_fast: 1 if the exact pass ran */
+    uint8_t best[POL_MAX_AGENTS];              /* an agent's greedy action when the fast path
+                                                * certified it from its first stage (the other
+                                                * sums then partial), else 0xFF */
 } qeval_work_t;
 
 typedef struct {
@@ -182,7 +185,8 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
 qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
 
 /* Greedy action of every agent from the sums of qeval_eval (argmax of num, which orders the
- * actions as Q does because den > 0; ties go to the lowest index), and the command they make:
+ * actions as Q does because den > 0; ties go to the lowest index) or qeval_eval_fast (its
+ * certified w->best where it has one, else the same argmax), and the command they make:
  * cmd[comp[j]] = value[action][j]. */
 void qeval_greedy(const qeval_policy_t *p, const qeval_work_t *w, qeval_result_t *r);
 
