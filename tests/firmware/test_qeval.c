@@ -368,7 +368,7 @@ static void check_fast(const char *shape, uint16_t gmin, int as_v1)
     float *s;
     long n = polx_random_states(&f.q, 4000, 11, &s);
     static qeval_work_t we, wf;
-    long fallback = 0, feat = 0, dropped = 0;
+    long fallback = 0, feat = 0, dropped = 0, certified = 0;
     for (long i = 0; i < n; i++) {
         uint32_t b[POL_MAX_DIMS];
         int32_t xf[POL_MAX_DIMS];
@@ -386,6 +386,12 @@ static void check_fast(const char *shape, uint16_t gmin, int as_v1)
         for (uint8_t ag = 0; ag < p.nagents; ag++) {
             const qeval_agent_t *a = &p.agent[ag];
             int second_stage = 0;
+            /* an action certified by the first stage is the exact pass's greedy one */
+            if (wf.best[ag] != 0xFF) {
+                assert_int_equal(wf.best[ag], re.action[ag]);
+                certified++;
+            }
+            assert_int_equal(we.best[ag], 0xFF);
             for (uint8_t k = 0; k < a->nactions; k++)
                 if (wf.num[a->first + k] == INT32_MIN) {
                     assert_int_not_equal(k, re.action[ag]);
@@ -400,8 +406,9 @@ static void check_fast(const char *shape, uint16_t gmin, int as_v1)
         feat += wf.nfeat_used;
     }
     printf("%s gmin %u%s: fast path %.1f features per state, second stage %.2f %% (%.2f actions "
-           "dropped per state)\n", shape, gmin, as_v1 ? " v1" : "", (double)feat / n,
-           100.0 * fallback / n, (double)dropped / n);
+           "dropped per state), %.2f agents a state certified by the first stage\n", shape, gmin,
+           as_v1 ? " v1" : "", (double)feat / n, 100.0 * fallback / n, (double)dropped / n,
+           (double)certified / n);
     free(s);
     unmake(&f);
 }
