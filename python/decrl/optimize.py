@@ -15,6 +15,13 @@ The spec has one [optimize] table and [[param]] entries:
                             search, the best final_top distinct trials trained again on these
                             seeds (never the search's), final_runs runs each, reported with
                             intervals in DIR/final.csv (final_top = 0: none)
+    validation_seeds = [2001, 2002, 2003, 2004] (optional; none by default): the best final_top
+                            trials first trained on these seeds (DIR/validation.csv), and the
+                            best of them there is the study's pick, reported on final_seeds;
+                            without it the pick is the search's best trial. Selecting among the
+                            few best on seeds the report does not use keeps the final numbers
+                            honest, while a point that scored well by luck, or diverges now and
+                            then, can still lose the pick.
     options = { features = "tiles" }  (optional: drl-train options every trial and every
                             re-evaluation runs with, checked together with each parameter)
 
@@ -64,7 +71,7 @@ def load_spec(path):
     t = spec["optimize"]
     sw._unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
                     "objective", "trials", "parallel", "sampler", "sampler_seed", "final_top",
-                    "final_seeds", "final_runs", "options"}, "optimize")
+                    "final_seeds", "final_runs", "validation_seeds", "options"}, "optimize")
     out = sw._common(t, "optimize", "scheme")
     out["scheme"] = sw._want(t, "scheme", "str", "optimize")
     out["objective"] = sw._want(t, "objective", "str", "optimize", False, "final_index")
@@ -95,6 +102,9 @@ def load_spec(path):
         raise sw.SpecError(f"optimize.final_seeds: {', '.join(map(str, used))} also in "
                            "optimize.seeds (the re-evaluation wants seeds the search never saw)")
     out["final_seeds"] = fs
+    if "validation_seeds" in t:  # only when given: a study without it keeps its spec.json
+        out["validation_seeds"] = check_validation_seeds(
+            t["validation_seeds"], out["seeds"], fs, "optimize.validation_seeds")
     out["final_runs"] = sw._want(t, "final_runs", "int", "optimize", False, 25)
     if out["final_runs"] < 1:
         raise sw.SpecError("optimize.final_runs: wants an integer >= 1 (runs per fresh seed)")
@@ -236,6 +246,22 @@ class _Asked:
 
     def __init__(self, ft):
         self.number, self.params, self._trial_id = ft.number, ft.params, ft._trial_id
+
+
+def check_validation_seeds(vs, seeds, final_seeds, where):
+    """The validation seeds as a list: non-empty, non-negative integers, none of the search's
+    seeds or of the final ones (SpecError naming where)."""
+    if (not isinstance(vs, list) or not vs or not all(
+            isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in vs)):
+        raise sw.SpecError(f"{where}: wants a non-empty list of non-negative integers")
+    if len(set(vs)) != len(vs):
+        raise sw.SpecError(f"{where}: repeated seeds")
+    for other, what in ((seeds, "the search's seeds"), (final_seeds, "the final seeds")):
+        used = sorted(set(vs) & set(other))
+        if used:
+            raise sw.SpecError(f"{where}: {', '.join(map(str, used))} also in {what} (the pick "
+                               "wants seeds neither the search nor the report uses)")
+    return list(vs)
 
 
 def cmd_optimize(args):
@@ -435,8 +461,30 @@ def final_evaluation(study, spec, out, args):
     done = sorted(study.get_trials(deepcopy=False, states=(S.COMPLETE,)),
                   key=lambda t: (-t.value, t.number))
     cands = [(dict(trial=t.number), f"trial_{t.number:04d}", t.params, t.value) for t in done]
-    return reevaluate(spec, out, args, top_distinct(cands, spec["final_top"]),
-                      spec["final_seeds"], spec["final_runs"])
+    return pick_and_report(spec, out, args, top_distinct(cands, spec["final_top"]),
+                           spec.get("validation_seeds"), spec["final_seeds"], spec["final_runs"])
+
+
+def pick_and_report(spec, out, args, cands, vseeds, fseeds, runs):
+    """The candidates (best first by the search's score) on the final seeds (reevaluate), the
+    first row the pick. With validation seeds, first on those (DIR/validation.csv): the pick is
+    then the best there, and the final rows follow the validation order (failed last), each
+    with its validation result."""
+    if not vseeds:
+        return reevaluate(spec, out, args, cands, fseeds, runs)
+    vrows = reevaluate(spec, out, args, cands, vseeds, runs, stage="validation")
+    val = {c[1]: r for c, r in zip(cands, vrows)}
+    order = sorted(cands, key=lambda c: (val[c[1]]["status"] != "ok",
+                                         -val[c[1]].get("fresh_score", 0.0)))
+
+    def label(r):
+        return dict(validation_status=r["status"],
+                    validation_score=r.get("fresh_score", ""),
+                    validation_final_index=r.get("fresh_final_index", ""),
+                    validation_final_index_se=r.get("fresh_final_index_se", ""),
+                    validation_iqm=r.get("fresh_iqm", ""))
+    cands = [(dict(c[0], **label(val[c[1]])), c[1], c[2], c[3]) for c in order]
+    return reevaluate(spec, out, args, cands, fseeds, runs)
 
 
 def top_distinct(cands, k):
@@ -452,12 +500,13 @@ def top_distinct(cands, k):
     return top
 
 
-def reevaluate(spec, out, args, cands, seeds, runs):
+def reevaluate(spec, out, args, cands, seeds, runs, stage="final"):
     """Each candidate (label dict, folder name, params, the search's score) trained again on
-    seeds with `runs` runs each, as one round (DIR/final/NAME/seedS); results pooled over those seeds with intervals
-    over the per-run final performances (the objective's measure): mean +- s.e., a 95 %
-    bootstrap interval of the mean and the IQM with its stratified-bootstrap interval. Writes
-    DIR/final.csv and returns its rows (with each candidate's cost)."""
+    seeds with `runs` runs each, as one round (DIR/STAGE/NAME/seedS); results pooled over
+    those seeds with intervals over the per-run final performances (the objective's measure):
+    mean +- s.e., a 95 % bootstrap interval of the mean and the IQM with its
+    stratified-bootstrap interval. Writes DIR/STAGE.csv (final.csv; validation.csv) and
+    returns its rows (with each candidate's cost)."""
     from decrl import logs as drl_logs
     from decrl import stats
     if not cands:
@@ -468,11 +517,11 @@ def reevaluate(spec, out, args, cands, seeds, runs):
         ts = []
         for seed in seeds:
             k = sw.Task(out, fresh, spec["scheme"], params, seed)
-            k.folder = Path(out) / "final" / name / f"seed{seed}"
-            k.name = f"final/{name}/seed{seed}"
+            k.folder = Path(out) / stage / name / f"seed{seed}"
+            k.name = f"{stage}/{name}/seed{seed}"
             ts.append(k)
         tasks[name] = ts
-    failed = set(sw.evaluate([k for ts in tasks.values() for k in ts], out, args, "final"))
+    failed = set(sw.evaluate([k for ts in tasks.values() for k in ts], out, args, stage))
     rows = []
     key = sw.OBJECTIVES[spec["objective"]][0]
     for label, name, params, search_score in cands:
@@ -501,7 +550,7 @@ def reevaluate(spec, out, args, cands, seeds, runs):
     cols = []
     for r in rows:
         cols += [c for c in r if c not in cols]
-    sw.write_rows(Path(out) / "final.csv", [{c: r.get(c, "") for c in cols} for r in rows])
+    sw.write_rows(Path(out) / f"{stage}.csv", [{c: r.get(c, "") for c in cols} for r in rows])
     return rows
 
 
@@ -539,23 +588,35 @@ def cmd_final(args):
               {n: _number(r[n]) for n in names}, float(r["score"])) for r in rows]
     if args.final_runs < 1:
         raise sw.SpecError("--final-runs: wants an integer >= 1")
-    finals = reevaluate(spec, out, args, top_distinct(cands, args.top), seeds, args.final_runs)
+    vseeds = args.validation_seeds
+    if vseeds is not None:
+        vseeds = check_validation_seeds(list(dict.fromkeys(vseeds)), spec["seeds"], seeds,
+                                        "--validation-seeds")
+    finals = pick_and_report(spec, out, args, top_distinct(cands, args.top), vseeds, seeds,
+                             args.final_runs)
     cost = dict(evaluations=len(rows) * len(spec["seeds"]),
                 env_steps=sum(int(r["env_steps"]) for r in rows),
                 training_wall_s_sum_of_runs=round(sum(float(r["wall_s"]) for r in rows), 1))
-    fcost = dict(evaluations=sum(len(seeds) for f in finals if f["status"] == "ok"),
-                 env_steps=sum(int(f.get("env_steps", 0) or 0) for f in finals),
-                 training_wall_s_sum_of_runs=round(sum(float(f.get("wall_s", 0) or 0)
-                                                       for f in finals), 1),
-                 cpu_s=round(sum(float(f.get("cpu_s", 0) or 0) for f in finals), 1))
-    drl_cli.write_text(out / "final.json", json.dumps(dict(search_cost=cost, final_cost=fcost,
-                                                    final_seeds=seeds, final=finals),
-                                               indent=1) + "\n")
+    def stage_cost(rows, n):
+        return dict(evaluations=sum(n for f in rows if f["status"] == "ok"),
+                    env_steps=sum(int(f.get("env_steps", 0) or 0) for f in rows),
+                    training_wall_s_sum_of_runs=round(sum(float(f.get("wall_s", 0) or 0)
+                                                          for f in rows), 1),
+                    cpu_s=round(sum(float(f.get("cpu_s", 0) or 0) for f in rows), 1))
+    summary = dict(search_cost=cost, final_cost=stage_cost(finals, len(seeds)),
+                   final_seeds=seeds, final=finals)
+    if vseeds:
+        vrows = list(csv.DictReader(open(out / "validation.csv")))
+        summary.update(validation_seeds=vseeds,
+                       validation_cost=stage_cost(vrows, len(vseeds)))
+    drl_cli.write_text(out / "final.json", json.dumps(summary, indent=1) + "\n")
     bad = [f for f in finals if f["status"] != "ok"]
     for f in finals:
         if f["status"] == "ok":
+            v = (f"validation {float(f['validation_score']):.2f}, "
+                 if f.get("validation_status") == "ok" else "")
             print(f"drl-sweep: final {sw.point_name({n: f[n] for n in names})}: search "
-                  f"{f['search_score']:.2f}, fresh seeds {f['fresh_seeds']}: "
+                  f"{f['search_score']:.2f}, {v}fresh seeds {f['fresh_seeds']}: "
                   f"{f['fresh_final_index']:.2f} +- {f['fresh_final_index_se']:.2f} "
                   f"(IQM {f['fresh_iqm']:.2f} [{f['fresh_iqm_ci95'][0]:.2f}, "
                   f"{f['fresh_iqm_ci95'][1]:.2f}])")

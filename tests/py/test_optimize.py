@@ -89,6 +89,12 @@ PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
     (HEAD + "seeds=[1, 2]\nfinal_seeds=[2, 9]\n" + PARAM,
      "optimize.final_seeds: 2 also in optimize.seeds"),
     (HEAD + "final_top=-1\n" + PARAM, "optimize.final_top: wants an integer >= 0"),
+    (HEAD + "validation_seeds=[1, 5]\n" + PARAM,
+     "optimize.validation_seeds: 1 also in the search's seeds"),
+    (HEAD + "validation_seeds=[1002]\n" + PARAM,
+     "optimize.validation_seeds: 1002 also in the final seeds"),
+    (HEAD + "validation_seeds=[]\n" + PARAM,
+     "optimize.validation_seeds: wants a non-empty list"),
     (HEAD + PARAM + "start=0.7\n", "param[0] (alpha).start: 0.7 is not a number in [low, high]"),
     (HEAD + "options={features='hexagons'}\n" + PARAM, "optimize.options: --features"),
     (HEAD + "options={runs=3}\n" + PARAM, "optimize.options.runs: not an option to fix here"),
@@ -156,6 +162,34 @@ def test_tiny_study_and_same_trials_for_the_same_seed(tmp_path):
     # another spec into the same folder is refused
     r = optimize(spec_file(tmp_path, sampler="random", name="r.toml"), "--out", a)
     assert r.returncode == 2 and "holds a study of another spec" in r.stderr
+
+
+def test_validation_seeds_pick_the_best_there_and_report_it_on_the_final_seeds(tmp_path):
+    """validation_seeds: the best final_top trials are trained on them first, the pick is the
+    best there (recomputed here from validation.csv), and final.csv lists the same points
+    on the final seeds in that order, each with its validation score."""
+    spec = tmp_path / "s.toml"
+    spec.write_text(SPEC.format(trials=4, parallel=2, sampler="random")
+                    .replace("final_top = 2", "final_top = 3\nvalidation_seeds = [11, 12]"))
+    out = tmp_path / "o"
+    r = optimize(spec, "--out", out, "--jobs", "2")
+    assert r.returncode == 0, r.stderr
+    val = list(csv.DictReader(open(out / "validation.csv")))
+    fin = list(csv.DictReader(open(out / "final.csv")))
+    assert len(val) == 3 and all(v["status"] == "ok" and v["fresh_seeds"] == "11 12" for v in val)
+    for v in val:  # the validation runs are the point's own experiments on seeds 11 and 12
+        ms = [json.loads((out / f"validation/trial_{int(v['trial']):04d}/seed{sd}/manifest.json")
+                         .read_text()) for sd in (11, 12)]
+        assert all(m["config"]["alpha"] == pytest.approx(float(v["alpha"]), rel=1e-9) for m in ms)
+        assert float(v["fresh_score"]) == pytest.approx(
+            sum(m["summary"]["final_index"] for m in ms) / 2, abs=1e-4)
+    order = sorted(val, key=lambda v: -float(v["fresh_score"]))
+    assert [f["trial"] for f in fin] == [v["trial"] for v in order]
+    for f, v in zip(fin, order):
+        assert f["fresh_seeds"] == "7 8"
+        assert float(f["validation_score"]) == pytest.approx(float(v["fresh_score"]))
+    best = json.loads((out / "best.json").read_text())
+    assert best["final"][0]["trial"] == int(order[0]["trial"])
 
 
 def test_fixed_options_reach_every_trial_and_the_final(tmp_path):
@@ -310,6 +344,20 @@ def test_final_reevaluates_a_hill_climbs_best_points_on_fresh_seeds(tmp_path):
     r = subprocess.run([sys.executable, SWEEP, "final", spec, "--out", out, "--final-seeds", "1"],
                        capture_output=True, text=True, env=ENV)
     assert r.returncode == 2 and "--final-seeds: 1 also in the search's seeds" in r.stderr
+    # validated: the pick is the best of the two on seed 9, reported on seeds 5 and 6
+    r = subprocess.run([sys.executable, SWEEP, "final", spec, "--out", out, "--top", "2",
+                        "--final-seeds", "5", "6", "--final-runs", "2", "--validation-seeds",
+                        "9"], capture_output=True, text=True, env=ENV)
+    assert r.returncode == 0, r.stderr
+    val = list(csv.DictReader(open(out / "validation.csv")))
+    fin = list(csv.DictReader(open(out / "final.csv")))
+    order = sorted(val, key=lambda v: -float(v["fresh_score"]))
+    assert [f["alpha"] for f in fin] == [v["alpha"] for v in order]
+    js = json.loads((out / "final.json").read_text())
+    assert js["validation_seeds"] == [9] and js["validation_cost"]["evaluations"] == 2
+    r = subprocess.run([sys.executable, SWEEP, "final", spec, "--out", out, "--final-seeds", "5",
+                        "--validation-seeds", "5"], capture_output=True, text=True, env=ENV)
+    assert r.returncode == 2 and "--validation-seeds: 5 also in the final seeds" in r.stderr
 
 
 def test_tuning_report_compares_the_search_with_table2_on_its_fresh_seeds(tmp_path):

@@ -5,6 +5,7 @@ machine's cores or as Slurm job arrays.
     drl-sweep hillclimb SPEC.toml [--backend local|slurm] --out DIR
     drl-sweep optimize SPEC.toml [--backend local|slurm] --out DIR
     drl-sweep final SPEC.toml --out DIR [--top 3] [--final-seeds 1001 1002 1003 1004]
+                    [--validation-seeds 2001 2002 2003 2004]
 
 Every evaluation is one drl-train experiment folder (DIR/experiments/...), so a sweep that is
 killed and rerun with the same --out finishes without recomputing what finished; failed points
@@ -909,6 +910,9 @@ def main(argv=None):
                            metavar="SEED", help="fresh seeds (default 1001-1004)")
             p.add_argument("--final-runs", type=int, default=25, metavar="N",
                            help="runs per fresh seed (default 25)")
+            p.add_argument("--validation-seeds", type=int, nargs="+", metavar="SEED",
+                           help="first train the --top points on these seeds (validation.csv) "
+                                "and pick the best there (default: the search's best)")
         p.add_argument("--out", required=True, metavar="DIR",
                        help="output folder; rerun with the same DIR to resume")
         p.add_argument("--backend", choices=("local", "slurm"), default="local")

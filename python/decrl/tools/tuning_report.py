@@ -160,9 +160,10 @@ def write_report(out, args, lines, js, opt_lines, opt_js):
 
 
 def best_fresh(final_rows):
-    """Of the re-evaluated points (in the search's order, best first), the first whose
-    re-evaluation finished: the search's own choice, not the best on the fresh seeds (that
-    would select on them too). None if none finished."""
+    """Of the re-evaluated points (in the search's order, best first, or, when they were
+    validated, in the validation seeds' order), the first whose re-evaluation finished: the
+    search's own choice or the validation's, never the best on the fresh seeds (that would
+    select on them too). None if none finished."""
     return next((r for r in final_rows if r.get("status") == "ok"), None)
 
 
@@ -183,8 +184,11 @@ def optimize_section(out, args):
         except (OSError, ValueError):
             continue
         finals = best.get("final")
-        if not finals and (folder / "final.json").exists():  # drl-sweep final, after a stop
-            finals = json.loads((folder / "final.json").read_text()).get("final")
+        vseeds = spec.get("validation_seeds")
+        if (folder / "final.json").exists():  # drl-sweep final: after a stop, or validated
+            fj = json.loads((folder / "final.json").read_text())
+            if not finals or fj.get("validation_seeds"):
+                finals, vseeds = fj.get("final"), fj.get("validation_seeds") or vseeds
         pick = best_fresh(finals or [])
         if pick is None:
             print(f"drl-tuning-report: {folder}: no re-evaluated point (final_top = 0, or the "
@@ -204,6 +208,11 @@ def optimize_section(out, args):
         js[scheme] = dict(search=best, picked=pick, table2_fresh=t2,
                           within_one_se_or_better=ok)
         pt = ", ".join(f"{k} {v:.3g}" for k, v in point.items())
+        if pick.get("validation_status") == "ok":
+            pt += (f" (trial {pick['trial']}, best of {len(finals)} on seeds "
+                   f"{', '.join(map(str, vseeds or []))}: {float(pick['validation_score']):.2f})")
+        else:
+            pt += f" (trial {pick['trial']})"
         top = ", ".join(f"{k} {v:.3g}" for k, v in params.items())
         rows.append(
             f"| {LABEL[scheme]} | {spec['sampler']} (seed {spec['sampler_seed']}), "
@@ -226,9 +235,10 @@ def optimize_section(out, args):
         f"search its best {spec0['final_top']} distinct points are trained again on seeds "
         f"{', '.join(map(str, spec0['final_seeds']))} ({nfresh} runs, seeds the search never "
         "used); the first of them, the search's own choice, is compared with Table 2's point "
-        "trained on the same seeds.",
+        "trained on the same seeds. Where the study was validated, its pick is instead the best "
+        "of those points on validation seeds (neither the search's nor the fresh ones).",
         "",
-        f"| scheme | sampler, trials | search's best (its own score) | the same, as re-evaluated | "
+        f"| scheme | sampler, trials | search's best (its own score) | the pick | "
         f"final, fresh seeds ({nfresh} runs, +- s.e.) | Table 2 parameters, same seeds | within 1 "
         "s.e. of Table 2 or better | time to threshold (found / Table 2) | cost of the search |",
         "|---|---|---|---|---|---|---|---|---|",
