@@ -178,8 +178,9 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
  *                                                              range in a version 1 file)
  * exceeds what they can change in num[a] - num[b] for any two actions (each floor term errs by
  * < 1). An action whose stage-1 sum is more than B below its agent's best cannot be the greedy
- * one: if only the best is left the decision is certified; otherwise (w->fallback = 1) stage 2
- * adds the rest to the actions left, and sets the others' num to INT32_MIN. Either way
+ * one: if only the best is left the decision is certified (its action in w->best[agent], found
+ * with the next best in one pass, so no candidate list is built); otherwise (w->fallback = 1)
+ * stage 2 adds the rest to the actions left, and sets the others' num to INT32_MIN. Either way
  * qeval_greedy then gives qeval_eval's actions. num is not qeval_eval's (use qeval_eval for Q
  * values); den is. nfeat_used counts a feature once per stage that read its weights. */
 qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t *x_fix, qeval_work_t *w);
