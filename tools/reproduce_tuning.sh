@@ -22,7 +22,10 @@ on each study's fresh seeds: OUT/tuning.md and OUT/tuning.json (default OUT
 results/tuning). A rerun resumes. DRL-SWEEP OPTIONS (e.g. --backend slurm --partition P)
 go to drl-sweep. Environment: TUNING_SEARCH ("hillclimb optimize"; either alone),
 TUNING_TRIALS (200 trials a study), TUNING_PARALLEL (2 trials at a time),
-TUNING_SAMPLER (tpe; cmaes or random), TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
+TUNING_SAMPLER (tpe; cmaes or random), TUNING_VALIDATION_SEEDS ("2001 2002 2003 2004": a
+study's best 3 points are trained on these first and the best there is its pick, reported on
+seeds 1001-1004; "" for the search's own best; resuming a study wants the choice it
+started with), TUNING_RUNS (25; the authors used 5), TUNING_EPISODES (300),
 TUNING_PEAKS (2, the authors' probes at +-1 and +-2 steps; 4 reaches further: give another
 OUT), TUNING_PAIRS (0, the authors' search; N: when a pass finds nothing, also every move of
 two parameters at once by +-1 .. +-N steps; not the authors'), TUNING_SEEDS (1; e.g. "1 2":
@@ -53,6 +56,10 @@ search=${TUNING_SEARCH:-hillclimb optimize}
 trials=${TUNING_TRIALS:-200}
 parallel=${TUNING_PARALLEL:-2}
 sampler=${TUNING_SAMPLER:-tpe}
+vseeds=${TUNING_VALIDATION_SEEDS-2001 2002 2003 2004}
+for s in $vseeds; do
+  case $s in *[!0-9]*) echo "$0: TUNING_VALIDATION_SEEDS: '$s' is not a non-negative integer" >&2; exit 2 ;; esac
+done
 for k in $search; do
   case $k in hillclimb|optimize) ;; *) echo "$0: TUNING_SEARCH: '$k' is not hillclimb or optimize" >&2; exit 2 ;; esac
 done
@@ -120,6 +127,7 @@ parallel = $parallel
 sampler = "$sampler"
 sampler_seed = 0
 SPEC
+  [ -n "$vseeds" ] && echo "validation_seeds = [$(echo $vseeds | sed 's/ /, /g')]" >> "$out/opt-$scheme.toml"
   params_toml optimize >> "$out/opt-$scheme.toml"
   "$DRL_PYTHON" -m decrl.tools.sweep optimize "$out/opt-$scheme.toml" --out "$out/opt-$scheme" "$@"
 done ;;
