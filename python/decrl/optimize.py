@@ -8,7 +8,10 @@ The spec has one [optimize] table and [[param]] entries:
     problem = "mcar3d"      scheme = "drl"      preset = "paper" (default)
     runs = 25               episodes = 300      seeds = [1] (the seeds of every trial, pooled)
     objective = "final_index"   (final_index, final_joint: maximised; ttt_index, ttt_joint:
-                                 time to threshold, minimised)
+                                 time to threshold, minimised; best_policy: the greedy score,
+                                 % goals, of each evaluation's best run by drl-eval
+                                 --experiment, maximised: the paper's best of 25 for ball
+                                 pushing; eval_episodes = 1000, select_episodes = 100)
     trials = 100            parallel = 2 (trials evaluated at once: one batch per round)
     sampler = "tpe"         (tpe, cmaes, random)      sampler_seed = 0
     final_top = 3           final_seeds = [1001, 1002, 1003, 1004]  final_runs = 25: after the
@@ -71,13 +74,15 @@ def load_spec(path):
     t = spec["optimize"]
     sw._unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
                     "objective", "trials", "parallel", "sampler", "sampler_seed", "final_top",
-                    "final_seeds", "final_runs", "validation_seeds", "options"}, "optimize")
+                    "final_seeds", "final_runs", "validation_seeds", "options", "eval_episodes",
+                    "select_episodes"}, "optimize")
     out = sw._common(t, "optimize", "scheme")
     out["scheme"] = sw._want(t, "scheme", "str", "optimize")
     out["objective"] = sw._want(t, "objective", "str", "optimize", False, "final_index")
     if out["objective"] not in sw.OBJECTIVES:
         raise sw.SpecError(f"optimize.objective: '{out['objective']}' is not one of "
                            f"{', '.join(sw.OBJECTIVES)}")
+    sw.eval_settings(t, out, "optimize")
     for k, default in (("trials", None), ("parallel", 1), ("sampler_seed", 0)):
         out[k] = sw._want(t, k, "int", "optimize", default is None, default)
     if out["trials"] < 1:

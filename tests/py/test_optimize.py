@@ -95,6 +95,12 @@ PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
      "optimize.validation_seeds: 1002 also in the final seeds"),
     (HEAD + "validation_seeds=[]\n" + PARAM,
      "optimize.validation_seeds: wants a non-empty list"),
+    (HEAD + "eval_episodes=10\n" + PARAM,
+     'optimize.eval_episodes: only with objective = "best_policy"'),
+    (HEAD.replace("mcar3d", "dribbling") + "objective='best_policy'\n" + PARAM,
+     "optimize.objective: best_policy needs drl-eval, which knows ballpush, mcar3d"),
+    (HEAD + "objective='best_policy'\nselect_episodes=0\n" + PARAM,
+     "optimize.select_episodes: wants an integer in 1..100000000"),
     (HEAD + PARAM + "start=0.7\n", "param[0] (alpha).start: 0.7 is not a number in [low, high]"),
     (HEAD + "options={features='hexagons'}\n" + PARAM, "optimize.options: --features"),
     (HEAD + "options={runs=3}\n" + PARAM, "optimize.options.runs: not an option to fix here"),
@@ -190,6 +196,46 @@ def test_validation_seeds_pick_the_best_there_and_report_it_on_the_final_seeds(t
         assert float(f["validation_score"]) == pytest.approx(float(v["fresh_score"]))
     best = json.loads((out / "best.json").read_text())
     assert best["final"][0]["trial"] == int(order[0]["trial"])
+
+
+def test_best_policy_objective_scores_each_trial_by_drl_eval_of_its_runs(tmp_path):
+    """objective = "best_policy" (ball pushing): each evaluation's drl-train is followed by
+    drl-eval --experiment over its runs; the trial's score is the best policy's greedy % goals
+    from that evaluation's own summary (mean over the seeds), and a rerun finds every
+    evaluation finished."""
+    spec = tmp_path / "s.toml"
+    spec.write_text("[optimize]\nproblem='ballpush'\nscheme='drl'\nruns=2\nepisodes=3\n"
+                    "seeds=[1, 2]\ntrials=2\nparallel=2\nsampler='random'\n"
+                    "objective='best_policy'\neval_episodes=6\nselect_episodes=2\n"
+                    "final_top=1\nfinal_seeds=[7]\nfinal_runs=2\n" + PARAM)
+    out = tmp_path / "o"
+    r = optimize(spec, "--out", out, "--jobs", "2")
+    assert r.returncode == 0, r.stderr
+    for row in rows(out):
+        pct = []
+        for seed in (1, 2):
+            js = json.loads((out / f"trials/trial_{int(row['trial']):04d}/seed{seed}/"
+                             "best-policy.json").read_text())
+            assert js["candidates"] == 2 and js["episodes"] == 6 and js["select_episodes"] == 2
+            assert js["percent"] == pytest.approx(100.0 * js["goals"] / 6)
+            pct.append(js["percent"])
+        assert float(row["score"]) == pytest.approx(sum(pct) / 2, abs=1e-3)
+        assert float(row["best_policy"]) == pytest.approx(sum(pct) / 2, abs=1e-3)
+    fin = list(csv.DictReader(open(out / "final.csv")))
+    js = json.loads((out / f"final/trial_{int(fin[0]['trial']):04d}/seed7/best-policy.json")
+                    .read_text())
+    assert float(fin[0]["fresh_score"]) == pytest.approx(js["percent"], abs=1e-3)
+    r = optimize(spec, "--out", out)
+    assert r.returncode == 0 and "2 trial(s) finished, 0 to finish" in r.stderr, r.stderr
+    assert "reusing 1 of 1 evaluations" in r.stderr and "0 to run" in r.stderr
+    # a trained evaluation whose drl-eval is missing: only the drl-eval runs again
+    fdir = out / f"final/trial_{int(fin[0]['trial']):04d}/seed7"
+    before = (fdir / "manifest.json").stat().st_mtime_ns
+    (fdir / "best-policy.json").unlink()
+    r = optimize(spec, "--out", out)
+    assert r.returncode == 0 and "final: 1 of 1 evaluations done" in r.stderr, r.stderr
+    assert json.loads((fdir / "best-policy.json").read_text())["percent"] == js["percent"]
+    assert (fdir / "manifest.json").stat().st_mtime_ns == before
 
 
 def test_fixed_options_reach_every_trial_and_the_final(tmp_path):

@@ -40,7 +40,10 @@ SEED_MAX = 2**64 - 1  # drl-train's --seed range
 OBJECTIVES = {  # name -> (result key, +1 maximise / -1 minimise)
     "final_index": ("final_index", 1), "final_joint": ("final_joint", 1),
     "ttt_index": ("ttt_index", -1), "ttt_joint": ("ttt_joint", -1),
+    "best_policy": ("best_policy", 1),
 }
+EVAL_PROBLEMS = ("ballpush", "mcar3d")  # drl-eval's
+BEST_POLICY = "best-policy.txt"  # drl-eval --summary in an experiment folder (and its .json)
 
 
 class SpecError(Exception):
@@ -107,6 +110,27 @@ def _common(t, where, scheme_key):
                 raise SpecError(f"{where}.options.{k}: wants a number or a string, got {v!r}")
         out["options"] = dict(opts)  # only when given: older specs stay as they were
     return out
+
+
+def eval_settings(t, out, where):
+    """objective = "best_policy": the greedy score of the best of each evaluation's runs, by
+    drl-eval --experiment after its drl-train (select_episodes a run to choose, eval_episodes
+    new ones to score it: 100 and 1000, the paper's); out["eval"] holds them. The two keys
+    without that objective are refused."""
+    given = [k for k in ("eval_episodes", "select_episodes") if k in t]
+    if out["objective"] != "best_policy":
+        if given:
+            raise SpecError(f"{where}.{given[0]}: only with objective = \"best_policy\"")
+        return
+    if out["problem"] not in EVAL_PROBLEMS:
+        raise SpecError(f"{where}.objective: best_policy needs drl-eval, which knows "
+                        f"{', '.join(EVAL_PROBLEMS)}, not {out['problem']}")
+    ev = {}
+    for k, default in (("eval_episodes", 1000), ("select_episodes", 100)):
+        ev[k] = _want(t, k, "int", where, False, default)
+        if not 1 <= ev[k] <= 100000000:
+            raise SpecError(f"{where}.{k}: wants an integer in 1..100000000, got {ev[k]}")
+    out["eval"] = ev
 
 
 def option_args(spec):
@@ -214,13 +238,15 @@ def load_spec(path, mode):
         raise SpecError("hillclimb: missing table [hillclimb]")
     t = spec["hillclimb"]
     _unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
-                 "objective", "peaks", "pairs", "options"}, "hillclimb")
+                 "objective", "peaks", "pairs", "options", "eval_episodes", "select_episodes"},
+             "hillclimb")
     out = _common(t, "hillclimb", "scheme")
     out["scheme"] = _want(t, "scheme", "str", "hillclimb")
     out["objective"] = _want(t, "objective", "str", "hillclimb", False, "final_index")
     if out["objective"] not in OBJECTIVES:
         raise SpecError(f"hillclimb.objective: '{out['objective']}' is not one of "
                         f"{', '.join(OBJECTIVES)}")
+    eval_settings(t, out, "hillclimb")
     check_scheme(out, out["scheme"], "hillclimb.scheme")
     check_options(out, out["scheme"], "hillclimb")
     # The authors' hilloptions.m `peaks`: probes at +-1 .. +-peaks steps (theirs: 2).
@@ -290,12 +316,41 @@ class Task:
         for k, v in point.items():
             self.args += [f"--{k}", fmt_value(v)]
         self.name = f"{scheme}/{point_name(point)}/seed{seed}"
+        self.eval, self.runs, self.problem, self.preset = (spec.get("eval"), spec["runs"],
+                                                           spec["problem"], spec["preset"])
+
+    def eval_command(self):
+        """drl-eval of the experiment's runs: the best by select_episodes each, scored over
+        eval_episodes, into BEST_POLICY (and .json) in its folder."""
+        ev = self.eval
+        sel = ["--select-episodes", str(ev["select_episodes"])] if self.runs > 1 else []
+        return [str(bin_dir() / "drl-eval"), "--problem", self.problem, "--preset", self.preset,
+                "--episodes", str(ev["eval_episodes"]), *sel, "--quiet", "--experiment",
+                str(self.folder), "--summary", str(self.folder / BEST_POLICY)]
 
     def command(self, jobs=1):
-        return [str(bin_dir() / "drl-train"), *self.args, "--jobs", str(jobs), "--out",
-                str(self.folder), "--overwrite"]
+        train = [str(bin_dir() / "drl-train"), *self.args, "--jobs", str(jobs), "--out",
+                 str(self.folder), "--overwrite"]
+        if not self.eval:
+            return train
+        # the training (unless it finished before), then its best policy's greedy score
+        steps = ([] if self.trained() else [shlex.join(train)]) + [shlex.join(self.eval_command())]
+        return ["bash", "-c", " && ".join(steps)]
+
+    def evaluated(self):
+        """The drl-eval of this experiment's runs is there (best_policy objective)."""
+        try:
+            js = json.loads((self.folder / (BEST_POLICY[:-4] + ".json")).read_text())
+        except (OSError, ValueError):
+            return False
+        ev = self.eval
+        return (js.get("candidates") == self.runs and js.get("episodes") == ev["eval_episodes"]
+                and (self.runs == 1 or js.get("select_episodes") == ev["select_episodes"]))
 
     def finished(self):
+        return self.trained() and (not self.eval or self.evaluated())
+
+    def trained(self):
         m = self.folder / "manifest.json"
         try:
             man = json.loads(m.read_text())
@@ -572,7 +627,13 @@ def point_result(folders, episodes):
     if len(g) != 1:
         raise RuntimeError(f"{folders[0]}: expected one configuration, found {len(g)}")
     s = drl_logs.summarise_group(g[0])
-    return dict(seeds=" ".join(map(str, s["seeds"])), runs=s["runs"], episodes=s["episodes"],
+    best = {}
+    jsons = [Path(f) / (BEST_POLICY[:-4] + ".json") for f in folders]
+    if all(j.exists() for j in jsons):  # best_policy objective: mean over the seeds
+        pct = [json.loads(j.read_text())["percent"] for j in jsons]
+        best = dict(best_policy=round(sum(pct) / len(pct), 4),
+                    best_policy_seeds=" ".join(f"{v:g}" for v in pct))
+    return dict(**best, seeds=" ".join(map(str, s["seeds"])), runs=s["runs"], episodes=s["episodes"],
                 final_index=round(s["final_index"], 6),
                 final_index_se=round(s["final_index_se"], 6) if s["final_index_se"] is not None else "",
                 final_joint=round(s["final_joint"], 6),
