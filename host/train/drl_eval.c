@@ -50,7 +50,10 @@ static void usage(FILE *f)
             "                         to FILE's name with .json (percent, s.e., Wilson 95 %%)\n"
             "  --experiment DIR       the policies drl-train --out DIR listed in DIR/manifest.json\n"
             "                         (or a manifest file): the best of exactly that experiment's\n"
-            "                         runs, whatever else lies in its policies folder\n"
+            "                         runs, whatever else lies in its policies folder; a run\n"
+            "                         whose weights diverged (not finite) is left out of the\n"
+            "                         choice and counted in the summary (a policy file given\n"
+            "                         by name with such weights is refused)\n"
             "  --random SCHEME        evaluate a random policy instead of files\n"
             "  --noise on|off         (ballpush only) observation and actuation noise, default on\n"
             "  --quiet                no progress line\n"
@@ -403,9 +406,17 @@ int main(int argc, char **argv)
     /* Kept in a static so that an early error exit leaves it reachable (no leak report under
      * LeakSanitizer); the normal exit frees it. */
     static qtab_t *q;
+    static const char **kept; /* --experiment: the runs' policies left after the diverged */
     q = calloc((size_t)(nfiles ? nfiles : 1), sizeof *q);
-    for (int i = 0; i < nfiles; i++) {
-        int st = qtab_load(files[i], &q[i]);
+    kept = calloc((size_t)(nfiles ? nfiles : 1), sizeof *kept);
+    if (!q || !kept) {
+        fprintf(stderr, "drl-eval: out of memory\n");
+        return 1;
+    }
+    const int listed = nfiles;
+    int left_out = 0, nkept = 0;
+    for (int i = 0; i < listed; i++) {
+        int st = qtab_load(files[i], &q[nkept]);
         if (st) {
             if (st == RL_ERR_IO)
                 fprintf(stderr, "drl-eval: cannot read %s: %s\n", files[i], strerror(errno));
@@ -413,16 +424,35 @@ int main(int argc, char **argv)
                 fprintf(stderr, "drl-eval: %s: %s\n", files[i], rl_status_str(st));
             return 1;
         }
-        if (strcmp(q[i].problem, prob->name) != 0) {
-            fprintf(stderr, "drl-eval: %s is a %s policy, not %s\n", files[i], q[i].problem,
+        if (strcmp(q[nkept].problem, prob->name) != 0) {
+            fprintf(stderr, "drl-eval: %s is a %s policy, not %s\n", files[i], q[nkept].problem,
                     prob->name);
             return 1;
         }
         char why[200];
-        if (qtab_check_weights(&q[i], why, sizeof why) != RL_OK) {
-            fprintf(stderr, "drl-eval: %s: %s\n", files[i], why);
+        if (qtab_check_weights(&q[nkept], why, sizeof why) != RL_OK) {
+            if (!experiment) {
+                fprintf(stderr, "drl-eval: %s: %s\n", files[i], why);
+                return 1;
+            }
+            /* one of the experiment's runs diverged (its learner wrote what it had): not a
+             * policy to choose; the choice is among the others, and the summary says so */
+            fprintf(stderr, "drl-eval: %s: %s: a diverged run, left out of the choice\n",
+                    files[i], why);
+            qtab_free(&q[nkept]);
+            left_out++;
+            continue;
+        }
+        kept[nkept++] = files[i];
+    }
+    if (experiment) {
+        if (!nkept) {
+            fprintf(stderr, "drl-eval: --experiment %s: every one of its %d run(s) diverged; "
+                            "nothing to evaluate\n", experiment, listed);
             return 1;
         }
+        files = kept;
+        nfiles = nkept;
     }
     const char *scheme = random_scheme ? random_scheme : q[0].scheme;
     train_config_t cfg;
@@ -541,7 +571,7 @@ int main(int argc, char **argv)
             rc = 1;
         } else if (eval_summary_json(summary, prob->name, scheme,
                                      random_scheme ? NULL : files[best], goals, episodes,
-                                     select_episodes, nfiles, seed) != 0) {
+                                     select_episodes, listed, left_out, seed) != 0) {
             fprintf(stderr, "drl-eval: cannot write the JSON beside %s: %s\n", summary,
                     strerror(errno));
             rc = 1;
@@ -561,5 +591,6 @@ int main(int argc, char **argv)
     for (int i = 0; i < nfiles; i++)
         qtab_free(&q[i]);
     free(q);
+    free(kept);
     return rc;
 }

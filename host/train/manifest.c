@@ -682,7 +682,7 @@ void manifest_free_policies(char **list, int n)
 
 int eval_summary_json(const char *summary_path, const char *problem, const char *scheme,
                       const char *policy, int goals, int episodes, int select_episodes,
-                      int candidates, uint64_t seed)
+                      int candidates, int left_out, uint64_t seed)
 {
     char path[PATH_MAX];
     const char *dot = strrchr(summary_path, '.');
@@ -703,6 +703,7 @@ int eval_summary_json(const char *summary_path, const char *problem, const char 
     else
         cJSON_AddStringToObject(r, "policy", "random");
     cJSON_AddNumberToObject(r, "candidates", candidates);
+    cJSON_AddNumberToObject(r, "left_out_diverged", left_out);
     cJSON_AddNumberToObject(r, "select_episodes", select_episodes);
     char sd[32];
     snprintf(sd, sizeof sd, "%llu", (unsigned long long)seed);

@@ -91,10 +91,12 @@ int manifest_read_policies(const char *arg, char ***out, int *complete, char *er
 void manifest_free_policies(char **list, int n);
 
 /* drl-eval's result as JSON (path: the --summary file's name with .json for its extension):
- * problem, scheme, policy file (NULL for the random baseline), goals out of episodes, the
- * percentage, its standard error and its 95 % Wilson interval. Returns 0 or -1 (errno). */
+ * problem, scheme, policy file (NULL for the random baseline), the candidates it chose among
+ * (the policies given or listed) and how many of them were left out as diverged runs, goals
+ * out of episodes, the percentage, its standard error and its 95 % Wilson interval. Returns 0
+ * or -1 (errno). */
 int eval_summary_json(const char *summary_path, const char *problem, const char *scheme,
                       const char *policy, int goals, int episodes, int select_episodes,
-                      int candidates, uint64_t seed);
+                      int candidates, int left_out, uint64_t seed);
 
 #endif

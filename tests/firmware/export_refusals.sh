@@ -109,4 +109,25 @@ sed -i 's/"status":[[:space:]]*"complete"/"status": "running"/' exp/manifest.jso
 rm exp/policies/drl-run01.qtab
 expect 1 "drl-run01.qtab" "$BIN/drl-eval" --problem mcar3d --episodes 2 --experiment exp
 grep -q "the experiment did not finish" err.txt || fail "unfinished experiment: $(cat err.txt)"
+
+# drl-eval --experiment with a run whose weights diverged: that run is left out of the choice
+# (named), the other evaluated, the summary counts both; all diverged: refused. A policy file
+# given by name with such weights stays refused (above).
+"$BIN/drl-train" --problem ballpush --scheme drl --runs 2 --episodes 2 --quiet --out exp2 > /dev/null 2>&1
+"$TBIN/qtab_patch" exp2/policies/drl-run00.qtab bad.qtab weight 0 0 -inf
+mv bad.qtab exp2/policies/drl-run00.qtab
+rc=0; "$BIN/drl-eval" --problem ballpush --episodes 3 --select-episodes 2 --quiet \
+    --experiment exp2 --summary exp2/best.txt > out.txt 2> err.txt || rc=$?
+[ $rc -eq 0 ] || fail "experiment with a diverged run: exit $rc: $(cat err.txt)"
+grep -qF "drl-run00.qtab: agent 0 action 0 feature 0: weight -inf; wants a finite number within +-1e+06: a diverged run, left out of the choice" err.txt ||
+  fail "diverged run not named: $(cat err.txt)"
+grep -q "drl-run01.qtab" exp2/best.txt || fail "the other run not chosen: $(cat exp2/best.txt)"
+grep -q '"candidates":[[:space:]]*2' exp2/best.json && grep -q '"left_out_diverged":[[:space:]]*1' exp2/best.json ||
+  fail "summary does not count the diverged run: $(cat exp2/best.json)"
+"$TBIN/qtab_patch" exp2/policies/drl-run01.qtab bad.qtab weight 1 2 nan
+mv bad.qtab exp2/policies/drl-run01.qtab
+cp exp2/best.json keep-best.json
+expect 1 "every one of its 2 run(s) diverged" "$BIN/drl-eval" --problem ballpush --episodes 3 \
+    --quiet --experiment exp2 --summary exp2/best.txt
+cmp -s exp2/best.json keep-best.json || fail "a refused evaluation replaced the summary"
 echo "export_refusals OK"

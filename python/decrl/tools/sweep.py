@@ -472,7 +472,8 @@ def run_local(tasks, out, jobs, progress):
                 return None
             state["done" if code == 0 else "failed"] += 1
         if code != 0:
-            t.failed_mark.write_text(f"drl-train exit {code}; see {f.name}\n")
+            what = "drl-train, then drl-eval," if t.eval else "drl-train"
+            t.failed_mark.write_text(f"{what} exit {code}; see {f.name}\n")
         else:
             t.failed_mark.unlink(missing_ok=True)
         return code
