@@ -191,9 +191,10 @@ def test_ctrl_c_marks_nothing_failed_and_a_rerun_finishes(tmp_path):
     spec = tmp_path / "s.toml"
     spec.write_text(GRID.replace("runs = 1", "runs = 2").replace("episodes = 3",
                                                                   "episodes = 150"))
-    # On a loaded machine the watcher below can be starved until the whole sweep is over; then
-    # there is nothing to interrupt, and the attempt is made again in a fresh folder.
-    for attempt in range(3):
+    # On a loaded machine the watcher below can be starved until the whole sweep is over (or
+    # its signal lands while the driver is already exiting); then there was nothing to
+    # interrupt, and the attempt is made again in a fresh folder.
+    for attempt in range(4):
         out = tmp_path / f"o{attempt}"
         p = subprocess.Popen([sys.executable, SWEEP, "run", spec, "--out", out, "--jobs", "2"],
                              env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -204,11 +205,11 @@ def test_ctrl_c_marks_nothing_failed_and_a_rerun_finishes(tmp_path):
             time.sleep(0.02)
         if p.poll() is None:
             os.killpg(p.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the sweep and its drl-trains
+        _, err = p.communicate(timeout=60)
+        if not (p.returncode == 0 and "8 of 8 evaluations done (0 running" in err):
             break
-        p.communicate()
     else:
-        pytest.fail("the sweep finished three times before it could be interrupted")
-    _, err = p.communicate(timeout=60)
+        pytest.fail("the sweep finished four times before it could be interrupted")
     assert p.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     assert not list(out.glob("experiments/**/*.failed"))
