@@ -95,17 +95,9 @@ def load_spec(path):
     out["final_top"] = sw._want(t, "final_top", "int", "optimize", False, 3)
     if out["final_top"] < 0:
         raise sw.SpecError("optimize.final_top: wants an integer >= 0 (0: no re-evaluation)")
-    fs = t.get("final_seeds", [1001, 1002, 1003, 1004])
-    if (not isinstance(fs, list) or not fs or not all(
-            isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in fs)):
-        raise sw.SpecError("optimize.final_seeds: wants a non-empty list of non-negative "
-                           "integers")
-    if len(set(fs)) != len(fs):
-        raise sw.SpecError("optimize.final_seeds: repeated seeds")
-    used = sorted(set(fs) & set(out["seeds"]))
-    if used:
-        raise sw.SpecError(f"optimize.final_seeds: {', '.join(map(str, used))} also in "
-                           "optimize.seeds (the re-evaluation wants seeds the search never saw)")
+    fs = check_seed_list(t.get("final_seeds", [1001, 1002, 1003, 1004]), "optimize.final_seeds",
+                         [(out["seeds"], "optimize.seeds")],
+                         "the re-evaluation wants seeds the search never saw")
     out["final_seeds"] = fs
     if "validation_seeds" in t:  # only when given: a study without it keeps its spec.json
         out["validation_seeds"] = check_validation_seeds(
@@ -253,20 +245,28 @@ class _Asked:
         self.number, self.params, self._trial_id = ft.number, ft.params, ft._trial_id
 
 
-def check_validation_seeds(vs, seeds, final_seeds, where):
-    """The validation seeds as a list: non-empty, non-negative integers, none of the search's
-    seeds or of the final ones (SpecError naming where)."""
+def check_seed_list(vs, where, others, why):
+    """vs as a list: non-empty, non-negative integers, none repeated and none of the seeds of
+    others ((seeds, their name) pairs; why says what the disjointness is for); SpecError
+    naming where."""
     if (not isinstance(vs, list) or not vs or not all(
             isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in vs)):
         raise sw.SpecError(f"{where}: wants a non-empty list of non-negative integers")
     if len(set(vs)) != len(vs):
         raise sw.SpecError(f"{where}: repeated seeds")
-    for other, what in ((seeds, "the search's seeds"), (final_seeds, "the final seeds")):
+    for other, what in others:
         used = sorted(set(vs) & set(other))
         if used:
-            raise sw.SpecError(f"{where}: {', '.join(map(str, used))} also in {what} (the pick "
-                               "wants seeds neither the search nor the report uses)")
+            raise sw.SpecError(f"{where}: {', '.join(map(str, used))} also in {what} ({why})")
     return list(vs)
+
+
+def check_validation_seeds(vs, seeds, final_seeds, where):
+    """The validation seeds: check_seed_list, none of the search's seeds or of the final
+    ones."""
+    return check_seed_list(vs, where, [(seeds, "the search's seeds"),
+                                       (final_seeds, "the final seeds")],
+                           "the pick wants seeds neither the search nor the report uses")
 
 
 def cmd_optimize(args):
@@ -466,17 +466,19 @@ def final_evaluation(study, spec, out, args):
     done = sorted(study.get_trials(deepcopy=False, states=(S.COMPLETE,)),
                   key=lambda t: (-t.value, t.number))
     cands = [(dict(trial=t.number), f"trial_{t.number:04d}", t.params, t.value) for t in done]
-    return pick_and_report(spec, out, args, top_distinct(cands, spec["final_top"]),
-                           spec.get("validation_seeds"), spec["final_seeds"], spec["final_runs"])
+    finals, _ = pick_and_report(spec, out, args, top_distinct(cands, spec["final_top"]),
+                                spec.get("validation_seeds"), spec["final_seeds"],
+                                spec["final_runs"])
+    return finals
 
 
 def pick_and_report(spec, out, args, cands, vseeds, fseeds, runs):
     """The candidates (best first by the search's score) on the final seeds (reevaluate), the
     first row the pick. With validation seeds, first on those (DIR/validation.csv): the pick is
     then the best there, and the final rows follow the validation order (failed last), each
-    with its validation result."""
+    with its validation result. Returns the final rows and the validation rows ([] without)."""
     if not vseeds:
-        return reevaluate(spec, out, args, cands, fseeds, runs)
+        return reevaluate(spec, out, args, cands, fseeds, runs), []
     vrows = reevaluate(spec, out, args, cands, vseeds, runs, stage="validation")
     val = {c[1]: r for c, r in zip(cands, vrows)}
     order = sorted(cands, key=lambda c: (val[c[1]]["status"] != "ok",
@@ -489,7 +491,7 @@ def pick_and_report(spec, out, args, cands, vseeds, fseeds, runs):
                     validation_final_index_se=r.get("fresh_final_index_se", ""),
                     validation_iqm=r.get("fresh_iqm", ""))
     cands = [(dict(c[0], **label(val[c[1]])), c[1], c[2], c[3]) for c in order]
-    return reevaluate(spec, out, args, cands, fseeds, runs)
+    return reevaluate(spec, out, args, cands, fseeds, runs), vrows
 
 
 def top_distinct(cands, k):
@@ -597,8 +599,8 @@ def cmd_final(args):
     if vseeds is not None:
         vseeds = check_validation_seeds(list(dict.fromkeys(vseeds)), spec["seeds"], seeds,
                                         "--validation-seeds")
-    finals = pick_and_report(spec, out, args, top_distinct(cands, args.top), vseeds, seeds,
-                             args.final_runs)
+    finals, vrows = pick_and_report(spec, out, args, top_distinct(cands, args.top), vseeds,
+                                    seeds, args.final_runs)
     cost = dict(evaluations=len(rows) * len(spec["seeds"]),
                 env_steps=sum(int(r["env_steps"]) for r in rows),
                 training_wall_s_sum_of_runs=round(sum(float(r["wall_s"]) for r in rows), 1))
@@ -611,7 +613,6 @@ def cmd_final(args):
     summary = dict(search_cost=cost, final_cost=stage_cost(finals, len(seeds)),
                    final_seeds=seeds, final=finals)
     if vseeds:
-        vrows = list(csv.DictReader(open(out / "validation.csv")))
         summary.update(validation_seeds=vseeds,
                        validation_cost=stage_cost(vrows, len(vseeds)))
     drl_cli.write_text(out / "final.json", json.dumps(summary, indent=1) + "\n")

@@ -43,7 +43,8 @@ OBJECTIVES = {  # name -> (result key, +1 maximise / -1 minimise)
     "best_policy": ("best_policy", 1),
 }
 EVAL_PROBLEMS = ("ballpush", "mcar3d")  # drl-eval's
-BEST_POLICY = "best-policy.txt"  # drl-eval --summary in an experiment folder (and its .json)
+BEST_POLICY = "best-policy.txt"  # drl-eval --summary in an experiment folder
+BEST_POLICY_JSON = "best-policy.json"  # the JSON drl-eval writes beside it
 
 
 class SpecError(Exception):
@@ -340,7 +341,7 @@ class Task:
     def evaluated(self):
         """The drl-eval of this experiment's runs is there (best_policy objective)."""
         try:
-            js = json.loads((self.folder / (BEST_POLICY[:-4] + ".json")).read_text())
+            js = json.loads((self.folder / BEST_POLICY_JSON).read_text())
         except (OSError, ValueError):
             return False
         ev = self.eval
@@ -629,7 +630,7 @@ def point_result(folders, episodes):
         raise RuntimeError(f"{folders[0]}: expected one configuration, found {len(g)}")
     s = drl_logs.summarise_group(g[0])
     best = {}
-    jsons = [Path(f) / (BEST_POLICY[:-4] + ".json") for f in folders]
+    jsons = [Path(f) / BEST_POLICY_JSON for f in folders]
     if all(j.exists() for j in jsons):  # best_policy objective: mean over the seeds
         pct = [json.loads(j.read_text())["percent"] for j in jsons]
         best = dict(best_policy=round(sum(pct) / len(pct), 4),
