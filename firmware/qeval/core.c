@@ -71,7 +71,7 @@ qeval_status_t qeval_eval(const qeval_policy_t *p, const int32_t *x_fix, qeval_w
         return st;
     qeval_grid(p, w, 1);
     w->fallback = 0;
-    w->best[0] = w->best[1] = w->best[2] = w->best[3] = 0xFF;
+    qeval_clear_best(w);
     return w->den ? QEVAL_OK : QEVAL_ERR_NOFEATURE;
 }
 

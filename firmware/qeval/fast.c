@@ -65,8 +65,7 @@ QEVAL_COLD qeval_status_t qeval_eval_fast(const qeval_policy_t *p, const int32_t
     if (st)
         return st;
     w->fallback = 0;
-    _Static_assert(POL_MAX_AGENTS == 4, "w->best as cleared here");
-    w->best[0] = w->best[1] = w->best[2] = w->best[3] = 0xFF;
+    qeval_clear_best(w);
     /* a compact policy of four dimensions: its short lists (mac.h), else the grid pass. Its
      * split: the bound and the second stage pay for themselves when the agents have many
      * actions (a front feature costs a multiply-accumulate an action, the bound one a

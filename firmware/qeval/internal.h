@@ -41,4 +41,13 @@ void qeval_flush(const qeval_policy_t *p, qeval_work_t *w);
  * returns 1 if the list would overflow (then it is incomplete), else 0. */
 uint8_t qeval_grid(const qeval_policy_t *p, qeval_work_t *w, uint8_t stream);
 
+/* No agent's action certified yet (w->best all 0xFF): by stores, not memset's loop. Always
+ * inlined: its callers are QEVAL_COLD (-Os) and this header -O2, and for that mismatch
+ * avr-gcc would otherwise call it out of line (6 bytes more, measured). */
+static inline __attribute__((always_inline)) void qeval_clear_best(qeval_work_t *w)
+{
+    _Static_assert(POL_MAX_AGENTS == 4, "w->best as cleared here");
+    w->best[0] = w->best[1] = w->best[2] = w->best[3] = 0xFF;
+}
+
 #endif
