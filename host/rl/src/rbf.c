@@ -181,6 +181,11 @@ int rbf_grid_set_compact(rbf_grid_t *grid, double r)
     }
     grid->kind = RBF_COMPACT;
     grid->support = r;
+    for (int d = 0; d < grid->ndims; d++)
+        for (int j = 0; j < grid->ncores[d]; j++) {
+            double zr = r * spacing(grid, d) / grid->sigma[d][j];
+            grid->shift[d][j] = exp(-0.5 * zr * zr);
+        }
     grid->max_active = (int)most;
     return RL_OK;
 }
@@ -222,10 +227,10 @@ static int compact_dim(const rbf_grid_t *grid, int d, double x, int *k, double *
     if (hi > grid->ncores[d] - 1)
         hi = grid->ncores[d] - 1;
     int n = 0;
+    double xc = clamp_dim(grid, d, x);
     for (int j = lo; j <= hi; j++) {
-        double s = grid->sigma[d][j];
-        double z = (clamp_dim(grid, d, x) - grid->centre[d][j]) / s, zr = r * h / s;
-        double v = exp(-0.5 * z * z) - exp(-0.5 * zr * zr);
+        double z = (xc - grid->centre[d][j]) / grid->sigma[d][j];
+        double v = exp(-0.5 * z * z) - grid->shift[d][j];
         if (v > 0.0) {
             k[n] = j;
             g[n++] = v;

@@ -299,12 +299,11 @@ static inline __attribute__((always_inline)) void pair_sums(const sarsa_t *s, in
     for (int j = 0; j < phi->n; j++) {
         const double *p = wt + (size_t)phi->idx[j] * row;
         double v = (double)phi->val[j];
-        for (int k = 0; k < nv; k++) {
-            v4d x;
-            memcpy(&x, p + 4 * k, sizeof x);
-            acc[k] += x * v;
-        }
+#pragma GCC unroll 8
+        for (int k = 0; k < nv; k++)
+            acc[k] += *(const v4d *)(p + 4 * k) * v; /* v4d is aligned(8): a plain load */
     }
+#pragma GCC unroll 8
     for (int k = 0; k < nv; k++)
         memcpy(out + 4 * k, &acc[k], sizeof acc[k]);
 }

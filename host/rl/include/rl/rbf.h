@@ -51,6 +51,7 @@ typedef struct {
     int nfeatures;   /* weights per action: product of ncores (RBF_TILES: see above) */
     rbf_kind_t kind; /* RBF_GAUSS after rbf_grid_init */
     double support;  /* RBF_COMPACT: support radius R in grid spacings */
+    double shift[RBF_MAX_DIMS][RBF_MAX_CORES]; /* RBF_COMPACT: each core's Gaussian at R */
     int ntilings;    /* RBF_TILES: N */
     double tile_width; /* RBF_TILES: W, in grid spacings */
     int ntiles[RBF_MAX_DIMS]; /* RBF_TILES: tiles per dimension and tiling */
