@@ -696,7 +696,7 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
                                           cfg.runs);
         }
         if (manifest_record_run(man, &cfg, written, rr->seed, rr->rec, fp, rr->env_steps,
-                                rr->wall_s, policy_dir, !rr->failed) != 0) {
+                                rr->wall_s, policy_dir, !rr->failed, rr->diverged) != 0) {
             fprintf(stderr, "\ndrl-train: writing %s failed: %s\n", manifest_path,
                     strerror(errno));
             return stop_after_write_error(&pr, log, man, manifest_path, cli.out, written,
@@ -781,6 +781,15 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
     }
     printf("  experiment %s (configuration %s), manifest %s\n", manifest_id(man),
            manifest_hash(man), manifest_path);
+    char dlist[512];
+    int ndiv = manifest_diverged_runs(man, dlist, sizeof dlist);
+    if (ndiv)
+        fprintf(stderr,
+                "drl-train: %d of %d run(s) diverged (run %s): their weights are not finite or "
+                "beyond +-%g, so drl-eval leaves them out of --experiment and refuses them by "
+                "name; a smaller --alpha or --lambda learns without that (the manifest's run "
+                "records say \"diverged\" and why)\n",
+                ndiv, cfg.runs, dlist, QTAB_MAX_WEIGHT);
     manifest_free(man);
     if (failed)
         fprintf(stderr, "drl-train: %d run(s) could not save their policy\n", failed);

@@ -509,7 +509,7 @@ const char *manifest_hash(const manifest_t *m) { return m->hash; }
 
 int manifest_add_run(manifest_t *m, int run, uint64_t seed, double final_index,
                      double final_joint, long env_steps, double wall_s, const char *policy,
-                     int policy_saved)
+                     int policy_saved, const char *diverged)
 {
     cJSON *e = cJSON_CreateObject();
     cJSON_AddNumberToObject(e, "run", run);
@@ -524,6 +524,9 @@ int manifest_add_run(manifest_t *m, int run, uint64_t seed, double final_index,
     rel_path(m, policy, rel, sizeof rel);
     cJSON_AddStringToObject(e, "policy", rel);
     cJSON_AddBoolToObject(e, "policy_saved", policy_saved);
+    cJSON_AddBoolToObject(e, "diverged", diverged && *diverged);
+    if (diverged && *diverged)
+        cJSON_AddStringToObject(e, "diverged_why", diverged);
     cJSON_AddItemToArray(m->runs, e);
     /* Replace only an item that is there: cJSON_ReplaceItemInObject does not take (or free)
      * the new item when the key is missing. */
@@ -537,7 +540,8 @@ int manifest_add_run(manifest_t *m, int run, uint64_t seed, double final_index,
 
 int manifest_record_run(manifest_t *m, const train_config_t *cfg, int run, uint64_t seed,
                         const exp_episode_t *rec, double final_index, long env_steps,
-                        double wall_s, const char *policy_dir, int policy_saved)
+                        double wall_s, const char *policy_dir, int policy_saved,
+                        const char *diverged)
 {
     int E = cfg->exp.episodes, w = cfg->final_window < E ? cfg->final_window : E;
     double joint = 0.0;
@@ -546,7 +550,29 @@ int manifest_record_run(manifest_t *m, const train_config_t *cfg, int run, uint6
     char policy[PATH_MAX];
     snprintf(policy, sizeof policy, "%s/%s-run%02d.qtab", policy_dir, cfg->scheme, run);
     return manifest_add_run(m, run, seed, final_index, joint, env_steps, wall_s, policy,
-                            policy_saved);
+                            policy_saved, diverged);
+}
+
+int manifest_diverged_runs(const manifest_t *m, char *list, size_t n)
+{
+    int count = 0;
+    size_t used = 0;
+    if (list && n)
+        list[0] = '\0';
+    cJSON *e;
+    cJSON_ArrayForEach(e, m->runs)
+    {
+        if (!cJSON_IsTrue(cJSON_GetObjectItem(e, "diverged")))
+            continue;
+        count++;
+        cJSON *r = cJSON_GetObjectItem(e, "run");
+        if (list && used < n && cJSON_IsNumber(r)) {
+            int k = snprintf(list + used, n - used, "%s%d", count > 1 ? ", " : "",
+                             (int)r->valuedouble);
+            used += k > 0 ? (size_t)k : 0;
+        }
+    }
+    return count;
 }
 
 int manifest_finish(manifest_t *m, double final_index, double final_joint, int ttt_index,
@@ -572,6 +598,7 @@ int manifest_finish(manifest_t *m, double final_index, double final_joint, int t
     cJSON_AddNumberToObject(s, "env_steps", (double)env_steps);
     cJSON_AddNumberToObject(s, "cpu_s", cpu_s);
     cJSON_AddNumberToObject(s, "steps_per_core_s", cpu_s > 0 ? env_steps / cpu_s : 0.0);
+    cJSON_AddNumberToObject(s, "diverged_runs", manifest_diverged_runs(m, NULL, 0));
     cJSON_ReplaceItemInObject(m->root, "status", cJSON_CreateString(failed ? "failed" : "complete"));
     return write_atomic(m);
 }

@@ -67,13 +67,23 @@ const char *manifest_hash(const manifest_t *m);
  * so a killed training leaves a manifest listing exactly the runs it finished. */
 int manifest_add_run(manifest_t *m, int run, uint64_t seed, double final_index,
                      double final_joint, long env_steps, double wall_s, const char *policy,
-                     int policy_saved);
+                     int policy_saved, const char *diverged);
 
 /* manifest_add_run for drl-train's loop: the joint-goal final from the episode records, and
  * the policy file name drl-train saves (POLICY_DIR/SCHEME-runNN.qtab). */
 int manifest_record_run(manifest_t *m, const train_config_t *cfg, int run, uint64_t seed,
                         const exp_episode_t *rec, double final_index, long env_steps,
-                        double wall_s, const char *policy_dir, int policy_saved);
+                        double wall_s, const char *policy_dir, int policy_saved,
+                        const char *diverged);
+
+/* A run record's "diverged" is true when its policy's weights are not finite or beyond
+ * qtab.h's limit (diverged: that reason, from qtab_check_weights; NULL or "" for none), with
+ * "diverged_why" naming the first such weight; the summary counts them (diverged_runs), over
+ * the runs kept from an interrupted training too. */
+
+/* How many run records say diverged; their run numbers, comma-separated, into list (may be
+ * NULL; cut at n). */
+int manifest_diverged_runs(const manifest_t *m, char *list, size_t n);
 
 /* Final summary; status "complete" (or "failed" if some run could not save its policy). */
 int manifest_finish(manifest_t *m, double final_index, double final_joint, int ttt_index,

@@ -19,6 +19,8 @@ typedef struct {
     double wall_s, cpu_s;
     uint64_t seed;     /* the run's own seed, rl_rng_derive(cfg->seed, k) */
     int failed;        /* 1: it ran, but its policy could not be made or saved */
+    char diverged[160]; /* "" or why its weights are unusable (qtab_check_weights): the run
+                         * diverged; the policy is saved all the same, drl-eval refuses it */
 } run_result_t;
 
 /* Progress over all runs: runs finished, episodes finished, and the mean joint return and

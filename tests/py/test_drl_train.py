@@ -195,3 +195,35 @@ def test_dense_default_record_has_no_feature_params(drl_train, tmp_path):
     got = drl_logs.load([tmp_path / "o" / "train.lcmlog"])[("mcar3d", "drl")].params()
     assert "features" not in got and "support" not in got
     assert (tmp_path / "o" / "policies" / "drl-run00.qtab").read_bytes()[8] == 1
+
+
+def test_diverged_runs_are_marked_in_the_manifest(drl_train, tmp_path):
+    """A run whose weights blow up (alpha 1 with lambda 1 on the dense mountain car) is saved,
+    marked diverged in its manifest record with the first bad weight named, counted in the
+    summary and named on stderr; the mark agrees with drl-eval, which refuses exactly those
+    policies; a sane training marks none."""
+    import json
+    out = tmp_path / "bad"
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 2, "--episodes", 3,
+             "--alpha", 1, "--lambda", 1, "--quiet", "--out", out])
+    assert r.returncode == 0, r.stderr
+    assert "2 of 2 run(s) diverged (run 0, 1)" in r.stderr
+    m = json.loads((out / "manifest.json").read_text())
+    assert m["summary"]["diverged_runs"] == 2
+    for rec in m["run_results"]:
+        assert rec["diverged"] is True and "weight" in rec["diverged_why"]
+        pol = out / rec["policy"]
+        assert pol.exists()
+        ev = run([program("drl-eval"), "--problem", "mcar3d", "--episodes", 1, pol])
+        assert ev.returncode != 0 and "weight" in ev.stderr
+    good = tmp_path / "good"
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 2, "--episodes", 3,
+             "--quiet", "--out", good])
+    assert r.returncode == 0 and "run(s) diverged" not in r.stderr, r.stderr
+    m = json.loads((good / "manifest.json").read_text())
+    assert m["summary"]["diverged_runs"] == 0
+    assert [rec["diverged"] for rec in m["run_results"]] == [False, False]
+    assert "diverged_why" not in m["run_results"][0]
+    ev = run([program("drl-eval"), "--problem", "mcar3d", "--episodes", 1,
+              good / m["run_results"][0]["policy"]])
+    assert ev.returncode == 0, ev.stderr
