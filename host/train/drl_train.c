@@ -53,8 +53,12 @@ static void usage(FILE *f)
             "  --resume DIR           finish the experiment in folder DIR that was killed or\n"
             "                         interrupted: its finished runs are kept, the others\n"
             "                         trained, with the options its manifest recorded (only\n"
-            "                         --jobs and --quiet may be given with it); the records and\n"
-            "                         policies are those of an uninterrupted training\n"
+            "                         --jobs, --quiet and --stop-after may be given with it); the\n"
+            "                         records and policies are those of an uninterrupted training\n"
+            "  --stop-after N         train only until N runs of the experiment are finished,\n"
+            "                         then stop with status \"stopped\" (with --out; --resume\n"
+            "                         trains the rest): a search looks at the first runs before\n"
+            "                         it pays for the others\n"
             "  --log FILE             LCM log to write (replaced; a missing directory is created);\n"
             "                         without --out the manifest goes beside it as FILE's name\n"
             "                         with .manifest.json\n"
@@ -115,6 +119,7 @@ typedef struct {
     const char *out;
     int quiet;
     int overwrite;
+    int stop_after; /* 0: all runs */
 } cli_t;
 
 /* Applies one generic option; returns 0, -1 on a bad value (message printed), or 1 if the
@@ -127,6 +132,11 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
         cli->policy_dir = v;
     } else if (!strcmp(name, "out")) {
         cli->out = v;
+    } else if (!strcmp(name, "stop-after")) {
+        long l;
+        if (parse_long(v, 1, 1000000, &l))
+            return -1;
+        cli->stop_after = (int)l;
     } else if (!strcmp(name, "giveup")) {
         long l;
         if (!strcmp(v, "off")) cfg->exp.giveup_total_steps = 0;
@@ -146,7 +156,7 @@ static const char *const generic_value_opts[] = {
     "problem", "scheme", "preset", "log", "policy-dir", "out", "runs", "episodes", "seed", "jobs",
     "alpha", "lambda", "gamma", "epsilon", "epsilon-decay", "tau0", "dec", "explore", "trace",
     "double-trace", "trace-features", "rbf-value", "terminal-bootstrap", "max-steps", "giveup",
-    "resume", NULL};
+    "resume", "stop-after", NULL};
 enum { OPT_HELP = 'h', OPT_QUIET = 1000, OPT_DRY_RUN, OPT_OVERWRITE, OPT_VALUE_BASE = 1100 };
 #define MAX_LONGOPTS 96
 
@@ -296,7 +306,7 @@ static int stop_after_write_error(cli_progress_t *pr, train_log_t *log, manifest
 
 /* drl-train --resume DIR [--jobs N] [--quiet]: the experiment's recorded command, run again
  * on the folder with its finished runs kept. */
-static int resume_main(const char *dir, const char *jobs, int quiet)
+static int resume_main(const char *dir, const char *jobs, int quiet, const char *stop_after)
 {
     char err[4400];
     if (!io_is_dir(dir)) {
@@ -329,7 +339,8 @@ static int resume_main(const char *dir, const char *jobs, int quiet)
         free(rec);
         return 2;
     }
-    if (strcmp(status, "running") && strcmp(status, "interrupted") && strcmp(status, "failed")) {
+    if (strcmp(status, "running") && strcmp(status, "interrupted") && strcmp(status, "failed") &&
+        strcmp(status, "stopped")) {
         fprintf(stderr, "drl-train: --resume %s: %s: unknown status '%s'\n", dir,
                 manifest_path, status);
         free(rec);
@@ -338,16 +349,26 @@ static int resume_main(const char *dir, const char *jobs, int quiet)
     /* The recorded options (less --overwrite, which a resume must not act on), then the
      * resume's own --jobs and --quiet, which change nothing that is learned. */
     static char **argv2; /* static: reachable at any exit */
-    argv2 = calloc((size_t)n + 5, sizeof *argv2);
+    argv2 = calloc((size_t)n + 7, sizeof *argv2);
     if (!argv2) {
         fprintf(stderr, "drl-train: out of memory\n");
         return 1;
     }
+    /* ... and less the first training's --stop-after: how far to go now is the resume's. */
     int m = 0;
-    for (int i = 0; i < n; i++)
-        if (strcmp(rec[i], "--overwrite"))
+    for (int i = 0; i < n; i++) {
+        if (!strcmp(rec[i], "--stop-after") && i + 1 < n) {
+            i++;
+            continue;
+        }
+        if (strcmp(rec[i], "--overwrite") && strncmp(rec[i], "--stop-after=", 13))
             argv2[m++] = rec[i];
-    static char jobs_opt[] = "--jobs", quiet_opt[] = "--quiet";
+    }
+    static char jobs_opt[] = "--jobs", quiet_opt[] = "--quiet", stop_opt[] = "--stop-after";
+    if (stop_after) {
+        argv2[m++] = stop_opt;
+        argv2[m++] = (char *)stop_after;
+    }
     if (jobs) {
         argv2[m++] = jobs_opt;
         argv2[m++] = (char *)jobs;
@@ -431,18 +452,22 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
     if (resume_arg) {
         /* Everything that is learned comes from the manifest: only what does not change the
          * results goes with --resume. */
-        const char *jobs = NULL, *other = problem_name ? "--problem" : scheme ? "--scheme"
-                                          : preset_given ? "--preset" : dry_run ? "--dry-run"
-                                          : cli.overwrite ? "--overwrite" : NULL;
+        const char *jobs = NULL, *stop = NULL;
+        const char *other = problem_name ? "--problem" : scheme ? "--scheme"
+                            : preset_given ? "--preset" : dry_run ? "--dry-run"
+                            : cli.overwrite ? "--overwrite" : NULL;
         for (int i = 0; i < nset && !other; i++) {
             if (!strcmp(set_name[i], "jobs"))
                 jobs = set_value[i];
+            else if (!strcmp(set_name[i], "stop-after"))
+                stop = set_value[i];
             else
                 other = set_name[i];
         }
         if (other) {
             fprintf(stderr, "drl-train: --resume takes the experiment's options from its "
-                    "manifest; %s%s does not go with it (only --jobs and --quiet do)\n",
+                    "manifest; %s%s does not go with it (only --jobs, --quiet and --stop-after "
+                    "do)\n",
                     other[0] == '-' ? "" : "--", other);
             return 2;
         }
@@ -452,9 +477,15 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
             if (parse_long(jobs, 1, 4096, &j))
                 return 2;
         }
+        if (stop) {
+            long j;
+            snprintf(g_optname, sizeof g_optname, "--stop-after");
+            if (parse_long(stop, 1, 1000000, &j))
+                return 2;
+        }
         free(set_name);
         free(set_value);
-        return resume_main(resume_arg, jobs, cli.quiet);
+        return resume_main(resume_arg, jobs, cli.quiet, stop);
     }
     if (!problem_name || !scheme) {
         fprintf(stderr, "drl-train: --problem and --scheme are required (see --help)\n");
@@ -567,6 +598,11 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
         printf("  experiment %s (configuration %s)\n", id, hash);
         return 0;
     }
+    if (cli.stop_after && !cli.out) {
+        fprintf(stderr, "drl-train: --stop-after needs --out (the experiment it stops is "
+                "finished later by --resume DIR)\n");
+        return 2;
+    }
     if (cli.out && !resume_dir) {
         char perr[4200];
         if (manifest_prepare_dir(cli.out, cli.overwrite, perr, sizeof perr) != 0) {
@@ -641,6 +677,9 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
     free(set_name);
     free(set_value);
     catch_stop_signals();
+    /* --stop-after: the runs below it only (those kept by a resume count). */
+    const int until = cli.stop_after && cli.stop_after < cfg.runs ? cli.stop_after : cfg.runs;
+    run_pool_limit(pool, until);
     pst = run_pool_run(pool, kept);
     if (pst != RL_OK) {
         fprintf(stderr, "drl-train: cannot start %d runs x %d episodes: no worker thread\n",
@@ -656,8 +695,9 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
     /* Write runs in run order as they finish, so the log holds the same events in the same
      * order for any --jobs (only the measured wall times and the wall-clock stamps differ). */
     int failed = 0;
-    long total_episodes = (long)cfg.runs * E;
-    for (int written = kept; written < cfg.runs;) {
+    long total_episodes = (long)until * E;
+    int written = kept;
+    while (written < until) {
         if (g_stop) {
             /* The runs written so far stay (log and manifest agree on them); the ones in
              * progress are lost and a --resume trains them again. */
@@ -712,6 +752,22 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
     if (train_log_close(log) != 0) {
         fprintf(stderr, "drl-train: writing %s failed: %s\n", cli.log, strerror(errno));
         return 1;
+    }
+    if (until < cfg.runs) {
+        /* --stop-after: the runs written stay, as after an interruption, and the manifest
+         * says so; no summary yet (it is over all runs). */
+        const int mst = manifest_set_status(man, "stopped");
+        manifest_free(man);
+        run_pool_free(pool);
+        if (mst != 0) {
+            fprintf(stderr, "drl-train: cannot write manifest %s: %s\n", manifest_path,
+                    strerror(errno));
+            return 1;
+        }
+        fprintf(stderr, "drl-train: stopped after %d of %d runs (--stop-after %d); "
+                "drl-train --resume %s trains the rest\n", written, cfg.runs, cli.stop_after,
+                cli.out);
+        return failed ? 1 : 0;
     }
 
     /* Summary: the paper's index and the joint-goal return, averaged over runs. */

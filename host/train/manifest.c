@@ -51,7 +51,7 @@ void manifest_note_option(manifest_opts_t *o, const char *name, const char *valu
 /* Options that do not change what is learned, and options whose resolved value is written
  * from train_config_t below (so --alpha 0.20, --alpha 0.2 and the default 0.2 agree). */
 static const char *const not_hashed[] = {
-    "log", "policy-dir", "out", "overwrite", "runs", "seed", "jobs", "quiet", "help",
+    "log", "policy-dir", "out", "overwrite", "runs", "seed", "jobs", "quiet", "help", "stop-after",
     "problem", "scheme", "preset", "episodes", "alpha", "lambda", "gamma", "epsilon",
     "epsilon-decay", "tau0", "dec", "explore", "trace", "double-trace", "trace-features",
     "rbf-value", "terminal-bootstrap", "max-steps", "giveup", "features", "support", "tilings",

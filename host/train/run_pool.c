@@ -23,6 +23,7 @@ struct run_pool {
     pthread_t *threads;
     int jobs, joined;
     atomic_int next_run;
+    int limit; /* runs below it are trained (cfg->runs unless run_pool_limit) */
     atomic_long episodes_done;
     pthread_mutex_t mu; /* done[] */
     pthread_cond_t cv;
@@ -123,7 +124,7 @@ static void *worker(void *arg)
     sarsa_fast_float_mode();
     for (;;) {
         int run = atomic_fetch_add(&p->next_run, 1);
-        if (run >= p->cfg->runs)
+        if (run >= p->limit)
             break;
         int st = run_one(p, run, &p->res[run]);
         pthread_mutex_lock(&p->mu);
@@ -163,6 +164,7 @@ int run_pool_create(run_pool_t **out, const problem_t *prob, const train_config_
         return RL_ERR_NOMEM;
     }
     atomic_init(&p->next_run, 0);
+    p->limit = cfg->runs;
     atomic_init(&p->episodes_done, 0);
     pthread_mutex_init(&p->mu, NULL);
     pthread_cond_init(&p->cv, NULL);
@@ -173,13 +175,18 @@ int run_pool_create(run_pool_t **out, const problem_t *prob, const train_config_
 
 run_result_t *run_pool_slot(run_pool_t *p, int run) { return &p->res[run]; }
 
+void run_pool_limit(run_pool_t *p, int n)
+{
+    p->limit = n < 0 ? 0 : n > p->cfg->runs ? p->cfg->runs : n;
+}
+
 int run_pool_run(run_pool_t *p, int first_run)
 {
     for (int r = 0; r < first_run && r < p->cfg->runs; r++)
         p->done[r] = 1;
     atomic_store(&p->next_run, first_run);
     atomic_store(&p->episodes_done, (long)first_run * p->cfg->exp.episodes);
-    const int left = p->cfg->runs - first_run;
+    const int left = p->limit - first_run;
     if (p->jobs > left)
         p->jobs = left;
     if (p->jobs <= 0) {

@@ -49,6 +49,8 @@ int run_pool_start(run_pool_t **out, const problem_t *prob, const train_config_t
 int run_pool_create(run_pool_t **out, const problem_t *prob, const train_config_t *cfg,
                     const char *policy_dir, int jobs);
 run_result_t *run_pool_slot(run_pool_t *pool, int run);
+/* Before run_pool_run: train only the runs below n (drl-train --stop-after). */
+void run_pool_limit(run_pool_t *pool, int n);
 int run_pool_run(run_pool_t *pool, int first_run);
 
 /* Waits up to timeout_ms for run `run` to finish: its result, or NULL if it has not yet. */

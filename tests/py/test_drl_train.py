@@ -227,3 +227,43 @@ def test_diverged_runs_are_marked_in_the_manifest(drl_train, tmp_path):
     ev = run([program("drl-eval"), "--problem", "mcar3d", "--episodes", 1,
               good / m["run_results"][0]["policy"]])
     assert ev.returncode == 0, ev.stderr
+
+
+def test_stop_after_then_resume_is_the_uninterrupted_training(drl_train, tmp_path):
+    """--stop-after N trains the first N runs and leaves a "stopped" experiment; --resume (with
+    a later --stop-after, then without) finishes it into the same records, policies and
+    configuration hash as one uninterrupted training."""
+    import json
+    base = ["--problem", "mcar3d", "--scheme", "drl", "--runs", 4, "--episodes", 5, "--quiet"]
+    part = tmp_path / "part"
+    r = run([drl_train, *base, "--stop-after", 2, "--out", part])
+    assert r.returncode == 0, r.stderr
+    assert f"stopped after 2 of 4 runs (--stop-after 2); drl-train --resume {part}" in r.stderr
+    m = json.loads((part / "manifest.json").read_text())
+    assert (m["status"], m["runs_done"]) == ("stopped", 2)
+    assert sorted(p.name for p in (part / "policies").glob("*.qtab")) == [
+        "drl-run00.qtab", "drl-run01.qtab"]
+    r = run([drl_train, "--resume", part, "--stop-after", 3, "--quiet"])
+    assert r.returncode == 0, r.stderr
+    assert json.loads((part / "manifest.json").read_text())["runs_done"] == 3
+    r = run([drl_train, "--resume", part, "--quiet"])
+    assert r.returncode == 0, r.stderr
+    whole = tmp_path / "whole"
+    r = run([drl_train, *base, "--out", whole])
+    assert r.returncode == 0, r.stderr
+    mp, mw = (json.loads((d / "manifest.json").read_text()) for d in (part, whole))
+    assert mp["status"] == mw["status"] == "complete"
+    assert mp["config_hash"] == mw["config_hash"]
+    assert records(part / "train.lcmlog") == records(whole / "train.lcmlog")
+    for k in range(4):
+        name = f"drl-run{k:02d}.qtab"
+        assert (part / "policies" / name).read_bytes() == (whole / "policies" / name).read_bytes()
+
+
+def test_stop_after_needs_an_experiment_folder(drl_train, tmp_path):
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 2, "--episodes", 2,
+             "--stop-after", 1, "--log", tmp_path / "x.lcmlog"])
+    assert r.returncode == 2 and "--stop-after needs --out" in r.stderr
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--stop-after", 0,
+             "--out", tmp_path / "o"])
+    assert r.returncode == 2 and "--stop-after" in r.stderr
