@@ -30,7 +30,9 @@ TUNING_PEAKS (2, the authors' probes at +-1 and +-2 steps; 4 reaches further: gi
 OUT), TUNING_PAIRS (0, the authors' search; N: when a pass finds nothing, also every move of
 two parameters at once by +-1 .. +-N steps; not the authors'), TUNING_SEEDS (1; e.g. "1 2":
 each point pooled over those seeds' runs, less noise for twice the cost), TUNING_SCHEMES
-(drl crl5 crl9), TUNING_FINAL_RUNS (25), DRL_BUILD, DRL_PYTHON.
+(drl crl5 crl9), TUNING_FINAL_RUNS (25), TUNING_PRUNE ("": none; "K P": the studies score
+each trial's first K runs and train the other runs only for the best P percent of trials (e.g. "5 50": about
+half the studies' cost; a new OUT, since the spec changes), DRL_BUILD, DRL_PYTHON.
 The final experiments use the seed after the climb's last one: runs the climb never saw.
 
   -h, --help   this text
@@ -57,6 +59,13 @@ trials=${TUNING_TRIALS:-200}
 parallel=${TUNING_PARALLEL:-2}
 sampler=${TUNING_SAMPLER:-tpe}
 vseeds=${TUNING_VALIDATION_SEEDS-2001 2002 2003 2004}
+prune=${TUNING_PRUNE:-}
+case $prune in
+  '') ;;
+  *[!0-9\ .]*|*' '*' '*) echo "$0: TUNING_PRUNE: '$prune' is not \"RUNS PERCENT\" (e.g. \"5 25\")" >&2; exit 2 ;;
+  *' '*) ;;
+  *) echo "$0: TUNING_PRUNE: '$prune' is not \"RUNS PERCENT\" (e.g. \"5 25\")" >&2; exit 2 ;;
+esac
 for s in $vseeds; do
   case $s in *[!0-9]*) echo "$0: TUNING_VALIDATION_SEEDS: '$s' is not a non-negative integer" >&2; exit 2 ;; esac
 done
@@ -128,6 +137,8 @@ sampler = "$sampler"
 sampler_seed = 0
 SPEC
   [ -n "$vseeds" ] && echo "validation_seeds = [$(echo $vseeds | sed 's/ /, /g')]" >> "$out/opt-$scheme.toml"
+  [ -n "$prune" ] && printf 'pruner = "percentile"\nprune_runs = %s\nprune_keep = %s\n' \
+    "${prune%% *}" "${prune#* }" >> "$out/opt-$scheme.toml"
   params_toml optimize >> "$out/opt-$scheme.toml"
   "$DRL_PYTHON" -m decrl.tools.sweep optimize "$out/opt-$scheme.toml" --out "$out/opt-$scheme" "$@"
 done ;;

@@ -25,6 +25,15 @@ The spec has one [optimize] table and [[param]] entries:
                             few best on seeds the report does not use keeps the final numbers
                             honest, while a point that scored well by luck, or diverges now and
                             then, can still lose the pick.
+    pruner = "percentile"   (optional; "none" by default) prune_runs = 5  prune_keep = 50
+                            prune_startup = 10: each trial first trains the first prune_runs
+                            runs of every seed (drl-train --stop-after); their mean final
+                            performance is its intermediate value, and a trial outside the best
+                            prune_keep percent of the finished trials there (Optuna's
+                            PercentilePruner, once prune_startup trials finished) is PRUNED;
+                            the others train their remaining runs (drl-train --resume), so a
+                            kept trial's experiment and score are those of an unpruned study.
+                            Objectives final_index and final_joint only.
     options = { features = "tiles" }  (optional: drl-train options every trial and every
                             re-evaluation runs with, checked together with each parameter)
 
@@ -75,7 +84,8 @@ def load_spec(path):
     sw._unknown(t, {"problem", "scheme", "runs", "episodes", "seed", "seeds", "preset",
                     "objective", "trials", "parallel", "sampler", "sampler_seed", "final_top",
                     "final_seeds", "final_runs", "validation_seeds", "options", "eval_episodes",
-                    "select_episodes"}, "optimize")
+                    "select_episodes", "pruner", "prune_runs", "prune_keep", "prune_startup"},
+               "optimize")
     out = sw._common(t, "optimize", "scheme")
     out["scheme"] = sw._want(t, "scheme", "str", "optimize")
     out["objective"] = sw._want(t, "objective", "str", "optimize", False, "final_index")
@@ -109,6 +119,7 @@ def load_spec(path):
     if out["sampler"] not in SAMPLERS:
         raise sw.SpecError(f"optimize.sampler: '{out['sampler']}' is not one of "
                            f"{', '.join(SAMPLERS)}")
+    check_pruner(t, out)
     sw.check_scheme(out, out["scheme"], "optimize.scheme")
     sw.check_options(out, out["scheme"], "optimize")
     params = spec.get("param")
@@ -172,6 +183,51 @@ def load_spec(path):
     return out
 
 
+PRUNERS = ("none", "percentile")
+PRUNED_BY = {"final_index": "final_index", "final_joint": "final_joint"}
+
+
+def check_pruner(t, out):
+    """pruner = "percentile": each trial's first prune_runs runs of every seed are trained
+    first; their mean is the trial's intermediate value, and a trial below the best prune_keep
+    percent of the trials before it at that point (after prune_startup trials) is pruned there;
+    the others train their remaining runs (drl-train --stop-after, then --resume). Only the
+    final performance objectives have a per-run value to judge by. The keys go into the spec
+    only when a pruner is given (a study without one keeps its spec.json)."""
+    pr = sw._want(t, "pruner", "str", "optimize", False, "none")
+    if pr not in PRUNERS:
+        raise sw.SpecError(f"optimize.pruner: '{pr}' is not one of {', '.join(PRUNERS)}")
+    keys = ("prune_runs", "prune_keep", "prune_startup")
+    if pr == "none":
+        given = [k for k in keys if k in t]
+        if given:
+            raise sw.SpecError(f"optimize.{given[0]}: only with pruner = \"percentile\"")
+        return
+    if out["objective"] not in PRUNED_BY:
+        raise sw.SpecError(f"optimize.pruner: the objective {out['objective']} has no per-run "
+                           "value to prune on (use final_index or final_joint)")
+    out["pruner"] = pr
+    out["prune_runs"] = sw._want(t, "prune_runs", "int", "optimize", False, 5)
+    if not 1 <= out["prune_runs"] < out["runs"]:
+        raise sw.SpecError(f"optimize.prune_runs: wants an integer in [1, runs) = [1, "
+                           f"{out['runs']}), got {out['prune_runs']}")
+    keep = sw._want(t, "prune_keep", "num", "optimize", False, 50)
+    if not 0 < keep < 100:
+        raise sw.SpecError(f"optimize.prune_keep: wants a percentage in (0, 100), got {keep}")
+    out["prune_keep"] = keep
+    out["prune_startup"] = sw._want(t, "prune_startup", "int", "optimize", False, 10)
+    if out["prune_startup"] < 0:
+        raise sw.SpecError("optimize.prune_startup: wants an integer >= 0")
+
+
+def pruner_of(spec):
+    optuna = _optuna()
+    if spec.get("pruner", "none") == "none":
+        return optuna.pruners.NopPruner()
+    return optuna.pruners.PercentilePruner(spec["prune_keep"],
+                                           n_startup_trials=spec["prune_startup"])
+
+
 def _optuna():
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -207,7 +263,8 @@ def open_study(spec, out):
     from optuna.storages.journal import JournalFileBackend
     storage = JournalStorage(JournalFileBackend(str(Path(out) / "study.journal")))
     study = optuna.create_study(study_name=STUDY, storage=storage, sampler=sampler_of(spec),
-                                direction="maximize", load_if_exists=True)
+                                pruner=pruner_of(spec), direction="maximize",
+                                load_if_exists=True)
     return study
 
 
@@ -221,10 +278,46 @@ def trial_tasks(out, spec, number, params):
     return tasks
 
 
+def prune_first(study, spec, out, args, trials, round_name):
+    """The pruner's first round: every trial's first prune_runs runs (of each seed), their
+    mean reported as the trial's intermediate value at step prune_runs, in trial order; the
+    pruned ones told PRUNED, a failed one FAIL. Returns the trials to finish."""
+    optuna = _optuna()
+    k = spec["prune_runs"]
+    key = PRUNED_BY[spec["objective"]]
+    tasks = {tr.number: trial_tasks(out, spec, tr.number, tr.params) for tr in trials}
+    for ts in tasks.values():
+        for t in ts:
+            t.stop_after = k
+    failed = set(sw.evaluate([t for ts in tasks.values() for t in ts], out, args,
+                             round_name + "-first"))
+    keep = []
+    for tr in sorted(trials, key=lambda t: t.number):
+        ts = tasks[tr.number]
+        if any(t.name in failed or not t.finished() for t in ts):
+            study.tell(tr.number, state=optuna.trial.TrialState.FAIL)
+            continue
+        vals = [r[key] for t in ts for r in t.first_runs(k)]
+        value = sum(vals) / len(vals)
+        live = tr if hasattr(tr, "report") else optuna.trial.Trial(study, tr._trial_id)
+        reported = next(f.intermediate_values for f in study.get_trials(deepcopy=False)
+                        if f.number == tr.number)
+        if k not in reported:  # (a resumed driver may have reported it before it was killed)
+            live.report(value, k)
+        if live.should_prune():
+            study.tell(tr.number, state=optuna.trial.TrialState.PRUNED)
+        else:
+            keep.append(tr)
+    return keep
+
+
 def run_batch(study, spec, out, args, trials, round_name):
     """Evaluates the trials (asked, not told) as one round and tells their scores in trial
-    order; a failed evaluation makes its trial FAIL."""
+    order; a failed evaluation makes its trial FAIL. With a pruner, the first runs of every
+    trial come first (prune_first) and only the trials it keeps train the rest."""
     optuna = _optuna()
+    if spec.get("pruner", "none") != "none":
+        trials = prune_first(study, spec, out, args, trials, round_name)
     tasks = {tr.number: trial_tasks(out, spec, tr.number, tr.params) for tr in trials}
     failed = set(sw.evaluate([t for ts in tasks.values() for t in ts], out, args, round_name))
     for tr in sorted(trials, key=lambda t: t.number):
@@ -335,11 +428,13 @@ def write_summary(study, spec, out, rows, t0, finals=None):
     """best.json: the study so far (trials, failures, cost), its best trial, and the
     re-evaluation of its best points once there is one."""
     best = _best(study)
-    done = [r for r in rows if r["state"] == "COMPLETE"]
+    done = [r for r in rows if r["state"] == "COMPLETE"
+            or (r["state"] == "PRUNED" and r.get("env_steps") not in (None, ""))]
     summary = dict(scheme=spec["scheme"], objective=spec["objective"], sampler=spec["sampler"],
                    sampler_seed=spec["sampler_seed"], trials=len(rows),
                    trials_wanted=spec["trials"],
-                   failed=sum(r["state"] not in ("COMPLETE", "RUNNING") for r in rows),
+                   failed=sum(r["state"] not in ("COMPLETE", "RUNNING", "PRUNED") for r in rows),
+                   pruned=sum(r["state"] == "PRUNED" for r in rows),
                    evaluations=sum(len(spec["seeds"]) for _ in done),
                    env_steps=sum(int(r["env_steps"]) for r in done),
                    training_wall_s_sum_of_runs=round(sum(float(r["wall_s"]) for r in done), 1),
@@ -377,6 +472,12 @@ def write_results(study, spec, out, cache=None):
             ts = trial_tasks(out, spec, tr.number, tr.params)
             row.update(sw.point_result([t.folder for t in ts], spec["episodes"]),
                        score=tr.value)
+        elif tr.state.name == "PRUNED" and tr.intermediate_values:
+            step, value = max(tr.intermediate_values.items())
+            ts = trial_tasks(out, spec, tr.number, tr.params)
+            steps, wall = first_runs_cost([t.folder for t in ts])
+            row.update(pruned_after_runs=step, first_runs_score=value, env_steps=steps,
+                       wall_s=wall)
         if tr.state.name in ("COMPLETE", "FAIL", "PRUNED"):
             cache[tr.number] = row
         rows.append(row)
@@ -451,10 +552,29 @@ def plot_importance(out, spec, study):
 
 
 def cpu_s(folder):
+    """The experiment's CPU seconds of training; for one stopped after its first runs (a
+    pruned trial), the sum of its runs' times (each run is one thread)."""
     try:
-        return float(json.loads((Path(folder) / "manifest.json").read_text())["summary"]["cpu_s"])
-    except (OSError, ValueError, KeyError, TypeError):
+        man = json.loads((Path(folder) / "manifest.json").read_text())
+    except (OSError, ValueError):
         return 0.0
+    try:
+        return float(man["summary"]["cpu_s"])
+    except (KeyError, TypeError, ValueError):
+        return float(sum(r.get("wall_s", 0.0) for r in man.get("run_results", [])))
+
+
+def first_runs_cost(folders):
+    """env_steps and summed run wall times of experiments stopped after their first runs."""
+    steps = wall = 0.0
+    for f in folders:
+        try:
+            recs = json.loads((Path(f) / "manifest.json").read_text()).get("run_results", [])
+        except (OSError, ValueError):
+            continue
+        steps += sum(r.get("env_steps", 0) for r in recs)
+        wall += sum(r.get("wall_s", 0.0) for r in recs)
+    return int(steps), round(wall, 3)
 
 
 def final_evaluation(study, spec, out, args):

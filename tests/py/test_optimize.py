@@ -315,6 +315,86 @@ def test_killed_study_resumes_without_redoing_finished_trials(tmp_path):
                                for p in ("sbatch", "slurmctld", "slurmd", "munged")),
                     reason="Slurm tests run with make test-slurm (DRL_TEST_SLURM=1, Slurm "
                     "installed)")
+def prune_spec(tmp_path, keep=50, name="p.toml"):
+    text = SPEC.format(trials=8, parallel=2, sampler="tpe").replace(
+        "runs = 1\n", "runs = 4\n").replace("final_top = 2", "final_top = 0")
+    text = text.replace("[[param]]", "pruner = \"percentile\"\nprune_runs = 2\n"
+                        f"prune_keep = {keep}\nprune_startup = 2\n\n[[param]]", 1)
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def test_pruner_scores_the_first_runs_and_trains_the_rest_only_where_kept(tmp_path):
+    """pruner = "percentile": every trial's first prune_runs runs are trained first and their
+    mean (from the experiment's own run records) is its intermediate value; a pruned trial's
+    experiment stays stopped after those runs, a kept one is finished by --resume into the
+    experiment an unpruned study trains for that point (same score); the cost counts both."""
+    out = tmp_path / "p"
+    r = optimize(prune_spec(tmp_path), "--out", out, "--jobs", "2")
+    assert r.returncode == 0, r.stderr
+    rs = list(csv.DictReader(open(out / "results.csv")))
+    states = [x["state"] for x in rs]
+    assert len(rs) == 8 and "PRUNED" in states and "COMPLETE" in states
+    assert states[:2] == ["COMPLETE", "COMPLETE"]  # prune_startup: none of the first two
+    steps = 0
+    for x in rs:
+        m = json.loads((out / f"trials/trial_{int(x['trial']):04d}/seed1/manifest.json")
+                       .read_text())
+        recs = sorted(m["run_results"], key=lambda e: e["run"])
+        steps += sum(e["env_steps"] for e in recs)
+        first = (recs[0]["final_index"] + recs[1]["final_index"]) / 2
+        if x["state"] == "PRUNED":
+            assert (m["status"], len(recs)) == ("stopped", 2)
+            assert x["pruned_after_runs"] == "2"
+            assert float(x["first_runs_score"]) == pytest.approx(first, abs=1e-9)
+        else:
+            assert (m["status"], len(recs)) == ("complete", 4)
+            assert float(x["score"]) == pytest.approx(
+                sum(e["final_index"] for e in recs) / 4, abs=1e-4)
+    best = json.loads((out / "best.json").read_text())
+    assert best["pruned"] == states.count("PRUNED") and best["failed"] == 0
+    assert best["env_steps"] == steps
+    # a kept trial is the experiment an unpruned study trains: train its point alone
+    kept = next(x for x in rs[2:] if x["state"] == "COMPLETE") if "COMPLETE" in states[2:] \
+        else rs[0]
+    plain = tmp_path / "plain"
+    cmd = json.loads((out / f"trials/trial_{int(kept['trial']):04d}/seed1/manifest.json")
+                     .read_text())["command"]
+    args = [a for a in cmd[1:]]
+    i = args.index("--out")
+    args[i + 1] = str(plain)
+    args = [a for j, a in enumerate(args) if a != "--stop-after" and
+            (j == 0 or args[j - 1] != "--stop-after")]
+    r = subprocess.run([str(BUILD / "bin" / "drl-train"), *args], capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+    mp = json.loads((plain / "manifest.json").read_text())
+    assert float(kept["score"]) == pytest.approx(mp["summary"]["final_index"], abs=1e-4)
+    # rerun in place: nothing retrained, the same rows
+    r = optimize(prune_spec(tmp_path), "--out", out)
+    assert r.returncode == 0 and "resuming" in r.stderr
+    assert list(csv.DictReader(open(out / "results.csv"))) == rs
+
+
+@pytest.mark.parametrize("extra, message", [
+    ("pruner='median'\n", "optimize.pruner: 'median' is not one of none, percentile"),
+    ("prune_runs=1\n", 'optimize.prune_runs: only with pruner = "percentile"'),
+    ("pruner='percentile'\nprune_runs=1\n", "optimize.prune_runs: wants an integer in [1, runs)"),
+    ("pruner='percentile'\nprune_runs=2\nprune_keep=100\n",
+     "optimize.prune_keep: wants a percentage"),
+    ("pruner='percentile'\nprune_runs=2\nobjective='ttt_index'\n",
+     "optimize.pruner: the objective ttt_index has no per-run value"),
+])
+def test_pruner_spec_errors(tmp_path, extra, message):
+    spec = tmp_path / "s.toml"
+    runs = "runs=4\n" if "prune_runs=2" in extra else "runs=1\n"
+    spec.write_text(HEAD.replace("runs=1\n", runs) + extra + PARAM)
+    r = optimize(spec, "--out", tmp_path / "o")
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert message in r.stderr
+
+
 def test_slurm_backend_gives_the_same_trials(tmp_path):
     if subprocess.run(["unshare", "--net", "true"], capture_output=True).returncode != 0:
         pytest.skip("no private network namespace here (needs root or user namespaces)")

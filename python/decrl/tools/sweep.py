@@ -319,6 +319,7 @@ class Task:
         self.name = f"{scheme}/{point_name(point)}/seed{seed}"
         self.eval, self.runs, self.problem, self.preset = (spec.get("eval"), spec["runs"],
                                                            spec["problem"], spec["preset"])
+        self.stop_after = None  # a number of runs: only the experiment's first runs (pruning)
 
     def eval_command(self):
         """drl-eval of the experiment's runs: the best by select_episodes each, scored over
@@ -332,6 +333,12 @@ class Task:
     def command(self, jobs=1):
         train = [str(bin_dir() / "drl-train"), *self.args, "--jobs", str(jobs), "--out",
                  str(self.folder), "--overwrite"]
+        stopped = self.state()[0] == "stopped"
+        if stopped:  # its first runs are there: go on from them
+            train = [str(bin_dir() / "drl-train"), "--resume", str(self.folder), "--jobs",
+                     str(jobs), "--quiet"]
+        if self.stop_after:
+            return train + ["--stop-after", str(self.stop_after)]
         if not self.eval:
             return train
         # the training (unless it finished before), then its best policy's greedy score
@@ -349,26 +356,41 @@ class Task:
                 and (self.runs == 1 or js.get("select_episodes") == ev["select_episodes"]))
 
     def finished(self):
+        if self.stop_after:
+            status, done = self.state()
+            return status in ("stopped", "complete") and done >= self.stop_after
         return self.trained() and (not self.eval or self.evaluated())
 
     def trained(self):
+        return self.state()[0] == "complete"
+
+    def state(self):
+        """(status, runs finished) of the experiment in the folder if it is this task's
+        (the same arguments, --jobs, --out and --stop-after aside: results do not depend on
+        them), else (None, 0)."""
         m = self.folder / "manifest.json"
         try:
             man = json.loads(m.read_text())
         except (OSError, ValueError):
-            return False
+            return None, 0
         cmd = man.get("command", [])[1:]
-        # the same arguments, --jobs and --out aside (results do not depend on either)
         strip = []
         i = 0
         while i < len(cmd):
-            if cmd[i] in ("--jobs", "--out"):
+            if cmd[i] in ("--jobs", "--out", "--stop-after"):
                 i += 2
                 continue
             if cmd[i] != "--overwrite":
                 strip.append(cmd[i])
             i += 1
-        return man.get("status") == "complete" and strip == self.args
+        if strip != self.args:
+            return None, 0
+        return man.get("status"), len(man.get("run_results", []))
+
+    def first_runs(self, k):
+        """The manifest's records of the experiment's first k runs (run order)."""
+        man = json.loads((self.folder / "manifest.json").read_text())
+        return sorted(man["run_results"], key=lambda e: e["run"])[:k]
 
     @property
     def failed_mark(self):
