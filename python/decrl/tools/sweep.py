@@ -305,6 +305,12 @@ def point_name(point):
     return "__".join(f"{k}_{fmt_value(v)}" for k, v in point.items()) or "default"
 
 
+# An experiment folder in one of these states keeps its finished runs for drl-train --resume
+# (stopped by --stop-after; interrupted; running: its drl-train was killed, or is still at it,
+# which --resume's lock on the folder refuses).
+RESUMABLE = ("stopped", "interrupted", "running")
+
+
 class Task:
     """One drl-train experiment: a scheme at a point with one seed."""
 
@@ -333,8 +339,8 @@ class Task:
     def command(self, jobs=1):
         train = [str(bin_dir() / "drl-train"), *self.args, "--jobs", str(jobs), "--out",
                  str(self.folder), "--overwrite"]
-        stopped = self.state()[0] == "stopped"
-        if stopped:  # its first runs are there: go on from them
+        status, done = self.state()
+        if status in RESUMABLE and done:  # some of its runs are there: go on from them
             train = [str(bin_dir() / "drl-train"), "--resume", str(self.folder), "--jobs",
                      str(jobs), "--quiet"]
         if self.stop_after:
@@ -358,7 +364,7 @@ class Task:
     def finished(self):
         if self.stop_after:
             status, done = self.state()
-            return status in ("stopped", "complete") and done >= self.stop_after
+            return (status == "complete" or status in RESUMABLE) and done >= self.stop_after
         return self.trained() and (not self.eval or self.evaluated())
 
     def trained(self):
@@ -472,6 +478,9 @@ def run_local(tasks, out, jobs, progress):
     logs.mkdir(parents=True, exist_ok=True)
     lock = threading.Lock()
     state = {"running": 0, "done": 0, "failed": 0, "stop": False}
+    # fewer evaluations than cores (a pruner's few survivors, a final round): each gets a
+    # share of the cores for its runs (results do not depend on --jobs)
+    per = max(1, jobs // max(1, len(tasks)))
     procs = set()
 
     def one(t):
@@ -481,7 +490,7 @@ def run_local(tasks, out, jobs, progress):
             state["running"] += 1
         t.folder.parent.mkdir(parents=True, exist_ok=True)
         with open(logs / (t.name.replace("/", "--") + ".out"), "w") as f:
-            proc = subprocess.Popen(t.command(1), stdout=f, stderr=subprocess.STDOUT)
+            proc = subprocess.Popen(t.command(per), stdout=f, stderr=subprocess.STDOUT)
             with lock:
                 procs.add(proc)
             code = proc.wait()
