@@ -303,11 +303,15 @@ int rbf_active_exact(const rbf_grid_t *grid, const double *x, int *idx, double *
     val[0] = 1.0;
     for (int d = 0; d < grid->ndims; d++) {
         assert((long)n * cnt[d] <= RBF_MAX_ACTIVE);
-        for (int i = n - 1; i >= 0; i--)
+        for (int i = n - 1; i >= 0; i--) {
+            /* read once: entry i is overwritten by its own j = 0 (in place, from the end) */
+            const int base = idx[i] * grid->ncores[d];
+            const double v = val[i];
             for (int j = cnt[d] - 1; j >= 0; j--) {
-                idx[i * cnt[d] + j] = idx[i] * grid->ncores[d] + kk[d][j];
-                val[i * cnt[d] + j] = val[i] * gg[d][j];
+                idx[i * cnt[d] + j] = base + kk[d][j];
+                val[i * cnt[d] + j] = v * gg[d][j];
             }
+        }
         n *= cnt[d];
     }
     *q_scale = grid->normalised ? 1.0 / total : 1.0;
