@@ -184,7 +184,7 @@ def load_spec(path):
 
 
 PRUNERS = ("none", "percentile")
-PRUNED_BY = {"final_index": "final_index", "final_joint": "final_joint"}
+PRUNABLE = ("final_index", "final_joint")  # objectives with a value per run (run records)
 
 
 def check_pruner(t, out):
@@ -203,7 +203,7 @@ def check_pruner(t, out):
         if given:
             raise sw.SpecError(f"optimize.{given[0]}: only with pruner = \"percentile\"")
         return
-    if out["objective"] not in PRUNED_BY:
+    if out["objective"] not in PRUNABLE:
         raise sw.SpecError(f"optimize.pruner: the objective {out['objective']} has no per-run "
                            "value to prune on (use final_index or final_joint)")
     out["pruner"] = pr
@@ -284,7 +284,7 @@ def prune_first(study, spec, out, args, trials, round_name):
     pruned ones told PRUNED, a failed one FAIL. Returns the trials to finish."""
     optuna = _optuna()
     k = spec["prune_runs"]
-    key = PRUNED_BY[spec["objective"]]
+    key = spec["objective"]
     tasks = {tr.number: trial_tasks(out, spec, tr.number, tr.params) for tr in trials}
     for ts in tasks.values():
         for t in ts:
@@ -561,7 +561,7 @@ def cpu_s(folder):
     try:
         return float(man["summary"]["cpu_s"])
     except (KeyError, TypeError, ValueError):
-        return float(sum(r.get("wall_s", 0.0) for r in man.get("run_results", [])))
+        return first_runs_cost([folder])[1]
 
 
 def first_runs_cost(folders):
