@@ -216,7 +216,10 @@ def optimize_section(out, args):
         top = ", ".join(f"{k} {v:.3g}" for k, v in params.items())
         rows.append(
             f"| {LABEL[scheme]} | {spec['sampler']} (seed {spec['sampler_seed']}), "
-            f"{trials_text(best)} ({best['failed']} failed) | {top} ({best['best_score']:.2f}) | "
+            f"{trials_text(best)} ({best['failed']} failed"
+            + (f", {best['pruned']} pruned after {spec['prune_runs']} runs"
+               if best.get("pruned") else "")
+            + f") | {top} ({best['best_score']:.2f}) | "
             f"{pt} | {pick['fresh_final_index']:.2f} +- {pick['fresh_final_index_se']:.2f} | "
             f"{t2['final_index']:.2f} +- {t2['final_index_se']:.2f} | {'yes' if ok else 'no'} | "
             f"{pick['fresh_ttt_index'] or 'not reached'} / {t2['ttt_index'] or 'not reached'} | "
