@@ -100,9 +100,9 @@ static int run_one(run_pool_t *p, int run, run_result_t *out)
 
     qtab_t q;
     st = qtab_from_scheme(&q, cfg->problem, cfg->scheme, &cfg->grid, &s);
-    out->diverged[0] = '\0';
-    if (st == RL_OK && qtab_check_weights(&q, out->diverged, sizeof out->diverged) == RL_OK)
-        out->diverged[0] = '\0';
+    out->diverged[0] = '\0'; /* the check names the first bad weight there, if any */
+    if (st == RL_OK)
+        qtab_check_weights(&q, out->diverged, sizeof out->diverged);
     if (st == RL_OK) {
         char path[4200];
         snprintf(path, sizeof path, "%s/%s-run%02d.qtab", p->policy_dir, cfg->scheme, run);
