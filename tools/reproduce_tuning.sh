@@ -60,12 +60,15 @@ parallel=${TUNING_PARALLEL:-2}
 sampler=${TUNING_SAMPLER:-tpe}
 vseeds=${TUNING_VALIDATION_SEEDS-2001 2002 2003 2004}
 prune=${TUNING_PRUNE:-}
-case $prune in
-  '') ;;
-  *[!0-9\ .]*|*' '*' '*) echo "$0: TUNING_PRUNE: '$prune' is not \"RUNS PERCENT\" (e.g. \"5 25\")" >&2; exit 2 ;;
-  *' '*) ;;
-  *) echo "$0: TUNING_PRUNE: '$prune' is not \"RUNS PERCENT\" (e.g. \"5 25\")" >&2; exit 2 ;;
+case $prune in  # "" or two numbers with one space between
+  *[!0-9\ .]*|*' '*' '*) prune_ok=0 ;;
+  ''|*' '*) prune_ok=1 ;;
+  *) prune_ok=0 ;;
 esac
+if [ "$prune_ok" = 0 ]; then
+  echo "$0: TUNING_PRUNE: '$prune' is not \"RUNS PERCENT\" (e.g. \"5 50\")" >&2
+  exit 2
+fi
 for s in $vseeds; do
   case $s in *[!0-9]*) echo "$0: TUNING_VALIDATION_SEEDS: '$s' is not a non-negative integer" >&2; exit 2 ;; esac
 done

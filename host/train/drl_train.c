@@ -107,6 +107,7 @@ static void usage(FILE *f)
 
 static const char *const PROG = "drl-train";
 static char g_optname[64]; /* "--name" of the option being applied, for messages */
+#define STOP_AFTER_MAX 1000000 /* --stop-after's largest value (as --runs') */
 
 static int parse_long(const char *s, long lo, long hi, long *out)
 {
@@ -134,7 +135,7 @@ static int apply_generic(train_config_t *cfg, cli_t *cli, const char *name, cons
         cli->out = v;
     } else if (!strcmp(name, "stop-after")) {
         long l;
-        if (parse_long(v, 1, 1000000, &l))
+        if (parse_long(v, 1, STOP_AFTER_MAX, &l))
             return -1;
         cli->stop_after = (int)l;
     } else if (!strcmp(name, "giveup")) {
@@ -480,7 +481,7 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
         if (stop) {
             long j;
             snprintf(g_optname, sizeof g_optname, "--stop-after");
-            if (parse_long(stop, 1, 1000000, &j))
+            if (parse_long(stop, 1, STOP_AFTER_MAX, &j))
                 return 2;
         }
         free(set_name);

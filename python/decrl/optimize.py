@@ -292,6 +292,9 @@ def prune_first(study, spec, out, args, trials, round_name):
     failed = set(sw.evaluate([t for ts in tasks.values() for t in ts], out, args,
                              round_name + "-first"))
     keep = []
+    # what was reported before (a resumed driver may have reported a trial before it was
+    # killed); each trial's own entry is the only one the loop changes
+    reported = {f.number: f.intermediate_values for f in study.get_trials(deepcopy=False)}
     for tr in sorted(trials, key=lambda t: t.number):
         ts = tasks[tr.number]
         if any(t.name in failed or not t.finished() for t in ts):
@@ -300,9 +303,7 @@ def prune_first(study, spec, out, args, trials, round_name):
         vals = [r[key] for t in ts for r in t.first_runs(k)]
         value = sum(vals) / len(vals)
         live = tr if hasattr(tr, "report") else optuna.trial.Trial(study, tr._trial_id)
-        reported = next(f.intermediate_values for f in study.get_trials(deepcopy=False)
-                        if f.number == tr.number)
-        if k not in reported:  # (a resumed driver may have reported it before it was killed)
+        if k not in reported.get(tr.number, {}):
             live.report(value, k)
         if live.should_prune():
             study.tell(tr.number, state=optuna.trial.TrialState.PRUNED)
