@@ -149,13 +149,15 @@ static void fold_trace_scale(sarsa_t *s)
 
 /* Vectors [i0, i1) of one action's row. Every row: w += c * e (the common decay is in the
  * trace scale) and the updated weights' dot products with the look-ahead features, added to
- * acc[0..1]. The taken action's row also gets g1 * phi added to (or replacing) its traces before
- * the weight step, and g2 * phi after it (the later authors' order of the double trace step;
- * g2 = 0: none); other rows' traces are only read. `taken` is loop-invariant, so the compiler
- * splits the loop in two. */
-static void update_span(float *restrict w, float *restrict e, const float *restrict phi,
-                        int taken, float g1, float g2, sarsa_trace_t kind, float c, int nlook,
-                        const float *const *look, v8f *acc, size_t i0, size_t i1)
+ * acc[0..1]. The taken action's row also gets g1 * phi added to (or replacing, `accumulate`
+ * 0) its traces before the weight step, and g2 * phi after it when `second` (the later
+ * authors' order of the double trace step); other rows' traces are only read. The flags and
+ * nlook are constants at each call of update_span_as (always inlined), so each combination is
+ * its own loop with no tests inside; the arithmetic is the same in every one. */
+static inline __attribute__((always_inline)) void
+update_span_as(float *restrict w, float *restrict e, const float *restrict phi, const int taken,
+               const int accumulate, const int second, const int nlook, float g1, float g2,
+               float c, const float *const *look, v8f *acc, size_t i0, size_t i1)
 {
     v8f *wv = (v8f *)w, *ev = (v8f *)e;
     const v8f *pv = (const v8f *)phi;
@@ -165,22 +167,51 @@ static void update_span(float *restrict w, float *restrict e, const float *restr
     for (size_t i = i0; i < i1; i++) {
         v8f ei = ev[i];
         if (taken)
-            ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g1 : vmax(ei, pv[i] * g1);
+            ei = accumulate ? ei + pv[i] * g1 : vmax(ei, pv[i] * g1);
         v8f wi = wv[i] + ei * c;
         wv[i] = wi;
         if (taken) {
-            if (g2 != 0.0f)
-                ei = kind == SARSA_TRACE_ACCUMULATE ? ei + pv[i] * g2 : vmax(ei, pv[i] * g2);
+            if (second)
+                ei = accumulate ? ei + pv[i] * g2 : vmax(ei, pv[i] * g2);
             ev[i] = ei;
         }
-        if (l0)
+        if (nlook > 0)
             a0 += wi * l0[i];
-        if (l1)
+        if (nlook > 1)
             a1 += wi * l1[i];
     }
     acc[0] = a0;
     acc[1] = a1;
 }
+
+/* One loop per row kind and look-ahead count (nlook is 0..2). */
+#define UPDATE_SPAN_LOOKS(taken, accumulate, second)                                           \
+    switch (nlook) {                                                                           \
+    case 0: update_span_as(w, e, phi, taken, accumulate, second, 0, g1, g2, c, look, acc, i0,  \
+                           i1); break;                                                         \
+    case 1: update_span_as(w, e, phi, taken, accumulate, second, 1, g1, g2, c, look, acc, i0,  \
+                           i1); break;                                                         \
+    default: update_span_as(w, e, phi, taken, accumulate, second, 2, g1, g2, c, look, acc, i0, \
+                            i1); break;                                                        \
+    }
+
+static void update_span(float *restrict w, float *restrict e, const float *restrict phi,
+                        int taken, float g1, float g2, sarsa_trace_t kind, float c, int nlook,
+                        const float *const *look, v8f *acc, size_t i0, size_t i1)
+{
+    int accumulate = kind == SARSA_TRACE_ACCUMULATE, second = g2 != 0.0f;
+    if (!taken)
+        UPDATE_SPAN_LOOKS(0, 0, 0)
+    else if (accumulate && second)
+        UPDATE_SPAN_LOOKS(1, 1, 1)
+    else if (accumulate)
+        UPDATE_SPAN_LOOKS(1, 1, 0)
+    else if (second)
+        UPDATE_SPAN_LOOKS(1, 0, 1)
+    else
+        UPDATE_SPAN_LOOKS(1, 0, 0)
+}
+#undef UPDATE_SPAN_LOOKS
 
 /* Features are walked in chunks, all actions per chunk: the chunk of phi and of the look-ahead
  * vectors (3 KiB) stays in L1 while every action's weights and traces stream past it, instead
