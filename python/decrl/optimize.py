@@ -50,7 +50,9 @@ per seed (DIR/trials/trial_NNNN/seedS) through the sweep's runner (local process
 Slurm job array per batch), and tells the sampler the scores, in trial order, so that one spec
 with one sampler seed gives the same trials on either backend. A killed study resumes with the
 same --out: finished trials are kept, trials that were asked but never told are evaluated
-again from their folders (drl-train experiments that had finished are not rerun).
+again from their folders (drl-train experiments that had finished are not rerun), and the
+sampler goes on from its state saved after each batch's asks (DIR/sampler.pickle), so the
+resumed study asks the trials an uninterrupted one asks.
 
 Writes DIR/results.csv (every trial: parameters, results, score, cost), DIR/best.json (the
 best trial's parameters and results, the search's cost), DIR/history.png (objective per trial
@@ -244,6 +246,98 @@ def sampler_of(spec):
     return optuna.samplers.RandomSampler(seed=seed)
 
 
+SAMPLER_STATE = "sampler.pickle"
+LOCK_GRACE_S = 30  # a journal lock older than this is a killed driver's (writes take ms)
+
+
+def save_sampler(study, out):
+    """The sampler as it is after the asks of a batch, with the number of trials asked so far
+    (Optuna's own way to resume a seeded sampler: pickle it). Written before the batch runs,
+    so a driver killed at any later point resumes from the state an uninterrupted one goes
+    on from: the same trials either way."""
+    import pickle
+    n = len(study.get_trials(deepcopy=False)) - _waiting(study)
+    with drl_cli.atomic(Path(out) / SAMPLER_STATE, "wb") as f:
+        pickle.dump({"trials": n, "sampler": study.sampler}, f)
+
+
+def _waiting(study):
+    S = _optuna().trial.TrialState
+    return len(study.get_trials(deepcopy=False, states=(S.WAITING,)))
+
+
+def restore_sampler(study, spec, out, dists):
+    """A resumed study's sampler: the one saved after the asks of the last batch that ran.
+    When the driver was killed after asking the next batch but before saving (its trials are
+    in the journal), the saved sampler asks that batch again on a copy of the history it was
+    asked from, which must give the journal's points; that leaves it where an uninterrupted
+    driver's is, and completes a trial whose parameters were not all written yet. Without a
+    usable state (a study from an older drl-sweep, a lost or damaged file, a replay that does
+    not agree) the sampler is seeded from the sampler seed and the trial count instead, so
+    the study does not ask its first points again, and says that its later trials differ from
+    an uninterrupted study's."""
+    import pickle
+    optuna = _optuna()
+    S = optuna.trial.TrialState
+    trials = sorted((t for t in study.get_trials(deepcopy=True) if t.state != S.WAITING),
+                    key=lambda t: t.number)
+    n = len(trials)
+    if n == 0:
+        return
+    why = None
+    try:
+        with open(Path(out) / SAMPLER_STATE, "rb") as f:
+            saved = pickle.load(f)
+        ns = saved.get("trials") if isinstance(saved, dict) else None
+        if not isinstance(ns, int) or not 0 <= ns <= n:
+            why = "it is not this study's sampler state"
+        elif ns == n:
+            study.sampler = saved["sampler"]
+            return
+        else:
+            why = replay_asks(study, saved["sampler"], trials, ns, spec, dists)
+            if why is None:
+                study.sampler = saved["sampler"]
+                return
+    except FileNotFoundError:
+        why = "there is none: a study from an older drl-sweep, or the file was removed"
+    except Exception as ex:  # a damaged or foreign file: the study goes on without it
+        why = f"it cannot be read: {type(ex).__name__}: {ex}"
+    seed = (spec["sampler_seed"] * 1_000_003 + n) % 2**32
+    study.sampler = sampler_of(dict(spec, sampler_seed=seed))
+    print(f"drl-sweep: optimize: {out}: the sampler's saved state is not used ({why}); the "
+          f"trials from {n} on are drawn with sampler seed {seed}, so they differ from an "
+          "uninterrupted study's", file=sys.stderr)
+
+
+def replay_asks(study, sampler, trials, ns, spec, dists):
+    """Asks trials ns.. again with sampler (saved before they were asked) on an in-memory copy
+    of trials 0..ns-1, checking each point against the journal's and writing the parameters
+    a trial killed while being asked is missing. None when it agreed, else why not."""
+    optuna = _optuna()
+    S = optuna.trial.TrialState
+    if any(t.state in (S.RUNNING, S.WAITING) for t in trials[:ns]):
+        return "trials before the last batch were never told"
+    copy = optuna.create_study(sampler=sampler, direction="maximize")
+    copy.add_trials(trials[:ns])
+    starts = {q["name"]: q["start"] for q in spec["params"] if "start" in q}
+    if ns == 0 and starts:
+        copy.enqueue_trial(starts)
+    fill = []
+    for t in trials[ns:]:
+        again = copy.ask(dists)
+        if any(again.params[k] != v for k, v in t.params.items()):
+            return f"asked again, trial {t.number} is another point than the journal's"
+        missing = [k for k in dists if k not in t.params]
+        if missing and t.state != S.RUNNING:
+            return f"trial {t.number} was told without all its parameters"
+        fill += [(t, k, again.params[k]) for k in missing]
+    storage = study._storage  # the parameters of a trial killed while being asked
+    for t, k, v in fill:
+        storage.set_trial_param(t._trial_id, k, dists[k].to_internal_repr(v), dists[k])
+    return None
+
+
 def distributions(spec):
     d = _optuna().distributions
     out = {}
@@ -260,11 +354,23 @@ def distributions(spec):
 def open_study(spec, out):
     optuna = _optuna()
     from optuna.storages import JournalStorage
-    from optuna.storages.journal import JournalFileBackend
-    storage = JournalStorage(JournalFileBackend(str(Path(out) / "study.journal")))
-    study = optuna.create_study(study_name=STUDY, storage=storage, sampler=sampler_of(spec),
-                                pruner=pruner_of(spec), direction="maximize",
-                                load_if_exists=True)
+    from optuna.storages.journal import JournalFileBackend, JournalFileSymlinkLock
+    # An absolute path: the lock is a symbolic link to the journal, and Optuna tells a stale
+    # lock (a driver killed while writing) by the age of what the link points to; a relative
+    # target resolves from the link's own folder, points nowhere, and the next driver would
+    # wait for that lock for ever instead of taking it over after LOCK_GRACE_S.
+    journal = (Path(out) / "study.journal").resolve()
+    try:
+        storage = JournalStorage(JournalFileBackend(
+            str(journal), lock_obj=JournalFileSymlinkLock(str(journal), LOCK_GRACE_S)))
+        study = optuna.create_study(study_name=STUDY, storage=storage, sampler=sampler_of(spec),
+                                    pruner=pruner_of(spec), direction="maximize",
+                                    load_if_exists=True)
+    except (ValueError, KeyError, TypeError) as ex:  # a line that is not a journal entry
+        raise RuntimeError(f"{journal}: not a readable Optuna journal ({type(ex).__name__}: "
+                           f"{ex}); each line is one JSON entry: a line cut short or added by "
+                           "hand stops the study from loading (keep a copy, then remove that "
+                           "line to resume), or give a new --out") from None
     return study
 
 
@@ -370,7 +476,12 @@ def cmd_optimize(args):
     out.mkdir(parents=True, exist_ok=True)
     spec_file = out / "spec.json"
     if spec_file.exists():
-        old = json.loads(spec_file.read_text())
+        try:
+            old = json.loads(spec_file.read_text())
+        except (OSError, ValueError) as ex:
+            raise RuntimeError(f"{spec_file}: the study's spec cannot be read ({ex}), so whether "
+                               f"{args.spec} is the same study cannot be told: give a new --out "
+                               "or put back the study's own spec.json") from None
         if old != json.loads(json.dumps(spec)):
             raise sw.SpecError(f"{out} holds a study of another spec ({spec_file}); give a new "
                                "--out, or the same spec to resume")
@@ -379,15 +490,31 @@ def cmd_optimize(args):
     dists = distributions(spec)
     t0 = time.monotonic()
     S = optuna.trial.TrialState
+    restore_sampler(study, spec, out, dists)
     # trials asked by a killed driver and never told: evaluate them first
-    pending = [_Asked(ft) for ft in study.get_trials(deepcopy=False, states=(S.RUNNING,))]
+    pending = []
+    for ft in study.get_trials(deepcopy=False, states=(S.RUNNING,)):
+        if set(ft.params) == set(dists):
+            pending.append(_Asked(ft))
+            continue
+        # killed while asking: the trial is in the journal without all its parameters, so it
+        # cannot be trained as asked; it fails, and an enqueued point (the start) is asked again
+        study.tell(ft.number, state=S.FAIL)
+        fixed = ft.system_attrs.get("fixed_params")
+        if fixed:
+            study.enqueue_trial(fixed)
+        print(f"drl-sweep: optimize: trial {ft.number} was being asked when the driver was "
+              "killed (its parameters are not all in the journal): marked failed"
+              + (", its fixed point asked again" if fixed else ""), file=sys.stderr)
     done = len(study.get_trials(deepcopy=False, states=(S.COMPLETE, S.FAIL, S.PRUNED)))
     if done or pending:
         print(f"drl-sweep: optimize: resuming {out}: {done} trial(s) finished, "
               f"{len(pending)} to finish", file=sys.stderr)
     starts = {q["name"]: q["start"] for q in spec["params"] if "start" in q}
-    if starts and not study.get_trials(deepcopy=False):
-        study.enqueue_trial(starts)  # trial 0 at the given start; the sampler fills the rest
+    if not study.get_trials(deepcopy=False):  # a new study
+        if starts:
+            study.enqueue_trial(starts)  # trial 0 at the given start; the sampler the rest
+        save_sampler(study, out)  # the state its first batch is asked from
     rnd = 0
     cache = {}
     if pending:
@@ -400,6 +527,7 @@ def cmd_optimize(args):
             break
         k = min(spec["parallel"], spec["trials"] - n)
         batch = [study.ask(dists) for _ in range(k)]
+        save_sampler(study, out)
         rnd += 1
         first = batch[0].number
         run_batch(study, spec, out, args, batch, f"trials{first:04d}")

@@ -106,6 +106,15 @@ PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
     (HEAD + "options={runs=3}\n" + PARAM, "optimize.options.runs: not an option to fix here"),
     (HEAD + "options={features=true}\n" + PARAM,
      "optimize.options.features: wants a number or a string"),
+    # drl-sweep runs drl-train with these itself: neither swept nor fixed by a spec
+    (HEAD + "[[param]]\nname='stop-after'\ntype='int'\nlow=1\nhigh=2\n",
+     "'stop-after' is not a parameter to sweep (drl-sweep sets how each experiment runs"),
+    (HEAD + "options={stop-after=1}\n" + PARAM, "optimize.options.stop-after: not an option"),
+    (HEAD + "options={'--alpha'=0.2}\n" + PARAM, "optimize.options.--alpha: names go without"),
+    (HEAD + "options={alpha=0.2}\n" + PARAM,
+     "'alpha' is also in the spec's options table: a parameter is either swept or held fixed"),
+    (HEAD + "[[param]]\nname=''\nlow=0.1\nhigh=0.5\n", "'' is not a drl-train option name"),
+    (HEAD + "options='x'\n" + PARAM, 'e.g. options = { features = "tiles" }'),
     # a parameter that needs the fixed options is checked with them (without: refused)
     (HEAD + "[[param]]\nname='tilings'\ntype='int'\nlow=2\nhigh=8\n",
      "param.tilings = 2: --tilings does not apply to --features gauss"),
@@ -308,6 +317,55 @@ def test_killed_study_resumes_without_redoing_finished_trials(tmp_path):
     assert [r["trial"] for r in rs] == ["0", "1", "2", "3", "4"]
     assert all(r["state"] == "COMPLETE" for r in rs)
     assert len(list(out.glob("trials/*/seed1/manifest.json"))) == 5
+    # the sampler went on from its saved state: the trials an uninterrupted study asks (a
+    # sampler started again from its seed would ask trial 0's point again first)
+    assert "sampler's saved state is not used" not in r.stderr
+    r = optimize(spec, "--out", tmp_path / "u", "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    whole = rows(tmp_path / "u")
+    assert [(x["alpha"], x["lambda"]) for x in rs] == [(x["alpha"], x["lambda"]) for x in whole]
+    assert len({x["alpha"] for x in rs}) == 5
+
+
+def test_resume_without_the_saved_sampler_state_asks_new_points(tmp_path):
+    """A study from before the sampler's state was kept (or with that file lost) goes on with
+    a sampler seeded from the trial count, says so, and does not ask its first points again."""
+    spec = spec_file(tmp_path, trials=2, parallel=1, sampler="random")
+    out = tmp_path / "o"
+    r = optimize(spec, "--out", out, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    (out / "sampler.pickle").unlink()
+    more = tmp_path / "more.toml"
+    # the same spec with more trials is another spec: grow the study through its spec.json
+    js = json.loads((out / "spec.json").read_text())
+    js["trials"] = 4
+    (out / "spec.json").write_text(json.dumps(js, indent=1) + "\n")
+    more.write_text(spec.read_text().replace("trials = 2", "trials = 4"))
+    r = optimize(more, "--out", out, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    assert "sampler's saved state is not used (there is none" in r.stderr
+    alphas = [x["alpha"] for x in rows(out)]
+    assert len(alphas) == 4 and len(set(alphas)) == 4
+
+
+@pytest.mark.parametrize("damage, message", [
+    ("spec", "spec.json: the study's spec cannot be read"),
+    ("journal", "study.journal: not a readable Optuna journal"),
+])
+def test_damaged_study_files_are_refused_by_name(tmp_path, damage, message):
+    spec = spec_file(tmp_path, trials=1, parallel=1, sampler="random")
+    out = tmp_path / "o"
+    r = optimize(spec, "--out", out, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    if damage == "spec":
+        (out / "spec.json").write_text("{")
+    else:
+        with open(out / "study.journal", "a") as f:
+            f.write('{"op_code": 5, "worker_id"\n')  # a line cut short, then another
+    before = (out / "results.csv").read_bytes()
+    r = optimize(spec, "--out", out, "--jobs", "1")
+    assert r.returncode == 1 and message in r.stderr and "Traceback" not in r.stderr
+    assert (out / "results.csv").read_bytes() == before
 
 
 @pytest.mark.skipif(os.environ.get("DRL_TEST_SLURM") != "1"

@@ -20,6 +20,7 @@ import itertools
 import json
 import math
 import os
+import re
 import shlex
 import signal
 import subprocess
@@ -34,8 +35,16 @@ from pathlib import Path
 from decrl import cli as drl_cli
 from decrl import logs as drl_logs
 
-RESERVED = {"runs", "episodes", "seed", "jobs", "out", "log", "policy-dir", "problem",
-            "scheme", "preset", "quiet", "overwrite", "help"}
+# drl-train options a spec does not sweep or fix: the spec's main table sets the first
+# (SPEC_KEYS), drl-sweep itself the others (how each experiment runs, not what it learns)
+SPEC_KEYS = {"runs", "episodes", "seed", "problem", "scheme", "preset"}
+RESERVED = SPEC_KEYS | {"jobs", "out", "log", "policy-dir", "quiet", "overwrite", "help",
+                        "stop-after", "resume", "dry-run"}
+
+
+def _reserved_why(name):
+    return ("set it in the spec's main table" if name in SPEC_KEYS else
+            "drl-sweep sets how each experiment runs itself")
 SEED_MAX = 2**64 - 1  # drl-train's --seed range
 OBJECTIVES = {  # name -> (result key, +1 maximise / -1 minimise)
     "final_index": ("final_index", 1), "final_joint": ("final_joint", 1),
@@ -102,11 +111,13 @@ def _common(t, where, scheme_key):
     if opts is not None:
         if not isinstance(opts, dict) or not opts:
             raise SpecError(f"{where}.options: wants a table of drl-train options held fixed, "
-                            "e.g. options = {{ features = \"tiles\" }}")
+                            "e.g. options = { features = \"tiles\" }")
         for k, v in opts.items():
-            if k in RESERVED or k.startswith("-"):
-                raise SpecError(f"{where}.options.{k}: not an option to fix here (set it in the "
-                                "spec's main table; names go without --)")
+            if k.startswith("-"):
+                raise SpecError(f"{where}.options.{k}: names go without --")
+            if k in RESERVED:
+                raise SpecError(f"{where}.options.{k}: not an option to fix here "
+                                f"({_reserved_why(k)})")
             if isinstance(v, bool) or not isinstance(v, (int, float, str)):
                 raise SpecError(f"{where}.options.{k}: wants a number or a string, got {v!r}")
         out["options"] = dict(opts)  # only when given: older specs stay as they were
@@ -153,9 +164,14 @@ def check_option(problem, scheme, preset, name, value, where, fixed=()):
     """Asks drl-train whether --name value applies to problem (a 1-step, 1-episode run), with
     the spec's fixed options (`fixed`, drl-train arguments) beside it; name None: those
     alone."""
+    if name is not None and not re.fullmatch(r"[a-z][a-z0-9-]*", name):
+        raise SpecError(f"{where}: '{name}' is not a drl-train option name (as in its --help, "
+                        "without --: alpha, lambda, trace-cutoff)")
     if name in RESERVED:
-        raise SpecError(f"{where}: '{name}' is not a parameter to sweep (set it in the spec's "
-                        "main table)")
+        raise SpecError(f"{where}: '{name}' is not a parameter to sweep ({_reserved_why(name)})")
+    if name is not None and f"--{name}" in fixed[::2]:
+        raise SpecError(f"{where}: '{name}' is also in the spec's options table: a parameter "
+                        "is either swept or held fixed")
     mine = [] if name is None else [f"--{name}", fmt_value(value)]
     with tempfile.TemporaryDirectory() as d:
         r = subprocess.run([str(bin_dir() / "drl-train"), "--problem", problem, "--scheme",
@@ -473,6 +489,42 @@ class Interrupted(Exception):
     a rerun with the same --out runs them again."""
 
 
+class Stopped(KeyboardInterrupt):
+    """SIGTERM or SIGHUP (a kill, a closed terminal, a cluster's time limit): handled as a
+    Ctrl-C is, so the drl-train processes are stopped with the driver instead of left
+    running (and a rerun would find them still writing)."""
+
+    seen = None  # the signal number, for the exit status
+
+
+def _stop_on_signal(signum, frame):
+    Stopped.seen = signum
+    raise Stopped()
+
+
+def _terminate_tree(pid):
+    """SIGTERM to pid's descendants, then to pid: an evaluation's bash -c chain would die
+    alone and leave its drl-train running. (The children stay in the driver's process group,
+    so a signal to that group, a terminal's Ctrl-C or a kill of the group, reaches them all.)"""
+    kids = {}
+    for d in Path("/proc").glob("[0-9]*"):
+        try:
+            ppid = int((d / "stat").read_text().rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        kids.setdefault(ppid, []).append(int(d.name))
+    order, todo = [], [pid]
+    while todo:
+        q = todo.pop()
+        order.append(q)
+        todo += kids.get(q, [])
+    for q in reversed(order):  # the deepest first: drl-train before the bash waiting on it
+        try:
+            os.kill(q, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+
+
 def run_local(tasks, out, jobs, progress):
     logs = Path(out) / "logs"
     logs.mkdir(parents=True, exist_ok=True)
@@ -520,8 +572,8 @@ def run_local(tasks, out, jobs, progress):
     except KeyboardInterrupt:
         with lock:
             state["stop"] = True
-            for proc in procs:
-                proc.terminate()
+            for proc in procs:  # drl-train keeps its finished runs, marks the rest interrupted
+                _terminate_tree(proc.pid)
         ex.shutdown(wait=True, cancel_futures=True)
         raise Interrupted() from None
     ex.shutdown(wait=True)
@@ -625,9 +677,12 @@ def evaluate(tasks, out, args, round_name):
     done = [t for t in tasks if t not in todo and t.name not in failed_before]
     if done:
         shown = ", ".join(t.name for t in done[:4]) + (", ..." if len(done) > 4 else "")
+        # the folder the names are relative to (OUT/experiments; an optimize study's
+        # OUT/trials)
+        where = os.path.commonpath([str(t.folder)[:-len(t.name)] or "." for t in done])
         print(f"drl-sweep: {round_name}: reusing {len(done)} of {len(tasks)} evaluations "
-              f"finished before (experiment folders under {Path(out) / 'experiments'}: "
-              f"{shown}); {len(todo)} to run", file=sys.stderr)
+              f"finished before (experiment folders under {where}: {shown}); {len(todo)} to "
+              "run", file=sys.stderr)
     if failed_before:
         print(f"drl-sweep: {round_name}: {len(failed_before)} evaluation(s) failed before and "
               "are not retried (give --retry-failed): " + ", ".join(failed_before),
@@ -1032,6 +1087,8 @@ def main(argv=None):
     except RuntimeError as ex:
         print(f"drl-sweep: {ex}", file=sys.stderr)
         return 2
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _stop_on_signal)
     try:
         return args.fn(args)
     except SpecError as ex:
@@ -1044,9 +1101,11 @@ def main(argv=None):
         print(f"drl-sweep: {ex}", file=sys.stderr)
         return 1
     except (Interrupted, KeyboardInterrupt):
-        print("drl-sweep: interrupted; the evaluations that were running are not marked "
+        what = (f"stopped by {signal.Signals(Stopped.seen).name}" if Stopped.seen
+                else "interrupted")
+        print(f"drl-sweep: {what}; the evaluations that were running are not marked "
               f"failed: rerun with --out {args.out} to go on", file=sys.stderr)
-        return 130
+        return 128 + Stopped.seen if Stopped.seen else 130
 
 
 if __name__ == "__main__":
