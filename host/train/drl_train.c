@@ -561,6 +561,18 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
         /* The folder as named now (the recorded --out may be relative to another cwd). */
         cli.out = resume_dir;
     }
+    /* Checked before --dry-run, which says whether the command would run. */
+    if (cli.stop_after && !cli.out) {
+        fprintf(stderr, "drl-train: --stop-after needs --out (the experiment it stops is "
+                "finished later by --resume DIR)\n");
+        return 2;
+    }
+    if (cli.stop_after && !resume_dir && (cli.log || cli.policy_dir)) {
+        fprintf(stderr, "drl-train: --stop-after does not go with %s: the experiment it stops "
+                "is finished by --resume DIR, which needs its log and policies in its --out "
+                "folder\n", cli.log ? "--log" : "--policy-dir");
+        return 2;
+    }
     if (cli.out) {
         snprintf(out_log, sizeof out_log, "%s/train.lcmlog", cli.out);
         snprintf(out_pol, sizeof out_pol, "%s/policies", cli.out);
@@ -598,11 +610,6 @@ static int train_main(int argc, char **argv, const char *resume_dir, int rec_arg
         manifest_experiment_id(&cfg, hash, id, sizeof id);
         printf("  experiment %s (configuration %s)\n", id, hash);
         return 0;
-    }
-    if (cli.stop_after && !cli.out) {
-        fprintf(stderr, "drl-train: --stop-after needs --out (the experiment it stops is "
-                "finished later by --resume DIR)\n");
-        return 2;
     }
     if (cli.out && !resume_dir) {
         char perr[4200];

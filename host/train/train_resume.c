@@ -17,6 +17,8 @@
 #include "drl_channels.h"
 #include "drl_episode_t.h"
 #include "drl_run_t.h"
+#include "rl/qtab.h"
+#include "sim/status.h"
 #include "sim/rng.h"
 
 int resume_lock_dir(const char *dir, char *err, size_t nerr)
@@ -135,6 +137,20 @@ int resume_finished_runs(const char *manifest_path, const char *policy_dir,
         struct stat st;
         if (!found || n >= cfg->runs || stat(path, &st) != 0 || !S_ISREG(st.st_mode))
             break;
+        /* A policy file cut short or changed since (its checksum): that run is not kept, so
+         * it is trained again, with the runs after it (the log keeps runs in order; the same
+         * seeds give the same runs). */
+        qtab_t q;
+        const int qs = qtab_load(path, &q);
+        const int same = qs == RL_OK && !strcmp(q.scheme, cfg->scheme);
+        if (qs == RL_OK)
+            qtab_free(&q);
+        if (!same) {
+            fprintf(stderr, "drl-train: --resume: %s: %s; run %d is trained again%s\n", path,
+                    qs != RL_OK ? rl_status_str(qs) : "the policy of another scheme", n,
+                    n + 1 < cfg->runs ? ", and the runs after it" : "");
+            break;
+        }
     }
     cJSON_Delete(root);
     return n;
@@ -189,10 +205,15 @@ static int restore_event(const lcm_eventlog_event_t *ev, const train_config_t *c
             r->run_utime = m.utime;
             (*run)++;
             *episode = 0;
+        } else if (m.runs != cfg->runs) {
+            snprintf(err, nerr, "its runs are of an experiment of %d runs, the manifest's "
+                     "command says %d", (int)m.runs, cfg->runs);
         } else {
-            snprintf(err, nerr, "run record of run %d (seed %lld, %d episodes) where run %d "
-                     "with %d episodes and seed %llu was expected", m.run, (long long)m.seed,
-                     *episode, *run, E, (unsigned long long)r->seed);
+            /* the record's int64 holds the seed's 64 bits */
+            snprintf(err, nerr, "run record of run %d (seed %llu, %d episodes) where run %d "
+                     "with %d episodes and seed %llu was expected", m.run,
+                     (unsigned long long)(uint64_t)m.seed, *episode, *run, E,
+                     (unsigned long long)r->seed);
         }
         drl_run_t_decode_cleanup(&m);
         return ok ? 0 : -1;

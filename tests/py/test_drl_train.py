@@ -267,3 +267,54 @@ def test_stop_after_needs_an_experiment_folder(drl_train, tmp_path):
     r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--stop-after", 0,
              "--out", tmp_path / "o"])
     assert r.returncode == 2 and "--stop-after" in r.stderr
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--log", "x.lcmlog"], "--stop-after does not go with --log"),
+    (["--policy-dir", "pols"], "--stop-after does not go with --policy-dir"),
+])
+@pytest.mark.parametrize("dry", [False, True])
+def test_stop_after_refuses_what_resume_cannot_finish(drl_train, tmp_path, extra, message, dry):
+    """An experiment whose log or policies are outside its --out folder cannot be resumed, so
+    --stop-after is refused with them before anything is trained (and --dry-run says so)."""
+    extra = [str(tmp_path / e) if i % 2 else e for i, e in enumerate(extra)]
+    r = run([drl_train, "--problem", "mcar3d", "--scheme", "drl", "--runs", 2, "--episodes", 2,
+             "--stop-after", 1, "--out", tmp_path / "o", *extra,
+             *(["--dry-run"] if dry else [])])
+    assert r.returncode == 2 and message in r.stderr, r.stderr
+    assert not (tmp_path / "o" / "manifest.json").exists()
+
+
+def test_resume_trains_again_a_kept_run_whose_policy_is_damaged(drl_train, tmp_path):
+    """A finished run's policy file cut short after the training stopped is not kept: that run
+    (and the ones after it, the log keeping runs in order) is trained again, into the file an
+    uninterrupted training writes."""
+    base = ["--problem", "mcar3d", "--scheme", "crl5", "--runs", 4, "--episodes", 3, "--quiet"]
+    part, whole = tmp_path / "part", tmp_path / "whole"
+    assert run([drl_train, *base, "--stop-after", 3, "--out", part]).returncode == 0
+    assert run([drl_train, *base, "--out", whole]).returncode == 0
+    bad = part / "policies" / "crl5-run01.qtab"
+    bad.write_bytes(bad.read_bytes()[:100])
+    r = run([drl_train, "--resume", part, "--quiet"])
+    assert r.returncode == 0, r.stderr
+    assert f"{bad}: file truncated; run 1 is trained again, and the runs after it" in r.stderr
+    assert "1 of 4 runs kept" in r.stderr
+    assert records(part / "train.lcmlog") == records(whole / "train.lcmlog")
+    for k in range(4):
+        name = f"crl5-run{k:02d}.qtab"
+        assert (part / "policies" / name).read_bytes() == (whole / "policies" / name).read_bytes()
+
+
+def test_resume_names_a_changed_run_count(drl_train, tmp_path):
+    """A manifest whose command was edited to another --runs than its log's runs were trained
+    with is refused naming both counts (not a seed that looks like another number)."""
+    import json
+    out = tmp_path / "o"
+    assert run([drl_train, "--problem", "mcar3d", "--scheme", "crl5", "--runs", 3, "--episodes",
+                3, "--stop-after", 1, "--quiet", "--out", out]).returncode == 0
+    m = json.loads((out / "manifest.json").read_text())
+    m["command"][m["command"].index("--runs") + 1] = "5"
+    (out / "manifest.json").write_text(json.dumps(m))
+    r = run([drl_train, "--resume", out])
+    assert r.returncode == 1
+    assert "its runs are of an experiment of 3 runs, the manifest's command says 5" in r.stderr

@@ -585,3 +585,24 @@ def test_the_shipped_study_specs_are_valid():
     for p in specs:
         spec = opt.load_spec(p)
         assert spec["options"]["features"] in ("tiles", "compact"), p
+
+
+@pytest.mark.parametrize("text, message", [
+    ("{", "hillclimb.json: not readable JSON; drl's climb left out"),
+    ("{}", "hillclimb.json: not a finished climb's record (no best,"),
+])
+def test_tuning_report_leaves_out_a_damaged_climb_record(tmp_path, text, message):
+    (tmp_path / "drl").mkdir()
+    (tmp_path / "drl" / "hillclimb.json").write_text(text)
+    r = subprocess.run([sys.executable, tool("drl-tuning-report"), tmp_path], env=ENV,
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and message in r.stderr and "Traceback" not in r.stderr
+    assert "no finished climb or search" in r.stderr
+
+
+@pytest.mark.parametrize("args", [["--jobs", "0"], ["--runs", "0"], ["--episodes", "-1"],
+                                  ["--seed", "-1"]])
+def test_tuning_report_checks_its_numbers(tmp_path, args):
+    r = subprocess.run([sys.executable, tool("drl-tuning-report"), tmp_path, *args], env=ENV,
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "out of range" in r.stderr and "Traceback" not in r.stderr

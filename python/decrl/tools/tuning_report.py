@@ -38,35 +38,62 @@ TABLE2 = {"drl": dict(alpha=0.2, **{"lambda": 0.95}, epsilon=0.06),
 LABEL = {"drl": "DRL", "crl5": "CRL-5a", "crl9": "CRL-9a"}
 
 
+# what a finished climb's hillclimb.json holds that the report reads
+CLIMB_KEYS = ("best", "best_result", "evaluations", "rounds", "sweeps", "env_steps",
+              "training_wall_s_sum_of_runs")
+
+
+def read_json(path):
+    """path's JSON, or None when it cannot be read or parsed (a file cut short)."""
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+
+
 def train(folder, scheme, point, runs, episodes, seed, jobs):
     args = ["--problem", "mcar3d", "--scheme", scheme, "--runs", str(runs), "--episodes",
             str(episodes), "--seed", str(seed), "--quiet"]
     for k, v in point.items():
         args += [f"--{k}", f"{v:g}"]
-    man = folder / "manifest.json"
-    if man.exists():
-        m = json.loads(man.read_text())
+    m = read_json(folder / "manifest.json")
+    if isinstance(m, dict):
         cmd = [c for c in m.get("command", [])[1:]]
         if m.get("status") == "complete" and cmd[:len(args)] == args:
             return
     exe = drl_cli.program("drl-train")
-    subprocess.run([str(exe), *args, "--jobs", str(jobs), "--out", str(folder), "--overwrite"],
-                   check=True, stdout=subprocess.DEVNULL)
+    r = subprocess.run([str(exe), *args, "--jobs", str(jobs), "--out", str(folder),
+                        "--overwrite"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                       text=True)
+    if r.returncode != 0:
+        last = (r.stderr.strip().splitlines() or [f"exit {r.returncode}"])[-1]
+        raise RuntimeError(f"training {folder} failed: {last}")
 
 
 @drl_cli.command("drl-tuning-report")
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="drl-tuning-report", description=__doc__.split("\n")[0])
     ap.add_argument("out")
-    ap.add_argument("--runs", type=int, default=25)
-    ap.add_argument("--episodes", type=int, default=300)
-    ap.add_argument("--seed", type=int, default=None,
+    ap.add_argument("--runs", type=drl_cli.int_in(1, 1000000), default=25,
+                    help="runs of each climb's final experiments (default 25; a study's "
+                    "come from its spec: final_runs)")
+    ap.add_argument("--episodes", type=drl_cli.int_in(1, 100000000), default=300,
+                    help="episodes of the climbs' final experiments (default 300)")
+    ap.add_argument("--seed", type=drl_cli.int_in(0, 2**64 - 1), default=None,
                     help="seed of the final experiments (default: the one after the climbs' "
                     "last seed)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--climb-seconds", type=float, default=None)
-    ap.add_argument("--optimize-seconds", type=float, default=None)
+    ap.add_argument("--jobs", type=drl_cli.int_in(1, 4096), default=os.cpu_count() or 1)
+    ap.add_argument("--climb-seconds", type=drl_cli.float_in(0.0, 1e9), default=None)
+    ap.add_argument("--optimize-seconds", type=drl_cli.float_in(0.0, 1e9), default=None)
     args = ap.parse_args(argv)
+    try:
+        return report(args)
+    except RuntimeError as ex:
+        print(f"drl-tuning-report: {ex}", file=sys.stderr)
+        return 1
+
+
+def report(args):
     out = Path(args.out)
     specs = {}
     for scheme in TABLE2:
@@ -89,7 +116,15 @@ def main(argv=None):
                       file=sys.stderr)
                 rows.append(f"| {LABEL[scheme]} | not climbed | | | | | | | |")
             continue
-        hc = json.loads(f.read_text())
+        hc = read_json(f)
+        missing = [k for k in CLIMB_KEYS if not isinstance(hc, dict) or k not in hc]
+        if missing:
+            print(f"drl-tuning-report: {f}: " + ("not readable JSON" if hc is None else
+                  "not a finished climb's record (no " + ", ".join(missing) + ")")
+                  + f"; {scheme}'s climb left out (drl-sweep hillclimb writes it again)",
+                  file=sys.stderr)
+            rows.append(f"| {LABEL[scheme]} | record not readable | | | | | | | |")
+            continue
         peaks = specs.get(scheme, {}).get("peaks", 2)
         pairs = specs.get(scheme, {}).get("pairs", 0)
         probes = f"probes +-1..{peaks} steps" + (
@@ -186,7 +221,11 @@ def optimize_section(out, args):
         finals = best.get("final")
         vseeds = spec.get("validation_seeds")
         if (folder / "final.json").exists():  # drl-sweep final: after a stop, or validated
-            fj = json.loads((folder / "final.json").read_text())
+            fj = read_json(folder / "final.json")
+            if not isinstance(fj, dict):
+                print(f"drl-tuning-report: {folder / 'final.json'}: not readable JSON; left "
+                      "out (drl-sweep final writes it again)", file=sys.stderr)
+                fj = {}
             if not finals or fj.get("validation_seeds"):
                 finals, vseeds = fj.get("final"), fj.get("validation_seeds") or vseeds
         pick = best_fresh(finals or [])
