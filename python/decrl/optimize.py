@@ -209,17 +209,24 @@ def check_pruner(t, out):
         raise sw.SpecError(f"optimize.pruner: the objective {out['objective']} has no per-run "
                            "value to prune on (use final_index or final_joint)")
     out["pruner"] = pr
+    if out["runs"] < 2:
+        raise sw.SpecError(f"optimize.pruner: needs runs >= 2 (a trial's first prune_runs "
+                           f"runs decide whether it trains the rest), got runs = {out['runs']}")
     out["prune_runs"] = sw._want(t, "prune_runs", "int", "optimize", False, 5)
     if not 1 <= out["prune_runs"] < out["runs"]:
-        raise sw.SpecError(f"optimize.prune_runs: wants an integer in [1, runs) = [1, "
-                           f"{out['runs']}), got {out['prune_runs']}")
+        given = "" if "prune_runs" in t else " (its default)"
+        raise sw.SpecError(f"optimize.prune_runs: wants an integer in 1..{out['runs'] - 1} "
+                           f"(fewer than runs = {out['runs']}), got {out['prune_runs']}{given}")
     keep = sw._want(t, "prune_keep", "num", "optimize", False, 50)
     if not 0 < keep < 100:
         raise sw.SpecError(f"optimize.prune_keep: wants a percentage in (0, 100), got {keep}")
     out["prune_keep"] = keep
     out["prune_startup"] = sw._want(t, "prune_startup", "int", "optimize", False, 10)
-    if out["prune_startup"] < 0:
-        raise sw.SpecError("optimize.prune_startup: wants an integer >= 0")
+    if out["prune_startup"] < 0 or ("prune_startup" in t and
+                                    out["prune_startup"] >= out["trials"]):
+        raise sw.SpecError(f"optimize.prune_startup: wants an integer in 0..{out['trials'] - 1} "
+                           f"(the trials never pruned; trials = {out['trials']}), got "
+                           f"{out['prune_startup']}")
 
 
 def pruner_of(spec):

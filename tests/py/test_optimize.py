@@ -438,15 +438,20 @@ def test_pruner_scores_the_first_runs_and_trains_the_rest_only_where_kept(tmp_pa
 @pytest.mark.parametrize("extra, message", [
     ("pruner='median'\n", "optimize.pruner: 'median' is not one of none, percentile"),
     ("prune_runs=1\n", 'optimize.prune_runs: only with pruner = "percentile"'),
-    ("pruner='percentile'\nprune_runs=1\n", "optimize.prune_runs: wants an integer in [1, runs)"),
+    ("pruner='percentile'\nprune_runs=1\n", "optimize.pruner: needs runs >= 2"),
+    ("pruner='percentile'\nprune_runs=2\nprune_startup=2\n",
+     "optimize.prune_startup: wants an integer in 0..1 (the trials never pruned; trials = 2)"),
     ("pruner='percentile'\nprune_runs=2\nprune_keep=100\n",
      "optimize.prune_keep: wants a percentage"),
     ("pruner='percentile'\nprune_runs=2\nobjective='ttt_index'\n",
      "optimize.pruner: the objective ttt_index has no per-run value"),
+    ("pruner='percentile'\nprune_keep=50\n",
+     "optimize.prune_runs: wants an integer in 1..3 (fewer than runs = 4), got 5 (its "
+     "default)"),
 ])
 def test_pruner_spec_errors(tmp_path, extra, message):
     spec = tmp_path / "s.toml"
-    runs = "runs=4\n" if "prune_runs=2" in extra else "runs=1\n"
+    runs = "runs=4\n" if "prune_runs=2" in extra or "prune_keep=50" in extra else "runs=1\n"
     spec.write_text(HEAD.replace("runs=1\n", runs) + extra + PARAM)
     r = optimize(spec, "--out", tmp_path / "o")
     assert r.returncode == 2, r.stdout + r.stderr
