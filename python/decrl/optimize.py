@@ -182,6 +182,10 @@ def load_spec(path):
             sw.check_option(out["problem"], out["scheme"], out["preset"], q["name"], v,
                             f"param.{q['name']}", sw.option_args(out))
         out["params"].append(q)
+    if len(out["params"]) > 1:
+        sw.check_together(out, out["scheme"], {q["name"]: q["start"] if "start" in q else
+                                               q["choices"][0] if q["type"] == "choice" else
+                                               q["low"] for q in out["params"]}, "param")
     return out
 
 

@@ -115,6 +115,10 @@ PARAM = "[[param]]\nname='alpha'\nlow=0.1\nhigh=0.5\n"
      "'alpha' is also in the spec's options table: a parameter is either swept or held fixed"),
     (HEAD + "[[param]]\nname=''\nlow=0.1\nhigh=0.5\n", "'' is not a drl-train option name"),
     (HEAD + "options='x'\n" + PARAM, 'e.g. options = { features = "tiles" }'),
+    # each alone is an option of this problem; together they exclude each other
+    (HEAD + "[[param]]\nname='explore'\ntype='choice'\nchoices=['softmax']\n" + PARAM.replace(
+        "alpha", "epsilon"), "param (explore = 'softmax', epsilon = 0.1, together): option "
+     "--epsilon does not apply"),
     # a parameter that needs the fixed options is checked with them (without: refused)
     (HEAD + "[[param]]\nname='tilings'\ntype='int'\nlow=2\nhigh=8\n",
      "param.tilings = 2: --tilings does not apply to --features gauss"),

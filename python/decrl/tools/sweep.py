@@ -160,6 +160,18 @@ def check_options(spec, scheme, where):
                      option_args(spec))
 
 
+def check_together(spec, scheme, point, where):
+    """The swept parameters at one point (each checked alone before) together with the fixed
+    options: two that exclude each other (explore softmax and an epsilon) would otherwise make
+    every evaluation fail. SpecError naming them."""
+    args = list(option_args(spec))
+    for k, v in point.items():
+        args += [f"--{k}", fmt_value(v)]
+    check_option(spec["problem"], scheme, spec["preset"], None, None,
+                 f"{where} ({', '.join(f'{k} = {v!r}' for k, v in point.items())}, together)",
+                 args)
+
+
 def check_option(problem, scheme, preset, name, value, where, fixed=()):
     """Asks drl-train whether --name value applies to problem (a 1-step, 1-episode run), with
     the spec's fixed options (`fixed`, drl-train arguments) beside it; name None: those
@@ -249,6 +261,9 @@ def load_spec(path, mode):
                     check_option(out["problem"], s, out["preset"], k, v, f"grid.{k}",
                                  option_args(out))
             out["grid"][k] = vals
+        if len(out["grid"]) > 1:
+            for sc in sch:
+                check_together(out, sc, {k: v[0] for k, v in out["grid"].items()}, "grid")
         return out
     _unknown(spec, {"hillclimb", "param"}, "spec")
     if "hillclimb" not in spec:
@@ -299,6 +314,9 @@ def load_spec(path, mode):
             check_option(out["problem"], out["scheme"], out["preset"], q["name"], v,
                          f"param.{q['name']}", option_args(out))
         out["params"].append(q)
+    if len(out["params"]) > 1:
+        check_together(out, out["scheme"], {q["name"]: q["start"] for q in out["params"]},
+                       "param")
     return out
 
 
