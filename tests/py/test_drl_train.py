@@ -318,3 +318,16 @@ def test_resume_names_a_changed_run_count(drl_train, tmp_path):
     r = run([drl_train, "--resume", out])
     assert r.returncode == 1
     assert "its runs are of an experiment of 3 runs, the manifest's command says 5" in r.stderr
+
+
+def test_eval_of_a_one_run_experiment_takes_select_episodes(drl_train, tmp_path):
+    """drl-eval --experiment with --select-episodes serves experiments of any size: with one
+    run there is nothing to choose, said so, and the run is scored."""
+    out = tmp_path / "o"
+    assert run([drl_train, "--problem", "mcar3d", "--scheme", "crl5", "--runs", 1, "--episodes",
+                2, "--quiet", "--out", out]).returncode == 0
+    r = run([program("drl-eval"), "--problem", "mcar3d", "--experiment", out, "--select-episodes",
+             5, "--episodes", 2, "--quiet"])
+    assert r.returncode == 0, r.stderr
+    assert "one run, so no choice: --select-episodes unused" in r.stderr
+    assert "crl5-run00.qtab" in r.stdout
