@@ -62,6 +62,7 @@ evaluator that needs no scikit-learn), each with a PDF beside it.
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -261,6 +262,22 @@ SAMPLER_STATE = "sampler.pickle"
 LOCK_GRACE_S = 30  # a journal lock older than this is a killed driver's (writes take ms)
 
 
+def lock_grace_s():
+    """DRL_SWEEP_LOCK_GRACE_S (seconds, 3..86400; default LOCK_GRACE_S): how long a study's
+    journal lock may stand unchanged before a driver takes it as a killed one's."""
+    v = os.environ.get("DRL_SWEEP_LOCK_GRACE_S")
+    if v is None:
+        return LOCK_GRACE_S
+    try:
+        g = int(v)
+    except ValueError:
+        g = 0
+    if not 3 <= g <= 86400:
+        raise RuntimeError(f"DRL_SWEEP_LOCK_GRACE_S: '{v}' is not a whole number of seconds "
+                           "in 3..86400")
+    return g
+
+
 def save_sampler(study, out):
     """The sampler as it is after the asks of a batch, with the number of trials asked so far
     (Optuna's own way to resume a seeded sampler: pickle it). Written before the batch runs,
@@ -369,11 +386,16 @@ def open_study(spec, out):
     # An absolute path: the lock is a symbolic link to the journal, and Optuna tells a stale
     # lock (a driver killed while writing) by the age of what the link points to; a relative
     # target resolves from the link's own folder, points nowhere, and the next driver would
-    # wait for that lock for ever instead of taking it over after LOCK_GRACE_S.
+    # wait for that lock for ever instead of taking it over after lock_grace_s().
     journal = (Path(out) / "study.journal").resolve()
+    lock = Path(str(journal) + ".lock")
+    if lock.is_symlink() and not lock.exists():  # points nowhere: an older driver's, killed
+        lock.unlink(missing_ok=True)
+        print(f"drl-sweep: optimize: {lock}: a lock left by a killed driver (its link points "
+              "nowhere): removed", file=sys.stderr)
     try:
         storage = JournalStorage(JournalFileBackend(
-            str(journal), lock_obj=JournalFileSymlinkLock(str(journal), LOCK_GRACE_S)))
+            str(journal), lock_obj=JournalFileSymlinkLock(str(journal), lock_grace_s())))
         study = optuna.create_study(study_name=STUDY, storage=storage, sampler=sampler_of(spec),
                                     pruner=pruner_of(spec), direction="maximize",
                                     load_if_exists=True)

@@ -615,3 +615,34 @@ def test_tuning_report_checks_its_numbers(tmp_path, args):
     r = subprocess.run([sys.executable, tool("drl-tuning-report"), tmp_path, *args], env=ENV,
                        capture_output=True, text=True)
     assert r.returncode == 2 and "out of range" in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize("target", ["absolute", "relative"])
+def test_a_killed_drivers_journal_lock_is_taken_over(tmp_path, target):
+    """A driver killed while writing the journal leaves its lock (a symbolic link to the
+    journal); the next one takes it over once it has stood DRL_SWEEP_LOCK_GRACE_S unchanged
+    instead of waiting for ever, from an --out given relative or absolute."""
+    spec = spec_file(tmp_path, trials=1, parallel=1, sampler="random")
+    out = tmp_path / "o"
+    r = optimize(spec, "--out", out, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    # what a driver killed while writing leaves; "relative": an older drl-sweep's, whose link
+    # (o/study.journal, read from the link's own folder) points nowhere
+    os.symlink((out / "study.journal").resolve() if target == "absolute" else "o/study.journal",
+               out / "study.journal.lock")
+    more = tmp_path / "t2.toml"
+    js = json.loads((out / "spec.json").read_text())
+    js["trials"] = 2  # the same study, grown by a trial
+    (out / "spec.json").write_text(json.dumps(js, indent=1) + "\n")
+    more.write_text(spec.read_text().replace("trials = 1", "trials = 2"))
+    t0 = time.monotonic()
+    r = subprocess.run([sys.executable, SWEEP, "optimize", more.name, "--out", "o", "--jobs",
+                        "1"], capture_output=True, text=True, cwd=tmp_path, timeout=120,
+                       env=dict(ENV, DRL_SWEEP_LOCK_GRACE_S="3"))
+    assert r.returncode == 0, r.stderr
+    if target == "absolute":
+        assert time.monotonic() - t0 >= 3
+    else:
+        assert "a lock left by a killed driver (its link points nowhere): removed" in r.stderr
+    assert [x["trial"] for x in rows(out)] == ["0", "1"]
+    assert not (out / "study.journal.lock").exists()
