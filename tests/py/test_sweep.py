@@ -187,7 +187,11 @@ def test_progress_lines_without_a_terminal(tmp_path):
     assert "Traceback" not in bad.stderr
 
 
-def test_ctrl_c_marks_nothing_failed_and_a_rerun_finishes(tmp_path):
+@pytest.mark.parametrize("how", ["ctrl-c", "sigterm"])
+def test_ctrl_c_marks_nothing_failed_and_a_rerun_finishes(tmp_path, how):
+    """ctrl-c: SIGINT to the sweep's process group, as a terminal sends it; sigterm: a kill of
+    the driver alone (a batch system's, a script's), handled as a Ctrl-C. Either way its
+    drl-train processes stop with it, nothing is marked failed, and a rerun finishes."""
     spec = tmp_path / "s.toml"
     spec.write_text(GRID.replace("runs = 1", "runs = 2").replace("episodes = 3",
                                                                   "episodes = 150"))
@@ -204,51 +208,27 @@ def test_ctrl_c_marks_nothing_failed_and_a_rerun_finishes(tmp_path):
                and len(list(out.glob("logs/*.out"))) < 2):
             time.sleep(0.02)
         if p.poll() is None:
-            os.killpg(p.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the sweep and its drl-trains
+            if how == "ctrl-c":
+                os.killpg(p.pid, signal.SIGINT)  # the sweep and its drl-trains
+            else:
+                p.send_signal(signal.SIGTERM)  # the driver only
         _, err = p.communicate(timeout=60)
         if not (p.returncode == 0 and "8 of 8 evaluations done (0 running" in err):
             break
     else:
         pytest.fail("the sweep finished four times before it could be interrupted")
-    assert p.returncode == 130, err
-    assert "interrupted" in err and "Traceback" not in err
+    if how == "ctrl-c":
+        assert p.returncode == 130, err
+        assert "interrupted" in err and "Traceback" not in err
+    else:
+        assert p.returncode == 128 + signal.SIGTERM, err
+        assert "stopped by SIGTERM" in err and "Traceback" not in err
     assert not list(out.glob("experiments/**/*.failed"))
     left = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True)
     assert left.stdout == ""  # its drl-train processes were stopped with it
     r = sweep("run", spec, "--out", out)
     assert r.returncode == 0, r.stderr
     assert "not retried" not in r.stderr
-    assert all(row["status"] == "ok" for row in read_results(out / "results.csv"))
-
-
-def test_sigterm_to_the_driver_stops_its_trainings_too(tmp_path):
-    """A kill of the driver alone (not its process group: a batch system's, a script's) is a
-    Ctrl-C: its drl-train processes stop with it, nothing is marked failed, a rerun finishes."""
-    spec = tmp_path / "s.toml"
-    spec.write_text(GRID.replace("runs = 1", "runs = 2").replace("episodes = 3",
-                                                                  "episodes = 150"))
-    for attempt in range(4):
-        out = tmp_path / f"o{attempt}"
-        p = subprocess.Popen([sys.executable, SWEEP, "run", spec, "--out", out, "--jobs", "2"],
-                             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        deadline = time.monotonic() + 60
-        while (time.monotonic() < deadline and p.poll() is None
-               and len(list(out.glob("logs/*.out"))) < 2):
-            time.sleep(0.02)
-        if p.poll() is None:
-            p.send_signal(signal.SIGTERM)
-        _, err = p.communicate(timeout=60)
-        if not (p.returncode == 0 and "8 of 8 evaluations done (0 running" in err):
-            break
-    else:
-        pytest.fail("the sweep finished four times before it could be stopped")
-    assert p.returncode == 128 + signal.SIGTERM, err
-    assert "stopped by SIGTERM" in err and "Traceback" not in err
-    assert not list(out.glob("experiments/**/*.failed"))
-    left = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True)
-    assert left.stdout == ""
-    r = sweep("run", spec, "--out", out)
-    assert r.returncode == 0, r.stderr
     assert all(row["status"] == "ok" for row in read_results(out / "results.csv"))
 
 
