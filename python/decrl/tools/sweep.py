@@ -45,6 +45,8 @@ RESERVED = SPEC_KEYS | {"jobs", "out", "log", "policy-dir", "quiet", "overwrite"
 def _reserved_why(name):
     return ("set it in the spec's main table" if name in SPEC_KEYS else
             "drl-sweep sets how each experiment runs itself")
+
+
 SEED_MAX = 2**64 - 1  # drl-train's --seed range
 OBJECTIVES = {  # name -> (result key, +1 maximise / -1 minimise)
     "final_index": ("final_index", 1), "final_joint": ("final_joint", 1),
