@@ -471,6 +471,27 @@ def run_batch(study, spec, out, args, trials, round_name):
     return failed
 
 
+def restore_missing(study, spec, out, args):
+    """Finished trials whose experiment folders are gone (moved, deleted) are trained again
+    from their recorded parameters before anything reads them: the same seeds give the same
+    runs, so results.csv and the sampler's history stay as they were. Their values in the
+    journal are kept."""
+    S = _optuna().trial.TrialState
+    tasks = []
+    for tr in study.get_trials(deepcopy=False, states=(S.COMPLETE,)):
+        ts = [t for t in trial_tasks(out, spec, tr.number, tr.params) if not t.finished()]
+        tasks += ts
+    if not tasks:
+        return
+    print(f"drl-sweep: optimize: {len(tasks)} experiment folder(s) of finished trials missing "
+          f"or incomplete ({', '.join(t.name for t in tasks[:4])}"
+          + (", ..." if len(tasks) > 4 else "") + "): trained again", file=sys.stderr)
+    failed = sw.evaluate(tasks, out, args, "restore")
+    if failed:
+        raise RuntimeError(f"the finished trials' experiments {', '.join(failed)} could not be "
+                           f"trained again; see {Path(out) / 'logs'}")
+
+
 class _Asked:
     """A trial asked by an earlier, killed driver: its number and parameters."""
 
@@ -524,6 +545,7 @@ def cmd_optimize(args):
     t0 = time.monotonic()
     S = optuna.trial.TrialState
     restore_sampler(study, spec, out, dists)
+    restore_missing(study, spec, out, args)
     # trials asked by a killed driver and never told: evaluate them first
     pending = []
     for ft in study.get_trials(deepcopy=False, states=(S.RUNNING,)):

@@ -646,3 +646,20 @@ def test_a_killed_drivers_journal_lock_is_taken_over(tmp_path, target):
         assert "a lock left by a killed driver (its link points nowhere): removed" in r.stderr
     assert [x["trial"] for x in rows(out)] == ["0", "1"]
     assert not (out / "study.journal.lock").exists()
+
+
+def test_a_finished_trials_missing_folder_is_trained_again(tmp_path):
+    """A finished study whose trial folder was deleted: the rerun trains that trial's
+    experiment again (same seeds, same runs) instead of failing on the missing log, and its
+    results.csv rows are what they were."""
+    spec = spec_file(tmp_path, trials=3, parallel=1, sampler="random")
+    out = tmp_path / "o"
+    r = optimize(spec, "--out", out, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    before = rows(out)
+    shutil.rmtree(out / "trials" / "trial_0001")
+    r = optimize(spec, "--out", out, "--jobs", "1")
+    assert r.returncode == 0, r.stderr
+    assert "1 experiment folder(s) of finished trials missing or incomplete (trial_0001/seed1)" \
+        in r.stderr
+    assert rows(out) == before
