@@ -381,7 +381,7 @@ int main(int argc, char **argv)
                         "not both\n");
         return 2;
     }
-    if (select_given && nfiles < 2 && experiment && nfiles == 1) {
+    if (select_given && experiment && nfiles == 1) {
         /* A one-run experiment (or one run finished) has nothing to choose among: the same
          * command serves experiments of any size. */
         fprintf(stderr, "drl-eval: %s: one run, so no choice: --select-episodes unused\n",

@@ -278,20 +278,27 @@ def lock_grace_s():
     return g
 
 
+def start_point(spec):
+    """The params' given starts (trial 0 of a new study), {} when none gives one."""
+    return {q["name"]: q["start"] for q in spec["params"] if "start" in q}
+
+
+def asked_trials(study, deepcopy=False):
+    """The trials asked so far, in trial order (an enqueued point not yet asked is not one)."""
+    S = _optuna().trial.TrialState
+    return sorted((t for t in study.get_trials(deepcopy=deepcopy) if t.state != S.WAITING),
+                  key=lambda t: t.number)
+
+
 def save_sampler(study, out):
     """The sampler as it is after the asks of a batch, with the number of trials asked so far
     (Optuna's own way to resume a seeded sampler: pickle it). Written before the batch runs,
     so a driver killed at any later point resumes from the state an uninterrupted one goes
     on from: the same trials either way."""
     import pickle
-    n = len(study.get_trials(deepcopy=False)) - _waiting(study)
+    n = len(asked_trials(study))
     with drl_cli.atomic(Path(out) / SAMPLER_STATE, "wb") as f:
         pickle.dump({"trials": n, "sampler": study.sampler}, f)
-
-
-def _waiting(study):
-    S = _optuna().trial.TrialState
-    return len(study.get_trials(deepcopy=False, states=(S.WAITING,)))
 
 
 def restore_sampler(study, spec, out, dists):
@@ -305,10 +312,7 @@ def restore_sampler(study, spec, out, dists):
     the study does not ask its first points again, and says that its later trials differ from
     an uninterrupted study's."""
     import pickle
-    optuna = _optuna()
-    S = optuna.trial.TrialState
-    trials = sorted((t for t in study.get_trials(deepcopy=True) if t.state != S.WAITING),
-                    key=lambda t: t.number)
+    trials = asked_trials(study, deepcopy=True)
     n = len(trials)
     if n == 0:
         return
@@ -348,7 +352,7 @@ def replay_asks(study, sampler, trials, ns, spec, dists):
         return "trials before the last batch were never told"
     copy = optuna.create_study(sampler=sampler, direction="maximize")
     copy.add_trials(trials[:ns])
-    starts = {q["name"]: q["start"] for q in spec["params"] if "start" in q}
+    starts = start_point(spec)
     if ns == 0 and starts:
         copy.enqueue_trial(starts)
     fill = []
@@ -565,7 +569,7 @@ def cmd_optimize(args):
     if done or pending:
         print(f"drl-sweep: optimize: resuming {out}: {done} trial(s) finished, "
               f"{len(pending)} to finish", file=sys.stderr)
-    starts = {q["name"]: q["start"] for q in spec["params"] if "start" in q}
+    starts = start_point(spec)
     if not study.get_trials(deepcopy=False):  # a new study
         if starts:
             study.enqueue_trial(starts)  # trial 0 at the given start; the sampler the rest
